@@ -1,0 +1,292 @@
+"""The paper's preload algorithm (Sec. 4, Eqs. 19-31), batched over poses.
+
+Per pose, the paper minimises the elastic energy ``F`` of Eq. 23 over the wrenches on the sphere
+``||w'||^2 = m`` with every actuator at its threshold, ``tau_p = -epsilon 1`` (all slacks zero in
+Eqs. 28-30). Then ``dzeta`` is affine in the wrench:
+
+    dzeta = K_S^-1 J_psi_q^-T (epsilon 1 - J^-T w') = a + B w'                 (Eq. 22)
+
+Deviations from the printed paper, declared (conventions.md):
+
+- Eq. 22's first block of ``Q`` is read as ``-K_S^-1 J_psi_q^-T``; the printed ``J_psi_q^T`` is a
+  typo (it does not follow from Eq. 20).
+- Eq. 24 is printed as a square, which is never negative; it is read as the linear Eq. 1.
+- The paper's KKT point is not the global minimum of F (that reading gives preloads near
+  0.07-0.46 N m, far from Table 2). At every pose of the paper's examples its choice is the
+  stationary point of F on the sphere with the largest total requirement ``sum_i dzeta_i``
+  (near the pure moment ``w' = +sqrt(m) z``; a local maximum of F), i.e. the worst wrench.
+  :func:`kkt_requirements` selects that point.
+
+All stationary points are found exactly: with ``H = B^T K_S B = V diag(h) V^T`` and
+``g = B^T K_S a``, they satisfy ``(H + mu I) w = -g`` and ``||w||^2 = m`` (a trust-region-type
+problem), so ``w = -V (c / (h + mu))`` with ``c = V^T g`` and ``mu`` a real root of the secular
+equation ``sum_k c_k^2 / (h_k + mu)^2 = m``, a degree-6 polynomial; its roots are the eigenvalues
+of the companion matrices, polished by Newton steps on the secular function. The "hard case"
+points ``mu = -h_k`` (where ``c_k = 0``, e.g. ``epsilon = 0``) are added as candidates too.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from preloadcli.core.robot import FloatArray
+
+_NEWTON_STEPS = 8
+_ROOT_IMAG_TOL = 1e-6
+_SPHERE_TOL = 1e-8
+_STATIONARY_TOL = 1e-7
+
+
+@dataclass(frozen=True)
+class KKTRequirement:
+    """The paper's per-pose requirement.
+
+    Attributes
+    ----------
+    dzeta : ndarray, shape (N, 3)
+        Required spring deflections ``dzeta`` [rad] (times ``K_S``: the required torques).
+    wrench : ndarray, shape (N, 3)
+        The selected stationary wrench ``w'`` [N, N, N m] on the sphere ``||w'||^2 = m``.
+    multiplier : ndarray, shape (N,)
+        Its multiplier ``mu`` (``lambda_4`` of Eq. 26 up to the energy scaling).
+    stationary_points : ndarray, shape (N,)
+        How many stationary points the pose has (2 to 6 for a generic pose).
+    """
+
+    dzeta: FloatArray
+    wrench: FloatArray
+    multiplier: FloatArray
+    stationary_points: np.ndarray
+
+
+def _poly_mul(a: FloatArray, b: FloatArray) -> FloatArray:
+    """Batched product of polynomials with coefficients on the last axis (highest first)."""
+    out = np.zeros(a.shape[:-1] + (a.shape[-1] + b.shape[-1] - 1,))
+    for k in range(a.shape[-1]):  # loop over a handful of coefficients, not poses
+        out[..., k : k + b.shape[-1]] += a[..., k : k + 1] * b
+    return out
+
+
+def _secular_roots(h: FloatArray, c2: FloatArray, m: float) -> FloatArray:
+    """Real roots ``mu`` of ``sum_k c2_k / (h_k + mu)^2 = m``, shape ``(N, 6)``, NaN-padded.
+
+    ``h`` and ``c2`` are scaled by the caller so that ``max |h| ~ 1``.
+    """
+    one = np.ones_like(h[:, 0])
+    quad = [np.stack([one, 2 * h[:, k], h[:, k] ** 2], axis=-1) for k in range(3)]  # (h_k + mu)^2
+    all_three = _poly_mul(_poly_mul(quad[0], quad[1]), quad[2])  # degree 6
+    poly = -m * all_three
+    for k in range(3):
+        others = _poly_mul(quad[(k + 1) % 3], quad[(k + 2) % 3])  # degree 4
+        poly[:, 2:] += c2[:, k : k + 1] * others
+    # Companion matrices of the monic polynomial (leading coefficient -m).
+    monic = poly[:, 1:] / poly[:, :1]
+    n = poly.shape[0]
+    companion = np.zeros((n, 6, 6))
+    companion[:, 0, :] = -monic
+    companion[:, np.arange(1, 6), np.arange(5)] = 1.0
+    roots = np.linalg.eigvals(companion)
+    scale = 1.0 + np.abs(roots)
+    real = np.abs(roots.imag) <= _ROOT_IMAG_TOL * scale
+    mu = np.where(real, roots.real, np.nan)
+    # Newton polishing of f(mu) = sum c2 / (h + mu)^2 - m.
+    for _ in range(_NEWTON_STEPS):
+        with np.errstate(divide="ignore", invalid="ignore"):
+            inv = 1.0 / (h[:, None, :] + mu[..., None])
+            f = np.sum(c2[:, None, :] * inv**2, axis=-1) - m
+            df = -2.0 * np.sum(c2[:, None, :] * inv**3, axis=-1)
+            step = np.where(np.isfinite(f / df), f / df, 0.0)
+        mu = mu - step
+    return mu
+
+
+@dataclass(frozen=True)
+class StationaryPoints:
+    """All candidate stationary points of F (Eq. 23) on the sphere ``||w'||^2 = m`` per pose.
+
+    Attributes
+    ----------
+    wrench : ndarray, shape (N, C, 3)
+        Candidate wrenches [N, N, N m] (zero where not valid).
+    dzeta : ndarray, shape (N, C, 3)
+        ``dzeta`` of Eq. 22 at each candidate [rad].
+    valid : ndarray of bool, shape (N, C)
+        Candidates that are stationary points on the sphere.
+    multiplier : ndarray, shape (N, C)
+        Their multipliers ``mu``.
+    """
+
+    wrench: FloatArray
+    dzeta: FloatArray
+    valid: np.ndarray
+    multiplier: FloatArray
+
+
+def stationary_points(
+    j: FloatArray,
+    j_psi_q: FloatArray,
+    stiffness: FloatArray,
+    epsilon: float,
+    bound: float,
+) -> StationaryPoints:
+    """Every stationary point of the paper's per-pose problem (Eqs. 22-30), exactly.
+
+    Parameters
+    ----------
+    j, j_psi_q : ndarray, shape (N, 3, 3)
+        ``J`` (Eqs. 3-6) and ``J_psi_q`` (Eq. 9) at each pose.
+    stiffness : ndarray, shape (3,)
+        Spring rates ``K_S,i`` [N m/rad].
+    epsilon : float
+        Backlash threshold [N] (Eq. 1).
+    bound : float
+        Wrench norm bound ``sqrt(m)`` (Eq. 2), mixed units.
+    """
+    n = j.shape[0]
+    m = float(bound) ** 2
+    jt = np.swapaxes(j, -1, -2)
+    jpsi_t = np.swapaxes(j_psi_q, -1, -2)
+    k = np.asarray(stiffness, dtype=np.float64)
+    k_inv = 1.0 / k
+    # dzeta = a + B w (Eq. 22 with tau_p = -epsilon 1, first block of Q read as -K^-1 Jpsi^-T).
+    a = k_inv * np.linalg.solve(jpsi_t, np.full((n, 3, 1), float(epsilon)))[..., 0]
+    b = -k_inv[:, None] * np.linalg.solve(jpsi_t, np.linalg.inv(jt))
+    if m == 0.0:
+        return StationaryPoints(
+            wrench=np.zeros((n, 1, 3)),
+            dzeta=a[:, None, :],
+            valid=np.ones((n, 1), dtype=bool),
+            multiplier=np.zeros((n, 1)),
+        )
+
+    h_mat = np.einsum("nki,k,nkj->nij", b, k, b)  # Q_F restricted to the wrench (Eq. 23)
+    g = np.einsum("nki,k,nk->ni", b, k, a)
+    h, v = np.linalg.eigh(h_mat)
+    c = np.einsum("nki,nk->ni", v, g)
+    scale = np.maximum(np.max(np.abs(h), axis=-1), np.finfo(float).tiny)
+    hs = h / scale[:, None]
+    cs = c / scale[:, None]
+    mu_s = _secular_roots(hs, cs**2, m)  # (N, 6)
+
+    # Candidate wrenches in the eigenbasis: regular roots ...
+    with np.errstate(divide="ignore", invalid="ignore"):
+        y_regular = -cs[:, None, :] / (hs[:, None, :] + mu_s[..., None])  # (N, 6, 3)
+    # ... and the hard case mu = -h_k, with the free component set to reach the sphere.
+    mu_hard = np.repeat(-hs, 2, axis=1)  # (N, 6): each eigenvalue twice, for the +/- root
+    free_axis = np.repeat(np.arange(3), 2)
+    sign = np.tile([1.0, -1.0], 3)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        y_hard = -cs[:, None, :] / (hs[:, None, :] + mu_hard[..., None])
+    mask = np.arange(3)[None, :] == free_axis[:, None]  # (6, 3): the free component
+    y_hard = np.where(mask[None], 0.0, y_hard)
+    rest = m - np.sum(np.where(np.isfinite(y_hard), y_hard, np.inf) ** 2, axis=-1)
+    free = sign * np.sqrt(np.where(rest >= 0.0, rest, np.nan))
+    y_hard = np.where(mask[None], free[..., None], y_hard)
+
+    y = np.concatenate([y_regular, y_hard], axis=1)  # (N, 12, 3)
+    mu_all = np.concatenate([mu_s, mu_hard], axis=1)
+    with np.errstate(invalid="ignore"):
+        on_sphere = np.abs(np.sum(y**2, axis=-1) - m) <= _SPHERE_TOL * max(m, 1.0)
+        residual = (hs[:, None, :] + mu_all[..., None]) * y + cs[:, None, :]
+        stationary = np.linalg.norm(residual, axis=-1) <= _STATIONARY_TOL * (
+            1.0 + np.linalg.norm(cs, axis=-1)[:, None]
+        )
+    valid = on_sphere & stationary & np.all(np.isfinite(y), axis=-1)
+    w = np.einsum("nij,ncj->nci", v, np.where(valid[..., None], y, 0.0))  # back to wrench space
+    dzeta = a[:, None, :] + np.einsum("nij,ncj->nci", b, w)  # Eq. 22 at every candidate
+    return StationaryPoints(wrench=w, dzeta=dzeta, valid=valid, multiplier=mu_all * scale[:, None])
+
+
+def kkt_requirements(
+    j: FloatArray,
+    j_psi_q: FloatArray,
+    stiffness: FloatArray,
+    epsilon: float,
+    bound: float,
+) -> KKTRequirement:
+    """Per-pose spring requirement of the paper's Lagrangian problem (Eqs. 22-30).
+
+    Parameters are those of :func:`stationary_points`.
+
+    Returns
+    -------
+    KKTRequirement
+        The stationary point with the largest ``sum_i dzeta_i`` at each pose (the paper's choice,
+        see the module notes); NaN where a pose has no stationary point.
+    """
+    points = stationary_points(j, j_psi_q, stiffness, epsilon, bound)
+    n = points.valid.shape[0]
+    total = np.where(points.valid, np.sum(points.dzeta, axis=-1), -np.inf)
+    best = np.argmax(total, axis=1)
+    pick = np.arange(n)
+    found = points.valid[pick, best]
+    return KKTRequirement(
+        dzeta=np.where(found[:, None], points.dzeta[pick, best], np.nan),
+        wrench=np.where(found[:, None], points.wrench[pick, best], np.nan),
+        multiplier=np.where(found, points.multiplier[pick, best], np.nan),
+        stationary_points=_count_distinct(points.wrench, points.valid),
+    )
+
+
+def _count_distinct(w: FloatArray, valid: np.ndarray) -> np.ndarray:
+    """Number of distinct valid candidate wrenches per pose (regular and hard case may coincide)."""
+    diff = np.linalg.norm(w[:, :, None, :] - w[:, None, :, :], axis=-1)
+    close = (diff <= 1e-6 * (1.0 + np.linalg.norm(w, axis=-1)[:, :, None])) & valid[:, None, :]
+    earlier = np.tril(np.ones((w.shape[1], w.shape[1]), dtype=bool), k=-1)
+    duplicate = np.any(close & earlier[None], axis=-1)
+    return np.sum(valid & ~duplicate, axis=-1)
+
+
+@dataclass(frozen=True)
+class PaperPreload:
+    """Result of Eq. 31.
+
+    Attributes
+    ----------
+    preloads : ndarray, shape (3,)
+        Spring torques at the home pose [N m].
+    assembly_angles : ndarray, shape (3,)
+        Wind-up of each spring from its free angle when mounted at the home pose [rad].
+    max_requirement : ndarray, shape (3,)
+        ``max_path dzeta_i`` [rad] (first term of Eq. 31 over ``K_S``).
+    max_requirement_index : ndarray, shape (3,)
+        The pose index of that maximum.
+    travel : ndarray, shape (3,)
+        ``max_path psi_i - psi_i_home`` [rad] (second term of Eq. 31 over ``K_S``).
+    travel_index : ndarray, shape (3,)
+        The pose index of ``max_path psi_i``.
+    """
+
+    preloads: FloatArray
+    assembly_angles: FloatArray
+    max_requirement: FloatArray
+    max_requirement_index: np.ndarray
+    travel: FloatArray
+    travel_index: np.ndarray
+
+
+def paper_preload(
+    dzeta: FloatArray, psi: FloatArray, psi_home: FloatArray, stiffness: FloatArray
+) -> PaperPreload:
+    """Preloads at the home pose by Eq. 31.
+
+    ``preload_i = K_S max_path(dzeta_i) + K_S (max_path psi_i - psi_i_home)``; the assembly angle is
+    ``preload_i / K_S,i``. The two maxima fall at different poses, so the result is conservative.
+    ``psi`` must be continuous with ``psi_home`` (unwrapped along the path).
+    """
+    k = np.asarray(stiffness, dtype=np.float64)
+    req_index = np.argmax(dzeta, axis=0)
+    max_req = dzeta[req_index, np.arange(3)]
+    psi_index = np.argmax(psi, axis=0)
+    travel = psi[psi_index, np.arange(3)] - psi_home
+    preloads = k * max_req + k * travel  # Eq. 31
+    return PaperPreload(
+        preloads=preloads,
+        assembly_angles=preloads / k,
+        max_requirement=max_req,
+        max_requirement_index=req_index,
+        travel=travel,
+        travel_index=psi_index,
+    )

@@ -1,0 +1,124 @@
+"""Statics of the preloaded robot (Eqs. 14, 20, 21) and its closed-form backlash margins.
+
+Sign conventions (``design/conventions.md``): all forces act on the robot (Sec. 4.1),
+
+    w' + J^T tau_p + J^T J_psi_q^T tau_s = 0                                   (Eq. 20)
+
+with ``w'`` the wrench the environment applies to the platform, so
+
+    tau_p = -J^-T w' - J_psi_q^T tau_s.
+
+Spring torques: ``tau_s,i = K_S,i (zeta0_i - (psi_i - psi_i_home))``, where ``K_S,i zeta0_i`` is the
+preload of spring i mounted at the home pose (Eq. 21 with ``dzeta = zeta0 - (psi - psi_home)``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from preloadcli.core.robot import FloatArray
+from preloadcli.core.wrench import WrenchSet
+
+
+def spring_torques(
+    stiffness: FloatArray, preloads: FloatArray, psi: FloatArray, psi_home: FloatArray
+) -> FloatArray:
+    """Spring torques ``tau_s`` [N m] at each pose, shape ``(N, 3)``.
+
+    Parameters
+    ----------
+    stiffness : ndarray, shape (3,)
+        ``K_S,i`` [N m/rad].
+    preloads : ndarray, shape (3,)
+        Spring torques at the home pose ``K_S,i zeta0_i`` [N m].
+    psi : ndarray, shape (N, 3)
+        Spring angles along the task [rad], continuous with ``psi_home``.
+    psi_home : ndarray, shape (3,)
+        Spring angles at the home pose [rad].
+    """
+    return preloads - stiffness * (psi - psi_home)  # Eq. 21, torque falls as psi grows
+
+
+def wrench_rows(j: FloatArray) -> FloatArray:
+    """Rows ``r_i`` of ``J^-T``, shape ``(N, 3, 3)``: the actuator force ``i`` is ``-r_i . w' - ...``."""
+    return np.swapaxes(np.linalg.inv(j), -1, -2)
+
+
+def spring_actuator_forces(j_psi_q: FloatArray, tau_s: FloatArray) -> FloatArray:
+    """``J_psi_q^T tau_s`` [N], shape ``(N, 3)``: the springs' share of Eq. 20 in actuator space."""
+    return np.einsum("nki,nk->ni", j_psi_q, tau_s)
+
+
+def actuator_forces(
+    j: FloatArray, j_psi_q: FloatArray, tau_s: FloatArray, wrench: FloatArray
+) -> FloatArray:
+    """Actuator forces ``tau_p`` [N] from Eq. 20 under given wrenches, shape ``(N, 3)``.
+
+    ``wrench`` is ``(3,)`` or ``(N, 3)`` [N, N, N m]. Solved directly from Eq. 20,
+    ``J^T (tau_p + J_psi_q^T tau_s) = -w'``.
+    """
+    rhs = -np.broadcast_to(np.asarray(wrench, dtype=np.float64), tau_s.shape)
+    jt = np.swapaxes(j, -1, -2)
+    return np.linalg.solve(jt, rhs[..., None])[..., 0] - spring_actuator_forces(j_psi_q, tau_s)
+
+
+def equilibrium_residual(
+    j: FloatArray, j_psi_q: FloatArray, tau_s: FloatArray, tau_p: FloatArray, wrench: FloatArray
+) -> FloatArray:
+    """Residual of Eq. 20, ``w' + J^T tau_p + J^T J_psi_q^T tau_s``, shape ``(N, 3)``."""
+    jt = np.swapaxes(j, -1, -2)
+    total = tau_p + spring_actuator_forces(j_psi_q, tau_s)
+    return np.asarray(wrench) + np.einsum("nij,nj->ni", jt, total)
+
+
+@dataclass(frozen=True)
+class Margins:
+    """Closed-form worst-case actuator forces over a wrench set at every pose.
+
+    Attributes
+    ----------
+    spring_share : ndarray, shape (N, 3)
+        ``c = J_psi_q^T tau_s`` [N]; with no wrench ``tau_p = -c``.
+    worst_force : ndarray, shape (N, 3)
+        ``min_{w in W} tau_p,i = -c_i - h_W(r_i)`` [N].
+    rows : ndarray, shape (N, 3, 3)
+        Rows ``r_i`` of ``J^-T``.
+    """
+
+    spring_share: FloatArray
+    worst_force: FloatArray
+    rows: FloatArray
+
+
+def worst_case_margins(
+    j: FloatArray, j_psi_q: FloatArray, tau_s: FloatArray, wrench_set: WrenchSet
+) -> Margins:
+    """Smallest actuator forces over the admissible wrench set, in closed form.
+
+    ``tau_p,i = -r_i . w' - c_i`` is linear in the wrench, so its minimum over a convex set is
+    ``-c_i - h_W(r_i)`` with ``h_W`` the set's support function (conventions.md, last section;
+    for the paper's ball ``h_W(r) = sqrt(m) ||r||``).
+    """
+    rows = wrench_rows(j)
+    share = spring_actuator_forces(j_psi_q, tau_s)
+    return Margins(spring_share=share, worst_force=-share - wrench_set.support(rows), rows=rows)
+
+
+def largest_scale(
+    numerator: FloatArray, growth: FloatArray
+) -> float | None:
+    """Largest ``s >= 0`` with ``numerator - s * growth >= 0`` everywhere.
+
+    Returns None when even ``s = 0`` fails (some ``numerator < 0``), and ``inf`` when no entry
+    limits ``s`` (every ``growth <= 0``).
+    """
+    if numerator.size == 0:
+        return float("inf")
+    if np.min(numerator) < 0.0:
+        return None
+    limiting = growth > 0.0
+    if not np.any(limiting):
+        return float("inf")
+    return float(np.min(numerator[limiting] / growth[limiting]))

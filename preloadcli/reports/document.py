@@ -1,0 +1,92 @@
+"""Result objects to the report document: a plain JSON-able dict, the one source of every format.
+
+The field names are the contract of ``design/interface.md`` ("Report (JSON) fields"); values are
+SI (m, rad, N, N m) unless the name says otherwise (``assembly_angles_deg``).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from preloadcli import __version__
+from preloadcli.analysis import CaseResult, Evaluation, SolveResult
+
+REPORT_SCHEMA_VERSION = 1
+
+
+def _floats(values: Any) -> Any:
+    """numpy arrays and scalars to nested lists of Python floats (JSON-able)."""
+    array = np.asarray(values, dtype=np.float64)
+    return array.tolist()
+
+
+def _scale(value: float | None) -> float | None:
+    """A scale or bound for JSON: None stays None (no bound), inf becomes None as well."""
+    if value is None or math.isinf(value):
+        return None
+    return float(value)
+
+
+def _case(case: CaseResult) -> dict[str, Any]:
+    unbounded = case.max_scale is not None and math.isinf(case.max_scale)
+    return {
+        "wrench": _floats(case.wrench),
+        "min_actuator_force": _floats(case.min_force),
+        "worst_pose": _floats(case.worst_pose),
+        "backlash_free": case.backlash_free,
+        "max_scale": _scale(case.max_scale),
+        "max_scale_unbounded": unbounded,
+    }
+
+
+def margin_fields(evaluation: Evaluation) -> dict[str, Any]:
+    """The backlash-margin fields shared by ``solve`` and ``check`` reports."""
+    return {
+        "epsilon": evaluation.epsilon,
+        "evaluated_poses": int(evaluation.poses.shape[0]),
+        "min_actuator_force": _floats(evaluation.min_actuator_force),
+        "worst_pose": _floats(evaluation.worst_pose),
+        "worst_wrench": _floats(evaluation.worst_wrench),
+        "max_wrench_norm": _scale(evaluation.max_wrench_norm),
+        "backlash_free": evaluation.backlash_free,
+        "failing_actuators": evaluation.failing_actuators,
+        "cases": [_case(case) for case in evaluation.cases],
+    }
+
+
+def solve_document(result: SolveResult) -> dict[str, Any]:
+    """The ``preload solve`` report as a JSON-able dict."""
+    eq31 = result.requirement.eq31
+    kkt = result.requirement.kkt
+    scan = result.requirement.poses
+    document: dict[str, Any] = {
+        "schema_version": REPORT_SCHEMA_VERSION,
+        "version": __version__,
+        "command": "solve",
+        "name": result.name,
+        "method": result.method,
+        "psi_mode": result.psi_mode,
+        "integration_steps": result.integration_steps,
+        "task": {"kind": result.task_kind, "scanned_poses": int(scan.shape[0])},
+        "home_pose": _floats(result.home_pose),
+        "preloads": _floats(result.preloads),
+        "assembly_angles_deg": _floats(np.rad2deg(result.assembly_angles)),
+        "spring_stiffness": _floats(result.stiffness),
+        "requirement": {
+            "max_required_torque": _floats(result.stiffness * eq31.max_requirement),
+            "max_required_torque_pose": _floats(scan[eq31.max_requirement_index]),
+            "max_required_torque_wrench": _floats(kkt.wrench[eq31.max_requirement_index, :]),
+            "spring_travel_deg": _floats(np.rad2deg(eq31.travel)),
+            "max_spring_angle_pose": _floats(
+                np.vstack([scan, result.home_pose[None]])[eq31.travel_index]
+            ),
+            "spring_angles_home_deg": _floats(np.rad2deg(result.psi_home)),
+        },
+    }
+    document.update(margin_fields(result.evaluation))
+    document["notes"] = list(result.notes)
+    document["spec"] = result.spec.model_dump(mode="json")
+    return document

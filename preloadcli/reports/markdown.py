@@ -1,0 +1,198 @@
+"""Human-readable reports from the report document: Markdown, and rich tables for a terminal.
+
+Both render the same document as the JSON report, converted to the units designers read
+(mm, deg, N, N m).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+Table = tuple[list[str], list[list[str]]]
+
+
+def pose_text(pose: list[float]) -> str:
+    """``[x, y, theta]`` in SI as ``(10.000 mm, 0.000 mm, 0.00 deg)``."""
+    x, y, theta = pose
+    return f"({x * 1e3:.3f} mm, {y * 1e3:.3f} mm, {math.degrees(theta):.2f} deg)"
+
+
+def wrench_text(wrench: list[float]) -> str:
+    """``[fx, fy, mz]`` as ``[0.000 N, 0.000 N, 1.730 N m]``."""
+    fx, fy, mz = wrench
+    return f"[{fx:.3f} N, {fy:.3f} N, {mz:.3f} N m]"
+
+
+def _number(value: float | None, digits: int = 4, none: str = "none") -> str:
+    return none if value is None else f"{value:.{digits}f}"
+
+
+def _verdict(free: bool) -> str:
+    return "backlash-free" if free else "BACKLASH POSSIBLE"
+
+
+def summary_lines(document: dict[str, Any]) -> list[str]:
+    """Headline lines: the verdict and what limits the design."""
+    epsilon = document["epsilon"]
+    lines = [
+        f"Verdict: {_verdict(document['backlash_free'])} over {document['evaluated_poses']} poses "
+        f"(every actuator force must stay above -epsilon = {-epsilon:g} N)."
+    ]
+    if document["failing_actuators"]:
+        failing = ", ".join(str(i) for i in document["failing_actuators"])
+        lines.append(f"Actuators that can fall into backlash: {failing}.")
+    bound = document["max_wrench_norm"]
+    spec_bound = _spec_bound(document)
+    if bound is None:
+        lines.append("Largest admissible wrench norm: none (backlash even with no wrench).")
+    else:
+        lines.append(
+            f"Largest admissible wrench norm: {bound:.4f} (spec: {spec_bound:.4f}, mixed N / N m)."
+        )
+    return lines
+
+
+def _spec_bound(document: dict[str, Any]) -> float:
+    wrench = document["spec"]["wrench"]
+    if wrench.get("norm_bound") is not None:
+        return float(wrench["norm_bound"])
+    return math.sqrt(sum(float(v) ** 2 for v in wrench["reference"]))
+
+
+def design_table(document: dict[str, Any]) -> Table:
+    """Per spring: preload, assembly angle and the two terms of Eq. 31."""
+    header = ["spring", "preload [N m]", "assembly angle [deg]", "stiffness [N m/rad]"]
+    requirement = document.get("requirement")
+    if requirement is not None:
+        header += ["max requirement [N m]", "spring travel [deg]"]
+    rows = []
+    for i in range(3):
+        row = [
+            str(i + 1),
+            f"{document['preloads'][i]:.4f}",
+            f"{document['assembly_angles_deg'][i]:.2f}",
+            f"{document['spring_stiffness'][i]:.4g}",
+        ]
+        if requirement is not None:
+            row += [
+                f"{requirement['max_required_torque'][i]:.4f}",
+                f"{requirement['spring_travel_deg'][i]:.3f}",
+            ]
+        rows.append(row)
+    return header, rows
+
+
+def margin_table(document: dict[str, Any]) -> Table:
+    """Per actuator: minimum force under the worst admissible wrench, and where."""
+    header = ["actuator", "min force [N]", "worst pose", "worst wrench", "status"]
+    rows = []
+    epsilon = document["epsilon"]
+    for i in range(3):
+        force = document["min_actuator_force"][i]
+        rows.append(
+            [
+                str(i + 1),
+                f"{force:.4f}",
+                pose_text(document["worst_pose"][i]),
+                wrench_text(document["worst_wrench"][i]),
+                "ok" if (i + 1) not in document["failing_actuators"] else f"below -{epsilon:g} N",
+            ]
+        )
+    return header, rows
+
+
+def case_table(document: dict[str, Any]) -> Table:
+    """Per wrench case: minimum force of each actuator and the largest scale factor."""
+    header = ["wrench", "min force 1 [N]", "min force 2 [N]", "min force 3 [N]", "max scale",
+              "verdict"]
+    rows = []
+    for case in document["cases"]:
+        scale = "unbounded" if case["max_scale_unbounded"] else _number(case["max_scale"])
+        rows.append(
+            [wrench_text(case["wrench"])]
+            + [f"{f:.4f}" for f in case["min_actuator_force"]]
+            + [scale, _verdict(case["backlash_free"])]
+        )
+    return header, rows
+
+
+def _markdown_table(table: Table) -> str:
+    header, rows = table
+    lines = ["| " + " | ".join(header) + " |", "|" + "|".join("---" for _ in header) + "|"]
+    lines += ["| " + " | ".join(row) + " |" for row in rows]
+    return "\n".join(lines)
+
+
+def _title(document: dict[str, Any]) -> str:
+    name = document.get("name") or "unnamed spec"
+    return f"preload {document['command']}: {name}"
+
+
+def _method_line(document: dict[str, Any]) -> str:
+    if document["command"] != "solve":
+        return ""
+    mode = document["psi_mode"]
+    if mode == "integrated":
+        mode = f"integrated psi ({document['integration_steps']} Euler steps, diagnostic)"
+    else:
+        mode = "exact kinematics"
+    return (
+        f"Method: {document['method']} (Sec. 4, Eq. 31), {mode}; "
+        f"{document['task']['scanned_poses']} poses scanned."
+    )
+
+
+def render_markdown(document: dict[str, Any]) -> str:
+    """The report as a Markdown document."""
+    parts = [f"# {_title(document)}", ""]
+    parts.append(f"Home pose (springs mounted): {pose_text(document['home_pose'])}.")
+    method = _method_line(document)
+    if method:
+        parts.append(method)
+    parts += ["", "## Design", "", _markdown_table(design_table(document)), ""]
+    parts += ["## Backlash margin", ""]
+    parts += summary_lines(document)
+    parts += ["", "Under the worst admissible wrench:", "", _markdown_table(margin_table(document))]
+    if document["cases"]:
+        parts += ["", "## Wrench cases", "", _markdown_table(case_table(document))]
+    if document.get("notes"):
+        parts += ["", "## Notes", ""] + [f"- {note}" for note in document["notes"]]
+    parts += ["", f"preloadcli {document['version']}", ""]
+    return "\n".join(parts)
+
+
+def render_rich(document: dict[str, Any], width: int = 110, color: bool = False) -> str:
+    """The report as rich tables, for a terminal (or plain text without colour)."""
+    import io
+
+    from rich.console import Console
+    from rich.table import Table as RichTable
+
+    buffer = io.StringIO()
+    console = Console(file=buffer, width=width, force_terminal=color, no_color=not color,
+                      highlight=False)
+    console.print(f"[bold]{_title(document)}[/bold]")
+    console.print(f"Home pose (springs mounted): {pose_text(document['home_pose'])}")
+    method = _method_line(document)
+    if method:
+        console.print(method)
+
+    def show(table: Table, title: str) -> None:
+        header, rows = table
+        rich_table = RichTable(title=title, title_justify="left")
+        for column in header:
+            rich_table.add_column(column)
+        for row in rows:
+            rich_table.add_row(*row)
+        console.print(rich_table)
+
+    show(design_table(document), "Design")
+    show(margin_table(document), "Backlash margin (worst admissible wrench)")
+    if document["cases"]:
+        show(case_table(document), "Wrench cases")
+    for line in summary_lines(document):
+        console.print(line)
+    for note in document.get("notes", []):
+        console.print(f"Note: {note}")
+    return buffer.getvalue()

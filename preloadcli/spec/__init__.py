@@ -1,0 +1,51 @@
+"""The spec: pydantic models, YAML loading and units, the only place where units are converted."""
+
+from .loading import LoadedSpec, load_spec, spec_from_dict, spec_to_si_dict
+from .models import (
+    Actuators,
+    Analysis,
+    Circle,
+    Design,
+    Disk,
+    OrientationRange,
+    Path,
+    Polygon,
+    Polyline,
+    Rectangle,
+    Robot,
+    Segment,
+    Spec,
+    Spiral,
+    Springs,
+    Task,
+    Workspace,
+    Wrench,
+)
+from .units import parse_quantity, unit_factor
+
+__all__ = [
+    "Actuators",
+    "Analysis",
+    "Circle",
+    "Design",
+    "Disk",
+    "LoadedSpec",
+    "OrientationRange",
+    "Path",
+    "Polygon",
+    "Polyline",
+    "Rectangle",
+    "Robot",
+    "Segment",
+    "Spec",
+    "Spiral",
+    "Springs",
+    "Task",
+    "Workspace",
+    "Wrench",
+    "load_spec",
+    "parse_quantity",
+    "spec_from_dict",
+    "spec_to_si_dict",
+    "unit_factor",
+]

@@ -1,0 +1,541 @@
+"""Pydantic models of a spec (``schema_version: 1``), the contract of design/interface.md.
+
+Every model forbids unknown keys and is frozen. Quantities are accepted as SI numbers or strings
+with a unit (see :mod:`preloadcli.spec.units`) and are SI floats after validation: lengths [m],
+angles [rad], forces [N], moments [N m], stiffnesses [N m/rad] and [N/m]. Fixed-length vectors are
+tuples. Integer fields refuse floats and booleans; no field takes NaN or infinity.
+
+Groups of which exactly one must be given (``wrench.norm_bound`` / ``wrench.reference``,
+``task.path`` / ``task.workspace``, the kinds of path and of workspace region, ``design.preloads``
+/ ``design.assembly_angles``) are optional fields checked by a model validator, so that new kinds
+can be added as new optional fields without breaking existing specs.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Annotated, Any, ClassVar, Literal
+
+from pydantic import (
+    BaseModel,
+    BeforeValidator,
+    ConfigDict,
+    Discriminator,
+    Field,
+    StrictFloat,
+    StrictInt,
+    Tag,
+    ValidationInfo,
+    WithJsonSchema,
+    field_validator,
+    model_validator,
+)
+
+from .units import (
+    Angle,
+    Force,
+    Length,
+    LinearStiffness,
+    Moment,
+    NonNegativeForce,
+    PositiveLength,
+    TorsionalStiffness,
+    quantity_json_schema,
+    quantity_validator,
+)
+
+__all__ = [
+    "Actuators",
+    "Analysis",
+    "Circle",
+    "Design",
+    "Disk",
+    "OrientationRange",
+    "Path",
+    "Polygon",
+    "Polyline",
+    "Rectangle",
+    "Robot",
+    "Segment",
+    "Spec",
+    "Spiral",
+    "Springs",
+    "Task",
+    "Workspace",
+    "Wrench",
+]
+
+
+# --- field types -----------------------------------------------------------------------------
+
+
+def _exact_int(value: object) -> object:
+    """Refuse booleans and floats where an integer literal is expected (``-1``, ``1``)."""
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise ValueError(f"must be an integer, got {value!r}")
+    return value
+
+
+Number = Annotated[StrictFloat, Field(allow_inf_nan=False)]
+"""A plain finite number: an int or a float, not a boolean and not a string."""
+
+Sign = Annotated[Literal[-1, 1], BeforeValidator(_exact_int)]
+"""-1 or 1."""
+
+Point = tuple[Length, Length]
+"""A point ``(x, y)`` in the base frame [m]."""
+
+Pose = tuple[Length, Length, Angle]
+"""A platform pose ``(x, y, theta)`` [m, m, rad]."""
+
+WrenchVector = tuple[Force, Force, Moment]
+"""A wrench ``(fx, fy, mz)`` [N, N, N m]."""
+
+Direction = Literal["ccw", "cw"]
+
+
+def _broadcast(dimension: str) -> BeforeValidator:
+    """Validator taking a quantity > 0 once for all three legs, or a list of three as is."""
+    scalar = quantity_validator(dimension, minimum=0.0)
+
+    def broadcast(value: object) -> object:
+        if isinstance(value, list | tuple):
+            return value  # validated per element by the tuple's item types
+        number = scalar(value)  # errors on a single value point at the field, not at [0]
+        return (number, number, number)
+
+    return BeforeValidator(broadcast)
+
+
+def _per_leg_schema(dimension: str) -> WithJsonSchema:
+    """JSON Schema of a quantity > 0 given once or as a list of three."""
+    scalar_schema = quantity_json_schema(dimension, minimum=0.0)
+    return WithJsonSchema(
+        {
+            "anyOf": [
+                *scalar_schema["anyOf"],
+                {"type": "array", "items": scalar_schema, "minItems": 3, "maxItems": 3},
+            ],
+            "description": "one value for all three legs, or one per leg",
+        }
+    )
+
+
+TorsionalStiffness3 = Annotated[
+    tuple[TorsionalStiffness, TorsionalStiffness, TorsionalStiffness],
+    _broadcast("torsional_stiffness"),
+    _per_leg_schema("torsional_stiffness"),
+]
+"""A torsional stiffness > 0 per leg [N m/rad], given once for all legs or as three values."""
+
+LinearStiffness3 = Annotated[
+    tuple[LinearStiffness, LinearStiffness, LinearStiffness],
+    _broadcast("linear_stiffness"),
+    _per_leg_schema("linear_stiffness"),
+]
+"""A linear stiffness > 0 per leg [N/m], given once for all legs or as three values."""
+
+
+def _exactly_one(model: BaseModel, names: tuple[str, ...], where: str) -> str:
+    """Name of the one field of ``names`` that is not None; ValueError unless exactly one."""
+    given = [name for name in names if getattr(model, name) is not None]
+    if len(given) != 1:
+        full = [where + name for name in names]
+        choices = ", ".join(full[:-1]) + f" or {full[-1]}"
+        got = "none" if not given else " and ".join(where + name for name in given)
+        raise ValueError(f"give exactly one of {choices}, got {got}")
+    return given[0]
+
+
+class _SpecModel(BaseModel):
+    model_config = ConfigDict(
+        extra="forbid", frozen=True, allow_inf_nan=False, use_attribute_docstrings=True
+    )
+
+
+# --- robot, springs, actuators, wrench ---------------------------------------------------------
+
+
+class Robot(_SpecModel):
+    """Geometry of the 3-PRR robot (equilateral base and platform triangles)."""
+
+    base_radius: PositiveLength
+    """Circumradius of the equilateral base triangle [m]."""
+    platform_radius: PositiveLength
+    """Circumradius of the equilateral platform triangle [m]; less than half base_radius."""
+    leg_length: PositiveLength
+    """Length of each leg, from the slider joint to the platform joint [m]."""
+    working_mode: tuple[Sign, Sign, Sign] = (-1, -1, -1)
+    """Inverse-kinematics branch per leg (design/conventions.md)."""
+    stroke: tuple[Length, Length] | None = None
+    """Optional slider travel limits [min, max] [m]."""
+
+    @field_validator("platform_radius")
+    @classmethod
+    def _platform_fits_base(cls, value: float, info: ValidationInfo) -> float:
+        base_radius = info.data.get("base_radius")
+        if base_radius is not None and not value < base_radius / 2.0:
+            raise ValueError(
+                f"must be < robot.base_radius / 2 = {base_radius / 2.0:g} m "
+                f"(the base triangle's inradius) for the platform to fit the base, got {value:g} m"
+            )
+        return value
+
+    @field_validator("stroke")
+    @classmethod
+    def _stroke_ordered(cls, value: tuple[float, float] | None) -> tuple[float, float] | None:
+        if value is not None and not value[0] < value[1]:
+            raise ValueError(
+                f"must be [min, max] with min < max, got [{value[0]:g}, {value[1]:g}] m"
+            )
+        return value
+
+
+class Springs(_SpecModel):
+    """The torsional springs at the passive joints."""
+
+    stiffness: TorsionalStiffness3
+    """Torsional stiffness [N m/rad], one value for all three springs or one per spring."""
+
+
+class Actuators(_SpecModel):
+    """The linear actuators (sliders)."""
+
+    epsilon: NonNegativeForce
+    """Backlash-free while every actuator force is > -epsilon [N]."""
+    stiffness: LinearStiffness3 | None = None
+    """Optional actuator stiffness [N/m] for the stiffness analysis, one value or one per leg."""
+
+
+class Wrench(_SpecModel):
+    """The admissible set of external wrenches ``[fx, fy, mz]`` the environment applies."""
+
+    # Kinds of admissible set; exactly one is given. More kinds (force_bound/moment_bound, box,
+    # ellipsoid, offset) are to be added here and to _KINDS.
+    norm_bound: Annotated[Number, Field(ge=0)] | None = None
+    """Bound on the Euclidean norm of [fx, fy, mz] in SI (mixed units N and N m)."""
+    reference: WrenchVector | None = None
+    """A wrench whose Euclidean norm is the bound (as in the paper) [N, N, N m]."""
+    cases: tuple[WrenchVector, ...] = ()
+    """Particular wrenches to evaluate as well [N, N, N m]."""
+
+    _KINDS: ClassVar[tuple[str, ...]] = ("norm_bound", "reference")
+
+    @model_validator(mode="after")
+    def _one_kind(self) -> Wrench:
+        _exactly_one(self, self._KINDS, "wrench.")
+        return self
+
+    @property
+    def bound(self) -> float:
+        """Bound on ``||[fx, fy, mz]||`` in SI [N / N m]: norm_bound, or the reference's norm."""
+        if self.norm_bound is not None:
+            return self.norm_bound
+        if self.reference is not None:
+            return math.hypot(*self.reference)
+        raise ValueError("wrench has neither norm_bound nor reference")
+
+
+# --- paths --------------------------------------------------------------------------------------
+
+
+class Circle(_SpecModel):
+    """A full circle, traversed once from ``start_angle``."""
+
+    center: Point = (0.0, 0.0)
+    """Centre [m]."""
+    radius: PositiveLength
+    """Radius [m]."""
+    start_angle: Angle = 0.0
+    """Polar angle of the first pose about the centre, from the base x axis [rad]."""
+    direction: Direction = "ccw"
+    """Counter-clockwise (ccw) or clockwise (cw)."""
+
+
+class Segment(_SpecModel):
+    """A straight segment from ``start`` to ``end``, both included."""
+
+    start: Point
+    """First point [m]."""
+    end: Point
+    """Last point [m]."""
+
+    @model_validator(mode="after")
+    def _distinct(self) -> Segment:
+        if self.start == self.end:
+            raise ValueError("start and end must differ")
+        return self
+
+
+def _consecutive_distinct(points: tuple[tuple[float, float], ...]) -> None:
+    for i in range(len(points) - 1):
+        if points[i] == points[i + 1]:
+            raise ValueError(f"consecutive points [{i}] and [{i + 1}] coincide")
+
+
+class Polyline(_SpecModel):
+    """Straight segments through waypoints, sampled evenly by arc length."""
+
+    waypoints: Annotated[tuple[Point, ...], Field(min_length=2)]
+    """At least two points [m]; consecutive points distinct; each is a sample of the path."""
+    closed: bool = False
+    """Whether the path returns from the last waypoint to the first."""
+
+    @field_validator("waypoints")
+    @classmethod
+    def _distinct(cls, value: tuple[tuple[float, float], ...]) -> tuple[tuple[float, float], ...]:
+        _consecutive_distinct(value)
+        return value
+
+    @model_validator(mode="after")
+    def _not_repeated(self) -> Polyline:
+        if self.closed and self.waypoints[0] == self.waypoints[-1]:
+            raise ValueError(
+                "a closed polyline must not repeat its first waypoint at the end "
+                "(closed: true joins the last waypoint to the first)"
+            )
+        return self
+
+
+class Spiral(_SpecModel):
+    """An Archimedean spiral from the edge to the centre (Sec. 7.2.2 of the paper)."""
+
+    center: Point = (0.0, 0.0)
+    """Centre, where the spiral ends [m]."""
+    radius: PositiveLength
+    """Outer radius, where the spiral starts [m]."""
+    turns: Annotated[Number, Field(gt=0)]
+    """Number of turns from the edge to the centre."""
+    start_angle: Angle = 0.0
+    """Polar angle of the first (outermost) pose [rad]."""
+    direction: Direction = "ccw"
+    """Counter-clockwise (ccw) or clockwise (cw)."""
+
+
+class Path(_SpecModel):
+    """A path of the platform centre at a constant orientation: exactly one kind of path."""
+
+    circle: Circle | None = None
+    segment: Segment | None = None
+    polyline: Polyline | None = None
+    spiral: Spiral | None = None
+    csv: str | None = None
+    """A CSV file of poses, relative to the spec file's folder, with a header such as
+    ``x [mm], y [mm], theta [deg]``."""
+    orientation: Angle = 0.0
+    """Platform orientation along the path [rad] (not used with csv)."""
+    samples: Annotated[StrictInt, Field(ge=2)] = 360
+    """Number of poses along the path (not with csv: its rows are the samples)."""
+
+    _KINDS: ClassVar[tuple[str, ...]] = ("circle", "segment", "polyline", "spiral", "csv")
+
+    @model_validator(mode="after")
+    def _one_kind(self) -> Path:
+        kind = _exactly_one(self, self._KINDS, "task.path.")
+        if kind == "csv":
+            given = {"samples", "orientation"} & self.model_fields_set
+            if given:
+                raise ValueError(
+                    f"{' and '.join(sorted(given))} must not be given with csv "
+                    "(the file's rows are the poses)"
+                )
+        return self
+
+    @property
+    def kind(self) -> str:
+        """Which kind of path is given: circle, segment, polyline, spiral or csv."""
+        return _exactly_one(self, self._KINDS, "task.path.")
+
+
+# --- workspaces -----------------------------------------------------------------------------------
+
+
+class Disk(_SpecModel):
+    """A disk of positions."""
+
+    center: Point = (0.0, 0.0)
+    """Centre [m]."""
+    radius: PositiveLength
+    """Radius [m]."""
+
+
+class Rectangle(_SpecModel):
+    """An axis-aligned rectangle of positions."""
+
+    min: Point
+    """Lower-left corner [m]."""
+    max: Point
+    """Upper-right corner [m]."""
+
+    @model_validator(mode="after")
+    def _ordered(self) -> Rectangle:
+        for axis, name in enumerate("xy"):
+            if not self.min[axis] < self.max[axis]:
+                raise ValueError(
+                    f"min must be < max on each axis, got {name}: "
+                    f"{self.min[axis]:g} m >= {self.max[axis]:g} m"
+                )
+        return self
+
+
+def polygon_signed_area(vertices: tuple[tuple[float, float], ...]) -> float:
+    """Signed area of a polygon by the shoelace formula [m^2], > 0 counter-clockwise."""
+    area = 0.0
+    n = len(vertices)
+    for i in range(n):
+        x0, y0 = vertices[i]
+        x1, y1 = vertices[(i + 1) % n]
+        area += x0 * y1 - x1 * y0
+    return 0.5 * area
+
+
+class Polygon(_SpecModel):
+    """A simple polygon of positions (self-intersecting ones are read by the even-odd rule)."""
+
+    vertices: Annotated[tuple[Point, ...], Field(min_length=3)]
+    """At least three vertices [m], in order along the boundary, not repeating the first."""
+
+    @field_validator("vertices")
+    @classmethod
+    def _non_degenerate(
+        cls, value: tuple[tuple[float, float], ...]
+    ) -> tuple[tuple[float, float], ...]:
+        _consecutive_distinct(value)
+        if value[0] == value[-1]:
+            raise ValueError("the last vertex must not repeat the first (the polygon is closed)")
+        xs = [p[0] for p in value]
+        ys = [p[1] for p in value]
+        scale = (max(xs) - min(xs)) ** 2 + (max(ys) - min(ys)) ** 2
+        if not abs(polygon_signed_area(value)) > 1e-12 * scale:
+            raise ValueError("the polygon has zero area (are the vertices collinear?)")
+        return value
+
+
+class OrientationRange(_SpecModel):
+    """Evenly spaced platform orientations, both ends included."""
+
+    min: Angle
+    """Smallest orientation [rad]."""
+    max: Angle
+    """Largest orientation [rad]."""
+    samples: Annotated[StrictInt, Field(ge=1)]
+    """Number of orientations; 1 exactly when min == max."""
+
+    @model_validator(mode="after")
+    def _ordered(self) -> OrientationRange:
+        if not self.min <= self.max:
+            raise ValueError(f"min must be <= max, got {self.min:g} rad > {self.max:g} rad")
+        if (self.samples == 1) != (self.min == self.max):
+            raise ValueError("samples must be 1 exactly when min == max")
+        return self
+
+
+def _orientation_kind(value: Any) -> str:
+    return "range" if isinstance(value, dict | OrientationRange) else "angle"
+
+
+OrientationSpec = Annotated[
+    Annotated[Angle, Tag("angle")] | Annotated[OrientationRange, Tag("range")],
+    Discriminator(_orientation_kind),
+]
+"""One orientation [rad], or a range of them."""
+
+
+class Workspace(_SpecModel):
+    """A region of positions, sampled on a square grid, times one or more orientations."""
+
+    disk: Disk | None = None
+    rectangle: Rectangle | None = None
+    polygon: Polygon | None = None
+    resolution: PositiveLength
+    """Grid spacing [m]."""
+    orientation: OrientationSpec = 0.0
+    """Platform orientation [rad], or {min, max, samples}."""
+    boundary_samples: Annotated[StrictInt, Field(ge=2)] = 360
+    """Number of poses along the region's boundary (for plots and boundary scans)."""
+
+    _KINDS: ClassVar[tuple[str, ...]] = ("disk", "rectangle", "polygon")
+
+    @model_validator(mode="after")
+    def _one_kind(self) -> Workspace:
+        _exactly_one(self, self._KINDS, "task.workspace.")
+        return self
+
+    @property
+    def region(self) -> Disk | Rectangle | Polygon:
+        """The region that is given."""
+        region = getattr(self, _exactly_one(self, self._KINDS, "task.workspace."))
+        assert isinstance(region, Disk | Rectangle | Polygon)
+        return region
+
+
+class Task(_SpecModel):
+    """What the robot must do: a path or a workspace, exactly one."""
+
+    path: Path | None = None
+    workspace: Workspace | None = None
+    home_pose: Pose | None = None
+    """Pose where the springs are mounted and the preloads stated [m, m, rad]; default: a
+    path's first pose, a workspace's centre at its middle orientation."""
+
+    _KINDS: ClassVar[tuple[str, ...]] = ("path", "workspace")
+
+    @model_validator(mode="after")
+    def _one_kind(self) -> Task:
+        _exactly_one(self, self._KINDS, "task.")
+        return self
+
+
+# --- analysis, design, spec ----------------------------------------------------------------------
+
+
+class Analysis(_SpecModel):
+    """Numerical settings."""
+
+    psi_mode: Literal["exact", "integrated"] = "exact"
+    """How the passive joint angles are found along the task."""
+    integration_steps: Annotated[StrictInt, Field(ge=2)] = 24
+    """Steps per pose for psi_mode: integrated."""
+    condition_limit: Annotated[Number, Field(gt=1)] = 1e6
+    """Poses whose Jacobian condition number exceeds this are singular."""
+    max_poses: Annotated[StrictInt, Field(ge=1)] = 10_000_000
+    """Largest number of task poses to analyse."""
+
+
+class Design(_SpecModel):
+    """A design to check: preloads or assembly angles, exactly one."""
+
+    preloads: tuple[Moment, Moment, Moment] | None = None
+    """Spring torques at the home pose [N m]."""
+    assembly_angles: tuple[Angle, Angle, Angle] | None = None
+    """How far each spring is wound from its free angle at the home pose [rad]."""
+    home_pose: Pose | None = None
+    """Pose at which the preloads or assembly angles are stated [m, m, rad]."""
+
+    _KINDS: ClassVar[tuple[str, ...]] = ("preloads", "assembly_angles")
+
+    @model_validator(mode="after")
+    def _one_kind(self) -> Design:
+        _exactly_one(self, self._KINDS, "design.")
+        return self
+
+
+class Spec(_SpecModel):
+    """A preloadcli spec, schema_version 1."""
+
+    model_config = ConfigDict(title="preloadcli spec")
+
+    schema_version: Annotated[Literal[1], BeforeValidator(_exact_int)]
+    """Version of this format; 1."""
+    name: str = ""
+    """Free text, copied into reports."""
+    robot: Robot
+    springs: Springs
+    actuators: Actuators
+    wrench: Wrench
+    task: Task
+    method: Literal["paper"] = "paper"
+    """The algorithm: the paper's (Sec. 4)."""
+    analysis: Analysis = Analysis()
+    design: Design | None = None
+    """Optional design to check with ``preload check``."""

@@ -1,0 +1,346 @@
+"""Physical quantities in a spec: plain SI numbers or strings with a unit ("50 mm", "1 N*m/rad").
+
+This is the only place where units are converted; everything past the spec layer is SI
+(m, rad, N, N m, N m/rad, N/m).
+
+A quantity string is a number followed by a unit expression. A unit expression is a product of
+base units separated by ``*``, ``·`` or spaces, optionally followed by one ``/`` and a product
+of base units (everything after the ``/`` is in the denominator: ``N*m/rad``). Each base unit has
+an SI factor and a dimension vector of exponents of (length, force, angle); the expression's
+vector must equal that of the expected dimension. Angles are kept as a dimension of their own
+(although the radian is dimensionless in SI) so that a moment [N m] is not mistaken for a
+torsional stiffness [N m/rad].
+
+Plain numbers are taken as SI; a plain angle is in radians. Strings need a unit. Booleans, NaN
+and infinities are refused.
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+import re
+from collections.abc import Callable
+from dataclasses import dataclass
+from numbers import Real
+from typing import Annotated, Any
+
+from pydantic import BeforeValidator, WithJsonSchema
+
+__all__ = [
+    "DIMENSIONS",
+    "Angle",
+    "Force",
+    "Length",
+    "LinearStiffness",
+    "Moment",
+    "NonNegativeForce",
+    "PositiveLength",
+    "TorsionalStiffness",
+    "parse_quantity",
+    "quantity_json_schema",
+    "quantity_validator",
+    "unit_factor",
+]
+
+_Vector = tuple[int, int, int]  # exponents of (length, force, angle)
+
+_LENGTH: _Vector = (1, 0, 0)
+_FORCE: _Vector = (0, 1, 0)
+_ANGLE: _Vector = (0, 0, 1)
+
+# name -> (SI factor, dimension vector)
+_BASE_UNITS: dict[str, tuple[float, _Vector]] = {
+    "m": (1.0, _LENGTH),
+    "mm": (1e-3, _LENGTH),
+    "cm": (1e-2, _LENGTH),
+    "um": (1e-6, _LENGTH),
+    "\u00b5m": (1e-6, _LENGTH),  # micro sign
+    "\u03bcm": (1e-6, _LENGTH),  # Greek small letter mu
+    "rad": (1.0, _ANGLE),
+    "mrad": (1e-3, _ANGLE),
+    "deg": (math.pi / 180.0, _ANGLE),
+    "\u00b0": (math.pi / 180.0, _ANGLE),
+    "N": (1.0, _FORCE),
+    "mN": (1e-3, _FORCE),
+    "kN": (1e3, _FORCE),
+    "Nm": (1.0, (1, 1, 0)),
+}
+
+
+@dataclass(frozen=True)
+class _Dimension:
+    """What a dimension is called in messages and its exponent vector."""
+
+    noun: str  # "a length"
+    example: str  # "50 mm"
+    si_unit: str  # "m"
+    vector: _Vector
+
+
+DIMENSIONS: dict[str, _Dimension] = {
+    "length": _Dimension("a length", "50 mm", "m", (1, 0, 0)),
+    "angle": _Dimension("an angle", "10 deg", "rad", (0, 0, 1)),
+    "force": _Dimension("a force", "1 N", "N", (0, 1, 0)),
+    "moment": _Dimension("a moment", "1 N*m", "N m", (1, 1, 0)),
+    "torsional_stiffness": _Dimension("a torsional stiffness", "1 N*m/rad", "N m/rad", (1, 1, -1)),
+    "linear_stiffness": _Dimension("a linear stiffness", "2000 N/m", "N/m", (-1, 1, 0)),
+}
+"""The dimensions a quantity may have, by name."""
+
+_NUMBER = re.compile(r"\s*([+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)(.*)", re.DOTALL)
+_NON_FINITE = re.compile(r"\s*[+-]?(?:nan|inf(?:inity)?)(?![a-z])", re.IGNORECASE)
+_SEPARATORS = re.compile(r"[*\u00b7\u22c5\s]+")
+
+
+def _dimension(dimension: str) -> _Dimension:
+    try:
+        return DIMENSIONS[dimension]
+    except KeyError:
+        raise ValueError(
+            f"unknown dimension {dimension!r} (known: {', '.join(DIMENSIONS)})"
+        ) from None
+
+
+def _expected(dim: _Dimension) -> str:
+    return f'expected {dim.noun} such as "{dim.example}" or a number in {dim.si_unit}'
+
+
+def _which(vector: _Vector) -> str:
+    """`` (an angle)`` if the vector is that of a known dimension, else nothing."""
+    for dim in DIMENSIONS.values():
+        if dim.vector == vector:
+            return f" ({dim.noun})"
+    return ""
+
+
+def _unit_product(part: str, text: str, dim: _Dimension) -> tuple[float, _Vector]:
+    """SI factor and dimension vector of a product of base units such as ``N*mm``."""
+    tokens = _SEPARATORS.split(part.strip())
+    if tokens == [""] or "" in tokens:
+        raise ValueError(f'malformed unit in "{text}"; {_expected(dim)}')
+    factor = 1.0
+    vector = [0, 0, 0]
+    for token in tokens:
+        if token not in _BASE_UNITS:
+            close = difflib.get_close_matches(token, list(_BASE_UNITS), n=1)
+            hint = f' (did you mean "{close[0]}"?)' if close else ""
+            raise ValueError(f'unknown unit "{token}" in "{text}"{hint}; {_expected(dim)}')
+        token_factor, token_vector = _BASE_UNITS[token]
+        factor *= token_factor
+        vector = [a + b for a, b in zip(vector, token_vector, strict=True)]
+    return factor, (vector[0], vector[1], vector[2])
+
+
+def _unit_expression(unit: str, text: str, dim: _Dimension) -> tuple[float, _Vector]:
+    parts = unit.split("/")
+    if len(parts) > 2:
+        raise ValueError(f'at most one "/" is allowed in a unit, got "{text}"; {_expected(dim)}')
+    factor, vector = _unit_product(parts[0], text, dim)
+    if len(parts) == 2:
+        den_factor, den_vector = _unit_product(parts[1], text, dim)
+        factor /= den_factor
+        vector = (vector[0] - den_vector[0], vector[1] - den_vector[1], vector[2] - den_vector[2])
+    return factor, vector
+
+
+def unit_factor(unit: str, dimension: str) -> float:
+    """SI factor of a unit expression of the given dimension.
+
+    Parameters
+    ----------
+    unit : str
+        A unit expression such as ``"mm"``, ``"deg"`` or ``"N*m/rad"``.
+    dimension : str
+        One of the keys of :data:`DIMENSIONS` (``"length"``, ``"angle"``, ...).
+
+    Returns
+    -------
+    float
+        The value in SI units of one ``unit`` (``unit_factor("mm", "length") == 1e-3``).
+
+    Raises
+    ------
+    ValueError
+        If the unit is unknown, malformed, or of another dimension.
+    """
+    dim = _dimension(dimension)
+    factor, vector = _unit_expression(unit, unit, dim)
+    if vector != dim.vector:
+        raise ValueError(f'{_expected(dim)}, got unit "{unit}"{_which(vector)}')
+    return factor
+
+
+def parse_quantity(value: object, dimension: str) -> float:
+    """Convert a spec quantity to SI.
+
+    Parameters
+    ----------
+    value : int, float or str
+        A plain number, taken as SI (an angle in [rad]), or a string of a number and a unit:
+        ``"50 mm"``, ``"-80mm"``, ``"10 deg"``, ``"1 N*m/rad"``, ``"1e-3 m"``.
+    dimension : str
+        What the value must be: ``"length"`` [m], ``"angle"`` [rad], ``"force"`` [N],
+        ``"moment"`` [N m], ``"torsional_stiffness"`` [N m/rad] or ``"linear_stiffness"``
+        [N/m].
+
+    Returns
+    -------
+    float
+        The value in SI units.
+
+    Raises
+    ------
+    ValueError
+        If the value is a boolean, not finite, not a number or a string, has no unit, an
+        unknown unit, or a unit of another dimension. The message says what was expected.
+    """
+    dim = _dimension(dimension)
+    if isinstance(value, bool):
+        raise ValueError(f"{_expected(dim)}, got {str(value).lower()} (a boolean)")
+    if isinstance(value, Real):
+        number = float(value)
+        if not math.isfinite(number):
+            raise ValueError(f"{_expected(dim)}, got {number} (must be finite)")
+        return number
+    if value is None:
+        raise ValueError(f"{_expected(dim)}, got null")
+    if not isinstance(value, str):
+        raise ValueError(f"{_expected(dim)}, got a {type(value).__name__}: {value!r}")
+    match = _NUMBER.fullmatch(value)
+    if match is None:
+        if _NON_FINITE.match(value):
+            raise ValueError(f'{_expected(dim)}, got "{value}" (must be finite)')
+        raise ValueError(f'{_expected(dim)}, got "{value}"')
+    number_text, unit = match.group(1), match.group(2).strip()
+    if not unit:
+        raise ValueError(
+            f'missing unit in "{value}"; {_expected(dim)} (write a number without quotes for SI)'
+        )
+    factor, vector = _unit_expression(unit, value, dim)
+    if vector != dim.vector:
+        raise ValueError(f'{_expected(dim)}, got "{value}"{_which(vector)}')
+    result = float(number_text) * factor
+    if not math.isfinite(result):
+        raise ValueError(f'{_expected(dim)}, got "{value}" (must be finite)')
+    return result
+
+
+def quantity_validator(
+    dimension: str, *, minimum: float | None = None, exclusive: bool = True
+) -> Callable[[object], float]:
+    """A pydantic ``BeforeValidator`` function parsing a quantity of ``dimension`` to SI.
+
+    Parameters
+    ----------
+    dimension : str
+        As for :func:`parse_quantity`.
+    minimum : float, optional
+        Lower bound on the SI value; ``None`` for none.
+    exclusive : bool
+        Whether the bound itself is excluded (``> minimum``) or allowed (``>= minimum``).
+
+    Returns
+    -------
+    callable
+        ``value -> float`` raising ``ValueError`` with a message for the user.
+    """
+    dim = _dimension(dimension)
+
+    def validate(value: object) -> float:
+        number = parse_quantity(value, dimension)
+        if minimum is not None:
+            too_small = number <= minimum if exclusive else number < minimum
+            if too_small:
+                relation = ">" if exclusive else ">="
+                raise ValueError(f"must be {relation} {minimum:g}, got {number:g} {dim.si_unit}")
+        return number
+
+    return validate
+
+
+def quantity_json_schema(
+    dimension: str, *, minimum: float | None = None, exclusive: bool = True
+) -> dict[str, Any]:
+    """JSON Schema of a quantity: a number in SI or a string with a unit.
+
+    Parameters
+    ----------
+    dimension, minimum, exclusive
+        As for :func:`quantity_validator`.
+
+    Returns
+    -------
+    dict
+        ``{"anyOf": [{"type": "number", ...}, {"type": "string", "description": ...}]}``.
+    """
+    dim = _dimension(dimension)
+    name = dimension.replace("_", " ")
+    number: dict[str, Any] = {
+        "type": "number",
+        "description": f"{name} in {dim.si_unit}",
+    }
+    if minimum is not None:
+        number["exclusiveMinimum" if exclusive else "minimum"] = minimum
+    string = {
+        "type": "string",
+        "description": f"{name} with a unit, e.g. {dim.example}",
+    }
+    return {"anyOf": [number, string]}
+
+
+Length = Annotated[
+    float,
+    BeforeValidator(quantity_validator("length")),
+    WithJsonSchema(quantity_json_schema("length")),
+]
+"""A length [m]: a number in m or a string such as ``"50 mm"``."""
+
+PositiveLength = Annotated[
+    float,
+    BeforeValidator(quantity_validator("length", minimum=0.0)),
+    WithJsonSchema(quantity_json_schema("length", minimum=0.0)),
+]
+"""A length > 0 [m]."""
+
+Angle = Annotated[
+    float,
+    BeforeValidator(quantity_validator("angle")),
+    WithJsonSchema(quantity_json_schema("angle")),
+]
+"""An angle [rad]: a number in rad or a string such as ``"10 deg"``."""
+
+Force = Annotated[
+    float,
+    BeforeValidator(quantity_validator("force")),
+    WithJsonSchema(quantity_json_schema("force")),
+]
+"""A force [N]: a number in N or a string such as ``"1 N"``."""
+
+NonNegativeForce = Annotated[
+    float,
+    BeforeValidator(quantity_validator("force", minimum=0.0, exclusive=False)),
+    WithJsonSchema(quantity_json_schema("force", minimum=0.0, exclusive=False)),
+]
+"""A force >= 0 [N]."""
+
+Moment = Annotated[
+    float,
+    BeforeValidator(quantity_validator("moment")),
+    WithJsonSchema(quantity_json_schema("moment")),
+]
+"""A moment (torque) [N m]: a number in N m or a string such as ``"1 N*m"``."""
+
+TorsionalStiffness = Annotated[
+    float,
+    BeforeValidator(quantity_validator("torsional_stiffness", minimum=0.0)),
+    WithJsonSchema(quantity_json_schema("torsional_stiffness", minimum=0.0)),
+]
+"""A torsional stiffness > 0 [N m/rad]: a number or a string such as ``"1 N*m/rad"``."""
+
+LinearStiffness = Annotated[
+    float,
+    BeforeValidator(quantity_validator("linear_stiffness", minimum=0.0)),
+    WithJsonSchema(quantity_json_schema("linear_stiffness", minimum=0.0)),
+]
+"""A linear stiffness > 0 [N/m]: a number or a string such as ``"2000 N/m"``."""

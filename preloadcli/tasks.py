@@ -1,0 +1,776 @@
+"""Tasks -> arrays of platform poses.
+
+A task is a path of the platform centre (circle, segment, polyline, spiral, or a CSV file of
+poses) or a workspace (a disk, rectangle or polygon of positions sampled on a square grid, times
+one or more orientations). Everything here is pure numpy in SI units: poses are ``(N, 3)`` arrays
+of ``[x, y, theta]`` [m, m, rad] in the base frame.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+import re
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Literal
+
+import numpy as np
+import numpy.typing as npt
+
+from .errors import SpecError
+from .spec.models import (
+    Disk,
+    OrientationRange,
+    Polygon,
+    Rectangle,
+    Task,
+    Workspace,
+    polygon_signed_area,
+)
+from .spec.units import unit_factor
+
+__all__ = [
+    "DEFAULT_MAX_POSES",
+    "TaskPoses",
+    "circle_path",
+    "csv_path",
+    "home_pose",
+    "points_in_polygon",
+    "polyline_path",
+    "segment_path",
+    "spiral_path",
+    "task_poses",
+    "workspace_boundary",
+    "workspace_grid",
+    "workspace_orientations",
+]
+
+FloatArray = npt.NDArray[np.float64]
+Region = Disk | Rectangle | Polygon
+
+DEFAULT_MAX_POSES = 10_000_000
+"""Default pose budget, as ``analysis.max_poses``."""
+
+_GRID_TOLERANCE = 1e-12
+"""Relative tolerance by which grid points on a region's boundary count as inside."""
+
+
+@dataclass(frozen=True, eq=False)
+class TaskPoses:
+    """The poses of a task.
+
+    Attributes
+    ----------
+    poses : ndarray, shape (N, 3)
+        Platform poses ``[x, y, theta]`` [m, m, rad] in the base frame, read-only.
+    kind : {"path", "workspace"}
+        Whether the poses follow a path (in order) or sample a workspace.
+    closed : bool
+        Whether the path returns to its first pose after the last one (the first pose is not
+        repeated at the end).
+    description : str
+        One line for reports.
+    grid_xy : ndarray, shape (M, 2), optional
+        For a workspace: the grid positions [m]; ``poses`` is every position at
+        ``orientations[0]``, then every position at ``orientations[1]``, and so on
+        (``poses[k * M + i] == [*grid_xy[i], orientations[k]]``).
+    orientations : ndarray, shape (K,), optional
+        For a workspace: the orientations [rad].
+    """
+
+    poses: FloatArray
+    kind: Literal["path", "workspace"]
+    closed: bool
+    description: str
+    grid_xy: FloatArray | None = None
+    orientations: FloatArray | None = None
+
+    def __post_init__(self) -> None:
+        poses = _read_only(self.poses)
+        if poses.ndim != 2 or poses.shape[1] != 3:
+            raise ValueError(f"poses must have shape (N, 3), got {poses.shape}")
+        object.__setattr__(self, "poses", poses)
+        if self.grid_xy is not None:
+            object.__setattr__(self, "grid_xy", _read_only(self.grid_xy))
+        if self.orientations is not None:
+            object.__setattr__(self, "orientations", _read_only(self.orientations))
+
+    def __len__(self) -> int:
+        return int(self.poses.shape[0])
+
+
+def _read_only(array: npt.ArrayLike) -> FloatArray:
+    view = np.asarray(array, dtype=np.float64).view()
+    view.setflags(write=False)
+    return view
+
+
+def _point(value: npt.ArrayLike, name: str) -> FloatArray:
+    point = np.asarray(value, dtype=np.float64)
+    if point.shape != (2,):
+        raise ValueError(f"{name} must be a point (x, y), got shape {point.shape}")
+    return point
+
+
+def _sign(direction: str) -> float:
+    if direction not in ("ccw", "cw"):
+        raise ValueError(f'direction must be "ccw" or "cw", got {direction!r}')
+    return 1.0 if direction == "ccw" else -1.0
+
+
+def _check_samples(samples: int, least: int) -> None:
+    if isinstance(samples, bool) or not isinstance(samples, int | np.integer) or samples < least:
+        raise ValueError(f"samples must be an integer >= {least}, got {samples!r}")
+
+
+def _with_orientation(xy: FloatArray, orientation: float) -> FloatArray:
+    poses = np.empty((xy.shape[0], 3))
+    poses[:, :2] = xy
+    poses[:, 2] = orientation
+    return poses
+
+
+# --- paths --------------------------------------------------------------------------------------
+
+
+def circle_path(
+    center: npt.ArrayLike,
+    radius: float,
+    start_angle: float,
+    direction: Literal["ccw", "cw"],
+    samples: int,
+    orientation: float,
+) -> TaskPoses:
+    """Poses evenly spaced on a full circle (a closed path; the first pose is not repeated).
+
+    Parameters
+    ----------
+    center : array_like, shape (2,)
+        Centre [m].
+    radius : float
+        Radius [m], > 0.
+    start_angle : float
+        Polar angle of the first pose about the centre, from the base x axis [rad].
+    direction : {"ccw", "cw"}
+        Counter-clockwise or clockwise.
+    samples : int
+        Number of poses, >= 2; pose ``k`` is at polar angle
+        ``start_angle + sign * 2 pi k / samples``, ``sign = +1`` for ccw.
+    orientation : float
+        Platform orientation at every pose [rad].
+
+    Returns
+    -------
+    TaskPoses
+        ``samples`` poses, ``kind="path"``, ``closed=True``.
+    """
+    c = _point(center, "center")
+    _check_samples(samples, 2)
+    if not radius > 0:
+        raise ValueError(f"radius must be > 0, got {radius!r}")
+    phi = start_angle + _sign(direction) * 2.0 * np.pi * np.arange(samples) / samples
+    xy = c + radius * np.column_stack((np.cos(phi), np.sin(phi)))
+    return TaskPoses(
+        poses=_with_orientation(xy, orientation),
+        kind="path",
+        closed=True,
+        description=(
+            f"circle of radius {radius:g} m about ({c[0]:g}, {c[1]:g}) m from {start_angle:g} rad "
+            f"{direction}, {samples} poses at orientation {orientation:g} rad"
+        ),
+    )
+
+
+def segment_path(
+    start: npt.ArrayLike, end: npt.ArrayLike, samples: int, orientation: float
+) -> TaskPoses:
+    """Poses evenly spaced on a straight segment, both ends included.
+
+    Parameters
+    ----------
+    start, end : array_like, shape (2,)
+        First and last position [m].
+    samples : int
+        Number of poses, >= 2.
+    orientation : float
+        Platform orientation at every pose [rad].
+
+    Returns
+    -------
+    TaskPoses
+        ``samples`` poses from ``start`` to ``end``, ``kind="path"``, ``closed=False``.
+    """
+    a, b = _point(start, "start"), _point(end, "end")
+    _check_samples(samples, 2)
+    t = np.linspace(0.0, 1.0, samples)
+    xy = a + t[:, None] * (b - a)
+    xy[-1] = b  # exactly
+    return TaskPoses(
+        poses=_with_orientation(xy, orientation),
+        kind="path",
+        closed=False,
+        description=(
+            f"segment from ({a[0]:g}, {a[1]:g}) m to ({b[0]:g}, {b[1]:g}) m, {samples} poses "
+            f"at orientation {orientation:g} rad"
+        ),
+    )
+
+
+def _allocate_intervals(lengths: FloatArray, total: int) -> npt.NDArray[np.int64]:
+    """Intervals per segment, >= 1 each, proportional to length, summing to ``total`` if possible.
+
+    Largest-remainder rounding of ``lengths / sum(lengths) * total``; when ``total`` is less than
+    the number of segments every segment gets one interval (the sum is then the segment count).
+    """
+    share = lengths / lengths.sum() * total
+    counts = np.maximum(1, np.floor(share)).astype(np.int64)
+    short = total - int(counts.sum())
+    if short > 0:  # give the missing intervals to the largest remainders
+        counts[np.argsort(counts - share, kind="stable")[:short]] += 1
+    while short < 0:  # min-1 clamping overshot: take from the most over-served segments
+        over = np.where(counts > 1, counts - share, -np.inf)
+        if not np.isfinite(over.max()):
+            break
+        counts[int(np.argmax(over))] -= 1
+        short += 1
+    return counts
+
+
+def polyline_path(
+    waypoints: npt.ArrayLike, closed: bool, samples: int, orientation: float
+) -> TaskPoses:
+    """Poses spread evenly by arc length along straight segments through waypoints.
+
+    Every waypoint is one of the poses, exactly. Each segment gets a number of equal steps
+    proportional to its length (at least one; largest-remainder rounding), so the spacing is
+    as even as including every waypoint allows.
+
+    Parameters
+    ----------
+    waypoints : array_like, shape (P, 2)
+        At least two positions [m]; consecutive ones distinct. A closed polyline must not
+        repeat its first waypoint at the end.
+    closed : bool
+        Whether the path returns from the last waypoint to the first.
+    samples : int
+        Number of poses wanted, >= 2. The count is exactly ``samples`` when ``samples >= P``;
+        otherwise it is ``P``, the least that includes every waypoint.
+    orientation : float
+        Platform orientation at every pose [rad].
+
+    Returns
+    -------
+    TaskPoses
+        ``kind="path"``; for a closed polyline the first pose is not repeated at the end.
+    """
+    points = np.asarray(waypoints, dtype=np.float64)
+    if points.ndim != 2 or points.shape[1] != 2 or points.shape[0] < 2:
+        raise ValueError(f"waypoints must have shape (P, 2) with P >= 2, got {points.shape}")
+    _check_samples(samples, 2)
+    ends = np.roll(points, -1, axis=0) if closed else points[1:]
+    starts = points if closed else points[:-1]
+    lengths = np.hypot(*(ends - starts).T)
+    if not np.all(lengths > 0):
+        raise ValueError("consecutive waypoints must be distinct")
+    counts = _allocate_intervals(lengths, samples if closed else samples - 1)
+    segment = np.repeat(np.arange(lengths.size), counts)
+    step = np.arange(segment.size) - np.repeat(np.cumsum(counts) - counts, counts)
+    t = step / counts[segment]
+    xy = starts[segment] + t[:, None] * (ends - starts)[segment]
+    if not closed:
+        xy = np.vstack((xy, points[-1]))
+    return TaskPoses(
+        poses=_with_orientation(xy, orientation),
+        kind="path",
+        closed=closed,
+        description=(
+            f"{'closed ' if closed else ''}polyline through {points.shape[0]} waypoints, "
+            f"length {lengths.sum():g} m, {xy.shape[0]} poses at orientation {orientation:g} rad"
+        ),
+    )
+
+
+def spiral_path(
+    center: npt.ArrayLike,
+    radius: float,
+    turns: float,
+    start_angle: float,
+    direction: Literal["ccw", "cw"],
+    samples: int,
+    orientation: float,
+) -> TaskPoses:
+    """Poses on an Archimedean spiral from the edge to the centre (Sec. 7.2.2 of the paper).
+
+    ``r(t) = radius (1 - t)``, polar angle ``start_angle + sign 2 pi turns t``, for ``t`` evenly
+    spaced in [0, 1], both ends included: the first pose is on the circle of ``radius``, the
+    last at the centre.
+
+    Parameters
+    ----------
+    center : array_like, shape (2,)
+        Centre [m].
+    radius : float
+        Outer radius [m], > 0.
+    turns : float
+        Number of turns, > 0.
+    start_angle : float
+        Polar angle of the first pose [rad].
+    direction : {"ccw", "cw"}
+        Counter-clockwise or clockwise.
+    samples : int
+        Number of poses, >= 2.
+    orientation : float
+        Platform orientation at every pose [rad].
+
+    Returns
+    -------
+    TaskPoses
+        ``samples`` poses, ``kind="path"``, ``closed=False``.
+    """
+    c = _point(center, "center")
+    _check_samples(samples, 2)
+    if not radius > 0 or not turns > 0:
+        raise ValueError(f"radius and turns must be > 0, got {radius!r} and {turns!r}")
+    t = np.linspace(0.0, 1.0, samples)
+    r = radius * (1.0 - t)
+    phi = start_angle + _sign(direction) * 2.0 * np.pi * turns * t
+    xy = c + r[:, None] * np.column_stack((np.cos(phi), np.sin(phi)))
+    xy[-1] = c  # exactly
+    return TaskPoses(
+        poses=_with_orientation(xy, orientation),
+        kind="path",
+        closed=False,
+        description=(
+            f"spiral of {turns:g} turns from radius {radius:g} m to the centre "
+            f"({c[0]:g}, {c[1]:g}) m, {direction}, {samples} poses at orientation "
+            f"{orientation:g} rad"
+        ),
+    )
+
+
+_CSV_HEADER = re.compile(r"\s*([A-Za-z_]\w*)\s*(?:\[([^\]]*)\]|\(([^)]*)\))\s*")
+_CSV_COLUMNS = {"x": "length", "y": "length", "theta": "angle"}
+
+
+def csv_path(file: str | Path) -> TaskPoses:
+    """Poses read from a CSV file whose header names each column and its unit.
+
+    The header is ``x [mm], y [mm], theta [deg]`` or ``x (mm), ...``: the columns x, y and theta
+    (any order, names case-insensitive), each with a unit of its dimension (see
+    :mod:`preloadcli.spec.units`). Blank lines are skipped. The rows are the poses, in order.
+
+    Parameters
+    ----------
+    file : str or Path
+        The CSV file.
+
+    Returns
+    -------
+    TaskPoses
+        One pose per row [m, m, rad], ``kind="path"``, ``closed=False``.
+
+    Raises
+    ------
+    SpecError
+        If the file cannot be read, a column is missing, unknown, repeated or has no or a bad
+        unit, a row has the wrong number of cells, a cell is not a finite number (the message
+        names the line and the column), or there are fewer than two rows.
+    """
+    path = Path(file)
+    try:
+        text = path.read_text(encoding="utf-8-sig")
+    except FileNotFoundError:
+        raise SpecError(f"{path}: no such file (task.path.csv)") from None
+    except UnicodeDecodeError:
+        raise SpecError(f"{path}: not UTF-8 text (task.path.csv)") from None
+    except OSError as error:
+        raise SpecError(f"{path}: cannot read (task.path.csv): {error.strerror}") from None
+    reader = csv.reader(io.StringIO(text))
+    rows: list[list[str]] = []
+    lines: list[int] = []
+    for row in reader:
+        if any(cell.strip() for cell in row):
+            rows.append(row)
+            lines.append(reader.line_num)
+    if not rows:
+        raise SpecError(f"{path}: empty; expected a header such as x [mm], y [mm], theta [deg]")
+
+    header, header_line = rows[0], lines[0]
+    order: dict[str, int] = {}
+    factors = np.empty(len(header))
+    for j, cell in enumerate(header):
+        where = f'{path}: line {header_line}, column {j + 1} "{cell.strip()}"'
+        match = _CSV_HEADER.fullmatch(cell)
+        if match is None:
+            raise SpecError(f"{where}: expected a column name and a unit, e.g. x [mm]")
+        name, unit = match.group(1).lower(), (match.group(2) or match.group(3) or "").strip()
+        if name not in _CSV_COLUMNS:
+            raise SpecError(f"{where}: unknown column {name!r}; expected x, y and theta")
+        if name in order:
+            raise SpecError(f"{where}: column {name} is given twice")
+        if not unit:
+            raise SpecError(f"{where}: missing unit, e.g. {name} [mm]")
+        try:
+            factors[j] = unit_factor(unit, _CSV_COLUMNS[name])
+        except ValueError as error:
+            raise SpecError(f"{where}: {error}") from None
+        order[name] = j
+    missing = [name for name in _CSV_COLUMNS if name not in order]
+    if missing:
+        raise SpecError(
+            f"{path}: line {header_line}: missing column {', '.join(missing)}; the header must "
+            "name x, y and theta with units, e.g. x [mm], y [mm], theta [deg]"
+        )
+
+    body, body_lines = rows[1:], lines[1:]
+    if len(body) < 2:
+        raise SpecError(f"{path}: needs at least 2 rows of poses, got {len(body)}")
+    widths = np.array([len(row) for row in body])
+    wrong = np.flatnonzero(widths != len(header))
+    if wrong.size:
+        k = int(wrong[0])
+        raise SpecError(
+            f"{path}: line {body_lines[k]}: expected {len(header)} cells, got {widths[k]}"
+        )
+    cells = np.array(body, dtype=str)
+    values = np.full(cells.shape, np.nan)
+    try:
+        values = cells.astype(np.float64)
+    except ValueError:
+        _raise_bad_cell(path, cells, body_lines, header)
+    bad = np.argwhere(~np.isfinite(values))
+    if bad.size:
+        k, j = (int(v) for v in bad[0])
+        raise SpecError(
+            f"{path}: line {body_lines[k]}, column {header[j].strip()}: "
+            f'must be a finite number, got "{cells[k, j].strip()}"'
+        )
+    si = values * factors
+    poses = si[:, [order["x"], order["y"], order["theta"]]]
+    return TaskPoses(
+        poses=poses,
+        kind="path",
+        closed=False,
+        description=f"path of {poses.shape[0]} poses from {path.name}",
+    )
+
+
+def _raise_bad_cell(
+    path: Path, cells: npt.NDArray[np.str_], lines: list[int], header: list[str]
+) -> None:
+    """Raise SpecError naming the first cell of ``cells`` that is not a number."""
+    for k, row in enumerate(cells):  # only on the error path, to name the cell
+        for j, cell in enumerate(row):
+            try:
+                float(cell)
+            except ValueError:
+                raise SpecError(
+                    f"{path}: line {lines[k]}, column {header[j].strip()}: "
+                    f'must be a number, got "{cell.strip()}"'
+                ) from None
+    raise SpecError(f"{path}: a cell is not a number")  # not reached
+
+
+# --- workspaces ---------------------------------------------------------------------------------
+
+
+def points_in_polygon(points: npt.ArrayLike, vertices: npt.ArrayLike) -> npt.NDArray[np.bool_]:
+    """Which points lie inside a polygon or on its boundary (even-odd rule).
+
+    Parameters
+    ----------
+    points : array_like, shape (N, 2)
+        Positions [m].
+    vertices : array_like, shape (P, 2)
+        The polygon's vertices in order [m], P >= 3; the last joins the first.
+
+    Returns
+    -------
+    ndarray of bool, shape (N,)
+        True inside, or within ``1e-12`` times the polygon's bounding-box diagonal of an edge.
+
+    Notes
+    -----
+    A ray cast to +x from each point crosses the edges an odd number of times iff the point is
+    inside; the loop is over the edges, vectorised over the points.
+    """
+    p = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    v = np.asarray(vertices, dtype=np.float64)
+    if v.ndim != 2 or v.shape[1] != 2 or v.shape[0] < 3:
+        raise ValueError(f"vertices must have shape (P, 2) with P >= 3, got {v.shape}")
+    px, py = p[:, 0], p[:, 1]
+    tolerance = _GRID_TOLERANCE * float(np.hypot(*np.ptp(v, axis=0)))
+    inside = np.zeros(p.shape[0], dtype=bool)
+    on_edge = np.zeros(p.shape[0], dtype=bool)
+    for (x0, y0), (x1, y1) in zip(v, np.roll(v, -1, axis=0), strict=True):
+        straddles = (y0 > py) != (y1 > py)
+        dy = y1 - y0 if y1 != y0 else 1.0  # horizontal edges never straddle
+        x_cross = x0 + (py - y0) * (x1 - x0) / dy
+        inside ^= straddles & (px < x_cross)
+        ex, ey = x1 - x0, y1 - y0
+        length2 = ex * ex + ey * ey
+        t = np.clip(((px - x0) * ex + (py - y0) * ey) / length2, 0.0, 1.0) if length2 else 0.0
+        on_edge |= np.hypot(px - (x0 + t * ex), py - (y0 + t * ey)) <= tolerance
+    return inside | on_edge
+
+
+def _grid_count(extent: float, resolution: float) -> int:
+    """Grid points from 0 to ``extent`` in steps of ``resolution``, the end within tolerance."""
+    return math.floor(extent / resolution * (1.0 + _GRID_TOLERANCE)) + 1
+
+
+def _check_budget(count: int, max_poses: int | None, hint: str, about: bool = False) -> None:
+    if max_poses is not None and count > max_poses:
+        approx = "about " if about else ""
+        raise SpecError(
+            f"task: {approx}{count} poses exceeds the pose budget of {max_poses} "
+            f"(analysis.max_poses); raise it or {hint}"
+        )
+
+
+_COARSEN = "coarsen task.workspace.resolution"
+
+
+def workspace_grid(
+    region: Region,
+    resolution: float,
+    orientations: npt.ArrayLike,
+    max_poses: int | None = None,
+) -> TaskPoses:
+    """Grid positions inside a region, times each orientation.
+
+    The grid is square with spacing ``resolution``, aligned so that a disk's centre, or the
+    lower-left corner of a rectangle or of a polygon's bounding box, is a grid point. Points on
+    the boundary (within a relative ``1e-12``) are inside.
+
+    Parameters
+    ----------
+    region : Disk, Rectangle or Polygon
+        The region of positions (spec models, SI).
+    resolution : float
+        Grid spacing [m], > 0.
+    orientations : array_like, shape (K,)
+        Platform orientations [rad].
+    max_poses : int, optional
+        Pose budget; None for none.
+
+    Returns
+    -------
+    TaskPoses
+        ``kind="workspace"``, with ``grid_xy`` (M, 2) and ``orientations`` (K,); the poses are
+        orientation-major: all M positions at ``orientations[0]``, then at ``orientations[1]``...
+
+    Raises
+    ------
+    SpecError
+        If the poses would exceed ``max_poses`` (checked before the grid is built, from the
+        region's area, then exactly).
+    """
+    if not resolution > 0:
+        raise ValueError(f"resolution must be > 0, got {resolution!r}")
+    thetas = np.atleast_1d(np.asarray(orientations, dtype=np.float64))
+    if thetas.ndim != 1 or thetas.size == 0:
+        raise ValueError(f"orientations must be a non-empty 1-D array, got shape {thetas.shape}")
+    k = thetas.size
+    h = resolution
+    if isinstance(region, Disk):
+        cx, cy = region.center
+        n = math.floor(region.radius / h * (1.0 + _GRID_TOLERANCE))
+        _check_budget(round(math.pi * (region.radius / h) ** 2) * k, max_poses, _COARSEN, True)
+        offsets = np.arange(-n, n + 1) * h
+        dx, dy = (a.ravel() for a in np.meshgrid(offsets, offsets))
+        keep = np.hypot(dx, dy) <= region.radius * (1.0 + _GRID_TOLERANCE)
+        xy = np.column_stack((cx + dx[keep], cy + dy[keep]))
+        what = f"disk of radius {region.radius:g} m about ({cx:g}, {cy:g}) m"
+    elif isinstance(region, Rectangle):
+        (x0, y0), (x1, y1) = region.min, region.max
+        nx, ny = _grid_count(x1 - x0, h), _grid_count(y1 - y0, h)
+        _check_budget(nx * ny * k, max_poses, _COARSEN)
+        gx, gy = (a.ravel() for a in np.meshgrid(x0 + np.arange(nx) * h, y0 + np.arange(ny) * h))
+        xy = np.column_stack((gx, gy))
+        what = f"rectangle [{x0:g}, {x1:g}] x [{y0:g}, {y1:g}] m"
+    elif isinstance(region, Polygon):
+        vertices = np.asarray(region.vertices, dtype=np.float64)
+        area = abs(polygon_signed_area(region.vertices))
+        _check_budget(round(area / h**2) * k, max_poses, _COARSEN, True)
+        (x0, y0), (x1, y1) = vertices.min(axis=0), vertices.max(axis=0)
+        nx, ny = _grid_count(x1 - x0, h), _grid_count(y1 - y0, h)
+        gx, gy = (a.ravel() for a in np.meshgrid(x0 + np.arange(nx) * h, y0 + np.arange(ny) * h))
+        candidates = np.column_stack((gx, gy))
+        xy = candidates[points_in_polygon(candidates, vertices)]
+        what = f"polygon of {vertices.shape[0]} vertices, area {area:g} m^2"
+    else:
+        raise TypeError(f"region must be a Disk, Rectangle or Polygon, got {type(region)}")
+    m = xy.shape[0]
+    _check_budget(m * k, max_poses, _COARSEN)
+    poses = np.empty((m * k, 3))
+    poses[:, :2] = np.tile(xy, (k, 1))
+    poses[:, 2] = np.repeat(thetas, m)
+    span = (
+        f"orientation {thetas[0]:g} rad"
+        if k == 1
+        else f"{k} orientations from {thetas[0]:g} to {thetas[-1]:g} rad"
+    )
+    return TaskPoses(
+        poses=poses,
+        kind="workspace",
+        closed=False,
+        description=f"{what}, grid of {m} positions at {h:g} m spacing, {span}",
+        grid_xy=xy,
+        orientations=thetas,
+    )
+
+
+def workspace_boundary(region: Region, samples: int, orientation: float) -> TaskPoses:
+    """The boundary of a region as a closed path.
+
+    Parameters
+    ----------
+    region : Disk, Rectangle or Polygon
+        The region (spec models, SI).
+    samples : int
+        Number of poses, >= 2 (a polygon's boundary includes every vertex, so it may have more).
+    orientation : float
+        Platform orientation at every pose [rad].
+
+    Returns
+    -------
+    TaskPoses
+        ``kind="path"``, ``closed=True``. A disk's boundary starts at ``(cx + R, cy)`` and runs
+        counter-clockwise; a rectangle's starts at ``min`` and runs counter-clockwise; a
+        polygon's starts at its first vertex and follows the vertices.
+    """
+    if isinstance(region, Disk):
+        return circle_path(region.center, region.radius, 0.0, "ccw", samples, orientation)
+    if isinstance(region, Rectangle):
+        (x0, y0), (x1, y1) = region.min, region.max
+        corners = [(x0, y0), (x1, y0), (x1, y1), (x0, y1)]
+        return polyline_path(corners, True, samples, orientation)
+    if isinstance(region, Polygon):
+        return polyline_path(region.vertices, True, samples, orientation)
+    raise TypeError(f"region must be a Disk, Rectangle or Polygon, got {type(region)}")
+
+
+def workspace_orientations(workspace: Workspace) -> FloatArray:
+    """The orientations of a workspace [rad]: one, or ``linspace(min, max, samples)``."""
+    orientation = workspace.orientation
+    if isinstance(orientation, OrientationRange):
+        return np.linspace(orientation.min, orientation.max, orientation.samples)
+    return np.array([orientation])
+
+
+# --- spec tasks ---------------------------------------------------------------------------------
+
+
+def task_poses(task: Task, base_dir: Path, max_poses: int | None = DEFAULT_MAX_POSES) -> TaskPoses:
+    """The poses of a spec's task.
+
+    Parameters
+    ----------
+    task : Task
+        The spec's task (SI).
+    base_dir : Path
+        Folder that ``task.path.csv`` is relative to (the spec file's folder).
+    max_poses : int, optional
+        Pose budget (``analysis.max_poses``); None for none.
+
+    Returns
+    -------
+    TaskPoses
+        A path's poses in order, or a workspace's grid (see :func:`workspace_grid`).
+
+    Raises
+    ------
+    SpecError
+        If the task would have more than ``max_poses`` poses (checked before they are made,
+        where the count is known in advance), or a CSV file is invalid.
+    """
+    if task.workspace is not None:
+        ws = task.workspace
+        return workspace_grid(ws.region, ws.resolution, workspace_orientations(ws), max_poses)
+    path = task.path
+    if path is None:
+        raise ValueError("the task has neither a path nor a workspace")
+    hint = "lower task.path.samples"
+    if path.csv is None:
+        _check_budget(path.samples, max_poses, hint)
+    if path.circle is not None:
+        c = path.circle
+        result = circle_path(
+            c.center, c.radius, c.start_angle, c.direction, path.samples, path.orientation
+        )
+    elif path.segment is not None:
+        s = path.segment
+        result = segment_path(s.start, s.end, path.samples, path.orientation)
+    elif path.polyline is not None:
+        p = path.polyline
+        result = polyline_path(p.waypoints, p.closed, path.samples, path.orientation)
+    elif path.spiral is not None:
+        sp = path.spiral
+        result = spiral_path(
+            sp.center,
+            sp.radius,
+            sp.turns,
+            sp.start_angle,
+            sp.direction,
+            path.samples,
+            path.orientation,
+        )
+    elif path.csv is not None:
+        result = csv_path(base_dir / path.csv)
+        hint = "use a shorter task.path.csv"
+    else:
+        raise ValueError("the path has no kind")
+    _check_budget(len(result), max_poses, hint)
+    return result
+
+
+def _region_center(region: Region) -> tuple[float, float]:
+    if isinstance(region, Disk):
+        return region.center
+    if isinstance(region, Rectangle):
+        return (
+            0.5 * (region.min[0] + region.max[0]),
+            0.5 * (region.min[1] + region.max[1]),
+        )
+    v = np.asarray(region.vertices, dtype=np.float64)
+    w = np.roll(v, -1, axis=0)
+    cross = v[:, 0] * w[:, 1] - w[:, 0] * v[:, 1]
+    area = 0.5 * cross.sum()
+    # centroid of a polygon: C = sum((v_i + v_{i+1}) cross_i) / (6 A)
+    centroid = ((v + w) * cross[:, None]).sum(axis=0) / (6.0 * area)
+    return (float(centroid[0]), float(centroid[1]))
+
+
+def home_pose(task: Task, poses: TaskPoses | npt.ArrayLike) -> FloatArray:
+    """The pose where the springs are mounted and the preloads are stated.
+
+    Parameters
+    ----------
+    task : Task
+        The spec's task.
+    poses : TaskPoses or array_like, shape (N, 3)
+        Its poses, from :func:`task_poses` (the object or its ``poses`` array).
+
+    Returns
+    -------
+    ndarray, shape (3,)
+        ``task.home_pose`` if given; else a path's first pose; else the workspace region's
+        centre (a disk's centre, a rectangle's centre, a polygon's centroid) at the middle of its
+        orientation range, ``(min + max) / 2`` [m, m, rad].
+    """
+    if task.home_pose is not None:
+        return np.array(task.home_pose, dtype=np.float64)
+    if task.workspace is None:
+        array = poses.poses if isinstance(poses, TaskPoses) else np.asarray(poses)
+        return np.array(array[0], dtype=np.float64)
+    ws = task.workspace
+    cx, cy = _region_center(ws.region)
+    orientation = ws.orientation
+    if isinstance(orientation, OrientationRange):
+        theta = 0.5 * (orientation.min + orientation.max)
+    else:
+        theta = orientation
+    return np.array([cx, cy, theta], dtype=np.float64)

@@ -1,0 +1,22 @@
+# Wei & Simaan (2010), Sec. 6.1: statics along a path towards a singularity (Figs. 4-6).
+# The paper gives the geometry and the path; springs, epsilon and the wrench bound are not given
+# for this section and are taken from Sec. 6.2 (1 N m/rad, 1 N, sqrt(3)).
+schema_version: 1
+name: "Wei & Simaan 2010, Sec. 6.1: path towards a singularity"
+robot:
+  base_radius: 200 mm
+  platform_radius: 30 mm
+  leg_length: 90 mm
+  working_mode: [-1, -1, -1]
+springs:
+  stiffness: 1 N*m/rad
+actuators:
+  epsilon: 1 N
+wrench:
+  reference: [1 N, 1 N, 1 N*m]
+task:
+  path:
+    segment: {start: [20 mm, 0 mm], end: [-5 mm, 0 mm]}
+    orientation: 0 deg
+    samples: 101
+method: paper
