@@ -18,12 +18,17 @@ def main() -> None:
     loaded = load_spec(SPEC)
     for mode, steps in (("exact", None), ("integrated", 24)):
         result = solve(loaded, psi_mode=mode, steps=steps)
-        print(f"{mode:>10}: preloads {np.round(result.preloads, 4)} N m "
-              f"(Table 2: {TABLE_2}), assembly angles "
-              f"{np.round(np.rad2deg(result.assembly_angles), 2)} deg")
+        print(
+            f"{mode:>10}: preloads {np.round(result.preloads, 4)} N m "
+            f"(Table 2: {TABLE_2}), assembly angles "
+            f"{np.round(np.rad2deg(result.assembly_angles), 2)} deg"
+        )
     evaluation = solve(loaded).evaluation
-    print("minimum actuator forces under the worst admissible wrench:",
-          np.round(evaluation.min_actuator_force, 4), "N")
+    print(
+        "minimum actuator forces under the worst admissible wrench:",
+        np.round(evaluation.min_actuator_force, 4),
+        "N",
+    )
     print("largest admissible wrench norm:", round(float(evaluation.max_wrench_norm or 0), 4))
     print("backlash-free:", evaluation.backlash_free)
 

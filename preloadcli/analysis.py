@@ -105,8 +105,14 @@ def _validate_poses(spec: Spec, poses: FloatArray, label: str) -> None:
         )
 
 
-def _check_model(spec: Spec, kin: LegKinematics, j: FloatArray, j_psi_q: FloatArray,
-                 label: str, springs_needed: bool) -> None:
+def _check_model(
+    spec: Spec,
+    kin: LegKinematics,
+    j: FloatArray,
+    j_psi_q: FloatArray,
+    label: str,
+    springs_needed: bool,
+) -> None:
     poses = kin.poses
     count = len(poses)
     stroke = spec.robot.stroke
@@ -246,8 +252,10 @@ class Evaluation:
     max_wrench_norm : float or None
         Largest bound of the wrench set for which the design stays backlash-free (None when it
         fails under zero wrench).
+    wrench_set_backlash_free : bool
+        ``min_actuator_force >= -epsilon`` for every actuator (the admissible set alone).
     backlash_free : bool
-        ``min_actuator_force >= -epsilon`` for every actuator.
+        Backlash-free under the admissible set and under every listed case: the verdict.
     epsilon : float
         The threshold [N].
     cases : tuple of CaseResult
@@ -263,6 +271,7 @@ class Evaluation:
     worst_pose: FloatArray
     worst_wrench: FloatArray
     max_wrench_norm: float | None
+    wrench_set_backlash_free: bool
     backlash_free: bool
     epsilon: float
     cases: tuple[CaseResult, ...]
@@ -270,9 +279,12 @@ class Evaluation:
 
     @property
     def failing_actuators(self) -> list[int]:
-        """Actuators (1-based) whose force can fall below ``-epsilon``."""
+        """Actuators (1-based) whose force can fall below ``-epsilon`` (set or any case)."""
         limit = -self.epsilon - FORCE_TOLERANCE * max(1.0, self.epsilon)
-        return [i + 1 for i in range(3) if self.min_actuator_force[i] < limit]
+        lowest = np.min(
+            np.vstack([self.min_actuator_force] + [case.min_force for case in self.cases]), axis=0
+        )
+        return [i + 1 for i in range(3) if lowest[i] < limit]
 
 
 def evaluate_design(
@@ -330,6 +342,7 @@ def evaluate_design(
             )
         )
     min_force = forces[worst_index, actuators]
+    set_free = bool(np.all(min_force >= -threshold))
     return Evaluation(
         poses=model.poses,
         forces=forces,
@@ -338,7 +351,8 @@ def evaluate_design(
         worst_pose=model.poses[worst_index],
         worst_wrench=wrench_set.maximiser(worst_rows),
         max_wrench_norm=scale,
-        backlash_free=bool(np.all(min_force >= -threshold)),
+        wrench_set_backlash_free=set_free,
+        backlash_free=set_free and all(case.backlash_free for case in case_results),
         epsilon=float(epsilon),
         cases=tuple(case_results),
         spring_torques=tau_s,
@@ -445,7 +459,7 @@ def _scan_poses(loaded: LoadedSpec, psi_mode: str, steps: int) -> tuple[FloatArr
         return tasks.task_poses(task, loaded.base_dir, max_poses=budget).poses, True
     workspace = task.workspace
     assert workspace is not None
-    region = workspace.disk or workspace.rectangle or workspace.polygon
+    region = workspace.region
     orientations = orientation_values(workspace.orientation)
     boundaries = [
         tasks.workspace_boundary(region, workspace.boundary_samples, float(theta)).poses
@@ -454,7 +468,9 @@ def _scan_poses(loaded: LoadedSpec, psi_mode: str, steps: int) -> tuple[FloatArr
     return np.concatenate(boundaries, axis=0), False
 
 
-def solve(loaded: LoadedSpec, *, psi_mode: str | None = None, steps: int | None = None) -> SolveResult:
+def solve(
+    loaded: LoadedSpec, *, psi_mode: str | None = None, steps: int | None = None
+) -> SolveResult:
     """Required preloads by the paper's algorithm (Sec. 4) and the margins of that design.
 
     Parameters

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import sys
 from collections.abc import Callable
-from enum import Enum
+from enum import StrEnum
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -34,7 +34,7 @@ app = typer.Typer(
 )
 
 
-class ReportFormat(str, Enum):
+class ReportFormat(StrEnum):
     """How a report is rendered."""
 
     text = "text"
@@ -42,7 +42,7 @@ class ReportFormat(str, Enum):
     json = "json"
 
 
-class PsiMode(str, Enum):
+class PsiMode(StrEnum):
     """How the spring angles along a path are obtained."""
 
     exact = "exact"
@@ -51,7 +51,7 @@ class PsiMode(str, Enum):
 
 def _message(text: str) -> None:
     """A human-oriented message on standard error."""
-    print(text, file=sys.stderr)
+    typer.echo(text, err=True)
 
 
 def _run(action: Callable[[], int]) -> None:
@@ -88,8 +88,8 @@ def _emit(document: dict[str, Any], output: Path | None, chosen: ReportFormat | 
     elif report_format is ReportFormat.markdown:
         text = render_markdown(document)
     else:
-        color = output is None and sys.stdout.isatty()
-        text = render_rich(document, color=color)
+        terminal = output is None and sys.stdout.isatty()
+        text = render_rich(document, width=None if terminal else 120, color=terminal)
     if output is None:
         sys.stdout.write(text)
     else:
@@ -141,9 +141,7 @@ def solve(
         from preloadcli.reports.document import solve_document
         from preloadcli.spec import load_spec
 
-        result = solve_spec(
-            load_spec(spec), psi_mode=psi.value if psi else None, steps=steps
-        )
+        result = solve_spec(load_spec(spec), psi_mode=psi.value if psi else None, steps=steps)
         _emit(solve_document(result), output, report_format)
         if not result.evaluation.backlash_free:
             failing = ", ".join(str(i) for i in result.evaluation.failing_actuators)
@@ -171,7 +169,7 @@ def schema() -> None:
 
 def _version(value: bool) -> None:
     if value:
-        print(f"preloadcli {__version__}")
+        typer.echo(f"preloadcli {__version__}")
         raise typer.Exit(0)
 
 

@@ -15,8 +15,7 @@ wrench:
   reference: [1 N, 1 N, 1 N*m] # assumption 3: m = 3, bound sqrt(3)
   cases:
     - [1 N, 1 N, 1 N*m]
-    - [0 N, 0 N, 1.73 N*m]     # Fig. 8(a)
-    - [0 N, 0 N, 3 N*m]        # Fig. 8(c): beyond the boundary norm, backlash
+    - [0 N, 0 N, 1.73 N*m]     # Fig. 8(a); its max_scale gives the boundary moment of Fig. 8(b)
 task:
   path:
     circle: {center: [0 mm, 0 mm], radius: 10 mm, start_angle: 0 deg, direction: ccw}

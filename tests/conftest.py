@@ -22,9 +22,7 @@ def circle_poses(radius: float, samples: int = 360) -> np.ndarray:
     return np.stack([radius * np.cos(angles), radius * np.sin(angles), 0 * angles], axis=-1)
 
 
-def random_robot_and_poses(
-    rng: np.random.Generator, count: int
-) -> tuple[Geometry, np.ndarray]:
+def random_robot_and_poses(rng: np.random.Generator, count: int) -> tuple[Geometry, np.ndarray]:
     """A random 3-PRR geometry (random working modes) and ``count`` poses every leg reaches."""
     while True:
         base = rng.uniform(0.08, 0.3)

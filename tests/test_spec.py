@@ -217,7 +217,8 @@ def test_unknown_key_names_dotted_key_and_suggests(tmp_path: Path) -> None:
         f"{path}: robot.leg_lenght: unknown key (allowed: base_radius, platform_radius, "
         "leg_length, working_mode, stroke); did you mean leg_length? (line 6)"
     ) in message.splitlines()
-    assert f"{path}: robot.leg_length: missing (required) (line 3)" in message.splitlines()
+    # The missing leg_length is the misspelt key: one message, not two.
+    assert len(message.splitlines()) == 1
 
 
 def test_unknown_top_level_key() -> None:

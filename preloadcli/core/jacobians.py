@@ -46,9 +46,10 @@ def spring_jacobian(kin: LegKinematics, j: FloatArray) -> FloatArray:
     length = kin.leg_length
     n = np.stack([-kin.e[..., 1], kin.e[..., 0]], axis=-1)  # n_i = z x e_i
     z_cross_pm = np.stack([-kin.pm[..., 1], kin.pm[..., 0]], axis=-1)
-    g = np.concatenate(
-        [n, (np.einsum("nik,nik->ni", n, z_cross_pm) + length)[..., None]], axis=-1
-    ) / length
+    g = (
+        np.concatenate([n, (np.einsum("nik,nik->ni", n, z_cross_pm) + length)[..., None]], axis=-1)
+        / length
+    )
     direct = np.einsum("nij,ij->ni", n, kin.u) / length
     # G J^-1 through a solve: (G J^-1)^T = J^-T G^T.
     g_jinv = np.swapaxes(np.linalg.solve(np.swapaxes(j, -1, -2), np.swapaxes(g, -1, -2)), -1, -2)
@@ -75,7 +76,9 @@ def spring_jacobian_paper(kin: LegKinematics, j: FloatArray) -> FloatArray:
     radius = np.linalg.norm(kin.pm[:, 0, :], axis=-1)
     j3 = np.zeros_like(j)
     j3[:, :, 0] = 1.0
-    j3[:, :, 2] = -(radius[:, None] * np.sin(theta[:, None] + alpha) + length * np.sin(phi))  # Eq. 12
+    j3[:, :, 2] = -(
+        radius[:, None] * np.sin(theta[:, None] + alpha) + length * np.sin(phi)
+    )  # Eq. 12
     j3_jinv = np.swapaxes(np.linalg.solve(np.swapaxes(j, -1, -2), np.swapaxes(j3, -1, -2)), -1, -2)
     idx = np.arange(3)
     inner = -j3_jinv

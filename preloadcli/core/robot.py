@@ -5,10 +5,12 @@ Conventions (``design/conventions.md``, reproducing the paper's Fig. 3, which is
 - Base: an equilateral triangle of circumradius ``R_b`` with vertices
   ``V_k = R_b (cos(90 + 120 k), sin(90 + 120 k))`` [deg], k = 0, 1, 2 (apex up).
 - Leg i (i = 1, 2, 3; index 0, 1, 2 here) slides on the side ``V_{i-1} -> V_i``, along
-  ``u_i = (V_i - V_{i-1}) / |V_i - V_{i-1}|``; ``q_i`` is measured from the side's midpoint ``c_i``.
-- Platform joints: ``M_i = p + R(theta) r (cos alpha_i, sin alpha_i)`` with alpha = 150, 270, 30 deg.
-- Legs: ``S_i - M_i = l (cos phi_i, sin phi_i)`` (Eq. 8) with ``phi_i = psi_i + (i-1) 120 deg + theta``;
-  ``psi_i`` is the relative angle at joint ``M_i``, the angle the spring measures.
+  ``u_i = (V_i - V_{i-1}) / |V_i - V_{i-1}|``; ``q_i`` is measured from the side's midpoint
+  ``c_i``.
+- Platform joints: ``M_i = p + R(theta) r (cos alpha_i, sin alpha_i)``, alpha = 150, 270, 30 deg.
+- Legs: ``S_i - M_i = l (cos phi_i, sin phi_i)`` (Eq. 8) with
+  ``phi_i = psi_i + (i-1) 120 deg + theta``; ``psi_i`` is the relative angle at joint ``M_i``,
+  the angle the spring measures.
 - Inverse kinematics: ``q_i = d.u_i + s_i sqrt(l^2 - (d.n_i)^2)`` with ``d = M_i - c_i``,
   ``n_i = z x u_i`` and ``s_i`` the working mode (-1 for the paper's robot).
 
@@ -156,7 +158,8 @@ def inverse_kinematics(geometry: Geometry, poses: FloatArray) -> LegKinematics:
 
     Notes
     -----
-    ``q_i = d.u_i + s_i sqrt(l^2 - (d.n_i)^2)`` (conventions.md), from Eq. 8 with ``|S_i - M_i| = l``.
+    ``q_i = d.u_i + s_i sqrt(l^2 - (d.n_i)^2)`` (conventions.md), from Eq. 8 with
+    ``|S_i - M_i| = l``.
     """
     poses = np.asarray(poses, dtype=np.float64)
     centres, directions = geometry.slider_frames()

@@ -42,7 +42,7 @@ def spring_torques(
 
 
 def wrench_rows(j: FloatArray) -> FloatArray:
-    """Rows ``r_i`` of ``J^-T``, shape ``(N, 3, 3)``: the actuator force ``i`` is ``-r_i . w' - ...``."""
+    """Rows ``r_i`` of ``J^-T``, shape ``(N, 3, 3)``: actuator force i is ``-r_i . w' - ...``."""
     return np.swapaxes(np.linalg.inv(j), -1, -2)
 
 
@@ -106,9 +106,7 @@ def worst_case_margins(
     return Margins(spring_share=share, worst_force=-share - wrench_set.support(rows), rows=rows)
 
 
-def largest_scale(
-    numerator: FloatArray, growth: FloatArray
-) -> float | None:
+def largest_scale(numerator: FloatArray, growth: FloatArray) -> float | None:
     """Largest ``s >= 0`` with ``numerator - s * growth >= 0`` everywhere.
 
     Returns None when even ``s = 0`` fails (some ``numerator < 0``), and ``inf`` when no entry

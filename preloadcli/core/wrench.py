@@ -87,7 +87,7 @@ class WrenchSet:
         return float(self.parameters) if self.kind == "norm_bound" else 1.0
 
     def unit_support(self, rows: FloatArray) -> FloatArray:
-        """Support function of the centred set scaled to ``size == 1`` (the unit ball for a ball)."""
+        """Support function of the centred set scaled to ``size == 1`` (for a ball: unit ball)."""
         if self.kind == "norm_bound":
             return np.linalg.norm(rows, axis=-1)
         return self.centred_support(rows)

@@ -51,6 +51,7 @@ def margin_fields(evaluation: Evaluation) -> dict[str, Any]:
         "worst_pose": _floats(evaluation.worst_pose),
         "worst_wrench": _floats(evaluation.worst_wrench),
         "max_wrench_norm": _scale(evaluation.max_wrench_norm),
+        "wrench_set_backlash_free": evaluation.wrench_set_backlash_free,
         "backlash_free": evaluation.backlash_free,
         "failing_actuators": evaluation.failing_actuators,
         "cases": [_case(case) for case in evaluation.cases],

@@ -19,9 +19,8 @@ def pose_text(pose: list[float]) -> str:
 
 
 def wrench_text(wrench: list[float]) -> str:
-    """``[fx, fy, mz]`` as ``[0.000 N, 0.000 N, 1.730 N m]``."""
-    fx, fy, mz = wrench
-    return f"[{fx:.3f} N, {fy:.3f} N, {mz:.3f} N m]"
+    """``[fx, fy, mz]`` as ``[0.000, 0.000, 1.730]`` (the header says [N, N, N m])."""
+    return "[" + ", ".join(f"{value:.3f}" for value in wrench) + "]"
 
 
 def _number(value: float | None, digits: int = 4, none: str = "none") -> str:
@@ -37,7 +36,8 @@ def summary_lines(document: dict[str, Any]) -> list[str]:
     epsilon = document["epsilon"]
     lines = [
         f"Verdict: {_verdict(document['backlash_free'])} over {document['evaluated_poses']} poses "
-        f"(every actuator force must stay above -epsilon = {-epsilon:g} N)."
+        f"(every actuator force must stay above -epsilon = {-epsilon:g} N under every admissible "
+        "wrench and every listed case)."
     ]
     if document["failing_actuators"]:
         failing = ", ".join(str(i) for i in document["failing_actuators"])
@@ -85,7 +85,7 @@ def design_table(document: dict[str, Any]) -> Table:
 
 def margin_table(document: dict[str, Any]) -> Table:
     """Per actuator: minimum force under the worst admissible wrench, and where."""
-    header = ["actuator", "min force [N]", "worst pose", "worst wrench", "status"]
+    header = ["actuator", "min force [N]", "worst pose", "worst wrench [N, N, N m]", "status"]
     rows = []
     epsilon = document["epsilon"]
     for i in range(3):
@@ -104,8 +104,14 @@ def margin_table(document: dict[str, Any]) -> Table:
 
 def case_table(document: dict[str, Any]) -> Table:
     """Per wrench case: minimum force of each actuator and the largest scale factor."""
-    header = ["wrench", "min force 1 [N]", "min force 2 [N]", "min force 3 [N]", "max scale",
-              "verdict"]
+    header = [
+        "wrench [N, N, N m]",
+        "min force 1 [N]",
+        "min force 2 [N]",
+        "min force 3 [N]",
+        "max scale",
+        "verdict",
+    ]
     rows = []
     for case in document["cases"]:
         scale = "unbounded" if case["max_scale_unbounded"] else _number(case["max_scale"])
@@ -162,29 +168,34 @@ def render_markdown(document: dict[str, Any]) -> str:
     return "\n".join(parts)
 
 
-def render_rich(document: dict[str, Any], width: int = 110, color: bool = False) -> str:
-    """The report as rich tables, for a terminal (or plain text without colour)."""
+def render_rich(document: dict[str, Any], width: int | None = 120, color: bool = False) -> str:
+    """The report as rich tables, for a terminal (or plain text without colour).
+
+    ``width=None`` takes the terminal's width.
+    """
     import io
 
     from rich.console import Console
+    from rich.markup import escape
     from rich.table import Table as RichTable
 
     buffer = io.StringIO()
-    console = Console(file=buffer, width=width, force_terminal=color, no_color=not color,
-                      highlight=False)
-    console.print(f"[bold]{_title(document)}[/bold]")
-    console.print(f"Home pose (springs mounted): {pose_text(document['home_pose'])}")
+    console = Console(
+        file=buffer, width=width, force_terminal=color, no_color=not color, highlight=False
+    )
+    console.print(f"[bold]{escape(_title(document))}[/bold]")
+    console.print(escape(f"Home pose (springs mounted): {pose_text(document['home_pose'])}"))
     method = _method_line(document)
     if method:
-        console.print(method)
+        console.print(escape(method))
 
     def show(table: Table, title: str) -> None:
         header, rows = table
         rich_table = RichTable(title=title, title_justify="left")
         for column in header:
-            rich_table.add_column(column)
+            rich_table.add_column(escape(column))
         for row in rows:
-            rich_table.add_row(*row)
+            rich_table.add_row(*(escape(cell) for cell in row))
         console.print(rich_table)
 
     show(design_table(document), "Design")
@@ -192,7 +203,7 @@ def render_rich(document: dict[str, Any], width: int = 110, color: bool = False)
     if document["cases"]:
         show(case_table(document), "Wrench cases")
     for line in summary_lines(document):
-        console.print(line)
+        console.print(escape(line))
     for note in document.get("notes", []):
-        console.print(f"Note: {note}")
+        console.print(escape(f"Note: {note}"))
     return buffer.getvalue()

@@ -402,6 +402,20 @@ def _line(node: yaml.Node | None, keys: tuple[str | int, ...]) -> int | None:
     return line
 
 
+def _misspelt_missing(errors: list[ErrorDetails]) -> set[tuple[str | int, ...]]:
+    """Locations of missing fields that an unknown key beside them is a close misspelling of."""
+    missing = {tuple(e["loc"]) for e in errors if e["type"] == "missing" and e["loc"]}
+    covered: set[tuple[str | int, ...]] = set()
+    for details in errors:
+        loc = tuple(details["loc"])
+        if details["type"] != "extra_forbidden" or not loc or not isinstance(loc[-1], str):
+            continue
+        siblings = [str(m[-1]) for m in missing if m[:-1] == loc[:-1]]
+        for match in difflib.get_close_matches(loc[-1], siblings, n=1):
+            covered.add(loc[:-1] + (match,))
+    return covered
+
+
 def format_validation_error(
     error: ValidationError, source: str, node: yaml.Node | None = None
 ) -> str:
@@ -422,8 +436,12 @@ def format_validation_error(
         The message, lines separated by ``\\n``.
     """
     lines: list[str] = []
-    for details in error.errors(include_url=False):
+    errors = error.errors(include_url=False)
+    misspelt = _misspelt_missing(errors)
+    for details in errors:
         loc = tuple(details["loc"])
+        if details["type"] == "missing" and loc in misspelt:
+            continue  # the unknown-key line of its misspelling says it (with the suggestion)
         where = _locate(loc)
         message = _message(details, where)
         if details["type"] == "missing" and loc and isinstance(loc[-1], int):

@@ -173,6 +173,14 @@ def test_worst_case_equals_minimum_over_sampled_wrenches(rng: np.random.Generato
         )
         lowest = forces.min(axis=0)
         assert np.all(lowest >= worst[n] - 1e-9)
-        spread = np.abs(worst[n]) + np.linalg.norm(worst_case_margins(
-            j[n : n + 1], j_psi_q[n : n + 1], tau_s[n : n + 1], ball).rows[0], axis=-1) * BOUND
+        spread = (
+            np.abs(worst[n])
+            + np.linalg.norm(
+                worst_case_margins(j[n : n + 1], j_psi_q[n : n + 1], tau_s[n : n + 1], ball).rows[
+                    0
+                ],
+                axis=-1,
+            )
+            * BOUND
+        )
         assert np.all(lowest - worst[n] <= 0.01 * spread)
