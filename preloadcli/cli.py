@@ -30,7 +30,6 @@ app = typer.Typer(
     add_completion=False,
     no_args_is_help=True,
     pretty_exceptions_enable=False,
-    rich_markup_mode=None,
 )
 
 
@@ -97,10 +96,17 @@ def _emit(document: dict[str, Any], output: Path | None, chosen: ReportFormat | 
         _message(f"wrote {output}")
 
 
-SpecArgument = Annotated[Path, typer.Argument(help="The YAML spec file.", show_default=False)]
+SpecArgument = Annotated[
+    Path, typer.Argument(help="The YAML spec file.", show_default=False, metavar="SPEC")
+]
 OutputOption = Annotated[
     Path | None,
-    typer.Option("--output", "-o", help="Write the report to FILE (atomically) instead of stdout."),
+    typer.Option(
+        "--output",
+        "-o",
+        metavar="FILE",
+        help="Write the report to FILE (atomically) instead of stdout.",
+    ),
 ]
 FormatOption = Annotated[
     ReportFormat | None,
@@ -113,7 +119,7 @@ FormatOption = Annotated[
 ]
 
 
-@app.command()
+@app.command(short_help="Required spring preloads, assembly angles and backlash margin.")
 def solve(
     spec: SpecArgument,
     output: OutputOption = None,
@@ -128,7 +134,9 @@ def solve(
     ] = None,
     steps: Annotated[
         int | None,
-        typer.Option("--steps", min=2, help="Euler steps along the path for --psi integrated."),
+        typer.Option(
+            "--steps", min=2, metavar="N", help="Euler steps along the path for --psi integrated."
+        ),
     ] = None,
 ) -> None:
     """Required spring preloads (Sec. 4, Eq. 31), assembly angles and the backlash margin.
