@@ -15,27 +15,35 @@ bad input, naming the field or the task pose.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 
 from preloadcli import tasks
 from preloadcli.core.integration import integrate_spring_angles
-from preloadcli.core.jacobians import condition_number, jacobian, spring_jacobian
+from preloadcli.core.jacobians import jacobian, spring_jacobian
+from preloadcli.core.kernel import check_kernel
+from preloadcli.core.linalg import frobenius_condition, inverse3
 from preloadcli.core.preload import KKTRequirement, PaperPreload, kkt_requirements, paper_preload
 from preloadcli.core.robot import (
     FloatArray,
     Geometry,
-    LegKinematics,
     inverse_kinematics,
     reach,
     unwrap_along_path,
     wrap_near,
 )
-from preloadcli.core.statics import largest_scale, spring_torques, worst_case_margins
+from preloadcli.core.statics import (
+    largest_scale,
+    spring_torques,
+    worst_case_margins,
+    wrench_rows,
+)
 from preloadcli.core.wrench import WrenchSet
 from preloadcli.errors import SpecError, TaskError
-from preloadcli.spec import LoadedSpec, OrientationRange, Spec
+from preloadcli.spec import LoadedSpec, Spec
 
 #: Relative tolerance [-] below -epsilon that still counts as "at the threshold" when deciding
 #: ``backlash_free``: forces are compared as ``tau_p >= -epsilon - TOLERANCE * max(1, epsilon)``.
@@ -65,6 +73,8 @@ def describe_pose(pose: FloatArray) -> str:
 
 
 def _where(label: str, index: int, count: int, pose: FloatArray) -> str:
+    if count == 1:
+        return f"{label} at {describe_pose(pose)}"
     return f"{label} {index + 1} of {count} at {describe_pose(pose)}"
 
 
@@ -82,6 +92,8 @@ class PoseModel:
         Spring angles [rad], continuous with the home pose's (unwrapped along a path).
     j, j_psi_q : ndarray, shape (N, 3, 3)
         ``J`` (Eqs. 3-6) and ``J_psi_q`` (Eq. 9).
+    j_inv : ndarray, shape (N, 3, 3)
+        ``J^-1``.
     """
 
     poses: FloatArray
@@ -89,56 +101,63 @@ class PoseModel:
     psi: FloatArray
     j: FloatArray
     j_psi_q: FloatArray
+    j_inv: FloatArray
 
 
-def _validate_poses(spec: Spec, poses: FloatArray, label: str) -> None:
-    """Raise TaskError naming the first pose no leg of the robot can reach."""
+def _validate_poses(spec: Spec, poses: FloatArray, label: str, q: FloatArray | None = None) -> None:
+    """Raise TaskError naming the first pose a leg of the robot cannot reach.
+
+    ``q`` (slider positions from the inverse kinematics, NaN where a leg does not reach) saves
+    recomputing the reach of every pose: only the first failing pose is looked at again.
+    """
     geometry = geometry_of(spec)
-    reached = reach(geometry, poses)
+    if q is not None:
+        unreached = np.any(~np.isfinite(q), axis=-1)
+        if not np.any(unreached):
+            return
+        candidates = np.array([int(np.argmax(unreached))])
+    else:
+        candidates = np.arange(len(poses))
+    reached = reach(geometry, poses[candidates])
     bad = ~reached.reachable | ~np.isfinite(reached.discriminant)
     if np.any(bad):
-        index, leg = np.argwhere(bad)[0]
+        row, leg = np.argwhere(bad)[0]
+        index = int(candidates[row])
         raise TaskError(
             f"{_where(label, index, len(poses), poses[index])}: leg {leg + 1} cannot reach it "
-            f"(its platform joint is {reached.offset[index, leg] * 1e3:.3f} mm from the slider "
+            f"(its platform joint is {reached.offset[row, leg] * 1e3:.3f} mm from the slider "
             f"line; the leg is {geometry.leg_length * 1e3:.3f} mm long)"
         )
 
 
-def _check_model(
-    spec: Spec,
-    kin: LegKinematics,
-    j: FloatArray,
-    j_psi_q: FloatArray,
-    label: str,
-    springs_needed: bool,
-) -> None:
-    poses = kin.poses
-    count = len(poses)
+def _check_stroke(spec: Spec, poses: FloatArray, q: FloatArray, label: str) -> None:
+    """Raise TaskError naming the first pose where a slider leaves ``robot.stroke``."""
     stroke = spec.robot.stroke
-    if stroke is not None:
-        outside = (kin.q < stroke[0]) | (kin.q > stroke[1])
-        if np.any(outside):
-            index, leg = np.argwhere(outside)[0]
-            raise TaskError(
-                f"{_where(label, index, count, poses[index])}: slider {leg + 1} at "
-                f"{kin.q[index, leg] * 1e3:.3f} mm leaves the stroke [{stroke[0] * 1e3:g} mm, "
-                f"{stroke[1] * 1e3:g} mm] (robot.stroke)"
-            )
+    if stroke is None:
+        return
+    outside = (q < stroke[0]) | (q > stroke[1])
+    if np.any(outside):
+        index, leg = np.argwhere(outside)[0]
+        raise TaskError(
+            f"{_where(label, index, len(poses), poses[index])}: slider {leg + 1} at "
+            f"{q[index, leg] * 1e3:.3f} mm leaves the stroke [{stroke[0] * 1e3:g} mm, "
+            f"{stroke[1] * 1e3:g} mm] (robot.stroke)"
+        )
+
+
+def _check_condition(
+    spec: Spec, poses: FloatArray, name: str, condition: FloatArray, label: str
+) -> None:
+    """Raise TaskError naming the first pose whose condition number exceeds the limit."""
     limit = spec.analysis.condition_limit
-    checks = [("J", j)] + ([("J_psi_q", j_psi_q)] if springs_needed else [])
-    for name, matrix in checks:
-        finite = np.all(np.isfinite(matrix), axis=(-1, -2))
-        cond = np.full(count, np.inf)
-        cond[finite] = condition_number(matrix[finite])
-        singular = ~(cond <= limit)
-        if np.any(singular):
-            index = int(np.argmax(singular))
-            raise TaskError(
-                f"{_where(label, index, count, poses[index])}: the robot is singular or nearly so "
-                f"(condition number of {name} {cond[index]:.3g} exceeds analysis.condition_limit "
-                f"{limit:.3g})"
-            )
+    singular = ~(condition <= limit)  # NaN and inf count as singular
+    if np.any(singular):
+        index = int(np.argmax(singular))
+        raise TaskError(
+            f"{_where(label, index, len(poses), poses[index])}: the robot is singular or nearly "
+            f"so (Frobenius condition number of {name} {condition[index]:.3g} exceeds "
+            f"analysis.condition_limit {limit:.3g})"
+        )
 
 
 def build_model(
@@ -178,9 +197,9 @@ def build_model(
         A pose no leg can reach, a slider out of its stroke, or a (nearly) singular pose.
     """
     poses = np.asarray(poses, dtype=np.float64)
-    _validate_poses(spec, poses, label)
     geometry = geometry_of(spec)
     kin = inverse_kinematics(geometry, poses)
+    _validate_poses(spec, poses, label, kin.q)
     if ordered:
         psi = unwrap_along_path(kin.psi)
         psi = psi + 2 * np.pi * np.round((psi_home - psi[0]) / (2 * np.pi))
@@ -190,9 +209,14 @@ def build_model(
         kin = integrate_spring_angles(geometry, poses, psi[0])
         psi = kin.psi
     j = jacobian(kin)
-    j_psi_q = spring_jacobian(kin, j)
-    _check_model(spec, kin, j, j_psi_q, label, springs_needed)
-    return PoseModel(poses=poses, q=kin.q, psi=psi, j=j, j_psi_q=j_psi_q)
+    j_inv = inverse3(j)[0]
+    j_psi_q = spring_jacobian(kin, j, j_inv)
+    _check_stroke(spec, poses, kin.q, label)
+    _check_condition(spec, poses, "J", frobenius_condition(j, j_inv), label)
+    if springs_needed:
+        jpsi_inv = inverse3(j_psi_q)[0]
+        _check_condition(spec, poses, "J_psi_q", frobenius_condition(j_psi_q, jpsi_inv), label)
+    return PoseModel(poses=poses, q=kin.q, psi=psi, j=j, j_psi_q=j_psi_q, j_inv=j_inv)
 
 
 def home_spring_angles(spec: Spec, home_pose: FloatArray) -> FloatArray:
@@ -317,38 +341,73 @@ def evaluate_design(
     """
     stiffness = np.asarray(stiffness, dtype=np.float64)
     tau_s = spring_torques(stiffness, np.asarray(preloads, dtype=np.float64), model.psi, psi_home)
-    margins = worst_case_margins(model.j, model.j_psi_q, tau_s, wrench_set)
-    forces = margins.worst_force
+    margins = worst_case_margins(model.j, model.j_psi_q, tau_s, wrench_set, model.j_inv)
+    cases = np.asarray(cases, dtype=np.float64).reshape(-1, 3)
+    return _summarise(
+        poses=model.poses,
+        forces=margins.worst_force,
+        spring_share=margins.spring_share,
+        unit_support=wrench_set.unit_support(margins.rows),
+        offset_share=margins.rows @ wrench_set.offset,
+        case_share=np.stack([margins.rows @ wrench for wrench in cases])
+        if len(cases)
+        else np.zeros((0,) + tau_s.shape),
+        rows_at=lambda index: margins.rows[index],
+        wrench_set=wrench_set,
+        epsilon=epsilon,
+        cases=cases,
+        tau_s=tau_s,
+    )
+
+
+def _summarise(
+    *,
+    poses: FloatArray,
+    forces: FloatArray,
+    spring_share: FloatArray,
+    unit_support: FloatArray,
+    offset_share: FloatArray,
+    case_share: FloatArray,
+    rows_at: Callable[[np.ndarray], FloatArray],
+    wrench_set: WrenchSet,
+    epsilon: float,
+    cases: FloatArray,
+    tau_s: FloatArray,
+) -> Evaluation:
+    """Reduce per-pose closed-form terms to the report's minima, bounds and verdicts.
+
+    ``forces = -spring_share - size * unit_support - offset_share`` per pose and actuator;
+    ``case_share[k] = r_i . cases[k]``; ``rows_at(index)`` returns rows ``r`` of ``J^-T`` at the
+    given pose indices (for the worst wrenches).
+    """
     worst_index = np.argmin(forces, axis=0)
     actuators = np.arange(3)
-    worst_rows = margins.rows[worst_index, actuators]  # (3, 3): row i of J^-T at i's worst pose
+    worst_rows = rows_at(worst_index)[actuators, actuators]  # row i of J^-T at i's worst pose
     threshold = epsilon + FORCE_TOLERANCE * max(1.0, epsilon)
-    # Largest bound: -c - r.offset - s h0(r) >= -epsilon  <=>  s <= (epsilon - c - r.offset)/h0(r).
-    numerator = threshold - margins.spring_share - margins.rows @ wrench_set.offset
-    scale = largest_scale(numerator, wrench_set.unit_support(margins.rows))
+    # Largest bound: -c - r.offset - s h1(r) >= -epsilon  <=>  s <= (epsilon - c - r.offset)/h1(r).
+    scale = largest_scale(threshold - spring_share - offset_share, unit_support)
     case_results = []
-    for wrench in np.asarray(cases, dtype=np.float64).reshape(-1, 3):
-        along = margins.rows @ wrench  # r_i . w  (N, 3)
-        case_forces = -along - margins.spring_share  # Eq. 20 under this wrench
+    for wrench, along in zip(cases, case_share, strict=True):
+        case_forces = -along - spring_share  # Eq. 20 under this wrench
         case_index = np.argmin(case_forces, axis=0)
         case_results.append(
             CaseResult(
                 wrench=wrench,
                 min_force=case_forces[case_index, actuators],
-                worst_pose=model.poses[case_index],
+                worst_pose=poses[case_index],
                 backlash_free=bool(np.all(case_forces >= -threshold)),
-                max_scale=largest_scale(threshold - margins.spring_share, along),
+                max_scale=largest_scale(threshold - spring_share, along),
                 forces=case_forces,
             )
         )
     min_force = forces[worst_index, actuators]
     set_free = bool(np.all(min_force >= -threshold))
     return Evaluation(
-        poses=model.poses,
+        poses=poses,
         forces=forces,
         min_actuator_force=min_force,
         worst_index=worst_index,
-        worst_pose=model.poses[worst_index],
+        worst_pose=poses[worst_index],
         worst_wrench=wrench_set.maximiser(worst_rows),
         max_wrench_norm=scale,
         wrench_set_backlash_free=set_free,
@@ -356,6 +415,58 @@ def evaluate_design(
         epsilon=float(epsilon),
         cases=tuple(case_results),
         spring_torques=tau_s,
+    )
+
+
+def evaluate_design_fast(
+    spec: Spec,
+    poses: FloatArray,
+    psi_home: FloatArray,
+    preloads: FloatArray,
+    *,
+    ordered: bool,
+    label: str = "task pose",
+) -> Evaluation:
+    """:func:`build_model` and :func:`evaluate_design` in one pass of the fused kernel.
+
+    Same validation (reach, stroke, singularity of ``J``) and the same results as the reference
+    pair (tested equal); memory stays bounded by the kernel's chunking.
+    """
+    poses = np.asarray(poses, dtype=np.float64)
+    stiffness = np.asarray(spec.springs.stiffness, dtype=np.float64)
+    preloads = np.asarray(preloads, dtype=np.float64)
+    wrench_set = wrench_set_of(spec)
+    cases = np.asarray(spec.wrench.cases, dtype=np.float64).reshape(-1, 3)
+    out = check_kernel(
+        geometry_of(spec),
+        poses,
+        psi_home,
+        stiffness,
+        preloads,
+        wrench_set,
+        cases,
+        ordered=ordered,
+    )
+    _validate_poses(spec, poses, label, out.q)
+    _check_stroke(spec, poses, out.q, label)
+    _check_condition(spec, poses, "J", out.condition, label)
+
+    def rows_at(index: np.ndarray) -> FloatArray:
+        few = build_model(spec, poses[index], psi_home, ordered=False, springs_needed=False)
+        return wrench_rows(few.j, few.j_inv)
+
+    return _summarise(
+        poses=poses,
+        forces=out.worst_force,
+        spring_share=out.spring_share,
+        unit_support=out.unit_support,
+        offset_share=out.offset_share,
+        case_share=out.case_share,
+        rows_at=rows_at,
+        wrench_set=wrench_set,
+        epsilon=spec.actuators.epsilon,
+        cases=cases,
+        tau_s=spring_torques(stiffness, preloads, out.psi, psi_home),
     )
 
 
@@ -433,13 +544,6 @@ class SolveResult:
     notes: tuple[str, ...] = field(default=())
 
 
-def orientation_values(orientation: float | OrientationRange) -> FloatArray:
-    """The orientation samples of a workspace [rad]."""
-    if isinstance(orientation, OrientationRange):
-        return np.linspace(orientation.min, orientation.max, orientation.samples)
-    return np.array([float(orientation)])
-
-
 def _scan_poses(loaded: LoadedSpec, psi_mode: str, steps: int) -> tuple[FloatArray, bool]:
     """The poses the paper's algorithm scans, and whether they are ordered along a path."""
     spec = loaded.spec
@@ -460,7 +564,7 @@ def _scan_poses(loaded: LoadedSpec, psi_mode: str, steps: int) -> tuple[FloatArr
     workspace = task.workspace
     assert workspace is not None
     region = workspace.region
-    orientations = orientation_values(workspace.orientation)
+    orientations = tasks.workspace_orientations(workspace)
     boundaries = [
         tasks.workspace_boundary(region, workspace.boundary_samples, float(theta)).poses
         for theta in orientations  # a handful of orientation samples, each a batched path
@@ -563,6 +667,375 @@ def solve(
         stiffness=stiffness,
         requirement=Requirement(poses=scan, kkt=kkt, eq31=eq31, psi=scan_model.psi),
         evaluation=evaluation,
+        spec=spec,
+        notes=tuple(notes),
+    )
+
+
+@dataclass(frozen=True)
+class DesignPreloads:
+    """A design to check: spring torques at a home pose, and where they came from.
+
+    Attributes
+    ----------
+    preloads : ndarray, shape (3,)
+        Spring torques at the home pose [N m].
+    home_pose : ndarray, shape (3,) or None
+        Where they are stated, if the source says (a report, ``design.home_pose``).
+    source : str
+        ``"the --preloads option"``, ``"report FILE"`` or ``"spec design"``.
+    """
+
+    preloads: FloatArray
+    home_pose: FloatArray | None
+    source: str
+
+
+def preloads_from_text(text: str) -> DesignPreloads:
+    """Three spring torques from ``"T1,T2,T3"`` (N m, or strings with units such as ``0.6 N*m``).
+
+    Raises
+    ------
+    SpecError
+        Not three valid torques; the message names ``--preloads``.
+    """
+    from preloadcli.spec.units import parse_quantity
+
+    parts = [part.strip() for part in text.split(",")]
+    if len(parts) != 3 or not all(parts):
+        raise SpecError(
+            f"--preloads {text!r}: give three spring torques T1,T2,T3 in N m (e.g. "
+            "0.6048,0.8102,0.9913 or '0.6 N*m,0.8 N*m,1 N*m') or a solve report .json"
+        )
+    values = []
+    for index, part in enumerate(parts):
+        try:
+            number: object = float(part)
+        except ValueError:
+            number = part
+        try:
+            values.append(parse_quantity(number, "moment"))
+        except ValueError as error:
+            raise SpecError(f"--preloads: torque {index + 1} ({part!r}): {error}") from None
+    return DesignPreloads(np.array(values), None, "the --preloads option")
+
+
+def preloads_from_report(path: Path) -> DesignPreloads:
+    """Preloads and their home pose from a ``preload solve`` (or ``check``) JSON report."""
+    import json
+
+    try:
+        document = json.loads(Path(path).read_text(encoding="utf-8"))
+    except OSError as error:
+        raise SpecError(f"--preloads {path}: cannot read it ({error.strerror})") from None
+    except (UnicodeDecodeError, json.JSONDecodeError) as error:
+        raise SpecError(f"--preloads {path}: not a JSON report ({error})") from None
+    preloads = document.get("preloads") if isinstance(document, dict) else None
+    home = document.get("home_pose") if isinstance(document, dict) else None
+    if not _is_vector(preloads) or not (home is None or _is_vector(home)):
+        raise SpecError(
+            f"--preloads {path}: expected a preloadcli report with 'preloads' (three numbers) "
+            "and 'home_pose' ([x, y, theta])"
+        )
+    return DesignPreloads(
+        np.asarray(preloads, dtype=np.float64),
+        None if home is None else np.asarray(home, dtype=np.float64),
+        f"report {path}",
+    )
+
+
+def _is_vector(value: object) -> bool:
+    return (
+        isinstance(value, list)
+        and len(value) == 3
+        and all(isinstance(v, int | float) and not isinstance(v, bool) for v in value)
+        and all(np.isfinite(float(v)) for v in value)
+    )
+
+
+def preloads_from_spec(spec: Spec) -> DesignPreloads:
+    """The spec's ``design`` section: preloads, or assembly angles times the spring rates."""
+    design = spec.design
+    if design is None:
+        raise SpecError(
+            "design: missing; give --preloads T1,T2,T3 (or a solve report .json) or a design "
+            "section with preloads or assembly_angles"
+        )
+    if design.preloads is not None:
+        preloads = np.asarray(design.preloads, dtype=np.float64)
+    else:
+        assert design.assembly_angles is not None
+        preloads = np.asarray(spec.springs.stiffness) * np.asarray(design.assembly_angles)
+    home = None if design.home_pose is None else np.asarray(design.home_pose, dtype=np.float64)
+    return DesignPreloads(preloads, home, "spec design")
+
+
+@dataclass(frozen=True)
+class BoundaryComparison:
+    """The paper's Sec. 4.2 assumption tested: does the boundary hold the worst pose?
+
+    Attributes
+    ----------
+    boundary_min_force : ndarray, shape (3,)
+        Per actuator, the minimum worst-case force over the boundary alone [N].
+    area_min_force : ndarray, shape (3,)
+        The same over the whole area (grid and boundary) [N].
+    boundary_finds_worst : ndarray of bool, shape (3,)
+        True where the boundary's minimum equals the area's (within 1e-9 N relative).
+    """
+
+    boundary_min_force: FloatArray
+    area_min_force: FloatArray
+    boundary_finds_worst: np.ndarray
+
+
+@dataclass(frozen=True)
+class MonteCarloResult:
+    """An independent check of the closed-form worst case by sampling admissible wrenches.
+
+    Attributes
+    ----------
+    samples : int
+        Wrenches sampled at every evaluated pose.
+    seed : int
+        Seed of the generator.
+    lowest_force : ndarray, shape (3,)
+        Per actuator, the lowest force found over all poses and samples [N].
+    lowest_pose : ndarray, shape (3, 3)
+        Where it was found.
+    lowest_wrench : ndarray, shape (3, 3)
+        The sampled wrench that gave it.
+    largest_gap : float
+        Largest ``sampled minimum - closed-form minimum`` over poses and actuators [N] (>= 0
+        when sound; it shrinks as the sample count grows).
+    sound : bool
+        No sampled force fell below the closed-form worst case (beyond 1e-9 N relative).
+    """
+
+    samples: int
+    seed: int
+    lowest_force: FloatArray
+    lowest_pose: FloatArray
+    lowest_wrench: FloatArray
+    largest_gap: float
+    sound: bool
+
+
+@dataclass(frozen=True)
+class CheckResult:
+    """The outcome of ``preload check``.
+
+    Attributes
+    ----------
+    name : str
+        The spec's name.
+    task_kind : str
+        ``"path"`` or ``"workspace"``.
+    home_pose, psi_home : ndarray, shape (3,)
+        Where the springs are mounted [m, m, rad] and their angles there [rad].
+    preloads, assembly_angles, stiffness : ndarray, shape (3,)
+        [N m], [rad], [N m/rad].
+    preload_source : str
+        Where the preloads came from.
+    evaluation : Evaluation
+        Margins over every evaluated pose (for a workspace: grid and boundary).
+    boundary : BoundaryComparison or None
+        For a workspace, the Sec. 4.2 comparison.
+    grid_size : int
+        For a workspace, the number of grid poses (the first ``grid_size`` evaluated poses).
+    monte_carlo : MonteCarloResult or None
+        With ``--monte-carlo N``.
+    spec : Spec
+        The spec as understood.
+    notes : tuple of str
+        What the reader should know.
+    """
+
+    name: str
+    task_kind: str
+    home_pose: FloatArray
+    psi_home: FloatArray
+    preloads: FloatArray
+    assembly_angles: FloatArray
+    stiffness: FloatArray
+    preload_source: str
+    evaluation: Evaluation
+    boundary: BoundaryComparison | None
+    grid_size: int
+    monte_carlo: MonteCarloResult | None
+    spec: Spec
+    notes: tuple[str, ...] = field(default=())
+
+
+def sample_wrench_surface(
+    wrench_set: WrenchSet, count: int, rng: np.random.Generator
+) -> FloatArray:
+    """``count`` wrenches on the boundary of the admissible set, ``(count, 3)``.
+
+    A linear function is least on a convex set's boundary, so sampling the boundary is the
+    sharpest sampling test; every sample is admissible.
+    """
+    directions = rng.normal(size=(count, 3))
+    return wrench_set.maximiser(directions)
+
+
+def monte_carlo_check(
+    model: PoseModel,
+    tau_s: FloatArray,
+    wrench_set: WrenchSet,
+    closed_form: FloatArray,
+    samples: int,
+    seed: int,
+    chunk: int = 1_000_000,
+) -> MonteCarloResult:
+    """Sample admissible wrenches at every pose and solve Eq. 20 directly for the forces.
+
+    Independent of the closed form: the forces come from ``J^T (tau_p + J_psi_q^T tau_s) = -w'``
+    solved pose by pose (batched), not from the support function. ``closed_form`` is the
+    closed-form worst-case force per pose, ``(N, 3)``.
+    """
+    from preloadcli.core.statics import actuator_forces
+
+    rng = np.random.default_rng(seed)
+    n = model.poses.shape[0]
+    lowest = np.full(3, np.inf)
+    lowest_pose = np.zeros((3, 3))
+    lowest_wrench = np.zeros((3, 3))
+    largest_gap = -np.inf
+    per_block = max(1, chunk // max(samples, 1))
+    for start in range(0, n, per_block):  # chunks of poses bound the memory
+        stop = min(n, start + per_block)
+        m = stop - start
+        wrenches = sample_wrench_surface(wrench_set, m * samples, rng).reshape(m, samples, 3)
+        forces = actuator_forces(
+            np.repeat(model.j[start:stop], samples, axis=0),
+            np.repeat(model.j_psi_q[start:stop], samples, axis=0),
+            np.repeat(tau_s[start:stop], samples, axis=0),
+            wrenches.reshape(-1, 3),
+        ).reshape(m, samples, 3)
+        block_min = forces.min(axis=1)  # (m, 3)
+        largest_gap = max(largest_gap, float(np.max(block_min - closed_form[start:stop])))
+        flat = forces.reshape(-1, 3)
+        where = np.argmin(flat, axis=0)
+        for i in range(3):  # three actuators
+            if flat[where[i], i] < lowest[i]:
+                lowest[i] = flat[where[i], i]
+                lowest_pose[i] = model.poses[start + where[i] // samples]
+                lowest_wrench[i] = wrenches.reshape(-1, 3)[where[i]]
+    tolerance = FORCE_TOLERANCE * max(1.0, float(np.max(np.abs(closed_form))))
+    sound = bool(np.all(lowest >= closed_form.min(axis=0) - tolerance))
+    return MonteCarloResult(
+        samples=samples,
+        seed=seed,
+        lowest_force=lowest,
+        lowest_pose=lowest_pose,
+        lowest_wrench=lowest_wrench,
+        largest_gap=largest_gap,
+        sound=sound,
+    )
+
+
+def check(
+    loaded: LoadedSpec,
+    design: DesignPreloads | None = None,
+    *,
+    monte_carlo: int = 0,
+    seed: int = 0,
+) -> CheckResult:
+    """Verify a design over the whole task: closed-form worst case, cases, margins.
+
+    Parameters
+    ----------
+    loaded : LoadedSpec
+        The spec.
+    design : DesignPreloads, optional
+        The preloads to check; default: the spec's ``design`` section.
+    monte_carlo : int
+        Wrenches to sample at every pose for the independent check (0: none).
+    seed : int
+        Seed of the Monte Carlo generator.
+
+    Notes
+    -----
+    Home pose: ``design.home_pose`` if given, else the home pose the preloads' source states (a
+    solve report), else ``task.home_pose``, else the task's start (a path's first pose, a
+    workspace's centre). A workspace is evaluated over its whole area (grid at the stated
+    resolution, at every orientation sample) and its boundary; the boundary's minimum is
+    compared with the area's (the paper's Sec. 4.2 assumption).
+    """
+    spec = loaded.spec
+    if monte_carlo < 0:
+        raise SpecError(f"--monte-carlo {monte_carlo}: must be >= 0")
+    chosen = design if design is not None else preloads_from_spec(spec)
+    if not np.all(np.isfinite(chosen.preloads)):
+        raise SpecError(f"preloads {chosen.preloads.tolist()}: must be finite numbers")
+    task = tasks.task_poses(spec.task, loaded.base_dir, max_poses=spec.analysis.max_poses)
+    notes = []
+    if spec.design is not None and spec.design.home_pose is not None:
+        home = np.asarray(spec.design.home_pose, dtype=np.float64)
+    elif chosen.home_pose is not None:
+        home = chosen.home_pose
+        notes.append(f"Springs mounted at the home pose of the {chosen.source}.")
+    else:
+        home = tasks.home_pose(spec.task, task.poses)
+    psi_home = home_spring_angles(spec, home)
+    stiffness = np.asarray(spec.springs.stiffness, dtype=np.float64)
+    wrench_set = wrench_set_of(spec)
+
+    grid_size = 0
+    boundary = None
+    if task.kind == "workspace":
+        workspace = spec.task.workspace
+        assert workspace is not None
+        edge = np.concatenate(
+            [
+                tasks.workspace_boundary(
+                    workspace.region, workspace.boundary_samples, float(theta)
+                ).poses
+                for theta in tasks.workspace_orientations(workspace)  # a few orientations
+            ]
+        )
+        grid_size = len(task)
+        poses = np.concatenate([task.poses, edge])
+        notes.append(
+            f"Workspace: {grid_size} grid poses at {workspace.resolution * 1e3:g} mm and "
+            f"{len(edge)} boundary poses evaluated."
+        )
+    else:
+        poses = task.poses
+    evaluation = evaluate_design_fast(
+        spec, poses, psi_home, chosen.preloads, ordered=task.kind == "path"
+    )
+    if task.kind == "workspace":
+        boundary_min = evaluation.forces[grid_size:].min(axis=0)
+        area_min = evaluation.min_actuator_force
+        tolerance = FORCE_TOLERANCE * np.maximum(1.0, np.abs(area_min))
+        boundary = BoundaryComparison(
+            boundary_min_force=boundary_min,
+            area_min_force=area_min,
+            boundary_finds_worst=boundary_min <= area_min + tolerance,
+        )
+    mc = None
+    if monte_carlo > 0:
+        model = build_model(
+            spec, poses, psi_home, ordered=task.kind == "path", springs_needed=False
+        )
+        mc = monte_carlo_check(
+            model, evaluation.spring_torques, wrench_set, evaluation.forces, monte_carlo, seed
+        )
+    return CheckResult(
+        name=spec.name,
+        task_kind=task.kind,
+        home_pose=home,
+        psi_home=psi_home,
+        preloads=chosen.preloads,
+        assembly_angles=chosen.preloads / stiffness,
+        stiffness=stiffness,
+        preload_source=chosen.source,
+        evaluation=evaluation,
+        boundary=boundary,
+        grid_size=grid_size,
+        monte_carlo=mc,
         spec=spec,
         notes=tuple(notes),
     )

@@ -160,6 +160,235 @@ def solve(
     _run(body)
 
 
+@app.command(short_help="Verify a design over a path or a whole workspace.")
+def check(
+    spec: SpecArgument,
+    preloads: Annotated[
+        str | None,
+        typer.Option(
+            "--preloads",
+            "-p",
+            metavar="T1,T2,T3|REPORT.json",
+            help="Spring torques at the home pose in N m (units allowed: '0.6 N*m,...'), or a "
+            "solve report whose preloads and home pose are used. Default: the spec's design.",
+        ),
+    ] = None,
+    output: OutputOption = None,
+    report_format: FormatOption = None,
+    margin_map: Annotated[
+        Path | None,
+        typer.Option(
+            "--map", metavar="FILE", help="Write a workspace's margin map as CSV to FILE."
+        ),
+    ] = None,
+    monte_carlo: Annotated[
+        int,
+        typer.Option(
+            "--monte-carlo",
+            min=0,
+            metavar="N",
+            help="Also sample N admissible wrenches at every pose and solve Eq. 20 directly: an "
+            "independent check of the closed-form worst case.",
+        ),
+    ] = 0,
+    seed: Annotated[int, typer.Option("--seed", help="Seed of --monte-carlo.")] = 0,
+) -> None:
+    """Verify a design: backlash-free over the whole task under every admissible wrench?
+
+    Preloads come from --preloads, else from the spec's design section. A workspace is
+    checked over its whole area. Exit 0 when backlash-free, 1 when backlash is possible (the
+    report says which actuator, where and under which wrench), 2 on bad input.
+    """
+
+    def body() -> int:
+        from preloadcli import analysis
+        from preloadcli.reports.document import check_document, margin_map_csv
+        from preloadcli.reports.output import write_atomic
+        from preloadcli.spec import load_spec
+
+        loaded = load_spec(spec)
+        design = None
+        if preloads is not None:
+            if preloads.strip().lower().endswith(".json") or Path(preloads).is_file():
+                design = analysis.preloads_from_report(Path(preloads))
+            else:
+                design = analysis.preloads_from_text(preloads)
+        result = analysis.check(loaded, design, monte_carlo=monte_carlo, seed=seed)
+        if margin_map is not None:
+            if result.task_kind != "workspace":
+                raise SpecError("--map: a margin map needs a task.workspace")
+            write_atomic(margin_map, margin_map_csv(result))
+            _message(f"wrote {margin_map}")
+        document = check_document(result)
+        _emit(document, output, report_format)
+        if result.monte_carlo is not None and not result.monte_carlo.sound:
+            _message("internal error: Monte Carlo found a force below the closed-form worst case")
+            return 3
+        if not result.evaluation.backlash_free:
+            for event in document["backlash"]:
+                _message(
+                    f"backlash possible: actuator {event['actuator']} reaches "
+                    f"{event['force']:.4f} N (below -{result.evaluation.epsilon:g} N) under "
+                    f"{event['under']}"
+                )
+            return 1
+        return 0
+
+    _run(body)
+
+
+def _emit_study(document: dict[str, Any], output: Path | None, chosen: ReportFormat | None) -> None:
+    """Render a statics or stiffness report and write it to ``output`` or standard output."""
+    from preloadcli.reports.output import to_json, write_atomic
+    from preloadcli.reports.studies import render_study_markdown, render_study_rich
+
+    report_format = _choose_format(output, chosen)
+    if report_format is ReportFormat.json:
+        text = to_json(document)
+    elif report_format is ReportFormat.markdown:
+        text = render_study_markdown(document)
+    else:
+        terminal = output is None and sys.stdout.isatty()
+        text = render_study_rich(document, width=None if terminal else 120, color=terminal)
+    if output is None:
+        sys.stdout.write(text)
+    else:
+        write_atomic(output, text)
+        _message(f"wrote {output}")
+
+
+class VertexMapChoice(StrEnum):
+    """The vertex-velocity transformation of the homogeneous stiffness (Eqs. 40-42)."""
+
+    paper = "paper"
+    least_squares = "least_squares"
+
+
+def _quantity_option(text: str | None, dimension: str, option: str) -> float | None:
+    """An option value with a unit ("0.5 mm", "-20 deg") in SI; SpecError naming the option."""
+    if text is None:
+        return None
+    from preloadcli.spec import parse_quantity
+
+    try:
+        return parse_quantity(text.strip(), dimension)
+    except ValueError as error:
+        raise SpecError(f"{option} {text!r}: {error}") from None
+
+
+@app.command(short_help="Force ellipses, conditioning and singularity along the task.")
+def statics(
+    spec: SpecArgument,
+    output: OutputOption = None,
+    report_format: FormatOption = None,
+    warn_condition: Annotated[
+        float,
+        typer.Option(
+            "--warn-condition",
+            metavar="C",
+            help="Warn on stderr at task poses where the condition number of J^T (SI units) "
+            "reaches C. In SI the best attainable value is about 1/platform_radius.",
+        ),
+    ] = 1e3,
+    locate_singularity: Annotated[
+        bool,
+        typer.Option(
+            "--locate-singularity",
+            help="Also scan the robot's whole reachable workspace (a grid over the base "
+            "triangle, every leg reaching) at one orientation for the pose where the smallest "
+            "singular value of J^T is least, and report it: a start for a path towards a "
+            "singularity.",
+        ),
+    ] = False,
+    resolution: Annotated[
+        str | None,
+        typer.Option(
+            "--resolution",
+            metavar="LENGTH",
+            help="Grid spacing of --locate-singularity, with a unit ('0.5 mm'); "
+            "default base_radius / 400.",
+        ),
+    ] = None,
+    orientation: Annotated[
+        str | None,
+        typer.Option(
+            "--orientation",
+            metavar="ANGLE",
+            help="Platform orientation of --locate-singularity, with a unit ('-20 deg'); "
+            "default the task's home pose orientation.",
+        ),
+    ] = None,
+) -> None:
+    """Statics with springs (Secs. 3, 6.1): force ellipses of J^T and of J^T J_psi_q^T (Eqs.
+    16-18), their manipulability ratio and inverse condition numbers (Fig. 6), and the distance
+    to singularity (smallest singular value and condition number of J^T) at every task pose.
+
+    Everything is in SI units, as the paper's Fig. 6 (the moment row of J^T is in m). Exit 0 on
+    success (a warning on stderr where the task comes near a singularity), 2 on bad input.
+    """
+
+    def body() -> int:
+        from preloadcli.reports.studies import statics_document
+        from preloadcli.spec import load_spec
+        from preloadcli.studies import statics_study
+
+        step = _quantity_option(resolution, "length", "--resolution")
+        theta = _quantity_option(orientation, "angle", "--orientation")
+        result = statics_study(
+            load_spec(spec),
+            condition_threshold=warn_condition,
+            locate_singularity=locate_singularity,
+            singularity_resolution=step,
+            singularity_orientation=theta,
+        )
+        document = statics_document(result)
+        _emit_study(document, output, report_format)
+        near = document["near_singularity"]
+        if near["count"]:
+            worst = int(result.actuators.condition_number.argmax())
+            _message(
+                f"warning: {near['count']} of {document['task']['poses']} task poses come near "
+                f"a singularity (cond(J^T) >= {warn_condition:g}); worst cond(J^T) = "
+                f"{result.actuators.condition_number[worst]:.4g} at task pose {worst + 1}"
+            )
+        return 0
+
+    _run(body)
+
+
+@app.command(short_help="Stiffness with and without flexures, SPI 1-4 along the task.")
+def stiffness(
+    spec: SpecArgument,
+    output: OutputOption = None,
+    report_format: FormatOption = None,
+    vertex_map: Annotated[
+        VertexMapChoice,
+        typer.Option(
+            "--vertex-map",
+            help="Vertex-velocity transformation of the homogeneous stiffness: the paper's Eqs. "
+            "40-41 (undefined at two orientations) or the least-squares one (defined "
+            "everywhere). SPI 2 and 3 do not depend on it.",
+        ),
+    ] = VertexMapChoice.paper,
+) -> None:
+    """Stiffness (Secs. 5, 6.3): K_flex with flexures (Eq. 37), J^T K_P J without, the
+    homogeneous stiffness K~ of Eqs. 40-42 and SPI 1-4 of Table 1 at every task pose.
+
+    Needs actuators.stiffness (K_P) in the spec. Exit 0 on success, 2 on bad input.
+    """
+
+    def body() -> int:
+        from preloadcli.reports.studies import stiffness_document
+        from preloadcli.spec import load_spec
+        from preloadcli.studies import stiffness_study
+
+        result = stiffness_study(load_spec(spec), vertex_map=vertex_map.value)
+        _emit_study(stiffness_document(result), output, report_format)
+        return 0
+
+    _run(body)
+
+
 @app.command()
 def schema() -> None:
     """Print the JSON Schema of a spec (for editor validation)."""

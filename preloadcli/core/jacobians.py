@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from preloadcli.core.linalg import inverse3
 from preloadcli.core.robot import FloatArray, LegKinematics
 
 
@@ -29,11 +30,13 @@ def jacobian(kin: LegKinematics) -> FloatArray:
     return a / dot_eu[..., None]  # J = B^-1 A (Eq. 3)
 
 
-def spring_jacobian(kin: LegKinematics, j: FloatArray) -> FloatArray:
+def spring_jacobian(
+    kin: LegKinematics, j: FloatArray, j_inv: FloatArray | None = None
+) -> FloatArray:
     """Spring Jacobian ``J_psi_q`` with ``dpsi = J_psi_q dq`` (Eq. 9); shape ``(N, 3, 3)`` [1/m].
 
     ``J_psi_q = diag(n_i . u_i / l) - G J^-1`` with ``n_i = z x e_i`` and
-    ``G_i = [n_i^T, n_i . (z x PM_i) + l] / l``.
+    ``G_i = [n_i^T, n_i . (z x PM_i) + l] / l``. ``j_inv`` is ``J^-1`` if the caller has it.
 
     Notes
     -----
@@ -51,9 +54,9 @@ def spring_jacobian(kin: LegKinematics, j: FloatArray) -> FloatArray:
         / length
     )
     direct = np.einsum("nij,ij->ni", n, kin.u) / length
-    # G J^-1 through a solve: (G J^-1)^T = J^-T G^T.
-    g_jinv = np.swapaxes(np.linalg.solve(np.swapaxes(j, -1, -2), np.swapaxes(g, -1, -2)), -1, -2)
-    result = -g_jinv
+    if j_inv is None:
+        j_inv = inverse3(j)[0]
+    result = -(g @ j_inv)  # -G J^-1
     idx = np.arange(3)
     result[:, idx, idx] += direct  # Eq. 9 in leg-normal form
     return result

@@ -106,8 +106,14 @@ class LegKinematics:
 
 def platform_vectors(geometry: Geometry, poses: FloatArray) -> FloatArray:
     """Vectors ``PM_i = R(theta) r (cos alpha_i, sin alpha_i)`` [m], shape ``(N, 3, 2)``."""
-    angles = poses[:, 2:3] + PLATFORM_JOINT_ANGLES  # (N, 3)
-    return geometry.platform_radius * np.stack([np.cos(angles), np.sin(angles)], axis=-1)
+    cos_t = np.cos(poses[:, 2:3])
+    sin_t = np.sin(poses[:, 2:3])
+    ca = geometry.platform_radius * np.cos(PLATFORM_JOINT_ANGLES)
+    sa = geometry.platform_radius * np.sin(PLATFORM_JOINT_ANGLES)
+    out = np.empty((poses.shape[0], 3, 2))
+    out[..., 0] = cos_t * ca - sin_t * sa  # angle-sum form of r cos(theta + alpha_i)
+    out[..., 1] = sin_t * ca + cos_t * sa
+    return out
 
 
 @dataclass(frozen=True)
@@ -176,7 +182,7 @@ def inverse_kinematics(geometry: Geometry, poses: FloatArray) -> LegKinematics:
     leg = q[..., None] * directions - d  # S_i - M_i (Eq. 8)
     e = leg / length
     phi = np.arctan2(leg[..., 1], leg[..., 0])
-    psi = np.angle(np.exp(1j * (phi - LEG_ANGLE_OFFSETS - poses[:, 2:3])))
+    psi = wrap_angle(phi - LEG_ANGLE_OFFSETS - poses[:, 2:3])
     return LegKinematics(poses=poses, q=q, psi=psi, pm=pm, e=e, u=directions, leg_length=length)
 
 
@@ -210,4 +216,9 @@ def wrap_near(psi: FloatArray, reference: FloatArray) -> FloatArray:
     For a workspace, where poses are not ordered along a path, the angles are referred to the
     home pose's angles.
     """
-    return reference + np.angle(np.exp(1j * (psi - reference)))
+    return reference + wrap_angle(psi - reference)
+
+
+def wrap_angle(angle: FloatArray) -> FloatArray:
+    """Angles wrapped to [-pi, pi) [rad]."""
+    return np.remainder(angle + np.pi, 2 * np.pi) - np.pi

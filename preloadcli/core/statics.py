@@ -18,6 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from preloadcli.core.linalg import inverse3
 from preloadcli.core.robot import FloatArray
 from preloadcli.core.wrench import WrenchSet
 
@@ -41,9 +42,9 @@ def spring_torques(
     return preloads - stiffness * (psi - psi_home)  # Eq. 21, torque falls as psi grows
 
 
-def wrench_rows(j: FloatArray) -> FloatArray:
+def wrench_rows(j: FloatArray, j_inv: FloatArray | None = None) -> FloatArray:
     """Rows ``r_i`` of ``J^-T``, shape ``(N, 3, 3)``: actuator force i is ``-r_i . w' - ...``."""
-    return np.swapaxes(np.linalg.inv(j), -1, -2)
+    return np.swapaxes(inverse3(j)[0] if j_inv is None else j_inv, -1, -2)
 
 
 def spring_actuator_forces(j_psi_q: FloatArray, tau_s: FloatArray) -> FloatArray:
@@ -93,7 +94,11 @@ class Margins:
 
 
 def worst_case_margins(
-    j: FloatArray, j_psi_q: FloatArray, tau_s: FloatArray, wrench_set: WrenchSet
+    j: FloatArray,
+    j_psi_q: FloatArray,
+    tau_s: FloatArray,
+    wrench_set: WrenchSet,
+    j_inv: FloatArray | None = None,
 ) -> Margins:
     """Smallest actuator forces over the admissible wrench set, in closed form.
 
@@ -101,7 +106,7 @@ def worst_case_margins(
     ``-c_i - h_W(r_i)`` with ``h_W`` the set's support function (conventions.md, last section;
     for the paper's ball ``h_W(r) = sqrt(m) ||r||``).
     """
-    rows = wrench_rows(j)
+    rows = wrench_rows(j, j_inv)
     share = spring_actuator_forces(j_psi_q, tau_s)
     return Margins(spring_share=share, worst_force=-share - wrench_set.support(rows), rows=rows)
 

@@ -45,13 +45,14 @@ class WrenchSet:
 
         ``rows`` has shape ``(..., 3)``; the result has shape ``(...)``.
         """
-        return self.centred_support(rows) + rows @ self.offset
+        centred = self.centred_support(rows)
+        return centred + rows @ self.offset if np.any(self.offset) else centred
 
     def centred_support(self, rows: FloatArray) -> FloatArray:
         """Support function of the centred part of the set (without the offset)."""
         p = self.parameters
         if self.kind == "norm_bound":
-            return p * np.linalg.norm(rows, axis=-1)
+            return p * _norm(rows)
         if self.kind == "force_moment":
             return p[0] * np.linalg.norm(rows[..., :2], axis=-1) + p[1] * np.abs(rows[..., 2])
         if self.kind == "box":
@@ -89,7 +90,7 @@ class WrenchSet:
     def unit_support(self, rows: FloatArray) -> FloatArray:
         """Support function of the centred set scaled to ``size == 1`` (for a ball: unit ball)."""
         if self.kind == "norm_bound":
-            return np.linalg.norm(rows, axis=-1)
+            return _norm(rows)
         return self.centred_support(rows)
 
     def scaled(self, factor: float) -> WrenchSet:
@@ -99,6 +100,11 @@ class WrenchSet:
 
 def _offset(offset: FloatArray | None) -> FloatArray:
     return np.zeros(3) if offset is None else np.asarray(offset, dtype=np.float64).reshape(3)
+
+
+def _norm(rows: FloatArray) -> FloatArray:
+    """Euclidean norm over a trailing axis of 3 (explicit: faster than linalg.norm here)."""
+    return np.sqrt(rows[..., 0] ** 2 + rows[..., 1] ** 2 + rows[..., 2] ** 2)
 
 
 def _unit(vectors: FloatArray) -> FloatArray:

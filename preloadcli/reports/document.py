@@ -12,7 +12,7 @@ from typing import Any
 import numpy as np
 
 from preloadcli import __version__
-from preloadcli.analysis import CaseResult, Evaluation, SolveResult
+from preloadcli.analysis import CaseResult, CheckResult, Evaluation, SolveResult
 
 REPORT_SCHEMA_VERSION = 1
 
@@ -42,6 +42,37 @@ def _case(case: CaseResult) -> dict[str, Any]:
     }
 
 
+def backlash_events(evaluation: Evaluation) -> list[dict[str, Any]]:
+    """Where backlash can occur: per failing actuator, the pose, the wrench and the force."""
+    limit = -evaluation.epsilon
+    events = []
+    for i in range(3):
+        candidates = [
+            (
+                float(evaluation.min_actuator_force[i]),
+                evaluation.worst_pose[i],
+                evaluation.worst_wrench[i],
+                "worst admissible wrench",
+            )
+        ] + [
+            (float(case.min_force[i]), case.worst_pose[i], case.wrench, f"case {k + 1}")
+            for k, case in enumerate(evaluation.cases)
+        ]
+        force, pose, wrench, source = min(candidates, key=lambda item: item[0])
+        if i + 1 in evaluation.failing_actuators:
+            events.append(
+                {
+                    "actuator": i + 1,
+                    "force": force,
+                    "below_threshold_by": limit - force,
+                    "pose": _floats(pose),
+                    "wrench": _floats(wrench),
+                    "under": source,
+                }
+            )
+    return events
+
+
 def margin_fields(evaluation: Evaluation) -> dict[str, Any]:
     """The backlash-margin fields shared by ``solve`` and ``check`` reports."""
     return {
@@ -55,6 +86,7 @@ def margin_fields(evaluation: Evaluation) -> dict[str, Any]:
         "backlash_free": evaluation.backlash_free,
         "failing_actuators": evaluation.failing_actuators,
         "cases": [_case(case) for case in evaluation.cases],
+        "backlash": backlash_events(evaluation),
     }
 
 
@@ -91,3 +123,68 @@ def solve_document(result: SolveResult) -> dict[str, Any]:
     document["notes"] = list(result.notes)
     document["spec"] = result.spec.model_dump(mode="json")
     return document
+
+
+def check_document(result: CheckResult) -> dict[str, Any]:
+    """The ``preload check`` report as a JSON-able dict (same names as ``solve`` where shared)."""
+    evaluation = result.evaluation
+    document: dict[str, Any] = {
+        "schema_version": REPORT_SCHEMA_VERSION,
+        "version": __version__,
+        "command": "check",
+        "name": result.name,
+        "task": {"kind": result.task_kind, "grid_poses": result.grid_size},
+        "preload_source": result.preload_source,
+        "home_pose": _floats(result.home_pose),
+        "preloads": _floats(result.preloads),
+        "assembly_angles_deg": _floats(np.rad2deg(result.assembly_angles)),
+        "spring_stiffness": _floats(result.stiffness),
+    }
+    document.update(margin_fields(evaluation))
+    if result.boundary is not None:
+        document["boundary_check"] = {
+            "boundary_min_actuator_force": _floats(result.boundary.boundary_min_force),
+            "area_min_actuator_force": _floats(result.boundary.area_min_force),
+            "boundary_finds_worst": [bool(v) for v in result.boundary.boundary_finds_worst],
+            "assumption_holds": bool(np.all(result.boundary.boundary_finds_worst)),
+        }
+        grid = evaluation.poses[: result.grid_size]
+        forces = evaluation.forces[: result.grid_size]
+        document["margin_map"] = {
+            "x": _floats(grid[:, 0]),
+            "y": _floats(grid[:, 1]),
+            "theta": _floats(grid[:, 2]),
+            "margin": _floats(forces.min(axis=1) + evaluation.epsilon),
+            "limiting_actuator": (np.argmin(forces, axis=1) + 1).tolist(),
+        }
+    if result.monte_carlo is not None:
+        mc = result.monte_carlo
+        document["monte_carlo"] = {
+            "samples_per_pose": mc.samples,
+            "seed": mc.seed,
+            "lowest_actuator_force": _floats(mc.lowest_force),
+            "lowest_pose": _floats(mc.lowest_pose),
+            "lowest_wrench": _floats(mc.lowest_wrench),
+            "largest_gap": mc.largest_gap,
+            "sound": mc.sound,
+        }
+    document["notes"] = list(result.notes)
+    document["spec"] = result.spec.model_dump(mode="json")
+    return document
+
+
+def margin_map_csv(result: CheckResult) -> str:
+    """The workspace margin map as CSV, in the designer's units, one row per grid pose."""
+    evaluation = result.evaluation
+    grid = evaluation.poses[: result.grid_size]
+    forces = evaluation.forces[: result.grid_size]
+    margin = forces.min(axis=1) + evaluation.epsilon
+    table = np.column_stack(
+        [grid[:, 0] * 1e3, grid[:, 1] * 1e3, np.rad2deg(grid[:, 2]), forces, margin]
+    )
+    header = "x [mm],y [mm],theta [deg],force_1 [N],force_2 [N],force_3 [N],margin [N]\n"
+    import io
+
+    buffer = io.StringIO()
+    np.savetxt(buffer, table, delimiter=",", fmt="%.9g")
+    return header + buffer.getvalue()

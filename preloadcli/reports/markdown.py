@@ -53,6 +53,43 @@ def summary_lines(document: dict[str, Any]) -> list[str]:
     return lines
 
 
+def backlash_lines(document: dict[str, Any]) -> list[str]:
+    """Where backlash can occur: actuator, pose, wrench, force."""
+    return [
+        f"Actuator {event['actuator']}: {event['force']:.4f} N at {pose_text(event['pose'])} under "
+        f"{event['under']} {wrench_text(event['wrench'])} [N, N, N m]"
+        for event in document.get("backlash", [])
+    ]
+
+
+def extra_lines(document: dict[str, Any]) -> list[str]:
+    """The workspace boundary comparison and the Monte Carlo check, when present."""
+    lines = []
+    boundary = document.get("boundary_check")
+    if boundary is not None:
+        found = ", ".join(
+            f"{i + 1}: {'yes' if ok else 'no'}"
+            for i, ok in enumerate(boundary["boundary_finds_worst"])
+        )
+        lines.append(
+            "Paper's Sec. 4.2 assumption (the boundary holds the worst pose), per actuator: "
+            f"{found}. Boundary minimum "
+            + ", ".join(f"{f:.4f}" for f in boundary["boundary_min_actuator_force"])
+            + " N; whole area "
+            + ", ".join(f"{f:.4f}" for f in boundary["area_min_actuator_force"])
+            + " N."
+        )
+    mc = document.get("monte_carlo")
+    if mc is not None:
+        lines.append(
+            f"Monte Carlo ({mc['samples_per_pose']} wrenches per pose, seed {mc['seed']}): lowest "
+            "forces "
+            + ", ".join(f"{f:.4f}" for f in mc["lowest_actuator_force"])
+            + f" N; {'never below' if mc['sound'] else 'BELOW'} the closed-form worst case."
+        )
+    return lines
+
+
 def _spec_bound(document: dict[str, Any]) -> float:
     wrench = document["spec"]["wrench"]
     if wrench.get("norm_bound") is not None:
@@ -136,6 +173,8 @@ def _title(document: dict[str, Any]) -> str:
 
 
 def _method_line(document: dict[str, Any]) -> str:
+    if document["command"] == "check":
+        return f"Preloads from: {document['preload_source']}."
     if document["command"] != "solve":
         return ""
     mode = document["psi_mode"]
@@ -162,6 +201,12 @@ def render_markdown(document: dict[str, Any]) -> str:
     parts += ["", "Under the worst admissible wrench:", "", _markdown_table(margin_table(document))]
     if document["cases"]:
         parts += ["", "## Wrench cases", "", _markdown_table(case_table(document))]
+    events = backlash_lines(document)
+    if events:
+        parts += ["", "## Where backlash can occur", ""] + [f"- {line}" for line in events]
+    extra = extra_lines(document)
+    if extra:
+        parts += ["", "## Checks", ""] + [f"- {line}" for line in extra]
     if document.get("notes"):
         parts += ["", "## Notes", ""] + [f"- {note}" for note in document["notes"]]
     parts += ["", f"preloadcli {document['version']}", ""]
@@ -202,7 +247,7 @@ def render_rich(document: dict[str, Any], width: int | None = 120, color: bool =
     show(margin_table(document), "Backlash margin (worst admissible wrench)")
     if document["cases"]:
         show(case_table(document), "Wrench cases")
-    for line in summary_lines(document):
+    for line in summary_lines(document) + backlash_lines(document) + extra_lines(document):
         console.print(escape(line))
     for note in document.get("notes", []):
         console.print(escape(f"Note: {note}"))

@@ -495,9 +495,10 @@ class Analysis(_SpecModel):
     psi_mode: Literal["exact", "integrated"] = "exact"
     """How the passive joint angles are found along the task."""
     integration_steps: Annotated[StrictInt, Field(ge=2)] = 24
-    """Steps per pose for psi_mode: integrated."""
+    """Forward-Euler steps along the path for psi_mode: integrated."""
     condition_limit: Annotated[Number, Field(gt=1)] = 1e6
-    """Poses whose Jacobian condition number exceeds this are singular."""
+    """Poses where the Frobenius condition number of J (SI units; for the paper's method also
+    of J_psi_q) exceeds this are treated as singular, an error naming the pose."""
     max_poses: Annotated[StrictInt, Field(ge=1)] = 10_000_000
     """Largest number of task poses to analyse."""
 

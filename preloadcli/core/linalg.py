@@ -1,0 +1,48 @@
+"""Closed-form 3 x 3 linear algebra, batched over the leading axis.
+
+LAPACK's batched ``inv``/``solve``/``svd`` pay a per-matrix call overhead that dominates for
+millions of 3 x 3 matrices; the adjugate formula is exact algebra, vectorised over poses.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from preloadcli.core.robot import FloatArray
+
+
+def inverse3(m: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Inverse and determinant of each ``(3, 3)`` matrix by the adjugate: ``m^-1 = adj(m)/det``.
+
+    Returns ``(inverse (N, 3, 3), determinant (N,))``; the inverse is inf/NaN where the
+    determinant is zero (callers check the condition number first).
+    """
+    a, b, c = m[..., 0, 0], m[..., 0, 1], m[..., 0, 2]
+    d, e, f = m[..., 1, 0], m[..., 1, 1], m[..., 1, 2]
+    g, h, i = m[..., 2, 0], m[..., 2, 1], m[..., 2, 2]
+    c00 = e * i - f * h
+    c01 = f * g - d * i
+    c02 = d * h - e * g
+    det = a * c00 + b * c01 + c * c02
+    adj = np.empty(m.shape)
+    adj[..., 0, 0] = c00
+    adj[..., 1, 0] = c01
+    adj[..., 2, 0] = c02
+    adj[..., 0, 1] = c * h - b * i
+    adj[..., 1, 1] = a * i - c * g
+    adj[..., 2, 1] = b * g - a * h
+    adj[..., 0, 2] = b * f - c * e
+    adj[..., 1, 2] = c * d - a * f
+    adj[..., 2, 2] = a * e - b * d
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return adj / det[..., None, None], det
+
+
+def frobenius_condition(m: FloatArray, m_inv: FloatArray) -> FloatArray:
+    """Condition number in the Frobenius norm, ``||m||_F ||m^-1||_F`` [-].
+
+    It bounds the 2-norm condition number: ``cond_2 <= cond_F <= 3 cond_2`` for 3 x 3 matrices,
+    and costs no decomposition. inf where ``m`` is singular.
+    """
+    value = np.sqrt(np.sum(m * m, axis=(-1, -2)) * np.sum(m_inv * m_inv, axis=(-1, -2)))
+    return np.where(np.isfinite(value), value, np.inf)
