@@ -1,0 +1,525 @@
+"""Statics, singularity and stiffness studies along a spec's task (Secs. 3, 5, 6.1, 6.3).
+
+The Python API of ``preload statics`` and ``preload stiffness``::
+
+    from preloadcli.spec import load_spec
+    from preloadcli.studies import statics_study, stiffness_study
+
+    statics = statics_study(load_spec("specs/wei-simaan-2010-singularity.yaml"))
+    statics.manipulability_ratio        # Fig. 6(a), per pose
+    stiffness = stiffness_study(load_spec("specs/wei-simaan-2010-stiffness.yaml"))
+    stiffness.indices.spi1              # Table 1 / Fig. 11, per pose
+
+Everything is in SI units (m, rad, N, N m); per-pose arrays lead with the pose axis.
+Errors: :class:`~preloadcli.errors.SpecError` (and its :class:`~preloadcli.errors.TaskError`)
+for bad input, naming the field or the task pose.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Literal
+
+import numpy as np
+
+from preloadcli import tasks
+from preloadcli.analysis import (
+    PoseModel,
+    build_model,
+    describe_pose,
+    geometry_of,
+    home_spring_angles,
+)
+from preloadcli.core.ellipses import (
+    ForceEllipses,
+    force_ellipses,
+    inverse_condition_number,
+    manipulability,
+    singular_values,
+)
+from preloadcli.core.jacobians import jacobian
+from preloadcli.core.robot import FloatArray, inverse_kinematics, platform_vectors, reach
+from preloadcli.core.stiffness import (
+    StiffnessIndices,
+    homogeneous_stiffness,
+    stiffness_indices,
+    stiffness_with_flexures,
+    stiffness_without_flexures,
+    twist_from_vertices_least_squares,
+    twist_from_vertices_paper,
+)
+from preloadcli.errors import SpecError, TaskError
+from preloadcli.spec import Disk, LoadedSpec, Polygon, Rectangle, Spec
+
+#: Default threshold of ``preload statics``' warning: poses where the condition number of
+#: ``J^T`` (SI units) reaches this are "near a singularity". In SI the best attainable value is
+#: about ``1 / platform_radius`` (33 for r = 30 mm) because the moment row is in metres, so 1e3
+#: is some 30 times worse than the best pose of such a robot.
+NEAR_SINGULAR_CONDITION = 1e3
+
+#: Default grid spacing of :func:`nearest_singularity`, as a fraction of the base radius.
+SINGULARITY_RESOLUTION_FRACTION = 1.0 / 400.0
+
+VertexMap = Literal["paper", "least_squares"]
+
+Region = Disk | Rectangle | Polygon
+
+
+def _task_model(loaded: LoadedSpec) -> tuple[tasks.TaskPoses, FloatArray, PoseModel]:
+    """The task's poses, its home pose and the kinematics along it (J need not be invertible
+    for J_psi_q's sake: only ``J`` is checked against ``analysis.condition_limit``)."""
+    spec = loaded.spec
+    task_poses = tasks.task_poses(spec.task, loaded.base_dir, max_poses=spec.analysis.max_poses)
+    home_pose = tasks.home_pose(spec.task, task_poses.poses)
+    psi_home = home_spring_angles(spec, home_pose)
+    model = build_model(
+        spec,
+        np.asarray(task_poses.poses),
+        psi_home,
+        ordered=task_poses.kind == "path",
+        springs_needed=False,
+    )
+    return task_poses, home_pose, model
+
+
+# --- singularity locator -----------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class SingularityResult:
+    """Where the smallest singular value of ``J^T`` is least over a grid of reachable poses.
+
+    Attributes
+    ----------
+    pose : ndarray, shape (3,)
+        The grid pose with the least ``sigma_min(J^T)`` [m, m, rad].
+    smallest_singular_value : float
+        ``sigma_min(J^T)`` there (SI; 0 at a parallel singularity).
+    condition_number : float
+        ``sigma_max / sigma_min`` of ``J^T`` there (SI).
+    scanned_poses : int
+        Grid poses every leg reaches (with ``J`` finite, inside the stroke if one is given).
+    grid_poses : int
+        Grid poses in the region before that filter.
+    resolution : float
+        Grid spacing [m].
+    orientation : float
+        Platform orientation of the scan [rad].
+    region : str
+        What was scanned.
+    """
+
+    pose: FloatArray
+    smallest_singular_value: float
+    condition_number: float
+    scanned_poses: int
+    grid_poses: int
+    resolution: float
+    orientation: float
+    region: str
+
+
+def nearest_singularity(
+    spec: Spec,
+    region: Region | None = None,
+    resolution: float | None = None,
+    orientation: float = 0.0,
+) -> SingularityResult:
+    """Scan a workspace grid for the pose nearest to a singularity of ``J^T``.
+
+    Parameters
+    ----------
+    spec : Spec
+        The robot (``robot.stroke`` and ``analysis.max_poses`` are honoured).
+    region : Disk, Rectangle or Polygon, optional
+        Positions to scan; default: the base triangle, i.e. every position the platform centre
+        can take, so that the scan covers the whole reachable workspace at ``orientation``.
+    resolution : float, optional
+        Grid spacing [m]; default ``base_radius / 400``.
+    orientation : float
+        Platform orientation [rad].
+
+    Returns
+    -------
+    SingularityResult
+        The grid pose where ``sigma_min(J^T)`` is least, among those every leg reaches with a
+        finite ``J`` (``e_i . u_i != 0``).
+
+    Raises
+    ------
+    SpecError
+        No grid pose is reachable, or the grid exceeds ``analysis.max_poses``.
+
+    Notes
+    -----
+    ``sigma_min(J^T)`` vanishes exactly at the parallel (type II) singularities, where ``J^T``
+    loses rank and the actuators cannot balance some wrench; its value is in SI units (mixed N
+    and N m, see :mod:`preloadcli.core.ellipses`) and is located only to the grid's resolution.
+    Serial singularities (a leg perpendicular to its slider) make ``J`` infinite and bound the
+    reachable grid instead.
+    """
+    geometry = geometry_of(spec)
+    step = (
+        resolution
+        if resolution is not None
+        else spec.robot.base_radius * (SINGULARITY_RESOLUTION_FRACTION)
+    )
+    if not step > 0:
+        raise SpecError(f"singularity scan resolution: must be > 0 m, got {step:g} m")
+    if region is None:
+        vertices = geometry.base_vertices()
+        region = Polygon(vertices=tuple((float(x), float(y)) for x, y in vertices))
+        what = "the base triangle (the whole reachable workspace)"
+    else:
+        what = type(region).__name__.lower()
+    grid = tasks.workspace_grid(region, step, [orientation], max_poses=spec.analysis.max_poses)
+    poses = np.asarray(grid.poses)
+    keep = np.all(reach(geometry, poses).discriminant > 0.0, axis=-1)
+    poses = poses[keep]
+    kin = inverse_kinematics(geometry, poses)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        j = jacobian(kin)
+    ok = np.all(np.isfinite(j), axis=(-1, -2))
+    stroke = spec.robot.stroke
+    if stroke is not None:
+        ok &= np.all((kin.q >= stroke[0]) & (kin.q <= stroke[1]), axis=-1)
+    poses, j = poses[ok], j[ok]
+    if poses.shape[0] == 0:
+        raise SpecError(
+            f"singularity scan of {what} at {np.rad2deg(orientation):g} deg: no grid pose is "
+            f"reachable at {step * 1e3:g} mm spacing"
+        )
+    sigma = singular_values(np.swapaxes(j, -1, -2))
+    index = int(np.argmin(sigma[:, -1]))
+    least = float(sigma[index, -1])
+    return SingularityResult(
+        pose=poses[index],
+        smallest_singular_value=least,
+        condition_number=float(sigma[index, 0] / least) if least > 0 else float("inf"),
+        scanned_poses=int(poses.shape[0]),
+        grid_poses=len(grid),
+        resolution=float(step),
+        orientation=float(orientation),
+        region=what,
+    )
+
+
+# --- statics -----------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class MapStatics:
+    """Force ellipses and conditioning of one statics map along the task.
+
+    Attributes
+    ----------
+    ellipses : ForceEllipses
+        Wrench ellipsoid (singular values, axes) and projected force ellipse (semi-axes,
+        axis angles) at each pose.
+    manipulability : ndarray, shape (N,)
+        ``sqrt(det(A A^T))`` (SI).
+    inverse_condition_number : ndarray, shape (N,)
+        ``sigma_min / sigma_max`` (SI).
+    """
+
+    ellipses: ForceEllipses
+    manipulability: FloatArray
+    inverse_condition_number: FloatArray
+
+    @property
+    def smallest_singular_value(self) -> FloatArray:
+        """``sigma_min`` at each pose, shape ``(N,)`` (SI)."""
+        return self.ellipses.singular_values[:, -1]
+
+    @property
+    def condition_number(self) -> FloatArray:
+        """``sigma_max / sigma_min`` at each pose, shape ``(N,)``; inf where singular."""
+        sigma = self.ellipses.singular_values
+        with np.errstate(divide="ignore"):
+            return sigma[:, 0] / sigma[:, -1]
+
+
+def _map_statics(maps: FloatArray) -> MapStatics:
+    return MapStatics(
+        ellipses=force_ellipses(maps),
+        manipulability=manipulability(maps),
+        inverse_condition_number=inverse_condition_number(maps),
+    )
+
+
+@dataclass(frozen=True)
+class StaticsResult:
+    """The outcome of ``preload statics``: Eqs. 14-18 and Fig. 6 along the task.
+
+    Attributes
+    ----------
+    name : str
+        The spec's name.
+    task_kind : str
+        ``"path"`` or ``"workspace"``.
+    home_pose : ndarray, shape (3,)
+        The task's home pose [m, m, rad].
+    poses : ndarray, shape (N, 3)
+        The task's poses.
+    actuators : MapStatics
+        ``J^T``, actuator forces [N] to wrench [N, N, N m] (Eq. 15; the ``a^T a`` term of
+        Eq. 18).
+    springs : MapStatics
+        ``J^T J_psi_q^T``, spring torques [N m] to wrench (the ``b^T b`` term of Eq. 18).
+    manipulability_ratio : ndarray, shape (N,)
+        Manipulability of ``J^T J_psi_q^T`` over that of ``J^T`` (Fig. 6(a)); equals
+        ``|det J_psi_q|`` [rad^3/m^3].
+    condition_threshold : float
+        Poses where the condition number of ``J^T`` reaches this are near a singularity.
+    near_singular : ndarray of bool, shape (N,)
+        Those poses.
+    singularity : SingularityResult or None
+        The workspace scan of :func:`nearest_singularity`, when asked for.
+    spec : Spec
+        The spec as understood.
+    notes : tuple of str
+        Interpretations the reader should know about.
+    """
+
+    name: str
+    task_kind: str
+    home_pose: FloatArray
+    poses: FloatArray
+    actuators: MapStatics
+    springs: MapStatics
+    manipulability_ratio: FloatArray
+    condition_threshold: float
+    near_singular: np.ndarray
+    singularity: SingularityResult | None
+    spec: Spec
+    notes: tuple[str, ...] = field(default=())
+
+
+STATICS_NOTES = (
+    "Force ellipses: the image of the unit ball of actuator forces [N] under J^T (Eq. 16) and of "
+    "spring torques [N m] under J^T J_psi_q^T (the b^T b term of Eq. 18), projected on the force "
+    "plane (fx, fy); axis angles from the base x axis.",
+    "Conditioning in SI units as in Fig. 6 (the moment row of J^T is in m): singular values, "
+    "condition numbers and the manipulability ratio (= |det J_psi_q| in 1/m^3) depend on that "
+    "choice; their zeros do not.",
+    "Springs enter the statics only through J_psi_q: the ellipses do not depend on the spring "
+    "stiffness or the preloads.",
+)
+
+
+def statics_study(
+    loaded: LoadedSpec,
+    *,
+    condition_threshold: float = NEAR_SINGULAR_CONDITION,
+    locate_singularity: bool = False,
+    singularity_resolution: float | None = None,
+    singularity_orientation: float | None = None,
+) -> StaticsResult:
+    """Force ellipses, manipulability ratio and conditioning along the task (Secs. 3, 6.1).
+
+    Parameters
+    ----------
+    loaded : LoadedSpec
+        The spec and its folder.
+    condition_threshold : float
+        Poses where ``cond(J^T)`` (SI) reaches this are flagged ``near_singular``; > 1.
+    locate_singularity : bool
+        Also scan the whole reachable workspace with :func:`nearest_singularity`.
+    singularity_resolution : float, optional
+        Its grid spacing [m]; default ``base_radius / 400``.
+    singularity_orientation : float, optional
+        Its platform orientation [rad]; default the task's home pose orientation.
+
+    Notes
+    -----
+    Units: every quantity is in SI, as the paper's Fig. 6. ``J^T`` maps actuator forces [N] to
+    ``[f_x, f_y, m_z]`` [N, N, N m] and ``J^T J_psi_q^T`` maps spring torques [N m] to the same
+    wrench; neither is rescaled by a characteristic length, so singular values and condition
+    numbers mix N with N m (and m with rad). The spring stiffness, preloads and wrench set of the
+    spec do not enter: springs act on the statics only through ``J_psi_q``. Poses where ``J`` is
+    (nearly) singular beyond ``analysis.condition_limit`` are errors, as for ``solve``.
+    """
+    if not condition_threshold > 1.0:
+        raise SpecError(f"condition threshold {condition_threshold:g}: must be > 1")
+    spec = loaded.spec
+    task_poses, home_pose, model = _task_model(loaded)
+    jt = np.swapaxes(model.j, -1, -2)
+    spring_map = jt @ np.swapaxes(model.j_psi_q, -1, -2)  # J^T J_psi_q^T of Eq. 14
+    actuators = _map_statics(jt)
+    springs = _map_statics(spring_map)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ratio = springs.manipulability / actuators.manipulability  # Fig. 6(a)
+    singularity = None
+    if locate_singularity:
+        theta = float(home_pose[2]) if singularity_orientation is None else singularity_orientation
+        singularity = nearest_singularity(spec, None, singularity_resolution, theta)
+    return StaticsResult(
+        name=spec.name,
+        task_kind=task_poses.kind,
+        home_pose=home_pose,
+        poses=model.poses,
+        actuators=actuators,
+        springs=springs,
+        manipulability_ratio=ratio,
+        condition_threshold=float(condition_threshold),
+        near_singular=~(actuators.condition_number < condition_threshold),
+        singularity=singularity,
+        spec=spec,
+        notes=STATICS_NOTES,
+    )
+
+
+# --- stiffness ---------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class StiffnessResult:
+    """The outcome of ``preload stiffness``: Eqs. 37-42 and Table 1 along the task.
+
+    Attributes
+    ----------
+    name : str
+        The spec's name.
+    task_kind : str
+        ``"path"`` or ``"workspace"``.
+    home_pose : ndarray, shape (3,)
+        The task's home pose [m, m, rad].
+    poses : ndarray, shape (N, 3)
+        The task's poses.
+    actuator_stiffness : ndarray, shape (3,)
+        ``K_P`` [N/m].
+    spring_stiffness : ndarray, shape (3,)
+        ``K_S`` [N m/rad].
+    vertex_map : str
+        ``"paper"`` (Eqs. 40-41 as printed) or ``"least_squares"``.
+    k_flex : ndarray, shape (N, 3, 3)
+        Stiffness with flexures (Eq. 37) [N/m, N/m, N; ...; N, N, N m].
+    k_without : ndarray, shape (N, 3, 3)
+        Stiffness without flexures ``J^T K_P J``.
+    k_tilde_with, k_tilde_without : ndarray, shape (N, 3, 6)
+        Homogeneous stiffnesses ``dw = K~ dm`` (Eq. 42).
+    indices : StiffnessIndices
+        SPI 1-4 of Table 1.
+    positive_definite : ndarray of bool, shape (N,)
+        ``K_flex`` symmetric positive definite (a Cholesky factorisation exists).
+    spec : Spec
+        The spec as understood.
+    notes : tuple of str
+        Interpretations the reader should know about.
+    """
+
+    name: str
+    task_kind: str
+    home_pose: FloatArray
+    poses: FloatArray
+    actuator_stiffness: FloatArray
+    spring_stiffness: FloatArray
+    vertex_map: str
+    k_flex: FloatArray
+    k_without: FloatArray
+    k_tilde_with: FloatArray
+    k_tilde_without: FloatArray
+    indices: StiffnessIndices
+    positive_definite: np.ndarray
+    spec: Spec
+    notes: tuple[str, ...] = field(default=())
+
+
+STIFFNESS_NOTES = (
+    "K_flex = J^T K_P J + J^T J_psi_q^T K_S J_psi_q J (Eq. 37) neglects the second-order terms "
+    "(dJ^T/dx) tau of Eq. 33, as the paper does; it is exact where actuator forces and spring "
+    "torques vanish, so it does not depend on the preloads.",
+    "SPI 1 uses the Frobenius norm. SPI 3's ellipsoid is {K~ dm : ||dm|| <= 1}, volume "
+    "4/3 pi sigma_1 sigma_2 sigma_3 of K~; so defined it equals SPI 2 identically.",
+)
+
+
+def _positive_definite(matrices: FloatArray) -> np.ndarray:
+    """Symmetric (to rounding) and with a positive smallest eigenvalue of its symmetric part."""
+    symmetric_part = 0.5 * (matrices + np.swapaxes(matrices, -1, -2))
+    scale = np.max(np.abs(matrices), axis=(-1, -2))
+    asymmetry = np.max(np.abs(matrices - np.swapaxes(matrices, -1, -2)), axis=(-1, -2))
+    smallest = np.linalg.eigvalsh(symmetric_part)[..., 0]
+    return (asymmetry <= 1e-12 * scale) & (smallest > 0.0)
+
+
+def stiffness_study(loaded: LoadedSpec, *, vertex_map: VertexMap = "paper") -> StiffnessResult:
+    """Stiffness with and without flexures and SPI 1-4 along the task (Secs. 5, 6.3).
+
+    Parameters
+    ----------
+    loaded : LoadedSpec
+        The spec; ``actuators.stiffness`` (``K_P``) is required.
+    vertex_map : {"paper", "least_squares"}
+        The vertex-velocity transformation of ``K~``: Eqs. 40-41 as printed (undefined at two
+        orientations, see :func:`~preloadcli.core.stiffness.twist_from_vertices_paper`), or the
+        least-squares left inverse, defined everywhere. SPI 2 and 3 do not depend on the choice.
+
+    Raises
+    ------
+    SpecError
+        ``actuators.stiffness`` is missing, or a pose is unreachable or singular
+        (:class:`~preloadcli.errors.TaskError`), or the printed transformation is undefined at a
+        task pose.
+
+    Notes
+    -----
+    Units: ``K`` has the mixed units of Eq. 39; ``K~`` maps joint displacements [m] to
+    ``[f_x, f_y, m_z]`` [N, N, N m]. The indices are ratios of the same measure of the robot with
+    and without flexures, so they are dimensionless, but SPI 1 and SPI 4 still weigh the moment
+    row in N against the force rows in N/m (SI), as the paper does.
+    """
+    spec = loaded.spec
+    if spec.actuators.stiffness is None:
+        raise SpecError(
+            f"{loaded.path}: actuators.stiffness: required by the stiffness study (K_P of "
+            "Eq. 37 [N/m]), e.g. `stiffness: 2000 N/m` under `actuators`"
+        )
+    if vertex_map not in ("paper", "least_squares"):
+        raise SpecError(f"vertex map {vertex_map!r}: must be paper or least_squares")
+    kp = np.asarray(spec.actuators.stiffness, dtype=np.float64)
+    ks = np.asarray(spec.springs.stiffness, dtype=np.float64)
+    task_poses, home_pose, model = _task_model(loaded)
+    k_flex = stiffness_with_flexures(model.j, model.j_psi_q, kp, ks)
+    k_without = stiffness_without_flexures(model.j, kp)
+    pm = platform_vectors(geometry_of(spec), model.poses)
+    if vertex_map == "paper":
+        transformation = twist_from_vertices_paper(pm)
+        undefined = ~np.all(np.isfinite(transformation), axis=(-1, -2))
+        if np.any(undefined):
+            index = int(np.argmax(undefined))
+            raise TaskError(
+                f"task pose {index + 1} of {len(model.poses)} at "
+                f"{describe_pose(model.poses[index])}: the printed vertex transformation of "
+                "Eq. 40 is undefined at this orientation (D is singular); use the least-squares "
+                "vertex map"
+            )
+    else:
+        transformation = twist_from_vertices_least_squares(pm)
+    k_tilde_with = homogeneous_stiffness(k_flex, transformation)
+    k_tilde_without = homogeneous_stiffness(k_without, transformation)
+    notes = STIFFNESS_NOTES + (
+        (
+            "K~ through the vertex transformation of Eqs. 40-41 as printed (C and D checked "
+            "against the rigid-motion vertex displacements; no correction needed).",
+        )
+        if vertex_map == "paper"
+        else ("K~ through the least-squares vertex transformation (not the paper's Eq. 40).",)
+    )
+    return StiffnessResult(
+        name=spec.name,
+        task_kind=task_poses.kind,
+        home_pose=home_pose,
+        poses=model.poses,
+        actuator_stiffness=kp,
+        spring_stiffness=ks,
+        vertex_map=vertex_map,
+        k_flex=k_flex,
+        k_without=k_without,
+        k_tilde_with=k_tilde_with,
+        k_tilde_without=k_tilde_without,
+        indices=stiffness_indices(k_tilde_with, k_tilde_without),
+        positive_definite=_positive_definite(k_flex),
+        spec=spec,
+        notes=notes,
+    )

@@ -1,0 +1,196 @@
+"""Statics and stiffness studies: Secs. 6.1 and 6.3 of the paper, the singularity locator, CLI."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from preloadcli.analysis import geometry_of
+from preloadcli.cli import app
+from preloadcli.core.jacobians import jacobian
+from preloadcli.core.robot import inverse_kinematics
+from preloadcli.errors import SpecError
+from preloadcli.spec import LoadedSpec, load_spec
+from preloadcli.studies import nearest_singularity, statics_study, stiffness_study
+from tests.conftest import SPECS
+
+SINGULARITY_SPEC = SPECS / "wei-simaan-2010-singularity.yaml"
+STIFFNESS_SPEC = SPECS / "wei-simaan-2010-stiffness.yaml"
+runner = CliRunner()
+
+
+def _invoke(*args: str) -> tuple[int, str, str]:
+    result = runner.invoke(app, list(args))
+    return result.exit_code, result.stdout, result.stderr
+
+
+@pytest.fixture(scope="module")
+def sec61():  # type: ignore[no-untyped-def]
+    return statics_study(load_spec(SINGULARITY_SPEC))
+
+
+def test_sec61_manipulability_ratio_is_of_order_1e3(sec61) -> None:  # type: ignore[no-untyped-def]
+    """Fig. 6(a): the ratio of J^T J_psi_q^T to J^T is "in the order of 10^3" along the path."""
+    ratio = sec61.manipulability_ratio
+    assert ratio.shape == (101,)
+    assert np.all(np.floor(np.log10(ratio)) == 3)
+
+
+def test_sec61_spring_map_is_better_conditioned(sec61) -> None:  # type: ignore[no-untyped-def]
+    """Fig. 6(b): the inverse condition of J^T J_psi_q^T stays above that of J^T."""
+    assert np.all(sec61.springs.inverse_condition_number > sec61.actuators.inverse_condition_number)
+
+
+def test_sec61_path_moves_away_from_the_ill_conditioned_side(sec61) -> None:  # type: ignore[no-untyped-def]
+    """Finding, not the paper's claim: under our conventions the path from A (20 mm) to
+    B (-5 mm) does not approach a singularity. sigma_min(J^T) and 1/cond(J^T) are least at A,
+    largest at the centre and only slightly smaller at B, and no pose is near singular."""
+    sigma = sec61.actuators.smallest_singular_value
+    inverse = sec61.actuators.inverse_condition_number
+    assert np.argmin(sigma) == 0 and np.argmin(inverse) == 0
+    assert sigma[-1] > 1.15 * sigma[0]
+    assert inverse[-1] > 2.0 * inverse[0]
+    assert not np.any(sec61.near_singular)
+
+
+def test_locator_finds_the_least_smallest_singular_value() -> None:
+    """The scan returns a reachable grid pose whose sigma_min(J^T) is at most that of every
+    Sec. 6.1 path pose, and at most that of a random sample of reachable poses of the region."""
+    spec = load_spec(SINGULARITY_SPEC).spec
+    found = nearest_singularity(spec, resolution=1e-3)
+    path = statics_study(load_spec(SINGULARITY_SPEC))
+    assert found.smallest_singular_value <= path.actuators.smallest_singular_value.min()
+    kin = inverse_kinematics(geometry_of(spec), found.pose[None])
+    sigma = np.linalg.svd(jacobian(kin)[0].T, compute_uv=False)
+    np.testing.assert_allclose(sigma[-1], found.smallest_singular_value, rtol=1e-12)
+    assert found.scanned_poses > 1000
+
+
+def test_locator_finds_a_true_singularity_of_the_sec62_robot() -> None:
+    """The Sec. 6.2 robot at theta = -40 deg has a parallel singularity inside its workspace:
+    sigma_min(J^T) there is below 1e-3 of its value at the centre pose (0.0289 in SI)."""
+    spec = load_spec(SPECS / "wei-simaan-2010-path.yaml").spec
+    found = nearest_singularity(spec, resolution=5e-4, orientation=np.deg2rad(-40.0))
+    assert found.smallest_singular_value < 1e-3 * 0.0289
+    assert found.pose[2] == pytest.approx(np.deg2rad(-40.0))
+
+
+def test_sec63_spi_are_positive_at_every_pose() -> None:
+    """Fig. 11: the robot with flexures is stiffer by every index, at every pose of the path."""
+    result = stiffness_study(load_spec(STIFFNESS_SPEC))
+    assert result.indices.as_array().shape == (360, 4)
+    assert np.all(result.indices.as_array() > 0.0)
+    assert np.all(result.positive_definite)
+
+
+def _with_actuator_stiffness(loaded: LoadedSpec) -> LoadedSpec:
+    spec = loaded.spec
+    if spec.actuators.stiffness is None:
+        actuators = spec.actuators.model_copy(update={"stiffness": (2000.0, 2000.0, 2000.0)})
+        spec = spec.model_copy(update={"actuators": actuators})
+    return LoadedSpec(spec=spec, path=loaded.path, base_dir=loaded.base_dir)
+
+
+@pytest.mark.parametrize("path", sorted(SPECS.glob("wei-simaan-*.yaml")), ids=lambda p: p.stem)
+def test_k_flex_is_symmetric_positive_definite_on_the_bundled_tasks(path: Path) -> None:
+    """Every bundled task (K_P 2000 N/m where the spec has none): Cholesky of K_flex exists."""
+    result = stiffness_study(_with_actuator_stiffness(load_spec(path)))
+    np.linalg.cholesky(result.k_flex)
+    scale = np.max(np.abs(result.k_flex))
+    np.testing.assert_allclose(
+        result.k_flex, np.swapaxes(result.k_flex, -1, -2), rtol=0, atol=1e-13 * scale
+    )
+    assert np.all(result.positive_definite)
+
+
+def test_missing_actuator_stiffness_is_a_spec_error_naming_it() -> None:
+    with pytest.raises(SpecError, match=r"actuators\.stiffness"):
+        stiffness_study(load_spec(SINGULARITY_SPEC))
+
+
+# --- the command line --------------------------------------------------------------------------
+
+
+def test_statics_prints_the_summary() -> None:
+    code, out, err = _invoke("statics", str(SINGULARITY_SPEC))
+    assert code == 0, err
+    for text in ("manipulability ratio", "inverse condition", "No task pose", "Summary"):
+        assert text in out
+    assert "warning" not in err
+
+
+def test_statics_json_has_per_pose_arrays_and_the_located_singularity() -> None:
+    code, out, err = _invoke(
+        "statics",
+        str(SINGULARITY_SPEC),
+        "-f",
+        "json",
+        "--locate-singularity",
+        "--resolution",
+        "1 mm",
+    )
+    assert code == 0, err
+    document = json.loads(out)
+    assert document["command"] == "statics"
+    assert len(document["poses"]) == 101
+    assert len(document["manipulability_ratio"]) == 101
+    assert np.shape(document["actuator_map"]["force_ellipse_semi_axes"]) == (101, 2)
+    assert np.shape(document["spring_map"]["force_ellipse_angles_deg"]) == (101, 2)
+    found = document["nearest_singularity"]
+    assert found["resolution"] == pytest.approx(1e-3)
+    assert found["smallest_singular_value"] <= min(
+        document["actuator_map"]["smallest_singular_value"]
+    )
+
+
+def test_statics_warns_on_stderr_near_a_singularity() -> None:
+    """With the threshold lowered to 50 the start of the path (cond 98.9) is flagged."""
+    code, out, err = _invoke("statics", str(SINGULARITY_SPEC), "--warn-condition", "50")
+    assert code == 0
+    assert "warning:" in err and "task pose 1" in err
+    assert "Near a singularity" in out
+
+
+def test_stiffness_markdown_to_a_file(tmp_path: Path) -> None:
+    target = tmp_path / "stiffness.md"
+    code, _, err = _invoke("stiffness", str(STIFFNESS_SPEC), "-o", str(target))
+    assert code == 0, err
+    text = target.read_text()
+    assert text.startswith("# preload stiffness:")
+    assert "| SPI 1 (Frobenius norm) |" in text
+
+
+def test_stiffness_json_has_the_indices_per_pose() -> None:
+    code, out, err = _invoke(
+        "stiffness", str(STIFFNESS_SPEC), "--format", "json", "--vertex-map", "least_squares"
+    )
+    assert code == 0, err
+    document = json.loads(out)
+    assert document["vertex_map"] == "least_squares"
+    assert np.shape(document["k_tilde_with"]) == (360, 3, 6)
+    assert all(len(document["spi"][name]) == 360 for name in ("spi1", "spi2", "spi3", "spi4"))
+    assert document["positive_definite"] is True
+
+
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        (("stiffness", str(SINGULARITY_SPEC)), "actuators.stiffness"),
+        (("statics", str(SINGULARITY_SPEC), "--warn-condition", "1"), "condition threshold"),
+        (
+            ("statics", str(SINGULARITY_SPEC), "--locate-singularity", "--resolution", "2 s"),
+            "--resolution",
+        ),
+        (("stiffness", "no-such-spec.yaml"), "no-such-spec.yaml"),
+    ],
+    ids=["missing-actuator-stiffness", "threshold", "resolution-unit", "missing-file"],
+)
+def test_bad_input_exits_2_naming_the_problem(args: tuple[str, ...], needle: str) -> None:
+    code, out, err = _invoke(*args)
+    assert code == 2
+    assert needle in err
+    assert out == ""
