@@ -323,8 +323,8 @@ def statics(
     16-18), their manipulability ratio and inverse condition numbers (Fig. 6), and the distance
     to singularity (smallest singular value and condition number of J^T) at every task pose.
 
-    Everything is in SI units, as the paper's Fig. 6 (the moment row of J^T is in m). Exit 0 on
-    success (a warning on stderr where the task comes near a singularity), 2 on bad input.
+    Everything is in SI units, as the paper's Fig. 6 (the moment row of J^T is in m).
+    Exit 0 on success (a warning on stderr where the task comes near a singularity), 2 on bad input.
     """
 
     def body() -> int:
