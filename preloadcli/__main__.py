@@ -2,4 +2,5 @@
 
 from preloadcli.cli import main
 
-main()
+if __name__ == "__main__":  # not when a spawned batch worker imports the main module
+    main()

@@ -389,6 +389,114 @@ def stiffness(
     _run(body)
 
 
+class BatchModeChoice(StrEnum):
+    """What ``preload batch`` runs on each spec."""
+
+    auto = "auto"
+    solve = "solve"
+    check = "check"
+
+
+@app.command(short_help="Solve or check many specs in parallel; summary, JSON, JUnit for CI.")
+def batch(
+    paths: Annotated[
+        list[str],
+        typer.Argument(
+            metavar="PATH...",
+            show_default=False,
+            help="Spec files, folders (their *.yaml and *.yml, recursively) and glob patterns.",
+        ),
+    ],
+    mode: Annotated[
+        BatchModeChoice,
+        typer.Option(
+            "--mode",
+            help="auto: check where a spec has a design section, else solve.",
+            case_sensitive=False,
+        ),
+    ] = BatchModeChoice.auto,
+    jobs: Annotated[
+        int | None,
+        typer.Option(
+            "--jobs",
+            "-j",
+            min=1,
+            metavar="N",
+            help="Worker processes; default the core count; 1 runs in this process.",
+        ),
+    ] = None,
+    json_file: Annotated[
+        Path | None, typer.Option("--json", metavar="FILE", help="Write a JSON summary to FILE.")
+    ] = None,
+    junit_file: Annotated[
+        Path | None,
+        typer.Option(
+            "--junit", metavar="FILE", help="Write JUnit XML (one test per spec) to FILE."
+        ),
+    ] = None,
+) -> None:
+    """Run solve (or check) on every spec and print a summary table; every spec is run, whatever
+    happens to the others. Progress goes to stderr, the table to stdout.
+
+    Exit 0 when every spec passes, 1 when any design fails, 2 when any spec is invalid (3 on an
+    internal error), after reporting all.
+    """
+
+    def body() -> int:
+        from preloadcli.batch import discover_specs, run_batch
+        from preloadcli.reports.batch import BatchProgress, batch_json, render_junit, render_summary
+        from preloadcli.reports.output import write_atomic
+
+        specs = discover_specs(paths)
+        with BatchProgress(len(specs), sys.stderr, terminal=sys.stderr.isatty()) as progress:
+            result = run_batch(specs, mode.value, jobs, progress=progress.advance)
+        sys.stdout.write(render_summary(result, rich=sys.stdout.isatty()))
+        for outcome in (o for o in result.outcomes if o.verdict != "pass"):
+            for line in outcome.message.splitlines():
+                _message(f"{outcome.path}: {outcome.verdict}: {line}")
+        for target, render in ((json_file, batch_json), (junit_file, render_junit)):
+            if target is not None:
+                write_atomic(target, render(result))
+                _message(f"wrote {target}")
+        return result.exit_code
+
+    _run(body)
+
+
+@app.command(name="init", short_help="Write a commented template spec that solves as written.")
+def init_spec(
+    file: Annotated[
+        Path | None,
+        typer.Argument(
+            metavar="[FILE]", show_default=False, help="Where to write; default stdout."
+        ),
+    ] = None,
+    force: Annotated[bool, typer.Option("--force", help="Overwrite FILE if it exists.")] = False,
+) -> None:
+    """Write a template spec, every key explained with its units and allowed values in comments.
+
+    It loads and solves as written (the paper's Sec. 6.2.1 robot on a 10 mm circle). Exit 0, or
+    2 when FILE exists (unless --force) or cannot be written.
+    """
+
+    def body() -> int:
+        from importlib.resources import files
+
+        from preloadcli.reports.output import write_atomic
+
+        text = files("preloadcli.templates").joinpath("spec.yaml").read_text(encoding="utf-8")
+        if file is None:
+            sys.stdout.write(text)
+            return 0
+        if file.exists() and not force:
+            raise SpecError(f"{file}: exists already; give --force to overwrite it")
+        write_atomic(file, text)
+        _message(f"wrote {file}; run: preload solve {file}")
+        return 0
+
+    _run(body)
+
+
 @app.command()
 def schema() -> None:
     """Print the JSON Schema of a spec (for editor validation)."""

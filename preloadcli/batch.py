@@ -1,0 +1,364 @@
+"""Batch runs: ``solve`` or ``check`` every spec of a set of files, folders and globs.
+
+For CI: every spec is run, whatever happens to the others, and the outcome of each is one
+:class:`SpecOutcome` (verdict ``pass``, ``fail`` or ``error``). Specs run in worker processes
+(:class:`concurrent.futures.ProcessPoolExecutor`), or in this process for ``jobs=1``; results are
+sorted by path, so that apart from the timings they do not depend on ``jobs`` or on the order in
+which the workers finish.
+
+This module renders nothing; :mod:`preloadcli.reports.batch` turns a :class:`BatchResult` into
+the summary table, JSON and JUnit XML.
+"""
+
+from __future__ import annotations
+
+import glob
+import os
+import time
+import warnings
+from collections.abc import Callable, Iterable, Sequence
+from concurrent.futures import Future, ProcessPoolExecutor, as_completed
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Literal
+
+from preloadcli.errors import InfeasibleError, SpecError
+
+__all__ = [
+    "SPEC_SUFFIXES",
+    "BatchMode",
+    "BatchResult",
+    "SpecOutcome",
+    "Verdict",
+    "discover_specs",
+    "run_batch",
+    "run_spec",
+]
+
+BatchMode = Literal["auto", "solve", "check"]
+"""``auto``: ``check`` where a spec has a ``design`` section, else ``solve``."""
+
+Verdict = Literal["pass", "fail", "error"]
+"""``pass`` backlash-free; ``fail`` the design can have backlash (or no preload exists);
+``error`` the spec is invalid or the run crashed."""
+
+SPEC_SUFFIXES = (".yaml", ".yml")
+"""File suffixes taken as specs inside folders and glob matches."""
+
+#: Exit code of a spec whose run raised an unexpected exception (a bug, not bad input).
+INTERNAL_ERROR = 3
+
+_EXIT_CODES: dict[Verdict, int] = {"pass": 0, "fail": 1, "error": 2}
+
+
+@dataclass(frozen=True)
+class SpecOutcome:
+    """What happened to one spec.
+
+    Attributes
+    ----------
+    path : str
+        The spec file, as found (relative to the working folder when it was given so).
+    mode : {"solve", "check"} or None
+        What was run; None when the spec could not be read far enough to choose (``auto``).
+    verdict : {"pass", "fail", "error"}
+        See :data:`Verdict`.
+    exit_code : int
+        What ``preload solve`` / ``preload check`` would have returned: 0 pass, 1 fail, 2 invalid
+        spec, 3 internal error.
+    message : str
+        Why it failed or errored (the command's message, one line per problem); for a pass, a
+        short description.
+    name : str
+        The spec's ``name`` ("" when it could not be read).
+    preloads : tuple of float or None
+        Spring torques at the home pose [N m]: solved (``solve``) or checked (``check``).
+    min_margin : float or None
+        The smallest actuator force over the task, under the worst admissible wrench and under
+        every listed case, plus ``epsilon`` [N]: negative where backlash is possible.
+    seconds : float
+        Time to load and analyse this spec [s] (in its worker).
+    """
+
+    path: str
+    mode: Literal["solve", "check"] | None
+    verdict: Verdict
+    exit_code: int
+    message: str
+    name: str = ""
+    preloads: tuple[float, float, float] | None = None
+    min_margin: float | None = None
+    seconds: float = 0.0
+
+
+@dataclass(frozen=True)
+class BatchResult:
+    """The outcome of a batch.
+
+    Attributes
+    ----------
+    mode : {"auto", "solve", "check"}
+        The requested mode.
+    outcomes : tuple of SpecOutcome
+        One per spec, sorted by path.
+    seconds : float
+        Wall time of the whole batch [s].
+    """
+
+    mode: BatchMode
+    outcomes: tuple[SpecOutcome, ...]
+    seconds: float
+
+    def count(self, verdict: Verdict) -> int:
+        """How many specs have this verdict."""
+        return sum(1 for outcome in self.outcomes if outcome.verdict == verdict)
+
+    @property
+    def exit_code(self) -> int:
+        """0 all pass, 1 any design fails, 2 any spec invalid, 3 any internal error."""
+        return max((outcome.exit_code for outcome in self.outcomes), default=0)
+
+
+def _is_spec_file(path: Path) -> bool:
+    return path.is_file() and path.suffix.lower() in SPEC_SUFFIXES
+
+
+def _in_folder(folder: Path) -> list[Path]:
+    """Spec files under ``folder``, recursively, skipping hidden files and folders."""
+    found = []
+    for candidate in folder.rglob("*"):
+        relative = candidate.relative_to(folder).parts
+        if any(part.startswith(".") for part in relative):
+            continue  # .git, .venv, editor back-ups
+        if _is_spec_file(candidate):
+            found.append(candidate)
+    return found
+
+
+def discover_specs(paths: Iterable[str | Path]) -> tuple[Path, ...]:
+    """The spec files named by files, folders and glob patterns, sorted and without repeats.
+
+    Parameters
+    ----------
+    paths : iterable of str or Path
+        A file is taken as it is, whatever its suffix, and so is a name without glob characters
+        that does not exist (its outcome is then an error). A folder contributes its ``*.yaml``
+        and ``*.yml`` files, recursively, not hidden ones (and so not ``spec.schema.json``). A
+        glob pattern (``**`` recurses) contributes its matching files with those suffixes and
+        its matching folders (as above).
+
+    Returns
+    -------
+    tuple of Path
+        Sorted by their text; a file named twice (also through another spelling of its path) is
+        taken once.
+
+    Raises
+    ------
+    SpecError
+        A glob pattern matches nothing, or no spec is found at all.
+    """
+    found: list[Path] = []
+    for given in paths:
+        path = Path(given)
+        if path.is_file():
+            found.append(path)
+        elif path.is_dir():
+            found.extend(_in_folder(path))
+        elif not glob.has_magic(str(given)):
+            found.append(path)  # missing or unreadable: an error outcome of its own
+        else:
+            matches = sorted(glob.glob(str(given), recursive=True))
+            if not matches:
+                raise SpecError(f"{given}: no file or folder matches this pattern")
+            for match in map(Path, matches):
+                if match.is_dir():
+                    found.extend(_in_folder(match))
+                elif _is_spec_file(match):
+                    found.append(match)
+    unique: dict[Path, Path] = {}
+    for path in sorted(found, key=lambda p: p.as_posix()):
+        unique.setdefault(path.resolve(), path)
+    if not unique:
+        raise SpecError(
+            f"no spec files ({', '.join('*' + s for s in SPEC_SUFFIXES)}) in "
+            + ", ".join(str(p) for p in paths)
+        )
+    return tuple(sorted(unique.values(), key=lambda p: p.as_posix()))
+
+
+def _without_prefix(message: str, path: str) -> str:
+    """Drop the ``PATH: `` that spec-loading messages start each line with."""
+    prefix = f"{path}: "
+    return "\n".join(
+        line[len(prefix) :] if line.startswith(prefix) else line for line in message.splitlines()
+    )
+
+
+def run_spec(path: str, mode: BatchMode) -> SpecOutcome:
+    """Load and ``solve`` or ``check`` one spec, catching every error into the outcome.
+
+    Parameters
+    ----------
+    path : str
+        The spec file.
+    mode : {"auto", "solve", "check"}
+        ``auto``: ``check`` where the spec has a ``design`` section, else ``solve``. ``check``
+        takes the preloads from the spec's ``design`` (an error without one).
+
+    Returns
+    -------
+    SpecOutcome
+        Never raises for a bad spec, an infeasible task or a crash: they are outcomes.
+    """
+    import numpy as np
+
+    from preloadcli import analysis
+    from preloadcli.spec import load_spec
+
+    start = time.perf_counter()
+    chosen: Literal["solve", "check"] | None = None if mode == "auto" else mode
+    name = ""
+
+    def outcome(verdict: Verdict, message: str, code: int | None = None) -> SpecOutcome:
+        return SpecOutcome(
+            path=path,
+            mode=chosen,
+            verdict=verdict,
+            exit_code=_EXIT_CODES[verdict] if code is None else code,
+            message=message,
+            name=name,
+            seconds=time.perf_counter() - start,
+        )
+
+    try:
+        loaded = load_spec(Path(path))
+        name = loaded.spec.name
+        if chosen is None:
+            chosen = "check" if loaded.spec.design is not None else "solve"
+        result: analysis.SolveResult | analysis.CheckResult
+        if chosen == "check":
+            result = analysis.check(loaded)
+        else:
+            result = analysis.solve(loaded)
+    except InfeasibleError as error:
+        return outcome("fail", f"infeasible: {error}")
+    except SpecError as error:
+        return outcome("error", _without_prefix(str(error), path))
+    except Exception as error:  # a bug: reported as such, and the batch goes on
+        return outcome("error", f"internal error: {type(error).__name__}: {error}", INTERNAL_ERROR)
+    evaluation = result.evaluation
+    lowest = min(
+        [float(np.min(evaluation.min_actuator_force))]
+        + [float(np.min(case.min_force)) for case in evaluation.cases]
+    )
+    if evaluation.backlash_free:
+        verdict: Verdict = "pass"
+        message = "backlash-free" + (" as solved" if chosen == "solve" else "")
+    else:
+        verdict = "fail"
+        actuators = ", ".join(str(i) for i in evaluation.failing_actuators)
+        message = f"backlash possible: actuator(s) {actuators} fall below -epsilon"
+    p1, p2, p3 = (float(v) for v in result.preloads)
+    return SpecOutcome(
+        path=path,
+        mode=chosen,
+        verdict=verdict,
+        exit_code=_EXIT_CODES[verdict],
+        message=message,
+        name=name,
+        preloads=(p1, p2, p3),
+        min_margin=lowest + float(evaluation.epsilon),
+        seconds=time.perf_counter() - start,
+    )
+
+
+def _lost(path: str, mode: BatchMode, error: BaseException) -> SpecOutcome:
+    """The outcome of a spec whose worker process died."""
+    return SpecOutcome(
+        path=path,
+        mode=None if mode == "auto" else mode,
+        verdict="error",
+        exit_code=INTERNAL_ERROR,
+        message=f"internal error: the worker process died ({type(error).__name__}: {error})",
+    )
+
+
+def _pool(jobs: int) -> ProcessPoolExecutor:
+    """Worker processes; forked where the platform can, so that they start with the imports."""
+    import multiprocessing
+
+    if "fork" in multiprocessing.get_all_start_methods():
+        return ProcessPoolExecutor(jobs, mp_context=multiprocessing.get_context("fork"))
+    return ProcessPoolExecutor(jobs)
+
+
+def run_batch(
+    paths: Sequence[str | Path],
+    mode: BatchMode = "auto",
+    jobs: int | None = None,
+    *,
+    progress: Callable[[SpecOutcome], None] | None = None,
+) -> BatchResult:
+    """Run every spec named by ``paths`` and collect the outcomes.
+
+    Parameters
+    ----------
+    paths : sequence of str or Path
+        Files, folders and glob patterns (see :func:`discover_specs`).
+    mode : {"auto", "solve", "check"}
+        See :func:`run_spec`.
+    jobs : int, optional
+        Worker processes; default ``os.cpu_count()``, at most one per spec. 1 runs every spec in
+        this process, one after the other.
+    progress : callable, optional
+        Called with each outcome as it arrives (in the order the workers finish).
+
+    Returns
+    -------
+    BatchResult
+        Outcomes sorted by path, whatever ``jobs``.
+
+    Raises
+    ------
+    SpecError
+        ``jobs < 1``, an unknown mode, or ``paths`` name no spec (see :func:`discover_specs`).
+        A bad spec is not raised: it is an outcome.
+    """
+    if mode not in ("auto", "solve", "check"):
+        raise SpecError(f"--mode {mode!r}: must be auto, solve or check")
+    if jobs is not None and jobs < 1:
+        raise SpecError(f"--jobs {jobs}: must be >= 1")
+    start = time.perf_counter()
+    specs = [p.as_posix() for p in discover_specs(paths)]
+    workers = min(jobs or os.cpu_count() or 1, len(specs))
+    outcomes: list[SpecOutcome] = []
+
+    def arrived(outcome: SpecOutcome) -> None:
+        outcomes.append(outcome)
+        if progress is not None:
+            progress(outcome)
+
+    if workers == 1:
+        for spec in specs:
+            arrived(run_spec(spec, mode))
+    else:
+        import preloadcli.analysis  # noqa: F401  (imported once here, inherited by forked workers)
+
+        with _pool(workers) as pool, warnings.catch_warnings():
+            # Python >= 3.12 warns on fork() with threads running; here they are numpy's BLAS
+            # threads (fork-safe) and the executor forks its workers before starting its own.
+            warnings.filterwarnings(
+                "ignore", message=r".*use of fork\(\) may lead to deadlocks", category=Warning
+            )
+            futures: dict[Future[SpecOutcome], str] = {
+                pool.submit(run_spec, spec, mode): spec for spec in specs
+            }
+            for future in as_completed(futures):
+                error = future.exception()
+                arrived(_lost(futures[future], mode, error) if error else future.result())
+    return BatchResult(
+        mode=mode,
+        outcomes=tuple(sorted(outcomes, key=lambda o: o.path)),
+        seconds=time.perf_counter() - start,
+    )

@@ -1,0 +1,1 @@
+"""Package data: the template spec that ``preload init`` writes (``spec.yaml``)."""

@@ -1,0 +1,87 @@
+# A preloadcli spec (schema_version 1), written by `preload init`. It solves as written:
+#   preload solve THIS_FILE
+# It describes the robot of Wei & Simaan 2010, Sec. 6.2.1 on a 10 mm circle; change it to yours.
+#
+# Quantities are plain numbers in SI units (m, rad, N, N m, N m/rad, N/m) or strings with a unit:
+#   lengths     m, cm, mm, um                  "50 mm"
+#   angles      rad, mrad, deg                 "10 deg"   (a plain number is in radians)
+#   forces      N, mN, kN                      "1 N"
+#   moments     N*m (or Nm), N*mm, ...         "1 N*m"
+#   stiffness   N*m/rad (torsional), N/m, N/mm (linear)
+# Unknown keys are errors. Keys marked "optional" may be left out; the default is given.
+# Editors can validate this file against the JSON Schema printed by `preload schema`.
+
+schema_version: 1                 # required; the only allowed value is 1
+name: "My 3-PRR robot"            # optional free text, copied into reports (default "")
+
+robot:                            # the 3-PRR geometry (equilateral base and platform)
+  base_radius: 100 mm             # > 0, length: circumradius of the equilateral base triangle
+  platform_radius: 30 mm          # > 0, length, < base_radius / 2: circumradius of the platform
+  leg_length: 50 mm               # > 0, length: slider joint to platform joint
+  working_mode: [-1, -1, -1]      # optional: inverse-kinematics branch per leg, each -1 or 1
+  # stroke: [-80 mm, 80 mm]       # optional: slider travel limits [min, max], lengths, min < max
+
+springs:                          # the torsional springs (flexures) at the passive joints
+  stiffness: 1 N*m/rad            # > 0, torsional stiffness: one value, or [k1, k2, k3]
+
+actuators:                        # the linear actuators (sliders, lead screws)
+  epsilon: 1 N                    # >= 0, force: backlash-free while every actuator force > -epsilon
+  # stiffness: 2000 N/m           # optional, > 0, linear stiffness: one value or three
+  #                               # (needed by `preload stiffness`)
+
+wrench:                           # the external wrenches [fx, fy, mz] the environment may apply
+  reference: [1 N, 1 N, 1 N*m]    # [force, force, moment]: the bound is this wrench's norm
+  # norm_bound: 1.7320508         # or, instead of reference: >= 0, a bound on the Euclidean norm
+  #                               # of [fx, fy, mz] in SI (N and N m mixed, as in the paper)
+  cases:                          # optional (default none): particular wrenches to evaluate too
+    - [0 N, 0 N, 1.73 N*m]        # [force, force, moment]
+
+task:                             # exactly one of path and workspace
+  path:                           # exactly one of circle, segment, polyline, spiral and csv
+    circle:                       # a full circle, traversed once from start_angle
+      center: [0 mm, 0 mm]        # optional, [x, y] lengths (default [0, 0])
+      radius: 10 mm               # > 0, length
+      start_angle: 0 deg          # optional, angle of the first pose about the centre (default 0)
+      direction: ccw              # optional: ccw (default) or cw
+    # segment: {start: [0 mm, 0 mm], end: [10 mm, 0 mm]}    # two distinct points, both included
+    # polyline:
+    #   waypoints: [[0 mm, 0 mm], [10 mm, 0 mm], [10 mm, 10 mm]]  # >= 2 points, neighbours differ
+    #   closed: false             # optional: true returns to the first waypoint (default false)
+    # spiral:                     # Archimedean, from the edge to the centre (paper Sec. 7.2.2)
+    #   center: [0 mm, 0 mm]      # optional, where it ends (default [0, 0])
+    #   radius: 10 mm             # > 0, where it starts
+    #   turns: 3                  # > 0, number of turns
+    #   start_angle: 0 deg        # optional (default 0)
+    #   direction: ccw            # optional: ccw (default) or cw
+    # csv: poses.csv              # a file relative to this one, with a header such as
+    #                             # x [mm], y [mm], theta [deg] (then no orientation, samples)
+    orientation: 0 deg            # optional, angle: platform orientation along the path (default 0)
+    samples: 360                  # optional, integer >= 2: poses along the path (default 360)
+  # workspace:                    # instead of path: a region of positions on a square grid
+  #   disk: {center: [0 mm, 0 mm], radius: 10 mm}           # exactly one of disk, rectangle and
+  #   # rectangle: {min: [-5 mm, -5 mm], max: [5 mm, 5 mm]} #   polygon; rectangle: min < max
+  #   # polygon: {vertices: [[0 mm, 0 mm], [10 mm, 0 mm], [0 mm, 10 mm]]}
+  #   #                           # >= 3 vertices in order, the first not repeated at the end
+  #   resolution: 0.5 mm          # > 0, length: grid spacing
+  #   orientation: 0 deg          # optional, an angle (default 0), or a range:
+  #   # orientation: {min: -5 deg, max: 5 deg, samples: 11}
+  #   #                           # min <= max; samples >= 1, and 1 exactly when min == max
+  #   boundary_samples: 360       # optional, integer >= 2: poses along the boundary (default 360)
+  # home_pose: [10 mm, 0 mm, 0 deg]   # optional [x, y, theta]: where the springs are mounted and
+  #                                   # the preloads stated; default a path's first pose, a
+  #                                   # workspace's centre at its middle orientation
+
+method: paper                     # optional: paper (default), the paper's algorithm (Sec. 4)
+
+# analysis:                       # optional numerical settings
+#   psi_mode: exact               # exact (default) or integrated (diagnostic forward Euler, paths)
+#   integration_steps: 24         # integer >= 2 (default 24): Euler steps for psi_mode integrated
+#   condition_limit: 1.0e6        # number > 1 (default 1e6): poses whose condition number of J
+#                                 # exceeds it are treated as singular (an error naming the pose)
+#   max_poses: 10000000           # integer >= 1 (default 1e7): most task poses analysed
+
+# design:                         # optional: a design for `preload check` (and `preload batch`)
+#   preloads: [0.6148 N*m, 0.8137 N*m, 0.9965 N*m]  # moments: spring torques at the home pose
+#   # assembly_angles: [35 deg, 47 deg, 57 deg]     # or, instead: wind-up of each spring from
+#   #                                               # its free angle at the home pose, angles
+#   home_pose: [10 mm, 0 mm, 0 deg]  # optional [x, y, theta]: where the preloads are stated
