@@ -77,7 +77,12 @@ def render_summary(result: BatchResult, *, rich: bool = False, width: int | None
         table = Table(title="preload batch", caption=totals_line(result))
         for header in _HEADERS:
             numeric = header.startswith(("min margin", "time"))
-            table.add_column(escape(header), justify="right" if numeric else "left")
+            table.add_column(
+                escape(header),
+                justify="right" if numeric else "left",
+                overflow="fold",  # a narrow terminal wraps a long path, never cuts it
+                no_wrap=header != "spec",
+            )
         colours = {"pass": "green", "fail": "red", "error": "magenta"}
         for outcome in result.outcomes:
             cells = [escape(cell) for cell in _row(outcome)]
