@@ -38,9 +38,11 @@ def schema() -> dict[str, Any]:
     return json.loads(SCHEMA_FILE.read_text(encoding="utf-8"))
 
 
-def _validator(schema: dict[str, Any]) -> jsonschema.protocols.Validator:
+@pytest.fixture(scope="module")
+def validator(schema: dict[str, Any]) -> jsonschema.protocols.Validator:
+    """A validator of the schema's own draft (2020-12), after checking the schema itself."""
     cls = jsonschema.validators.validator_for(schema, default=jsonschema.Draft202012Validator)
-    cls.check_schema(schema)
+    cls.check_schema(schema)  # raises SchemaError if the file is not a valid JSON Schema
     return cls(schema)
 
 
@@ -50,21 +52,20 @@ def test_checked_in_schema_is_up_to_date(schema: dict[str, Any]) -> None:
     assert json.loads(result.stdout) == schema, f"specs/spec.schema.json is stale; {REGENERATE}"
 
 
-def test_schema_is_a_valid_json_schema(schema: dict[str, Any]) -> None:
-    _validator(schema)  # raises SchemaError if not
+def test_schema_is_a_valid_json_schema(validator: jsonschema.protocols.Validator) -> None:
+    assert validator.schema["title"] == "preloadcli spec"
 
 
 @pytest.mark.parametrize("spec", sorted(SPECS.glob("*.yaml")), ids=lambda p: p.name)
 def test_every_bundled_spec_validates_against_the_schema(
-    spec: Path, schema: dict[str, Any]
+    spec: Path, validator: jsonschema.protocols.Validator
 ) -> None:
-    _validator(schema).validate(_raw(spec.read_text(encoding="utf-8")))
+    validator.validate(_raw(spec.read_text(encoding="utf-8")))
     load_spec(spec)  # and the models accept it
 
 
-def test_schema_rejects_what_the_models_reject(schema: dict[str, Any]) -> None:
-    """Not a vacuous schema: an unknown key, a missing section and a bad unit string fail."""
-    validator = _validator(schema)
+def test_schema_rejects_what_the_models_reject(validator: jsonschema.protocols.Validator) -> None:
+    """Not a vacuous schema: an unknown key, a missing section and a negative length fail."""
     good = _raw((SPECS / "wei-simaan-2010-path.yaml").read_text(encoding="utf-8"))
     unknown = {**good, "robot": {**good["robot"], "leg_lenght": "50 mm"}}
     missing = {key: value for key, value in good.items() if key != "springs"}
@@ -103,8 +104,8 @@ def test_init_into_a_missing_folder_is_bad_input(tmp_path: Path) -> None:
     assert result.exit_code == 2 and "does not exist" in result.stderr
 
 
-def test_template_validates_against_the_schema(schema: dict[str, Any]) -> None:
-    _validator(schema).validate(_raw(_template()))
+def test_template_validates_against_the_schema(validator: jsonschema.protocols.Validator) -> None:
+    validator.validate(_raw(_template()))
 
 
 def _property_names(node: Any) -> set[str]:
