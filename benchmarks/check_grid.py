@@ -74,18 +74,33 @@ def main() -> None:
     for _ in range(args.repeat):
         start = time.perf_counter()
         model = build_model(spec, poses, psi_home, ordered=False, springs_needed=False)
-        evaluate_design(model, stiffness, design.preloads, psi_home, wrench_set_of(spec),
-                        spec.actuators.epsilon, np.array([[0, 0, 1.73]]))
+        evaluate_design(
+            model,
+            stiffness,
+            design.preloads,
+            psi_home,
+            wrench_set_of(spec),
+            spec.actuators.epsilon,
+            np.array([[0, 0, 1.73]]),
+        )
         best_reference = min(best_reference, time.perf_counter() - start)
 
-    print(f"grid {args.side} x {args.side}: {n} poses evaluated (grid and boundary), "
-          f"backlash_free={result.evaluation.backlash_free}")
-    print(f"core check, fused kernel (evaluate_design_fast): {best_core:.3f} s, "
-          f"{n / best_core:.3e} poses/s")
-    print(f"reference (build_model + evaluate_design):      {best_reference:.3f} s, "
-          f"{n / best_reference:.3e} poses/s")
-    print(f"whole check (spec to result):                   {best_total:.3f} s, "
-          f"{n / best_total:.3e} poses/s")
+    print(
+        f"grid {args.side} x {args.side}: {n} poses evaluated (grid and boundary), "
+        f"backlash_free={result.evaluation.backlash_free}"
+    )
+    print(
+        f"core check, fused kernel (evaluate_design_fast): {best_core:.3f} s, "
+        f"{n / best_core:.3e} poses/s"
+    )
+    print(
+        f"reference (build_model + evaluate_design):      {best_reference:.3f} s, "
+        f"{n / best_reference:.3e} poses/s"
+    )
+    print(
+        f"whole check (spec to result):                   {best_total:.3f} s, "
+        f"{n / best_total:.3e} poses/s"
+    )
 
 
 if __name__ == "__main__":

@@ -42,7 +42,8 @@ from preloadcli.core.statics import (
     wrench_rows,
 )
 from preloadcli.core.wrench import WrenchSet
-from preloadcli.errors import SpecError, TaskError
+from preloadcli.errors import InfeasibleError, SpecError, TaskError
+from preloadcli.solvers.robust import Conflict, RobustProblem
 from preloadcli.spec import LoadedSpec, Spec
 
 #: Relative tolerance [-] below -epsilon that still counts as "at the threshold" when deciding
@@ -62,8 +63,18 @@ def geometry_of(spec: Spec) -> Geometry:
 
 
 def wrench_set_of(spec: Spec) -> WrenchSet:
-    """The admissible wrench set of a spec (the paper's norm ball, Eq. 2)."""
-    return WrenchSet.norm_ball(spec.wrench.bound)
+    """The admissible wrench set of a spec, with its constant offset."""
+    wrench = spec.wrench
+    offset = np.asarray(wrench.offset, dtype=np.float64)
+    kind = wrench.kind
+    if kind == "norm_bound":
+        return WrenchSet.norm_ball(wrench.bound, offset)  # Eq. 2, m = bound**2
+    if kind == "force_bound":
+        assert wrench.force_bound is not None and wrench.moment_bound is not None
+        parameters = np.array([wrench.force_bound, wrench.moment_bound])
+        return WrenchSet("force_moment", parameters, offset)
+    values = getattr(wrench, kind)
+    return WrenchSet(kind, np.asarray(values, dtype=np.float64), offset)
 
 
 def describe_pose(pose: FloatArray) -> str:
@@ -274,8 +285,11 @@ class Evaluation:
     worst_wrench : ndarray, shape (3, 3)
         Per actuator, the admissible wrench that produces it [N, N, N m].
     max_wrench_norm : float or None
-        Largest bound of the wrench set for which the design stays backlash-free (None when it
-        fails under zero wrench).
+        For a norm-bound set: the largest bound for which the design stays backlash-free (None
+        when it fails even under zero wrench, or for the other kinds of set).
+    max_wrench_scale : float or None
+        The largest factor on the spec's set (its centred part; the offset kept) for which the
+        design stays backlash-free; None when even the offset alone fails.
     wrench_set_backlash_free : bool
         ``min_actuator_force >= -epsilon`` for every actuator (the admissible set alone).
     backlash_free : bool
@@ -295,6 +309,7 @@ class Evaluation:
     worst_pose: FloatArray
     worst_wrench: FloatArray
     max_wrench_norm: float | None
+    max_wrench_scale: float | None
     wrench_set_backlash_free: bool
     backlash_free: bool
     epsilon: float
@@ -386,6 +401,8 @@ def _summarise(
     threshold = epsilon + FORCE_TOLERANCE * max(1.0, epsilon)
     # Largest bound: -c - r.offset - s h1(r) >= -epsilon  <=>  s <= (epsilon - c - r.offset)/h1(r).
     scale = largest_scale(threshold - spring_share - offset_share, unit_support)
+    size = wrench_set.size
+    set_scale = None if scale is None or size == 0 else scale / size
     case_results = []
     for wrench, along in zip(cases, case_share, strict=True):
         case_forces = -along - spring_share  # Eq. 20 under this wrench
@@ -409,7 +426,8 @@ def _summarise(
         worst_index=worst_index,
         worst_pose=poses[worst_index],
         worst_wrench=wrench_set.maximiser(worst_rows),
-        max_wrench_norm=scale,
+        max_wrench_norm=scale if wrench_set.kind == "norm_bound" else None,
+        max_wrench_scale=set_scale,
         wrench_set_backlash_free=set_free,
         backlash_free=set_free and all(case.backlash_free for case in case_results),
         epsilon=float(epsilon),
@@ -518,8 +536,12 @@ class SolveResult:
         Wind-up of each spring from its free angle at the home pose [rad].
     stiffness : ndarray, shape (3,)
         ``K_S,i`` [N m/rad].
-    requirement : Requirement
-        How the preloads were found.
+    requirement : Requirement or None
+        How the paper's method found the preloads (None for the robust method).
+    robust : RobustDetails or None
+        The robust method's optimum, active constraints and the paper's method beside it.
+    limits : LimitsCheck
+        The design limits (margin, spring torques) at the solved design.
     evaluation : Evaluation
         The margins of the mounted design over the task.
     spec : Spec
@@ -538,10 +560,17 @@ class SolveResult:
     preloads: FloatArray
     assembly_angles: FloatArray
     stiffness: FloatArray
-    requirement: Requirement
+    requirement: Requirement | None
     evaluation: Evaluation
     spec: Spec
+    limits: LimitsCheck
+    robust: RobustDetails | None = None
     notes: tuple[str, ...] = field(default=())
+
+    @property
+    def passed(self) -> bool:
+        """Backlash-free and within every design limit: the exit-0 verdict."""
+        return self.evaluation.backlash_free and self.limits.ok
 
 
 def _scan_poses(loaded: LoadedSpec, psi_mode: str, steps: int) -> tuple[FloatArray, bool]:
@@ -573,6 +602,47 @@ def _scan_poses(loaded: LoadedSpec, psi_mode: str, steps: int) -> tuple[FloatArr
 
 
 def solve(
+    loaded: LoadedSpec,
+    *,
+    method: str | None = None,
+    objective: str | None = None,
+    psi_mode: str | None = None,
+    steps: int | None = None,
+) -> SolveResult:
+    """Required preloads and the margins of that design, by the spec's (or the given) method.
+
+    Parameters
+    ----------
+    loaded : LoadedSpec
+        The spec and the folder its relative file names refer to.
+    method : {"robust", "paper"}, optional
+        Overrides the spec's ``method``.
+    objective : {"energy", "max_torque", "sum"}, optional
+        Overrides the spec's ``objective`` (robust method).
+    psi_mode, steps : optional
+        The paper method's psi mode and Euler steps (see :func:`solve_paper`).
+
+    Raises
+    ------
+    SpecError
+        Bad input, or an option that does not apply to the method.
+    InfeasibleError
+        Robust method: no preload meets every constraint (the message names the conflict).
+    """
+    spec = loaded.spec
+    chosen = method or spec.method
+    if chosen not in ("robust", "paper"):
+        raise SpecError(f"method {chosen!r}: must be robust or paper")
+    if chosen == "paper":
+        return solve_paper(loaded, psi_mode=psi_mode, steps=steps)
+    if (psi_mode or spec.analysis.psi_mode) == "integrated":
+        raise SpecError(
+            "psi mode integrated: the diagnostic applies to method paper only (use --method paper)"
+        )
+    return solve_robust(loaded, objective=objective)
+
+
+def solve_paper(
     loaded: LoadedSpec, *, psi_mode: str | None = None, steps: int | None = None
 ) -> SolveResult:
     """Required preloads by the paper's algorithm (Sec. 4) and the margins of that design.
@@ -604,6 +674,16 @@ def solve(
         raise SpecError(f"integration steps {n_steps}: must be >= 2")
     if mode == "integrated" and spec.task.path is None:
         raise SpecError("analysis.psi_mode: integrated applies to a task.path only")
+    if spec.wrench.kind != "norm_bound":
+        raise SpecError(
+            f"method paper: the paper's algorithm (Eqs. 22-30) needs a norm-bound wrench set "
+            f"(wrench.norm_bound or wrench.reference), not wrench.{spec.wrench.kind}; use "
+            "method robust"
+        )
+    if np.any(np.asarray(spec.wrench.offset) != 0.0):
+        raise SpecError(
+            "method paper: wrench.offset is not part of the paper's algorithm; use method robust"
+        )
     task_poses = tasks.task_poses(spec.task, loaded.base_dir, max_poses=spec.analysis.max_poses)
     home_pose = tasks.home_pose(spec.task, task_poses.poses)
     psi_home = home_spring_angles(spec, home_pose)
@@ -656,7 +736,7 @@ def solve(
         )
     return SolveResult(
         name=spec.name,
-        method=spec.method,
+        method="paper",
         psi_mode=mode,
         integration_steps=n_steps if mode == "integrated" else None,
         task_kind=task_poses.kind,
@@ -668,6 +748,7 @@ def solve(
         requirement=Requirement(poses=scan, kkt=kkt, eq31=eq31, psi=scan_model.psi),
         evaluation=evaluation,
         spec=spec,
+        limits=check_limits(spec, evaluation),
         notes=tuple(notes),
     )
 
@@ -847,6 +928,8 @@ class CheckResult:
         With ``--monte-carlo N``.
     spec : Spec
         The spec as understood.
+    limits : LimitsCheck
+        The spec's design limits at this design.
     notes : tuple of str
         What the reader should know.
     """
@@ -864,19 +947,45 @@ class CheckResult:
     grid_size: int
     monte_carlo: MonteCarloResult | None
     spec: Spec
+    limits: LimitsCheck
     notes: tuple[str, ...] = field(default=())
+
+    @property
+    def passed(self) -> bool:
+        """Backlash-free and within every design limit: the exit-0 verdict."""
+        return self.evaluation.backlash_free and self.limits.ok
 
 
 def sample_wrench_surface(
     wrench_set: WrenchSet, count: int, rng: np.random.Generator
 ) -> FloatArray:
-    """``count`` wrenches on the boundary of the admissible set, ``(count, 3)``.
+    """``count`` wrenches on the boundary of the admissible set, ``(count, 3)``, offset added.
 
     A linear function is least on a convex set's boundary, so sampling the boundary is the
-    sharpest sampling test; every sample is admissible.
+    sharpest sampling test; every sample is admissible. The samplers are written from each
+    set's definition, independently of its support function.
     """
-    directions = rng.normal(size=(count, 3))
-    return wrench_set.maximiser(directions)
+    p = wrench_set.parameters
+    if wrench_set.kind in ("norm_bound", "ellipsoid"):
+        g = rng.normal(size=(count, 3))
+        unit = g / np.linalg.norm(g, axis=-1, keepdims=True)  # uniform on the unit sphere
+        centred = p * unit
+    elif wrench_set.kind == "box":
+        centred = rng.uniform(-1.0, 1.0, size=(count, 3)) * p
+        face = rng.integers(0, 3, size=count)  # push one coordinate to a face of the box
+        side = rng.choice([-1.0, 1.0], size=count)
+        centred[np.arange(count), face] = side * p[face]
+    elif wrench_set.kind == "force_moment":
+        angle = rng.uniform(0.0, 2 * np.pi, size=count)
+        radius = p[0] * np.sqrt(rng.uniform(0.0, 1.0, size=count))
+        moment = rng.uniform(-p[1], p[1], size=count)
+        rim = rng.random(count) < 0.5  # half on the force rim, half on the moment caps
+        radius = np.where(rim, p[0], radius)
+        moment = np.where(rim, moment, p[1] * np.sign(moment))
+        centred = np.column_stack([radius * np.cos(angle), radius * np.sin(angle), moment])
+    else:
+        raise ValueError(f"unknown wrench set kind {wrench_set.kind!r}")
+    return centred + wrench_set.offset
 
 
 def monte_carlo_check(
@@ -1037,5 +1146,265 @@ def check(
         grid_size=grid_size,
         monte_carlo=mc,
         spec=spec,
+        limits=check_limits(spec, evaluation),
         notes=tuple(notes),
+    )
+
+
+@dataclass(frozen=True)
+class LimitsCheck:
+    """The spec's design limits at a design.
+
+    Attributes
+    ----------
+    margin : float
+        Required margin above ``-epsilon`` [N].
+    min_margin : float
+        Achieved: the smallest actuator force over the task and wrench set plus epsilon [N].
+    meets_margin : bool
+        ``min_margin >= margin`` (within the force tolerance).
+    spring_torque_min, spring_torque_max : ndarray, shape (3,)
+        Per spring, the smallest and largest torque over the task [N m].
+    meets_torque_limits : bool
+        Within ``limits.min_spring_torque`` / ``max_spring_torque`` where given.
+    """
+
+    margin: float
+    min_margin: float
+    meets_margin: bool
+    spring_torque_min: FloatArray
+    spring_torque_max: FloatArray
+    meets_torque_limits: bool
+
+    @property
+    def ok(self) -> bool:
+        """Every limit met."""
+        return self.meets_margin and self.meets_torque_limits
+
+
+def check_limits(spec: Spec, evaluation: Evaluation) -> LimitsCheck:
+    """Compare a design's margins and spring torques with ``spec.limits``."""
+    limits = spec.limits
+    min_margin = float(np.min(evaluation.min_actuator_force) + evaluation.epsilon)
+    tolerance = FORCE_TOLERANCE * max(1.0, evaluation.epsilon)
+    low = evaluation.spring_torques.min(axis=0)
+    high = evaluation.spring_torques.max(axis=0)
+    torque_ok = True
+    if limits.max_spring_torque is not None:
+        torque_ok &= bool(np.all(high <= np.asarray(limits.max_spring_torque) + 1e-9))
+    if limits.min_spring_torque is not None:
+        torque_ok &= bool(np.all(low >= np.asarray(limits.min_spring_torque) - 1e-9))
+    return LimitsCheck(
+        margin=limits.margin,
+        min_margin=min_margin,
+        meets_margin=min_margin >= limits.margin - tolerance,
+        spring_torque_min=low,
+        spring_torque_max=high,
+        meets_torque_limits=torque_ok,
+    )
+
+
+@dataclass(frozen=True)
+class ActiveConstraint:
+    """A constraint that binds at the robust optimum.
+
+    Attributes
+    ----------
+    kind : str
+        ``"backlash"`` (an actuator at ``-epsilon + margin``) or ``"spring limit"``.
+    actuator : int
+        Actuator or spring, 1-based.
+    pose : ndarray, shape (3,) or None
+        The pose of a backlash constraint.
+    detail : str
+        ``"upper"`` / ``"lower"`` for a spring limit, "" otherwise.
+    """
+
+    kind: str
+    actuator: int
+    pose: FloatArray | None
+    detail: str = ""
+
+
+@dataclass(frozen=True)
+class RobustDetails:
+    """What the robust method adds to a solve report.
+
+    Attributes
+    ----------
+    objective : str
+        ``energy``, ``max_torque`` or ``sum``.
+    solver : str
+        Solver and status.
+    energy : float
+        Elastic energy of the springs at the home pose [J] (the paper's F).
+    active : tuple of ActiveConstraint
+        The binding constraints (most binding first, at most 12).
+    active_count : int
+        How many constraint rows bind in all.
+    constraints : int
+        (pose, actuator) constraints of the problem.
+    paper_preloads : ndarray or None
+        The paper method's preloads for the same spec [N m] (None where it does not apply).
+    paper_energy : float or None
+        Their energy [J].
+    paper_note : str
+        Why there is no paper comparison, if there is none.
+    """
+
+    objective: str
+    solver: str
+    energy: float
+    active: tuple[ActiveConstraint, ...]
+    active_count: int
+    constraints: int
+    paper_preloads: FloatArray | None
+    paper_energy: float | None
+    paper_note: str = ""
+
+
+def _task_with_boundary(loaded: LoadedSpec) -> tuple[tasks.TaskPoses, FloatArray, int]:
+    """The task's poses, plus a workspace's boundary; and the number of grid poses."""
+    spec = loaded.spec
+    task = tasks.task_poses(spec.task, loaded.base_dir, max_poses=spec.analysis.max_poses)
+    if task.kind != "workspace":
+        return task, task.poses, 0
+    workspace = spec.task.workspace
+    assert workspace is not None
+    edge = np.concatenate(
+        [
+            tasks.workspace_boundary(workspace.region, workspace.boundary_samples, float(t)).poses
+            for t in tasks.workspace_orientations(workspace)  # a few orientation samples
+        ]
+    )
+    return task, np.concatenate([task.poses, edge]), len(task)
+
+
+def solve_robust(loaded: LoadedSpec, *, objective: str | None = None) -> SolveResult:
+    """The exact minimum preload for the spec's objective (:mod:`preloadcli.solvers.robust`).
+
+    Every (pose, actuator) pair of the task, a workspace's whole grid and boundary included, gives
+    one linear constraint on the three mounted torques; the design meets ``-epsilon + margin``
+    at every pose under every admissible wrench and the spring torque limits.
+    """
+    from preloadcli.solvers.robust import (
+        InfeasibleProblem,
+        UnboundedProblem,
+        build_problem,
+        energy,
+        solve_problem,
+    )
+
+    spec = loaded.spec
+    goal = objective or spec.objective
+    if goal not in ("energy", "max_torque", "sum"):
+        raise SpecError(f"objective {goal!r}: must be energy, max_torque or sum")
+    task, poses, grid_size = _task_with_boundary(loaded)
+    home = tasks.home_pose(spec.task, task.poses)
+    psi_home = home_spring_angles(spec, home)
+    stiffness = np.asarray(spec.springs.stiffness, dtype=np.float64)
+    wrench_set = wrench_set_of(spec)
+    model = build_model(spec, poses, psi_home, ordered=task.kind == "path", springs_needed=False)
+    support = wrench_set.support(wrench_rows(model.j, model.j_inv))
+    limits = spec.limits
+    problem = build_problem(
+        model.j_psi_q,
+        model.psi,
+        psi_home,
+        stiffness,
+        support,
+        spec.actuators.epsilon,
+        limits.margin,
+        None if limits.max_spring_torque is None else np.asarray(limits.max_spring_torque),
+        None if limits.min_spring_torque is None else np.asarray(limits.min_spring_torque),
+    )
+    try:
+        solution = solve_problem(problem, goal)
+    except InfeasibleProblem as error:
+        raise InfeasibleError(_explain_conflict(error.conflict, problem, poses, spec)) from None
+    except UnboundedProblem as error:
+        raise SpecError(str(error)) from None
+    except RuntimeError as error:
+        raise InfeasibleError(f"the robust problem could not be solved: {error}") from None
+    evaluation = evaluate_design(
+        model,
+        stiffness,
+        solution.preloads,
+        psi_home,
+        wrench_set,
+        spec.actuators.epsilon,
+        np.asarray(spec.wrench.cases, dtype=np.float64).reshape(-1, 3),
+    )
+    active = [
+        ActiveConstraint("backlash", int(problem.actuator[row]) + 1, poses[problem.pose_index[row]])
+        for row in solution.active[:12]
+    ] + [ActiveConstraint("spring limit", k + 1, None, side) for k, side in solution.active_bounds]
+    paper_preloads, paper_energy, paper_note = None, None, ""
+    try:
+        paper = solve_paper(loaded)
+        paper_preloads = paper.preloads
+        paper_energy = energy(paper.preloads, stiffness)
+    except (SpecError, InfeasibleError) as error:
+        paper_note = f"the paper's method does not apply: {error}"
+    notes = [
+        f"Robust method: the exact minimum of {goal} over {len(problem.b)} (pose, actuator) "
+        "constraints; every admissible wrench at every pose."
+    ]
+    if grid_size:
+        notes.append(
+            f"Workspace: {grid_size} grid poses and {len(poses) - grid_size} boundary "
+            "poses constrain the design."
+        )
+    return SolveResult(
+        name=spec.name,
+        method="robust",
+        psi_mode="exact",
+        integration_steps=None,
+        task_kind=task.kind,
+        home_pose=home,
+        psi_home=psi_home,
+        preloads=solution.preloads,
+        assembly_angles=solution.preloads / stiffness,
+        stiffness=stiffness,
+        requirement=None,
+        evaluation=evaluation,
+        spec=spec,
+        limits=check_limits(spec, evaluation),
+        robust=RobustDetails(
+            objective=goal,
+            solver=solution.solver,
+            energy=energy(solution.preloads, stiffness),
+            active=tuple(active),
+            active_count=len(solution.active),
+            constraints=len(problem.b),
+            paper_preloads=paper_preloads,
+            paper_energy=paper_energy,
+            paper_note=paper_note,
+        ),
+        notes=tuple(notes),
+    )
+
+
+def _explain_conflict(
+    conflict: Conflict, problem: RobustProblem, poses: FloatArray, spec: Spec
+) -> str:
+    """The phase-1 certificate in words: which poses, actuators and limits conflict."""
+    parts = []
+    seen: set[tuple[int, int]] = set()
+    for row in conflict.rows:
+        key = (int(problem.pose_index[row]), int(problem.actuator[row]))
+        if key in seen:
+            continue
+        seen.add(key)
+        parts.append(f"actuator {key[1] + 1} at {describe_pose(poses[key[0]])}")
+        if len(parts) == 6:
+            break
+    names = {"upper": "limits.max_spring_torque", "lower": "limits.min_spring_torque"}
+    parts += [f"spring {k + 1} {names[side]}" for k, side in conflict.bounds]
+    margin = spec.limits.margin
+    required = f"-epsilon + margin = {-spec.actuators.epsilon + margin:g} N"
+    return (
+        f"no preload keeps every actuator force >= {required} under every admissible wrench "
+        f"within the spring limits (short by at least {conflict.shortfall:.4g} N); these "
+        "constraints conflict: " + "; ".join(parts)
     )

@@ -41,6 +41,21 @@ class ReportFormat(StrEnum):
     json = "json"
 
 
+class Method(StrEnum):
+    """The preload design method."""
+
+    robust = "robust"
+    paper = "paper"
+
+
+class Objective(StrEnum):
+    """What the robust method minimises."""
+
+    energy = "energy"
+    max_torque = "max_torque"
+    sum = "sum"
+
+
 class PsiMode(StrEnum):
     """How the spring angles along a path are obtained."""
 
@@ -124,6 +139,22 @@ def solve(
     spec: SpecArgument,
     output: OutputOption = None,
     report_format: FormatOption = None,
+    method: Annotated[
+        Method | None,
+        typer.Option(
+            "--method",
+            help="robust: the exact minimum preload over every pose and actuator (default); "
+            "paper: the paper's algorithm (Sec. 4, Eq. 31). Default: the spec's method.",
+        ),
+    ] = None,
+    objective: Annotated[
+        Objective | None,
+        typer.Option(
+            "--objective",
+            help="What the robust method minimises: the springs' elastic energy at the home "
+            "pose, the largest preload, or their sum. Default: the spec's objective.",
+        ),
+    ] = None,
     psi: Annotated[
         PsiMode | None,
         typer.Option(
@@ -149,11 +180,20 @@ def solve(
         from preloadcli.reports.document import solve_document
         from preloadcli.spec import load_spec
 
-        result = solve_spec(load_spec(spec), psi_mode=psi.value if psi else None, steps=steps)
+        result = solve_spec(
+            load_spec(spec),
+            method=method.value if method else None,
+            objective=objective.value if objective else None,
+            psi_mode=psi.value if psi else None,
+            steps=steps,
+        )
         _emit(solve_document(result), output, report_format)
         if not result.evaluation.backlash_free:
             failing = ", ".join(str(i) for i in result.evaluation.failing_actuators)
             _message(f"the solved design is not backlash-free: actuator(s) {failing}")
+            return 1
+        if not result.limits.ok:
+            _message("the solved design does not meet the spec's limits (see 'limits')")
             return 1
         return 0
 
@@ -224,7 +264,9 @@ def check(
         if result.monte_carlo is not None and not result.monte_carlo.sound:
             _message("internal error: Monte Carlo found a force below the closed-form worst case")
             return 3
-        if not result.evaluation.backlash_free:
+        if not result.limits.ok:
+            _message("the design does not meet the spec's limits (margin or spring torques)")
+        if not result.passed:
             for event in document["backlash"]:
                 _message(
                     f"backlash possible: actuator {event['actuator']} reaches "

@@ -298,7 +298,7 @@ def test_union_member_names_are_not_in_locations() -> None:
         ("robot", 5, "robot: must be a mapping, got 5"),
         ("robot.stroke", "80 mm", 'robot.stroke: must be a list of 2 items, got "80 mm"'),
         ("task.path.circle.direction", "up", "task.path.circle.direction: must be 'ccw' or 'cw'"),
-        ("method", "robust", "method: must be 'paper', got \"robust\""),
+        ("method", "gradient", "method: must be 'paper' or 'robust', got \"gradient\""),
         ("wrench.norm_bound", -1, "wrench.norm_bound: must be >= 0"),
         ("wrench.norm_bound", "1 N", 'wrench.norm_bound: must be a number, got "1 N"'),
         ("wrench.norm_bound", math.nan, "wrench.norm_bound: must be finite"),
@@ -326,13 +326,15 @@ def test_platform_must_fit_base() -> None:
         (
             "wrench",
             {"norm_bound": 1, "reference": [1, 1, 1]},
-            "wrench: give exactly one of wrench.norm_bound or wrench.reference, "
+            "wrench: give exactly one of wrench.norm_bound, wrench.reference, "
+            "wrench.force_bound, wrench.box or wrench.ellipsoid, "
             "got wrench.norm_bound and wrench.reference",
         ),
         (
             "wrench",
             {"cases": []},
-            "wrench: give exactly one of wrench.norm_bound or wrench.reference, got none",
+            "wrench: give exactly one of wrench.norm_bound, wrench.reference, "
+            "wrench.force_bound, wrench.box or wrench.ellipsoid, got none",
         ),
         ("task", {}, "task: give exactly one of task.path or task.workspace, got none"),
         (

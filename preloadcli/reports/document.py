@@ -12,7 +12,7 @@ from typing import Any
 import numpy as np
 
 from preloadcli import __version__
-from preloadcli.analysis import CaseResult, CheckResult, Evaluation, SolveResult
+from preloadcli.analysis import CaseResult, CheckResult, Evaluation, LimitsCheck, SolveResult
 
 REPORT_SCHEMA_VERSION = 1
 
@@ -82,6 +82,8 @@ def margin_fields(evaluation: Evaluation) -> dict[str, Any]:
         "worst_pose": _floats(evaluation.worst_pose),
         "worst_wrench": _floats(evaluation.worst_wrench),
         "max_wrench_norm": _scale(evaluation.max_wrench_norm),
+        "max_wrench_scale": _scale(evaluation.max_wrench_scale),
+        "min_margin": float(np.min(evaluation.min_actuator_force) + evaluation.epsilon),
         "wrench_set_backlash_free": evaluation.wrench_set_backlash_free,
         "backlash_free": evaluation.backlash_free,
         "failing_actuators": evaluation.failing_actuators,
@@ -90,11 +92,82 @@ def margin_fields(evaluation: Evaluation) -> dict[str, Any]:
     }
 
 
-def solve_document(result: SolveResult) -> dict[str, Any]:
-    """The ``preload solve`` report as a JSON-able dict."""
+def limits_fields(limits: LimitsCheck) -> dict[str, Any]:
+    """The design-limit fields shared by ``solve`` and ``check`` reports."""
+    return {
+        "limits": {
+            "margin": limits.margin,
+            "meets_margin": limits.meets_margin,
+            "spring_torque_min": _floats(limits.spring_torque_min),
+            "spring_torque_max": _floats(limits.spring_torque_max),
+            "meets_torque_limits": limits.meets_torque_limits,
+            "ok": limits.ok,
+        }
+    }
+
+
+def _requirement(result: SolveResult) -> dict[str, Any] | None:
+    if result.requirement is None:
+        return None
     eq31 = result.requirement.eq31
     kkt = result.requirement.kkt
     scan = result.requirement.poses
+    return {
+        "scanned_poses": int(scan.shape[0]),
+        "max_required_torque": _floats(result.stiffness * eq31.max_requirement),
+        "max_required_torque_pose": _floats(scan[eq31.max_requirement_index]),
+        "max_required_torque_wrench": _floats(kkt.wrench[eq31.max_requirement_index, :]),
+        "spring_travel_deg": _floats(np.rad2deg(eq31.travel)),
+        "max_spring_angle_pose": _floats(
+            np.vstack([scan, result.home_pose[None]])[eq31.travel_index]
+        ),
+        "spring_angles_home_deg": _floats(np.rad2deg(result.psi_home)),
+    }
+
+
+def _robust(result: SolveResult) -> dict[str, Any] | None:
+    details = result.robust
+    if details is None:
+        return None
+    paper = None
+    if details.paper_preloads is not None and details.paper_energy is not None:
+        paper_max = float(np.max(np.abs(details.paper_preloads)))
+        robust_max = float(np.max(np.abs(result.preloads)))
+        paper = {
+            "preloads": _floats(details.paper_preloads),
+            "energy": details.paper_energy,
+            "max_torque": paper_max,
+            "energy_saving": details.paper_energy - details.energy,
+            "energy_saving_fraction": (details.paper_energy - details.energy) / details.paper_energy
+            if details.paper_energy > 0
+            else None,
+            "max_torque_saving": paper_max - robust_max,
+        }
+    return {
+        "objective": details.objective,
+        "solver": details.solver,
+        "energy": details.energy,
+        "max_torque": float(np.max(np.abs(result.preloads))),
+        "constraints": details.constraints,
+        "active_constraints": [
+            {
+                "kind": c.kind,
+                "actuator" if c.kind == "backlash" else "spring": c.actuator,
+                "pose": None if c.pose is None else _floats(c.pose),
+                "side": c.detail or None,
+            }
+            for c in details.active
+        ],
+        "active_count": details.active_count,
+        "paper_method": paper,
+        "paper_note": details.paper_note or None,
+    }
+
+
+def solve_document(result: SolveResult) -> dict[str, Any]:
+    """The ``preload solve`` report as a JSON-able dict."""
+    from preloadcli.solvers.robust import energy
+
     document: dict[str, Any] = {
         "schema_version": REPORT_SCHEMA_VERSION,
         "version": __version__,
@@ -103,23 +176,18 @@ def solve_document(result: SolveResult) -> dict[str, Any]:
         "method": result.method,
         "psi_mode": result.psi_mode,
         "integration_steps": result.integration_steps,
-        "task": {"kind": result.task_kind, "scanned_poses": int(scan.shape[0])},
+        "task": {"kind": result.task_kind},
         "home_pose": _floats(result.home_pose),
         "preloads": _floats(result.preloads),
         "assembly_angles_deg": _floats(np.rad2deg(result.assembly_angles)),
         "spring_stiffness": _floats(result.stiffness),
-        "requirement": {
-            "max_required_torque": _floats(result.stiffness * eq31.max_requirement),
-            "max_required_torque_pose": _floats(scan[eq31.max_requirement_index]),
-            "max_required_torque_wrench": _floats(kkt.wrench[eq31.max_requirement_index, :]),
-            "spring_travel_deg": _floats(np.rad2deg(eq31.travel)),
-            "max_spring_angle_pose": _floats(
-                np.vstack([scan, result.home_pose[None]])[eq31.travel_index]
-            ),
-            "spring_angles_home_deg": _floats(np.rad2deg(result.psi_home)),
-        },
+        "energy": energy(result.preloads, result.stiffness),
+        "requirement": _requirement(result),
+        "robust": _robust(result),
     }
     document.update(margin_fields(result.evaluation))
+    document.update(limits_fields(result.limits))
+    document["passed"] = result.passed
     document["notes"] = list(result.notes)
     document["spec"] = result.spec.model_dump(mode="json")
     return document
@@ -127,6 +195,8 @@ def solve_document(result: SolveResult) -> dict[str, Any]:
 
 def check_document(result: CheckResult) -> dict[str, Any]:
     """The ``preload check`` report as a JSON-able dict (same names as ``solve`` where shared)."""
+    from preloadcli.solvers.robust import energy
+
     evaluation = result.evaluation
     document: dict[str, Any] = {
         "schema_version": REPORT_SCHEMA_VERSION,
@@ -141,6 +211,9 @@ def check_document(result: CheckResult) -> dict[str, Any]:
         "spring_stiffness": _floats(result.stiffness),
     }
     document.update(margin_fields(evaluation))
+    document.update(limits_fields(result.limits))
+    document["passed"] = result.passed
+    document["energy"] = energy(result.preloads, result.stiffness)
     if result.boundary is not None:
         document["boundary_check"] = {
             "boundary_min_actuator_force": _floats(result.boundary.boundary_min_force),

@@ -43,13 +43,18 @@ def summary_lines(document: dict[str, Any]) -> list[str]:
         failing = ", ".join(str(i) for i in document["failing_actuators"])
         lines.append(f"Actuators that can fall into backlash: {failing}.")
     bound = document["max_wrench_norm"]
-    spec_bound = _spec_bound(document)
-    if bound is None:
-        lines.append("Largest admissible wrench norm: none (backlash even with no wrench).")
-    else:
+    scale = document["max_wrench_scale"]
+    wrench = document["spec"]["wrench"]
+    is_ball = wrench.get("norm_bound") is not None or wrench.get("reference") is not None
+    if is_ball and bound is not None:
         lines.append(
-            f"Largest admissible wrench norm: {bound:.4f} (spec: {spec_bound:.4f}, mixed N / N m)."
+            f"Largest admissible wrench norm: {bound:.4f} (spec: {_spec_bound(wrench):.4f}, "
+            "mixed N / N m)."
         )
+    elif scale is not None:
+        lines.append(f"Largest admissible scale of the wrench set: {scale:.4f} x the spec's.")
+    else:
+        lines.append("Largest admissible wrench set: none (backlash even with no wrench).")
     return lines
 
 
@@ -60,6 +65,64 @@ def backlash_lines(document: dict[str, Any]) -> list[str]:
         f"{event['under']} {wrench_text(event['wrench'])} [N, N, N m]"
         for event in document.get("backlash", [])
     ]
+
+
+def robust_lines(document: dict[str, Any]) -> list[str]:
+    """The robust optimum: energy, active constraints, and the paper's method beside it."""
+    robust = document.get("robust")
+    if robust is None:
+        return []
+    lines = [
+        f"Elastic energy at the home pose: {robust['energy']:.6g} J; largest preload "
+        f"{robust['max_torque']:.4f} N m."
+    ]
+    active = []
+    for c in robust["active_constraints"]:
+        if c["kind"] == "backlash":
+            active.append(f"actuator {c['actuator']} at {pose_text(c['pose'])}")
+        else:
+            active.append(f"spring {c['spring']} {c['side']} torque limit")
+    if active:
+        lines.append(f"Binding constraints ({robust['active_count']}): " + "; ".join(active) + ".")
+    paper = robust.get("paper_method")
+    if paper is not None:
+        fraction = paper["energy_saving_fraction"]
+        saving = "" if fraction is None else f" ({100 * fraction:.1f} %)"
+        lines.append(
+            "The paper's method (Eq. 31) for the same spec: preloads "
+            + ", ".join(f"{t:.4f}" for t in paper["preloads"])
+            + f" N m, energy {paper['energy']:.6g} J; the robust design saves "
+            f"{paper['energy_saving']:.6g} J{saving} of energy and "
+            f"{paper['max_torque_saving']:.4f} N m of largest preload."
+        )
+    elif robust.get("paper_note"):
+        lines.append(f"No comparison with the paper's method: {robust['paper_note']}.")
+    return lines
+
+
+def limit_lines(document: dict[str, Any]) -> list[str]:
+    """The design limits: margin achieved against required, spring torque range."""
+    limits = document["limits"]
+    lines = [
+        f"Minimum margin above -epsilon: {document['min_margin']:.6g} N (required "
+        f"{limits['margin']:g} N: {'met' if limits['meets_margin'] else 'NOT MET'})."
+    ]
+    spec_limits = document["spec"].get("limits") or {}
+    if (
+        spec_limits.get("max_spring_torque") is not None
+        or spec_limits.get("min_spring_torque") is not None
+    ):
+        lines.append(
+            "Spring torques over the task: "
+            + ", ".join(
+                f"{i + 1}: {low:.4f} to {high:.4f} N m"
+                for i, (low, high) in enumerate(
+                    zip(limits["spring_torque_min"], limits["spring_torque_max"], strict=True)
+                )
+            )
+            + f" ({'within' if limits['meets_torque_limits'] else 'OUTSIDE'} the limits)."
+        )
+    return lines
 
 
 def extra_lines(document: dict[str, Any]) -> list[str]:
@@ -90,8 +153,7 @@ def extra_lines(document: dict[str, Any]) -> list[str]:
     return lines
 
 
-def _spec_bound(document: dict[str, Any]) -> float:
-    wrench = document["spec"]["wrench"]
+def _spec_bound(wrench: dict[str, Any]) -> float:
     if wrench.get("norm_bound") is not None:
         return float(wrench["norm_bound"])
     return math.sqrt(sum(float(v) ** 2 for v in wrench["reference"]))
@@ -177,6 +239,12 @@ def _method_line(document: dict[str, Any]) -> str:
         return f"Preloads from: {document['preload_source']}."
     if document["command"] != "solve":
         return ""
+    robust = document.get("robust")
+    if robust is not None:
+        return (
+            f"Method: robust, the exact minimum of {robust['objective']} over "
+            f"{robust['constraints']} (pose, actuator) constraints ({robust['solver']})."
+        )
     mode = document["psi_mode"]
     if mode == "integrated":
         mode = f"integrated psi ({document['integration_steps']} Euler steps, diagnostic)"
@@ -184,7 +252,7 @@ def _method_line(document: dict[str, Any]) -> str:
         mode = "exact kinematics"
     return (
         f"Method: {document['method']} (Sec. 4, Eq. 31), {mode}; "
-        f"{document['task']['scanned_poses']} poses scanned."
+        f"{document['requirement']['scanned_poses']} poses scanned."
     )
 
 
@@ -196,8 +264,11 @@ def render_markdown(document: dict[str, Any]) -> str:
     if method:
         parts.append(method)
     parts += ["", "## Design", "", _markdown_table(design_table(document)), ""]
+    robust = robust_lines(document)
+    if robust:
+        parts += ["## Robust optimum", ""] + [f"- {line}" for line in robust] + [""]
     parts += ["## Backlash margin", ""]
-    parts += summary_lines(document)
+    parts += summary_lines(document) + limit_lines(document)
     parts += ["", "Under the worst admissible wrench:", "", _markdown_table(margin_table(document))]
     if document["cases"]:
         parts += ["", "## Wrench cases", "", _markdown_table(case_table(document))]
@@ -247,7 +318,8 @@ def render_rich(document: dict[str, Any], width: int | None = 120, color: bool =
     show(margin_table(document), "Backlash margin (worst admissible wrench)")
     if document["cases"]:
         show(case_table(document), "Wrench cases")
-    for line in summary_lines(document) + backlash_lines(document) + extra_lines(document):
+    lines = robust_lines(document) + summary_lines(document) + limit_lines(document)
+    for line in lines + backlash_lines(document) + extra_lines(document):
         console.print(escape(line))
     for note in document.get("notes", []):
         console.print(escape(f"Note: {note}"))

@@ -50,6 +50,7 @@ __all__ = [
     "Circle",
     "Design",
     "Disk",
+    "Limits",
     "OrientationRange",
     "Path",
     "Polygon",
@@ -94,9 +95,9 @@ WrenchVector = tuple[Force, Force, Moment]
 Direction = Literal["ccw", "cw"]
 
 
-def _broadcast(dimension: str) -> BeforeValidator:
-    """Validator taking a quantity > 0 once for all three legs, or a list of three as is."""
-    scalar = quantity_validator(dimension, minimum=0.0)
+def _broadcast(dimension: str, positive: bool = True) -> BeforeValidator:
+    """Validator taking a quantity (> 0 if ``positive``) once for all three legs, or three."""
+    scalar = quantity_validator(dimension, minimum=0.0 if positive else None)
 
     def broadcast(value: object) -> object:
         if isinstance(value, list | tuple):
@@ -107,9 +108,9 @@ def _broadcast(dimension: str) -> BeforeValidator:
     return BeforeValidator(broadcast)
 
 
-def _per_leg_schema(dimension: str) -> WithJsonSchema:
-    """JSON Schema of a quantity > 0 given once or as a list of three."""
-    scalar_schema = quantity_json_schema(dimension, minimum=0.0)
+def _per_leg_schema(dimension: str, positive: bool = True) -> WithJsonSchema:
+    """JSON Schema of a quantity (> 0 if ``positive``) given once or as a list of three."""
+    scalar_schema = quantity_json_schema(dimension, minimum=0.0 if positive else None)
     return WithJsonSchema(
         {
             "anyOf": [
@@ -134,6 +135,14 @@ LinearStiffness3 = Annotated[
     _per_leg_schema("linear_stiffness"),
 ]
 """A linear stiffness > 0 per leg [N/m], given once for all legs or as three values."""
+
+
+Moment3 = Annotated[
+    tuple[Moment, Moment, Moment],
+    _broadcast("moment", positive=False),
+    _per_leg_schema("moment", positive=False),
+]
+"""A torque per spring [N m], given once for all springs or as three values."""
 
 
 def _exactly_one(model: BaseModel, names: tuple[str, ...], where: str) -> str:
@@ -210,21 +219,52 @@ class Actuators(_SpecModel):
 class Wrench(_SpecModel):
     """The admissible set of external wrenches ``[fx, fy, mz]`` the environment applies."""
 
-    # Kinds of admissible set; exactly one is given. More kinds (force_bound/moment_bound, box,
-    # ellipsoid, offset) are to be added here and to _KINDS.
+    # Kinds of admissible set; exactly one is given (force_bound goes with moment_bound).
     norm_bound: Annotated[Number, Field(ge=0)] | None = None
     """Bound on the Euclidean norm of [fx, fy, mz] in SI (mixed units N and N m)."""
     reference: WrenchVector | None = None
     """A wrench whose Euclidean norm is the bound (as in the paper) [N, N, N m]."""
+    force_bound: Force | None = None
+    """Bound on the force magnitude ||(fx, fy)|| [N]; needs moment_bound."""
+    moment_bound: Moment | None = None
+    """Bound on the moment |mz| [N m], with force_bound."""
+    box: WrenchVector | None = None
+    """Half-widths of an axis box |fx| <= bx, |fy| <= by, |mz| <= bm [N, N, N m]."""
+    ellipsoid: WrenchVector | None = None
+    """Semi-axes (a, b, c) of (fx/a)^2 + (fy/b)^2 + (mz/c)^2 <= 1 [N, N, N m]."""
+    offset: WrenchVector = (0.0, 0.0, 0.0)
+    """A constant wrench added to every admissible one (payload, gravity, process force)."""
     cases: tuple[WrenchVector, ...] = ()
     """Particular wrenches to evaluate as well [N, N, N m]."""
 
-    _KINDS: ClassVar[tuple[str, ...]] = ("norm_bound", "reference")
+    _KINDS: ClassVar[tuple[str, ...]] = (
+        "norm_bound",
+        "reference",
+        "force_bound",
+        "box",
+        "ellipsoid",
+    )
 
     @model_validator(mode="after")
     def _one_kind(self) -> Wrench:
-        _exactly_one(self, self._KINDS, "wrench.")
+        kind = _exactly_one(self, self._KINDS, "wrench.")
+        if (kind == "force_bound") != (self.moment_bound is not None):
+            raise ValueError("wrench.force_bound and wrench.moment_bound go together")
+        for name in ("force_bound", "moment_bound"):
+            value = getattr(self, name)
+            if value is not None and value < 0:
+                raise ValueError(f"wrench.{name} must be >= 0, got {value:g}")
+        for name in ("box", "ellipsoid"):
+            value = getattr(self, name)
+            if value is not None and min(value) < 0:
+                raise ValueError(f"wrench.{name}: every half-width must be >= 0, got {value}")
         return self
+
+    @property
+    def kind(self) -> str:
+        """Which admissible set: norm_bound (also for reference), force_bound, box, ellipsoid."""
+        kind = _exactly_one(self, self._KINDS, "wrench.")
+        return "norm_bound" if kind == "reference" else kind
 
     @property
     def bound(self) -> float:
@@ -521,6 +561,30 @@ class Design(_SpecModel):
         return self
 
 
+class Limits(_SpecModel):
+    """Design limits: what the robust method must meet and the checks verify."""
+
+    margin: Annotated[Force, Field(ge=0)] = 0.0
+    """Extra force margin on top of epsilon: every actuator force >= -epsilon + margin [N]."""
+    max_spring_torque: Moment3 | None = None
+    """Largest torque each spring can take anywhere on the task [N m]."""
+    min_spring_torque: Moment3 | None = None
+    """Smallest torque each spring may have anywhere on the task [N m] (e.g. 0: never reverses)."""
+
+    @model_validator(mode="after")
+    def _ordered(self) -> Limits:
+        if self.max_spring_torque is not None and self.min_spring_torque is not None:
+            for i, (low, high) in enumerate(
+                zip(self.min_spring_torque, self.max_spring_torque, strict=True)
+            ):
+                if low >= high:
+                    raise ValueError(
+                        f"limits: spring {i + 1}: min_spring_torque {low:g} N m must be below "
+                        f"max_spring_torque {high:g} N m"
+                    )
+        return self
+
+
 class Spec(_SpecModel):
     """A preloadcli spec, schema_version 1."""
 
@@ -535,8 +599,14 @@ class Spec(_SpecModel):
     actuators: Actuators
     wrench: Wrench
     task: Task
-    method: Literal["paper"] = "paper"
-    """The algorithm: the paper's (Sec. 4)."""
+    method: Literal["paper", "robust"] = "robust"
+    """The algorithm: ``robust`` (the exact minimum preload, a convex program over every pose
+    and actuator; default) or ``paper`` (the paper's Sec. 4, Eq. 31)."""
+    objective: Literal["energy", "max_torque", "sum"] = "energy"
+    """For ``method: robust``: minimise the springs' elastic energy at the home pose (the paper's
+    F), the largest preload, or the sum of the preloads."""
+    limits: Limits = Limits()
+    """Design limits beyond epsilon: a force margin and spring torque limits."""
     analysis: Analysis = Analysis()
     design: Design | None = None
     """Optional design to check with ``preload check``."""

@@ -29,10 +29,19 @@ actuators:                        # the linear actuators (sliders, lead screws)
   # stiffness: 2000 N/m           # optional, > 0, linear stiffness: one value or three
   #                               # (needed by `preload stiffness`)
 
-wrench:                           # the external wrenches [fx, fy, mz] the environment may apply
+wrench:                           # the external wrenches [fx, fy, mz] the environment may apply;
+  #                               # exactly one of reference, norm_bound, force_bound (with
+  #                               # moment_bound), box and ellipsoid; method paper takes only
+  #                               # reference or norm_bound, and no offset
   reference: [1 N, 1 N, 1 N*m]    # [force, force, moment]: the bound is this wrench's norm
-  # norm_bound: 1.7320508         # or, instead of reference: >= 0, a bound on the Euclidean norm
-  #                               # of [fx, fy, mz] in SI (N and N m mixed, as in the paper)
+  # norm_bound: 1.7320508         # >= 0, a bound on the Euclidean norm of [fx, fy, mz] in SI
+  #                               # (N and N m mixed, as in the paper)
+  # force_bound: 1 N              # >= 0, force: a bound on ||(fx, fy)||; needs moment_bound
+  # moment_bound: 1 N*m           # >= 0, moment: a bound on |mz|; goes with force_bound
+  # box: [1 N, 1 N, 1 N*m]        # half-widths >= 0: |fx| <= bx, |fy| <= by, |mz| <= bm
+  # ellipsoid: [1 N, 1 N, 1 N*m]  # semi-axes >= 0: (fx/a)^2 + (fy/b)^2 + (mz/c)^2 <= 1
+  # offset: [0 N, -2 N, 0 N*m]    # optional (default [0, 0, 0]): a constant wrench added to every
+  #                               # admissible one (payload, gravity, process force)
   cases:                          # optional (default none): particular wrenches to evaluate too
     - [0 N, 0 N, 1.73 N*m]        # [force, force, moment]
 
@@ -71,7 +80,20 @@ task:                             # exactly one of path and workspace
   #                                   # the preloads stated; default a path's first pose, a
   #                                   # workspace's centre at its middle orientation
 
-method: paper                     # optional: paper (default), the paper's algorithm (Sec. 4)
+method: paper                     # optional: robust (default; the exact minimum preload, a convex
+#                                 # program over every pose and actuator) or paper (the paper's
+#                                 # algorithm, Sec. 4, Eq. 31)
+# objective: energy               # optional, for method robust: energy (default; the springs'
+#                                 # elastic energy at the home pose, the paper's F), max_torque
+#                                 # (the largest preload) or sum (the sum of the preloads)
+
+# limits:                         # optional design limits beyond epsilon
+#   margin: 0 N                   # >= 0, force (default 0): every actuator force must stay
+#                                 # >= -epsilon + margin
+#   max_spring_torque: 2 N*m      # optional, moment, one value or three: the largest torque each
+#                                 # spring may take anywhere on the task
+#   min_spring_torque: 0 N*m      # optional, moment, one value or three, below max_spring_torque:
+#                                 # the smallest (e.g. 0: a spring never reverses)
 
 # analysis:                       # optional numerical settings
 #   psi_mode: exact               # exact (default) or integrated (diagnostic forward Euler, paths)

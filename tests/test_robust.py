@@ -1,0 +1,271 @@
+"""The robust method: the Sec. 6.2.1 design, optimality two ways, soundness, infeasibility."""
+
+from __future__ import annotations
+
+import itertools
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+import yaml
+from scipy.optimize import minimize
+from typer.testing import CliRunner
+
+from preloadcli.analysis import (
+    DesignPreloads,
+    build_model,
+    check,
+    home_spring_angles,
+    solve,
+    wrench_set_of,
+)
+from preloadcli.cli import app
+from preloadcli.core.statics import wrench_rows
+from preloadcli.errors import InfeasibleError, SpecError
+from preloadcli.solvers.robust import build_problem, energy
+from preloadcli.spec import load_spec, spec_from_dict
+from tests.conftest import SPECS, random_robot_and_poses
+
+PATH_SPEC = SPECS / "wei-simaan-2010-path.yaml"
+#: Wei & Simaan 2010, Table 2 [N m]; springs of 1 N m/rad.
+TABLE_2 = np.array([0.6048, 0.8102, 0.9913])
+runner = CliRunner()
+
+
+def _problem(loaded: Any) -> tuple[Any, Any]:
+    """The robust problem of a path spec, built here from the public pieces."""
+    spec = loaded.spec
+    result = solve(loaded, method="robust")
+    psi_home = home_spring_angles(spec, result.home_pose)
+    model = build_model(spec, result.evaluation.poses, psi_home, ordered=True, springs_needed=False)
+    support = wrench_set_of(spec).support(wrench_rows(model.j, model.j_inv))
+    problem = build_problem(
+        model.j_psi_q,
+        model.psi,
+        psi_home,
+        np.asarray(spec.springs.stiffness),
+        support,
+        spec.actuators.epsilon,
+        spec.limits.margin,
+    )
+    return result, problem
+
+
+def test_sec_6_2_1_robust_design_passes_check_with_zero_margin() -> None:
+    """The robust design passes `check` with a minimum margin of 0 (within ~1e-6 N), and its
+    energy is below that of the Table 2 preloads; the report gives both energies."""
+    solved = runner.invoke(app, ["solve", str(PATH_SPEC), "--method", "robust", "-f", "json"])
+    assert solved.exit_code == 0, solved.stderr
+    document = json.loads(solved.stdout)
+    preloads = ",".join(repr(v) for v in document["preloads"])
+    checked = runner.invoke(app, ["check", str(PATH_SPEC), "--preloads", preloads, "-f", "json"])
+    assert checked.exit_code == 0
+    report = json.loads(checked.stdout)
+    assert report["backlash_free"] is True
+    assert abs(report["min_margin"]) <= 1e-6
+    table_2_energy = energy(TABLE_2, np.ones(3))
+    assert document["robust"]["energy"] < table_2_energy
+    paper = document["robust"]["paper_method"]
+    assert paper["energy"] == pytest.approx(energy(np.array(paper["preloads"]), np.ones(3)))
+    assert paper["energy_saving"] > 0 and paper["max_torque_saving"] > 0
+
+
+def test_robust_optimum_equals_an_independent_scipy_solve() -> None:
+    """The same QP solved by SLSQP from a feasible start gives the same preloads."""
+    result, problem = _problem(load_spec(PATH_SPEC))
+    k = problem.stiffness
+    start = np.full(3, 5.0)  # feasible: a large preload satisfies every constraint here
+    assert np.all(problem.a @ start <= problem.b)
+    independent = minimize(
+        lambda t: float(np.sum(t * t / (2 * k))),
+        start,
+        jac=lambda t: t / k,
+        constraints=[
+            {
+                "type": "ineq",
+                "fun": lambda t: problem.b - problem.a @ t,
+                "jac": lambda t: -problem.a,
+            }
+        ],
+        method="SLSQP",
+        options={"ftol": 1e-14, "maxiter": 500},
+    )
+    assert independent.success
+    np.testing.assert_allclose(result.preloads, independent.x, atol=1e-6)
+
+
+def test_every_feasible_descent_perturbation_violates_a_constraint(
+    rng: np.random.Generator,
+) -> None:
+    """At the optimum no direction decreases the energy and stays feasible."""
+    result, problem = _problem(load_spec(PATH_SPEC))
+    optimum = result.preloads
+    gradient = optimum / problem.stiffness
+    tried = 0
+    for direction in rng.normal(size=(2000, 3)):
+        if gradient @ direction >= 0:
+            continue  # not a descent direction
+        tried += 1
+        moved = optimum + 1e-5 * direction / np.linalg.norm(direction)
+        assert np.max(problem.a @ moved - problem.b) > 0
+    assert tried > 500
+
+
+def _vertex_optimum(problem: Any, cost: np.ndarray) -> float:
+    """An LP's optimum by enumerating every vertex (every 3 constraints), independently."""
+    best = np.inf
+    for rows in itertools.combinations(range(len(problem.b)), 3):
+        a = problem.a[list(rows)]
+        if abs(np.linalg.det(a)) < 1e-12:
+            continue
+        vertex = np.linalg.solve(a, problem.b[list(rows)])
+        if np.all(problem.a @ vertex <= problem.b + 1e-9):
+            best = min(best, float(cost @ vertex))
+    return best
+
+
+def test_lp_objectives_against_vertex_enumeration(tmp_path: Path) -> None:
+    """`sum` with spring torques >= 0 (bounded LP): HiGHS equals a brute-force vertex search."""
+    data = yaml.safe_load(PATH_SPEC.read_text())
+    data["task"]["path"]["samples"] = 8
+    data["limits"] = {"min_spring_torque": 0.0}
+    data["objective"] = "sum"
+    data["method"] = "robust"
+    loaded = spec_from_dict(data)
+    result = solve(loaded)
+    spec = loaded.spec
+    psi_home = home_spring_angles(spec, result.home_pose)
+    model = build_model(spec, result.evaluation.poses, psi_home, ordered=True, springs_needed=False)
+    support = wrench_set_of(spec).support(wrench_rows(model.j, model.j_inv))
+    problem = build_problem(
+        model.j_psi_q, model.psi, psi_home, np.ones(3), support, 1.0, min_torque=np.zeros(3)
+    )
+    lower = problem.lower
+    bounded = type(problem)(
+        a=np.vstack([problem.a, -np.eye(3)]),
+        b=np.concatenate([problem.b, -lower]),
+        pose_index=problem.pose_index,
+        actuator=problem.actuator,
+        lower=lower,
+        upper=problem.upper,
+        stiffness=problem.stiffness,
+    )
+    assert float(np.sum(result.preloads)) == pytest.approx(
+        _vertex_optimum(bounded, np.ones(3)), abs=1e-7
+    )
+    assert result.robust is not None and result.robust.objective == "sum"
+
+
+def test_max_torque_objective_gives_the_smallest_largest_preload() -> None:
+    loaded = load_spec(PATH_SPEC)
+    by_energy = solve(loaded, method="robust", objective="energy")
+    by_max = solve(loaded, method="robust", objective="max_torque")
+    assert np.max(np.abs(by_max.preloads)) <= np.max(np.abs(by_energy.preloads)) + 1e-9
+    assert by_max.evaluation.backlash_free
+
+
+def test_unbounded_sum_objective_is_bad_input() -> None:
+    data = yaml.safe_load(PATH_SPEC.read_text())
+    data["objective"] = "sum"
+    data["method"] = "robust"
+    # J_psi_q has positive entries at some poses, so without a lower bound the sum may or may
+    # not be bounded; the test accepts either a solution that passes or a clear SpecError.
+    try:
+        result = solve(spec_from_dict(data))
+    except SpecError as error:
+        assert "unbounded" in str(error) and "limits.min_spring_torque" in str(error)
+    else:
+        assert result.evaluation.backlash_free
+
+
+def test_margin_is_met_exactly() -> None:
+    data = yaml.safe_load(PATH_SPEC.read_text())
+    data["method"] = "robust"
+    data["limits"] = {"margin": "0.5 N"}
+    result = solve(spec_from_dict(data))
+    assert result.limits.min_margin == pytest.approx(0.5, abs=1e-6)
+    assert result.limits.meets_margin and result.passed
+
+
+def test_infeasible_spring_limit_exits_1_and_names_the_conflict(tmp_path: Path) -> None:
+    """A wrench bound too large for the springs' torque limit: exit 1, the conflict named."""
+    data = yaml.safe_load(PATH_SPEC.read_text())
+    data["method"] = "robust"
+    data["wrench"] = {"norm_bound": 6.0}
+    data["limits"] = {"max_spring_torque": "0.5 N*m"}
+    spec = tmp_path / "infeasible.yaml"
+    spec.write_text(yaml.safe_dump(data))
+    result = runner.invoke(app, ["solve", str(spec)])
+    assert result.exit_code == 1
+    assert "infeasible" in result.stderr
+    assert "actuator" in result.stderr and "spring" in result.stderr
+    assert "max_spring_torque" in result.stderr
+    with pytest.raises(InfeasibleError, match="conflict"):
+        solve(spec_from_dict(data))
+
+
+def _random_spec(rng: np.random.Generator, wrench: dict[str, Any]) -> dict[str, Any]:
+    geometry, poses = random_robot_and_poses(rng, 1)
+    gap = geometry.base_radius / 2 - geometry.platform_radius
+    return {
+        "schema_version": 1,
+        "robot": {
+            "base_radius": geometry.base_radius,
+            "platform_radius": geometry.platform_radius,
+            "leg_length": geometry.leg_length,
+            "working_mode": list(geometry.working_mode),
+        },
+        "springs": {"stiffness": rng.uniform(0.2, 3.0, 3).tolist()},
+        "actuators": {"epsilon": float(rng.uniform(0, 2))},
+        "wrench": wrench,
+        "task": {
+            "workspace": {
+                "disk": {"center": poses[0, :2].tolist(), "radius": float(0.05 * gap)},
+                "resolution": float(0.02 * gap),
+                "orientation": {
+                    "min": float(poses[0, 2]) - 0.02,
+                    "max": float(poses[0, 2]) + 0.02,
+                    "samples": 3,
+                },
+                "boundary_samples": 24,
+            }
+        },
+        "method": "robust",
+    }
+
+
+WRENCH_SETS = [
+    {"norm_bound": 1.5},
+    {"force_bound": "2 N", "moment_bound": "0.5 N*m"},
+    {"box": ["1 N", "2 N", "0.3 N*m"], "offset": ["0.5 N", "0 N", "0.1 N*m"]},
+    {"ellipsoid": ["1.5 N", "0.5 N", "0.4 N*m"], "offset": ["0 N", "-1 N", "0 N*m"]},
+]
+
+
+@pytest.mark.parametrize("seed", range(3))
+@pytest.mark.parametrize("wrench", WRENCH_SETS, ids=["ball", "force_moment", "box", "ellipsoid"])
+def test_robust_design_passes_check_monte_carlo(seed: int, wrench: dict[str, Any]) -> None:
+    """Soundness: random robots, workspaces and wrench sets; the design survives sampling."""
+    loaded = spec_from_dict(_random_spec(np.random.default_rng(seed), wrench))
+    result = solve(loaded)
+    assert result.passed
+    checked = check(
+        loaded,
+        DesignPreloads(result.preloads, result.home_pose, "robust"),
+        monte_carlo=200,
+        seed=seed,
+    )
+    assert checked.passed
+    assert checked.monte_carlo is not None and checked.monte_carlo.sound
+    epsilon = loaded.spec.actuators.epsilon
+    assert np.all(checked.monte_carlo.lowest_force >= -epsilon - 1e-9)
+    assert abs(checked.limits.min_margin) <= 1e-6  # the optimum sits on the boundary
+
+
+def test_paper_method_refuses_other_wrench_sets() -> None:
+    data = yaml.safe_load(PATH_SPEC.read_text())
+    data["wrench"] = {"box": [1, 1, 1]}
+    with pytest.raises(SpecError, match="norm-bound"):
+        solve(spec_from_dict(data), method="paper")
