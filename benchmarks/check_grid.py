@@ -68,7 +68,9 @@ def main() -> None:
     best_core = np.inf
     for _ in range(args.repeat):
         start = time.perf_counter()
-        evaluate_design_fast(spec, poses, psi_home, design.preloads, ordered=False)
+        evaluate_design_fast(
+            spec, poses, result.home_pose, psi_home, design.preloads, ordered=False
+        )
         best_core = min(best_core, time.perf_counter() - start)
     best_reference = np.inf
     for _ in range(args.repeat):

@@ -298,8 +298,11 @@ class Evaluation:
         The threshold [N].
     cases : tuple of CaseResult
         The particular wrenches of the spec.
-    spring_torques : ndarray, shape (N, 3)
-        Spring torques at each pose [N m].
+    spring_torque_min, spring_torque_max : ndarray, shape (3,)
+        Per spring, the extreme torques over the task [N m].
+    spring_torques : ndarray, shape (N, 3) or None
+        Spring torques at each pose [N m] (None from the fused kernel, which keeps memory
+        bounded).
     """
 
     poses: FloatArray
@@ -314,7 +317,9 @@ class Evaluation:
     backlash_free: bool
     epsilon: float
     cases: tuple[CaseResult, ...]
-    spring_torques: FloatArray
+    spring_torque_min: FloatArray
+    spring_torque_max: FloatArray
+    spring_torques: FloatArray | None
 
     @property
     def failing_actuators(self) -> list[int]:
@@ -358,63 +363,68 @@ def evaluate_design(
     tau_s = spring_torques(stiffness, np.asarray(preloads, dtype=np.float64), model.psi, psi_home)
     margins = worst_case_margins(model.j, model.j_psi_q, tau_s, wrench_set, model.j_inv)
     cases = np.asarray(cases, dtype=np.float64).reshape(-1, 3)
+    threshold = _threshold(epsilon)
+    share = margins.spring_share
+    along = [margins.rows @ wrench for wrench in cases]  # r_i . w per case, (N, 3)
+    numerator = threshold - share - margins.rows @ wrench_set.offset
     return _summarise(
         poses=model.poses,
         forces=margins.worst_force,
-        spring_share=margins.spring_share,
-        unit_support=wrench_set.unit_support(margins.rows),
-        offset_share=margins.rows @ wrench_set.offset,
-        case_share=np.stack([margins.rows @ wrench for wrench in cases])
-        if len(cases)
-        else np.zeros((0,) + tau_s.shape),
+        case_forces=[-a - share for a in along],  # Eq. 20 under each case
+        unit_scale=largest_scale(numerator, wrench_set.unit_support(margins.rows)),
+        case_scales=[largest_scale(threshold - share, a) for a in along],
         rows_at=lambda index: margins.rows[index],
         wrench_set=wrench_set,
         epsilon=epsilon,
         cases=cases,
+        torque_range=(tau_s.min(axis=0), tau_s.max(axis=0)),
         tau_s=tau_s,
     )
+
+
+def _threshold(epsilon: float) -> float:
+    """``epsilon`` plus the comparison tolerance: forces >= ``-threshold`` are backlash-free."""
+    return epsilon + FORCE_TOLERANCE * max(1.0, epsilon)
 
 
 def _summarise(
     *,
     poses: FloatArray,
     forces: FloatArray,
-    spring_share: FloatArray,
-    unit_support: FloatArray,
-    offset_share: FloatArray,
-    case_share: FloatArray,
+    case_forces: list[FloatArray] | FloatArray,
+    unit_scale: float | None,
+    case_scales: list[float | None],
     rows_at: Callable[[np.ndarray], FloatArray],
     wrench_set: WrenchSet,
     epsilon: float,
     cases: FloatArray,
-    tau_s: FloatArray,
+    torque_range: tuple[FloatArray, FloatArray],
+    tau_s: FloatArray | None,
 ) -> Evaluation:
-    """Reduce per-pose closed-form terms to the report's minima, bounds and verdicts.
+    """Reduce per-pose forces and the scale bounds to the report's minima and verdicts.
 
-    ``forces = -spring_share - size * unit_support - offset_share`` per pose and actuator;
-    ``case_share[k] = r_i . cases[k]``; ``rows_at(index)`` returns rows ``r`` of ``J^-T`` at the
-    given pose indices (for the worst wrenches).
+    ``unit_scale`` is the largest size of the unit-size centred set that keeps every force at
+    or above ``-epsilon``; ``case_scales`` the same factor per case; ``rows_at(index)`` returns
+    rows ``r`` of ``J^-T`` at the given pose indices (for the worst wrenches).
     """
     worst_index = np.argmin(forces, axis=0)
     actuators = np.arange(3)
     worst_rows = rows_at(worst_index)[actuators, actuators]  # row i of J^-T at i's worst pose
-    threshold = epsilon + FORCE_TOLERANCE * max(1.0, epsilon)
-    # Largest bound: -c - r.offset - s h1(r) >= -epsilon  <=>  s <= (epsilon - c - r.offset)/h1(r).
-    scale = largest_scale(threshold - spring_share - offset_share, unit_support)
+    threshold = _threshold(epsilon)
     size = wrench_set.size
-    set_scale = None if scale is None or size == 0 else scale / size
+    set_scale = None if unit_scale is None or size == 0 else unit_scale / size
     case_results = []
-    for wrench, along in zip(cases, case_share, strict=True):
-        case_forces = -along - spring_share  # Eq. 20 under this wrench
-        case_index = np.argmin(case_forces, axis=0)
+    for wrench, case_force, case_scale in zip(cases, case_forces, case_scales, strict=True):
+        case_index = np.argmin(case_force, axis=0)
+        minimum = case_force[case_index, actuators]
         case_results.append(
             CaseResult(
                 wrench=wrench,
-                min_force=case_forces[case_index, actuators],
+                min_force=minimum,
                 worst_pose=poses[case_index],
-                backlash_free=bool(np.all(case_forces >= -threshold)),
-                max_scale=largest_scale(threshold - spring_share, along),
-                forces=case_forces,
+                backlash_free=bool(np.all(minimum >= -threshold)),
+                max_scale=case_scale,
+                forces=case_force,
             )
         )
     min_force = forces[worst_index, actuators]
@@ -426,12 +436,14 @@ def _summarise(
         worst_index=worst_index,
         worst_pose=poses[worst_index],
         worst_wrench=wrench_set.maximiser(worst_rows),
-        max_wrench_norm=scale if wrench_set.kind == "norm_bound" else None,
+        max_wrench_norm=unit_scale if wrench_set.kind == "norm_bound" else None,
         max_wrench_scale=set_scale,
         wrench_set_backlash_free=set_free,
         backlash_free=set_free and all(case.backlash_free for case in case_results),
         epsilon=float(epsilon),
         cases=tuple(case_results),
+        spring_torque_min=torque_range[0],
+        spring_torque_max=torque_range[1],
         spring_torques=tau_s,
     )
 
@@ -439,6 +451,7 @@ def _summarise(
 def evaluate_design_fast(
     spec: Spec,
     poses: FloatArray,
+    home_pose: FloatArray,
     psi_home: FloatArray,
     preloads: FloatArray,
     *,
@@ -448,7 +461,8 @@ def evaluate_design_fast(
     """:func:`build_model` and :func:`evaluate_design` in one pass of the fused kernel.
 
     Same validation (reach, stroke, singularity of ``J``) and the same results as the reference
-    pair (tested equal); memory stays bounded by the kernel's chunking.
+    pair (tested equal), in bounded memory: only the per-pose forces are kept
+    (``Evaluation.spring_torques`` is None; the torque range is there).
     """
     poses = np.asarray(poses, dtype=np.float64)
     stiffness = np.asarray(spec.springs.stiffness, dtype=np.float64)
@@ -458,16 +472,30 @@ def evaluate_design_fast(
     out = check_kernel(
         geometry_of(spec),
         poses,
+        np.asarray(home_pose, dtype=np.float64),
         psi_home,
         stiffness,
         preloads,
         wrench_set,
         cases,
+        threshold=_threshold(spec.actuators.epsilon),
         ordered=ordered,
+        stroke=spec.robot.stroke,
+        condition_limit=spec.analysis.condition_limit,
     )
-    _validate_poses(spec, poses, label, out.q)
-    _check_stroke(spec, poses, out.q, label)
-    _check_condition(spec, poses, "J", out.condition, label)
+    if out.first_unreachable >= 0:  # name it with its reach
+        index = out.first_unreachable
+        _validate_poses(spec, poses, label, q=_nan_row(len(poses), index))
+    if out.first_out_of_stroke[0] >= 0:
+        index = out.first_out_of_stroke[0]
+        kin = inverse_kinematics(geometry_of(spec), poses[index : index + 1])
+        q = np.zeros((len(poses), 3))
+        q[index] = kin.q[0]
+        _check_stroke(spec, poses, q, label)
+    if out.first_singular >= 0:
+        condition = np.zeros(len(poses))
+        condition[out.first_singular] = out.first_singular_condition
+        _check_condition(spec, poses, "J", condition, label)
 
     def rows_at(index: np.ndarray) -> FloatArray:
         few = build_model(spec, poses[index], psi_home, ordered=False, springs_needed=False)
@@ -476,16 +504,23 @@ def evaluate_design_fast(
     return _summarise(
         poses=poses,
         forces=out.worst_force,
-        spring_share=out.spring_share,
-        unit_support=out.unit_support,
-        offset_share=out.offset_share,
-        case_share=out.case_share,
+        case_forces=out.case_forces,
+        unit_scale=out.set_scale,
+        case_scales=out.case_scales,
         rows_at=rows_at,
         wrench_set=wrench_set,
         epsilon=spec.actuators.epsilon,
         cases=cases,
-        tau_s=spring_torques(stiffness, preloads, out.psi, psi_home),
+        torque_range=(out.spring_torque_min, out.spring_torque_max),
+        tau_s=None,
     )
+
+
+def _nan_row(count: int, index: int) -> FloatArray:
+    """Slider positions that mark pose ``index`` (only) as unreached."""
+    q = np.zeros((count, 3))
+    q[index] = np.nan
+    return q
 
 
 @dataclass(frozen=True)
@@ -1113,7 +1148,7 @@ def check(
     else:
         poses = task.poses
     evaluation = evaluate_design_fast(
-        spec, poses, psi_home, chosen.preloads, ordered=task.kind == "path"
+        spec, poses, home, psi_home, chosen.preloads, ordered=task.kind == "path"
     )
     if task.kind == "workspace":
         boundary_min = evaluation.forces[grid_size:].min(axis=0)
@@ -1129,9 +1164,8 @@ def check(
         model = build_model(
             spec, poses, psi_home, ordered=task.kind == "path", springs_needed=False
         )
-        mc = monte_carlo_check(
-            model, evaluation.spring_torques, wrench_set, evaluation.forces, monte_carlo, seed
-        )
+        tau_s = spring_torques(stiffness, chosen.preloads, model.psi, psi_home)
+        mc = monte_carlo_check(model, tau_s, wrench_set, evaluation.forces, monte_carlo, seed)
     return CheckResult(
         name=spec.name,
         task_kind=task.kind,
@@ -1187,8 +1221,8 @@ def check_limits(spec: Spec, evaluation: Evaluation) -> LimitsCheck:
     limits = spec.limits
     min_margin = float(np.min(evaluation.min_actuator_force) + evaluation.epsilon)
     tolerance = FORCE_TOLERANCE * max(1.0, evaluation.epsilon)
-    low = evaluation.spring_torques.min(axis=0)
-    high = evaluation.spring_torques.max(axis=0)
+    low = evaluation.spring_torque_min
+    high = evaluation.spring_torque_max
     torque_ok = True
     if limits.max_spring_torque is not None:
         torque_ok &= bool(np.all(high <= np.asarray(limits.max_spring_torque) + 1e-9))

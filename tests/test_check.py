@@ -291,7 +291,9 @@ def test_fast_check_equals_the_reference_evaluation() -> None:
         spec.actuators.epsilon,
         np.asarray(spec.wrench.cases),
     )
-    fast = evaluate_design_fast(spec, poses, result.psi_home, result.preloads, ordered=False)
+    fast = evaluate_design_fast(
+        spec, poses, result.home_pose, result.psi_home, result.preloads, ordered=False
+    )
     np.testing.assert_allclose(fast.forces, reference.forces, rtol=1e-9, atol=1e-9)
     np.testing.assert_allclose(fast.worst_wrench, reference.worst_wrench, rtol=1e-9, atol=1e-12)
     assert fast.max_wrench_norm == pytest.approx(reference.max_wrench_norm, rel=1e-9)

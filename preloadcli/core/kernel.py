@@ -9,7 +9,11 @@ and :func:`preloadcli.core.statics.worst_case_margins`, written for millions of 
 - ``J^-1`` by the adjugate; the springs' share ``J_psi_q^T tau_s`` as a matrix-vector product
   (``J_psi_q`` itself is never formed):
   ``(J_psi_q^T tau_s)_i = (n_i . u_i / l) tau_i - sum_m (G^T tau)_m (J^-1)_{m i}`` (Eq. 9);
-- chunked over poses, so temporaries stay bounded whatever the task size.
+- the spring angle relative to the home pose from one ``arctan2`` of the cross and dot products
+  of the leg directions, which is already wrapped (no remainder);
+- chunked over poses, with the reductions (minima, bounds, first invalid pose) done per chunk,
+  so that only the per-pose worst-case forces (and case forces) are kept: about 24 bytes per
+  pose and wrench case, whatever the task size.
 
 The reference implementation (the separate functions above, through
 ``preloadcli.analysis.build_model`` and ``evaluate_design``) is tested equal to this one.
@@ -17,6 +21,8 @@ The reference implementation (the separate functions above, through
 
 from __future__ import annotations
 
+import os
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
@@ -26,17 +32,54 @@ from preloadcli.core.robot import (
     PLATFORM_JOINT_ANGLES,
     FloatArray,
     Geometry,
-    wrap_angle,
 )
 from preloadcli.core.wrench import WrenchSet
 
-#: Poses per chunk: about 100 temporaries of this many float64 stay within ~50 MB.
-CHUNK = 65_536
+#: Poses per chunk: large enough that the Python overhead per numpy call is small and that
+#: threads rarely wait for the GIL, small enough for ~30 MB of temporaries per thread.
+CHUNK = 65536
+#: Threads for workspace chunks: the machine's cores, at most 8.
+THREADS = min(8, os.cpu_count() or 1)
+
+
+class ScaleBound:
+    """Running ``largest s >= 0 with numerator - s * growth >= 0`` over chunks.
+
+    Same rule as :func:`preloadcli.core.statics.largest_scale`: None once a numerator is
+    negative, inf while no growth is positive.
+    """
+
+    def __init__(self) -> None:
+        self.negative = False
+        self.ratio = np.inf
+
+    def add(self, numerator: FloatArray, growth: FloatArray) -> None:
+        """Fold in one chunk's numerators and growths (any matching shapes)."""
+        if numerator.size == 0:
+            return
+        if np.min(numerator) < 0.0:
+            self.negative = True
+        if np.min(growth) > 0.0:  # the common case (a ball: every row grows): no masking
+            self.ratio = min(self.ratio, float(np.min(numerator / growth)))
+            return
+        limiting = growth > 0.0
+        if np.any(limiting):
+            self.ratio = min(self.ratio, float(np.min(numerator[limiting] / growth[limiting])))
+
+    def absorb(self, other: ScaleBound) -> None:
+        """Fold in another chunk's bound."""
+        self.negative |= other.negative
+        self.ratio = min(self.ratio, other.ratio)
+
+    @property
+    def value(self) -> float | None:
+        """The bound (None when some numerator is negative)."""
+        return None if self.negative else float(self.ratio)
 
 
 @dataclass(frozen=True)
 class KernelResult:
-    """Per-pose results of :func:`check_kernel`.
+    """Per-pose forces and whole-task reductions of :func:`check_kernel`.
 
     Attributes
     ----------
@@ -44,44 +87,71 @@ class KernelResult:
         ``min_{w in W} tau_p,i`` at each pose [N] (Eq. 20 in closed form).
     case_forces : ndarray, shape (C, N, 3)
         ``tau_p`` under each particular wrench [N].
-    spring_share : ndarray, shape (N, 3)
-        ``J_psi_q^T tau_s`` [N].
-    unit_support : ndarray, shape (N, 3)
-        ``h_W1(r_i)``: the support of the unit-size centred set on row i of ``J^-T``.
-    offset_share : ndarray, shape (N, 3)
-        ``r_i . offset`` [N].
-    case_share : ndarray, shape (C, N, 3)
-        ``r_i . w_case`` [N].
-    q : ndarray, shape (N, 3)
-        Slider positions [m] (NaN where a leg cannot reach the pose).
-    condition : ndarray, shape (N,)
-        Frobenius condition number of ``J`` (inf where singular or unreachable).
-    psi : ndarray, shape (N, 3)
-        Spring angles [rad], continuous with the home pose's.
+    set_scale : float or None
+        Largest ``s`` with ``-c - r.offset - s h_W1(r) >= -threshold`` everywhere (the bound of
+        the set scaled to unit size); None when it fails at ``s = 0``.
+    case_scales : list of float or None
+        Largest ``s`` with ``-c - s r.w >= -threshold`` for each case.
+    spring_torque_min, spring_torque_max : ndarray, shape (3,)
+        Per spring, the extreme torques over the task [N m].
+    first_unreachable : int
+        First pose a leg cannot reach (-1: none).
+    first_out_of_stroke : tuple of (int, int)
+        First (pose, leg) whose slider leaves the stroke ((-1, -1): none).
+    first_singular : int
+        First pose whose Frobenius condition number of ``J`` exceeds the limit (-1: none).
+    first_singular_condition : float
+        Its condition number.
     """
 
     worst_force: FloatArray
     case_forces: FloatArray
-    spring_share: FloatArray
-    unit_support: FloatArray
-    offset_share: FloatArray
-    case_share: FloatArray
-    q: FloatArray
-    condition: FloatArray
-    psi: FloatArray
+    set_scale: float | None
+    case_scales: list[float | None]
+    spring_torque_min: FloatArray
+    spring_torque_max: FloatArray
+    first_unreachable: int
+    first_out_of_stroke: tuple[int, int]
+    first_singular: int
+    first_singular_condition: float
+
+
+@dataclass(frozen=True)
+class _Constants:
+    """Per-call constants of the kernel (the geometry's and the design's)."""
+
+    centres: FloatArray
+    directions: FloatArray
+    joint_cos: FloatArray
+    joint_sin: FloatArray
+    home_cos: FloatArray
+    home_sin: FloatArray
+    theta_home: float
+    modes: tuple[int, int, int]
+    length: float
+    stiffness: FloatArray
+    preloads: FloatArray
+    threshold: float
+    stroke: tuple[float, float] | None
+    condition_limit: float
 
 
 def check_kernel(
     geometry: Geometry,
     poses: FloatArray,
+    home_pose: FloatArray,
     psi_home: FloatArray,
     stiffness: FloatArray,
     preloads: FloatArray,
     wrench_set: WrenchSet,
     cases: FloatArray,
     *,
+    threshold: float,
     ordered: bool,
+    stroke: tuple[float, float] | None = None,
+    condition_limit: float = np.inf,
     chunk: int = CHUNK,
+    threads: int = THREADS,
 ) -> KernelResult:
     """Closed-form backlash margins of a mounted design at every pose.
 
@@ -91,135 +161,240 @@ def check_kernel(
         Robot dimensions.
     poses : ndarray, shape (N, 3)
         [m, m, rad].
-    psi_home : ndarray, shape (3,)
-        Spring angles at the home pose [rad].
+    home_pose, psi_home : ndarray, shape (3,)
+        The home pose [m, m, rad] and its spring angles [rad] (by exact inverse kinematics).
     stiffness, preloads : ndarray, shape (3,)
         ``K_S,i`` [N m/rad] and the spring torques at the home pose [N m].
     wrench_set : WrenchSet
         The admissible wrenches.
     cases : ndarray, shape (C, 3)
         Particular wrenches [N, N, N m].
+    threshold : float
+        ``epsilon`` plus its comparison tolerance [N], for the scale bounds.
     ordered : bool
-        A path (angles unwrapped along it, the first within pi of ``psi_home``) or a set of
-        workspace poses (each angle within pi of ``psi_home``).
+        A path (spring angles unwrapped along it) or a set of workspace poses (each angle taken
+        within pi of the home pose's).
+    stroke : tuple of float, optional
+        Slider limits [m]; the first pose beyond them is reported.
+    condition_limit : float
+        Poses beyond this Frobenius condition number of ``J`` are reported as singular.
     chunk : int
         Poses per pass.
+    threads : int
+        Threads for a workspace's chunks (one process; numpy releases the GIL in its loops).
+        A path runs in one thread, its spring angles unwrapped from chunk to chunk.
     """
-    poses = np.ascontiguousarray(poses, dtype=np.float64)
+    poses = np.asarray(poses, dtype=np.float64)
     n = poses.shape[0]
     cases = np.asarray(cases, dtype=np.float64).reshape(-1, 3)
-    out = KernelResult(
-        worst_force=np.empty((n, 3)),
-        case_forces=np.empty((len(cases), n, 3)),
-        spring_share=np.empty((n, 3)),
-        unit_support=np.empty((n, 3)),
-        offset_share=np.empty((n, 3)),
-        case_share=np.empty((len(cases), n, 3)),
-        q=np.empty((n, 3)),
-        condition=np.empty(n),
-        psi=np.empty((n, 3)),
+    centres, directions = geometry.slider_frames()
+    phi_home = psi_home + LEG_ANGLE_OFFSETS + home_pose[2]  # leg directions at the home pose
+    constants = _Constants(
+        centres=centres,
+        directions=directions,
+        joint_cos=geometry.platform_radius * np.cos(PLATFORM_JOINT_ANGLES),
+        joint_sin=geometry.platform_radius * np.sin(PLATFORM_JOINT_ANGLES),
+        home_cos=np.cos(phi_home),
+        home_sin=np.sin(phi_home),
+        theta_home=float(home_pose[2]),
+        modes=geometry.working_mode,
+        length=geometry.leg_length,
+        stiffness=np.asarray(stiffness, dtype=np.float64),
+        preloads=np.asarray(preloads, dtype=np.float64),
+        threshold=float(threshold),
+        stroke=stroke,
+        condition_limit=float(condition_limit),
     )
-    previous: FloatArray | None = None
-    for start in range(0, n, chunk):  # chunks of poses, each one vectorised pass
+    worst = np.empty((3, n))  # component-major: contiguous writes, transposed on return
+    case_forces = np.empty((len(cases), 3, n))
+    starts = range(0, n, chunk)
+
+    def run(start: int, previous: FloatArray | None) -> tuple[_State, FloatArray]:
         stop = min(n, start + chunk)
-        previous = _chunk(
-            geometry,
+        state = _State(len(cases))
+        last = _chunk(
+            constants,
             poses[start:stop],
-            psi_home,
-            stiffness,
-            preloads,
             wrench_set,
             cases,
             ordered,
             previous,
-            out,
-            slice(start, stop),
+            start,
+            worst[:, start:stop],
+            case_forces[:, :, start:stop],
+            state,
         )
-    return out
+        return state, last
+
+    states: list[_State] = []
+    if ordered or threads <= 1 or len(starts) < 2:
+        previous: FloatArray | None = None
+        for start in starts:  # a path's unwrapping runs from chunk to chunk, in order
+            state, previous = run(start, previous if ordered else None)
+            states.append(state)
+    else:
+        # numpy releases the GIL in its loops: independent workspace chunks in threads.
+        with ThreadPoolExecutor(max_workers=threads) as pool:
+            states = [state for state, _ in pool.map(lambda s: run(s, None), starts)]
+    state = _State.merge(states, len(cases))
+    return KernelResult(
+        worst_force=worst.T,
+        case_forces=np.swapaxes(case_forces, 1, 2),
+        set_scale=state.set_scale.value,
+        case_scales=[bound.value for bound in state.case_scales],
+        spring_torque_min=state.torque_min,
+        spring_torque_max=state.torque_max,
+        first_unreachable=state.first_unreachable,
+        first_out_of_stroke=state.first_out_of_stroke,
+        first_singular=state.first_singular,
+        first_singular_condition=state.first_singular_condition,
+    )
+
+
+class _State:
+    """The kernel's reductions over one chunk, merged over chunks in order."""
+
+    @classmethod
+    def merge(cls, states: list[_State], cases: int) -> _State:
+        """The reductions of consecutive chunks combined (first invalid poses in order)."""
+        total = cls(cases)
+        for part in states:
+            total.set_scale.absorb(part.set_scale)
+            for mine, theirs in zip(total.case_scales, part.case_scales, strict=True):
+                mine.absorb(theirs)
+            total.torque_min = np.minimum(total.torque_min, part.torque_min)
+            total.torque_max = np.maximum(total.torque_max, part.torque_max)
+            if total.first_unreachable < 0:
+                total.first_unreachable = part.first_unreachable
+            if total.first_out_of_stroke[0] < 0:
+                total.first_out_of_stroke = part.first_out_of_stroke
+            if total.first_singular < 0:
+                total.first_singular = part.first_singular
+                total.first_singular_condition = part.first_singular_condition
+        return total
+
+    def __init__(self, cases: int) -> None:
+        self.set_scale = ScaleBound()
+        self.case_scales = [ScaleBound() for _ in range(cases)]
+        self.torque_min = np.full(3, np.inf)
+        self.torque_max = np.full(3, -np.inf)
+        self.first_unreachable = -1
+        self.first_out_of_stroke = (-1, -1)
+        self.first_singular = -1
+        self.first_singular_condition = np.nan
 
 
 def _chunk(
-    geometry: Geometry,
+    k: _Constants,
     poses: FloatArray,
-    psi_home: FloatArray,
-    stiffness: FloatArray,
-    preloads: FloatArray,
     wrench_set: WrenchSet,
     cases: FloatArray,
     ordered: bool,
     previous: FloatArray | None,
-    out: KernelResult,
-    rows: slice,
+    offset_index: int,
+    worst: FloatArray,
+    case_forces: FloatArray,
+    state: _State,
 ) -> FloatArray:
-    """One chunk of :func:`check_kernel`; returns the chunk's last spring angles (for unwrap)."""
-    x, y, theta = poses[:, 0], poses[:, 1], poses[:, 2]
+    """One chunk of :func:`check_kernel`; returns the chunk's last relative angles (unwrap)."""
+    x = np.ascontiguousarray(poses[:, 0])
+    y = np.ascontiguousarray(poses[:, 1])
+    theta: FloatArray | float = np.ascontiguousarray(poses[:, 2])
+    if theta[0] == theta[-1] and np.all(theta == theta[0]):
+        theta = float(theta[0])  # one orientation (most workspace chunks): scalars broadcast
     cos_t, sin_t = np.cos(theta), np.sin(theta)
-    centres, directions = geometry.slider_frames()
-    length = geometry.leg_length
-    r = geometry.platform_radius
-    j_rows = []  # per leg: J row components (3 arrays)
+    length = k.length
+    j_rows = []  # per leg: J row components
     g_rows = []  # per leg: G row components
     direct = []  # per leg: n_i . u_i / l
-    psi = np.empty((poses.shape[0], 3))
+    relative = np.empty((3, poses.shape[0]))  # psi - psi_home per leg
+    unreachable = np.zeros(poses.shape[0], dtype=bool)
     with np.errstate(invalid="ignore", divide="ignore"):
         for i in range(3):  # the three legs, each a vectorised pass over the chunk's poses
-            ux, uy = directions[i]
-            ca, sa = r * np.cos(PLATFORM_JOINT_ANGLES[i]), r * np.sin(PLATFORM_JOINT_ANGLES[i])
+            ux, uy = k.directions[i]
+            ca, sa = k.joint_cos[i], k.joint_sin[i]
             pm_x = cos_t * ca - sin_t * sa  # PM_i = R(theta) r (cos alpha_i, sin alpha_i)
             pm_y = sin_t * ca + cos_t * sa
-            dx = x + pm_x - centres[i, 0]  # d = M_i - c_i
-            dy = y + pm_y - centres[i, 1]
-            du = dx * ux + dy * uy
-            dn = uy * -dx + ux * dy  # d . n_i with n_i = z x u_i = (-uy, ux)
-            q = du + geometry.working_mode[i] * np.sqrt(length * length - dn * dn)  # IK
-            out.q[rows, i] = q
+            dx = x + pm_x - k.centres[i, 0]  # d = M_i - c_i
+            dy = y + pm_y - k.centres[i, 1]
+            dn = ux * dy - uy * dx  # d . n_i with n_i = z x u_i = (-uy, ux)
+            q = (dx * ux + dy * uy) + k.modes[i] * np.sqrt(length * length - dn * dn)  # IK
+            unreachable |= np.isnan(q)
+            if k.stroke is not None and state.first_out_of_stroke[0] < 0:
+                outside = np.flatnonzero((q < k.stroke[0]) | (q > k.stroke[1]))
+                if outside.size:
+                    state.first_out_of_stroke = (offset_index + int(outside[0]), i)
             ex = (q * ux - dx) / length  # e_i = (S_i - M_i) / l (Eq. 8)
             ey = (q * uy - dy) / length
-            psi[:, i] = np.arctan2(ey, ex) - LEG_ANGLE_OFFSETS[i] - theta
+            # psi_i - psi_i,home = (phi_i - phi_i,home) - (theta - theta_home), the first term
+            # from the angle between e_i and its home direction (already in (-pi, pi]).
+            turn = np.arctan2(
+                k.home_cos[i] * ey - k.home_sin[i] * ex, k.home_cos[i] * ex + k.home_sin[i] * ey
+            )
+            relative[i] = turn - (theta - k.theta_home)
             eu = ex * ux + ey * uy
             j_rows.append((ex / eu, ey / eu, (pm_x * ey - pm_y * ex) / eu))  # J = B^-1 A (Eq. 3)
             # n_i = z x e_i = (-ey, ex); G_i = [n^T, n . (z x PM_i) + l] / l (Eq. 9)
             g_rows.append((-ey / length, ex / length, (ey * pm_y + ex * pm_x) / length + 1.0))
-            direct.append((-ey * ux + ex * uy) / length)
+            direct.append((uy * ex - ux * ey) / length)
 
-        (a, b, c), (d, e, f), (g, h, k) = j_rows
-        c00, c01, c02 = e * k - f * h, f * g - d * k, d * h - e * g
-        det = a * c00 + b * c01 + c * c02
-        inv = (  # J^-1 by the adjugate, inv[m][i] = (J^-1)_{m i}
-            (c00 / det, (c * h - b * k) / det, (b * f - c * e) / det),
-            (c01 / det, (a * k - c * g) / det, (c * d - a * f) / det),
-            (c02 / det, (b * g - a * h) / det, (a * e - b * d) / det),
+        (a, b, c), (d, e, f), (g, h, m) = j_rows
+        c00, c01, c02 = e * m - f * h, f * g - d * m, d * h - e * g
+        inv_det = 1.0 / (a * c00 + b * c01 + c * c02)
+        inv = (  # J^-1 by the adjugate, inv[r][i] = (J^-1)_{r i}
+            (c00 * inv_det, (c * h - b * m) * inv_det, (b * f - c * e) * inv_det),
+            (c01 * inv_det, (a * m - c * g) * inv_det, (c * d - a * f) * inv_det),
+            (c02 * inv_det, (b * g - a * h) * inv_det, (a * e - b * d) * inv_det),
         )
-        norm_j = a * a + b * b + c * c + d * d + e * e + f * f + g * g + h * h + k * k
+        norm_j = a * a + b * b + c * c + d * d + e * e + f * f + g * g + h * h + m * m
         norm_inv = sum(v * v for row in inv for v in row)
         condition = np.sqrt(norm_j * norm_inv)
-        out.condition[rows] = np.where(np.isfinite(condition), condition, np.inf)
 
-    if ordered:
-        start = psi[:1] if previous is None else previous[None]
-        unwrapped = np.unwrap(np.vstack([start, psi]), axis=0)[1:]
-        if previous is None:
-            unwrapped += 2 * np.pi * np.round((psi_home - unwrapped[0]) / (2 * np.pi))
-        psi = unwrapped
-    else:
-        psi = psi_home + wrap_angle(psi - psi_home)
-    out.psi[rows] = psi
+    if state.first_unreachable < 0 and np.any(unreachable):
+        state.first_unreachable = offset_index + int(np.argmax(unreachable))
+    if state.first_singular < 0:
+        singular = ~(condition <= k.condition_limit)  # NaN and inf count as singular
+        if np.any(singular):
+            first = int(np.argmax(singular))
+            state.first_singular = offset_index + first
+            state.first_singular_condition = float(condition[first])
 
-    tau = preloads - stiffness * (psi - psi_home)  # Eq. 21
-    gt = [sum(tau[:, kk] * g_rows[kk][m] for kk in range(3)) for m in range(3)]  # G^T tau_s
-    offset = wrench_set.offset
+    # Each within pi of the home pose's angle (|theta - theta_home| < pi: one fold suffices) ...
+    relative = np.where(relative > np.pi, relative - 2 * np.pi, relative)
+    relative = np.where(relative <= -np.pi, relative + 2 * np.pi, relative)
+    if ordered:  # ... and for a path, continuous along it and across chunks
+        start = relative[:, :1] if previous is None else previous[:, None]
+        relative = np.unwrap(np.hstack([start, relative]), axis=1)[:, 1:]
+
+    tau = k.preloads[:, None] - k.stiffness[:, None] * relative  # Eq. 21
+    state.torque_min = np.minimum(state.torque_min, tau.min(axis=1))
+    state.torque_max = np.maximum(state.torque_max, tau.max(axis=1))
+    gt = [
+        tau[0] * g_rows[0][r] + tau[1] * g_rows[1][r] + tau[2] * g_rows[2][r] for r in range(3)
+    ]  # G^T tau_s
+    has_offset = bool(np.any(wrench_set.offset))
     for i in range(3):  # three actuators
-        share = direct[i] * tau[:, i] - (gt[0] * inv[0][i] + gt[1] * inv[1][i] + gt[2] * inv[2][i])
-        row = np.stack([inv[0][i], inv[1][i], inv[2][i]], axis=-1)  # r_i: row i of J^-T
-        unit = wrench_set.unit_support(row)
-        off = row @ offset
-        out.spring_share[rows, i] = share
-        out.unit_support[rows, i] = unit
-        out.offset_share[rows, i] = off
-        # Eq. 20 at the worst wrench: tau_p,i = -c_i - h_W(r_i)
-        out.worst_force[rows, i] = -share - wrench_set.size * unit - off
+        r0, r1, r2 = inv[0][i], inv[1][i], inv[2][i]  # r_i: row i of J^-T
+        share = direct[i] * tau[i] - (gt[0] * r0 + gt[1] * r1 + gt[2] * r2)
+        unit = _unit_support(wrench_set, r0, r1, r2)
+        numerator = k.threshold - share
+        if has_offset:
+            o = wrench_set.offset
+            numerator = numerator - (r0 * o[0] + r1 * o[1] + r2 * o[2])
+        # Eq. 20 at the worst wrench: tau_p,i = -c_i - r_i . offset - h_W(r_i)
+        worst[i] = numerator - k.threshold - wrench_set.size * unit
+        state.set_scale.add(numerator, unit)
         for index, wrench in enumerate(cases):
-            along = row @ wrench
-            out.case_share[index, rows, i] = along
-            out.case_forces[index, rows, i] = -along - share
-    return psi[-1]
+            along = r0 * wrench[0] + r1 * wrench[1] + r2 * wrench[2]
+            case_forces[index, i] = -along - share
+            state.case_scales[index].add(k.threshold - share, along)
+    return relative[:, -1]
+
+
+def _unit_support(
+    wrench_set: WrenchSet, r0: FloatArray, r1: FloatArray, r2: FloatArray
+) -> FloatArray:
+    """The centred set's support at unit size, component-wise (see WrenchSet.unit_support)."""
+    if wrench_set.kind == "norm_bound":
+        return np.sqrt(r0 * r0 + r1 * r1 + r2 * r2)
+    return wrench_set.unit_support(np.stack([r0, r1, r2], axis=-1))

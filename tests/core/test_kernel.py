@@ -7,79 +7,142 @@ import pytest
 
 from preloadcli.core.jacobians import jacobian, spring_jacobian
 from preloadcli.core.kernel import check_kernel
-from preloadcli.core.robot import inverse_kinematics, unwrap_along_path, wrap_near
-from preloadcli.core.statics import spring_torques, worst_case_margins
+from preloadcli.core.robot import Geometry, inverse_kinematics, unwrap_along_path, wrap_near
+from preloadcli.core.statics import largest_scale, spring_torques, worst_case_margins
 from preloadcli.core.wrench import WrenchSet
 from tests.conftest import PAPER_GEOMETRY, circle_poses, random_robot_and_poses
+
+THRESHOLD = 1.0 + 1e-9
 
 
 def _relative(a: np.ndarray, b: np.ndarray) -> float:
     return float(np.max(np.abs(a - b)) / max(1.0, float(np.max(np.abs(b)))))
 
 
+def _reference(
+    geometry: Geometry,
+    poses: np.ndarray,
+    psi: np.ndarray,
+    home: np.ndarray,
+    stiffness: np.ndarray,
+    preloads: np.ndarray,
+    wrench_set: WrenchSet,
+) -> dict:
+    """The same quantities from the separate reference functions."""
+    kin = inverse_kinematics(geometry, poses)
+    j = jacobian(kin)
+    tau_s = spring_torques(stiffness, preloads, psi, home)
+    margins = worst_case_margins(j, spring_jacobian(kin, j), tau_s, wrench_set)
+    return {"tau": tau_s, "margins": margins}
+
+
 @pytest.mark.parametrize("seed", range(4))
-@pytest.mark.parametrize("chunk", [5, 65_536])
+@pytest.mark.parametrize("chunk", [5, 8192])
 def test_kernel_equals_reference_on_random_workspaces(seed: int, chunk: int) -> None:
     rng = np.random.default_rng(seed)
     geometry, poses = random_robot_and_poses(rng, 200)
+    home_pose = poses[0]
     home = inverse_kinematics(geometry, poses[:1]).psi[0]
     stiffness = rng.uniform(0.2, 3.0, 3)
     preloads = rng.uniform(-1.0, 2.0, 3)
     ball = WrenchSet.norm_ball(rng.uniform(0.1, 3.0), offset=rng.normal(size=3) * 0.2)
     cases = rng.normal(size=(2, 3))
     out = check_kernel(
-        geometry, poses, home, stiffness, preloads, ball, cases, ordered=False, chunk=chunk
-    )
-    kin = inverse_kinematics(geometry, poses)  # the reference, one function at a time
-    psi = wrap_near(kin.psi, home)
-    j = jacobian(kin)
-    j_psi_q = spring_jacobian(kin, j)
-    tau_s = spring_torques(stiffness, preloads, psi, home)
-    margins = worst_case_margins(j, j_psi_q, tau_s, ball)
-    assert _relative(out.q, kin.q) < 1e-9
-    assert _relative(out.psi, psi) < 1e-9
-    assert _relative(out.spring_share, margins.spring_share) < 1e-9
-    assert _relative(out.worst_force, margins.worst_force) < 1e-9
-    for k, wrench in enumerate(cases):
-        reference = -(margins.rows @ wrench) - margins.spring_share
-        assert _relative(out.case_forces[k], reference) < 1e-9
-
-
-def test_kernel_unwraps_a_path_across_chunks() -> None:
-    """A circle around a point where psi crosses +-pi: continuous whatever the chunking."""
-    poses = circle_poses(0.01, 97)
-    home = inverse_kinematics(PAPER_GEOMETRY, poses[:1]).psi[0] + 2 * np.pi  # another branch
-    ball = WrenchSet.norm_ball(1.0)
-    whole = check_kernel(
-        PAPER_GEOMETRY, poses, home, np.ones(3), np.ones(3), ball, np.zeros((0, 3)), ordered=True
-    )
-    pieces = check_kernel(
-        PAPER_GEOMETRY,
+        geometry,
         poses,
+        home_pose,
+        home,
+        stiffness,
+        preloads,
+        ball,
+        cases,
+        threshold=THRESHOLD,
+        ordered=False,
+        chunk=chunk,
+    )
+    psi = wrap_near(inverse_kinematics(geometry, poses).psi, home)
+    ref = _reference(geometry, poses, psi, home, stiffness, preloads, ball)
+    margins = ref["margins"]
+    assert _relative(out.worst_force, margins.worst_force) < 1e-9
+    np.testing.assert_allclose(out.spring_torque_min, ref["tau"].min(axis=0), atol=1e-12)
+    np.testing.assert_allclose(out.spring_torque_max, ref["tau"].max(axis=0), atol=1e-12)
+    numerator = THRESHOLD - margins.spring_share - margins.rows @ ball.offset
+    expected = largest_scale(numerator, ball.unit_support(margins.rows))
+    assert (out.set_scale is None) == (expected is None)
+    if expected is not None:
+        assert out.set_scale == pytest.approx(expected, rel=1e-9)
+    for k, wrench in enumerate(cases):
+        along = margins.rows @ wrench
+        assert _relative(out.case_forces[k], -along - margins.spring_share) < 1e-9
+        expected_case = largest_scale(THRESHOLD - margins.spring_share, along)
+        assert (out.case_scales[k] is None) == (expected_case is None)
+        if expected_case is not None:
+            assert out.case_scales[k] == pytest.approx(expected_case, rel=1e-9)
+    assert out.first_unreachable == -1 and out.first_singular == -1
+
+
+@pytest.mark.parametrize(
+    "kind,parameters",
+    [
+        ("force_moment", [2.0, 0.5]),
+        ("box", [1.0, 2.0, 0.3]),
+        ("ellipsoid", [1.5, 0.5, 0.4]),
+    ],
+)
+def test_kernel_equals_reference_for_every_wrench_set(kind: str, parameters: list) -> None:
+    rng = np.random.default_rng(11)
+    geometry, poses = random_robot_and_poses(rng, 100)
+    home = inverse_kinematics(geometry, poses[:1]).psi[0]
+    wrench_set = WrenchSet(kind, np.array(parameters), np.array([0.3, -0.2, 0.05]))
+    out = check_kernel(
+        geometry,
+        poses,
+        poses[0],
         home,
         np.ones(3),
         np.ones(3),
-        ball,
+        wrench_set,
         np.zeros((0, 3)),
-        ordered=True,
-        chunk=7,
+        threshold=THRESHOLD,
+        ordered=False,
     )
-    reference = unwrap_along_path(inverse_kinematics(PAPER_GEOMETRY, poses).psi) + 2 * np.pi
-    np.testing.assert_allclose(whole.psi, reference, atol=1e-12)
-    np.testing.assert_allclose(pieces.psi, reference, atol=1e-12)
+    psi = wrap_near(inverse_kinematics(geometry, poses).psi, home)
+    ref = _reference(geometry, poses, psi, home, np.ones(3), np.ones(3), wrench_set)
+    assert _relative(out.worst_force, ref["margins"].worst_force) < 1e-9
 
 
-def test_kernel_marks_unreachable_and_singular_poses() -> None:
-    poses = np.array([[0.0, 0.0, 0.0], [0.04, 0.0, 0.0]])
+def test_kernel_unwraps_a_path_across_chunks() -> None:
+    """A path's spring angles are continuous whatever the chunking (torques compared)."""
+    poses = circle_poses(0.01, 97)
+    poses[:, 2] = np.linspace(0.0, 0.6, 97)  # rotating, so the relative angles drift
+    home = inverse_kinematics(PAPER_GEOMETRY, poses[:1]).psi[0]
+    ball = WrenchSet.norm_ball(1.0)
+    args = (PAPER_GEOMETRY, poses, poses[0], home, np.ones(3), np.ones(3), ball, np.zeros((0, 3)))
+    whole = check_kernel(*args, threshold=THRESHOLD, ordered=True)
+    pieces = check_kernel(*args, threshold=THRESHOLD, ordered=True, chunk=7)
+    psi = unwrap_along_path(inverse_kinematics(PAPER_GEOMETRY, poses).psi)
+    ref = _reference(PAPER_GEOMETRY, poses, psi, home, np.ones(3), np.ones(3), ball)
+    assert _relative(whole.worst_force, ref["margins"].worst_force) < 1e-9
+    assert _relative(pieces.worst_force, ref["margins"].worst_force) < 1e-9
+
+
+def test_kernel_reports_unreachable_out_of_stroke_and_singular_poses() -> None:
+    poses = np.array([[0.0, 0.0, 0.0], [0.005, 0.0, 0.0], [0.04, 0.0, 0.0]])
+    home = inverse_kinematics(PAPER_GEOMETRY, poses[:1]).psi[0]
     out = check_kernel(
         PAPER_GEOMETRY,
         poses,
-        np.zeros(3),
+        poses[0],
+        home,
         np.ones(3),
         np.ones(3),
         WrenchSet.norm_ball(1.0),
         np.zeros((0, 3)),
+        threshold=THRESHOLD,
         ordered=False,
+        stroke=(-0.0459, 0.1),
+        condition_limit=1e6,
     )
-    assert np.all(np.isfinite(out.q[0])) and np.isnan(out.q[1]).any()
-    assert np.isfinite(out.condition[0]) and out.condition[1] == np.inf
+    assert out.first_unreachable == 2
+    assert out.first_singular == 2  # the unreachable pose has no finite Jacobian
+    assert out.first_out_of_stroke[0] == 1  # a slider at about -46 mm or beyond
