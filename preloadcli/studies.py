@@ -172,7 +172,14 @@ def nearest_singularity(
         what = "the base triangle (the whole reachable workspace)"
     else:
         what = type(region).__name__.lower()
-    grid = tasks.workspace_grid(region, step, [orientation], max_poses=spec.analysis.max_poses)
+    grid = tasks.workspace_grid(
+        region,
+        step,
+        [orientation],
+        max_poses=spec.analysis.max_poses,
+        label="singularity scan",
+        coarsen="coarsen --resolution",
+    )
     poses = np.asarray(grid.poses)
     keep = np.all(reach(geometry, poses).discriminant > 0.0, axis=-1)
     poses = poses[keep]

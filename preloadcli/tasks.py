@@ -521,13 +521,32 @@ def _grid_count(extent: float, resolution: float) -> int:
     return math.floor(extent / resolution * (1.0 + _GRID_TOLERANCE)) + 1
 
 
-def _check_budget(count: int, max_poses: int | None, hint: str, about: bool = False) -> None:
-    if max_poses is not None and count > max_poses:
+def _check_budget(
+    count: float,
+    max_poses: int | None,
+    hint: str,
+    about: bool = False,
+    what: str = "poses",
+    label: str = "task",
+) -> None:
+    """Refuse ``count`` (an estimate when ``about``; may be huge or inf) beyond ``max_poses``."""
+    if max_poses is not None and not count <= max_poses:
         approx = "about " if about else ""
+        if not math.isfinite(count):
+            approx, number = "", "more than 1e308"
+        elif isinstance(count, float) and count >= 1e15:
+            number = f"{count:.3g}"
+        else:
+            number = str(round(count))
         raise SpecError(
-            f"task: {approx}{count} poses exceeds the pose budget of {max_poses} "
+            f"{label}: {approx}{number} {what} exceeds the pose budget of {max_poses} "
             f"(analysis.max_poses); raise it or {hint}"
         )
+
+
+def _grid_estimate(extent_x: float, extent_y: float, resolution: float) -> float:
+    """Grid points of a ``extent_x`` by ``extent_y`` box, as a float (inf rather than overflow)."""
+    return (extent_x / resolution + 1.0) * (extent_y / resolution + 1.0)
 
 
 _COARSEN = "coarsen task.workspace.resolution"
@@ -538,6 +557,9 @@ def workspace_grid(
     resolution: float,
     orientations: npt.ArrayLike,
     max_poses: int | None = None,
+    *,
+    label: str = "task",
+    coarsen: str = _COARSEN,
 ) -> TaskPoses:
     """Grid positions inside a region, times each orientation.
 
@@ -555,6 +577,9 @@ def workspace_grid(
         Platform orientations [rad].
     max_poses : int, optional
         Pose budget; None for none.
+    label, coarsen : str
+        How a refusal names the grid ("task") and what to change ("coarsen
+        task.workspace.resolution").
 
     Returns
     -------
@@ -577,8 +602,9 @@ def workspace_grid(
     h = resolution
     if isinstance(region, Disk):
         cx, cy = region.center
-        n = math.floor(region.radius / h * (1.0 + _GRID_TOLERANCE))
-        _check_budget(round(math.pi * (region.radius / h) ** 2) * k, max_poses, _COARSEN, True)
+        ratio = region.radius / h  # (ratio * ratio, not ratio**2: inf, never OverflowError)
+        _check_budget(math.pi * ratio * ratio * k, max_poses, coarsen, True, label=label)
+        n = math.floor(ratio * (1.0 + _GRID_TOLERANCE))
         offsets = np.arange(-n, n + 1) * h
         dx, dy = (a.ravel() for a in np.meshgrid(offsets, offsets))
         keep = np.hypot(dx, dy) <= region.radius * (1.0 + _GRID_TOLERANCE)
@@ -586,16 +612,24 @@ def workspace_grid(
         what = f"disk of radius {region.radius:g} m about ({cx:g}, {cy:g}) m"
     elif isinstance(region, Rectangle):
         (x0, y0), (x1, y1) = region.min, region.max
+        estimate = _grid_estimate(x1 - x0, y1 - y0, h) * k
+        if not estimate <= 1e18:  # too many to count exactly (or to floor() at all)
+            _check_budget(estimate, max_poses, coarsen, True, label=label)
         nx, ny = _grid_count(x1 - x0, h), _grid_count(y1 - y0, h)
-        _check_budget(nx * ny * k, max_poses, _COARSEN)
+        _check_budget(nx * ny * k, max_poses, coarsen, label=label)
         gx, gy = (a.ravel() for a in np.meshgrid(x0 + np.arange(nx) * h, y0 + np.arange(ny) * h))
         xy = np.column_stack((gx, gy))
         what = f"rectangle [{x0:g}, {x1:g}] x [{y0:g}, {y1:g}] m"
     elif isinstance(region, Polygon):
         vertices = np.asarray(region.vertices, dtype=np.float64)
         area = abs(polygon_signed_area(region.vertices))
-        _check_budget(round(area / h**2) * k, max_poses, _COARSEN, True)
+        area_points = area / h / h  # not area / h**2: h**2 may underflow to 0
+        _check_budget(area_points * k, max_poses, coarsen, True, label=label)
         (x0, y0), (x1, y1) = vertices.min(axis=0), vertices.max(axis=0)
+        # every grid point of the bounding box is tested: a sliver polygon has many more
+        box = _grid_estimate(float(x1 - x0), float(y1 - y0), h)
+        inside_box = "grid points in the polygon's bounding box"
+        _check_budget(box, max_poses, coarsen, True, inside_box, label)
         nx, ny = _grid_count(x1 - x0, h), _grid_count(y1 - y0, h)
         gx, gy = (a.ravel() for a in np.meshgrid(x0 + np.arange(nx) * h, y0 + np.arange(ny) * h))
         candidates = np.column_stack((gx, gy))
@@ -604,7 +638,7 @@ def workspace_grid(
     else:
         raise TypeError(f"region must be a Disk, Rectangle or Polygon, got {type(region)}")
     m = xy.shape[0]
-    _check_budget(m * k, max_poses, _COARSEN)
+    _check_budget(m * k, max_poses, coarsen, label=label)
     poses = np.empty((m * k, 3))
     poses[:, :2] = np.tile(xy, (k, 1))
     poses[:, 2] = np.repeat(thetas, m)
@@ -689,6 +723,15 @@ def task_poses(task: Task, base_dir: Path, max_poses: int | None = DEFAULT_MAX_P
     """
     if task.workspace is not None:
         ws = task.workspace
+        k = ws.orientation.samples if isinstance(ws.orientation, OrientationRange) else 1
+        _check_budget(k, max_poses, "lower task.workspace.orientation.samples")
+        edge = ws.boundary_samples
+        if isinstance(ws.region, Polygon):
+            edge = max(edge, len(ws.region.vertices))
+        # the commands evaluate the boundary at every orientation besides the grid
+        _check_budget(
+            edge * k, max_poses, "lower task.workspace.boundary_samples", False, "boundary poses"
+        )
         return workspace_grid(ws.region, ws.resolution, workspace_orientations(ws), max_poses)
     path = task.path
     if path is None:
