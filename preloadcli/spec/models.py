@@ -32,6 +32,7 @@ from pydantic import (
 )
 
 from .units import (
+    MAX_MAGNITUDE,
     Angle,
     Force,
     Length,
@@ -248,6 +249,10 @@ class Wrench(_SpecModel):
     @model_validator(mode="after")
     def _one_kind(self) -> Wrench:
         kind = _exactly_one(self, self._KINDS, "wrench.")
+        if self.norm_bound is not None and self.norm_bound > MAX_MAGNITUDE:
+            raise ValueError(
+                f"wrench.norm_bound must be <= {MAX_MAGNITUDE:g}, got {self.norm_bound:g}"
+            )
         if (kind == "force_bound") != (self.moment_bound is not None):
             raise ValueError("wrench.force_bound and wrench.moment_bound go together")
         for name in ("force_bound", "moment_bound"):

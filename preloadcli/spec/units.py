@@ -12,7 +12,9 @@ vector must equal that of the expected dimension. Angles are kept as a dimension
 torsional stiffness [N m/rad].
 
 Plain numbers are taken as SI; a plain angle is in radians. Strings need a unit. Booleans, NaN
-and infinities are refused.
+and infinities are refused, and so are magnitudes beyond :data:`MAX_MAGNITUDE` in SI (surely a
+unit mistake, and they would overflow the statics) and positive quantities (lengths, stiffnesses)
+below :data:`MIN_POSITIVE`.
 """
 
 from __future__ import annotations
@@ -29,6 +31,8 @@ from pydantic import BeforeValidator, WithJsonSchema
 
 __all__ = [
     "DIMENSIONS",
+    "MAX_MAGNITUDE",
+    "MIN_POSITIVE",
     "Angle",
     "Force",
     "Length",
@@ -44,6 +48,11 @@ __all__ = [
 ]
 
 _Vector = tuple[int, int, int]  # exponents of (length, force, angle)
+
+MAX_MAGNITUDE = 1e12
+"""Largest magnitude of a quantity in SI units; beyond it products in the statics overflow."""
+MIN_POSITIVE = 1e-12
+"""Smallest value of a quantity that must be > 0 (a length, a stiffness) in SI units."""
 
 _LENGTH: _Vector = (1, 0, 0)
 _FORCE: _Vector = (0, 1, 0)
@@ -171,6 +180,14 @@ def unit_factor(unit: str, dimension: str) -> float:
     return factor
 
 
+def _in_range(number: float, dim: _Dimension, text: str) -> float:
+    if not abs(number) <= MAX_MAGNITUDE:
+        raise ValueError(
+            f"{_expected(dim)}, got {text} (magnitude beyond {MAX_MAGNITUDE:g} {dim.si_unit})"
+        )
+    return number
+
+
 def parse_quantity(value: object, dimension: str) -> float:
     """Convert a spec quantity to SI.
 
@@ -202,7 +219,7 @@ def parse_quantity(value: object, dimension: str) -> float:
         number = float(value)
         if not math.isfinite(number):
             raise ValueError(f"{_expected(dim)}, got {number} (must be finite)")
-        return number
+        return _in_range(number, dim, f"{number:g}")
     if value is None:
         raise ValueError(f"{_expected(dim)}, got null")
     if not isinstance(value, str):
@@ -223,7 +240,7 @@ def parse_quantity(value: object, dimension: str) -> float:
     result = float(number_text) * factor
     if not math.isfinite(result):
         raise ValueError(f'{_expected(dim)}, got "{value}" (must be finite)')
-    return result
+    return _in_range(result, dim, f'"{value}"')
 
 
 def quantity_validator(
@@ -254,6 +271,11 @@ def quantity_validator(
             if too_small:
                 relation = ">" if exclusive else ">="
                 raise ValueError(f"must be {relation} {minimum:g}, got {number:g} {dim.si_unit}")
+            if minimum == 0.0 and exclusive and number < MIN_POSITIVE:
+                raise ValueError(
+                    f"must be >= {MIN_POSITIVE:g} {dim.si_unit} (a smaller value is below what "
+                    f"preloadcli resolves in double precision), got {number:g} {dim.si_unit}"
+                )
         return number
 
     return validate
