@@ -1161,6 +1161,13 @@ def check(
         )
     mc = None
     if monte_carlo > 0:
+        solves = monte_carlo * len(poses)
+        if solves > spec.analysis.max_poses:
+            raise SpecError(
+                f"--monte-carlo {monte_carlo}: {monte_carlo} wrenches at each of {len(poses)} "
+                f"poses is {solves} statics solves, beyond the pose budget of "
+                f"{spec.analysis.max_poses} (analysis.max_poses); raise it or lower --monte-carlo"
+            )
         model = build_model(
             spec, poses, psi_home, ordered=task.kind == "path", springs_needed=False
         )
