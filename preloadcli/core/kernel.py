@@ -299,9 +299,10 @@ def _chunk(
     """One chunk of :func:`check_kernel`; returns the chunk's last relative angles (unwrap)."""
     x = np.ascontiguousarray(poses[:, 0])
     y = np.ascontiguousarray(poses[:, 1])
-    theta: FloatArray | float = np.ascontiguousarray(poses[:, 2])
-    if theta[0] == theta[-1] and np.all(theta == theta[0]):
-        theta = float(theta[0])  # one orientation (most workspace chunks): scalars broadcast
+    angles = np.ascontiguousarray(poses[:, 2])
+    theta: FloatArray | float = angles
+    if angles[0] == angles[-1] and np.all(angles == angles[0]):
+        theta = float(angles[0])  # one orientation (most workspace chunks): scalars broadcast
     cos_t, sin_t = np.cos(theta), np.sin(theta)
     length = k.length
     j_rows = []  # per leg: J row components

@@ -34,6 +34,7 @@ import numpy as np
 from preloadcli.core.robot import FloatArray
 
 _NEWTON_STEPS = 8
+_CHUNK = 16384  # poses per batch of the stationary-point search (~60 MB of temporaries)
 _ROOT_IMAG_TOL = 1e-6
 _SPHERE_TOL = 1e-8
 _STATIONARY_TOL = 1e-7
@@ -216,17 +217,24 @@ def kkt_requirements(
         The stationary point with the largest ``sum_i dzeta_i`` at each pose (the paper's choice,
         see the module notes); NaN where a pose has no stationary point.
     """
-    points = stationary_points(j, j_psi_q, stiffness, epsilon, bound)
-    n = points.valid.shape[0]
-    total = np.where(points.valid, np.sum(points.dzeta, axis=-1), -np.inf)
-    best = np.argmax(total, axis=1)
-    pick = np.arange(n)
-    found = points.valid[pick, best]
+    n = j.shape[0]
+    dzeta = np.empty((n, 3))
+    wrench = np.empty((n, 3))
+    multiplier = np.empty(n)
+    count = np.empty(n, dtype=np.int64)
+    for start in range(0, n, _CHUNK):  # chunks bound the (poses x 12 candidates) temporaries
+        part = slice(start, min(n, start + _CHUNK))
+        points = stationary_points(j[part], j_psi_q[part], stiffness, epsilon, bound)
+        total = np.where(points.valid, np.sum(points.dzeta, axis=-1), -np.inf)
+        best = np.argmax(total, axis=1)
+        pick = np.arange(best.shape[0])
+        found = points.valid[pick, best]
+        dzeta[part] = np.where(found[:, None], points.dzeta[pick, best], np.nan)
+        wrench[part] = np.where(found[:, None], points.wrench[pick, best], np.nan)
+        multiplier[part] = np.where(found, points.multiplier[pick, best], np.nan)
+        count[part] = _count_distinct(points.wrench, points.valid)
     return KKTRequirement(
-        dzeta=np.where(found[:, None], points.dzeta[pick, best], np.nan),
-        wrench=np.where(found[:, None], points.wrench[pick, best], np.nan),
-        multiplier=np.where(found, points.multiplier[pick, best], np.nan),
-        stationary_points=_count_distinct(points.wrench, points.valid),
+        dzeta=dzeta, wrench=wrench, multiplier=multiplier, stationary_points=count
     )
 
 

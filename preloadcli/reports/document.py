@@ -15,6 +15,8 @@ from preloadcli import __version__
 from preloadcli.analysis import CaseResult, CheckResult, Evaluation, LimitsCheck, SolveResult
 
 REPORT_SCHEMA_VERSION = 1
+#: Largest workspace grid whose margin map goes into a JSON report (beyond it: --map CSV).
+MARGIN_MAP_JSON_LIMIT = 1_000_000
 
 
 def _floats(values: Any) -> Any:
@@ -223,13 +225,20 @@ def check_document(result: CheckResult) -> dict[str, Any]:
         }
         grid = evaluation.poses[: result.grid_size]
         forces = evaluation.forces[: result.grid_size]
-        document["margin_map"] = {
-            "x": _floats(grid[:, 0]),
-            "y": _floats(grid[:, 1]),
-            "theta": _floats(grid[:, 2]),
-            "margin": _floats(forces.min(axis=1) + evaluation.epsilon),
-            "limiting_actuator": (np.argmin(forces, axis=1) + 1).tolist(),
-        }
+        if result.grid_size > MARGIN_MAP_JSON_LIMIT:
+            document["margin_map"] = None
+            document["notes"] = [
+                f"margin_map: {result.grid_size} grid poses exceed {MARGIN_MAP_JSON_LIMIT} for "
+                "a JSON report; write it as CSV with --map FILE"
+            ]
+        else:
+            document["margin_map"] = {
+                "x": _floats(grid[:, 0]),
+                "y": _floats(grid[:, 1]),
+                "theta": _floats(grid[:, 2]),
+                "margin": _floats(forces.min(axis=1) + evaluation.epsilon),
+                "limiting_actuator": (np.argmin(forces, axis=1) + 1).tolist(),
+            }
     if result.monte_carlo is not None:
         mc = result.monte_carlo
         document["monte_carlo"] = {
@@ -241,7 +250,7 @@ def check_document(result: CheckResult) -> dict[str, Any]:
             "largest_gap": mc.largest_gap,
             "sound": mc.sound,
         }
-    document["notes"] = list(result.notes)
+    document["notes"] = document.get("notes", []) + list(result.notes)
     document["spec"] = result.spec.model_dump(mode="json")
     return document
 

@@ -1,0 +1,37 @@
+"""The benchmarks run (at tiny sizes) so that they cannot rot; they are never timed here."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+
+from tests.conftest import ROOT
+
+
+def _run(*args: str) -> str:
+    done = subprocess.run(
+        [sys.executable, *args],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        check=False,
+        timeout=300,
+        env={**os.environ, "PYTHONPATH": str(ROOT)},
+    )
+    assert done.returncode == 0, done.stderr
+    return done.stdout
+
+
+def test_benchmark_suite_prints_its_table() -> None:
+    out = _run("benchmarks/run.py", "--sizes", "300", "--reference-poses", "30", "--quick")
+    lines = out.splitlines()
+    assert lines[0].split()[:3] == ["what", "N", "seconds"]
+    for label in ("check kernel", "paper solve", "robust solve"):
+        assert any(line.startswith(label) for line in lines)
+    assert "start-up: preload --help" in lines[-1]
+
+
+def test_check_grid_and_robust_benchmarks_run() -> None:
+    assert "poses/s" in _run("benchmarks/check_grid.py", "--side", "30", "--repeat", "1")
+    assert "robust" in _run("benchmarks/robust_solve.py", "--poses", "500", "--repeat", "1")
