@@ -239,12 +239,18 @@ def kkt_requirements(
 
 
 def _count_distinct(w: FloatArray, valid: np.ndarray) -> np.ndarray:
-    """Number of distinct valid candidate wrenches per pose (regular and hard case may coincide)."""
-    diff = np.linalg.norm(w[:, :, None, :] - w[:, None, :, :], axis=-1)
-    close = (diff <= 1e-6 * (1.0 + np.linalg.norm(w, axis=-1)[:, :, None])) & valid[:, None, :]
-    earlier = np.tril(np.ones((w.shape[1], w.shape[1]), dtype=bool), k=-1)
-    duplicate = np.any(close & earlier[None], axis=-1)
-    return np.sum(valid & ~duplicate, axis=-1)
+    """Number of distinct valid candidate wrenches per pose (regular and hard case may coincide).
+
+    Candidates are compared through a fixed generic projection of the wrench, sorted: two
+    distinct stationary points share it only on a measure-zero set.
+    """
+    key = np.where(valid, w @ np.array([1.0, np.pi, np.e]), np.inf)
+    key.sort(axis=1)
+    finite = np.isfinite(key)
+    largest = np.max(np.where(finite, np.abs(key), 0.0), axis=1, keepdims=True)
+    with np.errstate(invalid="ignore"):
+        new = np.diff(key, axis=1) > 1e-6 * (1.0 + largest)
+    return finite[:, 0] + np.sum(new & finite[:, 1:], axis=1)
 
 
 @dataclass(frozen=True)

@@ -184,3 +184,11 @@ def test_worst_case_equals_minimum_over_sampled_wrenches(rng: np.random.Generato
             * BOUND
         )
         assert np.all(lowest - worst[n] <= 0.01 * spread)
+
+
+def test_count_distinct_stationary_points_merges_duplicates() -> None:
+    from preloadcli.core.preload import _count_distinct
+
+    w = np.array([[[1.0, 0, 0], [1.0 + 1e-12, 0, 0], [0, 1.0, 0], [0, 0, 0]]])
+    assert _count_distinct(w, np.array([[True, True, True, False]]))[0] == 2
+    assert _count_distinct(w, np.array([[False, False, False, False]]))[0] == 0
