@@ -212,7 +212,15 @@ def _read_yaml(path: Path) -> tuple[Any, yaml.Node | None]:
         raise SpecError(
             f"{source}: line {line}: not UTF-8 text (byte 0x{raw[error.start]:02x})"
         ) from None
-    loader = _SpecLoader(text)
+    try:
+        loader = _SpecLoader(text)  # its reader refuses control characters already
+    except yaml.reader.ReaderError as error:
+        line = text.count("\n", 0, error.position) + 1
+        character = error.character if isinstance(error.character, int) else ord(error.character)
+        raise SpecError(
+            f"{source}: line {line}: invalid YAML: character #x{character:04x} is not allowed "
+            "(control characters cannot appear in a spec)"
+        ) from None
     try:
         node = loader.get_single_node()
         if node is None:
@@ -300,11 +308,23 @@ def _describe(value: object) -> str:
     if isinstance(value, bool):
         return str(value).lower()
     if isinstance(value, str):
-        return f'"{value}"'
+        text = _printable(value)
+        return f'"{text}"' if len(text) <= 60 else f'"{text[:57]}..."'
     if isinstance(value, dict):
         return "a mapping"
     text = repr(value)
     return text if len(text) <= 60 else text[:57] + "..."
+
+
+def _printable(text: str) -> str:
+    """``text`` with control characters escaped (``\\r``), so a message stays on its line."""
+    if text.isprintable():
+        return text
+    return "".join(c if c.isprintable() else c.encode("unicode_escape").decode() for c in text)
+
+
+_MAX_MESSAGE = 300
+"""Longest message of one field error [characters]; the value quoted in it is cut."""
 
 
 def _length(value: object) -> str:
@@ -443,7 +463,9 @@ def format_validation_error(
         if details["type"] == "missing" and loc in misspelt:
             continue  # the unknown-key line of its misspelling says it (with the suggestion)
         where = _locate(loc)
-        message = _message(details, where)
+        message = _printable(_message(details, where))
+        if len(message) > _MAX_MESSAGE:
+            message = message[: _MAX_MESSAGE - 3] + "..."
         if details["type"] == "missing" and loc and isinstance(loc[-1], int):
             # pydantic reports a short fixed-length list as missing items; report the list
             parent = _locate(loc[:-1])
@@ -453,7 +475,7 @@ def format_validation_error(
                 message = f"must have exactly {exact} items, got {_length(details.get('input'))}"
         line = _line(node, where.keys)
         suffix = f" (line {line})" if line is not None else ""
-        dotted = where.dotted or "(top level)"
+        dotted = _printable(where.dotted) or "(top level)"
         line_text = f"{source}: {dotted}: {message}{suffix}"
         if line_text not in lines:
             lines.append(line_text)
