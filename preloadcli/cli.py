@@ -135,6 +135,111 @@ FormatOption = Annotated[
 ]
 
 
+class PlotFormat(StrEnum):
+    """The file format of --plot figures."""
+
+    png = "png"
+    svg = "svg"
+
+
+PlotOption = Annotated[
+    Path | None,
+    typer.Option(
+        "--plot",
+        metavar="DIR",
+        help="Also draw the report's figures into DIR (created if missing); the Markdown and "
+        "JSON reports list them. Needs matplotlib: pip install 'preloadcli[plot]'.",
+    ),
+]
+PlotFormatOption = Annotated[
+    PlotFormat,
+    typer.Option("--plot-format", help="File format of the --plot figures.", case_sensitive=False),
+]
+
+
+def _plot_start(folder: Path | None) -> None:
+    """Before any work: fail (exit 2) if --plot is given without matplotlib; create DIR."""
+    if folder is None:
+        return
+    from preloadcli.reports.plots import plot_folder, require_matplotlib
+
+    require_matplotlib()
+    plot_folder(folder)
+
+
+def _figure_links(paths: list[Path], output: Path | None) -> list[str]:
+    """The figures as the report names them: relative to the report's folder when -o is given."""
+    import os
+
+    for path in paths:
+        _message(f"wrote {path}")
+    if output is None:
+        return [path.as_posix() for path in paths]
+    folder = output.parent if str(output.parent) else Path(".")
+    return [Path(os.path.relpath(path, folder)).as_posix() for path in paths]
+
+
+def _long_evaluation(loaded: Any, description: str) -> Any:
+    """A progress bar on stderr for a task of many poses (silent off a terminal), else nothing."""
+    from contextlib import nullcontext
+
+    from preloadcli.reports.progress import LONG_EVALUATION_POSES, ProgressBar, estimated_poses
+
+    count = estimated_poses(loaded.spec)
+    if count <= LONG_EVALUATION_POSES:
+        return nullcontext()
+    return ProgressBar(
+        f"{description} {count:,} poses", sys.stderr, terminal=sys.stderr.isatty(), total=None
+    )
+
+
+def _draw(
+    description: str, draw: Callable[[Callable[[int, int], None]], list[Path]]
+) -> list[Path]:
+    """Draw figures with a progress bar on stderr (silent off a terminal)."""
+    from preloadcli.reports.progress import ProgressBar
+
+    with ProgressBar(description, sys.stderr, terminal=sys.stderr.isatty()) as bar:
+        return draw(bar.update)
+
+
+def _solve_plots(
+    result: Any,
+    loaded: Any,
+    folder: Path,
+    fmt: str,
+    method: Method | None,
+    objective: Objective | None,
+) -> list[Path]:
+    """The solve figures; for a disk workspace first the preload against radius (Table 3)."""
+    from preloadcli.reports.plots import solve_figures
+    from preloadcli.reports.progress import ProgressBar
+    from preloadcli.spec import OrientationRange
+    from preloadcli.sweep import radius_sweep
+
+    sweep = None
+    workspace = loaded.spec.task.workspace
+    if (
+        workspace is not None
+        and workspace.disk is not None
+        and not isinstance(workspace.orientation, OrientationRange)
+    ):
+        terminal = sys.stderr.isatty()
+        with ProgressBar("preload against radius", sys.stderr, terminal=terminal) as bar:
+            sweep = radius_sweep(
+                loaded,
+                method=method.value if method else None,
+                objective=objective.value if objective else None,
+                progress=bar.update,
+            )
+        for failure in sweep.failures:
+            _message(f"preload against radius: no solution for the circle of {failure}")
+    return _draw(
+        "drawing figures",
+        lambda progress: solve_figures(result, folder, sweep=sweep, fmt=fmt, progress=progress),
+    )
+
+
 @app.command(short_help="Required spring preloads, assembly angles and backlash margin.")
 def solve(
     spec: SpecArgument,
@@ -170,9 +275,13 @@ def solve(
             "--steps", min=2, metavar="N", help="Euler steps along the path for --psi integrated."
         ),
     ] = None,
+    plot: PlotOption = None,
+    plot_format: PlotFormatOption = PlotFormat.png,
 ) -> None:
     """Required spring preloads (Sec. 4, Eq. 31), assembly angles and the backlash margin.
 
+    With --plot DIR also the robot, the actuator forces along the task (Figs. 7-9) and, for a
+    workspace, its margin map and (a disk) the preload against circle radius (Table 3).
     Exit 0 when the design is backlash-free over the task, 1 when it is not, 2 on bad input.
     """
 
@@ -181,14 +290,21 @@ def solve(
         from preloadcli.reports.document import solve_document
         from preloadcli.spec import load_spec
 
-        result = solve_spec(
-            load_spec(spec),
-            method=method.value if method else None,
-            objective=objective.value if objective else None,
-            psi_mode=psi.value if psi else None,
-            steps=steps,
-        )
-        _emit(solve_document(result), output, report_format)
+        loaded = load_spec(spec)
+        _plot_start(plot)
+        with _long_evaluation(loaded, "solving over"):
+            result = solve_spec(
+                loaded,
+                method=method.value if method else None,
+                objective=objective.value if objective else None,
+                psi_mode=psi.value if psi else None,
+                steps=steps,
+            )
+        document = solve_document(result)
+        if plot is not None:
+            paths = _solve_plots(result, loaded, plot, plot_format.value, method, objective)
+            document["figures"] = _figure_links(paths, output)
+        _emit(document, output, report_format)
         if not result.evaluation.backlash_free:
             failing = ", ".join(str(i) for i in result.evaluation.failing_actuators)
             _message(f"the solved design is not backlash-free: actuator(s) {failing}")
@@ -233,12 +349,16 @@ def check(
         ),
     ] = 0,
     seed: Annotated[int, typer.Option("--seed", help="Seed of --monte-carlo.")] = 0,
+    plot: PlotOption = None,
+    plot_format: PlotFormatOption = PlotFormat.png,
 ) -> None:
     """Verify a design: backlash-free over the whole task under every admissible wrench?
 
     Preloads come from --preloads, else from the spec's design section. A workspace is
-    checked over its whole area. Exit 0 when backlash-free, 1 when backlash is possible (the
-    report says which actuator, where and under which wrench), 2 on bad input.
+    checked over its whole area. With --plot DIR also the robot, the actuator forces along the
+    path (or the workspace boundary) and a workspace's margin map. Exit 0 when backlash-free, 1
+    when backlash is possible (the report says which actuator, where and under which wrench), 2
+    on bad input.
     """
 
     def body() -> int:
@@ -248,19 +368,31 @@ def check(
         from preloadcli.spec import load_spec
 
         loaded = load_spec(spec)
+        _plot_start(plot)
         design = None
         if preloads is not None:
             if preloads.strip().lower().endswith(".json") or Path(preloads).is_file():
                 design = analysis.preloads_from_report(Path(preloads))
             else:
                 design = analysis.preloads_from_text(preloads)
-        result = analysis.check(loaded, design, monte_carlo=monte_carlo, seed=seed)
+        with _long_evaluation(loaded, "checking"):
+            result = analysis.check(loaded, design, monte_carlo=monte_carlo, seed=seed)
         if margin_map is not None:
             if result.task_kind != "workspace":
                 raise SpecError("--map: a margin map needs a task.workspace")
             write_atomic(margin_map, margin_map_csv(result))
             _message(f"wrote {margin_map}")
         document = check_document(result)
+        if plot is not None:
+            from preloadcli.reports.plots import check_figures
+
+            paths = _draw(
+                "drawing figures",
+                lambda progress: check_figures(
+                    result, plot, fmt=plot_format.value, progress=progress
+                ),
+            )
+            document["figures"] = _figure_links(paths, output)
         _emit(document, output, report_format)
         if result.monte_carlo is not None and not result.monte_carlo.sound:
             _message("internal error: Monte Carlo found a force below the closed-form worst case")
@@ -361,12 +493,15 @@ def statics(
             "default the task's home pose orientation.",
         ),
     ] = None,
+    plot: PlotOption = None,
+    plot_format: PlotFormatOption = PlotFormat.png,
 ) -> None:
     """Statics with springs (Secs. 3, 6.1): force ellipses of J^T and of J^T J_psi_q^T (Eqs.
     16-18), their manipulability ratio and inverse condition numbers (Fig. 6), and the distance
     to singularity (smallest singular value and condition number of J^T) at every task pose.
 
-    Everything is in SI units, as the paper's Fig. 6 (the moment row of J^T is in m).
+    Everything is in SI units, as the paper's Fig. 6 (the moment row of J^T is in m). With
+    --plot DIR also the robot, the force ellipses (Fig. 5) and the conditioning (Fig. 6).
     Exit 0 on success (a warning on stderr where the task comes near a singularity), 2 on bad input.
     """
 
@@ -377,14 +512,26 @@ def statics(
 
         step = _quantity_option(resolution, "length", "--resolution")
         theta = _quantity_option(orientation, "angle", "--orientation")
+        loaded = load_spec(spec)
+        _plot_start(plot)
         result = statics_study(
-            load_spec(spec),
+            loaded,
             condition_threshold=warn_condition,
             locate_singularity=locate_singularity,
             singularity_resolution=step,
             singularity_orientation=theta,
         )
         document = statics_document(result)
+        if plot is not None:
+            from preloadcli.reports.plots import statics_figures
+
+            paths = _draw(
+                "drawing figures",
+                lambda progress: statics_figures(
+                    result, plot, fmt=plot_format.value, progress=progress
+                ),
+            )
+            document["figures"] = _figure_links(paths, output)
         _emit_study(document, output, report_format)
         near = document["near_singularity"]
         if near["count"]:
@@ -413,11 +560,14 @@ def stiffness(
             "everywhere). SPI 2 and 3 do not depend on it.",
         ),
     ] = VertexMapChoice.paper,
+    plot: PlotOption = None,
+    plot_format: PlotFormatOption = PlotFormat.png,
 ) -> None:
     """Stiffness (Secs. 5, 6.3): K_flex with flexures (Eq. 37), J^T K_P J without, the
     homogeneous stiffness K~ of Eqs. 40-42 and SPI 1-4 of Table 1 at every task pose.
 
-    Needs actuators.stiffness (K_P) in the spec. Exit 0 on success, 2 on bad input.
+    Needs actuators.stiffness (K_P) in the spec. With --plot DIR also the robot, the stiffness
+    ellipses (Fig. 10) and SPI 1-4 (Fig. 11). Exit 0 on success, 2 on bad input.
     """
 
     def body() -> int:
@@ -425,8 +575,21 @@ def stiffness(
         from preloadcli.spec import load_spec
         from preloadcli.studies import stiffness_study
 
-        result = stiffness_study(load_spec(spec), vertex_map=vertex_map.value)
-        _emit_study(stiffness_document(result), output, report_format)
+        loaded = load_spec(spec)
+        _plot_start(plot)
+        result = stiffness_study(loaded, vertex_map=vertex_map.value)
+        document = stiffness_document(result)
+        if plot is not None:
+            from preloadcli.reports.plots import stiffness_figures
+
+            paths = _draw(
+                "drawing figures",
+                lambda progress: stiffness_figures(
+                    result, plot, fmt=plot_format.value, progress=progress
+                ),
+            )
+            document["figures"] = _figure_links(paths, output)
+        _emit_study(document, output, report_format)
         return 0
 
     _run(body)

@@ -222,6 +222,19 @@ def case_table(document: dict[str, Any]) -> Table:
     return header, rows
 
 
+def figure_lines(document: dict[str, Any]) -> list[str]:
+    """A "## Figures" section linking the report's ``figures`` (none: no lines)."""
+    figures = document.get("figures") or []
+    if not figures:
+        return []
+    from preloadcli.reports.plots import figure_caption
+
+    lines = ["", "## Figures"]
+    for path in figures:
+        lines += ["", f"![{figure_caption(path)}]({path})"]
+    return lines
+
+
 def _markdown_table(table: Table) -> str:
     header, rows = table
     lines = ["| " + " | ".join(header) + " |", "|" + "|".join("---" for _ in header) + "|"]
@@ -278,6 +291,7 @@ def render_markdown(document: dict[str, Any]) -> str:
     extra = extra_lines(document)
     if extra:
         parts += ["", "## Checks", ""] + [f"- {line}" for line in extra]
+    parts += figure_lines(document)
     if document.get("notes"):
         parts += ["", "## Notes", ""] + [f"- {note}" for note in document["notes"]]
     parts += ["", f"preloadcli {document['version']}", ""]

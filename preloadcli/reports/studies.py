@@ -15,7 +15,7 @@ import numpy as np
 
 from preloadcli import __version__
 from preloadcli.core.ellipses import ForceEllipses
-from preloadcli.reports.markdown import Table, pose_text
+from preloadcli.reports.markdown import Table, figure_lines, pose_text
 from preloadcli.studies import MapStatics, SingularityResult, StaticsResult, StiffnessResult
 
 REPORT_SCHEMA_VERSION = 1
@@ -323,6 +323,7 @@ def render_study_markdown(document: dict[str, Any]) -> str:
     parts = [f"# {_title(document)}", ""]
     parts += headline_lines(document)
     parts += ["", "## Summary along the task", "", _markdown_table(summary_table(document))]
+    parts += figure_lines(document)
     if document.get("notes"):
         parts += ["", "## Notes", ""] + [f"- {note}" for note in document["notes"]]
     parts += ["", f"preloadcli {document['version']}", ""]

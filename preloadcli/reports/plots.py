@@ -1,0 +1,1220 @@
+"""Figures of a design (the paper's Figs. 5-11) as PNG or SVG files, with matplotlib.
+
+matplotlib is the optional ``plot`` extra (``pip install 'preloadcli[plot]'``); it is imported
+inside the functions, on the non-interactive Agg backend, so importing this module costs nothing
+and needs no display. Every figure function takes a result object, draws one figure, writes it
+into a folder atomically (a temporary file in that folder, then a rename) and returns the path::
+
+    from preloadcli.analysis import solve
+    from preloadcli.reports.plots import solve_figures
+    from preloadcli.spec import load_spec
+
+    paths = solve_figures(solve(load_spec("specs/wei-simaan-2010-path.yaml")), "out")
+
+Every figure is ``FIGURE_SIZE`` at ``DPI`` (1000 x 600 pixels as PNG), titled with what it
+shows and the spec's name; lengths are drawn in mm, angles in deg, forces in N and torques in
+N m. Actuators 1, 2 and 3 are drawn solid, dotted and dashed, as in the paper's Figs. 7-9.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING, Any, Literal
+
+import numpy as np
+import numpy.typing as npt
+
+from preloadcli.analysis import CheckResult, Evaluation, SolveResult, geometry_of
+from preloadcli.core.robot import FloatArray, inverse_kinematics
+from preloadcli.errors import SpecError
+from preloadcli.spec import OrientationRange, Spec
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+
+    from preloadcli.studies import StaticsResult, StiffnessResult
+    from preloadcli.sweep import RadiusSweep
+
+#: Size of every figure [in] and its resolution [dots per inch]: PNGs are 1000 x 600 pixels.
+FIGURE_SIZE = (10.0, 6.0)
+DPI = 100
+#: The file formats ``--plot-format`` accepts.
+FORMATS = ("png", "svg")
+#: How to install the plotting dependency; said by every error about it.
+INSTALL_HINT = "pip install 'preloadcli[plot]'"
+
+#: Line styles and colours of actuators (and springs) 1, 2, 3: solid, dotted, dashed as the paper.
+ACTUATOR_STYLES: tuple[tuple[Literal["-", ":", "--"], str], ...] = (
+    ("-", "C0"),
+    (":", "C1"),
+    ("--", "C2"),
+)
+#: Ellipses drawn along a path (Figs. 5 and 10).
+ELLIPSES_ALONG_PATH = 12
+#: Largest grid drawn point by point in the robot figure; a finer grid is shown by its extent.
+GRID_POINTS_DRAWN = 2500
+
+#: Captions of the figures, by file stem (the Markdown report's ``![caption](path)``).
+CAPTIONS = {
+    "robot": "The robot at the home (mounting) pose with the task",
+    "forces": "Actuator forces along the path under the worst admissible wrench and each case "
+    "(Figs. 7-9); shaded: below -epsilon, backlash onset",
+    "boundary-forces": "Actuator forces along the workspace boundary under the worst admissible "
+    "wrench and each case; shaded: below -epsilon, backlash onset",
+    "margin-map": "Backlash margin over the workspace and the limiting actuator, worst pose marked",
+    "preload-vs-radius": "Required preload against circle radius (Table 3)",
+    "force-ellipses": "Force ellipses of J^T and J^T J_psi_q^T along the path (Fig. 5)",
+    "conditioning": "Manipulability ratio and inverse condition numbers along the path (Fig. 6)",
+    "stiffness-ellipses": "Translational stiffness ellipses with and without flexures (Fig. 10)",
+    "stiffness-indices": "Stiffness performance indices SPI 1-4 along the path (Fig. 11)",
+}
+
+
+def figure_caption(path: str | Path) -> str:
+    """The caption of a figure file written here (by its stem, without the command prefix)."""
+    stem = Path(path).stem
+    for prefix in ("solve-", "check-", "statics-", "stiffness-"):
+        if stem.startswith(prefix) and stem[len(prefix) :] in CAPTIONS:
+            return CAPTIONS[stem[len(prefix) :]]
+    return CAPTIONS.get(stem, stem.replace("-", " "))
+
+
+def require_matplotlib() -> None:
+    """Raise SpecError with the install hint unless matplotlib can be imported.
+
+    Raises
+    ------
+    SpecError
+        matplotlib is not installed (the ``plot`` extra).
+    """
+    try:
+        import matplotlib  # noqa: F401
+    except ImportError:
+        raise SpecError(
+            f"--plot: needs matplotlib, which is not installed; install it with {INSTALL_HINT}"
+        ) from None
+
+
+def plot_folder(folder: str | Path) -> Path:
+    """The folder figures go to, created (with its parents) if missing.
+
+    Raises
+    ------
+    SpecError
+        It exists and is not a folder, or it cannot be created.
+    """
+    path = Path(folder)
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except (FileExistsError, NotADirectoryError):
+        raise SpecError(f"--plot {folder}: exists and is not a folder") from None
+    except OSError as error:
+        raise SpecError(f"--plot {folder}: cannot create it ({error.strerror})") from None
+    return path
+
+
+# --- drawing helpers ---------------------------------------------------------------------------
+
+
+def _new_figure(subject: str, name: str) -> Figure:
+    """A figure of the fixed size with a two-line title: what it shows, then the spec's name."""
+    require_matplotlib()
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from matplotlib.figure import Figure
+
+    figure = Figure(figsize=FIGURE_SIZE, dpi=DPI, layout="constrained")
+    figure.suptitle(f"{subject}\n{name or 'unnamed spec'}", fontsize=12)
+    return figure
+
+
+def _save(figure: Figure, folder: str | Path, stem: str, fmt: str) -> Path:
+    """Write ``figure`` to ``folder/stem.fmt`` through a temporary file and a rename."""
+    if fmt not in FORMATS:
+        raise SpecError(f"--plot-format {fmt!r}: must be one of {', '.join(FORMATS)}")
+    target = plot_folder(folder) / f"{stem}.{fmt}"
+    handle, temporary = tempfile.mkstemp(
+        prefix=f".{target.name}.", suffix=".tmp", dir=target.parent
+    )
+    os.close(handle)
+    try:
+        metadata: dict[str, Any] = {"Date": None} if fmt == "svg" else {}
+        import matplotlib
+
+        with matplotlib.rc_context({"svg.hashsalt": "preloadcli"}):
+            figure.savefig(temporary, format=fmt, dpi=DPI, metadata=metadata)
+        os.chmod(temporary, 0o644)
+        os.replace(temporary, target)
+    except OSError as error:
+        Path(temporary).unlink(missing_ok=True)
+        raise SpecError(f"--plot {folder}: cannot write {target.name} ({error.strerror})") from None
+    except BaseException:
+        Path(temporary).unlink(missing_ok=True)
+        raise
+    return target
+
+
+def _along(poses: FloatArray, center: Sequence[float] | None) -> tuple[FloatArray, str]:
+    """A parameter along a sequence of poses and its axis label.
+
+    Around a circle (``center`` given): the angle swept from the first pose [deg]; otherwise the
+    distance travelled [mm] (the pose number if the positions do not move).
+    """
+    if center is not None:
+        angle = np.unwrap(np.arctan2(poses[:, 1] - center[1], poses[:, 0] - center[0]))
+        swept = np.rad2deg(np.abs(angle - angle[0]))
+        return swept, "angle along the circle [deg]"
+    steps = np.linalg.norm(np.diff(poses[:, :2], axis=0), axis=-1) * 1e3
+    if steps.size == 0 or not np.any(steps > 0):
+        return np.arange(poses.shape[0], dtype=np.float64) + 1, "task pose"
+    return np.concatenate([[0.0], np.cumsum(steps)]), "distance along the path [mm]"
+
+
+def _task_axis(poses: FloatArray, spec: Spec, kind: str) -> tuple[FloatArray, str]:
+    """The parameter along a study's task: :func:`_along` a path, the pose number on a grid."""
+    if kind == "workspace":
+        return np.arange(poses.shape[0], dtype=np.float64) + 1, "grid pose"
+    return _along(poses, _path_center(spec))
+
+
+def _vector_text(values: npt.ArrayLike) -> str:
+    fx, fy, mz = (float(v) for v in np.asarray(values, dtype=np.float64))
+    return f"[{fx:g} N, {fy:g} N, {mz:g} N m]"
+
+
+def wrench_set_text(spec: Spec) -> str:
+    """The admissible wrench set in words, in N and N m (``||w|| <= 1.732``)."""
+    wrench = spec.wrench
+    kind = wrench.kind
+    if kind == "norm_bound":
+        text = f"||w|| <= {wrench.bound:.4g} (N, N m mixed)"
+    elif kind == "force_bound":
+        text = f"|f| <= {wrench.force_bound:g} N, |m| <= {wrench.moment_bound:g} N m"
+    elif kind == "box":
+        assert wrench.box is not None
+        text = "box of half-widths " + _vector_text(wrench.box)
+    else:
+        assert wrench.ellipsoid is not None
+        text = "ellipsoid of semi-axes " + _vector_text(wrench.ellipsoid)
+    if any(float(v) != 0.0 for v in wrench.offset):
+        text += " about " + _vector_text(wrench.offset)
+    return text
+
+
+def _path_center(spec: Spec) -> tuple[float, float] | None:
+    """The centre of a circular path (or of a disk workspace's boundary), else None."""
+    task = spec.task
+    if task.path is not None and task.path.circle is not None:
+        return task.path.circle.center
+    if task.workspace is not None and task.workspace.disk is not None:
+        return task.workspace.disk.center
+    return None
+
+
+def _closed_path(spec: Spec) -> bool:
+    path = spec.task.path
+    if path is None:
+        return True
+    return path.circle is not None or (path.polyline is not None and path.polyline.closed)
+
+
+def _boundary_poses(spec: Spec) -> list[FloatArray]:
+    """A workspace's boundary, one closed path per orientation sample (as the analysis uses)."""
+    from preloadcli import tasks
+
+    workspace = spec.task.workspace
+    assert workspace is not None
+    return [
+        tasks.workspace_boundary(workspace.region, workspace.boundary_samples, float(theta)).poses
+        for theta in tasks.workspace_orientations(workspace)
+    ]
+
+
+def _grid_size(spec: Spec, evaluation: Evaluation) -> int:
+    """How many of a workspace evaluation's poses are grid poses (the boundary follows them)."""
+    return int(evaluation.poses.shape[0]) - sum(len(b) for b in _boundary_poses(spec))
+
+
+def _ellipse(
+    center: FloatArray, semi_axes: FloatArray, angle: float, scale: float
+) -> tuple[FloatArray, FloatArray]:
+    """Outline of an ellipse with the given semi-axes and major-axis angle [rad], scaled."""
+    t = np.linspace(0.0, 2 * np.pi, 73)
+    a, b = semi_axes[0] * scale, semi_axes[1] * scale
+    c, s = np.cos(angle), np.sin(angle)
+    x = a * np.cos(t) * c - b * np.sin(t) * s
+    y = a * np.cos(t) * s + b * np.sin(t) * c
+    return center[0] + x, center[1] + y
+
+
+def _ellipse_indices(count: int, closed: bool) -> np.ndarray:
+    """Poses at which to draw ellipses: ``ELLIPSES_ALONG_PATH`` spread evenly along the task."""
+    drawn = min(ELLIPSES_ALONG_PATH, count)
+    if closed:
+        return np.unique(np.floor(np.arange(drawn) * count / drawn).astype(int))
+    return np.unique(np.round(np.linspace(0, count - 1, drawn)).astype(int))
+
+
+def _ellipse_spacing(positions_mm: FloatArray) -> float:
+    """Typical distance between neighbouring drawn ellipse centres [mm] (1 mm if they coincide)."""
+    if positions_mm.shape[0] < 2:
+        return 1.0
+    gaps = np.linalg.norm(np.diff(positions_mm, axis=0), axis=-1)
+    gap = float(np.median(gaps))
+    return gap if gap > 0 else 1.0
+
+
+def _actuator_legend_handles(label: str = "actuator") -> list[Any]:
+    from matplotlib.lines import Line2D
+
+    return [
+        Line2D([], [], linestyle=style, color=color, linewidth=1.8, label=f"{label} {i + 1}")
+        for i, (style, color) in enumerate(ACTUATOR_STYLES)
+    ]
+
+
+# --- the robot ---------------------------------------------------------------------------------
+
+
+def _draw_robot(ax: Axes, spec: Spec, pose: FloatArray, *, labels: bool) -> None:
+    """Base triangle (the slider rails), sliders, legs and platform at ``pose``, in mm."""
+    from matplotlib.patches import Polygon as PolygonPatch
+
+    geometry = geometry_of(spec)
+    kin = inverse_kinematics(geometry, np.asarray(pose, dtype=np.float64).reshape(1, 3))
+    centres, directions = geometry.slider_frames()
+    sliders = (centres + kin.q[0][:, None] * directions) * 1e3
+    joints = (pose[:2] + kin.pm[0]) * 1e3
+    base = geometry.base_vertices() * 1e3
+    ax.add_patch(
+        PolygonPatch(
+            base, closed=True, fill=False, edgecolor="0.55", linewidth=3.0, label="base (rails)"
+        )
+    )
+    ax.add_patch(
+        PolygonPatch(
+            joints,
+            closed=True,
+            facecolor="0.8",
+            alpha=0.6,
+            edgecolor="0.2",
+            linewidth=1.5,
+            label="platform",
+        )
+    )
+    for i in range(3):
+        _, color = ACTUATOR_STYLES[i]
+        ax.plot(
+            [sliders[i, 0], joints[i, 0]],
+            [sliders[i, 1], joints[i, 1]],
+            color="0.2",
+            linewidth=2.0,
+            label="legs" if i == 0 else None,
+        )
+        ax.plot(
+            sliders[i, 0],
+            sliders[i, 1],
+            marker="s",
+            markersize=10,
+            color=color,
+            linestyle="none",
+            label=f"actuator {i + 1} (slider)",
+        )
+        ax.plot(joints[i, 0], joints[i, 1], marker="o", markersize=5, color="0.2")
+        if labels:
+            outward = sliders[i] - base.mean(axis=0)
+            outward = outward / max(float(np.linalg.norm(outward)), 1e-12)
+            offset = outward * 0.12 * geometry.base_radius * 1e3
+            ax.update_datalim((sliders[i] + 1.6 * offset)[None, :])
+            ax.annotate(
+                str(i + 1),
+                xy=tuple(sliders[i]),
+                xytext=tuple(sliders[i] + offset),
+                ha="center",
+                va="center",
+                fontsize=11,
+                fontweight="bold",
+                color=color,
+            )
+
+
+def _draw_task(
+    ax: Axes, spec: Spec, poses: FloatArray, kind: str, home: FloatArray, *, grid: bool
+) -> None:
+    """The path (with its start and direction) or the workspace outline (and grid), in mm."""
+    if kind == "workspace":
+        for index, boundary in enumerate(_boundary_poses(spec)[:1]):
+            closed = np.vstack([boundary[:, :2], boundary[:1, :2]]) * 1e3
+            ax.plot(
+                closed[:, 0],
+                closed[:, 1],
+                color="C3",
+                linewidth=1.8,
+                label="workspace boundary" if index == 0 else None,
+            )
+        xy = np.unique(poses[:, :2], axis=0) * 1e3
+        if not grid:
+            pass
+        elif xy.shape[0] <= GRID_POINTS_DRAWN:
+            ax.plot(
+                xy[:, 0],
+                xy[:, 1],
+                linestyle="none",
+                marker=".",
+                markersize=1.5,
+                color="C3",
+                alpha=0.4,
+                label=f"grid ({xy.shape[0]} positions)",
+            )
+        else:
+            low, high = xy.min(axis=0), xy.max(axis=0)
+            corners = np.array(
+                [low, [high[0], low[1]], high, [low[0], high[1]], low], dtype=np.float64
+            )
+            ax.plot(
+                corners[:, 0],
+                corners[:, 1],
+                color="C3",
+                linestyle=":",
+                linewidth=1.2,
+                label=f"grid extent ({xy.shape[0]} positions)",
+            )
+    else:
+        xy = poses[:, :2] * 1e3
+        ax.plot(xy[:, 0], xy[:, 1], color="C3", linewidth=1.8, label="task path")
+        ax.plot(
+            xy[0, 0],
+            xy[0, 1],
+            marker="o",
+            color="C3",
+            markersize=6,
+            linestyle="none",
+            label="path start (arrow: direction)",
+        )
+        if xy.shape[0] > 2:
+            k = max(1, xy.shape[0] // 4)
+            ax.annotate(
+                "",
+                xy=tuple(xy[k]),
+                xytext=tuple(xy[k - 1]),
+                arrowprops={"arrowstyle": "-|>", "color": "C3", "linewidth": 1.5},
+            )
+    ax.plot(
+        home[0] * 1e3,
+        home[1] * 1e3,
+        marker="x",
+        markersize=9,
+        markeredgewidth=2,
+        color="k",
+        linestyle="none",
+        label="home pose (springs mounted)",
+    )
+
+
+def robot_figure(
+    folder: str | Path,
+    spec: Spec,
+    home_pose: FloatArray,
+    poses: FloatArray,
+    kind: str,
+    *,
+    stem: str = "robot",
+    fmt: str = "png",
+) -> Path:
+    """The robot at its home (mounting) pose with the task, whole and zoomed on the task.
+
+    Parameters
+    ----------
+    folder : str or Path
+        Where to write (created if missing).
+    spec : Spec
+        The robot and the task.
+    home_pose : ndarray, shape (3,)
+        Where the springs are mounted [m, m, rad].
+    poses : ndarray, shape (N, 3)
+        The task's poses: a path in order, or a workspace's grid.
+    kind : {"path", "workspace"}
+        What ``poses`` are.
+    stem, fmt : str
+        File name without suffix, and ``"png"`` or ``"svg"``.
+
+    Returns
+    -------
+    Path
+        The written file.
+    """
+    home = np.asarray(home_pose, dtype=np.float64)
+    figure = _new_figure("The robot at the home (mounting) pose", spec.name)
+    whole, zoom = figure.subplots(1, 2, width_ratios=[1.25, 1.0])
+    _draw_robot(whole, spec, home, labels=True)
+    _draw_task(whole, spec, poses, kind, home, grid=False)
+    whole.set_title("whole robot")
+    _draw_robot(zoom, spec, home, labels=False)
+    _draw_task(zoom, spec, poses, kind, home, grid=True)
+    theta = np.rad2deg(home[2])
+    zoom.set_title(
+        f"around the task\nhome pose ({home[0] * 1e3:.2f} mm, {home[1] * 1e3:.2f} mm, "
+        f"{theta:.1f} deg)",
+        fontsize=10,
+    )
+    task_xy = np.vstack([poses[:, :2], home[None, :2]]) * 1e3
+    low, high = task_xy.min(axis=0), task_xy.max(axis=0)
+    span = max(float(np.max(high - low)), spec.robot.platform_radius * 1e3)
+    middle = 0.5 * (low + high)
+    half = 0.5 * span * 1.4
+    zoom.set_xlim(middle[0] - half, middle[0] + half)
+    zoom.set_ylim(middle[1] - half, middle[1] + half)
+    whole.set_aspect("equal", adjustable="datalim")
+    zoom.set_aspect("equal", adjustable="box")
+    for ax in (whole, zoom):
+        ax.set_xlabel("x [mm]")
+        ax.set_ylabel("y [mm]")
+        ax.grid(True, linewidth=0.4, alpha=0.5)
+    whole.autoscale_view()
+    handles, labels = zoom.get_legend_handles_labels()
+    figure.legend(handles, labels, loc="outside lower center", ncols=5, fontsize=9)
+    return _save(figure, folder, stem, fmt)
+
+
+# --- actuator forces along the task (Figs. 7-9) ------------------------------------------------
+
+
+def force_profile_figure(
+    folder: str | Path,
+    evaluation: Evaluation,
+    spec: Spec,
+    *,
+    start: int = 0,
+    stem: str = "forces",
+    fmt: str = "png",
+) -> Path:
+    """Actuator forces along the path under the worst admissible wrench and each case.
+
+    One panel for the worst admissible wrench at every pose (the closed-form minimum of Eq. 20
+    over the wrench set) and one per ``wrench.cases`` entry; the band below ``-epsilon``, where
+    backlash sets in, is shaded (the paper's Figs. 7-9). Each actuator's minimum is marked.
+
+    Parameters
+    ----------
+    folder : str or Path
+        Where to write.
+    evaluation : Evaluation
+        The margins of the design.
+    spec : Spec
+        The spec (name, task).
+    start : int
+        First pose drawn: 0 for a path; a workspace's grid size, so that its boundary (the
+        poses after the grid) is drawn as a path.
+    stem, fmt : str
+        File name without suffix, and ``"png"`` or ``"svg"``.
+
+    Returns
+    -------
+    Path
+        The written file.
+    """
+    poses = evaluation.poses[start:]
+    epsilon = evaluation.epsilon
+    on_boundary = spec.task.workspace is not None
+    center = _path_center(spec)
+    along, label = _along(poses, center)
+    series = [
+        (
+            f"worst admissible wrench at each pose: {wrench_set_text(spec)}",
+            evaluation.forces[start:],
+        )
+    ]
+    cases = evaluation.cases[:8]
+    for k, case in enumerate(cases):
+        series.append((f"case {k + 1}: {_vector_text(case.wrench)}", case.forces[start:]))
+    where = "the workspace boundary" if on_boundary else "the path"
+    figure = _new_figure(f"Actuator forces along {where}", spec.name)
+    columns = 1 if len(series) <= 3 else 2
+    rows = -(-len(series) // columns)
+    axes = np.atleast_1d(figure.subplots(rows, columns, sharex=True, squeeze=False)).ravel()
+    for ax, (title, forces) in zip(axes, series, strict=False):
+        for i, (style, color) in enumerate(ACTUATOR_STYLES):
+            ax.plot(along, forces[:, i], linestyle=style, color=color, linewidth=1.6)
+            low = int(np.argmin(forces[:, i]))
+            ax.plot(along[low], forces[low, i], marker="v", color=color, markersize=6)
+        finite = forces[np.isfinite(forces)]
+        top = max(float(finite.max()) if finite.size else 0.0, -epsilon)
+        bottom = min(float(finite.min()) if finite.size else 0.0, -epsilon)
+        pad = 0.08 * max(top - bottom, 1.0)
+        ax.set_ylim(bottom - 1.5 * pad, top + pad)
+        ax.axhspan(bottom - 1.5 * pad, -epsilon, color="C3", alpha=0.15, linewidth=0)
+        ax.axhline(-epsilon, color="C3", linewidth=1.0)
+        ax.set_title(title, fontsize=10, loc="left")
+        ax.set_ylabel("force [N]")
+        ax.grid(True, linewidth=0.4, alpha=0.5)
+        ax.set_xlim(float(along[0]), float(along[-1]))
+    for ax in axes[len(series) :]:
+        ax.set_visible(False)
+    if on_boundary:
+        loops = _boundary_poses(spec)
+        if len(loops) > 1:
+            edges = np.cumsum([len(loop) for loop in loops])[:-1]
+            for ax in axes[: len(series)]:
+                for edge in edges:
+                    ax.axvline(float(along[edge]), color="0.5", linestyle=":", linewidth=0.8)
+    for ax in axes[max(0, len(series) - columns) : len(series)]:
+        ax.set_xlabel(label)
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
+    handles = _actuator_legend_handles() + [
+        Patch(color="C3", alpha=0.15, label=f"backlash onset (force < -epsilon = {-epsilon:g} N)"),
+        Line2D([], [], marker="v", color="0.3", linestyle="none", label="minimum"),
+    ]
+    figure.legend(handles=handles, loc="outside lower center", ncols=5, fontsize=9)
+    return _save(figure, folder, stem, fmt)
+
+
+# --- workspace margin map ----------------------------------------------------------------------
+
+
+def margin_map_figure(
+    folder: str | Path,
+    evaluation: Evaluation,
+    spec: Spec,
+    grid_size: int,
+    *,
+    stem: str = "margin-map",
+    fmt: str = "png",
+) -> Path:
+    """The backlash margin over a workspace's grid and the actuator that limits it.
+
+    The margin at a position is the smallest worst-case actuator force plus ``epsilon`` [N]
+    (negative: backlash possible), the minimum over the orientation samples; the right panel
+    says which actuator attains it. The worst pose of the whole evaluation (grid and boundary)
+    is marked on both.
+
+    Parameters
+    ----------
+    folder : str or Path
+        Where to write.
+    evaluation : Evaluation
+        The margins of the design over the grid, then the boundary.
+    spec : Spec
+        The spec (name, workspace resolution and outline).
+    grid_size : int
+        The number of grid poses (the first ``grid_size`` evaluated poses).
+    stem, fmt : str
+        File name without suffix, and ``"png"`` or ``"svg"``.
+
+    Returns
+    -------
+    Path
+        The written file.
+    """
+    from matplotlib.colors import BoundaryNorm, ListedColormap, TwoSlopeNorm
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
+    workspace = spec.task.workspace
+    assert workspace is not None
+    step = workspace.resolution * 1e3
+    grid = evaluation.poses[:grid_size, :2] * 1e3
+    forces = evaluation.forces[:grid_size]
+    margin = forces.min(axis=1) + evaluation.epsilon
+    limiting = np.argmin(forces, axis=1)
+    low = grid.min(axis=0)
+    cells = np.rint((grid - low) / step).astype(int)
+    shape = (int(cells[:, 1].max()) + 1, int(cells[:, 0].max()) + 1)
+    margin_image = np.full(shape, np.nan)
+    actuator_image = np.full(shape, np.nan)
+    order = np.argsort(-margin, kind="stable")  # the smallest margin is written last and wins
+    margin_image[cells[order, 1], cells[order, 0]] = margin[order]
+    actuator_image[cells[order, 1], cells[order, 0]] = limiting[order]
+    extent = (
+        low[0] - step / 2,
+        low[0] + (shape[1] - 0.5) * step,
+        low[1] - step / 2,
+        low[1] + (shape[0] - 0.5) * step,
+    )
+    orientation = workspace.orientation
+    over = (
+        f", minimum over {orientation.samples} orientations"
+        if isinstance(orientation, OrientationRange)
+        else ""
+    )
+    figure = _new_figure(f"Backlash margin over the workspace{over}", spec.name)
+    left, right = figure.subplots(1, 2)
+    low_margin, high_margin = float(np.nanmin(margin_image)), float(np.nanmax(margin_image))
+    crosses = low_margin < 0.0 < high_margin
+    norm = TwoSlopeNorm(0.0, low_margin, high_margin) if crosses else None
+    image = left.imshow(
+        margin_image,
+        origin="lower",
+        extent=extent,
+        cmap="RdBu" if crosses else "viridis",
+        norm=norm,
+        interpolation="nearest",
+    )
+    bar_axes = left.inset_axes((1.04, 0.0, 0.05, 1.0))
+    bar = figure.colorbar(image, cax=bar_axes)
+    bar.set_label("margin above -epsilon [N]")
+    if crosses:
+        xs = low[0] + np.arange(shape[1]) * step
+        ys = low[1] + np.arange(shape[0]) * step
+        left.contour(xs, ys, margin_image, levels=[0.0], colors="k", linewidths=1.5)
+        bar.ax.axhline(0.0, color="k", linewidth=1.5)
+    colours = ListedColormap([color for _, color in ACTUATOR_STYLES])
+    right.imshow(
+        actuator_image,
+        origin="lower",
+        extent=extent,
+        cmap=colours,
+        norm=BoundaryNorm([-0.5, 0.5, 1.5, 2.5], 3),
+        interpolation="nearest",
+    )
+    worst_actuator = int(np.argmin(evaluation.min_actuator_force))
+    worst = evaluation.worst_pose[worst_actuator] * np.array([1e3, 1e3, 1.0])
+    worst_margin = float(evaluation.min_actuator_force[worst_actuator] + evaluation.epsilon)
+    outline = _boundary_poses(spec)[0][:, :2] * 1e3
+    outline = np.vstack([outline, outline[:1]])
+    for ax in (left, right):
+        ax.plot(outline[:, 0], outline[:, 1], color="0.3", linewidth=1.0)
+        ax.plot(
+            worst[0],
+            worst[1],
+            marker="*",
+            markersize=16,
+            color="gold",
+            markeredgecolor="k",
+            linestyle="none",
+        )
+        ax.set_xlabel("x [mm]")
+        ax.set_ylabel("y [mm]")
+        ax.set_aspect("equal")
+    left.set_title("margin: smallest actuator force + epsilon", fontsize=10)
+    right.set_title("limiting actuator (smallest force)", fontsize=10)
+    handles: list[Any] = [
+        Patch(color=color, label=f"actuator {i + 1}")
+        for i, (_, color) in enumerate(ACTUATOR_STYLES)
+    ]
+    if crosses:
+        handles.append(Line2D([], [], color="k", linewidth=1.5, label="margin 0: backlash onset"))
+    handles.append(
+        Line2D(
+            [],
+            [],
+            marker="*",
+            markersize=14,
+            color="gold",
+            markeredgecolor="k",
+            linestyle="none",
+            label=f"worst pose: actuator {worst_actuator + 1}, margin {worst_margin:.3g} N at "
+            f"({worst[0]:.2f} mm, {worst[1]:.2f} mm, {np.rad2deg(worst[2]):.1f} deg)",
+        )
+    )
+    figure.legend(handles=handles, loc="outside lower center", ncols=3, fontsize=9)
+    return _save(figure, folder, stem, fmt)
+
+
+# --- preload against radius (Table 3) ----------------------------------------------------------
+
+
+def preload_sweep_figure(
+    folder: str | Path, sweep: RadiusSweep, *, stem: str = "preload-vs-radius", fmt: str = "png"
+) -> Path:
+    """Required spring preloads against the radius of concentric circles (Table 3).
+
+    Parameters
+    ----------
+    folder : str or Path
+        Where to write.
+    sweep : RadiusSweep
+        From :func:`preloadcli.sweep.radius_sweep`.
+    stem, fmt : str
+        File name without suffix, and ``"png"`` or ``"svg"``.
+
+    Returns
+    -------
+    Path
+        The written file.
+    """
+    figure = _new_figure(
+        f"Required preload against circle radius (Table 3), method {sweep.method}", sweep.name
+    )
+    ax = figure.subplots()
+    radii = sweep.radii * 1e3
+    for i, (style, color) in enumerate(ACTUATOR_STYLES):
+        ax.plot(
+            radii,
+            sweep.preloads[:, i],
+            linestyle=style,
+            color=color,
+            marker="o",
+            linewidth=1.8,
+            label=f"spring {i + 1}",
+        )
+    ax.set_xlabel("circle radius [mm]")
+    ax.set_ylabel("preload at the circle's start [N m]")
+    ax.set_xticks(radii)
+    ax.grid(True, linewidth=0.4, alpha=0.5)
+    cx, cy = (1e3 * c for c in sweep.center)
+    ax.set_title(
+        f"circles about ({cx:g} mm, {cy:g} mm) at {np.rad2deg(sweep.orientation):g} deg, "
+        "each solved as a path, springs mounted at its start",
+        fontsize=10,
+        loc="left",
+    )
+    if sweep.failures:
+        ax.text(
+            0.02,
+            0.02,
+            "no solution: " + "; ".join(f.split(":")[0] for f in sweep.failures),
+            transform=ax.transAxes,
+            fontsize=9,
+            color="C3",
+        )
+    figure.legend(loc="outside lower center", ncols=3, fontsize=9)
+    return _save(figure, folder, stem, fmt)
+
+
+# --- statics (Figs. 5-6) -----------------------------------------------------------------------
+
+
+def force_ellipses_figure(
+    folder: str | Path, result: StaticsResult, *, stem: str = "force-ellipses", fmt: str = "png"
+) -> Path:
+    """Force ellipses of ``J^T`` and ``J^T J_psi_q^T`` along the task (Fig. 5).
+
+    Left: the projected force ellipses (Eqs. 16-18, see :mod:`preloadcli.core.ellipses`) of
+    ``ELLIPSES_ALONG_PATH`` poses spread along the task, drawn about a common centre in their
+    own SI units (force per unit actuator force, and per unit spring torque) and coloured by
+    the position along the task. Right: their semi-axes and the angles of their major axes along
+    the task (the axes do not coincide: Fig. 5(c)); an angle is left out where the ellipse is a
+    circle (semi-axes within 0.1 %) and its axes are undefined.
+
+    Returns
+    -------
+    Path
+        The written file.
+    """
+    from matplotlib.cm import ScalarMappable
+    from matplotlib.colors import Normalize
+    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
+
+    spec = result.spec
+    poses = result.poses
+    along, label = _task_axis(poses, spec, result.task_kind)
+    figure = _new_figure("Force ellipses along the task (Fig. 5)", result.name)
+    mosaic = figure.subplot_mosaic(
+        [["actuators", "springs", "sizes"], ["actuators", "springs", "angles"]],
+        width_ratios=[1.0, 1.0, 1.25],
+    )
+    indices = _ellipse_indices(poses.shape[0], _closed_path(spec))
+    norm = Normalize(float(along.min()), float(along.max()))
+    colours = ScalarMappable(norm=norm, cmap="viridis")
+    families = (
+        ("J^T", result.actuators, "C0", "N/N", "actuators"),
+        ("J^T J_psi_q^T", result.springs, "C3", "N/(N m)", "springs"),
+    )
+    origin = np.zeros(2)
+    for name, statics, _, unit, key in families:
+        ax = mosaic[key]
+        semi = statics.ellipses.planar_semi_axes
+        for index in indices:
+            x, y = _ellipse(
+                origin, semi[index], float(statics.ellipses.planar_angles[index, 0]), 1.0
+            )
+            ax.plot(x, y, color=colours.cmap(norm(float(along[index]))), linewidth=1.2)
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.set_xlabel(f"f_x [{unit}]")
+        ax.set_ylabel(f"f_y [{unit}]")
+        ax.grid(True, linewidth=0.4, alpha=0.5)
+        ax.set_title(f"{name}", fontsize=10)
+    figure.colorbar(
+        colours,
+        ax=[mosaic["actuators"], mosaic["springs"]],
+        location="bottom",
+        shrink=0.8,
+        label=label,
+    )
+    sizes = mosaic["sizes"]
+    angles = mosaic["angles"]
+    for name, statics, color, unit, _ in families:
+        semi = statics.ellipses.planar_semi_axes
+        sizes.plot(along, semi[:, 0], color=color, linewidth=1.6, label=f"{name} major [{unit}]")
+        sizes.plot(
+            along,
+            semi[:, 1],
+            color=color,
+            linestyle="--",
+            linewidth=1.6,
+            label=f"{name} minor [{unit}]",
+        )
+        angle = np.rad2deg(statics.ellipses.planar_angles[:, 0])
+        with np.errstate(divide="ignore", invalid="ignore"):
+            round_ = (semi[:, 0] - semi[:, 1]) <= 1e-3 * semi[:, 0]
+        angles.plot(
+            along,
+            np.where(round_, np.nan, angle),
+            color=color,
+            linewidth=1.6,
+            label=f"{name} major axis",
+        )
+    sizes.set_yscale("log")
+    sizes.yaxis.set_major_locator(LogLocator(subs=(1.0, 2.0, 5.0)))
+    sizes.yaxis.set_major_formatter(FuncFormatter(lambda value, _: f"{value:g}"))
+    sizes.yaxis.set_minor_formatter(NullFormatter())
+    sizes.set_ylabel("semi-axis (SI)")
+    sizes.set_title("semi-axes", fontsize=10)
+    sizes.legend(fontsize=7, loc="center right")
+    angles.set_ylabel("major axis angle [deg]")
+    angles.set_xlabel(label)
+    angles.set_ylim(-95, 95)
+    angles.set_yticks([-90, -45, 0, 45, 90])
+    angles.legend(fontsize=8, loc="best")
+    for panel in (sizes, angles):
+        panel.grid(True, linewidth=0.4, alpha=0.5)
+        panel.set_xlim(float(along[0]), float(along[-1]))
+    return _save(figure, folder, stem, fmt)
+
+
+def conditioning_figure(
+    folder: str | Path, result: StaticsResult, *, stem: str = "conditioning", fmt: str = "png"
+) -> Path:
+    """Manipulability ratio and inverse condition numbers along the task (Fig. 6).
+
+    Returns
+    -------
+    Path
+        The written file.
+    """
+    along, label = _task_axis(result.poses, result.spec, result.task_kind)
+    figure = _new_figure(
+        "Manipulability ratio and inverse condition numbers along the task (Fig. 6)",
+        result.name,
+    )
+    ratio_ax, condition_ax = figure.subplots(2, 1, sharex=True)
+    ratio_ax.plot(along, result.manipulability_ratio, color="C3", linewidth=1.8)
+    ratio_ax.set_ylabel("ratio [1/m^3]")
+    ratio_ax.set_title(
+        "(a) manipulability of J^T J_psi_q^T over that of J^T (= |det J_psi_q|)",
+        fontsize=10,
+        loc="left",
+    )
+    condition_ax.plot(
+        along, result.actuators.inverse_condition_number, color="C0", linewidth=1.8, label="J^T"
+    )
+    condition_ax.plot(
+        along,
+        result.springs.inverse_condition_number,
+        color="C3",
+        linestyle="--",
+        linewidth=1.8,
+        label="J^T J_psi_q^T",
+    )
+    condition_ax.set_ylabel("1 / condition number [-]")
+    condition_ax.set_xlabel(label)
+    condition_ax.set_title("(b) inverse condition numbers (SI)", fontsize=10, loc="left")
+    condition_ax.set_ylim(bottom=0.0)
+    condition_ax.legend(fontsize=9, loc="best")
+    for ax in (ratio_ax, condition_ax):
+        ax.grid(True, linewidth=0.4, alpha=0.5)
+        ax.set_xlim(float(along[0]), float(along[-1]))
+    return _save(figure, folder, stem, fmt)
+
+
+# --- stiffness (Figs. 10-11) -------------------------------------------------------------------
+
+
+def _translational_ellipses(stiffness: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Semi-axes ``(N, 2)`` [N/m] and major-axis angles ``(N,)`` [rad] of ``{K_xy d : |d| = 1}``.
+
+    ``K_xy`` is the translational 2 x 2 block of each stiffness matrix (the force per unit
+    displacement with the platform's orientation held).
+    """
+    block = stiffness[:, :2, :2]
+    u, sigma, _ = np.linalg.svd(block)
+    return sigma, np.arctan2(u[:, 1, 0], u[:, 0, 0])
+
+
+def stiffness_ellipses_figure(
+    folder: str | Path,
+    result: StiffnessResult,
+    *,
+    stem: str = "stiffness-ellipses",
+    fmt: str = "png",
+) -> Path:
+    """Translational stiffness ellipses with and without flexures along the task (Fig. 10).
+
+    The ellipse at a pose is ``{K_xy d : |d| = 1}`` of the translational block of ``K_flex``
+    (Eq. 37) and of ``J^T K_P J``, both drawn at one scale (in the legend); the right panel
+    gives their semi-axes along the task.
+
+    Returns
+    -------
+    Path
+        The written file.
+    """
+    spec = result.spec
+    poses = result.poses
+    along, label = _task_axis(poses, spec, result.task_kind)
+    with_semi, with_angle = _translational_ellipses(result.k_flex)
+    without_semi, without_angle = _translational_ellipses(result.k_without)
+    ratio = float(np.mean(result.actuator_stiffness) / np.mean(result.spring_stiffness))
+    figure = _new_figure(
+        f"Translational stiffness with and without flexures (Fig. 10), K_P / K_S = {ratio:g} (SI)",
+        result.name,
+    )
+    ax, sizes = figure.subplots(1, 2)
+    indices = _ellipse_indices(poses.shape[0], _closed_path(spec))
+    centres = poses[indices, :2] * 1e3
+    spacing = _ellipse_spacing(centres)
+    largest = float(np.nanmax(np.concatenate([with_semi[:, 0], without_semi[:, 0]])))
+    scale = 0.45 * spacing / largest if largest > 0 else 1.0
+    ax.plot(poses[:, 0] * 1e3, poses[:, 1] * 1e3, color="0.6", linewidth=1.0, label="task path")
+    families = (
+        ("with flexures (K_flex)", with_semi, with_angle, "C3", "-"),
+        ("without (J^T K_P J)", without_semi, without_angle, "C0", "--"),
+    )
+    for name, semi, angle, color, style in families:
+        for n, index in enumerate(indices):
+            x, y = _ellipse(centres[n], semi[index], float(angle[index]), scale)
+            ax.plot(
+                x, y, color=color, linestyle=style, linewidth=1.2, label=name if n == 0 else None
+            )
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("x [mm]")
+    ax.set_ylabel("y [mm]")
+    ax.grid(True, linewidth=0.4, alpha=0.5)
+    ax.set_title(f"ellipses at task poses, 1 mm = {1 / scale:.4g} N/m", fontsize=10)
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.12), fontsize=9)
+    for name, semi, _, color, style in families:
+        sizes.plot(
+            along, semi[:, 0], color=color, linestyle=style, linewidth=1.8, label=f"{name}, major"
+        )
+        sizes.plot(
+            along, semi[:, 1], color=color, linestyle=style, linewidth=1.0, label=f"{name}, minor"
+        )
+    sizes.set_xlabel(label)
+    sizes.set_ylabel("semi-axis [N/m]")
+    sizes.set_ylim(bottom=0.0)
+    sizes.set_xlim(float(along[0]), float(along[-1]))
+    sizes.grid(True, linewidth=0.4, alpha=0.5)
+    sizes.set_title("semi-axes along the task", fontsize=10)
+    sizes.legend(fontsize=8, loc="lower right")
+    return _save(figure, folder, stem, fmt)
+
+
+def stiffness_indices_figure(
+    folder: str | Path,
+    result: StiffnessResult,
+    *,
+    stem: str = "stiffness-indices",
+    fmt: str = "png",
+) -> Path:
+    """SPI 1-4 of Table 1 along the task (Fig. 11), one panel each.
+
+    Returns
+    -------
+    Path
+        The written file.
+    """
+    along, label = _task_axis(result.poses, result.spec, result.task_kind)
+    figure = _new_figure("Stiffness performance indices along the task (Fig. 11)", result.name)
+    axes = figure.subplots(2, 2, sharex=True).ravel()
+    names = (
+        "SPI 1: Frobenius norm",
+        "SPI 2: stiffness manipulability",
+        "SPI 3: ellipsoid volume (= SPI 2)",
+        "SPI 4: isotropy",
+    )
+    values = result.indices.as_array()
+    for k, (ax, name) in enumerate(zip(axes, names, strict=True)):
+        ax.plot(along, values[:, k], color=f"C{k}", linewidth=1.8)
+        ax.set_title(name, fontsize=10, loc="left")
+        ax.set_ylabel(f"SPI {k + 1} [-]")
+        ax.grid(True, linewidth=0.4, alpha=0.5)
+        ax.set_xlim(float(along[0]), float(along[-1]))
+        ax.ticklabel_format(axis="y", useOffset=False)
+    for ax in axes[2:]:
+        ax.set_xlabel(label)
+    return _save(figure, folder, stem, fmt)
+
+
+# --- the figures of each command ---------------------------------------------------------------
+
+Progress = Callable[[int, int], None]
+
+
+def _draw_all(drawers: list[Callable[[], Path]], progress: Progress | None) -> list[Path]:
+    """Run the figure functions in order, reporting ``progress(done, total)`` after each."""
+    paths = []
+    for index, draw in enumerate(drawers):
+        paths.append(draw())
+        if progress is not None:
+            progress(index + 1, len(drawers))
+    return paths
+
+
+def solve_figures(
+    result: SolveResult,
+    folder: str | Path,
+    *,
+    sweep: RadiusSweep | None = None,
+    fmt: str = "png",
+    progress: Progress | None = None,
+) -> list[Path]:
+    """The figures of a ``solve`` report.
+
+    The robot, the actuator forces along the path (a workspace: along its boundary), and for a
+    workspace its margin map and, given ``sweep``, the preload against circle radius.
+
+    Parameters
+    ----------
+    result : SolveResult
+        The solved design.
+    folder : str or Path
+        Where to write (created if missing); files are named ``solve-<figure>.<fmt>``.
+    sweep : RadiusSweep, optional
+        From :func:`preloadcli.sweep.radius_sweep`, for the Table 3 figure.
+    fmt : {"png", "svg"}
+        File format.
+    progress : callable, optional
+        Called as ``progress(done, total)`` after each figure.
+
+    Returns
+    -------
+    list of Path
+        The written files, in report order.
+    """
+    return _design_figures(
+        result.evaluation,
+        result.spec,
+        result.home_pose,
+        folder,
+        "solve",
+        None,
+        sweep,
+        fmt,
+        progress,
+    )
+
+
+def check_figures(
+    result: CheckResult,
+    folder: str | Path,
+    *,
+    fmt: str = "png",
+    progress: Progress | None = None,
+) -> list[Path]:
+    """The figures of a ``check`` report: robot, forces, and for a workspace the margin map.
+
+    Parameters and return as :func:`solve_figures` (files ``check-<figure>.<fmt>``).
+    """
+    grid = result.grid_size if result.task_kind == "workspace" else None
+    return _design_figures(
+        result.evaluation,
+        result.spec,
+        result.home_pose,
+        folder,
+        "check",
+        grid,
+        None,
+        fmt,
+        progress,
+    )
+
+
+def _design_figures(
+    evaluation: Evaluation,
+    spec: Spec,
+    home_pose: FloatArray,
+    folder: str | Path,
+    command: str,
+    grid_size: int | None,
+    sweep: RadiusSweep | None,
+    fmt: str,
+    progress: Progress | None,
+) -> list[Path]:
+    workspace = spec.task.workspace is not None
+    if workspace and grid_size is None:
+        grid_size = _grid_size(spec, evaluation)
+    grid = 0 if grid_size is None else grid_size
+    task = evaluation.poses[:grid] if workspace else evaluation.poses
+    kind = "workspace" if workspace else "path"
+    forces = "boundary-forces" if workspace else "forces"
+    drawers: list[Callable[[], Path]] = [
+        lambda: robot_figure(folder, spec, home_pose, task, kind, stem=f"{command}-robot", fmt=fmt),
+        lambda: force_profile_figure(
+            folder, evaluation, spec, start=grid, stem=f"{command}-{forces}", fmt=fmt
+        ),
+    ]
+    if workspace:
+        drawers.append(
+            lambda: margin_map_figure(
+                folder, evaluation, spec, grid, stem=f"{command}-margin-map", fmt=fmt
+            )
+        )
+    if sweep is not None:
+        chosen = sweep
+        drawers.append(
+            lambda: preload_sweep_figure(
+                folder, chosen, stem=f"{command}-preload-vs-radius", fmt=fmt
+            )
+        )
+    return _draw_all(drawers, progress)
+
+
+def statics_figures(
+    result: StaticsResult,
+    folder: str | Path,
+    *,
+    fmt: str = "png",
+    progress: Progress | None = None,
+) -> list[Path]:
+    """The figures of a ``statics`` report: robot, force ellipses (Fig. 5), conditioning (Fig. 6).
+
+    Parameters and return as :func:`solve_figures` (files ``statics-<figure>.<fmt>``).
+    """
+    drawers: list[Callable[[], Path]] = [
+        lambda: robot_figure(
+            folder,
+            result.spec,
+            result.home_pose,
+            result.poses,
+            result.task_kind,
+            stem="statics-robot",
+            fmt=fmt,
+        ),
+        lambda: force_ellipses_figure(folder, result, stem="statics-force-ellipses", fmt=fmt),
+        lambda: conditioning_figure(folder, result, stem="statics-conditioning", fmt=fmt),
+    ]
+    return _draw_all(drawers, progress)
+
+
+def stiffness_figures(
+    result: StiffnessResult,
+    folder: str | Path,
+    *,
+    fmt: str = "png",
+    progress: Progress | None = None,
+) -> list[Path]:
+    """The figures of a ``stiffness`` report: robot, stiffness ellipses (Fig. 10), SPI (Fig. 11).
+
+    Parameters and return as :func:`solve_figures` (files ``stiffness-<figure>.<fmt>``).
+    """
+    drawers: list[Callable[[], Path]] = [
+        lambda: robot_figure(
+            folder,
+            result.spec,
+            result.home_pose,
+            result.poses,
+            result.task_kind,
+            stem="stiffness-robot",
+            fmt=fmt,
+        ),
+        lambda: stiffness_ellipses_figure(folder, result, stem="stiffness-ellipses", fmt=fmt),
+        lambda: stiffness_indices_figure(folder, result, stem="stiffness-indices", fmt=fmt),
+    ]
+    return _draw_all(drawers, progress)

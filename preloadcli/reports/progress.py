@@ -1,0 +1,117 @@
+"""A progress bar on standard error for long evaluations; silent when it is not a terminal.
+
+The core and the analysis know nothing of it: they take an optional ``progress(done, total)``
+callable (for example :func:`preloadcli.sweep.radius_sweep`), and the command line passes
+:meth:`ProgressBar.update`.
+"""
+
+from __future__ import annotations
+
+import math
+from types import TracebackType
+from typing import Any, TextIO
+
+from preloadcli.spec import Disk, OrientationRange, Polygon, Rectangle, Spec
+from preloadcli.spec.models import polygon_signed_area
+
+#: A task with more poses than this is a "long evaluation" that gets a progress bar.
+LONG_EVALUATION_POSES = 200_000
+
+
+def estimated_poses(spec: Spec) -> int:
+    """The number of poses a spec's task will have, estimated without building them.
+
+    A path: its samples (a CSV path: 0, unknown). A workspace: the region's area over the
+    squared resolution, times the orientation samples, plus the boundary.
+    """
+    task = spec.task
+    if task.workspace is None:
+        path = task.path
+        return 0 if path is None or path.csv is not None else path.samples
+    workspace = task.workspace
+    region = workspace.region
+    if isinstance(region, Disk):
+        area = math.pi * region.radius**2
+    elif isinstance(region, Rectangle):
+        area = (region.max[0] - region.min[0]) * (region.max[1] - region.min[1])
+    elif isinstance(region, Polygon):
+        area = abs(polygon_signed_area(region.vertices))
+    else:  # pragma: no cover - the spec admits only the three regions
+        area = 0.0
+    orientation = workspace.orientation
+    count = orientation.samples if isinstance(orientation, OrientationRange) else 1
+    return round(area / workspace.resolution**2 + workspace.boundary_samples) * count
+
+
+class ProgressBar:
+    """A rich progress bar on a stream, drawn only when the stream is a terminal.
+
+    Use as a context manager; pass :meth:`update` wherever a ``progress(done, total)`` callable
+    is taken. A ``total`` of None shows an indeterminate (pulsing) bar with the elapsed time.
+
+    Parameters
+    ----------
+    description : str
+        What is being done ("preload against radius").
+    stream : TextIO
+        Where to draw (standard error).
+    terminal : bool
+        Draw at all (``stream.isatty()``); when False every method does nothing.
+    total : int, optional
+        Steps in all, if known.
+    """
+
+    def __init__(
+        self, description: str, stream: TextIO, *, terminal: bool, total: int | None = None
+    ) -> None:
+        self.description = description
+        self.stream = stream
+        self.terminal = terminal
+        self.total = total
+        self._progress: Any = None
+        self._task: Any = None
+
+    def __enter__(self) -> ProgressBar:
+        if self.terminal:
+            from rich.console import Console
+            from rich.markup import escape
+            from rich.progress import (
+                BarColumn,
+                MofNCompleteColumn,
+                Progress,
+                TextColumn,
+                TimeElapsedColumn,
+            )
+
+            self._progress = Progress(
+                TextColumn("{task.description}"),
+                BarColumn(),
+                MofNCompleteColumn(),
+                TimeElapsedColumn(),
+                console=Console(file=self.stream),
+                transient=True,
+            )
+            self._progress.start()
+            self._task = self._progress.add_task(escape(self.description), total=self.total)
+        return self
+
+    def update(self, done: int, total: int | None, description: str | None = None) -> None:
+        """``done`` of ``total`` steps are finished (``total`` None: not known)."""
+        if self._progress is None:
+            return
+        from rich.markup import escape
+
+        fields: dict[str, Any] = {"completed": done, "total": total}
+        if description is not None:
+            fields["description"] = escape(description)
+        self._progress.update(self._task, **fields)
+
+    def __exit__(
+        self,
+        kind: type[BaseException] | None,
+        error: BaseException | None,
+        traceback: TracebackType | None,
+    ) -> None:
+        if self._progress is not None:
+            self._progress.stop()
+            self._progress = None

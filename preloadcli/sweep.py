@@ -1,0 +1,154 @@
+"""Required preload against circle radius: the paper's Table 3 for a disk workspace (Sec. 6.2.2).
+
+The paper traces concentric circles of radius 2, 4, ..., 10 mm inside its 10 mm disk workspace
+and lists the preloads each needs (Table 3); the preloads grow with the radius, and the largest
+circle's equal those of the whole workspace (Sec. 4.2). :func:`radius_sweep` repeats that for any
+disk workspace with the spec's method::
+
+    from preloadcli.spec import load_spec
+    from preloadcli.sweep import radius_sweep
+
+    sweep = radius_sweep(load_spec("specs/wei-simaan-2010-disk.yaml"))
+    sweep.radii, sweep.preloads          # [m], [N m] per circle and spring
+
+Each circle is solved as its own path task (centre and orientation of the disk, starting at
+angle 0, counter-clockwise, ``boundary_samples`` poses, springs mounted at its start), exactly
+as the paper's Table 3 rows; with ``method: paper`` the last row reproduces Table 2.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from preloadcli.analysis import solve
+from preloadcli.core.robot import FloatArray
+from preloadcli.errors import InfeasibleError, SpecError
+from preloadcli.spec import Circle, LoadedSpec, OrientationRange, Task
+from preloadcli.spec import Path as PathModel
+
+#: Radius step of the sweep [m]: 2 mm, the paper's Table 3.
+RADIUS_STEP = 2e-3
+
+
+@dataclass(frozen=True)
+class RadiusSweep:
+    """Preloads required by concentric circles of a disk workspace (Table 3).
+
+    Attributes
+    ----------
+    name : str
+        The spec's name.
+    method : str
+        ``"paper"`` or ``"robust"``.
+    center : tuple of float
+        The disk's centre [m].
+    orientation : float
+        Platform orientation along every circle [rad].
+    radii : ndarray, shape (K,)
+        Circle radii, ascending [m].
+    preloads : ndarray, shape (K, 3)
+        Spring torques at each circle's start [N m]; NaN where the circle has no solution.
+    failures : tuple of str
+        Why a circle has no solution ("4 mm: ..."), one entry per failed circle.
+    """
+
+    name: str
+    method: str
+    center: tuple[float, float]
+    orientation: float
+    radii: FloatArray
+    preloads: FloatArray
+    failures: tuple[str, ...] = field(default=())
+
+
+def sweep_radii(radius: float, step: float = RADIUS_STEP) -> FloatArray:
+    """Radii ``step, 2 step, ...`` up to ``radius`` [m], ``radius`` itself always last.
+
+    A disk no larger than ``step`` gets five equal steps instead.
+    """
+    if not radius > 0:
+        raise ValueError(f"radius must be > 0 m, got {radius!r}")
+    if radius <= step:
+        return np.asarray(radius * np.arange(1, 6) / 5.0, dtype=np.float64)
+    count = math.floor(radius / step * (1.0 + 1e-9))
+    radii = step * np.arange(1, count + 1)
+    if radius - radii[-1] > 1e-9 * radius:
+        radii = np.append(radii, radius)
+    radii[-1] = radius
+    return np.asarray(radii, dtype=np.float64)
+
+
+def radius_sweep(
+    loaded: LoadedSpec,
+    *,
+    method: str | None = None,
+    objective: str | None = None,
+    radii: FloatArray | None = None,
+    progress: Callable[[int, int], None] | None = None,
+) -> RadiusSweep:
+    """Solve concentric circles of a disk workspace with the spec's (or the given) method.
+
+    Parameters
+    ----------
+    loaded : LoadedSpec
+        A spec whose task is a disk workspace at one orientation.
+    method : {"robust", "paper"}, optional
+        Overrides the spec's method.
+    objective : {"energy", "max_torque", "sum"}, optional
+        Overrides the spec's objective (robust method).
+    radii : ndarray, optional
+        Circle radii [m]; default :func:`sweep_radii` of the disk (2 mm steps).
+    progress : callable, optional
+        Called as ``progress(done, total)`` after each circle.
+
+    Returns
+    -------
+    RadiusSweep
+        The preloads of each circle. A circle with no solution (infeasible, or a pose the
+        robot cannot serve) gets NaN preloads and a line in ``failures``.
+
+    Raises
+    ------
+    SpecError
+        The task is not a disk workspace at one orientation.
+    """
+    spec = loaded.spec
+    workspace = spec.task.workspace
+    if workspace is None or workspace.disk is None:
+        raise SpecError("preload against radius: needs a task.workspace.disk")
+    if isinstance(workspace.orientation, OrientationRange):
+        raise SpecError("preload against radius: needs a workspace at one orientation, not a range")
+    disk = workspace.disk
+    chosen = np.asarray(sweep_radii(disk.radius) if radii is None else radii, dtype=np.float64)
+    preloads = np.full((chosen.size, 3), np.nan)
+    failures = []
+    for index, radius in enumerate(chosen):
+        path = PathModel(
+            circle=Circle(center=disk.center, radius=float(radius), start_angle=0.0),
+            orientation=workspace.orientation,
+            samples=workspace.boundary_samples,
+        )
+        circle = spec.model_copy(update={"task": Task(path=path)})
+        try:
+            result = solve(
+                dataclasses.replace(loaded, spec=circle), method=method, objective=objective
+            )
+            preloads[index] = result.preloads
+        except (SpecError, InfeasibleError) as error:
+            failures.append(f"{radius * 1e3:g} mm: {error}")
+        if progress is not None:
+            progress(index + 1, chosen.size)
+    return RadiusSweep(
+        name=spec.name,
+        method=method or spec.method,
+        center=(float(disk.center[0]), float(disk.center[1])),
+        orientation=float(workspace.orientation),
+        radii=chosen,
+        preloads=preloads,
+        failures=tuple(failures),
+    )
