@@ -94,7 +94,8 @@ def _secular_roots(h: FloatArray, c2: FloatArray, m: float) -> FloatArray:
     mu = np.where(real, roots.real, np.nan)
     # Newton polishing of f(mu) = sum c2 / (h + mu)^2 - m.
     for _ in range(_NEWTON_STEPS):
-        with np.errstate(divide="ignore", invalid="ignore"):
+        # near a pole (h_k + mu ~ 0, e.g. a symmetric pose) the step is not finite: not taken
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             inv = 1.0 / (h[:, None, :] + mu[..., None])
             f = np.sum(c2[:, None, :] * inv**2, axis=-1) - m
             df = -2.0 * np.sum(c2[:, None, :] * inv**3, axis=-1)
@@ -172,23 +173,23 @@ def stationary_points(
     mu_s = _secular_roots(hs, cs**2, m)  # (N, 6)
 
     # Candidate wrenches in the eigenbasis: regular roots ...
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):  # poles: not valid below
         y_regular = -cs[:, None, :] / (hs[:, None, :] + mu_s[..., None])  # (N, 6, 3)
     # ... and the hard case mu = -h_k, with the free component set to reach the sphere.
     mu_hard = np.repeat(-hs, 2, axis=1)  # (N, 6): each eigenvalue twice, for the +/- root
     free_axis = np.repeat(np.arange(3), 2)
     sign = np.tile([1.0, -1.0], 3)
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         y_hard = -cs[:, None, :] / (hs[:, None, :] + mu_hard[..., None])
-    mask = np.arange(3)[None, :] == free_axis[:, None]  # (6, 3): the free component
-    y_hard = np.where(mask[None], 0.0, y_hard)
-    rest = m - np.sum(np.where(np.isfinite(y_hard), y_hard, np.inf) ** 2, axis=-1)
+        mask = np.arange(3)[None, :] == free_axis[:, None]  # (6, 3): the free component
+        y_hard = np.where(mask[None], 0.0, y_hard)
+        rest = m - np.sum(np.where(np.isfinite(y_hard), y_hard, np.inf) ** 2, axis=-1)
     free = sign * np.sqrt(np.where(rest >= 0.0, rest, np.nan))
     y_hard = np.where(mask[None], free[..., None], y_hard)
 
     y = np.concatenate([y_regular, y_hard], axis=1)  # (N, 12, 3)
     mu_all = np.concatenate([mu_s, mu_hard], axis=1)
-    with np.errstate(invalid="ignore"):
+    with np.errstate(invalid="ignore", over="ignore"):
         on_sphere = np.abs(np.sum(y**2, axis=-1) - m) <= _SPHERE_TOL * max(m, 1.0)
         residual = (hs[:, None, :] + mu_all[..., None]) * y + cs[:, None, :]
         stationary = np.linalg.norm(residual, axis=-1) <= _STATIONARY_TOL * (
