@@ -29,7 +29,7 @@ from .spec.models import (
     Workspace,
     polygon_signed_area,
 )
-from .spec.units import unit_factor
+from .spec.units import MAX_MAGNITUDE, unit_factor
 
 __all__ = [
     "DEFAULT_MAX_POSES",
@@ -448,6 +448,13 @@ def csv_path(file: str | Path) -> TaskPoses:
             f'must be a finite number, got "{cells[k, j].strip()}"'
         )
     si = values * factors
+    large = np.argwhere(~(np.abs(si) <= MAX_MAGNITUDE))
+    if large.size:
+        k, j = (int(v) for v in large[0])
+        raise SpecError(
+            f"{path}: line {body_lines[k]}, column {header[j].strip()}: "
+            f'magnitude beyond {MAX_MAGNITUDE:g} in SI units, got "{cells[k, j].strip()}"'
+        )
     poses = si[:, [order["x"], order["y"], order["theta"]]]
     return TaskPoses(
         poses=poses,
