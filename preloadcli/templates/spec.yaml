@@ -80,7 +80,7 @@ task:                             # exactly one of path and workspace
   #                                   # the preloads stated; default a path's first pose, a
   #                                   # workspace's centre at its middle orientation
 
-method: paper                     # optional: robust (default; the exact minimum preload, a convex
+method: robust                    # optional: robust (default; the exact minimum preload, a convex
 #                                 # program over every pose and actuator) or paper (the paper's
 #                                 # algorithm, Sec. 4, Eq. 31)
 # objective: energy               # optional, for method robust: energy (default; the springs'
