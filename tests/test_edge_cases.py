@@ -1,0 +1,172 @@
+"""Numerical edge cases, handled on purpose: poses near a singularity, sliders at the ends of
+their stroke, epsilon 0, a zero wrench bound, springs of very different stiffness; each under
+both methods (``paper`` and ``robust``) where it applies."""
+
+from __future__ import annotations
+
+import copy
+from typing import Any
+
+import numpy as np
+import pytest
+import yaml
+from typer.testing import CliRunner
+
+from preloadcli.analysis import (
+    DesignPreloads,
+    build_model,
+    check,
+    geometry_of,
+    home_spring_angles,
+    solve,
+)
+from preloadcli.cli import app
+from preloadcli.core.robot import inverse_kinematics
+from preloadcli.core.statics import actuator_forces, equilibrium_residual, spring_torques
+from preloadcli.errors import TaskError
+from preloadcli.spec import spec_from_dict
+from preloadcli.studies import nearest_singularity
+from preloadcli.tasks import task_poses
+from tests.conftest import SPECS
+
+METHODS = ["paper", "robust"]
+
+
+def _data(name: str) -> dict[str, Any]:
+    return yaml.safe_load((SPECS / name).read_text(encoding="utf-8"))
+
+
+def _path_spec(**changes: Any) -> dict[str, Any]:
+    data = _data("wei-simaan-2010-path.yaml")
+    data["wrench"].pop("cases")
+    for dotted, value in changes.items():
+        node = data
+        *parents, last = dotted.split("__")
+        for key in parents:
+            node = node.setdefault(key, {})
+        node[last] = value
+    return data
+
+
+def _verified(data: dict[str, Any], method: str) -> tuple[np.ndarray, Any]:
+    """Solve, then check the solved design independently of the solver: same verdict, and the
+    forces at its worst poses satisfy Eq. 20."""
+    loaded = spec_from_dict(data)
+    solved = solve(loaded, method=method)
+    design = DesignPreloads(solved.preloads, solved.home_pose, "solved")
+    checked = check(loaded, design, monte_carlo=20)
+    assert checked.evaluation.backlash_free == solved.evaluation.backlash_free
+    assert checked.monte_carlo is not None and checked.monte_carlo.sound
+    spec = loaded.spec
+    poses = checked.evaluation.worst_pose
+    model = build_model(spec, poses, home_spring_angles(spec, solved.home_pose), ordered=False)
+    tau_s = spring_torques(
+        np.asarray(spec.springs.stiffness), solved.preloads, model.psi, solved.psi_home
+    )
+    wrench = checked.evaluation.worst_wrench
+    tau_p = actuator_forces(model.j, model.j_psi_q, tau_s, wrench)
+    residual = equilibrium_residual(model.j, model.j_psi_q, tau_s, tau_p, wrench)
+    assert np.abs(residual).max() <= 1e-9 * (1 + np.abs(tau_p).max())
+    worst = np.diagonal(tau_p)  # actuator i at its own worst pose and wrench
+    assert worst == pytest.approx(checked.evaluation.min_actuator_force, rel=1e-9, abs=1e-9)
+    return solved.preloads, checked
+
+
+# --- near a singularity ---------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("method", METHODS)
+def test_a_path_into_a_singularity_is_refused_naming_the_pose_and_the_limit(method: str) -> None:
+    data = _data("wei-simaan-2010-singularity.yaml")
+    singular = nearest_singularity(spec_from_dict(data).spec, resolution=0.0005)
+    assert singular.condition_number > 1e6
+    data["task"]["path"]["segment"]["end"] = [float(v) for v in singular.pose[:2]]
+    with pytest.raises(TaskError) as info:
+        solve(spec_from_dict(data), method=method)
+    message = str(info.value)
+    assert "singular or nearly so" in message and "analysis.condition_limit 1e+06" in message
+    assert "pose 101 of 101" in message  # the end of the segment, where the singularity is
+
+
+def test_the_condition_limit_is_the_spec_s_and_statics_warns_before_it() -> None:
+    data = _data("wei-simaan-2010-singularity.yaml")
+    data["analysis"] = {"condition_limit": 20.0}  # stricter than the path allows
+    with pytest.raises(TaskError, match="exceeds analysis.condition_limit 20"):
+        solve(spec_from_dict(data), method="robust")
+    path = SPECS / "wei-simaan-2010-singularity.yaml"
+    result = CliRunner().invoke(app, ["statics", str(path), "--warn-condition", "60"])
+    assert result.exit_code == 0
+    assert result.stderr.startswith("warning: ") and "near a singularity" in result.stderr
+    assert len(result.stderr.splitlines()) == 1
+
+
+# --- stroke ends ------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("method", METHODS)
+def test_sliders_exactly_at_their_stroke_ends_pass_and_a_micrometre_beyond_is_refused(
+    method: str,
+) -> None:
+    data = _path_spec()
+    loaded = spec_from_dict(data)
+    poses = task_poses(loaded.spec.task, loaded.base_dir).poses
+    q = inverse_kinematics(geometry_of(loaded.spec), poses).q
+    low, high = float(q.min()), float(q.max())
+    exact = copy.deepcopy(data)
+    exact["robot"]["stroke"] = [low, high]
+    preloads, checked = _verified(exact, method)
+    assert checked.evaluation.backlash_free
+    for stroke in ([low + 1e-6, high], [low, high - 1e-6]):
+        tight = copy.deepcopy(data)
+        tight["robot"]["stroke"] = stroke
+        with pytest.raises(TaskError, match=r"slider \d at .* leaves the stroke .*robot.stroke"):
+            solve(spec_from_dict(tight), method=method)
+
+
+# --- epsilon 0 and a zero wrench bound --------------------------------------------------------
+
+
+@pytest.mark.parametrize("method", METHODS)
+def test_epsilon_zero(method: str) -> None:
+    """No tolerance at all: the design keeps every force >= 0 (the robust one exactly at 0)."""
+    preloads, checked = _verified(_path_spec(actuators__epsilon=0), method)
+    assert checked.evaluation.backlash_free
+    lowest = float(np.min(checked.evaluation.min_actuator_force))
+    assert lowest >= -1e-9
+    if method == "robust":
+        assert lowest == pytest.approx(0.0, abs=1e-6)  # on the threshold, not above it
+    if method == "robust":  # the paper's design is conservative; the robust one is tight
+        loaded = spec_from_dict(_path_spec(actuators__epsilon=0))
+        weaker = check(loaded, DesignPreloads(preloads * 0.98, None, "weaker"))
+        assert not weaker.evaluation.backlash_free  # any less preload: a force goes negative
+
+
+@pytest.mark.parametrize("method", METHODS)
+def test_a_zero_wrench_bound(method: str) -> None:
+    """norm_bound 0: only the springs load the actuators; the worst wrench is zero."""
+    data = _path_spec()
+    data["wrench"] = {"norm_bound": 0}
+    preloads, checked = _verified(data, method)
+    evaluation = checked.evaluation
+    assert evaluation.backlash_free
+    assert np.all(evaluation.worst_wrench == 0.0)
+    assert evaluation.max_wrench_norm is not None and evaluation.max_wrench_norm >= 0.0
+    if method == "robust":
+        assert float(np.min(evaluation.min_actuator_force)) == pytest.approx(-1.0, abs=1e-6)
+    zero_preload = check(spec_from_dict(data), DesignPreloads(np.zeros(3), None, "zero"))
+    assert zero_preload.evaluation.min_actuator_force.shape == (3,)
+    assert np.all(np.isfinite(zero_preload.evaluation.min_actuator_force))
+
+
+# --- springs of very different stiffness ------------------------------------------------------
+
+
+@pytest.mark.parametrize("method", METHODS)
+def test_springs_of_very_different_stiffness(method: str) -> None:
+    """1e-3 vs 1e3 N m/rad: the robust design is backlash-free and verified; the paper's
+    heuristic may fail such a design, and then says so (its verdict is the check's)."""
+    data = _path_spec(springs__stiffness=["1e-3 N*m/rad", "1e3 N*m/rad", "1 N*m/rad"])
+    preloads, checked = _verified(data, method)
+    assert np.all(np.isfinite(preloads))
+    if method == "robust":
+        assert checked.evaluation.backlash_free
