@@ -53,7 +53,7 @@ def disk_spec(poses: int, method: str) -> dict[str, object]:
             "home_pose": [radius, 0, 0],
         },
         "method": method,
-        "analysis": {"max_poses": 20 * poses + 1000},
+        "analysis": {"max_poses": 200 * poses + 10_000},
     }
 
 
@@ -67,7 +67,7 @@ def circle_spec(poses: int) -> dict[str, object]:
         "wrench": {"norm_bound": 3**0.5, "cases": [[0, 0, 1.73]]},
         "task": {"path": {"circle": {"radius": 0.01}, "samples": poses}},
         "method": "paper",
-        "analysis": {"max_poses": 2 * poses + 1000},
+        "analysis": {"max_poses": 20 * poses + 10_000},
     }
 
 

@@ -51,6 +51,29 @@ from preloadcli.spec import LoadedSpec, Spec
 FORCE_TOLERANCE = 1e-9
 
 
+#: Memory each command keeps per task pose, relative to ``check``'s (about 100 bytes; measured
+#: with benchmarks/run.py): the pose budget of a command is ``analysis.max_poses`` over this,
+#: so that every command stays within about 1 GB at the default budget.
+POSE_COST = {"check": 1, "solve": 10, "statics": 100, "stiffness": 100}
+
+
+def pose_budget(spec: Spec, command: str) -> tuple[int, str]:
+    """The pose budget of a command and how the message names it."""
+    cost = POSE_COST[command]
+    if cost == 1:
+        return spec.analysis.max_poses, "analysis.max_poses"
+    return max(1, spec.analysis.max_poses // cost), (
+        f"analysis.max_poses / {cost}: {command} keeps about {cost} times the memory per pose "
+        "of check"
+    )
+
+
+def task_poses_of(loaded: LoadedSpec, command: str) -> tasks.TaskPoses:
+    """The spec's task poses within the command's pose budget."""
+    budget, source = pose_budget(loaded.spec, command)
+    return tasks.task_poses(loaded.spec.task, loaded.base_dir, budget, source)
+
+
 def geometry_of(spec: Spec) -> Geometry:
     """The core :class:`Geometry` of a spec's robot."""
     robot = spec.robot
@@ -612,7 +635,7 @@ def _scan_poses(loaded: LoadedSpec, psi_mode: str, steps: int) -> tuple[FloatArr
     """The poses the paper's algorithm scans, and whether they are ordered along a path."""
     spec = loaded.spec
     task = spec.task
-    budget = spec.analysis.max_poses
+    budget, source = pose_budget(spec, "solve")
     if task.path is not None:
         path = task.path
         if psi_mode == "integrated" and path.csv is None:
@@ -622,9 +645,10 @@ def _scan_poses(loaded: LoadedSpec, psi_mode: str, steps: int) -> tuple[FloatArr
                 task.model_copy(update={"path": path.model_copy(update={"samples": samples})}),
                 loaded.base_dir,
                 max_poses=budget,
+                budget_source=source,
             )
             return poses.poses, True
-        return tasks.task_poses(task, loaded.base_dir, max_poses=budget).poses, True
+        return tasks.task_poses(task, loaded.base_dir, budget, source).poses, True
     workspace = task.workspace
     assert workspace is not None
     region = workspace.region
@@ -719,7 +743,7 @@ def solve_paper(
         raise SpecError(
             "method paper: wrench.offset is not part of the paper's algorithm; use method robust"
         )
-    task_poses = tasks.task_poses(spec.task, loaded.base_dir, max_poses=spec.analysis.max_poses)
+    task_poses = task_poses_of(loaded, "solve")
     home_pose = tasks.home_pose(spec.task, task_poses.poses)
     psi_home = home_spring_angles(spec, home_pose)
     stiffness = np.asarray(spec.springs.stiffness, dtype=np.float64)
@@ -1113,7 +1137,7 @@ def check(
     chosen = design if design is not None else preloads_from_spec(spec)
     if not np.all(np.isfinite(chosen.preloads)):
         raise SpecError(f"preloads {chosen.preloads.tolist()}: must be finite numbers")
-    task = tasks.task_poses(spec.task, loaded.base_dir, max_poses=spec.analysis.max_poses)
+    task = task_poses_of(loaded, "check")
     notes = []
     if spec.design is not None and spec.design.home_pose is not None:
         home = np.asarray(spec.design.home_pose, dtype=np.float64)
@@ -1166,7 +1190,8 @@ def check(
             raise SpecError(
                 f"--monte-carlo {monte_carlo}: {monte_carlo} wrenches at each of {len(poses)} "
                 f"poses is {solves} statics solves, beyond the pose budget of "
-                f"{spec.analysis.max_poses} (analysis.max_poses); raise it or lower --monte-carlo"
+                f"{spec.analysis.max_poses} (analysis.max_poses); raise analysis.max_poses or "
+                "lower --monte-carlo"
             )
         model = build_model(
             spec, poses, psi_home, ordered=task.kind == "path", springs_needed=False
@@ -1307,7 +1332,7 @@ class RobustDetails:
 def _task_with_boundary(loaded: LoadedSpec) -> tuple[tasks.TaskPoses, FloatArray, int]:
     """The task's poses, plus a workspace's boundary; and the number of grid poses."""
     spec = loaded.spec
-    task = tasks.task_poses(spec.task, loaded.base_dir, max_poses=spec.analysis.max_poses)
+    task = task_poses_of(loaded, "solve")
     if task.kind != "workspace":
         return task, task.poses, 0
     workspace = spec.task.workspace

@@ -193,9 +193,7 @@ def _long_evaluation(loaded: Any, description: str) -> Any:
     )
 
 
-def _draw(
-    description: str, draw: Callable[[Callable[[int, int], None]], list[Path]]
-) -> list[Path]:
+def _draw(description: str, draw: Callable[[Callable[[int, int], None]], list[Path]]) -> list[Path]:
     """Draw figures with a progress bar on stderr (silent off a terminal)."""
     from preloadcli.reports.progress import ProgressBar
 

@@ -29,6 +29,8 @@ from preloadcli.analysis import (
     describe_pose,
     geometry_of,
     home_spring_angles,
+    pose_budget,
+    task_poses_of,
 )
 from preloadcli.core.ellipses import (
     ForceEllipses,
@@ -65,11 +67,11 @@ VertexMap = Literal["paper", "least_squares"]
 Region = Disk | Rectangle | Polygon
 
 
-def _task_model(loaded: LoadedSpec) -> tuple[tasks.TaskPoses, FloatArray, PoseModel]:
+def _task_model(loaded: LoadedSpec, command: str) -> tuple[tasks.TaskPoses, FloatArray, PoseModel]:
     """The task's poses, its home pose and the kinematics along it (J need not be invertible
     for J_psi_q's sake: only ``J`` is checked against ``analysis.condition_limit``)."""
     spec = loaded.spec
-    task_poses = tasks.task_poses(spec.task, loaded.base_dir, max_poses=spec.analysis.max_poses)
+    task_poses = task_poses_of(loaded, command)  # within the command's pose budget
     home_pose = tasks.home_pose(spec.task, task_poses.poses)
     psi_home = home_spring_angles(spec, home_pose)
     model = build_model(
@@ -176,8 +178,9 @@ def nearest_singularity(
         region,
         step,
         [orientation],
-        max_poses=spec.analysis.max_poses,
+        max_poses=pose_budget(spec, "solve")[0],
         label="singularity scan",
+        budget_source=pose_budget(spec, "solve")[1],
         coarsen="coarsen --resolution",
     )
     poses = np.asarray(grid.poses)
@@ -349,7 +352,7 @@ def statics_study(
     if not condition_threshold > 1.0:
         raise SpecError(f"condition threshold {condition_threshold:g}: must be > 1")
     spec = loaded.spec
-    task_poses, home_pose, model = _task_model(loaded)
+    task_poses, home_pose, model = _task_model(loaded, "statics")
     jt = np.swapaxes(model.j, -1, -2)
     spring_map = jt @ np.swapaxes(model.j_psi_q, -1, -2)  # J^T J_psi_q^T of Eq. 14
     actuators = _map_statics(jt)
@@ -486,7 +489,7 @@ def stiffness_study(loaded: LoadedSpec, *, vertex_map: VertexMap = "paper") -> S
         raise SpecError(f"vertex map {vertex_map!r}: must be paper or least_squares")
     kp = np.asarray(spec.actuators.stiffness, dtype=np.float64)
     ks = np.asarray(spec.springs.stiffness, dtype=np.float64)
-    task_poses, home_pose, model = _task_model(loaded)
+    task_poses, home_pose, model = _task_model(loaded, "stiffness")
     k_flex = stiffness_with_flexures(model.j, model.j_psi_q, kp, ks)
     k_without = stiffness_without_flexures(model.j, kp)
     pm = platform_vectors(geometry_of(spec), model.poses)

@@ -535,8 +535,12 @@ def _check_budget(
     about: bool = False,
     what: str = "poses",
     label: str = "task",
+    source: str = "analysis.max_poses",
 ) -> None:
-    """Refuse ``count`` (an estimate when ``about``; may be huge or inf) beyond ``max_poses``."""
+    """Refuse ``count`` (an estimate when ``about``; may be huge or inf) beyond ``max_poses``.
+
+    ``source`` names where the budget comes from in the message.
+    """
     if max_poses is not None and not count <= max_poses:
         approx = "about " if about else ""
         if not math.isfinite(count):
@@ -547,7 +551,7 @@ def _check_budget(
             number = str(round(count))
         raise SpecError(
             f"{label}: {approx}{number} {what} exceeds the pose budget of {max_poses} "
-            f"(analysis.max_poses); raise it or {hint}"
+            f"({source}); raise analysis.max_poses or {hint}"
         )
 
 
@@ -566,6 +570,7 @@ def workspace_grid(
     max_poses: int | None = None,
     *,
     label: str = "task",
+    budget_source: str = "analysis.max_poses",
     coarsen: str = _COARSEN,
 ) -> TaskPoses:
     """Grid positions inside a region, times each orientation.
@@ -610,7 +615,9 @@ def workspace_grid(
     if isinstance(region, Disk):
         cx, cy = region.center
         ratio = region.radius / h  # (ratio * ratio, not ratio**2: inf, never OverflowError)
-        _check_budget(math.pi * ratio * ratio * k, max_poses, coarsen, True, label=label)
+        _check_budget(
+            math.pi * ratio * ratio * k, max_poses, coarsen, True, label=label, source=budget_source
+        )
         n = math.floor(ratio * (1.0 + _GRID_TOLERANCE))
         offsets = np.arange(-n, n + 1) * h
         dx, dy = (a.ravel() for a in np.meshgrid(offsets, offsets))
@@ -621,9 +628,9 @@ def workspace_grid(
         (x0, y0), (x1, y1) = region.min, region.max
         estimate = _grid_estimate(x1 - x0, y1 - y0, h) * k
         if not estimate <= 1e18:  # too many to count exactly (or to floor() at all)
-            _check_budget(estimate, max_poses, coarsen, True, label=label)
+            _check_budget(estimate, max_poses, coarsen, True, label=label, source=budget_source)
         nx, ny = _grid_count(x1 - x0, h), _grid_count(y1 - y0, h)
-        _check_budget(nx * ny * k, max_poses, coarsen, label=label)
+        _check_budget(nx * ny * k, max_poses, coarsen, label=label, source=budget_source)
         gx, gy = (a.ravel() for a in np.meshgrid(x0 + np.arange(nx) * h, y0 + np.arange(ny) * h))
         xy = np.column_stack((gx, gy))
         what = f"rectangle [{x0:g}, {x1:g}] x [{y0:g}, {y1:g}] m"
@@ -631,12 +638,12 @@ def workspace_grid(
         vertices = np.asarray(region.vertices, dtype=np.float64)
         area = abs(polygon_signed_area(region.vertices))
         area_points = area / h / h  # not area / h**2: h**2 may underflow to 0
-        _check_budget(area_points * k, max_poses, coarsen, True, label=label)
+        _check_budget(area_points * k, max_poses, coarsen, True, label=label, source=budget_source)
         (x0, y0), (x1, y1) = vertices.min(axis=0), vertices.max(axis=0)
         # every grid point of the bounding box is tested: a sliver polygon has many more
         box = _grid_estimate(float(x1 - x0), float(y1 - y0), h)
         inside_box = "grid points in the polygon's bounding box"
-        _check_budget(box, max_poses, coarsen, True, inside_box, label)
+        _check_budget(box, max_poses, coarsen, True, inside_box, label, budget_source)
         nx, ny = _grid_count(x1 - x0, h), _grid_count(y1 - y0, h)
         gx, gy = (a.ravel() for a in np.meshgrid(x0 + np.arange(nx) * h, y0 + np.arange(ny) * h))
         candidates = np.column_stack((gx, gy))
@@ -645,7 +652,7 @@ def workspace_grid(
     else:
         raise TypeError(f"region must be a Disk, Rectangle or Polygon, got {type(region)}")
     m = xy.shape[0]
-    _check_budget(m * k, max_poses, coarsen, label=label)
+    _check_budget(m * k, max_poses, coarsen, label=label, source=budget_source)
     poses = np.empty((m * k, 3))
     poses[:, :2] = np.tile(xy, (k, 1))
     poses[:, 2] = np.repeat(thetas, m)
@@ -705,7 +712,12 @@ def workspace_orientations(workspace: Workspace) -> FloatArray:
 # --- spec tasks ---------------------------------------------------------------------------------
 
 
-def task_poses(task: Task, base_dir: Path, max_poses: int | None = DEFAULT_MAX_POSES) -> TaskPoses:
+def task_poses(
+    task: Task,
+    base_dir: Path,
+    max_poses: int | None = DEFAULT_MAX_POSES,
+    budget_source: str = "analysis.max_poses",
+) -> TaskPoses:
     """The poses of a spec's task.
 
     Parameters
@@ -716,6 +728,8 @@ def task_poses(task: Task, base_dir: Path, max_poses: int | None = DEFAULT_MAX_P
         Folder that ``task.path.csv`` is relative to (the spec file's folder).
     max_poses : int, optional
         Pose budget (``analysis.max_poses``); None for none.
+    budget_source : str
+        Where the budget comes from, for the message.
 
     Returns
     -------
@@ -731,21 +745,34 @@ def task_poses(task: Task, base_dir: Path, max_poses: int | None = DEFAULT_MAX_P
     if task.workspace is not None:
         ws = task.workspace
         k = ws.orientation.samples if isinstance(ws.orientation, OrientationRange) else 1
-        _check_budget(k, max_poses, "lower task.workspace.orientation.samples")
+        _check_budget(
+            k, max_poses, "lower task.workspace.orientation.samples", source=budget_source
+        )
         edge = ws.boundary_samples
         if isinstance(ws.region, Polygon):
             edge = max(edge, len(ws.region.vertices))
         # the commands evaluate the boundary at every orientation besides the grid
         _check_budget(
-            edge * k, max_poses, "lower task.workspace.boundary_samples", False, "boundary poses"
+            edge * k,
+            max_poses,
+            "lower task.workspace.boundary_samples",
+            False,
+            "boundary poses",
+            source=budget_source,
         )
-        return workspace_grid(ws.region, ws.resolution, workspace_orientations(ws), max_poses)
+        return workspace_grid(
+            ws.region,
+            ws.resolution,
+            workspace_orientations(ws),
+            max_poses,
+            budget_source=budget_source,
+        )
     path = task.path
     if path is None:
         raise ValueError("the task has neither a path nor a workspace")
     hint = "lower task.path.samples"
     if path.csv is None:
-        _check_budget(path.samples, max_poses, hint)
+        _check_budget(path.samples, max_poses, hint, source=budget_source)
     if path.circle is not None:
         c = path.circle
         result = circle_path(
@@ -773,7 +800,7 @@ def task_poses(task: Task, base_dir: Path, max_poses: int | None = DEFAULT_MAX_P
         hint = "use a shorter task.path.csv"
     else:
         raise ValueError("the path has no kind")
-    _check_budget(len(result), max_poses, hint)
+    _check_budget(len(result), max_poses, hint, source=budget_source)
     return result
 
 

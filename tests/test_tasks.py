@@ -260,13 +260,13 @@ def test_pose_budget() -> None:
         task_poses(task, Path.cwd(), max_poses=1_000_000)
     assert str(info.value) == (
         "task: 4000000 poses exceeds the pose budget of 1000000 (analysis.max_poses); "
-        "raise it or coarsen task.workspace.resolution"
+        "raise analysis.max_poses or coarsen task.workspace.resolution"
     )
     disk = _task({"workspace": {"disk": {"radius": 1.0}, "resolution": 1e-5}})
     with pytest.raises(SpecError, match="about 31415926536 poses exceeds"):
         task_poses(disk, Path.cwd())  # refused before any grid is built
     path = _task({"path": {"circle": {"radius": 0.01}, "samples": 1000}})
-    with pytest.raises(SpecError, match="raise it or lower task.path.samples"):
+    with pytest.raises(SpecError, match="raise analysis.max_poses or lower task.path.samples"):
         task_poses(path, Path.cwd(), max_poses=999)
     assert len(task_poses(path, Path.cwd(), max_poses=1000)) == 1000
 

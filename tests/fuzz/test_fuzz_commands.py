@@ -185,7 +185,7 @@ def test_huge_counts_are_refused_by_the_pose_budget(
         document["actuators"]["stiffness"] = "2000 N/m"
     args = [command, str(_write(tmp_path, document)), *options]
     result = _run(args, allowed=(2,))
-    assert "analysis.max_poses" in result.stderr and "raise it" in result.stderr, result.stderr
+    assert "raise analysis.max_poses" in result.stderr, result.stderr
 
 
 # --- unreachable, singular, out-of-stroke and degenerate tasks -------------------------------
