@@ -1137,7 +1137,7 @@ def check(
     chosen = design if design is not None else preloads_from_spec(spec)
     if not np.all(np.isfinite(chosen.preloads)):
         raise SpecError(f"preloads {chosen.preloads.tolist()}: must be finite numbers")
-    task = task_poses_of(loaded, "check")
+    task, poses, grid_size = _task_with_boundary(loaded, "check")
     notes = []
     if spec.design is not None and spec.design.home_pose is not None:
         home = np.asarray(spec.design.home_pose, dtype=np.float64)
@@ -1150,27 +1150,13 @@ def check(
     stiffness = np.asarray(spec.springs.stiffness, dtype=np.float64)
     wrench_set = wrench_set_of(spec)
 
-    grid_size = 0
     boundary = None
-    if task.kind == "workspace":
-        workspace = spec.task.workspace
-        assert workspace is not None
-        edge = np.concatenate(
-            [
-                tasks.workspace_boundary(
-                    workspace.region, workspace.boundary_samples, float(theta)
-                ).poses
-                for theta in tasks.workspace_orientations(workspace)  # a few orientations
-            ]
-        )
-        grid_size = len(task)
-        poses = np.concatenate([task.poses, edge])
+    if grid_size:
+        assert spec.task.workspace is not None
         notes.append(
-            f"Workspace: {grid_size} grid poses at {workspace.resolution * 1e3:g} mm and "
-            f"{len(edge)} boundary poses evaluated."
+            f"Workspace: {grid_size} grid poses at {spec.task.workspace.resolution * 1e3:g} mm "
+            f"and {len(poses) - grid_size} boundary poses evaluated."
         )
-    else:
-        poses = task.poses
     evaluation = evaluate_design_fast(
         spec, poses, home, psi_home, chosen.preloads, ordered=task.kind == "path"
     )
@@ -1329,10 +1315,13 @@ class RobustDetails:
     paper_note: str = ""
 
 
-def _task_with_boundary(loaded: LoadedSpec) -> tuple[tasks.TaskPoses, FloatArray, int]:
-    """The task's poses, plus a workspace's boundary; and the number of grid poses."""
+def _task_with_boundary(
+    loaded: LoadedSpec, command: str
+) -> tuple[tasks.TaskPoses, FloatArray, int]:
+    """The task's poses, plus a workspace's boundary (at every orientation sample); and the
+    number of grid poses, which come first (0 for a path)."""
     spec = loaded.spec
-    task = task_poses_of(loaded, "solve")
+    task = task_poses_of(loaded, command)
     if task.kind != "workspace":
         return task, task.poses, 0
     workspace = spec.task.workspace
@@ -1365,7 +1354,7 @@ def solve_robust(loaded: LoadedSpec, *, objective: str | None = None) -> SolveRe
     goal = objective or spec.objective
     if goal not in ("energy", "max_torque", "sum"):
         raise SpecError(f"objective {goal!r}: must be energy, max_torque or sum")
-    task, poses, grid_size = _task_with_boundary(loaded)
+    task, poses, grid_size = _task_with_boundary(loaded, "solve")
     home = tasks.home_pose(spec.task, task.poses)
     psi_home = home_spring_angles(spec, home)
     stiffness = np.asarray(spec.springs.stiffness, dtype=np.float64)
