@@ -123,15 +123,9 @@ def test_batch_json_says_exactly_that(folder: Path, cli_run: dict[str, object]) 
     assert specs["unpreloaded.yaml"]["preloads"] == [0.0, 0.0, 0.0]
     assert specs["unpreloaded.yaml"]["min_margin"] < 0
     assert specs["good-10mm.yaml"]["min_margin"] > 0
-    assert all(s["seconds"] >= 0 for s in document["specs"])
-    assert document["totals"] == {
-        "specs": 4,
-        "pass": 2,
-        "fail": 1,
-        "error": 1,
-        "exit_code": 2,
-        "seconds": document["totals"]["seconds"],
-    }
+    assert all(t >= 0 for t in document["run"]["spec_seconds"].values())
+    assert len(document["run"]["spec_seconds"]) == 4
+    assert document["totals"] == {"specs": 4, "pass": 2, "fail": 1, "error": 1, "exit_code": 2}
 
 
 def test_batch_margin_and_preloads_agree_with_solve(

@@ -131,12 +131,9 @@ def test_the_same_spec_gives_byte_identical_json(args: list[str]) -> None:
 
 
 def _drop_timings(document: Any) -> Any:
-    """The batch summary without its run metadata (the ``seconds`` fields)."""
-    if isinstance(document, dict):
-        return {k: _drop_timings(v) for k, v in document.items() if k != "seconds"}
-    if isinstance(document, list):
-        return [_drop_timings(v) for v in document]
-    return document
+    """The batch summary without its run metadata (the separate ``run`` field)."""
+    assert "seconds" in document["run"]
+    return {k: v for k, v in document.items() if k != "run"}
 
 
 def test_batch_json_is_the_same_for_any_jobs_apart_from_timings(tmp_path: Path) -> None:

@@ -108,8 +108,9 @@ def batch_document(result: BatchResult) -> dict[str, Any]:
 
     Fields per spec: ``path``, ``name``, ``mode`` (``solve``, ``check`` or null when the spec
     could not be read), ``verdict``, ``exit_code``, ``message``, ``preloads`` [N m] (null on
-    error), ``min_margin`` [N] (smallest actuator force plus epsilon; null on error) and
-    ``seconds``.
+    error) and ``min_margin`` [N] (smallest actuator force plus epsilon; null on error).
+    The run metadata (wall times) is kept apart in ``run``, so the rest of the document is the
+    same for the same specs whatever the machine or ``--jobs``.
     """
     return {
         "command": "batch",
@@ -125,7 +126,6 @@ def batch_document(result: BatchResult) -> dict[str, Any]:
                 "message": outcome.message,
                 "preloads": None if outcome.preloads is None else list(outcome.preloads),
                 "min_margin": outcome.min_margin,
-                "seconds": round(outcome.seconds, 6),
             }
             for outcome in result.outcomes
         ],
@@ -135,7 +135,10 @@ def batch_document(result: BatchResult) -> dict[str, Any]:
             "fail": result.count("fail"),
             "error": result.count("error"),
             "exit_code": result.exit_code,
+        },
+        "run": {
             "seconds": round(result.seconds, 6),
+            "spec_seconds": {o.path: round(o.seconds, 6) for o in result.outcomes},
         },
     }
 
