@@ -480,6 +480,7 @@ def evaluate_design_fast(
     *,
     ordered: bool,
     label: str = "task pose",
+    progress: Callable[[int, int], None] | None = None,
 ) -> Evaluation:
     """:func:`build_model` and :func:`evaluate_design` in one pass of the fused kernel.
 
@@ -505,6 +506,7 @@ def evaluate_design_fast(
         ordered=ordered,
         stroke=spec.robot.stroke,
         condition_limit=spec.analysis.condition_limit,
+        progress=progress,
     )
     if out.first_unreachable >= 0:  # name it with its reach
         index = out.first_unreachable
@@ -1109,6 +1111,7 @@ def check(
     *,
     monte_carlo: int = 0,
     seed: int = 0,
+    progress: Callable[[int, int], None] | None = None,
 ) -> CheckResult:
     """Verify a design over the whole task: closed-form worst case, cases, margins.
 
@@ -1122,6 +1125,8 @@ def check(
         Wrenches to sample at every pose for the independent check (0: none).
     seed : int
         Seed of the Monte Carlo generator.
+    progress : callable, optional
+        ``progress(done, total)`` poses evaluated, for a progress display.
 
     Notes
     -----
@@ -1158,7 +1163,13 @@ def check(
             f"and {len(poses) - grid_size} boundary poses evaluated."
         )
     evaluation = evaluate_design_fast(
-        spec, poses, home, psi_home, chosen.preloads, ordered=task.kind == "path"
+        spec,
+        poses,
+        home,
+        psi_home,
+        chosen.preloads,
+        ordered=task.kind == "path",
+        progress=progress,
     )
     if task.kind == "workspace":
         boundary_min = evaluation.forces[grid_size:].min(axis=0)

@@ -373,8 +373,14 @@ def check(
                 design = analysis.preloads_from_report(Path(preloads))
             else:
                 design = analysis.preloads_from_text(preloads)
-        with _long_evaluation(loaded, "checking"):
-            result = analysis.check(loaded, design, monte_carlo=monte_carlo, seed=seed)
+        with _long_evaluation(loaded, "checking") as bar:
+            result = analysis.check(
+                loaded,
+                design,
+                monte_carlo=monte_carlo,
+                seed=seed,
+                progress=None if bar is None else bar.update,
+            )
         if margin_map is not None:
             if result.task_kind != "workspace":
                 raise SpecError("--map: a margin map needs a task.workspace")

@@ -22,6 +22,8 @@ The reference implementation (the separate functions above, through
 from __future__ import annotations
 
 import os
+import threading
+from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
@@ -152,6 +154,7 @@ def check_kernel(
     condition_limit: float = np.inf,
     chunk: int = CHUNK,
     threads: int = THREADS,
+    progress: Callable[[int, int], None] | None = None,
 ) -> KernelResult:
     """Closed-form backlash margins of a mounted design at every pose.
 
@@ -183,6 +186,8 @@ def check_kernel(
     threads : int
         Threads for a workspace's chunks (one process; numpy releases the GIL in its loops).
         A path runs in one thread, its spring angles unwrapped from chunk to chunk.
+    progress : callable, optional
+        Called as ``progress(done, total)`` poses after each chunk (from the worker threads).
     """
     poses = np.asarray(poses, dtype=np.float64)
     n = poses.shape[0]
@@ -208,6 +213,8 @@ def check_kernel(
     worst = np.empty((3, n))  # component-major: contiguous writes, transposed on return
     case_forces = np.empty((len(cases), 3, n))
     starts = range(0, n, chunk)
+    lock = threading.Lock()
+    finished = [0]
 
     def run(start: int, previous: FloatArray | None) -> tuple[_State, FloatArray]:
         stop = min(n, start + chunk)
@@ -224,6 +231,10 @@ def check_kernel(
             case_forces[:, :, start:stop],
             state,
         )
+        if progress is not None:
+            with lock:
+                finished[0] += stop - start
+                progress(finished[0], n)
         return state, last
 
     states: list[_State] = []

@@ -146,3 +146,26 @@ def test_kernel_reports_unreachable_out_of_stroke_and_singular_poses() -> None:
     assert out.first_unreachable == 2
     assert out.first_singular == 2  # the unreachable pose has no finite Jacobian
     assert out.first_out_of_stroke[0] == 1  # a slider at about -46 mm or beyond
+
+
+@pytest.mark.parametrize("ordered", [False, True])
+def test_kernel_reports_progress_to_the_last_pose(ordered: bool) -> None:
+    poses = circle_poses(0.01, 50)
+    home = inverse_kinematics(PAPER_GEOMETRY, poses[:1]).psi[0]
+    calls: list[tuple[int, int]] = []
+    check_kernel(
+        PAPER_GEOMETRY,
+        poses,
+        poses[0],
+        home,
+        np.ones(3),
+        np.ones(3),
+        WrenchSet.norm_ball(1.0),
+        np.zeros((0, 3)),
+        threshold=THRESHOLD,
+        ordered=ordered,
+        chunk=8,
+        progress=lambda done, total: calls.append((done, total)),
+    )
+    assert len(calls) == 7 and calls[-1] == (50, 50)
+    assert [done for done, _ in calls] == sorted(done for done, _ in calls)
