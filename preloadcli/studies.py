@@ -441,6 +441,9 @@ STIFFNESS_NOTES = (
     "torques vanish, so it does not depend on the preloads.",
     "SPI 1 uses the Frobenius norm. SPI 3's ellipsoid is {K~ dm : ||dm|| <= 1}, volume "
     "4/3 pi sigma_1 sigma_2 sigma_3 of K~; so defined it equals SPI 2 identically.",
+    "Units: SPI 2 and 3 do not depend on the unit of length; SPI 1 and 4 do (they weigh the "
+    "moment row of K~ against its force rows) and are given in SI, as the paper computes them; "
+    "in mm the sign of SPI 4 can change.",
 )
 
 
@@ -501,8 +504,8 @@ def stiffness_study(loaded: LoadedSpec, *, vertex_map: VertexMap = "paper") -> S
             raise TaskError(
                 f"task pose {index + 1} of {len(model.poses)} at "
                 f"{describe_pose(model.poses[index])}: the printed vertex transformation of "
-                "Eq. 40 is undefined at this orientation (D is singular); use the least-squares "
-                "vertex map"
+                "Eq. 40 is undefined or ill-conditioned at this orientation (D is singular or "
+                "nearly so, |tr P| < 0.5 r); use --vertex-map least_squares"
             )
     else:
         transformation = twist_from_vertices_least_squares(pm)

@@ -14,6 +14,10 @@ Definitions used here (the paper shows the ellipses only as figures):
 - The *force ellipsoid* of a map ``A`` is the image ``{A t : ||t|| <= 1}`` of the unit ball of its
   inputs (Eq. 16 for ``A = J^T``, the ``b^T b`` term of Eq. 18 for ``A = J^T J_psi_q^T``). Its
   semi-axes are the singular values of ``A`` and its axes the left singular vectors.
+  Deviation, declared: read literally, Eq. 16 (``tau^T J J^T tau = 1``) is a quadric in
+  actuator-force space with semi-axes ``1 / sigma``; the image in wrench space used here is its
+  dual, the only reading consistent with Fig. 5 (the ``J^T`` ellipses inside the spring ones) and
+  with an ellipse that "degenerates to a line" near a singularity.
 - The planar *force ellipse* (Fig. 5) is that ellipsoid projected on the force plane
   ``(f_x, f_y)``: the forces reachable with unit input when the moment is left free,
   ``{F t : ||t|| <= 1}`` with ``F`` the first two rows of ``A``. Its semi-axes are the singular

@@ -7,7 +7,9 @@ stiffness ``K_P`` on ``q`` and whose passive joints carry torsional springs ``K_
 
 (the robot without flexures has the first term only). Like the paper (Eqs. 33-34) it neglects the
 second-order kinematic terms ``(dJ^T/dx) tau``: it is the exact derivative of the restoring wrench
-where the actuator forces and spring torques vanish, and its symmetric part otherwise.
+where the actuator forces and spring torques vanish. Elsewhere the true derivative is symmetric
+too (the wrench derives from a potential) and differs from Eq. 37 by that omitted second-order
+term, about 3 % of ``K_xx`` at the Table 2 preloads on the Sec. 6.3 robot.
 
 Sec. 5.2 makes the stiffness unit-homogeneous by describing a small motion of the platform by the
 displacements of its three joints ``M_i`` instead of the twist (Eqs. 40-42), and compares the two
@@ -17,6 +19,9 @@ Units: ``x = [x, y, theta]`` [m, m, rad], ``w = [f_x, f_y, m_z]`` [N, N, N m]; `
 units of Eq. 39. Vertex displacements ``dm = [dm1_x, dm1_y, dm2_x, dm2_y, dm3_x, dm3_y]`` are all
 in [m], so the columns of ``K~`` are homogeneous ([N/m, N/m, N] by row); its rows still mix
 forces and a moment, and the indices are ratios of the same measure with and without flexures.
+SPI 2 and SPI 3 do not depend on the unit of length; SPI 1 and SPI 4 do, because they weigh the
+moment row against the force rows: on the Sec. 6.3 circle SPI 4 is +1.16 to +1.21 in SI and
+-0.40 to -0.38 with lengths in mm. The indices are reported in SI, as the paper computes them.
 """
 
 from __future__ import annotations
@@ -27,8 +32,15 @@ import numpy as np
 
 from preloadcli.core.robot import FloatArray
 
+#: The printed vertex transformation is refused where ``|tr P|`` falls below this fraction of the
+#: platform's scale (about +-15 deg around its two singular orientations): there ``D^-1 C``
+#: amplifies the non-rigid part of the joint displacements several times and SPI 1 and SPI 4
+#: become artefacts of the transformation (e.g. SPI 4 -0.79 against +3.67 by least squares at
+#: theta = -74 deg).
+MIN_TRACE = 0.5
+
 #: ``C`` of Eq. 40 as printed (Sec. 5.2), acting on ``[dm_1; dm_2; dm_3]`` with 3-D ``dm_i``.
-#: Row k is 2 ``vect`` of ``[dm_1 - v, dm_2 - v, dm_3 - v]``, ``v`` the mean, component k (see
+#: Row k is ``vect`` of ``[dm_1 - v, dm_2 - v, dm_3 - v]``, ``v`` the mean, component k (see
 #: :func:`twist_from_vertices_paper`).
 VERTEX_C = (
     np.array(
@@ -169,8 +181,10 @@ def twist_from_vertices_paper(pm: FloatArray) -> FloatArray:
     p_matrix[:, :2, :] = np.swapaxes(pm, -1, -2)  # columns m_i - p, zero z components
     trace = np.trace(p_matrix, axis1=-2, axis2=-1)
     d = 0.5 * (trace[:, None, None] * np.eye(3) - p_matrix)  # D of Eq. 40
-    scale = np.max(np.abs(pm), axis=(-1, -2))
-    singular = np.abs(trace) <= 1e-9 * scale  # tr(P) = 0 makes D singular (planar platform)
+    scale = np.max(np.linalg.norm(pm, axis=-1), axis=-1)  # the platform radius
+    # tr(P) = 0 makes D singular (planar platform); near it D^-1 C amplifies every non-rigid
+    # part of dm, so the map is refused where |tr P| < MIN_TRACE x the platform radius.
+    singular = np.abs(trace) < MIN_TRACE * scale
     d[singular] = np.eye(3)
     rotation = np.linalg.solve(d, np.broadcast_to(VERTEX_C, (count, 3, 9)))  # D^-1 C (Eq. 40)
     mean = np.tile(np.eye(3), (1, 3)) / 3.0  # 1/3 [I I I] (Eq. 40)
@@ -268,7 +282,8 @@ def stiffness_indices(k_tilde_with: FloatArray, k_tilde_without: FloatArray) -> 
     Notes
     -----
     ``||.||`` of SPI 1 is the Frobenius norm (Sec. 5.2: "the Frobenius norm of the stiffness
-    matrix"). SPI 2 uses the determinant through ``numpy.linalg.det`` of the 3 x 3 Gram matrices.
+    matrix"), applied, as Table 1 prints it, to ``K~ K~^T``. SPI 2's ``sqrt(det(K~ K~^T))`` is
+    computed as the product of the singular values of ``K~``.
     With the ellipsoid volume defined as in :func:`stiffness_ellipsoid_volume`, SPI 3 equals SPI 2
     identically (``sqrt(det(K~ K~^T)) = prod(sigma_i)``): the paper calls them "directly
     related"; here SPI 3 is computed from the semi-axes, independently of SPI 2.
@@ -280,12 +295,14 @@ def stiffness_indices(k_tilde_with: FloatArray, k_tilde_without: FloatArray) -> 
         / np.linalg.norm(gram_without, ord="fro", axis=(-2, -1))
         - 1.0
     )  # Table 1, index 1
-    spi2 = np.sqrt(np.linalg.det(gram_with) / np.linalg.det(gram_without)) - 1.0  # index 2
+    sigma_with = np.linalg.svd(k_tilde_with, compute_uv=False)
+    sigma_without = np.linalg.svd(k_tilde_without, compute_uv=False)
+    # Index 2: sqrt(det(K~ K~^T)) = prod(sigma), taken from the singular values (better
+    # conditioned than the determinant of the Gram matrix, which squares the condition number).
+    spi2 = np.prod(sigma_with, axis=-1) / np.prod(sigma_without, axis=-1) - 1.0
     spi3 = (
         stiffness_ellipsoid_volume(k_tilde_with) / stiffness_ellipsoid_volume(k_tilde_without) - 1.0
     )  # index 3
-    sigma_with = np.linalg.svd(k_tilde_with, compute_uv=False)
-    sigma_without = np.linalg.svd(k_tilde_without, compute_uv=False)
     spi4 = (
         sigma_with[..., -1] / sigma_with[..., 0] * sigma_without[..., 0] / sigma_without[..., -1]
         - 1.0

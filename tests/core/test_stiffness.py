@@ -124,11 +124,14 @@ def test_vertex_transformation_recovers_rigid_twists(
     joints[:] = twists[:, None, :2] + twists[:, None, 2:3] * rotated
     dm = joints.reshape(200, 6)
     np.testing.assert_allclose(vertex_displacement_map(pm) @ twists[..., None], dm[..., None])
-    back = np.einsum("nij,nj->ni", transformation(pm), dm)
-    np.testing.assert_allclose(back, twists, rtol=1e-12, atol=1e-15)
+    mapping = transformation(pm)
+    defined = np.all(np.isfinite(mapping), axis=(-1, -2))  # the printed map skips two bands
+    assert np.count_nonzero(defined) > 100
+    back = np.einsum("nij,nj->ni", mapping[defined], dm[defined])
+    np.testing.assert_allclose(back, twists[defined], rtol=1e-12, atol=1e-15)
 
 
-def test_printed_c_is_twice_vect_of_the_centred_vertex_displacements() -> None:
+def test_printed_c_is_vect_of_the_centred_vertex_displacements() -> None:
     """C of Eq. 40 equals the map dm -> vect([dm_1 - v, dm_2 - v, dm_3 - v]) built from vect."""
     built = np.zeros((3, 9))
     for column in range(9):
@@ -203,3 +206,29 @@ def test_k_flex_is_symmetric_positive_definite_at_random_poses() -> None:
     extra = k_flex - stiffness_without_flexures(j, [1000.0, 2000.0, 3000.0])
     scale = np.max(np.abs(extra), axis=(-1, -2))  # per pose
     assert np.all(np.linalg.eigvalsh(extra)[:, 0] >= -1e-12 * scale)
+
+
+def test_indices_of_known_singular_values() -> None:
+    """K~ with singular values (4, 2, 1) against the identity's (1, 1, 1), same singular
+    vectors: SPI 1 = sqrt(4^4 + 2^4 + 1)/sqrt(3) - 1, SPI 2 = SPI 3 = 4*2*1 - 1 = 7,
+    SPI 4 = (1/4) * (1/1) - 1 = -0.75 (Table 1, computed by hand)."""
+    rng = np.random.default_rng(5)
+    u, _ = np.linalg.qr(rng.normal(size=(3, 3)))
+    v, _ = np.linalg.qr(rng.normal(size=(6, 6)))
+    with_flexures = (u @ np.diag([4.0, 2.0, 1.0]) @ v[:3])[None]
+    without = (u @ v[:3])[None]
+    indices = stiffness_indices(with_flexures, without)
+    np.testing.assert_allclose(indices.spi1, np.sqrt(4.0**4 + 2.0**4 + 1.0) / np.sqrt(3.0) - 1)
+    np.testing.assert_allclose(indices.spi2, 7.0)
+    np.testing.assert_allclose(indices.spi3, 7.0)
+    np.testing.assert_allclose(indices.spi4, -0.75)
+
+
+def test_printed_map_is_refused_near_its_singular_orientations() -> None:
+    """|tr P| < 0.5 r (within about 15 deg of theta = -75 deg) gives NaN; far from it, finite."""
+    poses = np.array(
+        [[0.0, 0.0, np.radians(-74.0)], [0.0, 0.0, np.radians(-60.0)], [0.0, 0.0, 0.0]]
+    )
+    transformation = twist_from_vertices_paper(platform_vectors(PAPER_GEOMETRY, poses))
+    finite = np.all(np.isfinite(transformation), axis=(-1, -2))
+    assert finite.tolist() == [False, True, True]
