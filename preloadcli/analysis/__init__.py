@@ -1,0 +1,96 @@
+"""From a spec to results: poses, the model along them, the preload design and its margins.
+
+This is the Python API the command line is built on::
+
+    from preloadcli.analysis import solve
+    from preloadcli.spec import load_spec
+
+    result = solve(load_spec("specs/wei-simaan-2010-path.yaml"))
+    result.preloads          # [N m], spring torques at the home pose
+
+Everything here is in SI units; the spec layer has already converted the user's units.
+Errors: :class:`~preloadcli.errors.SpecError` (and its :class:`~preloadcli.errors.TaskError`) for
+bad input, naming the field or the task pose.
+
+The package: :mod:`~preloadcli.analysis.model` (poses, Jacobians, validation),
+:mod:`~preloadcli.analysis.evaluation` (margins of a mounted design),
+:mod:`~preloadcli.analysis.design` and :mod:`~preloadcli.analysis.verification` (the commands).
+"""
+
+from preloadcli.analysis.design import (
+    ActiveConstraint,
+    Requirement,
+    RobustDetails,
+    SolveResult,
+    solve,
+    solve_paper,
+    solve_robust,
+)
+from preloadcli.analysis.evaluation import (
+    CaseResult,
+    Evaluation,
+    LimitsCheck,
+    check_limits,
+    evaluate_design,
+    evaluate_design_fast,
+)
+from preloadcli.analysis.model import (
+    FORCE_TOLERANCE,
+    POSE_COST,
+    PoseModel,
+    build_model,
+    describe_pose,
+    geometry_of,
+    home_spring_angles,
+    pose_budget,
+    task_poses_of,
+    wrench_set_of,
+)
+from preloadcli.analysis.verification import (
+    BoundaryComparison,
+    CheckResult,
+    DesignPreloads,
+    MonteCarloResult,
+    check,
+    monte_carlo_check,
+    preloads_from_report,
+    preloads_from_spec,
+    preloads_from_text,
+    sample_wrench_surface,
+)
+
+__all__ = [
+    "ActiveConstraint",
+    "BoundaryComparison",
+    "CaseResult",
+    "CheckResult",
+    "DesignPreloads",
+    "Evaluation",
+    "FORCE_TOLERANCE",
+    "LimitsCheck",
+    "MonteCarloResult",
+    "POSE_COST",
+    "PoseModel",
+    "Requirement",
+    "RobustDetails",
+    "SolveResult",
+    "build_model",
+    "check",
+    "check_limits",
+    "describe_pose",
+    "evaluate_design",
+    "evaluate_design_fast",
+    "geometry_of",
+    "home_spring_angles",
+    "monte_carlo_check",
+    "pose_budget",
+    "preloads_from_report",
+    "preloads_from_spec",
+    "preloads_from_text",
+    "sample_wrench_surface",
+    "solve",
+    "solve_paper",
+    "solve_robust",
+    "task_poses_of",
+    "wrench_set_of",
+]

@@ -1,0 +1,380 @@
+"""Backlash margins of a mounted design: closed-form worst case, cases, design limits.
+
+Two implementations, one summary: :func:`evaluate_design` from the reference functions of
+:mod:`preloadcli.core`, and :func:`evaluate_design_fast` through the fused kernel of
+:mod:`preloadcli.core.kernel` (tested equal).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+#: Relative tolerance [-] below -epsilon that still counts as "at the threshold" when deciding
+#: ``backlash_free``: forces are compared as ``tau_p >= -epsilon - TOLERANCE * max(1, epsilon)``.
+from preloadcli.analysis.model import (
+    FORCE_TOLERANCE,
+    PoseModel,
+    _check_condition,
+    _check_stroke,
+    _validate_poses,
+    build_model,
+    geometry_of,
+    wrench_set_of,
+)
+from preloadcli.core.kernel import check_kernel
+from preloadcli.core.robot import (
+    FloatArray,
+    inverse_kinematics,
+)
+from preloadcli.core.statics import (
+    largest_scale,
+    spring_torques,
+    worst_case_margins,
+    wrench_rows,
+)
+from preloadcli.core.wrench import WrenchSet
+from preloadcli.spec import Spec
+
+
+@dataclass(frozen=True)
+class CaseResult:
+    """Margins under one particular wrench of ``wrench.cases``.
+
+    Attributes
+    ----------
+    wrench : ndarray, shape (3,)
+        [N, N, N m].
+    min_force : ndarray, shape (3,)
+        Per actuator, the smallest force over the task under this wrench [N].
+    worst_pose : ndarray, shape (3, 3)
+        Per actuator, the pose of that minimum.
+    backlash_free : bool
+        Every force stays at or above ``-epsilon``.
+    max_scale : float or None
+        Largest ``s >= 0`` for which ``s * wrench`` keeps the design backlash-free; ``inf`` when
+        no actuator force falls along this wrench, None when even ``s = 0`` fails.
+    forces : ndarray, shape (N, 3)
+        Actuator forces at every pose [N].
+    """
+
+    wrench: FloatArray
+    min_force: FloatArray
+    worst_pose: FloatArray
+    backlash_free: bool
+    max_scale: float | None
+    forces: FloatArray
+
+
+@dataclass(frozen=True)
+class Evaluation:
+    """Backlash margins of a mounted design over a set of poses.
+
+    Attributes
+    ----------
+    poses : ndarray, shape (N, 3)
+        The evaluated poses.
+    forces : ndarray, shape (N, 3)
+        Worst-case actuator force at each pose over the admissible wrench set [N].
+    min_actuator_force : ndarray, shape (3,)
+        Per actuator, the minimum of ``forces`` [N].
+    worst_index : ndarray, shape (3,)
+        Index of that minimum.
+    worst_pose : ndarray, shape (3, 3)
+        Per actuator, the pose of that minimum.
+    worst_wrench : ndarray, shape (3, 3)
+        Per actuator, the admissible wrench that produces it [N, N, N m].
+    max_wrench_norm : float or None
+        For a norm-bound set: the largest bound for which the design stays backlash-free (None
+        when it fails even under zero wrench, or for the other kinds of set).
+    max_wrench_scale : float or None
+        The largest factor on the spec's set (its centred part; the offset kept) for which the
+        design stays backlash-free; None when even the offset alone fails.
+    wrench_set_backlash_free : bool
+        ``min_actuator_force >= -epsilon`` for every actuator (the admissible set alone).
+    backlash_free : bool
+        Backlash-free under the admissible set and under every listed case: the verdict.
+    epsilon : float
+        The threshold [N].
+    cases : tuple of CaseResult
+        The particular wrenches of the spec.
+    spring_torque_min, spring_torque_max : ndarray, shape (3,)
+        Per spring, the extreme torques over the task [N m].
+    spring_torques : ndarray, shape (N, 3) or None
+        Spring torques at each pose [N m] (None from the fused kernel, which keeps memory
+        bounded).
+    """
+
+    poses: FloatArray
+    forces: FloatArray
+    min_actuator_force: FloatArray
+    worst_index: np.ndarray
+    worst_pose: FloatArray
+    worst_wrench: FloatArray
+    max_wrench_norm: float | None
+    max_wrench_scale: float | None
+    wrench_set_backlash_free: bool
+    backlash_free: bool
+    epsilon: float
+    cases: tuple[CaseResult, ...]
+    spring_torque_min: FloatArray
+    spring_torque_max: FloatArray
+    spring_torques: FloatArray | None
+
+    @property
+    def failing_actuators(self) -> list[int]:
+        """Actuators (1-based) whose force can fall below ``-epsilon`` (set or any case)."""
+        limit = -self.epsilon - FORCE_TOLERANCE * max(1.0, self.epsilon)
+        lowest = np.min(
+            np.vstack([self.min_actuator_force] + [case.min_force for case in self.cases]), axis=0
+        )
+        return [i + 1 for i in range(3) if lowest[i] < limit]
+
+
+def evaluate_design(
+    model: PoseModel,
+    stiffness: FloatArray,
+    preloads: FloatArray,
+    psi_home: FloatArray,
+    wrench_set: WrenchSet,
+    epsilon: float,
+    cases: FloatArray,
+) -> Evaluation:
+    """Worst-case and per-case actuator forces of a mounted design (Eq. 20), in closed form.
+
+    Parameters
+    ----------
+    model : PoseModel
+        The task's poses and Jacobians.
+    stiffness : ndarray, shape (3,)
+        ``K_S,i`` [N m/rad].
+    preloads : ndarray, shape (3,)
+        Spring torques at the home pose [N m].
+    psi_home : ndarray, shape (3,)
+        Spring angles at the home pose [rad].
+    wrench_set : WrenchSet
+        The admissible wrenches.
+    epsilon : float
+        Backlash threshold [N] (Eq. 1).
+    cases : ndarray, shape (C, 3)
+        Particular wrenches [N, N, N m].
+    """
+    stiffness = np.asarray(stiffness, dtype=np.float64)
+    tau_s = spring_torques(stiffness, np.asarray(preloads, dtype=np.float64), model.psi, psi_home)
+    margins = worst_case_margins(model.j, model.j_psi_q, tau_s, wrench_set, model.j_inv)
+    cases = np.asarray(cases, dtype=np.float64).reshape(-1, 3)
+    threshold = _threshold(epsilon)
+    share = margins.spring_share
+    along = [margins.rows @ wrench for wrench in cases]  # r_i . w per case, (N, 3)
+    numerator = threshold - share - margins.rows @ wrench_set.offset
+    return _summarise(
+        poses=model.poses,
+        forces=margins.worst_force,
+        case_forces=[-a - share for a in along],  # Eq. 20 under each case
+        unit_scale=largest_scale(numerator, wrench_set.unit_support(margins.rows)),
+        case_scales=[largest_scale(threshold - share, a) for a in along],
+        rows_at=lambda index: margins.rows[index],
+        wrench_set=wrench_set,
+        epsilon=epsilon,
+        cases=cases,
+        torque_range=(tau_s.min(axis=0), tau_s.max(axis=0)),
+        tau_s=tau_s,
+    )
+
+
+def _threshold(epsilon: float) -> float:
+    """``epsilon`` plus the comparison tolerance: forces >= ``-threshold`` are backlash-free."""
+    return epsilon + FORCE_TOLERANCE * max(1.0, epsilon)
+
+
+def _summarise(
+    *,
+    poses: FloatArray,
+    forces: FloatArray,
+    case_forces: list[FloatArray] | FloatArray,
+    unit_scale: float | None,
+    case_scales: list[float | None],
+    rows_at: Callable[[np.ndarray], FloatArray],
+    wrench_set: WrenchSet,
+    epsilon: float,
+    cases: FloatArray,
+    torque_range: tuple[FloatArray, FloatArray],
+    tau_s: FloatArray | None,
+) -> Evaluation:
+    """Reduce per-pose forces and the scale bounds to the report's minima and verdicts.
+
+    ``unit_scale`` is the largest size of the unit-size centred set that keeps every force at
+    or above ``-epsilon``; ``case_scales`` the same factor per case; ``rows_at(index)`` returns
+    rows ``r`` of ``J^-T`` at the given pose indices (for the worst wrenches).
+    """
+    worst_index = np.argmin(forces, axis=0)
+    actuators = np.arange(3)
+    worst_rows = rows_at(worst_index)[actuators, actuators]  # row i of J^-T at i's worst pose
+    threshold = _threshold(epsilon)
+    size = wrench_set.size
+    set_scale = None if unit_scale is None or size == 0 else unit_scale / size
+    case_results = []
+    for wrench, case_force, case_scale in zip(cases, case_forces, case_scales, strict=True):
+        case_index = np.argmin(case_force, axis=0)
+        minimum = case_force[case_index, actuators]
+        case_results.append(
+            CaseResult(
+                wrench=wrench,
+                min_force=minimum,
+                worst_pose=poses[case_index],
+                backlash_free=bool(np.all(minimum >= -threshold)),
+                max_scale=case_scale,
+                forces=case_force,
+            )
+        )
+    min_force = forces[worst_index, actuators]
+    set_free = bool(np.all(min_force >= -threshold))
+    return Evaluation(
+        poses=poses,
+        forces=forces,
+        min_actuator_force=min_force,
+        worst_index=worst_index,
+        worst_pose=poses[worst_index],
+        worst_wrench=wrench_set.maximiser(worst_rows),
+        max_wrench_norm=unit_scale if wrench_set.kind == "norm_bound" else None,
+        max_wrench_scale=set_scale,
+        wrench_set_backlash_free=set_free,
+        backlash_free=set_free and all(case.backlash_free for case in case_results),
+        epsilon=float(epsilon),
+        cases=tuple(case_results),
+        spring_torque_min=torque_range[0],
+        spring_torque_max=torque_range[1],
+        spring_torques=tau_s,
+    )
+
+
+def evaluate_design_fast(
+    spec: Spec,
+    poses: FloatArray,
+    home_pose: FloatArray,
+    psi_home: FloatArray,
+    preloads: FloatArray,
+    *,
+    ordered: bool,
+    label: str = "task pose",
+    progress: Callable[[int, int], None] | None = None,
+) -> Evaluation:
+    """:func:`build_model` and :func:`evaluate_design` in one pass of the fused kernel.
+
+    Same validation (reach, stroke, singularity of ``J``) and the same results as the reference
+    pair (tested equal), in bounded memory: only the per-pose forces are kept
+    (``Evaluation.spring_torques`` is None; the torque range is there).
+    """
+    poses = np.asarray(poses, dtype=np.float64)
+    stiffness = np.asarray(spec.springs.stiffness, dtype=np.float64)
+    preloads = np.asarray(preloads, dtype=np.float64)
+    wrench_set = wrench_set_of(spec)
+    cases = np.asarray(spec.wrench.cases, dtype=np.float64).reshape(-1, 3)
+    out = check_kernel(
+        geometry_of(spec),
+        poses,
+        np.asarray(home_pose, dtype=np.float64),
+        psi_home,
+        stiffness,
+        preloads,
+        wrench_set,
+        cases,
+        threshold=_threshold(spec.actuators.epsilon),
+        ordered=ordered,
+        stroke=spec.robot.stroke,
+        condition_limit=spec.analysis.condition_limit,
+        progress=progress,
+    )
+    if out.first_unreachable >= 0:  # name it with its reach
+        index = out.first_unreachable
+        _validate_poses(spec, poses, label, q=_nan_row(len(poses), index))
+    if out.first_out_of_stroke[0] >= 0:
+        index = out.first_out_of_stroke[0]
+        kin = inverse_kinematics(geometry_of(spec), poses[index : index + 1])
+        q = np.zeros((len(poses), 3))
+        q[index] = kin.q[0]
+        _check_stroke(spec, poses, q, label)
+    if out.first_singular >= 0:
+        condition = np.zeros(len(poses))
+        condition[out.first_singular] = out.first_singular_condition
+        _check_condition(spec, poses, "J", condition, label)
+
+    def rows_at(index: np.ndarray) -> FloatArray:
+        few = build_model(spec, poses[index], psi_home, ordered=False, springs_needed=False)
+        return wrench_rows(few.j, few.j_inv)
+
+    return _summarise(
+        poses=poses,
+        forces=out.worst_force,
+        case_forces=out.case_forces,
+        unit_scale=out.set_scale,
+        case_scales=out.case_scales,
+        rows_at=rows_at,
+        wrench_set=wrench_set,
+        epsilon=spec.actuators.epsilon,
+        cases=cases,
+        torque_range=(out.spring_torque_min, out.spring_torque_max),
+        tau_s=None,
+    )
+
+
+def _nan_row(count: int, index: int) -> FloatArray:
+    """Slider positions that mark pose ``index`` (only) as unreached."""
+    q = np.zeros((count, 3))
+    q[index] = np.nan
+    return q
+
+
+@dataclass(frozen=True)
+class LimitsCheck:
+    """The spec's design limits at a design.
+
+    Attributes
+    ----------
+    margin : float
+        Required margin above ``-epsilon`` [N].
+    min_margin : float
+        Achieved: the smallest actuator force over the task and wrench set plus epsilon [N].
+    meets_margin : bool
+        ``min_margin >= margin`` (within the force tolerance).
+    spring_torque_min, spring_torque_max : ndarray, shape (3,)
+        Per spring, the smallest and largest torque over the task [N m].
+    meets_torque_limits : bool
+        Within ``limits.min_spring_torque`` / ``max_spring_torque`` where given.
+    """
+
+    margin: float
+    min_margin: float
+    meets_margin: bool
+    spring_torque_min: FloatArray
+    spring_torque_max: FloatArray
+    meets_torque_limits: bool
+
+    @property
+    def ok(self) -> bool:
+        """Every limit met."""
+        return self.meets_margin and self.meets_torque_limits
+
+
+def check_limits(spec: Spec, evaluation: Evaluation) -> LimitsCheck:
+    """Compare a design's margins and spring torques with ``spec.limits``."""
+    limits = spec.limits
+    min_margin = float(np.min(evaluation.min_actuator_force) + evaluation.epsilon)
+    tolerance = FORCE_TOLERANCE * max(1.0, evaluation.epsilon)
+    low = evaluation.spring_torque_min
+    high = evaluation.spring_torque_max
+    torque_ok = True
+    if limits.max_spring_torque is not None:
+        torque_ok &= bool(np.all(high <= np.asarray(limits.max_spring_torque) + 1e-9))
+    if limits.min_spring_torque is not None:
+        torque_ok &= bool(np.all(low >= np.asarray(limits.min_spring_torque) - 1e-9))
+    return LimitsCheck(
+        margin=limits.margin,
+        min_margin=min_margin,
+        meets_margin=min_margin >= limits.margin - tolerance,
+        spring_torque_min=low,
+        spring_torque_max=high,
+        meets_torque_limits=torque_ok,
+    )

@@ -1,0 +1,437 @@
+"""``preload check``: a given design verified over a path or a whole workspace."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from preloadcli import tasks
+from preloadcli.analysis.evaluation import (
+    Evaluation,
+    LimitsCheck,
+    check_limits,
+    evaluate_design_fast,
+)
+
+#: Relative tolerance [-] below -epsilon that still counts as "at the threshold" when deciding
+#: ``backlash_free``: forces are compared as ``tau_p >= -epsilon - TOLERANCE * max(1, epsilon)``.
+from preloadcli.analysis.model import (
+    FORCE_TOLERANCE,
+    PoseModel,
+    _task_with_boundary,
+    build_model,
+    home_spring_angles,
+    wrench_set_of,
+)
+from preloadcli.core.robot import (
+    FloatArray,
+)
+from preloadcli.core.statics import (
+    spring_torques,
+)
+from preloadcli.core.wrench import WrenchSet
+from preloadcli.errors import SpecError
+from preloadcli.spec import LoadedSpec, Spec
+
+
+@dataclass(frozen=True)
+class DesignPreloads:
+    """A design to check: spring torques at a home pose, and where they came from.
+
+    Attributes
+    ----------
+    preloads : ndarray, shape (3,)
+        Spring torques at the home pose [N m].
+    home_pose : ndarray, shape (3,) or None
+        Where they are stated, if the source says (a report, ``design.home_pose``).
+    source : str
+        ``"the --preloads option"``, ``"report FILE"`` or ``"spec design"``.
+    """
+
+    preloads: FloatArray
+    home_pose: FloatArray | None
+    source: str
+
+
+def preloads_from_text(text: str) -> DesignPreloads:
+    """Three spring torques from ``"T1,T2,T3"`` (N m, or strings with units such as ``0.6 N*m``).
+
+    Raises
+    ------
+    SpecError
+        Not three valid torques; the message names ``--preloads``.
+    """
+    from preloadcli.spec.units import parse_quantity
+
+    parts = [part.strip() for part in text.split(",")]
+    if len(parts) != 3 or not all(parts):
+        raise SpecError(
+            f"--preloads {text!r}: give three spring torques T1,T2,T3 in N m (e.g. "
+            "0.6048,0.8102,0.9913 or '0.6 N*m,0.8 N*m,1 N*m') or a solve report .json"
+        )
+    values = []
+    for index, part in enumerate(parts):
+        try:
+            number: object = float(part)
+        except ValueError:
+            number = part
+        try:
+            values.append(parse_quantity(number, "moment"))
+        except ValueError as error:
+            raise SpecError(f"--preloads: torque {index + 1} ({part!r}): {error}") from None
+    return DesignPreloads(np.array(values), None, "the --preloads option")
+
+
+def preloads_from_report(path: Path) -> DesignPreloads:
+    """Preloads and their home pose from a ``preload solve`` (or ``check``) JSON report."""
+    import json
+
+    try:
+        document = json.loads(Path(path).read_text(encoding="utf-8"))
+    except OSError as error:
+        raise SpecError(f"--preloads {path}: cannot read it ({error.strerror})") from None
+    except (UnicodeDecodeError, json.JSONDecodeError) as error:
+        raise SpecError(f"--preloads {path}: not a JSON report ({error})") from None
+    preloads = document.get("preloads") if isinstance(document, dict) else None
+    home = document.get("home_pose") if isinstance(document, dict) else None
+    if not _is_vector(preloads) or not (home is None or _is_vector(home)):
+        raise SpecError(
+            f"--preloads {path}: expected a preloadcli report with 'preloads' (three numbers) "
+            "and 'home_pose' ([x, y, theta])"
+        )
+    return DesignPreloads(
+        np.asarray(preloads, dtype=np.float64),
+        None if home is None else np.asarray(home, dtype=np.float64),
+        f"report {path}",
+    )
+
+
+def _is_vector(value: object) -> bool:
+    return (
+        isinstance(value, list)
+        and len(value) == 3
+        and all(isinstance(v, int | float) and not isinstance(v, bool) for v in value)
+        and all(np.isfinite(float(v)) for v in value)
+    )
+
+
+def preloads_from_spec(spec: Spec) -> DesignPreloads:
+    """The spec's ``design`` section: preloads, or assembly angles times the spring rates."""
+    design = spec.design
+    if design is None:
+        raise SpecError(
+            "design: missing; give --preloads T1,T2,T3 (or a solve report .json) or a design "
+            "section with preloads or assembly_angles"
+        )
+    if design.preloads is not None:
+        preloads = np.asarray(design.preloads, dtype=np.float64)
+    else:
+        assert design.assembly_angles is not None
+        preloads = np.asarray(spec.springs.stiffness) * np.asarray(design.assembly_angles)
+    home = None if design.home_pose is None else np.asarray(design.home_pose, dtype=np.float64)
+    return DesignPreloads(preloads, home, "spec design")
+
+
+@dataclass(frozen=True)
+class BoundaryComparison:
+    """The paper's Sec. 4.2 assumption tested: does the boundary hold the worst pose?
+
+    Attributes
+    ----------
+    boundary_min_force : ndarray, shape (3,)
+        Per actuator, the minimum worst-case force over the boundary alone [N].
+    area_min_force : ndarray, shape (3,)
+        The same over the whole area (grid and boundary) [N].
+    boundary_finds_worst : ndarray of bool, shape (3,)
+        True where the boundary's minimum equals the area's (within 1e-9 N relative).
+    """
+
+    boundary_min_force: FloatArray
+    area_min_force: FloatArray
+    boundary_finds_worst: np.ndarray
+
+
+@dataclass(frozen=True)
+class MonteCarloResult:
+    """An independent check of the closed-form worst case by sampling admissible wrenches.
+
+    Attributes
+    ----------
+    samples : int
+        Wrenches sampled at every evaluated pose.
+    seed : int
+        Seed of the generator.
+    lowest_force : ndarray, shape (3,)
+        Per actuator, the lowest force found over all poses and samples [N].
+    lowest_pose : ndarray, shape (3, 3)
+        Where it was found.
+    lowest_wrench : ndarray, shape (3, 3)
+        The sampled wrench that gave it.
+    largest_gap : float
+        Largest ``sampled minimum - closed-form minimum`` over poses and actuators [N] (>= 0
+        when sound; it shrinks as the sample count grows).
+    sound : bool
+        No sampled force fell below the closed-form worst case (beyond 1e-9 N relative).
+    """
+
+    samples: int
+    seed: int
+    lowest_force: FloatArray
+    lowest_pose: FloatArray
+    lowest_wrench: FloatArray
+    largest_gap: float
+    sound: bool
+
+
+@dataclass(frozen=True)
+class CheckResult:
+    """The outcome of ``preload check``.
+
+    Attributes
+    ----------
+    name : str
+        The spec's name.
+    task_kind : str
+        ``"path"`` or ``"workspace"``.
+    home_pose, psi_home : ndarray, shape (3,)
+        Where the springs are mounted [m, m, rad] and their angles there [rad].
+    preloads, assembly_angles, stiffness : ndarray, shape (3,)
+        [N m], [rad], [N m/rad].
+    preload_source : str
+        Where the preloads came from.
+    evaluation : Evaluation
+        Margins over every evaluated pose (for a workspace: grid and boundary).
+    boundary : BoundaryComparison or None
+        For a workspace, the Sec. 4.2 comparison.
+    grid_size : int
+        For a workspace, the number of grid poses (the first ``grid_size`` evaluated poses).
+    monte_carlo : MonteCarloResult or None
+        With ``--monte-carlo N``.
+    spec : Spec
+        The spec as understood.
+    limits : LimitsCheck
+        The spec's design limits at this design.
+    notes : tuple of str
+        What the reader should know.
+    """
+
+    name: str
+    task_kind: str
+    home_pose: FloatArray
+    psi_home: FloatArray
+    preloads: FloatArray
+    assembly_angles: FloatArray
+    stiffness: FloatArray
+    preload_source: str
+    evaluation: Evaluation
+    boundary: BoundaryComparison | None
+    grid_size: int
+    monte_carlo: MonteCarloResult | None
+    spec: Spec
+    limits: LimitsCheck
+    notes: tuple[str, ...] = field(default=())
+
+    @property
+    def passed(self) -> bool:
+        """Backlash-free and within every design limit: the exit-0 verdict."""
+        return self.evaluation.backlash_free and self.limits.ok
+
+
+def sample_wrench_surface(
+    wrench_set: WrenchSet, count: int, rng: np.random.Generator
+) -> FloatArray:
+    """``count`` wrenches on the boundary of the admissible set, ``(count, 3)``, offset added.
+
+    A linear function is least on a convex set's boundary, so sampling the boundary is the
+    sharpest sampling test; every sample is admissible. The samplers are written from each
+    set's definition, independently of its support function.
+    """
+    p = wrench_set.parameters
+    if wrench_set.kind in ("norm_bound", "ellipsoid"):
+        g = rng.normal(size=(count, 3))
+        unit = g / np.linalg.norm(g, axis=-1, keepdims=True)  # uniform on the unit sphere
+        centred = p * unit
+    elif wrench_set.kind == "box":
+        centred = rng.uniform(-1.0, 1.0, size=(count, 3)) * p
+        face = rng.integers(0, 3, size=count)  # push one coordinate to a face of the box
+        side = rng.choice([-1.0, 1.0], size=count)
+        centred[np.arange(count), face] = side * p[face]
+    elif wrench_set.kind == "force_moment":
+        angle = rng.uniform(0.0, 2 * np.pi, size=count)
+        radius = p[0] * np.sqrt(rng.uniform(0.0, 1.0, size=count))
+        moment = rng.uniform(-p[1], p[1], size=count)
+        rim = rng.random(count) < 0.5  # half on the force rim, half on the moment caps
+        radius = np.where(rim, p[0], radius)
+        moment = np.where(rim, moment, p[1] * np.sign(moment))
+        centred = np.column_stack([radius * np.cos(angle), radius * np.sin(angle), moment])
+    else:
+        raise ValueError(f"unknown wrench set kind {wrench_set.kind!r}")
+    return centred + wrench_set.offset
+
+
+def monte_carlo_check(
+    model: PoseModel,
+    tau_s: FloatArray,
+    wrench_set: WrenchSet,
+    closed_form: FloatArray,
+    samples: int,
+    seed: int,
+    chunk: int = 1_000_000,
+) -> MonteCarloResult:
+    """Sample admissible wrenches at every pose and solve Eq. 20 directly for the forces.
+
+    Independent of the closed form: the forces come from ``J^T (tau_p + J_psi_q^T tau_s) = -w'``
+    solved pose by pose (batched), not from the support function. ``closed_form`` is the
+    closed-form worst-case force per pose, ``(N, 3)``.
+    """
+    from preloadcli.core.statics import actuator_forces
+
+    rng = np.random.default_rng(seed)
+    n = model.poses.shape[0]
+    lowest = np.full(3, np.inf)
+    lowest_pose = np.zeros((3, 3))
+    lowest_wrench = np.zeros((3, 3))
+    largest_gap = -np.inf
+    per_block = max(1, chunk // max(samples, 1))
+    for start in range(0, n, per_block):  # chunks of poses bound the memory
+        stop = min(n, start + per_block)
+        m = stop - start
+        wrenches = sample_wrench_surface(wrench_set, m * samples, rng).reshape(m, samples, 3)
+        forces = actuator_forces(
+            np.repeat(model.j[start:stop], samples, axis=0),
+            np.repeat(model.j_psi_q[start:stop], samples, axis=0),
+            np.repeat(tau_s[start:stop], samples, axis=0),
+            wrenches.reshape(-1, 3),
+        ).reshape(m, samples, 3)
+        block_min = forces.min(axis=1)  # (m, 3)
+        largest_gap = max(largest_gap, float(np.max(block_min - closed_form[start:stop])))
+        flat = forces.reshape(-1, 3)
+        where = np.argmin(flat, axis=0)
+        for i in range(3):  # three actuators
+            if flat[where[i], i] < lowest[i]:
+                lowest[i] = flat[where[i], i]
+                lowest_pose[i] = model.poses[start + where[i] // samples]
+                lowest_wrench[i] = wrenches.reshape(-1, 3)[where[i]]
+    tolerance = FORCE_TOLERANCE * max(1.0, float(np.max(np.abs(closed_form))))
+    sound = bool(np.all(lowest >= closed_form.min(axis=0) - tolerance))
+    return MonteCarloResult(
+        samples=samples,
+        seed=seed,
+        lowest_force=lowest,
+        lowest_pose=lowest_pose,
+        lowest_wrench=lowest_wrench,
+        largest_gap=largest_gap,
+        sound=sound,
+    )
+
+
+def check(
+    loaded: LoadedSpec,
+    design: DesignPreloads | None = None,
+    *,
+    monte_carlo: int = 0,
+    seed: int = 0,
+    progress: Callable[[int, int], None] | None = None,
+) -> CheckResult:
+    """Verify a design over the whole task: closed-form worst case, cases, margins.
+
+    Parameters
+    ----------
+    loaded : LoadedSpec
+        The spec.
+    design : DesignPreloads, optional
+        The preloads to check; default: the spec's ``design`` section.
+    monte_carlo : int
+        Wrenches to sample at every pose for the independent check (0: none).
+    seed : int
+        Seed of the Monte Carlo generator.
+    progress : callable, optional
+        ``progress(done, total)`` poses evaluated, for a progress display.
+
+    Notes
+    -----
+    Home pose: ``design.home_pose`` if given, else the home pose the preloads' source states (a
+    solve report), else ``task.home_pose``, else the task's start (a path's first pose, a
+    workspace's centre). A workspace is evaluated over its whole area (grid at the stated
+    resolution, at every orientation sample) and its boundary; the boundary's minimum is
+    compared with the area's (the paper's Sec. 4.2 assumption).
+    """
+    spec = loaded.spec
+    if monte_carlo < 0:
+        raise SpecError(f"--monte-carlo {monte_carlo}: must be >= 0")
+    chosen = design if design is not None else preloads_from_spec(spec)
+    if not np.all(np.isfinite(chosen.preloads)):
+        raise SpecError(f"preloads {chosen.preloads.tolist()}: must be finite numbers")
+    task, poses, grid_size = _task_with_boundary(loaded, "check")
+    notes = []
+    if spec.design is not None and spec.design.home_pose is not None:
+        home = np.asarray(spec.design.home_pose, dtype=np.float64)
+    elif chosen.home_pose is not None:
+        home = chosen.home_pose
+        notes.append(f"Springs mounted at the home pose of the {chosen.source}.")
+    else:
+        home = tasks.home_pose(spec.task, task.poses)
+    psi_home = home_spring_angles(spec, home)
+    stiffness = np.asarray(spec.springs.stiffness, dtype=np.float64)
+    wrench_set = wrench_set_of(spec)
+
+    boundary = None
+    if grid_size:
+        assert spec.task.workspace is not None
+        notes.append(
+            f"Workspace: {grid_size} grid poses at {spec.task.workspace.resolution * 1e3:g} mm "
+            f"and {len(poses) - grid_size} boundary poses evaluated."
+        )
+    evaluation = evaluate_design_fast(
+        spec,
+        poses,
+        home,
+        psi_home,
+        chosen.preloads,
+        ordered=task.kind == "path",
+        progress=progress,
+    )
+    if task.kind == "workspace":
+        boundary_min = evaluation.forces[grid_size:].min(axis=0)
+        area_min = evaluation.min_actuator_force
+        tolerance = FORCE_TOLERANCE * np.maximum(1.0, np.abs(area_min))
+        boundary = BoundaryComparison(
+            boundary_min_force=boundary_min,
+            area_min_force=area_min,
+            boundary_finds_worst=boundary_min <= area_min + tolerance,
+        )
+    mc = None
+    if monte_carlo > 0:
+        solves = monte_carlo * len(poses)
+        if solves > spec.analysis.max_poses:
+            raise SpecError(
+                f"--monte-carlo {monte_carlo}: {monte_carlo} wrenches at each of {len(poses)} "
+                f"poses is {solves} statics solves, beyond the pose budget of "
+                f"{spec.analysis.max_poses} (analysis.max_poses); raise analysis.max_poses or "
+                "lower --monte-carlo"
+            )
+        model = build_model(
+            spec, poses, psi_home, ordered=task.kind == "path", springs_needed=False
+        )
+        tau_s = spring_torques(stiffness, chosen.preloads, model.psi, psi_home)
+        mc = monte_carlo_check(model, tau_s, wrench_set, evaluation.forces, monte_carlo, seed)
+    return CheckResult(
+        name=spec.name,
+        task_kind=task.kind,
+        home_pose=home,
+        psi_home=psi_home,
+        preloads=chosen.preloads,
+        assembly_angles=chosen.preloads / stiffness,
+        stiffness=stiffness,
+        preload_source=chosen.source,
+        evaluation=evaluation,
+        boundary=boundary,
+        grid_size=grid_size,
+        monte_carlo=mc,
+        spec=spec,
+        limits=check_limits(spec, evaluation),
+        notes=tuple(notes),
+    )
