@@ -10,6 +10,7 @@ option errors stay fast.
 
 from __future__ import annotations
 
+import os
 import sys
 from collections.abc import Callable
 from enum import StrEnum
@@ -85,11 +86,25 @@ def _run(action: Callable[[], int]) -> None:
 def _choose_format(output: Path | None, chosen: ReportFormat | None) -> ReportFormat:
     if chosen is not None:
         return chosen
-    if output is not None and output.suffix.lower() == ".json":
+    suffix = "" if output is None else output.suffix.lower()
+    if suffix == ".json":
         return ReportFormat.json
-    if output is not None and output.suffix.lower() in (".md", ".markdown"):
+    if suffix in (".md", ".markdown"):
         return ReportFormat.markdown
-    return ReportFormat.text
+    if suffix in ("", ".txt", ".text"):
+        return ReportFormat.text
+    raise SpecError(
+        f"--output {output}: cannot tell the format from {suffix!r}; name the file .json, .md or "
+        ".txt, or give --format json|markdown|text"
+    )
+
+
+def _columns() -> int:
+    """Width of text tables off a terminal: $COLUMNS if set, else 120."""
+    try:
+        return max(60, int(os.environ.get("COLUMNS", "120")))
+    except ValueError:
+        return 120
 
 
 def _emit(document: dict[str, Any], output: Path | None, chosen: ReportFormat | None) -> None:
@@ -104,7 +119,7 @@ def _emit(document: dict[str, Any], output: Path | None, chosen: ReportFormat | 
         text = render_markdown(document)
     else:
         terminal = output is None and sys.stdout.isatty()
-        text = render_rich(document, width=None if terminal else 120, color=terminal)
+        text = render_rich(document, width=None if terminal else _columns(), color=terminal)
     if output is None:
         sys.stdout.write(text)
     else:
@@ -247,8 +262,9 @@ def solve(
         Method | None,
         typer.Option(
             "--method",
-            help="robust: the exact minimum preload over every pose and actuator (default); "
-            "paper: the paper's algorithm (Sec. 4, Eq. 31). Default: the spec's method.",
+            help="robust: the exact minimum preload over every pose and actuator; paper: the "
+            "paper's algorithm (Sec. 4, Eq. 31). Overrides the spec's method (which defaults "
+            "to robust).",
         ),
     ] = None,
     objective: Annotated[
@@ -285,19 +301,25 @@ def solve(
 
     def body() -> int:
         from preloadcli.analysis import solve as solve_spec
-        from preloadcli.reports.document import solve_document
+        from preloadcli.reports.document import infeasible_document, solve_document
         from preloadcli.spec import load_spec
 
         loaded = load_spec(spec)
+        if steps is not None and (psi is None or psi is not PsiMode.integrated):
+            raise SpecError("--steps: applies to --psi integrated only")
         _plot_start(plot)
-        with _long_evaluation(loaded, "solving over"):
-            result = solve_spec(
-                loaded,
-                method=method.value if method else None,
-                objective=objective.value if objective else None,
-                psi_mode=psi.value if psi else None,
-                steps=steps,
-            )
+        try:
+            with _long_evaluation(loaded, "solving over"):
+                result = solve_spec(
+                    loaded,
+                    method=method.value if method else None,
+                    objective=objective.value if objective else None,
+                    psi_mode=psi.value if psi else None,
+                    steps=steps,
+                )
+        except InfeasibleError as error:  # a report that says so, for scripts and CI
+            _emit(infeasible_document(loaded.spec, str(error)), output, report_format)
+            raise
         document = solve_document(result)
         if plot is not None:
             paths = _solve_plots(result, loaded, plot, plot_format.value, method, objective)
@@ -305,7 +327,13 @@ def solve(
         _emit(document, output, report_format)
         if not result.evaluation.backlash_free:
             failing = ", ".join(str(i) for i in result.evaluation.failing_actuators)
-            _message(f"the solved design is not backlash-free: actuator(s) {failing}")
+            hint = (
+                "; the paper's method is a heuristic and falls short here: --method robust "
+                "computes the exact minimum"
+                if result.method == "paper"
+                else ""
+            )
+            _message(f"the solved design is not backlash-free: actuator(s) {failing}{hint}")
             return 1
         if not result.limits.ok:
             _message("the solved design does not meet the spec's limits (see 'limits')")
@@ -384,8 +412,11 @@ def check(
         if margin_map is not None:
             if result.task_kind != "workspace":
                 raise SpecError("--map: a margin map needs a task.workspace")
-            write_atomic(margin_map, margin_map_csv(result))
+            write_atomic(margin_map, margin_map_csv(result), "--map")
             _message(f"wrote {margin_map}")
+        for note in result.notes:
+            if note.startswith("Warning:"):
+                _message(note)
         document = check_document(result)
         if plot is not None:
             from preloadcli.reports.plots import check_figures
@@ -401,7 +432,7 @@ def check(
         if result.monte_carlo is not None and not result.monte_carlo.sound:
             _message("internal error: Monte Carlo found a force below the closed-form worst case")
             return 3
-        if not result.limits.ok:
+        if result.evaluation.backlash_free and not result.limits.ok:
             _message("the design does not meet the spec's limits (margin or spring torques)")
         if not result.passed:
             for event in document["backlash"]:
@@ -657,6 +688,12 @@ def batch(
         from preloadcli.reports.batch import BatchProgress, batch_json, render_junit, render_summary
         from preloadcli.reports.output import write_atomic
 
+        for option, target in (("--json", json_file), ("--junit", junit_file)):
+            if (
+                target is not None
+                and not (target.parent if str(target.parent) else Path(".")).is_dir()
+            ):
+                raise SpecError(f"{option} {target}: folder {target.parent} does not exist")
         specs = discover_specs(paths)
         with BatchProgress(len(specs), sys.stderr, terminal=sys.stderr.isatty()) as progress:
             result = run_batch(specs, mode.value, jobs, progress=progress.advance)
@@ -664,9 +701,12 @@ def batch(
         for outcome in (o for o in result.outcomes if o.verdict != "pass"):
             for line in outcome.message.splitlines():
                 _message(f"{outcome.path}: {outcome.verdict}: {line}")
-        for target, render in ((json_file, batch_json), (junit_file, render_junit)):
+        for option, target, render in (
+            ("--json", json_file, batch_json),
+            ("--junit", junit_file, render_junit),
+        ):
             if target is not None:
-                write_atomic(target, render(result))
+                write_atomic(target, render(result), option)
                 _message(f"wrote {target}")
         return result.exit_code
 

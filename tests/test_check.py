@@ -297,3 +297,11 @@ def test_fast_check_equals_the_reference_evaluation() -> None:
     np.testing.assert_allclose(fast.forces, reference.forces, rtol=1e-9, atol=1e-9)
     np.testing.assert_allclose(fast.worst_wrench, reference.worst_wrench, rtol=1e-9, atol=1e-12)
     assert fast.max_wrench_norm == pytest.approx(reference.max_wrench_norm, rel=1e-9)
+
+
+def test_a_report_of_another_robot_is_flagged(tmp_path: Path) -> None:
+    report = tmp_path / "other.json"
+    stiffness_spec = SPECS / "wei-simaan-2010-stiffness.yaml"
+    assert runner.invoke(app, ["solve", str(stiffness_spec), "-o", str(report)]).exit_code == 0
+    result = runner.invoke(app, ["check", str(PATH_SPEC), "--preloads", str(report)])
+    assert "Warning: the springs of report" in result.stderr

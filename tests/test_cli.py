@@ -31,9 +31,9 @@ def test_solve_prints_preloads_angles_and_margin() -> None:
         "preload [N m]",
         "assembly angle [deg]",
         "min force [N]",
-        "0.6148",
-        "0.8137",
-        "0.9965",
+        "0.614844",
+        "0.813739",
+        "0.996471",
         "backlash-free",
     ):
         assert text in out
@@ -218,3 +218,32 @@ def test_installed_entry_point_runs_the_bundled_spec(tmp_path: Path) -> None:
         timeout=60,
     )
     assert module.returncode == 0 and "preloadcli" in module.stdout
+
+
+def test_output_with_an_unknown_suffix_is_bad_input(tmp_path: Path) -> None:
+    code, _, err = _invoke("solve", str(PATH_SPEC), "-o", str(tmp_path / "report.pdf"))
+    assert code == 2 and "--format" in err
+    assert not (tmp_path / "report.pdf").exists()
+
+
+def test_steps_without_integrated_psi_is_bad_input() -> None:
+    code, _, err = _invoke("solve", str(PATH_SPEC), "--steps", "10")
+    assert code == 2 and "--psi integrated" in err
+
+
+def test_infeasible_solve_still_writes_a_report(tmp_path: Path) -> None:
+    text = _paper_text().replace(
+        "method: paper", "method: robust\nlimits:\n  max_spring_torque: 0.05 N*m"
+    )
+    spec = _write_spec(tmp_path, text)
+    target = tmp_path / "out.json"
+    code, _, err = _invoke("solve", str(spec), "-o", str(target))
+    assert code == 1 and "infeasible" in err
+    document = json.loads(target.read_text())
+    assert document["feasible"] is False and document["passed"] is False
+    assert "max_spring_torque" in document["message"]
+
+
+def test_batch_output_folder_is_checked_before_running(tmp_path: Path) -> None:
+    code, _, err = _invoke("batch", str(PATH_SPEC), "--json", str(tmp_path / "no" / "s.json"))
+    assert code == 2 and "--json" in err

@@ -5,6 +5,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -49,11 +50,14 @@ class DesignPreloads:
         Where they are stated, if the source says (a report, ``design.home_pose``).
     source : str
         ``"the --preloads option"``, ``"report FILE"`` or ``"spec design"``.
+    report_spec : dict or None
+        The spec (as understood, SI) of the report the preloads come from, if any.
     """
 
     preloads: FloatArray
     home_pose: FloatArray | None
     source: str
+    report_spec: dict[str, Any] | None = None
 
 
 def preloads_from_text(text: str) -> DesignPreloads:
@@ -102,10 +106,12 @@ def preloads_from_report(path: Path) -> DesignPreloads:
             f"--preloads {path}: expected a preloadcli report with 'preloads' (three numbers) "
             "and 'home_pose' ([x, y, theta])"
         )
+    report_spec = document.get("spec")
     return DesignPreloads(
         np.asarray(preloads, dtype=np.float64),
         None if home is None else np.asarray(home, dtype=np.float64),
         f"report {path}",
+        report_spec if isinstance(report_spec, dict) else None,
     )
 
 
@@ -377,6 +383,14 @@ def check(
     psi_home = home_spring_angles(spec, home)
     stiffness = np.asarray(spec.springs.stiffness, dtype=np.float64)
     wrench_set = wrench_set_of(spec)
+    if chosen.report_spec is not None:
+        ours = spec.model_dump(mode="json")
+        differ = [key for key in ("robot", "springs") if chosen.report_spec.get(key) != ours[key]]
+        if differ:
+            notes.append(
+                f"Warning: the {' and '.join(differ)} of {chosen.source} differ from this "
+                "spec's; its preloads are checked on this spec's robot and springs."
+            )
 
     boundary = None
     if grid_size:

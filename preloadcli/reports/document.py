@@ -13,6 +13,7 @@ import numpy as np
 
 from preloadcli import __version__
 from preloadcli.analysis import CaseResult, CheckResult, Evaluation, LimitsCheck, SolveResult
+from preloadcli.spec import Spec
 
 REPORT_SCHEMA_VERSION = 1
 #: Largest workspace grid whose margin map goes into a JSON report (beyond it: --map CSV).
@@ -166,6 +167,22 @@ def _robust(result: SolveResult) -> dict[str, Any] | None:
     }
 
 
+def infeasible_document(spec: Spec, message: str) -> dict[str, Any]:
+    """The ``preload solve`` report when no preload meets the constraints (exit 1)."""
+    return {
+        "schema_version": REPORT_SCHEMA_VERSION,
+        "version": __version__,
+        "command": "solve",
+        "name": spec.name,
+        "method": spec.method,
+        "feasible": False,
+        "passed": False,
+        "backlash_free": False,
+        "message": message,
+        "spec": spec.model_dump(mode="json"),
+    }
+
+
 def solve_document(result: SolveResult) -> dict[str, Any]:
     """The ``preload solve`` report as a JSON-able dict."""
     from preloadcli.solvers.robust import energy
@@ -179,6 +196,7 @@ def solve_document(result: SolveResult) -> dict[str, Any]:
         "psi_mode": result.psi_mode,
         "integration_steps": result.integration_steps,
         "task": {"kind": result.task_kind},
+        "feasible": True,
         "home_pose": _floats(result.home_pose),
         "preloads": _floats(result.preloads),
         "assembly_angles_deg": _floats(np.rad2deg(result.assembly_angles)),

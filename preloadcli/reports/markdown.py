@@ -103,10 +103,18 @@ def robust_lines(document: dict[str, Any]) -> list[str]:
 def limit_lines(document: dict[str, Any]) -> list[str]:
     """The design limits: margin achieved against required, spring torque range."""
     limits = document["limits"]
+    margin = document["min_margin"]
+    shown = 0.0 if abs(margin) < 1e-9 * max(1.0, document["epsilon"]) else margin
     lines = [
-        f"Minimum margin above -epsilon: {document['min_margin']:.6g} N (required "
+        f"Minimum margin above -epsilon: {shown:.6g} N (required "
         f"{limits['margin']:g} N: {'met' if limits['meets_margin'] else 'NOT MET'})."
     ]
+    if document.get("robust") is not None and abs(shown - limits["margin"]) < 1e-6:
+        lines.append(
+            "The robust design sits exactly at the required margin: build it with the preloads "
+            "as printed (6 decimals); rounding them can give backlash. Give limits.margin for "
+            "a margin of safety."
+        )
     spec_limits = document["spec"].get("limits") or {}
     if (
         spec_limits.get("max_spring_torque") is not None
@@ -169,8 +177,8 @@ def design_table(document: dict[str, Any]) -> Table:
     for i in range(3):
         row = [
             str(i + 1),
-            f"{document['preloads'][i]:.4f}",
-            f"{document['assembly_angles_deg'][i]:.2f}",
+            f"{document['preloads'][i]:.6f}",  # enough digits to build the design as solved
+            f"{document['assembly_angles_deg'][i]:.4f}",
             f"{document['spring_stiffness'][i]:.4g}",
         ]
         if requirement is not None:
@@ -271,6 +279,8 @@ def _method_line(document: dict[str, Any]) -> str:
 
 def render_markdown(document: dict[str, Any]) -> str:
     """The report as a Markdown document."""
+    if document.get("feasible") is False:
+        return f"# {_title(document)}\n\nInfeasible: {document['message']}\n"
     parts = [f"# {_title(document)}", ""]
     parts.append(f"Home pose (springs mounted): {pose_text(document['home_pose'])}.")
     method = _method_line(document)
@@ -303,6 +313,8 @@ def render_rich(document: dict[str, Any], width: int | None = 120, color: bool =
 
     ``width=None`` takes the terminal's width.
     """
+    if document.get("feasible") is False:
+        return f"{_title(document)}\nInfeasible: {document['message']}\n"
     import io
 
     from rich.console import Console

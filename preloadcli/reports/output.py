@@ -16,7 +16,7 @@ def to_json(document: dict[str, Any]) -> str:
     return json.dumps(document, indent=2, allow_nan=False) + "\n"
 
 
-def write_atomic(path: Path, text: str) -> None:
+def write_atomic(path: Path, text: str, option: str = "--output") -> None:
     """Write ``text`` to ``path`` through a temporary file in the same folder and a rename.
 
     An interrupted or failed run leaves either the old file or the complete new one, never a
@@ -30,11 +30,11 @@ def write_atomic(path: Path, text: str) -> None:
     path = Path(path)
     folder = path.parent if str(path.parent) else Path(".")
     if not folder.is_dir():
-        raise SpecError(f"--output {path}: folder {folder} does not exist")
+        raise SpecError(f"{option} {path}: folder {folder} does not exist")
     try:
         handle, temporary = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=folder)
     except OSError as error:
-        raise SpecError(f"--output {path}: cannot write there ({error.strerror})") from error
+        raise SpecError(f"{option} {path}: cannot write there ({error.strerror})") from error
     try:
         with os.fdopen(handle, "w", encoding="utf-8") as stream:
             stream.write(text)
