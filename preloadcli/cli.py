@@ -70,17 +70,28 @@ def _message(text: str) -> None:
     typer.echo(text, err=True)
 
 
-def _run(action: Callable[[], int]) -> None:
-    """Run a command body and turn preloadcli's errors into a message and an exit code."""
+def _run(action: Callable[[], int], spec: Path | None = None) -> None:
+    """Run a command body and turn preloadcli's errors into a message and an exit code.
+
+    A message about the task (a pose, the method) is prefixed with the spec file's name, as the
+    spec loader's messages are.
+    """
     try:
         code = action()
     except SpecError as error:
-        _message(f"error: {error}")
+        _message(f"error: {_about(spec, error)}")
         raise typer.Exit(2) from None
     except InfeasibleError as error:
-        _message(f"infeasible: {error}")
+        _message(f"infeasible: {_about(spec, error)}")
         raise typer.Exit(1) from None
     raise typer.Exit(code)
+
+
+def _about(spec: Path | None, error: Exception) -> str:
+    text = str(error)
+    if spec is None or text.startswith(str(spec)) or text.startswith("--"):
+        return text
+    return f"{spec}: {text}"
 
 
 def _choose_format(output: Path | None, chosen: ReportFormat | None) -> ReportFormat:
@@ -340,7 +351,7 @@ def solve(
             return 1
         return 0
 
-    _run(body)
+    _run(body, spec)
 
 
 @app.command(short_help="Verify a design over a path or a whole workspace.")
@@ -444,7 +455,7 @@ def check(
             return 1
         return 0
 
-    _run(body)
+    _run(body, spec)
 
 
 def _emit_study(document: dict[str, Any], output: Path | None, chosen: ReportFormat | None) -> None:
@@ -545,6 +556,8 @@ def statics(
         from preloadcli.spec import load_spec
         from preloadcli.studies import statics_study
 
+        if not locate_singularity and (resolution is not None or orientation is not None):
+            raise SpecError("--resolution and --orientation: apply to --locate-singularity only")
         step = _quantity_option(resolution, "length", "--resolution")
         theta = _quantity_option(orientation, "angle", "--orientation")
         loaded = load_spec(spec)
@@ -578,7 +591,7 @@ def statics(
             )
         return 0
 
-    _run(body)
+    _run(body, spec)
 
 
 @app.command(short_help="Stiffness with and without flexures, SPI 1-4 along the task.")
@@ -627,7 +640,7 @@ def stiffness(
         _emit_study(document, output, report_format)
         return 0
 
-    _run(body)
+    _run(body, spec)
 
 
 class BatchModeChoice(StrEnum):

@@ -247,3 +247,15 @@ def test_infeasible_solve_still_writes_a_report(tmp_path: Path) -> None:
 def test_batch_output_folder_is_checked_before_running(tmp_path: Path) -> None:
     code, _, err = _invoke("batch", str(PATH_SPEC), "--json", str(tmp_path / "no" / "s.json"))
     assert code == 2 and "--json" in err
+
+
+def test_task_errors_name_the_spec_file(tmp_path: Path) -> None:
+    text = _paper_text().replace("radius: 10 mm", "radius: 40 mm")
+    line = _assert_bad_input(_write_spec(tmp_path, text), "cannot reach")
+    assert line.startswith(f"error: {tmp_path / 'spec.yaml'}: ")
+
+
+def test_statics_scan_options_need_the_scan() -> None:
+    singularity = SPECS / "wei-simaan-2010-singularity.yaml"
+    code, _, err = _invoke("statics", str(singularity), "--orientation", "5 deg")
+    assert code == 2 and "--locate-singularity" in err
