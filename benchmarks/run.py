@@ -99,9 +99,11 @@ def measure(what: str, poses: int, reference_poses: int) -> dict[str, float]:
         analysis.evaluate_design_fast(
             spec, sample[:1000], home, psi_home, PRELOADS, ordered=False
         )  # warm-up
-        start = time.perf_counter()
-        analysis.evaluate_design_fast(spec, sample, home, psi_home, PRELOADS, ordered=False)
-        seconds = time.perf_counter() - start
+        seconds = math.inf
+        for _ in range(3):  # best of three: the first run also pays for first-touch page faults
+            start = time.perf_counter()
+            analysis.evaluate_design_fast(spec, sample, home, psi_home, PRELOADS, ordered=False)
+            seconds = min(seconds, time.perf_counter() - start)
         few = sample[:reference_poses]
         start = time.perf_counter()
         reference.check_poses(few, geometry, psi_home, np.ones(3), PRELOADS, 3**0.5)

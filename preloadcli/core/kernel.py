@@ -321,6 +321,8 @@ def _chunk(
     direct = []  # per leg: n_i . u_i / l
     relative = np.empty((3, poses.shape[0]))  # psi - psi_home per leg
     unreachable = np.zeros(poses.shape[0], dtype=bool)
+    inv_length = 1.0 / length
+    turned = theta - k.theta_home  # the platform's rotation from the home pose
     with np.errstate(invalid="ignore", divide="ignore"):
         for i in range(3):  # the three legs, each a vectorised pass over the chunk's poses
             ux, uy = k.directions[i]
@@ -336,19 +338,21 @@ def _chunk(
                 outside = np.flatnonzero((q < k.stroke[0]) | (q > k.stroke[1]))
                 if outside.size:
                     state.first_out_of_stroke = (offset_index + int(outside[0]), i)
-            ex = (q * ux - dx) / length  # e_i = (S_i - M_i) / l (Eq. 8)
-            ey = (q * uy - dy) / length
+            ex = (q * ux - dx) * inv_length  # e_i = (S_i - M_i) / l (Eq. 8)
+            ey = (q * uy - dy) * inv_length
             # psi_i - psi_i,home = (phi_i - phi_i,home) - (theta - theta_home), the first term
             # from the angle between e_i and its home direction (already in (-pi, pi]).
             turn = np.arctan2(
                 k.home_cos[i] * ey - k.home_sin[i] * ex, k.home_cos[i] * ex + k.home_sin[i] * ey
             )
-            relative[i] = turn - (theta - k.theta_home)
-            eu = ex * ux + ey * uy
-            j_rows.append((ex / eu, ey / eu, (pm_x * ey - pm_y * ex) / eu))  # J = B^-1 A (Eq. 3)
+            np.subtract(turn, turned, out=relative[i])
+            inv_eu = 1.0 / (ex * ux + ey * uy)
+            j_rows.append((ex * inv_eu, ey * inv_eu, (pm_x * ey - pm_y * ex) * inv_eu))  # Eq. 3
             # n_i = z x e_i = (-ey, ex); G_i = [n^T, n . (z x PM_i) + l] / l (Eq. 9)
-            g_rows.append((-ey / length, ex / length, (ey * pm_y + ex * pm_x) / length + 1.0))
-            direct.append((uy * ex - ux * ey) / length)
+            g_rows.append(
+                (-ey * inv_length, ex * inv_length, (ey * pm_y + ex * pm_x) * inv_length + 1.0)
+            )
+            direct.append((uy * ex - ux * ey) * inv_length)
 
         (a, b, c), (d, e, f), (g, h, m) = j_rows
         c00, c01, c02 = e * m - f * h, f * g - d * m, d * h - e * g
@@ -372,8 +376,9 @@ def _chunk(
             state.first_singular_condition = float(condition[first])
 
     # Each within pi of the home pose's angle (|theta - theta_home| < pi: one fold suffices) ...
-    relative = np.where(relative > np.pi, relative - 2 * np.pi, relative)
-    relative = np.where(relative <= -np.pi, relative + 2 * np.pi, relative)
+    if not np.max(np.abs(relative)) < np.pi:  # rarely needed: skip the two passes otherwise
+        relative = np.where(relative > np.pi, relative - 2 * np.pi, relative)
+        relative = np.where(relative <= -np.pi, relative + 2 * np.pi, relative)
     if ordered:  # ... and for a path, continuous along it and across chunks
         start = relative[:, :1] if previous is None else previous[:, None]
         relative = np.unwrap(np.hstack([start, relative]), axis=1)[:, 1:]
@@ -394,11 +399,12 @@ def _chunk(
             o = wrench_set.offset
             numerator = numerator - (r0 * o[0] + r1 * o[1] + r2 * o[2])
         # Eq. 20 at the worst wrench: tau_p,i = -c_i - r_i . offset - h_W(r_i)
-        worst[i] = numerator - k.threshold - wrench_set.size * unit
+        np.subtract(numerator - k.threshold, wrench_set.size * unit, out=worst[i])
         state.set_scale.add(numerator, unit)
         for index, wrench in enumerate(cases):
             along = r0 * wrench[0] + r1 * wrench[1] + r2 * wrench[2]
-            case_forces[index, i] = -along - share
+            np.add(along, share, out=case_forces[index, i])
+            np.negative(case_forces[index, i], out=case_forces[index, i])  # Eq. 20 under it
             state.case_scales[index].add(k.threshold - share, along)
     return relative[:, -1]
 
