@@ -47,3 +47,22 @@ def random_robot_and_poses(rng: np.random.Generator, count: int) -> tuple[Geomet
 @pytest.fixture
 def rng() -> np.random.Generator:
     return np.random.default_rng(20101)
+
+
+def random_spec_base(rng: np.random.Generator) -> tuple[dict[str, object], np.ndarray, float]:
+    """The robot, springs and actuators of a random spec (SI numbers), a reachable pose of it,
+    and the gap ``base_radius / 2 - platform_radius`` that sizes a task around that pose."""
+    geometry, poses = random_robot_and_poses(rng, 1)
+    gap = geometry.base_radius / 2 - geometry.platform_radius
+    base: dict[str, object] = {
+        "schema_version": 1,
+        "robot": {
+            "base_radius": geometry.base_radius,
+            "platform_radius": geometry.platform_radius,
+            "leg_length": geometry.leg_length,
+            "working_mode": list(geometry.working_mode),
+        },
+        "springs": {"stiffness": rng.uniform(0.2, 3.0, 3).tolist()},
+        "actuators": {"epsilon": float(rng.uniform(0, 2))},
+    }
+    return base, poses[0], gap

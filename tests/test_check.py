@@ -24,7 +24,7 @@ from preloadcli.cli import app
 from preloadcli.core.statics import wrench_rows
 from preloadcli.errors import SpecError
 from preloadcli.spec import load_spec, spec_from_dict
-from tests.conftest import SPECS, random_robot_and_poses
+from tests.conftest import SPECS, random_spec_base
 
 PATH_SPEC = SPECS / "wei-simaan-2010-path.yaml"
 DISK_SPEC = SPECS / "wei-simaan-2010-disk.yaml"
@@ -90,19 +90,10 @@ def test_table_2_preloads_over_the_whole_10_mm_disk(tmp_path: Path) -> None:
 
 def _random_spec(rng: np.random.Generator) -> dict[str, Any]:
     """A random robot, a small circle it reaches, random springs, epsilon and wrench bound."""
-    geometry, poses = random_robot_and_poses(rng, 1)
-    gap = geometry.base_radius / 2 - geometry.platform_radius
+    base, pose, gap = random_spec_base(rng)
     return {
-        "schema_version": 1,
+        **base,
         "name": "random",
-        "robot": {
-            "base_radius": geometry.base_radius,
-            "platform_radius": geometry.platform_radius,
-            "leg_length": geometry.leg_length,
-            "working_mode": list(geometry.working_mode),
-        },
-        "springs": {"stiffness": rng.uniform(0.2, 3.0, 3).tolist()},
-        "actuators": {"epsilon": float(rng.uniform(0, 2))},
         "wrench": {
             "norm_bound": float(rng.uniform(0.1, 3.0)),
             "cases": [rng.normal(size=3).tolist()],
@@ -110,10 +101,10 @@ def _random_spec(rng: np.random.Generator) -> dict[str, Any]:
         "task": {
             "path": {
                 "circle": {
-                    "center": poses[0, :2].tolist(),
+                    "center": pose[:2].tolist(),
                     "radius": float(0.05 * gap),
                 },
-                "orientation": float(poses[0, 2]),
+                "orientation": float(pose[2]),
                 "samples": 24,
             }
         },

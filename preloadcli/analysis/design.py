@@ -19,6 +19,7 @@ from preloadcli.analysis.model import (
     home_spring_angles,
     pose_budget,
     task_poses_of,
+    workspace_edge,
     wrench_set_of,
 )
 from preloadcli.core.preload import KKTRequirement, PaperPreload, kkt_requirements, paper_preload
@@ -136,15 +137,8 @@ def _scan_poses(loaded: LoadedSpec, psi_mode: str, steps: int) -> tuple[FloatArr
             )
             return poses.poses, True
         return tasks.task_poses(task, loaded.base_dir, budget, source).poses, True
-    workspace = task.workspace
-    assert workspace is not None
-    region = workspace.region
-    orientations = tasks.workspace_orientations(workspace)
-    boundaries = [
-        tasks.workspace_boundary(region, workspace.boundary_samples, float(theta)).poses
-        for theta in orientations  # a handful of orientation samples, each a batched path
-    ]
-    return np.concatenate(boundaries, axis=0), False
+    assert task.workspace is not None
+    return workspace_edge(task.workspace), False
 
 
 def solve(

@@ -23,7 +23,7 @@ from preloadcli.core.robot import (
 )
 from preloadcli.core.wrench import WrenchSet
 from preloadcli.errors import TaskError
-from preloadcli.spec import LoadedSpec, Spec
+from preloadcli.spec import LoadedSpec, Spec, Workspace
 
 #: Relative tolerance [-] below -epsilon that still counts as "at the threshold" when deciding
 #: ``backlash_free``: forces are compared as ``tau_p >= -epsilon - TOLERANCE * max(1, epsilon)``.
@@ -243,6 +243,16 @@ def home_spring_angles(spec: Spec, home_pose: FloatArray) -> FloatArray:
     return inverse_kinematics(geometry_of(spec), pose).psi[0]
 
 
+def workspace_edge(workspace: Workspace) -> FloatArray:
+    """A workspace's boundary as poses, at every orientation sample in turn, ``(M, 3)``."""
+    return np.concatenate(
+        [
+            tasks.workspace_boundary(workspace.region, workspace.boundary_samples, float(t)).poses
+            for t in tasks.workspace_orientations(workspace)  # a few orientation samples
+        ]
+    )
+
+
 def _task_with_boundary(
     loaded: LoadedSpec, command: str
 ) -> tuple[tasks.TaskPoses, FloatArray, int]:
@@ -252,12 +262,5 @@ def _task_with_boundary(
     task = task_poses_of(loaded, command)
     if task.kind != "workspace":
         return task, task.poses, 0
-    workspace = spec.task.workspace
-    assert workspace is not None
-    edge = np.concatenate(
-        [
-            tasks.workspace_boundary(workspace.region, workspace.boundary_samples, float(t)).poses
-            for t in tasks.workspace_orientations(workspace)  # a few orientation samples
-        ]
-    )
-    return task, np.concatenate([task.poses, edge]), len(task)
+    assert spec.task.workspace is not None
+    return task, np.concatenate([task.poses, workspace_edge(spec.task.workspace)]), len(task)
