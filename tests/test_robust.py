@@ -24,9 +24,15 @@ from preloadcli.analysis import (
 from preloadcli.cli import app
 from preloadcli.core.statics import wrench_rows
 from preloadcli.errors import InfeasibleError, SpecError
-from preloadcli.solvers.robust import build_problem, energy
+from preloadcli.solvers.robust import (
+    RobustProblem,
+    UnboundedProblem,
+    build_problem,
+    energy,
+    solve_problem,
+)
 from preloadcli.spec import load_spec, spec_from_dict
-from tests.conftest import SPECS, random_robot_and_poses
+from tests.conftest import SPECS, random_spec_base
 
 PATH_SPEC = SPECS / "wei-simaan-2010-path.yaml"
 #: Wei & Simaan 2010, Table 2 [N m]; springs of 1 N m/rad.
@@ -166,18 +172,31 @@ def test_max_torque_objective_gives_the_smallest_largest_preload() -> None:
     assert by_max.evaluation.backlash_free
 
 
-def test_unbounded_sum_objective_is_bad_input() -> None:
+def test_sum_objective_on_the_paper_circle_is_bounded_and_sound() -> None:
+    """On the Sec. 6.2.1 circle the sum LP has a minimum (no lower torque limit is needed)."""
     data = yaml.safe_load(PATH_SPEC.read_text())
     data["objective"] = "sum"
     data["method"] = "robust"
-    # J_psi_q has positive entries at some poses, so without a lower bound the sum may or may
-    # not be bounded; the test accepts either a solution that passes or a clear SpecError.
-    try:
-        result = solve(spec_from_dict(data))
-    except SpecError as error:
-        assert "unbounded" in str(error) and "limits.min_spring_torque" in str(error)
-    else:
-        assert result.evaluation.backlash_free
+    result = solve(spec_from_dict(data))
+    assert result.passed and result.robust is not None
+    assert result.robust.solver.startswith("highs")
+    assert abs(result.limits.min_margin) <= 1e-6
+
+
+def test_unbounded_sum_objective_is_reported() -> None:
+    """An LP with a descent direction that no constraint stops: UnboundedProblem, naming the
+    limit that would bound it (the analysis layer turns it into a SpecError, exit 2)."""
+    problem = RobustProblem(
+        a=np.array([[1.0, 0.0, 0.0]]),
+        b=np.array([1.0]),
+        pose_index=np.array([0]),
+        actuator=np.array([0]),
+        lower=np.full(3, -np.inf),
+        upper=np.full(3, np.inf),
+        stiffness=np.ones(3),
+    )
+    with pytest.raises(UnboundedProblem, match="limits.min_spring_torque"):
+        solve_problem(problem, "sum")
 
 
 def test_margin_is_met_exactly() -> None:
@@ -207,26 +226,17 @@ def test_infeasible_spring_limit_exits_1_and_names_the_conflict(tmp_path: Path) 
 
 
 def _random_spec(rng: np.random.Generator, wrench: dict[str, Any]) -> dict[str, Any]:
-    geometry, poses = random_robot_and_poses(rng, 1)
-    gap = geometry.base_radius / 2 - geometry.platform_radius
+    base, pose, gap = random_spec_base(rng)
     return {
-        "schema_version": 1,
-        "robot": {
-            "base_radius": geometry.base_radius,
-            "platform_radius": geometry.platform_radius,
-            "leg_length": geometry.leg_length,
-            "working_mode": list(geometry.working_mode),
-        },
-        "springs": {"stiffness": rng.uniform(0.2, 3.0, 3).tolist()},
-        "actuators": {"epsilon": float(rng.uniform(0, 2))},
+        **base,
         "wrench": wrench,
         "task": {
             "workspace": {
-                "disk": {"center": poses[0, :2].tolist(), "radius": float(0.05 * gap)},
+                "disk": {"center": pose[:2].tolist(), "radius": float(0.05 * gap)},
                 "resolution": float(0.02 * gap),
                 "orientation": {
-                    "min": float(poses[0, 2]) - 0.02,
-                    "max": float(poses[0, 2]) + 0.02,
+                    "min": float(pose[2]) - 0.02,
+                    "max": float(pose[2]) + 0.02,
                     "samples": 3,
                 },
                 "boundary_samples": 24,
