@@ -17,11 +17,11 @@ import numpy as np
 from preloadcli.analysis.model import (
     FORCE_TOLERANCE,
     PoseModel,
-    _check_condition,
-    _check_stroke,
-    _validate_poses,
     build_model,
     geometry_of,
+    raise_out_of_stroke,
+    raise_singular,
+    raise_unreachable,
     wrench_set_of,
 )
 from preloadcli.core.kernel import check_kernel
@@ -287,19 +287,14 @@ def evaluate_design_fast(
         condition_limit=spec.analysis.condition_limit,
         progress=progress,
     )
-    if out.first_unreachable >= 0:  # name it with its reach
-        index = out.first_unreachable
-        _validate_poses(spec, poses, label, q=_nan_row(len(poses), index))
+    if out.first_unreachable >= 0:
+        raise_unreachable(spec, poses, out.first_unreachable, label)
     if out.first_out_of_stroke[0] >= 0:
-        index = out.first_out_of_stroke[0]
-        kin = inverse_kinematics(geometry_of(spec), poses[index : index + 1])
-        q = np.zeros((len(poses), 3))
-        q[index] = kin.q[0]
-        _check_stroke(spec, poses, q, label)
+        index, leg = out.first_out_of_stroke
+        position = inverse_kinematics(geometry_of(spec), poses[index : index + 1]).q[0, leg]
+        raise_out_of_stroke(spec, poses, index, leg, float(position), label)
     if out.first_singular >= 0:
-        condition = np.zeros(len(poses))
-        condition[out.first_singular] = out.first_singular_condition
-        _check_condition(spec, poses, "J", condition, label)
+        raise_singular(spec, poses, out.first_singular, "J", out.first_singular_condition, label)
 
     def rows_at(index: np.ndarray) -> FloatArray:
         few = build_model(spec, poses[index], psi_home, ordered=False, springs_needed=False)
@@ -318,13 +313,6 @@ def evaluate_design_fast(
         torque_range=(out.spring_torque_min, out.spring_torque_max),
         tau_s=None,
     )
-
-
-def _nan_row(count: int, index: int) -> FloatArray:
-    """Slider positions that mark pose ``index`` (only) as unreached."""
-    q = np.zeros((count, 3))
-    q[index] = np.nan
-    return q
 
 
 @dataclass(frozen=True)

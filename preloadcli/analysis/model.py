@@ -127,24 +127,28 @@ def _validate_poses(spec: Spec, poses: FloatArray, label: str, q: FloatArray | N
     ``q`` (slider positions from the inverse kinematics, NaN where a leg does not reach) saves
     recomputing the reach of every pose: only the first failing pose is looked at again.
     """
-    geometry = geometry_of(spec)
     if q is not None:
         unreached = np.any(~np.isfinite(q), axis=-1)
-        if not np.any(unreached):
-            return
-        candidates = np.array([int(np.argmax(unreached))])
-    else:
-        candidates = np.arange(len(poses))
-    reached = reach(geometry, poses[candidates])
-    bad = ~reached.reachable | ~np.isfinite(reached.discriminant)
+        if np.any(unreached):
+            raise_unreachable(spec, poses, int(np.argmax(unreached)), label)
+        return
+    reached = reach(geometry_of(spec), poses)
+    bad = np.any(~reached.reachable | ~np.isfinite(reached.discriminant), axis=-1)
     if np.any(bad):
-        row, leg = np.argwhere(bad)[0]
-        index = int(candidates[row])
-        raise TaskError(
-            f"{_where(label, index, len(poses), poses[index])}: leg {leg + 1} cannot reach it "
-            f"(its platform joint is {reached.offset[row, leg] * 1e3:.3f} mm from the slider "
-            f"line; the leg is {geometry.leg_length * 1e3:.3f} mm long)"
-        )
+        raise_unreachable(spec, poses, int(np.argmax(bad)), label)
+
+
+def raise_unreachable(spec: Spec, poses: FloatArray, index: int, label: str) -> None:
+    """Raise TaskError for pose ``index``, naming the first leg that cannot reach it."""
+    geometry = geometry_of(spec)
+    reached = reach(geometry, poses[index : index + 1])
+    bad = ~reached.reachable[0] | ~np.isfinite(reached.discriminant[0])
+    leg = int(np.argmax(bad))
+    raise TaskError(
+        f"{_where(label, index, len(poses), poses[index])}: leg {leg + 1} cannot reach it "
+        f"(its platform joint is {reached.offset[0, leg] * 1e3:.3f} mm from the slider "
+        f"line; the leg is {geometry.leg_length * 1e3:.3f} mm long)"
+    )
 
 
 def _check_stroke(spec: Spec, poses: FloatArray, q: FloatArray, label: str) -> None:
@@ -155,26 +159,42 @@ def _check_stroke(spec: Spec, poses: FloatArray, q: FloatArray, label: str) -> N
     outside = (q < stroke[0]) | (q > stroke[1])
     if np.any(outside):
         index, leg = np.argwhere(outside)[0]
-        raise TaskError(
-            f"{_where(label, index, len(poses), poses[index])}: slider {leg + 1} at "
-            f"{q[index, leg] * 1e3:.3f} mm leaves the stroke [{stroke[0] * 1e3:g} mm, "
-            f"{stroke[1] * 1e3:g} mm] (robot.stroke)"
-        )
+        raise_out_of_stroke(spec, poses, int(index), int(leg), float(q[index, leg]), label)
+
+
+def raise_out_of_stroke(
+    spec: Spec, poses: FloatArray, index: int, leg: int, position: float, label: str
+) -> None:
+    """Raise TaskError: slider ``leg`` at ``position`` [m] leaves the stroke at pose ``index``."""
+    stroke = spec.robot.stroke
+    assert stroke is not None
+    raise TaskError(
+        f"{_where(label, index, len(poses), poses[index])}: slider {leg + 1} at "
+        f"{position * 1e3:.3f} mm leaves the stroke [{stroke[0] * 1e3:g} mm, "
+        f"{stroke[1] * 1e3:g} mm] (robot.stroke)"
+    )
 
 
 def _check_condition(
     spec: Spec, poses: FloatArray, name: str, condition: FloatArray, label: str
 ) -> None:
     """Raise TaskError naming the first pose whose condition number exceeds the limit."""
-    limit = spec.analysis.condition_limit
-    singular = ~(condition <= limit)  # NaN and inf count as singular
+    singular = ~(condition <= spec.analysis.condition_limit)  # NaN and inf count as singular
     if np.any(singular):
         index = int(np.argmax(singular))
-        raise TaskError(
-            f"{_where(label, index, len(poses), poses[index])}: the robot is singular or nearly "
-            f"so (Frobenius condition number of {name} {condition[index]:.3g} exceeds "
-            f"analysis.condition_limit {limit:.3g})"
-        )
+        raise_singular(spec, poses, index, name, float(condition[index]), label)
+
+
+def raise_singular(
+    spec: Spec, poses: FloatArray, index: int, name: str, condition: float, label: str
+) -> None:
+    """Raise TaskError: the matrix ``name`` is (nearly) singular at pose ``index``."""
+    limit = spec.analysis.condition_limit
+    raise TaskError(
+        f"{_where(label, index, len(poses), poses[index])}: the robot is singular or nearly "
+        f"so (Frobenius condition number of {name} {condition:.3g} exceeds "
+        f"analysis.condition_limit {limit:.3g})"
+    )
 
 
 def build_model(
