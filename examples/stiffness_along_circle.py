@@ -8,8 +8,8 @@ from pathlib import Path
 
 import numpy as np
 
+from preloadcli.analysis.studies import statics_study, stiffness_study
 from preloadcli.spec import load_spec
-from preloadcli.studies import statics_study, stiffness_study
 
 SPECS = Path(__file__).resolve().parent.parent / "specs"
 

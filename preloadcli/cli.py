@@ -236,10 +236,10 @@ def _solve_plots(
     objective: Objective | None,
 ) -> list[Path]:
     """The solve figures; for a disk workspace first the preload against radius (Table 3)."""
+    from preloadcli.analysis.sweep import radius_sweep
     from preloadcli.reports.plots import solve_figures
     from preloadcli.reports.progress import ProgressBar
     from preloadcli.spec import OrientationRange
-    from preloadcli.sweep import radius_sweep
 
     sweep = None
     workspace = loaded.spec.task.workspace
@@ -552,9 +552,9 @@ def statics(
     """
 
     def body() -> int:
+        from preloadcli.analysis.studies import statics_study
         from preloadcli.reports.studies import statics_document
         from preloadcli.spec import load_spec
-        from preloadcli.studies import statics_study
 
         if not locate_singularity and (resolution is not None or orientation is not None):
             raise SpecError("--resolution and --orientation: apply to --locate-singularity only")
@@ -619,9 +619,9 @@ def stiffness(
     """
 
     def body() -> int:
+        from preloadcli.analysis.studies import stiffness_study
         from preloadcli.reports.studies import stiffness_document
         from preloadcli.spec import load_spec
-        from preloadcli.studies import stiffness_study
 
         loaded = load_spec(spec)
         _plot_start(plot)
@@ -697,9 +697,9 @@ def batch(
     """
 
     def body() -> int:
-        from preloadcli.batch import discover_specs, run_batch
         from preloadcli.reports.batch import BatchProgress, batch_json, render_junit, render_summary
         from preloadcli.reports.output import write_atomic
+        from preloadcli.runs.batch import discover_specs, run_batch
 
         for option, target in (("--json", json_file), ("--junit", junit_file)):
             if (

@@ -11,9 +11,9 @@ import pytest
 from typer.testing import CliRunner
 
 from preloadcli import analysis
-from preloadcli.batch import BatchResult, discover_specs, run_batch
 from preloadcli.cli import app
 from preloadcli.errors import SpecError
+from preloadcli.runs.batch import BatchResult, discover_specs, run_batch
 from tests.conftest import SPECS
 
 runner = CliRunner()

@@ -20,12 +20,12 @@ from preloadcli.analysis import (
     home_spring_angles,
     solve,
 )
+from preloadcli.analysis.studies import nearest_singularity
 from preloadcli.cli import app
 from preloadcli.core.robot import inverse_kinematics
 from preloadcli.core.statics import actuator_forces, equilibrium_residual, spring_torques
 from preloadcli.errors import TaskError
 from preloadcli.spec import spec_from_dict
-from preloadcli.studies import nearest_singularity
 from preloadcli.tasks import task_poses
 from tests.conftest import SPECS
 

@@ -23,12 +23,12 @@ from typer.testing import CliRunner
 
 from preloadcli import tasks
 from preloadcli.analysis import DesignPreloads, check, solve
+from preloadcli.analysis.studies import statics_study, stiffness_study
+from preloadcli.analysis.sweep import radius_sweep, sweep_radii
 from preloadcli.cli import app
 from preloadcli.reports import plots
 from preloadcli.reports.progress import ProgressBar, estimated_poses
 from preloadcli.spec import LoadedSpec, load_spec
-from preloadcli.studies import statics_study, stiffness_study
-from preloadcli.sweep import radius_sweep, sweep_radii
 from tests.conftest import SPECS
 
 pytest.importorskip("matplotlib")

@@ -10,12 +10,12 @@ import pytest
 from typer.testing import CliRunner
 
 from preloadcli.analysis import geometry_of
+from preloadcli.analysis.studies import nearest_singularity, statics_study, stiffness_study
 from preloadcli.cli import app
 from preloadcli.core.jacobians import jacobian
 from preloadcli.core.robot import inverse_kinematics
 from preloadcli.errors import SpecError
 from preloadcli.spec import LoadedSpec, load_spec
-from preloadcli.studies import nearest_singularity, statics_study, stiffness_study
 from tests.conftest import SPECS
 
 SINGULARITY_SPEC = SPECS / "wei-simaan-2010-singularity.yaml"

@@ -13,7 +13,7 @@ from types import TracebackType
 from typing import Any, TextIO
 
 from preloadcli import __version__
-from preloadcli.batch import BatchResult, SpecOutcome
+from preloadcli.runs.batch import BatchResult, SpecOutcome
 
 __all__ = [
     "BatchProgress",
@@ -209,7 +209,7 @@ class BatchProgress:
     """Progress of a batch on a stream: a rich progress bar on a terminal, else plain lines.
 
     Plain lines look like ``[3/10] specs/x.yaml: pass``, in the order the specs finish. Use as a
-    context manager and pass :meth:`advance` to :func:`preloadcli.batch.run_batch`.
+    context manager and pass :meth:`advance` to :func:`preloadcli.runs.batch.run_batch`.
 
     Parameters
     ----------

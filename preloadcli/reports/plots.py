@@ -36,8 +36,8 @@ if TYPE_CHECKING:
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
-    from preloadcli.studies import StaticsResult, StiffnessResult
-    from preloadcli.sweep import RadiusSweep
+    from preloadcli.analysis.studies import StaticsResult, StiffnessResult
+    from preloadcli.analysis.sweep import RadiusSweep
 
 #: Size of every figure [in] and its resolution [dots per inch]: PNGs are 1000 x 600 pixels.
 FIGURE_SIZE = (10.0, 6.0)
@@ -730,7 +730,7 @@ def preload_sweep_figure(
     folder : str or Path
         Where to write.
     sweep : RadiusSweep
-        From :func:`preloadcli.sweep.radius_sweep`.
+        From :func:`preloadcli.analysis.sweep.radius_sweep`.
     stem, fmt : str
         File name without suffix, and ``"png"`` or ``"svg"``.
 
@@ -1077,7 +1077,7 @@ def solve_figures(
     folder : str or Path
         Where to write (created if missing); files are named ``solve-<figure>.<fmt>``.
     sweep : RadiusSweep, optional
-        From :func:`preloadcli.sweep.radius_sweep`, for the Table 3 figure.
+        From :func:`preloadcli.analysis.sweep.radius_sweep`, for the Table 3 figure.
     fmt : {"png", "svg"}
         File format.
     progress : callable, optional

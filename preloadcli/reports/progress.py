@@ -1,7 +1,7 @@
 """A progress bar on standard error for long evaluations; silent when it is not a terminal.
 
 The core and the analysis know nothing of it: they take an optional ``progress(done, total)``
-callable (for example :func:`preloadcli.sweep.radius_sweep`), and the command line passes
+callable (for example :func:`preloadcli.analysis.sweep.radius_sweep`), and the command line passes
 :meth:`ProgressBar.update`.
 """
 

@@ -14,9 +14,14 @@ from typing import Any
 import numpy as np
 
 from preloadcli import __version__
+from preloadcli.analysis.studies import (
+    MapStatics,
+    SingularityResult,
+    StaticsResult,
+    StiffnessResult,
+)
 from preloadcli.core.ellipses import ForceEllipses
 from preloadcli.reports.markdown import Table, figure_lines, pose_text
-from preloadcli.studies import MapStatics, SingularityResult, StaticsResult, StiffnessResult
 
 REPORT_SCHEMA_VERSION = 1
 

@@ -6,7 +6,7 @@ circle's equal those of the whole workspace (Sec. 4.2). :func:`radius_sweep` rep
 disk workspace with the spec's method::
 
     from preloadcli.spec import load_spec
-    from preloadcli.sweep import radius_sweep
+    from preloadcli.analysis.sweep import radius_sweep
 
     sweep = radius_sweep(load_spec("specs/wei-simaan-2010-disk.yaml"))
     sweep.radii, sweep.preloads          # [m], [N m] per circle and spring

@@ -3,7 +3,7 @@
 The Python API of ``preload statics`` and ``preload stiffness``::
 
     from preloadcli.spec import load_spec
-    from preloadcli.studies import statics_study, stiffness_study
+    from preloadcli.analysis.studies import statics_study, stiffness_study
 
     statics = statics_study(load_spec("specs/wei-simaan-2010-singularity.yaml"))
     statics.manipulability_ratio        # Fig. 6(a), per pose
