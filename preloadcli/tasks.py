@@ -851,3 +851,20 @@ def home_pose(task: Task, poses: TaskPoses | npt.ArrayLike) -> FloatArray:
     else:
         theta = orientation
     return np.array([cx, cy, theta], dtype=np.float64)
+
+
+def points_in_region(region: Region, points: npt.ArrayLike) -> npt.NDArray[np.bool_]:
+    """Which positions ``(N, 2)`` [m] lie in a region (its boundary included, within a relative
+    1e-12)."""
+    points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    if isinstance(region, Disk):
+        distance = np.hypot(points[:, 0] - region.center[0], points[:, 1] - region.center[1])
+        return distance <= region.radius * (1.0 + _GRID_TOLERANCE)
+    if isinstance(region, Rectangle):
+        span = np.asarray(region.max) - np.asarray(region.min)
+        slack = _GRID_TOLERANCE * span
+        return np.all(
+            (points >= np.asarray(region.min) - slack) & (points <= np.asarray(region.max) + slack),
+            axis=-1,
+        )
+    return points_in_polygon(points, np.asarray(region.vertices, dtype=np.float64))

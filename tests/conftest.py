@@ -1,19 +1,23 @@
-"""Shared fixtures: the paper's robot and random reachable robots and poses."""
+"""Shared fixtures: the paper's robot and random reachable robots (every architecture) and poses."""
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from preloadcli.core.robot import Geometry, reach
+from preloadcli.core.architecture import Robot
+from preloadcli.core.architectures import PRR, RPR, RRR, PrrLeg, RprLeg, RrrLeg
+from preloadcli.core.architectures.prr import symmetric_robot
+from preloadcli.core.robot import Kinematics, kinematics
 
 ROOT = Path(__file__).resolve().parent.parent
 SPECS = ROOT / "specs"
 
 #: Sec. 6.2 of the paper: base radius 100 mm, platform radius 30 mm, leg 50 mm.
-PAPER_GEOMETRY = Geometry(base_radius=0.1, platform_radius=0.03, leg_length=0.05)
+PAPER_ROBOT = symmetric_robot(base_radius=0.1, platform_radius=0.03, leg_length=0.05)
 
 
 def circle_poses(radius: float, samples: int = 360) -> np.ndarray:
@@ -22,15 +26,26 @@ def circle_poses(radius: float, samples: int = 360) -> np.ndarray:
     return np.stack([radius * np.cos(angles), radius * np.sin(angles), 0 * angles], axis=-1)
 
 
-def random_robot_and_poses(rng: np.random.Generator, count: int) -> tuple[Geometry, np.ndarray]:
-    """A random 3-PRR geometry (random working modes) and ``count`` poses every leg reaches."""
+@dataclass(frozen=True)
+class RandomPrr:
+    """A random symmetric 3-PRR: its shorthand dimensions and its model."""
+
+    base_radius: float
+    platform_radius: float
+    leg_length: float
+    working_mode: tuple[int, int, int]
+    robot: Robot
+
+
+def random_robot_and_poses(rng: np.random.Generator, count: int) -> tuple[RandomPrr, np.ndarray]:
+    """A random symmetric 3-PRR (random working modes) and ``count`` poses every leg reaches."""
     while True:
         base = rng.uniform(0.08, 0.3)
         platform = rng.uniform(0.1, 0.4) * base
         gap = base / 2 - platform  # platform joint to slider line at the centre pose
         leg = gap * rng.uniform(1.3, 3.0)
         modes = tuple(int(s) for s in rng.choice([-1, 1], size=3))
-        geometry = Geometry(base, platform, leg, modes)  # type: ignore[arg-type]
+        robot = symmetric_robot(base, platform, leg, modes)  # type: ignore[arg-type]
         spread = 0.3 * gap
         poses = np.column_stack(
             [
@@ -39,9 +54,68 @@ def random_robot_and_poses(rng: np.random.Generator, count: int) -> tuple[Geomet
                 rng.uniform(-0.3, 0.3, 4 * count),
             ]
         )
-        ok = np.all(reach(geometry, poses).discriminant > 0.05 * leg**2, axis=-1)
+        ok = np.all(kinematics(robot, poses).reach > 0.05 * leg**2, axis=-1)
         if np.count_nonzero(ok) >= count:
-            return geometry, poses[ok][:count]
+            return RandomPrr(base, platform, leg, modes, robot), poses[ok][:count]  # type: ignore[arg-type]
+
+
+def _random_anchors(rng: np.random.Generator, radius: float) -> np.ndarray:
+    """Three platform joints roughly 120 deg apart at a random radius, ``(3, 2)``."""
+    angles = np.deg2rad(90.0 + 120.0 * np.arange(3)) + rng.uniform(-0.3, 0.3, 3)
+    radii = radius * rng.uniform(0.7, 1.3, 3)
+    return np.stack([radii * np.cos(angles), radii * np.sin(angles)], axis=-1)
+
+
+def random_general_robot(
+    rng: np.random.Generator, architecture: str, count: int, location: str = "platform"
+) -> tuple[Robot, np.ndarray]:
+    """A random asymmetric robot of any architecture (random working modes, spring location
+    given) and ``count`` poses near its centre where every leg reaches with margin and ``J`` is
+    well conditioned."""
+    while True:
+        size = rng.uniform(0.08, 0.3)
+        anchors = _random_anchors(rng, 0.3 * size)
+        angles = np.deg2rad(90.0 + 120.0 * np.arange(3)) + rng.uniform(-0.4, 0.4, 3)
+        bases = (
+            size
+            * rng.uniform(0.8, 1.2, (3, 1))
+            * np.stack([np.cos(angles), np.sin(angles)], axis=-1)
+        )
+        legs: list[object] = []
+        for i in range(3):
+            (bx, by), (ax, ay) = bases[i], anchors[i]
+            distance = float(np.hypot(bx - ax, by - ay))  # base to joint at the centre pose
+            mode = int(rng.choice([-1, 1]))
+            if architecture == "3-PRR":
+                # slider roughly tangential, leg a bit longer than the gap
+                direction = float(angles[i] + np.pi / 2 + rng.uniform(-0.4, 0.4))
+                u = np.array([np.cos(direction), np.sin(direction)])
+                normal = abs(float(u[0] * (ay - by) - u[1] * (ax - bx)))
+                length = normal * rng.uniform(1.2, 2.5)
+                legs.append(PrrLeg(bx, by, ax, ay, direction, length, mode))
+            elif architecture == "3-RRR":
+                proximal = distance * rng.uniform(0.5, 0.8)
+                distal = distance * rng.uniform(0.5, 0.8)
+                legs.append(RrrLeg(bx, by, ax, ay, proximal, distal, mode))
+            else:
+                legs.append(RprLeg(bx, by, ax, ay))
+        arch = {"3-PRR": PRR, "3-RRR": RRR, "3-RPR": RPR}[architecture]
+        robot = Robot(arch, tuple(legs), location)  # type: ignore[arg-type]
+        spread = 0.1 * size
+        poses = np.column_stack(
+            [
+                rng.uniform(-spread, spread, 8 * count),
+                rng.uniform(-spread, spread, 8 * count),
+                rng.uniform(-0.2, 0.2, 8 * count),
+            ]
+        )
+        kin = kinematics(robot, poses)
+        scale = np.max(np.abs(kin.reach), axis=0, keepdims=True)
+        ok = np.all(kin.reach > 0.05 * scale, axis=-1) & np.all(np.isfinite(kin.j), axis=(-1, -2))
+        cond = np.linalg.cond(np.where(ok[:, None, None], kin.j, np.eye(3)))
+        ok &= cond < 1e3 / size
+        if np.count_nonzero(ok) >= count:
+            return robot, poses[ok][:count]
 
 
 @pytest.fixture
@@ -66,3 +140,8 @@ def random_spec_base(rng: np.random.Generator) -> tuple[dict[str, object], np.nd
         "actuators": {"epsilon": float(rng.uniform(0, 2))},
     }
     return base, poses[0], gap
+
+
+def spring_joints(kin: Kinematics) -> np.ndarray:
+    """``J_psi_q = J_psi J^-1`` (Eq. 9) of a kinematics evaluation, ``(N, 3, 3)``."""
+    return kin.j_psi @ np.linalg.inv(kin.j)

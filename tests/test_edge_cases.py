@@ -16,13 +16,13 @@ from preloadcli.analysis import (
     DesignPreloads,
     build_model,
     check,
-    geometry_of,
     home_spring_angles,
+    robot_of,
     solve,
 )
 from preloadcli.analysis.studies import nearest_singularity
 from preloadcli.cli import app
-from preloadcli.core.robot import inverse_kinematics
+from preloadcli.core.robot import kinematics
 from preloadcli.core.statics import actuator_forces, equilibrium_residual, spring_torques
 from preloadcli.errors import TaskError
 from preloadcli.spec import spec_from_dict
@@ -110,7 +110,7 @@ def test_sliders_exactly_at_their_stroke_ends_pass_and_a_micrometre_beyond_is_re
     data = _path_spec()
     loaded = spec_from_dict(data)
     poses = task_poses(loaded.spec.task, loaded.base_dir).poses
-    q = inverse_kinematics(geometry_of(loaded.spec), poses).q
+    q = kinematics(robot_of(loaded.spec), poses).q
     low, high = float(q.min()), float(q.max())
     exact = copy.deepcopy(data)
     exact["robot"]["stroke"] = [low, high]

@@ -162,7 +162,7 @@ def test_spec_is_frozen() -> None:
 def test_json_schema_documents_both_forms() -> None:
     schema = Spec.model_json_schema()
     text = json.dumps(schema)
-    leg = schema["$defs"]["Robot"]["properties"]["leg_length"]
+    leg = schema["$defs"]["PrrRobot"]["properties"]["leg_length"]
     assert {form["type"] for form in leg["anyOf"]} == {"number", "string"}
     assert "e.g. 50 mm" in text
     assert schema["additionalProperties"] is False
@@ -214,8 +214,8 @@ def test_unknown_key_names_dotted_key_and_suggests(tmp_path: Path) -> None:
         load_spec(path)
     message = str(info.value)
     assert (
-        f"{path}: robot.leg_lenght: unknown key (allowed: base_radius, platform_radius, "
-        "leg_length, working_mode, stroke); did you mean leg_length? (line 6)"
+        f"{path}: robot.leg_lenght: unknown key (allowed: architecture, base_radius, "
+        "platform_radius, leg_length, working_mode, stroke); did you mean leg_length? (line 6)"
     ) in message.splitlines()
     # The missing leg_length is the misspelt key: one message, not two.
     assert len(message.splitlines()) == 1

@@ -9,11 +9,10 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from preloadcli.analysis import geometry_of
+from preloadcli.analysis import robot_of
 from preloadcli.analysis.studies import nearest_singularity, statics_study, stiffness_study
 from preloadcli.cli import app
-from preloadcli.core.jacobians import jacobian
-from preloadcli.core.robot import inverse_kinematics
+from preloadcli.core.robot import kinematics
 from preloadcli.errors import SpecError
 from preloadcli.spec import LoadedSpec, load_spec
 from tests.conftest import SPECS
@@ -57,26 +56,39 @@ def test_sec61_path_moves_away_from_the_ill_conditioned_side(sec61) -> None:  # 
     assert not np.any(sec61.near_singular)
 
 
-def test_locator_finds_the_least_smallest_singular_value() -> None:
-    """The scan returns a reachable grid pose whose sigma_min(J^T) is at most that of every
-    Sec. 6.1 path pose, and at most that of a random sample of reachable poses of the region."""
+def test_locator_reports_no_singularity_where_det_j_keeps_its_sign() -> None:
+    """Issue 15: at theta = 0 the Sec. 6.1 robot has no direct singularity in its reachable
+    workspace: det J keeps its sign over every reachable grid pose (checked here on a random
+    sample, independently of the scan's edges), and the scan says so rather than reporting
+    the edge of a leg's reach as a singularity."""
     spec = load_spec(SINGULARITY_SPEC).spec
     found = nearest_singularity(spec, resolution=1e-3)
-    path = statics_study(load_spec(SINGULARITY_SPEC))
-    assert found.smallest_singular_value <= path.actuators.smallest_singular_value.min()
-    kin = inverse_kinematics(geometry_of(spec), found.pose[None])
-    sigma = np.linalg.svd(jacobian(kin)[0].T, compute_uv=False)
-    np.testing.assert_allclose(sigma[-1], found.smallest_singular_value, rtol=1e-12)
+    assert not found.found and found.crossings == 0
     assert found.scanned_poses > 1000
+    kin = kinematics(robot_of(spec), found.pose[None])
+    sigma = np.linalg.svd(kin.j[0].T, compute_uv=False)
+    np.testing.assert_allclose(sigma[-1], found.smallest_singular_value, rtol=1e-12)
+    rng = np.random.default_rng(3)
+    sample = np.column_stack([rng.uniform(-0.06, 0.06, (20000, 2)), np.zeros(20000)])
+    sample_kin = kinematics(robot_of(spec), sample)
+    reached = np.all(sample_kin.reach > 0, axis=-1)
+    signs = np.sign(np.linalg.det(sample_kin.j[reached]))
+    assert reached.sum() > 1000 and np.all(signs == signs[0])
 
 
 def test_locator_finds_a_true_singularity_of_the_sec62_robot() -> None:
     """The Sec. 6.2 robot at theta = -40 deg has a parallel singularity inside its workspace:
-    sigma_min(J^T) there is below 1e-3 of its value at the centre pose (0.0289 in SI)."""
+    det J changes sign across the reported pose, and sigma_min(J^T) there is below 1e-3 of its
+    value at the centre pose (0.0289 in SI)."""
     spec = load_spec(SPECS / "wei-simaan-2010-path.yaml").spec
     found = nearest_singularity(spec, resolution=5e-4, orientation=np.deg2rad(-40.0))
+    assert found.found and found.crossings > 0
     assert found.smallest_singular_value < 1e-3 * 0.0289
     assert found.pose[2] == pytest.approx(np.deg2rad(-40.0))
+    steps = np.array([[1e-4, 0, 0], [0, 1e-4, 0]])
+    around = found.pose + np.vstack([steps, -steps])
+    det = np.linalg.det(kinematics(robot_of(spec), around).j)
+    assert np.sign(det[0]) != np.sign(det[2]) or np.sign(det[1]) != np.sign(det[3])
 
 
 def test_sec63_spi_are_positive_at_every_pose() -> None:

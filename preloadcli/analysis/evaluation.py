@@ -12,23 +12,19 @@ from dataclasses import dataclass
 
 import numpy as np
 
-#: Relative tolerance [-] below -epsilon that still counts as "at the threshold" when deciding
-#: ``backlash_free``: forces are compared as ``tau_p >= -epsilon - TOLERANCE * max(1, epsilon)``.
 from preloadcli.analysis.model import (
     FORCE_TOLERANCE,
     PoseModel,
     build_model,
-    geometry_of,
     raise_out_of_stroke,
     raise_singular,
     raise_unreachable,
+    robot_of,
+    strokes_of,
     wrench_set_of,
 )
 from preloadcli.core.kernel import check_kernel
-from preloadcli.core.robot import (
-    FloatArray,
-    inverse_kinematics,
-)
+from preloadcli.core.robot import FloatArray, kinematics
 from preloadcli.core.statics import (
     largest_scale,
     spring_torques,
@@ -272,8 +268,9 @@ def evaluate_design_fast(
     preloads = np.asarray(preloads, dtype=np.float64)
     wrench_set = wrench_set_of(spec)
     cases = np.asarray(spec.wrench.cases, dtype=np.float64).reshape(-1, 3)
+    robot = robot_of(spec)
     out = check_kernel(
-        geometry_of(spec),
+        robot,
         poses,
         np.asarray(home_pose, dtype=np.float64),
         psi_home,
@@ -283,7 +280,7 @@ def evaluate_design_fast(
         cases,
         threshold=_threshold(spec.actuators.epsilon),
         ordered=ordered,
-        stroke=spec.robot.stroke,
+        strokes=strokes_of(spec),
         condition_limit=spec.analysis.condition_limit,
         progress=progress,
     )
@@ -291,7 +288,7 @@ def evaluate_design_fast(
         raise_unreachable(spec, poses, out.first_unreachable, label)
     if out.first_out_of_stroke[0] >= 0:
         index, leg = out.first_out_of_stroke
-        position = inverse_kinematics(geometry_of(spec), poses[index : index + 1]).q[0, leg]
+        position = kinematics(robot, poses[index : index + 1]).q[0, leg]
         raise_out_of_stroke(spec, poses, index, leg, float(position), label)
     if out.first_singular >= 0:
         raise_singular(spec, poses, out.first_singular, "J", out.first_singular_condition, label)

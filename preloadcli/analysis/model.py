@@ -10,24 +10,21 @@ from dataclasses import dataclass
 import numpy as np
 
 from preloadcli import tasks
+from preloadcli.core.architecture import Robot
+from preloadcli.core.architectures import ARCHITECTURES
 from preloadcli.core.integration import integrate_spring_angles
-from preloadcli.core.jacobians import jacobian, spring_jacobian
+from preloadcli.core.jacobians import spring_joint_jacobian
 from preloadcli.core.linalg import frobenius_condition, inverse3
 from preloadcli.core.robot import (
     FloatArray,
-    Geometry,
-    inverse_kinematics,
-    reach,
+    Kinematics,
+    kinematics,
     unwrap_along_path,
     wrap_near,
 )
 from preloadcli.core.wrench import WrenchSet
 from preloadcli.errors import TaskError
 from preloadcli.spec import LoadedSpec, Spec, Workspace
-
-#: Relative tolerance [-] below -epsilon that still counts as "at the threshold" when deciding
-#: ``backlash_free``: forces are compared as ``tau_p >= -epsilon - TOLERANCE * max(1, epsilon)``.
-
 
 #: Relative tolerance [-] below -epsilon that still counts as "at the threshold" when deciding
 #: ``backlash_free``: forces are compared as ``tau_p >= -epsilon - TOLERANCE * max(1, epsilon)``.
@@ -57,15 +54,20 @@ def task_poses_of(loaded: LoadedSpec, command: str) -> tasks.TaskPoses:
     return tasks.task_poses(loaded.spec.task, loaded.base_dir, budget, source)
 
 
-def geometry_of(spec: Spec) -> Geometry:
-    """The core :class:`Geometry` of a spec's robot."""
-    robot = spec.robot
-    return Geometry(
-        base_radius=robot.base_radius,
-        platform_radius=robot.platform_radius,
-        leg_length=robot.leg_length,
-        working_mode=tuple(int(s) for s in robot.working_mode),  # type: ignore[arg-type]
+def robot_of(spec: Spec) -> Robot:
+    """The core :class:`~preloadcli.core.architecture.Robot` of a spec (shorthand expanded)."""
+    robot = spec.robot.expanded()
+    return Robot(
+        architecture=ARCHITECTURES[robot.architecture],
+        legs=tuple(leg.to_core() for leg in robot.legs),
+        spring_location=spec.springs.location,
     )
+
+
+def strokes_of(spec: Spec) -> tuple[tuple[float, float] | None, ...]:
+    """Per leg, the limits of the actuated coordinate (None: no limit)."""
+    robot = spec.robot.expanded()
+    return tuple(getattr(leg, "stroke", None) for leg in robot.legs)
 
 
 def wrench_set_of(spec: Spec) -> WrenchSet:
@@ -104,74 +106,83 @@ class PoseModel:
     poses : ndarray, shape (N, 3)
         [m, m, rad].
     q : ndarray, shape (N, 3)
-        Slider positions [m].
+        Actuated joint coordinates [m or rad].
     psi : ndarray, shape (N, 3)
         Spring angles [rad], continuous with the home pose's (unwrapped along a path).
-    j, j_psi_q : ndarray, shape (N, 3, 3)
-        ``J`` (Eqs. 3-6) and ``J_psi_q`` (Eq. 9).
+    j, j_psi : ndarray, shape (N, 3, 3)
+        ``J = dq/dx`` (Eqs. 3-6) and ``J_psi = dpsi/dx``.
+    j_psi_q : ndarray, shape (N, 3, 3)
+        ``J_psi_q = J_psi J^-1`` (Eq. 9); ``J_psi_q^T = J^-T J_psi^T`` maps spring torques to
+        actuator efforts (Eq. 20).
     j_inv : ndarray, shape (N, 3, 3)
         ``J^-1``.
+    kinematics : Kinematics
+        The per-leg kinematics the matrices come from (joints, spring vectors, reach).
     """
 
     poses: FloatArray
     q: FloatArray
     psi: FloatArray
     j: FloatArray
+    j_psi: FloatArray
     j_psi_q: FloatArray
     j_inv: FloatArray
+    kinematics: Kinematics
 
 
-def _validate_poses(spec: Spec, poses: FloatArray, label: str, q: FloatArray | None = None) -> None:
-    """Raise TaskError naming the first pose a leg of the robot cannot reach.
-
-    ``q`` (slider positions from the inverse kinematics, NaN where a leg does not reach) saves
-    recomputing the reach of every pose: only the first failing pose is looked at again.
-    """
-    if q is not None:
-        unreached = np.any(~np.isfinite(q), axis=-1)
-        if np.any(unreached):
-            raise_unreachable(spec, poses, int(np.argmax(unreached)), label)
-        return
-    reached = reach(geometry_of(spec), poses)
-    bad = np.any(~reached.reachable | ~np.isfinite(reached.discriminant), axis=-1)
+def _validate_poses(
+    spec: Spec, poses: FloatArray, label: str, kin: Kinematics | None = None
+) -> None:
+    """Raise TaskError naming the first pose a leg of the robot cannot reach."""
+    kin = kin if kin is not None else kinematics(robot_of(spec), poses)
+    bad = np.any(~(kin.reach >= 0.0) | ~np.isfinite(kin.q), axis=-1)
     if np.any(bad):
         raise_unreachable(spec, poses, int(np.argmax(bad)), label)
 
 
 def raise_unreachable(spec: Spec, poses: FloatArray, index: int, label: str) -> None:
     """Raise TaskError for pose ``index``, naming the first leg that cannot reach it."""
-    geometry = geometry_of(spec)
-    reached = reach(geometry, poses[index : index + 1])
-    bad = ~reached.reachable[0] | ~np.isfinite(reached.discriminant[0])
+    robot = robot_of(spec)
+    kin = kinematics(robot, poses[index : index + 1])
+    bad = ~(kin.reach[0] >= 0.0) | ~np.isfinite(kin.q[0])
     leg = int(np.argmax(bad))
+    detail = robot.architecture.reach_detail(robot.legs[leg], kin.joints[0, leg])
     raise TaskError(
-        f"{_where(label, index, len(poses), poses[index])}: leg {leg + 1} cannot reach it "
-        f"(its platform joint is {reached.offset[0, leg] * 1e3:.3f} mm from the slider "
-        f"line; the leg is {geometry.leg_length * 1e3:.3f} mm long)"
+        f"{_where(label, index, len(poses), poses[index])}: leg {leg + 1} cannot reach it"
+        + (f" ({detail})" if detail else "")
+    )
+
+
+def _stroke_field(spec: Spec, leg: int) -> str:
+    return (
+        "robot.stroke"
+        if getattr(spec.robot, "legs", None) is None
+        else (f"robot.legs[{leg}].stroke")
     )
 
 
 def _check_stroke(spec: Spec, poses: FloatArray, q: FloatArray, label: str) -> None:
-    """Raise TaskError naming the first pose where a slider leaves ``robot.stroke``."""
-    stroke = spec.robot.stroke
-    if stroke is None:
-        return
-    outside = (q < stroke[0]) | (q > stroke[1])
-    if np.any(outside):
-        index, leg = np.argwhere(outside)[0]
-        raise_out_of_stroke(spec, poses, int(index), int(leg), float(q[index, leg]), label)
+    """Raise TaskError naming the first pose where an actuator leaves its stroke."""
+    for leg, stroke in enumerate(strokes_of(spec)):
+        if stroke is None:
+            continue
+        outside = np.flatnonzero((q[:, leg] < stroke[0]) | (q[:, leg] > stroke[1]))
+        if outside.size:
+            index = int(outside[0])
+            raise_out_of_stroke(spec, poses, index, leg, float(q[index, leg]), label)
 
 
 def raise_out_of_stroke(
     spec: Spec, poses: FloatArray, index: int, leg: int, position: float, label: str
 ) -> None:
-    """Raise TaskError: slider ``leg`` at ``position`` [m] leaves the stroke at pose ``index``."""
-    stroke = spec.robot.stroke
+    """Raise TaskError: actuator ``leg`` at ``position`` [m] leaves its stroke at ``index``."""
+    stroke = strokes_of(spec)[leg]
     assert stroke is not None
     raise TaskError(
-        f"{_where(label, index, len(poses), poses[index])}: slider {leg + 1} at "
+        f"{_where(label, index, len(poses), poses[index])}: "
+        f"{robot_of(spec).architecture.actuator_name} {leg + 1} at "
         f"{position * 1e3:.3f} mm leaves the stroke [{stroke[0] * 1e3:g} mm, "
-        f"{stroke[1] * 1e3:g} mm] (robot.stroke)"
+        f"{stroke[1] * 1e3:g} mm] ({_stroke_field(spec, leg)})"
     )
 
 
@@ -226,41 +237,50 @@ def build_model(
         Also require ``J_psi_q`` to be well conditioned (the paper's method inverts it).
     integrated : bool
         Spring angles by forward Euler along the path (the diagnostic of
-        :mod:`preloadcli.core.integration`) instead of exact inverse kinematics.
+        :mod:`preloadcli.core.integration`, 3-PRR only) instead of exact inverse kinematics.
 
     Raises
     ------
     TaskError
-        A pose no leg can reach, a slider out of its stroke, or a (nearly) singular pose.
+        A pose no leg can reach, an actuator out of its stroke, or a (nearly) singular pose.
     """
     poses = np.asarray(poses, dtype=np.float64)
-    geometry = geometry_of(spec)
-    kin = inverse_kinematics(geometry, poses)
-    _validate_poses(spec, poses, label, kin.q)
+    robot = robot_of(spec)
+    kin = kinematics(robot, poses)
+    _validate_poses(spec, poses, label, kin)
     if ordered:
         psi = unwrap_along_path(kin.psi)
         psi = psi + 2 * np.pi * np.round((psi_home - psi[0]) / (2 * np.pi))
     else:
         psi = wrap_near(kin.psi, psi_home)
     if integrated:
-        kin = integrate_spring_angles(geometry, poses, psi[0])
+        kin = integrate_spring_angles(robot, poses, psi[0])
         psi = kin.psi
-    j = jacobian(kin)
-    j_inv = inverse3(j)[0]
-    j_psi_q = spring_jacobian(kin, j, j_inv)
+    j_inv = inverse3(kin.j)[0]
+    j_psi_q = spring_joint_jacobian(kin.j_psi, j_inv)
     _check_stroke(spec, poses, kin.q, label)
-    _check_condition(spec, poses, "J", frobenius_condition(j, j_inv), label)
+    _check_condition(spec, poses, "J", frobenius_condition(kin.j, j_inv), label)
     if springs_needed:
         jpsi_inv = inverse3(j_psi_q)[0]
         _check_condition(spec, poses, "J_psi_q", frobenius_condition(j_psi_q, jpsi_inv), label)
-    return PoseModel(poses=poses, q=kin.q, psi=psi, j=j, j_psi_q=j_psi_q, j_inv=j_inv)
+    return PoseModel(
+        poses=poses,
+        q=kin.q,
+        psi=psi,
+        j=kin.j,
+        j_psi=kin.j_psi,
+        j_psi_q=j_psi_q,
+        j_inv=j_inv,
+        kinematics=kin,
+    )
 
 
 def home_spring_angles(spec: Spec, home_pose: FloatArray) -> FloatArray:
     """Spring angles at the home pose by exact inverse kinematics [rad]."""
     pose = np.asarray(home_pose, dtype=np.float64).reshape(1, 3)
-    _validate_poses(spec, pose, "home pose")
-    return inverse_kinematics(geometry_of(spec), pose).psi[0]
+    kin = kinematics(robot_of(spec), pose)
+    _validate_poses(spec, pose, "home pose", kin)
+    return kin.psi[0]
 
 
 def workspace_edge(workspace: Workspace) -> FloatArray:

@@ -27,9 +27,10 @@ from preloadcli.analysis import (
     PoseModel,
     build_model,
     describe_pose,
-    geometry_of,
     home_spring_angles,
     pose_budget,
+    robot_of,
+    strokes_of,
     task_poses_of,
 )
 from preloadcli.core.ellipses import (
@@ -39,8 +40,7 @@ from preloadcli.core.ellipses import (
     manipulability,
     singular_values,
 )
-from preloadcli.core.jacobians import jacobian
-from preloadcli.core.robot import FloatArray, inverse_kinematics, platform_vectors, reach
+from preloadcli.core.robot import FloatArray, kinematics
 from preloadcli.core.stiffness import (
     StiffnessIndices,
     homogeneous_stiffness,
@@ -51,16 +51,13 @@ from preloadcli.core.stiffness import (
     twist_from_vertices_paper,
 )
 from preloadcli.errors import SpecError, TaskError
-from preloadcli.spec import Disk, LoadedSpec, Polygon, Rectangle, Spec
+from preloadcli.spec import Disk, LoadedSpec, Polygon, PrrRobot, Rectangle, Spec
 
 #: Default threshold of ``preload statics``' warning: poses where the condition number of
 #: ``J^T`` (SI units) reaches this are "near a singularity". In SI the best attainable value is
 #: about ``1 / platform_radius`` (33 for r = 30 mm) because the moment row is in metres, so 1e3
 #: is some 30 times worse than the best pose of such a robot.
 NEAR_SINGULAR_CONDITION = 1e3
-
-#: Default grid spacing of :func:`nearest_singularity`, as a fraction of the base radius.
-SINGULARITY_RESOLUTION_FRACTION = 1.0 / 400.0
 
 VertexMap = Literal["paper", "least_squares"]
 
@@ -89,14 +86,21 @@ def _task_model(loaded: LoadedSpec, command: str) -> tuple[tasks.TaskPoses, Floa
 
 @dataclass(frozen=True)
 class SingularityResult:
-    """Where the smallest singular value of ``J^T`` is least over a grid of reachable poses.
+    """The direct (parallel) singularities of ``J`` found over a grid of reachable poses.
 
     Attributes
     ----------
     pose : ndarray, shape (3,)
-        The grid pose with the least ``sigma_min(J^T)`` [m, m, rad].
+        With ``found``: the singular pose (``det J = 0``, interpolated on a grid edge where
+        ``det J`` changes sign) nearest to the reference pose; else the grid pose with the least
+        ``sigma_min(J^T)`` [m, m, rad].
+    found : bool
+        Whether a true singularity (``det J`` changing sign between two neighbouring grid poses
+        that every leg reaches) lies within the scanned set.
+    crossings : int
+        Grid edges across which ``det J`` changes sign.
     smallest_singular_value : float
-        ``sigma_min(J^T)`` there (SI; 0 at a parallel singularity).
+        ``sigma_min(J^T)`` at ``pose`` (SI; 0 at a parallel singularity).
     condition_number : float
         ``sigma_max / sigma_min`` of ``J^T`` there (SI).
     scanned_poses : int
@@ -112,6 +116,8 @@ class SingularityResult:
     """
 
     pose: FloatArray
+    found: bool
+    crossings: int
     smallest_singular_value: float
     condition_number: float
     scanned_poses: int
@@ -121,93 +127,192 @@ class SingularityResult:
     region: str
 
 
+def _default_scan_region(spec: Spec) -> tuple[Region, str]:
+    """Every position the platform's reference point can take, as a region to scan.
+
+    The paper's symmetric 3-PRR: its base triangle. Otherwise a disk about the legs' base
+    points that holds every pose each leg can reach: centred on their mean, of radius the
+    farthest base point plus the longest anchor plus the longest reach of a leg.
+    """
+    robot = spec.robot
+    if isinstance(robot, PrrRobot) and robot.legs is None:
+        assert robot.base_radius is not None
+        angles = np.deg2rad(90.0 + 120.0 * np.arange(3))
+        vertices = robot.base_radius * np.stack([np.cos(angles), np.sin(angles)], axis=-1)
+        return (
+            Polygon(vertices=tuple((float(x), float(y)) for x, y in vertices)),
+            "the base triangle (the whole reachable workspace)",
+        )
+    legs = spec.robot.expanded().legs
+    bases = np.array([leg.base for leg in legs])
+    centre = bases.mean(axis=0)
+    reach = max(
+        float(getattr(leg, "length", 0.0))
+        + float(getattr(leg, "proximal", 0.0))
+        + float(getattr(leg, "distal", 0.0))
+        + float(max(abs(v) for v in (getattr(leg, "stroke", None) or (0.0, 0.0))))
+        for leg in legs
+    )
+    radius = float(
+        np.max(np.linalg.norm(bases - centre, axis=-1))
+        + max(float(np.hypot(*leg.anchor)) for leg in legs)
+        + reach
+    )
+    return (
+        Disk(center=(float(centre[0]), float(centre[1])), radius=radius),
+        f"a disk of radius {radius * 1e3:g} mm about the legs' base points",
+    )
+
+
+def _bisect_det(
+    spec: Spec, starts: FloatArray, ends: FloatArray, orientation: float, steps: int = 40
+) -> FloatArray:
+    """Where ``det J`` vanishes on each segment ``starts -> ends`` (its sign differs at the two
+    ends), by bisection on the sign, all segments at once; ``(K, 2)`` [m]."""
+    robot = robot_of(spec)
+
+    def sign(points: FloatArray) -> FloatArray:
+        poses = np.column_stack([points, np.full(len(points), orientation)])
+        j = kinematics(robot, poses).j
+        finite = np.all(np.isfinite(j), axis=(-1, -2))
+        det = np.linalg.det(np.where(finite[:, None, None], j, np.eye(3)))
+        return np.where(finite, np.sign(det), np.nan)  # NaN: a leg does not reach
+
+    low, high = starts.copy(), ends.copy()
+    low_sign = sign(low)
+    for _ in range(steps):  # halves the bracket each time: 2^-40 of a grid step
+        middle = 0.5 * (low + high)
+        same = sign(middle) == low_sign
+        low = np.where(same[:, None], middle, low)
+        high = np.where(same[:, None], high, middle)
+    # a bracket that closed on a leg's reach (an unreachable middle) is no singularity
+    crossed = sign(high) == -low_sign
+    return 0.5 * (low + high)[crossed]
+
+
 def nearest_singularity(
     spec: Spec,
     region: Region | None = None,
     resolution: float | None = None,
     orientation: float = 0.0,
+    near: FloatArray | None = None,
 ) -> SingularityResult:
-    """Scan a workspace grid for the pose nearest to a singularity of ``J^T``.
+    """Scan a grid of positions for the direct singularities of ``J`` (``det J = 0``).
 
     Parameters
     ----------
     spec : Spec
-        The robot (``robot.stroke`` and ``analysis.max_poses`` are honoured).
+        The robot (strokes and ``analysis.max_poses`` are honoured).
     region : Disk, Rectangle or Polygon, optional
-        Positions to scan; default: the base triangle, i.e. every position the platform centre
-        can take, so that the scan covers the whole reachable workspace at ``orientation``.
+        Positions to scan; default: every position the platform can take
+        (:func:`_default_scan_region`), so that the scan covers the whole reachable workspace
+        at ``orientation``.
     resolution : float, optional
-        Grid spacing [m]; default ``base_radius / 400``.
+        Grid spacing [m]; default 1/400 of the region's size.
     orientation : float
         Platform orientation [rad].
+    near : ndarray, shape (2,) or (3,), optional
+        Of several singular poses, report the one nearest to this position (default: the
+        region's centre).
 
     Returns
     -------
     SingularityResult
-        The grid pose where ``sigma_min(J^T)`` is least, among those every leg reaches with a
-        finite ``J`` (``e_i . u_i != 0``).
+        A true singularity where ``det J`` changes sign between neighbouring grid poses that
+        every leg reaches with a finite ``J``; otherwise (``found`` False) the reachable grid
+        pose with the least ``sigma_min(J^T)``, which is then not a singularity of the scanned
+        set (it lies at the edge of the reachable set, or nowhere in particular).
 
     Raises
     ------
     SpecError
-        No grid pose is reachable, or the grid exceeds ``analysis.max_poses``.
+        No grid pose is reachable, or the grid exceeds the pose budget.
 
     Notes
     -----
-    ``sigma_min(J^T)`` vanishes exactly at the parallel (type II) singularities, where ``J^T``
-    loses rank and the actuators cannot balance some wrench; its value is in SI units (mixed N
-    and N m, see :mod:`preloadcli.core.ellipses`) and is located only to the grid's resolution.
-    Serial singularities (a leg perpendicular to its slider) make ``J`` infinite and bound the
-    reachable grid instead.
+    ``det J`` vanishes exactly at the direct (parallel, type II) singularities, where ``J^T``
+    loses rank and the actuators cannot balance some wrench. A leg's own (serial) singularity,
+    at the edge of its reach, makes ``J`` infinite instead: its transmission term vanishes and
+    ``sigma_min(J^T)`` can be small there without any singularity, which is why the sign of
+    ``det J`` and not the size of ``sigma_min`` decides. The singular pose is located to the
+    grid's resolution, then refined along that grid edge by bisection on the sign of ``det J``.
     """
-    geometry = geometry_of(spec)
-    step = (
-        resolution
-        if resolution is not None
-        else spec.robot.base_radius * (SINGULARITY_RESOLUTION_FRACTION)
-    )
-    if not step > 0:
-        raise SpecError(f"singularity scan resolution: must be > 0 m, got {step:g} m")
     if region is None:
-        vertices = geometry.base_vertices()
-        region = Polygon(vertices=tuple((float(x), float(y)) for x, y in vertices))
-        what = "the base triangle (the whole reachable workspace)"
+        region, what = _default_scan_region(spec)
     else:
         what = type(region).__name__.lower()
-    grid = tasks.workspace_grid(
-        region,
-        step,
-        [orientation],
-        max_poses=pose_budget(spec, "solve")[0],
-        label="singularity scan",
-        budget_source=pose_budget(spec, "solve")[1],
-        coarsen="coarsen --resolution",
+    if isinstance(region, Disk):
+        low = np.asarray(region.center) - region.radius
+        high = np.asarray(region.center) + region.radius
+    elif isinstance(region, Rectangle):
+        low, high = np.asarray(region.min), np.asarray(region.max)
+    else:
+        vertices = np.asarray(region.vertices)
+        low, high = vertices.min(axis=0), vertices.max(axis=0)
+    step = resolution if resolution is not None else float(np.max(high - low)) / 400.0
+    if not step > 0:
+        raise SpecError(f"singularity scan resolution: must be > 0 m, got {step:g} m")
+    budget, source = pose_budget(spec, "solve")
+    nx = int(np.floor((high[0] - low[0]) / step)) + 1
+    ny = int(np.floor((high[1] - low[1]) / step)) + 1
+    if not nx * ny <= budget:
+        raise SpecError(
+            f"singularity scan: {nx * ny:,} grid points exceed the pose budget {budget:,} "
+            f"({source}); coarsen the resolution"
+        )
+    gx, gy = np.meshgrid(
+        low[0] + step * np.arange(nx), low[1] + step * np.arange(ny), indexing="ij"
     )
-    poses = np.asarray(grid.poses)
-    keep = np.all(reach(geometry, poses).discriminant > 0.0, axis=-1)
-    poses = poses[keep]
-    kin = inverse_kinematics(geometry, poses)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        j = jacobian(kin)
-    ok = np.all(np.isfinite(j), axis=(-1, -2))
-    stroke = spec.robot.stroke
-    if stroke is not None:
-        ok &= np.all((kin.q >= stroke[0]) & (kin.q <= stroke[1]), axis=-1)
-    poses, j = poses[ok], j[ok]
-    if poses.shape[0] == 0:
+    points = np.column_stack([gx.ravel(), gy.ravel()])
+    inside = tasks.points_in_region(region, points)
+    poses = np.column_stack([points, np.full(len(points), orientation)])
+    kin = kinematics(robot_of(spec), poses)
+    ok = inside & np.all(kin.reach > 0.0, axis=-1) & np.all(np.isfinite(kin.j), axis=(-1, -2))
+    for leg, stroke in enumerate(strokes_of(spec)):
+        if stroke is not None:
+            ok &= (kin.q[:, leg] >= stroke[0]) & (kin.q[:, leg] <= stroke[1])
+    if not np.any(ok):
         raise SpecError(
             f"singularity scan of {what} at {np.rad2deg(orientation):g} deg: no grid pose is "
             f"reachable at {step * 1e3:g} mm spacing"
         )
-    sigma = singular_values(np.swapaxes(j, -1, -2))
-    index = int(np.argmin(sigma[:, -1]))
-    least = float(sigma[index, -1])
+    det = np.where(ok, np.linalg.det(np.where(ok[:, None, None], kin.j, 0.0)), np.nan)
+    det = det.reshape(nx, ny)
+    good = ok.reshape(nx, ny)
+    starts, ends = [], []
+    for axis in (0, 1):  # grid edges along x, then along y
+        a = [slice(None), slice(None)]
+        b = [slice(None), slice(None)]
+        a[axis], b[axis] = slice(None, -1), slice(1, None)
+        d0, d1 = det[tuple(a)], det[tuple(b)]
+        i, j = np.nonzero(good[tuple(a)] & good[tuple(b)] & (np.sign(d0) != np.sign(d1)))
+        start = np.column_stack([low[0] + step * i, low[1] + step * j])
+        starts.append(start)
+        ends.append(start + step * np.eye(2)[axis])
+    singular_points = _bisect_det(spec, np.concatenate(starts), np.concatenate(ends), orientation)
+    if singular_points.shape[0]:
+        reference = (
+            np.asarray(near, dtype=np.float64)[:2]
+            if near is not None
+            else 0.5 * (np.asarray(low) + np.asarray(high))
+        )
+        closest = singular_points[np.argmin(np.linalg.norm(singular_points - reference, axis=-1))]
+        pose = np.array([closest[0], closest[1], orientation])
+        sigma = singular_values(np.swapaxes(kinematics(robot_of(spec), pose[None]).j, -1, -2))[0]
+    else:
+        sigma_all = singular_values(np.swapaxes(kin.j[ok], -1, -2))
+        index = int(np.argmin(sigma_all[:, -1]))
+        pose = poses[ok][index]
+        sigma = sigma_all[index]
+    least = float(sigma[-1])
     return SingularityResult(
-        pose=poses[index],
+        pose=pose,
+        found=bool(singular_points.shape[0]),
+        crossings=int(singular_points.shape[0]),
         smallest_singular_value=least,
-        condition_number=float(sigma[index, 0] / least) if least > 0 else float("inf"),
-        scanned_poses=int(poses.shape[0]),
-        grid_poses=len(grid),
+        condition_number=float(sigma[0] / least) if least > 0 else float("inf"),
+        scanned_poses=int(np.count_nonzero(ok)),
+        grid_poses=int(np.count_nonzero(inside)),
         resolution=float(step),
         orientation=float(orientation),
         region=what,
@@ -362,7 +467,7 @@ def statics_study(
     singularity = None
     if locate_singularity:
         theta = float(home_pose[2]) if singularity_orientation is None else singularity_orientation
-        singularity = nearest_singularity(spec, None, singularity_resolution, theta)
+        singularity = nearest_singularity(spec, None, singularity_resolution, theta, near=home_pose)
     return StaticsResult(
         name=spec.name,
         task_kind=task_poses.kind,
@@ -495,7 +600,7 @@ def stiffness_study(loaded: LoadedSpec, *, vertex_map: VertexMap = "paper") -> S
     task_poses, home_pose, model = _task_model(loaded, "stiffness")
     k_flex = stiffness_with_flexures(model.j, model.j_psi_q, kp, ks)
     k_without = stiffness_without_flexures(model.j, kp)
-    pm = platform_vectors(geometry_of(spec), model.poses)
+    pm = model.kinematics.pm
     if vertex_map == "paper":
         transformation = twist_from_vertices_paper(pm)
         undefined = ~np.all(np.isfinite(transformation), axis=(-1, -2))

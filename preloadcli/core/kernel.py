@@ -1,22 +1,21 @@
 """The fused check kernel: kinematics, Jacobians and closed-form margins in one pass.
 
-The same mathematics as :func:`preloadcli.core.robot.inverse_kinematics`,
-:func:`preloadcli.core.jacobians.jacobian`, :func:`~preloadcli.core.jacobians.spring_jacobian`
-and :func:`preloadcli.core.statics.worst_case_margins`, written for millions of poses:
+The same mathematics as :func:`preloadcli.core.robot.kinematics` and
+:func:`preloadcli.core.statics.worst_case_margins`, from the same definition of the robot (the
+architecture's leg model, :mod:`preloadcli.core.architecture`), written for millions of poses:
 
-- struct of arrays: every 3-vector and 3 x 3 matrix is held as separate ``(n,)`` component
-  arrays, so each operation is one contiguous, vectorised pass (no small-matrix LAPACK calls);
-- ``J^-1`` by the adjugate; the springs' share ``J_psi_q^T tau_s`` as a matrix-vector product
-  (``J_psi_q`` itself is never formed):
-  ``(J_psi_q^T tau_s)_i = (n_i . u_i / l) tau_i - sum_m (G^T tau)_m (J^-1)_{m i}`` (Eq. 9);
+- struct of arrays: every per-leg number and every entry of ``J``, ``J_psi``, ``J^-T`` is a
+  separate ``(n,)`` array, so each operation is one contiguous, vectorised pass (no small-matrix
+  LAPACK calls); ``J^-T`` and ``J^-T J_psi^T`` by the adjugate
+  (:func:`~preloadcli.core.architecture.actuator_maps`);
 - the spring angle relative to the home pose from one ``arctan2`` of the cross and dot products
-  of the leg directions, which is already wrapped (no remainder);
+  of the spring vectors, which is already wrapped (no remainder);
 - chunked over poses, with the reductions (minima, bounds, first invalid pose) done per chunk,
-  so that only the per-pose worst-case forces (and case forces) are kept: about 24 bytes per
-  pose and wrench case, whatever the task size.
+  so that only the per-pose worst-case forces (and case forces) and ``det J`` are kept: about
+  32 bytes per pose and wrench case, whatever the task size.
 
-The reference implementation (the separate functions above, through
-``preloadcli.analysis.build_model`` and ``evaluate_design``) is tested equal to this one.
+The reference implementation (``preloadcli.analysis.build_model`` and ``evaluate_design``) is
+tested equal to this one.
 """
 
 from __future__ import annotations
@@ -29,12 +28,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from preloadcli.core.robot import (
-    LEG_ANGLE_OFFSETS,
-    PLATFORM_JOINT_ANGLES,
-    FloatArray,
-    Geometry,
+from preloadcli.core.architecture import (
+    Robot,
+    actuator_maps,
+    jacobian_rows,
+    leg_states,
+    platform_joints,
 )
+from preloadcli.core.robot import FloatArray
 from preloadcli.core.wrench import WrenchSet
 
 #: Poses per chunk: large enough that the Python overhead per numpy call is small and that
@@ -104,6 +105,9 @@ class KernelResult:
         First pose whose Frobenius condition number of ``J`` exceeds the limit (-1: none).
     first_singular_condition : float
         Its condition number.
+    det : ndarray, shape (N,)
+        ``det J`` at each pose (a sign change between neighbouring poses is a crossed
+        singularity).
     """
 
     worst_force: FloatArray
@@ -116,30 +120,26 @@ class KernelResult:
     first_out_of_stroke: tuple[int, int]
     first_singular: int
     first_singular_condition: float
+    det: FloatArray
 
 
 @dataclass(frozen=True)
 class _Constants:
-    """Per-call constants of the kernel (the geometry's and the design's)."""
+    """Per-call constants of the kernel (the robot's and the design's)."""
 
-    centres: FloatArray
-    directions: FloatArray
-    joint_cos: FloatArray
-    joint_sin: FloatArray
+    robot: Robot
     home_cos: FloatArray
     home_sin: FloatArray
     theta_home: float
-    modes: tuple[int, int, int]
-    length: float
     stiffness: FloatArray
     preloads: FloatArray
     threshold: float
-    stroke: tuple[float, float] | None
+    strokes: tuple[tuple[float, float] | None, ...]
     condition_limit: float
 
 
 def check_kernel(
-    geometry: Geometry,
+    robot: Robot,
     poses: FloatArray,
     home_pose: FloatArray,
     psi_home: FloatArray,
@@ -150,7 +150,7 @@ def check_kernel(
     *,
     threshold: float,
     ordered: bool,
-    stroke: tuple[float, float] | None = None,
+    strokes: tuple[tuple[float, float] | None, ...] = (None, None, None),
     condition_limit: float = np.inf,
     chunk: int = CHUNK,
     threads: int = THREADS,
@@ -160,8 +160,8 @@ def check_kernel(
 
     Parameters
     ----------
-    geometry : Geometry
-        Robot dimensions.
+    robot : Robot
+        The robot.
     poses : ndarray, shape (N, 3)
         [m, m, rad].
     home_pose, psi_home : ndarray, shape (3,)
@@ -177,8 +177,9 @@ def check_kernel(
     ordered : bool
         A path (spring angles unwrapped along it) or a set of workspace poses (each angle taken
         within pi of the home pose's).
-    stroke : tuple of float, optional
-        Slider limits [m]; the first pose beyond them is reported.
+    strokes : tuple of (tuple of float or None)
+        Per leg, limits of the actuated coordinate [m or rad]; the first pose beyond them is
+        reported.
     condition_limit : float
         Poses beyond this Frobenius condition number of ``J`` are reported as singular.
     chunk : int
@@ -192,26 +193,21 @@ def check_kernel(
     poses = np.asarray(poses, dtype=np.float64)
     n = poses.shape[0]
     cases = np.asarray(cases, dtype=np.float64).reshape(-1, 3)
-    centres, directions = geometry.slider_frames()
-    phi_home = psi_home + LEG_ANGLE_OFFSETS + home_pose[2]  # leg directions at the home pose
+    spring_home = psi_home + robot.turns * home_pose[2]  # angle(s_i) at the home pose
     constants = _Constants(
-        centres=centres,
-        directions=directions,
-        joint_cos=geometry.platform_radius * np.cos(PLATFORM_JOINT_ANGLES),
-        joint_sin=geometry.platform_radius * np.sin(PLATFORM_JOINT_ANGLES),
-        home_cos=np.cos(phi_home),
-        home_sin=np.sin(phi_home),
+        robot=robot,
+        home_cos=np.cos(spring_home),
+        home_sin=np.sin(spring_home),
         theta_home=float(home_pose[2]),
-        modes=geometry.working_mode,
-        length=geometry.leg_length,
         stiffness=np.asarray(stiffness, dtype=np.float64),
         preloads=np.asarray(preloads, dtype=np.float64),
         threshold=float(threshold),
-        stroke=stroke,
+        strokes=tuple(strokes),
         condition_limit=float(condition_limit),
     )
     worst = np.empty((3, n))  # component-major: contiguous writes, transposed on return
     case_forces = np.empty((len(cases), 3, n))
+    det = np.empty(n)
     starts = range(0, n, chunk)
     lock = threading.Lock()
     finished = [0]
@@ -229,6 +225,7 @@ def check_kernel(
             start,
             worst[:, start:stop],
             case_forces[:, :, start:stop],
+            det[start:stop],
             state,
         )
         if progress is not None:
@@ -259,6 +256,7 @@ def check_kernel(
         first_out_of_stroke=state.first_out_of_stroke,
         first_singular=state.first_singular,
         first_singular_condition=state.first_singular_condition,
+        det=det,
     )
 
 
@@ -305,6 +303,7 @@ def _chunk(
     offset_index: int,
     worst: FloatArray,
     case_forces: FloatArray,
+    det: FloatArray,
     state: _State,
 ) -> FloatArray:
     """One chunk of :func:`check_kernel`; returns the chunk's last relative angles (unwrap)."""
@@ -314,57 +313,35 @@ def _chunk(
     theta: FloatArray | float = angles
     if angles[0] == angles[-1] and np.all(angles == angles[0]):
         theta = float(angles[0])  # one orientation (most workspace chunks): scalars broadcast
-    cos_t, sin_t = np.cos(theta), np.sin(theta)
-    length = k.length
-    j_rows = []  # per leg: J row components
-    g_rows = []  # per leg: G row components
-    direct = []  # per leg: n_i . u_i / l
     relative = np.empty((3, poses.shape[0]))  # psi - psi_home per leg
-    unreachable = np.zeros(poses.shape[0], dtype=bool)
-    inv_length = 1.0 / length
     turned = theta - k.theta_home  # the platform's rotation from the home pose
     with np.errstate(invalid="ignore", divide="ignore"):
-        for i in range(3):  # the three legs, each a vectorised pass over the chunk's poses
-            ux, uy = k.directions[i]
-            ca, sa = k.joint_cos[i], k.joint_sin[i]
-            pm_x = cos_t * ca - sin_t * sa  # PM_i = R(theta) r (cos alpha_i, sin alpha_i)
-            pm_y = sin_t * ca + cos_t * sa
-            dx = x + pm_x - k.centres[i, 0]  # d = M_i - c_i
-            dy = y + pm_y - k.centres[i, 1]
-            dn = ux * dy - uy * dx  # d . n_i with n_i = z x u_i = (-uy, ux)
-            q = (dx * ux + dy * uy) + k.modes[i] * np.sqrt(length * length - dn * dn)  # IK
-            unreachable |= np.isnan(q)
-            if k.stroke is not None and state.first_out_of_stroke[0] < 0:
-                outside = np.flatnonzero((q < k.stroke[0]) | (q > k.stroke[1]))
+        platform = platform_joints(np, k.robot, x, y, theta)
+        legs = leg_states(np, k.robot, platform)  # the architecture's model, once per leg
+        unreachable = np.zeros(poses.shape[0], dtype=bool)
+        for i, leg in enumerate(legs):
+            unreachable |= ~(leg.reach >= 0.0)  # NaN counts as unreachable
+            stroke = k.strokes[i]
+            if stroke is not None and state.first_out_of_stroke[0] < 0:
+                outside = np.flatnonzero((leg.q < stroke[0]) | (leg.q > stroke[1]))
                 if outside.size:
                     state.first_out_of_stroke = (offset_index + int(outside[0]), i)
-            ex = (q * ux - dx) * inv_length  # e_i = (S_i - M_i) / l (Eq. 8)
-            ey = (q * uy - dy) * inv_length
-            # psi_i - psi_i,home = (phi_i - phi_i,home) - (theta - theta_home), the first term
-            # from the angle between e_i and its home direction (already in (-pi, pi]).
+            # psi_i - psi_i,home = angle(s_i) - angle(s_i,home) - k_i (theta - theta_home), the
+            # first difference from one arctan2 of the cross and dot products (in (-pi, pi]).
+            hc, hs = k.home_cos[i], k.home_sin[i]
             turn = np.arctan2(
-                k.home_cos[i] * ey - k.home_sin[i] * ex, k.home_cos[i] * ex + k.home_sin[i] * ey
+                hc * leg.spring_y - hs * leg.spring_x, hc * leg.spring_x + hs * leg.spring_y
             )
-            np.subtract(turn, turned, out=relative[i])
-            inv_eu = 1.0 / (ex * ux + ey * uy)
-            j_rows.append((ex * inv_eu, ey * inv_eu, (pm_x * ey - pm_y * ex) * inv_eu))  # Eq. 3
-            # n_i = z x e_i = (-ey, ex); G_i = [n^T, n . (z x PM_i) + l] / l (Eq. 9)
-            g_rows.append(
-                (-ey * inv_length, ex * inv_length, (ey * pm_y + ex * pm_x) * inv_length + 1.0)
-            )
-            direct.append((uy * ex - ux * ey) * inv_length)
-
-        (a, b, c), (d, e, f), (g, h, m) = j_rows
-        c00, c01, c02 = e * m - f * h, f * g - d * m, d * h - e * g
-        inv_det = 1.0 / (a * c00 + b * c01 + c * c02)
-        inv = (  # J^-1 by the adjugate, inv[r][i] = (J^-1)_{r i}
-            (c00 * inv_det, (c * h - b * m) * inv_det, (b * f - c * e) * inv_det),
-            (c01 * inv_det, (a * m - c * g) * inv_det, (c * d - a * f) * inv_det),
-            (c02 * inv_det, (b * g - a * h) * inv_det, (a * e - b * d) * inv_det),
-        )
-        norm_j = a * a + b * b + c * c + d * d + e * e + f * f + g * g + h * h + m * m
-        norm_inv = sum(v * v for row in inv for v in row)
-        condition = np.sqrt(norm_j * norm_inv)
+            if leg.turns:
+                np.subtract(turn, turned, out=relative[i])
+            else:
+                relative[i] = turn
+        rows = jacobian_rows(legs, platform)
+        maps = actuator_maps(rows)  # J^-T and J^-T J_psi^T by the adjugate
+        norm_j = sum(v * v for row in rows.j for v in row)
+        norm_inv = sum(v * v for row in maps.rows for v in row)
+        condition = np.sqrt(norm_j * norm_inv)  # Frobenius condition number of J
+        det[:] = maps.det
 
     if state.first_unreachable < 0 and np.any(unreachable):
         state.first_unreachable = offset_index + int(np.argmax(unreachable))
@@ -373,7 +350,7 @@ def _chunk(
         if np.any(singular):
             first = int(np.argmax(singular))
             state.first_singular = offset_index + first
-            state.first_singular_condition = float(condition[first])
+            state.first_singular_condition = float(np.broadcast_to(condition, x.shape)[first])
 
     # Each within pi of the home pose's angle (|theta - theta_home| < pi: one fold suffices) ...
     if not np.max(np.abs(relative)) < np.pi:  # rarely needed: skip the two passes otherwise
@@ -386,13 +363,11 @@ def _chunk(
     tau = k.preloads[:, None] - k.stiffness[:, None] * relative  # Eq. 21
     state.torque_min = np.minimum(state.torque_min, tau.min(axis=1))
     state.torque_max = np.maximum(state.torque_max, tau.max(axis=1))
-    gt = [
-        tau[0] * g_rows[0][r] + tau[1] * g_rows[1][r] + tau[2] * g_rows[2][r] for r in range(3)
-    ]  # G^T tau_s
     has_offset = bool(np.any(wrench_set.offset))
     for i in range(3):  # three actuators
-        r0, r1, r2 = inv[0][i], inv[1][i], inv[2][i]  # r_i: row i of J^-T
-        share = direct[i] * tau[i] - (gt[0] * r0 + gt[1] * r1 + gt[2] * r2)
+        r0, r1, r2 = maps.rows[i]  # r_i: row i of J^-T
+        s0, s1, s2 = maps.springs[i]  # row i of J^-T J_psi^T = J_psi_q^T
+        share = s0 * tau[0] + s1 * tau[1] + s2 * tau[2]  # (J_psi_q^T tau_s)_i (Eq. 20)
         unit = _unit_support(wrench_set, r0, r1, r2)
         numerator = k.threshold - share
         if has_offset:

@@ -27,8 +27,8 @@ from typing import TYPE_CHECKING, Any, Literal
 import numpy as np
 import numpy.typing as npt
 
-from preloadcli.analysis import CheckResult, Evaluation, SolveResult, geometry_of
-from preloadcli.core.robot import FloatArray, inverse_kinematics
+from preloadcli.analysis import CheckResult, Evaluation, SolveResult
+from preloadcli.core.robot import FloatArray
 from preloadcli.errors import SpecError
 from preloadcli.spec import OrientationRange, Spec
 
@@ -282,18 +282,31 @@ def _actuator_legend_handles(label: str = "actuator") -> list[Any]:
 
 
 def _draw_robot(ax: Axes, spec: Spec, pose: FloatArray, *, labels: bool) -> None:
-    """Base triangle (the slider rails), sliders, legs and platform at ``pose``, in mm."""
+    """Base, actuated joints, legs and platform at ``pose``, in mm (any architecture)."""
     from matplotlib.patches import Polygon as PolygonPatch
 
-    geometry = geometry_of(spec)
-    kin = inverse_kinematics(geometry, np.asarray(pose, dtype=np.float64).reshape(1, 3))
-    centres, directions = geometry.slider_frames()
-    sliders = (centres + kin.q[0][:, None] * directions) * 1e3
-    joints = (pose[:2] + kin.pm[0]) * 1e3
-    base = geometry.base_vertices() * 1e3
+    from preloadcli.analysis.drawing import robot_drawing
+
+    drawing = robot_drawing(spec, pose)
+    actuators = drawing.actuators * 1e3
+    joints = drawing.platform * 1e3
+    if drawing.rails is not None:
+        for i, rail in enumerate(drawing.rails * 1e3):
+            ax.plot(
+                rail[:, 0],
+                rail[:, 1],
+                color="0.55",
+                linewidth=3.0,
+                label="rails" if i == 0 else None,
+            )
     ax.add_patch(
         PolygonPatch(
-            base, closed=True, fill=False, edgecolor="0.55", linewidth=3.0, label="base (rails)"
+            drawing.base_outline * 1e3,
+            closed=True,
+            fill=False,
+            edgecolor="0.7",
+            linewidth=1.5 if drawing.rails is not None else 3.0,
+            label="base",
         )
     )
     ax.add_patch(
@@ -307,34 +320,32 @@ def _draw_robot(ax: Axes, spec: Spec, pose: FloatArray, *, labels: bool) -> None
             label="platform",
         )
     )
+    centre = drawing.base_outline.mean(axis=0) * 1e3
     for i in range(3):
         _, color = ACTUATOR_STYLES[i]
+        leg = drawing.legs[i] * 1e3
+        ax.plot(leg[:, 0], leg[:, 1], color="0.2", linewidth=2.0, label="legs" if i == 0 else None)
+        for elbow in leg[1:-1]:
+            ax.plot(elbow[0], elbow[1], marker="o", markersize=4, color="0.2")
         ax.plot(
-            [sliders[i, 0], joints[i, 0]],
-            [sliders[i, 1], joints[i, 1]],
-            color="0.2",
-            linewidth=2.0,
-            label="legs" if i == 0 else None,
-        )
-        ax.plot(
-            sliders[i, 0],
-            sliders[i, 1],
+            actuators[i, 0],
+            actuators[i, 1],
             marker="s",
             markersize=10,
             color=color,
             linestyle="none",
-            label=f"actuator {i + 1} (slider)",
+            label=f"actuator {i + 1} ({drawing.actuator_name})",
         )
         ax.plot(joints[i, 0], joints[i, 1], marker="o", markersize=5, color="0.2")
         if labels:
-            outward = sliders[i] - base.mean(axis=0)
+            outward = actuators[i] - centre
             outward = outward / max(float(np.linalg.norm(outward)), 1e-12)
-            offset = outward * 0.12 * geometry.base_radius * 1e3
-            ax.update_datalim((sliders[i] + 1.6 * offset)[None, :])
+            offset = outward * 0.06 * drawing.size * 1e3
+            ax.update_datalim((actuators[i] + 1.6 * offset)[None, :])
             ax.annotate(
                 str(i + 1),
-                xy=tuple(sliders[i]),
-                xytext=tuple(sliders[i] + offset),
+                xy=tuple(actuators[i]),
+                xytext=tuple(actuators[i] + offset),
                 ha="center",
                 va="center",
                 fontsize=11,
@@ -464,7 +475,11 @@ def robot_figure(
     )
     task_xy = np.vstack([poses[:, :2], home[None, :2]]) * 1e3
     low, high = task_xy.min(axis=0), task_xy.max(axis=0)
-    span = max(float(np.max(high - low)), spec.robot.platform_radius * 1e3)
+    from preloadcli.analysis.drawing import robot_drawing
+
+    platform = robot_drawing(spec, home).platform
+    platform_size = float(np.max(np.linalg.norm(platform - platform.mean(axis=0), axis=-1)))
+    span = max(float(np.max(high - low)), platform_size * 1e3)
     middle = 0.5 * (low + high)
     half = 0.5 * span * 1.4
     zoom.set_xlim(middle[0] - half, middle[0] + half)

@@ -22,6 +22,7 @@ from pydantic import (
     ConfigDict,
     Discriminator,
     Field,
+    PlainValidator,
     StrictFloat,
     StrictInt,
     Tag,
@@ -36,9 +37,7 @@ from .units import (
     Angle,
     Force,
     Length,
-    LinearStiffness,
     Moment,
-    NonNegativeForce,
     PositiveLength,
     TorsionalStiffness,
     quantity_json_schema,
@@ -46,6 +45,13 @@ from .units import (
 )
 
 __all__ = [
+    "PrrLeg",
+    "PrrLegsRobot",
+    "PrrRobot",
+    "RprLeg",
+    "RprRobot",
+    "RrrLeg",
+    "RrrRobot",
     "Actuators",
     "Analysis",
     "Circle",
@@ -96,9 +102,85 @@ WrenchVector = tuple[Force, Force, Moment]
 Direction = Literal["ccw", "cw"]
 
 
-def _broadcast(dimension: str, positive: bool = True) -> BeforeValidator:
-    """Validator taking a quantity (> 0 if ``positive``) once for all three legs, or three."""
-    scalar = quantity_validator(dimension, minimum=0.0 if positive else None)
+class _Quantity(float):
+    """A float that remembers the dimension its unit gave (an actuator quantity, which is a
+    force or a moment depending on the architecture)."""
+
+    dimension: str
+
+    def __new__(cls, value: float, dimension: str) -> _Quantity:
+        quantity = super().__new__(cls, value)
+        quantity.dimension = dimension
+        return quantity
+
+
+def _either(
+    first: str, second: str, *, minimum: float | None = None, exclusive: bool = True
+) -> Any:
+    """Validator of a quantity of either dimension (a bare number: SI in the robot's unit).
+
+    The Spec checks the dimension against the architecture (prismatic: ``first``; revolute:
+    ``second``).
+    """
+    from .units import parse_quantity
+
+    checks = {
+        dimension: quantity_validator(dimension, minimum=minimum, exclusive=exclusive)
+        for dimension in (first, second)
+    }
+
+    def validate(value: object) -> object:
+        if isinstance(value, _Quantity):
+            return value  # already parsed (a value broadcast to the three legs)
+        if not isinstance(value, str):
+            return checks[first](value)
+        for dimension in (first, second):
+            try:
+                parse_quantity(value, dimension)
+            except ValueError:
+                continue
+            return _Quantity(checks[dimension](value), dimension)
+        return checks[first](value)  # neither: the message of the prismatic case
+
+    return validate
+
+
+def _either_schema(
+    first: str, second: str, *, minimum: float | None = None, exclusive: bool = True
+) -> dict[str, Any]:
+    """JSON Schema of a quantity of either dimension."""
+    one = quantity_json_schema(first, minimum=minimum, exclusive=exclusive)
+    other = quantity_json_schema(second, minimum=minimum, exclusive=exclusive)
+    return {
+        "anyOf": one["anyOf"] + [form for form in other["anyOf"] if form.get("type") == "string"]
+    }
+
+
+Effort = Annotated[
+    float,
+    PlainValidator(_either("force", "moment", minimum=0.0, exclusive=False)),
+    WithJsonSchema(_either_schema("force", "moment", minimum=0.0, exclusive=False)),
+]
+"""An actuator effort >= 0: a force [N] (prismatic actuators) or a moment [N m] (revolute)."""
+
+ActuatorStiffness = Annotated[
+    float,
+    PlainValidator(_either("linear_stiffness", "torsional_stiffness", minimum=0.0)),
+    WithJsonSchema(_either_schema("linear_stiffness", "torsional_stiffness", minimum=0.0)),
+]
+"""An actuator stiffness > 0: [N/m] (prismatic actuators) or [N m/rad] (revolute)."""
+
+
+def _broadcast(dimension: str | Any, positive: bool = True) -> BeforeValidator:
+    """Validator taking a quantity (> 0 if ``positive``) once for all three legs, or three.
+
+    ``dimension`` names a dimension, or is a validator function of one value.
+    """
+    scalar = (
+        quantity_validator(dimension, minimum=0.0 if positive else None)
+        if isinstance(dimension, str)
+        else dimension
+    )
 
     def broadcast(value: object) -> object:
         if isinstance(value, list | tuple):
@@ -109,9 +191,14 @@ def _broadcast(dimension: str, positive: bool = True) -> BeforeValidator:
     return BeforeValidator(broadcast)
 
 
-def _per_leg_schema(dimension: str, positive: bool = True) -> WithJsonSchema:
-    """JSON Schema of a quantity (> 0 if ``positive``) given once or as a list of three."""
-    scalar_schema = quantity_json_schema(dimension, minimum=0.0 if positive else None)
+def _per_leg_schema(dimension: str | dict[str, Any], positive: bool = True) -> WithJsonSchema:
+    """JSON Schema of a quantity (> 0 if ``positive``) given once or as a list of three
+    (``dimension``: a dimension's name, or the scalar's schema)."""
+    scalar_schema = (
+        quantity_json_schema(dimension, minimum=0.0 if positive else None)
+        if isinstance(dimension, str)
+        else dimension
+    )
     return WithJsonSchema(
         {
             "anyOf": [
@@ -130,13 +217,12 @@ TorsionalStiffness3 = Annotated[
 ]
 """A torsional stiffness > 0 per leg [N m/rad], given once for all legs or as three values."""
 
-LinearStiffness3 = Annotated[
-    tuple[LinearStiffness, LinearStiffness, LinearStiffness],
-    _broadcast("linear_stiffness"),
-    _per_leg_schema("linear_stiffness"),
+ActuatorStiffness3 = Annotated[
+    tuple[ActuatorStiffness, ActuatorStiffness, ActuatorStiffness],
+    _broadcast(_either("linear_stiffness", "torsional_stiffness", minimum=0.0)),
+    _per_leg_schema(_either_schema("linear_stiffness", "torsional_stiffness", minimum=0.0)),
 ]
-"""A linear stiffness > 0 per leg [N/m], given once for all legs or as three values."""
-
+"""An actuator stiffness per leg [N/m or N m/rad], given once for all legs or as three values."""
 
 Moment3 = Annotated[
     tuple[Moment, Moment, Moment],
@@ -166,9 +252,114 @@ class _SpecModel(BaseModel):
 # --- robot, springs, actuators, wrench ---------------------------------------------------------
 
 
-class Robot(_SpecModel):
-    """Geometry of the 3-PRR robot (equilateral base and platform triangles)."""
+class _LegModel(_SpecModel):
+    """Fields every leg has: where it stands on the base and where it holds the platform."""
 
+    base: Point
+    """The leg's base point in the base frame [m]."""
+    anchor: Point
+    """The platform joint in the platform frame [m] (relative to the platform's reference point,
+    whose pose the task gives)."""
+
+
+class PrrLeg(_LegModel):
+    """A 3-PRR leg: a slider on a line of the base, a leg of fixed length to the platform."""
+
+    def to_core(self) -> Any:
+        """The core model's leg (SI)."""
+        from preloadcli.core.architectures import PrrLeg as CoreLeg
+
+        return CoreLeg(
+            base_x=self.base[0],
+            base_y=self.base[1],
+            anchor_x=self.anchor[0],
+            anchor_y=self.anchor[1],
+            direction=self.direction,
+            length=self.length,
+            working_mode=self.working_mode,
+        )
+
+    base: Point
+    """A point of the slider line, the origin of the slider position q [m]."""
+    direction: Angle
+    """Direction of the slider line from the base x axis; q grows along it [rad]."""
+    length: PositiveLength
+    """Leg length, from the slider joint to the platform joint [m]."""
+    working_mode: Sign = -1
+    """Inverse-kinematics branch (design/conventions.md; the paper's robot: -1)."""
+    stroke: tuple[Length, Length] | None = None
+    """Optional slider travel limits [min, max] of q [m]."""
+
+    @field_validator("stroke")
+    @classmethod
+    def _stroke_ordered(cls, value: tuple[float, float] | None) -> tuple[float, float] | None:
+        return _ordered_pair(value)
+
+
+class RrrLeg(_LegModel):
+    """A 3-RRR leg: an actuated revolute joint, a proximal link, an elbow, a distal link."""
+
+    def to_core(self) -> Any:
+        """The core model's leg (SI)."""
+        from preloadcli.core.architectures import RrrLeg as CoreLeg
+
+        return CoreLeg(
+            base_x=self.base[0],
+            base_y=self.base[1],
+            anchor_x=self.anchor[0],
+            anchor_y=self.anchor[1],
+            proximal=self.proximal,
+            distal=self.distal,
+            working_mode=self.working_mode,
+        )
+
+    base: Point
+    """The actuated revolute joint A [m]."""
+    proximal: PositiveLength
+    """Length of the proximal link A -> B [m]."""
+    distal: PositiveLength
+    """Length of the distal link B -> C [m]."""
+    working_mode: Sign = 1
+    """+1 when the elbow B lies to the left of the directed line A -> C, -1 to the right."""
+
+
+class RprLeg(_LegModel):
+    """A 3-RPR leg: a passive base pivot, an actuated prismatic leg, a platform joint."""
+
+    def to_core(self) -> Any:
+        """The core model's leg (SI)."""
+        from preloadcli.core.architectures import RprLeg as CoreLeg
+
+        return CoreLeg(
+            base_x=self.base[0],
+            base_y=self.base[1],
+            anchor_x=self.anchor[0],
+            anchor_y=self.anchor[1],
+        )
+
+    base: Point
+    """The passive base pivot A [m]."""
+    stroke: tuple[PositiveLength, PositiveLength] | None = None
+    """Optional limits [min, max] of the leg length q = |C - A| [m]."""
+
+    @field_validator("stroke")
+    @classmethod
+    def _stroke_ordered(cls, value: tuple[float, float] | None) -> tuple[float, float] | None:
+        return _ordered_pair(value)
+
+
+def _ordered_pair(value: tuple[float, float] | None) -> tuple[float, float] | None:
+    if value is not None and not value[0] < value[1]:
+        raise ValueError(f"must be [min, max] with min < max, got [{value[0]:g}, {value[1]:g}]")
+    return value
+
+
+class PrrRobot(_SpecModel):
+    """The paper's symmetric 3-PRR, by its shorthand (equilateral base and platform, equal legs);
+    it expands to three legs (design/conventions.md)."""
+
+    architecture: Literal["3-PRR"] = "3-PRR"
+    """The architecture: 3-PRR (default), 3-RRR or 3-RPR."""
     base_radius: PositiveLength
     """Circumradius of the equilateral base triangle [m]."""
     platform_radius: PositiveLength
@@ -178,7 +369,10 @@ class Robot(_SpecModel):
     working_mode: tuple[Sign, Sign, Sign] = (-1, -1, -1)
     """Inverse-kinematics branch per leg (design/conventions.md)."""
     stroke: tuple[Length, Length] | None = None
-    """Optional slider travel limits [min, max] [m]."""
+    """Optional slider travel limits [min, max] of every leg [m]."""
+
+    #: The shorthand has no ``legs``; :meth:`expanded` writes them out.
+    legs: ClassVar[None] = None
 
     @field_validator("platform_radius")
     @classmethod
@@ -194,11 +388,102 @@ class Robot(_SpecModel):
     @field_validator("stroke")
     @classmethod
     def _stroke_ordered(cls, value: tuple[float, float] | None) -> tuple[float, float] | None:
-        if value is not None and not value[0] < value[1]:
-            raise ValueError(
-                f"must be [min, max] with min < max, got [{value[0]:g}, {value[1]:g}] m"
+        return _ordered_pair(value)
+
+    def expanded(self) -> PrrLegsRobot:
+        """The robot with its shorthand written out as three legs (conventions.md)."""
+        from preloadcli.core.architectures.prr import symmetric_legs
+
+        legs = symmetric_legs(
+            self.base_radius, self.platform_radius, self.leg_length, self.working_mode
+        )
+        return PrrLegsRobot(
+            legs=tuple(
+                PrrLeg(
+                    base=(leg.base_x, leg.base_y),
+                    direction=leg.direction,
+                    anchor=(leg.anchor_x, leg.anchor_y),
+                    length=leg.length,
+                    working_mode=leg.working_mode,
+                    stroke=self.stroke,
+                )
+                for leg in legs
             )
-        return value
+        )
+
+
+class PrrLegsRobot(_SpecModel):
+    """A general 3-PRR: three legs, each a slider on its own line."""
+
+    architecture: Literal["3-PRR"] = "3-PRR"
+    """The architecture."""
+    legs: tuple[PrrLeg, PrrLeg, PrrLeg]
+    """The three legs (instead of the shorthand base_radius, platform_radius, leg_length)."""
+
+    def expanded(self) -> PrrLegsRobot:
+        """The robot as three legs (it is already)."""
+        return self
+
+
+class RrrRobot(_SpecModel):
+    """A 3-RRR robot: three legs, each driven at its base revolute joint."""
+
+    architecture: Literal["3-RRR"]
+    """The architecture."""
+    legs: tuple[RrrLeg, RrrLeg, RrrLeg]
+    """The three legs."""
+
+    def expanded(self) -> RrrRobot:
+        """The robot as three legs (it is already)."""
+        return self
+
+
+class RprRobot(_SpecModel):
+    """A 3-RPR robot: three legs, each a prismatic actuator between two pivots."""
+
+    architecture: Literal["3-RPR"]
+    """The architecture."""
+    legs: tuple[RprLeg, RprLeg, RprLeg]
+    """The three legs."""
+
+    def expanded(self) -> RprRobot:
+        """The robot as three legs (it is already)."""
+        return self
+
+
+#: Architectures whose actuators are revolute: their efforts are moments [N m].
+REVOLUTE_ARCHITECTURES = ("3-RRR",)
+
+
+def _architecture_of(value: Any) -> str:
+    """The robot's architecture (default 3-PRR), from a mapping or a model."""
+    if isinstance(value, dict):
+        architecture = value.get("architecture", "3-PRR")
+        return architecture if isinstance(architecture, str) else repr(architecture)
+    return str(getattr(value, "architecture", "3-PRR"))
+
+
+def _robot_form(value: Any) -> str:
+    """Which robot model validates ``value``: by architecture; a 3-PRR by shorthand or legs."""
+    architecture = _architecture_of(value)
+    if architecture == "3-PRR":
+        legs = value.get("legs") if isinstance(value, dict) else getattr(value, "legs", None)
+        return "3-PRR legs" if legs is not None else "3-PRR"
+    return architecture
+
+
+Robot = Annotated[
+    Annotated[PrrRobot, Tag("3-PRR")]
+    | Annotated[PrrLegsRobot, Tag("3-PRR legs")]
+    | Annotated[RrrRobot, Tag("3-RRR")]
+    | Annotated[RprRobot, Tag("3-RPR")],
+    Discriminator(
+        _robot_form,
+        custom_error_type="architecture",
+        custom_error_message="robot.architecture must be 3-PRR, 3-RRR or 3-RPR",
+    ),
+]
+"""The robot, by ``architecture`` (default 3-PRR); a 3-PRR by its shorthand or by legs."""
 
 
 class Springs(_SpecModel):
@@ -206,15 +491,21 @@ class Springs(_SpecModel):
 
     stiffness: TorsionalStiffness3
     """Torsional stiffness [N m/rad], one value for all three springs or one per spring."""
+    location: Literal["platform", "elbow", "base"] = "platform"
+    """Which passive joint of each leg carries the spring: ``platform`` (every architecture;
+    the angle of the leg's last link seen from the platform joint), ``elbow`` (3-RRR) or
+    ``base`` (3-RPR)."""
 
 
 class Actuators(_SpecModel):
-    """The linear actuators (sliders)."""
+    """The actuators: linear for the 3-PRR and 3-RPR, revolute for the 3-RRR."""
 
-    epsilon: NonNegativeForce
-    """Backlash-free while every actuator force is > -epsilon [N]."""
-    stiffness: LinearStiffness3 | None = None
-    """Optional actuator stiffness [N/m] for the stiffness analysis, one value or one per leg."""
+    epsilon: Effort
+    """Backlash-free while every actuator effort is > -epsilon [N; N m for revolute
+    actuators]."""
+    stiffness: ActuatorStiffness3 | None = None
+    """Optional actuator stiffness for the stiffness analysis, one value or one per leg [N/m;
+    N m/rad for revolute actuators]."""
 
 
 class Wrench(_SpecModel):
@@ -569,8 +860,9 @@ class Design(_SpecModel):
 class Limits(_SpecModel):
     """Design limits: what the robust method must meet and the checks verify."""
 
-    margin: Annotated[Force, Field(ge=0)] = 0.0
-    """Extra force margin on top of epsilon: every actuator force >= -epsilon + margin [N]."""
+    margin: Effort = 0.0
+    """Extra margin on top of epsilon: every actuator effort >= -epsilon + margin [N; N m for
+    revolute actuators]."""
     max_spring_torque: Moment3 | None = None
     """Largest torque each spring can take anywhere on the task [N m]."""
     min_spring_torque: Moment3 | None = None
@@ -615,3 +907,59 @@ class Spec(_SpecModel):
     analysis: Analysis = Analysis()
     design: Design | None = None
     """Optional design to check with ``preload check``."""
+
+    @field_validator("springs")
+    @classmethod
+    def _springs_fit_the_robot(cls, springs: Springs, info: ValidationInfo) -> Springs:
+        architecture = _architecture_model(info)
+        if architecture is not None and springs.location not in architecture.spring_locations:
+            raise ValueError(
+                f"location {springs.location}: a {architecture.name} has its springs at "
+                f"{' or '.join(architecture.spring_locations)}"
+            )
+        return springs
+
+    @field_validator("actuators", "limits")
+    @classmethod
+    def _efforts_fit_the_actuators(
+        cls, section: Actuators | Limits, info: ValidationInfo
+    ) -> Actuators | Limits:
+        """A prismatic actuator's quantities are forces, a revolute one's moments."""
+        architecture = _architecture_model(info)
+        if architecture is None:
+            return section
+        revolute = architecture.actuator == "revolute"
+        expected = {"force": "moment", "linear_stiffness": "torsional_stiffness"}
+        if not revolute:
+            expected = {value: key for key, value in expected.items()}
+        if isinstance(section, Actuators):
+            fields = [("epsilon", (section.epsilon,)), ("stiffness", section.stiffness or ())]
+        else:
+            fields = [("margin", (section.margin,))]
+        for name, values in fields:
+            for value in values:
+                given = getattr(value, "dimension", None)
+                if given in expected:
+                    kind = "revolute" if revolute else "linear"
+                    raise ValueError(
+                        f"{name} must be {_DIMENSION_WORDS[expected[given]]} for the "
+                        f"{architecture.name}'s {kind} actuators, got {_DIMENSION_WORDS[given]}"
+                    )
+        return section
+
+
+def _architecture_model(info: ValidationInfo) -> Any:
+    """The core architecture of the already validated ``robot`` (None if it failed)."""
+    from preloadcli.core.architectures import ARCHITECTURES
+
+    robot = info.data.get("robot")
+    return None if robot is None else ARCHITECTURES[robot.architecture]
+
+
+#: How messages name the dimensions of actuator quantities.
+_DIMENSION_WORDS = {
+    "force": "a force [N]",
+    "moment": "a moment [N m]",
+    "linear_stiffness": "a linear stiffness [N/m]",
+    "torsional_stiffness": "a torsional stiffness [N m/rad]",
+}

@@ -14,19 +14,33 @@
 schema_version: 1                 # required; the only allowed value is 1
 name: "My 3-PRR robot"            # optional free text, copied into reports (default "")
 
-robot:                            # the 3-PRR geometry (equilateral base and platform)
+robot:                            # the robot: the paper's symmetric 3-PRR by its shorthand here
+  # architecture: 3-PRR           # optional: 3-PRR (default), 3-RRR or 3-RPR
   base_radius: 100 mm             # > 0, length: circumradius of the equilateral base triangle
   platform_radius: 30 mm          # > 0, length, < base_radius / 2: circumradius of the platform
   leg_length: 50 mm               # > 0, length: slider joint to platform joint
   working_mode: [-1, -1, -1]      # optional: inverse-kinematics branch per leg, each -1 or 1
   # stroke: [-80 mm, 80 mm]       # optional: slider travel limits [min, max], lengths, min < max
+  # Instead of the shorthand, any layout: three legs, bases in the base frame, anchors (the
+  # platform joints) in the platform frame.
+  # legs:                         # 3-PRR: a slider line through base along direction
+  #   - {base: [-43.3 mm, 25 mm], direction: -120 deg, anchor: [-25.98 mm, 15 mm],
+  #      length: 50 mm, working_mode: -1, stroke: [-80 mm, 80 mm]}   # working_mode, stroke opt.
+  #   - ...                       # three legs in all
+  # 3-RRR (architecture: 3-RRR): base = the actuated joint A, proximal/distal link lengths,
+  #   working_mode +1 when the elbow is left of A -> anchor (default +1):
+  #   - {base: [0 mm, 100 mm], anchor: [0 mm, 30 mm], proximal: 60 mm, distal: 60 mm}
+  # 3-RPR (architecture: 3-RPR): base = the passive pivot A; q = |anchor - A|, stroke optional:
+  #   - {base: [0 mm, 100 mm], anchor: [0 mm, 30 mm], stroke: [40 mm, 120 mm]}
 
 springs:                          # the torsional springs (flexures) at the passive joints
   stiffness: 1 N*m/rad            # > 0, torsional stiffness: one value, or [k1, k2, k3]
+  # location: platform            # optional: platform (default), elbow (3-RRR), base (3-RPR)
 
-actuators:                        # the linear actuators (sliders, lead screws)
-  epsilon: 1 N                    # >= 0, force: backlash-free while every actuator force > -epsilon
-  # stiffness: 2000 N/m           # optional, > 0, linear stiffness: one value or three
+actuators:                        # the actuators (sliders, lead screws; motors for a 3-RRR)
+  epsilon: 1 N                    # >= 0, force (a moment for a 3-RRR): backlash-free while
+  #                               # every actuator effort > -epsilon
+  # stiffness: 2000 N/m           # optional, > 0, linear stiffness (N m/rad for a 3-RRR)
   #                               # (needed by `preload stiffness`)
 
 wrench:                           # the external wrenches [fx, fy, mz] the environment may apply;

@@ -12,17 +12,16 @@ from preloadcli.core.ellipses import (
     manipulability_ratio,
     smallest_singular_value,
 )
-from preloadcli.core.jacobians import jacobian, spring_jacobian
-from preloadcli.core.robot import inverse_kinematics
-from tests.conftest import random_robot_and_poses
+from preloadcli.core.robot import kinematics
+from tests.conftest import random_robot_and_poses, spring_joints
 
 
 def _statics_maps(seed: int, count: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """``J^T``, ``J^T J_psi_q^T`` and ``J_psi_q`` at random poses of a random robot."""
     geometry, poses = random_robot_and_poses(np.random.default_rng(seed), count)
-    kin = inverse_kinematics(geometry, poses)
-    j = jacobian(kin)
-    j_psi_q = spring_jacobian(kin, j)
+    kin = kinematics(geometry.robot, poses)
+    j = kin.j
+    j_psi_q = spring_joints(kin)
     jt = np.swapaxes(j, -1, -2)
     return jt, jt @ np.swapaxes(j_psi_q, -1, -2), j_psi_q
 

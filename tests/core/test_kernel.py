@@ -5,12 +5,18 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from preloadcli.core.jacobians import jacobian, spring_jacobian
+from preloadcli.core.architecture import Robot
 from preloadcli.core.kernel import check_kernel
-from preloadcli.core.robot import Geometry, inverse_kinematics, unwrap_along_path, wrap_near
+from preloadcli.core.robot import kinematics, unwrap_along_path, wrap_near
 from preloadcli.core.statics import largest_scale, spring_torques, worst_case_margins
 from preloadcli.core.wrench import WrenchSet
-from tests.conftest import PAPER_GEOMETRY, circle_poses, random_robot_and_poses
+from tests.conftest import (
+    PAPER_ROBOT,
+    circle_poses,
+    random_general_robot,
+    random_robot_and_poses,
+    spring_joints,
+)
 
 THRESHOLD = 1.0 + 1e-9
 
@@ -20,7 +26,7 @@ def _relative(a: np.ndarray, b: np.ndarray) -> float:
 
 
 def _reference(
-    geometry: Geometry,
+    robot: Robot,
     poses: np.ndarray,
     psi: np.ndarray,
     home: np.ndarray,
@@ -29,10 +35,10 @@ def _reference(
     wrench_set: WrenchSet,
 ) -> dict:
     """The same quantities from the separate reference functions."""
-    kin = inverse_kinematics(geometry, poses)
-    j = jacobian(kin)
+    kin = kinematics(robot, poses)
+    j = kin.j
     tau_s = spring_torques(stiffness, preloads, psi, home)
-    margins = worst_case_margins(j, spring_jacobian(kin, j), tau_s, wrench_set)
+    margins = worst_case_margins(j, spring_joints(kin), tau_s, wrench_set)
     return {"tau": tau_s, "margins": margins}
 
 
@@ -42,13 +48,13 @@ def test_kernel_equals_reference_on_random_workspaces(seed: int, chunk: int) -> 
     rng = np.random.default_rng(seed)
     geometry, poses = random_robot_and_poses(rng, 200)
     home_pose = poses[0]
-    home = inverse_kinematics(geometry, poses[:1]).psi[0]
+    home = kinematics(geometry.robot, poses[:1]).psi[0]
     stiffness = rng.uniform(0.2, 3.0, 3)
     preloads = rng.uniform(-1.0, 2.0, 3)
     ball = WrenchSet.norm_ball(rng.uniform(0.1, 3.0), offset=rng.normal(size=3) * 0.2)
     cases = rng.normal(size=(2, 3))
     out = check_kernel(
-        geometry,
+        geometry.robot,
         poses,
         home_pose,
         home,
@@ -60,8 +66,8 @@ def test_kernel_equals_reference_on_random_workspaces(seed: int, chunk: int) -> 
         ordered=False,
         chunk=chunk,
     )
-    psi = wrap_near(inverse_kinematics(geometry, poses).psi, home)
-    ref = _reference(geometry, poses, psi, home, stiffness, preloads, ball)
+    psi = wrap_near(kinematics(geometry.robot, poses).psi, home)
+    ref = _reference(geometry.robot, poses, psi, home, stiffness, preloads, ball)
     margins = ref["margins"]
     assert _relative(out.worst_force, margins.worst_force) < 1e-9
     np.testing.assert_allclose(out.spring_torque_min, ref["tau"].min(axis=0), atol=1e-12)
@@ -92,10 +98,10 @@ def test_kernel_equals_reference_on_random_workspaces(seed: int, chunk: int) -> 
 def test_kernel_equals_reference_for_every_wrench_set(kind: str, parameters: list) -> None:
     rng = np.random.default_rng(11)
     geometry, poses = random_robot_and_poses(rng, 100)
-    home = inverse_kinematics(geometry, poses[:1]).psi[0]
+    home = kinematics(geometry.robot, poses[:1]).psi[0]
     wrench_set = WrenchSet(kind, np.array(parameters), np.array([0.3, -0.2, 0.05]))
     out = check_kernel(
-        geometry,
+        geometry.robot,
         poses,
         poses[0],
         home,
@@ -106,8 +112,8 @@ def test_kernel_equals_reference_for_every_wrench_set(kind: str, parameters: lis
         threshold=THRESHOLD,
         ordered=False,
     )
-    psi = wrap_near(inverse_kinematics(geometry, poses).psi, home)
-    ref = _reference(geometry, poses, psi, home, np.ones(3), np.ones(3), wrench_set)
+    psi = wrap_near(kinematics(geometry.robot, poses).psi, home)
+    ref = _reference(geometry.robot, poses, psi, home, np.ones(3), np.ones(3), wrench_set)
     assert _relative(out.worst_force, ref["margins"].worst_force) < 1e-9
 
 
@@ -115,22 +121,22 @@ def test_kernel_unwraps_a_path_across_chunks() -> None:
     """A path's spring angles are continuous whatever the chunking (torques compared)."""
     poses = circle_poses(0.01, 97)
     poses[:, 2] = np.linspace(0.0, 0.6, 97)  # rotating, so the relative angles drift
-    home = inverse_kinematics(PAPER_GEOMETRY, poses[:1]).psi[0]
+    home = kinematics(PAPER_ROBOT, poses[:1]).psi[0]
     ball = WrenchSet.norm_ball(1.0)
-    args = (PAPER_GEOMETRY, poses, poses[0], home, np.ones(3), np.ones(3), ball, np.zeros((0, 3)))
+    args = (PAPER_ROBOT, poses, poses[0], home, np.ones(3), np.ones(3), ball, np.zeros((0, 3)))
     whole = check_kernel(*args, threshold=THRESHOLD, ordered=True)
     pieces = check_kernel(*args, threshold=THRESHOLD, ordered=True, chunk=7)
-    psi = unwrap_along_path(inverse_kinematics(PAPER_GEOMETRY, poses).psi)
-    ref = _reference(PAPER_GEOMETRY, poses, psi, home, np.ones(3), np.ones(3), ball)
+    psi = unwrap_along_path(kinematics(PAPER_ROBOT, poses).psi)
+    ref = _reference(PAPER_ROBOT, poses, psi, home, np.ones(3), np.ones(3), ball)
     assert _relative(whole.worst_force, ref["margins"].worst_force) < 1e-9
     assert _relative(pieces.worst_force, ref["margins"].worst_force) < 1e-9
 
 
 def test_kernel_reports_unreachable_out_of_stroke_and_singular_poses() -> None:
     poses = np.array([[0.0, 0.0, 0.0], [0.005, 0.0, 0.0], [0.04, 0.0, 0.0]])
-    home = inverse_kinematics(PAPER_GEOMETRY, poses[:1]).psi[0]
+    home = kinematics(PAPER_ROBOT, poses[:1]).psi[0]
     out = check_kernel(
-        PAPER_GEOMETRY,
+        PAPER_ROBOT,
         poses,
         poses[0],
         home,
@@ -140,7 +146,7 @@ def test_kernel_reports_unreachable_out_of_stroke_and_singular_poses() -> None:
         np.zeros((0, 3)),
         threshold=THRESHOLD,
         ordered=False,
-        stroke=(-0.0459, 0.1),
+        strokes=((-0.0459, 0.1),) * 3,
         condition_limit=1e6,
     )
     assert out.first_unreachable == 2
@@ -151,10 +157,10 @@ def test_kernel_reports_unreachable_out_of_stroke_and_singular_poses() -> None:
 @pytest.mark.parametrize("ordered", [False, True])
 def test_kernel_reports_progress_to_the_last_pose(ordered: bool) -> None:
     poses = circle_poses(0.01, 50)
-    home = inverse_kinematics(PAPER_GEOMETRY, poses[:1]).psi[0]
+    home = kinematics(PAPER_ROBOT, poses[:1]).psi[0]
     calls: list[tuple[int, int]] = []
     check_kernel(
-        PAPER_GEOMETRY,
+        PAPER_ROBOT,
         poses,
         poses[0],
         home,
@@ -169,3 +175,48 @@ def test_kernel_reports_progress_to_the_last_pose(ordered: bool) -> None:
     )
     assert len(calls) == 7 and calls[-1] == (50, 50)
     assert [done for done, _ in calls] == sorted(done for done, _ in calls)
+
+
+@pytest.mark.parametrize(
+    ("architecture", "location"),
+    [
+        ("3-PRR", "platform"),
+        ("3-RRR", "platform"),
+        ("3-RRR", "elbow"),
+        ("3-RPR", "platform"),
+        ("3-RPR", "base"),
+    ],
+)
+@pytest.mark.parametrize("ordered", [False, True])
+def test_kernel_equals_reference_for_every_architecture(
+    architecture: str, location: str, ordered: bool
+) -> None:
+    """Issue 13: the fused kernel and the reference functions come from one leg definition,
+    and agree for general robots of every architecture and spring location."""
+    rng = np.random.default_rng(5)
+    robot, poses = random_general_robot(rng, architecture, 150, location)
+    if ordered:  # a path: sort the poses into a continuous-ish order
+        poses = poses[np.argsort(poses[:, 0])]
+    home = kinematics(robot, poses[:1]).psi[0]
+    stiffness = rng.uniform(0.2, 3.0, 3)
+    preloads = rng.uniform(-1.0, 2.0, 3)
+    ball = WrenchSet.norm_ball(rng.uniform(0.1, 3.0), offset=rng.normal(size=3) * 0.2)
+    out = check_kernel(
+        robot,
+        poses,
+        poses[0],
+        home,
+        stiffness,
+        preloads,
+        ball,
+        np.zeros((0, 3)),
+        threshold=THRESHOLD,
+        ordered=ordered,
+        chunk=40,
+    )
+    psi = kinematics(robot, poses).psi
+    psi = unwrap_along_path(psi) if ordered else wrap_near(psi, home)
+    psi = psi + 2 * np.pi * np.round((home - psi[0]) / (2 * np.pi))
+    ref = _reference(robot, poses, psi, home, stiffness, preloads, ball)
+    assert _relative(out.worst_force, ref["margins"].worst_force) < 1e-9
+    np.testing.assert_allclose(out.det, np.linalg.det(kinematics(robot, poses).j), rtol=1e-9)

@@ -6,9 +6,8 @@ import numpy as np
 import pytest
 
 from preloadcli.core.integration import integrate_spring_angles
-from preloadcli.core.jacobians import jacobian, spring_jacobian
 from preloadcli.core.preload import kkt_requirements, paper_preload, stationary_points
-from preloadcli.core.robot import inverse_kinematics, unwrap_along_path
+from preloadcli.core.robot import kinematics, unwrap_along_path
 from preloadcli.core.statics import (
     actuator_forces,
     equilibrium_residual,
@@ -16,7 +15,7 @@ from preloadcli.core.statics import (
     worst_case_margins,
 )
 from preloadcli.core.wrench import WrenchSet
-from tests.conftest import PAPER_GEOMETRY, circle_poses, random_robot_and_poses
+from tests.conftest import PAPER_ROBOT, circle_poses, random_robot_and_poses, spring_joints
 
 #: Table 2 of the paper: preloads of springs 1-3 for the 10 mm circle of Sec. 6.2.1 [N m],
 #: printed to 4 decimals.
@@ -28,9 +27,9 @@ BOUND = np.sqrt(3.0)
 
 
 def _model(poses: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    kin = inverse_kinematics(PAPER_GEOMETRY, poses)
-    j = jacobian(kin)
-    return unwrap_along_path(kin.psi), j, spring_jacobian(kin, j)
+    kin = kinematics(PAPER_ROBOT, poses)
+    j = kin.j
+    return unwrap_along_path(kin.psi), j, spring_joints(kin)
 
 
 def test_table_2_exact_kinematics() -> None:
@@ -48,10 +47,10 @@ def test_table_2_exact_kinematics() -> None:
 def test_table_2_integrated_psi_24_euler_steps() -> None:
     """Table 2 with psi by forward Euler of Eq. 9 in 24 steps around the circle: within 6e-4."""
     poses = circle_poses(0.01, 24)
-    psi_start = inverse_kinematics(PAPER_GEOMETRY, poses[:1]).psi[0]
-    kin = integrate_spring_angles(PAPER_GEOMETRY, poses, psi_start)
-    j = jacobian(kin)
-    kkt = kkt_requirements(j, spring_jacobian(kin, j), STIFFNESS, EPSILON, BOUND)
+    psi_start = kinematics(PAPER_ROBOT, poses[:1]).psi[0]
+    kin = integrate_spring_angles(PAPER_ROBOT, poses, psi_start)
+    j = kin.j
+    kkt = kkt_requirements(j, spring_joints(kin), STIFFNESS, EPSILON, BOUND)
     preloads = paper_preload(kkt.dzeta, kin.psi, kin.psi[0], STIFFNESS).preloads
     np.testing.assert_allclose(preloads, TABLE_2, rtol=0, atol=6e-4)
 
@@ -59,8 +58,8 @@ def test_table_2_integrated_psi_24_euler_steps() -> None:
 def test_integration_converges_to_exact_kinematics() -> None:
     """Independent check of the integrator: fine steps approach the exact spring angles."""
     poses = circle_poses(0.01, 2000)
-    exact = unwrap_along_path(inverse_kinematics(PAPER_GEOMETRY, poses).psi)
-    kin = integrate_spring_angles(PAPER_GEOMETRY, poses, exact[0])
+    exact = unwrap_along_path(kinematics(PAPER_ROBOT, poses).psi)
+    kin = integrate_spring_angles(PAPER_ROBOT, poses, exact[0])
     assert np.max(np.abs(kin.psi - exact)) < 2e-4
 
 
@@ -129,9 +128,9 @@ def test_zero_epsilon_uses_the_hard_case() -> None:
 
 def test_kkt_batched_equals_pose_by_pose(rng: np.random.Generator) -> None:
     geometry, poses = random_robot_and_poses(rng, 25)
-    kin = inverse_kinematics(geometry, poses)
-    j = jacobian(kin)
-    j_psi_q = spring_jacobian(kin, j)
+    kin = kinematics(geometry.robot, poses)
+    j = kin.j
+    j_psi_q = spring_joints(kin)
     stiffness = np.array([0.5, 1.0, 2.0])
     batch = kkt_requirements(j, j_psi_q, stiffness, 0.7, 2.0)
     for n in range(len(poses)):  # reference: one pose at a time
@@ -142,9 +141,9 @@ def test_kkt_batched_equals_pose_by_pose(rng: np.random.Generator) -> None:
 @pytest.mark.parametrize("seed", range(3))
 def test_eq_20_residual_is_zero_at_computed_forces(seed: int) -> None:
     geometry, poses = random_robot_and_poses(np.random.default_rng(seed), 50)
-    kin = inverse_kinematics(geometry, poses)
-    j = jacobian(kin)
-    j_psi_q = spring_jacobian(kin, j)
+    kin = kinematics(geometry.robot, poses)
+    j = kin.j
+    j_psi_q = spring_joints(kin)
     rng = np.random.default_rng(seed + 100)
     tau_s = spring_torques(rng.uniform(0.5, 2, 3), rng.uniform(0, 1, 3), kin.psi, kin.psi[0])
     wrench = rng.normal(size=(50, 3))
@@ -156,9 +155,9 @@ def test_eq_20_residual_is_zero_at_computed_forces(seed: int) -> None:
 def test_worst_case_equals_minimum_over_sampled_wrenches(rng: np.random.Generator) -> None:
     """Closed form against Monte Carlo: never beaten, and approached within 1 %."""
     geometry, poses = random_robot_and_poses(rng, 10)
-    kin = inverse_kinematics(geometry, poses)
-    j = jacobian(kin)
-    j_psi_q = spring_jacobian(kin, j)
+    kin = kinematics(geometry.robot, poses)
+    j = kin.j
+    j_psi_q = spring_joints(kin)
     tau_s = spring_torques(np.ones(3), np.full(3, 0.8), kin.psi, kin.psi[0])
     ball = WrenchSet.norm_ball(BOUND)
     worst = worst_case_margins(j, j_psi_q, tau_s, ball).worst_force

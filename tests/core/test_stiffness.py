@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from preloadcli.core.jacobians import jacobian, spring_jacobian
-from preloadcli.core.robot import Geometry, inverse_kinematics, platform_vectors
+from preloadcli.core.architectures.prr import symmetric_robot
+from preloadcli.core.robot import kinematics
 from preloadcli.core.stiffness import (
     VERTEX_C,
     homogeneous_stiffness,
@@ -17,11 +17,11 @@ from preloadcli.core.stiffness import (
     twist_from_vertices_paper,
     vertex_displacement_map,
 )
-from tests.conftest import PAPER_GEOMETRY, random_robot_and_poses
+from tests.conftest import PAPER_ROBOT, RandomPrr, random_robot_and_poses, spring_joints
 
 
 def _restoring_wrench(
-    geometry: Geometry,
+    geometry: RandomPrr,
     poses: np.ndarray,
     q0: np.ndarray,
     psi0: np.ndarray,
@@ -34,9 +34,9 @@ def _restoring_wrench(
     ``w(x) = J^T K_P (q - q0) + J^T J_psi_q^T (tau0 + K_S (psi - psi0))`` with every Jacobian
     at ``x`` (Eq. 14 with tau_p = K_P dq, tau_s = tau0 + K_S dpsi); ``tau0`` is a preload torque.
     """
-    kin = inverse_kinematics(geometry, poses)
-    j = jacobian(kin)
-    j_psi_q = spring_jacobian(kin, j)
+    kin = kinematics(geometry.robot, poses)
+    j = kin.j
+    j_psi_q = spring_joints(kin)
     tau_p = kp * (kin.q - q0)
     tau_s = spring_torque0 + ks * np.angle(np.exp(1j * (kin.psi - psi0)))
     total = tau_p + np.einsum("nki,nk->ni", j_psi_q, tau_s)
@@ -44,14 +44,14 @@ def _restoring_wrench(
 
 
 def _finite_difference_stiffness(
-    geometry: Geometry,
+    geometry: RandomPrr,
     poses: np.ndarray,
     kp: np.ndarray,
     ks: np.ndarray,
     spring_torque0: np.ndarray,
 ) -> np.ndarray:
     """Central differences dw/dx at ``poses``, shape (N, 3, 3)."""
-    kin0 = inverse_kinematics(geometry, poses)
+    kin0 = kinematics(geometry.robot, poses)
     h = 1e-6 * geometry.leg_length  # also 1e-6 rad for theta
     columns = []
     for k in range(3):
@@ -74,9 +74,9 @@ def test_eq37_equals_finite_differences_of_the_restoring_wrench(seed: int) -> No
     geometry, poses = random_robot_and_poses(rng, 25)
     kp = rng.uniform(500.0, 5000.0, 3)
     ks = rng.uniform(0.5, 10.0, 3)
-    kin = inverse_kinematics(geometry, poses)
-    j = jacobian(kin)
-    k_flex = stiffness_with_flexures(j, spring_jacobian(kin, j), kp, ks)
+    kin = kinematics(geometry.robot, poses)
+    j = kin.j
+    k_flex = stiffness_with_flexures(j, spring_joints(kin), kp, ks)
     numeric = _finite_difference_stiffness(geometry, poses, kp, ks, np.zeros(3))
     scale = np.max(np.abs(k_flex), axis=(-1, -2), keepdims=True)
     assert np.max(np.abs(k_flex - numeric) / scale) < 1e-6
@@ -90,9 +90,9 @@ def test_a_preload_adds_the_neglected_second_order_terms() -> None:
     rng = np.random.default_rng(9)
     geometry, poses = random_robot_and_poses(rng, 10)
     kp, ks = np.full(3, 2000.0), np.full(3, 5.0)
-    kin = inverse_kinematics(geometry, poses)
-    j = jacobian(kin)
-    k_flex = stiffness_with_flexures(j, spring_jacobian(kin, j), kp, ks)
+    kin = kinematics(geometry.robot, poses)
+    j = kin.j
+    k_flex = stiffness_with_flexures(j, spring_joints(kin), kp, ks)
     numeric = _finite_difference_stiffness(geometry, poses, kp, ks, np.ones(3))
     scale = np.max(np.abs(k_flex), axis=(-1, -2), keepdims=True)
     assert np.max(np.abs(k_flex - numeric) / scale) > 1e-3
@@ -104,9 +104,9 @@ def _random_pm(rng: np.random.Generator, count: int) -> np.ndarray:
     for bad in np.deg2rad([-75.0, 105.0]):
         theta = np.where(np.abs(np.angle(np.exp(1j * (theta - bad)))) < 0.05, theta + 0.1, theta)
     radius = rng.uniform(0.01, 0.1, count)
-    unit = Geometry(base_radius=3.0, platform_radius=1.0, leg_length=1.0)
+    unit = symmetric_robot(base_radius=3.0, platform_radius=1.0, leg_length=1.0)
     poses = np.column_stack([np.zeros(count), np.zeros(count), theta])
-    return radius[:, None, None] * platform_vectors(unit, poses)
+    return radius[:, None, None] * kinematics(unit, poses).pm
 
 
 @pytest.mark.parametrize(
@@ -147,7 +147,7 @@ def test_printed_d_is_singular_at_two_orientations() -> None:
     """tr(P) = rho_1,x + rho_2,y vanishes at theta = -75 and 105 deg: Eq. 40 is undefined there
     while the least-squares transformation is not; elsewhere the two differ off rigid motions."""
     theta = np.deg2rad([-75.0, 105.0, 0.0])
-    pm = inverse_kinematics(PAPER_GEOMETRY, np.column_stack([0 * theta, 0 * theta, theta])).pm
+    pm = kinematics(PAPER_ROBOT, np.column_stack([0 * theta, 0 * theta, theta])).pm
     paper = twist_from_vertices_paper(pm)
     assert np.all(np.isnan(paper[:2]))
     assert np.all(np.isfinite(paper[2]))
@@ -169,9 +169,9 @@ def test_spi3_volume_ratio_equals_spi2_and_spi2_is_independent_of_the_vertex_map
     determinant ratio does not depend on T. All indices vanish when K_S = 0."""
     rng = np.random.default_rng(4)
     geometry, poses = random_robot_and_poses(rng, 30)
-    kin = inverse_kinematics(geometry, poses)
-    j = jacobian(kin)
-    j_psi_q = spring_jacobian(kin, j)
+    kin = kinematics(geometry.robot, poses)
+    j = kin.j
+    j_psi_q = spring_joints(kin)
     kp, ks = np.full(3, 2000.0), np.full(3, 5.0)
     with_flex = stiffness_with_flexures(j, j_psi_q, kp, ks)
     without = stiffness_without_flexures(j, kp)
@@ -195,11 +195,9 @@ def test_k_flex_is_symmetric_positive_definite_at_random_poses() -> None:
     """Cholesky succeeds and K_flex - J^T K_P J is positive semi-definite (Eq. 37's second term)."""
     rng = np.random.default_rng(12)
     geometry, poses = random_robot_and_poses(rng, 40)
-    kin = inverse_kinematics(geometry, poses)
-    j = jacobian(kin)
-    k_flex = stiffness_with_flexures(
-        j, spring_jacobian(kin, j), [1000.0, 2000.0, 3000.0], [1, 2, 3]
-    )
+    kin = kinematics(geometry.robot, poses)
+    j = kin.j
+    k_flex = stiffness_with_flexures(j, spring_joints(kin), [1000.0, 2000.0, 3000.0], [1, 2, 3])
     scale = np.max(np.abs(k_flex))
     np.testing.assert_allclose(k_flex, np.swapaxes(k_flex, -1, -2), rtol=0, atol=1e-13 * scale)
     np.linalg.cholesky(k_flex)
@@ -229,6 +227,6 @@ def test_printed_map_is_refused_near_its_singular_orientations() -> None:
     poses = np.array(
         [[0.0, 0.0, np.radians(-74.0)], [0.0, 0.0, np.radians(-60.0)], [0.0, 0.0, 0.0]]
     )
-    transformation = twist_from_vertices_paper(platform_vectors(PAPER_GEOMETRY, poses))
+    transformation = twist_from_vertices_paper(kinematics(PAPER_ROBOT, poses).pm)
     finite = np.all(np.isfinite(transformation), axis=(-1, -2))
     assert finite.tolist() == [False, True, True]

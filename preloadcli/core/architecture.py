@@ -1,0 +1,306 @@
+"""The robot model interface: one definition per architecture, several evaluators.
+
+A planar 3-DOF parallel robot is three legs between the base and the platform. Each leg ends at
+a platform joint ``C_i = p + R(theta) a_i`` (``a_i`` its anchor in the platform frame). What
+differs between architectures (3-PRR, 3-RRR, 3-RPR, ...) is only how a leg reaches its platform
+joint: its actuated coordinate ``q_i``, the angle ``psi_i`` of its spring, and their gradients
+with respect to ``C_i``. An architecture writes that once, as a function of its leg parameters
+and ``C_i``, in the array-API style: it takes ``xp`` (the namespace of its numbers) and uses
+only arithmetic and ``xp.sqrt``, ``xp.sin``, ``xp.cos``, ``xp.arctan2``. The same body then
+runs
+
+- on numpy arrays, batched over poses (``xp = numpy``): the fast check kernel and the
+  reference functions of :mod:`preloadcli.core.robot`;
+- on intervals and dual numbers (``xp = preloadcli.core.numeric``): the certifier's rigorous
+  enclosures, and exact derivatives for tests.
+
+From the legs this module builds the pose Jacobians (``design/conventions.md``, "General planar
+robots"): with ``dC_i/dx = [[1, 0, -(R a_i)_y], [0, 1, (R a_i)_x]]``,
+
+    row i of J     = dq_i/dC_i  . dC_i/dx                          (J = dq/dx; Eqs. 3-6)
+    row i of J_psi = dpsi_i/dC_i . dC_i/dx - k_i [0, 0, 1]         (J_psi = dpsi/dx; Eq. 9)
+
+where ``k_i`` is 1 for a spring whose angle is measured from the platform (``psi`` = the
+direction of the leg's last link minus ``theta``) and 0 otherwise. Statics, the worst case, both
+preload methods and the certifier are written once on top of these (all efforts act on the
+robot: ``w' + J^T tau_a + J_psi^T tau_s = 0``).
+
+A spring's angle is carried as a 2-vector ``s_i`` with ``psi_i = angle(s_i) - k_i theta``, so
+that evaluators can take angles relative to a reference direction without a branch cut.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from abc import ABC, abstractmethod
+from dataclasses import dataclass
+from typing import Any, ClassVar, Literal
+
+import numpy as np
+from numpy.typing import NDArray
+
+FloatArray = NDArray[np.float64]
+
+#: A number of the evaluators: a float, a float ndarray, or an interval / dual number.
+Number = Any
+
+ActuatorKind = Literal["prismatic", "revolute"]
+
+
+@dataclass(frozen=True)
+class LegState:
+    """One leg's kinematic state at a batch of poses (each field one number per pose).
+
+    Attributes
+    ----------
+    q : number
+        Actuated joint coordinate [m for a prismatic actuator, rad for a revolute one].
+    dq_x, dq_y : number
+        ``dq/dC``: gradient of ``q`` with respect to the platform joint ``C`` [1 or 1/m].
+    spring_x, spring_y : number
+        A vector ``s`` whose angle, minus ``turns * theta``, is the spring angle ``psi``.
+    dpsi_x, dpsi_y : number
+        ``d angle(s) / dC`` [1/m].
+    turns : int
+        ``k``: 1 when ``psi`` is measured from the platform (then ``dpsi/dtheta`` has an extra
+        ``-1``), 0 when it is measured from the base or from another link.
+    reach : number
+        >= 0 exactly where the leg reaches ``C`` (the discriminant of its inverse kinematics).
+    transmission : number
+        The leg's transmission term: ``J``'s row is finite where it is non-zero and its sign is
+        fixed within a working mode; it vanishes at the leg's own (inverse) singularity.
+    """
+
+    q: Number
+    dq_x: Number
+    dq_y: Number
+    spring_x: Number
+    spring_y: Number
+    dpsi_x: Number
+    dpsi_y: Number
+    turns: int
+    reach: Number
+    transmission: Number
+
+
+@dataclass(frozen=True)
+class Leg:
+    """Parameters of one leg shared by every architecture (fields may be numbers of any
+    evaluator, e.g. intervals for manufacturing tolerances).
+
+    Attributes
+    ----------
+    base_x, base_y : float
+        The leg's base point in the base frame [m] (its meaning is the architecture's).
+    anchor_x, anchor_y : float
+        The platform joint ``a_i`` in the platform frame [m].
+    """
+
+    base_x: Number
+    base_y: Number
+    anchor_x: Number
+    anchor_y: Number
+
+    def replace(self, **changes: Number) -> Leg:
+        """A copy with some parameters replaced (e.g. by intervals)."""
+        return dataclasses.replace(self, **changes)
+
+    #: Names of the parameters that are lengths [m] (toleranced as such).
+    LENGTHS: ClassVar[tuple[str, ...]] = ("base_x", "base_y", "anchor_x", "anchor_y")
+
+
+class Architecture(ABC):
+    """What an architecture defines: its leg kinematics, once, for every evaluator.
+
+    Subclasses set the class attributes and implement :meth:`leg`; everything else (poses to
+    Jacobians, statics, the worst case, both preload methods, the certifier) is generic.
+    """
+
+    #: Its name in specs and reports, e.g. ``"3-PRR"``.
+    name: ClassVar[str]
+    #: ``"prismatic"`` (efforts in N, epsilon in N) or ``"revolute"`` (N m).
+    actuator: ClassVar[ActuatorKind]
+    #: What an actuated joint is called in messages and legends ("slider", "motor", ...).
+    actuator_name: ClassVar[str]
+    #: The passive joints that can carry the springs; the first is the default.
+    spring_locations: ClassVar[tuple[str, ...]]
+
+    @abstractmethod
+    def leg(self, xp: Any, cx: Number, cy: Number, leg: Any, location: str) -> LegState:
+        """The leg's state when its platform joint is at ``(cx, cy)`` [m] (base frame).
+
+        ``xp`` is the namespace of the numbers (numpy, or the interval/dual namespace). Where
+        the leg cannot reach ``C``, ``reach`` is negative and (with numpy) the rest is NaN.
+        """
+
+    @abstractmethod
+    def leg_points(self, cx: FloatArray, cy: FloatArray, leg: Any) -> FloatArray:
+        """Points of the leg's links for drawing, base to platform, shape ``(N, P, 2)`` [m]."""
+
+    def reach_detail(self, leg: Any, joint: FloatArray) -> str:
+        """Why a leg cannot reach the platform joint ``joint`` [m], in words ("" if nothing to
+        add)."""
+        return ""
+
+    @property
+    def effort_unit(self) -> str:
+        """The unit of an actuator effort: ``"N"`` or ``"N m"``."""
+        return "N" if self.actuator == "prismatic" else "N m"
+
+    @property
+    def coordinate_unit(self) -> str:
+        """The unit of an actuated coordinate ``q``: ``"m"`` or ``"rad"``."""
+        return "m" if self.actuator == "prismatic" else "rad"
+
+
+@dataclass(frozen=True)
+class Robot:
+    """A planar 3-DOF parallel robot: an architecture, three legs and where the springs sit.
+
+    Attributes
+    ----------
+    architecture : Architecture
+        The architecture (e.g. :data:`preloadcli.core.architectures.PRR`).
+    legs : tuple of Leg
+        The three legs' parameters (the architecture's leg type).
+    spring_location : str
+        One of ``architecture.spring_locations``.
+    """
+
+    architecture: Architecture
+    legs: tuple[Any, Any, Any]
+    spring_location: str = "platform"
+
+    def __post_init__(self) -> None:
+        if len(self.legs) != 3:
+            raise ValueError(f"a planar 3-DOF robot has 3 legs, got {len(self.legs)}")
+        if self.spring_location not in self.architecture.spring_locations:
+            raise ValueError(
+                f"a {self.architecture.name} has springs at "
+                f"{' or '.join(self.architecture.spring_locations)}, not {self.spring_location}"
+            )
+
+    @property
+    def turns(self) -> FloatArray:
+        """``k_i`` per spring: 1 where its angle is measured from the platform, else 0."""
+        return np.full(3, 1.0 if self.spring_location == "platform" else 0.0)
+
+    def with_legs(self, legs: tuple[Any, Any, Any]) -> Robot:
+        """The same robot with other leg parameters (e.g. toleranced ones)."""
+        return dataclasses.replace(self, legs=tuple(legs))
+
+    def anchors(self) -> FloatArray:
+        """The platform joints ``a_i`` in the platform frame, ``(3, 2)`` [m]."""
+        return np.array([[float(leg.anchor_x), float(leg.anchor_y)] for leg in self.legs])
+
+    def size(self) -> float:
+        """A length that sizes the robot: the largest distance between its legs' points [m]."""
+        points = np.array(
+            [[float(leg.base_x), float(leg.base_y)] for leg in self.legs]
+            + [list(a) for a in self.anchors()]
+        )
+        return float(np.max(np.linalg.norm(points[:, None] - points[None], axis=-1)))
+
+
+@dataclass(frozen=True)
+class Platform:
+    """The platform joints at a batch of poses (per leg: ``C_i`` and ``R(theta) a_i``)."""
+
+    cx: tuple[Number, Number, Number]
+    cy: tuple[Number, Number, Number]
+    pm_x: tuple[Number, Number, Number]
+    pm_y: tuple[Number, Number, Number]
+
+
+def platform_joints(xp: Any, robot: Robot, x: Number, y: Number, theta: Number) -> Platform:
+    """``C_i = p + R(theta) a_i`` for the three legs (``PM_i = R(theta) a_i``)."""
+    cos_t, sin_t = xp.cos(theta), xp.sin(theta)
+    pm_x, pm_y, cx, cy = [], [], [], []
+    for leg in robot.legs:
+        px = cos_t * leg.anchor_x - sin_t * leg.anchor_y  # R(theta) a_i
+        py = sin_t * leg.anchor_x + cos_t * leg.anchor_y
+        pm_x.append(px)
+        pm_y.append(py)
+        cx.append(x + px)
+        cy.append(y + py)
+    return Platform(tuple(cx), tuple(cy), tuple(pm_x), tuple(pm_y))
+
+
+def leg_states(xp: Any, robot: Robot, platform: Platform) -> tuple[LegState, LegState, LegState]:
+    """The three legs' states at the platform joints."""
+    arch = robot.architecture
+    return tuple(  # type: ignore[return-value]
+        arch.leg(xp, platform.cx[i], platform.cy[i], robot.legs[i], robot.spring_location)
+        for i in range(3)
+    )
+
+
+@dataclass(frozen=True)
+class JacobianRows:
+    """Rows of ``J`` and ``J_psi`` per leg, each row three numbers ``(d/dx, d/dy, d/dtheta)``.
+
+    ``j[i][c]`` is ``J_{ic}``; ``j_psi[i][c]`` is ``(J_psi)_{ic}``.
+    """
+
+    j: tuple[tuple[Number, Number, Number], ...]
+    j_psi: tuple[tuple[Number, Number, Number], ...]
+
+
+def jacobian_rows(states: tuple[LegState, LegState, LegState], platform: Platform) -> JacobianRows:
+    """``J = dq/dx`` and ``J_psi = dpsi/dx`` from the legs' gradients (module docstring).
+
+    ``dC_i/dx = [[1, 0, -PM_y], [0, 1, PM_x]]``; row i of ``J`` is ``dq_i/dC_i`` times it
+    (Eqs. 3-6 for the 3-PRR), row i of ``J_psi`` is ``dpsi_i/dC_i`` times it, minus ``k_i`` in
+    the ``theta`` column (Eq. 9 with ``J_psi = J_psi_q J``).
+    """
+    j = []
+    j_psi = []
+    for i, state in enumerate(states):
+        px, py = platform.pm_x[i], platform.pm_y[i]
+        j.append((state.dq_x, state.dq_y, state.dq_y * px - state.dq_x * py))
+        turn = state.dpsi_y * px - state.dpsi_x * py - state.turns
+        j_psi.append((state.dpsi_x, state.dpsi_y, turn))
+    return JacobianRows(tuple(j), tuple(j_psi))
+
+
+@dataclass(frozen=True)
+class ActuatorMaps:
+    """The two maps of the statics in actuator space, per actuator i (each a number per pose).
+
+    ``tau_a = -J^-T w' - J^-T J_psi^T tau_s``; ``rows[i]`` is row i of ``J^-T`` (three numbers)
+    and ``springs[i]`` is row i of ``J^-T J_psi^T`` (three numbers, one per spring), so that
+    actuator i's effort is ``-rows[i] . w' - springs[i] . tau_s``. ``det`` is ``det J``.
+    """
+
+    rows: tuple[tuple[Number, Number, Number], ...]
+    springs: tuple[tuple[Number, Number, Number], ...]
+    det: Number
+
+
+def actuator_maps(rows: JacobianRows) -> ActuatorMaps:
+    """``J^-T`` and ``J^-T J_psi^T`` by the adjugate (exact algebra, any evaluator).
+
+    ``(J^-T)_{i m} = (J^-1)_{m i} = C_{i m} / det J`` with ``C`` the cofactor matrix of ``J``;
+    row i of ``J^-T J_psi^T`` is ``sum_m (J^-T)_{i m} (J_psi^T)_{m k}`` over the legs' spring
+    rows ``k``.
+    """
+    (a, b, c), (d, e, f), (g, h, m) = rows.j
+    cof = (  # cofactors C_{r s} of J
+        (e * m - f * h, f * g - d * m, d * h - e * g),
+        (c * h - b * m, a * m - c * g, b * g - a * h),
+        (b * f - c * e, c * d - a * f, a * e - b * d),
+    )
+    det = a * cof[0][0] + b * cof[0][1] + c * cof[0][2]
+    inv_det = 1.0 / det
+    # J^-1 = adj(J) / det with adj(J)_{m i} = C_{i m}, so (J^-T)_{i m} = C_{i m} / det.
+    inv_t = tuple(tuple(cof[i][col] * inv_det for col in range(3)) for i in range(3))
+    springs = tuple(
+        tuple(
+            inv_t[i][0] * rows.j_psi[k][0]
+            + inv_t[i][1] * rows.j_psi[k][1]
+            + inv_t[i][2] * rows.j_psi[k][2]
+            for k in range(3)
+        )
+        for i in range(3)
+    )
+    return ActuatorMaps(rows=inv_t, springs=springs, det=det)

@@ -1,0 +1,122 @@
+"""The 3-RRR: an actuated revolute joint on the base (a geared motor), a proximal link, a
+passive elbow, a distal link to a passive revolute joint on the platform.
+
+Leg i: the actuated joint ``A_i``, the elbow ``B_i = A_i + L1 (cos q_i, sin q_i)``, the platform
+joint ``C_i`` with ``|C_i - B_i| = L2``; ``q_i`` is the absolute angle of ``A_i -> B_i`` from the
+base x axis. With ``d = C_i - A_i``, ``D = |d|`` and ``cos g = (L1^2 + D^2 - L2^2) / (2 L1 D)``
+(law of cosines), the elbow is ``d`` turned by ``m_i g``, scaled to ``L1``:
+
+    B_i - A_i = L1 (cos g d/D + m_i sin g (z x d)/D)
+
+where the working mode ``m_i`` is +1 when ``B_i`` lies to the left of the directed line
+``A_i -> C_i`` and -1 to the right. With ``v = B_i - A_i`` and ``w = C_i - B_i``,
+differentiating ``|C_i - B_i(q_i)|^2 = L2^2`` gives ``w . (dC - (z x v) dq) = 0``:
+
+    dq_i/dC_i = w / (v x w)
+
+and ``d angle(w) = (w x dw) / L2^2`` with ``dw = dC - (z x v) dq``:
+
+    d angle(w)/dC_i = ((-w_y, w_x) - (w . v) dq/dC_i) / L2^2
+
+Springs (angles counterclockwise): ``platform``: ``psi_i = angle(B_i - C_i) - theta``;
+``elbow``: ``psi_i = angle(C_i - B_i) - angle(B_i - A_i)``. ``v x w`` vanishes where the two
+links are aligned (the leg's own singularity at the edge of its reach).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, ClassVar
+
+import numpy as np
+
+from preloadcli.core.architecture import Architecture, FloatArray, Leg, LegState, Number
+
+
+@dataclass(frozen=True)
+class RrrLeg(Leg):
+    """A 3-RRR leg.
+
+    Attributes
+    ----------
+    base_x, base_y : float
+        The actuated joint ``A_i`` [m].
+    proximal, distal : float
+        Link lengths ``L1 = |B_i - A_i|`` and ``L2 = |C_i - B_i|`` [m].
+    working_mode : int
+        +1: the elbow to the left of ``A_i -> C_i``; -1: to the right.
+    """
+
+    proximal: Number = 1.0
+    distal: Number = 1.0
+    working_mode: int = 1
+
+    LENGTHS: ClassVar[tuple[str, ...]] = (
+        "base_x",
+        "base_y",
+        "anchor_x",
+        "anchor_y",
+        "proximal",
+        "distal",
+    )
+
+
+class Rrr(Architecture):
+    """The 3-RRR architecture (module docstring)."""
+
+    name: ClassVar[str] = "3-RRR"
+    actuator = "revolute"
+    actuator_name: ClassVar[str] = "motor"
+    spring_locations: ClassVar[tuple[str, ...]] = ("platform", "elbow")
+
+    def _elbow(self, xp: Any, cx: Number, cy: Number, leg: Any) -> tuple[Number, ...]:
+        """``d``, ``v = B - A`` and the reach ``1 - cos^2 g``."""
+        l1, l2 = leg.proximal, leg.distal
+        dx = cx - leg.base_x
+        dy = cy - leg.base_y
+        dd = dx * dx + dy * dy  # D^2
+        dist = xp.sqrt(dd)
+        cos_g = (l1 * l1 + dd - l2 * l2) / (2.0 * l1 * dist)  # law of cosines
+        reach = 1.0 - cos_g * cos_g
+        sin_g = leg.working_mode * xp.sqrt(reach)
+        scale = l1 / dist
+        vx = scale * (cos_g * dx - sin_g * dy)  # d turned by m g, length L1
+        vy = scale * (cos_g * dy + sin_g * dx)
+        return dx, dy, vx, vy, reach
+
+    def leg(self, xp: Any, cx: Number, cy: Number, leg: Any, location: str) -> LegState:
+        """Inverse kinematics of one leg and its gradients (module docstring)."""
+        dx, dy, vx, vy, reach = self._elbow(xp, cx, cy, leg)
+        wx = dx - vx  # w = C - B
+        wy = dy - vy
+        t = vx * wy - vy * wx  # v x w
+        dq_x = wx / t
+        dq_y = wy / t
+        inv_l2 = 1.0 / (leg.distal * leg.distal)
+        dot = wx * vx + wy * vy
+        dw_x = (-wy - dot * dq_x) * inv_l2  # d angle(w) / dC
+        dw_y = (wx - dot * dq_y) * inv_l2
+        q = xp.arctan2(vy, vx)
+        if location == "elbow":  # angle(w) - angle(v) = angle of (v . w, v x w)
+            return LegState(q, dq_x, dq_y, dot, t, dw_x - dq_x, dw_y - dq_y, 0, reach, t)
+        return LegState(q, dq_x, dq_y, -wx, -wy, dw_x, dw_y, 1, reach, t)  # B - C, platform
+
+    def reach_detail(self, leg: Any, joint: FloatArray) -> str:
+        """The platform joint's distance from the base joint against the links' reach."""
+        distance = float(np.hypot(joint[0] - leg.base_x, joint[1] - leg.base_y))
+        low, high = abs(leg.proximal - leg.distal), leg.proximal + leg.distal
+        return (
+            f"its platform joint is {distance * 1e3:.3f} mm from the base joint; the links "
+            f"reach {low * 1e3:.3f} to {high * 1e3:.3f} mm"
+        )
+
+    def leg_points(self, cx: FloatArray, cy: FloatArray, leg: Any) -> FloatArray:
+        """``A_i``, ``B_i`` and ``C_i``, ``(N, 3, 2)``."""
+        _, _, vx, vy, _ = self._elbow(np, cx, cy, leg)
+        a = np.broadcast_to(np.array([leg.base_x, leg.base_y], dtype=np.float64), cx.shape + (2,))
+        b = a + np.stack([vx, vy], -1)
+        return np.stack([a, b, np.stack([cx, cy], -1)], axis=-2)
+
+
+#: The 3-RRR architecture.
+RRR = Rrr()
