@@ -15,6 +15,7 @@ from preloadcli.analysis.model import (
     _task_with_boundary,
     _where,
     build_model,
+    check_crossings,
     describe_pose,
     home_spring_angles,
     pose_budget,
@@ -253,6 +254,8 @@ def solve_paper(
     verify = build_model(
         spec, verify_poses, psi_home, ordered=task_poses.kind == "path", springs_needed=False
     )
+    grid_size = len(task_poses) if task_poses.kind == "workspace" else 0
+    check_crossings(spec, task_poses, verify_poses, grid_size, verify.det)
     evaluation = evaluate_design(
         verify,
         stiffness,
@@ -377,6 +380,7 @@ def solve_robust(loaded: LoadedSpec, *, objective: str | None = None) -> SolveRe
     stiffness = np.asarray(spec.springs.stiffness, dtype=np.float64)
     wrench_set = wrench_set_of(spec)
     model = build_model(spec, poses, psi_home, ordered=task.kind == "path", springs_needed=False)
+    check_crossings(spec, task, poses, grid_size, model.det)
     support = wrench_set.support(wrench_rows(model.j, model.j_inv))
     limits = spec.limits
     problem = build_problem(

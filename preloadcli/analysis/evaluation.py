@@ -101,6 +101,8 @@ class Evaluation:
     spring_torques : ndarray, shape (N, 3) or None
         Spring torques at each pose [N m] (None from the fused kernel, which keeps memory
         bounded).
+    det : ndarray, shape (N,)
+        ``det J`` at each pose (its sign changes where the task crosses a singularity).
     """
 
     poses: FloatArray
@@ -118,6 +120,7 @@ class Evaluation:
     spring_torque_min: FloatArray
     spring_torque_max: FloatArray
     spring_torques: FloatArray | None
+    det: FloatArray
 
     @property
     def failing_actuators(self) -> list[int]:
@@ -177,6 +180,7 @@ def evaluate_design(
         cases=cases,
         torque_range=(tau_s.min(axis=0), tau_s.max(axis=0)),
         tau_s=tau_s,
+        det=model.det,
     )
 
 
@@ -198,6 +202,7 @@ def _summarise(
     cases: FloatArray,
     torque_range: tuple[FloatArray, FloatArray],
     tau_s: FloatArray | None,
+    det: FloatArray,
 ) -> Evaluation:
     """Reduce per-pose forces and the scale bounds to the report's minima and verdicts.
 
@@ -243,6 +248,7 @@ def _summarise(
         spring_torque_min=torque_range[0],
         spring_torque_max=torque_range[1],
         spring_torques=tau_s,
+        det=det,
     )
 
 
@@ -309,6 +315,7 @@ def evaluate_design_fast(
         cases=cases,
         torque_range=(out.spring_torque_min, out.spring_torque_max),
         tau_s=None,
+        det=out.det,
     )
 
 

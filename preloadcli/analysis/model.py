@@ -116,6 +116,8 @@ class PoseModel:
         actuator efforts (Eq. 20).
     j_inv : ndarray, shape (N, 3, 3)
         ``J^-1``.
+    det : ndarray, shape (N,)
+        ``det J``.
     kinematics : Kinematics
         The per-leg kinematics the matrices come from (joints, spring vectors, reach).
     """
@@ -127,6 +129,7 @@ class PoseModel:
     j_psi: FloatArray
     j_psi_q: FloatArray
     j_inv: FloatArray
+    det: FloatArray
     kinematics: Kinematics
 
 
@@ -256,7 +259,7 @@ def build_model(
     if integrated:
         kin = integrate_spring_angles(robot, poses, psi[0])
         psi = kin.psi
-    j_inv = inverse3(kin.j)[0]
+    j_inv, det = inverse3(kin.j)
     j_psi_q = spring_joint_jacobian(kin.j_psi, j_inv)
     _check_stroke(spec, poses, kin.q, label)
     _check_condition(spec, poses, "J", frobenius_condition(kin.j, j_inv), label)
@@ -271,6 +274,7 @@ def build_model(
         j_psi=kin.j_psi,
         j_psi_q=j_psi_q,
         j_inv=j_inv,
+        det=det,
         kinematics=kin,
     )
 
@@ -304,3 +308,111 @@ def _task_with_boundary(
         return task, task.poses, 0
     assert spec.task.workspace is not None
     return task, np.concatenate([task.poses, workspace_edge(spec.task.workspace)]), len(task)
+
+
+def check_crossings(
+    spec: Spec,
+    task: tasks.TaskPoses,
+    poses: FloatArray,
+    grid_size: int,
+    det: FloatArray,
+    label: str = "task pose",
+) -> None:
+    """Raise TaskError where ``det J`` changes sign between neighbouring samples of the task.
+
+    A sign change of ``det J`` between two neighbouring poses means that the continuous task
+    between them crosses a direct (parallel) singularity, where the actuator efforts are
+    unbounded, however well conditioned the samples themselves are. Neighbours: consecutive
+    poses of a path (and its last and first if closed); grid neighbours along x and y at each
+    orientation and the same position at consecutive orientations of a workspace grid (its
+    first ``grid_size`` poses); consecutive poses of each closed boundary that follows the grid.
+
+    Parameters
+    ----------
+    spec : Spec
+        For the workspace's resolution.
+    task : TaskPoses
+        The task the poses come from.
+    poses : ndarray, shape (N, 3)
+        The evaluated poses: the task's, then (for a workspace) its boundary at each
+        orientation sample.
+    grid_size : int
+        How many of ``poses`` are the task's grid (0 for a path).
+    det : ndarray, shape (N,)
+        ``det J`` at each pose.
+    """
+    sign = np.sign(det).astype(np.int8)
+    if task.kind == "path":
+        _first_path_crossing(poses, sign, task.closed, 0, label)
+        return
+    workspace = spec.task.workspace
+    assert workspace is not None and task.grid_xy is not None and task.orientations is not None
+    _first_grid_crossing(poses, sign[:grid_size], task.grid_xy, workspace.resolution, label)
+    edge = len(poses) - grid_size
+    blocks = len(task.orientations)
+    for k in range(blocks):  # the boundary at each orientation sample: closed paths
+        start = grid_size + k * (edge // blocks)
+        stop = grid_size + (k + 1) * (edge // blocks)
+        _first_path_crossing(poses, sign[start:stop], True, start, "boundary pose")
+
+
+def _raise_crossing(poses: FloatArray, first: int, second: int, label: str) -> None:
+    raise TaskError(
+        f"{label}s {first + 1} and {second + 1} of {len(poses)} at {describe_pose(poses[first])} "
+        f"and {describe_pose(poses[second])}: det J changes sign between them, so the task "
+        "crosses a direct singularity there (unbounded actuator efforts); change the task or "
+        "the robot"
+    )
+
+
+def _first_path_crossing(
+    poses: FloatArray, sign: np.ndarray, closed: bool, offset: int, label: str
+) -> None:
+    """Raise at the first consecutive pair (and last-first if closed) of opposite signs."""
+    if sign.size < 2:
+        return
+    changes = np.flatnonzero(sign[1:] * sign[:-1] < 0)
+    if changes.size:
+        first = offset + int(changes[0])
+        _raise_crossing(poses, first, first + 1, label)
+    if closed and sign[-1] * sign[0] < 0:
+        _raise_crossing(poses, offset + sign.size - 1, offset, label)
+
+
+def _first_grid_crossing(
+    poses: FloatArray, sign: np.ndarray, grid_xy: FloatArray, resolution: float, label: str
+) -> None:
+    """Raise at the first pair of grid neighbours (x, y, orientation) of opposite signs.
+
+    The signs are laid on a raster of the grid's bounding box per orientation (int8, 0 outside
+    the region), so that neighbours are shifted rasters: no list of pairs is built.
+    """
+    positions = grid_xy.shape[0]
+    if positions == 0:
+        return
+    orientations = sign.size // positions
+    cells = np.rint((grid_xy - grid_xy.min(axis=0)) / resolution).astype(np.int64)
+    nx, ny = (int(v) + 1 for v in cells.max(axis=0))
+    raster = np.zeros((orientations, nx, ny), dtype=np.int8)
+    raster[:, cells[:, 0], cells[:, 1]] = sign.reshape(orientations, positions)
+    for axis in (1, 2, 0):  # along x, along y, then between orientations
+        if raster.shape[axis] < 2:
+            continue
+        low = [slice(None)] * 3
+        high = [slice(None)] * 3
+        low[axis], high[axis] = slice(None, -1), slice(1, None)
+        product = raster[tuple(low)].astype(np.int16) * raster[tuple(high)]
+        where = np.argwhere(product < 0)
+        if where.size == 0:
+            continue
+        k, ix, iy = (int(v) for v in where[0])
+        step = [0, 0, 0]
+        step[axis] = 1
+
+        def index(k: int, ix: int, iy: int) -> int:
+            position = int(np.flatnonzero((cells[:, 0] == ix) & (cells[:, 1] == iy))[0])
+            return k * positions + position
+
+        _raise_crossing(
+            poses, index(k, ix, iy), index(k + step[0], ix + step[1], iy + step[2]), label
+        )

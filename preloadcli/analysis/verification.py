@@ -24,6 +24,7 @@ from preloadcli.analysis.model import (
     PoseModel,
     _task_with_boundary,
     build_model,
+    check_crossings,
     home_spring_angles,
     wrench_set_of,
 )
@@ -408,6 +409,7 @@ def check(
         ordered=task.kind == "path",
         progress=progress,
     )
+    check_crossings(spec, task, poses, grid_size, evaluation.det)
     if task.kind == "workspace":
         boundary_min = evaluation.forces[grid_size:].min(axis=0)
         area_min = evaluation.min_actuator_force

@@ -1,0 +1,192 @@
+"""Issue 13: any planar parallel robot behind one model.
+
+The paper's robot written out as legs equals its shorthand; designs are invariant under a rigid
+motion of the base frame and permute with the legs; the closed-form worst case holds for every
+architecture (Monte Carlo of Eq. 20); bad robots are refused in one line.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+import yaml
+from typer.testing import CliRunner
+
+from preloadcli.analysis import DesignPreloads, check, solve
+from preloadcli.cli import app
+from preloadcli.spec import spec_from_dict
+from tests.conftest import SPECS
+
+runner = CliRunner()
+
+#: The bundled specs of the three architectures.
+ARCHITECTURE_SPECS = ["asymmetric-3prr.yaml", "3rrr.yaml", "3rpr.yaml"]
+
+
+def _paper(method: str = "robust") -> dict[str, Any]:
+    data = yaml.safe_load((SPECS / "wei-simaan-2010-path.yaml").read_text())
+    data["method"] = method
+    return data
+
+
+def _as_legs(data: dict[str, Any]) -> dict[str, Any]:
+    """The spec with its robot written out as three legs (SI numbers)."""
+    expanded = spec_from_dict(data).spec.robot.expanded()
+    out = copy.deepcopy(data)
+    out["robot"] = {"legs": [leg.model_dump(mode="json") for leg in expanded.legs]}
+    return out
+
+
+@pytest.mark.parametrize("method", ["paper", "robust"])
+def test_paper_robot_as_legs_equals_its_shorthand(method: str) -> None:
+    """The Sec. 6.2.1 robot written out as `legs` gives the shorthand's preloads, assembly
+    angles and margins to 1e-9."""
+    short = solve(spec_from_dict(_paper(method)))
+    legs = solve(spec_from_dict(_as_legs(_paper(method))))
+    np.testing.assert_allclose(legs.preloads, short.preloads, rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(legs.assembly_angles, short.assembly_angles, rtol=1e-9)
+    np.testing.assert_allclose(
+        legs.evaluation.forces, short.evaluation.forces, rtol=1e-9, atol=1e-9
+    )
+
+
+def _rotate(point: list[float], angle: float, shift: np.ndarray) -> list[float]:
+    c, s = math.cos(angle), math.sin(angle)
+    return [c * point[0] - s * point[1] + shift[0], s * point[0] + c * point[1] + shift[1]]
+
+
+def _moved(data: dict[str, Any], angle: float, shift: np.ndarray) -> dict[str, Any]:
+    """Robot and task moved together by a rigid motion of the base frame (legs, SI)."""
+    out = copy.deepcopy(data)
+    for leg in out["robot"]["legs"]:
+        leg["base"] = _rotate(leg["base"], angle, shift)
+        if "direction" in leg:
+            leg["direction"] = leg["direction"] + angle
+    path = out["task"]["path"]
+    circle = path["circle"]
+    circle["center"] = _rotate([0.0, 0.0], angle, shift)
+    circle["radius"] = 0.01
+    circle["start_angle"] = angle
+    path["orientation"] = angle
+    return out
+
+
+@pytest.mark.parametrize("method", ["paper", "robust"])
+def test_rigid_motion_of_the_base_frame_leaves_the_design_unchanged(method: str) -> None:
+    """Moving the whole robot and its task by a rotation and translation of the base frame
+    leaves preloads and margins unchanged (the wrench set, a norm ball, is invariant)."""
+    data = _as_legs(_paper(method))
+    data["task"]["path"]["circle"] = {"center": [0.0, 0.0], "radius": 0.01}
+    reference = solve(spec_from_dict(data))
+    moved = solve(spec_from_dict(_moved(data, 0.7, np.array([0.12, -0.05]))))
+    tolerance = 1e-9 if method == "paper" else 1e-6  # the QP's own accuracy
+    np.testing.assert_allclose(moved.preloads, reference.preloads, rtol=tolerance, atol=1e-9)
+    np.testing.assert_allclose(
+        moved.evaluation.min_actuator_force,
+        reference.evaluation.min_actuator_force,
+        atol=tolerance * 10,
+    )
+
+
+@pytest.mark.parametrize("name", ARCHITECTURE_SPECS)
+def test_relabelling_the_legs_permutes_the_design(name: str) -> None:
+    """Listing the legs (and their springs) in another order permutes preloads and margins."""
+    data = yaml.safe_load((SPECS / name).read_text())
+    order = [2, 0, 1]
+    permuted = copy.deepcopy(data)
+    permuted["robot"]["legs"] = [data["robot"]["legs"][i] for i in order]
+    stiffness = data["springs"]["stiffness"]
+    if isinstance(stiffness, list):
+        permuted["springs"]["stiffness"] = [stiffness[i] for i in order]
+    first = solve(spec_from_dict(data))
+    second = solve(spec_from_dict(permuted))
+    np.testing.assert_allclose(second.preloads, first.preloads[order], rtol=1e-5, atol=1e-7)
+    np.testing.assert_allclose(
+        second.evaluation.min_actuator_force,
+        first.evaluation.min_actuator_force[order],
+        atol=1e-6,
+    )
+
+
+@pytest.mark.parametrize("name", ARCHITECTURE_SPECS)
+def test_monte_carlo_never_beats_the_closed_form_worst_case(name: str) -> None:
+    """For each architecture, sampled admissible wrenches solved through Eq. 20 directly never
+    give an effort below the closed-form worst case, and come close to it."""
+    loaded = spec_from_dict(yaml.safe_load((SPECS / name).read_text()), base_dir=SPECS)
+    solved = solve(loaded)
+    design = DesignPreloads(solved.preloads, solved.home_pose, "test")
+    checked = check(loaded, design, monte_carlo=300, seed=4)
+    assert checked.monte_carlo is not None and checked.monte_carlo.sound
+    lowest = checked.monte_carlo.lowest_force
+    closed = checked.evaluation.min_actuator_force
+    assert np.all(lowest >= closed - 1e-9 * max(1.0, float(np.max(np.abs(closed)))))
+    epsilon = loaded.spec.actuators.epsilon
+    assert np.all(lowest - closed < 0.1 * epsilon + 0.05 * np.abs(closed))
+
+
+@pytest.mark.parametrize("name", ARCHITECTURE_SPECS)
+def test_bundled_architecture_specs_solve_and_check(name: str, tmp_path: Path) -> None:
+    report = tmp_path / "report.json"
+    solved = runner.invoke(app, ["solve", str(SPECS / name), "-o", str(report)])
+    assert solved.exit_code == 0, solved.output
+    checked = runner.invoke(app, ["check", str(SPECS / name), "--preloads", str(report)])
+    assert checked.exit_code == 0, checked.output
+
+
+def _rrr() -> dict[str, Any]:
+    return yaml.safe_load((SPECS / "3rrr.yaml").read_text())
+
+
+def _bad(tmp_path: Path, data: dict[str, Any], *needles: str) -> None:
+    path = tmp_path / "spec.yaml"
+    path.write_text(yaml.safe_dump(data))
+    result = runner.invoke(app, ["solve", str(path)])
+    assert result.exit_code == 2, result.output
+    lines = [line for line in result.stderr.splitlines() if line.strip()]
+    assert len(lines) == 1, result.stderr
+    for needle in needles:
+        assert needle in lines[0], lines[0]
+
+
+def test_wrong_number_of_legs_is_bad_input(tmp_path: Path) -> None:
+    data = _rrr()
+    data["robot"]["legs"] = data["robot"]["legs"][:2]
+    _bad(tmp_path, data, "robot.legs", "3 items")
+
+
+def test_spring_location_the_architecture_lacks_is_bad_input(tmp_path: Path) -> None:
+    data = _rrr()
+    data["springs"]["location"] = "base"
+    _bad(tmp_path, data, "springs", "location base", "platform or elbow")
+
+
+def test_epsilon_of_the_wrong_kind_is_bad_input(tmp_path: Path) -> None:
+    data = _rrr()
+    data["actuators"]["epsilon"] = "0.5 N"
+    _bad(tmp_path, data, "actuators", "epsilon", "moment")
+    prismatic = yaml.safe_load((SPECS / "3rpr.yaml").read_text())
+    prismatic["actuators"]["epsilon"] = "0.5 N*m"
+    _bad(tmp_path, prismatic, "actuators", "epsilon", "force")
+
+
+def test_unknown_architecture_is_bad_input(tmp_path: Path) -> None:
+    data = _rrr()
+    data["robot"]["architecture"] = "3-PPR"
+    _bad(tmp_path, data, "robot", "3-PRR, 3-RRR or 3-RPR")
+
+
+def test_unreachable_pose_names_the_leg(tmp_path: Path) -> None:
+    data = _rrr()
+    data["task"]["path"]["circle"]["radius"] = "200 mm"
+    _bad(tmp_path, data, "leg", "cannot reach", "links reach")
+
+
+def test_shorthand_is_for_the_3prr_only(tmp_path: Path) -> None:
+    data = _rrr()
+    data["robot"] = {"architecture": "3-RRR", "base_radius": 0.1, "legs": data["robot"]["legs"]}
+    _bad(tmp_path, data, "robot.base_radius", "unknown key")
