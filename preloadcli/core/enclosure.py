@@ -1,0 +1,202 @@
+"""Rigorous enclosures of a model function over batches of boxes: natural and centred forms.
+
+A model function ``f(xp, *parameters)`` (written with the arithmetic operators and the
+functions of :mod:`preloadcli.core.numeric`) is evaluated over boxes of its parameters, each an
+:class:`~preloadcli.core.intervals.Interval` of the batch shape ``B`` (boxes lead). It returns one
+output or a tuple/list of outputs, each of shape ``B + T`` (trailing axes ``T`` for, e.g., the
+three legs).
+
+- The **natural** enclosure evaluates ``f`` on the Intervals: first order, its excess width over
+  the true range shrinks like the box width ``w``.
+- The **centred** (mean-value) form, for a box ``X`` with a centre ``c`` in it:
+
+  ``f(X) ⊆ F(c) + sum_j G_j(X) (X_j - c_j)``,
+
+  where ``F(c)`` encloses ``f(c)`` (``f`` on thin intervals at ``c``) and ``G_j(X)`` encloses
+  ``df/dx_j`` over the whole box (a :class:`~preloadcli.core.dual.Dual` over Intervals). It
+  holds by the mean-value theorem along the segment from ``c`` to each ``x`` in ``X``, which
+  stays in the convex box; for ``|x|``, min and max by Lebourg's theorem with Clarke's
+  gradient. Its excess width shrinks like ``w**2``; it is intersected with the natural
+  enclosure (the Dual's value part), which is tighter on large boxes.
+
+The caller checks the domain (``sqrt`` of a negative part, boxes where an angle jumps: see
+:func:`~preloadcli.core.intervals.branch_interior`): where a derivative is unbounded the centred
+form is the natural enclosure, and where the two enclosures are disjoint (only possible when a
+domain is violated) the result is empty (NaN), which proves nothing.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from preloadcli.core import numeric
+from preloadcli.core.dual import Dual, variables
+from preloadcli.core.intervals import Interval, as_interval, stack
+
+#: A model function: ``function(xp, *parameters)`` -> one output or a tuple/list of outputs.
+ModelFunction = Callable[..., Any]
+
+
+@dataclass(frozen=True)
+class CentredForm:
+    """The parts of a centred (mean-value) form, one entry per output of the function.
+
+    Attributes
+    ----------
+    enclosure : tuple of Interval
+        ``mean_value ∩ natural``, shape ``B + T``.
+    mean_value : tuple of Interval
+        ``centre + sum_j gradient[..., j] * (box_j - mid_j)``: the mean-value form alone, whose
+        excess width shrinks like the square of the box width.
+    centre : tuple of Interval
+        Enclosure of the function at the boxes' midpoints.
+    gradient : tuple of Interval
+        Enclosures of the derivatives over each box, shape ``B + T + (k,)``, ``k`` the number
+        of parameters: what a branch and bound reads to choose the direction to split.
+    natural : tuple of Interval
+        The natural interval extension over each box.
+    """
+
+    enclosure: tuple[Interval, ...]
+    mean_value: tuple[Interval, ...]
+    centre: tuple[Interval, ...]
+    gradient: tuple[Interval, ...]
+    natural: tuple[Interval, ...]
+
+
+def _outputs(result: Any) -> tuple[Any, ...]:
+    return tuple(result) if isinstance(result, tuple | list) else (result,)
+
+
+def _batch_shape(box: Sequence[Interval]) -> tuple[int, ...]:
+    if len(box) == 0:
+        raise ValueError("a box needs at least one parameter")
+    for j, side in enumerate(box):
+        if not isinstance(side, Interval):
+            raise TypeError(f"box parameter {j} is a {type(side).__name__}, expected an Interval")
+    return np.broadcast_shapes(*(side.shape for side in box))
+
+
+def natural_enclosure(
+    function: ModelFunction, box: Sequence[Interval]
+) -> Interval | tuple[Interval, ...]:
+    """The natural interval extension of ``function`` over each box.
+
+    Parameters
+    ----------
+    function : callable
+        ``function(xp, *parameters)``, called once with ``xp = preloadcli.core.numeric``.
+    box : sequence of Interval
+        One Interval per parameter, broadcastable to the batch shape ``B``.
+
+    Returns
+    -------
+    Interval or tuple of Interval
+        Like the function's output: one enclosure, or one per output.
+    """
+    _batch_shape(box)
+    result = function(numeric, *box)
+    outputs = tuple(as_interval(out) for out in _outputs(result))
+    return outputs if isinstance(result, tuple | list) else outputs[0]
+
+
+def centred_form(function: ModelFunction, box: Sequence[Interval]) -> CentredForm:
+    """The centred (mean-value) form of ``function`` over each box, with its parts.
+
+    Parameters
+    ----------
+    function : callable
+        ``function(xp, *parameters)``, called twice with ``xp = preloadcli.core.numeric``: on
+        thin intervals at the midpoints, and on Duals over the boxes (``k = len(box)``
+        directions).
+    box : sequence of Interval
+        One Interval per parameter, broadcastable to the batch shape ``B``; every output must
+        have shape ``B + T``.
+
+    Returns
+    -------
+    CentredForm
+        Enclosure, centre value, gradient and natural enclosure per output (module docstring).
+
+    Raises
+    ------
+    TypeError
+        If a box parameter is not an Interval.
+    ValueError
+        If the box is empty or an output's leading axes are not the batch shape.
+    """
+    return _centred(function, box)[0]
+
+
+def _centred(function: ModelFunction, box: Sequence[Interval]) -> tuple[CentredForm, bool]:
+    """The centred form, and whether the function returned a tuple/list of outputs."""
+    batch = _batch_shape(box)
+    middles = [side.mid for side in box]
+    at_centre = _outputs(function(numeric, *(Interval.point(m) for m in middles)))
+    result = function(numeric, *variables(list(box)))
+    over_box = _outputs(result)
+    offsets = stack(
+        [(side - m).broadcast_to(batch) for side, m in zip(box, middles, strict=True)], axis=-1
+    )
+    parts: list[tuple[Interval, Interval, Interval, Interval, Interval]] = []
+    for j, (centre_value, box_value) in enumerate(zip(at_centre, over_box, strict=True)):
+        centre = as_interval(centre_value)
+        if isinstance(box_value, Dual):
+            natural, gradient = as_interval(box_value.value), as_interval(box_value.grad)
+        else:  # an output that does not depend on the parameters
+            natural = as_interval(box_value)
+            gradient = Interval.point(np.zeros(natural.shape + (len(box),)))
+        shape = np.broadcast_shapes(natural.shape, centre.shape, batch)
+        if shape[: len(batch)] != batch:
+            raise ValueError(
+                f"output {j} has shape {natural.shape}: expected the batch shape {batch} "
+                "followed by trailing axes"
+            )
+        spread = offsets.reshape(batch + (1,) * (len(shape) - len(batch)) + (len(box),))
+        mean_value = centre + (gradient * spread).sum(axis=-1)
+        enclosure = mean_value.intersect(natural)
+        parts.append((enclosure, mean_value, centre, gradient, natural))
+    enclosures, mean_values, centres, gradients, naturals = zip(*parts, strict=True)
+    form = CentredForm(
+        enclosure=tuple(enclosures),
+        mean_value=tuple(mean_values),
+        centre=tuple(centres),
+        gradient=tuple(gradients),
+        natural=tuple(naturals),
+    )
+    return form, isinstance(result, tuple | list)
+
+
+def centred_enclosure(
+    function: ModelFunction, box: Sequence[Interval]
+) -> Interval | tuple[Interval, ...]:
+    """Rigorous enclosure of ``function`` over each box by the centred (mean-value) form.
+
+    Parameters
+    ----------
+    function : callable
+        ``function(xp, *parameters)`` (see :func:`centred_form`).
+    box : sequence of Interval
+        One Interval per parameter, broadcastable to the batch shape ``B``.
+
+    Returns
+    -------
+    Interval or tuple of Interval
+        Like the function's output: ``(F(c) + sum_j G_j(X) (X_j - c_j)) ∩ F(X)`` per output,
+        shape ``B + T``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from preloadcli.core.intervals import Interval
+    >>> t = Interval(np.array([0.0, 1.0]), np.array([0.01, 1.01]))
+    >>> bound = centred_enclosure(lambda xp, t: xp.sqrt(1.0 - xp.square(0.5 * xp.cos(t))), [t])
+    >>> bool(np.all(bound.width < 1e-2))
+    True
+    """
+    form, sequence = _centred(function, box)
+    return form.enclosure if sequence else form.enclosure[0]

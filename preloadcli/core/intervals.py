@@ -1,0 +1,726 @@
+"""Rigorous interval arithmetic over numpy, vectorised over batches of intervals.
+
+An :class:`Interval` holds two float64 arrays ``lo`` and ``hi`` of one shape: a batch of
+closed real intervals ``[lo, hi]`` (boxes lead, like poses). Every result encloses the exact
+range of the real operation over its arguments:
+
+- **Outward rounding.** numpy computes in round-to-nearest, so every lower end is pushed down
+  and every upper end up after each operation, by :func:`_down` / :func:`_up`:
+  ``x -/+ (|x| + 2**-1022) * k * 2**-52``, which moves ``x`` by at least ``k`` units in the
+  last place (ulps; the ``2**-1022`` term covers zero and subnormals), in five numpy passes
+  where ``np.nextafter`` took 35 here. ``k = 1`` for ``+ - * /`` (IEEE 754 rounds each to
+  nearest, half an ulp off); ``k = 2`` for ``sqrt`` (IEEE 754 also rounds it correctly; the
+  second ulp is insurance against a build that does not); ``k = 8`` for ``sin``, ``cos``,
+  ``arctan`` and ``arctan2``, whose numpy implementations are not correctly rounded: the
+  largest documented error of the libraries numpy dispatches them to on x86-64 is 4 ulps
+  (Intel SVML for AVX-512, numpy pull request 19478), glibc's table states at most 2; ``k``
+  doubles the larger. ``tests/core/test_intervals.py`` measures numpy's error on this machine
+  against arb.
+- **Floats are exact.** A float operand (python float, numpy scalar or float array) stands for
+  exactly that double. ``0.1`` is not the real one tenth; the constants :data:`PI`,
+  :data:`HALF_PI` and :data:`TWO_PI` enclose the real ones. Integers beyond ``2**53`` and long
+  doubles are enclosed when they do not convert exactly.
+- **Unbounded and empty.** An end may be infinite (``[-inf, 2]``); an overflowing end becomes
+  infinite in the safe direction. Division by an interval that contains 0 gives the entire line
+  ``[-inf, inf]``. ``sqrt`` takes the part of its argument ``>= 0``; the caller checks the
+  domain. An empty result (``sqrt`` of a negative interval, the intersection of disjoint
+  intervals) is ``[nan, nan]``: every comparison on it is False, so it never proves anything,
+  and it stays empty through arithmetic.
+
+The module functions (:func:`sqrt`, :func:`sin`, ...) take Intervals or plain numbers; on plain
+numbers they are numpy's. ``preloadcli.core.numeric`` adds forward-mode derivatives on top and
+is the namespace to pass as ``xp`` to model code.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from typing import Any, NoReturn, TypeAlias
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+FloatArray: TypeAlias = NDArray[np.float64]
+#: Plain numbers an Interval operation accepts beside Intervals: each stands for its exact value.
+Real: TypeAlias = float | int | np.floating[Any] | np.integer[Any] | NDArray[Any]
+
+#: Ulps added outward after ``+ - * /`` (each correctly rounded to nearest by IEEE 754).
+BASIC_ULPS = 1
+#: Ulps added outward after ``sqrt`` (correctly rounded by IEEE 754; one ulp of insurance).
+SQRT_ULPS = 2
+#: Ulps added outward after sin, cos, arctan, arctan2: twice the largest documented error (4).
+TRANSCENDENTAL_ULPS = 8
+
+_EPS = 2.0**-52
+_TINY = 2.0**-1022
+_MAX = float(np.finfo(np.float64).max)
+_EXACT_INTEGER = 2.0**53
+#: Slack of the extremum test of sin/cos, relative to the argument in quarter periods: at least
+#: 32 times the rounding error of ``x * (2 / pi)`` and the phase subtraction.
+_PHASE_SLACK = 2.0**-46
+_TWO_OVER_PI = 2.0 / np.pi
+_PI_LO = float(np.pi)  # the double nearest pi lies below pi
+_PI_HI = float(np.nextafter(np.pi, np.inf))
+
+
+def _down(x: FloatArray, ulps: int = BASIC_ULPS) -> FloatArray:
+    """A float at least ``ulps`` ulps below each element of ``x`` (``-inf`` stays)."""
+    low = x - (np.abs(x) + _TINY) * (ulps * _EPS)
+    if np.isnan(low).any():  # +inf - inf: an overflowed lower end, truly a finite real
+        low = np.where(x == np.inf, _MAX, low)
+    return low
+
+
+def _up(x: FloatArray, ulps: int = BASIC_ULPS) -> FloatArray:
+    """A float at least ``ulps`` ulps above each element of ``x`` (``inf`` stays)."""
+    high = x + (np.abs(x) + _TINY) * (ulps * _EPS)
+    if np.isnan(high).any():
+        high = np.where(x == -np.inf, -_MAX, high)
+    return high
+
+
+def _frozen(values: Any) -> FloatArray:
+    array = np.asarray(values)
+    array.flags.writeable = False
+    return array
+
+
+def _make(lo: Any, hi: Any) -> Interval:
+    """An Interval from fresh endpoint arrays, without copies or checks."""
+    result = object.__new__(Interval)
+    object.__setattr__(result, "lo", _frozen(lo))
+    object.__setattr__(result, "hi", _frozen(hi))
+    return result
+
+
+def exact_operand(value: object) -> Interval | FloatArray | float | None:
+    """A number as exact float64, or an Interval enclosing it when conversion would round.
+
+    Returns
+    -------
+    Interval, ndarray, float or None
+        An Interval as it is; a python or numpy float, or an integer up to ``2**53``, as a
+        float; a float, integer or long double array as a float64 array where that conversion
+        is exact, else as an Interval around it; None for anything else (not a real number).
+    """
+    if isinstance(value, Interval):
+        return value
+    if isinstance(value, float | np.float64 | np.float32 | np.float16):
+        return float(value)
+    if isinstance(value, int) and not isinstance(value, bool):
+        if abs(value) <= _EXACT_INTEGER:
+            return float(value)
+        try:
+            nearest = float(value)
+        except OverflowError:
+            return (
+                _make(np.float64(_MAX), np.float64(np.inf))
+                if value > 0
+                else -Interval(_MAX, np.inf)
+            )
+        return _make(np.nextafter(nearest, -np.inf), np.nextafter(nearest, np.inf))
+    if isinstance(value, np.generic) and not isinstance(value, np.bool_):
+        value = np.asarray(value)
+    if not isinstance(value, np.ndarray):
+        return None
+    kind = value.dtype.kind
+    if kind == "f" and value.dtype.itemsize <= 8:
+        return value.astype(np.float64, copy=False)
+    if kind not in "fiu":
+        return None
+    converted = value.astype(np.float64)
+    with np.errstate(all="ignore"):
+        if kind == "f":
+            inexact = converted.astype(value.dtype) != value
+        else:
+            inexact = np.abs(converted) > _EXACT_INTEGER
+    if not inexact.any():
+        return converted
+    return _make(
+        np.where(inexact, np.nextafter(converted, -np.inf), converted),
+        np.where(inexact, np.nextafter(converted, np.inf), converted),
+    )
+
+
+def as_interval(value: Interval | Real) -> Interval:
+    """An Interval enclosing ``value``: itself, or the thin interval of a number.
+
+    Raises
+    ------
+    TypeError
+        If ``value`` is neither an Interval nor a real number or array.
+    """
+    operand = exact_operand(value)
+    if operand is None:
+        raise TypeError(f"expected an Interval or real numbers, got {type(value).__name__}")
+    if isinstance(operand, Interval):
+        return operand
+    return Interval.point(operand)
+
+
+def _fix_zero_products(lo: FloatArray, hi: FloatArray, *factors: Any) -> tuple[Any, Any]:
+    """Products that are NaN only because 0 met inf (``[0, 0] * [-inf, inf]``) are 0."""
+    if not np.isnan(lo).any():
+        return lo, hi
+    defined = ~np.isnan(factors[0])
+    for factor in factors[1:]:
+        defined &= ~np.isnan(factor)
+    return np.where(np.isnan(lo) & defined, 0.0, lo), np.where(np.isnan(hi) & defined, 0.0, hi)
+
+
+class Interval:
+    """A batch of closed real intervals ``[lo, hi]``, immutable.
+
+    Parameters
+    ----------
+    lo, hi : array_like
+        Lower and upper ends, broadcast to one shape and copied. ``lo <= hi`` elementwise;
+        both NaN marks an empty interval. Infinite ends are allowed (``lo`` not ``+inf``,
+        ``hi`` not ``-inf``).
+
+    Attributes
+    ----------
+    lo, hi : ndarray of float64
+        Read-only arrays of one shape.
+
+    Raises
+    ------
+    ValueError
+        If some ``lo > hi``, only one end is NaN, ``lo`` is ``+inf`` or ``hi`` is ``-inf``;
+        the message names the first such element.
+
+    Notes
+    -----
+    Arithmetic with Intervals, python and numpy numbers and float arrays, on either side, is
+    rounded outward (module docstring). ``__array_ufunc__ = None`` makes ``ndarray * Interval``
+    defer to :class:`Interval`. An Interval has no truth value: compare ``lo`` or ``hi``.
+
+    Examples
+    --------
+    >>> x = Interval([0.0, 1.0], [0.5, 2.0])
+    >>> (x * x - 1.0).shape
+    (2,)
+    """
+
+    __slots__ = ("lo", "hi")
+    __array_ufunc__ = None
+
+    lo: FloatArray
+    hi: FloatArray
+
+    def __init__(self, lo: ArrayLike, hi: ArrayLike) -> None:
+        low, high = np.broadcast_arrays(
+            np.array(lo, dtype=np.float64), np.array(hi, dtype=np.float64)
+        )
+        low, high = np.array(low), np.array(high)
+        bad = (low > high) | (np.isnan(low) != np.isnan(high)) | (low == np.inf) | (high == -np.inf)
+        if bad.any():
+            where = tuple(int(i) for i in np.argwhere(bad)[0])
+            raise ValueError(
+                f"Interval ends at index {where} are [{low[where]!r}, {high[where]!r}]: "
+                "expected lo <= hi, both NaN (empty) or neither, lo < inf and hi > -inf"
+            )
+        object.__setattr__(self, "lo", _frozen(low))
+        object.__setattr__(self, "hi", _frozen(high))
+
+    def __setattr__(self, name: str, value: object) -> NoReturn:
+        raise AttributeError("Interval is immutable")
+
+    def __delattr__(self, name: str) -> NoReturn:
+        raise AttributeError("Interval is immutable")
+
+    # -- construction -----------------------------------------------------------------------
+
+    @classmethod
+    def point(cls, x: ArrayLike) -> Interval:
+        """The thin intervals ``[x, x]`` (``x`` taken exactly; see :func:`as_interval`)."""
+        value = np.array(x, dtype=np.float64)
+        if (value == np.inf).any() or (value == -np.inf).any():
+            raise ValueError("a point interval needs finite values (or NaN for empty)")
+        return _make(value, value)
+
+    @classmethod
+    def hull(cls, a: Interval | Real, b: Interval | Real) -> Interval:
+        """The smallest intervals containing both ``a`` and ``b`` (an empty one is ignored)."""
+        first, second = as_interval(a), as_interval(b)
+        return _make(np.fmin(first.lo, second.lo), np.fmax(first.hi, second.hi))
+
+    @classmethod
+    def entire(cls, shape: tuple[int, ...] = ()) -> Interval:
+        """Intervals ``[-inf, inf]`` of the given shape."""
+        return _make(np.full(shape, -np.inf), np.full(shape, np.inf))
+
+    # -- shape ------------------------------------------------------------------------------
+
+    @property
+    def shape(self) -> tuple[int, ...]:
+        """Shape of the batch."""
+        return self.lo.shape
+
+    @property
+    def ndim(self) -> int:
+        """Number of batch axes."""
+        return self.lo.ndim
+
+    @property
+    def size(self) -> int:
+        """Number of intervals."""
+        return self.lo.size
+
+    def __len__(self) -> int:
+        if self.lo.ndim == 0:
+            raise TypeError("len() of a 0-d Interval")
+        return self.lo.shape[0]
+
+    def __getitem__(self, key: Any) -> Interval:
+        return _make(self.lo[key], self.hi[key])
+
+    def reshape(self, *shape: Any) -> Interval:
+        """The same intervals in another shape (as ``ndarray.reshape``)."""
+        return _make(self.lo.reshape(*shape), self.hi.reshape(*shape))
+
+    def broadcast_to(self, shape: tuple[int, ...]) -> Interval:
+        """A read-only view broadcast to ``shape`` (as ``np.broadcast_to``)."""
+        return _make(np.broadcast_to(self.lo, shape), np.broadcast_to(self.hi, shape))
+
+    def __repr__(self) -> str:
+        if self.lo.ndim == 0:
+            return f"Interval({float(self.lo)!r}, {float(self.hi)!r})"
+        return f"Interval(lo={self.lo!r}, hi={self.hi!r})"
+
+    def __bool__(self) -> NoReturn:
+        raise TypeError("the truth value of an Interval is ambiguous; compare .lo or .hi")
+
+    # -- measures ---------------------------------------------------------------------------
+
+    @property
+    def mid(self) -> FloatArray:
+        """A float in each interval near its midpoint (0 for the entire line, NaN if empty)."""
+        with np.errstate(all="ignore"):
+            middle = np.clip(0.5 * self.lo + 0.5 * self.hi, self.lo, self.hi)
+        if np.isnan(middle).any():
+            middle = np.where((self.lo == -np.inf) & (self.hi == np.inf), 0.0, middle)
+        return np.asarray(middle)
+
+    @property
+    def rad(self) -> FloatArray:
+        """An upper bound of the distance from :attr:`mid` to either end."""
+        middle = self.mid
+        with np.errstate(all="ignore"):
+            return np.asarray(_up(np.maximum(middle - self.lo, self.hi - middle)))
+
+    @property
+    def width(self) -> FloatArray:
+        """An upper bound of ``hi - lo``."""
+        with np.errstate(all="ignore"):
+            return np.asarray(_up(self.hi - self.lo))
+
+    @property
+    def mag(self) -> FloatArray:
+        """Magnitude: the largest ``|x|`` in each interval."""
+        return np.asarray(np.maximum(-self.lo, self.hi))
+
+    @property
+    def mig(self) -> FloatArray:
+        """Mignitude: the smallest ``|x|`` in each interval."""
+        return np.asarray(np.maximum(np.maximum(self.lo, -self.hi), 0.0))
+
+    @property
+    def is_empty(self) -> NDArray[np.bool_]:
+        """Which intervals are empty (``[nan, nan]``)."""
+        return np.isnan(self.lo)
+
+    def contains(self, x: Interval | Real) -> NDArray[np.bool_]:
+        """Whether each interval contains the number ``x`` (or, for an Interval, all of it).
+
+        An empty interval contains nothing and is contained in nothing (False).
+        """
+        other = as_interval(x)
+        return (self.lo <= other.lo) & (other.hi <= self.hi)
+
+    def contains_zero(self) -> NDArray[np.bool_]:
+        """Whether each interval contains 0."""
+        return (self.lo <= 0.0) & (self.hi >= 0.0)
+
+    def intersect(self, other: Interval | Real) -> Interval:
+        """The intersections with ``other``; ``[nan, nan]`` where they are disjoint."""
+        second = as_interval(other)
+        lo = np.maximum(self.lo, second.lo)
+        hi = np.minimum(self.hi, second.hi)
+        disjoint = lo > hi
+        if disjoint.any():
+            lo = np.where(disjoint, np.nan, lo)
+            hi = np.where(disjoint, np.nan, hi)
+        return _make(lo, hi)
+
+    def sum(self, axis: int | None = None) -> Interval:
+        """Enclosure of the sums along ``axis`` (all elements if None).
+
+        numpy's sum of ``n`` terms, in any order, is within ``gamma_(n-1) sum |x_i|`` of the
+        exact sum, ``gamma_m = m u / (1 - m u)``, ``u = 2**-53`` (Higham, Accuracy and
+        Stability of Numerical Algorithms, 2nd ed., Eq. 4.4). Each end is moved outward by
+        ``n 2**-52`` times the computed ``sum |x_i|`` (twice ``gamma_(n-1)``, which also covers
+        the rounding of that sum) plus ``n 2**-1074`` for underflow, then rounded outward.
+        """
+        count = self.lo.size if axis is None else self.lo.shape[axis]
+        scale = count * _EPS
+        floor = count * 2.0**-1074
+        with np.errstate(all="ignore"):
+            low = np.sum(self.lo, axis=axis)
+            high = np.sum(self.hi, axis=axis)
+            lo = _down(low - (np.sum(np.abs(self.lo), axis=axis) * scale + floor))
+            hi = _up(high + (np.sum(np.abs(self.hi), axis=axis) * scale + floor))
+            if np.isnan(lo).any() or np.isnan(hi).any():  # an overflowed partial sum
+                lo = np.where(np.isnan(lo) & (low == np.inf), _MAX, lo)
+                hi = np.where(np.isnan(hi) & (high == -np.inf), -_MAX, hi)
+        return _make(lo, hi)
+
+    # -- arithmetic -------------------------------------------------------------------------
+
+    def __pos__(self) -> Interval:
+        return self
+
+    def __neg__(self) -> Interval:
+        return _make(-self.hi, -self.lo)
+
+    def __abs__(self) -> Interval:
+        return _make(self.mig, self.mag)
+
+    def __add__(self, other: object) -> Interval:
+        value = exact_operand(other)
+        if value is None:
+            return NotImplemented
+        with np.errstate(all="ignore"):
+            if isinstance(value, Interval):
+                return _make(_down(self.lo + value.lo), _up(self.hi + value.hi))
+            return _make(_down(self.lo + value), _up(self.hi + value))
+
+    __radd__ = __add__
+
+    def __sub__(self, other: object) -> Interval:
+        value = exact_operand(other)
+        if value is None:
+            return NotImplemented
+        with np.errstate(all="ignore"):
+            if isinstance(value, Interval):
+                return _make(_down(self.lo - value.hi), _up(self.hi - value.lo))
+            return _make(_down(self.lo - value), _up(self.hi - value))
+
+    def __rsub__(self, other: object) -> Interval:
+        value = exact_operand(other)
+        if value is None:
+            return NotImplemented
+        if isinstance(value, Interval):
+            return value - self
+        with np.errstate(all="ignore"):
+            return _make(_down(value - self.hi), _up(value - self.lo))
+
+    def __mul__(self, other: object) -> Interval:
+        value = exact_operand(other)
+        if value is None:
+            return NotImplemented
+        with np.errstate(all="ignore"):
+            if isinstance(value, Interval):
+                p1, p2 = self.lo * value.lo, self.lo * value.hi
+                p3, p4 = self.hi * value.lo, self.hi * value.hi
+                lo = np.fmin(np.fmin(p1, p2), np.fmin(p3, p4))
+                hi = np.fmax(np.fmax(p1, p2), np.fmax(p3, p4))
+                lo, hi = _fix_zero_products(lo, hi, self.lo, value.lo)
+            else:
+                p1, p2 = self.lo * value, self.hi * value
+                lo, hi = _fix_zero_products(np.fmin(p1, p2), np.fmax(p1, p2), self.lo, value)
+            return _make(_down(lo), _up(hi))
+
+    __rmul__ = __mul__
+
+    def __truediv__(self, other: object) -> Interval:
+        value = exact_operand(other)
+        if value is None:
+            return NotImplemented
+        with np.errstate(all="ignore"):
+            if isinstance(value, Interval):
+                q1, q2 = self.lo / value.lo, self.lo / value.hi
+                q3, q4 = self.hi / value.lo, self.hi / value.hi
+                lo = np.fmin(np.fmin(q1, q2), np.fmin(q3, q4))
+                hi = np.fmax(np.fmax(q1, q2), np.fmax(q3, q4))
+                zero = value.contains_zero()
+            else:
+                q1, q2 = self.lo / value, self.hi / value
+                lo, hi = np.fmin(q1, q2), np.fmax(q1, q2)
+                zero = np.asarray(value) == 0.0
+            return _entire_where(zero, _down(lo), _up(hi))
+
+    def __rtruediv__(self, other: object) -> Interval:
+        value = exact_operand(other)
+        if value is None:
+            return NotImplemented
+        if isinstance(value, Interval):
+            return value / self
+        with np.errstate(all="ignore"):
+            q1, q2 = value / self.lo, value / self.hi
+            lo, hi = np.fmin(q1, q2), np.fmax(q1, q2)
+            return _entire_where(self.contains_zero(), _down(lo), _up(hi))
+
+    def __pow__(self, exponent: int) -> Interval:
+        """Integer powers, tight (``x**2`` is :func:`square`; negative powers divide 1)."""
+        if not isinstance(exponent, int | np.integer) or isinstance(exponent, bool):
+            return NotImplemented
+        n = int(exponent)
+        if n < 0:
+            return 1.0 / self ** (-n)
+        if n == 0:
+            return _make(np.where(self.is_empty, np.nan, 1.0), np.where(self.is_empty, np.nan, 1.0))
+        if n == 1:
+            return self
+        if n == 2:
+            return square(self)
+        if n % 2 == 0:
+            base = abs(self)
+            return _make(_thin_power(base.lo, n).lo, _thin_power(base.hi, n).hi)
+        return _make(_thin_power(self.lo, n).lo, _thin_power(self.hi, n).hi)
+
+
+def _entire_where(mask: NDArray[np.bool_], lo: FloatArray, hi: FloatArray) -> Interval:
+    if mask.any():
+        lo = np.where(mask, -np.inf, lo)
+        hi = np.where(mask, np.inf, hi)
+    return _make(lo, hi)
+
+
+def _thin_power(x: FloatArray, n: int) -> Interval:
+    """Enclosure of ``x**n`` (n >= 1) by outward-rounded repeated squaring."""
+    base = _make(x, x)
+    result: Interval | None = None
+    while n:
+        if n & 1:
+            result = base if result is None else result * base
+        n >>= 1
+        if n:
+            base = base * base
+    assert result is not None
+    return result
+
+
+#: The real number pi, enclosed.
+PI = _make(np.float64(_PI_LO), np.float64(_PI_HI))
+#: pi / 2, enclosed.
+HALF_PI = _make(np.float64(_PI_LO / 2), np.float64(_PI_HI / 2))
+#: 2 pi, enclosed.
+TWO_PI = _make(np.float64(2 * _PI_LO), np.float64(2 * _PI_HI))
+
+
+# -- elementary functions ---------------------------------------------------------------------
+
+
+def square(x: Interval | Real) -> Interval | Any:
+    """``x**2``, tight: ``[mig**2, mag**2]`` (0 at the bottom when ``x`` contains 0)."""
+    if not isinstance(x, Interval):
+        return np.square(x)
+    with np.errstate(all="ignore"):
+        small, large = x.mig, x.mag
+        return _make(np.maximum(_down(small * small), 0.0), _up(large * large))
+
+
+def sqrt(x: Interval | Real) -> Interval | Any:
+    """Square root of the part of ``x`` that is ``>= 0``.
+
+    The caller checks the domain: ``sqrt([-1, 4])`` is ``[0, 2]`` and ``sqrt([-4, -1])`` empty.
+    Rounded outward by :data:`SQRT_ULPS`.
+    """
+    if not isinstance(x, Interval):
+        return np.sqrt(x)
+    with np.errstate(all="ignore"):
+        lo = np.maximum(_down(np.sqrt(np.maximum(x.lo, 0.0)), SQRT_ULPS), 0.0)
+        hi = _up(np.sqrt(x.hi), SQRT_ULPS)
+        if np.isnan(hi).any():  # hi < 0: empty
+            lo = np.where(np.isnan(hi), np.nan, lo)
+    return _make(lo, hi)
+
+
+def _periodic(
+    x: Interval, function: Callable[[FloatArray], FloatArray], peak: float, trough: float
+) -> Interval:
+    """sin or cos: the values at the ends, and +-1 where a peak or trough lies inside.
+
+    ``peak`` and ``trough`` are the phases, in quarter periods, of the maxima and minima
+    (cos: 0 and 2, sin: 1 and 3). The phase of each end is computed in floating point and
+    widened by a slack far beyond its rounding error, so an extremum within about 1e-13 rad
+    outside the interval may be counted (harmless: the function is within 1e-26 of +-1 there),
+    one inside never missed. Width >= 2 pi always contains both.
+    """
+    with np.errstate(all="ignore"):
+        a = x.lo * _TWO_OVER_PI
+        b = x.hi * _TWO_OVER_PI
+        a = a - (np.abs(a) + 4.0) * _PHASE_SLACK
+        b = b + (np.abs(b) + 4.0) * _PHASE_SLACK
+        has_peak = np.floor((b - peak) * 0.25) >= np.ceil((a - peak) * 0.25)
+        has_trough = np.floor((b - trough) * 0.25) >= np.ceil((a - trough) * 0.25)
+        at_lo, at_hi = function(x.lo), function(x.hi)
+        lo = np.maximum(_down(np.minimum(at_lo, at_hi), TRANSCENDENTAL_ULPS), -1.0)
+        hi = np.minimum(_up(np.maximum(at_lo, at_hi), TRANSCENDENTAL_ULPS), 1.0)
+    if has_trough.any():
+        lo = np.where(has_trough, -1.0, lo)
+    if has_peak.any():
+        hi = np.where(has_peak, 1.0, hi)
+    return _make(lo, hi)
+
+
+def sin(x: Interval | Real) -> Interval | Any:
+    """Sine, with the extrema inside the interval (width >= 2 pi gives [-1, 1])."""
+    if not isinstance(x, Interval):
+        return np.sin(x)
+    return _periodic(x, np.sin, 1.0, 3.0)
+
+
+def cos(x: Interval | Real) -> Interval | Any:
+    """Cosine, with the extrema inside the interval (width >= 2 pi gives [-1, 1])."""
+    if not isinstance(x, Interval):
+        return np.cos(x)
+    return _periodic(x, np.cos, 0.0, 2.0)
+
+
+def arctan(x: Interval | Real) -> Interval | Any:
+    """Arctangent (increasing), in ``[-pi/2, pi/2]``."""
+    if not isinstance(x, Interval):
+        return np.arctan(x)
+    with np.errstate(all="ignore"):
+        lo = np.maximum(_down(np.arctan(x.lo), TRANSCENDENTAL_ULPS), -_PI_HI / 2)
+        hi = np.minimum(_up(np.arctan(x.hi), TRANSCENDENTAL_ULPS), _PI_HI / 2)
+    return _make(lo, hi)
+
+
+def _wrap_near(angle: Any, near: ArrayLike | None) -> Any:
+    """Float angles shifted by multiples of 2 pi to within pi of ``near`` (none: as they are)."""
+    if near is None:
+        return angle
+    turns = np.round((np.asarray(near, dtype=np.float64) - angle) / (2 * np.pi))
+    return angle + turns * (2 * np.pi)
+
+
+def arctan2(
+    y: Interval | Real, x: Interval | Real, near: ArrayLike | None = None
+) -> Interval | Any:
+    """The angle of ``(x, y)`` over boxes, as one contiguous interval [rad].
+
+    Parameters
+    ----------
+    y, x : Interval or array_like
+        Coordinates.
+    near : array_like, optional
+        Reference angles [rad], broadcast with the result, for unwrapped angles. On plain
+        numbers the result is ``np.arctan2`` shifted by a multiple of 2 pi to within pi of
+        ``near`` (the float rule); without ``near`` it is ``np.arctan2``.
+
+    Returns
+    -------
+    Interval or ndarray
+        For a box that does not contain the origin, the hull of its corner angles (the extreme
+        ones) on a continuous branch: measured from the negative x axis
+        (``pi + atan2(-y, -x)``) when the box meets that axis, so it is contiguous across
+        +-pi, and shifted by a multiple of 2 pi to have its midpoint within pi of ``near``
+        (of 0 without ``near``).
+
+        With ``near``, where that branch leaves ``[near - pi, near + pi]``, and for a box
+        containing the origin, the result is ``[near - pi, near + pi]``: so the result always
+        contains the float rule's value at every point of the box. Without ``near``, a box
+        containing the origin gives ``[-pi, pi]``, and a box across the negative x axis a
+        contiguous branch that may differ by 2 pi from ``np.arctan2`` at some of its points.
+
+    See Also
+    --------
+    branch_interior : where the result is a continuous function of the box.
+    """
+    if not isinstance(y, Interval) and not isinstance(x, Interval):
+        return _wrap_near(np.arctan2(y, x), near)
+    ys, xs = as_interval(y), as_interval(x)
+    reference = np.zeros(()) if near is None else np.asarray(near, dtype=np.float64)
+    with np.errstate(all="ignore"):
+        meets_axis = (ys.lo <= 0.0) & (ys.hi >= 0.0)
+        behind = meets_axis & (xs.hi < 0.0)  # meets the negative x axis, not the origin
+        origin = meets_axis & (xs.lo <= 0.0) & (xs.hi >= 0.0)
+        sign = 1.0 - 2.0 * behind
+        y1, y2, x1, x2 = ys.lo * sign, ys.hi * sign, xs.lo * sign, xs.hi * sign
+        c1, c2 = np.arctan2(y1, x1), np.arctan2(y1, x2)
+        c3, c4 = np.arctan2(y2, x1), np.arctan2(y2, x2)
+        lo = np.minimum(np.minimum(c1, c2), np.minimum(c3, c4))
+        hi = np.maximum(np.maximum(c1, c2), np.maximum(c3, c4))
+        ulps = TRANSCENDENTAL_ULPS + 1  # and the rounding of the sum with pi
+        lo = np.maximum(_down(lo + behind * _PI_LO, ulps), -_PI_HI)
+        hi = np.minimum(_up(hi + behind * _PI_HI, ulps), _PI_HI * (1.0 + behind))
+        turns = np.round((reference - (0.5 * lo + 0.5 * hi)) / (2 * np.pi))
+        if np.any(turns):
+            shifted = _make(lo, hi) + TWO_PI * turns
+            lo, hi = shifted.lo, shifted.hi
+        window_lo: Any = -_PI_HI
+        window_hi: Any = _PI_HI
+        if near is None:
+            window = origin
+        else:
+            window = origin | ~branch_interior(_make(*np.broadcast_arrays(lo, hi)), near)
+            window_lo, window_hi = _down(reference - _PI_HI), _up(reference + _PI_HI)
+        if np.any(window):
+            lo = np.where(window, window_lo, lo)
+            hi = np.where(window, window_hi, hi)
+    return _make(*np.broadcast_arrays(lo, hi))
+
+
+def branch_interior(angle: Interval, near: ArrayLike | None = None) -> NDArray[np.bool_]:
+    """Whether each angle interval lies strictly inside ``(near - pi, near + pi)``.
+
+    The float rule of :func:`arctan2` jumps by 2 pi at ``near +- pi`` (at +-pi without
+    ``near``): an :func:`arctan2` result is a continuous function of its box where this is
+    True, and a derivative bound (a mean-value form) holds only there. Decided rigorously: False
+    where in doubt.
+    """
+    reference = np.zeros(()) if near is None else np.asarray(near, dtype=np.float64)
+    with np.errstate(all="ignore"):
+        return np.asarray(
+            (angle.lo > _up(reference - _PI_LO)) & (angle.hi < _down(reference + _PI_LO))
+        )
+
+
+def absolute(x: Interval | Real) -> Interval | Any:
+    """``|x|``: ``[mig, mag]`` (exact)."""
+    if not isinstance(x, Interval):
+        return np.abs(x)
+    return abs(x)
+
+
+def hypot(x: Interval | Real, y: Interval | Real) -> Interval | Any:
+    """``sqrt(x**2 + y**2)``."""
+    if not isinstance(x, Interval) and not isinstance(y, Interval):
+        return np.hypot(x, y)
+    return sqrt(square(as_interval(x)) + square(as_interval(y)))
+
+
+def minimum(a: Interval | Real, b: Interval | Real) -> Interval | Any:
+    """Elementwise minimum (exact)."""
+    if not isinstance(a, Interval) and not isinstance(b, Interval):
+        return np.minimum(a, b)
+    first, second = as_interval(a), as_interval(b)
+    return _make(np.minimum(first.lo, second.lo), np.minimum(first.hi, second.hi))
+
+
+def maximum(a: Interval | Real, b: Interval | Real) -> Interval | Any:
+    """Elementwise maximum (exact)."""
+    if not isinstance(a, Interval) and not isinstance(b, Interval):
+        return np.maximum(a, b)
+    first, second = as_interval(a), as_interval(b)
+    return _make(np.maximum(first.lo, second.lo), np.maximum(first.hi, second.hi))
+
+
+def concatenate(parts: Sequence[Interval | Real], axis: int = 0) -> Interval:
+    """Join Intervals (or numbers, as thin intervals) along an existing axis."""
+    pieces = [as_interval(part) for part in parts]
+    return _make(
+        np.concatenate([p.lo for p in pieces], axis=axis),
+        np.concatenate([p.hi for p in pieces], axis=axis),
+    )
+
+
+def stack(parts: Sequence[Interval | Real], axis: int = 0) -> Interval:
+    """Join Intervals (or numbers, as thin intervals) along a new axis."""
+    pieces = [as_interval(part) for part in parts]
+    lo = np.stack(np.broadcast_arrays(*[p.lo for p in pieces]), axis=axis)
+    hi = np.stack(np.broadcast_arrays(*[p.hi for p in pieces]), axis=axis)
+    return _make(lo, hi)
