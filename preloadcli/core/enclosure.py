@@ -150,12 +150,16 @@ def _centred(function: ModelFunction, box: Sequence[Interval]) -> tuple[CentredF
         else:  # an output that does not depend on the parameters
             natural = as_interval(box_value)
             gradient = Interval.point(np.zeros(natural.shape + (len(box),)))
-        shape = np.broadcast_shapes(natural.shape, centre.shape, batch)
-        if shape[: len(batch)] != batch:
+        shape = np.broadcast_shapes(natural.shape, centre.shape)
+        if len(shape) < len(batch):  # an output without the batch axes: the same for every box
+            shape = np.broadcast_shapes(shape, batch)
+        try:
+            np.broadcast_shapes(shape[: len(batch)], batch)
+        except ValueError:
             raise ValueError(
-                f"output {j} has shape {natural.shape}: expected the batch shape {batch} "
+                f"output {j} has shape {shape}: expected the batch shape {batch} "
                 "followed by trailing axes"
-            )
+            ) from None
         spread = offsets.reshape(batch + (1,) * (len(shape) - len(batch)) + (len(box),))
         mean_value = centre + (gradient * spread).sum(axis=-1)
         enclosure = mean_value.intersect(natural)

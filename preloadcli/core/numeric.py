@@ -24,6 +24,7 @@ gradient (the hull of the one-sided derivatives: ``sign`` of an interval contain
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
@@ -182,3 +183,34 @@ def maximum(a: Any, b: Any) -> Any:
         first, second = intervals.as_interval(av), intervals.as_interval(bv)
         return _extremum(a, b, first.lo > second.hi, second.lo > first.hi, value)
     return _extremum(a, b, av >= bv, ~(av >= bv), value)
+
+
+def _broadcast(x: Any, shape: tuple[int, ...]) -> Any:
+    if isinstance(x, Interval):
+        return x.broadcast_to(shape)
+    return np.broadcast_to(np.asarray(x, dtype=np.float64), shape)
+
+
+def stack(parts: Sequence[Any], axis: int = 0) -> Any:
+    """Join numbers, Intervals and Duals along a new axis (``np.stack``, after broadcasting).
+
+    For Duals the new axis is placed among the value's axes (the directions stay last); a
+    constant part gets a zero gradient.
+    """
+    values = [_value(part) for part in parts]
+    shape = np.broadcast_shapes(
+        *(v.shape if isinstance(v, Interval) else np.shape(v) for v in values)
+    )
+    values = [_broadcast(v, shape) for v in values]
+    position = axis if axis >= 0 else axis + len(shape) + 1
+    join = intervals.stack if any(isinstance(v, Interval) for v in values) else np.stack
+    value = join(values, axis=position)
+    directions = next((part.directions for part in parts if isinstance(part, Dual)), None)
+    if directions is None:
+        return value
+    full = shape + (directions,)
+    grads: list[Any] = [
+        _broadcast(part.grad, full) if isinstance(part, Dual) else np.zeros(full) for part in parts
+    ]
+    join = intervals.stack if any(isinstance(g, Interval) for g in grads) else np.stack
+    return Dual(value, join(grads, axis=position))
