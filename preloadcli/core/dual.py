@@ -55,11 +55,20 @@ def _broadcast(component: Component, shape: tuple[int, ...]) -> Component:
     return np.broadcast_to(component, shape)
 
 
+def _enclose(grad: Any) -> Interval:
+    """A float gradient as thin intervals; an infinite derivative becomes unbounded."""
+    grad = np.asarray(grad, dtype=np.float64)
+    infinite = np.isinf(grad)
+    if not infinite.any():
+        return Interval.point(grad)
+    return Interval(np.where(infinite, -np.inf, grad), np.where(infinite, np.inf, grad))
+
+
 def _make(value: Any, grad: Any) -> Dual:
     """A Dual from computed components, without checks (an Interval value makes grad one)."""
     if isinstance(value, Interval):
         if not isinstance(grad, Interval):
-            grad = Interval.point(grad)
+            grad = _enclose(grad)
     elif not isinstance(value, np.ndarray):
         value = np.asarray(value)
     result = object.__new__(Dual)

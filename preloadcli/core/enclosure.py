@@ -78,6 +78,8 @@ def _batch_shape(box: Sequence[Interval]) -> tuple[int, ...]:
     for j, side in enumerate(box):
         if not isinstance(side, Interval):
             raise TypeError(f"box parameter {j} is a {type(side).__name__}, expected an Interval")
+        if not np.all(np.isfinite(side.lo) & np.isfinite(side.hi)):
+            raise ValueError(f"box parameter {j} has unbounded or empty intervals")
     return np.broadcast_shapes(*(side.shape for side in box))
 
 
@@ -127,7 +129,8 @@ def centred_form(function: ModelFunction, box: Sequence[Interval]) -> CentredFor
     TypeError
         If a box parameter is not an Interval.
     ValueError
-        If the box is empty or an output's leading axes are not the batch shape.
+        If the box has no parameters, unbounded or empty intervals, or an output's leading
+        axes are not the batch shape.
     """
     return _centred(function, box)[0]
 

@@ -65,7 +65,13 @@ _PI_HI = float(np.nextafter(np.pi, np.inf))
 
 def _down(x: FloatArray, ulps: int = BASIC_ULPS) -> FloatArray:
     """A float at least ``ulps`` ulps below each element of ``x`` (``-inf`` stays)."""
-    low = x - (np.abs(x) + _TINY) * (ulps * _EPS)
+    step = np.abs(x)
+    if np.ndim(step) == 0:
+        low = x - (step + _TINY) * (ulps * _EPS)
+    else:  # in place: no temporaries beyond the result
+        step += _TINY
+        step *= ulps * _EPS
+        low = np.subtract(x, step, out=step)
     if np.isnan(low).any():  # +inf - inf: an overflowed lower end, truly a finite real
         low = np.where(x == np.inf, _MAX, low)
     return low
@@ -73,7 +79,13 @@ def _down(x: FloatArray, ulps: int = BASIC_ULPS) -> FloatArray:
 
 def _up(x: FloatArray, ulps: int = BASIC_ULPS) -> FloatArray:
     """A float at least ``ulps`` ulps above each element of ``x`` (``inf`` stays)."""
-    high = x + (np.abs(x) + _TINY) * (ulps * _EPS)
+    step = np.abs(x)
+    if np.ndim(step) == 0:
+        high = x + (step + _TINY) * (ulps * _EPS)
+    else:
+        step += _TINY
+        step *= ulps * _EPS
+        high = np.add(x, step, out=step)
     if np.isnan(high).any():
         high = np.where(x == -np.inf, -_MAX, high)
     return high
@@ -272,16 +284,21 @@ class Interval:
             raise TypeError("len() of a 0-d Interval")
         return self.lo.shape[0]
 
+    def _view(self, view: Callable[[FloatArray], FloatArray]) -> Interval:
+        """The same view of both ends (one array for a thin interval: it stays thin)."""
+        lo = view(self.lo)
+        return _make(lo, lo if self.hi is self.lo else view(self.hi))
+
     def __getitem__(self, key: Any) -> Interval:
-        return _make(self.lo[key], self.hi[key])
+        return self._view(lambda end: end[key])
 
     def reshape(self, *shape: Any) -> Interval:
         """The same intervals in another shape (as ``ndarray.reshape``)."""
-        return _make(self.lo.reshape(*shape), self.hi.reshape(*shape))
+        return self._view(lambda end: end.reshape(*shape))
 
     def broadcast_to(self, shape: tuple[int, ...]) -> Interval:
         """A read-only view broadcast to ``shape`` (as ``np.broadcast_to``)."""
-        return _make(np.broadcast_to(self.lo, shape), np.broadcast_to(self.hi, shape))
+        return self._view(lambda end: np.broadcast_to(end, shape))
 
     def __repr__(self) -> str:
         if self.lo.ndim == 0:
@@ -419,12 +436,15 @@ class Interval:
         value = exact_operand(other)
         if value is None:
             return NotImplemented
+        if isinstance(value, Interval) and value.lo is value.hi:  # thin: as a number
+            value = value.lo
+        elif isinstance(value, Interval) and self.lo is self.hi:
+            return value * self.lo
         with np.errstate(all="ignore"):
             if isinstance(value, Interval):
                 p1, p2 = self.lo * value.lo, self.lo * value.hi
                 p3, p4 = self.hi * value.lo, self.hi * value.hi
-                lo = np.fmin(np.fmin(p1, p2), np.fmin(p3, p4))
-                hi = np.fmax(np.fmax(p1, p2), np.fmax(p3, p4))
+                lo, hi = _extremes(p1, p2, p3, p4)
                 lo, hi = _fix_zero_products(lo, hi, self.lo, value.lo)
             else:
                 p1, p2 = self.lo * value, self.hi * value
@@ -441,8 +461,7 @@ class Interval:
             if isinstance(value, Interval):
                 q1, q2 = self.lo / value.lo, self.lo / value.hi
                 q3, q4 = self.hi / value.lo, self.hi / value.hi
-                lo = np.fmin(np.fmin(q1, q2), np.fmin(q3, q4))
-                hi = np.fmax(np.fmax(q1, q2), np.fmax(q3, q4))
+                lo, hi = _extremes(q1, q2, q3, q4)
                 zero = value.contains_zero()
             else:
                 q1, q2 = self.lo / value, self.hi / value
@@ -478,6 +497,19 @@ class Interval:
             base = abs(self)
             return _make(_thin_power(base.lo, n).lo, _thin_power(base.hi, n).hi)
         return _make(_thin_power(self.lo, n).lo, _thin_power(self.hi, n).hi)
+
+
+def _extremes(p1: Any, p2: Any, p3: Any, p4: Any) -> tuple[Any, Any]:
+    """Smallest and largest of four candidate ends, ignoring NaN (0 * inf, inf / inf)."""
+    if np.ndim(p1) == 0 or np.shape(p1) != np.shape(p4):
+        return np.fmin(np.fmin(p1, p2), np.fmin(p3, p4)), np.fmax(np.fmax(p1, p2), np.fmax(p3, p4))
+    hi = np.fmax(p1, p2)
+    np.fmax(hi, p3, out=hi)
+    np.fmax(hi, p4, out=hi)
+    lo = np.fmin(p1, p2, out=p1)
+    np.fmin(lo, p3, out=lo)
+    np.fmin(lo, p4, out=lo)
+    return lo, hi
 
 
 def _entire_where(mask: NDArray[np.bool_], lo: FloatArray, hi: FloatArray) -> Interval:

@@ -275,3 +275,12 @@ def test_stack_joins_duals_constants_and_intervals_keeping_directions_last() -> 
     mixed = numeric.stack([x, Interval(0.0, 1.0)], axis=-1)
     assert isinstance(mixed.value, Interval) and isinstance(mixed.grad, Interval)
     assert numeric.stack([1.0, np.array([2.0, 3.0])]).shape == (2, 2)
+
+
+def test_an_infinite_float_derivative_meeting_an_interval_is_unbounded() -> None:
+    with np.errstate(divide="ignore"):  # floats behave as numpy's: d sqrt(x) at 0 is inf
+        root = numeric.sqrt(Dual.variable(np.array([0.0, 4.0]), 0, 1))
+    shifted = root + Interval(0.0, 1.0)
+    assert isinstance(shifted.grad, Interval)
+    assert shifted.grad.lo[0, 0] == -np.inf and shifted.grad.hi[0, 0] == np.inf
+    assert float(shifted.grad.lo[1, 0]) == 0.25 == float(shifted.grad.hi[1, 0])

@@ -205,6 +205,8 @@ def test_bad_boxes_are_refused_with_a_message() -> None:
         centred_enclosure(reach_root, [np.array([0.1])])  # type: ignore[list-item]
     with pytest.raises(ValueError, match="at least one parameter"):
         centred_enclosure(reach_root, [])
+    with pytest.raises(ValueError, match="parameter 0 has unbounded or empty"):
+        centred_enclosure(reach_root, [Interval(0.0, np.inf)])
     t = Interval(np.zeros(4), np.ones(4))
     with pytest.raises(ValueError, match="expected the batch shape"):
         centred_enclosure(lambda xp, t: xp.sin(t)[:2], [t])
