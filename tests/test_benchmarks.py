@@ -35,3 +35,12 @@ def test_benchmark_suite_prints_its_table() -> None:
 def test_check_grid_and_robust_benchmarks_run() -> None:
     assert "poses/s" in _run("benchmarks/check_grid.py", "--side", "30", "--repeat", "1")
     assert "robust" in _run("benchmarks/robust_solve.py", "--poses", "500", "--repeat", "1")
+
+
+def test_interval_benchmark_prints_both_tables() -> None:
+    out = _run("benchmarks/intervals.py", "--sizes", "50", "--per-box", "5", "--quick")
+    lines = out.splitlines()
+    assert lines[0].split()[:2] == ["what", "N"]
+    for label in ("ours, natural, k=1", "ours, centred, k=3", "python-flint arb, natural, k=3"):
+        assert any(line.startswith(label) for line in lines), label
+    assert any(line.startswith("mean width of the enclosure of q") for line in lines)

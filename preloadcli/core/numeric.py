@@ -174,15 +174,10 @@ def minimum(a: Any, b: Any) -> Any:
 
 
 def maximum(a: Any, b: Any) -> Any:
-    """Elementwise maximum."""
-    av, bv = _value(a), _value(b)
-    value = intervals.maximum(av, bv)
+    """Elementwise maximum: ``-minimum(-a, -b)`` for Duals (negation is exact)."""
     if not isinstance(a, Dual) and not isinstance(b, Dual):
-        return value
-    if isinstance(value, Interval):
-        first, second = intervals.as_interval(av), intervals.as_interval(bv)
-        return _extremum(a, b, first.lo > second.hi, second.lo > first.hi, value)
-    return _extremum(a, b, av >= bv, ~(av >= bv), value)
+        return intervals.maximum(a, b)
+    return -minimum(-a, -b)
 
 
 def _broadcast(x: Any, shape: tuple[int, ...]) -> Any:

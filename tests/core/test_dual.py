@@ -11,12 +11,12 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
 import pytest
-from flint import arb, ctx
+from flint import arb
 
 from preloadcli.core import numeric
 from preloadcli.core.dual import Dual, variables
@@ -26,12 +26,7 @@ from preloadcli.core.robot import Geometry, inverse_kinematics
 STEP = 1e-6
 
 
-@pytest.fixture(autouse=True)
-def _arb_precision() -> Iterator[None]:
-    previous = ctx.prec
-    ctx.prec = 200
-    yield
-    ctx.prec = previous
+pytestmark = pytest.mark.usefixtures("arb_precision")
 
 
 #: name: (function of xp and one argument, analytic derivative, sample range, arb function)

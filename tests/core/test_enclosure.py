@@ -9,12 +9,11 @@ and that of the natural extension, where the function repeats its parameter, by 
 
 from __future__ import annotations
 
-from collections.abc import Iterator
 from typing import Any
 
 import numpy as np
 import pytest
-from flint import arb, ctx
+from flint import arb
 
 from preloadcli.core import numeric
 from preloadcli.core.enclosure import centred_enclosure, centred_form, natural_enclosure
@@ -25,12 +24,7 @@ SLIDER_ANGLES = np.deg2rad([-120.0, 0.0, 120.0]).tolist()
 JOINT_ANGLES = np.deg2rad([150.0, 270.0, 30.0]).tolist()
 
 
-@pytest.fixture(autouse=True)
-def _arb_precision() -> Iterator[None]:
-    previous = ctx.prec
-    ctx.prec = 200
-    yield
-    ctx.prec = previous
+pytestmark = pytest.mark.usefixtures("arb_precision")
 
 
 def reach_root(xp: Any, t: Any) -> Any:

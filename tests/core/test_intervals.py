@@ -14,27 +14,21 @@ negative x axis for arctan2):
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 
 import numpy as np
 import pytest
-from flint import arb, ctx
+from flint import arb
 
 from preloadcli.core import intervals as iv
 from preloadcli.core.intervals import HALF_PI, PI, TWO_PI, Interval
 
-PRECISION = 200  # bits; arb's point values are then exact to far below a double's ulp
 EPS = 2.0**-52
 #: Largest excess width over the true range, in ulps of the result's magnitude.
 EXCESS_ULPS = {"basic": 4, "sqrt": 8, "power": 16, "transcendental": 32}
 
 
-@pytest.fixture(autouse=True)
-def _arb_precision() -> Iterator[None]:
-    previous = ctx.prec
-    ctx.prec = PRECISION
-    yield
-    ctx.prec = previous
+pytestmark = pytest.mark.usefixtures("arb_precision")
 
 
 def exact(x: float) -> arb:
