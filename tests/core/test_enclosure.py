@@ -16,8 +16,16 @@ import pytest
 from flint import arb
 
 from preloadcli.core import numeric
+from preloadcli.core.architecture import (
+    Robot,
+    actuator_maps,
+    jacobian_rows,
+    leg_states,
+    platform_joints,
+)
 from preloadcli.core.enclosure import centred_enclosure, centred_form, natural_enclosure
 from preloadcli.core.intervals import Interval
+from tests.conftest import random_general_robot
 
 BASE, PLATFORM, LENGTH = 0.1, 0.03, 0.05
 SLIDER_ANGLES = np.deg2rad([-120.0, 0.0, 120.0]).tolist()
@@ -65,12 +73,12 @@ class ArbMath:
         return a * a
 
     @staticmethod
-    def sin(a: arb) -> arb:
-        return a.sin()
+    def sin(a: arb | float) -> arb:
+        return arb(a).sin()
 
     @staticmethod
-    def cos(a: arb) -> arb:
-        return a.cos()
+    def cos(a: arb | float) -> arb:
+        return arb(a).cos()
 
     @staticmethod
     def arctan2(y: arb, x: arb, near: float | None = None) -> arb:
@@ -78,6 +86,17 @@ class ArbMath:
         if near is None:
             return angle
         return angle + round((near - float(angle.mid())) / (2 * np.pi)) * 2 * arb.pi()
+
+
+def actuator_map_entries(robot: Robot, xp: Any, x: Any, y: Any, theta: Any) -> tuple[Any, ...]:
+    """det J, the rows of J^-T and of J^-T J_psi^T: what the certifier bounds, 19 outputs."""
+    platform = platform_joints(xp, robot, x, y, theta)
+    maps = actuator_maps(jacobian_rows(leg_states(xp, robot, platform), platform))
+    return (
+        maps.det,
+        *(e for row in maps.rows for e in row),
+        *(e for row in maps.springs for e in row),
+    )
 
 
 def excess_widths(function: Any, centres: np.ndarray, width: float) -> tuple[np.ndarray, ...]:
@@ -143,6 +162,36 @@ def test_centred_enclosures_of_the_legs_contain_exact_values_over_pose_boxes() -
     natural = natural_enclosure(legs, box)
     for k in range(2):
         assert np.all(form.enclosure[k].width <= natural[k].width)
+
+
+@pytest.mark.parametrize(
+    ("architecture", "location"), [("3-PRR", "platform"), ("3-RRR", "elbow"), ("3-RPR", "platform")]
+)
+def test_the_architectures_actuator_maps_are_enclosed_over_pose_boxes(
+    architecture: str, location: str
+) -> None:
+    """The robot model interface runs on the namespace: its maps over boxes contain arb's."""
+    rng = np.random.default_rng(1)
+    robot, poses = random_general_robot(rng, architecture, 8, location)
+    half = robot.size() * np.array([1e-4, 1e-4, 1e-3 / robot.size()])
+    box = [Interval(poses[:, c] - half[c], poses[:, c] + half[c]) for c in range(3)]
+
+    def entries(xp: Any, x: Any, y: Any, theta: Any) -> tuple[Any, ...]:
+        return actuator_map_entries(robot, xp, x, y, theta)
+
+    form = centred_form(entries, box)
+    natural = natural_enclosure(entries, box)
+    assert len(form.enclosure) == 19
+    for b in range(len(poses)):
+        for _ in range(3):
+            point = [arb(float(rng.uniform(side.lo[b], side.hi[b]))) for side in box]
+            for k, value in enumerate(entries(ArbMath, *point)):
+                enclosure = form.enclosure[k]
+                assert bool(arb(enclosure.lo[b]) <= value) and bool(
+                    value <= arb(enclosure.hi[b])
+                ), (b, k)
+    tighter = [np.mean(form.enclosure[k].width / natural[k].width) for k in range(19)]
+    assert np.mean(tighter) < 0.9  # the centred form pays on the whole pipeline
 
 
 def test_single_outputs_stay_single_and_tuples_stay_tuples() -> None:
