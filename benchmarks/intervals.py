@@ -29,17 +29,16 @@ from typing import Any
 import numpy as np
 
 from preloadcli.core import numeric
+from preloadcli.core.architectures.prr import symmetric_legs
 from preloadcli.core.enclosure import centred_enclosure, natural_enclosure
 from preloadcli.core.intervals import Interval
-from preloadcli.core.robot import LEG_ANGLE_OFFSETS, Geometry, inverse_kinematics
 
-GEOMETRY = Geometry(base_radius=0.1, platform_radius=0.03, leg_length=0.05)
-CENTRES, DIRECTIONS = GEOMETRY.slider_frames()
-JOINTS = GEOMETRY.platform_radius * np.stack(
-    [np.cos(np.deg2rad([150.0, 270.0, 30.0])), np.sin(np.deg2rad([150.0, 270.0, 30.0]))], axis=-1
-)
-HOME = inverse_kinematics(GEOMETRY, np.array([[0.01, 0.0, 0.0]]))
-HOME_PHI = HOME.psi[0] + LEG_ANGLE_OFFSETS  # leg angles at the home pose [rad]
+#: The paper's robot (Sec. 6.2): slider origins c_i, slider directions u_i, platform joints a_i.
+LEGS = symmetric_legs(base_radius=0.1, platform_radius=0.03, leg_length=0.05)
+CENTRES = np.array([[leg.base_x, leg.base_y] for leg in LEGS])
+DIRECTIONS = np.array([[np.cos(leg.direction), np.sin(leg.direction)] for leg in LEGS])
+JOINTS = np.array([[leg.anchor_x, leg.anchor_y] for leg in LEGS])
+LENGTH = 0.05
 RADIUS = 0.01
 
 
@@ -48,7 +47,7 @@ def leg_terms(xp: Any, x: Any, y: Any, theta: Any, leg: Any = slice(None)) -> tu
     ux, uy = _pick(DIRECTIONS[:, 0], leg), _pick(DIRECTIONS[:, 1], leg)
     cx, cy = _pick(CENTRES[:, 0], leg), _pick(CENTRES[:, 1], leg)
     ax, ay = _pick(JOINTS[:, 0], leg), _pick(JOINTS[:, 1], leg)
-    length = GEOMETRY.leg_length
+    length = LENGTH
     c, s = xp.cos(theta), xp.sin(theta)
     pmx, pmy = c * ax - s * ay, s * ax + c * ay
     dx, dy = x + pmx - cx, y + pmy - cy
@@ -69,6 +68,19 @@ def _pick(values: np.ndarray, leg: Any) -> Any:
 def on_path(xp: Any, t: Any, leg: Any = slice(None)) -> tuple[Any, ...]:
     """The leg terms along the 10 mm circle at theta = 0 (one parameter)."""
     return leg_terms(xp, RADIUS * xp.cos(t), RADIUS * xp.sin(t), 0.0, leg)
+
+
+def _home_angles() -> np.ndarray:
+    """The legs' directions at the home pose (x = 10 mm on the circle), for ``near`` [rad]."""
+    d = np.array([RADIUS, 0.0]) + JOINTS - CENTRES
+    along = np.sum(d * DIRECTIONS, axis=-1)
+    normal = d[:, 1] * DIRECTIONS[:, 0] - d[:, 0] * DIRECTIONS[:, 1]
+    q = along - np.sqrt(LENGTH**2 - normal**2)
+    leg = q[:, None] * DIRECTIONS - d
+    return np.arctan2(leg[:, 1], leg[:, 0])
+
+
+HOME_PHI = _home_angles()
 
 
 def path_boxes(n: int, width: float | None = None) -> list[Interval]:

@@ -19,9 +19,10 @@ import pytest
 from flint import arb
 
 from preloadcli.core import numeric
+from preloadcli.core.architectures.prr import symmetric_robot
 from preloadcli.core.dual import Dual, variables
 from preloadcli.core.intervals import Interval
-from preloadcli.core.robot import Geometry, inverse_kinematics
+from preloadcli.core.robot import kinematics
 
 STEP = 1e-6
 
@@ -113,8 +114,8 @@ def test_the_leg_jacobian_matches_central_differences() -> None:
     poses = np.stack(
         [rng.uniform(-0.01, 0.01, n), rng.uniform(-0.01, 0.01, n), rng.uniform(-0.2, 0.2, n)]
     )
-    kinematics = inverse_kinematics(Geometry(0.1, 0.03, 0.05), poses.T)
-    np.testing.assert_allclose(_leg(np, *(p[:, None] for p in poses))[0], kinematics.q, atol=1e-15)
+    reference = kinematics(symmetric_robot(0.1, 0.03, 0.05), poses.T)
+    np.testing.assert_allclose(_leg(np, *(p[:, None] for p in poses))[0], reference.q, atol=1e-15)
     duals = variables([p[:, None] for p in poses])  # (n, 1) parameters, three legs -> (n, 3)
     outputs = _leg(numeric, *duals)
     for k, output in enumerate(outputs):

@@ -526,3 +526,14 @@ def test_integer_powers_are_tight() -> None:
     assert (fourth.lo[2], fourth.hi[2]) == (pytest.approx(1.0), pytest.approx(81.0))
     inverse = box[1] ** -2
     assert inverse.lo == pytest.approx(0.25) and inverse.hi == pytest.approx(1.0)
+
+
+def test_the_floating_point_environment_is_the_default_one_the_rounding_assumes() -> None:
+    """Round to nearest and no flush-to-zero (a library built with -ffast-math can set it)."""
+    smallest = np.nextafter(0.0, 1.0)  # 2**-1074, a subnormal
+    assert np.array([smallest]) * 1.0 > 0.0  # not flushed (DAZ) in a numpy loop
+    assert np.array([2.0**-1022]) * 0.5 > 0.0  # a subnormal result is kept (FTZ)
+    tie = np.array([1.0]) + 2.0**-53  # exactly half an ulp above 1: to nearest (even) is 1
+    assert tie[0] == 1.0 and (np.array([1.0]) + 2.0**-52)[0] > 1.0
+    assert (np.array([-1.0]) - 2.0**-53)[0] == -1.0  # not rounded toward -inf either
+    assert float((Interval.point(0.0) + smallest).hi) > smallest  # the subnormal step works
