@@ -7,15 +7,15 @@ range of the real operation over its arguments:
 - **Outward rounding.** numpy computes in round-to-nearest, so every lower end is pushed down
   and every upper end up after each operation, by :func:`_down` / :func:`_up`:
   ``x -/+ (|x| + 2**-1022) * k * 2**-52``, which moves ``x`` by at least ``k`` units in the
-  last place (ulps; the ``2**-1022`` term covers zero and subnormals), in five numpy passes
-  where ``np.nextafter`` took 35 here. ``k = 1`` for ``+ - * /`` (IEEE 754 rounds each to
-  nearest, half an ulp off); ``k = 2`` for ``sqrt`` (IEEE 754 also rounds it correctly; the
-  second ulp is insurance against a build that does not); ``k = 8`` for ``sin``, ``cos``,
-  ``arctan`` and ``arctan2``, whose numpy implementations are not correctly rounded: the
-  largest documented error of the libraries numpy dispatches them to on x86-64 is 4 ulps
-  (Intel SVML for AVX-512, numpy pull request 19478), glibc's table states at most 2; ``k``
-  doubles the larger. ``tests/core/test_intervals.py`` measures numpy's error on this machine
-  against arb.
+  last place (ulps; the ``2**-1022`` term covers zero and subnormals), in four in-place numpy
+  passes and a NaN check, where one ``np.nextafter`` costs as much as 35 additions here.
+  ``k = 1`` for ``+ - * /`` (IEEE 754 rounds each to nearest, half an ulp off); ``k = 2`` for
+  ``sqrt`` (IEEE 754 also rounds it correctly; the second ulp is insurance against a build
+  that does not); ``k = 8`` for ``sin``, ``cos``, ``arctan`` and ``arctan2``, whose numpy
+  implementations are not correctly rounded: the largest documented error of the libraries
+  numpy dispatches them to on x86-64 is 4 ulps (Intel SVML for AVX-512, numpy pull request
+  19478), glibc's table states at most 2; ``k`` doubles the larger.
+  ``tests/core/test_intervals.py`` measures numpy's error on this machine against arb.
 - **Floats are exact.** A float operand (python float, numpy scalar or float array) stands for
   exactly that double. ``0.1`` is not the real one tenth; the constants :data:`PI`,
   :data:`HALF_PI` and :data:`TWO_PI` enclose the real ones. Integers beyond ``2**53`` and long
