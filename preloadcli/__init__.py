@@ -2,6 +2,67 @@
 
 Implements W. Wei and N. Simaan, "Design of Planar Parallel Robots With Preloaded Flexures for
 Guaranteed Backlash Prevention", ASME J. Mechanisms Robotics 2(1), 011012, 2010.
+
+The Python API (:mod:`preloadcli.api`): :func:`load_spec` reads a spec (a YAML file or a
+mapping); :func:`solve`, :func:`check`, :func:`statics`, :func:`stiffness` and :func:`batch`
+return the typed report that the command's JSON report serialises::
+
+    import preloadcli
+
+    spec = preloadcli.load_spec("specs/wei-simaan-2010-path.yaml")
+    report = preloadcli.solve(spec)
+    report.preloads, report.passed        # [N m], the verdict of `preload solve`
+    preloadcli.check(spec, report.preloads, home_pose=report.home_pose).min_margin
+
+The names are imported on first use, so that ``import preloadcli`` stays cheap.
 """
 
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
 __version__ = "0.1.0"
+
+__all__ = [
+    "InfeasibleError",
+    "OptionError",
+    "SpecError",
+    "__version__",
+    "batch",
+    "check",
+    "load_spec",
+    "solve",
+    "statics",
+    "stiffness",
+]
+
+_LAZY = {
+    "batch": "preloadcli.api",
+    "check": "preloadcli.api",
+    "load_spec": "preloadcli.api",
+    "solve": "preloadcli.api",
+    "statics": "preloadcli.api",
+    "stiffness": "preloadcli.api",
+    "InfeasibleError": "preloadcli.errors",
+    "OptionError": "preloadcli.errors",
+    "SpecError": "preloadcli.errors",
+}
+
+if TYPE_CHECKING:
+    from preloadcli.api import batch, check, load_spec, solve, statics, stiffness
+    from preloadcli.errors import InfeasibleError, OptionError, SpecError
+
+
+def __getattr__(name: str) -> Any:
+    """The API's names, imported when first asked for."""
+    if name not in _LAZY:
+        raise AttributeError(f"module 'preloadcli' has no attribute {name!r}")
+    import importlib
+
+    value = getattr(importlib.import_module(_LAZY[name]), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))

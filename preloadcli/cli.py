@@ -1,8 +1,13 @@
 """The ``preload`` command line: load, analyse, render, map errors to exit codes.
 
-Exit codes: 0 success (for checks: backlash-free); 1 the design fails its check or no preload
-exists; 2 bad input (unreadable file, invalid spec, bad option). Reports go to standard output
-(or ``-o FILE``, written atomically); messages go to standard error.
+Exit codes: 0 success (for checks: the design passes); 1 the design fails its check (backlash
+possible, or a design limit not met) or no preload exists; 2 bad input (unreadable file,
+invalid spec, bad option); 3 an internal error (never a verdict). The verdict is
+:func:`preloadcli.analysis.judge`'s, the same as the report's ``passed``. Reports go to standard
+output (or ``-o FILE``, written atomically); messages go to standard error.
+
+The analysis names the parameters of its functions in its messages (``monte_carlo``); this
+shell names its options instead (``--monte-carlo``), see :data:`OPTION_NAMES`.
 
 Heavy modules (scipy, the analysis) are imported inside the commands so that ``--help`` and
 option errors stay fast.
@@ -13,14 +18,28 @@ from __future__ import annotations
 import os
 import sys
 from collections.abc import Callable
-from enum import StrEnum
 from pathlib import Path
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any, TypeVar, cast
 
 import typer
 
 from preloadcli import __version__
-from preloadcli.errors import InfeasibleError, SpecError
+from preloadcli.errors import InfeasibleError, OptionError, SpecError
+from preloadcli.vocabulary import (
+    BatchMode,
+    Method,
+    Objective,
+    PlotFormat,
+    PsiMode,
+    ReportFormat,
+    ReportKind,
+    VertexMap,
+)
+
+if TYPE_CHECKING:
+    from preloadcli.reports.models import Report
+
+ReportType = TypeVar("ReportType", bound="Report")
 
 app = typer.Typer(
     name="preload",
@@ -34,35 +53,19 @@ app = typer.Typer(
     rich_markup_mode=None,
 )
 
-
-class ReportFormat(StrEnum):
-    """How a report is rendered."""
-
-    text = "text"
-    markdown = "markdown"
-    json = "json"
-
-
-class Method(StrEnum):
-    """The preload design method."""
-
-    robust = "robust"
-    paper = "paper"
-
-
-class Objective(StrEnum):
-    """What the robust method minimises."""
-
-    energy = "energy"
-    max_torque = "max_torque"
-    sum = "sum"
-
-
-class PsiMode(StrEnum):
-    """How the spring angles along a path are obtained."""
-
-    exact = "exact"
-    integrated = "integrated"
+#: The command-line option of each analysis parameter an :class:`OptionError` can name.
+OPTION_NAMES = {
+    "preloads": "--preloads",
+    "monte_carlo": "--monte-carlo",
+    "seed": "--seed",
+    "method": "--method",
+    "objective": "--objective",
+    "steps": "--steps",
+    "vertex_map": "--vertex-map",
+    "mode": "--mode",
+    "jobs": "--jobs",
+    "fmt": "--plot-format",
+}
 
 
 def _message(text: str) -> None:
@@ -74,10 +77,15 @@ def _run(action: Callable[[], int], spec: Path | None = None) -> None:
     """Run a command body and turn preloadcli's errors into a message and an exit code.
 
     A message about the task (a pose, the method) is prefixed with the spec file's name, as the
-    spec loader's messages are.
+    spec loader's messages are; a message about an option names the option.
     """
     try:
         code = action()
+    except OptionError as error:
+        option = OPTION_NAMES.get(error.parameter)
+        text = _about(spec, error) if option is None else f"{option} {error.value_text}: "
+        _message(f"error: {text}{'' if option is None else error.problem}")
+        raise typer.Exit(2) from None
     except SpecError as error:
         _message(f"error: {_about(spec, error)}")
         raise typer.Exit(2) from None
@@ -106,7 +114,7 @@ def _choose_format(output: Path | None, chosen: ReportFormat | None) -> ReportFo
         return ReportFormat.text
     raise SpecError(
         f"--output {output}: cannot tell the format from {suffix!r}; name the file .json, .md or "
-        ".txt, or give --format json|markdown|text"
+        f".txt, or give --format {'|'.join(ReportFormat)}"
     )
 
 
@@ -118,19 +126,17 @@ def _columns() -> int:
         return 120
 
 
-def _emit(document: dict[str, Any], output: Path | None, chosen: ReportFormat | None) -> None:
+def _emit(report: Report, output: Path | None, chosen: ReportFormat | None) -> None:
     """Render the report and write it to ``output`` (atomically) or standard output."""
-    from preloadcli.reports.markdown import render_markdown, render_rich
-    from preloadcli.reports.output import to_json, write_atomic
+    from preloadcli.reports.output import render, write_atomic
 
-    report_format = _choose_format(output, chosen)
-    if report_format is ReportFormat.json:
-        text = to_json(document)
-    elif report_format is ReportFormat.markdown:
-        text = render_markdown(document)
-    else:
-        terminal = output is None and sys.stdout.isatty()
-        text = render_rich(document, width=None if terminal else _columns(), color=terminal)
+    terminal = output is None and sys.stdout.isatty()
+    text = render(
+        report,
+        _choose_format(output, chosen),
+        width=None if terminal else _columns(),
+        color=terminal,
+    )
     if output is None:
         sys.stdout.write(text)
     else:
@@ -159,15 +165,6 @@ FormatOption = Annotated[
         case_sensitive=False,
     ),
 ]
-
-
-class PlotFormat(StrEnum):
-    """The file format of --plot figures."""
-
-    png = "png"
-    svg = "svg"
-
-
 PlotOption = Annotated[
     Path | None,
     typer.Option(
@@ -193,16 +190,16 @@ def _plot_start(folder: Path | None) -> None:
     plot_folder(folder)
 
 
-def _figure_links(paths: list[Path], output: Path | None) -> list[str]:
-    """The figures as the report names them: relative to the report's folder when -o is given."""
-    import os
-
+def _with_figures(report: ReportType, paths: list[Path], output: Path | None) -> ReportType:
+    """The report listing its figures, relative to the report's folder when -o is given."""
     for path in paths:
         _message(f"wrote {path}")
     if output is None:
-        return [path.as_posix() for path in paths]
-    folder = output.parent if str(output.parent) else Path(".")
-    return [Path(os.path.relpath(path, folder)).as_posix() for path in paths]
+        links = [path.as_posix() for path in paths]
+    else:
+        folder = output.parent if str(output.parent) else Path(".")
+        links = [Path(os.path.relpath(path, folder)).as_posix() for path in paths]
+    return cast(ReportType, report.model_copy(update={"figures": links}))
 
 
 def _long_evaluation(loaded: Any, description: str) -> Any:
@@ -219,26 +216,25 @@ def _long_evaluation(loaded: Any, description: str) -> Any:
     )
 
 
-def _draw(description: str, draw: Callable[[Callable[[int, int], None]], list[Path]]) -> list[Path]:
-    """Draw figures with a progress bar on stderr (silent off a terminal)."""
+def _progress(description: str, work: Callable[[Callable[[int, int], None]], Any]) -> Any:
+    """Run ``work(progress)`` with a progress bar on stderr (silent off a terminal)."""
     from preloadcli.reports.progress import ProgressBar
 
     with ProgressBar(description, sys.stderr, terminal=sys.stderr.isatty()) as bar:
-        return draw(bar.update)
+        return work(bar.update)
 
 
 def _solve_plots(
     result: Any,
     loaded: Any,
     folder: Path,
-    fmt: str,
+    fmt: PlotFormat,
     method: Method | None,
     objective: Objective | None,
 ) -> list[Path]:
     """The solve figures; for a disk workspace first the preload against radius (Table 3)."""
     from preloadcli.analysis.sweep import radius_sweep
     from preloadcli.reports.plots import solve_figures
-    from preloadcli.reports.progress import ProgressBar
     from preloadcli.spec import OrientationRange
 
     sweep = None
@@ -248,17 +244,15 @@ def _solve_plots(
         and workspace.disk is not None
         and not isinstance(workspace.orientation, OrientationRange)
     ):
-        terminal = sys.stderr.isatty()
-        with ProgressBar("preload against radius", sys.stderr, terminal=terminal) as bar:
-            sweep = radius_sweep(
-                loaded,
-                method=method.value if method else None,
-                objective=objective.value if objective else None,
-                progress=bar.update,
-            )
+        sweep = _progress(
+            "preload against radius",
+            lambda progress: radius_sweep(
+                loaded, method=method, objective=objective, progress=progress
+            ),
+        )
         for failure in sweep.failures:
             _message(f"preload against radius: no solution for the circle of {failure}")
-    return _draw(
+    return _progress(
         "drawing figures",
         lambda progress: solve_figures(result, folder, sweep=sweep, fmt=fmt, progress=progress),
     )
@@ -307,49 +301,40 @@ def solve(
 
     With --plot DIR also the robot, the actuator forces along the task (Figs. 7-9) and, for a
     workspace, its margin map and (a disk) the preload against circle radius (Table 3).
-    Exit 0 when the design is backlash-free over the task, 1 when it is not, 2 on bad input.
+    Exit 0 when the solved design passes (backlash-free over the task and within the spec's
+    limits), 1 when it does not or no preload exists, 2 on bad input.
     """
 
     def body() -> int:
         from preloadcli.analysis import solve as solve_spec
-        from preloadcli.reports.document import infeasible_document, solve_document
+        from preloadcli.reports.convert import infeasible_report, solve_report
         from preloadcli.spec import load_spec
 
         loaded = load_spec(spec)
-        if steps is not None and (psi is None or psi is not PsiMode.integrated):
+        if steps is not None and psi is not PsiMode.integrated:
             raise SpecError("--steps: applies to --psi integrated only")
         _plot_start(plot)
         try:
             with _long_evaluation(loaded, "solving over"):
                 result = solve_spec(
-                    loaded,
-                    method=method.value if method else None,
-                    objective=objective.value if objective else None,
-                    psi_mode=psi.value if psi else None,
-                    steps=steps,
+                    loaded, method=method, objective=objective, psi_mode=psi, steps=steps
                 )
         except InfeasibleError as error:  # a report that says so, for scripts and CI
-            _emit(infeasible_document(loaded.spec, str(error)), output, report_format)
+            _emit(infeasible_report(loaded.spec, str(error)), output, report_format)
             raise
-        document = solve_document(result)
+        report = solve_report(result)
         if plot is not None:
-            paths = _solve_plots(result, loaded, plot, plot_format.value, method, objective)
-            document["figures"] = _figure_links(paths, output)
-        _emit(document, output, report_format)
-        if not result.evaluation.backlash_free:
-            failing = ", ".join(str(i) for i in result.evaluation.failing_actuators)
-            hint = (
-                "; the paper's method is a heuristic and falls short here: --method robust "
+            paths = _solve_plots(result, loaded, plot, plot_format, method, objective)
+            report = _with_figures(report, paths, output)
+        _emit(report, output, report_format)
+        for reason in report.reasons:
+            _message(f"the solved design does not pass: {reason}")
+        if not report.backlash_free and report.method is Method.paper:
+            _message(
+                "the paper's method is a heuristic and falls short here: --method robust "
                 "computes the exact minimum"
-                if result.method == "paper"
-                else ""
             )
-            _message(f"the solved design is not backlash-free: actuator(s) {failing}{hint}")
-            return 1
-        if not result.limits.ok:
-            _message("the solved design does not meet the spec's limits (see 'limits')")
-            return 1
-        return 0
+        return 0 if report.passed else 1
 
     _run(body, spec)
 
@@ -393,14 +378,16 @@ def check(
 
     Preloads come from --preloads, else from the spec's design section. A workspace is
     checked over its whole area. With --plot DIR also the robot, the actuator forces along the
-    path (or the workspace boundary) and a workspace's margin map. Exit 0 when backlash-free, 1
-    when backlash is possible (the report says which actuator, where and under which wrench), 2
-    on bad input.
+    path (or the workspace boundary) and a workspace's margin map. Exit 0 when the design
+    passes (backlash-free and within the spec's limits), 1 when it does not (the report says
+    which actuator, where and under which wrench, or which limit), 2 on bad input.
     """
 
     def body() -> int:
+        import dataclasses
+
         from preloadcli import analysis
-        from preloadcli.reports.document import check_document, margin_map_csv
+        from preloadcli.reports.convert import check_report, margin_map_csv
         from preloadcli.reports.output import write_atomic
         from preloadcli.spec import load_spec
 
@@ -411,7 +398,14 @@ def check(
             if preloads.strip().lower().endswith(".json") or Path(preloads).is_file():
                 design = analysis.preloads_from_report(Path(preloads))
             else:
-                design = analysis.preloads_from_text(preloads)
+                design = dataclasses.replace(
+                    analysis.preloads_from_text(preloads), source="the --preloads option"
+                )
+        elif loaded.spec.design is None:
+            raise SpecError(
+                "design: missing; give --preloads T1,T2,T3 (or a solve report .json) or a "
+                "design section with preloads or assembly_angles"
+            )
         with _long_evaluation(loaded, "checking") as bar:
             result = analysis.check(
                 loaded,
@@ -428,61 +422,30 @@ def check(
         for note in result.notes:
             if note.startswith("Warning:"):
                 _message(note)
-        document = check_document(result)
+        report = check_report(result)
         if plot is not None:
             from preloadcli.reports.plots import check_figures
 
-            paths = _draw(
+            paths = _progress(
                 "drawing figures",
-                lambda progress: check_figures(
-                    result, plot, fmt=plot_format.value, progress=progress
-                ),
+                lambda progress: check_figures(result, plot, fmt=plot_format, progress=progress),
             )
-            document["figures"] = _figure_links(paths, output)
-        _emit(document, output, report_format)
-        if result.monte_carlo is not None and not result.monte_carlo.sound:
+            report = _with_figures(report, paths, output)
+        _emit(report, output, report_format)
+        if report.monte_carlo is not None and not report.monte_carlo.sound:
             _message("internal error: Monte Carlo found a force below the closed-form worst case")
             return 3
-        if result.evaluation.backlash_free and not result.limits.ok:
-            _message("the design does not meet the spec's limits (margin or spring torques)")
-        if not result.passed:
-            for event in document["backlash"]:
-                _message(
-                    f"backlash possible: actuator {event['actuator']} reaches "
-                    f"{event['force']:.4f} N (below -{result.evaluation.epsilon:g} N) under "
-                    f"{event['under']}"
-                )
-            return 1
-        return 0
+        for event in report.backlash:
+            _message(
+                f"backlash possible: actuator {event.actuator} reaches {event.force:.4f} N "
+                f"(below -{report.epsilon:g} N) under {event.under}"
+            )
+        for reason in report.reasons:
+            if not reason.startswith("backlash possible"):  # said per actuator above
+                _message(f"the design does not pass: {reason}")
+        return 0 if report.passed else 1
 
     _run(body, spec)
-
-
-def _emit_study(document: dict[str, Any], output: Path | None, chosen: ReportFormat | None) -> None:
-    """Render a statics or stiffness report and write it to ``output`` or standard output."""
-    from preloadcli.reports.output import to_json, write_atomic
-    from preloadcli.reports.studies import render_study_markdown, render_study_rich
-
-    report_format = _choose_format(output, chosen)
-    if report_format is ReportFormat.json:
-        text = to_json(document)
-    elif report_format is ReportFormat.markdown:
-        text = render_study_markdown(document)
-    else:
-        terminal = output is None and sys.stdout.isatty()
-        text = render_study_rich(document, width=None if terminal else 120, color=terminal)
-    if output is None:
-        sys.stdout.write(text)
-    else:
-        write_atomic(output, text)
-        _message(f"wrote {output}")
-
-
-class VertexMapChoice(StrEnum):
-    """The vertex-velocity transformation of the homogeneous stiffness (Eqs. 40-42)."""
-
-    paper = "paper"
-    least_squares = "least_squares"
 
 
 def _quantity_option(text: str | None, dimension: str, option: str) -> float | None:
@@ -553,7 +516,7 @@ def statics(
 
     def body() -> int:
         from preloadcli.analysis.studies import statics_study
-        from preloadcli.reports.studies import statics_document
+        from preloadcli.reports.convert import statics_report
         from preloadcli.spec import load_spec
 
         if not locate_singularity and (resolution is not None or orientation is not None):
@@ -569,24 +532,22 @@ def statics(
             singularity_resolution=step,
             singularity_orientation=theta,
         )
-        document = statics_document(result)
+        report = statics_report(result)
         if plot is not None:
             from preloadcli.reports.plots import statics_figures
 
-            paths = _draw(
+            paths = _progress(
                 "drawing figures",
-                lambda progress: statics_figures(
-                    result, plot, fmt=plot_format.value, progress=progress
-                ),
+                lambda progress: statics_figures(result, plot, fmt=plot_format, progress=progress),
             )
-            document["figures"] = _figure_links(paths, output)
-        _emit_study(document, output, report_format)
-        near = document["near_singularity"]
-        if near["count"]:
+            report = _with_figures(report, paths, output)
+        _emit(report, output, report_format)
+        near = result.near_singular
+        if near.any():
             worst = int(result.actuators.condition_number.argmax())
             _message(
-                f"warning: {near['count']} of {document['task']['poses']} task poses come near "
-                f"a singularity (cond(J^T) >= {warn_condition:g}); worst cond(J^T) = "
+                f"warning: {int(near.sum())} of {len(near)} task poses come near a singularity "
+                f"(cond(J^T) >= {warn_condition:g}); worst cond(J^T) = "
                 f"{result.actuators.condition_number[worst]:.4g} at task pose {worst + 1}"
             )
         return 0
@@ -600,14 +561,14 @@ def stiffness(
     output: OutputOption = None,
     report_format: FormatOption = None,
     vertex_map: Annotated[
-        VertexMapChoice,
+        VertexMap,
         typer.Option(
             "--vertex-map",
             help="Vertex-velocity transformation of the homogeneous stiffness: the paper's Eqs. "
             "40-41 (undefined at two orientations) or the least-squares one (defined "
             "everywhere). SPI 2 and 3 do not depend on it.",
         ),
-    ] = VertexMapChoice.paper,
+    ] = VertexMap.paper,
     plot: PlotOption = None,
     plot_format: PlotFormatOption = PlotFormat.png,
 ) -> None:
@@ -620,35 +581,27 @@ def stiffness(
 
     def body() -> int:
         from preloadcli.analysis.studies import stiffness_study
-        from preloadcli.reports.studies import stiffness_document
+        from preloadcli.reports.convert import stiffness_report
         from preloadcli.spec import load_spec
 
         loaded = load_spec(spec)
         _plot_start(plot)
-        result = stiffness_study(loaded, vertex_map=vertex_map.value)
-        document = stiffness_document(result)
+        result = stiffness_study(loaded, vertex_map=vertex_map)
+        report = stiffness_report(result)
         if plot is not None:
             from preloadcli.reports.plots import stiffness_figures
 
-            paths = _draw(
+            paths = _progress(
                 "drawing figures",
                 lambda progress: stiffness_figures(
-                    result, plot, fmt=plot_format.value, progress=progress
+                    result, plot, fmt=plot_format, progress=progress
                 ),
             )
-            document["figures"] = _figure_links(paths, output)
-        _emit_study(document, output, report_format)
+            report = _with_figures(report, paths, output)
+        _emit(report, output, report_format)
         return 0
 
     _run(body, spec)
-
-
-class BatchModeChoice(StrEnum):
-    """What ``preload batch`` runs on each spec."""
-
-    auto = "auto"
-    solve = "solve"
-    check = "check"
 
 
 @app.command(short_help="Solve or check many specs in parallel; summary, JSON, JUnit for CI.")
@@ -662,13 +615,13 @@ def batch(
         ),
     ],
     mode: Annotated[
-        BatchModeChoice,
+        BatchMode,
         typer.Option(
             "--mode",
             help="auto: check where a spec has a design section, else solve.",
             case_sensitive=False,
         ),
-    ] = BatchModeChoice.auto,
+    ] = BatchMode.auto,
     jobs: Annotated[
         int | None,
         typer.Option(
@@ -692,13 +645,16 @@ def batch(
     """Run solve (or check) on every spec and print a summary table; every spec is run, whatever
     happens to the others. Progress goes to stderr, the table to stdout.
 
-    Exit 0 when every spec passes, 1 when any design fails, 2 when any spec is invalid (3 on an
-    internal error), after reporting all.
+    A spec passes as solve or check would pass it (exit 0 there). Exit 0 when every spec
+    passes, 1 when any design fails, 2 when any spec is invalid (3 on an internal error), after
+    reporting all.
     """
 
     def body() -> int:
-        from preloadcli.reports.batch import BatchProgress, batch_json, render_junit, render_summary
-        from preloadcli.reports.output import write_atomic
+        from preloadcli.reports.batch import render_junit, render_summary
+        from preloadcli.reports.convert import batch_report
+        from preloadcli.reports.output import to_json, write_atomic
+        from preloadcli.reports.progress import BatchProgress
         from preloadcli.runs.batch import discover_specs, run_batch
 
         for option, target in (("--json", json_file), ("--junit", junit_file)):
@@ -709,19 +665,21 @@ def batch(
                 raise SpecError(f"{option} {target}: folder {target.parent} does not exist")
         specs = discover_specs(paths)
         with BatchProgress(len(specs), sys.stderr, terminal=sys.stderr.isatty()) as progress:
-            result = run_batch(specs, mode.value, jobs, progress=progress.advance)
-        sys.stdout.write(render_summary(result, rich=sys.stdout.isatty()))
-        for outcome in (o for o in result.outcomes if o.verdict != "pass"):
-            for line in outcome.message.splitlines():
-                _message(f"{outcome.path}: {outcome.verdict}: {line}")
+            result = run_batch(specs, mode, jobs, progress=progress.advance)
+        report = batch_report(result)
+        sys.stdout.write(render_summary(report, rich=sys.stdout.isatty()))
+        for entry in report.specs:
+            if entry.verdict != "pass":
+                for line in entry.message.splitlines():
+                    _message(f"{entry.path}: {entry.verdict}: {line}")
         for option, target, render in (
-            ("--json", json_file, batch_json),
+            ("--json", json_file, to_json),
             ("--junit", junit_file, render_junit),
         ):
             if target is not None:
-                write_atomic(target, render(result), option)
+                write_atomic(target, render(report), option)
                 _message(f"wrote {target}")
-        return result.exit_code
+        return report.totals.exit_code
 
     _run(body)
 
@@ -761,15 +719,24 @@ def init_spec(
 
 
 @app.command()
-def schema() -> None:
-    """Print the JSON Schema of a spec (for editor validation)."""
+def schema(
+    report: Annotated[
+        ReportKind | None,
+        typer.Option(
+            "--report",
+            help="Print the JSON Schema of this command's JSON report instead of the spec's.",
+        ),
+    ] = None,
+) -> None:
+    """Print the JSON Schema of a spec (for editor validation), or of a report (--report)."""
 
     def body() -> int:
         import json
 
-        from preloadcli.spec import Spec
+        from preloadcli.reports.schema import report_schema, spec_schema
 
-        sys.stdout.write(json.dumps(Spec.model_json_schema(), indent=2) + "\n")
+        document = spec_schema() if report is None else report_schema(report)
+        sys.stdout.write(json.dumps(document, indent=2) + "\n")
         return 0
 
     _run(body)

@@ -1,5 +1,7 @@
 """Exceptions of preloadcli, built on the built-ins so callers can catch either."""
 
+from __future__ import annotations
+
 
 class PreloadError(Exception):
     """Base class of every error preloadcli raises on purpose."""
@@ -10,6 +12,38 @@ class SpecError(PreloadError, ValueError):
 
     The message names the field (``robot.leg_length``) or the task pose, and what is allowed.
     """
+
+
+class OptionError(SpecError):
+    """A value given to a function is invalid (exit code 2); at the command line, an option.
+
+    The message names the Python parameter (``monte_carlo -1: must be >= 0``); the command line
+    names its option instead (``--monte-carlo -1: must be >= 0``), so that the analysis speaks
+    no command-line words.
+
+    Parameters
+    ----------
+    parameter : str
+        The parameter's name, as the function spells it (``"monte_carlo"``).
+    value : object
+        What was given.
+    problem : str
+        What is wrong with it and what is allowed (``"must be >= 0"``).
+    """
+
+    def __init__(self, parameter: str, value: object, problem: str) -> None:
+        self.parameter = parameter
+        self.value = value
+        self.problem = problem
+        super().__init__(f"{parameter} {self.value_text}: {problem}")
+
+    @property
+    def value_text(self) -> str:
+        """The value as the message shows it: a string quoted, anything else as printed."""
+        return repr(self.value) if isinstance(self.value, str) else str(self.value)
+
+    def __reduce__(self) -> tuple[type[OptionError], tuple[str, object, str]]:
+        return type(self), (self.parameter, self.value, self.problem)
 
 
 class TaskError(SpecError):

@@ -272,13 +272,13 @@ def run_case(rng: np.random.Generator, samples: int = 200) -> Outcome:
         result = check(loaded, DesignPreloads(preloads, None, "campaign"))
     except (SpecError, InfeasibleError) as error:
         return Outcome("skipped", notes=[str(error).splitlines()[0]])
-    from preloadcli.reports.document import check_document
+    from preloadcli.reports.convert import check_report
 
-    document = check_document(result)
+    report = check_report(result)
     evaluation = result.evaluation
     epsilon = evaluation.epsilon
     poses = np.asarray(evaluation.poses)
-    home = np.asarray(document["home_pose"])
+    home = np.asarray(report.home_pose)
     wrench = data["wrench"]
     sampled = np.stack([sample_wrenches(wrench, samples, rng) for _ in range(poses.shape[0])])
     extra = np.asarray(wrench.get("cases", []), dtype=float).reshape(-1, 3)
@@ -289,7 +289,7 @@ def run_case(rng: np.random.Generator, samples: int = 200) -> Outcome:
     forces = actuator_forces(data, preloads, home, poses, sampled)
     scale = 1.0 + float(np.max(np.abs(forces)))
     outcome = Outcome(
-        "backlash-free" if document["backlash_free"] else "unsafe",
+        "backlash-free" if report.backlash_free else "unsafe",
         lowest_sampled=float(forces.min()),
         closed_form=min(
             [float(np.min(evaluation.min_actuator_force))]
@@ -297,21 +297,21 @@ def run_case(rng: np.random.Generator, samples: int = 200) -> Outcome:
         ),
         epsilon=epsilon,
     )
-    if document["backlash_free"]:
+    if report.backlash_free:
         outcome.false_free = bool(forces.min() < -epsilon - FORCE_AGREEMENT * scale)
         if outcome.false_free:
             where = np.unravel_index(np.argmin(forces), forces.shape)
             outcome.notes.append(f"oracle force {forces.min():.6g} N at pose {poses[where[0]]}")
     else:
-        assert document["backlash"], "an unsafe verdict without a backlash event"
-        for event in document["backlash"]:
-            pose, w = np.asarray(event["pose"]), np.asarray(event["wrench"])
+        assert report.backlash, "an unsafe verdict without a backlash event"
+        for event in report.backlash:
+            pose, w = np.asarray(event.pose), np.asarray(event.wrench)
             force = actuator_forces(data, preloads, home, pose[None], w[None])[0, 0]
-            i = event["actuator"] - 1
+            i = event.actuator - 1
             confirmed = (
                 admissible(wrench, w)
                 and force[i] < -epsilon + FORCE_AGREEMENT * scale
-                and abs(force[i] - event["force"]) <= FORCE_AGREEMENT * scale
+                and abs(force[i] - event.force) <= FORCE_AGREEMENT * scale
             )
             outcome.events += 1
             if not confirmed:

@@ -250,7 +250,9 @@ def test_batch_help() -> None:
 def test_rich_summary_and_terminal_progress_render(folder: Path) -> None:
     import io
 
-    from preloadcli.reports.batch import BatchProgress, render_summary
+    from preloadcli.reports.batch import render_summary
+    from preloadcli.reports.convert import batch_report
+    from preloadcli.reports.progress import BatchProgress
 
     stream = io.StringIO()
     with BatchProgress(2, stream, terminal=True) as progress:
@@ -258,7 +260,7 @@ def test_rich_summary_and_terminal_progress_render(folder: Path) -> None:
             [folder / "good-10mm.yaml", folder / "bad.yaml"], jobs=1, progress=progress.advance
         )
     assert progress.done == 2 and "[1/2]" not in stream.getvalue()  # a bar, not plain lines
-    table = render_summary(result, rich=True, width=160)
+    table = render_summary(batch_report(result), rich=True, width=160)
     assert "good-10mm.yaml" in table and "bad.yaml" in table
     assert "\x1b[" in table  # coloured verdicts
     assert "2 specs: 1 pass, 0 fail, 1 error" in table

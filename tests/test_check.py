@@ -22,7 +22,7 @@ from preloadcli.analysis import (
 )
 from preloadcli.cli import app
 from preloadcli.core.statics import wrench_rows
-from preloadcli.errors import SpecError
+from preloadcli.errors import OptionError, SpecError
 from preloadcli.spec import load_spec, spec_from_dict
 from tests.conftest import SPECS, random_spec_base
 
@@ -216,8 +216,9 @@ def test_preloads_text_with_units() -> None:
 
 @pytest.mark.parametrize("text", ["1,2", "a,b,c", "1,2,3,4", "1 N,2,3", "nan,1,1", ""])
 def test_bad_preloads_option(text: str) -> None:
-    with pytest.raises(SpecError, match="--preloads"):
+    with pytest.raises(OptionError, match="^preloads ") as raised:  # the API's own word
         preloads_from_text(text)
+    assert "--" not in str(raised.value)  # the command line names its option
     code, _, err = _check(str(PATH_SPEC), "--preloads", text)
     assert code == 2 and "--preloads" in err and "Traceback" not in err
 

@@ -147,7 +147,7 @@ def test_svg_output_parses_as_svg_xml(tmp_path: Path) -> None:
 
 def test_an_unknown_plot_format_is_refused(tmp_path: Path) -> None:
     statics = statics_study(load_spec(spec_file("singularity")))
-    with pytest.raises(ValueError, match="--plot-format 'jpg'"):
+    with pytest.raises(ValueError, match="fmt 'jpg': must be png or svg"):
         plots.conditioning_figure(tmp_path, statics, fmt="jpg")
     assert list(tmp_path.iterdir()) == []
 

@@ -14,7 +14,9 @@ bad input, naming the field or the task pose.
 
 The package: :mod:`~preloadcli.analysis.model` (poses, Jacobians, validation),
 :mod:`~preloadcli.analysis.evaluation` (margins of a mounted design),
-:mod:`~preloadcli.analysis.design` and :mod:`~preloadcli.analysis.verification` (the commands).
+:mod:`~preloadcli.analysis.design` and :mod:`~preloadcli.analysis.verification` (the commands),
+:mod:`~preloadcli.analysis.verdict` (pass or fail, the one rule) and
+:mod:`~preloadcli.analysis.drawing` (the robot at a pose, for figures).
 """
 
 from preloadcli.analysis.design import (
@@ -47,6 +49,7 @@ from preloadcli.analysis.model import (
     task_poses_of,
     wrench_set_of,
 )
+from preloadcli.analysis.verdict import DesignVerdict, judge
 from preloadcli.analysis.verification import (
     BoundaryComparison,
     CheckResult,
@@ -59,6 +62,7 @@ from preloadcli.analysis.verification import (
     preloads_from_text,
     sample_wrench_surface,
 )
+from preloadcli.solvers.robust import energy
 
 __all__ = [
     "ActiveConstraint",
@@ -66,6 +70,7 @@ __all__ = [
     "CaseResult",
     "CheckResult",
     "DesignPreloads",
+    "DesignVerdict",
     "Evaluation",
     "FORCE_TOLERANCE",
     "LimitsCheck",
@@ -79,9 +84,11 @@ __all__ = [
     "check",
     "check_limits",
     "describe_pose",
+    "energy",
     "evaluate_design",
     "evaluate_design_fast",
     "home_spring_angles",
+    "judge",
     "monte_carlo_check",
     "pose_budget",
     "robot_of",

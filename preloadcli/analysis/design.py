@@ -12,17 +12,18 @@ from preloadcli.analysis.evaluation import Evaluation, LimitsCheck, check_limits
 #: Relative tolerance [-] below -epsilon that still counts as "at the threshold" when deciding
 #: ``backlash_free``: forces are compared as ``tau_p >= -epsilon - TOLERANCE * max(1, epsilon)``.
 from preloadcli.analysis.model import (
-    _task_with_boundary,
-    _where,
     build_model,
     check_crossings,
     describe_pose,
     home_spring_angles,
+    locate_pose,
     pose_budget,
     task_poses_of,
+    task_with_boundary,
     workspace_edge,
     wrench_set_of,
 )
+from preloadcli.analysis.verdict import judge
 from preloadcli.core.preload import KKTRequirement, PaperPreload, kkt_requirements, paper_preload
 from preloadcli.core.robot import (
     FloatArray,
@@ -33,6 +34,7 @@ from preloadcli.core.statics import (
 from preloadcli.errors import InfeasibleError, SpecError, TaskError
 from preloadcli.solvers.robust import Conflict, RobustProblem
 from preloadcli.spec import LoadedSpec, Spec
+from preloadcli.vocabulary import Method, Objective, PsiMode
 
 
 @dataclass(frozen=True)
@@ -116,18 +118,18 @@ class SolveResult:
 
     @property
     def passed(self) -> bool:
-        """Backlash-free and within every design limit: the exit-0 verdict."""
-        return self.evaluation.backlash_free and self.limits.ok
+        """Backlash-free and within every design limit: the exit-0 verdict (:func:`judge`)."""
+        return judge(self.evaluation, self.limits).passed
 
 
-def _scan_poses(loaded: LoadedSpec, psi_mode: str, steps: int) -> tuple[FloatArray, bool]:
+def _scan_poses(loaded: LoadedSpec, psi_mode: PsiMode, steps: int) -> tuple[FloatArray, bool]:
     """The poses the paper's algorithm scans, and whether they are ordered along a path."""
     spec = loaded.spec
     task = spec.task
     budget, source = pose_budget(spec, "solve")
     if task.path is not None:
         path = task.path
-        if psi_mode == "integrated" and path.csv is None:
+        if psi_mode == PsiMode.integrated and path.csv is None:
             closed = path.circle is not None or (path.polyline is not None and path.polyline.closed)
             samples = steps if closed else steps + 1  # a closed path's last step returns to start
             poses = tasks.task_poses(
@@ -145,9 +147,9 @@ def _scan_poses(loaded: LoadedSpec, psi_mode: str, steps: int) -> tuple[FloatArr
 def solve(
     loaded: LoadedSpec,
     *,
-    method: str | None = None,
-    objective: str | None = None,
-    psi_mode: str | None = None,
+    method: Method | str | None = None,
+    objective: Objective | str | None = None,
+    psi_mode: PsiMode | str | None = None,
     steps: int | None = None,
 ) -> SolveResult:
     """Required preloads and the margins of that design, by the spec's (or the given) method.
@@ -171,20 +173,18 @@ def solve(
         Robust method: no preload meets every constraint (the message names the conflict).
     """
     spec = loaded.spec
-    chosen = method or spec.method
-    if chosen not in ("robust", "paper"):
-        raise SpecError(f"method {chosen!r}: must be robust or paper")
-    if chosen == "paper":
+    chosen = spec.method if method is None else Method.parse(method, "method")
+    if chosen is Method.paper:
         return solve_paper(loaded, psi_mode=psi_mode, steps=steps)
-    if (psi_mode or spec.analysis.psi_mode) == "integrated":
+    if (psi_mode or spec.analysis.psi_mode) == PsiMode.integrated:
         raise SpecError(
-            "psi mode integrated: the diagnostic applies to method paper only (use --method paper)"
+            "psi mode integrated: the diagnostic applies to method paper only (choose method paper)"
         )
     return solve_robust(loaded, objective=objective)
 
 
 def solve_paper(
-    loaded: LoadedSpec, *, psi_mode: str | None = None, steps: int | None = None
+    loaded: LoadedSpec, *, psi_mode: PsiMode | str | None = None, steps: int | None = None
 ) -> SolveResult:
     """Required preloads by the paper's algorithm (Sec. 4) and the margins of that design.
 
@@ -207,13 +207,11 @@ def solve_paper(
     the spec; for a workspace its grid and its boundary).
     """
     spec = loaded.spec
-    mode = psi_mode or spec.analysis.psi_mode
+    mode = spec.analysis.psi_mode if psi_mode is None else PsiMode.parse(psi_mode, "psi_mode")
     n_steps = steps if steps is not None else spec.analysis.integration_steps
-    if mode not in ("exact", "integrated"):
-        raise SpecError(f"psi mode {mode!r}: must be exact or integrated")
     if n_steps < 2:
         raise SpecError(f"integration steps {n_steps}: must be >= 2")
-    if mode == "integrated" and spec.task.path is None:
+    if mode is PsiMode.integrated and spec.task.path is None:
         raise SpecError("analysis.psi_mode: integrated applies to a task.path only")
     if spec.wrench.kind != "norm_bound":
         raise SpecError(
@@ -232,7 +230,12 @@ def solve_paper(
 
     scan, ordered = _scan_poses(loaded, mode, n_steps)
     scan_model = build_model(
-        spec, scan, psi_home, ordered=ordered, label="scanned pose", integrated=mode == "integrated"
+        spec,
+        scan,
+        psi_home,
+        ordered=ordered,
+        label="scanned pose",
+        integrated=mode is PsiMode.integrated,
     )
     kkt = kkt_requirements(
         scan_model.j, scan_model.j_psi_q, stiffness, spec.actuators.epsilon, spec.wrench.bound
@@ -241,7 +244,7 @@ def solve_paper(
     if np.any(missing):
         index = int(np.argmax(missing))
         raise TaskError(
-            f"{_where('scanned pose', index, len(scan), scan[index])}: the paper's Lagrangian "
+            f"{locate_pose('scanned pose', index, len(scan), scan[index])}: the paper's Lagrangian "
             "problem (Eqs. 22-30) has no stationary point here"
         )
     psi_for_travel = scan_model.psi if ordered else np.vstack([scan_model.psi, psi_home])
@@ -266,7 +269,7 @@ def solve_paper(
         np.asarray(spec.wrench.cases, dtype=np.float64).reshape(-1, 3),
     )
     notes = []
-    if mode == "integrated":
+    if mode is PsiMode.integrated:
         notes.append(
             f"Diagnostic integrated-psi mode: spring angles by forward Euler of Eq. 9 over "
             f"{n_steps} steps of the path (conventions.md, 'How close'); the margins use exact "
@@ -279,9 +282,9 @@ def solve_paper(
         )
     return SolveResult(
         name=spec.name,
-        method="paper",
+        method=Method.paper,
         psi_mode=mode,
-        integration_steps=n_steps if mode == "integrated" else None,
+        integration_steps=n_steps if mode is PsiMode.integrated else None,
         task_kind=task_poses.kind,
         home_pose=home_pose,
         psi_home=psi_home,
@@ -355,7 +358,7 @@ class RobustDetails:
     paper_note: str = ""
 
 
-def solve_robust(loaded: LoadedSpec, *, objective: str | None = None) -> SolveResult:
+def solve_robust(loaded: LoadedSpec, *, objective: Objective | str | None = None) -> SolveResult:
     """The exact minimum preload for the spec's objective (:mod:`preloadcli.solvers.robust`).
 
     Every (pose, actuator) pair of the task, a workspace's whole grid and boundary included, gives
@@ -371,10 +374,8 @@ def solve_robust(loaded: LoadedSpec, *, objective: str | None = None) -> SolveRe
     )
 
     spec = loaded.spec
-    goal = objective or spec.objective
-    if goal not in ("energy", "max_torque", "sum"):
-        raise SpecError(f"objective {goal!r}: must be energy, max_torque or sum")
-    task, poses, grid_size = _task_with_boundary(loaded, "solve")
+    goal = spec.objective if objective is None else Objective.parse(objective, "objective")
+    task, poses, grid_size = task_with_boundary(loaded, "solve")
     home = tasks.home_pose(spec.task, task.poses)
     psi_home = home_spring_angles(spec, home)
     stiffness = np.asarray(spec.springs.stiffness, dtype=np.float64)
@@ -433,8 +434,8 @@ def solve_robust(loaded: LoadedSpec, *, objective: str | None = None) -> SolveRe
         )
     return SolveResult(
         name=spec.name,
-        method="robust",
-        psi_mode="exact",
+        method=Method.robust,
+        psi_mode=PsiMode.exact,
         integration_steps=None,
         task_kind=task.kind,
         home_pose=home,

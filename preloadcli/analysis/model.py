@@ -91,7 +91,8 @@ def describe_pose(pose: FloatArray) -> str:
     return f"[{x * 1e3:.3f} mm, {y * 1e3:.3f} mm, {np.rad2deg(theta):.3f} deg]"
 
 
-def _where(label: str, index: int, count: int, pose: FloatArray) -> str:
+def locate_pose(label: str, index: int, count: int, pose: FloatArray) -> str:
+    """Where a pose is, for a message: ``task pose 3 of 360 at [...]`` (one pose: no number)."""
     if count == 1:
         return f"{label} at {describe_pose(pose)}"
     return f"{label} {index + 1} of {count} at {describe_pose(pose)}"
@@ -151,7 +152,7 @@ def raise_unreachable(spec: Spec, poses: FloatArray, index: int, label: str) -> 
     leg = int(np.argmax(bad))
     detail = robot.architecture.reach_detail(robot.legs[leg], kin.joints[0, leg])
     raise TaskError(
-        f"{_where(label, index, len(poses), poses[index])}: leg {leg + 1} cannot reach it"
+        f"{locate_pose(label, index, len(poses), poses[index])}: leg {leg + 1} cannot reach it"
         + (f" ({detail})" if detail else "")
     )
 
@@ -182,7 +183,7 @@ def raise_out_of_stroke(
     stroke = strokes_of(spec)[leg]
     assert stroke is not None
     raise TaskError(
-        f"{_where(label, index, len(poses), poses[index])}: "
+        f"{locate_pose(label, index, len(poses), poses[index])}: "
         f"{robot_of(spec).architecture.actuator_name} {leg + 1} at "
         f"{position * 1e3:.3f} mm leaves the stroke [{stroke[0] * 1e3:g} mm, "
         f"{stroke[1] * 1e3:g} mm] ({_stroke_field(spec, leg)})"
@@ -205,7 +206,7 @@ def raise_singular(
     """Raise TaskError: the matrix ``name`` is (nearly) singular at pose ``index``."""
     limit = spec.analysis.condition_limit
     raise TaskError(
-        f"{_where(label, index, len(poses), poses[index])}: the robot is singular or nearly "
+        f"{locate_pose(label, index, len(poses), poses[index])}: the robot is singular or nearly "
         f"so (Frobenius condition number of {name} {condition:.3g} exceeds "
         f"analysis.condition_limit {limit:.3g})"
     )
@@ -297,9 +298,7 @@ def workspace_edge(workspace: Workspace) -> FloatArray:
     )
 
 
-def _task_with_boundary(
-    loaded: LoadedSpec, command: str
-) -> tuple[tasks.TaskPoses, FloatArray, int]:
+def task_with_boundary(loaded: LoadedSpec, command: str) -> tuple[tasks.TaskPoses, FloatArray, int]:
     """The task's poses, plus a workspace's boundary (at every orientation sample); and the
     number of grid poses, which come first (0 for a path)."""
     spec = loaded.spec

@@ -18,7 +18,6 @@ for bad input, naming the field or the task pose.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Literal
 
 import numpy as np
 
@@ -52,14 +51,13 @@ from preloadcli.core.stiffness import (
 )
 from preloadcli.errors import SpecError, TaskError
 from preloadcli.spec import Disk, LoadedSpec, Polygon, PrrRobot, Rectangle, Spec
+from preloadcli.vocabulary import VertexMap
 
 #: Default threshold of ``preload statics``' warning: poses where the condition number of
 #: ``J^T`` (SI units) reaches this are "near a singularity". In SI the best attainable value is
 #: about ``1 / platform_radius`` (33 for r = 30 mm) because the moment row is in metres, so 1e3
 #: is some 30 times worse than the best pose of such a robot.
 NEAR_SINGULAR_CONDITION = 1e3
-
-VertexMap = Literal["paper", "least_squares"]
 
 Region = Disk | Rectangle | Polygon
 
@@ -561,7 +559,9 @@ def _positive_definite(matrices: FloatArray) -> np.ndarray:
     return (asymmetry <= 1e-12 * scale) & (smallest > 0.0)
 
 
-def stiffness_study(loaded: LoadedSpec, *, vertex_map: VertexMap = "paper") -> StiffnessResult:
+def stiffness_study(
+    loaded: LoadedSpec, *, vertex_map: VertexMap | str = VertexMap.paper
+) -> StiffnessResult:
     """Stiffness with and without flexures and SPI 1-4 along the task (Secs. 5, 6.3).
 
     Parameters
@@ -593,15 +593,14 @@ def stiffness_study(loaded: LoadedSpec, *, vertex_map: VertexMap = "paper") -> S
             f"{loaded.path}: actuators.stiffness: required by the stiffness study (K_P of "
             "Eq. 37 [N/m]), e.g. `stiffness: 2000 N/m` under `actuators`"
         )
-    if vertex_map not in ("paper", "least_squares"):
-        raise SpecError(f"vertex map {vertex_map!r}: must be paper or least_squares")
+    vertex_map = VertexMap.parse(vertex_map, "vertex_map")
     kp = np.asarray(spec.actuators.stiffness, dtype=np.float64)
     ks = np.asarray(spec.springs.stiffness, dtype=np.float64)
     task_poses, home_pose, model = _task_model(loaded, "stiffness")
     k_flex = stiffness_with_flexures(model.j, model.j_psi_q, kp, ks)
     k_without = stiffness_without_flexures(model.j, kp)
     pm = model.kinematics.pm
-    if vertex_map == "paper":
+    if vertex_map is VertexMap.paper:
         transformation = twist_from_vertices_paper(pm)
         undefined = ~np.all(np.isfinite(transformation), axis=(-1, -2))
         if np.any(undefined):
@@ -610,7 +609,7 @@ def stiffness_study(loaded: LoadedSpec, *, vertex_map: VertexMap = "paper") -> S
                 f"task pose {index + 1} of {len(model.poses)} at "
                 f"{describe_pose(model.poses[index])}: the printed vertex transformation of "
                 "Eq. 40 is undefined or ill-conditioned at this orientation (D is singular or "
-                "nearly so, |tr P| < 0.5 r); use --vertex-map least_squares"
+                "nearly so, |tr P| < 0.5 r); use the least_squares vertex map"
             )
     else:
         transformation = twist_from_vertices_least_squares(pm)
@@ -621,7 +620,7 @@ def stiffness_study(loaded: LoadedSpec, *, vertex_map: VertexMap = "paper") -> S
             "K~ through the vertex transformation of Eqs. 40-41 as printed (C and D checked "
             "against the rigid-motion vertex displacements; no correction needed).",
         )
-        if vertex_map == "paper"
+        if vertex_map is VertexMap.paper
         else ("K~ through the least-squares vertex transformation (not the paper's Eq. 40).",)
     )
     return StiffnessResult(

@@ -22,12 +22,13 @@ from preloadcli.analysis.evaluation import (
 from preloadcli.analysis.model import (
     FORCE_TOLERANCE,
     PoseModel,
-    _task_with_boundary,
     build_model,
     check_crossings,
     home_spring_angles,
+    task_with_boundary,
     wrench_set_of,
 )
+from preloadcli.analysis.verdict import judge
 from preloadcli.core.robot import (
     FloatArray,
 )
@@ -35,7 +36,7 @@ from preloadcli.core.statics import (
     spring_torques,
 )
 from preloadcli.core.wrench import WrenchSet
-from preloadcli.errors import SpecError
+from preloadcli.errors import OptionError, SpecError
 from preloadcli.spec import LoadedSpec, Spec
 
 
@@ -50,7 +51,8 @@ class DesignPreloads:
     home_pose : ndarray, shape (3,) or None
         Where they are stated, if the source says (a report, ``design.home_pose``).
     source : str
-        ``"the --preloads option"``, ``"report FILE"`` or ``"spec design"``.
+        ``"the preloads given"`` (the command line says ``"the --preloads option"``),
+        ``"report FILE"`` or ``"spec design"``.
     report_spec : dict or None
         The spec (as understood, SI) of the report the preloads come from, if any.
     """
@@ -73,9 +75,11 @@ def preloads_from_text(text: str) -> DesignPreloads:
 
     parts = [part.strip() for part in text.split(",")]
     if len(parts) != 3 or not all(parts):
-        raise SpecError(
-            f"--preloads {text!r}: give three spring torques T1,T2,T3 in N m (e.g. "
-            "0.6048,0.8102,0.9913 or '0.6 N*m,0.8 N*m,1 N*m') or a solve report .json"
+        raise OptionError(
+            "preloads",
+            text,
+            "give three spring torques T1,T2,T3 in N m (e.g. 0.6048,0.8102,0.9913 or "
+            "'0.6 N*m,0.8 N*m,1 N*m') or a solve report .json",
         )
     values = []
     for index, part in enumerate(parts):
@@ -86,8 +90,8 @@ def preloads_from_text(text: str) -> DesignPreloads:
         try:
             values.append(parse_quantity(number, "moment"))
         except ValueError as error:
-            raise SpecError(f"--preloads: torque {index + 1} ({part!r}): {error}") from None
-    return DesignPreloads(np.array(values), None, "the --preloads option")
+            raise OptionError("preloads", text, f"torque {index + 1} ({part!r}): {error}") from None
+    return DesignPreloads(np.array(values), None, "the preloads given")
 
 
 def preloads_from_report(path: Path) -> DesignPreloads:
@@ -97,15 +101,17 @@ def preloads_from_report(path: Path) -> DesignPreloads:
     try:
         document = json.loads(Path(path).read_text(encoding="utf-8"))
     except OSError as error:
-        raise SpecError(f"--preloads {path}: cannot read it ({error.strerror})") from None
+        raise OptionError("preloads", path, f"cannot read it ({error.strerror})") from None
     except (UnicodeDecodeError, json.JSONDecodeError) as error:
-        raise SpecError(f"--preloads {path}: not a JSON report ({error})") from None
+        raise OptionError("preloads", path, f"not a JSON report ({error})") from None
     preloads = document.get("preloads") if isinstance(document, dict) else None
     home = document.get("home_pose") if isinstance(document, dict) else None
     if not _is_vector(preloads) or not (home is None or _is_vector(home)):
-        raise SpecError(
-            f"--preloads {path}: expected a preloadcli report with 'preloads' (three numbers) "
-            "and 'home_pose' ([x, y, theta])"
+        raise OptionError(
+            "preloads",
+            path,
+            "expected a preloadcli report with 'preloads' (three numbers) and 'home_pose' "
+            "([x, y, theta])",
         )
     report_spec = document.get("spec")
     return DesignPreloads(
@@ -130,8 +136,8 @@ def preloads_from_spec(spec: Spec) -> DesignPreloads:
     design = spec.design
     if design is None:
         raise SpecError(
-            "design: missing; give --preloads T1,T2,T3 (or a solve report .json) or a design "
-            "section with preloads or assembly_angles"
+            "design: missing; give the preloads to check, or a design section with preloads or "
+            "assembly_angles"
         )
     if design.preloads is not None:
         preloads = np.asarray(design.preloads, dtype=np.float64)
@@ -243,8 +249,8 @@ class CheckResult:
 
     @property
     def passed(self) -> bool:
-        """Backlash-free and within every design limit: the exit-0 verdict."""
-        return self.evaluation.backlash_free and self.limits.ok
+        """Backlash-free and within every design limit: the exit-0 verdict (:func:`judge`)."""
+        return judge(self.evaluation, self.limits).passed
 
 
 def sample_wrench_surface(
@@ -368,11 +374,11 @@ def check(
     """
     spec = loaded.spec
     if monte_carlo < 0:
-        raise SpecError(f"--monte-carlo {monte_carlo}: must be >= 0")
+        raise OptionError("monte_carlo", monte_carlo, "must be >= 0")
     chosen = design if design is not None else preloads_from_spec(spec)
     if not np.all(np.isfinite(chosen.preloads)):
         raise SpecError(f"preloads {chosen.preloads.tolist()}: must be finite numbers")
-    task, poses, grid_size = _task_with_boundary(loaded, "check")
+    task, poses, grid_size = task_with_boundary(loaded, "check")
     notes = []
     if spec.design is not None and spec.design.home_pose is not None:
         home = np.asarray(spec.design.home_pose, dtype=np.float64)
@@ -423,11 +429,12 @@ def check(
     if monte_carlo > 0:
         solves = monte_carlo * len(poses)
         if solves > spec.analysis.max_poses:
-            raise SpecError(
-                f"--monte-carlo {monte_carlo}: {monte_carlo} wrenches at each of {len(poses)} "
-                f"poses is {solves} statics solves, beyond the pose budget of "
-                f"{spec.analysis.max_poses} (analysis.max_poses); raise analysis.max_poses or "
-                "lower --monte-carlo"
+            raise OptionError(
+                "monte_carlo",
+                monte_carlo,
+                f"{monte_carlo} wrenches at each of {len(poses)} poses is {solves} statics "
+                f"solves, beyond the pose budget of {spec.analysis.max_poses} "
+                "(analysis.max_poses); raise analysis.max_poses or sample fewer wrenches",
             )
         model = build_model(
             spec, poses, psi_home, ordered=task.kind == "path", springs_needed=False

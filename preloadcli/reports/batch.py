@@ -1,66 +1,58 @@
-"""Batch results to a summary table, a JSON summary, JUnit XML and a progress display.
+"""The batch report rendered: a summary table and JUnit XML.
 
-The JSON and JUnit files say the same as the table: one entry per spec, sorted by path, with
-its verdict (``pass``, ``fail``, ``error``), exit code, message, preloads, minimum margin and
-time. Apart from the times they do not depend on how many worker processes ran the batch.
+Both read the :class:`~preloadcli.reports.models.BatchReport` that ``--json`` writes, so the
+table, the JSON and the JUnit file say the same: one entry per spec, sorted by path, with its
+verdict (``pass``, ``fail``, ``error``), exit code, message, preloads, minimum margin and time.
 """
 
 from __future__ import annotations
 
 import re
 import xml.etree.ElementTree as ET
-from types import TracebackType
-from typing import Any, TextIO
 
-from preloadcli import __version__
-from preloadcli.runs.batch import BatchResult, SpecOutcome
+from preloadcli.reports.models import BatchEntry, BatchReport
+from preloadcli.vocabulary import Verdict
 
-__all__ = [
-    "BatchProgress",
-    "batch_document",
-    "batch_json",
-    "render_summary",
-    "render_junit",
-]
+__all__ = ["render_junit", "render_summary", "totals_line"]
 
 _HEADERS = ("spec", "verdict", "preloads [N m]", "min margin [N]", "time [s]")
 
 
-def _preloads_text(outcome: SpecOutcome) -> str:
-    if outcome.preloads is None:
+def _preloads_text(entry: BatchEntry) -> str:
+    if entry.preloads is None:
         return "-"
-    return ", ".join(f"{value:.4f}" for value in outcome.preloads)
+    return ", ".join(f"{value:.4f}" for value in entry.preloads)
 
 
-def _margin_text(outcome: SpecOutcome) -> str:
-    return "-" if outcome.min_margin is None else f"{outcome.min_margin:.4f}"
+def _margin_text(entry: BatchEntry) -> str:
+    return "-" if entry.min_margin is None else f"{entry.min_margin:.4f}"
 
 
-def _row(outcome: SpecOutcome) -> tuple[str, str, str, str, str]:
+def _row(report: BatchReport, entry: BatchEntry) -> tuple[str, str, str, str, str]:
     return (
-        outcome.path,
-        outcome.verdict,
-        _preloads_text(outcome),
-        _margin_text(outcome),
-        f"{outcome.seconds:.2f}",
+        entry.path,
+        entry.verdict.value,
+        _preloads_text(entry),
+        _margin_text(entry),
+        f"{report.run.spec_seconds.get(entry.path, 0.0):.2f}",
     )
 
 
-def totals_line(result: BatchResult) -> str:
+def totals_line(report: BatchReport) -> str:
     """``4 specs: 2 pass, 1 fail, 1 error in 1.23 s``."""
-    count = len(result.outcomes)
+    totals = report.totals
     return (
-        f"{count} spec{'s' if count != 1 else ''}: {result.count('pass')} pass, "
-        f"{result.count('fail')} fail, {result.count('error')} error in {result.seconds:.2f} s"
+        f"{totals.specs} spec{'s' if totals.specs != 1 else ''}: {totals.passed} pass, "
+        f"{totals.failed} fail, {totals.error} error in {report.run.seconds:.2f} s"
     )
 
 
-def render_summary(result: BatchResult, *, rich: bool = False, width: int | None = None) -> str:
+def render_summary(report: BatchReport, *, rich: bool = False, width: int | None = None) -> str:
     """The summary table: spec, verdict, preloads, minimum margin and time, then the totals.
 
     Parameters
     ----------
-    result : BatchResult
+    report : BatchReport
         The batch.
     rich : bool
         A rich table with colours (for a terminal); else plain aligned columns.
@@ -74,7 +66,7 @@ def render_summary(result: BatchResult, *, rich: bool = False, width: int | None
         from rich.markup import escape
         from rich.table import Table
 
-        table = Table(title="preload batch", caption=totals_line(result))
+        table = Table(title="preload batch", caption=totals_line(report))
         for header in _HEADERS:
             numeric = header.startswith(("min margin", "time"))
             table.add_column(
@@ -83,15 +75,15 @@ def render_summary(result: BatchResult, *, rich: bool = False, width: int | None
                 overflow="fold",  # a narrow terminal wraps a long path, never cuts it
                 no_wrap=header != "spec",
             )
-        colours = {"pass": "green", "fail": "red", "error": "magenta"}
-        for outcome in result.outcomes:
-            cells = [escape(cell) for cell in _row(outcome)]
-            cells[1] = f"[{colours[outcome.verdict]}]{outcome.verdict}[/]"
+        colours = {Verdict.passed: "green", Verdict.failed: "red", Verdict.error: "magenta"}
+        for entry in report.specs:
+            cells = [escape(cell) for cell in _row(report, entry)]
+            cells[1] = f"[{colours[entry.verdict]}]{entry.verdict}[/]"
             table.add_row(*cells)
         buffer = io.StringIO()
         Console(file=buffer, width=width, force_terminal=True, highlight=False).print(table)
         return buffer.getvalue()
-    rows = [_HEADERS] + [_row(outcome) for outcome in result.outcomes]
+    rows = [_HEADERS] + [_row(report, entry) for entry in report.specs]
     widths = [max(len(row[i]) for row in rows) for i in range(len(_HEADERS))]
     lines = []
     for row in rows:
@@ -99,55 +91,8 @@ def render_summary(result: BatchResult, *, rich: bool = False, width: int | None
             cell.rjust(widths[i]) if i >= 3 else cell.ljust(widths[i]) for i, cell in enumerate(row)
         ]
         lines.append("  ".join(cells).rstrip())
-    lines.append(totals_line(result))
+    lines.append(totals_line(report))
     return "\n".join(lines) + "\n"
-
-
-def batch_document(result: BatchResult) -> dict[str, Any]:
-    """The JSON summary: one entry per spec, sorted by path, and the totals.
-
-    Fields per spec: ``path``, ``name``, ``mode`` (``solve``, ``check`` or null when the spec
-    could not be read), ``verdict``, ``exit_code``, ``message``, ``preloads`` [N m] (null on
-    error) and ``min_margin`` [N] (smallest actuator force plus epsilon; null on error).
-    The run metadata (wall times) is kept apart in ``run``, so the rest of the document is the
-    same for the same specs whatever the machine or ``--jobs``.
-    """
-    return {
-        "command": "batch",
-        "version": __version__,
-        "mode": result.mode,
-        "specs": [
-            {
-                "path": outcome.path,
-                "name": outcome.name,
-                "mode": outcome.mode,
-                "verdict": outcome.verdict,
-                "exit_code": outcome.exit_code,
-                "message": outcome.message,
-                "preloads": None if outcome.preloads is None else list(outcome.preloads),
-                "min_margin": outcome.min_margin,
-            }
-            for outcome in result.outcomes
-        ],
-        "totals": {
-            "specs": len(result.outcomes),
-            "pass": result.count("pass"),
-            "fail": result.count("fail"),
-            "error": result.count("error"),
-            "exit_code": result.exit_code,
-        },
-        "run": {
-            "seconds": round(result.seconds, 6),
-            "spec_seconds": {o.path: round(o.seconds, 6) for o in result.outcomes},
-        },
-    }
-
-
-def batch_json(result: BatchResult) -> str:
-    """:func:`batch_document` as JSON text."""
-    from preloadcli.reports.output import to_json
-
-    return to_json(batch_document(result))
 
 
 # Characters XML 1.0 cannot hold, even escaped.
@@ -158,7 +103,7 @@ def _xml_text(text: str) -> str:
     return _NOT_XML.sub("\ufffd", text)
 
 
-def render_junit(result: BatchResult) -> str:
+def render_junit(report: BatchReport) -> str:
     """JUnit XML: one ``<testcase>`` per spec, ``<failure>`` for a design that fails,
     ``<error>`` for an invalid spec or a crash, and every spec's time.
 
@@ -166,104 +111,42 @@ def render_junit(result: BatchResult) -> str:
     spec could not be read) and its ``name`` the spec's path; ``<system-out>`` holds the
     preloads and the minimum margin.
     """
+    totals = report.totals
     counts = {
-        "tests": str(len(result.outcomes)),
-        "failures": str(result.count("fail")),
-        "errors": str(result.count("error")),
+        "tests": str(totals.specs),
+        "failures": str(totals.failed),
+        "errors": str(totals.error),
         "skipped": "0",
-        "time": f"{result.seconds:.3f}",
+        "time": f"{report.run.seconds:.3f}",
     }
     suites = ET.Element("testsuites", {"name": "preload batch", **counts})
     suite = ET.SubElement(suites, "testsuite", {"name": "preload batch", **counts})
-    for outcome in result.outcomes:
+    for entry in report.specs:
         case = ET.SubElement(
             suite,
             "testcase",
             {
-                "classname": "preload" if outcome.mode is None else f"preload.{outcome.mode}",
-                "name": _xml_text(outcome.path),
-                "time": f"{outcome.seconds:.3f}",
+                "classname": "preload" if entry.mode is None else f"preload.{entry.mode}",
+                "name": _xml_text(entry.path),
+                "time": f"{report.run.spec_seconds.get(entry.path, 0.0):.3f}",
             },
         )
-        first_line = outcome.message.splitlines()[0] if outcome.message else ""
-        if outcome.verdict == "fail":
+        first_line = entry.message.splitlines()[0] if entry.message else ""
+        if entry.verdict is Verdict.failed:
+            kind = "backlash" if "backlash" in first_line else "design"
             failure = ET.SubElement(
-                case, "failure", {"message": _xml_text(first_line), "type": "backlash"}
+                case, "failure", {"message": _xml_text(first_line), "type": kind}
             )
-            failure.text = _xml_text(outcome.message)
-        elif outcome.verdict == "error":
-            kind = "internal" if outcome.message.startswith("internal error") else "invalid spec"
+            failure.text = _xml_text(entry.message)
+        elif entry.verdict is Verdict.error:
+            kind = "internal" if entry.exit_code == 3 else "invalid spec"
             error = ET.SubElement(case, "error", {"message": _xml_text(first_line), "type": kind})
-            error.text = _xml_text(outcome.message)
-        if outcome.preloads is not None:
+            error.text = _xml_text(entry.message)
+        if entry.preloads is not None:
             out = ET.SubElement(case, "system-out")
             out.text = (
-                f"{outcome.message}; preloads [N m]: {_preloads_text(outcome)}; "
-                f"min margin [N]: {_margin_text(outcome)}"
+                f"{entry.message}; preloads [N m]: {_preloads_text(entry)}; "
+                f"min margin [N]: {_margin_text(entry)}"
             )
     ET.indent(suites)
     return '<?xml version="1.0" encoding="utf-8"?>\n' + ET.tostring(suites, "unicode") + "\n"
-
-
-class BatchProgress:
-    """Progress of a batch on a stream: a rich progress bar on a terminal, else plain lines.
-
-    Plain lines look like ``[3/10] specs/x.yaml: pass``, in the order the specs finish. Use as a
-    context manager and pass :meth:`advance` to :func:`preloadcli.runs.batch.run_batch`.
-
-    Parameters
-    ----------
-    total : int
-        Specs in the batch.
-    stream : TextIO
-        Where to write (standard error).
-    terminal : bool
-        Draw a rich progress bar (stream is a TTY) instead of plain lines.
-    """
-
-    def __init__(self, total: int, stream: TextIO, *, terminal: bool) -> None:
-        self.total = total
-        self.done = 0
-        self.stream = stream
-        self.terminal = terminal
-        self._progress: Any = None
-        self._task: Any = None
-
-    def __enter__(self) -> BatchProgress:
-        if self.terminal:
-            from rich.console import Console
-            from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn
-
-            self._progress = Progress(
-                TextColumn("preload batch"),
-                BarColumn(),
-                MofNCompleteColumn(),
-                TextColumn("{task.description}"),
-                console=Console(file=self.stream),
-                transient=True,
-            )
-            self._progress.start()
-            self._task = self._progress.add_task("", total=self.total)
-        return self
-
-    def advance(self, outcome: SpecOutcome) -> None:
-        """One more spec has finished."""
-        self.done += 1
-        if self._progress is not None:
-            from rich.markup import escape
-
-            self._progress.update(
-                self._task, advance=1, description=escape(f"{outcome.path}: {outcome.verdict}")
-            )
-        else:
-            self.stream.write(f"[{self.done}/{self.total}] {outcome.path}: {outcome.verdict}\n")
-            self.stream.flush()
-
-    def __exit__(
-        self,
-        kind: type[BaseException] | None,
-        error: BaseException | None,
-        traceback: TracebackType | None,
-    ) -> None:
-        if self._progress is not None:
-            self._progress.stop()

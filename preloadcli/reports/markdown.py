@@ -1,215 +1,250 @@
-"""Human-readable reports from the report document: Markdown, and rich tables for a terminal.
+"""Human-readable reports: Markdown, and rich tables for a terminal.
 
-Both render the same document as the JSON report, converted to the units designers read
-(mm, deg, N, N m).
+Both render the report models of :mod:`preloadcli.reports.models`, the same objects the JSON
+report serialises, in the units designers read (mm, deg, N, N m). A ``solve`` or ``check``
+report shows the design, its margins and its verdict; a ``statics`` or ``stiffness`` report
+shows the summary of its per-pose series (JSON has the arrays).
 """
 
 from __future__ import annotations
 
+import io
 import math
-from typing import Any
+from collections.abc import Sequence
+
+from preloadcli.reports.models import (
+    CheckReport,
+    DesignReport,
+    InfeasibleSolveReport,
+    Report,
+    SolveReport,
+    StaticsReport,
+    StiffnessReport,
+)
+
+__all__ = [
+    "Table",
+    "markdown_table",
+    "pose_text",
+    "render_markdown",
+    "render_rich",
+    "wrench_text",
+]
 
 Table = tuple[list[str], list[list[str]]]
+"""A table: its header and its rows, cells as text."""
+
+StudyReport = StaticsReport | StiffnessReport
 
 
-def pose_text(pose: list[float]) -> str:
+def pose_text(pose: Sequence[float]) -> str:
     """``[x, y, theta]`` in SI as ``(10.000 mm, 0.000 mm, 0.00 deg)``."""
     x, y, theta = pose
     return f"({x * 1e3:.3f} mm, {y * 1e3:.3f} mm, {math.degrees(theta):.2f} deg)"
 
 
-def wrench_text(wrench: list[float]) -> str:
+def wrench_text(wrench: Sequence[float]) -> str:
     """``[fx, fy, mz]`` as ``[0.000, 0.000, 1.730]`` (the header says [N, N, N m])."""
     return "[" + ", ".join(f"{value:.3f}" for value in wrench) + "]"
+
+
+def markdown_table(table: Table) -> str:
+    """A table as Markdown (a header row, a rule, one row per line)."""
+    header, rows = table
+    lines = ["| " + " | ".join(header) + " |", "|" + "|".join("---" for _ in header) + "|"]
+    lines += ["| " + " | ".join(row) + " |" for row in rows]
+    return "\n".join(lines)
 
 
 def _number(value: float | None, digits: int = 4, none: str = "none") -> str:
     return none if value is None else f"{value:.{digits}f}"
 
 
-def _verdict(free: bool) -> str:
+def _free(free: bool) -> str:
     return "backlash-free" if free else "BACKLASH POSSIBLE"
 
 
-def summary_lines(document: dict[str, Any]) -> list[str]:
+def _title(report: Report) -> str:
+    return f"preload {report.command}: {report.name or 'unnamed spec'}"
+
+
+# --- solve and check -----------------------------------------------------------------------------
+
+
+def summary_lines(report: SolveReport | CheckReport) -> list[str]:
     """Headline lines: the verdict and what limits the design."""
-    epsilon = document["epsilon"]
     lines = [
-        f"Verdict: {_verdict(document['backlash_free'])} over {document['evaluated_poses']} poses "
-        f"(every actuator force must stay above -epsilon = {-epsilon:g} N under every admissible "
-        "wrench and every listed case)."
+        f"Verdict: {_free(report.backlash_free)} over {report.evaluated_poses} poses "
+        f"(every actuator force must stay above -epsilon = {-report.epsilon:g} N under every "
+        "admissible wrench and every listed case)."
     ]
-    if document["failing_actuators"]:
-        failing = ", ".join(str(i) for i in document["failing_actuators"])
+    if report.failing_actuators:
+        failing = ", ".join(str(i) for i in report.failing_actuators)
         lines.append(f"Actuators that can fall into backlash: {failing}.")
-    bound = document["max_wrench_norm"]
-    scale = document["max_wrench_scale"]
-    wrench = document["spec"]["wrench"]
-    is_ball = wrench.get("norm_bound") is not None or wrench.get("reference") is not None
-    if is_ball and bound is not None:
+    if report.backlash_free and not report.passed:
+        lines.append("Does not pass: " + "; ".join(report.reasons) + ".")
+    wrench = report.spec.wrench
+    is_ball = wrench.norm_bound is not None or wrench.reference is not None
+    if is_ball and report.max_wrench_norm is not None:
         lines.append(
-            f"Largest admissible wrench norm: {bound:.4f} (spec: {_spec_bound(wrench):.4f}, "
-            "mixed N / N m)."
+            f"Largest admissible wrench norm: {report.max_wrench_norm:.4f} (spec: "
+            f"{wrench.bound:.4f}, mixed N / N m)."
         )
-    elif scale is not None:
-        lines.append(f"Largest admissible scale of the wrench set: {scale:.4f} x the spec's.")
+    elif report.max_wrench_scale is not None:
+        lines.append(
+            f"Largest admissible scale of the wrench set: {report.max_wrench_scale:.4f} x the "
+            "spec's."
+        )
     else:
         lines.append("Largest admissible wrench set: none (backlash even with no wrench).")
     return lines
 
 
-def backlash_lines(document: dict[str, Any]) -> list[str]:
+def backlash_lines(report: DesignReport) -> list[str]:
     """Where backlash can occur: actuator, pose, wrench, force."""
     return [
-        f"Actuator {event['actuator']}: {event['force']:.4f} N at {pose_text(event['pose'])} under "
-        f"{event['under']} {wrench_text(event['wrench'])} [N, N, N m]"
-        for event in document.get("backlash", [])
+        f"Actuator {event.actuator}: {event.force:.4f} N at {pose_text(event.pose)} under "
+        f"{event.under} {wrench_text(event.wrench)} [N, N, N m]"
+        for event in report.backlash
     ]
 
 
-def robust_lines(document: dict[str, Any]) -> list[str]:
+def robust_lines(report: SolveReport | CheckReport) -> list[str]:
     """The robust optimum: energy, active constraints, and the paper's method beside it."""
-    robust = document.get("robust")
+    robust = report.robust if isinstance(report, SolveReport) else None
     if robust is None:
         return []
     lines = [
-        f"Elastic energy at the home pose: {robust['energy']:.6g} J; largest preload "
-        f"{robust['max_torque']:.4f} N m."
+        f"Elastic energy at the home pose: {robust.energy:.6g} J; largest preload "
+        f"{robust.max_torque:.4f} N m."
     ]
     active = []
-    for c in robust["active_constraints"]:
-        if c["kind"] == "backlash":
-            active.append(f"actuator {c['actuator']} at {pose_text(c['pose'])}")
+    for constraint in robust.active_constraints:
+        if constraint.kind == "backlash":
+            active.append(f"actuator {constraint.actuator} at {pose_text(constraint.pose)}")
         else:
-            active.append(f"spring {c['spring']} {c['side']} torque limit")
+            active.append(f"spring {constraint.spring} {constraint.side} torque limit")
     if active:
-        lines.append(f"Binding constraints ({robust['active_count']}): " + "; ".join(active) + ".")
-    paper = robust.get("paper_method")
+        lines.append(f"Binding constraints ({robust.active_count}): " + "; ".join(active) + ".")
+    paper = robust.paper_method
     if paper is not None:
-        fraction = paper["energy_saving_fraction"]
+        fraction = paper.energy_saving_fraction
         saving = "" if fraction is None else f" ({100 * fraction:.1f} %)"
         lines.append(
             "The paper's method (Eq. 31) for the same spec: preloads "
-            + ", ".join(f"{t:.4f}" for t in paper["preloads"])
-            + f" N m, energy {paper['energy']:.6g} J; the robust design saves "
-            f"{paper['energy_saving']:.6g} J{saving} of energy and "
-            f"{paper['max_torque_saving']:.4f} N m of largest preload."
+            + ", ".join(f"{t:.4f}" for t in paper.preloads)
+            + f" N m, energy {paper.energy:.6g} J; the robust design saves "
+            f"{paper.energy_saving:.6g} J{saving} of energy and "
+            f"{paper.max_torque_saving:.4f} N m of largest preload."
         )
-    elif robust.get("paper_note"):
-        lines.append(f"No comparison with the paper's method: {robust['paper_note']}.")
+    elif robust.paper_note:
+        lines.append(f"No comparison with the paper's method: {robust.paper_note}.")
     return lines
 
 
-def limit_lines(document: dict[str, Any]) -> list[str]:
+def limit_lines(report: SolveReport | CheckReport) -> list[str]:
     """The design limits: margin achieved against required, spring torque range."""
-    limits = document["limits"]
-    margin = document["min_margin"]
-    shown = 0.0 if abs(margin) < 1e-9 * max(1.0, document["epsilon"]) else margin
+    limits = report.limits
+    margin = report.min_margin
+    shown = 0.0 if abs(margin) < 1e-9 * max(1.0, report.epsilon) else margin
     lines = [
         f"Minimum margin above -epsilon: {shown:.6g} N (required "
-        f"{limits['margin']:g} N: {'met' if limits['meets_margin'] else 'NOT MET'})."
+        f"{limits.margin:g} N: {'met' if limits.meets_margin else 'NOT MET'})."
     ]
-    if document.get("robust") is not None and abs(shown - limits["margin"]) < 1e-6:
+    robust = isinstance(report, SolveReport) and report.robust is not None
+    if robust and abs(shown - limits.margin) < 1e-6:
         lines.append(
             "The robust design sits exactly at the required margin: build it with the preloads "
             "as printed (6 decimals); rounding them can give backlash. Give limits.margin for "
             "a margin of safety."
         )
-    spec_limits = document["spec"].get("limits") or {}
-    if (
-        spec_limits.get("max_spring_torque") is not None
-        or spec_limits.get("min_spring_torque") is not None
-    ):
+    spec_limits = report.spec.limits
+    if spec_limits.max_spring_torque is not None or spec_limits.min_spring_torque is not None:
         lines.append(
             "Spring torques over the task: "
             + ", ".join(
                 f"{i + 1}: {low:.4f} to {high:.4f} N m"
                 for i, (low, high) in enumerate(
-                    zip(limits["spring_torque_min"], limits["spring_torque_max"], strict=True)
+                    zip(limits.spring_torque_min, limits.spring_torque_max, strict=True)
                 )
             )
-            + f" ({'within' if limits['meets_torque_limits'] else 'OUTSIDE'} the limits)."
+            + f" ({'within' if limits.meets_torque_limits else 'OUTSIDE'} the limits)."
         )
     return lines
 
 
-def extra_lines(document: dict[str, Any]) -> list[str]:
+def extra_lines(report: SolveReport | CheckReport) -> list[str]:
     """The workspace boundary comparison and the Monte Carlo check, when present."""
+    if not isinstance(report, CheckReport):
+        return []
     lines = []
-    boundary = document.get("boundary_check")
+    boundary = report.boundary_check
     if boundary is not None:
         found = ", ".join(
             f"{i + 1}: {'yes' if ok else 'no'}"
-            for i, ok in enumerate(boundary["boundary_finds_worst"])
+            for i, ok in enumerate(boundary.boundary_finds_worst)
         )
         lines.append(
             "Paper's Sec. 4.2 assumption (the boundary holds the worst pose), per actuator: "
             f"{found}. Boundary minimum "
-            + ", ".join(f"{f:.4f}" for f in boundary["boundary_min_actuator_force"])
+            + ", ".join(f"{f:.4f}" for f in boundary.boundary_min_actuator_force)
             + " N; whole area "
-            + ", ".join(f"{f:.4f}" for f in boundary["area_min_actuator_force"])
+            + ", ".join(f"{f:.4f}" for f in boundary.area_min_actuator_force)
             + " N."
         )
-    mc = document.get("monte_carlo")
+    mc = report.monte_carlo
     if mc is not None:
         lines.append(
-            f"Monte Carlo ({mc['samples_per_pose']} wrenches per pose, seed {mc['seed']}): lowest "
+            f"Monte Carlo ({mc.samples_per_pose} wrenches per pose, seed {mc.seed}): lowest "
             "forces "
-            + ", ".join(f"{f:.4f}" for f in mc["lowest_actuator_force"])
-            + f" N; {'never below' if mc['sound'] else 'BELOW'} the closed-form worst case."
+            + ", ".join(f"{f:.4f}" for f in mc.lowest_actuator_force)
+            + f" N; {'never below' if mc.sound else 'BELOW'} the closed-form worst case."
         )
     return lines
 
 
-def _spec_bound(wrench: dict[str, Any]) -> float:
-    if wrench.get("norm_bound") is not None:
-        return float(wrench["norm_bound"])
-    return math.sqrt(sum(float(v) ** 2 for v in wrench["reference"]))
-
-
-def design_table(document: dict[str, Any]) -> Table:
+def design_table(report: SolveReport | CheckReport) -> Table:
     """Per spring: preload, assembly angle and the two terms of Eq. 31."""
     header = ["spring", "preload [N m]", "assembly angle [deg]", "stiffness [N m/rad]"]
-    requirement = document.get("requirement")
+    requirement = report.requirement if isinstance(report, SolveReport) else None
     if requirement is not None:
         header += ["max requirement [N m]", "spring travel [deg]"]
     rows = []
     for i in range(3):
         row = [
             str(i + 1),
-            f"{document['preloads'][i]:.6f}",  # enough digits to build the design as solved
-            f"{document['assembly_angles_deg'][i]:.4f}",
-            f"{document['spring_stiffness'][i]:.4g}",
+            f"{report.preloads[i]:.6f}",  # enough digits to build the design as solved
+            f"{report.assembly_angles_deg[i]:.4f}",
+            f"{report.spring_stiffness[i]:.4g}",
         ]
         if requirement is not None:
             row += [
-                f"{requirement['max_required_torque'][i]:.4f}",
-                f"{requirement['spring_travel_deg'][i]:.3f}",
+                f"{requirement.max_required_torque[i]:.4f}",
+                f"{requirement.spring_travel_deg[i]:.3f}",
             ]
         rows.append(row)
     return header, rows
 
 
-def margin_table(document: dict[str, Any]) -> Table:
+def margin_table(report: DesignReport) -> Table:
     """Per actuator: minimum force under the worst admissible wrench, and where."""
     header = ["actuator", "min force [N]", "worst pose", "worst wrench [N, N, N m]", "status"]
     rows = []
-    epsilon = document["epsilon"]
     for i in range(3):
-        force = document["min_actuator_force"][i]
+        failing = (i + 1) in report.failing_actuators
         rows.append(
             [
                 str(i + 1),
-                f"{force:.4f}",
-                pose_text(document["worst_pose"][i]),
-                wrench_text(document["worst_wrench"][i]),
-                "ok" if (i + 1) not in document["failing_actuators"] else f"below -{epsilon:g} N",
+                f"{report.min_actuator_force[i]:.4f}",
+                pose_text(report.worst_pose[i]),
+                wrench_text(report.worst_wrench[i]),
+                f"below -{report.epsilon:g} N" if failing else "ok",
             ]
         )
     return header, rows
 
 
-def case_table(document: dict[str, Any]) -> Table:
+def case_table(report: DesignReport) -> Table:
     """Per wrench case: minimum force of each actuator and the largest scale factor."""
     header = [
         "wrench [N, N, N m]",
@@ -220,103 +255,163 @@ def case_table(document: dict[str, Any]) -> Table:
         "verdict",
     ]
     rows = []
-    for case in document["cases"]:
-        scale = "unbounded" if case["max_scale_unbounded"] else _number(case["max_scale"])
+    for case in report.cases:
+        scale = "unbounded" if case.max_scale_unbounded else _number(case.max_scale)
         rows.append(
-            [wrench_text(case["wrench"])]
-            + [f"{f:.4f}" for f in case["min_actuator_force"]]
-            + [scale, _verdict(case["backlash_free"])]
+            [wrench_text(case.wrench)]
+            + [f"{f:.4f}" for f in case.min_actuator_force]
+            + [scale, _free(case.backlash_free)]
         )
     return header, rows
 
 
-def figure_lines(document: dict[str, Any]) -> list[str]:
+def _method_line(report: SolveReport | CheckReport) -> str:
+    if isinstance(report, CheckReport):
+        return f"Preloads from: {report.preload_source}."
+    robust = report.robust
+    if robust is not None:
+        return (
+            f"Method: robust, the exact minimum of {robust.objective} over "
+            f"{robust.constraints} (pose, actuator) constraints ({robust.solver})."
+        )
+    if report.psi_mode == "integrated":
+        mode = f"integrated psi ({report.integration_steps} Euler steps, diagnostic)"
+    else:
+        mode = "exact kinematics"
+    assert report.requirement is not None  # the paper's method always scans the task
+    return (
+        f"Method: {report.method} (Sec. 4, Eq. 31), {mode}; "
+        f"{report.requirement.scanned_poses} poses scanned."
+    )
+
+
+# --- statics and stiffness -----------------------------------------------------------------------
+
+
+def _value(value: float | None) -> str:
+    return "-" if value is None else f"{value:.5g}"
+
+
+def summary_table(report: StudyReport) -> Table:
+    """Per quantity: minimum and maximum over the task, and where."""
+    header = ["quantity", "unit", "min", "at pose", "max", "at pose"]
+    rows = [
+        [
+            entry.label,
+            entry.unit,
+            _value(entry.min),
+            "-" if entry.min_pose is None else pose_text(entry.min_pose),
+            _value(entry.max),
+            "-" if entry.max_pose is None else pose_text(entry.max_pose),
+        ]
+        for entry in report.summary
+    ]
+    return header, rows
+
+
+def _stiffness_text(values: Sequence[float]) -> str:
+    if len(set(values)) == 1:
+        return f"{values[0]:g}"
+    return "[" + ", ".join(f"{v:g}" for v in values) + "]"
+
+
+def headline_lines(report: StudyReport) -> list[str]:
+    """What the reader should see first: the task, warnings, the singularity scan, SPD."""
+    task = report.task
+    lines = [f"Task: {task.kind} of {task.poses} poses; home pose {pose_text(report.home_pose)}."]
+    if isinstance(report, StaticsReport):
+        near = report.near_singularity
+        if near.count:
+            first = report.poses[near.indices[0]]
+            lines.append(
+                f"Near a singularity: {near.count} of {task.poses} poses have "
+                f"cond(J^T) >= {near.condition_threshold:g} (first at {pose_text(first)})."
+            )
+        else:
+            lines.append(
+                f"No task pose comes near a singularity (cond(J^T) < "
+                f"{near.condition_threshold:g} everywhere, SI units)."
+            )
+        found = report.nearest_singularity
+        if found is not None:
+            cond = found.condition_number
+            lines.append(
+                f"Nearest singularity over {found.region} at "
+                f"{math.degrees(found.orientation):g} deg ({found.scanned_poses} reachable "
+                f"grid poses, {found.resolution * 1e3:g} mm spacing): least sigma_min(J^T) = "
+                f"{found.smallest_singular_value:.5g} at {pose_text(found.pose)}, "
+                f"cond(J^T) = {'inf' if cond is None else f'{cond:.4g}'}."
+            )
+    else:
+        lines.append(
+            f"K_P = {_stiffness_text(report.actuator_stiffness)} N/m, K_S = "
+            f"{_stiffness_text(report.spring_stiffness)} N m/rad; vertex map: "
+            f"{report.vertex_map}."
+        )
+        definite = "at every pose" if report.positive_definite else "NOT at every pose"
+        lines.append(f"K_flex symmetric positive definite {definite}.")
+    return lines
+
+
+# --- the two renderings --------------------------------------------------------------------------
+
+
+def _figure_lines(report: SolveReport | CheckReport | StudyReport) -> list[str]:
     """A "## Figures" section linking the report's ``figures`` (none: no lines)."""
-    figures = document.get("figures") or []
-    if not figures:
+    if not report.figures:
         return []
     from preloadcli.reports.plots import figure_caption
 
     lines = ["", "## Figures"]
-    for path in figures:
+    for path in report.figures:
         lines += ["", f"![{figure_caption(path)}]({path})"]
     return lines
 
 
-def _markdown_table(table: Table) -> str:
-    header, rows = table
-    lines = ["| " + " | ".join(header) + " |", "|" + "|".join("---" for _ in header) + "|"]
-    lines += ["| " + " | ".join(row) + " |" for row in rows]
-    return "\n".join(lines)
+def _bullets(title: str, lines: list[str]) -> list[str]:
+    return ["", f"## {title}", ""] + [f"- {line}" for line in lines] if lines else []
 
 
-def _title(document: dict[str, Any]) -> str:
-    name = document.get("name") or "unnamed spec"
-    return f"preload {document['command']}: {name}"
-
-
-def _method_line(document: dict[str, Any]) -> str:
-    if document["command"] == "check":
-        return f"Preloads from: {document['preload_source']}."
-    if document["command"] != "solve":
-        return ""
-    robust = document.get("robust")
-    if robust is not None:
-        return (
-            f"Method: robust, the exact minimum of {robust['objective']} over "
-            f"{robust['constraints']} (pose, actuator) constraints ({robust['solver']})."
-        )
-    mode = document["psi_mode"]
-    if mode == "integrated":
-        mode = f"integrated psi ({document['integration_steps']} Euler steps, diagnostic)"
-    else:
-        mode = "exact kinematics"
-    return (
-        f"Method: {document['method']} (Sec. 4, Eq. 31), {mode}; "
-        f"{document['requirement']['scanned_poses']} poses scanned."
-    )
-
-
-def render_markdown(document: dict[str, Any]) -> str:
+def render_markdown(report: Report) -> str:
     """The report as a Markdown document."""
-    if document.get("feasible") is False:
-        return f"# {_title(document)}\n\nInfeasible: {document['message']}\n"
-    parts = [f"# {_title(document)}", ""]
-    parts.append(f"Home pose (springs mounted): {pose_text(document['home_pose'])}.")
-    method = _method_line(document)
-    if method:
-        parts.append(method)
-    parts += ["", "## Design", "", _markdown_table(design_table(document)), ""]
-    robust = robust_lines(document)
-    if robust:
-        parts += ["## Robust optimum", ""] + [f"- {line}" for line in robust] + [""]
-    parts += ["## Backlash margin", ""]
-    parts += summary_lines(document) + limit_lines(document)
-    parts += ["", "Under the worst admissible wrench:", "", _markdown_table(margin_table(document))]
-    if document["cases"]:
-        parts += ["", "## Wrench cases", "", _markdown_table(case_table(document))]
-    events = backlash_lines(document)
-    if events:
-        parts += ["", "## Where backlash can occur", ""] + [f"- {line}" for line in events]
-    extra = extra_lines(document)
-    if extra:
-        parts += ["", "## Checks", ""] + [f"- {line}" for line in extra]
-    parts += figure_lines(document)
-    if document.get("notes"):
-        parts += ["", "## Notes", ""] + [f"- {note}" for note in document["notes"]]
-    parts += ["", f"preloadcli {document['version']}", ""]
+    if isinstance(report, InfeasibleSolveReport):
+        return f"# {_title(report)}\n\nInfeasible: {report.message}\n"
+    parts = [f"# {_title(report)}", ""]
+    if isinstance(report, StaticsReport | StiffnessReport):
+        parts += headline_lines(report)
+        parts += ["", "## Summary along the task", "", markdown_table(summary_table(report))]
+    else:
+        parts.append(f"Home pose (springs mounted): {pose_text(report.home_pose)}.")
+        parts.append(_method_line(report))
+        parts += ["", "## Design", "", markdown_table(design_table(report)), ""]
+        robust = robust_lines(report)
+        if robust:
+            parts += ["## Robust optimum", ""] + [f"- {line}" for line in robust] + [""]
+        parts += ["## Backlash margin", ""]
+        parts += summary_lines(report) + limit_lines(report)
+        parts += [
+            "",
+            "Under the worst admissible wrench:",
+            "",
+            markdown_table(margin_table(report)),
+        ]
+        if report.cases:
+            parts += ["", "## Wrench cases", "", markdown_table(case_table(report))]
+        parts += _bullets("Where backlash can occur", backlash_lines(report))
+        parts += _bullets("Checks", extra_lines(report))
+    parts += _figure_lines(report)
+    parts += _bullets("Notes", report.notes)
+    parts += ["", f"preloadcli {report.version}", ""]
     return "\n".join(parts)
 
 
-def render_rich(document: dict[str, Any], width: int | None = 120, color: bool = False) -> str:
+def render_rich(report: Report, width: int | None = 120, color: bool = False) -> str:
     """The report as rich tables, for a terminal (or plain text without colour).
 
     ``width=None`` takes the terminal's width.
     """
-    if document.get("feasible") is False:
-        return f"{_title(document)}\nInfeasible: {document['message']}\n"
-    import io
-
+    if isinstance(report, InfeasibleSolveReport):
+        return f"{_title(report)}\nInfeasible: {report.message}\n"
     from rich.console import Console
     from rich.markup import escape
     from rich.table import Table as RichTable
@@ -325,11 +420,6 @@ def render_rich(document: dict[str, Any], width: int | None = 120, color: bool =
     console = Console(
         file=buffer, width=width, force_terminal=color, no_color=not color, highlight=False
     )
-    console.print(f"[bold]{escape(_title(document))}[/bold]")
-    console.print(escape(f"Home pose (springs mounted): {pose_text(document['home_pose'])}"))
-    method = _method_line(document)
-    if method:
-        console.print(escape(method))
 
     def show(table: Table, title: str) -> None:
         header, rows = table
@@ -340,13 +430,21 @@ def render_rich(document: dict[str, Any], width: int | None = 120, color: bool =
             rich_table.add_row(*(escape(cell) for cell in row))
         console.print(rich_table)
 
-    show(design_table(document), "Design")
-    show(margin_table(document), "Backlash margin (worst admissible wrench)")
-    if document["cases"]:
-        show(case_table(document), "Wrench cases")
-    lines = robust_lines(document) + summary_lines(document) + limit_lines(document)
-    for line in lines + backlash_lines(document) + extra_lines(document):
-        console.print(escape(line))
-    for note in document.get("notes", []):
+    console.print(f"[bold]{escape(_title(report))}[/bold]")
+    if isinstance(report, StaticsReport | StiffnessReport):
+        for line in headline_lines(report):
+            console.print(escape(line))
+        show(summary_table(report), "Summary along the task")
+    else:
+        console.print(escape(f"Home pose (springs mounted): {pose_text(report.home_pose)}"))
+        console.print(escape(_method_line(report)))
+        show(design_table(report), "Design")
+        show(margin_table(report), "Backlash margin (worst admissible wrench)")
+        if report.cases:
+            show(case_table(report), "Wrench cases")
+        lines = robust_lines(report) + summary_lines(report) + limit_lines(report)
+        for line in lines + backlash_lines(report) + extra_lines(report):
+            console.print(escape(line))
+    for note in report.notes:
         console.print(escape(f"Note: {note}"))
     return buffer.getvalue()

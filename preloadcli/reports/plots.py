@@ -18,8 +18,6 @@ N m. Actuators 1, 2 and 3 are drawn solid, dotted and dashed, as in the paper's 
 
 from __future__ import annotations
 
-import os
-import tempfile
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Literal
@@ -28,9 +26,11 @@ import numpy as np
 import numpy.typing as npt
 
 from preloadcli.analysis import CheckResult, Evaluation, SolveResult
-from preloadcli.core.robot import FloatArray
+from preloadcli.analysis.drawing import robot_drawing
 from preloadcli.errors import SpecError
+from preloadcli.reports.output import atomic_path
 from preloadcli.spec import OrientationRange, Spec
+from preloadcli.vocabulary import PlotFormat
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -42,8 +42,7 @@ if TYPE_CHECKING:
 #: Size of every figure [in] and its resolution [dots per inch]: PNGs are 1000 x 600 pixels.
 FIGURE_SIZE = (10.0, 6.0)
 DPI = 100
-#: The file formats ``--plot-format`` accepts.
-FORMATS = ("png", "svg")
+FloatArray = npt.NDArray[np.float64]
 #: How to install the plotting dependency; said by every error about it.
 INSTALL_HINT = "pip install 'preloadcli[plot]'"
 
@@ -134,28 +133,20 @@ def _new_figure(subject: str, name: str) -> Figure:
 
 
 def _save(figure: Figure, folder: str | Path, stem: str, fmt: str) -> Path:
-    """Write ``figure`` to ``folder/stem.fmt`` through a temporary file and a rename."""
-    if fmt not in FORMATS:
-        raise SpecError(f"--plot-format {fmt!r}: must be one of {', '.join(FORMATS)}")
-    target = plot_folder(folder) / f"{stem}.{fmt}"
-    handle, temporary = tempfile.mkstemp(
-        prefix=f".{target.name}.", suffix=".tmp", dir=target.parent
-    )
-    os.close(handle)
-    try:
-        metadata: dict[str, Any] = {"Date": None} if fmt == "svg" else {}
-        import matplotlib
+    """Write ``figure`` to ``folder/stem.fmt`` whole or not at all."""
+    chosen = PlotFormat.parse(fmt, "fmt")
+    target = plot_folder(folder) / f"{stem}.{chosen}"
+    metadata: dict[str, Any] = {"Date": None} if chosen is PlotFormat.svg else {}
+    import matplotlib
 
-        with matplotlib.rc_context({"svg.hashsalt": "preloadcli"}):
-            figure.savefig(temporary, format=fmt, dpi=DPI, metadata=metadata)
-        os.chmod(temporary, 0o644)
-        os.replace(temporary, target)
+    try:
+        with (
+            atomic_path(target, "--plot") as temporary,
+            matplotlib.rc_context({"svg.hashsalt": "preloadcli"}),
+        ):
+            figure.savefig(temporary, format=chosen.value, dpi=DPI, metadata=metadata)
     except OSError as error:
-        Path(temporary).unlink(missing_ok=True)
         raise SpecError(f"--plot {folder}: cannot write {target.name} ({error.strerror})") from None
-    except BaseException:
-        Path(temporary).unlink(missing_ok=True)
-        raise
     return target
 
 
@@ -284,8 +275,6 @@ def _actuator_legend_handles(label: str = "actuator") -> list[Any]:
 def _draw_robot(ax: Axes, spec: Spec, pose: FloatArray, *, labels: bool) -> None:
     """Base, actuated joints, legs and platform at ``pose``, in mm (any architecture)."""
     from matplotlib.patches import Polygon as PolygonPatch
-
-    from preloadcli.analysis.drawing import robot_drawing
 
     drawing = robot_drawing(spec, pose)
     actuators = drawing.actuators * 1e3
@@ -475,8 +464,6 @@ def robot_figure(
     )
     task_xy = np.vstack([poses[:, :2], home[None, :2]]) * 1e3
     low, high = task_xy.min(axis=0), task_xy.max(axis=0)
-    from preloadcli.analysis.drawing import robot_drawing
-
     platform = robot_drawing(spec, home).platform
     platform_size = float(np.max(np.linalg.norm(platform - platform.mean(axis=0), axis=-1)))
     span = max(float(np.max(high - low)), platform_size * 1e3)

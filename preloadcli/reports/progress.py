@@ -1,18 +1,25 @@
-"""A progress bar on standard error for long evaluations; silent when it is not a terminal.
+"""Progress on standard error: a rich bar on a terminal; off a terminal silent (long
+evaluations) or plain lines (a batch).
 
 The core and the analysis know nothing of it: they take an optional ``progress(done, total)``
 callable (for example :func:`preloadcli.analysis.sweep.radius_sweep`), and the command line passes
-:meth:`ProgressBar.update`.
+:meth:`ProgressBar.update`; :func:`preloadcli.runs.batch.run_batch` takes a callable of each
+spec's outcome, and the command line passes :meth:`BatchProgress.advance`.
 """
 
 from __future__ import annotations
 
 import math
 from types import TracebackType
-from typing import Any, TextIO
+from typing import TYPE_CHECKING, Any, TextIO
 
 from preloadcli.spec import Disk, OrientationRange, Polygon, Rectangle, Spec
 from preloadcli.spec.models import polygon_signed_area
+
+if TYPE_CHECKING:
+    from preloadcli.runs.batch import SpecOutcome
+
+__all__ = ["LONG_EVALUATION_POSES", "BatchProgress", "ProgressBar", "estimated_poses"]
 
 #: A task with more poses than this is a "long evaluation" that gets a progress bar.
 LONG_EVALUATION_POSES = 200_000
@@ -115,3 +122,49 @@ class ProgressBar:
         if self._progress is not None:
             self._progress.stop()
             self._progress = None
+
+
+class BatchProgress:
+    """Progress of a batch: a :class:`ProgressBar` on a terminal, else plain lines.
+
+    Plain lines look like ``[3/10] specs/x.yaml: pass``, in the order the specs finish. Use as a
+    context manager and pass :meth:`advance` to :func:`preloadcli.runs.batch.run_batch`.
+
+    Parameters
+    ----------
+    total : int
+        Specs in the batch.
+    stream : TextIO
+        Where to write (standard error).
+    terminal : bool
+        Draw a rich progress bar (stream is a TTY) instead of plain lines.
+    """
+
+    def __init__(self, total: int, stream: TextIO, *, terminal: bool) -> None:
+        self.total = total
+        self.done = 0
+        self.stream = stream
+        self.terminal = terminal
+        self._bar = ProgressBar("preload batch", stream, terminal=terminal, total=total)
+
+    def __enter__(self) -> BatchProgress:
+        self._bar.__enter__()
+        return self
+
+    def advance(self, outcome: SpecOutcome) -> None:
+        """One more spec has finished."""
+        self.done += 1
+        line = f"{outcome.path}: {outcome.verdict}"
+        if self.terminal:
+            self._bar.update(self.done, self.total, f"preload batch {line}")
+        else:
+            self.stream.write(f"[{self.done}/{self.total}] {line}\n")
+            self.stream.flush()
+
+    def __exit__(
+        self,
+        kind: type[BaseException] | None,
+        error: BaseException | None,
+        traceback: TracebackType | None,
+    ) -> None:
+        self._bar.__exit__(kind, error, traceback)

@@ -6,8 +6,9 @@ For CI: every spec is run, whatever happens to the others, and the outcome of ea
 sorted by path, so that apart from the timings they do not depend on ``jobs`` or on the order in
 which the workers finish.
 
-This module renders nothing; :mod:`preloadcli.reports.batch` turns a :class:`BatchResult` into
-the summary table, JSON and JUnit XML.
+This module renders nothing: :func:`preloadcli.reports.convert.batch_report` turns a
+:class:`BatchResult` into the report model that the JSON summary serialises and
+:mod:`preloadcli.reports.batch` renders as the summary table and JUnit XML.
 """
 
 from __future__ import annotations
@@ -20,27 +21,18 @@ from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import Future, ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Literal
 
-from preloadcli.errors import InfeasibleError, SpecError
+from preloadcli.errors import InfeasibleError, OptionError, SpecError
+from preloadcli.vocabulary import BatchMode, Verdict
 
 __all__ = [
     "SPEC_SUFFIXES",
-    "BatchMode",
     "BatchResult",
     "SpecOutcome",
-    "Verdict",
     "discover_specs",
     "run_batch",
     "run_spec",
 ]
-
-BatchMode = Literal["auto", "solve", "check"]
-"""``auto``: ``check`` where a spec has a ``design`` section, else ``solve``."""
-
-Verdict = Literal["pass", "fail", "error"]
-"""``pass`` backlash-free; ``fail`` the design can have backlash (or no preload exists);
-``error`` the spec is invalid or the run crashed."""
 
 SPEC_SUFFIXES = (".yaml", ".yml")
 """File suffixes taken as specs inside folders and glob matches."""
@@ -48,7 +40,7 @@ SPEC_SUFFIXES = (".yaml", ".yml")
 #: Exit code of a spec whose run raised an unexpected exception (a bug, not bad input).
 INTERNAL_ERROR = 3
 
-_EXIT_CODES: dict[Verdict, int] = {"pass": 0, "fail": 1, "error": 2}
+_EXIT_CODES: dict[Verdict, int] = {Verdict.passed: 0, Verdict.failed: 1, Verdict.error: 2}
 
 
 @dataclass(frozen=True)
@@ -59,10 +51,13 @@ class SpecOutcome:
     ----------
     path : str
         The spec file, as found (relative to the working folder when it was given so).
-    mode : {"solve", "check"} or None
-        What was run; None when the spec could not be read far enough to choose (``auto``).
-    verdict : {"pass", "fail", "error"}
-        See :data:`Verdict`.
+    mode : BatchMode or None
+        What was run, ``solve`` or ``check``; None when the spec could not be read far enough to
+        choose (``auto``).
+    verdict : Verdict
+        ``pass``, ``fail`` or ``error`` (:class:`~preloadcli.vocabulary.Verdict`); ``pass`` and
+        ``fail`` are the verdict of :func:`~preloadcli.analysis.judge`, as ``solve`` or ``check``
+        would give it.
     exit_code : int
         What ``preload solve`` / ``preload check`` would have returned: 0 pass, 1 fail, 2 invalid
         spec, 3 internal error.
@@ -75,13 +70,14 @@ class SpecOutcome:
         Spring torques at the home pose [N m]: solved (``solve``) or checked (``check``).
     min_margin : float or None
         The smallest actuator force over the task, under the worst admissible wrench and under
-        every listed case, plus ``epsilon`` [N]: negative where backlash is possible.
+        every listed case, plus ``epsilon`` [N]: negative where backlash is possible (the
+        verdict's ``min_margin_with_cases``).
     seconds : float
         Time to load and analyse this spec [s] (in its worker).
     """
 
     path: str
-    mode: Literal["solve", "check"] | None
+    mode: BatchMode | None
     verdict: Verdict
     exit_code: int
     message: str
@@ -97,7 +93,7 @@ class BatchResult:
 
     Attributes
     ----------
-    mode : {"auto", "solve", "check"}
+    mode : BatchMode
         The requested mode.
     outcomes : tuple of SpecOutcome
         One per spec, sorted by path.
@@ -202,22 +198,21 @@ def run_spec(path: str, mode: BatchMode) -> SpecOutcome:
     ----------
     path : str
         The spec file.
-    mode : {"auto", "solve", "check"}
+    mode : BatchMode
         ``auto``: ``check`` where the spec has a ``design`` section, else ``solve``. ``check``
         takes the preloads from the spec's ``design`` (an error without one).
 
     Returns
     -------
     SpecOutcome
-        Never raises for a bad spec, an infeasible task or a crash: they are outcomes.
+        Never raises for a bad spec, an infeasible task or a crash: they are outcomes. The
+        verdict is :func:`~preloadcli.analysis.judge`'s, as ``solve`` or ``check`` gives it.
     """
-    import numpy as np
-
     from preloadcli import analysis
     from preloadcli.spec import load_spec
 
     start = time.perf_counter()
-    chosen: Literal["solve", "check"] | None = None if mode == "auto" else mode
+    chosen: BatchMode | None = None if mode is BatchMode.auto else BatchMode(mode)
     name = ""
 
     def outcome(verdict: Verdict, message: str, code: int | None = None) -> SpecOutcome:
@@ -235,40 +230,30 @@ def run_spec(path: str, mode: BatchMode) -> SpecOutcome:
         loaded = load_spec(Path(path))
         name = loaded.spec.name
         if chosen is None:
-            chosen = "check" if loaded.spec.design is not None else "solve"
+            chosen = BatchMode.check if loaded.spec.design is not None else BatchMode.solve
         result: analysis.SolveResult | analysis.CheckResult
-        if chosen == "check":
+        if chosen is BatchMode.check:
             result = analysis.check(loaded)
         else:
             result = analysis.solve(loaded)
     except InfeasibleError as error:
-        return outcome("fail", f"infeasible: {error}")
+        return outcome(Verdict.failed, f"infeasible: {error}")
     except SpecError as error:
-        return outcome("error", _without_prefix(str(error), path))
+        return outcome(Verdict.error, _without_prefix(str(error), path))
     except Exception as error:  # a bug: reported as such, and the batch goes on
-        return outcome("error", f"internal error: {type(error).__name__}: {error}", INTERNAL_ERROR)
-    evaluation = result.evaluation
-    lowest = min(
-        [float(np.min(evaluation.min_actuator_force))]
-        + [float(np.min(case.min_force)) for case in evaluation.cases]
-    )
-    if evaluation.backlash_free:
-        verdict: Verdict = "pass"
-        message = "backlash-free" + (" as solved" if chosen == "solve" else "")
-    else:
-        verdict = "fail"
-        actuators = ", ".join(str(i) for i in evaluation.failing_actuators)
-        message = f"backlash possible: actuator(s) {actuators} fall below -epsilon"
+        message = f"internal error: {type(error).__name__}: {error}"
+        return outcome(Verdict.error, message, INTERNAL_ERROR)
+    verdict = analysis.judge(result.evaluation, result.limits)
     p1, p2, p3 = (float(v) for v in result.preloads)
     return SpecOutcome(
         path=path,
         mode=chosen,
-        verdict=verdict,
-        exit_code=_EXIT_CODES[verdict],
-        message=message,
+        verdict=Verdict.passed if verdict.passed else Verdict.failed,
+        exit_code=verdict.exit_code,
+        message=verdict.summary,
         name=name,
         preloads=(p1, p2, p3),
-        min_margin=lowest + float(evaluation.epsilon),
+        min_margin=verdict.min_margin_with_cases,
         seconds=time.perf_counter() - start,
     )
 
@@ -277,8 +262,8 @@ def _lost(path: str, mode: BatchMode, error: BaseException) -> SpecOutcome:
     """The outcome of a spec whose worker process died."""
     return SpecOutcome(
         path=path,
-        mode=None if mode == "auto" else mode,
-        verdict="error",
+        mode=None if mode is BatchMode.auto else mode,
+        verdict=Verdict.error,
         exit_code=INTERNAL_ERROR,
         message=f"internal error: the worker process died ({type(error).__name__}: {error})",
     )
@@ -295,7 +280,7 @@ def _pool(jobs: int) -> ProcessPoolExecutor:
 
 def run_batch(
     paths: Sequence[str | Path],
-    mode: BatchMode = "auto",
+    mode: BatchMode | str = BatchMode.auto,
     jobs: int | None = None,
     *,
     progress: Callable[[SpecOutcome], None] | None = None,
@@ -306,8 +291,8 @@ def run_batch(
     ----------
     paths : sequence of str or Path
         Files, folders and glob patterns (see :func:`discover_specs`).
-    mode : {"auto", "solve", "check"}
-        See :func:`run_spec`.
+    mode : BatchMode or str
+        ``auto``, ``solve`` or ``check``; see :func:`run_spec`.
     jobs : int, optional
         Worker processes; default ``os.cpu_count()``, at most one per spec. 1 runs every spec in
         this process, one after the other.
@@ -321,14 +306,15 @@ def run_batch(
 
     Raises
     ------
+    OptionError
+        ``jobs < 1`` or an unknown mode.
     SpecError
-        ``jobs < 1``, an unknown mode, or ``paths`` name no spec (see :func:`discover_specs`).
-        A bad spec is not raised: it is an outcome.
+        ``paths`` name no spec (see :func:`discover_specs`). A bad spec is not raised: it is
+        an outcome.
     """
-    if mode not in ("auto", "solve", "check"):
-        raise SpecError(f"--mode {mode!r}: must be auto, solve or check")
+    chosen = BatchMode.parse(mode, "mode")
     if jobs is not None and jobs < 1:
-        raise SpecError(f"--jobs {jobs}: must be >= 1")
+        raise OptionError("jobs", jobs, "must be >= 1")
     start = time.perf_counter()
     specs = [p.as_posix() for p in discover_specs(paths)]
     workers = min(jobs or os.cpu_count() or 1, len(specs))
@@ -341,7 +327,7 @@ def run_batch(
 
     if workers == 1:
         for spec in specs:
-            arrived(run_spec(spec, mode))
+            arrived(run_spec(spec, chosen))
     else:
         import preloadcli.analysis  # noqa: F401  (imported once here, inherited by forked workers)
 
@@ -352,13 +338,13 @@ def run_batch(
                 "ignore", message=r".*use of fork\(\) may lead to deadlocks", category=Warning
             )
             futures: dict[Future[SpecOutcome], str] = {
-                pool.submit(run_spec, spec, mode): spec for spec in specs
+                pool.submit(run_spec, spec, chosen): spec for spec in specs
             }
             for future in as_completed(futures):
                 error = future.exception()
-                arrived(_lost(futures[future], mode, error) if error else future.result())
+                arrived(_lost(futures[future], chosen, error) if error else future.result())
     return BatchResult(
-        mode=mode,
+        mode=chosen,
         outcomes=tuple(sorted(outcomes, key=lambda o: o.path)),
         seconds=time.perf_counter() - start,
     )

@@ -30,6 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from preloadcli.core.robot import FloatArray
+from preloadcli.vocabulary import Objective
 
 #: Feasibility each solution must meet before it is returned [N]: below the 1e-9 N relative
 #: tolerance with which ``check`` compares forces to ``-epsilon``.
@@ -188,11 +189,11 @@ def energy(preloads: FloatArray, stiffness: FloatArray) -> float:
 
 def objective_value(preloads: FloatArray, objective: str, stiffness: FloatArray) -> float:
     """The objective at a design."""
-    if objective == "energy":
+    if objective == Objective.energy:
         return energy(preloads, stiffness)
-    if objective == "max_torque":
+    if objective == Objective.max_torque:
         return float(np.max(np.abs(preloads)))
-    if objective == "sum":
+    if objective == Objective.sum:
         return float(np.sum(preloads))
     raise ValueError(f"unknown objective {objective!r}")
 
@@ -210,7 +211,9 @@ def _reduce(problem: RobustProblem) -> np.ndarray:
     return np.sort(order[first])
 
 
-def solve_problem(problem: RobustProblem, objective: str = "energy") -> RobustSolution:
+def solve_problem(
+    problem: RobustProblem, objective: Objective | str = Objective.energy
+) -> RobustSolution:
     """The optimal preloads for ``objective``; raises :class:`InfeasibleProblem` with a conflict.
 
     Raises
@@ -235,7 +238,7 @@ def solve_problem(problem: RobustProblem, objective: str = "energy") -> RobustSo
     a, b = problem.a[rows], problem.b[rows]
     tightened = b.copy()
     for _ in range(3):  # re-solve with tighter sides if a solver returns a slightly infeasible x
-        if objective == "energy":
+        if objective == Objective.energy:
             preloads, status = _solve_energy_generated(a, tightened, problem)
         else:
             preloads, status = _solve_lp(a, tightened, problem, objective)
@@ -339,10 +342,10 @@ def _solve_lp(
     bounds = [
         (_finite(lo), _finite(hi)) for lo, hi in zip(problem.lower, problem.upper, strict=True)
     ]
-    if objective == "sum":
+    if objective == Objective.sum:
         cost = np.ones(3)
         a_ub, b_ub = a, b
-    elif objective == "max_torque":
+    elif objective == Objective.max_torque:
         cost = np.array([0.0, 0.0, 0.0, 1.0])
         eye = np.eye(3)
         a_ub = np.vstack(

@@ -368,7 +368,7 @@ def _message(error: ErrorDetails, where: _Location) -> str:
         return f"must be true or false, got {_describe(value)}"
     if kind == "string_type":
         return f"must be a string, got {_describe(value)}"
-    if kind == "literal_error":
+    if kind in ("literal_error", "enum"):
         return f"must be {ctx.get('expected')}, got {_describe(value)}"
     bounds = {
         "greater_than": (">", "gt"),

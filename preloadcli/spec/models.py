@@ -32,6 +32,8 @@ from pydantic import (
     model_validator,
 )
 
+from preloadcli.vocabulary import Method, Objective, PsiMode
+
 from .units import (
     MAX_MAGNITUDE,
     Angle,
@@ -828,7 +830,7 @@ class Task(_SpecModel):
 class Analysis(_SpecModel):
     """Numerical settings."""
 
-    psi_mode: Literal["exact", "integrated"] = "exact"
+    psi_mode: PsiMode = PsiMode.exact
     """How the passive joint angles are found along the task."""
     integration_steps: Annotated[StrictInt, Field(ge=2)] = 24
     """Forward-Euler steps along the path for psi_mode: integrated."""
@@ -896,10 +898,10 @@ class Spec(_SpecModel):
     actuators: Actuators
     wrench: Wrench
     task: Task
-    method: Literal["paper", "robust"] = "robust"
+    method: Method = Method.robust
     """The algorithm: ``robust`` (the exact minimum preload, a convex program over every pose
     and actuator; default) or ``paper`` (the paper's Sec. 4, Eq. 31)."""
-    objective: Literal["energy", "max_torque", "sum"] = "energy"
+    objective: Objective = Objective.energy
     """For ``method: robust``: minimise the springs' elastic energy at the home pose (the paper's
     F), the largest preload, or the sum of the preloads."""
     limits: Limits = Limits()

@@ -1,0 +1,331 @@
+"""The Python API: the functions a script or a notebook needs, each returning a typed report.
+
+Every function returns the report model that the command's JSON report serialises
+(:mod:`preloadcli.reports.models`), so that ``preloadcli.solve(spec).preloads`` is what
+``preload solve SPEC --format json | jq .preloads`` prints, and ``report.model_dump(mode="json")``
+is that JSON. Import them from the package: ``import preloadcli``.
+
+Errors: :class:`~preloadcli.errors.SpecError` for bad input (a spec field, a task pose or an
+argument, named in the message; :class:`~preloadcli.errors.OptionError` for an argument) and
+:class:`~preloadcli.errors.InfeasibleError` when no preload meets the constraints.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from preloadcli.errors import OptionError
+
+if TYPE_CHECKING:
+    from preloadcli.reports.models import (
+        BatchReport,
+        CheckReport,
+        SolveReport,
+        StaticsReport,
+        StiffnessReport,
+    )
+    from preloadcli.spec import LoadedSpec
+    from preloadcli.vocabulary import BatchMode, Method, Objective, PsiMode, VertexMap
+
+__all__ = ["batch", "check", "load_spec", "solve", "statics", "stiffness"]
+
+
+def load_spec(source: str | os.PathLike[str] | Mapping[str, Any]) -> LoadedSpec:
+    """Read and validate a spec: a YAML file, or the same data as a Python mapping.
+
+    Parameters
+    ----------
+    source : str, path or mapping
+        A spec file (files it names, ``task.path.csv``, are relative to its folder), or a
+        mapping with the keys of a spec file (relative files are then relative to the current
+        folder). Quantities may carry units (``"50 mm"``) as in YAML.
+
+    Returns
+    -------
+    LoadedSpec
+        ``.spec`` is the validated spec in SI units.
+
+    Raises
+    ------
+    SpecError
+        The file cannot be read, or the spec does not validate (one line per problem, naming
+        the dotted field).
+
+    Examples
+    --------
+    >>> import preloadcli
+    >>> loaded = preloadcli.load_spec("specs/wei-simaan-2010-path.yaml")
+    >>> loaded.spec.robot.leg_length  # 50 mm, in m
+    0.05
+    >>> data = {
+    ...     "schema_version": 1,
+    ...     "robot": {"base_radius": "100 mm", "platform_radius": "30 mm", "leg_length": "50 mm"},
+    ...     "springs": {"stiffness": "1 N*m/rad"},
+    ...     "actuators": {"epsilon": "1 N"},
+    ...     "wrench": {"reference": ["1 N", "1 N", "1 N*m"]},
+    ...     "task": {"path": {"circle": {"radius": "10 mm"}}},
+    ... }
+    >>> preloadcli.load_spec(data).spec.wrench.bound  # the reference wrench's norm
+    1.7320508075688772
+    """
+    from preloadcli.spec import load_spec as load_file
+    from preloadcli.spec import spec_from_dict
+
+    if isinstance(source, Mapping):
+        return spec_from_dict(dict(source))
+    return load_file(Path(source))
+
+
+def solve(
+    spec: LoadedSpec,
+    *,
+    method: Method | str | None = None,
+    objective: Objective | str | None = None,
+    psi_mode: PsiMode | str | None = None,
+    steps: int | None = None,
+) -> SolveReport:
+    """The required spring preloads, assembly angles and the margins of that design.
+
+    Parameters
+    ----------
+    spec : LoadedSpec
+        From :func:`load_spec`.
+    method : {"robust", "paper"}, optional
+        The exact robust minimum, or the paper's algorithm (Sec. 4, Eq. 31); default the
+        spec's ``method``.
+    objective : {"energy", "max_torque", "sum"}, optional
+        What the robust method minimises; default the spec's ``objective``.
+    psi_mode : {"exact", "integrated"}, optional
+        The paper method's spring angles: exact kinematics or the diagnostic Euler integration
+        of Eq. 9; default ``analysis.psi_mode``.
+    steps : int, optional
+        Euler steps of ``psi_mode="integrated"``; default ``analysis.integration_steps``.
+
+    Returns
+    -------
+    SolveReport
+        The report of ``preload solve``; ``passed`` is its verdict (exit 0).
+
+    Raises
+    ------
+    SpecError
+        Bad input, or an option that does not apply to the method.
+    InfeasibleError
+        No preload meets every constraint (the message names the conflict).
+
+    Examples
+    --------
+    >>> import preloadcli
+    >>> report = preloadcli.solve(preloadcli.load_spec("specs/wei-simaan-2010-path.yaml"))
+    >>> [round(torque, 4) for torque in report.preloads]  # Table 2: 0.6048, 0.8102, 0.9913
+    [0.6148, 0.8137, 0.9965]
+    >>> print(report.method, report.passed)
+    paper True
+    >>> robust = preloadcli.solve(preloadcli.load_spec("specs/wei-simaan-2010-path.yaml"),
+    ...                           method="robust")
+    >>> round(robust.energy, 3) < round(report.energy, 3)
+    True
+    """
+    from preloadcli import analysis
+    from preloadcli.reports.convert import solve_report
+
+    result = analysis.solve(
+        spec, method=method, objective=objective, psi_mode=psi_mode, steps=steps
+    )
+    return solve_report(result)
+
+
+def _triple(value: object, parameter: str, what: str) -> Any:
+    """Three finite numbers as an array; OptionError naming ``parameter`` otherwise."""
+    try:
+        array = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        array = np.zeros(0)
+    if array.shape != (3,) or not np.all(np.isfinite(array)):
+        raise OptionError(parameter, value, f"must be {what}")
+    return array
+
+
+def check(
+    spec: LoadedSpec,
+    preloads: Sequence[float] | None = None,
+    *,
+    home_pose: Sequence[float] | None = None,
+    monte_carlo: int = 0,
+    seed: int = 0,
+) -> CheckReport:
+    """Verify a design over the whole task: closed-form worst case, cases, limits.
+
+    Parameters
+    ----------
+    spec : LoadedSpec
+        From :func:`load_spec`.
+    preloads : sequence of three floats, optional
+        Spring torques at the home pose [N m]; default the spec's ``design`` section.
+    home_pose : sequence of three floats, optional
+        Where those preloads are stated, ``[x, y, theta]`` [m, m, rad] (a solve report's
+        ``home_pose``); default ``design.home_pose``, ``task.home_pose`` or the task's start.
+    monte_carlo : int
+        Also sample this many admissible wrenches at every pose and solve Eq. 20 directly, an
+        independent check of the closed form (0: none).
+    seed : int
+        Seed of that sampling.
+
+    Returns
+    -------
+    CheckReport
+        The report of ``preload check``; ``passed`` is its verdict (exit 0).
+
+    Raises
+    ------
+    SpecError
+        Bad input: no preloads and no design section, or a pose the robot cannot serve.
+
+    Examples
+    --------
+    >>> import preloadcli
+    >>> spec = preloadcli.load_spec("specs/wei-simaan-2010-path.yaml")
+    >>> report = preloadcli.check(spec, [0.6048, 0.8102, 0.9913])  # Table 2
+    >>> report.passed, report.failing_actuators
+    (True, [])
+    >>> weak = preloadcli.check(spec, [0.5611, 0.5992, 0.6367])  # the 2 mm circle's (Fig. 9)
+    >>> weak.passed, weak.failing_actuators
+    (False, [1, 2])
+    """
+    from preloadcli import analysis
+    from preloadcli.reports.convert import check_report
+
+    design = None
+    if preloads is not None:
+        design = analysis.DesignPreloads(
+            _triple(preloads, "preloads", "three spring torques [N m]"),
+            None if home_pose is None else _triple(home_pose, "home_pose", "[x, y, theta]"),
+            "the preloads given",
+        )
+    elif home_pose is not None:
+        raise OptionError("home_pose", home_pose, "applies to given preloads only")
+    result = analysis.check(spec, design, monte_carlo=monte_carlo, seed=seed)
+    return check_report(result)
+
+
+def statics(
+    spec: LoadedSpec,
+    *,
+    condition_threshold: float = 1e3,
+    locate_singularity: bool = False,
+    resolution: float | None = None,
+    orientation: float | None = None,
+) -> StaticsReport:
+    """Force ellipses, conditioning and the distance to singularity along the task (Sec. 6.1).
+
+    Parameters
+    ----------
+    spec : LoadedSpec
+        From :func:`load_spec`.
+    condition_threshold : float
+        Task poses where cond(J^T) (SI) reaches this are near a singularity; > 1.
+    locate_singularity : bool
+        Also scan the robot's whole reachable workspace for the pose of least sigma_min(J^T).
+    resolution : float, optional
+        Grid spacing of that scan [m]; default ``base_radius / 400``.
+    orientation : float, optional
+        Platform orientation of that scan [rad]; default the home pose's.
+
+    Returns
+    -------
+    StaticsReport
+        The report of ``preload statics``: per-pose arrays and their summary.
+
+    Examples
+    --------
+    >>> import preloadcli
+    >>> report = preloadcli.statics(preloadcli.load_spec("specs/wei-simaan-2010-singularity.yaml"))
+    >>> report.task.poses, report.near_singularity.count
+    (101, 0)
+    >>> ratio = report.manipulability_ratio  # Fig. 6(a): "in the order of 10^3"
+    >>> 1e3 < min(ratio) and max(ratio) < 1e4
+    True
+    """
+    from preloadcli.analysis.studies import statics_study
+    from preloadcli.reports.convert import statics_report
+
+    result = statics_study(
+        spec,
+        condition_threshold=condition_threshold,
+        locate_singularity=locate_singularity,
+        singularity_resolution=resolution,
+        singularity_orientation=orientation,
+    )
+    return statics_report(result)
+
+
+def stiffness(spec: LoadedSpec, *, vertex_map: VertexMap | str = "paper") -> StiffnessReport:
+    """Stiffness with and without flexures and SPI 1-4 along the task (Secs. 5, 6.3).
+
+    Parameters
+    ----------
+    spec : LoadedSpec
+        From :func:`load_spec`; ``actuators.stiffness`` (K_P) is required.
+    vertex_map : {"paper", "least_squares"}
+        The vertex-velocity transformation of the homogeneous stiffness (Eqs. 40-42).
+
+    Returns
+    -------
+    StiffnessReport
+        The report of ``preload stiffness``: per-pose matrices, SPI 1-4 and their summary.
+
+    Examples
+    --------
+    >>> import preloadcli
+    >>> report = preloadcli.stiffness(preloadcli.load_spec("specs/wei-simaan-2010-stiffness.yaml"))
+    >>> report.positive_definite, len(report.spi.spi1)
+    (True, 360)
+    >>> min(report.spi.spi1) > 0  # Fig. 11: stiffer with flexures at every pose
+    True
+    """
+    from preloadcli.analysis.studies import stiffness_study
+    from preloadcli.reports.convert import stiffness_report
+    from preloadcli.vocabulary import VertexMap
+
+    chosen = VertexMap.parse(vertex_map, "vertex_map")
+    return stiffness_report(stiffness_study(spec, vertex_map=chosen))
+
+
+def batch(
+    paths: Sequence[str | os.PathLike[str]],
+    *,
+    mode: BatchMode | str = "auto",
+    jobs: int | None = None,
+) -> BatchReport:
+    """Solve (or check) every spec of files, folders and glob patterns, as ``preload batch``.
+
+    Parameters
+    ----------
+    paths : sequence of str or path
+        Spec files, folders (their ``*.yaml`` and ``*.yml``, recursively) and glob patterns.
+    mode : {"auto", "solve", "check"}
+        ``auto``: ``check`` where a spec has a ``design`` section, else ``solve``.
+    jobs : int, optional
+        Worker processes; default the core count; 1 runs in this process.
+
+    Returns
+    -------
+    BatchReport
+        The JSON summary of ``preload batch``: one entry per spec, sorted by path.
+
+    Examples
+    --------
+    >>> import preloadcli
+    >>> report = preloadcli.batch(["specs/wei-simaan-2010-path.yaml"], jobs=1)
+    >>> [(entry.verdict.value, entry.exit_code) for entry in report.specs]
+    [('pass', 0)]
+    """
+    from preloadcli.reports.convert import batch_report
+    from preloadcli.runs.batch import run_batch
+
+    return batch_report(run_batch([Path(p) for p in paths], mode, jobs))

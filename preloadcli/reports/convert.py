@@ -1,0 +1,595 @@
+"""From analysis results to report models: one converter per report.
+
+The analysis results (:class:`~preloadcli.analysis.SolveResult`,
+:class:`~preloadcli.analysis.CheckResult`, the studies' results, the batch's) keep numpy arrays
+and may change shape as the analysis grows; the report models of :mod:`preloadcli.reports.models`
+are the contract. Each converter reads a result and fills its model: numpy values become Python
+floats, angles of ``*_deg`` fields become degrees, non-finite per-pose values of the studies
+become null. Nothing here computes kinematics; the verdict is :func:`preloadcli.analysis.judge`'s.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from preloadcli import __version__
+from preloadcli.analysis import (
+    CaseResult,
+    CheckResult,
+    Evaluation,
+    LimitsCheck,
+    SolveResult,
+    energy,
+    judge,
+)
+from preloadcli.reports.models import (
+    REPORT_SCHEMA_VERSION,
+    BacklashConstraint,
+    BacklashEvent,
+    BatchEntry,
+    BatchReport,
+    BatchRun,
+    BatchTotals,
+    BoundaryCheck,
+    CaseMargin,
+    CheckReport,
+    CheckTask,
+    InfeasibleSolveReport,
+    LimitsReport,
+    MarginMap,
+    MonteCarloReport,
+    NearSingularity,
+    PaperComparison,
+    RequirementReport,
+    RobustReport,
+    SingularityReport,
+    SolveReport,
+    SolveTask,
+    SpiReport,
+    SpringLimitConstraint,
+    StaticsMap,
+    StaticsReport,
+    StiffnessReport,
+    StudyTask,
+    SummaryEntry,
+)
+from preloadcli.spec import Spec
+from preloadcli.vocabulary import Verdict
+
+if TYPE_CHECKING:
+    from preloadcli.analysis.studies import (
+        MapStatics,
+        SingularityResult,
+        StaticsResult,
+        StiffnessResult,
+    )
+    from preloadcli.runs.batch import BatchResult
+
+__all__ = [
+    "MARGIN_MAP_JSON_LIMIT",
+    "batch_report",
+    "check_report",
+    "infeasible_report",
+    "margin_map_csv",
+    "solve_report",
+    "statics_report",
+    "stiffness_report",
+]
+
+#: Largest workspace grid whose margin map goes into a JSON report (beyond it: --map CSV).
+MARGIN_MAP_JSON_LIMIT = 1_000_000
+
+
+def _floats(values: Any) -> Any:
+    """numpy arrays and scalars to nested lists of Python floats."""
+    return np.asarray(values, dtype=np.float64).tolist()
+
+
+def _reals(values: Any) -> Any:
+    """Arrays to nested lists of floats, non-finite values (inf, NaN) to None."""
+    array = np.asarray(values, dtype=np.float64)
+    if np.all(np.isfinite(array)):
+        return array.tolist()
+    cells = array.astype(object)
+    cells[~np.isfinite(array)] = None
+    return cells.tolist()
+
+
+def _finite(value: float | None) -> float | None:
+    """A scale, bound or number: None and non-finite values (no bound) become None."""
+    if value is None or not math.isfinite(value):
+        return None
+    return float(value)
+
+
+# --- solve and check -----------------------------------------------------------------------------
+
+
+def _case(case: CaseResult) -> CaseMargin:
+    return CaseMargin(
+        wrench=_floats(case.wrench),
+        min_actuator_force=_floats(case.min_force),
+        worst_pose=_floats(case.worst_pose),
+        backlash_free=case.backlash_free,
+        max_scale=_finite(case.max_scale),
+        max_scale_unbounded=case.max_scale is not None and math.isinf(case.max_scale),
+    )
+
+
+def _backlash_events(evaluation: Evaluation) -> list[BacklashEvent]:
+    """Per failing actuator, its lowest force under the worst admissible wrench or a case."""
+    limit = -evaluation.epsilon
+    events = []
+    for actuator in evaluation.failing_actuators:
+        i = actuator - 1
+        candidates = [
+            (
+                float(evaluation.min_actuator_force[i]),
+                evaluation.worst_pose[i],
+                evaluation.worst_wrench[i],
+                "worst admissible wrench",
+            )
+        ] + [
+            (float(case.min_force[i]), case.worst_pose[i], case.wrench, f"case {k + 1}")
+            for k, case in enumerate(evaluation.cases)
+        ]
+        force, pose, wrench, source = min(candidates, key=lambda item: item[0])
+        events.append(
+            BacklashEvent(
+                actuator=actuator,
+                force=force,
+                below_threshold_by=limit - force,
+                pose=_floats(pose),
+                wrench=_floats(wrench),
+                under=source,
+            )
+        )
+    return events
+
+
+def _limits(limits: LimitsCheck) -> LimitsReport:
+    return LimitsReport(
+        margin=limits.margin,
+        meets_margin=limits.meets_margin,
+        spring_torque_min=_floats(limits.spring_torque_min),
+        spring_torque_max=_floats(limits.spring_torque_max),
+        meets_torque_limits=limits.meets_torque_limits,
+        ok=limits.ok,
+    )
+
+
+def _design_fields(
+    evaluation: Evaluation,
+    limits: LimitsCheck,
+    *,
+    home_pose: Any,
+    preloads: Any,
+    assembly_angles: Any,
+    stiffness: Any,
+) -> dict[str, Any]:
+    """The fields of :class:`~preloadcli.reports.models.DesignReport`, from the analysis."""
+    verdict = judge(evaluation, limits)
+    return {
+        "home_pose": _floats(home_pose),
+        "preloads": _floats(preloads),
+        "assembly_angles_deg": _floats(np.rad2deg(assembly_angles)),
+        "spring_stiffness": _floats(stiffness),
+        "energy": energy(preloads, stiffness),
+        "epsilon": evaluation.epsilon,
+        "evaluated_poses": int(evaluation.poses.shape[0]),
+        "min_actuator_force": _floats(evaluation.min_actuator_force),
+        "worst_pose": _floats(evaluation.worst_pose),
+        "worst_wrench": _floats(evaluation.worst_wrench),
+        "max_wrench_norm": _finite(evaluation.max_wrench_norm),
+        "max_wrench_scale": _finite(evaluation.max_wrench_scale),
+        "min_margin": limits.min_margin,
+        "min_margin_with_cases": verdict.min_margin_with_cases,
+        "wrench_set_backlash_free": evaluation.wrench_set_backlash_free,
+        "backlash_free": verdict.backlash_free,
+        "failing_actuators": list(verdict.failing_actuators),
+        "cases": [_case(case) for case in evaluation.cases],
+        "backlash": _backlash_events(evaluation),
+        "limits": _limits(limits),
+        "passed": verdict.passed,
+        "reasons": list(verdict.reasons),
+    }
+
+
+def _requirement(result: SolveResult) -> RequirementReport | None:
+    if result.requirement is None:
+        return None
+    eq31 = result.requirement.eq31
+    kkt = result.requirement.kkt
+    scan = result.requirement.poses
+    return RequirementReport(
+        scanned_poses=int(scan.shape[0]),
+        max_required_torque=_floats(result.stiffness * eq31.max_requirement),
+        max_required_torque_pose=_floats(scan[eq31.max_requirement_index]),
+        max_required_torque_wrench=_floats(kkt.wrench[eq31.max_requirement_index, :]),
+        spring_travel_deg=_floats(np.rad2deg(eq31.travel)),
+        max_spring_angle_pose=_floats(np.vstack([scan, result.home_pose[None]])[eq31.travel_index]),
+        spring_angles_home_deg=_floats(np.rad2deg(result.psi_home)),
+    )
+
+
+def _robust(result: SolveResult) -> RobustReport | None:
+    details = result.robust
+    if details is None:
+        return None
+    robust_max = float(np.max(np.abs(result.preloads)))
+    paper = None
+    if details.paper_preloads is not None and details.paper_energy is not None:
+        paper_max = float(np.max(np.abs(details.paper_preloads)))
+        saving = details.paper_energy - details.energy
+        paper = PaperComparison(
+            preloads=_floats(details.paper_preloads),
+            energy=details.paper_energy,
+            max_torque=paper_max,
+            energy_saving=saving,
+            energy_saving_fraction=saving / details.paper_energy
+            if details.paper_energy > 0
+            else None,
+            max_torque_saving=paper_max - robust_max,
+        )
+    active: list[BacklashConstraint | SpringLimitConstraint] = []
+    for constraint in details.active:
+        if constraint.kind == "backlash":
+            assert constraint.pose is not None
+            active.append(
+                BacklashConstraint(
+                    kind="backlash",
+                    actuator=constraint.actuator,
+                    pose=_floats(constraint.pose),
+                    side=None,
+                )
+            )
+        else:
+            active.append(
+                SpringLimitConstraint(
+                    kind="spring limit",
+                    spring=constraint.actuator,
+                    pose=None,
+                    side=constraint.detail,
+                )
+            )
+    return RobustReport(
+        objective=details.objective,
+        solver=details.solver,
+        energy=details.energy,
+        max_torque=robust_max,
+        constraints=details.constraints,
+        active_constraints=active,
+        active_count=details.active_count,
+        paper_method=paper,
+        paper_note=details.paper_note or None,
+    )
+
+
+def infeasible_report(spec: Spec, message: str) -> InfeasibleSolveReport:
+    """The ``solve`` report when no preload meets the constraints (exit 1)."""
+    return InfeasibleSolveReport(
+        schema_version=REPORT_SCHEMA_VERSION,
+        version=__version__,
+        command="solve",
+        name=spec.name,
+        method=spec.method,
+        feasible=False,
+        passed=False,
+        backlash_free=False,
+        message=message,
+        spec=spec,
+    )
+
+
+def solve_report(result: SolveResult) -> SolveReport:
+    """The ``solve`` report of a solved design."""
+    return SolveReport(
+        schema_version=REPORT_SCHEMA_VERSION,
+        version=__version__,
+        command="solve",
+        name=result.name,
+        method=result.method,
+        psi_mode=result.psi_mode,
+        integration_steps=result.integration_steps,
+        task=SolveTask(kind=result.task_kind),
+        feasible=True,
+        requirement=_requirement(result),
+        robust=_robust(result),
+        **_design_fields(
+            result.evaluation,
+            result.limits,
+            home_pose=result.home_pose,
+            preloads=result.preloads,
+            assembly_angles=result.assembly_angles,
+            stiffness=result.stiffness,
+        ),
+        notes=list(result.notes),
+        spec=result.spec,
+    )
+
+
+def _boundary(result: CheckResult) -> BoundaryCheck | None:
+    if result.boundary is None:
+        return None
+    return BoundaryCheck(
+        boundary_min_actuator_force=_floats(result.boundary.boundary_min_force),
+        area_min_actuator_force=_floats(result.boundary.area_min_force),
+        boundary_finds_worst=[bool(v) for v in result.boundary.boundary_finds_worst],
+        assumption_holds=bool(np.all(result.boundary.boundary_finds_worst)),
+    )
+
+
+def _grid_margins(result: CheckResult) -> tuple[Any, Any, Any]:
+    """A workspace's grid poses, their margins and their limiting actuators (0-based)."""
+    evaluation = result.evaluation
+    grid = evaluation.poses[: result.grid_size]
+    forces = evaluation.forces[: result.grid_size]
+    return grid, forces.min(axis=1) + evaluation.epsilon, np.argmin(forces, axis=1)
+
+
+def _margin_map(result: CheckResult) -> MarginMap | None:
+    if result.boundary is None or result.grid_size > MARGIN_MAP_JSON_LIMIT:
+        return None
+    grid, margin, limiting = _grid_margins(result)
+    return MarginMap(
+        x=_floats(grid[:, 0]),
+        y=_floats(grid[:, 1]),
+        theta=_floats(grid[:, 2]),
+        margin=_floats(margin),
+        limiting_actuator=(limiting + 1).tolist(),
+    )
+
+
+def _monte_carlo(result: CheckResult) -> MonteCarloReport | None:
+    mc = result.monte_carlo
+    if mc is None:
+        return None
+    return MonteCarloReport(
+        samples_per_pose=mc.samples,
+        seed=mc.seed,
+        lowest_actuator_force=_floats(mc.lowest_force),
+        lowest_pose=_floats(mc.lowest_pose),
+        lowest_wrench=_floats(mc.lowest_wrench),
+        largest_gap=mc.largest_gap,
+        sound=mc.sound,
+    )
+
+
+def check_report(result: CheckResult) -> CheckReport:
+    """The ``check`` report of a design verified over its task."""
+    notes = []
+    if result.boundary is not None and result.grid_size > MARGIN_MAP_JSON_LIMIT:
+        notes.append(
+            f"margin_map: {result.grid_size} grid poses exceed {MARGIN_MAP_JSON_LIMIT} for "
+            "a JSON report; write it as CSV with --map FILE"
+        )
+    return CheckReport(
+        schema_version=REPORT_SCHEMA_VERSION,
+        version=__version__,
+        command="check",
+        name=result.name,
+        task=CheckTask(kind=result.task_kind, grid_poses=result.grid_size),
+        preload_source=result.preload_source,
+        boundary_check=_boundary(result),
+        margin_map=_margin_map(result),
+        monte_carlo=_monte_carlo(result),
+        **_design_fields(
+            result.evaluation,
+            result.limits,
+            home_pose=result.home_pose,
+            preloads=result.preloads,
+            assembly_angles=result.assembly_angles,
+            stiffness=result.stiffness,
+        ),
+        notes=notes + list(result.notes),
+        spec=result.spec,
+    )
+
+
+def margin_map_csv(result: CheckResult) -> str:
+    """The workspace margin map as CSV, in the designer's units, one row per grid pose."""
+    import io
+
+    grid, margin, _ = _grid_margins(result)
+    forces = result.evaluation.forces[: result.grid_size]
+    table = np.column_stack(
+        [grid[:, 0] * 1e3, grid[:, 1] * 1e3, np.rad2deg(grid[:, 2]), forces, margin]
+    )
+    header = "x [mm],y [mm],theta [deg],force_1 [N],force_2 [N],force_3 [N],margin [N]\n"
+    buffer = io.StringIO()
+    np.savetxt(buffer, table, delimiter=",", fmt="%.9g")
+    return header + buffer.getvalue()
+
+
+# --- statics and stiffness -----------------------------------------------------------------------
+
+
+def _summary(label: str, unit: str, values: Any, poses: Any) -> SummaryEntry:
+    """Min and max of a per-pose series and where they occur (non-finite values ignored)."""
+    series = np.asarray(values, dtype=np.float64)
+    finite = np.isfinite(series)
+    if not np.any(finite):
+        return SummaryEntry(
+            label=label, unit=unit, min=None, min_pose=None, max=None, max_pose=None
+        )
+    low = int(np.argmin(np.where(finite, series, np.inf)))
+    high = int(np.argmax(np.where(finite, series, -np.inf)))
+    return SummaryEntry(
+        label=label,
+        unit=unit,
+        min=float(series[low]),
+        min_pose=_floats(poses[low]),
+        max=float(series[high]),
+        max_pose=_floats(poses[high]),
+    )
+
+
+def _study_header(command: str, name: str, kind: str, home_pose: Any, count: int) -> dict[str, Any]:
+    return {
+        "schema_version": REPORT_SCHEMA_VERSION,
+        "version": __version__,
+        "command": command,
+        "name": name,
+        "task": StudyTask(kind=kind, poses=count),
+        "home_pose": _floats(home_pose),
+    }
+
+
+def _statics_map(statics: MapStatics, unit: str) -> StaticsMap:
+    ellipses = statics.ellipses
+    return StaticsMap(
+        unit=unit,
+        singular_values=_reals(ellipses.singular_values),
+        axes=_reals(ellipses.axes),
+        force_ellipse_semi_axes=_reals(ellipses.planar_semi_axes),
+        force_ellipse_angles_deg=_reals(np.rad2deg(ellipses.planar_angles)),
+        manipulability=_reals(statics.manipulability),
+        inverse_condition_number=_reals(statics.inverse_condition_number),
+        condition_number=_reals(statics.condition_number),
+        smallest_singular_value=_reals(statics.smallest_singular_value),
+    )
+
+
+def _singularity(singularity: SingularityResult | None) -> SingularityReport | None:
+    if singularity is None:
+        return None
+    return SingularityReport(
+        pose=_floats(singularity.pose),
+        smallest_singular_value=float(singularity.smallest_singular_value),
+        condition_number=_finite(singularity.condition_number),
+        scanned_poses=singularity.scanned_poses,
+        grid_poses=singularity.grid_poses,
+        resolution=singularity.resolution,
+        orientation=singularity.orientation,
+        region=singularity.region,
+    )
+
+
+def statics_report(result: StaticsResult) -> StaticsReport:
+    """The ``statics`` report: the per-pose arrays and their summary."""
+    poses = result.poses
+    jt, spring = result.actuators, result.springs
+    near = np.flatnonzero(result.near_singular)
+    series = [
+        ("manipulability ratio J^T J_psi_q^T : J^T", "1/m^3", result.manipulability_ratio),
+        ("inverse condition J^T", "-", jt.inverse_condition_number),
+        ("inverse condition J^T J_psi_q^T", "-", spring.inverse_condition_number),
+        ("smallest singular value J^T", "SI", jt.smallest_singular_value),
+        ("smallest singular value J^T J_psi_q^T", "SI", spring.smallest_singular_value),
+        ("condition number J^T", "-", jt.condition_number),
+        ("force ellipse major semi-axis J^T", "N/N", jt.ellipses.planar_semi_axes[:, 0]),
+        ("force ellipse minor semi-axis J^T", "N/N", jt.ellipses.planar_semi_axes[:, 1]),
+        (
+            "force ellipse major semi-axis J^T J_psi_q^T",
+            "N/(N m)",
+            spring.ellipses.planar_semi_axes[:, 0],
+        ),
+        (
+            "force ellipse minor semi-axis J^T J_psi_q^T",
+            "N/(N m)",
+            spring.ellipses.planar_semi_axes[:, 1],
+        ),
+    ]
+    return StaticsReport(
+        **_study_header(
+            "statics", result.name, result.task_kind, result.home_pose, int(poses.shape[0])
+        ),
+        poses=_floats(poses),
+        actuator_map=_statics_map(jt, "J^T: actuator forces [N] to [N, N, N m]"),
+        spring_map=_statics_map(spring, "J^T J_psi_q^T: spring torques [N m] to [N, N, N m]"),
+        manipulability_ratio=_reals(result.manipulability_ratio),
+        near_singularity=NearSingularity(
+            condition_threshold=result.condition_threshold,
+            count=int(near.size),
+            indices=near.tolist(),
+        ),
+        summary=[_summary(label, unit, values, poses) for label, unit, values in series],
+        nearest_singularity=_singularity(result.singularity),
+        notes=list(result.notes),
+        spec=result.spec,
+    )
+
+
+def stiffness_report(result: StiffnessResult) -> StiffnessReport:
+    """The ``stiffness`` report: the per-pose stiffness matrices, SPI 1-4 and their summary."""
+    poses = result.poses
+    indices = result.indices
+    series = [
+        ("SPI 1 (Frobenius norm)", "-", indices.spi1),
+        ("SPI 2 (stiffness manipulability)", "-", indices.spi2),
+        ("SPI 3 (ellipsoid volume)", "-", indices.spi3),
+        ("SPI 4 (isotropy)", "-", indices.spi4),
+        ("K_flex translational stiffness k_xx", "N/m", result.k_flex[:, 0, 0]),
+        ("K_flex translational stiffness k_yy", "N/m", result.k_flex[:, 1, 1]),
+        ("K_flex rotational stiffness k_tt", "N m/rad", result.k_flex[:, 2, 2]),
+        ("J^T K_P J translational stiffness k_xx", "N/m", result.k_without[:, 0, 0]),
+        ("J^T K_P J translational stiffness k_yy", "N/m", result.k_without[:, 1, 1]),
+        ("J^T K_P J rotational stiffness k_tt", "N m/rad", result.k_without[:, 2, 2]),
+    ]
+    return StiffnessReport(
+        **_study_header(
+            "stiffness", result.name, result.task_kind, result.home_pose, int(poses.shape[0])
+        ),
+        actuator_stiffness=_floats(result.actuator_stiffness),
+        spring_stiffness=_floats(result.spring_stiffness),
+        vertex_map=result.vertex_map,
+        poses=_floats(poses),
+        k_flex=_reals(result.k_flex),
+        k_without=_reals(result.k_without),
+        k_tilde_with=_reals(result.k_tilde_with),
+        k_tilde_without=_reals(result.k_tilde_without),
+        spi=SpiReport(
+            spi1=_reals(indices.spi1),
+            spi2=_reals(indices.spi2),
+            spi3=_reals(indices.spi3),
+            spi4=_reals(indices.spi4),
+        ),
+        positive_definite=bool(np.all(result.positive_definite)),
+        summary=[_summary(label, unit, values, poses) for label, unit, values in series],
+        notes=list(result.notes),
+        spec=result.spec,
+    )
+
+
+# --- batch ---------------------------------------------------------------------------------------
+
+
+def batch_report(result: BatchResult) -> BatchReport:
+    """The JSON summary of a batch: one entry per spec, sorted by path, and the totals.
+
+    The run metadata (wall times) is kept apart in ``run``, so that the rest of the report is
+    the same for the same specs whatever the machine or the number of worker processes.
+    """
+    return BatchReport(
+        schema_version=REPORT_SCHEMA_VERSION,
+        command="batch",
+        version=__version__,
+        mode=result.mode,
+        specs=[
+            BatchEntry(
+                path=outcome.path,
+                name=outcome.name,
+                mode=outcome.mode,
+                verdict=outcome.verdict,
+                exit_code=outcome.exit_code,
+                message=outcome.message,
+                preloads=outcome.preloads,
+                min_margin=outcome.min_margin,
+            )
+            for outcome in result.outcomes
+        ],
+        totals=BatchTotals(
+            specs=len(result.outcomes),
+            passed=result.count(Verdict.passed),
+            failed=result.count(Verdict.failed),
+            error=result.count(Verdict.error),
+            exit_code=result.exit_code,
+        ),
+        run=BatchRun(
+            seconds=round(result.seconds, 6),
+            spec_seconds={o.path: round(o.seconds, 6) for o in result.outcomes},
+        ),
+    )

@@ -1,0 +1,717 @@
+"""The reports as typed models: the one definition of every report field.
+
+Each command's report is a frozen pydantic model (unknown fields forbidden, like the spec):
+:class:`SolveReport` (and :class:`InfeasibleSolveReport` when no preload exists),
+:class:`CheckReport`, :class:`StaticsReport`, :class:`StiffnessReport` and :class:`BatchReport`.
+The JSON report is the model's dump (:func:`preloadcli.reports.output.to_json`); Markdown, the
+text tables, JUnit and the figure captions read the same model. ``preload schema --report KIND``
+prints a model's JSON Schema (checked in as ``specs/report-KIND.schema.json``), and the field
+tables of ``docs/interface.md`` are generated from the field docstrings below.
+
+Units are SI (m, rad, N, N m, N m/rad, N/m) unless a field's name says otherwise
+(``assembly_angles_deg``). A pose is ``[x, y, theta]`` [m, m, rad], a wrench ``[fx, fy, mz]``
+[N, N, N m] applied by the environment to the platform; per-actuator and per-spring triples are
+in the order 1, 2, 3.
+
+To add a field: declare it on the model with a docstring, fill it in the converter of
+:mod:`preloadcli.reports.convert`, and regenerate the checked-in schemas and field tables
+(``python -m preloadcli.reports.schema``); a test fails until they are up to date.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+from pydantic import BaseModel, ConfigDict, Field
+
+from preloadcli.spec import Spec
+from preloadcli.vocabulary import (
+    BatchMode,
+    Method,
+    Objective,
+    PsiMode,
+    TaskKind,
+    Verdict,
+    VertexMap,
+)
+
+__all__ = [
+    "REPORT_SCHEMA_VERSION",
+    "BacklashConstraint",
+    "BacklashEvent",
+    "BatchEntry",
+    "BatchReport",
+    "BatchRun",
+    "BatchTotals",
+    "BoundaryCheck",
+    "CaseMargin",
+    "CheckReport",
+    "CheckTask",
+    "DesignReport",
+    "InfeasibleSolveReport",
+    "LimitsReport",
+    "MarginMap",
+    "MonteCarloReport",
+    "NearSingularity",
+    "PaperComparison",
+    "Report",
+    "RequirementReport",
+    "RobustReport",
+    "SingularityReport",
+    "SolveReport",
+    "SolveTask",
+    "SpiReport",
+    "SpringLimitConstraint",
+    "StaticsMap",
+    "StaticsReport",
+    "StiffnessReport",
+    "StudyReport",
+    "StudyTask",
+    "SummaryEntry",
+]
+
+#: Version of the report formats; bumped when a field is renamed, dropped or changes meaning.
+REPORT_SCHEMA_VERSION = 1
+
+Vector3 = tuple[float, float, float]
+"""Three numbers, one per actuator or spring (1, 2, 3)."""
+Pose = tuple[float, float, float]
+"""A platform pose ``[x, y, theta]`` [m, m, rad]."""
+WrenchVector = tuple[float, float, float]
+"""A wrench ``[fx, fy, mz]`` [N, N, N m]."""
+Real = float | None
+"""A number, or null where it is not finite (a singular pose: inf or NaN)."""
+Real3 = tuple[Real, Real, Real]
+Real2 = tuple[Real, Real]
+Real6 = tuple[Real, Real, Real, Real, Real, Real]
+
+
+def _absent_when_none(value: object) -> bool:
+    return value is None
+
+
+class ReportModel(BaseModel):
+    """Base of every report model: frozen, no unknown fields, finite numbers only."""
+
+    model_config = ConfigDict(
+        extra="forbid",
+        frozen=True,
+        allow_inf_nan=False,
+        use_attribute_docstrings=True,
+        json_schema_serialization_defaults_required=True,
+        serialize_by_alias=True,
+        validate_by_name=True,
+    )
+
+
+# --- shared parts --------------------------------------------------------------------------------
+
+
+class CaseMargin(ReportModel):
+    """The margins of the design under one wrench of ``wrench.cases``."""
+
+    wrench: WrenchVector
+    """The case's wrench [N, N, N m]."""
+    min_actuator_force: Vector3
+    """Per actuator, the smallest force over the task under this wrench [N]."""
+    worst_pose: tuple[Pose, Pose, Pose]
+    """Per actuator, the pose of that minimum."""
+    backlash_free: bool
+    """Every actuator force stays at or above -epsilon under this wrench."""
+    max_scale: float | None
+    """The largest factor s >= 0 for which s times this wrench keeps the design backlash-free
+    over the task; null when unbounded (see max_scale_unbounded) or when even s = 0 fails."""
+    max_scale_unbounded: bool
+    """No actuator force falls along this wrench: every scale keeps the design backlash-free."""
+
+
+class BacklashEvent(ReportModel):
+    """Where one actuator can fall into backlash: its lowest force, the pose and the wrench."""
+
+    actuator: int
+    """The actuator, 1-based."""
+    force: float
+    """Its lowest force [N], below -epsilon."""
+    below_threshold_by: float
+    """How far that force is below -epsilon [N] (> 0)."""
+    pose: Pose
+    """The pose where it occurs."""
+    wrench: WrenchVector
+    """The wrench that produces it [N, N, N m]: the worst admissible one or a case."""
+    under: str
+    """Which wrench: "worst admissible wrench" or "case K" (1-based, of wrench.cases)."""
+
+
+class LimitsReport(ReportModel):
+    """The spec's design limits at the design."""
+
+    margin: float
+    """The required margin above -epsilon, limits.margin [N]."""
+    meets_margin: bool
+    """min_margin >= margin (within the force tolerance)."""
+    spring_torque_min: Vector3
+    """Per spring, the smallest torque over the task [N m]."""
+    spring_torque_max: Vector3
+    """Per spring, the largest torque over the task [N m]."""
+    meets_torque_limits: bool
+    """The spring torques stay within limits.min_spring_torque and limits.max_spring_torque
+    (true where none is given)."""
+    ok: bool
+    """Every limit met: meets_margin and meets_torque_limits."""
+
+
+class DesignReport(ReportModel):
+    """The fields a ``solve`` and a ``check`` report share: the design and its margins."""
+
+    home_pose: Pose
+    """The pose at which the springs are mounted and the preloads stated."""
+    preloads: Vector3
+    """Spring torque of each spring at the home pose, as mounted [N m]."""
+    assembly_angles_deg: Vector3
+    """How far each spring is wound from its free angle when mounted at the home pose [deg]."""
+    spring_stiffness: Vector3
+    """K_S of each spring [N m/rad]."""
+    energy: float
+    """Elastic energy of the springs at the home pose, sum T_k^2 / (2 K_S,k) [J] (the paper's
+    F, Eq. 23)."""
+    epsilon: float
+    """The backlash threshold of the spec, actuators.epsilon [N]: an actuator force below
+    -epsilon is backlash."""
+    evaluated_poses: int
+    """How many poses the margins were evaluated at (a workspace: its grid and its boundary)."""
+    min_actuator_force: Vector3
+    """Per actuator, the minimum force over the task under the worst admissible wrench [N]."""
+    worst_pose: tuple[Pose, Pose, Pose]
+    """Per actuator, the pose where that minimum occurs."""
+    worst_wrench: tuple[WrenchVector, WrenchVector, WrenchVector]
+    """Per actuator, the admissible wrench that produces that minimum [N, N, N m]."""
+    max_wrench_norm: float | None
+    """For a norm-bound wrench set: the largest bound (same norm as the spec's) for which the
+    design stays backlash-free over the task [N / N m]; null for other sets, or when the design
+    fails even under no wrench."""
+    max_wrench_scale: float | None
+    """The largest factor on the spec's wrench set (its centred part; the offset kept) for which
+    the design stays backlash-free; null when even the offset alone fails (or the set is a
+    point)."""
+    min_margin: float
+    """The smallest actuator force over the task under the worst admissible wrench, plus epsilon
+    [N]: what limits.margin is compared with."""
+    min_margin_with_cases: float
+    """min_margin taken also over every wrench of wrench.cases [N]: negative where backlash is
+    possible (the batch summary's margin)."""
+    wrench_set_backlash_free: bool
+    """Every actuator force stays at or above -epsilon under every admissible wrench (the cases
+    not included)."""
+    backlash_free: bool
+    """Every actuator force stays at or above -epsilon at every pose, for every admissible
+    wrench and every case."""
+    failing_actuators: list[int]
+    """Actuators (1-based) whose force can fall below -epsilon (under the set or any case)."""
+    cases: list[CaseMargin]
+    """Per wrench of wrench.cases, its margins."""
+    backlash: list[BacklashEvent]
+    """Per failing actuator, where its force is lowest: pose, wrench and force."""
+    limits: LimitsReport
+    """The spec's design limits at this design."""
+    passed: bool
+    """The verdict and the exit code: true (exit 0) when the design is backlash_free and meets
+    every limit (limits.ok); false (exit 1) otherwise."""
+    reasons: list[str]
+    """Why passed is false, one line each; empty when the design passes."""
+
+
+class _Header(ReportModel):
+    schema_version: Literal[1]
+    """Version of the report format; 1."""
+    version: str
+    """The preloadcli version that made the report."""
+    command: str
+    """The command that made the report."""
+    name: str
+    """The spec's name."""
+
+
+class _Trailer(ReportModel):
+    notes: list[str]
+    """Interpretations and warnings the reader should know about."""
+    spec: Spec
+    """The spec as understood, in SI units."""
+    figures: list[str] | None = Field(default=None, exclude_if=_absent_when_none)
+    """With --plot: the figure files, relative to the report's folder (with -o), in report
+    order; absent without --plot."""
+
+
+# --- solve ---------------------------------------------------------------------------------------
+
+
+class SolveTask(ReportModel):
+    """What the task is."""
+
+    kind: TaskKind
+    """path or workspace."""
+
+
+class RequirementReport(ReportModel):
+    """How the paper's method found the preloads (Sec. 4, Eq. 31)."""
+
+    scanned_poses: int
+    """Poses scanned: the path, or a workspace's boundary (at each orientation sample)."""
+    max_required_torque: Vector3
+    """Per spring, the largest torque the stationary points of Eq. 23 require over the scan,
+    K_S times the first term of Eq. 31 [N m]."""
+    max_required_torque_pose: tuple[Pose, Pose, Pose]
+    """Per spring, the scanned pose of that maximum."""
+    max_required_torque_wrench: tuple[WrenchVector, WrenchVector, WrenchVector]
+    """Per spring, the stationary wrench selected there [N, N, N m]."""
+    spring_travel_deg: Vector3
+    """Per spring, the travel of Eq. 31's second term: how far its angle moves from the home
+    pose over the scan [deg]."""
+    max_spring_angle_pose: tuple[Pose, Pose, Pose]
+    """Per spring, the pose of that largest travel."""
+    spring_angles_home_deg: Vector3
+    """The spring angles psi at the home pose [deg]."""
+
+
+class PaperComparison(ReportModel):
+    """The paper's method (Eq. 31) on the same spec, beside the robust optimum."""
+
+    preloads: Vector3
+    """The paper method's preloads [N m]."""
+    energy: float
+    """Their elastic energy at the home pose [J]."""
+    max_torque: float
+    """Their largest magnitude [N m]."""
+    energy_saving: float
+    """How much less energy the robust design needs [J]."""
+    energy_saving_fraction: float | None
+    """energy_saving over the paper method's energy; null when that energy is 0."""
+    max_torque_saving: float
+    """How much smaller the robust design's largest preload is [N m]."""
+
+
+class BacklashConstraint(ReportModel):
+    """A backlash constraint that binds at the robust optimum: an actuator at -epsilon + margin."""
+
+    kind: Literal["backlash"]
+    """"backlash": an actuator at -epsilon + limits.margin."""
+    actuator: int
+    """The actuator, 1-based."""
+    pose: Pose
+    """The pose of the constraint."""
+    side: None
+    """null for a backlash constraint."""
+
+
+class SpringLimitConstraint(ReportModel):
+    """A spring torque limit that binds at the robust optimum."""
+
+    kind: Literal["spring limit"]
+    """"spring limit": a spring at its torque limit."""
+    spring: int
+    """The spring, 1-based."""
+    pose: None
+    """null for a spring limit (it bounds the torque over the whole task)."""
+    side: Literal["upper", "lower"]
+    """Which limit: upper (limits.max_spring_torque) or lower (limits.min_spring_torque)."""
+
+
+ActiveConstraint = Annotated[
+    BacklashConstraint | SpringLimitConstraint, Field(discriminator="kind")
+]
+
+
+class RobustReport(ReportModel):
+    """The robust method's optimum (method: robust)."""
+
+    objective: Objective
+    """What was minimised: energy, max_torque or sum."""
+    solver: str
+    """The solver and its status."""
+    energy: float
+    """The optimum's elastic energy at the home pose [J]."""
+    max_torque: float
+    """The optimum's largest preload magnitude [N m]."""
+    constraints: int
+    """(pose, actuator) constraints of the problem."""
+    active_constraints: list[ActiveConstraint]
+    """The binding constraints, most binding first (at most 12 backlash constraints)."""
+    active_count: int
+    """How many constraint rows bind in all."""
+    paper_method: PaperComparison | None
+    """The paper's method on the same spec; null where it does not apply (see paper_note)."""
+    paper_note: str | None
+    """Why there is no paper_method, if there is none."""
+
+
+class _SolveHead(_Header):
+    command: Literal["solve"]
+    """The command that made the report."""
+    method: Method
+    """The design method: paper (Sec. 4, Eq. 31) or robust (the exact minimum)."""
+    psi_mode: PsiMode
+    """How the spring angles were found: exact, or integrated (the diagnostic Euler mode)."""
+    integration_steps: int | None
+    """Euler steps along the path with psi_mode integrated; null otherwise."""
+    task: SolveTask
+    """What the task is."""
+    feasible: Literal[True]
+    """true: a preload was found (see InfeasibleSolveReport for false)."""
+    requirement: RequirementReport | None
+    """The paper method's requirement along the scan; null for the robust method."""
+    robust: RobustReport | None
+    """The robust method's optimum; null for the paper method."""
+
+
+class SolveReport(_Trailer, DesignReport, _SolveHead):
+    """The report of ``preload solve``: the solved preloads and the margins of that design."""
+
+    model_config = ConfigDict(title="preloadcli solve report")
+
+
+class InfeasibleSolveReport(_Header):
+    """The report of ``preload solve`` when no preload meets the constraints (exit 1)."""
+
+    model_config = ConfigDict(title="preloadcli infeasible solve report")
+
+    command: Literal["solve"]
+    """The command that made the report."""
+    method: Method
+    """The design method that was asked for."""
+    feasible: Literal[False]
+    """false: no preload meets the constraints."""
+    passed: Literal[False]
+    """false: there is no design to pass."""
+    backlash_free: Literal[False]
+    """false: there is no design that is."""
+    message: str
+    """Why: the constraints (poses, actuators, spring limits) that conflict."""
+    spec: Spec
+    """The spec as understood, in SI units."""
+
+
+# --- check ---------------------------------------------------------------------------------------
+
+
+class CheckTask(ReportModel):
+    """What the task is."""
+
+    kind: TaskKind
+    """path or workspace."""
+    grid_poses: int
+    """For a workspace, its grid poses (the first grid_poses evaluated poses); 0 for a path."""
+
+
+class BoundaryCheck(ReportModel):
+    """The paper's Sec. 4.2 assumption tested: does the workspace boundary hold the worst pose?"""
+
+    boundary_min_actuator_force: Vector3
+    """Per actuator, the minimum worst-case force over the boundary alone [N]."""
+    area_min_actuator_force: Vector3
+    """The same over the whole area, grid and boundary [N]."""
+    boundary_finds_worst: tuple[bool, bool, bool]
+    """Per actuator, the boundary's minimum equals the area's (within 1e-9 N relative)."""
+    assumption_holds: bool
+    """boundary_finds_worst for every actuator."""
+
+
+class MarginMap(ReportModel):
+    """The margin at every grid pose of a workspace (also as CSV with --map)."""
+
+    x: list[float]
+    """Grid pose x [m]."""
+    y: list[float]
+    """Grid pose y [m]."""
+    theta: list[float]
+    """Grid pose orientation [rad]."""
+    margin: list[float]
+    """The smallest worst-case actuator force there, plus epsilon [N]."""
+    limiting_actuator: list[int]
+    """The actuator (1-based) of that smallest force."""
+
+
+class MonteCarloReport(ReportModel):
+    """An independent check of the closed-form worst case by sampling admissible wrenches."""
+
+    samples_per_pose: int
+    """Wrenches sampled (on the set's boundary) at every evaluated pose."""
+    seed: int
+    """Seed of the generator."""
+    lowest_actuator_force: Vector3
+    """Per actuator, the lowest force found over every pose and sample [N]."""
+    lowest_pose: tuple[Pose, Pose, Pose]
+    """Per actuator, where it was found."""
+    lowest_wrench: tuple[WrenchVector, WrenchVector, WrenchVector]
+    """Per actuator, the sampled wrench that gave it [N, N, N m]."""
+    largest_gap: float
+    """The largest sampled minimum minus closed-form minimum over poses and actuators [N]
+    (>= 0 when sound; it shrinks as the sample count grows)."""
+    sound: bool
+    """No sampled force fell below the closed-form worst case (beyond 1e-9 N relative); false
+    would be an internal error (exit 3)."""
+
+
+class _CheckHead(_Header):
+    command: Literal["check"]
+    """The command that made the report."""
+    task: CheckTask
+    """What the task is."""
+    preload_source: str
+    """Where the preloads came from: given (the --preloads option), a report file, or the
+    spec's design section."""
+    boundary_check: BoundaryCheck | None
+    """For a workspace, the Sec. 4.2 comparison; null for a path."""
+    margin_map: MarginMap | None
+    """For a workspace, the margin at every grid pose; null for a path, or when the grid is too
+    large for a JSON report (see notes; --map writes it as CSV)."""
+    monte_carlo: MonteCarloReport | None
+    """With --monte-carlo N, the sampling check; null without."""
+
+
+class CheckReport(_Trailer, DesignReport, _CheckHead):
+    """The report of ``preload check``: a given design verified over the whole task."""
+
+    model_config = ConfigDict(title="preloadcli check report")
+
+
+# --- statics and stiffness -----------------------------------------------------------------------
+
+
+class StudyTask(ReportModel):
+    """What the task is."""
+
+    kind: TaskKind
+    """path or workspace."""
+    poses: int
+    """Its poses (the length of every per-pose array)."""
+
+
+class SummaryEntry(ReportModel):
+    """The minimum and maximum of one per-pose quantity over the task, and where they occur."""
+
+    label: str
+    """What the quantity is."""
+    unit: str
+    """Its unit ("-" for none, "SI" for mixed SI units)."""
+    min: float | None
+    """Its minimum over the task (non-finite values ignored); null when none is finite."""
+    min_pose: Pose | None
+    """The pose of the minimum."""
+    max: float | None
+    """Its maximum over the task; null when none is finite."""
+    max_pose: Pose | None
+    """The pose of the maximum."""
+
+
+class StaticsMap(ReportModel):
+    """Force ellipses and conditioning of one statics map at every task pose (Eqs. 16-18)."""
+
+    unit: str
+    """The map and its units."""
+    singular_values: list[Real3]
+    """Per pose, the map's singular values, largest first (SI)."""
+    axes: list[tuple[Real3, Real3, Real3]]
+    """Per pose, the wrench-ellipsoid axes (left singular vectors, one row each)."""
+    force_ellipse_semi_axes: list[Real2]
+    """Per pose, the force ellipse's semi-axes (major, minor), projected on (fx, fy)."""
+    force_ellipse_angles_deg: list[Real2]
+    """Per pose, the angles of those axes from the base x axis [deg]."""
+    manipulability: list[Real]
+    """Per pose, sqrt(det(A A^T)) (SI)."""
+    inverse_condition_number: list[Real]
+    """Per pose, sigma_min / sigma_max (SI)."""
+    condition_number: list[Real]
+    """Per pose, sigma_max / sigma_min (SI); null where singular."""
+    smallest_singular_value: list[Real]
+    """Per pose, sigma_min (SI; 0 at a singularity)."""
+
+
+class NearSingularity(ReportModel):
+    """The task poses near a singularity of J^T."""
+
+    condition_threshold: float
+    """The threshold on cond(J^T) (SI), --warn-condition."""
+    count: int
+    """How many task poses reach it."""
+    indices: list[int]
+    """Their indices in poses (0-based)."""
+
+
+class SingularityReport(ReportModel):
+    """Where sigma_min(J^T) is least over a grid of reachable poses (--locate-singularity)."""
+
+    pose: Pose
+    """The grid pose of the least sigma_min(J^T)."""
+    smallest_singular_value: float
+    """sigma_min(J^T) there (SI; 0 at a parallel singularity)."""
+    condition_number: float | None
+    """cond(J^T) there (SI); null where sigma_min is 0."""
+    scanned_poses: int
+    """Grid poses every leg reaches (with J finite, inside the stroke if one is given)."""
+    grid_poses: int
+    """Grid poses in the region before that filter."""
+    resolution: float
+    """Grid spacing [m]."""
+    orientation: float
+    """Platform orientation of the scan [rad]."""
+    region: str
+    """What was scanned."""
+
+
+class StudyReport(_Header):
+    """The fields a ``statics`` and a ``stiffness`` report share."""
+
+    task: StudyTask
+    """What the task is."""
+    home_pose: Pose
+    """The task's home pose."""
+
+
+class _StaticsHead(StudyReport):
+    command: Literal["statics"]
+    """The command that made the report."""
+    poses: list[Pose]
+    """The task's poses."""
+    actuator_map: StaticsMap
+    """J^T: actuator forces [N] to the wrench [N, N, N m] (Eq. 15)."""
+    spring_map: StaticsMap
+    """J^T J_psi_q^T: spring torques [N m] to the wrench (the b^T b term of Eq. 18)."""
+    manipulability_ratio: list[Real]
+    """Per pose, the manipulability of J^T J_psi_q^T over that of J^T (Fig. 6(a)), |det J_psi_q|
+    [1/m^3]."""
+    near_singularity: NearSingularity
+    """The task poses near a singularity of J^T."""
+    summary: list[SummaryEntry]
+    """Minimum and maximum of each scalar series over the task, and where."""
+    nearest_singularity: SingularityReport | None
+    """The workspace scan of --locate-singularity; null without it."""
+
+
+class StaticsReport(_Trailer, _StaticsHead):
+    """The report of ``preload statics``: force ellipses, conditioning and singularity along the
+    task (Secs. 3, 6.1; Figs. 5-6)."""
+
+    model_config = ConfigDict(title="preloadcli statics report")
+
+
+class SpiReport(ReportModel):
+    """The stiffness performance indices of Table 1 at every task pose."""
+
+    spi1: list[Real]
+    """SPI 1, the Frobenius-norm ratio [-]."""
+    spi2: list[Real]
+    """SPI 2, the stiffness-manipulability ratio [-]."""
+    spi3: list[Real]
+    """SPI 3, the ellipsoid-volume ratio [-] (equal to SPI 2)."""
+    spi4: list[Real]
+    """SPI 4, the isotropy ratio [-]."""
+
+
+class _StiffnessHead(StudyReport):
+    command: Literal["stiffness"]
+    """The command that made the report."""
+    actuator_stiffness: Vector3
+    """K_P of each actuator [N/m]."""
+    spring_stiffness: Vector3
+    """K_S of each spring [N m/rad]."""
+    vertex_map: VertexMap
+    """The vertex-velocity transformation of K~: paper (Eqs. 40-41) or least_squares."""
+    poses: list[Pose]
+    """The task's poses."""
+    k_flex: list[tuple[Real3, Real3, Real3]]
+    """Per pose, the stiffness with flexures, Eq. 37 [N/m, N/m, N; N, N, N m]."""
+    k_without: list[tuple[Real3, Real3, Real3]]
+    """Per pose, the stiffness without flexures, J^T K_P J."""
+    k_tilde_with: list[tuple[Real6, Real6, Real6]]
+    """Per pose, the homogeneous stiffness with flexures, dw = K~ dm (Eq. 42)."""
+    k_tilde_without: list[tuple[Real6, Real6, Real6]]
+    """Per pose, the homogeneous stiffness without flexures."""
+    spi: SpiReport
+    """SPI 1-4 of Table 1 at every pose."""
+    positive_definite: bool
+    """K_flex is symmetric positive definite at every pose."""
+    summary: list[SummaryEntry]
+    """Minimum and maximum of each scalar series over the task, and where."""
+
+
+class StiffnessReport(_Trailer, _StiffnessHead):
+    """The report of ``preload stiffness``: stiffness with and without flexures and SPI 1-4 along
+    the task (Secs. 5, 6.3; Figs. 10-11)."""
+
+    model_config = ConfigDict(title="preloadcli stiffness report")
+
+
+# --- batch ---------------------------------------------------------------------------------------
+
+
+class BatchEntry(ReportModel):
+    """What happened to one spec of a batch."""
+
+    path: str
+    """The spec file, as found."""
+    name: str
+    """The spec's name ("" when it could not be read)."""
+    mode: Literal["solve", "check"] | None
+    """What was run; null when the spec could not be read far enough to choose."""
+    verdict: Verdict
+    """pass (the design passes, as solve or check would say: exit 0), fail (it does not, or no
+    preload exists: exit 1) or error (invalid spec: exit 2; a crash: exit 3)."""
+    exit_code: int
+    """What solve or check would have exited with: 0, 1, 2 or 3."""
+    message: str
+    """Why it failed or errored, one line per problem; for a pass, a short description."""
+    preloads: Vector3 | None
+    """The solved or checked preloads [N m]; null on error or when infeasible."""
+    min_margin: float | None
+    """The report's min_margin_with_cases [N]: negative where backlash is possible; null on
+    error or when infeasible."""
+
+
+class BatchTotals(ReportModel):
+    """How many specs had each verdict."""
+
+    specs: int
+    """Specs in the batch."""
+    passed: int = Field(alias="pass")
+    """Specs that pass."""
+    failed: int = Field(alias="fail")
+    """Specs that fail."""
+    error: int
+    """Specs that are invalid or crashed."""
+    exit_code: int
+    """The batch's exit code: the largest of the specs' (0 all pass)."""
+
+
+class BatchRun(ReportModel):
+    """Run metadata: wall times, the only part of the report that depends on the machine and
+    on --jobs."""
+
+    seconds: float
+    """Wall time of the whole batch [s]."""
+    spec_seconds: dict[str, float]
+    """Per spec path, the time to load and analyse it in its worker [s]."""
+
+
+class BatchReport(ReportModel):
+    """The JSON summary of ``preload batch`` (--json): one entry per spec, sorted by path."""
+
+    model_config = ConfigDict(title="preloadcli batch report")
+
+    schema_version: Literal[1]
+    """Version of the report format; 1."""
+    command: Literal["batch"]
+    """The command that made the report."""
+    version: str
+    """The preloadcli version that made the report."""
+    mode: BatchMode
+    """The requested mode: auto, solve or check."""
+    specs: list[BatchEntry]
+    """One entry per spec, sorted by path."""
+    totals: BatchTotals
+    """How many specs had each verdict."""
+    run: BatchRun
+    """Wall times, kept apart: the rest of the report is the same for the same specs on any
+    machine and for any --jobs."""
+
+
+Report = SolveReport | InfeasibleSolveReport | CheckReport | StaticsReport | StiffnessReport
+"""A report of one spec."""

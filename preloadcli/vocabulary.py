@@ -1,0 +1,154 @@
+"""The words of preloadcli: every closed set of choices, each defined once.
+
+The spec models, the command line, the analysis, the solvers and the reports all use these
+enumerations, so that a new method, objective or format is added in one place and every layer
+(the spec's JSON Schema, ``--help``, the error messages, the report schemas) follows. Each is a
+:class:`enum.StrEnum`: a member *is* its string (``Method.paper == "paper"``), so plain strings
+are accepted wherever a member is expected.
+
+This module is a leaf: it imports nothing of preloadcli but its errors.
+"""
+
+from __future__ import annotations
+
+from enum import StrEnum
+from typing import Self
+
+from preloadcli.errors import OptionError
+
+__all__ = [
+    "BatchMode",
+    "Choice",
+    "Method",
+    "Objective",
+    "PlotFormat",
+    "PsiMode",
+    "ReportFormat",
+    "ReportKind",
+    "TaskKind",
+    "Verdict",
+    "VertexMap",
+]
+
+
+class Choice(StrEnum):
+    """Base of every vocabulary: a closed set of words with one way to read and list them."""
+
+    @classmethod
+    def parse(cls, value: str, parameter: str) -> Self:
+        """The member named ``value``.
+
+        Parameters
+        ----------
+        value : str
+            The word (a member is accepted as it is).
+        parameter : str
+            The name of what ``value`` was given for, for the error message (``"method"``).
+
+        Raises
+        ------
+        OptionError
+            ``value`` is not one of the words; the message lists them.
+
+        Examples
+        --------
+        >>> Method.parse("paper", "method")
+        <Method.paper: 'paper'>
+        >>> Method.parse("gradient", "method")
+        Traceback (most recent call last):
+        ...
+        preloadcli.errors.OptionError: method 'gradient': must be paper or robust
+        """
+        try:
+            return cls(value)
+        except ValueError:
+            raise OptionError(parameter, value, f"must be {cls.choices()}") from None
+
+    @classmethod
+    def choices(cls) -> str:
+        """The words in prose: ``"a, b or c"``."""
+        words = [member.value for member in cls]
+        return words[0] if len(words) == 1 else ", ".join(words[:-1]) + f" or {words[-1]}"
+
+
+class Method(Choice):
+    """The preload design method of ``solve``: the paper's algorithm (Sec. 4, Eq. 31) or the
+    exact robust minimum (a convex program over every pose and actuator)."""
+
+    paper = "paper"
+    robust = "robust"
+
+
+class Objective(Choice):
+    """What the robust method minimises: the springs' elastic energy at the home pose (the
+    paper's F, Eq. 23), the largest preload, or the sum of the preloads."""
+
+    energy = "energy"
+    max_torque = "max_torque"
+    sum = "sum"
+
+
+class PsiMode(Choice):
+    """How the spring angles along a path are found: exact kinematics, or the diagnostic
+    forward-Euler integration of Eq. 9 that reproduces the paper's published numbers."""
+
+    exact = "exact"
+    integrated = "integrated"
+
+
+class VertexMap(Choice):
+    """The vertex-velocity transformation of the homogeneous stiffness (Eqs. 40-42): the
+    paper's as printed, or the least-squares one (defined at every orientation)."""
+
+    paper = "paper"
+    least_squares = "least_squares"
+
+
+class BatchMode(Choice):
+    """What ``batch`` runs on each spec; ``auto``: ``check`` where the spec has a ``design``
+    section, else ``solve``."""
+
+    auto = "auto"
+    solve = "solve"
+    check = "check"
+
+
+class Verdict(Choice):
+    """The outcome of one spec of a batch: ``pass`` (the design passes), ``fail`` (it does not,
+    or no preload exists), ``error`` (the spec is invalid or the run crashed)."""
+
+    passed = "pass"
+    failed = "fail"
+    error = "error"
+
+
+class TaskKind(Choice):
+    """What a task is: a path (poses in order) or a workspace (a grid of poses)."""
+
+    path = "path"
+    workspace = "workspace"
+
+
+class ReportKind(Choice):
+    """The commands whose reports have a JSON Schema (``preload schema --report KIND``)."""
+
+    solve = "solve"
+    check = "check"
+    statics = "statics"
+    stiffness = "stiffness"
+    batch = "batch"
+
+
+class ReportFormat(Choice):
+    """How a report is rendered: rich text tables, Markdown or JSON."""
+
+    text = "text"
+    markdown = "markdown"
+    json = "json"
+
+
+class PlotFormat(Choice):
+    """The file format of the figures."""
+
+    png = "png"
+    svg = "svg"
