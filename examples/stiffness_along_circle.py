@@ -6,29 +6,28 @@ Run:  python examples/stiffness_along_circle.py
 
 from pathlib import Path
 
-import numpy as np
-
-from preloadcli.analysis.studies import statics_study, stiffness_study
-from preloadcli.spec import load_spec
+import preloadcli
 
 SPECS = Path(__file__).resolve().parent.parent / "specs"
 
 
 def main() -> None:
-    stiffness = stiffness_study(load_spec(SPECS / "wei-simaan-2010-stiffness.yaml"))
-    indices = stiffness.indices.as_array()
-    print(f"Sec. 6.3, {len(stiffness.poses)} poses, K_P 2000 N/m, K_S 5 N m/rad:")
-    for k, name in enumerate(("Frobenius norm", "manipulability", "ellipsoid volume", "isotropy")):
-        print(f"  SPI {k + 1} ({name}): {indices[:, k].min():.4f} .. {indices[:, k].max():.4f}")
-    first = stiffness.k_flex[0]
+    stiffness = preloadcli.stiffness(preloadcli.load_spec(SPECS / "wei-simaan-2010-stiffness.yaml"))
+    print(f"Sec. 6.3, {stiffness.task.poses} poses, K_P 2000 N/m, K_S 5 N m/rad:")
+    indices = (stiffness.spi.spi1, stiffness.spi.spi2, stiffness.spi.spi3, stiffness.spi.spi4)
+    names = ("Frobenius norm", "manipulability", "ellipsoid volume", "isotropy")
+    for k, (name, values) in enumerate(zip(names, indices, strict=True)):
+        finite = [v for v in values if v is not None]
+        print(f"  SPI {k + 1} ({name}): {min(finite):.4f} .. {max(finite):.4f}")
     print("  K_flex at the first pose [N/m, N; N, N m]:")
-    print(np.array2string(first, precision=1, suppress_small=True))
+    for row in stiffness.k_flex[0]:
+        print("   ", "  ".join(f"{value:10.1f}" for value in row if value is not None))
 
-    statics = statics_study(load_spec(SPECS / "wei-simaan-2010-singularity.yaml"))
-    ratio = statics.manipulability_ratio
-    print(f"Sec. 6.1, {len(statics.poses)} poses from A (20 mm) to B (-5 mm):")
-    print(f"  manipulability ratio J^T J_psi_q^T : J^T: {ratio.min():.0f} .. {ratio.max():.0f}")
-    for label, part in (("J^T", statics.actuators), ("J^T J_psi_q^T", statics.springs)):
+    statics = preloadcli.statics(preloadcli.load_spec(SPECS / "wei-simaan-2010-singularity.yaml"))
+    ratio = [v for v in statics.manipulability_ratio if v is not None]
+    print(f"Sec. 6.1, {statics.task.poses} poses from A (20 mm) to B (-5 mm):")
+    print(f"  manipulability ratio J^T J_psi_q^T : J^T: {min(ratio):.0f} .. {max(ratio):.0f}")
+    for label, part in (("J^T", statics.actuator_map), ("J^T J_psi_q^T", statics.spring_map)):
         inverse = part.inverse_condition_number
         print(f"  1/cond({label}): {inverse[0]:.4f} at A, {inverse[-1]:.4f} at B")
 

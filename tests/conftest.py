@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -145,3 +146,40 @@ def random_spec_base(rng: np.random.Generator) -> tuple[dict[str, object], np.nd
 def spring_joints(kin: Kinematics) -> np.ndarray:
     """``J_psi_q = J_psi J^-1`` (Eq. 9) of a kinematics evaluation, ``(N, 3, 3)``."""
     return kin.j_psi @ np.linalg.inv(kin.j)
+
+
+@pytest.fixture(scope="session")
+def report_validators() -> dict[str, Any]:
+    """A JSON Schema validator per report kind, from the checked-in ``specs/report-*.json``."""
+    import json
+
+    import jsonschema
+
+    validators = {}
+    for path in SPECS.glob("report-*.schema.json"):
+        schema = json.loads(path.read_text(encoding="utf-8"))
+        cls = jsonschema.validators.validator_for(schema, default=jsonschema.Draft202012Validator)
+        cls.check_schema(schema)
+        validators[path.name.removeprefix("report-").removesuffix(".schema.json")] = cls(schema)
+    return validators
+
+
+@pytest.fixture(autouse=True)
+def _every_json_report_validates(
+    monkeypatch: pytest.MonkeyPatch, report_validators: dict[str, Any]
+) -> None:
+    """Every JSON report a test makes (``to_json``, which the command line writes with)
+    validates against its checked-in schema."""
+    import json
+
+    from preloadcli.reports import output
+
+    render = output.to_json
+
+    def validated(report: Any) -> str:
+        text = render(report)
+        document = json.loads(text)
+        report_validators[document["command"]].validate(document)
+        return text
+
+    monkeypatch.setattr(output, "to_json", validated)

@@ -22,7 +22,7 @@ from preloadcli.analysis import (
 )
 from preloadcli.cli import app
 from preloadcli.core.statics import wrench_rows
-from preloadcli.errors import OptionError, SpecError
+from preloadcli.errors import OptionError
 from preloadcli.spec import load_spec, spec_from_dict
 from tests.conftest import SPECS, random_spec_base
 

@@ -40,6 +40,8 @@ BUNDLED = ("path", "circle-2mm", "disk", "singularity", "stiffness", "experiment
 #: The 2 mm circle's preloads by the paper method (exact kinematics, ``solve`` of
 #: specs/wei-simaan-2010-circle-2mm.yaml): too small for the 10 mm disk (Sec. 6.2.2, Fig. 9).
 SMALL_CIRCLE_PRELOADS = np.array([0.5611, 0.5992, 0.6367])
+#: Wei & Simaan 2010, Table 3, last row (10 mm circle; = Table 2) [N m].
+TABLE_3_LAST_ROW = np.array([0.6048, 0.8102, 0.9913])
 
 
 def spec_file(name: str) -> Path:
@@ -287,6 +289,10 @@ def test_radius_sweep_reproduces_the_ten_mm_circle_and_grows_with_radius(tmp_pat
     sweep = radius_sweep(load_spec(spec_file("disk")))
     np.testing.assert_allclose(sweep.radii, [2e-3, 4e-3, 6e-3, 8e-3, 10e-3])
     assert sweep.method == "paper" and sweep.failures == ()
+    # the last row against the published Table 3 (= Table 2), within the exact-kinematics
+    # tolerance of tests/data/README.md, then against the 10 mm path's own solve
+    assert np.all(sweep.preloads[-1] >= TABLE_3_LAST_ROW)
+    assert np.all(sweep.preloads[-1] - TABLE_3_LAST_ROW <= 0.012)
     path = solve(load_spec(spec_file("path")))
     np.testing.assert_allclose(sweep.preloads[-1], path.preloads, rtol=1e-12)
     small = solve(load_spec(spec_file("circle-2mm")))

@@ -28,7 +28,6 @@ from preloadcli.solvers.robust import (
     RobustProblem,
     UnboundedProblem,
     build_problem,
-    energy,
     solve_problem,
 )
 from preloadcli.spec import load_spec, spec_from_dict
@@ -71,10 +70,15 @@ def test_sec_6_2_1_robust_design_passes_check_with_zero_margin() -> None:
     report = json.loads(checked.stdout)
     assert report["backlash_free"] is True
     assert abs(report["min_margin"]) <= 1e-6
-    table_2_energy = energy(TABLE_2, np.ones(3))
+    # F = sum T_k^2 / (2 K_S,k) (Eq. 23) with K_S = 1 N m/rad, written out here
+    table_2_energy = 0.5 * float(np.sum(TABLE_2**2))
+    assert table_2_energy == pytest.approx(1.00244, abs=1e-5)  # from Table 2's printed digits
     assert document["robust"]["energy"] < table_2_energy
+    assert document["robust"]["energy"] == pytest.approx(
+        0.5 * sum(t * t for t in document["preloads"])
+    )
     paper = document["robust"]["paper_method"]
-    assert paper["energy"] == pytest.approx(energy(np.array(paper["preloads"]), np.ones(3)))
+    assert paper["energy"] == pytest.approx(0.5 * sum(t * t for t in paper["preloads"]))
     assert paper["energy_saving"] > 0 and paper["max_torque_saving"] > 0
 
 

@@ -9,8 +9,10 @@ closed form. ``benchmarks/soundness_campaign.py --cases N`` runs the same campai
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from preloadcli.analysis import build_model, home_spring_angles
+from preloadcli.errors import InfeasibleError, SpecError
 from preloadcli.spec import spec_from_dict
 from tests.soundness import actuator_forces, jacobians, random_spec, run_case
 
@@ -37,24 +39,35 @@ def test_check_verdicts_survive_an_independent_statics_simulation() -> None:
     assert all(o.lowest_sampled >= o.closed_form - 1e-6 * (1 + abs(o.closed_form)) for o in free)
 
 
+#: Random cases the oracle's mutation check draws at most, and how many must be usable.
+ORACLE_ATTEMPTS = 40
+ORACLE_CASES = 10
+
+
 def test_the_oracle_would_catch_a_wrong_verdict() -> None:
     """Mutation check of the oracle: preloads far below the optimum must show backlash in the
     simulation, and its finite-difference Jacobians match the package's (so that a false
-    verdict could not hide in an oracle error)."""
+    verdict could not hide in an oracle error).
+
+    A random case may be invalid or infeasible and is then skipped (and counted); any other
+    error fails the test, and so do too many skips, so that a solve that always raises cannot
+    make the test pass or hang."""
+    from preloadcli.analysis import solve
+    from preloadcli.tasks import task_poses
+
     rng = np.random.default_rng(7)
-    checked = 0
-    while checked < 10:
+    checked, skipped = 0, []
+    for _ in range(ORACLE_ATTEMPTS):
+        if checked == ORACLE_CASES:
+            break
         data = random_spec(rng)
         try:
             loaded = spec_from_dict(data)
-            from preloadcli.analysis import solve
-
-            optimum = solve(loaded).preloads
-        except Exception:  # noqa: BLE001 - an invalid or infeasible random case: draw another
+            solved = solve(loaded)
+        except (SpecError, InfeasibleError) as error:  # an invalid or infeasible random case
+            skipped.append(str(error).splitlines()[0])
             continue
-        home = np.asarray(solve(loaded).home_pose)
-        from preloadcli.tasks import task_poses
-
+        optimum, home = solved.preloads, np.asarray(solved.home_pose)
         poses = np.asarray(task_poses(loaded.spec.task, loaded.base_dir).poses)
         spec = loaded.spec
         model = build_model(spec, poses, home_spring_angles(spec, home), ordered=False)
@@ -66,3 +79,19 @@ def test_the_oracle_would_catch_a_wrong_verdict() -> None:
         forces = actuator_forces(data, weak, home, poses, np.zeros((1, 3)))
         assert forces.min() < -spec.actuators.epsilon
         checked += 1
+    assert checked == ORACLE_CASES, (
+        f"only {checked} of {ORACLE_CASES} cases in {ORACLE_ATTEMPTS} draws; skipped: {skipped}"
+    )
+
+
+def test_the_oracle_check_fails_when_every_solve_raises(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The bound above has teeth: a solve that always raises fails the check, it does not
+    loop."""
+    import preloadcli.analysis
+
+    def refuse(*args: object, **kwargs: object) -> None:
+        raise SpecError("refused")
+
+    monkeypatch.setattr(preloadcli.analysis, "solve", refuse)
+    with pytest.raises(AssertionError, match=f"only 0 of {ORACLE_CASES} cases"):
+        test_the_oracle_would_catch_a_wrong_verdict()

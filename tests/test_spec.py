@@ -20,8 +20,10 @@ from preloadcli.spec import (
     spec_to_si_dict,
 )
 from preloadcli.spec.loading import MAX_ALIASES, MAX_DEPTH
+from tests.conftest import ROOT
 
-# The example spec of design/interface.md, verbatim.
+# The example spec of docs/interface.md without its commented-out alternatives
+# (test_yaml_and_dict_agree loads both).
 EXAMPLE_YAML = """\
 schema_version: 1
 name: Wei & Simaan 2010, Sec. 6.2.1        # free text, copied into reports
@@ -29,7 +31,7 @@ robot:
   base_radius: 100 mm          # circumradius of the equilateral base triangle
   platform_radius: 30 mm       # circumradius of the equilateral platform triangle
   leg_length: 50 mm
-  working_mode: [-1, -1, -1]   # inverse-kinematics branch per leg (design/conventions.md)
+  working_mode: [-1, -1, -1]   # inverse-kinematics branch per leg (conventions.md)
   stroke: [-80 mm, 80 mm]      # optional: slider travel limits
 springs:
   stiffness: 1 N*m/rad         # one value or one per spring
@@ -47,7 +49,7 @@ task:
     circle: {center: [0 mm, 0 mm], radius: 10 mm, start_angle: 0 deg, direction: ccw}
     orientation: 0 deg
     samples: 360
-method: paper                  # the paper's algorithm (Sec. 4); later also: robust
+method: paper                  # the paper's algorithm (Sec. 4); the default is robust
 design:                        # optional, for `preload check`
   preloads: [0.6048, 0.8102, 0.9913]   # spring torques at the home pose [N m]
 """
@@ -139,10 +141,26 @@ def test_example_yaml_loads_in_si(tmp_path: Path) -> None:
     assert spec.analysis.max_poses == 10_000_000
 
 
-def test_yaml_and_dict_agree() -> None:
+def _docs_example() -> str:
+    """The YAML block of docs/interface.md's "Spec" section."""
+    text = (ROOT / "docs" / "interface.md").read_text(encoding="utf-8")
+    section = text[text.index("## Spec (YAML)") :]
+    return section[section.index("```yaml\n") + len("```yaml\n") : section.index("```\n", 8)]
+
+
+def test_yaml_and_dict_agree(tmp_path: Path) -> None:
+    """The YAML example (as in the docs, units and comments) and the same spec as a mapping
+    validate to the same spec, field by field."""
+    from_yaml = load_spec(_write(tmp_path, EXAMPLE_YAML)).spec
+    from_docs = load_spec(_write(tmp_path, _docs_example(), "docs.yaml")).spec
     from_dict = spec_from_dict(EXAMPLE).spec
+    assert from_yaml == from_dict
+    assert from_docs == from_dict
+    assert spec_to_si_dict(from_yaml) == spec_to_si_dict(from_dict)
     assert from_dict.name == "Wei & Simaan 2010, Sec. 6.2.1"
-    assert spec_to_si_dict(from_dict)["robot"]["base_radius"] == pytest.approx(0.1)
+    # not vacuous: one changed value in the mapping makes them differ
+    other = spec_from_dict({**EXAMPLE, "springs": {"stiffness": "2 N*m/rad"}}).spec
+    assert other != from_yaml
 
 
 def test_spec_to_si_dict_is_plain_json(tmp_path: Path) -> None:

@@ -16,6 +16,7 @@ from preloadcli.core.robot import kinematics
 from preloadcli.errors import SpecError
 from preloadcli.spec import LoadedSpec, load_spec
 from tests.conftest import SPECS
+from tests.soundness import jacobians
 
 SINGULARITY_SPEC = SPECS / "wei-simaan-2010-singularity.yaml"
 STIFFNESS_SPEC = SPECS / "wei-simaan-2010-stiffness.yaml"
@@ -60,14 +61,24 @@ def test_locator_reports_no_singularity_where_det_j_keeps_its_sign() -> None:
     """Issue 15: at theta = 0 the Sec. 6.1 robot has no direct singularity in its reachable
     workspace: det J keeps its sign over every reachable grid pose (checked here on a random
     sample, independently of the scan's edges), and the scan says so rather than reporting
-    the edge of a leg's reach as a singularity."""
+    the edge of a leg's reach as a singularity. Its pose of least sigma_min(J^T) is at most
+    every Sec. 6.1 path pose's and every pose's of a random sample of the base triangle, their
+    J by the oracle's finite differences (tests/soundness.py), not by the package's."""
     spec = load_spec(SINGULARITY_SPEC).spec
     found = nearest_singularity(spec, resolution=1e-3)
     assert not found.found and found.crossings == 0
     assert found.scanned_poses > 1000
-    kin = kinematics(robot_of(spec), found.pose[None])
-    sigma = np.linalg.svd(kin.j[0].T, compute_uv=False)
-    np.testing.assert_allclose(sigma[-1], found.smallest_singular_value, rtol=1e-12)
+    path = statics_study(load_spec(SINGULARITY_SPEC))
+    assert found.smallest_singular_value <= path.actuators.smallest_singular_value.min()
+    angles = np.deg2rad(90.0 + 120.0 * np.arange(3))
+    vertices = spec.robot.base_radius * np.stack([np.cos(angles), np.sin(angles)], axis=-1)
+    positions = np.random.default_rng(5).dirichlet([1.0, 1.0, 1.0], size=20_000) @ vertices
+    poses = np.column_stack([positions, np.full(len(positions), found.pose[2])])
+    j, _ = jacobians(spec.robot.model_dump(), poses)  # NaN where a leg cannot reach
+    finite = np.all(np.isfinite(j), axis=(-1, -2))
+    assert np.count_nonzero(finite) > 500
+    sampled = np.linalg.svd(np.swapaxes(j[finite], -1, -2), compute_uv=False)[:, -1]
+    assert found.smallest_singular_value <= sampled.min()
     rng = np.random.default_rng(3)
     sample = np.column_stack([rng.uniform(-0.06, 0.06, (20000, 2)), np.zeros(20000)])
     sample_kin = kinematics(robot_of(spec), sample)
@@ -78,8 +89,9 @@ def test_locator_reports_no_singularity_where_det_j_keeps_its_sign() -> None:
 
 def test_locator_finds_a_true_singularity_of_the_sec62_robot() -> None:
     """The Sec. 6.2 robot at theta = -40 deg has a parallel singularity inside its workspace:
-    det J changes sign across the reported pose, and sigma_min(J^T) there is below 1e-3 of its
-    value at the centre pose (0.0289 in SI)."""
+    det J changes sign across the reported pose, sigma_min(J^T) there is below 1e-3 of its
+    value at the centre pose (0.0289 in SI), and the oracle's finite-difference J
+    (tests/soundness.py) gives the same sigma_min there."""
     spec = load_spec(SPECS / "wei-simaan-2010-path.yaml").spec
     found = nearest_singularity(spec, resolution=5e-4, orientation=np.deg2rad(-40.0))
     assert found.found and found.crossings > 0
@@ -89,6 +101,10 @@ def test_locator_finds_a_true_singularity_of_the_sec62_robot() -> None:
     around = found.pose + np.vstack([steps, -steps])
     det = np.linalg.det(kinematics(robot_of(spec), around).j)
     assert np.sign(det[0]) != np.sign(det[2]) or np.sign(det[1]) != np.sign(det[3])
+    j, _ = jacobians(spec.robot.model_dump(), found.pose[None])
+    sigma = np.linalg.svd(j[0].T, compute_uv=False)
+    # J by central differences agrees to ~1e-9 relative: sigma_min to that share of sigma_max
+    assert abs(sigma[-1] - found.smallest_singular_value) <= 1e-8 * sigma[0]
 
 
 def test_sec63_spi_are_positive_at_every_pose() -> None:

@@ -1,0 +1,140 @@
+"""The layers keep to themselves: the analysis speaks no command-line words, the reports compute
+no kinematics, no module imports another's private names, the examples use only the public API,
+and every closed set of words is one enumeration used by the spec, the command line and the
+analysis."""
+
+from __future__ import annotations
+
+import ast
+import re
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from preloadcli.cli import app
+from preloadcli.spec import Spec
+from preloadcli.vocabulary import BatchMode, Method, Objective, PlotFormat, PsiMode, VertexMap
+from tests.conftest import ROOT, SPECS
+
+PACKAGE = ROOT / "preloadcli"
+#: An option of the command line inside a text: ``--monte-carlo`` (not ``-epsilon``).
+CLI_WORD = re.compile(r"(?<![\w-])--[a-z][a-z-]*")
+runner = CliRunner()
+
+
+def _modules(folder: Path) -> list[Path]:
+    return sorted(folder.rglob("*.py"))
+
+
+def _strings(path: Path) -> list[tuple[int, str]]:
+    """The string constants of a module (f-string parts included), docstrings left out."""
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    docstrings = {
+        id(node.body[0].value)
+        for node in ast.walk(tree)
+        if isinstance(node, ast.Module | ast.ClassDef | ast.FunctionDef | ast.AsyncFunctionDef)
+        and node.body
+        and isinstance(node.body[0], ast.Expr)
+        and isinstance(node.body[0].value, ast.Constant)
+    }
+    return [
+        (node.lineno, node.value)
+        for node in ast.walk(tree)
+        if isinstance(node, ast.Constant)
+        and isinstance(node.value, str)
+        and id(node) not in docstrings
+    ]
+
+
+@pytest.mark.parametrize(
+    "path",
+    _modules(PACKAGE / "analysis") + _modules(PACKAGE / "solvers") + [PACKAGE / "tasks.py"],
+    ids=lambda p: p.relative_to(PACKAGE).as_posix(),
+)
+def test_the_analysis_speaks_no_command_line_words(path: Path) -> None:
+    found = [(line, text) for line, text in _strings(path) if CLI_WORD.search(text)]
+    assert found == [], f"{path.name}: command-line options in messages: {found}"
+
+
+@pytest.mark.parametrize("path", _modules(PACKAGE / "reports"), ids=lambda p: p.name)
+def test_the_reports_compute_no_kinematics(path: Path) -> None:
+    """Reports import nothing of the core: what they draw or print comes from the analysis."""
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    imported = [
+        node.module or "" for node in ast.walk(tree) if isinstance(node, ast.ImportFrom)
+    ] + [
+        alias.name
+        for node in ast.walk(tree)
+        if isinstance(node, ast.Import)
+        for alias in node.names
+    ]
+    assert [name for name in imported if name.startswith("preloadcli.core")] == []
+
+
+@pytest.mark.parametrize("path", _modules(PACKAGE), ids=lambda p: p.relative_to(PACKAGE).as_posix())
+def test_no_private_name_is_imported_across_modules(path: Path) -> None:
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    private = [
+        f"{node.module}.{alias.name}"
+        for node in ast.walk(tree)
+        if isinstance(node, ast.ImportFrom)
+        for alias in node.names
+        if alias.name.startswith("_") and not alias.name.startswith("__")
+    ]
+    assert private == []
+
+
+@pytest.mark.parametrize("path", sorted((ROOT / "examples").glob("*.py")), ids=lambda p: p.name)
+def test_the_examples_use_only_the_public_api(path: Path) -> None:
+    """An example imports ``preloadcli`` itself, never one of its modules."""
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    names = [node.module or "" for node in ast.walk(tree) if isinstance(node, ast.ImportFrom)] + [
+        alias.name
+        for node in ast.walk(tree)
+        if isinstance(node, ast.Import)
+        for alias in node.names
+    ]
+    ours = [name for name in names if name.startswith("preloadcli")]
+    assert ours and all(name == "preloadcli" for name in ours), ours
+
+
+@pytest.mark.parametrize(
+    ("command", "option", "words"),
+    [
+        ("solve", "--method", Method),
+        ("solve", "--objective", Objective),
+        ("solve", "--psi", PsiMode),
+        ("solve", "--plot-format", PlotFormat),
+        ("stiffness", "--vertex-map", VertexMap),
+        ("batch", "--mode", BatchMode),
+    ],
+)
+def test_the_command_line_offers_the_vocabulary(command: str, option: str, words: type) -> None:
+    """An option's choices, as ``--help`` lists them, are the enumeration's, in its order."""
+    result = runner.invoke(app, [command, "--help"], env={"COLUMNS": "200"})
+    assert result.exit_code == 0
+    choices = "<" + "|".join(member.value for member in words) + ">"  # type: ignore[attr-defined]
+    assert re.search(rf"{re.escape(option)} {re.escape(choices)}", result.stdout), result.stdout
+
+
+@pytest.mark.parametrize(
+    ("definition", "words"),
+    [("Method", Method), ("Objective", Objective), ("PsiMode", PsiMode)],
+)
+def test_the_spec_schema_offers_the_vocabulary(definition: str, words: type) -> None:
+    schema = Spec.model_json_schema()
+    assert schema["$defs"][definition]["enum"] == [member.value for member in words]  # type: ignore[attr-defined]
+
+
+def test_an_option_error_names_the_option_at_the_command_line() -> None:
+    """The analysis names the parameter (``monte_carlo``); the command line, its option."""
+    disk = SPECS / "wei-simaan-2010-disk.yaml"
+    result = runner.invoke(
+        app, ["check", str(disk), "--preloads", "1,1,1", "--monte-carlo", "100000"]
+    )
+    assert result.exit_code == 2
+    assert result.stderr.startswith("error: --monte-carlo 100000: ")
+    assert "analysis.max_poses" in result.stderr
+    result = runner.invoke(app, ["check", str(SPECS / "wei-simaan-2010-path.yaml")])
+    assert result.exit_code == 2 and "--preloads" in result.stderr

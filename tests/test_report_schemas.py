@@ -1,0 +1,115 @@
+"""The typed reports: their JSON Schemas are checked in and up to date, have teeth, document
+every field, and docs/interface.md's field tables are generated from them.
+
+That every JSON report the tests make validates against its schema is checked for every test by
+the autouse fixture ``_every_json_report_validates`` of tests/conftest.py.
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+import re
+from typing import Any
+
+import jsonschema
+import pytest
+from typer.testing import CliRunner
+
+from preloadcli.cli import app
+from preloadcli.reports.models import CheckReport, SolveReport
+from preloadcli.reports.schema import field_tables, report_schema, schema_file, update_docs
+from preloadcli.vocabulary import ReportKind
+from tests.conftest import ROOT, SPECS
+
+PATH_SPEC = SPECS / "wei-simaan-2010-path.yaml"
+DISK_SPEC = SPECS / "wei-simaan-2010-disk.yaml"
+REGENERATE = "regenerate: python -m preloadcli.reports.schema"
+runner = CliRunner()
+
+
+@pytest.mark.parametrize("kind", list(ReportKind), ids=str)
+def test_checked_in_report_schema_is_up_to_date(kind: ReportKind) -> None:
+    result = runner.invoke(app, ["schema", "--report", kind.value])
+    assert result.exit_code == 0, result.stderr
+    checked_in = json.loads((ROOT / schema_file(kind)).read_text(encoding="utf-8"))
+    assert json.loads(result.stdout) == checked_in, f"{schema_file(kind)} is stale; {REGENERATE}"
+    jsonschema.Draft202012Validator.check_schema(checked_in)
+    assert checked_in["title"] == f"preloadcli {kind} report"
+
+
+def test_docs_field_tables_are_generated_from_the_models() -> None:
+    text = (ROOT / "docs" / "interface.md").read_text(encoding="utf-8")
+    assert update_docs(text) == text, f"docs/interface.md is stale; {REGENERATE}"
+
+
+def test_every_report_field_is_documented() -> None:
+    """Every row of the generated tables (every field of every report, nested ones included)
+    has a meaning, and the verdict field says what decides it."""
+    rows = [line for line in field_tables().splitlines() if line.startswith("| `")]
+    assert len(rows) > 200
+    for row in rows:
+        field, kind, meaning = (cell.strip() for cell in row.strip("|").split(" | ", 2))
+        assert kind and meaning, f"{field} is not documented"
+    passed = [row for row in rows if row.startswith("| `passed` | boolean")]
+    assert passed and all("limits.ok" in row and "exit 1" in row for row in passed)
+
+
+def test_the_docs_links_resolve() -> None:
+    """Every relative link of docs/interface.md and the README names a file that exists."""
+    for document in (ROOT / "docs" / "interface.md", ROOT / "README.md"):
+        text = document.read_text(encoding="utf-8")
+        for target in re.findall(r"\]\(([^)#]+)(?:#[^)]*)?\)", text):
+            if "://" not in target:
+                assert (document.parent / target).exists(), f"{document.name}: {target}"
+
+
+def _solve_json(*args: str) -> dict[str, Any]:
+    result = runner.invoke(app, ["solve", str(PATH_SPEC), *args, "--format", "json"])
+    assert result.exit_code == 0, result.stderr
+    document: dict[str, Any] = json.loads(result.stdout)
+    return document
+
+
+def test_a_report_that_breaks_the_contract_fails_its_schema() -> None:
+    """Not a vacuous schema: a missing field, an unknown field, a wrong type, a wrong shape or a
+    value outside its vocabulary each fail validation."""
+    schema = report_schema(ReportKind.solve)
+    validator = jsonschema.Draft202012Validator(schema)
+    good = _solve_json("--method", "robust")
+    validator.validate(good)
+    missing = {key: value for key, value in good.items() if key != "passed"}
+    unknown = {**good, "pased": True}
+    wrong_type = {**good, "preloads": ["0.6", 0.8, 1.0]}
+    wrong_shape = {**good, "worst_pose": good["worst_pose"][:2]}
+    wrong_word = {**good, "method": "gradient"}
+    nested = copy.deepcopy(good)
+    nested["robust"]["active_constraints"][0]["kind"] = "stroke"
+    for bad in (missing, unknown, wrong_type, wrong_shape, wrong_word, nested):
+        assert not validator.is_valid(bad)
+
+
+def test_json_reports_read_back_into_their_models() -> None:
+    """A JSON report is its model's dump: it validates back into an equal model."""
+    document = _solve_json("--method", "robust")
+    report = SolveReport.model_validate(document)
+    assert report.model_dump(mode="json") == document
+    checked = runner.invoke(
+        app, ["check", str(DISK_SPEC), "--preloads", "0.6048,0.8102,0.9913", "-f", "json"]
+    )
+    check = CheckReport.model_validate_json(checked.stdout)
+    assert check.boundary_check is not None and check.boundary_check.assumption_holds
+    assert check.margin_map is not None and len(check.margin_map.margin) == check.task.grid_poses
+
+
+def test_an_infeasible_solve_report_validates_as_the_solve_schema(tmp_path: Any) -> None:
+    text = PATH_SPEC.read_text(encoding="utf-8").replace(
+        "method: paper", "method: robust\nlimits:\n  max_spring_torque: 0.05 N*m"
+    )
+    spec = tmp_path / "infeasible.yaml"
+    spec.write_text(text, encoding="utf-8")
+    result = runner.invoke(app, ["solve", str(spec), "--format", "json"])
+    assert result.exit_code == 1
+    document = json.loads(result.stdout)
+    jsonschema.Draft202012Validator(report_schema("solve")).validate(document)
+    assert document["feasible"] is False and "max_spring_torque" in document["message"]

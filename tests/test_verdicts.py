@@ -1,0 +1,109 @@
+"""One verdict: ``solve``, ``check``, ``batch``, the reports' ``passed`` and the exit codes all
+take pass or fail from :func:`preloadcli.analysis.judge`, and so cannot disagree."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+from pathlib import Path
+
+import pytest
+import yaml
+from typer.testing import CliRunner
+
+from preloadcli.analysis import judge, solve
+from preloadcli.cli import app
+from preloadcli.runs.batch import run_batch
+from preloadcli.spec import load_spec
+from tests.conftest import SPECS
+
+PATH_SPEC = SPECS / "wei-simaan-2010-path.yaml"
+runner = CliRunner()
+
+
+def _paper_spec_with_margin(folder: Path, margin: str) -> Path:
+    """The Sec. 6.2.1 spec (method: paper) with ``limits: {margin: MARGIN}``."""
+    data = yaml.safe_load(PATH_SPEC.read_text(encoding="utf-8"))
+    assert data["method"] == "paper"
+    data["limits"] = {"margin": margin}
+    target = folder / f"margin-{margin.replace(' ', '')}.yaml"
+    target.write_text(yaml.safe_dump(data), encoding="utf-8")
+    return target
+
+
+def test_a_missed_margin_fails_solve_check_and_batch_alike(tmp_path: Path) -> None:
+    """Issue 14's example: the paper's design is backlash-free with a margin of 7.83 N, so
+    ``limits: {margin: 100 N}`` is missed. solve exits 1, and batch (which used to read only
+    backlash_free and passed it) fails it too; check of the solved design says the same."""
+    spec = _paper_spec_with_margin(tmp_path, "100 N")
+    solved = runner.invoke(app, ["solve", str(spec), "--format", "json"])
+    assert solved.exit_code == 1, solved.stderr
+    report = json.loads(solved.stdout)
+    assert report["backlash_free"] is True and report["limits"]["meets_margin"] is False
+    assert report["passed"] is False
+    assert len(report["reasons"]) == 1 and "limits.margin 100 N" in report["reasons"][0]
+    assert "limits.margin 100 N" in solved.stderr
+
+    batch = run_batch([spec], jobs=1)
+    (outcome,) = batch.outcomes
+    assert (outcome.mode, outcome.verdict, outcome.exit_code) == ("solve", "fail", 1)
+    assert "limits.margin 100 N" in outcome.message
+    assert batch.exit_code == 1
+    assert runner.invoke(app, ["batch", str(spec), "--jobs", "1"]).exit_code == 1
+
+    preloads = ",".join(repr(v) for v in report["preloads"])
+    checked = runner.invoke(app, ["check", str(spec), "--preloads", preloads, "-f", "json"])
+    assert checked.exit_code == 1
+    assert json.loads(checked.stdout)["reasons"] == report["reasons"]
+
+
+def test_a_met_margin_passes_solve_check_and_batch_alike(tmp_path: Path) -> None:
+    """The same design with a margin it meets (5 N < 7.83 N) passes all three."""
+    spec = _paper_spec_with_margin(tmp_path, "5 N")
+    solved = runner.invoke(app, ["solve", str(spec), "--format", "json"])
+    assert solved.exit_code == 0, solved.stderr
+    report = json.loads(solved.stdout)
+    assert report["passed"] is True and report["reasons"] == []
+    assert report["min_margin"] > 5.0
+    (outcome,) = run_batch([spec], jobs=1).outcomes
+    assert (outcome.verdict, outcome.exit_code) == ("pass", 0)
+    preloads = ",".join(repr(v) for v in report["preloads"])
+    assert runner.invoke(app, ["check", str(spec), "--preloads", preloads]).exit_code == 0
+
+
+def test_the_batch_margin_is_the_verdict_s_margin_over_set_and_cases() -> None:
+    """batch's min_margin is the report's min_margin_with_cases: the least actuator force under
+    the worst admissible wrench or any case, plus epsilon, taken here from the report's own
+    per-case minima."""
+    solved = runner.invoke(app, ["solve", str(PATH_SPEC), "--format", "json"])
+    report = json.loads(solved.stdout)
+    forces = report["min_actuator_force"] + [
+        force for case in report["cases"] for force in case["min_actuator_force"]
+    ]
+    assert report["min_margin_with_cases"] == pytest.approx(min(forces) + report["epsilon"])
+    assert report["min_margin_with_cases"] <= report["min_margin"]
+    (outcome,) = run_batch([PATH_SPEC], jobs=1).outcomes
+    assert outcome.min_margin == report["min_margin_with_cases"]
+
+
+def test_judge_fails_on_each_cause_alone() -> None:
+    """Backlash, a missed margin, a spring torque limit, a refused certificate: each one alone
+    fails the design and is given as a reason; none of them passes it."""
+    result = solve(load_spec(PATH_SPEC))
+    evaluation, limits = result.evaluation, result.limits
+    passing = judge(evaluation, limits)
+    assert passing.passed and passing.exit_code == 0 and passing.reasons == ()
+    assert result.passed is passing.passed
+
+    backlash = dataclasses.replace(evaluation, backlash_free=False)
+    margin = dataclasses.replace(limits, meets_margin=False, margin=100.0)
+    torque = dataclasses.replace(limits, meets_torque_limits=False)
+    for verdict, needle in (
+        (judge(backlash, limits), "backlash possible"),
+        (judge(evaluation, margin), "limits.margin 100 N"),
+        (judge(evaluation, torque), "limits.max_spring_torque"),
+        (judge(evaluation, limits, certified=False), "not certified"),
+    ):
+        assert not verdict.passed and verdict.exit_code == 1
+        assert len(verdict.reasons) == 1 and needle in verdict.reasons[0]
+    assert judge(evaluation, limits, certified=True).passed
