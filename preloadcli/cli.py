@@ -190,15 +190,29 @@ def _plot_start(folder: Path | None) -> None:
     plot_folder(folder)
 
 
-def _with_figures(report: ReportType, paths: list[Path], output: Path | None) -> ReportType:
-    """The report listing its figures, relative to the report's folder when -o is given."""
+Progress = Callable[[int, int], None]
+
+
+def _with_figures(
+    report: ReportType,
+    folder: Path | None,
+    output: Path | None,
+    draw: Callable[[Any, Path, Progress], list[Path]],
+) -> ReportType:
+    """With --plot DIR: ``draw(plots, DIR, progress)`` the figures (a progress bar on stderr)
+    and list them in the report, relative to the report's folder when -o is given."""
+    if folder is None:
+        return report
+    from preloadcli.reports import plots
+
+    paths: list[Path] = _progress("drawing figures", lambda bar: draw(plots, folder, bar))
     for path in paths:
         _message(f"wrote {path}")
     if output is None:
         links = [path.as_posix() for path in paths]
     else:
-        folder = output.parent if str(output.parent) else Path(".")
-        links = [Path(os.path.relpath(path, folder)).as_posix() for path in paths]
+        where = output.parent if str(output.parent) else Path(".")
+        links = [Path(os.path.relpath(path, where)).as_posix() for path in paths]
     return cast(ReportType, report.model_copy(update={"figures": links}))
 
 
@@ -216,7 +230,7 @@ def _long_evaluation(loaded: Any, description: str) -> Any:
     )
 
 
-def _progress(description: str, work: Callable[[Callable[[int, int], None]], Any]) -> Any:
+def _progress(description: str, work: Callable[[Progress], Any]) -> Any:
     """Run ``work(progress)`` with a progress bar on stderr (silent off a terminal)."""
     from preloadcli.reports.progress import ProgressBar
 
@@ -224,38 +238,27 @@ def _progress(description: str, work: Callable[[Callable[[int, int], None]], Any
         return work(bar.update)
 
 
-def _solve_plots(
-    result: Any,
-    loaded: Any,
-    folder: Path,
-    fmt: PlotFormat,
-    method: Method | None,
-    objective: Objective | None,
-) -> list[Path]:
-    """The solve figures; for a disk workspace first the preload against radius (Table 3)."""
+def _radius_sweep(loaded: Any, method: Method | None, objective: Objective | None) -> Any:
+    """For a disk workspace at one orientation, the preload against radius (Table 3)."""
     from preloadcli.analysis.sweep import radius_sweep
-    from preloadcli.reports.plots import solve_figures
     from preloadcli.spec import OrientationRange
 
-    sweep = None
     workspace = loaded.spec.task.workspace
     if (
-        workspace is not None
-        and workspace.disk is not None
-        and not isinstance(workspace.orientation, OrientationRange)
+        workspace is None
+        or workspace.disk is None
+        or isinstance(workspace.orientation, OrientationRange)
     ):
-        sweep = _progress(
-            "preload against radius",
-            lambda progress: radius_sweep(
-                loaded, method=method, objective=objective, progress=progress
-            ),
-        )
-        for failure in sweep.failures:
-            _message(f"preload against radius: no solution for the circle of {failure}")
-    return _progress(
-        "drawing figures",
-        lambda progress: solve_figures(result, folder, sweep=sweep, fmt=fmt, progress=progress),
+        return None
+    sweep = _progress(
+        "preload against radius",
+        lambda progress: radius_sweep(
+            loaded, method=method, objective=objective, progress=progress
+        ),
     )
+    for failure in sweep.failures:
+        _message(f"preload against radius: no solution for the circle of {failure}")
+    return sweep
 
 
 @app.command(short_help="Required spring preloads, assembly angles and backlash margin.")
@@ -322,10 +325,15 @@ def solve(
         except InfeasibleError as error:  # a report that says so, for scripts and CI
             _emit(infeasible_report(loaded.spec, str(error)), output, report_format)
             raise
-        report = solve_report(result)
-        if plot is not None:
-            paths = _solve_plots(result, loaded, plot, plot_format, method, objective)
-            report = _with_figures(report, paths, output)
+        sweep = None if plot is None else _radius_sweep(loaded, method, objective)
+        report = _with_figures(
+            solve_report(result),
+            plot,
+            output,
+            lambda plots, folder, progress: plots.solve_figures(
+                result, folder, sweep=sweep, fmt=plot_format, progress=progress
+            ),
+        )
         _emit(report, output, report_format)
         for reason in report.reasons:
             _message(f"the solved design does not pass: {reason}")
@@ -422,15 +430,14 @@ def check(
         for note in result.notes:
             if note.startswith("Warning:"):
                 _message(note)
-        report = check_report(result)
-        if plot is not None:
-            from preloadcli.reports.plots import check_figures
-
-            paths = _progress(
-                "drawing figures",
-                lambda progress: check_figures(result, plot, fmt=plot_format, progress=progress),
-            )
-            report = _with_figures(report, paths, output)
+        report = _with_figures(
+            check_report(result),
+            plot,
+            output,
+            lambda plots, folder, progress: plots.check_figures(
+                result, folder, fmt=plot_format, progress=progress
+            ),
+        )
         _emit(report, output, report_format)
         if report.monte_carlo is not None and not report.monte_carlo.sound:
             _message("internal error: Monte Carlo found a force below the closed-form worst case")
@@ -532,15 +539,14 @@ def statics(
             singularity_resolution=step,
             singularity_orientation=theta,
         )
-        report = statics_report(result)
-        if plot is not None:
-            from preloadcli.reports.plots import statics_figures
-
-            paths = _progress(
-                "drawing figures",
-                lambda progress: statics_figures(result, plot, fmt=plot_format, progress=progress),
-            )
-            report = _with_figures(report, paths, output)
+        report = _with_figures(
+            statics_report(result),
+            plot,
+            output,
+            lambda plots, folder, progress: plots.statics_figures(
+                result, folder, fmt=plot_format, progress=progress
+            ),
+        )
         _emit(report, output, report_format)
         near = result.near_singular
         if near.any():
@@ -587,17 +593,14 @@ def stiffness(
         loaded = load_spec(spec)
         _plot_start(plot)
         result = stiffness_study(loaded, vertex_map=vertex_map)
-        report = stiffness_report(result)
-        if plot is not None:
-            from preloadcli.reports.plots import stiffness_figures
-
-            paths = _progress(
-                "drawing figures",
-                lambda progress: stiffness_figures(
-                    result, plot, fmt=plot_format, progress=progress
-                ),
-            )
-            report = _with_figures(report, paths, output)
+        report = _with_figures(
+            stiffness_report(result),
+            plot,
+            output,
+            lambda plots, folder, progress: plots.stiffness_figures(
+                result, folder, fmt=plot_format, progress=progress
+            ),
+        )
         _emit(report, output, report_format)
         return 0
 

@@ -1,12 +1,13 @@
 """From a spec to results: poses, the model along them, the preload design and its margins.
 
-This is the Python API the command line is built on::
+The layer below the public API (:mod:`preloadcli`, which turns these results into the typed
+reports of :mod:`preloadcli.reports.models`); its results keep the per-pose numpy arrays::
 
     from preloadcli.analysis import solve
     from preloadcli.spec import load_spec
 
     result = solve(load_spec("specs/wei-simaan-2010-path.yaml"))
-    result.preloads          # [N m], spring torques at the home pose
+    result.evaluation.forces    # [N], worst-case actuator force per pose and actuator
 
 Everything here is in SI units; the spec layer has already converted the user's units.
 Errors: :class:`~preloadcli.errors.SpecError` (and its :class:`~preloadcli.errors.TaskError`) for

@@ -161,21 +161,15 @@ def _limits(limits: LimitsCheck) -> LimitsReport:
     )
 
 
-def _design_fields(
-    evaluation: Evaluation,
-    limits: LimitsCheck,
-    *,
-    home_pose: Any,
-    preloads: Any,
-    assembly_angles: Any,
-    stiffness: Any,
-) -> dict[str, Any]:
+def _design_fields(result: SolveResult | CheckResult) -> dict[str, Any]:
     """The fields of :class:`~preloadcli.reports.models.DesignReport`, from the analysis."""
+    evaluation, limits = result.evaluation, result.limits
+    preloads, stiffness = result.preloads, result.stiffness
     verdict = judge(evaluation, limits)
     return {
-        "home_pose": _floats(home_pose),
+        "home_pose": _floats(result.home_pose),
         "preloads": _floats(preloads),
-        "assembly_angles_deg": _floats(np.rad2deg(assembly_angles)),
+        "assembly_angles_deg": _floats(np.rad2deg(result.assembly_angles)),
         "spring_stiffness": _floats(stiffness),
         "energy": energy(preloads, stiffness),
         "epsilon": evaluation.epsilon,
@@ -298,14 +292,7 @@ def solve_report(result: SolveResult) -> SolveReport:
         feasible=True,
         requirement=_requirement(result),
         robust=_robust(result),
-        **_design_fields(
-            result.evaluation,
-            result.limits,
-            home_pose=result.home_pose,
-            preloads=result.preloads,
-            assembly_angles=result.assembly_angles,
-            stiffness=result.stiffness,
-        ),
+        **_design_fields(result),
         notes=list(result.notes),
         spec=result.spec,
     )
@@ -376,14 +363,7 @@ def check_report(result: CheckResult) -> CheckReport:
         boundary_check=_boundary(result),
         margin_map=_margin_map(result),
         monte_carlo=_monte_carlo(result),
-        **_design_fields(
-            result.evaluation,
-            result.limits,
-            home_pose=result.home_pose,
-            preloads=result.preloads,
-            assembly_angles=result.assembly_angles,
-            stiffness=result.stiffness,
-        ),
+        **_design_fields(result),
         notes=notes + list(result.notes),
         spec=result.spec,
     )

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 from types import TracebackType
-from typing import TYPE_CHECKING, Any, TextIO
+from typing import TYPE_CHECKING, Any, Self, TextIO
 
 from preloadcli.spec import Disk, OrientationRange, Polygon, Rectangle, Spec
 from preloadcli.spec.models import polygon_signed_area
@@ -78,7 +78,7 @@ class ProgressBar:
         self._progress: Any = None
         self._task: Any = None
 
-    def __enter__(self) -> ProgressBar:
+    def __enter__(self) -> Self:
         if self.terminal:
             from rich.console import Console
             from rich.markup import escape
@@ -124,7 +124,7 @@ class ProgressBar:
             self._progress = None
 
 
-class BatchProgress:
+class BatchProgress(ProgressBar):
     """Progress of a batch: a :class:`ProgressBar` on a terminal, else plain lines.
 
     Plain lines look like ``[3/10] specs/x.yaml: pass``, in the order the specs finish. Use as a
@@ -141,30 +141,15 @@ class BatchProgress:
     """
 
     def __init__(self, total: int, stream: TextIO, *, terminal: bool) -> None:
-        self.total = total
+        super().__init__("preload batch", stream, terminal=terminal, total=total)
         self.done = 0
-        self.stream = stream
-        self.terminal = terminal
-        self._bar = ProgressBar("preload batch", stream, terminal=terminal, total=total)
-
-    def __enter__(self) -> BatchProgress:
-        self._bar.__enter__()
-        return self
 
     def advance(self, outcome: SpecOutcome) -> None:
         """One more spec has finished."""
         self.done += 1
         line = f"{outcome.path}: {outcome.verdict}"
         if self.terminal:
-            self._bar.update(self.done, self.total, f"preload batch {line}")
+            self.update(self.done, self.total, f"preload batch {line}")
         else:
             self.stream.write(f"[{self.done}/{self.total}] {line}\n")
             self.stream.flush()
-
-    def __exit__(
-        self,
-        kind: type[BaseException] | None,
-        error: BaseException | None,
-        traceback: TracebackType | None,
-    ) -> None:
-        self._bar.__exit__(kind, error, traceback)
