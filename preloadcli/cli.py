@@ -442,10 +442,11 @@ def check(
         if report.monte_carlo is not None and not report.monte_carlo.sound:
             _message("internal error: Monte Carlo found a force below the closed-form worst case")
             return 3
+        unit = report.effort_unit
         for event in report.backlash:
             _message(
-                f"backlash possible: actuator {event.actuator} reaches {event.force:.4f} N "
-                f"(below -{report.epsilon:g} N) under {event.under}"
+                f"backlash possible: actuator {event.actuator} reaches {event.force:.4f} {unit} "
+                f"(below -{report.epsilon:g} {unit}) under {event.under}"
             )
         for reason in report.reasons:
             if not reason.startswith("backlash possible"):  # said per actuator above

@@ -113,3 +113,19 @@ def test_an_infeasible_solve_report_validates_as_the_solve_schema(tmp_path: Any)
     document = json.loads(result.stdout)
     jsonschema.Draft202012Validator(report_schema("solve")).validate(document)
     assert document["feasible"] is False and "max_spring_torque" in document["message"]
+
+
+def test_reports_say_which_robot_and_the_unit_of_its_efforts() -> None:
+    """A 3-RRR's actuators are motors: its efforts, epsilon and margins are in N m, and every
+    rendering says so; the paper's 3-PRR's are forces in N."""
+    rrr = SPECS / "3rrr.yaml"
+    document = json.loads(runner.invoke(app, ["solve", str(rrr), "-f", "json"]).stdout)
+    assert (document["architecture"], document["effort_unit"]) == ("3-RRR", "N m")
+    assert document["spec"]["actuators"]["epsilon"] == document["epsilon"] == 0.02
+    text = runner.invoke(app, ["solve", str(rrr), "-f", "markdown"]).stdout
+    assert "| min torque [N m] |" in text and "-epsilon = -0.02 N m" in text
+    assert "[N]" not in text.split("## Backlash margin")[1]
+    paper = _solve_json()
+    assert (paper["architecture"], paper["effort_unit"]) == ("3-PRR", "N")
+    batch = runner.invoke(app, ["batch", str(rrr), str(PATH_SPEC), "-j", "1"]).stdout
+    assert " N m " in batch.splitlines()[1] and batch.splitlines()[2].split()[-2] == "N"

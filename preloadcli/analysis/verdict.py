@@ -69,7 +69,11 @@ class DesignVerdict:
 
 
 def judge(
-    evaluation: Evaluation, limits: LimitsCheck, *, certified: bool | None = None
+    evaluation: Evaluation,
+    limits: LimitsCheck,
+    *,
+    certified: bool | None = None,
+    effort_unit: str = "N",
 ) -> DesignVerdict:
     """The verdict on a mounted design from its margins and its design limits.
 
@@ -81,6 +85,8 @@ def judge(
         The spec's design limits at the design.
     certified : bool, optional
         The outcome of a certificate, where one was computed: False fails the design.
+    effort_unit : str
+        The unit of the actuator efforts in the reasons: "N" or "N m".
 
     Returns
     -------
@@ -98,8 +104,8 @@ def judge(
         reasons.append(f"backlash possible: actuator(s) {actuators} fall below -epsilon")
     if not limits.meets_margin and (evaluation.backlash_free or limits.margin > 0):
         reasons.append(
-            f"margin {limits.min_margin:.6g} N is below the required limits.margin "
-            f"{limits.margin:g} N"
+            f"margin {limits.min_margin:.6g} {effort_unit} is below the required limits.margin "
+            f"{limits.margin:g} {effort_unit}"
         )
     if not limits.meets_torque_limits:
         reasons.append("a spring torque leaves limits.min_spring_torque / limits.max_spring_torque")

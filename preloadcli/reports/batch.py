@@ -15,7 +15,7 @@ from preloadcli.vocabulary import Verdict
 
 __all__ = ["render_junit", "render_summary", "totals_line"]
 
-_HEADERS = ("spec", "verdict", "preloads [N m]", "min margin [N]", "time [s]")
+_HEADERS = ("spec", "verdict", "preloads [N m]", "min margin", "time [s]")
 
 
 def _preloads_text(entry: BatchEntry) -> str:
@@ -25,7 +25,8 @@ def _preloads_text(entry: BatchEntry) -> str:
 
 
 def _margin_text(entry: BatchEntry) -> str:
-    return "-" if entry.min_margin is None else f"{entry.min_margin:.4f}"
+    """The margin with its unit (N, or N m for revolute actuators)."""
+    return "-" if entry.min_margin is None else f"{entry.min_margin:.4f} {entry.effort_unit}"
 
 
 def _row(report: BatchReport, entry: BatchEntry) -> tuple[str, str, str, str, str]:
@@ -146,7 +147,7 @@ def render_junit(report: BatchReport) -> str:
             out = ET.SubElement(case, "system-out")
             out.text = (
                 f"{entry.message}; preloads [N m]: {_preloads_text(entry)}; "
-                f"min margin [N]: {_margin_text(entry)}"
+                f"min margin: {_margin_text(entry)}"
             )
     ET.indent(suites)
     return '<?xml version="1.0" encoding="utf-8"?>\n' + ET.tostring(suites, "unicode") + "\n"

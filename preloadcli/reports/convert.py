@@ -24,6 +24,7 @@ from preloadcli.analysis import (
     SolveResult,
     energy,
     judge,
+    robot_of,
 )
 from preloadcli.reports.models import (
     REPORT_SCHEMA_VERSION,
@@ -108,6 +109,12 @@ def _finite(value: float | None) -> float | None:
 # --- solve and check -----------------------------------------------------------------------------
 
 
+def _robot_fields(spec: Spec) -> dict[str, Any]:
+    """The header fields that say which robot: its architecture and the unit of its efforts."""
+    architecture = robot_of(spec).architecture
+    return {"architecture": architecture.name, "effort_unit": architecture.effort_unit}
+
+
 def _case(case: CaseResult) -> CaseMargin:
     return CaseMargin(
         wrench=_floats(case.wrench),
@@ -165,7 +172,7 @@ def _design_fields(result: SolveResult | CheckResult) -> dict[str, Any]:
     """The fields of :class:`~preloadcli.reports.models.DesignReport`, from the analysis."""
     evaluation, limits = result.evaluation, result.limits
     preloads, stiffness = result.preloads, result.stiffness
-    verdict = judge(evaluation, limits)
+    verdict = judge(evaluation, limits, effort_unit=robot_of(result.spec).architecture.effort_unit)
     return {
         "home_pose": _floats(result.home_pose),
         "preloads": _floats(preloads),
@@ -269,6 +276,7 @@ def infeasible_report(spec: Spec, message: str) -> InfeasibleSolveReport:
         version=__version__,
         command="solve",
         name=spec.name,
+        **_robot_fields(spec),
         method=spec.method,
         feasible=False,
         passed=False,
@@ -285,6 +293,7 @@ def solve_report(result: SolveResult) -> SolveReport:
         version=__version__,
         command="solve",
         name=result.name,
+        **_robot_fields(result.spec),
         method=result.method,
         psi_mode=result.psi_mode,
         integration_steps=result.integration_steps,
@@ -358,6 +367,7 @@ def check_report(result: CheckResult) -> CheckReport:
         version=__version__,
         command="check",
         name=result.name,
+        **_robot_fields(result.spec),
         task=CheckTask(kind=result.task_kind, grid_poses=result.grid_size),
         preload_source=result.preload_source,
         boundary_check=_boundary(result),
@@ -407,14 +417,15 @@ def _summary(label: str, unit: str, values: Any, poses: Any) -> SummaryEntry:
     )
 
 
-def _study_header(command: str, name: str, kind: str, home_pose: Any, count: int) -> dict[str, Any]:
+def _study_header(command: str, result: StaticsResult | StiffnessResult) -> dict[str, Any]:
     return {
         "schema_version": REPORT_SCHEMA_VERSION,
         "version": __version__,
         "command": command,
-        "name": name,
-        "task": StudyTask(kind=kind, poses=count),
-        "home_pose": _floats(home_pose),
+        "name": result.name,
+        **_robot_fields(result.spec),
+        "task": StudyTask(kind=result.task_kind, poses=int(result.poses.shape[0])),
+        "home_pose": _floats(result.home_pose),
     }
 
 
@@ -438,6 +449,8 @@ def _singularity(singularity: SingularityResult | None) -> SingularityReport | N
         return None
     return SingularityReport(
         pose=_floats(singularity.pose),
+        found=singularity.found,
+        crossings=singularity.crossings,
         smallest_singular_value=float(singularity.smallest_singular_value),
         condition_number=_finite(singularity.condition_number),
         scanned_poses=singularity.scanned_poses,
@@ -451,6 +464,7 @@ def _singularity(singularity: SingularityResult | None) -> SingularityReport | N
 def statics_report(result: StaticsResult) -> StaticsReport:
     """The ``statics`` report: the per-pose arrays and their summary."""
     poses = result.poses
+    unit = robot_of(result.spec).architecture.effort_unit
     jt, spring = result.actuators, result.springs
     near = np.flatnonzero(result.near_singular)
     series = [
@@ -474,11 +488,9 @@ def statics_report(result: StaticsResult) -> StaticsReport:
         ),
     ]
     return StaticsReport(
-        **_study_header(
-            "statics", result.name, result.task_kind, result.home_pose, int(poses.shape[0])
-        ),
+        **_study_header("statics", result),
         poses=_floats(poses),
-        actuator_map=_statics_map(jt, "J^T: actuator forces [N] to [N, N, N m]"),
+        actuator_map=_statics_map(jt, f"J^T: actuator efforts [{unit}] to [N, N, N m]"),
         spring_map=_statics_map(spring, "J^T J_psi_q^T: spring torques [N m] to [N, N, N m]"),
         manipulability_ratio=_reals(result.manipulability_ratio),
         near_singularity=NearSingularity(
@@ -510,9 +522,7 @@ def stiffness_report(result: StiffnessResult) -> StiffnessReport:
         ("J^T K_P J rotational stiffness k_tt", "N m/rad", result.k_without[:, 2, 2]),
     ]
     return StiffnessReport(
-        **_study_header(
-            "stiffness", result.name, result.task_kind, result.home_pose, int(poses.shape[0])
-        ),
+        **_study_header("stiffness", result),
         actuator_stiffness=_floats(result.actuator_stiffness),
         spring_stiffness=_floats(result.spring_stiffness),
         vertex_map=result.vertex_map,
@@ -558,6 +568,7 @@ def batch_report(result: BatchResult) -> BatchReport:
                 message=outcome.message,
                 preloads=outcome.preloads,
                 min_margin=outcome.min_margin,
+                effort_unit=outcome.effort_unit,
             )
             for outcome in result.outcomes
         ],

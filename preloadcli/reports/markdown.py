@@ -14,7 +14,6 @@ from collections.abc import Sequence
 
 from preloadcli.reports.models import (
     CheckReport,
-    DesignReport,
     InfeasibleSolveReport,
     Report,
     SolveReport,
@@ -64,6 +63,11 @@ def _free(free: bool) -> str:
     return "backlash-free" if free else "BACKLASH POSSIBLE"
 
 
+def _effort(report: SolveReport | CheckReport) -> tuple[str, str]:
+    """What an actuator effort is called and its unit: ("force", "N") or ("torque", "N m")."""
+    return ("force", "N") if report.effort_unit == "N" else ("torque", "N m")
+
+
 def _title(report: Report) -> str:
     return f"preload {report.command}: {report.name or 'unnamed spec'}"
 
@@ -73,10 +77,11 @@ def _title(report: Report) -> str:
 
 def summary_lines(report: SolveReport | CheckReport) -> list[str]:
     """Headline lines: the verdict and what limits the design."""
+    effort, unit = _effort(report)
     lines = [
         f"Verdict: {_free(report.backlash_free)} over {report.evaluated_poses} poses "
-        f"(every actuator force must stay above -epsilon = {-report.epsilon:g} N under every "
-        "admissible wrench and every listed case)."
+        f"(every actuator {effort} must stay above -epsilon = {-report.epsilon:g} {unit} under "
+        "every admissible wrench and every listed case)."
     ]
     if report.failing_actuators:
         failing = ", ".join(str(i) for i in report.failing_actuators)
@@ -100,10 +105,11 @@ def summary_lines(report: SolveReport | CheckReport) -> list[str]:
     return lines
 
 
-def backlash_lines(report: DesignReport) -> list[str]:
+def backlash_lines(report: SolveReport | CheckReport) -> list[str]:
     """Where backlash can occur: actuator, pose, wrench, force."""
+    _, unit = _effort(report)
     return [
-        f"Actuator {event.actuator}: {event.force:.4f} N at {pose_text(event.pose)} under "
+        f"Actuator {event.actuator}: {event.force:.4f} {unit} at {pose_text(event.pose)} under "
         f"{event.under} {wrench_text(event.wrench)} [N, N, N m]"
         for event in report.backlash
     ]
@@ -146,10 +152,11 @@ def limit_lines(report: SolveReport | CheckReport) -> list[str]:
     """The design limits: margin achieved against required, spring torque range."""
     limits = report.limits
     margin = report.min_margin
+    _, unit = _effort(report)
     shown = 0.0 if abs(margin) < 1e-9 * max(1.0, report.epsilon) else margin
     lines = [
-        f"Minimum margin above -epsilon: {shown:.6g} N (required "
-        f"{limits.margin:g} N: {'met' if limits.meets_margin else 'NOT MET'})."
+        f"Minimum margin above -epsilon: {shown:.6g} {unit} (required "
+        f"{limits.margin:g} {unit}: {'met' if limits.meets_margin else 'NOT MET'})."
     ]
     robust = isinstance(report, SolveReport) and report.robust is not None
     if robust and abs(shown - limits.margin) < 1e-6:
@@ -177,6 +184,7 @@ def extra_lines(report: SolveReport | CheckReport) -> list[str]:
     """The workspace boundary comparison and the Monte Carlo check, when present."""
     if not isinstance(report, CheckReport):
         return []
+    _, unit = _effort(report)
     lines = []
     boundary = report.boundary_check
     if boundary is not None:
@@ -188,9 +196,9 @@ def extra_lines(report: SolveReport | CheckReport) -> list[str]:
             "Paper's Sec. 4.2 assumption (the boundary holds the worst pose), per actuator: "
             f"{found}. Boundary minimum "
             + ", ".join(f"{f:.4f}" for f in boundary.boundary_min_actuator_force)
-            + " N; whole area "
+            + f" {unit}; whole area "
             + ", ".join(f"{f:.4f}" for f in boundary.area_min_actuator_force)
-            + " N."
+            + f" {unit}."
         )
     mc = report.monte_carlo
     if mc is not None:
@@ -198,7 +206,7 @@ def extra_lines(report: SolveReport | CheckReport) -> list[str]:
             f"Monte Carlo ({mc.samples_per_pose} wrenches per pose, seed {mc.seed}): lowest "
             "forces "
             + ", ".join(f"{f:.4f}" for f in mc.lowest_actuator_force)
-            + f" N; {'never below' if mc.sound else 'BELOW'} the closed-form worst case."
+            + f" {unit}; {'never below' if mc.sound else 'BELOW'} the closed-form worst case."
         )
     return lines
 
@@ -226,9 +234,16 @@ def design_table(report: SolveReport | CheckReport) -> Table:
     return header, rows
 
 
-def margin_table(report: DesignReport) -> Table:
+def margin_table(report: SolveReport | CheckReport) -> Table:
     """Per actuator: minimum force under the worst admissible wrench, and where."""
-    header = ["actuator", "min force [N]", "worst pose", "worst wrench [N, N, N m]", "status"]
+    effort, unit = _effort(report)
+    header = [
+        "actuator",
+        f"min {effort} [{unit}]",
+        "worst pose",
+        "worst wrench [N, N, N m]",
+        "status",
+    ]
     rows = []
     for i in range(3):
         failing = (i + 1) in report.failing_actuators
@@ -238,22 +253,18 @@ def margin_table(report: DesignReport) -> Table:
                 f"{report.min_actuator_force[i]:.4f}",
                 pose_text(report.worst_pose[i]),
                 wrench_text(report.worst_wrench[i]),
-                f"below -{report.epsilon:g} N" if failing else "ok",
+                f"below -{report.epsilon:g} {unit}" if failing else "ok",
             ]
         )
     return header, rows
 
 
-def case_table(report: DesignReport) -> Table:
+def case_table(report: SolveReport | CheckReport) -> Table:
     """Per wrench case: minimum force of each actuator and the largest scale factor."""
-    header = [
-        "wrench [N, N, N m]",
-        "min force 1 [N]",
-        "min force 2 [N]",
-        "min force 3 [N]",
-        "max scale",
-        "verdict",
-    ]
+    effort, unit = _effort(report)
+    header = ["wrench [N, N, N m]"]
+    header += [f"min {effort} {i} [{unit}]" for i in (1, 2, 3)]
+    header += ["max scale", "verdict"]
     rows = []
     for case in report.cases:
         scale = "unbounded" if case.max_scale_unbounded else _number(case.max_scale)
@@ -335,13 +346,24 @@ def headline_lines(report: StudyReport) -> list[str]:
         found = report.nearest_singularity
         if found is not None:
             cond = found.condition_number
-            lines.append(
-                f"Nearest singularity over {found.region} at "
-                f"{math.degrees(found.orientation):g} deg ({found.scanned_poses} reachable "
-                f"grid poses, {found.resolution * 1e3:g} mm spacing): least sigma_min(J^T) = "
-                f"{found.smallest_singular_value:.5g} at {pose_text(found.pose)}, "
-                f"cond(J^T) = {'inf' if cond is None else f'{cond:.4g}'}."
+            scan = (
+                f"over {found.region} at {math.degrees(found.orientation):g} deg "
+                f"({found.scanned_poses} reachable grid poses, {found.resolution * 1e3:g} mm "
+                "spacing)"
             )
+            where = (
+                f"sigma_min(J^T) = {found.smallest_singular_value:.5g} at "
+                f"{pose_text(found.pose)}, cond(J^T) = {'inf' if cond is None else f'{cond:.4g}'}"
+            )
+            if found.found:
+                lines.append(
+                    f"Nearest singularity {scan}: det J changes sign across {found.crossings} "
+                    f"grid edges; the nearest singular pose has {where}."
+                )
+            else:
+                lines.append(
+                    f"No direct singularity {scan}: det J keeps its sign; the least {where}."
+                )
     else:
         lines.append(
             f"K_P = {_stiffness_text(report.actuator_stiffness)} N/m, K_S = "

@@ -9,7 +9,9 @@ prints a model's JSON Schema (checked in as ``specs/report-KIND.schema.json``), 
 tables of ``docs/interface.md`` are generated from the field docstrings below.
 
 Units are SI (m, rad, N, N m, N m/rad, N/m) unless a field's name says otherwise
-(``assembly_angles_deg``). A pose is ``[x, y, theta]`` [m, m, rad], a wrench ``[fx, fy, mz]``
+(``assembly_angles_deg``). An actuator effort (a "force" field, epsilon, a margin) is in the
+report's ``effort_unit``: N for prismatic actuators (a 3-PRR, a 3-RPR), N m for revolute ones (a
+3-RRR). A pose is ``[x, y, theta]`` [m, m, rad], a wrench ``[fx, fy, mz]``
 [N, N, N m] applied by the environment to the platform; per-actuator and per-spring triples are
 in the order 1, 2, 3.
 
@@ -113,7 +115,7 @@ class CaseMargin(ReportModel):
     wrench: WrenchVector
     """The case's wrench [N, N, N m]."""
     min_actuator_force: Vector3
-    """Per actuator, the smallest force over the task under this wrench [N]."""
+    """Per actuator, the smallest effort over the task under this wrench [effort_unit]."""
     worst_pose: tuple[Pose, Pose, Pose]
     """Per actuator, the pose of that minimum."""
     backlash_free: bool
@@ -131,9 +133,9 @@ class BacklashEvent(ReportModel):
     actuator: int
     """The actuator, 1-based."""
     force: float
-    """Its lowest force [N], below -epsilon."""
+    """Its lowest effort [effort_unit], below -epsilon."""
     below_threshold_by: float
-    """How far that force is below -epsilon [N] (> 0)."""
+    """How far that effort is below -epsilon [effort_unit] (> 0)."""
     pose: Pose
     """The pose where it occurs."""
     wrench: WrenchVector
@@ -146,7 +148,7 @@ class LimitsReport(ReportModel):
     """The spec's design limits at the design."""
 
     margin: float
-    """The required margin above -epsilon, limits.margin [N]."""
+    """The required margin above -epsilon, limits.margin [effort_unit]."""
     meets_margin: bool
     """min_margin >= margin (within the force tolerance)."""
     spring_torque_min: Vector3
@@ -175,12 +177,13 @@ class DesignReport(ReportModel):
     """Elastic energy of the springs at the home pose, sum T_k^2 / (2 K_S,k) [J] (the paper's
     F, Eq. 23)."""
     epsilon: float
-    """The backlash threshold of the spec, actuators.epsilon [N]: an actuator force below
-    -epsilon is backlash."""
+    """The backlash threshold of the spec, actuators.epsilon [effort_unit]: an actuator effort
+    below -epsilon is backlash."""
     evaluated_poses: int
     """How many poses the margins were evaluated at (a workspace: its grid and its boundary)."""
     min_actuator_force: Vector3
-    """Per actuator, the minimum force over the task under the worst admissible wrench [N]."""
+    """Per actuator, the minimum effort over the task under the worst admissible wrench
+    [effort_unit]."""
     worst_pose: tuple[Pose, Pose, Pose]
     """Per actuator, the pose where that minimum occurs."""
     worst_wrench: tuple[WrenchVector, WrenchVector, WrenchVector]
@@ -194,11 +197,11 @@ class DesignReport(ReportModel):
     the design stays backlash-free; null when even the offset alone fails (or the set is a
     point)."""
     min_margin: float
-    """The smallest actuator force over the task under the worst admissible wrench, plus epsilon
-    [N]: what limits.margin is compared with."""
+    """The smallest actuator effort over the task under the worst admissible wrench, plus
+    epsilon [effort_unit]: what limits.margin is compared with."""
     min_margin_with_cases: float
-    """min_margin taken also over every wrench of wrench.cases [N]: negative where backlash is
-    possible (the batch summary's margin)."""
+    """min_margin taken also over every wrench of wrench.cases [effort_unit]: negative where
+    backlash is possible (the batch summary's margin)."""
     wrench_set_backlash_free: bool
     """Every actuator force stays at or above -epsilon under every admissible wrench (the cases
     not included)."""
@@ -229,6 +232,11 @@ class _Header(ReportModel):
     """The command that made the report."""
     name: str
     """The spec's name."""
+    architecture: str
+    """The robot's architecture: 3-PRR, 3-RRR or 3-RPR."""
+    effort_unit: Literal["N", "N m"]
+    """The unit of an actuator effort, of epsilon and of the margins: N (a force) for prismatic
+    actuators, N m (a torque) for revolute ones."""
 
 
 class _Trailer(ReportModel):
@@ -405,11 +413,11 @@ class BoundaryCheck(ReportModel):
     """The paper's Sec. 4.2 assumption tested: does the workspace boundary hold the worst pose?"""
 
     boundary_min_actuator_force: Vector3
-    """Per actuator, the minimum worst-case force over the boundary alone [N]."""
+    """Per actuator, the minimum worst-case effort over the boundary alone [effort_unit]."""
     area_min_actuator_force: Vector3
-    """The same over the whole area, grid and boundary [N]."""
+    """The same over the whole area, grid and boundary [effort_unit]."""
     boundary_finds_worst: tuple[bool, bool, bool]
-    """Per actuator, the boundary's minimum equals the area's (within 1e-9 N relative)."""
+    """Per actuator, the boundary's minimum equals the area's (within 1e-9 relative)."""
     assumption_holds: bool
     """boundary_finds_worst for every actuator."""
 
@@ -424,7 +432,7 @@ class MarginMap(ReportModel):
     theta: list[float]
     """Grid pose orientation [rad]."""
     margin: list[float]
-    """The smallest worst-case actuator force there, plus epsilon [N]."""
+    """The smallest worst-case actuator effort there, plus epsilon [effort_unit]."""
     limiting_actuator: list[int]
     """The actuator (1-based) of that smallest force."""
 
@@ -437,16 +445,17 @@ class MonteCarloReport(ReportModel):
     seed: int
     """Seed of the generator."""
     lowest_actuator_force: Vector3
-    """Per actuator, the lowest force found over every pose and sample [N]."""
+    """Per actuator, the lowest effort found over every pose and sample [effort_unit]."""
     lowest_pose: tuple[Pose, Pose, Pose]
     """Per actuator, where it was found."""
     lowest_wrench: tuple[WrenchVector, WrenchVector, WrenchVector]
     """Per actuator, the sampled wrench that gave it [N, N, N m]."""
     largest_gap: float
-    """The largest sampled minimum minus closed-form minimum over poses and actuators [N]
+    """The largest sampled minimum minus closed-form minimum over poses and actuators
+    [effort_unit]
     (>= 0 when sound; it shrinks as the sample count grows)."""
     sound: bool
-    """No sampled force fell below the closed-form worst case (beyond 1e-9 N relative); false
+    """No sampled effort fell below the closed-form worst case (beyond 1e-9 relative); false
     would be an internal error (exit 3)."""
 
 
@@ -537,10 +546,17 @@ class NearSingularity(ReportModel):
 
 
 class SingularityReport(ReportModel):
-    """Where sigma_min(J^T) is least over a grid of reachable poses (--locate-singularity)."""
+    """The direct (parallel) singularities of J over a grid of reachable poses
+    (--locate-singularity)."""
 
     pose: Pose
-    """The grid pose of the least sigma_min(J^T)."""
+    """With found: the singular pose (det J = 0 on a grid edge where it changes sign) nearest to
+    the reference pose; else the grid pose of the least sigma_min(J^T)."""
+    found: bool
+    """A direct singularity (det J changing sign between neighbouring reachable grid poses)
+    lies within the scanned set."""
+    crossings: int
+    """Grid edges across which det J changes sign."""
     smallest_singular_value: float
     """sigma_min(J^T) there (SI; 0 at a parallel singularity)."""
     condition_number: float | None
@@ -572,7 +588,7 @@ class _StaticsHead(StudyReport):
     poses: list[Pose]
     """The task's poses."""
     actuator_map: StaticsMap
-    """J^T: actuator forces [N] to the wrench [N, N, N m] (Eq. 15)."""
+    """J^T: actuator efforts [effort_unit] to the wrench [N, N, N m] (Eq. 15)."""
     spring_map: StaticsMap
     """J^T J_psi_q^T: spring torques [N m] to the wrench (the b^T b term of Eq. 18)."""
     manipulability_ratio: list[Real]
@@ -662,8 +678,11 @@ class BatchEntry(ReportModel):
     preloads: Vector3 | None
     """The solved or checked preloads [N m]; null on error or when infeasible."""
     min_margin: float | None
-    """The report's min_margin_with_cases [N]: negative where backlash is possible; null on
-    error or when infeasible."""
+    """The report's min_margin_with_cases [effort_unit]: negative where backlash is possible;
+    null on error or when infeasible."""
+    effort_unit: Literal["N", "N m"] | None
+    """The unit of min_margin: N for prismatic actuators, N m for revolute ones; null when the
+    spec could not be read."""
 
 
 class BatchTotals(ReportModel):

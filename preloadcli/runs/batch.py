@@ -69,9 +69,12 @@ class SpecOutcome:
     preloads : tuple of float or None
         Spring torques at the home pose [N m]: solved (``solve``) or checked (``check``).
     min_margin : float or None
-        The smallest actuator force over the task, under the worst admissible wrench and under
-        every listed case, plus ``epsilon`` [N]: negative where backlash is possible (the
-        verdict's ``min_margin_with_cases``).
+        The smallest actuator effort over the task, under the worst admissible wrench and under
+        every listed case, plus ``epsilon`` [``effort_unit``]: negative where backlash is
+        possible (the verdict's ``min_margin_with_cases``).
+    effort_unit : str or None
+        ``"N"`` for prismatic actuators, ``"N m"`` for revolute ones; None when the spec could
+        not be read.
     seconds : float
         Time to load and analyse this spec [s] (in its worker).
     """
@@ -84,6 +87,7 @@ class SpecOutcome:
     name: str = ""
     preloads: tuple[float, float, float] | None = None
     min_margin: float | None = None
+    effort_unit: str | None = None
     seconds: float = 0.0
 
 
@@ -243,7 +247,8 @@ def run_spec(path: str, mode: BatchMode) -> SpecOutcome:
     except Exception as error:  # a bug: reported as such, and the batch goes on
         message = f"internal error: {type(error).__name__}: {error}"
         return outcome(Verdict.error, message, INTERNAL_ERROR)
-    verdict = analysis.judge(result.evaluation, result.limits)
+    unit = analysis.robot_of(loaded.spec).architecture.effort_unit
+    verdict = analysis.judge(result.evaluation, result.limits, effort_unit=unit)
     p1, p2, p3 = (float(v) for v in result.preloads)
     return SpecOutcome(
         path=path,
@@ -254,6 +259,7 @@ def run_spec(path: str, mode: BatchMode) -> SpecOutcome:
         name=name,
         preloads=(p1, p2, p3),
         min_margin=verdict.min_margin_with_cases,
+        effort_unit=unit,
         seconds=time.perf_counter() - start,
     )
 
