@@ -20,6 +20,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from preloadcli.errors import OptionError
+from preloadcli.vocabulary import BatchMode, Method, Objective, PsiMode, VertexMap
 
 if TYPE_CHECKING:
     from preloadcli.reports.models import (
@@ -30,7 +31,6 @@ if TYPE_CHECKING:
         StiffnessReport,
     )
     from preloadcli.spec import LoadedSpec
-    from preloadcli.vocabulary import BatchMode, Method, Objective, PsiMode, VertexMap
 
 __all__ = ["batch", "check", "load_spec", "solve", "statics", "stiffness"]
 
@@ -264,7 +264,9 @@ def statics(
     return statics_report(result)
 
 
-def stiffness(spec: LoadedSpec, *, vertex_map: VertexMap | str = "paper") -> StiffnessReport:
+def stiffness(
+    spec: LoadedSpec, *, vertex_map: VertexMap | str = VertexMap.paper
+) -> StiffnessReport:
     """Stiffness with and without flexures and SPI 1-4 along the task (Secs. 5, 6.3).
 
     Parameters
@@ -290,7 +292,6 @@ def stiffness(spec: LoadedSpec, *, vertex_map: VertexMap | str = "paper") -> Sti
     """
     from preloadcli.analysis.studies import stiffness_study
     from preloadcli.reports.convert import stiffness_report
-    from preloadcli.vocabulary import VertexMap
 
     chosen = VertexMap.parse(vertex_map, "vertex_map")
     return stiffness_report(stiffness_study(spec, vertex_map=chosen))
@@ -299,7 +300,7 @@ def stiffness(spec: LoadedSpec, *, vertex_map: VertexMap | str = "paper") -> Sti
 def batch(
     paths: Sequence[str | os.PathLike[str]],
     *,
-    mode: BatchMode | str = "auto",
+    mode: BatchMode | str = BatchMode.auto,
     jobs: int | None = None,
 ) -> BatchReport:
     """Solve (or check) every spec of files, folders and glob patterns, as ``preload batch``.

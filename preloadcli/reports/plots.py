@@ -424,7 +424,7 @@ def robot_figure(
     kind: str,
     *,
     stem: str = "robot",
-    fmt: str = "png",
+    fmt: PlotFormat | str = PlotFormat.png,
 ) -> Path:
     """The robot at its home (mounting) pose with the task, whole and zoomed on the task.
 
@@ -493,7 +493,7 @@ def force_profile_figure(
     *,
     start: int = 0,
     stem: str = "forces",
-    fmt: str = "png",
+    fmt: PlotFormat | str = PlotFormat.png,
 ) -> Path:
     """Actuator forces along the path under the worst admissible wrench and each case.
 
@@ -587,7 +587,7 @@ def margin_map_figure(
     grid_size: int,
     *,
     stem: str = "margin-map",
-    fmt: str = "png",
+    fmt: PlotFormat | str = PlotFormat.png,
 ) -> Path:
     """The backlash margin over a workspace's grid and the actuator that limits it.
 
@@ -723,7 +723,11 @@ def margin_map_figure(
 
 
 def preload_sweep_figure(
-    folder: str | Path, sweep: RadiusSweep, *, stem: str = "preload-vs-radius", fmt: str = "png"
+    folder: str | Path,
+    sweep: RadiusSweep,
+    *,
+    stem: str = "preload-vs-radius",
+    fmt: PlotFormat | str = PlotFormat.png,
 ) -> Path:
     """Required spring preloads against the radius of concentric circles (Table 3).
 
@@ -784,7 +788,11 @@ def preload_sweep_figure(
 
 
 def force_ellipses_figure(
-    folder: str | Path, result: StaticsResult, *, stem: str = "force-ellipses", fmt: str = "png"
+    folder: str | Path,
+    result: StaticsResult,
+    *,
+    stem: str = "force-ellipses",
+    fmt: PlotFormat | str = PlotFormat.png,
 ) -> Path:
     """Force ellipses of ``J^T`` and ``J^T J_psi_q^T`` along the task (Fig. 5).
 
@@ -882,7 +890,11 @@ def force_ellipses_figure(
 
 
 def conditioning_figure(
-    folder: str | Path, result: StaticsResult, *, stem: str = "conditioning", fmt: str = "png"
+    folder: str | Path,
+    result: StaticsResult,
+    *,
+    stem: str = "conditioning",
+    fmt: PlotFormat | str = PlotFormat.png,
 ) -> Path:
     """Manipulability ratio and inverse condition numbers along the task (Fig. 6).
 
@@ -945,7 +957,7 @@ def stiffness_ellipses_figure(
     result: StiffnessResult,
     *,
     stem: str = "stiffness-ellipses",
-    fmt: str = "png",
+    fmt: PlotFormat | str = PlotFormat.png,
 ) -> Path:
     """Translational stiffness ellipses with and without flexures along the task (Fig. 10).
 
@@ -1013,7 +1025,7 @@ def stiffness_indices_figure(
     result: StiffnessResult,
     *,
     stem: str = "stiffness-indices",
-    fmt: str = "png",
+    fmt: PlotFormat | str = PlotFormat.png,
 ) -> Path:
     """SPI 1-4 of Table 1 along the task (Fig. 11), one panel each.
 
@@ -1064,7 +1076,7 @@ def solve_figures(
     folder: str | Path,
     *,
     sweep: RadiusSweep | None = None,
-    fmt: str = "png",
+    fmt: PlotFormat | str = PlotFormat.png,
     progress: Progress | None = None,
 ) -> list[Path]:
     """The figures of a ``solve`` report.
@@ -1107,7 +1119,7 @@ def check_figures(
     result: CheckResult,
     folder: str | Path,
     *,
-    fmt: str = "png",
+    fmt: PlotFormat | str = PlotFormat.png,
     progress: Progress | None = None,
 ) -> list[Path]:
     """The figures of a ``check`` report: robot, forces, and for a workspace the margin map.
@@ -1172,7 +1184,7 @@ def statics_figures(
     result: StaticsResult,
     folder: str | Path,
     *,
-    fmt: str = "png",
+    fmt: PlotFormat | str = PlotFormat.png,
     progress: Progress | None = None,
 ) -> list[Path]:
     """The figures of a ``statics`` report: robot, force ellipses (Fig. 5), conditioning (Fig. 6).
@@ -1199,7 +1211,7 @@ def stiffness_figures(
     result: StiffnessResult,
     folder: str | Path,
     *,
-    fmt: str = "png",
+    fmt: PlotFormat | str = PlotFormat.png,
     progress: Progress | None = None,
 ) -> list[Path]:
     """The figures of a ``stiffness`` report: robot, stiffness ellipses (Fig. 10), SPI (Fig. 11).
