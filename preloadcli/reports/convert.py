@@ -109,10 +109,18 @@ def _finite(value: float | None) -> float | None:
 # --- solve and check -----------------------------------------------------------------------------
 
 
-def _robot_fields(spec: Spec) -> dict[str, Any]:
-    """The header fields that say which robot: its architecture and the unit of its efforts."""
+def _header(command: str, spec: Spec) -> dict[str, Any]:
+    """The fields every report of one spec starts with: the format, the command, the spec's
+    name, the robot's architecture and the unit of its efforts."""
     architecture = robot_of(spec).architecture
-    return {"architecture": architecture.name, "effort_unit": architecture.effort_unit}
+    return {
+        "schema_version": REPORT_SCHEMA_VERSION,
+        "version": __version__,
+        "command": command,
+        "name": spec.name,
+        "architecture": architecture.name,
+        "effort_unit": architecture.effort_unit,
+    }
 
 
 def _case(case: CaseResult) -> CaseMargin:
@@ -272,11 +280,7 @@ def _robust(result: SolveResult) -> RobustReport | None:
 def infeasible_report(spec: Spec, message: str) -> InfeasibleSolveReport:
     """The ``solve`` report when no preload meets the constraints (exit 1)."""
     return InfeasibleSolveReport(
-        schema_version=REPORT_SCHEMA_VERSION,
-        version=__version__,
-        command="solve",
-        name=spec.name,
-        **_robot_fields(spec),
+        **_header("solve", spec),
         method=spec.method,
         feasible=False,
         passed=False,
@@ -289,11 +293,7 @@ def infeasible_report(spec: Spec, message: str) -> InfeasibleSolveReport:
 def solve_report(result: SolveResult) -> SolveReport:
     """The ``solve`` report of a solved design."""
     return SolveReport(
-        schema_version=REPORT_SCHEMA_VERSION,
-        version=__version__,
-        command="solve",
-        name=result.name,
-        **_robot_fields(result.spec),
+        **_header("solve", result.spec),
         method=result.method,
         psi_mode=result.psi_mode,
         integration_steps=result.integration_steps,
@@ -363,11 +363,7 @@ def check_report(result: CheckResult) -> CheckReport:
             "a JSON report; write it as CSV with --map FILE"
         )
     return CheckReport(
-        schema_version=REPORT_SCHEMA_VERSION,
-        version=__version__,
-        command="check",
-        name=result.name,
-        **_robot_fields(result.spec),
+        **_header("check", result.spec),
         task=CheckTask(kind=result.task_kind, grid_poses=result.grid_size),
         preload_source=result.preload_source,
         boundary_check=_boundary(result),
@@ -419,11 +415,7 @@ def _summary(label: str, unit: str, values: Any, poses: Any) -> SummaryEntry:
 
 def _study_header(command: str, result: StaticsResult | StiffnessResult) -> dict[str, Any]:
     return {
-        "schema_version": REPORT_SCHEMA_VERSION,
-        "version": __version__,
-        "command": command,
-        "name": result.name,
-        **_robot_fields(result.spec),
+        **_header(command, result.spec),
         "task": StudyTask(kind=result.task_kind, poses=int(result.poses.shape[0])),
         "home_pose": _floats(result.home_pose),
     }
