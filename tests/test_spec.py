@@ -304,6 +304,46 @@ def test_union_member_names_are_not_in_locations() -> None:
     )
 
 
+def test_a_key_named_like_a_union_tag_keeps_its_location() -> None:
+    """pydantic puts the tag of the orientation union ("range") in its locations; only that tag
+    is dropped, not a key of the same name that the user wrote."""
+    workspace = {
+        "disk": {"radius": "10 mm"},
+        "resolution": "1 mm",
+        "orientation": {"min": "-5 deg", "max": "5 deg", "samples": 11, "range": 3},
+    }
+    assert _error(_with("task", {"workspace": workspace})).startswith(
+        "x.yaml: task.workspace.orientation.range: unknown key (allowed: min, max, samples)"
+    )
+
+
+@pytest.mark.parametrize(
+    ("path", "value", "expected"),
+    [
+        ("task.path", {"polyline": {"waypoints": [[0, 0], [1]]}},
+         "waypoints[1]: must have exactly 2 items, got 1"),
+        ("task.home_pose", [0, 0, 0, 0], "task.home_pose: must have exactly 3 items, got 4"),
+        ("wrench.offset", "1 N", 'wrench.offset: must be a list of 3 items, got "1 N"'),
+        ("design.preloads", 1, "design.preloads: must be a list of 3 items, got 1"),
+        ("springs.stiffness", [], "must have exactly 3 items, got 0 (or give one value)"),
+    ],
+)  # fmt: skip
+def test_lists_of_the_wrong_length_say_the_length(path: str, value: object, expected: str) -> None:
+    assert expected in _error(_with(path, value))
+
+
+def test_a_misspelt_key_and_another_error_in_the_same_section_are_both_reported() -> None:
+    data = _with("robot.leg_length", None)
+    data["robot"]["leg_lenght"] = "50 mm"
+    data["robot"]["base_radius"] = "-1 mm"
+    lines = _error(data).splitlines()
+    assert lines == [
+        "x.yaml: robot.base_radius: must be > 0, got -0.001 m",
+        "x.yaml: robot.leg_lenght: unknown key (allowed: architecture, base_radius, "
+        "platform_radius, leg_length, working_mode, stroke); did you mean leg_length?",
+    ]
+
+
 @pytest.mark.parametrize(
     ("path", "value", "expected"),
     [

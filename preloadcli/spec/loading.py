@@ -5,6 +5,10 @@ problem, each starting with the spec's name, then the dotted field and a short m
 
     specs/x.yaml: robot.leg_length: must be > 0, got -0.05 m (line 5)
 
+The messages come from pydantic's own ``errors()``: its error types get a message from a table
+(:data:`_TEMPLATES`), the spec's validators raise ValueError or custom error types with the
+final message (unknown keys, lists of the wrong length; see :mod:`preloadcli.spec.models`).
+
 YAML is read with a restricted ``yaml.SafeLoader``: no Python tags, no duplicate keys, a mapping
 at the top, at most 100 aliases, nesting at most 50 deep, at most a million nodes once aliases are
 expanded, and files up to 10 MB. Unlike plain YAML 1.1, ``1e-3`` is read as a number.
@@ -12,20 +16,18 @@ expanded, and files up to 10 MB. Unlike plain YAML 1.1, ``1e-3`` is read as a nu
 
 from __future__ import annotations
 
-import difflib
 import re
-import types
-import typing
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import yaml
-from pydantic import BaseModel, Tag, ValidationError
+from pydantic import ValidationError
 from pydantic_core import ErrorDetails
 
 from ..errors import SpecError
-from .models import Spec
+from .models import TAGGED_UNIONS, Spec
+from .text import describe, printable
 
 __all__ = [
     "MAX_ALIASES",
@@ -236,164 +238,57 @@ def _read_yaml(path: Path) -> tuple[Any, yaml.Node | None]:
 
 # --- validation errors --------------------------------------------------------------------------
 
-
-def _unwrap(annotation: Any) -> Any:
-    """Strip ``Annotated`` and ``| None`` from a type annotation."""
-    while True:
-        if typing.get_origin(annotation) is typing.Annotated:
-            annotation = typing.get_args(annotation)[0]
-            continue
-        if typing.get_origin(annotation) in (typing.Union, types.UnionType):
-            members = [a for a in typing.get_args(annotation) if a is not type(None)]
-            if len(members) == 1:
-                annotation = members[0]
-                continue
-        return annotation
-
-
-def _union_member(annotation: Any, tag: str) -> Any:
-    """The member of a tagged union with pydantic ``Tag(tag)``, or None."""
-    if typing.get_origin(annotation) not in (typing.Union, types.UnionType):
-        return None
-    for member in typing.get_args(annotation):
-        if typing.get_origin(member) is typing.Annotated:
-            if any(isinstance(m, Tag) and m.tag == tag for m in member.__metadata__):
-                return member
-    return None
-
-
-@dataclass(frozen=True)
-class _Location:
-    dotted: str  # "wrench.cases[1][2]"
-    keys: tuple[str | int, ...]  # the location in the document (no union tags)
-    annotation: Any  # type expected there, unwrapped; None if unknown
-
-
-def _locate(loc: tuple[str | int, ...]) -> _Location:
-    """Follow a pydantic error location through the Spec model."""
-    annotation: Any = Spec
-    keys: list[str | int] = []
-    for segment in loc:
-        annotation = _unwrap(annotation)
-        if isinstance(segment, str):
-            member = _union_member(annotation, segment)
-            if member is not None:
-                annotation = member
-                continue
-            keys.append(segment)
-            fields = (
-                annotation.model_fields
-                if isinstance(annotation, type) and issubclass(annotation, BaseModel)
-                else {}
-            )
-            annotation = fields[segment].annotation if segment in fields else None
-        else:
-            keys.append(segment)
-            args = typing.get_args(annotation) if typing.get_origin(annotation) is tuple else ()
-            if len(args) == 2 and args[1] is Ellipsis:
-                annotation = args[0]
-            elif 0 <= segment < len(args):
-                annotation = args[segment]
-            else:
-                annotation = None
-    dotted = ""
-    for key in keys:
-        dotted += f"[{key}]" if isinstance(key, int) else (f".{key}" if dotted else str(key))
-    return _Location(dotted, tuple(keys), _unwrap(annotation))
-
-
-def _describe(value: object) -> str:
-    if value is None:
-        return "null"
-    if isinstance(value, bool):
-        return str(value).lower()
-    if isinstance(value, str):
-        text = _printable(value)
-        return f'"{text}"' if len(text) <= 60 else f'"{text[:57]}..."'
-    if isinstance(value, dict):
-        return "a mapping"
-    text = repr(value)
-    return text if len(text) <= 60 else text[:57] + "..."
-
-
-def _printable(text: str) -> str:
-    """``text`` with control characters escaped (``\\r``), so a message stays on its line."""
-    if text.isprintable():
-        return text
-    return "".join(c if c.isprintable() else c.encode("unicode_escape").decode() for c in text)
-
+_TEMPLATES = {
+    "missing": "missing (required)",
+    "int_type": "must be an integer, got {input}",
+    "int_parsing": "must be an integer, got {input}",
+    "int_from_float": "must be an integer, got {input}",
+    "float_type": "must be a number, got {input}",
+    "float_parsing": "must be a number, got {input}",
+    "finite_number": "must be finite, got {input}",
+    "bool_type": "must be true or false, got {input}",
+    "bool_parsing": "must be true or false, got {input}",
+    "string_type": "must be a string, got {input}",
+    "literal_error": "must be {expected}, got {input}",
+    "enum": "must be {expected}, got {input}",
+    "greater_than": "must be > {gt}, got {input}",
+    "greater_than_equal": "must be >= {ge}, got {input}",
+    "less_than": "must be < {lt}, got {input}",
+    "less_than_equal": "must be <= {le}, got {input}",
+    "too_short": "must have at least {min_length} items, got {actual_length}",
+    "too_long": "must have at most {max_length} items, got {actual_length}",
+    "tuple_type": "must be a list, got {input}",
+    "list_type": "must be a list, got {input}",
+    "model_type": "must be a mapping, got {input}",
+    "model_attributes_type": "must be a mapping, got {input}",
+    "dict_type": "must be a mapping, got {input}",
+}
+"""Messages for pydantic's own error types, filled from the error's ``ctx`` and input. The
+spec's validators raise ValueError or custom error types whose message is final."""
 
 _MAX_MESSAGE = 300
 """Longest message of one field error [characters]; the value quoted in it is cut."""
 
 
-def _length(value: object) -> str:
-    return str(len(value)) if isinstance(value, list | tuple) else _describe(value)
-
-
-def _fixed_length(annotation: Any) -> int | None:
-    if typing.get_origin(annotation) is not tuple:
-        return None
-    args = typing.get_args(annotation)
-    return None if len(args) == 2 and args[1] is Ellipsis else len(args)
-
-
-def _message(error: ErrorDetails, where: _Location) -> str:
-    """A short message for one pydantic error."""
-    kind = error["type"]
+def _message(error: ErrorDetails) -> str:
+    """The message of one pydantic error, without its location."""
     ctx = error.get("ctx", {})
-    value = error.get("input")
-    if kind == "missing":
-        return "missing (required)"
-    if kind == "extra_forbidden":
-        parent = _locate(tuple(error["loc"][:-1])).annotation
-        allowed: list[str] = []
-        if isinstance(parent, type) and issubclass(parent, BaseModel):
-            allowed = list(parent.model_fields)
-        message = f"unknown key (allowed: {', '.join(allowed)})"
-        close = difflib.get_close_matches(str(error["loc"][-1]), allowed, n=1)
-        return f"{message}; did you mean {close[0]}?" if close else message
-    if kind in ("value_error", "assertion_error"):
-        cause = ctx.get("error")
-        if cause is not None:
-            return str(cause)
-        return re.sub(r"^(Value error|Assertion failed), ", "", error["msg"])
-    if kind in ("int_type", "int_parsing", "int_from_float"):
-        return f"must be an integer, got {_describe(value)}"
-    if kind in ("float_type", "float_parsing"):
-        return f"must be a number, got {_describe(value)}"
-    if kind == "finite_number":
-        return f"must be finite, got {_describe(value)}"
-    if kind in ("bool_type", "bool_parsing"):
-        return f"must be true or false, got {_describe(value)}"
-    if kind == "string_type":
-        return f"must be a string, got {_describe(value)}"
-    if kind in ("literal_error", "enum"):
-        return f"must be {ctx.get('expected')}, got {_describe(value)}"
-    bounds = {
-        "greater_than": (">", "gt"),
-        "greater_than_equal": (">=", "ge"),
-        "less_than": ("<", "lt"),
-        "less_than_equal": ("<=", "le"),
-    }
-    if kind in bounds:
-        relation, name = bounds[kind]
-        return f"must be {relation} {ctx.get(name)}, got {_describe(value)}"
-    if kind in ("too_short", "too_long"):
-        exact = _fixed_length(where.annotation)
-        actual = ctx.get("actual_length")
-        if exact is not None:
-            return f"must have exactly {exact} items, got {actual}"
-        if kind == "too_short":
-            return f"must have at least {ctx.get('min_length')} items, got {actual}"
-        return f"must have at most {ctx.get('max_length')} items, got {actual}"
-    if kind in ("tuple_type", "list_type", "iterable_type"):
-        exact = _fixed_length(where.annotation)
-        items = f" of {exact} items" if exact is not None else ""
-        return f"must be a list{items}, got {_describe(value)}"
-    if kind in ("model_type", "model_attributes_type", "dict_type"):
-        return f"must be a mapping, got {_describe(value)}"
-    return str(error["msg"])
+    template = _TEMPLATES.get(error["type"])
+    if template is not None:
+        return template.format_map({**ctx, "input": describe(error.get("input"))})
+    cause = ctx.get("error")
+    if error["type"] in ("value_error", "assertion_error") and cause is not None:
+        return str(cause)
+    return error["msg"]
+
+
+def _document_keys(loc: tuple[str | int, ...]) -> tuple[str | int, ...]:
+    """The location in the document: pydantic's location without the tags of tagged unions."""
+    return tuple(
+        segment
+        for previous, segment in zip((None, *loc), loc, strict=False)
+        if not (isinstance(previous, str) and segment in TAGGED_UNIONS.get(previous, ()))
+    )
 
 
 def _line(node: yaml.Node | None, keys: tuple[str | int, ...]) -> int | None:
@@ -422,20 +317,6 @@ def _line(node: yaml.Node | None, keys: tuple[str | int, ...]) -> int | None:
     return line
 
 
-def _misspelt_missing(errors: list[ErrorDetails]) -> set[tuple[str | int, ...]]:
-    """Locations of missing fields that an unknown key beside them is a close misspelling of."""
-    missing = {tuple(e["loc"]) for e in errors if e["type"] == "missing" and e["loc"]}
-    covered: set[tuple[str | int, ...]] = set()
-    for details in errors:
-        loc = tuple(details["loc"])
-        if details["type"] != "extra_forbidden" or not loc or not isinstance(loc[-1], str):
-            continue
-        siblings = [str(m[-1]) for m in missing if m[:-1] == loc[:-1]]
-        for match in difflib.get_close_matches(loc[-1], siblings, n=1):
-            covered.add(loc[:-1] + (match,))
-    return covered
-
-
 def format_validation_error(
     error: ValidationError, source: str, node: yaml.Node | None = None
 ) -> str:
@@ -456,29 +337,19 @@ def format_validation_error(
         The message, lines separated by ``\\n``.
     """
     lines: list[str] = []
-    errors = error.errors(include_url=False)
-    misspelt = _misspelt_missing(errors)
-    for details in errors:
-        loc = tuple(details["loc"])
-        if details["type"] == "missing" and loc in misspelt:
-            continue  # the unknown-key line of its misspelling says it (with the suggestion)
-        where = _locate(loc)
-        message = _printable(_message(details, where))
+    for details in error.errors(include_url=False):
+        keys = _document_keys(tuple(details["loc"]))
+        message = printable(_message(details))
         if len(message) > _MAX_MESSAGE:
             message = message[: _MAX_MESSAGE - 3] + "..."
-        if details["type"] == "missing" and loc and isinstance(loc[-1], int):
-            # pydantic reports a short fixed-length list as missing items; report the list
-            parent = _locate(loc[:-1])
-            exact = _fixed_length(parent.annotation)
-            if exact is not None:
-                where = parent
-                message = f"must have exactly {exact} items, got {_length(details.get('input'))}"
-        line = _line(node, where.keys)
+        dotted = ""
+        for key in keys:
+            dotted += f"[{key}]" if isinstance(key, int) else (f".{key}" if dotted else str(key))
+        line = _line(node, keys)
         suffix = f" (line {line})" if line is not None else ""
-        dotted = _printable(where.dotted) or "(top level)"
-        line_text = f"{source}: {dotted}: {message}{suffix}"
-        if line_text not in lines:
-            lines.append(line_text)
+        text = f"{source}: {printable(dotted) or '(top level)'}: {message}{suffix}"
+        if text not in lines:
+            lines.append(text)
     return "\n".join(lines)
 
 
@@ -488,7 +359,7 @@ def _validate(
     if data is None:
         raise SpecError(f"{source}: the spec is empty; expected a mapping of keys such as robot")
     if not isinstance(data, dict):
-        raise SpecError(f"{source}: the spec must be a mapping of keys, got {_describe(data)}")
+        raise SpecError(f"{source}: the spec must be a mapping of keys, got {describe(data)}")
     try:
         spec = Spec.model_validate(data)
     except ValidationError as error:

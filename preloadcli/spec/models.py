@@ -13,6 +13,7 @@ can be added as new optional fields without breaking existing specs.
 
 from __future__ import annotations
 
+import difflib
 import math
 from typing import Annotated, Any, ClassVar, Literal
 
@@ -26,14 +27,18 @@ from pydantic import (
     StrictFloat,
     StrictInt,
     Tag,
+    ValidationError,
     ValidationInfo,
+    ValidatorFunctionWrapHandler,
     WithJsonSchema,
     field_validator,
     model_validator,
 )
+from pydantic_core import ErrorDetails, InitErrorDetails, PydanticCustomError, PydanticKnownError
 
 from preloadcli.vocabulary import Method, Objective, PsiMode
 
+from .text import describe
 from .units import (
     MAX_MAGNITUDE,
     Angle,
@@ -71,6 +76,7 @@ __all__ = [
     "Spiral",
     "Springs",
     "Task",
+    "TAGGED_UNIONS",
     "Workspace",
     "Wrench",
 ]
@@ -86,20 +92,55 @@ def _exact_int(value: object) -> object:
     return value
 
 
+def _list_of(count: int, single: bool = False) -> BeforeValidator:
+    """Validator requiring a list of exactly ``count`` items, with a message saying so.
+
+    A custom error type ("list_of"): pydantic's own errors for a fixed-length tuple do not say
+    its length (a string is "not a valid tuple", a short list has "missing" items). With
+    ``single`` a value that is not a list passes on (to a validator taking one value for all).
+    """
+
+    def check(value: object) -> object:
+        if isinstance(value, list | tuple):
+            if len(value) != count:
+                raise PydanticCustomError(
+                    "list_of", f"must have exactly {count} items, got {len(value)}"
+                )
+        elif not single:
+            raise PydanticCustomError(
+                "list_of", f"must be a list of {count} items, got {describe(value)}"
+            )
+        return value
+
+    return BeforeValidator(check)
+
+
 Number = Annotated[StrictFloat, Field(allow_inf_nan=False)]
 """A plain finite number: an int or a float, not a boolean and not a string."""
 
 Sign = Annotated[Literal[-1, 1], BeforeValidator(_exact_int)]
 """-1 or 1."""
 
-Point = tuple[Length, Length]
+Point = Annotated[tuple[Length, Length], _list_of(2)]
 """A point ``(x, y)`` in the base frame [m]."""
 
-Pose = tuple[Length, Length, Angle]
+Pose = Annotated[tuple[Length, Length, Angle], _list_of(3)]
 """A platform pose ``(x, y, theta)`` [m, m, rad]."""
 
-WrenchVector = tuple[Force, Force, Moment]
+WrenchVector = Annotated[tuple[Force, Force, Moment], _list_of(3)]
 """A wrench ``(fx, fy, mz)`` [N, N, N m]."""
+
+Modes = Annotated[tuple[Sign, Sign, Sign], _list_of(3)]
+"""One inverse-kinematics branch (-1 or 1) per leg."""
+
+LengthRange = Annotated[tuple[Length, Length], _list_of(2)]
+"""An interval ``[min, max]`` of lengths [m]."""
+
+Moments = Annotated[tuple[Moment, Moment, Moment], _list_of(3)]
+"""A torque per spring [N m]."""
+
+Angles = Annotated[tuple[Angle, Angle, Angle], _list_of(3)]
+"""An angle per spring [rad]."""
 
 Direction = Literal["ccw", "cw"]
 
@@ -186,6 +227,10 @@ def _broadcast(dimension: str | Any, positive: bool = True) -> BeforeValidator:
 
     def broadcast(value: object) -> object:
         if isinstance(value, list | tuple):
+            if len(value) != 3:
+                raise PydanticCustomError(
+                    "list_of", f"must have exactly 3 items, got {len(value)} (or give one value)"
+                )
             return value  # validated per element by the tuple's item types
         number = scalar(value)  # errors on a single value point at the field, not at [0]
         return (number, number, number)
@@ -245,10 +290,55 @@ def _exactly_one(model: BaseModel, names: tuple[str, ...], where: str) -> str:
     return given[0]
 
 
+def _passed_on(error: ErrorDetails) -> InitErrorDetails:
+    """A validation error as it can be raised again: pydantic's types by name, custom ones whole."""
+    try:
+        PydanticKnownError(error["type"], error.get("ctx"))  # type: ignore[arg-type]
+        kind: str | PydanticCustomError = error["type"]
+    except KeyError:  # a custom error type: its message is final
+        kind = PydanticCustomError(error["type"], error["msg"])
+    details = InitErrorDetails(type=kind, loc=error["loc"], input=error["input"])
+    if "ctx" in error and isinstance(kind, str):
+        details["ctx"] = error["ctx"]
+    return details
+
+
 class _SpecModel(BaseModel):
     model_config = ConfigDict(
         extra="forbid", frozen=True, allow_inf_nan=False, use_attribute_docstrings=True
     )
+
+    @model_validator(mode="wrap")
+    @classmethod
+    def _name_unknown_keys(cls, value: Any, handler: ValidatorFunctionWrapHandler) -> Any:
+        """Unknown keys become the custom error "unknown_key", listing the allowed keys and the
+        closest one. A required key that an unknown key beside it misspells is not reported as
+        missing as well (the unknown key's message suggests it)."""
+        try:
+            return handler(value)
+        except ValidationError as error:
+            errors = error.errors(include_url=False)
+            own = [i for i, e in enumerate(errors) if len(e["loc"]) == 1]
+            unknown = [i for i in own if errors[i]["type"] == "extra_forbidden"]
+            if not unknown:
+                raise
+            allowed = list(cls.model_fields)
+            missing = {str(errors[i]["loc"][0]): i for i in own if errors[i]["type"] == "missing"}
+            rebuilt = {i: _passed_on(e) for i, e in enumerate(errors)}
+            for i in unknown:
+                key = str(errors[i]["loc"][0])
+                message = f"unknown key (allowed: {', '.join(allowed)})"
+                close = difflib.get_close_matches(key, allowed, n=1)
+                if close:
+                    message += f"; did you mean {close[0]}?"
+                for spelt in difflib.get_close_matches(key, list(missing), n=1):
+                    rebuilt.pop(missing[spelt], None)  # said by this message
+                rebuilt[i] = InitErrorDetails(
+                    type=PydanticCustomError("unknown_key", message),
+                    loc=errors[i]["loc"],
+                    input=errors[i]["input"],
+                )
+            raise ValidationError.from_exception_data(error.title, list(rebuilt.values())) from None
 
 
 # --- robot, springs, actuators, wrench ---------------------------------------------------------
@@ -289,7 +379,7 @@ class PrrLeg(_LegModel):
     """Leg length, from the slider joint to the platform joint [m]."""
     working_mode: Sign = -1
     """Inverse-kinematics branch (design/conventions.md; the paper's robot: -1)."""
-    stroke: tuple[Length, Length] | None = None
+    stroke: LengthRange | None = None
     """Optional slider travel limits [min, max] of q [m]."""
 
     @field_validator("stroke")
@@ -341,7 +431,7 @@ class RprLeg(_LegModel):
 
     base: Point
     """The passive base pivot A [m]."""
-    stroke: tuple[PositiveLength, PositiveLength] | None = None
+    stroke: Annotated[tuple[PositiveLength, PositiveLength], _list_of(2)] | None = None
     """Optional limits [min, max] of the leg length q = |C - A| [m]."""
 
     @field_validator("stroke")
@@ -368,9 +458,9 @@ class PrrRobot(_SpecModel):
     """Circumradius of the equilateral platform triangle [m]; less than half base_radius."""
     leg_length: PositiveLength
     """Length of each leg, from the slider joint to the platform joint [m]."""
-    working_mode: tuple[Sign, Sign, Sign] = (-1, -1, -1)
+    working_mode: Modes = (-1, -1, -1)
     """Inverse-kinematics branch per leg (design/conventions.md)."""
-    stroke: tuple[Length, Length] | None = None
+    stroke: LengthRange | None = None
     """Optional slider travel limits [min, max] of every leg [m]."""
 
     #: The shorthand has no ``legs``; :meth:`expanded` writes them out.
@@ -419,7 +509,7 @@ class PrrLegsRobot(_SpecModel):
 
     architecture: Literal["3-PRR"] = "3-PRR"
     """The architecture."""
-    legs: tuple[PrrLeg, PrrLeg, PrrLeg]
+    legs: Annotated[tuple[PrrLeg, PrrLeg, PrrLeg], _list_of(3)]
     """The three legs (instead of the shorthand base_radius, platform_radius, leg_length)."""
 
     def expanded(self) -> PrrLegsRobot:
@@ -432,7 +522,7 @@ class RrrRobot(_SpecModel):
 
     architecture: Literal["3-RRR"]
     """The architecture."""
-    legs: tuple[RrrLeg, RrrLeg, RrrLeg]
+    legs: Annotated[tuple[RrrLeg, RrrLeg, RrrLeg], _list_of(3)]
     """The three legs."""
 
     def expanded(self) -> RrrRobot:
@@ -445,7 +535,7 @@ class RprRobot(_SpecModel):
 
     architecture: Literal["3-RPR"]
     """The architecture."""
-    legs: tuple[RprLeg, RprLeg, RprLeg]
+    legs: Annotated[tuple[RprLeg, RprLeg, RprLeg], _list_of(3)]
     """The three legs."""
 
     def expanded(self) -> RprRobot:
@@ -772,6 +862,14 @@ def _orientation_kind(value: Any) -> str:
     return "range" if isinstance(value, dict | OrientationRange) else "angle"
 
 
+TAGGED_UNIONS: dict[str, frozenset[str]] = {
+    "robot": frozenset({"3-PRR", "3-PRR legs", "3-RRR", "3-RPR"}),
+    "orientation": frozenset({"angle", "range"}),
+}
+"""Fields whose type is a tagged union, and the union's Tag names: pydantic names the tag after
+the field in an error's location (``orientation.range.max``), though the document has no such
+key. A new tagged union adds its field and tags here."""
+
 OrientationSpec = Annotated[
     Annotated[Angle, Tag("angle")] | Annotated[OrientationRange, Tag("range")],
     Discriminator(_orientation_kind),
@@ -844,9 +942,9 @@ class Analysis(_SpecModel):
 class Design(_SpecModel):
     """A design to check: preloads or assembly angles, exactly one."""
 
-    preloads: tuple[Moment, Moment, Moment] | None = None
+    preloads: Moments | None = None
     """Spring torques at the home pose [N m]."""
-    assembly_angles: tuple[Angle, Angle, Angle] | None = None
+    assembly_angles: Angles | None = None
     """How far each spring is wound from its free angle at the home pose [rad]."""
     home_pose: Pose | None = None
     """Pose at which the preloads or assembly angles are stated [m, m, rad]."""

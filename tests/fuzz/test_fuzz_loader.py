@@ -31,6 +31,8 @@ def _load(path: Path) -> str | None:
     for line in lines:
         assert line.startswith(f"{path}: ") or line.startswith(str(path)), line
         assert len(line) <= 600 and "Traceback" not in line, line
+        for wording in ("Input should", "Field required", "Value error", "Extra inputs"):
+            assert wording not in line, f"pydantic's own wording in {line}"
     return message
 
 

@@ -1,0 +1,46 @@
+"""How messages show what a user gave: values of a spec and cells of a file, short and on one line.
+
+A message quotes at most :data:`MAX_QUOTED` characters of a value or of a file's content (the
+offending cell), with control characters escaped, so that no message reproduces a file or breaks
+a terminal line.
+"""
+
+from __future__ import annotations
+
+__all__ = ["MAX_QUOTED", "describe", "printable", "quote"]
+
+MAX_QUOTED = 40
+"""Most characters of a value or of a file's content that a message quotes."""
+
+
+def printable(text: str) -> str:
+    """``text`` with control characters escaped (``\\r``), so that a message stays on its line."""
+    if text.isprintable():
+        return text
+    return "".join(c if c.isprintable() else c.encode("unicode_escape").decode() for c in text)
+
+
+def quote(text: str, limit: int = MAX_QUOTED) -> str:
+    """``text`` in double quotes, control characters escaped, cut to ``limit`` characters."""
+    shown = printable(text)
+    return f'"{shown}"' if len(shown) <= limit else f'"{shown[: limit - 3]}..."'
+
+
+def describe(value: object) -> str:
+    """A value as a message shows it: ``null``, ``true``, ``"text"``, ``a mapping``, ``[1, 2]``.
+
+    Strings are quoted (see :func:`quote`); other values are cut to :data:`MAX_QUOTED` characters.
+    """
+    if value is None:
+        return "null"
+    if isinstance(value, bool):
+        return str(value).lower()
+    if isinstance(value, str):
+        return quote(value)
+    if isinstance(value, dict):
+        return "a mapping"
+    try:
+        text = printable(repr(value))
+    except ValueError:  # an integer beyond Python's digit limit for str()
+        return "an integer of more than 4300 digits"
+    return text if len(text) <= MAX_QUOTED else text[: MAX_QUOTED - 3] + "..."
