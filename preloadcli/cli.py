@@ -96,10 +96,12 @@ def _run(action: Callable[[], int], spec: Path | None = None) -> None:
 
 
 def _about(spec: Path | None, error: Exception) -> str:
+    from preloadcli.spec.loading import source_name
+
     text = str(error)
-    if spec is None or text.startswith(str(spec)) or text.startswith("--"):
+    if spec is None or text.startswith(source_name(spec)) or text.startswith("--"):
         return text
-    return f"{spec}: {text}"
+    return f"{source_name(spec)}: {text}"
 
 
 def _choose_format(output: Path | None, chosen: ReportFormat | None) -> ReportFormat:
@@ -145,7 +147,12 @@ def _emit(report: Report, output: Path | None, chosen: ReportFormat | None) -> N
 
 
 SpecArgument = Annotated[
-    Path, typer.Argument(help="The YAML spec file.", show_default=False, metavar="SPEC")
+    Path,
+    typer.Argument(
+        help="The YAML spec file; - reads it from standard input.",
+        show_default=False,
+        metavar="SPEC",
+    ),
 ]
 OutputOption = Annotated[
     Path | None,
@@ -403,7 +410,7 @@ def check(
         _plot_start(plot)
         design = None
         if preloads is not None:
-            if preloads.strip().lower().endswith(".json") or Path(preloads).is_file():
+            if preloads.strip().lower().endswith(".json") or Path(preloads).exists():
                 design = analysis.preloads_from_report(Path(preloads))
             else:
                 design = dataclasses.replace(

@@ -46,6 +46,26 @@ class OptionError(SpecError):
         return type(self), (self.parameter, self.value, self.problem)
 
 
+class FileError(SpecError):
+    """An input file cannot be read as one: missing, not a regular file, too large (exit code 2).
+
+    Parameters
+    ----------
+    name : str
+        How the message names the file.
+    problem : str
+        What is wrong (``"is a named pipe (FIFO), not a regular file"``).
+    """
+
+    def __init__(self, name: str, problem: str) -> None:
+        self.name = name
+        self.problem = problem
+        super().__init__(f"{name}: {problem}")
+
+    def __reduce__(self) -> tuple[type[FileError], tuple[str, str]]:
+        return type(self), (self.name, self.problem)
+
+
 class TaskError(SpecError):
     """A task pose the robot cannot serve: unreachable, out of stroke or singular (exit code 2)."""
 

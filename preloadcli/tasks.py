@@ -12,6 +12,7 @@ import csv
 import io
 import math
 import re
+from array import array
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Literal
@@ -20,6 +21,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .errors import SpecError
+from .spec.files import MAX_CSV_BYTES, open_input
 from .spec.models import (
     Disk,
     OrientationRange,
@@ -29,6 +31,7 @@ from .spec.models import (
     Workspace,
     polygon_signed_area,
 )
+from .spec.text import printable, quote
 from .spec.units import MAX_MAGNITUDE, unit_factor
 
 __all__ = [
@@ -354,17 +357,27 @@ _CSV_HEADER = re.compile(r"\s*([A-Za-z_]\w*)\s*(?:\[([^\]]*)\]|\(([^)]*)\))\s*")
 _CSV_COLUMNS = {"x": "length", "y": "length", "theta": "angle"}
 
 
-def csv_path(file: str | Path) -> TaskPoses:
+def csv_path(
+    file: str | Path,
+    max_poses: int | None = None,
+    budget_source: str = "analysis.max_poses",
+) -> TaskPoses:
     """Poses read from a CSV file whose header names each column and its unit.
 
     The header is ``x [mm], y [mm], theta [deg]`` or ``x (mm), ...``: the columns x, y and theta
     (any order, names case-insensitive), each with a unit of its dimension (see
     :mod:`preloadcli.spec.units`). Blank lines are skipped. The rows are the poses, in order.
+    The file must be a regular file of at most :data:`~preloadcli.spec.files.MAX_CSV_BYTES`
+    (256 MiB); it is read as a stream, about 24 bytes of memory per pose.
 
     Parameters
     ----------
     file : str or Path
         The CSV file.
+    max_poses : int, optional
+        Pose budget: reading stops with an error past this many rows; None for none.
+    budget_source : str
+        Where the budget comes from, for the message.
 
     Returns
     -------
@@ -374,40 +387,38 @@ def csv_path(file: str | Path) -> TaskPoses:
     Raises
     ------
     SpecError
-        If the file cannot be read, a column is missing, unknown, repeated or has no or a bad
-        unit, a row has the wrong number of cells, a cell is not a finite number (the message
-        names the line and the column), or there are fewer than two rows.
+        If the file is missing, not a regular file, too large or cannot be read, a column is
+        missing, unknown, repeated or has no or a bad unit, a row has the wrong number of cells,
+        a cell is longer than the csv module's field limit or not a finite number within
+        1e12 in SI (the message names the line and the column and quotes at most 40 characters
+        of the cell), there are more rows than ``max_poses``, or fewer than two.
     """
     path = Path(file)
     try:
-        text = path.read_text(encoding="utf-8-sig")
-    except FileNotFoundError:
-        raise SpecError(f"{path}: no such file (task.path.csv)") from None
+        with io.TextIOWrapper(
+            open_input(path, MAX_CSV_BYTES, "a CSV file of poses"),
+            encoding="utf-8-sig",
+            newline="",
+        ) as stream:
+            return _read_csv(path, stream, max_poses, budget_source)
     except UnicodeDecodeError:
         raise SpecError(f"{path}: not UTF-8 text (task.path.csv)") from None
     except OSError as error:
         raise SpecError(f"{path}: cannot read (task.path.csv): {error.strerror}") from None
-    reader = csv.reader(io.StringIO(text))
-    rows: list[list[str]] = []
-    lines: list[int] = []
-    for row in reader:
-        if any(cell.strip() for cell in row):
-            rows.append(row)
-            lines.append(reader.line_num)
-    if not rows:
-        raise SpecError(f"{path}: empty; expected a header such as x [mm], y [mm], theta [deg]")
 
-    header, header_line = rows[0], lines[0]
+
+def _csv_header(path: Path, header: list[str], line: int) -> tuple[list[int], FloatArray]:
+    """The column of x, y and theta in the file, and the SI factor of each file column."""
     order: dict[str, int] = {}
     factors = np.empty(len(header))
     for j, cell in enumerate(header):
-        where = f'{path}: line {header_line}, column {j + 1} "{cell.strip()}"'
+        where = f"{path}: line {line}, column {j + 1} {quote(cell.strip())}"
         match = _CSV_HEADER.fullmatch(cell)
         if match is None:
             raise SpecError(f"{where}: expected a column name and a unit, e.g. x [mm]")
         name, unit = match.group(1).lower(), (match.group(2) or match.group(3) or "").strip()
         if name not in _CSV_COLUMNS:
-            raise SpecError(f"{where}: unknown column {name!r}; expected x, y and theta")
+            raise SpecError(f"{where}: unknown column {quote(name)}; expected x, y and theta")
         if name in order:
             raise SpecError(f"{where}: column {name} is given twice")
         if not unit:
@@ -420,42 +431,52 @@ def csv_path(file: str | Path) -> TaskPoses:
     missing = [name for name in _CSV_COLUMNS if name not in order]
     if missing:
         raise SpecError(
-            f"{path}: line {header_line}: missing column {', '.join(missing)}; the header must "
+            f"{path}: line {line}: missing column {', '.join(missing)}; the header must "
             "name x, y and theta with units, e.g. x [mm], y [mm], theta [deg]"
         )
+    return [order[name] for name in _CSV_COLUMNS], factors
 
-    body, body_lines = rows[1:], lines[1:]
-    if len(body) < 2:
-        raise SpecError(f"{path}: needs at least 2 rows of poses, got {len(body)}")
-    widths = np.array([len(row) for row in body])
-    wrong = np.flatnonzero(widths != len(header))
-    if wrong.size:
-        k = int(wrong[0])
-        raise SpecError(
-            f"{path}: line {body_lines[k]}: expected {len(header)} cells, got {widths[k]}"
-        )
-    cells = np.array(body, dtype=str)
-    values = np.full(cells.shape, np.nan)
+
+def _read_csv(
+    path: Path, stream: io.TextIOWrapper, max_poses: int | None, budget_source: str
+) -> TaskPoses:
+    reader = csv.reader(stream)
     try:
-        values = cells.astype(np.float64)
-    except ValueError:
-        _raise_bad_cell(path, cells, body_lines, header)
-    bad = np.argwhere(~np.isfinite(values))
-    if bad.size:
-        k, j = (int(v) for v in bad[0])
-        raise SpecError(
-            f"{path}: line {body_lines[k]}, column {header[j].strip()}: "
-            f'must be a finite number, got "{cells[k, j].strip()}"'
-        )
-    si = values * factors
-    large = np.argwhere(~(np.abs(si) <= MAX_MAGNITUDE))
-    if large.size:
-        k, j = (int(v) for v in large[0])
-        raise SpecError(
-            f"{path}: line {body_lines[k]}, column {header[j].strip()}: "
-            f'magnitude beyond {MAX_MAGNITUDE:g} in SI units, got "{cells[k, j].strip()}"'
-        )
-    poses = si[:, [order["x"], order["y"], order["theta"]]]
+        header = next((row for row in reader if any(cell.strip() for cell in row)), None)
+        if header is None:
+            raise SpecError(f"{path}: empty; expected a header such as x [mm], y [mm], theta [deg]")
+        header_line = reader.line_num
+        columns, factors = _csv_header(path, header, header_line)
+        values = array("d")
+        lines = array("q")
+        rows = 0
+        for row in reader:
+            if len(row) == 3:
+                try:
+                    values.extend(map(float, row))
+                    lines.append(reader.line_num)
+                    rows += 1
+                except ValueError:
+                    del values[3 * rows :]
+                    if any(cell.strip() for cell in row):
+                        _raise_bad_cell(path, row, reader.line_num, header)
+            elif any(cell.strip() for cell in row):
+                raise SpecError(
+                    f"{path}: line {reader.line_num}: expected {len(header)} cells, got {len(row)}"
+                )
+            if max_poses is not None and rows > max_poses:
+                raise SpecError(
+                    f"task: {path} has more than {max_poses} rows of poses, beyond the pose "
+                    f"budget of {max_poses} ({budget_source}); raise analysis.max_poses or use "
+                    "a shorter task.path.csv"
+                )
+    except csv.Error as error:  # a cell over the csv module's field limit, a NUL byte...
+        raise SpecError(f"{path}: line {reader.line_num}: {error}") from None
+    if rows < 2:
+        raise SpecError(f"{path}: needs at least 2 rows of poses, got {rows}")
+    raw = np.frombuffer(values, dtype=np.float64).reshape(rows, 3)
+    _check_cells(path, raw, factors, header, lines)
+    poses = (raw * factors)[:, columns]
     return TaskPoses(
         poses=poses,
         kind="path",
@@ -464,20 +485,36 @@ def csv_path(file: str | Path) -> TaskPoses:
     )
 
 
-def _raise_bad_cell(
-    path: Path, cells: npt.NDArray[np.str_], lines: list[int], header: list[str]
+def _check_cells(
+    path: Path, raw: FloatArray, factors: FloatArray, header: list[str], lines: array[int]
 ) -> None:
-    """Raise SpecError naming the first cell of ``cells`` that is not a number."""
-    for k, row in enumerate(cells):  # only on the error path, to name the cell
-        for j, cell in enumerate(row):
-            try:
-                float(cell)
-            except ValueError:
-                raise SpecError(
-                    f"{path}: line {lines[k]}, column {header[j].strip()}: "
-                    f'must be a number, got "{cell.strip()}"'
-                ) from None
-    raise SpecError(f"{path}: a cell is not a number")  # not reached
+    """Refuse a cell that is not finite, or beyond MAX_MAGNITUDE in SI, naming its line."""
+    bad = ~np.isfinite(raw) | ~(np.abs(raw * factors) <= MAX_MAGNITUDE)
+    if not bad.any():
+        return
+    k, j = (int(v) for v in np.argwhere(bad)[0])
+    problem = (
+        "must be a finite number"
+        if not np.isfinite(raw[k, j])
+        else f"magnitude beyond {MAX_MAGNITUDE:g} in SI units"
+    )
+    raise SpecError(
+        f"{path}: line {lines[k]}, column {printable(header[j].strip())}: {problem}, "
+        f"got {raw[k, j]:g}"
+    )
+
+
+def _raise_bad_cell(path: Path, row: list[str], line: int, header: list[str]) -> None:
+    """Raise SpecError naming the first cell of ``row`` that is not a number."""
+    for j, cell in enumerate(row):
+        try:
+            float(cell)
+        except ValueError:
+            raise SpecError(
+                f"{path}: line {line}, column {printable(header[j].strip())}: "
+                f"must be a number, got {quote(cell.strip())}"
+            ) from None
+    raise SpecError(f"{path}: line {line}: a cell is not a number")  # not reached
 
 
 # --- workspaces ---------------------------------------------------------------------------------
@@ -543,7 +580,9 @@ def _check_budget(
     """
     if max_poses is not None and not count <= max_poses:
         approx = "about " if about else ""
-        if not math.isfinite(count):
+        if isinstance(count, int) and count >= 10**15:  # maybe beyond float
+            approx, number = "", f"more than 1e{len(str(count)) - 1}"
+        elif not math.isfinite(count):
             approx, number = "", "more than 1e308"
         elif isinstance(count, float) and count >= 1e15:
             number = f"{count:.3g}"
@@ -796,7 +835,7 @@ def task_poses(
             path.orientation,
         )
     elif path.csv is not None:
-        result = csv_path(base_dir / path.csv)
+        result = csv_path(base_dir / path.csv, max_poses, budget_source)
         hint = "use a shorter task.path.csv"
     else:
         raise ValueError("the path has no kind")

@@ -132,7 +132,7 @@ def test_csv_round_trip_converts_units(tmp_path: Path) -> None:
         ("x [mmm], y [mm], theta [deg]\n1, 2, 3\n3, 4, 5\n", 'unknown unit "mmm"'),
         ("x, y [mm], theta [deg]\n1, 2, 3\n3, 4, 5\n", 'column 1 "x": expected a column name'),
         ("x [], y [mm], theta [deg]\n1, 2, 3\n3, 4, 5\n", "missing unit"),
-        ("x [mm], z [mm], theta [deg]\n1, 2, 3\n3, 4, 5\n", "unknown column 'z'"),
+        ("x [mm], z [mm], theta [deg]\n1, 2, 3\n3, 4, 5\n", 'unknown column "z"'),
         ("x [mm], x [mm], theta [deg]\n1, 2, 3\n3, 4, 5\n", "column x is given twice"),
         ("x [mm], y [mm], theta [deg]\n1, 2, 3\n3, four, 5\n", 'line 3, column y .*"four"'),
         ("x [mm], y [mm], theta [deg]\n1, 2, 3\n3, 4, nan\n", "line 3, column theta .*finite"),

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import sys
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -36,8 +37,9 @@ from preloadcli.core.statics import (
     spring_torques,
 )
 from preloadcli.core.wrench import WrenchSet
-from preloadcli.errors import OptionError, SpecError
+from preloadcli.errors import FileError, OptionError, SpecError
 from preloadcli.spec import LoadedSpec, Spec
+from preloadcli.spec.files import MAX_REPORT_BYTES, read_input
 
 
 @dataclass(frozen=True)
@@ -95,15 +97,31 @@ def preloads_from_text(text: str) -> DesignPreloads:
 
 
 def preloads_from_report(path: Path) -> DesignPreloads:
-    """Preloads and their home pose from a ``preload solve`` (or ``check``) JSON report."""
+    """Preloads and their home pose from a ``preload solve`` (or ``check``) JSON report.
+
+    The report must be a regular file of at most
+    :data:`~preloadcli.spec.files.MAX_REPORT_BYTES` (16 MiB).
+    """
     import json
 
     try:
-        document = json.loads(Path(path).read_text(encoding="utf-8"))
-    except OSError as error:
-        raise OptionError("preloads", path, f"cannot read it ({error.strerror})") from None
-    except (UnicodeDecodeError, json.JSONDecodeError) as error:
+        raw = read_input(path, MAX_REPORT_BYTES, "a report")
+    except FileError as error:  # the command line names its option
+        raise OptionError("preloads", path, error.problem) from None
+    try:
+        document = json.loads(raw.decode("utf-8-sig"))
+    except UnicodeDecodeError:
+        raise OptionError("preloads", path, "not a JSON report (not UTF-8 text)") from None
+    except json.JSONDecodeError as error:
         raise OptionError("preloads", path, f"not a JSON report ({error})") from None
+    except ValueError:  # an integer beyond Python's digit limit
+        raise OptionError(
+            "preloads",
+            path,
+            f"not a JSON report (an integer of more than {sys.get_int_max_str_digits()} digits)",
+        ) from None
+    except RecursionError:
+        raise OptionError("preloads", path, "not a JSON report (nested too deeply)") from None
     preloads = document.get("preloads") if isinstance(document, dict) else None
     home = document.get("home_pose") if isinstance(document, dict) else None
     if not _is_vector(preloads) or not (home is None or _is_vector(home)):

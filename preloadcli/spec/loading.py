@@ -1,4 +1,4 @@
-"""Reading a spec: YAML file -> validated :class:`~preloadcli.spec.models.Spec`.
+"""Reading a spec: YAML file (or standard input) -> validated :class:`~preloadcli.spec.models.Spec`.
 
 Every problem becomes one :class:`~preloadcli.errors.SpecError` whose message has one line per
 problem, each starting with the spec's name, then the dotted field and a short message::
@@ -9,14 +9,17 @@ The messages come from pydantic's own ``errors()``: its error types get a messag
 (:data:`_TEMPLATES`), the spec's validators raise ValueError or custom error types with the
 final message (unknown keys, lists of the wrong length; see :mod:`preloadcli.spec.models`).
 
-YAML is read with a restricted ``yaml.SafeLoader``: no Python tags, no duplicate keys, a mapping
-at the top, at most 100 aliases, nesting at most 50 deep, at most a million nodes once aliases are
-expanded, and files up to 10 MB. Unlike plain YAML 1.1, ``1e-3`` is read as a number.
+A spec is a regular file of at most :data:`~preloadcli.spec.files.MAX_SPEC_BYTES` (1 MiB), or
+standard input (``-``) to the same limit. YAML is read with a restricted ``yaml.SafeLoader``: no
+Python tags, no duplicate keys, a mapping at the top, at most 100 aliases, nesting at most 50
+deep, at most a million nodes once aliases are expanded, integers of at most 4300 digits.
+Unlike plain YAML 1.1, ``1e-3`` is read as a number.
 """
 
 from __future__ import annotations
 
 import re
+import sys
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -26,29 +29,31 @@ from pydantic import ValidationError
 from pydantic_core import ErrorDetails
 
 from ..errors import SpecError
+from .files import MAX_SPEC_BYTES, STDIN, read_input
 from .models import TAGGED_UNIONS, Spec
 from .text import describe, printable
 
 __all__ = [
     "MAX_ALIASES",
     "MAX_DEPTH",
-    "MAX_FILE_BYTES",
     "MAX_NODES",
+    "STDIN_NAME",
     "LoadedSpec",
     "format_validation_error",
     "load_spec",
+    "source_name",
     "spec_from_dict",
     "spec_to_si_dict",
 ]
 
-MAX_FILE_BYTES = 10 * 1024 * 1024
-"""Largest spec file read [bytes]."""
 MAX_ALIASES = 100
 """Most YAML aliases (``*name``) in a spec."""
 MAX_DEPTH = 50
 """Deepest nesting of YAML collections in a spec, aliases expanded."""
 MAX_NODES = 1_000_000
 """Most YAML nodes in a spec once aliases are expanded."""
+STDIN_NAME = "<stdin>"
+"""How messages name a spec read from standard input."""
 
 
 @dataclass(frozen=True)
@@ -60,7 +65,7 @@ class LoadedSpec:
     spec : Spec
         The validated spec, in SI units.
     path : Path
-        The spec file (or the ``source`` name given to :func:`spec_from_dict`).
+        The spec file (``<stdin>``, or the ``source`` name given to :func:`spec_from_dict`).
     base_dir : Path
         The folder that file paths in the spec (``task.path.csv``) are relative to.
     """
@@ -68,6 +73,11 @@ class LoadedSpec:
     spec: Spec
     path: Path
     base_dir: Path
+
+
+def source_name(path: str | Path) -> str:
+    """How messages name a spec given as ``path``: ``<stdin>`` for ``-``, else the path."""
+    return STDIN_NAME if str(path) == STDIN else str(path)
 
 
 # --- YAML ---------------------------------------------------------------------------------------
@@ -119,6 +129,19 @@ class _SpecLoader(yaml.SafeLoader):
             first_line[key] = key_node.start_mark.line + 1
         return super().construct_mapping(node, deep=deep)
 
+    def construct_yaml_int(self, node: yaml.ScalarNode) -> int:
+        try:
+            return int(super().construct_yaml_int(node))
+        except ValueError:  # beyond Python's limit of digits for int(str)
+            raise _LimitError(
+                None,
+                None,
+                f"an integer of more than {sys.get_int_max_str_digits()} digits; refused",
+                node.start_mark,
+            ) from None
+
+
+_SpecLoader.add_constructor("tag:yaml.org,2002:int", _SpecLoader.construct_yaml_int)
 
 # YAML 1.1 reads 1e-3 and 1.5e3 as strings; YAML 1.2 and users read them as numbers.
 _SpecLoader.add_implicit_resolver(
@@ -190,23 +213,9 @@ def _yaml_message(source: str, error: yaml.YAMLError) -> str:
     return f"{source}: {where}invalid YAML: {problem}{context}"
 
 
-def _read_yaml(path: Path) -> tuple[Any, yaml.Node | None]:
-    """The document of a spec file and its YAML node tree (for line numbers)."""
-    source = str(path)
-    try:
-        size = path.stat().st_size
-        if size > MAX_FILE_BYTES:
-            raise SpecError(
-                f"{source}: file is {size / 1e6:.1f} MB, larger than the limit of "
-                f"{MAX_FILE_BYTES / 1e6:.1f} MB for a spec"
-            )
-        raw = path.read_bytes()
-    except FileNotFoundError:
-        raise SpecError(f"{source}: no such file") from None
-    except IsADirectoryError:
-        raise SpecError(f"{source}: is a folder, not a spec file") from None
-    except OSError as error:
-        raise SpecError(f"{source}: cannot read: {error.strerror or error}") from None
+def _read_yaml(path: Path, source: str) -> tuple[Any, yaml.Node | None]:
+    """The document of a spec file (or of standard input) and its YAML node tree."""
+    raw = read_input(path, MAX_SPEC_BYTES, "a spec", source)
     try:
         text = raw.decode("utf-8-sig")
     except UnicodeDecodeError as error:
@@ -354,7 +363,11 @@ def format_validation_error(
 
 
 def _validate(
-    data: object, source: str, path: Path, base_dir: Path, node: yaml.Node | None = None
+    data: object,
+    source: str,
+    path: Path,
+    base_dir: Path,
+    node: yaml.Node | None = None,
 ) -> LoadedSpec:
     if data is None:
         raise SpecError(f"{source}: the spec is empty; expected a mapping of keys such as robot")
@@ -371,12 +384,13 @@ def _validate(
 
 
 def load_spec(path: str | Path) -> LoadedSpec:
-    """Read and validate a YAML spec file.
+    """Read and validate a YAML spec file, or a spec on standard input (``-``).
 
     Parameters
     ----------
     path : str or Path
-        The spec file. Files it names (``task.path.csv``) are relative to its folder.
+        The spec file, or ``-`` for standard input. Files it names (``task.path.csv``) are
+        relative to its folder (to the current folder for standard input).
 
     Returns
     -------
@@ -386,13 +400,18 @@ def load_spec(path: str | Path) -> LoadedSpec:
     Raises
     ------
     SpecError
-        If the file is missing, unreadable, not UTF-8, over 10 MB, not valid YAML (the message
-        gives the line and column), uses tags, duplicate keys or too many aliases, or does not
-        validate (one line per problem, naming the dotted field).
+        If the file is missing, not a regular file (a folder, FIFO or device), over 1 MiB,
+        unreadable, not UTF-8, not valid YAML (the message gives the line and column), uses
+        tags, duplicate keys, too many aliases or too long integers, or does not validate (one
+        line per problem, naming the dotted field).
     """
+    source = source_name(path)
+    if str(path) == STDIN:
+        data, node = _read_yaml(Path(STDIN), source)
+        return _validate(data, source, Path(source), Path.cwd(), node)
     path = Path(path)
-    data, node = _read_yaml(path)
-    return _validate(data, str(path), path, path.parent, node)
+    data, node = _read_yaml(path, source)
+    return _validate(data, source, path, path.parent, node)
 
 
 def spec_from_dict(

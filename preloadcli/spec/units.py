@@ -215,6 +215,11 @@ def parse_quantity(value: object, dimension: str) -> float:
     dim = _dimension(dimension)
     if isinstance(value, bool):
         raise ValueError(f"{_expected(dim)}, got {str(value).lower()} (a boolean)")
+    if isinstance(value, int) and not abs(value) <= MAX_MAGNITUDE:  # float() would overflow
+        raise ValueError(
+            f"{_expected(dim)}, got an integer of {len(str(abs(value)))} digits "
+            f"(magnitude beyond {MAX_MAGNITUDE:g} {dim.si_unit})"
+        )
     if isinstance(value, Real):
         number = float(value)
         if not math.isfinite(number):

@@ -11,7 +11,8 @@ from hypothesis import strategies as st
 
 from preloadcli.errors import SpecError
 from preloadcli.spec import load_spec
-from preloadcli.spec.loading import MAX_ALIASES, MAX_DEPTH, MAX_FILE_BYTES
+from preloadcli.spec.files import MAX_SPEC_BYTES
+from preloadcli.spec.loading import MAX_ALIASES, MAX_DEPTH
 from tests.fuzz.harness import BUNDLED, bounded, dump, fuzz_settings, mutated_specs
 
 TEXTS = {path.name: path.read_text(encoding="utf-8") for path in BUNDLED}
@@ -129,6 +130,6 @@ def test_alias_bombs_recursion_depth_size_and_tags_are_refused(tmp_path: Path) -
         message = _load(path)
         assert message is not None and expected in message, (name, message)
     big = tmp_path / "big.yaml"
-    big.write_bytes(b"# " + b"x" * MAX_FILE_BYTES + b"\n")
+    big.write_bytes(b"# " + b"x" * MAX_SPEC_BYTES + b"\n")
     message = _load(big)
     assert message is not None and "larger than the limit" in message
