@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import csv
 import json
+import math
 from pathlib import Path
 from typing import Any
 
@@ -22,7 +23,7 @@ from preloadcli.analysis import (
 )
 from preloadcli.cli import app
 from preloadcli.core.statics import wrench_rows
-from preloadcli.errors import OptionError
+from preloadcli.errors import OptionError, SpecError
 from preloadcli.spec import load_spec, spec_from_dict
 from tests.conftest import SPECS, random_spec_base
 
@@ -297,3 +298,60 @@ def test_a_report_of_another_robot_is_flagged(tmp_path: Path) -> None:
     assert runner.invoke(app, ["solve", str(stiffness_spec), "-o", str(report)]).exit_code == 0
     result = runner.invoke(app, ["check", str(PATH_SPEC), "--preloads", str(report)])
     assert "Warning: the springs of report" in result.stderr
+
+
+MAGNITUDE = "got 1e+308 (magnitude beyond 1e+12 N m)"
+
+
+@pytest.mark.parametrize(
+    ("source", "expected"),
+    [
+        ("text", "--preloads '1e308,1,1': torque 1 ('1e308'): expected a moment"),
+        ("report", "report {report}: preload 1: expected a moment"),
+        ("design", "design.preloads[0]: expected a moment"),
+        ("assembly", "spec design: preload 1: expected a moment"),
+    ],
+)
+def test_preloads_from_every_source_have_the_same_range_check(
+    tmp_path: Path, source: str, expected: str
+) -> None:
+    """1e308 N m is refused (exit 2, one line) whether typed, read from a report or the spec's
+    design; it used to pass from a report and end in NaN rows or an inf JSON traceback."""
+    report = tmp_path / "report.json"
+    spec = tmp_path / "spec.yaml"
+    text = PATH_SPEC.read_text(encoding="utf-8")
+    options = ["--preloads", "1e308,1,1"]
+    if source == "report":
+        report.write_text(json.dumps({"preloads": [1e308, 1, 1], "home_pose": [0.01, 0, 0]}))
+        options = ["--preloads", str(report)]
+    elif source == "design":
+        text += "design: {preloads: [1e308, 1, 1]}\n"
+        options = []
+    elif source == "assembly":  # each factor within range, the product not
+        text = text.replace("stiffness: 1 N*m/rad", "stiffness: 1e12 N*m/rad")
+        text += "design: {assembly_angles: [1e11 rad, 1 rad, 1 rad]}\n"
+        options = []
+    spec.write_text(text, encoding="utf-8")
+    code, out, err = _check(str(spec), *options)
+    assert code == 2 and out is None
+    assert len(err.splitlines()) == 1 and "Traceback" not in err
+    assert expected.format(report=report) in err
+    if source != "assembly":
+        assert MAGNITUDE in err
+    else:
+        assert "got 1e+23 (magnitude beyond 1e+12 N m)" in err
+
+
+def test_a_report_home_pose_is_range_checked(tmp_path: Path) -> None:
+    report = tmp_path / "report.json"
+    report.write_text(json.dumps({"preloads": [1, 1, 1], "home_pose": [1e308, 0, 0]}))
+    code, _, err = _check(str(PATH_SPEC), "--preloads", str(report))
+    assert code == 2
+    assert f"report {report}: home_pose: x: expected a length" in err
+
+
+@pytest.mark.parametrize("values", [[math.nan, 1, 1], [1, math.inf, 1], [1, 1], [[1, 1, 1]]])
+def test_design_preloads_validate_themselves(values: list[float]) -> None:
+    """The Python API gets the same check as every other source."""
+    with pytest.raises(SpecError, match="^mine: "):
+        DesignPreloads(np.array(values, dtype=object), None, "mine")

@@ -40,11 +40,17 @@ from preloadcli.core.wrench import WrenchSet
 from preloadcli.errors import FileError, OptionError, SpecError
 from preloadcli.spec import LoadedSpec, Spec
 from preloadcli.spec.files import MAX_REPORT_BYTES, read_input
+from preloadcli.spec.text import describe
 
 
 @dataclass(frozen=True)
 class DesignPreloads:
     """A design to check: spring torques at a home pose, and where they came from.
+
+    Whatever the source (the ``--preloads`` text, a report, the spec's design, the Python API),
+    the values are validated here, once: three finite torques within
+    :data:`~preloadcli.spec.units.MAX_MAGNITUDE` [N m] (beyond that a unit mistake, and the
+    statics would overflow), and a home pose of finite lengths and an angle within it.
 
     Attributes
     ----------
@@ -57,12 +63,46 @@ class DesignPreloads:
         ``"report FILE"`` or ``"spec design"``.
     report_spec : dict or None
         The spec (as understood, SI) of the report the preloads come from, if any.
+
+    Raises
+    ------
+    SpecError
+        On construction, if a preload or the home pose is out of range; the message names the
+        source and the value.
     """
 
     preloads: FloatArray
     home_pose: FloatArray | None
     source: str
     report_spec: dict[str, Any] | None = None
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "preloads", _quantities(self.preloads, _TORQUES, self.source))
+        if self.home_pose is not None:
+            home = _quantities(self.home_pose, _POSE, f"{self.source}: home_pose")
+            object.__setattr__(self, "home_pose", home)
+
+
+_TORQUES = (("preload 1", "moment"), ("preload 2", "moment"), ("preload 3", "moment"))
+_POSE = (("x", "length"), ("y", "length"), ("theta", "angle"))
+
+
+def _quantities(values: object, names: tuple[tuple[str, str], ...], source: str) -> FloatArray:
+    """``values`` as an array of SI quantities of the given dimensions, each in range."""
+    from preloadcli.spec.units import parse_quantity
+
+    try:
+        array = np.array(values, dtype=np.float64)
+    except (TypeError, ValueError, OverflowError):
+        array = np.array([])
+    if array.shape != (len(names),):
+        raise SpecError(f"{source}: expected {len(names)} numbers, got {describe(values)}")
+    for value, (name, dimension) in zip(array, names, strict=True):
+        try:
+            parse_quantity(float(value), dimension)
+        except ValueError as error:
+            raise SpecError(f"{source}: {name}: {error}") from None
+    return array
 
 
 def preloads_from_text(text: str) -> DesignPreloads:
@@ -141,11 +181,11 @@ def preloads_from_report(path: Path) -> DesignPreloads:
 
 
 def _is_vector(value: object) -> bool:
+    """Three JSON numbers (their range is DesignPreloads' to check)."""
     return (
         isinstance(value, list)
         and len(value) == 3
         and all(isinstance(v, int | float) and not isinstance(v, bool) for v in value)
-        and all(np.isfinite(float(v)) for v in value)
     )
 
 
@@ -394,8 +434,6 @@ def check(
     if monte_carlo < 0:
         raise OptionError("monte_carlo", monte_carlo, "must be >= 0")
     chosen = design if design is not None else preloads_from_spec(spec)
-    if not np.all(np.isfinite(chosen.preloads)):
-        raise SpecError(f"preloads {chosen.preloads.tolist()}: must be finite numbers")
     task, poses, grid_size = task_with_boundary(loaded, "check")
     notes = []
     if spec.design is not None and spec.design.home_pose is not None:
