@@ -355,3 +355,24 @@ def test_design_preloads_validate_themselves(values: list[float]) -> None:
     """The Python API gets the same check as every other source."""
     with pytest.raises(SpecError, match="^mine: "):
         DesignPreloads(np.array(values, dtype=object), None, "mine")
+
+
+@pytest.mark.parametrize("command", ["check", "solve"])
+def test_wrench_cases_count_against_the_pose_budget(command: str, tmp_path: Path) -> None:
+    """check and solve keep an N x 3 array per wrench case: poses x cases must fit
+    analysis.max_poses (20 000 cases x 20 000 poses used to allocate 9 GB)."""
+    data = yaml.safe_load(PATH_SPEC.read_text(encoding="utf-8"))
+    data["wrench"]["cases"] = [[0.1, 0.0, 0.01 * k] for k in range(50)]
+    data["analysis"] = {"max_poses": 360 * 50 - 1}
+    spec = tmp_path / "cases.yaml"
+    spec.write_text(yaml.safe_dump(data), encoding="utf-8")
+    options = ["--preloads", TABLE_2] if command == "check" else []
+    result = runner.invoke(app, [command, str(spec), *options])
+    assert result.exit_code == 2
+    assert (
+        f"task: 360 poses exceeds the pose budget of 359 (analysis.max_poses / 50: {command} "
+        "keeps an N x 3 array of forces for each of the 50 wrench.cases"
+    ) in result.stderr
+    data["analysis"] = {"max_poses": 360 * 50}
+    spec.write_text(yaml.safe_dump(data), encoding="utf-8")
+    assert runner.invoke(app, [command, str(spec), *options]).exit_code in (0, 1)

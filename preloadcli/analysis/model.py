@@ -48,10 +48,24 @@ def pose_budget(spec: Spec, command: str) -> tuple[int, str]:
     )
 
 
+#: Commands that evaluate every wrench case at every task pose, keeping an N x 3 array of forces
+#: per case: for them ``poses x wrench.cases`` must fit ``analysis.max_poses`` as well.
+CASE_COMMANDS = ("check", "solve")
+
+
 def task_poses_of(loaded: LoadedSpec, command: str) -> tasks.TaskPoses:
-    """The spec's task poses within the command's pose budget."""
-    budget, source = pose_budget(loaded.spec, command)
-    return tasks.task_poses(loaded.spec.task, loaded.base_dir, budget, source)
+    """The spec's task poses within the command's pose budget (and, for check and solve, within
+    ``analysis.max_poses / len(wrench.cases)``)."""
+    spec = loaded.spec
+    budget, source = pose_budget(spec, command)
+    cases = len(spec.wrench.cases)
+    if command in CASE_COMMANDS and cases > 1 and spec.analysis.max_poses // cases < budget:
+        budget = max(1, spec.analysis.max_poses // cases)
+        source = (
+            f"analysis.max_poses / {cases}: {command} keeps an N x 3 array of forces for each "
+            f"of the {cases} wrench.cases, and poses x cases must fit analysis.max_poses"
+        )
+    return tasks.task_poses(spec.task, loaded.base_dir, budget, source)
 
 
 def robot_of(spec: Spec) -> Robot:
