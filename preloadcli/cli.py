@@ -24,7 +24,7 @@ from typing import TYPE_CHECKING, Annotated, Any, TypeVar, cast
 import typer
 
 from preloadcli import __version__
-from preloadcli.errors import InfeasibleError, OptionError, SpecError
+from preloadcli.errors import InfeasibleError, OptionError, OutsideFolderError, SpecError
 from preloadcli.vocabulary import (
     BatchMode,
     Method,
@@ -87,7 +87,8 @@ def _run(action: Callable[[], int], spec: Path | None = None) -> None:
         _message(f"error: {text}{'' if option is None else error.problem}")
         raise typer.Exit(2) from None
     except SpecError as error:
-        _message(f"error: {_about(spec, error)}")
+        hint = " (or give --allow-outside)" if isinstance(error, OutsideFolderError) else ""
+        _message(f"error: {_about(spec, error)}{hint}")
         raise typer.Exit(2) from None
     except InfeasibleError as error:
         _message(f"infeasible: {_about(spec, error)}")
@@ -152,6 +153,13 @@ SpecArgument = Annotated[
         help="The YAML spec file; - reads it from standard input.",
         show_default=False,
         metavar="SPEC",
+    ),
+]
+AllowOutsideOption = Annotated[
+    bool,
+    typer.Option(
+        "--allow-outside",
+        help="Allow task.path.csv outside the spec's folder (as task.path.allow_outside: true).",
     ),
 ]
 OutputOption = Annotated[
@@ -306,6 +314,7 @@ def solve(
     ] = None,
     plot: PlotOption = None,
     plot_format: PlotFormatOption = PlotFormat.png,
+    allow_outside: AllowOutsideOption = False,
 ) -> None:
     """Required spring preloads (Sec. 4, Eq. 31), assembly angles and the backlash margin.
 
@@ -320,7 +329,7 @@ def solve(
         from preloadcli.reports.convert import infeasible_report, solve_report
         from preloadcli.spec import load_spec
 
-        loaded = load_spec(spec)
+        loaded = load_spec(spec, allow_outside=allow_outside)
         if steps is not None and psi is not PsiMode.integrated:
             raise SpecError("--steps: applies to --psi integrated only")
         _plot_start(plot)
@@ -388,6 +397,7 @@ def check(
     seed: Annotated[int, typer.Option("--seed", help="Seed of --monte-carlo.")] = 0,
     plot: PlotOption = None,
     plot_format: PlotFormatOption = PlotFormat.png,
+    allow_outside: AllowOutsideOption = False,
 ) -> None:
     """Verify a design: backlash-free over the whole task under every admissible wrench?
 
@@ -406,7 +416,7 @@ def check(
         from preloadcli.reports.output import write_atomic
         from preloadcli.spec import load_spec
 
-        loaded = load_spec(spec)
+        loaded = load_spec(spec, allow_outside=allow_outside)
         _plot_start(plot)
         design = None
         if preloads is not None:
@@ -519,6 +529,7 @@ def statics(
     ] = None,
     plot: PlotOption = None,
     plot_format: PlotFormatOption = PlotFormat.png,
+    allow_outside: AllowOutsideOption = False,
 ) -> None:
     """Statics with springs (Secs. 3, 6.1): force ellipses of J^T and of J^T J_psi_q^T (Eqs.
     16-18), their manipulability ratio and inverse condition numbers (Fig. 6), and the distance
@@ -538,7 +549,7 @@ def statics(
             raise SpecError("--resolution and --orientation: apply to --locate-singularity only")
         step = _quantity_option(resolution, "length", "--resolution")
         theta = _quantity_option(orientation, "angle", "--orientation")
-        loaded = load_spec(spec)
+        loaded = load_spec(spec, allow_outside=allow_outside)
         _plot_start(plot)
         result = statics_study(
             loaded,
@@ -585,6 +596,7 @@ def stiffness(
     ] = VertexMap.paper,
     plot: PlotOption = None,
     plot_format: PlotFormatOption = PlotFormat.png,
+    allow_outside: AllowOutsideOption = False,
 ) -> None:
     """Stiffness (Secs. 5, 6.3): K_flex with flexures (Eq. 37), J^T K_P J without, the
     homogeneous stiffness K~ of Eqs. 40-42 and SPI 1-4 of Table 1 at every task pose.
@@ -598,7 +610,7 @@ def stiffness(
         from preloadcli.reports.convert import stiffness_report
         from preloadcli.spec import load_spec
 
-        loaded = load_spec(spec)
+        loaded = load_spec(spec, allow_outside=allow_outside)
         _plot_start(plot)
         result = stiffness_study(loaded, vertex_map=vertex_map)
         report = _with_figures(

@@ -66,6 +66,14 @@ class FileError(SpecError):
         return type(self), (self.name, self.problem)
 
 
+class OutsideFolderError(SpecError):
+    """A file a spec names (``task.path.csv``) is outside the spec's folder (exit code 2).
+
+    The message says how the spec allows it (``task.path.allow_outside: true``); a command line
+    may add its own option.
+    """
+
+
 class TaskError(SpecError):
     """A task pose the robot cannot serve: unreachable, out of stroke or singular (exit code 2)."""
 

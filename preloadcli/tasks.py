@@ -20,7 +20,7 @@ from typing import Literal
 import numpy as np
 import numpy.typing as npt
 
-from .errors import SpecError
+from .errors import OutsideFolderError, SpecError
 from .spec.files import MAX_CSV_BYTES, open_input
 from .spec.models import (
     Disk,
@@ -38,6 +38,7 @@ __all__ = [
     "DEFAULT_MAX_POSES",
     "TaskPoses",
     "circle_path",
+    "csv_file",
     "csv_path",
     "home_pose",
     "points_in_polygon",
@@ -355,6 +356,50 @@ def spiral_path(
 
 _CSV_HEADER = re.compile(r"\s*([A-Za-z_]\w*)\s*(?:\[([^\]]*)\]|\(([^)]*)\))\s*")
 _CSV_COLUMNS = {"x": "length", "y": "length", "theta": "angle"}
+
+
+def csv_file(base_dir: str | Path, name: str, allow_outside: bool = False) -> Path:
+    """The file that ``task.path.csv`` names: ``name`` relative to ``base_dir``, which it must
+    stay inside unless ``allow_outside``.
+
+    Parameters
+    ----------
+    base_dir : str or Path
+        The spec's folder (the current folder for a spec on standard input).
+    name : str
+        The ``task.path.csv`` value: a relative path, or an absolute one.
+    allow_outside : bool
+        ``task.path.allow_outside`` (or the command line's ``--allow-outside``).
+
+    Returns
+    -------
+    Path
+        ``base_dir / name``.
+
+    Raises
+    ------
+    OutsideFolderError
+        If, once symbolic links and ``..`` are resolved, the file is not inside ``base_dir``
+        (an absolute path elsewhere, ``../``, a link out), unless ``allow_outside``. A spec from
+        elsewhere could otherwise make preloadcli read any file on the machine and quote it.
+    SpecError
+        If the path cannot be resolved (a loop of symbolic links).
+    """
+    folder = Path(base_dir)
+    path = folder / name
+    if allow_outside:
+        return path
+    try:
+        resolved, inside = path.resolve(), folder.resolve()
+    except (OSError, RuntimeError) as error:  # RuntimeError: a loop of symbolic links
+        raise SpecError(f"task.path.csv {quote(name, 200)}: cannot resolve it: {error}") from None
+    if not resolved.is_relative_to(inside):
+        raise OutsideFolderError(
+            f"task.path.csv {quote(name, 200)}: the file is outside the spec's folder {inside} "
+            f"(it is {printable(str(resolved))}); move it into that folder or set "
+            "task.path.allow_outside: true"
+        )
+    return path
 
 
 def csv_path(
@@ -764,7 +809,8 @@ def task_poses(
     task : Task
         The spec's task (SI).
     base_dir : Path
-        Folder that ``task.path.csv`` is relative to (the spec file's folder).
+        Folder that ``task.path.csv`` is relative to and must stay inside (the spec file's
+        folder; see :func:`csv_file`).
     max_poses : int, optional
         Pose budget (``analysis.max_poses``); None for none.
     budget_source : str
@@ -835,7 +881,9 @@ def task_poses(
             path.orientation,
         )
     elif path.csv is not None:
-        result = csv_path(base_dir / path.csv, max_poses, budget_source)
+        result = csv_path(
+            csv_file(base_dir, path.csv, path.allow_outside), max_poses, budget_source
+        )
         hint = "use a shorter task.path.csv"
     else:
         raise ValueError("the path has no kind")

@@ -15,6 +15,7 @@ from preloadcli.cli import app
 from preloadcli.errors import SpecError
 from preloadcli.spec import load_spec
 from preloadcli.spec.files import MAX_CSV_BYTES, MAX_REPORT_BYTES, MAX_SPEC_BYTES
+from preloadcli.spec.text import MAX_QUOTED
 from preloadcli.tasks import csv_path
 from tests.conftest import SPECS
 from tests.fuzz.harness import bounded
@@ -167,3 +168,80 @@ def test_broken_reports_are_one_line(tmp_path: Path, text: str, expected: str) -
     assert result.exit_code == 2
     assert result.stderr.startswith(f"error: --preloads {report}: not a JSON report (")
     assert expected in result.stderr and len(result.stderr.splitlines()) == 1
+
+
+# --- CSV paths stay in the spec's folder --------------------------------------------------------
+
+SECRET = "root:$6$saltsaltsalt$0123456789abcdefghijklmnopqrstuvwxyz:19000:0:99999:7:::"
+
+
+def _csv_spec(folder: Path, csv: str, extra: str = "") -> Path:
+    """The paper's path spec in ``folder`` with ``task.path.csv: csv``."""
+    folder.mkdir(parents=True, exist_ok=True)
+    task = PATH_TEXT[PATH_TEXT.index("task:") : PATH_TEXT.index("method:")]
+    spec = folder / "spec.yaml"
+    spec.write_text(
+        PATH_TEXT.replace(task, f"task:\n  path:\n    csv: {json.dumps(csv)}\n{extra}"),
+        encoding="utf-8",
+    )
+    return spec
+
+
+@pytest.mark.parametrize("how", ["dotdot", "absolute", "symlink"])
+def test_a_csv_path_outside_the_spec_folder_is_refused(tmp_path: Path, how: str) -> None:
+    secret = tmp_path / "secret.csv"
+    secret.write_text(SECRET + "\n")
+    folder = tmp_path / "specs"
+    folder.mkdir()
+    name = {"dotdot": "../secret.csv", "absolute": str(secret), "symlink": "link.csv"}[how]
+    if how == "symlink":
+        (folder / "link.csv").symlink_to(secret)
+    spec = _csv_spec(folder, name)
+    result = runner.invoke(app, ["solve", str(spec)])
+    assert result.exit_code == 2
+    assert result.stderr == (
+        f'error: {spec}: task.path.csv "{name}": the file is outside the spec\'s folder '
+        f"{folder.resolve()} (it is {secret.resolve()}); move it into that folder or set "
+        "task.path.allow_outside: true (or give --allow-outside)\n"
+    )
+    assert "root:" not in result.stderr
+
+
+@pytest.mark.parametrize("how", ["option", "spec"])
+def test_allow_outside_reads_it_and_quotes_at_most_40_characters(tmp_path: Path, how: str) -> None:
+    secret = tmp_path / "secret.csv"
+    secret.write_text(SECRET + "\n")
+    extra = "    allow_outside: true\n" if how == "spec" else ""
+    spec = _csv_spec(tmp_path / "specs", "../secret.csv", extra)
+    options = ["--allow-outside"] if how == "option" else []
+    result = runner.invoke(app, ["solve", str(spec), *options])
+    assert result.exit_code == 2
+    assert f'column 1 "{SECRET[:37]}...": expected a column name and a unit' in result.stderr
+    assert SECRET[37:] not in result.stderr
+
+
+def test_a_csv_path_may_use_dotdot_inside_the_folder(tmp_path: Path) -> None:
+    folder = tmp_path / "specs"
+    (folder / "sub").mkdir(parents=True)
+    (folder / "poses.csv").write_text(HEADER + "0, 0, 0\n1, 0, 0\n")
+    spec = _csv_spec(folder, "sub/../poses.csv")
+    assert runner.invoke(app, ["solve", str(spec)]).exit_code == 0
+
+
+def test_allow_outside_applies_to_a_csv_path_only() -> None:
+    text = PATH_TEXT.replace("    samples: 360\n", "    samples: 360\n    allow_outside: true\n")
+    result = runner.invoke(app, ["solve", "-"], input=text)
+    assert result.exit_code == 2
+    assert "task.path: allow_outside applies to a csv path only" in result.stderr
+
+
+def test_process_environment_is_quoted_40_characters_at_most(tmp_path: Path) -> None:
+    """/proc/self/environ (a regular file of size 0, NUL-separated) through --allow-outside:
+    one line, quoting no more than 40 characters of it."""
+    spec = _csv_spec(tmp_path, "/proc/self/environ")
+    result = runner.invoke(app, ["check", str(spec), "--preloads", "1,1,1", "--allow-outside"])
+    assert result.exit_code == 2 and len(result.stderr.splitlines()) == 1
+    prefix = f"error: {spec}: /proc/self/environ: line 1, column 1 "
+    assert result.stderr.startswith(prefix)
+    quoted = result.stderr[len(prefix) :].split('": ')[0] + '"'
+    assert len(quoted) <= MAX_QUOTED + 2, quoted  # and the two quotes

@@ -67,7 +67,8 @@ class LoadedSpec:
     path : Path
         The spec file (``<stdin>``, or the ``source`` name given to :func:`spec_from_dict`).
     base_dir : Path
-        The folder that file paths in the spec (``task.path.csv``) are relative to.
+        The folder that file paths in the spec (``task.path.csv``) are relative to, and that
+        they must stay inside unless ``task.path.allow_outside``.
     """
 
     spec: Spec
@@ -368,6 +369,7 @@ def _validate(
     path: Path,
     base_dir: Path,
     node: yaml.Node | None = None,
+    allow_outside: bool = False,
 ) -> LoadedSpec:
     if data is None:
         raise SpecError(f"{source}: the spec is empty; expected a mapping of keys such as robot")
@@ -377,13 +379,17 @@ def _validate(
         spec = Spec.model_validate(data)
     except ValidationError as error:
         raise SpecError(format_validation_error(error, source, node)) from None
+    path_task = spec.task.path
+    if allow_outside and path_task is not None and path_task.csv is not None:
+        path_task = path_task.model_copy(update={"allow_outside": True})
+        spec = spec.model_copy(update={"task": spec.task.model_copy(update={"path": path_task})})
     return LoadedSpec(spec=spec, path=path, base_dir=base_dir)
 
 
 # --- public -------------------------------------------------------------------------------------
 
 
-def load_spec(path: str | Path) -> LoadedSpec:
+def load_spec(path: str | Path, *, allow_outside: bool = False) -> LoadedSpec:
     """Read and validate a YAML spec file, or a spec on standard input (``-``).
 
     Parameters
@@ -391,6 +397,9 @@ def load_spec(path: str | Path) -> LoadedSpec:
     path : str or Path
         The spec file, or ``-`` for standard input. Files it names (``task.path.csv``) are
         relative to its folder (to the current folder for standard input).
+    allow_outside : bool
+        Allow ``task.path.csv`` outside that folder, as ``task.path.allow_outside: true`` does
+        (the spec as understood then says so).
 
     Returns
     -------
@@ -408,10 +417,10 @@ def load_spec(path: str | Path) -> LoadedSpec:
     source = source_name(path)
     if str(path) == STDIN:
         data, node = _read_yaml(Path(STDIN), source)
-        return _validate(data, source, Path(source), Path.cwd(), node)
+        return _validate(data, source, Path(source), Path.cwd(), node, allow_outside)
     path = Path(path)
     data, node = _read_yaml(path, source)
-    return _validate(data, source, path, path.parent, node)
+    return _validate(data, source, path, path.parent, node, allow_outside)
 
 
 def spec_from_dict(
@@ -426,7 +435,8 @@ def spec_from_dict(
     source : str
         Name of the spec in error messages.
     base_dir : Path, optional
-        Folder that relative file paths in the spec are relative to; default the current folder.
+        Folder that relative file paths in the spec are relative to (and must stay inside);
+        default the current folder.
 
     Returns
     -------

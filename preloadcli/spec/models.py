@@ -748,8 +748,12 @@ class Path(_SpecModel):
     polyline: Polyline | None = None
     spiral: Spiral | None = None
     csv: str | None = None
-    """A CSV file of poses, relative to the spec file's folder, with a header such as
-    ``x [mm], y [mm], theta [deg]``."""
+    """A CSV file of poses, relative to the spec file's folder (the current folder for a spec on
+    standard input), with a header such as ``x [mm], y [mm], theta [deg]``. It must be inside
+    that folder, once symbolic links and ``..`` are resolved, unless allow_outside is true."""
+    allow_outside: bool = False
+    """With csv: allow a file outside the spec's folder. Off by default, so that a spec from
+    elsewhere cannot make preloadcli read (and quote) any file on the machine."""
     orientation: Angle = 0.0
     """Platform orientation along the path [rad] (not used with csv)."""
     samples: Annotated[StrictInt, Field(ge=2)] = 360
@@ -767,6 +771,8 @@ class Path(_SpecModel):
                     f"{' and '.join(sorted(given))} must not be given with csv "
                     "(the file's rows are the poses)"
                 )
+        elif self.allow_outside:
+            raise ValueError("allow_outside applies to a csv path only")
         return self
 
     @property

@@ -29,6 +29,8 @@ from typing import Annotated, Any
 
 from pydantic import BeforeValidator, WithJsonSchema
 
+from .text import describe, quote
+
 __all__ = [
     "DIMENSIONS",
     "MAX_MAGNITUDE",
@@ -127,14 +129,16 @@ def _unit_product(part: str, text: str, dim: _Dimension) -> tuple[float, _Vector
     """SI factor and dimension vector of a product of base units such as ``N*mm``."""
     tokens = _SEPARATORS.split(part.strip())
     if tokens == [""] or "" in tokens:
-        raise ValueError(f'malformed unit in "{text}"; {_expected(dim)}')
+        raise ValueError(f"malformed unit in {quote(text)}; {_expected(dim)}")
     factor = 1.0
     vector = [0, 0, 0]
     for token in tokens:
         if token not in _BASE_UNITS:
             close = difflib.get_close_matches(token, list(_BASE_UNITS), n=1)
             hint = f' (did you mean "{close[0]}"?)' if close else ""
-            raise ValueError(f'unknown unit "{token}" in "{text}"{hint}; {_expected(dim)}')
+            raise ValueError(
+                f"unknown unit {quote(token)} in {quote(text)}{hint}; {_expected(dim)}"
+            )
         token_factor, token_vector = _BASE_UNITS[token]
         factor *= token_factor
         vector = [a + b for a, b in zip(vector, token_vector, strict=True)]
@@ -144,7 +148,9 @@ def _unit_product(part: str, text: str, dim: _Dimension) -> tuple[float, _Vector
 def _unit_expression(unit: str, text: str, dim: _Dimension) -> tuple[float, _Vector]:
     parts = unit.split("/")
     if len(parts) > 2:
-        raise ValueError(f'at most one "/" is allowed in a unit, got "{text}"; {_expected(dim)}')
+        raise ValueError(
+            f'at most one "/" is allowed in a unit, got {quote(text)}; {_expected(dim)}'
+        )
     factor, vector = _unit_product(parts[0], text, dim)
     if len(parts) == 2:
         den_factor, den_vector = _unit_product(parts[1], text, dim)
@@ -176,7 +182,7 @@ def unit_factor(unit: str, dimension: str) -> float:
     dim = _dimension(dimension)
     factor, vector = _unit_expression(unit, unit, dim)
     if vector != dim.vector:
-        raise ValueError(f'{_expected(dim)}, got unit "{unit}"{_which(vector)}')
+        raise ValueError(f"{_expected(dim)}, got unit {quote(unit)}{_which(vector)}")
     return factor
 
 
@@ -228,24 +234,25 @@ def parse_quantity(value: object, dimension: str) -> float:
     if value is None:
         raise ValueError(f"{_expected(dim)}, got null")
     if not isinstance(value, str):
-        raise ValueError(f"{_expected(dim)}, got a {type(value).__name__}: {value!r}")
+        raise ValueError(f"{_expected(dim)}, got a {type(value).__name__}: {describe(value)}")
     match = _NUMBER.fullmatch(value)
     if match is None:
         if _NON_FINITE.match(value):
-            raise ValueError(f'{_expected(dim)}, got "{value}" (must be finite)')
-        raise ValueError(f'{_expected(dim)}, got "{value}"')
+            raise ValueError(f"{_expected(dim)}, got {quote(value)} (must be finite)")
+        raise ValueError(f"{_expected(dim)}, got {quote(value)}")
     number_text, unit = match.group(1), match.group(2).strip()
     if not unit:
         raise ValueError(
-            f'missing unit in "{value}"; {_expected(dim)} (write a number without quotes for SI)'
+            f"missing unit in {quote(value)}; {_expected(dim)} (write a number without quotes "
+            "for SI)"
         )
     factor, vector = _unit_expression(unit, value, dim)
     if vector != dim.vector:
-        raise ValueError(f'{_expected(dim)}, got "{value}"{_which(vector)}')
+        raise ValueError(f"{_expected(dim)}, got {quote(value)}{_which(vector)}")
     result = float(number_text) * factor
     if not math.isfinite(result):
-        raise ValueError(f'{_expected(dim)}, got "{value}" (must be finite)')
-    return _in_range(result, dim, f'"{value}"')
+        raise ValueError(f"{_expected(dim)}, got {quote(value)} (must be finite)")
+    return _in_range(result, dim, quote(value))
 
 
 def quantity_validator(

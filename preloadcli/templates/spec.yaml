@@ -76,8 +76,9 @@ task:                             # exactly one of path and workspace
     #   turns: 3                  # > 0, number of turns
     #   start_angle: 0 deg        # optional (default 0)
     #   direction: ccw            # optional: ccw (default) or cw
-    # csv: poses.csv              # a file relative to this one, with a header such as
+    # csv: poses.csv              # a file in this one's folder, with a header such as
     #                             # x [mm], y [mm], theta [deg] (then no orientation, samples)
+    # allow_outside: false        # optional, with csv: true allows a file outside this folder
     orientation: 0 deg            # optional, angle: platform orientation along the path (default 0)
     samples: 360                  # optional, integer >= 2: poses along the path (default 360)
   # workspace:                    # instead of path: a region of positions on a square grid
