@@ -192,3 +192,38 @@ def test_annotated_types_json_schema_documents_both_forms() -> None:
     assert forms[1]["type"] == "string"
     assert "e.g. 50 mm" in forms[1]["description"]
     assert "e.g. 1 N*m/rad" in schema["stiffness"]["anyOf"][1]["description"]
+
+
+@pytest.mark.parametrize(
+    ("text", "dimension", "suggested"),
+    [
+        ("10 mn", "force", "mN"),  # issue 15: a force unit, not the length "m"
+        ("10 kn", "force", "kN"),
+        ("10 KN", "force", "kN"),
+        ("1 newton", "force", "N"),
+        ("10 MM", "length", "mm"),
+        ("1 mn", "length", "m"),
+        ("3 meters", "length", "m"),
+        ("10 nm", "moment", "Nm"),
+        ("1 n*m/rad", "torsional_stiffness", "N"),  # the unit a product needs
+        ("2000 n/m", "linear_stiffness", "N"),
+        ("2000 N/mn", "linear_stiffness", "m"),  # in the denominator: a length
+        ("5 degs", "angle", "deg"),
+        ("5 degrees", "angle", "deg"),
+        ("2 rads", "angle", "rad"),
+    ],
+)
+def test_a_unit_typo_suggests_a_unit_of_the_right_dimension(
+    text: str, dimension: str, suggested: str
+) -> None:
+    with pytest.raises(ValueError) as info:
+        parse_quantity(text, dimension)
+    assert f'(did you mean "{suggested}"?)' in str(info.value)
+
+
+def test_an_unknown_unit_far_from_any_lists_the_units_of_its_dimension() -> None:
+    with pytest.raises(ValueError) as info:
+        parse_quantity("10 xyz", "force")
+    assert str(info.value).startswith(
+        'unknown unit "xyz" in "10 xyz" (units of a force: N, mN, kN); expected a force'
+    )

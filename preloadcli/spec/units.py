@@ -125,38 +125,78 @@ def _which(vector: _Vector) -> str:
     return ""
 
 
-def _unit_product(part: str, text: str, dim: _Dimension) -> tuple[float, _Vector]:
-    """SI factor and dimension vector of a product of base units such as ``N*mm``."""
-    tokens = _SEPARATORS.split(part.strip())
-    if tokens == [""] or "" in tokens:
-        raise ValueError(f"malformed unit in {quote(text)}; {_expected(dim)}")
-    factor = 1.0
-    vector = [0, 0, 0]
-    for token in tokens:
-        if token not in _BASE_UNITS:
-            close = difflib.get_close_matches(token, list(_BASE_UNITS), n=1)
-            hint = f' (did you mean "{close[0]}"?)' if close else ""
-            raise ValueError(
-                f"unknown unit {quote(token)} in {quote(text)}{hint}; {_expected(dim)}"
-            )
-        token_factor, token_vector = _BASE_UNITS[token]
-        factor *= token_factor
-        vector = [a + b for a, b in zip(vector, token_vector, strict=True)]
-    return factor, (vector[0], vector[1], vector[2])
+_WORDS = {
+    "meter": "m", "metre": "m", "millimeter": "mm", "millimetre": "mm", "centimeter": "cm",
+    "centimetre": "cm", "micrometer": "um", "micrometre": "um", "micron": "um", "degree": "deg",
+    "radian": "rad", "milliradian": "mrad", "newton": "N", "millinewton": "mN",
+    "kilonewton": "kN",
+}  # fmt: skip
+"""Spelt-out units, for the did-you-mean of an unknown unit only (a spec writes symbols)."""
 
 
-def _unit_expression(unit: str, text: str, dim: _Dimension) -> tuple[float, _Vector]:
+def _tokens(unit: str, text: str, dim: _Dimension) -> list[tuple[str, int]]:
+    """The base-unit tokens of a unit expression, each with +1 (numerator) or -1 (denominator)."""
     parts = unit.split("/")
     if len(parts) > 2:
         raise ValueError(
             f'at most one "/" is allowed in a unit, got {quote(text)}; {_expected(dim)}'
         )
-    factor, vector = _unit_product(parts[0], text, dim)
-    if len(parts) == 2:
-        den_factor, den_vector = _unit_product(parts[1], text, dim)
-        factor /= den_factor
-        vector = (vector[0] - den_vector[0], vector[1] - den_vector[1], vector[2] - den_vector[2])
-    return factor, vector
+    tokens = []
+    for sign, part in zip((1, -1), parts, strict=False):
+        names = _SEPARATORS.split(part.strip())
+        if names == [""] or "" in names:
+            raise ValueError(f"malformed unit in {quote(text)}; {_expected(dim)}")
+        tokens += [(name, sign) for name in names]
+    return tokens
+
+
+def _suggestion(token: str, needed: _Vector | None) -> str:
+    """`` (did you mean "mN"?)``: the base unit of the ``needed`` dimension closest to
+    ``token``, case aside (or spelt out); the units of that dimension if none is close."""
+    fitting = [name for name, (_, vector) in _BASE_UNITS.items() if vector == needed]
+    if needed is None or not fitting:  # another unknown unit beside it, or no such base unit
+        close = difflib.get_close_matches(token, list(_BASE_UNITS), n=1)
+        return f' (did you mean "{close[0]}"?)' if close else ""
+    word = _WORDS.get(token.lower().removesuffix("s"))
+    if word in fitting:
+        return f' (did you mean "{word}"?)'
+    lower = {name.lower(): name for name in reversed(fitting)}
+    close = difflib.get_close_matches(token.lower(), list(lower), n=1)
+    if close:
+        return f' (did you mean "{lower[close[0]]}"?)'
+    noun = _which(needed).strip(" ()") or "this dimension"
+    return f" (units of {noun}: {', '.join(fitting)})"
+
+
+def _unit_expression(unit: str, text: str, dim: _Dimension) -> tuple[float, _Vector]:
+    """SI factor and dimension vector of a unit expression such as ``N*mm/rad``."""
+    tokens = _tokens(unit, text, dim)
+    unknown = [name for name, _ in tokens if name not in _BASE_UNITS]
+    if unknown:
+        token = unknown[0]
+        needed: _Vector | None = None
+        if len(unknown) == 1:  # the dimension it must have for the whole to be ``dim``
+            sign = next(s for name, s in tokens if name == token)
+            rest = [
+                sum(s * _BASE_UNITS[name][1][axis] for name, s in tokens if name != token)
+                for axis in range(3)
+            ]
+            needed = (
+                sign * (dim.vector[0] - rest[0]),
+                sign * (dim.vector[1] - rest[1]),
+                sign * (dim.vector[2] - rest[2]),
+            )
+        raise ValueError(
+            f"unknown unit {quote(token)} in {quote(text)}{_suggestion(token, needed)}; "
+            f"{_expected(dim)}"
+        )
+    factor = 1.0
+    vector = [0, 0, 0]
+    for name, sign in tokens:
+        token_factor, token_vector = _BASE_UNITS[name]
+        factor = factor * token_factor if sign > 0 else factor / token_factor
+        vector = [a + sign * b for a, b in zip(vector, token_vector, strict=True)]
+    return factor, (vector[0], vector[1], vector[2])
 
 
 def unit_factor(unit: str, dimension: str) -> float:
