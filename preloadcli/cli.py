@@ -105,6 +105,16 @@ def _about(spec: Path | None, error: Exception) -> str:
     return f"{source_name(spec)}: {text}"
 
 
+def _load(spec: Path, allow_outside: bool) -> Any:
+    """Load the spec (SpecError on bad input) and print its warnings on stderr."""
+    from preloadcli.spec import load_spec
+
+    loaded = load_spec(spec, allow_outside=allow_outside)
+    for warning in loaded.warnings:
+        _message(f"warning: {warning}")
+    return loaded
+
+
 def _choose_format(output: Path | None, chosen: ReportFormat | None) -> ReportFormat:
     if chosen is not None:
         return chosen
@@ -327,9 +337,8 @@ def solve(
     def body() -> int:
         from preloadcli.analysis import solve as solve_spec
         from preloadcli.reports.convert import infeasible_report, solve_report
-        from preloadcli.spec import load_spec
 
-        loaded = load_spec(spec, allow_outside=allow_outside)
+        loaded = _load(spec, allow_outside)
         if steps is not None and psi is not PsiMode.integrated:
             raise SpecError("--steps: applies to --psi integrated only")
         _plot_start(plot)
@@ -414,9 +423,8 @@ def check(
         from preloadcli import analysis
         from preloadcli.reports.convert import check_report, margin_map_csv
         from preloadcli.reports.output import write_atomic
-        from preloadcli.spec import load_spec
 
-        loaded = load_spec(spec, allow_outside=allow_outside)
+        loaded = _load(spec, allow_outside)
         _plot_start(plot)
         design = None
         if preloads is not None:
@@ -543,13 +551,12 @@ def statics(
     def body() -> int:
         from preloadcli.analysis.studies import statics_study
         from preloadcli.reports.convert import statics_report
-        from preloadcli.spec import load_spec
 
         if not locate_singularity and (resolution is not None or orientation is not None):
             raise SpecError("--resolution and --orientation: apply to --locate-singularity only")
         step = _quantity_option(resolution, "length", "--resolution")
         theta = _quantity_option(orientation, "angle", "--orientation")
-        loaded = load_spec(spec, allow_outside=allow_outside)
+        loaded = _load(spec, allow_outside)
         _plot_start(plot)
         result = statics_study(
             loaded,
@@ -608,9 +615,8 @@ def stiffness(
     def body() -> int:
         from preloadcli.analysis.studies import stiffness_study
         from preloadcli.reports.convert import stiffness_report
-        from preloadcli.spec import load_spec
 
-        loaded = load_spec(spec, allow_outside=allow_outside)
+        loaded = _load(spec, allow_outside)
         _plot_start(plot)
         result = stiffness_study(loaded, vertex_map=vertex_map)
         report = _with_figures(

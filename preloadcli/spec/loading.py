@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import re
 import sys
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -31,6 +31,7 @@ from pydantic_core import ErrorDetails
 from ..errors import SpecError
 from .files import MAX_SPEC_BYTES, STDIN, read_input
 from .models import TAGGED_UNIONS, Spec
+from .plausibility import plausibility_warnings
 from .text import describe, printable
 
 __all__ = [
@@ -69,11 +70,16 @@ class LoadedSpec:
     base_dir : Path
         The folder that file paths in the spec (``task.path.csv``) are relative to, and that
         they must stay inside unless ``task.path.allow_outside``.
+    warnings : tuple of str
+        Implausible proportions and bare numbers that look like unit slips, one line each
+        (``source: robot.leg_length: ...``; see :mod:`preloadcli.spec.plausibility`); not
+        errors.
     """
 
     spec: Spec
     path: Path
     base_dir: Path
+    warnings: tuple[str, ...] = field(default=())
 
 
 def source_name(path: str | Path) -> str:
@@ -383,7 +389,8 @@ def _validate(
     if allow_outside and path_task is not None and path_task.csv is not None:
         path_task = path_task.model_copy(update={"allow_outside": True})
         spec = spec.model_copy(update={"task": spec.task.model_copy(update={"path": path_task})})
-    return LoadedSpec(spec=spec, path=path, base_dir=base_dir)
+    warnings = plausibility_warnings(spec, data, source)
+    return LoadedSpec(spec=spec, path=path, base_dir=base_dir, warnings=warnings)
 
 
 # --- public -------------------------------------------------------------------------------------
@@ -404,7 +411,7 @@ def load_spec(path: str | Path, *, allow_outside: bool = False) -> LoadedSpec:
     Returns
     -------
     LoadedSpec
-        The spec in SI units, its path and the folder for relative file paths.
+        The spec in SI units, its path, the folder for relative file paths, and warnings.
 
     Raises
     ------
