@@ -31,7 +31,7 @@ from .spec.models import (
     Workspace,
     polygon_signed_area,
 )
-from .spec.text import printable, quote
+from .spec.text import MAX_NAME, count_text, printable, quote, shorten
 from .spec.units import MAX_MAGNITUDE, unit_factor
 
 __all__ = [
@@ -389,15 +389,18 @@ def csv_file(base_dir: str | Path, name: str, allow_outside: bool = False) -> Pa
     path = folder / name
     if allow_outside:
         return path
+    given = quote(name, MAX_NAME)
     try:
         resolved, inside = path.resolve(), folder.resolve()
     except (OSError, RuntimeError) as error:  # RuntimeError: a loop of symbolic links
-        raise SpecError(f"task.path.csv {quote(name, 200)}: cannot resolve it: {error}") from None
+        raise SpecError(f"task.path.csv {given}: cannot resolve it: {error}") from None
+    except ValueError:  # a NUL character
+        raise SpecError(f"task.path.csv {given}: a file name cannot contain NUL") from None
     if not resolved.is_relative_to(inside):
         raise OutsideFolderError(
-            f"task.path.csv {quote(name, 200)}: the file is outside the spec's folder {inside} "
-            f"(it is {printable(str(resolved))}); move it into that folder or set "
-            "task.path.allow_outside: true"
+            f"task.path.csv {given}: the file is outside the spec's folder "
+            f"{shorten(str(inside))} (it is {shorten(str(resolved))}); move it into that "
+            "folder or set task.path.allow_outside: true"
         )
     return path
 
@@ -439,59 +442,67 @@ def csv_path(
         of the cell), there are more rows than ``max_poses``, or fewer than two.
     """
     path = Path(file)
+    name = shorten(str(path))
     try:
         with io.TextIOWrapper(
-            open_input(path, MAX_CSV_BYTES, "a CSV file of poses"),
+            open_input(path, MAX_CSV_BYTES, "a CSV file of poses", name),
             encoding="utf-8-sig",
             newline="",
         ) as stream:
-            return _read_csv(path, stream, max_poses, budget_source)
+            poses = _read_csv(name, stream, max_poses, budget_source)
     except UnicodeDecodeError:
-        raise SpecError(f"{path}: not UTF-8 text (task.path.csv)") from None
+        raise SpecError(f"{name}: not UTF-8 text (task.path.csv)") from None
     except OSError as error:
-        raise SpecError(f"{path}: cannot read (task.path.csv): {error.strerror}") from None
+        raise SpecError(f"{name}: cannot read (task.path.csv): {error.strerror}") from None
+    return TaskPoses(
+        poses=poses,
+        kind="path",
+        closed=False,
+        description=f"path of {poses.shape[0]} poses from {shorten(path.name)}",
+    )
 
 
-def _csv_header(path: Path, header: list[str], line: int) -> tuple[list[int], FloatArray]:
+def _csv_header(name: str, header: list[str], line: int) -> tuple[list[int], FloatArray]:
     """The column of x, y and theta in the file, and the SI factor of each file column."""
     order: dict[str, int] = {}
     factors = np.empty(len(header))
     for j, cell in enumerate(header):
-        where = f"{path}: line {line}, column {j + 1} {quote(cell.strip())}"
+        where = f"{name}: line {line}, column {j + 1} {quote(cell.strip())}"
         match = _CSV_HEADER.fullmatch(cell)
         if match is None:
             raise SpecError(f"{where}: expected a column name and a unit, e.g. x [mm]")
-        name, unit = match.group(1).lower(), (match.group(2) or match.group(3) or "").strip()
-        if name not in _CSV_COLUMNS:
-            raise SpecError(f"{where}: unknown column {quote(name)}; expected x, y and theta")
-        if name in order:
-            raise SpecError(f"{where}: column {name} is given twice")
+        column, unit = match.group(1).lower(), (match.group(2) or match.group(3) or "").strip()
+        if column not in _CSV_COLUMNS:
+            raise SpecError(f"{where}: unknown column {quote(column)}; expected x, y and theta")
+        if column in order:
+            raise SpecError(f"{where}: column {column} is given twice")
         if not unit:
-            raise SpecError(f"{where}: missing unit, e.g. {name} [mm]")
+            raise SpecError(f"{where}: missing unit, e.g. {column} [mm]")
         try:
-            factors[j] = unit_factor(unit, _CSV_COLUMNS[name])
+            factors[j] = unit_factor(unit, _CSV_COLUMNS[column])
         except ValueError as error:
             raise SpecError(f"{where}: {error}") from None
-        order[name] = j
-    missing = [name for name in _CSV_COLUMNS if name not in order]
+        order[column] = j
+    missing = [column for column in _CSV_COLUMNS if column not in order]
     if missing:
         raise SpecError(
-            f"{path}: line {line}: missing column {', '.join(missing)}; the header must "
+            f"{name}: line {line}: missing column {', '.join(missing)}; the header must "
             "name x, y and theta with units, e.g. x [mm], y [mm], theta [deg]"
         )
-    return [order[name] for name in _CSV_COLUMNS], factors
+    return [order[column] for column in _CSV_COLUMNS], factors
 
 
 def _read_csv(
-    path: Path, stream: io.TextIOWrapper, max_poses: int | None, budget_source: str
-) -> TaskPoses:
+    name: str, stream: io.TextIOWrapper, max_poses: int | None, budget_source: str
+) -> FloatArray:
+    """The poses of a CSV stream [m, m, rad]; ``name`` names the file in messages."""
     reader = csv.reader(stream)
     try:
         header = next((row for row in reader if any(cell.strip() for cell in row)), None)
         if header is None:
-            raise SpecError(f"{path}: empty; expected a header such as x [mm], y [mm], theta [deg]")
+            raise SpecError(f"{name}: empty; expected a header such as x [mm], y [mm], theta [deg]")
         header_line = reader.line_num
-        columns, factors = _csv_header(path, header, header_line)
+        columns, factors = _csv_header(name, header, header_line)
         values = array("d")
         lines = array("q")
         rows = 0
@@ -504,34 +515,28 @@ def _read_csv(
                 except ValueError:
                     del values[3 * rows :]
                     if any(cell.strip() for cell in row):
-                        _raise_bad_cell(path, row, reader.line_num, header)
+                        _raise_bad_cell(name, row, reader.line_num, header)
             elif any(cell.strip() for cell in row):
                 raise SpecError(
-                    f"{path}: line {reader.line_num}: expected {len(header)} cells, got {len(row)}"
+                    f"{name}: line {reader.line_num}: expected {len(header)} cells, got {len(row)}"
                 )
             if max_poses is not None and rows > max_poses:
                 raise SpecError(
-                    f"task: {path} has more than {max_poses} rows of poses, beyond the pose "
+                    f"task: {name} has more than {max_poses} rows of poses, beyond the pose "
                     f"budget of {max_poses} ({budget_source}); raise analysis.max_poses or use "
                     "a shorter task.path.csv"
                 )
     except csv.Error as error:  # a cell over the csv module's field limit, a NUL byte...
-        raise SpecError(f"{path}: line {reader.line_num}: {error}") from None
+        raise SpecError(f"{name}: line {reader.line_num}: {error}") from None
     if rows < 2:
-        raise SpecError(f"{path}: needs at least 2 rows of poses, got {rows}")
+        raise SpecError(f"{name}: needs at least 2 rows of poses, got {rows}")
     raw = np.frombuffer(values, dtype=np.float64).reshape(rows, 3)
-    _check_cells(path, raw, factors, header, lines)
-    poses = (raw * factors)[:, columns]
-    return TaskPoses(
-        poses=poses,
-        kind="path",
-        closed=False,
-        description=f"path of {poses.shape[0]} poses from {path.name}",
-    )
+    _check_cells(name, raw, factors, header, lines)
+    return (raw * factors)[:, columns]
 
 
 def _check_cells(
-    path: Path, raw: FloatArray, factors: FloatArray, header: list[str], lines: array[int]
+    name: str, raw: FloatArray, factors: FloatArray, header: list[str], lines: array[int]
 ) -> None:
     """Refuse a cell that is not finite, or beyond MAX_MAGNITUDE in SI, naming its line."""
     bad = ~np.isfinite(raw) | ~(np.abs(raw * factors) <= MAX_MAGNITUDE)
@@ -544,22 +549,22 @@ def _check_cells(
         else f"magnitude beyond {MAX_MAGNITUDE:g} in SI units"
     )
     raise SpecError(
-        f"{path}: line {lines[k]}, column {printable(header[j].strip())}: {problem}, "
+        f"{name}: line {lines[k]}, column {printable(header[j].strip())}: {problem}, "
         f"got {raw[k, j]:g}"
     )
 
 
-def _raise_bad_cell(path: Path, row: list[str], line: int, header: list[str]) -> None:
+def _raise_bad_cell(name: str, row: list[str], line: int, header: list[str]) -> None:
     """Raise SpecError naming the first cell of ``row`` that is not a number."""
     for j, cell in enumerate(row):
         try:
             float(cell)
         except ValueError:
             raise SpecError(
-                f"{path}: line {line}, column {printable(header[j].strip())}: "
+                f"{name}: line {line}, column {printable(header[j].strip())}: "
                 f"must be a number, got {quote(cell.strip())}"
             ) from None
-    raise SpecError(f"{path}: line {line}: a cell is not a number")  # not reached
+    raise SpecError(f"{name}: line {line}: a cell is not a number")  # not reached
 
 
 # --- workspaces ---------------------------------------------------------------------------------
@@ -624,15 +629,8 @@ def _check_budget(
     ``source`` names where the budget comes from in the message.
     """
     if max_poses is not None and not count <= max_poses:
-        approx = "about " if about else ""
-        if isinstance(count, int) and count >= 10**15:  # maybe beyond float
-            approx, number = "", f"more than 1e{len(str(count)) - 1}"
-        elif not math.isfinite(count):
-            approx, number = "", "more than 1e308"
-        elif isinstance(count, float) and count >= 1e15:
-            number = f"{count:.3g}"
-        else:
-            number = str(round(count))
+        number = count_text(count)
+        approx = "about " if about and not number.startswith("more") else ""
         raise SpecError(
             f"{label}: {approx}{number} {what} exceeds the pose budget of {max_poses} "
             f"({source}); raise analysis.max_poses or {hint}"

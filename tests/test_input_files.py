@@ -144,12 +144,29 @@ def test_huge_integers_in_a_spec_are_one_line(tmp_path: Path, value: str, expect
     assert str(info.value) == f"{path}: {expected}"
 
 
-def test_a_huge_sample_count_is_refused_by_the_budget(tmp_path: Path) -> None:
+def test_a_huge_sample_count_is_refused_by_the_spec(tmp_path: Path) -> None:
+    """Counts are bounded (beyond 1e12 they overflow floats wherever they meet one)."""
     path = tmp_path / "spec.yaml"
     path.write_text(PATH_TEXT.replace("samples: 360", "samples: 1" + "0" * 400))
     result = runner.invoke(app, ["solve", str(path)])
     assert result.exit_code == 2
-    assert "task: more than 1e400 poses exceeds the pose budget" in result.stderr
+    assert result.stderr == (
+        f"error: {path}: task.path.samples: must be <= 1000000000000, got "
+        "1000000000000000000000000000000000000... (line 23)\n"
+    )
+
+
+def test_huge_counts_from_options_are_refused_by_the_budget() -> None:
+    result = runner.invoke(app, ["solve", str(PATH_SPEC), "--psi", "integrated", "--steps",
+                                 "1" + "0" * 400, "--method", "paper"])  # fmt: skip
+    assert result.exit_code == 2
+    assert "task: more than 1e308 poses exceeds the pose budget" in result.stderr
+    result = runner.invoke(app, ["check", str(PATH_SPEC), "--preloads", "1,1,1",
+                                 "--monte-carlo", "1" + "0" * 400])  # fmt: skip
+    assert result.exit_code == 2
+    assert result.stderr.startswith(
+        "error: --monte-carlo 'more than 1e308': more than 1e308 wrenches at each of 360 poses"
+    )
 
 
 @pytest.mark.parametrize(

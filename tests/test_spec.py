@@ -594,3 +594,11 @@ def test_document_must_be_a_mapping(tmp_path: Path, text: str, match: str) -> No
 def test_spec_error_is_a_value_error(tmp_path: Path) -> None:
     with pytest.raises(ValueError):
         load_spec(tmp_path / "nope.yaml")
+
+
+@pytest.mark.parametrize("tagged", ["!!timestamp 2010-01-01 - [0]", "!!float abc", "!!int 1.5"])
+def test_a_value_that_does_not_fit_its_tag_is_one_line(tmp_path: Path, tagged: str) -> None:
+    """pyyaml's constructors raise AttributeError or ValueError on these (found by the fuzz
+    suite); they are a one-line error with the position."""
+    with pytest.raises(SpecError, match=r"^.*spec.yaml: line 2, column 7: the value does not fit"):
+        load_spec(_write(tmp_path, f"schema_version: 1\nname: {tagged}\n"))

@@ -40,7 +40,7 @@ from preloadcli.core.wrench import WrenchSet
 from preloadcli.errors import FileError, OptionError, SpecError
 from preloadcli.spec import LoadedSpec, Spec
 from preloadcli.spec.files import MAX_REPORT_BYTES, read_input
-from preloadcli.spec.text import describe
+from preloadcli.spec.text import count_text, describe
 
 
 @dataclass(frozen=True)
@@ -487,10 +487,11 @@ def check(
         if solves > spec.analysis.max_poses:
             raise OptionError(
                 "monte_carlo",
-                monte_carlo,
-                f"{monte_carlo} wrenches at each of {len(poses)} poses is {solves} statics "
-                f"solves, beyond the pose budget of {spec.analysis.max_poses} "
-                "(analysis.max_poses); raise analysis.max_poses or sample fewer wrenches",
+                monte_carlo if monte_carlo < 10**15 else count_text(monte_carlo),
+                f"{count_text(monte_carlo)} wrenches at each of {len(poses)} poses is "
+                f"{count_text(solves)} statics solves, beyond the pose budget of "
+                f"{spec.analysis.max_poses} (analysis.max_poses); raise analysis.max_poses or "
+                "sample fewer wrenches",
             )
         model = build_model(
             spec, poses, psi_home, ordered=task.kind == "path", springs_needed=False

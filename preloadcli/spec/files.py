@@ -137,13 +137,15 @@ def open_input(path: str | Path, limit: int, noun: str, label: str | None = None
     try:
         mode = os.stat(name).st_mode  # before opening: opening a FIFO would wait for a writer
         refusal = _not_regular(label, mode)
-        if refusal is not None:
-            raise refusal
-        fd = os.open(name, os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_CLOEXEC", 0))
+        fd = -1 if refusal else os.open(name, os.O_RDONLY | os.O_NONBLOCK | os.O_CLOEXEC)
     except FileNotFoundError:
         raise FileError(label, "no such file") from None
     except OSError as error:
         raise FileError(label, f"cannot read: {error.strerror or error}") from None
+    except ValueError:  # a NUL character in the name
+        raise FileError(label, "a file name cannot contain NUL") from None
+    if refusal is not None:
+        raise refusal
     try:
         status = os.fstat(fd)  # the file opened, which may have been swapped since os.stat
         refusal = _not_regular(label, status.st_mode)

@@ -136,11 +136,23 @@ class _SpecLoader(yaml.SafeLoader):
             first_line[key] = key_node.start_mark.line + 1
         return super().construct_mapping(node, deep=deep)
 
+    def construct_object(self, node: yaml.Node, deep: bool = False) -> Any:
+        try:
+            return super().construct_object(node, deep=deep)
+        except yaml.YAMLError:
+            raise
+        except (ValueError, TypeError, AttributeError, OverflowError):  # e.g. !!timestamp x
+            raise yaml.constructor.ConstructorError(
+                None, None, f"the value does not fit its tag {node.tag}", node.start_mark
+            ) from None
+
     def construct_yaml_int(self, node: yaml.ScalarNode) -> int:
         try:
             return int(super().construct_yaml_int(node))
-        except ValueError:  # beyond Python's limit of digits for int(str)
-            raise _LimitError(
+        except ValueError:
+            if sum(c.isdigit() for c in str(node.value)) <= sys.get_int_max_str_digits():
+                raise  # not an integer at all: construct_object says so
+            raise _LimitError(  # beyond Python's limit of digits for int(str)
                 None,
                 None,
                 f"an integer of more than {sys.get_int_max_str_digits()} digits; refused",

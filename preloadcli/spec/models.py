@@ -59,6 +59,7 @@ __all__ = [
     "RprRobot",
     "RrrLeg",
     "RrrRobot",
+    "MAX_COUNT",
     "Actuators",
     "Analysis",
     "Circle",
@@ -114,6 +115,10 @@ def _list_of(count: int, single: bool = False) -> BeforeValidator:
 
     return BeforeValidator(check)
 
+
+MAX_COUNT = 10**12
+"""Largest count a spec may give (samples, steps, the pose budget): beyond it surely a mistake,
+and counts past the range of a float would overflow wherever they meet one."""
 
 Number = Annotated[StrictFloat, Field(allow_inf_nan=False)]
 """A plain finite number: an int or a float, not a boolean and not a string."""
@@ -756,7 +761,7 @@ class Path(_SpecModel):
     elsewhere cannot make preloadcli read (and quote) any file on the machine."""
     orientation: Angle = 0.0
     """Platform orientation along the path [rad] (not used with csv)."""
-    samples: Annotated[StrictInt, Field(ge=2)] = 360
+    samples: Annotated[StrictInt, Field(ge=2, le=MAX_COUNT)] = 360
     """Number of poses along the path (not with csv: its rows are the samples)."""
 
     _KINDS: ClassVar[tuple[str, ...]] = ("circle", "segment", "polyline", "spiral", "csv")
@@ -852,7 +857,7 @@ class OrientationRange(_SpecModel):
     """Smallest orientation [rad]."""
     max: Angle
     """Largest orientation [rad]."""
-    samples: Annotated[StrictInt, Field(ge=1)]
+    samples: Annotated[StrictInt, Field(ge=1, le=MAX_COUNT)]
     """Number of orientations; 1 exactly when min == max."""
 
     @model_validator(mode="after")
@@ -893,7 +898,7 @@ class Workspace(_SpecModel):
     """Grid spacing [m]."""
     orientation: OrientationSpec = 0.0
     """Platform orientation [rad], or {min, max, samples}."""
-    boundary_samples: Annotated[StrictInt, Field(ge=2)] = 360
+    boundary_samples: Annotated[StrictInt, Field(ge=2, le=MAX_COUNT)] = 360
     """Number of poses along the region's boundary (for plots and boundary scans)."""
 
     _KINDS: ClassVar[tuple[str, ...]] = ("disk", "rectangle", "polygon")
@@ -936,12 +941,12 @@ class Analysis(_SpecModel):
 
     psi_mode: PsiMode = PsiMode.exact
     """How the passive joint angles are found along the task."""
-    integration_steps: Annotated[StrictInt, Field(ge=2)] = 24
+    integration_steps: Annotated[StrictInt, Field(ge=2, le=MAX_COUNT)] = 24
     """Forward-Euler steps along the path for psi_mode: integrated."""
     condition_limit: Annotated[Number, Field(gt=1)] = 1e6
     """Poses where the Frobenius condition number of J (SI units; for the paper's method also
     of J_psi_q) exceeds this are treated as singular, an error naming the pose."""
-    max_poses: Annotated[StrictInt, Field(ge=1)] = 10_000_000
+    max_poses: Annotated[StrictInt, Field(ge=1, le=MAX_COUNT)] = 10_000_000
     """Largest number of task poses to analyse."""
 
 

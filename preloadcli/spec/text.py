@@ -7,10 +7,14 @@ a terminal line.
 
 from __future__ import annotations
 
-__all__ = ["MAX_QUOTED", "describe", "printable", "quote"]
+import math
+
+__all__ = ["MAX_NAME", "MAX_QUOTED", "count_text", "describe", "printable", "quote", "shorten"]
 
 MAX_QUOTED = 40
 """Most characters of a value or of a file's content that a message quotes."""
+MAX_NAME = 200
+"""Most characters of a file name (from a spec) that a message shows."""
 
 
 def printable(text: str) -> str:
@@ -24,6 +28,29 @@ def quote(text: str, limit: int = MAX_QUOTED) -> str:
     """``text`` in double quotes, control characters escaped, cut to ``limit`` characters."""
     shown = printable(text)
     return f'"{shown}"' if len(shown) <= limit else f'"{shown[: limit - 3]}..."'
+
+
+def shorten(name: str, limit: int = MAX_NAME) -> str:
+    """A file name for a message: control characters escaped, its middle cut beyond ``limit``."""
+    shown = printable(name)
+    if len(shown) <= limit:
+        return shown
+    half = (limit - 3) // 2
+    return f"{shown[:half]}...{shown[-half:]}"
+
+
+def count_text(count: float) -> str:
+    """A count for a message: its digits below 1e15, else ``1e+30`` (or ``more than 1e308``,
+    also for an integer too large for a float)."""
+    if isinstance(count, int) and count < 10**15:
+        return str(count)
+    try:
+        number = float(count)
+    except OverflowError:
+        return "more than 1e308"
+    if not math.isfinite(number):
+        return "more than 1e308"
+    return f"{number:.3g}" if number >= 1e15 else str(round(number))
 
 
 def describe(value: object) -> str:
