@@ -115,8 +115,10 @@ def assert_clean(result: Result, args: list[str], allowed: tuple[int, ...] = (0,
         raise AssertionError(f"{what}: raised {result.exception!r}") from result.exception
     assert result.exit_code in allowed, f"{what}: exit {result.exit_code}\n{result.stderr}"
     err = result.stderr
-    for marker in ("Traceback", "Warning:", "Exception"):
+    for marker in ("Traceback", "Exception"):
         assert marker not in err, f"{what}: {marker} on stderr\n{err}"
+    warning = re.search(r"\b\w+Warning\b", err)  # RuntimeWarning, DeprecationWarning...
+    assert warning is None, f"{what}: a Python warning on stderr\n{err}"
     lines = err.splitlines()
     usage_error = result.exit_code == 2 and "Usage:" in err  # click's option errors
     if not usage_error:
@@ -130,7 +132,10 @@ def assert_clean(result: Result, args: list[str], allowed: tuple[int, ...] = (0,
 
 # --- mutations ------------------------------------------------------------------------------
 
-UNITS = ["m", "mm", "um", "deg", "rad", "mrad", "N", "kN", "N*m", "N*m/rad", "N/m", "kg", "furlong"]
+UNITS = [
+    "m", "mm", "um", "deg", "rad", "mrad", "N", "kN", "N*m", "N*m/rad", "N/m", "kg", "furlong",
+    "mn", "MM", "degs", "Nmm", "n*m/rad", "newton",
+]  # fmt: skip
 
 WEIRD = [
     None, True, False, "", " ", "abc", "1 furlong", "10 kg", "5 N", "5 deg", "-5 mm", "0 mm",
@@ -138,7 +143,7 @@ WEIRD = [
     0, -1, 1, 2, 3, 0.0, -0.0, 10**30, -(10**30), 1e308, -1e308, 1e-300, math.nan, math.inf,
     -math.inf, 1e12, 1e13, 1e-12, 1e-13, [], {}, [1, 2], [[1]], [1, 2, 3, 4], {"a": 1},
     [None, None, None], ["1 mm", "1 mm", "1 mm"], "ccw", "cw", "paper", "robust",
-    10**7, 10**9, 10**18, "!!python/object:os.system",
+    10**7, 10**9, 10**18, 10**400, -(10**400), "!!python/object:os.system", "1" * 5000,
 ]  # fmt: skip
 
 quantities = st.builds(

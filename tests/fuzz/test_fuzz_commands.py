@@ -14,6 +14,7 @@ from hypothesis import event, given
 from hypothesis import strategies as st
 from hypothesis.control import currently_in_test_context
 
+from preloadcli.spec.models import MAX_COUNT
 from tests.fuzz.harness import (
     BUNDLED_DATA,
     FUZZ_BUDGET,
@@ -131,7 +132,7 @@ def test_batch(documents: list[Any], mode: str, tmp_path: Path) -> None:
 
 # --- huge sample counts are refused by the pose budget, naming it ---------------------------
 
-HUGE = st.sampled_from([FUZZ_BUDGET + 1, 10**7, 10**9, 10**15, 10**30])
+HUGE = st.sampled_from([FUZZ_BUDGET + 1, 10**7, 10**9, 10**15, 10**30, 10**400])
 
 
 def _huge(kind: str, count: int) -> tuple[dict[str, Any], list[str]]:
@@ -150,6 +151,12 @@ def _huge(kind: str, count: int) -> tuple[dict[str, Any], list[str]]:
         workspace["boundary_samples"] = count
     elif kind == "resolution":
         workspace["resolution"] = f"{10 / count**0.5:.6g} mm"  # about pi * count grid poses
+    elif kind == "cases":  # wrench cases x poses against the budget (distinct: no aliases)
+        document = copy.deepcopy(BUNDLED_DATA["wei-simaan-2010-path.yaml"])
+        cases = min(count, 2000)
+        document["wrench"]["cases"] = [[0.1, 0.0, 1e-4 * k] for k in range(cases)]
+        document["task"]["path"]["samples"] = max(2, FUZZ_BUDGET // cases + 1)
+        return document, []
     elif kind == "polygon":  # a sliver: small area, big bounding box
         del workspace["disk"]
         workspace["polygon"] = {"vertices": [[0, 0], [0.01, 0.01], [0.01, 0.0100001]]}
@@ -161,7 +168,7 @@ def _huge(kind: str, count: int) -> tuple[dict[str, Any], list[str]]:
 @given(
     kind=st.sampled_from(
         ["samples", "steps", "orientations", "boundary", "resolution", "polygon", "monte-carlo",
-         "singularity-scan"]
+         "singularity-scan", "cases"]
     ),
     count=HUGE,
     command=st.sampled_from(["solve", "check", "statics", "stiffness"]),
@@ -177,15 +184,16 @@ def test_huge_counts_are_refused_by_the_pose_budget(
     if kind == "singularity-scan":
         command = "statics"
         options = ["--locate-singularity", "--resolution", f"{100 / count**0.5:.6g} mm"]
-    if kind == "steps":
-        command = "solve"
+    if kind == "steps" or (kind == "cases" and command in ("statics", "stiffness")):
+        command = "solve"  # statics and stiffness do not evaluate wrench cases
     if command == "check":
         options += ["--preloads", "1,1,1"]
     if command == "stiffness":
         document["actuators"]["stiffness"] = "2000 N/m"
     args = [command, str(_write(tmp_path, document)), *options]
     result = _run(args, allowed=(2,))
-    assert "raise analysis.max_poses" in result.stderr, result.stderr
+    bound = f"must be <= {MAX_COUNT}"  # the spec's bound on any count (beyond it: overflow)
+    assert "raise analysis.max_poses" in result.stderr or bound in result.stderr, result.stderr
 
 
 # --- unreachable, singular, out-of-stroke and degenerate tasks -------------------------------

@@ -3,6 +3,7 @@ SpecError of one line per problem, never another exception, within bounded time 
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import pytest
@@ -64,7 +65,9 @@ def broken_texts(draw: st.DrawFn) -> bytes:
     text = TEXTS[draw(st.sampled_from(sorted(TEXTS)))]
     lines = text.splitlines(keepends=True)
     action = draw(
-        st.sampled_from(["truncate", "insert", "tag", "alias", "duplicate", "indent", "bytes"])
+        st.sampled_from(
+            ["truncate", "insert", "tag", "alias", "duplicate", "indent", "bytes", "digits"]
+        )
     )
     if action == "truncate":
         return text[: draw(st.integers(0, len(text)))].encode()
@@ -85,6 +88,13 @@ def broken_texts(draw: st.DrawFn) -> bytes:
             items = ", ".join([f"*a{level - 1}"] * width)
             bomb.append(f"bomb{level}: &a{level} [{items}]\n")
         return (text + "".join(bomb)).encode()
+    if action == "digits":  # a number made huge: beyond float, or beyond int(str)'s limit
+        numbers = [m for m in re.finditer(r"(?<![\w.])\d+(?![\w.])", text)]
+        if not numbers:
+            return text.encode()
+        match = draw(st.sampled_from(numbers))
+        digits = "9" * draw(st.sampled_from([20, 400, 4300, 4301, 5000]))
+        return (text[: match.start()] + digits + text[match.end() :]).encode()
     if action == "duplicate":
         at = draw(st.integers(0, len(lines)))
         return "".join(lines[:at] + [lines[min(at, len(lines) - 1)]] + lines[at:]).encode()
