@@ -89,7 +89,7 @@ def test_a_bare_robot_in_metres_is_flagged_field_by_field() -> None:
         ({"design": {"assembly_angles": [10, 0.5, 0.5]}},
          "design.assembly_angles[0]: 10 rad is 1.59 turns"),
         ({"robot.stroke": [-80, 80]},
-         "robot.stroke: 160 m is 1.6e+03 times robot.base_radius (0.1 m), the largest other "
+         "robot.stroke: 80 m is 800 times robot.base_radius (0.1 m), the largest other "
          "length of the robot; bare numbers are SI (metres): for millimetres give each value "
          "with its unit (mm)"),
     ],
@@ -107,7 +107,7 @@ def test_robot_lengths_gathers_every_length_of_the_robot() -> None:
             "robot.base_radius": 0.1,
             "robot.platform_radius": 0.03,
             "robot.leg_length": 0.05,
-            "robot.stroke": 0.16,
+            "robot.stroke": 0.08,
         }
     )
 
@@ -122,3 +122,42 @@ def test_the_command_line_prints_warnings_and_keeps_its_exit_code(tmp_path: Any)
         '(radians): for degrees write "30 deg"'
     )
     assert result.exit_code in (0, 2)  # a warning is not an error
+
+
+def _legs_robot(name: str) -> dict[str, Any]:
+    import yaml
+
+    return yaml.safe_load((SPECS / name).read_text(encoding="utf-8"))
+
+
+@pytest.mark.parametrize(
+    ("name", "key", "value", "expected"),
+    [
+        ("3rrr.yaml", "proximal", 80,
+         "robot.legs[1].proximal: 80 m is 533 times robot.legs[0].base (0.15 m)"),
+        ("3rpr.yaml", "anchor", [0.01, 50],
+         "robot.legs[1].anchor: 50 m is 192 times robot.legs[0].stroke (0.26 m)"),
+        ("asymmetric-3prr.yaml", "direction", 125,
+         "robot.legs[1].direction: 125 rad is 19.9 turns; bare numbers are SI (radians)"),
+    ],
+)  # fmt: skip
+def test_robots_by_legs(name: str, key: str, value: Any, expected: str) -> None:
+    """Every leg's points and links are lengths of the robot (robot_lengths), its slider
+    direction an angle."""
+    data = _legs_robot(name)
+    assert spec_from_dict(data, source="x.yaml").warnings == ()
+    data["robot"]["legs"][1][key] = value
+    warnings = spec_from_dict(data, source="x.yaml").warnings
+    assert any(warning.startswith(f"x.yaml: {expected}") for warning in warnings), warnings
+
+
+def test_robot_lengths_of_a_robot_by_legs() -> None:
+    spec = spec_from_dict(_legs_robot("3rrr.yaml")).spec
+    fields = [length.field for length in robot_lengths(spec)]
+    assert fields[:4] == [
+        "robot.legs[0].base",
+        "robot.legs[0].anchor",
+        "robot.legs[0].proximal",
+        "robot.legs[0].distal",
+    ]
+    assert len(fields) == 12

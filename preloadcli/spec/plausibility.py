@@ -25,7 +25,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
-from .models import Disk, Polygon, Rectangle, Spec, Workspace
+from .models import Disk, Polygon, PrrRobot, Rectangle, Spec, Workspace
 
 __all__ = [
     "BARE_LENGTH",
@@ -33,6 +33,7 @@ __all__ = [
     "TASK_PROPORTION",
     "Quantity",
     "plausibility_warnings",
+    "robot_angles",
     "robot_lengths",
     "task_angles",
     "task_lengths",
@@ -81,17 +82,45 @@ def robot_lengths(spec: Spec) -> list[Quantity]:
     Returns
     -------
     list of Quantity
-        Base and platform radii, leg length, and the stroke's span if given [m].
+        The shorthand 3-PRR: base and platform radii, leg length and the stroke's farther end.
+        A robot by legs, for each leg: the distances of its base point from the base origin and
+        of its anchor from the platform's reference point, its link lengths (``length``,
+        ``proximal``, ``distal``, as the architecture has them) and its stroke's farther end
+        [m]. Zero lengths (a point at the origin) are left out.
     """
     robot = spec.robot
-    lengths = [
-        Quantity(("robot", "base_radius"), robot.base_radius),
-        Quantity(("robot", "platform_radius"), robot.platform_radius),
-        Quantity(("robot", "leg_length"), robot.leg_length),
+    lengths: list[Quantity] = []
+    strokes: list[tuple[Keys, Any]] = []
+    if isinstance(robot, PrrRobot):
+        lengths += [
+            Quantity(("robot", "base_radius"), robot.base_radius),
+            Quantity(("robot", "platform_radius"), robot.platform_radius),
+            Quantity(("robot", "leg_length"), robot.leg_length),
+        ]
+        strokes.append((("robot", "stroke"), robot.stroke))
+    else:
+        for index, leg in enumerate(robot.legs):
+            here: Keys = ("robot", "legs", index)
+            lengths.append(Quantity((*here, "base"), math.hypot(*leg.base)))
+            lengths.append(Quantity((*here, "anchor"), math.hypot(*leg.anchor)))
+            for name in ("length", "proximal", "distal"):
+                if hasattr(leg, name):
+                    lengths.append(Quantity((*here, name), float(getattr(leg, name))))
+            strokes.append(((*here, "stroke"), getattr(leg, "stroke", None)))
+    for keys, stroke in strokes:
+        if stroke is not None:
+            lengths.append(Quantity(keys, max(abs(stroke[0]), abs(stroke[1]))))
+    return [length for length in lengths if length.value > 0]
+
+
+def robot_angles(spec: Spec) -> list[Quantity]:
+    """The angles of the robot: the slider directions of a 3-PRR by legs [rad]."""
+    legs = () if isinstance(spec.robot, PrrRobot) else spec.robot.legs
+    return [
+        Quantity(("robot", "legs", index, "direction"), float(leg.direction))
+        for index, leg in enumerate(legs)
+        if hasattr(leg, "direction")
     ]
-    if robot.stroke is not None:
-        lengths.append(Quantity(("robot", "stroke"), robot.stroke[1] - robot.stroke[0]))
-    return lengths
 
 
 def _extent(points: Any) -> float:
@@ -223,8 +252,8 @@ def _length_warnings(spec: Spec, data: Any) -> dict[Keys, str]:
     found: dict[Keys, str] = {}
     robot = robot_lengths(spec)
     for length in robot:
-        others = [other for other in robot if other is not length and other.value > 0]
-        if not others or not length.value > 0:
+        others = [other for other in robot if other is not length]
+        if not others:
             continue
         largest = max(others, key=lambda other: other.value)
         smallest = min(others, key=lambda other: other.value)
@@ -306,7 +335,7 @@ def plausibility_warnings(spec: Spec, data: Any, source: str) -> tuple[str, ...]
     for keys, message in _length_warnings(spec, data).items():
         hint = _si_hint(_given(data, keys), "length")
         lines.append(f"{source}: {_dotted(keys)}: {message}{hint}")
-    for angle in task_angles(spec):
+    for angle in robot_angles(spec) + task_angles(spec):
         given = _given(data, angle.keys)
         if _bare(given) and abs(angle.value) > 2 * math.pi:
             turns = abs(angle.value) / (2 * math.pi)
