@@ -109,23 +109,22 @@ def test_a_spec_on_standard_input(tmp_path: Path, monkeypatch: pytest.MonkeyPatc
 def test_standard_input_is_read_to_the_spec_limit_only() -> None:
     result = runner.invoke(app, ["solve", "-"], input="#" * (2 * MAX_SPEC_BYTES))
     assert result.exit_code == 2
-    assert result.stderr == ("error: <stdin>: larger than the limit of 1.0 MB for a spec\n")
+    assert result.stderr == "error: <stdin>: larger than the limit of 1.0 MB for a spec\n"
 
 
-def test_a_csv_cell_over_the_csv_field_limit_is_one_line(tmp_path: Path) -> None:
+@pytest.mark.parametrize(
+    ("cell", "expected"),
+    [
+        ("1" * 200_000, "line 3: field larger than field limit (131072)"),  # csv.Error
+        ("1" * 5000, "line 3, column x [mm]: must be a finite number, got inf"),  # not quoted
+    ],
+)
+def test_oversize_csv_cells_are_one_line(tmp_path: Path, cell: str, expected: str) -> None:
     path = tmp_path / "poses.csv"
-    path.write_text(HEADER + "0, 0, 0\n" + "1" * 200_000 + ", 0, 0\n")
+    path.write_text(HEADER + "0, 0, 0\n" + cell + ", 0, 0\n")
     with pytest.raises(SpecError) as info:
         csv_path(path)
-    assert str(info.value) == f"{path}: line 3: field larger than field limit (131072)"
-
-
-def test_a_5000_digit_csv_cell_is_refused_without_quoting_it(tmp_path: Path) -> None:
-    path = tmp_path / "poses.csv"
-    path.write_text(HEADER + "0, 0, 0\n" + "1" * 5000 + ", 0, 0\n")
-    with pytest.raises(SpecError) as info:
-        csv_path(path)
-    assert str(info.value) == f"{path}: line 3, column x [mm]: must be a finite number, got inf"
+    assert str(info.value) == f"{path}: {expected}"
 
 
 @pytest.mark.parametrize(

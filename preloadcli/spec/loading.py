@@ -32,7 +32,7 @@ from ..errors import SpecError
 from .files import MAX_SPEC_BYTES, STDIN, read_input
 from .models import TAGGED_UNIONS, Spec
 from .plausibility import plausibility_warnings
-from .text import describe, printable
+from .text import describe, dotted, printable
 
 __all__ = [
     "MAX_ALIASES",
@@ -370,12 +370,9 @@ def format_validation_error(
         message = printable(_message(details))
         if len(message) > _MAX_MESSAGE:
             message = message[: _MAX_MESSAGE - 3] + "..."
-        dotted = ""
-        for key in keys:
-            dotted += f"[{key}]" if isinstance(key, int) else (f".{key}" if dotted else str(key))
         line = _line(node, keys)
         suffix = f" (line {line})" if line is not None else ""
-        text = f"{source}: {printable(dotted) or '(top level)'}: {message}{suffix}"
+        text = f"{source}: {dotted(keys) or '(top level)'}: {message}{suffix}"
         if text not in lines:
             lines.append(text)
     return "\n".join(lines)

@@ -26,6 +26,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from .models import Disk, Polygon, PrrRobot, Rectangle, Spec, Workspace
+from .text import dotted
 
 __all__ = [
     "BARE_LENGTH",
@@ -68,7 +69,7 @@ class Quantity:
     @property
     def field(self) -> str:
         """The dotted field name, ``robot.stroke`` or ``task.home_pose[2]``."""
-        return _dotted(self.keys)
+        return dotted(self.keys)
 
 
 def robot_lengths(spec: Spec) -> list[Quantity]:
@@ -306,14 +307,6 @@ def _across(workspace: Workspace) -> float:
     return max(max(p[axis] for p in points) - min(p[axis] for p in points) for axis in range(2))
 
 
-def _dotted(keys: Keys) -> str:
-    """``task.home_pose[2]`` from ``("task", "home_pose", 2)``."""
-    dotted = ""
-    for key in keys:
-        dotted += f"[{key}]" if isinstance(key, int) else (f".{key}" if dotted else key)
-    return dotted
-
-
 def plausibility_warnings(spec: Spec, data: Any, source: str) -> tuple[str, ...]:
     """Warnings on implausible proportions and bare numbers, one line each.
 
@@ -334,7 +327,7 @@ def plausibility_warnings(spec: Spec, data: Any, source: str) -> tuple[str, ...]
     lines = []
     for keys, message in _length_warnings(spec, data).items():
         hint = _si_hint(_given(data, keys), "length")
-        lines.append(f"{source}: {_dotted(keys)}: {message}{hint}")
+        lines.append(f"{source}: {dotted(keys)}: {message}{hint}")
     for angle in robot_angles(spec) + task_angles(spec):
         given = _given(data, angle.keys)
         if _bare(given) and abs(angle.value) > 2 * math.pi:

@@ -9,7 +9,16 @@ from __future__ import annotations
 
 import math
 
-__all__ = ["MAX_NAME", "MAX_QUOTED", "count_text", "describe", "printable", "quote", "shorten"]
+__all__ = [
+    "MAX_NAME",
+    "MAX_QUOTED",
+    "count_text",
+    "describe",
+    "dotted",
+    "printable",
+    "quote",
+    "shorten",
+]
 
 MAX_QUOTED = 40
 """Most characters of a value or of a file's content that a message quotes."""
@@ -37,6 +46,15 @@ def shorten(name: str, limit: int = MAX_NAME) -> str:
         return shown
     half = (limit - 3) // 2
     return f"{shown[:half]}...{shown[-half:]}"
+
+
+def dotted(keys: tuple[str | int, ...]) -> str:
+    """A location in a document as messages name it: ``wrench.cases[1][2]``, control
+    characters escaped."""
+    text = ""
+    for key in keys:
+        text += f"[{key}]" if isinstance(key, int) else (f".{key}" if text else str(key))
+    return printable(text)
 
 
 def count_text(count: float) -> str:
