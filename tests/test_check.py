@@ -307,7 +307,7 @@ MAGNITUDE = "got 1e+308 (magnitude beyond 1e+12 N m)"
     ("source", "expected"),
     [
         ("text", "--preloads '1e308,1,1': torque 1 ('1e308'): expected a moment"),
-        ("report", "report {report}: preload 1: expected a moment"),
+        ("report", "error: --preloads {report}: preload 1: expected a moment"),
         ("design", "design.preloads[0]: expected a moment"),
         ("assembly", "spec design: preload 1: expected a moment"),
     ],
@@ -347,7 +347,7 @@ def test_a_report_home_pose_is_range_checked(tmp_path: Path) -> None:
     report.write_text(json.dumps({"preloads": [1, 1, 1], "home_pose": [1e308, 0, 0]}))
     code, _, err = _check(str(PATH_SPEC), "--preloads", str(report))
     assert code == 2
-    assert f"report {report}: home_pose: x: expected a length" in err
+    assert err.startswith(f"error: --preloads {report}: home_pose: x: expected a length")
 
 
 @pytest.mark.parametrize("values", [[math.nan, 1, 1], [1, math.inf, 1], [1, 1], [[1, 1, 1]]])

@@ -172,12 +172,16 @@ def preloads_from_report(path: Path) -> DesignPreloads:
             "([x, y, theta])",
         )
     report_spec = document.get("spec")
-    return DesignPreloads(
-        np.asarray(preloads, dtype=np.float64),
-        None if home is None else np.asarray(home, dtype=np.float64),
-        f"report {path}",
-        report_spec if isinstance(report_spec, dict) else None,
-    )
+    source = f"report {path}"
+    try:
+        return DesignPreloads(
+            np.asarray(preloads, dtype=np.float64),
+            None if home is None else np.asarray(home, dtype=np.float64),
+            source,
+            report_spec if isinstance(report_spec, dict) else None,
+        )
+    except SpecError as error:  # out of range: about the option's file, not the spec
+        raise OptionError("preloads", path, str(error).removeprefix(f"{source}: ")) from None
 
 
 def _is_vector(value: object) -> bool:
