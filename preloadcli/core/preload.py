@@ -20,9 +20,34 @@ Deviations from the printed paper, declared (conventions.md):
 All stationary points are found exactly: with ``H = B^T K_S B = V diag(h) V^T`` and
 ``g = B^T K_S a``, they satisfy ``(H + mu I) w = -g`` and ``||w||^2 = m`` (a trust-region-type
 problem), so ``w = -V (c / (h + mu))`` with ``c = V^T g`` and ``mu`` a real root of the secular
-equation ``sum_k c_k^2 / (h_k + mu)^2 = m``, a degree-6 polynomial; its roots are the eigenvalues
-of the companion matrices, polished by Newton steps on the secular function. The "hard case"
-points ``mu = -h_k`` (where ``c_k = 0``, e.g. ``epsilon = 0``) are added as candidates too.
+equation ``phi(mu) = sum_k c_k^2 / (h_k + mu)^2 = m``. The "hard case" points ``mu = -h_k``
+(where ``c_k = 0``, e.g. ``epsilon = 0``) are added as candidates too.
+
+How, for millions of poses at once (no per-pose LAPACK call, no per-pose Python loop):
+
+- every 3-vector and 3 x 3 matrix is held component-major, ``(3, n)`` and ``(3, 3, n)``, so each
+  step is one vectorised pass over a chunk of poses; ``B = -K_S^-1 (J_psi_q J)^-T`` and
+  ``H = (J_psi_q J)^-1 K_S^-1 (J_psi_q J)^-T`` by the adjugate;
+- ``H`` is diagonalised by cyclic Jacobi rotations, all poses at once, until every off-diagonal
+  entry is below rounding (quadratic convergence: about five sweeps);
+- the secular equation's real roots are bracketed exactly by its structure. Between consecutive
+  poles ``-h_k`` (those with ``c_k != 0``) ``phi`` is convex, so each interval holds 0 or 2 roots
+  (one or the other side of its minimiser), and each outer interval exactly one. Bounds follow
+  from ``c_k^2 / (h_k + mu)^2 <= phi``; an interval whose two-pole lower bound of ``phi``
+  exceeds ``m`` is skipped. Each root is found by Newton's method on ``phi^(-1/2)`` (nearly
+  linear near a pole; concave on the outer intervals, where it converges monotonically, as in
+  More and Sorensen's trust-region solver), safeguarded by bisection within its bracket, to
+  machine precision.
+
+- a hard-case point of a repeated eigenvalue of ``H`` (two eigenvalues equal to rounding, e.g.
+  the centre pose of a symmetric robot) is a whole circle of stationary points; of it, the two
+  points with the largest and smallest total requirement are taken (the selection rule above
+  applied to the whole circle), where eigenvalues that differ by rounding used to give
+  rounding-dependent points of it.
+
+The previous implementation (companion matrices of the degree-6 secular polynomial, eigenvalues
+per pose) is kept in the tests as the reference these stationary points are tested equal to
+(tests/core/test_preload_vectorised.py), and timed against in benchmarks/paper_method.py.
 """
 
 from __future__ import annotations
@@ -33,11 +58,24 @@ import numpy as np
 
 from preloadcli.core.robot import FloatArray
 
-_NEWTON_STEPS = 8
-_CHUNK = 16384  # poses per batch of the stationary-point search (~60 MB of temporaries)
-_ROOT_IMAG_TOL = 1e-6
+_CHUNK = 8192  # poses per batch: most temporaries stay in the processor's cache
 _SPHERE_TOL = 1e-8
 _STATIONARY_TOL = 1e-7
+#: Jacobi sweeps at most (each sweep is three rotations; five sweeps usually reach rounding).
+_JACOBI_SWEEPS = 20
+#: Off-diagonal size [-] relative to the diagonal at which Jacobi stops: below its rounding.
+_JACOBI_DONE = 2.2e-16
+#: Newton iterations at most per bracketed root (bisection guarantees progress).
+_NEWTON_STEPS = 100
+#: Relative step [-] at which a root counts as converged (a few units in the last place).
+_NEWTON_DONE = 4e-16
+#: Relative Newton step [-] after which the root has converged (its error is about the square).
+_NEWTON_LAST = 1e-9
+#: Eigenvalues of H closer than this (relative to the largest; a few hundred rounding units, where
+#: eigenvectors are no longer determined) count as one eigenspace in the hard case.
+_CLUSTER = 1e-13
+#: Where a pole with ``c_k = 0`` is moved: its term vanishes and it bounds no interval.
+_FAR = 1e150
 
 
 @dataclass(frozen=True)
@@ -62,48 +100,6 @@ class KKTRequirement:
     stationary_points: np.ndarray
 
 
-def _poly_mul(a: FloatArray, b: FloatArray) -> FloatArray:
-    """Batched product of polynomials with coefficients on the last axis (highest first)."""
-    out = np.zeros(a.shape[:-1] + (a.shape[-1] + b.shape[-1] - 1,))
-    for k in range(a.shape[-1]):  # loop over a handful of coefficients, not poses
-        out[..., k : k + b.shape[-1]] += a[..., k : k + 1] * b
-    return out
-
-
-def _secular_roots(h: FloatArray, c2: FloatArray, m: float) -> FloatArray:
-    """Real roots ``mu`` of ``sum_k c2_k / (h_k + mu)^2 = m``, shape ``(N, 6)``, NaN-padded.
-
-    ``h`` and ``c2`` are scaled by the caller so that ``max |h| ~ 1``.
-    """
-    one = np.ones_like(h[:, 0])
-    quad = [np.stack([one, 2 * h[:, k], h[:, k] ** 2], axis=-1) for k in range(3)]  # (h_k + mu)^2
-    all_three = _poly_mul(_poly_mul(quad[0], quad[1]), quad[2])  # degree 6
-    poly = -m * all_three
-    for k in range(3):
-        others = _poly_mul(quad[(k + 1) % 3], quad[(k + 2) % 3])  # degree 4
-        poly[:, 2:] += c2[:, k : k + 1] * others
-    # Companion matrices of the monic polynomial (leading coefficient -m).
-    monic = poly[:, 1:] / poly[:, :1]
-    n = poly.shape[0]
-    companion = np.zeros((n, 6, 6))
-    companion[:, 0, :] = -monic
-    companion[:, np.arange(1, 6), np.arange(5)] = 1.0
-    roots = np.linalg.eigvals(companion)
-    scale = 1.0 + np.abs(roots)
-    real = np.abs(roots.imag) <= _ROOT_IMAG_TOL * scale
-    mu = np.where(real, roots.real, np.nan)
-    # Newton polishing of f(mu) = sum c2 / (h + mu)^2 - m.
-    for _ in range(_NEWTON_STEPS):
-        # near a pole (h_k + mu ~ 0, e.g. a symmetric pose) the step is not finite: not taken
-        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-            inv = 1.0 / (h[:, None, :] + mu[..., None])
-            f = np.sum(c2[:, None, :] * inv**2, axis=-1) - m
-            df = -2.0 * np.sum(c2[:, None, :] * inv**3, axis=-1)
-            step = np.where(np.isfinite(f / df), f / df, 0.0)
-        mu = mu - step
-    return mu
-
-
 @dataclass(frozen=True)
 class StationaryPoints:
     """All candidate stationary points of F (Eq. 23) on the sphere ``||w'||^2 = m`` per pose.
@@ -126,6 +122,367 @@ class StationaryPoints:
     multiplier: FloatArray
 
 
+def _inverse(m: FloatArray) -> FloatArray:
+    """Inverse of each 3 x 3 matrix of a component-major ``(3, 3, n)`` array, by the adjugate."""
+    (a, b, c), (d, e, f), (g, h, i) = m
+    c00, c01, c02 = e * i - f * h, f * g - d * i, d * h - e * g
+    adjugate = np.array(
+        [
+            [c00, c * h - b * i, b * f - c * e],
+            [c01, a * i - c * g, c * d - a * f],
+            [c02, b * g - a * h, a * e - b * d],
+        ]
+    )
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return adjugate / (a * c00 + b * c01 + c * c02)
+
+
+def _symmetric_eigen(h: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Eigenvalues (ascending, ``(3, n)``) and eigenvectors (columns, ``(3, 3, n)``) of symmetric
+    3 x 3 matrices ``(3, 3, n)``, by cyclic Jacobi rotations on all matrices at once.
+
+    Each rotation zeroes one off-diagonal entry (Golub and Van Loan, Sec. 8.5; the rotation of
+    Numerical Recipes' ``jacobi``); sweeps repeat until every off-diagonal entry of every matrix
+    is below rounding of its diagonal.
+    """
+    diagonal = [h[0, 0].copy(), h[1, 1].copy(), h[2, 2].copy()]
+    off = {(0, 1): h[0, 1].copy(), (0, 2): h[0, 2].copy(), (1, 2): h[1, 2].copy()}
+    n = h.shape[-1]
+    vectors = np.zeros((3, 3, n), dtype=h.dtype)
+    vectors[0, 0] = vectors[1, 1] = vectors[2, 2] = 1.0
+    for _ in range(_JACOBI_SWEEPS):  # a few sweeps, each over every matrix
+        size = np.abs(diagonal[0]) + np.abs(diagonal[1]) + np.abs(diagonal[2])
+        rest = np.abs(off[0, 1]) + np.abs(off[0, 2]) + np.abs(off[1, 2])
+        if not np.any(rest > _JACOBI_DONE * size):  # NaN (a singular pose) counts as done
+            break
+        for p, q, r in ((0, 1, 2), (0, 2, 1), (1, 2, 0)):
+            apq = off[p, q]
+            with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+                theta = (diagonal[q] - diagonal[p]) / (2.0 * apq)
+                t = np.copysign(1.0 / (np.abs(theta) + np.sqrt(theta * theta + 1.0)), theta)
+            t = np.where(apq == 0.0, 0.0, t)  # nothing to rotate (also 0/0 above)
+            cos = 1.0 / np.sqrt(t * t + 1.0)
+            sin = t * cos
+            diagonal[p] = diagonal[p] - t * apq
+            diagonal[q] = diagonal[q] + t * apq
+            off[p, q] = np.zeros(n, dtype=h.dtype)
+            rp, rq = (min(r, p), max(r, p)), (min(r, q), max(r, q))
+            arp, arq = off[rp], off[rq]
+            off[rp] = cos * arp - sin * arq
+            off[rq] = sin * arp + cos * arq
+            vp = vectors[:, p].copy()
+            vectors[:, p] = cos * vp - sin * vectors[:, q]
+            vectors[:, q] = sin * vp + cos * vectors[:, q]
+    values = np.array(diagonal)
+    order = np.argsort(values, axis=0)
+    values = np.take_along_axis(values, order, axis=0)
+    vectors = np.take_along_axis(vectors, np.broadcast_to(order[None], vectors.shape), axis=1)
+    return values, vectors
+
+
+def _bracketed(
+    pole: FloatArray,
+    weight: FloatArray,
+    lower: FloatArray,
+    upper: FloatArray,
+    start: FloatArray,
+    rising: FloatArray,
+    m: float,
+) -> FloatArray:
+    """Roots ``x`` of ``phi(x) = sum_k weight_k / (pole_k - x)^2 = m`` on monotone branches.
+
+    ``pole`` and ``weight`` are ``(3, k)``, the rest ``(k,)``: ``lower <= root <= upper``
+    brackets each root and ``rising`` (+1 or -1) says whether ``phi^(-1/2)`` increases along
+    the branch. Newton's method on ``phi^(-1/2) - m^(-1/2)`` from ``start``, a bisection step
+    wherever Newton leaves the bracket, which shrinks at every step; converged roots leave the
+    working set.
+    """
+    x = start.copy()
+    todo = np.arange(x.shape[0])  # roots still moving
+    p0, p1, p2 = pole
+    w0, w1, w2 = weight
+    xs, lo, hi, sign = x.copy(), lower, upper, rising
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        for _ in range(_NEWTON_STEPS):
+            i0, i1, i2 = 1.0 / (p0 - xs), 1.0 / (p1 - xs), 1.0 / (p2 - xs)
+            t0, t1, t2 = w0 * i0 * i0, w1 * i1 * i1, w2 * i2 * i2
+            phi = t0 + t1 + t2
+            slope = t0 * i0 + t1 * i1 + t2 * i2  # phi' / 2
+            right = sign * (phi - m) > 0.0  # the root lies beyond x
+            lo = np.where(right, xs, lo)
+            hi = np.where(right, hi, xs)
+            new = xs + phi * (1.0 - np.sqrt(phi / m)) / slope  # Newton on phi^(-1/2)
+            newton = (new >= lo) & (new <= hi)
+            new = np.where(newton, new, 0.5 * (lo + hi))
+            # Converged, relative to the distance to the nearest pole (the candidate's
+            # components c_k / (x - pole_k) depend on it): a Newton step below _NEWTON_LAST
+            # (quadratic convergence: the step just taken leaves an error near its square), or
+            # a bracket of a few ulps. NaN counts as converged.
+            near = np.maximum(np.maximum(np.abs(i0), np.abs(i1)), np.abs(i2))
+            step = np.abs(new - xs)
+            moving = np.where(newton, step * near > _NEWTON_LAST, (hi - lo) * near > _NEWTON_DONE)
+            x[todo] = new
+            still = np.count_nonzero(moving)
+            if still == 0:
+                break
+            xs = new
+            if 2 * still < xs.shape[0]:  # compact the working set once half of it is done
+                keep = np.flatnonzero(moving)
+                todo = todo[keep]
+                xs, lo, hi = xs[keep], lo[keep], hi[keep]
+                p0, p1, p2, w0, w1, w2 = p0[keep], p1[keep], p2[keep], w0[keep], w1[keep], w2[keep]
+                sign = sign[keep]
+    return x
+
+
+def _separator(
+    pole: FloatArray,
+    weight: FloatArray,
+    lower: FloatArray,
+    upper: FloatArray,
+    start: FloatArray,
+    m: float,
+) -> FloatArray:
+    """A point between the two roots of ``phi = m`` on an interval between two poles, if any.
+
+    ``phi`` is convex there, so it is the minimiser of ``phi``, the root of
+    ``phi'/2 = sum_k weight_k / (pole_k - x)^3`` (increasing from -inf to +inf), found by
+    bracketed Newton from ``start``; the search stops early at any point with ``phi <= m``.
+    Returns ``x`` with ``phi(x) <= m``, or NaN where the minimum of ``phi`` exceeds ``m``.
+    """
+    x = start.copy()
+    todo = np.arange(x.shape[0])
+    xs, lo, hi, p, w = x.copy(), lower, upper, pole, weight
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        for _ in range(_NEWTON_STEPS):
+            inverse = 1.0 / (p - xs)
+            term = w * inverse * inverse
+            phi = term[0] + term[1] + term[2]
+            below = phi <= m
+            x[todo] = np.where(below, xs, np.nan)
+            term *= inverse
+            slope = term[0] + term[1] + term[2]
+            term *= inverse
+            curvature = term[0] + term[1] + term[2]  # phi'' / 6
+            right = slope < 0.0
+            lo = np.where(right, xs, lo)
+            hi = np.where(right, hi, xs)
+            new = xs - slope / (3.0 * curvature)
+            new = np.where((new >= lo) & (new <= hi), new, 0.5 * (lo + hi))
+            moving = ~below & (np.abs(new - xs) > _NEWTON_DONE * (1.0 + np.abs(xs)))
+            if not np.any(moving):  # NaN counts as converged
+                break
+            keep = np.flatnonzero(moving)
+            todo, xs, lo, hi, p, w = (
+                todo[keep],
+                new[keep],
+                lo[keep],
+                hi[keep],
+                p[:, keep],
+                w[:, keep],
+            )
+    return x
+
+
+def _secular_roots(d: FloatArray, c2: FloatArray, m: float) -> FloatArray:
+    """Every real root ``x`` of ``sum_k c2_k / (d_k - x)^2 = m`` (``x = -mu``), NaN-padded.
+
+    ``d`` (ascending) and ``c2`` are ``(3, n)``, scaled so that ``max |d| = 1``. Returns
+    ``(6, n)``: slot 0 left of every pole, 1-2 and 3-4 between consecutive poles (left and right
+    of the minimiser), 5 right of every pole.
+    """
+    n = d.shape[1]
+    active = c2 > 0.0
+    if np.all(active):  # the generic case: d is already ascending
+        pole, weight, count = d, c2, np.full(n, 3)
+    else:  # c_k = 0: no pole there, and its term is zero
+        pole = np.where(active, d, _FAR)
+        order = np.argsort(pole, axis=0)
+        pole = np.take_along_axis(pole, order, axis=0)
+        weight = np.take_along_axis(c2, order, axis=0)
+        active = np.take_along_axis(active, order, axis=0)
+        count = active[0].astype(np.int64) + active[1] + active[2]
+    size = np.sqrt(weight)  # |c_k|
+    root_m = np.sqrt(m)
+    reach = np.sqrt(weight[0] + weight[1] + weight[2]) / root_m  # ||c|| / sqrt(m)
+    roots = np.full((6, n), np.nan, dtype=d.dtype)
+
+    # Outer intervals: exactly one root each where there is a pole. Bounds from
+    # c_k^2 / (d_k - x)^2 <= phi(x) <= ||c||^2 / (d_nearest - x)^2.
+    index = np.flatnonzero(count > 0)
+    if index.size:
+        p, w, s, r = pole[:, index], weight[:, index], size[:, index] / root_m, reach[index]
+        c = count[index]
+        last = np.where(c == 3, p[2], np.where(c == 2, p[1], p[0]))
+        reached = np.where(w > 0.0, p + s, -np.inf)
+        lower = np.concatenate(
+            [p[0] - r, np.maximum(np.maximum(reached[0], reached[1]), reached[2])]
+        )
+        upper = np.concatenate([np.min(p - s, axis=0), last + r])  # inactive: _FAR, not the min
+        k = index.size
+        outer = _bracketed(
+            np.concatenate([p, p], axis=1),
+            np.concatenate([w, w], axis=1),
+            np.nextafter(lower, -np.inf),  # the bounds themselves may be the roots
+            np.nextafter(upper, np.inf),
+            np.concatenate([upper[:k], lower[k:]]),  # from the pole side: monotone convergence
+            np.concatenate([np.full(k, -1.0), np.ones(k)]),
+            m,
+        )
+        roots[0, index] = outer[:k]
+        roots[5, index] = outer[k:]
+
+    # Inner intervals: two roots where the minimum of phi is at most m, none otherwise.
+    for slot, i, o in ((1, 0, 2), (3, 1, 0)):  # interval (pole_i, pole_i+1), the other pole o
+        left, right = pole[i], pole[i + 1]
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            far = np.maximum(np.abs(pole[o] - left), np.abs(pole[o] - right))
+            cube_l, cube_r = np.cbrt(weight[i]), np.cbrt(weight[i + 1])
+            # a lower bound of phi on the interval: the two poles' minimum plus the third term
+            bound = (cube_l + cube_r) ** 3 / (right - left) ** 2 + weight[o] / far**2
+        index = np.flatnonzero((count >= i + 2) & (bound <= m))
+        if index.size == 0:
+            continue
+        p, w = pole[:, index], weight[:, index]
+        lo, hi = left[index], right[index]
+        two_pole = lo + (hi - lo) * cube_l[index] / (cube_l[index] + cube_r[index])
+        lowest = _separator(p, w, lo, hi, two_pole, m)
+        keep = np.isfinite(lowest)
+        index, p, w, lowest = index[keep], p[:, keep], w[:, keep], lowest[keep]
+        if index.size == 0:
+            continue
+        k = index.size
+        near_left = np.minimum(left[index] + size[i, index] / root_m, lowest)
+        near_right = np.maximum(right[index] - size[i + 1, index] / root_m, lowest)
+        inner = _bracketed(
+            np.concatenate([p, p], axis=1),
+            np.concatenate([w, w], axis=1),
+            np.nextafter(np.concatenate([near_left, lowest]), -np.inf),
+            np.nextafter(np.concatenate([lowest, near_right]), np.inf),
+            np.concatenate([near_left, near_right]),
+            np.concatenate([np.ones(k), np.full(k, -1.0)]),
+            m,
+        )
+        roots[slot, index] = inner[:k]
+        roots[slot + 1, index] = inner[k:]
+    return roots
+
+
+@dataclass(frozen=True)
+class _Candidates:
+    """Candidate stationary points of a chunk, component-major, and Eq. 22's pieces."""
+
+    wrench: FloatArray  # (3, C, n), zero where not valid
+    valid: np.ndarray  # (C, n)
+    multiplier: FloatArray  # (C, n)
+    a: FloatArray  # (3, n): dzeta = a - K^-1 mm^T w
+    mm: FloatArray  # (3, 3, n): (J_psi_q J)^-1
+    hard: np.ndarray  # poses whose hard-case candidates were looked at (the others: none)
+
+    def dzeta(self, stiffness: FloatArray, w: FloatArray) -> FloatArray:
+        """Eq. 22 at wrenches ``w`` (``(3, ..., n)``): ``dzeta = a + B w = a - K^-1 mm^T w``."""
+        k = np.asarray(stiffness, dtype=np.float64).reshape((3,) + (1,) * (w.ndim - 1))
+        a = self.a.reshape(self.a.shape[:1] + (1,) * (w.ndim - 2) + self.a.shape[1:])
+        return a - np.einsum("cr...n,c...n->r...n", self.mm, w) / k
+
+
+def _candidates(
+    j: FloatArray,
+    j_psi_q: FloatArray,
+    stiffness: FloatArray,
+    epsilon: float,
+    m: float,
+) -> _Candidates:
+    """Every candidate of :func:`stationary_points` for ``(n, 3, 3)`` inputs, component-major."""
+    n = j.shape[0]
+    k = np.asarray(stiffness, dtype=np.float64)[:, None]
+    jc = np.ascontiguousarray(np.moveaxis(j, 0, -1))  # (3, 3, n)
+    psi_c = np.ascontiguousarray(np.moveaxis(j_psi_q, 0, -1))
+    # a = K^-1 J_psi_q^-T epsilon 1 and B = -K^-1 (J_psi_q J)^-T (Eq. 22, tau_p = -epsilon 1).
+    inverse_psi = _inverse(psi_c)
+    a = float(epsilon) * (inverse_psi[0] + inverse_psi[1] + inverse_psi[2]) / k
+    mm = _inverse(np.einsum("rkn,kcn->rcn", psi_c, jc))  # (J_psi_q J)^-1; B = -K^-1 mm^T
+    if m == 0.0:
+        return _Candidates(
+            wrench=np.zeros((3, 1, n)),
+            valid=np.ones((1, n), dtype=bool),
+            multiplier=np.zeros((1, n)),
+            a=a,
+            mm=mm,
+            hard=np.zeros(0, dtype=np.int64),
+        )
+    # Q_F restricted to the wrench (Eq. 23): H = B^T K B = mm K^-1 mm^T, g = B^T K a = -mm a.
+    h_mat = np.einsum("rkn,ckn->rcn", mm / k[None], mm)
+    g = -np.einsum("rkn,kn->rn", mm, a)
+    h, v = _symmetric_eigen(h_mat)
+    scale = np.maximum(np.max(np.abs(h), axis=0), np.finfo(float).tiny)
+    hs = h / scale
+    cs = np.einsum("rkn,rn->kn", v, g) / scale  # V^T g, scaled
+    x = _secular_roots(hs, cs * cs, m)  # (6, n), x = -mu
+
+    mu = np.empty((12, n), dtype=x.dtype)
+    mu[:6] = -x
+    mu[6:] = np.repeat(-hs, 2, axis=0)  # the hard case: each eigenvalue twice, for +/- roots
+    tolerance = _STATIONARY_TOL * (1.0 + np.sqrt(cs[0] ** 2 + cs[1] ** 2 + cs[2] ** 2))
+    valid = np.zeros((12, n), dtype=bool)
+    w = np.zeros((3, 12, n), dtype=v.dtype)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        # Candidates in the eigenbasis: regular roots ...
+        y = cs[:, None, :] / (x[None] - hs[:, None, :])  # (3, 6, n)
+        valid[:6] = _is_stationary(y, mu[:6], hs, cs, tolerance, m)
+        w[:, :6] = np.einsum("rkn,kcn->rcn", v, np.where(valid[None, :6], y, 0.0))
+        # ... and the hard case mu = -h_k, the free component chosen to reach the sphere. Its
+        # residual's component k is c_k itself, so only poses with a small c_k can have one.
+        hard = np.flatnonzero(np.min(np.abs(cs), axis=0) <= tolerance)
+        if hard.size:
+            y, mh = _hard_case(hs[:, hard], cs[:, hard], v[:, :, hard], mm[:, :, hard], k, m)
+            ok = _is_stationary(y, mh, hs[:, hard], cs[:, hard], tolerance[hard], m)
+            valid[6:, hard] = ok
+            w[:, 6:, hard] = np.einsum("rkn,kcn->rcn", v[:, :, hard], np.where(ok[None], y, 0.0))
+    return _Candidates(wrench=w, valid=valid, multiplier=mu * scale, a=a, mm=mm, hard=hard)
+
+
+def _hard_case(
+    h: FloatArray, c: FloatArray, v: FloatArray, mm: FloatArray, k: FloatArray, m: float
+) -> tuple[FloatArray, FloatArray]:
+    """Hard-case candidates ``mu = -h_f`` for each eigenvalue ``f``, in the eigenbasis.
+
+    Components outside ``h_f``'s eigenspace are ``-c_j / (h_j - h_f)``; the rest of the sphere,
+    ``m - sum of their squares``, goes to the eigenspace, taken as the eigenvalues within
+    :data:`_CLUSTER` of ``h_f``. In a one-dimensional eigenspace that gives the two points
+    ``+/- e_f``; in a repeated one (a circle or sphere of stationary points, e.g. the centre pose
+    of a symmetric robot) the two points where the total requirement ``sum_i dzeta_i`` is
+    largest and smallest, the paper's selection rule applied to the whole set. Returns
+    ``y (3, 6, n)`` (slots ``2 f`` largest, ``2 f + 1`` smallest) and the multipliers ``(6, n)``.
+    """
+    mu = np.repeat(-h, 2, axis=0)  # (6, n)
+    diff = h[:, None, :] + mu[None]  # h_j - h_f, (3, 6, n)
+    cluster = np.abs(diff) <= _CLUSTER
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        y = np.where(cluster, 0.0, -c[:, None, :] / diff)
+        rest = m - np.sum(np.where(np.isfinite(y), y, np.inf) ** 2, axis=0)
+        # sum_i dzeta_i = sum_i a_i - u . w, u_c = sum_r mm_cr / K_r: in the eigenbasis V^T u
+        gradient = np.einsum("rkn,rn->kn", v, np.einsum("crn,r->cn", mm, 1.0 / k[:, 0]))
+        toward = np.where(cluster, -gradient[:, None, :], 0.0)
+        length = np.sqrt(np.sum(toward * toward, axis=0))
+        single = np.repeat(np.eye(3), 2, axis=1)[..., None]  # the free axis e_f itself
+        direction = np.where(length > 0.0, toward / length, single)
+        sign = np.tile([1.0, -1.0], 3)[:, None]
+        radius = sign * np.sqrt(np.where(rest >= 0.0, rest, np.nan))
+    return np.where(cluster, radius[None] * direction, y), mu
+
+
+def _is_stationary(
+    y: FloatArray, mu: FloatArray, h: FloatArray, c: FloatArray, tolerance: FloatArray, m: float
+) -> np.ndarray:
+    """Candidates ``y`` (eigenbasis, ``(3, C, n)``) that are stationary points on the sphere:
+    ``|y|^2 = m`` and ``(h + mu) y + c = 0``, within the tolerances (NaN: not)."""
+    on_sphere = np.abs(y[0] ** 2 + y[1] ** 2 + y[2] ** 2 - m) <= _SPHERE_TOL * max(m, 1.0)
+    residual = (h[:, None, :] + mu[None]) * y + c[:, None, :]
+    stationary = residual[0] ** 2 + residual[1] ** 2 + residual[2] ** 2 <= tolerance**2
+    return on_sphere & stationary & np.isfinite(y[0] + y[1] + y[2])
+
+
 def stationary_points(
     j: FloatArray,
     j_psi_q: FloatArray,
@@ -145,60 +502,25 @@ def stationary_points(
         Backlash threshold [N] (Eq. 1).
     bound : float
         Wrench norm bound ``sqrt(m)`` (Eq. 2), mixed units.
+
+    Returns
+    -------
+    StationaryPoints
+        12 candidates per pose (6 regular roots of the secular equation, 6 hard-case points),
+        the valid ones flagged. Computed in the inputs' floating type (float64, or wider: the
+        tests run ``numpy.longdouble`` inputs as an extended-precision check of rounding).
     """
-    n = j.shape[0]
-    m = float(bound) ** 2
-    jt = np.swapaxes(j, -1, -2)
-    jpsi_t = np.swapaxes(j_psi_q, -1, -2)
-    k = np.asarray(stiffness, dtype=np.float64)
-    k_inv = 1.0 / k
-    # dzeta = a + B w (Eq. 22 with tau_p = -epsilon 1, first block of Q read as -K^-1 Jpsi^-T).
-    a = k_inv * np.linalg.solve(jpsi_t, np.full((n, 3, 1), float(epsilon)))[..., 0]
-    b = -k_inv[:, None] * np.linalg.solve(jpsi_t, np.linalg.inv(jt))
-    if m == 0.0:
-        return StationaryPoints(
-            wrench=np.zeros((n, 1, 3)),
-            dzeta=a[:, None, :],
-            valid=np.ones((n, 1), dtype=bool),
-            multiplier=np.zeros((n, 1)),
-        )
-
-    h_mat = np.einsum("nki,k,nkj->nij", b, k, b)  # Q_F restricted to the wrench (Eq. 23)
-    g = np.einsum("nki,k,nk->ni", b, k, a)
-    h, v = np.linalg.eigh(h_mat)
-    c = np.einsum("nki,nk->ni", v, g)
-    scale = np.maximum(np.max(np.abs(h), axis=-1), np.finfo(float).tiny)
-    hs = h / scale[:, None]
-    cs = c / scale[:, None]
-    mu_s = _secular_roots(hs, cs**2, m)  # (N, 6)
-
-    # Candidate wrenches in the eigenbasis: regular roots ...
-    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):  # poles: not valid below
-        y_regular = -cs[:, None, :] / (hs[:, None, :] + mu_s[..., None])  # (N, 6, 3)
-    # ... and the hard case mu = -h_k, with the free component set to reach the sphere.
-    mu_hard = np.repeat(-hs, 2, axis=1)  # (N, 6): each eigenvalue twice, for the +/- root
-    free_axis = np.repeat(np.arange(3), 2)
-    sign = np.tile([1.0, -1.0], 3)
-    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        y_hard = -cs[:, None, :] / (hs[:, None, :] + mu_hard[..., None])
-        mask = np.arange(3)[None, :] == free_axis[:, None]  # (6, 3): the free component
-        y_hard = np.where(mask[None], 0.0, y_hard)
-        rest = m - np.sum(np.where(np.isfinite(y_hard), y_hard, np.inf) ** 2, axis=-1)
-    free = sign * np.sqrt(np.where(rest >= 0.0, rest, np.nan))
-    y_hard = np.where(mask[None], free[..., None], y_hard)
-
-    y = np.concatenate([y_regular, y_hard], axis=1)  # (N, 12, 3)
-    mu_all = np.concatenate([mu_s, mu_hard], axis=1)
-    with np.errstate(invalid="ignore", over="ignore"):
-        on_sphere = np.abs(np.sum(y**2, axis=-1) - m) <= _SPHERE_TOL * max(m, 1.0)
-        residual = (hs[:, None, :] + mu_all[..., None]) * y + cs[:, None, :]
-        stationary = np.linalg.norm(residual, axis=-1) <= _STATIONARY_TOL * (
-            1.0 + np.linalg.norm(cs, axis=-1)[:, None]
-        )
-    valid = on_sphere & stationary & np.all(np.isfinite(y), axis=-1)
-    w = np.einsum("nij,ncj->nci", v, np.where(valid[..., None], y, 0.0))  # back to wrench space
-    dzeta = a[:, None, :] + np.einsum("nij,ncj->nci", b, w)  # Eq. 22 at every candidate
-    return StationaryPoints(wrench=w, dzeta=dzeta, valid=valid, multiplier=mu_all * scale[:, None])
+    dtype = np.result_type(np.asarray(j).dtype, np.asarray(j_psi_q).dtype, np.float64)
+    points = _candidates(
+        np.asarray(j, dtype=dtype), np.asarray(j_psi_q, dtype=dtype), stiffness, epsilon, bound**2
+    )
+    dzeta = points.dzeta(stiffness, points.wrench)  # Eq. 22 at every candidate
+    return StationaryPoints(
+        wrench=np.moveaxis(points.wrench, -1, 0).swapaxes(1, 2),
+        dzeta=np.moveaxis(dzeta, -1, 0).swapaxes(1, 2),
+        valid=points.valid.T,
+        multiplier=points.multiplier.T,
+    )
 
 
 def kkt_requirements(
@@ -218,25 +540,60 @@ def kkt_requirements(
         The stationary point with the largest ``sum_i dzeta_i`` at each pose (the paper's choice,
         see the module notes); NaN where a pose has no stationary point.
     """
+    j = np.asarray(j, dtype=np.float64)
+    j_psi_q = np.asarray(j_psi_q, dtype=np.float64)
+    k = np.asarray(stiffness, dtype=np.float64)
     n = j.shape[0]
+    m = float(bound) ** 2
     dzeta = np.empty((n, 3))
     wrench = np.empty((n, 3))
     multiplier = np.empty(n)
     count = np.empty(n, dtype=np.int64)
-    for start in range(0, n, _CHUNK):  # chunks bound the (poses x 12 candidates) temporaries
+    for start in range(0, n, _CHUNK):  # chunks bound the (12 candidates x poses) temporaries
         part = slice(start, min(n, start + _CHUNK))
-        points = stationary_points(j[part], j_psi_q[part], stiffness, epsilon, bound)
-        total = np.where(points.valid, np.sum(points.dzeta, axis=-1), -np.inf)
-        best = np.argmax(total, axis=1)
-        pick = np.arange(best.shape[0])
-        found = points.valid[pick, best]
-        dzeta[part] = np.where(found[:, None], points.dzeta[pick, best], np.nan)
-        wrench[part] = np.where(found[:, None], points.wrench[pick, best], np.nan)
-        multiplier[part] = np.where(found, points.multiplier[pick, best], np.nan)
-        count[part] = _count_distinct(points.wrench, points.valid)
+        points = _candidates(j[part], j_psi_q[part], k, epsilon, m)
+        # sum_i dzeta_i = sum_i a_i - u . w with u_c = sum_r mm_cr / K_r (Eq. 22)
+        u = np.einsum("crn,r->cn", points.mm, 1.0 / k)
+        total = np.sum(points.a, axis=0) - np.einsum("cn,ckn->kn", u, points.wrench)
+        total = np.where(points.valid, total, -np.inf)
+        best = np.argmax(total, axis=0)[None]  # (1, n)
+        found = np.take_along_axis(points.valid, best, axis=0)[0]
+        chosen = np.take_along_axis(points.wrench, best[None], axis=1)[:, 0]  # (3, n)
+        wrench[part] = np.where(found, chosen, np.nan).T
+        dzeta[part] = np.where(found, points.dzeta(k, chosen), np.nan).T
+        multiplier[part] = np.where(
+            found, np.take_along_axis(points.multiplier, best, axis=0)[0], np.nan
+        )
+        count[part] = _count_points(points)
     return KKTRequirement(
         dzeta=dzeta, wrench=wrench, multiplier=multiplier, stationary_points=count
     )
+
+
+def _count_points(points: _Candidates) -> np.ndarray:
+    """Distinct stationary points per pose of a chunk.
+
+    Regular roots in different slots are distinct points, except the two of an interval that
+    touch at a tangency; hard-case points may repeat regular ones. Only poses where a repeat is
+    possible are compared (:func:`_count_distinct`).
+    """
+    valid = points.valid
+    if valid.shape[0] == 1:  # m = 0: the one point a
+        return valid[0].astype(np.int64)
+    count = np.sum(valid[:6], axis=0)
+    w = points.wrench
+    close = np.zeros(valid.shape[1], dtype=bool)
+    for slot in (1, 3):  # the two roots of an inner interval
+        gap = np.abs(w[:, slot] - w[:, slot + 1])
+        close |= (
+            valid[slot]
+            & valid[slot + 1]
+            & (np.max(gap, axis=0) <= 1e-6 * (1.0 + np.abs(w[:, slot]).max(axis=0)))
+        )
+    check = np.union1d(points.hard, np.flatnonzero(close))
+    if check.size:
+        count[check] = _count_distinct(w[:, :, check].transpose(2, 1, 0), valid[:, check].T)
+    return count
 
 
 def _count_distinct(w: FloatArray, valid: np.ndarray) -> np.ndarray:
