@@ -254,9 +254,12 @@ def solve_paper(
         verify_poses = np.concatenate([task_poses.poses, scan], axis=0)
     else:
         verify_poses = task_poses.poses
-    verify = build_model(
-        spec, verify_poses, psi_home, ordered=task_poses.kind == "path", springs_needed=False
-    )
+    if mode is PsiMode.exact and ordered and np.array_equal(scan, verify_poses):
+        verify = scan_model  # a path scanned as sampled: its model, validated the stricter way
+    else:
+        verify = build_model(
+            spec, verify_poses, psi_home, ordered=task_poses.kind == "path", springs_needed=False
+        )
     grid_size = len(task_poses) if task_poses.kind == "workspace" else 0
     check_crossings(spec, task_poses, verify_poses, grid_size, verify.det)
     evaluation = evaluate_design(
