@@ -24,7 +24,13 @@ from typing import TYPE_CHECKING, Annotated, Any, TypeVar, cast
 import typer
 
 from preloadcli import __version__
-from preloadcli.errors import InfeasibleError, OptionError, OutsideFolderError, SpecError
+from preloadcli.errors import (
+    InfeasibleError,
+    OptionError,
+    OutsideFolderError,
+    SolverError,
+    SpecError,
+)
 from preloadcli.vocabulary import (
     BatchMode,
     Method,
@@ -93,6 +99,9 @@ def _run(action: Callable[[], int], spec: Path | None = None) -> None:
     except InfeasibleError as error:
         _message(f"infeasible: {_about(spec, error)}")
         raise typer.Exit(1) from None
+    except SolverError as error:
+        _message(f"solver failure: {_about(spec, error)}")
+        raise typer.Exit(3) from None
     raise typer.Exit(code)
 
 

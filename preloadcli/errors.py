@@ -80,3 +80,11 @@ class TaskError(SpecError):
 
 class InfeasibleError(PreloadError):
     """No preload makes the task backlash-free, or it violates a design limit (exit code 1)."""
+
+
+class SolverError(PreloadError):
+    """A numerical solver failed to give a checked answer (exit code 3): never a verdict.
+
+    Distinct from :class:`InfeasibleError`, a proven infeasibility. The message lists what was
+    tried.
+    """

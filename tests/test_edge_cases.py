@@ -72,6 +72,14 @@ def _verified(data: dict[str, Any], method: str) -> tuple[np.ndarray, Any]:
     return solved.preloads, checked
 
 
+def _printing_guard(data: dict[str, Any]) -> float:
+    """How far inside the margin the robust design may sit [N]: twice its printing guard (the
+    guard it aimed at, and as much again from rounding the preloads as printed)."""
+    solved = solve(spec_from_dict(data), method="robust")
+    assert solved.robust is not None and solved.robust.guard > 0.0
+    return 2.0 * solved.robust.guard
+
+
 # --- near a singularity ---------------------------------------------------------------------
 
 
@@ -133,8 +141,8 @@ def test_epsilon_zero(method: str) -> None:
     assert checked.evaluation.backlash_free
     lowest = float(np.min(checked.evaluation.min_actuator_force))
     assert lowest >= -1e-9
-    if method == "robust":
-        assert lowest == pytest.approx(0.0, abs=1e-6)  # on the threshold, not above it
+    if method == "robust":  # on the threshold, inside it only by the printing guard
+        assert lowest <= _printing_guard(_path_spec(actuators__epsilon=0))
     if method == "robust":  # the paper's design is conservative; the robust one is tight
         loaded = spec_from_dict(_path_spec(actuators__epsilon=0))
         weaker = check(loaded, DesignPreloads(preloads * 0.98, None, "weaker"))
@@ -151,8 +159,9 @@ def test_a_zero_wrench_bound(method: str) -> None:
     assert evaluation.backlash_free
     assert np.all(evaluation.worst_wrench == 0.0)
     assert evaluation.max_wrench_norm is not None and evaluation.max_wrench_norm >= 0.0
-    if method == "robust":
-        assert float(np.min(evaluation.min_actuator_force)) == pytest.approx(-1.0, abs=1e-6)
+    if method == "robust":  # at -epsilon = -1 N, inside it only by the printing guard
+        lowest = float(np.min(evaluation.min_actuator_force))
+        assert -1.0 - 1e-9 <= lowest <= -1.0 + _printing_guard(data)
     zero_preload = check(spec_from_dict(data), DesignPreloads(np.zeros(3), None, "zero"))
     assert zero_preload.evaluation.min_actuator_force.shape == (3,)
     assert np.all(np.isfinite(zero_preload.evaluation.min_actuator_force))

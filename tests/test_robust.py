@@ -25,6 +25,8 @@ from preloadcli.cli import app
 from preloadcli.core.statics import wrench_rows
 from preloadcli.errors import InfeasibleError, SpecError
 from preloadcli.solvers.robust import (
+    PRELOAD_DECIMALS,
+    PRINT_ROUNDING,
     RobustProblem,
     UnboundedProblem,
     build_problem,
@@ -39,8 +41,9 @@ TABLE_2 = np.array([0.6048, 0.8102, 0.9913])
 runner = CliRunner()
 
 
-def _problem(loaded: Any) -> tuple[Any, Any]:
-    """The robust problem of a path spec, built here from the public pieces."""
+def _problem(loaded: Any, rounding: float = 0.0) -> tuple[Any, Any]:
+    """The robust problem of a path spec, built here from the public pieces (with the printing
+    guard when ``rounding`` is given)."""
     spec = loaded.spec
     result = solve(loaded, method="robust")
     psi_home = home_spring_angles(spec, result.home_pose)
@@ -54,13 +57,22 @@ def _problem(loaded: Any) -> tuple[Any, Any]:
         support,
         spec.actuators.epsilon,
         spec.limits.margin,
+        rounding=rounding,
     )
     return result, problem
 
 
+def _inside(result: Any) -> float:
+    """How far above the required margin the robust design may sit [N]: its printing guard at
+    the binding constraints, and as much again from rounding the preloads as printed."""
+    assert result.robust is not None and result.robust.guard > 0.0
+    return 2.0 * result.robust.guard
+
+
 def test_sec_6_2_1_robust_design_passes_check_with_zero_margin() -> None:
-    """The robust design passes `check` with a minimum margin of 0 (within ~1e-6 N), and its
-    energy is below that of the Table 2 preloads; the report gives both energies."""
+    """The robust design passes `check` with a minimum margin of 0 (above it by at most twice
+    the printing guard, about 4e-5 N), and its energy is below that of the Table 2 preloads; the
+    report gives both energies."""
     solved = runner.invoke(app, ["solve", str(PATH_SPEC), "--method", "robust", "-f", "json"])
     assert solved.exit_code == 0, solved.stderr
     document = json.loads(solved.stdout)
@@ -69,7 +81,7 @@ def test_sec_6_2_1_robust_design_passes_check_with_zero_margin() -> None:
     assert checked.exit_code == 0
     report = json.loads(checked.stdout)
     assert report["backlash_free"] is True
-    assert abs(report["min_margin"]) <= 1e-6
+    assert 0.0 <= report["min_margin"] <= _inside(solve(load_spec(PATH_SPEC), method="robust"))
     # F = sum T_k^2 / (2 K_S,k) (Eq. 23) with K_S = 1 N m/rad, written out here
     table_2_energy = 0.5 * float(np.sum(TABLE_2**2))
     assert table_2_energy == pytest.approx(1.00244, abs=1e-5)  # from Table 2's printed digits
@@ -83,8 +95,9 @@ def test_sec_6_2_1_robust_design_passes_check_with_zero_margin() -> None:
 
 
 def test_robust_optimum_equals_an_independent_scipy_solve() -> None:
-    """The same QP solved by SLSQP from a feasible start gives the same preloads."""
-    result, problem = _problem(load_spec(PATH_SPEC))
+    """The same QP (with the printing guard) solved by SLSQP from a feasible start gives the same
+    preloads, to the printed decimals."""
+    result, problem = _problem(load_spec(PATH_SPEC), rounding=PRINT_ROUNDING)
     k = problem.stiffness
     start = np.full(3, 5.0)  # feasible: a large preload satisfies every constraint here
     assert np.all(problem.a @ start <= problem.b)
@@ -103,15 +116,18 @@ def test_robust_optimum_equals_an_independent_scipy_solve() -> None:
         options={"ftol": 1e-14, "maxiter": 500},
     )
     assert independent.success
-    np.testing.assert_allclose(result.preloads, independent.x, atol=1e-6)
+    np.testing.assert_allclose(result.preloads, independent.x, atol=PRINT_ROUNDING + 1e-7)
+    exact = solve_problem(problem).preloads
+    np.testing.assert_allclose(exact, independent.x, atol=1e-7)
+    np.testing.assert_array_equal(result.preloads, np.round(exact, PRELOAD_DECIMALS))
 
 
 def test_every_feasible_descent_perturbation_violates_a_constraint(
     rng: np.random.Generator,
 ) -> None:
     """At the optimum no direction decreases the energy and stays feasible."""
-    result, problem = _problem(load_spec(PATH_SPEC))
-    optimum = result.preloads
+    _, problem = _problem(load_spec(PATH_SPEC))
+    optimum = solve_problem(problem).preloads
     gradient = optimum / problem.stiffness
     tried = 0
     for direction in rng.normal(size=(2000, 3)):
@@ -162,10 +178,22 @@ def test_lp_objectives_against_vertex_enumeration(tmp_path: Path) -> None:
         upper=problem.upper,
         stiffness=problem.stiffness,
     )
-    assert float(np.sum(result.preloads)) == pytest.approx(
-        _vertex_optimum(bounded, np.ones(3)), abs=1e-7
-    )
+    best = _vertex_optimum(bounded, np.ones(3))
+    assert float(np.sum(solve_problem(problem, "sum").preloads)) == pytest.approx(best, abs=1e-7)
     assert result.robust is not None and result.robust.objective == "sum"
+    guarded = build_problem(
+        model.j_psi_q,
+        model.psi,
+        psi_home,
+        np.ones(3),
+        support,
+        1.0,
+        min_torque=np.zeros(3),
+        rounding=PRINT_ROUNDING,
+    )
+    solved = solve_problem(guarded, "sum").preloads  # the solve's design is this, rounded
+    assert float(np.sum(solved)) >= best - 1e-9  # the guard costs, never gains
+    np.testing.assert_array_equal(result.preloads, np.round(solved, PRELOAD_DECIMALS))
 
 
 def test_max_torque_objective_gives_the_smallest_largest_preload() -> None:
@@ -184,7 +212,7 @@ def test_sum_objective_on_the_paper_circle_is_bounded_and_sound() -> None:
     result = solve(spec_from_dict(data))
     assert result.passed and result.robust is not None
     assert result.robust.solver.startswith("highs")
-    assert abs(result.limits.min_margin) <= 1e-6
+    assert 0.0 <= result.limits.min_margin <= _inside(result)
 
 
 def test_unbounded_sum_objective_is_reported() -> None:
@@ -203,12 +231,13 @@ def test_unbounded_sum_objective_is_reported() -> None:
         solve_problem(problem, "sum")
 
 
-def test_margin_is_met_exactly() -> None:
+def test_margin_is_met_with_the_printing_guard() -> None:
+    """``limits.margin: 0.5 N``: the design meets it, above it by at most twice the guard."""
     data = yaml.safe_load(PATH_SPEC.read_text())
     data["method"] = "robust"
     data["limits"] = {"margin": "0.5 N"}
     result = solve(spec_from_dict(data))
-    assert result.limits.min_margin == pytest.approx(0.5, abs=1e-6)
+    assert 0.5 <= result.limits.min_margin <= 0.5 + _inside(result)
     assert result.limits.meets_margin and result.passed
 
 
@@ -275,7 +304,7 @@ def test_robust_design_passes_check_monte_carlo(seed: int, wrench: dict[str, Any
     assert checked.monte_carlo is not None and checked.monte_carlo.sound
     epsilon = loaded.spec.actuators.epsilon
     assert np.all(checked.monte_carlo.lowest_force >= -epsilon - 1e-9)
-    assert abs(checked.limits.min_margin) <= 1e-6  # the optimum sits on the boundary
+    assert 0.0 <= checked.limits.min_margin <= _inside(result)  # the optimum, guarded
 
 
 def test_paper_method_refuses_other_wrench_sets() -> None:
@@ -283,3 +312,30 @@ def test_paper_method_refuses_other_wrench_sets() -> None:
     data["wrench"] = {"box": [1, 1, 1]}
     with pytest.raises(SpecError, match="norm-bound"):
         solve(spec_from_dict(data), method="paper")
+
+
+def test_a_wrench_case_outside_the_set_constrains_the_design() -> None:
+    """``check`` holds every listed case to -epsilon: a case beyond the admissible set (a pure
+    moment of 3 N m against a bound of 1.7) binds the robust design, which then passes."""
+    data = yaml.safe_load(PATH_SPEC.read_text())
+    data["method"] = "robust"
+    data["wrench"]["cases"] = [[0.0, 0.0, 3.0]]
+    result = solve(spec_from_dict(data))
+    assert result.passed
+    case = result.evaluation.cases[0]
+    epsilon = result.evaluation.epsilon
+    assert case.backlash_free and np.min(case.min_force) >= -epsilon
+    assert np.min(case.min_force) <= -epsilon + _inside(result)  # the case binds
+    without = solve(load_spec(PATH_SPEC), method="robust")
+    assert np.any(without.preloads < result.preloads - 1e-3)  # it asked for more preload
+
+
+@pytest.mark.parametrize("name", ["wei-simaan-2010-path.yaml", "wei-simaan-2010-disk.yaml"])
+def test_the_paper_comparison_equals_the_paper_solve(name: str) -> None:
+    """The robust report's paper-method preloads, from the models the robust solve built (the
+    path; the workspace's boundary), equal those of ``solve --method paper``."""
+    loaded = load_spec(SPECS / name)
+    robust_result = solve(loaded, method="robust")
+    paper = solve(loaded, method="paper")
+    assert robust_result.robust is not None and robust_result.robust.paper_preloads is not None
+    np.testing.assert_allclose(robust_result.robust.paper_preloads, paper.preloads, rtol=1e-13)

@@ -2,16 +2,25 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from collections.abc import Callable
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
 from preloadcli import tasks
-from preloadcli.analysis.evaluation import Evaluation, LimitsCheck, check_limits, evaluate_design
+from preloadcli.analysis.evaluation import (
+    Evaluation,
+    LimitsCheck,
+    check_limits,
+    evaluate_design,
+    evaluate_design_fast,
+)
 
 #: Relative tolerance [-] below -epsilon that still counts as "at the threshold" when deciding
 #: ``backlash_free``: forces are compared as ``tau_p >= -epsilon - TOLERANCE * max(1, epsilon)``.
 from preloadcli.analysis.model import (
+    FORCE_TOLERANCE,
+    PoseModel,
     build_model,
     check_crossings,
     describe_pose,
@@ -24,6 +33,7 @@ from preloadcli.analysis.model import (
     wrench_set_of,
 )
 from preloadcli.analysis.verdict import judge
+from preloadcli.core.linalg import frobenius_condition, inverse3
 from preloadcli.core.preload import KKTRequirement, PaperPreload, kkt_requirements, paper_preload
 from preloadcli.core.robot import (
     FloatArray,
@@ -31,8 +41,15 @@ from preloadcli.core.robot import (
 from preloadcli.core.statics import (
     wrench_rows,
 )
-from preloadcli.errors import InfeasibleError, SpecError, TaskError
-from preloadcli.solvers.robust import Conflict, RobustProblem
+from preloadcli.errors import InfeasibleError, SolverError, SpecError, TaskError
+from preloadcli.solvers.robust import (
+    PRELOAD_DECIMALS,
+    PRINT_ROUNDING,
+    Conflict,
+    RobustProblem,
+    RobustSolution,
+    stack_problems,
+)
 from preloadcli.spec import LoadedSpec, Spec
 from preloadcli.vocabulary import Method, Objective, PsiMode
 
@@ -213,16 +230,9 @@ def solve_paper(
         raise SpecError(f"integration steps {n_steps}: must be >= 2")
     if mode is PsiMode.integrated and spec.task.path is None:
         raise SpecError("analysis.psi_mode: integrated applies to a task.path only")
-    if spec.wrench.kind != "norm_bound":
-        raise SpecError(
-            f"method paper: the paper's algorithm (Eqs. 22-30) needs a norm-bound wrench set "
-            f"(wrench.norm_bound or wrench.reference), not wrench.{spec.wrench.kind}; use "
-            "method robust"
-        )
-    if np.any(np.asarray(spec.wrench.offset) != 0.0):
-        raise SpecError(
-            "method paper: wrench.offset is not part of the paper's algorithm; use method robust"
-        )
+    reason = _paper_method_refuses(spec)
+    if reason:
+        raise SpecError(f"method paper: {reason}; use method robust")
     task_poses = task_poses_of(loaded, "solve")
     home_pose = tasks.home_pose(spec.task, task_poses.poses)
     psi_home = home_spring_angles(spec, home_pose)
@@ -237,40 +247,34 @@ def solve_paper(
         label="scanned pose",
         integrated=mode is PsiMode.integrated,
     )
-    kkt = kkt_requirements(
-        scan_model.j, scan_model.j_psi_q, stiffness, spec.actuators.epsilon, spec.wrench.bound
-    )
-    missing = ~np.all(np.isfinite(kkt.dzeta), axis=-1)
-    if np.any(missing):
-        index = int(np.argmax(missing))
-        raise TaskError(
-            f"{locate_pose('scanned pose', index, len(scan), scan[index])}: the paper's Lagrangian "
-            "problem (Eqs. 22-30) has no stationary point here"
-        )
-    psi_for_travel = scan_model.psi if ordered else np.vstack([scan_model.psi, psi_home])
-    eq31 = paper_preload(kkt.dzeta, psi_for_travel, psi_home, stiffness)
+    kkt, eq31 = _paper_requirement(spec, scan, scan_model, ordered, psi_home)
 
     if task_poses.kind == "workspace":
         verify_poses = np.concatenate([task_poses.poses, scan], axis=0)
     else:
         verify_poses = task_poses.poses
-    if mode is PsiMode.exact and ordered and np.array_equal(scan, verify_poses):
-        verify = scan_model  # a path scanned as sampled: its model, validated the stricter way
-    else:
-        verify = build_model(
-            spec, verify_poses, psi_home, ordered=task_poses.kind == "path", springs_needed=False
+    if task_poses.kind == "workspace":  # the whole grid: through the fast check kernel
+        evaluation = evaluate_design_fast(
+            spec, verify_poses, home_pose, psi_home, eq31.preloads, ordered=False
         )
-    grid_size = len(task_poses) if task_poses.kind == "workspace" else 0
-    check_crossings(spec, task_poses, verify_poses, grid_size, verify.det)
-    evaluation = evaluate_design(
-        verify,
-        stiffness,
-        eq31.preloads,
-        psi_home,
-        wrench_set_of(spec),
-        spec.actuators.epsilon,
-        np.asarray(spec.wrench.cases, dtype=np.float64).reshape(-1, 3),
-    )
+        check_crossings(spec, task_poses, verify_poses, len(task_poses), evaluation.det)
+    else:
+        if mode is PsiMode.exact and np.array_equal(scan, verify_poses):
+            verify = (
+                scan_model  # the path scanned as sampled: its model, validated the stricter way
+            )
+        else:
+            verify = build_model(spec, verify_poses, psi_home, ordered=True, springs_needed=False)
+        check_crossings(spec, task_poses, verify_poses, 0, verify.det)
+        evaluation = evaluate_design(
+            verify,
+            stiffness,
+            eq31.preloads,
+            psi_home,
+            wrench_set_of(spec),
+            spec.actuators.epsilon,
+            np.asarray(spec.wrench.cases, dtype=np.float64).reshape(-1, 3),
+        )
     notes = []
     if mode is PsiMode.integrated:
         notes.append(
@@ -300,6 +304,43 @@ def solve_paper(
         limits=check_limits(spec, evaluation),
         notes=tuple(notes),
     )
+
+
+def _paper_method_refuses(spec: Spec) -> str:
+    """Why the paper's algorithm does not apply to a spec's wrench set ("" when it does)."""
+    if spec.wrench.kind != "norm_bound":
+        return (
+            "the paper's algorithm (Eqs. 22-30) needs a norm-bound wrench set "
+            f"(wrench.norm_bound or wrench.reference), not wrench.{spec.wrench.kind}"
+        )
+    if np.any(np.asarray(spec.wrench.offset) != 0.0):
+        return "wrench.offset is not part of the paper's algorithm"
+    return ""
+
+
+def _paper_requirement(
+    spec: Spec, scan: FloatArray, scan_model: PoseModel, ordered: bool, psi_home: FloatArray
+) -> tuple[KKTRequirement, PaperPreload]:
+    """The paper's per-pose requirement over its scan (Eqs. 22-30) and the preloads of Eq. 31.
+
+    Raises
+    ------
+    TaskError
+        A scanned pose where the Lagrangian problem has no stationary point.
+    """
+    stiffness = np.asarray(spec.springs.stiffness, dtype=np.float64)
+    kkt = kkt_requirements(
+        scan_model.j, scan_model.j_psi_q, stiffness, spec.actuators.epsilon, spec.wrench.bound
+    )
+    missing = ~np.all(np.isfinite(kkt.dzeta), axis=-1)
+    if np.any(missing):
+        index = int(np.argmax(missing))
+        raise TaskError(
+            f"{locate_pose('scanned pose', index, len(scan), scan[index])}: the paper's Lagrangian "
+            "problem (Eqs. 22-30) has no stationary point here"
+        )
+    psi_for_travel = scan_model.psi if ordered else np.vstack([scan_model.psi, psi_home])
+    return kkt, paper_preload(kkt.dzeta, psi_for_travel, psi_home, stiffness)
 
 
 @dataclass(frozen=True)
@@ -348,6 +389,9 @@ class RobustDetails:
         Their energy [J].
     paper_note : str
         Why there is no paper comparison, if there is none.
+    guard : float
+        The printing guard at the binding constraints [N]: the solve aimed this far inside the
+        margin, so that the preloads rounded as printed still meet it (0 without the guard).
     """
 
     objective: str
@@ -359,6 +403,31 @@ class RobustDetails:
     paper_preloads: FloatArray | None
     paper_energy: float | None
     paper_note: str = ""
+    guard: float = 0.0
+
+
+#: The paper's method is computed beside a robust solve when its scan (a path's poses, a
+#: workspace's boundary) has at most this many poses: about 0.4 s of stationary points. It
+#: reuses the robust solve's model of those poses, and never evaluates the paper's design.
+PAPER_COMPARISON_POSES = 200_000
+#: Workspace: poses of the grid's coarse lattice in the first constraint sample.
+_LATTICE_POSES = 4096
+#: Workspace: poses added per actuator and round where the design falls short.
+_ADDED_POSES = 32
+#: Workspace: rounds of (solve, check every pose) at most.
+_KERNEL_ROUNDS = 40
+
+
+@dataclass(frozen=True)
+class _RobustRun:
+    """What a robust solve found, before it is reported."""
+
+    problem: RobustProblem  # the rows the solver saw; pose_index refers to the task's poses
+    solution: RobustSolution
+    preloads: FloatArray  # as printed (rounded to PRELOAD_DECIMALS), or as solved
+    rounded: bool
+    evaluation: Evaluation
+    sample_note: str = ""
 
 
 def solve_robust(loaded: LoadedSpec, *, objective: Objective | str | None = None) -> SolveResult:
@@ -367,14 +436,26 @@ def solve_robust(loaded: LoadedSpec, *, objective: Objective | str | None = None
     Every (pose, actuator) pair of the task, a workspace's whole grid and boundary included, gives
     one linear constraint on the three mounted torques; the design meets ``-epsilon + margin``
     at every pose under every admissible wrench and the spring torque limits.
+
+    Notes
+    -----
+    Printed designs pass ``check``: the solve aims at the margin plus a guard, for every row
+    ``PRINT_ROUNDING * ||a_r||_1`` (the most rounding the preloads to
+    :data:`~preloadcli.solvers.robust.PRELOAD_DECIMALS` decimals can move that actuator force;
+    about 1e-5 N to 1e-3 N for robots of 10 cm to 1 cm) and ``PRINT_ROUNDING`` inside each
+    spring torque limit, and the preloads are then rounded to those decimals: the design
+    reported, printed and evaluated is the rounded one. Where the guard leaves no feasible
+    point (a feasible set thinner than the printing), the unguarded optimum is reported
+    unrounded, with a note.
+
+    A path: the model of every pose is built once and every row given to the solver (it
+    generates the rows that bind). A workspace: the rows of a sample (the boundary, a coarse
+    lattice of the grid, refined around the poses where the design binds) go to the solver,
+    and the fast check kernel evaluates the design at every pose; the poses where it falls
+    short join the sample until none does. The design then passes the check at every pose, and
+    its objective lies between the unguarded and the guarded optimum of the whole task.
     """
-    from preloadcli.solvers.robust import (
-        InfeasibleProblem,
-        UnboundedProblem,
-        build_problem,
-        energy,
-        solve_problem,
-    )
+    from preloadcli.solvers.robust import UnboundedProblem, energy
 
     spec = loaded.spec
     goal = spec.objective if objective is None else Objective.parse(objective, "objective")
@@ -382,52 +463,29 @@ def solve_robust(loaded: LoadedSpec, *, objective: Objective | str | None = None
     home = tasks.home_pose(spec.task, task.poses)
     psi_home = home_spring_angles(spec, home)
     stiffness = np.asarray(spec.springs.stiffness, dtype=np.float64)
-    wrench_set = wrench_set_of(spec)
-    model = build_model(spec, poses, psi_home, ordered=task.kind == "path", springs_needed=False)
-    check_crossings(spec, task, poses, grid_size, model.det)
-    support = wrench_set.support(wrench_rows(model.j, model.j_inv))
-    limits = spec.limits
-    problem = build_problem(
-        model.j_psi_q,
-        model.psi,
-        psi_home,
-        stiffness,
-        support,
-        spec.actuators.epsilon,
-        limits.margin,
-        None if limits.max_spring_torque is None else np.asarray(limits.max_spring_torque),
-        None if limits.min_spring_torque is None else np.asarray(limits.min_spring_torque),
-    )
     try:
-        solution = solve_problem(problem, goal)
-    except InfeasibleProblem as error:
-        raise InfeasibleError(_explain_conflict(error.conflict, problem, poses, spec)) from None
+        if task.kind == "path":
+            run, scan_model = _robust_path(spec, task, poses, psi_home, goal)
+        else:
+            run, scan_model = _robust_workspace(spec, task, poses, grid_size, home, psi_home, goal)
     except UnboundedProblem as error:
         raise SpecError(str(error)) from None
-    except RuntimeError as error:
-        raise InfeasibleError(f"the robust problem could not be solved: {error}") from None
-    evaluation = evaluate_design(
-        model,
-        stiffness,
-        solution.preloads,
-        psi_home,
-        wrench_set,
-        spec.actuators.epsilon,
-        np.asarray(spec.wrench.cases, dtype=np.float64).reshape(-1, 3),
-    )
+    solution, problem = run.solution, run.problem
     active = [
         ActiveConstraint("backlash", int(problem.actuator[row]) + 1, poses[problem.pose_index[row]])
         for row in solution.active[:12]
     ] + [ActiveConstraint("spring limit", k + 1, None, side) for k, side in solution.active_bounds]
     paper_preloads, paper_energy, paper_note = None, None, ""
+    scan = poses if task.kind == "path" else poses[grid_size:]
     try:
-        paper = solve_paper(loaded)
-        paper_preloads = paper.preloads
-        paper_energy = energy(paper.preloads, stiffness)
-    except (SpecError, InfeasibleError) as error:
+        paper = _paper_comparison(spec, scan, scan_model, task.kind == "path", psi_home)
+        paper_preloads, paper_energy = paper, energy(paper, stiffness)
+    except SpecError as error:
         paper_note = f"the paper's method does not apply: {error}"
+    except _NotComputed as reason:
+        paper_note = str(reason)
     notes = [
-        f"Robust method: the exact minimum of {goal} over {len(problem.b)} (pose, actuator) "
+        f"Robust method: the exact minimum of {goal} over {3 * len(poses)} (pose, actuator) "
         "constraints; every admissible wrench at every pose."
     ]
     if grid_size:
@@ -435,6 +493,22 @@ def solve_robust(loaded: LoadedSpec, *, objective: Objective | str | None = None
             f"Workspace: {grid_size} grid poses and {len(poses) - grid_size} boundary "
             "poses constrain the design."
         )
+    if run.sample_note:
+        notes.append(run.sample_note)
+    guard = float(np.max(problem.guard[solution.active], initial=0.0))
+    if run.rounded:
+        notes.append(
+            f"Preloads rounded to {PRELOAD_DECIMALS} decimals as printed; the solve aimed "
+            f"{guard:.2g} N inside the margin (at the binding constraints) so that the printed "
+            "design passes check."
+        )
+    else:
+        notes.append(
+            "No design meets the limits with the printing guard (the feasible set is thinner "
+            f"than {PRINT_ROUNDING:g} N m): the preloads are the unguarded optimum, unrounded; "
+            "use them at full precision (JSON report)."
+        )
+    evaluation = run.evaluation
     return SolveResult(
         name=spec.name,
         method=Method.robust,
@@ -443,8 +517,8 @@ def solve_robust(loaded: LoadedSpec, *, objective: Objective | str | None = None
         task_kind=task.kind,
         home_pose=home,
         psi_home=psi_home,
-        preloads=solution.preloads,
-        assembly_angles=solution.preloads / stiffness,
+        preloads=run.preloads,
+        assembly_angles=run.preloads / stiffness,
         stiffness=stiffness,
         requirement=None,
         evaluation=evaluation,
@@ -453,16 +527,286 @@ def solve_robust(loaded: LoadedSpec, *, objective: Objective | str | None = None
         robust=RobustDetails(
             objective=goal,
             solver=solution.solver,
-            energy=energy(solution.preloads, stiffness),
+            energy=energy(run.preloads, stiffness),
             active=tuple(active),
             active_count=len(solution.active),
-            constraints=len(problem.b),
+            constraints=3 * len(poses),
             paper_preloads=paper_preloads,
             paper_energy=paper_energy,
             paper_note=paper_note,
+            guard=guard if run.rounded else 0.0,
         ),
         notes=tuple(notes),
     )
+
+
+class _NotComputed(Exception):
+    """The paper comparison was not computed (why, in the message)."""
+
+
+def _paper_comparison(
+    spec: Spec, scan: FloatArray, model: PoseModel, ordered: bool, psi_home: FloatArray
+) -> FloatArray:
+    """The paper method's preloads (Eq. 31) from a model of its scan that the robust solve built.
+
+    Raises SpecError where the method does not apply, _NotComputed where the scan is too long
+    (:data:`PAPER_COMPARISON_POSES`).
+    """
+    reason = _paper_method_refuses(spec)
+    if reason:
+        raise SpecError(reason)
+    if len(scan) > PAPER_COMPARISON_POSES:
+        raise _NotComputed(
+            f"not computed for a scan of {len(scan)} poses (more than {PAPER_COMPARISON_POSES}); "
+            "solve with method paper for it"
+        )
+    # the paper's method inverts J_psi_q (the robust model did not need it well conditioned)
+    condition = frobenius_condition(model.j_psi_q, inverse3(model.j_psi_q)[0])
+    singular = ~(condition <= spec.analysis.condition_limit)
+    if np.any(singular):
+        index = int(np.argmax(singular))
+        raise SpecError(
+            f"{locate_pose('scanned pose', index, len(scan), scan[index])}: J_psi_q is singular or "
+            f"nearly so (Frobenius condition number {condition[index]:.3g})"
+        )
+    return _paper_requirement(spec, scan, model, ordered, psi_home)[1].preloads
+
+
+def _solve_guarded(
+    build: Callable[[float], RobustProblem], goal: str, poses: FloatArray, spec: Spec
+) -> tuple[RobustProblem, RobustSolution, bool]:
+    """Solve with the printing guard; without it where the guard leaves no feasible point.
+
+    Returns the problem solved, its solution and whether the guard was kept.
+
+    Raises
+    ------
+    InfeasibleError
+        No preload meets the constraints even without the guard (the phase-1 certificate).
+    SolverError
+        The retry chain found no checked solution.
+    """
+    from preloadcli.solvers.robust import InfeasibleProblem, SolverFailure, solve_problem
+
+    problem = build(PRINT_ROUNDING)
+    try:
+        try:
+            return problem, solve_problem(problem, goal), True
+        except InfeasibleProblem:
+            problem = build(0.0)
+            return problem, solve_problem(problem, goal), False
+    except InfeasibleProblem as error:
+        raise InfeasibleError(_explain_conflict(error.conflict, problem, poses, spec)) from None
+    except SolverFailure as error:
+        raise SolverError(
+            f"the robust problem could not be solved (a solver failure, not a verdict); tried: "
+            f"{error}"
+        ) from None
+
+
+def _printed(solution: RobustSolution, rounded: bool) -> FloatArray:
+    """The preloads as printed: rounded to the reports' decimals when the guard allows it."""
+    if not rounded:
+        return solution.preloads
+    return np.round(solution.preloads, PRELOAD_DECIMALS)
+
+
+def _rows_builder(
+    spec: Spec,
+    model: PoseModel,
+    psi_home: FloatArray,
+    pose_index: np.ndarray,
+    travel: tuple[FloatArray, FloatArray] | None,
+) -> Callable[[float], RobustProblem]:
+    """``rounding -> RobustProblem`` for the poses of a model (rows referring to the task's
+    poses through ``pose_index``)."""
+    from preloadcli.solvers.robust import build_problem
+
+    rows = wrench_rows(model.j, model.j_inv)
+    support = wrench_set_of(spec).support(rows)
+    cases = np.asarray(spec.wrench.cases, dtype=np.float64).reshape(-1, 3)
+    case_load = np.max(rows @ cases.T, axis=-1) if len(cases) else None  # max_c r_i . w_c
+    limits = spec.limits
+
+    def build(rounding: float) -> RobustProblem:
+        problem = build_problem(
+            model.j_psi_q,
+            model.psi,
+            psi_home,
+            np.asarray(spec.springs.stiffness, dtype=np.float64),
+            support,
+            spec.actuators.epsilon,
+            limits.margin,
+            None if limits.max_spring_torque is None else np.asarray(limits.max_spring_torque),
+            None if limits.min_spring_torque is None else np.asarray(limits.min_spring_torque),
+            case_load=case_load,
+            rounding=rounding,
+            travel_range=travel,
+        )
+        return replace(problem, pose_index=pose_index[problem.pose_index])
+
+    return build
+
+
+def _robust_path(
+    spec: Spec, task: tasks.TaskPoses, poses: FloatArray, psi_home: FloatArray, goal: str
+) -> tuple[_RobustRun, PoseModel]:
+    """A path: every pose's rows to the solver, the design evaluated on the same model."""
+    model = build_model(spec, poses, psi_home, ordered=True, springs_needed=False)
+    check_crossings(spec, task, poses, 0, model.det)
+    build = _rows_builder(spec, model, psi_home, np.arange(len(poses)), None)
+    problem, solution, rounded = _solve_guarded(build, goal, poses, spec)
+    preloads = _printed(solution, rounded)
+    evaluation = evaluate_design(
+        model,
+        np.asarray(spec.springs.stiffness, dtype=np.float64),
+        preloads,
+        psi_home,
+        wrench_set_of(spec),
+        spec.actuators.epsilon,
+        np.asarray(spec.wrench.cases, dtype=np.float64).reshape(-1, 3),
+    )
+    return _RobustRun(problem, solution, preloads, rounded, evaluation), model
+
+
+def _robust_workspace(
+    spec: Spec,
+    task: tasks.TaskPoses,
+    poses: FloatArray,
+    grid_size: int,
+    home: FloatArray,
+    psi_home: FloatArray,
+    goal: str,
+) -> tuple[_RobustRun, PoseModel]:
+    """A workspace: a sample's rows to the solver, every pose checked by the fast kernel."""
+    epsilon = spec.actuators.epsilon
+    limits = spec.limits
+    allowed = -epsilon + limits.margin - 0.5 * FORCE_TOLERANCE * max(1.0, epsilon)
+    boundary = np.arange(grid_size, len(poses))
+    lattice, spacing = _coarse_lattice(task, grid_size)
+    pieces: list[tuple[np.ndarray, PoseModel]] = []
+    in_sample = np.zeros(len(poses), dtype=bool)
+    travel: tuple[FloatArray, FloatArray] | None = None
+
+    def validate() -> None:
+        """The whole task's poses and crossings, as ``check`` validates them: before any verdict
+        on a sample, an invalid task is reported as such, naming its first invalid pose."""
+        whole = evaluate_design_fast(spec, poses, home, psi_home, np.zeros(3), ordered=False)
+        check_crossings(spec, task, poses, grid_size, whole.det)
+
+    def add(index: np.ndarray) -> None:
+        index = index[~in_sample[index]]
+        if index.size:
+            in_sample[index] = True
+            try:
+                model = build_model(
+                    spec, poses[index], psi_home, ordered=False, springs_needed=False
+                )
+            except TaskError:
+                validate()
+                raise
+            pieces.append((index, model))
+
+    def solve_sample() -> tuple[RobustProblem, RobustSolution, bool]:
+        builders = [_rows_builder(spec, model, psi_home, index, travel) for index, model in pieces]
+        return _solve_guarded(
+            lambda rounding: stack_problems([build(rounding) for build in builders]),
+            goal,
+            poses,
+            spec,
+        )
+
+    add(boundary)
+    scan_model = pieces[0][1] if pieces else None
+    add(lattice)
+    try:
+        problem, solution, rounded = solve_sample()
+        if spacing > 1:  # refine: the full-resolution grid around the poses that bind
+            binding = np.unique(problem.pose_index[solution.active])
+            add(_neighbourhood(task, binding[binding < grid_size], spacing))
+            problem, solution, rounded = solve_sample()
+    except (InfeasibleError, SolverError):
+        validate()
+        raise
+    passes = 0
+    for _ in range(_KERNEL_ROUNDS):
+        passes += 1
+        preloads = _printed(solution, rounded)
+        evaluation = evaluate_design_fast(spec, poses, home, psi_home, preloads, ordered=False)
+        if passes == 1:
+            check_crossings(spec, task, poses, grid_size, evaluation.det)
+        # K dpsi over every pose, from the kernel's torque range (tau_s = T - K dpsi)
+        travel = (preloads - evaluation.spring_torque_max, preloads - evaluation.spring_torque_min)
+        short = allowed - evaluation.forces  # > 0: below the margin
+        for case in evaluation.cases:  # every case must keep the forces above -epsilon
+            short = np.maximum(short, allowed - limits.margin - case.forces)
+        over = (
+            limits.max_spring_torque is not None
+            and np.any(evaluation.spring_torque_max > np.asarray(limits.max_spring_torque) + 5e-10)
+        ) or (
+            limits.min_spring_torque is not None
+            and np.any(evaluation.spring_torque_min < np.asarray(limits.min_spring_torque) - 5e-10)
+        )
+        if not np.any(short > 0.0) and not over:
+            break
+        for i in range(3):  # the poses where each actuator falls short most
+            failing = np.flatnonzero((short[:, i] > 0.0) & ~in_sample)
+            add(failing[np.argsort(-short[failing, i])[:_ADDED_POSES]])
+        problem, solution, rounded = solve_sample()
+    else:
+        raise SolverError(
+            f"the robust workspace solve did not settle in {_KERNEL_ROUNDS} rounds of checking "
+            "every pose (a solver failure, not a verdict)"
+        )
+    assert scan_model is not None
+    note = (
+        f"The solver saw the rows of {int(in_sample.sum())} of {len(poses)} poses (the boundary, "
+        f"a lattice of the grid refined where the design binds, and the poses found short); the "
+        f"fast check evaluated the design at every pose ({passes} pass(es))."
+    )
+    return _RobustRun(problem, solution, preloads, rounded, evaluation, note), scan_model
+
+
+def _coarse_lattice(task: tasks.TaskPoses, grid_size: int) -> tuple[np.ndarray, int]:
+    """Grid poses on a coarser lattice (every ``spacing``-th grid point each way, at every
+    orientation), about :data:`_LATTICE_POSES` of them, and that ``spacing``."""
+    if grid_size == 0 or task.grid_xy is None:
+        return np.zeros(0, dtype=np.int64), 1
+    xy = task.grid_xy
+    positions = xy.shape[0]
+    orientations = grid_size // positions
+    spacing = max(1, int(np.sqrt(grid_size / _LATTICE_POSES)))
+    cell = _lattice_cells(xy)
+    keep = np.flatnonzero(np.all(cell % spacing == 0, axis=1))
+    index = (keep[None, :] + positions * np.arange(orientations)[:, None]).ravel()
+    return index, spacing
+
+
+def _lattice_cells(xy: FloatArray) -> np.ndarray:
+    """Integer lattice coordinates of grid positions ``(M, 2)`` (the grid's spacing is the
+    smallest non-zero gap between coordinates)."""
+    cells = np.empty(xy.shape, dtype=np.int64)
+    for axis in range(2):  # x and y
+        values = xy[:, axis]
+        gaps = np.diff(np.unique(values))
+        step = float(gaps.min()) if gaps.size else 1.0
+        cells[:, axis] = np.rint((values - values.min()) / step).astype(np.int64)
+    return cells
+
+
+def _neighbourhood(task: tasks.TaskPoses, grid_poses: np.ndarray, spacing: int) -> np.ndarray:
+    """Every grid pose within ``spacing`` lattice steps (each way) of the given grid poses, at
+    their orientation."""
+    if grid_poses.size == 0 or task.grid_xy is None:
+        return np.zeros(0, dtype=np.int64)
+    positions = task.grid_xy.shape[0]
+    cell = _lattice_cells(task.grid_xy)
+    found = []
+    for pose in grid_poses:  # the few poses where the design binds
+        centre = cell[pose % positions]
+        near = np.flatnonzero(np.all(np.abs(cell - centre) <= spacing, axis=1))
+        found.append(near + positions * (pose // positions))
+    return np.unique(np.concatenate(found))
 
 
 def _explain_conflict(
@@ -483,8 +827,9 @@ def _explain_conflict(
     parts += [f"spring {k + 1} {names[side]}" for k, side in conflict.bounds]
     margin = spec.limits.margin
     required = f"-epsilon + margin = {-spec.actuators.epsilon + margin:g} N"
+    cases = " (and >= -epsilon under every wrench case)" if spec.wrench.cases else ""
     return (
-        f"no preload keeps every actuator force >= {required} under every admissible wrench "
-        f"within the spring limits (short by at least {conflict.shortfall:.4g} N); these "
-        "constraints conflict: " + "; ".join(parts)
+        f"no preload keeps every actuator force >= {required} under every admissible wrench"
+        f"{cases} within the spring limits (short by at least {conflict.shortfall:.4g} N); "
+        "these constraints conflict: " + "; ".join(parts)
     )

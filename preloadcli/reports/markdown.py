@@ -20,6 +20,7 @@ from preloadcli.reports.models import (
     StaticsReport,
     StiffnessReport,
 )
+from preloadcli.solvers.robust import PRELOAD_DECIMALS
 
 __all__ = [
     "Table",
@@ -162,8 +163,8 @@ def limit_lines(report: SolveReport | CheckReport) -> list[str]:
     if robust and abs(shown - limits.margin) < 1e-6:
         lines.append(
             "The robust design sits exactly at the required margin: build it with the preloads "
-            "as printed (6 decimals); rounding them can give backlash. Give limits.margin for "
-            "a margin of safety."
+            f"as printed ({PRELOAD_DECIMALS} decimals); rounding them can give backlash. Give "
+            "limits.margin for a margin of safety."
         )
     spec_limits = report.spec.limits
     if spec_limits.max_spring_torque is not None or spec_limits.min_spring_torque is not None:
@@ -221,7 +222,8 @@ def design_table(report: SolveReport | CheckReport) -> Table:
     for i in range(3):
         row = [
             str(i + 1),
-            f"{report.preloads[i]:.6f}",  # enough digits to build the design as solved
+            # the robust solve rounds its design to these digits (and guards the margin for it)
+            f"{report.preloads[i]:.{PRELOAD_DECIMALS}f}",
             f"{report.assembly_angles_deg[i]:.4f}",
             f"{report.spring_stiffness[i]:.4g}",
         ]

@@ -22,7 +22,7 @@ from concurrent.futures import Future, ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
 from pathlib import Path
 
-from preloadcli.errors import InfeasibleError, OptionError, SpecError
+from preloadcli.errors import InfeasibleError, OptionError, SolverError, SpecError
 from preloadcli.vocabulary import BatchMode, Verdict
 
 __all__ = [
@@ -242,6 +242,8 @@ def run_spec(path: str, mode: BatchMode) -> SpecOutcome:
             result = analysis.solve(loaded)
     except InfeasibleError as error:
         return outcome(Verdict.failed, f"infeasible: {error}")
+    except SolverError as error:  # not a verdict
+        return outcome(Verdict.error, f"solver failure: {error}", INTERNAL_ERROR)
     except SpecError as error:
         return outcome(Verdict.error, _without_prefix(str(error), path))
     except Exception as error:  # a bug: reported as such, and the batch goes on

@@ -1,0 +1,90 @@
+"""A robust design as the tool prints it passes the tool's own check (issue 15).
+
+The robust optimum sits on the margin; printed to 6 decimals it used to fail ``check`` (0.5 N
+margin: 0.499994 N; margin 0: -3.9e-9 N). The solve now aims a guard inside the margin and
+rounds its design to the printed decimals. Each case here solves through the command line,
+reads the preloads from the printed design table (Markdown) and from the JSON report, and
+checks them through the command line: exit 0, the margin met.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+import yaml
+from typer.testing import CliRunner
+
+from preloadcli.cli import app
+from preloadcli.solvers.robust import PRELOAD_DECIMALS
+from tests.conftest import SPECS
+from tests.soundness import random_spec
+
+runner = CliRunner()
+BUNDLED = sorted(path.name for path in SPECS.glob("wei-simaan-2010-*.yaml"))
+#: A design table row of the Markdown report: | spring | preload [N m] | ...
+ROW = re.compile(r"^\| ([123]) \| (-?\d+\.\d+) \|", re.MULTILINE)
+
+
+def _printed_preloads(markdown: str) -> list[str]:
+    """The preloads as the Markdown report's design table prints them."""
+    design = markdown.split("## Design", 1)[1].split("\n## ", 1)[0]
+    rows = ROW.findall(design)
+    assert [spring for spring, _ in rows] == ["1", "2", "3"]
+    values = [value for _, value in rows]
+    assert all(len(value.split(".")[1]) == PRELOAD_DECIMALS for value in values)
+    return values
+
+
+def _solve_then_check(data: dict[str, Any], folder: Path) -> float | None:
+    """Solve (robust), check the printed preloads and the JSON report's; the check's minimum
+    margin, or None when no design exists (exit 1 with a certificate)."""
+    spec = folder / "spec.yaml"
+    spec.write_text(yaml.safe_dump(data))
+    solved = runner.invoke(app, ["solve", str(spec), "--method", "robust", "-f", "markdown"])
+    if solved.exit_code == 1:
+        assert solved.stderr.startswith("infeasible: ")
+        return None
+    assert solved.exit_code == 0, solved.stderr
+    printed = ",".join(_printed_preloads(solved.stdout))
+    report = folder / "solved.json"
+    written = runner.invoke(app, ["solve", str(spec), "--method", "robust", "-o", str(report)])
+    assert written.exit_code == 0, written.stderr
+    margins = []
+    for preloads in (printed, str(report)):
+        checked = runner.invoke(app, ["check", str(spec), "--preloads", preloads, "-f", "json"])
+        assert checked.exit_code == 0, (preloads, checked.stderr)
+        document = json.loads(checked.stdout)
+        assert document["backlash_free"] is True and document["limits"]["meets_margin"] is True
+        margins.append(document["min_margin"])
+    required = float(data.get("limits", {}).get("margin", 0.0))
+    assert min(margins) >= required  # met, not just within check's tolerance
+    assert margins[0] == pytest.approx(margins[1], abs=1e-12)  # the same design both ways
+    return margins[0]
+
+
+@pytest.mark.parametrize("margin", [0.0, 0.5], ids=["margin 0", "margin 0.5 N"])
+@pytest.mark.parametrize("name", BUNDLED)
+def test_bundled_specs_printed_designs_pass_check(name: str, margin: float, tmp_path: Path) -> None:
+    data = yaml.safe_load((SPECS / name).read_text())
+    data.pop("design", None)  # check the solved design, not the one the spec states
+    data["limits"] = {"margin": margin}
+    assert _solve_then_check(data, tmp_path) is not None
+
+
+@pytest.mark.parametrize("margin", [0.0, 0.5], ids=["margin 0", "margin 0.5 N"])
+def test_random_specs_printed_designs_pass_check(margin: float, tmp_path: Path) -> None:
+    """Random robots, tasks and wrench sets (tests/soundness.py); at least six solvable."""
+    solved = 0
+    for seed in range(12):
+        data = json.loads(json.dumps(random_spec(np.random.default_rng(seed)), default=int))
+        data["limits"] = {"margin": margin}
+        folder = tmp_path / str(seed)
+        folder.mkdir()
+        if _solve_then_check(data, folder) is not None:
+            solved += 1
+    assert solved >= 6
