@@ -1,9 +1,15 @@
-"""Benchmark: the robust solve over a workspace of about 1e5 poses (issue 4).
+"""Benchmark: the robust solve over a disk workspace, beside a check of the same spec (issue 16).
 
-Run:  python benchmarks/robust_solve.py [--poses 100000]
+Run:  python benchmarks/robust_solve.py [--poses 100000] [--repeat 3]
+      python benchmarks/robust_solve.py --poses 1000000      # the issue's target size
 
-Prints the wall time of `solve` with method robust (model evaluation, constraint assembly,
-OSQP, and the verification of the design) and of the paper's method on the same spec.
+Prints, measured side by side in one run (best of ``--repeat``):
+
+- ``solve`` with method robust (task poses, constraint sample, solver, the fast check of the
+  design at every pose, the paper-method comparison from the boundary) and ``check`` of the same
+  spec with a fixed design (task poses, the fast check kernel), and their ratio (target: at most
+  2.5 at 1e6 poses);
+- ``solve`` with method paper on the same spec.
 """
 
 from __future__ import annotations
@@ -14,8 +20,11 @@ import time
 
 import numpy as np
 
-from preloadcli.analysis import solve
+from preloadcli.analysis import DesignPreloads, check, solve
 from preloadcli.spec import spec_from_dict
+
+#: Table 2 of the paper [N m]: a design to check.
+TABLE_2 = np.array([0.6048, 0.8102, 0.9913])
 
 
 def workspace_spec(poses: int) -> dict[str, object]:
@@ -34,6 +43,7 @@ def workspace_spec(poses: int) -> dict[str, object]:
             "home_pose": [radius, 0, 0],
         },
         "method": "robust",
+        "analysis": {"max_poses": 20 * poses + 10_000},
     }
 
 
@@ -43,17 +53,31 @@ def main() -> None:
     parser.add_argument("--repeat", type=int, default=3)
     args = parser.parse_args()
     loaded = spec_from_dict(workspace_spec(args.poses))
-    for method in ("robust", "paper"):
-        best = np.inf
-        for _ in range(args.repeat):
-            start = time.perf_counter()
-            result = solve(loaded, method=method)
-            best = min(best, time.perf_counter() - start)
-        n = result.evaluation.poses.shape[0]
+    design = DesignPreloads(TABLE_2, np.array([0.01, 0.0, 0.0]), "Table 2")
+    solve(spec_from_dict(workspace_spec(1000)))  # warm-up: imports, caches
+    times = {"robust": math.inf, "check": math.inf, "paper": math.inf}
+    for _ in range(args.repeat):  # interleaved, so that both see the same machine
+        start = time.perf_counter()
+        robust = solve(loaded)
+        times["robust"] = min(times["robust"], time.perf_counter() - start)
+        start = time.perf_counter()
+        checked = check(loaded, design)
+        times["check"] = min(times["check"], time.perf_counter() - start)
+    for _ in range(args.repeat):
+        start = time.perf_counter()
+        paper = solve(loaded, method="paper")
+        times["paper"] = min(times["paper"], time.perf_counter() - start)
+    n = robust.evaluation.poses.shape[0]
+    assert robust.robust is not None
+    print(f"{'what':<14}{'poses':>10}{'seconds':>10}{'poses/s':>12}  result")
+    for label, result in (("robust solve", robust), ("check", checked), ("paper solve", paper)):
+        seconds = times[label.split()[0]]
         print(
-            f"{method:>6}: {n} poses, {best:.3f} s, preloads {np.round(result.preloads, 4)} "
-            f"N m, backlash_free={result.evaluation.backlash_free}"
+            f"{label:<14}{n:>10}{seconds:>10.3f}{n / seconds:>12.3e}  preloads "
+            f"{np.round(result.preloads, 4)} N m, passed={result.passed}"
         )
+    sample = next((note for note in robust.notes if note.startswith("The solver saw")), "")
+    print(f"robust solve / check: {times['robust'] / times['check']:.2f} (target <= 2.5). {sample}")
 
 
 if __name__ == "__main__":

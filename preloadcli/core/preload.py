@@ -307,64 +307,68 @@ def _secular_roots(d: FloatArray, c2: FloatArray, m: float) -> FloatArray:
     reach = np.sqrt(weight[0] + weight[1] + weight[2]) / root_m  # ||c|| / sqrt(m)
     roots = np.full((6, n), np.nan, dtype=d.dtype)
 
+    # Each root is found on a monotone branch: (slot, poses, lower, upper, start, rising).
+    branches: list[tuple[int, np.ndarray, FloatArray, FloatArray, FloatArray, float]] = []
+
     # Outer intervals: exactly one root each where there is a pole. Bounds from
-    # c_k^2 / (d_k - x)^2 <= phi(x) <= ||c||^2 / (d_nearest - x)^2.
+    # c_k^2 / (d_k - x)^2 <= phi(x) <= ||c||^2 / (d_nearest - x)^2; started on the pole side,
+    # where Newton on phi^(-1/2) converges monotonically.
     index = np.flatnonzero(count > 0)
     if index.size:
         p, w, s, r = pole[:, index], weight[:, index], size[:, index] / root_m, reach[index]
         c = count[index]
         last = np.where(c == 3, p[2], np.where(c == 2, p[1], p[0]))
         reached = np.where(w > 0.0, p + s, -np.inf)
-        lower = np.concatenate(
-            [p[0] - r, np.maximum(np.maximum(reached[0], reached[1]), reached[2])]
-        )
-        upper = np.concatenate([np.min(p - s, axis=0), last + r])  # inactive: _FAR, not the min
-        k = index.size
-        outer = _bracketed(
-            np.concatenate([p, p], axis=1),
-            np.concatenate([w, w], axis=1),
-            np.nextafter(lower, -np.inf),  # the bounds themselves may be the roots
-            np.nextafter(upper, np.inf),
-            np.concatenate([upper[:k], lower[k:]]),  # from the pole side: monotone convergence
-            np.concatenate([np.full(k, -1.0), np.ones(k)]),
-            m,
-        )
-        roots[0, index] = outer[:k]
-        roots[5, index] = outer[k:]
+        nearest = np.min(p - s, axis=0)  # inactive poles sit at _FAR: never the minimum
+        farthest = np.maximum(np.maximum(reached[0], reached[1]), reached[2])
+        branches.append((0, index, p[0] - r, nearest, nearest, -1.0))
+        branches.append((5, index, farthest, last + r, farthest, 1.0))
 
-    # Inner intervals: two roots where the minimum of phi is at most m, none otherwise.
-    for slot, i, o in ((1, 0, 2), (3, 1, 0)):  # interval (pole_i, pole_i+1), the other pole o
+    # Inner intervals: two roots where the minimum of phi is at most m (one either side of a
+    # point where phi <= m), none otherwise.
+    found = []
+    for i, o in ((0, 2), (1, 0)):  # interval (pole_i, pole_i+1), the other pole o
         left, right = pole[i], pole[i + 1]
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             far = np.maximum(np.abs(pole[o] - left), np.abs(pole[o] - right))
             cube_l, cube_r = np.cbrt(weight[i]), np.cbrt(weight[i + 1])
             # a lower bound of phi on the interval: the two poles' minimum plus the third term
             bound = (cube_l + cube_r) ** 3 / (right - left) ** 2 + weight[o] / far**2
+            two_pole = left + (right - left) * cube_l / (cube_l + cube_r)
         index = np.flatnonzero((count >= i + 2) & (bound <= m))
-        if index.size == 0:
-            continue
-        p, w = pole[:, index], weight[:, index]
-        lo, hi = left[index], right[index]
-        two_pole = lo + (hi - lo) * cube_l[index] / (cube_l[index] + cube_r[index])
-        lowest = _separator(p, w, lo, hi, two_pole, m)
-        keep = np.isfinite(lowest)
-        index, p, w, lowest = index[keep], p[:, keep], w[:, keep], lowest[keep]
-        if index.size == 0:
-            continue
-        k = index.size
-        near_left = np.minimum(left[index] + size[i, index] / root_m, lowest)
-        near_right = np.maximum(right[index] - size[i + 1, index] / root_m, lowest)
-        inner = _bracketed(
-            np.concatenate([p, p], axis=1),
-            np.concatenate([w, w], axis=1),
-            np.nextafter(np.concatenate([near_left, lowest]), -np.inf),
-            np.nextafter(np.concatenate([lowest, near_right]), np.inf),
-            np.concatenate([near_left, near_right]),
-            np.concatenate([np.ones(k), np.full(k, -1.0)]),
+        found.append((i, index, two_pole[index]))
+    if any(index.size for _, index, _ in found):
+        index = np.concatenate([index for _, index, _ in found])
+        side = np.concatenate([np.full(index.size, i) for i, index, _ in found])
+        lo, hi = pole[side, index], pole[side + 1, index]
+        below = _separator(
+            pole[:, index], weight[:, index], lo, hi, np.concatenate([x for *_, x in found]), m
+        )
+        keep = np.isfinite(below)
+        for i in (0, 1):
+            mine = keep & (side == i)
+            if np.any(mine):
+                at, low = index[mine], below[mine]
+                near_left = np.minimum(pole[i, at] + size[i, at] / root_m, low)
+                near_right = np.maximum(pole[i + 1, at] - size[i + 1, at] / root_m, low)
+                branches.append((1 + 2 * i, at, near_left, low, near_left, 1.0))
+                branches.append((2 + 2 * i, at, low, near_right, near_right, -1.0))
+
+    if branches:  # every branch's root at once
+        index = np.concatenate([b[1] for b in branches])
+        found_roots = _bracketed(
+            pole[:, index],
+            weight[:, index],
+            np.nextafter(np.concatenate([b[2] for b in branches]), -np.inf),  # the bounds
+            np.nextafter(np.concatenate([b[3] for b in branches]), np.inf),  # may be the roots
+            np.concatenate([b[4] for b in branches]),
+            np.concatenate([np.full(b[1].size, b[5]) for b in branches]),
             m,
         )
-        roots[slot, index] = inner[:k]
-        roots[slot + 1, index] = inner[k:]
+        start = 0
+        for slot, at, *_ in branches:
+            roots[slot, at] = found_roots[start : start + at.size]
+            start += at.size
     return roots
 
 
