@@ -49,14 +49,20 @@ def best(action: Callable[[], Any], repeat: int) -> tuple[float, Any]:
     return seconds, result
 
 
+def bundled(name: str, samples: int | None = None) -> Any:
+    """A bundled spec, its path resampled at ``samples`` poses if given."""
+    loaded = load_spec(SPECS / name)
+    if samples is None:
+        return loaded
+    data = loaded.spec.model_dump(mode="json")
+    data["task"]["path"]["samples"] = samples
+    data["analysis"]["max_poses"] = 20 * samples + 10_000
+    return spec_from_dict(data)
+
+
 def scan_of(name: str, samples: int | None = None) -> tuple[np.ndarray, np.ndarray, Any]:
     """J, J_psi_q and the spec of a bundled spec's paper scan (its path, or its boundary)."""
-    loaded = load_spec(SPECS / name)
-    if samples is not None:
-        data = loaded.spec.model_dump(mode="json")
-        data["task"]["path"]["samples"] = samples
-        data["analysis"]["max_poses"] = 20 * samples + 10_000
-        loaded = spec_from_dict(data)
+    loaded = bundled(name, samples)
     spec = loaded.spec
     if spec.task.path is not None:
         poses = solve(loaded, method="paper").requirement.poses
@@ -112,12 +118,7 @@ def main() -> None:
         ("wei-simaan-2010-disk.yaml", None),
         ("wei-simaan-2010-path.yaml", args.poses),
     ):
-        loaded = load_spec(SPECS / name)
-        if samples is not None:
-            data = loaded.spec.model_dump(mode="json")
-            data["task"]["path"]["samples"] = samples
-            data["analysis"]["max_poses"] = 20 * samples + 10_000
-            loaded = spec_from_dict(data)
+        loaded = bundled(name, samples)
         solve(loaded, method="paper")  # warm-up
         seconds, result = best(lambda loaded=loaded: solve(loaded, method="paper"), args.repeat)
         scanned = result.requirement.poses.shape[0]

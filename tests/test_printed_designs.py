@@ -25,7 +25,7 @@ from tests.conftest import SPECS
 from tests.soundness import random_spec
 
 runner = CliRunner()
-BUNDLED = sorted(path.name for path in SPECS.glob("wei-simaan-2010-*.yaml"))
+BUNDLED = sorted(path.name for path in SPECS.glob("*.yaml"))
 #: A design table row of the Markdown report: | spring | preload [N m] | ...
 ROW = re.compile(r"^\| ([123]) \| (-?\d+\.\d+) \|", re.MULTILINE)
 
@@ -88,3 +88,28 @@ def test_random_specs_printed_designs_pass_check(margin: float, tmp_path: Path) 
         if _solve_then_check(data, folder) is not None:
             solved += 1
     assert solved >= 6
+
+
+def test_a_feasible_set_thinner_than_the_printing_keeps_full_precision(tmp_path: Path) -> None:
+    """Spring 1's torque window only 4e-7 N m wider than its travel over the path: the printing
+    guard (5e-7 N m inside each limit) leaves no point, so the unguarded optimum is reported at
+    full precision with a note, and passes check as the JSON report gives it."""
+    from preloadcli.analysis import DesignPreloads, check, solve
+    from preloadcli.spec import spec_from_dict
+
+    data = yaml.safe_load((SPECS / "wei-simaan-2010-path.yaml").read_text())
+    data["method"] = "robust"
+    free = solve(spec_from_dict(data))
+    low, high = free.evaluation.spring_torque_min[0], free.evaluation.spring_torque_max[0]
+    top = float(high + 0.05)  # a window above the free optimum's torques: the limit binds
+    data["limits"] = {
+        "max_spring_torque": [top, 10.0, 10.0],
+        "min_spring_torque": [top - float(high - low) - 4e-7, -10.0, -10.0],
+    }
+    loaded = spec_from_dict(data)
+    result = solve(loaded)
+    assert result.passed and result.robust is not None and result.robust.guard == 0.0
+    assert any("thinner than the printing's rounding" in note for note in result.notes)
+    assert not np.allclose(result.preloads, np.round(result.preloads, PRELOAD_DECIMALS), 0, 1e-12)
+    checked = check(loaded, DesignPreloads(result.preloads, result.home_pose, "solve"))
+    assert checked.passed

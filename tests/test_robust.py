@@ -251,7 +251,8 @@ def test_infeasible_spring_limit_exits_1_and_names_the_conflict(tmp_path: Path) 
     spec.write_text(yaml.safe_dump(data))
     result = runner.invoke(app, ["solve", str(spec)])
     assert result.exit_code == 1
-    assert "infeasible" in result.stderr
+    assert result.stderr.startswith("infeasible: ")
+    assert "short by at least" in result.stderr  # phase 1 proved it (not a solver's say-so)
     assert "actuator" in result.stderr and "spring" in result.stderr
     assert "max_spring_torque" in result.stderr
     with pytest.raises(InfeasibleError, match="conflict"):

@@ -107,17 +107,3 @@ def test_an_unproven_infeasibility_is_a_solver_failure(monkeypatch: pytest.Monke
     data["method"] = "robust"
     with pytest.raises(SolverError, match="not proven"):
         solve(spec_from_dict(data))
-
-
-def test_a_proven_infeasibility_still_exits_1_with_its_certificate(tmp_path: Path) -> None:
-    """The retry chain does not blur verdicts: a wrench bound the springs' torque limit cannot
-    carry is infeasible (phase 1's shortfall is large), exit 1, the conflict named."""
-    data = yaml.safe_load(PATH_SPEC.read_text())
-    data["method"] = "robust"
-    data["wrench"] = {"norm_bound": 6.0}
-    data["limits"] = {"max_spring_torque": "0.5 N*m"}
-    spec = tmp_path / "infeasible.yaml"
-    spec.write_text(yaml.safe_dump(data))
-    result = runner.invoke(app, ["solve", str(spec)])
-    assert result.exit_code == 1
-    assert result.stderr.startswith("infeasible: ") and "short by at least" in result.stderr

@@ -27,6 +27,7 @@ from preloadcli.analysis.model import (
     home_spring_angles,
     locate_pose,
     pose_budget,
+    robot_of,
     task_poses_of,
     task_with_boundary,
     workspace_edge,
@@ -390,8 +391,9 @@ class RobustDetails:
     paper_note : str
         Why there is no paper comparison, if there is none.
     guard : float
-        The printing guard at the binding constraints [N]: the solve aimed this far inside the
-        margin, so that the preloads rounded as printed still meet it (0 without the guard).
+        The printing guard at the binding constraints [N or N m, the actuators' effort unit]:
+        the solve aimed this far inside the margin, so that the preloads rounded as printed
+        still meet it (0 without the guard).
     """
 
     objective: str
@@ -497,16 +499,17 @@ def solve_robust(loaded: LoadedSpec, *, objective: Objective | str | None = None
         notes.append(run.sample_note)
     guard = float(np.max(problem.guard[solution.active], initial=0.0))
     if run.rounded:
+        unit = robot_of(spec).architecture.effort_unit
         notes.append(
             f"Preloads rounded to {PRELOAD_DECIMALS} decimals as printed; the solve aimed "
-            f"{guard:.2g} N inside the margin (at the binding constraints) so that the printed "
-            "design passes check."
+            f"{guard:.2g} {unit} inside the margin (at the binding constraints) so that the "
+            "printed design passes check."
         )
     else:
         notes.append(
             "No design meets the limits with the printing guard (the feasible set is thinner "
-            f"than {PRINT_ROUNDING:g} N m): the preloads are the unguarded optimum, unrounded; "
-            "use them at full precision (JSON report)."
+            f"than the printing's rounding, {2 * PRINT_ROUNDING:g} N m): the preloads are the "
+            "unguarded optimum, unrounded; use them at full precision (JSON report)."
         )
     evaluation = run.evaluation
     return SolveResult(

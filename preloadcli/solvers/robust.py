@@ -429,12 +429,7 @@ def _retry(
     claimed_infeasible = False
     for attempt in chain:
         try:
-            if attempt.method == "osqp":
-                preloads, status = _osqp(a, b, problem, attempt, start)
-            elif attempt.method == "least-distance":
-                preloads, status = _least_distance(a, b, problem)
-            else:
-                preloads, status = _highs(a, b, problem, objective, attempt)
+            preloads, status = _run_attempt(a, b, problem, objective, attempt, start)
         except SolverFailure as failure:  # the attempt failed: the next one, warm-started
             attempts.append(f"{attempt.method}: {failure}")
             continue
@@ -448,13 +443,11 @@ def _retry(
                 f"phase 1 finds a point within {conflict.shortfall:.3g} N of feasible: not proven"
             )
             continue
-        if objective == Objective.energy:  # the exact minimiser over the rows that bind, if feasible
-            preloads, status = _polish(a, b, problem, preloads, status)
         checked, violation = _feasible(a, b, problem, preloads)
         if not checked:  # a slightly infeasible point: once more with tighter sides
             tight = b - (violation + FEASIBILITY)
             try:
-                retried = _solve_once(a, tight, problem, objective, attempt, preloads)
+                retried, _ = _run_attempt(a, tight, problem, objective, attempt, preloads)
             except SolverFailure as failure:
                 attempts.append(f"{attempt.method}: {failure}")
                 start = preloads
@@ -471,15 +464,23 @@ def _retry(
     raise SolverFailure(attempts)
 
 
-def _solve_once(
+def _run_attempt(
     a: FloatArray,
     b: FloatArray,
     problem: RobustProblem,
     objective: str,
     attempt: Attempt,
-    start: FloatArray,
-) -> FloatArray | None:
-    """One more run of an attempt (on tightened sides); None if it found no point."""
+    start: FloatArray | None,
+) -> tuple[FloatArray | None, str]:
+    """One attempt of a chain on rows ``a T <= b``: its point (None where it claims there is
+    none) and status; an energy point is replaced by the exact minimiser over its binding rows
+    where that one is feasible (:func:`_polish`).
+
+    Raises
+    ------
+    SolverFailure
+        The solver stopped without an answer.
+    """
     if attempt.method == "osqp":
         preloads, status = _osqp(a, b, problem, attempt, start)
     elif attempt.method == "least-distance":
@@ -488,7 +489,7 @@ def _solve_once(
         preloads, status = _highs(a, b, problem, objective, attempt)
     if preloads is not None and objective == Objective.energy:
         preloads, status = _polish(a, b, problem, preloads, status)
-    return preloads
+    return preloads, status
 
 
 def _feasible(

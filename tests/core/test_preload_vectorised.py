@@ -14,10 +14,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from preloadcli.core.jacobians import jacobian, spring_jacobian
+from preloadcli.core.architecture import Robot
 from preloadcli.core.preload import kkt_requirements, stationary_points
-from preloadcli.core.robot import inverse_kinematics
-from tests.conftest import PAPER_GEOMETRY, random_robot_and_poses
+from preloadcli.core.robot import kinematics
+from tests.conftest import PAPER_ROBOT, random_robot_and_poses, spring_joints
 from tests.core.preload_reference import (
     reference_kkt_requirements,
     reference_stationary_points,
@@ -31,10 +31,9 @@ AGREEMENT = 1e-10
 WELL_CONDITIONED = 1e5
 
 
-def _model(geometry: object, poses: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    kin = inverse_kinematics(geometry, poses)  # type: ignore[arg-type]
-    j = jacobian(kin)
-    return j, spring_jacobian(kin, j)
+def _model(robot: Robot, poses: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    kin = kinematics(robot, poses)
+    return kin.j, spring_joints(kin)
 
 
 def _points(points: object, pose: int) -> np.ndarray:
@@ -68,7 +67,7 @@ def _condition(j: np.ndarray, j_psi_q: np.ndarray, stiffness: np.ndarray) -> np.
 def _case(seed: int, hard: bool) -> tuple[np.ndarray, np.ndarray, np.ndarray, float, float]:
     rng = np.random.default_rng(seed)
     geometry, poses = random_robot_and_poses(rng, 200)
-    j, j_psi_q = _model(geometry, poses)
+    j, j_psi_q = _model(geometry.robot, poses)
     stiffness = rng.uniform(0.2, 3.0, 3)
     bound = float(rng.uniform(0.3, 3.0))
     epsilon = 0.0 if hard else float(rng.uniform(0.1, 2.0))
@@ -188,7 +187,7 @@ def test_repeated_eigenvalue_takes_the_largest_requirement_on_the_circle(
     independently), never less than the reference's rounding-dependent pick, and it is a
     stationary point on the sphere."""
     if case == "centre":
-        j, j_psi_q = _model(PAPER_GEOMETRY, np.zeros((1, 3)))
+        j, j_psi_q = _model(PAPER_ROBOT, np.zeros((1, 3)))
     else:
         j, j_psi_q = _near_degenerate(0.0, int(case))  # type: ignore[call-overload]
     bound = np.sqrt(3.0)
@@ -210,7 +209,7 @@ def test_repeated_eigenvalue_takes_the_largest_requirement_on_the_circle(
 def test_a_singular_pose_gives_nan_without_spoiling_the_others() -> None:
     """A singular J_psi_q (NaN inverse) in one pose of a chunk: that pose has no stationary
     point, the others are unchanged."""
-    j, j_psi_q = _model(PAPER_GEOMETRY, np.array([[0.01, 0.0, 0.0], [0.0, 0.01, 0.02]]))
+    j, j_psi_q = _model(PAPER_ROBOT, np.array([[0.01, 0.0, 0.0], [0.0, 0.01, 0.02]]))
     alone = kkt_requirements(j, j_psi_q, np.ones(3), 1.0, np.sqrt(3.0))
     spoiled = j_psi_q.copy()
     spoiled[0] = 0.0
