@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import itertools
 import json
+import re
 from pathlib import Path
 from typing import Any
 
@@ -340,3 +341,67 @@ def test_the_paper_comparison_equals_the_paper_solve(name: str) -> None:
     paper = solve(loaded, method="paper")
     assert robust_result.robust is not None and robust_result.robust.paper_preloads is not None
     np.testing.assert_allclose(robust_result.robust.paper_preloads, paper.preloads, rtol=1e-13)
+
+
+def _whole_task_optimum(loaded: Any, objective: str) -> np.ndarray:
+    """The robust optimum with every pose's rows given to the solver at once (the guarded
+    problem the sampled solve approximates from inside), built here from the public pieces."""
+    from preloadcli.analysis.model import task_with_boundary
+    from preloadcli.tasks import home_pose
+
+    spec = loaded.spec
+    task, poses, _ = task_with_boundary(loaded, "solve")
+    psi_home = home_spring_angles(spec, home_pose(spec.task, task.poses))
+    model = build_model(spec, poses, psi_home, ordered=False, springs_needed=False)
+    support = wrench_set_of(spec).support(wrench_rows(model.j, model.j_inv))
+    limits = spec.limits
+    problem = build_problem(
+        model.j_psi_q,
+        model.psi,
+        psi_home,
+        np.asarray(spec.springs.stiffness) * np.ones(3),
+        support,
+        spec.actuators.epsilon,
+        limits.margin,
+        None if limits.max_spring_torque is None else np.asarray(limits.max_spring_torque),
+        None if limits.min_spring_torque is None else np.asarray(limits.min_spring_torque),
+        rounding=PRINT_ROUNDING,
+    )
+    return solve_problem(problem, objective).preloads
+
+
+@pytest.mark.parametrize("limits", [False, True], ids=["margin 0", "a torque limit binds"])
+@pytest.mark.parametrize("objective", ["energy", "max_torque"])
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_the_sampled_workspace_solve_equals_the_whole_task_optimum(
+    seed: int, objective: str, limits: bool
+) -> None:
+    """A workspace of about 2e4 poses, more than the first sample (its lattice is coarser than
+    the grid): the sampled solve, checked at every pose by the fast kernel, gives the optimum of
+    every pose's rows solved at once, to the printed decimals, and its design passes check.
+    With limits, a lower spring torque limit 5 % of the free design's torque span above its
+    lowest torque (over the whole task, which the first sample only approximates) binds."""
+    data = _random_spec(np.random.default_rng(100 + seed), {"norm_bound": 1.5})
+    workspace = data["task"]["workspace"]
+    workspace["resolution"] = workspace["disk"]["radius"] / 45  # ~6400 positions x 3 orientations
+    data["analysis"] = {"max_poses": 10_000_000}
+    if limits:
+        free = solve(spec_from_dict(data), objective=objective).evaluation
+        low, high = free.spring_torque_min, free.spring_torque_max
+        span = high - low
+        data["limits"] = {
+            "min_spring_torque": (low + 0.05 * span).tolist(),
+            "max_spring_torque": (high + 10 * span).tolist(),
+        }
+    loaded = spec_from_dict(data)
+    result = solve(loaded, objective=objective)
+    assert result.robust is not None
+    if limits:
+        assert any(c.kind == "spring limit" for c in result.robust.active)
+    sampled = next(note for note in result.notes if note.startswith("The solver saw"))
+    seen, total = (int(word) for word in re.findall(r"rows of (\d+) of (\d+) poses", sampled)[0])
+    assert seen < total / 2  # the solver saw a sample, not the whole task
+    whole = _whole_task_optimum(loaded, objective)
+    np.testing.assert_allclose(result.preloads, whole, rtol=0, atol=PRINT_ROUNDING + 1e-9)
+    design = DesignPreloads(result.preloads, result.home_pose, "solve")
+    assert result.passed and check(loaded, design).passed
