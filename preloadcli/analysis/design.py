@@ -686,7 +686,9 @@ def _robust_workspace(
     limits = spec.limits
     allowed = -epsilon + limits.margin - 0.5 * FORCE_TOLERANCE * max(1.0, epsilon)
     boundary = np.arange(grid_size, len(poses))
-    lattice, spacing = _coarse_lattice(task, grid_size)
+    assert spec.task.workspace is not None
+    cells = _lattice_cells(task, spec.task.workspace.resolution)
+    lattice, spacing = _coarse_lattice(cells, grid_size)
     pieces: list[tuple[np.ndarray, PoseModel]] = []
     in_sample = np.zeros(len(poses), dtype=bool)
     travel: tuple[FloatArray, FloatArray] | None = None
@@ -726,7 +728,7 @@ def _robust_workspace(
         problem, solution, rounded = solve_sample()
         if spacing > 1:  # refine: the full-resolution grid around the poses that bind
             binding = np.unique(problem.pose_index[solution.active])
-            add(_neighbourhood(task, binding[binding < grid_size], spacing))
+            add(_neighbourhood(cells, binding[binding < grid_size], spacing))
             problem, solution, rounded = solve_sample()
     except (InfeasibleError, SolverError):
         validate()
@@ -770,44 +772,38 @@ def _robust_workspace(
     return _RobustRun(problem, solution, preloads, rounded, evaluation, note), scan_model
 
 
-def _coarse_lattice(task: tasks.TaskPoses, grid_size: int) -> tuple[np.ndarray, int]:
+def _lattice_cells(task: tasks.TaskPoses, resolution: float) -> np.ndarray:
+    """Integer lattice coordinates ``(M, 2)`` of a workspace's grid positions (the grid is
+    square with spacing ``resolution``; :func:`preloadcli.tasks.workspace_grid`)."""
+    xy = np.zeros((0, 2)) if task.grid_xy is None else task.grid_xy
+    if xy.shape[0] == 0:
+        return np.zeros((0, 2), dtype=np.int64)
+    return np.rint((xy - xy.min(axis=0)) / resolution).astype(np.int64)
+
+
+def _coarse_lattice(cells: np.ndarray, grid_size: int) -> tuple[np.ndarray, int]:
     """Grid poses on a coarser lattice (every ``spacing``-th grid point each way, at every
     orientation), about :data:`_LATTICE_POSES` of them, and that ``spacing``."""
-    if grid_size == 0 or task.grid_xy is None:
+    positions = cells.shape[0]
+    if grid_size == 0 or positions == 0:
         return np.zeros(0, dtype=np.int64), 1
-    xy = task.grid_xy
-    positions = xy.shape[0]
     orientations = grid_size // positions
     spacing = max(1, int(np.sqrt(grid_size / _LATTICE_POSES)))
-    cell = _lattice_cells(xy)
-    keep = np.flatnonzero(np.all(cell % spacing == 0, axis=1))
+    keep = np.flatnonzero(np.all(cells % spacing == 0, axis=1))
     index = (keep[None, :] + positions * np.arange(orientations)[:, None]).ravel()
     return index, spacing
 
 
-def _lattice_cells(xy: FloatArray) -> np.ndarray:
-    """Integer lattice coordinates of grid positions ``(M, 2)`` (the grid's spacing is the
-    smallest non-zero gap between coordinates)."""
-    cells = np.empty(xy.shape, dtype=np.int64)
-    for axis in range(2):  # x and y
-        values = xy[:, axis]
-        gaps = np.diff(np.unique(values))
-        step = float(gaps.min()) if gaps.size else 1.0
-        cells[:, axis] = np.rint((values - values.min()) / step).astype(np.int64)
-    return cells
-
-
-def _neighbourhood(task: tasks.TaskPoses, grid_poses: np.ndarray, spacing: int) -> np.ndarray:
+def _neighbourhood(cells: np.ndarray, grid_poses: np.ndarray, spacing: int) -> np.ndarray:
     """Every grid pose within ``spacing`` lattice steps (each way) of the given grid poses, at
     their orientation."""
-    if grid_poses.size == 0 or task.grid_xy is None:
+    if grid_poses.size == 0:
         return np.zeros(0, dtype=np.int64)
-    positions = task.grid_xy.shape[0]
-    cell = _lattice_cells(task.grid_xy)
+    positions = cells.shape[0]
     found = []
     for pose in grid_poses:  # the few poses where the design binds
-        centre = cell[pose % positions]
-        near = np.flatnonzero(np.all(np.abs(cell - centre) <= spacing, axis=1))
+        centre = cells[pose % positions]
+        near = np.flatnonzero(np.all(np.abs(cells - centre) <= spacing, axis=1))
         found.append(near + positions * (pose // positions))
     return np.unique(np.concatenate(found))
 
