@@ -444,7 +444,7 @@ def solve_robust(loaded: LoadedSpec, *, objective: Objective | str | None = None
     Printed designs pass ``check``: the solve aims at the margin plus a guard, for every row
     ``PRINT_ROUNDING * ||a_r||_1`` (the most rounding the preloads to
     :data:`~preloadcli.solvers.robust.PRELOAD_DECIMALS` decimals can move that actuator force;
-    about 1e-5 N to 1e-3 N for robots of 10 cm to 1 cm) and ``PRINT_ROUNDING`` inside each
+    about 2e-5 N for the paper's robot, growing as 1 / size) and ``PRINT_ROUNDING`` inside each
     spring torque limit, and the preloads are then rounded to those decimals: the design
     reported, printed and evaluated is the rounded one. Where the guard leaves no feasible
     point (a feasible set thinner than the printing), the unguarded optimum is reported
@@ -455,7 +455,8 @@ def solve_robust(loaded: LoadedSpec, *, objective: Objective | str | None = None
     lattice of the grid, refined around the poses where the design binds) go to the solver,
     and the fast check kernel evaluates the design at every pose; the poses where it falls
     short join the sample until none does. The design then passes the check at every pose, and
-    its objective lies between the unguarded and the guarded optimum of the whole task.
+    its objective lies between the unguarded and the guarded optimum of the whole task (the
+    rounding to the printed decimals aside; tested equal to the guarded optimum).
     """
     from preloadcli.solvers.robust import UnboundedProblem, energy
 
