@@ -1,0 +1,247 @@
+"""A task as a continuum: pieces of unit boxes mapped onto poses, for the certifier.
+
+The sampled commands see a task at its samples (:mod:`preloadcli.tasks`); the certifier proves a
+verdict over every pose of it. Here a task is cut into **pieces**, each a map from the unit box
+``[0, 1]^d`` of its parameters onto poses ``(x, y, theta)``, written once in the array-API style
+(``xp``), so that it evaluates on floats, intervals and dual numbers alike:
+
+- a path: one piece per interval between consecutive samples (so the samples are the pieces'
+  ends and nothing between them is skipped): a straight ``line`` (segment, polyline, CSV rows,
+  with ``theta`` interpolated linearly between CSV rows), an ``arc`` of the circle, a stretch of
+  the ``spiral``; ``d = 1``;
+- a workspace: its region as ``polar`` (a disk, by radius and polar angle), ``rectangle`` or
+  ``triangle`` pieces (a polygon, triangulated by ear clipping, each triangle covered exactly by
+  the collapsed square ``v0 + u (v1 - v0) + u w (v2 - v1)``), times the orientation range as a
+  third parameter (``d = 3``) or one orientation (``d = 2``).
+
+Each piece's parameters map affinely onto its region, so that every point of the task is the
+image of some point of some piece's unit box, and only such points are.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from preloadcli import tasks
+from preloadcli.core.robot import FloatArray
+from preloadcli.spec import Disk, OrientationRange, Polygon, Rectangle, Task
+
+#: Number of parameters of each piece kind (without a workspace's orientation range).
+DIMENSIONS = {"line": 1, "arc": 1, "spiral": 1, "polar": 2, "rectangle": 2, "triangle": 2}
+
+
+@dataclass(frozen=True)
+class Pieces:
+    """Pieces of one kind: a parameter table with one row per piece.
+
+    Attributes
+    ----------
+    kind : str
+        ``line``, ``arc``, ``spiral``, ``polar``, ``rectangle`` or ``triangle``.
+    table : ndarray, shape (P, K)
+        Each piece's constants (see :func:`pose`).
+    orientation : tuple of float
+        ``(theta_min, theta_max)`` of a workspace's orientation range, or ``(theta, theta)``.
+    splits : tuple of int
+        Initial boxes per parameter of each piece (a workspace's grid resolution).
+    """
+
+    kind: str
+    table: FloatArray
+    orientation: tuple[float, float]
+    splits: tuple[int, ...]
+
+    @property
+    def dimensions(self) -> int:
+        """Parameters per piece: its region's, plus one for an orientation range."""
+        extra = 1 if self.kind in ("polar", "rectangle", "triangle") and self.ranged else 0
+        return DIMENSIONS[self.kind] + extra
+
+    @property
+    def ranged(self) -> bool:
+        """Whether the orientation is a range (a workspace's third parameter)."""
+        return self.orientation[0] != self.orientation[1]
+
+
+def pose(xp: Any, pieces: Pieces, rows: FloatArray, u: tuple[Any, ...]) -> tuple[Any, Any, Any]:
+    """The poses of unit-box parameters ``u`` (one number per box and parameter) of pieces.
+
+    ``rows`` ``(B, K)`` are the pieces' table rows, one per box. The maps (SI units):
+
+    - line: ``p0 + u (p1 - p0)`` for ``(x, y, theta)``; row ``[x0, y0, t0, x1, y1, t1]``;
+    - arc: ``c + r (cos phi, sin phi)``, ``phi = phi0 + u dphi``; row ``[cx, cy, r, phi0, dphi,
+      theta]``;
+    - spiral: ``c + rho (cos phi, sin phi)``, ``rho = rho0 + u drho``, ``phi = phi0 + u dphi``;
+      row ``[cx, cy, rho0, drho, phi0, dphi, theta]``;
+    - polar: ``rho = R u``, ``phi = 2 pi v``; row ``[cx, cy, R]``;
+    - rectangle: ``min + (u, v) (max - min)``; row ``[x0, y0, x1, y1]``;
+    - triangle: ``v0 + u (v1 - v0) + u v (v2 - v1)``; row ``[x0, y0, x1, y1, x2, y2]``;
+    - a workspace's orientation: ``theta_min + w (theta_max - theta_min)`` (its last
+      parameter) or the one orientation.
+    """
+    r = [rows[:, k] for k in range(rows.shape[1])]
+    kind = pieces.kind
+    if kind == "line":
+        (t,) = u
+        return r[0] + t * (r[3] - r[0]), r[1] + t * (r[4] - r[1]), r[2] + t * (r[5] - r[2])
+    if kind == "arc":
+        (t,) = u
+        phi = r[3] + t * r[4]
+        return r[0] + r[2] * xp.cos(phi), r[1] + r[2] * xp.sin(phi), r[5] + 0.0 * t
+    if kind == "spiral":
+        (t,) = u
+        rho = r[2] + t * r[3]
+        phi = r[4] + t * r[5]
+        return r[0] + rho * xp.cos(phi), r[1] + rho * xp.sin(phi), r[6] + 0.0 * t
+    a, b = u[0], u[1]
+    if kind == "polar":
+        rho = r[2] * a
+        phi = (2.0 * math.pi) * b
+        x, y = r[0] + rho * xp.cos(phi), r[1] + rho * xp.sin(phi)
+    elif kind == "rectangle":
+        x, y = r[0] + a * (r[2] - r[0]), r[1] + b * (r[3] - r[1])
+    elif kind == "triangle":
+        ab = a * b
+        x = r[0] + a * (r[2] - r[0]) + ab * (r[4] - r[2])
+        y = r[1] + a * (r[3] - r[1]) + ab * (r[5] - r[3])
+    else:
+        raise ValueError(f"unknown piece kind {kind!r}")
+    low, high = pieces.orientation
+    theta = low + u[2] * (high - low) if pieces.ranged else low + 0.0 * a
+    return x, y, theta
+
+
+def continuum(task: Task, sampled: tasks.TaskPoses) -> list[Pieces]:
+    """The task's pieces (module docstring), consistent with its samples ``sampled``.
+
+    Raises
+    ------
+    ValueError
+        The task has no continuum here (it should not happen for a validated spec).
+    """
+    if task.workspace is not None:
+        return _workspace(task)
+    path = task.path
+    assert path is not None
+    poses = np.asarray(sampled.poses)
+    if path.circle is not None:
+        c = path.circle
+        n = len(poses)
+        step = (1.0 if c.direction == "ccw" else -1.0) * 2.0 * math.pi / n
+        phi0 = c.start_angle + step * np.arange(n)  # sample k at start + sign 2 pi k / n
+        table = np.column_stack(
+            [
+                np.full(n, c.center[0]),
+                np.full(n, c.center[1]),
+                np.full(n, c.radius),
+                phi0,
+                np.full(n, step),
+                np.full(n, path.orientation),
+            ]
+        )
+        return [Pieces("arc", table, (path.orientation,) * 2, (1,))]
+    if path.spiral is not None:
+        s = path.spiral
+        n = len(poses)
+        t = np.linspace(0.0, 1.0, n)
+        sign = 1.0 if s.direction == "ccw" else -1.0
+        rho = s.radius * (1.0 - t)
+        phi = s.start_angle + sign * 2.0 * math.pi * s.turns * t
+        table = np.column_stack(
+            [
+                np.full(n - 1, s.center[0]),
+                np.full(n - 1, s.center[1]),
+                rho[:-1],
+                np.diff(rho),
+                phi[:-1],
+                np.diff(phi),
+                np.full(n - 1, path.orientation),
+            ]
+        )
+        return [Pieces("spiral", table, (path.orientation,) * 2, (1,))]
+    # segment, polyline and CSV rows: straight pieces between consecutive samples
+    ends = np.roll(poses, -1, axis=0) if sampled.closed else poses[1:]
+    starts = poses if sampled.closed else poses[:-1]
+    table = np.hstack([starts, ends])
+    theta = float(poses[0, 2])
+    return [Pieces("line", table, (theta, theta), (1,))]
+
+
+def _workspace(task: Task) -> list[Pieces]:
+    workspace = task.workspace
+    assert workspace is not None
+    orientation = workspace.orientation
+    if isinstance(orientation, OrientationRange):
+        span = (orientation.min, orientation.max)
+        angle_splits = max(1, orientation.samples - 1)
+    else:
+        span = (orientation, orientation)
+        angle_splits = 1
+    extra = (angle_splits,) if span[0] != span[1] else ()
+    h = workspace.resolution
+    region = workspace.region
+    if isinstance(region, Disk):
+        radius = region.radius
+        splits = (max(1, math.ceil(radius / h)), max(4, math.ceil(2 * math.pi * radius / h)))
+        table = np.array([[region.center[0], region.center[1], radius]])
+        return [Pieces("polar", table, span, splits + extra)]
+    if isinstance(region, Rectangle):
+        (x0, y0), (x1, y1) = region.min, region.max
+        splits = (max(1, math.ceil((x1 - x0) / h)), max(1, math.ceil((y1 - y0) / h)))
+        return [Pieces("rectangle", np.array([[x0, y0, x1, y1]]), span, splits + extra)]
+    assert isinstance(region, Polygon)
+    triangles = triangulate(np.asarray(region.vertices, dtype=np.float64))
+    size = float(np.max(np.ptp(triangles.reshape(-1, 2), axis=0)))
+    count = max(1, math.ceil(size / h))
+    return [Pieces("triangle", triangles.reshape(-1, 6), span, (count, count) + extra)]
+
+
+def triangulate(vertices: FloatArray) -> FloatArray:
+    """Triangles ``(T, 3, 2)`` covering a simple polygon exactly, by ear clipping.
+
+    The polygon's vertices ``(P, 2)`` are in order along its boundary (either orientation).
+    """
+    points = [tuple(v) for v in np.asarray(vertices, dtype=np.float64)]
+    if _area(points) < 0:
+        points.reverse()
+    triangles = []
+    remaining = list(range(len(points)))
+    guard = 0
+    while len(remaining) > 3 and guard < 10 * len(points) ** 2:
+        guard += 1
+        for k in range(len(remaining)):
+            i, j, m = remaining[k - 1], remaining[k], remaining[(k + 1) % len(remaining)]
+            a, b, c = points[i], points[j], points[m]
+            if _cross(a, b, c) <= 0:
+                continue  # a reflex (or flat) corner is no ear
+            inside = any(_in_triangle(points[p], a, b, c) for p in remaining if p not in (i, j, m))
+            if not inside:
+                triangles.append((a, b, c))
+                remaining.pop(k)
+                break
+        else:
+            raise ValueError("the polygon could not be triangulated (is it simple?)")
+    triangles.append(tuple(points[p] for p in remaining))
+    return np.asarray(triangles, dtype=np.float64)
+
+
+def _area(points: list[tuple[float, ...]]) -> float:
+    return 0.5 * sum(
+        points[i][0] * points[(i + 1) % len(points)][1]
+        - points[(i + 1) % len(points)][0] * points[i][1]
+        for i in range(len(points))
+    )
+
+
+def _cross(a: tuple[float, ...], b: tuple[float, ...], c: tuple[float, ...]) -> float:
+    return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
+
+
+def _in_triangle(
+    p: tuple[float, ...], a: tuple[float, ...], b: tuple[float, ...], c: tuple[float, ...]
+) -> bool:
+    return _cross(a, b, p) >= 0 and _cross(b, c, p) >= 0 and _cross(c, a, p) >= 0

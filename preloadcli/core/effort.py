@@ -1,0 +1,170 @@
+"""Actuator efforts of a mounted design at a batch of poses, once for every evaluator.
+
+The statics of ``design/conventions.md`` ("General planar robots") on top of the robot model
+(:mod:`preloadcli.core.architecture`), written in the array-API style so that the same body runs
+on floats (the sampled check), and on intervals and dual numbers (the certifier):
+
+    tau_s,k = K'_k (zeta0_k + da_k - dpsi_k)                        (Eq. 21 with tolerances)
+    tau_a,i = -r_i . w' - c_i,    c_i = (J^-T J_psi^T tau_s)_i          (Eq. 20)
+    worst_i = -c_i - r_i . offset - h_W(r_i)                          (the worst admissible w')
+
+with ``r_i`` row i of ``J^-T``, ``h_W`` the wrench set's support function and ``dpsi_k`` the
+spring angle's change from the home pose. Manufactured springs: ``K'_k = K_k (1 + dk_k)`` and
+the assembly (wind-up) angle ``zeta0_k + da_k``, so a spring's actual preload is its actual rate
+times its actual assembly angle; ``dk = da = 0`` is the nominal robot.
+
+Efforts are linear in the assembly angles: ``worst_i = -A_i . zeta0 + B_i`` with
+``A_ik = c_ik K'_k`` (:class:`EffortTerms`), which is what a preload design constrains.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from preloadcli.core.architecture import (
+    ActuatorMaps,
+    LegState,
+    Number,
+    Robot,
+    actuator_maps,
+    jacobian_rows,
+    leg_states,
+    platform_joints,
+)
+from preloadcli.core.wrench import WrenchSet
+
+
+def support(xp: Any, wrench_set: WrenchSet, r0: Number, r1: Number, r2: Number) -> Number:
+    """``h_W(r) = max_{w in W} r . w`` of the centred set (without its offset), component-wise.
+
+    Ball of radius ``m``: ``m |r|``; force + moment bounds: ``F |(r0, r1)| + M |r2|``; box:
+    ``sum_k b_k |r_k|``; ellipsoid: ``|(a r0, b r1, c r2)|``.
+    """
+    p = wrench_set.parameters
+    kind = wrench_set.kind
+    if kind == "norm_bound":
+        return float(p) * xp.sqrt(xp.square(r0) + xp.square(r1) + xp.square(r2))
+    if kind == "force_moment":
+        return float(p[0]) * xp.sqrt(xp.square(r0) + xp.square(r1)) + float(p[1]) * xp.absolute(r2)
+    if kind == "box":
+        return (
+            float(p[0]) * xp.absolute(r0)
+            + float(p[1]) * xp.absolute(r1)
+            + float(p[2]) * xp.absolute(r2)
+        )
+    if kind == "ellipsoid":
+        return xp.sqrt(
+            xp.square(float(p[0]) * r0) + xp.square(float(p[1]) * r1) + xp.square(float(p[2]) * r2)
+        )
+    raise ValueError(f"unknown wrench set kind {kind!r}")
+
+
+def angle_changes(
+    xp: Any,
+    states: tuple[LegState, LegState, LegState],
+    home: tuple[LegState, LegState, LegState],
+    turned: Number,
+    near: Any = None,
+) -> tuple[Number, Number, Number]:
+    """``psi_k - psi_k,home`` per spring [rad] (``turned = theta - theta_home``).
+
+    ``angle(s_k) - angle(s_k,home)`` from one ``arctan2`` of the cross and dot products of the
+    spring vectors, then ``- k_k turned``. ``near`` ``(..., 3)``: reference values of the
+    ``arctan2`` term per spring (its branch), passed to ``xp.arctan2`` (the interval
+    namespace's); None takes numpy's principal branch.
+    """
+    out = []
+    for k, (state, start) in enumerate(zip(states, home, strict=True)):
+        cross = start.spring_x * state.spring_y - start.spring_y * state.spring_x
+        dot = start.spring_x * state.spring_x + start.spring_y * state.spring_y
+        if near is None:
+            turn = xp.arctan2(cross, dot)
+        else:
+            turn = xp.arctan2(cross, dot, near=near[..., k])
+        out.append(turn - state.turns * turned if state.turns else turn)
+    return tuple(out)  # type: ignore[return-value]
+
+
+@dataclass(frozen=True)
+class Kinematics:
+    """What the statics needs of the robot at the poses (generic numbers)."""
+
+    states: tuple[LegState, LegState, LegState]
+    maps: ActuatorMaps
+
+
+def model_at(xp: Any, robot: Robot, x: Number, y: Number, theta: Number) -> Kinematics:
+    """Legs, ``J^-T`` and ``J^-T J_psi^T`` at poses (any evaluator)."""
+    platform = platform_joints(xp, robot, x, y, theta)
+    states = leg_states(xp, robot, platform)
+    return Kinematics(states, actuator_maps(jacobian_rows(states, platform)))
+
+
+@dataclass(frozen=True)
+class EffortTerms:
+    """Actuator efforts as affine functions of the assembly angles, per actuator i.
+
+    ``worst_i = -sum_k coefficients[i][k] zeta0_k + offsets[i]``, and under case c
+    ``-sum_k coefficients[i][k] zeta0_k + case_offsets[c][i]``; spring torques
+    ``tau_k = rates[k] zeta0_k + torque_offsets[k]``.
+    """
+
+    coefficients: tuple[tuple[Number, Number, Number], ...]
+    offsets: tuple[Number, Number, Number]
+    case_offsets: tuple[tuple[Number, Number, Number], ...]
+    rates: tuple[Number, Number, Number]
+    torque_offsets: tuple[Number, Number, Number]
+
+
+def effort_terms(
+    xp: Any,
+    model: Kinematics,
+    dpsi: tuple[Number, Number, Number],
+    rates: tuple[Number, Number, Number],
+    angle_offsets: tuple[Number, Number, Number],
+    wrench_set: WrenchSet,
+    cases: np.ndarray,
+) -> EffortTerms:
+    """The affine terms of :class:`EffortTerms` (module docstring).
+
+    ``rates`` are the springs' actual rates ``K'_k`` [N m/rad] and ``angle_offsets`` their
+    assembly-angle errors ``da_k`` [rad] (0 for the nominal robot).
+    """
+    maps = model.maps
+    free = tuple(  # torque of spring k at zero assembly angle: K' (da - dpsi)
+        rates[k] * (angle_offsets[k] - dpsi[k]) for k in range(3)
+    )
+    coefficients = []
+    offsets = []
+    cases_out: list[list[Number]] = [[] for _ in range(len(cases))]
+    offset = wrench_set.offset
+    has_offset = bool(np.any(offset))
+    for i in range(3):  # three actuators
+        c = maps.springs[i]  # row i of J^-T J_psi^T
+        r0, r1, r2 = maps.rows[i]  # row i of J^-T
+        coefficients.append(tuple(c[k] * rates[k] for k in range(3)))
+        share = c[0] * free[0] + c[1] * free[1] + c[2] * free[2]
+        worst = -share - float(wrench_set.size) * _unit_support(xp, wrench_set, r0, r1, r2)
+        if has_offset:
+            worst = worst - (r0 * float(offset[0]) + r1 * float(offset[1]) + r2 * float(offset[2]))
+        offsets.append(worst)
+        for index, w in enumerate(cases):  # Eq. 20 under each listed wrench
+            along = r0 * float(w[0]) + r1 * float(w[1]) + r2 * float(w[2])
+            cases_out[index].append(-share - along)
+    return EffortTerms(
+        coefficients=tuple(coefficients),  # type: ignore[arg-type]
+        offsets=tuple(offsets),  # type: ignore[arg-type]
+        case_offsets=tuple(tuple(case) for case in cases_out),  # type: ignore[misc]
+        rates=rates,
+        torque_offsets=free,  # type: ignore[arg-type]
+    )
+
+
+def _unit_support(xp: Any, wrench_set: WrenchSet, r0: Number, r1: Number, r2: Number) -> Number:
+    """The support of the centred set scaled to size 1 (see ``WrenchSet.unit_support``)."""
+    if wrench_set.kind == "norm_bound":
+        return xp.sqrt(xp.square(r0) + xp.square(r1) + xp.square(r2))
+    return support(xp, wrench_set, r0, r1, r2)
