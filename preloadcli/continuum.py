@@ -128,47 +128,49 @@ def continuum(task: Task, sampled: tasks.TaskPoses) -> list[Pieces]:
     path = task.path
     assert path is not None
     poses = np.asarray(sampled.poses)
-    if path.circle is not None:
+    n = len(poses)
+    if path.circle is not None:  # the whole circle, one box per step between samples
         c = path.circle
-        n = len(poses)
-        step = (1.0 if c.direction == "ccw" else -1.0) * 2.0 * math.pi / n
-        phi0 = c.start_angle + step * np.arange(n)  # sample k at start + sign 2 pi k / n
-        table = np.column_stack(
-            [
-                np.full(n, c.center[0]),
-                np.full(n, c.center[1]),
-                np.full(n, c.radius),
-                phi0,
-                np.full(n, step),
-                np.full(n, path.orientation),
-            ]
-        )
-        return [Pieces("arc", table, (path.orientation,) * 2, (1,))]
+        turn = (1.0 if c.direction == "ccw" else -1.0) * 2.0 * math.pi
+        table = np.array([[*c.center, c.radius, c.start_angle, turn, path.orientation]])
+        return [Pieces("arc", table, (path.orientation,) * 2, (_boxes_for(n),))]
     if path.spiral is not None:
         s = path.spiral
-        n = len(poses)
-        t = np.linspace(0.0, 1.0, n)
-        sign = 1.0 if s.direction == "ccw" else -1.0
-        rho = s.radius * (1.0 - t)
-        phi = s.start_angle + sign * 2.0 * math.pi * s.turns * t
-        table = np.column_stack(
-            [
-                np.full(n - 1, s.center[0]),
-                np.full(n - 1, s.center[1]),
-                rho[:-1],
-                np.diff(rho),
-                phi[:-1],
-                np.diff(phi),
-                np.full(n - 1, path.orientation),
-            ]
+        turn = (1.0 if s.direction == "ccw" else -1.0) * 2.0 * math.pi * s.turns
+        table = np.array(
+            [[*s.center, s.radius, -s.radius, s.start_angle, turn, path.orientation]]
         )
-        return [Pieces("spiral", table, (path.orientation,) * 2, (1,))]
-    # segment, polyline and CSV rows: straight pieces between consecutive samples
+        return [Pieces("spiral", table, (path.orientation,) * 2, (_boxes_for(n - 1),))]
+    if path.segment is not None:
+        start, end = poses[0], poses[-1]
+        table = np.hstack([start, end])[None, :]
+        return [Pieces("line", table, (float(start[2]),) * 2, (_boxes_for(n - 1),))]
+    # polyline and CSV rows: straight pieces between consecutive samples
     ends = np.roll(poses, -1, axis=0) if sampled.closed else poses[1:]
     starts = poses if sampled.closed else poses[:-1]
     table = np.hstack([starts, ends])
     theta = float(poses[0, 2])
     return [Pieces("line", table, (theta, theta), (1,))]
+
+
+#: Most initial boxes along one piece of a path (more samples share boxes).
+MAX_INITIAL_BOXES = 4096
+
+
+def _boxes_for(steps: int) -> int:
+    """Initial boxes of a piece with ``steps`` sample intervals: one each, at most the cap."""
+    return max(1, min(steps, MAX_INITIAL_BOXES))
+
+
+def piece_starts(pieces: Pieces, sampled: tasks.TaskPoses) -> np.ndarray:
+    """Which sample each piece starts at (for the sampled branch of its spring angles)."""
+    if len(pieces.table) == 1:
+        return np.zeros(1, dtype=np.int64)
+    return np.arange(len(pieces.table))
+
+
+#: Most initial boxes of a workspace (a finer grid shares them; the branch and bound refines).
+MAX_WORKSPACE_BOXES = 4096
 
 
 def _workspace(task: Task) -> list[Pieces]:
@@ -181,23 +183,33 @@ def _workspace(task: Task) -> list[Pieces]:
     else:
         span = (orientation, orientation)
         angle_splits = 1
-    extra = (angle_splits,) if span[0] != span[1] else ()
     h = workspace.resolution
     region = workspace.region
     if isinstance(region, Disk):
         radius = region.radius
         splits = (max(1, math.ceil(radius / h)), max(4, math.ceil(2 * math.pi * radius / h)))
         table = np.array([[region.center[0], region.center[1], radius]])
-        return [Pieces("polar", table, span, splits + extra)]
-    if isinstance(region, Rectangle):
+        kind = "polar"
+    elif isinstance(region, Rectangle):
         (x0, y0), (x1, y1) = region.min, region.max
         splits = (max(1, math.ceil((x1 - x0) / h)), max(1, math.ceil((y1 - y0) / h)))
-        return [Pieces("rectangle", np.array([[x0, y0, x1, y1]]), span, splits + extra)]
-    assert isinstance(region, Polygon)
-    triangles = triangulate(np.asarray(region.vertices, dtype=np.float64))
-    size = float(np.max(np.ptp(triangles.reshape(-1, 2), axis=0)))
-    count = max(1, math.ceil(size / h))
-    return [Pieces("triangle", triangles.reshape(-1, 6), span, (count, count) + extra)]
+        table = np.array([[x0, y0, x1, y1]])
+        kind = "rectangle"
+    else:
+        assert isinstance(region, Polygon)
+        triangles = triangulate(np.asarray(region.vertices, dtype=np.float64))
+        size = float(np.max(np.ptp(triangles.reshape(-1, 2), axis=0)))
+        count = max(1, math.ceil(size / h))
+        splits = (count, count)
+        table = triangles.reshape(-1, 6)
+        kind = "triangle"
+    if span[0] != span[1]:
+        splits = splits + (angle_splits,)
+    total = len(table) * math.prod(splits)
+    if total > MAX_WORKSPACE_BOXES:  # coarser, keeping the proportions
+        factor = (MAX_WORKSPACE_BOXES / total) ** (1.0 / len(splits))
+        splits = tuple(max(1, math.floor(n * factor)) for n in splits)
+    return [Pieces(kind, table, span, splits)]
 
 
 def triangulate(vertices: FloatArray) -> FloatArray:

@@ -46,18 +46,19 @@ class Tolerances:
 
     Attributes
     ----------
-    geometry : tuple of (int, str, float)
-        ``(leg, field, half_width)``: the leg parameter ``field`` of leg ``leg`` (0-based) is
-        ``nominal + delta_j * half_width`` [m or rad].
+    geometry : tuple of (int, tuple of (str, float))
+        ``(leg, ((field, weight), ...))``: parameter j moves the fields of leg ``leg``
+        (0-based) to ``nominal + delta_j * weight`` [m or rad] (one field, or a direction in
+        the plane such as a radial shift of a base point).
     stiffness : tuple of float
         Relative half-width per spring: ``K'_k = K_k (1 + delta_j * stiffness[k])``.
     assembly_angle : tuple of float
         Half-width per spring [rad]: the assembly angle is ``zeta0_k + delta_j * angle[k]``.
     names : tuple of str
-        How reports name each parameter (``robot.legs[0].length``, ``springs[2].stiffness``).
+        How reports name each parameter, in order (geometry, stiffness, assembly angles).
     """
 
-    geometry: tuple[tuple[int, str, float], ...] = ()
+    geometry: tuple[tuple[int, tuple[tuple[str, float], ...]], ...] = ()
     stiffness: tuple[float, float, float] = (0.0, 0.0, 0.0)
     assembly_angle: tuple[float, float, float] = (0.0, 0.0, 0.0)
     names: tuple[str, ...] = ()
@@ -74,9 +75,10 @@ class Tolerances:
         """The manufactured robot, spring-rate factors and assembly-angle errors at ``deltas``."""
         legs = list(robot.legs)
         position = 0
-        for leg, name, half_width in self.geometry:
-            value = getattr(legs[leg], name) + deltas[position] * half_width
-            legs[leg] = legs[leg].replace(**{name: value})
+        for leg, fields in self.geometry:
+            delta = deltas[position]
+            changes = {name: getattr(legs[leg], name) + delta * weight for name, weight in fields}
+            legs[leg] = legs[leg].replace(**changes)
             position += 1
         factors: list[Any] = [1.0, 1.0, 1.0]
         for k, width in enumerate(self.stiffness):
@@ -88,7 +90,8 @@ class Tolerances:
             if width:
                 angles[k] = deltas[position] * width
                 position += 1
-        return robot.with_legs(tuple(legs)), tuple(factors), tuple(angles)  # type: ignore[return-value]
+        robot_out = robot.with_legs(tuple(legs))  # type: ignore[arg-type]
+        return robot_out, tuple(factors), tuple(angles)  # type: ignore[return-value]
 
 
 @dataclass(frozen=True)
@@ -421,6 +424,8 @@ def evaluate_points(
         key: np.stack(
             [np.broadcast_to(np.asarray(v, dtype=np.float64), (count,)) for v in vals], -1
         )
+        if vals
+        else np.zeros((count, 0))
         for key, vals in values.items()
     }
 
@@ -670,23 +675,35 @@ class _Run:
 def _with_references(
     problem: Problem, boxes: _Boxes, path_references: list[FloatArray] | None
 ) -> _Boxes:
-    """Initial boxes with the branch references of their centres."""
+    """Initial boxes with the branch references of their centres.
+
+    A path's boxes tile each piece in order from its start, so the references are the sampled
+    branch at the piece's start continued through the boxes' starts and centres (each step's
+    change wrapped to (-pi, pi]: the boxes are small enough that a spring turns by less).
+    """
     d = problem.pieces[boxes.group].dimensions
     centres = 0.5 * (boxes.lo + boxes.hi)
-    if problem.ordered:
-        assert path_references is not None
-        starts = centres.copy()
-        starts[:, :d] = boxes.lo[:, :d]
-        boxes.near = branch_references(
-            problem,
-            boxes.group,
-            boxes.piece,
-            centres,
-            path_references[boxes.group][boxes.piece],
-            starts,
-        )
-    else:
+    if not problem.ordered:
         boxes.near = branch_references(problem, boxes.group, boxes.piece, centres, None, None)
+        return boxes
+    assert path_references is not None
+    pieces = len(problem.pieces[boxes.group].table)
+    per_piece = len(boxes) // pieces  # _initial_boxes: piece-major, in order along the piece
+    points = np.empty((2 * len(boxes), centres.shape[1]))
+    points[0::2] = centres
+    points[0::2, :d] = boxes.lo[:, :d]
+    points[1::2] = centres
+    sequence = np.repeat(boxes.piece, 2)
+    starts = path_references[boxes.group][sequence]
+    zero = np.zeros_like(points)
+    zero[:, d:] = points[:, d:]
+    # the arctan2 term along each piece, from its start, unwrapped
+    at_start = branch_references(problem, boxes.group, sequence, zero, starts, zero)
+    along = branch_references(problem, boxes.group, sequence, points, at_start, zero) - at_start
+    along = along.reshape(pieces, 2 * per_piece, 3)
+    steps = np.diff(along, axis=1, prepend=0.0)
+    unwrapped = np.cumsum((steps + np.pi) % (2 * np.pi) - np.pi, axis=1).reshape(-1, 3)
+    boxes.near = (starts + unwrapped)[1::2]
     return boxes
 
 

@@ -62,6 +62,10 @@ __all__ = [
     "MAX_COUNT",
     "Actuators",
     "Analysis",
+    "Certify",
+    "RobotTolerances",
+    "SpringTolerances",
+    "Tolerances",
     "Circle",
     "Design",
     "Disk",
@@ -936,6 +940,87 @@ class Task(_SpecModel):
 # --- analysis, design, spec ----------------------------------------------------------------------
 
 
+class Certify(_SpecModel):
+    """Budgets of the certifier's branch and bound (``check --certify``, the certified solve):
+    when one is spent with boxes still unproven, the verdict is undecided."""
+
+    max_boxes: Annotated[StrictInt, Field(ge=1)] = 2_000_000
+    """Most boxes to evaluate."""
+    time_limit: Annotated[Number, Field(gt=0)] = 600.0
+    """Most seconds to spend."""
+    min_width: Annotated[Number, Field(gt=0, lt=1)] = 1e-9
+    """Smallest box, as a fraction of a task parameter's range (a path's step between two
+    samples, a workspace's grid cell)."""
+    precision: Annotated[Number, Field(ge=0)] = 0.01
+    """Tighten each actuator's certified lower bound to within this of the least sampled
+    effort [N, or N m for revolute actuators]; 0 proves the verdict only."""
+
+
+def _fraction(value: object) -> object:
+    """A relative tolerance: a number (0.1) or a percentage string ("10 %")."""
+    if isinstance(value, str):
+        text = value.strip()
+        if not text.endswith("%"):
+            raise ValueError(f'must be a fraction such as 0.1 or a percentage such as "10 %", got {value!r}')
+        try:
+            return float(text[:-1]) / 100.0
+        except ValueError:
+            raise ValueError(f"must be a percentage such as \"10 %\", got {value!r}") from None
+    return value
+
+
+Fraction = Annotated[
+    StrictFloat, BeforeValidator(_fraction), Field(ge=0, lt=1, allow_inf_nan=False)
+]
+"""A relative half-width in [0, 1): a number or a percentage string."""
+
+
+class RobotTolerances(_SpecModel):
+    """Manufacturing tolerances of the robot, +- half-widths, each leg independently.
+
+    The shorthand's keys apply to the paper's symmetric 3-PRR given by its shorthand; the
+    others to the legs of any architecture that has the dimension.
+    """
+
+    base_radius: PositiveLength | None = None
+    """Shorthand: each slider line moves along its normal by up to half this (the base
+    triangle's inradius is half its circumradius) [m]."""
+    platform_radius: PositiveLength | None = None
+    """Shorthand: each platform joint moves radially by up to this [m]."""
+    leg_length: PositiveLength | None = None
+    """Shorthand: each leg's length [m]."""
+    base: PositiveLength | None = None
+    """Each coordinate of each leg's base point [m]."""
+    anchor: PositiveLength | None = None
+    """Each coordinate of each platform joint (platform frame) [m]."""
+    length: PositiveLength | None = None
+    """Each 3-PRR leg's length [m]."""
+    direction: Angle | None = None
+    """Each 3-PRR slider line's direction [rad]."""
+    proximal: PositiveLength | None = None
+    """Each 3-RRR proximal link [m]."""
+    distal: PositiveLength | None = None
+    """Each 3-RRR distal link [m]."""
+
+
+class SpringTolerances(_SpecModel):
+    """Manufacturing tolerances of the springs, each spring independently."""
+
+    stiffness: Fraction | None = None
+    """Relative half-width of each spring's rate: 0.1 or "10 %" [-]."""
+    assembly_angle: Angle | None = None
+    """Half-width of each spring's assembly (wind-up) angle [rad]; a spring's actual preload is
+    its actual rate times its actual assembly angle."""
+
+
+class Tolerances(_SpecModel):
+    """Manufacturing tolerances: ``check --certify`` proves the verdict for every robot within
+    them; ``check --tolerance-samples N`` draws N of them."""
+
+    robot: RobotTolerances = RobotTolerances()
+    springs: SpringTolerances = SpringTolerances()
+
+
 class Analysis(_SpecModel):
     """Numerical settings."""
 
@@ -948,6 +1033,8 @@ class Analysis(_SpecModel):
     of J_psi_q) exceeds this are treated as singular, an error naming the pose."""
     max_poses: Annotated[StrictInt, Field(ge=1, le=MAX_COUNT)] = 10_000_000
     """Largest number of task poses to analyse."""
+    certify: Certify = Certify()
+    """Budgets of the certifier."""
 
 
 class Design(_SpecModel):
@@ -1015,6 +1102,8 @@ class Spec(_SpecModel):
     F), the largest preload, or the sum of the preloads."""
     limits: Limits = Limits()
     """Design limits beyond epsilon: a force margin and spring torque limits."""
+    tolerances: Tolerances = Tolerances()
+    """Manufacturing tolerances the certified verdict and design must hold for."""
     analysis: Analysis = Analysis()
     design: Design | None = None
     """Optional design to check with ``preload check``."""
@@ -1029,6 +1118,31 @@ class Spec(_SpecModel):
                 f"{' or '.join(architecture.spring_locations)}"
             )
         return springs
+
+    @field_validator("tolerances")
+    @classmethod
+    def _tolerances_fit_the_robot(cls, tolerances: Tolerances, info: ValidationInfo) -> Tolerances:
+        robot = info.data.get("robot")
+        if robot is None:
+            return tolerances
+        given = [name for name, value in tolerances.robot if value is not None]
+        shorthand = ("base_radius", "platform_radius", "leg_length")
+        if isinstance(robot, PrrRobot):
+            allowed = shorthand + ("base", "anchor", "length", "direction")
+        elif isinstance(robot, PrrLegsRobot):
+            allowed = ("base", "anchor", "length", "direction")
+        elif isinstance(robot, RrrRobot):
+            allowed = ("base", "anchor", "proximal", "distal")
+        else:
+            allowed = ("base", "anchor")
+        for name in given:
+            if name not in allowed:
+                raise ValueError(
+                    f"robot.{name}: a {robot.architecture} "
+                    f"{'given by its shorthand ' if isinstance(robot, PrrRobot) else ''}has no "
+                    f"such dimension to tolerance; allowed: {', '.join(allowed)}"
+                )
+        return tolerances
 
     @field_validator("actuators", "limits")
     @classmethod

@@ -1,0 +1,339 @@
+"""Certified verdicts and designs: from a spec to the certifier of :mod:`preloadcli.core.certifier`.
+
+A sampled verdict holds at the sampled poses; a certified one is proven over the continuous task
+(every pose of a path between its samples, a workspace's whole area and orientation range) and
+every robot within the spec's manufacturing tolerances. This module builds the certifier's
+problem from a spec, runs it for a design (``check --certify``), designs certified preloads
+(``solve``), samples manufactured robots (``check --tolerance-samples``), and names the
+tolerance a design's worst margin is most sensitive to.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from preloadcli import continuum, tasks
+from preloadcli.analysis.model import (
+    build_model,
+    home_spring_angles,
+    robot_of,
+    strokes_of,
+    task_poses_of,
+    wrench_set_of,
+)
+from preloadcli.core import numeric
+from preloadcli.core.certifier import (
+    Budget,
+    Certificate,
+    CertifiedDesign,
+    Problem,
+    RowSolver,
+    Tolerances,
+    certified_design,
+    certify,
+)
+from preloadcli.core.dual import variables
+from preloadcli.core.effort import angle_changes, effort_terms, model_at
+from preloadcli.core.kernel import check_kernel
+from preloadcli.core.robot import FloatArray, kinematics
+from preloadcli.spec import LoadedSpec, PrrRobot, Spec
+
+__all__ = [
+    "CertificationResult",
+    "ToleranceSample",
+    "budget_of",
+    "certification_problem",
+    "certify_design",
+    "design_certified",
+    "sample_tolerances",
+    "tolerances_of",
+]
+
+
+def tolerances_of(spec: Spec) -> Tolerances:
+    """The spec's ``tolerances`` as the certifier's normalised parameters (each leg and each
+    spring independently; names for the reports)."""
+    robot_tol = spec.tolerances.robot
+    springs_tol = spec.tolerances.springs
+    expanded = spec.robot.expanded()
+    geometry: list[tuple[int, tuple[tuple[str, float], ...]]] = []
+    names: list[str] = []
+    shorthand = isinstance(spec.robot, PrrRobot)
+    for leg_index, leg in enumerate(expanded.legs):
+        label = f"leg {leg_index + 1}"
+        core = leg.to_core()
+        if shorthand and robot_tol.base_radius:
+            normal = np.array([core.base_x, core.base_y])  # the side midpoint: outward normal
+            normal = normal / np.linalg.norm(normal)
+            half = 0.5 * robot_tol.base_radius  # the inradius is half the circumradius
+            geometry.append((leg_index, (("base_x", normal[0] * half), ("base_y", normal[1] * half))))
+            names.append(f"robot.base_radius ({label})")
+        if shorthand and robot_tol.platform_radius:
+            radial = np.array([core.anchor_x, core.anchor_y])
+            radial = robot_tol.platform_radius * radial / np.linalg.norm(radial)
+            geometry.append((leg_index, (("anchor_x", radial[0]), ("anchor_y", radial[1]))))
+            names.append(f"robot.platform_radius ({label})")
+        if shorthand and robot_tol.leg_length:
+            geometry.append((leg_index, (("length", robot_tol.leg_length),)))
+            names.append(f"robot.leg_length ({label})")
+        for key, fields in (
+            ("base", ("base_x", "base_y")),
+            ("anchor", ("anchor_x", "anchor_y")),
+        ):
+            width = getattr(robot_tol, key)
+            if width:
+                for name in fields:
+                    geometry.append((leg_index, ((name, width),)))
+                    names.append(f"robot.legs[{leg_index}].{key} {name[-1]}")
+        for key in ("length", "direction", "proximal", "distal"):
+            width = getattr(robot_tol, key)
+            if width:
+                geometry.append((leg_index, ((key, width),)))
+                names.append(f"robot.legs[{leg_index}].{key}")
+    stiffness = (springs_tol.stiffness or 0.0,) * 3
+    angle = (springs_tol.assembly_angle or 0.0,) * 3
+    names += [f"springs.stiffness (spring {k + 1})" for k in range(3) if stiffness[k]]
+    names += [f"springs.assembly_angle (spring {k + 1})" for k in range(3) if angle[k]]
+    return Tolerances(tuple(geometry), stiffness, angle, tuple(names))  # type: ignore[arg-type]
+
+
+def budget_of(
+    spec: Spec, *, max_boxes: int | None = None, time_limit: float | None = None
+) -> Budget:
+    """The certifier's budgets: ``analysis.certify``, overridden by the given values."""
+    settings = spec.analysis.certify
+    return Budget(
+        max_boxes=max_boxes if max_boxes is not None else settings.max_boxes,
+        min_width=settings.min_width,
+        time_limit=time_limit if time_limit is not None else settings.time_limit,
+        precision=settings.precision,
+    )
+
+
+@dataclass(frozen=True)
+class _Setup:
+    problem: Problem
+    references: list[FloatArray] | None
+    task: tasks.TaskPoses
+
+
+def certification_problem(loaded: LoadedSpec, home_pose: FloatArray) -> _Setup:
+    """The certifier's problem for the spec's task with springs mounted at ``home_pose``."""
+    spec = loaded.spec
+    task = task_poses_of(loaded, "check")
+    robot = robot_of(spec)
+    limits = spec.limits
+    problem = Problem(
+        robot=robot,
+        tolerances=tolerances_of(spec),
+        home_pose=np.asarray(home_pose, dtype=np.float64),
+        stiffness=np.asarray(spec.springs.stiffness, dtype=np.float64),
+        wrench_set=wrench_set_of(spec),
+        cases=np.asarray(spec.wrench.cases, dtype=np.float64).reshape(-1, 3),
+        threshold=-spec.actuators.epsilon + limits.margin,
+        pieces=continuum.continuum(spec.task, task),
+        ordered=task.kind == "path",
+        torque_limits=(
+            None if limits.min_spring_torque is None else np.asarray(limits.min_spring_torque),
+            None if limits.max_spring_torque is None else np.asarray(limits.max_spring_torque),
+        ),
+        strokes=strokes_of(spec),
+    )
+    references = None
+    if task.kind == "path":
+        psi_home = home_spring_angles(spec, home_pose)
+        model = build_model(spec, task.poses, psi_home, ordered=True, springs_needed=False)
+        turned = task.poses[:, 2:3] - float(home_pose[2])
+        at_samples = (model.psi - psi_home) + robot.turns * turned
+        references = [
+            at_samples[continuum.piece_starts(pieces, task)] for pieces in problem.pieces
+        ]
+    return _Setup(problem, references, task)
+
+
+@dataclass(frozen=True)
+class CertificationResult:
+    """A design's certificate, with what explains it.
+
+    Attributes
+    ----------
+    certificate : Certificate
+        The certifier's outcome (status, bounds, boxes, counterexample, ...).
+    tolerance_names : tuple of str
+        The toleranced parameters, in the order of a counterexample's ``deltas``.
+    sensitive_to : str
+        The tolerance the worst margin is most sensitive to ("" without tolerances).
+    sensitivity : float
+        How much the worst effort changes across that tolerance's half-width [N or N m].
+    """
+
+    certificate: Certificate
+    tolerance_names: tuple[str, ...]
+    sensitive_to: str
+    sensitivity: float
+
+    @property
+    def certified(self) -> bool:
+        """Proven over the continuous task and every robot within tolerance."""
+        return self.certificate.status == "certified"
+
+
+def certify_design(
+    loaded: LoadedSpec,
+    preloads: FloatArray,
+    home_pose: FloatArray,
+    *,
+    budget: Budget | None = None,
+    worst_pose: FloatArray | None = None,
+    progress: Callable[[int], None] | None = None,
+) -> CertificationResult:
+    """Certify a design (preloads [N m] mounted at ``home_pose``) over the continuous task.
+
+    ``worst_pose`` (the sampled check's worst pose) is where the sensitivity to each tolerance
+    is measured.
+    """
+    spec = loaded.spec
+    setup = certification_problem(loaded, home_pose)
+    problem = setup.problem
+    assembly = np.asarray(preloads, dtype=np.float64) / problem.stiffness
+    result = certify(
+        problem, assembly, budget or budget_of(spec), setup.references, progress=progress
+    )
+    name, size = "", 0.0
+    if problem.tolerances.count and worst_pose is not None:
+        name, size = most_sensitive(problem, assembly, worst_pose)
+    return CertificationResult(result, problem.tolerances.names, name, size)
+
+
+def most_sensitive(problem: Problem, assembly: FloatArray, pose: FloatArray) -> tuple[str, float]:
+    """The tolerance whose half-width moves the least worst-case effort at ``pose`` most.
+
+    Forward-mode derivatives (dual numbers over floats) of each actuator's worst effort with
+    respect to the normalised tolerances at the nominal robot, times one half-width.
+    """
+    count = problem.tolerances.count
+    deltas = variables([np.zeros(1)] * count)
+    robot, factors, errors = problem.tolerances.apply(problem.robot, deltas)
+    home = problem.home_pose
+    x, y, theta = (np.array([float(v)]) for v in pose)
+    with np.errstate(all="ignore"):
+        model = model_at(numeric, robot, x, y, theta)
+        start = model_at(numeric, robot, float(home[0]), float(home[1]), float(home[2]))
+        dpsi = angle_changes(numeric, model.states, start.states, theta - float(home[2]))
+        rates = tuple(float(problem.stiffness[k]) * factors[k] for k in range(3))
+        terms = effort_terms(
+            numeric, model, dpsi, rates, errors, problem.wrench_set, problem.cases  # type: ignore[arg-type]
+        )
+    efforts = [
+        terms.offsets[i] - sum(terms.coefficients[i][k] * float(assembly[k]) for k in range(3))
+        for i in range(3)
+    ]
+    values = np.array([float(np.asarray(getattr(e, "value", e)).ravel()[0]) for e in efforts])
+    worst = int(np.argmin(values))
+    gradient = np.asarray(getattr(efforts[worst], "grad", np.zeros((1, count)))).reshape(-1)
+    index = int(np.argmax(np.abs(gradient)))
+    return problem.tolerances.names[index], float(abs(gradient[index]))
+
+
+@dataclass(frozen=True)
+class ToleranceSample:
+    """Manufactured robots drawn within the tolerances and checked at the sampled poses.
+
+    Attributes
+    ----------
+    robots : int
+        How many.
+    seed : int
+        Of the generator.
+    failing : int
+        How many can have backlash somewhere on the sampled task.
+    worst_margin : float
+        The least margin above ``-epsilon + margin`` over all of them [N or N m].
+    worst_deltas : ndarray
+        The normalised tolerances of the worst robot.
+    """
+
+    robots: int
+    seed: int
+    failing: int
+    worst_margin: float
+    worst_deltas: FloatArray
+
+
+def sample_tolerances(
+    loaded: LoadedSpec, preloads: FloatArray, home_pose: FloatArray, count: int, seed: int = 0
+) -> ToleranceSample:
+    """Check ``count`` manufactured robots (tolerances drawn uniformly, seeded) at the sampled
+    poses of the task, each through the fused kernel: a quick estimate beside the proof."""
+    spec = loaded.spec
+    setup = certification_problem(loaded, home_pose)
+    problem = setup.problem
+    tolerances = problem.tolerances
+    poses = np.asarray(setup.task.poses)
+    rng = np.random.default_rng(seed)
+    assembly = np.asarray(preloads, dtype=np.float64) / problem.stiffness
+    deltas = rng.uniform(-1.0, 1.0, (count, tolerances.count))
+    margins = np.empty(count)
+    for n in range(count):  # one kernel call (all poses at once) per manufactured robot
+        robot, factors, errors = tolerances.apply(problem.robot, tuple(deltas[n]))
+        robot = dataclasses.replace(
+            robot, legs=tuple(leg.replace(**_floats(leg)) for leg in robot.legs)
+        )
+        rates = problem.stiffness * np.asarray(factors, dtype=np.float64)
+        actual = rates * (assembly + np.asarray(errors, dtype=np.float64))
+        psi_home = kinematics(robot, home_pose[None]).psi[0]
+        out = check_kernel(
+            robot,
+            poses,
+            home_pose,
+            psi_home,
+            rates,
+            actual,
+            problem.wrench_set,
+            problem.cases,
+            threshold=-problem.threshold,
+            ordered=problem.ordered,
+        )
+        lowest = float(np.min(out.worst_force))
+        if problem.cases.size:
+            lowest = min(lowest, float(np.min(out.case_forces)))
+        margins[n] = lowest - problem.threshold
+    worst = int(np.argmin(margins)) if count else 0
+    slack = 1e-9 * max(1.0, spec.actuators.epsilon)
+    return ToleranceSample(
+        robots=count,
+        seed=seed,
+        failing=int(np.count_nonzero(margins < -slack)),
+        worst_margin=float(margins[worst]) if count else float("nan"),
+        worst_deltas=deltas[worst] if count else np.zeros(0),
+    )
+
+
+def _floats(leg: object) -> dict[str, float]:
+    """A leg's numeric parameters as plain floats (the kernel's fast path)."""
+    return {
+        name: float(value)
+        for name, value in vars(leg).items()
+        if isinstance(value, float | np.floating | np.ndarray) and name != "working_mode"
+    }
+
+
+def design_certified(
+    loaded: LoadedSpec,
+    start: FloatArray,
+    home_pose: FloatArray,
+    solve: RowSolver,
+    *,
+    budget: Budget | None = None,
+) -> CertifiedDesign:
+    """Preloads whose constraints hold over the continuous task and the tolerances, refined
+    from the sampled optimum ``start`` [N m] (:func:`~preloadcli.core.certifier.certified_design`).
+    """
+    setup = certification_problem(loaded, home_pose)
+    return certified_design(
+        setup.problem, start, solve, budget or budget_of(loaded.spec), setup.references
+    )
