@@ -46,8 +46,8 @@ def _as_legs(data: dict[str, Any]) -> dict[str, Any]:
 def test_paper_robot_as_legs_equals_its_shorthand(method: str) -> None:
     """The Sec. 6.2.1 robot written out as `legs` gives the shorthand's preloads, assembly
     angles and margins to 1e-9."""
-    short = solve(spec_from_dict(_paper(method)))
-    legs = solve(spec_from_dict(_as_legs(_paper(method))))
+    short = solve(spec_from_dict(_paper(method)), certify=False)
+    legs = solve(spec_from_dict(_as_legs(_paper(method))), certify=False)
     np.testing.assert_allclose(legs.preloads, short.preloads, rtol=1e-9, atol=1e-12)
     np.testing.assert_allclose(legs.assembly_angles, short.assembly_angles, rtol=1e-9)
     np.testing.assert_allclose(
@@ -82,8 +82,8 @@ def test_rigid_motion_of_the_base_frame_leaves_the_design_unchanged(method: str)
     leaves preloads and margins unchanged (the wrench set, a norm ball, is invariant)."""
     data = _as_legs(_paper(method))
     data["task"]["path"]["circle"] = {"center": [0.0, 0.0], "radius": 0.01}
-    reference = solve(spec_from_dict(data))
-    moved = solve(spec_from_dict(_moved(data, 0.7, np.array([0.12, -0.05]))))
+    reference = solve(spec_from_dict(data), certify=False)
+    moved = solve(spec_from_dict(_moved(data, 0.7, np.array([0.12, -0.05]))), certify=False)
     tolerance = 1e-9 if method == "paper" else 1e-6  # the QP's own accuracy
     np.testing.assert_allclose(moved.preloads, reference.preloads, rtol=tolerance, atol=1e-9)
     np.testing.assert_allclose(
@@ -103,8 +103,8 @@ def test_relabelling_the_legs_permutes_the_design(name: str) -> None:
     stiffness = data["springs"]["stiffness"]
     if isinstance(stiffness, list):
         permuted["springs"]["stiffness"] = [stiffness[i] for i in order]
-    first = solve(spec_from_dict(data))
-    second = solve(spec_from_dict(permuted))
+    first = solve(spec_from_dict(data), certify=False)
+    second = solve(spec_from_dict(permuted), certify=False)
     np.testing.assert_allclose(second.preloads, first.preloads[order], rtol=1e-5, atol=1e-7)
     np.testing.assert_allclose(
         second.evaluation.min_actuator_force,
@@ -118,7 +118,7 @@ def test_monte_carlo_never_beats_the_closed_form_worst_case(name: str) -> None:
     """For each architecture, sampled admissible wrenches solved through Eq. 20 directly never
     give an effort below the closed-form worst case, and come close to it."""
     loaded = spec_from_dict(yaml.safe_load((SPECS / name).read_text()), base_dir=SPECS)
-    solved = solve(loaded)
+    solved = solve(loaded, certify=False)
     design = DesignPreloads(solved.preloads, solved.home_pose, "test")
     checked = check(loaded, design, monte_carlo=300, seed=4)
     assert checked.monte_carlo is not None and checked.monte_carlo.sound
@@ -190,3 +190,17 @@ def test_shorthand_is_for_the_3prr_only(tmp_path: Path) -> None:
     data = _rrr()
     data["robot"] = {"architecture": "3-RRR", "base_radius": 0.1, "legs": data["robot"]["legs"]}
     _bad(tmp_path, data, "robot.base_radius", "unknown key")
+
+
+@pytest.mark.parametrize("name", ARCHITECTURE_SPECS)
+def test_the_robust_design_of_every_architecture_is_certified(name: str) -> None:
+    """Issue 13: the robust design (the default, certified solve) of each bundled architecture
+    passes the certifier over the continuous task."""
+    loaded = spec_from_dict(yaml.safe_load((SPECS / name).read_text()), base_dir=SPECS)
+    solved = solve(loaded)
+    assert solved.certification is not None
+    assert solved.certification.certificate.status == "certified"
+    design = DesignPreloads(solved.preloads, solved.home_pose, "test")
+    checked = check(loaded, design, certify=True)
+    assert checked.certification is not None and checked.certification.certified
+    assert checked.passed

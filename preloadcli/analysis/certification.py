@@ -70,7 +70,8 @@ def tolerances_of(spec: Spec) -> Tolerances:
             normal = np.array([core.base_x, core.base_y])  # the side midpoint: outward normal
             normal = normal / np.linalg.norm(normal)
             half = 0.5 * robot_tol.base_radius  # the inradius is half the circumradius
-            geometry.append((leg_index, (("base_x", normal[0] * half), ("base_y", normal[1] * half))))
+            shift = (("base_x", normal[0] * half), ("base_y", normal[1] * half))
+            geometry.append((leg_index, shift))
             names.append(f"robot.base_radius ({label})")
         if shorthand and robot_tol.platform_radius:
             radial = np.array([core.anchor_x, core.anchor_y])

@@ -2,12 +2,18 @@
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 
 import numpy as np
 
 from preloadcli import tasks
+from preloadcli.analysis.certification import (
+    CertificationResult,
+    certify_design,
+    design_certified,
+)
 from preloadcli.analysis.evaluation import (
     Evaluation,
     LimitsCheck,
@@ -34,6 +40,7 @@ from preloadcli.analysis.model import (
     wrench_set_of,
 )
 from preloadcli.analysis.verdict import judge
+from preloadcli.core.certifier import Budget, CertifiedDesign
 from preloadcli.core.linalg import frobenius_condition, inverse3
 from preloadcli.core.preload import KKTRequirement, PaperPreload, kkt_requirements, paper_preload
 from preloadcli.core.robot import (
@@ -43,12 +50,15 @@ from preloadcli.core.statics import (
     wrench_rows,
 )
 from preloadcli.errors import InfeasibleError, SolverError, SpecError, TaskError
+from preloadcli.solvers.certified import row_solver
 from preloadcli.solvers.robust import (
     PRELOAD_DECIMALS,
     PRINT_ROUNDING,
     Conflict,
+    InfeasibleProblem,
     RobustProblem,
     RobustSolution,
+    energy,
     stack_problems,
 )
 from preloadcli.spec import LoadedSpec, Spec
@@ -107,6 +117,14 @@ class SolveResult:
         How the paper's method found the preloads (None for the robust method).
     robust : RobustDetails or None
         The robust method's optimum, active constraints and the paper's method beside it.
+    certification : CertificationResult or None
+        The design's certificate over the continuous task and the tolerances (None with
+        ``certify=False``).
+    sampled_preloads : ndarray, shape (3,) or None
+        Robust method, certified: the sampled optimum the certified design was refined from
+        [N m] (its price: :attr:`certification_price`).
+    certified_design : CertifiedDesign or None
+        Robust method, certified: how the certified design was found.
     limits : LimitsCheck
         The design limits (margin, spring torques) at the solved design.
     evaluation : Evaluation
@@ -133,11 +151,30 @@ class SolveResult:
     limits: LimitsCheck
     robust: RobustDetails | None = None
     notes: tuple[str, ...] = field(default=())
+    certification: CertificationResult | None = None
+    sampled_preloads: FloatArray | None = None
+    certified_design: CertifiedDesign | None = None
 
     @property
     def passed(self) -> bool:
-        """Backlash-free and within every design limit: the exit-0 verdict (:func:`judge`)."""
-        return judge(self.evaluation, self.limits).passed
+        """Backlash-free and within every design limit at the sampled poses, and certified over
+        the continuous task unless certification was switched off: the exit-0 verdict
+        (:func:`judge`)."""
+        certified = None if self.certification is None else self.certification.certified
+        return judge(self.evaluation, self.limits, certified=certified).passed
+
+    @property
+    def certification_price(self) -> tuple[float, float] | None:
+        """What certification costs over the sampled optimum: extra elastic energy [J] and
+        extra largest preload [N m] (None without a certified robust design)."""
+        if self.sampled_preloads is None:
+            return None
+        from preloadcli.solvers.robust import energy
+
+        return (
+            energy(self.preloads, self.stiffness) - energy(self.sampled_preloads, self.stiffness),
+            float(np.max(np.abs(self.preloads)) - np.max(np.abs(self.sampled_preloads))),
+        )
 
 
 def _scan_poses(loaded: LoadedSpec, psi_mode: PsiMode, steps: int) -> tuple[FloatArray, bool]:
@@ -169,6 +206,8 @@ def solve(
     objective: Objective | str | None = None,
     psi_mode: PsiMode | str | None = None,
     steps: int | None = None,
+    certify: bool = True,
+    budget: Budget | None = None,
 ) -> SolveResult:
     """Required preloads and the margins of that design, by the spec's (or the given) method.
 
@@ -182,6 +221,12 @@ def solve(
         Overrides the spec's ``objective`` (robust method).
     psi_mode, steps : optional
         The paper method's psi mode and Euler steps (see :func:`solve_paper`).
+    certify : bool
+        Certify the design over the continuous task and the spec's tolerances: the robust
+        method refines its sampled optimum into a certified one (:func:`certified`), the
+        paper method's design is certified as it is. False: the sampled design only.
+    budget : Budget, optional
+        The certifier's budgets (default: ``analysis.certify``).
 
     Raises
     ------
@@ -193,12 +238,80 @@ def solve(
     spec = loaded.spec
     chosen = spec.method if method is None else Method.parse(method, "method")
     if chosen is Method.paper:
-        return solve_paper(loaded, psi_mode=psi_mode, steps=steps)
+        paper = solve_paper(loaded, psi_mode=psi_mode, steps=steps)
+        return certified(loaded, paper, budget) if certify else paper
     if (psi_mode or spec.analysis.psi_mode) == PsiMode.integrated:
         raise SpecError(
             "psi mode integrated: the diagnostic applies to method paper only (choose method paper)"
         )
-    return solve_robust(loaded, objective=objective)
+    robust = solve_robust(loaded, objective=objective)
+    return certified(loaded, robust, budget) if certify else robust
+
+
+def certified(loaded: LoadedSpec, result: SolveResult, budget: Budget | None = None) -> SolveResult:
+    """A solve's design certified over the continuous task and the tolerances.
+
+    Robust method: the sampled optimum is refined into preloads whose constraints hold over
+    boxes covering the whole task and every robot within tolerance
+    (:func:`~preloadcli.analysis.certification.design_certified`), then re-evaluated at the
+    samples and verified by the certifier. Paper method: its design is certified as it is.
+
+    Raises
+    ------
+    InfeasibleError
+        No certified design exists within the certified design's trust region.
+    """
+    spec = loaded.spec
+    worst = int(np.argmin(result.evaluation.min_actuator_force))
+    if result.method != Method.robust or result.robust is None:
+        certificate = certify_design(
+            loaded,
+            result.preloads,
+            result.home_pose,
+            budget=budget,
+            worst_pose=result.evaluation.worst_pose[worst],
+        )
+        return dataclasses.replace(result, certification=certificate)
+    solver = row_solver(result.robust.objective, result.stiffness)
+    try:
+        design = design_certified(
+            loaded, result.preloads, result.home_pose, solver, budget=budget
+        )
+    except InfeasibleProblem:
+        raise InfeasibleError(
+            "no design is certified over the continuous task (and the tolerances) within 5 % "
+            "of the sampled optimum's assembly angles; the sampled optimum is "
+            f"{', '.join(f'{v:.6f}' for v in result.preloads)} N m (solve --no-certify)"
+        ) from None
+    except RuntimeError as error:
+        raise SolverError(f"the certified design could not be found: {error}") from None
+    task, poses, grid_size = task_with_boundary(loaded, "solve")
+    evaluation = evaluate_design_fast(
+        spec, poses, result.home_pose, result.psi_home, design.preloads,
+        ordered=task.kind == "path",
+    )
+    worst = int(np.argmin(evaluation.min_actuator_force))
+    certificate = certify_design(
+        loaded,
+        design.preloads,
+        result.home_pose,
+        budget=budget,
+        worst_pose=evaluation.worst_pose[worst],
+    )
+    robust = dataclasses.replace(
+        result.robust, energy=energy(design.preloads, result.stiffness)
+    )
+    return dataclasses.replace(
+        result,
+        preloads=design.preloads,
+        assembly_angles=design.preloads / result.stiffness,
+        evaluation=evaluation,
+        limits=check_limits(spec, evaluation),
+        robust=robust,
+        certification=certificate,
+        sampled_preloads=result.preloads,
+        certified_design=design,
+    )
 
 
 def solve_paper(

@@ -11,6 +11,12 @@ from typing import Any
 import numpy as np
 
 from preloadcli import tasks
+from preloadcli.analysis.certification import (
+    CertificationResult,
+    ToleranceSample,
+    certify_design,
+    sample_tolerances,
+)
 from preloadcli.analysis.evaluation import (
     Evaluation,
     LimitsCheck,
@@ -30,6 +36,7 @@ from preloadcli.analysis.model import (
     wrench_set_of,
 )
 from preloadcli.analysis.verdict import judge
+from preloadcli.core.certifier import Budget
 from preloadcli.core.robot import (
     FloatArray,
 )
@@ -291,6 +298,10 @@ class CheckResult:
         The spec's design limits at this design.
     notes : tuple of str
         What the reader should know.
+    certification : CertificationResult or None
+        With ``certify``: the certificate over the continuous task and the tolerances.
+    tolerance_sample : ToleranceSample or None
+        With ``tolerance_samples``: manufactured robots checked at the sampled poses.
     """
 
     name: str
@@ -308,11 +319,16 @@ class CheckResult:
     spec: Spec
     limits: LimitsCheck
     notes: tuple[str, ...] = field(default=())
+    certification: CertificationResult | None = None
+    tolerance_sample: ToleranceSample | None = None
 
     @property
     def passed(self) -> bool:
-        """Backlash-free and within every design limit: the exit-0 verdict (:func:`judge`)."""
-        return judge(self.evaluation, self.limits).passed
+        """Backlash-free and within every design limit at the sampled poses, and certified
+        over the continuous task when a certificate was asked for: the exit-0 verdict
+        (:func:`judge`)."""
+        certified = None if self.certification is None else self.certification.certified
+        return judge(self.evaluation, self.limits, certified=certified).passed
 
 
 def sample_wrench_surface(
@@ -410,6 +426,9 @@ def check(
     monte_carlo: int = 0,
     seed: int = 0,
     progress: Callable[[int, int], None] | None = None,
+    certify: bool = False,
+    tolerance_samples: int = 0,
+    budget: Budget | None = None,
 ) -> CheckResult:
     """Verify a design over the whole task: closed-form worst case, cases, margins.
 
@@ -422,9 +441,16 @@ def check(
     monte_carlo : int
         Wrenches to sample at every pose for the independent check (0: none).
     seed : int
-        Seed of the Monte Carlo generator.
+        Seed of the Monte Carlo generator (and of the tolerance samples).
     progress : callable, optional
         ``progress(done, total)`` poses evaluated, for a progress display.
+    certify : bool
+        Also prove the verdict over the continuous task and every robot within the spec's
+        tolerances (:mod:`preloadcli.analysis.certification`).
+    tolerance_samples : int
+        Also check this many manufactured robots drawn within the tolerances (seeded).
+    budget : Budget, optional
+        The certifier's budgets (default: ``analysis.certify``).
 
     Notes
     -----
@@ -502,6 +528,23 @@ def check(
         )
         tau_s = spring_torques(stiffness, chosen.preloads, model.psi, psi_home)
         mc = monte_carlo_check(model, tau_s, wrench_set, evaluation.forces, monte_carlo, seed)
+    if tolerance_samples < 0:
+        raise SpecError(f"tolerance samples {tolerance_samples}: must be >= 0")
+    certification = None
+    if certify:
+        worst = int(np.argmin(evaluation.min_actuator_force))
+        certification = certify_design(
+            loaded,
+            chosen.preloads,
+            home,
+            budget=budget,
+            worst_pose=evaluation.worst_pose[worst],
+        )
+    sampled_tolerances = None
+    if tolerance_samples:
+        sampled_tolerances = sample_tolerances(
+            loaded, chosen.preloads, home, tolerance_samples, seed
+        )
     return CheckResult(
         name=spec.name,
         task_kind=task.kind,
@@ -518,4 +561,6 @@ def check(
         spec=spec,
         limits=check_limits(spec, evaluation),
         notes=tuple(notes),
+        certification=certification,
+        tolerance_sample=sampled_tolerances,
     )

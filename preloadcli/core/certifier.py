@@ -904,8 +904,8 @@ def design_rows(
     """Rigorous linear constraints of a design over each box (and whether the box is usable).
 
     For actuator ``i`` over a box with centre ``c`` and half-widths ``r_j``, by the mean-value
-    theorem, with ``f_i(u; z) = -A_i(u) . z + B_i(u)`` (:class:`~preloadcli.core.effort.EffortTerms`)
-    and ``|z - z_ref| <= rho``:
+    theorem, with ``f_i(u; z) = -A_i(u) . z + B_i(u)``
+    (:class:`~preloadcli.core.effort.EffortTerms`) and ``|z - z_ref| <= rho``:
 
         f_i(u; z) >= -mid(A_i(c)) . z - rad(A_i(c)) . (|z_ref| + rho) + lo(B_i(c))
                      - sum_j r_j (mag(d_j f_i(X; z_ref)) + mag(d_j A_i(X)) . rho)
@@ -1075,7 +1075,8 @@ def certified_design(
     active_loss = np.inf
     rows_count = 0
     iteration = 0
-    for iteration in range(1, max_iterations + 1):
+    while iteration < max_iterations:
+        iteration += 1
         parts = []
         offset = 0
         next_groups = []

@@ -961,7 +961,9 @@ def _fraction(value: object) -> object:
     if isinstance(value, str):
         text = value.strip()
         if not text.endswith("%"):
-            raise ValueError(f'must be a fraction such as 0.1 or a percentage such as "10 %", got {value!r}')
+            raise ValueError(
+                f'must be a fraction such as 0.1 or a percentage such as "10 %", got {value!r}'
+            )
         try:
             return float(text[:-1]) / 100.0
         except ValueError:
