@@ -1,11 +1,11 @@
-"""preloadcli: preloaded-spring backlash prevention for 3-PRR planar parallel robots.
+"""preloadcli: preloaded-spring backlash prevention for planar parallel robots.
 
 Implements W. Wei and N. Simaan, "Design of Planar Parallel Robots With Preloaded Flexures for
 Guaranteed Backlash Prevention", ASME J. Mechanisms Robotics 2(1), 011012, 2010.
 
 The Python API (:mod:`preloadcli.api`): :func:`load_spec` reads a spec (a YAML file or a
-mapping); :func:`solve`, :func:`check`, :func:`statics`, :func:`stiffness` and :func:`batch`
-return the typed report that the command's JSON report serialises::
+mapping); :func:`solve`, :func:`check`, :func:`certify`, :func:`statics`, :func:`stiffness` and
+:func:`batch` return the typed report that the command's JSON report serialises::
 
     import preloadcli
 
@@ -29,6 +29,7 @@ __all__ = [
     "SpecError",
     "__version__",
     "batch",
+    "certify",
     "check",
     "load_spec",
     "solve",
@@ -38,6 +39,7 @@ __all__ = [
 
 _LAZY = {
     "batch": "preloadcli.api",
+    "certify": "preloadcli.api",
     "check": "preloadcli.api",
     "load_spec": "preloadcli.api",
     "solve": "preloadcli.api",
@@ -49,7 +51,7 @@ _LAZY = {
 }
 
 if TYPE_CHECKING:
-    from preloadcli.api import batch, check, load_spec, solve, statics, stiffness
+    from preloadcli.api import batch, certify, check, load_spec, solve, statics, stiffness
     from preloadcli.errors import InfeasibleError, OptionError, SpecError
 
 

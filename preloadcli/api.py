@@ -88,6 +88,7 @@ def solve(
     objective: Objective | str | None = None,
     psi_mode: PsiMode | str | None = None,
     steps: int | None = None,
+    certify: bool = True,
 ) -> SolveReport:
     """The required spring preloads, assembly angles and the margins of that design.
 
@@ -105,6 +106,11 @@ def solve(
         of Eq. 9; default ``analysis.psi_mode``.
     steps : int, optional
         Euler steps of ``psi_mode="integrated"``; default ``analysis.integration_steps``.
+    certify : bool
+        Certify the design over the continuous task and the spec's tolerances (the robust
+        method refines its sampled optimum until it is certified; the paper method's design is
+        certified as it is). False: the sampled optimum, verdict at the sampled poses only
+        (``solve --no-certify``).
 
     Returns
     -------
@@ -130,12 +136,14 @@ def solve(
     ...                           method="robust")
     >>> round(robust.energy, 3) < round(report.energy, 3)
     True
+    >>> robust.certificate.status, robust.verdict_scope
+    ('certified', 'certified')
     """
     from preloadcli import analysis
     from preloadcli.reports.convert import solve_report
 
     result = analysis.solve(
-        spec, method=method, objective=objective, psi_mode=psi_mode, steps=steps
+        spec, method=method, objective=objective, psi_mode=psi_mode, steps=steps, certify=certify
     )
     return solve_report(result)
 
@@ -158,6 +166,8 @@ def check(
     home_pose: Sequence[float] | None = None,
     monte_carlo: int = 0,
     seed: int = 0,
+    certify: bool = False,
+    tolerance_samples: int = 0,
 ) -> CheckReport:
     """Verify a design over the whole task: closed-form worst case, cases, limits.
 
@@ -174,7 +184,12 @@ def check(
         Also sample this many admissible wrenches at every pose and solve Eq. 20 directly, an
         independent check of the closed form (0: none).
     seed : int
-        Seed of that sampling.
+        Seed of that sampling (and of the tolerance samples).
+    certify : bool
+        Also prove the verdict over the continuous task and every robot within the spec's
+        tolerances (``check --certify``; see :func:`certify`).
+    tolerance_samples : int
+        Also check this many manufactured robots drawn within the tolerances.
 
     Returns
     -------
@@ -209,8 +224,57 @@ def check(
         )
     elif home_pose is not None:
         raise OptionError("home_pose", home_pose, "applies to given preloads only")
-    result = analysis.check(spec, design, monte_carlo=monte_carlo, seed=seed)
+    result = analysis.check(
+        spec,
+        design,
+        monte_carlo=monte_carlo,
+        seed=seed,
+        certify=certify,
+        tolerance_samples=tolerance_samples,
+    )
     return check_report(result)
+
+
+def certify(
+    spec: LoadedSpec,
+    preloads: Sequence[float] | None = None,
+    *,
+    home_pose: Sequence[float] | None = None,
+) -> CheckReport:
+    """Prove a design backlash-free over the continuous task and every robot within tolerance.
+
+    ``check(spec, preloads, certify=True)``: the sampled check, then the certifier's branch
+    and bound over boxes of the task's parameters (and the tolerances) with rigorous interval
+    enclosures of each actuator's worst-case effort. The report's ``certificate.status`` is
+    ``certified``, ``backlash`` (with a counterexample) or ``undecided``; ``passed`` requires
+    ``certified``.
+
+    Parameters
+    ----------
+    spec : LoadedSpec
+        From :func:`load_spec`.
+    preloads, home_pose : optional
+        As for :func:`check`.
+
+    Returns
+    -------
+    CheckReport
+        With ``certificate`` set.
+
+    Examples
+    --------
+    >>> import preloadcli
+    >>> spec = preloadcli.load_spec("specs/wei-simaan-2010-path.yaml")
+    >>> report = preloadcli.certify(spec, [0.6048, 0.8102, 0.9913])  # Table 2
+    >>> report.certificate.status, report.passed
+    ('certified', True)
+    >>> all(low < high for low, high in zip(report.certificate.lower_bound, report.min_actuator_force))
+    True
+    >>> sampled = preloadcli.solve(spec, method="robust", certify=False)  # on -epsilon at samples
+    >>> preloadcli.certify(spec, sampled.preloads, home_pose=sampled.home_pose).certificate.status
+    'backlash'
+    """
+    return check(spec, preloads, home_pose=home_pose, certify=True)
 
 
 def statics(

@@ -295,6 +295,61 @@ def _radius_sweep(loaded: Any, method: Method | None, objective: Objective | Non
     return sweep
 
 
+MaxBoxesOption = Annotated[
+    int | None,
+    typer.Option(
+        "--max-boxes",
+        min=1,
+        metavar="N",
+        help="Certifier budget: most boxes to evaluate (default analysis.certify.max_boxes).",
+    ),
+]
+TimeLimitOption = Annotated[
+    float | None,
+    typer.Option(
+        "--time-limit",
+        min=0.001,
+        metavar="S",
+        help="Certifier budget: most seconds (default analysis.certify.time_limit).",
+    ),
+]
+
+
+def _budget(loaded: Any, max_boxes: int | None, time_limit: float | None) -> Any:
+    from preloadcli.analysis.certification import budget_of
+
+    return budget_of(loaded.spec, max_boxes=max_boxes, time_limit=time_limit)
+
+
+def _certificate_messages(report: Any) -> None:
+    """One line on stderr for a certificate that is not a proof."""
+    certificate = report.certificate
+    if certificate is None or certificate.status == "certified":
+        return
+    unit = report.effort_unit
+    if certificate.status == "backlash":
+        x = certificate.counterexample
+        _message(
+            f"backlash between the samples: the certifier found actuator {x.actuator} at "
+            f"{x.force:.6g} {unit} at {_pose_words(x.pose)} (below "
+            f"{-report.epsilon + report.limits.margin:g} {unit})"
+        )
+        return
+    why = ", ".join(certificate.reasons) or "unproven boxes"
+    budget = f"; raise {certificate.raise_budget}" if certificate.raise_budget else ""
+    _message(
+        f"undecided: {certificate.undecided_boxes} boxes could be proven neither way ({why})"
+        f"{budget}; the design is not certified"
+    )
+
+
+def _pose_words(pose: Any) -> str:
+    x, y, theta = pose
+    import math
+
+    return f"({x * 1e3:.3f} mm, {y * 1e3:.3f} mm, {math.degrees(theta):.3f} deg)"
+
+
 @app.command(short_help="Required spring preloads, assembly angles and backlash margin.")
 def solve(
     spec: SpecArgument,
@@ -331,16 +386,31 @@ def solve(
             "--steps", min=2, metavar="N", help="Euler steps along the path for --psi integrated."
         ),
     ] = None,
+    certify: Annotated[
+        bool,
+        typer.Option(
+            "--certify/--no-certify",
+            help="Certify the design over the continuous task and the spec's tolerances "
+            "(default): the robust method refines its sampled optimum until it is proven; "
+            "--no-certify keeps the sampled optimum, whose verdict holds at the sampled poses "
+            "only.",
+        ),
+    ] = True,
+    max_boxes: MaxBoxesOption = None,
+    time_limit: TimeLimitOption = None,
     plot: PlotOption = None,
     plot_format: PlotFormatOption = PlotFormat.png,
     allow_outside: AllowOutsideOption = False,
 ) -> None:
     """Required spring preloads (Sec. 4, Eq. 31), assembly angles and the backlash margin.
 
-    With --plot DIR also the robot, the actuator forces along the task (Figs. 7-9) and, for a
-    workspace, its margin map and (a disk) the preload against circle radius (Table 3).
-    Exit 0 when the solved design passes (backlash-free over the task and within the spec's
-    limits), 1 when it does not or no preload exists, 2 on bad input.
+    The design is certified over the continuous task (every pose between the samples, a
+    workspace's whole area and orientation range) and every robot within the spec's
+    tolerances, unless --no-certify. With --plot DIR also the robot, the actuator forces along
+    the task (Figs. 7-9) and, for a workspace, its margin map and (a disk) the preload against
+    circle radius (Table 3). Exit 0 when the solved design passes (certified, or with
+    --no-certify backlash-free at the sampled poses, and within the spec's limits), 1 when it
+    does not or no preload exists, 2 on bad input, 3 on a solver failure.
     """
 
     def body() -> int:
@@ -354,7 +424,13 @@ def solve(
         try:
             with _long_evaluation(loaded, "solving over"):
                 result = solve_spec(
-                    loaded, method=method, objective=objective, psi_mode=psi, steps=steps
+                    loaded,
+                    method=method,
+                    objective=objective,
+                    psi_mode=psi,
+                    steps=steps,
+                    certify=certify,
+                    budget=_budget(loaded, max_boxes, time_limit),
                 )
         except InfeasibleError as error:  # a report that says so, for scripts and CI
             _emit(infeasible_report(loaded.spec, str(error)), output, report_format)
@@ -369,6 +445,7 @@ def solve(
             ),
         )
         _emit(report, output, report_format)
+        _certificate_messages(report)
         for reason in report.reasons:
             _message(f"the solved design does not pass: {reason}")
         if not report.backlash_free and report.method is Method.paper:
@@ -412,7 +489,31 @@ def check(
             "independent check of the closed-form worst case.",
         ),
     ] = 0,
-    seed: Annotated[int, typer.Option("--seed", help="Seed of --monte-carlo.")] = 0,
+    seed: Annotated[
+        int, typer.Option("--seed", help="Seed of --monte-carlo and --tolerance-samples.")
+    ] = 0,
+    certify: Annotated[
+        bool,
+        typer.Option(
+            "--certify",
+            help="Prove the verdict over the continuous task (every pose between the samples, "
+            "a workspace's whole area and orientation range) and every robot within the spec's "
+            "tolerances, by interval branch and bound: certified (exit 0), backlash with a "
+            "counterexample (1) or undecided (1).",
+        ),
+    ] = False,
+    tolerance_samples: Annotated[
+        int,
+        typer.Option(
+            "--tolerance-samples",
+            min=0,
+            metavar="N",
+            help="Also check N manufactured robots drawn within the spec's tolerances (seeded): "
+            "a quick estimate beside --certify.",
+        ),
+    ] = 0,
+    max_boxes: MaxBoxesOption = None,
+    time_limit: TimeLimitOption = None,
     plot: PlotOption = None,
     plot_format: PlotFormatOption = PlotFormat.png,
     allow_outside: AllowOutsideOption = False,
@@ -420,10 +521,13 @@ def check(
     """Verify a design: backlash-free over the whole task under every admissible wrench?
 
     Preloads come from --preloads, else from the spec's design section. A workspace is
-    checked over its whole area. With --plot DIR also the robot, the actuator forces along the
-    path (or the workspace boundary) and a workspace's margin map. Exit 0 when the design
-    passes (backlash-free and within the spec's limits), 1 when it does not (the report says
-    which actuator, where and under which wrench, or which limit), 2 on bad input.
+    checked over its whole grid and boundary: the verdict holds at those sampled poses. With
+    --certify it is proven over the continuous task and every robot within the spec's
+    tolerances. With --plot DIR also the robot, the actuator forces along the path (or the
+    workspace boundary), a workspace's margin map and the certifier's boxes. Exit 0 when the
+    design passes (backlash-free and within the spec's limits; certified with --certify), 1
+    when it does not (the report says which actuator, where and under which wrench, or which
+    limit) or the certificate is undecided, 2 on bad input.
     """
 
     def body() -> int:
@@ -455,6 +559,9 @@ def check(
                 monte_carlo=monte_carlo,
                 seed=seed,
                 progress=None if bar is None else bar.update,
+                certify=certify,
+                tolerance_samples=tolerance_samples,
+                budget=_budget(loaded, max_boxes, time_limit),
             )
         if margin_map is not None:
             if result.task_kind != "workspace":
@@ -476,6 +583,7 @@ def check(
         if report.monte_carlo is not None and not report.monte_carlo.sound:
             _message("internal error: Monte Carlo found a force below the closed-form worst case")
             return 3
+        _certificate_messages(report)
         unit = report.effort_unit
         for event in report.backlash:
             _message(

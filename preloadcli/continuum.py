@@ -137,9 +137,7 @@ def continuum(task: Task, sampled: tasks.TaskPoses) -> list[Pieces]:
     if path.spiral is not None:
         s = path.spiral
         turn = (1.0 if s.direction == "ccw" else -1.0) * 2.0 * math.pi * s.turns
-        table = np.array(
-            [[*s.center, s.radius, -s.radius, s.start_angle, turn, path.orientation]]
-        )
+        table = np.array([[*s.center, s.radius, -s.radius, s.start_angle, turn, path.orientation]])
         return [Pieces("spiral", table, (path.orientation,) * 2, (_boxes_for(n - 1),))]
     if path.segment is not None:
         start, end = poses[0], poses[-1]

@@ -150,9 +150,7 @@ def certification_problem(loaded: LoadedSpec, home_pose: FloatArray) -> _Setup:
         model = build_model(spec, task.poses, psi_home, ordered=True, springs_needed=False)
         turned = task.poses[:, 2:3] - float(home_pose[2])
         at_samples = (model.psi - psi_home) + robot.turns * turned
-        references = [
-            at_samples[continuum.piece_starts(pieces, task)] for pieces in problem.pieces
-        ]
+        references = [at_samples[continuum.piece_starts(pieces, task)] for pieces in problem.pieces]
     return _Setup(problem, references, task)
 
 
@@ -227,7 +225,13 @@ def most_sensitive(problem: Problem, assembly: FloatArray, pose: FloatArray) -> 
         dpsi = angle_changes(numeric, model.states, start.states, theta - float(home[2]))
         rates = tuple(float(problem.stiffness[k]) * factors[k] for k in range(3))
         terms = effort_terms(
-            numeric, model, dpsi, rates, errors, problem.wrench_set, problem.cases  # type: ignore[arg-type]
+            numeric,
+            model,
+            dpsi,
+            rates,
+            errors,
+            problem.wrench_set,
+            problem.cases,  # type: ignore[arg-type]
         )
     efforts = [
         terms.offsets[i] - sum(terms.coefficients[i][k] * float(assembly[k]) for k in range(3))

@@ -274,9 +274,7 @@ def certified(loaded: LoadedSpec, result: SolveResult, budget: Budget | None = N
         return dataclasses.replace(result, certification=certificate)
     solver = row_solver(result.robust.objective, result.stiffness)
     try:
-        design = design_certified(
-            loaded, result.preloads, result.home_pose, solver, budget=budget
-        )
+        design = design_certified(loaded, result.preloads, result.home_pose, solver, budget=budget)
     except InfeasibleProblem:
         raise InfeasibleError(
             "no design is certified over the continuous task (and the tolerances) within 5 % "
@@ -287,7 +285,11 @@ def certified(loaded: LoadedSpec, result: SolveResult, budget: Budget | None = N
         raise SolverError(f"the certified design could not be found: {error}") from None
     task, poses, grid_size = task_with_boundary(loaded, "solve")
     evaluation = evaluate_design_fast(
-        spec, poses, result.home_pose, result.psi_home, design.preloads,
+        spec,
+        poses,
+        result.home_pose,
+        result.psi_home,
+        design.preloads,
         ordered=task.kind == "path",
     )
     worst = int(np.argmin(evaluation.min_actuator_force))
@@ -298,9 +300,7 @@ def certified(loaded: LoadedSpec, result: SolveResult, budget: Budget | None = N
         budget=budget,
         worst_pose=evaluation.worst_pose[worst],
     )
-    robust = dataclasses.replace(
-        result.robust, energy=energy(design.preloads, result.stiffness)
-    )
+    robust = dataclasses.replace(result.robust, energy=energy(design.preloads, result.stiffness))
     return dataclasses.replace(
         result,
         preloads=design.preloads,

@@ -36,8 +36,11 @@ from preloadcli.reports.models import (
     BatchTotals,
     BoundaryCheck,
     CaseMargin,
+    CertificateReport,
+    CertificationPrice,
     CheckReport,
     CheckTask,
+    Counterexample,
     InfeasibleSolveReport,
     LimitsReport,
     MarginMap,
@@ -56,6 +59,7 @@ from preloadcli.reports.models import (
     StiffnessReport,
     StudyTask,
     SummaryEntry,
+    ToleranceSampleReport,
 )
 from preloadcli.spec import Spec
 from preloadcli.vocabulary import Verdict
@@ -176,11 +180,64 @@ def _limits(limits: LimitsCheck) -> LimitsReport:
     )
 
 
+#: How the certifier's exhausted budgets are raised.
+_BUDGETS = {
+    "max_boxes": "analysis.certify.max_boxes (or --max-boxes)",
+    "time_limit": "analysis.certify.time_limit (or --time-limit)",
+    "min_width": "analysis.certify.min_width",
+}
+
+
+def _certificate(result: SolveResult | CheckResult) -> CertificateReport | None:
+    """The certificate of a solve or check, if one was computed."""
+    certification = result.certification
+    if certification is None:
+        return None
+    c = certification.certificate
+    counterexample = None
+    if c.counterexample is not None:
+        x = c.counterexample
+        counterexample = Counterexample(
+            pose=_floats(x.pose),
+            actuator=x.actuator,
+            force=x.force,
+            wrench=_floats(x.wrench),
+            case=x.case,
+            tolerances={
+                name: float(v)
+                for name, v in zip(certification.tolerance_names, x.deltas, strict=True)
+            },
+        )
+    exhausted = _BUDGETS.get(c.exhausted) if c.status == "undecided" else None
+    return CertificateReport(
+        status=c.status,
+        lower_bound=_reals(c.lower_bound),
+        sampled_min=_floats(c.sampled_min),
+        boxes=c.boxes,
+        seconds=c.seconds,
+        boxes_per_second=c.boxes / c.seconds if c.seconds > 0 else 0.0,
+        enclosure_share=c.enclosure_seconds / c.seconds if c.seconds > 0 else 0.0,
+        counterexample=counterexample,
+        undecided_boxes=int(c.undecided.shape[0]),
+        reasons=list(c.reasons),
+        raise_budget=exhausted,
+        singularity=None if c.singular is None else _floats(c.singular),
+        unreachable=None if c.unreachable is None else _floats(c.unreachable),
+        tolerances=list(certification.tolerance_names),
+    )
+
+
 def _design_fields(result: SolveResult | CheckResult) -> dict[str, Any]:
     """The fields of :class:`~preloadcli.reports.models.DesignReport`, from the analysis."""
     evaluation, limits = result.evaluation, result.limits
     preloads, stiffness = result.preloads, result.stiffness
-    verdict = judge(evaluation, limits, effort_unit=robot_of(result.spec).architecture.effort_unit)
+    certification = result.certification
+    verdict = judge(
+        evaluation,
+        limits,
+        certified=None if certification is None else certification.certified,
+        effort_unit=robot_of(result.spec).architecture.effort_unit,
+    )
     return {
         "home_pose": _floats(result.home_pose),
         "preloads": _floats(preloads),
@@ -204,6 +261,14 @@ def _design_fields(result: SolveResult | CheckResult) -> dict[str, Any]:
         "limits": _limits(limits),
         "passed": verdict.passed,
         "reasons": list(verdict.reasons),
+        "verdict_scope": "sampled" if certification is None else "certified",
+        "certificate": _certificate(result),
+        "most_sensitive_tolerance": (
+            certification.sensitive_to if certification and certification.sensitive_to else None
+        ),
+        "tolerance_effect": (
+            certification.sensitivity if certification and certification.sensitive_to else None
+        ),
     }
 
 
@@ -301,9 +366,46 @@ def solve_report(result: SolveResult) -> SolveReport:
         feasible=True,
         requirement=_requirement(result),
         robust=_robust(result),
+        certification_price=_price(result),
         **_design_fields(result),
         notes=list(result.notes),
         spec=result.spec,
+    )
+
+
+def _price(result: SolveResult) -> CertificationPrice | None:
+    design = result.certified_design
+    if design is None or result.sampled_preloads is None:
+        return None
+    sampled = result.sampled_preloads
+    return CertificationPrice(
+        sampled_preloads=_floats(sampled),
+        sampled_energy=energy(sampled, result.stiffness),
+        extra_energy=energy(result.preloads, result.stiffness) - energy(sampled, result.stiffness),
+        extra_largest_preload=float(np.max(np.abs(result.preloads)) - np.max(np.abs(sampled))),
+        iterations=design.iterations,
+        boxes=design.boxes,
+        seconds=design.seconds,
+    )
+
+
+def _tolerance_samples(result: CheckResult) -> ToleranceSampleReport | None:
+    sample = result.tolerance_sample
+    if sample is None:
+        return None
+    names = result.certification.tolerance_names if result.certification else ()
+    if not names:
+        from preloadcli.analysis.certification import tolerances_of
+
+        names = tolerances_of(result.spec).names
+    return ToleranceSampleReport(
+        robots=sample.robots,
+        seed=sample.seed,
+        failing=sample.failing,
+        worst_margin=sample.worst_margin,
+        worst_tolerances={
+            name: float(v) for name, v in zip(names, sample.worst_deltas, strict=True)
+        },
     )
 
 
@@ -369,6 +471,7 @@ def check_report(result: CheckResult) -> CheckReport:
         boundary_check=_boundary(result),
         margin_map=_margin_map(result),
         monte_carlo=_monte_carlo(result),
+        tolerance_samples=_tolerance_samples(result),
         **_design_fields(result),
         notes=notes + list(result.notes),
         spec=result.spec,

@@ -77,13 +77,23 @@ def _title(report: Report) -> str:
 
 
 def summary_lines(report: SolveReport | CheckReport) -> list[str]:
-    """Headline lines: the verdict and what limits the design."""
+    """Headline lines: the verdict (what it covers), and what limits the design."""
     effort, unit = _effort(report)
-    lines = [
-        f"Verdict: {_free(report.backlash_free)} over {report.evaluated_poses} poses "
-        f"(every actuator {effort} must stay above -epsilon = {-report.epsilon:g} {unit} under "
-        "every admissible wrench and every listed case)."
-    ]
+    rule = (
+        f"every actuator {effort} must stay above -epsilon = {-report.epsilon:g} {unit} under "
+        "every admissible wrench and every listed case"
+    )
+    if report.certificate is None:
+        lines = [
+            f"Verdict: {_free(report.backlash_free)} at {report.evaluated_poses} sampled poses "
+            f"({rule}); nothing is proven between the samples (check --certify proves it over "
+            "the continuous task)."
+        ]
+    else:
+        lines = certificate_lines(report) + [
+            f"At the {report.evaluated_poses} sampled poses: {_free(report.backlash_free)} "
+            f"({rule})."
+        ]
     if report.failing_actuators:
         failing = ", ".join(str(i) for i in report.failing_actuators)
         lines.append(f"Actuators that can fall into backlash: {failing}.")
@@ -103,6 +113,55 @@ def summary_lines(report: SolveReport | CheckReport) -> list[str]:
         )
     else:
         lines.append("Largest admissible wrench set: none (backlash even with no wrench).")
+    return lines
+
+
+def certificate_lines(report: SolveReport | CheckReport) -> list[str]:
+    """The certificate's verdict over the continuous task, in words."""
+    certificate = report.certificate
+    if certificate is None:
+        return []
+    effort, unit = _effort(report)
+    within = " and every robot within the tolerances" if certificate.tolerances else ""
+    run = f"{certificate.boxes} boxes in {certificate.seconds:.2f} s"
+    if certificate.status == "certified":
+        bounds = ", ".join("unknown" if b is None else f"{b:.7g}" for b in certificate.lower_bound)
+        least = ", ".join(f"{v:.4f}" for v in certificate.sampled_min)
+        lines = [
+            f"Verdict: certified backlash-free over the continuous task{within} ({run}). "
+            f"Certified lower bound of each actuator's minimum {effort}: {bounds} {unit} (least "
+            f"sampled: {least} {unit})."
+        ]
+    elif certificate.status == "backlash":
+        x = certificate.counterexample
+        assert x is not None
+        under = "the worst admissible wrench" if x.case is None else f"wrench case {x.case + 1}"
+        robot = ""
+        if x.tolerances:
+            robot = (
+                " for the robot with tolerances "
+                + ", ".join(f"{name} {value:+.2f}" for name, value in x.tolerances.items())
+                + " (fractions of each half-width)"
+            )
+        lines = [
+            f"Verdict: BACKLASH, found by the certifier ({run}): actuator {x.actuator} reaches "
+            f"{x.force:.6g} {unit} at {pose_text(x.pose)} under {under} {wrench_text(x.wrench)} "
+            f"[N, N, N m]{robot}."
+        ]
+    else:
+        why = ", ".join(certificate.reasons) or "unproven boxes"
+        budget = f"; raise {certificate.raise_budget}" if certificate.raise_budget else ""
+        lines = [
+            f"Verdict: UNDECIDED, not proven backlash-free over the continuous task ({run}): "
+            f"{certificate.undecided_boxes} boxes could be proven neither way ({why}){budget}."
+        ]
+    if certificate.singularity is not None:
+        lines.append(f"det J may vanish near {pose_text(certificate.singularity)}.")
+    if report.most_sensitive_tolerance is not None and report.tolerance_effect is not None:
+        lines.append(
+            f"The worst margin is most sensitive to {report.most_sensitive_tolerance}: "
+            f"{report.tolerance_effect:.4g} {unit} across its half-width."
+        )
     return lines
 
 
@@ -146,6 +205,17 @@ def robust_lines(report: SolveReport | CheckReport) -> list[str]:
         )
     elif robust.paper_note:
         lines.append(f"No comparison with the paper's method: {robust.paper_note}.")
+    price = report.certification_price if isinstance(report, SolveReport) else None
+    if price is not None:
+        fraction = price.extra_energy / price.sampled_energy if price.sampled_energy else 0.0
+        lines.append(
+            "Price of certification: the sampled optimum is "
+            + ", ".join(f"{t:.6f}" for t in price.sampled_preloads)
+            + f" N m ({price.sampled_energy:.6g} J); the certified design needs "
+            f"{price.extra_energy:.3g} J ({100 * fraction:.3g} %) more energy and "
+            f"{price.extra_largest_preload:.3g} N m more largest preload ({price.boxes} boxes, "
+            f"{price.iterations} rounds, {price.seconds:.2f} s)."
+        )
     return lines
 
 
@@ -160,7 +230,7 @@ def limit_lines(report: SolveReport | CheckReport) -> list[str]:
         f"{limits.margin:g} {unit}: {'met' if limits.meets_margin else 'NOT MET'})."
     ]
     robust = isinstance(report, SolveReport) and report.robust is not None
-    if robust and abs(shown - limits.margin) < 1e-6:
+    if robust and report.certificate is None and abs(shown - limits.margin) < 1e-6:
         lines.append(
             "The robust design sits exactly at the required margin: build it with the preloads "
             f"as printed ({PRELOAD_DECIMALS} decimals); rounding them can give backlash. Give "
@@ -200,6 +270,13 @@ def extra_lines(report: SolveReport | CheckReport) -> list[str]:
             + f" {unit}; whole area "
             + ", ".join(f"{f:.4f}" for f in boundary.area_min_actuator_force)
             + f" {unit}."
+        )
+    samples = report.tolerance_samples
+    if samples is not None:
+        lines.append(
+            f"Tolerance samples ({samples.robots} manufactured robots, seed {samples.seed}): "
+            f"{samples.failing} can have backlash at the sampled poses; worst margin "
+            f"{samples.worst_margin:.6g} {unit}."
         )
     mc = report.monte_carlo
     if mc is not None:

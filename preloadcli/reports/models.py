@@ -47,8 +47,11 @@ __all__ = [
     "BatchTotals",
     "BoundaryCheck",
     "CaseMargin",
+    "CertificateReport",
+    "CertificationPrice",
     "CheckReport",
     "CheckTask",
+    "Counterexample",
     "DesignReport",
     "InfeasibleSolveReport",
     "LimitsReport",
@@ -70,6 +73,7 @@ __all__ = [
     "StudyReport",
     "StudyTask",
     "SummaryEntry",
+    "ToleranceSampleReport",
 ]
 
 #: Version of the report formats; bumped when a field is renamed, dropped or changes meaning.
@@ -162,6 +166,64 @@ class LimitsReport(ReportModel):
     """Every limit met: meets_margin and meets_torque_limits."""
 
 
+class Counterexample(ReportModel):
+    """A real pose (of a real robot within tolerance) where an effort falls below the threshold,
+    by ordinary floating point."""
+
+    pose: Pose
+    """The pose [m, m, rad]."""
+    actuator: int
+    """The actuator in backlash (1-based)."""
+    force: float
+    """Its effort there [effort_unit]: below -epsilon + limits.margin."""
+    wrench: WrenchVector
+    """The admissible wrench (or listed case) that gives it [N, N, N m]."""
+    case: int | None
+    """The listed case (0-based) of wrench.cases, or null for the admissible set."""
+    tolerances: dict[str, float]
+    """The manufactured robot: each toleranced parameter's offset as a fraction of its
+    half-width, in [-1, 1] (empty without tolerances)."""
+
+
+class CertificateReport(ReportModel):
+    """The certifier's verdict over the continuous task and every robot within tolerance."""
+
+    status: Literal["certified", "backlash", "undecided"]
+    """certified: proven backlash-free (and within the limits) over every pose of the task
+    between and beyond its samples, under every admissible wrench and listed case, for every
+    robot within the spec's tolerances; backlash: a counterexample was found; undecided: some
+    boxes could be proven neither way before a budget ran out (never "backlash-free")."""
+    lower_bound: Real3
+    """Per actuator, a certified lower bound of its minimum effort over the continuum (and the
+    cases and tolerances) [effort_unit]; null where unknown (a budget ran out first)."""
+    sampled_min: Vector3
+    """Per actuator, the least effort found by ordinary evaluation at the boxes' points
+    [effort_unit]: the bound lies below it."""
+    boxes: int
+    """Boxes evaluated by the branch and bound."""
+    seconds: float
+    """Time the certifier took."""
+    boxes_per_second: float
+    """boxes / seconds."""
+    enclosure_share: float
+    """The share of the time spent in the interval enclosures."""
+    counterexample: Counterexample | None
+    """With status backlash: where and how; null otherwise."""
+    undecided_boxes: int
+    """With status undecided: how many boxes stayed unproven."""
+    reasons: list[str]
+    """Why boxes stayed unproven: effort (an enclosure below the threshold), reach (a leg may
+    not reach), singular (det J may vanish), limits, budget."""
+    raise_budget: str | None
+    """With status undecided: the budget that ran out, as the setting to raise."""
+    singularity: Pose | None
+    """A pose where det J changes sign inside one box (a singularity of the continuous task)."""
+    unreachable: Pose | None
+    """A pose of the continuous task that some leg cannot reach."""
+    tolerances: list[str]
+    """The toleranced parameters (each leg and each spring independently)."""
+
+
 class DesignReport(ReportModel):
     """The fields a ``solve`` and a ``check`` report share: the design and its margins."""
 
@@ -218,9 +280,21 @@ class DesignReport(ReportModel):
     """The spec's design limits at this design."""
     passed: bool
     """The verdict and the exit code: true (exit 0) when the design is backlash_free and meets
-    every limit (limits.ok); false (exit 1) otherwise."""
+    every limit (limits.ok) at the sampled poses and, where a certificate was computed, it is
+    certified; false (exit 1) otherwise."""
     reasons: list[str]
     """Why passed is false, one line each; empty when the design passes."""
+    verdict_scope: Literal["sampled", "certified"]
+    """What the verdict covers: sampled (only the evaluated_poses sampled poses; nothing is
+    proven between them) or certified (a certificate over the continuous task and the
+    tolerances was computed, see certificate)."""
+    certificate: CertificateReport | None
+    """The certificate over the continuous task; null for a sampled verdict."""
+    most_sensitive_tolerance: str | None
+    """With tolerances: the one the worst margin is most sensitive to (at the worst sampled
+    pose); null without tolerances."""
+    tolerance_effect: float | None
+    """How much the worst effort changes across that tolerance's half-width [effort_unit]."""
 
 
 class _Header(ReportModel):
@@ -351,6 +425,25 @@ class RobustReport(ReportModel):
     """Why there is no paper_method, if there is none."""
 
 
+class CertificationPrice(ReportModel):
+    """What the certified robust design costs over the sampled optimum it was refined from."""
+
+    sampled_preloads: Vector3
+    """The sampled optimum's preloads [N m] (solve --no-certify gives this design)."""
+    sampled_energy: float
+    """Its elastic energy [J]."""
+    extra_energy: float
+    """energy - sampled_energy [J]."""
+    extra_largest_preload: float
+    """The certified design's largest preload less the sampled one's [N m]."""
+    iterations: int
+    """Rounds of solving and refining the box constraints."""
+    boxes: int
+    """Boxes of the final constraints."""
+    seconds: float
+    """Time the certified design took (its verification is in certificate.seconds)."""
+
+
 class _SolveHead(_Header):
     command: Literal["solve"]
     """The command that made the report."""
@@ -368,6 +461,9 @@ class _SolveHead(_Header):
     """The paper method's requirement along the scan; null for the robust method."""
     robust: RobustReport | None
     """The robust method's optimum; null for the paper method."""
+    certification_price: CertificationPrice | None
+    """The certified robust design beside the sampled optimum; null for the paper method or
+    with --no-certify."""
 
 
 class SolveReport(_Trailer, DesignReport, _SolveHead):
@@ -459,6 +555,22 @@ class MonteCarloReport(ReportModel):
     would be an internal error (exit 3)."""
 
 
+class ToleranceSampleReport(ReportModel):
+    """Manufactured robots drawn within the tolerances (uniformly, seeded) and checked at the
+    sampled poses: a quick estimate beside the certificate."""
+
+    robots: int
+    """How many."""
+    seed: int
+    """Seed of the generator (--seed)."""
+    failing: int
+    """How many can have backlash somewhere on the sampled task."""
+    worst_margin: float
+    """The least margin above -epsilon + limits.margin over all of them [effort_unit]."""
+    worst_tolerances: dict[str, float]
+    """The worst robot: each toleranced parameter's offset as a fraction of its half-width."""
+
+
 class _CheckHead(_Header):
     command: Literal["check"]
     """The command that made the report."""
@@ -474,6 +586,9 @@ class _CheckHead(_Header):
     large for a JSON report (see notes; --map writes it as CSV)."""
     monte_carlo: MonteCarloReport | None
     """With --monte-carlo N, the sampling check; null without."""
+    tolerance_samples: ToleranceSampleReport | None
+    """With --tolerance-samples N, manufactured robots checked at the sampled poses; null
+    without."""
 
 
 class CheckReport(_Trailer, DesignReport, _CheckHead):

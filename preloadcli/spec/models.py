@@ -967,7 +967,7 @@ def _fraction(value: object) -> object:
         try:
             return float(text[:-1]) / 100.0
         except ValueError:
-            raise ValueError(f"must be a percentage such as \"10 %\", got {value!r}") from None
+            raise ValueError(f'must be a percentage such as "10 %", got {value!r}') from None
     return value
 
 
