@@ -268,7 +268,8 @@ def certify(
     >>> report = preloadcli.certify(spec, [0.6048, 0.8102, 0.9913])  # Table 2
     >>> report.certificate.status, report.passed
     ('certified', True)
-    >>> all(low < high for low, high in zip(report.certificate.lower_bound, report.min_actuator_force))
+    >>> bounds = zip(report.certificate.lower_bound, report.min_actuator_force)
+    >>> all(low < sampled for low, sampled in bounds)
     True
     >>> sampled = preloadcli.solve(spec, method="robust", certify=False)  # on -epsilon at samples
     >>> preloadcli.certify(spec, sampled.preloads, home_pose=sampled.home_pose).certificate.status

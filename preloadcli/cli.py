@@ -321,10 +321,22 @@ def _budget(loaded: Any, max_boxes: int | None, time_limit: float | None) -> Any
     return budget_of(loaded.spec, max_boxes=max_boxes, time_limit=time_limit)
 
 
-def _certificate_messages(report: Any) -> None:
-    """One line on stderr for a certificate that is not a proof."""
+def _certificate_messages(report: Any, result: Any) -> None:
+    """The certifier's run on stderr (a report holds no timings), and one line for a
+    certificate that is not a proof."""
     certificate = report.certificate
-    if certificate is None or certificate.status == "certified":
+    if certificate is None:
+        return
+    run = result.certification.certificate
+    rate = run.boxes / run.seconds if run.seconds > 0 else 0.0
+    share = run.enclosure_seconds / run.seconds if run.seconds > 0 else 0.0
+    design = getattr(result, "certified_design", None)
+    found = "" if design is None else f"certified design in {design.seconds:.2f} s; "
+    _message(
+        f"certifier: {found}{run.boxes} boxes in {run.seconds:.2f} s ({rate:.3g} boxes/s, "
+        f"{100 * share:.0f} % in interval enclosures): {certificate.status}"
+    )
+    if certificate.status == "certified":
         return
     unit = report.effort_unit
     if certificate.status == "backlash":
@@ -445,7 +457,7 @@ def solve(
             ),
         )
         _emit(report, output, report_format)
-        _certificate_messages(report)
+        _certificate_messages(report, result)
         for reason in report.reasons:
             _message(f"the solved design does not pass: {reason}")
         if not report.backlash_free and report.method is Method.paper:
@@ -583,7 +595,7 @@ def check(
         if report.monte_carlo is not None and not report.monte_carlo.sound:
             _message("internal error: Monte Carlo found a force below the closed-form worst case")
             return 3
-        _certificate_messages(report)
+        _certificate_messages(report, result)
         unit = report.effort_unit
         for event in report.backlash:
             _message(

@@ -263,7 +263,7 @@ def run_case(rng: np.random.Generator, samples: int = 200) -> Outcome:
     data = random_spec(rng)
     try:
         loaded = spec_from_dict(data)
-        optimum = solve(loaded).preloads
+        optimum = solve(loaded, certify=False).preloads
     except (SpecError, InfeasibleError) as error:
         return Outcome("skipped", notes=[str(error).splitlines()[0]])
     factor = rng.choice([rng.uniform(0.6, 0.98), rng.uniform(1.02, 1.5)])

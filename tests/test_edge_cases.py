@@ -52,7 +52,7 @@ def _verified(data: dict[str, Any], method: str) -> tuple[np.ndarray, Any]:
     """Solve, then check the solved design independently of the solver: same verdict, and the
     forces at its worst poses satisfy Eq. 20."""
     loaded = spec_from_dict(data)
-    solved = solve(loaded, method=method)
+    solved = solve(loaded, method=method, certify=False)
     design = DesignPreloads(solved.preloads, solved.home_pose, "solved")
     checked = check(loaded, design, monte_carlo=20)
     assert checked.evaluation.backlash_free == solved.evaluation.backlash_free

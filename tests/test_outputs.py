@@ -126,8 +126,19 @@ def _json(args: list[str]) -> str:
 def test_the_same_spec_gives_byte_identical_json(args: list[str]) -> None:
     first = _json(args)
     assert first == _json(args)
-    for timestamp in ("time", "date", "seconds", "elapsed"):
-        assert f'"{timestamp}' not in first  # no run metadata in a report
+    # no run metadata in a report (settings such as analysis.certify.time_limit are spec)
+    keys = _keys(json.loads(first))
+    timings = {"time", "date", "seconds", "elapsed", "timestamp", "duration"}
+    assert not keys & timings and not any(key.endswith(("_seconds", "_time")) for key in keys)
+
+
+def _keys(document: Any) -> set[str]:
+    """Every key of a JSON document, nested ones included."""
+    if isinstance(document, dict):
+        return set(document) | set().union(*(_keys(v) for v in document.values()))
+    if isinstance(document, list):
+        return set().union(*(_keys(v) for v in document)) if document else set()
+    return set()
 
 
 def _drop_timings(document: Any) -> Any:

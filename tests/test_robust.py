@@ -46,7 +46,7 @@ def _problem(loaded: Any, rounding: float = 0.0) -> tuple[Any, Any]:
     """The robust problem of a path spec, built here from the public pieces (with the printing
     guard when ``rounding`` is given)."""
     spec = loaded.spec
-    result = solve(loaded, method="robust")
+    result = solve(loaded, method="robust", certify=False)
     psi_home = home_spring_angles(spec, result.home_pose)
     model = build_model(spec, result.evaluation.poses, psi_home, ordered=True, springs_needed=False)
     support = wrench_set_of(spec).support(wrench_rows(model.j, model.j_inv))
@@ -74,7 +74,9 @@ def test_sec_6_2_1_robust_design_passes_check_with_zero_margin() -> None:
     """The robust design passes `check` with a minimum margin of 0 (above it by at most twice
     the printing guard, about 4e-5 N), and its energy is below that of the Table 2 preloads; the
     report gives both energies."""
-    solved = runner.invoke(app, ["solve", str(PATH_SPEC), "--method", "robust", "-f", "json"])
+    solved = runner.invoke(
+        app, ["solve", str(PATH_SPEC), "--method", "robust", "--no-certify", "-f", "json"]
+    )
     assert solved.exit_code == 0, solved.stderr
     document = json.loads(solved.stdout)
     preloads = ",".join(repr(v) for v in document["preloads"])
@@ -161,7 +163,7 @@ def test_lp_objectives_against_vertex_enumeration(tmp_path: Path) -> None:
     data["objective"] = "sum"
     data["method"] = "robust"
     loaded = spec_from_dict(data)
-    result = solve(loaded)
+    result = solve(loaded, certify=False)
     spec = loaded.spec
     psi_home = home_spring_angles(spec, result.home_pose)
     model = build_model(spec, result.evaluation.poses, psi_home, ordered=True, springs_needed=False)
@@ -199,8 +201,8 @@ def test_lp_objectives_against_vertex_enumeration(tmp_path: Path) -> None:
 
 def test_max_torque_objective_gives_the_smallest_largest_preload() -> None:
     loaded = load_spec(PATH_SPEC)
-    by_energy = solve(loaded, method="robust", objective="energy")
-    by_max = solve(loaded, method="robust", objective="max_torque")
+    by_energy = solve(loaded, method="robust", objective="energy", certify=False)
+    by_max = solve(loaded, method="robust", objective="max_torque", certify=False)
     assert np.max(np.abs(by_max.preloads)) <= np.max(np.abs(by_energy.preloads)) + 1e-9
     assert by_max.evaluation.backlash_free
 
@@ -210,7 +212,7 @@ def test_sum_objective_on_the_paper_circle_is_bounded_and_sound() -> None:
     data = yaml.safe_load(PATH_SPEC.read_text())
     data["objective"] = "sum"
     data["method"] = "robust"
-    result = solve(spec_from_dict(data))
+    result = solve(spec_from_dict(data), certify=False)
     assert result.passed and result.robust is not None
     assert result.robust.solver.startswith("highs")
     assert 0.0 <= result.limits.min_margin <= _inside(result)
@@ -237,7 +239,7 @@ def test_margin_is_met_with_the_printing_guard() -> None:
     data = yaml.safe_load(PATH_SPEC.read_text())
     data["method"] = "robust"
     data["limits"] = {"margin": "0.5 N"}
-    result = solve(spec_from_dict(data))
+    result = solve(spec_from_dict(data), certify=False)
     assert 0.5 <= result.limits.min_margin <= 0.5 + _inside(result)
     assert result.limits.meets_margin and result.passed
 
@@ -250,14 +252,14 @@ def test_infeasible_spring_limit_exits_1_and_names_the_conflict(tmp_path: Path) 
     data["limits"] = {"max_spring_torque": "0.5 N*m"}
     spec = tmp_path / "infeasible.yaml"
     spec.write_text(yaml.safe_dump(data))
-    result = runner.invoke(app, ["solve", str(spec)])
+    result = runner.invoke(app, ["solve", str(spec), "--no-certify"])
     assert result.exit_code == 1
     assert result.stderr.startswith("infeasible: ")
     assert "short by at least" in result.stderr  # phase 1 proved it (not a solver's say-so)
     assert "actuator" in result.stderr and "spring" in result.stderr
     assert "max_spring_torque" in result.stderr
     with pytest.raises(InfeasibleError, match="conflict"):
-        solve(spec_from_dict(data))
+        solve(spec_from_dict(data), certify=False)
 
 
 def _random_spec(rng: np.random.Generator, wrench: dict[str, Any]) -> dict[str, Any]:
@@ -294,7 +296,7 @@ WRENCH_SETS = [
 def test_robust_design_passes_check_monte_carlo(seed: int, wrench: dict[str, Any]) -> None:
     """Soundness: random robots, workspaces and wrench sets; the design survives sampling."""
     loaded = spec_from_dict(_random_spec(np.random.default_rng(seed), wrench))
-    result = solve(loaded)
+    result = solve(loaded, certify=False)
     assert result.passed
     checked = check(
         loaded,
@@ -313,6 +315,7 @@ def test_paper_method_refuses_other_wrench_sets() -> None:
     data = yaml.safe_load(PATH_SPEC.read_text())
     data["wrench"] = {"box": [1, 1, 1]}
     with pytest.raises(SpecError, match="norm-bound"):
+<<<<<<< HEAD
         solve(spec_from_dict(data), method="paper")
 
 
@@ -405,3 +408,6 @@ def test_the_sampled_workspace_solve_equals_the_whole_task_optimum(
     np.testing.assert_allclose(result.preloads, whole, rtol=0, atol=PRINT_ROUNDING + 1e-9)
     design = DesignPreloads(result.preloads, result.home_pose, "solve")
     assert result.passed and check(loaded, design).passed
+=======
+        solve(spec_from_dict(data), method="paper", certify=False)
+>>>>>>> a0b3e5b (Certificates in check (--certify, --tolerance-samples) and solve (certified by default, --no-certify), the API's certify(), report models, text; design rows from every box or none; trust region grows when a round is infeasible; energy rows solved in scaled variables)

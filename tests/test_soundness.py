@@ -63,7 +63,7 @@ def test_the_oracle_would_catch_a_wrong_verdict() -> None:
         data = random_spec(rng)
         try:
             loaded = spec_from_dict(data)
-            solved = solve(loaded)
+            solved = solve(loaded, certify=False)
         except (SpecError, InfeasibleError) as error:  # an invalid or infeasible random case
             skipped.append(str(error).splitlines()[0])
             continue

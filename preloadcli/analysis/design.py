@@ -40,7 +40,7 @@ from preloadcli.analysis.model import (
     wrench_set_of,
 )
 from preloadcli.analysis.verdict import judge
-from preloadcli.core.certifier import Budget, CertifiedDesign
+from preloadcli.core.certifier import MAX_TRUST, Budget, CertifiedDesign, InfeasibleRows
 from preloadcli.core.linalg import frobenius_condition, inverse3
 from preloadcli.core.preload import KKTRequirement, PaperPreload, kkt_requirements, paper_preload
 from preloadcli.core.robot import (
@@ -275,11 +275,11 @@ def certified(loaded: LoadedSpec, result: SolveResult, budget: Budget | None = N
     solver = row_solver(result.robust.objective, result.stiffness)
     try:
         design = design_certified(loaded, result.preloads, result.home_pose, solver, budget=budget)
-    except InfeasibleProblem:
+    except InfeasibleRows:
         raise InfeasibleError(
-            "no design is certified over the continuous task (and the tolerances) within 5 % "
-            "of the sampled optimum's assembly angles; the sampled optimum is "
-            f"{', '.join(f'{v:.6f}' for v in result.preloads)} N m (solve --no-certify)"
+            "no design is certified over the continuous task (and the tolerances) within "
+            f"{MAX_TRUST:g} times the sampled optimum's assembly angles; the sampled optimum is "
+            f"{', '.join(f'{v:.6f}' for v in result.preloads)} N m (solved without certification)"
         ) from None
     except RuntimeError as error:
         raise SolverError(f"the certified design could not be found: {error}") from None

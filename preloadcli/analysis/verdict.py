@@ -109,8 +109,8 @@ def judge(
         )
     if not limits.meets_torque_limits:
         reasons.append("a spring torque leaves limits.min_spring_torque / limits.max_spring_torque")
-    if certified is False:
-        reasons.append("not certified")
+    if certified is False and not reasons:  # a sampled failure already says why
+        reasons.append("not certified over the continuous task (see the certificate)")
     return DesignVerdict(
         backlash_free=evaluation.backlash_free,
         limits_met=limits.ok,

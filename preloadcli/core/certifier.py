@@ -914,8 +914,9 @@ def design_rows(
     (tight: it keeps the cancellation between the springs' and the wrench's variation) and
     ``d_j A_i(X)`` the derivative of the coefficients. Requiring the right side to be
     ``>= threshold`` is one linear row in ``T = K z`` per (box, actuator, case). Spring torque
-    limits give rows the same way. A box where a leg may not reach or ``det J`` may vanish
-    gives no rows: it must be split.
+    limits give rows the same way. A box where a leg may not reach, ``det J`` may vanish or
+    an enclosure is unbounded (a box too large for the mean-value form) gives no rows at all:
+    it must be split before a design is accepted.
     """
     count = len(boxes)
     assembly = np.broadcast_to(reference, (count, 3))
@@ -987,7 +988,9 @@ def design_rows(
     box = np.concatenate(which_box)
     actuator = np.concatenate(which)
     loss = np.concatenate(losses)
-    keep = usable[box] & np.isfinite(b) & np.all(np.isfinite(a), axis=-1)
+    finite = np.isfinite(b) & np.all(np.isfinite(a), axis=-1)
+    usable &= np.bincount(box[~finite], minlength=count) == 0  # a box must give every row
+    keep = usable[box]
     b = b - 1e-12 * (1.0 + np.abs(b))  # the rounding of the row's own arithmetic
     rows = DesignRows(a[keep], b[keep], box[keep], actuator[keep], loss[keep])
     return rows, usable, _shares(form, layout, radius)
@@ -1034,8 +1037,18 @@ class CertifiedDesign:
     seconds: float
 
 
-#: Solves ``min objective(T) s.t. a T <= b, lower <= T <= upper`` (the solvers layer's).
+#: Solves ``min objective(T) s.t. a T <= b, lower <= T <= upper`` (the solvers layer's);
+#: raises :class:`InfeasibleRows` when no ``T`` meets them.
 RowSolver = Callable[[FloatArray, FloatArray, FloatArray, FloatArray], FloatArray]
+
+
+class InfeasibleRows(Exception):
+    """No preload meets a round's rows within its trust region."""
+
+
+#: How far the trust region may grow, as a multiple of the sampled design's assembly angles
+#: (plus one radian), before a certified design is given up.
+MAX_TRUST = 4.0
 
 
 def certified_design(
@@ -1066,6 +1079,7 @@ def certified_design(
     started = time.perf_counter()
     stiffness = problem.stiffness
     reference = np.asarray(start, dtype=np.float64) / stiffness
+    start_z = reference.copy()
     rho = np.maximum(0.05 * np.abs(reference), 1e-3)
     groups = [
         _with_references(problem, _initial_boxes(problem, g), path_references)
@@ -1080,8 +1094,10 @@ def certified_design(
         parts = []
         offset = 0
         next_groups = []
+        all_usable = True
         for boxes in groups:
             rows, usable, shares = design_rows(problem, boxes, reference, rho)
+            all_usable &= bool(np.all(usable))
             parts.append((rows, offset))
             d = problem.pieces[boxes.group].dimensions
             tiny = np.all((boxes.hi - boxes.lo)[:, :d] <= budget.min_width, axis=-1)
@@ -1096,7 +1112,19 @@ def certified_design(
         rows_count = len(b)
         lower = stiffness * (reference - rho)
         upper = stiffness * (reference + rho)
-        preloads = solve(a, b, lower, upper)
+        try:
+            preloads = solve(a, b, lower, upper)
+        except InfeasibleRows:
+            # the boxes are too coarse (their rows too conservative) or the region too small:
+            # grow the trust region and halve every box
+            if np.any(rho > MAX_TRUST * (np.abs(start_z) + 1.0)):
+                raise
+            rho = 2.0 * rho
+            groups = [
+                _halve(problem, boxes, shares, problem.pieces[boxes.group].dimensions)
+                for boxes, _, shares in next_groups
+            ]
+            continue
         z = preloads / stiffness
         slack = b - a @ preloads
         active = slack <= 1e-7 * (1.0 + np.abs(b))
@@ -1105,7 +1133,8 @@ def certified_design(
         moved = float(np.max(np.abs(z - reference) / (np.abs(reference) + 1e-3)))
         reference = z
         rho = rho * 2.0 if at_bound else np.maximum(rho / 2.0, 1e-4 * (np.abs(z) + 1e-2))
-        if not at_bound and moved < tolerance and active_loss < budget.precision / 10:
+        converged = not at_bound and moved < tolerance and active_loss < budget.precision / 10
+        if converged and all_usable:  # every box of the task constrains the design
             break
         # split the boxes whose rows bind (or nearly), and every box that gave no rows
         tight = np.zeros(offset, dtype=bool)

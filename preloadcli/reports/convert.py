@@ -214,9 +214,6 @@ def _certificate(result: SolveResult | CheckResult) -> CertificateReport | None:
         lower_bound=_reals(c.lower_bound),
         sampled_min=_floats(c.sampled_min),
         boxes=c.boxes,
-        seconds=c.seconds,
-        boxes_per_second=c.boxes / c.seconds if c.seconds > 0 else 0.0,
-        enclosure_share=c.enclosure_seconds / c.seconds if c.seconds > 0 else 0.0,
         counterexample=counterexample,
         undecided_boxes=int(c.undecided.shape[0]),
         reasons=list(c.reasons),
@@ -385,7 +382,6 @@ def _price(result: SolveResult) -> CertificationPrice | None:
         extra_largest_preload=float(np.max(np.abs(result.preloads)) - np.max(np.abs(sampled))),
         iterations=design.iterations,
         boxes=design.boxes,
-        seconds=design.seconds,
     )
 
 

@@ -123,7 +123,7 @@ def certificate_lines(report: SolveReport | CheckReport) -> list[str]:
         return []
     effort, unit = _effort(report)
     within = " and every robot within the tolerances" if certificate.tolerances else ""
-    run = f"{certificate.boxes} boxes in {certificate.seconds:.2f} s"
+    run = f"{certificate.boxes} boxes"
     if certificate.status == "certified":
         bounds = ", ".join("unknown" if b is None else f"{b:.7g}" for b in certificate.lower_bound)
         least = ", ".join(f"{v:.4f}" for v in certificate.sampled_min)
@@ -214,7 +214,7 @@ def robust_lines(report: SolveReport | CheckReport) -> list[str]:
             + f" N m ({price.sampled_energy:.6g} J); the certified design needs "
             f"{price.extra_energy:.3g} J ({100 * fraction:.3g} %) more energy and "
             f"{price.extra_largest_preload:.3g} N m more largest preload ({price.boxes} boxes, "
-            f"{price.iterations} rounds, {price.seconds:.2f} s)."
+            f"{price.iterations} rounds)."
         )
     return lines
 

@@ -200,13 +200,8 @@ class CertificateReport(ReportModel):
     """Per actuator, the least effort found by ordinary evaluation at the boxes' points
     [effort_unit]: the bound lies below it."""
     boxes: int
-    """Boxes evaluated by the branch and bound."""
-    seconds: float
-    """Time the certifier took."""
-    boxes_per_second: float
-    """boxes / seconds."""
-    enclosure_share: float
-    """The share of the time spent in the interval enclosures."""
+    """Boxes evaluated by the branch and bound (its time is said on standard error: a report
+    holds no run metadata)."""
     counterexample: Counterexample | None
     """With status backlash: where and how; null otherwise."""
     undecided_boxes: int
@@ -440,8 +435,6 @@ class CertificationPrice(ReportModel):
     """Rounds of solving and refining the box constraints."""
     boxes: int
     """Boxes of the final constraints."""
-    seconds: float
-    """Time the certified design took (its verification is in certificate.seconds)."""
 
 
 class _SolveHead(_Header):

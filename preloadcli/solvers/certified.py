@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from preloadcli.core.certifier import RowSolver
+from preloadcli.core.certifier import InfeasibleRows, RowSolver
 from preloadcli.core.robot import FloatArray
 from preloadcli.solvers.robust import (
     FEASIBILITY,
@@ -29,27 +29,35 @@ def row_solver(objective: str, stiffness: FloatArray) -> RowSolver:
 
     Raises
     ------
-    InfeasibleProblem
-        No preload meets the rows within the bounds (with its phase-1 certificate).
+    InfeasibleRows
+        No preload meets the rows within the bounds.
     RuntimeError
         Every solver failed.
     """
     k = np.asarray(stiffness, dtype=np.float64)
 
+    # The energy sum T_k^2 / (2 K_k) is solved in y = T / sqrt(K), where it is sum y_k^2 / 2:
+    # springs whose rates differ by orders of magnitude would otherwise give OSQP a badly
+    # scaled problem. The LPs are solved as they are (HiGHS scales them itself).
+    scale = np.sqrt(k) if objective == "energy" else np.ones(3)
+
     def solve(a: FloatArray, b: FloatArray, lower: FloatArray, upper: FloatArray) -> FloatArray:
         problem = RobustProblem(
-            a=a,
+            a=a * scale,
             b=b,
             pose_index=np.arange(len(b)),
             actuator=np.zeros(len(b), dtype=np.int64),
-            lower=np.asarray(lower, dtype=np.float64),
-            upper=np.asarray(upper, dtype=np.float64),
-            stiffness=k,
+            lower=np.asarray(lower, dtype=np.float64) / scale,
+            upper=np.asarray(upper, dtype=np.float64) / scale,
+            stiffness=k / scale**2,
         )
         try:
-            return solve_problem(problem, objective).preloads
-        except RuntimeError as error:
-            return _fallback(problem, objective, error)
+            try:
+                return scale * solve_problem(problem, objective).preloads
+            except RuntimeError as error:
+                return scale * _fallback(problem, objective, error)
+        except InfeasibleProblem:
+            raise InfeasibleRows() from None
 
     return solve
 
@@ -59,7 +67,8 @@ def _fallback(problem: RobustProblem, objective: str, error: Exception) -> Float
     from scipy.optimize import linprog, minimize
 
     bounds = list(zip(problem.lower, problem.upper, strict=True))
-    start = linprog(np.zeros(3), A_ub=problem.a, b_ub=problem.b, bounds=bounds, method="highs")
+    inner = problem.b - 10 * FEASIBILITY * (1.0 + np.abs(problem.b))  # strictly inside
+    start = linprog(np.zeros(3), A_ub=problem.a, b_ub=inner, bounds=bounds, method="highs")
     if start.status == 2:
         raise InfeasibleProblem(phase_one(problem))
     if start.status != 0:
@@ -69,7 +78,7 @@ def _fallback(problem: RobustProblem, objective: str, error: Exception) -> Float
         start.x,
         method="SLSQP",
         bounds=bounds,
-        constraints=[{"type": "ineq", "fun": lambda t: problem.b - problem.a @ t}],
+        constraints=[{"type": "ineq", "fun": lambda t: inner - problem.a @ t}],
         options={"ftol": 1e-15, "maxiter": 500},
     )
     for candidate in (result.x, start.x):

@@ -116,6 +116,27 @@ method: robust                    # optional: robust (default; the exact minimum
 #   condition_limit: 1.0e6        # number > 1 (default 1e6): poses whose condition number of J
 #                                 # exceeds it are treated as singular (an error naming the pose)
 #   max_poses: 10000000           # integer >= 1 (default 1e7): most task poses analysed
+#   certify:                      # budgets of the certifier (check --certify, the certified solve)
+#     max_boxes: 2000000          # integer >= 1: most boxes of the branch and bound
+#     time_limit: 600             # seconds > 0
+#     min_width: 1.0e-9           # smallest box, as a fraction of a task parameter's range
+#     precision: 0.01             # tighten the certified lower bound to this [N] (0: verdict only)
+
+# tolerances:                     # optional manufacturing tolerances, +- half-widths, each leg and
+#                                 # spring independently; the certified verdict holds for all
+#   robot:                        # of them (shorthand keys for the paper's robot; base, anchor,
+#     base_radius: 0.1 mm         # length, direction, proximal, distal for legs of each kind)
+#     platform_radius: 0.05 mm    # each platform joint radially
+#     leg_length: 0.05 mm         # each leg
+#     # base: 0.1 mm              # each coordinate of each base point (legs)
+#     # anchor: 0.05 mm           # each coordinate of each platform joint (legs)
+#     # length: 0.05 mm           # 3-PRR legs; proximal, distal: 3-RRR links
+#     # direction: 0.1 deg        # 3-PRR slider lines
+#     # proximal: 0.05 mm         # 3-RRR proximal links
+#     # distal: 0.05 mm           # 3-RRR distal links
+#   springs:
+#     stiffness: 10 %             # each spring's rate, relative (or 0.1)
+#     assembly_angle: 0.5 deg     # each spring's assembly (wind-up) angle
 
 # design:                         # optional: a design for `preload check` (and `preload batch`)
 #   preloads: [0.6148 N*m, 0.8137 N*m, 0.9965 N*m]  # moments: spring torques at the home pose
