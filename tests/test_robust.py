@@ -84,7 +84,11 @@ def test_sec_6_2_1_robust_design_passes_check_with_zero_margin() -> None:
     assert checked.exit_code == 0
     report = json.loads(checked.stdout)
     assert report["backlash_free"] is True
-    assert 0.0 <= report["min_margin"] <= _inside(solve(load_spec(PATH_SPEC), method="robust"))
+    assert (
+        0.0
+        <= report["min_margin"]
+        <= _inside(solve(load_spec(PATH_SPEC), method="robust", certify=False))
+    )
     # F = sum T_k^2 / (2 K_S,k) (Eq. 23) with K_S = 1 N m/rad, written out here
     table_2_energy = 0.5 * float(np.sum(TABLE_2**2))
     assert table_2_energy == pytest.approx(1.00244, abs=1e-5)  # from Table 2's printed digits
@@ -315,8 +319,7 @@ def test_paper_method_refuses_other_wrench_sets() -> None:
     data = yaml.safe_load(PATH_SPEC.read_text())
     data["wrench"] = {"box": [1, 1, 1]}
     with pytest.raises(SpecError, match="norm-bound"):
-<<<<<<< HEAD
-        solve(spec_from_dict(data), method="paper")
+        solve(spec_from_dict(data), method="paper", certify=False)
 
 
 def test_a_wrench_case_outside_the_set_constrains_the_design() -> None:
@@ -325,13 +328,13 @@ def test_a_wrench_case_outside_the_set_constrains_the_design() -> None:
     data = yaml.safe_load(PATH_SPEC.read_text())
     data["method"] = "robust"
     data["wrench"]["cases"] = [[0.0, 0.0, 3.0]]
-    result = solve(spec_from_dict(data))
+    result = solve(spec_from_dict(data), certify=False)
     assert result.passed
     case = result.evaluation.cases[0]
     epsilon = result.evaluation.epsilon
     assert case.backlash_free and np.min(case.min_force) >= -epsilon
     assert np.min(case.min_force) <= -epsilon + _inside(result)  # the case binds
-    without = solve(load_spec(PATH_SPEC), method="robust")
+    without = solve(load_spec(PATH_SPEC), method="robust", certify=False)
     assert np.any(without.preloads < result.preloads - 1e-3)  # it asked for more preload
 
 
@@ -340,8 +343,8 @@ def test_the_paper_comparison_equals_the_paper_solve(name: str) -> None:
     """The robust report's paper-method preloads, from the models the robust solve built (the
     path; the workspace's boundary), equal those of ``solve --method paper``."""
     loaded = load_spec(SPECS / name)
-    robust_result = solve(loaded, method="robust")
-    paper = solve(loaded, method="paper")
+    robust_result = solve(loaded, method="robust", certify=False)
+    paper = solve(loaded, method="paper", certify=False)
     assert robust_result.robust is not None and robust_result.robust.paper_preloads is not None
     np.testing.assert_allclose(robust_result.robust.paper_preloads, paper.preloads, rtol=1e-13)
 
@@ -389,7 +392,7 @@ def test_the_sampled_workspace_solve_equals_the_whole_task_optimum(
     workspace["resolution"] = workspace["disk"]["radius"] / 45  # ~6400 positions x 3 orientations
     data["analysis"] = {"max_poses": 10_000_000}
     if limits:
-        free = solve(spec_from_dict(data), objective=objective).evaluation
+        free = solve(spec_from_dict(data), objective=objective, certify=False).evaluation
         low, high = free.spring_torque_min, free.spring_torque_max
         span = high - low
         data["limits"] = {
@@ -397,7 +400,7 @@ def test_the_sampled_workspace_solve_equals_the_whole_task_optimum(
             "max_spring_torque": (high + 10 * span).tolist(),
         }
     loaded = spec_from_dict(data)
-    result = solve(loaded, objective=objective)
+    result = solve(loaded, objective=objective, certify=False)
     assert result.robust is not None
     if limits:
         assert any(c.kind == "spring limit" for c in result.robust.active)
@@ -408,6 +411,3 @@ def test_the_sampled_workspace_solve_equals_the_whole_task_optimum(
     np.testing.assert_allclose(result.preloads, whole, rtol=0, atol=PRINT_ROUNDING + 1e-9)
     design = DesignPreloads(result.preloads, result.home_pose, "solve")
     assert result.passed and check(loaded, design).passed
-=======
-        solve(spec_from_dict(data), method="paper", certify=False)
->>>>>>> a0b3e5b (Certificates in check (--certify, --tolerance-samples) and solve (certified by default, --no-certify), the API's certify(), report models, text; design rows from every box or none; trust region grows when a round is infeasible; energy rows solved in scaled variables)
