@@ -334,11 +334,17 @@ def design_certified(
     solve: RowSolver,
     *,
     budget: Budget | None = None,
+    rounding: float = 0.0,
 ) -> CertifiedDesign:
     """Preloads whose constraints hold over the continuous task and the tolerances, refined
     from the sampled optimum ``start`` [N m] (:func:`~preloadcli.core.certifier.certified_design`).
     """
     setup = certification_problem(loaded, home_pose)
     return certified_design(
-        setup.problem, start, solve, budget or budget_of(loaded.spec), setup.references
+        setup.problem,
+        start,
+        solve,
+        budget or budget_of(loaded.spec),
+        setup.references,
+        rounding=rounding,
     )

@@ -274,7 +274,17 @@ def certified(loaded: LoadedSpec, result: SolveResult, budget: Budget | None = N
         return dataclasses.replace(result, certification=certificate)
     solver = row_solver(result.robust.objective, result.stiffness)
     try:
-        design = design_certified(loaded, result.preloads, result.home_pose, solver, budget=budget)
+        design = design_certified(
+            loaded,
+            result.preloads,
+            result.home_pose,
+            solver,
+            budget=budget,
+            rounding=PRINT_ROUNDING,
+        )
+        design = dataclasses.replace(  # the design as printed (its rows allow the rounding)
+            design, preloads=np.round(design.preloads, PRELOAD_DECIMALS)
+        )
     except InfeasibleRows:
         raise InfeasibleError(
             "no design is certified over the continuous task (and the tolerances) within "

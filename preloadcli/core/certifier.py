@@ -135,6 +135,7 @@ class Problem:
     ordered: bool
     torque_limits: tuple[FloatArray | None, FloatArray | None] = (None, None)
     strokes: tuple[tuple[float, float] | None, ...] = (None, None, None)
+    cache: dict[str, Any] = field(default_factory=dict, compare=False, repr=False)
 
 
 @dataclass(frozen=True)
@@ -320,7 +321,7 @@ def _quantities(
     robot, factors, angle_errors = problem.tolerances.apply(problem.robot, params[d:])
     home = problem.home_pose
     model = model_at(xp, robot, x, y, theta)
-    start = model_at(xp, robot, float(home[0]), float(home[1]), float(home[2]))
+    start = _home_model(xp, problem, robot, rigorous=not isinstance(x, np.ndarray | float))
     dpsi = angle_changes(xp, model.states, start.states, theta - float(home[2]), near)
     rates = tuple(float(problem.stiffness[k]) * factors[k] for k in range(3))
     terms = effort_terms(
@@ -350,6 +351,23 @@ def _quantities(
         out["coefficients"] = [terms.coefficients[i][k] for i in range(3) for k in range(3)]
         out["torque_rates"] = list(terms.rates)
     return out
+
+
+def _home_model(xp: Any, problem: Problem, robot: Robot, rigorous: bool) -> Any:
+    """The robot at the home pose: once per problem for the nominal robot (as thin intervals
+    where the evaluation is rigorous), per call for a toleranced one (it depends on them)."""
+    home = problem.home_pose
+    if problem.tolerances.count:
+        return model_at(xp, robot, float(home[0]), float(home[1]), float(home[2]))
+    key = "interval" if rigorous else "float"
+    cache = problem.cache
+    if key not in cache:
+        if rigorous:
+            x, y, theta = (Interval.point(np.asarray(float(v))) for v in home)
+        else:
+            x, y, theta = (float(v) for v in home)
+        cache[key] = model_at(xp, robot, x, y, theta)
+    return cache[key]
 
 
 _ORDER = (
@@ -1015,7 +1033,10 @@ class CertifiedDesign:
     Attributes
     ----------
     preloads : ndarray, shape (3,)
-        Preloads ``T = K zeta0`` [N m] whose efforts are proven >= threshold over every box.
+        Preloads ``T = K zeta0`` [N m] that meet the rows of every box covering the task.
+    complete : bool
+        Every box gave rows in the round that found ``preloads`` (else the design is not
+        proven by its rows, only by a certificate).
     iterations : int
         Rounds of solve and refine.
     boxes : int
@@ -1030,6 +1051,7 @@ class CertifiedDesign:
     """
 
     preloads: FloatArray
+    complete: bool
     iterations: int
     boxes: int
     rows: int
@@ -1051,6 +1073,82 @@ class InfeasibleRows(Exception):
 MAX_TRUST = 4.0
 
 
+class _DesignGroup:
+    """The boxes of one piece kind in a certified design, with the rows each box gave and the
+    trust region those rows hold for (rows are recomputed only for boxes whose region does not
+    contain the current one)."""
+
+    def __init__(self, problem: Problem, boxes: _Boxes) -> None:
+        self.problem = problem
+        self.d = problem.pieces[boxes.group].dimensions
+        self.boxes = boxes
+        count = len(boxes)
+        self.low = np.full((count, 3), np.inf)  # the region each box's rows hold for
+        self.high = np.full((count, 3), -np.inf)
+        self.usable = np.zeros(count, dtype=bool)
+        self.shares = np.zeros_like(boxes.lo)
+        self.rows = DesignRows(
+            np.zeros((0, 3)),
+            np.zeros(0),
+            np.zeros(0, np.int64),
+            np.zeros(0, np.int64),
+            np.zeros(0),
+        )
+
+    def update(self, reference: FloatArray, rho: FloatArray) -> None:
+        """Rows of every box valid over ``[reference - rho, reference + rho]``."""
+        low, high = reference - rho, reference + rho
+        stale = np.any((self.low > low) | (self.high < high), axis=-1)
+        if not np.any(stale):
+            return
+        index = np.flatnonzero(stale)
+        rows, usable, shares = design_rows(self.problem, self.boxes.take(stale), reference, rho)
+        old = self.rows
+        keep = ~stale[old.box]
+        self.rows = DesignRows(
+            np.concatenate([old.a[keep], rows.a]),
+            np.concatenate([old.b[keep], rows.b]),
+            np.concatenate([old.box[keep], index[rows.box]]),
+            np.concatenate([old.actuator[keep], rows.actuator]),
+            np.concatenate([old.loss[keep], rows.loss]),
+        )
+        self.usable[index] = usable
+        self.shares[index] = shares
+        self.low[index] = low
+        self.high[index] = high
+
+    def split(self, mask: np.ndarray) -> None:
+        """Halve the boxes of ``mask`` (their rows are dropped; the children have none yet)."""
+        if not np.any(mask):
+            return
+        keep = ~mask
+        renumber = np.cumsum(keep) - 1
+        rows = self.rows
+        kept_rows = keep[rows.box]
+        halves = _halve(self.problem, self.boxes.take(mask), self.shares[mask], self.d)
+        fresh = len(halves)
+        self.boxes = _join([self.boxes.take(keep), halves])
+        self.rows = DesignRows(
+            rows.a[kept_rows],
+            rows.b[kept_rows],
+            renumber[rows.box[kept_rows]],
+            rows.actuator[kept_rows],
+            rows.loss[kept_rows],
+        )
+
+        def grow(values: np.ndarray, fill: float | bool) -> np.ndarray:
+            extra = np.full((fresh,) + values.shape[1:], fill, dtype=values.dtype)
+            return np.concatenate([values[keep], extra])
+
+        self.low = grow(self.low, np.inf)
+        self.high = grow(self.high, -np.inf)
+        self.usable = grow(self.usable, False)
+        self.shares = np.concatenate([self.shares[keep], np.zeros((fresh, self.shares.shape[1]))])
+
+    def tiny(self, min_width: float) -> np.ndarray:
+        return np.all((self.boxes.hi - self.boxes.lo)[:, : self.d] <= min_width, axis=-1)
+
+
 def certified_design(
     problem: Problem,
     start: FloatArray,
@@ -1059,6 +1157,7 @@ def certified_design(
     path_references: list[FloatArray] | None = None,
     max_iterations: int = 40,
     tolerance: float = 1e-6,
+    rounding: float = 0.0,
 ) -> CertifiedDesign:
     """A design whose constraints hold over boxes covering the continuous task, refined where
     it is tight.
@@ -1067,14 +1166,22 @@ def certified_design(
     builds the rows of :func:`design_rows` over the current boxes, solves for the preloads,
     splits the boxes whose rows bind (their loss is what keeps the design from the continuum's
     optimum), and moves the trust region to the new design (shrinking it once the design stops
-    moving). It ends when the binding rows give away less than ``budget.precision / 10`` and
-    the design moved less than ``tolerance`` (relative), or after ``max_iterations``.
+    moving; a box's rows are rebuilt only when the new region leaves the one they hold for).
+    It ends when the binding rows give away less than ``budget.precision / 10`` and the design
+    moved less than ``tolerance`` (relative), or after ``max_iterations``. A round whose rows
+    have no solution grows the trust region and halves every box.
+
+    ``rounding`` [N m]: the design may be rounded by up to this per preload (to print it), so
+    every row is tightened by ``rounding ||a_r||_1`` and the trust region by ``rounding``: the
+    rounded design meets every row too.
 
     Raises
     ------
     RuntimeError
         A box cannot give rows (a leg may not reach or ``J`` may be singular there) even at
         the smallest width: the task is not certifiable as given.
+    InfeasibleRows
+        No design within :data:`MAX_TRUST` of the start meets the rows.
     """
     started = time.perf_counter()
     stiffness = problem.stiffness
@@ -1082,36 +1189,30 @@ def certified_design(
     start_z = reference.copy()
     rho = np.maximum(0.05 * np.abs(reference), 1e-3)
     groups = [
-        _with_references(problem, _initial_boxes(problem, g), path_references)
+        _DesignGroup(
+            problem, _with_references(problem, _initial_boxes(problem, g), path_references)
+        )
         for g in range(len(problem.pieces))
     ]
     preloads = np.asarray(start, dtype=np.float64)
     active_loss = np.inf
     rows_count = 0
+    complete = False
     iteration = 0
     while iteration < max_iterations:
         iteration += 1
-        parts = []
-        offset = 0
-        next_groups = []
-        all_usable = True
-        for boxes in groups:
-            rows, usable, shares = design_rows(problem, boxes, reference, rho)
-            all_usable &= bool(np.all(usable))
-            parts.append((rows, offset))
-            d = problem.pieces[boxes.group].dimensions
-            tiny = np.all((boxes.hi - boxes.lo)[:, :d] <= budget.min_width, axis=-1)
-            if np.any(~usable & tiny):
+        for group in groups:
+            group.update(reference, rho)
+            if np.any(~group.usable & group.tiny(budget.min_width)):
                 raise RuntimeError("a box of the task cannot be certified at the smallest width")
-            next_groups.append((boxes, usable, shares))
-            offset += len(boxes)
-        a = np.concatenate([rows.a for rows, _ in parts])
-        b = np.concatenate([rows.b for rows, _ in parts])
-        loss = np.concatenate([rows.loss for rows, _ in parts])
-        owner = np.concatenate([rows.box + off for rows, off in parts])
+        usable_now = all(bool(np.all(group.usable)) for group in groups)
+        a = np.concatenate([group.rows.a for group in groups])
+        b = np.concatenate([group.rows.b for group in groups])
+        b = b - rounding * np.sum(np.abs(a), axis=-1)  # rows met after rounding too
+        loss = np.concatenate([group.rows.loss for group in groups])
         rows_count = len(b)
-        lower = stiffness * (reference - rho)
-        upper = stiffness * (reference + rho)
+        lower = stiffness * (reference - rho) + rounding
+        upper = stiffness * (reference + rho) - rounding
         try:
             preloads = solve(a, b, lower, upper)
         except InfeasibleRows:
@@ -1120,45 +1221,43 @@ def certified_design(
             if np.any(rho > MAX_TRUST * (np.abs(start_z) + 1.0)):
                 raise
             rho = 2.0 * rho
-            groups = [
-                _halve(problem, boxes, shares, problem.pieces[boxes.group].dimensions)
-                for boxes, _, shares in next_groups
-            ]
+            for group in groups:
+                group.split(~group.tiny(budget.min_width))
             continue
+        complete = usable_now
         z = preloads / stiffness
         slack = b - a @ preloads
         active = slack <= 1e-7 * (1.0 + np.abs(b))
         active_loss = float(np.max(loss[active], initial=0.0))
-        at_bound = np.any(np.abs(z - reference) >= rho * (1.0 - 1e-9))
+        edge = 1e-9 * (1.0 + np.abs(preloads)) + 1e-6 * (upper - lower)
+        at_bound = bool(np.any((preloads <= lower + edge) | (preloads >= upper - edge)))
         moved = float(np.max(np.abs(z - reference) / (np.abs(reference) + 1e-3)))
-        reference = z
-        rho = rho * 2.0 if at_bound else np.maximum(rho / 2.0, 1e-4 * (np.abs(z) + 1e-2))
-        converged = not at_bound and moved < tolerance and active_loss < budget.precision / 10
-        if converged and all_usable:  # every box of the task constrains the design
-            break
+        if at_bound:  # recentre on the new design, with a larger region
+            reference, rho = z, rho * 2.0
+        else:  # shrink, within the old region where it can (the untouched boxes' rows hold)
+            smaller = np.maximum(rho / 2.0, 1e-4 * (np.abs(z) + 1e-2))
+            inside = np.minimum(smaller, rho - np.abs(z - reference))
+            rho = inside if np.all(inside >= smaller / 4.0) else smaller
+            reference = z
+        if not at_bound and moved < tolerance and active_loss < budget.precision / 10:
+            if complete:  # every box of the task constrains the design
+                break
         # split the boxes whose rows bind (or nearly), and every box that gave no rows
-        tight = np.zeros(offset, dtype=bool)
-        tight[owner[slack <= np.maximum(loss, 1e-12) + 1e-7 * (1.0 + np.abs(b))]] = True
-        groups = []
-        start_index = 0
-        for boxes, usable, shares in next_groups:
-            d = problem.pieces[boxes.group].dimensions
-            mine = tight[start_index : start_index + len(boxes)] | ~usable
-            tiny = np.all((boxes.hi - boxes.lo)[:, :d] <= budget.min_width, axis=-1)
-            mine &= ~tiny
-            start_index += len(boxes)
-            keep = boxes.take(~mine)
-            if np.any(mine):
-                halves = _halve(problem, boxes.take(mine), shares[mine], d)
-                groups.append(_join([keep, halves]))
-            else:
-                groups.append(keep)
-        if sum(len(g) for g in groups) > budget.max_boxes:
+        near = slack <= np.maximum(loss, 1e-12) + 1e-7 * (1.0 + np.abs(b))
+        offset = 0
+        for group in groups:
+            mine = np.zeros(len(group.boxes), dtype=bool)
+            count = len(group.rows.b)
+            mine[group.rows.box[near[offset : offset + count]]] = True
+            offset += count
+            group.split((mine | ~group.usable) & ~group.tiny(budget.min_width))
+        if sum(len(group.boxes) for group in groups) > budget.max_boxes:
             break
     return CertifiedDesign(
         preloads=preloads,
+        complete=complete,
         iterations=iteration,
-        boxes=sum(len(g) for g in groups),
+        boxes=sum(len(group.boxes) for group in groups),
         rows=rows_count,
         active_loss=active_loss,
         seconds=time.perf_counter() - started,
