@@ -40,19 +40,23 @@ def _printed_preloads(markdown: str) -> list[str]:
     return values
 
 
-def _solve_then_check(data: dict[str, Any], folder: Path) -> float | None:
-    """Solve (robust), check the printed preloads and the JSON report's; the check's minimum
-    margin, or None when no design exists (exit 1 with a certificate)."""
+def _solve_then_check(data: dict[str, Any], folder: Path, certify: bool = True) -> float | None:
+    """Solve (robust; certified unless ``certify`` is False), check the printed preloads and
+    the JSON report's; the check's minimum margin, or None when no design exists (exit 1 with
+    a certificate)."""
     spec = folder / "spec.yaml"
     spec.write_text(yaml.safe_dump(data))
-    solved = runner.invoke(app, ["solve", str(spec), "--method", "robust", "-f", "markdown"])
+    flag = "--certify" if certify else "--no-certify"
+    solved = runner.invoke(app, ["solve", str(spec), "--method", "robust", flag, "-f", "markdown"])
     if solved.exit_code == 1:
         assert solved.stderr.startswith("infeasible: ")
         return None
     assert solved.exit_code == 0, solved.stderr
     printed = ",".join(_printed_preloads(solved.stdout))
     report = folder / "solved.json"
-    written = runner.invoke(app, ["solve", str(spec), "--method", "robust", "-o", str(report)])
+    written = runner.invoke(
+        app, ["solve", str(spec), "--method", "robust", flag, "-o", str(report)]
+    )
     assert written.exit_code == 0, written.stderr
     margins = []
     for preloads in (printed, str(report)):
@@ -78,14 +82,15 @@ def test_bundled_specs_printed_designs_pass_check(name: str, margin: float, tmp_
 
 @pytest.mark.parametrize("margin", [0.0, 0.5], ids=["margin 0", "margin 0.5 N"])
 def test_random_specs_printed_designs_pass_check(margin: float, tmp_path: Path) -> None:
-    """Random robots, tasks and wrench sets (tests/soundness.py); at least six solvable."""
+    """Random robots, tasks and wrench sets (tests/soundness.py); at least six solvable. The
+    sampled designs (--no-certify; the bundled specs above are solved certified)."""
     solved = 0
     for seed in range(12):
         data = json.loads(json.dumps(random_spec(np.random.default_rng(seed)), default=int))
         data["limits"] = {"margin": margin}
         folder = tmp_path / str(seed)
         folder.mkdir()
-        if _solve_then_check(data, folder) is not None:
+        if _solve_then_check(data, folder, certify=False) is not None:
             solved += 1
     assert solved >= 6
 
@@ -99,7 +104,7 @@ def test_a_feasible_set_thinner_than_the_printing_keeps_full_precision(tmp_path:
 
     data = yaml.safe_load((SPECS / "wei-simaan-2010-path.yaml").read_text())
     data["method"] = "robust"
-    free = solve(spec_from_dict(data))
+    free = solve(spec_from_dict(data), certify=False)
     low, high = free.evaluation.spring_torque_min[0], free.evaluation.spring_torque_max[0]
     top = float(high + 0.05)  # a window above the free optimum's torques: the limit binds
     data["limits"] = {
@@ -107,7 +112,7 @@ def test_a_feasible_set_thinner_than_the_printing_keeps_full_precision(tmp_path:
         "min_spring_torque": [top - float(high - low) - 4e-7, -10.0, -10.0],
     }
     loaded = spec_from_dict(data)
-    result = solve(loaded)
+    result = solve(loaded, certify=False)
     assert result.passed and result.robust is not None and result.robust.guard == 0.0
     assert any("thinner than the printing's rounding" in note for note in result.notes)
     assert not np.allclose(result.preloads, np.round(result.preloads, PRELOAD_DECIMALS), 0, 1e-12)

@@ -56,9 +56,9 @@ def test_the_retry_chain_finds_the_design_that_exists(seed: int) -> None:
     it passes check, and its energy is no more than the max_torque design's (a feasible point
     of the same problem), up to the printing's rounding."""
     loaded = spec_from_dict(random_spec(np.random.default_rng(seed)))
-    by_max = solve(loaded, objective="max_torque")
+    by_max = solve(loaded, objective="max_torque", certify=False)
     assert by_max.passed
-    by_energy = solve(loaded)
+    by_energy = solve(loaded, certify=False)
     assert by_energy.passed and by_energy.robust is not None
     k = np.asarray(loaded.spec.springs.stiffness) * np.ones(3)
     rounding = 2 * robust.PRINT_ROUNDING * np.sum((np.abs(by_max.preloads) + 1.0) / k)
