@@ -183,6 +183,7 @@ def _workspace(task: Task) -> list[Pieces]:
         angle_splits = 1
     h = workspace.resolution
     region = workspace.region
+    splits: tuple[int, ...]
     if isinstance(region, Disk):
         radius = region.radius
         splits = (max(1, math.ceil(radius / h)), max(4, math.ceil(2 * math.pi * radius / h)))
@@ -235,7 +236,8 @@ def triangulate(vertices: FloatArray) -> FloatArray:
                 break
         else:
             raise ValueError("the polygon could not be triangulated (is it simple?)")
-    triangles.append(tuple(points[p] for p in remaining))
+    a, b, c = (points[p] for p in remaining)
+    triangles.append((a, b, c))
     return np.asarray(triangles, dtype=np.float64)
 
 

@@ -99,7 +99,7 @@ def tolerances_of(spec: Spec) -> Tolerances:
     angle = (springs_tol.assembly_angle or 0.0,) * 3
     names += [f"springs.stiffness (spring {k + 1})" for k in range(3) if stiffness[k]]
     names += [f"springs.assembly_angle (spring {k + 1})" for k in range(3) if angle[k]]
-    return Tolerances(tuple(geometry), stiffness, angle, tuple(names))  # type: ignore[arg-type]
+    return Tolerances(tuple(geometry), stiffness, angle, tuple(names))
 
 
 def budget_of(
@@ -231,7 +231,7 @@ def most_sensitive(problem: Problem, assembly: FloatArray, pose: FloatArray) -> 
             rates,
             errors,
             problem.wrench_set,
-            problem.cases,  # type: ignore[arg-type]
+            problem.cases,
         )
     efforts = [
         terms.offsets[i] - sum(terms.coefficients[i][k] * float(assembly[k]) for k in range(3))

@@ -713,7 +713,7 @@ def _solve_guarded(
     SolverError
         The retry chain found no checked solution.
     """
-    from preloadcli.solvers.robust import InfeasibleProblem, SolverFailure, solve_problem
+    from preloadcli.solvers.robust import SolverFailure, solve_problem
 
     problem = build(PRINT_ROUNDING)
     try:

@@ -90,8 +90,8 @@ class Tolerances:
             if width:
                 angles[k] = deltas[position] * width
                 position += 1
-        robot_out = robot.with_legs(tuple(legs))  # type: ignore[arg-type]
-        return robot_out, tuple(factors), tuple(angles)  # type: ignore[return-value]
+        robot_out = robot.with_legs(tuple(legs))
+        return robot_out, tuple(factors), tuple(angles)
 
 
 @dataclass(frozen=True)
@@ -331,7 +331,7 @@ def _quantities(
         rates,
         angle_errors,
         problem.wrench_set,
-        problem.cases,  # type: ignore[arg-type]
+        problem.cases,
     )
     out: dict[str, list[Any]] = {
         "det": [model.maps.det],
@@ -362,11 +362,12 @@ def _home_model(xp: Any, problem: Problem, robot: Robot, rigorous: bool) -> Any:
     key = "interval" if rigorous else "float"
     cache = problem.cache
     if key not in cache:
-        if rigorous:
-            x, y, theta = (Interval.point(np.asarray(float(v))) for v in home)
-        else:
-            x, y, theta = (float(v) for v in home)
-        cache[key] = model_at(xp, robot, x, y, theta)
+        pose: tuple[Any, ...] = (
+            tuple(Interval.point(np.asarray(float(v))) for v in home)
+            if rigorous
+            else tuple(float(v) for v in home)
+        )
+        cache[key] = model_at(xp, robot, *pose)
     return cache[key]
 
 
@@ -918,7 +919,7 @@ class DesignRows:
 
 def design_rows(
     problem: Problem, boxes: _Boxes, reference: FloatArray, rho: FloatArray
-) -> tuple[DesignRows, np.ndarray]:
+) -> tuple[DesignRows, np.ndarray, FloatArray]:
     """Rigorous linear constraints of a design over each box (and whether the box is usable).
 
     For actuator ``i`` over a box with centre ``c`` and half-widths ``r_j``, by the mean-value

@@ -85,7 +85,7 @@ def angle_changes(
         else:
             turn = xp.arctan2(cross, dot, near=near[..., k])
         out.append(turn - state.turns * turned if state.turns else turn)
-    return tuple(out)  # type: ignore[return-value]
+    return tuple(out)
 
 
 @dataclass(frozen=True)
@@ -155,11 +155,11 @@ def effort_terms(
             along = r0 * float(w[0]) + r1 * float(w[1]) + r2 * float(w[2])
             cases_out[index].append(-share - along)
     return EffortTerms(
-        coefficients=tuple(coefficients),  # type: ignore[arg-type]
-        offsets=tuple(offsets),  # type: ignore[arg-type]
-        case_offsets=tuple(tuple(case) for case in cases_out),  # type: ignore[misc]
+        coefficients=tuple(coefficients),
+        offsets=tuple(offsets),
+        case_offsets=tuple(tuple(case) for case in cases_out),
         rates=rates,
-        torque_offsets=free,  # type: ignore[arg-type]
+        torque_offsets=free,
     )
 
 

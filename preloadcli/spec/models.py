@@ -362,6 +362,10 @@ class _LegModel(_SpecModel):
     """The platform joint in the platform frame [m] (relative to the platform's reference point,
     whose pose the task gives)."""
 
+    def to_core(self) -> Any:
+        """The core model's leg (SI); each architecture's leg model defines it."""
+        raise NotImplementedError
+
 
 class PrrLeg(_LegModel):
     """A 3-PRR leg: a slider on a line of the base, a leg of fixed length to the platform."""
@@ -1129,6 +1133,7 @@ class Spec(_SpecModel):
             return tolerances
         given = [name for name, value in tolerances.robot if value is not None]
         shorthand = ("base_radius", "platform_radius", "leg_length")
+        allowed: tuple[str, ...]
         if isinstance(robot, PrrRobot):
             allowed = shorthand + ("base", "anchor", "length", "direction")
         elif isinstance(robot, PrrLegsRobot):
