@@ -23,6 +23,7 @@ within ``precision`` of the least sampled value, so that it can be reported besi
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -32,7 +33,8 @@ import numpy as np
 
 from preloadcli import continuum
 from preloadcli.core import numeric
-from preloadcli.core.architecture import Robot
+from preloadcli.core.architecture import ActuatorMaps, Robot
+from preloadcli.core.dual import Dual, narrowed, widened
 from preloadcli.core.effort import angle_changes, effort_terms, model_at
 from preloadcli.core.enclosure import CentredForm, centred_form
 from preloadcli.core.intervals import Interval, stack
@@ -156,6 +158,9 @@ class Budget:
         least sampled value [N or N m] (0: prove the verdict only).
     batch : int
         Boxes evaluated per vectorised call.
+    tighten_boxes, tighten_seconds : int, float
+        How many of the boxes (and seconds) may go to tightening the bound to ``precision``
+        once a box is proven: the verdict never waits for it.
     """
 
     max_boxes: int = 2_000_000
@@ -163,6 +168,8 @@ class Budget:
     time_limit: float = 600.0
     precision: float = 0.01
     batch: int = 4096
+    tighten_boxes: int = 100_000
+    tighten_seconds: float = 5.0
 
 
 @dataclass(frozen=True)
@@ -203,7 +210,8 @@ class Certificate:
         ``certified``, ``backlash`` (a counterexample) or ``undecided``.
     lower_bound : ndarray, shape (3,)
         Per actuator, a certified lower bound of its minimum worst-case effort over the
-        continuous task (and the listed cases, and the tolerances) [N or N m].
+        continuous task (and the listed cases, and the tolerances) [N or N m]; ``-inf`` where
+        part of the task was never evaluated (the run stopped at a counterexample or a budget).
     sampled_min : ndarray, shape (3,)
         Per actuator, the least effort found by ordinary evaluation at the boxes' points.
     boxes : int
@@ -258,9 +266,14 @@ class _Boxes:
     hi: FloatArray  # (B, d + t)
     near: FloatArray  # (B, 3) branch reference of each spring's arctan2 term
     bound: FloatArray  # (B, 3) a lower bound of each actuator's effort over the box
+    proven: np.ndarray | None = None  # (B,) inside a box already proven (split to tighten)
 
     def __len__(self) -> int:
         return int(self.piece.shape[0])
+
+    @property
+    def inside_proven(self) -> np.ndarray:
+        return np.zeros(len(self), dtype=bool) if self.proven is None else self.proven
 
     def take(self, mask: np.ndarray) -> _Boxes:
         return _Boxes(
@@ -270,6 +283,7 @@ class _Boxes:
             self.hi[mask],
             self.near[mask],
             self.bound[mask],
+            self.inside_proven[mask],
         )
 
 
@@ -317,12 +331,19 @@ def _quantities(
     ``torque_rates`` (3).
     """
     d = pieces.dimensions
-    x, y, theta = continuum.pose(xp, pieces, rows, params[:d])
+    directions = params[0].directions if isinstance(params[0], Dual) else 0
+    springs_only = not problem.tolerances.geometry
+    task = params[:d]
+    if springs_only and directions > d:  # the kinematics depend on the task's parameters only
+        task = tuple(narrowed(p, d) for p in task)
+    x, y, theta = continuum.pose(xp, pieces, rows, task)
     robot, factors, angle_errors = problem.tolerances.apply(problem.robot, params[d:])
     home = problem.home_pose
     model = model_at(xp, robot, x, y, theta)
     start = _home_model(xp, problem, robot, rigorous=not isinstance(x, np.ndarray | float))
     dpsi = angle_changes(xp, model.states, start.states, theta - float(home[2]), near)
+    if springs_only and directions > d:
+        model, dpsi = _widened(model, directions), tuple(widened(v, directions) for v in dpsi)
     rates = tuple(float(problem.stiffness[k]) * factors[k] for k in range(3))
     terms = effort_terms(
         xp,
@@ -353,11 +374,32 @@ def _quantities(
     return out
 
 
+def _widened(model: Any, directions: int) -> Any:
+    """The kinematics' numbers padded with zero derivatives up to ``directions``."""
+    maps = model.maps
+    states = tuple(
+        dataclasses.replace(
+            state,
+            **{
+                name: widened(getattr(state, name), directions)
+                for name in ("q", "reach", "spring_x", "spring_y")
+            },
+        )
+        for state in model.states
+    )
+    wider = ActuatorMaps(
+        rows=tuple(tuple(widened(v, directions) for v in row) for row in maps.rows),
+        springs=tuple(tuple(widened(v, directions) for v in row) for row in maps.springs),
+        det=widened(maps.det, directions),
+    )
+    return dataclasses.replace(model, states=states, maps=wider)
+
+
 def _home_model(xp: Any, problem: Problem, robot: Robot, rigorous: bool) -> Any:
-    """The robot at the home pose: once per problem for the nominal robot (as thin intervals
-    where the evaluation is rigorous), per call for a toleranced one (it depends on them)."""
+    """The robot at the home pose: once per problem for the nominal geometry (as thin intervals
+    where the evaluation is rigorous), per call where the geometry is toleranced."""
     home = problem.home_pose
-    if problem.tolerances.count:
+    if problem.tolerances.geometry:  # the home pose's kinematics depend on the tolerances
         return model_at(xp, robot, float(home[0]), float(home[1]), float(home[2]))
     key = "interval" if rigorous else "float"
     cache = problem.cache
@@ -590,7 +632,7 @@ class _Run:
         ok_limits = _within_limits(problem, part("torque"), part("q"))
         good = ok_reach & ok_det
         bound = np.where(good[:, None], np.maximum(effort_lo, boxes.bound), boxes.bound)
-        proven = good & ok_effort & ok_limits
+        proven = (good & ok_effort & ok_limits) | boxes.inside_proven
 
         points, values = self._points(boxes, form, layout, d)
         efforts = values["worst"]
@@ -614,7 +656,7 @@ class _Run:
 
         # tighten the reported bound near the minimum; split whatever is not proven
         loose = proven & np.any(bound < (self.sampled - self.budget.precision), axis=-1)
-        loose &= self.budget.precision > 0
+        loose &= (self.budget.precision > 0) & self._may_tighten()
         split = ~proven | loose
         tiny = np.all((boxes.hi - boxes.lo)[:, :d] <= self.budget.min_width, axis=-1)
         finished = (proven & ~loose) | (split & tiny)
@@ -634,7 +676,14 @@ class _Run:
             return None
         parents = boxes.take(split)
         parents.bound = bound[split]
+        parents.proven = proven[split]
         return _split(problem, parents, form.gradient, layout, d, split)
+
+    def _may_tighten(self) -> bool:
+        """Whether the tightening of the bound may still take boxes and time."""
+        budget = self.budget
+        elapsed = time.perf_counter() - self.started
+        return self.evaluated < budget.tighten_boxes and elapsed < budget.tighten_seconds
 
     def _points(
         self, boxes: _Boxes, form: CentredForm, layout: dict[str, slice], d: int
@@ -662,12 +711,14 @@ class _Run:
     def certificate(self, pending: list[_Boxes]) -> Certificate:
         """The verdict and bounds; ``pending`` boxes were never evaluated (a budget ran out)."""
         lower = self.lower.copy()
+        for rest in pending:  # boxes never evaluated: their parents' bounds hold for them
+            lower = np.minimum(lower, rest.bound.min(axis=0))
         if self.outcome is None:
             for rest in pending:
-                self.undecided.append(_pose_ranges(self.problem, rest))
-                lower = np.minimum(lower, rest.bound.min(axis=0))
-            if pending:
-                self.reasons.add("budget")
+                unproven = rest.take(~rest.inside_proven)
+                if len(unproven):
+                    self.undecided.append(_pose_ranges(self.problem, unproven))
+                    self.reasons.add("budget")
         if self.counterexample is not None:
             status = "backlash"
         elif self.undecided or self.unreachable is not None:
@@ -762,17 +813,16 @@ def _split(
     rows: np.ndarray,
 ) -> _Boxes:
     """Each box halved along the parameter with the largest share of its enclosures' widths
-    (``rows`` selects the boxes' entries of ``gradients``)."""
+    (``rows`` selects the boxes' entries of ``gradients``; see :func:`_shares`)."""
+    picked = CentredForm(
+        enclosure=(),
+        mean_value=(),
+        centre=(),
+        gradient=tuple(g[rows] for g in gradients),
+        natural=(),
+    )
     radius = 0.5 * (boxes.hi - boxes.lo)
-    share = np.zeros_like(radius)
-    for name in ("worst", "cases", "det", "reach"):
-        for gradient in gradients[layout[name]] if name in layout else ():
-            magnitude = gradient.mag[rows]
-            magnitude = np.where(np.isfinite(magnitude), magnitude, 1e300)
-            widths = magnitude * radius
-            scale = np.maximum(np.max(widths, axis=-1, keepdims=True), 1e-300)
-            share = np.maximum(share, widths / scale)
-    return _halve(problem, boxes, np.where(radius > 0, share, -1.0), d)
+    return _halve(problem, boxes, _shares(picked, layout, radius, d), d)
 
 
 def _halve(problem: Problem, boxes: _Boxes, share: FloatArray, d: int) -> _Boxes:
@@ -794,6 +844,7 @@ def _halve(problem: Problem, boxes: _Boxes, share: FloatArray, d: int) -> _Boxes
         np.concatenate([left_hi, boxes.hi]),
         np.zeros((2 * len(boxes), 3)),
         np.concatenate([boxes.bound, boxes.bound]),
+        np.concatenate([boxes.inside_proven, boxes.inside_proven]),
     )
     centres = 0.5 * (children.lo + children.hi)
     previous = np.concatenate([boxes.near, boxes.near]) if problem.ordered else None
@@ -908,6 +959,9 @@ class DesignRows:
     loss : ndarray, shape (M,)
         What the row gives away to hold over its whole box [N or N m]: its right side is the
         centre's value less this.
+    excess : ndarray, shape (M,)
+        Of that, what is overestimation (the rest is the effort's true variation over the box):
+        what splitting the box can win back.
     """
 
     a: FloatArray
@@ -915,6 +969,7 @@ class DesignRows:
     box: np.ndarray
     actuator: np.ndarray
     loss: FloatArray
+    excess: FloatArray
 
 
 def design_rows(
@@ -949,6 +1004,9 @@ def design_rows(
     def spread(name: str) -> list[FloatArray]:  # sum_j r_j mag(gradient_j) per output
         return [np.sum(g.mag * radius, axis=-1) for g in form.gradient[layout[name]]]
 
+    def excess(name: str) -> list[FloatArray]:  # what of that spread is overestimation
+        return [np.sum(_overestimate(g) * radius, axis=-1) for g in form.gradient[layout[name]]]
+
     reach = stack(list(form.enclosure[layout["reach"]]), axis=-1)
     det = form.enclosure[layout["det"]][0]
     usable = np.all(reach.lo > 0.0, axis=-1) & ((det.lo > 0.0) | (det.hi < 0.0))
@@ -958,70 +1016,92 @@ def design_rows(
         [np.sum(g.mag * radius, axis=-1) for g in grad_coefficients], axis=-1
     ).reshape(count, 3, 3)  # sum_j r_j mag(d_j A_ik)
     z_abs = np.abs(reference) + rho
-    rows_a, rows_b, which_box, which, losses = [], [], [], [], []
+    rows_a, rows_b, which_box, which, losses, excesses = [], [], [], [], [], []
 
-    def add(offset: Interval, derivative: FloatArray, i: int) -> None:
+    def add(offset: Interval, derivative: FloatArray, over: FloatArray, i: int) -> None:
         a_mid = np.stack([coefficients[i * 3 + k].mid for k in range(3)], -1)  # (B, 3)
         a_rad = np.stack([coefficients[i * 3 + k].rad for k in range(3)], -1)
-        loss = np.sum(a_rad * z_abs, axis=-1) + derivative + magnitude[:, i, :] @ rho
+        given = np.sum(a_rad * z_abs, axis=-1) + magnitude[:, i, :] @ rho
         rows_a.append(a_mid / stiffness)
-        rows_b.append(offset.lo - problem.threshold - loss)
+        rows_b.append(offset.lo - problem.threshold - given - derivative)
         which_box.append(np.arange(count))
         which.append(np.full(count, i))
-        losses.append(loss)
+        losses.append(given + derivative)
+        excesses.append(given + over)
 
-    worst_spread = spread("worst")
+    worst_spread, worst_excess = spread("worst"), excess("worst")
     offsets = centre("offsets")
     for i in range(3):
-        add(offsets[i], worst_spread[i], i)
+        add(offsets[i], worst_spread[i], worst_excess[i], i)
     if problem.cases.size:
         case_offsets = centre("case_offsets")
-        case_spread = spread("cases")
+        case_spread, case_excess = spread("cases"), excess("cases")
         for c in range(len(problem.cases)):
             for i in range(3):
-                add(case_offsets[c * 3 + i], case_spread[c * 3 + i], i)
+                j = c * 3 + i
+                add(case_offsets[j], case_spread[j], case_excess[j], i)
     low, high = problem.torque_limits
     if low is not None or high is not None:
         rates = centre("torque_rates")
         torque_offsets = centre("torque_offsets")
-        torque_spread = spread("torque")
+        torque_spread, torque_excess = spread("torque"), excess("torque")
         rate_grad = [np.sum(g.mag * radius, axis=-1) for g in form.gradient[layout["torque_rates"]]]
         for k in range(3):
             unit = np.zeros((count, 3))
             unit[:, k] = rates[k].mid / stiffness[k]
-            loss = rates[k].rad * z_abs[k] + torque_spread[k] + rate_grad[k] * rho[k]
+            given = rates[k].rad * z_abs[k] + rate_grad[k] * rho[k]
+            loss = given + torque_spread[k]
             if high is not None:  # tau_k <= high_k
                 rows_a.append(unit)
                 rows_b.append(high[k] - torque_offsets[k].hi - loss)
                 which_box.append(np.arange(count))
                 which.append(np.full(count, 3 + k))
                 losses.append(loss)
+                excesses.append(given + torque_excess[k])
             if low is not None:  # tau_k >= low_k
                 rows_a.append(-unit)
                 rows_b.append(torque_offsets[k].lo - low[k] - loss)
                 which_box.append(np.arange(count))
                 which.append(np.full(count, 6 + k))
                 losses.append(loss)
+                excesses.append(given + torque_excess[k])
     a = np.concatenate(rows_a)
     b = np.concatenate(rows_b)
     box = np.concatenate(which_box)
     actuator = np.concatenate(which)
     loss = np.concatenate(losses)
+    over = np.concatenate(excesses)
     finite = np.isfinite(b) & np.all(np.isfinite(a), axis=-1)
     usable &= np.bincount(box[~finite], minlength=count) == 0  # a box must give every row
     keep = usable[box]
     b = b - 1e-12 * (1.0 + np.abs(b))  # the rounding of the row's own arithmetic
-    rows = DesignRows(a[keep], b[keep], box[keep], actuator[keep], loss[keep])
-    return rows, usable, _shares(form, layout, radius)
+    rows = DesignRows(a[keep], b[keep], box[keep], actuator[keep], loss[keep], over[keep])
+    return rows, usable, _shares(form, layout, radius, 0)
 
 
-def _shares(form: CentredForm, layout: dict[str, slice], radius: FloatArray) -> FloatArray:
-    """Per box and parameter, the largest share of an effort's enclosure width it causes."""
+def _overestimate(gradient: Interval) -> FloatArray:
+    """How much ``mag`` of a derivative enclosure exceeds the derivative at the box's centre
+    could be: ``mag - |mid|`` (the part of a mean-value form's spread that splitting removes;
+    the rest is the function's true variation). Unbounded: infinite."""
+    with np.errstate(invalid="ignore"):
+        over = gradient.mag - np.abs(gradient.mid)
+    return np.where(np.isfinite(over), np.maximum(over, 0.0), np.inf)
+
+
+def _shares(
+    form: CentredForm, layout: dict[str, slice], radius: FloatArray, task: int
+) -> FloatArray:
+    """Per box and parameter, the largest share of an enclosure's width it causes: the whole
+    spread ``|gradient| r`` for the first ``task`` parameters (splitting them also closes in on
+    where a function is least), the overestimation alone (:func:`_overestimate`) for the others
+    (splitting a parameter a function depends on linearly gains nothing)."""
     share = np.zeros_like(radius)
     for name in ("worst", "cases", "det", "reach"):
         for gradient in form.gradient[layout[name]] if name in layout else ():
             magnitude = np.where(np.isfinite(gradient.mag), gradient.mag, 1e300)
-            widths = magnitude * radius
+            over = np.minimum(_overestimate(gradient), 1e300)
+            weight = np.concatenate([magnitude[:, :task], over[:, task:]], axis=-1)
+            widths = weight * radius
             scale = np.maximum(np.max(widths, axis=-1, keepdims=True), 1e-300)
             share = np.maximum(share, widths / scale)
     return np.where(radius > 0, share, -1.0)
@@ -1045,8 +1125,8 @@ class CertifiedDesign:
     rows : int
         Constraint rows of the final problem.
     active_loss : float
-        The largest loss among the binding rows at the end [N or N m]: what the design still
-        gives away to its boxes.
+        The largest overestimation among the binding rows at the end [N or N m]: what the
+        design still gives away to its boxes beyond the efforts' true variation over them.
     seconds : float
         Time taken.
     """
@@ -1094,6 +1174,7 @@ class _DesignGroup:
             np.zeros(0, np.int64),
             np.zeros(0, np.int64),
             np.zeros(0),
+            np.zeros(0),
         )
 
     def update(self, reference: FloatArray, rho: FloatArray) -> None:
@@ -1112,6 +1193,7 @@ class _DesignGroup:
             np.concatenate([old.box[keep], index[rows.box]]),
             np.concatenate([old.actuator[keep], rows.actuator]),
             np.concatenate([old.loss[keep], rows.loss]),
+            np.concatenate([old.excess[keep], rows.excess]),
         )
         self.usable[index] = usable
         self.shares[index] = shares
@@ -1135,6 +1217,7 @@ class _DesignGroup:
             renumber[rows.box[kept_rows]],
             rows.actuator[kept_rows],
             rows.loss[kept_rows],
+            rows.excess[kept_rows],
         )
 
         def grow(values: np.ndarray, fill: float | bool) -> np.ndarray:
@@ -1210,7 +1293,7 @@ def certified_design(
         a = np.concatenate([group.rows.a for group in groups])
         b = np.concatenate([group.rows.b for group in groups])
         b = b - rounding * np.sum(np.abs(a), axis=-1)  # rows met after rounding too
-        loss = np.concatenate([group.rows.loss for group in groups])
+        excess = np.concatenate([group.rows.excess for group in groups])
         rows_count = len(b)
         lower = stiffness * (reference - rho) + rounding
         upper = stiffness * (reference + rho) - rounding
@@ -1229,7 +1312,7 @@ def certified_design(
         z = preloads / stiffness
         slack = b - a @ preloads
         active = slack <= 1e-7 * (1.0 + np.abs(b))
-        active_loss = float(np.max(loss[active], initial=0.0))
+        active_loss = float(np.max(excess[active], initial=0.0))
         edge = 1e-9 * (1.0 + np.abs(preloads)) + 1e-6 * (upper - lower)
         at_bound = bool(np.any((preloads <= lower + edge) | (preloads >= upper - edge)))
         moved = float(np.max(np.abs(z - reference) / (np.abs(reference) + 1e-3)))
@@ -1244,7 +1327,10 @@ def certified_design(
             if complete:  # every box of the task constrains the design
                 break
         # split the boxes whose rows bind (or nearly), and every box that gave no rows
-        near = slack <= np.maximum(loss, 1e-12) + 1e-7 * (1.0 + np.abs(b))
+        # (only where the overestimation matters: a box giving away less than a tenth of the
+        # precision is fine as it is)
+        near = slack <= np.maximum(excess, 1e-12) + 1e-7 * (1.0 + np.abs(b))
+        near &= excess >= budget.precision / 10
         offset = 0
         for group in groups:
             mine = np.zeros(len(group.boxes), dtype=bool)
@@ -1274,4 +1360,5 @@ def _join(parts: list[_Boxes]) -> _Boxes:
         np.concatenate([p.hi for p in parts]),
         np.concatenate([p.near for p in parts]),
         np.concatenate([p.bound for p in parts]),
+        np.concatenate([p.inside_proven for p in parts]),
     )

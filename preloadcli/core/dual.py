@@ -264,3 +264,27 @@ def variables(values: Sequence[ArrayLike | Interval]) -> tuple[Dual, ...]:
 def value_of(x: Dual | Component | Real) -> Any:
     """The value of a Dual, or ``x`` itself for a constant."""
     return x.value if isinstance(x, Dual) else x
+
+
+def narrowed(x: Any, directions: int) -> Any:
+    """A Dual restricted to its first ``directions`` derivative directions (a number as is).
+
+    For a computation that depends on only some of the variables: carrying the others' zero
+    derivatives through it would only cost time. :func:`widened` puts them back.
+    """
+    if not isinstance(x, Dual):
+        return x
+    return _make(x.value, x.grad[..., :directions])
+
+
+def widened(x: Any, directions: int) -> Any:
+    """A Dual padded with zero derivatives up to ``directions`` directions (a number as is)."""
+    if not isinstance(x, Dual) or x.directions == directions:
+        return x
+    grad = x.grad
+    pad = np.zeros(grad.shape[:-1] + (directions - grad.shape[-1],))
+    if isinstance(grad, Interval):
+        from preloadcli.core.intervals import concatenate
+
+        return _make(x.value, concatenate([grad, Interval.point(pad)], axis=-1))
+    return _make(x.value, np.concatenate([grad, pad], axis=-1))

@@ -26,6 +26,7 @@ import numpy as np
 import numpy.typing as npt
 
 from preloadcli.analysis import CheckResult, Evaluation, SolveResult
+from preloadcli.analysis.certification import CertificationResult
 from preloadcli.analysis.drawing import robot_drawing
 from preloadcli.errors import SpecError
 from preloadcli.reports.output import atomic_path
@@ -722,6 +723,134 @@ def margin_map_figure(
 # --- preload against radius (Table 3) ----------------------------------------------------------
 
 
+def certificate_figure(
+    folder: str | Path,
+    certification: CertificationResult,
+    spec: Spec,
+    *,
+    stem: str = "certificate",
+    fmt: PlotFormat | str = PlotFormat.png,
+) -> Path:
+    """The certifier's boxes over the task, and each actuator's certified lower bound.
+
+    Left: the boxes of task parameters the branch and bound proved (green; their pose ranges
+    in x and y, at most 20 000 drawn), those it could not decide (orange), a counterexample
+    (red star) and a singularity (black cross). Right: per actuator, the certified lower bound
+    of its minimum effort beside the least sampled value, and the threshold.
+
+    Parameters
+    ----------
+    folder : str or Path
+        Where to write.
+    certification : CertificationResult
+        The certificate (from ``check --certify`` or the certified solve).
+    spec : Spec
+        The spec (name, epsilon, margin).
+    stem, fmt : str
+        File name without suffix, and ``"png"`` or ``"svg"``.
+
+    Returns
+    -------
+    Path
+        The written file.
+    """
+    from matplotlib.patches import Rectangle
+
+    certificate = certification.certificate
+    figure = _new_figure(spec.name, "certificate")
+    boxes_ax, bounds_ax = figure.subplots(1, 2, gridspec_kw={"width_ratios": [1.6, 1.0]})
+    for ranges, colour, label in (
+        (certificate.proven_boxes, "tab:green", "proven"),
+        (certificate.undecided, "tab:orange", "undecided"),
+    ):
+        for index, box in enumerate(ranges * 1e3):
+            (x0, x1), (y0, y1) = box[0], box[1]
+            boxes_ax.add_patch(
+                Rectangle(
+                    (x0, y0),
+                    max(x1 - x0, 1e-6),
+                    max(y1 - y0, 1e-6),
+                    facecolor=colour,
+                    edgecolor=colour,
+                    alpha=0.35,
+                    linewidth=0.3,
+                    label=f"{label} ({len(ranges)} boxes)" if index == 0 else None,
+                )
+            )
+    if certificate.counterexample is not None:
+        x, y = certificate.counterexample.pose[:2] * 1e3
+        boxes_ax.plot(
+            x,
+            y,
+            marker="*",
+            markersize=14,
+            color="tab:red",
+            linestyle="none",
+            label=f"counterexample (actuator {certificate.counterexample.actuator})",
+        )
+    if certificate.singular is not None:
+        x, y = certificate.singular[:2] * 1e3
+        boxes_ax.plot(
+            x,
+            y,
+            marker="x",
+            markersize=12,
+            color="black",
+            linestyle="none",
+            label="det J may vanish",
+        )
+    boxes_ax.autoscale_view()
+    boxes_ax.set_aspect("equal", adjustable="datalim")
+    boxes_ax.set_xlabel("x [mm]")
+    boxes_ax.set_ylabel("y [mm]")
+    boxes_ax.set_title(f"{certificate.status}: {certificate.boxes} boxes", fontsize=10)
+    boxes_ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=2, fontsize=8)
+    unit = "N m" if _revolute(spec) else "N"
+    threshold = -spec.actuators.epsilon + spec.limits.margin
+    actuators = np.arange(1, 4)
+    lower = np.where(np.isfinite(certificate.lower_bound), certificate.lower_bound, np.nan)
+    for i in range(3):
+        bounds_ax.plot([actuators[i]] * 2, [lower[i], certificate.sampled_min[i]], color="0.5")
+    bounds_ax.plot(
+        actuators,
+        lower,
+        marker="^",
+        markersize=9,
+        linestyle="none",
+        color="tab:green",
+        label="certified lower bound",
+    )
+    bounds_ax.plot(
+        actuators,
+        certificate.sampled_min,
+        marker="o",
+        markersize=7,
+        linestyle="none",
+        color="0.3",
+        label="least sampled",
+    )
+    bounds_ax.axhline(
+        threshold,
+        color="tab:red",
+        linestyle="--",
+        linewidth=1.2,
+        label=f"threshold {threshold:g} {unit}",
+    )
+    gap = float(np.nanmax(np.asarray(certificate.sampled_min) - lower))
+    bounds_ax.set_title(f"bound within {gap:.3g} {unit} of the samples", fontsize=10)
+    bounds_ax.set_xlim(0.5, 3.5)
+    bounds_ax.set_xticks(actuators, [f"actuator {i}" for i in actuators])
+    bounds_ax.set_ylabel(f"minimum effort over the task [{unit}]")
+    bounds_ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=1, fontsize=8)
+    return _save(figure, folder, stem, fmt)
+
+
+def _revolute(spec: Spec) -> bool:
+    from preloadcli.analysis import robot_of
+
+    return robot_of(spec).architecture.actuator == "revolute"
+
+
 def preload_sweep_figure(
     folder: str | Path,
     sweep: RadiusSweep,
@@ -1112,6 +1241,7 @@ def solve_figures(
         sweep,
         fmt,
         progress,
+        result.certification,
     )
 
 
@@ -1137,6 +1267,7 @@ def check_figures(
         None,
         fmt,
         progress,
+        result.certification,
     )
 
 
@@ -1150,6 +1281,7 @@ def _design_figures(
     sweep: RadiusSweep | None,
     fmt: str,
     progress: Progress | None,
+    certification: CertificationResult | None = None,
 ) -> list[Path]:
     workspace = spec.task.workspace is not None
     if workspace and grid_size is None:
@@ -1175,6 +1307,13 @@ def _design_figures(
         drawers.append(
             lambda: preload_sweep_figure(
                 folder, chosen, stem=f"{command}-preload-vs-radius", fmt=fmt
+            )
+        )
+    if certification is not None:
+        certified = certification
+        drawers.append(
+            lambda: certificate_figure(
+                folder, certified, spec, stem=f"{command}-certificate", fmt=fmt
             )
         )
     return _draw_all(drawers, progress)

@@ -1,0 +1,62 @@
+"""The certifier's soundness campaign: ``python benchmarks/certify_campaign.py --cases 200``.
+
+Random robots, wrench sets and tasks (``tests.certify_campaign``): for each, the sampled robust
+optimum and the certified design are certified, and every certificate is compared with a
+sampled check at 100 times the samples. Prints one line per case and a summary; exits 1 if a
+certified lower bound lies above the dense minimum, a certified design is in backlash at the
+dense samples, or a counterexample is not one.
+"""
+
+from __future__ import annotations
+
+import argparse
+import collections
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+from preloadcli.core.certifier import Budget  # noqa: E402
+from tests.certify_campaign import run_certify_case  # noqa: E402
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--cases", type=int, default=200, help="random cases (seeds 0..N-1)")
+    parser.add_argument("--start", type=int, default=0, help="first seed")
+    parser.add_argument("--time-limit", type=float, default=60.0, help="certifier seconds")
+    args = parser.parse_args()
+    budget = Budget(max_boxes=2_000_000, time_limit=args.time_limit)
+    counts: collections.Counter[str] = collections.Counter()
+    problems: list[str] = []
+    skipped = 0
+    started = time.perf_counter()
+    for seed in range(args.start, args.start + args.cases):
+        tick = time.perf_counter()
+        outcome = run_certify_case(seed, budget)
+        if outcome.skipped:
+            skipped += 1
+            print(f"seed {seed}: skipped ({outcome.skipped})", flush=True)
+            continue
+        counts.update(status.split(": ", 1)[-1] for status in outcome.statuses)
+        found = outcome.bound_above_dense + outcome.certified_in_backlash
+        found += outcome.bad_counterexamples
+        problems += found
+        print(
+            f"seed {seed}: {'; '.join(outcome.statuses)} ({time.perf_counter() - tick:.1f} s)"
+            + (f"  PROBLEM: {found}" if found else ""),
+            flush=True,
+        )
+    print()
+    print(f"cases: {args.cases}, skipped (invalid or infeasible specs): {skipped}")
+    print("certificates: " + ", ".join(f"{k} {v}" for k, v in sorted(counts.items())))
+    print(f"problems: {len(problems)}")
+    for problem in problems:
+        print(f"  {problem}")
+    print(f"time: {time.perf_counter() - started:.0f} s")
+    return 1 if problems else 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
