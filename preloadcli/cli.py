@@ -15,6 +15,7 @@ option errors stay fast.
 
 from __future__ import annotations
 
+import contextlib
 import os
 import sys
 from collections.abc import Callable
@@ -55,6 +56,7 @@ app = typer.Typer(
     ),
     add_completion=False,
     no_args_is_help=True,
+    context_settings={"help_option_names": ["-h", "--help"]},
     pretty_exceptions_enable=False,
     rich_markup_mode=None,
 )
@@ -80,10 +82,12 @@ def _message(text: str) -> None:
 
 
 def _run(action: Callable[[], int], spec: Path | None = None) -> None:
-    """Run a command body and turn preloadcli's errors into a message and an exit code.
+    """Run a command body and turn its errors into a message and an exit code.
 
     A message about the task (a pose, the method) is prefixed with the spec file's name, as the
-    spec loader's messages are; a message about an option names the option.
+    spec loader's messages are; a message about an option names the option. Any other exception
+    is a bug: one line ``internal error: ...`` and exit 3, never a traceback (set
+    ``PRELOADCLI_TRACEBACK=1`` to see it).
     """
     try:
         code = action()
@@ -102,7 +106,43 @@ def _run(action: Callable[[], int], spec: Path | None = None) -> None:
     except SolverError as error:
         _message(f"solver failure: {_about(spec, error)}")
         raise typer.Exit(3) from None
+    except BrokenPipeError:
+        _closed_output()
+        raise typer.Exit(2) from None
+    except Exception as error:  # a bug: one line, exit 3
+        _internal_error(error)
+        raise typer.Exit(3) from None
     raise typer.Exit(code)
+
+
+#: Set to show the traceback of an internal error (for a bug report).
+TRACEBACK_VARIABLE = "PRELOADCLI_TRACEBACK"
+
+
+def _internal_error(error: BaseException) -> None:
+    """``internal error: Kind: message`` on one line (and the traceback if asked for)."""
+    from preloadcli.spec.text import printable
+
+    text = printable(str(error))
+    if len(text) > 300:
+        text = text[:297] + "..."
+    if os.environ.get(TRACEBACK_VARIABLE):
+        import traceback
+
+        traceback.print_exception(error, file=sys.stderr)
+    _message(
+        f"internal error: {type(error).__name__}{': ' if text else ''}{text} (a bug: please "
+        f"report it; {TRACEBACK_VARIABLE}=1 shows where)"
+    )
+
+
+def _closed_output() -> None:
+    """Standard output was closed by its reader (``preload ... | head``): say so once and
+    send what is left to nowhere, so that Python's exit does not fail on it."""
+    with contextlib.suppress(OSError, ValueError):
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    _message("error: standard output was closed before the report was written whole")
 
 
 def _about(spec: Path | None, error: Exception) -> str:
@@ -122,6 +162,33 @@ def _load(spec: Path, allow_outside: bool) -> Any:
     for warning in loaded.warnings:
         _message(f"warning: {warning}")
     return loaded
+
+
+def _inputs(spec: Path, loaded: Any) -> list[tuple[str, Path]]:
+    """The files a run reads, each with what it is: the spec (unless standard input) and the
+    CSV file of its path."""
+    from preloadcli.spec.files import STDIN
+
+    found = [] if str(spec) == STDIN else [("the spec", spec)]
+    path = loaded.spec.task.path
+    if path is not None and path.csv is not None:
+        found.append(("the spec's task.path.csv file", loaded.base_dir / path.csv))
+    return found
+
+
+def _check_outputs(
+    files: list[tuple[str, Path | None]],
+    inputs: list[tuple[str, Path]],
+    folder: tuple[str, Path | None] = ("--plot", None),
+) -> None:
+    """Before any work: each output file can be written, and is no input, no other output and
+    not the figures' folder (SpecError, exit 2)."""
+    from preloadcli.reports.output import check_output
+
+    for index, (option, path) in enumerate(files):
+        if path is not None:
+            others = files[:index] + files[index + 1 :] + [folder]
+            check_output(path, option, inputs=inputs, outputs=others)
 
 
 def _choose_format(output: Path | None, chosen: ReportFormat | None) -> ReportFormat:
@@ -166,6 +233,19 @@ def _emit(report: Report, output: Path | None, chosen: ReportFormat | None) -> N
         _message(f"wrote {output}")
 
 
+def _write_table(path: Path, table: Any, option: str) -> None:
+    """A per-pose side output: NumPy arrays for a .npz name, else CSV (atomically)."""
+    from preloadcli.reports.output import open_atomic, write_atomic
+    from preloadcli.reports.tables import csv_chunks, write_npz
+
+    if path.suffix.lower() == ".npz":
+        with open_atomic(path, option) as stream:
+            write_npz(stream, table.arrays)
+    else:
+        write_atomic(path, csv_chunks(table), option)
+    _message(f"wrote {path}")
+
+
 SpecArgument = Annotated[
     Path,
     typer.Argument(
@@ -190,13 +270,24 @@ OutputOption = Annotated[
         help="Write the report to FILE (atomically) instead of stdout.",
     ),
 ]
+
+
+def _report_format(value: str) -> ReportFormat:
+    """The --format word: text, markdown (or md) or json, any case."""
+    try:
+        return ReportFormat(value)
+    except ValueError:
+        raise typer.BadParameter(f"{value!r}: must be text, markdown (or md) or json") from None
+
+
 FormatOption = Annotated[
     ReportFormat | None,
     typer.Option(
         "--format",
         "-f",
+        parser=_report_format,
+        metavar="text|markdown|md|json",
         help="Report format; default: from the -o suffix (.json, .md), else text tables.",
-        case_sensitive=False,
     ),
 ]
 PlotOption = Annotated[
@@ -432,6 +523,8 @@ def solve(
         loaded = _load(spec, allow_outside)
         if steps is not None and psi is not PsiMode.integrated:
             raise SpecError("--steps: applies to --psi integrated only")
+        _check_outputs([("--output", output)], _inputs(spec, loaded), ("--plot", plot))
+        _choose_format(output, report_format)
         _plot_start(plot)
         try:
             with _long_evaluation(loaded, "solving over"):
@@ -488,7 +581,19 @@ def check(
     margin_map: Annotated[
         Path | None,
         typer.Option(
-            "--map", metavar="FILE", help="Write a workspace's margin map as CSV to FILE."
+            "--map",
+            metavar="FILE",
+            help="Write a workspace's margin map (the margin and forces at every grid pose) to "
+            "FILE: CSV, or NumPy arrays for a .npz name (numpy.load reads them).",
+        ),
+    ] = None,
+    forces_file: Annotated[
+        Path | None,
+        typer.Option(
+            "--forces",
+            metavar="FILE",
+            help="Write a path's actuator forces (worst admissible wrench and each case) and "
+            "spring torques at every pose to FILE: CSV, or NumPy arrays for a .npz name.",
         ),
     ] = None,
     monte_carlo: Annotated[
@@ -546,15 +651,35 @@ def check(
         import dataclasses
 
         from preloadcli import analysis
-        from preloadcli.reports.convert import check_report, margin_map_csv
-        from preloadcli.reports.output import write_atomic
+        from preloadcli.reports.convert import check_report, margin_map_table, path_forces_table
 
         loaded = _load(spec, allow_outside)
+        report_file = None
+        if preloads is not None and (
+            preloads.strip().lower().endswith(".json") or Path(preloads).exists()
+        ):
+            report_file = Path(preloads)
+        if margin_map is not None and loaded.spec.task.workspace is None:
+            raise SpecError("--map: a margin map needs a task.workspace")
+        if forces_file is not None and loaded.spec.task.workspace is not None:
+            raise SpecError(
+                "--forces: per-pose forces are written for a path; a workspace's margins at "
+                "every grid pose are its margin map (--map FILE)"
+            )
+        inputs = _inputs(spec, loaded)
+        if report_file is not None:
+            inputs.append(("the --preloads report", report_file))
+        _check_outputs(
+            [("--output", output), ("--map", margin_map), ("--forces", forces_file)],
+            inputs,
+            ("--plot", plot),
+        )
+        _choose_format(output, report_format)
         _plot_start(plot)
         design = None
         if preloads is not None:
-            if preloads.strip().lower().endswith(".json") or Path(preloads).exists():
-                design = analysis.preloads_from_report(Path(preloads))
+            if report_file is not None:
+                design = analysis.preloads_from_report(report_file)
             else:
                 design = dataclasses.replace(
                     analysis.preloads_from_text(preloads), source="the --preloads option"
@@ -576,10 +701,11 @@ def check(
                 budget=_budget(loaded, max_boxes, time_limit),
             )
         if margin_map is not None:
-            if result.task_kind != "workspace":
-                raise SpecError("--map: a margin map needs a task.workspace")
-            write_atomic(margin_map, margin_map_csv(result), "--map")
-            _message(f"wrote {margin_map}")
+            _write_table(margin_map, margin_map_table(result), "--map")
+        if forces_file is not None:
+            from preloadcli.analysis.forces import path_forces
+
+            _write_table(forces_file, path_forces_table(path_forces(result)), "--forces")
         for note in result.notes:
             if note.startswith("Warning:"):
                 _message(note)
@@ -686,6 +812,8 @@ def statics(
         step = _quantity_option(resolution, "length", "--resolution")
         theta = _quantity_option(orientation, "angle", "--orientation")
         loaded = _load(spec, allow_outside)
+        _check_outputs([("--output", output)], _inputs(spec, loaded), ("--plot", plot))
+        _choose_format(output, report_format)
         _plot_start(plot)
         result = statics_study(
             loaded,
@@ -746,6 +874,8 @@ def stiffness(
         from preloadcli.reports.convert import stiffness_report
 
         loaded = _load(spec, allow_outside)
+        _check_outputs([("--output", output)], _inputs(spec, loaded), ("--plot", plot))
+        _choose_format(output, report_format)
         _plot_start(plot)
         result = stiffness_study(loaded, vertex_map=vertex_map)
         report = _with_figures(
@@ -815,13 +945,11 @@ def batch(
         from preloadcli.reports.progress import BatchProgress
         from preloadcli.runs.batch import discover_specs, run_batch
 
-        for option, target in (("--json", json_file), ("--junit", junit_file)):
-            if (
-                target is not None
-                and not (target.parent if str(target.parent) else Path(".")).is_dir()
-            ):
-                raise SpecError(f"{option} {target}: folder {target.parent} does not exist")
         specs = discover_specs(paths)
+        _check_outputs(
+            [("--json", json_file), ("--junit", junit_file)],
+            [("a spec of the batch", path) for path in specs],
+        )
         with BatchProgress(len(specs), sys.stderr, terminal=sys.stderr.isatty()) as progress:
             result = run_batch(specs, mode, jobs, progress=progress.advance)
         report = batch_report(result)
@@ -867,9 +995,10 @@ def init_spec(
         if file is None:
             sys.stdout.write(text)
             return 0
-        if file.exists() and not force:
-            raise SpecError(f"{file}: exists already; give --force to overwrite it")
-        write_atomic(file, text)
+        if (file.exists() or file.is_symlink()) and not force:
+            raise SpecError(f"FILE {file}: exists already; give --force to overwrite it")
+        _check_outputs([("FILE", file)], [])
+        write_atomic(file, text, "FILE")
         _message(f"wrote {file}; run: preload solve {file}")
         return 0
 
@@ -910,12 +1039,19 @@ def _version(value: bool) -> None:
 def main_options(
     version: Annotated[
         bool,
-        typer.Option("--version", callback=_version, is_eager=True, help="Print the version."),
+        typer.Option(
+            "--version", "-V", callback=_version, is_eager=True, help="Print the version."
+        ),
     ] = False,
 ) -> None:
     """Design and verify preloaded torsional springs for backlash-free 3-PRR robots."""
 
 
 def main() -> None:
-    """Console-script entry point."""
-    app()
+    """Console-script entry point: any exception the commands did not turn into an exit code
+    is an internal error (exit 3, one line)."""
+    try:
+        app()
+    except Exception as error:
+        _internal_error(error)
+        sys.exit(3)

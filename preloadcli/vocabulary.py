@@ -140,11 +140,20 @@ class ReportKind(Choice):
 
 
 class ReportFormat(Choice):
-    """How a report is rendered: rich text tables, Markdown or JSON."""
+    """How a report is rendered: rich text tables, Markdown or JSON. Any case is accepted, and
+    ``md`` for ``markdown``."""
 
     text = "text"
     markdown = "markdown"
     json = "json"
+
+    @classmethod
+    def _missing_(cls, value: object) -> ReportFormat | None:
+        if not isinstance(value, str):
+            return None
+        word = value.strip().lower()
+        word = {"md": "markdown"}.get(word, word)
+        return next((member for member in cls if member.value == word), None)
 
 
 class PlotFormat(Choice):

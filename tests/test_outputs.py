@@ -51,8 +51,9 @@ def test_a_write_interrupted_anywhere_leaves_the_old_file_or_nothing(
         monkeypatch.setattr(output.os, "fdopen", fdopen)
     else:
         monkeypatch.setattr(output.os, where, fail)
+    expected = SpecError if isinstance(error, OSError) else type(error)  # disk full: exit 2
     for target in (old, new):
-        with pytest.raises(type(error)):
+        with pytest.raises(expected):
             write_atomic(target, "x" * 100_000)
     assert old.read_text() == "old report\n"
     assert not new.exists()
@@ -75,8 +76,9 @@ def test_a_crash_while_rendering_writes_no_report(
         raise RuntimeError("renderer crashed")
 
     monkeypatch.setattr(output, "to_json", broken)
-    result = runner.invoke(app, ["solve", str(PATH_SPEC), "-o", str(target)])
-    assert isinstance(result.exception, RuntimeError)
+    result = runner.invoke(app, ["solve", str(PATH_SPEC), "--no-certify", "-o", str(target)])
+    assert result.exit_code == 3 and "Traceback" not in result.stderr
+    assert result.stderr.splitlines()[-1].startswith("internal error: RuntimeError: renderer")
     assert target.read_text() == "previous\n"
     assert _leftovers(tmp_path) == []
 

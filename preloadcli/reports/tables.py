@@ -1,0 +1,200 @@
+"""Per-pose side outputs: numeric tables as CSV (a vectorised writer) or as NumPy NPZ archives.
+
+A JSON report summarises a task; the per-pose data of a large task (a workspace's margin map,
+the forces along a path) goes to these side outputs, written whole or not at all through
+:func:`preloadcli.reports.output.write_atomic`.
+
+CSV: a header line, then one line per row, each number in C's ``% .8e`` format (nine
+significant digits, fixed width: `` 1.23456789e+01``, ``-5.00000000e-03``), separated by commas.
+The numbers are formatted by numpy for a block of rows at a time (:func:`format_rows`), which is
+about ten times faster than ``numpy.savetxt``'s per-row formatting; the result is the same text
+as Python's ``"% .8e" % value`` for every number.
+
+NPZ: :func:`write_npz`, an uncompressed ``numpy.savez`` archive (one ``.npy`` member per array)
+with fixed timestamps, so that the same arrays give the same bytes; read it with
+``numpy.load(path)``.
+"""
+
+from __future__ import annotations
+
+import zipfile
+from collections.abc import Iterator, Mapping
+from dataclasses import dataclass
+from typing import BinaryIO
+
+import numpy as np
+import numpy.typing as npt
+
+__all__ = ["BLOCK_ROWS", "NumericTable", "csv_chunks", "format_rows", "write_npz"]
+
+BLOCK_ROWS = 2048
+"""Rows formatted at a time: small enough for the temporaries to stay in the processor's
+cache, large enough that numpy's per-call cost vanishes."""
+
+
+@dataclass(frozen=True)
+class NumericTable:
+    """A per-pose side output: named columns of numbers, and the same as named arrays.
+
+    Attributes
+    ----------
+    header : tuple of str
+        The CSV column names, with their units (``"x [mm]"``).
+    rows : ndarray, shape (n, len(header))
+        The CSV rows, in the header's units.
+    arrays : dict of str to ndarray
+        The NPZ members: the same data in SI units, one named array per quantity (see the
+        converter that made the table).
+    """
+
+    header: tuple[str, ...]
+    rows: np.ndarray
+    arrays: dict[str, np.ndarray]
+
+
+_WIDTH = 16
+"""Bytes per number: ``% .8e`` (15 characters for a decimal exponent below 100) and a comma."""
+_TIE = 1e-6
+"""A scaled mantissa this close to a half is formatted by Python, which rounds exactly."""
+
+
+def _digit_table(width: int) -> np.ndarray:
+    """The ASCII digits of 0 .. 10**width - 1, zero-padded, packed little-endian in uint32."""
+    text = "".join(f"{i:0{width}d}" for i in range(10**width)).encode("ascii")
+    chars = np.frombuffer(text, dtype=np.uint8).reshape(-1, width).astype(np.uint32)
+    packed = np.zeros(10**width, dtype=np.uint32)
+    for j in range(width):
+        packed |= chars[:, j] << np.uint32(8 * j)
+    return packed
+
+
+_FOUR = _digit_table(4)
+_THREE = _digit_table(3)
+_TWO = _digit_table(2)
+#: 10**k split into an exact multiplier and an exact divisor, for k = -99 .. 107 (index k + 99).
+_MULTIPLIER = np.array([10.0 ** max(k, 0) for k in range(-99, 108)])
+_DIVISOR = np.array([10.0 ** max(-k, 0) for k in range(-99, 108)])
+
+
+def _scaled(magnitude: np.ndarray, exponent: np.ndarray) -> np.ndarray:
+    """``magnitude * 10**(8 - exponent)``: one rounding where the power is exact (|k| <= 22)."""
+    index = 107 - exponent
+    return magnitude * _MULTIPLIER[index] / _DIVISOR[index]
+
+
+def _python_rows(block: np.ndarray) -> bytes:
+    """The reference formatting, for blocks with non-finite values or exponents beyond 99."""
+    lines = [",".join(f"{value: .8e}" for value in row) for row in block.tolist()]
+    return ("\n".join(lines) + "\n").encode("ascii")
+
+
+def format_rows(block: npt.ArrayLike) -> bytes:
+    """Rows of numbers as CSV lines, each number as ``"% .8e" % value``.
+
+    Parameters
+    ----------
+    block : array_like, shape (n, c)
+        The rows.
+
+    Returns
+    -------
+    bytes
+        ``n`` lines of ``c`` comma-separated numbers, each line ending in a newline.
+
+    Notes
+    -----
+    For finite numbers with a decimal exponent within +-97 the text is built by numpy: the
+    exponent from ``log10`` (corrected where the scaled mantissa falls outside [1e8, 1e9)), the
+    nine-digit mantissa ``rint(|v| * 10**(8 - e))`` and the digits from lookup tables of 4, 3
+    and 2 digits, packed four characters to a 32-bit word. Scaling can round where the exact
+    product lies within about 1e-7 of a half; such numbers (about one in a million) are
+    formatted by Python, so that every digit is the correctly rounded one. Other blocks (NaN,
+    infinities, 3-digit exponents) are formatted by Python throughout.
+    """
+    values = np.asarray(block, dtype=np.float64)
+    rows, columns = values.shape
+    flat = values.ravel()
+    magnitude = np.abs(flat)
+    zero = magnitude == 0
+    safe = magnitude + zero  # 1 where zero: a harmless exponent, cleared below
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        guess = np.floor(np.log10(safe))
+    if not np.all(np.abs(guess) <= 97):  # NaN, infinity, subnormal or a 3-digit exponent
+        return _python_rows(values)
+    exponent = guess.astype(np.int64)
+    scaled = _scaled(safe, exponent)
+    mantissa = np.rint(scaled)
+    for wrong, step in ((mantissa < 1e8, -1), (mantissa >= 1e9, 1)):
+        if wrong.any():  # log10 rounded across a power of ten
+            exponent[wrong] += step
+            scaled[wrong] = _scaled(safe[wrong], exponent[wrong])
+            mantissa[wrong] = np.rint(scaled[wrong])
+    carry = mantissa >= 1e9  # 999999999.5 rounded up: one more power of ten
+    mantissa[carry] = 1e8
+    exponent[carry] += 1
+    near_tie = np.abs(scaled - np.floor(scaled) - 0.5) < _TIE
+    mantissa[zero] = 0
+    exponent[zero] = 0
+    lead = np.floor(mantissa / 1e8)
+    rest = mantissa - lead * 1e8
+    second = np.floor(rest / 1e7)
+    rest -= second * 1e7
+    middle = np.floor(rest / 1e3)
+    tail = rest - middle * 1e3
+    words = np.empty((flat.size, 4), dtype="<u4")
+    # ' d.d' | dddd | ddde | +dd, (sign, lead digit, point, second digit; 4; 3 and 'e'; ...)
+    words[:, 0] = (
+        (32 + 13 * np.signbit(flat).astype(np.uint32))
+        | ((lead.astype(np.uint32) + 48) << 8)
+        | np.uint32(46 << 16)
+        | ((second.astype(np.uint32) + 48) << 24)
+    )
+    words[:, 1] = _FOUR[middle.astype(np.intp)]
+    words[:, 2] = _THREE[tail.astype(np.intp)] | np.uint32(101 << 24)
+    separators = np.full((rows, columns), 44 << 24, dtype=np.uint32)
+    separators[:, -1] = 10 << 24
+    words[:, 3] = (
+        (43 + 2 * (exponent < 0)).astype(np.uint32)
+        | (_TWO[np.abs(exponent)] << np.uint32(8))
+        | separators.ravel()
+    )
+    if near_tie.any():
+        chars = words.view(np.uint8).reshape(flat.size, _WIDTH)
+        for index in np.flatnonzero(near_tie):
+            chars[index, :15] = np.frombuffer(f"{flat[index]: .8e}".encode("ascii"), np.uint8)
+    return words.tobytes()
+
+
+def csv_chunks(table: NumericTable) -> Iterator[bytes]:
+    """A numeric table as CSV, chunk by chunk (for :func:`~.output.write_atomic`).
+
+    Yields
+    ------
+    bytes
+        The header line, then the rows, :data:`BLOCK_ROWS` at a time (see :func:`format_rows`).
+    """
+    rows = np.asarray(table.rows, dtype=np.float64)
+    if rows.ndim != 2 or rows.shape[1] != len(table.header):
+        raise ValueError(f"a table of {len(table.header)} columns, got shape {rows.shape}")
+    yield (",".join(table.header) + "\n").encode("utf-8")
+    for start in range(0, rows.shape[0], BLOCK_ROWS):
+        yield format_rows(rows[start : start + BLOCK_ROWS])
+
+
+def write_npz(stream: BinaryIO, arrays: Mapping[str, npt.ArrayLike]) -> None:
+    """Arrays as an uncompressed NPZ archive (what ``numpy.savez`` writes) into a binary
+    stream, byte for byte the same for the same arrays (fixed member timestamps);
+    ``numpy.load`` reads it.
+
+    Parameters
+    ----------
+    stream : binary file
+        Where to write (for an output file, :func:`~.output.open_atomic`'s stream).
+    arrays : mapping of str to array_like
+        Member names (without ``.npy``) and their arrays; no object arrays.
+    """
+    with zipfile.ZipFile(stream, "w", compression=zipfile.ZIP_STORED, allowZip64=True) as archive:
+        for name, array in arrays.items():
+            member = zipfile.ZipInfo(f"{name}.npy", date_time=(1980, 1, 1, 0, 0, 0))
+            with archive.open(member, "w", force_zip64=True) as part:
+                np.lib.format.write_array(part, np.asarray(array), allow_pickle=False)
