@@ -77,8 +77,11 @@ OPTION_NAMES = {
 
 
 def _message(text: str) -> None:
-    """A human-oriented message on standard error."""
-    typer.echo(text, err=True)
+    """A human-oriented message on standard error; what a terminal would act on (an escape
+    sequence from a spec's name or a file's) is escaped."""
+    from preloadcli.spec.text import terminal_safe
+
+    typer.echo(terminal_safe(text), err=True)
 
 
 def _run(action: Callable[[], int], spec: Path | None = None) -> None:

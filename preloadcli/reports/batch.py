@@ -11,6 +11,7 @@ import re
 import xml.etree.ElementTree as ET
 
 from preloadcli.reports.models import BatchEntry, BatchReport
+from preloadcli.spec.text import terminal_safe
 from preloadcli.vocabulary import Verdict
 
 __all__ = ["render_junit", "render_summary", "totals_line"]
@@ -31,7 +32,7 @@ def _margin_text(entry: BatchEntry) -> str:
 
 def _row(report: BatchReport, entry: BatchEntry) -> tuple[str, str, str, str, str]:
     return (
-        entry.path,
+        terminal_safe(entry.path),
         entry.verdict.value,
         _preloads_text(entry),
         _margin_text(entry),

@@ -21,6 +21,7 @@ from preloadcli.reports.models import (
     StiffnessReport,
 )
 from preloadcli.solvers.robust import PRELOAD_DECIMALS
+from preloadcli.spec.text import printable, terminal_safe
 
 __all__ = [
     "Table",
@@ -70,7 +71,8 @@ def _effort(report: SolveReport | CheckReport) -> tuple[str, str]:
 
 
 def _title(report: Report) -> str:
-    return f"preload {report.command}: {report.name or 'unnamed spec'}"
+    """``preload solve: NAME`` on one line (a newline in the name escaped)."""
+    return f"preload {report.command}: {printable(report.name) or 'unnamed spec'}"
 
 
 # --- solve and check -----------------------------------------------------------------------------
@@ -474,7 +476,12 @@ def _bullets(title: str, lines: list[str]) -> list[str]:
 
 
 def render_markdown(report: Report) -> str:
-    """The report as a Markdown document."""
+    """The report as a Markdown document; what a terminal would act on (an escape sequence in
+    the spec's name) is escaped (:func:`~preloadcli.spec.text.terminal_safe`)."""
+    return terminal_safe(_markdown(report))
+
+
+def _markdown(report: Report) -> str:
     if isinstance(report, InfeasibleSolveReport):
         return f"# {_title(report)}\n\nInfeasible: {report.message}\n"
     parts = [f"# {_title(report)}", ""]
@@ -509,13 +516,17 @@ def render_markdown(report: Report) -> str:
 def render_rich(report: Report, width: int | None = 120, color: bool = False) -> str:
     """The report as rich tables, for a terminal (or plain text without colour).
 
-    ``width=None`` takes the terminal's width.
+    ``width=None`` takes the terminal's width. What a terminal would act on (an escape sequence
+    in the spec's name) is escaped in every piece of text before rich adds its own colours.
     """
     if isinstance(report, InfeasibleSolveReport):
-        return f"{_title(report)}\nInfeasible: {report.message}\n"
+        return terminal_safe(f"{_title(report)}\nInfeasible: {report.message}\n")
     from rich.console import Console
-    from rich.markup import escape
+    from rich.markup import escape as rich_escape
     from rich.table import Table as RichTable
+
+    def escape(text: str) -> str:
+        return rich_escape(terminal_safe(text))
 
     buffer = io.StringIO()
     console = Console(

@@ -15,6 +15,7 @@ from typing import TYPE_CHECKING, Any, Self, TextIO
 
 from preloadcli.spec import Disk, OrientationRange, Polygon, Rectangle, Spec
 from preloadcli.spec.models import polygon_signed_area
+from preloadcli.spec.text import terminal_safe
 
 if TYPE_CHECKING:
     from preloadcli.runs.batch import SpecOutcome
@@ -147,7 +148,7 @@ class BatchProgress(ProgressBar):
     def advance(self, outcome: SpecOutcome) -> None:
         """One more spec has finished."""
         self.done += 1
-        line = f"{outcome.path}: {outcome.verdict}"
+        line = terminal_safe(f"{outcome.path}: {outcome.verdict}")
         if self.terminal:
             self.update(self.done, self.total, f"preload batch {line}")
         else:

@@ -8,6 +8,7 @@ a terminal line.
 from __future__ import annotations
 
 import math
+import re
 
 __all__ = [
     "MAX_NAME",
@@ -18,6 +19,7 @@ __all__ = [
     "printable",
     "quote",
     "shorten",
+    "terminal_safe",
 ]
 
 MAX_QUOTED = 40
@@ -31,6 +33,30 @@ def printable(text: str) -> str:
     if text.isprintable():
         return text
     return "".join(c if c.isprintable() else c.encode("unicode_escape").decode() for c in text)
+
+
+#: Characters a terminal acts on rather than shows: C0 controls but newline and tab, DEL, C1
+#: controls (U+0080-U+009F: 0x9B alone starts an escape sequence on some terminals), and the
+#: bidirectional formatting characters that reorder what is shown (U+061C, U+200E-F,
+#: U+202A-E, U+2066-9).
+_TERMINAL_ACTIVE = re.compile(
+    "[\x00-\x08\x0b-\x1f\x7f-\x9f\u061c\u200e\u200f\u202a-\u202e\u2066-\u2069]"
+)
+
+
+def terminal_safe(text: str) -> str:
+    r"""``text`` with every character a terminal would act on (an escape sequence's ESC, a
+    carriage return, a bidirectional override) escaped as ``\x1b``, ``\r``, ``\u202e``;
+    newlines, tabs and every printable character (any script, emoji) kept.
+
+    For what reaches a terminal from a spec or a file: report text and Markdown, messages.
+
+    Examples
+    --------
+    >>> print(terminal_safe("robot \x1b[31mred\x1b[0m"))
+    robot \x1b[31mred\x1b[0m
+    """
+    return _TERMINAL_ACTIVE.sub(lambda match: match[0].encode("unicode_escape").decode(), text)
 
 
 def quote(text: str, limit: int = MAX_QUOTED) -> str:
