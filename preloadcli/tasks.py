@@ -41,6 +41,7 @@ __all__ = [
     "csv_file",
     "csv_path",
     "home_pose",
+    "home_pose_source",
     "points_in_polygon",
     "polyline_path",
     "segment_path",
@@ -904,6 +905,14 @@ def _region_center(region: Region) -> tuple[float, float]:
     # centroid of a polygon: C = sum((v_i + v_{i+1}) cross_i) / (6 A)
     centroid = ((v + w) * cross[:, None]).sum(axis=0) / (6.0 * area)
     return (float(centroid[0]), float(centroid[1]))
+
+
+def home_pose_source(task: Task) -> str:
+    """Where :func:`home_pose` takes a task's home pose from, in words for a report:
+    ``"task.home_pose"``, ``"the path's first pose"`` or ``"the workspace's centre"``."""
+    if task.home_pose is not None:
+        return "task.home_pose"
+    return "the path's first pose" if task.workspace is None else "the workspace's centre"
 
 
 def home_pose(task: Task, poses: TaskPoses | npt.ArrayLike) -> FloatArray:

@@ -105,6 +105,9 @@ class SolveResult:
         ``"path"`` or ``"workspace"``.
     home_pose : ndarray, shape (3,)
         Where the springs are mounted [m, m, rad].
+    home_pose_source : str
+        Where that pose comes from (:func:`preloadcli.tasks.home_pose_source`):
+        ``task.home_pose`` or the task's start.
     psi_home : ndarray, shape (3,)
         Spring angles there [rad].
     preloads : ndarray, shape (3,)
@@ -141,6 +144,7 @@ class SolveResult:
     integration_steps: int | None
     task_kind: str
     home_pose: FloatArray
+    home_pose_source: str
     psi_home: FloatArray
     preloads: FloatArray
     assembly_angles: FloatArray
@@ -418,6 +422,7 @@ def solve_paper(
         integration_steps=n_steps if mode is PsiMode.integrated else None,
         task_kind=task_poses.kind,
         home_pose=home_pose,
+        home_pose_source=tasks.home_pose_source(spec.task),
         psi_home=psi_home,
         preloads=eq31.preloads,
         assembly_angles=eq31.assembly_angles,
@@ -643,6 +648,7 @@ def solve_robust(loaded: LoadedSpec, *, objective: Objective | str | None = None
         integration_steps=None,
         task_kind=task.kind,
         home_pose=home,
+        home_pose_source=tasks.home_pose_source(spec.task),
         psi_home=psi_home,
         preloads=run.preloads,
         assembly_angles=run.preloads / stiffness,

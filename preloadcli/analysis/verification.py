@@ -31,6 +31,7 @@ from preloadcli.analysis.model import (
     PoseModel,
     build_model,
     check_crossings,
+    describe_pose,
     home_spring_angles,
     task_with_boundary,
     wrench_set_of,
@@ -280,6 +281,9 @@ class CheckResult:
         ``"path"`` or ``"workspace"``.
     home_pose, psi_home : ndarray, shape (3,)
         Where the springs are mounted [m, m, rad] and their angles there [rad].
+    home_pose_source : str
+        Where that pose comes from: ``design.home_pose``, the home pose of the preloads' source
+        (``"the home pose of report FILE"``), ``task.home_pose`` or the task's start.
     preloads, assembly_angles, stiffness : ndarray, shape (3,)
         [N m], [rad], [N m/rad].
     preload_source : str
@@ -307,6 +311,7 @@ class CheckResult:
     name: str
     task_kind: str
     home_pose: FloatArray
+    home_pose_source: str
     psi_home: FloatArray
     preloads: FloatArray
     assembly_angles: FloatArray
@@ -456,9 +461,11 @@ def check(
     -----
     Home pose: ``design.home_pose`` if given, else the home pose the preloads' source states (a
     solve report), else ``task.home_pose``, else the task's start (a path's first pose, a
-    workspace's centre). A workspace is evaluated over its whole area (grid at the stated
-    resolution, at every orientation sample) and its boundary; the boundary's minimum is
-    compared with the area's (the paper's Sec. 4.2 assumption).
+    workspace's centre); the result says which (``home_pose_source``), and a note warns where
+    a report's home pose is not the one this spec would take. A workspace is evaluated over
+    its whole area (grid at the stated resolution, at every orientation sample) and its
+    boundary; the boundary's minimum is compared with the area's (the paper's Sec. 4.2
+    assumption).
     """
     spec = loaded.spec
     if monte_carlo < 0:
@@ -466,13 +473,23 @@ def check(
     chosen = design if design is not None else preloads_from_spec(spec)
     task, poses, grid_size = task_with_boundary(loaded, "check")
     notes = []
+    own_home = tasks.home_pose(spec.task, task.poses)  # the task's own, without a design
     if spec.design is not None and spec.design.home_pose is not None:
         home = np.asarray(spec.design.home_pose, dtype=np.float64)
+        home_source = "design.home_pose"
     elif chosen.home_pose is not None:
         home = chosen.home_pose
-        notes.append(f"Springs mounted at the home pose of the {chosen.source}.")
+        home_source = f"the home pose of {chosen.source}"
+        if not np.allclose(home, own_home, rtol=0, atol=1e-12):
+            notes.append(
+                f"Warning: the springs are mounted at the home pose of {chosen.source}, "
+                f"{describe_pose(home)}, where its preloads are stated, not at this spec's "
+                f"home pose ({tasks.home_pose_source(spec.task)}, {describe_pose(own_home)}); "
+                "preloads given as numbers are mounted at this spec's."
+            )
     else:
-        home = tasks.home_pose(spec.task, task.poses)
+        home = own_home
+        home_source = tasks.home_pose_source(spec.task)
     psi_home = home_spring_angles(spec, home)
     stiffness = np.asarray(spec.springs.stiffness, dtype=np.float64)
     wrench_set = wrench_set_of(spec)
@@ -549,6 +566,7 @@ def check(
         name=spec.name,
         task_kind=task.kind,
         home_pose=home,
+        home_pose_source=home_source,
         psi_home=psi_home,
         preloads=chosen.preloads,
         assembly_angles=chosen.preloads / stiffness,

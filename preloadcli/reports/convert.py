@@ -240,6 +240,7 @@ def _design_fields(result: SolveResult | CheckResult) -> dict[str, Any]:
     )
     return {
         "home_pose": _floats(result.home_pose),
+        "home_pose_source": result.home_pose_source,
         "preloads": _floats(preloads),
         "assembly_angles_deg": _floats(np.rad2deg(result.assembly_angles)),
         "spring_stiffness": _floats(stiffness),

@@ -357,6 +357,14 @@ def case_table(report: SolveReport | CheckReport) -> Table:
     return header, rows
 
 
+def home_line(report: SolveReport | CheckReport) -> str:
+    """Where the springs are mounted, and where that pose comes from."""
+    return (
+        f"Home pose (springs mounted, preloads stated there): {pose_text(report.home_pose)}, "
+        f"{report.home_pose_source}"
+    )
+
+
 def _method_line(report: SolveReport | CheckReport) -> str:
     if isinstance(report, CheckReport):
         return f"Preloads from: {report.preload_source}."
@@ -489,7 +497,7 @@ def _markdown(report: Report) -> str:
         parts += headline_lines(report)
         parts += ["", "## Summary along the task", "", markdown_table(summary_table(report))]
     else:
-        parts.append(f"Home pose (springs mounted): {pose_text(report.home_pose)}.")
+        parts.append(home_line(report) + ".")
         parts.append(_method_line(report))
         parts += ["", "## Design", "", markdown_table(design_table(report)), ""]
         robust = robust_lines(report)
@@ -548,7 +556,7 @@ def render_rich(report: Report, width: int | None = 120, color: bool = False) ->
             console.print(escape(line))
         show(summary_table(report), "Summary along the task")
     else:
-        console.print(escape(f"Home pose (springs mounted): {pose_text(report.home_pose)}"))
+        console.print(escape(home_line(report)))
         console.print(escape(_method_line(report)))
         show(design_table(report), "Design")
         show(margin_table(report), "Backlash margin (worst admissible wrench)")

@@ -224,6 +224,10 @@ class DesignReport(ReportModel):
 
     home_pose: Pose
     """The pose at which the springs are mounted and the preloads stated."""
+    home_pose_source: str
+    """Where the home pose comes from: "design.home_pose", "the home pose of report FILE" (a
+    --preloads report: where its preloads are stated), "task.home_pose", "the path's first
+    pose" or "the workspace's centre"."""
     preloads: Vector3
     """Spring torque of each spring at the home pose, as mounted [N m]."""
     assembly_angles_deg: Vector3
