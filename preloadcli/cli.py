@@ -344,18 +344,23 @@ def _with_figures(
     return cast(ReportType, report.model_copy(update={"figures": links}))
 
 
-def _long_evaluation(loaded: Any, description: str) -> Any:
-    """A progress bar on stderr for a task of many poses (silent off a terminal), else nothing."""
+def _long_evaluation(loaded: Any, description: str, *, counted: bool) -> Any:
+    """A progress bar on stderr for a task of many poses (silent off a terminal), else nothing.
+
+    ``counted``: the evaluation reports its progress (``bar.update``), and the description ends
+    in the exact count it reports; else the bar pulses beside the estimated count ("about").
+    """
     from contextlib import nullcontext
 
     from preloadcli.reports.progress import LONG_EVALUATION_POSES, ProgressBar, estimated_poses
 
-    count = estimated_poses(loaded.spec)
-    if count <= LONG_EVALUATION_POSES:
+    estimate = estimated_poses(loaded.spec)
+    if estimate <= LONG_EVALUATION_POSES:
         return nullcontext()
-    return ProgressBar(
-        f"{description} {count:,} poses", sys.stderr, terminal=sys.stderr.isatty(), total=None
-    )
+    terminal = sys.stderr.isatty()
+    if counted:
+        return ProgressBar(description, sys.stderr, terminal=terminal, counting="poses")
+    return ProgressBar(f"{description} about {estimate:,} poses", sys.stderr, terminal=terminal)
 
 
 def _progress(description: str, work: Callable[[Progress], Any]) -> Any:
@@ -530,7 +535,7 @@ def solve(
         _choose_format(output, report_format)
         _plot_start(plot)
         try:
-            with _long_evaluation(loaded, "solving over"):
+            with _long_evaluation(loaded, "solving over", counted=False):
                 result = solve_spec(
                     loaded,
                     method=method,
@@ -692,7 +697,7 @@ def check(
                 "design: missing; give --preloads T1,T2,T3 (or a solve report .json) or a "
                 "design section with preloads or assembly_angles"
             )
-        with _long_evaluation(loaded, "checking") as bar:
+        with _long_evaluation(loaded, "checking", counted=True) as bar:
             result = analysis.check(
                 loaded,
                 design,

@@ -106,8 +106,10 @@ def _xml_text(text: str) -> str:
 
 
 def render_junit(report: BatchReport) -> str:
-    """JUnit XML: one ``<testcase>`` per spec, ``<failure>`` for a design that fails,
-    ``<error>`` for an invalid spec or a crash, and every spec's time.
+    """JUnit XML: one ``<testcase>`` per spec, ``<failure>`` for a design that fails (type
+    ``backlash``, ``design`` for a limit missed, or ``infeasible`` when no preload exists),
+    ``<error>`` for an invalid spec or a crash (``invalid spec``, ``internal``), and every
+    spec's time.
 
     The test case's ``classname`` is ``preload.solve`` or ``preload.check`` (``preload`` when the
     spec could not be read) and its ``name`` the spec's path; ``<system-out>`` holds the
@@ -135,7 +137,10 @@ def render_junit(report: BatchReport) -> str:
         )
         first_line = entry.message.splitlines()[0] if entry.message else ""
         if entry.verdict is Verdict.failed:
-            kind = "backlash" if "backlash" in first_line else "design"
+            if entry.preloads is None:  # failed without a design: no preload exists
+                kind = "infeasible"
+            else:
+                kind = "backlash" if "backlash" in first_line else "design"
             failure = ET.SubElement(
                 case, "failure", {"message": _xml_text(first_line), "type": kind}
             )

@@ -172,12 +172,14 @@ def _backlash_events(evaluation: Evaluation) -> list[BacklashEvent]:
     return events
 
 
-def _limits(limits: LimitsCheck) -> LimitsReport:
+def _limits(limits: LimitsCheck, stiffness: Any) -> LimitsReport:
+    low, high = limits.spring_torque_min, limits.spring_torque_max
     return LimitsReport(
         margin=limits.margin,
         meets_margin=limits.meets_margin,
-        spring_torque_min=_floats(limits.spring_torque_min),
-        spring_torque_max=_floats(limits.spring_torque_max),
+        spring_torque_min=_floats(low),
+        spring_torque_max=_floats(high),
+        spring_travel_deg=_floats(np.rad2deg((high - low) / stiffness)),  # tau linear in psi
         meets_torque_limits=limits.meets_torque_limits,
         ok=limits.ok,
     )
@@ -259,7 +261,7 @@ def _design_fields(result: SolveResult | CheckResult) -> dict[str, Any]:
         "failing_actuators": list(verdict.failing_actuators),
         "cases": [_case(case) for case in evaluation.cases],
         "backlash": _backlash_events(evaluation),
-        "limits": _limits(limits),
+        "limits": _limits(limits, stiffness),
         "passed": verdict.passed,
         "reasons": list(verdict.reasons),
         "verdict_scope": "sampled" if certification is None else "certified",

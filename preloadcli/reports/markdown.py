@@ -16,6 +16,7 @@ from preloadcli.reports.models import (
     CheckReport,
     InfeasibleSolveReport,
     Report,
+    RobustReport,
     SolveReport,
     StaticsReport,
     StiffnessReport,
@@ -186,14 +187,7 @@ def robust_lines(report: SolveReport | CheckReport) -> list[str]:
         f"Elastic energy at the home pose: {robust.energy:.6g} J; largest preload "
         f"{robust.max_torque:.4f} N m."
     ]
-    active = []
-    for constraint in robust.active_constraints:
-        if constraint.kind == "backlash":
-            active.append(f"actuator {constraint.actuator} at {pose_text(constraint.pose)}")
-        else:
-            active.append(f"spring {constraint.spring} {constraint.side} torque limit")
-    if active:
-        lines.append(f"Binding constraints ({robust.active_count}): " + "; ".join(active) + ".")
+    lines += binding_lines(robust)
     paper = robust.paper_method
     if paper is not None:
         fraction = paper.energy_saving_fraction
@@ -221,6 +215,30 @@ def robust_lines(report: SolveReport | CheckReport) -> list[str]:
     return lines
 
 
+def binding_lines(robust: RobustReport) -> list[str]:
+    """The binding constraints of the robust optimum: every backlash row listed, or how many
+    of them are (the report keeps the most binding), and the binding spring limits."""
+    shown = [c for c in robust.active_constraints if c.kind == "backlash"]
+    rows = "; ".join(f"actuator {c.actuator} at {pose_text(c.pose)}" for c in shown if c.pose)
+    count = robust.active_count
+    lines = []
+    if count and len(shown) < count:
+        lines.append(
+            f"Binding constraints: {count} (pose, actuator) rows, the {len(shown)} most binding "
+            f"listed: {rows}."
+        )
+    elif count:
+        lines.append(f"Binding constraints ({count} (pose, actuator) rows): {rows}.")
+    limits = [
+        f"spring {c.spring} {c.side} torque limit"
+        for c in robust.active_constraints
+        if c.kind == "spring limit"
+    ]
+    if limits:
+        lines.append("Binding spring limits: " + "; ".join(limits) + ".")
+    return lines
+
+
 def limit_lines(report: SolveReport | CheckReport) -> list[str]:
     """The design limits: margin achieved against required, spring torque range."""
     limits = report.limits
@@ -239,18 +257,31 @@ def limit_lines(report: SolveReport | CheckReport) -> list[str]:
             "limits.margin for a margin of safety."
         )
     spec_limits = report.spec.limits
+    ranges = list(zip(limits.spring_torque_min, limits.spring_torque_max, strict=True))
     if spec_limits.max_spring_torque is not None or spec_limits.min_spring_torque is not None:
         lines.append(
             "Spring torques over the task: "
             + ", ".join(
-                f"{i + 1}: {low:.4f} to {high:.4f} N m"
-                for i, (low, high) in enumerate(
-                    zip(limits.spring_torque_min, limits.spring_torque_max, strict=True)
-                )
+                f"{i + 1}: {low:.4f} to {high:.4f} N m" for i, (low, high) in enumerate(ranges)
             )
             + f" ({'within' if limits.meets_torque_limits else 'OUTSIDE'} the limits)."
         )
+    for i, (low, high) in enumerate(ranges):
+        if _changes_sign(low, high):
+            lines.append(
+                f"Spring {i + 1}'s torque changes sign over the task ({low:.4f} to {high:.4f} "
+                "N m): it passes its free angle and pushes the other way there."
+            )
     return lines
+
+
+#: A spring torque this close to zero [N m] is not counted as a change of sign.
+_SIGN_TOLERANCE = 1e-9
+
+
+def _changes_sign(low: float, high: float) -> bool:
+    """Whether a spring's torque range crosses zero (beyond rounding)."""
+    return low < -_SIGN_TOLERANCE and high > _SIGN_TOLERANCE
 
 
 def extra_lines(report: SolveReport | CheckReport) -> list[str]:
@@ -292,11 +323,12 @@ def extra_lines(report: SolveReport | CheckReport) -> list[str]:
 
 
 def design_table(report: SolveReport | CheckReport) -> Table:
-    """Per spring: preload, assembly angle and the two terms of Eq. 31."""
+    """Per spring: preload, assembly angle, stiffness and (the paper's method) the two terms
+    of Eq. 31."""
     header = ["spring", "preload [N m]", "assembly angle [deg]", "stiffness [N m/rad]"]
     requirement = report.requirement if isinstance(report, SolveReport) else None
     if requirement is not None:
-        header += ["max requirement [N m]", "spring travel [deg]"]
+        header += ["max requirement [N m]", "Eq. 31 travel [deg]"]
     rows = []
     for i in range(3):
         row = [
@@ -312,6 +344,21 @@ def design_table(report: SolveReport | CheckReport) -> Table:
                 f"{requirement.spring_travel_deg[i]:.3f}",
             ]
         rows.append(row)
+    return header, rows
+
+
+def spring_table(report: SolveReport | CheckReport) -> Table:
+    """Per spring: its torque range and its angle's travel over the task, and whether the
+    torque changes sign."""
+    limits = report.limits
+    header = ["spring", "torque over the task [N m]", "travel over the task [deg]"]
+    rows = []
+    for i in range(3):
+        low, high = limits.spring_torque_min[i], limits.spring_torque_max[i]
+        sign = " (changes sign)" if _changes_sign(low, high) else ""
+        rows.append(
+            [str(i + 1), f"{low:.4f} to {high:.4f}{sign}", f"{limits.spring_travel_deg[i]:.3f}"]
+        )
     return header, rows
 
 
@@ -489,10 +536,26 @@ def render_markdown(report: Report) -> str:
     return terminal_safe(_markdown(report))
 
 
+def verdict_heading(report: SolveReport | CheckReport | InfeasibleSolveReport) -> str:
+    """The verdict in one line: PASS or FAIL (or INFEASIBLE), what it covers and why."""
+    if isinstance(report, InfeasibleSolveReport):
+        return "Verdict: INFEASIBLE, no preload meets the constraints"
+    if report.verdict_scope == "certified":
+        scope = "certified over the continuous task"
+    else:
+        scope = f"at {report.evaluated_poses} sampled poses"
+    if report.passed:
+        return f"Verdict: PASS, backlash-free {scope} and within the limits"
+    return f"Verdict: FAIL {scope}: " + "; ".join(report.reasons)
+
+
 def _markdown(report: Report) -> str:
     if isinstance(report, InfeasibleSolveReport):
-        return f"# {_title(report)}\n\nInfeasible: {report.message}\n"
+        heading = verdict_heading(report)
+        return f"# {_title(report)}\n\n## {heading}\n\n{report.message}\n"
     parts = [f"# {_title(report)}", ""]
+    if not isinstance(report, StaticsReport | StiffnessReport):
+        parts += [f"## {verdict_heading(report)}", ""]
     if isinstance(report, StaticsReport | StiffnessReport):
         parts += headline_lines(report)
         parts += ["", "## Summary along the task", "", markdown_table(summary_table(report))]
@@ -500,6 +563,7 @@ def _markdown(report: Report) -> str:
         parts.append(home_line(report) + ".")
         parts.append(_method_line(report))
         parts += ["", "## Design", "", markdown_table(design_table(report)), ""]
+        parts += ["## Springs over the task", "", markdown_table(spring_table(report)), ""]
         robust = robust_lines(report)
         if robust:
             parts += ["## Robust optimum", ""] + [f"- {line}" for line in robust] + [""]
@@ -559,6 +623,7 @@ def render_rich(report: Report, width: int | None = 120, color: bool = False) ->
         console.print(escape(home_line(report)))
         console.print(escape(_method_line(report)))
         show(design_table(report), "Design")
+        show(spring_table(report), "Springs over the task")
         show(margin_table(report), "Backlash margin (worst admissible wrench)")
         if report.cases:
             show(case_table(report), "Wrench cases")

@@ -159,6 +159,9 @@ class LimitsReport(ReportModel):
     """Per spring, the smallest torque over the task [N m]."""
     spring_torque_max: Vector3
     """Per spring, the largest torque over the task [N m]."""
+    spring_travel_deg: Vector3
+    """Per spring, how far its angle moves over the task, the range its torque sweeps over
+    K_S: (spring_torque_max - spring_torque_min) / K_S [deg]."""
     meets_torque_limits: bool
     """The spring torques stay within limits.min_spring_torque and limits.max_spring_torque
     (true where none is given)."""

@@ -67,15 +67,25 @@ class ProgressBar:
         Draw at all (``stream.isatty()``); when False every method does nothing.
     total : int, optional
         Steps in all, if known.
+    counting : str, optional
+        What the steps are ("poses"): the description then ends in the total the work
+        reports (``checking 3,142,001 poses``), so that it says the count the bar counts to.
     """
 
     def __init__(
-        self, description: str, stream: TextIO, *, terminal: bool, total: int | None = None
+        self,
+        description: str,
+        stream: TextIO,
+        *,
+        terminal: bool,
+        total: int | None = None,
+        counting: str | None = None,
     ) -> None:
         self.description = description
         self.stream = stream
         self.terminal = terminal
         self.total = total
+        self.counting = counting
         self._progress: Any = None
         self._task: Any = None
 
@@ -110,9 +120,17 @@ class ProgressBar:
         from rich.markup import escape
 
         fields: dict[str, Any] = {"completed": done, "total": total}
+        if description is None and self.counting is not None and total is not None:
+            description = self.label(total)
         if description is not None:
             fields["description"] = escape(description)
         self._progress.update(self._task, **fields)
+
+    def label(self, total: int | None) -> str:
+        """The description for a total: ``checking 3,142,001 poses`` (with ``counting``)."""
+        if self.counting is None or total is None:
+            return self.description
+        return f"{self.description} {total:,} {self.counting}"
 
     def __exit__(
         self,

@@ -235,6 +235,13 @@ def run_spec(path: str, mode: BatchMode) -> SpecOutcome:
         name = loaded.spec.name
         if chosen is None:
             chosen = BatchMode.check if loaded.spec.design is not None else BatchMode.solve
+        elif chosen is BatchMode.check and loaded.spec.design is None:
+            return outcome(
+                Verdict.error,
+                "design: missing; --mode check checks the design section of each spec: add "
+                "one (preloads or assembly_angles), or give --mode auto (check where there is a "
+                "design, else solve) or --mode solve",
+            )
         result: analysis.SolveResult | analysis.CheckResult
         if chosen is BatchMode.check:
             result = analysis.check(loaded)
