@@ -18,7 +18,7 @@ from __future__ import annotations
 import contextlib
 import os
 import sys
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any, TypeVar, cast
 
@@ -176,6 +176,23 @@ def _inputs(spec: Path, loaded: Any) -> list[tuple[str, Path]]:
     path = loaded.spec.task.path
     if path is not None and path.csv is not None:
         found.append(("the spec's task.path.csv file", loaded.base_dir / path.csv))
+    return found
+
+
+def _batch_inputs(specs: Sequence[Path]) -> list[tuple[str, Path]]:
+    """The files a batch reads: its specs and the CSV files of those that load (one that does
+    not is an error outcome of its own, later)."""
+    from preloadcli.spec import load_spec
+
+    found = [("a spec of the batch", path) for path in specs]
+    for path in specs:
+        try:
+            loaded = load_spec(path, allow_outside=True)
+        except SpecError:
+            continue
+        found += [
+            (f"the task.path.csv file of {path}", file) for _, file in _inputs(path, loaded)[1:]
+        ]
     return found
 
 
@@ -954,10 +971,8 @@ def batch(
         from preloadcli.runs.batch import discover_specs, run_batch
 
         specs = discover_specs(paths)
-        _check_outputs(
-            [("--json", json_file), ("--junit", junit_file)],
-            [("a spec of the batch", path) for path in specs],
-        )
+        if json_file is not None or junit_file is not None:
+            _check_outputs([("--json", json_file), ("--junit", junit_file)], _batch_inputs(specs))
         with BatchProgress(len(specs), sys.stderr, terminal=sys.stderr.isatty()) as progress:
             result = run_batch(specs, mode, jobs, progress=progress.advance)
         report = batch_report(result)

@@ -44,3 +44,8 @@ def test_interval_benchmark_prints_both_tables() -> None:
     for label in ("ours, natural, k=1", "ours, centred, k=3", "python-flint arb, natural, k=3"):
         assert any(line.startswith(label) for line in lines), label
     assert any(line.startswith("mean width of the enclosure of q") for line in lines)
+
+
+def test_output_benchmark_prints_both_tables() -> None:
+    out = _run("benchmarks/outputs.py", "--rows", "2000", "--grid", "2000", "--repeat", "1")
+    assert "speed-up of the CSV writer" in out and "after B/pose" in out

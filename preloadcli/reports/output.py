@@ -59,33 +59,48 @@ def to_json(report: BaseModel) -> str:
     Numbers are written by pydantic's serializer (shortest round-trip digits, ``1e-5``); strings
     as ASCII with escapes, so that no control character reaches a terminal that shows the file.
     """
-    return _encode(report.model_dump(mode="json"), "") + "\n"
+    parts: list[str] = []
+    _encode(report.model_dump(mode="json"), "", parts)
+    parts.append("\n")
+    return "".join(parts)
 
 
-_NOT_FINITE = re.compile(rb"NaN|Infinity")
-
-
-def _encode(value: Any, indent: str) -> str:
-    """``value`` as JSON, containers indented by two spaces per level below ``indent``."""
+def _encode(value: Any, indent: str, parts: list[str]) -> None:
+    """Append ``value`` as JSON to ``parts``, containers indented by two spaces per level
+    below ``indent``."""
     if isinstance(value, dict):
         if not value:
-            return "{}"
+            parts.append("{}")
+            return
         inner = indent + "  "
-        members = [f"{inner}{json.dumps(key)}: {_encode(v, inner)}" for key, v in value.items()]
-        return "{\n" + ",\n".join(members) + "\n" + indent + "}"
+        parts.append("{\n")
+        for index, (key, member) in enumerate(value.items()):
+            parts.append(f",\n{inner}" if index else inner)
+            parts.append(json.dumps(key) + ": ")
+            _encode(member, inner, parts)
+        parts.append(f"\n{indent}}}")
+        return
     if isinstance(value, list):
         if not value:
-            return "[]"
+            parts.append("[]")
+            return
         numbers = _numbers(value)
         if numbers is not None:
-            return numbers
+            parts.append(numbers)
+            return
         inner = indent + "  "
-        return "[\n" + ",\n".join(inner + _encode(v, inner) for v in value) + "\n" + indent + "]"
+        parts.append("[\n")
+        for index, member in enumerate(value):
+            parts.append(f",\n{inner}" if index else inner)
+            _encode(member, inner, parts)
+        parts.append(f"\n{indent}]")
+        return
     if isinstance(value, float) and not math.isfinite(value):
         raise ValueError(f"a report holds {value}: not valid in strict JSON")
     if isinstance(value, int | float) and not isinstance(value, bool):
-        return pydantic_core.to_json(value).decode()
-    return json.dumps(value)
+        parts.append(pydantic_core.to_json(value).decode())
+    else:
+        parts.append(json.dumps(value))
 
 
 def _numbers(value: list[Any]) -> str | None:
@@ -94,7 +109,7 @@ def _numbers(value: list[Any]) -> str | None:
     text = pydantic_core.to_json(value, inf_nan_mode="constants")
     if b'"' in text or b"{" in text:
         return None
-    if _NOT_FINITE.search(text):
+    if b"NaN" in text or b"Infinity" in text:
         raise ValueError("a report holds NaN or infinity: not valid in strict JSON")
     return text.decode()
 

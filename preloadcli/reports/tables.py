@@ -17,6 +17,7 @@ with fixed timestamps, so that the same arrays give the same bytes; read it with
 
 from __future__ import annotations
 
+import functools
 import zipfile
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
@@ -69,21 +70,36 @@ def _digit_table(width: int) -> np.ndarray:
 
 
 _FOUR = _digit_table(4)
-_THREE = _digit_table(3)
 _TWO = _digit_table(2)
-#: 10**k split into an exact multiplier and an exact divisor, for k = -99 .. 107 (index k + 99).
-_MULTIPLIER = np.array([10.0 ** max(k, 0) for k in range(-99, 108)])
-_DIVISOR = np.array([10.0 ** max(-k, 0) for k in range(-99, 108)])
+#: Word 0 of a number by its two leading digits 0..99: the lead digit, the point, the second
+#: digit (the sign goes in the low byte).
+_LEAD = ((_TWO & 0xFF) << 8) | np.uint32(46 << 16) | ((_TWO >> 8) << 24)
+#: Word 2 by the last three digits 0..999, with the "e".
+_TAIL = _digit_table(3) | np.uint32(101 << 24)
+#: Word 3 by the decimal exponent -99..99 (index + 99): its sign and two digits (the
+#: separator goes in the high byte).
+_EXPONENT = np.array(
+    [(45 if k < 0 else 43) | (int(_TWO[abs(k)]) << 8) for k in range(-99, 100)], dtype=np.uint32
+)
+#: floor(log10(2**(b - 1))) by binary exponent b = -1100 .. 1100 (index b + 1100): the decimal
+#: exponent of a number in [2**(b - 1), 2**b), or one less.
+_DECIMAL = np.floor((np.arange(-1100, 1101) - 1) * np.log10(2.0)).astype(np.intp)
+#: 10**k for k = -110 .. 110 (index k + 110), and the scale 10**(8 - k) of exponent k.
+_POWER = np.array([10.0**k for k in range(-110, 111)])
+_SCALE = _POWER[::-1] * 1e8
 
 
-def _scaled(magnitude: np.ndarray, exponent: np.ndarray) -> np.ndarray:
-    """``magnitude * 10**(8 - exponent)``: one rounding where the power is exact (|k| <= 22)."""
-    index = 107 - exponent
-    return magnitude * _MULTIPLIER[index] / _DIVISOR[index]
+@functools.lru_cache(maxsize=8)
+def _separators(rows: int, columns: int) -> np.ndarray:
+    """The high byte of each number's last word: a comma, or a newline after a row's last."""
+    separators = np.full((rows, columns), 44 << 24, dtype=np.uint32)
+    separators[:, -1] = 10 << 24
+    separators.flags.writeable = False
+    return separators.ravel()
 
 
 def _python_rows(block: np.ndarray) -> bytes:
-    """The reference formatting, for blocks with non-finite values or exponents beyond 99."""
+    """The reference formatting, for blocks with non-finite values or exponents beyond 97."""
     lines = [",".join(f"{value: .8e}" for value in row) for row in block.tolist()]
     return ("\n".join(lines) + "\n").encode("ascii")
 
@@ -104,60 +120,46 @@ def format_rows(block: npt.ArrayLike) -> bytes:
     Notes
     -----
     For finite numbers with a decimal exponent within +-97 the text is built by numpy: the
-    exponent from ``log10`` (corrected where the scaled mantissa falls outside [1e8, 1e9)), the
-    nine-digit mantissa ``rint(|v| * 10**(8 - e))`` and the digits from lookup tables of 4, 3
-    and 2 digits, packed four characters to a 32-bit word. Scaling can round where the exact
-    product lies within about 1e-7 of a half; such numbers (about one in a million) are
-    formatted by Python, so that every digit is the correctly rounded one. Other blocks (NaN,
-    infinities, 3-digit exponents) are formatted by Python throughout.
+    decimal exponent from the binary one (``frexp``) and a table of powers of ten, the
+    nine-digit mantissa ``rint(|v| * 10**(8 - e))`` (corrected where it falls outside
+    [1e8, 1e9), near a power of ten), and the characters from lookup tables, packed four to a
+    32-bit word: `` d.d`` (sign, lead digit, point, second digit), ``dddd``, ``ddde`` and
+    ``+dd,``. Scaling rounds twice at most (about 2e-7 in the mantissa); a number whose scaled
+    mantissa lies within 1e-6 of a half (about two in a million) is formatted by Python, so
+    that every digit is the correctly rounded one. Other blocks (NaN, infinities, 3-digit
+    exponents) are formatted by Python throughout.
     """
     values = np.asarray(block, dtype=np.float64)
     rows, columns = values.shape
     flat = values.ravel()
-    magnitude = np.abs(flat)
-    zero = magnitude == 0
-    safe = magnitude + zero  # 1 where zero: a harmless exponent, cleared below
-    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        guess = np.floor(np.log10(safe))
-    if not np.all(np.abs(guess) <= 97):  # NaN, infinity, subnormal or a 3-digit exponent
+    safe = np.abs(flat)
+    zero = safe == 0
+    safe[zero] = 1.0  # a harmless exponent, cleared below
+    if not np.all(np.isfinite(safe)):
         return _python_rows(values)
-    exponent = guess.astype(np.int64)
-    scaled = _scaled(safe, exponent)
+    _, binary = np.frexp(safe)  # safe in [2**(binary - 1), 2**binary)
+    exponent = _DECIMAL[binary + 1100]  # floor(log10(safe)) or one less
+    if exponent.min() < -98 or exponent.max() > 96:  # subnormal or a 3-digit exponent
+        return _python_rows(values)
+    exponent += safe >= _POWER[exponent + 111]
+    scaled = safe * _SCALE[exponent + 110]
     mantissa = np.rint(scaled)
     for wrong, step in ((mantissa < 1e8, -1), (mantissa >= 1e9, 1)):
-        if wrong.any():  # log10 rounded across a power of ten
+        if wrong.any():  # a power of ten rounded, or 999999999.5 rounded up
             exponent[wrong] += step
-            scaled[wrong] = _scaled(safe[wrong], exponent[wrong])
+            scaled[wrong] = safe[wrong] * _SCALE[exponent[wrong] + 110]
             mantissa[wrong] = np.rint(scaled[wrong])
-    carry = mantissa >= 1e9  # 999999999.5 rounded up: one more power of ten
-    mantissa[carry] = 1e8
-    exponent[carry] += 1
-    near_tie = np.abs(scaled - np.floor(scaled) - 0.5) < _TIE
-    mantissa[zero] = 0
+    near_tie = np.abs(scaled - mantissa) > 0.5 - _TIE
+    mantissa[zero] = 0.0
     exponent[zero] = 0
-    lead = np.floor(mantissa / 1e8)
-    rest = mantissa - lead * 1e8
-    second = np.floor(rest / 1e7)
-    rest -= second * 1e7
+    top = np.floor(mantissa / 1e7)  # the two leading digits (exact: a quotient of integers)
+    rest = mantissa - top * 1e7
     middle = np.floor(rest / 1e3)
-    tail = rest - middle * 1e3
     words = np.empty((flat.size, 4), dtype="<u4")
-    # ' d.d' | dddd | ddde | +dd, (sign, lead digit, point, second digit; 4; 3 and 'e'; ...)
-    words[:, 0] = (
-        (32 + 13 * np.signbit(flat).astype(np.uint32))
-        | ((lead.astype(np.uint32) + 48) << 8)
-        | np.uint32(46 << 16)
-        | ((second.astype(np.uint32) + 48) << 24)
-    )
+    words[:, 0] = _LEAD[top.astype(np.intp)] | (np.signbit(flat) * np.uint32(13) + np.uint32(32))
     words[:, 1] = _FOUR[middle.astype(np.intp)]
-    words[:, 2] = _THREE[tail.astype(np.intp)] | np.uint32(101 << 24)
-    separators = np.full((rows, columns), 44 << 24, dtype=np.uint32)
-    separators[:, -1] = 10 << 24
-    words[:, 3] = (
-        (43 + 2 * (exponent < 0)).astype(np.uint32)
-        | (_TWO[np.abs(exponent)] << np.uint32(8))
-        | separators.ravel()
-    )
+    words[:, 2] = _TAIL[(rest - middle * 1e3).astype(np.intp)]
+    words[:, 3] = _EXPONENT[exponent + 99] | _separators(rows, columns)
     if near_tie.any():
         chars = words.view(np.uint8).reshape(flat.size, _WIDTH)
         for index in np.flatnonzero(near_tie):
