@@ -205,10 +205,11 @@ def _check_outputs(
     not the figures' folder (SpecError, exit 2)."""
     from preloadcli.reports.output import check_output
 
+    created = [] if folder[1] is None else [folder[1]]  # --plot DIR is made before writing
     for index, (option, path) in enumerate(files):
         if path is not None:
             others = files[:index] + files[index + 1 :] + [folder]
-            check_output(path, option, inputs=inputs, outputs=others)
+            check_output(path, option, inputs=inputs, outputs=others, created=created)
 
 
 def _choose_format(output: Path | None, chosen: ReportFormat | None) -> ReportFormat:

@@ -172,6 +172,7 @@ def check_output(
     *,
     inputs: Sequence[tuple[str, str | Path]] = (),
     outputs: Sequence[tuple[str, str | Path | None]] = (),
+    created: Sequence[str | Path] = (),
 ) -> Path:
     """Check that an output file can be written, before any work is done.
 
@@ -187,6 +188,8 @@ def check_output(
         link).
     outputs : sequence of (str, path or None)
         The run's other outputs, each with its option: two outputs must not be one file.
+    created : sequence of path
+        Folders the run creates before it writes (``--plot DIR``): the output may be in one.
 
     Returns
     -------
@@ -220,12 +223,13 @@ def check_output(
         )
     folder = _folder_of(target)
     if not folder.is_dir():
-        where = shorten(str(_folder_of(given)))
-        raise SpecError(f"{option} {shown}: folder {where} does not exist")
+        if not any(folder == Path(os.path.realpath(place)) for place in created):
+            where = shorten(str(_folder_of(given)))
+            raise SpecError(f"{option} {shown}: folder {where} does not exist")
+    elif not os.access(folder, os.W_OK | os.X_OK):
+        raise SpecError(f"{option} {shown}: cannot write in its folder (permission denied)")
     if len(os.fsencode(target.name)) > _name_limit(folder):
         raise SpecError(f"{option} {shown}: the name is too long for the file system")
-    if not os.access(folder, os.W_OK | os.X_OK):
-        raise SpecError(f"{option} {shown}: cannot write in its folder (permission denied)")
     for what, source in inputs:
         if _same_file(given, Path(source)):
             raise SpecError(
