@@ -21,7 +21,6 @@ from __future__ import annotations
 import argparse
 import io
 import json
-import math
 import os
 import tempfile
 import time
@@ -29,6 +28,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
+from robust_solve import workspace_spec
 
 from preloadcli.analysis import CheckResult, DesignPreloads, check
 from preloadcli.reports.convert import check_report, margin_map_table
@@ -43,26 +43,9 @@ TABLE_2 = np.array([0.6048, 0.8102, 0.9913])
 
 def disk_check(poses: int) -> CheckResult:
     """A check of the Sec. 6.2 robot's Table 2 design over a 10 mm disk of about ``poses``
-    grid poses."""
-    radius = 0.01
-    spec = {
-        "schema_version": 1,
-        "name": f"benchmark outputs {poses}",
-        "robot": {"base_radius": 0.1, "platform_radius": 0.03, "leg_length": 0.05},
-        "springs": {"stiffness": 1.0},
-        "actuators": {"epsilon": 1.0},
-        "wrench": {"norm_bound": 3**0.5},
-        "task": {
-            "workspace": {
-                "disk": {"radius": radius},
-                "resolution": radius * math.sqrt(math.pi / poses),
-            },
-            "home_pose": [radius, 0, 0],
-        },
-        "analysis": {"max_poses": 2 * poses + 10_000},
-    }
-    design = DesignPreloads(TABLE_2, np.array([radius, 0.0, 0.0]), "Table 2")
-    return check(spec_from_dict(spec), design)
+    grid poses (the spec of ``robust_solve.py``)."""
+    design = DesignPreloads(TABLE_2, np.array([0.01, 0.0, 0.0]), "Table 2")
+    return check(spec_from_dict(workspace_spec(poses)), design)
 
 
 def best(work: Callable[[], object], repeat: int) -> float:
