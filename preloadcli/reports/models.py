@@ -159,6 +159,9 @@ class LimitsReport(ReportModel):
     """Per spring, the smallest torque over the task [N m]."""
     spring_torque_max: Vector3
     """Per spring, the largest torque over the task [N m]."""
+    spring_travel_deg: Vector3
+    """Per spring, how far its angle moves over the task, the range its torque sweeps over
+    K_S: (spring_torque_max - spring_torque_min) / K_S [deg]."""
     meets_torque_limits: bool
     """The spring torques stay within limits.min_spring_torque and limits.max_spring_torque
     (true where none is given)."""
@@ -224,6 +227,10 @@ class DesignReport(ReportModel):
 
     home_pose: Pose
     """The pose at which the springs are mounted and the preloads stated."""
+    home_pose_source: str
+    """Where the home pose comes from: "design.home_pose", "the home pose of report FILE" (a
+    --preloads report: where its preloads are stated), "task.home_pose", "the path's first
+    pose" or "the workspace's centre"."""
     preloads: Vector3
     """Spring torque of each spring at the home pose, as mounted [N m]."""
     assembly_angles_deg: Vector3

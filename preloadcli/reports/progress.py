@@ -15,6 +15,7 @@ from typing import TYPE_CHECKING, Any, Self, TextIO
 
 from preloadcli.spec import Disk, OrientationRange, Polygon, Rectangle, Spec
 from preloadcli.spec.models import polygon_signed_area
+from preloadcli.spec.text import terminal_safe
 
 if TYPE_CHECKING:
     from preloadcli.runs.batch import SpecOutcome
@@ -66,15 +67,25 @@ class ProgressBar:
         Draw at all (``stream.isatty()``); when False every method does nothing.
     total : int, optional
         Steps in all, if known.
+    counting : str, optional
+        What the steps are ("poses"): the description then ends in the total the work
+        reports (``checking 3,142,001 poses``), so that it says the count the bar counts to.
     """
 
     def __init__(
-        self, description: str, stream: TextIO, *, terminal: bool, total: int | None = None
+        self,
+        description: str,
+        stream: TextIO,
+        *,
+        terminal: bool,
+        total: int | None = None,
+        counting: str | None = None,
     ) -> None:
         self.description = description
         self.stream = stream
         self.terminal = terminal
         self.total = total
+        self.counting = counting
         self._progress: Any = None
         self._task: Any = None
 
@@ -109,9 +120,17 @@ class ProgressBar:
         from rich.markup import escape
 
         fields: dict[str, Any] = {"completed": done, "total": total}
+        if description is None and self.counting is not None and total is not None:
+            description = self.label(total)
         if description is not None:
             fields["description"] = escape(description)
         self._progress.update(self._task, **fields)
+
+    def label(self, total: int | None) -> str:
+        """The description for a total: ``checking 3,142,001 poses`` (with ``counting``)."""
+        if self.counting is None or total is None:
+            return self.description
+        return f"{self.description} {total:,} {self.counting}"
 
     def __exit__(
         self,
@@ -147,7 +166,7 @@ class BatchProgress(ProgressBar):
     def advance(self, outcome: SpecOutcome) -> None:
         """One more spec has finished."""
         self.done += 1
-        line = f"{outcome.path}: {outcome.verdict}"
+        line = terminal_safe(f"{outcome.path}: {outcome.verdict}")
         if self.terminal:
             self.update(self.done, self.total, f"preload batch {line}")
         else:
