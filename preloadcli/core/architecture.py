@@ -33,6 +33,7 @@ from __future__ import annotations
 
 import dataclasses
 from abc import ABC, abstractmethod
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any, ClassVar, Literal
 
@@ -45,6 +46,9 @@ FloatArray = NDArray[np.float64]
 Number = Any
 
 ActuatorKind = Literal["prismatic", "revolute"]
+
+#: A leg function ``f(xp, cx, cy, *parameters)`` -> the fields of :class:`LegState`.
+LegFunction = Callable[..., tuple[Any, ...]]
 
 
 @dataclass(frozen=True)
@@ -112,8 +116,9 @@ class Leg:
 class Architecture(ABC):
     """What an architecture defines: its leg kinematics, once, for every evaluator.
 
-    Subclasses set the class attributes and implement :meth:`leg`; everything else (poses to
-    Jacobians, statics, the worst case, both preload methods, the certifier) is generic.
+    Subclasses set the class attributes (their leg functions among them) and implement
+    :meth:`leg_points`; everything else (poses to Jacobians, statics, the worst case, both
+    preload methods, the certifier, the compiled kernel) is generic.
     """
 
     #: Its name in specs and reports, e.g. ``"3-PRR"``.
@@ -125,13 +130,26 @@ class Architecture(ABC):
     #: The passive joints that can carry the springs; the first is the default.
     spring_locations: ClassVar[tuple[str, ...]]
 
-    @abstractmethod
+    #: The names of the leg's parameters its leg functions take, in order (fields of its leg
+    #: type, e.g. ``("base_x", "base_y", "direction", "length", "working_mode")``).
+    parameters: ClassVar[tuple[str, ...]]
+    #: Per spring location, the module-level pure function of the leg's kinematics
+    #: ``f(xp, cx, cy, *parameters)`` returning :class:`LegState`'s fields in order. Being
+    #: functions of numbers only (no objects), they are also what the compiled check kernel
+    #: compiles (:mod:`preloadcli.core.compiled`).
+    leg_functions: ClassVar[Mapping[str, LegFunction]]
+
     def leg(self, xp: Any, cx: Number, cy: Number, leg: Any, location: str) -> LegState:
         """The leg's state when its platform joint is at ``(cx, cy)`` [m] (base frame).
 
         ``xp`` is the namespace of the numbers (numpy, or the interval/dual namespace). Where
         the leg cannot reach ``C``, ``reach`` is negative and (with numpy) the rest is NaN.
         """
+        return LegState(*self.leg_functions[location](xp, cx, cy, *self.leg_parameters(leg)))
+
+    def leg_parameters(self, leg: Any) -> tuple[Number, ...]:
+        """A leg's :attr:`parameters`, in order."""
+        return tuple(getattr(leg, name) for name in self.parameters)
 
     @abstractmethod
     def leg_points(self, cx: FloatArray, cy: FloatArray, leg: Any) -> FloatArray:
@@ -212,18 +230,21 @@ class Platform:
     pm_y: tuple[Number, Number, Number]
 
 
+def platform_joint(
+    cos_t: Number, sin_t: Number, x: Number, y: Number, anchor_x: Number, anchor_y: Number
+) -> tuple[Number, Number, Number, Number]:
+    """``C = p + R(theta) a`` and ``PM = R(theta) a`` of one leg: ``(cx, cy, pm_x, pm_y)``."""
+    px = cos_t * anchor_x - sin_t * anchor_y  # R(theta) a_i
+    py = sin_t * anchor_x + cos_t * anchor_y
+    return x + px, y + py, px, py
+
+
 def platform_joints(xp: Any, robot: Robot, x: Number, y: Number, theta: Number) -> Platform:
     """``C_i = p + R(theta) a_i`` for the three legs (``PM_i = R(theta) a_i``)."""
     cos_t, sin_t = xp.cos(theta), xp.sin(theta)
-    pm_x, pm_y, cx, cy = [], [], [], []
-    for leg in robot.legs:
-        px = cos_t * leg.anchor_x - sin_t * leg.anchor_y  # R(theta) a_i
-        py = sin_t * leg.anchor_x + cos_t * leg.anchor_y
-        pm_x.append(px)
-        pm_y.append(py)
-        cx.append(x + px)
-        cy.append(y + py)
-    return Platform(tuple(cx), tuple(cy), tuple(pm_x), tuple(pm_y))
+    joints = [platform_joint(cos_t, sin_t, x, y, leg.anchor_x, leg.anchor_y) for leg in robot.legs]
+    cx, cy, pm_x, pm_y = (tuple(column) for column in zip(*joints, strict=True))
+    return Platform(cx, cy, pm_x, pm_y)
 
 
 def leg_states(xp: Any, robot: Robot, platform: Platform) -> tuple[LegState, LegState, LegState]:
@@ -246,6 +267,20 @@ class JacobianRows:
     j_psi: tuple[tuple[Number, Number, Number], ...]
 
 
+def jacobian_row(
+    dq_x: Number,
+    dq_y: Number,
+    dpsi_x: Number,
+    dpsi_y: Number,
+    turns: int,
+    pm_x: Number,
+    pm_y: Number,
+) -> tuple[Number, Number, Number, Number, Number, Number]:
+    """Row i of ``J`` then row i of ``J_psi`` (six numbers) from leg i's gradients."""
+    turn = dpsi_y * pm_x - dpsi_x * pm_y - turns
+    return dq_x, dq_y, dq_y * pm_x - dq_x * pm_y, dpsi_x, dpsi_y, turn
+
+
 def jacobian_rows(states: tuple[LegState, LegState, LegState], platform: Platform) -> JacobianRows:
     """``J = dq/dx`` and ``J_psi = dpsi/dx`` from the legs' gradients (module docstring).
 
@@ -253,14 +288,19 @@ def jacobian_rows(states: tuple[LegState, LegState, LegState], platform: Platfor
     (Eqs. 3-6 for the 3-PRR), row i of ``J_psi`` is ``dpsi_i/dC_i`` times it, minus ``k_i`` in
     the ``theta`` column (Eq. 9 with ``J_psi = J_psi_q J``).
     """
-    j = []
-    j_psi = []
-    for i, state in enumerate(states):
-        px, py = platform.pm_x[i], platform.pm_y[i]
-        j.append((state.dq_x, state.dq_y, state.dq_y * px - state.dq_x * py))
-        turn = state.dpsi_y * px - state.dpsi_x * py - state.turns
-        j_psi.append((state.dpsi_x, state.dpsi_y, turn))
-    return JacobianRows(tuple(j), tuple(j_psi))
+    rows = [
+        jacobian_row(
+            state.dq_x,
+            state.dq_y,
+            state.dpsi_x,
+            state.dpsi_y,
+            state.turns,
+            platform.pm_x[i],
+            platform.pm_y[i],
+        )
+        for i, state in enumerate(states)
+    ]
+    return JacobianRows(tuple(row[:3] for row in rows), tuple(row[3:] for row in rows))
 
 
 @dataclass(frozen=True)
@@ -277,30 +317,57 @@ class ActuatorMaps:
     det: Number
 
 
-def actuator_maps(rows: JacobianRows) -> ActuatorMaps:
-    """``J^-T`` and ``J^-T J_psi^T`` by the adjugate (exact algebra, any evaluator).
+def inverse_transpose(
+    a: Number,
+    b: Number,
+    c: Number,
+    d: Number,
+    e: Number,
+    f: Number,
+    g: Number,
+    h: Number,
+    m: Number,
+) -> tuple[Number, ...]:
+    """``J^-T`` (nine numbers, row-major) and ``det J`` of ``J = [[a, b, c], [d, e, f], [g, h,
+    m]]`` by the adjugate (exact algebra, any evaluator).
 
-    ``(J^-T)_{i m} = (J^-1)_{m i} = C_{i m} / det J`` with ``C`` the cofactor matrix of ``J``;
-    row i of ``J^-T J_psi^T`` is ``sum_m (J^-T)_{i m} (J_psi^T)_{m k}`` over the legs' spring
-    rows ``k``.
+    ``(J^-T)_{i m} = (J^-1)_{m i} = C_{i m} / det J`` with ``C`` the cofactor matrix of ``J``.
     """
-    (a, b, c), (d, e, f), (g, h, m) = rows.j
-    cof = (  # cofactors C_{r s} of J
-        (e * m - f * h, f * g - d * m, d * h - e * g),
-        (c * h - b * m, a * m - c * g, b * g - a * h),
-        (b * f - c * e, c * d - a * f, a * e - b * d),
-    )
-    det = a * cof[0][0] + b * cof[0][1] + c * cof[0][2]
+    c00, c01, c02 = e * m - f * h, f * g - d * m, d * h - e * g  # cofactors C_{r s} of J
+    c10, c11, c12 = c * h - b * m, a * m - c * g, b * g - a * h
+    c20, c21, c22 = b * f - c * e, c * d - a * f, a * e - b * d
+    det = a * c00 + b * c01 + c * c02
     inv_det = 1.0 / det
     # J^-1 = adj(J) / det with adj(J)_{m i} = C_{i m}, so (J^-T)_{i m} = C_{i m} / det.
-    inv_t = tuple(tuple(cof[i][col] * inv_det for col in range(3)) for i in range(3))
+    return (
+        c00 * inv_det,
+        c01 * inv_det,
+        c02 * inv_det,
+        c10 * inv_det,
+        c11 * inv_det,
+        c12 * inv_det,
+        c20 * inv_det,
+        c21 * inv_det,
+        c22 * inv_det,
+        det,
+    )
+
+
+def dot3(a0: Number, a1: Number, a2: Number, b0: Number, b1: Number, b2: Number) -> Number:
+    """``a . b`` of two 3-vectors, in this order of operations."""
+    return a0 * b0 + a1 * b1 + a2 * b2
+
+
+def actuator_maps(rows: JacobianRows) -> ActuatorMaps:
+    """``J^-T`` (:func:`inverse_transpose`) and ``J^-T J_psi^T``, any evaluator.
+
+    Row i of ``J^-T J_psi^T`` is ``sum_m (J^-T)_{i m} (J_psi^T)_{m k}`` over the legs' spring
+    rows ``k``.
+    """
+    *entries, det = inverse_transpose(*rows.j[0], *rows.j[1], *rows.j[2])
+    inv_t = tuple(tuple(entries[3 * i : 3 * i + 3]) for i in range(3))
     springs = tuple(
-        tuple(
-            inv_t[i][0] * rows.j_psi[k][0]
-            + inv_t[i][1] * rows.j_psi[k][1]
-            + inv_t[i][2] * rows.j_psi[k][2]
-            for k in range(3)
-        )
+        tuple(dot3(*inv_t[i], *rows.j_psi[k]) for k in range(3))  # type: ignore[call-arg]
         for i in range(3)
     )
     return ActuatorMaps(rows=inv_t, springs=springs, det=det)

@@ -37,29 +37,63 @@ from preloadcli.core.architecture import (
 from preloadcli.core.wrench import WrenchSet
 
 
-def support(xp: Any, wrench_set: WrenchSet, r0: Number, r1: Number, r2: Number) -> Number:
-    """``h_W(r) = max_{w in W} r . w`` of the centred set (without its offset), component-wise.
+def ball_support(
+    xp: Any, p0: float, p1: float, p2: float, r0: Number, r1: Number, r2: Number
+) -> Number:
+    """Support of the unit ball: ``|r|`` (the ball's bound is its size, not a parameter)."""
+    return xp.sqrt(xp.square(r0) + xp.square(r1) + xp.square(r2))
 
-    Ball of radius ``m``: ``m |r|``; force + moment bounds: ``F |(r0, r1)| + M |r2|``; box:
-    ``sum_k b_k |r_k|``; ellipsoid: ``|(a r0, b r1, c r2)|``.
+
+def force_moment_support(
+    xp: Any, p0: float, p1: float, p2: float, r0: Number, r1: Number, r2: Number
+) -> Number:
+    """Support of ``|(fx, fy)| <= p0`` and ``|mz| <= p1``: ``p0 |(r0, r1)| + p1 |r2|``."""
+    return p0 * xp.sqrt(xp.square(r0) + xp.square(r1)) + p1 * xp.absolute(r2)
+
+
+def box_support(
+    xp: Any, p0: float, p1: float, p2: float, r0: Number, r1: Number, r2: Number
+) -> Number:
+    """Support of the box ``|w_k| <= p_k``: ``sum_k p_k |r_k|``."""
+    return p0 * xp.absolute(r0) + p1 * xp.absolute(r1) + p2 * xp.absolute(r2)
+
+
+def ellipsoid_support(
+    xp: Any, p0: float, p1: float, p2: float, r0: Number, r1: Number, r2: Number
+) -> Number:
+    """Support of the ellipsoid with semi-axes ``p_k``: ``|(p0 r0, p1 r1, p2 r2)|``."""
+    return xp.sqrt(xp.square(p0 * r0) + xp.square(p1 * r1) + xp.square(p2 * r2))
+
+
+#: Per wrench set kind, the support function of its centred set at size 1 (component-wise,
+#: any evaluator; written once for the kernels and the certifier).
+UNIT_SUPPORTS = {
+    "norm_bound": ball_support,
+    "force_moment": force_moment_support,
+    "box": box_support,
+    "ellipsoid": ellipsoid_support,
+}
+
+
+def support_parameters(wrench_set: WrenchSet) -> tuple[float, float, float]:
+    """A wrench set's parameters as three floats (unused ones 0) for its support function."""
+    values = np.zeros(3)
+    flat = np.asarray(wrench_set.parameters, dtype=np.float64).reshape(-1)
+    values[: flat.size] = flat
+    return float(values[0]), float(values[1]), float(values[2])
+
+
+def unit_support(xp: Any, wrench_set: WrenchSet, r0: Number, r1: Number, r2: Number) -> Number:
+    """``h_W(r) = max_{w in W} r . w`` of the centred set scaled to size 1 (without the offset;
+    see ``WrenchSet.unit_support``), component-wise.
+
+    Ball: ``|r|``; force + moment bounds: ``F |(r0, r1)| + M |r2|``; box: ``sum_k b_k |r_k|``;
+    ellipsoid: ``|(a r0, b r1, c r2)|``.
     """
-    p = wrench_set.parameters
-    kind = wrench_set.kind
-    if kind == "norm_bound":
-        return float(p) * xp.sqrt(xp.square(r0) + xp.square(r1) + xp.square(r2))
-    if kind == "force_moment":
-        return float(p[0]) * xp.sqrt(xp.square(r0) + xp.square(r1)) + float(p[1]) * xp.absolute(r2)
-    if kind == "box":
-        return (
-            float(p[0]) * xp.absolute(r0)
-            + float(p[1]) * xp.absolute(r1)
-            + float(p[2]) * xp.absolute(r2)
-        )
-    if kind == "ellipsoid":
-        return xp.sqrt(
-            xp.square(float(p[0]) * r0) + xp.square(float(p[1]) * r1) + xp.square(float(p[2]) * r2)
-        )
-    raise ValueError(f"unknown wrench set kind {kind!r}")
+    if wrench_set.kind not in UNIT_SUPPORTS:
+        raise ValueError(f"unknown wrench set kind {wrench_set.kind!r}")
+    function = UNIT_SUPPORTS[wrench_set.kind]
+    return function(xp, *support_parameters(wrench_set), r0, r1, r2)
 
 
 def angle_changes(
@@ -147,7 +181,7 @@ def effort_terms(
         r0, r1, r2 = maps.rows[i]  # row i of J^-T
         coefficients.append(tuple(c[k] * rates[k] for k in range(3)))
         share = c[0] * free[0] + c[1] * free[1] + c[2] * free[2]
-        worst = -share - float(wrench_set.size) * _unit_support(xp, wrench_set, r0, r1, r2)
+        worst = -share - float(wrench_set.size) * unit_support(xp, wrench_set, r0, r1, r2)
         if has_offset:
             worst = worst - (r0 * float(offset[0]) + r1 * float(offset[1]) + r2 * float(offset[2]))
         offsets.append(worst)
@@ -161,10 +195,3 @@ def effort_terms(
         rates=rates,
         torque_offsets=free,
     )
-
-
-def _unit_support(xp: Any, wrench_set: WrenchSet, r0: Number, r1: Number, r2: Number) -> Number:
-    """The support of the centred set scaled to size 1 (see ``WrenchSet.unit_support``)."""
-    if wrench_set.kind == "norm_bound":
-        return xp.sqrt(xp.square(r0) + xp.square(r1) + xp.square(r2))
-    return support(xp, wrench_set, r0, r1, r2)

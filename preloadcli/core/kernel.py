@@ -25,6 +25,7 @@ import threading
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 
@@ -35,6 +36,7 @@ from preloadcli.core.architecture import (
     leg_states,
     platform_joints,
 )
+from preloadcli.core.effort import unit_support
 from preloadcli.core.robot import FloatArray
 from preloadcli.core.wrench import WrenchSet
 
@@ -43,6 +45,9 @@ from preloadcli.core.wrench import WrenchSet
 CHUNK = 65536
 #: Threads for workspace chunks: the machine's cores, at most 8.
 THREADS = min(8, os.cpu_count() or 1)
+
+#: Which implementation of the kernel runs (:func:`check_kernel`).
+Backend = Literal["auto", "numpy", "numba"]
 
 
 class ScaleBound:
@@ -155,6 +160,7 @@ def check_kernel(
     chunk: int = CHUNK,
     threads: int = THREADS,
     progress: Callable[[int, int], None] | None = None,
+    backend: Backend = "auto",
 ) -> KernelResult:
     """Closed-form backlash margins of a mounted design at every pose.
 
@@ -189,11 +195,39 @@ def check_kernel(
         A path runs in one thread, its spring angles unwrapped from chunk to chunk.
     progress : callable, optional
         Called as ``progress(done, total)`` poses after each chunk (from the worker threads).
+    backend : {"auto", "numpy", "numba"}
+        ``"numpy"``: this module (the reference); ``"numba"``: the compiled kernel
+        (:mod:`preloadcli.core.compiled_kernel`, same results to rounding; needs the ``[fast]``
+        extra); ``"auto"``: the compiled kernel where it is installed and pays for its loading
+        (:func:`~preloadcli.core.compiled_kernel.compiled_pays`: from 2e6 poses, or always once
+        loaded in this process), else numpy.
     """
     poses = np.asarray(poses, dtype=np.float64)
     n = poses.shape[0]
     cases = np.asarray(cases, dtype=np.float64).reshape(-1, 3)
     spring_home = psi_home + robot.turns * home_pose[2]  # angle(s_i) at the home pose
+    if backend not in ("auto", "numpy", "numba"):
+        raise ValueError(f'backend must be "auto", "numpy" or "numba", got {backend!r}')
+    if backend != "numpy":
+        from preloadcli.core import compiled_kernel
+
+        if backend == "numba" or compiled_kernel.compiled_pays(robot, n):
+            return compiled_kernel.compiled_check(
+                robot,
+                poses,
+                spring_home,
+                float(home_pose[2]),
+                np.asarray(stiffness, dtype=np.float64),
+                np.asarray(preloads, dtype=np.float64),
+                wrench_set,
+                cases,
+                threshold=float(threshold),
+                ordered=ordered,
+                strokes=tuple(strokes),
+                condition_limit=float(condition_limit),
+                chunk=chunk,
+                progress=progress,
+            )
     constants = _Constants(
         robot=robot,
         home_cos=np.cos(spring_home),
@@ -212,9 +246,9 @@ def check_kernel(
     lock = threading.Lock()
     finished = [0]
 
-    def run(start: int, previous: FloatArray | None) -> tuple[_State, FloatArray]:
+    def run(start: int, previous: FloatArray | None) -> tuple[ChunkReductions, FloatArray]:
         stop = min(n, start + chunk)
-        state = _State(len(cases))
+        state = ChunkReductions(len(cases))
         last = _chunk(
             constants,
             poses[start:stop],
@@ -234,7 +268,7 @@ def check_kernel(
                 progress(finished[0], n)
         return state, last
 
-    states: list[_State] = []
+    states: list[ChunkReductions] = []
     if ordered or threads <= 1 or len(starts) < 2:
         previous: FloatArray | None = None
         for start in starts:  # a path's unwrapping runs from chunk to chunk, in order
@@ -244,7 +278,7 @@ def check_kernel(
         # numpy releases the GIL in its loops: independent workspace chunks in threads.
         with ThreadPoolExecutor(max_workers=threads) as pool:
             states = [state for state, _ in pool.map(lambda s: run(s, None), starts)]
-    state = _State.merge(states, len(cases))
+    state = ChunkReductions.merge(states, len(cases))
     return KernelResult(
         worst_force=worst.T,
         case_forces=np.swapaxes(case_forces, 1, 2),
@@ -260,11 +294,12 @@ def check_kernel(
     )
 
 
-class _State:
-    """The kernel's reductions over one chunk, merged over chunks in order."""
+class ChunkReductions:
+    """The kernel's reductions over one chunk, merged over chunks in order (the compiled
+    kernel fills the same per chunk, so that both merge alike)."""
 
     @classmethod
-    def merge(cls, states: list[_State], cases: int) -> _State:
+    def merge(cls, states: list[ChunkReductions], cases: int) -> ChunkReductions:
         """The reductions of consecutive chunks combined (first invalid poses in order)."""
         total = cls(cases)
         for part in states:
@@ -304,7 +339,7 @@ def _chunk(
     worst: FloatArray,
     case_forces: FloatArray,
     det: FloatArray,
-    state: _State,
+    state: ChunkReductions,
 ) -> FloatArray:
     """One chunk of :func:`check_kernel`; returns the chunk's last relative angles (unwrap)."""
     x = np.ascontiguousarray(poses[:, 0])
@@ -368,7 +403,7 @@ def _chunk(
         r0, r1, r2 = maps.rows[i]  # r_i: row i of J^-T
         s0, s1, s2 = maps.springs[i]  # row i of J^-T J_psi^T = J_psi_q^T
         share = s0 * tau[0] + s1 * tau[1] + s2 * tau[2]  # (J_psi_q^T tau_s)_i (Eq. 20)
-        unit = _unit_support(wrench_set, r0, r1, r2)
+        unit = unit_support(np, wrench_set, r0, r1, r2)  # h_W at unit size
         numerator = k.threshold - share
         if has_offset:
             o = wrench_set.offset
@@ -382,12 +417,3 @@ def _chunk(
             np.negative(case_forces[index, i], out=case_forces[index, i])  # Eq. 20 under it
             state.case_scales[index].add(k.threshold - share, along)
     return relative[:, -1]
-
-
-def _unit_support(
-    wrench_set: WrenchSet, r0: FloatArray, r1: FloatArray, r2: FloatArray
-) -> FloatArray:
-    """The centred set's support at unit size, component-wise (see WrenchSet.unit_support)."""
-    if wrench_set.kind == "norm_bound":
-        return np.sqrt(r0 * r0 + r1 * r1 + r2 * r2)
-    return wrench_set.unit_support(np.stack([r0, r1, r2], axis=-1))

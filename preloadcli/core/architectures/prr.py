@@ -27,6 +27,7 @@ Eqs. 9-12 wherever those are defined (:func:`spring_jacobian_eqs_9_to_12`, teste
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any, ClassVar
 
@@ -36,6 +37,7 @@ from preloadcli.core.architecture import (
     Architecture,
     FloatArray,
     Leg,
+    LegFunction,
     LegState,
     Number,
     Robot,
@@ -76,29 +78,48 @@ def _spring_gradient(
     return dq_x, dq_y, (cross * dq_x + sy) * inv_l2, (cross * dq_y - sx) * inv_l2
 
 
+def slider_leg(
+    xp: Any,
+    cx: Number,
+    cy: Number,
+    base_x: Number,
+    base_y: Number,
+    direction: Number,
+    length: Number,
+    working_mode: Number,
+) -> tuple[Number, ...]:
+    """Inverse kinematics of one leg and its gradients (module docstring), as
+    :class:`~preloadcli.core.architecture.LegState`'s fields."""
+    ux, uy = xp.cos(direction), xp.sin(direction)
+    dx = cx - base_x  # d = C - b
+    dy = cy - base_y
+    along = dx * ux + dy * uy  # d . u
+    normal = dy * ux - dx * uy  # d . n, n = z x u = (-u_y, u_x)
+    reach = length * length - normal * normal
+    root = xp.sqrt(reach)
+    q = along + working_mode * root  # Eq. 8 solved for q
+    sx = q * ux - dx  # s = S - C = q u - d
+    sy = q * uy - dy
+    t = working_mode * root  # s . u = q - d . u
+    dq_x, dq_y, dpsi_x, dpsi_y = _spring_gradient(sx, sy, ux, uy, t, length)
+    return q, dq_x, dq_y, sx, sy, dpsi_x, dpsi_y, 1, reach, t
+
+
 class Prr(Architecture):
     """The 3-PRR architecture (module docstring)."""
 
     name: ClassVar[str] = "3-PRR"
     actuator = "prismatic"
     actuator_name: ClassVar[str] = "slider"
-    spring_locations: ClassVar[tuple[str, ...]] = ("platform",)
-
-    def leg(self, xp: Any, cx: Number, cy: Number, leg: Any, location: str) -> LegState:
-        """Inverse kinematics of one leg and its gradients (module docstring)."""
-        ux, uy = xp.cos(leg.direction), xp.sin(leg.direction)
-        dx = cx - leg.base_x  # d = C - b
-        dy = cy - leg.base_y
-        along = dx * ux + dy * uy  # d . u
-        normal = dy * ux - dx * uy  # d . n, n = z x u = (-u_y, u_x)
-        reach = leg.length * leg.length - normal * normal
-        root = xp.sqrt(reach)
-        q = along + leg.working_mode * root  # Eq. 8 solved for q
-        sx = q * ux - dx  # s = S - C = q u - d
-        sy = q * uy - dy
-        t = leg.working_mode * root  # s . u = q - d . u
-        dq_x, dq_y, dpsi_x, dpsi_y = _spring_gradient(sx, sy, ux, uy, t, leg.length)
-        return LegState(q, dq_x, dq_y, sx, sy, dpsi_x, dpsi_y, 1, reach, t)
+    parameters: ClassVar[tuple[str, ...]] = (
+        "base_x",
+        "base_y",
+        "direction",
+        "length",
+        "working_mode",
+    )
+    leg_functions: ClassVar[Mapping[str, LegFunction]] = {"platform": slider_leg}
+    spring_locations: ClassVar[tuple[str, ...]] = tuple(leg_functions)
 
     def leg_from_angle(self, xp: Any, cx: Number, cy: Number, leg: Any, phi: Number) -> LegState:
         """The leg's state with its direction given (``phi = angle(S - C)``) instead of solved.

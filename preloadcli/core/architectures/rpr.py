@@ -13,12 +13,19 @@ limits apart), and a leg has no singularity of its own.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any, ClassVar
 
 import numpy as np
 
-from preloadcli.core.architecture import Architecture, FloatArray, Leg, LegState, Number
+from preloadcli.core.architecture import (
+    Architecture,
+    FloatArray,
+    Leg,
+    LegFunction,
+    Number,
+)
 
 
 @dataclass(frozen=True)
@@ -32,27 +39,43 @@ class RprLeg(Leg):
     """
 
 
+def _leg_vector(xp: Any, cx: Number, cy: Number, base_x: Number, base_y: Number) -> tuple:
+    """``d = C - A``, ``|d|^2``, ``q = |d|``, ``dq/dC`` and ``d angle(d)/dC``."""
+    dx = cx - base_x
+    dy = cy - base_y
+    squared = dx * dx + dy * dy
+    q = xp.sqrt(squared)
+    return dx, dy, squared, q, dx / q, dy / q, -dy / squared, dx / squared
+
+
+def platform_spring_leg(
+    xp: Any, cx: Number, cy: Number, base_x: Number, base_y: Number
+) -> tuple[Number, ...]:
+    """The leg with its spring at the platform, ``psi = angle(A - C) - theta``."""
+    dx, dy, squared, q, dq_x, dq_y, dpsi_x, dpsi_y = _leg_vector(xp, cx, cy, base_x, base_y)
+    return q, dq_x, dq_y, -dx, -dy, dpsi_x, dpsi_y, 1, squared, q
+
+
+def base_spring_leg(
+    xp: Any, cx: Number, cy: Number, base_x: Number, base_y: Number
+) -> tuple[Number, ...]:
+    """The leg with its spring at the base, ``psi = angle(C - A)``."""
+    dx, dy, squared, q, dq_x, dq_y, dpsi_x, dpsi_y = _leg_vector(xp, cx, cy, base_x, base_y)
+    return q, dq_x, dq_y, dx, dy, dpsi_x, dpsi_y, 0, squared, q
+
+
 class Rpr(Architecture):
     """The 3-RPR architecture (module docstring)."""
 
     name: ClassVar[str] = "3-RPR"
     actuator = "prismatic"
     actuator_name: ClassVar[str] = "leg actuator"
-    spring_locations: ClassVar[tuple[str, ...]] = ("platform", "base")
-
-    def leg(self, xp: Any, cx: Number, cy: Number, leg: Any, location: str) -> LegState:
-        """The leg's length, direction and gradients (module docstring)."""
-        dx = cx - leg.base_x
-        dy = cy - leg.base_y
-        squared = dx * dx + dy * dy
-        q = xp.sqrt(squared)
-        dq_x = dx / q
-        dq_y = dy / q
-        dpsi_x = -dy / squared
-        dpsi_y = dx / squared
-        if location == "base":
-            return LegState(q, dq_x, dq_y, dx, dy, dpsi_x, dpsi_y, 0, squared, q)
-        return LegState(q, dq_x, dq_y, -dx, -dy, dpsi_x, dpsi_y, 1, squared, q)
+    parameters: ClassVar[tuple[str, ...]] = ("base_x", "base_y")
+    leg_functions: ClassVar[Mapping[str, LegFunction]] = {
+        "platform": platform_spring_leg,
+        "base": base_spring_leg,
+    }
+    spring_locations: ClassVar[tuple[str, ...]] = tuple(leg_functions)
 
     def leg_points(self, cx: FloatArray, cy: FloatArray, leg: Any) -> FloatArray:
         """``A_i`` and ``C_i``, ``(N, 2, 2)``."""

@@ -25,12 +25,19 @@ links are aligned (the leg's own singularity at the edge of its reach).
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any, ClassVar
 
 import numpy as np
 
-from preloadcli.core.architecture import Architecture, FloatArray, Leg, LegState, Number
+from preloadcli.core.architecture import (
+    Architecture,
+    FloatArray,
+    Leg,
+    LegFunction,
+    Number,
+)
 
 
 @dataclass(frozen=True)
@@ -61,45 +68,110 @@ class RrrLeg(Leg):
     )
 
 
+def _elbow(
+    xp: Any,
+    cx: Number,
+    cy: Number,
+    base_x: Number,
+    base_y: Number,
+    proximal: Number,
+    distal: Number,
+    working_mode: Number,
+) -> tuple[Number, ...]:
+    """``d``, ``v = B - A`` and the reach ``1 - cos^2 g``."""
+    l1, l2 = proximal, distal
+    dx = cx - base_x
+    dy = cy - base_y
+    dd = dx * dx + dy * dy  # D^2
+    dist = xp.sqrt(dd)
+    cos_g = (l1 * l1 + dd - l2 * l2) / (2.0 * l1 * dist)  # law of cosines
+    reach = 1.0 - cos_g * cos_g
+    sin_g = working_mode * xp.sqrt(reach)
+    scale = l1 / dist
+    vx = scale * (cos_g * dx - sin_g * dy)  # d turned by m g, length L1
+    vy = scale * (cos_g * dy + sin_g * dx)
+    return dx, dy, vx, vy, reach
+
+
+def _links(
+    xp: Any,
+    cx: Number,
+    cy: Number,
+    base_x: Number,
+    base_y: Number,
+    proximal: Number,
+    distal: Number,
+    working_mode: Number,
+) -> tuple[Number, ...]:
+    """Inverse kinematics of one leg and its gradients (module docstring): ``q``, ``v``,
+    ``w``, ``v x w``, ``v . w``, ``dq/dC``, ``d angle(w)/dC`` and the reach."""
+    dx, dy, vx, vy, reach = _elbow(xp, cx, cy, base_x, base_y, proximal, distal, working_mode)
+    wx = dx - vx  # w = C - B
+    wy = dy - vy
+    t = vx * wy - vy * wx  # v x w
+    dq_x = wx / t
+    dq_y = wy / t
+    inv_l2 = 1.0 / (distal * distal)
+    dot = wx * vx + wy * vy
+    dw_x = (-wy - dot * dq_x) * inv_l2  # d angle(w) / dC
+    dw_y = (wx - dot * dq_y) * inv_l2
+    q = xp.arctan2(vy, vx)
+    return q, wx, wy, t, dot, dq_x, dq_y, dw_x, dw_y, reach
+
+
+def platform_spring_leg(
+    xp: Any,
+    cx: Number,
+    cy: Number,
+    base_x: Number,
+    base_y: Number,
+    proximal: Number,
+    distal: Number,
+    working_mode: Number,
+) -> tuple[Number, ...]:
+    """The leg with its spring at the platform, ``psi = angle(B - C) - theta``."""
+    q, wx, wy, t, _, dq_x, dq_y, dw_x, dw_y, reach = _links(
+        xp, cx, cy, base_x, base_y, proximal, distal, working_mode
+    )
+    return q, dq_x, dq_y, -wx, -wy, dw_x, dw_y, 1, reach, t
+
+
+def elbow_spring_leg(
+    xp: Any,
+    cx: Number,
+    cy: Number,
+    base_x: Number,
+    base_y: Number,
+    proximal: Number,
+    distal: Number,
+    working_mode: Number,
+) -> tuple[Number, ...]:
+    """The leg with its spring at the elbow, ``psi = angle(w) - angle(v)``: the angle of
+    ``(v . w, v x w)``."""
+    q, _, _, t, dot, dq_x, dq_y, dw_x, dw_y, reach = _links(
+        xp, cx, cy, base_x, base_y, proximal, distal, working_mode
+    )
+    return q, dq_x, dq_y, dot, t, dw_x - dq_x, dw_y - dq_y, 0, reach, t
+
+
 class Rrr(Architecture):
     """The 3-RRR architecture (module docstring)."""
 
     name: ClassVar[str] = "3-RRR"
     actuator = "revolute"
     actuator_name: ClassVar[str] = "motor"
-    spring_locations: ClassVar[tuple[str, ...]] = ("platform", "elbow")
-
-    def _elbow(self, xp: Any, cx: Number, cy: Number, leg: Any) -> tuple[Number, ...]:
-        """``d``, ``v = B - A`` and the reach ``1 - cos^2 g``."""
-        l1, l2 = leg.proximal, leg.distal
-        dx = cx - leg.base_x
-        dy = cy - leg.base_y
-        dd = dx * dx + dy * dy  # D^2
-        dist = xp.sqrt(dd)
-        cos_g = (l1 * l1 + dd - l2 * l2) / (2.0 * l1 * dist)  # law of cosines
-        reach = 1.0 - cos_g * cos_g
-        sin_g = leg.working_mode * xp.sqrt(reach)
-        scale = l1 / dist
-        vx = scale * (cos_g * dx - sin_g * dy)  # d turned by m g, length L1
-        vy = scale * (cos_g * dy + sin_g * dx)
-        return dx, dy, vx, vy, reach
-
-    def leg(self, xp: Any, cx: Number, cy: Number, leg: Any, location: str) -> LegState:
-        """Inverse kinematics of one leg and its gradients (module docstring)."""
-        dx, dy, vx, vy, reach = self._elbow(xp, cx, cy, leg)
-        wx = dx - vx  # w = C - B
-        wy = dy - vy
-        t = vx * wy - vy * wx  # v x w
-        dq_x = wx / t
-        dq_y = wy / t
-        inv_l2 = 1.0 / (leg.distal * leg.distal)
-        dot = wx * vx + wy * vy
-        dw_x = (-wy - dot * dq_x) * inv_l2  # d angle(w) / dC
-        dw_y = (wx - dot * dq_y) * inv_l2
-        q = xp.arctan2(vy, vx)
-        if location == "elbow":  # angle(w) - angle(v) = angle of (v . w, v x w)
-            return LegState(q, dq_x, dq_y, dot, t, dw_x - dq_x, dw_y - dq_y, 0, reach, t)
-        return LegState(q, dq_x, dq_y, -wx, -wy, dw_x, dw_y, 1, reach, t)  # B - C, platform
+    parameters: ClassVar[tuple[str, ...]] = (
+        "base_x",
+        "base_y",
+        "proximal",
+        "distal",
+        "working_mode",
+    )
+    leg_functions: ClassVar[Mapping[str, LegFunction]] = {
+        "platform": platform_spring_leg,
+        "elbow": elbow_spring_leg,
+    }
+    spring_locations: ClassVar[tuple[str, ...]] = tuple(leg_functions)
 
     def reach_detail(self, leg: Any, joint: FloatArray) -> str:
         """The platform joint's distance from the base joint against the links' reach."""
@@ -112,7 +184,7 @@ class Rrr(Architecture):
 
     def leg_points(self, cx: FloatArray, cy: FloatArray, leg: Any) -> FloatArray:
         """``A_i``, ``B_i`` and ``C_i``, ``(N, 3, 2)``."""
-        _, _, vx, vy, _ = self._elbow(np, cx, cy, leg)
+        _, _, vx, vy, _ = _elbow(np, cx, cy, *self.leg_parameters(leg))
         a = np.broadcast_to(np.array([leg.base_x, leg.base_y], dtype=np.float64), cx.shape + (2,))
         b = a + np.stack([vx, vy], -1)
         return np.stack([a, b, np.stack([cx, cy], -1)], axis=-2)

@@ -1,0 +1,223 @@
+"""Compiling the model's pure functions with numba (the optional extra ``[fast]``).
+
+The robot's kinematics is written once, as module-level functions of numbers in the array-API
+style (``f(xp, cx, cy, *parameters)``, :mod:`preloadcli.core.architecture`); numpy runs them on
+arrays, the interval and dual namespace on enclosures and derivatives. numba compiles the very
+same functions for scalars once two things are bound that it cannot take from a caller:
+
+- the namespace ``xp``: numba cannot receive a module from Python, so a compiled caller binds
+  the name to :func:`namespace` (numpy's ``sqrt``, ``sin``, ``cos``, ``square``, ``absolute``
+  and a compiled :func:`arctan2`) and passes it on, which numba does accept between compiled
+  functions;
+- the plain Python functions a function calls: numba calls only compiled ones, so
+  :func:`compile_pure` compiles each such function of this package first (recursively) and
+  gives the copy it compiles a globals dict in which their names are the compiled versions.
+
+Nothing here knows a robot: the check kernel's compiled body
+(:mod:`preloadcli.core.compiled_kernel`) is compiled the same way with its ``leg`` bound to an
+architecture's leg function.
+
+numba is imported only when something is compiled (``import preloadcli`` stays fast without
+it, and works where it is not installed: :func:`available`).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import importlib.util
+import math
+import types
+from collections.abc import Callable, Mapping
+from functools import cache as memoised
+from typing import Any
+
+import numpy as np
+
+#: The package whose plain functions :func:`compile_pure` compiles when called.
+PACKAGE = "preloadcli."
+
+#: ``pi/2`` and ``pi/4`` as doubles, and what the double ``pi/2`` lacks of the real one.
+HALF_PI = 1.5707963267948966
+QUARTER_PI = 0.7853981633974483
+HALF_PI_LOW = 6.123233995736766e-17
+#: Cephes' rational approximation of ``atan(u) = u + u^3 P(u^2) / Q(u^2)`` on ``|u| <= 0.66``
+#: (relative error about 1e-16).
+ATAN_P = (
+    -8.750608600031904122785e-1,
+    -1.615753718733365076637e1,
+    -7.500855792314704667340e1,
+    -1.228866684490136173410e2,
+    -6.485021904942025371773e1,
+)
+ATAN_Q = (
+    2.485846490142306297962e1,
+    1.650270098316988542046e2,
+    4.328810604912902668951e2,
+    4.853903996359136964868e2,
+    1.945506571482613964425e2,
+)
+
+
+def available() -> bool:
+    """Whether numba is installed (the ``[fast]`` extra)."""
+    return importlib.util.find_spec("numba") is not None
+
+
+def arctan2(y: float, x: float) -> float:
+    """``atan2(y, x)`` [rad] of two floats, within about 2 ulp of the correctly rounded value.
+
+    Compiled, it is a few multiplications and three divisions, inlined: several times faster
+    than the C library's ``atan2`` numba calls for ``np.arctan2`` on scalars (numpy's own
+    vectorised loop is what the numpy kernel uses). Reduction: with ``s, b`` the smaller and
+    the larger of ``|x|, |y|``, ``atan(s / b)``, above ``s / b = 0.66`` as
+    ``pi/4 + atan((s - b) / (s + b))``, by Cephes' rational approximation; then the quadrant
+    from the signs (signed zeros as IEEE's ``atan2``).
+    Infinite arguments are not handled (NaN); NaN gives NaN.
+    """
+    ay = abs(y)
+    ax = abs(x)
+    steep = ay > ax
+    big = ay if steep else ax
+    small = ax if steep else ay
+    if big == 0.0:
+        angle = 0.0
+    else:
+        base = 0.0
+        low = 0.0
+        if small > 0.66 * big:  # exact difference (Sterbenz): atan(u) = pi/4 + atan(v)
+            u = (small - big) / (small + big)
+            base = QUARTER_PI
+            low = 0.5 * HALF_PI_LOW
+        else:
+            u = small / big
+        z = u * u
+        p = (((ATAN_P[0] * z + ATAN_P[1]) * z + ATAN_P[2]) * z + ATAN_P[3]) * z + ATAN_P[4]
+        q = ((((z + ATAN_Q[0]) * z + ATAN_Q[1]) * z + ATAN_Q[2]) * z + ATAN_Q[3]) * z + ATAN_Q[4]
+        angle = base + (u * (z * p / q) + u + low)
+    if steep:
+        angle = (HALF_PI - angle) + HALF_PI_LOW
+    if math.copysign(1.0, x) < 0.0:
+        angle = (2.0 * HALF_PI - angle) + 2.0 * HALF_PI_LOW
+    return -angle if math.copysign(1.0, y) < 0.0 else angle
+
+
+@memoised
+def namespace() -> types.ModuleType:
+    """The ``xp`` of compiled code: numpy's scalar functions and the compiled :func:`arctan2`."""
+    space = types.ModuleType("preloadcli.core.compiled.xp")
+    for name in ("sqrt", "sin", "cos", "square", "absolute"):
+        setattr(space, name, getattr(np, name))
+    space.arctan2 = compile_pure(arctan2)  # type: ignore[attr-defined]
+    space.pi = float(np.pi)  # type: ignore[attr-defined]
+    return space
+
+
+def _called_functions(function: types.FunctionType) -> dict[str, types.FunctionType]:
+    """The plain functions of this package that ``function`` names as globals."""
+    found = {}
+    for name in function.__code__.co_names:
+        value = function.__globals__.get(name)
+        if isinstance(value, types.FunctionType) and value.__module__.startswith(PACKAGE):
+            found[name] = value
+    return found
+
+
+def _code_digest(code: types.CodeType, digest: Any) -> None:
+    digest.update(code.co_code)
+    digest.update(repr(code.co_names).encode())
+    for constant in code.co_consts:
+        if isinstance(constant, types.CodeType):
+            _code_digest(constant, digest)
+        else:
+            digest.update(repr(constant).encode())
+
+
+def fingerprint(function: Callable[..., Any], bindings: Mapping[str, Any] | None = None) -> str:
+    """A digest of a function's code and of every function it compiles with (recursively),
+    including the bound ones: a cache key that changes when any of them is edited."""
+    digest = hashlib.sha256()
+    seen: set[int] = set()
+
+    def add(current: Callable[..., Any]) -> None:
+        if not isinstance(current, types.FunctionType) or id(current) in seen:
+            return
+        seen.add(id(current))
+        digest.update(current.__qualname__.encode())
+        _code_digest(current.__code__, digest)
+        for called in _called_functions(current).values():
+            add(called)
+
+    add(function)
+    for name, value in sorted((bindings or {}).items()):
+        digest.update(name.encode())
+        add(getattr(value, "py_func", value))
+    add(arctan2)
+    return digest.hexdigest()[:16]
+
+
+def compile_pure(
+    function: Callable[..., Any],
+    bindings: Mapping[str, Any] | None = None,
+    *,
+    suffix: str = "",
+    parallel: bool = False,
+    cache: bool = False,
+) -> Any:
+    """numba's compiled version of a pure function, its globals bound (module docstring).
+
+    Parameters
+    ----------
+    function : callable
+        A module-level function of numbers (and arrays) that numba's nopython mode accepts once
+        its globals are bound.
+    bindings : mapping, optional
+        Global names to bind (e.g. ``{"xp": namespace(), "leg": compiled leg function}``);
+        every other global plain function of this package it calls is compiled (with those of
+        the bindings it names as globals) and bound.
+    suffix : str
+        Appended to the compiled copy's name: the on-disk cache keys a function by its module
+        and name, so each binding of one body needs its own (include :func:`fingerprint`).
+    parallel, cache : bool
+        numba's ``parallel`` (``prange`` loops on all cores) and ``cache`` (on disk).
+
+    Division follows numpy's error model (``x / 0`` is inf or NaN, never an exception), and
+    the arithmetic is IEEE's (no fast-math reassociation), so that results equal numpy's to
+    rounding.
+    """
+    bound = dict(bindings or {})
+    names = tuple((name, id(value)) for name, value in sorted(bound.items()))
+    key = (function, names, suffix, parallel, cache)
+    if key not in _COMPILED:
+        _COMPILED[key] = _compile(function, bound, suffix, parallel, cache)
+    return _COMPILED[key]
+
+
+#: Every compiled function of this process, by function, bindings and options.
+_COMPILED: dict[tuple[Any, ...], Any] = {}
+
+
+def _compile(
+    function: Callable[..., Any],
+    bindings: dict[str, Any],
+    suffix: str,
+    parallel: bool,
+    cache: bool,
+) -> Any:
+    import numba
+
+    if not isinstance(function, types.FunctionType):
+        raise TypeError(f"compile_pure needs a plain Python function, got {function!r}")
+    scope = dict(function.__globals__)
+    for name, called in _called_functions(function).items():
+        if name not in bindings:  # compiled with the bindings of the names it uses too
+            names = called.__code__.co_names
+            passed = {key: value for key, value in bindings.items() if key in names}
+            scope[name] = compile_pure(called, passed)
+    scope.update(bindings)
+    copy = types.FunctionType(
+        function.__code__, scope, function.__name__, function.__defaults__, function.__closure__
+    )
+    copy.__qualname__ = function.__qualname__ + suffix
+    copy.__module__ = function.__module__
+    copy.__doc__ = function.__doc__
+    return numba.njit(copy, error_model="numpy", parallel=parallel, cache=cache)

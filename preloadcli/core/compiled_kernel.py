@@ -1,0 +1,554 @@
+"""The check kernel compiled by numba: the same results as :mod:`preloadcli.core.kernel`, one
+parallel loop over the poses.
+
+Where numpy makes about 370 passes over arrays per pose, this is one loop (``prange`` over
+chunks of poses, on all cores) that keeps every intermediate in registers. It is no third
+definition of the robots: :func:`check_chunks` calls the architecture's own leg function (bound
+to the name ``leg`` when compiled, :func:`preloadcli.core.compiled.compile_pure`) and the
+generic functions of :mod:`preloadcli.core.architecture` (platform joints, Jacobian rows,
+``J^-T`` by the adjugate) and :mod:`preloadcli.core.effort` (the wrench sets' support
+functions), in the order of operations of the numpy kernel.
+
+Per chunk of the numpy kernel's size it records the same reductions
+(:class:`~preloadcli.core.kernel.ChunkReductions`), so that the scale bounds and the first
+invalid poses merge to the same values; a path's spring angles are unwrapped chunk by chunk as
+the numpy kernel does (:func:`unwrap_chunks`, a second pass).
+
+Compiled once per architecture and spring location (a few seconds), then loaded from numba's
+on-disk cache (about half a second per process, numba's import included): see
+:func:`compiled_pays` for when that pays.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+from preloadcli.core import compiled
+from preloadcli.core.architecture import (
+    Robot,
+    dot3,
+    inverse_transpose,
+    jacobian_row,
+    platform_joint,
+)
+from preloadcli.core.effort import (
+    UNIT_SUPPORTS,
+    ball_support,
+    box_support,
+    ellipsoid_support,
+    force_moment_support,
+    support_parameters,
+)
+from preloadcli.core.kernel import ChunkReductions, KernelResult, ScaleBound
+from preloadcli.core.robot import FloatArray
+from preloadcli.core.wrench import WrenchSet
+
+#: Poses from which a process that has not loaded the compiled kernel yet loads it: the loading
+#: (numba's import and the on-disk cache, about 0.5 s) costs what the numpy kernel takes for
+#: about this many poses on 2 cores (``benchmarks/run.py``: ``check kernel`` rows). A process
+#: that has loaded it uses it from 1 pose on.
+BREAK_EVEN = 2_000_000
+
+#: The wrench set kinds in the order of :func:`support_of`'s index.
+KINDS = ("norm_bound", "force_moment", "box", "ellipsoid")
+#: What :func:`check_chunks` computes: everything (spring angles folded within pi of the home
+#: pose's), the spring angles only, or everything from given (unwrapped) spring angles.
+FULL, ANGLES, GIVEN_ANGLES = 0, 1, 2
+#: ``numerator / growth < ratio`` implies ``numerator < ratio * growth * SLACK`` in floating
+#: point: the bounds divide only where the quotient may be a new minimum.
+SLACK = 1.0 + 2.0**-50
+#: Poses per call of the compiled body (a multiple of the chunk): progress is reported between.
+CALL_CHUNKS = 32
+
+
+def leg(xp: Any, cx: float, cy: float, *parameters: float) -> tuple[Any, ...]:
+    """The architecture's leg function inside :func:`check_chunks`: bound when it is compiled
+    (an architecture's ``leg_functions[location]``), never called as it stands."""
+    raise NotImplementedError("check_chunks is compiled with an architecture's leg function")
+
+
+#: The numbers' namespace inside :func:`check_chunks`, bound to
+#: :func:`preloadcli.core.compiled.namespace` when compiled.
+xp: Any = np
+
+
+def support_of(
+    kind: int, p0: float, p1: float, p2: float, r0: float, r1: float, r2: float
+) -> float:
+    """The unit support function of wrench set kind ``KINDS[kind]`` (one branch per kind)."""
+    if kind == 0:
+        return ball_support(xp, p0, p1, p2, r0, r1, r2)
+    if kind == 1:
+        return force_moment_support(xp, p0, p1, p2, r0, r1, r2)
+    if kind == 2:
+        return box_support(xp, p0, p1, p2, r0, r1, r2)
+    return ellipsoid_support(xp, p0, p1, p2, r0, r1, r2)
+
+
+def least(low: float, value: float) -> float:
+    """``numpy.minimum``: NaN once either is NaN (the numpy kernel's reductions)."""
+    if low != low or value >= low:
+        return low
+    return value
+
+
+def greatest(high: float, value: float) -> float:
+    """``numpy.maximum``: NaN once either is NaN."""
+    if high != high or value <= high:
+        return high
+    return value
+
+
+def smaller_quotient(quotient: float, numerator: float, growth: float) -> float:
+    """``min(quotient, numerator / growth)`` where ``growth > 0``, NaN once a quotient is NaN
+    (``ScaleBound.add``'s ``np.min``); divides only where the quotient may be smaller."""
+    if not growth > 0.0 or quotient != quotient:
+        return quotient
+    if numerator != numerator:
+        return numerator
+    if numerator < quotient * growth * SLACK:
+        return min(quotient, numerator / growth)
+    return quotient
+
+
+def bounded(ratio: float, quotient: float) -> float:
+    """``ScaleBound.add``'s ``min(ratio, quotient)`` in Python (a NaN quotient is no bound)."""
+    return quotient if quotient < ratio else ratio
+
+
+def spring_turn(
+    home_cos: float, home_sin: float, sx: float, sy: float, turns: int, turned: float
+) -> float:
+    """``psi - psi_home`` of one spring, within pi of 0 (the numpy kernel's rule): one
+    ``arctan2`` of the cross and dot products with the home direction, minus ``k turned``."""
+    turn = xp.arctan2(home_cos * sy - home_sin * sx, home_cos * sx + home_sin * sy)
+    relative = turn - turned if turns else turn
+    if relative > np.pi:
+        return relative - 2 * np.pi
+    if relative <= -np.pi:
+        return relative + 2 * np.pi
+    return relative
+
+
+def actuator_force(
+    u0: float,
+    u1: float,
+    u2: float,
+    e00: float,
+    e01: float,
+    e02: float,
+    e10: float,
+    e11: float,
+    e12: float,
+    e20: float,
+    e21: float,
+    e22: float,
+    tau0: float,
+    tau1: float,
+    tau2: float,
+    kind: int,
+    w0: float,
+    w1: float,
+    w2: float,
+    threshold: float,
+    size: float,
+    has_offset: bool,
+    o0: float,
+    o1: float,
+    o2: float,
+) -> tuple[float, float, float, float]:
+    """One actuator's spring share, bound numerator, unit support and worst force (Eq. 20)
+    from its row ``u`` of ``J^-T`` and the rows ``e_k`` of ``J_psi`` (the numpy kernel's
+    order of operations)."""
+    share = (  # (J_psi_q^T tau_s)_i, J_psi_q^T = J^-T J_psi^T (Eq. 20)
+        dot3(u0, u1, u2, e00, e01, e02) * tau0
+        + dot3(u0, u1, u2, e10, e11, e12) * tau1
+        + dot3(u0, u1, u2, e20, e21, e22) * tau2
+    )
+    unit = support_of(kind, w0, w1, w2, u0, u1, u2)
+    numerator = threshold - share
+    if has_offset:
+        numerator = numerator - dot3(u0, u1, u2, o0, o1, o2)
+    # at the worst wrench: tau_p,i = -c_i - r_i . offset - h_W(r_i)
+    return share, numerator, unit, (numerator - threshold) - size * unit
+
+
+def check_chunks(
+    poses: FloatArray,
+    mode: int,
+    relative: FloatArray,
+    anchors: tuple[float, float, float, float, float, float],
+    p0: tuple[float, ...],
+    p1: tuple[float, ...],
+    p2: tuple[float, ...],
+    constants: FloatArray,
+    cases: FloatArray,
+    strokes: FloatArray,
+    chunk: int,
+    worst: FloatArray,
+    case_forces: FloatArray,
+    det: FloatArray,
+    negative: np.ndarray,
+    ratio: FloatArray,
+    quotients: FloatArray,
+    torque_min: FloatArray,
+    torque_max: FloatArray,
+    firsts: np.ndarray,
+    singular_condition: FloatArray,
+) -> None:
+    """The kernel over ``poses`` (N, 3), chunk by chunk in parallel (module docstring).
+
+    ``constants``: home spring directions (cos, sin) x 3, ``theta_home``, stiffness x 3,
+    preloads x 3, threshold, wrench kind index, support parameters x 3, set size, offset x 3,
+    condition limit (22 numbers). ``strokes`` (3, 2): limits per leg (+-inf for none).
+    Per pose it writes ``worst`` (3, N), ``case_forces`` (C, 3, N), ``det`` (N) and, in mode
+    ANGLES, ``relative`` (3, N) (read in mode GIVEN_ANGLES); per chunk c the reductions:
+    ``negative[c, j]`` / ``ratio[c, j]`` for the set (j = 0) and each case (j = 1 + case),
+    (``quotients`` (chunks, C, 3), all inf, is room for the cases' quotients per actuator),
+    ``torque_min/max[c]`` (3), ``firsts[c]`` = first unreachable pose, first pose out of
+    stroke per leg (3), first singular pose (-1: none), with that pose's condition number.
+    """
+    n = poses.shape[0]
+    hc0, hs0, hc1, hs1, hc2, hs2 = (
+        constants[0],
+        constants[1],
+        constants[2],
+        constants[3],
+        constants[4],
+        constants[5],
+    )
+    theta_home = constants[6]
+    k0, k1, k2 = constants[7], constants[8], constants[9]
+    z0, z1, z2 = constants[10], constants[11], constants[12]
+    threshold = constants[13]
+    kind = int(constants[14])
+    w0, w1, w2 = constants[15], constants[16], constants[17]
+    size = constants[18]
+    o0, o1, o2 = constants[19], constants[20], constants[21]
+    condition_limit = constants[22]
+    square_limit = condition_limit * condition_limit * (1.0 - 2.0**-50)
+    has_offset = o0 != 0.0 or o1 != 0.0 or o2 != 0.0
+    n_cases = cases.shape[0]
+    for c in compiled_range((n + chunk - 1) // chunk):
+        start = c * chunk
+        stop = min(n, start + chunk)
+        # per actuator: least bound numerators (set, and cases'), least quotients
+        least_set0, least_set1, least_set2 = np.inf, np.inf, np.inf
+        least_free0, least_free1, least_free2 = np.inf, np.inf, np.inf
+        quotient0, quotient1, quotient2 = np.inf, np.inf, np.inf
+        low0, low1, low2 = np.inf, np.inf, np.inf
+        high0, high1, high2 = -np.inf, -np.inf, -np.inf
+        unreachable, out0, out1, out2, singular = -1, -1, -1, -1, -1
+        condition_at = np.nan
+        last_theta = np.nan
+        cos_t, sin_t = 1.0, 0.0
+        for k in range(start, stop):
+            theta = poses[k, 2]
+            if theta != last_theta:  # a workspace's orientation changes rarely
+                cos_t, sin_t = xp.cos(theta), xp.sin(theta)
+                last_theta = theta
+            x, y = poses[k, 0], poses[k, 1]
+            c0x, c0y, m0x, m0y = platform_joint(cos_t, sin_t, x, y, anchors[0], anchors[1])
+            c1x, c1y, m1x, m1y = platform_joint(cos_t, sin_t, x, y, anchors[2], anchors[3])
+            c2x, c2y, m2x, m2y = platform_joint(cos_t, sin_t, x, y, anchors[4], anchors[5])
+            q0, dq0x, dq0y, s0x, s0y, g0x, g0y, turns0, reach0, _ = leg(xp, c0x, c0y, *p0)
+            q1, dq1x, dq1y, s1x, s1y, g1x, g1y, turns1, reach1, _ = leg(xp, c1x, c1y, *p1)
+            q2, dq2x, dq2y, s2x, s2y, g2x, g2y, turns2, reach2, _ = leg(xp, c2x, c2y, *p2)
+            turned = theta - theta_home
+            if mode == GIVEN_ANGLES:
+                r0, r1, r2 = relative[0, k], relative[1, k], relative[2, k]
+            else:
+                r0 = spring_turn(hc0, hs0, s0x, s0y, turns0, turned)
+                r1 = spring_turn(hc1, hs1, s1x, s1y, turns1, turned)
+                r2 = spring_turn(hc2, hs2, s2x, s2y, turns2, turned)
+                if mode == ANGLES:
+                    relative[0, k], relative[1, k], relative[2, k] = r0, r1, r2
+                    continue
+            if unreachable < 0 and not (reach0 >= 0.0 and reach1 >= 0.0 and reach2 >= 0.0):
+                unreachable = k
+            if out0 < 0 and (q0 < strokes[0, 0] or q0 > strokes[0, 1]):
+                out0 = k
+            if out1 < 0 and (q1 < strokes[1, 0] or q1 > strokes[1, 1]):
+                out1 = k
+            if out2 < 0 and (q2 < strokes[2, 0] or q2 > strokes[2, 1]):
+                out2 = k
+            a00, a01, a02, e00, e01, e02 = jacobian_row(dq0x, dq0y, g0x, g0y, turns0, m0x, m0y)
+            a10, a11, a12, e10, e11, e12 = jacobian_row(dq1x, dq1y, g1x, g1y, turns1, m1x, m1y)
+            a20, a21, a22, e20, e21, e22 = jacobian_row(dq2x, dq2y, g2x, g2y, turns2, m2x, m2y)
+            t00, t01, t02, t10, t11, t12, t20, t21, t22, det_j = inverse_transpose(
+                a00, a01, a02, a10, a11, a12, a20, a21, a22
+            )
+            det[k] = det_j
+            norm_j = a00 * a00 + a01 * a01 + a02 * a02 + a10 * a10 + a11 * a11
+            norm_j = norm_j + a12 * a12 + a20 * a20 + a21 * a21 + a22 * a22
+            norm_inv = t00 * t00 + t01 * t01 + t02 * t02 + t10 * t10 + t11 * t11
+            norm_inv = norm_inv + t12 * t12 + t20 * t20 + t21 * t21 + t22 * t22
+            product = norm_j * norm_inv  # the Frobenius condition number of J, squared
+            if singular < 0 and not (product <= square_limit):  # the root only near the limit
+                condition = xp.sqrt(product)
+                if not (condition <= condition_limit):
+                    singular = k
+                    condition_at = condition
+            tau0 = z0 - k0 * r0  # Eq. 21
+            tau1 = z1 - k1 * r1
+            tau2 = z2 - k2 * r2
+            low0, high0 = least(low0, tau0), greatest(high0, tau0)
+            low1, high1 = least(low1, tau1), greatest(high1, tau1)
+            low2, high2 = least(low2, tau2), greatest(high2, tau2)
+            for i in range(3):  # three actuators: row i of J^-T and of J^-T J_psi^T
+                if i == 0:
+                    u0, u1, u2 = t00, t01, t02
+                elif i == 1:
+                    u0, u1, u2 = t10, t11, t12
+                else:
+                    u0, u1, u2 = t20, t21, t22
+                share, numerator, unit, force = actuator_force(
+                    u0, u1, u2, e00, e01, e02, e10, e11, e12, e20, e21, e22, tau0, tau1, tau2,
+                    kind, w0, w1, w2, threshold, size, has_offset, o0, o1, o2,
+                )  # fmt: skip
+                worst[i, k] = force
+                free = threshold - share  # the cases' bound numerator
+                if i == 0:
+                    least_set0, least_free0 = least(least_set0, numerator), least(least_free0, free)
+                    quotient0 = smaller_quotient(quotient0, numerator, unit)
+                elif i == 1:
+                    least_set1, least_free1 = least(least_set1, numerator), least(least_free1, free)
+                    quotient1 = smaller_quotient(quotient1, numerator, unit)
+                else:
+                    least_set2, least_free2 = least(least_set2, numerator), least(least_free2, free)
+                    quotient2 = smaller_quotient(quotient2, numerator, unit)
+                for index in range(n_cases):
+                    along = dot3(u0, u1, u2, cases[index, 0], cases[index, 1], cases[index, 2])
+                    case_forces[index, i, k] = -(along + share)  # Eq. 20 under it
+                    quotients[c, index, i] = smaller_quotient(quotients[c, index, i], free, along)
+        # ScaleBound.add per actuator: negative where the least numerator is (NaN is not), the
+        # least quotient unless it is NaN
+        negative[c, 0] = least_set0 < 0.0 or least_set1 < 0.0 or least_set2 < 0.0
+        ratio[c, 0] = bounded(bounded(bounded(np.inf, quotient0), quotient1), quotient2)
+        for index in range(n_cases):
+            negative[c, 1 + index] = least_free0 < 0.0 or least_free1 < 0.0 or least_free2 < 0.0
+            bound = np.inf
+            for i in range(3):
+                bound = bounded(bound, quotients[c, index, i])
+            ratio[c, 1 + index] = bound
+        torque_min[c, 0], torque_min[c, 1], torque_min[c, 2] = low0, low1, low2
+        torque_max[c, 0], torque_max[c, 1], torque_max[c, 2] = high0, high1, high2
+        firsts[c, 0], firsts[c, 1], firsts[c, 2] = unreachable, out0, out1
+        firsts[c, 3], firsts[c, 4] = out2, singular
+        singular_condition[c] = condition_at
+
+
+#: ``range`` in plain Python, numba's ``prange`` when compiled (bound by :func:`_compiled_body`).
+compiled_range = range
+
+
+def unwrap_chunks(relative: FloatArray, chunk: int) -> None:
+    """A path's spring angles (3, N) unwrapped in place as the numpy kernel does: ``np.unwrap``
+    chunk by chunk, each chunk continued from the previous one's last unwrapped angle."""
+    n = relative.shape[1]
+    for leg_index in range(3):
+        previous = relative[leg_index, 0]
+        for start in range(0, n, chunk):
+            stop = min(n, start + chunk)
+            correction = 0.0
+            before = previous
+            for k in range(start, stop):
+                value = relative[leg_index, k]
+                step = value - before
+                before = value
+                wrapped = np.mod(step + np.pi, 2 * np.pi) - np.pi
+                if wrapped == -np.pi and step > 0.0:
+                    wrapped = np.pi
+                if abs(step) >= np.pi:
+                    correction += wrapped - step
+                relative[leg_index, k] = value + correction
+            previous = relative[leg_index, stop - 1]
+
+
+_LOADED: dict[tuple[str, str], Any] = {}
+
+
+def _compiled_body(robot: Robot) -> Any:
+    """:func:`check_chunks` compiled with the robot's leg function (cached on disk)."""
+    arch = robot.architecture
+    key = (arch.name, robot.spring_location)
+    if key not in _LOADED:
+        import numba
+
+        function = arch.leg_functions[robot.spring_location]
+        space = compiled.namespace()
+        bindings = {
+            "leg": compiled.compile_pure(function),
+            "xp": space,
+            "compiled_range": numba.prange,
+        }
+        # one compiled copy per leg function, named after it and after its code's digest
+        # (numba's cache checks only this file's time stamp)
+        suffix = f"_{function.__module__.rsplit('.', 1)[-1]}_{function.__name__}_"
+        suffix += compiled.fingerprint(check_chunks, {"leg": function})
+        _LOADED[key] = compiled.compile_pure(
+            check_chunks, bindings, suffix=suffix, parallel=True, cache=True
+        )
+    return _LOADED[key]
+
+
+def compiled_pays(robot: Robot, poses: int) -> bool:
+    """Whether the compiled kernel is installed and worth loading for ``poses`` poses: always
+    once this process has loaded it for the robot's architecture and spring location, else
+    from :data:`BREAK_EVEN` poses on."""
+    if not compiled.available():
+        return False
+    loaded = (robot.architecture.name, robot.spring_location) in _LOADED
+    return loaded or poses >= BREAK_EVEN
+
+
+def compiled_check(
+    robot: Robot,
+    poses: FloatArray,
+    spring_home: FloatArray,
+    theta_home: float,
+    stiffness: FloatArray,
+    preloads: FloatArray,
+    wrench_set: WrenchSet,
+    cases: FloatArray,
+    *,
+    threshold: float,
+    ordered: bool,
+    strokes: tuple[tuple[float, float] | None, ...],
+    condition_limit: float,
+    chunk: int,
+    progress: Callable[[int, int], None] | None = None,
+) -> KernelResult:
+    """:func:`preloadcli.core.kernel.check_kernel` compiled (same parameters and results;
+    ``spring_home`` is ``angle(s_i)`` at the home pose)."""
+    if wrench_set.kind not in UNIT_SUPPORTS:
+        raise ValueError(f"unknown wrench set kind {wrench_set.kind!r}")
+    body = _compiled_body(robot)
+    poses = np.ascontiguousarray(poses, dtype=np.float64)
+    n = poses.shape[0]
+    arch = robot.architecture
+    legs = [tuple(float(v) for v in arch.leg_parameters(leg)) for leg in robot.legs]
+    anchors = tuple(float(v) for leg in robot.legs for v in (leg.anchor_x, leg.anchor_y))
+    constants = np.array(
+        [
+            *(v for angle in spring_home for v in (np.cos(angle), np.sin(angle))),
+            theta_home,
+            *stiffness,
+            *preloads,
+            threshold,
+            KINDS.index(wrench_set.kind),
+            *support_parameters(wrench_set),
+            wrench_set.size,
+            *np.asarray(wrench_set.offset, dtype=np.float64),
+            condition_limit,
+        ],
+        dtype=np.float64,
+    )
+    limits = np.array(
+        [(-np.inf, np.inf) if s is None else (float(s[0]), float(s[1])) for s in strokes]
+    )
+    count = len(cases)
+    chunks = max(1, -(-n // chunk))
+    worst = np.empty((3, n))
+    case_forces = np.empty((count, 3, n))
+    det = np.empty(n)
+    negative = np.zeros((chunks, 1 + count), dtype=np.bool_)
+    ratio = np.full((chunks, 1 + count), np.inf)
+    quotients = np.full((chunks, count, 3), np.inf)
+    torque_min = np.full((chunks, 3), np.inf)
+    torque_max = np.full((chunks, 3), -np.inf)
+    firsts = np.full((chunks, 5), -1, dtype=np.int64)
+    singular_condition = np.full(chunks, np.nan)
+    step = chunk * CALL_CHUNKS
+
+    def run(mode: int, relative: FloatArray) -> None:
+        for start in range(0, max(n, 1), step):
+            stop = min(n, start + step)
+            c0, c1 = start // chunk, -(-stop // chunk)
+            body(
+                poses[start:stop],
+                mode,
+                relative[:, start:stop],
+                anchors,
+                *legs,
+                constants,
+                cases,
+                limits,
+                chunk,
+                worst[:, start:stop],
+                case_forces[:, :, start:stop],
+                det[start:stop],
+                negative[c0:c1],
+                ratio[c0:c1],
+                quotients[c0:c1],
+                torque_min[c0:c1],
+                torque_max[c0:c1],
+                firsts[c0:c1],
+                singular_condition[c0:c1],
+            )
+            part = firsts[c0:c1]
+            part[part >= 0] += start  # pose indices of the whole task
+            if progress is not None and mode != ANGLES:
+                progress(stop, n)
+
+    relative = np.empty((3, n if ordered else 0))
+    if ordered and n:
+        run(ANGLES, relative)
+        unwrap = compiled.compile_pure(
+            unwrap_chunks, suffix="_" + compiled.fingerprint(unwrap_chunks), cache=True
+        )
+        unwrap(relative, chunk)
+        run(GIVEN_ANGLES, relative)
+    else:
+        run(FULL, relative)
+    return KernelResult(
+        worst_force=worst.T,
+        case_forces=np.swapaxes(case_forces, 1, 2),
+        det=det,
+        **_merged(negative, ratio, torque_min, torque_max, firsts, singular_condition),
+    )
+
+
+def _merged(
+    negative: np.ndarray,
+    ratio: FloatArray,
+    torque_min: FloatArray,
+    torque_max: FloatArray,
+    firsts: np.ndarray,
+    singular_condition: FloatArray,
+) -> dict[str, Any]:
+    """The per-chunk reductions merged as the numpy kernel merges its chunks."""
+    states = []
+    for c in range(negative.shape[0]):
+        state = ChunkReductions(negative.shape[1] - 1)
+        for bound, flag, value in zip(
+            [state.set_scale, *state.case_scales], negative[c], ratio[c], strict=True
+        ):
+            bound.negative, bound.ratio = bool(flag), float(value)
+        state.torque_min, state.torque_max = torque_min[c], torque_max[c]
+        state.first_unreachable = int(firsts[c, 0])
+        outside = [int(v) for v in firsts[c, 1:4]]
+        for leg_index, first in enumerate(outside):  # the first leg out of stroke in the chunk
+            if first >= 0:
+                state.first_out_of_stroke = (first, leg_index)
+                break
+        state.first_singular = int(firsts[c, 4])
+        state.first_singular_condition = float(singular_condition[c])
+        states.append(state)
+    total = ChunkReductions.merge(states, negative.shape[1] - 1)
+    return {
+        "set_scale": total.set_scale.value,
+        "case_scales": [bound.value for bound in total.case_scales],
+        "spring_torque_min": total.torque_min,
+        "spring_torque_max": total.torque_max,
+        "first_unreachable": total.first_unreachable,
+        "first_out_of_stroke": total.first_out_of_stroke,
+        "first_singular": total.first_singular,
+        "first_singular_condition": total.first_singular_condition,
+    }
+
+
+__all__ = ["BREAK_EVEN", "ScaleBound", "compiled_check", "compiled_pays"]

@@ -1,0 +1,267 @@
+"""The compiled check kernel (numba, issue 16) equals the numpy kernel to 1e-12 relative.
+
+Both evaluate the architectures' one definition of their legs; these tests compare every field
+of their results, for every architecture and spring location, workspaces and paths, every kind
+of wrench set, cases, strokes and the first invalid poses. Skipped where numba is not installed
+(it is in the ``test`` extra, so the default test run compiles and compares).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from preloadcli.core import compiled, compiled_kernel
+from preloadcli.core.architectures.prr import symmetric_robot
+from preloadcli.core.kernel import KernelResult, check_kernel
+from preloadcli.core.robot import kinematics
+from preloadcli.core.wrench import WrenchSet
+from tests.conftest import PAPER_ROBOT, circle_poses, random_general_robot
+
+pytest.importorskip("numba")
+
+THRESHOLD = 1.0 + 1e-9
+RELATIVE = 1e-12
+
+
+def _same(numba_value: object, numpy_value: object) -> None:
+    """Equal to 1e-12 relative (of the array's largest magnitude), NaN where NaN."""
+    if numpy_value is None or numba_value is None:
+        assert numba_value is None and numpy_value is None
+        return
+    a = np.asarray(numba_value, dtype=np.float64)
+    b = np.asarray(numpy_value, dtype=np.float64)
+    assert a.shape == b.shape
+    finite = np.isfinite(b)
+    assert np.array_equal(np.isfinite(a), finite)
+    assert np.array_equal(a[~finite], b[~finite], equal_nan=True)
+    scale = float(np.max(np.abs(b[finite]))) if finite.any() else 1.0
+    np.testing.assert_allclose(a[finite], b[finite], rtol=RELATIVE, atol=RELATIVE * scale)
+
+
+def _same_results(fast: KernelResult, reference: KernelResult) -> None:
+    _same(fast.worst_force, reference.worst_force)
+    _same(fast.case_forces, reference.case_forces)
+    _same(fast.det, reference.det)
+    _same(fast.set_scale, reference.set_scale)
+    assert len(fast.case_scales) == len(reference.case_scales)
+    for mine, theirs in zip(fast.case_scales, reference.case_scales, strict=True):
+        _same(mine, theirs)
+    _same(fast.spring_torque_min, reference.spring_torque_min)
+    _same(fast.spring_torque_max, reference.spring_torque_max)
+    assert fast.first_unreachable == reference.first_unreachable
+    assert fast.first_out_of_stroke == reference.first_out_of_stroke
+    assert fast.first_singular == reference.first_singular
+    _same(fast.first_singular_condition, reference.first_singular_condition)
+
+
+def _both(*args: object, **options: object) -> tuple[KernelResult, KernelResult]:
+    fast = check_kernel(*args, **options, backend="numba")  # type: ignore[arg-type]
+    reference = check_kernel(*args, **options, backend="numpy")  # type: ignore[arg-type]
+    return fast, reference
+
+
+@pytest.mark.parametrize(
+    ("architecture", "location"),
+    [
+        ("3-PRR", "platform"),
+        ("3-RRR", "platform"),
+        ("3-RRR", "elbow"),
+        ("3-RPR", "platform"),
+        ("3-RPR", "base"),
+    ],
+)
+@pytest.mark.parametrize("ordered", [False, True])
+def test_compiled_kernel_equals_numpy_for_every_architecture(
+    architecture: str, location: str, ordered: bool
+) -> None:
+    rng = np.random.default_rng(7)
+    robot, poses = random_general_robot(rng, architecture, 400, location)
+    if ordered:  # a path: continuous-ish, rotating, so that angles unwrap across chunks
+        poses = poses[np.argsort(poses[:, 0])]
+    home = kinematics(robot, poses[:1]).psi[0]
+    ball = WrenchSet.norm_ball(rng.uniform(0.1, 3.0), offset=rng.normal(size=3) * 0.2)
+    fast, reference = _both(
+        robot,
+        poses,
+        poses[0],
+        home,
+        rng.uniform(0.2, 3.0, 3),
+        rng.uniform(-1.0, 2.0, 3),
+        ball,
+        rng.normal(size=(2, 3)),
+        threshold=THRESHOLD,
+        ordered=ordered,
+        chunk=48,
+    )
+    _same_results(fast, reference)
+    assert np.all(np.isfinite(fast.worst_force))
+
+
+@pytest.mark.parametrize(
+    "wrench_set",
+    [
+        WrenchSet.norm_ball(1.7),
+        WrenchSet("force_moment", np.array([2.0, 0.5]), np.array([0.3, -0.2, 0.05])),
+        WrenchSet("box", np.array([1.0, 2.0, 0.3])),
+        WrenchSet("ellipsoid", np.array([1.5, 0.5, 0.4]), np.array([0.0, 0.1, 0.0])),
+    ],
+    ids=lambda w: w.kind,
+)
+def test_compiled_kernel_equals_numpy_for_every_wrench_set(wrench_set: WrenchSet) -> None:
+    poses = circle_poses(0.012, 300)
+    poses[:, 2] = np.linspace(-0.1, 0.1, 300)
+    home = kinematics(PAPER_ROBOT, poses[:1]).psi[0]
+    preloads = np.array([0.6048, 0.8102, 0.9913])  # Table 2 [N m]
+    cases = np.array([[0.0, 0.0, 1.73], [1.0, -1.0, 0.0], [0.0, 0.0, 0.0]])
+    fast, reference = _both(
+        PAPER_ROBOT,
+        poses,
+        poses[0],
+        home,
+        np.ones(3),
+        preloads,
+        wrench_set,
+        cases,
+        threshold=THRESHOLD,
+        ordered=False,
+        chunk=64,
+    )
+    _same_results(fast, reference)
+    assert fast.case_scales[2] == math.inf  # no growth under the zero wrench
+
+
+def test_compiled_kernel_reports_the_same_first_invalid_poses() -> None:
+    """Out of stroke in several legs and chunks, unreachable and singular poses, a negative
+    set bound: the first of each as the numpy kernel's chunks find them."""
+    rng = np.random.default_rng(3)
+    poses = np.column_stack([rng.uniform(-0.03, 0.03, (500, 2)), rng.uniform(-0.2, 0.2, 500)])
+    poses[:3] = [[0.0, 0.0, 0.0], [0.005, 0.0, 0.0], [0.001, 0.001, 0.0]]
+    home = kinematics(PAPER_ROBOT, poses[:1]).psi[0]
+    for chunk in (8, 64, 4096):
+        fast, reference = _both(
+            PAPER_ROBOT,
+            poses,
+            poses[0],
+            home,
+            np.ones(3),
+            np.array([-3.0, 0.5, 0.2]),
+            WrenchSet.norm_ball(1.0),
+            np.array([[0.0, 0.0, 1.0]]),
+            threshold=THRESHOLD,
+            ordered=False,
+            strokes=((-0.0459, 0.1), (-0.05, 0.02), None),
+            condition_limit=50.0,
+            chunk=chunk,
+        )
+        _same_results(fast, reference)
+        assert reference.first_unreachable >= 0
+        assert reference.first_out_of_stroke[0] >= 0
+        assert reference.first_singular >= 0
+    reachable = circle_poses(0.01, 50)
+    fast, reference = _both(
+        PAPER_ROBOT,
+        reachable,
+        reachable[0],
+        home,
+        np.ones(3),
+        np.array([-3.0, 0.5, 0.2]),
+        WrenchSet.norm_ball(1.0),
+        np.array([[0.0, 0.0, 1.0]]),
+        threshold=THRESHOLD,
+        ordered=False,
+        chunk=8,
+    )
+    _same_results(fast, reference)
+    assert reference.set_scale is None and reference.case_scales == [None]
+
+
+def test_compiled_kernel_works_for_a_working_mode_and_a_workspace_of_threads() -> None:
+    """Other working modes, a single orientation (the numpy kernel's threads and scalar theta)
+    and a size that is no multiple of the chunk or of the compiled calls."""
+    robot = symmetric_robot(0.1, 0.03, 0.05, working_mode=(-1, 1, -1))
+    poses = np.column_stack([np.random.default_rng(1).uniform(-0.004, 0.004, (5003, 2)),
+                             np.full(5003, 0.02)])  # fmt: skip
+    home = kinematics(robot, poses[:1]).psi[0]
+    calls: list[tuple[int, int]] = []
+    fast = check_kernel(
+        robot,
+        poses,
+        poses[0],
+        home,
+        np.ones(3),
+        np.ones(3),
+        WrenchSet.norm_ball(1.0),
+        np.zeros((0, 3)),
+        threshold=THRESHOLD,
+        ordered=False,
+        chunk=16,
+        backend="numba",
+        progress=lambda done, total: calls.append((done, total)),
+    )
+    reference = check_kernel(
+        robot,
+        poses,
+        poses[0],
+        home,
+        np.ones(3),
+        np.ones(3),
+        WrenchSet.norm_ball(1.0),
+        np.zeros((0, 3)),
+        threshold=THRESHOLD,
+        ordered=False,
+        chunk=16,
+        threads=2,
+        backend="numpy",
+    )
+    _same_results(fast, reference)
+    assert calls[-1] == (5003, 5003)
+    assert [done for done, _ in calls] == sorted(done for done, _ in calls)
+
+
+def test_the_compiled_arctan2_is_within_one_ulp_of_numpy() -> None:
+    rng = np.random.default_rng(0)
+    y = rng.normal(size=20_000) * 10.0 ** rng.uniform(-6, 6, 20_000)
+    x = rng.normal(size=20_000) * 10.0 ** rng.uniform(-6, 6, 20_000)
+    x[:2000] = y[:2000] * rng.uniform(0.5, 2.0, 2000)  # around the reduction's switch
+    y[:8] = [0.0, -0.0, 0.0, -0.0, 1.0, -1.0, 2.0, -2.0]
+    x[:8] = [0.0, 0.0, -0.0, -0.0, 0.0, -0.0, -2.0, -2.0]
+    compiled_atan2 = compiled.compile_pure(compiled.arctan2)
+    values = np.array([compiled_atan2(a, b) for a, b in zip(y, x, strict=True)])
+    expected = np.arctan2(y, x)
+    assert np.array_equal(np.signbit(values), np.signbit(expected))
+    assert np.all(np.abs(values - expected) <= np.spacing(np.abs(expected)))
+    plain = np.array([compiled.arctan2(a, b) for a, b in zip(y[:500], x[:500], strict=True)])
+    assert np.array_equal(plain, values[:500])  # the compiled function is the Python one
+
+
+def test_auto_loads_the_compiled_kernel_only_where_it_pays(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    monkeypatch.setattr(compiled_kernel, "_LOADED", {})
+    assert not compiled_kernel.compiled_pays(PAPER_ROBOT, compiled_kernel.BREAK_EVEN - 1)
+    assert compiled_kernel.compiled_pays(PAPER_ROBOT, compiled_kernel.BREAK_EVEN)
+    monkeypatch.setattr(compiled_kernel, "_LOADED", {("3-PRR", "platform"): object()})
+    assert compiled_kernel.compiled_pays(PAPER_ROBOT, 1)
+    monkeypatch.setattr(compiled, "available", lambda: False)
+    assert not compiled_kernel.compiled_pays(PAPER_ROBOT, 10**9)
+
+
+def test_an_unknown_backend_is_refused() -> None:
+    poses = circle_poses(0.01, 4)
+    with pytest.raises(ValueError, match="backend"):
+        check_kernel(
+            PAPER_ROBOT,
+            poses,
+            poses[0],
+            np.zeros(3),
+            np.ones(3),
+            np.ones(3),
+            WrenchSet.norm_ball(1.0),
+            np.zeros((0, 3)),
+            threshold=THRESHOLD,
+            ordered=False,
+            backend="fortran",  # type: ignore[arg-type]
+        )
