@@ -13,6 +13,7 @@ import io
 import math
 import re
 from array import array
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Literal
@@ -644,6 +645,100 @@ def _grid_estimate(extent_x: float, extent_y: float, resolution: float) -> float
 
 _COARSEN = "coarsen task.workspace.resolution"
 
+IntArray = npt.NDArray[np.int64]
+Mask = npt.NDArray[np.bool_]
+
+#: Candidate grid points tested at once (about 50 bytes each of temporaries).
+_GRID_BLOCK = 1 << 18
+
+
+def _grid_rows(
+    rows: IntArray,
+    first: IntArray,
+    last: IntArray,
+    points: Callable[[IntArray, IntArray], tuple[FloatArray, FloatArray, Mask]],
+    orientations: int,
+) -> tuple[FloatArray, int]:
+    """The grid points of a region, row by row, without the bounding box's mesh.
+
+    ``rows[r]``, ``first[r]``, ``last[r]``: spans of columns (inclusive, sorted by row then
+    column, disjoint) that hold every grid point of the region; ``points(columns, rows)`` gives
+    their positions and which are inside (the exact test). Returns the poses array, room for
+    ``orientations`` copies of the positions (orientation-major), and the number of positions
+    (the first ``m`` rows hold them). Candidates are tested in blocks of ``_GRID_BLOCK``.
+    """
+    lengths = np.maximum(last - first + 1, 0)
+    total = int(lengths.sum())
+    poses = np.empty((total * orientations, 3))
+    ends = np.cumsum(lengths)
+    m = 0
+    span = 0
+    while span < rows.size:
+        stop = int(np.searchsorted(ends, ends[span] - lengths[span] + _GRID_BLOCK, "right"))
+        stop = max(stop, span + 1)
+        size = lengths[span:stop]
+        count = int(size.sum())
+        starts = np.cumsum(size) - size  # each span's first candidate in the block
+        column = np.arange(count) - np.repeat(starts - first[span:stop], size)
+        x, y, inside = points(column, np.repeat(rows[span:stop], size))
+        kept = int(np.count_nonzero(inside))
+        poses[m : m + kept, 0] = x[inside]
+        poses[m : m + kept, 1] = y[inside]
+        m += kept
+        span = stop
+    return poses[: m * orientations], m
+
+
+def _polygon_row_spans(
+    vertices: FloatArray, x0: float, y0: float, h: float, nx: int, ny: int
+) -> tuple[IntArray, IntArray, IntArray]:
+    """Per grid row, the spans of columns that can hold points of the polygon as
+    :func:`points_in_polygon` decides: between pairs of its edges' crossings (even-odd rule),
+    and within the boundary tolerance of an edge, each widened by a column."""
+    y = y0 + np.arange(ny) * h
+    start, end = vertices, np.roll(vertices, -1, axis=0)
+    tolerance = _GRID_TOLERANCE * float(np.hypot(*np.ptp(vertices, axis=0)))
+    crossings = np.full((ny, start.shape[0]), np.nan)
+    low, high = [], []
+    for e, ((ax, ay), (bx, by)) in enumerate(zip(start, end, strict=True)):
+        straddles = (ay > y) != (by > y)
+        dy = by - ay if by != ay else 1.0  # as points_in_polygon
+        crossings[straddles, e] = (ax + (y - ay) * (bx - ax) / dy)[straddles]
+        # the edge's x over the band |y' - y| <= tolerance (empty where the band misses it)
+        band_low = np.maximum(y - tolerance, min(ay, by))
+        band_high = np.minimum(y + tolerance, max(ay, by))
+        near = band_low <= band_high
+        if by != ay:
+            xa = ax + (band_low - ay) * (bx - ax) / (by - ay)
+            xb = ax + (band_high - ay) * (bx - ax) / (by - ay)
+        else:
+            xa, xb = np.full(ny, ax), np.full(ny, bx)
+        low.append(np.where(near, np.minimum(xa, xb) - tolerance, np.inf))
+        high.append(np.where(near, np.maximum(xa, xb) + tolerance, -np.inf))
+    crossings.sort(axis=1)  # NaN last; a row crosses the boundary an even number of times
+    pairs = crossings.shape[1] // 2
+    low.extend(crossings[:, 0 : 2 * pairs : 2].T)
+    high.extend(crossings[:, 1 : 2 * pairs : 2].T)
+    lows, highs = np.concatenate(low), np.concatenate(high)
+    rows = np.tile(np.arange(ny), len(low))
+    valid = lows <= highs  # NaN (no such crossing) and empty bands drop out
+    rows, lows, highs = rows[valid], lows[valid], highs[valid]
+    first = np.clip(np.floor((lows - x0) / h) - 1, 0, nx - 1).astype(np.int64)
+    last = np.clip(np.ceil((highs - x0) / h) + 1, 0, nx - 1).astype(np.int64)
+    # merge overlapping spans of a row: sort by (row, first), then a running maximum of the
+    # ends (keys of different rows are nx + 2 apart, so that rows never merge)
+    key = rows * (nx + 2)
+    order = np.lexsort((first, rows))
+    begin, finish, rows = key[order] + first[order], key[order] + last[order], rows[order]
+    reach = np.maximum.accumulate(finish)
+    fresh = np.ones(begin.size, dtype=bool)
+    fresh[1:] = begin[1:] > reach[:-1] + 1
+    groups = np.flatnonzero(fresh)
+    closing = np.append(groups[1:], begin.size) - 1
+    merged_rows = rows[groups]
+    offset = merged_rows * (nx + 2)
+    return merged_rows, begin[groups] - offset, reach[closing] - offset
+
 
 def workspace_grid(
     region: Region,
@@ -701,10 +796,18 @@ def workspace_grid(
             math.pi * ratio * ratio * k, max_poses, coarsen, True, label=label, source=budget_source
         )
         n = math.floor(ratio * (1.0 + _GRID_TOLERANCE))
-        offsets = np.arange(-n, n + 1) * h
-        dx, dy = (a.ravel() for a in np.meshgrid(offsets, offsets))
-        keep = np.hypot(dx, dy) <= region.radius * (1.0 + _GRID_TOLERANCE)
-        xy = np.column_stack((cx + dx[keep], cy + dy[keep]))
+        limit = region.radius * (1.0 + _GRID_TOLERANCE)
+        rows = np.arange(-n, n + 1)
+        dy = rows * h
+        # per row, the columns |i| <= the disk's half-width / h, and one more each side
+        half = np.sqrt(np.maximum(limit * limit - dy * dy, 0.0)) / h
+        width = np.minimum(np.floor(half).astype(np.int64) + 1, n)
+
+        def disk_points(column: IntArray, row: IntArray) -> tuple[FloatArray, FloatArray, Mask]:
+            ox, oy = column * h, row * h  # the offsets of np.arange(-n, n + 1) * h
+            return cx + ox, cy + oy, np.hypot(ox, oy) <= limit
+
+        poses, m = _grid_rows(rows, -width, width, disk_points, k)
         what = f"disk of radius {region.radius:g} m about ({cx:g}, {cy:g}) m"
     elif isinstance(region, Rectangle):
         (x0, y0), (x1, y1) = region.min, region.max
@@ -713,8 +816,10 @@ def workspace_grid(
             _check_budget(estimate, max_poses, coarsen, True, label=label, source=budget_source)
         nx, ny = _grid_count(x1 - x0, h), _grid_count(y1 - y0, h)
         _check_budget(nx * ny * k, max_poses, coarsen, label=label, source=budget_source)
-        gx, gy = (a.ravel() for a in np.meshgrid(x0 + np.arange(nx) * h, y0 + np.arange(ny) * h))
-        xy = np.column_stack((gx, gy))
+        m = nx * ny
+        poses = np.empty((m * k, 3))
+        poses[:m, 0] = np.tile(x0 + np.arange(nx) * h, ny)  # row by row, as np.meshgrid
+        poses[:m, 1] = np.repeat(y0 + np.arange(ny) * h, nx)
         what = f"rectangle [{x0:g}, {x1:g}] x [{y0:g}, {y1:g}] m"
     elif isinstance(region, Polygon):
         vertices = np.asarray(region.vertices, dtype=np.float64)
@@ -722,22 +827,27 @@ def workspace_grid(
         area_points = area / h / h  # not area / h**2: h**2 may underflow to 0
         _check_budget(area_points * k, max_poses, coarsen, True, label=label, source=budget_source)
         (x0, y0), (x1, y1) = vertices.min(axis=0), vertices.max(axis=0)
-        # every grid point of the bounding box is tested: a sliver polygon has many more
+        # grid points of the bounding box, of which the rows' spans inside are tested
         box = _grid_estimate(float(x1 - x0), float(y1 - y0), h)
         inside_box = "grid points in the polygon's bounding box"
         _check_budget(box, max_poses, coarsen, True, inside_box, label, budget_source)
         nx, ny = _grid_count(x1 - x0, h), _grid_count(y1 - y0, h)
-        gx, gy = (a.ravel() for a in np.meshgrid(x0 + np.arange(nx) * h, y0 + np.arange(ny) * h))
-        candidates = np.column_stack((gx, gy))
-        xy = candidates[points_in_polygon(candidates, vertices)]
+        rows, first, last = _polygon_row_spans(vertices, x0, y0, h, nx, ny)
+
+        def polygon_points(column: IntArray, row: IntArray) -> tuple[FloatArray, FloatArray, Mask]:
+            x, y = x0 + column * h, y0 + row * h  # as np.meshgrid(x0 + arange(nx) * h, ...)
+            return x, y, points_in_polygon(np.column_stack((x, y)), vertices)
+
+        poses, m = _grid_rows(rows, first, last, polygon_points, k)
         what = f"polygon of {vertices.shape[0]} vertices, area {area:g} m^2"
     else:
         raise TypeError(f"region must be a Disk, Rectangle or Polygon, got {type(region)}")
-    m = xy.shape[0]
     _check_budget(m * k, max_poses, coarsen, label=label, source=budget_source)
-    poses = np.empty((m * k, 3))
-    poses[:, :2] = np.tile(xy, (k, 1))
-    poses[:, 2] = np.repeat(thetas, m)
+    for index in range(1, k):  # orientation-major: the positions again at each orientation
+        poses[index * m : (index + 1) * m, :2] = poses[:m, :2]
+    for index, theta in enumerate(thetas):
+        poses[index * m : (index + 1) * m, 2] = theta
+    xy = poses[:m, :2]  # a view: the positions are stored once
     span = (
         f"orientation {thetas[0]:g} rad"
         if k == 1

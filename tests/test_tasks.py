@@ -11,6 +11,7 @@ import pytest
 
 from preloadcli.errors import SpecError
 from preloadcli.spec import Disk, Polygon, Rectangle, Task
+from preloadcli.spec.models import polygon_signed_area
 from preloadcli.tasks import (
     TaskPoses,
     circle_path,
@@ -208,6 +209,75 @@ def test_polygon_grid_matches_rectangle_grid() -> None:
     assert len(grid) == 21 * 11
 
 
+def _mesh_grid(region: Disk | Rectangle | Polygon, h: float) -> np.ndarray:
+    """The grid positions as the first implementation made them: the bounding box's whole
+    mesh, then the points inside (the reference of the row-by-row generation)."""
+    tolerance = 1e-12
+    if isinstance(region, Disk):
+        n = math.floor(region.radius / h * (1.0 + tolerance))
+        offsets = np.arange(-n, n + 1) * h
+        dx, dy = (a.ravel() for a in np.meshgrid(offsets, offsets))
+        keep = np.hypot(dx, dy) <= region.radius * (1.0 + tolerance)
+        return np.column_stack((region.center[0] + dx[keep], region.center[1] + dy[keep]))
+    if isinstance(region, Rectangle):
+        (x0, y0), (x1, y1) = region.min, region.max
+    else:
+        (x0, y0), (x1, y1) = np.min(region.vertices, axis=0), np.max(region.vertices, axis=0)
+    nx = math.floor((x1 - x0) / h * (1.0 + tolerance)) + 1
+    ny = math.floor((y1 - y0) / h * (1.0 + tolerance)) + 1
+    gx, gy = (a.ravel() for a in np.meshgrid(x0 + np.arange(nx) * h, y0 + np.arange(ny) * h))
+    points = np.column_stack((gx, gy))
+    if isinstance(region, Rectangle):
+        return points
+    return points[points_in_polygon(points, region.vertices)]
+
+
+@pytest.mark.parametrize(
+    ("region", "resolution"),
+    [
+        (Disk(center=(0.003, -0.002), radius=0.01), 0.0002),
+        (Disk(center=(0.0, 0.0), radius=0.01), 0.001),  # boundary points on the grid
+        (Disk(center=(1e-3, 0.0), radius=0.0104), 0.0007),
+        (Rectangle(min=(-0.01, 0.002), max=(0.02, 0.011)), 0.0003),
+        (Polygon(vertices=((0.0, 0.0), (0.02, 0.0), (0.02, 0.01), (0.0, 0.01))), 0.001),
+        (
+            Polygon(
+                vertices=((0, 0), (0.02, 0), (0.02, 0.01), (0.01, 0.01), (0.01, 0.02), (0, 0.02))
+            ),
+            0.0005,
+        ),  # an L: vertices and edges on grid lines
+        (Polygon(vertices=((0.0, 0.0), (0.03, 0.001), (0.0011, 0.0017))), 0.0001),  # sliver
+        (
+            Polygon(
+                vertices=(
+                    (0.0, 0.0),
+                    (0.01, 0.004),
+                    (0.02, 0.0),
+                    (0.015, 0.012),
+                    (0.01, 0.006),
+                    (0.004, 0.013),
+                )
+            ),
+            0.00037,
+        ),  # concave, two lobes
+    ],  # fmt: skip
+)
+def test_row_by_row_grid_equals_the_bounding_box_mesh(
+    region: Disk | Rectangle | Polygon, resolution: float
+) -> None:
+    """Issue 16: the rows of the region are generated directly; the same positions in the
+    same order as the whole mesh of the bounding box, masked."""
+    thetas = np.array([-0.1, 0.2])
+    grid = workspace_grid(region, resolution, thetas)
+    expected = _mesh_grid(region, resolution)
+    assert grid.grid_xy is not None
+    np.testing.assert_array_equal(grid.grid_xy, expected)
+    m = expected.shape[0]
+    assert len(grid) == 2 * m
+    np.testing.assert_array_equal(grid.poses[m:, :2], expected)
+    np.testing.assert_array_equal(grid.poses[:, 2], np.repeat(thetas, m))
+
+
 def test_orientation_major_order() -> None:
     thetas = np.array([-0.1, 0.0, 0.1])
     grid = workspace_grid(Rectangle(min=(0.0, 0.0), max=(0.002, 0.001)), 0.001, thetas)
@@ -319,3 +389,19 @@ def test_explicit_home_pose_wins() -> None:
     np.testing.assert_allclose(
         home_pose(task, task_poses(task, Path.cwd())), [0.001, 0.0, math.pi / 2]
     )
+
+
+def test_row_by_row_grid_equals_the_mesh_for_random_polygons() -> None:
+    rng = np.random.default_rng(4)
+    for _ in range(25):
+        count = int(rng.integers(3, 12))
+        angles = np.sort(rng.uniform(0.0, 2 * np.pi, count))
+        radii = rng.uniform(0.2, 1.0, count) * 0.01
+        vertices = np.column_stack((radii * np.cos(angles), radii * np.sin(angles)))
+        vertices = np.round(vertices / 0.0005) * 0.0005 if rng.uniform() < 0.5 else vertices
+        region = Polygon(vertices=tuple(map(tuple, vertices)))
+        if abs(polygon_signed_area(region.vertices)) < 1e-9:
+            continue
+        resolution = float(rng.choice([0.0005, 0.00031, 0.0002]))
+        grid = workspace_grid(region, resolution, [0.0])
+        np.testing.assert_array_equal(grid.grid_xy, _mesh_grid(region, resolution))

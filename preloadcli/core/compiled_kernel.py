@@ -188,6 +188,8 @@ def check_chunks(
     cases: FloatArray,
     strokes: FloatArray,
     chunk: int,
+    first_chunk: int,
+    last_chunk: int,
     worst: FloatArray,
     case_forces: FloatArray,
     det: FloatArray,
@@ -199,7 +201,8 @@ def check_chunks(
     firsts: np.ndarray,
     singular_condition: FloatArray,
 ) -> None:
-    """The kernel over ``poses`` (N, 3), chunk by chunk in parallel (module docstring).
+    """The kernel over chunks ``first_chunk`` to ``last_chunk - 1`` of ``poses`` (N, 3) (chunk
+    ``c``: poses ``c * chunk`` to ``(c + 1) * chunk - 1``), in parallel (module docstring).
 
     ``constants``: home spring directions (cos, sin) x 3, ``theta_home``, stiffness x 3,
     preloads x 3, threshold, wrench kind index, support parameters x 3, set size, offset x 3,
@@ -232,7 +235,7 @@ def check_chunks(
     square_limit = condition_limit * condition_limit * (1.0 - 2.0**-50)
     has_offset = o0 != 0.0 or o1 != 0.0 or o2 != 0.0
     n_cases = cases.shape[0]
-    for c in compiled_range((n + chunk - 1) // chunk):
+    for c in compiled_range(first_chunk, last_chunk):
         start = c * chunk
         stop = min(n, start + chunk)
         # per actuator: least bound numerators (set, and cases'), least quotients
@@ -427,7 +430,11 @@ def compiled_check(
     if wrench_set.kind not in UNIT_SUPPORTS:
         raise ValueError(f"unknown wrench set kind {wrench_set.kind!r}")
     body = _compiled_body(robot)
-    poses = np.ascontiguousarray(poses, dtype=np.float64)
+    # one compiled signature whatever the caller's arrays: read-only contiguous poses (a task's
+    # are read-only), fresh writable cases
+    poses = np.ascontiguousarray(poses, dtype=np.float64).view()
+    poses.flags.writeable = False
+    cases = np.array(cases, dtype=np.float64, order="C").reshape(-1, 3)
     n = poses.shape[0]
     arch = robot.architecture
     legs = [tuple(float(v) for v in arch.leg_parameters(leg)) for leg in robot.legs]
@@ -451,7 +458,7 @@ def compiled_check(
         [(-np.inf, np.inf) if s is None else (float(s[0]), float(s[1])) for s in strokes]
     )
     count = len(cases)
-    chunks = max(1, -(-n // chunk))
+    chunks = -(-n // chunk)
     worst = np.empty((3, n))
     case_forces = np.empty((count, 3, n))
     det = np.empty(n)
@@ -462,37 +469,35 @@ def compiled_check(
     torque_max = np.full((chunks, 3), -np.inf)
     firsts = np.full((chunks, 5), -1, dtype=np.int64)
     singular_condition = np.full(chunks, np.nan)
-    step = chunk * CALL_CHUNKS
 
     def run(mode: int, relative: FloatArray) -> None:
-        for start in range(0, max(n, 1), step):
-            stop = min(n, start + step)
-            c0, c1 = start // chunk, -(-stop // chunk)
+        for c0 in range(0, chunks, CALL_CHUNKS):  # whole arrays: one compiled signature
+            c1 = min(chunks, c0 + CALL_CHUNKS)
             body(
-                poses[start:stop],
+                poses,
                 mode,
-                relative[:, start:stop],
+                relative,
                 anchors,
                 *legs,
                 constants,
                 cases,
                 limits,
                 chunk,
-                worst[:, start:stop],
-                case_forces[:, :, start:stop],
-                det[start:stop],
-                negative[c0:c1],
-                ratio[c0:c1],
-                quotients[c0:c1],
-                torque_min[c0:c1],
-                torque_max[c0:c1],
-                firsts[c0:c1],
-                singular_condition[c0:c1],
+                c0,
+                c1,
+                worst,
+                case_forces,
+                det,
+                negative,
+                ratio,
+                quotients,
+                torque_min,
+                torque_max,
+                firsts,
+                singular_condition,
             )
-            part = firsts[c0:c1]
-            part[part >= 0] += start  # pose indices of the whole task
             if progress is not None and mode != ANGLES:
-                progress(stop, n)
+                progress(min(n, c1 * chunk), n)
 
     relative = np.empty((3, n if ordered else 0))
     if ordered and n:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from preloadcli.core import compiled_kernel
 from preloadcli.core.architecture import Robot
 from preloadcli.core.kernel import check_kernel
 from preloadcli.core.robot import kinematics, unwrap_along_path, wrap_near
@@ -19,6 +20,13 @@ from tests.conftest import (
 )
 
 THRESHOLD = 1.0 + 1e-9
+
+
+@pytest.fixture(autouse=True)
+def _numpy_kernel(monkeypatch: pytest.MonkeyPatch) -> None:
+    """These small tasks run the numpy kernel (the reference) even where an earlier test has
+    loaded the compiled one (tests/core/test_compiled_kernel.py compares the two)."""
+    monkeypatch.setattr(compiled_kernel, "_LOADED", {})
 
 
 def _relative(a: np.ndarray, b: np.ndarray) -> float:
