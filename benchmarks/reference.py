@@ -105,3 +105,17 @@ def paper_requirements(
                 best, best_total = dzeta, dzeta.sum()
         out[index] = best if best is not None else np.nan
     return out
+
+
+def mesh_grid_poses(radius: float, resolution: float, theta: float = 0.0) -> np.ndarray:
+    """The poses of a disk's grid as ``workspace_grid`` made them before issue 16: the whole
+    mesh of the bounding box, masked, then the poses (N, 3) (the memory baseline)."""
+    n = int(np.floor(radius / resolution * (1.0 + 1e-12)))
+    offsets = np.arange(-n, n + 1) * resolution
+    dx, dy = (a.ravel() for a in np.meshgrid(offsets, offsets))
+    keep = np.hypot(dx, dy) <= radius * (1.0 + 1e-12)
+    xy = np.column_stack((dx[keep], dy[keep]))
+    poses = np.empty((xy.shape[0], 3))
+    poses[:, :2] = np.tile(xy, (1, 1))
+    poses[:, 2] = np.repeat(np.array([theta]), xy.shape[0])
+    return poses

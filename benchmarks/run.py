@@ -1,17 +1,29 @@
-"""The benchmark suite (issue 8): one entry point, one table.
+"""The benchmark suite (issues 8 and 16): one entry point, one table.
 
-Run:  python benchmarks/run.py                      # N = 1e3, 1e4, 1e5, 1e6
-      python benchmarks/run.py --big 10000000        # and a whole 1e7-pose workspace check
-      python benchmarks/run.py --sizes 1000 --quick  # tiny, as the tests run it
+Run:  python benchmarks/run.py                          # the issue 16 table (about 10 minutes)
+      python benchmarks/run.py --quick --sizes 2000 --robust-poses 2000 --grid-poses 2000 \\
+          --certify circle                              # tiny, as the tests run it
 
-For each of the check kernel (random poses over the 10 mm disk), the paper solve (the 10 mm
-circle sampled at N poses) and the robust solve (a disk workspace of about N grid poses) at
-each N it prints the wall
-time, poses per second, the poses per second of the per-pose reference implementation in
-benchmarks/reference.py (measured in the same run, on min(N, --reference-poses) poses: a
-per-pose loop's rate does not depend on N) and the ratio, and the peak resident memory of a
-fresh process that did only that measurement. Then the start-up time of `preload --help` and
-of `preload solve` on the bundled paper spec (best of several runs).
+Every figure of issue 16, each beside its baseline measured in the same run, each row in a
+fresh interpreter so that its peak resident memory is its own:
+
+- the check kernel (``check_kernel`` on a disk grid at one orientation), numpy and the compiled
+  (numba) kernel at each ``--sizes``; the numpy kernel's baseline is the per-pose reference
+  (benchmarks/reference.py), the compiled kernel's is the numpy kernel at the same size;
+- the compiled kernel's start-up in a fresh process (numba's import and its on-disk cache) and
+  its first compilation (an empty cache), and the break-even that start-up gives
+  (``preloadcli.core.compiled_kernel.BREAK_EVEN`` is the rule used);
+- a whole ``check`` (spec to result, grid included, the kernel chosen automatically) at the
+  largest size;
+- the sampled robust solve (``certify=False``) beside ``check`` of the same spec (target: at
+  most 2.5 times);
+- the paper method's per-pose stationary points (``kkt_requirements``) beside the implementation
+  they replaced (tests/core/preload_reference.py); target 3e5 poses/s;
+- output writing (benchmarks/outputs.py, when there);
+- grid generation: memory per pose, beside the bounding-box mesh it replaced;
+- the certifier on the issue 12 cases (benchmarks/certifier.py): boxes/s, the share of time in
+  interval enclosures, against the targets; and the certified solve of each;
+- start-up time of ``preload --help`` and ``preload solve`` (best of several runs).
 """
 
 from __future__ import annotations
@@ -23,8 +35,10 @@ import os
 import resource
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -33,6 +47,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 PAPER = {"base_radius": 0.1, "platform_radius": 0.03, "leg_length": 0.05}
 PRELOADS = np.array([0.6048, 0.8102, 0.9913])  # Table 2 [N m]
+HOME = np.array([0.01, 0.0, 0.0])
 
 
 def disk_spec(poses: int, method: str) -> dict[str, object]:
@@ -53,20 +68,6 @@ def disk_spec(poses: int, method: str) -> dict[str, object]:
             "home_pose": [radius, 0, 0],
         },
         "method": method,
-        "analysis": {"max_poses": 200 * poses + 10_000},
-    }
-
-
-def circle_spec(poses: int) -> dict[str, object]:
-    """The Sec. 6.2.1 robot and 10 mm circle sampled at ``poses`` poses (paper method)."""
-    return {
-        "schema_version": 1,
-        "robot": PAPER,
-        "springs": {"stiffness": 1.0},
-        "actuators": {"epsilon": 1.0},
-        "wrench": {"norm_bound": 3**0.5, "cases": [[0, 0, 1.73]]},
-        "task": {"path": {"circle": {"radius": 0.01}, "samples": poses}},
-        "method": "paper",
         "analysis": {"max_poses": 20 * poses + 10_000},
     }
 
@@ -81,74 +82,173 @@ def random_poses(count: int, seed: int = 0) -> np.ndarray:
     )
 
 
-def measure(what: str, poses: int, reference_poses: int) -> dict[str, float]:
-    """One measurement, in this (fresh) process: seconds, reference rate, peak memory."""
-    import reference
-
-    from preloadcli import analysis
-    from preloadcli.spec import spec_from_dict
-
-    geometry = (PAPER["base_radius"], PAPER["platform_radius"], PAPER["leg_length"])
-    reference_rate = math.nan
-    if what == "check":
-        loaded = spec_from_dict(disk_spec(1000, "robust"))
-        spec = loaded.spec
-        sample = random_poses(poses)
-        home = np.array([0.01, 0.0, 0.0])
-        psi_home = analysis.home_spring_angles(spec, home)
-        analysis.evaluate_design_fast(
-            spec, sample[:1000], home, psi_home, PRELOADS, ordered=False
-        )  # warm-up
-        seconds = math.inf
-        for _ in range(3):  # best of three: the first run also pays for first-touch page faults
-            start = time.perf_counter()
-            analysis.evaluate_design_fast(spec, sample, home, psi_home, PRELOADS, ordered=False)
-            seconds = min(seconds, time.perf_counter() - start)
-        few = sample[:reference_poses]
+def best(action: Any, repeat: int) -> float:
+    """Best wall time of ``action()`` over ``repeat`` runs [s]."""
+    seconds = math.inf
+    for _ in range(repeat):
         start = time.perf_counter()
-        reference.check_poses(few, geometry, psi_home, np.ones(3), PRELOADS, 3**0.5)
-        reference_rate = len(few) / (time.perf_counter() - start)
-        count = poses
-    elif what == "workspace":  # a whole check of a large workspace, grid generation included
-        loaded = spec_from_dict(disk_spec(poses, "robust"))
-        design = analysis.DesignPreloads(PRELOADS, np.array([0.01, 0.0, 0.0]), "Table 2")
+        action()
+        seconds = min(seconds, time.perf_counter() - start)
+    return seconds
+
+
+def kernel_inputs(poses: int) -> tuple[Any, ...]:
+    """The arguments of ``check_kernel`` for the Sec. 6.2 robot on a disk grid of about
+    ``poses`` poses (Table 2 springs, the ball and the case of the disk spec)."""
+    from preloadcli import analysis
+    from preloadcli.core.kernel import check_kernel
+    from preloadcli.spec import spec_from_dict
+    from preloadcli.tasks import task_poses
+
+    spec = spec_from_dict(disk_spec(poses, "robust")).spec
+    assert spec.task.workspace is not None
+    grid = task_poses(spec.task, ROOT, max_poses=None).poses
+    psi_home = analysis.home_spring_angles(spec, HOME)
+    arguments = (
+        analysis.robot_of(spec),
+        grid,
+        HOME,
+        psi_home,
+        np.ones(3),
+        PRELOADS,
+        analysis.wrench_set_of(spec),
+        np.array([[0.0, 0.0, 1.73]]),
+    )
+    return check_kernel, arguments, psi_home
+
+
+def measure(what: str, size: int, repeat: int) -> dict[str, Any]:
+    """One measurement, in this (fresh) process."""
+    out: dict[str, Any] = {}
+    if what in ("kernel-numpy", "kernel-numba"):
+        check_kernel, arguments, _ = kernel_inputs(size)
+        backend = what.removeprefix("kernel-")
+        options = {"threshold": 1.0 + 1e-9, "ordered": False, "backend": backend}
+        small = (*arguments[:1], arguments[1][:1000], *arguments[2:])
+        start = time.perf_counter()
+        check_kernel(*small, **options)  # warm-up: numba's import and cache, page faults
+        out["first_call"] = time.perf_counter() - start
+        out["seconds"] = best(lambda: check_kernel(*arguments, **options), repeat)
+        out["count"] = int(arguments[1].shape[0])
+    elif what == "kernel-reference":
+        import reference
+
+        _, arguments, psi_home = kernel_inputs(max(size, 1000))
+        few = arguments[1][:size]
+        geometry = (PAPER["base_radius"], PAPER["platform_radius"], PAPER["leg_length"])
+        out["seconds"] = best(
+            lambda: reference.check_poses(few, geometry, psi_home, np.ones(3), PRELOADS, 3**0.5),
+            1,
+        )
+        out["count"] = size
+    elif what == "numba-start":  # import numba, load (or, with an empty cache, compile)
+        start = time.perf_counter()
+        import numba  # noqa: F401
+
+        out["import"] = time.perf_counter() - start
+        check_kernel, arguments, _ = kernel_inputs(2000)
+        start = time.perf_counter()
+        check_kernel(*arguments, threshold=1.0, ordered=False, backend="numba")
+        out["seconds"] = out["import"] + time.perf_counter() - start
+        out["count"] = 0
+    elif what == "whole-check":
+        from preloadcli import analysis
+        from preloadcli.spec import spec_from_dict
+
+        loaded = spec_from_dict(disk_spec(size, "robust"))
+        design = analysis.DesignPreloads(PRELOADS, HOME, "Table 2")
         start = time.perf_counter()
         result = analysis.check(loaded, design)
-        seconds = time.perf_counter() - start
-        count = int(result.evaluation.poses.shape[0])
-    else:
-        build = circle_spec if what == "paper" else lambda n: disk_spec(n, "robust")
-        loaded = spec_from_dict(build(poses))
-        analysis.solve(spec_from_dict(build(1000)))  # warm-up (imports, caches)
-        start = time.perf_counter()
-        result = analysis.solve(loaded)
-        seconds = time.perf_counter() - start
-        count = int(result.evaluation.poses.shape[0])
-        if what == "paper":
-            few = random_poses(reference_poses)
+        out["seconds"] = time.perf_counter() - start
+        out["count"] = int(result.evaluation.poses.shape[0])
+    elif what == "robust":  # the sampled robust solve and check of the same spec, interleaved
+        from preloadcli import analysis
+        from preloadcli.spec import spec_from_dict
+
+        loaded = spec_from_dict(disk_spec(size, "robust"))
+        design = analysis.DesignPreloads(PRELOADS, HOME, "Table 2")
+        analysis.solve(spec_from_dict(disk_spec(1000, "robust")), certify=False)  # warm-up
+        solve_s, check_s = math.inf, math.inf
+        result = None
+        for _ in range(repeat):
             start = time.perf_counter()
-            reference.paper_requirements(few, geometry, np.ones(3), 1.0, 3**0.5)
-            reference_rate = len(few) / (time.perf_counter() - start)
-    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024  # KiB -> MiB on Linux
-    return {"seconds": seconds, "poses": count, "reference_rate": reference_rate, "peak_mb": peak}
+            result = analysis.solve(loaded, certify=False)
+            solve_s = min(solve_s, time.perf_counter() - start)
+            check_s = min(check_s, best(lambda: analysis.check(loaded, design), 1))
+        assert result is not None
+        out.update(seconds=solve_s, baseline_seconds=check_s)
+        out["count"] = int(result.evaluation.poses.shape[0])
+    elif what == "paper":  # the paper method's stationary points, new and replaced
+        sys.path.insert(0, str(ROOT))
+        from preloadcli.analysis import build_model, home_spring_angles
+        from preloadcli.core.preload import kkt_requirements
+        from preloadcli.spec import load_spec
+        from tests.core.preload_reference import reference_kkt_requirements
+
+        spec = load_spec(ROOT / "specs" / "wei-simaan-2010-path.yaml").spec
+        model = build_model(spec, random_poses(size), home_spring_angles(spec, HOME), ordered=False)
+        arguments = (
+            model.j,
+            model.j_psi_q,
+            np.asarray(spec.springs.stiffness),
+            spec.actuators.epsilon,
+            spec.wrench.bound,
+        )
+        out["seconds"] = best(lambda: kkt_requirements(*arguments), repeat)
+        few = tuple(a[: max(1, size // 10)] if isinstance(a, np.ndarray) else a for a in arguments)
+        few = (few[0], few[1], arguments[2], arguments[3], arguments[4])
+        out["baseline_seconds"] = best(lambda: reference_kkt_requirements(*few), 1) * (
+            size / few[0].shape[0]
+        )
+        out["count"] = size
+    elif what in ("grid", "grid-mesh"):
+        import reference
+
+        from preloadcli.spec import Disk
+        from preloadcli.tasks import workspace_grid
+
+        resolution = 0.01 * math.sqrt(math.pi / size)
+        disk = Disk(center=(0.0, 0.0), radius=0.01)
+        before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+        start = time.perf_counter()
+        if what == "grid":
+            count = len(workspace_grid(disk, resolution, [0.0]))
+        else:
+            count = reference.mesh_grid_poses(0.01, resolution).shape[0]
+        out["seconds"] = time.perf_counter() - start
+        grown = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - before
+        out["count"] = count
+        out["bytes_per_pose"] = grown * 1024 / count
+    elif what.startswith("certify-"):
+        import certifier
+
+        figures = certifier.measure(what.removeprefix("certify-"))
+        out.update(figures)
+        out["count"] = figures["boxes"]
+    else:
+        raise ValueError(f"unknown measurement {what!r}")
+    out["peak_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024  # KiB on Linux
+    return out
 
 
-def child(what: str, poses: int, reference_poses: int) -> dict[str, float]:
+def child(what: str, size: int, repeat: int, env: dict[str, str] | None = None) -> dict[str, Any]:
     """Run :func:`measure` in a fresh interpreter so that its peak memory is its own."""
     done = subprocess.run(
-        [sys.executable, __file__, "--child", what, str(poses), str(reference_poses)],
+        [sys.executable, __file__, "--child", what, str(size), str(repeat)],
         capture_output=True,
         text=True,
-        check=True,
+        check=False,
         cwd=ROOT,
-        env={**os.environ, "PYTHONPATH": str(ROOT)},
+        env={**os.environ, "PYTHONPATH": str(ROOT), **(env or {})},
     )
+    if done.returncode:
+        raise RuntimeError(f"{what} {size} failed:\n{done.stderr}")
     return json.loads(done.stdout.strip().splitlines()[-1])
 
 
 def startup(command: list[str], repeat: int) -> float:
     """Best wall time of a command [s]."""
-    best = math.inf
+    best_seconds = math.inf
     for _ in range(repeat):
         start = time.perf_counter()
         subprocess.run(
@@ -158,8 +258,8 @@ def startup(command: list[str], repeat: int) -> float:
             cwd=ROOT,
             env={**os.environ, "PYTHONPATH": str(ROOT)},
         )
-        best = min(best, time.perf_counter() - start)
-    return best
+        best_seconds = min(best_seconds, time.perf_counter() - start)
+    return best_seconds
 
 
 def preload_command() -> list[str]:
@@ -168,57 +268,256 @@ def preload_command() -> list[str]:
     return [str(script)] if script.exists() else [sys.executable, "-m", "preloadcli"]
 
 
+COLUMNS = (
+    f"{'figure':<30}{'N':>10}{'seconds':>9}{'value':>12} {'unit':<8}{'baseline (same run)':<30}"
+    f"{'value':>11}{'ratio':>8} {'target':<12}{'peak MB':>8}"
+)
+
+
+def line(
+    figure: str,
+    count: object = "",
+    seconds: float | None = None,
+    value: float | None = None,
+    unit: str = "",
+    baseline: str = "",
+    baseline_value: float | None = None,
+    ratio: float | None = None,
+    target: str = "",
+    peak: float | None = None,
+) -> str:
+    """One row of the table (blank where a column does not apply)."""
+
+    def number(v: float | None, width: int, form: str) -> str:
+        return f"{'':>{width}}" if v is None else f"{v:>{width}{form}}"
+
+    return (
+        f"{figure:<30}{count!s:>10}{number(seconds, 9, '.3f')}{number(value, 12, '.3e')} "
+        f"{unit:<8}{baseline:<30}{number(baseline_value, 11, '.3e')}{number(ratio, 8, '.2f')} "
+        f"{target:<12}{number(peak, 8, '.0f')}"
+    )
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )
-    parser.add_argument("--sizes", type=int, nargs="+", default=[1000, 10_000, 100_000, 1_000_000])
-    parser.add_argument("--reference-poses", type=int, default=3000)
-    parser.add_argument("--quick", action="store_true", help="one start-up run each")
+    parser.add_argument("--sizes", type=int, nargs="+", default=[1_000_000, 10_000_000])
+    parser.add_argument("--reference-poses", type=int, default=2000)
+    parser.add_argument("--robust-poses", type=int, default=1_000_000)
+    parser.add_argument("--paper-poses", type=int, default=100_000)
+    parser.add_argument("--grid-poses", type=int, default=3_100_000)
     parser.add_argument(
-        "--big",
-        type=int,
-        default=0,
-        metavar="N",
-        help="also a whole check of a workspace of about N poses (e.g. 1e7)",
+        "--certify",
+        nargs="*",
+        default=["circle", "disk", "disk-5deg"],
+        help="certifier cases (benchmarks/certifier.py); none to skip",
+    )
+    parser.add_argument(
+        "--quick", action="store_true", help="one run of each, no first-compilation figure"
     )
     parser.add_argument("--child", nargs=3, help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.child:
-        what, poses, reference_poses = args.child
-        print(json.dumps(measure(what, int(poses), int(reference_poses))))
+        what, size, repeat = args.child
+        print(json.dumps(measure(what, int(size), int(repeat))))
         return
+    repeat = 1 if args.quick else 3
+    print(COLUMNS)
 
-    print(
-        f"{'what':<14}{'N':>10}{'seconds':>10}{'poses/s':>12}{'reference/s':>13}"
-        f"{'ratio':>9}{'peak MB':>9}"
-    )
-    for what in ("check", "paper", "robust"):
-        for size in args.sizes:
-            row = child(what, size, min(size, args.reference_poses))
-            rate = row["poses"] / row["seconds"]
-            reference_rate = row["reference_rate"]
-            ratio = rate / reference_rate if reference_rate == reference_rate else math.nan
-            label = {"check": "check kernel", "paper": "paper solve", "robust": "robust solve"}[
-                what
-            ]
-            print(
-                f"{label:<14}{row['poses']:>10}{row['seconds']:>10.3f}{rate:>12.3e}"
-                f"{reference_rate:>13.3e}{ratio:>9.0f}{row['peak_mb']:>9.0f}"
-            )
-    if args.big:
-        row = child("workspace", args.big, 0)
+    from preloadcli.core import compiled
+    from preloadcli.core.compiled_kernel import BREAK_EVEN
+
+    fast = compiled.available()
+    reference = child("kernel-reference", args.reference_poses, 1)
+    reference_rate = reference["count"] / reference["seconds"]
+    numpy_rates: dict[int, float] = {}
+    numba_rates: dict[int, float] = {}
+    for size in args.sizes:
+        row = child("kernel-numpy", size, repeat)
+        rate = numpy_rates[size] = row["count"] / row["seconds"]
         print(
-            f"{'whole check':<14}{row['poses']:>10}{row['seconds']:>10.3f}"
-            f"{row['poses'] / row['seconds']:>12.3e}{'':>13}{'':>9}{row['peak_mb']:>9.0f}"
+            line(
+                "check kernel, numpy",
+                row["count"],
+                row["seconds"],
+                rate,
+                "poses/s",
+                "per-pose reference",
+                reference_rate,
+                rate / reference_rate,
+                "",
+                row["peak_mb"],
+            )
         )
-    repeat = 1 if args.quick else 5
+    for size in args.sizes if fast else []:
+        row = child("kernel-numba", size, repeat)
+        rate = numba_rates[size] = row["count"] / row["seconds"]
+        print(
+            line(
+                "check kernel, numba",
+                row["count"],
+                row["seconds"],
+                rate,
+                "poses/s",
+                "numpy kernel",
+                numpy_rates[size],
+                rate / numpy_rates[size],
+                ">= 2e7/s" if size >= 10_000_000 else "",
+                row["peak_mb"],
+            )
+        )
+    if fast:
+        compile_seconds = None
+        if not args.quick:  # an empty cache: the first use compiles (tens of seconds)
+            with tempfile.TemporaryDirectory() as empty:
+                compile_row = child("numba-start", 0, 1, {"NUMBA_CACHE_DIR": empty})
+            compile_seconds = compile_row["seconds"]
+        start_row = child("numba-start", 0, 1)
+        load = start_row["seconds"]
+        largest = max(args.sizes)
+        saved = 1 / numpy_rates[largest] - 1 / numba_rates[largest]  # seconds per pose
+        print(
+            line(
+                "numba start-up (cache)",
+                "",
+                load,
+                None,
+                "",
+                "first compilation [s]",
+                compile_seconds,
+                None,
+                "",
+                start_row["peak_mb"],
+            )
+        )
+        print(
+            line(
+                "break-even of the start-up",
+                "",
+                None,
+                load / saved if saved > 0 else math.inf,
+                "poses",
+                f"the rule: BREAK_EVEN = {BREAK_EVEN:.0e}",
+            )
+        )
+    else:
+        print(line("check kernel, numba", baseline="not installed (pip install '.[fast]')"))
+    row = child("whole-check", max(args.sizes), 1)
+    print(
+        line(
+            "whole check, auto kernel",
+            row["count"],
+            row["seconds"],
+            row["count"] / row["seconds"],
+            "poses/s",
+            "",
+            None,
+            None,
+            "",
+            row["peak_mb"],
+        )
+    )
+    row = child("robust", args.robust_poses, repeat)
+    print(
+        line(
+            "robust solve, sampled",
+            row["count"],
+            row["seconds"],
+            row["count"] / row["seconds"],
+            "poses/s",
+            "check, same spec [s]",
+            row["baseline_seconds"],
+            row["seconds"] / row["baseline_seconds"],
+            "<= 2.5",
+            row["peak_mb"],
+        )
+    )
+    row = child("paper", args.paper_poses, repeat)
+    print(
+        line(
+            "paper method (stationary pts)",
+            row["count"],
+            row["seconds"],
+            row["count"] / row["seconds"],
+            "poses/s",
+            "companion matrices (before)",
+            row["count"] / row["baseline_seconds"],
+            row["baseline_seconds"] / row["seconds"],
+            ">= 3e5/s",
+            row["peak_mb"],
+        )
+    )
+    outputs = Path(__file__).resolve().parent / "outputs.py"
+    if outputs.exists():
+        done = subprocess.run(
+            [sys.executable, str(outputs), *(["--quick"] if args.quick else [])],
+            capture_output=True,
+            text=True,
+            check=True,
+            cwd=ROOT,
+            env={**os.environ, "PYTHONPATH": str(ROOT)},
+        )
+        for text in done.stdout.strip().splitlines():
+            print(f"  output writing: {text}")
+    else:
+        print(line("output writing", baseline="benchmarks/outputs.py (item 2)"))
+    row = child("grid", args.grid_poses, 1)
+    mesh = child("grid-mesh", args.grid_poses, 1)
+    print(
+        line(
+            "grid generation",
+            row["count"],
+            row["seconds"],
+            row["bytes_per_pose"],
+            "B/pose",
+            "bounding-box mesh [B/pose]",
+            mesh["bytes_per_pose"],
+            row["bytes_per_pose"] / mesh["bytes_per_pose"],
+            "",
+            row["peak_mb"],
+        )
+    )
+    targets = {"circle": "2 s", "disk": "30 s", "disk-5deg": "3 min"}
+    for case in args.certify:
+        row = child(f"certify-{case}", 0, 1)
+        rate = row["boxes"] / row["certifier_seconds"] if row["certifier_seconds"] else 0.0
+        share = row["enclosure_seconds"] / row["certifier_seconds"]
+        print(
+            line(
+                f"certify {case} ({row['status']})",
+                row["boxes"],
+                row["seconds"],
+                rate,
+                "boxes/s",
+                f"{100 * share:.0f}% in interval enclosures",
+                None,
+                None,
+                targets[case],
+                row["peak_mb"],
+            )
+        )
+        print(
+            line(
+                f"certified solve {case}",
+                row["solve_boxes"],
+                row["solve_seconds"],
+                None,
+                "",
+                row["solve_status"],
+            )
+        )
     command = preload_command()
     spec = str(ROOT / "specs" / "wei-simaan-2010-path.yaml")
+    runs = 1 if args.quick else 5
+    for label, arguments in (
+        ("start-up: preload --help", ["--help"]),
+        ("start-up: preload solve path", ["solve", spec]),
+    ):
+        print(line(label, "", startup([*command, *arguments], runs), baseline=f"best of {runs}"))
     print(
-        f"start-up: preload --help {startup([*command, '--help'], repeat):.3f} s; "
-        f"preload solve {Path(spec).name} {startup([*command, 'solve', spec], repeat):.3f} s "
-        f"(best of {repeat}, {' '.join(Path(c).name for c in command)})"
+        f"machine: {os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f} at the end; "
+        f"numba {'installed' if fast else 'not installed'}"
     )
 
 

@@ -804,7 +804,8 @@ def workspace_grid(
         width = np.minimum(np.floor(half).astype(np.int64) + 1, n)
 
         def disk_points(column: IntArray, row: IntArray) -> tuple[FloatArray, FloatArray, Mask]:
-            ox, oy = column * h, row * h  # the offsets of np.arange(-n, n + 1) * h
+            ox = np.multiply(column, h, dtype=np.float64)  # as np.arange(-n, n + 1) * h
+            oy = np.multiply(row, h, dtype=np.float64)
             return cx + ox, cy + oy, np.hypot(ox, oy) <= limit
 
         poses, m = _grid_rows(rows, -width, width, disk_points, k)

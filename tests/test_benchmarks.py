@@ -24,12 +24,38 @@ def _run(*args: str) -> str:
 
 
 def test_benchmark_suite_prints_its_table() -> None:
-    out = _run("benchmarks/run.py", "--sizes", "300", "--reference-poses", "30", "--quick")
+    out = _run(
+        "benchmarks/run.py",
+        "--quick",
+        "--sizes",
+        "2000",
+        "--reference-poses",
+        "30",
+        "--robust-poses",
+        "2000",
+        "--paper-poses",
+        "500",
+        "--grid-poses",
+        "2000",
+        "--certify",
+        "circle",
+    )
     lines = out.splitlines()
-    assert lines[0].split()[:3] == ["what", "N", "seconds"]
-    for label in ("check kernel", "paper solve", "robust solve"):
-        assert any(line.startswith(label) for line in lines)
-    assert "start-up: preload --help" in lines[-1]
+    assert lines[0].split()[:4] == ["figure", "N", "seconds", "value"]
+    for label in (
+        "check kernel, numpy",
+        "check kernel, numba",
+        "whole check, auto kernel",
+        "robust solve, sampled",
+        "paper method",
+        "grid generation",
+        "certify circle (certified)",
+        "certified solve circle",
+        "start-up: preload --help",
+    ):
+        assert any(line.startswith(label) for line in lines), label
+    assert any("output writing" in line for line in lines)
+    assert lines[-1].startswith("machine: ")
 
 
 def test_check_grid_and_robust_benchmarks_run() -> None:

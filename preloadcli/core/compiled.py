@@ -178,7 +178,8 @@ def compile_pure(
         Appended to the compiled copy's name: the on-disk cache keys a function by its module
         and name, so each binding of one body needs its own (include :func:`fingerprint`).
     parallel, cache : bool
-        numba's ``parallel`` (``prange`` loops on all cores) and ``cache`` (on disk).
+        numba's ``parallel`` (``prange`` loops on all cores) and ``cache`` (on disk). The
+        compiled function releases the GIL (``nogil``): threads of a pool can run it at once.
 
     Division follows numpy's error model (``x / 0`` is inf or NaN, never an exception), and
     the arithmetic is IEEE's (no fast-math reassociation), so that results equal numpy's to
@@ -220,4 +221,4 @@ def _compile(
     copy.__qualname__ = function.__qualname__ + suffix
     copy.__module__ = function.__module__
     copy.__doc__ = function.__doc__
-    return numba.njit(copy, error_model="numpy", parallel=parallel, cache=cache)
+    return numba.njit(copy, error_model="numpy", parallel=parallel, cache=cache, nogil=True)

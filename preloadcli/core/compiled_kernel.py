@@ -1,8 +1,10 @@
 """The check kernel compiled by numba: the same results as :mod:`preloadcli.core.kernel`, one
-parallel loop over the poses.
+loop over the poses.
 
-Where numpy makes about 370 passes over arrays per pose, this is one loop (``prange`` over
-chunks of poses, on all cores) that keeps every intermediate in registers. It is no third
+Where numpy makes about 370 passes over arrays per pose, this is one loop that keeps every
+intermediate in registers; it releases the GIL, so that a pool of threads runs it on disjoint
+groups of chunks, one per core (numba's ``parallel`` loops compile twice as slowly and wait for
+idle threads on a loaded machine). It is no third
 definition of the robots: :func:`check_chunks` calls the architecture's own leg function (bound
 to the name ``leg`` when compiled, :func:`preloadcli.core.compiled.compile_pure`) and the
 generic functions of :mod:`preloadcli.core.architecture` (platform joints, Jacobian rows,
@@ -21,7 +23,9 @@ on-disk cache (about half a second per process, numba's import included): see
 
 from __future__ import annotations
 
+import threading
 from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
 from typing import Any
 
 import numpy as np
@@ -60,8 +64,9 @@ FULL, ANGLES, GIVEN_ANGLES = 0, 1, 2
 #: ``numerator / growth < ratio`` implies ``numerator < ratio * growth * SLACK`` in floating
 #: point: the bounds divide only where the quotient may be a new minimum.
 SLACK = 1.0 + 2.0**-50
-#: Poses per call of the compiled body (a multiple of the chunk): progress is reported between.
-CALL_CHUNKS = 32
+#: Chunks per call of the compiled body: calls run in a pool of threads (the body releases the
+#: GIL), and progress is reported after each.
+CALL_CHUNKS = 8
 
 
 def leg(xp: Any, cx: float, cy: float, *parameters: float) -> tuple[Any, ...]:
@@ -202,7 +207,7 @@ def check_chunks(
     singular_condition: FloatArray,
 ) -> None:
     """The kernel over chunks ``first_chunk`` to ``last_chunk - 1`` of ``poses`` (N, 3) (chunk
-    ``c``: poses ``c * chunk`` to ``(c + 1) * chunk - 1``), in parallel (module docstring).
+    ``c``: poses ``c * chunk`` to ``(c + 1) * chunk - 1``) (module docstring).
 
     ``constants``: home spring directions (cos, sin) x 3, ``theta_home``, stiffness x 3,
     preloads x 3, threshold, wrench kind index, support parameters x 3, set size, offset x 3,
@@ -235,7 +240,7 @@ def check_chunks(
     square_limit = condition_limit * condition_limit * (1.0 - 2.0**-50)
     has_offset = o0 != 0.0 or o1 != 0.0 or o2 != 0.0
     n_cases = cases.shape[0]
-    for c in compiled_range(first_chunk, last_chunk):
+    for c in range(first_chunk, last_chunk):
         start = c * chunk
         stop = min(n, start + chunk)
         # per actuator: least bound numerators (set, and cases'), least quotients
@@ -344,10 +349,6 @@ def check_chunks(
         singular_condition[c] = condition_at
 
 
-#: ``range`` in plain Python, numba's ``prange`` when compiled (bound by :func:`_compiled_body`).
-compiled_range = range
-
-
 def unwrap_chunks(relative: FloatArray, chunk: int) -> None:
     """A path's spring angles (3, N) unwrapped in place as the numpy kernel does: ``np.unwrap``
     chunk by chunk, each chunk continued from the previous one's last unwrapped angle."""
@@ -379,22 +380,14 @@ def _compiled_body(robot: Robot) -> Any:
     arch = robot.architecture
     key = (arch.name, robot.spring_location)
     if key not in _LOADED:
-        import numba
-
         function = arch.leg_functions[robot.spring_location]
         space = compiled.namespace()
-        bindings = {
-            "leg": compiled.compile_pure(function),
-            "xp": space,
-            "compiled_range": numba.prange,
-        }
+        bindings = {"leg": compiled.compile_pure(function), "xp": space}
         # one compiled copy per leg function, named after it and after its code's digest
         # (numba's cache checks only this file's time stamp)
         suffix = f"_{function.__module__.rsplit('.', 1)[-1]}_{function.__name__}_"
         suffix += compiled.fingerprint(check_chunks, {"leg": function})
-        _LOADED[key] = compiled.compile_pure(
-            check_chunks, bindings, suffix=suffix, parallel=True, cache=True
-        )
+        _LOADED[key] = compiled.compile_pure(check_chunks, bindings, suffix=suffix, cache=True)
     return _LOADED[key]
 
 
@@ -423,6 +416,7 @@ def compiled_check(
     strokes: tuple[tuple[float, float] | None, ...],
     condition_limit: float,
     chunk: int,
+    threads: int,
     progress: Callable[[int, int], None] | None = None,
 ) -> KernelResult:
     """:func:`preloadcli.core.kernel.check_kernel` compiled (same parameters and results;
@@ -470,34 +464,48 @@ def compiled_check(
     firsts = np.full((chunks, 5), -1, dtype=np.int64)
     singular_condition = np.full(chunks, np.nan)
 
+    lock = threading.Lock()
+    finished = [0]
+
+    def call(c0: int, mode: int, relative: FloatArray) -> None:
+        c1 = min(chunks, c0 + CALL_CHUNKS)
+        body(
+            poses,
+            mode,
+            relative,
+            anchors,
+            *legs,
+            constants,
+            cases,
+            limits,
+            chunk,
+            c0,
+            c1,
+            worst,
+            case_forces,
+            det,
+            negative,
+            ratio,
+            quotients,
+            torque_min,
+            torque_max,
+            firsts,
+            singular_condition,
+        )
+        if progress is not None and mode != ANGLES:
+            with lock:
+                finished[0] += min(n, c1 * chunk) - c0 * chunk
+                progress(finished[0], n)
+
     def run(mode: int, relative: FloatArray) -> None:
-        for c0 in range(0, chunks, CALL_CHUNKS):  # whole arrays: one compiled signature
-            c1 = min(chunks, c0 + CALL_CHUNKS)
-            body(
-                poses,
-                mode,
-                relative,
-                anchors,
-                *legs,
-                constants,
-                cases,
-                limits,
-                chunk,
-                c0,
-                c1,
-                worst,
-                case_forces,
-                det,
-                negative,
-                ratio,
-                quotients,
-                torque_min,
-                torque_max,
-                firsts,
-                singular_condition,
-            )
-            if progress is not None and mode != ANGLES:
-                progress(min(n, c1 * chunk), n)
+        starts = range(0, chunks, CALL_CHUNKS)  # whole arrays: one compiled signature
+        if threads <= 1 or len(starts) < 2:
+            for c0 in starts:
+                call(c0, mode, relative)
+            return
+        # the compiled body releases the GIL: calls on disjoint chunks in threads
+        with ThreadPoolExecutor(max_workers=threads) as pool:
+            list(pool.map(lambda c0: call(c0, mode, relative), starts))
 
     relative = np.empty((3, n if ordered else 0))
     if ordered and n:

@@ -192,9 +192,11 @@ def check_kernel(
         Poses per pass.
     threads : int
         Threads for a workspace's chunks (one process; numpy releases the GIL in its loops).
-        A path runs in one thread, its spring angles unwrapped from chunk to chunk.
+        A path runs in one thread, its spring angles unwrapped from chunk to chunk (the
+        compiled kernel runs a path's chunks in parallel too, in two passes).
     progress : callable, optional
-        Called as ``progress(done, total)`` poses after each chunk (from the worker threads).
+        Called as ``progress(done, total)`` poses after each chunk (from the worker threads;
+        the compiled kernel: after every 32 chunks, from the calling thread).
     backend : {"auto", "numpy", "numba"}
         ``"numpy"``: this module (the reference); ``"numba"``: the compiled kernel
         (:mod:`preloadcli.core.compiled_kernel`, same results to rounding; needs the ``[fast]``
@@ -226,6 +228,7 @@ def check_kernel(
                 strokes=tuple(strokes),
                 condition_limit=float(condition_limit),
                 chunk=chunk,
+                threads=threads,
                 progress=progress,
             )
     constants = _Constants(
