@@ -10,7 +10,15 @@ import numpy as np
 import pytest
 
 from preloadcli.core.architecture import Robot
-from preloadcli.core.architectures import PRR, RPR, RRR, PrrLeg, RprLeg, RrrLeg
+from preloadcli.core.architectures import (
+    ARCHITECTURES,
+    PRR,
+    RPR,
+    RRR,
+    PrrLeg,
+    RprLeg,
+    RrrLeg,
+)
 from preloadcli.core.architectures.prr import symmetric_robot
 from preloadcli.core.robot import Kinematics, kinematics
 
@@ -65,6 +73,14 @@ def _random_anchors(rng: np.random.Generator, radius: float) -> np.ndarray:
     angles = np.deg2rad(90.0 + 120.0 * np.arange(3)) + rng.uniform(-0.3, 0.3, 3)
     radii = radius * rng.uniform(0.7, 1.3, 3)
     return np.stack([radii * np.cos(angles), radii * np.sin(angles)], axis=-1)
+
+
+#: Every architecture and spring location, as ``(name, location)``.
+SPRING_PLACES = [
+    (name, location)
+    for name, architecture in ARCHITECTURES.items()
+    for location in architecture.spring_locations
+]
 
 
 def random_general_robot(

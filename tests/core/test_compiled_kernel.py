@@ -18,7 +18,7 @@ from preloadcli.core.architectures.prr import symmetric_robot
 from preloadcli.core.kernel import KernelResult, check_kernel
 from preloadcli.core.robot import kinematics
 from preloadcli.core.wrench import WrenchSet
-from tests.conftest import PAPER_ROBOT, circle_poses, random_general_robot
+from tests.conftest import PAPER_ROBOT, SPRING_PLACES, circle_poses, random_general_robot
 
 pytest.importorskip("numba")
 
@@ -63,16 +63,7 @@ def _both(*args: object, **options: object) -> tuple[KernelResult, KernelResult]
     return fast, reference
 
 
-@pytest.mark.parametrize(
-    ("architecture", "location"),
-    [
-        ("3-PRR", "platform"),
-        ("3-RRR", "platform"),
-        ("3-RRR", "elbow"),
-        ("3-RPR", "platform"),
-        ("3-RPR", "base"),
-    ],
-)
+@pytest.mark.parametrize(("architecture", "location"), SPRING_PLACES)
 @pytest.mark.parametrize("ordered", [False, True])
 def test_compiled_kernel_equals_numpy_for_every_architecture(
     architecture: str, location: str, ordered: bool
@@ -186,33 +177,19 @@ def test_compiled_kernel_works_for_a_working_mode_and_a_workspace_of_threads() -
                              np.full(5003, 0.02)])  # fmt: skip
     home = kinematics(robot, poses[:1]).psi[0]
     calls: list[tuple[int, int]] = []
+    arguments = (robot, poses, poses[0], home, np.ones(3), np.ones(3), WrenchSet.norm_ball(1.0))
+    options = {"threshold": THRESHOLD, "ordered": False, "chunk": 16}
     fast = check_kernel(
-        robot,
-        poses,
-        poses[0],
-        home,
-        np.ones(3),
-        np.ones(3),
-        WrenchSet.norm_ball(1.0),
+        *arguments,
         np.zeros((0, 3)),
-        threshold=THRESHOLD,
-        ordered=False,
-        chunk=16,
+        **options,  # type: ignore[arg-type]
         backend="numba",
         progress=lambda done, total: calls.append((done, total)),
     )
     reference = check_kernel(
-        robot,
-        poses,
-        poses[0],
-        home,
-        np.ones(3),
-        np.ones(3),
-        WrenchSet.norm_ball(1.0),
+        *arguments,
         np.zeros((0, 3)),
-        threshold=THRESHOLD,
-        ordered=False,
-        chunk=16,
+        **options,  # type: ignore[arg-type]
         threads=2,
         backend="numpy",
     )

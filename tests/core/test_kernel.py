@@ -13,6 +13,7 @@ from preloadcli.core.statics import largest_scale, spring_torques, worst_case_ma
 from preloadcli.core.wrench import WrenchSet
 from tests.conftest import (
     PAPER_ROBOT,
+    SPRING_PLACES,
     circle_poses,
     random_general_robot,
     random_robot_and_poses,
@@ -185,16 +186,7 @@ def test_kernel_reports_progress_to_the_last_pose(ordered: bool) -> None:
     assert [done for done, _ in calls] == sorted(done for done, _ in calls)
 
 
-@pytest.mark.parametrize(
-    ("architecture", "location"),
-    [
-        ("3-PRR", "platform"),
-        ("3-RRR", "platform"),
-        ("3-RRR", "elbow"),
-        ("3-RPR", "platform"),
-        ("3-RPR", "base"),
-    ],
-)
+@pytest.mark.parametrize(("architecture", "location"), SPRING_PLACES)
 @pytest.mark.parametrize("ordered", [False, True])
 def test_kernel_equals_reference_for_every_architecture(
     architecture: str, location: str, ordered: bool
