@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from preloadcli.core import compiled_kernel
 from preloadcli.core.architecture import Robot
 from preloadcli.core.kernel import check_kernel
 from preloadcli.core.robot import kinematics, unwrap_along_path, wrap_near
@@ -12,6 +13,7 @@ from preloadcli.core.statics import largest_scale, spring_torques, worst_case_ma
 from preloadcli.core.wrench import WrenchSet
 from tests.conftest import (
     PAPER_ROBOT,
+    SPRING_PLACES,
     circle_poses,
     random_general_robot,
     random_robot_and_poses,
@@ -19,6 +21,13 @@ from tests.conftest import (
 )
 
 THRESHOLD = 1.0 + 1e-9
+
+
+@pytest.fixture(autouse=True)
+def _numpy_kernel(monkeypatch: pytest.MonkeyPatch) -> None:
+    """These small tasks run the numpy kernel (the reference) even where an earlier test has
+    loaded the compiled one (tests/core/test_compiled_kernel.py compares the two)."""
+    monkeypatch.setattr(compiled_kernel, "_LOADED", {})
 
 
 def _relative(a: np.ndarray, b: np.ndarray) -> float:
@@ -177,16 +186,7 @@ def test_kernel_reports_progress_to_the_last_pose(ordered: bool) -> None:
     assert [done for done, _ in calls] == sorted(done for done, _ in calls)
 
 
-@pytest.mark.parametrize(
-    ("architecture", "location"),
-    [
-        ("3-PRR", "platform"),
-        ("3-RRR", "platform"),
-        ("3-RRR", "elbow"),
-        ("3-RPR", "platform"),
-        ("3-RPR", "base"),
-    ],
-)
+@pytest.mark.parametrize(("architecture", "location"), SPRING_PLACES)
 @pytest.mark.parametrize("ordered", [False, True])
 def test_kernel_equals_reference_for_every_architecture(
     architecture: str, location: str, ordered: bool
