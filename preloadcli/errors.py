@@ -75,7 +75,24 @@ class OutsideFolderError(SpecError):
 
 
 class TaskError(SpecError):
-    """A task pose the robot cannot serve: unreachable, out of stroke or singular (exit code 2)."""
+    """A task pose the robot cannot serve: unreachable, out of stroke or singular (exit code 2).
+
+    Parameters
+    ----------
+    message : str
+        Names the pose and what is wrong there.
+    reason : str
+        Why, in one word: ``unreachable`` (a leg cannot reach the pose), ``out_of_stroke`` (an
+        actuator leaves its stroke), ``singular`` (the robot is singular or nearly so there, or
+        the task crosses a singularity), or ``task`` (the method has no answer at that pose).
+    """
+
+    def __init__(self, message: str, reason: str = "task") -> None:
+        self.reason = reason
+        super().__init__(message)
+
+    def __reduce__(self) -> tuple[type[TaskError], tuple[str, str]]:
+        return type(self), (str(self), self.reason)
 
 
 class InfeasibleError(PreloadError):

@@ -19,12 +19,15 @@ from preloadcli.errors import OptionError
 __all__ = [
     "BatchMode",
     "Choice",
+    "DesignFailure",
+    "DesignObjective",
     "Method",
     "Objective",
     "PlotFormat",
     "PsiMode",
     "ReportFormat",
     "ReportKind",
+    "TableFormat",
     "TaskKind",
     "Verdict",
     "VertexMap",
@@ -122,6 +125,63 @@ class Verdict(Choice):
     error = "error"
 
 
+class DesignObjective(Choice):
+    """What ranks the designs of a sweep and what synthesis optimises: the springs' elastic
+    energy at the home pose, the largest preload or the sum of the preloads (least first; the
+    robust method then minimises the same), the least margin over the task, or the least of a
+    stiffness performance index of Table 1 over the task (largest first)."""
+
+    energy = "energy"
+    max_torque = "max_torque"
+    sum = "sum"
+    margin = "margin"
+    spi1 = "spi1"
+    spi2 = "spi2"
+    spi3 = "spi3"
+    spi4 = "spi4"
+
+    @property
+    def maximised(self) -> bool:
+        """Larger is better (the margin and the stiffness indices)."""
+        return self in (
+            DesignObjective.margin,
+            DesignObjective.spi1,
+            DesignObjective.spi2,
+            DesignObjective.spi3,
+            DesignObjective.spi4,
+        )
+
+
+class DesignFailure(Choice):
+    """Why a design of a sweep or a synthesis does not pass: its check fails (backlash, a
+    design limit, no certificate), it has no preload (infeasible), its task is not served
+    (unreachable, out of stroke, singular), the spec with its values is invalid, or the run
+    failed (a solver failure, a timeout, an internal error or a lost worker)."""
+
+    backlash = "backlash"
+    limits = "limits"
+    not_certified = "not_certified"
+    infeasible = "infeasible"
+    unreachable = "unreachable"
+    out_of_stroke = "out_of_stroke"
+    singular = "singular"
+    task = "task"
+    invalid = "invalid"
+    solver_failure = "solver_failure"
+    timeout = "timeout"
+    error = "error"
+
+
+class TableFormat(Choice):
+    """How the rows of a sweep are written: text or Markdown tables, JSON, CSV or Parquet."""
+
+    text = "text"
+    markdown = "markdown"
+    json = "json"
+    csv = "csv"
+    parquet = "parquet"
+
+
 class TaskKind(Choice):
     """What a task is: a path (poses in order) or a workspace (a grid of poses)."""
 
@@ -137,6 +197,8 @@ class ReportKind(Choice):
     statics = "statics"
     stiffness = "stiffness"
     batch = "batch"
+    sweep = "sweep"
+    synthesize = "synthesize"
 
 
 class ReportFormat(Choice):

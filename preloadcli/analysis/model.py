@@ -167,7 +167,8 @@ def raise_unreachable(spec: Spec, poses: FloatArray, index: int, label: str) -> 
     detail = robot.architecture.reach_detail(robot.legs[leg], kin.joints[0, leg])
     raise TaskError(
         f"{locate_pose(label, index, len(poses), poses[index])}: leg {leg + 1} cannot reach it"
-        + (f" ({detail})" if detail else "")
+        + (f" ({detail})" if detail else ""),
+        reason="unreachable",
     )
 
 
@@ -200,7 +201,8 @@ def raise_out_of_stroke(
         f"{locate_pose(label, index, len(poses), poses[index])}: "
         f"{robot_of(spec).architecture.actuator_name} {leg + 1} at "
         f"{position * 1e3:.3f} mm leaves the stroke [{stroke[0] * 1e3:g} mm, "
-        f"{stroke[1] * 1e3:g} mm] ({_stroke_field(spec, leg)})"
+        f"{stroke[1] * 1e3:g} mm] ({_stroke_field(spec, leg)})",
+        reason="out_of_stroke",
     )
 
 
@@ -222,7 +224,8 @@ def raise_singular(
     raise TaskError(
         f"{locate_pose(label, index, len(poses), poses[index])}: the robot is singular or nearly "
         f"so (Frobenius condition number of {name} {condition:.3g} exceeds "
-        f"analysis.condition_limit {limit:.3g})"
+        f"analysis.condition_limit {limit:.3g})",
+        reason="singular",
     )
 
 
@@ -374,7 +377,8 @@ def _raise_crossing(poses: FloatArray, first: int, second: int, label: str) -> N
         f"{label}s {first + 1} and {second + 1} of {len(poses)} at {describe_pose(poses[first])} "
         f"and {describe_pose(poses[second])}: det J changes sign between them, so the task "
         "crosses a direct singularity there (unbounded actuator efforts); change the task or "
-        "the robot"
+        "the robot",
+        reason="singular",
     )
 
 

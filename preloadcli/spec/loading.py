@@ -40,6 +40,7 @@ __all__ = [
     "MAX_NODES",
     "STDIN_NAME",
     "LoadedSpec",
+    "error_message",
     "format_validation_error",
     "load_spec",
     "source_name",
@@ -298,8 +299,8 @@ _MAX_MESSAGE = 300
 """Longest message of one field error [characters]; the value quoted in it is cut."""
 
 
-def _message(error: ErrorDetails) -> str:
-    """The message of one pydantic error, without its location."""
+def error_message(error: ErrorDetails) -> str:
+    """The message of one pydantic error of a spec, without its location."""
     ctx = error.get("ctx", {})
     template = _TEMPLATES.get(error["type"])
     if template is not None:
@@ -367,7 +368,7 @@ def format_validation_error(
     lines: list[str] = []
     for details in error.errors(include_url=False):
         keys = _document_keys(tuple(details["loc"]))
-        message = printable(_message(details))
+        message = printable(error_message(details))
         if len(message) > _MAX_MESSAGE:
             message = message[: _MAX_MESSAGE - 3] + "..."
         line = _line(node, keys)

@@ -36,7 +36,7 @@ from pydantic import (
 )
 from pydantic_core import ErrorDetails, InitErrorDetails, PydanticCustomError, PydanticKnownError
 
-from preloadcli.vocabulary import Method, Objective, PsiMode
+from preloadcli.vocabulary import DesignObjective, Method, Objective, PsiMode
 
 from .text import describe
 from .units import (
@@ -80,10 +80,12 @@ __all__ = [
     "Spec",
     "Spiral",
     "Springs",
+    "Sweep",
     "Task",
     "TAGGED_UNIONS",
     "Workspace",
     "Wrench",
+    "exclusive_fields",
 ]
 
 
@@ -297,6 +299,26 @@ def _exactly_one(model: BaseModel, names: tuple[str, ...], where: str) -> str:
         got = "none" if not given else " and ".join(where + name for name in given)
         raise ValueError(f"give exactly one of {choices}, got {got}")
     return given[0]
+
+
+def exclusive_fields(model: type[BaseModel], name: str) -> tuple[str, ...]:
+    """The fields of ``model`` that giving ``name`` excludes: the other kinds of its
+    exactly-one group (and what goes with them: ``moment_bound`` with ``force_bound``).
+
+    Examples
+    --------
+    >>> exclusive_fields(Wrench, "norm_bound")
+    ('reference', 'force_bound', 'box', 'ellipsoid', 'moment_bound')
+    >>> exclusive_fields(Wrench, "offset")
+    ()
+    """
+    kinds: tuple[str, ...] = getattr(model, "_KINDS", ())
+    if name not in kinds:
+        return ()
+    others = tuple(kind for kind in kinds if kind != name)
+    if model is Wrench and name != "force_bound":
+        others += ("moment_bound",)
+    return others
 
 
 def _passed_on(error: ErrorDetails) -> InitErrorDetails:
@@ -1086,6 +1108,51 @@ class Limits(_SpecModel):
         return self
 
 
+def _vary_values(value: object) -> object:
+    """A ``sweep.vary`` entry: a range or list text, one value, or a list of values."""
+    if value is None or isinstance(value, dict):
+        raise ValueError(
+            f'must be "START..STOP:N", "v1,v2,v3", one value or a list of values, got '
+            f"{describe(value)}"
+        )
+    if isinstance(value, list | tuple) and not value:
+        raise ValueError("must list at least one value")
+    return list(value) if isinstance(value, tuple) else value
+
+
+VaryValues = Annotated[
+    Any,
+    PlainValidator(_vary_values),
+    WithJsonSchema(
+        {
+            "anyOf": [
+                {"type": "string", "description": '"START..STOP:N" or "v1,v2,v3" or one value'},
+                {"type": "number"},
+                {"type": "boolean"},
+                {"type": "array", "minItems": 1},
+            ]
+        }
+    ),
+]
+"""The values of one swept key."""
+
+
+class Sweep(_SpecModel):
+    """A design-space sweep for ``preload sweep``: every combination of the values of some keys
+    (``solve``, ``check`` and the studies leave this section aside)."""
+
+    vary: Annotated[dict[str, VaryValues], Field(min_length=1)]
+    """Per dotted key (``robot.leg_length``, ``springs.stiffness``, ``robot.legs.0.length``,
+    ``wrench.norm_bound``, ...), its values: ``"START..STOP:N"`` (N evenly spaced, both ends
+    included; units allowed, an end without a unit takes the other's: ``"40 mm..70 mm:7"``),
+    ``"v1,v2,v3"``, one value or a list. The designs are every combination, the last key
+    varying fastest."""
+    objective: DesignObjective | None = None
+    """What ranks the designs (best first): energy, max_torque, sum (least first; the robust
+    method then minimises the same), margin or spi1-spi4 (the least over the task, largest
+    first); default the spec's objective."""
+
+
 class Spec(_SpecModel):
     """A preloadcli spec, schema_version 1."""
 
@@ -1113,6 +1180,25 @@ class Spec(_SpecModel):
     analysis: Analysis = Analysis()
     design: Design | None = None
     """Optional design to check with ``preload check``."""
+    sweep: Sweep | None = None
+    """Optional design-space sweep for ``preload sweep`` (the other commands leave it aside)."""
+
+    @field_validator("sweep")
+    @classmethod
+    def _sweep_fits_the_spec(cls, sweep: Sweep | None, info: ValidationInfo) -> Sweep | None:
+        """Every key of ``sweep.vary`` names a value of this spec, and its values fit it."""
+        if sweep is None:
+            return None
+        from .parameters import parse_values
+
+        from ..errors import SpecError
+
+        for key, values in sweep.vary.items():
+            try:
+                parse_values(info.data, key, values)
+            except SpecError as error:
+                raise ValueError(f"vary: {error}") from None
+        return sweep
 
     @field_validator("springs")
     @classmethod
