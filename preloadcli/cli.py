@@ -33,19 +33,23 @@ from preloadcli.errors import (
 )
 from preloadcli.vocabulary import (
     BatchMode,
+    DesignObjective,
     Method,
     Objective,
     PlotFormat,
     PsiMode,
     ReportFormat,
     ReportKind,
+    TableFormat,
     VertexMap,
 )
 
 if TYPE_CHECKING:
+    from pydantic import BaseModel
+
     from preloadcli.reports.models import Report
 
-ReportType = TypeVar("ReportType", bound="Report")
+ReportType = TypeVar("ReportType", bound="BaseModel")
 
 app = typer.Typer(
     name="preload",
@@ -71,6 +75,13 @@ OPTION_NAMES = {
     "mode": "--mode",
     "jobs": "--jobs",
     "fmt": "--plot-format",
+    "scheduler": "--scheduler",
+    "timeout": "--timeout",
+    "retries": "--retries",
+    "vary": "--vary",
+    "free": "--free",
+    "generations": "--generations",
+    "population": "--population",
 }
 
 
@@ -114,13 +125,19 @@ def _about(spec: Path | None, error: Exception) -> str:
     return f"{source_name(spec)}: {text}"
 
 
-def _load(spec: Path, allow_outside: bool) -> Any:
-    """Load the spec (SpecError on bad input) and print its warnings on stderr."""
+def _load(spec: Path, allow_outside: bool, command: str = "") -> Any:
+    """Load the spec (SpecError on bad input) and print its warnings on stderr; a command other
+    than sweep says that it leaves the spec's sweep section aside."""
     from preloadcli.spec import load_spec
 
     loaded = load_spec(spec, allow_outside=allow_outside)
     for warning in loaded.warnings:
         _message(f"warning: {warning}")
+    if command and command != "sweep" and loaded.spec.sweep is not None:
+        _message(
+            f"note: the spec's sweep section is for preload sweep; {command} uses the spec as "
+            "written"
+        )
     return loaded
 
 
@@ -429,7 +446,7 @@ def solve(
         from preloadcli.analysis import solve as solve_spec
         from preloadcli.reports.convert import infeasible_report, solve_report
 
-        loaded = _load(spec, allow_outside)
+        loaded = _load(spec, allow_outside, "solve")
         if steps is not None and psi is not PsiMode.integrated:
             raise SpecError("--steps: applies to --psi integrated only")
         _plot_start(plot)
@@ -549,7 +566,7 @@ def check(
         from preloadcli.reports.convert import check_report, margin_map_csv
         from preloadcli.reports.output import write_atomic
 
-        loaded = _load(spec, allow_outside)
+        loaded = _load(spec, allow_outside, "check")
         _plot_start(plot)
         design = None
         if preloads is not None:
@@ -685,7 +702,7 @@ def statics(
             raise SpecError("--resolution and --orientation: apply to --locate-singularity only")
         step = _quantity_option(resolution, "length", "--resolution")
         theta = _quantity_option(orientation, "angle", "--orientation")
-        loaded = _load(spec, allow_outside)
+        loaded = _load(spec, allow_outside, "statics")
         _plot_start(plot)
         result = statics_study(
             loaded,
@@ -745,7 +762,7 @@ def stiffness(
         from preloadcli.analysis.studies import stiffness_study
         from preloadcli.reports.convert import stiffness_report
 
-        loaded = _load(spec, allow_outside)
+        loaded = _load(spec, allow_outside, "stiffness")
         _plot_start(plot)
         result = stiffness_study(loaded, vertex_map=vertex_map)
         report = _with_figures(
@@ -760,6 +777,64 @@ def stiffness(
         return 0
 
     _run(body, spec)
+
+
+JobsOption = Annotated[
+    int | None,
+    typer.Option(
+        "--jobs",
+        "-j",
+        min=1,
+        metavar="N",
+        help="Local worker processes (started by forkserver, or spawn); default the core count; "
+        "1 runs in this process.",
+    ),
+]
+SchedulerOption = Annotated[
+    str | None,
+    typer.Option(
+        "--scheduler",
+        metavar="ADDRESS",
+        help="Run on the Dask cluster whose scheduler is at ADDRESS (tcp://host:8786) instead "
+        "of local workers; results stream back as they finish. Needs the dask extra: pip "
+        "install 'preloadcli[dask]'.",
+    ),
+]
+TimeoutOption = Annotated[
+    float,
+    typer.Option(
+        "--timeout",
+        min=0.001,
+        metavar="S",
+        help="Most seconds one task (a spec, a design) may run; past it the task is recorded as "
+        "an error (timeout) and the others go on.",
+    ),
+]
+RetriesOption = Annotated[
+    int,
+    typer.Option(
+        "--retries",
+        min=0,
+        metavar="N",
+        help="Run a task whose worker died (or that crashed) again up to N times before "
+        "recording it as an error.",
+    ),
+]
+
+
+def _execution(jobs: int | None, scheduler: str | None, timeout: float, retries: int) -> Any:
+    """Where the tasks run: SpecError for --jobs with --scheduler; OptionError from the rest."""
+    from preloadcli.runs.executors import Execution
+
+    if scheduler is not None and jobs is not None:
+        raise SpecError("--jobs: applies to local workers, not with --scheduler")
+    return Execution(jobs=jobs, scheduler=scheduler, timeout=timeout, retries=retries)
+
+
+def _writable(option: str, target: Path | None) -> None:
+    """Before any work: the folder of an output file exists."""
+    if target is not None and not (target.parent if str(target.parent) else Path(".")).is_dir():
+        raise SpecError(f"{option} {target}: folder {target.parent} does not exist")
 
 
 @app.command(short_help="Solve or check many specs in parallel; summary, JSON, JUnit for CI.")
@@ -780,16 +855,10 @@ def batch(
             case_sensitive=False,
         ),
     ] = BatchMode.auto,
-    jobs: Annotated[
-        int | None,
-        typer.Option(
-            "--jobs",
-            "-j",
-            min=1,
-            metavar="N",
-            help="Worker processes; default the core count; 1 runs in this process.",
-        ),
-    ] = None,
+    jobs: JobsOption = None,
+    scheduler: SchedulerOption = None,
+    timeout: TimeoutOption = 3600.0,
+    retries: RetriesOption = 2,
     json_file: Annotated[
         Path | None, typer.Option("--json", metavar="FILE", help="Write a JSON summary to FILE.")
     ] = None,
@@ -803,9 +872,11 @@ def batch(
     """Run solve (or check) on every spec and print a summary table; every spec is run, whatever
     happens to the others. Progress goes to stderr, the table to stdout.
 
-    A spec passes as solve or check would pass it (exit 0 there). Exit 0 when every spec
-    passes, 1 when any design fails, 2 when any spec is invalid (3 on an internal error), after
-    reporting all.
+    A spec passes as solve or check would pass it (exit 0 there); one that runs past --timeout
+    or whose worker dies is an error. Exit 0 when every spec passes, 1 when any design fails,
+    2 when any spec is invalid (3 on an internal error or a timeout), after reporting all;
+    Ctrl-C stops the workers, writes the table, JSON and JUnit of the specs that finished and
+    exits 130.
     """
 
     def body() -> int:
@@ -816,14 +887,11 @@ def batch(
         from preloadcli.runs.batch import discover_specs, run_batch
 
         for option, target in (("--json", json_file), ("--junit", junit_file)):
-            if (
-                target is not None
-                and not (target.parent if str(target.parent) else Path(".")).is_dir()
-            ):
-                raise SpecError(f"{option} {target}: folder {target.parent} does not exist")
+            _writable(option, target)
+        execution = _execution(jobs, scheduler, timeout, retries)
         specs = discover_specs(paths)
         with BatchProgress(len(specs), sys.stderr, terminal=sys.stderr.isatty()) as progress:
-            result = run_batch(specs, mode, jobs, progress=progress.advance)
+            result = run_batch(specs, mode, progress=progress.advance, execution=execution)
         report = batch_report(result)
         sys.stdout.write(render_summary(report, rich=sys.stdout.isatty()))
         for entry in report.specs:
@@ -837,9 +905,366 @@ def batch(
             if target is not None:
                 write_atomic(target, render(report), option)
                 _message(f"wrote {target}")
+        if not report.complete:
+            _message(
+                f"interrupted: {len(report.specs)} of {len(report.specs) + len(report.not_run)} "
+                "specs had finished"
+            )
+            return 130
         return report.totals.exit_code
 
     _run(body)
+
+
+def _pairs(texts: list[str], option: str, example: str) -> list[tuple[str, str]]:
+    """``KEY=VALUES`` options as (key, values) pairs; SpecError naming the option."""
+    pairs = []
+    for text in texts:
+        key, equals, values = text.partition("=")
+        if not equals or not key.strip() or not values.strip():
+            raise SpecError(f"{option} {text!r}: must be KEY=VALUES, e.g. {option} {example}")
+        pairs.append((key.strip(), values.strip()))
+    return pairs
+
+
+def _named(option: str, action: Callable[[], Any]) -> Any:
+    """``action()``, its SpecError (about a key or a value) prefixed with the option."""
+    try:
+        return action()
+    except OptionError:
+        raise
+    except SpecError as error:
+        raise SpecError(f"{option} {error}") from None
+
+
+def _table_format(output: Path | None, chosen: TableFormat | None) -> TableFormat:
+    if chosen is not None:
+        return chosen
+    suffix = "" if output is None else output.suffix.lower()
+    formats = {
+        ".json": TableFormat.json,
+        ".md": TableFormat.markdown,
+        ".markdown": TableFormat.markdown,
+        ".csv": TableFormat.csv,
+        ".parquet": TableFormat.parquet,
+        ".pq": TableFormat.parquet,
+        "": TableFormat.text,
+        ".txt": TableFormat.text,
+        ".text": TableFormat.text,
+    }
+    if suffix not in formats:
+        raise SpecError(
+            f"--output {output}: cannot tell the format from {suffix!r}; name the file .json, "
+            f".md, .txt, .csv or .parquet, or give --format {'|'.join(TableFormat)}"
+        )
+    return formats[suffix]
+
+
+def _run_summary(what: str, count: int, seconds: float, execution: Any) -> None:
+    """How long a run took, on stderr (the reports hold no timings)."""
+    rate = count / seconds if seconds > 0 else 0.0
+    _message(f"{count} {what} in {seconds:.2f} s ({rate:.3g}/s) on {execution.description}")
+
+
+ObjectiveOption = Annotated[
+    DesignObjective | None,
+    typer.Option(
+        "--objective",
+        help="energy, max_torque or sum: least first (the robust method minimises the same); "
+        "margin or spi1-spi4 (the least over the task): largest first. Default: the sweep "
+        "section's, else the spec's objective.",
+    ),
+]
+DesignMethodOption = Annotated[
+    Method | None,
+    typer.Option("--method", help="How each design is solved; default the spec's method."),
+]
+DesignCertifyOption = Annotated[
+    bool,
+    typer.Option(
+        "--certify/--no-certify",
+        help="Certify each design over the continuous task and the tolerances (slow), as "
+        "solve does by default; default --no-certify: each design is the sampled optimum, "
+        "its verdict at the sampled poses.",
+    ),
+]
+
+
+@app.command(short_help="Solve and check every design of a full factorial of spec values.")
+def sweep(
+    spec: SpecArgument,
+    vary: Annotated[
+        list[str] | None,
+        typer.Option(
+            "--vary",
+            metavar="KEY=VALUES",
+            help="A dotted spec key and its values: START..STOP:N (N evenly spaced, units "
+            "allowed: robot.leg_length=40mm..70mm:7, springs.stiffness=0.5..2N*m/rad:4) or "
+            "v1,v2,v3; repeat for more keys (the last varies fastest). Default: the spec's "
+            "sweep section (not used when --vary is given).",
+        ),
+    ] = None,
+    objective: ObjectiveOption = None,
+    method: DesignMethodOption = None,
+    certify: DesignCertifyOption = False,
+    jobs: JobsOption = None,
+    scheduler: SchedulerOption = None,
+    timeout: TimeoutOption = 3600.0,
+    retries: RetriesOption = 2,
+    output: Annotated[
+        Path | None,
+        typer.Option(
+            "--output",
+            "-o",
+            metavar="FILE",
+            help="Write the report to FILE (atomically); the format follows the suffix: .json, "
+            ".md, .txt, .csv, .parquet (needs pyarrow).",
+        ),
+    ] = None,
+    table_format: Annotated[
+        TableFormat | None,
+        typer.Option(
+            "--format",
+            "-f",
+            help="Report format; default from the -o suffix, else a text table.",
+            case_sensitive=False,
+        ),
+    ] = None,
+    plot: PlotOption = None,
+    plot_format: PlotFormatOption = PlotFormat.png,
+    allow_outside: AllowOutsideOption = False,
+) -> None:
+    """Solve and check every design of the full factorial of the varied spec values.
+
+    One row per design: its values, preloads, assembly angles, energy, largest spring torque
+    and travel, least margin, least SPI 1-4 (with actuators.stiffness), verdict and why it
+    fails (invalid, unreachable, singular, infeasible, backlash, ...). The table is sorted by
+    --objective (best first); JSON, CSV and Parquet keep the factorial order (the last key
+    fastest) and SI units. With --plot DIR also the objective over the first varied keys and,
+    with stiffness indices, the Pareto front of energy against stiffness. Exit 0 when a design
+    passes, 1 when none does, 2 on bad input (an unknown key, a value of the wrong dimension),
+    3 when a design ended in an internal error, a solver failure or a timeout; Ctrl-C writes
+    the designs that finished and exits 130.
+    """
+
+    def body() -> int:
+        import time
+
+        from preloadcli.reports.convert import sweep_report
+        from preloadcli.reports.progress import ProgressBar
+        from preloadcli.reports.sweep import require_pyarrow
+        from preloadcli.runs.sweep import run_sweep, sweep_parameters
+
+        chosen = _table_format(output, table_format)
+        if chosen is TableFormat.parquet:
+            require_pyarrow()
+            if output is None:
+                raise SpecError("--format parquet: needs -o FILE (Parquet is binary)")
+        _writable("--output", output)
+        execution = _execution(jobs, scheduler, timeout, retries)
+        loaded = _load(spec, allow_outside, "sweep")
+        _plot_start(plot)
+        given = None if vary is None else _pairs(vary, "--vary", "robot.leg_length=40mm..70mm:7")
+        parameters = _named("--vary", lambda: sweep_parameters(loaded, given))
+        total = 1
+        for parameter in parameters:
+            total *= len(parameter.values)
+        start = time.perf_counter()
+        with ProgressBar(
+            f"preload sweep {total} designs", sys.stderr, terminal=sys.stderr.isatty(), total=total
+        ) as bar:
+            done = [0]
+
+            def advance(index: int, outcome: Any) -> None:
+                done[0] += 1
+                bar.update(done[0], total)
+
+            result = run_sweep(
+                loaded,
+                parameters,
+                objective=objective,
+                method=method,
+                certify=certify,
+                execution=execution,
+                progress=advance,
+            )
+        _run_summary("designs", len(result.designs), time.perf_counter() - start, execution)
+        report = sweep_report(result)
+        if plot is not None:
+            report = _with_figures(
+                report,
+                plot,
+                output,
+                lambda plots, folder, progress: plots.sweep_figures(
+                    report, folder, fmt=plot_format, progress=progress
+                ),
+            )
+        _write_sweep(report, chosen, output)
+        if not report.complete:
+            _message(f"interrupted: {report.totals.finished} of {report.totals.designs} designs")
+            return 130
+        errors = {"error", "solver_failure", "timeout"} & set(report.totals.failures)
+        if errors:
+            _message(f"designs ended in {', '.join(sorted(errors))}: see their rows")
+            return 3
+        return 0 if report.best is not None else 1
+
+    _run(body, spec)
+
+
+def _write_sweep(report: Any, chosen: TableFormat, output: Path | None) -> None:
+    from preloadcli.reports.output import to_json, write_atomic
+    from preloadcli.reports.sweep import render_sweep, sweep_csv, write_parquet
+
+    if chosen is TableFormat.parquet:
+        assert output is not None
+        write_parquet(report, output)
+        _message(f"wrote {output}")
+        return
+    text = {
+        TableFormat.json: lambda: to_json(report),
+        TableFormat.csv: lambda: sweep_csv(report),
+        TableFormat.markdown: lambda: render_sweep(report, markdown=True),
+        TableFormat.text: lambda: render_sweep(report),
+    }[chosen]()
+    if output is None:
+        sys.stdout.write(text)
+    else:
+        write_atomic(output, text)
+        _message(f"wrote {output}")
+
+
+@app.command(short_help="Search free spec values for the best design (differential evolution).")
+def synthesize(
+    spec: SpecArgument,
+    free: Annotated[
+        list[str],
+        typer.Option(
+            "--free",
+            metavar="KEY=LO..HI",
+            help="A dotted spec key and its bounds, units allowed "
+            "(robot.leg_length=40mm..70mm); repeat for more keys.",
+        ),
+    ],
+    objective: ObjectiveOption = None,
+    method: DesignMethodOption = None,
+    certify: DesignCertifyOption = False,
+    seed: Annotated[int, typer.Option("--seed", min=0, help="Seed of the search.")] = 0,
+    generations: Annotated[
+        int,
+        typer.Option("--generations", min=1, metavar="N", help="Most generations after the first."),
+    ] = 20,
+    population: Annotated[
+        int,
+        typer.Option("--population", min=5, metavar="N", help="Designs per generation."),
+    ] = 15,
+    jobs: JobsOption = None,
+    scheduler: SchedulerOption = None,
+    timeout: TimeoutOption = 3600.0,
+    retries: RetriesOption = 2,
+    output: Annotated[
+        Path | None,
+        typer.Option(
+            "--output",
+            "-o",
+            metavar="FILE",
+            help="Write the report to FILE (.json, .md, .txt); a .yaml or .yml FILE gets the "
+            "best design as a full spec instead (preload solve FILE reproduces it).",
+        ),
+    ] = None,
+    report_format: FormatOption = None,
+    plot: PlotOption = None,
+    plot_format: PlotFormatOption = PlotFormat.png,
+    allow_outside: AllowOutsideOption = False,
+) -> None:
+    """Search the free spec values (continuous, within their bounds) for the best design that
+    passes: backlash-free, within the limits, reachable and away from singularities (certified
+    with --certify).
+
+    The search is scipy's differential evolution (seeded; --generations and --population its
+    budget), each design evaluated by the inner solve; a design that does not pass scores a
+    penalty above every design that does. The report gives the best design (also as a full
+    spec: its values set, the method and objective used written in) and the history. Exit 0
+    when the best design passes, 1 when none passes, 2 on bad input; Ctrl-C reports the best
+    design found so far and exits 130.
+    """
+
+    def body() -> int:
+        import time
+
+        from preloadcli.reports.convert import synthesis_report
+        from preloadcli.reports.progress import ProgressBar
+        from preloadcli.runs.synthesis import free_parameters
+        from preloadcli.runs.synthesis import synthesize as search
+
+        writes_spec = output is not None and output.suffix.lower() in (".yaml", ".yml")
+        chosen = None if writes_spec else _choose_format(output, report_format)
+        _writable("--output", output)
+        execution = _execution(jobs, scheduler, timeout, retries)
+        loaded = _load(spec, allow_outside, "synthesize")
+        _plot_start(plot)
+        pairs = _pairs(free, "--free", "robot.leg_length=40mm..70mm")
+        parameters = _named("--free", lambda: free_parameters(loaded, pairs))
+        start = time.perf_counter()
+        budget = population * (generations + 1)
+        with ProgressBar(
+            f"preload synthesize (at most {budget} designs)",
+            sys.stderr,
+            terminal=sys.stderr.isatty(),
+            total=budget,
+        ) as bar:
+            result = search(
+                loaded,
+                parameters,
+                objective=objective,
+                method=method,
+                certify=certify,
+                seed=seed,
+                generations=generations,
+                population=population,
+                execution=execution,
+                progress=bar.update,
+            )
+        _run_summary("designs", result.evaluations, time.perf_counter() - start, execution)
+        report = synthesis_report(result)
+        if plot is not None:
+            report = _with_figures(
+                report,
+                plot,
+                output,
+                lambda plots, folder, progress: plots.synthesis_figures(
+                    report, folder, fmt=plot_format, progress=progress
+                ),
+            )
+        _write_synthesis(report, chosen, output)
+        if not report.complete:
+            _message(f"interrupted after {report.evaluations} designs: the best so far")
+            return 130
+        if not report.best.passed:
+            _message("no design that passes was found within the bounds and the budget")
+        return 0 if report.best.passed else 1
+
+    _run(body, spec)
+
+
+def _write_synthesis(report: Any, chosen: ReportFormat | None, output: Path | None) -> None:
+    from preloadcli.reports.output import to_json, write_atomic
+    from preloadcli.reports.sweep import best_spec_yaml, render_synthesis
+
+    if chosen is None:  # a .yaml file: the best design's spec
+        assert output is not None
+        if report.best.spec is None:
+            raise SpecError(f"--output {output}: the best design has no valid spec to write")
+        text = best_spec_yaml(report)
+    elif chosen is ReportFormat.json:
+        text = to_json(report)
+    else:
+        text = render_synthesis(report, markdown=chosen is ReportFormat.markdown)
+    if output is None:
+        sys.stdout.write(text)
+    else:
+        write_atomic(output, text)
+        _message(f"wrote {output}")
 
 
 @app.command(name="init", short_help="Write a commented template spec that solves as written.")

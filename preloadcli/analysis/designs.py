@@ -153,7 +153,8 @@ def _design_spec(settings: DesignSettings, assignments: Sequence[tuple[Key, Any]
         spec = Spec.model_validate(data)
     except ValidationError as error:
         message = format_validation_error(error, "")
-        raise SpecError("; ".join(line.removeprefix(": ") for line in message.splitlines()))
+        lines = (line.removeprefix(": ") for line in message.splitlines())
+        raise SpecError("; ".join(lines)) from None
     return LoadedSpec(spec=spec, path=Path(settings.source), base_dir=Path(settings.base_dir))
 
 
@@ -218,7 +219,9 @@ def evaluate_design(
         return _failed(DesignFailure.solver_failure, str(error))
     unit = analysis.robot_of(loaded.spec).architecture.effort_unit
     certified = None if result.certification is None else result.certification.certified
-    verdict = analysis.judge(result.evaluation, result.limits, certified=certified, effort_unit=unit)
+    verdict = analysis.judge(
+        result.evaluation, result.limits, certified=certified, effort_unit=unit
+    )
     failure = None
     if not verdict.passed:
         if not verdict.backlash_free:

@@ -59,12 +59,21 @@ from preloadcli.reports.models import (
     StiffnessReport,
     StudyTask,
     SummaryEntry,
+    SweepParameter,
+    SweepReport,
+    SweepRow,
+    SweepTotals,
+    SynthesisBest,
+    SynthesisFree,
+    SynthesisGeneration,
+    SynthesisReport,
     ToleranceSampleReport,
 )
 from preloadcli.spec import Spec
-from preloadcli.vocabulary import Verdict
+from preloadcli.vocabulary import DesignObjective, Method, Verdict
 
 if TYPE_CHECKING:
+    from preloadcli.analysis.designs import DesignOutcome
     from preloadcli.analysis.studies import (
         MapStatics,
         SingularityResult,
@@ -72,6 +81,8 @@ if TYPE_CHECKING:
         StiffnessResult,
     )
     from preloadcli.runs.batch import BatchResult
+    from preloadcli.runs.sweep import SweepResult
+    from preloadcli.runs.synthesis import SynthesisResult
 
 __all__ = [
     "MARGIN_MAP_JSON_LIMIT",
@@ -82,6 +93,8 @@ __all__ = [
     "solve_report",
     "statics_report",
     "stiffness_report",
+    "sweep_report",
+    "synthesis_report",
 ]
 
 #: Largest workspace grid whose margin map goes into a JSON report (beyond it: --map CSV).
@@ -674,4 +687,191 @@ def batch_report(result: BatchResult) -> BatchReport:
             seconds=round(result.seconds, 6),
             spec_seconds={o.path: round(o.seconds, 6) for o in result.outcomes},
         ),
+        complete=result.complete,
+        not_run=list(result.not_run),
+    )
+
+
+# --- sweep and synthesis -------------------------------------------------------------------------
+
+
+def _degrees(values: Any) -> Any:
+    return None if values is None else [math.degrees(v) for v in values]
+
+
+def _design_row(outcome: DesignOutcome) -> dict[str, Any]:
+    """The fields of a design row from a design's outcome."""
+    travel = outcome.max_spring_travel
+    return {
+        "passed": outcome.passed,
+        "failure": outcome.failure,
+        "message": outcome.message,
+        "preloads": outcome.preloads,
+        "assembly_angles_deg": _degrees(outcome.assembly_angles),
+        "home_pose": outcome.home_pose,
+        "energy": outcome.energy,
+        "max_torque": outcome.max_preload,
+        "preload_sum": outcome.preload_sum,
+        "max_spring_torque": outcome.max_spring_torque,
+        "max_spring_travel_deg": None if travel is None else math.degrees(travel),
+        "min_margin": outcome.min_margin,
+        "spi_min": outcome.spi_min,
+        "certified": outcome.certified,
+        "effort_unit": outcome.effort_unit,
+        "notes": list(outcome.notes),
+    }
+
+
+def _method_notes(method: Method, certify: bool, objective: DesignObjective) -> list[str]:
+    scope = (
+        "certified over the continuous task and the spec's tolerances"
+        if certify
+        else "not certified, its verdict holds at the sampled poses (--certify certifies each "
+        "design)"
+    )
+    notes = [
+        f"Each design is the spec with its values, solved by the {method} method: {scope}. Its "
+        "check is the solve's evaluation of the design at every pose of the task, as check "
+        "computes it."
+    ]
+    if method is Method.robust and not objective.maximised:
+        notes.append(f"The robust method minimises {objective} for each design.")
+    return notes
+
+
+def _ranking(rows: list[SweepRow], objective: DesignObjective) -> list[int]:
+    sign = -1.0 if objective.maximised else 1.0
+
+    def key(row: SweepRow) -> tuple[int, float, int]:
+        if row.passed and row.objective is not None:
+            return (0, sign * row.objective, row.index)
+        return (1, 0.0, row.index)
+
+    return [row.index for row in sorted(rows, key=key)]
+
+
+def sweep_report(result: SweepResult) -> SweepReport:
+    """The report of a sweep: its rows in factorial order, their ranking and totals."""
+    from preloadcli.analysis.designs import objective_value
+
+    rows = [
+        SweepRow(
+            index=design.index,
+            values={
+                parameter.key.text: value
+                for parameter, value in zip(result.parameters, design.values, strict=True)
+            },
+            objective=objective_value(design.outcome, result.objective),
+            **_design_row(design.outcome),
+        )
+        for design in result.designs
+    ]
+    ranking = _ranking(rows, result.objective)
+    by_index = {row.index: row for row in rows}
+    best = ranking[0] if ranking and by_index[ranking[0]].passed else None
+    if best is not None and by_index[best].objective is None:
+        best = None
+    failures: dict[str, int] = {}
+    for row in rows:
+        if row.failure is not None:
+            failures[row.failure.value] = failures.get(row.failure.value, 0) + 1
+    passed = sum(1 for row in rows if row.passed)
+    notes = _method_notes(result.method, result.certify, result.objective)
+    if not result.complete:
+        notes.append(
+            f"Interrupted: {len(rows)} of {result.total} designs had finished; the others are "
+            "not listed."
+        )
+    return SweepReport(
+        schema_version=REPORT_SCHEMA_VERSION,
+        version=__version__,
+        command="sweep",
+        name=result.name,
+        method=result.method,
+        objective=result.objective,
+        verdict_scope="certified" if result.certify else "sampled",
+        parameters=[
+            SweepParameter(
+                key=parameter.key.text, values=list(parameter.values), unit=parameter.unit
+            )
+            for parameter in result.parameters
+        ],
+        complete=result.complete,
+        rows=rows,
+        ranking=ranking,
+        best=best,
+        totals=SweepTotals(
+            designs=result.total,
+            finished=len(rows),
+            passed=passed,
+            failed=len(rows) - passed,
+            failures=dict(sorted(failures.items())),
+        ),
+        notes=notes,
+        spec=result.spec,
+    )
+
+
+def synthesis_report(result: SynthesisResult) -> SynthesisReport:
+    """The report of a synthesis: the best design (as a spec too) and the history."""
+    from preloadcli.analysis.designs import objective_value
+    from preloadcli.runs.synthesis import PENALTY
+
+    keys = [parameter.key.text for parameter in result.free]
+    notes = _method_notes(result.method, result.certify, result.objective)
+    notes.append(
+        f"A design that does not pass scores {PENALTY:g}, above every passing design, whatever "
+        "made it fail (invalid, unreachable, singular, infeasible, failing its check, a solver "
+        "failure or a timeout)."
+    )
+    if result.best_spec is not None:
+        again = "" if result.certify else " --no-certify"
+        notes.append(f"best.spec is the best design as a spec; preload solve{again} reproduces it.")
+    if not result.best.passed:
+        notes.append("No design that passes was found within the bounds and the budget.")
+    if not result.complete:
+        notes.append(f"Interrupted after {result.evaluations} designs: the best found until then.")
+    return SynthesisReport(
+        schema_version=REPORT_SCHEMA_VERSION,
+        version=__version__,
+        command="synthesize",
+        name=result.name,
+        method=result.method,
+        objective=result.objective,
+        verdict_scope="certified" if result.certify else "sampled",
+        optimiser=(
+            "scipy.optimize.differential_evolution: strategy best1bin, deferred updating, "
+            "mutation (0.5, 1), recombination 0.7, tol 0.01, no polish; the initial population "
+            "by Latin hypercube sampling"
+        ),
+        seed=result.seed,
+        generations=result.generations,
+        population=result.population,
+        penalty=PENALTY,
+        free=[
+            SynthesisFree(key=p.key.text, low=p.low, high=p.high, unit=p.unit) for p in result.free
+        ],
+        best=SynthesisBest(
+            values=dict(zip(keys, result.best_values, strict=True)),
+            objective=objective_value(result.best, result.objective),
+            score=result.best_score,
+            spec=result.best_spec,
+            **_design_row(result.best),
+        ),
+        history=[
+            SynthesisGeneration(
+                generation=generation.generation,
+                evaluations=generation.evaluations,
+                passing=generation.passing,
+                best_score=generation.best_score,
+                best_values=dict(zip(keys, generation.best_values, strict=True)),
+            )
+            for generation in result.history
+        ],
+        evaluations=result.evaluations,
+        converged=result.converged,
+        message=result.message,
+        complete=result.complete,
+        notes=notes,
+        spec=result.spec,
     )

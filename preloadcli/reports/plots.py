@@ -38,6 +38,7 @@ if TYPE_CHECKING:
 
     from preloadcli.analysis.studies import StaticsResult, StiffnessResult
     from preloadcli.analysis.sweep import RadiusSweep
+    from preloadcli.reports.models import SweepReport, SweepRow, SynthesisReport
 
 #: Size of every figure [in] and its resolution [dots per inch]: PNGs are 1000 x 600 pixels.
 FIGURE_SIZE = (10.0, 6.0)
@@ -70,13 +71,17 @@ CAPTIONS = {
     "conditioning": "Manipulability ratio and inverse condition numbers along the path (Fig. 6)",
     "stiffness-ellipses": "Translational stiffness ellipses with and without flexures (Fig. 10)",
     "stiffness-indices": "Stiffness performance indices SPI 1-4 along the path (Fig. 11)",
+    "objective": "The sweep's objective over its varied values (designs that pass)",
+    "pareto": "Spring energy against the least stiffness index: every passing design, the "
+    "Pareto front joined",
+    "convergence": "The synthesis's best score after each generation",
 }
 
 
 def figure_caption(path: str | Path) -> str:
     """The caption of a figure file written here (by its stem, without the command prefix)."""
     stem = Path(path).stem
-    for prefix in ("solve-", "check-", "statics-", "stiffness-"):
+    for prefix in ("solve-", "check-", "statics-", "stiffness-", "sweep-", "synthesize-"):
         if stem.startswith(prefix) and stem[len(prefix) :] in CAPTIONS:
             return CAPTIONS[stem[len(prefix) :]]
     return CAPTIONS.get(stem, stem.replace("-", " "))
@@ -1232,3 +1237,188 @@ def stiffness_figures(
         lambda: stiffness_indices_figure(folder, result, stem="stiffness-indices", fmt=fmt),
     ]
     return _draw_all(drawers, progress)
+
+
+# --- sweep and synthesis -----------------------------------------------------------------------
+
+
+def _numeric(values: Sequence[object]) -> bool:
+    return all(isinstance(v, int | float) and not isinstance(v, bool) for v in values)
+
+
+def _objective_label(report: SweepReport | SynthesisReport) -> str:
+    units = {"energy": "J", "max_torque": "N m", "sum": "N m", "margin": "N"}
+    unit = units.get(report.objective.value, "-")
+    return f"{report.objective} [{unit}]"
+
+
+def sweep_objective_figure(
+    folder: str | Path,
+    report: SweepReport,
+    *,
+    stem: str = "sweep-objective",
+    fmt: PlotFormat | str = PlotFormat.png,
+) -> Path | None:
+    """The objective of the designs that pass over the first numeric varied key, one line per
+    value of the second (the best over any further keys); None without a numeric key.
+
+    Parameters
+    ----------
+    folder : str or Path
+        Where to write.
+    report : SweepReport
+        The sweep.
+    stem, fmt : str
+        File name without suffix, and ``"png"`` or ``"svg"``.
+    """
+    from preloadcli.spec.parameters import display_factor
+
+    numeric = [p for p in report.parameters if _numeric(p.values)]
+    if not numeric:
+        return None
+    first, second = numeric[0], (numeric[1] if len(numeric) > 1 else None)
+    sign = -1.0 if report.objective.maximised else 1.0
+    best: dict[tuple[object, object], float] = {}
+    for row in report.rows:
+        if not row.passed or row.objective is None:
+            continue
+        at = (row.values[first.key], None if second is None else row.values[second.key])
+        if at not in best or sign * row.objective < sign * best[at]:
+            best[at] = row.objective
+    figure = _new_figure(f"{report.objective} over the sweep, method {report.method}", report.name)
+    ax = figure.subplots()
+    scale = display_factor(first.unit)
+    groups = [None] if second is None else list(dict.fromkeys(second.values))
+    for number, group in enumerate(groups):
+        xs = [float(v) / scale for v in first.values if (v, group) in best]  # type: ignore[arg-type]
+        ys = [best[(v, group)] for v in first.values if (v, group) in best]
+        if second is None:
+            label = "designs that pass"
+        else:
+            shown = float(group) / display_factor(second.unit)  # type: ignore[arg-type]
+            label = f"{second.key} = {shown:g} {second.unit}".rstrip()
+        ax.plot(xs, ys, marker="o", linewidth=1.6, color=f"C{number % 10}", label=label)
+    ax.set_xlabel(f"{first.key} [{first.unit or 'SI'}]")
+    ax.set_ylabel(_objective_label(report))
+    ax.grid(True, linewidth=0.4, alpha=0.5)
+    others = [p.key for p in report.parameters if p not in (first, second)]
+    note = f"; the best over {', '.join(others)}" if others else ""
+    ax.set_title(
+        f"{report.totals.passed} of {report.totals.designs} designs pass{note}",
+        loc="left",
+        fontsize=10,
+    )
+    ax.legend(fontsize=9)
+    return _save(figure, folder, stem, fmt)
+
+
+def pareto_front(points: Sequence[tuple[float, float]]) -> list[int]:
+    """Indices of the points no other point beats in both: lower x and higher y (sorted by x)."""
+    order = sorted(range(len(points)), key=lambda i: (points[i][0], -points[i][1]))
+    front, highest = [], -np.inf
+    for i in order:
+        if points[i][1] > highest:
+            front.append(i)
+            highest = points[i][1]
+    return front
+
+
+def sweep_pareto_figure(
+    folder: str | Path,
+    report: SweepReport,
+    *,
+    stem: str = "sweep-pareto",
+    fmt: PlotFormat | str = PlotFormat.png,
+) -> Path | None:
+    """Energy against the least stiffness index (the objective's SPI, else SPI 2) of every
+    passing design, the Pareto front (less energy, more stiffness) joined; None without
+    stiffness indices."""
+    index = int(report.objective.value[-1]) - 1 if report.objective.value.startswith("spi") else 1
+    rows: list[SweepRow] = [
+        r for r in report.rows if r.passed and r.energy is not None and r.spi_min is not None
+    ]
+    if not rows:
+        return None
+    points = [(float(r.energy), float(r.spi_min[index])) for r in rows]  # type: ignore[arg-type, index]
+    front = pareto_front(points)
+    figure = _new_figure(
+        f"Spring energy against stiffness (SPI {index + 1}), method {report.method}", report.name
+    )
+    ax = figure.subplots()
+    ax.scatter(
+        [p[0] for p in points], [p[1] for p in points], s=18, color="0.6", label="designs that pass"
+    )
+    ax.plot(
+        [points[i][0] for i in front],
+        [points[i][1] for i in front],
+        marker="o",
+        color="C3",
+        linewidth=1.6,
+        label=f"Pareto front ({len(front)} designs)",
+    )
+    ax.set_xlabel("elastic energy at the home pose [J]")
+    ax.set_ylabel(f"least SPI {index + 1} over the task [-]")
+    ax.grid(True, linewidth=0.4, alpha=0.5)
+    ax.legend(fontsize=9)
+    return _save(figure, folder, stem, fmt)
+
+
+def sweep_figures(
+    report: SweepReport,
+    folder: str | Path,
+    *,
+    fmt: PlotFormat | str = PlotFormat.png,
+    progress: Progress | None = None,
+) -> list[Path]:
+    """The figures of a sweep: the objective over the varied values, and (with stiffness
+    indices) the Pareto front of energy against stiffness; files ``sweep-<figure>.<fmt>``."""
+    drawers: list[Callable[[], Path | None]] = [
+        lambda: sweep_objective_figure(folder, report, fmt=fmt),
+        lambda: sweep_pareto_figure(folder, report, fmt=fmt),
+    ]
+    paths = []
+    for number, draw in enumerate(drawers):
+        path = draw()
+        if path is not None:
+            paths.append(path)
+        if progress is not None:
+            progress(number + 1, len(drawers))
+    return paths
+
+
+def synthesis_figures(
+    report: SynthesisReport,
+    folder: str | Path,
+    *,
+    fmt: PlotFormat | str = PlotFormat.png,
+    progress: Progress | None = None,
+) -> list[Path]:
+    """The figure of a synthesis: its best score after each generation (its convergence);
+    file ``synthesize-convergence.<fmt>``."""
+    figure = _new_figure(
+        f"Synthesis convergence: {report.objective}, method {report.method}", report.name
+    )
+    ax = figure.subplots()
+    passing = [g for g in report.history if g.best_score < report.penalty]
+    sign = -1.0 if report.objective.maximised else 1.0
+    ax.plot(
+        [g.generation for g in passing],
+        [sign * g.best_score for g in passing],
+        marker="o",
+        linewidth=1.6,
+        label="best design that passes",
+    )
+    ax.set_xlabel("generation")
+    ax.set_ylabel(_objective_label(report))
+    ax.grid(True, linewidth=0.4, alpha=0.5)
+    ax.set_title(
+        f"differential evolution, seed {report.seed}, {report.population} designs per "
+        f"generation, {report.evaluations} evaluated",
+        loc="left",
+        fontsize=10,
+    )
+    ax.legend(fontsize=9)
+    path = _save(figure, folder, "synthesize-convergence", fmt)
+    if progress is not None:
+        progress(1, 1)
+    return [path]

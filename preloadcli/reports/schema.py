@@ -28,6 +28,8 @@ from preloadcli.reports.models import (
     SolveReport,
     StaticsReport,
     StiffnessReport,
+    SweepReport,
+    SynthesisReport,
 )
 from preloadcli.vocabulary import ReportKind
 
@@ -56,6 +58,8 @@ _MODELS: dict[ReportKind, Any] = {
     ReportKind.statics: StaticsReport,
     ReportKind.stiffness: StiffnessReport,
     ReportKind.batch: BatchReport,
+    ReportKind.sweep: SweepReport,
+    ReportKind.synthesize: SynthesisReport,
 }
 
 

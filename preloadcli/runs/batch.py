@@ -1,10 +1,13 @@
 """Batch runs: ``solve`` or ``check`` every spec of a set of files, folders and globs.
 
 For CI: every spec is run, whatever happens to the others, and the outcome of each is one
-:class:`SpecOutcome` (verdict ``pass``, ``fail`` or ``error``). Specs run in worker processes
-(:class:`concurrent.futures.ProcessPoolExecutor`), or in this process for ``jobs=1``; results are
-sorted by path, so that apart from the timings they do not depend on ``jobs`` or on the order in
-which the workers finish.
+:class:`SpecOutcome` (verdict ``pass``, ``fail`` or ``error``). Specs run where an
+:class:`~preloadcli.runs.executors.Execution` says (:func:`~preloadcli.runs.executors.run_tasks`:
+this process for ``jobs=1``, else local worker processes, or a Dask cluster), each within a
+time limit: a spec that runs past it, or whose worker dies (after the retries), is an error
+outcome and the others are kept. Results are sorted by path, so that apart from the timings
+they do not depend on the executor, on ``jobs`` or on the order in which the workers finish.
+Interrupted (Ctrl-C), a batch returns what had finished.
 
 This module renders nothing: :func:`preloadcli.reports.convert.batch_report` turns a
 :class:`BatchResult` into the report model that the JSON summary serialises and
@@ -14,15 +17,13 @@ This module renders nothing: :func:`preloadcli.reports.convert.batch_report` tur
 from __future__ import annotations
 
 import glob
-import os
 import time
-import warnings
 from collections.abc import Callable, Iterable, Sequence
-from concurrent.futures import Future, ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
 from pathlib import Path
 
-from preloadcli.errors import InfeasibleError, OptionError, SolverError, SpecError
+from preloadcli.errors import InfeasibleError, SolverError, SpecError
+from preloadcli.runs.executors import Execution, Interrupted, TaskFailure, run_tasks
 from preloadcli.vocabulary import BatchMode, Verdict
 
 __all__ = [
@@ -103,11 +104,18 @@ class BatchResult:
         One per spec, sorted by path.
     seconds : float
         Wall time of the whole batch [s].
+    complete : bool
+        False when the batch was interrupted (Ctrl-C): ``outcomes`` holds the specs that had
+        finished.
+    not_run : tuple of str
+        The specs that had not finished then.
     """
 
     mode: BatchMode
     outcomes: tuple[SpecOutcome, ...]
     seconds: float
+    complete: bool = True
+    not_run: tuple[str, ...] = ()
 
     def count(self, verdict: Verdict) -> int:
         """How many specs have this verdict."""
@@ -266,24 +274,25 @@ def run_spec(path: str, mode: BatchMode) -> SpecOutcome:
     )
 
 
-def _lost(path: str, mode: BatchMode, error: BaseException) -> SpecOutcome:
-    """The outcome of a spec whose worker process died."""
+def _run_spec_task(mode: BatchMode, path: str) -> SpecOutcome:
+    """One spec in a worker (the executors' ``function(shared, item)``)."""
+    return run_spec(path, mode)
+
+
+def _no_result(path: str, mode: BatchMode, failure: TaskFailure) -> SpecOutcome:
+    """The outcome of a spec that gave no result: timed out, or its worker died (or it raised
+    outside the analysis) on every attempt."""
+    prefix = "" if failure.kind == "timeout" else "internal error: "
+    message = f"{prefix}{failure.message}"
+    if failure.attempts > 1:
+        message += f" (after {failure.attempts} attempts)"
     return SpecOutcome(
         path=path,
         mode=None if mode is BatchMode.auto else mode,
         verdict=Verdict.error,
         exit_code=INTERNAL_ERROR,
-        message=f"internal error: the worker process died ({type(error).__name__}: {error})",
+        message=message,
     )
-
-
-def _pool(jobs: int) -> ProcessPoolExecutor:
-    """Worker processes; forked where the platform can, so that they start with the imports."""
-    import multiprocessing
-
-    if "fork" in multiprocessing.get_all_start_methods():
-        return ProcessPoolExecutor(jobs, mp_context=multiprocessing.get_context("fork"))
-    return ProcessPoolExecutor(jobs)
 
 
 def run_batch(
@@ -292,6 +301,7 @@ def run_batch(
     jobs: int | None = None,
     *,
     progress: Callable[[SpecOutcome], None] | None = None,
+    execution: Execution | None = None,
 ) -> BatchResult:
     """Run every spec named by ``paths`` and collect the outcomes.
 
@@ -303,56 +313,59 @@ def run_batch(
         ``auto``, ``solve`` or ``check``; see :func:`run_spec`.
     jobs : int, optional
         Worker processes; default ``os.cpu_count()``, at most one per spec. 1 runs every spec in
-        this process, one after the other.
+        this process, one after the other. Overrides ``execution.jobs``.
     progress : callable, optional
         Called with each outcome as it arrives (in the order the workers finish).
+    execution : Execution, optional
+        Where and how the specs run: local workers or a Dask scheduler, the time limit of one
+        spec, the retries (default: local workers, :data:`~preloadcli.runs.executors.
+        DEFAULT_TIMEOUT`).
 
     Returns
     -------
     BatchResult
-        Outcomes sorted by path, whatever ``jobs``.
+        Outcomes sorted by path, whatever ran them; interrupted (Ctrl-C): the finished ones,
+        ``complete=False``.
 
     Raises
     ------
     OptionError
-        ``jobs < 1`` or an unknown mode.
+        ``jobs < 1``, an unknown mode, or a scheduler that cannot be used.
     SpecError
         ``paths`` name no spec (see :func:`discover_specs`). A bad spec is not raised: it is
         an outcome.
     """
+    import dataclasses
+
     chosen = BatchMode.parse(mode, "mode")
-    if jobs is not None and jobs < 1:
-        raise OptionError("jobs", jobs, "must be >= 1")
+    execution = execution or Execution()
+    if jobs is not None:
+        execution = dataclasses.replace(execution, jobs=jobs)
     start = time.perf_counter()
     specs = [p.as_posix() for p in discover_specs(paths)]
-    workers = min(jobs or os.cpu_count() or 1, len(specs))
-    outcomes: list[SpecOutcome] = []
 
-    def arrived(outcome: SpecOutcome) -> None:
-        outcomes.append(outcome)
+    def outcome_of(index: int, result: SpecOutcome | TaskFailure | None) -> SpecOutcome:
+        if isinstance(result, TaskFailure):
+            return _no_result(specs[index], chosen, result)
+        assert result is not None
+        return result
+
+    def arrived(index: int, result: SpecOutcome | TaskFailure) -> None:
         if progress is not None:
-            progress(outcome)
+            progress(outcome_of(index, result))
 
-    if workers == 1:
-        for spec in specs:
-            arrived(run_spec(spec, chosen))
-    else:
-        import preloadcli.analysis  # noqa: F401  (imported once here, inherited by forked workers)
-
-        with _pool(workers) as pool, warnings.catch_warnings():
-            # Python >= 3.12 warns on fork() with threads running; here they are numpy's BLAS
-            # threads (fork-safe) and the executor forks its workers before starting its own.
-            warnings.filterwarnings(
-                "ignore", message=r".*use of fork\(\) may lead to deadlocks", category=Warning
-            )
-            futures: dict[Future[SpecOutcome], str] = {
-                pool.submit(run_spec, spec, chosen): spec for spec in specs
-            }
-            for future in as_completed(futures):
-                error = future.exception()
-                arrived(_lost(futures[future], chosen, error) if error else future.result())
+    complete = True
+    try:
+        results: list[SpecOutcome | TaskFailure | None] = list(
+            run_tasks(_run_spec_task, chosen, specs, execution, progress=arrived)
+        )
+    except Interrupted as interrupted:
+        results, complete = interrupted.results, False
+    outcomes = [outcome_of(i, result) for i, result in enumerate(results) if result is not None]
     return BatchResult(
         mode=chosen,
         outcomes=tuple(sorted(outcomes, key=lambda o: o.path)),
         seconds=time.perf_counter() - start,
+        complete=complete,
+        not_run=tuple(spec for spec, result in zip(specs, results, strict=True) if result is None),
     )

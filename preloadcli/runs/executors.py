@@ -99,8 +99,18 @@ class Execution:
             raise OptionError("timeout", self.timeout, "must be a number of seconds > 0")
         if isinstance(self.retries, bool) or not isinstance(self.retries, int) or self.retries < 0:
             raise OptionError("retries", self.retries, "must be an integer >= 0")
-        if self.scheduler is not None and not self.scheduler.strip():
-            raise OptionError("scheduler", self.scheduler, "must be a scheduler address")
+        if self.scheduler is not None:
+            if not self.scheduler.strip():
+                raise OptionError("scheduler", self.scheduler, "must be a scheduler address")
+            try:
+                import dask.distributed  # noqa: F401
+            except ImportError:
+                raise OptionError(
+                    "scheduler",
+                    self.scheduler,
+                    "needs dask.distributed, which is not installed; install it with "
+                    f"{DASK_INSTALL_HINT}",
+                ) from None
 
     def workers(self, tasks: int) -> int:
         """Local worker processes for this many tasks (1: this process)."""
@@ -522,9 +532,7 @@ class _WorkerPool:
 # --- a Dask cluster ----------------------------------------------------------------------------
 
 
-def _dask_task(
-    function: Callable[[Any, Any], Any], shared: Any, item: Any, timeout: float
-) -> Any:
+def _dask_task(function: Callable[[Any, Any], Any], shared: Any, item: Any, timeout: float) -> Any:
     """One task on a Dask worker: the function in a thread of its own, given up on after
     ``timeout`` (the thread cannot be stopped; its result is dropped)."""
     box: dict[str, Any] = {}
@@ -547,14 +555,8 @@ def _dask_task(
 
 def _client(address: str) -> Any:
     """A Dask client connected to the scheduler at ``address``; OptionError if it cannot be."""
-    try:
-        from dask.distributed import Client
-    except ImportError:
-        raise OptionError(
-            "scheduler",
-            address,
-            f"needs dask.distributed, which is not installed; install it with {DASK_INSTALL_HINT}",
-        ) from None
+    from dask.distributed import Client
+
     try:
         return Client(address, timeout=30, set_as_default=False)
     except (OSError, TimeoutError, ValueError) as error:

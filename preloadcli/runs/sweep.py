@@ -138,21 +138,26 @@ def default_objective(spec: Spec, objective: DesignObjective | str | None) -> De
     return DesignObjective(spec.objective.value)
 
 
-def sweep_parameters(
-    loaded: LoadedSpec, vary: Mapping[str, Any] | Sequence[tuple[str, Any]] | None
-) -> tuple[Values, ...]:
+Vary = Mapping[str, Any] | Sequence[tuple[str, Any] | Values]
+"""Per dotted key, its values (texts, lists, or values already read)."""
+
+
+def sweep_parameters(loaded: LoadedSpec, vary: Vary | None) -> tuple[Values, ...]:
     """The varied keys and their values: ``vary``, else the spec's ``sweep`` section."""
     if vary is None:
         if loaded.spec.sweep is None:
             raise OptionError(
                 "vary", None, "nothing to vary: give the keys and values, or a sweep section"
             )
-        pairs = list(loaded.spec.sweep.vary.items())
+        pairs: list[Any] = list(loaded.spec.sweep.vary.items())
     else:
         pairs = list(vary.items()) if isinstance(vary, Mapping) else list(vary)
     if not pairs:
         raise OptionError("vary", [], "nothing to vary: give at least one key and its values")
-    parameters = tuple(parse_values(loaded.spec, key, values) for key, values in pairs)
+    parameters = tuple(
+        pair if isinstance(pair, Values) else parse_values(loaded.spec, pair[0], pair[1])
+        for pair in pairs
+    )
     seen: dict[str, Key] = {}
     for parameter in parameters:
         if parameter.key.text in seen:
@@ -163,7 +168,7 @@ def sweep_parameters(
 
 def run_sweep(
     loaded: LoadedSpec,
-    vary: Mapping[str, Any] | Sequence[tuple[str, Any]] | None = None,
+    vary: Vary | None = None,
     *,
     objective: DesignObjective | str | None = None,
     method: Method | str | None = None,
@@ -218,7 +223,9 @@ def run_sweep(
     )
     combinations = list(itertools.product(*(parameter.values for parameter in parameters)))
     items = [
-        tuple((parameter.key, value) for parameter, value in zip(parameters, combination))
+        tuple(
+            (parameter.key, value) for parameter, value in zip(parameters, combination, strict=True)
+        )
         for combination in combinations
     ]
 
@@ -228,7 +235,9 @@ def run_sweep(
 
     complete = True
     try:
-        results: list[Any] = run_tasks(evaluate_design, settings, items, execution, progress=arrived)
+        results: list[Any] = run_tasks(
+            evaluate_design, settings, items, execution, progress=arrived
+        )
     except Interrupted as interrupted:
         results, complete = interrupted.results, False
     designs = tuple(

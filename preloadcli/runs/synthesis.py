@@ -208,7 +208,9 @@ class _Search:
                 if result is not None:
                     self._record(point, result)
             raise
-        scores = [self._record(point, result) for point, result in zip(points, results, strict=True)]
+        scores = [
+            self._record(point, result) for point, result in zip(points, results, strict=True)
+        ]
         passing = sum(1 for value in scores if value < PENALTY)
         assert self.best is not None
         self.history.append(
@@ -231,19 +233,25 @@ class _Search:
         return value
 
 
-def free_parameters(
-    loaded: LoadedSpec, free: Mapping[str, str] | Sequence[tuple[str, str]]
-) -> tuple[FreeParameter, ...]:
+Free = Mapping[str, str] | Sequence[tuple[str, str] | FreeParameter]
+"""Per dotted key, its bounds ``"LO..HI"`` (or free parameters already read)."""
+
+
+def free_parameters(loaded: LoadedSpec, free: Free) -> tuple[FreeParameter, ...]:
     """The free keys and their bounds ``LO..HI`` (SI), each key once."""
-    pairs = list(free.items()) if isinstance(free, Mapping) else list(free)
+    pairs: list[Any] = list(free.items()) if isinstance(free, Mapping) else list(free)
     if not pairs:
         raise OptionError("free", [], "nothing to search: give at least one key and its bounds")
-    parameters = []
-    for key_text, bounds in pairs:
-        key, low, high, unit = parse_bounds(loaded.spec, key_text, bounds)
-        if any(parameter.key.text == key.text for parameter in parameters):
-            raise SpecError(f"{key.text}: free twice; give each key once")
-        parameters.append(FreeParameter(key, low, high, unit))
+    parameters: list[FreeParameter] = []
+    for pair in pairs:
+        if isinstance(pair, FreeParameter):
+            parameter = pair
+        else:
+            key, low, high, unit = parse_bounds(loaded.spec, pair[0], pair[1])
+            parameter = FreeParameter(key, low, high, unit)
+        if any(known.key.text == parameter.key.text for known in parameters):
+            raise SpecError(f"{parameter.key.text}: free twice; give each key once")
+        parameters.append(parameter)
     return tuple(parameters)
 
 
@@ -257,7 +265,7 @@ def _optimiser_rng(seed: int) -> dict[str, Any]:
 
 def synthesize(
     loaded: LoadedSpec,
-    free: Mapping[str, str] | Sequence[tuple[str, str]],
+    free: Free,
     *,
     objective: DesignObjective | str | None = None,
     method: Method | str | None = None,
@@ -341,7 +349,11 @@ def synthesize(
             found = differential_evolution(
                 search.single,
                 list(zip(low, high, strict=True)),
+                strategy="best1bin",
                 maxiter=generations,
+                tol=0.01,
+                mutation=(0.5, 1),
+                recombination=0.7,
                 init=initial,
                 polish=False,
                 updating="deferred",

@@ -1189,9 +1189,8 @@ class Spec(_SpecModel):
         """Every key of ``sweep.vary`` names a value of this spec, and its values fit it."""
         if sweep is None:
             return None
-        from .parameters import parse_values
-
         from ..errors import SpecError
+        from .parameters import parse_values
 
         for key, values in sweep.vary.items():
             try:

@@ -235,7 +235,7 @@ def _adapter(model: type[BaseModel], name: str) -> TypeAdapter[Any]:
     """A validator of one field of a model alone (its type, units and bounds)."""
     info = model.model_fields[name]
     if not info.metadata:
-        return TypeAdapter(info.annotation)
+        return TypeAdapter(info.annotation)  # type: ignore[arg-type]
     return TypeAdapter(Annotated[(info.annotation, *info.metadata)])  # type: ignore[arg-type]
 
 
@@ -251,7 +251,7 @@ def _field_error(key: Key, error: ValidationError) -> SpecError:
     return SpecError("\n".join(dict.fromkeys(lines)))
 
 
-def _set_at(container: Any, positions: Sequence[int], value: Any) -> Any:
+def _set_at(container: Any, positions: Sequence[Any], value: Any) -> Any:
     """A copy of nested lists with the item at ``positions`` replaced."""
     if not positions:
         return value
@@ -260,7 +260,7 @@ def _set_at(container: Any, positions: Sequence[int], value: Any) -> Any:
     return items
 
 
-def _get_at(container: Any, positions: Sequence[int]) -> Any:
+def _get_at(container: Any, positions: Sequence[Any]) -> Any:
     for position in positions:
         container = container[position]
     return container
@@ -331,7 +331,10 @@ def _with_unit(texts: list[str], *, last_only: bool) -> list[str]:
     bare = [part is not None and not part[1] for part in parts]
     if last_only and not (all(bare[:-1]) and not bare[-1]):
         return texts
-    return [f"{text.strip()} {unit}" if is_bare else text for text, is_bare in zip(texts, bare)]
+    return [
+        f"{text.strip()} {unit}" if is_bare else text
+        for text, is_bare in zip(texts, bare, strict=True)
+    ]
 
 
 def display_factor(unit: str) -> float:
@@ -379,7 +382,9 @@ def _split_range(text: str, key: str, counted: bool) -> tuple[str, str, int | No
 
 def _number(value: Any, key: Key, text: str) -> float | int:
     if isinstance(value, bool) or not isinstance(value, int | float):
-        raise SpecError(f"{key.text}: a range needs numbers, got {describe(value)} in {quote(text)}")
+        raise SpecError(
+            f"{key.text}: a range needs numbers, got {describe(value)} in {quote(text)}"
+        )
     return value
 
 
