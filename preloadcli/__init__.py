@@ -4,8 +4,9 @@ Implements W. Wei and N. Simaan, "Design of Planar Parallel Robots With Preloade
 Guaranteed Backlash Prevention", ASME J. Mechanisms Robotics 2(1), 011012, 2010.
 
 The Python API (:mod:`preloadcli.api`): :func:`load_spec` reads a spec (a YAML file or a
-mapping); :func:`solve`, :func:`check`, :func:`certify`, :func:`statics`, :func:`stiffness` and
-:func:`batch` return the typed report that the command's JSON report serialises::
+mapping); :func:`solve`, :func:`check`, :func:`certify`, :func:`statics`, :func:`stiffness`,
+:func:`batch`, :func:`sweep` and :func:`synthesize` return the typed report that the command's
+JSON report serialises::
 
     import preloadcli
 
@@ -35,6 +36,8 @@ __all__ = [
     "solve",
     "statics",
     "stiffness",
+    "sweep",
+    "synthesize",
 ]
 
 _LAZY = {
@@ -45,13 +48,25 @@ _LAZY = {
     "solve": "preloadcli.api",
     "statics": "preloadcli.api",
     "stiffness": "preloadcli.api",
+    "sweep": "preloadcli.api",
+    "synthesize": "preloadcli.api",
     "InfeasibleError": "preloadcli.errors",
     "OptionError": "preloadcli.errors",
     "SpecError": "preloadcli.errors",
 }
 
 if TYPE_CHECKING:
-    from preloadcli.api import batch, certify, check, load_spec, solve, statics, stiffness
+    from preloadcli.api import (
+        batch,
+        certify,
+        check,
+        load_spec,
+        solve,
+        statics,
+        stiffness,
+        sweep,
+        synthesize,
+    )
     from preloadcli.errors import InfeasibleError, OptionError, SpecError
 
 

@@ -20,7 +20,14 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from preloadcli.errors import OptionError
-from preloadcli.vocabulary import BatchMode, Method, Objective, PsiMode, VertexMap
+from preloadcli.vocabulary import (
+    BatchMode,
+    DesignObjective,
+    Method,
+    Objective,
+    PsiMode,
+    VertexMap,
+)
 
 if TYPE_CHECKING:
     from preloadcli.reports.models import (
@@ -29,10 +36,23 @@ if TYPE_CHECKING:
         SolveReport,
         StaticsReport,
         StiffnessReport,
+        SweepReport,
+        SynthesisReport,
     )
+    from preloadcli.runs.executors import Execution
     from preloadcli.spec import LoadedSpec
 
-__all__ = ["batch", "check", "load_spec", "solve", "statics", "stiffness"]
+__all__ = [
+    "batch",
+    "certify",
+    "check",
+    "load_spec",
+    "solve",
+    "statics",
+    "stiffness",
+    "sweep",
+    "synthesize",
+]
 
 
 def load_spec(source: str | os.PathLike[str] | Mapping[str, Any]) -> LoadedSpec:
@@ -362,11 +382,29 @@ def stiffness(
     return stiffness_report(stiffness_study(spec, vertex_map=chosen))
 
 
+def _execution(
+    jobs: int | None, scheduler: str | None, timeout: float | None, retries: int | None
+) -> Execution:
+    from preloadcli.runs.executors import DEFAULT_RETRIES, DEFAULT_TIMEOUT, Execution
+
+    if jobs is not None and scheduler is not None:
+        raise OptionError("jobs", jobs, "applies to local workers, not with a scheduler")
+    return Execution(
+        jobs=jobs,
+        scheduler=scheduler,
+        timeout=DEFAULT_TIMEOUT if timeout is None else timeout,
+        retries=DEFAULT_RETRIES if retries is None else retries,
+    )
+
+
 def batch(
     paths: Sequence[str | os.PathLike[str]],
     *,
     mode: BatchMode | str = BatchMode.auto,
     jobs: int | None = None,
+    scheduler: str | None = None,
+    timeout: float | None = None,
+    retries: int | None = None,
 ) -> BatchReport:
     """Solve (or check) every spec of files, folders and glob patterns, as ``preload batch``.
 
@@ -377,7 +415,13 @@ def batch(
     mode : {"auto", "solve", "check"}
         ``auto``: ``check`` where a spec has a ``design`` section, else ``solve``.
     jobs : int, optional
-        Worker processes; default the core count; 1 runs in this process.
+        Local worker processes; default the core count; 1 runs in this process.
+    scheduler : str, optional
+        The address of a Dask scheduler to run the specs on instead (the ``dask`` extra).
+    timeout : float, optional
+        Most seconds one spec may run (default one hour); past it, it is an error outcome.
+    retries : int, optional
+        Runs again of a spec whose worker died (default 2).
 
     Returns
     -------
@@ -394,4 +438,144 @@ def batch(
     from preloadcli.reports.convert import batch_report
     from preloadcli.runs.batch import run_batch
 
-    return batch_report(run_batch([Path(p) for p in paths], mode, jobs))
+    execution = _execution(jobs, scheduler, timeout, retries)
+    return batch_report(run_batch([Path(p) for p in paths], mode, execution=execution))
+
+
+def sweep(
+    spec: LoadedSpec,
+    vary: Mapping[str, Any] | Sequence[tuple[str, Any]] | None = None,
+    *,
+    objective: DesignObjective | str | None = None,
+    method: Method | str | None = None,
+    certify: bool = False,
+    jobs: int | None = None,
+    scheduler: str | None = None,
+    timeout: float | None = None,
+    retries: int | None = None,
+) -> SweepReport:
+    """Solve and check every design of the full factorial of some spec values (``preload sweep``).
+
+    Parameters
+    ----------
+    spec : LoadedSpec
+        From :func:`load_spec`.
+    vary : mapping of str to values, optional
+        Per dotted key (``"robot.leg_length"``, ``"springs.stiffness"``,
+        ``"robot.legs.0.length"``), its values: ``"START..STOP:N"`` (units allowed,
+        ``"40 mm..70 mm:7"``), ``"v1,v2,v3"`` or a list; the last key varies fastest. Default
+        the spec's ``sweep.vary``.
+    objective : {"energy", "max_torque", "sum", "margin", "spi1", ..., "spi4"}, optional
+        What ranks the designs (``ranking``, ``best``); default ``sweep.objective``, else the
+        spec's objective. energy, max_torque and sum are also what the robust method minimises.
+    method : {"robust", "paper"}, optional
+        Overrides the spec's method.
+    certify : bool
+        Certify each design (slow); default False: the sampled optimum, verdicts at the
+        sampled poses.
+    jobs, scheduler, timeout, retries : optional
+        Where the designs run, as for :func:`batch`.
+
+    Returns
+    -------
+    SweepReport
+        One row per design in factorial order, their ranking and the best.
+
+    Raises
+    ------
+    SpecError
+        An unknown key or a value of the wrong dimension (naming the key), nothing to vary.
+
+    Examples
+    --------
+    >>> import preloadcli
+    >>> spec = preloadcli.load_spec("specs/wei-simaan-2010-path.yaml")
+    >>> report = preloadcli.sweep(spec, {"springs.stiffness": "1,2 N*m/rad"}, jobs=1)
+    >>> [(row.values["springs.stiffness"], round(row.energy, 4)) for row in report.rows]
+    [(1.0, 1.0166), (2.0, 0.8762)]
+    >>> report.best, report.totals.passed
+    (1, 2)
+    """
+    from preloadcli.reports.convert import sweep_report
+    from preloadcli.runs.sweep import run_sweep
+
+    result = run_sweep(
+        spec,
+        vary,
+        objective=objective,
+        method=method,
+        certify=certify,
+        execution=_execution(jobs, scheduler, timeout, retries),
+    )
+    return sweep_report(result)
+
+
+def synthesize(
+    spec: LoadedSpec,
+    free: Mapping[str, str] | Sequence[tuple[str, str]],
+    *,
+    objective: DesignObjective | str | None = None,
+    method: Method | str | None = None,
+    certify: bool = False,
+    seed: int = 0,
+    generations: int = 20,
+    population: int = 15,
+    jobs: int | None = None,
+    scheduler: str | None = None,
+    timeout: float | None = None,
+    retries: int | None = None,
+) -> SynthesisReport:
+    """Search free spec values for the best design that passes (``preload synthesize``).
+
+    Parameters
+    ----------
+    spec : LoadedSpec
+        From :func:`load_spec`.
+    free : mapping of str to str
+        Per dotted key, its bounds ``"LO..HI"`` (units allowed, ``"40 mm..70 mm"``).
+    objective : {"energy", "max_torque", "sum", "margin", "spi1", ..., "spi4"}, optional
+        What is optimised: energy, max_torque, sum minimised; margin and the least SPI over
+        the task maximised. Default the spec's objective.
+    method : {"robust", "paper"}, optional
+        Overrides the spec's method.
+    certify : bool
+        Certify each design: only a certified design passes.
+    seed, generations, population : int
+        The seed and the budget of scipy's differential evolution (``generations`` after the
+        initial population, of ``population`` designs each).
+    jobs, scheduler, timeout, retries : optional
+        Where each generation's designs run, as for :func:`batch`.
+
+    Returns
+    -------
+    SynthesisReport
+        The best design (``best.spec`` a spec that :func:`solve` reproduces) and the history.
+
+    Examples
+    --------
+    >>> import preloadcli
+    >>> spec = preloadcli.load_spec("specs/wei-simaan-2010-path.yaml")
+    >>> report = preloadcli.synthesize(spec, {"springs.stiffness": "1..4 N*m/rad"},
+    ...                                generations=5, population=6, jobs=1)
+    >>> report.best.passed, 1.8 < report.best.values["springs.stiffness"] < 2.6
+    (True, True)
+    >>> again = preloadcli.solve(preloadcli.load_spec(report.best.spec.model_dump()),
+    ...                          certify=False)
+    >>> again.preloads == report.best.preloads
+    True
+    """
+    from preloadcli.reports.convert import synthesis_report
+    from preloadcli.runs.synthesis import synthesize as search
+
+    result = search(
+        spec,
+        free,
+        objective=objective,
+        method=method,
+        certify=certify,
+        seed=seed,
+        generations=generations,
+        population=population,
+        execution=_execution(jobs, scheduler, timeout, retries),
+    )
+    return synthesis_report(result)

@@ -117,14 +117,27 @@ def _design_cells(row: DesignRow, spi: bool) -> list[str]:
     return cells
 
 
+def _figure_lines(figures: list[str] | None, markdown: bool) -> list[str]:
+    if not figures:
+        return []
+    if not markdown:
+        return ["Figures: " + ", ".join(printable(path) for path in figures), ""]
+    from preloadcli.reports.plots import figure_caption
+
+    lines = ["## Figures", ""]
+    for path in figures:
+        lines += [f"![{figure_caption(path)}]({printable(path)})", ""]
+    return lines
+
+
 def render_sweep(report: SweepReport, *, markdown: bool = False) -> str:
     """The sweep as a table, best design first, and its totals and notes."""
     name = printable(report.name or "unnamed spec")
     totals = report.totals
     keys = [(p.key, p.unit) for p in report.parameters]
     header = ["rank", *(f"{key} [{unit}]" if unit else key for key, unit in keys)]
-    shown = report.objective.value not in ("energy", "margin")  # else a column of its own
-    if shown:
+    extra = report.objective.value not in ("energy", "margin")  # else a column of its own
+    if extra:
         header.append(_OBJECTIVE_COLUMNS.get(report.objective.value, report.objective.value))
     design_header, spi = _design_columns(report.rows)
     header += design_header
@@ -133,7 +146,7 @@ def render_sweep(report: SweepReport, *, markdown: bool = False) -> str:
     for rank, index in enumerate(report.ranking, start=1):
         row = by_index[index]
         values = [_value_text(row.values[key], unit) for key, unit in keys]
-        objective = [_number(row.objective)] if shown else []
+        objective = [_number(row.objective)] if extra else []
         rows.append([str(rank), *values, *objective, *_design_cells(row, spi)])
     direction = "largest" if report.objective.maximised else "least"
     failures = ", ".join(f"{count} {why}" for why, count in totals.failures.items())
@@ -171,6 +184,7 @@ def render_sweep(report: SweepReport, *, markdown: bool = False) -> str:
             shown = ", ".join(_value_text(row.values[key], unit) for key, unit in keys)
             lines.append(f"- design {row.index} ({shown}): {printable(row.message)}")
         lines.append("")
+    lines += _figure_lines(report.figures, markdown)
     if markdown:
         lines += ["## Notes", ""]
     lines += [f"{'- ' if markdown else 'Note: '}{printable(note)}" for note in report.notes]
@@ -306,6 +320,7 @@ def render_synthesis(report: SynthesisReport, *, markdown: bool = False) -> str:
     ]
     lines += ["## Convergence", ""] if markdown else ["Convergence:"]
     lines += [_table(history_header, history_rows, markdown), ""]
+    lines += _figure_lines(report.figures, markdown)
     if markdown:
         lines += ["## Notes", ""]
     lines += [f"{'- ' if markdown else 'Note: '}{printable(note)}" for note in report.notes]

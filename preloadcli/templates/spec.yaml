@@ -143,3 +143,14 @@ method: robust                    # optional: robust (default; the exact minimum
 #   # assembly_angles: [35 deg, 47 deg, 57 deg]     # or, instead: wind-up of each spring from
 #   #                                               # its free angle at the home pose, angles
 #   home_pose: [10 mm, 0 mm, 0 deg]  # optional [x, y, theta]: where the preloads are stated
+
+# sweep:                          # optional: a design-space sweep for `preload sweep` (solve,
+#                                 # check and the studies leave it aside)
+#   vary:                         # dotted keys of this spec and their values; the designs are
+#                                 # every combination, the last key varying fastest
+#     robot.leg_length: 40 mm..70 mm:7     # START..STOP:N, N evenly spaced, both ends included
+#     springs.stiffness: [0.5 N*m/rad, 1 N*m/rad, 2 N*m/rad]   # or a list (or "v1,v2,v3")
+#     # robot.legs.0.length, springs.stiffness.0, actuators.epsilon, wrench.norm_bound, ...
+#   objective: energy             # optional: what ranks the designs: energy, max_torque, sum
+#                                 # (least first), margin, spi1-spi4 (largest first); default
+#                                 # the spec's objective
