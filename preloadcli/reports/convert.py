@@ -815,7 +815,7 @@ def sweep_report(result: SweepResult) -> SweepReport:
 def synthesis_report(result: SynthesisResult) -> SynthesisReport:
     """The report of a synthesis: the best design (as a spec too) and the history."""
     from preloadcli.analysis.designs import objective_value
-    from preloadcli.runs.synthesis import PENALTY
+    from preloadcli.runs.synthesis import OPTIMISER, PENALTY
 
     keys = [parameter.key.text for parameter in result.free]
     notes = _method_notes(result.method, result.certify, result.objective)
@@ -839,11 +839,7 @@ def synthesis_report(result: SynthesisResult) -> SynthesisReport:
         method=result.method,
         objective=result.objective,
         verdict_scope="certified" if result.certify else "sampled",
-        optimiser=(
-            "scipy.optimize.differential_evolution: strategy best1bin, deferred updating, "
-            "mutation (0.5, 1), recombination 0.7, tol 0.01, no polish; the initial population "
-            "by Latin hypercube sampling"
-        ),
+        optimiser=OPTIMISER,
         seed=result.seed,
         generations=result.generations,
         population=result.population,

@@ -35,6 +35,7 @@ from preloadcli.spec.parameters import Key, assign, parse_bounds
 from preloadcli.vocabulary import DesignObjective, Method
 
 __all__ = [
+    "OPTIMISER",
     "PENALTY",
     "FreeParameter",
     "Generation",
@@ -44,6 +45,15 @@ __all__ = [
 
 #: The score of a design that does not pass: above any passing design's objective.
 PENALTY = 1e6
+#: Relative spread of the population's scores at which the search stops before its budget
+#: (scipy's 1e-2 stops on the flat bottom of an energy too soon).
+TOLERANCE = 1e-6
+#: The search, in words (the report's ``optimiser``).
+OPTIMISER = (
+    "scipy.optimize.differential_evolution: strategy best1bin, deferred updating, mutation "
+    f"(0.5, 1), recombination 0.7, tol {TOLERANCE:g}, no polish; the initial population by Latin "
+    "hypercube sampling"
+)
 #: Default budget: generations after the first, and designs per generation.
 DEFAULT_GENERATIONS = 20
 DEFAULT_POPULATION = 15
@@ -351,7 +361,7 @@ def synthesize(
                 list(zip(low, high, strict=True)),
                 strategy="best1bin",
                 maxiter=generations,
-                tol=0.01,
+                tol=TOLERANCE,
                 mutation=(0.5, 1),
                 recombination=0.7,
                 init=initial,

@@ -1,0 +1,119 @@
+"""``preload synthesize``: it finds the optimum of a problem small enough to enumerate; its best
+design is a spec that ``solve`` reproduces; failing designs are penalised; the same search
+whatever runs it; bad input is exit 2."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from preloadcli.cli import app
+from preloadcli.runs.executors import Execution
+from preloadcli.runs.sweep import run_sweep
+from preloadcli.runs.synthesis import PENALTY, synthesize
+from preloadcli.spec import load_spec
+from tests.conftest import SPECS
+
+runner = CliRunner()
+PATH_SPEC = SPECS / "wei-simaan-2010-path.yaml"
+
+
+def test_synthesis_finds_the_enumerated_optimum() -> None:
+    """The paper's robot and method on its 10 mm circle, the spring rate free in [1, 4] N m/rad:
+    the spring energy has one minimum inside (stiffer springs need less preload torque per
+    angle of travel, then more; here near 2.2 N m/rad). A sweep of 61 rates (step 0.05)
+    enumerates it; the search must do at least as well as the best rate of the sweep and land
+    within one step of it."""
+    loaded = load_spec(PATH_SPEC)
+    grid = run_sweep(loaded, {"springs.stiffness": "1..4:61"}, execution=Execution(jobs=1))
+    energies = np.array([design.outcome.energy for design in grid.designs])
+    rates = np.array([design.values[0] for design in grid.designs])
+    best_rate = rates[int(np.argmin(energies))]
+    assert 1.05 < best_rate < 3.95  # inside: the enumeration has an interior optimum
+    found = synthesize(
+        loaded,
+        {"springs.stiffness": "1..4"},
+        seed=3,
+        generations=15,
+        population=8,
+        execution=Execution(jobs=1),
+    )
+    assert found.best.passed and found.best_score == found.best.energy
+    assert found.best.energy is not None and found.best.energy <= energies.min() + 1e-12
+    assert abs(found.best_values[0] - best_rate) <= 0.05
+    scores = [generation.best_score for generation in found.history]
+    assert scores == sorted(scores, reverse=True)  # the best so far never gets worse
+    assert found.evaluations == found.history[-1].evaluations <= 8 * 16
+
+
+@pytest.fixture(scope="module")
+def searched(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Any]:
+    """Leg length and spring rate of the paper's robot, robust method, legs short enough to miss
+    the circle at the lower bound: the JSON report and the best design's spec file."""
+    folder = tmp_path_factory.mktemp("synthesis")
+    arguments = ["synthesize", str(PATH_SPEC), "--method", "robust", "--jobs", "1"]
+    arguments += ["--free", "robot.leg_length=20mm..70mm", "--free", "springs.stiffness=0.5..6"]
+    arguments += ["--generations", "4", "--population", "8", "--seed", "1"]
+    report = runner.invoke(app, [*arguments, "--format", "json"])
+    assert report.exit_code == 0, report.stderr
+    best = folder / "best.yaml"
+    written = runner.invoke(app, [*arguments, "-o", str(best)])
+    assert written.exit_code == 0, written.stderr
+    return {"report": json.loads(report.stdout), "best": best, "arguments": arguments}
+
+
+def test_the_best_design_is_a_spec_that_solve_reproduces(searched: dict[str, Any]) -> None:
+    report, best = searched["report"], searched["best"]
+    text = best.read_text()
+    assert text.startswith("# The best design of preload synthesize (energy, robust method")
+    result = runner.invoke(app, ["solve", str(best), "--no-certify", "--format", "json"])
+    assert result.exit_code == 0, result.stderr
+    solved = json.loads(result.stdout)
+    assert solved["preloads"] == report["best"]["preloads"]
+    assert solved["energy"] == report["best"]["energy"] == report["best"]["objective"]
+    assert solved["spec"]["robot"]["leg_length"] == report["best"]["values"]["robot.leg_length"]
+    assert solved["method"] == "robust"
+    assert report["best"]["spec"] == solved["spec"]
+
+
+def test_failing_designs_are_penalised_and_the_history_told(searched: dict[str, Any]) -> None:
+    report = searched["report"]
+    assert report["penalty"] == PENALTY
+    first = report["history"][0]
+    assert first["generation"] == 0 and first["evaluations"] == 8
+    assert first["passing"] < 8  # some initial legs cannot reach the circle
+    assert all(g["best_score"] < PENALTY for g in report["history"])
+    assert report["best"]["passed"] and report["best"]["failure"] is None
+    assert report["best"]["values"]["robot.leg_length"] > 0.05  # longer legs need less energy
+    assert report["evaluations"] == report["history"][-1]["evaluations"]
+    assert [free["key"] for free in report["free"]] == ["robot.leg_length", "springs.stiffness"]
+    assert report["free"][0] == {"key": "robot.leg_length", "low": 0.02, "high": 0.07, "unit": "mm"}
+
+
+def test_the_search_is_the_same_on_two_workers(searched: dict[str, Any]) -> None:
+    arguments = list(searched["arguments"])
+    arguments[arguments.index("--jobs") + 1] = "2"
+    result = runner.invoke(app, [*arguments, "--format", "json"])
+    assert result.exit_code == 0, result.stderr
+    assert json.loads(result.stdout) == searched["report"]
+
+
+@pytest.mark.parametrize(
+    ("arguments", "message"),
+    [
+        (["--free", "robot.leg_lenght=40mm..70mm"], "--free robot.leg_lenght: unknown key"),
+        (["--free", "robot.leg_length=70mm..40mm"], "must have LO < HI"),
+        (["--free", "robot.leg_length=40mm..70mm:3"], "expected a length"),
+        (["--free", "springs.stiffness=1..2", "--objective", "spi4"], "needs actuators.stiffness"),
+        (["--free", "springs.stiffness=1..2", "--population", "4"], "--population"),
+    ],
+)
+def test_bad_input_is_exit_2(arguments: list[str], message: str, tmp_path: Path) -> None:
+    result = runner.invoke(app, ["synthesize", str(PATH_SPEC), *arguments])
+    assert result.exit_code == 2, result.stderr
+    assert message in result.stderr and "Traceback" not in result.stderr
