@@ -1089,16 +1089,15 @@ def sweep(
                 progress=advance,
             )
         _run_summary("designs", len(result.designs), time.perf_counter() - start, execution)
-        report = sweep_report(result)
-        if plot is not None:
-            report = _with_figures(
-                report,
-                plot,
-                output,
-                lambda plots, folder, progress: plots.sweep_figures(
-                    report, folder, fmt=plot_format, progress=progress
-                ),
-            )
+        report = result_report = sweep_report(result)
+        report = _with_figures(
+            report,
+            plot,
+            output,
+            lambda plots, folder, progress: plots.sweep_figures(
+                result_report, folder, fmt=plot_format, progress=progress
+            ),
+        )
         _write_sweep(report, chosen, output)
         if not report.complete:
             _message(f"interrupted: {report.totals.finished} of {report.totals.designs} designs")
@@ -1226,16 +1225,15 @@ def synthesize(
                 progress=bar.update,
             )
         _run_summary("designs", result.evaluations, time.perf_counter() - start, execution)
-        report = synthesis_report(result)
-        if plot is not None:
-            report = _with_figures(
-                report,
-                plot,
-                output,
-                lambda plots, folder, progress: plots.synthesis_figures(
-                    report, folder, fmt=plot_format, progress=progress
-                ),
-            )
+        report = result_report = synthesis_report(result)
+        report = _with_figures(
+            report,
+            plot,
+            output,
+            lambda plots, folder, progress: plots.synthesis_figures(
+                result_report, folder, fmt=plot_format, progress=progress
+            ),
+        )
         _write_synthesis(report, chosen, output)
         if not report.complete:
             _message(f"interrupted after {report.evaluations} designs: the best so far")
