@@ -43,6 +43,9 @@ def main() -> None:
     parser.add_argument("--lengths", type=int, default=10, help="leg lengths, 40-70 mm")
     parser.add_argument("--rates", type=int, default=10, help="spring rates, 0.5-8 N m/rad")
     parser.add_argument("--method", default="robust", choices=["robust", "paper"])
+    parser.add_argument(
+        "--no-dask", action="store_true", help="leave the Dask cluster out (the tests' quick run)"
+    )
     options = parser.parse_args()
     loaded = load_spec(SPEC)
     vary = {
@@ -63,18 +66,23 @@ def main() -> None:
         seconds, result = _timed_sweep(loaded, vary, options.method, execution)
         rows.append((label, seconds, startup))
         results.append(result)
-    from dask.distributed import LocalCluster
+    if not options.no_dask:
+        from dask.distributed import LocalCluster
 
-    start = time.perf_counter()
-    with LocalCluster(
-        n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None
-    ) as cluster:
-        execution = Execution(scheduler=cluster.scheduler_address)
-        run_sweep(loaded, warm, method=options.method, execution=execution)
-        startup = time.perf_counter() - start
-        seconds, result = _timed_sweep(loaded, vary, options.method, execution)
-    rows.append(("Dask LocalCluster, 2 worker processes", seconds, startup))
-    results.append(result)
+        start = time.perf_counter()
+        with LocalCluster(
+            n_workers=2,
+            threads_per_worker=1,
+            processes=True,
+            host="127.0.0.1",
+            dashboard_address=None,
+        ) as cluster:
+            execution = Execution(scheduler=cluster.scheduler_address)
+            run_sweep(loaded, warm, method=options.method, execution=execution)
+            startup = time.perf_counter() - start
+            seconds, result = _timed_sweep(loaded, vary, options.method, execution)
+        rows.append(("Dask LocalCluster, 2 worker processes", seconds, startup))
+        results.append(result)
     same = all(result.designs == results[0].designs for result in results)
     passed = sum(design.outcome.passed for design in results[0].designs)
     print(

@@ -44,3 +44,11 @@ def test_interval_benchmark_prints_both_tables() -> None:
     for label in ("ours, natural, k=1", "ours, centred, k=3", "python-flint arb, natural, k=3"):
         assert any(line.startswith(label) for line in lines), label
     assert any(line.startswith("mean width of the enclosure of q") for line in lines)
+
+
+def test_sweep_benchmark_prints_its_table() -> None:
+    out = _run("benchmarks/sweep.py", "--lengths", "2", "--rates", "2", "--no-dask")
+    lines = out.splitlines()
+    assert "results equal: True" in lines[0]
+    assert lines[1].split()[:2] == ["executor", "seconds"]
+    assert [line.split(",")[0] for line in lines[2:]] == ["local", "local"]

@@ -50,16 +50,15 @@ def _sweep_json(arguments: list[str]) -> str:
 
 
 def test_a_dask_cluster_gives_byte_identical_results(cluster: Any, tmp_path: Path) -> None:
-    """The sweep's JSON on the cluster, on two local workers and in this process; the batch's
-    JSON apart from its run times."""
+    """The sweep's JSON on the cluster and on two local workers; the batch's JSON (apart from
+    its run times) on the cluster and in this process."""
     on_cluster = _sweep_json(["--scheduler", cluster.scheduler_address])
     assert on_cluster == _sweep_json(["--jobs", "2"])
-    assert on_cluster == _sweep_json(["--jobs", "1"])
     rows = json.loads(on_cluster)["rows"]
     assert [row["failure"] for row in rows[:3]] == ["unreachable"] * 3
     assert all(row["passed"] for row in rows[3:])
     documents = []
-    for arguments in (["--scheduler", cluster.scheduler_address], ["--jobs", "2"]):
+    for arguments in (["--scheduler", cluster.scheduler_address], ["--jobs", "1"]):
         target = tmp_path / f"batch-{len(documents)}.json"
         specs = [str(PATH_SPEC), str(SPECS / "wei-simaan-2010-circle-2mm.yaml")]
         result = runner.invoke(app, ["batch", *specs, "--json", str(target), *arguments])
