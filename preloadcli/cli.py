@@ -1064,6 +1064,11 @@ def sweep(
         execution = _execution(jobs, scheduler, timeout, retries)
         loaded = _load(spec, allow_outside, "sweep")
         _plot_start(plot)
+        if vary is None and loaded.spec.sweep is None:
+            raise SpecError(
+                "--vary: nothing to vary; give --vary KEY=VALUES (e.g. --vary "
+                "robot.leg_length=40mm..70mm:7) or a sweep section in the spec"
+            )
         given = None if vary is None else _pairs(vary, "--vary", "robot.leg_length=40mm..70mm:7")
         parameters = _named("--vary", lambda: sweep_parameters(loaded, given))
         total = 1

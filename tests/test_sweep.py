@@ -15,6 +15,9 @@ import yaml
 from typer.testing import CliRunner
 
 from preloadcli.cli import app
+from preloadcli.reports.convert import sweep_report
+from preloadcli.runs.executors import Execution
+from preloadcli.runs.sweep import run_sweep
 from preloadcli.spec import load_spec
 from preloadcli.spec.parameters import parse_values
 from tests.conftest import SPECS
@@ -260,3 +263,41 @@ def test_keys_reach_legs_springs_and_exclusive_kinds() -> None:
     bound = parse_values(paper.spec, "wrench.norm_bound", "0..2:3")
     assert bound.values == (0.0, 1.0, 2.0)
     assert ("wrench", "reference") in bound.key.clears
+
+
+def test_certified_designs_say_so() -> None:
+    result = _invoke(
+        ["sweep", str(PATH_SPEC), "--vary", "springs.stiffness=1,2", "--certify", "--jobs", "1"]
+        + ["--format", "json"]
+    )
+    report = json.loads(result.stdout)
+    assert report["verdict_scope"] == "certified"
+    assert [row["certified"] for row in report["rows"]] == [True, True]
+    assert all(row["passed"] for row in report["rows"])
+
+
+def test_an_interrupted_sweep_keeps_what_finished() -> None:
+    """Ctrl-C as the second design finishes: the two finished designs, in order, and the
+    report says the sweep is not complete."""
+    finished: list[int] = []
+
+    def interrupt(index: int, outcome: Any) -> None:
+        finished.append(index)
+        if len(finished) == 2:
+            raise KeyboardInterrupt
+
+    result = run_sweep(
+        load_spec(PATH_SPEC),
+        {"springs.stiffness": "1..2:4"},
+        execution=Execution(jobs=1),
+        progress=interrupt,
+    )
+    report = sweep_report(result)
+    assert not report.complete and report.totals.finished == 2 and report.totals.designs == 4
+    assert [row.index for row in report.rows] == [0, 1]
+    assert "Interrupted: 2 of 4 designs had finished" in " ".join(report.notes)
+
+
+def test_nothing_to_vary_is_exit_2() -> None:
+    result = _invoke(["sweep", str(PATH_SPEC)], code=2)
+    assert result.stderr.startswith("error: --vary: nothing to vary")

@@ -117,3 +117,24 @@ def test_bad_input_is_exit_2(arguments: list[str], message: str, tmp_path: Path)
     result = runner.invoke(app, ["synthesize", str(PATH_SPEC), *arguments])
     assert result.exit_code == 2, result.stderr
     assert message in result.stderr and "Traceback" not in result.stderr
+
+
+def test_an_interrupted_search_reports_the_best_so_far() -> None:
+    seen: list[int] = []
+
+    def interrupt(done: int, total: int) -> None:
+        seen.append(done)
+        if done == 7:
+            raise KeyboardInterrupt
+
+    found = synthesize(
+        load_spec(PATH_SPEC),
+        {"springs.stiffness": "1..4"},
+        generations=3,
+        population=5,
+        execution=Execution(jobs=1),
+        progress=interrupt,
+    )
+    assert not found.complete and found.evaluations == 7 and found.message == "interrupted"
+    assert len(found.history) == 1 and found.best.passed  # the first generation, and two more
+    assert seen == list(range(1, 8))
