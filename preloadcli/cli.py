@@ -31,6 +31,7 @@ from preloadcli.errors import (
     SolverError,
     SpecError,
 )
+from preloadcli.runs.executors import DEFAULT_RETRIES, DEFAULT_TIMEOUT
 from preloadcli.vocabulary import (
     BatchMode,
     DesignObjective,
@@ -857,8 +858,8 @@ def batch(
     ] = BatchMode.auto,
     jobs: JobsOption = None,
     scheduler: SchedulerOption = None,
-    timeout: TimeoutOption = 3600.0,
-    retries: RetriesOption = 2,
+    timeout: TimeoutOption = DEFAULT_TIMEOUT,
+    retries: RetriesOption = DEFAULT_RETRIES,
     json_file: Annotated[
         Path | None, typer.Option("--json", metavar="FILE", help="Write a JSON summary to FILE.")
     ] = None,
@@ -1009,8 +1010,8 @@ def sweep(
     certify: DesignCertifyOption = False,
     jobs: JobsOption = None,
     scheduler: SchedulerOption = None,
-    timeout: TimeoutOption = 3600.0,
-    retries: RetriesOption = 2,
+    timeout: TimeoutOption = DEFAULT_TIMEOUT,
+    retries: RetriesOption = DEFAULT_RETRIES,
     output: Annotated[
         Path | None,
         typer.Option(
@@ -1164,8 +1165,8 @@ def synthesize(
     ] = 15,
     jobs: JobsOption = None,
     scheduler: SchedulerOption = None,
-    timeout: TimeoutOption = 3600.0,
-    retries: RetriesOption = 2,
+    timeout: TimeoutOption = DEFAULT_TIMEOUT,
+    retries: RetriesOption = DEFAULT_RETRIES,
     output: Annotated[
         Path | None,
         typer.Option(

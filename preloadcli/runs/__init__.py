@@ -1,2 +1,3 @@
-"""Runs of many analyses: ``batch`` over spec files (and, later, design sweeps), above the
-analysis layer and below the command line."""
+"""Runs of many analyses, above the analysis layer and below the command line: ``batch`` over
+spec files, ``sweep`` over a factorial of designs, ``synthesis`` over free values, all through
+the executors of :mod:`preloadcli.runs.executors`."""

@@ -23,6 +23,10 @@ of workers (nothing here times anything into a result).
   and its result dropped, but Dask cannot stop a task that is running: its worker thread is
   busy until the task returns.
 
+An :class:`Executor` keeps its workers (or its Dask client) from one batch of tasks to the
+next, as the generations of a synthesis need; :func:`run_tasks` is one batch on an executor of
+its own.
+
 A task that raises is retried (``retries`` times), then recorded as a :class:`TaskFailure`
 (``error``), and so is one whose worker died (``lost``); one that runs past ``timeout`` is
 recorded at once (``timeout``, not retried: it would most likely time out again). Ctrl-C
