@@ -118,6 +118,7 @@ def test_batch_timeout_records_every_spec_and_writes_every_output(tmp_path: Path
     assert document["complete"] is True and document["not_run"] == []
     junit = ET.parse(junit_file).getroot()
     assert junit.get("errors") == "3"
+    assert [error.get("type") for error in junit.iter("error")] == ["timeout"] * 3
     assert "3 specs: 0 pass, 0 fail, 3 error" in result.stdout
 
 

@@ -140,7 +140,10 @@ def render_junit(report: BatchReport) -> str:
             )
             failure.text = _xml_text(entry.message)
         elif entry.verdict is Verdict.error:
-            kind = "internal" if entry.exit_code == 3 else "invalid spec"
+            if entry.message.startswith("timed out"):
+                kind = "timeout"
+            else:
+                kind = "internal" if entry.exit_code == 3 else "invalid spec"
             error = ET.SubElement(case, "error", {"message": _xml_text(first_line), "type": kind})
             error.text = _xml_text(entry.message)
         if entry.preloads is not None:
