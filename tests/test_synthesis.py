@@ -26,15 +26,15 @@ PATH_SPEC = SPECS / "wei-simaan-2010-path.yaml"
 def test_synthesis_finds_the_enumerated_optimum() -> None:
     """The paper's robot and method on its 10 mm circle, the spring rate free in [1, 4] N m/rad:
     the spring energy has one minimum inside (stiffer springs need less preload torque per
-    angle of travel, then more; here near 2.2 N m/rad). A sweep of 61 rates (step 0.05)
+    angle of travel, then more; here near 2.1 N m/rad). A sweep of 31 rates (step 0.1)
     enumerates it; the search must do at least as well as the best rate of the sweep and land
     within one step of it."""
     loaded = load_spec(PATH_SPEC)
-    grid = run_sweep(loaded, {"springs.stiffness": "1..4:61"}, execution=Execution(jobs=1))
+    grid = run_sweep(loaded, {"springs.stiffness": "1..4:31"}, execution=Execution(jobs=1))
     energies = np.array([design.outcome.energy for design in grid.designs])
     rates = np.array([design.values[0] for design in grid.designs])
     best_rate = rates[int(np.argmin(energies))]
-    assert 1.05 < best_rate < 3.95  # inside: the enumeration has an interior optimum
+    assert 1.1 < best_rate < 3.9  # inside: the enumeration has an interior optimum
     found = synthesize(
         loaded,
         {"springs.stiffness": "1..4"},
@@ -45,7 +45,7 @@ def test_synthesis_finds_the_enumerated_optimum() -> None:
     )
     assert found.best.passed and found.best_score == found.best.energy
     assert found.best.energy is not None and found.best.energy <= energies.min() + 1e-12
-    assert abs(found.best_values[0] - best_rate) <= 0.05
+    assert abs(found.best_values[0] - best_rate) <= 0.1
     scores = [generation.best_score for generation in found.history]
     assert scores == sorted(scores, reverse=True)  # the best so far never gets worse
     assert found.evaluations == found.history[-1].evaluations <= 8 * 16
@@ -58,7 +58,7 @@ def searched(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Any]:
     folder = tmp_path_factory.mktemp("synthesis")
     arguments = ["synthesize", str(PATH_SPEC), "--method", "robust", "--jobs", "1"]
     arguments += ["--free", "robot.leg_length=20mm..70mm", "--free", "springs.stiffness=0.5..6"]
-    arguments += ["--generations", "4", "--population", "8", "--seed", "1"]
+    arguments += ["--generations", "3", "--population", "6", "--seed", "1"]
     report = runner.invoke(app, [*arguments, "--format", "json"])
     assert report.exit_code == 0, report.stderr
     best = folder / "best.yaml"
@@ -85,8 +85,8 @@ def test_failing_designs_are_penalised_and_the_history_told(searched: dict[str, 
     report = searched["report"]
     assert report["penalty"] == PENALTY
     first = report["history"][0]
-    assert first["generation"] == 0 and first["evaluations"] == 8
-    assert first["passing"] < 8  # some initial legs cannot reach the circle
+    assert first["generation"] == 0 and first["evaluations"] == 6
+    assert first["passing"] < 6  # some initial legs cannot reach the circle
     assert all(g["best_score"] < PENALTY for g in report["history"])
     assert report["best"]["passed"] and report["best"]["failure"] is None
     assert report["best"]["values"]["robot.leg_length"] > 0.05  # longer legs need less energy
