@@ -75,3 +75,11 @@ def test_interval_benchmark_prints_both_tables() -> None:
 def test_output_benchmark_prints_both_tables() -> None:
     out = _run("benchmarks/outputs.py", "--rows", "2000", "--grid", "2000", "--repeat", "1")
     assert "speed-up of the CSV writer" in out and "after B/pose" in out
+
+
+def test_sweep_benchmark_prints_its_table() -> None:
+    out = _run("benchmarks/sweep.py", "--lengths", "2", "--rates", "2", "--no-dask")
+    lines = out.splitlines()
+    assert "results equal: True" in lines[0]
+    assert lines[1].split()[:2] == ["executor", "seconds"]
+    assert [line.split(",")[0] for line in lines[2:]] == ["local", "local"]
