@@ -139,7 +139,12 @@ def main() -> None:
     parser.add_argument("--rows", type=int, default=3_000_000, help="margin map rows")
     parser.add_argument("--grid", type=int, default=950_000, help="largest JSON report grid")
     parser.add_argument("--repeat", type=int, default=2)
+    parser.add_argument(
+        "--quick", action="store_true", help="a smoke run: 20000 rows and grid poses, once"
+    )
     args = parser.parse_args()
+    if args.quick:
+        args.rows, args.grid, args.repeat = 20_000, 20_000, 1
     print(f"machine: {os.cpu_count()} cores")
     with tempfile.TemporaryDirectory() as folder:
         map_table(args.rows, args.repeat, Path(folder))

@@ -95,6 +95,8 @@ def test_solve_draws_every_figure_of_every_bundled_spec(name: str, tmp_path: Pat
         if workspace
         else ["solve-robot.png", "solve-forces.png"]
     )
+    assert result.certification is not None  # solve certifies by default
+    expected.append("solve-certificate.png")
     assert [p.name for p in paths] == expected
     assert calls == [(k + 1, len(expected)) for k in range(len(expected))]
     assert_only(folder, expected)
@@ -163,7 +165,9 @@ def test_markdown_report_links_its_figures_relative_to_the_report(tmp_path: Path
     out = tmp_path / "out"
     report = out / "report.md"
     result = runner.invoke(
-        app, ["solve", str(spec), "--format", "markdown", "--plot", str(out), "-o", str(report)]
+        app,
+        ["solve", str(spec), "--no-certify", "--format", "markdown", "--plot", str(out)]
+        + ["-o", str(report)],
     )
     assert result.exit_code == 0, result.stderr
     text = report.read_text(encoding="utf-8")

@@ -50,10 +50,11 @@ from preloadcli.core.kernel import ChunkReductions, KernelResult, ScaleBound
 from preloadcli.core.robot import FloatArray
 from preloadcli.core.wrench import WrenchSet
 
-#: Poses from which a process that has not loaded the compiled kernel yet loads it: the loading
-#: (numba's import and the on-disk cache, about 0.5 s) costs what the numpy kernel takes for
-#: about this many poses on 2 cores (``benchmarks/run.py``: ``check kernel`` rows). A process
-#: that has loaded it uses it from 1 pose on.
+#: Poses from which ``backend="auto"`` uses the compiled kernel: the loading (numba's import
+#: and the on-disk cache, about 0.5 s) costs what the numpy kernel takes for about this many
+#: poses on 2 cores (``benchmarks/run.py``: ``check kernel`` rows). The rule depends on the task
+#: alone, never on what the process ran before, so that one spec gives one report whatever the
+#: executor (a batch in this process or in workers).
 BREAK_EVEN = 2_000_000
 
 #: The wrench set kinds in the order of :func:`support_of`'s index.
@@ -392,13 +393,13 @@ def _compiled_body(robot: Robot) -> Any:
 
 
 def compiled_pays(robot: Robot, poses: int) -> bool:
-    """Whether the compiled kernel is installed and worth loading for ``poses`` poses: always
-    once this process has loaded it for the robot's architecture and spring location, else
-    from :data:`BREAK_EVEN` poses on."""
-    if not compiled.available():
-        return False
-    loaded = (robot.architecture.name, robot.spring_location) in _LOADED
-    return loaded or poses >= BREAK_EVEN
+    """Whether the compiled kernel is installed and worth loading for ``poses`` poses (from
+    :data:`BREAK_EVEN` on, for any robot).
+
+    Not "always once loaded": the two kernels agree to rounding only, and a report must not
+    depend on which specs the process checked before it."""
+    del robot  # every architecture's kernel costs about the same to load
+    return compiled.available() and poses >= BREAK_EVEN
 
 
 def compiled_check(

@@ -201,8 +201,8 @@ def check_kernel(
         ``"numpy"``: this module (the reference); ``"numba"``: the compiled kernel
         (:mod:`preloadcli.core.compiled_kernel`, same results to rounding; needs the ``[fast]``
         extra); ``"auto"``: the compiled kernel where it is installed and pays for its loading
-        (:func:`~preloadcli.core.compiled_kernel.compiled_pays`: from 2e6 poses, or always once
-        loaded in this process), else numpy.
+        (:func:`~preloadcli.core.compiled_kernel.compiled_pays`: from 2e6 poses, whatever the
+        process ran before), else numpy.
     """
     poses = np.asarray(poses, dtype=np.float64)
     n = poses.shape[0]

@@ -220,8 +220,9 @@ def test_auto_loads_the_compiled_kernel_only_where_it_pays(
     monkeypatch.setattr(compiled_kernel, "_LOADED", {})
     assert not compiled_kernel.compiled_pays(PAPER_ROBOT, compiled_kernel.BREAK_EVEN - 1)
     assert compiled_kernel.compiled_pays(PAPER_ROBOT, compiled_kernel.BREAK_EVEN)
+    # loaded or not, a small task runs on numpy: a report never depends on the process's past
     monkeypatch.setattr(compiled_kernel, "_LOADED", {("3-PRR", "platform"): object()})
-    assert compiled_kernel.compiled_pays(PAPER_ROBOT, 1)
+    assert not compiled_kernel.compiled_pays(PAPER_ROBOT, 1)
     monkeypatch.setattr(compiled, "available", lambda: False)
     assert not compiled_kernel.compiled_pays(PAPER_ROBOT, 10**9)
 
