@@ -445,7 +445,7 @@ TimeLimitOption = Annotated[
         "--time-limit",
         min=0.001,
         metavar="S",
-        help="Certifier budget: most seconds (default analysis.certify.time_limit).",
+        help="Certifier budget: most seconds per stage (default analysis.certify.time_limit).",
     ),
 ]
 

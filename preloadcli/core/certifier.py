@@ -1252,7 +1252,9 @@ def certified_design(
     optimum), and moves the trust region to the new design (shrinking it once the design stops
     moving; a box's rows are rebuilt only when the new region leaves the one they hold for).
     It ends when the binding rows give away less than ``budget.precision / 10`` and the design
-    moved less than ``tolerance`` (relative), or after ``max_iterations``. A round whose rows
+    moved less than ``tolerance`` (relative), or after ``max_iterations``, or once the boxes
+    exceed ``budget.max_boxes`` or the rounds ``budget.time_limit`` (then the design is the last
+    round's, and only its verification can certify it). A round whose rows
     have no solution grows the trust region and halves every box.
 
     ``rounding`` [N m]: the design may be rounded by up to this per preload (to print it), so
@@ -1340,6 +1342,8 @@ def certified_design(
             group.split((mine | ~group.usable) & ~group.tiny(budget.min_width))
         if sum(len(group.boxes) for group in groups) > budget.max_boxes:
             break
+        if time.perf_counter() - started > budget.time_limit:
+            break  # the design as it stands; its verification says whether it is certified
     return CertifiedDesign(
         preloads=preloads,
         complete=complete,

@@ -759,7 +759,7 @@ def certificate_figure(
     Path
         The written file.
     """
-    from matplotlib.patches import Rectangle
+    from matplotlib.collections import PolyCollection
 
     certificate = certification.certificate
     figure = _new_figure(spec.name, "certificate")
@@ -768,20 +768,26 @@ def certificate_figure(
         (certificate.proven_boxes, "tab:green", "proven"),
         (certificate.undecided, "tab:orange", "undecided"),
     ):
-        for index, box in enumerate(ranges * 1e3):
-            (x0, x1), (y0, y1) = box[0], box[1]
-            boxes_ax.add_patch(
-                Rectangle(
-                    (x0, y0),
-                    max(x1 - x0, 1e-6),
-                    max(y1 - y0, 1e-6),
-                    facecolor=colour,
-                    edgecolor=colour,
-                    alpha=0.35,
-                    linewidth=0.3,
-                    label=f"{label} ({len(ranges)} boxes)" if index == 0 else None,
-                )
+        if len(ranges) == 0:
+            continue
+        box = np.asarray(ranges, dtype=np.float64)[:, :2] * 1e3  # (n, x|y, lo|hi) [mm]
+        (x0, x1), (y0, y1) = box[:, 0].T, box[:, 1].T
+        x1, y1 = np.maximum(x1, x0 + 1e-6), np.maximum(y1, y0 + 1e-6)
+        corners = np.stack(
+            [np.stack([x0, y0], -1), np.stack([x1, y0], -1), np.stack([x1, y1], -1)]
+            + [np.stack([x0, y1], -1)],
+            axis=1,
+        )  # one collection of all boxes: a patch per box takes seconds for 1e4 boxes
+        boxes_ax.add_collection(
+            PolyCollection(
+                list(corners),
+                facecolors=colour,
+                edgecolors=colour,
+                alpha=0.35,
+                linewidths=0.3,
+                label=f"{label} ({len(ranges)} boxes)",
             )
+        )
     if certificate.counterexample is not None:
         x, y = certificate.counterexample.pose[:2] * 1e3
         boxes_ax.plot(

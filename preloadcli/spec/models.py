@@ -973,7 +973,8 @@ class Certify(_SpecModel):
     max_boxes: Annotated[StrictInt, Field(ge=1)] = 2_000_000
     """Most boxes to evaluate."""
     time_limit: Annotated[Number, Field(gt=0)] = 600.0
-    """Most seconds to spend."""
+    """Most seconds to spend in each stage: the certified solve's refinement of its design,
+    then the certifier's proof."""
     min_width: Annotated[Number, Field(gt=0, lt=1)] = 1e-9
     """Smallest box, as a fraction of a task parameter's range (a path's step between two
     samples, a workspace's grid cell)."""
