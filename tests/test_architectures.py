@@ -204,3 +204,70 @@ def test_the_robust_design_of_every_architecture_is_certified(name: str) -> None
     checked = check(loaded, design, certify=True)
     assert checked.certification is not None and checked.certification.certified
     assert checked.passed
+
+
+@pytest.mark.parametrize("name", ARCHITECTURE_SPECS)
+def test_stiffness_study_of_every_architecture_is_the_hessian_of_the_joint_energy(
+    name: str,
+) -> None:
+    """Eq. 37 for every architecture against an independent computation: the Hessian, by
+    central finite differences of the inverse kinematics alone, of the elastic energy
+    1/2 sum K_P (q - q0)^2 + 1/2 sum K_S (psi - psi0)^2 of joints displaced from a pose x0
+    (where the residuals vanish, so the Hessian is J^T K_P J + J_psi^T K_S J_psi exactly)."""
+    from preloadcli.analysis.model import robot_of
+    from preloadcli.analysis.studies import stiffness_study
+    from preloadcli.core.robot import kinematics
+
+    data = yaml.safe_load((SPECS / name).read_text())
+    revolute = data["robot"].get("architecture") == "3-RRR"
+    data["actuators"]["stiffness"] = [40.0, 55.0, 70.0] if revolute else [2e3, 3e3, 4e3]
+    loaded = spec_from_dict(data, base_dir=SPECS)
+    result = stiffness_study(loaded)
+    kp = np.asarray(result.actuator_stiffness)
+    ks = np.asarray(result.spring_stiffness)
+    robot = robot_of(loaded.spec)
+    for index in (0, len(result.poses) // 2):
+        x0 = result.poses[index]
+        base = kinematics(robot, x0[None])
+        q0, psi0 = base.q[0], base.psi[0]
+
+        def energy(x: np.ndarray, q0: np.ndarray = q0, psi0: np.ndarray = psi0) -> float:
+            k = kinematics(robot, x[None])
+            dpsi = np.angle(np.exp(1j * (k.psi[0] - psi0)))  # small, across the wrap
+            return float(0.5 * kp @ (k.q[0] - q0) ** 2 + 0.5 * ks @ dpsi**2)
+
+        steps = np.array([1e-5, 1e-5, 1e-4])
+        hessian = np.empty((3, 3))
+        for a in range(3):
+            for b in range(3):
+                ea, eb = np.eye(3)[a] * steps[a], np.eye(3)[b] * steps[b]
+                hessian[a, b] = (
+                    energy(x0 + ea + eb)
+                    - energy(x0 + ea - eb)
+                    - energy(x0 - ea + eb)
+                    + energy(x0 - ea - eb)
+                ) / (4 * steps[a] * steps[b])
+        expected = result.k_flex[index]
+        assert np.allclose(hessian, expected, rtol=1e-4, atol=1e-6 * np.abs(expected).max())
+        # the flexures only add stiffness: K_flex - K_without is positive semi-definite
+        added = np.linalg.eigvalsh(result.k_flex[index] - result.k_without[index])
+        assert added.min() >= -1e-9 * np.abs(result.k_flex[index]).max()
+
+
+@pytest.mark.parametrize("name", ARCHITECTURE_SPECS)
+def test_statics_study_of_every_architecture_maps_efforts_by_the_jacobians(name: str) -> None:
+    """The force ellipses of every architecture are those of J^T (actuators) and J_psi^T
+    (springs) of the kinematics (whose Jacobians are tested against finite differences), and
+    the singularity search runs for every architecture."""
+    from preloadcli.analysis.model import robot_of
+    from preloadcli.analysis.studies import statics_study
+    from preloadcli.core.robot import kinematics
+
+    loaded = spec_from_dict(yaml.safe_load((SPECS / name).read_text()), base_dir=SPECS)
+    result = statics_study(loaded, locate_singularity=True)
+    k = kinematics(robot_of(loaded.spec), result.poses)
+    for study, jacobian in ((result.actuators, k.j), (result.springs, k.j_psi)):
+        sigma = np.linalg.svd(np.swapaxes(jacobian, -1, -2), compute_uv=False)
+        assert np.allclose(study.ellipses.singular_values, sigma, rtol=1e-12, atol=0)
+        assert np.allclose(study.inverse_condition_number, sigma[:, -1] / sigma[:, 0])
+    assert result.singularity is not None

@@ -51,6 +51,7 @@ from preloadcli.core.stiffness import (
 )
 from preloadcli.errors import SpecError, TaskError
 from preloadcli.spec import Disk, LoadedSpec, Polygon, PrrRobot, Rectangle, Spec
+from preloadcli.spec.models import REVOLUTE_ARCHITECTURES
 from preloadcli.vocabulary import VertexMap
 
 #: Default threshold of ``preload statics``' warning: poses where the condition number of
@@ -589,9 +590,11 @@ def stiffness_study(
     """
     spec = loaded.spec
     if spec.actuators.stiffness is None:
+        revolute = spec.robot.architecture in REVOLUTE_ARCHITECTURES
+        unit, example = ("N m/rad", "50 N*m/rad") if revolute else ("N/m", "2000 N/m")
         raise SpecError(
             f"{loaded.path}: actuators.stiffness: required by the stiffness study (K_P of "
-            "Eq. 37 [N/m]), e.g. `stiffness: 2000 N/m` under `actuators`"
+            f"Eq. 37 [{unit}]), e.g. `stiffness: {example}` under `actuators`"
         )
     vertex_map = VertexMap.parse(vertex_map, "vertex_map")
     kp = np.asarray(spec.actuators.stiffness, dtype=np.float64)
