@@ -56,8 +56,10 @@ ReportType = TypeVar("ReportType", bound="BaseModel")
 app = typer.Typer(
     name="preload",
     help=(
-        "Design and verify preloaded torsional springs that keep a 3-PRR planar parallel robot "
-        "backlash-free (Wei & Simaan 2010). Specs are YAML; see `preload schema`."
+        "Design and verify preloaded torsional springs that keep a planar parallel robot "
+        "(3-PRR, 3-RRR, 3-RPR) backlash-free (Wei & Simaan 2010), proven over the continuous "
+        "task or labelled as sampled. Specs are YAML; `preload init` writes one, `preload "
+        "schema` prints their JSON Schema."
     ),
     add_completion=False,
     no_args_is_help=True,
@@ -607,7 +609,7 @@ def solve(
     _run(body, spec)
 
 
-@app.command(short_help="Verify a design over a path or a whole workspace.")
+@app.command(short_help="Verify a design over a path or a workspace; --certify proves it.")
 def check(
     spec: SpecArgument,
     preloads: Annotated[

@@ -37,6 +37,11 @@ import numpy as np
 PACKAGE = "preloadcli."
 
 #: ``pi/2`` and ``pi/4`` as doubles, and what the double ``pi/2`` lacks of the real one.
+#: LLVM fast-math flags of the check kernel's body (:func:`compile_pure` with ``fast``): fused
+#: multiply-adds and reciprocals, each within an ulp or two; never ``nnan``, ``ninf``,
+#: ``nsz`` or reassociation, so NaN, infinities and signed zeros propagate as in numpy and
+#: sums keep their order.
+FAST_MATH = frozenset({"contract", "arcp"})
 HALF_PI = 1.5707963267948966
 QUARTER_PI = 0.7853981633974483
 HALF_PI_LOW = 6.123233995736766e-17
@@ -152,6 +157,7 @@ def fingerprint(function: Callable[..., Any], bindings: Mapping[str, Any] | None
         digest.update(name.encode())
         add(getattr(value, "py_func", value))
     add(arctan2)
+    digest.update(repr(sorted(FAST_MATH)).encode())  # numba's cache does not see the flags
     return digest.hexdigest()[:16]
 
 
@@ -162,6 +168,7 @@ def compile_pure(
     suffix: str = "",
     parallel: bool = False,
     cache: bool = False,
+    fast: bool = False,
 ) -> Any:
     """numba's compiled version of a pure function, its globals bound (module docstring).
 
@@ -181,15 +188,20 @@ def compile_pure(
         numba's ``parallel`` (``prange`` loops on all cores) and ``cache`` (on disk). The
         compiled function releases the GIL (``nogil``): threads of a pool can run it at once.
 
+    fast : bool
+        Compile ``function`` (and the plain functions it calls, unless bound) with the
+        :data:`FAST_MATH` flags. Bound functions keep their own: the compiled
+        :func:`arctan2` of :func:`namespace` stays within an ulp of numpy's.
+
     Division follows numpy's error model (``x / 0`` is inf or NaN, never an exception), and
-    the arithmetic is IEEE's (no fast-math reassociation), so that results equal numpy's to
-    rounding.
+    the arithmetic is IEEE's, never reassociated, so that results equal numpy's to rounding
+    (to an ulp or two per operation with ``fast``).
     """
     bound = dict(bindings or {})
     names = tuple((name, id(value)) for name, value in sorted(bound.items()))
-    key = (function, names, suffix, parallel, cache)
+    key = (function, names, suffix, parallel, cache, fast)
     if key not in _COMPILED:
-        _COMPILED[key] = _compile(function, bound, suffix, parallel, cache)
+        _COMPILED[key] = _compile(function, bound, suffix, parallel, cache, fast)
     return _COMPILED[key]
 
 
@@ -203,6 +215,7 @@ def _compile(
     suffix: str,
     parallel: bool,
     cache: bool,
+    fast: bool,
 ) -> Any:
     import numba
 
@@ -213,7 +226,7 @@ def _compile(
         if name not in bindings:  # compiled with the bindings of the names it uses too
             names = called.__code__.co_names
             passed = {key: value for key, value in bindings.items() if key in names}
-            scope[name] = compile_pure(called, passed)
+            scope[name] = compile_pure(called, passed, fast=fast)
     scope.update(bindings)
     copy = types.FunctionType(
         function.__code__, scope, function.__name__, function.__defaults__, function.__closure__
@@ -221,4 +234,11 @@ def _compile(
     copy.__qualname__ = function.__qualname__ + suffix
     copy.__module__ = function.__module__
     copy.__doc__ = function.__doc__
-    return numba.njit(copy, error_model="numpy", parallel=parallel, cache=cache, nogil=True)
+    return numba.njit(
+        copy,
+        error_model="numpy",
+        parallel=parallel,
+        cache=cache,
+        nogil=True,
+        fastmath=set(FAST_MATH) if fast else False,
+    )
