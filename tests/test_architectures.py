@@ -192,6 +192,14 @@ def test_shorthand_is_for_the_3prr_only(tmp_path: Path) -> None:
     _bad(tmp_path, data, "robot.base_radius", "unknown key")
 
 
+def test_integrated_psi_is_for_the_3prr_only(tmp_path: Path) -> None:
+    data = _rrr()
+    data["method"] = "paper"
+    data["wrench"] = {"norm_bound": 0.01}
+    data.setdefault("analysis", {})["psi_mode"] = "integrated"
+    _bad(tmp_path, data, "analysis.psi_mode", "3-PRR only")
+
+
 @pytest.mark.parametrize("name", ARCHITECTURE_SPECS)
 def test_the_robust_design_of_every_architecture_is_certified(name: str) -> None:
     """Issue 13: the robust design (the default, certified solve) of each bundled architecture

@@ -358,6 +358,11 @@ def solve_paper(
         raise SpecError(f"integration steps {n_steps}: must be >= 2")
     if mode is PsiMode.integrated and spec.task.path is None:
         raise SpecError("analysis.psi_mode: integrated applies to a task.path only")
+    if mode is PsiMode.integrated and spec.robot.architecture != "3-PRR":
+        raise SpecError(
+            "analysis.psi_mode: integrated (the paper's diagnostic) applies to a 3-PRR only, "
+            f"not a {spec.robot.architecture}; use exact"
+        )
     reason = _paper_method_refuses(spec)
     if reason:
         raise SpecError(f"method paper: {reason}; use method robust")
