@@ -160,7 +160,7 @@ def test_parquet_without_pyarrow_says_how_to_install_it(
         ["sweep", str(PATH_SPEC), "--vary", "springs.stiffness=1,2", "-o", str(tmp_path / "x.pq")],
     )
     assert result.exit_code == 2
-    assert "needs pyarrow" in result.stderr and "pip install pyarrow" in result.stderr
+    assert "needs pyarrow" in result.stderr and "pip install 'preloadcli[parquet]'" in result.stderr
     assert not (tmp_path / "x.pq").exists()
 
 

@@ -6,7 +6,7 @@ Every rendering reads the report model that the JSON report serialises
 same. The tables list the designs best first (the report's ``ranking``), the varied values in
 the units they were given in; CSV and Parquet keep the JSON's factorial order and SI units, one
 column per field (``preload_1`` ... for triples).
-Parquet needs pyarrow (``pip install pyarrow``); without it, it is refused before the sweep runs.
+Parquet needs pyarrow (``pip install 'preloadcli[parquet]'``); without it, it is refused before the sweep runs.
 """
 
 from __future__ import annotations
@@ -35,7 +35,7 @@ __all__ = [
 ]
 
 #: How to install the Parquet writer; said by every error about it.
-PARQUET_HINT = "pip install pyarrow"
+PARQUET_HINT = "pip install 'preloadcli[parquet]'"
 
 
 #: Table headers of the objectives without a column of their own.
