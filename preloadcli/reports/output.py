@@ -20,6 +20,7 @@ import json
 import math
 import os
 import re
+import signal
 import stat
 import tempfile
 from collections.abc import Iterable, Iterator, Sequence
@@ -320,22 +321,42 @@ def atomic_path(path: str | Path, option: str = "--output") -> Iterator[Path]:
     except OSError:
         mode = 0o666 & ~_umask()
     prefix = _temporary_prefix(target.name, _name_limit(folder))
+    temporary: Path | None = None
     try:
-        handle, name = tempfile.mkstemp(prefix=prefix, suffix=".tmp", dir=folder)
-    except OSError as error:
-        raise SpecError(f"{option} {shown}: {_problem(error)}") from None
-    os.close(handle)
-    temporary = Path(name)
-    try:
+        # Ctrl-C is held back from creating the file until its name is known (and raised on
+        # release, inside this try), so that an interrupted run never leaves it behind
+        with _signals_deferred():
+            try:
+                handle, name = tempfile.mkstemp(prefix=prefix, suffix=".tmp", dir=folder)
+            except OSError as error:
+                raise SpecError(f"{option} {shown}: {_problem(error)}") from None
+            temporary = Path(name)
+            os.close(handle)
         yield temporary
         os.chmod(temporary, mode)
         os.replace(temporary, target)
     except OSError as error:
-        temporary.unlink(missing_ok=True)
+        if temporary is not None:
+            temporary.unlink(missing_ok=True)
         raise SpecError(f"{option} {shown}: cannot write ({error.strerror or error})") from None
     except BaseException:
-        temporary.unlink(missing_ok=True)
+        if temporary is not None:
+            temporary.unlink(missing_ok=True)
         raise
+
+
+@contextmanager
+def _signals_deferred() -> Iterator[None]:
+    """SIGINT and SIGTERM held back (delivered when the block ends) where the platform can."""
+    deferred = {signal.SIGINT, signal.SIGTERM}
+    if not hasattr(signal, "pthread_sigmask"):
+        yield
+        return
+    previous = signal.pthread_sigmask(signal.SIG_BLOCK, deferred)
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, previous)
 
 
 @contextmanager
