@@ -6,7 +6,8 @@ Every rendering reads the report model that the JSON report serialises
 same. The tables list the designs best first (the report's ``ranking``), the varied values in
 the units they were given in; CSV and Parquet keep the JSON's factorial order and SI units, one
 column per field (``preload_1`` ... for triples).
-Parquet needs pyarrow (``pip install 'preloadcli[parquet]'``); without it, it is refused before the sweep runs.
+Parquet needs pyarrow (``pip install 'preloadcli[parquet]'``); without it, it is refused
+before the sweep runs.
 """
 
 from __future__ import annotations
