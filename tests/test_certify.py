@@ -224,6 +224,40 @@ def test_a_crossed_singularity_is_refused_by_check_certify(tmp_path: Path) -> No
     assert "det J changes sign" in result.stderr and "singularity" in result.stderr
 
 
+def test_a_singularity_crossed_twice_between_two_samples_is_found_by_the_certifier(
+    tmp_path: Path,
+) -> None:
+    """A segment that crosses the -50 deg singularity twice between its only two samples (det J
+    has one sign at both, so the sampled crossing test cannot see it; found by the red team):
+    the sampled check passes it, at its samples only; check --certify finds the backlash
+    between them, and solve certifies no design and says where the sampled optimum fails."""
+    data = _data(PATH_SPEC, method="robust")
+    data["task"] = {
+        "path": {
+            "segment": {"start": ["10.58825 mm", "-4.8 mm"], "end": ["19.87925 mm", "4.8 mm"]},
+            "orientation": "-50 deg",
+            "samples": 2,
+        }
+    }
+    spec = tmp_path / "twice.yaml"
+    spec.write_text(yaml.safe_dump(data))
+    loaded = load_spec(spec)
+    sampled = solve(loaded, certify=False)
+    assert sampled.passed and sampled.certification is None
+    preloads = ",".join(f"{v:.6f}" for v in sampled.preloads)
+    report = runner.invoke(
+        app, ["check", str(spec), "--preloads", preloads, "--certify", "--format", "json"]
+    )
+    assert report.exit_code == 1
+    certificate = json.loads(report.stdout)["certificate"]
+    assert certificate["status"] == "backlash"
+    assert certificate["counterexample"]["force"] < -1.0
+    solved = runner.invoke(app, ["solve", str(spec)])
+    assert solved.exit_code == 1
+    assert "no design is certified" in solved.stderr
+    assert "between its samples the sampled optimum has actuator" in solved.stderr
+
+
 def test_a_design_certified_with_tolerances_names_the_most_sensitive_one() -> None:
     """Every report with tolerances names the tolerance the worst margin is most sensitive to,
     with its effect across the half-width (here computed again by central differences)."""

@@ -294,6 +294,7 @@ def certified(loaded: LoadedSpec, result: SolveResult, budget: Budget | None = N
             "no design is certified over the continuous task (and the tolerances) within "
             f"{MAX_TRUST:g} times the sampled optimum's assembly angles; the sampled optimum is "
             f"{', '.join(f'{v:.6f}' for v in result.preloads)} N m (solved without certification)"
+            + _why_uncertifiable(loaded, result, budget)
         ) from None
     except RuntimeError as error:
         raise SolverError(f"the certified design could not be found: {error}") from None
@@ -326,6 +327,23 @@ def certified(loaded: LoadedSpec, result: SolveResult, budget: Budget | None = N
         sampled_preloads=result.preloads,
         certified_design=design,
     )
+
+
+def _why_uncertifiable(loaded: LoadedSpec, result: SolveResult, budget: Budget | None) -> str:
+    """What the certifier finds in the sampled optimum (a singularity between the samples, or
+    where it has backlash), to explain why no design is certified; "" when it finds nothing."""
+    certificate = certify_design(loaded, result.preloads, result.home_pose, budget=budget)
+    found = certificate.certificate
+    unit = robot_of(loaded.spec).architecture.effort_unit
+    if found.singular is not None:
+        return f"; det J changes sign near {describe_pose(found.singular)}: a singularity"
+    if found.counterexample is not None:
+        example = found.counterexample
+        return (
+            f"; between its samples the sampled optimum has actuator {example.actuator} at "
+            f"{example.force:.6g} {unit} at {describe_pose(example.pose)}"
+        )
+    return ""
 
 
 def solve_paper(
