@@ -27,17 +27,36 @@ from tests.soundness import random_spec
 runner = CliRunner()
 BUNDLED = sorted(path.name for path in SPECS.glob("*.yaml"))
 #: A design table row of the Markdown report: | spring | preload [N m] | ...
-ROW = re.compile(r"^\| ([123]) \| (-?\d+\.\d+) \|", re.MULTILINE)
+ROW = re.compile(r"^\| ([123]) \| (-?\d+\.\d+) \| (-?\d+\.\d+) \|", re.MULTILINE)
+
+
+def _printed_design(markdown: str) -> tuple[list[str], list[str]]:
+    """The preloads [N m] and assembly angles [deg] as the Markdown report's design table
+    prints them."""
+    design = markdown.split("## Design", 1)[1].split("\n## ", 1)[0]
+    rows = ROW.findall(design)
+    assert [spring for spring, _, _ in rows] == ["1", "2", "3"]
+    values = [value for _, value, _ in rows]
+    assert all(len(value.split(".")[1]) == PRELOAD_DECIMALS for value in values)
+    return values, [angle for _, _, angle in rows]
 
 
 def _printed_preloads(markdown: str) -> list[str]:
     """The preloads as the Markdown report's design table prints them."""
-    design = markdown.split("## Design", 1)[1].split("\n## ", 1)[0]
-    rows = ROW.findall(design)
-    assert [spring for spring, _ in rows] == ["1", "2", "3"]
-    values = [value for _, value in rows]
-    assert all(len(value.split(".")[1]) == PRELOAD_DECIMALS for value in values)
-    return values
+    return _printed_design(markdown)[0]
+
+
+def _check_built_from_angles(
+    data: dict[str, Any], angles: list[str], folder: Path, *options: str
+) -> dict[str, Any]:
+    """Check the springs built from the printed assembly angles (the spec's design section,
+    mounted at the spec's home pose as solve mounts them): exit 0, the JSON report."""
+    built = dict(data, design={"assembly_angles": [f"{angle} deg" for angle in angles]})
+    spec = folder / "built.yaml"
+    spec.write_text(yaml.safe_dump(built))
+    checked = runner.invoke(app, ["check", str(spec), *options, "-f", "json"])
+    assert checked.exit_code == 0, (angles, checked.stderr)
+    return json.loads(checked.stdout)
 
 
 def _solve_then_check(data: dict[str, Any], folder: Path, certify: bool = True) -> float | None:
@@ -52,7 +71,8 @@ def _solve_then_check(data: dict[str, Any], folder: Path, certify: bool = True) 
         assert solved.stderr.startswith("infeasible: ")
         return None
     assert solved.exit_code == 0, solved.stderr
-    printed = ",".join(_printed_preloads(solved.stdout))
+    preloads, angles = _printed_design(solved.stdout)
+    printed = ",".join(preloads)
     report = folder / "solved.json"
     written = runner.invoke(
         app, ["solve", str(spec), "--method", "robust", flag, "-o", str(report)]
@@ -65,6 +85,9 @@ def _solve_then_check(data: dict[str, Any], folder: Path, certify: bool = True) 
         document = json.loads(checked.stdout)
         assert document["backlash_free"] is True and document["limits"]["meets_margin"] is True
         margins.append(document["min_margin"])
+    built = _check_built_from_angles(data, angles, folder)
+    assert built["limits"]["meets_margin"] is True
+    margins.append(built["min_margin"])
     required = float(data.get("limits", {}).get("margin", 0.0))
     assert min(margins) >= required  # met, not just within check's tolerance
     assert margins[0] == pytest.approx(margins[1], abs=1e-12)  # the same design both ways
@@ -95,9 +118,30 @@ def test_random_specs_printed_designs_pass_check(margin: float, tmp_path: Path) 
     assert solved >= 6
 
 
+def test_stiff_springs_built_from_their_printed_angles_are_certified(tmp_path: Path) -> None:
+    """Springs of 200 N m/rad (the red team's case): at 4 decimals of a degree the printed
+    angles were up to 1.7e-4 N m off the design, and springs built from them had backlash
+    between the samples (certifier: -1.0037 N). The angles are printed with the digits their
+    stiffness needs, and the certified design allows both roundings: built from its printed
+    angles it is certified."""
+    data = yaml.safe_load((SPECS / "wei-simaan-2010-path.yaml").read_text())
+    data.pop("design", None)
+    data["method"] = "robust"
+    data["springs"] = {"stiffness": "200 N*m/rad"}
+    data["task"]["path"]["samples"] = 90
+    spec = tmp_path / "stiff.yaml"
+    spec.write_text(yaml.safe_dump(data))
+    solved = runner.invoke(app, ["solve", str(spec), "-f", "markdown"])
+    assert solved.exit_code == 0, solved.stderr
+    _, angles = _printed_design(solved.stdout)
+    assert all(len(angle.split(".")[1]) == 7 for angle in angles)  # 200 N m/rad: 7 decimals
+    built = _check_built_from_angles(data, angles, tmp_path, "--certify")
+    assert built["certificate"]["status"] == "certified"
+
+
 def test_a_feasible_set_thinner_than_the_printing_keeps_full_precision(tmp_path: Path) -> None:
     """Spring 1's torque window only 4e-7 N m wider than its travel over the path: the printing
-    guard (5e-7 N m inside each limit) leaves no point, so the unguarded optimum is reported at
+    guard (1e-6 N m inside each limit: the preload's and the angle's rounding) leaves no point, so the unguarded optimum is reported at
     full precision with a note, and passes check as the JSON report gives it."""
     from preloadcli.analysis import DesignPreloads, check, solve
     from preloadcli.spec import spec_from_dict

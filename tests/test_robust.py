@@ -27,6 +27,7 @@ from preloadcli.core.statics import wrench_rows
 from preloadcli.errors import InfeasibleError, SpecError
 from preloadcli.solvers.robust import (
     PRELOAD_DECIMALS,
+    BUILD_ROUNDING,
     PRINT_ROUNDING,
     RobustProblem,
     UnboundedProblem,
@@ -102,9 +103,9 @@ def test_sec_6_2_1_robust_design_passes_check_with_zero_margin() -> None:
 
 
 def test_robust_optimum_equals_an_independent_scipy_solve() -> None:
-    """The same QP (with the printing guard) solved by SLSQP from a feasible start gives the same
+    """The same QP (with the printing guard, BUILD_ROUNDING) solved by SLSQP from a feasible start gives the same
     preloads, to the printed decimals."""
-    result, problem = _problem(load_spec(PATH_SPEC), rounding=PRINT_ROUNDING)
+    result, problem = _problem(load_spec(PATH_SPEC), rounding=BUILD_ROUNDING)
     k = problem.stiffness
     start = np.full(3, 5.0)  # feasible: a large preload satisfies every constraint here
     assert np.all(problem.a @ start <= problem.b)
@@ -196,7 +197,7 @@ def test_lp_objectives_against_vertex_enumeration(tmp_path: Path) -> None:
         support,
         1.0,
         min_torque=np.zeros(3),
-        rounding=PRINT_ROUNDING,
+        rounding=BUILD_ROUNDING,
     )
     solved = solve_problem(guarded, "sum").preloads  # the solve's design is this, rounded
     assert float(np.sum(solved)) >= best - 1e-9  # the guard costs, never gains
@@ -371,7 +372,7 @@ def _whole_task_optimum(loaded: Any, objective: str) -> np.ndarray:
         limits.margin,
         None if limits.max_spring_torque is None else np.asarray(limits.max_spring_torque),
         None if limits.min_spring_torque is None else np.asarray(limits.min_spring_torque),
-        rounding=PRINT_ROUNDING,
+        rounding=BUILD_ROUNDING,
     )
     return solve_problem(problem, objective).preloads
 

@@ -53,7 +53,7 @@ from preloadcli.errors import InfeasibleError, SolverError, SpecError, TaskError
 from preloadcli.solvers.certified import row_solver
 from preloadcli.solvers.robust import (
     PRELOAD_DECIMALS,
-    PRINT_ROUNDING,
+    BUILD_ROUNDING,
     Conflict,
     InfeasibleProblem,
     RobustProblem,
@@ -284,7 +284,7 @@ def certified(loaded: LoadedSpec, result: SolveResult, budget: Budget | None = N
             result.home_pose,
             solver,
             budget=budget,
-            rounding=PRINT_ROUNDING,
+            rounding=BUILD_ROUNDING,
         )
         design = dataclasses.replace(  # the design as printed (its rows allow the rounding)
             design, preloads=np.round(design.preloads, PRELOAD_DECIMALS)
@@ -593,10 +593,10 @@ def solve_robust(loaded: LoadedSpec, *, objective: Objective | str | None = None
     Notes
     -----
     Printed designs pass ``check``: the solve aims at the margin plus a guard, for every row
-    ``PRINT_ROUNDING * ||a_r||_1`` (the most rounding the preloads to
-    :data:`~preloadcli.solvers.robust.PRELOAD_DECIMALS` decimals can move that actuator force;
-    about 2e-5 N for the paper's robot, growing as 1 / size) and ``PRINT_ROUNDING`` inside each
-    spring torque limit, and the preloads are then rounded to those decimals: the design
+    ``BUILD_ROUNDING * ||a_r||_1`` (the most rounding the preloads to
+    :data:`~preloadcli.solvers.robust.PRELOAD_DECIMALS` decimals, and then building a spring
+    from its printed assembly angle, can move that actuator force; about 4e-5 N for the paper's
+    robot, growing as 1 / size) and ``BUILD_ROUNDING`` inside each spring torque limit, and the preloads are then rounded to those decimals: the design
     reported, printed and evaluated is the rounded one. Where the guard leaves no feasible
     point (a feasible set thinner than the printing), the unguarded optimum is reported
     unrounded, with a note.
@@ -660,7 +660,7 @@ def solve_robust(loaded: LoadedSpec, *, objective: Objective | str | None = None
     else:
         notes.append(
             "No design meets the limits with the printing guard (the feasible set is thinner "
-            f"than the printing's rounding, {2 * PRINT_ROUNDING:g} N m): the preloads are the "
+            f"than the printing's rounding, {2 * BUILD_ROUNDING:g} N m): the preloads are the "
             "unguarded optimum, unrounded; use them at full precision (JSON report)."
         )
     evaluation = run.evaluation
@@ -744,7 +744,7 @@ def _solve_guarded(
     """
     from preloadcli.solvers.robust import SolverFailure, solve_problem
 
-    problem = build(PRINT_ROUNDING)
+    problem = build(BUILD_ROUNDING)
     try:
         try:
             return problem, solve_problem(problem, goal), True

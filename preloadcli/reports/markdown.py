@@ -21,7 +21,7 @@ from preloadcli.reports.models import (
     StaticsReport,
     StiffnessReport,
 )
-from preloadcli.solvers.robust import PRELOAD_DECIMALS
+from preloadcli.solvers.robust import PRELOAD_DECIMALS, angle_decimals
 from preloadcli.spec.text import printable, terminal_safe
 
 __all__ = [
@@ -106,13 +106,13 @@ def summary_lines(report: SolveReport | CheckReport) -> list[str]:
     is_ball = wrench.norm_bound is not None or wrench.reference is not None
     if is_ball and report.max_wrench_norm is not None:
         lines.append(
-            f"Largest admissible wrench norm: {report.max_wrench_norm:.4f} (spec: "
-            f"{wrench.bound:.4f}, mixed N / N m)."
+            f"Largest admissible wrench norm at the sampled poses: {report.max_wrench_norm:.4f} "
+            f"(spec: {wrench.bound:.4f}, mixed N / N m)."
         )
     elif report.max_wrench_scale is not None:
         lines.append(
-            f"Largest admissible scale of the wrench set: {report.max_wrench_scale:.4f} x the "
-            "spec's."
+            "Largest admissible scale of the wrench set at the sampled poses: "
+            f"{report.max_wrench_scale:.4f} x the spec's."
         )
     else:
         lines.append("Largest admissible wrench set: none (backlash even with no wrench).")
@@ -187,7 +187,10 @@ def robust_lines(report: SolveReport | CheckReport) -> list[str]:
         f"Elastic energy at the home pose: {robust.energy:.6g} J; largest preload "
         f"{robust.max_torque:.4f} N m."
     ]
-    lines += binding_lines(robust)
+    binding = binding_lines(robust)
+    if binding and isinstance(report, SolveReport) and report.certification_price is not None:
+        binding[0] = "Of the sampled optimum (the certified design refines it): " + binding[0]
+    lines += binding
     paper = robust.paper_method
     if paper is not None:
         fraction = paper.energy_saving_fraction
@@ -245,10 +248,18 @@ def limit_lines(report: SolveReport | CheckReport) -> list[str]:
     margin = report.min_margin
     _, unit = _effort(report)
     shown = 0.0 if abs(margin) < 1e-9 * max(1.0, report.epsilon) else margin
+    met = "met" if limits.meets_margin else "NOT MET"
     lines = [
-        f"Minimum margin above -epsilon: {shown:.6g} {unit} (required "
-        f"{limits.margin:g} {unit}: {'met' if limits.meets_margin else 'NOT MET'})."
+        f"Minimum margin above -epsilon at the {report.evaluated_poses} sampled poses: "
+        f"{shown:.6g} {unit} (required {limits.margin:g} {unit}: {met} there)."
     ]
+    certificate = report.certificate
+    bounds = [] if certificate is None else [b for b in certificate.lower_bound if b is not None]
+    if certificate is not None and certificate.status == "certified" and len(bounds) == 3:
+        lines.append(
+            "Margin over the continuous task (certified lower bound): at least "
+            f"{min(bounds) + report.epsilon:.6g} {unit}."
+        )
     robust = isinstance(report, SolveReport) and report.robust is not None
     if robust and report.certificate is None and abs(shown - limits.margin) < 1e-6:
         lines.append(
@@ -335,7 +346,8 @@ def design_table(report: SolveReport | CheckReport) -> Table:
             str(i + 1),
             # the robust solve rounds its design to these digits (and guards the margin for it)
             f"{report.preloads[i]:.{PRELOAD_DECIMALS}f}",
-            f"{report.assembly_angles_deg[i]:.4f}",
+            # enough digits that a spring built from the angle keeps its printed preload
+            f"{report.assembly_angles_deg[i]:.{angle_decimals(report.spring_stiffness[i])}f}",
             f"{report.spring_stiffness[i]:.4g}",
         ]
         if requirement is not None:

@@ -130,7 +130,8 @@ class CaseMargin(ReportModel):
     wrench: WrenchVector
     """The case's wrench [N, N, N m]."""
     min_actuator_force: Vector3
-    """Per actuator, the smallest effort over the task under this wrench [effort_unit]."""
+    """Per actuator, the smallest effort at the task's sampled poses under this wrench
+    [effort_unit]."""
     worst_pose: tuple[Pose, Pose, Pose]
     """Per actuator, the pose of that minimum."""
     backlash_free: bool
@@ -257,23 +258,25 @@ class DesignReport(ReportModel):
     evaluated_poses: int
     """How many poses the margins were evaluated at (a workspace: its grid and its boundary)."""
     min_actuator_force: Vector3
-    """Per actuator, the minimum effort over the task under the worst admissible wrench
-    [effort_unit]."""
+    """Per actuator, the minimum effort at the task's sampled poses (evaluated_poses) under the
+    worst admissible wrench [effort_unit]; over the continuous task see
+    certificate.lower_bound."""
     worst_pose: tuple[Pose, Pose, Pose]
     """Per actuator, the pose where that minimum occurs."""
     worst_wrench: tuple[WrenchVector, WrenchVector, WrenchVector]
     """Per actuator, the admissible wrench that produces that minimum [N, N, N m]."""
     max_wrench_norm: float | None
     """For a norm-bound wrench set: the largest bound (same norm as the spec's) for which the
-    design stays backlash-free over the task [N / N m]; null for other sets, or when the design
-    fails even under no wrench."""
+    design stays backlash-free at the sampled poses [N / N m]; null for other sets, or when the
+    design fails even under no wrench."""
     max_wrench_scale: float | None
     """The largest factor on the spec's wrench set (its centred part; the offset kept) for which
-    the design stays backlash-free; null when even the offset alone fails (or the set is a
-    point)."""
+    the design stays backlash-free at the sampled poses; null when even the offset alone fails
+    (or the set is a point)."""
     min_margin: float
-    """The smallest actuator effort over the task under the worst admissible wrench, plus
-    epsilon [effort_unit]: what limits.margin is compared with."""
+    """The smallest actuator effort at the sampled poses under the worst admissible wrench, plus
+    epsilon [effort_unit]: what limits.margin is compared with there (the certificate proves
+    the margin over the continuous task)."""
     min_margin_with_cases: float
     """min_margin taken also over every wrench of wrench.cases [effort_unit]: negative where
     backlash is possible (the batch summary's margin)."""

@@ -47,6 +47,8 @@ How it is solved, and what the answer guarantees:
 
 from __future__ import annotations
 
+import math
+
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -67,6 +69,19 @@ PROOF = 1e-9
 PRELOAD_DECIMALS = 6
 #: The most rounding to :data:`PRELOAD_DECIMALS` moves a preload [N m].
 PRINT_ROUNDING = 0.5 * 10.0**-PRELOAD_DECIMALS
+#: The most a spring built as printed deviates from the design [N m]: the preload's rounding,
+#: plus the printed assembly angle's (:func:`angle_decimals`) when it is built from the angle.
+#: The robust solve's guard and the certified design's rows allow this much.
+BUILD_ROUNDING = 2.0 * PRINT_ROUNDING
+
+
+def angle_decimals(stiffness: float) -> int:
+    """Decimals of an assembly angle [deg] printed for a spring of ``stiffness`` [N m/rad]: as
+    many as keep the preload of a spring built from the printed angle within
+    :data:`PRINT_ROUNDING` of the printed preload (at least 4)."""
+    per_degree = abs(float(stiffness)) * math.pi / 180.0  # N m per degree
+    needed = math.log10(max(per_degree * 0.5 / PRINT_ROUNDING, 1.0))
+    return max(4, math.ceil(needed - 1e-12))
 
 
 @dataclass(frozen=True)
