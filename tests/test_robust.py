@@ -26,8 +26,8 @@ from preloadcli.cli import app
 from preloadcli.core.statics import wrench_rows
 from preloadcli.errors import InfeasibleError, SpecError
 from preloadcli.solvers.robust import (
-    PRELOAD_DECIMALS,
     BUILD_ROUNDING,
+    PRELOAD_DECIMALS,
     PRINT_ROUNDING,
     RobustProblem,
     UnboundedProblem,

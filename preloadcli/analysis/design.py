@@ -52,8 +52,8 @@ from preloadcli.core.statics import (
 from preloadcli.errors import InfeasibleError, SolverError, SpecError, TaskError
 from preloadcli.solvers.certified import row_solver
 from preloadcli.solvers.robust import (
-    PRELOAD_DECIMALS,
     BUILD_ROUNDING,
+    PRELOAD_DECIMALS,
     Conflict,
     InfeasibleProblem,
     RobustProblem,

@@ -48,7 +48,6 @@ How it is solved, and what the answer guarantees:
 from __future__ import annotations
 
 import math
-
 from dataclasses import dataclass, field, replace
 
 import numpy as np
