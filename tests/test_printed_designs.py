@@ -141,8 +141,9 @@ def test_stiff_springs_built_from_their_printed_angles_are_certified(tmp_path: P
 
 def test_a_feasible_set_thinner_than_the_printing_keeps_full_precision(tmp_path: Path) -> None:
     """Spring 1's torque window only 4e-7 N m wider than its travel over the path: the printing
-    guard (1e-6 N m inside each limit: the preload's and the angle's rounding) leaves no point, so the unguarded optimum is reported at
-    full precision with a note, and passes check as the JSON report gives it."""
+    guard (1e-6 N m inside each limit: the preload's and the angle's rounding) leaves no point,
+    so the unguarded optimum is reported at full precision with a note, and passes check as the
+    JSON report gives it."""
     from preloadcli.analysis import DesignPreloads, check, solve
     from preloadcli.spec import spec_from_dict
 

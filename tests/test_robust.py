@@ -103,8 +103,8 @@ def test_sec_6_2_1_robust_design_passes_check_with_zero_margin() -> None:
 
 
 def test_robust_optimum_equals_an_independent_scipy_solve() -> None:
-    """The same QP (with the printing guard, BUILD_ROUNDING) solved by SLSQP from a feasible start gives the same
-    preloads, to the printed decimals."""
+    """The same QP (with the printing guard, BUILD_ROUNDING) solved by SLSQP from a feasible
+    start gives the same preloads, to the printed decimals."""
     result, problem = _problem(load_spec(PATH_SPEC), rounding=BUILD_ROUNDING)
     k = problem.stiffness
     start = np.full(3, 5.0)  # feasible: a large preload satisfies every constraint here

@@ -596,8 +596,9 @@ def solve_robust(loaded: LoadedSpec, *, objective: Objective | str | None = None
     ``BUILD_ROUNDING * ||a_r||_1`` (the most rounding the preloads to
     :data:`~preloadcli.solvers.robust.PRELOAD_DECIMALS` decimals, and then building a spring
     from its printed assembly angle, can move that actuator force; about 4e-5 N for the paper's
-    robot, growing as 1 / size) and ``BUILD_ROUNDING`` inside each spring torque limit, and the preloads are then rounded to those decimals: the design
-    reported, printed and evaluated is the rounded one. Where the guard leaves no feasible
+    robot, growing as 1 / size) and ``BUILD_ROUNDING`` inside each spring torque limit, and the
+    preloads are then rounded to those decimals: the design reported, printed and evaluated is
+    the rounded one. Where the guard leaves no feasible
     point (a feasible set thinner than the printing), the unguarded optimum is reported
     unrounded, with a note.
 
