@@ -37,11 +37,14 @@ import numpy as np
 PACKAGE = "preloadcli."
 
 #: ``pi/2`` and ``pi/4`` as doubles, and what the double ``pi/2`` lacks of the real one.
-#: LLVM fast-math flags of the check kernel's body (:func:`compile_pure` with ``fast``): fused
+#: LLVM fast-math flags of the check kernel's body (:func:`compile_pure`'s ``fastmath``): fused
 #: multiply-adds and reciprocals, each within an ulp or two; never ``nnan``, ``ninf``,
-#: ``nsz`` or reassociation, so NaN, infinities and signed zeros propagate as in numpy and
+#: ``nsz`` or reassociation, so that NaN, infinities and signed zeros propagate as in numpy and
 #: sums keep their order.
 FAST_MATH = frozenset({"contract", "arcp"})
+#: The flags of the compiled :func:`arctan2`: fused multiply-adds only (its divisions stay
+#: exact, so that it stays within an ulp of numpy's).
+ARCTAN_MATH = frozenset({"contract"})
 HALF_PI = 1.5707963267948966
 QUARTER_PI = 0.7853981633974483
 HALF_PI_LOW = 6.123233995736766e-17
@@ -112,7 +115,7 @@ def namespace() -> types.ModuleType:
     space = types.ModuleType("preloadcli.core.compiled.xp")
     for name in ("sqrt", "sin", "cos", "square", "absolute"):
         setattr(space, name, getattr(np, name))
-    space.arctan2 = compile_pure(arctan2)  # type: ignore[attr-defined]
+    space.arctan2 = compile_pure(arctan2, fastmath=ARCTAN_MATH)  # type: ignore[attr-defined]
     space.pi = float(np.pi)  # type: ignore[attr-defined]
     return space
 
@@ -157,7 +160,8 @@ def fingerprint(function: Callable[..., Any], bindings: Mapping[str, Any] | None
         digest.update(name.encode())
         add(getattr(value, "py_func", value))
     add(arctan2)
-    digest.update(repr(sorted(FAST_MATH)).encode())  # numba's cache does not see the flags
+    # numba's cache does not see the flags
+    digest.update(repr((sorted(FAST_MATH), sorted(ARCTAN_MATH))).encode())
     return digest.hexdigest()[:16]
 
 
@@ -168,7 +172,7 @@ def compile_pure(
     suffix: str = "",
     parallel: bool = False,
     cache: bool = False,
-    fast: bool = False,
+    fastmath: frozenset[str] = frozenset(),
 ) -> Any:
     """numba's compiled version of a pure function, its globals bound (module docstring).
 
@@ -188,20 +192,20 @@ def compile_pure(
         numba's ``parallel`` (``prange`` loops on all cores) and ``cache`` (on disk). The
         compiled function releases the GIL (``nogil``): threads of a pool can run it at once.
 
-    fast : bool
-        Compile ``function`` (and the plain functions it calls, unless bound) with the
-        :data:`FAST_MATH` flags. Bound functions keep their own: the compiled
-        :func:`arctan2` of :func:`namespace` stays within an ulp of numpy's.
+    fastmath : frozenset of str
+        LLVM fast-math flags (e.g. :data:`FAST_MATH`) for ``function`` and the plain functions
+        it calls, unless bound: bound functions keep their own (the compiled :func:`arctan2`
+        of :func:`namespace` has :data:`ARCTAN_MATH` and stays within an ulp of numpy's).
 
     Division follows numpy's error model (``x / 0`` is inf or NaN, never an exception), and
     the arithmetic is IEEE's, never reassociated, so that results equal numpy's to rounding
-    (to an ulp or two per operation with ``fast``).
+    (to an ulp or two per operation with ``fastmath``).
     """
     bound = dict(bindings or {})
     names = tuple((name, id(value)) for name, value in sorted(bound.items()))
-    key = (function, names, suffix, parallel, cache, fast)
+    key = (function, names, suffix, parallel, cache, fastmath)
     if key not in _COMPILED:
-        _COMPILED[key] = _compile(function, bound, suffix, parallel, cache, fast)
+        _COMPILED[key] = _compile(function, bound, suffix, parallel, cache, fastmath)
     return _COMPILED[key]
 
 
@@ -215,7 +219,7 @@ def _compile(
     suffix: str,
     parallel: bool,
     cache: bool,
-    fast: bool,
+    fastmath: frozenset[str],
 ) -> Any:
     import numba
 
@@ -226,7 +230,7 @@ def _compile(
         if name not in bindings:  # compiled with the bindings of the names it uses too
             names = called.__code__.co_names
             passed = {key: value for key, value in bindings.items() if key in names}
-            scope[name] = compile_pure(called, passed, fast=fast)
+            scope[name] = compile_pure(called, passed, fastmath=fastmath)
     scope.update(bindings)
     copy = types.FunctionType(
         function.__code__, scope, function.__name__, function.__defaults__, function.__closure__
@@ -240,5 +244,5 @@ def _compile(
         parallel=parallel,
         cache=cache,
         nogil=True,
-        fastmath=set(FAST_MATH) if fast else False,
+        fastmath=set(fastmath) if fastmath else False,
     )

@@ -18,7 +18,7 @@ the numpy kernel does (:func:`unwrap_chunks`, a second pass).
 
 The body and the leg functions are compiled with fused multiply-adds and reciprocals
 (:data:`preloadcli.core.compiled.FAST_MATH`: about 10 % faster; NaN, infinities and the order
-of sums as in numpy), the spring angles' ``arctan2`` without them.
+of sums as in numpy), the spring angles' ``arctan2`` with fused multiply-adds only.
 
 Compiled once per architecture and spring location (a few seconds), then loaded from numba's
 on-disk cache (about half a second per process, numba's import included): see
@@ -387,13 +387,16 @@ def _compiled_body(robot: Robot) -> Any:
     if key not in _LOADED:
         function = arch.leg_functions[robot.spring_location]
         space = compiled.namespace()
-        bindings = {"leg": compiled.compile_pure(function, fast=True), "xp": space}
+        bindings = {
+            "leg": compiled.compile_pure(function, fastmath=compiled.FAST_MATH),
+            "xp": space,
+        }
         # one compiled copy per leg function, named after it and after its code's digest
         # (numba's cache checks only this file's time stamp)
         suffix = f"_{function.__module__.rsplit('.', 1)[-1]}_{function.__name__}_"
         suffix += compiled.fingerprint(check_chunks, {"leg": function})
         _LOADED[key] = compiled.compile_pure(
-            check_chunks, bindings, suffix=suffix, cache=True, fast=True
+            check_chunks, bindings, suffix=suffix, cache=True, fastmath=compiled.FAST_MATH
         )
     return _LOADED[key]
 

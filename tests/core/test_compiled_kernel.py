@@ -205,13 +205,16 @@ def test_the_compiled_arctan2_is_within_one_ulp_of_numpy() -> None:
     x[:2000] = y[:2000] * rng.uniform(0.5, 2.0, 2000)  # around the reduction's switch
     y[:8] = [0.0, -0.0, 0.0, -0.0, 1.0, -1.0, 2.0, -2.0]
     x[:8] = [0.0, 0.0, -0.0, -0.0, 0.0, -0.0, -2.0, -2.0]
-    compiled_atan2 = compiled.compile_pure(compiled.arctan2)
+    compiled_atan2 = compiled.namespace().arctan2  # as the kernel compiles it (ARCTAN_MATH)
     values = np.array([compiled_atan2(a, b) for a, b in zip(y, x, strict=True)])
     expected = np.arctan2(y, x)
     assert np.array_equal(np.signbit(values), np.signbit(expected))
     assert np.all(np.abs(values - expected) <= np.spacing(np.abs(expected)))
-    plain = np.array([compiled.arctan2(a, b) for a, b in zip(y[:500], x[:500], strict=True)])
-    assert np.array_equal(plain, values[:500])  # the compiled function is the Python one
+    # the compiled function is the Python one (the fused multiply-adds apart: within an ulp)
+    plain = np.array([compiled.arctan2(a, b) for a, b in zip(y, x, strict=True)])
+    assert np.all(np.abs(plain - expected) <= np.spacing(np.abs(expected)))
+    assert np.all(np.abs(values - plain) <= np.spacing(np.abs(plain)))
+    assert np.mean(values == plain) > 0.5
 
 
 def test_auto_loads_the_compiled_kernel_only_where_it_pays(
