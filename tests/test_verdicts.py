@@ -107,3 +107,26 @@ def test_judge_fails_on_each_cause_alone() -> None:
         assert not verdict.passed and verdict.exit_code == 1
         assert len(verdict.reasons) == 1 and needle in verdict.reasons[0]
     assert judge(evaluation, limits, certified=True).passed
+
+
+def test_an_uncertified_design_fails_solve_and_batch_alike(tmp_path: Path) -> None:
+    """The red team's case: slider strokes exactly the range the 12 samples of the circle
+    reach (every slider leaves it between the samples, by 0.21 mm): solve's certificate is
+    not certified and it exits 1; batch, which solved it certified but judged the sampled
+    margins and limits only, passed it; it fails it now, with the same reason."""
+    data = yaml.safe_load(PATH_SPEC.read_text(encoding="utf-8"))
+    data["method"] = "robust"
+    data["task"]["path"]["samples"] = 12
+    data["robot"]["stroke"] = [-0.05635731410869168, -0.03464091615137752]
+    data["analysis"] = {"certify": {"max_boxes": 20_000}}
+    spec = tmp_path / "tiny-budget.yaml"
+    spec.write_text(yaml.safe_dump(data), encoding="utf-8")
+    solved = runner.invoke(app, ["solve", str(spec), "--format", "json"])
+    assert solved.exit_code == 1, solved.stderr
+    report = json.loads(solved.stdout)
+    assert report["backlash_free"] is True and report["limits"]["ok"] is True  # at the samples
+    assert report["certificate"]["status"] != "certified"
+    assert report["passed"] is False
+    (outcome,) = run_batch([spec], jobs=1).outcomes
+    assert (outcome.verdict, outcome.exit_code) == ("fail", 1)
+    assert "not certified" in outcome.message

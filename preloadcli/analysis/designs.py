@@ -219,9 +219,7 @@ def evaluate_design(
         return _failed(DesignFailure.solver_failure, str(error))
     unit = analysis.robot_of(loaded.spec).architecture.effort_unit
     certified = None if result.certification is None else result.certification.certified
-    verdict = analysis.judge(
-        result.evaluation, result.limits, certified=certified, effort_unit=unit
-    )
+    verdict = result.verdict
     failure = None
     if not verdict.passed:
         if not verdict.backlash_free:

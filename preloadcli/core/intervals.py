@@ -176,7 +176,7 @@ def _fix_zero_products(lo: FloatArray, hi: FloatArray, *factors: Any) -> tuple[A
         return lo, hi
     defined = ~np.isnan(factors[0])
     for factor in factors[1:]:
-        defined &= ~np.isnan(factor)
+        defined = defined & ~np.isnan(factor)  # broadcast: the factors' shapes may differ
     return np.where(np.isnan(lo) & defined, 0.0, lo), np.where(np.isnan(hi) & defined, 0.0, hi)
 
 

@@ -23,7 +23,6 @@ from preloadcli.analysis import (
     LimitsCheck,
     SolveResult,
     energy,
-    judge,
     robot_of,
 )
 from preloadcli.reports.models import (
@@ -247,12 +246,7 @@ def _design_fields(result: SolveResult | CheckResult) -> dict[str, Any]:
     evaluation, limits = result.evaluation, result.limits
     preloads, stiffness = result.preloads, result.stiffness
     certification = result.certification
-    verdict = judge(
-        evaluation,
-        limits,
-        certified=None if certification is None else certification.certified,
-        effort_unit=robot_of(result.spec).architecture.effort_unit,
-    )
+    verdict = result.verdict
     return {
         "home_pose": _floats(result.home_pose),
         "home_pose_source": result.home_pose_source,

@@ -265,7 +265,7 @@ def run_spec(path: str, mode: BatchMode) -> SpecOutcome:
         message = f"internal error: {type(error).__name__}: {error}"
         return outcome(Verdict.error, message, INTERNAL_ERROR)
     unit = analysis.robot_of(loaded.spec).architecture.effort_unit
-    verdict = analysis.judge(result.evaluation, result.limits, effort_unit=unit)
+    verdict = result.verdict  # the certificate counts, as in solve and check
     p1, p2, p3 = (float(v) for v in result.preloads)
     return SpecOutcome(
         path=path,

@@ -537,3 +537,15 @@ def test_the_floating_point_environment_is_the_default_one_the_rounding_assumes(
     assert tie[0] == 1.0 and (np.array([1.0]) + 2.0**-52)[0] > 1.0
     assert (np.array([-1.0]) - 2.0**-53)[0] == -1.0  # not rounded toward -inf either
     assert float((Interval.point(0.0) + smallest).hi) > smallest  # the subnormal step works
+
+
+def test_zero_times_the_entire_line_broadcasts_in_either_order() -> None:
+    """[0, 0] (B, k) times [-inf, inf] (B, 1) is [0, 0] (rounded outward) in either order; the
+    entire factor first used to raise numpy's broadcast error (the red team: a spring-only
+    tolerance's zero gradient times an unbounded J^-T entry, exit 3)."""
+    entire = Interval(np.full((2, 1), -np.inf), np.full((2, 1), np.inf))
+    zeros = Interval(np.zeros((2, 3)), np.zeros((2, 3)))
+    for product in (entire * zeros, zeros * entire):
+        assert product.lo.shape == (2, 3)
+        assert np.all(product.lo <= 0.0) and np.all(product.hi >= 0.0)
+        assert np.all(np.isfinite(product.lo)) and np.all(np.abs(product.hi) < 1e-300)
