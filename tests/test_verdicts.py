@@ -130,3 +130,6 @@ def test_an_uncertified_design_fails_solve_and_batch_alike(tmp_path: Path) -> No
     (outcome,) = run_batch([spec], jobs=1).outcomes
     assert (outcome.verdict, outcome.exit_code) == ("fail", 1)
     assert "not certified" in outcome.message
+    markdown = runner.invoke(app, ["solve", str(spec), "--format", "md"]).stdout
+    status = report["certificate"]["status"]
+    assert f"## Verdict: FAIL, certificate {status}: " in markdown  # no "FAIL certified over"

@@ -558,6 +558,9 @@ def verdict_heading(report: SolveReport | CheckReport | InfeasibleSolveReport) -
         scope = f"at {report.evaluated_poses} sampled poses"
     if report.passed:
         return f"Verdict: PASS, backlash-free {scope} and within the limits"
+    if report.certificate is not None:  # the certifier's outcome, not a claim of certification
+        status = report.certificate.status
+        return f"Verdict: FAIL, certificate {status}: " + "; ".join(report.reasons)
     return f"Verdict: FAIL {scope}: " + "; ".join(report.reasons)
 
 
