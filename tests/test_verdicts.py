@@ -133,3 +133,12 @@ def test_an_uncertified_design_fails_solve_and_batch_alike(tmp_path: Path) -> No
     markdown = runner.invoke(app, ["solve", str(spec), "--format", "md"]).stdout
     status = report["certificate"]["status"]
     assert f"## Verdict: FAIL, certificate {status}: " in markdown  # no "FAIL certified over"
+
+
+def test_a_batch_pass_says_what_it_covers(tmp_path: Path) -> None:
+    """A solved spec passes certified; a checked design section passes at its samples (the
+    batch's message says which, as solve and check do)."""
+    checked = SPECS / "wei-simaan-2010-experiment.yaml"  # has a design section: checked
+    outcomes = {o.path: o for o in run_batch([PATH_SPEC, checked], jobs=1).outcomes}
+    assert outcomes[str(PATH_SPEC)].message.endswith(", certified over the continuous task")
+    assert outcomes[str(checked)].message.endswith(" sampled poses")

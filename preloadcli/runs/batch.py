@@ -266,13 +266,20 @@ def run_spec(path: str, mode: BatchMode) -> SpecOutcome:
         return outcome(Verdict.error, message, INTERNAL_ERROR)
     unit = analysis.robot_of(loaded.spec).architecture.effort_unit
     verdict = result.verdict  # the certificate counts, as in solve and check
+    message = verdict.summary
+    if verdict.passed:  # what the pass covers, as solve and check say it
+        certified = result.certification is not None and result.certification.certified
+        poses = len(result.evaluation.poses)
+        message += (
+            ", certified over the continuous task" if certified else f" at {poses} sampled poses"
+        )
     p1, p2, p3 = (float(v) for v in result.preloads)
     return SpecOutcome(
         path=path,
         mode=chosen,
         verdict=Verdict.passed if verdict.passed else Verdict.failed,
         exit_code=verdict.exit_code,
-        message=verdict.summary,
+        message=message,
         name=name,
         preloads=(p1, p2, p3),
         min_margin=verdict.min_margin_with_cases,
