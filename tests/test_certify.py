@@ -203,6 +203,22 @@ def test_a_sampled_verdict_says_it_is_sampled() -> None:
     assert document["verdict_scope"] == "sampled" and document["certificate"] is None
 
 
+def test_a_sampled_verdict_with_tolerances_says_it_is_the_nominal_robots(tmp_path: Path) -> None:
+    """With tolerances in the spec, a check without --certify covers the nominal robot only,
+    and says so (the red team)."""
+    data = _data(PATH_SPEC)
+    data["tolerances"] = {"springs": {"stiffness": "10 %"}}
+    spec = tmp_path / "toleranced.yaml"
+    spec.write_text(yaml.safe_dump(data))
+    preloads = ",".join(map(str, TABLE_2))
+    result = runner.invoke(app, ["check", str(spec), "--preloads", preloads])
+    assert result.exit_code == 0
+    text = " ".join(result.stdout.split())
+    assert "at 360 sampled poses of the nominal robot (not of the spec's tolerances)" in text
+    plain = runner.invoke(app, ["check", str(PATH_SPEC), "--preloads", preloads])
+    assert "nominal robot" not in plain.stdout
+
+
 def test_a_crossed_singularity_is_refused_by_check_certify(tmp_path: Path) -> None:
     """A segment across the direct singularity of the Sec. 6.2 robot at -50 deg (between its
     samples): check --certify refuses it (exit 2) naming the singularity, as the sampled check

@@ -87,10 +87,12 @@ def summary_lines(report: SolveReport | CheckReport) -> list[str]:
         "every admissible wrench and every listed case"
     )
     if report.certificate is None:
+        toleranced = bool(report.spec.tolerances.model_dump(exclude_defaults=True))
+        robot = " of the nominal robot (not of the spec's tolerances)" if toleranced else ""
         lines = [
-            f"Verdict: {_free(report.backlash_free)} at {report.evaluated_poses} sampled poses "
-            f"({rule}); nothing is proven between the samples (check --certify proves it over "
-            "the continuous task)."
+            f"Verdict: {_free(report.backlash_free)} at {report.evaluated_poses} sampled poses"
+            f"{robot} ({rule}); nothing is proven between the samples (check --certify proves "
+            "it over the continuous task)."
         ]
     else:
         lines = certificate_lines(report) + [
