@@ -69,9 +69,12 @@ FULL, ANGLES, GIVEN_ANGLES = 0, 1, 2
 #: ``numerator / growth < ratio`` implies ``numerator < ratio * growth * SLACK`` in floating
 #: point: the bounds divide only where the quotient may be a new minimum.
 SLACK = 1.0 + 2.0**-50
-#: Chunks per call of the compiled body: calls run in a pool of threads (the body releases the
-#: GIL), and progress is reported after each.
-CALL_CHUNKS = 8
+#: Calls of the compiled body per thread: the chunks are split into ``CALLS_PER_THREAD *
+#: threads`` calls run in a pool of threads (the body releases the GIL), progress reported
+#: after each. Few large calls are fastest (1e7 poses on 2 threads, ``benchmarks/run.py
+#: --child kernel-numba 10000000 3``: 0.47 s in 4 calls, 0.49 s in 20, 0.63 s in 77); two per
+#: thread leave some room for a thread the machine slows down.
+CALLS_PER_THREAD = 2
 
 
 def leg(xp: Any, cx: float, cy: float, *parameters: float) -> tuple[Any, ...]:
@@ -477,8 +480,10 @@ def compiled_check(
     lock = threading.Lock()
     finished = [0]
 
+    per_call = max(1, -(-chunks // (CALLS_PER_THREAD * max(threads, 1))))
+
     def call(c0: int, mode: int, relative: FloatArray) -> None:
-        c1 = min(chunks, c0 + CALL_CHUNKS)
+        c1 = min(chunks, c0 + per_call)
         body(
             poses,
             mode,
@@ -508,7 +513,7 @@ def compiled_check(
                 progress(finished[0], n)
 
     def run(mode: int, relative: FloatArray) -> None:
-        starts = range(0, chunks, CALL_CHUNKS)  # whole arrays: one compiled signature
+        starts = range(0, chunks, per_call)  # whole arrays: one compiled signature
         if threads <= 1 or len(starts) < 2:
             for c0 in starts:
                 call(c0, mode, relative)

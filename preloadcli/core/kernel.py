@@ -196,7 +196,7 @@ def check_kernel(
         compiled kernel runs a path's chunks in parallel too, in two passes).
     progress : callable, optional
         Called as ``progress(done, total)`` poses after each chunk (from the worker threads;
-        the compiled kernel: after every 32 chunks, from the calling thread).
+        the compiled kernel: after each of its calls, two per thread).
     backend : {"auto", "numpy", "numba"}
         ``"numpy"``: this module (the reference); ``"numba"``: the compiled kernel
         (:mod:`preloadcli.core.compiled_kernel`, same results to rounding; needs the ``[fast]``
