@@ -234,27 +234,23 @@ def test_stiffness_study_of_every_architecture_is_the_hessian_of_the_joint_energ
     kp = np.asarray(result.actuator_stiffness)
     ks = np.asarray(result.spring_stiffness)
     robot = robot_of(loaded.spec)
+    steps = np.array([1e-5, 1e-5, 1e-4])
+    signs = np.array([(1, 1), (1, -1), (-1, 1), (-1, -1)])  # corners of a mixed difference
     for index in (0, len(result.poses) // 2):
         x0 = result.poses[index]
         base = kinematics(robot, x0[None])
-        q0, psi0 = base.q[0], base.psi[0]
-
-        def energy(x: np.ndarray, q0: np.ndarray = q0, psi0: np.ndarray = psi0) -> float:
-            k = kinematics(robot, x[None])
-            dpsi = np.angle(np.exp(1j * (k.psi[0] - psi0)))  # small, across the wrap
-            return float(0.5 * kp @ (k.q[0] - q0) ** 2 + 0.5 * ks @ dpsi**2)
-
-        steps = np.array([1e-5, 1e-5, 1e-4])
-        hessian = np.empty((3, 3))
-        for a in range(3):
-            for b in range(3):
-                ea, eb = np.eye(3)[a] * steps[a], np.eye(3)[b] * steps[b]
-                hessian[a, b] = (
-                    energy(x0 + ea + eb)
-                    - energy(x0 + ea - eb)
-                    - energy(x0 - ea + eb)
-                    + energy(x0 - ea - eb)
-                ) / (4 * steps[a] * steps[b])
+        # every displaced pose of the 3 x 3 mixed differences at once: (a, b, corner, xyz)
+        shift = np.eye(3) * steps
+        displaced = (
+            x0
+            + signs[None, None, :, :1] * shift[:, None, None, :]
+            + signs[None, None, :, 1:] * shift[None, :, None, :]
+        )
+        k = kinematics(robot, displaced.reshape(-1, 3))
+        dpsi = np.angle(np.exp(1j * (k.psi - base.psi)))  # small, across the wrap
+        energy = 0.5 * (k.q - base.q) ** 2 @ kp + 0.5 * dpsi**2 @ ks
+        energy = energy.reshape(3, 3, 4)
+        hessian = (energy @ np.array([1.0, -1.0, -1.0, 1.0])) / (4 * np.outer(steps, steps))
         expected = result.k_flex[index]
         assert np.allclose(hessian, expected, rtol=1e-4, atol=1e-6 * np.abs(expected).max())
         # the flexures only add stiffness: K_flex - K_without is positive semi-definite

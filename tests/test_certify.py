@@ -219,20 +219,27 @@ def test_a_sampled_verdict_with_tolerances_says_it_is_the_nominal_robots(tmp_pat
     assert "nominal robot" not in plain.stdout
 
 
+def _segment_at_minus_50_deg(folder: Path, start: list[str], end: list[str], samples: int) -> Path:
+    """The Sec. 6.2 spec (robust) on a straight segment at -50 deg, where the robot has a
+    direct singularity on the x axis."""
+    data = _data(PATH_SPEC, method="robust")
+    data["task"] = {
+        "path": {
+            "segment": {"start": start, "end": end},
+            "orientation": "-50 deg",
+            "samples": samples,
+        }
+    }
+    spec = folder / "segment.yaml"
+    spec.write_text(yaml.safe_dump(data))
+    return spec
+
+
 def test_a_crossed_singularity_is_refused_by_check_certify(tmp_path: Path) -> None:
     """A segment across the direct singularity of the Sec. 6.2 robot at -50 deg (between its
     samples): check --certify refuses it (exit 2) naming the singularity, as the sampled check
     and solve do (tests/test_crossings.py)."""
-    data = _data(PATH_SPEC, method="robust")
-    data["task"] = {
-        "path": {
-            "segment": {"start": ["10 mm", "0 mm"], "end": ["18 mm", "0 mm"]},
-            "orientation": "-50 deg",
-            "samples": 5,
-        }
-    }
-    spec = tmp_path / "across.yaml"
-    spec.write_text(yaml.safe_dump(data))
+    spec = _segment_at_minus_50_deg(tmp_path, ["10 mm", "0 mm"], ["18 mm", "0 mm"], 5)
     result = runner.invoke(
         app, ["check", str(spec), "--preloads", ",".join(map(str, TABLE_2)), "--certify"]
     )
@@ -247,16 +254,8 @@ def test_a_singularity_crossed_twice_between_two_samples_is_found_by_the_certifi
     has one sign at both, so the sampled crossing test cannot see it; found by the red team):
     the sampled check passes it, at its samples only; check --certify finds the backlash
     between them, and solve certifies no design and says where the sampled optimum fails."""
-    data = _data(PATH_SPEC, method="robust")
-    data["task"] = {
-        "path": {
-            "segment": {"start": ["10.58825 mm", "-4.8 mm"], "end": ["19.87925 mm", "4.8 mm"]},
-            "orientation": "-50 deg",
-            "samples": 2,
-        }
-    }
-    spec = tmp_path / "twice.yaml"
-    spec.write_text(yaml.safe_dump(data))
+    start, end = ["10.58825 mm", "-4.8 mm"], ["19.87925 mm", "4.8 mm"]
+    spec = _segment_at_minus_50_deg(tmp_path, start, end, 2)
     loaded = load_spec(spec)
     sampled = solve(loaded, certify=False)
     assert sampled.passed and sampled.certification is None

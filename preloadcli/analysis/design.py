@@ -39,7 +39,7 @@ from preloadcli.analysis.model import (
     workspace_edge,
     wrench_set_of,
 )
-from preloadcli.analysis.verdict import DesignVerdict, judge
+from preloadcli.analysis.verdict import Judged
 from preloadcli.core.certifier import MAX_TRUST, Budget, CertifiedDesign, InfeasibleRows
 from preloadcli.core.linalg import frobenius_condition, inverse3
 from preloadcli.core.preload import KKTRequirement, PaperPreload, kkt_requirements, paper_preload
@@ -88,7 +88,7 @@ class Requirement:
 
 
 @dataclass(frozen=True)
-class SolveResult:
+class SolveResult(Judged):
     """The outcome of ``preload solve``.
 
     Attributes
@@ -158,21 +158,6 @@ class SolveResult:
     certification: CertificationResult | None = None
     sampled_preloads: FloatArray | None = None
     certified_design: CertifiedDesign | None = None
-
-    @property
-    def passed(self) -> bool:
-        """Backlash-free and within every design limit at the sampled poses, and certified over
-        the continuous task unless certification was switched off: the exit-0 verdict
-        (:func:`judge`)."""
-        return self.verdict.passed
-
-    @property
-    def verdict(self) -> DesignVerdict:
-        """The verdict (:func:`judge`) of the margins, the limits and the certificate where
-        one was computed: what every command, the batch and the reports give."""
-        certified = None if self.certification is None else self.certification.certified
-        unit = robot_of(self.spec).architecture.effort_unit
-        return judge(self.evaluation, self.limits, certified=certified, effort_unit=unit)
 
     @property
     def certification_price(self) -> tuple[float, float] | None:

@@ -15,9 +15,11 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 if TYPE_CHECKING:
+    from preloadcli.analysis.certification import CertificationResult
     from preloadcli.analysis.evaluation import Evaluation, LimitsCheck
+    from preloadcli.spec import Spec
 
-__all__ = ["DesignVerdict", "judge"]
+__all__ = ["DesignVerdict", "Judged", "judge"]
 
 
 @dataclass(frozen=True)
@@ -119,3 +121,28 @@ def judge(
         min_margin_with_cases=lowest + float(evaluation.epsilon),
         reasons=tuple(reasons),
     )
+
+
+class Judged:
+    """The verdict of a result of ``solve`` or ``check`` (a base of both): its margins, its
+    limits and its certificate where one was computed, judged once by :func:`judge`."""
+
+    spec: Spec
+    evaluation: Evaluation
+    limits: LimitsCheck
+    certification: CertificationResult | None
+
+    @property
+    def verdict(self) -> DesignVerdict:
+        """What every command, the batch, the sweep and the reports give."""
+        from preloadcli.analysis.model import robot_of
+
+        certified = None if self.certification is None else self.certification.certified
+        unit = robot_of(self.spec).architecture.effort_unit
+        return judge(self.evaluation, self.limits, certified=certified, effort_unit=unit)
+
+    @property
+    def passed(self) -> bool:
+        """Backlash-free and within every design limit at the sampled poses, and certified
+        over the continuous task where a certificate was computed: the exit-0 verdict."""
+        return self.verdict.passed

@@ -33,11 +33,10 @@ from preloadcli.analysis.model import (
     check_crossings,
     describe_pose,
     home_spring_angles,
-    robot_of,
     task_with_boundary,
     wrench_set_of,
 )
-from preloadcli.analysis.verdict import DesignVerdict, judge
+from preloadcli.analysis.verdict import Judged
 from preloadcli.core.certifier import Budget
 from preloadcli.core.robot import (
     FloatArray,
@@ -271,7 +270,7 @@ class MonteCarloResult:
 
 
 @dataclass(frozen=True)
-class CheckResult:
+class CheckResult(Judged):
     """The outcome of ``preload check``.
 
     Attributes
@@ -327,21 +326,6 @@ class CheckResult:
     notes: tuple[str, ...] = field(default=())
     certification: CertificationResult | None = None
     tolerance_sample: ToleranceSample | None = None
-
-    @property
-    def passed(self) -> bool:
-        """Backlash-free and within every design limit at the sampled poses, and certified
-        over the continuous task when a certificate was asked for: the exit-0 verdict
-        (:func:`judge`)."""
-        return self.verdict.passed
-
-    @property
-    def verdict(self) -> DesignVerdict:
-        """The verdict (:func:`judge`) of the margins, the limits and the certificate where
-        one was computed: what every command, the batch and the reports give."""
-        certified = None if self.certification is None else self.certification.certified
-        unit = robot_of(self.spec).architecture.effort_unit
-        return judge(self.evaluation, self.limits, certified=certified, effort_unit=unit)
 
 
 def sample_wrench_surface(

@@ -1201,11 +1201,16 @@ def stiffness_indices_figure(
 Progress = Callable[[int, int], None]
 
 
-def _draw_all(drawers: list[Callable[[], Path]], progress: Progress | None) -> list[Path]:
-    """Run the figure functions in order, reporting ``progress(done, total)`` after each."""
+def _draw_all(
+    drawers: Sequence[Callable[[], Path | None]], progress: Progress | None
+) -> list[Path]:
+    """Run the figure functions in order, reporting ``progress(done, total)`` after each; the
+    files written (a drawer returns None for a figure its data does not have)."""
     paths = []
     for index, draw in enumerate(drawers):
-        paths.append(draw())
+        path = draw()
+        if path is not None:
+            paths.append(path)
         if progress is not None:
             progress(index + 1, len(drawers))
     return paths
@@ -1517,18 +1522,13 @@ def sweep_figures(
 ) -> list[Path]:
     """The figures of a sweep: the objective over the varied values, and (with stiffness
     indices) the Pareto front of energy against stiffness; files ``sweep-<figure>.<fmt>``."""
-    drawers: list[Callable[[], Path | None]] = [
-        lambda: sweep_objective_figure(folder, report, fmt=fmt),
-        lambda: sweep_pareto_figure(folder, report, fmt=fmt),
-    ]
-    paths = []
-    for number, draw in enumerate(drawers):
-        path = draw()
-        if path is not None:
-            paths.append(path)
-        if progress is not None:
-            progress(number + 1, len(drawers))
-    return paths
+    return _draw_all(
+        [
+            lambda: sweep_objective_figure(folder, report, fmt=fmt),
+            lambda: sweep_pareto_figure(folder, report, fmt=fmt),
+        ],
+        progress,
+    )
 
 
 def synthesis_figures(
