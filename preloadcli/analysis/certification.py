@@ -30,6 +30,7 @@ from preloadcli.analysis.model import (
 from preloadcli.analysis.motion import certified_motion, motion_efforts
 from preloadcli.analysis.springs import certified_limits, is_real
 from preloadcli.core import numeric
+from preloadcli.core.architectures import ARCHITECTURES
 from preloadcli.core.certifier import (
     Budget,
     Certificate,
@@ -47,7 +48,7 @@ from preloadcli.core.effort import angle_changes, effort_terms, model_at
 from preloadcli.core.kernel import check_kernel
 from preloadcli.core.robot import FloatArray, kinematics
 from preloadcli.core.statics import wrench_rows
-from preloadcli.spec import LoadedSpec, PrrRobot, Spec
+from preloadcli.spec import LoadedSpec, Spec
 
 __all__ = [
     "CertificationResult",
@@ -72,7 +73,8 @@ def tolerances_of(spec: Spec) -> Tolerances:
     expanded = spec.robot.expanded()
     geometry: list[tuple[int, tuple[tuple[str, float], ...]]] = []
     names: list[str] = []
-    shorthand = isinstance(spec.robot, PrrRobot)
+    shorthand = spec.robot.legs is None  # a shorthand (robot_tol has its fields then)
+    architecture = ARCHITECTURES[spec.robot.architecture]
     for leg_index, leg in enumerate(expanded.legs):
         label = f"leg {leg_index + 1}"
         core = leg.to_core()
@@ -91,20 +93,12 @@ def tolerances_of(spec: Spec) -> Tolerances:
         if shorthand and robot_tol.leg_length:
             geometry.append((leg_index, (("length", robot_tol.leg_length),)))
             names.append(f"robot.leg_length ({label})")
-        for key, fields in (
-            ("base", ("base_x", "base_y")),
-            ("anchor", ("anchor_x", "anchor_y")),
-        ):
-            width = getattr(robot_tol, key)
-            if width:
-                for name in fields:
-                    geometry.append((leg_index, ((name, width),)))
-                    names.append(f"robot.legs.{key} {name[-1]} ({label})")
-        for key in ("length", "direction", "proximal", "distal"):
-            width = getattr(robot_tol, key)
-            if width:
-                geometry.append((leg_index, ((key, width),)))
-                names.append(f"robot.legs.{key} ({label})")
+        for field in architecture.leg_fields:
+            width = float(getattr(robot_tol, field.name, None) or 0.0) if field.tolerance else 0.0
+            for name in field.core_fields if width > 0 else ():
+                geometry.append((leg_index, ((name, width),)))
+                coordinate = f" {name[-1]}" if field.dimension == "point" else ""
+                names.append(f"robot.legs.{field.name}{coordinate} ({label})")
     stiffness = (springs_tol.stiffness or 0.0,) * 3
     angle = (springs_tol.assembly_angle or 0.0,) * 3
     names += [f"springs.stiffness (spring {k + 1})" for k in range(3) if stiffness[k]]

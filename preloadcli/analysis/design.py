@@ -1206,13 +1206,15 @@ def _explain_conflict(
         }
     parts += [f"spring {k + 1} {names[side]}" for k, side in conflict.bounds]
     margin = spec.limits.margin
-    unit = robot_of(spec).architecture.effort_unit
+    architecture = robot_of(spec).architecture
+    unit = architecture.effort_unit
     required = f"-epsilon + margin = {-spec.actuators.epsilon + margin:g} {unit}"
     cases = " (and >= -epsilon under every wrench case)" if spec.wrench.cases else ""
     limited = spec.limits.max_spring_torque is not None or spec.limits.min_spring_torque is not None
     within = " within the spring limits" if limited or part or conflict.bounds else ""
     return (
-        f"no preload keeps every actuator force >= {required} under every admissible wrench"
+        f"no preload keeps every actuator {architecture.effort_noun} >= {required} under every "
+        "admissible wrench"
         f"{cases}{within} (short by at least {conflict.shortfall:.4g} {unit}); "
         "these constraints conflict: " + "; ".join(parts)
     )

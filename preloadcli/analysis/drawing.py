@@ -18,7 +18,7 @@ class RobotDrawing:
     Attributes
     ----------
     architecture : str
-        ``"3-PRR"``, ``"3-RRR"`` or ``"3-RPR"``.
+        Its name (a key of :data:`preloadcli.core.architectures.ARCHITECTURES`).
     legs : tuple of ndarray, each shape (P, 2)
         Each leg's links as a polyline from the base to the platform joint.
     actuators : ndarray, shape (3, 2)
@@ -29,7 +29,7 @@ class RobotDrawing:
     platform : ndarray, shape (3, 2)
         The platform joints.
     rails : ndarray, shape (3, 2, 2) or None
-        For a 3-PRR, each slider's rail as a segment.
+        Each actuator's guide as a segment (a 3-PRR's slider rails), if it has one.
     base_outline : ndarray, shape (K, 2)
         A closed outline of the base (the paper's triangle for its robot, else the polygon of
         the legs' base points).
@@ -63,30 +63,20 @@ def robot_drawing(spec: Spec, pose: FloatArray) -> RobotDrawing:
         robot.architecture.leg_points(joints[i : i + 1, 0], joints[i : i + 1, 1], leg)[0]
         for i, leg in enumerate(robot.legs)
     )
-    name = robot.architecture.name
+    architecture = robot.architecture
+    name = architecture.name
     bases = np.array([[float(leg.base_x), float(leg.base_y)] for leg in robot.legs])
-    rails = None
+    actuators = np.array([architecture.actuator_point(points) for points in legs])
+    strokes = strokes_of(spec)
+    segments = [
+        architecture.rail(leg, strokes[i], float(kin.q[0, i])) for i, leg in enumerate(robot.legs)
+    ]
+    rails = None if any(segment is None for segment in segments) else np.array(segments)
     outline = bases
-    if name == "3-PRR":
-        actuators = np.array([points[0] for points in legs])  # the slider joints
-        strokes = strokes_of(spec)
-        segments = []
-        for i, leg in enumerate(robot.legs):
-            u = np.array([np.cos(leg.direction), np.sin(leg.direction)])
-            stroke = strokes[i]
-            if stroke is None:
-                half = abs(float(kin.q[0, i])) + float(leg.length)
-                stroke = (-half, half)
-            segments.append([bases[i] + stroke[0] * u, bases[i] + stroke[1] * u])
-        rails = np.array(segments)
-        shorthand = getattr(spec.robot, "base_radius", None)
-        if shorthand is not None:
-            angles = np.deg2rad(90.0 + 120.0 * np.arange(3))
-            outline = shorthand * np.stack([np.cos(angles), np.sin(angles)], axis=-1)
-    elif name == "3-RRR":
-        actuators = bases
-    else:
-        actuators = np.array([points.mean(axis=0) for points in legs])
+    shorthand = getattr(spec.robot, "base_radius", None)
+    if shorthand is not None:  # the paper's 3-PRR by its shorthand: its base triangle
+        angles = np.deg2rad(90.0 + 120.0 * np.arange(3))
+        outline = shorthand * np.stack([np.cos(angles), np.sin(angles)], axis=-1)
     location = spec.springs.location
     # each leg's polyline runs base -> (elbow ->) platform joint
     spring_point = {"platform": -1, "elbow": 1, "base": 0}[location]

@@ -32,6 +32,8 @@ from preloadcli.analysis import (
     strokes_of,
     task_poses_of,
 )
+from preloadcli.core.architecture import Architecture
+from preloadcli.core.architectures import ARCHITECTURES
 from preloadcli.core.ellipses import (
     ForceEllipses,
     force_ellipses,
@@ -51,7 +53,6 @@ from preloadcli.core.stiffness import (
 )
 from preloadcli.errors import OptionError, SpecError
 from preloadcli.spec import Disk, LoadedSpec, Polygon, PrrRobot, Rectangle, Spec
-from preloadcli.spec.models import REVOLUTE_ARCHITECTURES
 from preloadcli.vocabulary import VertexMap
 
 #: Default threshold of ``preload statics``' warning: poses where the condition number of
@@ -145,13 +146,8 @@ def _default_scan_region(spec: Spec) -> tuple[Region, str]:
     legs = spec.robot.expanded().legs
     bases = np.array([leg.base for leg in legs])
     centre = bases.mean(axis=0)
-    reach = max(
-        float(getattr(leg, "length", 0.0))
-        + float(getattr(leg, "proximal", 0.0))
-        + float(getattr(leg, "distal", 0.0))
-        + float(max(abs(v) for v in (getattr(leg, "stroke", None) or (0.0, 0.0))))
-        for leg in legs
-    )
+    architecture = ARCHITECTURES[robot.architecture]
+    reach = max(architecture.reach(leg.to_core(), getattr(leg, "stroke", None)) for leg in legs)
     radius = float(
         np.max(np.linalg.norm(bases - centre, axis=-1))
         + max(float(np.hypot(*leg.anchor)) for leg in legs)
@@ -409,16 +405,19 @@ class StaticsResult:
     notes: tuple[str, ...] = field(default=())
 
 
-STATICS_NOTES = (
-    "Force ellipses: the image of the unit ball of actuator forces [N] under J^T (Eq. 16) and of "
-    "spring torques [N m] under J^T J_psi_q^T (the b^T b term of Eq. 18), projected on the force "
-    "plane (fx, fy); axis angles from the base x axis.",
-    "Conditioning in SI units as in Fig. 6 (the moment row of J^T is in m): singular values, "
-    "condition numbers and the manipulability ratio (= |det J_psi_q| in 1/m^3) depend on that "
-    "choice; their zeros do not.",
-    "Springs enter the statics only through J_psi_q: the ellipses do not depend on the spring "
-    "stiffness or the preloads.",
-)
+def statics_notes(architecture: Architecture) -> tuple[str, ...]:
+    """What the statics study's quantities mean, in the units of ``architecture``'s efforts."""
+    noun, unit = architecture.effort_noun, architecture.effort_unit
+    return (
+        f"Force ellipses: the image of the unit ball of actuator {noun}s [{unit}] under J^T "
+        "(Eq. 16) and of spring torques [N m] under J^T J_psi_q^T (the b^T b term of Eq. 18), "
+        "projected on the force plane (fx, fy); axis angles from the base x axis.",
+        "Conditioning in SI units as in Fig. 6 (the moment row of J^T is in m): singular values, "
+        "condition numbers and the manipulability ratio (= |det J_psi_q| in "
+        f"{architecture.manipulability_unit}) depend on that choice; their zeros do not.",
+        "Springs enter the statics only through J_psi_q: the ellipses do not depend on the spring "
+        "stiffness or the preloads.",
+    )
 
 
 def statics_study(
@@ -446,12 +445,12 @@ def statics_study(
 
     Notes
     -----
-    Units: every quantity is in SI, as the paper's Fig. 6. ``J^T`` maps actuator forces [N] to
-    ``[f_x, f_y, m_z]`` [N, N, N m] and ``J^T J_psi_q^T`` maps spring torques [N m] to the same
-    wrench; neither is rescaled by a characteristic length, so singular values and condition
-    numbers mix N with N m (and m with rad). The spring stiffness, preloads and wrench set of the
-    spec do not enter: springs act on the statics only through ``J_psi_q``. Poses where ``J`` is
-    (nearly) singular beyond ``analysis.condition_limit`` are errors, as for ``solve``.
+    Units: every quantity is in SI, as the paper's Fig. 6. ``J^T`` maps actuator efforts [N or N m]
+    to ``[f_x, f_y, m_z]`` [N, N, N m] and ``J^T J_psi_q^T`` maps spring torques [N m] to the same
+    wrench; neither is rescaled by a characteristic length, so singular values and condition numbers
+    mix N with N m (and m with rad). The spring stiffness, preloads and wrench set of the spec do
+    not enter: springs act on the statics only through ``J_psi_q``. Poses where ``J`` is (nearly)
+    singular beyond ``analysis.condition_limit`` are errors, as for ``solve``.
     """
     if not condition_threshold > 1.0:
         raise SpecError(f"condition threshold {condition_threshold:g}: must be > 1")
@@ -479,7 +478,7 @@ def statics_study(
         near_singular=~(actuators.condition_number < condition_threshold),
         singularity=singularity,
         spec=spec,
-        notes=STATICS_NOTES,
+        notes=statics_notes(ARCHITECTURES[spec.robot.architecture]),
     )
 
 
@@ -541,7 +540,7 @@ class StiffnessResult:
 
 STIFFNESS_NOTES = (
     "K_flex = J^T K_P J + J^T J_psi_q^T K_S J_psi_q J (Eq. 37) neglects the second-order terms "
-    "(dJ^T/dx) tau of Eq. 33, as the paper does; it is exact where actuator forces and spring "
+    "(dJ^T/dx) tau of Eq. 33, as the paper does; it is exact where actuator efforts and spring "
     "torques vanish, so it does not depend on the preloads.",
     "SPI 1 uses the Frobenius norm. SPI 3's ellipsoid is {K~ dm : ||dm|| <= 1}, volume "
     "4/3 pi sigma_1 sigma_2 sigma_3 of K~; so defined it equals SPI 2 identically.",
@@ -592,8 +591,8 @@ def stiffness_study(
     """
     spec = loaded.spec
     if spec.actuators.stiffness is None:
-        revolute = spec.robot.architecture in REVOLUTE_ARCHITECTURES
-        unit, example = ("N m/rad", "50 N*m/rad") if revolute else ("N/m", "2000 N/m")
+        unit = ARCHITECTURES[spec.robot.architecture].stiffness_unit
+        example = {"N/m": "2000 N/m", "N m/rad": "50 N*m/rad"}[unit]
         raise SpecError(
             f"{loaded.path}: actuators.stiffness: required by the stiffness study (K_P of "
             f"Eq. 37 [{unit}]), e.g. `stiffness: {example}` under `actuators`"

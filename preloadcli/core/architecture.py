@@ -47,6 +47,9 @@ Number = Any
 
 ActuatorKind = Literal["prismatic", "revolute"]
 
+#: A link's frame: origin x, y and the angle of its x axis (numbers of any evaluator).
+Frame = tuple[Any, Any, Any]
+
 #: A leg function ``f(xp, cx, cy, *parameters)`` -> the fields of :class:`LegState`.
 LegFunction = Callable[..., tuple[Any, ...]]
 
@@ -109,8 +112,60 @@ class Leg:
         """A copy with some parameters replaced (e.g. by intervals)."""
         return dataclasses.replace(self, **changes)
 
-    #: Names of the parameters that are lengths [m] (toleranced as such).
-    LENGTHS: ClassVar[tuple[str, ...]] = ("base_x", "base_y", "anchor_x", "anchor_y")
+
+#: How a spec states a dimension of a leg: a point ``[x, y]`` [m], a length > 0 [m], an angle
+#: [rad], a sign (-1 or +1), or an optional ``[min, max]`` range of the actuated coordinate: of
+#: a slider's position (any sign) or of a leg's length (> 0) [m].
+LegDimension = Literal["point", "length", "angle", "sign", "position_range", "length_range"]
+
+
+@dataclass(frozen=True)
+class LegField:
+    """One dimension of a leg as a spec states it: the registry's entry from which the spec's
+    leg model, its tolerances and the plausibility checks are derived.
+
+    Attributes
+    ----------
+    name : str
+        Its key under ``robot.legs[i]`` (and under ``tolerances.robot`` if it has a tolerance).
+    dimension : LegDimension
+        What it is (:data:`LegDimension`); a point sets the core leg's ``<name>_x`` and
+        ``<name>_y``, a range sets nothing of the core leg (it is a limit, not a dimension).
+    doc : str
+        What it means, with its unit (the spec's schema and documentation show it).
+    default : int or float or None
+        Its value when a spec leaves it out; None: required (a range: optional, no limit).
+    tolerance : str
+        What a tolerance of it means, with its unit; "" when it cannot be toleranced.
+    """
+
+    name: str
+    dimension: LegDimension
+    doc: str
+    default: int | float | None = None
+    tolerance: str = ""
+
+    @property
+    def core_fields(self) -> tuple[str, ...]:
+        """The fields of the core leg it sets (:class:`Leg` and the architecture's subclass)."""
+        if self.dimension == "point":
+            return (f"{self.name}_x", f"{self.name}_y")
+        if self.dimension.endswith("_range"):
+            return ()
+        return (self.name,)
+
+
+#: The platform joint, which every leg has.
+ANCHOR = LegField(
+    "anchor",
+    "point",
+    "The platform joint in the platform frame [m] (relative to the platform's reference point, "
+    "whose pose the task gives).",
+    tolerance="Each coordinate of each platform joint (platform frame) [m].",
+)
+
+#: What a tolerance of a leg's base point means, whatever the point is.
+BASE_TOLERANCE = "Each coordinate of each leg's base point [m]."
 
 
 class Architecture(ABC):
@@ -139,6 +194,21 @@ class Architecture(ABC):
     #: compiles (:mod:`preloadcli.core.compiled`).
     leg_functions: ClassVar[Mapping[str, LegFunction]]
 
+    #: The type of its legs' parameters (a :class:`Leg` subclass).
+    leg_type: ClassVar[type[Leg]]
+    #: A leg's dimensions as a spec states them, in order, the base point first and the
+    #: :data:`ANCHOR` among them: the spec's leg model, the tolerances it allows and the
+    #: plausibility checks are derived from these.
+    leg_fields: ClassVar[tuple[LegField, ...]]
+    #: What a leg is, in one sentence (the spec schema's description of the leg).
+    leg_doc: ClassVar[str]
+    #: What the robot is, in one sentence (the spec schema's description of the robot).
+    robot_doc: ClassVar[str]
+    #: The name of its spec models (``<model_name>Leg``, ``<model_name>Robot``), e.g. ``"Rrr"``.
+    model_name: ClassVar[str]
+    #: The leg's moving links, base to platform: what ``robot.legs[i].links`` lists, in order.
+    link_names: ClassVar[tuple[str, ...]]
+
     def leg(self, xp: Any, cx: Number, cy: Number, leg: Any, location: str) -> LegState:
         """The leg's state when its platform joint is at ``(cx, cy)`` [m] (base frame).
 
@@ -160,10 +230,66 @@ class Architecture(ABC):
         add)."""
         return ""
 
+    def reach(self, leg: Any, stroke: tuple[float, float] | None) -> float:
+        """How far the leg can hold its platform joint from its base point, at most [m]: an
+        estimate that bounds the region the workspace studies scan (``stroke`` the range of the
+        actuated coordinate, if the spec limits it)."""
+        return 0.0 if stroke is None else max(abs(stroke[0]), abs(stroke[1]))
+
+    def actuator_point(self, points: FloatArray) -> FloatArray:
+        """Where a drawing marks the leg's actuator, given :meth:`leg_points` at one pose
+        ``(P, 2)`` [m]: by default the actuated joint, the first point."""
+        return points[0]
+
+    def rail(self, leg: Any, stroke: tuple[float, float] | None, q: float) -> FloatArray | None:
+        """The guide an actuator moves along, as a segment ``(2, 2)`` [m] for drawing (``q`` its
+        coordinate at the drawn pose); None when it has none."""
+        return None
+
+    def link_frames(
+        self, xp: Any, cx: Number, cy: Number, leg: Any
+    ) -> tuple[Number, tuple[Frame, ...]]:
+        """``q`` and the frames ``(x, y, angle)`` of the leg's moving links (in the order of
+        :attr:`link_names`) when its platform joint is at ``C`` (docs/dynamics.md)."""
+        raise NotImplementedError(f"{self.name}: no link frames")
+
+    def actuator_axis(self, leg: Any) -> tuple[float, float] | None:
+        """The direction a prismatic actuator's moving mass slides in, when gravity does work
+        on it; None (the default) otherwise."""
+        return None
+
+    @property
+    def stiffness_unit(self) -> str:
+        """The unit of an actuator's stiffness: ``"N/m"`` or ``"N m/rad"``."""
+        return "N/m" if self.actuator == "prismatic" else "N m/rad"
+
+    @property
+    def mass_unit(self) -> str:
+        """The unit of an actuator's moving mass: ``"kg"`` (a carriage, or a drive's inertia
+        reflected on a length) or ``"kg m^2"`` (a rotor)."""
+        return "kg" if self.actuator == "prismatic" else "kg m^2"
+
     @property
     def effort_unit(self) -> str:
         """The unit of an actuator effort: ``"N"`` or ``"N m"``."""
         return "N" if self.actuator == "prismatic" else "N m"
+
+    @property
+    def effort_noun(self) -> str:
+        """What an actuator effort is: ``"force"`` or ``"torque"``."""
+        return "force" if self.actuator == "prismatic" else "torque"
+
+    @property
+    def per_effort(self) -> str:
+        """The unit of a force per actuator effort (``J^T``'s force rows): ``"N/N"`` or
+        ``"N/(N m)"``."""
+        return "N/N" if self.actuator == "prismatic" else "N/(N m)"
+
+    @property
+    def manipulability_unit(self) -> str:
+        """The unit of ``|det J_psi_q|`` (``J_psi_q = dpsi/dq``, rad per actuated coordinate):
+        ``"1/m^3"``, or ``"1"`` for revolute actuators."""
+        return "1/m^3" if self.actuator == "prismatic" else "1"
 
     @property
     def coordinate_unit(self) -> str:

@@ -3,7 +3,7 @@
 Beyond the paper (which is quasi-static). The robot's bodies are the platform, each leg's
 moving links, and each actuator's moving part on the load side of its backlash. Every body's
 position and angle is a function of the pose ``x = (x, y, theta)``, written once per
-architecture from its leg functions (:data:`LINKS`); evaluated on second-order jets
+architecture from its leg functions (its ``link_frames``); evaluated on second-order jets
 (:mod:`preloadcli.core.jets`) of a motion ``x(t)``, they give every body's velocity and
 acceleration, and evaluated on unit directions, its Jacobian ``d(centre, angle)/dx``.
 
@@ -34,23 +34,19 @@ point, the task's ``(x, y)``; x axis at ``theta``).
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
 from preloadcli.core import intervals, jets, numeric
-from preloadcli.core.architecture import FloatArray, Robot, platform_joints
-from preloadcli.core.architectures.prr import slider_leg
-from preloadcli.core.architectures.rpr import platform_spring_leg as rpr_leg
-from preloadcli.core.architectures.rrr import platform_spring_leg as rrr_leg
+from preloadcli.core.architecture import FloatArray, Frame, Robot, platform_joints
 from preloadcli.core.intervals import Interval
 from preloadcli.core.timing import TimeLaw
 
 __all__ = [
     "Body",
-    "LINKS",
     "MassModel",
     "Motion",
     "MotionBounds",
@@ -63,60 +59,6 @@ __all__ = [
     "worst_loads",
     "wrench_parts",
 ]
-
-#: A link's frame: origin x, y and the angle of its x axis (numbers of any evaluator).
-Frame = tuple[Any, Any, Any]
-
-
-def _prr_links(xp: Any, cx: Any, cy: Any, leg: Any) -> tuple[Any, tuple[Frame, ...]]:
-    """3-PRR leg: ``q`` and the leg S -> C (its frame at S, x towards C)."""
-    state = slider_leg(
-        xp, cx, cy, leg.base_x, leg.base_y, leg.direction, leg.length, leg.working_mode
-    )
-    q, sx, sy = state[0], state[3], state[4]  # s = S - C
-    return q, ((cx + sx, cy + sy, xp.arctan2(-sy, -sx)),)
-
-
-def _rrr_links(xp: Any, cx: Any, cy: Any, leg: Any) -> tuple[Any, tuple[Frame, ...]]:
-    """3-RRR leg: ``q`` (the proximal link's angle), the proximal link A -> B, the distal B -> C."""
-    state = rrr_leg(xp, cx, cy, leg.base_x, leg.base_y, leg.proximal, leg.distal, leg.working_mode)
-    q, wx, wy = state[0], -state[3], -state[4]  # the spring vector is B - C = -w
-    bx, by = cx - wx, cy - wy  # w = C - B
-    return q, ((leg.base_x + 0.0 * cx, leg.base_y + 0.0 * cy, q), (bx, by, xp.arctan2(wy, wx)))
-
-
-def _rpr_links(xp: Any, cx: Any, cy: Any, leg: Any) -> tuple[Any, tuple[Frame, ...]]:
-    """3-RPR leg: ``q`` (the leg's length), the cylinder at A and the piston at C."""
-    state = rpr_leg(xp, cx, cy, leg.base_x, leg.base_y)
-    q, ax, ay = state[0], state[3], state[4]  # A - C
-    towards_c = xp.arctan2(-ay, -ax)
-    return q, (
-        (leg.base_x + 0.0 * cx, leg.base_y + 0.0 * cy, towards_c),
-        (cx, cy, xp.arctan2(ay, ax)),
-    )
-
-
-def _prr_axis(leg: Any) -> tuple[float, float] | None:
-    return float(np.cos(leg.direction)), float(np.sin(leg.direction))
-
-
-@dataclass(frozen=True)
-class LinkModel:
-    """What an architecture's legs move: the names of their links, the function giving ``q`` and
-    the links' frames at the platform joint ``C``, and the direction a prismatic actuator's
-    moving mass slides in (None: gravity does no work on it)."""
-
-    names: tuple[str, ...]
-    frames: Callable[[Any, Any, Any, Any], tuple[Any, tuple[Frame, ...]]]
-    actuator_axis: Callable[[Any], tuple[float, float] | None]
-
-
-#: Per architecture, its legs' moving links (module docstring).
-LINKS: dict[str, LinkModel] = {
-    "3-PRR": LinkModel(("leg",), _prr_links, _prr_axis),
-    "3-RRR": LinkModel(("proximal", "distal"), _rrr_links, lambda leg: None),
-    "3-RPR": LinkModel(("cylinder", "piston"), _rpr_links, lambda leg: None),
-}
 
 
 @dataclass(frozen=True)
@@ -153,7 +95,7 @@ class MassModel:
     platform : Body
         The platform (its frame the pose's).
     links : tuple of tuple of Body
-        Per leg, its links in the order of :data:`LINKS`' names.
+        Per leg, its links in the order of the architecture's ``link_names``.
     actuators : ndarray, shape (3,)
         Each actuator's moving mass: [kg] for a prismatic actuator, [kg m^2] for a revolute one.
     gravity : ndarray, shape (2,)
@@ -209,7 +151,7 @@ def _motions(
     """Every body with mass: its motion; each actuator with a moving mass: its coordinate's
     (None for the others), on jets of the pose (any numbers of :mod:`preloadcli.core.numeric`
     in the jets' fields). A leg none of whose parts has mass is not evaluated."""
-    links = LINKS[robot.architecture.name]
+    arch = robot.architecture
     motions = []
     if not mass.platform.massless:
         px, py = _centre((x, y, theta), mass.platform)
@@ -225,7 +167,7 @@ def _motions(
     for i, leg in enumerate(robot.legs):
         if not heavy[i]:
             continue
-        q, frames = links.frames(jets, platform.cx[i], platform.cy[i], leg)
+        q, frames = arch.link_frames(jets, platform.cx[i], platform.cy[i], leg)
         if float(mass.actuators[i]) != 0.0:
             coordinates[i] = _as_jet(q)
         for frame, body in zip(frames, mass.links[i], strict=False):
@@ -287,7 +229,7 @@ def wrench_parts(
     """
     columns = [_along(robot, mass, pose, unit, None) for unit in _UNITS]  # first order
     g0, g1 = (float(v) for v in mass.gravity)
-    links = LINKS[robot.architecture.name]
+    arch = robot.architecture
     actuators = [float(v) for v in mass.actuators]
     gravity: list[Any] = [0.0, 0.0, 0.0]
     for b, weighed in enumerate(columns[0][0]):
@@ -298,7 +240,7 @@ def wrench_parts(
             moved = columns[k][0][b]
             gravity[k] = gravity[k] + heft * (g0 * moved.cx.first + g1 * moved.cy.first)
     for i, leg in enumerate(robot.legs):
-        axis = links.actuator_axis(leg)
+        axis = arch.actuator_axis(leg)
         if actuators[i] == 0.0 or axis is None or not (g0 or g1):
             continue
         weight = actuators[i] * (g0 * axis[0] + g1 * axis[1])  # m_a g . u
@@ -447,12 +389,12 @@ def energies(robot: Robot, mass: MassModel, poses: FloatArray, velocities: Float
         kinetic += 0.5 * m.body.mass * (m.cx.first**2 + m.cy.first**2)
         kinetic += 0.5 * m.body.inertia * m.angle.first**2
         potential -= m.body.mass * (g[0] * m.cx.value + g[1] * m.cy.value)
-    links = LINKS[robot.architecture.name]
+    arch = robot.architecture
     for i, q in enumerate(coordinates):
         if q is None:
             continue
         kinetic += 0.5 * mass.actuators[i] * q.first**2
-        axis = links.actuator_axis(robot.legs[i])
+        axis = arch.actuator_axis(robot.legs[i])
         if axis is not None:
             potential -= mass.actuators[i] * (g[0] * axis[0] + g[1] * axis[1]) * q.value
     return Energies(kinetic, potential)

@@ -785,18 +785,23 @@ def _singularity(singularity: SingularityResult | None) -> SingularityReport | N
 def statics_report(result: StaticsResult) -> StaticsReport:
     """The ``statics`` report: the per-pose arrays and their summary."""
     poses = result.poses
-    unit = robot_of(result.spec).architecture.effort_unit
+    architecture = robot_of(result.spec).architecture
+    unit, per_effort = architecture.effort_unit, architecture.per_effort
     jt, spring = result.actuators, result.springs
     near = np.flatnonzero(result.near_singular)
     series = [
-        ("manipulability ratio J^T J_psi_q^T : J^T", "1/m^3", result.manipulability_ratio),
+        (
+            "manipulability ratio J^T J_psi_q^T : J^T",
+            architecture.manipulability_unit,
+            result.manipulability_ratio,
+        ),
         ("inverse condition J^T", "-", jt.inverse_condition_number),
         ("inverse condition J^T J_psi_q^T", "-", spring.inverse_condition_number),
         ("smallest singular value J^T", "SI", jt.smallest_singular_value),
         ("smallest singular value J^T J_psi_q^T", "SI", spring.smallest_singular_value),
         ("condition number J^T", "-", jt.condition_number),
-        ("force ellipse major semi-axis J^T", "N/N", jt.ellipses.planar_semi_axes[:, 0]),
-        ("force ellipse minor semi-axis J^T", "N/N", jt.ellipses.planar_semi_axes[:, 1]),
+        ("force ellipse major semi-axis J^T", per_effort, jt.ellipses.planar_semi_axes[:, 0]),
+        ("force ellipse minor semi-axis J^T", per_effort, jt.ellipses.planar_semi_axes[:, 1]),
         (
             "force ellipse major semi-axis J^T J_psi_q^T",
             "N/(N m)",

@@ -711,10 +711,9 @@ def headline_lines(report: StudyReport) -> list[str]:
     else:
         from preloadcli.analysis import robot_of
 
-        prismatic = robot_of(report.spec).architecture.actuator == "prismatic"
+        stiffness_unit = robot_of(report.spec).architecture.stiffness_unit
         lines.append(
-            f"K_P = {_stiffness_text(report.actuator_stiffness)} "
-            f"{'N/m' if prismatic else 'N m/rad'}, K_S = "
+            f"K_P = {_stiffness_text(report.actuator_stiffness)} {stiffness_unit}, K_S = "
             f"{_stiffness_text(report.spring_stiffness)} N m/rad; vertex map: "
             f"{report.vertex_map}."
         )

@@ -31,7 +31,6 @@ from preloadcli.analysis.drawing import robot_drawing
 from preloadcli.errors import SpecError
 from preloadcli.reports.output import atomic_path
 from preloadcli.spec import OrientationRange, Spec
-from preloadcli.spec.models import REVOLUTE_ARCHITECTURES
 from preloadcli.vocabulary import PlotFormat
 
 if TYPE_CHECKING:
@@ -563,7 +562,7 @@ def force_profile_figure(
     for k, case in enumerate(cases):
         series.append((f"case {k + 1}: {_vector_text(case.wrench)}", case.forces[start:]))
     where = "the workspace boundary" if on_boundary else "the path"
-    unit = "N m" if _revolute(spec) else "N"
+    unit = _effort_unit(spec)
     noun = "torque" if unit == "N m" else "force"
     nominal = ""
     if spec.tolerances.model_dump(exclude_defaults=True):
@@ -816,7 +815,7 @@ def effort_parts_figure(
         ("worst wrench's", wrench, "C1", ":"),
         ("motion's" if motion.kind != "weight" else "weight's", -load, "C2", "-."),
     )
-    unit = "N m" if spec.robot.architecture in REVOLUTE_ARCHITECTURES else "N"
+    unit = _effort_unit(spec)
     for i, ax in enumerate(axes):
         for name, values, color, style in parts:
             ax.plot(
@@ -919,7 +918,7 @@ def margin_map_figure(
     )
     bar_axes = left.inset_axes((1.04, 0.0, 0.05, 1.0))
     bar = figure.colorbar(image, cax=bar_axes)
-    bar.set_label("margin above -epsilon [N]")
+    bar.set_label(f"margin above -epsilon [{_effort_unit(spec)}]")
     if crosses:
         xs = low[0] + np.arange(shape[1]) * step
         ys = low[1] + np.arange(shape[0]) * step
@@ -1101,7 +1100,7 @@ def certificate_figure(
         fontsize=10,
     )
     boxes_ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=2, fontsize=8)
-    unit = "N m" if _revolute(spec) else "N"
+    unit = _effort_unit(spec)
     threshold = -spec.actuators.epsilon + spec.limits.margin
     actuators = np.arange(1, 4)
     lower = np.where(np.isfinite(certificate.lower_bound), certificate.lower_bound, np.nan)
@@ -1156,10 +1155,16 @@ def certificate_figure(
     return _save(figure, folder, stem, fmt)
 
 
-def _revolute(spec: Spec) -> bool:
+def _architecture(spec: Spec) -> Any:
+    """The robot's architecture (the units of its efforts and its Jacobians)."""
     from preloadcli.analysis import robot_of
 
-    return robot_of(spec).architecture.actuator == "revolute"
+    return robot_of(spec).architecture
+
+
+def _effort_unit(spec: Spec) -> str:
+    """The unit of the robot's actuator efforts, ``"N"`` or ``"N m"``."""
+    return str(_architecture(spec).effort_unit)
 
 
 def preload_sweep_figure(
@@ -1309,7 +1314,7 @@ def force_ellipses_figure(
     norm = Normalize(float(along.min()), float(along.max()))
     colours = ScalarMappable(norm=norm, cmap="viridis")
     families = (
-        ("J^T", result.actuators, "C0", "N/N", "actuators"),
+        ("J^T", result.actuators, "C0", _architecture(spec).per_effort, "actuators"),
         ("J^T J_psi_q^T", result.springs, "C3", "N/(N m)", "springs"),
     )
     origin = np.zeros(2)
@@ -1395,7 +1400,7 @@ def conditioning_figure(
     )
     ratio_ax, condition_ax = figure.subplots(2, 1, sharex=True)
     ratio_ax.plot(along, result.manipulability_ratio, color="C3", linewidth=1.8)
-    ratio_ax.set_ylabel("ratio [1/m^3]")
+    ratio_ax.set_ylabel(f"ratio [{_architecture(result.spec).manipulability_unit}]")
     ratio_ax.set_title(
         "(a) manipulability of J^T J_psi_q^T over that of J^T (= |det J_psi_q|)",
         fontsize=10,

@@ -2,6 +2,9 @@
 
 from .loading import LoadedSpec, load_spec, spec_from_dict, spec_to_si_dict
 from .models import (
+    DEFAULT_ARCHITECTURE,
+    LEG_MODELS,
+    ROBOT_MODELS,
     Actuators,
     Analysis,
     Circle,
@@ -12,15 +15,9 @@ from .models import (
     Path,
     Polygon,
     Polyline,
-    PrrLeg,
-    PrrLegsRobot,
     PrrRobot,
     Rectangle,
     Robot,
-    RprLeg,
-    RprRobot,
-    RrrLeg,
-    RrrRobot,
     Segment,
     Spec,
     Spiral,
@@ -32,6 +29,9 @@ from .models import (
 from .units import parse_quantity, unit_factor
 
 __all__ = [
+    "DEFAULT_ARCHITECTURE",
+    "LEG_MODELS",
+    "ROBOT_MODELS",
     "Actuators",
     "Analysis",
     "Circle",
@@ -43,15 +43,9 @@ __all__ = [
     "Path",
     "Polygon",
     "Polyline",
-    "PrrLeg",
-    "PrrLegsRobot",
     "PrrRobot",
     "Rectangle",
     "Robot",
-    "RprLeg",
-    "RprRobot",
-    "RrrLeg",
-    "RrrRobot",
     "Segment",
     "Spec",
     "Spiral",

@@ -15,9 +15,10 @@ from __future__ import annotations
 
 import difflib
 import math
-from typing import Annotated, Any, ClassVar, Literal
+from typing import TYPE_CHECKING, Annotated, Any, ClassVar, Literal, Union
 
 from pydantic import (
+    AfterValidator,
     BaseModel,
     BeforeValidator,
     ConfigDict,
@@ -31,16 +32,19 @@ from pydantic import (
     ValidationInfo,
     ValidatorFunctionWrapHandler,
     WithJsonSchema,
+    create_model,
     field_validator,
     model_validator,
 )
 from pydantic_core import ErrorDetails, InitErrorDetails, PydanticCustomError, PydanticKnownError
 
 from preloadcli.core import springs as spring_parts
+from preloadcli.core.architecture import Architecture
+from preloadcli.core.architectures import ARCHITECTURES, PRR
 from preloadcli.core.polygon import even_odd_area
 from preloadcli.vocabulary import DesignObjective, Method, Objective, PsiMode, SpringKind
 
-from .text import describe
+from .text import describe, either
 from .units import (
     MAX_MAGNITUDE,
     Angle,
@@ -57,13 +61,10 @@ from .units import (
 )
 
 __all__ = [
-    "PrrLeg",
-    "PrrLegsRobot",
+    "DEFAULT_ARCHITECTURE",
+    "LEG_MODELS",
+    "ROBOT_MODELS",
     "PrrRobot",
-    "RprLeg",
-    "RprRobot",
-    "RrrLeg",
-    "RrrRobot",
     "MAX_COUNT",
     "Actuators",
     "Analysis",
@@ -475,145 +476,130 @@ class Body(_SpecModel):
         return CoreBody(self.mass, self.inertia, self.center[0], self.center[1])
 
 
-#: Per architecture, the names of a leg's moving links, in the order ``links`` lists them.
-LINK_NAMES = {"3-PRR": ("leg",), "3-RRR": ("proximal", "distal"), "3-RPR": ("cylinder", "piston")}
-
-
-def _links_of(architecture: str, links: tuple[Body, ...] | None) -> tuple[Body, ...] | None:
-    names = LINK_NAMES[architecture]
+def _links_of(
+    architecture: Architecture, links: tuple[Body, ...] | None
+) -> tuple[Body, ...] | None:
+    names = architecture.link_names
     if links is not None and len(links) != len(names):
         raise ValueError(
-            f"a {architecture} leg has {len(names)} moving link{'s' * (len(names) > 1)} "
+            f"a {architecture.name} leg has {len(names)} moving link{'s' * (len(names) > 1)} "
             f"({', '.join(names)}), got {len(links)}"
         )
     return links
-
-
-# --- robot, springs, actuators, wrench ---------------------------------------------------------
-
-
-class _LegModel(_SpecModel):
-    """Fields every leg has: where it stands on the base and where it holds the platform."""
-
-    base: Point
-    """The leg's base point in the base frame [m]."""
-    anchor: Point
-    """The platform joint in the platform frame [m] (relative to the platform's reference point,
-    whose pose the task gives)."""
-    links: tuple[Body, ...] | None = OMITTED_WHEN_NONE
-    """Optional mass properties of the leg's moving links, base to platform (3-PRR: leg;
-    3-RRR: proximal, distal; 3-RPR: cylinder, piston); massless when absent."""
-
-    def to_core(self) -> Any:
-        """The core model's leg (SI); each architecture's leg model defines it."""
-        raise NotImplementedError
-
-
-class PrrLeg(_LegModel):
-    """A 3-PRR leg: a slider on a line of the base, a leg of fixed length to the platform."""
-
-    @field_validator("links")
-    @classmethod
-    def _link_count(cls, links: tuple[Body, ...] | None) -> tuple[Body, ...] | None:
-        return _links_of("3-PRR", links)
-
-    def to_core(self) -> Any:
-        """The core model's leg (SI)."""
-        from preloadcli.core.architectures import PrrLeg as CoreLeg
-
-        return CoreLeg(
-            base_x=self.base[0],
-            base_y=self.base[1],
-            anchor_x=self.anchor[0],
-            anchor_y=self.anchor[1],
-            direction=self.direction,
-            length=self.length,
-            working_mode=self.working_mode,
-        )
-
-    base: Point
-    """A point of the slider line, the origin of the slider position q [m]."""
-    direction: Angle
-    """Direction of the slider line from the base x axis; q grows along it [rad]."""
-    length: PositiveLength
-    """Leg length, from the slider joint to the platform joint [m]."""
-    working_mode: Sign = -1
-    """Inverse-kinematics branch (design/conventions.md; the paper's robot: -1)."""
-    stroke: LengthRange | None = None
-    """Optional slider travel limits [min, max] of q [m]."""
-
-    @field_validator("stroke")
-    @classmethod
-    def _stroke_ordered(cls, value: tuple[float, float] | None) -> tuple[float, float] | None:
-        return _ordered_pair(value)
-
-
-class RrrLeg(_LegModel):
-    """A 3-RRR leg: an actuated revolute joint, a proximal link, an elbow, a distal link."""
-
-    @field_validator("links")
-    @classmethod
-    def _link_count(cls, links: tuple[Body, ...] | None) -> tuple[Body, ...] | None:
-        return _links_of("3-RRR", links)
-
-    def to_core(self) -> Any:
-        """The core model's leg (SI)."""
-        from preloadcli.core.architectures import RrrLeg as CoreLeg
-
-        return CoreLeg(
-            base_x=self.base[0],
-            base_y=self.base[1],
-            anchor_x=self.anchor[0],
-            anchor_y=self.anchor[1],
-            proximal=self.proximal,
-            distal=self.distal,
-            working_mode=self.working_mode,
-        )
-
-    base: Point
-    """The actuated revolute joint A [m]."""
-    proximal: PositiveLength
-    """Length of the proximal link A -> B [m]."""
-    distal: PositiveLength
-    """Length of the distal link B -> C [m]."""
-    working_mode: Sign = 1
-    """+1 when the elbow B lies to the left of the directed line A -> C, -1 to the right."""
-
-
-class RprLeg(_LegModel):
-    """A 3-RPR leg: a passive base pivot, an actuated prismatic leg, a platform joint."""
-
-    @field_validator("links")
-    @classmethod
-    def _link_count(cls, links: tuple[Body, ...] | None) -> tuple[Body, ...] | None:
-        return _links_of("3-RPR", links)
-
-    def to_core(self) -> Any:
-        """The core model's leg (SI)."""
-        from preloadcli.core.architectures import RprLeg as CoreLeg
-
-        return CoreLeg(
-            base_x=self.base[0],
-            base_y=self.base[1],
-            anchor_x=self.anchor[0],
-            anchor_y=self.anchor[1],
-        )
-
-    base: Point
-    """The passive base pivot A [m]."""
-    stroke: Annotated[tuple[PositiveLength, PositiveLength], _list_of(2)] | None = None
-    """Optional limits [min, max] of the leg length q = |C - A| [m]."""
-
-    @field_validator("stroke")
-    @classmethod
-    def _stroke_ordered(cls, value: tuple[float, float] | None) -> tuple[float, float] | None:
-        return _ordered_pair(value)
 
 
 def _ordered_pair(value: tuple[float, float] | None) -> tuple[float, float] | None:
     if value is not None and not value[0] < value[1]:
         raise ValueError(f"must be [min, max] with min < max, got [{value[0]:g}, {value[1]:g}]")
     return value
+
+
+# --- robot, springs, actuators, wrench ---------------------------------------------------------
+
+#: The spec's type of each :data:`~preloadcli.core.architecture.LegDimension`.
+_LEG_TYPES: dict[str, Any] = {
+    "point": Point,
+    "length": PositiveLength,
+    "angle": Angle,
+    "sign": Sign,
+    "position_range": Annotated[LengthRange, AfterValidator(_ordered_pair)] | None,
+    "length_range": Annotated[
+        tuple[PositiveLength, PositiveLength], _list_of(2), AfterValidator(_ordered_pair)
+    ]
+    | None,
+}
+
+
+class _LegModel(_SpecModel):
+    """A leg as a spec gives it: its fields are its architecture's ``leg_fields``."""
+
+    def to_core(self) -> Any:
+        """The core model's leg (SI)."""
+        architecture = _ARCHITECTURE_OF[type(self)]
+        values: dict[str, Any] = {}
+        for field in architecture.leg_fields:
+            value = getattr(self, field.name)
+            parts = value if field.dimension == "point" else (value,)
+            values.update(zip(field.core_fields, parts, strict=False))  # a range sets none
+        return architecture.leg_type(**values)
+
+
+class _LegsRobot(_SpecModel):
+    """A robot by its three legs (each architecture's model sets the first two fields' types)."""
+
+    architecture: str
+    """The architecture."""
+    legs: tuple[Any, Any, Any]
+    """The three legs."""
+    platform: Body | None = OMITTED_WHEN_NONE
+    """Optional mass properties of the platform (its frame the pose's); massless when absent."""
+
+    def expanded(self) -> Any:
+        """The robot as three legs (it is already)."""
+        return self
+
+
+def _leg_model(architecture: Architecture) -> type[_LegModel]:
+    """The spec's model of a leg of ``architecture``, from its ``leg_fields``: the moving links'
+    mass properties (``links``) follow its points."""
+    fields: dict[str, Any] = {}
+    for field in architecture.leg_fields:
+        default = (
+            ...
+            if field.default is None and field.dimension in ("point", "length", "angle")
+            else field.default
+        )
+        fields[field.name] = (_LEG_TYPES[field.dimension], Field(default, description=field.doc))
+        if field.name == "anchor":
+            fields["links"] = (
+                Annotated[
+                    tuple[Body, ...] | None,
+                    AfterValidator(lambda links, a=architecture: _links_of(a, links)),
+                ],
+                Field(
+                    default=None,
+                    exclude_if=_is_none,
+                    description="Optional mass properties of the leg's moving links, base to "
+                    f"platform ({', '.join(architecture.link_names)}); massless when absent.",
+                ),
+            )
+    model = create_model(
+        f"{architecture.model_name}Leg",
+        __base__=_LegModel,
+        __doc__=architecture.leg_doc,
+        __module__=__name__,
+        **fields,
+    )
+    _ARCHITECTURE_OF[model] = architecture
+    return model
+
+
+def _legs_robot_model(architecture: Architecture, name: str, default: bool) -> type[_LegsRobot]:
+    """The spec's model of a robot of ``architecture`` by its legs (``default``: the
+    architecture a spec gets when it names none)."""
+    leg: Any = LEG_MODELS[architecture.name]
+    kind: Any = Literal[architecture.name]
+    legs: Any = Annotated[tuple[leg, leg, leg], _list_of(3)]
+    return create_model(
+        name,
+        __base__=_LegsRobot,
+        __doc__=architecture.robot_doc,
+        __module__=__name__,
+        architecture=(
+            kind,
+            Field(architecture.name if default else ..., description="The architecture."),
+        ),
+        legs=(legs, Field(description="The three legs.")),
+    )
+
+
+#: Each spec leg model's architecture.
+_ARCHITECTURE_OF: dict[type, Architecture] = {}
+
+#: The spec's leg model of every architecture, by its name.
+LEG_MODELS: dict[str, type[_LegModel]] = {
+    name: _leg_model(architecture) for name, architecture in ARCHITECTURES.items()
+}
 
 
 class PrrRobot(_SpecModel):
@@ -640,7 +626,7 @@ class PrrRobot(_SpecModel):
     @field_validator("links")
     @classmethod
     def _link_count(cls, links: tuple[Body, ...] | None) -> tuple[Body, ...] | None:
-        return _links_of("3-PRR", links)
+        return _links_of(PRR, links)
 
     #: The shorthand has no ``legs``; :meth:`expanded` writes them out.
     legs: ClassVar[None] = None
@@ -661,16 +647,18 @@ class PrrRobot(_SpecModel):
     def _stroke_ordered(cls, value: tuple[float, float] | None) -> tuple[float, float] | None:
         return _ordered_pair(value)
 
-    def expanded(self) -> PrrLegsRobot:
+    def expanded(self) -> _LegsRobot:
         """The robot with its shorthand written out as three legs (conventions.md)."""
         from preloadcli.core.architectures.prr import symmetric_legs
 
         legs = symmetric_legs(
             self.base_radius, self.platform_radius, self.leg_length, self.working_mode
         )
-        return PrrLegsRobot(
+        leg_model: Any = LEG_MODELS[PRR.name]
+        robot_model: Any = ROBOT_MODELS[PRR.name]
+        return robot_model(
             legs=tuple(
-                PrrLeg(
+                leg_model(
                     base=(leg.base_x, leg.base_y),
                     direction=leg.direction,
                     anchor=(leg.anchor_x, leg.anchor_y),
@@ -685,84 +673,62 @@ class PrrRobot(_SpecModel):
         )
 
 
-class PrrLegsRobot(_SpecModel):
-    """A general 3-PRR: three legs, each a slider on its own line."""
+#: The architecture of a spec that names none.
+DEFAULT_ARCHITECTURE = next(iter(ARCHITECTURES))
 
-    architecture: Literal["3-PRR"] = "3-PRR"
-    """The architecture."""
-    legs: Annotated[tuple[PrrLeg, PrrLeg, PrrLeg], _list_of(3)]
-    """The three legs (instead of the shorthand base_radius, platform_radius, leg_length)."""
-    platform: Body | None = OMITTED_WHEN_NONE
-    """Optional mass properties of the platform (its frame the pose's); massless when absent."""
+#: The robots a spec can give by a shorthand instead of by legs, by architecture.
+SHORTHANDS: dict[str, type[_SpecModel]] = {PRR.name: PrrRobot}
 
-    def expanded(self) -> PrrLegsRobot:
-        """The robot as three legs (it is already)."""
-        return self
-
-
-class RrrRobot(_SpecModel):
-    """A 3-RRR robot: three legs, each driven at its base revolute joint."""
-
-    architecture: Literal["3-RRR"]
-    """The architecture."""
-    legs: Annotated[tuple[RrrLeg, RrrLeg, RrrLeg], _list_of(3)]
-    """The three legs."""
-    platform: Body | None = OMITTED_WHEN_NONE
-    """Optional mass properties of the platform (its frame the pose's); massless when absent."""
-
-    def expanded(self) -> RrrRobot:
-        """The robot as three legs (it is already)."""
-        return self
-
-
-class RprRobot(_SpecModel):
-    """A 3-RPR robot: three legs, each a prismatic actuator between two pivots."""
-
-    architecture: Literal["3-RPR"]
-    """The architecture."""
-    legs: Annotated[tuple[RprLeg, RprLeg, RprLeg], _list_of(3)]
-    """The three legs."""
-    platform: Body | None = OMITTED_WHEN_NONE
-    """Optional mass properties of the platform (its frame the pose's); massless when absent."""
-
-    def expanded(self) -> RprRobot:
-        """The robot as three legs (it is already)."""
-        return self
-
-
-#: Architectures whose actuators are revolute: their efforts are moments [N m].
-REVOLUTE_ARCHITECTURES = ("3-RRR",)
+#: The spec's model of every architecture's robot by legs, by its name.
+ROBOT_MODELS: dict[str, type[_LegsRobot]] = {
+    name: _legs_robot_model(
+        architecture,
+        f"{architecture.model_name}{'Legs' * (name in SHORTHANDS)}Robot",
+        name == DEFAULT_ARCHITECTURE,
+    )
+    for name, architecture in ARCHITECTURES.items()
+}
 
 
 def _architecture_of(value: Any) -> str:
-    """The robot's architecture (default 3-PRR), from a mapping or a model."""
+    """The robot's architecture (default :data:`DEFAULT_ARCHITECTURE`), from a mapping or a
+    model."""
     if isinstance(value, dict):
-        architecture = value.get("architecture", "3-PRR")
+        architecture = value.get("architecture", DEFAULT_ARCHITECTURE)
         return architecture if isinstance(architecture, str) else repr(architecture)
-    return str(getattr(value, "architecture", "3-PRR"))
+    return str(getattr(value, "architecture", DEFAULT_ARCHITECTURE))
 
 
 def _robot_form(value: Any) -> str:
-    """Which robot model validates ``value``: by architecture; a 3-PRR by shorthand or legs."""
+    """Which robot model validates ``value`` (its tag): by architecture; one that has a
+    shorthand by shorthand or (tag ``"<name> legs"``) by legs."""
     architecture = _architecture_of(value)
-    if architecture == "3-PRR":
+    if architecture in SHORTHANDS:
         legs = value.get("legs") if isinstance(value, dict) else getattr(value, "legs", None)
-        return "3-PRR legs" if legs is not None else "3-PRR"
+        return f"{architecture} legs" if legs is not None else architecture
     return architecture
 
 
-Robot = Annotated[
-    Annotated[PrrRobot, Tag("3-PRR")]
-    | Annotated[PrrLegsRobot, Tag("3-PRR legs")]
-    | Annotated[RrrRobot, Tag("3-RRR")]
-    | Annotated[RprRobot, Tag("3-RPR")],
-    Discriminator(
-        _robot_form,
-        custom_error_type="architecture",
-        custom_error_message="robot.architecture must be 3-PRR, 3-RRR or 3-RPR",
-    ),
-]
-"""The robot, by ``architecture`` (default 3-PRR); a 3-PRR by its shorthand or by legs."""
+#: Every form of robot a spec can give, by its tag (a shorthand before its robot by legs).
+_ROBOT_FORMS: dict[str, Any] = {}
+for _name, _model in ROBOT_MODELS.items():
+    if _name in SHORTHANDS:
+        _ROBOT_FORMS[_name] = SHORTHANDS[_name]
+    _ROBOT_FORMS[f"{_name} legs" if _name in SHORTHANDS else _name] = _model
+
+if TYPE_CHECKING:
+    Robot = PrrRobot | _LegsRobot
+else:
+    Robot = Annotated[
+        Union[tuple(Annotated[model, Tag(tag)] for tag, model in _ROBOT_FORMS.items())],  # noqa: UP007
+        Discriminator(
+            _robot_form,
+            custom_error_type="architecture",
+            custom_error_message="robot.architecture must be " + either(tuple(ARCHITECTURES)),
+        ),
+    ]
+"""The robot, by ``architecture`` (default :data:`DEFAULT_ARCHITECTURE`); one with a shorthand
+by it or by legs."""
 
 
 class SpringMaterial(_SpecModel):
@@ -1476,7 +1442,7 @@ def _orientation_kind(value: Any) -> str:
 
 
 TAGGED_UNIONS: dict[str, frozenset[str]] = {
-    "robot": frozenset({"3-PRR", "3-PRR legs", "3-RRR", "3-RPR"}),
+    "robot": frozenset(_ROBOT_FORMS),
     "orientation": frozenset({"angle", "range"}),
 }
 """Fields whose type is a tagged union, and the union's Tag names: pydantic names the tag after
@@ -1611,7 +1577,7 @@ Fraction = Annotated[
 """A relative half-width in [0, 1): a number or a percentage string."""
 
 
-class RobotTolerances(_SpecModel):
+class _ShorthandTolerances(_SpecModel):
     """Manufacturing tolerances of the robot, +- half-widths, each leg independently.
 
     The shorthand's keys apply to the paper's symmetric 3-PRR given by its shorthand; the
@@ -1625,18 +1591,39 @@ class RobotTolerances(_SpecModel):
     """Shorthand: each platform joint moves radially by up to this [m]."""
     leg_length: PositiveLength | None = None
     """Shorthand: each leg's length [m]."""
-    base: PositiveLength | None = None
-    """Each coordinate of each leg's base point [m]."""
-    anchor: PositiveLength | None = None
-    """Each coordinate of each platform joint (platform frame) [m]."""
-    length: PositiveLength | None = None
-    """Each 3-PRR leg's length [m]."""
-    direction: Angle | None = None
-    """Each 3-PRR slider line's direction [rad]."""
-    proximal: PositiveLength | None = None
-    """Each 3-RRR proximal link [m]."""
-    distal: PositiveLength | None = None
-    """Each 3-RRR distal link [m]."""
+
+
+#: The tolerances a spec can give of a shorthand robot beside its legs' own.
+SHORTHAND_TOLERANCES = tuple(_ShorthandTolerances.model_fields)
+
+
+def tolerated(architecture: Architecture) -> tuple[str, ...]:
+    """The dimensions of a leg of ``architecture`` that ``tolerances.robot`` can tolerance."""
+    return tuple(field.name for field in architecture.leg_fields if field.tolerance)
+
+
+def _robot_tolerances() -> type[_SpecModel]:
+    """The model of ``tolerances.robot``: every leg dimension of any architecture that has a
+    tolerance (its type: a length, an angle for an angle), after the shorthand's."""
+    fields: dict[str, Any] = {}
+    for architecture in ARCHITECTURES.values():
+        for field in architecture.leg_fields:
+            if field.tolerance and field.name not in fields:
+                kind = Angle if field.dimension == "angle" else PositiveLength
+                fields[field.name] = (kind | None, Field(None, description=field.tolerance))
+    return create_model(
+        "RobotTolerances",
+        __base__=_ShorthandTolerances,
+        __doc__=_ShorthandTolerances.__doc__,
+        __module__=__name__,
+        **fields,
+    )
+
+
+if TYPE_CHECKING:
+    RobotTolerances = _ShorthandTolerances
+else:
+    RobotTolerances = _robot_tolerances()
 
 
 class SpringTolerances(_SpecModel):
@@ -1863,21 +1850,15 @@ class Spec(_SpecModel):
         if robot is None:
             return tolerances
         given = [name for name, value in tolerances.robot if value is not None]
-        shorthand = ("base_radius", "platform_radius", "leg_length")
-        allowed: tuple[str, ...]
-        if isinstance(robot, PrrRobot):
-            allowed = shorthand + ("base", "anchor", "length", "direction")
-        elif isinstance(robot, PrrLegsRobot):
-            allowed = ("base", "anchor", "length", "direction")
-        elif isinstance(robot, RrrRobot):
-            allowed = ("base", "anchor", "proximal", "distal")
-        else:
-            allowed = ("base", "anchor")
+        shorthand = robot.architecture in SHORTHANDS and robot.legs is None
+        allowed = (SHORTHAND_TOLERANCES if shorthand else ()) + tolerated(
+            ARCHITECTURES[robot.architecture]
+        )
         for name in given:
             if name not in allowed:
                 raise ValueError(
                     f"robot.{name}: a {robot.architecture} "
-                    f"{'given by its shorthand ' if isinstance(robot, PrrRobot) else ''}has no "
+                    f"{'given by its shorthand ' if shorthand else ''}has no "
                     f"such dimension to tolerance; allowed: {', '.join(allowed)}"
                 )
         return tolerances

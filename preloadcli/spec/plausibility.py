@@ -27,6 +27,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
+from preloadcli.core.architectures import ARCHITECTURES
+
 from .models import Disk, Polygon, PrrRobot, Rectangle, Spec, Workspace
 from .text import dotted
 
@@ -86,9 +88,9 @@ def robot_lengths(spec: Spec) -> list[Quantity]:
     -------
     list of Quantity
         The shorthand 3-PRR: base and platform radii, leg length and the stroke's farther end.
-        A robot by legs, for each leg: the distances of its base point from the base origin and
-        of its anchor from the platform's reference point, its link lengths (``length``,
-        ``proximal``, ``distal``, as the architecture has them) and its stroke's farther end
+        A robot by legs, for each leg (its architecture's ``leg_fields``): the distance of each
+        of its points from its frame's origin (the base point's from the base origin, the
+        anchor's from the platform's reference point), its lengths and its stroke's farther end
         [m]. Zero lengths (a point at the origin) are left out.
     """
     robot = spec.robot
@@ -102,14 +104,17 @@ def robot_lengths(spec: Spec) -> list[Quantity]:
         ]
         strokes.append((("robot", "stroke"), robot.stroke))
     else:
+        fields = ARCHITECTURES[robot.architecture].leg_fields
         for index, leg in enumerate(robot.legs):
             here: Keys = ("robot", "legs", index)
-            lengths.append(Quantity((*here, "base"), math.hypot(*leg.base)))
-            lengths.append(Quantity((*here, "anchor"), math.hypot(*leg.anchor)))
-            for name in ("length", "proximal", "distal"):
-                if hasattr(leg, name):
-                    lengths.append(Quantity((*here, name), float(getattr(leg, name))))
-            strokes.append(((*here, "stroke"), getattr(leg, "stroke", None)))
+            for field in fields:
+                value = getattr(leg, field.name)
+                if field.dimension == "point":
+                    lengths.append(Quantity((*here, field.name), math.hypot(*value)))
+                elif field.dimension == "length":
+                    lengths.append(Quantity((*here, field.name), float(value)))
+                elif field.dimension.endswith("_range"):
+                    strokes.append(((*here, field.name), value))
     for keys, stroke in strokes:
         if stroke is not None:
             lengths.append(Quantity(keys, max(abs(stroke[0]), abs(stroke[1]))))
@@ -117,12 +122,16 @@ def robot_lengths(spec: Spec) -> list[Quantity]:
 
 
 def robot_angles(spec: Spec) -> list[Quantity]:
-    """The angles of the robot: the slider directions of a 3-PRR by legs [rad]."""
-    legs = () if isinstance(spec.robot, PrrRobot) else spec.robot.legs
+    """The angles of the robot's legs (a 3-PRR's slider directions) [rad]."""
+    robot = spec.robot
+    if robot.legs is None:  # a shorthand: its angles are the architecture's own
+        return []
+    fields = ARCHITECTURES[robot.architecture].leg_fields
     return [
-        Quantity(("robot", "legs", index, "direction"), float(leg.direction))
-        for index, leg in enumerate(legs)
-        if hasattr(leg, "direction")
+        Quantity(("robot", "legs", index, field.name), float(getattr(leg, field.name)))
+        for index, leg in enumerate(robot.legs)
+        for field in fields
+        if field.dimension == "angle"
     ]
 
 

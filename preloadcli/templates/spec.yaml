@@ -178,7 +178,8 @@ method: robust                    # optional: robust (default; the exact minimum
 #     time_limit: 600             # seconds > 0, for the whole certification (refine + proof)
 #     max_memory: 2GiB            # most memory it holds ("300MB", "2GiB"): then undecided
 #     min_width: 1.0e-9           # smallest box, as a fraction of a task parameter's range
-#     precision: 0.01             # tighten the certified lower bound to this [N] (0: verdict only)
+#     precision: 0.01             # tighten the certified lower bound to this [N; N m for
+#                                 # revolute actuators] (0: verdict only)
 
 # tolerances:                     # optional manufacturing tolerances, +- half-widths, each leg and
 #                                 # spring independently; the certified verdict holds for all

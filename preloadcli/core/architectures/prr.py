@@ -34,9 +34,13 @@ from typing import Any, ClassVar
 import numpy as np
 
 from preloadcli.core.architecture import (
+    ANCHOR,
+    BASE_TOLERANCE,
     Architecture,
     FloatArray,
+    Frame,
     Leg,
+    LegField,
     LegFunction,
     LegState,
     Number,
@@ -63,8 +67,6 @@ class PrrLeg(Leg):
     direction: Number = 0.0
     length: Number = 1.0
     working_mode: int = -1
-
-    LENGTHS: ClassVar[tuple[str, ...]] = ("base_x", "base_y", "anchor_x", "anchor_y", "length")
 
 
 def _spring_gradient(
@@ -120,6 +122,68 @@ class Prr(Architecture):
     )
     leg_functions: ClassVar[Mapping[str, LegFunction]] = {"platform": slider_leg}
     spring_locations: ClassVar[tuple[str, ...]] = tuple(leg_functions)
+    leg_type = PrrLeg
+    leg_fields: ClassVar[tuple[LegField, ...]] = (
+        LegField(
+            "base",
+            "point",
+            "A point of the slider line, the origin of the slider position q [m].",
+            tolerance=BASE_TOLERANCE,
+        ),
+        ANCHOR,
+        LegField(
+            "direction",
+            "angle",
+            "Direction of the slider line from the base x axis; q grows along it [rad].",
+            tolerance="Each slider line's direction [rad].",
+        ),
+        LegField(
+            "length",
+            "length",
+            "Leg length, from the slider joint to the platform joint [m].",
+            tolerance="Each leg's length, slider joint to platform joint [m].",
+        ),
+        LegField(
+            "working_mode",
+            "sign",
+            "Inverse-kinematics branch (design/conventions.md; the paper's robot: -1).",
+            default=-1,
+        ),
+        LegField("stroke", "position_range", "Optional slider travel limits [min, max] of q [m]."),
+    )
+    leg_doc: ClassVar[str] = (
+        "A 3-PRR leg: a slider on a line of the base, a leg of fixed length to the platform."
+    )
+    robot_doc: ClassVar[str] = "A general 3-PRR: three legs, each a slider on its own line."
+    model_name: ClassVar[str] = "Prr"
+    link_names: ClassVar[tuple[str, ...]] = ("leg",)
+
+    def reach(self, leg: Any, stroke: tuple[float, float] | None) -> float:
+        """The leg's length plus the stroke's farther end [m]."""
+        return float(leg.length) + super().reach(leg, stroke)
+
+    def rail(self, leg: Any, stroke: tuple[float, float] | None, q: float) -> FloatArray | None:
+        """The slider's stroke on its line (without a stroke: +-(|q| + the leg's length))."""
+        u = np.array([np.cos(leg.direction), np.sin(leg.direction)])
+        if stroke is None:
+            half = abs(q) + float(leg.length)
+            stroke = (-half, half)
+        base = np.array([float(leg.base_x), float(leg.base_y)])
+        return np.array([base + stroke[0] * u, base + stroke[1] * u])
+
+    def link_frames(
+        self, xp: Any, cx: Number, cy: Number, leg: Any
+    ) -> tuple[Number, tuple[Frame, ...]]:
+        """``q`` and the leg S -> C (its frame at S, x towards C)."""
+        state = slider_leg(
+            xp, cx, cy, leg.base_x, leg.base_y, leg.direction, leg.length, leg.working_mode
+        )
+        q, sx, sy = state[0], state[3], state[4]  # s = S - C
+        return q, ((cx + sx, cy + sy, xp.arctan2(-sy, -sx)),)
+
+    def actuator_axis(self, leg: Any) -> tuple[float, float] | None:
+        """The slider's direction: its carriage's weight acts along it."""
+        return float(np.cos(leg.direction)), float(np.sin(leg.direction))
 
     def leg_from_angle(self, xp: Any, cx: Number, cy: Number, leg: Any, phi: Number) -> LegState:
         """The leg's state with its direction given (``phi = angle(S - C)``) instead of solved.

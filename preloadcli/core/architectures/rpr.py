@@ -20,9 +20,13 @@ from typing import Any, ClassVar
 import numpy as np
 
 from preloadcli.core.architecture import (
+    ANCHOR,
+    BASE_TOLERANCE,
     Architecture,
     FloatArray,
+    Frame,
     Leg,
+    LegField,
     LegFunction,
     Number,
 )
@@ -76,6 +80,40 @@ class Rpr(Architecture):
         "base": base_spring_leg,
     }
     spring_locations: ClassVar[tuple[str, ...]] = tuple(leg_functions)
+    leg_type = RprLeg
+    leg_fields: ClassVar[tuple[LegField, ...]] = (
+        LegField("base", "point", "The passive base pivot A [m].", tolerance=BASE_TOLERANCE),
+        ANCHOR,
+        LegField(
+            "stroke",
+            "length_range",
+            "Optional limits [min, max] of the leg length q = |C - A| [m].",
+        ),
+    )
+    leg_doc: ClassVar[str] = (
+        "A 3-RPR leg: a passive base pivot, an actuated prismatic leg, a platform joint."
+    )
+    robot_doc: ClassVar[str] = (
+        "A 3-RPR robot: three legs, each a prismatic actuator between two pivots."
+    )
+    model_name: ClassVar[str] = "Rpr"
+    link_names: ClassVar[tuple[str, ...]] = ("cylinder", "piston")
+
+    def actuator_point(self, points: FloatArray) -> FloatArray:
+        """The middle of the prismatic leg."""
+        return points.mean(axis=0)
+
+    def link_frames(
+        self, xp: Any, cx: Number, cy: Number, leg: Any
+    ) -> tuple[Number, tuple[Frame, ...]]:
+        """``q`` (the leg's length), the cylinder at A and the piston at C."""
+        state = platform_spring_leg(xp, cx, cy, leg.base_x, leg.base_y)
+        q, ax, ay = state[0], state[3], state[4]  # A - C
+        towards_c = xp.arctan2(-ay, -ax)
+        return q, (
+            (leg.base_x + 0.0 * cx, leg.base_y + 0.0 * cy, towards_c),
+            (cx, cy, xp.arctan2(ay, ax)),
+        )
 
     def leg_points(self, cx: FloatArray, cy: FloatArray, leg: Any) -> FloatArray:
         """``A_i`` and ``C_i``, ``(N, 2, 2)``."""

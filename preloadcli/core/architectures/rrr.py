@@ -32,9 +32,13 @@ from typing import Any, ClassVar
 import numpy as np
 
 from preloadcli.core.architecture import (
+    ANCHOR,
+    BASE_TOLERANCE,
     Architecture,
     FloatArray,
+    Frame,
     Leg,
+    LegField,
     LegFunction,
     Number,
 )
@@ -57,15 +61,6 @@ class RrrLeg(Leg):
     proximal: Number = 1.0
     distal: Number = 1.0
     working_mode: int = 1
-
-    LENGTHS: ClassVar[tuple[str, ...]] = (
-        "base_x",
-        "base_y",
-        "anchor_x",
-        "anchor_y",
-        "proximal",
-        "distal",
-    )
 
 
 def _elbow(
@@ -172,6 +167,50 @@ class Rrr(Architecture):
         "elbow": elbow_spring_leg,
     }
     spring_locations: ClassVar[tuple[str, ...]] = tuple(leg_functions)
+    leg_type = RrrLeg
+    leg_fields: ClassVar[tuple[LegField, ...]] = (
+        LegField("base", "point", "The actuated revolute joint A [m].", tolerance=BASE_TOLERANCE),
+        ANCHOR,
+        LegField(
+            "proximal",
+            "length",
+            "Length of the proximal link A -> B [m].",
+            tolerance="Each leg's proximal link length [m].",
+        ),
+        LegField(
+            "distal",
+            "length",
+            "Length of the distal link B -> C [m].",
+            tolerance="Each leg's distal link length [m].",
+        ),
+        LegField(
+            "working_mode",
+            "sign",
+            "+1 when the elbow B lies to the left of the directed line A -> C, -1 to the right.",
+            default=1,
+        ),
+    )
+    leg_doc: ClassVar[str] = (
+        "A 3-RRR leg: an actuated revolute joint, a proximal link, an elbow, a distal link."
+    )
+    robot_doc: ClassVar[str] = "A 3-RRR robot: three legs, each driven at its base revolute joint."
+    model_name: ClassVar[str] = "Rrr"
+    link_names: ClassVar[tuple[str, ...]] = ("proximal", "distal")
+
+    def reach(self, leg: Any, stroke: tuple[float, float] | None) -> float:
+        """The two links' lengths together [m]."""
+        return float(leg.proximal) + float(leg.distal)
+
+    def link_frames(
+        self, xp: Any, cx: Number, cy: Number, leg: Any
+    ) -> tuple[Number, tuple[Frame, ...]]:
+        """``q`` (the proximal link's angle), the proximal link A -> B, the distal B -> C."""
+        state = platform_spring_leg(
+            xp, cx, cy, leg.base_x, leg.base_y, leg.proximal, leg.distal, leg.working_mode
+        )
+        q, wx, wy = state[0], -state[3], -state[4]  # the spring vector is B - C = -w
+        bx, by = cx - wx, cy - wy  # w = C - B
+        return q, ((leg.base_x + 0.0 * cx, leg.base_y + 0.0 * cy, q), (bx, by, xp.arctan2(wy, wx)))
 
     def reach_detail(self, leg: Any, joint: FloatArray) -> str:
         """The platform joint's distance from the base joint against the links' reach."""
