@@ -1,0 +1,106 @@
+"""Issue 22: no module of preloadcli/ over 800 lines, no function over 80 lines.
+
+Not all of the code meets this yet. The modules and functions that do not are listed below, by
+name; the lists may only shrink: a module or function not listed fails when it grows past its
+limit, and a listed one fails once it meets its limit (strike it off then), so the lists say
+exactly what is left to split.
+"""
+
+from __future__ import annotations
+
+import ast
+
+from tests.conftest import ROOT
+
+PACKAGE = ROOT / "preloadcli"
+MAX_MODULE_LINES = 800
+MAX_FUNCTION_LINES = 80
+
+#: Modules still over the limit (issue 22: split them).
+LONG_MODULES = {
+    "analysis/design.py",
+    "cli.py",
+    "core/certifier.py",
+    "core/springs.py",
+    "reports/convert.py",
+    "reports/markdown.py",
+    "reports/models.py",
+    "reports/plots.py",
+    "spec/models.py",
+    "tasks.py",
+}
+
+#: Functions still over the limit, as ``module:function`` (issue 22: split them).
+LONG_FUNCTIONS = {
+    "analysis/design.py:_robust_workspace",
+    "analysis/design.py:certified",
+    "analysis/design.py:solve",
+    "analysis/design.py:solve_paper",
+    "analysis/design.py:solve_robust",
+    "analysis/evaluation.py:evaluate_design_fast",
+    "analysis/springs.py:check_springs",
+    "analysis/studies.py:nearest_singularity",
+    "analysis/studies.py:stiffness_study",
+    "analysis/sweep.py:radius_sweep",
+    "analysis/verdict.py:judge",
+    "analysis/verification.py:check",
+    "cli.py:batch",
+    "cli.py:body",
+    "cli.py:check",
+    "cli.py:solve",
+    "cli.py:statics",
+    "cli.py:sweep",
+    "cli.py:synthesize",
+    "core/certifier.py:certified_design",
+    "core/certifier.py:design_rows",
+    "core/certifier.py:step",
+    "core/compiled_kernel.py:check_chunks",
+    "core/compiled_kernel.py:compiled_check",
+    "core/kernel.py:_chunk",
+    "core/kernel.py:check_kernel",
+    "core/preload.py:_secular_roots",
+    "core/springs.py:part_limits",
+    "reports/plots.py:_design_figures",
+    "reports/plots.py:_draw_robot",
+    "reports/plots.py:certificate_figure",
+    "reports/plots.py:force_ellipses_figure",
+    "reports/plots.py:force_profile_figure",
+    "reports/plots.py:margin_map_figure",
+    "reports/plots.py:preload_sweep_figure",
+    "reports/plots.py:robot_figure",
+    "runs/batch.py:run_spec",
+    "runs/sweep.py:run_sweep",
+    "runs/synthesis.py:synthesize",
+    "tasks.py:task_poses",
+    "tasks.py:workspace_grid",
+}
+
+
+def _sizes() -> tuple[dict[str, int], dict[str, int]]:
+    """Lines of every module and of every function (nested ones included, decorators not)."""
+    modules: dict[str, int] = {}
+    functions: dict[str, int] = {}
+    for path in sorted(PACKAGE.rglob("*.py")):
+        name = path.relative_to(PACKAGE).as_posix()
+        text = path.read_text(encoding="utf-8")
+        modules[name] = len(text.splitlines())
+        for node in ast.walk(ast.parse(text)):
+            if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef):
+                assert node.end_lineno is not None
+                key = f"{name}:{node.name}"
+                functions[key] = max(functions.get(key, 0), node.end_lineno - node.lineno + 1)
+    return modules, functions
+
+
+def test_no_module_grows_past_800_lines() -> None:
+    modules, _ = _sizes()
+    long = {name for name, lines in modules.items() if lines > MAX_MODULE_LINES}
+    assert long - LONG_MODULES == set(), "modules over 800 lines: split them"
+    assert LONG_MODULES - long == set(), "now within 800 lines: strike them off LONG_MODULES"
+
+
+def test_no_function_grows_past_80_lines() -> None:
+    _, functions = _sizes()
+    long = {name for name, lines in functions.items() if lines > MAX_FUNCTION_LINES}
+    assert long - LONG_FUNCTIONS == set(), "functions over 80 lines: split them"
+    assert LONG_FUNCTIONS - long == set(), "now within 80 lines: strike them off LONG_FUNCTIONS"
