@@ -88,13 +88,13 @@ def test_every_report_and_figure_names_the_architectures_units(
     name, changes, wrong = ROBOTS[robot]
     spec = _spec(tmp_path, name, changes)
     texts: list[tuple[str, str]] = []
-    save = plots._save
+    save = plots.canvas.save
 
     def catch(figure: Any, folder: Any, stem: str, fmt: str) -> Path:
         texts.extend((f"figure {stem}", text) for text in _figure_texts(figure))
         return save(figure, folder, stem, fmt)
 
-    monkeypatch.setattr(plots, "_save", catch)
+    monkeypatch.setattr(plots.canvas, "save", catch)
     runner = CliRunner()
     design = tmp_path / "solve.json"
     solved = runner.invoke(app, ["solve", "--no-certify", str(spec), "-o", str(design)])

@@ -2,8 +2,8 @@
 
 Each figure kind is drawn once for a 3-PRR path (the paper's 10 mm circle), a 3-RRR workspace
 with an orientation range and a spec with tolerances and a margin; the figure objects are caught
-on their way to the file (``plots._save``) and their titles, legends, axes and lines are checked
-against the result they draw, computed here again where the figure shows a number.
+on their way to the file (``plots.canvas.save``) and their titles, legends, axes and lines are
+checked against the result they draw, computed here again where the figure shows a number.
 """
 
 from __future__ import annotations
@@ -36,13 +36,13 @@ TABLE_2 = np.array([0.6048, 0.8102, 0.9913])
 def drawn(monkeypatch: pytest.MonkeyPatch) -> dict[str, Any]:
     """The figures drawn during a test, by file stem (each also written to its file)."""
     figures: dict[str, Any] = {}
-    save = plots._save
+    save = plots.canvas.save
 
     def catch(figure: Any, folder: Any, stem: str, fmt: str) -> Path:
         figures[stem] = figure
         return save(figure, folder, stem, fmt)
 
-    monkeypatch.setattr(plots, "_save", catch)
+    monkeypatch.setattr(plots.canvas, "save", catch)
     return figures
 
 
