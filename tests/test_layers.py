@@ -49,7 +49,7 @@ def _strings(path: Path) -> list[tuple[int, str]]:
 
 @pytest.mark.parametrize(
     "path",
-    _modules(PACKAGE / "analysis") + _modules(PACKAGE / "solvers") + [PACKAGE / "tasks.py"],
+    _modules(PACKAGE / "analysis") + _modules(PACKAGE / "solvers") + _modules(PACKAGE / "tasks"),
     ids=lambda p: p.relative_to(PACKAGE).as_posix(),
 )
 def test_the_analysis_speaks_no_command_line_words(path: Path) -> None:

@@ -21,12 +21,9 @@ LONG_MODULES = {
     "analysis/design.py",
     "cli.py",
     "core/certifier.py",
-    "core/springs.py",
     "reports/convert.py",
     "reports/markdown.py",
     "reports/models.py",
-    "spec/models.py",
-    "tasks.py",
 }
 
 #: Functions still over the limit, as ``module:function`` (issue 22: split them).
@@ -58,7 +55,7 @@ LONG_FUNCTIONS = {
     "core/kernel.py:_chunk",
     "core/kernel.py:check_kernel",
     "core/preload.py:_secular_roots",
-    "core/springs.py:part_limits",
+    "core/springs/limits.py:part_limits",
     "reports/plots/commands.py:_design_figures",
     "reports/plots/robot.py:_draw_robot",
     "reports/plots/workspace.py:certificate_figure",
@@ -70,8 +67,8 @@ LONG_FUNCTIONS = {
     "runs/batch.py:run_spec",
     "runs/sweep.py:run_sweep",
     "runs/synthesis.py:synthesize",
-    "tasks.py:task_poses",
-    "tasks.py:workspace_grid",
+    "tasks/spec_tasks.py:task_poses",
+    "tasks/workspaces.py:workspace_grid",
 }
 
 

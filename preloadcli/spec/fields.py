@@ -1,0 +1,422 @@
+"""The spec's field types: numbers, signs, points, poses, efforts and their per-leg forms, the
+mass properties of a body, and the base model every section of a spec derives from."""
+
+from __future__ import annotations
+
+import difflib
+from typing import Annotated, Any, Literal
+
+from pydantic import (
+    BaseModel,
+    BeforeValidator,
+    ConfigDict,
+    Field,
+    PlainValidator,
+    StrictFloat,
+    ValidationError,
+    ValidatorFunctionWrapHandler,
+    WithJsonSchema,
+    model_validator,
+)
+from pydantic_core import ErrorDetails, InitErrorDetails, PydanticCustomError, PydanticKnownError
+
+from .text import describe
+from .units import (
+    Angle,
+    Force,
+    Length,
+    Moment,
+    TorsionalStiffness,
+    parse_quantity,
+    quantity_json_schema,
+    quantity_validator,
+)
+
+
+def exact_int(value: object) -> object:
+    """Refuse booleans and floats where an integer literal is expected (``-1``, ``1``)."""
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise ValueError(f"must be an integer, got {value!r}")
+    return value
+
+
+def list_of(count: int, single: bool = False) -> BeforeValidator:
+    """Validator requiring a list of exactly ``count`` items, with a message saying so.
+
+    A custom error type ("list_of"): pydantic's own errors for a fixed-length tuple do not say
+    its length (a string is "not a valid tuple", a short list has "missing" items). With
+    ``single`` a value that is not a list passes on (to a validator taking one value for all).
+    """
+
+    def check(value: object) -> object:
+        if isinstance(value, list | tuple):
+            if len(value) != count:
+                raise PydanticCustomError(
+                    "list_of", f"must have exactly {count} items, got {len(value)}"
+                )
+        elif not single:
+            raise PydanticCustomError(
+                "list_of", f"must be a list of {count} items, got {describe(value)}"
+            )
+        return value
+
+    return BeforeValidator(check)
+
+
+MAX_COUNT = 10**12
+"""Largest count a spec may give (samples, steps, the pose budget): beyond it surely a mistake,
+and counts past the range of a float would overflow wherever they meet one."""
+
+
+Number = Annotated[StrictFloat, Field(allow_inf_nan=False)]
+"""A plain finite number: an int or a float, not a boolean and not a string."""
+
+
+Sign = Annotated[Literal[-1, 1], BeforeValidator(exact_int)]
+"""-1 or 1."""
+
+
+Point = Annotated[tuple[Length, Length], list_of(2)]
+"""A point ``(x, y)`` in the base frame [m]."""
+
+
+Pose = Annotated[tuple[Length, Length, Angle], list_of(3)]
+"""A platform pose ``(x, y, theta)`` [m, m, rad]."""
+
+
+WrenchVector = Annotated[tuple[Force, Force, Moment], list_of(3)]
+"""A wrench ``(fx, fy, mz)`` [N, N, N m]."""
+
+
+Modes = Annotated[tuple[Sign, Sign, Sign], list_of(3)]
+"""One inverse-kinematics branch (-1 or 1) per leg."""
+
+
+LengthRange = Annotated[tuple[Length, Length], list_of(2)]
+"""An interval ``[min, max]`` of lengths [m]."""
+
+
+Moments = Annotated[tuple[Moment, Moment, Moment], list_of(3)]
+"""A torque per spring [N m]."""
+
+
+Angles = Annotated[tuple[Angle, Angle, Angle], list_of(3)]
+"""An angle per spring [rad]."""
+
+
+Direction = Literal["ccw", "cw"]
+
+
+class _Quantity(float):
+    """A float that remembers the dimension its unit gave (an actuator quantity, which is a
+    force or a moment depending on the architecture)."""
+
+    dimension: str
+
+    def __new__(cls, value: float, dimension: str) -> _Quantity:
+        quantity = super().__new__(cls, value)
+        quantity.dimension = dimension
+        return quantity
+
+
+def _either(
+    first: str, second: str, *, minimum: float | None = None, exclusive: bool = True
+) -> Any:
+    """Validator of a quantity of either dimension (a bare number: SI in the robot's unit).
+
+    The Spec checks the dimension against the architecture (prismatic: ``first``; revolute:
+    ``second``).
+    """
+    from .units import parse_quantity
+
+    checks = {
+        dimension: quantity_validator(dimension, minimum=minimum, exclusive=exclusive)
+        for dimension in (first, second)
+    }
+
+    def validate(value: object) -> object:
+        if isinstance(value, _Quantity):
+            return value  # already parsed (a value broadcast to the three legs)
+        if not isinstance(value, str):
+            return checks[first](value)
+        for dimension in (first, second):
+            try:
+                parse_quantity(value, dimension)
+            except ValueError:
+                continue
+            return _Quantity(checks[dimension](value), dimension)
+        return checks[first](value)  # neither: the message of the prismatic case
+
+    return validate
+
+
+def _either_schema(
+    first: str, second: str, *, minimum: float | None = None, exclusive: bool = True
+) -> dict[str, Any]:
+    """JSON Schema of a quantity of either dimension."""
+    one = quantity_json_schema(first, minimum=minimum, exclusive=exclusive)
+    other = quantity_json_schema(second, minimum=minimum, exclusive=exclusive)
+    return {
+        "anyOf": one["anyOf"] + [form for form in other["anyOf"] if form.get("type") == "string"]
+    }
+
+
+Effort = Annotated[
+    float,
+    PlainValidator(_either("force", "moment", minimum=0.0, exclusive=False)),
+    WithJsonSchema(_either_schema("force", "moment", minimum=0.0, exclusive=False)),
+]
+"""An actuator effort >= 0: a force [N] (prismatic actuators) or a moment [N m] (revolute)."""
+
+
+ActuatorStiffness = Annotated[
+    float,
+    PlainValidator(_either("linear_stiffness", "torsional_stiffness", minimum=0.0)),
+    WithJsonSchema(_either_schema("linear_stiffness", "torsional_stiffness", minimum=0.0)),
+]
+"""An actuator stiffness > 0: [N/m] (prismatic actuators) or [N m/rad] (revolute)."""
+
+
+def _broadcast(dimension: str | Any, positive: bool = True) -> BeforeValidator:
+    """Validator taking a quantity (> 0 if ``positive``) once for all three legs, or three.
+
+    ``dimension`` names a dimension, or is a validator function of one value.
+    """
+    scalar = (
+        quantity_validator(dimension, minimum=0.0 if positive else None)
+        if isinstance(dimension, str)
+        else dimension
+    )
+
+    def broadcast(value: object) -> object:
+        if isinstance(value, list | tuple):
+            if len(value) != 3:
+                raise PydanticCustomError(
+                    "list_of", f"must have exactly 3 items, got {len(value)} (or give one value)"
+                )
+            return value  # validated per element by the tuple's item types
+        number = scalar(value)  # errors on a single value point at the field, not at [0]
+        return (number, number, number)
+
+    return BeforeValidator(broadcast)
+
+
+def _per_leg_schema(dimension: str | dict[str, Any], positive: bool = True) -> WithJsonSchema:
+    """JSON Schema of a quantity (> 0 if ``positive``) given once or as a list of three
+    (``dimension``: a dimension's name, or the scalar's schema)."""
+    scalar_schema = (
+        quantity_json_schema(dimension, minimum=0.0 if positive else None)
+        if isinstance(dimension, str)
+        else dimension
+    )
+    return WithJsonSchema(
+        {
+            "anyOf": [
+                *scalar_schema["anyOf"],
+                {"type": "array", "items": scalar_schema, "minItems": 3, "maxItems": 3},
+            ],
+            "description": "one value for all three legs, or one per leg",
+        }
+    )
+
+
+TorsionalStiffness3 = Annotated[
+    tuple[TorsionalStiffness, TorsionalStiffness, TorsionalStiffness],
+    _broadcast("torsional_stiffness"),
+    _per_leg_schema("torsional_stiffness"),
+]
+"""A torsional stiffness > 0 per leg [N m/rad], given once for all legs or as three values."""
+
+
+ActuatorStiffness3 = Annotated[
+    tuple[ActuatorStiffness, ActuatorStiffness, ActuatorStiffness],
+    _broadcast(_either("linear_stiffness", "torsional_stiffness", minimum=0.0)),
+    _per_leg_schema(_either_schema("linear_stiffness", "torsional_stiffness", minimum=0.0)),
+]
+"""An actuator stiffness per leg [N/m or N m/rad], given once for all legs or as three values."""
+
+
+MovingMass = Annotated[
+    float,
+    PlainValidator(_either("mass", "inertia", minimum=0.0, exclusive=False)),
+    WithJsonSchema(_either_schema("mass", "inertia", minimum=0.0, exclusive=False)),
+]
+"""An actuator's moving mass >= 0: [kg] (prismatic actuators) or [kg m^2] (revolute)."""
+
+
+MovingMass3 = Annotated[
+    tuple[MovingMass, MovingMass, MovingMass],
+    _broadcast(_either("mass", "inertia", minimum=0.0, exclusive=False)),
+    _per_leg_schema(_either_schema("mass", "inertia", minimum=0.0, exclusive=False)),
+]
+"""An actuator's moving mass per leg, given once for all legs or as three values."""
+
+
+Moment3 = Annotated[
+    tuple[Moment, Moment, Moment],
+    _broadcast("moment", positive=False),
+    _per_leg_schema("moment", positive=False),
+]
+"""A torque per spring [N m], given once for all springs or as three values."""
+
+
+Angle3 = Annotated[
+    tuple[Angle, Angle, Angle],
+    _broadcast("angle"),
+    _per_leg_schema("angle"),
+]
+"""A magnitude of an angle per spring [rad] (>= 0), given once for all springs or as three."""
+
+
+def exactly_one(model: BaseModel, names: tuple[str, ...], where: str) -> str:
+    """Name of the one field of ``names`` that is not None; ValueError unless exactly one."""
+    given = [name for name in names if getattr(model, name) is not None]
+    if len(given) != 1:
+        full = [where + name for name in names]
+        choices = ", ".join(full[:-1]) + f" or {full[-1]}"
+        got = "none" if not given else " and ".join(where + name for name in given)
+        raise ValueError(f"give exactly one of {choices}, got {got}")
+    return given[0]
+
+
+def _passed_on(error: ErrorDetails) -> InitErrorDetails:
+    """A validation error as it can be raised again: pydantic's types by name, custom ones whole."""
+    try:
+        PydanticKnownError(error["type"], error.get("ctx"))  # type: ignore[arg-type]
+        kind: str | PydanticCustomError = error["type"]
+    except KeyError:  # a custom error type: its message is final
+        kind = PydanticCustomError(error["type"], error["msg"])
+    details = InitErrorDetails(type=kind, loc=error["loc"], input=error["input"])
+    if "ctx" in error and isinstance(kind, str):
+        details["ctx"] = error["ctx"]
+    return details
+
+
+def is_none(value: object) -> bool:
+    return value is None
+
+
+#: An optional field of the dynamics (docs/dynamics.md): left out of a serialised spec when not
+#: given, so that a spec without it serialises (and reports) as it did before it existed.
+OMITTED_WHEN_NONE = Field(default=None, exclude_if=is_none)
+
+
+class SpecModel(BaseModel):
+    model_config = ConfigDict(
+        extra="forbid", frozen=True, allow_inf_nan=False, use_attribute_docstrings=True
+    )
+
+    @model_validator(mode="wrap")
+    @classmethod
+    def _name_unknown_keys(cls, value: Any, handler: ValidatorFunctionWrapHandler) -> Any:
+        """Unknown keys become the custom error "unknown_key", listing the allowed keys and the
+        closest one. A required key that an unknown key beside it misspells is not reported as
+        missing as well (the unknown key's message suggests it)."""
+        try:
+            return handler(value)
+        except ValidationError as error:
+            errors = error.errors(include_url=False)
+            own = [i for i, e in enumerate(errors) if len(e["loc"]) == 1]
+            unknown = [i for i in own if errors[i]["type"] == "extra_forbidden"]
+            if not unknown:
+                raise
+            allowed = list(cls.model_fields)
+            missing = {str(errors[i]["loc"][0]): i for i in own if errors[i]["type"] == "missing"}
+            rebuilt = {i: _passed_on(e) for i, e in enumerate(errors)}
+            for i in unknown:
+                key = str(errors[i]["loc"][0])
+                message = f"unknown key (allowed: {', '.join(allowed)})"
+                close = difflib.get_close_matches(key, allowed, n=1)
+                if close:
+                    message += f"; did you mean {close[0]}?"
+                for spelt in difflib.get_close_matches(key, list(missing), n=1):
+                    rebuilt.pop(missing[spelt], None)  # said by this message
+                rebuilt[i] = InitErrorDetails(
+                    type=PydanticCustomError("unknown_key", message),
+                    loc=errors[i]["loc"],
+                    input=errors[i]["input"],
+                )
+            raise ValidationError.from_exception_data(error.title, list(rebuilt.values())) from None
+
+
+Mass = Annotated[
+    float,
+    BeforeValidator(quantity_validator("mass", minimum=0.0, exclusive=False)),
+    WithJsonSchema(quantity_json_schema("mass", minimum=0.0, exclusive=False)),
+]
+"""A mass >= 0 [kg]."""
+
+
+Acceleration = Annotated[
+    float,
+    BeforeValidator(quantity_validator("acceleration")),
+    WithJsonSchema(quantity_json_schema("acceleration")),
+]
+"""An acceleration [m/s^2]."""
+
+
+def _inertia(value: object) -> object:
+    """A moment of inertia about the plane's normal: a number >= 0 [kg m^2], or a 3x3 inertia
+    matrix (symmetric, positive definite) of which the zz entry is taken."""
+    check = quantity_validator("inertia", minimum=0.0, exclusive=False)
+    if not isinstance(value, list | tuple):
+        return check(value)
+    if len(value) != 3 or not all(isinstance(row, list | tuple) and len(row) == 3 for row in value):
+        raise ValueError("must be a moment of inertia or a 3x3 inertia matrix")
+    matrix = [[parse_quantity(entry, "inertia") for entry in row] for row in value]
+    symmetric = all(
+        abs(matrix[i][k] - matrix[k][i]) <= 1e-12 * max(abs(matrix[i][k]), abs(matrix[k][i]))
+        for i in range(3)
+        for k in range(3)
+    )
+    if not symmetric:
+        raise ValueError("the inertia matrix must be symmetric")
+    # Sylvester's criterion: every leading principal minor > 0
+    (a, b, c), (_, e, f), (_, _, i) = matrix
+    minors = (a, a * e - b * b, a * (e * i - f * f) - b * (b * i - f * c) + c * (b * f - e * c))
+    if not all(minor > 0.0 for minor in minors):
+        raise ValueError(
+            "the inertia matrix must be positive definite (leading minors "
+            + ", ".join(f"{m:.3g}" for m in minors)
+            + ")"
+        )
+    return matrix[2][2]
+
+
+Inertia = Annotated[
+    float,
+    BeforeValidator(_inertia),
+    WithJsonSchema(
+        {
+            "anyOf": [
+                *quantity_json_schema("inertia", minimum=0.0, exclusive=False)["anyOf"],
+                {
+                    "type": "array",
+                    "minItems": 3,
+                    "maxItems": 3,
+                    "items": {"type": "array", "minItems": 3, "maxItems": 3},
+                },
+            ]
+        }
+    ),
+]
+"""A moment of inertia about the plane's normal >= 0 [kg m^2] (or a 3x3 inertia matrix)."""
+
+
+class Body(SpecModel):
+    """A moving body's mass properties (the platform or a leg's link)."""
+
+    mass: Mass = 0.0
+    """Its mass [kg], >= 0."""
+    inertia: Inertia = 0.0
+    """Its moment of inertia about its centre of mass, about the plane's normal [kg m^2], >= 0;
+    or its 3x3 inertia matrix about the centre (symmetric, positive definite; zz is used)."""
+    center: Annotated[tuple[Length, Length], list_of(2)] = (0.0, 0.0)
+    """Its centre of mass in its own frame [m] (the platform's: the pose's frame; a link's:
+    docs/dynamics.md)."""
+
+    def to_core(self) -> Any:
+        """The core model's body (SI)."""
+        from preloadcli.core.dynamics import Body as CoreBody
+
+        return CoreBody(self.mass, self.inertia, self.center[0], self.center[1])

@@ -1,0 +1,296 @@
+"""The robot as a spec gives it: each architecture's leg and robot models, derived from the
+architectures' registry (:data:`preloadcli.core.architectures.ARCHITECTURES`), and the paper's
+shorthand."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Annotated, Any, ClassVar, Literal, Union
+
+from pydantic import (
+    AfterValidator,
+    Discriminator,
+    Field,
+    Tag,
+    ValidationInfo,
+    create_model,
+    field_validator,
+)
+
+from preloadcli.core.architecture import Architecture
+from preloadcli.core.architectures import ARCHITECTURES, PRR
+
+from .fields import (
+    OMITTED_WHEN_NONE,
+    Body,
+    LengthRange,
+    Modes,
+    Point,
+    Sign,
+    SpecModel,
+    is_none,
+    list_of,
+)
+from .text import either
+from .units import (
+    Angle,
+    PositiveLength,
+)
+
+
+def _links_of(
+    architecture: Architecture, links: tuple[Body, ...] | None
+) -> tuple[Body, ...] | None:
+    names = architecture.link_names
+    if links is not None and len(links) != len(names):
+        raise ValueError(
+            f"a {architecture.name} leg has {len(names)} moving link{'s' * (len(names) > 1)} "
+            f"({', '.join(names)}), got {len(links)}"
+        )
+    return links
+
+
+def _ordered_pair(value: tuple[float, float] | None) -> tuple[float, float] | None:
+    if value is not None and not value[0] < value[1]:
+        raise ValueError(f"must be [min, max] with min < max, got [{value[0]:g}, {value[1]:g}]")
+    return value
+
+
+#: The spec's type of each :data:`~preloadcli.core.architecture.LegDimension`.
+_LEG_TYPES: dict[str, Any] = {
+    "point": Point,
+    "length": PositiveLength,
+    "angle": Angle,
+    "sign": Sign,
+    "position_range": Annotated[LengthRange, AfterValidator(_ordered_pair)] | None,
+    "length_range": Annotated[
+        tuple[PositiveLength, PositiveLength], list_of(2), AfterValidator(_ordered_pair)
+    ]
+    | None,
+}
+
+
+class _LegModel(SpecModel):
+    """A leg as a spec gives it: its fields are its architecture's ``leg_fields``."""
+
+    def to_core(self) -> Any:
+        """The core model's leg (SI)."""
+        architecture = _ARCHITECTURE_OF[type(self)]
+        values: dict[str, Any] = {}
+        for field in architecture.leg_fields:
+            value = getattr(self, field.name)
+            parts = value if field.dimension == "point" else (value,)
+            values.update(zip(field.core_fields, parts, strict=False))  # a range sets none
+        return architecture.leg_type(**values)
+
+
+class _LegsRobot(SpecModel):
+    """A robot by its three legs (each architecture's model sets the first two fields' types)."""
+
+    architecture: str
+    """The architecture."""
+    legs: tuple[Any, Any, Any]
+    """The three legs."""
+    platform: Body | None = OMITTED_WHEN_NONE
+    """Optional mass properties of the platform (its frame the pose's); massless when absent."""
+
+    def expanded(self) -> Any:
+        """The robot as three legs (it is already)."""
+        return self
+
+
+def _leg_model(architecture: Architecture) -> type[_LegModel]:
+    """The spec's model of a leg of ``architecture``, from its ``leg_fields``: the moving links'
+    mass properties (``links``) follow its points."""
+    fields: dict[str, Any] = {}
+    for field in architecture.leg_fields:
+        default = (
+            ...
+            if field.default is None and field.dimension in ("point", "length", "angle")
+            else field.default
+        )
+        fields[field.name] = (_LEG_TYPES[field.dimension], Field(default, description=field.doc))
+        if field.name == "anchor":
+            fields["links"] = (
+                Annotated[
+                    tuple[Body, ...] | None,
+                    AfterValidator(lambda links, a=architecture: _links_of(a, links)),
+                ],
+                Field(
+                    default=None,
+                    exclude_if=is_none,
+                    description="Optional mass properties of the leg's moving links, base to "
+                    f"platform ({', '.join(architecture.link_names)}); massless when absent.",
+                ),
+            )
+    model = create_model(
+        f"{architecture.model_name}Leg",
+        __base__=_LegModel,
+        __doc__=architecture.leg_doc,
+        __module__=__name__,
+        **fields,
+    )
+    _ARCHITECTURE_OF[model] = architecture
+    return model
+
+
+def _legs_robot_model(architecture: Architecture, name: str, default: bool) -> type[_LegsRobot]:
+    """The spec's model of a robot of ``architecture`` by its legs (``default``: the
+    architecture a spec gets when it names none)."""
+    leg: Any = LEG_MODELS[architecture.name]
+    kind: Any = Literal[architecture.name]
+    legs: Any = Annotated[tuple[leg, leg, leg], list_of(3)]
+    return create_model(
+        name,
+        __base__=_LegsRobot,
+        __doc__=architecture.robot_doc,
+        __module__=__name__,
+        architecture=(
+            kind,
+            Field(architecture.name if default else ..., description="The architecture."),
+        ),
+        legs=(legs, Field(description="The three legs.")),
+    )
+
+
+#: Each spec leg model's architecture.
+_ARCHITECTURE_OF: dict[type, Architecture] = {}
+
+
+#: The spec's leg model of every architecture, by its name.
+LEG_MODELS: dict[str, type[_LegModel]] = {
+    name: _leg_model(architecture) for name, architecture in ARCHITECTURES.items()
+}
+
+
+class PrrRobot(SpecModel):
+    """The paper's symmetric 3-PRR, by its shorthand (equilateral base and platform, equal legs);
+    it expands to three legs (design/conventions.md)."""
+
+    architecture: Literal["3-PRR"] = "3-PRR"
+    """The architecture: 3-PRR (default), 3-RRR or 3-RPR."""
+    base_radius: PositiveLength
+    """Circumradius of the equilateral base triangle [m]."""
+    platform_radius: PositiveLength
+    """Circumradius of the equilateral platform triangle [m]; less than half base_radius."""
+    leg_length: PositiveLength
+    """Length of each leg, from the slider joint to the platform joint [m]."""
+    working_mode: Modes = (-1, -1, -1)
+    """Inverse-kinematics branch per leg (design/conventions.md)."""
+    stroke: LengthRange | None = None
+    """Optional slider travel limits [min, max] of every leg [m]."""
+    platform: Body | None = OMITTED_WHEN_NONE
+    """Optional mass properties of the platform (its frame the pose's); massless when absent."""
+    links: tuple[Body, ...] | None = OMITTED_WHEN_NONE
+    """Optional mass properties of each leg's moving link (one: the leg), the same for all."""
+
+    @field_validator("links")
+    @classmethod
+    def _link_count(cls, links: tuple[Body, ...] | None) -> tuple[Body, ...] | None:
+        return _links_of(PRR, links)
+
+    #: The shorthand has no ``legs``; :meth:`expanded` writes them out.
+    legs: ClassVar[None] = None
+
+    @field_validator("platform_radius")
+    @classmethod
+    def _platform_fits_base(cls, value: float, info: ValidationInfo) -> float:
+        base_radius = info.data.get("base_radius")
+        if base_radius is not None and not value < base_radius / 2.0:
+            raise ValueError(
+                f"must be < robot.base_radius / 2 = {base_radius / 2.0:g} m "
+                f"(the base triangle's inradius) for the platform to fit the base, got {value:g} m"
+            )
+        return value
+
+    @field_validator("stroke")
+    @classmethod
+    def _stroke_ordered(cls, value: tuple[float, float] | None) -> tuple[float, float] | None:
+        return _ordered_pair(value)
+
+    def expanded(self) -> _LegsRobot:
+        """The robot with its shorthand written out as three legs (conventions.md)."""
+        from preloadcli.core.architectures.prr import symmetric_legs
+
+        legs = symmetric_legs(
+            self.base_radius, self.platform_radius, self.leg_length, self.working_mode
+        )
+        leg_model: Any = LEG_MODELS[PRR.name]
+        robot_model: Any = ROBOT_MODELS[PRR.name]
+        return robot_model(
+            legs=tuple(
+                leg_model(
+                    base=(leg.base_x, leg.base_y),
+                    direction=leg.direction,
+                    anchor=(leg.anchor_x, leg.anchor_y),
+                    length=leg.length,
+                    working_mode=leg.working_mode,
+                    stroke=self.stroke,
+                    links=self.links,
+                )
+                for leg in legs
+            ),
+            platform=self.platform,
+        )
+
+
+#: The architecture of a spec that names none.
+DEFAULT_ARCHITECTURE = next(iter(ARCHITECTURES))
+
+
+#: The robots a spec can give by a shorthand instead of by legs, by architecture.
+SHORTHANDS: dict[str, type[SpecModel]] = {PRR.name: PrrRobot}
+
+
+#: The spec's model of every architecture's robot by legs, by its name.
+ROBOT_MODELS: dict[str, type[_LegsRobot]] = {
+    name: _legs_robot_model(
+        architecture,
+        f"{architecture.model_name}{'Legs' * (name in SHORTHANDS)}Robot",
+        name == DEFAULT_ARCHITECTURE,
+    )
+    for name, architecture in ARCHITECTURES.items()
+}
+
+
+def _architecture_of(value: Any) -> str:
+    """The robot's architecture (default :data:`DEFAULT_ARCHITECTURE`), from a mapping or a
+    model."""
+    if isinstance(value, dict):
+        architecture = value.get("architecture", DEFAULT_ARCHITECTURE)
+        return architecture if isinstance(architecture, str) else repr(architecture)
+    return str(getattr(value, "architecture", DEFAULT_ARCHITECTURE))
+
+
+def _robot_form(value: Any) -> str:
+    """Which robot model validates ``value`` (its tag): by architecture; one that has a
+    shorthand by shorthand or (tag ``"<name> legs"``) by legs."""
+    architecture = _architecture_of(value)
+    if architecture in SHORTHANDS:
+        legs = value.get("legs") if isinstance(value, dict) else getattr(value, "legs", None)
+        return f"{architecture} legs" if legs is not None else architecture
+    return architecture
+
+
+#: Every form of robot a spec can give, by its tag (a shorthand before its robot by legs).
+ROBOT_FORMS: dict[str, Any] = {}
+
+
+for _name, _model in ROBOT_MODELS.items():
+    if _name in SHORTHANDS:
+        ROBOT_FORMS[_name] = SHORTHANDS[_name]
+    ROBOT_FORMS[f"{_name} legs" if _name in SHORTHANDS else _name] = _model
+
+
+if TYPE_CHECKING:
+    Robot = PrrRobot | _LegsRobot
+else:
+    Robot = Annotated[
+        Union[tuple(Annotated[model, Tag(tag)] for tag, model in ROBOT_FORMS.items())],  # noqa: UP007
+        Discriminator(
+            _robot_form,
+            custom_error_type="architecture",
+            custom_error_message="robot.architecture must be " + either(tuple(ARCHITECTURES)),
+        ),
+    ]
+"""The robot, by ``architecture`` (default :data:`DEFAULT_ARCHITECTURE`); one with a shorthand
+by it or by legs."""

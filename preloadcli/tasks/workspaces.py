@@ -1,0 +1,358 @@
+"""Workspaces: a disk, rectangle or polygon of positions on a square grid, times
+orientations, and its boundary."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+
+import numpy as np
+import numpy.typing as npt
+
+from ..errors import SpecError
+from ..spec.models import (
+    Disk,
+    OrientationRange,
+    Polygon,
+    Rectangle,
+    Workspace,
+    polygon_area,
+)
+from ..spec.text import count_text
+from .base import GRID_TOLERANCE, FloatArray, Region, TaskPoses
+from .paths import circle_path, polyline_path
+
+
+def points_in_polygon(points: npt.ArrayLike, vertices: npt.ArrayLike) -> npt.NDArray[np.bool_]:
+    """Which points lie inside a polygon or on its boundary (even-odd rule).
+
+    Parameters
+    ----------
+    points : array_like, shape (N, 2)
+        Positions [m].
+    vertices : array_like, shape (P, 2)
+        The polygon's vertices in order [m], P >= 3; the last joins the first.
+
+    Returns
+    -------
+    ndarray of bool, shape (N,)
+        True inside, or within ``1e-12`` times the polygon's bounding-box diagonal of an edge.
+
+    Notes
+    -----
+    A ray cast to +x from each point crosses the edges an odd number of times iff the point is
+    inside; the loop is over the edges, vectorised over the points.
+    """
+    p = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    v = np.asarray(vertices, dtype=np.float64)
+    if v.ndim != 2 or v.shape[1] != 2 or v.shape[0] < 3:
+        raise ValueError(f"vertices must have shape (P, 2) with P >= 3, got {v.shape}")
+    px, py = p[:, 0], p[:, 1]
+    tolerance = GRID_TOLERANCE * float(np.hypot(*np.ptp(v, axis=0)))
+    inside = np.zeros(p.shape[0], dtype=bool)
+    on_edge = np.zeros(p.shape[0], dtype=bool)
+    for (x0, y0), (x1, y1) in zip(v, np.roll(v, -1, axis=0), strict=True):
+        straddles = (y0 > py) != (y1 > py)
+        dy = y1 - y0 if y1 != y0 else 1.0  # horizontal edges never straddle
+        x_cross = x0 + (py - y0) * (x1 - x0) / dy
+        inside ^= straddles & (px < x_cross)
+        ex, ey = x1 - x0, y1 - y0
+        length2 = ex * ex + ey * ey
+        t = np.clip(((px - x0) * ex + (py - y0) * ey) / length2, 0.0, 1.0) if length2 else 0.0
+        on_edge |= np.hypot(px - (x0 + t * ex), py - (y0 + t * ey)) <= tolerance
+    return inside | on_edge
+
+
+def _grid_count(extent: float, resolution: float) -> int:
+    """Grid points from 0 to ``extent`` in steps of ``resolution``, the end within tolerance."""
+    return math.floor(extent / resolution * (1.0 + GRID_TOLERANCE)) + 1
+
+
+def check_budget(
+    count: float,
+    max_poses: int | None,
+    hint: str,
+    about: bool = False,
+    what: str = "poses",
+    label: str = "task",
+    source: str = "analysis.max_poses",
+) -> None:
+    """Refuse ``count`` (an estimate when ``about``; may be huge or inf) beyond ``max_poses``.
+
+    ``source`` names where the budget comes from in the message.
+    """
+    if max_poses is not None and not count <= max_poses:
+        number = count_text(count)
+        approx = "about " if about and not number.startswith("more") else ""
+        raise SpecError(
+            f"{label}: {approx}{number} {what} exceeds the pose budget of {max_poses} "
+            f"({source}); raise analysis.max_poses or {hint}"
+        )
+
+
+def _grid_estimate(extent_x: float, extent_y: float, resolution: float) -> float:
+    """Grid points of a ``extent_x`` by ``extent_y`` box, as a float (inf rather than overflow)."""
+    return (extent_x / resolution + 1.0) * (extent_y / resolution + 1.0)
+
+
+_COARSEN = "coarsen task.workspace.resolution"
+
+
+IntArray = npt.NDArray[np.int64]
+
+
+Mask = npt.NDArray[np.bool_]
+
+
+#: Candidate grid points tested at once (about 50 bytes each of temporaries).
+_GRID_BLOCK = 1 << 18
+
+
+def _grid_rows(
+    rows: IntArray,
+    first: IntArray,
+    last: IntArray,
+    points: Callable[[IntArray, IntArray], tuple[FloatArray, FloatArray, Mask]],
+    orientations: int,
+) -> tuple[FloatArray, int]:
+    """The grid points of a region, row by row, without the bounding box's mesh.
+
+    ``rows[r]``, ``first[r]``, ``last[r]``: spans of columns (inclusive, sorted by row then
+    column, disjoint) that hold every grid point of the region; ``points(columns, rows)`` gives
+    their positions and which are inside (the exact test). Returns the poses array, room for
+    ``orientations`` copies of the positions (orientation-major), and the number of positions
+    (the first ``m`` rows hold them). Candidates are tested in blocks of ``_GRID_BLOCK``.
+    """
+    lengths = np.maximum(last - first + 1, 0)
+    total = int(lengths.sum())
+    poses = np.empty((total * orientations, 3))
+    ends = np.cumsum(lengths)
+    m = 0
+    span = 0
+    while span < rows.size:
+        stop = int(np.searchsorted(ends, ends[span] - lengths[span] + _GRID_BLOCK, "right"))
+        stop = max(stop, span + 1)
+        size = lengths[span:stop]
+        count = int(size.sum())
+        starts = np.cumsum(size) - size  # each span's first candidate in the block
+        column = np.arange(count) - np.repeat(starts - first[span:stop], size)
+        x, y, inside = points(column, np.repeat(rows[span:stop], size))
+        kept = int(np.count_nonzero(inside))
+        poses[m : m + kept, 0] = x[inside]
+        poses[m : m + kept, 1] = y[inside]
+        m += kept
+        span = stop
+    return poses[: m * orientations], m
+
+
+def _polygon_row_spans(
+    vertices: FloatArray, x0: float, y0: float, h: float, nx: int, ny: int
+) -> tuple[IntArray, IntArray, IntArray]:
+    """Per grid row, the spans of columns that can hold points of the polygon as
+    :func:`points_in_polygon` decides: between pairs of its edges' crossings (even-odd rule),
+    and within the boundary tolerance of an edge, each widened by a column."""
+    y = y0 + np.arange(ny) * h
+    start, end = vertices, np.roll(vertices, -1, axis=0)
+    tolerance = GRID_TOLERANCE * float(np.hypot(*np.ptp(vertices, axis=0)))
+    crossings = np.full((ny, start.shape[0]), np.nan)
+    low, high = [], []
+    for e, ((ax, ay), (bx, by)) in enumerate(zip(start, end, strict=True)):
+        straddles = (ay > y) != (by > y)
+        dy = by - ay if by != ay else 1.0  # as points_in_polygon
+        crossings[straddles, e] = (ax + (y - ay) * (bx - ax) / dy)[straddles]
+        # the edge's x over the band |y' - y| <= tolerance (empty where the band misses it)
+        band_low = np.maximum(y - tolerance, min(ay, by))
+        band_high = np.minimum(y + tolerance, max(ay, by))
+        near = band_low <= band_high
+        if by != ay:
+            xa = ax + (band_low - ay) * (bx - ax) / (by - ay)
+            xb = ax + (band_high - ay) * (bx - ax) / (by - ay)
+        else:
+            xa, xb = np.full(ny, ax), np.full(ny, bx)
+        low.append(np.where(near, np.minimum(xa, xb) - tolerance, np.inf))
+        high.append(np.where(near, np.maximum(xa, xb) + tolerance, -np.inf))
+    crossings.sort(axis=1)  # NaN last; a row crosses the boundary an even number of times
+    pairs = crossings.shape[1] // 2
+    low.extend(crossings[:, 0 : 2 * pairs : 2].T)
+    high.extend(crossings[:, 1 : 2 * pairs : 2].T)
+    lows, highs = np.concatenate(low), np.concatenate(high)
+    rows = np.tile(np.arange(ny), len(low))
+    valid = lows <= highs  # NaN (no such crossing) and empty bands drop out
+    rows, lows, highs = rows[valid], lows[valid], highs[valid]
+    first = np.clip(np.floor((lows - x0) / h) - 1, 0, nx - 1).astype(np.int64)
+    last = np.clip(np.ceil((highs - x0) / h) + 1, 0, nx - 1).astype(np.int64)
+    # merge overlapping spans of a row: sort by (row, first), then a running maximum of the
+    # ends (keys of different rows are nx + 2 apart, so that rows never merge)
+    key = rows * (nx + 2)
+    order = np.lexsort((first, rows))
+    begin, finish, rows = key[order] + first[order], key[order] + last[order], rows[order]
+    reach = np.maximum.accumulate(finish)
+    fresh = np.ones(begin.size, dtype=bool)
+    fresh[1:] = begin[1:] > reach[:-1] + 1
+    groups = np.flatnonzero(fresh)
+    closing = np.append(groups[1:], begin.size) - 1
+    merged_rows = rows[groups]
+    offset = merged_rows * (nx + 2)
+    return merged_rows, begin[groups] - offset, reach[closing] - offset
+
+
+def workspace_grid(
+    region: Region,
+    resolution: float,
+    orientations: npt.ArrayLike,
+    max_poses: int | None = None,
+    *,
+    label: str = "task",
+    budget_source: str = "analysis.max_poses",
+    coarsen: str = _COARSEN,
+) -> TaskPoses:
+    """Grid positions inside a region, times each orientation.
+
+    The grid is square with spacing ``resolution``, aligned so that a disk's centre, or the
+    lower-left corner of a rectangle or of a polygon's bounding box, is a grid point. Points on
+    the boundary (within a relative ``1e-12``) are inside.
+
+    Parameters
+    ----------
+    region : Disk, Rectangle or Polygon
+        The region of positions (spec models, SI).
+    resolution : float
+        Grid spacing [m], > 0.
+    orientations : array_like, shape (K,)
+        Platform orientations [rad].
+    max_poses : int, optional
+        Pose budget; None for none.
+    label, coarsen : str
+        How a refusal names the grid ("task") and what to change ("coarsen
+        task.workspace.resolution").
+
+    Returns
+    -------
+    TaskPoses
+        ``kind="workspace"``, with ``grid_xy`` (M, 2) and ``orientations`` (K,); the poses are
+        orientation-major: all M positions at ``orientations[0]``, then at ``orientations[1]``...
+
+    Raises
+    ------
+    SpecError
+        If the poses would exceed ``max_poses`` (checked before the grid is built, from the
+        region's area, then exactly).
+    """
+    if not resolution > 0:
+        raise ValueError(f"resolution must be > 0, got {resolution!r}")
+    thetas = np.atleast_1d(np.asarray(orientations, dtype=np.float64))
+    if thetas.ndim != 1 or thetas.size == 0:
+        raise ValueError(f"orientations must be a non-empty 1-D array, got shape {thetas.shape}")
+    k = thetas.size
+    h = resolution
+    if isinstance(region, Disk):
+        cx, cy = region.center
+        ratio = region.radius / h  # (ratio * ratio, not ratio**2: inf, never OverflowError)
+        check_budget(
+            math.pi * ratio * ratio * k, max_poses, coarsen, True, label=label, source=budget_source
+        )
+        n = math.floor(ratio * (1.0 + GRID_TOLERANCE))
+        limit = region.radius * (1.0 + GRID_TOLERANCE)
+        rows = np.arange(-n, n + 1)
+        dy = rows * h
+        # per row, the columns |i| <= the disk's half-width / h, and one more each side
+        half = np.sqrt(np.maximum(limit * limit - dy * dy, 0.0)) / h
+        width = np.minimum(np.floor(half).astype(np.int64) + 1, n)
+
+        def disk_points(column: IntArray, row: IntArray) -> tuple[FloatArray, FloatArray, Mask]:
+            ox = np.multiply(column, h, dtype=np.float64)  # as np.arange(-n, n + 1) * h
+            oy = np.multiply(row, h, dtype=np.float64)
+            return cx + ox, cy + oy, np.hypot(ox, oy) <= limit
+
+        poses, m = _grid_rows(rows, -width, width, disk_points, k)
+        what = f"disk of radius {region.radius:g} m about ({cx:g}, {cy:g}) m"
+    elif isinstance(region, Rectangle):
+        (x0, y0), (x1, y1) = region.min, region.max
+        estimate = _grid_estimate(x1 - x0, y1 - y0, h) * k
+        if not estimate <= 1e18:  # too many to count exactly (or to floor() at all)
+            check_budget(estimate, max_poses, coarsen, True, label=label, source=budget_source)
+        nx, ny = _grid_count(x1 - x0, h), _grid_count(y1 - y0, h)
+        check_budget(nx * ny * k, max_poses, coarsen, label=label, source=budget_source)
+        m = nx * ny
+        poses = np.empty((m * k, 3))
+        poses[:m, 0] = np.tile(x0 + np.arange(nx) * h, ny)  # row by row, as np.meshgrid
+        poses[:m, 1] = np.repeat(y0 + np.arange(ny) * h, nx)
+        what = f"rectangle [{x0:g}, {x1:g}] x [{y0:g}, {y1:g}] m"
+    elif isinstance(region, Polygon):
+        vertices = np.asarray(region.vertices, dtype=np.float64)
+        area = polygon_area(region.vertices)
+        area_points = area / h / h  # not area / h**2: h**2 may underflow to 0
+        check_budget(area_points * k, max_poses, coarsen, True, label=label, source=budget_source)
+        (x0, y0), (x1, y1) = vertices.min(axis=0), vertices.max(axis=0)
+        # grid points of the bounding box, of which the rows' spans inside are tested
+        box = _grid_estimate(float(x1 - x0), float(y1 - y0), h)
+        inside_box = "grid points in the polygon's bounding box"
+        check_budget(box, max_poses, coarsen, True, inside_box, label, budget_source)
+        nx, ny = _grid_count(x1 - x0, h), _grid_count(y1 - y0, h)
+        rows, first, last = _polygon_row_spans(vertices, x0, y0, h, nx, ny)
+
+        def polygon_points(column: IntArray, row: IntArray) -> tuple[FloatArray, FloatArray, Mask]:
+            x, y = x0 + column * h, y0 + row * h  # as np.meshgrid(x0 + arange(nx) * h, ...)
+            return x, y, points_in_polygon(np.column_stack((x, y)), vertices)
+
+        poses, m = _grid_rows(rows, first, last, polygon_points, k)
+        what = f"polygon of {vertices.shape[0]} vertices, area {area:g} m^2"
+    else:
+        raise TypeError(f"region must be a Disk, Rectangle or Polygon, got {type(region)}")
+    check_budget(m * k, max_poses, coarsen, label=label, source=budget_source)
+    for index in range(1, k):  # orientation-major: the positions again at each orientation
+        poses[index * m : (index + 1) * m, :2] = poses[:m, :2]
+    for index, theta in enumerate(thetas):
+        poses[index * m : (index + 1) * m, 2] = theta
+    xy = poses[:m, :2]  # a view: the positions are stored once
+    span = (
+        f"orientation {thetas[0]:g} rad"
+        if k == 1
+        else f"{k} orientations from {thetas[0]:g} to {thetas[-1]:g} rad"
+    )
+    return TaskPoses(
+        poses=poses,
+        kind="workspace",
+        closed=False,
+        description=f"{what}, grid of {m} positions at {h:g} m spacing, {span}",
+        grid_xy=xy,
+        orientations=thetas,
+    )
+
+
+def workspace_boundary(region: Region, samples: int, orientation: float) -> TaskPoses:
+    """The boundary of a region as a closed path.
+
+    Parameters
+    ----------
+    region : Disk, Rectangle or Polygon
+        The region (spec models, SI).
+    samples : int
+        Number of poses, >= 2 (a polygon's boundary includes every vertex, so it may have more).
+    orientation : float
+        Platform orientation at every pose [rad].
+
+    Returns
+    -------
+    TaskPoses
+        ``kind="path"``, ``closed=True``. A disk's boundary starts at ``(cx + R, cy)`` and runs
+        counter-clockwise; a rectangle's starts at ``min`` and runs counter-clockwise; a
+        polygon's starts at its first vertex and follows the vertices.
+    """
+    if isinstance(region, Disk):
+        return circle_path(region.center, region.radius, 0.0, "ccw", samples, orientation)
+    if isinstance(region, Rectangle):
+        (x0, y0), (x1, y1) = region.min, region.max
+        corners = [(x0, y0), (x1, y0), (x1, y1), (x0, y1)]
+        return polyline_path(corners, True, samples, orientation)
+    if isinstance(region, Polygon):
+        return polyline_path(region.vertices, True, samples, orientation)
+    raise TypeError(f"region must be a Disk, Rectangle or Polygon, got {type(region)}")
+
+
+def workspace_orientations(workspace: Workspace) -> FloatArray:
+    """The orientations of a workspace [rad]: one, or ``linspace(min, max, samples)``."""
+    orientation = workspace.orientation
+    if isinstance(orientation, OrientationRange):
+        return np.linspace(orientation.min, orientation.max, orientation.samples)
+    return np.array([orientation])
