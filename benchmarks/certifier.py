@@ -157,13 +157,9 @@ def corner_bound(loaded: Any, home: np.ndarray, start: np.ndarray) -> float:
     optimum over tolerance corners (module docstring) [J]."""
     from preloadcli.analysis.certification import certification_problem
     from preloadcli.core import numeric
-    from preloadcli.core.certifier import (
-        InfeasibleRows,
-        _initial_boxes,
-        _quantities,
-        _with_references,
-    )
-    from preloadcli.solvers.certified import row_solver
+    from preloadcli.core.box_quantities import quantities
+    from preloadcli.core.boxes import initial_boxes, with_references
+    from preloadcli.solvers.certified import InfeasibleRows, row_solver
     from preloadcli.solvers.robust import energy
 
     setup = certification_problem(loaded, home)
@@ -175,7 +171,7 @@ def corner_bound(loaded: Any, home: np.ndarray, start: np.ndarray) -> float:
     rows_b: list[np.ndarray] = []
 
     starts = [
-        _with_references(problem, _initial_boxes(problem, g), setup.references)
+        with_references(problem, initial_boxes(problem, g), setup.references)
         for g in range(len(problem.pieces))
     ]
 
@@ -190,7 +186,7 @@ def corner_bound(loaded: Any, home: np.ndarray, start: np.ndarray) -> float:
         params = tuple([centre[:, j] for j in range(d)] + [deltas[:, j] for j in range(t)])
         rows = pieces.table[boxes.piece]
         with np.errstate(all="ignore"):
-            q = _quantities(
+            q = quantities(
                 numeric, problem, pieces, rows, boxes.near, np.zeros((count, 3)), params, True
             )
         offsets = [q["offsets"]] + [

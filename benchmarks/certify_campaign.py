@@ -24,7 +24,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 import numpy as np  # noqa: E402
 
-from preloadcli.core.certifier import Budget  # noqa: E402
+from preloadcli.core.certifier_problem import Budget  # noqa: E402
 from tests.certify_campaign import run_certify_case  # noqa: E402
 
 

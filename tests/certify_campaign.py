@@ -28,7 +28,7 @@ from typing import Any
 import numpy as np
 
 from preloadcli.analysis import DesignPreloads, check, solve
-from preloadcli.core.certifier import Budget
+from preloadcli.core.certifier_problem import Budget
 from preloadcli.errors import InfeasibleError, SolverError, SpecError
 from preloadcli.spec import spec_from_dict
 from tests.soundness import random_spec

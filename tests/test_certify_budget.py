@@ -39,7 +39,9 @@ from preloadcli.analysis.certification import (
 from preloadcli.analysis.model import robot_of, torque_limits_of
 from preloadcli.cli import app
 from preloadcli.core import certifier
-from preloadcli.core.certifier import Budget, Progress, certify, torque_bounds
+from preloadcli.core.certifier import certify
+from preloadcli.core.certifier_problem import Budget, Progress, batch_size, torque_bounds
+from preloadcli.core.certifier_settings import SETTINGS
 from preloadcli.core.robot import kinematics
 from preloadcli.reports.progress import CertifierProgress
 from preloadcli.spec import spec_from_dict
@@ -109,8 +111,8 @@ def test_the_memory_cap_ends_the_proof_undecided_with_a_bounded_frontier(
     problem = setup.problem
     cap = 40e6
     budget = Budget(max_memory=cap, time_limit=60.0)
-    batch = certifier.batch_size(problem, budget)
-    assert 16 <= batch < budget.batch  # smaller batches than the default under the cap
+    batch = batch_size(problem, budget)
+    assert SETTINGS.min_batch <= batch < SETTINGS.batch  # smaller batches than the default
     seen: list[int] = []
     tick = certifier._Run.tick
 

@@ -7,7 +7,7 @@ A few random robots, wrench sets and tasks (paths and small workspaces); the ful
 
 from __future__ import annotations
 
-from preloadcli.core.certifier import Budget
+from preloadcli.core.certifier_problem import Budget
 from tests.certify_campaign import run_certify_case
 
 #: Seeds of the suite's cases: twelve of the campaign's first thirty whose certificates take a

@@ -30,23 +30,14 @@ from preloadcli.analysis.model import (
 from preloadcli.analysis.motion import certified_motion, motion_efforts
 from preloadcli.analysis.springs import certified_limits, is_real
 from preloadcli.core import numeric
-from preloadcli.core.certifier import (
-    Budget,
-    Certificate,
-    CertifiedDesign,
-    Counterexample,
-    Problem,
-    Progress,
-    RowSolver,
-    Tolerances,
-    certified_design,
-    certify,
-)
+from preloadcli.core.certifier import Certificate, Counterexample, certify
+from preloadcli.core.certifier_problem import Budget, Problem, Progress, Tolerances
 from preloadcli.core.dual import variables
 from preloadcli.core.effort import angle_changes, effort_terms, model_at
 from preloadcli.core.kernel import check_kernel
 from preloadcli.core.robot import FloatArray, kinematics
 from preloadcli.core.statics import wrench_rows
+from preloadcli.solvers.certified import CertifiedDesign, certified_design
 from preloadcli.spec import LoadedSpec, PrrRobot, Spec
 
 __all__ = [
@@ -552,19 +543,20 @@ def design_certified(
     loaded: LoadedSpec,
     start: FloatArray,
     home_pose: FloatArray,
-    solve: RowSolver,
+    objective: str,
     *,
     budget: Budget | None = None,
     rounding: float = 0.0,
 ) -> CertifiedDesign:
     """Preloads whose constraints hold over the continuous task and the tolerances, refined
-    from the sampled optimum ``start`` [N m] (:func:`~preloadcli.core.certifier.certified_design`).
+    from the sampled optimum ``start`` [N m], minimising ``objective``
+    (:func:`~preloadcli.solvers.certified.certified_design`).
     """
     setup = certification_problem(loaded, home_pose, preloads=start)
     return certified_design(
         setup.problem,
         start,
-        solve,
+        objective,
         budget or budget_of(loaded.spec),
         setup.references,
         rounding=rounding,

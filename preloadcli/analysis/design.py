@@ -44,7 +44,8 @@ from preloadcli.analysis.model import (
 from preloadcli.analysis.motion import has_motion, motion_efforts
 from preloadcli.analysis.springs import certified_limits, check_springs, is_real
 from preloadcli.analysis.verdict import Judged, tolerance_robots
-from preloadcli.core.certifier import MAX_TRUST, Budget, CertifiedDesign, InfeasibleRows
+from preloadcli.core.certifier_problem import Budget
+from preloadcli.core.certifier_settings import SETTINGS
 from preloadcli.core.linalg import frobenius_condition, inverse3
 from preloadcli.core.preload import KKTRequirement, PaperPreload, kkt_requirements, paper_preload
 from preloadcli.core.robot import (
@@ -54,7 +55,7 @@ from preloadcli.core.statics import (
     wrench_rows,
 )
 from preloadcli.errors import InfeasibleError, SolverError, SpecError, TaskError
-from preloadcli.solvers.certified import row_solver
+from preloadcli.solvers.certified import CertifiedDesign, InfeasibleRows
 from preloadcli.solvers.robust import (
     BUILD_ROUNDING,
     PRELOAD_DECIMALS,
@@ -339,13 +340,13 @@ def certified(loaded: LoadedSpec, result: SolveResult, budget: Budget | None = N
             ),
         )
         return dataclasses.replace(result, certification=certificate)
-    solver = row_solver(result.robust.objective, result.stiffness)
+    objective = result.robust.objective
     try:
         design = design_certified(
             loaded,
             result.preloads,
             result.home_pose,
-            solver,
+            objective,
             budget=budget,
             rounding=BUILD_ROUNDING,
         )
@@ -355,11 +356,12 @@ def certified(loaded: LoadedSpec, result: SolveResult, budget: Budget | None = N
     except InfeasibleRows:
         raise InfeasibleError(
             "no design is certified over the continuous task (and the tolerances) within "
-            f"{MAX_TRUST:g} times the sampled optimum's assembly angles; the sampled optimum is "
+            f"{SETTINGS.max_trust:g} times the sampled optimum's assembly angles; the sampled "
+            "optimum is "
             f"{', '.join(f'{v:.6f}' for v in result.preloads)} N m (solved without certification)"
             + _why_uncertifiable(loaded, result, budget)
         ) from None
-    except RuntimeError as error:
+    except SolverError as error:
         raise SolverError(f"the certified design could not be found: {error}") from None
     task, poses, grid_size = task_with_boundary(loaded, "solve")
     evaluation = evaluate_design_fast(
@@ -385,7 +387,7 @@ def certified(loaded: LoadedSpec, result: SolveResult, budget: Budget | None = N
     )
     robust = dataclasses.replace(result.robust, energy=energy(design.preloads, result.stiffness))
     toleranced = tolerances_of(spec).count > 0
-    nominal = _nominal_design(loaded, result, solver, budget) if toleranced else None
+    nominal = _nominal_design(loaded, result, objective, budget) if toleranced else None
     return dataclasses.replace(
         result,
         preloads=design.preloads,
@@ -409,7 +411,7 @@ def certified(loaded: LoadedSpec, result: SolveResult, budget: Budget | None = N
 def _nominal_design(
     loaded: LoadedSpec,
     result: SolveResult,
-    solver: Callable[[FloatArray, FloatArray, FloatArray, FloatArray], FloatArray],
+    objective: str,
     budget: Budget,
 ) -> FloatArray | None:
     """The nominal robot's certified design (the spec without its tolerances), refined from
@@ -423,11 +425,11 @@ def _nominal_design(
             nominal,
             result.preloads,
             result.home_pose,
-            solver,
+            objective,
             budget=budget,
             rounding=BUILD_ROUNDING,
         )
-    except (InfeasibleRows, RuntimeError):
+    except (InfeasibleRows, SolverError):
         return None
     if design.exhausted or not design.complete:
         return None

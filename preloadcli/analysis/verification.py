@@ -37,7 +37,7 @@ from preloadcli.analysis.model import (
     wrench_set_of,
 )
 from preloadcli.analysis.verdict import Judged, tolerance_robots
-from preloadcli.core.certifier import Budget
+from preloadcli.core.certifier_problem import Budget
 from preloadcli.core.robot import (
     FloatArray,
 )

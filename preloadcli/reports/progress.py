@@ -186,7 +186,8 @@ class CertifierProgress:
     of the budget; nothing off a terminal (standard output is never touched).
 
     Pass it as the certifier's ``progress`` (it takes a
-    :class:`~preloadcli.core.certifier.Progress`, or None when a stage ends: the line is erased).
+    :class:`~preloadcli.core.certifier_problem.Progress`, or None when a stage ends: the line is
+    erased).
 
     Parameters
     ----------

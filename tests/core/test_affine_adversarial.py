@@ -21,7 +21,7 @@ import pytest
 from flint import arb
 
 from preloadcli.core import numeric
-from preloadcli.core.certifier import _effort_row
+from preloadcli.core.design_rows import effort_row
 from preloadcli.core.enclosure import affine_form, centred_form, combined
 from preloadcli.core.intervals import Interval
 
@@ -287,7 +287,7 @@ def _effort_parts(xp: Any, u1: Any, *s_parts: Any) -> list[Any]:
 
 
 def test_a_design_row_from_a_combined_form_bounds_the_effort() -> None:
-    """The row of certifier.design_rows (its :func:`_effort_row`, the code the certifier runs)
+    """The row of design_rows.design_rows (its :func:`effort_row`, the code the certifier runs)
     over one box at the reference design, against the true effort at the box's corners. The
     review found rows built from one output's centre and another's gradient (offsets from one
     form, 'worst' from the other): -4.75 against a true -5 here; on the singularity spec with
@@ -304,7 +304,7 @@ def test_a_design_row_from_a_combined_form_bounds_the_effort() -> None:
     a_mid = np.stack([coefficient.mid, 0 * coefficient.mid, 0 * coefficient.mid], -1)
     a_rad = np.stack([coefficient.rad, 0 * coefficient.rad, 0 * coefficient.rad], -1)
     a_spread3 = np.stack([a_spread, 0 * a_spread, 0 * a_spread], -1)
-    right = _effort_row(worst, spread, a_mid, a_rad, a_spread3, z, np.zeros(3))
+    right = effort_row(worst, spread, a_mid, a_rad, a_spread3, z, np.zeros(3))
     row = right - a_mid @ z  # the least effort the row allows at z
     corners = np.array([[1.0, 0.5, 0.5, 0.5, 0.5], [3.0, 0.5, 0.5, 0.5, 0.5]])
     effort = -1.0 / corners[:, 0] - np.sum(corners[:, 1:], axis=-1) ** 2 * z[0]

@@ -1,0 +1,310 @@
+"""What a box of the certifier is judged by: the quantities over it, enclosed or at points.
+
+:func:`quantities` evaluates, at the parameters of a box (task, then tolerances), every number
+the verdict needs (the worst-case efforts, the listed cases', ``det J``, the legs' reach, the
+spring torques, the actuator coordinates; for a certified design also the efforts' affine terms
+in the assembly angles), on any evaluator: :func:`enclose` gives rigorous enclosures of them
+over whole boxes (:mod:`preloadcli.core.enclosure`), :func:`evaluate_points` their ordinary
+floating-point values. :func:`split_shares` says which parameter of a box causes most of their
+widths (the one to split).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Any
+
+import numpy as np
+
+from preloadcli.core import jets, numeric
+from preloadcli.core.architecture import ActuatorMaps, Robot
+from preloadcli.core.boxes import Boxes
+from preloadcli.core.certifier_problem import Problem
+from preloadcli.core.dual import Dual, narrowed, widened
+from preloadcli.core.dynamics import worst_loads
+from preloadcli.core.effort import angle_changes, effort_terms, model_at
+from preloadcli.core.enclosure import CentredForm, affine_form, centred_form, combined
+from preloadcli.core.intervals import Interval
+from preloadcli.core.pieces import CUBIC_DURATION, Pieces
+from preloadcli.core.pieces import pose as piece_pose
+from preloadcli.core.robot import FloatArray
+
+
+def quantities(
+    xp: Any,
+    problem: Problem,
+    pieces: Pieces,
+    rows: FloatArray,
+    near: FloatArray | None,
+    assembly: FloatArray,
+    params: tuple[Any, ...],
+    design: bool = False,
+    timed: tuple[Any, Any] | None = None,
+) -> dict[str, list[Any]]:
+    """Everything a box is judged by, at parameters ``params`` (task, then tolerances).
+
+    Keys: ``worst`` (3), ``cases`` (3 C) and ``torque`` (3) at the assembly angles ``zeta0``
+    [rad]; ``det`` (1), ``reach`` (3), ``q`` (3); with ``design`` also the affine terms in
+    ``zeta0`` (:class:`~preloadcli.core.effort.EffortTerms`): ``offsets`` (3),
+    ``case_offsets`` (3 C), ``torque_offsets`` (3), ``coefficients`` (9, ``[i * 3 + k]``) and
+    ``torque_rates`` (3). A robot with mass (``problem.motion``): its worst motion load is
+    taken off every effort (:func:`~preloadcli.core.dynamics.worst_loads`; ``timed``, a timed
+    path's ``(v^2, a)``, encloses the time law over the box or is its values at points).
+    """
+    d = pieces.dimensions
+    directions = params[0].directions if isinstance(params[0], Dual) else 0
+    springs_only = not problem.tolerances.geometry
+    task = params[:d]
+    if springs_only and directions > d:  # the kinematics depend on the task's parameters only
+        task = tuple(narrowed(p, d) for p in task)
+    x, y, theta = piece_pose(xp, pieces, rows, task)
+    robot, factors, angle_errors = problem.tolerances.apply(problem.robot, params[d:])
+    home = problem.home_pose
+    model = model_at(xp, robot, x, y, theta)
+    loads = (
+        None
+        if problem.motion is None
+        else _motion_loads(problem, pieces, rows, robot, model, (x, y, theta), task, timed)
+    )
+    start = _home_model(xp, problem, robot, rigorous=not isinstance(x, np.ndarray | float))
+    dpsi = angle_changes(xp, model.states, start.states, theta - float(home[2]), near)
+    if springs_only and directions > d:
+        model, dpsi = _widened(model, directions), tuple(widened(v, directions) for v in dpsi)
+    rates = tuple(float(problem.stiffness[k]) * factors[k] for k in range(3))
+    terms = effort_terms(
+        xp,
+        model,
+        dpsi,
+        rates,
+        angle_errors,
+        problem.wrench_set,
+        problem.cases,
+    )
+    if loads is not None:
+        if springs_only and directions > d:
+            loads = [widened(v, directions) for v in loads]
+        terms = dataclasses.replace(
+            terms,
+            offsets=tuple(o - w for o, w in zip(terms.offsets, loads, strict=True)),
+            case_offsets=tuple(
+                tuple(o - w for o, w in zip(case, loads, strict=True))
+                for case in terms.case_offsets
+            ),
+        )
+    out: dict[str, list[Any]] = {
+        "det": [model.maps.det],
+        "reach": [state.reach for state in model.states],
+        "q": [state.q for state in model.states],
+    }
+    if assembly is not None:
+        z = [assembly[..., k] for k in range(3)]
+        push = [sum(terms.coefficients[i][k] * z[k] for k in range(3)) for i in range(3)]
+        out["worst"] = [terms.offsets[i] - push[i] for i in range(3)]
+        out["cases"] = [case[i] - push[i] for case in terms.case_offsets for i in range(3)]
+        out["torque"] = [terms.rates[k] * z[k] + terms.torque_offsets[k] for k in range(3)]
+    if design:
+        out["offsets"] = list(terms.offsets)
+        out["case_offsets"] = [case[i] for case in terms.case_offsets for i in range(3)]
+        out["torque_offsets"] = list(terms.torque_offsets)
+        out["coefficients"] = [terms.coefficients[i][k] for i in range(3) for k in range(3)]
+        out["torque_rates"] = list(terms.rates)
+    return out
+
+
+def _motion_loads(
+    problem: Problem,
+    pieces: Pieces,
+    rows: FloatArray,
+    robot: Robot,
+    model: Any,
+    pose: tuple[Any, Any, Any],
+    task: tuple[Any, ...],
+    timed: tuple[Any, Any] | None,
+) -> list[Any]:
+    """The worst motion load per actuator at the task parameters ``task`` (any evaluator), with
+    the robot's kinematics ``model`` at their ``pose``."""
+    motion = problem.motion
+    assert motion is not None
+    # derivatives of the piece's map by u, scaled: a timed law's path by its length (s = u L:
+    # dx/ds, d2x/ds2), a timed CSV path's cubic by its duration (t = t0 + u dt: xd, xdd)
+    scale: Any = None
+    if motion.law is not None:
+        scale = motion.length
+    elif pieces.kind == "cubic":
+        scale = rows[:, CUBIC_DURATION]
+    path = None
+    if scale is not None:
+        moving = piece_pose(jets, pieces, rows, (jets.Jet(task[0], 1.0, 0.0),))
+        path = (
+            tuple(p.first / scale for p in moving),
+            tuple(p.second / (scale * scale) for p in moving),
+        )
+    return worst_loads(
+        motion,
+        robot,
+        pose,
+        model.maps.rows,
+        path,
+        timed,
+    )
+
+
+def _widened(model: Any, directions: int) -> Any:
+    """The kinematics' numbers padded with zero derivatives up to ``directions``."""
+    maps = model.maps
+    states = tuple(
+        dataclasses.replace(
+            state,
+            **{
+                name: widened(getattr(state, name), directions)
+                for name in ("q", "reach", "spring_x", "spring_y")
+            },
+        )
+        for state in model.states
+    )
+    wider = ActuatorMaps(
+        rows=tuple(tuple(widened(v, directions) for v in row) for row in maps.rows),
+        springs=tuple(tuple(widened(v, directions) for v in row) for row in maps.springs),
+        det=widened(maps.det, directions),
+    )
+    return dataclasses.replace(model, states=states, maps=wider)
+
+
+def _home_model(xp: Any, problem: Problem, robot: Robot, rigorous: bool) -> Any:
+    """The robot at the home pose: once per problem for the nominal geometry (as thin intervals
+    where the evaluation is rigorous), per call where the geometry is toleranced."""
+    home = problem.home_pose
+    if problem.tolerances.geometry:  # the home pose's kinematics depend on the tolerances
+        return model_at(xp, robot, float(home[0]), float(home[1]), float(home[2]))
+    key = "interval" if rigorous else "float"
+    cache = problem.cache
+    if key not in cache:
+        pose: tuple[Any, ...] = (
+            tuple(Interval.point(np.asarray(float(v))) for v in home)
+            if rigorous
+            else tuple(float(v) for v in home)
+        )
+        cache[key] = model_at(xp, robot, *pose)
+    return cache[key]
+
+
+_ORDER = (
+    "worst",
+    "cases",
+    "det",
+    "reach",
+    "torque",
+    "q",
+    "offsets",
+    "case_offsets",
+    "torque_offsets",
+    "coefficients",
+    "torque_rates",
+)
+
+
+def _flatten(values: dict[str, list[Any]]) -> tuple[list[Any], dict[str, slice]]:
+    flat: list[Any] = []
+    layout: dict[str, slice] = {}
+    for key in _ORDER:
+        if key in values:
+            layout[key] = slice(len(flat), len(flat) + len(values[key]))
+            flat.extend(values[key])
+    return flat, layout
+
+
+def enclose(
+    problem: Problem, boxes: Boxes, assembly: FloatArray, design: bool = False
+) -> tuple[CentredForm, dict[str, slice]]:
+    """Centred-form enclosures of the box quantities (:func:`quantities`) over ``boxes``."""
+    pieces = problem.pieces[boxes.group]
+    rows = pieces.table[boxes.piece]
+    layout: dict[str, slice] = {}
+    motion = problem.motion
+    timed = None
+    if motion is not None and motion.law is not None:
+        timed = motion.factor_ranges(boxes.lo[:, 0], boxes.hi[:, 0])
+
+    def function(xp: Any, *params: Any) -> list[Any]:
+        values = quantities(xp, problem, pieces, rows, boxes.near, assembly, params, design, timed)
+        flat, where = _flatten(values)
+        layout.update(where)
+        shape = (len(boxes),)
+        return [
+            value if np.shape(_value_of(value)) == shape else value + np.zeros(shape)
+            for value in flat
+        ]
+
+    box = [Interval(boxes.lo[:, j], boxes.hi[:, j]) for j in range(boxes.lo.shape[1])]
+    form = centred_form(function, box)
+    if problem.tolerances.count:
+        # Many small parameters: the centred form's derivatives, enclosed over the whole
+        # tolerance box, carry the dependency effect of every one of them (on the 3-RRR's 21
+        # tolerances the rows gave away three times the efforts' true variation); an affine
+        # form's linear part is the derivative at the centre and its excess second order.
+        # Without tolerances the centred form is as tight on the few task parameters, at
+        # half the cost.
+        form = combined(form, affine_form(function, box), 0.5 * (boxes.hi - boxes.lo))
+    return form, layout
+
+
+def _value_of(value: Any) -> Any:
+    inner = getattr(value, "value", value)
+    return getattr(inner, "lo", inner)
+
+
+def evaluate_points(
+    problem: Problem,
+    group: int,
+    piece: np.ndarray,
+    points: FloatArray,
+    near: FloatArray | None,
+    assembly: FloatArray,
+) -> dict[str, FloatArray]:
+    """The box quantities by ordinary floating point at points ``(B, d + t)``."""
+    pieces = problem.pieces[group]
+    rows = pieces.table[piece]
+    params = tuple(points[:, j] for j in range(points.shape[1]))
+    motion = problem.motion
+    timed = None
+    if motion is not None and motion.law is not None:
+        timed = motion.factors(points[:, 0])
+    with np.errstate(all="ignore"):
+        values = quantities(numeric, problem, pieces, rows, near, assembly, params, False, timed)
+    count = points.shape[0]
+    return {
+        key: np.stack(
+            [np.broadcast_to(np.asarray(v, dtype=np.float64), (count,)) for v in vals], -1
+        )
+        if vals
+        else np.zeros((count, 0))
+        for key, vals in values.items()
+    }
+
+
+def overestimate(gradient: Interval) -> FloatArray:
+    """How much ``mag`` of a derivative enclosure exceeds the derivative at the box's centre
+    could be: ``mag - |mid|`` (the part of a mean-value form's spread that splitting removes;
+    the rest is the function's true variation). Unbounded: infinite."""
+    with np.errstate(invalid="ignore"):
+        over = gradient.mag - np.abs(gradient.mid)
+    return np.where(np.isfinite(over), np.maximum(over, 0.0), np.inf)
+
+
+def split_shares(
+    form: CentredForm, layout: dict[str, slice], radius: FloatArray, task: int
+) -> FloatArray:
+    """Per box and parameter, the largest share of an enclosure's width it causes: the whole
+    spread ``|gradient| r`` for the first ``task`` parameters (splitting them also closes in on
+    where a function is least), the overestimation alone (:func:`overestimate`) for the others
+    (splitting a parameter a function depends on linearly gains nothing)."""
+    share = np.zeros_like(radius)
+    for name in ("worst", "cases", "det", "reach"):
+        for gradient in form.slopes[layout[name]] if name in layout else ():
+            magnitude = np.where(np.isfinite(gradient.mag), gradient.mag, 1e300)
+            over = np.minimum(overestimate(gradient), 1e300)
+            weight = np.concatenate([magnitude[:, :task], over[:, task:]], axis=-1)
+            widths = weight * radius
+            scale = np.maximum(np.max(widths, axis=-1, keepdims=True), 1e-300)
+            share = np.maximum(share, widths / scale)
+    return np.where(radius > 0, share, -1.0)

@@ -1,0 +1,77 @@
+"""The certified design (:mod:`preloadcli.solvers.certified`), tested by status and feasibility:
+the design it returns meets every row of its final cover, each row a rigorous bound over its
+box, so the cover proves it without another evaluation; a task that gives no rows at the
+smallest width is a typed solver failure, not a bare RuntimeError."""
+
+from __future__ import annotations
+
+import copy
+from typing import Any
+
+import numpy as np
+import pytest
+import yaml
+
+from preloadcli.analysis import solve
+from preloadcli.analysis.certification import certification_problem
+from preloadcli.core.certifier import certify
+from preloadcli.core.certifier_problem import Budget
+from preloadcli.errors import SolverError
+from preloadcli.solvers.certified import certified_design
+from preloadcli.spec import spec_from_dict
+from tests.conftest import SPECS
+
+PATH_SPEC = SPECS / "wei-simaan-2010-path.yaml"
+
+
+def _path(samples: int, **task: Any) -> dict[str, Any]:
+    data: dict[str, Any] = yaml.safe_load(PATH_SPEC.read_text())
+    data["method"] = "robust"
+    data["task"]["path"]["samples"] = samples
+    data["task"]["path"].update(copy.deepcopy(task))
+    return data
+
+
+def test_the_certified_design_meets_every_row_of_its_cover_and_is_certified() -> None:
+    """The 10 mm circle at 36 samples: the refined design is complete, every box of its cover
+    is proven by its rows (primal feasibility of the last program), it lies above the sampled
+    optimum's energy (the rows are a restriction of the samples' constraints), and the
+    certifier started from the cover certifies it."""
+    loaded = spec_from_dict(_path(36))
+    sampled = solve(loaded, certify=False)
+    setup = certification_problem(loaded, sampled.home_pose, preloads=sampled.preloads)
+    problem = setup.problem
+    design = certified_design(problem, sampled.preloads, "energy", Budget(), setup.references)
+    assert design.complete and design.exhausted == ""
+    assembly = design.preloads / problem.stiffness
+    for part in design.cover:
+        by_rows = part.proven_by_rows(problem, assembly)
+        assert by_rows is not None
+        proven, bound = by_rows
+        assert np.all(proven) and np.all(bound >= problem.threshold)
+    k = problem.stiffness
+    assert np.sum(design.preloads**2 / k) >= np.sum(sampled.preloads**2 / k) - 1e-12
+    certificate = certify(problem, assembly, Budget(), setup.references, cover=design.cover)
+    assert certificate.status == "certified"
+    assert np.all(certificate.lower_bound >= problem.threshold)
+
+
+def test_a_box_without_rows_at_the_smallest_width_is_a_solver_error() -> None:
+    """A segment at -50 deg that crosses the robot's direct singularity twice between its two
+    samples (tests/test_certify.py): a box over the crossing never gives rows (det J may vanish
+    in it), so with a smallest width of half the segment the design fails at once, with a
+    SolverError that says why."""
+    data = _path(2)
+    data["task"] = {
+        "path": {
+            "segment": {"start": ["10.58825 mm", "-4.8 mm"], "end": ["19.87925 mm", "4.8 mm"]},
+            "orientation": "-50 deg",
+            "samples": 2,
+        }
+    }
+    loaded = spec_from_dict(data)
+    sampled = solve(loaded, certify=False)
+    setup = certification_problem(loaded, sampled.home_pose, preloads=sampled.preloads)
+    budget = Budget(min_width=0.5)
+    with pytest.raises(SolverError, match="cannot be certified at the smallest width"):
+        certified_design(setup.problem, sampled.preloads, "energy", budget, setup.references)
