@@ -341,28 +341,7 @@ def certified(loaded: LoadedSpec, result: SolveResult, budget: Budget | None = N
         )
         return dataclasses.replace(result, certification=certificate)
     objective = result.robust.objective
-    try:
-        design = design_certified(
-            loaded,
-            result.preloads,
-            result.home_pose,
-            objective,
-            budget=budget,
-            rounding=BUILD_ROUNDING,
-        )
-        design = dataclasses.replace(  # the design as printed (its rows allow the rounding)
-            design, preloads=np.round(design.preloads, PRELOAD_DECIMALS)
-        )
-    except InfeasibleRows:
-        raise InfeasibleError(
-            "no design is certified over the continuous task (and the tolerances) within "
-            f"{SETTINGS.max_trust:g} times the sampled optimum's assembly angles; the sampled "
-            "optimum is "
-            f"{', '.join(f'{v:.6f}' for v in result.preloads)} N m (solved without certification)"
-            + _why_uncertifiable(loaded, result, budget)
-        ) from None
-    except SolverError as error:
-        raise SolverError(f"the certified design could not be found: {error}") from None
+    design = _refined_design(loaded, result, objective, budget)
     task, poses, grid_size = task_with_boundary(loaded, "solve")
     evaluation = evaluate_design_fast(
         spec,
@@ -405,6 +384,43 @@ def certified(loaded: LoadedSpec, result: SolveResult, budget: Budget | None = N
         sampled_preloads=result.preloads,
         certified_design=design,
         nominal_preloads=nominal,
+    )
+
+
+def _refined_design(
+    loaded: LoadedSpec, result: SolveResult, objective: str, budget: Budget
+) -> CertifiedDesign:
+    """The robust method's sampled optimum refined into a certified design, as printed.
+
+    Raises
+    ------
+    InfeasibleError
+        No certified design exists within the certified design's trust region.
+    SolverError
+        The certified design could not be found (a box gives no rows at the smallest width,
+        or the solvers failed).
+    """
+    try:
+        design = design_certified(
+            loaded,
+            result.preloads,
+            result.home_pose,
+            objective,
+            budget=budget,
+            rounding=BUILD_ROUNDING,
+        )
+    except InfeasibleRows:
+        raise InfeasibleError(
+            "no design is certified over the continuous task (and the tolerances) within "
+            f"{SETTINGS.max_trust:g} times the sampled optimum's assembly angles; the sampled "
+            "optimum is "
+            f"{', '.join(f'{v:.6f}' for v in result.preloads)} N m (solved without certification)"
+            + _why_uncertifiable(loaded, result, budget)
+        ) from None
+    except SolverError as error:
+        raise SolverError(f"the certified design could not be found: {error}") from None
+    return dataclasses.replace(  # the design as printed (its rows allow the rounding)
+        design, preloads=np.round(design.preloads, PRELOAD_DECIMALS)
     )
 
 
