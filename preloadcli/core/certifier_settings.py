@@ -22,8 +22,9 @@ class CertifierSettings:
         Working memory of a centred form per box, output and derivative direction [bytes]:
         measured about 150 on the path and 3-RRR cases with tolerances; twice that for safety.
     batch : int
-        Most boxes per vectorised enclosure: beyond it numpy's per-call overhead is already
-        amortised, and the depth-first frontier holds about one batch per level.
+        Most boxes per vectorised enclosure (fewer when ``max_memory`` needs it): enough to
+        amortise numpy's per-call overhead, and the depth-first frontier holds about one batch
+        per level of splitting.
     min_batch : int
         Fewest boxes per vectorised enclosure, however small the memory cap (below it the
         per-call overhead dominates).
