@@ -20,7 +20,6 @@ MAX_FUNCTION_LINES = 80
 LONG_MODULES = {
     "analysis/design.py",
     "cli.py",
-    "core/certifier.py",
     "reports/convert.py",
     "reports/markdown.py",
     "reports/models.py",
@@ -29,7 +28,6 @@ LONG_MODULES = {
 #: Functions still over the limit, as ``module:function`` (issue 22: split them).
 LONG_FUNCTIONS = {
     "analysis/design.py:_robust_workspace",
-    "analysis/design.py:certified",
     "analysis/design.py:solve",
     "analysis/design.py:solve_paper",
     "analysis/design.py:solve_robust",
@@ -47,9 +45,6 @@ LONG_FUNCTIONS = {
     "cli.py:statics",
     "cli.py:sweep",
     "cli.py:synthesize",
-    "core/certifier.py:certified_design",
-    "core/certifier.py:design_rows",
-    "core/certifier.py:step",
     "core/compiled_kernel.py:check_chunks",
     "core/compiled_kernel.py:compiled_check",
     "core/kernel.py:_chunk",

@@ -44,7 +44,8 @@ from preloadcli.analysis.model import (
 from preloadcli.analysis.motion import has_motion, motion_efforts
 from preloadcli.analysis.springs import certified_limits, check_springs, is_real
 from preloadcli.analysis.verdict import Judged, tolerance_robots
-from preloadcli.core.certifier import MAX_TRUST, Budget, CertifiedDesign, InfeasibleRows
+from preloadcli.core.certifier_problem import Budget
+from preloadcli.core.certifier_settings import SETTINGS
 from preloadcli.core.linalg import frobenius_condition, inverse3
 from preloadcli.core.preload import KKTRequirement, PaperPreload, kkt_requirements, paper_preload
 from preloadcli.core.robot import (
@@ -54,7 +55,7 @@ from preloadcli.core.statics import (
     wrench_rows,
 )
 from preloadcli.errors import InfeasibleError, SolverError, SpecError, TaskError
-from preloadcli.solvers.certified import row_solver
+from preloadcli.solvers.certified import CertifiedDesign, InfeasibleRows
 from preloadcli.solvers.robust import (
     BUILD_ROUNDING,
     PRELOAD_DECIMALS,
@@ -339,28 +340,8 @@ def certified(loaded: LoadedSpec, result: SolveResult, budget: Budget | None = N
             ),
         )
         return dataclasses.replace(result, certification=certificate)
-    solver = row_solver(result.robust.objective, result.stiffness)
-    try:
-        design = design_certified(
-            loaded,
-            result.preloads,
-            result.home_pose,
-            solver,
-            budget=budget,
-            rounding=BUILD_ROUNDING,
-        )
-        design = dataclasses.replace(  # the design as printed (its rows allow the rounding)
-            design, preloads=np.round(design.preloads, PRELOAD_DECIMALS)
-        )
-    except InfeasibleRows:
-        raise InfeasibleError(
-            "no design is certified over the continuous task (and the tolerances) within "
-            f"{MAX_TRUST:g} times the sampled optimum's assembly angles; the sampled optimum is "
-            f"{', '.join(f'{v:.6f}' for v in result.preloads)} N m (solved without certification)"
-            + _why_uncertifiable(loaded, result, budget)
-        ) from None
-    except RuntimeError as error:
-        raise SolverError(f"the certified design could not be found: {error}") from None
+    objective = result.robust.objective
+    design = _refined_design(loaded, result, objective, budget)
     task, poses, grid_size = task_with_boundary(loaded, "solve")
     evaluation = evaluate_design_fast(
         spec,
@@ -385,7 +366,7 @@ def certified(loaded: LoadedSpec, result: SolveResult, budget: Budget | None = N
     )
     robust = dataclasses.replace(result.robust, energy=energy(design.preloads, result.stiffness))
     toleranced = tolerances_of(spec).count > 0
-    nominal = _nominal_design(loaded, result, solver, budget) if toleranced else None
+    nominal = _nominal_design(loaded, result, objective, budget) if toleranced else None
     return dataclasses.replace(
         result,
         preloads=design.preloads,
@@ -406,10 +387,47 @@ def certified(loaded: LoadedSpec, result: SolveResult, budget: Budget | None = N
     )
 
 
+def _refined_design(
+    loaded: LoadedSpec, result: SolveResult, objective: str, budget: Budget
+) -> CertifiedDesign:
+    """The robust method's sampled optimum refined into a certified design, as printed.
+
+    Raises
+    ------
+    InfeasibleError
+        No certified design exists within the certified design's trust region.
+    SolverError
+        The certified design could not be found (a box gives no rows at the smallest width,
+        or the solvers failed).
+    """
+    try:
+        design = design_certified(
+            loaded,
+            result.preloads,
+            result.home_pose,
+            objective,
+            budget=budget,
+            rounding=BUILD_ROUNDING,
+        )
+    except InfeasibleRows:
+        raise InfeasibleError(
+            "no design is certified over the continuous task (and the tolerances) within "
+            f"{SETTINGS.max_trust:g} times the sampled optimum's assembly angles; the sampled "
+            "optimum is "
+            f"{', '.join(f'{v:.6f}' for v in result.preloads)} N m (solved without certification)"
+            + _why_uncertifiable(loaded, result, budget)
+        ) from None
+    except SolverError as error:
+        raise SolverError(f"the certified design could not be found: {error}") from None
+    return dataclasses.replace(  # the design as printed (its rows allow the rounding)
+        design, preloads=np.round(design.preloads, PRELOAD_DECIMALS)
+    )
+
+
 def _nominal_design(
     loaded: LoadedSpec,
     result: SolveResult,
-    solver: Callable[[FloatArray, FloatArray, FloatArray, FloatArray], FloatArray],
+    objective: str,
     budget: Budget,
 ) -> FloatArray | None:
     """The nominal robot's certified design (the spec without its tolerances), refined from
@@ -423,11 +441,11 @@ def _nominal_design(
             nominal,
             result.preloads,
             result.home_pose,
-            solver,
+            objective,
             budget=budget,
             rounding=BUILD_ROUNDING,
         )
-    except (InfeasibleRows, RuntimeError):
+    except (InfeasibleRows, SolverError):
         return None
     if design.exhausted or not design.complete:
         return None
