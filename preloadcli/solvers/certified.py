@@ -29,6 +29,7 @@ from preloadcli.solvers.robust import (
     FEASIBILITY,
     InfeasibleProblem,
     RobustProblem,
+    SolverFailure,
     objective_value,
     phase_one,
     solve_problem,
@@ -505,7 +506,7 @@ def row_solver(objective: str, stiffness: FloatArray) -> RowSolver:
         try:
             try:
                 return scale * solve_problem(problem, objective).preloads
-            except RuntimeError as error:
+            except (RuntimeError, SolverFailure) as error:  # the retry chain's own failure too
                 return scale * _fallback(problem, objective, error)
         except InfeasibleProblem:
             raise InfeasibleRows() from None
