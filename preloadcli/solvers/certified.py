@@ -475,7 +475,7 @@ def row_solver(objective: str, stiffness: FloatArray) -> RowSolver:
     Each round of the certified design is a small convex program in the three preloads: rows
     ``a T <= b`` that hold over whole boxes, and a trust region ``lower <= T <= upper``. It is
     the robust method's program (:mod:`preloadcli.solvers.robust`), so it is solved the same
-    way; should a solver fail on it with a ``RuntimeError`` (a trust region can make the energy
+    way; should its retry chain fail on it (a trust region can make the energy
     QP badly scaled), HiGHS finds a feasible point and SLSQP polishes the objective from there,
     and the result is kept only if it meets every row.
 

@@ -75,3 +75,28 @@ def test_a_box_without_rows_at_the_smallest_width_is_a_solver_error() -> None:
     budget = Budget(min_width=0.5)
     with pytest.raises(SolverError, match="cannot be certified at the smallest width"):
         certified_design(setup.problem, sampled.preloads, "energy", budget, setup.references)
+
+
+def test_a_failed_retry_chain_falls_back_to_highs_and_slsqp(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """When every attempt of the robust method's retry chain fails (``SolverFailure``), a round
+    of the certified design is solved by the fallback: its result meets the rows and the trust
+    region, and equals the optimum the chain would have given (a small energy QP)."""
+    from preloadcli.solvers import certified as module
+    from preloadcli.solvers.robust import SolverFailure
+
+    k = np.array([0.755, 0.755, 0.755])
+    a = -np.eye(3)  # T_k >= 0.1 k + 0.2
+    b = -(0.2 + 0.1 * np.arange(3))
+    lower, upper = np.full(3, -5.0), np.full(3, 5.0)
+    expected = module.row_solver("energy", k)(a, b, lower, upper)
+
+    def fail(*args: Any, **kwargs: Any) -> Any:
+        raise SolverFailure(["OSQP stopped: maximum iterations reached"])
+
+    monkeypatch.setattr(module, "solve_problem", fail)
+    fallen_back = module.row_solver("energy", k)(a, b, lower, upper)
+    assert np.all(a @ fallen_back <= b + 1e-9)
+    assert np.all((fallen_back >= lower) & (fallen_back <= upper))
+    np.testing.assert_allclose(fallen_back, expected, atol=1e-6)
