@@ -34,6 +34,7 @@ __all__ = [
     "Verdict",
     "VerdictScope",
     "VertexMap",
+    "WrenchKind",
 ]
 
 
@@ -259,3 +260,13 @@ class SpringLimit(Choice):
     fatigue = "fatigue"
     direction = "direction"
     coil_clearance = "coil_clearance"
+
+
+class WrenchKind(Choice):
+    """The kind of a centred admissible wrench set (:mod:`preloadcli.core.wrench`): the
+    paper's norm ball, a force disk times a moment interval, a box, an ellipsoid."""
+
+    norm_bound = "norm_bound"
+    force_moment = "force_moment"
+    box = "box"
+    ellipsoid = "ellipsoid"

@@ -43,6 +43,7 @@ from preloadcli.core.statics import (
 )
 from preloadcli.core.wrench import WrenchSet
 from preloadcli.spec import Spec
+from preloadcli.vocabulary import WrenchKind
 
 
 @dataclass(frozen=True)
@@ -277,7 +278,7 @@ def _summarise(
         worst_index=worst_index,
         worst_pose=poses[worst_index],
         worst_wrench=wrench_set.maximiser(worst_rows),
-        max_wrench_norm=unit_scale if wrench_set.kind == "norm_bound" else None,
+        max_wrench_norm=unit_scale if wrench_set.kind == WrenchKind.norm_bound else None,
         max_wrench_scale=set_scale,
         wrench_set_backlash_free=set_free,
         backlash_free=set_free and all(case.backlash_free for case in case_results),

@@ -26,6 +26,7 @@ from preloadcli.core.robot import (
 from preloadcli.core.wrench import WrenchSet
 from preloadcli.errors import SpecError, TaskError
 from preloadcli.spec import LoadedSpec, Spec, Workspace
+from preloadcli.vocabulary import WrenchKind
 
 #: Relative tolerance [-] below -epsilon that still counts as "at the threshold" when deciding
 #: ``backlash_free``: forces are compared as ``tau_p >= -epsilon - TOLERANCE * max(1, epsilon)``.
@@ -116,9 +117,9 @@ def wrench_set_of(spec: Spec) -> WrenchSet:
     if kind == "force_bound":
         assert wrench.force_bound is not None and wrench.moment_bound is not None
         parameters = np.array([wrench.force_bound, wrench.moment_bound])
-        return WrenchSet("force_moment", parameters, offset)
+        return WrenchSet(WrenchKind.force_moment, parameters, offset)
     values = getattr(wrench, kind)
-    return WrenchSet(kind, np.asarray(values, dtype=np.float64), offset)
+    return WrenchSet(WrenchKind(kind), np.asarray(values, dtype=np.float64), offset)
 
 
 def describe_pose(pose: FloatArray) -> str:

@@ -334,30 +334,11 @@ def sample_wrench_surface(
     """``count`` wrenches on the boundary of the admissible set, ``(count, 3)``, offset added.
 
     A linear function is least on a convex set's boundary, so sampling the boundary is the
-    sharpest sampling test; every sample is admissible. The samplers are written from each
-    set's definition, independently of its support function.
+    sharpest sampling test; every sample is admissible. The samplers (each kind's
+    ``boundary``, :mod:`preloadcli.core.wrench`) are written from each set's definition,
+    independently of its support function.
     """
-    p = wrench_set.parameters
-    if wrench_set.kind in ("norm_bound", "ellipsoid"):
-        g = rng.normal(size=(count, 3))
-        unit = g / np.linalg.norm(g, axis=-1, keepdims=True)  # uniform on the unit sphere
-        centred = p * unit
-    elif wrench_set.kind == "box":
-        centred = rng.uniform(-1.0, 1.0, size=(count, 3)) * p
-        face = rng.integers(0, 3, size=count)  # push one coordinate to a face of the box
-        side = rng.choice([-1.0, 1.0], size=count)
-        centred[np.arange(count), face] = side * p[face]
-    elif wrench_set.kind == "force_moment":
-        angle = rng.uniform(0.0, 2 * np.pi, size=count)
-        radius = p[0] * np.sqrt(rng.uniform(0.0, 1.0, size=count))
-        moment = rng.uniform(-p[1], p[1], size=count)
-        rim = rng.random(count) < 0.5  # half on the force rim, half on the moment caps
-        radius = np.where(rim, p[0], radius)
-        moment = np.where(rim, moment, p[1] * np.sign(moment))
-        centred = np.column_stack([radius * np.cos(angle), radius * np.sin(angle), moment])
-    else:
-        raise ValueError(f"unknown wrench set kind {wrench_set.kind!r}")
-    return centred + wrench_set.offset
+    return wrench_set.boundary(count, rng)
 
 
 def monte_carlo_check(

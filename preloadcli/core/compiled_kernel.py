@@ -42,17 +42,17 @@ from preloadcli.core.architecture import (
     jacobian_row,
     platform_joint,
 )
-from preloadcli.core.effort import (
-    UNIT_SUPPORTS,
+from preloadcli.core.reductions import ChunkReductions, KernelResult, ScaleBound
+from preloadcli.core.robot import FloatArray
+from preloadcli.core.wrench import (
+    SHAPES,
+    WrenchSet,
     ball_support,
     box_support,
     ellipsoid_support,
     force_moment_support,
-    support_parameters,
 )
-from preloadcli.core.reductions import ChunkReductions, KernelResult, ScaleBound
-from preloadcli.core.robot import FloatArray
-from preloadcli.core.wrench import WrenchSet
+from preloadcli.vocabulary import WrenchKind
 
 #: Poses from which ``backend="auto"`` uses the compiled kernel: the loading (numba's import
 #: and the on-disk cache, about 0.5 s) costs what the numpy kernel takes for about this many
@@ -62,7 +62,10 @@ from preloadcli.core.wrench import WrenchSet
 BREAK_EVEN = 2_000_000
 
 #: The wrench set kinds in the order of :func:`support_of`'s index.
-KINDS = ("norm_bound", "force_moment", "box", "ellipsoid")
+KINDS = tuple(SHAPES)
+#: :func:`support_of` branches on the index into :data:`KINDS`: the functions in its order.
+_BRANCHES = (ball_support, force_moment_support, box_support, ellipsoid_support)
+assert tuple(SHAPES[kind].support for kind in KINDS) == _BRANCHES
 #: What :func:`check_chunks` computes: everything (spring angles folded within pi of the home
 #: pose's), the spring angles only, or everything from given (unwrapped) spring angles.
 FULL, ANGLES, GIVEN_ANGLES = 0, 1, 2
@@ -434,8 +437,6 @@ def compiled_check(
 ) -> KernelResult:
     """:func:`preloadcli.core.kernel.check_kernel` compiled (same parameters and results;
     ``spring_home`` is ``angle(s_i)`` at the home pose)."""
-    if wrench_set.kind not in UNIT_SUPPORTS:
-        raise ValueError(f"unknown wrench set kind {wrench_set.kind!r}")
     body = _compiled_body(robot)
     # one compiled signature whatever the caller's arrays: read-only contiguous poses (a task's
     # are read-only), fresh writable cases
@@ -453,8 +454,8 @@ def compiled_check(
             *stiffness,
             *preloads,
             threshold,
-            KINDS.index(wrench_set.kind),
-            *support_parameters(wrench_set),
+            KINDS.index(WrenchKind(wrench_set.kind)),
+            *wrench_set.support_parameters,
             wrench_set.size,
             *np.asarray(wrench_set.offset, dtype=np.float64),
             condition_limit,

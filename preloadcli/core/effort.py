@@ -37,63 +37,11 @@ from preloadcli.core.architecture import (
 from preloadcli.core.wrench import WrenchSet
 
 
-def ball_support(
-    xp: Any, p0: float, p1: float, p2: float, r0: Number, r1: Number, r2: Number
-) -> Number:
-    """Support of the unit ball: ``|r|`` (the ball's bound is its size, not a parameter)."""
-    return xp.sqrt(xp.square(r0) + xp.square(r1) + xp.square(r2))
-
-
-def force_moment_support(
-    xp: Any, p0: float, p1: float, p2: float, r0: Number, r1: Number, r2: Number
-) -> Number:
-    """Support of ``|(fx, fy)| <= p0`` and ``|mz| <= p1``: ``p0 |(r0, r1)| + p1 |r2|``."""
-    return p0 * xp.sqrt(xp.square(r0) + xp.square(r1)) + p1 * xp.absolute(r2)
-
-
-def box_support(
-    xp: Any, p0: float, p1: float, p2: float, r0: Number, r1: Number, r2: Number
-) -> Number:
-    """Support of the box ``|w_k| <= p_k``: ``sum_k p_k |r_k|``."""
-    return p0 * xp.absolute(r0) + p1 * xp.absolute(r1) + p2 * xp.absolute(r2)
-
-
-def ellipsoid_support(
-    xp: Any, p0: float, p1: float, p2: float, r0: Number, r1: Number, r2: Number
-) -> Number:
-    """Support of the ellipsoid with semi-axes ``p_k``: ``|(p0 r0, p1 r1, p2 r2)|``."""
-    return xp.sqrt(xp.square(p0 * r0) + xp.square(p1 * r1) + xp.square(p2 * r2))
-
-
-#: Per wrench set kind, the support function of its centred set at size 1 (component-wise,
-#: any evaluator; written once for the kernels and the certifier).
-UNIT_SUPPORTS = {
-    "norm_bound": ball_support,
-    "force_moment": force_moment_support,
-    "box": box_support,
-    "ellipsoid": ellipsoid_support,
-}
-
-
-def support_parameters(wrench_set: WrenchSet) -> tuple[float, float, float]:
-    """A wrench set's parameters as three floats (unused ones 0) for its support function."""
-    values = np.zeros(3)
-    flat = np.asarray(wrench_set.parameters, dtype=np.float64).reshape(-1)
-    values[: flat.size] = flat
-    return float(values[0]), float(values[1]), float(values[2])
-
-
 def unit_support(xp: Any, wrench_set: WrenchSet, r0: Number, r1: Number, r2: Number) -> Number:
     """``h_W(r) = max_{w in W} r . w`` of the centred set scaled to size 1 (without the offset;
-    see ``WrenchSet.unit_support``), component-wise.
-
-    Ball: ``|r|``; force + moment bounds: ``F |(r0, r1)| + M |r2|``; box: ``sum_k b_k |r_k|``;
-    ellipsoid: ``|(a r0, b r1, c r2)|``.
-    """
-    if wrench_set.kind not in UNIT_SUPPORTS:
-        raise ValueError(f"unknown wrench set kind {wrench_set.kind!r}")
-    function = UNIT_SUPPORTS[wrench_set.kind]
-    return function(xp, *support_parameters(wrench_set), r0, r1, r2)
+    see ``WrenchSet.unit_support``), component-wise, by its kind's support function
+    (:mod:`preloadcli.core.wrench`)."""
+    return wrench_set.shape.support(xp, *wrench_set.support_parameters, r0, r1, r2)
 
 
 def angle_changes(

@@ -4,15 +4,147 @@ A wrench ``w' = [fx, fy, mz]`` [N, N, N m] is applied by the environment to the 
 its centre (Sec. 4.1). An actuator force that is linear in the wrench, ``tau = -r . w' - c``,
 is smallest over a convex set ``W`` where ``r . w'`` is largest, i.e. at the support function
 ``h_W(r) = max_{w in W} r . w``; for every set here that maximum is known in closed form.
+
+Each kind of set is one class (:class:`WrenchShape`): its support function, written once in the
+array-API style of the leg functions (numpy, the interval and dual namespace of the certifier
+and numba's compiled kernel run the same function), the wrench that attains it, and samples of
+its boundary for the sampled checks (written from the set's definition, independently of its
+support function, so that they test it).
 """
 
 from __future__ import annotations
 
+from abc import ABC, abstractmethod
+from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Any, ClassVar
 
 import numpy as np
 
 from preloadcli.core.robot import FloatArray
+from preloadcli.vocabulary import WrenchKind
+
+#: A support function ``h(xp, p0, p1, p2, r0, r1, r2)`` of a centred set at size 1, component-
+#: wise over the row ``r`` (``p`` the set's parameters, unused ones 0).
+SupportFunction = Callable[..., Any]
+
+
+def ball_support(xp: Any, p0: float, p1: float, p2: float, r0: Any, r1: Any, r2: Any) -> Any:
+    """Support of the unit ball: ``|r|`` (the ball's bound is its size, not a parameter)."""
+    return xp.sqrt(xp.square(r0) + xp.square(r1) + xp.square(r2))
+
+
+def force_moment_support(
+    xp: Any, p0: float, p1: float, p2: float, r0: Any, r1: Any, r2: Any
+) -> Any:
+    """Support of ``|(fx, fy)| <= p0`` and ``|mz| <= p1``: ``p0 |(r0, r1)| + p1 |r2|``."""
+    return p0 * xp.sqrt(xp.square(r0) + xp.square(r1)) + p1 * xp.absolute(r2)
+
+
+def box_support(xp: Any, p0: float, p1: float, p2: float, r0: Any, r1: Any, r2: Any) -> Any:
+    """Support of the box ``|w_k| <= p_k``: ``sum_k p_k |r_k|``."""
+    return p0 * xp.absolute(r0) + p1 * xp.absolute(r1) + p2 * xp.absolute(r2)
+
+
+def ellipsoid_support(xp: Any, p0: float, p1: float, p2: float, r0: Any, r1: Any, r2: Any) -> Any:
+    """Support of the ellipsoid with semi-axes ``p_k``: ``|(p0 r0, p1 r1, p2 r2)|``."""
+    return xp.sqrt(xp.square(p0 * r0) + xp.square(p1 * r1) + xp.square(p2 * r2))
+
+
+class WrenchShape(ABC):
+    """One kind of centred convex wrench set (its parameters are given to each method)."""
+
+    #: Its kind.
+    kind: ClassVar[WrenchKind]
+    #: Its support function at size 1 (module docstring), a module-level pure function so
+    #: that the compiled kernel compiles it.
+    support: ClassVar[SupportFunction]
+
+    @abstractmethod
+    def maximiser(self, p: FloatArray, rows: FloatArray) -> FloatArray:
+        """A member of the centred set at which ``rows . w`` is largest, ``(..., 3)``."""
+
+    @abstractmethod
+    def boundary(self, p: FloatArray, count: int, rng: np.random.Generator) -> FloatArray:
+        """``count`` members of the centred set's boundary, ``(count, 3)``."""
+
+
+class NormBall(WrenchShape):
+    """The paper's ``||w'|| <= bound`` in mixed units (Eq. 2 with ``m = bound**2``)."""
+
+    kind = WrenchKind.norm_bound
+    support = staticmethod(ball_support)
+
+    def maximiser(self, p: FloatArray, rows: FloatArray) -> FloatArray:
+        """``bound r / |r|``."""
+        return p * _unit(rows)
+
+    def boundary(self, p: FloatArray, count: int, rng: np.random.Generator) -> FloatArray:
+        """Uniform on the sphere of radius ``bound``."""
+        return p * _sphere(count, rng)
+
+
+class ForceMoment(WrenchShape):
+    """``|(fx, fy)| <= force`` and ``|mz| <= moment``: a disk of forces times an interval."""
+
+    kind = WrenchKind.force_moment
+    support = staticmethod(force_moment_support)
+
+    def maximiser(self, p: FloatArray, rows: FloatArray) -> FloatArray:
+        """The force along ``(r0, r1)`` at the rim, the moment at the cap of ``r2``'s sign."""
+        return np.concatenate(
+            [p[0] * _unit(rows[..., :2]), p[1] * np.sign(rows[..., 2:3])], axis=-1
+        )
+
+    def boundary(self, p: FloatArray, count: int, rng: np.random.Generator) -> FloatArray:
+        """Half on the force rim (any moment), half on the moment caps (any force)."""
+        angle = rng.uniform(0.0, 2 * np.pi, size=count)
+        radius = p[0] * np.sqrt(rng.uniform(0.0, 1.0, size=count))
+        moment = rng.uniform(-p[1], p[1], size=count)
+        rim = rng.random(count) < 0.5
+        radius = np.where(rim, p[0], radius)
+        moment = np.where(rim, moment, p[1] * np.sign(moment))
+        return np.column_stack([radius * np.cos(angle), radius * np.sin(angle), moment])
+
+
+class Box(WrenchShape):
+    """``|w_k| <= half_widths_k``."""
+
+    kind = WrenchKind.box
+    support = staticmethod(box_support)
+
+    def maximiser(self, p: FloatArray, rows: FloatArray) -> FloatArray:
+        """The corner of the signs of ``r``."""
+        return p * np.sign(rows)
+
+    def boundary(self, p: FloatArray, count: int, rng: np.random.Generator) -> FloatArray:
+        """Uniform in the box, then one coordinate pushed to a face."""
+        centred = rng.uniform(-1.0, 1.0, size=(count, 3)) * p
+        face = rng.integers(0, 3, size=count)
+        side = rng.choice([-1.0, 1.0], size=count)
+        centred[np.arange(count), face] = side * p[face]
+        return centred
+
+
+class Ellipsoid(WrenchShape):
+    """``sum_k (w_k / a_k)^2 <= 1``."""
+
+    kind = WrenchKind.ellipsoid
+    support = staticmethod(ellipsoid_support)
+
+    def maximiser(self, p: FloatArray, rows: FloatArray) -> FloatArray:
+        """``a * u`` with ``u`` the unit vector along ``a * r``."""
+        return p * _unit(rows * p)
+
+    def boundary(self, p: FloatArray, count: int, rng: np.random.Generator) -> FloatArray:
+        """The unit sphere's uniform samples stretched by the semi-axes."""
+        return p * _sphere(count, rng)
+
+
+#: Every kind of wrench set, by its kind.
+SHAPES: dict[WrenchKind, WrenchShape] = {
+    shape.kind: shape for shape in (NormBall(), ForceMoment(), Box(), Ellipsoid())
+}
 
 
 @dataclass(frozen=True)
@@ -21,7 +153,7 @@ class WrenchSet:
 
     Attributes
     ----------
-    kind : str
+    kind : WrenchKind
         ``"norm_bound"``: ``||w|| <= bound`` in the paper's mixed units (Eq. 2, ``m = bound**2``);
         ``"force_moment"``: ``||(fx, fy)|| <= force`` and ``|mz| <= moment``;
         ``"box"``: ``|w_k| <= half_widths_k``; ``"ellipsoid"``: ``sum (w_k / a_k)^2 <= 1``.
@@ -31,14 +163,31 @@ class WrenchSet:
         Constant wrench added to every member of the set [N, N, N m].
     """
 
-    kind: str
+    kind: WrenchKind
     parameters: FloatArray
     offset: FloatArray = field(default_factory=lambda: np.zeros(3))
+
+    def __post_init__(self) -> None:
+        if self.kind not in SHAPES:
+            raise ValueError(f"unknown wrench set kind {self.kind!r}")
 
     @classmethod
     def norm_ball(cls, bound: float, offset: FloatArray | None = None) -> WrenchSet:
         """The paper's set ``||w'|| <= bound`` (Eq. 2 with ``m = bound**2``)."""
-        return cls("norm_bound", np.asarray(float(bound)), _offset(offset))
+        return cls(WrenchKind.norm_bound, np.asarray(float(bound)), _offset(offset))
+
+    @property
+    def shape(self) -> WrenchShape:
+        """Its kind's class."""
+        return SHAPES[WrenchKind(self.kind)]
+
+    @property
+    def support_parameters(self) -> tuple[float, float, float]:
+        """Its parameters as three floats (unused ones 0), as its support function takes them."""
+        values = np.zeros(3)
+        flat = np.asarray(self.parameters, dtype=np.float64).reshape(-1)
+        values[: flat.size] = flat
+        return float(values[0]), float(values[1]), float(values[2])
 
     def support(self, rows: FloatArray) -> FloatArray:
         """``max_{w in W} rows . w`` over the trailing axis (offset included).
@@ -50,33 +199,24 @@ class WrenchSet:
 
     def centred_support(self, rows: FloatArray) -> FloatArray:
         """Support function of the centred part of the set (without the offset)."""
-        p = self.parameters
-        if self.kind == "norm_bound":
-            return p * _norm(rows)
-        if self.kind == "force_moment":
-            return p[0] * np.linalg.norm(rows[..., :2], axis=-1) + p[1] * np.abs(rows[..., 2])
-        if self.kind == "box":
-            return np.abs(rows) @ p
-        if self.kind == "ellipsoid":
-            return np.linalg.norm(rows * p, axis=-1)
-        raise ValueError(f"unknown wrench set kind {self.kind!r}")
+        unit = self.unit_support(rows)
+        return self.size * unit if self.kind == WrenchKind.norm_bound else unit
+
+    def unit_support(self, rows: FloatArray) -> FloatArray:
+        """Support function of the centred set scaled to ``size == 1`` (for a ball: unit ball)."""
+        return np.asarray(
+            self.shape.support(
+                np, *self.support_parameters, rows[..., 0], rows[..., 1], rows[..., 2]
+            )
+        )
 
     def maximiser(self, rows: FloatArray) -> FloatArray:
         """A wrench of the set at which ``rows . w`` is largest (the worst wrench), ``(..., 3)``."""
-        p = self.parameters
-        if self.kind == "norm_bound":
-            centred = p * _unit(rows)
-        elif self.kind == "force_moment":
-            centred = np.concatenate(
-                [p[0] * _unit(rows[..., :2]), p[1] * np.sign(rows[..., 2:3])], axis=-1
-            )
-        elif self.kind == "box":
-            centred = p * np.sign(rows)
-        elif self.kind == "ellipsoid":
-            centred = p * _unit(rows * p)
-        else:
-            raise ValueError(f"unknown wrench set kind {self.kind!r}")
-        return centred + self.offset
+        return self.shape.maximiser(self.parameters, rows) + self.offset
+
+    def boundary(self, count: int, rng: np.random.Generator) -> FloatArray:
+        """``count`` wrenches on the set's boundary, offset added, ``(count, 3)``."""
+        return self.shape.boundary(self.parameters, count, rng) + self.offset
 
     @property
     def size(self) -> float:
@@ -85,13 +225,7 @@ class WrenchSet:
         ``max_wrench_norm`` reports the largest ``size`` of the same-shaped set that keeps a
         design backlash-free.
         """
-        return float(self.parameters) if self.kind == "norm_bound" else 1.0
-
-    def unit_support(self, rows: FloatArray) -> FloatArray:
-        """Support function of the centred set scaled to ``size == 1`` (for a ball: unit ball)."""
-        if self.kind == "norm_bound":
-            return _norm(rows)
-        return self.centred_support(rows)
+        return float(self.parameters) if self.kind == WrenchKind.norm_bound else 1.0
 
     def scaled(self, factor: float) -> WrenchSet:
         """The set with its centred part scaled by ``factor`` (the offset kept)."""
@@ -102,9 +236,10 @@ def _offset(offset: FloatArray | None) -> FloatArray:
     return np.zeros(3) if offset is None else np.asarray(offset, dtype=np.float64).reshape(3)
 
 
-def _norm(rows: FloatArray) -> FloatArray:
-    """Euclidean norm over a trailing axis of 3 (explicit: faster than linalg.norm here)."""
-    return np.sqrt(rows[..., 0] ** 2 + rows[..., 1] ** 2 + rows[..., 2] ** 2)
+def _sphere(count: int, rng: np.random.Generator) -> FloatArray:
+    """``count`` points uniform on the unit sphere (normalised Gaussians)."""
+    g = rng.normal(size=(count, 3))
+    return g / np.linalg.norm(g, axis=-1, keepdims=True)
 
 
 def _unit(vectors: FloatArray) -> FloatArray:

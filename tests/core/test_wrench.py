@@ -7,12 +7,13 @@ import pytest
 
 from preloadcli.analysis import sample_wrench_surface
 from preloadcli.core.wrench import WrenchSet
+from preloadcli.vocabulary import WrenchKind
 
 SETS = [
     WrenchSet.norm_ball(1.7),
-    WrenchSet("force_moment", np.array([2.0, 0.5])),
-    WrenchSet("box", np.array([1.0, 2.0, 0.3]), np.array([0.5, 0.0, 0.1])),
-    WrenchSet("ellipsoid", np.array([1.5, 0.5, 0.4]), np.array([0.0, -1.0, 0.0])),
+    WrenchSet(WrenchKind.force_moment, np.array([2.0, 0.5])),
+    WrenchSet(WrenchKind.box, np.array([1.0, 2.0, 0.3]), np.array([0.5, 0.0, 0.1])),
+    WrenchSet(WrenchKind.ellipsoid, np.array([1.5, 0.5, 0.4]), np.array([0.0, -1.0, 0.0])),
 ]
 
 
@@ -50,3 +51,30 @@ def test_maximiser_is_admissible_and_attains_the_support(wrench_set: WrenchSet) 
     np.testing.assert_allclose(
         np.sum(rows * worst, axis=-1), wrench_set.support(rows), rtol=1e-12, atol=1e-12
     )
+
+
+def test_every_wrench_kind_is_one_shape_and_an_unknown_kind_is_refused() -> None:
+    from preloadcli.core.wrench import SHAPES
+
+    assert set(SHAPES) == set(WrenchKind)
+    assert all(shape.kind is kind for kind, shape in SHAPES.items())
+    with pytest.raises(ValueError, match="unknown wrench set kind"):
+        WrenchSet("cone", np.array([1.0]))  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize("wrench_set", SETS, ids=lambda s: s.kind)
+def test_the_support_function_on_intervals_encloses_it_on_floats(wrench_set: WrenchSet) -> None:
+    """The one support function of a kind, run by the interval namespace over boxes of rows
+    (the certifier's evaluation), contains its numpy values at points of the boxes."""
+    from preloadcli.core import numeric
+    from preloadcli.core.intervals import Interval
+
+    rng = np.random.default_rng(11)
+    centre = rng.normal(size=(40, 3))
+    radius = rng.uniform(0.0, 0.3, size=(40, 3))
+    rows = [Interval(centre[:, k] - radius[:, k], centre[:, k] + radius[:, k]) for k in range(3)]
+    enclosure = wrench_set.shape.support(numeric, *wrench_set.support_parameters, *rows)
+    for _ in range(20):
+        point = centre + radius * rng.uniform(-1.0, 1.0, size=centre.shape)
+        value = wrench_set.unit_support(point)
+        assert np.all((enclosure.lo <= value) & (value <= enclosure.hi))
