@@ -1,0 +1,1 @@
+"""The core: pure functions on numpy arrays (kinematics, statics, kernels, intervals, certifier)."""

@@ -105,14 +105,17 @@ class Affine:
 
     @property
     def shape(self) -> tuple[int, ...]:
+        """The shape of the numbers the form stands for."""
         return self.centre.shape
 
     @property
     def ndim(self) -> int:
+        """Their number of axes."""
         return len(self.centre.shape)
 
     @property
     def directions(self) -> int:
+        """How many box parameters the linear part runs along."""
         return self.coef.shape[-1]
 
     def radius(self) -> FloatArray:
@@ -126,6 +129,7 @@ class Affine:
         return self.centre + Interval(-spread, spread)
 
     def broadcast_to(self, shape: tuple[int, ...]) -> Affine:
+        """The form broadcast to ``shape`` (numpy's rules)."""
         if self.shape == shape:
             return self
         return Affine(

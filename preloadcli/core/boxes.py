@@ -44,9 +44,11 @@ class Boxes:
 
     @property
     def inside_proven(self) -> np.ndarray:
+        """Per box, whether its inside is proven already (none when not recorded)."""
         return np.zeros(len(self), dtype=bool) if self.proven is None else self.proven
 
     def take(self, mask: np.ndarray) -> Boxes:
+        """The boxes where ``mask`` holds."""
         return Boxes(
             self.group,
             self.piece[mask],
@@ -59,6 +61,7 @@ class Boxes:
 
 
 def join_boxes(parts: list[Boxes]) -> Boxes:
+    """The boxes of several parts of one group as one (an empty part kept if all are)."""
     parts = [p for p in parts if len(p)] or parts[:1]
     return Boxes(
         parts[0].group,

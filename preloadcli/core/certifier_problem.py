@@ -179,7 +179,7 @@ class Budget:
         return min(started + self.time_limit, self.deadline)
 
     def started_now(self) -> Budget:
-        """This budget with its ``deadline`` set ``time_limit`` seconds from now (once: a budget
+        """The budget with its ``deadline`` set ``time_limit`` seconds from now (once: a budget
         whose deadline is set keeps it, so that every stage of a command shares one limit)."""
         if math.isfinite(self.deadline):
             return self

@@ -220,6 +220,7 @@ class CertifierProgress:
         )
 
     def __call__(self, progress: Any) -> None:
+        """Show ``progress`` (None: the work ended)."""
         if not self.terminal:
             return
         if progress is None:

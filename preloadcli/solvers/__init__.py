@@ -1,0 +1,1 @@
+"""Solvers: the robust method's convex programs and the certified design."""

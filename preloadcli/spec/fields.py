@@ -293,6 +293,7 @@ def _passed_on(error: ErrorDetails) -> InitErrorDetails:
 
 
 def is_none(value: object) -> bool:
+    """Whether a field's value is None (then it is left out of the serialised spec)."""
     return value is None
 
 
@@ -302,6 +303,8 @@ OMITTED_WHEN_NONE = Field(default=None, exclude_if=is_none)
 
 
 class SpecModel(BaseModel):
+    """Every section of a spec: unknown keys refused, frozen, no NaN or infinity."""
+
     model_config = ConfigDict(
         extra="forbid", frozen=True, allow_inf_nan=False, use_attribute_docstrings=True
     )

@@ -306,7 +306,7 @@ def _line(node: yaml.Node | None, keys: tuple[str | int, ...]) -> int | None:
 def format_validation_error(
     error: ValidationError, source: str, node: yaml.Node | None = None
 ) -> str:
-    """One line per error: ``source: dotted.location: message`` (and the line, if known).
+    r"""One line per error: ``source: dotted.location: message`` (and the line, if known).
 
     Parameters
     ----------
@@ -320,7 +320,7 @@ def format_validation_error(
     Returns
     -------
     str
-        The message, lines separated by ``\\n``.
+        The message, lines separated by ``\n``.
     """
     lines: list[str] = []
     for details in error.errors(include_url=False):

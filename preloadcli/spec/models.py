@@ -1,3 +1,20 @@
+"""Pydantic models of a spec (``schema_version: 1``), the contract of design/interface.md.
+
+Every model forbids unknown keys and is frozen. Quantities are accepted as SI numbers or strings
+with a unit (see :mod:`preloadcli.spec.units`) and are SI floats after validation: lengths [m],
+angles [rad], forces [N], moments [N m], stiffnesses [N m/rad] and [N/m]. Fixed-length vectors are
+tuples. Integer fields refuse floats and booleans; no field takes NaN or infinity.
+
+Groups of which exactly one must be given (``wrench.norm_bound`` / ``wrench.reference``,
+``task.path`` / ``task.workspace``, the kinds of path and of workspace region, ``design.preloads``
+/ ``design.assembly_angles``) are optional fields checked by a model validator, so that new kinds
+can be added as new optional fields without breaking existing specs.
+
+The models are split by section: :mod:`.fields` (field types and the base model), :mod:`.robots`,
+:mod:`.parts` (springs, actuators, wrench), :mod:`.task`; this module holds the rest and the
+:class:`Spec`, and exports them all.
+"""
+
 from __future__ import annotations
 
 from typing import TYPE_CHECKING, Annotated, Any, ClassVar, Literal

@@ -30,7 +30,7 @@ MAX_NAME = 200
 
 
 def printable(text: str) -> str:
-    """``text`` with control characters escaped (``\\r``), so that a message stays on its line."""
+    r"""``text`` with control characters escaped (``\r``), so that a message stays on its line."""
     if text.isprintable():
         return text
     return "".join(c if c.isprintable() else c.encode("unicode_escape").decode() for c in text)

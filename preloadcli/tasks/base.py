@@ -84,6 +84,7 @@ def _read_only(array: npt.ArrayLike) -> FloatArray:
 
 
 def as_point(value: npt.ArrayLike, name: str) -> FloatArray:
+    """``value`` as a point ``(x, y)`` [m]; ``name`` for the error."""
     point = np.asarray(value, dtype=np.float64)
     if point.shape != (2,):
         raise ValueError(f"{name} must be a point (x, y), got shape {point.shape}")
@@ -91,17 +92,20 @@ def as_point(value: npt.ArrayLike, name: str) -> FloatArray:
 
 
 def direction_sign(direction: str) -> float:
+    """+1 for ``"ccw"``, -1 for ``"cw"``."""
     if direction not in ("ccw", "cw"):
         raise ValueError(f'direction must be "ccw" or "cw", got {direction!r}')
     return 1.0 if direction == "ccw" else -1.0
 
 
 def check_samples(samples: int, least: int) -> None:
+    """Refuse a number of samples that is not an integer >= ``least``."""
     if isinstance(samples, bool) or not isinstance(samples, int | np.integer) or samples < least:
         raise ValueError(f"samples must be an integer >= {least}, got {samples!r}")
 
 
 def with_orientation(xy: FloatArray, orientation: float) -> FloatArray:
+    """Poses ``(N, 3)`` at the positions ``xy`` [m], all at ``orientation`` [rad]."""
     poses = np.empty((xy.shape[0], 3))
     poses[:, :2] = xy
     poses[:, 2] = orientation

@@ -151,6 +151,7 @@ def task_axis(poses: FloatArray, spec: Spec, kind: str) -> tuple[FloatArray, str
 
 
 def vector_text(values: npt.ArrayLike) -> str:
+    """A wrench as text: ``[fx N, fy N, mz N m]``."""
     fx, fy, mz = (float(v) for v in np.asarray(values, dtype=np.float64))
     return f"[{fx:g} N, {fy:g} N, {mz:g} N m]"
 
@@ -185,6 +186,7 @@ def path_center(spec: Spec) -> tuple[float, float] | None:
 
 
 def closed_path(spec: Spec) -> bool:
+    """Whether the spec's task closes on itself (a workspace, a full circle, a closed polyline)."""
     path = spec.task.path
     if path is None:
         return True
@@ -238,6 +240,7 @@ def ellipse_spacing(positions_mm: FloatArray) -> float:
 
 
 def actuator_legend_handles(label: str = "actuator") -> list[Any]:
+    """Legend entries for actuators 1-3 in their line styles."""
     from matplotlib.lines import Line2D
 
     return [
