@@ -228,3 +228,45 @@ def test_no_module_imports_itself_through_others() -> None:
         if name not in state:
             visit(name, [])
     assert cycles == []
+
+
+#: Packages the architecture page leaves out of its picture: every layer may use them.
+EVERYWHERE = {"errors", "vocabulary", "__init__", "__main__", "__version__"}
+
+
+def _layer(module: str) -> str:
+    """``preloadcli.core.kernel`` -> ``core``, ``preloadcli.api`` -> ``api``."""
+    parts = module.split(".")
+    return parts[1] if len(parts) > 1 else "__init__"
+
+
+def test_the_architecture_page_draws_the_imports_between_the_layers() -> None:
+    """docs/architecture.md's picture has an arrow exactly where a module of one layer imports
+    one of another (the page is kept up to date by this test), and the layers it draws are
+    stacked: no import runs upwards (the picture has no cycle)."""
+    page = (ROOT / "docs" / "architecture.md").read_text(encoding="utf-8")
+    drawn = set(re.findall(r"^\s+(\w+) --> (\w+)$", page, flags=re.M))
+    paths = {
+        ".".join(p.relative_to(ROOT).with_suffix("").parts).removesuffix(".__init__"): p
+        for p in PACKAGE.rglob("*.py")
+    }
+    known = set(paths)
+    actual = {
+        (_layer(name), _layer(other))
+        for name, path in paths.items()
+        for other in _imports(path, name, known)
+    }
+    actual = {(a, b) for a, b in actual if a != b and not {a, b} & EVERYWHERE}
+    assert sorted(actual - drawn) == [], "imports between layers the page does not draw"
+    assert sorted(drawn - actual) == [], "arrows on the page that no import makes"
+    below: dict[str, set[str]] = {}
+    for a, b in sorted(drawn):
+        below.setdefault(a, set()).add(b)
+
+    def reaches(start: str, goal: str, seen: frozenset[str] = frozenset()) -> bool:
+        return any(
+            nxt == goal or (nxt not in seen and reaches(nxt, goal, seen | {nxt}))
+            for nxt in below.get(start, ())
+        )
+
+    assert [layer for layer in below if reaches(layer, layer)] == []
