@@ -64,26 +64,20 @@ def tolerances_of(spec: Spec) -> Tolerances:
     expanded = spec.robot.expanded()
     geometry: list[tuple[int, tuple[tuple[str, float], ...]]] = []
     names: list[str] = []
-    shorthand = spec.robot.legs is None  # a shorthand (robot_tol has its fields then)
     architecture = ARCHITECTURES[spec.robot.architecture]
-    for leg_index, leg in enumerate(expanded.legs):
+    shorthand = architecture.shorthand if spec.robot.legs is None else None
+    legs = tuple(leg.to_core() for leg in expanded.legs)
+    shifts = {}  # the shorthand's own tolerances, per name the shifts of every leg
+    if shorthand is not None:
+        for field in shorthand.tolerances:
+            width = float(getattr(robot_tol, field.name, None) or 0.0)
+            if width > 0:
+                shifts[field.name] = shorthand.tolerance_shifts(field.name, width, legs)
+    for leg_index in range(len(legs)):
         label = f"leg {leg_index + 1}"
-        core = leg.to_core()
-        if shorthand and robot_tol.base_radius:
-            normal = np.array([core.base_x, core.base_y])  # the side midpoint: outward normal
-            normal = normal / np.linalg.norm(normal)
-            half = 0.5 * robot_tol.base_radius  # the inradius is half the circumradius
-            shift = (("base_x", normal[0] * half), ("base_y", normal[1] * half))
-            geometry.append((leg_index, shift))
-            names.append(f"robot.base_radius ({label})")
-        if shorthand and robot_tol.platform_radius:
-            radial = np.array([core.anchor_x, core.anchor_y])
-            radial = robot_tol.platform_radius * radial / np.linalg.norm(radial)
-            geometry.append((leg_index, (("anchor_x", radial[0]), ("anchor_y", radial[1]))))
-            names.append(f"robot.platform_radius ({label})")
-        if shorthand and robot_tol.leg_length:
-            geometry.append((leg_index, (("length", robot_tol.leg_length),)))
-            names.append(f"robot.leg_length ({label})")
+        for name, by_leg in shifts.items():
+            geometry.append((leg_index, by_leg[leg_index]))
+            names.append(f"robot.{name} ({label})")
         for field in architecture.leg_fields:
             width = float(getattr(robot_tol, field.name, None) or 0.0) if field.tolerance else 0.0
             for name in field.core_fields if width > 0 else ():

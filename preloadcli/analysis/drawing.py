@@ -73,10 +73,8 @@ def robot_drawing(spec: Spec, pose: FloatArray) -> RobotDrawing:
     ]
     rails = None if any(segment is None for segment in segments) else np.array(segments)
     outline = bases
-    shorthand = getattr(spec.robot, "base_radius", None)
-    if shorthand is not None:  # the paper's 3-PRR by its shorthand: its base triangle
-        angles = np.deg2rad(90.0 + 120.0 * np.arange(3))
-        outline = shorthand * np.stack([np.cos(angles), np.sin(angles)], axis=-1)
+    if architecture.shorthand is not None and spec.robot.legs is None:  # its base's outline
+        outline = architecture.shorthand.base_outline(dict(spec.robot))
     location = spec.springs.location
     # each leg's polyline runs base -> (elbow ->) platform joint
     spring_point = {"platform": -1, "elbow": 1, "base": 0}[location]

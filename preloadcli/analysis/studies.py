@@ -52,7 +52,7 @@ from preloadcli.core.stiffness import (
     twist_from_vertices_paper,
 )
 from preloadcli.errors import OptionError, SpecError
-from preloadcli.spec import Disk, LoadedSpec, Polygon, PrrRobot, Rectangle, Spec
+from preloadcli.spec import Disk, LoadedSpec, Polygon, Rectangle, Spec
 from preloadcli.vocabulary import VertexMap
 
 #: Default threshold of ``preload statics``' warning: poses where the condition number of
@@ -130,18 +130,18 @@ class SingularityResult:
 def _default_scan_region(spec: Spec) -> tuple[Region, str]:
     """Every position the platform's reference point can take, as a region to scan.
 
-    The paper's symmetric 3-PRR: its base triangle. Otherwise a disk about the legs' base
+    A robot given by its shorthand: the outline of its base (the paper's 3-PRR: its base
+    triangle). Otherwise a disk about the legs' base
     points that holds every pose each leg can reach: centred on their mean, of radius the
     farthest base point plus the longest anchor plus the longest reach of a leg.
     """
     robot = spec.robot
-    if isinstance(robot, PrrRobot) and robot.legs is None:
-        assert robot.base_radius is not None
-        angles = np.deg2rad(90.0 + 120.0 * np.arange(3))
-        vertices = robot.base_radius * np.stack([np.cos(angles), np.sin(angles)], axis=-1)
+    shorthand = ARCHITECTURES[robot.architecture].shorthand
+    if shorthand is not None and robot.legs is None:
+        vertices = shorthand.base_outline(dict(robot))
         return (
             Polygon(vertices=tuple((float(x), float(y)) for x, y in vertices)),
-            "the base triangle (the whole reachable workspace)",
+            shorthand.outline_words,
         )
     legs = spec.robot.expanded().legs
     bases = np.array([leg.base for leg in legs])

@@ -168,6 +168,45 @@ ANCHOR = LegField(
 BASE_TOLERANCE = "Each coordinate of each leg's base point [m]."
 
 
+class Shorthand(ABC):
+    """A robot of an architecture given by a few robot-level dimensions instead of by legs (the
+    paper's symmetric 3-PRR by its base and platform radii and leg length).
+
+    The spec's model of it reads :attr:`fields`; it expands to legs by :meth:`legs`, and its
+    tolerances (:attr:`tolerances`) move the legs' own fields by :meth:`tolerance_shifts`.
+    """
+
+    #: Its dimensions as a spec states them (lengths; the per-leg working modes and stroke of
+    #: the architecture's legs are given once for all legs).
+    fields: ClassVar[tuple[LegField, ...]]
+    #: The tolerances it allows beside its legs' own, each on one of its dimensions.
+    tolerances: ClassVar[tuple[LegField, ...]]
+    #: What a spec's ``robot`` given by it is, in one sentence.
+    doc: ClassVar[str]
+    #: What :meth:`base_outline` is, in words (a workspace scan names its region so).
+    outline_words: ClassVar[str]
+
+    @abstractmethod
+    def legs(self, values: Mapping[str, Any]) -> tuple[Leg, Leg, Leg]:
+        """The three legs of the robot with these values of :attr:`fields` (SI) and
+        ``working_mode``."""
+
+    @abstractmethod
+    def check(self, values: Mapping[str, Any]) -> tuple[str, str] | None:
+        """``(field, message)`` where the values cannot make a robot, else None."""
+
+    @abstractmethod
+    def tolerance_shifts(
+        self, name: str, width: float, legs: tuple[Leg, Leg, Leg]
+    ) -> tuple[tuple[tuple[str, float], ...], ...]:
+        """Per leg, how tolerance ``name`` of half-width ``width`` moves its fields: pairs
+        ``(core field, shift at the tolerance's full width)``."""
+
+    @abstractmethod
+    def base_outline(self, values: Mapping[str, Any]) -> FloatArray:
+        """The base's outline ``(K, 2)`` [m] (for drawing, and the region a scan covers)."""
+
+
 class Architecture(ABC):
     """What an architecture defines: its leg kinematics, once, for every evaluator.
 
@@ -208,6 +247,8 @@ class Architecture(ABC):
     model_name: ClassVar[str]
     #: The leg's moving links, base to platform: what ``robot.legs[i].links`` lists, in order.
     link_names: ClassVar[tuple[str, ...]]
+    #: A shorthand a spec may give the robot by instead of by legs (None: none).
+    shorthand: ClassVar[Shorthand | None] = None
 
     def leg(self, xp: Any, cx: Number, cy: Number, leg: Any, location: str) -> LegState:
         """The leg's state when its platform joint is at ``(cx, cy)`` [m] (base frame).

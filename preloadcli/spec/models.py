@@ -175,24 +175,23 @@ Fraction = Annotated[
 """A relative half-width in [0, 1): a number or a percentage string."""
 
 
-class _ShorthandTolerances(SpecModel):
+class _RobotTolerancesBase(SpecModel):
     """Manufacturing tolerances of the robot, +- half-widths, each leg independently.
 
     The shorthand's keys apply to the paper's symmetric 3-PRR given by its shorthand; the
     others to the legs of any architecture that has the dimension.
     """
 
-    base_radius: PositiveLength | None = None
-    """Shorthand: each slider line moves along its normal by up to half this (the base
-    triangle's inradius is half its circumradius) [m]."""
-    platform_radius: PositiveLength | None = None
-    """Shorthand: each platform joint moves radially by up to this [m]."""
-    leg_length: PositiveLength | None = None
-    """Shorthand: each leg's length [m]."""
 
-
-#: The tolerances a spec can give of a shorthand robot beside its legs' own.
-SHORTHAND_TOLERANCES = tuple(_ShorthandTolerances.model_fields)
+#: The tolerances a spec can give of a robot given by its shorthand, beside its legs' own.
+SHORTHAND_TOLERANCES = tuple(
+    dict.fromkeys(
+        field.name
+        for architecture in ARCHITECTURES.values()
+        if architecture.shorthand is not None
+        for field in architecture.shorthand.tolerances
+    )
+)
 
 
 def tolerated(architecture: Architecture) -> tuple[str, ...]:
@@ -201,9 +200,15 @@ def tolerated(architecture: Architecture) -> tuple[str, ...]:
 
 
 def _robot_tolerances() -> type[SpecModel]:
-    """The model of ``tolerances.robot``: every leg dimension of any architecture that has a
-    tolerance (its type: a length, an angle for an angle), after the shorthand's."""
+    """The model of ``tolerances.robot``: the shorthands' tolerances, then every leg dimension
+    of any architecture that has a tolerance (its type: a length, an angle for an angle)."""
     fields: dict[str, Any] = {}
+    for architecture in ARCHITECTURES.values():
+        shorthand = architecture.shorthand
+        for field in shorthand.tolerances if shorthand is not None else ():
+            fields.setdefault(
+                field.name, (PositiveLength | None, Field(None, description=field.tolerance))
+            )
     for architecture in ARCHITECTURES.values():
         for field in architecture.leg_fields:
             if field.tolerance and field.name not in fields:
@@ -211,11 +216,19 @@ def _robot_tolerances() -> type[SpecModel]:
                 fields[field.name] = (kind | None, Field(None, description=field.tolerance))
     return create_model(
         "RobotTolerances",
-        __base__=_ShorthandTolerances,
-        __doc__=_ShorthandTolerances.__doc__,
+        __base__=_RobotTolerancesBase,
+        __doc__=_RobotTolerancesBase.__doc__,
         __module__=__name__,
         **fields,
     )
+
+
+class _ShorthandTolerances(_RobotTolerancesBase):
+    """What the type checker knows of ``tolerances.robot`` (the model is built at import)."""
+
+    base_radius: float | None = None
+    platform_radius: float | None = None
+    leg_length: float | None = None
 
 
 if TYPE_CHECKING:

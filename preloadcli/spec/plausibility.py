@@ -29,7 +29,7 @@ from typing import Any
 
 from preloadcli.core.architectures import ARCHITECTURES
 
-from .models import Disk, Polygon, PrrRobot, Rectangle, Spec, Workspace
+from .models import Disk, Polygon, Rectangle, Spec, Workspace
 from .text import dotted
 
 __all__ = [
@@ -87,7 +87,8 @@ def robot_lengths(spec: Spec) -> list[Quantity]:
     Returns
     -------
     list of Quantity
-        The shorthand 3-PRR: base and platform radii, leg length and the stroke's farther end.
+        A robot by its shorthand: its lengths (the paper's 3-PRR: base and platform radii, leg
+        length) and the stroke's farther end.
         A robot by legs, for each leg (its architecture's ``leg_fields``): the distance of each
         of its points from its frame's origin (the base point's from the base origin, the
         anchor's from the platform's reference point), its lengths and its stroke's farther end
@@ -96,16 +97,17 @@ def robot_lengths(spec: Spec) -> list[Quantity]:
     robot = spec.robot
     lengths: list[Quantity] = []
     strokes: list[tuple[Keys, Any]] = []
-    if isinstance(robot, PrrRobot):
+    shorthand = ARCHITECTURES[robot.architecture].shorthand
+    if shorthand is not None and robot.legs is None:
         lengths += [
-            Quantity(("robot", "base_radius"), robot.base_radius),
-            Quantity(("robot", "platform_radius"), robot.platform_radius),
-            Quantity(("robot", "leg_length"), robot.leg_length),
+            Quantity(("robot", field.name), float(getattr(robot, field.name)))
+            for field in shorthand.fields
+            if field.dimension == "length"
         ]
-        strokes.append((("robot", "stroke"), robot.stroke))
+        strokes.append((("robot", "stroke"), getattr(robot, "stroke", None)))
     else:
         fields = ARCHITECTURES[robot.architecture].leg_fields
-        for index, leg in enumerate(robot.legs):
+        for index, leg in enumerate(robot.legs or ()):
             here: Keys = ("robot", "legs", index)
             for field in fields:
                 value = getattr(leg, field.name)

@@ -162,75 +162,123 @@ LEG_MODELS: dict[str, type[_LegModel]] = {
 }
 
 
-class PrrRobot(SpecModel):
-    """The paper's symmetric 3-PRR, by its shorthand (equilateral base and platform, equal legs);
-    it expands to three legs (design/conventions.md)."""
+class _ShorthandRobot(SpecModel):
+    """A robot by its architecture's shorthand (each architecture's model sets the fields)."""
 
-    architecture: Literal["3-PRR"] = "3-PRR"
-    """The architecture: 3-PRR (default), 3-RRR or 3-RPR."""
-    base_radius: PositiveLength
-    """Circumradius of the equilateral base triangle [m]."""
-    platform_radius: PositiveLength
-    """Circumradius of the equilateral platform triangle [m]; less than half base_radius."""
-    leg_length: PositiveLength
-    """Length of each leg, from the slider joint to the platform joint [m]."""
-    working_mode: Modes = (-1, -1, -1)
-    """Inverse-kinematics branch per leg (design/conventions.md)."""
-    stroke: LengthRange | None = None
-    """Optional slider travel limits [min, max] of every leg [m]."""
-    platform: Body | None = OMITTED_WHEN_NONE
-    """Optional mass properties of the platform (its frame the pose's); massless when absent."""
-    links: tuple[Body, ...] | None = OMITTED_WHEN_NONE
-    """Optional mass properties of each leg's moving link (one: the leg), the same for all."""
-
-    @field_validator("links")
-    @classmethod
-    def _link_count(cls, links: tuple[Body, ...] | None) -> tuple[Body, ...] | None:
-        return _links_of(PRR, links)
+    architecture: str
 
     #: The shorthand has no ``legs``; :meth:`expanded` writes them out.
     legs: ClassVar[None] = None
 
-    @field_validator("platform_radius")
-    @classmethod
-    def _platform_fits_base(cls, value: float, info: ValidationInfo) -> float:
-        base_radius = info.data.get("base_radius")
-        if base_radius is not None and not value < base_radius / 2.0:
-            raise ValueError(
-                f"must be < robot.base_radius / 2 = {base_radius / 2.0:g} m "
-                f"(the base triangle's inradius) for the platform to fit the base, got {value:g} m"
-            )
-        return value
-
-    @field_validator("stroke")
-    @classmethod
-    def _stroke_ordered(cls, value: tuple[float, float] | None) -> tuple[float, float] | None:
-        return _ordered_pair(value)
-
     def expanded(self) -> _LegsRobot:
         """The robot with its shorthand written out as three legs (conventions.md)."""
-        from preloadcli.core.architectures.prr import symmetric_legs
-
-        legs = symmetric_legs(
-            self.base_radius, self.platform_radius, self.leg_length, self.working_mode
-        )
-        leg_model: Any = LEG_MODELS[PRR.name]
-        robot_model: Any = ROBOT_MODELS[PRR.name]
+        architecture = _ARCHITECTURE_OF[type(self)]
+        assert architecture.shorthand is not None
+        values = dict(self)
+        legs = architecture.shorthand.legs(values)
+        extra = {
+            field.name: values[field.name]
+            for field in architecture.leg_fields
+            if field.dimension.endswith("_range")
+        }
+        leg_model: Any = LEG_MODELS[architecture.name]
+        robot_model: Any = ROBOT_MODELS[architecture.name]
         return robot_model(
             legs=tuple(
-                leg_model(
-                    base=(leg.base_x, leg.base_y),
-                    direction=leg.direction,
-                    anchor=(leg.anchor_x, leg.anchor_y),
-                    length=leg.length,
-                    working_mode=leg.working_mode,
-                    stroke=self.stroke,
-                    links=self.links,
-                )
+                leg_model(**_spec_values(architecture, leg), **extra, links=self.links)  # type: ignore[attr-defined]
                 for leg in legs
             ),
-            platform=self.platform,
+            platform=self.platform,  # type: ignore[attr-defined]
         )
+
+
+def _spec_values(architecture: Architecture, leg: Any) -> dict[str, Any]:
+    """A core leg's fields as its spec model states them (points as pairs)."""
+    values: dict[str, Any] = {}
+    for field in architecture.leg_fields:
+        if field.dimension == "point":
+            values[field.name] = tuple(getattr(leg, name) for name in field.core_fields)
+        elif field.core_fields:
+            values[field.name] = getattr(leg, field.name)
+    return values
+
+
+def _shorthand_model(architecture: Architecture, default: bool) -> type[_ShorthandRobot]:
+    """The spec's model of a robot of ``architecture`` by its shorthand: the shorthand's
+    dimensions, a working mode per leg, the legs' ranges once for all, mass properties."""
+    shorthand = architecture.shorthand
+    assert shorthand is not None
+    leg_fields = {field.name: field for field in architecture.leg_fields}
+    kind: Any = Literal[architecture.name]
+    fields: dict[str, Any] = {
+        "architecture": (
+            kind,
+            Field(
+                architecture.name if default else ...,
+                description="The architecture: "
+                + either(
+                    tuple(f"{n} (default)" if i == 0 else n for i, n in enumerate(ARCHITECTURES))
+                )
+                + ".",
+            ),
+        )
+    }
+    for field in shorthand.fields:
+        fields[field.name] = (PositiveLength, Field(description=field.doc))
+    mode = leg_fields["working_mode"]
+    fields["working_mode"] = (
+        Modes,
+        Field(
+            (mode.default,) * 3,
+            description="Inverse-kinematics branch per leg (design/conventions.md).",
+        ),
+    )
+    for field in architecture.leg_fields:
+        if field.dimension.endswith("_range"):
+            fields[field.name] = (
+                _LEG_TYPES[field.dimension],
+                Field(None, description=field.doc.replace("[m].", "of every leg [m].")),
+            )
+    fields["platform"] = (
+        Body | None,
+        Field(
+            default=None,
+            exclude_if=is_none,
+            description="Optional mass properties of the platform (its frame the pose's); "
+            "massless when absent.",
+        ),
+    )
+    fields["links"] = (
+        Annotated[
+            tuple[Body, ...] | None,
+            AfterValidator(lambda links, a=architecture: _links_of(a, links)),
+        ],
+        Field(
+            default=None,
+            exclude_if=is_none,
+            description="Optional mass properties of each leg's moving links "
+            f"({', '.join(architecture.link_names)}), the same for all.",
+        ),
+    )
+
+    def check(cls: Any, value: Any, info: ValidationInfo) -> Any:
+        name = info.field_name or ""
+        found = shorthand.check({**info.data, name: value})
+        if found is not None and found[0] == name:
+            raise ValueError(found[1])
+        return value
+
+    names = [field.name for field in shorthand.fields]
+    model = create_model(
+        f"{architecture.model_name}Robot",
+        __base__=_ShorthandRobot,
+        __doc__=shorthand.doc,
+        __module__=__name__,
+        __validators__={"_shorthand_check": field_validator(*names)(check)},
+        **fields,
+    )
+    _ARCHITECTURE_OF[model] = architecture
+    return model
 
 
 #: The architecture of a spec that names none.
@@ -238,7 +286,13 @@ DEFAULT_ARCHITECTURE = next(iter(ARCHITECTURES))
 
 
 #: The robots a spec can give by a shorthand instead of by legs, by architecture.
-SHORTHANDS: dict[str, type[SpecModel]] = {PRR.name: PrrRobot}
+SHORTHANDS: dict[str, type[_ShorthandRobot]] = {
+    name: _shorthand_model(architecture, name == DEFAULT_ARCHITECTURE)
+    for name, architecture in ARCHITECTURES.items()
+    if architecture.shorthand is not None
+}
+#: The paper's 3-PRR by its shorthand.
+PrrRobot = SHORTHANDS[PRR.name]
 
 
 #: The spec's model of every architecture's robot by legs, by its name.
@@ -282,7 +336,7 @@ for _name, _model in ROBOT_MODELS.items():
 
 
 if TYPE_CHECKING:
-    Robot = PrrRobot | _LegsRobot
+    Robot = _ShorthandRobot | _LegsRobot
 else:
     Robot = Annotated[
         Union[tuple(Annotated[model, Tag(tag)] for tag, model in ROBOT_FORMS.items())],  # noqa: UP007

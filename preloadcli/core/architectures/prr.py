@@ -45,6 +45,7 @@ from preloadcli.core.architecture import (
     LegState,
     Number,
     Robot,
+    Shorthand,
 )
 
 
@@ -157,6 +158,7 @@ class Prr(Architecture):
     robot_doc: ClassVar[str] = "A general 3-PRR: three legs, each a slider on its own line."
     model_name: ClassVar[str] = "Prr"
     link_names: ClassVar[tuple[str, ...]] = ("leg",)
+    # shorthand: set below, once PaperShorthand is defined
 
     def reach(self, leg: Any, stroke: tuple[float, float] | None) -> float:
         """The leg's length plus the stroke's farther end [m]."""
@@ -294,3 +296,93 @@ def symmetric_robot(
 ) -> Robot:
     """The paper's symmetric 3-PRR (:func:`symmetric_legs`) with springs at the platform."""
     return Robot(PRR, symmetric_legs(base_radius, platform_radius, leg_length, working_mode))
+
+
+class PaperShorthand(Shorthand):
+    """The paper's symmetric 3-PRR by its radii and leg length (:func:`symmetric_legs`)."""
+
+    fields: ClassVar[tuple[LegField, ...]] = (
+        LegField("base_radius", "length", "Circumradius of the equilateral base triangle [m]."),
+        LegField(
+            "platform_radius",
+            "length",
+            "Circumradius of the equilateral platform triangle [m]; less than half base_radius.",
+        ),
+        LegField(
+            "leg_length",
+            "length",
+            "Length of each leg, from the slider joint to the platform joint [m].",
+        ),
+    )
+    tolerances: ClassVar[tuple[LegField, ...]] = (
+        LegField(
+            "base_radius",
+            "length",
+            "",
+            tolerance="Shorthand: each slider line moves along its normal by up to half this "
+            "(the base triangle's inradius is half its circumradius) [m].",
+        ),
+        LegField(
+            "platform_radius",
+            "length",
+            "",
+            tolerance="Shorthand: each platform joint moves radially by up to this [m].",
+        ),
+        LegField("leg_length", "length", "", tolerance="Shorthand: each leg's length [m]."),
+    )
+    doc: ClassVar[str] = (
+        "The paper's symmetric 3-PRR, by its shorthand (equilateral base and platform, equal "
+        "legs); it expands to three legs (design/conventions.md)."
+    )
+    outline_words: ClassVar[str] = "the base triangle (the whole reachable workspace)"
+
+    def legs(self, values: Mapping[str, Any]) -> tuple[PrrLeg, PrrLeg, PrrLeg]:
+        """:func:`symmetric_legs` of the values."""
+        return symmetric_legs(
+            values["base_radius"],
+            values["platform_radius"],
+            values["leg_length"],
+            values["working_mode"],
+        )
+
+    def check(self, values: Mapping[str, Any]) -> tuple[str, str] | None:
+        """The platform must fit the base: ``platform_radius < base_radius / 2``."""
+        base, platform = values.get("base_radius"), values.get("platform_radius")
+        if base is not None and platform is not None and not platform < base / 2.0:
+            return "platform_radius", (
+                f"must be < robot.base_radius / 2 = {base / 2.0:g} m "
+                f"(the base triangle's inradius) for the platform to fit the base, "
+                f"got {platform:g} m"
+            )
+        return None
+
+    def tolerance_shifts(
+        self, name: str, width: float, legs: tuple[Leg, Leg, Leg]
+    ) -> tuple[tuple[tuple[str, float], ...], ...]:
+        """``base_radius``: each slider line along its outward normal by half the width (the
+        inradius is half the circumradius); ``platform_radius``: each platform joint
+        radially; ``leg_length``: each leg's length."""
+        shifts: list[tuple[tuple[str, float], ...]] = []
+        for leg in legs:
+            if name == "base_radius":
+                normal = np.array([leg.base_x, leg.base_y])  # the side midpoint: outward normal
+                normal = normal / np.linalg.norm(normal)
+                half = 0.5 * width  # the inradius is half the circumradius
+                shifts.append((("base_x", normal[0] * half), ("base_y", normal[1] * half)))
+            elif name == "platform_radius":
+                radial = np.array([leg.anchor_x, leg.anchor_y])
+                radial = width * radial / np.linalg.norm(radial)
+                shifts.append((("anchor_x", float(radial[0])), ("anchor_y", float(radial[1]))))
+            elif name == "leg_length":
+                shifts.append((("length", width),))
+            else:
+                raise ValueError(f"the 3-PRR shorthand has no tolerance {name!r}")
+        return tuple(shifts)
+
+    def base_outline(self, values: Mapping[str, Any]) -> FloatArray:
+        """The base triangle ``V_k = R_b (cos(90 + 120 k), sin(90 + 120 k))`` [deg]."""
+        angles = np.deg2rad(90.0 + 120.0 * np.arange(3))
+        return float(values["base_radius"]) * np.stack([np.cos(angles), np.sin(angles)], axis=-1)
+
+
+Prr.shorthand = PaperShorthand()
