@@ -760,7 +760,8 @@ def check(
         import dataclasses
 
         from preloadcli import analysis
-        from preloadcli.reports.convert import check_report, margin_map_table, path_forces_table
+        from preloadcli.reports.convert import check_report
+        from preloadcli.reports.side_outputs import margin_map_table, path_forces_table
 
         loaded = _load(spec, allow_outside, "check")
         report_file = None

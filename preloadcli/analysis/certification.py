@@ -39,6 +39,7 @@ from preloadcli.core.certifier import (
     Progress,
     RowSolver,
     Tolerances,
+    UndecidedBox,
     certified_design,
     certify,
 )
@@ -214,11 +215,177 @@ class CertificationResult:
     sensitivity: float
     sensitivities: tuple[tuple[str, float], ...] = ()
     cause: CounterexampleCause | None = None
+    threshold: float = 0.0
+    """The least effort proven, ``-epsilon + limits.margin`` [N or N m]."""
 
     @property
     def certified(self) -> bool:
         """Proven over the continuous task and every robot within tolerance."""
         return self.certificate.status == "certified"
+
+    @property
+    def counterexample(self) -> FoundCounterexample | None:
+        """The certifier's counterexample with its tolerances named and its cause."""
+        found = self.certificate.counterexample
+        if found is None:
+            return None
+        return FoundCounterexample(found, self.tolerance_names, self.cause)
+
+    @property
+    def undecided_boxes(self) -> int:
+        """How many boxes stayed unproven."""
+        c = self.certificate
+        return int(max(c.undecided_count, c.undecided.shape[0]))
+
+    @property
+    def raise_budget(self) -> str | None:
+        """Undecided: the budget that ran out (``max_boxes``, ``time_limit``, ``min_width`` or
+        ``max_memory``), unless raising it would not help (stalled); None otherwise."""
+        c = self.certificate
+        if c.status != "undecided" or c.stalled or c.exhausted not in BUDGETS:
+            return None
+        return c.exhausted
+
+    @property
+    def worst_box(self) -> WorstBox | None:
+        """The unproven box of the lowest bound, and what would decide it."""
+        box = self.certificate.worst_box
+        return None if box is None else WorstBox(box, self)
+
+
+#: The certifier's budgets that can run out, by the name of their ``analysis.certify`` field.
+BUDGETS = ("max_boxes", "time_limit", "min_width", "max_memory")
+
+
+@dataclass(frozen=True)
+class FoundCounterexample:
+    """A counterexample of the certifier, its manufactured robot named.
+
+    Attributes
+    ----------
+    found : Counterexample
+        The certifier's: pose, actuator, effort, wrench, case, kind and the limit it leaves.
+    tolerance_names : tuple of str
+        The toleranced parameters, in the order of its ``deltas``.
+    cause : CounterexampleCause or None
+        Where it lies against the samples and which manufactured dimensions it needs.
+    """
+
+    found: Counterexample
+    tolerance_names: tuple[str, ...]
+    cause: CounterexampleCause | None
+
+    @property
+    def tolerances(self) -> dict[str, float]:
+        """Each toleranced parameter's offset as a fraction of its half-width."""
+        return {
+            name: float(v)
+            for name, v in zip(self.tolerance_names, self.found.deltas, strict=True)
+        }
+
+    @property
+    def limit(self) -> float | None:
+        """The spring torque or stroke limit it leaves (SI); None for backlash."""
+        return None if self.found.kind == "effort" else float(self.found.limit)
+
+    @property
+    def where(self) -> str:
+        """Where it lies against the samples and for which robot, in words ("" unknown)."""
+        return "" if self.cause is None else self.cause.text
+
+    @property
+    def at_sample(self) -> int | None:
+        """The task sample it is at (1-based), None between samples."""
+        if self.cause is None or self.cause.at_sample is None:
+            return None
+        return self.cause.at_sample + 1
+
+    @property
+    def manufactured(self) -> tuple[ManufacturedDimension, ...]:
+        """The manufactured robot's dimensions that differ from nominal."""
+        return () if self.cause is None else self.cause.manufactured
+
+
+@dataclass(frozen=True)
+class BoxAdvice:
+    """What would decide an unproven box (the reports word it).
+
+    Attributes
+    ----------
+    interrupted : bool
+        The run was interrupted.
+    unevaluated : bool
+        The budget ran out before the box was evaluated.
+    thin_margin : tuple of (float, float) or None
+        The design has almost no margin there: its least effort and the threshold.
+    tighter : str or None
+        The tolerance that causes most of the enclosure's width.
+    stalled : bool
+        The lowest bound did not move over the last half of the run.
+    budget : str or None
+        The budget that ran out (one of :data:`BUDGETS`), else None.
+    """
+
+    interrupted: bool
+    unevaluated: bool
+    thin_margin: tuple[float, float] | None
+    tighter: str | None
+    stalled: bool
+    budget: str | None
+
+
+@dataclass(frozen=True)
+class WorstBox:
+    """The unproven box of the lowest certified bound of a certification."""
+
+    box: UndecidedBox
+    certification: CertificationResult
+
+    @property
+    def pose_min(self) -> FloatArray:
+        """The low corner of its poses' range [m, m, rad]."""
+        return self.box.pose_range[:, 0]
+
+    @property
+    def pose_max(self) -> FloatArray:
+        """The high corner of its poses' range [m, m, rad]."""
+        return self.box.pose_range[:, 1]
+
+    @property
+    def tolerances(self) -> dict[str, tuple[float, float]]:
+        """Each toleranced parameter's range over it, as fractions of its half-width."""
+        names = self.certification.tolerance_names
+        return {
+            name: (float(lo), float(hi))
+            for name, (lo, hi) in zip(names, self.box.deltas, strict=True)
+        }
+
+    @property
+    def widest(self) -> str | None:
+        """The parameter causing most of the enclosure's width: "task" or a tolerance."""
+        box, names = self.box, self.certification.tolerance_names
+        d = box.task_dimensions
+        if box.widest >= d and box.widest - d < len(names):
+            return names[box.widest - d]
+        return "task" if 0 <= box.widest < d else None
+
+    @property
+    def advice(self) -> BoxAdvice:
+        """What would decide it."""
+        box, c = self.box, self.certification.certificate
+        threshold = self.certification.threshold
+        thin = np.isfinite(box.sampled) and box.sampled - threshold < 0.01 * max(
+            1.0, abs(threshold)
+        )
+        widest = self.widest
+        return BoxAdvice(
+            interrupted=c.exhausted == "interrupted",
+            unevaluated=not np.isfinite(box.bound),
+            thin_margin=(float(box.sampled), threshold) if thin else None,
+            tighter=widest if widest is not None and widest != "task" else None,
+            stalled=bool(c.stalled),
+            budget=c.exhausted if c.exhausted in BUDGETS else None,
+        )
 
 
 def certify_design(
@@ -259,7 +426,10 @@ def certify_design(
     cause = None
     if result.counterexample is not None:
         cause = counterexample_cause(problem, setup.task, result.counterexample)
-    return CertificationResult(result, problem.tolerances.names, name, size, table, cause)
+    threshold = -spec.actuators.epsilon + spec.limits.margin
+    return CertificationResult(
+        result, problem.tolerances.names, name, size, table, cause, threshold=threshold
+    )
 
 
 #: Leg fields that are angles [rad] (reported in deg); every other leg field is a length [m].
@@ -480,6 +650,14 @@ class ToleranceSample:
     failing: int
     worst_margin: float
     worst_deltas: FloatArray
+    names: tuple[str, ...] = ()
+    """The toleranced parameters, in the order of ``worst_deltas``."""
+
+    @property
+    def worst_tolerances(self) -> dict[str, float]:
+        """The worst robot: each toleranced parameter's offset as a fraction of its
+        half-width."""
+        return {name: float(v) for name, v in zip(self.names, self.worst_deltas, strict=True)}
 
 
 def sample_tolerances(
@@ -536,6 +714,7 @@ def sample_tolerances(
         failing=int(np.count_nonzero(margins < -slack)),
         worst_margin=float(margins[worst]) if count else float("nan"),
         worst_deltas=deltas[worst] if count else np.zeros(0),
+        names=tolerances.names,
     )
 
 

@@ -42,8 +42,9 @@ from preloadcli.analysis.model import (
     wrench_set_of,
 )
 from preloadcli.analysis.motion import has_motion, motion_efforts
+from preloadcli.analysis.results import MountedDesign, TaskSummary
 from preloadcli.analysis.springs import certified_limits, check_springs, is_real
-from preloadcli.analysis.verdict import Judged, tolerance_robots
+from preloadcli.analysis.verdict import tolerance_robots
 from preloadcli.core.certifier import MAX_TRUST, Budget, CertifiedDesign, InfeasibleRows
 from preloadcli.core.linalg import frobenius_condition, inverse3
 from preloadcli.core.preload import KKTRequirement, PaperPreload, kkt_requirements, paper_preload
@@ -89,10 +90,52 @@ class Requirement:
     kkt: KKTRequirement
     eq31: PaperPreload
     psi: FloatArray
+    stiffness: FloatArray
+    """``K_S`` [N m/rad]."""
+    home_pose: FloatArray
+    """The home pose [m, m, rad]."""
+    psi_home: FloatArray
+    """The spring angles there [rad]."""
+
+    @property
+    def scanned_poses(self) -> int:
+        """Poses scanned."""
+        return int(self.poses.shape[0])
+
+    @property
+    def max_required_torque(self) -> FloatArray:
+        """Per spring, the largest torque the stationary points require, ``K_S`` times the
+        first term of Eq. 31 [N m]."""
+        return self.stiffness * self.eq31.max_requirement
+
+    @property
+    def max_required_torque_pose(self) -> FloatArray:
+        """Per spring, the scanned pose of that maximum."""
+        return self.poses[self.eq31.max_requirement_index]
+
+    @property
+    def max_required_torque_wrench(self) -> FloatArray:
+        """Per spring, the stationary wrench selected there [N, N, N m]."""
+        return self.kkt.wrench[self.eq31.max_requirement_index, :]
+
+    @property
+    def spring_travel_deg(self) -> FloatArray:
+        """Per spring, the travel of Eq. 31's second term [deg]."""
+        return np.rad2deg(self.eq31.travel)
+
+    @property
+    def max_spring_angle_pose(self) -> FloatArray:
+        """Per spring, the pose of that largest travel (the scan, then the home pose)."""
+        return np.vstack([self.poses, self.home_pose[None]])[self.eq31.travel_index]
+
+    @property
+    def spring_angles_home_deg(self) -> FloatArray:
+        """The spring angles at the home pose [deg]."""
+        return np.rad2deg(self.psi_home)
 
 
 @dataclass(frozen=True)
-class SolveResult(Judged):
+class SolveResult(MountedDesign):
     """The outcome of ``preload solve``.
 
     Attributes
@@ -186,17 +229,72 @@ class SolveResult(Judged):
         )
 
     @property
-    def certification_price(self) -> tuple[float, float] | None:
-        """What certification costs over the sampled optimum: extra elastic energy [J] and
-        extra largest preload [N m] (None without a certified robust design)."""
-        if self.sampled_preloads is None:
+    def certification_price(self) -> CertificationPrice | None:
+        """What the certified robust design costs over the sampled optimum it was refined from
+        (and, with tolerances, over the nominal robot's certified design); None without a
+        certified robust design."""
+        design, sampled = self.certified_design, self.sampled_preloads
+        if design is None or sampled is None:
             return None
         from preloadcli.solvers.robust import energy
 
-        return (
-            energy(self.preloads, self.stiffness) - energy(self.sampled_preloads, self.stiffness),
-            float(np.max(np.abs(self.preloads)) - np.max(np.abs(self.sampled_preloads))),
+        nominal, tolerance = self.nominal_preloads, self.tolerance_price
+        return CertificationPrice(
+            nominal_certified_preloads=nominal,
+            nominal_certified_energy=None if nominal is None else energy(nominal, self.stiffness),
+            tolerance_extra_energy=None if tolerance is None else tolerance[0],
+            tolerance_extra_largest_preload=None if tolerance is None else tolerance[1],
+            sampled_preloads=sampled,
+            sampled_energy=energy(sampled, self.stiffness),
+            extra_energy=energy(self.preloads, self.stiffness) - energy(sampled, self.stiffness),
+            extra_largest_preload=float(np.max(np.abs(self.preloads)) - np.max(np.abs(sampled))),
+            iterations=design.iterations,
+            boxes=design.boxes,
         )
+
+    @property
+    def feasible(self) -> bool:
+        """A preload was found (an infeasible task raises :class:`InfeasibleError`)."""
+        return True
+
+    @property
+    def task(self) -> TaskSummary:
+        """What the task is."""
+        return TaskSummary(self.task_kind, self.evaluated_poses)
+
+
+@dataclass(frozen=True)
+class CertificationPrice:
+    """What a certified robust design costs over the sampled optimum it was refined from.
+
+    Attributes
+    ----------
+    nominal_certified_preloads : ndarray, shape (3,) or None
+        With tolerances: the nominal robot's certified design [N m].
+    nominal_certified_energy : float or None
+        Its elastic energy [J].
+    tolerance_extra_energy, tolerance_extra_largest_preload : float or None
+        The price of the tolerances: extra energy [J] and extra largest preload [N m].
+    sampled_preloads : ndarray, shape (3,)
+        The sampled optimum's preloads [N m].
+    sampled_energy : float
+        Its elastic energy [J].
+    extra_energy, extra_largest_preload : float
+        The price of certification: extra energy [J], extra largest preload [N m].
+    iterations, boxes : int
+        Rounds of solving and refining the box constraints; boxes of the final constraints.
+    """
+
+    nominal_certified_preloads: FloatArray | None
+    nominal_certified_energy: float | None
+    tolerance_extra_energy: float | None
+    tolerance_extra_largest_preload: float | None
+    sampled_preloads: FloatArray
+    sampled_energy: float
+    extra_energy: float
+    extra_largest_preload: float
+    iterations: int
+    boxes: int
 
 
 def _scan_poses(loaded: LoadedSpec, psi_mode: PsiMode, steps: int) -> tuple[FloatArray, bool]:
@@ -383,7 +481,9 @@ def certified(loaded: LoadedSpec, result: SolveResult, budget: Budget | None = N
         cover=design,
         torque_range=(evaluation.spring_torque_min, evaluation.spring_torque_max),
     )
-    robust = dataclasses.replace(result.robust, energy=energy(design.preloads, result.stiffness))
+    robust = dataclasses.replace(
+        result.robust, energy=energy(design.preloads, result.stiffness), preloads=design.preloads
+    )
     toleranced = tolerances_of(spec).count > 0
     nominal = _nominal_design(loaded, result, solver, budget) if toleranced else None
     return dataclasses.replace(
@@ -559,7 +659,15 @@ def solve_paper(
         preloads=eq31.preloads,
         assembly_angles=eq31.assembly_angles,
         stiffness=stiffness,
-        requirement=Requirement(poses=scan, kkt=kkt, eq31=eq31, psi=scan_model.psi),
+        requirement=Requirement(
+            poses=scan,
+            kkt=kkt,
+            eq31=eq31,
+            psi=scan_model.psi,
+            stiffness=stiffness,
+            home_pose=home_pose,
+            psi_home=psi_home,
+        ),
         evaluation=evaluation,
         spec=spec,
         limits=check_limits(
@@ -633,6 +741,16 @@ class ActiveConstraint:
     pose: FloatArray | None
     detail: str = ""
 
+    @property
+    def spring(self) -> int:
+        """A spring limit's spring, 1-based (the ``actuator`` field)."""
+        return self.actuator
+
+    @property
+    def side(self) -> str | None:
+        """A spring limit's side, ``upper`` or ``lower``; None for a backlash constraint."""
+        return self.detail or None
+
 
 @dataclass(frozen=True)
 class RobustDetails:
@@ -674,6 +792,62 @@ class RobustDetails:
     paper_energy: float | None
     paper_note: str = ""
     guard: float = 0.0
+    preloads: FloatArray | None = None
+    """The optimum's preloads [N m] (the certified design's, once refined)."""
+
+    @property
+    def max_torque(self) -> float:
+        """The optimum's largest preload magnitude [N m]."""
+        assert self.preloads is not None
+        return float(np.max(np.abs(self.preloads)))
+
+    @property
+    def paper_method(self) -> PaperComparison | None:
+        """The paper's method on the same spec beside this optimum; None where it does not
+        apply (see ``paper_note``)."""
+        if self.paper_preloads is None or self.paper_energy is None:
+            return None
+        return PaperComparison(self.paper_preloads, self.paper_energy, self.energy, self.max_torque)
+
+
+@dataclass(frozen=True)
+class PaperComparison:
+    """The paper's method (Eq. 31) on a spec, beside the robust optimum.
+
+    Attributes
+    ----------
+    preloads : ndarray, shape (3,)
+        The paper method's preloads [N m].
+    energy : float
+        Their elastic energy at the home pose [J].
+    robust_energy, robust_max_torque : float
+        The robust optimum's energy [J] and largest preload [N m].
+    """
+
+    preloads: FloatArray
+    energy: float
+    robust_energy: float
+    robust_max_torque: float
+
+    @property
+    def max_torque(self) -> float:
+        """The paper design's largest preload magnitude [N m]."""
+        return float(np.max(np.abs(self.preloads)))
+
+    @property
+    def energy_saving(self) -> float:
+        """How much less energy the robust design needs [J]."""
+        return self.energy - self.robust_energy
+
+    @property
+    def energy_saving_fraction(self) -> float | None:
+        """``energy_saving`` over the paper method's energy; None when that energy is 0."""
+        return self.energy_saving / self.energy if self.energy > 0 else None
+
+    @property
+    def max_torque_saving(self) -> float:
+        """How much smaller the robust design's largest preload is [N m]."""
+        return self.max_torque - self.robust_max_torque
 
 
 #: The paper's method is computed beside a robust solve when its scan (a path's poses, a
@@ -831,6 +1005,7 @@ def solve_robust(loaded: LoadedSpec, *, objective: Objective | str | None = None
             paper_energy=paper_energy,
             paper_note=paper_note,
             guard=guard if run.rounded else 0.0,
+            preloads=run.preloads,
         ),
         notes=tuple(notes),
     )

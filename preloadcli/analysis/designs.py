@@ -126,6 +126,18 @@ class DesignOutcome:
     effort_unit: str | None = None
     notes: tuple[str, ...] = field(default=())
 
+    @property
+    def assembly_angles_deg(self) -> tuple[float, ...] | None:
+        """:attr:`assembly_angles` in degrees."""
+        if self.assembly_angles is None:
+            return None
+        return tuple(math.degrees(angle) for angle in self.assembly_angles)
+
+    @property
+    def max_spring_travel_deg(self) -> float | None:
+        """:attr:`max_spring_travel` in degrees."""
+        return None if self.max_spring_travel is None else math.degrees(self.max_spring_travel)
+
 
 def solver_objective(objective: DesignObjective | None) -> Objective | None:
     """The robust method's objective for a ranking objective: the same where it is one of the

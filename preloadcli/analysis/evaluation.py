@@ -73,6 +73,70 @@ class CaseResult:
     max_scale: float | None
     forces: FloatArray
 
+    @property
+    def max_scale_unbounded(self) -> bool:
+        """No actuator force falls along this wrench: every scale keeps the design
+        backlash-free (``max_scale`` is inf)."""
+        return self.max_scale is not None and bool(np.isinf(self.max_scale))
+
+
+@dataclass(frozen=True)
+class BacklashEvent:
+    """Where one actuator can fall into backlash: its lowest effort under the worst admissible
+    wrench or a case, at which pose and under which wrench.
+
+    Attributes
+    ----------
+    actuator : int
+        The actuator, 1-based.
+    force : float
+        Its lowest effort [effort unit], below ``-epsilon``.
+    below_threshold_by : float
+        ``-epsilon - force`` (> 0).
+    pose : ndarray, shape (3,)
+        Where it occurs.
+    wrench : ndarray, shape (3,)
+        The wrench that produces it [N, N, N m].
+    under : str
+        ``"worst admissible wrench"`` or ``"case K"`` (1-based, of ``wrench.cases``).
+    """
+
+    actuator: int
+    force: float
+    below_threshold_by: float
+    pose: FloatArray
+    wrench: FloatArray
+    under: str
+
+
+@dataclass(frozen=True)
+class WorstMotion:
+    """The loads of a robot with mass at each actuator's worst pose.
+
+    Attributes
+    ----------
+    kind : str
+        ``timed``, ``bounds`` or ``weight``.
+    duration : float or None
+        A timed path's duration [s].
+    scales_exist : bool
+        Some scale of the motion keeps the design backlash-free.
+    min_scale, max_scale : float or None
+        The range of those scales (``max_scale`` inf when unbounded); None without one.
+    worst_time : ndarray, shape (3,) or None
+        A timed path: per actuator, the instant of its worst pose [s].
+    motion_effort : ndarray, shape (3,)
+        Per actuator, the motion's share of its effort there [effort unit].
+    """
+
+    kind: str
+    duration: float | None
+    scales_exist: bool
+    min_scale: float | None
+    max_scale: float | None
+    worst_time: FloatArray | None
+    motion_effort: FloatArray
+
 
 @dataclass(frozen=True)
 class Evaluation:
@@ -150,6 +214,47 @@ class Evaluation:
             np.vstack([self.min_actuator_force] + [case.min_force for case in self.cases]), axis=0
         )
         return [i + 1 for i in range(3) if lowest[i] < limit]
+
+    @property
+    def backlash(self) -> tuple[BacklashEvent, ...]:
+        """Per failing actuator, its lowest effort under the worst admissible wrench or a case
+        (the lowest of them), where and under which wrench."""
+        events = []
+        for actuator in self.failing_actuators:
+            i = actuator - 1
+            candidates = [
+                (
+                    float(self.min_actuator_force[i]),
+                    self.worst_pose[i],
+                    self.worst_wrench[i],
+                    "worst admissible wrench",
+                )
+            ] + [
+                (float(case.min_force[i]), case.worst_pose[i], case.wrench, f"case {k + 1}")
+                for k, case in enumerate(self.cases)
+            ]
+            force, pose, wrench, source = min(candidates, key=lambda item: item[0])
+            below = -self.epsilon - force
+            events.append(BacklashEvent(actuator, force, below, pose, wrench, source))
+        return tuple(events)
+
+    @property
+    def worst_motion(self) -> WorstMotion | None:
+        """The loads of a robot with mass at each actuator's worst pose; None without mass."""
+        motion = self.motion
+        if motion is None:
+            return None
+        index = self.worst_index
+        scales = self.motion_scales
+        return WorstMotion(
+            kind=motion.kind,
+            duration=motion.duration,
+            scales_exist=scales is not None,
+            min_scale=None if scales is None else scales[0],
+            max_scale=None if scales is None else scales[1],
+            worst_time=None if motion.times is None else motion.times[index],
+            motion_effort=motion.total[index, np.arange(3)],
+        )
 
 
 def evaluate_design(
@@ -408,6 +513,19 @@ class LimitsCheck:
     meets_assembly_limits: bool = True
     warnings: tuple[str, ...] = ()
     springs: SpringsCheck | None = None
+    spring_travel: FloatArray | None = None
+    """Per spring, how far its angle moves over the task, ``(tau_max - tau_min) / K_S``
+    [rad]."""
+
+    @property
+    def spring_travel_deg(self) -> FloatArray | None:
+        """:attr:`spring_travel` in degrees."""
+        return None if self.spring_travel is None else np.rad2deg(self.spring_travel)
+
+    @property
+    def meets_spring_angle_limits(self) -> bool:
+        """The travel and the assembly-angle limits both met."""
+        return self.meets_travel_limits and self.meets_assembly_limits
 
     @property
     def ok(self) -> bool:
@@ -507,4 +625,5 @@ def spring_angle_limits(
         "meets_travel_limits": travel_ok,
         "meets_assembly_limits": assembly_ok,
         "warnings": tuple(warnings),
+        "spring_travel": travel,
     }

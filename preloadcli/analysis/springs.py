@@ -71,6 +71,15 @@ class SpringLimitCheck:
         return bool(np.all(self.met))
 
     @property
+    def failing_poses(self) -> tuple[FloatArray | None, ...]:
+        """Per spring where it fails, the task pose deciding it; None where met (or where the
+        poses were not kept)."""
+        return tuple(
+            None if bool(met) or np.any(np.isnan(pose)) else pose
+            for met, pose in zip(self.met, self.counterexample, strict=True)
+        )
+
+    @property
     def requirement(self) -> str:
         """The spec field that states the requirement."""
         return _REQUIRED[self.limit]
@@ -170,6 +179,11 @@ class SpringsCheck:
     limits: tuple[SpringLimitCheck, ...]
     parts: tuple[SpringPart, ...] = ()
     per_spring: bool = False
+
+    @property
+    def assembly_angles_deg(self) -> FloatArray:
+        """:attr:`assembly_angles` in degrees."""
+        return np.rad2deg(self.assembly_angles)
 
     @property
     def ok(self) -> bool:

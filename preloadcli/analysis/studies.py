@@ -17,6 +17,7 @@ for bad input, naming the field or the task pose.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -32,6 +33,7 @@ from preloadcli.analysis import (
     strokes_of,
     task_poses_of,
 )
+from preloadcli.analysis.results import OfSpec, SeriesSummary, TaskSummary, summarise
 from preloadcli.core.ellipses import (
     ForceEllipses,
     force_ellipses,
@@ -339,6 +341,13 @@ class MapStatics:
     ellipses: ForceEllipses
     manipulability: FloatArray
     inverse_condition_number: FloatArray
+    unit: str = ""
+    """The map and its units, in words."""
+
+    @property
+    def force_ellipse_angles_deg(self) -> FloatArray:
+        """Per pose, the angles of the force ellipse's axes from the base x axis [deg]."""
+        return np.rad2deg(self.ellipses.planar_angles)
 
     @property
     def smallest_singular_value(self) -> FloatArray:
@@ -362,7 +371,7 @@ def _map_statics(maps: FloatArray) -> MapStatics:
 
 
 @dataclass(frozen=True)
-class StaticsResult:
+class StaticsResult(OfSpec):
     """The outcome of ``preload statics``: Eqs. 14-18 and Fig. 6 along the task.
 
     Attributes
@@ -407,6 +416,74 @@ class StaticsResult:
     singularity: SingularityResult | None
     spec: Spec
     notes: tuple[str, ...] = field(default=())
+
+    @property
+    def task(self) -> TaskSummary:
+        """What the task is."""
+        return TaskSummary(self.task_kind, int(self.poses.shape[0]))
+
+    @property
+    def actuator_map(self) -> MapStatics:
+        """``J^T``, with its units."""
+        unit = f"J^T: actuator efforts [{self.effort_unit}] to [N, N, N m]"
+        return dataclasses.replace(self.actuators, unit=unit)
+
+    @property
+    def spring_map(self) -> MapStatics:
+        """``J^T J_psi_q^T``, with its units."""
+        unit = "J^T J_psi_q^T: spring torques [N m] to [N, N, N m]"
+        return dataclasses.replace(self.springs, unit=unit)
+
+    @property
+    def near_singularity(self) -> NearSingularity:
+        """The task poses near a singularity of ``J^T``."""
+        near = np.flatnonzero(self.near_singular)
+        return NearSingularity(self.condition_threshold, int(near.size), near.tolist())
+
+    @property
+    def summary(self) -> tuple[SeriesSummary, ...]:
+        """Minimum and maximum of each scalar series over the task, and where."""
+        jt, spring = self.actuators, self.springs
+        series = [
+            ("manipulability ratio J^T J_psi_q^T : J^T", "1/m^3", self.manipulability_ratio),
+            ("inverse condition J^T", "-", jt.inverse_condition_number),
+            ("inverse condition J^T J_psi_q^T", "-", spring.inverse_condition_number),
+            ("smallest singular value J^T", "SI", jt.smallest_singular_value),
+            ("smallest singular value J^T J_psi_q^T", "SI", spring.smallest_singular_value),
+            ("condition number J^T", "-", jt.condition_number),
+            ("force ellipse major semi-axis J^T", "N/N", jt.ellipses.planar_semi_axes[:, 0]),
+            ("force ellipse minor semi-axis J^T", "N/N", jt.ellipses.planar_semi_axes[:, 1]),
+            (
+                "force ellipse major semi-axis J^T J_psi_q^T",
+                "N/(N m)",
+                spring.ellipses.planar_semi_axes[:, 0],
+            ),
+            (
+                "force ellipse minor semi-axis J^T J_psi_q^T",
+                "N/(N m)",
+                spring.ellipses.planar_semi_axes[:, 1],
+            ),
+        ]
+        return tuple(summarise(label, unit, values, self.poses) for label, unit, values in series)
+
+
+@dataclass(frozen=True)
+class NearSingularity:
+    """The task poses near a singularity of ``J^T``.
+
+    Attributes
+    ----------
+    condition_threshold : float
+        The threshold on ``cond(J^T)`` (SI).
+    count : int
+        How many task poses reach it.
+    indices : list of int
+        Their indices in the task's poses (0-based).
+    """
+
+    condition_threshold: float
+    count: int
+    indices: list[int]
 
 
 STATICS_NOTES = (
@@ -487,7 +564,7 @@ def statics_study(
 
 
 @dataclass(frozen=True)
-class StiffnessResult:
+class StiffnessResult(OfSpec):
     """The outcome of ``preload stiffness``: Eqs. 37-42 and Table 1 along the task.
 
     Attributes
@@ -537,6 +614,34 @@ class StiffnessResult:
     positive_definite: np.ndarray
     spec: Spec
     notes: tuple[str, ...] = field(default=())
+
+    @property
+    def task(self) -> TaskSummary:
+        """What the task is."""
+        return TaskSummary(self.task_kind, int(self.poses.shape[0]))
+
+    @property
+    def positive_definite_everywhere(self) -> bool:
+        """``K_flex`` is symmetric positive definite at every pose."""
+        return bool(np.all(self.positive_definite))
+
+    @property
+    def summary(self) -> tuple[SeriesSummary, ...]:
+        """Minimum and maximum of each scalar series over the task, and where."""
+        indices, k_flex, k_without = self.indices, self.k_flex, self.k_without
+        series = [
+            ("SPI 1 (Frobenius norm)", "-", indices.spi1),
+            ("SPI 2 (stiffness manipulability)", "-", indices.spi2),
+            ("SPI 3 (ellipsoid volume)", "-", indices.spi3),
+            ("SPI 4 (isotropy)", "-", indices.spi4),
+            ("K_flex translational stiffness k_xx", "N/m", k_flex[:, 0, 0]),
+            ("K_flex translational stiffness k_yy", "N/m", k_flex[:, 1, 1]),
+            ("K_flex rotational stiffness k_tt", "N m/rad", k_flex[:, 2, 2]),
+            ("J^T K_P J translational stiffness k_xx", "N/m", k_without[:, 0, 0]),
+            ("J^T K_P J translational stiffness k_yy", "N/m", k_without[:, 1, 1]),
+            ("J^T K_P J rotational stiffness k_tt", "N m/rad", k_without[:, 2, 2]),
+        ]
+        return tuple(summarise(label, unit, values, self.poses) for label, unit, values in series)
 
 
 STIFFNESS_NOTES = (

@@ -36,7 +36,8 @@ from preloadcli.analysis.model import (
     task_with_boundary,
     wrench_set_of,
 )
-from preloadcli.analysis.verdict import Judged, tolerance_robots
+from preloadcli.analysis.results import MountedDesign, TaskSummary
+from preloadcli.analysis.verdict import tolerance_robots
 from preloadcli.core.certifier import Budget
 from preloadcli.core.robot import (
     FloatArray,
@@ -236,6 +237,11 @@ class BoundaryComparison:
     area_min_force: FloatArray
     boundary_finds_worst: np.ndarray
 
+    @property
+    def assumption_holds(self) -> bool:
+        """The boundary holds the worst pose of every actuator."""
+        return bool(np.all(self.boundary_finds_worst))
+
 
 @dataclass(frozen=True)
 class MonteCarloResult:
@@ -270,7 +276,7 @@ class MonteCarloResult:
 
 
 @dataclass(frozen=True)
-class CheckResult(Judged):
+class CheckResult(MountedDesign):
     """The outcome of ``preload check``.
 
     Attributes
@@ -326,6 +332,60 @@ class CheckResult(Judged):
     notes: tuple[str, ...] = field(default=())
     certification: CertificationResult | None = None
     tolerance_sample: ToleranceSample | None = None
+
+    @property
+    def task(self) -> TaskSummary:
+        """What the task is."""
+        return TaskSummary(self.task_kind, self.evaluated_poses, self.grid_size)
+
+    @property
+    def grid_margins(self) -> GridMargins:
+        """A workspace's grid poses, their efforts, margins and limiting actuators."""
+        evaluation = self.evaluation
+        forces = evaluation.forces[: self.grid_size]
+        return GridMargins(
+            poses=evaluation.poses[: self.grid_size],
+            forces=forces,
+            margin=forces.min(axis=1) + evaluation.epsilon,
+            limiting_actuator=np.argmin(forces, axis=1) + 1,
+        )
+
+
+@dataclass(frozen=True)
+class GridMargins:
+    """The margin at every grid pose of a workspace.
+
+    Attributes
+    ----------
+    poses : ndarray, shape (n, 3)
+        The grid poses [m, m, rad].
+    forces : ndarray, shape (n, 3)
+        Each actuator's worst-case effort there [N or N m].
+    margin : ndarray, shape (n,)
+        Their least plus epsilon.
+    limiting_actuator : ndarray of int, shape (n,)
+        The actuator of that least effort (1-based).
+    """
+
+    poses: FloatArray
+    forces: FloatArray
+    margin: FloatArray
+    limiting_actuator: np.ndarray
+
+    @property
+    def x(self) -> FloatArray:
+        """Grid pose x [m]."""
+        return self.poses[:, 0]
+
+    @property
+    def y(self) -> FloatArray:
+        """Grid pose y [m]."""
+        return self.poses[:, 1]
+
+    @property
+    def theta(self) -> FloatArray:
+        """Grid pose orientation [rad]."""
+        return self.poses[:, 2]
 
 
 def sample_wrench_surface(

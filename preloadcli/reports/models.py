@@ -15,17 +15,31 @@ report's ``effort_unit``: N for prismatic actuators (a 3-PRR, a 3-RPR), N m for 
 [N, N, N m] applied by the environment to the platform; per-actuator and per-spring triples are
 in the order 1, 2, 3.
 
-To add a field: declare it on the model with a docstring, fill it in the converter of
-:mod:`preloadcli.reports.convert`, and regenerate the checked-in schemas and field tables
+A report is its analysis result's dump: ``SolveReport.model_validate(result)`` reads each field
+from the result's attribute of the same name (``from_attributes``), or from the attribute its
+``validation_alias`` names (``min_force`` for ``min_actuator_force``, ``evaluation.epsilon`` for
+``epsilon``), nested results becoming the nested models. numpy arrays become lists of numbers
+and non-finite numbers null (:data:`Real`); a derived value (an angle in degrees, an energy) is
+a property of the result. The fields every report starts with (the format and the version) are
+added by :func:`preloadcli.reports.convert.report_of`. A report's JSON read back validates by
+the field names.
+
+To add a field: declare it on the model with a docstring, give the result an attribute (or a
+property) of that name, and regenerate the checked-in schemas and field tables
 (``python -m preloadcli.reports.schema``); a test fails until they are up to date.
 """
 
 from __future__ import annotations
 
+import math
 from typing import Annotated, Any, Literal
 
+import numpy as np
 from pydantic import (
+    AliasChoices,
+    AliasPath,
     BaseModel,
+    BeforeValidator,
     ConfigDict,
     Field,
     JsonValue,
@@ -104,7 +118,42 @@ Pose = tuple[float, float, float]
 """A platform pose ``[x, y, theta]`` [m, m, rad]."""
 WrenchVector = tuple[float, float, float]
 """A wrench ``[fx, fy, mz]`` [N, N, N m]."""
-Real = float | None
+
+
+def _finite(value: object) -> object:
+    """A non-finite number (inf: unbounded, NaN: a singular pose) is null."""
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
+
+
+def _lists(value: object) -> object:
+    """A numpy array as nested lists of Python numbers (at once, not element by element), its
+    non-finite values null; anything else as it is."""
+    if not isinstance(value, np.ndarray):
+        return value
+    if value.dtype.kind in "biu":
+        return value.tolist()
+    array = np.asarray(value, dtype=np.float64)
+    if np.all(np.isfinite(array)):
+        return array.tolist()
+    cells = array.astype(object)
+    cells[~np.isfinite(array)] = None
+    return cells.tolist()
+
+
+def _none_if_empty(value: object) -> object:
+    return value or None
+
+
+def _read(*path: str) -> Any:
+    """A field read from the result's attribute ``path[0]`` (its attribute ``path[1]``, ...)."""
+    return Field(validation_alias=path[0] if len(path) == 1 else AliasPath(*path))
+
+
+ARRAYS = BeforeValidator(_lists)
+"""Marks a per-pose list field: a numpy array is converted to lists at once."""
+Real = Annotated[float | None, BeforeValidator(_finite)]
 """A number, or null where it is not finite (a singular pose: inf or NaN)."""
 Real3 = tuple[Real, Real, Real]
 Real2 = tuple[Real, Real]
@@ -126,6 +175,7 @@ class ReportModel(BaseModel):
         json_schema_serialization_defaults_required=True,
         serialize_by_alias=True,
         validate_by_name=True,
+        from_attributes=True,
     )
 
 
@@ -137,14 +187,14 @@ class CaseMargin(ReportModel):
 
     wrench: WrenchVector
     """The case's wrench [N, N, N m]."""
-    min_actuator_force: Vector3
+    min_actuator_force: Vector3 = _read("min_force")
     """Per actuator, the smallest effort at the task's sampled poses under this wrench
     [effort_unit]."""
     worst_pose: tuple[Pose, Pose, Pose]
     """Per actuator, the pose of that minimum."""
     backlash_free: bool
     """Every actuator force stays at or above -epsilon under this wrench."""
-    max_scale: float | None
+    max_scale: Real
     """The largest factor s >= 0 for which s times this wrench keeps the design backlash-free
     over the task; null when unbounded (see max_scale_unbounded) or when even s = 0 fails."""
     max_scale_unbounded: bool
@@ -165,7 +215,7 @@ class MotionReport(ReportModel):
     min_scale: float | None
     """The smallest scale that keeps the design backlash-free (see max_scale); null when
     scales_exist is false."""
-    max_scale: float | None
+    max_scale: Real
     """A timed path: the largest time scale k (the time law run k times faster: speeds times
     k, accelerations times k^2) that keeps the design backlash-free at the sampled poses;
     motion bounds: the largest factor on the acceleration bounds (the speed bounds kept).
@@ -242,7 +292,7 @@ class SpringLimitReport(ReportModel):
     """Per spring, value - required (>= 0 where met)."""
     met: tuple[bool, bool, bool]
     """Per spring, whether the limit holds at the sampled poses."""
-    counterexample: tuple[Vector3 | None, Vector3 | None, Vector3 | None]
+    counterexample: tuple[Vector3 | None, Vector3 | None, Vector3 | None] = _read("failing_poses")
     """Per spring where it fails, the task pose deciding it [m, m, rad]; null where met."""
 
 
@@ -330,20 +380,22 @@ class Counterexample(ReportModel):
     """A real pose (of a real robot within tolerance) where an effort falls below the threshold,
     by ordinary floating point."""
 
-    pose: Pose
+    pose: Pose = _read("found", "pose")
     """The pose [m, m, rad]."""
-    actuator: int
+    actuator: int = _read("found", "actuator")
     """The actuator in backlash (1-based)."""
-    force: float
+    force: float = _read("found", "force")
     """Its effort there [effort_unit]: below -epsilon + limits.margin."""
-    wrench: WrenchVector
+    wrench: WrenchVector = _read("found", "wrench")
     """The admissible wrench (or listed case) that gives it [N, N, N m]."""
-    case: int | None
+    case: int | None = _read("found", "case")
     """The listed case (0-based) of wrench.cases, or null for the admissible set."""
     tolerances: dict[str, float]
     """The manufactured robot: each toleranced parameter's offset as a fraction of its
     half-width, in [-1, 1] (empty without tolerances; legs and springs numbered from 1)."""
-    kind: Literal["effort", "spring_torque", "stroke"] = "effort"
+    kind: Literal["effort", "spring_torque", "stroke"] = Field(
+        default="effort", validation_alias=AliasChoices(AliasPath("found", "kind"), "kind")
+    )
     """What fails there: effort (backlash: actuator and force as above), spring_torque (the
     spring numbered by actuator leaves its torque limit; force is its torque [N m]) or stroke
     (the actuator's coordinate, in force [m or rad], leaves its stroke)."""
@@ -360,6 +412,51 @@ class Counterexample(ReportModel):
     """The manufactured robot's dimensions that differ from nominal (empty: the nominal robot)."""
 
 
+#: How the certifier's exhausted budgets are raised, by the name of their setting.
+BUDGET_SETTINGS = {
+    "max_boxes": "analysis.certify.max_boxes (or --max-boxes)",
+    "time_limit": "analysis.certify.time_limit (or --time-limit)",
+    "min_width": "analysis.certify.min_width",
+    "max_memory": "analysis.certify.max_memory (or --max-memory)",
+}
+
+
+def _budget_text(value: Any) -> Any:
+    """A budget's name (``max_boxes``) as the setting that raises it."""
+    return BUDGET_SETTINGS.get(value, value) if isinstance(value, str) else value
+
+
+def _advice_text(value: Any) -> Any:
+    """What would decide an unproven box
+    (:class:`~preloadcli.analysis.certification.BoxAdvice`), in words."""
+    if isinstance(value, str):
+        return value
+    advice: list[str] = []
+    if value.interrupted:
+        advice.append("the run was interrupted: run it again to finish")
+    if value.unevaluated:
+        advice.append("the budget ran out before this box was evaluated")
+    if value.thin_margin is not None:
+        sampled, threshold = value.thin_margin
+        advice.append(
+            f"the design has almost no margin there (least effort {sampled:.6g} against "
+            f"the threshold {threshold:g}): more preload (limits.margin) would decide it"
+        )
+    if value.tighter is not None:
+        advice.append(
+            f"a tighter {value.tighter} would narrow the enclosure most (it causes most of its "
+            "width)"
+        )
+    if value.stalled:
+        advice.append(
+            "a larger budget would not help: the lowest bound did not move over the last half "
+            "of the run"
+        )
+    elif value.budget is not None:
+        advice.append(f"a larger {BUDGET_SETTINGS[value.budget]} would split it further")
+    return "; ".join(advice) or "a larger budget would split it further"
+
+
 class UndecidedBoxReport(ReportModel):
     """The unproven box of the lowest certified bound, and what would decide it."""
 
@@ -369,58 +466,63 @@ class UndecidedBoxReport(ReportModel):
     """The high corner of its poses' range [m, m, rad]."""
     tolerances: dict[str, tuple[float, float]]
     """Each toleranced parameter's range over it, as fractions of its half-width."""
-    bound: Real
+    bound: Real = _read("box", "bound")
     """The certified lower bound of the least effort over it [effort_unit]; null: never
     evaluated (the budget ran out first)."""
-    actuator: int
+    actuator: int = _read("box", "actuator")
     """The actuator of that bound (1-based)."""
-    sampled: float | None
+    sampled: Real = _read("box", "sampled")
     """The least effort by ordinary evaluation at its centre [effort_unit]."""
     widest: str | None
     """The parameter causing the largest share of the enclosure's width there ("task" for the
     pose, else a tolerance's name): what splitting further or a tighter tolerance narrows."""
-    advice: str
+    advice: Annotated[str, BeforeValidator(_advice_text)]
     """What would decide it, in words."""
 
 
 class CertificateReport(ReportModel):
     """The certifier's verdict over the continuous task and every robot within tolerance."""
 
-    status: Literal["certified", "backlash", "undecided"]
+    status: Literal["certified", "backlash", "undecided"] = _read("certificate", "status")
     """certified: proven backlash-free (and within the limits) over every pose of the task
     between and beyond its samples, under every admissible wrench and listed case, for every
     robot within the spec's tolerances; backlash: a counterexample was found; undecided: some
     boxes could be proven neither way before a budget ran out (never "backlash-free")."""
-    lower_bound: Real3
+    lower_bound: Real3 = _read("certificate", "lower_bound")
     """Per actuator, a certified lower bound of its minimum effort over the continuum (and the
     cases and tolerances) [effort_unit]; null where unknown (a budget ran out first)."""
-    sampled_min: Real3
+    sampled_min: Real3 = _read("certificate", "sampled_min")
     """Per actuator, the least effort found by ordinary evaluation at the boxes' points
     [effort_unit]: the bound lies below it; null where no box was evaluated (a run stopped
     before its first batch)."""
-    boxes: int
+    boxes: int = _read("certificate", "boxes")
     """Boxes evaluated by the branch and bound (its time is said on standard error: a report
     holds no run metadata)."""
     counterexample: Counterexample | None
     """With status backlash: where and how; null otherwise."""
     undecided_boxes: int
     """With status undecided: how many boxes stayed unproven."""
-    reasons: list[str]
+    reasons: list[str] = _read("certificate", "reasons")
     """Why boxes stayed unproven: effort (an enclosure below the threshold), reach (a leg may
     not reach), singular (det J may vanish), limits, budget."""
-    raise_budget: str | None
+    raise_budget: Annotated[str | None, BeforeValidator(_budget_text)]
     """With status undecided: the budget that ran out, as the setting to raise."""
-    singularity: Pose | None
+    singularity: Pose | None = _read("certificate", "singular")
     """A pose where det J changes sign inside one box (a singularity of the continuous task)."""
-    unreachable: Pose | None
+    unreachable: Pose | None = _read("certificate", "unreachable")
     """A pose of the continuous task that some leg cannot reach."""
-    tolerances: list[str]
+    tolerances: list[str] = _read("tolerance_names")
     """The toleranced parameters (each leg and each spring independently)."""
-    proven_share: float = 1.0
+    proven_share: float = Field(
+        default=1.0,
+        validation_alias=AliasChoices(AliasPath("certificate", "proven_share"), "proven_share"),
+    )
     """Share of the task-and-tolerance volume proven, in [0, 1] (1 when certified)."""
     worst_box: UndecidedBoxReport | None = None
     """With status undecided: the unproven box of the lowest bound, and what would decide it."""
-    stalled: bool = False
+    stalled: bool = Field(
+        default=False, validation_alias=AliasChoices(AliasPath("certificate", "stalled"), "stalled")
+    )
     """With status undecided: the lowest bound over the unproven boxes did not move over the
     last half of the run, so a larger budget of the same kind would not help."""
 
@@ -470,50 +572,52 @@ class DesignReport(ReportModel):
     spring_angles_home_deg: Vector3
     """The angle psi of each spring's joint at the home pose, as the architecture's model
     defines it (Eq. 8 for the paper's 3-PRR) [deg]."""
-    spring_stiffness: Vector3
+    spring_stiffness: Vector3 = _read("stiffness")
     """K_S of each spring [N m/rad]."""
     energy: float
     """Elastic energy of the springs at the home pose, sum T_k^2 / (2 K_S,k) [J] (the paper's
     F, Eq. 23)."""
-    epsilon: float
+    epsilon: float = _read("evaluation", "epsilon")
     """The backlash threshold of the spec, actuators.epsilon [effort_unit]: an actuator effort
     below -epsilon is backlash."""
     evaluated_poses: int
     """How many poses the margins were evaluated at (a workspace: its grid and its boundary)."""
-    min_actuator_force: Vector3
+    min_actuator_force: Vector3 = _read("evaluation", "min_actuator_force")
     """Per actuator, the minimum effort at the task's sampled poses (evaluated_poses) under the
     worst admissible wrench [effort_unit]; over the continuous task see
     certificate.lower_bound."""
-    worst_pose: tuple[Pose, Pose, Pose]
+    worst_pose: tuple[Pose, Pose, Pose] = _read("evaluation", "worst_pose")
     """Per actuator, the pose where that minimum occurs."""
-    worst_wrench: tuple[WrenchVector, WrenchVector, WrenchVector]
+    worst_wrench: tuple[WrenchVector, WrenchVector, WrenchVector] = _read(
+        "evaluation", "worst_wrench"
+    )
     """Per actuator, the admissible wrench that produces that minimum [N, N, N m]."""
-    max_wrench_norm: float | None
+    max_wrench_norm: Real = _read("evaluation", "max_wrench_norm")
     """For a norm-bound wrench set: the largest bound (same norm as the spec's) for which the
     design stays backlash-free at the sampled poses [N / N m]; null for other sets, or when the
     design fails even under no wrench."""
-    max_wrench_scale: float | None
+    max_wrench_scale: Real = _read("evaluation", "max_wrench_scale")
     """The largest factor on the spec's wrench set (its centred part; the offset kept) for which
     the design stays backlash-free at the sampled poses; null when even the offset alone fails
     (or the set is a point)."""
-    min_margin: float
+    min_margin: float = _read("limits", "min_margin")
     """The smallest actuator effort at the sampled poses under the worst admissible wrench, plus
     epsilon [effort_unit]: what limits.margin is compared with there (the certificate proves
     the margin over the continuous task)."""
-    min_margin_with_cases: float
+    min_margin_with_cases: float = _read("verdict", "min_margin_with_cases")
     """min_margin taken also over every wrench of wrench.cases [effort_unit]: negative where
     backlash is possible (the batch summary's margin)."""
-    wrench_set_backlash_free: bool
+    wrench_set_backlash_free: bool = _read("evaluation", "wrench_set_backlash_free")
     """Every actuator force stays at or above -epsilon under every admissible wrench (the cases
     not included)."""
-    backlash_free: bool
+    backlash_free: bool = _read("verdict", "backlash_free")
     """Every actuator force stays at or above -epsilon at every pose, for every admissible
     wrench and every case."""
-    failing_actuators: list[int]
+    failing_actuators: list[int] = _read("verdict", "failing_actuators")
     """Actuators (1-based) whose force can fall below -epsilon (under the set or any case)."""
-    cases: list[CaseMargin]
+    cases: list[CaseMargin] = _read("evaluation", "cases")
     """Per wrench of wrench.cases, its margins."""
-    backlash: list[BacklashEvent]
+    backlash: list[BacklashEvent] = _read("evaluation", "backlash")
     """Per failing actuator, where its force is lowest: pose, wrench and force."""
     limits: LimitsReport
     """The spec's design limits at this design."""
@@ -522,14 +626,14 @@ class DesignReport(ReportModel):
     every limit (limits.ok) at the sampled poses, no manufactured robot of tolerance_samples
     and no Monte Carlo wrench (check) found it failing, and, where a certificate was computed,
     it is certified; false (exit 1) otherwise."""
-    reasons: list[str]
+    reasons: list[str] = _read("verdict", "reasons")
     """Why passed is false, one line each; empty when the design passes."""
     verdict_scope: Literal["sampled", "certified"]
     """What the verdict covers: certified (the default: a certificate over the continuous task
     and the tolerances was computed, see certificate) or sampled (--no-certify: only the
     evaluated_poses sampled poses, and the manufactured robots of tolerance_samples where
     drawn; nothing is proven between them)."""
-    certificate: CertificateReport | None
+    certificate: CertificateReport | None = _read("certification")
     """The certificate over the continuous task; null for a sampled verdict."""
     most_sensitive_tolerance: str | None
     """With tolerances: the one the worst margin is most sensitive to (at the worst sampled
@@ -539,12 +643,16 @@ class DesignReport(ReportModel):
     tolerance_sensitivity: dict[str, float] = Field(default_factory=dict)
     """With tolerances: every toleranced parameter and the margin its half-width costs at the
     worst sampled pose [effort_unit], largest first (empty without tolerances)."""
-    tolerance_samples: ToleranceSampleReport | None
+    tolerance_samples: ToleranceSampleReport | None = _read("tolerance_sample")
     """Manufactured robots drawn within the tolerances and checked at the sampled poses (any
     failing fails the design): with --tolerance-samples N, or analysis.tolerance_samples of
     them for a sampled verdict (--no-certify) of a spec with tolerances; null when none were
     drawn."""
-    motion: MotionReport | None = Field(default=None, exclude_if=_is_none)
+    motion: MotionReport | None = Field(
+        default=None,
+        exclude_if=_is_none,
+        validation_alias=AliasChoices(AliasPath("evaluation", "worst_motion"), "motion"),
+    )
     """A robot with mass: the loads of its motion or weight (left out for a massless robot)."""
 
 
@@ -666,13 +774,13 @@ class RobustReport(ReportModel):
     """The optimum's largest preload magnitude [N m]."""
     constraints: int
     """(pose, actuator) constraints of the problem."""
-    active_constraints: list[ActiveConstraint]
+    active_constraints: list[ActiveConstraint] = _read("active")
     """The binding constraints, most binding first (at most 12 backlash constraints)."""
     active_count: int
     """How many constraint rows bind in all."""
     paper_method: PaperComparison | None
     """The paper's method on the same spec; null where it does not apply (see paper_note)."""
-    paper_note: str | None
+    paper_note: Annotated[str | None, BeforeValidator(_none_if_empty)]
     """Why there is no paper_method, if there is none."""
 
 
@@ -766,9 +874,9 @@ class CheckTask(ReportModel):
 class BoundaryCheck(ReportModel):
     """The paper's Sec. 4.2 assumption tested: does the workspace boundary hold the worst pose?"""
 
-    boundary_min_actuator_force: Vector3
+    boundary_min_actuator_force: Vector3 = _read("boundary_min_force")
     """Per actuator, the minimum worst-case effort over the boundary alone [effort_unit]."""
-    area_min_actuator_force: Vector3
+    area_min_actuator_force: Vector3 = _read("area_min_force")
     """The same over the whole area, grid and boundary [effort_unit]."""
     boundary_finds_worst: tuple[bool, bool, bool]
     """Per actuator, the boundary's minimum equals the area's (within 1e-9 relative)."""
@@ -779,26 +887,26 @@ class BoundaryCheck(ReportModel):
 class MarginMap(ReportModel):
     """The margin at every grid pose of a workspace (also as CSV with --map)."""
 
-    x: list[float]
+    x: Annotated[list[float], ARRAYS]
     """Grid pose x [m]."""
-    y: list[float]
+    y: Annotated[list[float], ARRAYS]
     """Grid pose y [m]."""
-    theta: list[float]
+    theta: Annotated[list[float], ARRAYS]
     """Grid pose orientation [rad]."""
-    margin: list[float]
+    margin: Annotated[list[float], ARRAYS]
     """The smallest worst-case actuator effort there, plus epsilon [effort_unit]."""
-    limiting_actuator: list[int]
+    limiting_actuator: Annotated[list[int], ARRAYS]
     """The actuator (1-based) of that smallest force."""
 
 
 class MonteCarloReport(ReportModel):
     """An independent check of the closed-form worst case by sampling admissible wrenches."""
 
-    samples_per_pose: int
+    samples_per_pose: int = _read("samples")
     """Wrenches sampled (on the set's boundary) at every evaluated pose."""
     seed: int
     """Seed of the generator."""
-    lowest_actuator_force: Vector3
+    lowest_actuator_force: Vector3 = _read("lowest_force")
     """Per actuator, the lowest effort found over every pose and sample [effort_unit]."""
     lowest_pose: tuple[Pose, Pose, Pose]
     """Per actuator, where it was found."""
@@ -821,7 +929,7 @@ class _CheckHead(_Header):
     preload_source: str
     """Where the preloads came from: given (the --preloads option), a report file, or the
     spec's design section."""
-    boundary_check: BoundaryCheck | None
+    boundary_check: BoundaryCheck | None = _read("boundary")
     """For a workspace, the Sec. 4.2 comparison; null for a path."""
     margin_map: MarginMap | None
     """For a workspace, the margin at every grid pose; null for a path, or when the grid is too
@@ -870,21 +978,21 @@ class StaticsMap(ReportModel):
 
     unit: str
     """The map and its units."""
-    singular_values: list[Real3]
+    singular_values: Annotated[list[Real3], ARRAYS] = _read("ellipses", "singular_values")
     """Per pose, the map's singular values, largest first (SI)."""
-    axes: list[tuple[Real3, Real3, Real3]]
+    axes: Annotated[list[tuple[Real3, Real3, Real3]], ARRAYS] = _read("ellipses", "axes")
     """Per pose, the wrench-ellipsoid axes (left singular vectors, one row each)."""
-    force_ellipse_semi_axes: list[Real2]
+    force_ellipse_semi_axes: Annotated[list[Real2], ARRAYS] = _read("ellipses", "planar_semi_axes")
     """Per pose, the force ellipse's semi-axes (major, minor), projected on (fx, fy)."""
-    force_ellipse_angles_deg: list[Real2]
+    force_ellipse_angles_deg: Annotated[list[Real2], ARRAYS]
     """Per pose, the angles of those axes from the base x axis [deg]."""
-    manipulability: list[Real]
+    manipulability: Annotated[list[Real], ARRAYS]
     """Per pose, sqrt(det(A A^T)) (SI)."""
-    inverse_condition_number: list[Real]
+    inverse_condition_number: Annotated[list[Real], ARRAYS]
     """Per pose, sigma_min / sigma_max (SI)."""
-    condition_number: list[Real]
+    condition_number: Annotated[list[Real], ARRAYS]
     """Per pose, sigma_max / sigma_min (SI); null where singular."""
-    smallest_singular_value: list[Real]
+    smallest_singular_value: Annotated[list[Real], ARRAYS]
     """Per pose, sigma_min (SI; 0 at a singularity)."""
 
 
@@ -913,7 +1021,7 @@ class SingularityReport(ReportModel):
     """Grid edges across which det J changes sign."""
     smallest_singular_value: float
     """sigma_min(J^T) there (SI; 0 at a parallel singularity)."""
-    condition_number: float | None
+    condition_number: Real
     """cond(J^T) there (SI); null where sigma_min is 0."""
     scanned_poses: int
     """Grid poses every leg reaches (with J finite, inside the stroke if one is given)."""
@@ -939,20 +1047,20 @@ class StudyReport(_Header):
 class _StaticsHead(StudyReport):
     command: Literal["statics"]
     """The command that made the report."""
-    poses: list[Pose]
+    poses: Annotated[list[Pose], ARRAYS]
     """The task's poses."""
     actuator_map: StaticsMap
     """J^T: actuator efforts [effort_unit] to the wrench [N, N, N m] (Eq. 15)."""
     spring_map: StaticsMap
     """J^T J_psi_q^T: spring torques [N m] to the wrench (the b^T b term of Eq. 18)."""
-    manipulability_ratio: list[Real]
+    manipulability_ratio: Annotated[list[Real], ARRAYS]
     """Per pose, the manipulability of J^T J_psi_q^T over that of J^T (Fig. 6(a)), |det J_psi_q|
     [1/m^3]."""
     near_singularity: NearSingularity
     """The task poses near a singularity of J^T."""
     summary: list[SummaryEntry]
     """Minimum and maximum of each scalar series over the task, and where."""
-    nearest_singularity: SingularityReport | None
+    nearest_singularity: SingularityReport | None = _read("singularity")
     """The workspace scan of --locate-singularity; null without it."""
 
 
@@ -966,13 +1074,13 @@ class StaticsReport(_Trailer, _StaticsHead):
 class SpiReport(ReportModel):
     """The stiffness performance indices of Table 1 at every task pose."""
 
-    spi1: list[Real]
+    spi1: Annotated[list[Real], ARRAYS]
     """SPI 1, the Frobenius-norm ratio [-]."""
-    spi2: list[Real]
+    spi2: Annotated[list[Real], ARRAYS]
     """SPI 2, the stiffness-manipulability ratio [-]."""
-    spi3: list[Real]
+    spi3: Annotated[list[Real], ARRAYS]
     """SPI 3, the ellipsoid-volume ratio [-] (equal to SPI 2)."""
-    spi4: list[Real]
+    spi4: Annotated[list[Real], ARRAYS]
     """SPI 4, the isotropy ratio [-]."""
 
 
@@ -985,19 +1093,19 @@ class _StiffnessHead(StudyReport):
     """K_S of each spring [N m/rad]."""
     vertex_map: VertexMap
     """The vertex-velocity transformation of K~: paper (Eqs. 40-41) or least_squares."""
-    poses: list[Pose]
+    poses: Annotated[list[Pose], ARRAYS]
     """The task's poses."""
-    k_flex: list[tuple[Real3, Real3, Real3]]
+    k_flex: Annotated[list[tuple[Real3, Real3, Real3]], ARRAYS]
     """Per pose, the stiffness with flexures, Eq. 37 [N/m, N/m, N; N, N, N m]."""
-    k_without: list[tuple[Real3, Real3, Real3]]
+    k_without: Annotated[list[tuple[Real3, Real3, Real3]], ARRAYS]
     """Per pose, the stiffness without flexures, J^T K_P J."""
-    k_tilde_with: list[tuple[Real6, Real6, Real6]]
+    k_tilde_with: Annotated[list[tuple[Real6, Real6, Real6]], ARRAYS]
     """Per pose, the homogeneous stiffness with flexures, dw = K~ dm (Eq. 42)."""
-    k_tilde_without: list[tuple[Real6, Real6, Real6]]
+    k_tilde_without: Annotated[list[tuple[Real6, Real6, Real6]], ARRAYS]
     """Per pose, the homogeneous stiffness without flexures."""
-    spi: SpiReport
+    spi: SpiReport = _read("indices")
     """SPI 1-4 of Table 1 at every pose."""
-    positive_definite: bool
+    positive_definite: bool = _read("positive_definite_everywhere")
     """K_flex is symmetric positive definite at every pose."""
     summary: list[SummaryEntry]
     """Minimum and maximum of each scalar series over the task, and where."""
@@ -1086,7 +1194,7 @@ class BatchReport(ReportModel):
     """certified: each spec's design certified over the continuous task and its tolerances (the
     default); sampled (--no-certify): each verdict at the sampled poses and manufactured
     robots."""
-    specs: list[BatchEntry]
+    specs: list[BatchEntry] = _read("outcomes")
     """One entry per spec, sorted by path."""
     totals: BatchTotals
     """How many specs had each verdict."""
@@ -1126,7 +1234,7 @@ class DesignRow(ReportModel):
     """Where the springs are mounted and the preloads stated."""
     energy: float | None
     """Elastic energy of the springs at the home pose [J] (the paper's F, Eq. 23)."""
-    max_torque: float | None
+    max_torque: float | None = _read("max_preload")
     """The largest preload magnitude [N m]."""
     preload_sum: float | None
     """The sum of the preloads [N m]."""
@@ -1152,7 +1260,7 @@ class DesignRow(ReportModel):
 class SweepParameter(ReportModel):
     """One varied key of a sweep."""
 
-    key: str
+    key: str = _read("key", "text")
     """The dotted key of the spec (robot.leg_length, springs.stiffness, robot.legs.0.length)."""
     values: list[JsonValue]
     """Its values in the factorial, in SI (m, rad, N, N m, N m/rad)."""
@@ -1235,7 +1343,7 @@ class SweepReport(ReportModel):
 class SynthesisFree(ReportModel):
     """One free key of a synthesis and its bounds."""
 
-    key: str
+    key: str = _read("key", "text")
     """The dotted key of the spec."""
     low: float
     """Its lower bound (SI)."""

@@ -134,6 +134,49 @@ class BatchResult:
         """0 all pass, 1 any design fails, 2 any spec invalid, 3 any internal error."""
         return max((outcome.exit_code for outcome in self.outcomes), default=0)
 
+    @property
+    def verdict_scope(self) -> VerdictScope:
+        """What every verdict covers: certified or sampled."""
+        return VerdictScope.certified if self.certify else VerdictScope.sampled
+
+    @property
+    def totals(self) -> BatchTotals:
+        """How many specs had each verdict."""
+        return BatchTotals(
+            specs=len(self.outcomes),
+            passed=self.count(Verdict.passed),
+            failed=self.count(Verdict.failed),
+            error=self.count(Verdict.error),
+            exit_code=self.exit_code,
+        )
+
+    @property
+    def run(self) -> BatchRun:
+        """The wall times (to the microsecond), the only part that depends on the machine."""
+        return BatchRun(
+            seconds=round(self.seconds, 6),
+            spec_seconds={o.path: round(o.seconds, 6) for o in self.outcomes},
+        )
+
+
+@dataclass(frozen=True)
+class BatchTotals:
+    """How many specs of a batch had each verdict, and the batch's exit code."""
+
+    specs: int
+    passed: int
+    failed: int
+    error: int
+    exit_code: int
+
+
+@dataclass(frozen=True)
+class BatchRun:
+    """Wall times of a batch [s]: the whole, and per spec path."""
+
+    seconds: float
+    spec_seconds: dict[str, float]
+
 
 def _is_spec_file(path: Path) -> bool:
     return path.is_file() and path.suffix.lower() in SPEC_SUFFIXES

@@ -24,13 +24,14 @@ from preloadcli.analysis.designs import (
     DesignOutcome,
     DesignSettings,
     evaluate_design,
+    objective_value,
     solver_objective,
 )
 from preloadcli.errors import OptionError, SpecError
 from preloadcli.runs.executors import Execution, Interrupted, TaskFailure, run_tasks
 from preloadcli.spec import LoadedSpec, Spec, spec_to_si_dict
 from preloadcli.spec.parameters import Key, Values, parse_values
-from preloadcli.vocabulary import DesignFailure, DesignObjective, Method
+from preloadcli.vocabulary import DesignFailure, DesignObjective, Method, VerdictScope
 
 __all__ = [
     "MAX_DESIGNS",
@@ -99,6 +100,70 @@ class SweepResult:
     designs: tuple[SweepDesign, ...]
     total: int
     complete: bool = True
+
+    @property
+    def verdict_scope(self) -> VerdictScope:
+        """What every design's verdict covers: certified or sampled."""
+        return VerdictScope.certified if self.certify else VerdictScope.sampled
+
+    @property
+    def objectives(self) -> tuple[float | None, ...]:
+        """Each design's value of the objective (None without one), in factorial order."""
+        return tuple(objective_value(d.outcome, self.objective) for d in self.designs)
+
+    @property
+    def ranking(self) -> list[int]:
+        """The designs' indices, best first: those that pass by their objective, then the
+        others, in factorial order."""
+        sign = -1.0 if self.objective.maximised else 1.0
+
+        def key(item: tuple[SweepDesign, float | None]) -> tuple[int, float, int]:
+            design, value = item
+            if design.outcome.passed and value is not None:
+                return (0, sign * value, design.index)
+            return (1, 0.0, design.index)
+
+        ranked = sorted(zip(self.designs, self.objectives, strict=True), key=key)
+        return [design.index for design, _ in ranked]
+
+    @property
+    def best(self) -> int | None:
+        """The index of the best design that passes (with a value of the objective); None
+        when none does."""
+        ranking = self.ranking
+        if not ranking:
+            return None
+        by_index = dict(zip((d.index for d in self.designs), self.objectives, strict=True))
+        first = next(d for d in self.designs if d.index == ranking[0])
+        return ranking[0] if first.outcome.passed and by_index[ranking[0]] is not None else None
+
+    @property
+    def totals(self) -> SweepTotals:
+        """How many designs had each outcome."""
+        failures: dict[str, int] = {}
+        for design in self.designs:
+            failure = design.outcome.failure
+            if failure is not None:
+                failures[failure.value] = failures.get(failure.value, 0) + 1
+        passed = sum(1 for design in self.designs if design.outcome.passed)
+        return SweepTotals(
+            designs=self.total,
+            finished=len(self.designs),
+            passed=passed,
+            failed=len(self.designs) - passed,
+            failures=dict(sorted(failures.items())),
+        )
+
+
+@dataclass(frozen=True)
+class SweepTotals:
+    """How many designs of a sweep had each outcome (``failures``: per failure reason)."""
+
+    designs: int
+    finished: int
+    passed: int
+    failed: int
+    failures: dict[str, int]
 
 
 def design_settings(

@@ -32,7 +32,7 @@ from preloadcli.runs.executors import Execution, Executor, Interrupted, TaskFail
 from preloadcli.runs.sweep import default_objective, design_settings, failed_outcome
 from preloadcli.spec import LoadedSpec, Spec
 from preloadcli.spec.parameters import Key, assign, parse_bounds
-from preloadcli.vocabulary import DesignObjective, Method
+from preloadcli.vocabulary import DesignObjective, Method, VerdictScope
 
 __all__ = [
     "OPTIMISER",
@@ -164,6 +164,21 @@ class SynthesisResult:
     converged: bool
     message: str
     complete: bool = True
+
+    @property
+    def verdict_scope(self) -> VerdictScope:
+        """What every design's verdict covers: certified or sampled."""
+        return VerdictScope.certified if self.certify else VerdictScope.sampled
+
+    @property
+    def optimiser(self) -> str:
+        """The search and its settings."""
+        return OPTIMISER
+
+    @property
+    def penalty(self) -> float:
+        """The score of a design that does not pass."""
+        return PENALTY
 
 
 def score(outcome: DesignOutcome, objective: DesignObjective) -> float:
