@@ -1286,7 +1286,7 @@ def sweep(
     def body() -> int:
         import time
 
-        from preloadcli.reports.convert import sweep_report
+        from preloadcli.reports.design_runs import sweep_report
         from preloadcli.reports.progress import ProgressBar
         from preloadcli.reports.sweep import require_pyarrow
         from preloadcli.runs.sweep import run_sweep, sweep_parameters
@@ -1432,7 +1432,7 @@ def synthesize(
     def body() -> int:
         import time
 
-        from preloadcli.reports.convert import synthesis_report
+        from preloadcli.reports.design_runs import synthesis_report
         from preloadcli.reports.progress import ProgressBar
         from preloadcli.runs.synthesis import free_parameters
         from preloadcli.runs.synthesis import synthesize as search

@@ -1,13 +1,10 @@
 """From a spec to results: poses, the model along them, the preload design and its margins.
 
-The layer below the public API (:mod:`preloadcli`, which turns these results into the typed
-reports of :mod:`preloadcli.reports.models`); its results keep the per-pose numpy arrays::
-
-    from preloadcli.analysis import solve
-    from preloadcli.spec import load_spec
-
-    result = solve(load_spec("specs/wei-simaan-2010-path.yaml"))
-    result.evaluation.forces    # [N], worst-case actuator force per pose and actuator
+An internal layer below the public API, :mod:`preloadcli.api` (``import preloadcli``), whose
+functions return the typed reports of :mod:`preloadcli.reports.models`; each report is
+validated from one of the results here (their attributes and properties carry the report's
+field names), which keep the per-pose numpy arrays. Scripts use the API: these names may change
+between versions.
 
 Everything here is in SI units; the spec layer has already converted the user's units.
 Errors: :class:`~preloadcli.errors.SpecError` (and its :class:`~preloadcli.errors.TaskError`) for

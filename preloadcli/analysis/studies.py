@@ -1,14 +1,15 @@
 """Statics, singularity and stiffness studies along a spec's task (Secs. 3, 5, 6.1, 6.3).
 
-The Python API of ``preload statics`` and ``preload stiffness``::
+What ``preload statics`` and ``preload stiffness`` compute, for the public API's
+:func:`preloadcli.api.statics` and :func:`preloadcli.api.stiffness` (which return these results
+as reports)::
 
-    from preloadcli.spec import load_spec
-    from preloadcli.analysis.studies import statics_study, stiffness_study
+    import preloadcli
 
-    statics = statics_study(load_spec("specs/wei-simaan-2010-singularity.yaml"))
+    statics = preloadcli.statics(preloadcli.load_spec("specs/wei-simaan-2010-singularity.yaml"))
     statics.manipulability_ratio        # Fig. 6(a), per pose
-    stiffness = stiffness_study(load_spec("specs/wei-simaan-2010-stiffness.yaml"))
-    stiffness.indices.spi1              # Table 1 / Fig. 11, per pose
+    stiffness = preloadcli.stiffness(preloadcli.load_spec("specs/wei-simaan-2010-stiffness.yaml"))
+    stiffness.spi.spi1                  # Table 1 / Fig. 11, per pose
 
 Everything is in SI units (m, rad, N, N m); per-pose arrays lead with the pose axis.
 Errors: :class:`~preloadcli.errors.SpecError` (and its :class:`~preloadcli.errors.TaskError`)

@@ -3,10 +3,10 @@
 :func:`report_of` validates a report model from a result's attributes (see
 :mod:`preloadcli.reports.models`: each field reads the attribute of its name, or the one its
 alias names), adding the fields every report starts with (``schema_version``, ``version``,
-``command``). The functions below are that call for each command; they add only what a result
-cannot know: the notes and limits of a JSON report, the keys of a sweep's or a synthesis'
-values. Nothing here computes: derived values are the results' properties, the verdict is
-:func:`preloadcli.analysis.judge`'s.
+``command``). The functions below are that call for each command (those of a sweep and a
+synthesis are in :mod:`preloadcli.reports.design_runs`); they add only what a result cannot
+know, the notes and limits of a JSON report. Nothing here computes: derived values are the
+results' properties, the verdict is :func:`preloadcli.analysis.judge`'s.
 """
 
 from __future__ import annotations
@@ -24,20 +24,16 @@ from preloadcli.reports.models import (
     SolveReport,
     StaticsReport,
     StiffnessReport,
-    SweepReport,
-    SynthesisReport,
 )
 from preloadcli.spec import Spec
-from preloadcli.vocabulary import DesignObjective, Method
 
 if TYPE_CHECKING:
     from preloadcli.analysis.studies import StaticsResult, StiffnessResult
     from preloadcli.runs.batch import BatchResult
-    from preloadcli.runs.sweep import SweepResult
-    from preloadcli.runs.synthesis import SynthesisResult
 
 __all__ = [
     "MARGIN_MAP_JSON_LIMIT",
+    "With",
     "batch_report",
     "check_report",
     "infeasible_report",
@@ -45,8 +41,6 @@ __all__ = [
     "solve_report",
     "statics_report",
     "stiffness_report",
-    "sweep_report",
-    "synthesis_report",
 ]
 
 #: Largest workspace grid whose margin map goes into a JSON report (beyond it: --map CSV).
@@ -55,7 +49,7 @@ MARGIN_MAP_JSON_LIMIT = 1_000_000
 Model = TypeVar("Model", bound=ReportModel)
 
 
-class _With:
+class With:
     """An object's attributes, some of them added or replaced."""
 
     def __init__(self, base: object, extra: dict[str, Any]) -> None:
@@ -74,7 +68,7 @@ def report_of(model: type[Model], result: object, **fields: Any) -> Model:
     stamp = {"schema_version": REPORT_SCHEMA_VERSION, "version": __version__}
     if command is not None:
         stamp["command"] = get_args(command.annotation)[0]
-    return model.model_validate(_With(result, {**stamp, **fields}))
+    return model.model_validate(With(result, {**stamp, **fields}))
 
 
 def solve_report(result: SolveResult) -> SolveReport:
@@ -128,75 +122,3 @@ def batch_report(result: BatchResult) -> BatchReport:
     the same for the same specs whatever the machine or the number of worker processes.
     """
     return report_of(BatchReport, result)
-
-
-def _method_notes(method: Method, certify: bool, objective: DesignObjective) -> list[str]:
-    scope = (
-        "certified over the continuous task and the spec's tolerances"
-        if certify
-        else "not certified, its verdict holds at the sampled poses (--certify certifies each "
-        "design)"
-    )
-    notes = [
-        f"Each design is the spec with its values, solved by the {method} method: {scope}. Its "
-        "check is the solve's evaluation of the design at every pose of the task, as check "
-        "computes it."
-    ]
-    if method is Method.robust and not objective.maximised:
-        notes.append(f"The robust method minimises {objective} for each design.")
-    return notes
-
-
-def sweep_report(result: SweepResult) -> SweepReport:
-    """The report of a sweep: its rows in factorial order, their ranking and totals."""
-    keys = [parameter.key.text for parameter in result.parameters]
-    rows = [
-        _With(design.outcome, {"index": design.index, "objective": objective, "values": values})
-        for design, objective, values in zip(
-            result.designs,
-            result.objectives,
-            (dict(zip(keys, design.values, strict=True)) for design in result.designs),
-            strict=True,
-        )
-    ]
-    notes = _method_notes(result.method, result.certify, result.objective)
-    if not result.complete:
-        notes.append(
-            f"Interrupted: {len(rows)} of {result.total} designs had finished; the others are "
-            "not listed."
-        )
-    return report_of(SweepReport, result, rows=rows, notes=notes)
-
-
-def synthesis_report(result: SynthesisResult) -> SynthesisReport:
-    """The report of a synthesis: the best design (as a spec too) and the history."""
-    from preloadcli.analysis.designs import objective_value
-
-    keys = [parameter.key.text for parameter in result.free]
-    notes = _method_notes(result.method, result.certify, result.objective)
-    notes.append(
-        f"A design that does not pass scores {result.penalty:g}, above every passing design, "
-        "whatever made it fail (invalid, unreachable, singular, infeasible, failing its check, "
-        "a solver failure or a timeout)."
-    )
-    if result.best_spec is not None:
-        again = "" if result.certify else " --no-certify"
-        notes.append(f"best.spec is the best design as a spec; preload solve{again} reproduces it.")
-    if not result.best.passed:
-        notes.append("No design that passes was found within the bounds and the budget.")
-    if not result.complete:
-        notes.append(f"Interrupted after {result.evaluations} designs: the best found until then.")
-    best = _With(
-        result.best,
-        {
-            "values": dict(zip(keys, result.best_values, strict=True)),
-            "objective": objective_value(result.best, result.objective),
-            "score": result.best_score,
-            "spec": result.best_spec,
-        },
-    )
-    history = [
-        _With(g, {"best_values": dict(zip(keys, g.best_values, strict=True))})
-        for g in result.history
-    ]
-    return report_of(SynthesisReport, result, best=best, history=history, notes=notes)

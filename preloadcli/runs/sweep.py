@@ -8,7 +8,7 @@ combination, the last key varying fastest, and each is solved and checked by
 lists the designs in that factorial order, whatever ran them; a report sorts them by the
 objective.
 
-This module renders nothing: :func:`preloadcli.reports.convert.sweep_report` turns a
+This module renders nothing: :func:`preloadcli.reports.design_runs.sweep_report` turns a
 :class:`SweepResult` into the report model, :mod:`preloadcli.reports.sweep` renders it.
 """
 
