@@ -42,7 +42,12 @@ from preloadcli.analysis.model import (
     wrench_set_of,
 )
 from preloadcli.analysis.motion import has_motion, motion_efforts
-from preloadcli.analysis.results import MountedDesign, TaskSummary
+from preloadcli.analysis.results import (
+    CertificationPrice,
+    MountedDesign,
+    PaperComparison,
+    TaskSummary,
+)
 from preloadcli.analysis.springs import certified_limits, check_springs, is_real
 from preloadcli.analysis.verdict import tolerance_robots
 from preloadcli.core.certifier import MAX_TRUST, Budget, CertifiedDesign, InfeasibleRows
@@ -261,40 +266,6 @@ class SolveResult(MountedDesign):
     def task(self) -> TaskSummary:
         """What the task is."""
         return TaskSummary(self.task_kind, self.evaluated_poses)
-
-
-@dataclass(frozen=True)
-class CertificationPrice:
-    """What a certified robust design costs over the sampled optimum it was refined from.
-
-    Attributes
-    ----------
-    nominal_certified_preloads : ndarray, shape (3,) or None
-        With tolerances: the nominal robot's certified design [N m].
-    nominal_certified_energy : float or None
-        Its elastic energy [J].
-    tolerance_extra_energy, tolerance_extra_largest_preload : float or None
-        The price of the tolerances: extra energy [J] and extra largest preload [N m].
-    sampled_preloads : ndarray, shape (3,)
-        The sampled optimum's preloads [N m].
-    sampled_energy : float
-        Its elastic energy [J].
-    extra_energy, extra_largest_preload : float
-        The price of certification: extra energy [J], extra largest preload [N m].
-    iterations, boxes : int
-        Rounds of solving and refining the box constraints; boxes of the final constraints.
-    """
-
-    nominal_certified_preloads: FloatArray | None
-    nominal_certified_energy: float | None
-    tolerance_extra_energy: float | None
-    tolerance_extra_largest_preload: float | None
-    sampled_preloads: FloatArray
-    sampled_energy: float
-    extra_energy: float
-    extra_largest_preload: float
-    iterations: int
-    boxes: int
 
 
 def _scan_poses(loaded: LoadedSpec, psi_mode: PsiMode, steps: int) -> tuple[FloatArray, bool]:
@@ -808,46 +779,6 @@ class RobustDetails:
         if self.paper_preloads is None or self.paper_energy is None:
             return None
         return PaperComparison(self.paper_preloads, self.paper_energy, self.energy, self.max_torque)
-
-
-@dataclass(frozen=True)
-class PaperComparison:
-    """The paper's method (Eq. 31) on a spec, beside the robust optimum.
-
-    Attributes
-    ----------
-    preloads : ndarray, shape (3,)
-        The paper method's preloads [N m].
-    energy : float
-        Their elastic energy at the home pose [J].
-    robust_energy, robust_max_torque : float
-        The robust optimum's energy [J] and largest preload [N m].
-    """
-
-    preloads: FloatArray
-    energy: float
-    robust_energy: float
-    robust_max_torque: float
-
-    @property
-    def max_torque(self) -> float:
-        """The paper design's largest preload magnitude [N m]."""
-        return float(np.max(np.abs(self.preloads)))
-
-    @property
-    def energy_saving(self) -> float:
-        """How much less energy the robust design needs [J]."""
-        return self.energy - self.robust_energy
-
-    @property
-    def energy_saving_fraction(self) -> float | None:
-        """``energy_saving`` over the paper method's energy; None when that energy is 0."""
-        return self.energy_saving / self.energy if self.energy > 0 else None
-
-    @property
-    def max_torque_saving(self) -> float:
-        """How much smaller the robust design's largest preload is [N m]."""
-        return self.max_torque - self.robust_max_torque
 
 
 #: The paper's method is computed beside a robust solve when its scan (a path's poses, a

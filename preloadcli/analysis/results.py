@@ -1,4 +1,5 @@
-"""What the results of solve, check and the studies share: the values their reports show.
+"""What the results of solve, check and the studies share: the values their reports show, and
+the parts a solve's report adds (the price of certification, the paper method beside the robust).
 
 The reports (:mod:`preloadcli.reports.models`) read a result's attributes by their field names;
 the values that are derived (a unit in degrees, an energy, a count) are the properties here, so
@@ -18,7 +19,15 @@ if TYPE_CHECKING:
     from preloadcli.core.robot import FloatArray
     from preloadcli.spec import Spec
 
-__all__ = ["MountedDesign", "OfSpec", "SeriesSummary", "TaskSummary", "summarise"]
+__all__ = [
+    "CertificationPrice",
+    "MountedDesign",
+    "OfSpec",
+    "PaperComparison",
+    "SeriesSummary",
+    "TaskSummary",
+    "summarise",
+]
 
 
 @dataclass(frozen=True)
@@ -143,3 +152,77 @@ class MountedDesign(OfSpec, Judged):
     def tolerance_sensitivity(self) -> dict[str, float]:
         """Every toleranced parameter and the margin its half-width costs, largest first."""
         return {} if self.certification is None else dict(self.certification.sensitivities)
+
+
+@dataclass(frozen=True)
+class CertificationPrice:
+    """What a certified robust design costs over the sampled optimum it was refined from.
+
+    Attributes
+    ----------
+    nominal_certified_preloads : ndarray, shape (3,) or None
+        With tolerances: the nominal robot's certified design [N m].
+    nominal_certified_energy : float or None
+        Its elastic energy [J].
+    tolerance_extra_energy, tolerance_extra_largest_preload : float or None
+        The price of the tolerances: extra energy [J] and extra largest preload [N m].
+    sampled_preloads : ndarray, shape (3,)
+        The sampled optimum's preloads [N m].
+    sampled_energy : float
+        Its elastic energy [J].
+    extra_energy, extra_largest_preload : float
+        The price of certification: extra energy [J], extra largest preload [N m].
+    iterations, boxes : int
+        Rounds of solving and refining the box constraints; boxes of the final constraints.
+    """
+
+    nominal_certified_preloads: FloatArray | None
+    nominal_certified_energy: float | None
+    tolerance_extra_energy: float | None
+    tolerance_extra_largest_preload: float | None
+    sampled_preloads: FloatArray
+    sampled_energy: float
+    extra_energy: float
+    extra_largest_preload: float
+    iterations: int
+    boxes: int
+
+
+@dataclass(frozen=True)
+class PaperComparison:
+    """The paper's method (Eq. 31) on a spec, beside the robust optimum.
+
+    Attributes
+    ----------
+    preloads : ndarray, shape (3,)
+        The paper method's preloads [N m].
+    energy : float
+        Their elastic energy at the home pose [J].
+    robust_energy, robust_max_torque : float
+        The robust optimum's energy [J] and largest preload [N m].
+    """
+
+    preloads: FloatArray
+    energy: float
+    robust_energy: float
+    robust_max_torque: float
+
+    @property
+    def max_torque(self) -> float:
+        """The paper design's largest preload magnitude [N m]."""
+        return float(np.max(np.abs(self.preloads)))
+
+    @property
+    def energy_saving(self) -> float:
+        """How much less energy the robust design needs [J]."""
+        return self.energy - self.robust_energy
+
+    @property
+    def energy_saving_fraction(self) -> float | None:
+        """``energy_saving`` over the paper method's energy; None when that energy is 0."""
+        return self.energy_saving / self.energy if self.energy > 0 else None
+
+    @property
+    def max_torque_saving(self) -> float:
+        """How much smaller the robust design's largest preload is [N m]."""
+        return self.max_torque - self.robust_max_torque
