@@ -41,10 +41,13 @@ from preloadcli.reports.models.common import (
     DesignReport,
     LimitsReport,
     ManufacturedDimension,
+    MotionReport,
     ReportModel,
     SpringLimitReport,
+    SpringPartReport,
     SpringsReport,
     ToleranceSampleReport,
+    UndecidedBoxReport,
 )
 from preloadcli.reports.models.design import (
     BacklashConstraint,
@@ -110,9 +113,11 @@ __all__ = [
     "InfeasibleSolveReport",
     "LimitsReport",
     "SpringLimitReport",
+    "SpringPartReport",
     "SpringsReport",
     "MarginMap",
     "MonteCarloReport",
+    "MotionReport",
     "NearSingularity",
     "PaperComparison",
     "Report",
@@ -139,6 +144,7 @@ __all__ = [
     "SynthesisGeneration",
     "SynthesisReport",
     "ToleranceSampleReport",
+    "UndecidedBoxReport",
 ]
 
 

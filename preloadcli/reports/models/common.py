@@ -18,6 +18,7 @@ from pydantic import (
 
 from preloadcli.spec import Spec
 
+#: Version of the report formats; bumped when a field is renamed, dropped or changes meaning.
 REPORT_SCHEMA_VERSION = 1
 
 Vector3 = tuple[float, float, float]
