@@ -17,7 +17,13 @@ import pytest
 from typer.testing import CliRunner
 
 from preloadcli.cli import app
-from preloadcli.reports.models import CheckReport, SolveReport
+from preloadcli.reports.models import (
+    CheckReport,
+    SolveReport,
+    StaticsReport,
+    StiffnessReport,
+    SweepReport,
+)
 from preloadcli.reports.schema import field_tables, report_schema, schema_file, update_docs
 from preloadcli.vocabulary import ReportKind
 from tests.conftest import ROOT, SPECS
@@ -100,6 +106,35 @@ def test_json_reports_read_back_into_their_models() -> None:
     check = CheckReport.model_validate_json(checked.stdout)
     assert check.boundary_check is not None and check.boundary_check.assumption_holds
     assert check.margin_map is not None and len(check.margin_map.margin) == check.task.grid_poses
+
+
+@pytest.mark.parametrize(
+    ("model", "args"),
+    [
+        (CheckReport, ["check", str(PATH_SPEC), "-p", "0.6048,0.8102,0.9913", "--max-boxes", "3"]),
+        (SolveReport, ["solve", str(PATH_SPEC), "--method", "robust", "--no-certify"]),
+        (StaticsReport, ["statics", str(SPECS / "wei-simaan-2010-singularity.yaml")]),
+        (StiffnessReport, ["stiffness", str(SPECS / "wei-simaan-2010-stiffness.yaml")]),
+        (
+            SweepReport,
+            ["sweep", str(PATH_SPEC), "--vary", "springs.stiffness=1,2 N*m/rad", "--no-certify"],
+        ),
+    ],
+    ids=["check-undecided", "solve-robust", "statics", "stiffness", "sweep"],
+)
+def test_a_report_read_back_by_its_field_names_is_unchanged(model: Any, args: list[str]) -> None:
+    """A report is validated from its analysis result (attributes, aliases, unit and wording
+    conversions: the undecided box's advice, the budget to raise, the robust method's absent
+    paper note, non-finite numbers); validated again from its own JSON, by the field names, every
+    value stays as written."""
+    result = runner.invoke(app, [*args, "-f", "json"] + (["-j", "1"] if "sweep" in args else []))
+    assert result.exit_code in (0, 1), result.stderr
+    document = json.loads(result.stdout)
+    if model is CheckReport:  # the case of the wording conversions
+        assert document["certificate"]["status"] == "undecided"
+        assert document["certificate"]["raise_budget"].startswith("analysis.certify.max_boxes")
+        assert document["certificate"]["worst_box"]["advice"]
+    assert model.model_validate(document).model_dump(mode="json") == document
 
 
 def test_an_infeasible_solve_report_validates_as_the_solve_schema(tmp_path: Any) -> None:
