@@ -31,10 +31,9 @@ import numpy as np
 from robust_solve import workspace_spec
 
 from preloadcli.analysis import CheckResult, DesignPreloads, check
-from preloadcli.reports.convert import check_report
+from preloadcli.reports.convert import check_report, margin_map_table
 from preloadcli.reports.markdown import render_markdown
 from preloadcli.reports.output import open_atomic, to_json, write_atomic
-from preloadcli.reports.side_outputs import margin_map_table
 from preloadcli.reports.tables import csv_chunks, write_npz
 from preloadcli.spec import spec_from_dict
 

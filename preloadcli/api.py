@@ -505,7 +505,7 @@ def sweep(
     >>> report.best, report.totals.passed
     (1, 2)
     """
-    from preloadcli.reports.design_runs import sweep_report
+    from preloadcli.reports.convert import sweep_report
     from preloadcli.runs.sweep import run_sweep
 
     result = run_sweep(
@@ -574,7 +574,7 @@ def synthesize(
     >>> again.preloads == report.best.preloads
     True
     """
-    from preloadcli.reports.design_runs import synthesis_report
+    from preloadcli.reports.convert import synthesis_report
     from preloadcli.runs.synthesis import synthesize as search
 
     result = search(

@@ -760,8 +760,7 @@ def check(
         import dataclasses
 
         from preloadcli import analysis
-        from preloadcli.reports.convert import check_report
-        from preloadcli.reports.side_outputs import margin_map_table, path_forces_table
+        from preloadcli.reports.convert import check_report, margin_map_table, path_forces_table
 
         loaded = _load(spec, allow_outside, "check")
         report_file = None
@@ -1286,7 +1285,7 @@ def sweep(
     def body() -> int:
         import time
 
-        from preloadcli.reports.design_runs import sweep_report
+        from preloadcli.reports.convert import sweep_report
         from preloadcli.reports.progress import ProgressBar
         from preloadcli.reports.sweep import require_pyarrow
         from preloadcli.runs.sweep import run_sweep, sweep_parameters
@@ -1432,7 +1431,7 @@ def synthesize(
     def body() -> int:
         import time
 
-        from preloadcli.reports.design_runs import synthesis_report
+        from preloadcli.reports.convert import synthesis_report
         from preloadcli.reports.progress import ProgressBar
         from preloadcli.runs.synthesis import free_parameters
         from preloadcli.runs.synthesis import synthesize as search

@@ -15,7 +15,7 @@ import yaml
 from typer.testing import CliRunner
 
 from preloadcli.cli import app
-from preloadcli.reports.design_runs import sweep_report
+from preloadcli.reports.convert import sweep_report
 from preloadcli.runs.executors import Execution
 from preloadcli.runs.sweep import run_sweep
 from preloadcli.spec import load_spec

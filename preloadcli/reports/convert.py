@@ -1,30 +1,31 @@
 """From analysis results to report models: a report is its result's dump.
 
-:func:`report_of` validates a report model from a result's attributes (see
-:mod:`preloadcli.reports.models`: each field reads the attribute of its name, or the one its
-alias names), adding the fields every report starts with (``schema_version``, ``version``,
-``command``). The functions below are that call for each command (those of a sweep and a
-synthesis are in :mod:`preloadcli.reports.design_runs`); they add only what a result cannot
-know, the notes and limits of a JSON report. Nothing here computes: derived values are the
+:func:`~preloadcli.reports.models.report_of` validates a report model from a result's
+attributes (each field reads the attribute of its name, or the one its alias names), adding
+the fields every report starts with (``schema_version``, ``version``, ``command``). The
+functions below are that call for each command (those of a sweep and a synthesis, in
+:mod:`preloadcli.reports.design_runs`, and check's side-output tables, in
+:mod:`preloadcli.reports.side_outputs`, are imported here too); they add only what a result
+cannot know, the notes and limits of a JSON report. Nothing here computes: derived values are the
 results' properties, the verdict is :func:`preloadcli.analysis.judge`'s.
 """
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any, TypeVar, get_args
+from typing import TYPE_CHECKING
 
-from preloadcli import __version__
 from preloadcli.analysis import CheckResult, SolveResult, robot_of
+from preloadcli.reports.design_runs import sweep_report, synthesis_report
 from preloadcli.reports.models import (
-    REPORT_SCHEMA_VERSION,
     BatchReport,
     CheckReport,
     InfeasibleSolveReport,
-    ReportModel,
     SolveReport,
     StaticsReport,
     StiffnessReport,
+    report_of,
 )
+from preloadcli.reports.side_outputs import margin_map_table, path_forces_table
 from preloadcli.spec import Spec
 
 if TYPE_CHECKING:
@@ -33,43 +34,20 @@ if TYPE_CHECKING:
 
 __all__ = [
     "MARGIN_MAP_JSON_LIMIT",
-    "With",
     "batch_report",
     "check_report",
     "infeasible_report",
-    "report_of",
+    "margin_map_table",
+    "path_forces_table",
     "solve_report",
     "statics_report",
     "stiffness_report",
+    "sweep_report",
+    "synthesis_report",
 ]
 
 #: Largest workspace grid whose margin map goes into a JSON report (beyond it: --map CSV).
 MARGIN_MAP_JSON_LIMIT = 1_000_000
-
-Model = TypeVar("Model", bound=ReportModel)
-
-
-class With:
-    """An object's attributes, some of them added or replaced."""
-
-    def __init__(self, base: object, extra: dict[str, Any]) -> None:
-        self._base = base
-        self._extra = extra
-
-    def __getattr__(self, name: str) -> Any:
-        extra = self.__dict__["_extra"]
-        return extra[name] if name in extra else getattr(self.__dict__["_base"], name)
-
-
-def report_of(model: type[Model], result: object, **fields: Any) -> Model:
-    """The report ``model`` of ``result``: its attributes, the report's format, version and
-    command (where the model has them) and ``fields`` (which replace attributes)."""
-    command = model.model_fields.get("command")
-    stamp = {"schema_version": REPORT_SCHEMA_VERSION, "version": __version__}
-    if command is not None:
-        stamp["command"] = get_args(command.annotation)[0]
-    return model.model_validate(With(result, {**stamp, **fields}))
-
 
 def solve_report(result: SolveResult) -> SolveReport:
     """The ``solve`` report of a solved design."""

@@ -1,7 +1,7 @@
 """The reports of the runs over many designs, a sweep and a synthesis, from their results.
 
 As :mod:`preloadcli.reports.convert` does for one spec: the report is its result's dump
-(:func:`~preloadcli.reports.convert.report_of`), each design's row its outcome with the values
+(:func:`~preloadcli.reports.models.report_of`), each design's row its outcome with the values
 of its free keys and its objective; the ranking, the best design and the totals are the
 result's (:class:`~preloadcli.runs.sweep.SweepResult`). Here are only the notes, in words.
 """
@@ -10,8 +10,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from preloadcli.reports.convert import With, report_of
-from preloadcli.reports.models import SweepReport, SynthesisReport
+from preloadcli.reports.models import SweepReport, SynthesisReport, With, report_of
 from preloadcli.vocabulary import DesignObjective, Method
 
 if TYPE_CHECKING:

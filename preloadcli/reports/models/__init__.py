@@ -48,6 +48,8 @@ from preloadcli.reports.models.common import (
     SpringsReport,
     ToleranceSampleReport,
     UndecidedBoxReport,
+    With,
+    report_of,
 )
 from preloadcli.reports.models.design import (
     BacklashConstraint,
@@ -145,6 +147,8 @@ __all__ = [
     "SynthesisReport",
     "ToleranceSampleReport",
     "UndecidedBoxReport",
+    "With",
+    "report_of",
 ]
 
 

@@ -4,7 +4,7 @@ spring parts and certificate, and the fields a report of one spec starts and end
 from __future__ import annotations
 
 import math
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any, Literal, TypeVar, get_args
 
 import numpy as np
 from pydantic import (
@@ -16,6 +16,7 @@ from pydantic import (
     Field,
 )
 
+from preloadcli import __version__
 from preloadcli.spec import Spec
 
 #: Version of the report formats; bumped when a field is renamed, dropped or changes meaning.
@@ -82,6 +83,31 @@ class ReportModel(BaseModel):
         validate_by_name=True,
         from_attributes=True,
     )
+
+
+Model = TypeVar("Model", bound=ReportModel)
+
+
+class With:
+    """An object's attributes, some of them added or replaced."""
+
+    def __init__(self, base: object, extra: dict[str, Any]) -> None:
+        self._base = base
+        self._extra = extra
+
+    def __getattr__(self, name: str) -> Any:
+        extra = self.__dict__["_extra"]
+        return extra[name] if name in extra else getattr(self.__dict__["_base"], name)
+
+
+def report_of(model: type[Model], result: object, **fields: Any) -> Model:
+    """The report ``model`` of ``result``: its attributes, the report's format, version and
+    command (where the model has them) and ``fields`` (which replace attributes)."""
+    command = model.model_fields.get("command")
+    stamp = {"schema_version": REPORT_SCHEMA_VERSION, "version": __version__}
+    if command is not None:
+        stamp["command"] = get_args(command.annotation)[0]
+    return model.model_validate(With(result, {**stamp, **fields}))
 
 
 # --- shared parts --------------------------------------------------------------------------------
