@@ -1,14 +1,15 @@
 """Statics, singularity and stiffness studies along a spec's task (Secs. 3, 5, 6.1, 6.3).
 
-The Python API of ``preload statics`` and ``preload stiffness``::
+What ``preload statics`` and ``preload stiffness`` compute, for the public API's
+:func:`preloadcli.api.statics` and :func:`preloadcli.api.stiffness` (which return these results
+as reports)::
 
-    from preloadcli.spec import load_spec
-    from preloadcli.analysis.studies import statics_study, stiffness_study
+    import preloadcli
 
-    statics = statics_study(load_spec("specs/wei-simaan-2010-singularity.yaml"))
+    statics = preloadcli.statics(preloadcli.load_spec("specs/wei-simaan-2010-singularity.yaml"))
     statics.manipulability_ratio        # Fig. 6(a), per pose
-    stiffness = stiffness_study(load_spec("specs/wei-simaan-2010-stiffness.yaml"))
-    stiffness.indices.spi1              # Table 1 / Fig. 11, per pose
+    stiffness = preloadcli.stiffness(preloadcli.load_spec("specs/wei-simaan-2010-stiffness.yaml"))
+    stiffness.spi.spi1                  # Table 1 / Fig. 11, per pose
 
 Everything is in SI units (m, rad, N, N m); per-pose arrays lead with the pose axis.
 Errors: :class:`~preloadcli.errors.SpecError` (and its :class:`~preloadcli.errors.TaskError`)
@@ -17,6 +18,7 @@ for bad input, naming the field or the task pose.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -32,6 +34,7 @@ from preloadcli.analysis import (
     strokes_of,
     task_poses_of,
 )
+from preloadcli.analysis.results import OfSpec, SeriesSummary, TaskSummary, summarise
 from preloadcli.core.architecture import Architecture
 from preloadcli.core.architectures import ARCHITECTURES
 from preloadcli.core.ellipses import (
@@ -335,6 +338,13 @@ class MapStatics:
     ellipses: ForceEllipses
     manipulability: FloatArray
     inverse_condition_number: FloatArray
+    unit: str = ""
+    """The map and its units, in words."""
+
+    @property
+    def force_ellipse_angles_deg(self) -> FloatArray:
+        """Per pose, the angles of the force ellipse's axes from the base x axis [deg]."""
+        return np.rad2deg(self.ellipses.planar_angles)
 
     @property
     def smallest_singular_value(self) -> FloatArray:
@@ -358,7 +368,7 @@ def _map_statics(maps: FloatArray) -> MapStatics:
 
 
 @dataclass(frozen=True)
-class StaticsResult:
+class StaticsResult(OfSpec):
     """The outcome of ``preload statics``: Eqs. 14-18 and Fig. 6 along the task.
 
     Attributes
@@ -403,6 +413,80 @@ class StaticsResult:
     singularity: SingularityResult | None
     spec: Spec
     notes: tuple[str, ...] = field(default=())
+
+    @property
+    def task(self) -> TaskSummary:
+        """What the task is."""
+        return TaskSummary(self.task_kind, int(self.poses.shape[0]))
+
+    @property
+    def actuator_map(self) -> MapStatics:
+        """``J^T``, with its units."""
+        unit = f"J^T: actuator efforts [{self.effort_unit}] to [N, N, N m]"
+        return dataclasses.replace(self.actuators, unit=unit)
+
+    @property
+    def spring_map(self) -> MapStatics:
+        """``J^T J_psi_q^T``, with its units."""
+        unit = "J^T J_psi_q^T: spring torques [N m] to [N, N, N m]"
+        return dataclasses.replace(self.springs, unit=unit)
+
+    @property
+    def near_singularity(self) -> NearSingularity:
+        """The task poses near a singularity of ``J^T``."""
+        near = np.flatnonzero(self.near_singular)
+        return NearSingularity(self.condition_threshold, int(near.size), near.tolist())
+
+    @property
+    def summary(self) -> tuple[SeriesSummary, ...]:
+        """Minimum and maximum of each scalar series over the task, and where."""
+        jt, spring = self.actuators, self.springs
+        architecture = ARCHITECTURES[self.spec.robot.architecture]
+        per_effort = architecture.per_effort
+        series = [
+            (
+                "manipulability ratio J^T J_psi_q^T : J^T",
+                architecture.manipulability_unit,
+                self.manipulability_ratio,
+            ),
+            ("inverse condition J^T", "-", jt.inverse_condition_number),
+            ("inverse condition J^T J_psi_q^T", "-", spring.inverse_condition_number),
+            ("smallest singular value J^T", "SI", jt.smallest_singular_value),
+            ("smallest singular value J^T J_psi_q^T", "SI", spring.smallest_singular_value),
+            ("condition number J^T", "-", jt.condition_number),
+            ("force ellipse major semi-axis J^T", per_effort, jt.ellipses.planar_semi_axes[:, 0]),
+            ("force ellipse minor semi-axis J^T", per_effort, jt.ellipses.planar_semi_axes[:, 1]),
+            (
+                "force ellipse major semi-axis J^T J_psi_q^T",
+                "N/(N m)",
+                spring.ellipses.planar_semi_axes[:, 0],
+            ),
+            (
+                "force ellipse minor semi-axis J^T J_psi_q^T",
+                "N/(N m)",
+                spring.ellipses.planar_semi_axes[:, 1],
+            ),
+        ]
+        return tuple(summarise(label, unit, values, self.poses) for label, unit, values in series)
+
+
+@dataclass(frozen=True)
+class NearSingularity:
+    """The task poses near a singularity of ``J^T``.
+
+    Attributes
+    ----------
+    condition_threshold : float
+        The threshold on ``cond(J^T)`` (SI).
+    count : int
+        How many task poses reach it.
+    indices : list of int
+        Their indices in the task's poses (0-based).
+    """
+
+    condition_threshold: float
+    count: int
+    indices: list[int]
 
 
 def statics_notes(architecture: Architecture) -> tuple[str, ...]:
@@ -486,7 +570,7 @@ def statics_study(
 
 
 @dataclass(frozen=True)
-class StiffnessResult:
+class StiffnessResult(OfSpec):
     """The outcome of ``preload stiffness``: Eqs. 37-42 and Table 1 along the task.
 
     Attributes
@@ -536,6 +620,34 @@ class StiffnessResult:
     positive_definite: np.ndarray
     spec: Spec
     notes: tuple[str, ...] = field(default=())
+
+    @property
+    def task(self) -> TaskSummary:
+        """What the task is."""
+        return TaskSummary(self.task_kind, int(self.poses.shape[0]))
+
+    @property
+    def positive_definite_everywhere(self) -> bool:
+        """``K_flex`` is symmetric positive definite at every pose."""
+        return bool(np.all(self.positive_definite))
+
+    @property
+    def summary(self) -> tuple[SeriesSummary, ...]:
+        """Minimum and maximum of each scalar series over the task, and where."""
+        indices, k_flex, k_without = self.indices, self.k_flex, self.k_without
+        series = [
+            ("SPI 1 (Frobenius norm)", "-", indices.spi1),
+            ("SPI 2 (stiffness manipulability)", "-", indices.spi2),
+            ("SPI 3 (ellipsoid volume)", "-", indices.spi3),
+            ("SPI 4 (isotropy)", "-", indices.spi4),
+            ("K_flex translational stiffness k_xx", "N/m", k_flex[:, 0, 0]),
+            ("K_flex translational stiffness k_yy", "N/m", k_flex[:, 1, 1]),
+            ("K_flex rotational stiffness k_tt", "N m/rad", k_flex[:, 2, 2]),
+            ("J^T K_P J translational stiffness k_xx", "N/m", k_without[:, 0, 0]),
+            ("J^T K_P J translational stiffness k_yy", "N/m", k_without[:, 1, 1]),
+            ("J^T K_P J rotational stiffness k_tt", "N m/rad", k_without[:, 2, 2]),
+        ]
+        return tuple(summarise(label, unit, values, self.poses) for label, unit, values in series)
 
 
 STIFFNESS_NOTES = (
