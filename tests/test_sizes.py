@@ -20,9 +20,7 @@ MAX_FUNCTION_LINES = 80
 LONG_MODULES = {
     "analysis/design.py",
     "cli.py",
-    "reports/convert.py",
     "reports/markdown.py",
-    "reports/models.py",
 }
 
 #: Functions still over the limit, as ``module:function`` (issue 22: split them).
