@@ -21,7 +21,9 @@ __all__ = [
     "Choice",
     "DesignFailure",
     "DesignObjective",
+    "FailureReason",
     "Method",
+    "NoteSeverity",
     "Objective",
     "PlotFormat",
     "PsiMode",
@@ -259,3 +261,29 @@ class SpringLimit(Choice):
     fatigue = "fatigue"
     direction = "direction"
     coil_clearance = "coil_clearance"
+
+
+class FailureReason(Choice):
+    """Why a mounted design does not pass, one word per reason of its verdict: backlash under
+    the closed-form worst case or a case (said per actuator as well), backlash found by
+    Monte Carlo wrenches, a margin short of ``limits.margin``, a spring torque, travel or
+    assembly angle beyond its limit, a spring part beyond its limits, manufactured robots
+    within the tolerances failing, or no certificate over the continuous task."""
+
+    backlash = "backlash"
+    monte_carlo = "monte_carlo"
+    margin = "margin"
+    spring_torque = "spring_torque"
+    spring_travel = "spring_travel"
+    assembly_angle = "assembly_angle"
+    spring_part = "spring_part"
+    tolerances = "tolerances"
+    not_certified = "not_certified"
+
+
+class NoteSeverity(Choice):
+    """What a note of a result is to its reader: information, or a warning to act on (the
+    command line repeats a warning on standard error)."""
+
+    information = "information"
+    warning = "warning"

@@ -21,7 +21,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from preloadcli.analysis.model import FORCE_TOLERANCE
-from preloadcli.vocabulary import VerdictScope
+from preloadcli.vocabulary import FailureReason, VerdictScope
 
 if TYPE_CHECKING:
     from preloadcli.analysis.certification import CertificationResult, ToleranceSample
@@ -69,6 +69,8 @@ class DesignVerdict:
     reasons : tuple of str
         Why the design does not pass, one line each; empty when it passes. A margin short of
         the default ``limits.margin`` of 0 is backlash and said once, as backlash.
+    reason_kinds : tuple of FailureReason
+        What each of ``reasons`` is, in the same order.
     tolerance_robots_failing : int or None
         Of the manufactured robots drawn within the tolerances, how many fall below
         ``-epsilon + limits.margin`` somewhere on the sampled task; None where none were drawn.
@@ -85,6 +87,7 @@ class DesignVerdict:
     reasons: tuple[str, ...]
     tolerance_robots_failing: int | None = None
     monte_carlo_backlash_free: bool | None = None
+    reason_kinds: tuple[FailureReason, ...] = ()
 
     @property
     def passed(self) -> bool:
@@ -149,24 +152,38 @@ def judge(
         [float(np.min(evaluation.min_actuator_force))]
         + [float(np.min(case.min_force)) for case in evaluation.cases]
     )
-    reasons = []
+    reasons: list[str] = []
+    kinds: list[FailureReason] = []
+
+    def say(kind: FailureReason, text: str) -> None:
+        kinds.append(kind)
+        reasons.append(text)
+
     if not evaluation.backlash_free:
         actuators = ", ".join(str(i) for i in failing)
-        reasons.append(f"backlash possible: actuator(s) {actuators} fall below -epsilon")
+        say(
+            FailureReason.backlash,
+            f"backlash possible: actuator(s) {actuators} fall below -epsilon",
+        )
     if not limits.meets_margin and (evaluation.backlash_free or limits.margin > 0):
-        reasons.append(
+        say(
+            FailureReason.margin,
             f"margin {limits.min_margin:.6g} {effort_unit} is below the required limits.margin "
-            f"{limits.margin:g} {effort_unit}"
+            f"{limits.margin:g} {effort_unit}",
         )
     if not limits.meets_torque_limits:
-        reasons.append("a spring torque leaves limits.min_spring_torque / limits.max_spring_torque")
+        say(
+            FailureReason.spring_torque,
+            "a spring torque leaves limits.min_spring_torque / limits.max_spring_torque",
+        )
     robots_failing = None if tolerance_sample is None else int(tolerance_sample.failing)
     if tolerance_sample is not None and robots_failing:
         below = "have backlash" if limits.margin <= 0 else "fall short of limits.margin"
-        reasons.append(
+        say(
+            FailureReason.tolerances,
             f"{robots_failing} of {tolerance_sample.robots} manufactured robots drawn within "
             f"the tolerances can {below} at the sampled poses (worst margin "
-            f"{tolerance_sample.worst_margin:.6g} {effort_unit})"
+            f"{tolerance_sample.worst_margin:.6g} {effort_unit})",
         )
     wrenches_free = None
     if monte_carlo is not None:
@@ -176,18 +193,26 @@ def judge(
         wrenches_free = not below_floor
         if below_floor and evaluation.backlash_free:  # else said above, as backlash
             actuators = ", ".join(str(i) for i in below_floor)
-            reasons.append(
+            say(
+                FailureReason.monte_carlo,
                 f"backlash found by Monte Carlo: a sampled admissible wrench puts actuator(s) "
-                f"{actuators} below -epsilon"
+                f"{actuators} below -epsilon",
             )
     if not limits.meets_travel_limits:
-        reasons.append("a spring's travel over the task exceeds limits.max_spring_travel")
+        say(
+            FailureReason.spring_travel,
+            "a spring's travel over the task exceeds limits.max_spring_travel",
+        )
     if not limits.meets_assembly_limits:
-        reasons.append("an assembly angle exceeds limits.max_assembly_angle")
+        say(FailureReason.assembly_angle, "an assembly angle exceeds limits.max_assembly_angle")
     if limits.springs is not None:
-        reasons.extend(limits.springs.reasons)
+        for text in limits.springs.reasons:
+            say(FailureReason.spring_part, text)
     if certified is False and not reasons:  # a sampled failure already says why
-        reasons.append("not certified over the continuous task (see the certificate)")
+        say(
+            FailureReason.not_certified,
+            "not certified over the continuous task (see the certificate)",
+        )
     return DesignVerdict(
         backlash_free=evaluation.backlash_free,
         limits_met=limits.ok,
@@ -197,6 +222,7 @@ def judge(
         reasons=tuple(reasons),
         tolerance_robots_failing=robots_failing,
         monte_carlo_backlash_free=wrenches_free,
+        reason_kinds=tuple(kinds),
     )
 
 

@@ -49,6 +49,7 @@ from preloadcli.errors import FileError, OptionError, SpecError
 from preloadcli.spec import LoadedSpec, Spec
 from preloadcli.spec.files import MAX_REPORT_BYTES, read_input
 from preloadcli.spec.text import count_text, describe
+from preloadcli.vocabulary import NoteSeverity
 
 
 @dataclass(frozen=True)
@@ -306,6 +307,8 @@ class CheckResult(Judged):
         With ``certify``: the certificate over the continuous task and the tolerances.
     tolerance_sample : ToleranceSample or None
         With ``tolerance_samples``: manufactured robots checked at the sampled poses.
+    note_severities : tuple of NoteSeverity
+        What each of ``notes`` is, in the same order: information or a warning.
     """
 
     name: str
@@ -326,6 +329,13 @@ class CheckResult(Judged):
     notes: tuple[str, ...] = field(default=())
     certification: CertificationResult | None = None
     tolerance_sample: ToleranceSample | None = None
+    note_severities: tuple[NoteSeverity, ...] = ()
+
+    @property
+    def warnings(self) -> tuple[str, ...]:
+        """The notes that are warnings (the command line repeats them on standard error)."""
+        pairs = zip(self.notes, self.note_severities, strict=True)
+        return tuple(note for note, severity in pairs if severity is NoteSeverity.warning)
 
 
 def sample_wrench_surface(
@@ -472,7 +482,8 @@ def check(
         raise OptionError("monte_carlo", monte_carlo, "must be >= 0")
     chosen = design if design is not None else preloads_from_spec(spec)
     task, poses, grid_size = task_with_boundary(loaded, "check")
-    notes = []
+    notes: list[str] = []
+    severities: list[NoteSeverity] = []
     own_home = tasks.home_pose(spec.task, task.poses)  # the task's own, without a design
     if spec.design is not None and spec.design.home_pose is not None:
         home = np.asarray(spec.design.home_pose, dtype=np.float64)
@@ -481,6 +492,7 @@ def check(
         home = chosen.home_pose
         home_source = f"the home pose of {chosen.source}"
         if not np.allclose(home, own_home, rtol=0, atol=1e-12):
+            severities.append(NoteSeverity.warning)
             notes.append(
                 f"Warning: the springs are mounted at the home pose of {chosen.source}, "
                 f"{describe_pose(home)}, where its preloads are stated, not at this spec's "
@@ -497,6 +509,7 @@ def check(
         ours = spec.model_dump(mode="json")
         differ = [key for key in ("robot", "springs") if chosen.report_spec.get(key) != ours[key]]
         if differ:
+            severities.append(NoteSeverity.warning)
             notes.append(
                 f"Warning: the {' and '.join(differ)} of {chosen.source} differ from this "
                 "spec's; its preloads are checked on this spec's robot and springs."
@@ -505,6 +518,7 @@ def check(
     boundary = None
     if grid_size:
         assert spec.task.workspace is not None
+        severities.append(NoteSeverity.information)
         notes.append(
             f"Workspace: {grid_size} grid poses at {spec.task.workspace.resolution * 1e3:g} mm "
             f"and {len(poses) - grid_size} boundary poses evaluated."
@@ -591,4 +605,5 @@ def check(
         notes=tuple(notes),
         certification=certification,
         tolerance_sample=sampled_tolerances,
+        note_severities=tuple(severities),
     )

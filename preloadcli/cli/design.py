@@ -1,0 +1,173 @@
+"""``preload solve`` and ``preload check``: design a spec's preloads, or verify a design."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from preloadcli.cli import render
+from preloadcli.cli.app import app, message, run
+from preloadcli.cli.options import (
+    AllowOutsideOption,
+    CheckCertifyOption,
+    CheckSeedOption,
+    ForcesOption,
+    FormatOption,
+    MapOption,
+    MaxBoxesOption,
+    MaxMemoryOption,
+    MethodOption,
+    MonteCarloOption,
+    OutputOption,
+    PlotFormatOption,
+    PlotOption,
+    PreloadsOption,
+    PsiOption,
+    SolveCertifyOption,
+    SolveObjectiveOption,
+    SpecArgument,
+    StepsOption,
+    TimeLimitOption,
+    ToleranceSamplesOption,
+)
+from preloadcli.errors import SpecError
+from preloadcli.vocabulary import PlotFormat, PsiMode
+
+if TYPE_CHECKING:
+    from preloadcli.spec import LoadedSpec
+
+
+@app.command(short_help="Required spring preloads, assembly angles and backlash margin.")
+def solve(
+    spec: SpecArgument,
+    output: OutputOption = None,
+    report_format: FormatOption = None,
+    method: MethodOption = None,
+    objective: SolveObjectiveOption = None,
+    psi: PsiOption = None,
+    steps: StepsOption = None,
+    certify: SolveCertifyOption = True,
+    max_boxes: MaxBoxesOption = None,
+    time_limit: TimeLimitOption = None,
+    max_memory: MaxMemoryOption = None,
+    plot: PlotOption = None,
+    plot_format: PlotFormatOption = PlotFormat.png,
+    allow_outside: AllowOutsideOption = False,
+) -> None:
+    """Required spring preloads (Sec. 4, Eq. 31), assembly angles and the backlash margin.
+
+    The design is certified over the continuous task (every pose between the samples, a
+    workspace's whole area and orientation range) and every robot within the spec's
+    tolerances, unless --no-certify. With --plot DIR also the robot, the actuator forces along
+    the task (Figs. 7-9) and, for a workspace, its margin map and (a disk) the preload against
+    circle radius (Table 3). Exit 0 when the solved design passes (certified, or with
+    --no-certify backlash-free at the sampled poses, and within the spec's limits), 1 when it
+    does not or no preload exists, 2 on bad input, 3 on a solver failure.
+    """
+
+    def body() -> int:
+        from preloadcli import commands
+
+        loaded = render.load(spec, allow_outside, "solve")
+        if steps is not None and psi is not PsiMode.integrated:
+            raise SpecError("--steps: applies to --psi integrated only")
+        render.prepare(spec, loaded, [("--output", output)], plot, (output, report_format))
+        try:
+            with render.long_evaluation(loaded, "solving over", counted=False):
+                solved = commands.run_solve(
+                    loaded,
+                    method=method,
+                    objective=objective,
+                    psi_mode=psi,
+                    steps=steps,
+                    certify=certify,
+                    budget=render.budget(loaded, max_boxes, time_limit, max_memory),
+                )
+        except commands.InfeasibleSolve as error:
+            render.emit(error.report, output, report_format)
+            raise
+        sweep = None if plot is None else render.radius_sweep(loaded, method, objective, certify)
+        report = render.with_figures(
+            solved.report, plot, output, lambda d, bar: solved.figures(d, plot_format, bar, sweep)
+        )
+        render.emit(report, output, report_format)
+        render.solve_messages(report, solved)
+        return solved.exit_code
+
+    run(body, spec)
+
+
+@app.command(short_help="Verify a design over a path or a workspace, certified by default.")
+def check(
+    spec: SpecArgument,
+    preloads: PreloadsOption = None,
+    output: OutputOption = None,
+    report_format: FormatOption = None,
+    margin_map: MapOption = None,
+    forces_file: ForcesOption = None,
+    monte_carlo: MonteCarloOption = 0,
+    seed: CheckSeedOption = 0,
+    certify: CheckCertifyOption = True,
+    tolerance_samples: ToleranceSamplesOption = None,
+    max_boxes: MaxBoxesOption = None,
+    time_limit: TimeLimitOption = None,
+    max_memory: MaxMemoryOption = None,
+    plot: PlotOption = None,
+    plot_format: PlotFormatOption = PlotFormat.png,
+    allow_outside: AllowOutsideOption = False,
+) -> None:
+    """Verify a design: backlash-free over the whole task under every admissible wrench?
+
+    Preloads come from --preloads, else from the spec's design section. The verdict is
+    certified over the continuous task and every robot within the spec's tolerances, unless
+    --no-certify: then it holds at the sampled poses (a workspace's grid and boundary) and on
+    the sampled manufactured robots, and every format says so. With --plot DIR also the robot,
+    the actuator forces along the path (or the workspace boundary), a workspace's margin map
+    and the certifier's boxes. Exit 0 when the design passes: certified (or, with
+    --no-certify, backlash-free at the samples), within the spec's limits, and no evaluation
+    (a wrench case, a --monte-carlo wrench, a --tolerance-samples robot) found it failing; 1
+    when it does not (the report says which actuator, where and under which wrench, or which
+    limit) or the certificate is undecided, 2 on bad input.
+    """
+
+    def body() -> int:
+        from preloadcli import commands
+
+        loaded = render.load(spec, allow_outside, "check")
+        report_file = commands.preloads_report(preloads)
+        _side_outputs_apply(loaded, margin_map is not None, forces_file is not None)
+        read = [] if report_file is None else [("the --preloads report", report_file)]
+        outputs = [("--output", output), ("--map", margin_map), ("--forces", forces_file)]
+        render.prepare(spec, loaded, outputs, plot, (output, report_format), read)
+        design = commands.design_preloads(loaded, preloads)
+        with render.long_evaluation(loaded, "checking", counted=True) as bar:
+            checked = commands.run_check(
+                loaded,
+                design,
+                commands.CheckOptions(monte_carlo, seed, certify, tolerance_samples),
+                budget=render.budget(loaded, max_boxes, time_limit, max_memory),
+                progress=None if bar is None else bar.update,
+            )
+        render.side_tables(checked, margin_map, forces_file)
+        report = render.with_figures(
+            checked.report, plot, output, lambda d, bar: checked.figures(d, plot_format, bar)
+        )
+        render.emit(report, output, report_format)
+        if not checked.monte_carlo_sound:
+            message("internal error: Monte Carlo found a force below the closed-form worst case")
+            return 3
+        render.check_messages(report, checked)
+        return checked.exit_code
+
+    run(body, spec)
+
+
+def _side_outputs_apply(loaded: LoadedSpec, margin_map: bool, forces: bool) -> None:
+    """--map needs a workspace and --forces a path (SpecError naming the option)."""
+    workspace = loaded.spec.task.workspace
+    if margin_map and workspace is None:
+        raise SpecError("--map: a margin map needs a task.workspace")
+    if forces and workspace is not None:
+        raise SpecError(
+            "--forces: per-pose forces are written for a path; a workspace's margins at "
+            "every grid pose are its margin map (--map FILE)"
+        )
