@@ -20,6 +20,7 @@ from typing import TYPE_CHECKING, Any
 from preloadcli.errors import InfeasibleError, SpecError
 from preloadcli.vocabulary import (
     BatchMode,
+    DesignFailure,
     DesignObjective,
     FailureReason,
     Method,
@@ -244,16 +245,32 @@ def certifier_budget(
     )
 
 
-def run_solve(
-    loaded: LoadedSpec,
-    *,
-    method: Method | None,
-    objective: Objective | None,
-    psi_mode: PsiMode | None,
-    steps: int | None,
-    certify: bool,
-    budget: Budget,
-) -> SolveRun:
+@dataclass(frozen=True)
+class SolveOptions:
+    """How a spec's preloads are solved (as :func:`~preloadcli.solve`; None: the spec's).
+
+    Attributes
+    ----------
+    method : Method or None
+        The robust minimum or the paper's algorithm.
+    objective : Objective or None
+        What the robust method minimises.
+    psi_mode : PsiMode or None
+        The paper method's spring angles: exact or integrated (Eq. 9).
+    steps : int or None
+        Euler steps of the integrated spring angles.
+    certify : bool
+        Certify the design over the continuous task and the tolerances.
+    """
+
+    method: Method | None = None
+    objective: Objective | None = None
+    psi_mode: PsiMode | None = None
+    steps: int | None = None
+    certify: bool = True
+
+
+def run_solve(loaded: LoadedSpec, options: SolveOptions, *, budget: Budget) -> SolveRun:
     """:func:`~preloadcli.solve` within a certifier budget; :class:`InfeasibleSolve` (with
     its report) where no preload exists."""
     from preloadcli import analysis
@@ -262,11 +279,11 @@ def run_solve(
     try:
         result = analysis.solve(
             loaded,
-            method=method,
-            objective=objective,
-            psi_mode=psi_mode,
-            steps=steps,
-            certify=certify,
+            method=options.method,
+            objective=options.objective,
+            psi_mode=options.psi_mode,
+            steps=options.steps,
+            certify=options.certify,
             budget=budget,
         )
     except InfeasibleError as error:  # a report that says so, for scripts and CI
@@ -275,12 +292,7 @@ def run_solve(
 
 
 def radius_sweep(
-    loaded: LoadedSpec,
-    *,
-    method: Method | None,
-    objective: Objective | None,
-    certify: bool,
-    progress: Progress,
+    loaded: LoadedSpec, options: SolveOptions, progress: Progress
 ) -> RadiusSweep | None:
     """For a disk workspace, the preload against radius (Table 3), per orientation; else None."""
     from preloadcli.analysis.sweep import radius_sweep as sweep_radii
@@ -289,7 +301,11 @@ def radius_sweep(
     if workspace is None or workspace.disk is None:
         return None
     return sweep_radii(
-        loaded, method=method, objective=objective, certify=certify, progress=progress
+        loaded,
+        method=options.method,
+        objective=options.objective,
+        certify=options.certify,
+        progress=progress,
     )
 
 
@@ -434,13 +450,30 @@ class SweepPlan:
     designs: int
 
 
+@dataclass(frozen=True)
+class DesignOptions:
+    """How each design of a sweep or a synthesis is solved and ranked (None: the spec's).
+
+    Attributes
+    ----------
+    objective : DesignObjective or None
+        What ranks the designs (and what the robust method minimises, where it can).
+    method : Method or None
+        How each design is solved.
+    certify : bool
+        Certify each design over the continuous task and the tolerances.
+    """
+
+    objective: DesignObjective | None = None
+    method: Method | None = None
+    certify: bool = True
+
+
 def run_sweep(
     loaded: LoadedSpec,
     plan: SweepPlan,
+    options: DesignOptions,
     *,
-    objective: DesignObjective | None,
-    method: Method | None,
-    certify: bool,
     execution: Execution,
     progress: Callable[[int, Any], None],
 ) -> SweepReport:
@@ -451,13 +484,20 @@ def run_sweep(
     result = run_designs(
         loaded,
         plan.parameters,
-        objective=objective,
-        method=method,
-        certify=certify,
+        objective=options.objective,
+        method=options.method,
+        certify=options.certify,
         execution=execution,
         progress=progress,
     )
     return sweep_report(result)
+
+
+def run_failures(report: SweepReport) -> list[DesignFailure]:
+    """The outcomes of a sweep's designs that are no verdict but a failed run: an internal
+    error, a solver failure or a timeout (the command exits 3)."""
+    failed = (DesignFailure.error, DesignFailure.solver_failure, DesignFailure.timeout)
+    return sorted(set(failed) & set(report.totals.failures))
 
 
 def free_parameters(
@@ -469,32 +509,53 @@ def free_parameters(
     return parameters_of(loaded, free)
 
 
+@dataclass(frozen=True)
+class SearchBudget:
+    """The seed and the budget of a synthesis's differential evolution.
+
+    Attributes
+    ----------
+    seed : int
+        Seed of the search.
+    generations : int
+        Most generations after the initial population.
+    population : int
+        Designs per generation.
+    """
+
+    seed: int
+    generations: int
+    population: int
+
+    @property
+    def designs(self) -> int:
+        """The most designs the search evaluates."""
+        return self.population * (self.generations + 1)
+
+
 def run_synthesis(
     loaded: LoadedSpec,
     parameters: tuple[FreeParameter, ...],
+    options: DesignOptions,
+    search: SearchBudget,
     *,
-    objective: DesignObjective | None,
-    method: Method | None,
-    certify: bool,
-    seed: int,
-    generations: int,
-    population: int,
     execution: Execution,
     progress: Callable[[int, int], None],
 ) -> SynthesisReport:
-    """:func:`~preloadcli.synthesize` over the given free parameters, reporting to ``progress``."""
+    """:func:`~preloadcli.synthesize` over the given free parameters, reporting to
+    ``progress``."""
     from preloadcli.reports.convert import synthesis_report
-    from preloadcli.runs.synthesis import synthesize as search
+    from preloadcli.runs.synthesis import synthesize
 
-    result = search(
+    result = synthesize(
         loaded,
         parameters,
-        objective=objective,
-        method=method,
-        certify=certify,
-        seed=seed,
-        generations=generations,
-        population=population,
+        objective=options.objective,
+        method=options.method,
+        certify=options.certify,
+        seed=search.seed,
+        generations=search.generations,
+        population=search.population,
         execution=execution,
         progress=progress,
     )

@@ -18,6 +18,7 @@ from typing import Annotated
 import typer
 
 from preloadcli import __version__
+from preloadcli.commands import INTERRUPTED
 from preloadcli.errors import (
     InfeasibleError,
     OptionError,
@@ -114,7 +115,7 @@ def run(action: Callable[[], int], spec: Path | None = None) -> None:
         raise typer.Exit(2) from None
     except KeyboardInterrupt:
         message("interrupted")
-        raise typer.Exit(130) from None
+        raise typer.Exit(INTERRUPTED) from None
     except Exception as error:  # a bug: one line, exit 3
         internal_error(error)
         raise typer.Exit(3) from None

@@ -33,6 +33,8 @@ from preloadcli.errors import SpecError
 from preloadcli.vocabulary import PlotFormat, PsiMode
 
 if TYPE_CHECKING:
+    from pathlib import Path
+
     from preloadcli.spec import LoadedSpec
 
 
@@ -71,21 +73,15 @@ def solve(
         if steps is not None and psi is not PsiMode.integrated:
             raise SpecError("--steps: applies to --psi integrated only")
         render.prepare(spec, loaded, [("--output", output)], plot, (output, report_format))
+        options = commands.SolveOptions(method, objective, psi, steps, certify)
         try:
             with render.long_evaluation(loaded, "solving over", counted=False):
-                solved = commands.run_solve(
-                    loaded,
-                    method=method,
-                    objective=objective,
-                    psi_mode=psi,
-                    steps=steps,
-                    certify=certify,
-                    budget=render.budget(loaded, max_boxes, time_limit, max_memory),
-                )
+                budget = render.budget(loaded, max_boxes, time_limit, max_memory)
+                solved = commands.run_solve(loaded, options, budget=budget)
         except commands.InfeasibleSolve as error:
             render.emit(error.report, output, report_format)
             raise
-        sweep = None if plot is None else render.radius_sweep(loaded, method, objective, certify)
+        sweep = None if plot is None else render.radius_sweep(loaded, options)
         report = render.with_figures(
             solved.report, plot, output, lambda d, bar: solved.figures(d, plot_format, bar, sweep)
         )
@@ -133,10 +129,8 @@ def check(
         from preloadcli import commands
 
         loaded = render.load(spec, allow_outside, "check")
-        report_file = commands.preloads_report(preloads)
-        _side_outputs_apply(loaded, margin_map is not None, forces_file is not None)
-        read = [] if report_file is None else [("the --preloads report", report_file)]
         outputs = [("--output", output), ("--map", margin_map), ("--forces", forces_file)]
+        read = _check_inputs(loaded, preloads, margin_map, forces_file)
         render.prepare(spec, loaded, outputs, plot, (output, report_format), read)
         design = commands.design_preloads(loaded, preloads)
         with render.long_evaluation(loaded, "checking", counted=True) as bar:
@@ -161,13 +155,20 @@ def check(
     run(body, spec)
 
 
-def _side_outputs_apply(loaded: LoadedSpec, margin_map: bool, forces: bool) -> None:
-    """--map needs a workspace and --forces a path (SpecError naming the option)."""
+def _check_inputs(
+    loaded: LoadedSpec, preloads: str | None, margin_map: Path | None, forces: Path | None
+) -> list[tuple[str, Path]]:
+    """The check's options that apply to the spec (--map needs a workspace, --forces a path;
+    SpecError naming the option), and the file that --preloads names, if any."""
+    from preloadcli import commands
+
+    report_file = commands.preloads_report(preloads)
     workspace = loaded.spec.task.workspace
-    if margin_map and workspace is None:
+    if margin_map is not None and workspace is None:
         raise SpecError("--map: a margin map needs a task.workspace")
-    if forces and workspace is not None:
+    if forces is not None and workspace is not None:
         raise SpecError(
             "--forces: per-pose forces are written for a path; a workspace's margins at "
             "every grid pose are its margin map (--map FILE)"
         )
+    return [] if report_file is None else [("the --preloads report", report_file)]

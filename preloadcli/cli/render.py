@@ -18,13 +18,14 @@ from typing import TYPE_CHECKING, Any, TypeVar, cast
 from preloadcli.cli.app import message
 from preloadcli.cli.options import report_format_of
 from preloadcli.errors import SpecError
-from preloadcli.vocabulary import FailureReason, Method, ReportFormat, TableFormat
+from preloadcli.vocabulary import FailureReason, Method, ReportFormat, TableFormat, Verdict
 
 if TYPE_CHECKING:
     from pydantic import BaseModel
 
-    from preloadcli.commands import CheckRun, SolveRun
-    from preloadcli.reports.models import CheckReport, Report, SolveReport
+    from preloadcli.analysis.sweep import RadiusSweep
+    from preloadcli.commands import CheckRun, SolveOptions, SolveRun
+    from preloadcli.reports.models import BatchReport, CheckReport, Report, SolveReport
     from preloadcli.spec import LoadedSpec
 
 ReportType = TypeVar("ReportType", bound="BaseModel")
@@ -194,6 +195,49 @@ def counted(description: str, total: int) -> Iterator[Any]:
         yield bar
 
 
+@contextmanager
+def designs_progress(description: str, total: int) -> Iterator[Callable[[int, Any], None]]:
+    """A progress bar of ``total`` designs on stderr; yields ``advance(index, outcome)``,
+    called as each design finishes (in any order)."""
+    with counted(description, total) as bar:
+        done = [0]
+
+        def advance(index: int, outcome: Any) -> None:
+            done[0] += 1
+            bar.update(done[0], total)
+
+        yield advance
+
+
+@contextmanager
+def batch_progress(specs: int) -> Iterator[Callable[[Any], None]]:
+    """A batch's progress on stderr, one line per finished spec; yields ``advance(outcome)``."""
+    from preloadcli.reports.progress import BatchProgress
+
+    with BatchProgress(specs, sys.stderr, terminal=sys.stderr.isatty()) as bar:
+        yield bar.advance
+
+
+def batch_outputs(report: BatchReport, json_file: Path | None, junit_file: Path | None) -> None:
+    """A batch's summary table on stdout, what went wrong with each spec on stderr, and its
+    JSON and JUnit files."""
+    from preloadcli.reports.batch import render_junit, render_summary
+    from preloadcli.reports.output import to_json, write_atomic
+
+    sys.stdout.write(render_summary(report, rich=sys.stdout.isatty()))
+    for entry in report.specs:
+        if entry.verdict is not Verdict.passed:
+            for line in entry.message.splitlines():
+                message(f"{entry.path}: {entry.verdict}: {line}")
+    for option, target, writer in (
+        ("--json", json_file, to_json),
+        ("--junit", junit_file, render_junit),
+    ):
+        if target is not None:
+            write_atomic(target, writer(report), option)
+            message(f"wrote {target}")
+
+
 def certifier_progress(unit: str) -> Any:
     """The certifier's progress line on standard error when that is a terminal."""
     from preloadcli.reports.progress import CertifierProgress
@@ -217,16 +261,13 @@ def budget(
     )
 
 
-def radius_sweep(loaded: LoadedSpec, method: Method | None, objective: Any, certify: bool) -> Any:
+def radius_sweep(loaded: LoadedSpec, options: SolveOptions) -> RadiusSweep | None:
     """For a disk workspace, the preload against radius (Table 3) with a progress bar, and a
     line for each circle without a solution."""
     from preloadcli import commands
 
     sweep = progress(
-        "preload against radius",
-        lambda bar: commands.radius_sweep(
-            loaded, method=method, objective=objective, certify=certify, progress=bar
-        ),
+        "preload against radius", lambda bar: commands.radius_sweep(loaded, options, bar)
     )
     for failure in [] if sweep is None else sweep.failures:
         message(f"preload against radius: no solution for the circle of {failure}")
@@ -267,13 +308,9 @@ def certificate_messages(report: Any, result: Any) -> None:
             f"{x.where}"
         )
         return
-    why = ", ".join(certificate.reasons) or "unproven boxes"
-    raise_budget = f"; raise {certificate.raise_budget}" if certificate.raise_budget else ""
-    message(
-        f"undecided: {certificate.undecided_boxes} boxes could be proven neither way ({why})"
-        f"{raise_budget}; {100 * certificate.proven_share:.1f} % of the task-and-tolerance "
-        "volume is proven; the design is not certified"
-    )
+    from preloadcli.reports.captions import undecided_text
+
+    message(f"undecided: {undecided_text(certificate)}; the design is not certified")
     if certificate.worst_box is not None:
         message(f"what would decide the worst undecided box: {certificate.worst_box.advice}")
 

@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
-import sys
 import time
-from typing import Any
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 from preloadcli.cli import render
 from preloadcli.cli.app import app, message, run
@@ -40,12 +40,14 @@ from preloadcli.cli.options import (
     report_format_of,
     table_format_of,
 )
+from preloadcli.commands import INTERRUPTED
 from preloadcli.errors import SpecError
 from preloadcli.runs.executors import DEFAULT_RETRIES, DEFAULT_TIMEOUT
-from preloadcli.vocabulary import BatchMode, DesignFailure, PlotFormat, TableFormat, Verdict
+from preloadcli.vocabulary import BatchMode, PlotFormat, TableFormat
 
-#: The outcomes of a design that are no verdict but a failed run (the sweep exits 3).
-RUN_FAILURES = (DesignFailure.error, DesignFailure.solver_failure, DesignFailure.timeout)
+if TYPE_CHECKING:
+    from preloadcli.commands import SweepPlan
+    from preloadcli.spec import LoadedSpec
 
 
 @app.command(short_help="Solve or check many specs in parallel; summary, JSON, JUnit for CI.")
@@ -74,35 +76,21 @@ def batch(
 
     def body() -> int:
         from preloadcli import commands
-        from preloadcli.reports.batch import render_junit, render_summary
-        from preloadcli.reports.output import to_json, write_atomic
-        from preloadcli.reports.progress import BatchProgress
 
         execution = execution_of(jobs, scheduler, timeout, retries)
         specs = commands.spec_files(paths)
         if json_file is not None or junit_file is not None:
             outputs = [("--json", json_file), ("--junit", junit_file)]
             render.check_outputs(outputs, commands.batch_input_files(specs))
-        with BatchProgress(len(specs), sys.stderr, terminal=sys.stderr.isatty()) as progress:
+        with render.batch_progress(len(specs)) as advance:
             report = commands.run_batch(
-                specs, mode, execution=execution, certify=certify, progress=progress.advance
+                specs, mode, execution=execution, certify=certify, progress=advance
             )
-        sys.stdout.write(render_summary(report, rich=sys.stdout.isatty()))
-        for entry in report.specs:
-            if entry.verdict is not Verdict.passed:
-                for line in entry.message.splitlines():
-                    message(f"{entry.path}: {entry.verdict}: {line}")
-        for option, target, writer in (
-            ("--json", json_file, to_json),
-            ("--junit", junit_file, render_junit),
-        ):
-            if target is not None:
-                write_atomic(target, writer(report), option)
-                message(f"wrote {target}")
+        render.batch_outputs(report, json_file, junit_file)
         if not report.complete:
             ran = len(report.specs) + len(report.not_run)
             message(f"interrupted: {len(report.specs)} of {ran} specs had finished")
-            return 130
+            return INTERRUPTED
         return report.totals.exit_code
 
     run(body)
@@ -140,53 +128,55 @@ def sweep(
 
     def body() -> int:
         from preloadcli import commands
-        from preloadcli.reports.sweep import require_pyarrow
 
-        chosen = table_format_of(output, table_format)
-        if chosen is TableFormat.parquet:
-            require_pyarrow()
-            if output is None:
-                raise SpecError("--format parquet: needs -o FILE (Parquet is binary)")
+        chosen = _sweep_format(output, table_format)
         execution = execution_of(jobs, scheduler, timeout, retries)
         loaded = render.load(spec, allow_outside, "sweep")
         render.prepare(spec, loaded, [("--output", output)], plot, None)
-        if vary is None and loaded.spec.sweep is None:
-            raise SpecError(
-                "--vary: nothing to vary; give --vary KEY=VALUES (e.g. --vary "
-                "robot.leg_length=40mm..70mm:7) or a sweep section in the spec"
-            )
-        given = None if vary is None else pairs(vary, "--vary", "robot.leg_length=40mm..70mm:7")
-        plan = named("--vary", lambda: commands.sweep_plan(loaded, given))
+        plan = _sweep_plan(loaded, vary)
+        options = commands.DesignOptions(objective, method, certify)
         start = time.perf_counter()
-        with render.counted(f"preload sweep {plan.designs} designs", plan.designs) as bar:
-            done = [0]
-
-            def advance(index: int, outcome: Any) -> None:
-                done[0] += 1
-                bar.update(done[0], plan.designs)
-
-            report = commands.run_sweep(
-                loaded,
-                plan,
-                objective=objective,
-                method=method,
-                certify=certify,
-                execution=execution,
-                progress=advance,
-            )
+        with render.designs_progress(f"preload sweep {plan.designs} designs", plan.designs) as bar:
+            report = commands.run_sweep(loaded, plan, options, execution=execution, progress=bar)
         render.run_summary("designs", len(report.rows), time.perf_counter() - start, execution)
         shown = render.with_figures(report, plot, output, _sweep_figures(report, plot_format))
         render.write_sweep(shown, chosen, output)
         if not shown.complete:
             message(f"interrupted: {shown.totals.finished} of {shown.totals.designs} designs")
-            return 130
-        errors = sorted(set(RUN_FAILURES) & set(shown.totals.failures))
-        if errors:
-            message(f"designs ended in {', '.join(errors)}: see their rows")
+            return INTERRUPTED
+        failures = commands.run_failures(shown)
+        if failures:
+            message(f"designs ended in {', '.join(failures)}: see their rows")
             return 3
         return 0 if shown.best is not None else 1
 
     run(body, spec)
+
+
+def _sweep_format(output: Path | None, chosen: TableFormat | None) -> TableFormat:
+    """The table format of a sweep (--format, else from -o FILE); Parquet needs pyarrow and
+    -o FILE."""
+    fmt = table_format_of(output, chosen)
+    if fmt is TableFormat.parquet:
+        from preloadcli.reports.sweep import require_pyarrow
+
+        require_pyarrow()
+        if output is None:
+            raise SpecError("--format parquet: needs -o FILE (Parquet is binary)")
+    return fmt
+
+
+def _sweep_plan(loaded: LoadedSpec, vary: list[str] | None) -> SweepPlan:
+    """The sweep's plan from --vary KEY=VALUES (else the spec's sweep section)."""
+    from preloadcli import commands
+
+    if vary is None and loaded.spec.sweep is None:
+        raise SpecError(
+            "--vary: nothing to vary; give --vary KEY=VALUES (e.g. --vary "
+            "robot.leg_length=40mm..70mm:7) or a sweep section in the spec"
+        )
+    given = None if vary is None else pairs(vary, "--vary", "robot.leg_length=40mm..70mm:7")
+    return named("--vary", lambda: commands.sweep_plan(loaded, given))
 
 
 def _sweep_figures(report: Any, fmt: PlotFormat) -> Any:
@@ -253,27 +243,20 @@ def synthesize(
         render.prepare(spec, loaded, [("--output", output)], plot, None)
         given = pairs(free, "--free", "robot.leg_length=40mm..70mm")
         parameters = named("--free", lambda: commands.free_parameters(loaded, given))
+        options = commands.DesignOptions(objective, method, certify)
+        search = commands.SearchBudget(seed, generations, population)
         start = time.perf_counter()
-        budget = population * (generations + 1)
-        with render.counted(f"preload synthesize (at most {budget} designs)", budget) as bar:
+        description = f"preload synthesize (at most {search.designs} designs)"
+        with render.counted(description, search.designs) as bar:
             report = commands.run_synthesis(
-                loaded,
-                parameters,
-                objective=objective,
-                method=method,
-                certify=certify,
-                seed=seed,
-                generations=generations,
-                population=population,
-                execution=execution,
-                progress=bar.update,
+                loaded, parameters, options, search, execution=execution, progress=bar.update
             )
         render.run_summary("designs", report.evaluations, time.perf_counter() - start, execution)
         shown = render.with_figures(report, plot, output, _synthesis_figures(report, plot_format))
         render.write_synthesis(shown, chosen, output, commands.source_text(loaded))
         if not shown.complete:
             message(f"interrupted after {shown.evaluations} designs: the best so far")
-            return 130
+            return INTERRUPTED
         if not shown.best.passed:
             message("no design that passes was found within the bounds and the budget")
         return 0 if shown.best.passed else 1

@@ -1,11 +1,17 @@
 """The captions of the figures preloadcli draws, by file name (for Markdown reports and the
-figures' own titles); text only, so that a report names its figures without matplotlib."""
+figures' own titles), and the words about a result that the text and Markdown reports and the
+command line's messages share; text only, so that a report names its figures without
+matplotlib."""
 
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-__all__ = ["CAPTIONS", "figure_caption"]
+if TYPE_CHECKING:
+    from preloadcli.reports.models import CertificateReport
+
+__all__ = ["CAPTIONS", "figure_caption", "undecided_text"]
 
 #: Captions of the figures, by file stem (the Markdown report's ``![caption](path)``).
 CAPTIONS = {
@@ -38,3 +44,14 @@ def figure_caption(path: str | Path) -> str:
         if stem.startswith(prefix) and stem[len(prefix) :] in CAPTIONS:
             return CAPTIONS[stem[len(prefix) :]]
     return CAPTIONS.get(stem, stem.replace("-", " "))
+
+
+def undecided_text(certificate: CertificateReport) -> str:
+    """An undecided certificate in words: how many boxes could be proven neither way and why,
+    the budget to raise, and the share of the task-and-tolerance volume that is proven."""
+    why = ", ".join(certificate.reasons) or "unproven boxes"
+    budget = f"; raise {certificate.raise_budget}" if certificate.raise_budget else ""
+    return (
+        f"{certificate.undecided_boxes} boxes could be proven neither way ({why}){budget}; "
+        f"{100 * certificate.proven_share:.1f} % of the task-and-tolerance volume is proven"
+    )

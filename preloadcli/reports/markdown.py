@@ -13,6 +13,7 @@ import math
 from collections.abc import Sequence
 from typing import Any
 
+from preloadcli.reports.captions import undecided_text
 from preloadcli.reports.models import (
     CheckReport,
     Counterexample,
@@ -196,12 +197,9 @@ def certificate_lines(report: SolveReport | CheckReport) -> list[str]:
                 f"at {pose_text(x.pose)}{where}."
             ]
     else:
-        why = ", ".join(certificate.reasons) or "unproven boxes"
-        budget = f"; raise {certificate.raise_budget}" if certificate.raise_budget else ""
         lines = [
             f"Verdict: UNDECIDED, not proven backlash-free over the continuous task ({run}): "
-            f"{certificate.undecided_boxes} boxes could be proven neither way ({why}){budget}; "
-            f"{100 * certificate.proven_share:.1f} % of the task-and-tolerance volume is proven."
+            f"{undecided_text(certificate)}."
         ]
         box = certificate.worst_box
         if box is not None:
