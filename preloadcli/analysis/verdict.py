@@ -147,20 +147,55 @@ def judge(
     DesignVerdict
         ``passed`` is the exit-0 verdict of ``solve``, ``check`` and ``batch``.
     """
-    failing = tuple(evaluation.failing_actuators)
     lowest = min(
         [float(np.min(evaluation.min_actuator_force))]
         + [float(np.min(case.min_force)) for case in evaluation.cases]
     )
-    reasons: list[str] = []
-    kinds: list[FailureReason] = []
+    below = _below_monte_carlo_floor(evaluation, monte_carlo)
+    found = _failure_reasons(evaluation, limits, certified, effort_unit, tolerance_sample, below)
+    return DesignVerdict(
+        backlash_free=evaluation.backlash_free,
+        limits_met=limits.ok,
+        certified=certified,
+        failing_actuators=tuple(evaluation.failing_actuators),
+        min_margin_with_cases=lowest + float(evaluation.epsilon),
+        reasons=tuple(text for _, text in found),
+        tolerance_robots_failing=None
+        if tolerance_sample is None
+        else int(tolerance_sample.failing),
+        monte_carlo_backlash_free=None if below is None else not below,
+        reason_kinds=tuple(kind for kind, _ in found),
+    )
+
+
+def _below_monte_carlo_floor(
+    evaluation: Evaluation, monte_carlo: MonteCarloResult | None
+) -> list[int] | None:
+    """The actuators (1-based) that a sampled admissible wrench put below ``-epsilon`` (with
+    the force tolerance); None without Monte Carlo wrenches."""
+    if monte_carlo is None:
+        return None
+    epsilon = float(evaluation.epsilon)
+    floor = -epsilon - FORCE_TOLERANCE * max(1.0, epsilon)
+    return [i + 1 for i in range(3) if monte_carlo.lowest_force[i] < floor]
+
+
+def _failure_reasons(
+    evaluation: Evaluation,
+    limits: LimitsCheck,
+    certified: bool | None,
+    effort_unit: str,
+    tolerance_sample: ToleranceSample | None,
+    below_floor: list[int] | None,
+) -> list[tuple[FailureReason, str]]:
+    """Why a design does not pass, each reason with its kind, in the order of :func:`judge`."""
+    found: list[tuple[FailureReason, str]] = []
 
     def say(kind: FailureReason, text: str) -> None:
-        kinds.append(kind)
-        reasons.append(text)
+        found.append((kind, text))
 
     if not evaluation.backlash_free:
-        actuators = ", ".join(str(i) for i in failing)
+        actuators = ", ".join(str(i) for i in evaluation.failing_actuators)
         say(
             FailureReason.backlash,
             f"backlash possible: actuator(s) {actuators} fall below -epsilon",
@@ -176,28 +211,20 @@ def judge(
             FailureReason.spring_torque,
             "a spring torque leaves limits.min_spring_torque / limits.max_spring_torque",
         )
-    robots_failing = None if tolerance_sample is None else int(tolerance_sample.failing)
-    if tolerance_sample is not None and robots_failing:
+    if tolerance_sample is not None and tolerance_sample.failing:
         below = "have backlash" if limits.margin <= 0 else "fall short of limits.margin"
         say(
             FailureReason.tolerances,
-            f"{robots_failing} of {tolerance_sample.robots} manufactured robots drawn within "
-            f"the tolerances can {below} at the sampled poses (worst margin "
+            f"{int(tolerance_sample.failing)} of {tolerance_sample.robots} manufactured robots "
+            f"drawn within the tolerances can {below} at the sampled poses (worst margin "
             f"{tolerance_sample.worst_margin:.6g} {effort_unit})",
         )
-    wrenches_free = None
-    if monte_carlo is not None:
-        epsilon = float(evaluation.epsilon)
-        floor = -epsilon - FORCE_TOLERANCE * max(1.0, epsilon)
-        below_floor = [i + 1 for i in range(3) if monte_carlo.lowest_force[i] < floor]
-        wrenches_free = not below_floor
-        if below_floor and evaluation.backlash_free:  # else said above, as backlash
-            actuators = ", ".join(str(i) for i in below_floor)
-            say(
-                FailureReason.monte_carlo,
-                f"backlash found by Monte Carlo: a sampled admissible wrench puts actuator(s) "
-                f"{actuators} below -epsilon",
-            )
+    if below_floor and evaluation.backlash_free:  # else said above, as backlash
+        say(
+            FailureReason.monte_carlo,
+            f"backlash found by Monte Carlo: a sampled admissible wrench puts actuator(s) "
+            f"{', '.join(str(i) for i in below_floor)} below -epsilon",
+        )
     if not limits.meets_travel_limits:
         say(
             FailureReason.spring_travel,
@@ -208,22 +235,12 @@ def judge(
     if limits.springs is not None:
         for text in limits.springs.reasons:
             say(FailureReason.spring_part, text)
-    if certified is False and not reasons:  # a sampled failure already says why
+    if certified is False and not found:  # a sampled failure already says why
         say(
             FailureReason.not_certified,
             "not certified over the continuous task (see the certificate)",
         )
-    return DesignVerdict(
-        backlash_free=evaluation.backlash_free,
-        limits_met=limits.ok,
-        certified=certified,
-        failing_actuators=failing,
-        min_margin_with_cases=lowest + float(evaluation.epsilon),
-        reasons=tuple(reasons),
-        tolerance_robots_failing=robots_failing,
-        monte_carlo_backlash_free=wrenches_free,
-        reason_kinds=tuple(kinds),
-    )
+    return found
 
 
 class Judged:
