@@ -3,9 +3,9 @@ functions and renders what it returns (a script calls :mod:`preloadcli.api` inst
 
 They sit beside :mod:`preloadcli.api`, on the same layer: each returns the command's report
 together with the analysis result that its figures and per-pose side tables are drawn from,
-and the exit code of its verdict; they know no option of the command line. Input files are
-told apart here (a ``--preloads`` value naming a report or giving torques), and so are the
-files a run reads (so that no output overwrites one).
+and the exit code of its verdict; they name no option of the command line. Input files are
+told apart here (a preloads text naming a report or giving torques), and so are the files a
+run reads (so that no output overwrites one).
 """
 
 from __future__ import annotations
@@ -317,25 +317,20 @@ def preloads_report(text: str | None) -> Path | None:
     return Path(text)
 
 
-def design_preloads(loaded: LoadedSpec, text: str | None) -> DesignPreloads | None:
+def design_preloads(text: str | None, source: str) -> DesignPreloads | None:
     """The design a preloads text gives: a solve report's preloads and home pose
-    (:func:`preloads_report`), or three torques ``"T1,T2,T3"`` (units allowed); None for the
-    spec's design section. SpecError where neither is given."""
+    (:func:`preloads_report`), or three torques ``"T1,T2,T3"`` (units allowed) that ``source``
+    names; None for no text (the spec's design section)."""
     import dataclasses
 
     from preloadcli import analysis
 
     if text is None:
-        if loaded.spec.design is None:
-            raise SpecError(
-                "design: missing; give --preloads T1,T2,T3 (or a solve report .json) or a "
-                "design section with preloads or assembly_angles"
-            )
         return None
     report = preloads_report(text)
     if report is not None:
         return analysis.preloads_from_report(report)
-    return dataclasses.replace(analysis.preloads_from_text(text), source="the --preloads option")
+    return dataclasses.replace(analysis.preloads_from_text(text), source=source)
 
 
 @dataclass(frozen=True)

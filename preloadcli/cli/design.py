@@ -35,6 +35,7 @@ from preloadcli.vocabulary import PlotFormat, PsiMode
 if TYPE_CHECKING:
     from pathlib import Path
 
+    from preloadcli.analysis import DesignPreloads
     from preloadcli.spec import LoadedSpec
 
 
@@ -132,7 +133,7 @@ def check(
         outputs = [("--output", output), ("--map", margin_map), ("--forces", forces_file)]
         read = _check_inputs(loaded, preloads, margin_map, forces_file)
         render.prepare(spec, loaded, outputs, plot, (output, report_format), read)
-        design = commands.design_preloads(loaded, preloads)
+        design = _design(loaded, preloads)
         with render.long_evaluation(loaded, "checking", counted=True) as bar:
             checked = commands.run_check(
                 loaded,
@@ -172,3 +173,16 @@ def _check_inputs(
             "every grid pose are its margin map (--map FILE)"
         )
     return [] if report_file is None else [("the --preloads report", report_file)]
+
+
+def _design(loaded: LoadedSpec, preloads: str | None) -> DesignPreloads | None:
+    """The design that --preloads gives (a solve report's, or torques), None for the spec's
+    design section; SpecError where there is neither."""
+    from preloadcli import commands
+
+    if preloads is None and loaded.spec.design is None:
+        raise SpecError(
+            "design: missing; give --preloads T1,T2,T3 (or a solve report .json) or a "
+            "design section with preloads or assembly_angles"
+        )
+    return commands.design_preloads(preloads, "the --preloads option")
