@@ -19,7 +19,6 @@ MAX_FUNCTION_LINES = 80
 #: Modules still over the limit (issue 22: split them).
 LONG_MODULES = {
     "analysis/design.py",
-    "cli.py",
     "reports/markdown.py",
 }
 
@@ -34,15 +33,7 @@ LONG_FUNCTIONS = {
     "analysis/studies.py:nearest_singularity",
     "analysis/studies.py:stiffness_study",
     "analysis/sweep.py:radius_sweep",
-    "analysis/verdict.py:judge",
     "analysis/verification.py:check",
-    "cli.py:batch",
-    "cli.py:body",
-    "cli.py:check",
-    "cli.py:solve",
-    "cli.py:statics",
-    "cli.py:sweep",
-    "cli.py:synthesize",
     "core/compiled_kernel.py:check_chunks",
     "core/compiled_kernel.py:compiled_check",
     "core/kernel.py:_chunk",

@@ -21,7 +21,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from preloadcli.analysis.model import FORCE_TOLERANCE
-from preloadcli.vocabulary import VerdictScope
+from preloadcli.vocabulary import FailureReason, VerdictScope
 
 if TYPE_CHECKING:
     from preloadcli.analysis.certification import CertificationResult, ToleranceSample
@@ -69,6 +69,8 @@ class DesignVerdict:
     reasons : tuple of str
         Why the design does not pass, one line each; empty when it passes. A margin short of
         the default ``limits.margin`` of 0 is backlash and said once, as backlash.
+    reason_kinds : tuple of FailureReason
+        What each of ``reasons`` is, in the same order.
     tolerance_robots_failing : int or None
         Of the manufactured robots drawn within the tolerances, how many fall below
         ``-epsilon + limits.margin`` somewhere on the sampled task; None where none were drawn.
@@ -85,6 +87,7 @@ class DesignVerdict:
     reasons: tuple[str, ...]
     tolerance_robots_failing: int | None = None
     monte_carlo_backlash_free: bool | None = None
+    reason_kinds: tuple[FailureReason, ...] = ()
 
     @property
     def passed(self) -> bool:
@@ -144,60 +147,100 @@ def judge(
     DesignVerdict
         ``passed`` is the exit-0 verdict of ``solve``, ``check`` and ``batch``.
     """
-    failing = tuple(evaluation.failing_actuators)
     lowest = min(
         [float(np.min(evaluation.min_actuator_force))]
         + [float(np.min(case.min_force)) for case in evaluation.cases]
     )
-    reasons = []
-    if not evaluation.backlash_free:
-        actuators = ", ".join(str(i) for i in failing)
-        reasons.append(f"backlash possible: actuator(s) {actuators} fall below -epsilon")
-    if not limits.meets_margin and (evaluation.backlash_free or limits.margin > 0):
-        reasons.append(
-            f"margin {limits.min_margin:.6g} {effort_unit} is below the required limits.margin "
-            f"{limits.margin:g} {effort_unit}"
-        )
-    if not limits.meets_torque_limits:
-        reasons.append("a spring torque leaves limits.min_spring_torque / limits.max_spring_torque")
-    robots_failing = None if tolerance_sample is None else int(tolerance_sample.failing)
-    if tolerance_sample is not None and robots_failing:
-        below = "have backlash" if limits.margin <= 0 else "fall short of limits.margin"
-        reasons.append(
-            f"{robots_failing} of {tolerance_sample.robots} manufactured robots drawn within "
-            f"the tolerances can {below} at the sampled poses (worst margin "
-            f"{tolerance_sample.worst_margin:.6g} {effort_unit})"
-        )
-    wrenches_free = None
-    if monte_carlo is not None:
-        epsilon = float(evaluation.epsilon)
-        floor = -epsilon - FORCE_TOLERANCE * max(1.0, epsilon)
-        below_floor = [i + 1 for i in range(3) if monte_carlo.lowest_force[i] < floor]
-        wrenches_free = not below_floor
-        if below_floor and evaluation.backlash_free:  # else said above, as backlash
-            actuators = ", ".join(str(i) for i in below_floor)
-            reasons.append(
-                f"backlash found by Monte Carlo: a sampled admissible wrench puts actuator(s) "
-                f"{actuators} below -epsilon"
-            )
-    if not limits.meets_travel_limits:
-        reasons.append("a spring's travel over the task exceeds limits.max_spring_travel")
-    if not limits.meets_assembly_limits:
-        reasons.append("an assembly angle exceeds limits.max_assembly_angle")
-    if limits.springs is not None:
-        reasons.extend(limits.springs.reasons)
-    if certified is False and not reasons:  # a sampled failure already says why
-        reasons.append("not certified over the continuous task (see the certificate)")
+    below = _below_monte_carlo_floor(evaluation, monte_carlo)
+    found = _failure_reasons(evaluation, limits, certified, effort_unit, tolerance_sample, below)
     return DesignVerdict(
         backlash_free=evaluation.backlash_free,
         limits_met=limits.ok,
         certified=certified,
-        failing_actuators=failing,
+        failing_actuators=tuple(evaluation.failing_actuators),
         min_margin_with_cases=lowest + float(evaluation.epsilon),
-        reasons=tuple(reasons),
-        tolerance_robots_failing=robots_failing,
-        monte_carlo_backlash_free=wrenches_free,
+        reasons=tuple(text for _, text in found),
+        tolerance_robots_failing=None
+        if tolerance_sample is None
+        else int(tolerance_sample.failing),
+        monte_carlo_backlash_free=None if below is None else not below,
+        reason_kinds=tuple(kind for kind, _ in found),
     )
+
+
+def _below_monte_carlo_floor(
+    evaluation: Evaluation, monte_carlo: MonteCarloResult | None
+) -> list[int] | None:
+    """The actuators (1-based) that a sampled admissible wrench put below ``-epsilon`` (with
+    the force tolerance); None without Monte Carlo wrenches."""
+    if monte_carlo is None:
+        return None
+    epsilon = float(evaluation.epsilon)
+    floor = -epsilon - FORCE_TOLERANCE * max(1.0, epsilon)
+    return [i + 1 for i in range(3) if monte_carlo.lowest_force[i] < floor]
+
+
+def _failure_reasons(
+    evaluation: Evaluation,
+    limits: LimitsCheck,
+    certified: bool | None,
+    effort_unit: str,
+    tolerance_sample: ToleranceSample | None,
+    below_floor: list[int] | None,
+) -> list[tuple[FailureReason, str]]:
+    """Why a design does not pass, each reason with its kind, in the order of :func:`judge`."""
+    found: list[tuple[FailureReason, str]] = []
+
+    def say(kind: FailureReason, text: str) -> None:
+        found.append((kind, text))
+
+    if not evaluation.backlash_free:
+        actuators = ", ".join(str(i) for i in evaluation.failing_actuators)
+        say(
+            FailureReason.backlash,
+            f"backlash possible: actuator(s) {actuators} fall below -epsilon",
+        )
+    if not limits.meets_margin and (evaluation.backlash_free or limits.margin > 0):
+        say(
+            FailureReason.margin,
+            f"margin {limits.min_margin:.6g} {effort_unit} is below the required limits.margin "
+            f"{limits.margin:g} {effort_unit}",
+        )
+    if not limits.meets_torque_limits:
+        say(
+            FailureReason.spring_torque,
+            "a spring torque leaves limits.min_spring_torque / limits.max_spring_torque",
+        )
+    if tolerance_sample is not None and tolerance_sample.failing:
+        below = "have backlash" if limits.margin <= 0 else "fall short of limits.margin"
+        say(
+            FailureReason.tolerances,
+            f"{int(tolerance_sample.failing)} of {tolerance_sample.robots} manufactured robots "
+            f"drawn within the tolerances can {below} at the sampled poses (worst margin "
+            f"{tolerance_sample.worst_margin:.6g} {effort_unit})",
+        )
+    if below_floor and evaluation.backlash_free:  # else said above, as backlash
+        say(
+            FailureReason.monte_carlo,
+            f"backlash found by Monte Carlo: a sampled admissible wrench puts actuator(s) "
+            f"{', '.join(str(i) for i in below_floor)} below -epsilon",
+        )
+    if not limits.meets_travel_limits:
+        say(
+            FailureReason.spring_travel,
+            "a spring's travel over the task exceeds limits.max_spring_travel",
+        )
+    if not limits.meets_assembly_limits:
+        say(FailureReason.assembly_angle, "an assembly angle exceeds limits.max_assembly_angle")
+    if limits.springs is not None:
+        for text in limits.springs.reasons:
+            say(FailureReason.spring_part, text)
+    if certified is False and not found:  # a sampled failure already says why
+        say(
+            FailureReason.not_certified,
+            "not certified over the continuous task (see the certificate)",
+        )
+    return found
 
 
 class Judged:

@@ -50,6 +50,7 @@ from preloadcli.errors import FileError, OptionError, SpecError
 from preloadcli.spec import LoadedSpec, Spec
 from preloadcli.spec.files import MAX_REPORT_BYTES, read_input
 from preloadcli.spec.text import count_text, describe
+from preloadcli.vocabulary import NoteSeverity
 
 
 @dataclass(frozen=True)
@@ -312,6 +313,8 @@ class CheckResult(MountedDesign):
         With ``certify``: the certificate over the continuous task and the tolerances.
     tolerance_sample : ToleranceSample or None
         With ``tolerance_samples``: manufactured robots checked at the sampled poses.
+    note_severities : tuple of NoteSeverity
+        What each of ``notes`` is, in the same order: information or a warning.
     """
 
     name: str
@@ -332,6 +335,13 @@ class CheckResult(MountedDesign):
     notes: tuple[str, ...] = field(default=())
     certification: CertificationResult | None = None
     tolerance_sample: ToleranceSample | None = None
+    note_severities: tuple[NoteSeverity, ...] = ()
+
+    @property
+    def warnings(self) -> tuple[str, ...]:
+        """The notes that are warnings (the command line repeats them on standard error)."""
+        pairs = zip(self.notes, self.note_severities, strict=True)
+        return tuple(note for note, severity in pairs if severity is NoteSeverity.warning)
 
     @property
     def task(self) -> TaskSummary:
@@ -513,7 +523,8 @@ def check(
         raise OptionError("monte_carlo", monte_carlo, "must be >= 0")
     chosen = design if design is not None else preloads_from_spec(spec)
     task, poses, grid_size = task_with_boundary(loaded, "check")
-    notes = []
+    notes: list[str] = []
+    severities: list[NoteSeverity] = []
     own_home = tasks.home_pose(spec.task, task.poses)  # the task's own, without a design
     if spec.design is not None and spec.design.home_pose is not None:
         home = np.asarray(spec.design.home_pose, dtype=np.float64)
@@ -522,6 +533,7 @@ def check(
         home = chosen.home_pose
         home_source = f"the home pose of {chosen.source}"
         if not np.allclose(home, own_home, rtol=0, atol=1e-12):
+            severities.append(NoteSeverity.warning)
             notes.append(
                 f"Warning: the springs are mounted at the home pose of {chosen.source}, "
                 f"{describe_pose(home)}, where its preloads are stated, not at this spec's "
@@ -538,6 +550,7 @@ def check(
         ours = spec.model_dump(mode="json")
         differ = [key for key in ("robot", "springs") if chosen.report_spec.get(key) != ours[key]]
         if differ:
+            severities.append(NoteSeverity.warning)
             notes.append(
                 f"Warning: the {' and '.join(differ)} of {chosen.source} differ from this "
                 "spec's; its preloads are checked on this spec's robot and springs."
@@ -546,6 +559,7 @@ def check(
     boundary = None
     if grid_size:
         assert spec.task.workspace is not None
+        severities.append(NoteSeverity.information)
         notes.append(
             f"Workspace: {grid_size} grid poses at {spec.task.workspace.resolution * 1e3:g} mm "
             f"and {len(poses) - grid_size} boundary poses evaluated."
@@ -632,4 +646,5 @@ def check(
         notes=tuple(notes),
         certification=certification,
         tolerance_sample=sampled_tolerances,
+        note_severities=tuple(severities),
     )
