@@ -1,6 +1,6 @@
 """The certifier against a check at 100x the samples: random robots, wrench sets and tasks.
 
-Shared by ``tests/test_certify_soundness.py`` (a few seeded cases) and
+Shared by ``tests/e2e/test_certify_soundness.py`` (a few seeded cases) and
 ``benchmarks/certify_campaign.py`` (the full campaign, ``--cases N``). Each case draws a random
 spec (:func:`tests.soundness.random_spec`: random working modes, a path or a small workspace with
 or without an orientation range, every kind of wrench set with offsets and cases), solves its

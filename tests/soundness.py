@@ -7,8 +7,8 @@ Eq. 20, ``w' + J^T tau_p + J^T J_psi_q^T tau_s = 0``, solved with ``numpy.linalg
 sampled wrench; spring torques ``tau_s = preload - K_S (psi - psi_home)``. Admissible wrenches
 are sampled from each set's definition (inside and on the boundary, plus the offset).
 
-Used by ``tests/test_soundness.py`` (a small seeded run) and ``benchmarks/soundness_campaign.py``
-(a large one).
+Used by ``tests/e2e/test_soundness.py`` (a small seeded run) and
+``benchmarks/soundness_campaign.py`` (a large one).
 """
 
 from __future__ import annotations

@@ -58,8 +58,8 @@ def test_the_certified_design_meets_every_row_of_its_cover_and_is_certified() ->
 
 def test_a_box_without_rows_at_the_smallest_width_is_a_solver_error() -> None:
     """A segment at -50 deg that crosses the robot's direct singularity twice between its two
-    samples (tests/test_certify.py): a box over the crossing never gives rows (det J may vanish
-    in it), so with a smallest width of half the segment the design fails at once, with a
+    samples (tests/analysis/test_certify.py): a box over the crossing never gives rows (det J
+    may vanish in it), so with a smallest width of half the segment the design fails at once, with a
     SolverError that says why."""
     data = _path(2)
     data["task"] = {

@@ -13,7 +13,7 @@ from preloadcli.cli import app
 from preloadcli.spec import load_spec, spec_from_dict
 from preloadcli.spec.plausibility import robot_lengths
 from tests.conftest import ROOT, SPECS
-from tests.test_spec import EXAMPLE
+from tests.spec.test_spec import EXAMPLE
 
 runner = CliRunner()
 

@@ -123,7 +123,8 @@ def test_every_figure_of_the_docs_is_listed_with_its_command() -> None:
 def test_each_figure_command_runs_and_draws_its_figures(tmp_path: Path) -> None:
     """Each command of the table, run into a temporary folder, writes the figures listed for it
     (the disk on a coarser grid and without the certificate, to keep this fast; the figure
-    kinds themselves are tested in tests/test_plots.py and tests/test_figure_contents.py)."""
+    kinds themselves are tested in tests/reports/test_plots.py and
+    tests/reports/test_figure_contents.py)."""
     pytest.importorskip("matplotlib")
     by_command: dict[str, list[str]] = {}
     for figure, command in _figure_table().items():

@@ -14,8 +14,8 @@ import pytest
 from typer.testing import CliRunner
 
 from preloadcli.cli import app
+from tests.analysis.test_dynamics import TABLE_2, _spec, _write
 from tests.conftest import SPECS
-from tests.test_dynamics import TABLE_2, _spec, _write
 
 runner = CliRunner()
 

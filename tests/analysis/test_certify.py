@@ -1,7 +1,7 @@
 """Issue 12: certified verdicts over the continuous task and the tolerances.
 
 Each test is one point of the issue's acceptance; the soundness campaign against checks at 100x
-the samples is ``tests/test_certify_soundness.py`` (and ``benchmarks/certify_campaign.py``).
+the samples is ``tests/e2e/test_certify_soundness.py`` (and ``benchmarks/certify_campaign.py``).
 """
 
 from __future__ import annotations
@@ -244,7 +244,7 @@ def _segment_at_minus_50_deg(folder: Path, start: list[str], end: list[str], sam
 def test_a_crossed_singularity_is_refused_by_check_certify(tmp_path: Path) -> None:
     """A segment across the direct singularity of the Sec. 6.2 robot at -50 deg (between its
     samples): check --certify refuses it (exit 2) naming the singularity, as the sampled check
-    and solve do (tests/test_crossings.py)."""
+    and solve do (tests/analysis/test_crossings.py)."""
     spec = _segment_at_minus_50_deg(tmp_path, ["10 mm", "0 mm"], ["18 mm", "0 mm"], 5)
     result = runner.invoke(
         app, ["check", str(spec), "--preloads", ",".join(map(str, TABLE_2)), "--certify"]
