@@ -18,16 +18,15 @@ MAX_FUNCTION_LINES = 80
 
 #: Modules still over the limit (issue 22: split them).
 LONG_MODULES = {
-    "analysis/design.py",
     "reports/markdown.py",
 }
 
 #: Functions still over the limit, as ``module:function`` (issue 22: split them).
 LONG_FUNCTIONS = {
-    "analysis/design.py:_robust_workspace",
+    "analysis/paper_design.py:solve_paper",
+    "analysis/robust_design.py:_robust_workspace",
+    "analysis/robust_design.py:solve_robust",
     "analysis/design.py:solve",
-    "analysis/design.py:solve_paper",
-    "analysis/design.py:solve_robust",
     "analysis/evaluation.py:evaluate_design_fast",
     "analysis/springs.py:check_springs",
     "analysis/studies.py:nearest_singularity",

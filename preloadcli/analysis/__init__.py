@@ -17,15 +17,7 @@ The package: :mod:`~preloadcli.analysis.model` (poses, Jacobians, validation),
 :mod:`~preloadcli.analysis.drawing` (the robot at a pose, for figures).
 """
 
-from preloadcli.analysis.design import (
-    ActiveConstraint,
-    Requirement,
-    RobustDetails,
-    SolveResult,
-    solve,
-    solve_paper,
-    solve_robust,
-)
+from preloadcli.analysis.design import solve
 from preloadcli.analysis.evaluation import (
     CaseResult,
     Evaluation,
@@ -46,6 +38,14 @@ from preloadcli.analysis.model import (
     strokes_of,
     task_poses_of,
     wrench_set_of,
+)
+from preloadcli.analysis.paper_design import solve_paper
+from preloadcli.analysis.robust_design import solve_robust
+from preloadcli.analysis.solve_results import (
+    ActiveConstraint,
+    Requirement,
+    RobustDetails,
+    SolveResult,
 )
 from preloadcli.analysis.verdict import DesignVerdict, judge
 from preloadcli.analysis.verification import (

@@ -1,0 +1,219 @@
+"""The paper's algorithm (Sec. 4, Eq. 31): the preload each spring needs over the scanned poses."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from preloadcli import tasks
+from preloadcli.analysis.evaluation import (
+    check_limits,
+    evaluate_design,
+    evaluate_design_fast,
+)
+from preloadcli.analysis.model import (
+    PoseModel,
+    build_model,
+    check_crossings,
+    home_spring_angles,
+    locate_pose,
+    pose_budget,
+    task_poses_of,
+    workspace_edge,
+    wrench_set_of,
+)
+from preloadcli.analysis.motion import has_motion
+from preloadcli.analysis.solve_results import Requirement, SolveResult
+from preloadcli.core.preload import KKTRequirement, PaperPreload, kkt_requirements, paper_preload
+from preloadcli.core.robot import (
+    FloatArray,
+)
+from preloadcli.errors import SpecError, TaskError
+from preloadcli.spec import LoadedSpec, Spec
+from preloadcli.vocabulary import Method, PsiMode
+
+
+def _scan_poses(loaded: LoadedSpec, psi_mode: PsiMode, steps: int) -> tuple[FloatArray, bool]:
+    """The poses the paper's algorithm scans, and whether they are ordered along a path."""
+    spec = loaded.spec
+    task = spec.task
+    budget, source = pose_budget(spec, "solve")
+    if task.path is not None:
+        path = task.path
+        if psi_mode == PsiMode.integrated and path.csv is None:
+            closed = path.circle is not None or (path.polyline is not None and path.polyline.closed)
+            samples = steps if closed else steps + 1  # a closed path's last step returns to start
+            poses = tasks.task_poses(
+                task.model_copy(update={"path": path.model_copy(update={"samples": samples})}),
+                loaded.base_dir,
+                max_poses=budget,
+                budget_source=source,
+            )
+            return poses.poses, True
+        return tasks.task_poses(task, loaded.base_dir, budget, source).poses, True
+    assert task.workspace is not None
+    return workspace_edge(task.workspace), False
+
+
+def solve_paper(
+    loaded: LoadedSpec, *, psi_mode: PsiMode | str | None = None, steps: int | None = None
+) -> SolveResult:
+    """Required preloads by the paper's algorithm (Sec. 4) and the margins of that design.
+
+    Parameters
+    ----------
+    loaded : LoadedSpec
+        The spec and the folder its relative file names refer to.
+    psi_mode : {"exact", "integrated"}, optional
+        Overrides ``analysis.psi_mode``.
+    steps : int, optional
+        Overrides ``analysis.integration_steps``.
+
+    Notes
+    -----
+    Path: every pose of the path is scanned (Sec. 4.1); Eq. 31 refers the spring travel to the
+    home pose (the path's first pose unless ``task.home_pose`` is given). Workspace: the paper's
+    reading of Sec. 4.2, the boundary is scanned as a path (at each orientation sample); the home
+    pose is included in the spring-travel maximum so that Eq. 31's travel is never negative. The
+    margins are then evaluated with exact kinematics over the whole task (the path as sampled in
+    the spec; for a workspace its grid and its boundary).
+    """
+    spec = loaded.spec
+    mode = spec.analysis.psi_mode if psi_mode is None else PsiMode.parse(psi_mode, "psi_mode")
+    n_steps = steps if steps is not None else spec.analysis.integration_steps
+    if n_steps < 2:
+        raise SpecError(f"integration steps {n_steps}: must be >= 2")
+    if mode is PsiMode.integrated and spec.task.path is None:
+        raise SpecError("analysis.psi_mode: integrated applies to a task.path only")
+    if mode is PsiMode.integrated and spec.robot.architecture != "3-PRR":
+        raise SpecError(
+            "analysis.psi_mode: integrated (the paper's diagnostic) applies to a 3-PRR only, "
+            f"not a {spec.robot.architecture}; use exact"
+        )
+    reason = paper_method_refuses(spec)
+    if reason:
+        raise SpecError(f"method paper: {reason}; use method robust")
+    task_poses = task_poses_of(loaded, "solve")
+    home_pose = tasks.home_pose(spec.task, task_poses.poses)
+    psi_home = home_spring_angles(spec, home_pose)
+    stiffness = np.asarray(spec.springs.stiffness, dtype=np.float64)
+
+    scan, ordered = _scan_poses(loaded, mode, n_steps)
+    scan_model = build_model(
+        spec,
+        scan,
+        psi_home,
+        ordered=ordered,
+        label="scanned pose",
+        integrated=mode is PsiMode.integrated,
+    )
+    kkt, eq31 = paper_requirement(spec, scan, scan_model, ordered, psi_home)
+
+    if task_poses.kind == "workspace":
+        verify_poses = np.concatenate([task_poses.poses, scan], axis=0)
+    else:
+        verify_poses = task_poses.poses
+    if task_poses.kind == "workspace":  # the whole grid: through the fast check kernel
+        evaluation = evaluate_design_fast(
+            spec, verify_poses, home_pose, psi_home, eq31.preloads, ordered=False, times=None
+        )
+        check_crossings(spec, task_poses, verify_poses, len(task_poses), evaluation.det)
+    else:
+        if mode is PsiMode.exact and np.array_equal(scan, verify_poses):
+            verify = (
+                scan_model  # the path scanned as sampled: its model, validated the stricter way
+            )
+        else:
+            verify = build_model(spec, verify_poses, psi_home, ordered=True, springs_needed=False)
+        check_crossings(spec, task_poses, verify_poses, 0, verify.det)
+        evaluation = evaluate_design(
+            verify,
+            stiffness,
+            eq31.preloads,
+            psi_home,
+            wrench_set_of(spec),
+            spec.actuators.epsilon,
+            np.asarray(spec.wrench.cases, dtype=np.float64).reshape(-1, 3),
+        )
+    notes = []
+    if mode is PsiMode.integrated:
+        notes.append(
+            f"Diagnostic integrated-psi mode: spring angles by forward Euler of Eq. 9 over "
+            f"{n_steps} steps of the path (conventions.md, 'How close'); the margins use exact "
+            "kinematics."
+        )
+    if task_poses.kind == "workspace":
+        notes.append(
+            "Workspace: preloads from its boundary scanned as a path (the paper's Sec. 4.2); "
+            "margins evaluated over the whole grid and the boundary."
+        )
+    return SolveResult(
+        name=spec.name,
+        method=Method.paper,
+        psi_mode=mode,
+        integration_steps=n_steps if mode is PsiMode.integrated else None,
+        task_kind=task_poses.kind,
+        home_pose=home_pose,
+        home_pose_source=tasks.home_pose_source(spec.task),
+        psi_home=psi_home,
+        preloads=eq31.preloads,
+        assembly_angles=eq31.assembly_angles,
+        stiffness=stiffness,
+        requirement=Requirement(
+            poses=scan,
+            kkt=kkt,
+            eq31=eq31,
+            psi=scan_model.psi,
+            stiffness=stiffness,
+            home_pose=home_pose,
+            psi_home=psi_home,
+        ),
+        evaluation=evaluation,
+        spec=spec,
+        limits=check_limits(
+            spec,
+            evaluation,
+            preloads=eq31.preloads,
+            home_pose=home_pose,
+            ordered=task_poses.kind == "path",
+        ),
+        notes=tuple(notes),
+    )
+
+
+def paper_method_refuses(spec: Spec) -> str:
+    """Why the paper's algorithm does not apply to a spec's wrench set ("" when it does)."""
+    if spec.wrench.kind != "norm_bound":
+        return (
+            "the paper's algorithm (Eqs. 22-30) needs a norm-bound wrench set "
+            f"(wrench.norm_bound or wrench.reference), not wrench.{spec.wrench.kind}"
+        )
+    if np.any(np.asarray(spec.wrench.offset) != 0.0):
+        return "wrench.offset is not part of the paper's algorithm"
+    if has_motion(spec):
+        return "mass properties (the dynamics) are not part of the paper's algorithm"
+    return ""
+
+
+def paper_requirement(
+    spec: Spec, scan: FloatArray, scan_model: PoseModel, ordered: bool, psi_home: FloatArray
+) -> tuple[KKTRequirement, PaperPreload]:
+    """The paper's per-pose requirement over its scan (Eqs. 22-30) and the preloads of Eq. 31.
+
+    Raises
+    ------
+    TaskError
+        A scanned pose where the Lagrangian problem has no stationary point.
+    """
+    stiffness = np.asarray(spec.springs.stiffness, dtype=np.float64)
+    kkt = kkt_requirements(
+        scan_model.j, scan_model.j_psi_q, stiffness, spec.actuators.epsilon, spec.wrench.bound
+    )
+    missing = ~np.all(np.isfinite(kkt.dzeta), axis=-1)
+    if np.any(missing):
+        index = int(np.argmax(missing))
+        raise TaskError(
+            f"{locate_pose('scanned pose', index, len(scan), scan[index])}: the paper's Lagrangian "
+            "problem (Eqs. 22-30) has no stationary point here"
+        )
+    psi_for_travel = scan_model.psi if ordered else np.vstack([scan_model.psi, psi_home])
+    return kkt, paper_preload(kkt.dzeta, psi_for_travel, psi_home, stiffness)
