@@ -18,7 +18,6 @@ MAX_FUNCTION_LINES = 80
 
 #: Modules still over the limit (issue 22: split them).
 LONG_MODULES = {
-    "reports/markdown.py",
 }
 
 #: Functions still over the limit, as ``module:function`` (issue 22: split them).

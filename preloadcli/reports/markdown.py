@@ -4,6 +4,9 @@ Both render the report models of :mod:`preloadcli.reports.models`, the same obje
 report serialises, in the units designers read (mm, deg, N, N m). A ``solve`` or ``check``
 report shows the design, its margins and its verdict; a ``statics`` or ``stiffness`` report
 shows the summary of its per-pose series (JSON has the arrays).
+
+The tables and lines of a design and the number formats they share are in
+:mod:`preloadcli.reports.design_tables`.
 """
 
 from __future__ import annotations
@@ -11,9 +14,28 @@ from __future__ import annotations
 import io
 import math
 from collections.abc import Sequence
-from typing import Any
 
 from preloadcli.reports.captions import undecided_text
+from preloadcli.reports.design_tables import (
+    StudyReport,
+    Table,
+    case_table,
+    changes_sign,
+    design_table,
+    effort_words,
+    free_text,
+    home_line,
+    margin_table,
+    markdown_table,
+    method_line,
+    part_line,
+    part_table,
+    pose_text,
+    report_title,
+    spring_angle_line,
+    spring_table,
+    wrench_text,
+)
 from preloadcli.reports.models import (
     CheckReport,
     Counterexample,
@@ -21,12 +43,11 @@ from preloadcli.reports.models import (
     Report,
     RobustReport,
     SolveReport,
-    SpringLimitReport,
     StaticsReport,
     StiffnessReport,
 )
-from preloadcli.solvers.robust import PRELOAD_DECIMALS, angle_decimals
-from preloadcli.spec.text import printable, terminal_safe
+from preloadcli.solvers.robust import PRELOAD_DECIMALS
+from preloadcli.spec.text import terminal_safe
 
 __all__ = [
     "Table",
@@ -37,55 +58,10 @@ __all__ = [
     "wrench_text",
 ]
 
-Table = tuple[list[str], list[list[str]]]
-"""A table: its header and its rows, cells as text."""
-
-StudyReport = StaticsReport | StiffnessReport
-
-
-def pose_text(pose: Sequence[float]) -> str:
-    """``[x, y, theta]`` in SI as ``(10.000 mm, 0.000 mm, 0.00 deg)``."""
-    x, y, theta = pose
-    return f"({x * 1e3:.3f} mm, {y * 1e3:.3f} mm, {math.degrees(theta):.2f} deg)"
-
-
-def wrench_text(wrench: Sequence[float]) -> str:
-    """``[fx, fy, mz]`` as ``[0.000, 0.000, 1.730]`` (the header says [N, N, N m])."""
-    return "[" + ", ".join(f"{value:.3f}" for value in wrench) + "]"
-
-
-def markdown_table(table: Table) -> str:
-    """A table as Markdown (a header row, a rule, one row per line)."""
-    header, rows = table
-    lines = ["| " + " | ".join(header) + " |", "|" + "|".join("---" for _ in header) + "|"]
-    lines += ["| " + " | ".join(row) + " |" for row in rows]
-    return "\n".join(lines)
-
-
-def _number(value: float | None, digits: int = 4, none: str = "none") -> str:
-    return none if value is None else f"{value:.{digits}f}"
-
-
-def _free(free: bool) -> str:
-    return "backlash-free" if free else "BACKLASH POSSIBLE"
-
-
-def _effort(report: SolveReport | CheckReport) -> tuple[str, str]:
-    """What an actuator effort is called and its unit: ("force", "N") or ("torque", "N m")."""
-    return ("force", "N") if report.effort_unit == "N" else ("torque", "N m")
-
-
-def _title(report: Report) -> str:
-    """``preload solve: NAME`` on one line (a newline in the name escaped)."""
-    return f"preload {report.command}: {printable(report.name) or 'unnamed spec'}"
-
-
-# --- solve and check -----------------------------------------------------------------------------
-
 
 def summary_lines(report: SolveReport | CheckReport) -> list[str]:
     """Headline lines: the verdict (what it covers), and what limits the design."""
-    effort, unit = _effort(report)
+    effort, unit = effort_words(report)
     rule = (
         f"every actuator {effort} must stay above -epsilon = {-report.epsilon:g} {unit} under "
         "every admissible wrench and every listed case"
@@ -98,13 +74,13 @@ def summary_lines(report: SolveReport | CheckReport) -> list[str]:
         elif toleranced:
             robot = " of the nominal robot (not of the spec's tolerances)"
         lines = [
-            f"Sampled verdict (--no-certify): {_free(report.backlash_free)} at "
+            f"Sampled verdict (--no-certify): {free_text(report.backlash_free)} at "
             f"{report.evaluated_poses} sampled poses{robot} ({rule}); nothing is proven "
             "between the samples (the default verdict proves it over the continuous task)."
         ]
     else:
         lines = certificate_lines(report) + [
-            f"At the {report.evaluated_poses} sampled poses: {_free(report.backlash_free)} "
+            f"At the {report.evaluated_poses} sampled poses: {free_text(report.backlash_free)} "
             f"({rule})."
         ]
     if report.failing_actuators:
@@ -134,7 +110,7 @@ def motion_lines(report: SolveReport | CheckReport) -> list[str]:
     motion = report.motion
     if motion is None:
         return []
-    effort, unit = _effort(report)
+    effort, unit = effort_words(report)
     shares = ", ".join(f"{v:.4f}" for v in motion.motion_effort)
     if not motion.scales_exist:
         scale = "none"
@@ -168,7 +144,7 @@ def certificate_lines(report: SolveReport | CheckReport) -> list[str]:
     certificate = report.certificate
     if certificate is None:
         return []
-    effort, unit = _effort(report)
+    effort, unit = effort_words(report)
     within = " and every robot within the tolerances" if certificate.tolerances else ""
     run = f"{certificate.boxes} boxes"
     if certificate.status == "certified":
@@ -250,7 +226,7 @@ def limit_text(x: Counterexample, effort_unit: str = "N") -> str:
 
 def backlash_lines(report: SolveReport | CheckReport) -> list[str]:
     """Where backlash can occur: actuator, pose, wrench, force."""
-    _, unit = _effort(report)
+    _, unit = effort_words(report)
     return [
         f"Actuator {event.actuator}: {event.force:.4f} {unit} at {pose_text(event.pose)} under "
         f"{event.under} {wrench_text(event.wrench)} [N, N, N m]"
@@ -339,7 +315,7 @@ def limit_lines(report: SolveReport | CheckReport) -> list[str]:
     """The design limits: margin achieved against required, spring torque range."""
     limits = report.limits
     margin = report.min_margin
-    _, unit = _effort(report)
+    _, unit = effort_words(report)
     shown = 0.0 if abs(margin) < 1e-9 * max(1.0, report.epsilon) else margin
     met = "met" if limits.meets_margin else "NOT MET"
     lines = [
@@ -390,7 +366,7 @@ def limit_lines(report: SolveReport | CheckReport) -> list[str]:
             )
         )
     for i, (low, high) in enumerate(ranges):
-        if _changes_sign(low, high):
+        if changes_sign(low, high):
             lines.append(
                 f"Spring {i + 1}'s torque changes sign over the task ({low:.4f} to {high:.4f} "
                 "N m): it passes its free angle and pushes the other way there."
@@ -398,19 +374,10 @@ def limit_lines(report: SolveReport | CheckReport) -> list[str]:
     return lines
 
 
-#: A spring torque this close to zero [N m] is not counted as a change of sign.
-_SIGN_TOLERANCE = 1e-9
-
-
-def _changes_sign(low: float, high: float) -> bool:
-    """Whether a spring's torque range crosses zero (beyond rounding)."""
-    return low < -_SIGN_TOLERANCE and high > _SIGN_TOLERANCE
-
-
 def extra_lines(report: SolveReport | CheckReport) -> list[str]:
     """The manufactured robots, the workspace boundary comparison and the Monte Carlo check,
     when present."""
-    _, unit = _effort(report)
+    _, unit = effort_words(report)
     lines = []
     samples = report.tolerance_samples
     if samples is not None:
@@ -444,201 +411,6 @@ def extra_lines(report: SolveReport | CheckReport) -> list[str]:
             + f" {unit}; {'never below' if mc.sound else 'BELOW'} the closed-form worst case."
         )
     return lines
-
-
-def design_table(report: SolveReport | CheckReport) -> Table:
-    """Per spring: preload, assembly angle, stiffness and (the paper's method) the two terms
-    of Eq. 31."""
-    header = ["spring", "preload [N m]", "assembly angle [deg]", "stiffness [N m/rad]"]
-    requirement = report.requirement if isinstance(report, SolveReport) else None
-    if requirement is not None:
-        header += ["max requirement [N m]", "Eq. 31 travel [deg]"]
-    rows = []
-    for i in range(3):
-        row = [
-            str(i + 1),
-            # the robust solve rounds its design to these digits (and guards the margin for it)
-            f"{report.preloads[i]:.{PRELOAD_DECIMALS}f}",
-            # enough digits that a spring built from the angle keeps its printed preload
-            f"{report.assembly_angles_deg[i]:.{angle_decimals(report.spring_stiffness[i])}f}",
-            f"{report.spring_stiffness[i]:.4g}",
-        ]
-        if requirement is not None:
-            row += [
-                f"{requirement.max_required_torque[i]:.4f}",
-                f"{requirement.spring_travel_deg[i]:.3f}",
-            ]
-        rows.append(row)
-    return header, rows
-
-
-def spring_table(report: SolveReport | CheckReport) -> Table:
-    """Per spring: its torque range and its angle's travel over the task, and whether the
-    torque changes sign."""
-    limits = report.limits
-    header = ["spring", "torque over the task [N m]", "travel over the task [deg]"]
-    rows = []
-    for i in range(3):
-        low, high = limits.spring_torque_min[i], limits.spring_torque_max[i]
-        sign = " (changes sign)" if _changes_sign(low, high) else ""
-        rows.append(
-            [str(i + 1), f"{low:.4f} to {high:.4f}{sign}", f"{limits.spring_travel_deg[i]:.3f}"]
-        )
-    return header, rows
-
-
-def part_line(report: SolveReport | CheckReport) -> str | None:
-    """The spring part as a part list line, one per spring where each has its own (None for
-    ideal springs)."""
-    springs = report.limits.springs
-    if springs is None:
-        return None
-    if not springs.per_spring or not springs.parts:
-        return _part_text("Spring part", springs.kind, springs, " each")
-    return "\n".join(
-        "- " + _part_text(f"Spring {i + 1} part", springs.kind, part, "")
-        for i, part in enumerate(springs.parts)
-    )
-
-
-def _part_text(title: str, kind: str, part: Any, each: str) -> str:
-    dims = ", ".join(
-        f"{key} {value:g}" if key == "body_turns" else f"{key} {value * 1e3:.4g} mm"
-        for key, value in part.dimensions.items()
-    )
-    mass = "" if part.mass is None else f", {part.mass * 1e3:.4g} g{each}"
-    pivot = (
-        ""
-        if part.pivot_shift is None
-        else f"; the tip leaves a pin at the blade's middle by {part.pivot_shift * 1e6:.3g} um"
-    )
-    endurance = "" if part.endurance is None else f", endurance {part.endurance / 1e6:.4g} MPa"
-    return (
-        f"{title}: {kind} of {part.material} ({dims}); rate {part.rate:.6g} N m/rad; "
-        f"strength {part.yield_strength / 1e6:.4g} MPa{endurance}; factor {part.factor:.4g}"
-        f"{mass}{pivot}."
-    )
-
-
-def part_table(report: SolveReport | CheckReport) -> Table | None:
-    """Per spring: the part's preload, wind-up, largest stress and each limit (None for ideal
-    springs)."""
-    part = report.limits.springs
-    if part is None:
-        return None
-    names = {
-        "stress": "static safety",
-        "fatigue": "fatigue safety (Goodman)",
-        "direction": "least torque as wound [N m]",
-        "coil_clearance": "arbor clearance [mm]",
-    }
-    header = [
-        "spring",
-        "preload [N m]",
-        "assembly angle [deg]",
-        "largest wind-up [turns]",
-        "largest stress [MPa]",
-    ]
-    header += [f"{names[item.limit]} (need {_required(item)})" for item in part.limits]
-    rows = []
-    for i in range(3):
-        row = [
-            str(i + 1),
-            f"{part.preloads[i]:.4f}",
-            f"{part.assembly_angles_deg[i]:.2f}",
-            f"{part.max_turns[i]:.3f}",
-            f"{part.max_stress[i] / 1e6:.1f}",
-        ]
-        for item in part.limits:
-            value = item.value[i] * (1e3 if item.limit == "coil_clearance" else 1.0)
-            row.append(f"{value:.3g}" + ("" if item.met[i] else " FAILS"))
-        rows.append(row)
-    return header, rows
-
-
-def _required(item: SpringLimitReport) -> str:
-    if item.limit in ("stress", "fatigue"):
-        return f">= {item.required:g}"
-    return ">= 0"
-
-
-def margin_table(report: SolveReport | CheckReport) -> Table:
-    """Per actuator: minimum force under the worst admissible wrench, and where."""
-    effort, unit = _effort(report)
-    header = [
-        "actuator",
-        f"min {effort} [{unit}]",
-        "worst pose",
-        "worst wrench [N, N, N m]",
-        "status",
-    ]
-    rows = []
-    for i in range(3):
-        failing = (i + 1) in report.failing_actuators
-        rows.append(
-            [
-                str(i + 1),
-                f"{report.min_actuator_force[i]:.4f}",
-                pose_text(report.worst_pose[i]),
-                wrench_text(report.worst_wrench[i]),
-                f"below -{report.epsilon:g} {unit}" if failing else "ok",
-            ]
-        )
-    return header, rows
-
-
-def case_table(report: SolveReport | CheckReport) -> Table:
-    """Per wrench case: minimum force of each actuator and the largest scale factor."""
-    effort, unit = _effort(report)
-    header = ["wrench [N, N, N m]"]
-    header += [f"min {effort} {i} [{unit}]" for i in (1, 2, 3)]
-    header += ["max scale", "verdict"]
-    rows = []
-    for case in report.cases:
-        scale = "unbounded" if case.max_scale_unbounded else _number(case.max_scale)
-        rows.append(
-            [wrench_text(case.wrench)]
-            + [f"{f:.4f}" for f in case.min_actuator_force]
-            + [scale, _free(case.backlash_free)]
-        )
-    return header, rows
-
-
-def home_line(report: SolveReport | CheckReport) -> str:
-    """Where the springs are mounted, and where that pose comes from."""
-    return (
-        f"Home pose (springs mounted, preloads stated there): {pose_text(report.home_pose)}, "
-        f"{report.home_pose_source}"
-    )
-
-
-def spring_angle_line(report: SolveReport | CheckReport) -> str:
-    """The angles of the springs' joints at the home pose, where they are mounted."""
-    angles = ", ".join(f"{angle:.3f}" for angle in report.spring_angles_home_deg)
-    return f"Spring joint angles psi at the home pose: {angles} deg."
-
-
-def _method_line(report: SolveReport | CheckReport) -> str:
-    if isinstance(report, CheckReport):
-        return f"Preloads from: {report.preload_source}."
-    robust = report.robust
-    if robust is not None:
-        return (
-            f"Method: robust, the exact minimum of {robust.objective} over "
-            f"{robust.constraints} (pose, actuator) constraints ({robust.solver})."
-        )
-    if report.psi_mode == "integrated":
-        mode = f"integrated psi ({report.integration_steps} Euler steps, diagnostic)"
-    else:
-        mode = "exact kinematics"
-    assert report.requirement is not None  # the paper's method always scans the task
-    return (
-        f"Method: {report.method} (Sec. 4, Eq. 31), {mode}; "
-        f"{report.requirement.scanned_poses} poses scanned."
-    )
-
-
-# --- statics and stiffness -----------------------------------------------------------------------
 
 
 def _value(value: float | None) -> str:
@@ -720,9 +492,6 @@ def headline_lines(report: StudyReport) -> list[str]:
     return lines
 
 
-# --- the two renderings --------------------------------------------------------------------------
-
-
 def _figure_lines(report: SolveReport | CheckReport | StudyReport) -> list[str]:
     """A "## Figures" section linking the report's ``figures`` (none: no lines)."""
     if not report.figures:
@@ -766,8 +535,8 @@ def verdict_heading(report: SolveReport | CheckReport | InfeasibleSolveReport) -
 def _markdown(report: Report) -> str:
     if isinstance(report, InfeasibleSolveReport):
         heading = verdict_heading(report)
-        return f"# {_title(report)}\n\n## {heading}\n\n{report.message}\n"
-    parts = [f"# {_title(report)}", ""]
+        return f"# {report_title(report)}\n\n## {heading}\n\n{report.message}\n"
+    parts = [f"# {report_title(report)}", ""]
     if not isinstance(report, StaticsReport | StiffnessReport):
         parts += [f"## {verdict_heading(report)}", ""]
     if isinstance(report, StaticsReport | StiffnessReport):
@@ -776,7 +545,7 @@ def _markdown(report: Report) -> str:
     else:
         parts.append(home_line(report) + ".")
         parts.append(spring_angle_line(report))
-        parts.append(_method_line(report))
+        parts.append(method_line(report))
         parts += ["", "## Design", "", markdown_table(design_table(report)), ""]
         parts += ["## Springs over the task", "", markdown_table(spring_table(report)), ""]
         parts_table, line = part_table(report), part_line(report)
@@ -810,7 +579,7 @@ def render_rich(report: Report, width: int | None = 120, color: bool = False) ->
     in the spec's name) is escaped in every piece of text before rich adds its own colours.
     """
     if isinstance(report, InfeasibleSolveReport):
-        return terminal_safe(f"{_title(report)}\nInfeasible: {report.message}\n")
+        return terminal_safe(f"{report_title(report)}\nInfeasible: {report.message}\n")
     from rich.console import Console
     from rich.markup import escape as rich_escape
     from rich.table import Table as RichTable
@@ -832,7 +601,7 @@ def render_rich(report: Report, width: int | None = 120, color: bool = False) ->
             rich_table.add_row(*(escape(cell) for cell in row))
         console.print(rich_table)
 
-    console.print(f"[bold]{escape(_title(report))}[/bold]")
+    console.print(f"[bold]{escape(report_title(report))}[/bold]")
     if not isinstance(report, StaticsReport | StiffnessReport):
         console.print(f"[bold]{escape(verdict_heading(report))}[/bold]")
     if isinstance(report, StaticsReport | StiffnessReport):
@@ -842,7 +611,7 @@ def render_rich(report: Report, width: int | None = 120, color: bool = False) ->
     else:
         console.print(escape(home_line(report)))
         console.print(escape(spring_angle_line(report)))
-        console.print(escape(_method_line(report)))
+        console.print(escape(method_line(report)))
         show(design_table(report), "Design")
         show(spring_table(report), "Springs over the task")
         parts_table, part_text = part_table(report), part_line(report)
