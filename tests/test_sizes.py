@@ -17,8 +17,7 @@ MAX_MODULE_LINES = 800
 MAX_FUNCTION_LINES = 80
 
 #: Modules still over the limit (issue 22: split them).
-LONG_MODULES = {
-}
+LONG_MODULES: set[str] = set()
 
 #: Functions still over the limit, as ``module:function`` (issue 22: split them).
 LONG_FUNCTIONS = {
