@@ -71,16 +71,16 @@ def tolerances_of(spec: Spec) -> Tolerances:
     if shorthand is not None:
         for field in shorthand.tolerances:
             width = float(getattr(robot_tol, field.name, None) or 0.0)
-            if width > 0:
+            if width:
                 shifts[field.name] = shorthand.tolerance_shifts(field.name, width, legs)
     for leg_index in range(len(legs)):
         label = f"leg {leg_index + 1}"
         for name, by_leg in shifts.items():
             geometry.append((leg_index, by_leg[leg_index]))
             names.append(f"robot.{name} ({label})")
-        for field in architecture.leg_fields:
-            width = float(getattr(robot_tol, field.name, None) or 0.0) if field.tolerance else 0.0
-            for name in field.core_fields if width > 0 else ():
+        for field in architecture.tolerance_fields():
+            width = float(getattr(robot_tol, field.name, None) or 0.0)
+            for name in field.core_fields if width else ():  # -w is the same interval as w
                 geometry.append((leg_index, ((name, width),)))
                 coordinate = f" {name[-1]}" if field.dimension == "point" else ""
                 names.append(f"robot.legs.{field.name}{coordinate} ({label})")
@@ -410,7 +410,12 @@ def certify_design(
 
 
 #: Leg fields that are angles [rad] (reported in deg); every other leg field is a length [m].
-_ANGLE_FIELDS = frozenset({"direction"})
+_ANGLE_FIELDS = frozenset(
+    field.name
+    for architecture in ARCHITECTURES.values()
+    for field in architecture.leg_fields
+    if field.dimension == "angle"
+)
 #: Most manufactured dimensions a counterexample's sentence names (the report lists them all).
 _NAMED_DIMENSIONS = 6
 #: A counterexample this close to a sample [m, rad] is at that sample.

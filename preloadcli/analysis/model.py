@@ -92,7 +92,8 @@ def robot_of(spec: Spec) -> Robot:
 def strokes_of(spec: Spec) -> tuple[tuple[float, float] | None, ...]:
     """Per leg, the limits of the actuated coordinate (None: no limit)."""
     robot = spec.robot.expanded()
-    return tuple(getattr(leg, "stroke", None) for leg in robot.legs)
+    limit = ARCHITECTURES[robot.architecture].range_field
+    return tuple(getattr(leg, limit) if limit else None for leg in robot.legs)
 
 
 def torque_limits_of(spec: Spec) -> tuple[FloatArray | None, FloatArray | None]:

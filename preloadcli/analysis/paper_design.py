@@ -23,6 +23,7 @@ from preloadcli.analysis.model import (
 )
 from preloadcli.analysis.motion import has_motion
 from preloadcli.analysis.solve_results import Requirement, SolveResult
+from preloadcli.core.architectures import ARCHITECTURES
 from preloadcli.core.preload import KKTRequirement, PaperPreload, kkt_requirements, paper_preload
 from preloadcli.core.robot import (
     FloatArray,
@@ -84,7 +85,8 @@ def solve_paper(
         raise SpecError(f"integration steps {n_steps}: must be >= 2")
     if mode is PsiMode.integrated and spec.task.path is None:
         raise SpecError("analysis.psi_mode: integrated applies to a task.path only")
-    if mode is PsiMode.integrated and spec.robot.architecture != "3-PRR":
+    integrates = hasattr(ARCHITECTURES[spec.robot.architecture], "leg_from_angle")
+    if mode is PsiMode.integrated and not integrates:
         raise SpecError(
             "analysis.psi_mode: integrated (the paper's diagnostic) applies to a 3-PRR only, "
             f"not a {spec.robot.architecture}; use exact"

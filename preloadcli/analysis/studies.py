@@ -150,7 +150,10 @@ def _default_scan_region(spec: Spec) -> tuple[Region, str]:
     bases = np.array([leg.base for leg in legs])
     centre = bases.mean(axis=0)
     architecture = ARCHITECTURES[robot.architecture]
-    reach = max(architecture.reach(leg.to_core(), getattr(leg, "stroke", None)) for leg in legs)
+    limit = architecture.range_field  # the stroke, where the leg has one
+    reach = max(
+        architecture.reach(leg.to_core(), getattr(leg, limit) if limit else None) for leg in legs
+    )
     radius = float(
         np.max(np.linalg.norm(bases - centre, axis=-1))
         + max(float(np.hypot(*leg.anchor)) for leg in legs)

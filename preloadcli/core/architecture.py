@@ -249,6 +249,21 @@ class Architecture(ABC):
     link_names: ClassVar[tuple[str, ...]]
     #: A shorthand a spec may give the robot by instead of by legs (None: none).
     shorthand: ClassVar[Shorthand | None] = None
+    #: The order of the leg fields that have a tolerance, where it is not theirs in
+    #: :attr:`leg_fields` (the order of the certifier's tolerance parameters, of the sampled
+    #: robots' draws and of ``tolerances.robot``'s keys).
+    tolerance_order: ClassVar[tuple[str, ...] | None] = None
+
+    @property
+    def range_field(self) -> str | None:
+        """The leg field that limits the actuated coordinate (a stroke), if the leg has one."""
+        return next((f.name for f in self.leg_fields if f.dimension.endswith("_range")), None)
+
+    def tolerance_fields(self) -> tuple[LegField, ...]:
+        """The leg fields that have a tolerance, in :attr:`tolerance_order`."""
+        fields = {field.name: field for field in self.leg_fields if field.tolerance}
+        order = self.tolerance_order or tuple(fields)
+        return tuple(fields[name] for name in order)
 
     def leg(self, xp: Any, cx: Number, cy: Number, leg: Any, location: str) -> LegState:
         """The leg's state when its platform joint is at ``(cx, cy)`` [m] (base frame).

@@ -65,7 +65,8 @@ BREAK_EVEN = 2_000_000
 KINDS = tuple(SHAPES)
 #: :func:`support_of` branches on the index into :data:`KINDS`: the functions in its order.
 _BRANCHES = (ball_support, force_moment_support, box_support, ellipsoid_support)
-assert tuple(SHAPES[kind].support for kind in KINDS) == _BRANCHES
+if tuple(SHAPES[kind].support for kind in KINDS) != _BRANCHES:
+    raise ImportError("support_of's branches are out of step with the wrench kinds")
 #: What :func:`check_chunks` computes: everything (spring angles folded within pi of the home
 #: pose's), the spring angles only, or everything from given (unwrapped) spring angles.
 FULL, ANGLES, GIVEN_ANGLES = 0, 1, 2

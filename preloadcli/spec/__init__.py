@@ -59,3 +59,10 @@ __all__ = [
     "spec_to_si_dict",
     "unit_factor",
 ]
+
+
+def __getattr__(name: str) -> object:
+    """Each architecture's leg and robot model by its class name (``PrrLeg``, ``RrrRobot``)."""
+    from .robots import model_named
+
+    return model_named(name)

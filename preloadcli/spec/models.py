@@ -63,7 +63,7 @@ from .parts import (
     SpringSize,
     Wrench,
 )
-from .robots import DEFAULT_ARCHITECTURE, LEG_MODELS, ROBOT_MODELS, SHORTHANDS, PrrRobot, Robot
+from .robots import DEFAULT_ARCHITECTURE, LEG_MODELS, ROBOT_MODELS, PrrRobot, Robot
 from .task import (
     TAGGED_UNIONS,
     Circle,
@@ -196,7 +196,7 @@ SHORTHAND_TOLERANCES = tuple(
 
 def tolerated(architecture: Architecture) -> tuple[str, ...]:
     """The dimensions of a leg of ``architecture`` that ``tolerances.robot`` can tolerance."""
-    return tuple(field.name for field in architecture.leg_fields if field.tolerance)
+    return tuple(field.name for field in architecture.tolerance_fields())
 
 
 def _robot_tolerances() -> type[SpecModel]:
@@ -210,8 +210,8 @@ def _robot_tolerances() -> type[SpecModel]:
                 field.name, (PositiveLength | None, Field(None, description=field.tolerance))
             )
     for architecture in ARCHITECTURES.values():
-        for field in architecture.leg_fields:
-            if field.tolerance and field.name not in fields:
+        for field in architecture.tolerance_fields():
+            if field.name not in fields:
                 kind = Angle if field.dimension == "angle" else PositiveLength
                 fields[field.name] = (kind | None, Field(None, description=field.tolerance))
     return create_model(
@@ -461,10 +461,14 @@ class Spec(SpecModel):
         if robot is None:
             return tolerances
         given = [name for name, value in tolerances.robot if value is not None]
-        shorthand = robot.architecture in SHORTHANDS and robot.legs is None
-        allowed = (SHORTHAND_TOLERANCES if shorthand else ()) + tolerated(
-            ARCHITECTURES[robot.architecture]
+        architecture = ARCHITECTURES[robot.architecture]
+        shorthand = architecture.shorthand is not None and robot.legs is None
+        own = (
+            tuple(field.name for field in architecture.shorthand.tolerances)
+            if shorthand and architecture.shorthand is not None
+            else ()
         )
+        allowed = own + tolerated(architecture)
         for name in given:
             if name not in allowed:
                 raise ValueError(
@@ -528,3 +532,10 @@ _DIMENSION_WORDS = {
     "mass": "a mass [kg]",
     "inertia": "a moment of inertia [kg m^2]",
 }
+
+
+def __getattr__(name: str) -> object:
+    """Each architecture's leg and robot model by its class name (``PrrLeg``, ``RrrRobot``)."""
+    from .robots import model_named
+
+    return model_named(name)

@@ -104,7 +104,11 @@ def robot_lengths(spec: Spec) -> list[Quantity]:
             for field in shorthand.fields
             if field.dimension == "length"
         ]
-        strokes.append((("robot", "stroke"), getattr(robot, "stroke", None)))
+        strokes += [
+            (("robot", field.name), getattr(robot, field.name))
+            for field in shorthand.fields
+            if field.dimension.endswith("_range")
+        ]
     else:
         fields = ARCHITECTURES[robot.architecture].leg_fields
         for index, leg in enumerate(robot.legs or ()):

@@ -103,11 +103,8 @@ def _leg_model(architecture: Architecture) -> type[_LegModel]:
     mass properties (``links``) follow its points."""
     fields: dict[str, Any] = {}
     for field in architecture.leg_fields:
-        default = (
-            ...
-            if field.default is None and field.dimension in ("point", "length", "angle")
-            else field.default
-        )
+        required = field.default is None and not field.dimension.endswith("_range")
+        default = ... if required else field.default
         fields[field.name] = (_LEG_TYPES[field.dimension], Field(default, description=field.doc))
         if field.name == "anchor":
             fields["links"] = (
@@ -176,14 +173,15 @@ class _ShorthandRobot(SpecModel):
         assert architecture.shorthand is not None
         values = dict(self)
         legs = architecture.shorthand.legs(values)
-        extra = {
+        extra = {  # a range given once for all legs
             field.name: values[field.name]
-            for field in architecture.leg_fields
+            for field in architecture.shorthand.fields
             if field.dimension.endswith("_range")
         }
         leg_model: Any = LEG_MODELS[architecture.name]
         robot_model: Any = ROBOT_MODELS[architecture.name]
         return robot_model(
+            architecture=architecture.name,
             legs=tuple(
                 leg_model(**_spec_values(architecture, leg), **extra, links=self.links)  # type: ignore[attr-defined]
                 for leg in legs
@@ -224,7 +222,8 @@ def _shorthand_model(architecture: Architecture, default: bool) -> type[_Shortha
         )
     }
     for field in shorthand.fields:
-        fields[field.name] = (PositiveLength, Field(description=field.doc))
+        if field.dimension == "length":
+            fields[field.name] = (PositiveLength, Field(description=field.doc))
     mode = leg_fields["working_mode"]
     fields["working_mode"] = (
         Modes,
@@ -233,12 +232,9 @@ def _shorthand_model(architecture: Architecture, default: bool) -> type[_Shortha
             description="Inverse-kinematics branch per leg (design/conventions.md).",
         ),
     )
-    for field in architecture.leg_fields:
+    for field in shorthand.fields:
         if field.dimension.endswith("_range"):
-            fields[field.name] = (
-                _LEG_TYPES[field.dimension],
-                Field(None, description=field.doc.replace("[m].", "of every leg [m].")),
-            )
+            fields[field.name] = (_LEG_TYPES[field.dimension], Field(None, description=field.doc))
     fields["platform"] = (
         Body | None,
         Field(
@@ -268,7 +264,7 @@ def _shorthand_model(architecture: Architecture, default: bool) -> type[_Shortha
             raise ValueError(found[1])
         return value
 
-    names = [field.name for field in shorthand.fields]
+    names = [field.name for field in shorthand.fields if field.dimension == "length"]
     model = create_model(
         f"{architecture.model_name}Robot",
         __base__=_ShorthandRobot,
@@ -304,6 +300,17 @@ ROBOT_MODELS: dict[str, type[_LegsRobot]] = {
     )
     for name, architecture in ARCHITECTURES.items()
 }
+
+
+def model_named(name: str) -> type[SpecModel]:
+    """The spec model of a robot or leg by its class name (``PrrLeg``, ``RrrRobot``, ...), as
+    :mod:`preloadcli.spec` exported them before the registry built them."""
+    models: list[type[SpecModel]] = [*LEG_MODELS.values(), *ROBOT_MODELS.values()]
+    models += SHORTHANDS.values()
+    for model in models:
+        if model.__name__ == name:
+            return model
+    raise AttributeError(name)
 
 
 def _architecture_of(value: Any) -> str:

@@ -158,6 +158,9 @@ class Prr(Architecture):
     robot_doc: ClassVar[str] = "A general 3-PRR: three legs, each a slider on its own line."
     model_name: ClassVar[str] = "Prr"
     link_names: ClassVar[tuple[str, ...]] = ("leg",)
+    #: The order the tolerances had before the registry (the certifier's parameters, the
+    #: sampled robots' draws): the leg's length before its slider's direction.
+    tolerance_order: ClassVar[tuple[str, ...] | None] = ("base", "anchor", "length", "direction")
     # shorthand: set below, once PaperShorthand is defined
 
     def reach(self, leg: Any, stroke: tuple[float, float] | None) -> float:
@@ -313,6 +316,9 @@ class PaperShorthand(Shorthand):
             "length",
             "Length of each leg, from the slider joint to the platform joint [m].",
         ),
+        LegField(
+            "stroke", "position_range", "Optional slider travel limits [min, max] of every leg [m]."
+        ),
     )
     tolerances: ClassVar[tuple[LegField, ...]] = (
         LegField(
@@ -372,7 +378,7 @@ class PaperShorthand(Shorthand):
             elif name == "platform_radius":
                 radial = np.array([leg.anchor_x, leg.anchor_y])
                 radial = width * radial / np.linalg.norm(radial)
-                shifts.append((("anchor_x", float(radial[0])), ("anchor_y", float(radial[1]))))
+                shifts.append((("anchor_x", radial[0]), ("anchor_y", radial[1])))
             elif name == "leg_length":
                 shifts.append((("length", width),))
             else:
