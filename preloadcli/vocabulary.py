@@ -18,6 +18,7 @@ from preloadcli.errors import OptionError
 
 __all__ = [
     "BatchMode",
+    "CertificateStatus",
     "Choice",
     "DesignFailure",
     "DesignObjective",
@@ -298,3 +299,13 @@ class NoteSeverity(Choice):
 
     information = "information"
     warning = "warning"
+
+
+class CertificateStatus(Choice):
+    """What the certifier proved of a design over the continuous task (and the tolerances):
+    every effort above the threshold, a backlash found (a counterexample), or neither within
+    its budget."""
+
+    certified = "certified"
+    backlash = "backlash"
+    undecided = "undecided"

@@ -40,6 +40,7 @@ from preloadcli.core.robot import FloatArray, kinematics
 from preloadcli.core.statics import wrench_rows
 from preloadcli.solvers.certified import CertifiedDesign, certified_design
 from preloadcli.spec import LoadedSpec, Spec
+from preloadcli.vocabulary import CertificateStatus
 
 __all__ = [
     "CertificationResult",
@@ -199,7 +200,7 @@ class CertificationResult:
     @property
     def certified(self) -> bool:
         """Proven over the continuous task and every robot within tolerance."""
-        return self.certificate.status == "certified"
+        return self.certificate.status == CertificateStatus.certified
 
     @property
     def counterexample(self) -> FoundCounterexample | None:
@@ -220,7 +221,7 @@ class CertificationResult:
         """Undecided: the budget that ran out (``max_boxes``, ``time_limit``, ``min_width`` or
         ``max_memory``), unless raising it would not help (stalled); None otherwise."""
         c = self.certificate
-        if c.status != "undecided" or c.stalled or c.exhausted not in BUDGETS:
+        if c.status != CertificateStatus.undecided or c.stalled or c.exhausted not in BUDGETS:
             return None
         return c.exhausted
 

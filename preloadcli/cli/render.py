@@ -18,7 +18,14 @@ from typing import TYPE_CHECKING, Any, TypeVar, cast
 from preloadcli.cli.app import message
 from preloadcli.cli.options import report_format_of
 from preloadcli.errors import SpecError
-from preloadcli.vocabulary import FailureReason, Method, ReportFormat, TableFormat, Verdict
+from preloadcli.vocabulary import (
+    CertificateStatus,
+    FailureReason,
+    Method,
+    ReportFormat,
+    TableFormat,
+    Verdict,
+)
 
 if TYPE_CHECKING:
     from pydantic import BaseModel
@@ -289,11 +296,11 @@ def certificate_messages(report: Any, result: Any) -> None:
         f"certifier: {found}{run.boxes} boxes in {run.seconds:.2f} s ({rate:.3g} boxes/s, "
         f"{100 * share:.0f} % in interval enclosures): {certificate.status}"
     )
-    if certificate.status == "certified":
+    if certificate.status == CertificateStatus.certified:
         return
     unit = report.effort_unit
     x = certificate.counterexample
-    if certificate.status == "backlash" and x.kind != "effort":
+    if certificate.status == CertificateStatus.backlash and x.kind != "effort":
         from preloadcli.reports.markdown import limit_text
 
         message(
@@ -301,7 +308,7 @@ def certificate_messages(report: Any, result: Any) -> None:
             f"{_pose_words(x.pose)}: {x.where}"
         )
         return
-    if certificate.status == "backlash":
+    if certificate.status == CertificateStatus.backlash:
         message(
             f"backlash: the certifier found actuator {x.actuator} at {x.force:.6g} {unit} at "
             f"{_pose_words(x.pose)} (below {-report.epsilon + report.limits.margin:g} {unit}): "

@@ -63,6 +63,7 @@ from preloadcli.core.effort import model_at
 from preloadcli.core.enclosure import CentredForm
 from preloadcli.core.intervals import Interval, stack
 from preloadcli.core.robot import FloatArray
+from preloadcli.vocabulary import CertificateStatus
 
 
 @dataclass(frozen=True)
@@ -181,7 +182,7 @@ class Certificate:
         the last half of the run (a larger budget of the same kind would not help).
     """
 
-    status: str
+    status: CertificateStatus
     lower_bound: FloatArray
     sampled_min: FloatArray
     boxes: int
@@ -542,12 +543,12 @@ class _Run:
                     self._keep_stuck(part, part.bound)
                     self.reasons.add("interrupted" if self.exhausted == "interrupted" else "budget")
         if self.counterexample is not None:
-            status = "backlash"
+            status = CertificateStatus.backlash
         elif self.undecided_count or self.unreachable is not None:
-            status = "undecided"
+            status = CertificateStatus.undecided
         else:
-            status = "certified"
-        worst = self._worst_box() if status == "undecided" else None
+            status = CertificateStatus.certified
+        worst = self._worst_box() if status is CertificateStatus.undecided else None
         return Certificate(
             status=status,
             lower_bound=lower,
@@ -558,14 +559,16 @@ class _Run:
             counterexample=self.counterexample,
             undecided=np.concatenate(self.undecided) if self.undecided else np.zeros((0, 3, 2)),
             reasons=tuple(sorted(self.reasons)),
-            exhausted=self.exhausted if status == "undecided" else "",
+            exhausted=self.exhausted if status is CertificateStatus.undecided else "",
             singular=self.singular,
             unreachable=self.unreachable,
             proven_boxes=np.concatenate(self.proven) if self.proven else np.zeros((0, 3, 2)),
-            proven_share=1.0 if status == "certified" else min(self.proven_share, 1.0),
+            proven_share=1.0
+            if status is CertificateStatus.certified
+            else min(self.proven_share, 1.0),
             undecided_count=self.undecided_count,
             worst_box=worst,
-            stalled=status == "undecided" and self.stalled(),
+            stalled=status is CertificateStatus.undecided and self.stalled(),
         )
 
     def _worst_box(self) -> UndecidedBox | None:

@@ -48,6 +48,7 @@ from preloadcli.reports.models import (
 )
 from preloadcli.solvers.robust import PRELOAD_DECIMALS
 from preloadcli.spec.text import terminal_safe
+from preloadcli.vocabulary import CertificateStatus
 
 __all__ = [
     "Table",
@@ -147,7 +148,7 @@ def certificate_lines(report: SolveReport | CheckReport) -> list[str]:
     effort, unit = effort_words(report)
     within = " and every robot within the tolerances" if certificate.tolerances else ""
     run = f"{certificate.boxes} boxes"
-    if certificate.status == "certified":
+    if certificate.status == CertificateStatus.certified:
         bounds = ", ".join("unknown" if b is None else f"{b:.7g}" for b in certificate.lower_bound)
         least = ", ".join("unknown" if v is None else f"{v:.4f}" for v in certificate.sampled_min)
         lines = [
@@ -156,7 +157,7 @@ def certificate_lines(report: SolveReport | CheckReport) -> list[str]:
             f"least the certifier evaluated at its own boxes' points: {least} {unit}; the margin "
             f"tables give the minima at the task's {report.evaluated_poses} sampled poses)."
         ]
-    elif certificate.status == "backlash":
+    elif certificate.status == CertificateStatus.backlash:
         x = certificate.counterexample
         assert x is not None
         under = "the worst admissible wrench" if x.case is None else f"wrench case {x.case + 1}"
@@ -324,7 +325,11 @@ def limit_lines(report: SolveReport | CheckReport) -> list[str]:
     ]
     certificate = report.certificate
     bounds = [] if certificate is None else [b for b in certificate.lower_bound if b is not None]
-    if certificate is not None and certificate.status == "certified" and len(bounds) == 3:
+    if (
+        certificate is not None
+        and certificate.status == CertificateStatus.certified
+        and len(bounds) == 3
+    ):
         certified = min(bounds) + report.epsilon
         sampled = [v for v in certificate.sampled_min if v is not None]
         text = (
