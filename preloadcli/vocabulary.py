@@ -11,6 +11,7 @@ This module is a leaf: it imports nothing of preloadcli but its errors.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from enum import StrEnum
 from typing import Self
 
@@ -38,7 +39,13 @@ __all__ = [
     "VerdictScope",
     "VertexMap",
     "WrenchKind",
+    "either",
 ]
+
+
+def either(words: Sequence[str]) -> str:
+    """Words in prose, as a message lists choices: ``"a, b or c"``."""
+    return words[0] if len(words) == 1 else ", ".join(words[:-1]) + f" or {words[-1]}"
 
 
 class Choice(StrEnum):
@@ -77,8 +84,7 @@ class Choice(StrEnum):
     @classmethod
     def choices(cls) -> str:
         """The words in prose: ``"a, b or c"``."""
-        words = [member.value for member in cls]
-        return words[0] if len(words) == 1 else ", ".join(words[:-1]) + f" or {words[-1]}"
+        return either([member.value for member in cls])
 
 
 class Method(Choice):

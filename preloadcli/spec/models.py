@@ -183,17 +183,6 @@ class _RobotTolerancesBase(SpecModel):
     """
 
 
-#: The tolerances a spec can give of a robot given by its shorthand, beside its legs' own.
-SHORTHAND_TOLERANCES = tuple(
-    dict.fromkeys(
-        field.name
-        for architecture in ARCHITECTURES.values()
-        if architecture.shorthand is not None
-        for field in architecture.shorthand.tolerances
-    )
-)
-
-
 def tolerated(architecture: Architecture) -> tuple[str, ...]:
     """The dimensions of a leg of ``architecture`` that ``tolerances.robot`` can tolerance."""
     return tuple(field.name for field in architecture.tolerance_fields())

@@ -18,6 +18,7 @@ from pydantic import (
 
 from preloadcli.core.architecture import Architecture
 from preloadcli.core.architectures import ARCHITECTURES, PRR
+from preloadcli.vocabulary import either
 
 from .fields import (
     OMITTED_WHEN_NONE,
@@ -30,7 +31,6 @@ from .fields import (
     is_none,
     list_of,
 )
-from .text import either
 from .units import (
     Angle,
     PositiveLength,
@@ -47,6 +47,15 @@ def _links_of(
             f"({', '.join(names)}), got {len(links)}"
         )
     return links
+
+
+def _links_field(architecture: Architecture, description: str) -> tuple[Any, Any]:
+    """The optional ``links`` field: one body per moving link of ``architecture``'s legs."""
+    count = Annotated[
+        tuple[Body, ...] | None,
+        AfterValidator(lambda links: _links_of(architecture, links)),
+    ]
+    return count, Field(default=None, exclude_if=is_none, description=description)
 
 
 def _ordered_pair(value: tuple[float, float] | None) -> tuple[float, float] | None:
@@ -107,17 +116,10 @@ def _leg_model(architecture: Architecture) -> type[_LegModel]:
         default = ... if required else field.default
         fields[field.name] = (_LEG_TYPES[field.dimension], Field(default, description=field.doc))
         if field.name == "anchor":
-            fields["links"] = (
-                Annotated[
-                    tuple[Body, ...] | None,
-                    AfterValidator(lambda links, a=architecture: _links_of(a, links)),
-                ],
-                Field(
-                    default=None,
-                    exclude_if=is_none,
-                    description="Optional mass properties of the leg's moving links, base to "
-                    f"platform ({', '.join(architecture.link_names)}); massless when absent.",
-                ),
+            fields["links"] = _links_field(
+                architecture,
+                "Optional mass properties of the leg's moving links, base to platform "
+                f"({', '.join(architecture.link_names)}); massless when absent.",
             )
     model = create_model(
         f"{architecture.model_name}Leg",
@@ -244,17 +246,10 @@ def _shorthand_model(architecture: Architecture, default: bool) -> type[_Shortha
             "massless when absent.",
         ),
     )
-    fields["links"] = (
-        Annotated[
-            tuple[Body, ...] | None,
-            AfterValidator(lambda links, a=architecture: _links_of(a, links)),
-        ],
-        Field(
-            default=None,
-            exclude_if=is_none,
-            description="Optional mass properties of each leg's moving links "
-            f"({', '.join(architecture.link_names)}), the same for all.",
-        ),
+    fields["links"] = _links_field(
+        architecture,
+        "Optional mass properties of each leg's moving links "
+        f"({', '.join(architecture.link_names)}), the same for all.",
     )
 
     def check(cls: Any, value: Any, info: ValidationInfo) -> Any:

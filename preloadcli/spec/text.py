@@ -15,7 +15,6 @@ __all__ = [
     "MAX_QUOTED",
     "count_text",
     "describe",
-    "either",
     "dotted",
     "printable",
     "quote",
@@ -116,8 +115,3 @@ def describe(value: object) -> str:
     except ValueError:  # an integer beyond Python's digit limit for str()
         return "an integer of more than 4300 digits"
     return text if len(text) <= MAX_QUOTED else text[: MAX_QUOTED - 3] + "..."
-
-
-def either(choices: tuple[str, ...]) -> str:
-    """``"a, b or c"``: the choices as a message lists them."""
-    return choices[0] if len(choices) == 1 else f"{', '.join(choices[:-1])} or {choices[-1]}"
