@@ -12,6 +12,7 @@ import pytest
 from preloadcli.core.architecture import Robot
 from preloadcli.core.architectures import (
     ARCHITECTURES,
+    FIVE_BAR,
     PRR,
     RPR,
     RRR,
@@ -21,6 +22,7 @@ from preloadcli.core.architectures import (
 )
 from preloadcli.core.architectures.prr import symmetric_robot
 from preloadcli.core.robot import Kinematics, kinematics
+from tests.architectures import five_bar as five_bar_fixtures
 
 ROOT = Path(__file__).resolve().parent.parent
 SPECS = ROOT / "specs"
@@ -75,10 +77,16 @@ def _random_anchors(rng: np.random.Generator, radius: float) -> np.ndarray:
     return np.stack([radii * np.cos(angles), radii * np.sin(angles)], axis=-1)
 
 
+#: The random robots of the architectures with a fixture module (tests/architectures).
+RANDOM_ROBOTS = {"2-RRR": five_bar_fixtures.random_robot}
+
+#: Every architecture of the core (the specs' and the five-bar, which specs do not take yet).
+CORE_ARCHITECTURES = {**ARCHITECTURES, FIVE_BAR.name: FIVE_BAR}
+
 #: Every architecture and spring location, as ``(name, location)``.
 SPRING_PLACES = [
     (name, location)
-    for name, architecture in ARCHITECTURES.items()
+    for name, architecture in CORE_ARCHITECTURES.items()
     for location in architecture.spring_locations
 ]
 
@@ -88,7 +96,10 @@ def random_general_robot(
 ) -> tuple[Robot, np.ndarray]:
     """A random asymmetric robot of any architecture (random working modes, spring location
     given) and ``count`` poses near its centre where every leg reaches with margin and ``J`` is
-    well conditioned."""
+    well conditioned (an architecture with a fixture module of its own in tests/architectures
+    draws from it)."""
+    if architecture in RANDOM_ROBOTS:
+        return RANDOM_ROBOTS[architecture](rng, count, location)
     while True:
         size = rng.uniform(0.08, 0.3)
         anchors = _random_anchors(rng, 0.3 * size)

@@ -588,7 +588,9 @@ def tolerance_costs(
     with np.errstate(all="ignore"):
         model = model_at(numeric, robot, x, y, theta)
         start = model_at(numeric, robot, float(home[0]), float(home[1]), float(home[2]))
-        dpsi = angle_changes(numeric, model.states, start.states, theta - float(home[2]))
+        dpsi = angle_changes(
+            numeric, model.states, start.states, theta - float(home[2]), None, model.spring_rows
+        )
         rates = tuple(float(problem.stiffness[k]) * factors[k] for k in range(3))
         terms = effort_terms(
             numeric,

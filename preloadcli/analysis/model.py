@@ -15,7 +15,7 @@ from preloadcli.core.architecture import Robot
 from preloadcli.core.architectures import ARCHITECTURES
 from preloadcli.core.integration import integrate_spring_angles
 from preloadcli.core.jacobians import spring_joint_jacobian
-from preloadcli.core.linalg import frobenius_condition, inverse3
+from preloadcli.core.linalg import frobenius_condition, inverse
 from preloadcli.core.robot import (
     FloatArray,
     Kinematics,
@@ -307,12 +307,12 @@ def build_model(
     if integrated:
         kin = integrate_spring_angles(robot, poses, psi[0])
         psi = kin.psi
-    j_inv, det = inverse3(kin.j)
+    j_inv, det = inverse(kin.j)
     _check_stroke(spec, poses, kin.q, label)
     _check_condition(spec, poses, "J", frobenius_condition(kin.j, j_inv), label)
     j_psi_q = spring_joint_jacobian(kin.j_psi, j_inv)  # after the check: J^-1 is finite
     if springs_needed:
-        jpsi_inv = inverse3(j_psi_q)[0]
+        jpsi_inv = inverse(j_psi_q)[0]
         _check_condition(spec, poses, "J_psi_q", frobenius_condition(j_psi_q, jpsi_inv), label)
     return PoseModel(
         poses=poses,

@@ -33,7 +33,7 @@ from preloadcli.analysis.motion import motion_efforts
 from preloadcli.analysis.paper_design import paper_method_refuses, paper_requirement
 from preloadcli.analysis.solve_results import ActiveConstraint, RobustDetails, SolveResult
 from preloadcli.analysis.springs import certified_limits, check_springs, is_real
-from preloadcli.core.linalg import frobenius_condition, inverse3
+from preloadcli.core.linalg import frobenius_condition, inverse
 from preloadcli.core.robot import (
     FloatArray,
 )
@@ -254,7 +254,7 @@ def _paper_comparison(
             "solve with method paper for it"
         )
     # the paper's method inverts J_psi_q (the robust model did not need it well conditioned)
-    condition = frobenius_condition(model.j_psi_q, inverse3(model.j_psi_q)[0])
+    condition = frobenius_condition(model.j_psi_q, inverse(model.j_psi_q)[0])
     singular = ~(condition <= spec.analysis.condition_limit)
     if np.any(singular):
         index = int(np.argmax(singular))

@@ -100,13 +100,14 @@ class Leg:
     base_x, base_y : float
         The leg's base point in the base frame [m] (its meaning is the architecture's).
     anchor_x, anchor_y : float
-        The platform joint ``a_i`` in the platform frame [m].
+        The platform joint ``a_i`` in the platform frame [m] (0 for a robot whose legs meet at a
+        point, the end effector).
     """
 
     base_x: Number
     base_y: Number
-    anchor_x: Number
-    anchor_y: Number
+    anchor_x: Number = 0.0
+    anchor_y: Number = 0.0
 
     def replace(self, **changes: Number) -> Leg:
         """A copy with some parameters replaced (e.g. by intervals)."""
@@ -253,6 +254,35 @@ class Architecture(ABC):
     #: :attr:`leg_fields` (the order of the certifier's tolerance parameters, of the sampled
     #: robots' draws and of ``tolerances.robot``'s keys).
     tolerance_order: ClassVar[tuple[str, ...] | None] = None
+    #: The pose coordinates a task gives, in order: ``("x", "y", "theta")`` for a platform that
+    #: turns, ``("x", "y")`` for a point end effector (the legs meet at it; no orientation).
+    pose_names: ClassVar[tuple[str, ...]] = ("x", "y", "theta")
+    #: The components of a wrench on it, in order (a force and a moment, or a force only).
+    wrench_names: ClassVar[tuple[str, ...]] = ("fx", "fy", "mz")
+    #: Per spring location, how the legs' spring angles combine into the springs' angles: rows
+    #: of -1, 0, +1 (one row per spring, one column per leg), ``psi = S psi_legs``. A location
+    #: not listed has one spring per leg (``S = I``).
+    spring_maps: ClassVar[Mapping[str, tuple[tuple[int, ...], ...]]] = {}
+
+    @property
+    def dof(self) -> int:
+        """Its degrees of freedom: the pose coordinates, the actuators, the legs (one
+        actuated joint per leg) and the wrench components, each this many."""
+        return len(self.pose_names)
+
+    @property
+    def oriented(self) -> bool:
+        """Whether its pose has an orientation ``theta`` (a platform that turns)."""
+        return "theta" in self.pose_names
+
+    def spring_map(self, location: str) -> FloatArray:
+        """``S`` of :attr:`spring_maps` at ``location``, ``(springs, legs)``."""
+        rows = self.spring_maps.get(location)
+        return np.eye(self.dof) if rows is None else np.array(rows, dtype=np.float64)
+
+    def spring_count(self, location: str) -> int:
+        """The number of springs at ``location``."""
+        return len(self.spring_maps.get(location, ())) or self.dof
 
     @property
     def range_field(self) -> str | None:
@@ -355,25 +385,29 @@ class Architecture(ABC):
 
 @dataclass(frozen=True)
 class Robot:
-    """A planar 3-DOF parallel robot: an architecture, three legs and where the springs sit.
+    """A planar parallel robot: an architecture, one leg per degree of freedom and where the
+    springs sit.
 
     Attributes
     ----------
     architecture : Architecture
         The architecture (e.g. :data:`preloadcli.core.architectures.PRR`).
     legs : tuple of Leg
-        The three legs' parameters (the architecture's leg type).
+        The legs' parameters (the architecture's leg type), ``architecture.dof`` of them.
     spring_location : str
         One of ``architecture.spring_locations``.
     """
 
     architecture: Architecture
-    legs: tuple[Any, Any, Any]
+    legs: tuple[Any, ...]
     spring_location: str = "platform"
 
     def __post_init__(self) -> None:
-        if len(self.legs) != 3:
-            raise ValueError(f"a planar 3-DOF robot has 3 legs, got {len(self.legs)}")
+        dof = self.architecture.dof
+        if len(self.legs) != dof:
+            raise ValueError(
+                f"a {self.architecture.name} robot has {dof} legs, got {len(self.legs)}"
+            )
         if self.spring_location not in self.architecture.spring_locations:
             raise ValueError(
                 f"a {self.architecture.name} has springs at "
@@ -381,16 +415,33 @@ class Robot:
             )
 
     @property
-    def turns(self) -> FloatArray:
-        """``k_i`` per spring: 1 where its angle is measured from the platform, else 0."""
-        return np.full(3, 1.0 if self.spring_location == "platform" else 0.0)
+    def dof(self) -> int:
+        """Its degrees of freedom (:attr:`Architecture.dof`)."""
+        return self.architecture.dof
 
-    def with_legs(self, legs: tuple[Any, Any, Any]) -> Robot:
+    @property
+    def spring_count(self) -> int:
+        """The number of its springs."""
+        return self.architecture.spring_count(self.spring_location)
+
+    @property
+    def spring_map(self) -> FloatArray:
+        """``S``, the springs' angles from the legs' (:attr:`Architecture.spring_maps`)."""
+        return self.architecture.spring_map(self.spring_location)
+
+    @property
+    def turns(self) -> FloatArray:
+        """``k_i`` per leg: 1 where its spring's angle is measured from the platform, else 0
+        (a robot without orientation has none to measure from: 0)."""
+        platform = self.spring_location == "platform" and self.architecture.oriented
+        return np.full(self.dof, 1.0 if platform else 0.0)
+
+    def with_legs(self, legs: tuple[Any, ...]) -> Robot:
         """The same robot with other leg parameters (e.g. toleranced ones)."""
         return dataclasses.replace(self, legs=tuple(legs))
 
     def anchors(self) -> FloatArray:
-        """The platform joints ``a_i`` in the platform frame, ``(3, 2)`` [m]."""
+        """The platform joints ``a_i`` in the platform frame, ``(legs, 2)`` [m]."""
         return np.array([[float(leg.anchor_x), float(leg.anchor_y)] for leg in self.legs])
 
     def size(self) -> float:
@@ -406,10 +457,10 @@ class Robot:
 class Platform:
     """The platform joints at a batch of poses (per leg: ``C_i`` and ``R(theta) a_i``)."""
 
-    cx: tuple[Number, Number, Number]
-    cy: tuple[Number, Number, Number]
-    pm_x: tuple[Number, Number, Number]
-    pm_y: tuple[Number, Number, Number]
+    cx: tuple[Number, ...]
+    cy: tuple[Number, ...]
+    pm_x: tuple[Number, ...]
+    pm_y: tuple[Number, ...]
 
 
 def platform_joint(
@@ -422,31 +473,41 @@ def platform_joint(
 
 
 def platform_joints(xp: Any, robot: Robot, x: Number, y: Number, theta: Number) -> Platform:
-    """``C_i = p + R(theta) a_i`` for the three legs (``PM_i = R(theta) a_i``)."""
+    """``C_i = p + R(theta) a_i`` for the legs (``PM_i = R(theta) a_i``; a robot without
+    orientation is given ``theta = 0``)."""
     cos_t, sin_t = xp.cos(theta), xp.sin(theta)
     joints = [platform_joint(cos_t, sin_t, x, y, leg.anchor_x, leg.anchor_y) for leg in robot.legs]
     cx, cy, pm_x, pm_y = (tuple(column) for column in zip(*joints, strict=True))
     return Platform(cx, cy, pm_x, pm_y)
 
 
-def leg_states(xp: Any, robot: Robot, platform: Platform) -> tuple[LegState, LegState, LegState]:
-    """The three legs' states at the platform joints."""
+def pose_coordinates(poses: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray | float]:
+    """``x``, ``y`` and ``theta`` of poses ``(N, dof)`` (``theta = 0`` where the pose has no
+    orientation)."""
+    theta = poses[:, 2] if poses.shape[-1] > 2 else 0.0
+    return poses[:, 0], poses[:, 1], theta
+
+
+def leg_states(xp: Any, robot: Robot, platform: Platform) -> tuple[LegState, ...]:
+    """The legs' states at the platform joints."""
     arch = robot.architecture
-    return tuple(  # type: ignore[return-value]
+    return tuple(
         arch.leg(xp, platform.cx[i], platform.cy[i], robot.legs[i], robot.spring_location)
-        for i in range(3)
+        for i in range(robot.dof)
     )
 
 
 @dataclass(frozen=True)
 class JacobianRows:
-    """Rows of ``J`` and ``J_psi`` per leg, each row three numbers ``(d/dx, d/dy, d/dtheta)``.
+    """Rows of ``J`` and ``J_psi``, each row one number per pose coordinate (``d/dx, d/dy,
+    d/dtheta``, or ``d/dx, d/dy`` without orientation).
 
-    ``j[i][c]`` is ``J_{ic}``; ``j_psi[i][c]`` is ``(J_psi)_{ic}``.
+    ``j[i][c]`` is ``J_{ic}`` (a row per leg); ``j_psi[k][c]`` is ``(J_psi)_{kc}`` (a row per
+    spring).
     """
 
-    j: tuple[tuple[Number, Number, Number], ...]
-    j_psi: tuple[tuple[Number, Number, Number], ...]
+    j: tuple[tuple[Number, ...], ...]
+    j_psi: tuple[tuple[Number, ...], ...]
 
 
 def jacobian_row(
@@ -463,12 +524,46 @@ def jacobian_row(
     return dq_x, dq_y, dq_y * pm_x - dq_x * pm_y, dpsi_x, dpsi_y, turn
 
 
-def jacobian_rows(states: tuple[LegState, LegState, LegState], platform: Platform) -> JacobianRows:
+def combine_springs(spring_rows: tuple[tuple[int, ...], ...] | None, per_leg: Any) -> Any:
+    """The springs' values ``S v`` from the legs' values ``v`` (a sequence, one entry per leg:
+    numbers, or tuples of numbers combined entry by entry); ``S`` given by its rows of -1, 0,
+    +1 (:attr:`Architecture.spring_maps`), None for ``S = I`` (the values unchanged).
+
+    Only additions and subtractions: any evaluator, exact where the values are.
+    """
+    if spring_rows is None:
+        return tuple(per_leg)
+
+    def one(row: tuple[int, ...], values: Any) -> Any:
+        total: Any = None
+        for sign, value in zip(row, values, strict=True):
+            if sign == 0:
+                continue
+            if total is None:
+                total = value if sign > 0 else -value
+            else:
+                total = total + value if sign > 0 else total - value
+        return total
+
+    if isinstance(per_leg[0], tuple):
+        columns = tuple(zip(*per_leg, strict=True))
+        return tuple(tuple(one(row, column) for column in columns) for row in spring_rows)
+    return tuple(one(row, per_leg) for row in spring_rows)
+
+
+def jacobian_rows(
+    states: tuple[LegState, ...],
+    platform: Platform,
+    dof: int = 3,
+    spring_rows: tuple[tuple[int, ...], ...] | None = None,
+) -> JacobianRows:
     """``J = dq/dx`` and ``J_psi = dpsi/dx`` from the legs' gradients (module docstring).
 
     ``dC_i/dx = [[1, 0, -PM_y], [0, 1, PM_x]]``; row i of ``J`` is ``dq_i/dC_i`` times it
     (Eqs. 3-6 for the 3-PRR), row i of ``J_psi`` is ``dpsi_i/dC_i`` times it, minus ``k_i`` in
-    the ``theta`` column (Eq. 9 with ``J_psi = J_psi_q J``).
+    the ``theta`` column (Eq. 9 with ``J_psi = J_psi_q J``). Without orientation (``dof`` 2)
+    the ``theta`` column is left out; the springs' rows are the legs' combined by
+    ``spring_rows`` (:func:`combine_springs`).
     """
     rows = [
         jacobian_row(
@@ -482,24 +577,42 @@ def jacobian_rows(states: tuple[LegState, LegState, LegState], platform: Platfor
         )
         for i, state in enumerate(states)
     ]
-    return JacobianRows(tuple(row[:3] for row in rows), tuple(row[3:] for row in rows))
+    j_psi = combine_springs(spring_rows, tuple(row[3 : 3 + dof] for row in rows))
+    return JacobianRows(tuple(row[:dof] for row in rows), j_psi)
 
 
 @dataclass(frozen=True)
 class ActuatorMaps:
     """The two maps of the statics in actuator space, per actuator i (each a number per pose).
 
-    ``tau_a = -J^-T w' - J^-T J_psi^T tau_s``; ``rows[i]`` is row i of ``J^-T`` (three numbers)
-    and ``springs[i]`` is row i of ``J^-T J_psi^T`` (three numbers, one per spring), so that
-    actuator i's effort is ``-rows[i] . w' - springs[i] . tau_s``. ``det`` is ``det J``.
+    ``tau_a = -J^-T w' - J^-T J_psi^T tau_s``; ``rows[i]`` is row i of ``J^-T`` (a number per
+    wrench component) and ``springs[i]`` is row i of ``J^-T J_psi^T`` (a number per spring),
+    so that actuator i's effort is ``-rows[i] . w' - springs[i] . tau_s``. ``det`` is ``det J``.
     """
 
-    rows: tuple[tuple[Number, Number, Number], ...]
-    springs: tuple[tuple[Number, Number, Number], ...]
+    rows: tuple[tuple[Number, ...], ...]
+    springs: tuple[tuple[Number, ...], ...]
     det: Number
 
 
-def inverse_transpose(
+def inverse_transpose(*entries: Number) -> tuple[Number, ...]:
+    """``J^-T`` (row-major) and ``det J`` of a 2 x 2 or 3 x 3 ``J`` given row-major (four or
+    nine numbers), by the adjugate (exact algebra, any evaluator): :func:`inverse_transpose2`
+    or :func:`inverse_transpose3`."""
+    if len(entries) == 4:
+        return inverse_transpose2(*entries)
+    return inverse_transpose3(*entries)
+
+
+def inverse_transpose2(a: Number, b: Number, c: Number, d: Number) -> tuple[Number, ...]:
+    """``J^-T`` (four numbers, row-major) and ``det J`` of ``J = [[a, b], [c, d]]`` by the
+    adjugate: ``(J^-T)_{i m} = C_{i m} / det J`` with cofactors ``C = [[d, -c], [-b, a]]``."""
+    det = a * d - b * c
+    inv_det = 1.0 / det
+    return d * inv_det, -c * inv_det, -b * inv_det, a * inv_det, det
+
+
+def inverse_transpose3(
     a: Number,
     b: Number,
     c: Number,
@@ -535,21 +648,28 @@ def inverse_transpose(
     )
 
 
-def dot3(a0: Number, a1: Number, a2: Number, b0: Number, b1: Number, b2: Number) -> Number:
-    """``a . b`` of two 3-vectors, in this order of operations."""
-    return a0 * b0 + a1 * b1 + a2 * b2
+def dot(a: tuple[Number, ...], b: tuple[Number, ...]) -> Number:
+    """``a . b`` of two vectors of numbers, summed left to right."""
+    total = a[0] * b[0]
+    for x, y in zip(a[1:], b[1:], strict=True):
+        total = total + x * y
+    return total
 
 
 def actuator_maps(rows: JacobianRows) -> ActuatorMaps:
     """``J^-T`` (:func:`inverse_transpose`) and ``J^-T J_psi^T``, any evaluator.
 
-    Row i of ``J^-T J_psi^T`` is ``sum_m (J^-T)_{i m} (J_psi^T)_{m k}`` over the legs' spring
-    rows ``k``.
+    Row i of ``J^-T J_psi^T`` is ``sum_m (J^-T)_{i m} (J_psi^T)_{m k}`` over the springs' rows
+    ``k``.
     """
-    *entries, det = inverse_transpose(*rows.j[0], *rows.j[1], *rows.j[2])
-    inv_t = tuple(tuple(entries[3 * i : 3 * i + 3]) for i in range(3))
-    springs = tuple(
-        tuple(dot3(*inv_t[i], *rows.j_psi[k]) for k in range(3))  # type: ignore[call-arg]
-        for i in range(3)
-    )
+    n = len(rows.j)
+    *entries, det = inverse_transpose(*(entry for row in rows.j for entry in row))
+    inv_t = tuple(tuple(entries[n * i : n * i + n]) for i in range(n))
+    springs = tuple(tuple(dot(inv_t[i], spring) for spring in rows.j_psi) for i in range(n))
     return ActuatorMaps(rows=inv_t, springs=springs, det=det)
+
+
+def dot3(a0: Number, a1: Number, a2: Number, b0: Number, b1: Number, b2: Number) -> Number:
+    """``a . b`` of two 3-vectors, in this order of operations (:func:`dot`'s, for the compiled
+    kernel, which takes numbers, not tuples)."""
+    return a0 * b0 + a1 * b1 + a2 * b2

@@ -67,7 +67,9 @@ def quantities(
         else _motion_loads(problem, pieces, rows, robot, model, (x, y, theta), task, timed)
     )
     start = _home_model(xp, problem, robot, rigorous=not isinstance(x, np.ndarray | float))
-    dpsi = angle_changes(xp, model.states, start.states, theta - float(home[2]), near)
+    dpsi = angle_changes(
+        xp, model.states, start.states, theta - float(home[2]), near, model.spring_rows
+    )
     if springs_only and directions > d:
         model, dpsi = _widened(model, directions), tuple(widened(v, directions) for v in dpsi)
     rates = tuple(float(problem.stiffness[k]) * factors[k] for k in range(3))

@@ -38,7 +38,7 @@ from preloadcli.core import compiled
 from preloadcli.core.architecture import (
     Robot,
     dot3,
-    inverse_transpose,
+    inverse_transpose3,
     jacobian_row,
     platform_joint,
 )
@@ -298,7 +298,7 @@ def check_chunks(
             a00, a01, a02, e00, e01, e02 = jacobian_row(dq0x, dq0y, g0x, g0y, turns0, m0x, m0y)
             a10, a11, a12, e10, e11, e12 = jacobian_row(dq1x, dq1y, g1x, g1y, turns1, m1x, m1y)
             a20, a21, a22, e20, e21, e22 = jacobian_row(dq2x, dq2y, g2x, g2y, turns2, m2x, m2y)
-            t00, t01, t02, t10, t11, t12, t20, t21, t22, det_j = inverse_transpose(
+            t00, t01, t02, t10, t11, t12, t20, t21, t22, det_j = inverse_transpose3(
                 a00, a01, a02, a10, a11, a12, a20, a21, a22
             )
             det[k] = det_j

@@ -30,6 +30,8 @@ from preloadcli.core.architecture import (
     Number,
     Robot,
     actuator_maps,
+    combine_springs,
+    dot,
     jacobian_rows,
     leg_states,
     platform_joints,
@@ -37,26 +39,29 @@ from preloadcli.core.architecture import (
 from preloadcli.core.wrench import WrenchSet
 
 
-def unit_support(xp: Any, wrench_set: WrenchSet, r0: Number, r1: Number, r2: Number) -> Number:
+def unit_support(xp: Any, wrench_set: WrenchSet, *row: Number) -> Number:
     """``h_W(r) = max_{w in W} r . w`` of the centred set scaled to size 1 (without the offset;
     see ``WrenchSet.unit_support``), component-wise, by its kind's support function
-    (:mod:`preloadcli.core.wrench`)."""
+    (:mod:`preloadcli.core.wrench`); a force-only row (two numbers) has a zero moment's entry."""
+    r0, r1, r2 = row if len(row) == 3 else (*row, 0.0)
     return wrench_set.shape.support(xp, *wrench_set.support_parameters, r0, r1, r2)
 
 
 def angle_changes(
     xp: Any,
-    states: tuple[LegState, LegState, LegState],
-    home: tuple[LegState, LegState, LegState],
+    states: tuple[LegState, ...],
+    home: tuple[LegState, ...],
     turned: Number,
     near: Any = None,
-) -> tuple[Number, Number, Number]:
+    spring_rows: tuple[tuple[int, ...], ...] | None = None,
+) -> tuple[Number, ...]:
     """``psi_k - psi_k,home`` per spring [rad] (``turned = theta - theta_home``).
 
-    ``angle(s_k) - angle(s_k,home)`` from one ``arctan2`` of the cross and dot products of the
-    spring vectors, then ``- k_k turned``. ``near`` ``(..., 3)``: reference values of the
-    ``arctan2`` term per spring (its branch), passed to ``xp.arctan2`` (the interval
-    namespace's); None takes numpy's principal branch.
+    Per leg, ``angle(s_i) - angle(s_i,home)`` from one ``arctan2`` of the cross and dot
+    products of the spring vectors, then ``- k_i turned``; the springs' changes are the legs'
+    combined by ``spring_rows`` (the architecture's spring map; None: one spring per leg).
+    ``near`` ``(..., legs)``: reference values of the ``arctan2`` term per leg (its branch),
+    passed to ``xp.arctan2`` (the interval namespace's); None takes numpy's principal branch.
     """
     out = []
     for k, (state, start) in enumerate(zip(states, home, strict=True)):
@@ -67,22 +72,26 @@ def angle_changes(
         else:
             turn = xp.arctan2(cross, dot, near=near[..., k])
         out.append(turn - state.turns * turned if state.turns else turn)
-    return tuple(out)
+    return combine_springs(spring_rows, tuple(out))
 
 
 @dataclass(frozen=True)
 class Kinematics:
-    """What the statics needs of the robot at the poses (generic numbers)."""
+    """What the statics needs of the robot at the poses (generic numbers): the legs' states,
+    the maps of Eq. 20 and the spring map that combines the legs' spring angles."""
 
-    states: tuple[LegState, LegState, LegState]
+    states: tuple[LegState, ...]
     maps: ActuatorMaps
+    spring_rows: tuple[tuple[int, ...], ...] | None = None
 
 
 def model_at(xp: Any, robot: Robot, x: Number, y: Number, theta: Number) -> Kinematics:
-    """Legs, ``J^-T`` and ``J^-T J_psi^T`` at poses (any evaluator)."""
+    """Legs, ``J^-T`` and ``J^-T J_psi^T`` at poses (any evaluator; ``theta`` 0 for a robot
+    without orientation)."""
     platform = platform_joints(xp, robot, x, y, theta)
     states = leg_states(xp, robot, platform)
-    return Kinematics(states, actuator_maps(jacobian_rows(states, platform)))
+    rows = robot.architecture.spring_maps.get(robot.spring_location)
+    return Kinematics(states, actuator_maps(jacobian_rows(states, platform, robot.dof, rows)), rows)
 
 
 @dataclass(frozen=True)
@@ -94,19 +103,19 @@ class EffortTerms:
     ``tau_k = rates[k] zeta0_k + torque_offsets[k]``.
     """
 
-    coefficients: tuple[tuple[Number, Number, Number], ...]
-    offsets: tuple[Number, Number, Number]
-    case_offsets: tuple[tuple[Number, Number, Number], ...]
-    rates: tuple[Number, Number, Number]
-    torque_offsets: tuple[Number, Number, Number]
+    coefficients: tuple[tuple[Number, ...], ...]
+    offsets: tuple[Number, ...]
+    case_offsets: tuple[tuple[Number, ...], ...]
+    rates: tuple[Number, ...]
+    torque_offsets: tuple[Number, ...]
 
 
 def effort_terms(
     xp: Any,
     model: Kinematics,
-    dpsi: tuple[Number, Number, Number],
-    rates: tuple[Number, Number, Number],
-    angle_offsets: tuple[Number, Number, Number],
+    dpsi: tuple[Number, ...],
+    rates: tuple[Number, ...],
+    angle_offsets: tuple[Number, ...],
     wrench_set: WrenchSet,
     cases: np.ndarray,
 ) -> EffortTerms:
@@ -117,24 +126,24 @@ def effort_terms(
     """
     maps = model.maps
     free = tuple(  # torque of spring k at zero assembly angle: K' (da - dpsi)
-        rates[k] * (angle_offsets[k] - dpsi[k]) for k in range(3)
+        rates[k] * (angle_offsets[k] - dpsi[k]) for k in range(len(rates))
     )
     coefficients = []
     offsets = []
     cases_out: list[list[Number]] = [[] for _ in range(len(cases))]
-    offset = wrench_set.offset
-    has_offset = bool(np.any(offset))
-    for i in range(3):  # three actuators
+    offset = tuple(float(o) for o in wrench_set.offset)
+    has_offset = any(offset)
+    for i in range(len(maps.rows)):  # one actuator per leg
         c = maps.springs[i]  # row i of J^-T J_psi^T
-        r0, r1, r2 = maps.rows[i]  # row i of J^-T
-        coefficients.append(tuple(c[k] * rates[k] for k in range(3)))
-        share = c[0] * free[0] + c[1] * free[1] + c[2] * free[2]
-        worst = -share - float(wrench_set.size) * unit_support(xp, wrench_set, r0, r1, r2)
+        row = maps.rows[i]  # row i of J^-T
+        coefficients.append(tuple(c[k] * rates[k] for k in range(len(rates))))
+        share = dot(c, free)
+        worst = -share - float(wrench_set.size) * unit_support(xp, wrench_set, *row)
         if has_offset:
-            worst = worst - (r0 * float(offset[0]) + r1 * float(offset[1]) + r2 * float(offset[2]))
+            worst = worst - dot(row, offset)
         offsets.append(worst)
         for index, w in enumerate(cases):  # Eq. 20 under each listed wrench
-            along = r0 * float(w[0]) + r1 * float(w[1]) + r2 * float(w[2])
+            along = dot(row, tuple(float(v) for v in w))
             cases_out[index].append(-share - along)
     return EffortTerms(
         coefficients=tuple(coefficients),

@@ -32,7 +32,7 @@ def legs_from_angles(robot: Robot, poses: FloatArray, psi: FloatArray) -> Kinema
         PRR.leg_from_angle(np, platform.cx[i], platform.cy[i], robot.legs[i], psi[:, i] + theta)
         for i in range(3)
     )
-    return assemble(poses, platform, states, psi)  # type: ignore[arg-type]
+    return assemble(poses, platform, states, psi)
 
 
 def integrate_spring_angles(robot: Robot, poses: FloatArray, psi_start: FloatArray) -> Kinematics:

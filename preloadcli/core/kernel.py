@@ -32,9 +32,12 @@ import numpy as np
 from preloadcli.core.architecture import (
     Robot,
     actuator_maps,
+    combine_springs,
+    dot,
     jacobian_rows,
     leg_states,
     platform_joints,
+    pose_coordinates,
 )
 from preloadcli.core.effort import unit_support
 from preloadcli.core.reductions import ChunkReductions, KernelResult
@@ -91,15 +94,17 @@ def check_kernel(
     ----------
     robot : Robot
         The robot.
-    poses : ndarray, shape (N, 3)
-        [m, m, rad].
-    home_pose, psi_home : ndarray, shape (3,)
-        The home pose [m, m, rad] and its spring angles [rad] (by exact inverse kinematics).
-    stiffness, preloads : ndarray, shape (3,)
+    poses : ndarray, shape (N, n)
+        [m, m, rad] (``[x, y]`` [m] for a robot without orientation; ``n`` its DOF).
+    home_pose : ndarray, shape (n,)
+        The home pose [m, m, rad].
+    psi_home : ndarray, shape (s,)
+        The home pose's spring angles [rad] (by exact inverse kinematics).
+    stiffness, preloads : ndarray, shape (s,)
         ``K_S,i`` [N m/rad] and the spring torques at the home pose [N m].
     wrench_set : WrenchSet
         The admissible wrenches.
-    cases : ndarray, shape (C, 3)
+    cases : ndarray, shape (C, n)
         Particular wrenches [N, N, N m].
     threshold : float
         ``epsilon`` plus its comparison tolerance [N], for the scale bounds.
@@ -129,11 +134,18 @@ def check_kernel(
     """
     poses = np.asarray(poses, dtype=np.float64)
     n = poses.shape[0]
-    cases = np.asarray(cases, dtype=np.float64).reshape(-1, 3)
-    spring_home = psi_home + robot.turns * home_pose[2]  # angle(s_i) at the home pose
+    dof = robot.dof
+    cases = np.asarray(cases, dtype=np.float64).reshape(-1, dof)
+    theta_home = float(home_pose[2]) if dof > 2 else 0.0
+    spring_home = _leg_spring_angles(robot, home_pose, psi_home)  # angle(s_i) at the home pose
     if backend not in ("auto", "numpy", "numba"):
         raise ValueError(f'backend must be "auto", "numpy" or "numba", got {backend!r}')
-    if backend != "numpy":
+    if backend == "numba" and not _compiles(robot):
+        raise ValueError(
+            f"the compiled kernel runs 3-DOF robots with a spring per leg, not a "
+            f"{robot.architecture.name} with springs at {robot.spring_location}"
+        )
+    if backend != "numpy" and _compiles(robot):
         from preloadcli.core import compiled_kernel
 
         if backend == "numba" or compiled_kernel.compiled_pays(robot, n):
@@ -158,15 +170,15 @@ def check_kernel(
         robot=robot,
         home_cos=np.cos(spring_home),
         home_sin=np.sin(spring_home),
-        theta_home=float(home_pose[2]),
+        theta_home=theta_home,
         stiffness=np.asarray(stiffness, dtype=np.float64),
         preloads=np.asarray(preloads, dtype=np.float64),
         threshold=float(threshold),
         strokes=tuple(strokes),
         condition_limit=float(condition_limit),
     )
-    worst = np.empty((3, n))  # component-major: contiguous writes, transposed on return
-    case_forces = np.empty((len(cases), 3, n))
+    worst = np.empty((dof, n))  # component-major: contiguous writes, transposed on return
+    case_forces = np.empty((len(cases), dof, n))
     det = np.empty(n)
     starts = range(0, n, chunk)
     lock = threading.Lock()
@@ -174,7 +186,7 @@ def check_kernel(
 
     def run(start: int, previous: FloatArray | None) -> tuple[ChunkReductions, FloatArray]:
         stop = min(n, start + chunk)
-        state = ChunkReductions(len(cases))
+        state = ChunkReductions(len(cases), robot.spring_count)
         last = _chunk(
             constants,
             poses[start:stop],
@@ -220,6 +232,24 @@ def check_kernel(
     )
 
 
+def _compiles(robot: Robot) -> bool:
+    """Whether the compiled kernel runs this robot: 3 DOF, one spring per leg (its body is
+    written for those; others run here)."""
+    arch = robot.architecture
+    return arch.dof == 3 and robot.spring_location not in arch.spring_maps
+
+
+def _leg_spring_angles(robot: Robot, home_pose: FloatArray, psi_home: FloatArray) -> FloatArray:
+    """``angle(s_i)`` per leg at the home pose [rad]: ``psi_i,home + k_i theta_home`` with one
+    spring per leg, else from the legs' spring vectors there (exact inverse kinematics)."""
+    if robot.spring_location not in robot.architecture.spring_maps:
+        theta = float(home_pose[2]) if robot.dof > 2 else 0.0
+        return np.asarray(psi_home + robot.turns * theta, dtype=np.float64)
+    x, y, angle = pose_coordinates(np.asarray(home_pose, dtype=np.float64).reshape(1, -1))
+    legs = leg_states(np, robot, platform_joints(np, robot, x, y, angle))
+    return np.array([float(np.arctan2(leg.spring_y, leg.spring_x)[0]) for leg in legs])
+
+
 # NaN and inf at unreachable or singular poses run through the whole chunk (Eq. 20 with them
 # too); the state reports those poses and the caller refuses the task, so no warning is due.
 @np.errstate(invalid="ignore", divide="ignore", over="ignore")
@@ -239,11 +269,15 @@ def _chunk(
     """One chunk of :func:`check_kernel`; returns the chunk's last relative angles (unwrap)."""
     x = np.ascontiguousarray(poses[:, 0])
     y = np.ascontiguousarray(poses[:, 1])
-    angles = np.ascontiguousarray(poses[:, 2])
-    theta: FloatArray | float = angles
-    if angles[0] == angles[-1] and np.all(angles == angles[0]):
-        theta = float(angles[0])  # one orientation (most workspace chunks): scalars broadcast
-    relative = np.empty((3, poses.shape[0]))  # psi - psi_home per leg
+    theta: FloatArray | float = 0.0  # no orientation: theta = 0
+    if poses.shape[1] > 2:
+        angles = np.ascontiguousarray(poses[:, 2])
+        theta = angles
+        if angles[0] == angles[-1] and np.all(angles == angles[0]):
+            theta = float(angles[0])  # one orientation (most workspace chunks): scalars broadcast
+    robot = k.robot
+    spring_rows = robot.architecture.spring_maps.get(robot.spring_location)
+    relative = np.empty((robot.dof, poses.shape[0]))  # angle(s_i) - angle(s_i,home) per leg
     turned = theta - k.theta_home  # the platform's rotation from the home pose
     with np.errstate(invalid="ignore", divide="ignore"):
         platform = platform_joints(np, k.robot, x, y, theta)
@@ -266,7 +300,7 @@ def _chunk(
                 np.subtract(turn, turned, out=relative[i])
             else:
                 relative[i] = turn
-        rows = jacobian_rows(legs, platform)
+        rows = jacobian_rows(legs, platform, robot.dof, spring_rows)
         maps = actuator_maps(rows)  # J^-T and J^-T J_psi^T by the adjugate
         norm_j = sum(v * v for row in rows.j for v in row)
         norm_inv = sum(v * v for row in maps.rows for v in row)
@@ -290,24 +324,24 @@ def _chunk(
         start = relative[:, :1] if previous is None else previous[:, None]
         relative = np.unwrap(np.hstack([start, relative]), axis=1)[:, 1:]
 
-    tau = k.preloads[:, None] - k.stiffness[:, None] * relative  # Eq. 21
+    dpsi = relative if spring_rows is None else np.stack(combine_springs(spring_rows, relative))
+    tau = k.preloads[:, None] - k.stiffness[:, None] * dpsi  # Eq. 21
     state.torque_min = np.minimum(state.torque_min, tau.min(axis=1))
     state.torque_max = np.maximum(state.torque_max, tau.max(axis=1))
     has_offset = bool(np.any(wrench_set.offset))
-    for i in range(3):  # three actuators
-        r0, r1, r2 = maps.rows[i]  # r_i: row i of J^-T
-        s0, s1, s2 = maps.springs[i]  # row i of J^-T J_psi^T = J_psi_q^T
-        share = s0 * tau[0] + s1 * tau[1] + s2 * tau[2]  # (J_psi_q^T tau_s)_i (Eq. 20)
-        unit = unit_support(np, wrench_set, r0, r1, r2)  # h_W at unit size
+    offset = tuple(wrench_set.offset)
+    for i in range(robot.dof):  # one actuator per leg
+        row = maps.rows[i]  # r_i: row i of J^-T
+        share = dot(maps.springs[i], tuple(tau))  # (J_psi_q^T tau_s)_i (Eq. 20)
+        unit = unit_support(np, wrench_set, *row)  # h_W at unit size
         numerator = k.threshold - share
         if has_offset:
-            o = wrench_set.offset
-            numerator = numerator - (r0 * o[0] + r1 * o[1] + r2 * o[2])
+            numerator = numerator - dot(row, offset)
         # Eq. 20 at the worst wrench: tau_p,i = -c_i - r_i . offset - h_W(r_i)
         np.subtract(numerator - k.threshold, wrench_set.size * unit, out=worst[i])
         state.set_scale.add(numerator, unit)
         for index, wrench in enumerate(cases):
-            along = r0 * wrench[0] + r1 * wrench[1] + r2 * wrench[2]
+            along = dot(row, tuple(wrench))
             np.add(along, share, out=case_forces[index, i])
             np.negative(case_forces[index, i], out=case_forces[index, i])  # Eq. 20 under it
             state.case_scales[index].add(k.threshold - share, along)

@@ -1,4 +1,4 @@
-"""Closed-form 3 x 3 linear algebra, batched over the leading axis.
+"""Closed-form 2 x 2 and 3 x 3 linear algebra, batched over the leading axis.
 
 LAPACK's batched ``inv``/``solve``/``svd`` pay a per-matrix call overhead that dominates for
 millions of 3 x 3 matrices; the adjugate formula is exact algebra, vectorised over poses.
@@ -9,6 +9,27 @@ from __future__ import annotations
 import numpy as np
 
 from preloadcli.core.robot import FloatArray
+
+
+def inverse(m: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Inverse and determinant of each ``(n, n)`` matrix, ``n`` 2 or 3 (:func:`inverse2`,
+    :func:`inverse3`)."""
+    return inverse2(m) if m.shape[-1] == 2 else inverse3(m)
+
+
+def inverse2(m: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Inverse and determinant of each ``(2, 2)`` matrix by the adjugate: ``m^-1 = adj(m)/det``
+    with ``adj([[a, b], [c, d]]) = [[d, -b], [-c, a]]``; inf/NaN where ``det`` is zero."""
+    a, b = m[..., 0, 0], m[..., 0, 1]
+    c, d = m[..., 1, 0], m[..., 1, 1]
+    det = a * d - b * c
+    adj = np.empty(m.shape)
+    adj[..., 0, 0] = d
+    adj[..., 0, 1] = -b
+    adj[..., 1, 0] = -c
+    adj[..., 1, 1] = a
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return adj / det[..., None, None], det
 
 
 def inverse3(m: FloatArray) -> tuple[FloatArray, FloatArray]:
@@ -41,7 +62,7 @@ def inverse3(m: FloatArray) -> tuple[FloatArray, FloatArray]:
 def frobenius_condition(m: FloatArray, m_inv: FloatArray) -> FloatArray:
     """Condition number in the Frobenius norm, ``||m||_F ||m^-1||_F`` [-].
 
-    It bounds the 2-norm condition number: ``cond_2 <= cond_F <= 3 cond_2`` for 3 x 3 matrices,
+    It bounds the 2-norm condition number: ``cond_2 <= cond_F <= n cond_2`` for n x n matrices,
     and costs no decomposition. inf where ``m`` is singular.
     """
     value = np.sqrt(np.sum(m * m, axis=(-1, -2)) * np.sum(m_inv * m_inv, axis=(-1, -2)))

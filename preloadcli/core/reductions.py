@@ -54,16 +54,16 @@ class KernelResult:
 
     Attributes
     ----------
-    worst_force : ndarray, shape (N, 3)
+    worst_force : ndarray, shape (N, n)
         ``min_{w in W} tau_p,i`` at each pose [N] (Eq. 20 in closed form).
-    case_forces : ndarray, shape (C, N, 3)
+    case_forces : ndarray, shape (C, N, n)
         ``tau_p`` under each particular wrench [N].
     set_scale : float or None
         Largest ``s`` with ``-c - r.offset - s h_W1(r) >= -threshold`` everywhere (the bound of
         the set scaled to unit size); None when it fails at ``s = 0``.
     case_scales : list of float or None
         Largest ``s`` with ``-c - s r.w >= -threshold`` for each case.
-    spring_torque_min, spring_torque_max : ndarray, shape (3,)
+    spring_torque_min, spring_torque_max : ndarray, shape (s,)
         Per spring, the extreme torques over the task [N m].
     first_unreachable : int
         First pose a leg cannot reach (-1: none).
@@ -98,7 +98,7 @@ class ChunkReductions:
     @classmethod
     def merge(cls, states: list[ChunkReductions], cases: int) -> ChunkReductions:
         """The reductions of consecutive chunks combined (first invalid poses in order)."""
-        total = cls(cases)
+        total = cls(cases, states[0].torque_min.size if states else 3)
         for part in states:
             total.set_scale.absorb(part.set_scale)
             for mine, theirs in zip(total.case_scales, part.case_scales, strict=True):
@@ -114,11 +114,11 @@ class ChunkReductions:
                 total.first_singular_condition = part.first_singular_condition
         return total
 
-    def __init__(self, cases: int) -> None:
+    def __init__(self, cases: int, springs: int = 3) -> None:
         self.set_scale = ScaleBound()
         self.case_scales = [ScaleBound() for _ in range(cases)]
-        self.torque_min = np.full(3, np.inf)
-        self.torque_max = np.full(3, -np.inf)
+        self.torque_min = np.full(springs, np.inf)
+        self.torque_max = np.full(springs, -np.inf)
         self.first_unreachable = -1
         self.first_out_of_stroke = (-1, -1)
         self.first_singular = -1

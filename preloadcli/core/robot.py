@@ -5,8 +5,10 @@ evaluator; this module runs it on numpy arrays and assembles per-pose matrices: 
 reference against which the fused kernel (:mod:`preloadcli.core.kernel`) is tested, and the input
 of the statics, stiffness and paper-method functions.
 
-Arrays: poses ``(N, 3)`` as ``[x, y, theta]`` [m, m, rad]; per-leg values ``(N, 3)``, per-leg
-vectors ``(N, 3, 2)``, matrices ``(N, 3, 3)``; batch axes lead, physical axes trail.
+Arrays: poses ``(N, n)`` as ``[x, y, theta]`` [m, m, rad] (``[x, y]`` for a robot without
+orientation, ``n`` its degrees of freedom); per-leg values ``(N, n)``, per-leg vectors
+``(N, n, 2)``, per-spring values ``(N, s)``, matrices ``(N, n, n)`` and ``(N, s, n)``; batch axes
+lead, physical axes trail. The 3-DOF robots have ``n = s = 3``.
 """
 
 from __future__ import annotations
@@ -24,6 +26,7 @@ from preloadcli.core.architecture import (
     jacobian_rows,
     leg_states,
     platform_joints,
+    pose_coordinates,
 )
 
 __all__ = [
@@ -43,26 +46,29 @@ class Kinematics:
 
     Attributes
     ----------
-    poses : ndarray, shape (N, 3)
-        Platform poses ``[x, y, theta]`` [m, m, rad].
-    q : ndarray, shape (N, 3)
+    poses : ndarray, shape (N, n)
+        Platform poses ``[x, y, theta]`` [m, m, rad] (``[x, y]`` without orientation).
+    q : ndarray, shape (N, n)
         Actuated joint coordinates [m or rad]; NaN where a leg does not reach.
-    psi : ndarray, shape (N, 3)
+    psi : ndarray, shape (N, s)
         Spring angles [rad], wrapped to [-pi, pi) (see :func:`unwrap_along_path`).
-    j, j_psi : ndarray, shape (N, 3, 3)
-        ``J = dq/dx`` and ``J_psi = dpsi/dx`` (columns [1, 1, m] for a prismatic ``q``).
-    reach : ndarray, shape (N, 3)
+    j : ndarray, shape (N, n, n)
+        ``J = dq/dx`` (columns [1, 1, m] for a prismatic ``q``).
+    j_psi : ndarray, shape (N, s, n)
+        ``J_psi = dpsi/dx``.
+    reach : ndarray, shape (N, n)
         >= 0 exactly where each leg reaches its platform joint.
-    transmission : ndarray, shape (N, 3)
+    transmission : ndarray, shape (N, n)
         Each leg's transmission term (zero at its own singularity; its sign is fixed within
         a working mode).
-    spring : ndarray, shape (N, 3, 2)
-        Vectors ``s_i`` with ``psi_i = angle(s_i) - k_i theta``.
+    spring : ndarray, shape (N, n, 2)
+        Per leg, vectors ``s_i`` with ``angle(s_i) - k_i theta`` its spring angle (the springs'
+        angles are these combined by the architecture's spring map).
     turns : tuple of int
-        ``k_i``: 1 where a spring's angle is measured from the platform.
-    pm : ndarray, shape (N, 3, 2)
+        ``k_i`` per leg: 1 where its spring's angle is measured from the platform.
+    pm : ndarray, shape (N, n, 2)
         ``PM_i = R(theta) a_i``, from the platform centre to its joints [m].
-    joints : ndarray, shape (N, 3, 2)
+    joints : ndarray, shape (N, n, 2)
         The platform joints ``C_i`` in the base frame [m].
     """
 
@@ -74,13 +80,13 @@ class Kinematics:
     reach: FloatArray
     transmission: FloatArray
     spring: FloatArray
-    turns: tuple[int, int, int]
+    turns: tuple[int, ...]
     pm: FloatArray
     joints: FloatArray
 
     @property
     def reachable(self) -> np.ndarray:
-        """``(N, 3)`` mask of the legs that reach their pose."""
+        """``(N, n)`` mask of the legs that reach their pose."""
         return self.reach >= 0.0
 
 
@@ -91,29 +97,31 @@ def kinematics(robot: Robot, poses: FloatArray) -> Kinematics:
     ----------
     robot : Robot
         The robot.
-    poses : ndarray, shape (N, 3)
-        ``[x, y, theta]`` [m, m, rad]. Where a leg does not reach a pose its results are NaN.
+    poses : ndarray, shape (N, n)
+        ``[x, y, theta]`` [m, m, rad] (``[x, y]`` without orientation). Where a leg does not
+        reach a pose its results are NaN.
 
     Returns
     -------
     Kinematics
         ``psi`` is wrapped; use :func:`unwrap_along_path` or :func:`wrap_near`.
     """
-    poses = np.asarray(poses, dtype=np.float64).reshape(-1, 3)
-    platform = platform_joints(np, robot, poses[:, 0], poses[:, 1], poses[:, 2])
+    poses = np.asarray(poses, dtype=np.float64).reshape(-1, robot.dof)
+    platform = platform_joints(np, robot, *pose_coordinates(poses))
     with np.errstate(invalid="ignore", divide="ignore"):
         states = leg_states(np, robot, platform)
-    return assemble(poses, platform, states)
+    return assemble(poses, platform, states, robot=robot)
 
 
 def assemble(
     poses: FloatArray,
     platform: Platform,
-    states: tuple[LegState, LegState, LegState],
+    states: tuple[LegState, ...],
     psi: FloatArray | None = None,
+    robot: Robot | None = None,
 ) -> Kinematics:
     """Per-pose arrays and matrices from the legs' states (``psi`` from the spring vectors
-    unless given)."""
+    unless given; the springs combined by ``robot``'s spring map, one per leg without it)."""
     shape = poses.shape[:1]
 
     def per_leg(values: tuple[Any, ...]) -> FloatArray:
@@ -122,14 +130,21 @@ def assemble(
     def field(name: str) -> FloatArray:
         return per_leg(tuple(getattr(state, name) for state in states))
 
+    dof = poses.shape[-1]
+    spring_rows = (
+        None if robot is None else robot.architecture.spring_maps.get(robot.spring_location)
+    )
     with np.errstate(invalid="ignore", divide="ignore"):
-        rows = jacobian_rows(states, platform)
+        rows = jacobian_rows(states, platform, dof, spring_rows)
     spring = np.stack([field("spring_x"), field("spring_y")], axis=-1)
-    turns = tuple(state.turns for state in states)
+    turns = tuple(state.turns for state in states) if dof > 2 else (0,) * len(states)
     if psi is None:
-        psi = wrap_angle(
-            np.arctan2(spring[..., 1], spring[..., 0]) - np.asarray(turns) * poses[:, 2:3]
-        )
+        leg_angles = np.arctan2(spring[..., 1], spring[..., 0])
+        if dof > 2:
+            leg_angles = leg_angles - np.asarray(turns) * poses[:, 2:3]
+        if spring_rows is not None:
+            leg_angles = leg_angles @ np.array(spring_rows, dtype=np.float64).T
+        psi = wrap_angle(leg_angles)
     return Kinematics(
         poses=poses,
         q=field("q"),
@@ -139,7 +154,7 @@ def assemble(
         reach=field("reach"),
         transmission=field("transmission"),
         spring=spring,
-        turns=turns,  # type: ignore[arg-type]
+        turns=turns,
         pm=np.stack([per_leg(platform.pm_x), per_leg(platform.pm_y)], axis=-1),
         joints=np.stack([per_leg(platform.cx), per_leg(platform.cy)], axis=-1),
     )

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from preloadcli.core.linalg import inverse3
+from preloadcli.core.linalg import inverse
 from preloadcli.core.robot import FloatArray
 from preloadcli.core.wrench import WrenchSet
 
@@ -26,41 +26,43 @@ from preloadcli.core.wrench import WrenchSet
 def spring_torques(
     stiffness: FloatArray, preloads: FloatArray, psi: FloatArray, psi_home: FloatArray
 ) -> FloatArray:
-    """Spring torques ``tau_s`` [N m] at each pose, shape ``(N, 3)``.
+    """Spring torques ``tau_s`` [N m] at each pose, shape ``(N, s)`` (``s`` springs; 3 on the
+    paper's robot).
 
     Parameters
     ----------
-    stiffness : ndarray, shape (3,)
+    stiffness : ndarray, shape (s,)
         ``K_S,i`` [N m/rad].
-    preloads : ndarray, shape (3,)
+    preloads : ndarray, shape (s,)
         Spring torques at the home pose ``K_S,i zeta0_i`` [N m].
-    psi : ndarray, shape (N, 3)
+    psi : ndarray, shape (N, s)
         Spring angles along the task [rad], continuous with ``psi_home``.
-    psi_home : ndarray, shape (3,)
+    psi_home : ndarray, shape (s,)
         Spring angles at the home pose [rad].
     """
     return preloads - stiffness * (psi - psi_home)  # Eq. 21, torque falls as psi grows
 
 
 def wrench_rows(j: FloatArray, j_inv: FloatArray | None = None) -> FloatArray:
-    """Rows ``r_i`` of ``J^-T``, shape ``(N, 3, 3)``: actuator force i is ``-r_i . w' - ...``."""
-    return np.swapaxes(inverse3(j)[0] if j_inv is None else j_inv, -1, -2)
+    """Rows ``r_i`` of ``J^-T``, shape ``(N, n, n)``: actuator force i is ``-r_i . w' - ...``."""
+    return np.swapaxes(inverse(j)[0] if j_inv is None else j_inv, -1, -2)
 
 
 def spring_actuator_forces(j_psi_q: FloatArray, tau_s: FloatArray) -> FloatArray:
-    """``J_psi_q^T tau_s`` [N], shape ``(N, 3)``: the springs' share of Eq. 20 in actuator space."""
+    """``J_psi_q^T tau_s`` [N], shape ``(N, n)``: the springs' share of Eq. 20 in actuator space
+    (``J_psi_q`` is ``(N, s, n)``)."""
     return np.einsum("nki,nk->ni", j_psi_q, tau_s)
 
 
 def actuator_forces(
     j: FloatArray, j_psi_q: FloatArray, tau_s: FloatArray, wrench: FloatArray
 ) -> FloatArray:
-    """Actuator forces ``tau_p`` [N] from Eq. 20 under given wrenches, shape ``(N, 3)``.
+    """Actuator forces ``tau_p`` [N] from Eq. 20 under given wrenches, shape ``(N, n)``.
 
-    ``wrench`` is ``(3,)`` or ``(N, 3)`` [N, N, N m]. Solved directly from Eq. 20,
-    ``J^T (tau_p + J_psi_q^T tau_s) = -w'``.
+    ``wrench`` is ``(n,)`` or ``(N, n)`` [N, N, N m] (``[N, N]`` without orientation). Solved
+    directly from Eq. 20, ``J^T (tau_p + J_psi_q^T tau_s) = -w'``.
     """
-    rhs = -np.broadcast_to(np.asarray(wrench, dtype=np.float64), tau_s.shape)
+    rhs = -np.broadcast_to(np.asarray(wrench, dtype=np.float64), j.shape[:-1])
     jt = np.swapaxes(j, -1, -2)
     return np.linalg.solve(jt, rhs[..., None])[..., 0] - spring_actuator_forces(j_psi_q, tau_s)
 
@@ -68,7 +70,7 @@ def actuator_forces(
 def equilibrium_residual(
     j: FloatArray, j_psi_q: FloatArray, tau_s: FloatArray, tau_p: FloatArray, wrench: FloatArray
 ) -> FloatArray:
-    """Residual of Eq. 20, ``w' + J^T tau_p + J^T J_psi_q^T tau_s``, shape ``(N, 3)``."""
+    """Residual of Eq. 20, ``w' + J^T tau_p + J^T J_psi_q^T tau_s``, shape ``(N, n)``."""
     jt = np.swapaxes(j, -1, -2)
     total = tau_p + spring_actuator_forces(j_psi_q, tau_s)
     return np.asarray(wrench) + np.einsum("nij,nj->ni", jt, total)
@@ -80,11 +82,11 @@ class Margins:
 
     Attributes
     ----------
-    spring_share : ndarray, shape (N, 3)
+    spring_share : ndarray, shape (N, n)
         ``c = J_psi_q^T tau_s`` [N]; with no wrench ``tau_p = -c``.
-    worst_force : ndarray, shape (N, 3)
+    worst_force : ndarray, shape (N, n)
         ``min_{w in W} tau_p,i = -c_i - h_W(r_i)`` [N].
-    rows : ndarray, shape (N, 3, 3)
+    rows : ndarray, shape (N, n, n)
         Rows ``r_i`` of ``J^-T``.
     """
 

@@ -65,8 +65,8 @@ _PLANAR_VERTICES[[0, 1, 3, 4, 6, 7], np.arange(6)] = 1.0
 
 
 def _diagonal(values: FloatArray) -> FloatArray:
-    """``(3,)`` per-leg stiffnesses as a ``(3, 3)`` diagonal matrix (Eq. 21 layout)."""
-    return np.diag(np.asarray(values, dtype=np.float64).reshape(3))
+    """``(n,)`` per-joint stiffnesses as an ``(n, n)`` diagonal matrix (Eq. 21 layout)."""
+    return np.diag(np.asarray(values, dtype=np.float64).reshape(-1))
 
 
 def stiffness_without_flexures(j: FloatArray, actuator_stiffness: FloatArray) -> FloatArray:

@@ -1,8 +1,11 @@
 """Admissible external wrench sets and their closed-form worst cases (support functions).
 
 A wrench ``w' = [fx, fy, mz]`` [N, N, N m] is applied by the environment to the platform, about
-its centre (Sec. 4.1). An actuator force that is linear in the wrench, ``tau = -r . w' - c``,
-is smallest over a convex set ``W`` where ``r . w'`` is largest, i.e. at the support function
+its centre (Sec. 4.1); on a robot without orientation (a point end effector) it is a force
+``[fx, fy]`` [N], and a set's support function is its three-component one with the moment's
+component of the row zero (every kind but ``force_moment``, whose moment bound needs a moment).
+An actuator force that is linear in the wrench, ``tau = -r . w' - c``, is smallest over a
+convex set ``W`` where ``r . w'`` is largest, i.e. at the support function
 ``h_W(r) = max_{w in W} r . w``; for every set here that maximum is known in closed form.
 
 Each kind of set is one class (:class:`WrenchShape`): its support function, written once in the
@@ -65,8 +68,10 @@ class WrenchShape(ABC):
         """A member of the centred set at which ``rows . w`` is largest, ``(..., 3)``."""
 
     @abstractmethod
-    def boundary(self, p: FloatArray, count: int, rng: np.random.Generator) -> FloatArray:
-        """``count`` members of the centred set's boundary, ``(count, 3)``."""
+    def boundary(
+        self, p: FloatArray, count: int, rng: np.random.Generator, dimension: int = 3
+    ) -> FloatArray:
+        """``count`` members of the centred set's boundary, ``(count, dimension)``."""
 
 
 class NormBall(WrenchShape):
@@ -79,9 +84,11 @@ class NormBall(WrenchShape):
         """``bound r / |r|``."""
         return p * _unit(rows)
 
-    def boundary(self, p: FloatArray, count: int, rng: np.random.Generator) -> FloatArray:
+    def boundary(
+        self, p: FloatArray, count: int, rng: np.random.Generator, dimension: int = 3
+    ) -> FloatArray:
         """Uniform on the sphere of radius ``bound``."""
-        return p * _sphere(count, rng)
+        return p * _sphere(count, rng, dimension)
 
 
 class ForceMoment(WrenchShape):
@@ -96,7 +103,9 @@ class ForceMoment(WrenchShape):
             [p[0] * _unit(rows[..., :2]), p[1] * np.sign(rows[..., 2:3])], axis=-1
         )
 
-    def boundary(self, p: FloatArray, count: int, rng: np.random.Generator) -> FloatArray:
+    def boundary(
+        self, p: FloatArray, count: int, rng: np.random.Generator, dimension: int = 3
+    ) -> FloatArray:
         """Half on the force rim (any moment), half on the moment caps (any force)."""
         angle = rng.uniform(0.0, 2 * np.pi, size=count)
         radius = p[0] * np.sqrt(rng.uniform(0.0, 1.0, size=count))
@@ -117,10 +126,12 @@ class Box(WrenchShape):
         """The corner of the signs of ``r``."""
         return p * np.sign(rows)
 
-    def boundary(self, p: FloatArray, count: int, rng: np.random.Generator) -> FloatArray:
+    def boundary(
+        self, p: FloatArray, count: int, rng: np.random.Generator, dimension: int = 3
+    ) -> FloatArray:
         """Uniform in the box, then one coordinate pushed to a face."""
-        centred = rng.uniform(-1.0, 1.0, size=(count, 3)) * p
-        face = rng.integers(0, 3, size=count)
+        centred = rng.uniform(-1.0, 1.0, size=(count, dimension)) * p
+        face = rng.integers(0, dimension, size=count)
         side = rng.choice([-1.0, 1.0], size=count)
         centred[np.arange(count), face] = side * p[face]
         return centred
@@ -136,9 +147,11 @@ class Ellipsoid(WrenchShape):
         """``a * u`` with ``u`` the unit vector along ``a * r``."""
         return p * _unit(rows * p)
 
-    def boundary(self, p: FloatArray, count: int, rng: np.random.Generator) -> FloatArray:
+    def boundary(
+        self, p: FloatArray, count: int, rng: np.random.Generator, dimension: int = 3
+    ) -> FloatArray:
         """The unit sphere's uniform samples stretched by the semi-axes."""
-        return p * _sphere(count, rng)
+        return p * _sphere(count, rng, dimension)
 
 
 #: Every kind of wrench set, by its kind.
@@ -158,9 +171,10 @@ class WrenchSet:
         ``"force_moment"``: ``||(fx, fy)|| <= force`` and ``|mz| <= moment``;
         ``"box"``: ``|w_k| <= half_widths_k``; ``"ellipsoid"``: ``sum (w_k / a_k)^2 <= 1``.
     parameters : ndarray, shape (3,) or (2,) or ()
-        The bound(s) of the kind, SI.
-    offset : ndarray, shape (3,)
-        Constant wrench added to every member of the set [N, N, N m].
+        The bound(s) of the kind, SI (per force component only, without orientation).
+    offset : ndarray, shape (3,) or (2,)
+        Constant wrench added to every member of the set [N, N, N m]; its length is the
+        wrench's (:attr:`dimension`): 2 for a robot without orientation (a force [N, N]).
     """
 
     kind: WrenchKind
@@ -172,9 +186,16 @@ class WrenchSet:
             raise ValueError(f"unknown wrench set kind {self.kind!r}")
 
     @classmethod
-    def norm_ball(cls, bound: float, offset: FloatArray | None = None) -> WrenchSet:
+    def norm_ball(
+        cls, bound: float, offset: FloatArray | None = None, dimension: int = 3
+    ) -> WrenchSet:
         """The paper's set ``||w'|| <= bound`` (Eq. 2 with ``m = bound**2``)."""
-        return cls(WrenchKind.norm_bound, np.asarray(float(bound)), _offset(offset))
+        return cls(WrenchKind.norm_bound, np.asarray(float(bound)), _offset(offset, dimension))
+
+    @property
+    def dimension(self) -> int:
+        """The number of a wrench's components: 3 (a force and a moment) or 2 (a force)."""
+        return int(np.size(self.offset))
 
     @property
     def shape(self) -> WrenchShape:
@@ -192,7 +213,7 @@ class WrenchSet:
     def support(self, rows: FloatArray) -> FloatArray:
         """``max_{w in W} rows . w`` over the trailing axis (offset included).
 
-        ``rows`` has shape ``(..., 3)``; the result has shape ``(...)``.
+        ``rows`` has shape ``(..., dimension)``; the result has shape ``(...)``.
         """
         centred = self.centred_support(rows)
         return centred + rows @ self.offset if np.any(self.offset) else centred
@@ -204,19 +225,19 @@ class WrenchSet:
 
     def unit_support(self, rows: FloatArray) -> FloatArray:
         """Support function of the centred set scaled to ``size == 1`` (for a ball: unit ball)."""
+        third = rows[..., 2] if rows.shape[-1] > 2 else 0.0  # a force only: no moment's row
         return np.asarray(
-            self.shape.support(
-                np, *self.support_parameters, rows[..., 0], rows[..., 1], rows[..., 2]
-            )
+            self.shape.support(np, *self.support_parameters, rows[..., 0], rows[..., 1], third)
         )
 
     def maximiser(self, rows: FloatArray) -> FloatArray:
-        """A wrench of the set at which ``rows . w`` is largest (the worst wrench), ``(..., 3)``."""
+        """A wrench of the set at which ``rows . w`` is largest (the worst wrench),
+        ``(..., dimension)``."""
         return self.shape.maximiser(self.parameters, rows) + self.offset
 
     def boundary(self, count: int, rng: np.random.Generator) -> FloatArray:
-        """``count`` wrenches on the set's boundary, offset added, ``(count, 3)``."""
-        return self.shape.boundary(self.parameters, count, rng) + self.offset
+        """``count`` wrenches on the set's boundary, offset added, ``(count, dimension)``."""
+        return self.shape.boundary(self.parameters, count, rng, self.dimension) + self.offset
 
     @property
     def size(self) -> float:
@@ -232,13 +253,15 @@ class WrenchSet:
         return WrenchSet(self.kind, self.parameters * factor, self.offset)
 
 
-def _offset(offset: FloatArray | None) -> FloatArray:
-    return np.zeros(3) if offset is None else np.asarray(offset, dtype=np.float64).reshape(3)
+def _offset(offset: FloatArray | None, dimension: int = 3) -> FloatArray:
+    if offset is None:
+        return np.zeros(dimension)
+    return np.asarray(offset, dtype=np.float64).reshape(dimension)
 
 
-def _sphere(count: int, rng: np.random.Generator) -> FloatArray:
+def _sphere(count: int, rng: np.random.Generator, dimension: int = 3) -> FloatArray:
     """``count`` points uniform on the unit sphere (normalised Gaussians)."""
-    g = rng.normal(size=(count, 3))
+    g = rng.normal(size=(count, dimension))
     return g / np.linalg.norm(g, axis=-1, keepdims=True)
 
 

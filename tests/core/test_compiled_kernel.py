@@ -19,7 +19,13 @@ from preloadcli.core.kernel import check_kernel
 from preloadcli.core.reductions import KernelResult
 from preloadcli.core.robot import kinematics
 from preloadcli.core.wrench import WrenchSet
-from tests.conftest import PAPER_ROBOT, SPRING_PLACES, circle_poses, random_general_robot
+from tests.conftest import (
+    CORE_ARCHITECTURES,
+    PAPER_ROBOT,
+    SPRING_PLACES,
+    circle_poses,
+    random_general_robot,
+)
 
 pytest.importorskip("numba")
 
@@ -64,7 +70,44 @@ def _both(*args: object, **options: object) -> tuple[KernelResult, KernelResult]
     return fast, reference
 
 
-@pytest.mark.parametrize(("architecture", "location"), SPRING_PLACES)
+#: The places the compiled kernel compiles: 3 DOF, a spring per leg (the others run numpy's).
+COMPILED_PLACES = [
+    (name, location)
+    for name, location in SPRING_PLACES
+    if CORE_ARCHITECTURES[name].dof == 3 and location not in CORE_ARCHITECTURES[name].spring_maps
+]
+
+
+@pytest.mark.parametrize(
+    ("architecture", "location"),
+    [place for place in SPRING_PLACES if place not in COMPILED_PLACES],
+)
+def test_the_compiled_kernel_declines_what_it_does_not_compile(
+    architecture: str, location: str
+) -> None:
+    """A robot the compiled body is not written for (2 DOF, or springs shared between legs)
+    runs numpy's kernel under "auto" and is refused, with a reason, when numba is asked for."""
+    rng = np.random.default_rng(7)
+    robot, poses = random_general_robot(rng, architecture, 50, location)
+    home = kinematics(robot, poses[:1]).psi[0]
+    args = (
+        robot,
+        poses,
+        poses[0],
+        home,
+        rng.uniform(0.2, 3.0, robot.spring_count),
+        rng.uniform(-1.0, 2.0, robot.spring_count),
+        WrenchSet.norm_ball(1.0, dimension=robot.dof),
+        np.zeros((0, robot.dof)),
+    )
+    with pytest.raises(ValueError, match="compiled kernel runs 3-DOF robots with a spring per"):
+        check_kernel(*args, threshold=THRESHOLD, ordered=False, backend="numba")
+    auto = check_kernel(*args, threshold=THRESHOLD, ordered=False, backend="auto", chunk=8)
+    reference = check_kernel(*args, threshold=THRESHOLD, ordered=False, backend="numpy")
+    np.testing.assert_array_equal(auto.worst_force, reference.worst_force)
+
+
+@pytest.mark.parametrize(("architecture", "location"), COMPILED_PLACES)
 @pytest.mark.parametrize("ordered", [False, True])
 def test_compiled_kernel_equals_numpy_for_every_architecture(
     architecture: str, location: str, ordered: bool

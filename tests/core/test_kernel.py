@@ -198,9 +198,11 @@ def test_kernel_equals_reference_for_every_architecture(
     if ordered:  # a path: sort the poses into a continuous-ish order
         poses = poses[np.argsort(poses[:, 0])]
     home = kinematics(robot, poses[:1]).psi[0]
-    stiffness = rng.uniform(0.2, 3.0, 3)
-    preloads = rng.uniform(-1.0, 2.0, 3)
-    ball = WrenchSet.norm_ball(rng.uniform(0.1, 3.0), offset=rng.normal(size=3) * 0.2)
+    springs, dof = robot.spring_count, robot.dof
+    stiffness = rng.uniform(0.2, 3.0, springs)
+    preloads = rng.uniform(-1.0, 2.0, springs)
+    offset = rng.normal(size=dof) * 0.2
+    ball = WrenchSet.norm_ball(rng.uniform(0.1, 3.0), offset=offset, dimension=dof)
     out = check_kernel(
         robot,
         poses,
@@ -209,7 +211,7 @@ def test_kernel_equals_reference_for_every_architecture(
         stiffness,
         preloads,
         ball,
-        np.zeros((0, 3)),
+        np.zeros((0, dof)),
         threshold=THRESHOLD,
         ordered=ordered,
         chunk=40,

@@ -5,11 +5,25 @@ subclass and an :class:`~preloadcli.core.architecture.Architecture`) and its spe
 """
 
 from preloadcli.core.architecture import Architecture
+from preloadcli.core.architectures.five_bar import FIVE_BAR, FiveBarLeg
 from preloadcli.core.architectures.prr import PRR, PrrLeg
 from preloadcli.core.architectures.rpr import RPR, RprLeg
 from preloadcli.core.architectures.rrr import RRR, RrrLeg
 
 #: Every architecture by its spec name.
 ARCHITECTURES: dict[str, Architecture] = {arch.name: arch for arch in (PRR, RRR, RPR)}
+# The five-bar (FIVE_BAR) is built and tested in the core (kinematics, statics, stiffness, the
+# numpy check kernel); it joins ARCHITECTURES, and with it the specs, once the spec, task and
+# wrench layers take a robot without orientation (issue 22 item 8).
 
-__all__ = ["ARCHITECTURES", "PRR", "RPR", "RRR", "PrrLeg", "RprLeg", "RrrLeg"]
+__all__ = [
+    "ARCHITECTURES",
+    "FIVE_BAR",
+    "PRR",
+    "RPR",
+    "RRR",
+    "FiveBarLeg",
+    "PrrLeg",
+    "RprLeg",
+    "RrrLeg",
+]

@@ -167,7 +167,7 @@ class Rrr(Architecture):
         "elbow": elbow_spring_leg,
     }
     spring_locations: ClassVar[tuple[str, ...]] = tuple(leg_functions)
-    leg_type = RrrLeg
+    leg_type: ClassVar[type[Leg]] = RrrLeg
     leg_fields: ClassVar[tuple[LegField, ...]] = (
         LegField("base", "point", "The actuated revolute joint A [m].", tolerance=BASE_TOLERANCE),
         ANCHOR,
