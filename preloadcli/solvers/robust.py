@@ -89,16 +89,16 @@ class RobustProblem:
 
     Attributes
     ----------
-    a : ndarray, shape (M, 3)
-        Constraint rows [-] (``J_psi_q[n, :, i]`` per pose n and actuator i).
+    a : ndarray, shape (M, s)
+        Constraint rows [-] (``J_psi_q[n, :, i]`` per pose n and actuator i; ``s`` springs).
     b : ndarray, shape (M,)
         Right-hand sides [N], the guard for rounding subtracted.
     pose_index, actuator : ndarray of int, shape (M,)
         The pose and actuator (0-based) of every row.
-    lower, upper : ndarray, shape (3,)
+    lower, upper : ndarray, shape (s,)
         Bounds on the mounted torques from the spring limits [N m] (+-inf where none), the
         guard for rounding applied.
-    stiffness : ndarray, shape (3,)
+    stiffness : ndarray, shape (s,)
         ``K_S,k`` [N m/rad].
     guard : ndarray, shape (M,)
         What was subtracted from each row's right-hand side [N] (``rounding * ||a_r||_1``).
@@ -112,6 +112,11 @@ class RobustProblem:
     upper: FloatArray
     stiffness: FloatArray
     guard: FloatArray = field(default_factory=lambda: np.zeros(0))
+
+    @property
+    def springs(self) -> int:
+        """The number of springs (the design's variables)."""
+        return int(np.size(self.stiffness))
 
 
 def build_problem(
@@ -133,21 +138,22 @@ def build_problem(
 
     Parameters
     ----------
-    j_psi_q : ndarray, shape (N, 3, 3)
-        ``J_psi_q`` (Eq. 9) at every pose [1/m].
-    psi : ndarray, shape (N, 3)
+    j_psi_q : ndarray, shape (N, s, n)
+        ``J_psi_q`` (Eq. 9) at every pose [1/m] (``s`` springs, ``n`` actuators; 3 and 3 on
+        the paper's robot).
+    psi : ndarray, shape (N, s)
         Spring angles [rad], continuous with ``psi_home``.
-    psi_home : ndarray, shape (3,)
+    psi_home : ndarray, shape (s,)
         Spring angles at the home pose [rad].
-    stiffness : ndarray, shape (3,)
+    stiffness : ndarray, shape (s,)
         ``K_S,k`` [N m/rad].
-    support : ndarray, shape (N, 3)
+    support : ndarray, shape (N, n)
         ``h_W(r_i)`` at every pose, offset included [N].
     epsilon, margin : float
         Threshold and extra margin [N]: forces must stay >= ``-epsilon + margin``.
-    max_torque, min_torque : ndarray, shape (3,), optional
+    max_torque, min_torque : ndarray, shape (s,), optional
         Spring torque limits over the whole task [N m].
-    case_load : ndarray, shape (N, 3), optional
+    case_load : ndarray, shape (N, n), optional
         ``max_c r_i . w_c`` over the spec's particular wrenches ``w_c`` [N]: under each of them
         every force must also stay >= ``-epsilon`` (as ``check`` requires; no margin).
     rounding : float
@@ -158,19 +164,19 @@ def build_problem(
         when these poses are only part of it.
     """
     k = np.asarray(stiffness, dtype=np.float64)
-    n = j_psi_q.shape[0]
-    spring_travel = k * (psi - psi_home)  # K_S dpsi (N, 3)
+    n, springs, actuators = j_psi_q.shape
+    spring_travel = k * (psi - psi_home)  # K_S dpsi (N, s)
     travel_share = np.einsum("nki,nk->ni", j_psi_q, spring_travel)  # (J_psi_q^T K_S dpsi)_i
-    a = np.swapaxes(j_psi_q, -1, -2).reshape(n * 3, 3)  # row (n, i) = J_psi_q[n, :, i]
+    a = np.swapaxes(j_psi_q, -1, -2).reshape(n * actuators, springs)  # row (n, i): J_psi_q[n, :, i]
     guard = rounding * np.sum(np.abs(a), axis=1)
     side = epsilon - margin - support + travel_share
     if case_load is not None:  # the same row, a tighter side where a case loads it more
         side = np.minimum(side, epsilon - case_load + travel_share)
-    b = side.reshape(n * 3) - guard
+    b = side.reshape(n * actuators) - guard
     if travel_range is None:
         travel_range = (spring_travel.min(axis=0), spring_travel.max(axis=0))
-    lower = np.full(3, -np.inf)
-    upper = np.full(3, np.inf)
+    lower = np.full(springs, -np.inf)
+    upper = np.full(springs, np.inf)
     if max_torque is not None:  # T_k - K dpsi_k(n) <= t_max for every n
         upper = np.asarray(max_torque, dtype=np.float64) + travel_range[0] - rounding
     if min_torque is not None:  # T_k - K dpsi_k(n) >= t_min for every n
@@ -178,8 +184,8 @@ def build_problem(
     return RobustProblem(
         a=a,
         b=b,
-        pose_index=np.repeat(np.arange(n), 3),
-        actuator=np.tile(np.arange(3), n),
+        pose_index=np.repeat(np.arange(n), actuators),
+        actuator=np.tile(np.arange(actuators), n),
         lower=lower,
         upper=upper,
         stiffness=k,
@@ -209,7 +215,7 @@ class RobustSolution:
 
     Attributes
     ----------
-    preloads : ndarray, shape (3,)
+    preloads : ndarray, shape (s,)
         Mounted spring torques at the home pose [N m].
     objective : str
         What was minimised.
@@ -368,7 +374,7 @@ def solve_problem(
         )
     rows = len(problem.b)
     working = np.zeros(rows, dtype=bool)
-    preloads = np.clip(np.zeros(3), problem.lower, problem.upper)
+    preloads = np.clip(np.zeros(problem.springs), problem.lower, problem.upper)
     status = "the unconstrained optimum"
     attempts: list[str] = []
     if objective != Objective.energy:  # an LP needs enough rows to be bounded: a spread of them
@@ -390,8 +396,9 @@ def solve_problem(
     slack = problem.b - problem.a @ preloads
     active = np.flatnonzero(slack <= ACTIVE * (1.0 + np.abs(problem.b)))
     active = active[np.argsort(slack[active])]
-    active_bounds = [(k, "upper") for k in range(3) if preloads[k] >= problem.upper[k] - ACTIVE]
-    active_bounds += [(k, "lower") for k in range(3) if preloads[k] <= problem.lower[k] + ACTIVE]
+    springs = range(problem.springs)
+    active_bounds = [(k, "upper") for k in springs if preloads[k] >= problem.upper[k] - ACTIVE]
+    active_bounds += [(k, "lower") for k in springs if preloads[k] <= problem.lower[k] + ACTIVE]
     return RobustSolution(
         preloads=preloads,
         objective=objective,
@@ -533,13 +540,16 @@ def _osqp(
     from scipy import sparse
 
     p = sparse.diags(1.0 / problem.stiffness, format="csc")
-    constraints = sparse.vstack([sparse.csc_matrix(a), sparse.eye(3, format="csc")], format="csc")
+    springs = problem.springs
+    constraints = sparse.vstack(
+        [sparse.csc_matrix(a), sparse.eye(springs, format="csc")], format="csc"
+    )
     lower = np.concatenate([np.full(len(b), -np.inf), problem.lower])
     upper = np.concatenate([b, problem.upper])
     settings: dict[str, float | bool] = {"verbose": False, "polishing": True}
     settings.update(dict(attempt.settings))
     model = osqp.OSQP()
-    model.setup(p, np.zeros(3), constraints, lower, upper, **settings)
+    model.setup(p, np.zeros(springs), constraints, lower, upper, **settings)
     if start is not None and np.all(np.isfinite(start)):
         model.warm_start(x=np.asarray(start, dtype=np.float64))
     result = model.solve(raise_error=False)  # statuses are checked below
@@ -556,7 +566,7 @@ def _constraint_rows(
     a: FloatArray, b: FloatArray, problem: RobustProblem
 ) -> tuple[FloatArray, FloatArray]:
     """Rows and bounds as one system ``C T <= d`` (finite bounds only)."""
-    eye = np.eye(3)
+    eye = np.eye(problem.springs)
     upper, lower = np.isfinite(problem.upper), np.isfinite(problem.lower)
     c = np.vstack([a, eye[upper], -eye[lower]])
     d = np.concatenate([b, problem.upper[upper], -problem.lower[lower]])
@@ -570,15 +580,16 @@ def _least_distance(
 
     With ``T = D z``, ``D = diag(sqrt(K))``, the energy is ``||z||^2 / 2`` and the rows are
     ``G z >= h`` with ``G = -C D``, ``h = -d``. Lawson and Hanson (Ch. 23): the NNLS solution
-    ``u >= 0`` of ``min ||E u - f||``, ``E = [G^T; h^T]``, ``f = (0, 0, 0, 1)``, gives the
-    residual ``r = E u - f`` and ``z = -r[:3] / r[3]``; ``r = 0`` means no feasible point. Rows
-    are scaled to unit norm first (the solution does not change).
+    ``u >= 0`` of ``min ||E u - f||``, ``E = [G^T; h^T]``, ``f = (0, ..., 0, 1)``, gives the
+    residual ``r = E u - f`` and ``z = -r[:s] / r[s]`` (``s`` springs); ``r = 0`` means no
+    feasible point. Rows are scaled to unit norm first (the solution does not change).
     """
     from scipy.optimize import nnls
 
     c, d = _constraint_rows(a, b, problem)
+    s = problem.springs
     if c.shape[0] == 0:
-        return np.zeros(3), "least-distance: no rows"
+        return np.zeros(s), "least-distance: no rows"
     root = np.sqrt(problem.stiffness)
     g = -c * root
     h = -d
@@ -586,16 +597,16 @@ def _least_distance(
     norm = np.where(norm > 0.0, norm, 1.0)
     g, h = g / norm[:, None], h / norm
     e = np.vstack([g.T, h[None]])
-    f = np.zeros(4)
-    f[3] = 1.0
+    f = np.zeros(s + 1)
+    f[s] = 1.0
     try:
         u, _ = nnls(e, f, maxiter=50 * e.shape[1])
     except RuntimeError as error:  # its iteration limit
         raise SolverFailure([f"NNLS: {error}"]) from None
     r = e @ u - f
-    if not r[3] < -1e-12:  # f lies in the cone of E's columns: no feasible point
+    if not r[s] < -1e-12:  # f lies in the cone of E's columns: no feasible point
         return None, "least-distance: no feasible point (NNLS residual 0)"
-    z = -r[:3] / r[3]
+    z = -r[:s] / r[s]
     # The same point as the least-norm solution of the binding rows G_A z = h_A (their
     # multipliers u_A > 0), by least squares with one step of refinement: accurate to rounding
     # where nearly parallel rows make the NNLS residual's division lose digits.
@@ -651,20 +662,21 @@ def _highs(
     bounds = [
         (_finite(lo), _finite(hi)) for lo, hi in zip(problem.lower, problem.upper, strict=True)
     ]
+    s = problem.springs
     if objective == Objective.sum:
-        cost = np.ones(3)
+        cost = np.ones(s)
         a_ub, b_ub = a, b
     else:
-        cost = np.array([0.0, 0.0, 0.0, 1.0])
-        eye = np.eye(3)
+        cost = np.append(np.zeros(s), 1.0)
+        eye = np.eye(s)
         a_ub = np.vstack(
             [
                 np.hstack([a, np.zeros((len(a), 1))]),
-                np.hstack([eye, -np.ones((3, 1))]),
-                np.hstack([-eye, -np.ones((3, 1))]),
+                np.hstack([eye, -np.ones((s, 1))]),
+                np.hstack([-eye, -np.ones((s, 1))]),
             ]
         )
-        b_ub = np.concatenate([b, np.zeros(6)])
+        b_ub = np.concatenate([b, np.zeros(2 * s)])
         bounds = bounds + [(0.0, None)]
     options = {key: value for key, value in attempt.settings}
     result = linprog(
@@ -679,7 +691,7 @@ def _highs(
         )
     if result.status != 0:
         raise SolverFailure([f"HiGHS ({attempt.method}) stopped: {result.message}"])
-    return np.asarray(result.x[:3], dtype=np.float64), str(result.message)
+    return np.asarray(result.x[:s], dtype=np.float64), str(result.message)
 
 
 def _finite(value: float) -> float | None:
@@ -702,11 +714,12 @@ def phase_one(problem: RobustProblem) -> Conflict:
     m = len(problem.b)
     finite_upper = np.isfinite(problem.upper)
     finite_lower = np.isfinite(problem.lower)
-    eye = np.eye(3)
+    s = problem.springs
+    eye = np.eye(s)
     blocks = [np.hstack([problem.a, -np.ones((m, 1))])]
     rhs = [problem.b]
     bound_rows: list[tuple[int, str]] = []
-    for k in range(3):
+    for k in range(s):
         if finite_upper[k]:
             blocks.append(np.hstack([eye[k : k + 1], -np.ones((1, 1))]))
             rhs.append(problem.upper[k : k + 1])
@@ -716,10 +729,10 @@ def phase_one(problem: RobustProblem) -> Conflict:
             rhs.append(-problem.lower[k : k + 1])
             bound_rows.append((k, "lower"))
     result = linprog(
-        np.array([0.0, 0.0, 0.0, 1.0]),
+        np.append(np.zeros(s), 1.0),
         A_ub=np.vstack(blocks),
         b_ub=np.concatenate(rhs),
-        bounds=[(None, None)] * 3 + [(0.0, None)],
+        bounds=[(None, None)] * s + [(0.0, None)],
         method="highs",
     )
     if result.status != 0:
@@ -730,4 +743,4 @@ def phase_one(problem: RobustProblem) -> Conflict:
     rows = binding[binding < m]
     rows = rows[np.argsort(-duals[rows])]
     bounds = [bound_rows[i - m] for i in binding if i >= m]
-    return Conflict(shortfall=float(result.x[3]), rows=rows, bounds=bounds)
+    return Conflict(shortfall=float(result.x[s]), rows=rows, bounds=bounds)
