@@ -73,15 +73,7 @@ def quantities(
     if springs_only and directions > d:
         model, dpsi = _widened(model, directions), tuple(widened(v, directions) for v in dpsi)
     rates = tuple(float(problem.stiffness[k]) * factors[k] for k in range(3))
-    terms = effort_terms(
-        xp,
-        model,
-        dpsi,
-        rates,
-        angle_errors,
-        problem.wrench_set,
-        problem.cases,
-    )
+    terms = effort_terms(xp, model, dpsi, rates, angle_errors, problem.wrench_set, problem.cases)
     if loads is not None:
         if springs_only and directions > d:
             loads = [widened(v, directions) for v in loads]
