@@ -72,7 +72,8 @@ def quantities(
     )
     if springs_only and directions > d:
         model, dpsi = _widened(model, directions), tuple(widened(v, directions) for v in dpsi)
-    rates = tuple(float(problem.stiffness[k]) * factors[k] for k in range(3))
+    springs, actuators = problem.robot.spring_count, problem.robot.dof
+    rates = tuple(float(problem.stiffness[k]) * factors[k] for k in range(springs))
     terms = effort_terms(xp, model, dpsi, rates, angle_errors, problem.wrench_set, problem.cases)
     if loads is not None:
         if springs_only and directions > d:
@@ -91,16 +92,20 @@ def quantities(
         "q": [state.q for state in model.states],
     }
     if assembly is not None:
-        z = [assembly[..., k] for k in range(3)]
-        push = [sum(terms.coefficients[i][k] * z[k] for k in range(3)) for i in range(3)]
-        out["worst"] = [terms.offsets[i] - push[i] for i in range(3)]
-        out["cases"] = [case[i] - push[i] for case in terms.case_offsets for i in range(3)]
-        out["torque"] = [terms.rates[k] * z[k] + terms.torque_offsets[k] for k in range(3)]
+        z = [assembly[..., k] for k in range(springs)]
+        push = [
+            sum(terms.coefficients[i][k] * z[k] for k in range(springs)) for i in range(actuators)
+        ]
+        out["worst"] = [terms.offsets[i] - push[i] for i in range(actuators)]
+        out["cases"] = [case[i] - push[i] for case in terms.case_offsets for i in range(actuators)]
+        out["torque"] = [terms.rates[k] * z[k] + terms.torque_offsets[k] for k in range(springs)]
     if design:
         out["offsets"] = list(terms.offsets)
-        out["case_offsets"] = [case[i] for case in terms.case_offsets for i in range(3)]
+        out["case_offsets"] = [case[i] for case in terms.case_offsets for i in range(actuators)]
         out["torque_offsets"] = list(terms.torque_offsets)
-        out["coefficients"] = [terms.coefficients[i][k] for i in range(3) for k in range(3)]
+        out["coefficients"] = [
+            terms.coefficients[i][k] for i in range(actuators) for k in range(springs)
+        ]
         out["torque_rates"] = list(terms.rates)
     return out
 

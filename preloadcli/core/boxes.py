@@ -29,8 +29,8 @@ class Boxes:
     piece: np.ndarray  # (B,) row of the group's table
     lo: FloatArray  # (B, d + t)
     hi: FloatArray  # (B, d + t)
-    near: FloatArray  # (B, 3) branch reference of each spring's arctan2 term
-    bound: FloatArray  # (B, 3) a lower bound of each actuator's effort over the box
+    near: FloatArray  # (B, legs) branch reference of each leg's spring arctan2 term
+    bound: FloatArray  # (B, actuators) a lower bound of each actuator's effort over the box
     proven: np.ndarray | None = None  # (B,) inside a box already proven (split to tighten)
 
     def __len__(self) -> int:
@@ -93,7 +93,8 @@ def initial_boxes(problem: Problem, group: int) -> Boxes:
         hi[:, j] = axes[j][cells[:, j] + 1]
     lo[:, d:] = -1.0
     hi[:, d:] = 1.0
-    return Boxes(group, piece, lo, hi, np.zeros((count, 3)), np.full((count, 3), -np.inf))
+    legs = problem.robot.dof
+    return Boxes(group, piece, lo, hi, np.zeros((count, legs)), np.full((count, legs), -np.inf))
 
 
 def with_references(
@@ -124,9 +125,10 @@ def with_references(
     # the arctan2 term along each piece, from its start, unwrapped
     at_start = branch_references(problem, boxes.group, sequence, zero, starts, zero)
     along = branch_references(problem, boxes.group, sequence, points, at_start, zero) - at_start
-    along = along.reshape(pieces, 2 * per_piece, 3)
+    legs = problem.robot.dof
+    along = along.reshape(pieces, 2 * per_piece, legs)
     steps = np.diff(along, axis=1, prepend=0.0)
-    unwrapped = np.cumsum((steps + np.pi) % (2 * np.pi) - np.pi, axis=1).reshape(-1, 3)
+    unwrapped = np.cumsum((steps + np.pi) % (2 * np.pi) - np.pi, axis=1).reshape(-1, legs)
     boxes.near = (starts + unwrapped)[1::2]
     return boxes
 
@@ -188,7 +190,7 @@ def halve(problem: Problem, boxes: Boxes, share: FloatArray, d: int) -> Boxes:
         np.concatenate([boxes.piece, boxes.piece]),
         np.concatenate([boxes.lo, right_lo]),
         np.concatenate([left_hi, boxes.hi]),
-        np.zeros((2 * len(boxes), 3)),
+        np.zeros((2 * len(boxes), problem.robot.dof)),
         np.concatenate([boxes.bound, boxes.bound]),
         np.concatenate([boxes.inside_proven, boxes.inside_proven]),
     )

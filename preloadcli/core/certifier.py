@@ -289,8 +289,8 @@ class _Run:
         self.baseline = resident_bytes()
         self.enclosure_time = 0.0
         self.evaluated = 0
-        self.lower = np.full(3, np.inf)
-        self.sampled = np.full(3, np.inf)
+        self.lower = np.full(problem.robot.dof, np.inf)  # per actuator
+        self.sampled = np.full(problem.robot.dof, np.inf)
         self.undecided: list[FloatArray] = []
         self.undecided_count = 0
         self.stuck: list[Boxes] = []  # the lowest-bound stuck boxes (for the worst box)
@@ -398,7 +398,7 @@ class _Run:
         problem = self.problem
         d = problem.pieces[boxes.group].dimensions
         count = len(boxes)
-        assembly = np.broadcast_to(self.assembly, (count, 3))
+        assembly = np.broadcast_to(self.assembly, (count, problem.robot.spring_count))
         tick = time.perf_counter()
         form, layout = enclose(problem, boxes, assembly)
         self.enclosure_time += time.perf_counter() - tick
@@ -408,7 +408,8 @@ class _Run:
             return stack(list(form.enclosure[layout[name]]), axis=-1)
 
         worst = part("worst")
-        cases = part("cases").lo.reshape(count, -1, 3) if problem.cases.size else None
+        actuators = problem.robot.dof
+        cases = part("cases").lo.reshape(count, -1, actuators) if problem.cases.size else None
         effort_lo = worst.lo if cases is None else np.minimum(worst.lo, cases.min(axis=1))
         reach, det = part("reach"), part("det")
         ok_reach = np.all(reach.lo > 0.0, axis=-1)
@@ -462,7 +463,9 @@ class _Run:
         points, values = self._points(boxes, form, layout, problem.pieces[boxes.group].dimensions)
         efforts = values["worst"]
         if problem.cases.size:
-            efforts = np.minimum(efforts, values["cases"].reshape(count, -1, 3).min(axis=1))
+            efforts = np.minimum(
+                efforts, values["cases"].reshape(count, -1, problem.robot.dof).min(axis=1)
+            )
         reachable = np.all(values["reach"] > 0.0, axis=-1) & np.isfinite(values["det"][:, 0])
         self.sampled = np.minimum(
             self.sampled, np.where(reachable[:, None], efforts, np.inf).min(axis=0)
@@ -513,7 +516,7 @@ class _Run:
         its gradient points to where that is lower (a likelier counterexample)."""
         problem = self.problem
         count = len(boxes)
-        assembly = np.broadcast_to(self.assembly, (count, 3))
+        assembly = np.broadcast_to(self.assembly, (count, problem.robot.spring_count))
         points = 0.5 * (boxes.lo + boxes.hi)
         values = evaluate_points(problem, boxes.group, boxes.piece, points, boxes.near, assembly)
         if not problem.tolerances.count:
@@ -638,7 +641,7 @@ def _limit_violation(
     found: list[tuple[int, int, str, float, float]] = []  # (box, index, kind, value, limit)
     low, high = torque_bounds(problem)
     torque = values["torque"]
-    for k in range(3):
+    for k in range(problem.robot.spring_count):
         for limit, outside in (
             (None if low is None else float(low[k]), lambda v, lim: v < lim - slack),
             (None if high is None else float(high[k]), lambda v, lim: v > lim + slack),
@@ -664,7 +667,14 @@ def _limit_violation(
     box, index, kind, value, limit = found[0]
     pose = box_poses(problem, boxes, points)[box]
     return Counterexample(
-        pose, index + 1, value, np.zeros(3), None, points[box, d:].copy(), kind, limit
+        pose,
+        index + 1,
+        value,
+        np.zeros(problem.wrench_set.dimension),
+        None,
+        points[box, d:].copy(),
+        kind,
+        limit,
     )
 
 
@@ -717,7 +727,7 @@ def _counterexample(
     force = float(values["worst"][box, actuator])
     case = None
     if problem.cases.size:
-        per_case = values["cases"][box].reshape(-1, 3)[:, actuator]
+        per_case = values["cases"][box].reshape(-1, problem.robot.dof)[:, actuator]
         if per_case.min() < force:
             case = int(np.argmin(per_case))
             force = float(per_case[case])

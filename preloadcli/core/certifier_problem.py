@@ -63,12 +63,12 @@ class Tolerances:
             changes = {name: getattr(legs[leg], name) + delta * weight for name, weight in fields}
             legs[leg] = legs[leg].replace(**changes)
             position += 1
-        factors: list[Any] = [1.0, 1.0, 1.0]
+        factors: list[Any] = [1.0] * len(self.stiffness)
         for k, width in enumerate(self.stiffness):
             if width:
                 factors[k] = 1.0 + deltas[position] * width
                 position += 1
-        angles: list[Any] = [0.0, 0.0, 0.0]
+        angles: list[Any] = [0.0] * len(self.assembly_angle)
         for k, width in enumerate(self.assembly_angle):
             if width:
                 angles[k] = deltas[position] * width

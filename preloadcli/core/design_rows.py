@@ -29,14 +29,16 @@ class DesignRows:
 
     Attributes
     ----------
-    a : ndarray, shape (M, 3)
-        Rows [-].
+    a : ndarray, shape (M, s)
+        Rows [-] (``s`` springs).
     b : ndarray, shape (M,)
         Right-hand sides [N or N m].
     box : ndarray of int, shape (M,)
         The box of each row (index into the batch).
     actuator : ndarray of int, shape (M,)
-        The actuator (0-2) of each row, or the spring (3-5: upper torque limit, 6-8: lower).
+        The actuator (``0 .. n-1``) of each row, or the spring ``k`` (``n + k``: its upper torque
+        limit, ``n + s + k``: its lower), with ``n`` actuators and ``s`` springs (3 and 3 on
+        the paper's robot).
     loss : ndarray, shape (M,)
         What the row gives away to hold over its whole box [N or N m]: its right side is the
         centre's value less this.
@@ -98,7 +100,7 @@ def design_rows(
     it must be split before a design is accepted.
     """
     count = len(boxes)
-    assembly = np.broadcast_to(reference, (count, 3))
+    assembly = np.broadcast_to(reference, (count, problem.robot.spring_count))
     form, layout = enclose(problem, boxes, assembly, design=True)
     enclosed = _Enclosed(form, layout, 0.5 * (boxes.hi - boxes.lo))
     reach = stack(list(form.enclosure[layout["reach"]]), axis=-1)
@@ -172,15 +174,16 @@ def _effort_rows(
     """The rows of every actuator's worst-case effort and every listed case's
     (:func:`design_rows`)."""
     count = rows.count
-    coefficients = enclosed.centre("coefficients")  # [i * 3 + k]
+    n, s = problem.robot.dof, problem.robot.spring_count
+    coefficients = enclosed.centre("coefficients")  # [i * s + k]
     magnitude = np.stack(enclosed.spread("coefficients"), axis=-1).reshape(
-        count, 3, 3
+        count, n, s
     )  # sum_j r_j mag(d_j A_ik)
 
     def add(value: Interval, derivative: FloatArray, over: FloatArray, i: int) -> None:
         """The row of actuator ``i`` from ``F_i``'s centre ``value`` and spread."""
-        a_mid = np.stack([coefficients[i * 3 + k].mid for k in range(3)], -1)  # (B, 3)
-        a_rad = np.stack([coefficients[i * 3 + k].rad for k in range(3)], -1)
+        a_mid = np.stack([coefficients[i * s + k].mid for k in range(s)], -1)  # (B, s)
+        a_rad = np.stack([coefficients[i * s + k].rad for k in range(s)], -1)
         row = effort_row(value, derivative, a_mid, a_rad, magnitude[:, i, :], reference, rho)
         # what the row gives away below the centre's value; of it, what splitting wins back
         # (the derivatives' overestimation, and an affine form's remainder, in its centre's
@@ -197,14 +200,14 @@ def _effort_rows(
 
     worst = enclosed.centre("worst")
     worst_spread, worst_excess = enclosed.spread("worst"), enclosed.excess("worst")
-    for i in range(3):
+    for i in range(n):
         add(worst[i], worst_spread[i], worst_excess[i], i)
     if problem.cases.size:
         cases = enclosed.centre("cases")
         case_spread, case_excess = enclosed.spread("cases"), enclosed.excess("cases")
         for c in range(len(problem.cases)):
-            for i in range(3):
-                j = c * 3 + i
+            for i in range(n):
+                j = c * n + i
                 add(cases[j], case_spread[j], case_excess[j], i)
 
 
@@ -222,8 +225,9 @@ def _torque_rows(
     torques = enclosed.centre("torque")
     torque_spread, torque_excess = enclosed.spread("torque"), enclosed.excess("torque")
     rate_grad = enclosed.spread("torque_rates")
-    for k in range(3):
-        unit = np.zeros((rows.count, 3))
+    n, s = problem.robot.dof, problem.robot.spring_count
+    for k in range(s):
+        unit = np.zeros((rows.count, s))
         unit[:, k] = rates[k].mid / stiffness[k]
         shift = rates[k].mid * reference[k]  # mid(rate) z_ref
         given = rates[k].rad * rho[k] + rate_grad[k] * rho[k]
@@ -231,9 +235,9 @@ def _torque_rows(
         lost = loss + 2.0 * torques[k].rad
         over = given + torque_excess[k] + 2.0 * torques[k].rad
         if high is not None:  # tau_k <= high_k
-            rows.add(unit, high[k] - torques[k].hi + shift - loss, 3 + k, lost, over)
+            rows.add(unit, high[k] - torques[k].hi + shift - loss, n + k, lost, over)
         if low is not None:  # tau_k >= low_k
-            rows.add(-unit, torques[k].lo - shift - low[k] - loss, 6 + k, lost, over)
+            rows.add(-unit, torques[k].lo - shift - low[k] - loss, n + s + k, lost, over)
 
 
 @dataclass(frozen=True)
@@ -270,8 +274,8 @@ class Cover:
         slack = rows.b - rows.a @ preloads
         failed = np.bincount(rows.box[slack < 0.0], minlength=count) > 0
         proven = self.usable & inside & ~failed
-        bound = np.full((count, 3), np.inf)
-        effort = rows.actuator < 3
+        bound = np.full((count, problem.robot.dof), np.inf)
+        effort = rows.actuator < problem.robot.dof
         np.minimum.at(
             bound,
             (rows.box[effort], rows.actuator[effort]),

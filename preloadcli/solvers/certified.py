@@ -99,12 +99,13 @@ class _DesignGroup:
         self.d = problem.pieces[boxes.group].dimensions
         self.boxes = boxes
         count = len(boxes)
-        self.low = np.full((count, 3), np.inf)  # the region each box's rows hold for
-        self.high = np.full((count, 3), -np.inf)
+        springs = problem.robot.spring_count
+        self.low = np.full((count, springs), np.inf)  # the region each box's rows hold for
+        self.high = np.full((count, springs), -np.inf)
         self.usable = np.zeros(count, dtype=bool)
         self.shares = np.zeros_like(boxes.lo)
         self.rows = DesignRows(
-            np.zeros((0, 3)),
+            np.zeros((0, springs)),
             np.zeros(0),
             np.zeros(0, np.int64),
             np.zeros(0, np.int64),
@@ -491,7 +492,7 @@ def row_solver(objective: str, stiffness: FloatArray) -> RowSolver:
     # The energy sum T_k^2 / (2 K_k) is solved in y = T / sqrt(K), where it is sum y_k^2 / 2:
     # springs whose rates differ by orders of magnitude would otherwise give OSQP a badly
     # scaled problem. The LPs are solved as they are (HiGHS scales them itself).
-    scale = np.sqrt(k) if objective == "energy" else np.ones(3)
+    scale = np.sqrt(k) if objective == "energy" else np.ones(k.size)
 
     def solve(a: FloatArray, b: FloatArray, lower: FloatArray, upper: FloatArray) -> FloatArray:
         problem = RobustProblem(
@@ -521,7 +522,9 @@ def _fallback(problem: RobustProblem, objective: str, error: Exception) -> Float
     bounds = list(zip(problem.lower, problem.upper, strict=True))
     inset = SETTINGS.fallback_inset * FEASIBILITY
     inner = problem.b - inset * (1.0 + np.abs(problem.b))  # strictly inside
-    start = linprog(np.zeros(3), A_ub=problem.a, b_ub=inner, bounds=bounds, method="highs")
+    start = linprog(
+        np.zeros(problem.springs), A_ub=problem.a, b_ub=inner, bounds=bounds, method="highs"
+    )
     if start.status == 2:
         raise InfeasibleProblem(phase_one(problem))
     if start.status != 0:
