@@ -446,10 +446,8 @@ class Robot:
 
     def size(self) -> float:
         """A length that sizes the robot: the largest distance between its legs' points [m]."""
-        points = np.array(
-            [[float(leg.base_x), float(leg.base_y)] for leg in self.legs]
-            + [list(a) for a in self.anchors()]
-        )
+        anchors = [list(a) for a in self.anchors()] if self.architecture.oriented else []
+        points = np.array([[float(leg.base_x), float(leg.base_y)] for leg in self.legs] + anchors)
         return float(np.max(np.linalg.norm(points[:, None] - points[None], axis=-1)))
 
 

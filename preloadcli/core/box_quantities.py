@@ -67,6 +67,8 @@ def quantities(
         else _motion_loads(problem, pieces, rows, robot, model, (x, y, theta), task, timed)
     )
     start = _home_model(xp, problem, robot, rigorous=not isinstance(x, np.ndarray | float))
+    if model.spring_rows is not None and near is not None and not problem.ordered:
+        near = _within_pi(model.spring_rows, near)
     dpsi = angle_changes(
         xp, model.states, start.states, theta - float(home[2]), near, model.spring_rows
     )
@@ -108,6 +110,26 @@ def quantities(
         ]
         out["torque_rates"] = list(terms.rates)
     return out
+
+
+def _within_pi(spring_rows: tuple[tuple[int, ...], ...], near: FloatArray) -> FloatArray:
+    """A workspace's branch references with each spring between legs brought within pi of
+    home, as the sampled check takes it (:func:`~preloadcli.core.effort.wrapped`): the legs'
+    references are each within pi of home, so their combination may lie 2 pi off; the last
+    leg of each spring's row takes the multiple of 2 pi that brings it back, and ``arctan2``'s
+    branch follows its reference rigorously. Each leg may belong to one such spring only."""
+    near = np.array(near, dtype=np.float64)
+    owners = np.count_nonzero(np.array(spring_rows), axis=0)
+    if np.any(owners > 1):
+        raise ValueError("a workspace's springs between legs share a leg: not handled")
+    for row in spring_rows:
+        combined = sum(sign * near[..., leg] for leg, sign in enumerate(row) if sign)
+        turns = np.round(
+            (combined - (np.remainder(combined + np.pi, 2 * np.pi) - np.pi)) / (2 * np.pi)
+        )
+        last = max(leg for leg, sign in enumerate(row) if sign)
+        near[..., last] -= row[last] * 2 * np.pi * turns
+    return near
 
 
 def _motion_loads(

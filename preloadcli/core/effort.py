@@ -61,7 +61,8 @@ def angle_changes(
     products of the spring vectors, then ``- k_i turned``; the springs' changes are the legs'
     combined by ``spring_rows`` (the architecture's spring map; None: one spring per leg).
     ``near`` ``(..., legs)``: reference values of the ``arctan2`` term per leg (its branch),
-    passed to ``xp.arctan2`` (the interval namespace's); None takes numpy's principal branch.
+    passed to ``xp.arctan2`` (the interval namespace's); None takes numpy's principal branch,
+    and the combined springs' changes are then :func:`wrapped` within pi of the home pose's.
     """
     out = []
     for k, (state, start) in enumerate(zip(states, home, strict=True)):
@@ -72,7 +73,24 @@ def angle_changes(
         else:
             turn = xp.arctan2(cross, dot, near=near[..., k])
         out.append(turn - state.turns * turned if state.turns else turn)
-    return combine_springs(spring_rows, tuple(out))
+    combined = combine_springs(spring_rows, tuple(out))
+    if spring_rows is None or near is not None:  # with branches: the caller's (box_quantities)
+        return combined
+    return tuple(wrapped(value) for value in combined)
+
+
+def wrapped(change: Number) -> Number:
+    """A spring's angle change moved by a multiple of 2 pi to within pi of 0 (the home pose's):
+    wrapped where it is an array, shifted by the wrap of its value where it is a dual number.
+
+    Springs between legs (a spring map) combine the legs' changes, each within pi, so their sum
+    may lie 2 pi off; one spring per leg never needs this (its change is already within pi).
+    """
+    value = getattr(change, "value", None)
+    if value is None:
+        return np.remainder(change + np.pi, 2 * np.pi) - np.pi
+    centre = np.asarray(value, dtype=np.float64)
+    return change + (np.remainder(centre + np.pi, 2 * np.pi) - np.pi - centre)
 
 
 @dataclass(frozen=True)

@@ -135,7 +135,13 @@ def check_kernel(
     poses = np.asarray(poses, dtype=np.float64)
     n = poses.shape[0]
     dof = robot.dof
-    cases = np.asarray(cases, dtype=np.float64).reshape(-1, dof)
+    cases = np.asarray(cases, dtype=np.float64)
+    if poses.ndim != 2 or poses.shape[1] != dof or (cases.size and cases.shape[-1] != dof):
+        raise ValueError(
+            f"a {robot.architecture.name} takes poses (N, {dof}) and wrenches (C, {dof}), got "
+            f"poses {poses.shape} and cases {cases.shape}"
+        )
+    cases = cases.reshape(-1, dof)
     theta_home = float(home_pose[2]) if dof > 2 else 0.0
     spring_home = _leg_spring_angles(robot, home_pose, psi_home)  # angle(s_i) at the home pose
     if backend not in ("auto", "numpy", "numba"):
@@ -216,7 +222,7 @@ def check_kernel(
         # numpy releases the GIL in its loops: independent workspace chunks in threads.
         with ThreadPoolExecutor(max_workers=threads) as pool:
             states = [state for state, _ in pool.map(lambda s: run(s, None), starts)]
-    state = ChunkReductions.merge(states, len(cases))
+    state = ChunkReductions.merge(states, len(cases), robot.spring_count)
     return KernelResult(
         worst_force=worst.T,
         case_forces=np.swapaxes(case_forces, 1, 2),
@@ -241,7 +247,9 @@ def _compiles(robot: Robot) -> bool:
 
 def _leg_spring_angles(robot: Robot, home_pose: FloatArray, psi_home: FloatArray) -> FloatArray:
     """``angle(s_i)`` per leg at the home pose [rad]: ``psi_i,home + k_i theta_home`` with one
-    spring per leg, else from the legs' spring vectors there (exact inverse kinematics)."""
+    spring per leg, else from the legs' spring vectors there (exact inverse kinematics at
+    ``home_pose``: the springs' ``psi_home`` is then not used, since it does not give the legs'
+    angles)."""
     if robot.spring_location not in robot.architecture.spring_maps:
         theta = float(home_pose[2]) if robot.dof > 2 else 0.0
         return np.asarray(psi_home + robot.turns * theta, dtype=np.float64)
@@ -266,7 +274,13 @@ def _chunk(
     det: FloatArray,
     state: ChunkReductions,
 ) -> FloatArray:
-    """One chunk of :func:`check_kernel`; returns the chunk's last relative angles (unwrap)."""
+    """One chunk of :func:`check_kernel`; returns the chunk's last spring angle changes (for
+    a path's unwrapping across chunks).
+
+    Springs between legs (a spring map): the legs' angle changes are combined into each
+    spring's before it is wrapped within pi of the home pose's (a workspace) or unwrapped
+    along the path, so that a leg turning past pi from home does not shift a spring by 2 pi.
+    """
     x = np.ascontiguousarray(poses[:, 0])
     y = np.ascontiguousarray(poses[:, 1])
     theta: FloatArray | float = 0.0  # no orientation: theta = 0
@@ -316,16 +330,18 @@ def _chunk(
             state.first_singular = offset_index + first
             state.first_singular_condition = float(np.broadcast_to(condition, x.shape)[first])
 
+    if spring_rows is not None:  # springs between legs: each spring's change, then wrapped
+        combined = np.stack(combine_springs(spring_rows, relative))
+        relative = np.remainder(combined + np.pi, 2 * np.pi) - np.pi
     # Each within pi of the home pose's angle (|theta - theta_home| < pi: one fold suffices) ...
-    if not np.max(np.abs(relative)) < np.pi:  # rarely needed: skip the two passes otherwise
+    elif not np.max(np.abs(relative)) < np.pi:  # rarely needed: skip the two passes otherwise
         relative = np.where(relative > np.pi, relative - 2 * np.pi, relative)
         relative = np.where(relative <= -np.pi, relative + 2 * np.pi, relative)
     if ordered:  # ... and for a path, continuous along it and across chunks
         start = relative[:, :1] if previous is None else previous[:, None]
         relative = np.unwrap(np.hstack([start, relative]), axis=1)[:, 1:]
 
-    dpsi = relative if spring_rows is None else np.stack(combine_springs(spring_rows, relative))
-    tau = k.preloads[:, None] - k.stiffness[:, None] * dpsi  # Eq. 21
+    tau = k.preloads[:, None] - k.stiffness[:, None] * relative  # Eq. 21
     state.torque_min = np.minimum(state.torque_min, tau.min(axis=1))
     state.torque_max = np.maximum(state.torque_max, tau.max(axis=1))
     has_offset = bool(np.any(wrench_set.offset))

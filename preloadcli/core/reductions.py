@@ -96,9 +96,9 @@ class ChunkReductions:
     kernel fills the same per chunk, so that both merge alike)."""
 
     @classmethod
-    def merge(cls, states: list[ChunkReductions], cases: int) -> ChunkReductions:
+    def merge(cls, states: list[ChunkReductions], cases: int, springs: int = 3) -> ChunkReductions:
         """The reductions of consecutive chunks combined (first invalid poses in order)."""
-        total = cls(cases, states[0].torque_min.size if states else 3)
+        total = cls(cases, springs)
         for part in states:
             total.set_scale.absorb(part.set_scale)
             for mine, theirs in zip(total.case_scales, part.case_scales, strict=True):

@@ -106,7 +106,14 @@ def kinematics(robot: Robot, poses: FloatArray) -> Kinematics:
     Kinematics
         ``psi`` is wrapped; use :func:`unwrap_along_path` or :func:`wrap_near`.
     """
-    poses = np.asarray(poses, dtype=np.float64).reshape(-1, robot.dof)
+    poses = np.asarray(poses, dtype=np.float64)
+    if poses.ndim == 1:
+        poses = poses.reshape(-1, robot.dof)
+    if poses.ndim != 2 or poses.shape[1] != robot.dof:
+        raise ValueError(
+            f"a {robot.architecture.name}'s poses are (N, {robot.dof}) "
+            f"[{', '.join(robot.architecture.pose_names)}], got {poses.shape}"
+        )
     platform = platform_joints(np, robot, *pose_coordinates(poses))
     with np.errstate(invalid="ignore", divide="ignore"):
         states = leg_states(np, robot, platform)

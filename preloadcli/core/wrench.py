@@ -184,6 +184,17 @@ class WrenchSet:
     def __post_init__(self) -> None:
         if self.kind not in SHAPES:
             raise ValueError(f"unknown wrench set kind {self.kind!r}")
+        size = np.size(self.parameters)
+        if self.kind in (WrenchKind.box, WrenchKind.ellipsoid) and size != self.dimension:
+            if size == 2 and not np.any(self.offset):  # a force set given without an offset
+                object.__setattr__(self, "offset", np.zeros(2))
+            else:
+                raise ValueError(
+                    f"a {self.kind} of {size} half-widths needs an offset of as many "
+                    f"components, got {np.size(self.offset)}"
+                )
+        if self.kind == WrenchKind.force_moment and self.dimension != 3:
+            raise ValueError("a force_moment set bounds a moment: its wrenches have 3 components")
 
     @classmethod
     def norm_ball(

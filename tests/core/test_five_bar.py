@@ -172,3 +172,91 @@ def test_a_five_bar_has_two_legs() -> None:
         Robot(FIVE_BAR, (leg, leg, leg), "elbow")
     assert Robot(FIVE_BAR, (leg, leg), "distal").spring_count == 1
     assert FIVE_BAR.dof == 2 and not FIVE_BAR.oriented
+
+
+def _circling_the_motors() -> tuple[Robot, np.ndarray]:
+    """Motors 20 mm apart, the end effector on a 120 mm circle around them: along it each
+    distal link turns a whole turn, so one passes pi from home while the other does not."""
+    legs = (
+        FiveBarLeg(base_x=-0.01, base_y=0.0, proximal=0.1, distal=0.1, working_mode=1),
+        FiveBarLeg(base_x=0.01, base_y=0.0, proximal=0.1, distal=0.1, working_mode=-1),
+    )
+    t = np.linspace(0, 2 * np.pi, 721)[:-1]
+    return Robot(FIVE_BAR, legs, "distal"), np.column_stack([0.12 * np.cos(t), 0.12 * np.sin(t)])
+
+
+@pytest.mark.parametrize("home_index", [9, 200, 350, 700])
+def test_a_distal_spring_stays_continuous_where_one_distal_link_passes_pi(home_index: int) -> None:
+    """The spring between the distal links turns little while each link turns by more than
+    pi from home: the kernel (workspace and path) and the certifier's angle changes take the
+    spring's own change within pi, equal to the reference's (psi from the kinematics, wrapped
+    near home), not 2 pi off where one link has passed pi and the other has not."""
+    from preloadcli.core.effort import angle_changes, model_at
+    from preloadcli.core.kernel import check_kernel
+    from preloadcli.core.robot import wrap_near
+    from preloadcli.core.statics import spring_torques, worst_case_margins
+    from preloadcli.core.wrench import WrenchSet
+
+    robot, points = _circling_the_motors()
+    kin = kinematics(robot, points)
+    assert np.ptp(kin.psi) < 0.5  # the spring turns little ...
+    link = np.unwrap(np.arctan2(kin.spring[:, 0, 1], kin.spring[:, 0, 0]))
+    assert np.ptp(link) > 2 * np.pi - 0.1  # ... while a distal link turns a whole turn
+    home, psi_home = points[home_index], kin.psi[home_index]
+    stiffness, preloads = np.array([0.5]), np.array([0.3])
+    ball = WrenchSet.norm_ball(0.1, dimension=2)
+    psi = wrap_near(kin.psi, psi_home)
+    tau = spring_torques(stiffness, preloads, psi, psi_home)
+    reference = worst_case_margins(kin.j, kin.j_psi @ np.linalg.inv(kin.j), tau, ball)
+    for ordered, poses in ((False, points), (True, points[383:420])):
+        out = check_kernel(
+            robot,
+            poses,
+            home,
+            psi_home,
+            stiffness,
+            preloads,
+            ball,
+            np.zeros((0, 2)),
+            threshold=0.02,
+            ordered=ordered,
+            chunk=64,
+        )
+        expected = (
+            reference.worst_force[: len(points)] if not ordered else reference.worst_force[383:420]
+        )
+        np.testing.assert_allclose(out.worst_force, expected, atol=1e-12)
+    model = model_at(np, robot, points[:, 0], points[:, 1], 0.0)
+    start = model_at(np, robot, float(home[0]), float(home[1]), 0.0)
+    (change,) = angle_changes(np, model.states, start.states, 0.0, None, model.spring_rows)
+    np.testing.assert_allclose(change, psi[:, 0] - psi_home[0], atol=1e-12)
+
+
+def test_bad_shapes_are_refused_not_reshaped() -> None:
+    """Poses with an orientation column, wrenches with a moment and a leg given by position
+    (whose values would fill the anchor) are refused with what is expected."""
+    from preloadcli.core.kernel import check_kernel
+    from preloadcli.core.wrench import WrenchSet
+
+    robot, points = _circling_the_motors()
+    with pytest.raises(ValueError, match=r"poses are \(N, 2\) \[x, y\], got \(4, 3\)"):
+        kinematics(robot, np.zeros((4, 3)))
+    with pytest.raises(ValueError, match=r"takes poses \(N, 2\) and wrenches \(C, 2\)"):
+        check_kernel(
+            robot,
+            points,
+            points[0],
+            np.zeros(1),
+            np.ones(1),
+            np.ones(1),
+            WrenchSet.norm_ball(1.0, dimension=2),
+            np.zeros((2, 3)),
+            threshold=0.0,
+            ordered=False,
+        )
+    with pytest.raises(ValueError, match="no anchor"):
+        FiveBarLeg(-0.05, 0.0, 0.08, 0.11)  # type: ignore[misc]
+    box = WrenchSet("box", np.array([1.0, 2.0]))  # a force box: its offset has 2 components
+    assert box.dimension == 2 and box.boundary(5, np.random.default_rng(0)).shape == (5, 2)
+    with pytest.raises(ValueError, match="bounds a moment"):
+        WrenchSet("force_moment", np.array([1.0, 0.1]), np.zeros(2))

@@ -161,3 +161,51 @@ def test_link_length_tolerances_are_certified_or_refuted_soundly(
         ordered=False,
     )
     assert out.worst_force[0, x.actuator - 1] == pytest.approx(x.force, abs=1e-9)
+
+
+def test_a_workspace_where_a_distal_link_passes_pi_is_bounded_like_the_sampled_check() -> None:
+    """The certifier over a 8 x 8 mm square where one distal link has turned past pi from home
+    and the other has not: its bound of each motor's torque is below the closed form on a dense
+    grid of the square and within the bound's precision of it (a spring angle taken 2 pi off
+    would move the torque by 2 pi K = 3.1 N m)."""
+    from tests.core.test_five_bar import _circling_the_motors
+
+    robot, points = _circling_the_motors()
+    home = points[9]
+    centre = points[383]
+    half = 0.004
+    table = np.array([[centre[0] - half, centre[1] - half, centre[0] + half, centre[1] + half]])
+    stiffness, preloads = np.array([0.5]), np.array([0.3])
+    ball = WrenchSet.norm_ball(0.1, dimension=2)
+    problem = Problem(
+        robot,
+        Tolerances(stiffness=(0.0,), assembly_angle=(0.0,)),
+        np.array([home[0], home[1], 0.0]),
+        stiffness,
+        ball,
+        np.zeros((0, 2)),
+        -10.0,  # far below: the proof is certain, its bound is what is tested
+        [Pieces("rectangle", table, (0.0, 0.0), (4, 4))],
+        False,
+        strokes=(None, None),
+    )
+    proof = certify(problem, preloads / stiffness, Budget(time_limit=60, precision=0.002))
+    assert proof.status == CertificateStatus.certified
+    u = np.linspace(-half, half, 81)
+    grid = np.stack(np.meshgrid(centre[0] + u, centre[1] + u), -1).reshape(-1, 2)
+    psi_home = kinematics(robot, home[None]).psi[0]
+    out = check_kernel(
+        robot,
+        grid,
+        home,
+        psi_home,
+        stiffness,
+        preloads,
+        ball,
+        np.zeros((0, 2)),
+        threshold=0.02,
+        ordered=False,
+    )
+    dense = np.min(out.worst_force, axis=0)
+    assert np.all(proof.lower_bound <= dense)
+    assert np.all(dense - proof.lower_bound < 0.01)

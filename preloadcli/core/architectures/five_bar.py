@@ -46,6 +46,16 @@ class FiveBarLeg(RrrLeg):
         +1: the elbow to the left of ``A_i -> P``; -1: to the right.
     """
 
+    def __post_init__(self) -> None:
+        if not (isinstance(self.anchor_x, float | int) and isinstance(self.anchor_y, float | int)):
+            return  # an evaluator's numbers (intervals, duals) are never given to the anchor
+        if self.anchor_x != 0 or self.anchor_y != 0:
+            raise ValueError(
+                "a five-bar's halves meet at the end effector: no anchor (give the fields by "
+                f"name: base_x, base_y, proximal, distal, working_mode), got anchor "
+                f"({self.anchor_x}, {self.anchor_y})"
+            )
+
 
 class FiveBar(Rrr):
     """The five-bar (2-RRR) architecture (module docstring)."""
