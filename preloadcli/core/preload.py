@@ -53,6 +53,7 @@ per pose) is kept in the tests as the reference these stationary points are test
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -122,8 +123,22 @@ class StationaryPoints:
     multiplier: FloatArray
 
 
+def _total(rows: Any) -> Any:
+    """The sum of the rows of a component-major array (or of a sequence of arrays), added
+    left to right: ``rows[0] + rows[1] + ...``, the order of operations of the 3 x 3 code."""
+    total = rows[0]
+    for row in rows[1:]:
+        total = total + row
+    return total
+
+
 def _inverse(m: FloatArray) -> FloatArray:
-    """Inverse of each 3 x 3 matrix of a component-major ``(3, 3, n)`` array, by the adjugate."""
+    """Inverse of each 2 x 2 or 3 x 3 matrix of a component-major ``(d, d, n)`` array, by the
+    adjugate."""
+    if m.shape[0] == 2:
+        (a, b), (c, d) = m
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return np.array([[d, -b], [-c, a]]) / (a * d - b * c)
     (a, b, c), (d, e, f), (g, h, i) = m
     c00, c01, c02 = e * i - f * h, f * g - d * i, d * h - e * g
     adjugate = np.array(
@@ -138,24 +153,29 @@ def _inverse(m: FloatArray) -> FloatArray:
 
 
 def _symmetric_eigen(h: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """Eigenvalues (ascending, ``(3, n)``) and eigenvectors (columns, ``(3, 3, n)``) of symmetric
-    3 x 3 matrices ``(3, 3, n)``, by cyclic Jacobi rotations on all matrices at once.
+    """Eigenvalues (ascending, ``(d, n)``) and eigenvectors (columns, ``(d, d, n)``) of symmetric
+    ``d x d`` matrices ``(d, d, n)`` (``d`` 2 or 3), by cyclic Jacobi rotations on all matrices
+    at once.
 
     Each rotation zeroes one off-diagonal entry (Golub and Van Loan, Sec. 8.5; the rotation of
     Numerical Recipes' ``jacobi``); sweeps repeat until every off-diagonal entry of every matrix
-    is below rounding of its diagonal.
+    is below rounding of its diagonal (a 2 x 2 matrix: after its one rotation).
     """
-    diagonal = [h[0, 0].copy(), h[1, 1].copy(), h[2, 2].copy()]
-    off = {(0, 1): h[0, 1].copy(), (0, 2): h[0, 2].copy(), (1, 2): h[1, 2].copy()}
+    dim = h.shape[0]
+    diagonal = [h[k, k].copy() for k in range(dim)]
+    pairs = [(p, q) for p in range(dim) for q in range(p + 1, dim)]
+    off = {pair: h[pair].copy() for pair in pairs}
     n = h.shape[-1]
-    vectors = np.zeros((3, 3, n), dtype=h.dtype)
-    vectors[0, 0] = vectors[1, 1] = vectors[2, 2] = 1.0
+    vectors = np.zeros((dim, dim, n), dtype=h.dtype)
+    for k in range(dim):
+        vectors[k, k] = 1.0
+    rotations = ((0, 1, 2), (0, 2, 1), (1, 2, 0)) if dim == 3 else ((0, 1, None),)
     for _ in range(_JACOBI_SWEEPS):  # a few sweeps, each over every matrix
-        size = np.abs(diagonal[0]) + np.abs(diagonal[1]) + np.abs(diagonal[2])
-        rest = np.abs(off[0, 1]) + np.abs(off[0, 2]) + np.abs(off[1, 2])
+        size = _total([np.abs(value) for value in diagonal])
+        rest = _total([np.abs(off[pair]) for pair in pairs])
         if not np.any(rest > _JACOBI_DONE * size):  # NaN (a singular pose) counts as done
             break
-        for p, q, r in ((0, 1, 2), (0, 2, 1), (1, 2, 0)):
+        for p, q, r in rotations:
             apq = off[p, q]
             with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
                 theta = (diagonal[q] - diagonal[p]) / (2.0 * apq)
@@ -166,10 +186,11 @@ def _symmetric_eigen(h: FloatArray) -> tuple[FloatArray, FloatArray]:
             diagonal[p] = diagonal[p] - t * apq
             diagonal[q] = diagonal[q] + t * apq
             off[p, q] = np.zeros(n, dtype=h.dtype)
-            rp, rq = (min(r, p), max(r, p)), (min(r, q), max(r, q))
-            arp, arq = off[rp], off[rq]
-            off[rp] = cos * arp - sin * arq
-            off[rq] = sin * arp + cos * arq
+            if r is not None:
+                rp, rq = (min(r, p), max(r, p)), (min(r, q), max(r, q))
+                arp, arq = off[rp], off[rq]
+                off[rp] = cos * arp - sin * arq
+                off[rq] = sin * arp + cos * arq
             vp = vectors[:, p].copy()
             vectors[:, p] = cos * vp - sin * vectors[:, q]
             vectors[:, q] = sin * vp + cos * vectors[:, q]
@@ -191,7 +212,7 @@ def _bracketed(
 ) -> FloatArray:
     """Roots ``x`` of ``phi(x) = sum_k weight_k / (pole_k - x)^2 = m`` on monotone branches.
 
-    ``pole`` and ``weight`` are ``(3, k)``, the rest ``(k,)``: ``lower <= root <= upper``
+    ``pole`` and ``weight`` are ``(d, k)``, the rest ``(k,)``: ``lower <= root <= upper``
     brackets each root and ``rising`` (+1 or -1) says whether ``phi^(-1/2)`` increases along
     the branch. Newton's method on ``phi^(-1/2) - m^(-1/2)`` from ``start``, a bisection step
     wherever Newton leaves the bracket, which shrinks at every step; converged roots leave the
@@ -199,15 +220,14 @@ def _bracketed(
     """
     x = start.copy()
     todo = np.arange(x.shape[0])  # roots still moving
-    p0, p1, p2 = pole
-    w0, w1, w2 = weight
+    poles, weights = list(pole), list(weight)
     xs, lo, hi, sign = x.copy(), lower, upper, rising
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         for _ in range(_NEWTON_STEPS):
-            i0, i1, i2 = 1.0 / (p0 - xs), 1.0 / (p1 - xs), 1.0 / (p2 - xs)
-            t0, t1, t2 = w0 * i0 * i0, w1 * i1 * i1, w2 * i2 * i2
-            phi = t0 + t1 + t2
-            slope = t0 * i0 + t1 * i1 + t2 * i2  # phi' / 2
+            inverses = [1.0 / (p - xs) for p in poles]
+            terms = [w * i * i for w, i in zip(weights, inverses, strict=True)]
+            phi = _total(terms)
+            slope = _total([t * i for t, i in zip(terms, inverses, strict=True)])  # phi' / 2
             right = sign * (phi - m) > 0.0  # the root lies beyond x
             lo = np.where(right, xs, lo)
             hi = np.where(right, hi, xs)
@@ -218,7 +238,9 @@ def _bracketed(
             # components c_k / (x - pole_k) depend on it): a Newton step below _NEWTON_LAST
             # (quadratic convergence: the step just taken leaves an error near its square), or
             # a bracket of a few ulps. NaN counts as converged.
-            near = np.maximum(np.maximum(np.abs(i0), np.abs(i1)), np.abs(i2))
+            near = np.abs(inverses[0])
+            for i in inverses[1:]:
+                near = np.maximum(near, np.abs(i))
             step = np.abs(new - xs)
             moving = np.where(newton, step * near > _NEWTON_LAST, (hi - lo) * near > _NEWTON_DONE)
             x[todo] = new
@@ -230,7 +252,7 @@ def _bracketed(
                 keep = np.flatnonzero(moving)
                 todo = todo[keep]
                 xs, lo, hi = xs[keep], lo[keep], hi[keep]
-                p0, p1, p2, w0, w1, w2 = p0[keep], p1[keep], p2[keep], w0[keep], w1[keep], w2[keep]
+                poles, weights = [p[keep] for p in poles], [w[keep] for w in weights]
                 sign = sign[keep]
     return x
 
@@ -257,13 +279,13 @@ def _separator(
         for _ in range(_NEWTON_STEPS):
             inverse = 1.0 / (p - xs)
             term = w * inverse * inverse
-            phi = term[0] + term[1] + term[2]
+            phi = _total(term)
             below = phi <= m
             x[todo] = np.where(below, xs, np.nan)
             term *= inverse
-            slope = term[0] + term[1] + term[2]
+            slope = _total(term)
             term *= inverse
-            curvature = term[0] + term[1] + term[2]  # phi'' / 6
+            curvature = _total(term)  # phi'' / 6
             right = slope < 0.0
             lo = np.where(right, xs, lo)
             hi = np.where(right, hi, xs)
@@ -287,25 +309,25 @@ def _separator(
 def _secular_roots(d: FloatArray, c2: FloatArray, m: float) -> FloatArray:
     """Every real root ``x`` of ``sum_k c2_k / (d_k - x)^2 = m`` (``x = -mu``), NaN-padded.
 
-    ``d`` (ascending) and ``c2`` are ``(3, n)``, scaled so that ``max |d| = 1``. Returns
-    ``(6, n)``: slot 0 left of every pole, 1-2 and 3-4 between consecutive poles (left and right
-    of the minimiser), 5 right of every pole.
+    ``d`` (ascending) and ``c2`` are ``(D, n)`` (``D`` 2 or 3), scaled so that ``max |d| = 1``.
+    Returns ``(2 D, n)``: slot 0 left of every pole, ``1 + 2 i`` and ``2 + 2 i`` between poles
+    ``i`` and ``i + 1`` (left and right of the minimiser), ``2 D - 1`` right of every pole.
     """
-    n = d.shape[1]
+    dim, n = d.shape
     active = c2 > 0.0
     if np.all(active):  # the generic case: d is already ascending
-        pole, weight, count = d, c2, np.full(n, 3)
+        pole, weight, count = d, c2, np.full(n, dim)
     else:  # c_k = 0: no pole there, and its term is zero
         pole = np.where(active, d, _FAR)
         order = np.argsort(pole, axis=0)
         pole = np.take_along_axis(pole, order, axis=0)
         weight = np.take_along_axis(c2, order, axis=0)
         active = np.take_along_axis(active, order, axis=0)
-        count = active[0].astype(np.int64) + active[1] + active[2]
+        count = _total([active[0].astype(np.int64), *active[1:]])
     size = np.sqrt(weight)  # |c_k|
     root_m = np.sqrt(m)
-    reach = np.sqrt(weight[0] + weight[1] + weight[2]) / root_m  # ||c|| / sqrt(m)
-    roots = np.full((6, n), np.nan, dtype=d.dtype)
+    reach = np.sqrt(_total(weight)) / root_m  # ||c|| / sqrt(m)
+    roots = np.full((2 * dim, n), np.nan, dtype=d.dtype)
 
     # Each root is found on a monotone branch: (slot, poses, lower, upper, start, rising).
     branches: list[tuple[int, np.ndarray, FloatArray, FloatArray, FloatArray, float]] = []
@@ -317,23 +339,27 @@ def _secular_roots(d: FloatArray, c2: FloatArray, m: float) -> FloatArray:
     if index.size:
         p, w, s, r = pole[:, index], weight[:, index], size[:, index] / root_m, reach[index]
         c = count[index]
-        last = np.where(c == 3, p[2], np.where(c == 2, p[1], p[0]))
+        last = np.take_along_axis(p, (c - 1)[None], axis=0)[0]  # the last active pole
         reached = np.where(w > 0.0, p + s, -np.inf)
         nearest = np.min(p - s, axis=0)  # inactive poles sit at _FAR: never the minimum
-        farthest = np.maximum(np.maximum(reached[0], reached[1]), reached[2])
+        farthest = reached[0]
+        for row in reached[1:]:
+            farthest = np.maximum(farthest, row)
         branches.append((0, index, p[0] - r, nearest, nearest, -1.0))
-        branches.append((5, index, farthest, last + r, farthest, 1.0))
+        branches.append((2 * dim - 1, index, farthest, last + r, farthest, 1.0))
 
     # Inner intervals: two roots where the minimum of phi is at most m (one either side of a
     # point where phi <= m), none otherwise.
     found = []
-    for i, o in ((0, 2), (1, 0)):  # interval (pole_i, pole_i+1), the other pole o
+    for i in range(dim - 1):  # interval (pole_i, pole_i+1), the other poles o
         left, right = pole[i], pole[i + 1]
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-            far = np.maximum(np.abs(pole[o] - left), np.abs(pole[o] - right))
             cube_l, cube_r = np.cbrt(weight[i]), np.cbrt(weight[i + 1])
-            # a lower bound of phi on the interval: the two poles' minimum plus the third term
-            bound = (cube_l + cube_r) ** 3 / (right - left) ** 2 + weight[o] / far**2
+            # a lower bound of phi on the interval: the two poles' minimum plus the other terms
+            bound = (cube_l + cube_r) ** 3 / (right - left) ** 2
+            for o in (2, 0)[i : i + 1] if dim == 3 else ():
+                far = np.maximum(np.abs(pole[o] - left), np.abs(pole[o] - right))
+                bound = bound + weight[o] / far**2
             two_pole = left + (right - left) * cube_l / (cube_l + cube_r)
         index = np.flatnonzero((count >= i + 2) & (bound <= m))
         found.append((i, index, two_pole[index]))
@@ -345,7 +371,7 @@ def _secular_roots(d: FloatArray, c2: FloatArray, m: float) -> FloatArray:
             pole[:, index], weight[:, index], lo, hi, np.concatenate([x for *_, x in found]), m
         )
         keep = np.isfinite(below)
-        for i in (0, 1):
+        for i in range(dim - 1):
             mine = keep & (side == i)
             if np.any(mine):
                 at, low = index[mine], below[mine]
@@ -376,16 +402,16 @@ def _secular_roots(d: FloatArray, c2: FloatArray, m: float) -> FloatArray:
 class _Candidates:
     """Candidate stationary points of a chunk, component-major, and Eq. 22's pieces."""
 
-    wrench: FloatArray  # (3, C, n), zero where not valid
+    wrench: FloatArray  # (d, C, n), zero where not valid
     valid: np.ndarray  # (C, n)
     multiplier: FloatArray  # (C, n)
-    a: FloatArray  # (3, n): dzeta = a - K^-1 mm^T w
-    mm: FloatArray  # (3, 3, n): (J_psi_q J)^-1
+    a: FloatArray  # (d, n): dzeta = a - K^-1 mm^T w
+    mm: FloatArray  # (d, d, n): (J_psi_q J)^-1
     hard: np.ndarray  # poses whose hard-case candidates were looked at (the others: none)
 
     def dzeta(self, stiffness: FloatArray, w: FloatArray) -> FloatArray:
-        """Eq. 22 at wrenches ``w`` (``(3, ..., n)``): ``dzeta = a + B w = a - K^-1 mm^T w``."""
-        k = np.asarray(stiffness, dtype=np.float64).reshape((3,) + (1,) * (w.ndim - 1))
+        """Eq. 22 at wrenches ``w`` (``(d, ..., n)``): ``dzeta = a + B w = a - K^-1 mm^T w``."""
+        k = np.asarray(stiffness, dtype=np.float64).reshape((-1,) + (1,) * (w.ndim - 1))
         a = self.a.reshape(self.a.shape[:1] + (1,) * (w.ndim - 2) + self.a.shape[1:])
         return a - np.einsum("cr...n,c...n->r...n", self.mm, w) / k
 
@@ -397,18 +423,18 @@ def _candidates(
     epsilon: float,
     m: float,
 ) -> _Candidates:
-    """Every candidate of :func:`stationary_points` for ``(n, 3, 3)`` inputs, component-major."""
-    n = j.shape[0]
+    """Every candidate of :func:`stationary_points` for ``(n, d, d)`` inputs, component-major."""
+    n, dim = j.shape[0], j.shape[-1]
     k = np.asarray(stiffness, dtype=np.float64)[:, None]
     jc = np.ascontiguousarray(np.moveaxis(j, 0, -1))  # (3, 3, n)
     psi_c = np.ascontiguousarray(np.moveaxis(j_psi_q, 0, -1))
     # a = K^-1 J_psi_q^-T epsilon 1 and B = -K^-1 (J_psi_q J)^-T (Eq. 22, tau_p = -epsilon 1).
     inverse_psi = _inverse(psi_c)
-    a = float(epsilon) * (inverse_psi[0] + inverse_psi[1] + inverse_psi[2]) / k
+    a = float(epsilon) * _total(inverse_psi) / k
     mm = _inverse(np.einsum("rkn,kcn->rcn", psi_c, jc))  # (J_psi_q J)^-1; B = -K^-1 mm^T
     if m == 0.0:
         return _Candidates(
-            wrench=np.zeros((3, 1, n)),
+            wrench=np.zeros((dim, 1, n)),
             valid=np.ones((1, n), dtype=bool),
             multiplier=np.zeros((1, n)),
             a=a,
@@ -422,27 +448,30 @@ def _candidates(
     scale = np.maximum(np.max(np.abs(h), axis=0), np.finfo(float).tiny)
     hs = h / scale
     cs = np.einsum("rkn,rn->kn", v, g) / scale  # V^T g, scaled
-    x = _secular_roots(hs, cs * cs, m)  # (6, n), x = -mu
+    x = _secular_roots(hs, cs * cs, m)  # (2 d, n), x = -mu
+    regular = 2 * dim  # candidate slots of the regular roots, then as many of the hard case
 
-    mu = np.empty((12, n), dtype=x.dtype)
-    mu[:6] = -x
-    mu[6:] = np.repeat(-hs, 2, axis=0)  # the hard case: each eigenvalue twice, for +/- roots
-    tolerance = _STATIONARY_TOL * (1.0 + np.sqrt(cs[0] ** 2 + cs[1] ** 2 + cs[2] ** 2))
-    valid = np.zeros((12, n), dtype=bool)
-    w = np.zeros((3, 12, n), dtype=v.dtype)
+    mu = np.empty((2 * regular, n), dtype=x.dtype)
+    mu[:regular] = -x
+    mu[regular:] = np.repeat(-hs, 2, axis=0)  # the hard case: each eigenvalue twice, +/- roots
+    tolerance = _STATIONARY_TOL * (1.0 + np.sqrt(_total([c**2 for c in cs])))
+    valid = np.zeros((2 * regular, n), dtype=bool)
+    w = np.zeros((dim, 2 * regular, n), dtype=v.dtype)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         # Candidates in the eigenbasis: regular roots ...
-        y = cs[:, None, :] / (x[None] - hs[:, None, :])  # (3, 6, n)
-        valid[:6] = _is_stationary(y, mu[:6], hs, cs, tolerance, m)
-        w[:, :6] = np.einsum("rkn,kcn->rcn", v, np.where(valid[None, :6], y, 0.0))
+        y = cs[:, None, :] / (x[None] - hs[:, None, :])  # (d, 2 d, n)
+        valid[:regular] = _is_stationary(y, mu[:regular], hs, cs, tolerance, m)
+        w[:, :regular] = np.einsum("rkn,kcn->rcn", v, np.where(valid[None, :regular], y, 0.0))
         # ... and the hard case mu = -h_k, the free component chosen to reach the sphere. Its
         # residual's component k is c_k itself, so only poses with a small c_k can have one.
         hard = np.flatnonzero(np.min(np.abs(cs), axis=0) <= tolerance)
         if hard.size:
             y, mh = _hard_case(hs[:, hard], cs[:, hard], v[:, :, hard], mm[:, :, hard], k, m)
             ok = _is_stationary(y, mh, hs[:, hard], cs[:, hard], tolerance[hard], m)
-            valid[6:, hard] = ok
-            w[:, 6:, hard] = np.einsum("rkn,kcn->rcn", v[:, :, hard], np.where(ok[None], y, 0.0))
+            valid[regular:, hard] = ok
+            w[:, regular:, hard] = np.einsum(
+                "rkn,kcn->rcn", v[:, :, hard], np.where(ok[None], y, 0.0)
+            )
     return _Candidates(wrench=w, valid=valid, multiplier=mu * scale, a=a, mm=mm, hard=hard)
 
 
@@ -457,10 +486,12 @@ def _hard_case(
     ``+/- e_f``; in a repeated one (a circle or sphere of stationary points, e.g. the centre pose
     of a symmetric robot) the two points where the total requirement ``sum_i dzeta_i`` is
     largest and smallest, the paper's selection rule applied to the whole set. Returns
-    ``y (3, 6, n)`` (slots ``2 f`` largest, ``2 f + 1`` smallest) and the multipliers ``(6, n)``.
+    ``y (d, 2 d, n)`` (slots ``2 f`` largest, ``2 f + 1`` smallest) and the multipliers
+    ``(2 d, n)``.
     """
-    mu = np.repeat(-h, 2, axis=0)  # (6, n)
-    diff = h[:, None, :] + mu[None]  # h_j - h_f, (3, 6, n)
+    dim = h.shape[0]
+    mu = np.repeat(-h, 2, axis=0)  # (2 d, n)
+    diff = h[:, None, :] + mu[None]  # h_j - h_f, (d, 2 d, n)
     cluster = np.abs(diff) <= _CLUSTER
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         y = np.where(cluster, 0.0, -c[:, None, :] / diff)
@@ -469,9 +500,9 @@ def _hard_case(
         gradient = np.einsum("rkn,rn->kn", v, np.einsum("crn,r->cn", mm, 1.0 / k[:, 0]))
         toward = np.where(cluster, -gradient[:, None, :], 0.0)
         length = np.sqrt(np.sum(toward * toward, axis=0))
-        single = np.repeat(np.eye(3), 2, axis=1)[..., None]  # the free axis e_f itself
+        single = np.repeat(np.eye(dim), 2, axis=1)[..., None]  # the free axis e_f itself
         direction = np.where(length > 0.0, toward / length, single)
-        sign = np.tile([1.0, -1.0], 3)[:, None]
+        sign = np.tile([1.0, -1.0], dim)[:, None]
         radius = sign * np.sqrt(np.where(rest >= 0.0, rest, np.nan))
     return np.where(cluster, radius[None] * direction, y), mu
 
@@ -479,12 +510,12 @@ def _hard_case(
 def _is_stationary(
     y: FloatArray, mu: FloatArray, h: FloatArray, c: FloatArray, tolerance: FloatArray, m: float
 ) -> np.ndarray:
-    """Candidates ``y`` (eigenbasis, ``(3, C, n)``) that are stationary points on the sphere:
+    """Candidates ``y`` (eigenbasis, ``(d, C, n)``) that are stationary points on the sphere:
     ``|y|^2 = m`` and ``(h + mu) y + c = 0``, within the tolerances (NaN: not)."""
-    on_sphere = np.abs(y[0] ** 2 + y[1] ** 2 + y[2] ** 2 - m) <= _SPHERE_TOL * max(m, 1.0)
+    on_sphere = np.abs(_total([c**2 for c in y]) - m) <= _SPHERE_TOL * max(m, 1.0)
     residual = (h[:, None, :] + mu[None]) * y + c[:, None, :]
-    stationary = residual[0] ** 2 + residual[1] ** 2 + residual[2] ** 2 <= tolerance**2
-    return on_sphere & stationary & np.isfinite(y[0] + y[1] + y[2])
+    stationary = _total([r**2 for r in residual]) <= tolerance**2
+    return on_sphere & stationary & np.isfinite(_total(y))
 
 
 def stationary_points(
@@ -547,10 +578,10 @@ def kkt_requirements(
     j = np.asarray(j, dtype=np.float64)
     j_psi_q = np.asarray(j_psi_q, dtype=np.float64)
     k = np.asarray(stiffness, dtype=np.float64)
-    n = j.shape[0]
+    n, dim = j.shape[0], j.shape[-1]
     m = float(bound) ** 2
-    dzeta = np.empty((n, 3))
-    wrench = np.empty((n, 3))
+    dzeta = np.empty((n, dim))
+    wrench = np.empty((n, dim))
     multiplier = np.empty(n)
     count = np.empty(n, dtype=np.int64)
     for start in range(0, n, _CHUNK):  # chunks bound the (12 candidates x poses) temporaries
@@ -562,7 +593,7 @@ def kkt_requirements(
         total = np.where(points.valid, total, -np.inf)
         best = np.argmax(total, axis=0)[None]  # (1, n)
         found = np.take_along_axis(points.valid, best, axis=0)[0]
-        chosen = np.take_along_axis(points.wrench, best[None], axis=1)[:, 0]  # (3, n)
+        chosen = np.take_along_axis(points.wrench, best[None], axis=1)[:, 0]  # (d, n)
         wrench[part] = np.where(found, chosen, np.nan).T
         dzeta[part] = np.where(found, points.dzeta(k, chosen), np.nan).T
         multiplier[part] = np.where(
@@ -584,10 +615,11 @@ def _count_points(points: _Candidates) -> np.ndarray:
     valid = points.valid
     if valid.shape[0] == 1:  # m = 0: the one point a
         return valid[0].astype(np.int64)
-    count = np.sum(valid[:6], axis=0)
+    regular = 2 * points.wrench.shape[0]
+    count = np.sum(valid[:regular], axis=0)
     w = points.wrench
     close = np.zeros(valid.shape[1], dtype=bool)
-    for slot in (1, 3):  # the two roots of an inner interval
+    for slot in range(1, regular - 1, 2):  # the two roots of an inner interval
         gap = np.abs(w[:, slot] - w[:, slot + 1])
         close |= (
             valid[slot]
@@ -606,7 +638,7 @@ def _count_distinct(w: FloatArray, valid: np.ndarray) -> np.ndarray:
     Candidates are compared through a fixed generic projection of the wrench, sorted: two
     distinct stationary points share it only on a measure-zero set.
     """
-    key = np.where(valid, w @ np.array([1.0, np.pi, np.e]), np.inf)
+    key = np.where(valid, w @ np.array([1.0, np.pi, np.e])[: w.shape[-1]], np.inf)
     key.sort(axis=1)
     finite = np.isfinite(key)
     largest = np.max(np.where(finite, np.abs(key), 0.0), axis=1, keepdims=True)
@@ -653,10 +685,11 @@ def paper_preload(
     ``psi`` must be continuous with ``psi_home`` (unwrapped along the path).
     """
     k = np.asarray(stiffness, dtype=np.float64)
+    springs = np.arange(dzeta.shape[1])
     req_index = np.argmax(dzeta, axis=0)
-    max_req = dzeta[req_index, np.arange(3)]
+    max_req = dzeta[req_index, springs]
     psi_index = np.argmax(psi, axis=0)
-    travel = psi[psi_index, np.arange(3)] - psi_home
+    travel = psi[psi_index, springs] - psi_home
     preloads = k * max_req + k * travel  # Eq. 31
     return PaperPreload(
         preloads=preloads,
