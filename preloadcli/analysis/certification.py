@@ -30,6 +30,7 @@ from preloadcli.analysis.model import (
 from preloadcli.analysis.motion import certified_motion, motion_efforts
 from preloadcli.analysis.springs import certified_limits, is_real
 from preloadcli.core import numeric
+from preloadcli.core.architecture import Robot
 from preloadcli.core.architectures import ARCHITECTURES
 from preloadcli.core.certifier import Certificate, Counterexample, UndecidedBox, certify
 from preloadcli.core.certifier_problem import Budget, Problem, Progress, Tolerances
@@ -85,10 +86,11 @@ def tolerances_of(spec: Spec) -> Tolerances:
                 geometry.append((leg_index, ((name, width),)))
                 coordinate = f" {name[-1]}" if field.dimension == "point" else ""
                 names.append(f"robot.legs.{field.name}{coordinate} ({label})")
-    stiffness = (springs_tol.stiffness or 0.0,) * 3
-    angle = (springs_tol.assembly_angle or 0.0,) * 3
-    names += [f"springs.stiffness (spring {k + 1})" for k in range(3) if stiffness[k]]
-    names += [f"springs.assembly_angle (spring {k + 1})" for k in range(3) if angle[k]]
+    springs = architecture.spring_count(spec.springs.location)
+    stiffness = (springs_tol.stiffness or 0.0,) * springs
+    angle = (springs_tol.assembly_angle or 0.0,) * springs
+    names += [f"springs.stiffness (spring {k + 1})" for k in range(springs) if stiffness[k]]
+    names += [f"springs.assembly_angle (spring {k + 1})" for k in range(springs) if angle[k]]
     return Tolerances(tuple(geometry), stiffness, angle, tuple(names))
 
 
@@ -140,13 +142,14 @@ def certification_problem(
     task = task_poses_of(loaded, "check")
     robot = robot_of(spec)
     limits = spec.limits
+    home_pose = np.asarray(home_pose, dtype=np.float64)
     problem = Problem(
         robot=robot,
         tolerances=tolerances_of(spec),
-        home_pose=np.asarray(home_pose, dtype=np.float64),
+        home_pose=_planar(home_pose),
         stiffness=np.asarray(spec.springs.stiffness, dtype=np.float64),
         wrench_set=wrench_set_of(spec),
-        cases=np.asarray(spec.wrench.cases, dtype=np.float64).reshape(-1, 3),
+        cases=np.asarray(spec.wrench.cases, dtype=np.float64).reshape(-1, robot.dof),
         threshold=-spec.actuators.epsilon + limits.margin,
         pieces=continuum.continuum(spec.task, task),
         ordered=task.kind == "path",
@@ -160,10 +163,42 @@ def certification_problem(
     if task.kind == "path":
         psi_home = home_spring_angles(spec, home_pose)
         model = build_model(spec, task.poses, psi_home, ordered=True, springs_needed=False)
-        turned = task.poses[:, 2:3] - float(home_pose[2])
-        at_samples = (model.psi - psi_home) + robot.turns * turned
+        at_samples = _leg_references(robot, task.poses, home_pose, model.psi - psi_home)
         references = [at_samples[continuum.piece_starts(pieces, task)] for pieces in problem.pieces]
     return _Setup(problem, references, task)
+
+
+def _planar(pose: FloatArray) -> FloatArray:
+    """A pose as the certifier takes it, ``[x, y, theta]`` (``theta = 0`` without one)."""
+    return pose if pose.shape[-1] == 3 else np.concatenate([pose, np.zeros(1)])
+
+
+def _leg_references(
+    robot: Robot, poses: FloatArray, home_pose: FloatArray, changes: FloatArray
+) -> FloatArray:
+    """The certifier's branch references along a sampled path: per leg, the ``arctan2`` term
+    of its spring vector's angle change from the home pose, unwrapped along the path
+    (``changes``: the springs' sampled angle changes, continuous along it).
+
+    One spring per leg: ``changes + k theta_turned``. Springs between legs (a spring map): the
+    legs' own terms, unwrapped, each spring's last leg moved by the multiple of 2 pi that makes
+    their combination the sampled spring's change (the kernel's convention).
+    """
+    arch = robot.architecture
+    rows = arch.spring_maps.get(robot.spring_location)
+    if rows is None:
+        turned = poses[:, 2:3] - float(home_pose[2]) if arch.oriented else 0.0
+        return np.asarray(changes + robot.turns * turned, dtype=np.float64)
+    kin, home = kinematics(robot, poses), kinematics(robot, home_pose[None])
+    angles = np.arctan2(kin.spring[..., 1], kin.spring[..., 0])
+    start = np.arctan2(home.spring[0, :, 1], home.spring[0, :, 0])
+    legs = np.unwrap(np.angle(np.exp(1j * (angles - start))), axis=0)
+    for k, row in enumerate(rows):
+        combined = legs @ np.asarray(row, dtype=np.float64)
+        turns = np.round((changes[0, k] - combined[0]) / (2 * np.pi))
+        last = max(leg for leg, sign in enumerate(row) if sign)
+        legs[:, last] += row[last] * 2 * np.pi * turns
+    return legs
 
 
 @dataclass(frozen=True)
@@ -495,14 +530,14 @@ def _manufactured(problem: Problem, deltas: FloatArray) -> list[ManufacturedDime
             else:
                 text = f"{label} {built * 1e3:.3f} mm ({(built - float(value)) * 1e3:+.3f} mm)"
             found.append(ManufacturedDimension(label, float(value), built, text))
-    for k in range(3):
+    for k in range(len(factors)):
         factor = float(factors[k])
         if factor != 1.0:
             rate = float(problem.stiffness[k])
             label = f"spring {k + 1} stiffness"
             text = f"{label} {rate * factor:.4g} N m/rad ({100 * (factor - 1):+.2f} %)"
             found.append(ManufacturedDimension(label, rate, rate * factor, text))
-    for k in range(3):
+    for k in range(len(errors)):
         error = float(errors[k])
         if error != 0.0:
             label = f"spring {k + 1} assembly angle"
@@ -584,14 +619,15 @@ def tolerance_costs(
     deltas = variables([np.zeros(1)] * count)
     robot, factors, errors = problem.tolerances.apply(problem.robot, deltas)
     home = problem.home_pose
-    x, y, theta = (np.array([float(v)]) for v in pose)
+    x, y, theta = (np.array([float(v)]) for v in _planar(np.asarray(pose, dtype=np.float64)))
     with np.errstate(all="ignore"):
         model = model_at(numeric, robot, x, y, theta)
         start = model_at(numeric, robot, float(home[0]), float(home[1]), float(home[2]))
         dpsi = angle_changes(
             numeric, model.states, start.states, theta - float(home[2]), None, model.spring_rows
         )
-        rates = tuple(float(problem.stiffness[k]) * factors[k] for k in range(3))
+        springs, actuators = problem.robot.spring_count, problem.robot.dof
+        rates = tuple(float(problem.stiffness[k]) * factors[k] for k in range(springs))
         terms = effort_terms(
             numeric,
             model,
@@ -602,8 +638,9 @@ def tolerance_costs(
             problem.cases,
         )
     efforts = [
-        terms.offsets[i] - sum(terms.coefficients[i][k] * float(assembly[k]) for k in range(3))
-        for i in range(3)
+        terms.offsets[i]
+        - sum(terms.coefficients[i][k] * float(assembly[k]) for k in range(springs))
+        for i in range(actuators)
     ]
     values = np.array([float(np.asarray(getattr(e, "value", e)).ravel()[0]) for e in efforts])
     worst = int(np.argmin(values))

@@ -34,7 +34,8 @@ class Tolerances:
         (0-based) to ``nominal + delta_j * weight`` [m or rad] (one field, or a direction in
         the plane such as a radial shift of a base point).
     stiffness : tuple of float
-        Relative half-width per spring: ``K'_k = K_k (1 + delta_j * stiffness[k])``.
+        Relative half-width per spring: ``K'_k = K_k (1 + delta_j * stiffness[k])`` (one entry
+        per spring: the default is three).
     assembly_angle : tuple of float
         Half-width per spring [rad]: the assembly angle is ``zeta0_k + delta_j * angle[k]``.
     names : tuple of str
@@ -42,8 +43,8 @@ class Tolerances:
     """
 
     geometry: tuple[tuple[int, tuple[tuple[str, float], ...]], ...] = ()
-    stiffness: tuple[float, float, float] = (0.0, 0.0, 0.0)
-    assembly_angle: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    stiffness: tuple[float, ...] = (0.0, 0.0, 0.0)
+    assembly_angle: tuple[float, ...] = (0.0, 0.0, 0.0)
     names: tuple[str, ...] = ()
 
     @property
@@ -54,7 +55,7 @@ class Tolerances:
 
     def apply(
         self, robot: Robot, deltas: tuple[Any, ...]
-    ) -> tuple[Robot, tuple[Any, Any, Any], tuple[Any, Any, Any]]:
+    ) -> tuple[Robot, tuple[Any, ...], tuple[Any, ...]]:
         """The manufactured robot, spring-rate factors and assembly-angle errors at ``deltas``."""
         legs = list(robot.legs)
         position = 0
@@ -88,7 +89,8 @@ class Problem:
     tolerances : Tolerances
         Its manufacturing tolerances (none by default).
     home_pose : ndarray, shape (3,)
-        Where the springs are mounted [m, m, rad].
+        Where the springs are mounted [m, m, rad] (``theta`` 0 for a robot without
+        orientation: the certifier's poses are always ``[x, y, theta]``).
     stiffness : ndarray, shape (3,)
         Nominal spring rates ``K_k`` [N m/rad].
     wrench_set : WrenchSet
