@@ -299,6 +299,21 @@ class FailureReason(Choice):
     not_certified = "not_certified"
 
 
+class BatchFailure(Choice):
+    """Why a spec of a batch did not pass, as CI reads it (the JUnit type): backlash possible
+    (an effort can fall below ``-epsilon``: at a sample, under a sampled wrench, on a
+    manufactured robot, or where the certifier found it), the design fails otherwise (a
+    margin, a limit, no certificate), no preload exists, the spec is invalid, the run crashed,
+    or it timed out."""
+
+    backlash = "backlash"
+    design = "design"
+    infeasible = "infeasible"
+    invalid_spec = "invalid_spec"
+    internal = "internal"
+    timeout = "timeout"
+
+
 class NoteSeverity(Choice):
     """What a note of a result is to its reader: information, or a warning to act on (the
     command line repeats a warning on standard error)."""

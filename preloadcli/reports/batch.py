@@ -12,11 +12,15 @@ import xml.etree.ElementTree as ET
 
 from preloadcli.reports.models import BatchEntry, BatchReport
 from preloadcli.spec.text import terminal_safe
-from preloadcli.vocabulary import Verdict
+from preloadcli.vocabulary import BatchFailure, Verdict
 
 __all__ = ["render_junit", "render_summary", "totals_line"]
 
 _HEADERS = ("spec", "verdict", "scope", "preloads [N m]", "min margin", "time [s]")
+
+
+#: The JUnit failure and error types of a batch's failures (the entry's ``failure``).
+_JUNIT_TYPES = {BatchFailure.invalid_spec: "invalid spec"}
 
 
 def _preloads_text(entry: BatchEntry) -> str:
@@ -139,22 +143,14 @@ def render_junit(report: BatchReport) -> str:
             },
         )
         first_line = entry.message.splitlines()[0] if entry.message else ""
-        if entry.verdict is Verdict.failed:
-            if entry.preloads is None:  # failed without a design: no preload exists
-                kind = "infeasible"
-            else:
-                kind = "backlash" if "backlash" in first_line else "design"
-            failure = ET.SubElement(
-                case, "failure", {"message": _xml_text(first_line), "type": kind}
+        if entry.verdict is not Verdict.passed:
+            failure = entry.failure or (  # a report written before it said why
+                BatchFailure.design if entry.verdict is Verdict.failed else BatchFailure.internal
             )
-            failure.text = _xml_text(entry.message)
-        elif entry.verdict is Verdict.error:
-            if entry.message.startswith("timed out"):
-                kind = "timeout"
-            else:
-                kind = "internal" if entry.exit_code == 3 else "invalid spec"
-            error = ET.SubElement(case, "error", {"message": _xml_text(first_line), "type": kind})
-            error.text = _xml_text(entry.message)
+            kind = _JUNIT_TYPES.get(failure, str(failure))
+            tag = "failure" if entry.verdict is Verdict.failed else "error"
+            element = ET.SubElement(case, tag, {"message": _xml_text(first_line), "type": kind})
+            element.text = _xml_text(entry.message)
         if entry.preloads is not None:
             out = ET.SubElement(case, "system-out")
             out.text = (

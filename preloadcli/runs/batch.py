@@ -21,10 +21,21 @@ import time
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from preloadcli.errors import InfeasibleError, SolverError, SpecError
 from preloadcli.runs.executors import Execution, Interrupted, TaskFailure, run_tasks
-from preloadcli.vocabulary import BatchMode, Verdict, VerdictScope
+from preloadcli.vocabulary import (
+    BatchFailure,
+    BatchMode,
+    CertificateStatus,
+    FailureReason,
+    Verdict,
+    VerdictScope,
+)
+
+if TYPE_CHECKING:
+    from preloadcli import analysis
 
 __all__ = [
     "SPEC_SUFFIXES",
@@ -82,6 +93,8 @@ class SpecOutcome:
         What a pass or fail covers: ``certified`` (the continuous task and the tolerances) or
         ``sampled`` (``--no-certify``: the sampled poses and manufactured robots); None for an
         error, or no design (infeasible).
+    failure : BatchFailure or None
+        Why it did not pass (:class:`~preloadcli.vocabulary.BatchFailure`); None for a pass.
     """
 
     path: str
@@ -90,11 +103,12 @@ class SpecOutcome:
     exit_code: int
     message: str
     name: str = ""
-    preloads: tuple[float, float, float] | None = None
+    preloads: tuple[float, ...] | None = None
     min_margin: float | None = None
     effort_unit: str | None = None
     seconds: float = 0.0
     verdict_scope: VerdictScope | None = None
+    failure: BatchFailure | None = None
 
 
 @dataclass(frozen=True)
@@ -282,7 +296,9 @@ def run_spec(path: str, mode: BatchMode, certify: bool = True) -> SpecOutcome:
     chosen: BatchMode | None = None if mode is BatchMode.auto else BatchMode(mode)
     name = ""
 
-    def outcome(verdict: Verdict, message: str, code: int | None = None) -> SpecOutcome:
+    def outcome(
+        verdict: Verdict, message: str, failure: BatchFailure, code: int | None = None
+    ) -> SpecOutcome:
         return SpecOutcome(
             path=path,
             mode=chosen,
@@ -291,6 +307,7 @@ def run_spec(path: str, mode: BatchMode, certify: bool = True) -> SpecOutcome:
             message=message,
             name=name,
             seconds=time.perf_counter() - start,
+            failure=failure,
         )
 
     try:
@@ -304,6 +321,7 @@ def run_spec(path: str, mode: BatchMode, certify: bool = True) -> SpecOutcome:
                 "design: missing; --mode check checks the design section of each spec: add "
                 "one (preloads or assembly_angles), or give --mode auto (check where there is a "
                 "design, else solve) or --mode solve",
+                BatchFailure.invalid_spec,
             )
         result: analysis.SolveResult | analysis.CheckResult
         if chosen is BatchMode.check:
@@ -311,14 +329,15 @@ def run_spec(path: str, mode: BatchMode, certify: bool = True) -> SpecOutcome:
         else:
             result = analysis.solve(loaded, certify=certify)
     except InfeasibleError as error:
-        return outcome(Verdict.failed, f"infeasible: {error}")
+        return outcome(Verdict.failed, f"infeasible: {error}", BatchFailure.infeasible)
     except SolverError as error:  # not a verdict
-        return outcome(Verdict.error, f"solver failure: {error}", INTERNAL_ERROR)
+        message = f"solver failure: {error}"
+        return outcome(Verdict.error, message, BatchFailure.internal, INTERNAL_ERROR)
     except SpecError as error:
-        return outcome(Verdict.error, _without_prefix(str(error), path))
+        return outcome(Verdict.error, _without_prefix(str(error), path), BatchFailure.invalid_spec)
     except Exception as error:  # a bug: reported as such, and the batch goes on
         message = f"internal error: {type(error).__name__}: {error}"
-        return outcome(Verdict.error, message, INTERNAL_ERROR)
+        return outcome(Verdict.error, message, BatchFailure.internal, INTERNAL_ERROR)
     unit = analysis.robot_of(loaded.spec).architecture.effort_unit
     verdict = result.verdict  # the certificate and sampled robots count, as in solve and check
     scope = result.verdict_scope
@@ -332,7 +351,6 @@ def run_spec(path: str, mode: BatchMode, certify: bool = True) -> SpecOutcome:
         message += ", certified over the continuous task"
     elif result.certification is not None:  # a batch has no certificate to see: its outcome
         message += f" (certificate: {result.certification.certificate.status})"
-    p1, p2, p3 = (float(v) for v in result.preloads)
     return SpecOutcome(
         path=path,
         mode=chosen,
@@ -340,12 +358,32 @@ def run_spec(path: str, mode: BatchMode, certify: bool = True) -> SpecOutcome:
         exit_code=verdict.exit_code,
         message=message,
         name=name,
-        preloads=(p1, p2, p3),
+        preloads=tuple(float(v) for v in result.preloads),
         min_margin=verdict.min_margin_with_cases,
         effort_unit=unit,
         seconds=time.perf_counter() - start,
         verdict_scope=scope,
+        failure=None if verdict.passed else _failure_of(result, loaded.spec.limits.margin),
     )
+
+
+#: The reasons that say an effort can fall below -epsilon.
+_BACKLASH = frozenset({FailureReason.backlash, FailureReason.monte_carlo})
+
+
+def _failure_of(result: analysis.SolveResult | analysis.CheckResult, margin: float) -> BatchFailure:
+    """Backlash where a reason says an effort can fall below ``-epsilon`` (manufactured robots
+    too, unless they only fall short of a positive margin) or the certifier found it; else a
+    design that fails otherwise."""
+    kinds = set(result.verdict.reason_kinds)
+    certificate = result.certification.certificate if result.certification else None
+    if (
+        kinds & _BACKLASH
+        or (FailureReason.tolerances in kinds and margin <= 0)
+        or (certificate is not None and certificate.status is CertificateStatus.backlash)
+    ):
+        return BatchFailure.backlash
+    return BatchFailure.design
 
 
 def _run_spec_task(shared: tuple[BatchMode, bool], path: str) -> SpecOutcome:
@@ -358,8 +396,8 @@ def _run_spec_task(shared: tuple[BatchMode, bool], path: str) -> SpecOutcome:
 def _no_result(path: str, mode: BatchMode, failure: TaskFailure) -> SpecOutcome:
     """The outcome of a spec that gave no result: timed out, or its worker died (or it raised
     outside the analysis) on every attempt."""
-    prefix = "" if failure.kind == "timeout" else "internal error: "
-    message = f"{prefix}{failure.message}"
+    timed_out = failure.kind == "timeout"
+    message = f"{'' if timed_out else 'internal error: '}{failure.message}"
     if failure.attempts > 1:
         message += f" (after {failure.attempts} attempts)"
     return SpecOutcome(
@@ -369,6 +407,7 @@ def _no_result(path: str, mode: BatchMode, failure: TaskFailure) -> SpecOutcome:
         exit_code=INTERNAL_ERROR,
         message=message,
         seconds=failure.seconds,
+        failure=BatchFailure.timeout if timed_out else BatchFailure.internal,
     )
 
 

@@ -14,7 +14,14 @@ from preloadcli.reports.models.common import (
     read,
 )
 from preloadcli.spec import Spec
-from preloadcli.vocabulary import BatchMode, DesignFailure, DesignObjective, Method, Verdict
+from preloadcli.vocabulary import (
+    BatchFailure,
+    BatchMode,
+    DesignFailure,
+    DesignObjective,
+    Method,
+    Verdict,
+)
 
 # --- batch ---------------------------------------------------------------------------------------
 
@@ -48,6 +55,10 @@ class BatchEntry(ReportModel):
     spec's tolerances) or sampled (--no-certify: at the sampled poses, and on the spec's
     analysis.tolerance_samples manufactured robots where it has tolerances); null on error or
     when infeasible."""
+    failure: BatchFailure | None = None
+    """Why it did not pass: backlash (an effort can fall below -epsilon), design (it fails
+    otherwise: a margin, a limit, no certificate), infeasible, invalid_spec, internal or
+    timeout; null for a pass."""
 
 
 class BatchTotals(ReportModel):
