@@ -30,6 +30,7 @@ from typing import Literal
 import numpy as np
 
 from preloadcli.core.architecture import (
+    ActuatorMaps,
     Robot,
     actuator_maps,
     combine_springs,
@@ -132,17 +133,7 @@ def check_kernel(
         (:func:`~preloadcli.core.compiled_kernel.compiled_pays`: from 2e6 poses, whatever the
         process ran before), else numpy.
     """
-    poses = np.asarray(poses, dtype=np.float64)
-    n = poses.shape[0]
-    dof = robot.dof
-    cases = np.asarray(cases, dtype=np.float64)
-    if poses.ndim != 2 or poses.shape[1] != dof or (cases.size and cases.shape[-1] != dof):
-        raise ValueError(
-            f"a {robot.architecture.name} takes poses (N, {dof}) and wrenches (C, {dof}), got "
-            f"poses {poses.shape} and cases {cases.shape}"
-        )
-    cases = cases.reshape(-1, dof)
-    theta_home = float(home_pose[2]) if dof > 2 else 0.0
+    poses, cases = _validated(robot, poses, cases)
     spring_home = _leg_spring_angles(robot, home_pose, psi_home)  # angle(s_i) at the home pose
     if backend not in ("auto", "numpy", "numba"):
         raise ValueError(f'backend must be "auto", "numpy" or "numba", got {backend!r}')
@@ -151,17 +142,19 @@ def check_kernel(
             f"the compiled kernel runs 3-DOF robots with a spring per leg, not a "
             f"{robot.architecture.name} with springs at {robot.spring_location}"
         )
+    stiffness = np.asarray(stiffness, dtype=np.float64)
+    preloads = np.asarray(preloads, dtype=np.float64)
     if backend != "numpy" and _compiles(robot):
         from preloadcli.core import compiled_kernel
 
-        if backend == "numba" or compiled_kernel.compiled_pays(robot, n):
+        if backend == "numba" or compiled_kernel.compiled_pays(robot, len(poses)):
             return compiled_kernel.compiled_check(
                 robot,
                 poses,
                 spring_home,
                 float(home_pose[2]),
-                np.asarray(stiffness, dtype=np.float64),
-                np.asarray(preloads, dtype=np.float64),
+                stiffness,
+                preloads,
                 wrench_set,
                 cases,
                 threshold=float(threshold),
@@ -176,13 +169,43 @@ def check_kernel(
         robot=robot,
         home_cos=np.cos(spring_home),
         home_sin=np.sin(spring_home),
-        theta_home=theta_home,
-        stiffness=np.asarray(stiffness, dtype=np.float64),
-        preloads=np.asarray(preloads, dtype=np.float64),
+        theta_home=float(home_pose[2]) if robot.dof > 2 else 0.0,
+        stiffness=stiffness,
+        preloads=preloads,
         threshold=float(threshold),
         strokes=tuple(strokes),
         condition_limit=float(condition_limit),
     )
+    return _numpy_kernel(constants, poses, wrench_set, cases, ordered, chunk, threads, progress)
+
+
+def _validated(robot: Robot, poses: FloatArray, cases: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """The poses ``(N, n)`` and cases ``(C, n)`` as float arrays, of the robot's width."""
+    dof = robot.dof
+    poses = np.asarray(poses, dtype=np.float64)
+    cases = np.asarray(cases, dtype=np.float64)
+    if poses.ndim != 2 or poses.shape[1] != dof or (cases.size and cases.shape[-1] != dof):
+        raise ValueError(
+            f"a {robot.architecture.name} takes poses (N, {dof}) and wrenches (C, {dof}), got "
+            f"poses {poses.shape} and cases {cases.shape}"
+        )
+    return poses, cases.reshape(-1, dof)
+
+
+def _numpy_kernel(
+    constants: _Constants,
+    poses: FloatArray,
+    wrench_set: WrenchSet,
+    cases: FloatArray,
+    ordered: bool,
+    chunk: int,
+    threads: int,
+    progress: Callable[[int, int], None] | None,
+) -> KernelResult:
+    """:func:`check_kernel` by numpy: chunk by chunk (a workspace's in threads), the chunks'
+    reductions merged."""
+    robot = constants.robot
+    n, dof = poses.shape
     worst = np.empty((dof, n))  # component-major: contiguous writes, transposed on return
     case_forces = np.empty((len(cases), dof, n))
     det = np.empty(n)
@@ -330,6 +353,20 @@ def _chunk(
             state.first_singular = offset_index + first
             state.first_singular_condition = float(np.broadcast_to(condition, x.shape)[first])
 
+    relative = _spring_changes(relative, spring_rows, ordered, previous)
+    _efforts(k, maps, relative, wrench_set, cases, worst, case_forces, state)
+    return relative[:, -1]
+
+
+def _spring_changes(
+    relative: FloatArray,
+    spring_rows: tuple[tuple[int, ...], ...] | None,
+    ordered: bool,
+    previous: FloatArray | None,
+) -> FloatArray:
+    """The springs' angle changes ``(s, N)`` from the legs' ``relative`` ``(n, N)`` [rad]: each
+    within pi of the home pose's, and for a path continuous along it from ``previous`` (the
+    last chunk's)."""
     if spring_rows is not None:  # springs between legs: each spring's change, then wrapped
         combined = np.stack(combine_springs(spring_rows, relative))
         relative = np.remainder(combined + np.pi, 2 * np.pi) - np.pi
@@ -340,13 +377,27 @@ def _chunk(
     if ordered:  # ... and for a path, continuous along it and across chunks
         start = relative[:, :1] if previous is None else previous[:, None]
         relative = np.unwrap(np.hstack([start, relative]), axis=1)[:, 1:]
+    return relative
 
-    tau = k.preloads[:, None] - k.stiffness[:, None] * relative  # Eq. 21
+
+def _efforts(
+    k: _Constants,
+    maps: ActuatorMaps,
+    dpsi: FloatArray,
+    wrench_set: WrenchSet,
+    cases: FloatArray,
+    worst: FloatArray,
+    case_forces: FloatArray,
+    state: ChunkReductions,
+) -> None:
+    """Eq. 21's spring torques and Eq. 20's efforts of a chunk, into ``worst`` and
+    ``case_forces``, with the chunk's reductions (torque range, scale bounds)."""
+    tau = k.preloads[:, None] - k.stiffness[:, None] * dpsi  # Eq. 21
     state.torque_min = np.minimum(state.torque_min, tau.min(axis=1))
     state.torque_max = np.maximum(state.torque_max, tau.max(axis=1))
     has_offset = bool(np.any(wrench_set.offset))
     offset = tuple(wrench_set.offset)
-    for i in range(robot.dof):  # one actuator per leg
+    for i in range(k.robot.dof):  # one actuator per leg
         row = maps.rows[i]  # r_i: row i of J^-T
         share = dot(maps.springs[i], tuple(tau))  # (J_psi_q^T tau_s)_i (Eq. 20)
         unit = unit_support(np, wrench_set, *row)  # h_W at unit size
@@ -361,4 +412,3 @@ def _chunk(
             np.add(along, share, out=case_forces[index, i])
             np.negative(case_forces[index, i], out=case_forces[index, i])  # Eq. 20 under it
             state.case_scales[index].add(k.threshold - share, along)
-    return relative[:, -1]

@@ -330,7 +330,7 @@ def _secular_roots(d: FloatArray, c2: FloatArray, m: float) -> FloatArray:
     roots = np.full((2 * dim, n), np.nan, dtype=d.dtype)
 
     # Each root is found on a monotone branch: (slot, poses, lower, upper, start, rising).
-    branches: list[tuple[int, np.ndarray, FloatArray, FloatArray, FloatArray, float]] = []
+    branches: list[_Branch] = []
 
     # Outer intervals: exactly one root each where there is a pole. Bounds from
     # c_k^2 / (d_k - x)^2 <= phi(x) <= ||c||^2 / (d_nearest - x)^2; started on the pole side,
@@ -348,37 +348,7 @@ def _secular_roots(d: FloatArray, c2: FloatArray, m: float) -> FloatArray:
         branches.append((0, index, p[0] - r, nearest, nearest, -1.0))
         branches.append((2 * dim - 1, index, farthest, last + r, farthest, 1.0))
 
-    # Inner intervals: two roots where the minimum of phi is at most m (one either side of a
-    # point where phi <= m), none otherwise.
-    found = []
-    for i in range(dim - 1):  # interval (pole_i, pole_i+1), the other poles o
-        left, right = pole[i], pole[i + 1]
-        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-            cube_l, cube_r = np.cbrt(weight[i]), np.cbrt(weight[i + 1])
-            # a lower bound of phi on the interval: the two poles' minimum plus the other terms
-            bound = (cube_l + cube_r) ** 3 / (right - left) ** 2
-            for o in (2, 0)[i : i + 1] if dim == 3 else ():
-                far = np.maximum(np.abs(pole[o] - left), np.abs(pole[o] - right))
-                bound = bound + weight[o] / far**2
-            two_pole = left + (right - left) * cube_l / (cube_l + cube_r)
-        index = np.flatnonzero((count >= i + 2) & (bound <= m))
-        found.append((i, index, two_pole[index]))
-    if any(index.size for _, index, _ in found):
-        index = np.concatenate([index for _, index, _ in found])
-        side = np.concatenate([np.full(index.size, i) for i, index, _ in found])
-        lo, hi = pole[side, index], pole[side + 1, index]
-        below = _separator(
-            pole[:, index], weight[:, index], lo, hi, np.concatenate([x for *_, x in found]), m
-        )
-        keep = np.isfinite(below)
-        for i in range(dim - 1):
-            mine = keep & (side == i)
-            if np.any(mine):
-                at, low = index[mine], below[mine]
-                near_left = np.minimum(pole[i, at] + size[i, at] / root_m, low)
-                near_right = np.maximum(pole[i + 1, at] - size[i + 1, at] / root_m, low)
-                branches.append((1 + 2 * i, at, near_left, low, near_left, 1.0))
-                branches.append((2 + 2 * i, at, low, near_right, near_right, -1.0))
+    branches += _inner_branches(pole, weight, size / root_m, count, m)
 
     if branches:  # every branch's root at once
         index = np.concatenate([b[1] for b in branches])
@@ -396,6 +366,52 @@ def _secular_roots(d: FloatArray, c2: FloatArray, m: float) -> FloatArray:
             roots[slot, at] = found_roots[start : start + at.size]
             start += at.size
     return roots
+
+
+#: A monotone branch of the secular equation holding one root per pose it lists:
+#: ``(slot, poses, lower, upper, start, rising)`` (:func:`_bracketed`).
+_Branch = tuple[int, np.ndarray, FloatArray, FloatArray, FloatArray, float]
+
+
+def _inner_branches(
+    pole: FloatArray, weight: FloatArray, scaled: FloatArray, count: np.ndarray, m: float
+) -> list[_Branch]:
+    """The branches of the intervals between consecutive poles: two roots where the minimum of
+    phi is at most m (one either side of a point where phi <= m), none otherwise (``scaled``:
+    ``|c_k| / sqrt(m)``)."""
+    dim = pole.shape[0]
+    branches: list[_Branch] = []
+    found = []
+    for i in range(dim - 1):  # interval (pole_i, pole_i+1), the other poles o
+        left, right = pole[i], pole[i + 1]
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            cube_l, cube_r = np.cbrt(weight[i]), np.cbrt(weight[i + 1])
+            # a lower bound of phi on the interval: the two poles' minimum plus the other terms
+            bound = (cube_l + cube_r) ** 3 / (right - left) ** 2
+            for o in (2, 0)[i : i + 1] if dim == 3 else ():
+                far = np.maximum(np.abs(pole[o] - left), np.abs(pole[o] - right))
+                bound = bound + weight[o] / far**2
+            two_pole = left + (right - left) * cube_l / (cube_l + cube_r)
+        index = np.flatnonzero((count >= i + 2) & (bound <= m))
+        found.append((i, index, two_pole[index]))
+    if not any(index.size for _, index, _ in found):
+        return branches
+    index = np.concatenate([index for _, index, _ in found])
+    side = np.concatenate([np.full(index.size, i) for i, index, _ in found])
+    lo, hi = pole[side, index], pole[side + 1, index]
+    below = _separator(
+        pole[:, index], weight[:, index], lo, hi, np.concatenate([x for *_, x in found]), m
+    )
+    keep = np.isfinite(below)
+    for i in range(dim - 1):
+        mine = keep & (side == i)
+        if np.any(mine):
+            at, low = index[mine], below[mine]
+            near_left = np.minimum(pole[i, at] + scaled[i, at], low)
+            near_right = np.maximum(pole[i + 1, at] - scaled[i + 1, at], low)
+            branches.append((1 + 2 * i, at, near_left, low, near_left, 1.0))
+            branches.append((2 + 2 * i, at, low, near_right, near_right, -1.0))
+    return branches
 
 
 @dataclass(frozen=True)
