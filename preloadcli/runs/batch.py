@@ -36,6 +36,7 @@ from preloadcli.vocabulary import (
 
 if TYPE_CHECKING:
     from preloadcli import analysis
+    from preloadcli.spec import LoadedSpec
 
 __all__ = [
     "SPEC_SUFFIXES",
@@ -338,6 +339,21 @@ def run_spec(path: str, mode: BatchMode, certify: bool = True) -> SpecOutcome:
     except Exception as error:  # a bug: reported as such, and the batch goes on
         message = f"internal error: {type(error).__name__}: {error}"
         return outcome(Verdict.error, message, BatchFailure.internal, INTERNAL_ERROR)
+    return _judged(path, chosen, name, loaded, result, time.perf_counter() - start)
+
+
+def _judged(
+    path: str,
+    mode: BatchMode,
+    name: str,
+    loaded: LoadedSpec,
+    result: analysis.SolveResult | analysis.CheckResult,
+    seconds: float,
+) -> SpecOutcome:
+    """The outcome of a spec that gave a result: its verdict, as ``solve`` or ``check`` says
+    it, with what the verdict covers."""
+    from preloadcli import analysis
+
     unit = analysis.robot_of(loaded.spec).architecture.effort_unit
     verdict = result.verdict  # the certificate and sampled robots count, as in solve and check
     scope = result.verdict_scope
@@ -353,7 +369,7 @@ def run_spec(path: str, mode: BatchMode, certify: bool = True) -> SpecOutcome:
         message += f" (certificate: {result.certification.certificate.status})"
     return SpecOutcome(
         path=path,
-        mode=chosen,
+        mode=mode,
         verdict=Verdict.passed if verdict.passed else Verdict.failed,
         exit_code=verdict.exit_code,
         message=message,
@@ -361,7 +377,7 @@ def run_spec(path: str, mode: BatchMode, certify: bool = True) -> SpecOutcome:
         preloads=tuple(float(v) for v in result.preloads),
         min_margin=verdict.min_margin_with_cases,
         effort_unit=unit,
-        seconds=time.perf_counter() - start,
+        seconds=seconds,
         verdict_scope=scope,
         failure=None if verdict.passed else _failure_of(result, loaded.spec.limits.margin),
     )
