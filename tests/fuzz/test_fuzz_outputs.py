@@ -54,19 +54,27 @@ WRITABLE = {
 }  # fmt: skip
 
 #: (command line, the suffix a target gets, the files the run reads).
+#: Every solve, check and batch runs --no-certify: what is fuzzed is where the outputs go, which
+#: the certifier does not touch (it only adds fields to the same reports), and it took four
+#: fifths of the time; the certified commands are fuzzed in tests/fuzz/test_fuzz_commands.py.
 RUNS = [
     (["solve", "{path}", "--no-certify", "-o", "{out}"], ".json", ("path", "csv")),
     (["solve", "{path}", "--no-certify", "-f", "md", "-o", "{out}"], ".md", ("path", "csv")),
-    (["check", "{path}", "--preloads", "1,1,1", "-f", "json", "-o", "{out}"], ".json",
+    (["check", "{path}", "--no-certify", "--preloads", "1,1,1", "-f", "json", "-o", "{out}"],
+     ".json", ("path", "csv")),
+    (["check", "{path}", "--no-certify", "--preloads", "{report}", "-f", "text", "-o", "{out}"],
+     ".txt", ("path", "csv", "report")),
+    (["check", "{path}", "--no-certify", "--preloads", "1,1,1", "--forces", "{out}"], ".csv",
      ("path", "csv")),
-    (["check", "{path}", "--preloads", "{report}", "-f", "text", "-o", "{out}"], ".txt",
-     ("path", "csv", "report")),
-    (["check", "{path}", "--preloads", "1,1,1", "--forces", "{out}"], ".csv", ("path", "csv")),
-    (["check", "{disk}", "--preloads", "1,1,1", "--map", "{out}"], ".csv", ("disk",)),
-    (["check", "{disk}", "--preloads", "1,1,1", "--map", "{out}"], ".npz", ("disk",)),
+    (["check", "{disk}", "--no-certify", "--preloads", "1,1,1", "--map", "{out}"], ".csv",
+     ("disk",)),
+    (["check", "{disk}", "--no-certify", "--preloads", "1,1,1", "--map", "{out}"], ".npz",
+     ("disk",)),
     (["statics", "{path}", "-f", "json", "-o", "{out}"], ".json", ("path", "csv")),
-    (["batch", "{folder}", "--jobs", "1", "--json", "{out}"], ".json", ("path", "disk", "csv")),
-    (["batch", "{folder}", "--jobs", "1", "--junit", "{out}"], ".xml", ("path", "disk", "csv")),
+    (["batch", "{folder}", "--no-certify", "--jobs", "1", "--json", "{out}"], ".json",
+     ("path", "disk", "csv")),
+    (["batch", "{folder}", "--no-certify", "--jobs", "1", "--junit", "{out}"], ".xml",
+     ("path", "disk", "csv")),
     (["init", "{out}", "--force"], ".yaml", ()),
 ]  # fmt: skip
 Run = tuple[list[str], str, tuple[str, ...]]
