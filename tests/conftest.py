@@ -166,7 +166,9 @@ def spring_joints(kin: Kinematics) -> np.ndarray:
 
 @pytest.fixture(scope="session")
 def report_validators() -> dict[str, Any]:
-    """A JSON Schema validator per report kind, from the checked-in ``specs/report-*.json``."""
+    """A JSON Schema validator per report kind, from the checked-in ``specs/report-*.json``.
+    Each schema's own validity (``check_schema``, 5 s of every session when done here) is
+    tested once, by ``test_checked_in_report_schema_is_up_to_date``."""
     import json
 
     import jsonschema
@@ -175,7 +177,6 @@ def report_validators() -> dict[str, Any]:
     for path in SPECS.glob("report-*.schema.json"):
         schema = json.loads(path.read_text(encoding="utf-8"))
         cls = jsonschema.validators.validator_for(schema, default=jsonschema.Draft202012Validator)
-        cls.check_schema(schema)
         validators[path.name.removeprefix("report-").removesuffix(".schema.json")] = cls(schema)
     return validators
 

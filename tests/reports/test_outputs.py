@@ -158,6 +158,9 @@ def _drop_timings(document: Any) -> Any:
 
 
 def test_batch_json_is_the_same_for_any_jobs_apart_from_timings(tmp_path: Path) -> None:
+    """The JSON summary of every bundled spec is the same file for 1 and 2 jobs and again for
+    1. The sampled verdicts (--no-certify) keep it to seconds; certified results are the same
+    for any jobs by tests/runs/test_batch.py::test_two_jobs_give_the_same_results_as_one."""
     folder = tmp_path / "specs"
     shutil.copytree(SPECS, folder, ignore=shutil.ignore_patterns("*.json"))
     (folder / "broken.yaml").write_text("schema_version: 1\nrobot: [\n")
@@ -166,7 +169,7 @@ def test_batch_json_is_the_same_for_any_jobs_apart_from_timings(tmp_path: Path) 
         target = tmp_path / f"summary-{jobs}.json"
         result = runner.invoke(
             app,
-            ["batch", str(folder), "--jobs", jobs, "--json", str(target)],
+            ["batch", str(folder), "--no-certify", "--jobs", jobs, "--json", str(target)],
             catch_exceptions=False,
         )
         assert result.exit_code == 2  # the broken spec
