@@ -68,19 +68,14 @@ def test_csv_chunks_stream_a_table_in_blocks() -> None:
 
 
 def test_margin_map_csv_and_npz_hold_the_json_margin_map(tmp_path: Path) -> None:
+    """The map is of the sampled grid, certified or not: the sampled verdict (--no-certify)
+    keeps the three checks to a second."""
     csv_file, npz_file = tmp_path / "map.csv", tmp_path / "map.npz"
-    result = runner.invoke(
-        app,
-        ["check", str(DISK_SPEC), "--preloads", TABLE_2, "--map", str(csv_file), "-f", "json"],
-    )
+    check = ["check", str(DISK_SPEC), "--preloads", TABLE_2, "--no-certify"]
+    result = runner.invoke(app, [*check, "--map", str(csv_file), "-f", "json"])
     assert result.exit_code == 0, result.stderr
     document = json.loads(result.stdout)
-    assert (
-        runner.invoke(
-            app, ["check", str(DISK_SPEC), "--preloads", TABLE_2, "--map", str(npz_file)]
-        ).exit_code
-        == 0
-    )
+    assert runner.invoke(app, [*check, "--map", str(npz_file)]).exit_code == 0
     reference = document["margin_map"]
     with csv_file.open() as stream:
         rows = list(csv.reader(stream))
@@ -99,7 +94,7 @@ def test_margin_map_csv_and_npz_hold_the_json_margin_map(tmp_path: Path) -> None
         assert arrays["forces"].shape == (len(reference["x"]), 3)
         assert str(arrays["effort_unit"]) == "N"
     again = tmp_path / "again.npz"
-    runner.invoke(app, ["check", str(DISK_SPEC), "--preloads", TABLE_2, "--map", str(again)])
+    runner.invoke(app, [*check, "--map", str(again)])
     assert again.read_bytes() == npz_file.read_bytes()  # no timestamps
 
 
@@ -109,7 +104,8 @@ def test_forces_along_a_path_match_the_check(tmp_path: Path) -> None:
     target = tmp_path / "forces.csv"
     result = runner.invoke(
         app,
-        ["check", str(PATH_SPEC), "--preloads", TABLE_2, "--forces", str(target), "-f", "json"],
+        ["check", str(PATH_SPEC), "--preloads", TABLE_2, "--no-certify", "--forces", str(target)]
+        + ["-f", "json"],
     )
     assert result.exit_code == 0, result.stderr
     document = json.loads(result.stdout)
