@@ -281,6 +281,20 @@ def test_report_contents(text: str, tmp_path_factory: pytest.TempPathFactory) ->
     _run(["check", str(spec), "--preloads", str(report)])
 
 
+@pytest.mark.xfail(
+    strict=True,
+    reason="found by the fuzz above with other examples: preloads_from_report converts a JSON "
+    "integer beyond a float's range (analysis/verification.py) with OverflowError, exit 3",
+)
+def test_a_report_whose_preload_overflows_a_float_is_refused(tmp_path: Path) -> None:
+    spec = tmp_path / "spec.yaml"
+    spec.write_text(dump(PATH_DATA), encoding="utf-8")
+    report = tmp_path / "report.json"
+    report.write_text('{"preloads": [0.0, 0.0, 1' + "1" * 400 + "]}", encoding="utf-8")
+    result = _run(["check", str(spec), "--preloads", str(report), "--no-certify"], allowed=(2,))
+    assert "preloads" in result.stderr
+
+
 # --- specs on standard input --------------------------------------------------------------------
 
 
@@ -291,7 +305,11 @@ def test_report_contents(text: str, tmp_path_factory: pytest.TempPathFactory) ->
     tail=st.sampled_from(["", "\n", "# " + "x" * MAX_SPEC_BYTES, "\x00", "\ufeff"]),
 )
 def test_specs_on_standard_input(document: Any, command: str, tail: str) -> None:
+    """What is fuzzed is reading the spec from standard input: the sampled verdict; the same
+    mutated specs are certified from files by tests/fuzz/test_fuzz_commands.py."""
     options = ["--preloads", "1,1,1"] if command == "check" else []
+    if command in ("solve", "check"):
+        options.append("--no-certify")
     _run([command, "-", *options], stdin=dump(document) + tail)
 
 
