@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import json
 import re
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -60,6 +62,28 @@ def _check_built_from_angles(
     return json.loads(checked.stdout)
 
 
+@contextmanager
+def _one_solve() -> Iterator[None]:
+    """Within the block, ``solve`` of the same spec and options (hence budget: the spec's) is
+    computed once: the second command line renders the first one's result (what is tested is
+    how each format prints the design; that a solve repeats exactly is
+    tests/reports/test_outputs.py::test_the_same_spec_gives_byte_identical_json)."""
+    from preloadcli import commands
+
+    real = commands.run_solve
+    done: dict[str, Any] = {}
+
+    def once(loaded: Any, options: Any, *, budget: Any) -> Any:
+        key = f"{loaded.spec.model_dump_json()} {options!r}"
+        if key not in done:
+            done[key] = real(loaded, options, budget=budget)
+        return done[key]
+
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(commands, "run_solve", once)
+        yield
+
+
 def _solve_then_check(data: dict[str, Any], folder: Path, certify: bool = True) -> float | None:
     """Solve (robust; certified unless ``certify`` is False), check the printed preloads and
     the JSON report's; the check's minimum margin, or None when no design exists (exit 1 with
@@ -67,18 +91,21 @@ def _solve_then_check(data: dict[str, Any], folder: Path, certify: bool = True) 
     spec = folder / "spec.yaml"
     spec.write_text(yaml.safe_dump(data))
     flag = "--certify" if certify else "--no-certify"
-    solved = runner.invoke(app, ["solve", str(spec), "--method", "robust", flag, "-f", "markdown"])
-    if solved.exit_code == 1:
-        assert solved.stderr.startswith("infeasible: ")
-        return None
-    assert solved.exit_code == 0, solved.stderr
-    preloads, angles = _printed_design(solved.stdout)
-    printed = ",".join(preloads)
-    report = folder / "solved.json"
-    written = runner.invoke(
-        app, ["solve", str(spec), "--method", "robust", flag, "-o", str(report)]
-    )
-    assert written.exit_code == 0, written.stderr
+    with _one_solve():  # the Markdown and the JSON report print the same solve
+        solved = runner.invoke(
+            app, ["solve", str(spec), "--method", "robust", flag, "-f", "markdown"]
+        )
+        if solved.exit_code == 1:
+            assert solved.stderr.startswith("infeasible: ")
+            return None
+        assert solved.exit_code == 0, solved.stderr
+        preloads, angles = _printed_design(solved.stdout)
+        printed = ",".join(preloads)
+        report = folder / "solved.json"
+        written = runner.invoke(
+            app, ["solve", str(spec), "--method", "robust", flag, "-o", str(report)]
+        )
+        assert written.exit_code == 0, written.stderr
     margins = []
     for preloads in (printed, str(report)):
         arguments = ["check", str(spec), "--preloads", preloads, "--no-certify", "-f", "json"]
