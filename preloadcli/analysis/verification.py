@@ -192,6 +192,10 @@ def preloads_from_report(path: Path) -> DesignPreloads:
         )
     except SpecError as error:  # out of range: about the option's file, not the spec
         raise OptionError("preloads", path, str(error).removeprefix(f"{source}: ")) from None
+    except OverflowError:  # a JSON integer too large for a float
+        raise OptionError(
+            "preloads", path, "a number of its preloads or home pose is beyond a float's range"
+        ) from None
 
 
 def _is_vector(value: object) -> bool:

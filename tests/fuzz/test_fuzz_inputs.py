@@ -281,12 +281,9 @@ def test_report_contents(text: str, tmp_path_factory: pytest.TempPathFactory) ->
     _run(["check", str(spec), "--preloads", str(report)])
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="found by the fuzz above with other examples: preloads_from_report converts a JSON "
-    "integer beyond a float's range (analysis/verification.py) with OverflowError, exit 3",
-)
 def test_a_report_whose_preload_overflows_a_float_is_refused(tmp_path: Path) -> None:
+    """Found by the fuzz above with other examples: a JSON integer beyond a float's range in a
+    report's preloads exited 3 (OverflowError); it is an invalid --preloads file (exit 2)."""
     spec = tmp_path / "spec.yaml"
     spec.write_text(dump(PATH_DATA), encoding="utf-8")
     report = tmp_path / "report.json"
