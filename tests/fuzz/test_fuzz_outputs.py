@@ -242,7 +242,8 @@ def test_two_outputs_on_one_file(pair: tuple[str, str], tmp_path: Path) -> None:
 @pytest.mark.skipif(sys.platform != "linux", reason="needs fork-free signal timing of Linux")
 def test_ctrl_c_while_a_large_output_is_written(tmp_path: Path) -> None:
     """SIGINT once the temporary file of a large --map exists: exit 130, no map, no temporary
-    file, one line at most on stderr."""
+    file, one line at most on stderr (the sampled check: a certificate of the 8e5-pose disk
+    would only delay the output, minutes on a loaded machine)."""
     data = copy.deepcopy(BUNDLED_DATA["wei-simaan-2010-disk.yaml"])
     data["task"]["workspace"]["resolution"] = "0.02 mm"  # about 8e5 grid poses
     data["analysis"]["max_poses"] = 10**7
@@ -251,7 +252,7 @@ def test_ctrl_c_while_a_large_output_is_written(tmp_path: Path) -> None:
     target = tmp_path / "map.csv"
     process = subprocess.Popen(
         [sys.executable, "-m", "preloadcli", "check", str(spec), "--preloads", "1,1,1"]
-        + ["--map", str(target)],
+        + ["--map", str(target), "--no-certify"],  # the output is what is interrupted
         stdout=subprocess.DEVNULL,
         stderr=subprocess.PIPE,
         text=True,
