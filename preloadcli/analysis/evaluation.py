@@ -24,6 +24,7 @@ from preloadcli.analysis.model import (
     robot_of,
     strokes_of,
     torque_limits_of,
+    wrench_cases_of,
     wrench_set_of,
 )
 from preloadcli.analysis.motion import MotionEfforts, has_motion, motion_efforts
@@ -214,7 +215,7 @@ class Evaluation:
         lowest = np.min(
             np.vstack([self.min_actuator_force] + [case.min_force for case in self.cases]), axis=0
         )
-        return [i + 1 for i in range(3) if lowest[i] < limit]
+        return [i + 1 for i in range(lowest.size) if lowest[i] < limit]
 
     @property
     def backlash(self) -> tuple[BacklashEvent, ...]:
@@ -254,7 +255,7 @@ class Evaluation:
             min_scale=None if scales is None else scales[0],
             max_scale=None if scales is None else scales[1],
             worst_time=None if motion.times is None else motion.times[index],
-            motion_effort=motion.total[index, np.arange(3)],
+            motion_effort=motion.total[index, np.arange(index.size)],
         )
 
 
@@ -293,7 +294,7 @@ def evaluate_design(
     stiffness = np.asarray(stiffness, dtype=np.float64)
     tau_s = spring_torques(stiffness, np.asarray(preloads, dtype=np.float64), model.psi, psi_home)
     margins = worst_case_margins(model.j, model.j_psi_q, tau_s, wrench_set, model.j_inv)
-    cases = np.asarray(cases, dtype=np.float64).reshape(-1, 3)
+    cases = np.asarray(cases, dtype=np.float64).reshape(-1, wrench_set.dimension)
     threshold = _threshold(epsilon)
     share = margins.spring_share
     along = [margins.rows @ wrench for wrench in cases]  # r_i . w per case, (N, 3)
@@ -355,7 +356,7 @@ def _summarise(
     rows ``r`` of ``J^-T`` at the given pose indices (for the worst wrenches).
     """
     worst_index = np.argmin(forces, axis=0)
-    actuators = np.arange(3)
+    actuators = np.arange(forces.shape[1])
     worst_rows = rows_at(worst_index)[actuators, actuators]  # row i of J^-T at i's worst pose
     threshold = _threshold(epsilon)
     size = wrench_set.size
@@ -420,7 +421,7 @@ def evaluate_design_fast(
     stiffness = np.asarray(spec.springs.stiffness, dtype=np.float64)
     preloads = np.asarray(preloads, dtype=np.float64)
     wrench_set = wrench_set_of(spec)
-    cases = np.asarray(spec.wrench.cases, dtype=np.float64).reshape(-1, 3)
+    cases = wrench_cases_of(spec)
     robot = robot_of(spec)
     out = check_kernel(
         robot,
@@ -611,7 +612,7 @@ def spring_angle_limits(
     if limits.max_assembly_angle is not None and angles is not None:
         assembly_ok = bool(np.all(np.abs(angles) <= np.asarray(limits.max_assembly_angle) + 1e-9))
     warnings = []
-    for i in range(3):
+    for i in range(travel.size):
         if limits.max_spring_travel is None and travel[i] > ONE_TURN:
             warnings.append(
                 f"spring {i + 1} travels {np.degrees(travel[i]):.0f} deg over the task "

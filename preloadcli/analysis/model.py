@@ -5,6 +5,7 @@ SI units throughout; errors name the field or the task pose.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -76,7 +77,22 @@ def task_poses_of(loaded: LoadedSpec, command: str) -> tasks.TaskPoses:
             f"analysis.max_poses / {cases}: {command} keeps an N x 3 array of forces for each "
             f"of the {cases} wrench.cases, and poses x cases must fit analysis.max_poses"
         )
-    return tasks.task_poses(spec.task, loaded.base_dir, budget, source)
+    return in_robot_dimension(spec, tasks.task_poses(spec.task, loaded.base_dir, budget, source))
+
+
+def pose_dimension(spec: Spec) -> int:
+    """Entries of the spec's robot's pose: 3 ``[x, y, theta]``, or 2 ``[x, y]`` for a robot
+    without orientation (its pose's names :attr:`Architecture.pose_names`)."""
+    return ARCHITECTURES[spec.robot.architecture].dof
+
+
+def in_robot_dimension(spec: Spec, task: tasks.TaskPoses) -> tasks.TaskPoses:
+    """The task's poses ``(N, 3)`` as the robot's, ``(N, dof)``: without orientation its
+    ``theta`` column (0: the spec refuses an orientation for such a robot) is dropped."""
+    dof = pose_dimension(spec)
+    if task.poses.shape[-1] == dof:
+        return task
+    return dataclasses.replace(task, poses=task.poses[:, :dof])
 
 
 def robot_of(spec: Spec) -> Robot:
@@ -109,12 +125,17 @@ def torque_limits_of(spec: Spec) -> tuple[FloatArray | None, FloatArray | None]:
 
 
 def wrench_set_of(spec: Spec) -> WrenchSet:
-    """The admissible wrench set of a spec, with its constant offset."""
+    """The admissible wrench set of a spec, with its constant offset: of dimension 2 (a force
+    ``[fx, fy]`` [N]) for a robot without orientation, whose ``force_bound`` alone bounds the
+    force's magnitude."""
     wrench = spec.wrench
     offset = np.asarray(wrench.offset, dtype=np.float64)
     kind = wrench.kind
     if kind == "norm_bound":
-        return WrenchSet.norm_ball(wrench.bound, offset)  # Eq. 2, m = bound**2
+        return WrenchSet.norm_ball(wrench.bound, offset, offset.size)  # Eq. 2, m = bound**2
+    if kind == "force_bound" and wrench.moment_bound is None:  # a force only: its norm ball
+        assert wrench.force_bound is not None and offset.size == 2
+        return WrenchSet.norm_ball(wrench.force_bound, offset, dimension=2)
     if kind == "force_bound":
         assert wrench.force_bound is not None and wrench.moment_bound is not None
         parameters = np.array([wrench.force_bound, wrench.moment_bound])
@@ -123,10 +144,18 @@ def wrench_set_of(spec: Spec) -> WrenchSet:
     return WrenchSet(WrenchKind(kind), np.asarray(values, dtype=np.float64), offset)
 
 
+def wrench_cases_of(spec: Spec) -> FloatArray:
+    """The spec's ``wrench.cases``, ``(C, 3)`` [N, N, N m] (``(C, 2)`` [N, N] for a robot
+    without orientation)."""
+    return np.asarray(spec.wrench.cases, dtype=np.float64).reshape(-1, pose_dimension(spec))
+
+
 def describe_pose(pose: FloatArray) -> str:
-    """A pose in the user's units: ``[12.000 mm, -4.000 mm, 0.000 deg]``."""
-    x, y, theta = (float(v) for v in pose)
-    return f"[{x * 1e3:.3f} mm, {y * 1e3:.3f} mm, {np.rad2deg(theta):.3f} deg]"
+    """A pose in the user's units: ``[12.000 mm, -4.000 mm, 0.000 deg]`` (``[12.000 mm,
+    -4.000 mm]`` without orientation)."""
+    x, y, *theta = (float(v) for v in pose)
+    angle = "".join(f", {np.rad2deg(t):.3f} deg" for t in theta)
+    return f"[{x * 1e3:.3f} mm, {y * 1e3:.3f} mm{angle}]"
 
 
 def locate_pose(label: str, index: int, count: int, pose: FloatArray) -> str:
@@ -329,7 +358,7 @@ def build_model(
 
 def home_spring_angles(spec: Spec, home_pose: FloatArray) -> FloatArray:
     """Spring angles at the home pose by exact inverse kinematics [rad]."""
-    pose = np.asarray(home_pose, dtype=np.float64).reshape(1, 3)
+    pose = np.asarray(home_pose, dtype=np.float64).reshape(1, pose_dimension(spec))
     kin = kinematics(robot_of(spec), pose)
     _validate_poses(spec, pose, "home pose", kin)
     return kin.psi[0]
@@ -353,7 +382,8 @@ def task_with_boundary(loaded: LoadedSpec, command: str) -> tuple[tasks.TaskPose
     if task.kind != "workspace":
         return task, task.poses, 0
     assert spec.task.workspace is not None
-    return task, np.concatenate([task.poses, workspace_edge(spec.task.workspace)]), len(task)
+    edge = workspace_edge(spec.task.workspace)[:, : pose_dimension(spec)]
+    return task, np.concatenate([task.poses, edge]), len(task)
 
 
 def check_crossings(

@@ -27,6 +27,7 @@ from preloadcli.analysis.model import (
     robot_of,
     task_with_boundary,
     torque_limits_of,
+    wrench_cases_of,
     wrench_set_of,
 )
 from preloadcli.analysis.motion import motion_efforts
@@ -354,7 +355,7 @@ def _rows_builder(
 
     rows = wrench_rows(model.j, model.j_inv)
     support = wrench_set_of(spec).support(rows)
-    cases = np.asarray(spec.wrench.cases, dtype=np.float64).reshape(-1, 3)
+    cases = wrench_cases_of(spec)
     case_load = np.max(rows @ cases.T, axis=-1) if len(cases) else None  # max_c r_i . w_c
     motion = motion_efforts(spec, robot_of(spec), model.poses, rows, times=times)
     if motion is not None:  # the motion's load adds to every wrench's (docs/dynamics.md)
@@ -408,7 +409,7 @@ def _robust_path(
         psi_home,
         wrench_set_of(spec),
         spec.actuators.epsilon,
-        np.asarray(spec.wrench.cases, dtype=np.float64).reshape(-1, 3),
+        wrench_cases_of(spec),
         motion=motion_efforts(
             spec, robot_of(spec), poses, wrench_rows(model.j, model.j_inv), times=task.times
         ),
@@ -504,7 +505,7 @@ def _robust_workspace(
         )
         if not np.any(short > 0.0) and not over:
             break
-        for i in range(3):  # the poses where each actuator falls short most
+        for i in range(short.shape[1]):  # the poses where each actuator falls short most
             failing = np.flatnonzero((short[:, i] > 0.0) & ~in_sample)
             add(failing[np.argsort(-short[failing, i])[:_ADDED_POSES]])
         problem, solution, rounded = solve_sample()

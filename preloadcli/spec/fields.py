@@ -4,6 +4,9 @@ mass properties of a body, and the base model every section of a spec derives fr
 from __future__ import annotations
 
 import difflib
+from collections.abc import Callable
+from contextvars import ContextVar
+from dataclasses import dataclass
 from typing import Annotated, Any, Literal
 
 from pydantic import (
@@ -13,9 +16,14 @@ from pydantic import (
     Field,
     PlainValidator,
     StrictFloat,
+    TypeAdapter,
     ValidationError,
+    SerializationInfo,
+    SerializerFunctionWrapHandler,
     ValidatorFunctionWrapHandler,
     WithJsonSchema,
+    WrapSerializer,
+    WrapValidator,
     model_validator,
 )
 from pydantic_core import ErrorDetails, InitErrorDetails, PydanticCustomError, PydanticKnownError
@@ -38,6 +46,80 @@ def exact_int(value: object) -> object:
     if isinstance(value, bool) or not isinstance(value, int):
         raise ValueError(f"must be an integer, got {value!r}")
     return value
+
+
+@dataclass(frozen=True)
+class Shape:
+    """What sizes a spec's per-leg, per-spring, pose and wrench fields: its robot.
+
+    Attributes
+    ----------
+    legs : int
+        Legs (and actuators): the robot's degrees of freedom.
+    springs : int
+        Springs at the spec's ``springs.location``.
+    oriented : bool
+        Whether the end effector has an orientation (a pose ``[x, y, theta]``, a wrench
+        ``[fx, fy, mz]``); without one a pose is ``[x, y]`` and a wrench a force ``[fx, fy]``.
+    name : str
+        The architecture, for messages.
+    """
+
+    legs: int = 3
+    springs: int = 3
+    oriented: bool = True
+    name: str = ""
+
+    @property
+    def pose(self) -> int:
+        """Entries of a pose (and of a wrench)."""
+        return 3 if self.oriented else 2
+
+
+#: The shape of the spec being validated: :class:`~preloadcli.spec.models.Spec` sets it from its
+#: robot before its sections are validated (a section validated on its own gets the 3-DOF one).
+SHAPE: ContextVar[Shape] = ContextVar("spec_shape", default=Shape())
+
+
+def sized(count: Callable[[Shape], int], form: Callable[[int], Any]) -> WrapValidator:
+    """Validator of a field whose number of entries is the robot's (``count`` of the spec's
+    :data:`SHAPE`): 3 validates as the field's own type, any other count as ``form(count)``,
+    its first error one message naming the entry."""
+    adapters: dict[int, TypeAdapter[Any]] = {}
+
+    def validate(value: object, handler: ValidatorFunctionWrapHandler) -> object:
+        n = count(SHAPE.get())
+        if n == 3:
+            return handler(value)
+        if n not in adapters:
+            adapters[n] = TypeAdapter(form(n))
+        try:
+            return adapters[n].validate_python(value)
+        except ValidationError as error:
+            first = error.errors(include_url=False)[0]
+            where = "".join(f"[{key}]" for key in first["loc"])
+            message = first["msg"].removeprefix("Value error, ")
+            raise PydanticCustomError(
+                "list_of", f"{where}: {message}" if where else message
+            ) from None
+
+    return WrapValidator(validate)
+
+
+def _entries(
+    value: Any, handler: SerializerFunctionWrapHandler, info: SerializationInfo
+) -> Any:
+    """A sized field's value as its 3-entry type serialises it, or (another count) its
+    entries as they are."""
+    if len(value) == 3:
+        return handler(value)
+    entries = [float(entry) for entry in value]
+    return entries if info.mode == "json" else tuple(entries)
+
+
+#: The serialiser of a field :func:`sized` validates (pydantic's, of the 3-entry type, would warn
+#: on another count).
+ANY_COUNT = WrapSerializer(_entries)
 
 
 def list_of(count: int, single: bool = False) -> BeforeValidator:
@@ -80,15 +162,32 @@ Point = Annotated[tuple[Length, Length], list_of(2)]
 """A point ``(x, y)`` in the base frame [m]."""
 
 
-Pose = Annotated[tuple[Length, Length, Angle], list_of(3)]
-"""A platform pose ``(x, y, theta)`` [m, m, rad]."""
+Pose = Annotated[
+    tuple[Length, Length, Angle],
+    list_of(3),
+    sized(lambda shape: shape.pose, lambda n: Annotated[tuple[Length, Length], list_of(n)]),
+    ANY_COUNT,
+]
+"""A platform pose ``(x, y, theta)`` [m, m, rad]; ``(x, y)`` [m] for a robot without
+orientation."""
 
 
-WrenchVector = Annotated[tuple[Force, Force, Moment], list_of(3)]
-"""A wrench ``(fx, fy, mz)`` [N, N, N m]."""
+WrenchVector = Annotated[
+    tuple[Force, Force, Moment],
+    list_of(3),
+    sized(lambda shape: shape.pose, lambda n: Annotated[tuple[Force, Force], list_of(n)]),
+    ANY_COUNT,
+]
+"""A wrench ``(fx, fy, mz)`` [N, N, N m]; a force ``(fx, fy)`` [N] for a robot without
+orientation."""
 
 
-Modes = Annotated[tuple[Sign, Sign, Sign], list_of(3)]
+Modes = Annotated[
+    tuple[Sign, Sign, Sign],
+    list_of(3),
+    sized(lambda shape: shape.legs, lambda n: Annotated[tuple[(Sign,) * n], list_of(n)]),
+    ANY_COUNT,
+]
 """One inverse-kinematics branch (-1 or 1) per leg."""
 
 
@@ -96,11 +195,21 @@ LengthRange = Annotated[tuple[Length, Length], list_of(2)]
 """An interval ``[min, max]`` of lengths [m]."""
 
 
-Moments = Annotated[tuple[Moment, Moment, Moment], list_of(3)]
+Moments = Annotated[
+    tuple[Moment, Moment, Moment],
+    list_of(3),
+    sized(lambda shape: shape.springs, lambda n: Annotated[tuple[(Moment,) * n], list_of(n)]),
+    ANY_COUNT,
+]
 """A torque per spring [N m]."""
 
 
-Angles = Annotated[tuple[Angle, Angle, Angle], list_of(3)]
+Angles = Annotated[
+    tuple[Angle, Angle, Angle],
+    list_of(3),
+    sized(lambda shape: shape.springs, lambda n: Annotated[tuple[(Angle,) * n], list_of(n)]),
+    ANY_COUNT,
+]
 """An angle per spring [rad]."""
 
 
@@ -177,8 +286,9 @@ ActuatorStiffness = Annotated[
 """An actuator stiffness > 0: [N/m] (prismatic actuators) or [N m/rad] (revolute)."""
 
 
-def _broadcast(dimension: str | Any, positive: bool = True) -> BeforeValidator:
-    """Validator taking a quantity (> 0 if ``positive``) once for all three legs, or three.
+def _broadcast(dimension: str | Any, positive: bool = True, count: int = 3) -> BeforeValidator:
+    """Validator taking a quantity (> 0 if ``positive``) once for all ``count`` legs (or
+    springs), or ``count``.
 
     ``dimension`` names a dimension, or is a validator function of one value.
     """
@@ -190,13 +300,14 @@ def _broadcast(dimension: str | Any, positive: bool = True) -> BeforeValidator:
 
     def broadcast(value: object) -> object:
         if isinstance(value, list | tuple):
-            if len(value) != 3:
+            if len(value) != count:
                 raise PydanticCustomError(
-                    "list_of", f"must have exactly 3 items, got {len(value)} (or give one value)"
+                    "list_of",
+                    f"must have exactly {count} items, got {len(value)} (or give one value)",
                 )
             return value  # validated per element by the tuple's item types
         number = scalar(value)  # errors on a single value point at the field, not at [0]
-        return (number, number, number)
+        return (number,) * count
 
     return BeforeValidator(broadcast)
 
@@ -220,10 +331,22 @@ def _per_leg_schema(dimension: str | dict[str, Any], positive: bool = True) -> W
     )
 
 
+def _per_count(
+    count: Callable[[Shape], int], item: Any, dimension: str | Any, positive: bool = True
+) -> WrapValidator:
+    """A quantity once for all or one per leg (or spring), sized by the robot (:func:`sized`)."""
+    return sized(
+        count,
+        lambda n: Annotated[tuple[(item,) * n], _broadcast(dimension, positive, n)],
+    )
+
+
 TorsionalStiffness3 = Annotated[
     tuple[TorsionalStiffness, TorsionalStiffness, TorsionalStiffness],
     _broadcast("torsional_stiffness"),
     _per_leg_schema("torsional_stiffness"),
+    _per_count(lambda shape: shape.springs, TorsionalStiffness, "torsional_stiffness"),
+    ANY_COUNT,
 ]
 """A torsional stiffness > 0 per leg [N m/rad], given once for all legs or as three values."""
 
@@ -232,6 +355,12 @@ ActuatorStiffness3 = Annotated[
     tuple[ActuatorStiffness, ActuatorStiffness, ActuatorStiffness],
     _broadcast(_either("linear_stiffness", "torsional_stiffness", minimum=0.0)),
     _per_leg_schema(_either_schema("linear_stiffness", "torsional_stiffness", minimum=0.0)),
+    _per_count(
+        lambda shape: shape.legs,
+        ActuatorStiffness,
+        _either("linear_stiffness", "torsional_stiffness", minimum=0.0),
+    ),
+    ANY_COUNT,
 ]
 """An actuator stiffness per leg [N/m or N m/rad], given once for all legs or as three values."""
 
@@ -248,6 +377,10 @@ MovingMass3 = Annotated[
     tuple[MovingMass, MovingMass, MovingMass],
     _broadcast(_either("mass", "inertia", minimum=0.0, exclusive=False)),
     _per_leg_schema(_either_schema("mass", "inertia", minimum=0.0, exclusive=False)),
+    _per_count(
+        lambda shape: shape.legs, MovingMass, _either("mass", "inertia", minimum=0.0, exclusive=False)
+    ),
+    ANY_COUNT,
 ]
 """An actuator's moving mass per leg, given once for all legs or as three values."""
 
@@ -256,6 +389,8 @@ Moment3 = Annotated[
     tuple[Moment, Moment, Moment],
     _broadcast("moment", positive=False),
     _per_leg_schema("moment", positive=False),
+    _per_count(lambda shape: shape.springs, Moment, "moment", positive=False),
+    ANY_COUNT,
 ]
 """A torque per spring [N m], given once for all springs or as three values."""
 
@@ -264,6 +399,8 @@ Angle3 = Annotated[
     tuple[Angle, Angle, Angle],
     _broadcast("angle"),
     _per_leg_schema("angle"),
+    _per_count(lambda shape: shape.springs, Angle, "angle"),
+    ANY_COUNT,
 ]
 """A magnitude of an angle per spring [rad] (>= 0), given once for all springs or as three."""
 

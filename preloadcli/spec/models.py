@@ -27,6 +27,7 @@ from pydantic import (
     StrictFloat,
     StrictInt,
     ValidationInfo,
+    ValidatorFunctionWrapHandler,
     WithJsonSchema,
     create_model,
     field_validator,
@@ -40,6 +41,7 @@ from preloadcli.vocabulary import DesignObjective, Method, Objective, PsiMode
 from .fields import (
     MAX_COUNT,
     OMITTED_WHEN_NONE,
+    SHAPE,
     Acceleration,
     Angle3,
     Angles,
@@ -48,6 +50,7 @@ from .fields import (
     Moments,
     Number,
     Pose,
+    Shape,
     SpecModel,
     exact_int,
     exactly_one,
@@ -63,7 +66,14 @@ from .parts import (
     SpringSize,
     Wrench,
 )
-from .robots import DEFAULT_ARCHITECTURE, LEG_MODELS, ROBOT_MODELS, PrrRobot, Robot
+from .robots import (
+    DEFAULT_ARCHITECTURE,
+    LEG_MODELS,
+    ROBOT_MODELS,
+    PrrRobot,
+    Robot,
+    architecture_of,
+)
 from .task import (
     TAGGED_UNIONS,
     Circle,
@@ -397,6 +407,17 @@ class Spec(SpecModel):
     """Optional gravity in the robot's plane, base frame [m/s^2] (a vertical robot:
     [0, -9.81 m/s^2]); it loads the actuators through the bodies' masses."""
 
+    @model_validator(mode="wrap")
+    @classmethod
+    def _sized_by_the_robot(cls, value: Any, handler: ValidatorFunctionWrapHandler) -> Any:
+        """Its sections validated with the robot's :class:`~preloadcli.spec.fields.Shape`: a
+        value per leg and per spring, and a pose and a wrench with or without orientation."""
+        token = SHAPE.set(shape_of(value))
+        try:
+            return handler(value)
+        finally:
+            SHAPE.reset(token)
+
     @field_validator("sweep")
     @classmethod
     def _sweep_fits_the_spec(cls, sweep: Sweep | None, info: ValidationInfo) -> Sweep | None:
@@ -502,6 +523,32 @@ class Spec(SpecModel):
                         f"{architecture.name}'s {kind} actuators, got {_DIMENSION_WORDS[given]}"
                     )
         return section
+
+
+def shape_of(value: Any) -> Shape:
+    """The :class:`~preloadcli.spec.fields.Shape` of a spec (a mapping or a model) by its
+    robot's architecture and its springs' location; the 3-DOF one where they are not known."""
+    if isinstance(value, Spec):
+        robot, springs = value.robot, value.springs
+    elif isinstance(value, dict):
+        robot, springs = value.get("robot"), value.get("springs")
+    else:
+        return Shape()
+    architecture = ARCHITECTURES.get(architecture_of(robot if robot is not None else {}))
+    if architecture is None:
+        return Shape()
+    location = (
+        springs.get("location", "platform")
+        if isinstance(springs, dict)
+        else getattr(springs, "location", "platform")
+    )
+    springs_at = location if isinstance(location, str) else "platform"
+    return Shape(
+        legs=architecture.dof,
+        springs=architecture.spring_count(springs_at),
+        oriented=architecture.oriented,
+        name=architecture.name,
+    )
 
 
 def _architecture_model(info: ValidationInfo) -> Any:

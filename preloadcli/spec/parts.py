@@ -19,6 +19,7 @@ from preloadcli.vocabulary import SpringKind
 
 from .fields import (
     OMITTED_WHEN_NONE,
+    SHAPE,
     ActuatorStiffness3,
     Effort,
     MovingMass3,
@@ -162,10 +163,11 @@ class Springs(SpecModel):
     stiffness: TorsionalStiffness3 | None = None  # a real part: filled by the validator
     """Torsional stiffness [N m/rad], one value for all three springs or one per spring; for a
     real part (``kind`` other than ideal) its rate, computed from the part when not given."""
-    location: Literal["platform", "elbow", "base"] = "platform"
-    """Which passive joint of each leg carries the spring: ``platform`` (every architecture;
-    the angle of the leg's last link seen from the platform joint), ``elbow`` (3-RRR) or
-    ``base`` (3-RPR)."""
+    location: Literal["platform", "elbow", "base", "distal"] = "platform"
+    """Which passive joint of each leg carries the spring: ``platform`` (every 3-DOF
+    architecture; the angle of the leg's last link seen from the platform joint), ``elbow``
+    (3-RRR, 2-RRR) or ``base`` (3-RPR); ``distal`` (2-RRR): one spring at the end effector,
+    between the two distal links."""
     kind: SpringKind = SpringKind.ideal
     """``ideal`` (a rate only), ``helical_torsion``, ``leaf`` or ``notch``: one part for the
     three springs, checked for stress, fatigue and travel over the task."""
@@ -185,12 +187,13 @@ class Springs(SpecModel):
 
     @model_validator(mode="after")
     def _part_gives_the_rate(self) -> Springs:
+        count = SHAPE.get().springs
         for name in ("material", "part"):
             value = getattr(self, name)
-            if isinstance(value, list) and len(value) != 3:
+            if isinstance(value, list) and len(value) != count:
                 raise ValueError(
-                    f"{name}: one {name} for all springs, or a list of exactly 3 (one per "
-                    f"spring); got a list of {len(value)}"
+                    f"{name}: one {name} for all springs, or a list of exactly {count} (one "
+                    f"per spring); got a list of {len(value)}"
                 )
         if self.size is not None:
             if self.kind is SpringKind.ideal or self.material is None:
@@ -311,15 +314,16 @@ class Springs(SpecModel):
 
         if self.kind is SpringKind.ideal or self.part is None or self.material is None:
             return None  # ideal, or to be sized
+        count = len(self.stiffness) if self.stiffness is not None else SHAPE.get().springs
         materials = (
             [(f"material[{i}]", m) for i, m in enumerate(self.material)]
             if isinstance(self.material, list)
-            else [("material", self.material)] * 3
+            else [("material", self.material)] * count
         )
         parts = (
             [(f"part[{i}]", d) for i, d in enumerate(self.part)]
             if isinstance(self.part, list)
-            else [("part", self.part)] * 3
+            else [("part", self.part)] * count
         )
         cache: dict[tuple[str, str], Any] = {}
         result = []
@@ -407,9 +411,11 @@ class Wrench(SpecModel):
     reference: WrenchVector | None = None
     """A wrench whose Euclidean norm is the bound (as in the paper) [N, N, N m]."""
     force_bound: Force | None = None
-    """Bound on the force magnitude ||(fx, fy)|| [N]; needs moment_bound."""
+    """Bound on the force magnitude ||(fx, fy)|| [N]; needs moment_bound (alone for a robot
+    without orientation, whose wrench is a force)."""
     moment_bound: Moment | None = None
-    """Bound on the moment |mz| [N m], with force_bound."""
+    """Bound on the moment |mz| [N m], with force_bound (not for a robot without
+    orientation)."""
     box: WrenchVector | None = None
     """Half-widths of an axis box |fx| <= bx, |fy| <= by, |mz| <= bm [N, N, N m]."""
     ellipsoid: WrenchVector | None = None
@@ -431,12 +437,21 @@ class Wrench(SpecModel):
 
     @model_validator(mode="after")
     def _one_kind(self) -> Wrench:
+        shape = SHAPE.get()
+        if not shape.oriented:
+            if self.moment_bound is not None:
+                raise ValueError(
+                    f"wrench.moment_bound: a {shape.name}'s end effector is a point: its "
+                    "wrench is a force [fx, fy], no moment"
+                )
+            if "offset" not in self.model_fields_set:
+                object.__setattr__(self, "offset", (0.0, 0.0))
         kind = exactly_one(self, self._KINDS, "wrench.")
         if self.norm_bound is not None and self.norm_bound > MAX_MAGNITUDE:
             raise ValueError(
                 f"wrench.norm_bound must be <= {MAX_MAGNITUDE:g}, got {self.norm_bound:g}"
             )
-        if (kind == "force_bound") != (self.moment_bound is not None):
+        if shape.oriented and (kind == "force_bound") != (self.moment_bound is not None):
             raise ValueError("wrench.force_bound and wrench.moment_bound go together")
         for name in ("force_bound", "moment_bound"):
             value = getattr(self, name)

@@ -93,18 +93,25 @@ class _LegModel(SpecModel):
 
 
 class _LegsRobot(SpecModel):
-    """A robot by its three legs (each architecture's model sets the first two fields' types)."""
+    """A robot by its legs (each architecture's model sets the first two fields' types)."""
 
     architecture: str
     """The architecture."""
-    legs: tuple[Any, Any, Any]
-    """The three legs."""
+    legs: tuple[Any, ...]
+    """The legs, one per degree of freedom."""
     platform: Body | None = OMITTED_WHEN_NONE
     """Optional mass properties of the platform (its frame the pose's); massless when absent."""
 
     def expanded(self) -> Any:
-        """The robot as three legs (it is already)."""
+        """The robot by its legs (it is already)."""
         return self
+
+
+def _links_after(architecture: Architecture) -> str:
+    """The leg field the ``links`` field follows: the anchor (the last of the leg's points),
+    or the last point where the leg has no anchor (its legs meet at the end effector)."""
+    points = [field.name for field in architecture.leg_fields if field.dimension == "point"]
+    return "anchor" if "anchor" in points else points[-1]
 
 
 def _leg_model(architecture: Architecture) -> type[_LegModel]:
@@ -115,7 +122,7 @@ def _leg_model(architecture: Architecture) -> type[_LegModel]:
         required = field.default is None and not field.dimension.endswith("_range")
         default = ... if required else field.default
         fields[field.name] = (_LEG_TYPES[field.dimension], Field(default, description=field.doc))
-        if field.name == "anchor":
+        if field.name == _links_after(architecture):
             fields["links"] = _links_field(
                 architecture,
                 "Optional mass properties of the leg's moving links, base to platform "
@@ -137,7 +144,8 @@ def _legs_robot_model(architecture: Architecture, name: str, default: bool) -> t
     architecture a spec gets when it names none)."""
     leg: Any = LEG_MODELS[architecture.name]
     kind: Any = Literal[architecture.name]
-    legs: Any = Annotated[tuple[leg, leg, leg], list_of(3)]
+    count = architecture.dof
+    legs: Any = Annotated[tuple[(leg,) * count], list_of(count)]
     return create_model(
         name,
         __base__=_LegsRobot,
@@ -147,8 +155,12 @@ def _legs_robot_model(architecture: Architecture, name: str, default: bool) -> t
             kind,
             Field(architecture.name if default else ..., description="The architecture."),
         ),
-        legs=(legs, Field(description="The three legs.")),
+        legs=(legs, Field(description=f"The {_NUMBERS[count]} legs.")),
     )
+
+
+#: How descriptions say a number of legs.
+_NUMBERS = {2: "two", 3: "three"}
 
 
 #: Each spec leg model's architecture.
@@ -308,7 +320,7 @@ def model_named(name: str) -> type[SpecModel]:
     raise AttributeError(name)
 
 
-def _architecture_of(value: Any) -> str:
+def architecture_of(value: Any) -> str:
     """The robot's architecture (default :data:`DEFAULT_ARCHITECTURE`), from a mapping or a
     model."""
     if isinstance(value, dict):
@@ -320,7 +332,7 @@ def _architecture_of(value: Any) -> str:
 def _robot_form(value: Any) -> str:
     """Which robot model validates ``value`` (its tag): by architecture; one that has a
     shorthand by shorthand or (tag ``"<name> legs"``) by legs."""
-    architecture = _architecture_of(value)
+    architecture = architecture_of(value)
     if architecture in SHORTHANDS:
         legs = value.get("legs") if isinstance(value, dict) else getattr(value, "legs", None)
         return f"{architecture} legs" if legs is not None else architecture

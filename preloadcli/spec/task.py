@@ -21,6 +21,7 @@ from preloadcli.core.polygon import even_odd_area
 from .fields import (
     MAX_COUNT,
     OMITTED_WHEN_NONE,
+    SHAPE,
     Direction,
     Number,
     Point,
@@ -174,6 +175,18 @@ class Timing(SpecModel):
         return self
 
 
+def _no_orientation(model: SpecModel, where: str) -> None:
+    """Refuse an orientation given for a robot without one (the spec's :data:`SHAPE`): one
+    other than 0, as a spec the reports serialise states it."""
+    shape = SHAPE.get()
+    given = getattr(model, "orientation", 0.0)
+    if not shape.oriented and "orientation" in model.model_fields_set and given != 0.0:
+        raise ValueError(
+            f"{where}: a {shape.name}'s end effector is a point: it has no orientation "
+            "(leave orientation out)"
+        )
+
+
 class Path(SpecModel):
     """A path of the platform centre at a constant orientation: exactly one kind of path."""
 
@@ -203,6 +216,7 @@ class Path(SpecModel):
     @model_validator(mode="after")
     def _one_kind(self) -> Path:
         kind = exactly_one(self, self._KINDS, "task.path.")
+        _no_orientation(self, "task.path.orientation")
         if kind == "csv":
             given = {"samples", "orientation"} & self.model_fields_set
             if given:
@@ -349,6 +363,7 @@ class Workspace(SpecModel):
     @model_validator(mode="after")
     def _one_kind(self) -> Workspace:
         exactly_one(self, self._KINDS, "task.workspace.")
+        _no_orientation(self, "task.workspace.orientation")
         return self
 
     @property

@@ -35,7 +35,8 @@ class TaskPoses:
     Attributes
     ----------
     poses : ndarray, shape (N, 3)
-        Platform poses ``[x, y, theta]`` [m, m, rad] in the base frame, read-only.
+        Platform poses ``[x, y, theta]`` [m, m, rad] in the base frame, read-only; ``(N, 2)``
+        ``[x, y]`` [m] as the analysis gives them to a robot without orientation.
     kind : {"path", "workspace"}
         Whether the poses follow a path (in order) or sample a workspace.
     closed : bool
@@ -63,8 +64,8 @@ class TaskPoses:
 
     def __post_init__(self) -> None:
         poses = _read_only(self.poses)
-        if poses.ndim != 2 or poses.shape[1] != 3:
-            raise ValueError(f"poses must have shape (N, 3), got {poses.shape}")
+        if poses.ndim != 2 or poses.shape[1] not in (2, 3):
+            raise ValueError(f"poses must have shape (N, 3) or (N, 2), got {poses.shape}")
         object.__setattr__(self, "poses", poses)
         if self.grid_xy is not None:
             object.__setattr__(self, "grid_xy", _read_only(self.grid_xy))

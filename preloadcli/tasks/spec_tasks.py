@@ -152,20 +152,21 @@ def home_pose(task: Task, poses: TaskPoses | npt.ArrayLike) -> FloatArray:
     ----------
     task : Task
         The spec's task.
-    poses : TaskPoses or array_like, shape (N, 3)
-        Its poses, from :func:`task_poses` (the object or its ``poses`` array).
+    poses : TaskPoses or array_like, shape (N, 3) or (N, 2)
+        Its poses, from :func:`task_poses` (the object or its ``poses`` array); ``(N, 2)``
+        ``[x, y]`` for a robot without orientation.
 
     Returns
     -------
-    ndarray, shape (3,)
+    ndarray, shape (3,) or (2,)
         ``task.home_pose`` if given; else a path's first pose; else the workspace region's
         centre (a disk's centre, a rectangle's centre, a polygon's centroid) at the middle of its
         orientation range, ``(min + max) / 2`` [m, m, rad].
     """
     if task.home_pose is not None:
         return np.array(task.home_pose, dtype=np.float64)
+    array = poses.poses if isinstance(poses, TaskPoses) else np.asarray(poses)
     if task.workspace is None:
-        array = poses.poses if isinstance(poses, TaskPoses) else np.asarray(poses)
         return np.array(array[0], dtype=np.float64)
     ws = task.workspace
     cx, cy = _region_center(ws.region)
@@ -174,7 +175,7 @@ def home_pose(task: Task, poses: TaskPoses | npt.ArrayLike) -> FloatArray:
         theta = 0.5 * (orientation.min + orientation.max)
     else:
         theta = orientation
-    return np.array([cx, cy, theta], dtype=np.float64)
+    return np.array([cx, cy, theta], dtype=np.float64)[: array.shape[-1]]
 
 
 def points_in_region(region: Region, points: npt.ArrayLike) -> npt.NDArray[np.bool_]:

@@ -11,10 +11,9 @@ from preloadcli.core.architectures.rpr import RPR, RprLeg
 from preloadcli.core.architectures.rrr import RRR, RrrLeg
 
 #: Every architecture by its spec name.
-ARCHITECTURES: dict[str, Architecture] = {arch.name: arch for arch in (PRR, RRR, RPR)}
-# The five-bar (FIVE_BAR) is built and tested in the core (kinematics, statics, stiffness, the
-# numpy check kernel); it joins ARCHITECTURES, and with it the specs, once the spec, task and
-# wrench layers take a robot without orientation (issue 22 item 8).
+ARCHITECTURES: dict[str, Architecture] = {
+    arch.name: arch for arch in (PRR, RRR, RPR, FIVE_BAR)
+}
 
 __all__ = [
     "ARCHITECTURES",

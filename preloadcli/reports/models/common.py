@@ -22,12 +22,13 @@ from preloadcli.spec import Spec
 #: Version of the report formats; bumped when a field is renamed, dropped or changes meaning.
 REPORT_SCHEMA_VERSION = 1
 
-Vector3 = tuple[float, float, float]
-"""Three numbers, one per actuator or spring (1, 2, 3)."""
-Pose = tuple[float, float, float]
-"""A platform pose ``[x, y, theta]`` [m, m, rad]."""
-WrenchVector = tuple[float, float, float]
-"""A wrench ``[fx, fy, mz]`` [N, N, N m]."""
+Vector3 = Annotated[tuple[float, ...], Field(min_length=1, max_length=3)]
+"""One number per actuator or spring (1, 2, 3; a five-bar's two actuators, its one or two
+springs)."""
+Pose = Annotated[tuple[float, ...], Field(min_length=2, max_length=3)]
+"""A platform pose ``[x, y, theta]`` [m, m, rad] (``[x, y]`` [m] without orientation)."""
+WrenchVector = Annotated[tuple[float, ...], Field(min_length=2, max_length=3)]
+"""A wrench ``[fx, fy, mz]`` [N, N, N m] (a force ``[fx, fy]`` [N] without orientation)."""
 
 
 def _finite(value: object) -> object:
@@ -61,9 +62,11 @@ ARRAYS = BeforeValidator(_lists)
 """Marks a per-pose list field: a numpy array is converted to lists at once."""
 Real = Annotated[float | None, BeforeValidator(_finite)]
 """A number, or null where it is not finite (a singular pose: inf or NaN)."""
-Real3 = tuple[Real, Real, Real]
+Real3 = Annotated[tuple[Real, ...], Field(min_length=1, max_length=3)]
+"""One number (or null) per coordinate of the pose, actuator or spring (2 or 3)."""
 Real2 = tuple[Real, Real]
-Real6 = tuple[Real, Real, Real, Real, Real, Real]
+Real6 = Annotated[tuple[Real, ...], Field(min_length=1, max_length=6)]
+"""A row of a 6-column matrix (4 columns for a robot without orientation)."""
 
 
 def absent_when_none(value: object) -> bool:
@@ -122,7 +125,7 @@ class CaseMargin(ReportModel):
     min_actuator_force: Vector3 = read("min_force")
     """Per actuator, the smallest effort at the task's sampled poses under this wrench
     [effort_unit]."""
-    worst_pose: tuple[Pose, Pose, Pose]
+    worst_pose: tuple[Pose, ...]
     """Per actuator, the pose of that minimum."""
     backlash_free: bool
     """Every actuator force stays at or above -epsilon under this wrench."""
@@ -224,7 +227,7 @@ class SpringLimitReport(ReportModel):
     """Per spring, value - required (>= 0 where met)."""
     met: tuple[bool, bool, bool]
     """Per spring, whether the limit holds at the sampled poses."""
-    counterexample: tuple[Vector3 | None, Vector3 | None, Vector3 | None] = read("failing_poses")
+    counterexample: tuple[Vector3 | None, ...] = read("failing_poses")
     """Per spring where it fails, the task pose deciding it [m, m, rad]; null where met."""
 
 
@@ -518,9 +521,9 @@ class DesignReport(ReportModel):
     """Per actuator, the minimum effort at the task's sampled poses (evaluated_poses) under the
     worst admissible wrench [effort_unit]; over the continuous task see
     certificate.lower_bound."""
-    worst_pose: tuple[Pose, Pose, Pose] = read("evaluation", "worst_pose")
+    worst_pose: tuple[Pose, ...] = read("evaluation", "worst_pose")
     """Per actuator, the pose where that minimum occurs."""
-    worst_wrench: tuple[WrenchVector, WrenchVector, WrenchVector] = read(
+    worst_wrench: tuple[WrenchVector, ...] = read(
         "evaluation", "worst_wrench"
     )
     """Per actuator, the admissible wrench that produces that minimum [N, N, N m]."""

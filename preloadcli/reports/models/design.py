@@ -42,14 +42,14 @@ class RequirementReport(ReportModel):
     max_required_torque: Vector3
     """Per spring, the largest torque the stationary points of Eq. 23 require over the scan,
     K_S times the first term of Eq. 31 [N m]."""
-    max_required_torque_pose: tuple[Pose, Pose, Pose]
+    max_required_torque_pose: tuple[Pose, ...]
     """Per spring, the scanned pose of that maximum."""
-    max_required_torque_wrench: tuple[WrenchVector, WrenchVector, WrenchVector]
+    max_required_torque_wrench: tuple[WrenchVector, ...]
     """Per spring, the stationary wrench selected there [N, N, N m]."""
     spring_travel_deg: Vector3
     """Per spring, the travel of Eq. 31's second term: how far its angle moves from the home
     pose over the scan [deg]."""
-    max_spring_angle_pose: tuple[Pose, Pose, Pose]
+    max_spring_angle_pose: tuple[Pose, ...]
     """Per spring, the pose of that largest travel."""
     spring_angles_home_deg: Vector3
     """The spring angles psi at the home pose [deg]."""
@@ -250,9 +250,9 @@ class MonteCarloReport(ReportModel):
     """Seed of the generator."""
     lowest_actuator_force: Vector3 = read("lowest_force")
     """Per actuator, the lowest effort found over every pose and sample [effort_unit]."""
-    lowest_pose: tuple[Pose, Pose, Pose]
+    lowest_pose: tuple[Pose, ...]
     """Per actuator, where it was found."""
-    lowest_wrench: tuple[WrenchVector, WrenchVector, WrenchVector]
+    lowest_wrench: tuple[WrenchVector, ...]
     """Per actuator, the sampled wrench that gave it [N, N, N m]."""
     largest_gap: float
     """The largest sampled minimum minus closed-form minimum over poses and actuators

@@ -57,7 +57,7 @@ class StaticsMap(ReportModel):
     """The map and its units."""
     singular_values: Annotated[list[Real3], ARRAYS] = read("ellipses", "singular_values")
     """Per pose, the map's singular values, largest first (SI)."""
-    axes: Annotated[list[tuple[Real3, Real3, Real3]], ARRAYS] = read("ellipses", "axes")
+    axes: Annotated[list[tuple[Real3, ...]], ARRAYS] = read("ellipses", "axes")
     """Per pose, the wrench-ellipsoid axes (left singular vectors, one row each)."""
     force_ellipse_semi_axes: Annotated[list[Real2], ARRAYS] = read("ellipses", "planar_semi_axes")
     """Per pose, the force ellipse's semi-axes (major, minor), projected on (fx, fy)."""
@@ -172,13 +172,13 @@ class _StiffnessHead(StudyReport):
     """The vertex-velocity transformation of K~: paper (Eqs. 40-41) or least_squares."""
     poses: Annotated[list[Pose], ARRAYS]
     """The task's poses."""
-    k_flex: Annotated[list[tuple[Real3, Real3, Real3]], ARRAYS]
+    k_flex: Annotated[list[tuple[Real3, ...]], ARRAYS]
     """Per pose, the stiffness with flexures, Eq. 37 [N/m, N/m, N; N, N, N m]."""
-    k_without: Annotated[list[tuple[Real3, Real3, Real3]], ARRAYS]
+    k_without: Annotated[list[tuple[Real3, ...]], ARRAYS]
     """Per pose, the stiffness without flexures, J^T K_P J."""
-    k_tilde_with: Annotated[list[tuple[Real6, Real6, Real6]], ARRAYS]
+    k_tilde_with: Annotated[list[tuple[Real6, ...]], ARRAYS]
     """Per pose, the homogeneous stiffness with flexures, dw = K~ dm (Eq. 42)."""
-    k_tilde_without: Annotated[list[tuple[Real6, Real6, Real6]], ARRAYS]
+    k_tilde_without: Annotated[list[tuple[Real6, ...]], ARRAYS]
     """Per pose, the homogeneous stiffness without flexures."""
     spi: SpiReport = read("indices")
     """SPI 1-4 of Table 1 at every pose."""
