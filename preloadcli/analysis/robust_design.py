@@ -160,7 +160,7 @@ def solve_robust(loaded: LoadedSpec, *, objective: Objective | str | None = None
     except _NotComputed as reason:
         paper_note = str(reason)
     notes = [
-        f"Robust method: the exact minimum of {goal} over {3 * len(poses)} (pose, actuator) "
+        f"Robust method: the exact minimum of {goal} over {poses.size} (pose, actuator) "
         "constraints; every admissible wrench at every pose."
     ]
     if grid_size:
@@ -211,7 +211,7 @@ def solve_robust(loaded: LoadedSpec, *, objective: Objective | str | None = None
             energy=energy(run.preloads, stiffness),
             active=tuple(active),
             active_count=len(binding),
-            constraints=3 * len(poses),
+            constraints=poses.size,  # a pose's entries: one per actuator
             paper_preloads=paper_preloads,
             paper_energy=paper_energy,
             paper_note=paper_note,
@@ -234,6 +234,19 @@ def _distinct_rows(problem: RobustProblem, poses: FloatArray, active: np.ndarray
     return [int(row) for row in rows[np.sort(first)]]
 
 
+def paper_method_needs_three(spec: Spec) -> str:
+    """Why the paper's method (Sec. 4, the 3 x 3 ``J_psi_q`` of Eqs. 22-31) does not take the
+    spec's robot so far ("" when it does: a 3-DOF robot)."""
+    robot = robot_of(spec)
+    if robot.dof == 3 and robot.spring_count == 3:
+        return ""
+    return (
+        f"the paper's method takes 3-DOF robots so far (a {robot.architecture.name} has "
+        f"{robot.dof} actuators and {robot.spring_count} spring"
+        f"{'s' * (robot.spring_count > 1)}); use method robust"
+    )
+
+
 class _NotComputed(Exception):
     """The paper comparison was not computed (why, in the message)."""
 
@@ -246,7 +259,7 @@ def _paper_comparison(
     Raises SpecError where the method does not apply, _NotComputed where the scan is too long
     (:data:`PAPER_COMPARISON_POSES`).
     """
-    reason = paper_method_refuses(spec)
+    reason = paper_method_refuses(spec) or paper_method_needs_three(spec)
     if reason:
         raise SpecError(reason)
     if len(scan) > PAPER_COMPARISON_POSES:

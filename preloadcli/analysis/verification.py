@@ -37,7 +37,7 @@ from preloadcli.analysis.model import (
     wrench_set_of,
 )
 from preloadcli.analysis.results import MountedDesign, TaskSummary
-from preloadcli.analysis.verdict import tolerance_robots
+from preloadcli.analysis.verdict import refuse_uncertifiable, tolerance_robots
 from preloadcli.core.certifier_problem import Budget
 from preloadcli.core.robot import (
     FloatArray,
@@ -85,15 +85,39 @@ class DesignPreloads:
     home_pose: FloatArray | None
     source: str
     report_spec: dict[str, Any] | None = None
+    counts: tuple[int, int] = (3, 3)
+    """How many preloads and pose entries the source states: 3 and 3, or (a report of a robot
+    without orientation) its springs' and 2."""
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "preloads", _quantities(self.preloads, _TORQUES, self.source))
+        springs, pose = self.counts
+        torques = tuple((f"preload {i + 1}", "moment") for i in range(springs))
+        object.__setattr__(self, "preloads", _quantities(self.preloads, torques, self.source))
         if self.home_pose is not None:
-            home = _quantities(self.home_pose, _POSE, f"{self.source}: home_pose")
+            home = _quantities(self.home_pose, _POSE[:pose], f"{self.source}: home_pose")
             object.__setattr__(self, "home_pose", home)
 
+    def fit(self, spec: Spec) -> None:
+        """Raise SpecError naming the source unless it states a preload per spring of the
+        spec and a pose of its robot's (a report of another robot)."""
+        from preloadcli.spec.models import shape_of
 
-_TORQUES = (("preload 1", "moment"), ("preload 2", "moment"), ("preload 3", "moment"))
+        shape = shape_of(spec)
+        if self.counts == (shape.springs, shape.pose):
+            return
+        if len(self.preloads) != shape.springs:
+            raise SpecError(
+                f"{self.source}: {len(self.preloads)} preload{'s' * (len(self.preloads) > 1)}, "
+                f"the spec's {shape.name} has {shape.springs} spring"
+                f"{'s' * (shape.springs > 1)} at {spec.springs.location}"
+            )
+        if self.home_pose is not None and len(self.home_pose) != shape.pose:
+            raise SpecError(
+                f"{self.source}: home_pose has {len(self.home_pose)} entries, a {shape.name}'s "
+                f"pose {shape.pose}"
+            )
+
+
 _POSE = (("x", "length"), ("y", "length"), ("theta", "angle"))
 
 
@@ -174,14 +198,15 @@ def preloads_from_report(path: Path) -> DesignPreloads:
         raise OptionError("preloads", path, "not a JSON report (nested too deeply)") from None
     preloads = document.get("preloads") if isinstance(document, dict) else None
     home = document.get("home_pose") if isinstance(document, dict) else None
-    if not _is_vector(preloads) or not (home is None or _is_vector(home)):
+    report_spec = document.get("spec") if isinstance(document, dict) else None
+    counts = _counts_of(report_spec)
+    if not _is_vector(preloads, counts[0]) or not (home is None or _is_vector(home, counts[1])):
         raise OptionError(
             "preloads",
             path,
             "expected a preloadcli report with 'preloads' (three numbers) and 'home_pose' "
             "([x, y, theta])",
         )
-    report_spec = document.get("spec")
     source = f"report {path}"
     try:
         return DesignPreloads(
@@ -189,16 +214,26 @@ def preloads_from_report(path: Path) -> DesignPreloads:
             None if home is None else np.asarray(home, dtype=np.float64),
             source,
             report_spec if isinstance(report_spec, dict) else None,
+            counts,
         )
     except SpecError as error:  # out of range: about the option's file, not the spec
         raise OptionError("preloads", path, str(error).removeprefix(f"{source}: ")) from None
 
 
-def _is_vector(value: object) -> bool:
-    """Three JSON numbers (their range is DesignPreloads' to check)."""
+def _counts_of(report_spec: object) -> tuple[int, int]:
+    """The preloads and pose entries a report states: its spec's robot's springs and pose
+    (3 and 3 for a 3-DOF robot, or where the report has no spec)."""
+    from preloadcli.spec.models import shape_of
+
+    shape = shape_of(report_spec)
+    return (3, 3) if shape.oriented else (shape.springs, shape.pose)
+
+
+def _is_vector(value: object, count: int = 3) -> bool:
+    """``count`` JSON numbers (their range is DesignPreloads' to check)."""
     return (
         isinstance(value, list)
-        and len(value) == 3
+        and len(value) == count
         and all(isinstance(v, int | float) and not isinstance(v, bool) for v in value)
     )
 
@@ -217,7 +252,10 @@ def preloads_from_spec(spec: Spec) -> DesignPreloads:
         assert design.assembly_angles is not None
         preloads = np.asarray(spec.springs.stiffness) * np.asarray(design.assembly_angles)
     home = None if design.home_pose is None else np.asarray(design.home_pose, dtype=np.float64)
-    return DesignPreloads(preloads, home, "spec design")
+    from preloadcli.spec.models import shape_of
+
+    shape = shape_of(spec)
+    return DesignPreloads(preloads, home, "spec design", counts=(shape.springs, shape.pose))
 
 
 @dataclass(frozen=True)
@@ -521,7 +559,9 @@ def check(
     spec = loaded.spec
     if monte_carlo < 0:
         raise OptionError("monte_carlo", monte_carlo, "must be >= 0")
+    refuse_uncertifiable(spec, certify=certify, tolerance_samples=tolerance_samples)
     chosen = design if design is not None else preloads_from_spec(spec)
+    chosen.fit(spec)
     task, poses, grid_size = task_with_boundary(loaded, "check")
     notes: list[str] = []
     severities: list[NoteSeverity] = []

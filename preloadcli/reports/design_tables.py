@@ -27,14 +27,23 @@ StudyReport = StaticsReport | StiffnessReport
 
 
 def pose_text(pose: Sequence[float]) -> str:
-    """``[x, y, theta]`` in SI as ``(10.000 mm, 0.000 mm, 0.00 deg)``."""
-    x, y, theta = pose
-    return f"({x * 1e3:.3f} mm, {y * 1e3:.3f} mm, {math.degrees(theta):.2f} deg)"
+    """``[x, y, theta]`` in SI as ``(10.000 mm, 0.000 mm, 0.00 deg)``; ``[x, y]`` (a robot
+    without orientation) as ``(10.000 mm, 0.000 mm)``."""
+    x, y, *theta = pose
+    angle = "".join(f", {math.degrees(t):.2f} deg" for t in theta)
+    return f"({x * 1e3:.3f} mm, {y * 1e3:.3f} mm{angle})"
 
 
 def wrench_text(wrench: Sequence[float]) -> str:
-    """``[fx, fy, mz]`` as ``[0.000, 0.000, 1.730]`` (the header says [N, N, N m])."""
+    """``[fx, fy, mz]`` as ``[0.000, 0.000, 1.730]`` (the header says [N, N, N m]; a force
+    ``[fx, fy]`` [N, N] for a robot without orientation)."""
     return "[" + ", ".join(f"{value:.3f}" for value in wrench) + "]"
+
+
+def wrench_units(report: SolveReport | CheckReport) -> str:
+    """The units of a wrench's entries: ``[N, N, N m]``, or ``[N, N]`` for a force (a robot
+    without orientation, its pose ``[x, y]``)."""
+    return "[N, N, N m]" if len(report.home_pose) == 3 else "[N, N]"
 
 
 def markdown_table(table: Table) -> str:
@@ -82,7 +91,7 @@ def design_table(report: SolveReport | CheckReport) -> Table:
     if requirement is not None:
         header += ["max requirement [N m]", "Eq. 31 travel [deg]"]
     rows = []
-    for i in range(3):
+    for i in range(len(report.preloads)):
         row = [
             str(i + 1),
             # the robust solve rounds its design to these digits (and guards the margin for it)
@@ -106,7 +115,7 @@ def spring_table(report: SolveReport | CheckReport) -> Table:
     limits = report.limits
     header = ["spring", "torque over the task [N m]", "travel over the task [deg]"]
     rows = []
-    for i in range(3):
+    for i in range(len(limits.spring_torque_min)):
         low, high = limits.spring_torque_min[i], limits.spring_torque_max[i]
         sign = " (changes sign)" if changes_sign(low, high) else ""
         rows.append(
@@ -169,7 +178,7 @@ def part_table(report: SolveReport | CheckReport) -> Table | None:
     ]
     header += [f"{names[item.limit]} (need {_required(item)})" for item in part.limits]
     rows = []
-    for i in range(3):
+    for i in range(len(part.preloads)):
         row = [
             str(i + 1),
             f"{part.preloads[i]:.4f}",
@@ -197,11 +206,11 @@ def margin_table(report: SolveReport | CheckReport) -> Table:
         "actuator",
         f"min {effort} [{unit}]",
         "worst pose",
-        "worst wrench [N, N, N m]",
+        f"worst wrench {wrench_units(report)}",
         "status",
     ]
     rows = []
-    for i in range(3):
+    for i in range(len(report.min_actuator_force)):
         failing = (i + 1) in report.failing_actuators
         rows.append(
             [
@@ -218,8 +227,8 @@ def margin_table(report: SolveReport | CheckReport) -> Table:
 def case_table(report: SolveReport | CheckReport) -> Table:
     """Per wrench case: minimum force of each actuator and the largest scale factor."""
     effort, unit = effort_words(report)
-    header = ["wrench [N, N, N m]"]
-    header += [f"min {effort} {i} [{unit}]" for i in (1, 2, 3)]
+    header = [f"wrench {wrench_units(report)}"]
+    header += [f"min {effort} {i + 1} [{unit}]" for i in range(len(report.min_actuator_force))]
     header += ["max scale", "verdict"]
     rows = []
     for case in report.cases:

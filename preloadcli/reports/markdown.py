@@ -35,6 +35,7 @@ from preloadcli.reports.design_tables import (
     spring_angle_line,
     spring_table,
     wrench_text,
+    wrench_units,
 )
 from preloadcli.reports.models import (
     CheckReport,
@@ -230,7 +231,7 @@ def backlash_lines(report: SolveReport | CheckReport) -> list[str]:
     _, unit = effort_words(report)
     return [
         f"Actuator {event.actuator}: {event.force:.4f} {unit} at {pose_text(event.pose)} under "
-        f"{event.under} {wrench_text(event.wrench)} [N, N, N m]"
+        f"{event.under} {wrench_text(event.wrench)} {wrench_units(report)}"
         for event in report.backlash
     ]
 
