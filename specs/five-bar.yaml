@@ -10,6 +10,7 @@ springs:
   location: elbow
 actuators:
   epsilon: 0.02 N*m
+  stiffness: 50 N*m/rad
 wrench:
   force_bound: 2 N
 task:

@@ -423,15 +423,21 @@ class StaticsResult(OfSpec):
         return TaskSummary(self.task_kind, int(self.poses.shape[0]))
 
     @property
+    def _wrench_units(self) -> str:
+        """The units of the wrench: ``[N, N, N m]``, or ``[N, N]`` (a force) without
+        orientation."""
+        return "[N, N, N m]" if self.poses.shape[-1] == 3 else "[N, N]"
+
+    @property
     def actuator_map(self) -> MapStatics:
         """``J^T``, with its units."""
-        unit = f"J^T: actuator efforts [{self.effort_unit}] to [N, N, N m]"
+        unit = f"J^T: actuator efforts [{self.effort_unit}] to {self._wrench_units}"
         return dataclasses.replace(self.actuators, unit=unit)
 
     @property
     def spring_map(self) -> MapStatics:
         """``J^T J_psi_q^T``, with its units."""
-        unit = "J^T J_psi_q^T: spring torques [N m] to [N, N, N m]"
+        unit = f"J^T J_psi_q^T: spring torques [N m] to {self._wrench_units}"
         return dataclasses.replace(self.springs, unit=unit)
 
     @property
@@ -499,9 +505,15 @@ def statics_notes(architecture: Architecture) -> tuple[str, ...]:
         f"Force ellipses: the image of the unit ball of actuator {noun}s [{unit}] under J^T "
         "(Eq. 16) and of spring torques [N m] under J^T J_psi_q^T (the b^T b term of Eq. 18), "
         "projected on the force plane (fx, fy); axis angles from the base x axis.",
-        "Conditioning in SI units as in Fig. 6 (the moment row of J^T is in m): singular values, "
-        "condition numbers and the manipulability ratio (= |det J_psi_q| in "
-        f"{architecture.manipulability_unit}) depend on that choice; their zeros do not.",
+        (
+            "Conditioning in SI units as in Fig. 6 (the moment row of J^T is in m): singular "
+            "values, condition numbers and the manipulability ratio (= |det J_psi_q| in "
+            f"{architecture.manipulability_unit}) depend on that choice; their zeros do not."
+            if architecture.oriented
+            else "Conditioning in SI units: singular values and the force ellipses' semi-axes "
+            "[N per N m] depend on the unit of length; condition numbers and the manipulability "
+            f"ratio (= |det J_psi_q| in {architecture.manipulability_unit}) do not."
+        ),
         "Springs enter the statics only through J_psi_q: the ellipses do not depend on the spring "
         "stiffness or the preloads.",
     )
@@ -590,16 +602,18 @@ class StiffnessResult(OfSpec):
         ``K_P`` [N/m].
     spring_stiffness : ndarray, shape (3,)
         ``K_S`` [N m/rad].
-    vertex_map : str
-        ``"paper"`` (Eqs. 40-41 as printed) or ``"least_squares"``.
+    vertex_map : str or None
+        ``"paper"`` (Eqs. 40-41 as printed) or ``"least_squares"``; None for a robot without
+        orientation (no vertices: no ``K~``, no SPIs).
     k_flex : ndarray, shape (N, 3, 3)
-        Stiffness with flexures (Eq. 37) [N/m, N/m, N; ...; N, N, N m].
+        Stiffness with flexures (Eq. 37) [N/m, N/m, N; ...; N, N, N m]; ``(N, 2, 2)`` [N/m],
+        the translational stiffness, for a robot without orientation.
     k_without : ndarray, shape (N, 3, 3)
         Stiffness without flexures ``J^T K_P J``.
-    k_tilde_with, k_tilde_without : ndarray, shape (N, 3, 6)
-        Homogeneous stiffnesses ``dw = K~ dm`` (Eq. 42).
-    indices : StiffnessIndices
-        SPI 1-4 of Table 1.
+    k_tilde_with, k_tilde_without : ndarray, shape (N, 3, 6), or None
+        Homogeneous stiffnesses ``dw = K~ dm`` (Eq. 42); None without orientation.
+    indices : StiffnessIndices or None
+        SPI 1-4 of Table 1 (on ``K~``); None without orientation.
     positive_definite : ndarray of bool, shape (N,)
         ``K_flex`` symmetric positive definite (a Cholesky factorisation exists).
     spec : Spec
@@ -614,12 +628,12 @@ class StiffnessResult(OfSpec):
     poses: FloatArray
     actuator_stiffness: FloatArray
     spring_stiffness: FloatArray
-    vertex_map: str
+    vertex_map: str | None
     k_flex: FloatArray
     k_without: FloatArray
-    k_tilde_with: FloatArray
-    k_tilde_without: FloatArray
-    indices: StiffnessIndices
+    k_tilde_with: FloatArray | None
+    k_tilde_without: FloatArray | None
+    indices: StiffnessIndices | None
     positive_definite: np.ndarray
     spec: Spec
     notes: tuple[str, ...] = field(default=())
@@ -638,18 +652,22 @@ class StiffnessResult(OfSpec):
     def summary(self) -> tuple[SeriesSummary, ...]:
         """Minimum and maximum of each scalar series over the task, and where."""
         indices, k_flex, k_without = self.indices, self.k_flex, self.k_without
-        series = [
-            ("SPI 1 (Frobenius norm)", "-", indices.spi1),
-            ("SPI 2 (stiffness manipulability)", "-", indices.spi2),
-            ("SPI 3 (ellipsoid volume)", "-", indices.spi3),
-            ("SPI 4 (isotropy)", "-", indices.spi4),
-            ("K_flex translational stiffness k_xx", "N/m", k_flex[:, 0, 0]),
-            ("K_flex translational stiffness k_yy", "N/m", k_flex[:, 1, 1]),
-            ("K_flex rotational stiffness k_tt", "N m/rad", k_flex[:, 2, 2]),
-            ("J^T K_P J translational stiffness k_xx", "N/m", k_without[:, 0, 0]),
-            ("J^T K_P J translational stiffness k_yy", "N/m", k_without[:, 1, 1]),
-            ("J^T K_P J rotational stiffness k_tt", "N m/rad", k_without[:, 2, 2]),
-        ]
+        series = []
+        if indices is not None:
+            series += [
+                ("SPI 1 (Frobenius norm)", "-", indices.spi1),
+                ("SPI 2 (stiffness manipulability)", "-", indices.spi2),
+                ("SPI 3 (ellipsoid volume)", "-", indices.spi3),
+                ("SPI 4 (isotropy)", "-", indices.spi4),
+            ]
+        oriented = k_flex.shape[-1] == 3
+        for name, matrix in (("K_flex", k_flex), ("J^T K_P J", k_without)):
+            series += [
+                (f"{name} translational stiffness k_xx", "N/m", matrix[:, 0, 0]),
+                (f"{name} translational stiffness k_yy", "N/m", matrix[:, 1, 1]),
+            ]
+            if oriented:
+                series.append((f"{name} rotational stiffness k_tt", "N m/rad", matrix[:, 2, 2]))
         return tuple(summarise(label, unit, values, self.poses) for label, unit, values in series)
 
 
@@ -713,11 +731,42 @@ def stiffness_study(
             f"Eq. 37 [{unit}]), e.g. `stiffness: {example}` under `actuators`"
         )
     chosen = None if vertex_map is None else VertexMap.parse(vertex_map, "vertex_map")
+    architecture = ARCHITECTURES[spec.robot.architecture]
+    if not architecture.oriented and chosen is not None:
+        raise OptionError(
+            "vertex_map",
+            chosen.value,
+            f"a {architecture.name}'s end effector is a point: K~ and SPI 1-4 (Eqs. 40-42) "
+            "need the three vertices of a platform",
+        )
     kp = np.asarray(spec.actuators.stiffness, dtype=np.float64)
     ks = np.asarray(spec.springs.stiffness, dtype=np.float64)
     task_poses, home_pose, model = _task_model(loaded, "stiffness")
     k_flex = stiffness_with_flexures(model.j, model.j_psi_q, kp, ks)
     k_without = stiffness_without_flexures(model.j, kp)
+    if not architecture.oriented:
+        return StiffnessResult(
+            name=spec.name,
+            task_kind=task_poses.kind,
+            home_pose=home_pose,
+            poses=model.poses,
+            actuator_stiffness=kp,
+            spring_stiffness=ks,
+            vertex_map=None,
+            k_flex=k_flex,
+            k_without=k_without,
+            k_tilde_with=None,
+            k_tilde_without=None,
+            indices=None,
+            positive_definite=_positive_definite(k_flex),
+            spec=spec,
+            notes=(
+                STIFFNESS_NOTES[0],
+                f"A {architecture.name}'s end effector is a point: K_flex and J^T K_P J are its "
+                "2 x 2 translational stiffness [N/m]; K~ and SPI 1-4 (Eqs. 40-42, on the three "
+                "vertices of a platform) do not apply and are left out (null).",
+            ),
+        )
     pm = model.kinematics.pm
     fallback = ""
     vertex_map = VertexMap.least_squares

@@ -200,7 +200,8 @@ def _below_monte_carlo_floor(
         return None
     epsilon = float(evaluation.epsilon)
     floor = -epsilon - FORCE_TOLERANCE * max(1.0, epsilon)
-    return [i + 1 for i in range(3) if monte_carlo.lowest_force[i] < floor]
+    lowest = monte_carlo.lowest_force
+    return [i + 1 for i in range(lowest.size) if lowest[i] < floor]
 
 
 def _failure_reasons(

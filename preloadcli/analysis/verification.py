@@ -470,33 +470,33 @@ def monte_carlo_check(
     from preloadcli.core.statics import actuator_forces
 
     rng = np.random.default_rng(seed)
-    n = model.poses.shape[0]
-    lowest = np.full(3, np.inf)
-    lowest_pose = np.zeros((3, 3))
-    lowest_wrench = np.zeros((3, 3))
+    n, dof = model.poses.shape  # a pose's entries: one per actuator and per wrench component
+    lowest = np.full(dof, np.inf)
+    lowest_pose = np.zeros((dof, dof))
+    lowest_wrench = np.zeros((dof, dof))
     largest_gap = -np.inf
     per_block = max(1, chunk // max(samples, 1))
     for start in range(0, n, per_block):  # chunks of poses bound the memory
         stop = min(n, start + per_block)
         m = stop - start
-        wrenches = sample_wrench_surface(wrench_set, m * samples, rng).reshape(m, samples, 3)
+        wrenches = sample_wrench_surface(wrench_set, m * samples, rng).reshape(m, samples, dof)
         forces = actuator_forces(
             np.repeat(model.j[start:stop], samples, axis=0),
             np.repeat(model.j_psi_q[start:stop], samples, axis=0),
             np.repeat(tau_s[start:stop], samples, axis=0),
-            wrenches.reshape(-1, 3),
-        ).reshape(m, samples, 3)
+            wrenches.reshape(-1, dof),
+        ).reshape(m, samples, dof)
         if motion_load is not None:
             forces = forces - motion_load[start:stop, None, :]
-        block_min = forces.min(axis=1)  # (m, 3)
+        block_min = forces.min(axis=1)  # (m, dof)
         largest_gap = max(largest_gap, float(np.max(block_min - closed_form[start:stop])))
-        flat = forces.reshape(-1, 3)
+        flat = forces.reshape(-1, dof)
         where = np.argmin(flat, axis=0)
-        for i in range(3):  # three actuators
+        for i in range(dof):  # each actuator
             if flat[where[i], i] < lowest[i]:
                 lowest[i] = flat[where[i], i]
                 lowest_pose[i] = model.poses[start + where[i] // samples]
-                lowest_wrench[i] = wrenches.reshape(-1, 3)[where[i]]
+                lowest_wrench[i] = wrenches.reshape(-1, dof)[where[i]]
     tolerance = FORCE_TOLERANCE * max(1.0, float(np.max(np.abs(closed_form))))
     sound = bool(np.all(lowest >= closed_form.min(axis=0) - tolerance))
     return MonteCarloResult(

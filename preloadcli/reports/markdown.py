@@ -488,10 +488,10 @@ def headline_lines(report: StudyReport) -> list[str]:
         from preloadcli.analysis import robot_of
 
         stiffness_unit = robot_of(report.spec).architecture.stiffness_unit
+        vertices = "" if report.vertex_map is None else f"; vertex map: {report.vertex_map}"
         lines.append(
             f"K_P = {_stiffness_text(report.actuator_stiffness)} {stiffness_unit}, K_S = "
-            f"{_stiffness_text(report.spring_stiffness)} N m/rad; vertex map: "
-            f"{report.vertex_map}."
+            f"{_stiffness_text(report.spring_stiffness)} N m/rad{vertices}."
         )
         definite = "at every pose" if report.positive_definite else "NOT at every pose"
         lines.append(f"K_flex symmetric positive definite {definite}.")

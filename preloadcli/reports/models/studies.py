@@ -168,20 +168,22 @@ class _StiffnessHead(StudyReport):
     """K_P of each actuator [N/m; N m/rad for revolute actuators, a 3-RRR]."""
     spring_stiffness: Vector3
     """K_S of each spring [N m/rad]."""
-    vertex_map: VertexMap
-    """The vertex-velocity transformation of K~: paper (Eqs. 40-41) or least_squares."""
+    vertex_map: VertexMap | None
+    """The vertex-velocity transformation of K~: paper (Eqs. 40-41) or least_squares; null for
+    a robot without orientation (a point end effector: no vertices, no K~)."""
     poses: Annotated[list[Pose], ARRAYS]
     """The task's poses."""
     k_flex: Annotated[list[tuple[Real3, ...]], ARRAYS]
     """Per pose, the stiffness with flexures, Eq. 37 [N/m, N/m, N; N, N, N m]."""
     k_without: Annotated[list[tuple[Real3, ...]], ARRAYS]
     """Per pose, the stiffness without flexures, J^T K_P J."""
-    k_tilde_with: Annotated[list[tuple[Real6, ...]], ARRAYS]
-    """Per pose, the homogeneous stiffness with flexures, dw = K~ dm (Eq. 42)."""
-    k_tilde_without: Annotated[list[tuple[Real6, ...]], ARRAYS]
-    """Per pose, the homogeneous stiffness without flexures."""
-    spi: SpiReport = read("indices")
-    """SPI 1-4 of Table 1 at every pose."""
+    k_tilde_with: Annotated[list[tuple[Real6, ...]], ARRAYS] | None
+    """Per pose, the homogeneous stiffness with flexures, dw = K~ dm (Eq. 42); null without
+    orientation."""
+    k_tilde_without: Annotated[list[tuple[Real6, ...]], ARRAYS] | None
+    """Per pose, the homogeneous stiffness without flexures; null without orientation."""
+    spi: SpiReport | None = read("indices")
+    """SPI 1-4 of Table 1 at every pose; null without orientation (they are of K~)."""
     positive_definite: bool = read("positive_definite_everywhere")
     """K_flex is symmetric positive definite at every pose."""
     summary: list[SummaryEntry]
