@@ -54,9 +54,10 @@ class RobotDrawing:
 
 
 def robot_drawing(spec: Spec, pose: FloatArray) -> RobotDrawing:
-    """The robot of ``spec`` at ``pose`` [m, m, rad] for drawing."""
+    """The robot of ``spec`` at ``pose`` [m, m, rad] (``[x, y]`` [m] without orientation) for
+    drawing."""
     robot = robot_of(spec)
-    pose = np.asarray(pose, dtype=np.float64).reshape(1, 3)
+    pose = np.asarray(pose, dtype=np.float64).reshape(1, robot.dof)
     kin = kinematics(robot, pose)
     joints = kin.joints[0]
     legs = tuple(
@@ -77,8 +78,10 @@ def robot_drawing(spec: Spec, pose: FloatArray) -> RobotDrawing:
         outline = architecture.shorthand.base_outline(dict(spec.robot))
     location = spec.springs.location
     # each leg's polyline runs base -> (elbow ->) platform joint
-    spring_point = {"platform": -1, "elbow": 1, "base": 0}[location]
-    springs = np.array([points[spring_point] for points in legs])
+    spring_point = {"platform": -1, "elbow": 1, "base": 0, "distal": -1}[location]
+    # one spring per leg, or fewer between the legs (a five-bar's distal spring: at the end
+    # effector, where its legs meet)
+    springs = np.array([points[spring_point] for points in legs])[: robot.spring_count]
     return RobotDrawing(
         architecture=name,
         legs=legs,

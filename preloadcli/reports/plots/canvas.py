@@ -51,6 +51,7 @@ SPRING_PLACES = {
     "platform": "at the platform joints",
     "elbow": "at the elbows",
     "base": "at the base pivots",
+    "distal": "between the distal links",
 }
 
 
@@ -162,6 +163,8 @@ def wrench_set_text(spec: Spec) -> str:
     kind = wrench.kind
     if kind == "norm_bound":
         text = f"||w|| <= {wrench.bound:.4g} (N, N m mixed)"
+    elif kind == "force_bound" and wrench.moment_bound is None:  # a force only
+        text = f"|f| <= {wrench.force_bound:g} N"
     elif kind == "force_bound":
         text = f"|f| <= {wrench.force_bound:g} N, |m| <= {wrench.moment_bound:g} N m"
     elif kind == "box":
@@ -239,13 +242,13 @@ def ellipse_spacing(positions_mm: FloatArray) -> float:
     return gap if gap > 0 else 1.0
 
 
-def actuator_legend_handles(label: str = "actuator") -> list[Any]:
-    """Legend entries for actuators 1-3 in their line styles."""
+def actuator_legend_handles(label: str = "actuator", count: int = 3) -> list[Any]:
+    """Legend entries for actuators (or springs) 1 to ``count`` in their line styles."""
     from matplotlib.lines import Line2D
 
     return [
         Line2D([], [], linestyle=style, color=color, linewidth=1.8, label=f"{label} {i + 1}")
-        for i, (style, color) in enumerate(ACTUATOR_STYLES)
+        for i, (style, color) in enumerate(ACTUATOR_STYLES[:count])
     ]
 
 

@@ -256,7 +256,8 @@ def stiffness_figures(
     fmt: PlotFormat | str = PlotFormat.png,
     progress: Progress | None = None,
 ) -> list[Path]:
-    """The figures of a ``stiffness`` report: robot, stiffness ellipses (Fig. 10), SPI (Fig. 11).
+    """The figures of a ``stiffness`` report: robot, stiffness ellipses (Fig. 10), SPI (Fig. 11;
+    not for a robot without orientation, which has none).
 
     Parameters and return as :func:`solve_figures` (files ``stiffness-<figure>.<fmt>``).
     """
@@ -271,8 +272,11 @@ def stiffness_figures(
             fmt=fmt,
         ),
         lambda: stiffness_ellipses_figure(folder, result, stem="stiffness-ellipses", fmt=fmt),
-        lambda: stiffness_indices_figure(folder, result, stem="stiffness-indices", fmt=fmt),
     ]
+    if result.indices is not None:  # a robot without orientation has no SPIs (no K~)
+        drawers.append(
+            lambda: stiffness_indices_figure(folder, result, stem="stiffness-indices", fmt=fmt)
+        )
     return _draw_all(drawers, progress)
 
 

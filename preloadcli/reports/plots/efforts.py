@@ -104,7 +104,7 @@ def force_profile_figure(
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
 
-    handles = actuator_legend_handles() + [
+    handles = actuator_legend_handles(count=series[0][1].shape[1]) + [
         Patch(
             color="C3",
             alpha=0.15,
@@ -157,7 +157,7 @@ def _forces_along(
     rows = -(-len(series) // columns)
     axes = np.atleast_1d(figure.subplots(rows, columns, sharex=True, squeeze=False)).ravel()
     for ax, (title, forces) in zip(axes, series, strict=False):
-        for i, (style, color) in enumerate(ACTUATOR_STYLES):
+        for i, (style, color) in enumerate(ACTUATOR_STYLES[: forces.shape[1]]):
             ax.plot(along, forces[:, i], linestyle=style, color=color, linewidth=1.6)
             low = int(np.argmin(forces[:, i]))
             ax.plot(along[low], forces[low, i], marker="v", color=color, markersize=6)
@@ -193,7 +193,7 @@ def _forces_by_orientation(
     grid = figure.subplots(len(series), 3, sharex=True, squeeze=False)
     label = ""
     for row, (title, forces) in enumerate(series):
-        for i in range(3):
+        for i in range(forces.shape[1]):
             ax = grid[row, i]
             for k, loop in enumerate(loops):
                 along, label = along_task(loop, center)
@@ -262,14 +262,15 @@ def spring_stress_figure(
     where = "the workspace boundary" if spec.task.workspace is not None else "the path"
     figure = new_figure(f"Spring torques and stresses along {where}", spec.name)
     top, bottom = figure.subplots(2, 1, sharex=True)
-    for i, (style, color) in enumerate(ACTUATOR_STYLES):
+    springs = profile.torques.shape[1]
+    for i, (style, color) in enumerate(ACTUATOR_STYLES[:springs]):
         top.plot(along, profile.torques[:, i], linestyle=style, color=color, linewidth=1.6)
         bottom.plot(
             along, profile.stresses[:, i] / 1e6, linestyle=style, color=color, linewidth=1.6
         )
     # the torque at the allowable stress, on its side; one line per spring where parts differ
     distinct = len(set(np.round(profile.allowable, 3))) > 1
-    for i, (style, _) in enumerate(ACTUATOR_STYLES if distinct else ACTUATOR_STYLES[:1]):
+    for i, (style, _) in enumerate(ACTUATOR_STYLES[:springs] if distinct else ACTUATOR_STYLES[:1]):
         line = {"color": "C3", "linewidth": 1.0, "linestyle": style if distinct else "-"}
         if float(profile.torques.max()) > 0:
             top.axhline(profile.torque_limit[i], **line)
@@ -287,7 +288,7 @@ def spring_stress_figure(
         ax.set_xlim(float(along[0]), float(along[-1]))
     from matplotlib.lines import Line2D
 
-    handles = actuator_legend_handles("spring") + [
+    handles = actuator_legend_handles("spring", springs) + [
         Line2D(
             [],
             [],

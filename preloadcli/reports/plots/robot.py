@@ -63,7 +63,7 @@ def _draw_robot(ax: Axes, spec: Spec, pose: FloatArray, *, labels: bool) -> None
         )
     )
     centre = drawing.base_outline.mean(axis=0) * 1e3
-    for i in range(3):
+    for i in range(len(drawing.legs)):
         _, color = ACTUATOR_STYLES[i]
         leg = drawing.legs[i] * 1e3
         ax.plot(leg[:, 0], leg[:, 1], color="0.2", linewidth=2.0, label="legs" if i == 0 else None)
@@ -96,7 +96,7 @@ def _draw_robot(ax: Axes, spec: Spec, pose: FloatArray, *, labels: bool) -> None
             )
     springs = drawing.springs * 1e3
     where = SPRING_PLACES[drawing.spring_location]
-    for i in range(3):
+    for i in range(len(springs)):
         _, color = ACTUATOR_STYLES[i]
         ax.plot(
             springs[i, 0],
@@ -236,17 +236,17 @@ def robot_figure(
     else:
         angles = ", ".join(f"{np.rad2deg(v):.2f}" for v in design[0])
         torques = ", ".join(f"{v:.4g}" for v in design[1])
+        numbers = ", ".join(str(k + 1) for k in range(len(design[1])))
         whole.set_title(
-            f"whole robot; springs 1, 2, 3 {SPRING_PLACES[spec.springs.location]}:\n"
+            f"whole robot; springs {numbers} {SPRING_PLACES[spec.springs.location]}:\n"
             f"assembly angles {angles} deg, preloads {torques} N m",
             fontsize=10,
         )
     _draw_robot(zoom, spec, home, labels=False)
     _draw_task(zoom, spec, poses, kind, home, grid=True)
-    theta = np.rad2deg(home[2])
+    angle = "".join(f", {np.rad2deg(theta):.1f} deg" for theta in home[2:])
     zoom.set_title(
-        f"around the task\nhome pose ({home[0] * 1e3:.2f} mm, {home[1] * 1e3:.2f} mm, "
-        f"{theta:.1f} deg)",
+        f"around the task\nhome pose ({home[0] * 1e3:.2f} mm, {home[1] * 1e3:.2f} mm{angle})",
         fontsize=10,
     )
     task_xy = np.vstack([poses[:, :2], home[None, :2]]) * 1e3
