@@ -11,6 +11,7 @@ from pydantic import (
     StrictInt,
     ValidationError,
     WithJsonSchema,
+    field_validator,
     model_validator,
 )
 
@@ -435,15 +436,21 @@ class Wrench(SpecModel):
         "ellipsoid",
     )
 
+    @field_validator("moment_bound")
+    @classmethod
+    def _a_moment_needs_an_orientation(cls, value: float | None) -> float | None:
+        shape = SHAPE.get()
+        if value is not None and not shape.oriented:
+            raise ValueError(
+                f"a {shape.name}'s end effector is a point: its wrench is a force [fx, fy], no "
+                "moment"
+            )
+        return value
+
     @model_validator(mode="after")
     def _one_kind(self) -> Wrench:
         shape = SHAPE.get()
         if not shape.oriented:
-            if self.moment_bound is not None:
-                raise ValueError(
-                    f"wrench.moment_bound: a {shape.name}'s end effector is a point: its "
-                    "wrench is a force [fx, fy], no moment"
-                )
             if "offset" not in self.model_fields_set:
                 object.__setattr__(self, "offset", (0.0, 0.0))
         kind = exactly_one(self, self._KINDS, "wrench.")

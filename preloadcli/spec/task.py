@@ -175,16 +175,16 @@ class Timing(SpecModel):
         return self
 
 
-def _no_orientation(model: SpecModel, where: str) -> None:
-    """Refuse an orientation given for a robot without one (the spec's :data:`SHAPE`): one
-    other than 0, as a spec the reports serialise states it."""
+def no_orientation(value: Any) -> Any:
+    """An orientation as given, refused for a robot without one (the spec's :data:`SHAPE`):
+    one other than 0 (as a spec the reports serialise states it)."""
     shape = SHAPE.get()
-    given = getattr(model, "orientation", 0.0)
-    if not shape.oriented and "orientation" in model.model_fields_set and given != 0.0:
+    if not shape.oriented and (not isinstance(value, float | int) or value != 0.0):
         raise ValueError(
-            f"{where}: a {shape.name}'s end effector is a point: it has no orientation "
-            "(leave orientation out)"
+            f"a {shape.name}'s end effector is a point: it has no orientation (leave "
+            "orientation out)"
         )
+    return value
 
 
 class Path(SpecModel):
@@ -213,10 +213,14 @@ class Path(SpecModel):
 
     _KINDS: ClassVar[tuple[str, ...]] = ("circle", "segment", "polyline", "spiral", "csv")
 
+    @field_validator("orientation")
+    @classmethod
+    def _no_orientation(cls, value: float) -> float:
+        return no_orientation(value)
+
     @model_validator(mode="after")
     def _one_kind(self) -> Path:
         kind = exactly_one(self, self._KINDS, "task.path.")
-        _no_orientation(self, "task.path.orientation")
         if kind == "csv":
             given = {"samples", "orientation"} & self.model_fields_set
             if given:
@@ -360,10 +364,14 @@ class Workspace(SpecModel):
 
     _KINDS: ClassVar[tuple[str, ...]] = ("disk", "rectangle", "polygon")
 
+    @field_validator("orientation")
+    @classmethod
+    def _no_orientation(cls, value: Any) -> Any:
+        return no_orientation(value)
+
     @model_validator(mode="after")
     def _one_kind(self) -> Workspace:
         exactly_one(self, self._KINDS, "task.workspace.")
-        _no_orientation(self, "task.workspace.orientation")
         return self
 
     @property
