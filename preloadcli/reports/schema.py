@@ -137,11 +137,14 @@ def _shape(node: dict[str, Any], defs: dict[str, Any]) -> tuple[list[str], str]:
     dims: list[str] = []
     while node.get("type") == "array":
         items = node.get("prefixItems")
+        low, high = node.get("minItems"), node.get("maxItems")
         if items:
             dims.append(str(len(items)))
             node = _ref(items[0], defs)
         else:
-            dims.append("N")
+            # one entry per actuator, spring or pose coordinate: 2 or 3 (a robot without
+            # orientation has 2 actuators and 1 or 2 springs)
+            dims.append(f"{low}-{high}" if low is not None and high is not None else "N")
             node = _ref(node.get("items", {}), defs)
     return dims, _type(node, defs)
 

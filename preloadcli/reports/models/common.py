@@ -68,6 +68,13 @@ Real2 = tuple[Real, Real]
 Real6 = Annotated[tuple[Real, ...], Field(min_length=1, max_length=6)]
 """A row of a 6-column matrix (4 columns for a robot without orientation)."""
 
+#: One pose, wrench or matrix row per actuator or spring (three, or a five-bar's two or one).
+Poses = Annotated[tuple[Pose, ...], Field(min_length=1, max_length=3)]
+Wrenches = Annotated[tuple[WrenchVector, ...], Field(min_length=1, max_length=3)]
+OptionalPoses = Annotated[tuple[Vector3 | None, ...], Field(min_length=1, max_length=3)]
+Matrix3 = Annotated[tuple[Real3, ...], Field(min_length=1, max_length=3)]
+Matrix6 = Annotated[tuple[Real6, ...], Field(min_length=1, max_length=3)]
+
 
 def absent_when_none(value: object) -> bool:
     """Whether a field is None (then it is left out of the report)."""
@@ -125,7 +132,7 @@ class CaseMargin(ReportModel):
     min_actuator_force: Vector3 = read("min_force")
     """Per actuator, the smallest effort at the task's sampled poses under this wrench
     [effort_unit]."""
-    worst_pose: tuple[Pose, ...]
+    worst_pose: Poses
     """Per actuator, the pose of that minimum."""
     backlash_free: bool
     """Every actuator force stays at or above -epsilon under this wrench."""
@@ -227,7 +234,7 @@ class SpringLimitReport(ReportModel):
     """Per spring, value - required (>= 0 where met)."""
     met: tuple[bool, bool, bool]
     """Per spring, whether the limit holds at the sampled poses."""
-    counterexample: tuple[Vector3 | None, ...] = read("failing_poses")
+    counterexample: OptionalPoses = read("failing_poses")
     """Per spring where it fails, the task pose deciding it [m, m, rad]; null where met."""
 
 
@@ -521,9 +528,9 @@ class DesignReport(ReportModel):
     """Per actuator, the minimum effort at the task's sampled poses (evaluated_poses) under the
     worst admissible wrench [effort_unit]; over the continuous task see
     certificate.lower_bound."""
-    worst_pose: tuple[Pose, ...] = read("evaluation", "worst_pose")
+    worst_pose: Poses = read("evaluation", "worst_pose")
     """Per actuator, the pose where that minimum occurs."""
-    worst_wrench: tuple[WrenchVector, ...] = read(
+    worst_wrench: Wrenches = read(
         "evaluation", "worst_wrench"
     )
     """Per actuator, the admissible wrench that produces that minimum [N, N, N m]."""

@@ -10,11 +10,12 @@ from preloadcli.reports.models.common import (
     ARRAYS,
     DesignReport,
     Pose,
+    Poses,
     ReportHeader,
     ReportModel,
     ReportTrailer,
     Vector3,
-    WrenchVector,
+    Wrenches,
     read,
 )
 from preloadcli.spec import Spec
@@ -42,14 +43,14 @@ class RequirementReport(ReportModel):
     max_required_torque: Vector3
     """Per spring, the largest torque the stationary points of Eq. 23 require over the scan,
     K_S times the first term of Eq. 31 [N m]."""
-    max_required_torque_pose: tuple[Pose, ...]
+    max_required_torque_pose: Poses
     """Per spring, the scanned pose of that maximum."""
-    max_required_torque_wrench: tuple[WrenchVector, ...]
+    max_required_torque_wrench: Wrenches
     """Per spring, the stationary wrench selected there [N, N, N m]."""
     spring_travel_deg: Vector3
     """Per spring, the travel of Eq. 31's second term: how far its angle moves from the home
     pose over the scan [deg]."""
-    max_spring_angle_pose: tuple[Pose, ...]
+    max_spring_angle_pose: Poses
     """Per spring, the pose of that largest travel."""
     spring_angles_home_deg: Vector3
     """The spring angles psi at the home pose [deg]."""
@@ -250,9 +251,9 @@ class MonteCarloReport(ReportModel):
     """Seed of the generator."""
     lowest_actuator_force: Vector3 = read("lowest_force")
     """Per actuator, the lowest effort found over every pose and sample [effort_unit]."""
-    lowest_pose: tuple[Pose, ...]
+    lowest_pose: Poses
     """Per actuator, where it was found."""
-    lowest_wrench: tuple[WrenchVector, ...]
+    lowest_wrench: Wrenches
     """Per actuator, the sampled wrench that gave it [N, N, N m]."""
     largest_gap: float
     """The largest sampled minimum minus closed-form minimum over poses and actuators

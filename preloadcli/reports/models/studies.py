@@ -8,11 +8,12 @@ from pydantic import ConfigDict
 
 from preloadcli.reports.models.common import (
     ARRAYS,
+    Matrix3,
+    Matrix6,
     Pose,
     Real,
     Real2,
     Real3,
-    Real6,
     ReportHeader,
     ReportModel,
     ReportTrailer,
@@ -57,7 +58,7 @@ class StaticsMap(ReportModel):
     """The map and its units."""
     singular_values: Annotated[list[Real3], ARRAYS] = read("ellipses", "singular_values")
     """Per pose, the map's singular values, largest first (SI)."""
-    axes: Annotated[list[tuple[Real3, ...]], ARRAYS] = read("ellipses", "axes")
+    axes: Annotated[list[Matrix3], ARRAYS] = read("ellipses", "axes")
     """Per pose, the wrench-ellipsoid axes (left singular vectors, one row each)."""
     force_ellipse_semi_axes: Annotated[list[Real2], ARRAYS] = read("ellipses", "planar_semi_axes")
     """Per pose, the force ellipse's semi-axes (major, minor), projected on (fx, fy)."""
@@ -173,14 +174,14 @@ class _StiffnessHead(StudyReport):
     a robot without orientation (a point end effector: no vertices, no K~)."""
     poses: Annotated[list[Pose], ARRAYS]
     """The task's poses."""
-    k_flex: Annotated[list[tuple[Real3, ...]], ARRAYS]
+    k_flex: Annotated[list[Matrix3], ARRAYS]
     """Per pose, the stiffness with flexures, Eq. 37 [N/m, N/m, N; N, N, N m]."""
-    k_without: Annotated[list[tuple[Real3, ...]], ARRAYS]
+    k_without: Annotated[list[Matrix3], ARRAYS]
     """Per pose, the stiffness without flexures, J^T K_P J."""
-    k_tilde_with: Annotated[list[tuple[Real6, ...]], ARRAYS] | None
+    k_tilde_with: Annotated[list[Matrix6], ARRAYS] | None
     """Per pose, the homogeneous stiffness with flexures, dw = K~ dm (Eq. 42); null without
     orientation."""
-    k_tilde_without: Annotated[list[tuple[Real6, ...]], ARRAYS] | None
+    k_tilde_without: Annotated[list[Matrix6], ARRAYS] | None
     """Per pose, the homogeneous stiffness without flexures; null without orientation."""
     spi: SpiReport | None = read("indices")
     """SPI 1-4 of Table 1 at every pose; null without orientation (they are of K~)."""
