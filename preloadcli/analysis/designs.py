@@ -177,9 +177,12 @@ def _least_indices(loaded: LoadedSpec) -> tuple[tuple[float, float, float, float
     if loaded.spec.actuators.stiffness is None:
         return None, ""
     try:
-        indices = stiffness_study(loaded).indices.as_array()
+        spi = stiffness_study(loaded).indices
     except SpecError as error:
         return None, f"SPI not computed: {error}"
+    if spi is None:
+        return None, "SPI not computed: a robot without orientation has none (no K~)"
+    indices = spi.as_array()
     least = []
     for column in indices.T:
         finite = column[np.isfinite(column)]

@@ -27,7 +27,6 @@ from preloadcli import tasks
 from preloadcli.analysis import (
     PoseModel,
     build_model,
-    describe_pose,
     home_spring_angles,
     pose_budget,
     robot_of,
@@ -35,6 +34,7 @@ from preloadcli.analysis import (
     task_poses_of,
 )
 from preloadcli.analysis.results import OfSpec, SeriesSummary, TaskSummary, summarise
+from preloadcli.analysis.vertex_maps import vertex_transformation
 from preloadcli.core.architecture import Architecture
 from preloadcli.core.architectures import ARCHITECTURES
 from preloadcli.core.ellipses import (
@@ -51,8 +51,6 @@ from preloadcli.core.stiffness import (
     stiffness_indices,
     stiffness_with_flexures,
     stiffness_without_flexures,
-    twist_from_vertices_least_squares,
-    twist_from_vertices_paper,
 )
 from preloadcli.errors import OptionError, SpecError
 from preloadcli.spec import Disk, LoadedSpec, Polygon, Rectangle, Spec
@@ -744,68 +742,20 @@ def stiffness_study(
     task_poses, home_pose, model = _task_model(loaded, "stiffness")
     k_flex = stiffness_with_flexures(model.j, model.j_psi_q, kp, ks)
     k_without = stiffness_without_flexures(model.j, kp)
-    if not architecture.oriented:
-        return StiffnessResult(
-            name=spec.name,
-            task_kind=task_poses.kind,
-            home_pose=home_pose,
-            poses=model.poses,
-            actuator_stiffness=kp,
-            spring_stiffness=ks,
-            vertex_map=None,
-            k_flex=k_flex,
-            k_without=k_without,
-            k_tilde_with=None,
-            k_tilde_without=None,
-            indices=None,
-            positive_definite=_positive_definite(k_flex),
-            spec=spec,
-            notes=(
-                STIFFNESS_NOTES[0],
-                f"A {architecture.name}'s end effector is a point: K_flex and J^T K_P J are its "
-                "2 x 2 translational stiffness [N/m]; K~ and SPI 1-4 (Eqs. 40-42, on the three "
-                "vertices of a platform) do not apply and are left out (null).",
-            ),
-        )
-    pm = model.kinematics.pm
-    fallback = ""
-    vertex_map = VertexMap.least_squares
-    if chosen is not VertexMap.least_squares:
-        transformation = twist_from_vertices_paper(pm)
-        undefined = ~np.all(np.isfinite(transformation), axis=(-1, -2))
-        if np.any(undefined):
-            index = int(np.argmax(undefined))
-            where = (
-                f"task pose {index + 1} of {len(model.poses)} at "
-                f"{describe_pose(model.poses[index])}: the printed vertex transformation of "
-                "Eq. 40 is undefined or ill-conditioned at this orientation (D is singular or "
-                "nearly so, |tr P| < 0.5 r)"
-            )
-            if chosen is VertexMap.paper:
-                raise OptionError(
-                    "vertex_map",
-                    chosen.value,
-                    f"{where}; least_squares is defined at every orientation (and is what the "
-                    "default uses where the paper's map is not)",
-                )
-            fallback = f"Vertex map least_squares, not the paper's: at {where}."
-            transformation = twist_from_vertices_least_squares(pm)
-        else:
-            vertex_map = VertexMap.paper
-    else:
-        transformation = twist_from_vertices_least_squares(pm)
-    k_tilde_with = homogeneous_stiffness(k_flex, transformation)
-    k_tilde_without = homogeneous_stiffness(k_without, transformation)
-    notes: tuple[str, ...] = STIFFNESS_NOTES + (
-        (
-            "K~ through the vertex transformation of Eqs. 40-41 as printed (C and D checked "
-            "against the rigid-motion vertex displacements; no correction needed).",
-        )
-        if vertex_map is VertexMap.paper
-        else ("K~ through the least-squares vertex transformation (not the paper's Eq. 40).",)
+    vertex_map = None
+    k_tilde_with = k_tilde_without = indices = None
+    notes: tuple[str, ...] = (
+        STIFFNESS_NOTES[0],
+        f"A {architecture.name}'s end effector is a point: K_flex and J^T K_P J are its 2 x 2 "
+        "translational stiffness [N/m]; K~ and SPI 1-4 (Eqs. 40-42, on the three vertices of a "
+        "platform) do not apply and are left out (null).",
     )
-    if fallback:
-        notes = (fallback, *notes)
+    if architecture.oriented:
+        vertex_map, transformation, map_notes = vertex_transformation(model, chosen)
+        k_tilde_with = homogeneous_stiffness(k_flex, transformation)
+        k_tilde_without = homogeneous_stiffness(k_without, transformation)
+        indices = stiffness_indices(k_tilde_with, k_tilde_without)
+        notes = map_notes[:-1] + STIFFNESS_NOTES + map_notes[-1:]
     return StiffnessResult(
         name=spec.name,
         task_kind=task_poses.kind,
@@ -818,7 +768,7 @@ def stiffness_study(
         k_without=k_without,
         k_tilde_with=k_tilde_with,
         k_tilde_without=k_tilde_without,
-        indices=stiffness_indices(k_tilde_with, k_tilde_without),
+        indices=indices,
         positive_definite=_positive_definite(k_flex),
         spec=spec,
         notes=notes,

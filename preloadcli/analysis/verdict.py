@@ -61,13 +61,13 @@ def refuse_uncertifiable(spec: Spec, *, certify: bool, tolerance_samples: int | 
     if certify:
         raise SpecError(
             f"robot.architecture: the certifier takes 3-DOF robots so far (a "
-            f"{architecture.name} has {architecture.dof}); give --no-certify for the sampled "
-            "verdict"
+            f"{architecture.name} has {architecture.dof}); its verdict is the sampled one "
+            "(do not certify)"
         )
     if tolerance_robots(spec, certify=False, requested=tolerance_samples):
         raise SpecError(
             f"tolerances: manufacturing tolerances of a {architecture.name} are not analysed "
-            "yet (3-DOF robots only); leave tolerances out or give --tolerance-samples 0"
+            "yet (3-DOF robots only); leave tolerances out or draw no tolerance samples"
         )
 
 

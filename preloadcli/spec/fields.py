@@ -15,11 +15,11 @@ from pydantic import (
     ConfigDict,
     Field,
     PlainValidator,
+    SerializationInfo,
+    SerializerFunctionWrapHandler,
     StrictFloat,
     TypeAdapter,
     ValidationError,
-    SerializationInfo,
-    SerializerFunctionWrapHandler,
     ValidatorFunctionWrapHandler,
     WithJsonSchema,
     WrapSerializer,
@@ -77,8 +77,18 @@ class Shape:
 
 
 #: The shape of the spec being validated: :class:`~preloadcli.spec.models.Spec` sets it from its
-#: robot before its sections are validated (a section validated on its own gets the 3-DOF one).
-SHAPE: ContextVar[Shape] = ContextVar("spec_shape", default=Shape())
+#: robot before its sections are validated (None: a section validated on its own, 3-DOF).
+SHAPE: ContextVar[Shape | None] = ContextVar("spec_shape", default=None)
+
+
+def current_shape() -> Shape:
+    """The :class:`Shape` of the spec being validated (a 3-DOF robot's outside a spec)."""
+    return SHAPE.get() or Shape()
+
+
+def tuple_of(item: Any, count: int) -> Any:
+    """The type ``tuple[item, item, ...]`` of ``count`` items."""
+    return tuple.__class_getitem__((item,) * count)
 
 
 def sized(count: Callable[[Shape], int], form: Callable[[int], Any]) -> WrapValidator:
@@ -88,7 +98,7 @@ def sized(count: Callable[[Shape], int], form: Callable[[int], Any]) -> WrapVali
     adapters: dict[int, TypeAdapter[Any]] = {}
 
     def validate(value: object, handler: ValidatorFunctionWrapHandler) -> object:
-        n = count(SHAPE.get())
+        n = count(current_shape())
         if n == 3:
             return handler(value)
         if n not in adapters:
@@ -106,9 +116,7 @@ def sized(count: Callable[[Shape], int], form: Callable[[int], Any]) -> WrapVali
     return WrapValidator(validate)
 
 
-def _entries(
-    value: Any, handler: SerializerFunctionWrapHandler, info: SerializationInfo
-) -> Any:
+def _entries(value: Any, handler: SerializerFunctionWrapHandler, info: SerializationInfo) -> Any:
     """A sized field's value as its 3-entry type serialises it, or (another count) its
     entries as they are."""
     if len(value) == 3:
@@ -185,7 +193,7 @@ orientation."""
 Modes = Annotated[
     tuple[Sign, Sign, Sign],
     list_of(3),
-    sized(lambda shape: shape.legs, lambda n: Annotated[tuple[(Sign,) * n], list_of(n)]),
+    sized(lambda shape: shape.legs, lambda n: Annotated[tuple_of(Sign, n), list_of(n)]),
     ANY_COUNT,
 ]
 """One inverse-kinematics branch (-1 or 1) per leg."""
@@ -198,7 +206,7 @@ LengthRange = Annotated[tuple[Length, Length], list_of(2)]
 Moments = Annotated[
     tuple[Moment, Moment, Moment],
     list_of(3),
-    sized(lambda shape: shape.springs, lambda n: Annotated[tuple[(Moment,) * n], list_of(n)]),
+    sized(lambda shape: shape.springs, lambda n: Annotated[tuple_of(Moment, n), list_of(n)]),
     ANY_COUNT,
 ]
 """A torque per spring [N m]."""
@@ -207,7 +215,7 @@ Moments = Annotated[
 Angles = Annotated[
     tuple[Angle, Angle, Angle],
     list_of(3),
-    sized(lambda shape: shape.springs, lambda n: Annotated[tuple[(Angle,) * n], list_of(n)]),
+    sized(lambda shape: shape.springs, lambda n: Annotated[tuple_of(Angle, n), list_of(n)]),
     ANY_COUNT,
 ]
 """An angle per spring [rad]."""
@@ -337,7 +345,7 @@ def _per_count(
     """A quantity once for all or one per leg (or spring), sized by the robot (:func:`sized`)."""
     return sized(
         count,
-        lambda n: Annotated[tuple[(item,) * n], _broadcast(dimension, positive, n)],
+        lambda n: Annotated[tuple_of(item, n), _broadcast(dimension, positive, n)],
     )
 
 
@@ -378,7 +386,9 @@ MovingMass3 = Annotated[
     _broadcast(_either("mass", "inertia", minimum=0.0, exclusive=False)),
     _per_leg_schema(_either_schema("mass", "inertia", minimum=0.0, exclusive=False)),
     _per_count(
-        lambda shape: shape.legs, MovingMass, _either("mass", "inertia", minimum=0.0, exclusive=False)
+        lambda shape: shape.legs,
+        MovingMass,
+        _either("mass", "inertia", minimum=0.0, exclusive=False),
     ),
     ANY_COUNT,
 ]

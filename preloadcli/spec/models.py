@@ -528,6 +528,8 @@ class Spec(SpecModel):
 def shape_of(value: Any) -> Shape:
     """The :class:`~preloadcli.spec.fields.Shape` of a spec (a mapping or a model) by its
     robot's architecture and its springs' location; the 3-DOF one where they are not known."""
+    robot: Any
+    springs: Any
     if isinstance(value, Spec):
         robot, springs = value.robot, value.springs
     elif isinstance(value, dict):

@@ -20,7 +20,6 @@ from preloadcli.vocabulary import SpringKind
 
 from .fields import (
     OMITTED_WHEN_NONE,
-    SHAPE,
     ActuatorStiffness3,
     Effort,
     MovingMass3,
@@ -28,6 +27,7 @@ from .fields import (
     SpecModel,
     TorsionalStiffness3,
     WrenchVector,
+    current_shape,
     exactly_one,
 )
 from .units import (
@@ -188,7 +188,7 @@ class Springs(SpecModel):
 
     @model_validator(mode="after")
     def _part_gives_the_rate(self) -> Springs:
-        count = SHAPE.get().springs
+        count = current_shape().springs
         for name in ("material", "part"):
             value = getattr(self, name)
             if isinstance(value, list) and len(value) != count:
@@ -315,7 +315,7 @@ class Springs(SpecModel):
 
         if self.kind is SpringKind.ideal or self.part is None or self.material is None:
             return None  # ideal, or to be sized
-        count = len(self.stiffness) if self.stiffness is not None else SHAPE.get().springs
+        count = len(self.stiffness) if self.stiffness is not None else current_shape().springs
         materials = (
             [(f"material[{i}]", m) for i, m in enumerate(self.material)]
             if isinstance(self.material, list)
@@ -439,7 +439,7 @@ class Wrench(SpecModel):
     @field_validator("moment_bound")
     @classmethod
     def _a_moment_needs_an_orientation(cls, value: float | None) -> float | None:
-        shape = SHAPE.get()
+        shape = current_shape()
         if value is not None and not shape.oriented:
             raise ValueError(
                 f"a {shape.name}'s end effector is a point: its wrench is a force [fx, fy], no "
@@ -449,7 +449,7 @@ class Wrench(SpecModel):
 
     @model_validator(mode="after")
     def _one_kind(self) -> Wrench:
-        shape = SHAPE.get()
+        shape = current_shape()
         if not shape.oriented:
             if "offset" not in self.model_fields_set:
                 object.__setattr__(self, "offset", (0.0, 0.0))

@@ -30,6 +30,7 @@ from .fields import (
     SpecModel,
     is_none,
     list_of,
+    tuple_of,
 )
 from .units import (
     Angle,
@@ -145,7 +146,7 @@ def _legs_robot_model(architecture: Architecture, name: str, default: bool) -> t
     leg: Any = LEG_MODELS[architecture.name]
     kind: Any = Literal[architecture.name]
     count = architecture.dof
-    legs: Any = Annotated[tuple[(leg,) * count], list_of(count)]
+    legs: Any = Annotated[tuple_of(leg, count), list_of(count)]
     return create_model(
         name,
         __base__=_LegsRobot,

@@ -21,12 +21,12 @@ from preloadcli.core.polygon import even_odd_area
 from .fields import (
     MAX_COUNT,
     OMITTED_WHEN_NONE,
-    SHAPE,
     Direction,
     Number,
     Point,
     Pose,
     SpecModel,
+    current_shape,
     exactly_one,
 )
 from .robots import ROBOT_FORMS
@@ -178,7 +178,7 @@ class Timing(SpecModel):
 def no_orientation(value: Any) -> Any:
     """An orientation as given, refused for a robot without one (the spec's :data:`SHAPE`):
     one other than 0 (as a spec the reports serialise states it)."""
-    shape = SHAPE.get()
+    shape = current_shape()
     if not shape.oriented and (not isinstance(value, float | int) or value != 0.0):
         raise ValueError(
             f"a {shape.name}'s end effector is a point: it has no orientation (leave "

@@ -87,7 +87,7 @@ def test_a_report_that_breaks_the_contract_fails_its_schema() -> None:
     missing = {key: value for key, value in good.items() if key != "passed"}
     unknown = {**good, "pased": True}
     wrong_type = {**good, "preloads": ["0.6", 0.8, 1.0]}
-    wrong_shape = {**good, "worst_pose": good["worst_pose"][:2]}
+    wrong_shape = {**good, "worst_pose": [[*pose, 0.0] for pose in good["worst_pose"]]}
     wrong_word = {**good, "method": "gradient"}
     nested = copy.deepcopy(good)
     nested["robust"]["active_constraints"][0]["kind"] = "stroke"

@@ -11,9 +11,7 @@ from preloadcli.core.architectures.rpr import RPR, RprLeg
 from preloadcli.core.architectures.rrr import RRR, RrrLeg
 
 #: Every architecture by its spec name.
-ARCHITECTURES: dict[str, Architecture] = {
-    arch.name: arch for arch in (PRR, RRR, RPR, FIVE_BAR)
-}
+ARCHITECTURES: dict[str, Architecture] = {arch.name: arch for arch in (PRR, RRR, RPR, FIVE_BAR)}
 
 __all__ = [
     "ARCHITECTURES",

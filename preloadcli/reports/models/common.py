@@ -68,9 +68,10 @@ Real2 = tuple[Real, Real]
 Real6 = Annotated[tuple[Real, ...], Field(min_length=1, max_length=6)]
 """A row of a 6-column matrix (4 columns for a robot without orientation)."""
 
-#: One pose, wrench or matrix row per actuator or spring (three, or a five-bar's two or one).
-Poses = Annotated[tuple[Pose, ...], Field(min_length=1, max_length=3)]
-Wrenches = Annotated[tuple[WrenchVector, ...], Field(min_length=1, max_length=3)]
+#: One pose, wrench or matrix row per actuator (three, or a five-bar's two) or spring (three, or
+#: a five-bar's two or one).
+Poses = Annotated[tuple[Pose, ...], Field(min_length=2, max_length=3)]
+Wrenches = Annotated[tuple[WrenchVector, ...], Field(min_length=2, max_length=3)]
 OptionalPoses = Annotated[tuple[Vector3 | None, ...], Field(min_length=1, max_length=3)]
 Matrix3 = Annotated[tuple[Real3, ...], Field(min_length=1, max_length=3)]
 Matrix6 = Annotated[tuple[Real6, ...], Field(min_length=1, max_length=3)]
@@ -530,9 +531,7 @@ class DesignReport(ReportModel):
     certificate.lower_bound."""
     worst_pose: Poses = read("evaluation", "worst_pose")
     """Per actuator, the pose where that minimum occurs."""
-    worst_wrench: Wrenches = read(
-        "evaluation", "worst_wrench"
-    )
+    worst_wrench: Wrenches = read("evaluation", "worst_wrench")
     """Per actuator, the admissible wrench that produces that minimum [N, N, N m]."""
     max_wrench_norm: Real = read("evaluation", "max_wrench_norm")
     """For a norm-bound wrench set: the largest bound (same norm as the spec's) for which the

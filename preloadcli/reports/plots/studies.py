@@ -277,6 +277,7 @@ def stiffness_indices_figure(
         "SPI 3: ellipsoid volume (= SPI 2)",
         "SPI 4: isotropy",
     )
+    assert result.indices is not None  # drawn only where the robot has SPIs (an orientation)
     values = result.indices.as_array()
     for k, (ax, name) in enumerate(zip(axes, names, strict=True)):
         ax.plot(along, values[:, k], color=f"C{k}", linewidth=1.8)
