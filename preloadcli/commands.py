@@ -317,10 +317,10 @@ def preloads_report(text: str | None) -> Path | None:
     return Path(text)
 
 
-def design_preloads(text: str | None, source: str) -> DesignPreloads | None:
+def design_preloads(text: str | None, source: str, springs: int = 3) -> DesignPreloads | None:
     """The design a preloads text gives: a solve report's preloads and home pose
-    (:func:`preloads_report`), or three torques ``"T1,T2,T3"`` (units allowed) that ``source``
-    names; None for no text (the spec's design section)."""
+    (:func:`preloads_report`), or ``springs`` torques ``"T1,T2,T3"`` (units allowed) that
+    ``source`` names; None for no text (the spec's design section)."""
     import dataclasses
 
     from preloadcli import analysis
@@ -330,7 +330,7 @@ def design_preloads(text: str | None, source: str) -> DesignPreloads | None:
     report = preloads_report(text)
     if report is not None:
         return analysis.preloads_from_report(report)
-    return dataclasses.replace(analysis.preloads_from_text(text), source=source)
+    return dataclasses.replace(analysis.preloads_from_text(text, springs), source=source)
 
 
 @dataclass(frozen=True)

@@ -103,8 +103,6 @@ class DesignPreloads:
         from preloadcli.spec.models import shape_of
 
         shape = shape_of(spec)
-        if self.counts == (shape.springs, shape.pose):
-            return
         if len(self.preloads) != shape.springs:
             raise SpecError(
                 f"{self.source}: {len(self.preloads)} preload{'s' * (len(self.preloads) > 1)}, "
@@ -139,7 +137,7 @@ def _quantities(values: object, names: tuple[tuple[str, str], ...], source: str)
     return array
 
 
-def preloads_from_text(text: str) -> DesignPreloads:
+def preloads_from_text(text: str, springs: int = 3) -> DesignPreloads:
     """Three spring torques from ``"T1,T2,T3"`` (N m, or strings with units such as ``0.6 N*m``).
 
     Raises
@@ -150,12 +148,16 @@ def preloads_from_text(text: str) -> DesignPreloads:
     from preloadcli.spec.units import parse_quantity
 
     parts = [part.strip() for part in text.split(",")]
-    if len(parts) != 3 or not all(parts):
+    if len(parts) != springs or not all(parts):
+        names = ",".join(f"T{i + 1}" for i in range(springs))
         raise OptionError(
             "preloads",
             text,
             "give three spring torques T1,T2,T3 in N m (e.g. 0.6048,0.8102,0.9913 or "
-            "'0.6 N*m,0.8 N*m,1 N*m') or a solve report .json",
+            "'0.6 N*m,0.8 N*m,1 N*m') or a solve report .json"
+            if springs == 3
+            else f"give {springs} spring torque{'s' * (springs > 1)} {names} in N m (one per "
+            "spring of the spec) or a solve report .json",
         )
     values = []
     for index, part in enumerate(parts):
@@ -167,7 +169,7 @@ def preloads_from_text(text: str) -> DesignPreloads:
             values.append(parse_quantity(number, "moment"))
         except ValueError as error:
             raise OptionError("preloads", text, f"torque {index + 1} ({part!r}): {error}") from None
-    return DesignPreloads(np.array(values), None, "the preloads given")
+    return DesignPreloads(np.array(values), None, "the preloads given", counts=(springs, 3))
 
 
 def preloads_from_report(path: Path) -> DesignPreloads:

@@ -185,4 +185,7 @@ def _design(loaded: LoadedSpec, preloads: str | None) -> DesignPreloads | None:
             "design: missing; give --preloads T1,T2,T3 (or a solve report .json) or a "
             "design section with preloads or assembly_angles"
         )
-    return commands.design_preloads(preloads, "the --preloads option")
+    from preloadcli.spec.models import shape_of
+
+    springs = shape_of(loaded.spec).springs  # a five-bar's two (or one)
+    return commands.design_preloads(preloads, "the --preloads option", springs)

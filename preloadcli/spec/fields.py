@@ -14,6 +14,7 @@ from pydantic import (
     BeforeValidator,
     ConfigDict,
     Field,
+    GetJsonSchemaHandler,
     PlainValidator,
     SerializationInfo,
     SerializerFunctionWrapHandler,
@@ -84,6 +85,21 @@ SHAPE: ContextVar[Shape | None] = ContextVar("spec_shape", default=None)
 def current_shape() -> Shape:
     """The :class:`Shape` of the spec being validated (a 3-DOF robot's outside a spec)."""
     return SHAPE.get() or Shape()
+
+
+@dataclass(frozen=True)
+class _Fewer:
+    """JSON Schema of a field :func:`sized` validates: as its 3-entry type's, with ``least``
+    entries allowed (the first ``least`` of its items: a pose's ``[x, y]``, a force)."""
+
+    least: int
+
+    def __get_pydantic_json_schema__(self, schema: Any, handler: GetJsonSchemaHandler) -> Any:
+        json_schema = handler(schema)
+        target = handler.resolve_ref_schema(json_schema)
+        if target.get("type") == "array" and "minItems" in target:
+            target["minItems"] = self.least
+        return json_schema
 
 
 def tuple_of(item: Any, count: int) -> Any:
@@ -175,6 +191,7 @@ Pose = Annotated[
     list_of(3),
     sized(lambda shape: shape.pose, lambda n: Annotated[tuple[Length, Length], list_of(n)]),
     ANY_COUNT,
+    _Fewer(2),
 ]
 """A platform pose ``(x, y, theta)`` [m, m, rad]; ``(x, y)`` [m] for a robot without
 orientation."""
@@ -185,6 +202,7 @@ WrenchVector = Annotated[
     list_of(3),
     sized(lambda shape: shape.pose, lambda n: Annotated[tuple[Force, Force], list_of(n)]),
     ANY_COUNT,
+    _Fewer(2),
 ]
 """A wrench ``(fx, fy, mz)`` [N, N, N m]; a force ``(fx, fy)`` [N] for a robot without
 orientation."""
@@ -195,6 +213,7 @@ Modes = Annotated[
     list_of(3),
     sized(lambda shape: shape.legs, lambda n: Annotated[tuple_of(Sign, n), list_of(n)]),
     ANY_COUNT,
+    _Fewer(2),
 ]
 """One inverse-kinematics branch (-1 or 1) per leg."""
 
@@ -208,6 +227,7 @@ Moments = Annotated[
     list_of(3),
     sized(lambda shape: shape.springs, lambda n: Annotated[tuple_of(Moment, n), list_of(n)]),
     ANY_COUNT,
+    _Fewer(1),
 ]
 """A torque per spring [N m]."""
 
@@ -217,6 +237,7 @@ Angles = Annotated[
     list_of(3),
     sized(lambda shape: shape.springs, lambda n: Annotated[tuple_of(Angle, n), list_of(n)]),
     ANY_COUNT,
+    _Fewer(1),
 ]
 """An angle per spring [rad]."""
 
@@ -320,9 +341,12 @@ def _broadcast(dimension: str | Any, positive: bool = True, count: int = 3) -> B
     return BeforeValidator(broadcast)
 
 
-def _per_leg_schema(dimension: str | dict[str, Any], positive: bool = True) -> WithJsonSchema:
-    """JSON Schema of a quantity (> 0 if ``positive``) given once or as a list of three
-    (``dimension``: a dimension's name, or the scalar's schema)."""
+def _per_leg_schema(
+    dimension: str | dict[str, Any], positive: bool = True, least: int = 2
+) -> WithJsonSchema:
+    """JSON Schema of a quantity (> 0 if ``positive``) given once or as a list of one per leg
+    (or spring): ``least`` to three, the robot's count (``dimension``: a dimension's name, or
+    the scalar's schema)."""
     scalar_schema = (
         quantity_json_schema(dimension, minimum=0.0 if positive else None)
         if isinstance(dimension, str)
@@ -332,9 +356,10 @@ def _per_leg_schema(dimension: str | dict[str, Any], positive: bool = True) -> W
         {
             "anyOf": [
                 *scalar_schema["anyOf"],
-                {"type": "array", "items": scalar_schema, "minItems": 3, "maxItems": 3},
+                {"type": "array", "items": scalar_schema, "minItems": least, "maxItems": 3},
             ],
-            "description": "one value for all three legs, or one per leg",
+            "description": "one value for all legs (or springs), or one per leg (spring): three, "
+            "or a five-bar's two (two springs or one)",
         }
     )
 
@@ -352,7 +377,7 @@ def _per_count(
 TorsionalStiffness3 = Annotated[
     tuple[TorsionalStiffness, TorsionalStiffness, TorsionalStiffness],
     _broadcast("torsional_stiffness"),
-    _per_leg_schema("torsional_stiffness"),
+    _per_leg_schema("torsional_stiffness", least=1),
     _per_count(lambda shape: shape.springs, TorsionalStiffness, "torsional_stiffness"),
     ANY_COUNT,
 ]
@@ -398,7 +423,7 @@ MovingMass3 = Annotated[
 Moment3 = Annotated[
     tuple[Moment, Moment, Moment],
     _broadcast("moment", positive=False),
-    _per_leg_schema("moment", positive=False),
+    _per_leg_schema("moment", positive=False, least=1),
     _per_count(lambda shape: shape.springs, Moment, "moment", positive=False),
     ANY_COUNT,
 ]
@@ -408,7 +433,7 @@ Moment3 = Annotated[
 Angle3 = Annotated[
     tuple[Angle, Angle, Angle],
     _broadcast("angle"),
-    _per_leg_schema("angle"),
+    _per_leg_schema("angle", least=1),
     _per_count(lambda shape: shape.springs, Angle, "angle"),
     ANY_COUNT,
 ]
