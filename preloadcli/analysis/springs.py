@@ -197,7 +197,7 @@ class SpringsCheck:
         for check in self.limits:
             if check.ok:
                 continue
-            springs = [i for i in range(3) if not check.met[i]]
+            springs = [i for i in range(len(check.met)) if not check.met[i]]
             worst = min(springs, key=lambda i: check.margin[i])
             pose = check.counterexample[worst]
             where = (
@@ -335,7 +335,7 @@ def check_springs(
     )
     checks = []
     for result in results:
-        where = np.full((3, 3), np.nan)
+        where = np.full((preloads.size, 3 if poses is None else poses.shape[1]), np.nan)
         if poses is not None and torques is not None and len(poses):
             index = np.where(
                 result.extreme == 1, np.argmax(torques, axis=0), np.argmin(torques, axis=0)
@@ -352,7 +352,7 @@ def check_springs(
             )
         )
     largest = np.maximum(np.abs(lo), np.abs(hi))
-    each = core.per_spring(props)
+    each = core.per_spring(props, preloads.size)
     rates = np.array([p.rate for p in each])
     per_torque = np.array([p.stress_per_torque for p in each])
     parts = []
@@ -468,7 +468,7 @@ def spring_profile(
     if props is None:
         return None
     torques = spring_torques_at(spec, poses, home_pose, preloads, ordered=ordered)
-    each = core.per_spring(props)
+    each = core.per_spring(props, preloads.size)
     per_torque = np.array([p.stress_per_torque for p in each])
     allowable = np.array([p.yield_strength for p in each]) / spec.limits.stress_safety
     return SpringProfile(

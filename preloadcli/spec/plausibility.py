@@ -212,7 +212,7 @@ def task_angles(spec: Spec) -> list[Quantity]:
                 Quantity((*here, "min"), orientation.min),
                 Quantity((*here, "max"), orientation.max),
             ]
-    if task.home_pose is not None:
+    if task.home_pose is not None and len(task.home_pose) > 2:  # [x, y]: no orientation
         angles.append(Quantity(("task", "home_pose", 2), task.home_pose[2]))
     design = spec.design
     if design is not None:
@@ -221,7 +221,7 @@ def task_angles(spec: Spec) -> list[Quantity]:
                 Quantity(("design", "assembly_angles", i), angle)
                 for i, angle in enumerate(design.assembly_angles)
             ]
-        if design.home_pose is not None:
+        if design.home_pose is not None and len(design.home_pose) > 2:
             angles.append(Quantity(("design", "home_pose", 2), design.home_pose[2]))
     return angles
 

@@ -25,7 +25,9 @@ from tests.conftest import SPECS
 from tests.soundness import random_spec
 
 runner = CliRunner()
-BUNDLED = sorted(path.name for path in SPECS.glob("*.yaml"))
+#: The bundled specs a certified solve takes (the five-bar's sampled round trip of printed
+#: designs: tests/e2e/test_five_bar_cli.py).
+BUNDLED = sorted(path.name for path in SPECS.glob("*.yaml") if path.name != "five-bar.yaml")
 #: A design table row of the Markdown report: | spring | preload [N m] | ...
 ROW = re.compile(r"^\| ([123]) \| (-?\d+\.\d+) \| (-?\d+\.\d+) \|", re.MULTILINE)
 

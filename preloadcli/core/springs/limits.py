@@ -55,12 +55,12 @@ Parts = PartProperties | Sequence[PartProperties]
 """One part for the three springs, or one per spring (a sequence of three)."""
 
 
-def per_spring(props: Parts) -> tuple[PartProperties, PartProperties, PartProperties]:
-    """The part of each spring (the one part three times where it serves all)."""
+def per_spring(props: Parts, count: int = 3) -> tuple[PartProperties, ...]:
+    """The part of each spring (the one part ``count`` times where it serves all; a sequence:
+    one per spring, three or a five-bar's two)."""
     if isinstance(props, PartProperties):
-        return (props, props, props)
-    first, second, third = props
-    return (first, second, third)
+        return (props,) * count
+    return tuple(props)
 
 
 def _clearance(parts: tuple[PartProperties, ...]) -> bool:
@@ -121,10 +121,10 @@ def part_limits(
         return tuple(
             LimitResult(
                 rows[0].limit,
-                np.array([rows[i].value[i] for i in range(3)]),
+                np.array([rows[i].value[i] for i in range(len(parts))]),
                 rows[0].required,
-                np.array([rows[i].margin[i] for i in range(3)]),
-                np.array([rows[i].extreme[i] for i in range(3)]),
+                np.array([rows[i].margin[i] for i in range(len(parts))]),
+                np.array([rows[i].extreme[i] for i in range(len(parts))]),
             )
             for rows in zip(*each, strict=True)
         )
@@ -194,8 +194,8 @@ def static_torque_box(
         check = _clearance(parts) if clearance is None else clearance
         boxes = [static_torque_box(p, preloads, stress_safety, clearance=check) for p in parts]
         return (
-            np.array([boxes[i][0][i] for i in range(3)]),
-            np.array([boxes[i][1][i] for i in range(3)]),
+            np.array([boxes[i][0][i] for i in range(len(parts))]),
+            np.array([boxes[i][1][i] for i in range(len(parts))]),
         )
     limit = props.yield_strength / (stress_safety * props.stress_per_torque)
     low = np.full(3, -limit)
@@ -250,8 +250,8 @@ def certified_torque_box(
             for p in parts
         ]
         return (
-            np.array([boxes[i][0][i] for i in range(3)]),
-            np.array([boxes[i][1][i] for i in range(3)]),
+            np.array([boxes[i][0][i] for i in range(len(parts))]),
+            np.array([boxes[i][1][i] for i in range(len(parts))]),
         )
     low, high = static_torque_box(props, preloads, stress_safety, clearance=clearance)
     lo = np.asarray(torque_min, dtype=np.float64)

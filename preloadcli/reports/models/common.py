@@ -233,7 +233,7 @@ class SpringLimitReport(ReportModel):
     """Per spring, what is achieved."""
     margin: Vector3
     """Per spring, value - required (>= 0 where met)."""
-    met: tuple[bool, bool, bool]
+    met: Annotated[tuple[bool, ...], Field(min_length=1, max_length=3)]
     """Per spring, whether the limit holds at the sampled poses."""
     counterexample: OptionalPoses = read("failing_poses")
     """Per spring where it fails, the task pose deciding it [m, m, rad]; null where met."""
@@ -609,7 +609,7 @@ class ReportHeader(ReportModel):
     name: str
     """The spec's name."""
     architecture: str
-    """The robot's architecture: 3-PRR, 3-RRR or 3-RPR."""
+    """The robot's architecture: 3-PRR, 3-RRR, 3-RPR or 2-RRR (the five-bar)."""
     effort_unit: Literal["N", "N m"]
     """The unit of an actuator effort, of epsilon and of the margins: N (a force) for prismatic
     actuators, N m (a torque) for revolute ones."""

@@ -221,7 +221,7 @@ class BoundaryCheck(ReportModel):
     """Per actuator, the minimum worst-case effort over the boundary alone [effort_unit]."""
     area_min_actuator_force: Vector3 = read("area_min_force")
     """The same over the whole area, grid and boundary [effort_unit]."""
-    boundary_finds_worst: tuple[bool, bool, bool]
+    boundary_finds_worst: Annotated[tuple[bool, ...], Field(min_length=2, max_length=3)]
     """Per actuator, the boundary's minimum equals the area's (within 1e-9 relative)."""
     assumption_holds: bool
     """boundary_finds_worst for every actuator."""

@@ -1,0 +1,263 @@
+"""Issue 22 item 8: the five-bar (2-RRR) through the command line, end to end, on the bundled
+``specs/five-bar.yaml``: solve -> check round trip (sampled verdict), Monte Carlo against the
+closed form, statics and the 2 x 2 stiffness (against a finite-difference Hessian of the
+elastic energy), every report's tables of two rows, and bad input (exit 2, one line naming the
+field)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+import yaml
+from typer.testing import CliRunner
+
+from preloadcli.analysis import robot_of
+from preloadcli.cli import app
+from preloadcli.core.robot import kinematics
+from preloadcli.spec import spec_from_dict
+from tests.conftest import SPECS
+
+runner = CliRunner()
+FIVE_BAR = SPECS / "five-bar.yaml"
+EPSILON = 0.02  # the bundled spec's actuators.epsilon [N m]
+
+
+def _data() -> dict[str, Any]:
+    return yaml.safe_load(FIVE_BAR.read_text(encoding="utf-8"))
+
+
+def _json(*args: str) -> tuple[int, dict[str, Any], str]:
+    result = runner.invoke(app, [*args, "--format", "json"])
+    document = json.loads(result.stdout) if result.stdout.strip() else {}
+    return result.exit_code, document, result.stderr
+
+
+@pytest.fixture(scope="module")
+def solved(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, dict[str, Any]]:
+    """The bundled five-bar's sampled robust solve, written as JSON."""
+    report = tmp_path_factory.mktemp("five-bar") / "solve.json"
+    result = runner.invoke(app, ["solve", str(FIVE_BAR), "--no-certify", "-o", str(report)])
+    assert result.exit_code == 0, result.stderr
+    return report, json.loads(report.read_text(encoding="utf-8"))
+
+
+def test_the_solve_gives_a_preload_per_elbow_and_poses_without_orientation(
+    solved: tuple[Path, dict[str, Any]],
+) -> None:
+    """Two springs (at the elbows), two actuators of torques [N m], poses [x, y] and worst
+    forces [fx, fy] [N] within the spec's force_bound of 2 N."""
+    _, report = solved
+    assert report["architecture"] == "2-RRR" and report["effort_unit"] == "N m"
+    assert len(report["preloads"]) == 2 and len(report["spring_stiffness"]) == 2
+    assert len(report["home_pose"]) == 2 and len(report["min_actuator_force"]) == 2
+    assert all(len(pose) == 2 for pose in report["worst_pose"])
+    assert all(len(force) == 2 for force in report["worst_wrench"])
+    assert max(float(np.hypot(*force)) for force in report["worst_wrench"]) == pytest.approx(2.0)
+    assert report["passed"] and report["robust"]["constraints"] == 2 * 360
+
+
+def test_the_solved_design_passes_check_with_margins_of_at_least_minus_epsilon(
+    solved: tuple[Path, dict[str, Any]],
+) -> None:
+    """solve -> check --preloads REPORT: exit 0, every actuator's least torque >= -epsilon
+    (the robust solve's optimum binds at -epsilon: it is not far above it either)."""
+    path, report = solved
+    code, checked, stderr = _json("check", str(FIVE_BAR), "--no-certify", "--preloads", str(path))
+    assert code == 0, stderr
+    least = np.array(checked["min_actuator_force"])
+    assert least.shape == (2,) and np.all(least >= -EPSILON - 1e-9)
+    assert np.min(least) < -EPSILON + 1e-3  # the optimum binds
+    assert checked["preloads"] == report["preloads"]
+
+
+def test_monte_carlo_never_finds_a_torque_below_the_closed_form(
+    solved: tuple[Path, dict[str, Any]],
+) -> None:
+    """400 sampled forces on the boundary of the 2 N disk at every pose (an independent
+    computation of the efforts): never below the closed-form worst case, and close to it."""
+    path, _ = solved
+    code, checked, stderr = _json(
+        "check", str(FIVE_BAR), "--no-certify", "--preloads", str(path), "--monte-carlo", "400"
+    )
+    assert code == 0, stderr
+    sampled = np.array(checked["monte_carlo"]["lowest_actuator_force"])
+    closed = np.array(checked["min_actuator_force"])
+    assert checked["monte_carlo"]["sound"]
+    assert np.all(sampled >= closed - 1e-9) and np.all(sampled - closed < 1e-3)
+    assert all(len(force) == 2 for force in checked["monte_carlo"]["lowest_wrench"])
+
+
+def test_the_printed_preloads_pass_check_as_text(solved: tuple[Path, dict[str, Any]]) -> None:
+    """The Markdown design table has one row per spring (two), no third; its printed preloads
+    given back as ``--preloads T1,T2`` pass."""
+    result = runner.invoke(app, ["solve", str(FIVE_BAR), "--no-certify", "-f", "markdown"])
+    assert result.exit_code == 0, result.stderr
+    design = result.stdout.split("## Design", 1)[1].split("\n## ", 1)[0]
+    rows = [line.split("|")[1:3] for line in design.splitlines() if line.startswith("| ")][1:]
+    assert [spring.strip() for spring, _ in rows] == ["1", "2"]
+    printed = ",".join(value.strip() for _, value in rows)
+    checked = runner.invoke(app, ["check", str(FIVE_BAR), "--no-certify", "--preloads", printed])
+    assert checked.exit_code == 0, checked.stderr
+
+
+def test_text_and_markdown_reports_have_no_orientation_column() -> None:
+    """No pose in any report is printed with an angle, and every wrench header is [N, N]."""
+    for command in ("solve", "statics", "stiffness"):
+        for fmt in ("text", "markdown"):
+            args = [command, str(FIVE_BAR), "-f", fmt]
+            result = runner.invoke(app, args + (["--no-certify"] if command == "solve" else []))
+            assert result.exit_code == 0, (command, fmt, result.stderr)
+            assert " deg)" not in result.stdout and "N, N, N m" not in result.stdout
+
+
+def test_statics_maps_forces_in_the_plane() -> None:
+    """J^T maps the two motor torques [N m] to a force [N, N]: 2 singular values per pose."""
+    code, report, stderr = _json("statics", str(FIVE_BAR))
+    assert code == 0, stderr
+    assert report["actuator_map"]["unit"] == "J^T: actuator efforts [N m] to [N, N]"
+    assert np.array(report["actuator_map"]["singular_values"]).shape == (360, 2)
+    assert np.array(report["poses"]).shape == (360, 2)
+
+
+def test_the_stiffness_is_the_hessian_of_the_elastic_energy() -> None:
+    """K_flex (Eq. 37) at the first pose against a central-difference Hessian of the energy
+    1/2 K_P |q - q0|^2 + 1/2 K_S |psi - psi0|^2 over x, y, with q and psi from the inverse
+    kinematics alone (an independent computation, not the Jacobians). K~ and the SPIs, which
+    need a platform's three vertices, are left out (null) and the report says so."""
+    code, report, stderr = _json("stiffness", str(FIVE_BAR))
+    assert code == 0, stderr
+    k_flex = np.array(report["k_flex"])
+    assert k_flex.shape == (360, 2, 2)
+    assert report["spi"] is None and report["k_tilde_with"] is None and report["vertex_map"] is None
+    assert any("SPI 1-4" in note and "null" in note for note in report["notes"])
+    spec = spec_from_dict(_data()).spec
+    robot = robot_of(spec)
+    pose = np.array(report["poses"][0])
+    base = kinematics(robot, pose[None])
+    kp, ks = np.array(report["actuator_stiffness"]), np.array(report["spring_stiffness"])
+
+    def energy(x: np.ndarray) -> float:
+        kin = kinematics(robot, x[None])
+        dq, dpsi = kin.q[0] - base.q[0], kin.psi[0] - base.psi[0]
+        return 0.5 * float(kp @ dq**2 + ks @ dpsi**2)
+
+    h = 1e-5
+    hessian = np.zeros((2, 2))
+    for a in range(2):
+        for b in range(2):
+            da, db = np.eye(2)[a] * h, np.eye(2)[b] * h
+            hessian[a, b] = (
+                energy(pose + da + db)
+                - energy(pose + da - db)
+                - energy(pose - da + db)
+                + energy(pose - da - db)
+            ) / (4 * h * h)
+    np.testing.assert_allclose(k_flex[0], hessian, rtol=1e-4)
+
+
+def test_the_figures_draw_two_legs(tmp_path: Path) -> None:
+    """--plot draws the five-bar and its efforts (matplotlib), and no SPI figure."""
+    pytest.importorskip("matplotlib")
+    for command in ("solve", "stiffness"):
+        args = [command, str(FIVE_BAR), "--plot", str(tmp_path), "-o", str(tmp_path / "r.txt")]
+        result = runner.invoke(app, args + (["--no-certify"] if command == "solve" else []))
+        assert result.exit_code == 0, result.stderr
+    names = sorted(path.stem for path in tmp_path.glob("*.png"))
+    assert names == ["solve-forces", "solve-robot", "stiffness-ellipses", "stiffness-robot"]
+
+
+def _bad(tmp_path: Path, data: dict[str, Any], *args: str) -> str:
+    """Solve a changed spec: exit 2 and the one line it says (no traceback)."""
+    path = tmp_path / "five-bar.yaml"
+    path.write_text(yaml.safe_dump(data), encoding="utf-8")
+    result = runner.invoke(app, ["solve", str(path), *(args or ("--no-certify",))])
+    assert result.exit_code == 2, (result.stdout, result.stderr)
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and "Traceback" not in result.stderr
+    return lines[0]
+
+
+def test_a_pose_out_of_reach_names_the_pose_and_the_leg(tmp_path: Path) -> None:
+    data = _data()
+    data["task"]["path"]["circle"]["radius"] = "80 mm"
+    line = _bad(tmp_path, data)
+    assert "task pose 8 of 360 at [79.404 mm, 139.750 mm]: leg 1 cannot reach it" in line
+    assert "the end effector is 190.461 mm from its base joint" in line
+
+
+def test_an_orientation_is_refused(tmp_path: Path) -> None:
+    data = _data()
+    data["task"]["path"]["orientation"] = "5 deg"
+    line = _bad(tmp_path, data)
+    assert "task.path.orientation: a 2-RRR's end effector is a point: it has no orientation" in line
+
+
+def test_a_home_pose_with_an_angle_is_refused(tmp_path: Path) -> None:
+    data = _data()
+    data["task"]["home_pose"] = ["0 mm", "130 mm", "0 deg"]
+    assert "task.home_pose: must have exactly 2 items, got 3" in _bad(tmp_path, data)
+
+
+def test_a_moment_in_the_wrench_set_is_refused(tmp_path: Path) -> None:
+    data = _data()
+    data["wrench"]["moment_bound"] = "0.1 N*m"
+    line = _bad(tmp_path, data)
+    assert "wrench.moment_bound: a 2-RRR's end effector is a point: its wrench is a force" in line
+    data["wrench"] = {"box": ["1 N", "1 N", "0.1 N*m"]}
+    assert "wrench.box: must have exactly 2 items, got 3" in _bad(tmp_path, data)
+
+
+def test_three_stiffnesses_for_two_springs_are_refused(tmp_path: Path) -> None:
+    data = _data()
+    data["springs"]["stiffness"] = ["0.5 N*m/rad"] * 3
+    line = _bad(tmp_path, data)
+    assert "springs.stiffness: must have exactly 2 items, got 3 (or give one value)" in line
+
+
+def test_the_certifier_and_the_paper_method_refuse_a_five_bar(tmp_path: Path) -> None:
+    """The certified solve and the paper's method (a 3 x 3 J_psi_q) take 3-DOF robots so far:
+    one line each, naming the robot; a norm-bound wrench set does not change that."""
+    line = _bad(tmp_path, _data(), "--certify")
+    assert "robot.architecture: the certifier takes 3-DOF robots so far" in line
+    data = _data()
+    data["wrench"] = {"norm_bound": 2.0}
+    line = _bad(tmp_path, data, "--no-certify", "--method", "paper")
+    assert "method paper: the paper's method takes 3-DOF robots so far" in line
+
+
+def test_a_five_bar_report_does_not_check_a_three_dof_design(
+    solved: tuple[Path, dict[str, Any]],
+) -> None:
+    """A five-bar's two preloads given to a 3-RRR spec: exit 2, one line naming the report."""
+    path, _ = solved
+    result = runner.invoke(
+        app, ["check", str(SPECS / "3rrr.yaml"), "--no-certify", "--preloads", str(path)]
+    )
+    assert result.exit_code == 2
+    assert "2 preloads, the spec's 3-RRR has 3 springs" in result.stderr.strip()
+
+
+def test_a_helical_spring_part_per_elbow(tmp_path: Path) -> None:
+    """Real parts: one helical torsion spring for both elbows (its rate from the part), or a
+    list of two; the part table has two rows and the design passes its check."""
+    part = {"wire": "1.8 mm", "coil_diameter": "12 mm", "body_turns": 6, "legs": "30 mm"}
+    for parts in (dict(part, arbor="8 mm"), [dict(part, arbor="8 mm")] * 2):
+        data = _data()
+        data["springs"] = {
+            "location": "elbow",
+            "kind": "helical_torsion",
+            "material": "music_wire",
+            "part": parts,
+        }
+        path = tmp_path / "parts.yaml"
+        path.write_text(yaml.safe_dump(data), encoding="utf-8")
+        code, report, stderr = _json("solve", str(path), "--no-certify")
+        assert code == 0, stderr
+        springs = report["limits"]["springs"]
+        assert len(report["spring_stiffness"]) == 2 and len(springs["max_stress"]) == 2
+        assert all(len(item["met"]) == 2 and all(item["met"]) for item in springs["limits"])
+        assert report["spring_stiffness"][0] == pytest.approx(0.418521, rel=1e-5)
