@@ -92,6 +92,14 @@ def in_robot_dimension(spec: Spec, task: tasks.TaskPoses) -> tasks.TaskPoses:
     dof = pose_dimension(spec)
     if task.poses.shape[-1] == dof:
         return task
+    turned = np.flatnonzero(task.poses[:, dof:].any(axis=-1))
+    if turned.size:  # only a CSV path states an orientation per pose
+        name = ARCHITECTURES[spec.robot.architecture].name
+        raise SpecError(
+            f"task.path.csv: row {int(turned[0]) + 1} has an orientation "
+            f"{np.rad2deg(task.poses[turned[0], dof]):g} deg; a {name}'s end effector is a "
+            "point: leave the theta column out (or 0)"
+        )
     return dataclasses.replace(task, poses=task.poses[:, :dof])
 
 

@@ -154,13 +154,21 @@ def _default_scan_region(spec: Spec) -> tuple[Region, str]:
     )
     radius = float(
         np.max(np.linalg.norm(bases - centre, axis=-1))
-        + max(float(np.hypot(*leg.anchor)) for leg in legs)
+        + max(float(np.hypot(*getattr(leg, "anchor", (0.0, 0.0)))) for leg in legs)
         + reach
     )
     return (
         Disk(center=(float(centre[0]), float(centre[1])), radius=radius),
         f"a disk of radius {radius * 1e3:g} mm about the legs' base points",
     )
+
+
+def _scan_poses(spec: Spec, points: FloatArray, orientation: float) -> FloatArray:
+    """Poses at positions ``points`` ``(K, 2)`` [m] and ``orientation`` [rad]; the positions
+    themselves for a robot without orientation."""
+    if not ARCHITECTURES[spec.robot.architecture].oriented:
+        return points
+    return np.column_stack([points, np.full(len(points), orientation)])
 
 
 def _bisect_det(
@@ -171,10 +179,9 @@ def _bisect_det(
     robot = robot_of(spec)
 
     def sign(points: FloatArray) -> FloatArray:
-        poses = np.column_stack([points, np.full(len(points), orientation)])
-        j = kinematics(robot, poses).j
+        j = kinematics(robot, _scan_poses(spec, points, orientation)).j
         finite = np.all(np.isfinite(j), axis=(-1, -2))
-        det = np.linalg.det(np.where(finite[:, None, None], j, np.eye(3)))
+        det = np.linalg.det(np.where(finite[:, None, None], j, np.eye(j.shape[-1])))
         return np.where(finite, np.sign(det), np.nan)  # NaN: a leg does not reach
 
     low, high = starts.copy(), ends.copy()
@@ -264,7 +271,7 @@ def nearest_singularity(
     )
     points = np.column_stack([gx.ravel(), gy.ravel()])
     inside = tasks.points_in_region(region, points)
-    poses = np.column_stack([points, np.full(len(points), orientation)])
+    poses = _scan_poses(spec, points, orientation)
     kin = kinematics(robot_of(spec), poses)
     ok = inside & np.all(kin.reach > 0.0, axis=-1) & np.all(np.isfinite(kin.j), axis=(-1, -2))
     for leg, stroke in enumerate(strokes_of(spec)):
@@ -296,7 +303,7 @@ def nearest_singularity(
             else 0.5 * (np.asarray(low) + np.asarray(high))
         )
         closest = singular_points[np.argmin(np.linalg.norm(singular_points - reference, axis=-1))]
-        pose = np.array([closest[0], closest[1], orientation])
+        pose = _scan_poses(spec, closest[None], orientation)[0]
         sigma = singular_values(np.swapaxes(kinematics(robot_of(spec), pose[None]).j, -1, -2))[0]
     else:
         sigma_all = singular_values(np.swapaxes(kin.j[ok], -1, -2))
@@ -561,7 +568,8 @@ def statics_study(
         ratio = springs.manipulability / actuators.manipulability  # Fig. 6(a)
     singularity = None
     if locate_singularity:
-        theta = float(home_pose[2]) if singularity_orientation is None else singularity_orientation
+        theta = float(home_pose[2]) if home_pose.size > 2 else 0.0  # none: a point
+        theta = theta if singularity_orientation is None else singularity_orientation
         singularity = nearest_singularity(spec, None, singularity_resolution, theta, near=home_pose)
     return StaticsResult(
         name=spec.name,

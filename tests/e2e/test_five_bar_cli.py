@@ -115,12 +115,17 @@ def test_text_and_markdown_reports_have_no_orientation_column() -> None:
 
 
 def test_statics_maps_forces_in_the_plane() -> None:
-    """J^T maps the two motor torques [N m] to a force [N, N]: 2 singular values per pose."""
-    code, report, stderr = _json("statics", str(FIVE_BAR))
+    """J^T maps the two motor torques [N m] to a force [N, N]: 2 singular values per pose; the
+    singularity scan runs over positions."""
+    code, report, stderr = _json("statics", str(FIVE_BAR), "--locate-singularity")
     assert code == 0, stderr
     assert report["actuator_map"]["unit"] == "J^T: actuator efforts [N m] to [N, N]"
     assert np.array(report["actuator_map"]["singular_values"]).shape == (360, 2)
     assert np.array(report["poses"]).shape == (360, 2)
+    # the scan of the reachable positions finds a direct singularity (det J = 0) at a position
+    found = report["nearest_singularity"]
+    assert found["crossings"] > 0 and len(found["pose"]) == 2
+    assert found["found"] and found["smallest_singular_value"] < 1e-9
 
 
 def test_the_stiffness_is_the_hessian_of_the_elastic_energy() -> None:
@@ -194,6 +199,17 @@ def test_an_orientation_is_refused(tmp_path: Path) -> None:
     data["task"]["path"]["orientation"] = "5 deg"
     line = _bad(tmp_path, data)
     assert "task.path.orientation: a 2-RRR's end effector is a point: it has no orientation" in line
+
+
+def test_a_csv_row_with_an_angle_is_refused(tmp_path: Path) -> None:
+    """A CSV path's theta column must be 0 for a robot without orientation (not dropped)."""
+    (tmp_path / "path.csv").write_text("x [mm], y [mm], theta [deg]\n0, 130, 0\n5, 130, 2\n")
+    data = _data()
+    data["task"] = {"path": {"csv": "path.csv"}}
+    line = _bad(tmp_path, data)
+    assert "task.path.csv: row 2 has an orientation 2 deg; a 2-RRR's end effector is a point" in (
+        line
+    )
 
 
 def test_a_home_pose_with_an_angle_is_refused(tmp_path: Path) -> None:
