@@ -112,9 +112,9 @@ class DesignOutcome:
     passed: bool
     failure: DesignFailure | None
     message: str
-    preloads: tuple[float, float, float] | None = None
-    assembly_angles: tuple[float, float, float] | None = None
-    home_pose: tuple[float, float, float] | None = None
+    preloads: tuple[float, ...] | None = None
+    assembly_angles: tuple[float, ...] | None = None
+    home_pose: tuple[float, ...] | None = None
     energy: float | None = None
     max_preload: float | None = None
     preload_sum: float | None = None
@@ -147,9 +147,9 @@ def solver_objective(objective: DesignObjective | None) -> Objective | None:
     return Objective(objective.value)
 
 
-def _triple(values: Any) -> tuple[float, float, float]:
-    first, second, third = (float(v) for v in values)
-    return (first, second, third)
+def _triple(values: Any) -> tuple[float, ...]:
+    """One float per spring or pose coordinate (three, or a five-bar's two or one)."""
+    return tuple(float(v) for v in values)
 
 
 def _failed(failure: DesignFailure, message: str) -> DesignOutcome:

@@ -90,7 +90,7 @@ class SpecOutcome:
     exit_code: int
     message: str
     name: str = ""
-    preloads: tuple[float, float, float] | None = None
+    preloads: tuple[float, ...] | None = None
     min_margin: float | None = None
     effort_unit: str | None = None
     seconds: float = 0.0
@@ -332,7 +332,6 @@ def run_spec(path: str, mode: BatchMode, certify: bool = True) -> SpecOutcome:
         message += ", certified over the continuous task"
     elif result.certification is not None:  # a batch has no certificate to see: its outcome
         message += f" (certificate: {result.certification.certificate.status})"
-    p1, p2, p3 = (float(v) for v in result.preloads)
     return SpecOutcome(
         path=path,
         mode=chosen,
@@ -340,7 +339,7 @@ def run_spec(path: str, mode: BatchMode, certify: bool = True) -> SpecOutcome:
         exit_code=verdict.exit_code,
         message=message,
         name=name,
-        preloads=(p1, p2, p3),
+        preloads=tuple(float(v) for v in result.preloads),  # one per spring
         min_margin=verdict.min_margin_with_cases,
         effort_unit=unit,
         seconds=time.perf_counter() - start,

@@ -277,3 +277,24 @@ def test_a_helical_spring_part_per_elbow(tmp_path: Path) -> None:
         assert len(report["spring_stiffness"]) == 2 and len(springs["max_stress"]) == 2
         assert all(len(item["met"]) == 2 and all(item["met"]) for item in springs["limits"])
         assert report["spring_stiffness"][0] == pytest.approx(0.418521, rel=1e-5)
+
+
+def test_batch_and_sweep_run_the_five_bar(tmp_path: Path) -> None:
+    """A batch's row and a sweep's designs have two preloads; the sweep's CSV leaves the third
+    preload and the home pose's angle empty."""
+    summary = tmp_path / "batch.json"
+    args = ["batch", str(FIVE_BAR), "--no-certify", "--json", str(summary)]
+    result = runner.invoke(app, args)
+    assert result.exit_code == 0, result.stderr
+    (row,) = json.loads(summary.read_text())["specs"]
+    assert len(row["preloads"]) == 2
+    table = tmp_path / "sweep.csv"
+    args = ["sweep", str(FIVE_BAR), "--vary", "springs.stiffness=0.4,0.6", "--no-certify"]
+    result = runner.invoke(app, [*args, "-o", str(table)])
+    assert result.exit_code == 0, result.stderr
+    header, *rows = [line.split(",") for line in table.read_text().splitlines()]
+    assert len(rows) == 2
+    for row in rows:
+        cells = dict(zip(header, row, strict=False))
+        assert cells["passed"] == "true" and cells["preload_3"] == "" and cells["home_theta"] == ""
+        assert float(cells["preload_1"]) > 0 and float(cells["home_y"]) == pytest.approx(0.13)
