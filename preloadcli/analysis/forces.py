@@ -82,7 +82,7 @@ def path_forces(result: CheckResult) -> PathForces:
     robot = robot_of(spec)
     evaluation = result.evaluation
     poses = evaluation.poses
-    torques = np.empty_like(poses)
+    torques = np.empty((poses.shape[0], np.size(result.stiffness)))  # one column per spring
     previous: FloatArray | None = None
     for start in range(0, poses.shape[0], CHUNK_POSES):
         chunk = poses[start : start + CHUNK_POSES]
@@ -97,7 +97,7 @@ def path_forces(result: CheckResult) -> PathForces:
     return PathForces(
         poses=poses,
         forces=evaluation.forces,
-        case_wrenches=np.array([case.wrench for case in cases]).reshape(-1, 3),
+        case_wrenches=np.array([case.wrench for case in cases]).reshape(-1, poses.shape[1]),
         case_forces=np.array([case.forces for case in cases]).reshape(-1, *poses.shape),
         spring_torques=torques,
         effort_unit=robot.architecture.effort_unit,

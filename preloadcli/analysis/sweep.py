@@ -34,6 +34,7 @@ from preloadcli.core.robot import FloatArray
 from preloadcli.errors import InfeasibleError, SpecError
 from preloadcli.spec import Circle, LoadedSpec, OrientationRange, Task
 from preloadcli.spec import Path as PathModel
+from preloadcli.spec.models import shape_of
 
 #: Radius step of the sweep [m]: 2 mm, the paper's Table 3.
 RADIUS_STEP = 2e-3
@@ -76,6 +77,8 @@ class RadiusSweep:
     preloads: FloatArray
     failures: tuple[str, ...] = field(default=())
     orientation_samples: int = 1
+    oriented: bool = True
+    """Whether the robot has an orientation (the five-bar has none: its circles have no angle)."""
 
 
 def sweep_radii(radius: float, step: float = RADIUS_STEP) -> FloatArray:
@@ -143,7 +146,8 @@ def radius_sweep(
     orientations = every[picked.astype(int)]
     ranged = isinstance(workspace.orientation, OrientationRange)
     chosen = np.asarray(sweep_radii(disk.radius) if radii is None else radii, dtype=np.float64)
-    preloads = np.full((orientations.size, chosen.size, 3), np.nan)
+    springs = shape_of(spec).springs  # three, or a five-bar's two (or one)
+    preloads = np.full((orientations.size, chosen.size, springs), np.nan)
     failures = []
     total = orientations.size * chosen.size
     for turn, theta in enumerate(orientations):
@@ -176,4 +180,5 @@ def radius_sweep(
         preloads=preloads,
         failures=tuple(failures),
         orientation_samples=int(every.size),
+        oriented=shape_of(spec).oriented,
     )

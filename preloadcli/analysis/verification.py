@@ -433,9 +433,9 @@ class GridMargins:
         return self.poses[:, 1]
 
     @property
-    def theta(self) -> FloatArray:
-        """Grid pose orientation [rad]."""
-        return self.poses[:, 2]
+    def theta(self) -> FloatArray | None:
+        """Grid pose orientation [rad]; None for a robot without orientation."""
+        return self.poses[:, 2] if self.poses.shape[1] > 2 else None
 
 
 def sample_wrench_surface(

@@ -28,21 +28,21 @@ def margin_map_table(result: CheckResult) -> NumericTable:
     margins = result.grid_margins
     grid, forces, margin = margins.poses, margins.forces, margins.margin
     unit = result.effort_unit
+    oriented = grid.shape[1] == 3  # a robot without orientation: no theta column
+    angle = [np.rad2deg(grid[:, 2])] if oriented else []
     return NumericTable(
         header=(
             "x [mm]",
             "y [mm]",
-            "theta [deg]",
-            *(f"force_{i} [{unit}]" for i in (1, 2, 3)),
+            *(("theta [deg]",) if oriented else ()),
+            *(f"force_{i + 1} [{unit}]" for i in range(forces.shape[1])),
             f"margin [{unit}]",
         ),
-        rows=np.column_stack(
-            [grid[:, 0] * 1e3, grid[:, 1] * 1e3, np.rad2deg(grid[:, 2]), forces, margin]
-        ),
+        rows=np.column_stack([grid[:, 0] * 1e3, grid[:, 1] * 1e3, *angle, forces, margin]),
         arrays={
             "x": grid[:, 0],
             "y": grid[:, 1],
-            "theta": grid[:, 2],
+            **({"theta": grid[:, 2]} if oriented else {}),
             "forces": forces,
             "margin": margin,
             "limiting_actuator": margins.limiting_actuator.astype(np.int8),
@@ -62,12 +62,15 @@ def path_forces_table(forces: PathForces) -> NumericTable:
     """
     unit = forces.effort_unit
     poses = forces.poses
-    header = ["x [mm]", "y [mm]", "theta [deg]"]
-    header += [f"force_{i} [{unit}]" for i in (1, 2, 3)]
+    oriented = poses.shape[1] == 3  # a robot without orientation: no theta column
+    actuators = range(1, forces.forces.shape[1] + 1)
+    header = ["x [mm]", "y [mm]", *(["theta [deg]"] if oriented else [])]
+    header += [f"force_{i} [{unit}]" for i in actuators]
     for case in range(forces.case_forces.shape[0]):
-        header += [f"case_{case + 1} force_{i} [{unit}]" for i in (1, 2, 3)]
-    header += [f"spring_torque_{i} [N m]" for i in (1, 2, 3)]
-    columns = [poses[:, 0] * 1e3, poses[:, 1] * 1e3, np.rad2deg(poses[:, 2]), forces.forces]
+        header += [f"case_{case + 1} force_{i} [{unit}]" for i in actuators]
+    header += [f"spring_torque_{i + 1} [N m]" for i in range(forces.spring_torques.shape[1])]
+    angle = [np.rad2deg(poses[:, 2])] if oriented else []
+    columns = [poses[:, 0] * 1e3, poses[:, 1] * 1e3, *angle, forces.forces]
     columns += list(forces.case_forces)
     columns.append(forces.spring_torques)
     return NumericTable(

@@ -298,3 +298,37 @@ def test_batch_and_sweep_run_the_five_bar(tmp_path: Path) -> None:
         cells = dict(zip(header, row, strict=False))
         assert cells["passed"] == "true" and cells["preload_3"] == "" and cells["home_theta"] == ""
         assert float(cells["preload_1"]) > 0 and float(cells["home_y"]) == pytest.approx(0.13)
+
+
+def test_a_workspace_of_positions(tmp_path: Path) -> None:
+    """A disk of positions: solve and check it, its margin map (CSV and JSON) without an
+    orientation column, the path-forces table of the bundled circle likewise, and the
+    workspace figures (margin map, preload against radius)."""
+    data = _data()
+    disk = {"center": ["0 mm", "130 mm"], "radius": "10 mm"}
+    data["task"] = {"workspace": {"disk": disk, "resolution": "2 mm"}}
+    spec = tmp_path / "disk.yaml"
+    spec.write_text(yaml.safe_dump(data), encoding="utf-8")
+    solved = tmp_path / "solve.json"
+    result = runner.invoke(app, ["solve", str(spec), "--no-certify", "-o", str(solved)])
+    assert result.exit_code == 0, result.stderr
+    table = tmp_path / "map.csv"
+    code, checked, stderr = _json(
+        "check", str(spec), "--no-certify", "--preloads", str(solved), "--map", str(table)
+    )
+    assert code == 0, stderr
+    assert checked["margin_map"]["theta"] is None and len(checked["margin_map"]["x"]) > 50
+    header = table.read_text().splitlines()[0]
+    assert header == "x [mm],y [mm],force_1 [N m],force_2 [N m],margin [N m]"
+    forces = tmp_path / "forces.csv"
+    args = ["check", str(FIVE_BAR), "--no-certify", "--preloads", str(solved)]
+    result = runner.invoke(app, [*args, "--forces", str(forces)])
+    assert result.exit_code in (0, 1), result.stderr  # the disk's design on the circle
+    assert forces.read_text().splitlines()[0] == (
+        "x [mm],y [mm],force_1 [N m],force_2 [N m],spring_torque_1 [N m],spring_torque_2 [N m]"
+    )
+    pytest.importorskip("matplotlib")
+    folder = tmp_path / "figures"
+    result = runner.invoke(app, ["solve", str(spec), "--no-certify", "--plot", str(folder)])
+    assert result.exit_code == 0, result.stderr
+    assert {"solve-margin-map", "solve-preload-vs-radius"} <= {p.stem for p in folder.iterdir()}

@@ -234,8 +234,8 @@ class MarginMap(ReportModel):
     """Grid pose x [m]."""
     y: Annotated[list[float], ARRAYS]
     """Grid pose y [m]."""
-    theta: Annotated[list[float], ARRAYS]
-    """Grid pose orientation [rad]."""
+    theta: Annotated[list[float], ARRAYS] | None
+    """Grid pose orientation [rad]; null for a robot without orientation (the five-bar)."""
     margin: Annotated[list[float], ARRAYS]
     """The smallest worst-case actuator effort there, plus epsilon [effort_unit]."""
     limiting_actuator: Annotated[list[int], ARRAYS]

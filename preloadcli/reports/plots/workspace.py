@@ -120,7 +120,9 @@ def margin_map_figure(
         interpolation="nearest",
     )
     worst_actuator = int(np.argmin(evaluation.min_actuator_force))
-    worst = evaluation.worst_pose[worst_actuator] * np.array([1e3, 1e3, 1.0])
+    worst = evaluation.worst_pose[worst_actuator][:2] * 1e3
+    # the orientation, where the robot has one
+    angle = "".join(f", {np.rad2deg(t):.1f} deg" for t in evaluation.worst_pose[worst_actuator][2:])
     worst_margin = float(evaluation.min_actuator_force[worst_actuator] + evaluation.epsilon)
     outline = boundary_poses(spec)[0][:, :2] * 1e3
     outline = np.vstack([outline, outline[:1]])
@@ -142,7 +144,7 @@ def margin_map_figure(
     right.set_title("limiting actuator (smallest force)", fontsize=10)
     handles: list[Any] = [
         Patch(color=color, label=f"actuator {i + 1}")
-        for i, (_, color) in enumerate(ACTUATOR_STYLES)
+        for i, (_, color) in enumerate(ACTUATOR_STYLES[: len(evaluation.min_actuator_force)])
     ]
     if crosses:
         handles.append(Line2D([], [], color="k", linewidth=1.5, label="margin 0: backlash onset"))
@@ -156,7 +158,7 @@ def margin_map_figure(
             markeredgecolor="k",
             linestyle="none",
             label=f"worst pose: actuator {worst_actuator + 1}, margin {worst_margin:.3g} N at "
-            f"({worst[0]:.2f} mm, {worst[1]:.2f} mm, {np.rad2deg(worst[2]):.1f} deg)",
+            f"({worst[0]:.2f} mm, {worst[1]:.2f} mm{angle})",
         )
     )
     figure.legend(handles=handles, loc="outside lower center", ncols=3, fontsize=9)
@@ -370,9 +372,10 @@ def preload_sweep_figure(
     radii = sweep.radii * 1e3
     cx, cy = (1e3 * c for c in sweep.center)
     thetas = np.rad2deg(sweep.orientations)
+    springs = sweep.preloads.shape[-1]  # three, or a five-bar's two (or one)
     if thetas.size == 1:
         ax = figure.subplots()
-        for i, (style, color) in enumerate(ACTUATOR_STYLES):
+        for i, (style, color) in enumerate(ACTUATOR_STYLES[:springs]):
             ax.plot(
                 radii,
                 sweep.preloads[0, :, i],
@@ -387,8 +390,9 @@ def preload_sweep_figure(
         ax.set_xticks(radii)
         ax.grid(True, linewidth=0.4, alpha=0.5)
         ax.set_title(
-            f"circles about ({cx:g} mm, {cy:g} mm) at {thetas[0]:g} deg, "
-            "each solved as a path, springs mounted at its start",
+            f"circles about ({cx:g} mm, {cy:g} mm)"
+            + (f" at {thetas[0]:g} deg" if sweep.oriented else "")
+            + ", each solved as a path, springs mounted at its start",
             fontsize=10,
             loc="left",
         )
@@ -399,7 +403,7 @@ def preload_sweep_figure(
 
         norm = Normalize(float(thetas.min()), float(thetas.max()))
         colours = ScalarMappable(norm=norm, cmap="viridis")
-        panels = figure.subplots(1, 3, sharey=True)
+        panels = figure.subplots(1, springs, sharey=True, squeeze=False)[0]
         for i, ax in enumerate(panels):
             for k, theta in enumerate(thetas):
                 ax.plot(
