@@ -168,13 +168,14 @@ def solve(
     return solve_report(result)
 
 
-def _triple(value: object, parameter: str, what: str) -> Any:
-    """Three finite numbers as an array; OptionError naming ``parameter`` otherwise."""
+def _triple(value: object, parameter: str, what: str, count: int = 3) -> Any:
+    """``count`` (three, or a five-bar's two or one) finite numbers as an array; OptionError
+    naming ``parameter`` otherwise."""
     try:
         array = np.asarray(value, dtype=np.float64)
     except (TypeError, ValueError):
         array = np.zeros(0)
-    if array.shape != (3,) or not np.all(np.isfinite(array)):
+    if array.shape != (count,) or not np.all(np.isfinite(array)):
         raise OptionError(parameter, value, f"must be {what}")
     return array
 
@@ -237,13 +238,23 @@ def check(
     """
     from preloadcli import analysis
     from preloadcli.reports.convert import check_report
+    from preloadcli.spec.models import shape_of
 
     design = None
-    if preloads is not None:
+    shape = shape_of(spec.spec)
+    if preloads is not None and shape.oriented:
         design = analysis.DesignPreloads(
             _triple(preloads, "preloads", "three spring torques [N m]"),
             None if home_pose is None else _triple(home_pose, "home_pose", "[x, y, theta]"),
             "the preloads given",
+        )
+    elif preloads is not None:  # a robot without orientation (the five-bar)
+        springs = shape.springs
+        design = analysis.DesignPreloads(
+            _triple(preloads, "preloads", f"{springs} spring torque(s) [N m]", springs),
+            None if home_pose is None else _triple(home_pose, "home_pose", "[x, y]", 2),
+            "the preloads given",
+            counts=(springs, 2),
         )
     elif home_pose is not None:
         raise OptionError("home_pose", home_pose, "applies to given preloads only")

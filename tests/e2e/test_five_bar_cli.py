@@ -332,3 +332,19 @@ def test_a_workspace_of_positions(tmp_path: Path) -> None:
     result = runner.invoke(app, ["solve", str(spec), "--no-certify", "--plot", str(folder)])
     assert result.exit_code == 0, result.stderr
     assert {"solve-margin-map", "solve-preload-vs-radius"} <= {p.stem for p in folder.iterdir()}
+
+
+def test_the_python_api_checks_two_preloads(solved: tuple[Path, dict[str, Any]]) -> None:
+    """``preloadcli.check(spec, [T1, T2])`` on the five-bar: the solve's design passes; three
+    torques, or a home pose with an angle, are refused naming the parameter."""
+    import preloadcli
+    from preloadcli.errors import OptionError
+
+    _, report = solved
+    spec = preloadcli.load_spec(FIVE_BAR)
+    checked = preloadcli.check(spec, report["preloads"], certify=False)
+    assert checked.passed and len(checked.min_actuator_force) == 2
+    with pytest.raises(OptionError, match="preloads"):
+        preloadcli.check(spec, [*report["preloads"], 0.1], certify=False)
+    with pytest.raises(OptionError, match="home_pose"):
+        preloadcli.check(spec, report["preloads"], home_pose=[0.0, 0.13, 0.0], certify=False)
