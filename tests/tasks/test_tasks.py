@@ -111,7 +111,7 @@ def test_poses_are_read_only() -> None:
     with pytest.raises(ValueError):
         path.poses[0, 0] = 1.0
     with pytest.raises(ValueError, match=r"shape \(N, 3\)"):
-        TaskPoses(poses=np.zeros((3, 2)), kind="path", closed=False, description="")
+        TaskPoses(poses=np.zeros((3, 4)), kind="path", closed=False, description="")
 
 
 # --- CSV ----------------------------------------------------------------------------------------
