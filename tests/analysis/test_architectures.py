@@ -177,7 +177,7 @@ def test_epsilon_of_the_wrong_kind_is_bad_input(tmp_path: Path) -> None:
 def test_unknown_architecture_is_bad_input(tmp_path: Path) -> None:
     data = _rrr()
     data["robot"]["architecture"] = "3-PPR"
-    _bad(tmp_path, data, "robot", "3-PRR, 3-RRR or 3-RPR")
+    _bad(tmp_path, data, "robot", "3-PRR, 3-RRR, 3-RPR or 2-RRR")
 
 
 def test_unreachable_pose_names_the_leg(tmp_path: Path) -> None:
