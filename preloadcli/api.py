@@ -180,6 +180,30 @@ def _triple(value: object, parameter: str, what: str, count: int = 3) -> Any:
     return array
 
 
+def _given_design(
+    spec: LoadedSpec, preloads: Sequence[float], home_pose: Sequence[float] | None
+) -> Any:
+    """The preloads (and home pose) given to :func:`check`: three torques and ``[x, y, theta]``,
+    or a robot without orientation's one per spring (a five-bar's two or one) and ``[x, y]``."""
+    from preloadcli import analysis
+    from preloadcli.spec.models import shape_of
+
+    shape = shape_of(spec.spec)
+    if shape.oriented:
+        return analysis.DesignPreloads(
+            _triple(preloads, "preloads", "three spring torques [N m]"),
+            None if home_pose is None else _triple(home_pose, "home_pose", "[x, y, theta]"),
+            "the preloads given",
+        )
+    springs = shape.springs
+    return analysis.DesignPreloads(
+        _triple(preloads, "preloads", f"{springs} spring torque(s) [N m]", springs),
+        None if home_pose is None else _triple(home_pose, "home_pose", "[x, y]", 2),
+        "the preloads given",
+        counts=(springs, 2),
+    )
+
+
 def check(
     spec: LoadedSpec,
     preloads: Sequence[float] | None = None,
@@ -238,24 +262,10 @@ def check(
     """
     from preloadcli import analysis
     from preloadcli.reports.convert import check_report
-    from preloadcli.spec.models import shape_of
 
     design = None
-    shape = shape_of(spec.spec)
-    if preloads is not None and shape.oriented:
-        design = analysis.DesignPreloads(
-            _triple(preloads, "preloads", "three spring torques [N m]"),
-            None if home_pose is None else _triple(home_pose, "home_pose", "[x, y, theta]"),
-            "the preloads given",
-        )
-    elif preloads is not None:  # a robot without orientation (the five-bar)
-        springs = shape.springs
-        design = analysis.DesignPreloads(
-            _triple(preloads, "preloads", f"{springs} spring torque(s) [N m]", springs),
-            None if home_pose is None else _triple(home_pose, "home_pose", "[x, y]", 2),
-            "the preloads given",
-            counts=(springs, 2),
-        )
+    if preloads is not None:
+        design = _given_design(spec, preloads, home_pose)
     elif home_pose is not None:
         raise OptionError("home_pose", home_pose, "applies to given preloads only")
     result = analysis.check(
