@@ -168,15 +168,40 @@ def solve(
     return solve_report(result)
 
 
-def _triple(value: object, parameter: str, what: str) -> Any:
-    """Three finite numbers as an array; OptionError naming ``parameter`` otherwise."""
+def _triple(value: object, parameter: str, what: str, count: int = 3) -> Any:
+    """``count`` (three, or a five-bar's two or one) finite numbers as an array; OptionError
+    naming ``parameter`` otherwise."""
     try:
         array = np.asarray(value, dtype=np.float64)
     except (TypeError, ValueError):
         array = np.zeros(0)
-    if array.shape != (3,) or not np.all(np.isfinite(array)):
+    if array.shape != (count,) or not np.all(np.isfinite(array)):
         raise OptionError(parameter, value, f"must be {what}")
     return array
+
+
+def _given_design(
+    spec: LoadedSpec, preloads: Sequence[float], home_pose: Sequence[float] | None
+) -> Any:
+    """The preloads (and home pose) given to :func:`check`: three torques and ``[x, y, theta]``,
+    or a robot without orientation's one per spring (a five-bar's two or one) and ``[x, y]``."""
+    from preloadcli import analysis
+    from preloadcli.spec.models import shape_of
+
+    shape = shape_of(spec.spec)
+    if shape.oriented:
+        return analysis.DesignPreloads(
+            _triple(preloads, "preloads", "three spring torques [N m]"),
+            None if home_pose is None else _triple(home_pose, "home_pose", "[x, y, theta]"),
+            "the preloads given",
+        )
+    springs = shape.springs
+    return analysis.DesignPreloads(
+        _triple(preloads, "preloads", f"{springs} spring torque(s) [N m]", springs),
+        None if home_pose is None else _triple(home_pose, "home_pose", "[x, y]", 2),
+        "the preloads given",
+        counts=(springs, 2),
+    )
 
 
 def check(
@@ -240,11 +265,7 @@ def check(
 
     design = None
     if preloads is not None:
-        design = analysis.DesignPreloads(
-            _triple(preloads, "preloads", "three spring torques [N m]"),
-            None if home_pose is None else _triple(home_pose, "home_pose", "[x, y, theta]"),
-            "the preloads given",
-        )
+        design = _given_design(spec, preloads, home_pose)
     elif home_pose is not None:
         raise OptionError("home_pose", home_pose, "applies to given preloads only")
     result = analysis.check(

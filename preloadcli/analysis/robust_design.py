@@ -27,6 +27,7 @@ from preloadcli.analysis.model import (
     robot_of,
     task_with_boundary,
     torque_limits_of,
+    wrench_cases_of,
     wrench_set_of,
 )
 from preloadcli.analysis.motion import motion_efforts
@@ -159,7 +160,7 @@ def solve_robust(loaded: LoadedSpec, *, objective: Objective | str | None = None
     except _NotComputed as reason:
         paper_note = str(reason)
     notes = [
-        f"Robust method: the exact minimum of {goal} over {3 * len(poses)} (pose, actuator) "
+        f"Robust method: the exact minimum of {goal} over {poses.size} (pose, actuator) "
         "constraints; every admissible wrench at every pose."
     ]
     if grid_size:
@@ -210,7 +211,7 @@ def solve_robust(loaded: LoadedSpec, *, objective: Objective | str | None = None
             energy=energy(run.preloads, stiffness),
             active=tuple(active),
             active_count=len(binding),
-            constraints=3 * len(poses),
+            constraints=poses.size,  # a pose's entries: one per actuator
             paper_preloads=paper_preloads,
             paper_energy=paper_energy,
             paper_note=paper_note,
@@ -233,6 +234,19 @@ def _distinct_rows(problem: RobustProblem, poses: FloatArray, active: np.ndarray
     return [int(row) for row in rows[np.sort(first)]]
 
 
+def paper_method_needs_three(spec: Spec) -> str:
+    """Why the paper's method (Sec. 4, the 3 x 3 ``J_psi_q`` of Eqs. 22-31) does not take the
+    spec's robot so far ("" when it does: a 3-DOF robot)."""
+    robot = robot_of(spec)
+    if robot.dof == 3 and robot.spring_count == 3:
+        return ""
+    return (
+        f"the paper's method takes 3-DOF robots so far (a {robot.architecture.name} has "
+        f"{robot.dof} actuators and {robot.spring_count} spring"
+        f"{'s' * (robot.spring_count > 1)}); use method robust"
+    )
+
+
 class _NotComputed(Exception):
     """The paper comparison was not computed (why, in the message)."""
 
@@ -245,7 +259,7 @@ def _paper_comparison(
     Raises SpecError where the method does not apply, _NotComputed where the scan is too long
     (:data:`PAPER_COMPARISON_POSES`).
     """
-    reason = paper_method_refuses(spec)
+    reason = paper_method_refuses(spec) or paper_method_needs_three(spec)
     if reason:
         raise SpecError(reason)
     if len(scan) > PAPER_COMPARISON_POSES:
@@ -354,7 +368,7 @@ def _rows_builder(
 
     rows = wrench_rows(model.j, model.j_inv)
     support = wrench_set_of(spec).support(rows)
-    cases = np.asarray(spec.wrench.cases, dtype=np.float64).reshape(-1, 3)
+    cases = wrench_cases_of(spec)
     case_load = np.max(rows @ cases.T, axis=-1) if len(cases) else None  # max_c r_i . w_c
     motion = motion_efforts(spec, robot_of(spec), model.poses, rows, times=times)
     if motion is not None:  # the motion's load adds to every wrench's (docs/dynamics.md)
@@ -408,7 +422,7 @@ def _robust_path(
         psi_home,
         wrench_set_of(spec),
         spec.actuators.epsilon,
-        np.asarray(spec.wrench.cases, dtype=np.float64).reshape(-1, 3),
+        wrench_cases_of(spec),
         motion=motion_efforts(
             spec, robot_of(spec), poses, wrench_rows(model.j, model.j_inv), times=task.times
         ),
@@ -504,7 +518,7 @@ def _robust_workspace(
         )
         if not np.any(short > 0.0) and not over:
             break
-        for i in range(3):  # the poses where each actuator falls short most
+        for i in range(short.shape[1]):  # the poses where each actuator falls short most
             failing = np.flatnonzero((short[:, i] > 0.0) & ~in_sample)
             add(failing[np.argsort(-short[failing, i])[:_ADDED_POSES]])
         problem, solution, rounded = solve_sample()

@@ -27,7 +27,6 @@ from preloadcli import tasks
 from preloadcli.analysis import (
     PoseModel,
     build_model,
-    describe_pose,
     home_spring_angles,
     pose_budget,
     robot_of,
@@ -35,6 +34,7 @@ from preloadcli.analysis import (
     task_poses_of,
 )
 from preloadcli.analysis.results import OfSpec, SeriesSummary, TaskSummary, summarise
+from preloadcli.analysis.vertex_maps import vertex_transformation
 from preloadcli.core.architecture import Architecture
 from preloadcli.core.architectures import ARCHITECTURES
 from preloadcli.core.ellipses import (
@@ -51,8 +51,6 @@ from preloadcli.core.stiffness import (
     stiffness_indices,
     stiffness_with_flexures,
     stiffness_without_flexures,
-    twist_from_vertices_least_squares,
-    twist_from_vertices_paper,
 )
 from preloadcli.errors import OptionError, SpecError
 from preloadcli.spec import Disk, LoadedSpec, Polygon, Rectangle, Spec
@@ -156,13 +154,21 @@ def _default_scan_region(spec: Spec) -> tuple[Region, str]:
     )
     radius = float(
         np.max(np.linalg.norm(bases - centre, axis=-1))
-        + max(float(np.hypot(*leg.anchor)) for leg in legs)
+        + max(float(np.hypot(*getattr(leg, "anchor", (0.0, 0.0)))) for leg in legs)
         + reach
     )
     return (
         Disk(center=(float(centre[0]), float(centre[1])), radius=radius),
         f"a disk of radius {radius * 1e3:g} mm about the legs' base points",
     )
+
+
+def _scan_poses(spec: Spec, points: FloatArray, orientation: float) -> FloatArray:
+    """Poses at positions ``points`` ``(K, 2)`` [m] and ``orientation`` [rad]; the positions
+    themselves for a robot without orientation."""
+    if not ARCHITECTURES[spec.robot.architecture].oriented:
+        return points
+    return np.column_stack([points, np.full(len(points), orientation)])
 
 
 def _bisect_det(
@@ -173,10 +179,9 @@ def _bisect_det(
     robot = robot_of(spec)
 
     def sign(points: FloatArray) -> FloatArray:
-        poses = np.column_stack([points, np.full(len(points), orientation)])
-        j = kinematics(robot, poses).j
+        j = kinematics(robot, _scan_poses(spec, points, orientation)).j
         finite = np.all(np.isfinite(j), axis=(-1, -2))
-        det = np.linalg.det(np.where(finite[:, None, None], j, np.eye(3)))
+        det = np.linalg.det(np.where(finite[:, None, None], j, np.eye(j.shape[-1])))
         return np.where(finite, np.sign(det), np.nan)  # NaN: a leg does not reach
 
     low, high = starts.copy(), ends.copy()
@@ -266,7 +271,7 @@ def nearest_singularity(
     )
     points = np.column_stack([gx.ravel(), gy.ravel()])
     inside = tasks.points_in_region(region, points)
-    poses = np.column_stack([points, np.full(len(points), orientation)])
+    poses = _scan_poses(spec, points, orientation)
     kin = kinematics(robot_of(spec), poses)
     ok = inside & np.all(kin.reach > 0.0, axis=-1) & np.all(np.isfinite(kin.j), axis=(-1, -2))
     for leg, stroke in enumerate(strokes_of(spec)):
@@ -298,7 +303,7 @@ def nearest_singularity(
             else 0.5 * (np.asarray(low) + np.asarray(high))
         )
         closest = singular_points[np.argmin(np.linalg.norm(singular_points - reference, axis=-1))]
-        pose = np.array([closest[0], closest[1], orientation])
+        pose = _scan_poses(spec, closest[None], orientation)[0]
         sigma = singular_values(np.swapaxes(kinematics(robot_of(spec), pose[None]).j, -1, -2))[0]
     else:
         sigma_all = singular_values(np.swapaxes(kin.j[ok], -1, -2))
@@ -423,15 +428,21 @@ class StaticsResult(OfSpec):
         return TaskSummary(self.task_kind, int(self.poses.shape[0]))
 
     @property
+    def _wrench_units(self) -> str:
+        """The units of the wrench: ``[N, N, N m]``, or ``[N, N]`` (a force) without
+        orientation."""
+        return "[N, N, N m]" if self.poses.shape[-1] == 3 else "[N, N]"
+
+    @property
     def actuator_map(self) -> MapStatics:
         """``J^T``, with its units."""
-        unit = f"J^T: actuator efforts [{self.effort_unit}] to [N, N, N m]"
+        unit = f"J^T: actuator efforts [{self.effort_unit}] to {self._wrench_units}"
         return dataclasses.replace(self.actuators, unit=unit)
 
     @property
     def spring_map(self) -> MapStatics:
         """``J^T J_psi_q^T``, with its units."""
-        unit = "J^T J_psi_q^T: spring torques [N m] to [N, N, N m]"
+        unit = f"J^T J_psi_q^T: spring torques [N m] to {self._wrench_units}"
         return dataclasses.replace(self.springs, unit=unit)
 
     @property
@@ -499,9 +510,15 @@ def statics_notes(architecture: Architecture) -> tuple[str, ...]:
         f"Force ellipses: the image of the unit ball of actuator {noun}s [{unit}] under J^T "
         "(Eq. 16) and of spring torques [N m] under J^T J_psi_q^T (the b^T b term of Eq. 18), "
         "projected on the force plane (fx, fy); axis angles from the base x axis.",
-        "Conditioning in SI units as in Fig. 6 (the moment row of J^T is in m): singular values, "
-        "condition numbers and the manipulability ratio (= |det J_psi_q| in "
-        f"{architecture.manipulability_unit}) depend on that choice; their zeros do not.",
+        (
+            "Conditioning in SI units as in Fig. 6 (the moment row of J^T is in m): singular "
+            "values, condition numbers and the manipulability ratio (= |det J_psi_q| in "
+            f"{architecture.manipulability_unit}) depend on that choice; their zeros do not."
+            if architecture.oriented
+            else "Conditioning in SI units: singular values and the force ellipses' semi-axes "
+            "[N per N m] depend on the unit of length; condition numbers and the manipulability "
+            f"ratio (= |det J_psi_q| in {architecture.manipulability_unit}) do not."
+        ),
         "Springs enter the statics only through J_psi_q: the ellipses do not depend on the spring "
         "stiffness or the preloads.",
     )
@@ -551,7 +568,8 @@ def statics_study(
         ratio = springs.manipulability / actuators.manipulability  # Fig. 6(a)
     singularity = None
     if locate_singularity:
-        theta = float(home_pose[2]) if singularity_orientation is None else singularity_orientation
+        theta = float(home_pose[2]) if home_pose.size > 2 else 0.0  # none: a point
+        theta = theta if singularity_orientation is None else singularity_orientation
         singularity = nearest_singularity(spec, None, singularity_resolution, theta, near=home_pose)
     return StaticsResult(
         name=spec.name,
@@ -590,16 +608,18 @@ class StiffnessResult(OfSpec):
         ``K_P`` [N/m].
     spring_stiffness : ndarray, shape (3,)
         ``K_S`` [N m/rad].
-    vertex_map : str
-        ``"paper"`` (Eqs. 40-41 as printed) or ``"least_squares"``.
+    vertex_map : str or None
+        ``"paper"`` (Eqs. 40-41 as printed) or ``"least_squares"``; None for a robot without
+        orientation (no vertices: no ``K~``, no SPIs).
     k_flex : ndarray, shape (N, 3, 3)
-        Stiffness with flexures (Eq. 37) [N/m, N/m, N; ...; N, N, N m].
+        Stiffness with flexures (Eq. 37) [N/m, N/m, N; ...; N, N, N m]; ``(N, 2, 2)`` [N/m],
+        the translational stiffness, for a robot without orientation.
     k_without : ndarray, shape (N, 3, 3)
         Stiffness without flexures ``J^T K_P J``.
-    k_tilde_with, k_tilde_without : ndarray, shape (N, 3, 6)
-        Homogeneous stiffnesses ``dw = K~ dm`` (Eq. 42).
-    indices : StiffnessIndices
-        SPI 1-4 of Table 1.
+    k_tilde_with, k_tilde_without : ndarray, shape (N, 3, 6), or None
+        Homogeneous stiffnesses ``dw = K~ dm`` (Eq. 42); None without orientation.
+    indices : StiffnessIndices or None
+        SPI 1-4 of Table 1 (on ``K~``); None without orientation.
     positive_definite : ndarray of bool, shape (N,)
         ``K_flex`` symmetric positive definite (a Cholesky factorisation exists).
     spec : Spec
@@ -614,12 +634,12 @@ class StiffnessResult(OfSpec):
     poses: FloatArray
     actuator_stiffness: FloatArray
     spring_stiffness: FloatArray
-    vertex_map: str
+    vertex_map: str | None
     k_flex: FloatArray
     k_without: FloatArray
-    k_tilde_with: FloatArray
-    k_tilde_without: FloatArray
-    indices: StiffnessIndices
+    k_tilde_with: FloatArray | None
+    k_tilde_without: FloatArray | None
+    indices: StiffnessIndices | None
     positive_definite: np.ndarray
     spec: Spec
     notes: tuple[str, ...] = field(default=())
@@ -638,18 +658,22 @@ class StiffnessResult(OfSpec):
     def summary(self) -> tuple[SeriesSummary, ...]:
         """Minimum and maximum of each scalar series over the task, and where."""
         indices, k_flex, k_without = self.indices, self.k_flex, self.k_without
-        series = [
-            ("SPI 1 (Frobenius norm)", "-", indices.spi1),
-            ("SPI 2 (stiffness manipulability)", "-", indices.spi2),
-            ("SPI 3 (ellipsoid volume)", "-", indices.spi3),
-            ("SPI 4 (isotropy)", "-", indices.spi4),
-            ("K_flex translational stiffness k_xx", "N/m", k_flex[:, 0, 0]),
-            ("K_flex translational stiffness k_yy", "N/m", k_flex[:, 1, 1]),
-            ("K_flex rotational stiffness k_tt", "N m/rad", k_flex[:, 2, 2]),
-            ("J^T K_P J translational stiffness k_xx", "N/m", k_without[:, 0, 0]),
-            ("J^T K_P J translational stiffness k_yy", "N/m", k_without[:, 1, 1]),
-            ("J^T K_P J rotational stiffness k_tt", "N m/rad", k_without[:, 2, 2]),
-        ]
+        series = []
+        if indices is not None:
+            series += [
+                ("SPI 1 (Frobenius norm)", "-", indices.spi1),
+                ("SPI 2 (stiffness manipulability)", "-", indices.spi2),
+                ("SPI 3 (ellipsoid volume)", "-", indices.spi3),
+                ("SPI 4 (isotropy)", "-", indices.spi4),
+            ]
+        oriented = k_flex.shape[-1] == 3
+        for name, matrix in (("K_flex", k_flex), ("J^T K_P J", k_without)):
+            series += [
+                (f"{name} translational stiffness k_xx", "N/m", matrix[:, 0, 0]),
+                (f"{name} translational stiffness k_yy", "N/m", matrix[:, 1, 1]),
+            ]
+            if oriented:
+                series.append((f"{name} rotational stiffness k_tt", "N m/rad", matrix[:, 2, 2]))
         return tuple(summarise(label, unit, values, self.poses) for label, unit, values in series)
 
 
@@ -713,50 +737,33 @@ def stiffness_study(
             f"Eq. 37 [{unit}]), e.g. `stiffness: {example}` under `actuators`"
         )
     chosen = None if vertex_map is None else VertexMap.parse(vertex_map, "vertex_map")
+    architecture = ARCHITECTURES[spec.robot.architecture]
+    if not architecture.oriented and chosen is not None:
+        raise OptionError(
+            "vertex_map",
+            chosen.value,
+            f"a {architecture.name}'s end effector is a point: K~ and SPI 1-4 (Eqs. 40-42) "
+            "need the three vertices of a platform",
+        )
     kp = np.asarray(spec.actuators.stiffness, dtype=np.float64)
     ks = np.asarray(spec.springs.stiffness, dtype=np.float64)
     task_poses, home_pose, model = _task_model(loaded, "stiffness")
     k_flex = stiffness_with_flexures(model.j, model.j_psi_q, kp, ks)
     k_without = stiffness_without_flexures(model.j, kp)
-    pm = model.kinematics.pm
-    fallback = ""
-    vertex_map = VertexMap.least_squares
-    if chosen is not VertexMap.least_squares:
-        transformation = twist_from_vertices_paper(pm)
-        undefined = ~np.all(np.isfinite(transformation), axis=(-1, -2))
-        if np.any(undefined):
-            index = int(np.argmax(undefined))
-            where = (
-                f"task pose {index + 1} of {len(model.poses)} at "
-                f"{describe_pose(model.poses[index])}: the printed vertex transformation of "
-                "Eq. 40 is undefined or ill-conditioned at this orientation (D is singular or "
-                "nearly so, |tr P| < 0.5 r)"
-            )
-            if chosen is VertexMap.paper:
-                raise OptionError(
-                    "vertex_map",
-                    chosen.value,
-                    f"{where}; least_squares is defined at every orientation (and is what the "
-                    "default uses where the paper's map is not)",
-                )
-            fallback = f"Vertex map least_squares, not the paper's: at {where}."
-            transformation = twist_from_vertices_least_squares(pm)
-        else:
-            vertex_map = VertexMap.paper
-    else:
-        transformation = twist_from_vertices_least_squares(pm)
-    k_tilde_with = homogeneous_stiffness(k_flex, transformation)
-    k_tilde_without = homogeneous_stiffness(k_without, transformation)
-    notes: tuple[str, ...] = STIFFNESS_NOTES + (
-        (
-            "K~ through the vertex transformation of Eqs. 40-41 as printed (C and D checked "
-            "against the rigid-motion vertex displacements; no correction needed).",
-        )
-        if vertex_map is VertexMap.paper
-        else ("K~ through the least-squares vertex transformation (not the paper's Eq. 40).",)
+    vertex_map = None
+    k_tilde_with = k_tilde_without = indices = None
+    notes: tuple[str, ...] = (
+        STIFFNESS_NOTES[0],
+        f"A {architecture.name}'s end effector is a point: K_flex and J^T K_P J are its 2 x 2 "
+        "translational stiffness [N/m]; K~ and SPI 1-4 (Eqs. 40-42, on the three vertices of a "
+        "platform) do not apply and are left out (null).",
     )
-    if fallback:
-        notes = (fallback, *notes)
+    if architecture.oriented:
+        vertex_map, transformation, map_notes = vertex_transformation(model, chosen)
+        k_tilde_with = homogeneous_stiffness(k_flex, transformation)
+        k_tilde_without = homogeneous_stiffness(k_without, transformation)
+        indices = stiffness_indices(k_tilde_with, k_tilde_without)
+        notes = map_notes[:-1] + STIFFNESS_NOTES + map_notes[-1:]
     return StiffnessResult(
         name=spec.name,
         task_kind=task_poses.kind,
@@ -769,7 +776,7 @@ def stiffness_study(
         k_without=k_without,
         k_tilde_with=k_tilde_with,
         k_tilde_without=k_tilde_without,
-        indices=stiffness_indices(k_tilde_with, k_tilde_without),
+        indices=indices,
         positive_definite=_positive_definite(k_flex),
         spec=spec,
         notes=notes,

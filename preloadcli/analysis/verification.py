@@ -37,7 +37,7 @@ from preloadcli.analysis.model import (
     wrench_set_of,
 )
 from preloadcli.analysis.results import MountedDesign, TaskSummary
-from preloadcli.analysis.verdict import tolerance_robots
+from preloadcli.analysis.verdict import refuse_uncertifiable, tolerance_robots
 from preloadcli.core.certifier_problem import Budget
 from preloadcli.core.robot import (
     FloatArray,
@@ -85,15 +85,37 @@ class DesignPreloads:
     home_pose: FloatArray | None
     source: str
     report_spec: dict[str, Any] | None = None
+    counts: tuple[int, int] = (3, 3)
+    """How many preloads and pose entries the source states: 3 and 3, or (a report of a robot
+    without orientation) its springs' and 2."""
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "preloads", _quantities(self.preloads, _TORQUES, self.source))
+        springs, pose = self.counts
+        torques = tuple((f"preload {i + 1}", "moment") for i in range(springs))
+        object.__setattr__(self, "preloads", _quantities(self.preloads, torques, self.source))
         if self.home_pose is not None:
-            home = _quantities(self.home_pose, _POSE, f"{self.source}: home_pose")
+            home = _quantities(self.home_pose, _POSE[:pose], f"{self.source}: home_pose")
             object.__setattr__(self, "home_pose", home)
 
+    def fit(self, spec: Spec) -> None:
+        """Raise SpecError naming the source unless it states a preload per spring of the
+        spec and a pose of its robot's (a report of another robot)."""
+        from preloadcli.spec.models import shape_of
 
-_TORQUES = (("preload 1", "moment"), ("preload 2", "moment"), ("preload 3", "moment"))
+        shape = shape_of(spec)
+        if len(self.preloads) != shape.springs:
+            raise SpecError(
+                f"{self.source}: {len(self.preloads)} preload{'s' * (len(self.preloads) > 1)}, "
+                f"the spec's {shape.name} has {shape.springs} spring"
+                f"{'s' * (shape.springs > 1)} at {spec.springs.location}"
+            )
+        if self.home_pose is not None and len(self.home_pose) != shape.pose:
+            raise SpecError(
+                f"{self.source}: home_pose has {len(self.home_pose)} entries, a {shape.name}'s "
+                f"pose {shape.pose}"
+            )
+
+
 _POSE = (("x", "length"), ("y", "length"), ("theta", "angle"))
 
 
@@ -115,7 +137,7 @@ def _quantities(values: object, names: tuple[tuple[str, str], ...], source: str)
     return array
 
 
-def preloads_from_text(text: str) -> DesignPreloads:
+def preloads_from_text(text: str, springs: int = 3) -> DesignPreloads:
     """Three spring torques from ``"T1,T2,T3"`` (N m, or strings with units such as ``0.6 N*m``).
 
     Raises
@@ -126,12 +148,16 @@ def preloads_from_text(text: str) -> DesignPreloads:
     from preloadcli.spec.units import parse_quantity
 
     parts = [part.strip() for part in text.split(",")]
-    if len(parts) != 3 or not all(parts):
+    if len(parts) != springs or not all(parts):
+        names = ",".join(f"T{i + 1}" for i in range(springs))
         raise OptionError(
             "preloads",
             text,
             "give three spring torques T1,T2,T3 in N m (e.g. 0.6048,0.8102,0.9913 or "
-            "'0.6 N*m,0.8 N*m,1 N*m') or a solve report .json",
+            "'0.6 N*m,0.8 N*m,1 N*m') or a solve report .json"
+            if springs == 3
+            else f"give {springs} spring torque{'s' * (springs > 1)} {names} in N m (one per "
+            "spring of the spec) or a solve report .json",
         )
     values = []
     for index, part in enumerate(parts):
@@ -143,7 +169,7 @@ def preloads_from_text(text: str) -> DesignPreloads:
             values.append(parse_quantity(number, "moment"))
         except ValueError as error:
             raise OptionError("preloads", text, f"torque {index + 1} ({part!r}): {error}") from None
-    return DesignPreloads(np.array(values), None, "the preloads given")
+    return DesignPreloads(np.array(values), None, "the preloads given", counts=(springs, 3))
 
 
 def preloads_from_report(path: Path) -> DesignPreloads:
@@ -174,14 +200,15 @@ def preloads_from_report(path: Path) -> DesignPreloads:
         raise OptionError("preloads", path, "not a JSON report (nested too deeply)") from None
     preloads = document.get("preloads") if isinstance(document, dict) else None
     home = document.get("home_pose") if isinstance(document, dict) else None
-    if not _is_vector(preloads) or not (home is None or _is_vector(home)):
+    report_spec = document.get("spec") if isinstance(document, dict) else None
+    counts = _counts_of(report_spec)
+    if not _is_vector(preloads, counts[0]) or not (home is None or _is_vector(home, counts[1])):
         raise OptionError(
             "preloads",
             path,
             "expected a preloadcli report with 'preloads' (three numbers) and 'home_pose' "
             "([x, y, theta])",
         )
-    report_spec = document.get("spec")
     source = f"report {path}"
     try:
         return DesignPreloads(
@@ -189,6 +216,7 @@ def preloads_from_report(path: Path) -> DesignPreloads:
             None if home is None else np.asarray(home, dtype=np.float64),
             source,
             report_spec if isinstance(report_spec, dict) else None,
+            counts,
         )
     except SpecError as error:  # out of range: about the option's file, not the spec
         raise OptionError("preloads", path, str(error).removeprefix(f"{source}: ")) from None
@@ -198,11 +226,20 @@ def preloads_from_report(path: Path) -> DesignPreloads:
         ) from None
 
 
-def _is_vector(value: object) -> bool:
-    """Three JSON numbers (their range is DesignPreloads' to check)."""
+def _counts_of(report_spec: object) -> tuple[int, int]:
+    """The preloads and pose entries a report states: its spec's robot's springs and pose
+    (3 and 3 for a 3-DOF robot, or where the report has no spec)."""
+    from preloadcli.spec.models import shape_of
+
+    shape = shape_of(report_spec)
+    return (3, 3) if shape.oriented else (shape.springs, shape.pose)
+
+
+def _is_vector(value: object, count: int = 3) -> bool:
+    """``count`` JSON numbers (their range is DesignPreloads' to check)."""
     return (
         isinstance(value, list)
-        and len(value) == 3
+        and len(value) == count
         and all(isinstance(v, int | float) and not isinstance(v, bool) for v in value)
     )
 
@@ -221,7 +258,10 @@ def preloads_from_spec(spec: Spec) -> DesignPreloads:
         assert design.assembly_angles is not None
         preloads = np.asarray(spec.springs.stiffness) * np.asarray(design.assembly_angles)
     home = None if design.home_pose is None else np.asarray(design.home_pose, dtype=np.float64)
-    return DesignPreloads(preloads, home, "spec design")
+    from preloadcli.spec.models import shape_of
+
+    shape = shape_of(spec)
+    return DesignPreloads(preloads, home, "spec design", counts=(shape.springs, shape.pose))
 
 
 @dataclass(frozen=True)
@@ -397,9 +437,9 @@ class GridMargins:
         return self.poses[:, 1]
 
     @property
-    def theta(self) -> FloatArray:
-        """Grid pose orientation [rad]."""
-        return self.poses[:, 2]
+    def theta(self) -> FloatArray | None:
+        """Grid pose orientation [rad]; None for a robot without orientation."""
+        return self.poses[:, 2] if self.poses.shape[1] > 2 else None
 
 
 def sample_wrench_surface(
@@ -436,33 +476,33 @@ def monte_carlo_check(
     from preloadcli.core.statics import actuator_forces
 
     rng = np.random.default_rng(seed)
-    n = model.poses.shape[0]
-    lowest = np.full(3, np.inf)
-    lowest_pose = np.zeros((3, 3))
-    lowest_wrench = np.zeros((3, 3))
+    n, dof = model.poses.shape  # a pose's entries: one per actuator and per wrench component
+    lowest = np.full(dof, np.inf)
+    lowest_pose = np.zeros((dof, dof))
+    lowest_wrench = np.zeros((dof, dof))
     largest_gap = -np.inf
     per_block = max(1, chunk // max(samples, 1))
     for start in range(0, n, per_block):  # chunks of poses bound the memory
         stop = min(n, start + per_block)
         m = stop - start
-        wrenches = sample_wrench_surface(wrench_set, m * samples, rng).reshape(m, samples, 3)
+        wrenches = sample_wrench_surface(wrench_set, m * samples, rng).reshape(m, samples, dof)
         forces = actuator_forces(
             np.repeat(model.j[start:stop], samples, axis=0),
             np.repeat(model.j_psi_q[start:stop], samples, axis=0),
             np.repeat(tau_s[start:stop], samples, axis=0),
-            wrenches.reshape(-1, 3),
-        ).reshape(m, samples, 3)
+            wrenches.reshape(-1, dof),
+        ).reshape(m, samples, dof)
         if motion_load is not None:
             forces = forces - motion_load[start:stop, None, :]
-        block_min = forces.min(axis=1)  # (m, 3)
+        block_min = forces.min(axis=1)  # (m, dof)
         largest_gap = max(largest_gap, float(np.max(block_min - closed_form[start:stop])))
-        flat = forces.reshape(-1, 3)
+        flat = forces.reshape(-1, dof)
         where = np.argmin(flat, axis=0)
-        for i in range(3):  # three actuators
+        for i in range(dof):  # each actuator
             if flat[where[i], i] < lowest[i]:
                 lowest[i] = flat[where[i], i]
                 lowest_pose[i] = model.poses[start + where[i] // samples]
-                lowest_wrench[i] = wrenches.reshape(-1, 3)[where[i]]
+                lowest_wrench[i] = wrenches.reshape(-1, dof)[where[i]]
     tolerance = FORCE_TOLERANCE * max(1.0, float(np.max(np.abs(closed_form))))
     sound = bool(np.all(lowest >= closed_form.min(axis=0) - tolerance))
     return MonteCarloResult(
@@ -525,7 +565,9 @@ def check(
     spec = loaded.spec
     if monte_carlo < 0:
         raise OptionError("monte_carlo", monte_carlo, "must be >= 0")
+    refuse_uncertifiable(spec, certify=certify, tolerance_samples=tolerance_samples)
     chosen = design if design is not None else preloads_from_spec(spec)
+    chosen.fit(spec)
     task, poses, grid_size = task_with_boundary(loaded, "check")
     notes: list[str] = []
     severities: list[NoteSeverity] = []

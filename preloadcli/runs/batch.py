@@ -374,7 +374,7 @@ def _judged(
         exit_code=verdict.exit_code,
         message=message,
         name=name,
-        preloads=tuple(float(v) for v in result.preloads),
+        preloads=tuple(float(v) for v in result.preloads),  # one per spring
         min_margin=verdict.min_margin_with_cases,
         effort_unit=unit,
         seconds=seconds,

@@ -26,6 +26,7 @@ from .fields import (
     Point,
     Pose,
     SpecModel,
+    current_shape,
     exactly_one,
 )
 from .robots import ROBOT_FORMS
@@ -174,6 +175,18 @@ class Timing(SpecModel):
         return self
 
 
+def no_orientation(value: Any) -> Any:
+    """An orientation as given, refused for a robot without one (the spec's :data:`SHAPE`):
+    one other than 0 (as a spec the reports serialise states it)."""
+    shape = current_shape()
+    if not shape.oriented and (not isinstance(value, float | int) or value != 0.0):
+        raise ValueError(
+            f"a {shape.name}'s end effector is a point: it has no orientation (leave "
+            "orientation out)"
+        )
+    return value
+
+
 class Path(SpecModel):
     """A path of the platform centre at a constant orientation: exactly one kind of path."""
 
@@ -199,6 +212,11 @@ class Path(SpecModel):
     are then part of the check (docs/dynamics.md)."""
 
     _KINDS: ClassVar[tuple[str, ...]] = ("circle", "segment", "polyline", "spiral", "csv")
+
+    @field_validator("orientation")
+    @classmethod
+    def _no_orientation(cls, value: float) -> float:
+        return no_orientation(value)
 
     @model_validator(mode="after")
     def _one_kind(self) -> Path:
@@ -345,6 +363,11 @@ class Workspace(SpecModel):
     """Number of poses along the region's boundary (for plots and boundary scans)."""
 
     _KINDS: ClassVar[tuple[str, ...]] = ("disk", "rectangle", "polygon")
+
+    @field_validator("orientation")
+    @classmethod
+    def _no_orientation(cls, value: Any) -> Any:
+        return no_orientation(value)
 
     @model_validator(mode="after")
     def _one_kind(self) -> Workspace:

@@ -10,11 +10,12 @@ from preloadcli.reports.models.common import (
     ARRAYS,
     DesignReport,
     Pose,
+    Poses,
     ReportHeader,
     ReportModel,
     ReportTrailer,
     Vector3,
-    WrenchVector,
+    Wrenches,
     read,
 )
 from preloadcli.spec import Spec
@@ -42,14 +43,14 @@ class RequirementReport(ReportModel):
     max_required_torque: Vector3
     """Per spring, the largest torque the stationary points of Eq. 23 require over the scan,
     K_S times the first term of Eq. 31 [N m]."""
-    max_required_torque_pose: tuple[Pose, Pose, Pose]
+    max_required_torque_pose: Poses
     """Per spring, the scanned pose of that maximum."""
-    max_required_torque_wrench: tuple[WrenchVector, WrenchVector, WrenchVector]
+    max_required_torque_wrench: Wrenches
     """Per spring, the stationary wrench selected there [N, N, N m]."""
     spring_travel_deg: Vector3
     """Per spring, the travel of Eq. 31's second term: how far its angle moves from the home
     pose over the scan [deg]."""
-    max_spring_angle_pose: tuple[Pose, Pose, Pose]
+    max_spring_angle_pose: Poses
     """Per spring, the pose of that largest travel."""
     spring_angles_home_deg: Vector3
     """The spring angles psi at the home pose [deg]."""
@@ -220,7 +221,7 @@ class BoundaryCheck(ReportModel):
     """Per actuator, the minimum worst-case effort over the boundary alone [effort_unit]."""
     area_min_actuator_force: Vector3 = read("area_min_force")
     """The same over the whole area, grid and boundary [effort_unit]."""
-    boundary_finds_worst: tuple[bool, bool, bool]
+    boundary_finds_worst: Annotated[tuple[bool, ...], Field(min_length=2, max_length=3)]
     """Per actuator, the boundary's minimum equals the area's (within 1e-9 relative)."""
     assumption_holds: bool
     """boundary_finds_worst for every actuator."""
@@ -233,8 +234,8 @@ class MarginMap(ReportModel):
     """Grid pose x [m]."""
     y: Annotated[list[float], ARRAYS]
     """Grid pose y [m]."""
-    theta: Annotated[list[float], ARRAYS]
-    """Grid pose orientation [rad]."""
+    theta: Annotated[list[float], ARRAYS] | None
+    """Grid pose orientation [rad]; null for a robot without orientation (the five-bar)."""
     margin: Annotated[list[float], ARRAYS]
     """The smallest worst-case actuator effort there, plus epsilon [effort_unit]."""
     limiting_actuator: Annotated[list[int], ARRAYS]
@@ -250,9 +251,9 @@ class MonteCarloReport(ReportModel):
     """Seed of the generator."""
     lowest_actuator_force: Vector3 = read("lowest_force")
     """Per actuator, the lowest effort found over every pose and sample [effort_unit]."""
-    lowest_pose: tuple[Pose, Pose, Pose]
+    lowest_pose: Poses
     """Per actuator, where it was found."""
-    lowest_wrench: tuple[WrenchVector, WrenchVector, WrenchVector]
+    lowest_wrench: Wrenches
     """Per actuator, the sampled wrench that gave it [N, N, N m]."""
     largest_gap: float
     """The largest sampled minimum minus closed-form minimum over poses and actuators
