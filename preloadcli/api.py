@@ -169,7 +169,7 @@ def solve(
 
 
 def _triple(value: object, parameter: str, what: str, count: int = 3) -> Any:
-    """``count`` (three, or a five-bar's two or one) finite numbers as an array; OptionError
+    """``count`` (one per spring) finite numbers as an array; OptionError
     naming ``parameter`` otherwise."""
     try:
         array = np.asarray(value, dtype=np.float64)
@@ -184,7 +184,7 @@ def _given_design(
     spec: LoadedSpec, preloads: Sequence[float], home_pose: Sequence[float] | None
 ) -> Any:
     """The preloads (and home pose) given to :func:`check`: three torques and ``[x, y, theta]``,
-    or a robot without orientation's one per spring (a five-bar's two or one) and ``[x, y]``."""
+    or a robot without orientation's one per spring (fewer than three) and ``[x, y]``."""
     from preloadcli import analysis
     from preloadcli.spec.models import shape_of
 

@@ -28,9 +28,9 @@ from preloadcli.analysis.model import (
     task_with_boundary,
 )
 from preloadcli.analysis.paper_design import solve_paper
-from preloadcli.analysis.robust_design import paper_method_needs_three, solve_robust
+from preloadcli.analysis.robust_design import paper_method_needs_square, solve_robust
 from preloadcli.analysis.solve_results import SolveResult
-from preloadcli.analysis.verdict import refuse_uncertifiable, tolerance_robots
+from preloadcli.analysis.verdict import tolerance_robots
 from preloadcli.core.certifier_problem import Budget
 from preloadcli.core.certifier_settings import SETTINGS
 from preloadcli.core.robot import (
@@ -93,7 +93,6 @@ def solve(
     InfeasibleError
         Robust method: no preload meets every constraint (the message names the conflict).
     """
-    refuse_uncertifiable(loaded.spec, certify=certify, tolerance_samples=tolerance_samples)
     if loaded.spec.springs.size is not None:  # size the part with the preloads
         from preloadcli.analysis.sizing import size_springs
 
@@ -121,7 +120,7 @@ def solve(
     spec = loaded.spec
     chosen = spec.method if method is None else Method.parse(method, "method")
     if chosen is Method.paper:
-        refused = paper_method_needs_three(spec)
+        refused = paper_method_needs_square(spec)
         if refused:
             raise SpecError(f"method paper: {refused}")
         result = solve_paper(loaded, psi_mode=psi_mode, steps=steps)

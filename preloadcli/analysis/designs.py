@@ -148,7 +148,8 @@ def solver_objective(objective: DesignObjective | None) -> Objective | None:
 
 
 def _triple(values: Any) -> tuple[float, ...]:
-    """One float per spring or pose coordinate (three, or a five-bar's two or one)."""
+    """One float per spring or pose coordinate (three, or fewer for a robot of two degrees of
+    freedom)."""
     return tuple(float(v) for v in values)
 
 

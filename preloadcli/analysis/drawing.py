@@ -79,8 +79,8 @@ def robot_drawing(spec: Spec, pose: FloatArray) -> RobotDrawing:
     location = spec.springs.location
     # each leg's polyline runs base -> (elbow ->) platform joint
     spring_point = {"platform": -1, "elbow": 1, "base": 0, "distal": -1}[location]
-    # one spring per leg, or fewer between the legs (a five-bar's distal spring: at the end
-    # effector, where its legs meet)
+    # one spring per leg, or fewer between the legs (a spring between two legs' last links: at
+    # the end effector, where its legs meet)
     springs = np.array([points[spring_point] for points in legs])[: robot.spring_count]
     return RobotDrawing(
         architecture=name,

@@ -15,8 +15,10 @@ from preloadcli.analysis.model import (
     build_model,
     check_crossings,
     home_spring_angles,
+    in_robot_dimension,
     locate_pose,
     pose_budget,
+    pose_dimension,
     task_poses_of,
     workspace_edge,
     wrench_set_of,
@@ -49,10 +51,11 @@ def _scan_poses(loaded: LoadedSpec, psi_mode: PsiMode, steps: int) -> tuple[Floa
                 max_poses=budget,
                 budget_source=source,
             )
-            return poses.poses, True
-        return tasks.task_poses(task, loaded.base_dir, budget, source).poses, True
+            return in_robot_dimension(spec, poses).poses, True
+        poses = tasks.task_poses(task, loaded.base_dir, budget, source)
+        return in_robot_dimension(spec, poses).poses, True
     assert task.workspace is not None
-    return workspace_edge(task.workspace), False
+    return workspace_edge(task.workspace)[:, : pose_dimension(spec)], False
 
 
 def solve_paper(
@@ -134,7 +137,7 @@ def solve_paper(
             psi_home,
             wrench_set_of(spec),
             spec.actuators.epsilon,
-            np.asarray(spec.wrench.cases, dtype=np.float64).reshape(-1, 3),
+            np.asarray(spec.wrench.cases, dtype=np.float64).reshape(-1, pose_dimension(spec)),
         )
     notes = []
     if mode is PsiMode.integrated:

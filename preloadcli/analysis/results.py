@@ -91,7 +91,7 @@ class OfSpec:
 
     @property
     def architecture(self) -> str:
-        """The robot's architecture: 3-PRR, 3-RRR, 3-RPR or 2-RRR (the five-bar)."""
+        """The robot's architecture: one of ``ARCHITECTURES``."""
         from preloadcli.analysis.model import robot_of
 
         return robot_of(self.spec).architecture.name

@@ -234,16 +234,17 @@ def _distinct_rows(problem: RobustProblem, poses: FloatArray, active: np.ndarray
     return [int(row) for row in rows[np.sort(first)]]
 
 
-def paper_method_needs_three(spec: Spec) -> str:
-    """Why the paper's method (Sec. 4, the 3 x 3 ``J_psi_q`` of Eqs. 22-31) does not take the
-    spec's robot so far ("" when it does: a 3-DOF robot)."""
+def paper_method_needs_square(spec: Spec) -> str:
+    """Why the paper's method (Sec. 4) does not take the spec's robot ("" when it does): Eq. 22
+    inverts ``J_psi_q`` (springs x actuators), so it needs one spring per actuator."""
     robot = robot_of(spec)
-    if robot.dof == 3 and robot.spring_count == 3:
+    if robot.spring_count == robot.dof:
         return ""
     return (
-        f"the paper's method takes 3-DOF robots so far (a {robot.architecture.name} has "
-        f"{robot.dof} actuators and {robot.spring_count} spring"
-        f"{'s' * (robot.spring_count > 1)}); use method robust"
+        f"the paper's method needs one spring per actuator (Eq. 22 inverts J_psi_q): a "
+        f"{robot.architecture.name} with springs at {robot.spring_location} has "
+        f"{robot.spring_count} spring{'s' * (robot.spring_count > 1)} and {robot.dof} "
+        "actuators; use method robust"
     )
 
 
@@ -259,7 +260,7 @@ def _paper_comparison(
     Raises SpecError where the method does not apply, _NotComputed where the scan is too long
     (:data:`PAPER_COMPARISON_POSES`).
     """
-    reason = paper_method_refuses(spec) or paper_method_needs_three(spec)
+    reason = paper_method_refuses(spec) or paper_method_needs_square(spec)
     if reason:
         raise SpecError(reason)
     if len(scan) > PAPER_COMPARISON_POSES:

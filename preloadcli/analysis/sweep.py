@@ -78,7 +78,8 @@ class RadiusSweep:
     failures: tuple[str, ...] = field(default=())
     orientation_samples: int = 1
     oriented: bool = True
-    """Whether the robot has an orientation (the five-bar has none: its circles have no angle)."""
+    """Whether the robot has an orientation (a point end effector has none: its circles have no
+    angle)."""
 
 
 def sweep_radii(radius: float, step: float = RADIUS_STEP) -> FloatArray:
@@ -146,7 +147,7 @@ def radius_sweep(
     orientations = every[picked.astype(int)]
     ranged = isinstance(workspace.orientation, OrientationRange)
     chosen = np.asarray(sweep_radii(disk.radius) if radii is None else radii, dtype=np.float64)
-    springs = shape_of(spec).springs  # three, or a five-bar's two (or one)
+    springs = shape_of(spec).springs  # three, or fewer without orientation
     preloads = np.full((orientations.size, chosen.size, springs), np.nan)
     failures = []
     total = orientations.size * chosen.size

@@ -29,7 +29,7 @@ if TYPE_CHECKING:
     from preloadcli.analysis.verification import MonteCarloResult
     from preloadcli.spec import Spec
 
-__all__ = ["DesignVerdict", "Judged", "judge", "refuse_uncertifiable", "tolerance_robots"]
+__all__ = ["DesignVerdict", "Judged", "judge", "tolerance_robots"]
 
 
 def tolerance_robots(spec: Spec, *, certify: bool, requested: int | None = None) -> int:
@@ -46,29 +46,6 @@ def tolerance_robots(spec: Spec, *, certify: bool, requested: int | None = None)
     if certify or not toleranced:
         return 0
     return spec.analysis.tolerance_samples
-
-
-def refuse_uncertifiable(spec: Spec, *, certify: bool, tolerance_samples: int | None) -> None:
-    """Raise SpecError where a verdict needs the certifier's model of a robot that is not
-    3-DOF (the five-bar): a certificate (``certify``), or manufactured robots drawn within the
-    tolerances (the certifier's tolerance model draws them)."""
-    from preloadcli.core.architectures import ARCHITECTURES
-    from preloadcli.errors import SpecError
-
-    architecture = ARCHITECTURES[spec.robot.architecture]
-    if architecture.dof == 3:
-        return
-    if certify:
-        raise SpecError(
-            f"robot.architecture: the certifier takes 3-DOF robots so far (a "
-            f"{architecture.name} has {architecture.dof}); its verdict is the sampled one "
-            "(do not certify)"
-        )
-    if tolerance_robots(spec, certify=False, requested=tolerance_samples):
-        raise SpecError(
-            f"tolerances: manufacturing tolerances of a {architecture.name} are not analysed "
-            "yet (3-DOF robots only); leave tolerances out or draw no tolerance samples"
-        )
 
 
 @dataclass(frozen=True)

@@ -37,7 +37,7 @@ from preloadcli.analysis.model import (
     wrench_set_of,
 )
 from preloadcli.analysis.results import MountedDesign, TaskSummary
-from preloadcli.analysis.verdict import refuse_uncertifiable, tolerance_robots
+from preloadcli.analysis.verdict import tolerance_robots
 from preloadcli.core.certifier_problem import Budget
 from preloadcli.core.robot import (
     FloatArray,
@@ -565,7 +565,6 @@ def check(
     spec = loaded.spec
     if monte_carlo < 0:
         raise OptionError("monte_carlo", monte_carlo, "must be >= 0")
-    refuse_uncertifiable(spec, certify=certify, tolerance_samples=tolerance_samples)
     chosen = design if design is not None else preloads_from_spec(spec)
     chosen.fit(spec)
     task, poses, grid_size = task_with_boundary(loaded, "check")

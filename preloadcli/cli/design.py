@@ -187,5 +187,5 @@ def _design(loaded: LoadedSpec, preloads: str | None) -> DesignPreloads | None:
         )
     from preloadcli.spec.models import shape_of
 
-    springs = shape_of(loaded.spec).springs  # a five-bar's two (or one)
+    springs = shape_of(loaded.spec).springs  # the robot's springs
     return commands.design_preloads(preloads, "the --preloads option", springs)

@@ -323,8 +323,9 @@ def certificate_messages(report: Any, result: Any) -> None:
 
 
 def _pose_words(pose: Any) -> str:
-    x, y, theta = pose
-    return f"({x * 1e3:.3f} mm, {y * 1e3:.3f} mm, {math.degrees(theta):.3f} deg)"
+    x, y, *theta = pose  # no theta without orientation
+    angle = "".join(f", {math.degrees(t):.3f} deg" for t in theta)
+    return f"({x * 1e3:.3f} mm, {y * 1e3:.3f} mm{angle})"
 
 
 def solve_messages(report: SolveReport, solved: SolveRun) -> None:

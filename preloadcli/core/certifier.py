@@ -107,8 +107,8 @@ class Counterexample:
 
     Attributes
     ----------
-    pose : ndarray, shape (3,)
-        [m, m, rad].
+    pose : ndarray, shape (n,)
+        The robot's pose [m, m, rad] (``[x, y]`` [m] without orientation).
     actuator : int
         1-based.
     force : float
@@ -443,7 +443,8 @@ class _Run:
             self._keep_stuck(boxes.take(stuck), bound[stuck])
             self.reasons.update(_why(ok_reach, ok_det, ok_effort, ok_limits, stuck))
             if self.singular is None and np.any(stuck & ~ok_det):
-                self.singular = det_crossing(problem, boxes.take(stuck & ~ok_det))
+                crossing = det_crossing(problem, boxes.take(stuck & ~ok_det))
+                self.singular = None if crossing is None else _robot_pose(problem, crossing)
         split &= ~tiny
         if not np.any(split):
             return None
@@ -471,7 +472,9 @@ class _Run:
             self.sampled, np.where(reachable[:, None], efforts, np.inf).min(axis=0)
         )
         if not np.all(reachable):
-            self.unreachable = box_poses(problem, boxes, points)[int(np.argmin(reachable))]
+            self.unreachable = _robot_pose(
+                problem, box_poses(problem, boxes, points)[int(np.argmin(reachable))]
+            )
             self.outcome = "unreachable"
             return True
         below = efforts < problem.threshold - self.slack
@@ -667,7 +670,7 @@ def _limit_violation(
     box, index, kind, value, limit = found[0]
     pose = box_poses(problem, boxes, points)[box]
     return Counterexample(
-        pose,
+        _robot_pose(problem, pose),
         index + 1,
         value,
         np.zeros(problem.wrench_set.dimension),
@@ -738,5 +741,16 @@ def _counterexample(
     row = np.array([float(np.asarray(v)) for v in model.maps.rows[actuator]])
     wrench = problem.cases[case] if case is not None else problem.wrench_set.maximiser(row)
     return Counterexample(
-        pose, actuator + 1, force, np.asarray(wrench, dtype=np.float64), case, deltas
+        _robot_pose(problem, pose),
+        actuator + 1,
+        force,
+        np.asarray(wrench, dtype=np.float64),
+        case,
+        deltas,
     )
+
+
+def _robot_pose(problem: Problem, pose: FloatArray) -> FloatArray:
+    """A pose ``[x, y, theta]`` of the certifier's as the robot's (``[x, y]`` without
+    orientation, whose ``theta`` is 0)."""
+    return pose[: problem.robot.dof]

@@ -167,7 +167,7 @@ def certificate_lines(report: SolveReport | CheckReport) -> list[str]:
             lines = [
                 f"Verdict: BACKLASH, found by the certifier ({run}): actuator {x.actuator} "
                 f"reaches {x.force:.6g} {unit} at {pose_text(x.pose)}{where} under {under} "
-                f"{wrench_text(x.wrench)} [N, N, N m]."
+                f"{wrench_text(x.wrench)} {wrench_units(report)}."
             ]
         else:
             lines = [

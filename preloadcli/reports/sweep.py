@@ -207,7 +207,7 @@ def sweep_columns(report: SweepReport) -> tuple[list[str], list[list[Any]]]:
     names += ["message"]
 
     def three(values: Sequence[float] | None, count: int = 3) -> list[Any]:
-        """``count`` cells: a five-bar's two (or one) values and empty ones after them."""
+        """``count`` cells: fewer springs' values and empty ones after them."""
         given = [] if values is None else list(values)
         return given + [None] * (count - len(given))
 

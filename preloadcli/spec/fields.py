@@ -359,7 +359,7 @@ def _per_leg_schema(
                 {"type": "array", "items": scalar_schema, "minItems": least, "maxItems": 3},
             ],
             "description": "one value for all legs (or springs), or one per leg (spring): three, "
-            "or a five-bar's two (two springs or one)",
+            "or as many as the robot has",
         }
     )
 

@@ -16,6 +16,7 @@ from pydantic import (
 )
 
 from preloadcli.core import springs as spring_parts
+from preloadcli.core.architectures import ARCHITECTURES
 from preloadcli.vocabulary import SpringKind
 
 from .fields import (
@@ -158,17 +159,28 @@ class SpringSize(SpecModel):
     """Most candidate parts to solve the preloads for (best first) before giving up."""
 
 
+#: Every spring location of the registry's architectures, in their order.
+_LOCATIONS = tuple(
+    dict.fromkeys(place for arch in ARCHITECTURES.values() for place in arch.spring_locations)
+)
+SpringLocation = Literal[_LOCATIONS]  # type: ignore[valid-type]
+_LOCATION_DOC = (
+    "Which passive joints carry the springs (``platform``: the angle of each leg's last link "
+    "seen from its platform joint): "
+    + "; ".join(
+        f"a {arch.name}: {' or '.join(arch.spring_locations)}" for arch in ARCHITECTURES.values()
+    )
+    + "."
+)
+
+
 class Springs(SpecModel):
     """The torsional springs at the passive joints."""
 
     stiffness: TorsionalStiffness3 | None = None  # a real part: filled by the validator
     """Torsional stiffness [N m/rad], one value for all three springs or one per spring; for a
     real part (``kind`` other than ideal) its rate, computed from the part when not given."""
-    location: Literal["platform", "elbow", "base", "distal"] = "platform"
-    """Which passive joint of each leg carries the spring: ``platform`` (every 3-DOF
-    architecture; the angle of the leg's last link seen from the platform joint), ``elbow``
-    (3-RRR, 2-RRR) or ``base`` (3-RPR); ``distal`` (2-RRR): one spring at the end effector,
-    between the two distal links."""
+    location: SpringLocation = Field("platform", description=_LOCATION_DOC)
     kind: SpringKind = SpringKind.ideal
     """``ideal`` (a rate only), ``helical_torsion``, ``leaf`` or ``notch``: one part for the
     three springs, checked for stress, fatigue and travel over the task."""

@@ -234,15 +234,53 @@ def test_three_stiffnesses_for_two_springs_are_refused(tmp_path: Path) -> None:
     assert "springs.stiffness: must have exactly 2 items, got 3 (or give one value)" in line
 
 
-def test_the_certifier_and_the_paper_method_refuse_a_five_bar(tmp_path: Path) -> None:
-    """The certified solve and the paper's method (a 3 x 3 J_psi_q) take 3-DOF robots so far:
-    one line each, naming the robot; a norm-bound wrench set does not change that."""
-    line = _bad(tmp_path, _data(), "--certify")
-    assert "robot.architecture: the certifier takes 3-DOF robots so far" in line
+def test_the_certified_solve_and_check_of_the_bundled_five_bar(tmp_path: Path) -> None:
+    """The default (certified) solve: certified over the continuous circle, its certified lower
+    bounds above -epsilon and below the sampled minima; its report checks, certified, and with
+    0.05 mm on every link and base point and 5 % on the spring rates the design is certified
+    for every robot within them (its price: more energy than the nominal design)."""
+    report = tmp_path / "solve.json"
+    result = runner.invoke(app, ["solve", str(FIVE_BAR), "-o", str(report)])
+    assert result.exit_code == 0, result.stderr
+    solved = json.loads(report.read_text(encoding="utf-8"))
+    certificate = solved["certificate"]
+    assert certificate["status"] == "certified"
+    lower, sampled = np.array(certificate["lower_bound"]), np.array(solved["min_actuator_force"])
+    assert np.all(lower >= -EPSILON) and np.all(lower <= sampled)
+    code, checked, err = _json("check", str(FIVE_BAR), "--preloads", str(report))
+    assert code == 0 and checked["certificate"]["status"] == "certified", err
+    data = _data()
+    data["tolerances"] = {
+        "robot": {"proximal": "0.05 mm", "distal": "0.05 mm", "base": "0.05 mm"},
+        "springs": {"stiffness": "5 %"},
+    }
+    path = tmp_path / "toleranced.yaml"
+    path.write_text(yaml.safe_dump(data), encoding="utf-8")
+    code, toleranced, err = _json("solve", str(path))
+    assert code == 0 and toleranced["certificate"]["status"] == "certified", err
+
+    def energy(r: dict[str, Any]) -> float:
+        pairs = zip(r["preloads"], r["spring_stiffness"], strict=True)
+        return sum(t * t / (2 * k) for t, k in pairs)
+
+    assert energy(toleranced) > energy(solved)
+
+
+def test_the_paper_method_needs_a_spring_per_actuator(tmp_path: Path) -> None:
+    """With a spring at each elbow J_psi_q is 2 x 2 and the paper's method (Eqs. 22-31) runs;
+    with one spring between the distal links it does not apply: one line saying why."""
     data = _data()
     data["wrench"] = {"norm_bound": 2.0}
+    path = tmp_path / "paper.yaml"
+    path.write_text(yaml.safe_dump(data), encoding="utf-8")
+    code, report, err = _json("solve", str(path), "--no-certify", "--method", "paper")
+    assert code in (0, 1) and len(report["preloads"]) == 2, err
+    assert report["method"] == "paper"
+    data["springs"]["location"] = "distal"
+    data["robot"]["legs"][1]["working_mode"] = 1
     line = _bad(tmp_path, data, "--no-certify", "--method", "paper")
-    assert "method paper: the paper's method takes 3-DOF robots so far" in line
+    assert "method paper: the paper's method needs one spring per actuator" in line
+    assert "has 1 spring and 2 actuators" in line
 
 
 def test_a_five_bar_report_does_not_check_a_three_dof_design(

@@ -2,8 +2,9 @@
 
 Each command's text and Markdown report, and every figure its ``--plot`` draws, is rendered for a
 robot with revolute actuators (the bundled 3-RRR: efforts are torques [N m], actuated coordinates
-angles) and for one with prismatic actuators (the bundled 3-RPR: forces [N]),
-and searched for the unit of the other kind where an actuator quantity is named. The patterns are
+angles), for one with prismatic actuators (the bundled 3-RPR: forces [N]) and for the bundled
+five-bar (torques, and a wrench that is a force [N, N] without a moment), and searched for the
+unit of the other kind where an actuator quantity is named. The patterns are
 the wrong units a review of main found (a force unit on a 3-RRR's margin, epsilon, K_P,
 ellipses, manipulability ratio, infeasibility shortfall, ...), and their mirror images.
 """
@@ -62,9 +63,13 @@ def _spec(tmp_path: Path, name: str, changes: dict[str, Any]) -> Path:
     return path
 
 
+#: Where a robot without orientation (its wrench a force [fx, fy]) would wrongly show a moment.
+WRONG_WITHOUT_ORIENTATION = [r"\[N, N, N m\]", r"\bmz\b", r"N m/rad, N/m, N"]
+
 ROBOTS = {
     "3-RRR": ("3rrr.yaml", {"actuators": {"stiffness": "50 N*m/rad"}}, WRONG_FOR_REVOLUTE),
     "3-RPR": ("3rpr.yaml", {"actuators": {"stiffness": "2000 N/m"}}, WRONG_FOR_PRISMATIC),
+    "2-RRR": ("five-bar.yaml", {}, WRONG_FOR_REVOLUTE + WRONG_WITHOUT_ORIENTATION),
 }
 
 

@@ -57,7 +57,7 @@ Parts = PartProperties | Sequence[PartProperties]
 
 def per_spring(props: Parts, count: int = 3) -> tuple[PartProperties, ...]:
     """The part of each spring (the one part ``count`` times where it serves all; a sequence:
-    one per spring, three or a five-bar's two)."""
+    one per spring, as many as the robot has)."""
     if isinstance(props, PartProperties):
         return (props,) * count
     return tuple(props)

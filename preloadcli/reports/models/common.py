@@ -23,8 +23,8 @@ from preloadcli.spec import Spec
 REPORT_SCHEMA_VERSION = 1
 
 Vector3 = Annotated[tuple[float, ...], Field(min_length=1, max_length=3)]
-"""One number per actuator or spring (1, 2, 3; a five-bar's two actuators, its one or two
-springs)."""
+"""One number per actuator or spring (1, 2, 3: a robot of two degrees of freedom has two
+actuators and one or two springs)."""
 Pose = Annotated[tuple[float, ...], Field(min_length=2, max_length=3)]
 """A platform pose ``[x, y, theta]`` [m, m, rad] (``[x, y]`` [m] without orientation)."""
 WrenchVector = Annotated[tuple[float, ...], Field(min_length=2, max_length=3)]
@@ -68,8 +68,8 @@ Real2 = tuple[Real, Real]
 Real6 = Annotated[tuple[Real, ...], Field(min_length=1, max_length=6)]
 """A row of a 6-column matrix (4 columns for a robot without orientation)."""
 
-#: One pose, wrench or matrix row per actuator (three, or a five-bar's two) or spring (three, or
-#: a five-bar's two or one).
+#: One pose, wrench or matrix row per actuator (three, or two without orientation) or spring
+#: (three, or two or one without orientation).
 Poses = Annotated[tuple[Pose, ...], Field(min_length=2, max_length=3)]
 Wrenches = Annotated[tuple[WrenchVector, ...], Field(min_length=2, max_length=3)]
 OptionalPoses = Annotated[tuple[Vector3 | None, ...], Field(min_length=1, max_length=3)]
@@ -609,7 +609,7 @@ class ReportHeader(ReportModel):
     name: str
     """The spec's name."""
     architecture: str
-    """The robot's architecture: 3-PRR, 3-RRR, 3-RPR or 2-RRR (the five-bar)."""
+    """The robot's architecture: one of ``ARCHITECTURES``."""
     effort_unit: Literal["N", "N m"]
     """The unit of an actuator effort, of epsilon and of the margins: N (a force) for prismatic
     actuators, N m (a torque) for revolute ones."""

@@ -235,7 +235,7 @@ class MarginMap(ReportModel):
     y: Annotated[list[float], ARRAYS]
     """Grid pose y [m]."""
     theta: Annotated[list[float], ARRAYS] | None
-    """Grid pose orientation [rad]; null for a robot without orientation (the five-bar)."""
+    """Grid pose orientation [rad]; null for a robot without orientation (a point end effector)."""
     margin: Annotated[list[float], ARRAYS]
     """The smallest worst-case actuator effort there, plus epsilon [effort_unit]."""
     limiting_actuator: Annotated[list[int], ARRAYS]

@@ -372,7 +372,7 @@ def preload_sweep_figure(
     radii = sweep.radii * 1e3
     cx, cy = (1e3 * c for c in sweep.center)
     thetas = np.rad2deg(sweep.orientations)
-    springs = sweep.preloads.shape[-1]  # three, or a five-bar's two (or one)
+    springs = sweep.preloads.shape[-1]  # one per spring
     if thetas.size == 1:
         ax = figure.subplots()
         for i, (style, color) in enumerate(ACTUATOR_STYLES[:springs]):
