@@ -457,7 +457,13 @@ def _robust_workspace(
         """The whole task's poses and crossings, as ``check`` validates them: before any verdict
         on a sample, an invalid task is reported as such, naming its first invalid pose."""
         whole = evaluate_design_fast(
-            spec, poses, home, psi_home, np.zeros(3), ordered=False, times=None
+            spec,
+            poses,
+            home,
+            psi_home,
+            np.zeros(robot_of(spec).spring_count),
+            ordered=False,
+            times=None,
         )
         check_crossings(spec, task, poses, grid_size, whole.det)
 

@@ -214,8 +214,16 @@ def size_springs(
     raise InfeasibleError(
         f"springs.size: no {springs.kind} part of the grid passes: {len(accepted)} candidates, "
         f"{len(feasible)} whose torque range fits their limits, {solved} solved "
-        f"(size.max_solves {size.max_solves}); the last: {reason}"
+        f"(size.max_solves {size.max_solves}); the last: {_first_clause(reason)}"
     )
+
+
+def _first_clause(reason: str, most: int = 240) -> str:
+    """A reason's first clause (up to its first ``"; "``), at most ``most`` characters: the
+    last candidate's whole message (an infeasibility lists its conflicting constraints) would
+    make one line of hundreds of characters."""
+    clause = reason.split("; ")[0]
+    return clause if len(clause) <= most else clause[: most - 3] + "..."
 
 
 def _check_wires(springs: Any, grids: dict[str, list[float]], material: core.Material) -> None:

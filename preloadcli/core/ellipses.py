@@ -79,8 +79,9 @@ def force_ellipses(maps: FloatArray) -> ForceEllipses:
 
     Parameters
     ----------
-    maps : ndarray, shape (N, 3, 3)
-        ``J^T`` (Eq. 16, the ``a^T a`` term of Eq. 18) or ``J^T J_psi_q^T`` (the ``b^T b`` term).
+    maps : ndarray, shape (N, n, k)
+        ``J^T`` (Eq. 16, the ``a^T a`` term of Eq. 18) or ``J^T J_psi_q^T`` (the ``b^T b`` term);
+        ``n`` wrench components, ``k`` actuators or springs.
 
     Returns
     -------
@@ -91,10 +92,20 @@ def force_ellipses(maps: FloatArray) -> ForceEllipses:
     u, sigma, _ = np.linalg.svd(maps)  # {A t : ||t|| <= 1} has semi-axes sigma along u (Eq. 16)
     force_rows = maps[:, :2, :]  # projection on (f_x, f_y): F = [I_2 0] A
     u2, sigma2, _ = np.linalg.svd(force_rows)
+    # A map of fewer columns than rows (one spring between two legs: 2 x 1) maps the unit ball
+    # onto a degenerate ellipse, a segment: its missing semi-axes are 0.
+    sigma = _padded(sigma, maps.shape[1])
+    sigma2 = _padded(sigma2, 2)
     angles = _axis_angle(np.swapaxes(u2, -1, -2))  # rows of u2^T are the axis directions
     return ForceEllipses(
         singular_values=sigma, axes=u, planar_semi_axes=sigma2, planar_angles=angles
     )
+
+
+def _padded(values: FloatArray, count: int) -> FloatArray:
+    """``(N, k)`` values with zeros after them to ``(N, count)``."""
+    missing = count - values.shape[-1]
+    return values if missing <= 0 else np.pad(values, ((0, 0), (0, missing)))
 
 
 def singular_values(matrices: FloatArray) -> FloatArray:

@@ -386,3 +386,48 @@ def test_the_python_api_checks_two_preloads(solved: tuple[Path, dict[str, Any]])
         preloadcli.check(spec, [*report["preloads"], 0.1], certify=False)
     with pytest.raises(OptionError, match="home_pose"):
         preloadcli.check(spec, report["preloads"], home_pose=[0.0, 0.13, 0.0], certify=False)
+
+
+def test_workspace_solves_say_why_they_fail(tmp_path: Path) -> None:
+    """An adversarial pass's finds: a five-bar workspace that no preload serves (one distal
+    spring, elbows out) is infeasible (exit 1, its message), and one with a pose out of reach
+    names the pose and the leg (exit 2); both exited 3 (the whole task's check sized 3 springs)."""
+    data = _data()
+    data["springs"]["location"] = "distal"
+    data["task"] = {
+        "workspace": {
+            "disk": {"center": ["0 mm", "130 mm"], "radius": "15 mm"},
+            "resolution": "2 mm",
+        }
+    }
+    path = tmp_path / "infeasible.yaml"
+    path.write_text(yaml.safe_dump(data), encoding="utf-8")
+    result = runner.invoke(app, ["solve", str(path), "--no-certify"])
+    assert result.exit_code == 1 and result.stderr.startswith("infeasible:"), result.stderr
+    data = _data()
+    data["task"] = {
+        "workspace": {
+            "disk": {"center": ["0 mm", "130 mm"], "radius": "60 mm"},
+            "resolution": "2 mm",
+        }
+    }
+    line = _bad(tmp_path, data)
+    assert "leg 2 cannot reach it" in line and "task pose" in line
+
+
+def test_statics_of_one_distal_spring_and_the_certificate_figure(tmp_path: Path) -> None:
+    """One spring maps the unit interval of its torque onto a segment of forces (semi-axes
+    [sigma, 0]), and a certified solve draws its certificate figure (two actuators)."""
+    data = _data()
+    data["springs"]["location"] = "distal"
+    data["robot"]["legs"][1]["working_mode"] = 1
+    path = tmp_path / "distal.yaml"
+    path.write_text(yaml.safe_dump(data), encoding="utf-8")
+    code, report, err = _json("statics", str(path))
+    assert code == 0, err
+    axes = np.array(report["spring_map"]["force_ellipse_semi_axes"])
+    assert axes.shape[1] == 2 and np.all(axes[:, 0] > 0) and np.all(axes[:, 1] == 0)
+    folder = tmp_path / "plots"
+    result = runner.invoke(app, ["solve", str(FIVE_BAR), "--plot", str(folder)])
+    assert result.exit_code == 0, result.stderr
+    assert (folder / "solve-certificate.png").is_file()

@@ -287,9 +287,10 @@ def certificate_figure(
     boxes_ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=2, fontsize=8)
     unit = effort_unit_of(spec)
     threshold = -spec.actuators.epsilon + spec.limits.margin
-    actuators = np.arange(1, 4)
+    count = len(certificate.lower_bound)  # one per actuator
+    actuators = np.arange(1, count + 1)
     lower = np.where(np.isfinite(certificate.lower_bound), certificate.lower_bound, np.nan)
-    for i in range(3):
+    for i in range(count):
         bounds_ax.plot([actuators[i]] * 2, [lower[i], certificate.sampled_min[i]], color="0.5")
     bounds_ax.plot(
         actuators,
