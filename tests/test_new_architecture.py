@@ -55,5 +55,5 @@ def test_the_test_finds_a_name_where_one_is_written(tmp_path: Path) -> None:
     """The pattern catches the ways a name would be written (so the test above can fail)."""
     for text in ("a five-bar's", "FIVE_BAR", "FiveBarLeg", "five bar", "2-RRR", "fivebar"):
         assert NAMES.search(text), text
-    for text in ("3-RRR", "five bars of music"[:4], "bar", "RRR"):
+    for text in ("3-RRR", "five", "bar", "RRR", "2-RPR"):
         assert not NAMES.search(text), text

@@ -35,9 +35,9 @@ from preloadcli.core.architectures import ARCHITECTURES
 from preloadcli.core.certifier import Certificate, Counterexample, UndecidedBox, certify
 from preloadcli.core.certifier_problem import Budget, Problem, Progress, Tolerances
 from preloadcli.core.dual import variables
-from preloadcli.core.effort import angle_changes, effort_terms, model_at
+from preloadcli.core.effort import aligned_legs, angle_changes, effort_terms, model_at
 from preloadcli.core.kernel import check_kernel
-from preloadcli.core.robot import FloatArray, kinematics
+from preloadcli.core.robot import FloatArray, kinematics, wrap_angle
 from preloadcli.core.statics import wrench_rows
 from preloadcli.solvers.certified import CertifiedDesign, certified_design
 from preloadcli.spec import LoadedSpec, Spec
@@ -192,13 +192,8 @@ def _leg_references(
     kin, home = kinematics(robot, poses), kinematics(robot, home_pose[None])
     angles = np.arctan2(kin.spring[..., 1], kin.spring[..., 0])
     start = np.arctan2(home.spring[0, :, 1], home.spring[0, :, 0])
-    legs = np.unwrap(np.angle(np.exp(1j * (angles - start))), axis=0)
-    for k, row in enumerate(rows):
-        combined = legs @ np.asarray(row, dtype=np.float64)
-        turns = np.round((changes[0, k] - combined[0]) / (2 * np.pi))
-        last = max(leg for leg, sign in enumerate(row) if sign)
-        legs[:, last] += row[last] * 2 * np.pi * turns
-    return legs
+    legs = np.unwrap(wrap_angle(angles - start), axis=0)
+    return aligned_legs(legs, rows, changes)
 
 
 @dataclass(frozen=True)

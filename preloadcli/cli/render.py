@@ -7,7 +7,6 @@ error. Nothing here computes: it renders what :mod:`preloadcli.api` returned.
 
 from __future__ import annotations
 
-import math
 import os
 import sys
 from collections.abc import Callable, Iterator
@@ -323,9 +322,9 @@ def certificate_messages(report: Any, result: Any) -> None:
 
 
 def _pose_words(pose: Any) -> str:
-    x, y, *theta = pose  # no theta without orientation
-    angle = "".join(f", {math.degrees(t):.3f} deg" for t in theta)
-    return f"({x * 1e3:.3f} mm, {y * 1e3:.3f} mm{angle})"
+    from preloadcli.reports.design_tables import pose_text
+
+    return pose_text(pose, degree_decimals=3)
 
 
 def solve_messages(report: SolveReport, solved: SolveRun) -> None:

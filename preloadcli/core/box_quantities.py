@@ -22,12 +22,12 @@ from preloadcli.core.boxes import Boxes
 from preloadcli.core.certifier_problem import Problem
 from preloadcli.core.dual import Dual, narrowed, widened
 from preloadcli.core.dynamics import worst_loads
-from preloadcli.core.effort import angle_changes, effort_terms, model_at
+from preloadcli.core.effort import aligned_legs, angle_changes, effort_terms, model_at
 from preloadcli.core.enclosure import CentredForm, affine_form, centred_form, combined
 from preloadcli.core.intervals import Interval
 from preloadcli.core.pieces import CUBIC_DURATION, Pieces
 from preloadcli.core.pieces import pose as piece_pose
-from preloadcli.core.robot import FloatArray
+from preloadcli.core.robot import FloatArray, wrap_angle
 
 
 def quantities(
@@ -113,23 +113,11 @@ def quantities(
 
 
 def _within_pi(spring_rows: tuple[tuple[int, ...], ...], near: FloatArray) -> FloatArray:
-    """A workspace's branch references with each spring between legs brought within pi of
-    home, as the sampled check takes it (:func:`~preloadcli.core.effort.wrapped`): the legs'
-    references are each within pi of home, so their combination may lie 2 pi off; the last
-    leg of each spring's row takes the multiple of 2 pi that brings it back, and ``arctan2``'s
-    branch follows its reference rigorously. Each leg may belong to one such spring only."""
-    near = np.array(near, dtype=np.float64)
-    owners = np.count_nonzero(np.array(spring_rows), axis=0)
-    if np.any(owners > 1):
-        raise ValueError("a workspace's springs between legs share a leg: not handled")
-    for row in spring_rows:
-        combined = sum(sign * near[..., leg] for leg, sign in enumerate(row) if sign)
-        turns = np.round(
-            (combined - (np.remainder(combined + np.pi, 2 * np.pi) - np.pi)) / (2 * np.pi)
-        )
-        last = max(leg for leg, sign in enumerate(row) if sign)
-        near[..., last] -= row[last] * 2 * np.pi * turns
-    return near
+    """A workspace's branch references for springs between legs: the legs' are each within pi
+    of home, so their combination may lie 2 pi off; moved so that each spring's change is
+    within pi of home, as the sampled check takes it (:func:`~preloadcli.core.effort.wrapped`)."""
+    rows = np.array(spring_rows, dtype=np.float64)
+    return aligned_legs(near, spring_rows, wrap_angle(np.asarray(near) @ rows.T))
 
 
 def _motion_loads(

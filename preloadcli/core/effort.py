@@ -36,6 +36,7 @@ from preloadcli.core.architecture import (
     leg_states,
     platform_joints,
 )
+from preloadcli.core.robot import FloatArray, wrap_angle
 from preloadcli.core.wrench import WrenchSet
 
 
@@ -88,9 +89,27 @@ def wrapped(change: Number) -> Number:
     """
     value = getattr(change, "value", None)
     if value is None:
-        return np.remainder(change + np.pi, 2 * np.pi) - np.pi
+        return wrap_angle(change)
     centre = np.asarray(value, dtype=np.float64)
-    return change + (np.remainder(centre + np.pi, 2 * np.pi) - np.pi - centre)
+    return change + (wrap_angle(centre) - centre)
+
+
+def aligned_legs(
+    legs: FloatArray, spring_rows: tuple[tuple[int, ...], ...], springs: FloatArray
+) -> FloatArray:
+    """The legs' angle changes ``(..., legs)`` (branch references) with each spring's last leg
+    moved by the multiple of 2 pi that makes the springs' combination ``S legs`` equal
+    ``springs`` ``(..., springs)`` up to less than pi: the combination's branch is then the
+    springs'. Each leg may belong to one spring between legs only."""
+    legs = np.array(legs, dtype=np.float64)
+    if np.any(np.count_nonzero(np.array(spring_rows), axis=0) > 1):
+        raise ValueError("springs between legs share a leg: not handled")
+    for k, row in enumerate(spring_rows):
+        combined = legs @ np.asarray(row, dtype=np.float64)
+        turns = np.round((springs[..., k] - combined) / (2 * np.pi))
+        last = max(leg for leg, sign in enumerate(row) if sign)
+        legs[..., last] += row[last] * 2 * np.pi * turns
+    return legs
 
 
 @dataclass(frozen=True)

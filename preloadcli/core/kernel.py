@@ -42,7 +42,7 @@ from preloadcli.core.architecture import (
 )
 from preloadcli.core.effort import unit_support
 from preloadcli.core.reductions import ChunkReductions, KernelResult
-from preloadcli.core.robot import FloatArray
+from preloadcli.core.robot import FloatArray, wrap_angle
 from preloadcli.core.wrench import WrenchSet
 
 #: Poses per chunk: large enough that the Python overhead per numpy call is small and that
@@ -369,7 +369,7 @@ def _spring_changes(
     last chunk's)."""
     if spring_rows is not None:  # springs between legs: each spring's change, then wrapped
         combined = np.stack(combine_springs(spring_rows, relative))
-        relative = np.remainder(combined + np.pi, 2 * np.pi) - np.pi
+        relative = wrap_angle(combined)
     # Each within pi of the home pose's angle (|theta - theta_home| < pi: one fold suffices) ...
     elif not np.max(np.abs(relative)) < np.pi:  # rarely needed: skip the two passes otherwise
         relative = np.where(relative > np.pi, relative - 2 * np.pi, relative)

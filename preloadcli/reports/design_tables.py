@@ -26,11 +26,11 @@ Table = tuple[list[str], list[list[str]]]
 StudyReport = StaticsReport | StiffnessReport
 
 
-def pose_text(pose: Sequence[float]) -> str:
+def pose_text(pose: Sequence[float], degree_decimals: int = 2) -> str:
     """``[x, y, theta]`` in SI as ``(10.000 mm, 0.000 mm, 0.00 deg)``; ``[x, y]`` (a robot
     without orientation) as ``(10.000 mm, 0.000 mm)``."""
     x, y, *theta = pose
-    angle = "".join(f", {math.degrees(t):.2f} deg" for t in theta)
+    angle = "".join(f", {math.degrees(t):.{degree_decimals}f} deg" for t in theta)
     return f"({x * 1e3:.3f} mm, {y * 1e3:.3f} mm{angle})"
 
 
