@@ -9,10 +9,11 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 
-#: What adding the five-bar took: its module, its fixtures, its tests.
+#: What adding the five-bar took: its module, its fixtures and example, its tests.
 FIVE_BAR_FILES = {
     "module": ["preloadcli/core/architectures/five_bar.py"],
     "fixtures": ["specs/five-bar.yaml", "tests/architectures/five_bar.py"],
+    "example": ["examples/design_five_bar.py"],
     "tests": [
         "tests/core/test_five_bar.py",
         "tests/core/test_five_bar_certified.py",
