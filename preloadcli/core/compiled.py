@@ -29,7 +29,7 @@ import math
 import types
 from collections.abc import Callable, Mapping
 from functools import cache as memoised
-from typing import Any
+from typing import Any, TypeVar
 
 import numpy as np
 
@@ -130,6 +130,31 @@ def _called_functions(function: types.FunctionType) -> dict[str, types.FunctionT
     return found
 
 
+F = TypeVar("F", bound=Callable[..., Any])
+
+#: Functions numba inlines where they are called (:func:`inlined`).
+INLINED: set[Callable[..., Any]] = set()
+
+
+def inlined(function: F) -> F:
+    """Mark a pure function to be inlined (numba's ``inline="always"``) into the compiled
+    functions that call it: a step of a hot loop split out for reading, whose arguments
+    (tuples, arrays) would otherwise be passed through memory at every call."""
+    INLINED.add(function)
+    return function
+
+
+def _names_used(function: types.FunctionType, seen: set[int] | None = None) -> set[str]:
+    """The global names ``function`` and the plain functions it calls (recursively) use."""
+    seen = set() if seen is None else seen
+    seen.add(id(function))
+    names = set(function.__code__.co_names)
+    for called in _called_functions(function).values():
+        if id(called) not in seen:
+            names |= _names_used(called, seen)
+    return names
+
+
 def _code_digest(code: types.CodeType, digest: Any) -> None:
     digest.update(code.co_code)
     digest.update(repr(code.co_names).encode())
@@ -227,8 +252,8 @@ def _compile(
         raise TypeError(f"compile_pure needs a plain Python function, got {function!r}")
     scope = dict(function.__globals__)
     for name, called in _called_functions(function).items():
-        if name not in bindings:  # compiled with the bindings of the names it uses too
-            names = called.__code__.co_names
+        if name not in bindings:  # compiled with the bindings it (or what it calls) names
+            names = _names_used(called)
             passed = {key: value for key, value in bindings.items() if key in names}
             scope[name] = compile_pure(called, passed, fastmath=fastmath)
     scope.update(bindings)
@@ -245,4 +270,5 @@ def _compile(
         cache=cache,
         nogil=True,
         fastmath=set(fastmath) if fastmath else False,
+        inline="always" if function in INLINED else "never",
     )

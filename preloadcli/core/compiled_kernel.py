@@ -30,6 +30,7 @@ from __future__ import annotations
 import threading
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass, fields
 from typing import Any
 
 import numpy as np
@@ -42,7 +43,7 @@ from preloadcli.core.architecture import (
     jacobian_row,
     platform_joint,
 )
-from preloadcli.core.reductions import ChunkReductions, KernelResult, ScaleBound
+from preloadcli.core.reductions import ChunkReductions, KernelResult, MountedDesign, ScaleBound
 from preloadcli.core.robot import FloatArray
 from preloadcli.core.wrench import (
     SHAPES,
@@ -223,7 +224,7 @@ def check_chunks(
 
     ``constants``: home spring directions (cos, sin) x 3, ``theta_home``, stiffness x 3,
     preloads x 3, threshold, wrench kind index, support parameters x 3, set size, offset x 3,
-    condition limit (22 numbers). ``strokes`` (3, 2): limits per leg (+-inf for none).
+    condition limit (23 numbers). ``strokes`` (3, 2): limits per leg (+-inf for none).
     Per pose it writes ``worst`` (3, N), ``case_forces`` (C, 3, N), ``det`` (N) and, in mode
     ANGLES, ``relative`` (3, N) (read in mode GIVEN_ANGLES); per chunk c the reductions:
     ``negative[c, j]`` / ``ratio[c, j]`` for the set (j = 0) and each case (j = 1 + case),
@@ -232,133 +233,230 @@ def check_chunks(
     stroke per leg (3), first singular pose (-1: none), with that pose's condition number.
     """
     n = poses.shape[0]
-    hc0, hs0, hc1, hs1, hc2, hs2 = (
-        constants[0],
-        constants[1],
-        constants[2],
-        constants[3],
-        constants[4],
-        constants[5],
-    )
-    theta_home = constants[6]
-    k0, k1, k2 = constants[7], constants[8], constants[9]
-    z0, z1, z2 = constants[10], constants[11], constants[12]
-    threshold = constants[13]
-    kind = int(constants[14])
-    w0, w1, w2 = constants[15], constants[16], constants[17]
-    size = constants[18]
-    o0, o1, o2 = constants[19], constants[20], constants[21]
-    condition_limit = constants[22]
-    square_limit = condition_limit * condition_limit * (1.0 - 2.0**-50)
-    has_offset = o0 != 0.0 or o1 != 0.0 or o2 != 0.0
-    n_cases = cases.shape[0]
     for c in range(first_chunk, last_chunk):
         start = c * chunk
-        stop = min(n, start + chunk)
-        # per actuator: least bound numerators (set, and cases'), least quotients
-        least_set0, least_set1, least_set2 = np.inf, np.inf, np.inf
-        least_free0, least_free1, least_free2 = np.inf, np.inf, np.inf
-        quotient0, quotient1, quotient2 = np.inf, np.inf, np.inf
-        low0, low1, low2 = np.inf, np.inf, np.inf
-        high0, high1, high2 = -np.inf, -np.inf, -np.inf
-        unreachable, out0, out1, out2, singular = -1, -1, -1, -1, -1
-        condition_at = np.nan
-        last_theta = np.nan
-        cos_t, sin_t = 1.0, 0.0
-        for k in range(start, stop):
-            theta = poses[k, 2]
-            if theta != last_theta:  # a workspace's orientation changes rarely
-                cos_t, sin_t = xp.cos(theta), xp.sin(theta)
-                last_theta = theta
-            x, y = poses[k, 0], poses[k, 1]
-            c0x, c0y, m0x, m0y = platform_joint(cos_t, sin_t, x, y, anchors[0], anchors[1])
-            c1x, c1y, m1x, m1y = platform_joint(cos_t, sin_t, x, y, anchors[2], anchors[3])
-            c2x, c2y, m2x, m2y = platform_joint(cos_t, sin_t, x, y, anchors[4], anchors[5])
-            q0, dq0x, dq0y, s0x, s0y, g0x, g0y, turns0, reach0, _ = leg(xp, c0x, c0y, *p0)
-            q1, dq1x, dq1y, s1x, s1y, g1x, g1y, turns1, reach1, _ = leg(xp, c1x, c1y, *p1)
-            q2, dq2x, dq2y, s2x, s2y, g2x, g2y, turns2, reach2, _ = leg(xp, c2x, c2y, *p2)
-            turned = theta - theta_home
-            if mode == GIVEN_ANGLES:
-                r0, r1, r2 = relative[0, k], relative[1, k], relative[2, k]
-            else:
-                r0 = spring_turn(hc0, hs0, s0x, s0y, turns0, turned)
-                r1 = spring_turn(hc1, hs1, s1x, s1y, turns1, turned)
-                r2 = spring_turn(hc2, hs2, s2x, s2y, turns2, turned)
-                if mode == ANGLES:
-                    relative[0, k], relative[1, k], relative[2, k] = r0, r1, r2
-                    continue
-            if unreachable < 0 and not (reach0 >= 0.0 and reach1 >= 0.0 and reach2 >= 0.0):
-                unreachable = k
-            if out0 < 0 and (q0 < strokes[0, 0] or q0 > strokes[0, 1]):
-                out0 = k
-            if out1 < 0 and (q1 < strokes[1, 0] or q1 > strokes[1, 1]):
-                out1 = k
-            if out2 < 0 and (q2 < strokes[2, 0] or q2 > strokes[2, 1]):
-                out2 = k
-            a00, a01, a02, e00, e01, e02 = jacobian_row(dq0x, dq0y, g0x, g0y, turns0, m0x, m0y)
-            a10, a11, a12, e10, e11, e12 = jacobian_row(dq1x, dq1y, g1x, g1y, turns1, m1x, m1y)
-            a20, a21, a22, e20, e21, e22 = jacobian_row(dq2x, dq2y, g2x, g2y, turns2, m2x, m2y)
-            t00, t01, t02, t10, t11, t12, t20, t21, t22, det_j = inverse_transpose3(
-                a00, a01, a02, a10, a11, a12, a20, a21, a22
-            )
-            det[k] = det_j
-            norm_j = a00 * a00 + a01 * a01 + a02 * a02 + a10 * a10 + a11 * a11
-            norm_j = norm_j + a12 * a12 + a20 * a20 + a21 * a21 + a22 * a22
-            norm_inv = t00 * t00 + t01 * t01 + t02 * t02 + t10 * t10 + t11 * t11
-            norm_inv = norm_inv + t12 * t12 + t20 * t20 + t21 * t21 + t22 * t22
-            product = norm_j * norm_inv  # the Frobenius condition number of J, squared
-            if singular < 0 and not (product <= square_limit):  # the root only near the limit
-                condition = xp.sqrt(product)
-                if not (condition <= condition_limit):
-                    singular = k
-                    condition_at = condition
-            tau0 = z0 - k0 * r0  # Eq. 21
-            tau1 = z1 - k1 * r1
-            tau2 = z2 - k2 * r2
-            low0, high0 = least(low0, tau0), greatest(high0, tau0)
-            low1, high1 = least(low1, tau1), greatest(high1, tau1)
-            low2, high2 = least(low2, tau2), greatest(high2, tau2)
-            for i in range(3):  # three actuators: row i of J^-T and of J^-T J_psi^T
-                if i == 0:
-                    u0, u1, u2 = t00, t01, t02
-                elif i == 1:
-                    u0, u1, u2 = t10, t11, t12
-                else:
-                    u0, u1, u2 = t20, t21, t22
-                share, numerator, unit, force = actuator_force(
-                    u0, u1, u2, e00, e01, e02, e10, e11, e12, e20, e21, e22, tau0, tau1, tau2,
-                    kind, w0, w1, w2, threshold, size, has_offset, o0, o1, o2,
-                )  # fmt: skip
-                worst[i, k] = force
-                free = threshold - share  # the cases' bound numerator
-                if i == 0:
-                    least_set0, least_free0 = least(least_set0, numerator), least(least_free0, free)
-                    quotient0 = smaller_quotient(quotient0, numerator, unit)
-                elif i == 1:
-                    least_set1, least_free1 = least(least_set1, numerator), least(least_free1, free)
-                    quotient1 = smaller_quotient(quotient1, numerator, unit)
-                else:
-                    least_set2, least_free2 = least(least_set2, numerator), least(least_free2, free)
-                    quotient2 = smaller_quotient(quotient2, numerator, unit)
-                for index in range(n_cases):
-                    along = dot3(u0, u1, u2, cases[index, 0], cases[index, 1], cases[index, 2])
-                    case_forces[index, i, k] = -(along + share)  # Eq. 20 under it
-                    quotients[c, index, i] = smaller_quotient(quotients[c, index, i], free, along)
-        # ScaleBound.add per actuator: negative where the least numerator is (NaN is not), the
-        # least quotient unless it is NaN
-        negative[c, 0] = least_set0 < 0.0 or least_set1 < 0.0 or least_set2 < 0.0
-        ratio[c, 0] = bounded(bounded(bounded(np.inf, quotient0), quotient1), quotient2)
-        for index in range(n_cases):
-            negative[c, 1 + index] = least_free0 < 0.0 or least_free1 < 0.0 or least_free2 < 0.0
-            bound = np.inf
-            for i in range(3):
-                bound = bounded(bound, quotients[c, index, i])
-            ratio[c, 1 + index] = bound
-        torque_min[c, 0], torque_min[c, 1], torque_min[c, 2] = low0, low1, low2
-        torque_max[c, 0], torque_max[c, 1], torque_max[c, 2] = high0, high1, high2
-        firsts[c, 0], firsts[c, 1], firsts[c, 2] = unreachable, out0, out1
-        firsts[c, 3], firsts[c, 4] = out2, singular
-        singular_condition[c] = condition_at
+        reductions = check_chunk(
+            poses, start, min(n, start + chunk), c, mode, relative, anchors, p0, p1, p2,
+            constants, cases, strokes, worst, case_forces, det, quotients,
+        )  # fmt: skip
+        chunk_reductions(
+            c, reductions, quotients, negative, ratio, torque_min, torque_max, firsts,
+            singular_condition,
+        )  # fmt: skip
+
+
+#: What :func:`check_chunk` keeps per actuator over a chunk: the least bound numerators of the
+#: set and of the cases, the least quotient of the set, the least and greatest spring torque.
+RUNNING = (np.inf, np.inf, np.inf, np.inf, -np.inf)
+
+
+def check_chunk(
+    poses: FloatArray,
+    start: int,
+    stop: int,
+    c: int,
+    mode: int,
+    relative: FloatArray,
+    anchors: tuple[float, float, float, float, float, float],
+    p0: tuple[float, ...],
+    p1: tuple[float, ...],
+    p2: tuple[float, ...],
+    constants: FloatArray,
+    cases: FloatArray,
+    strokes: FloatArray,
+    worst: FloatArray,
+    case_forces: FloatArray,
+    det: FloatArray,
+    quotients: FloatArray,
+) -> tuple[Any, ...]:
+    """Poses ``start`` to ``stop - 1`` (chunk ``c``) of :func:`check_chunks`, the per-pose
+    outputs written; returns the chunk's reductions: :data:`RUNNING` per actuator, the first
+    unreachable pose, out of stroke per leg and singular, that pose's condition number."""
+    hc0, hs0, hc1 = triple(constants, 0)  # the home spring directions (cos, sin)
+    hs1, hc2, hs2 = triple(constants, 3)
+    theta_home = constants[6]
+    k0, k1, k2 = triple(constants, 7)
+    z0, z1, z2 = triple(constants, 10)
+    wrench = wrench_constants(constants)
+    condition_limit = constants[22]
+    square_limit = condition_limit * condition_limit * (1.0 - 2.0**-50)
+    running0, running1, running2 = RUNNING, RUNNING, RUNNING
+    unreachable, out0, out1, out2, singular = -1, -1, -1, -1, -1
+    condition_at = np.nan
+    last_theta, cos_t, sin_t = np.nan, 1.0, 0.0  # the orientation last seen
+    given = mode == GIVEN_ANGLES
+    for k in range(start, stop):
+        theta = poses[k, 2]
+        if theta != last_theta:  # a workspace's orientation changes rarely
+            cos_t, sin_t = xp.cos(theta), xp.sin(theta)
+            last_theta = theta
+        at = (poses[k, 0], poses[k, 1], cos_t, sin_t, theta - theta_home)
+        q0, ok0, s0x, s0y, n0, a00, a01, a02, e00, e01, e02 = leg_row(
+            at, anchors[0], anchors[1], p0
+        )
+        q1, ok1, s1x, s1y, n1, a10, a11, a12, e10, e11, e12 = leg_row(
+            at, anchors[2], anchors[3], p1
+        )
+        q2, ok2, s2x, s2y, n2, a20, a21, a22, e20, e21, e22 = leg_row(
+            at, anchors[4], anchors[5], p2
+        )
+        if given:
+            r0, r1, r2 = relative[0, k], relative[1, k], relative[2, k]
+        else:
+            r0 = spring_turn(hc0, hs0, s0x, s0y, n0, at[4])
+            r1 = spring_turn(hc1, hs1, s1x, s1y, n1, at[4])
+            r2 = spring_turn(hc2, hs2, s2x, s2y, n2, at[4])
+            if mode == ANGLES:
+                relative[0, k], relative[1, k], relative[2, k] = r0, r1, r2
+                continue
+        if unreachable < 0 and not (ok0 and ok1 and ok2):
+            unreachable = k
+        out0 = k if out0 < 0 and (q0 < strokes[0, 0] or q0 > strokes[0, 1]) else out0
+        out1 = k if out1 < 0 and (q1 < strokes[1, 0] or q1 > strokes[1, 1]) else out1
+        out2 = k if out2 < 0 and (q2 < strokes[2, 0] or q2 > strokes[2, 1]) else out2
+        t00, t01, t02, t10, t11, t12, t20, t21, t22, det_j, product = inverse_and_condition(
+            a00, a01, a02, a10, a11, a12, a20, a21, a22
+        )
+        det[k] = det_j
+        if singular < 0 and not (product <= square_limit):  # the root only near the limit
+            condition = xp.sqrt(product)
+            if not (condition <= condition_limit):
+                singular, condition_at = k, condition
+        taus = (z0 - k0 * r0, z1 - k1 * r1, z2 - k2 * r2)  # Eq. 21
+        e = (e00, e01, e02, e10, e11, e12, e20, e21, e22)
+        outputs = (k, c, cases, worst, case_forces, quotients)
+        running0 = actuator_efforts(running0, 0, t00, t01, t02, e, taus, wrench, outputs)
+        running1 = actuator_efforts(running1, 1, t10, t11, t12, e, taus, wrench, outputs)
+        running2 = actuator_efforts(running2, 2, t20, t21, t22, e, taus, wrench, outputs)
+    firsts = (unreachable, out0, out1, out2, singular)
+    return running0, running1, running2, firsts, condition_at
+
+
+@compiled.inlined
+def triple(values: FloatArray, first: int) -> tuple[float, float, float]:
+    """``values[first]``, ``values[first + 1]`` and ``values[first + 2]``."""
+    return values[first], values[first + 1], values[first + 2]
+
+
+@compiled.inlined
+def wrench_constants(constants: FloatArray) -> tuple[Any, ...]:
+    """The wrench set's numbers of :func:`check_chunks`'s ``constants``: its kind's index, its
+    support parameters (3), ``threshold``, its size, whether it has an offset, the offset."""
+    o0, o1, o2 = triple(constants, 19)
+    w0, w1, w2 = triple(constants, 15)
+    has_offset = o0 != 0.0 or o1 != 0.0 or o2 != 0.0
+    return int(constants[14]), w0, w1, w2, constants[13], constants[18], has_offset, o0, o1, o2
+
+
+@compiled.inlined
+def leg_row(
+    at: tuple[float, float, float, float, float],
+    anchor_x: float,
+    anchor_y: float,
+    parameters: tuple[float, ...],
+) -> tuple[Any, ...]:
+    """One leg at a pose ``at = (x, y, cos theta, sin theta, theta - theta_home)``: its
+    actuated coordinate, whether it reaches the pose, its spring's vector and turns (as the
+    leg function gives them) and its rows of ``J`` and ``J_psi``."""
+    x, y, cos_t, sin_t, _ = at
+    cx, cy, mx, my = platform_joint(cos_t, sin_t, x, y, anchor_x, anchor_y)
+    q, dqx, dqy, sx, sy, gx, gy, turns, reach, _ = leg(xp, cx, cy, *parameters)
+    a0, a1, a2, e0, e1, e2 = jacobian_row(dqx, dqy, gx, gy, turns, mx, my)
+    return q, reach >= 0.0, sx, sy, turns, a0, a1, a2, e0, e1, e2
+
+
+@compiled.inlined
+def inverse_and_condition(
+    a00: float,
+    a01: float,
+    a02: float,
+    a10: float,
+    a11: float,
+    a12: float,
+    a20: float,
+    a21: float,
+    a22: float,
+) -> tuple[float, ...]:
+    """``J^-T`` (nine numbers, row-major), ``det J`` and the Frobenius condition number of
+    ``J`` squared, of ``J = [[a00, a01, a02], [a10, a11, a12], [a20, a21, a22]]``."""
+    t00, t01, t02, t10, t11, t12, t20, t21, t22, det_j = inverse_transpose3(
+        a00, a01, a02, a10, a11, a12, a20, a21, a22
+    )
+    norm_j = a00 * a00 + a01 * a01 + a02 * a02 + a10 * a10 + a11 * a11
+    norm_j = norm_j + a12 * a12 + a20 * a20 + a21 * a21 + a22 * a22
+    norm_inv = t00 * t00 + t01 * t01 + t02 * t02 + t10 * t10 + t11 * t11
+    norm_inv = norm_inv + t12 * t12 + t20 * t20 + t21 * t21 + t22 * t22
+    return t00, t01, t02, t10, t11, t12, t20, t21, t22, det_j, norm_j * norm_inv
+
+
+@compiled.inlined
+def actuator_efforts(
+    running: tuple[float, float, float, float, float],
+    i: int,
+    u0: float,
+    u1: float,
+    u2: float,
+    e: tuple[float, ...],
+    taus: tuple[float, float, float],
+    wrench: tuple[Any, ...],
+    outputs: tuple[Any, ...],
+) -> tuple[float, float, float, float, float]:
+    """Actuator ``i``'s efforts at a pose from its row ``u`` of ``J^-T``, the rows ``e`` of
+    ``J_psi`` (nine numbers) and the spring torques: the worst one and those under the cases
+    written into ``outputs = (k, c, cases, worst, case_forces, quotients)``; returns its
+    ``running`` reductions (:data:`RUNNING`) updated."""
+    k, c, cases, worst, case_forces, quotients = outputs
+    kind, w0, w1, w2, threshold, size, has_offset, o0, o1, o2 = wrench
+    tau0, tau1, tau2 = taus
+    share, numerator, unit, force = actuator_force(
+        u0, u1, u2, e[0], e[1], e[2], e[3], e[4], e[5], e[6], e[7], e[8], tau0, tau1, tau2,
+        kind, w0, w1, w2, threshold, size, has_offset, o0, o1, o2,
+    )  # fmt: skip
+    worst[i, k] = force
+    free = threshold - share  # the cases' bound numerator
+    for index in range(cases.shape[0]):
+        along = dot3(u0, u1, u2, cases[index, 0], cases[index, 1], cases[index, 2])
+        case_forces[index, i, k] = -(along + share)  # Eq. 20 under it
+        quotients[c, index, i] = smaller_quotient(quotients[c, index, i], free, along)
+    least_set, least_free, quotient, low, high = running
+    tau = taus[i]  # spring i is leg i's
+    return (
+        least(least_set, numerator),
+        least(least_free, free),
+        smaller_quotient(quotient, numerator, unit),
+        least(low, tau),
+        greatest(high, tau),
+    )
+
+
+def chunk_reductions(
+    c: int,
+    reductions: tuple[Any, ...],
+    quotients: FloatArray,
+    negative: np.ndarray,
+    ratio: FloatArray,
+    torque_min: FloatArray,
+    torque_max: FloatArray,
+    firsts: np.ndarray,
+    singular_condition: FloatArray,
+) -> None:
+    """Chunk ``c``'s row of the reductions from :func:`check_chunk`'s ``reductions``:
+    ``ScaleBound.add`` per actuator, negative where the least numerator is (NaN is not), the
+    least quotient unless it is NaN."""
+    running0, running1, running2, found, condition_at = reductions
+    negative[c, 0] = running0[0] < 0.0 or running1[0] < 0.0 or running2[0] < 0.0
+    ratio[c, 0] = bounded(bounded(bounded(np.inf, running0[2]), running1[2]), running2[2])
+    for index in range(quotients.shape[1]):
+        negative[c, 1 + index] = running0[1] < 0.0 or running1[1] < 0.0 or running2[1] < 0.0
+        bound = np.inf
+        for i in range(3):
+            bound = bounded(bound, quotients[c, index, i])
+        ratio[c, 1 + index] = bound
+    torque_min[c, 0], torque_min[c, 1], torque_min[c, 2] = running0[3], running1[3], running2[3]
+    torque_max[c, 0], torque_max[c, 1], torque_max[c, 2] = running0[4], running1[4], running2[4]
+    for j in range(5):
+        firsts[c, j] = found[j]
+    singular_condition[c] = condition_at
 
 
 def unwrap_chunks(relative: FloatArray, chunk: int) -> None:
@@ -419,25 +517,18 @@ def compiled_pays(robot: Robot, poses: int) -> bool:
 
 
 def compiled_check(
-    robot: Robot,
+    design: MountedDesign,
     poses: FloatArray,
-    spring_home: FloatArray,
-    theta_home: float,
-    stiffness: FloatArray,
-    preloads: FloatArray,
     wrench_set: WrenchSet,
     cases: FloatArray,
-    *,
-    threshold: float,
     ordered: bool,
-    strokes: tuple[tuple[float, float] | None, ...],
-    condition_limit: float,
     chunk: int,
     threads: int,
     progress: Callable[[int, int], None] | None = None,
 ) -> KernelResult:
-    """:func:`preloadcli.core.kernel.check_kernel` compiled (same parameters and results;
-    ``spring_home`` is ``angle(s_i)`` at the home pose)."""
+    """:func:`preloadcli.core.kernel.check_kernel` compiled (same parameters, the mounted
+    design's constants gathered in ``design``; same results to rounding)."""
+    robot = design.robot
     body = _compiled_body(robot)
     # one compiled signature whatever the caller's arrays: read-only contiguous poses (a task's
     # are read-only), fresh writable cases
@@ -445,70 +536,24 @@ def compiled_check(
     poses.flags.writeable = False
     cases = np.array(cases, dtype=np.float64, order="C").reshape(-1, 3)
     n = poses.shape[0]
-    arch = robot.architecture
-    legs = [tuple(float(v) for v in arch.leg_parameters(leg)) for leg in robot.legs]
+    legs = [tuple(float(v) for v in robot.architecture.leg_parameters(leg)) for leg in robot.legs]
     anchors = tuple(float(v) for leg in robot.legs for v in (leg.anchor_x, leg.anchor_y))
-    constants = np.array(
-        [
-            *(v for angle in spring_home for v in (np.cos(angle), np.sin(angle))),
-            theta_home,
-            *stiffness,
-            *preloads,
-            threshold,
-            KINDS.index(WrenchKind(wrench_set.kind)),
-            *wrench_set.support_parameters,
-            wrench_set.size,
-            *np.asarray(wrench_set.offset, dtype=np.float64),
-            condition_limit,
-        ],
-        dtype=np.float64,
-    )
+    constants = _packed_constants(design, wrench_set)
     limits = np.array(
-        [(-np.inf, np.inf) if s is None else (float(s[0]), float(s[1])) for s in strokes]
+        [(-np.inf, np.inf) if s is None else (float(s[0]), float(s[1])) for s in design.strokes]
     )
-    count = len(cases)
     chunks = -(-n // chunk)
-    worst = np.empty((3, n))
-    case_forces = np.empty((count, 3, n))
-    det = np.empty(n)
-    negative = np.zeros((chunks, 1 + count), dtype=np.bool_)
-    ratio = np.full((chunks, 1 + count), np.inf)
-    quotients = np.full((chunks, count, 3), np.inf)
-    torque_min = np.full((chunks, 3), np.inf)
-    torque_max = np.full((chunks, 3), -np.inf)
-    firsts = np.full((chunks, 5), -1, dtype=np.int64)
-    singular_condition = np.full(chunks, np.nan)
-
+    out = _Outputs.allocated(n, len(cases), chunks)
     lock = threading.Lock()
     finished = [0]
-
     per_call = max(1, -(-chunks // (CALLS_PER_THREAD * max(threads, 1))))
 
     def call(c0: int, mode: int, relative: FloatArray) -> None:
         c1 = min(chunks, c0 + per_call)
         body(
-            poses,
-            mode,
-            relative,
-            anchors,
-            *legs,
-            constants,
-            cases,
-            limits,
-            chunk,
-            c0,
-            c1,
-            worst,
-            case_forces,
-            det,
-            negative,
-            ratio,
-            quotients,
-            torque_min,
-            torque_max,
-            firsts,
-            singular_condition,
-        )
+            poses, mode, relative, anchors, *legs, constants, cases, limits, chunk, c0, c1,
+            *out.arrays(),
+        )  # fmt: skip
         if progress is not None and mode != ANGLES:
             with lock:
                 finished[0] += min(n, c1 * chunk) - c0 * chunk
@@ -535,30 +580,80 @@ def compiled_check(
     else:
         run(FULL, relative)
     return KernelResult(
-        worst_force=worst.T,
-        case_forces=np.swapaxes(case_forces, 1, 2),
-        det=det,
-        **_merged(negative, ratio, torque_min, torque_max, firsts, singular_condition),
+        worst_force=out.worst.T,
+        case_forces=np.swapaxes(out.case_forces, 1, 2),
+        det=out.det,
+        **_merged(out),
     )
 
 
-def _merged(
-    negative: np.ndarray,
-    ratio: FloatArray,
-    torque_min: FloatArray,
-    torque_max: FloatArray,
-    firsts: np.ndarray,
-    singular_condition: FloatArray,
-) -> dict[str, Any]:
+def _packed_constants(design: MountedDesign, wrench_set: WrenchSet) -> FloatArray:
+    """The 23 numbers :func:`check_chunks` reads from ``constants`` (its docstring)."""
+    return np.array(
+        [
+            *(v for angle in design.spring_home for v in (np.cos(angle), np.sin(angle))),
+            design.theta_home,
+            *design.stiffness,
+            *design.preloads,
+            design.threshold,
+            KINDS.index(WrenchKind(wrench_set.kind)),
+            *wrench_set.support_parameters,
+            wrench_set.size,
+            *np.asarray(wrench_set.offset, dtype=np.float64),
+            design.condition_limit,
+        ],
+        dtype=np.float64,
+    )
+
+
+@dataclass(frozen=True)
+class _Outputs:
+    """The arrays :func:`check_chunks` writes, in the order of its parameters: per pose
+    (``worst``, ``case_forces``, ``det``) and per chunk (the reductions)."""
+
+    worst: FloatArray
+    case_forces: FloatArray
+    det: FloatArray
+    negative: np.ndarray
+    ratio: FloatArray
+    quotients: FloatArray
+    torque_min: FloatArray
+    torque_max: FloatArray
+    firsts: np.ndarray
+    singular_condition: FloatArray
+
+    @classmethod
+    def allocated(cls, n: int, count: int, chunks: int) -> _Outputs:
+        """Room for ``n`` poses, ``count`` wrench cases and ``chunks`` chunks."""
+        return cls(
+            worst=np.empty((3, n)),
+            case_forces=np.empty((count, 3, n)),
+            det=np.empty(n),
+            negative=np.zeros((chunks, 1 + count), dtype=np.bool_),
+            ratio=np.full((chunks, 1 + count), np.inf),
+            quotients=np.full((chunks, count, 3), np.inf),
+            torque_min=np.full((chunks, 3), np.inf),
+            torque_max=np.full((chunks, 3), -np.inf),
+            firsts=np.full((chunks, 5), -1, dtype=np.int64),
+            singular_condition=np.full(chunks, np.nan),
+        )
+
+    def arrays(self) -> tuple[np.ndarray, ...]:
+        """The arrays in :func:`check_chunks`'s order (not copies)."""
+        return tuple(getattr(self, item.name) for item in fields(self))
+
+
+def _merged(out: _Outputs) -> dict[str, Any]:
     """The per-chunk reductions merged as the numpy kernel merges its chunks."""
+    negative, firsts = out.negative, out.firsts
     states = []
     for c in range(negative.shape[0]):
         state = ChunkReductions(negative.shape[1] - 1)
         for bound, flag, value in zip(
-            [state.set_scale, *state.case_scales], negative[c], ratio[c], strict=True
+            [state.set_scale, *state.case_scales], negative[c], out.ratio[c], strict=True
         ):
             bound.negative, bound.ratio = bool(flag), float(value)
-        state.torque_min, state.torque_max = torque_min[c], torque_max[c]
+        state.torque_min, state.torque_max = out.torque_min[c], out.torque_max[c]
         state.first_unreachable = int(firsts[c, 0])
         outside = [int(v) for v in firsts[c, 1:4]]
         for leg_index, first in enumerate(outside):  # the first leg out of stroke in the chunk
@@ -566,7 +661,7 @@ def _merged(
                 state.first_out_of_stroke = (first, leg_index)
                 break
         state.first_singular = int(firsts[c, 4])
-        state.first_singular_condition = float(singular_condition[c])
+        state.first_singular_condition = float(out.singular_condition[c])
         states.append(state)
     total = ChunkReductions.merge(states, negative.shape[1] - 1)
     return {

@@ -24,7 +24,6 @@ import os
 import threading
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
@@ -41,7 +40,7 @@ from preloadcli.core.architecture import (
     pose_coordinates,
 )
 from preloadcli.core.effort import unit_support
-from preloadcli.core.reductions import ChunkReductions, KernelResult
+from preloadcli.core.reductions import ChunkReductions, KernelResult, MountedDesign
 from preloadcli.core.robot import FloatArray, wrap_angle
 from preloadcli.core.wrench import WrenchSet
 
@@ -53,21 +52,6 @@ THREADS = min(8, os.cpu_count() or 1)
 
 #: Which implementation of the kernel runs (:func:`check_kernel`).
 Backend = Literal["auto", "numpy", "numba"]
-
-
-@dataclass(frozen=True)
-class _Constants:
-    """Per-call constants of the kernel (the robot's and the design's)."""
-
-    robot: Robot
-    home_cos: FloatArray
-    home_sin: FloatArray
-    theta_home: float
-    stiffness: FloatArray
-    preloads: FloatArray
-    threshold: float
-    strokes: tuple[tuple[float, float] | None, ...]
-    condition_limit: float
 
 
 def check_kernel(
@@ -120,9 +104,8 @@ def check_kernel(
     chunk : int
         Poses per pass.
     threads : int
-        Threads for a workspace's chunks (one process; numpy releases the GIL in its loops).
-        A path runs in one thread, its spring angles unwrapped from chunk to chunk (the
-        compiled kernel runs a path's chunks in parallel too, in two passes).
+        Threads for a workspace's chunks (numpy releases the GIL in its loops); a path's run
+        in one, unwrapped chunk by chunk (the compiled kernel's in threads, in two passes).
     progress : callable, optional
         Called as ``progress(done, total)`` poses after each chunk (from the worker threads;
         the compiled kernel: after each of its calls, two per thread).
@@ -134,7 +117,28 @@ def check_kernel(
         process ran before), else numpy.
     """
     poses, cases = _validated(robot, poses, cases)
-    spring_home = _leg_spring_angles(robot, home_pose, psi_home)  # angle(s_i) at the home pose
+    design = MountedDesign(
+        robot=robot,
+        spring_home=_leg_spring_angles(robot, home_pose, psi_home),  # angle(s_i) at home
+        theta_home=float(home_pose[2]) if robot.dof > 2 else 0.0,
+        stiffness=np.asarray(stiffness, dtype=np.float64),
+        preloads=np.asarray(preloads, dtype=np.float64),
+        threshold=float(threshold),
+        strokes=tuple(strokes),
+        condition_limit=float(condition_limit),
+    )
+    if _runs_compiled(robot, len(poses), backend):
+        from preloadcli.core import compiled_kernel
+
+        return compiled_kernel.compiled_check(
+            design, poses, wrench_set, cases, ordered, chunk, threads, progress
+        )
+    return _numpy_kernel(design, poses, wrench_set, cases, ordered, chunk, threads, progress)
+
+
+def _runs_compiled(robot: Robot, poses: int, backend: Backend) -> bool:
+    """Whether :func:`check_kernel` runs the compiled kernel for ``backend`` (its docstring);
+    ``"numba"`` for a robot it does not compile is refused."""
     if backend not in ("auto", "numpy", "numba"):
         raise ValueError(f'backend must be "auto", "numpy" or "numba", got {backend!r}')
     if backend == "numba" and not _compiles(robot):
@@ -142,41 +146,11 @@ def check_kernel(
             f"the compiled kernel runs 3-DOF robots with a spring per leg, not a "
             f"{robot.architecture.name} with springs at {robot.spring_location}"
         )
-    stiffness = np.asarray(stiffness, dtype=np.float64)
-    preloads = np.asarray(preloads, dtype=np.float64)
-    if backend != "numpy" and _compiles(robot):
-        from preloadcli.core import compiled_kernel
+    if backend == "numpy" or not _compiles(robot):
+        return False
+    from preloadcli.core import compiled_kernel
 
-        if backend == "numba" or compiled_kernel.compiled_pays(robot, len(poses)):
-            return compiled_kernel.compiled_check(
-                robot,
-                poses,
-                spring_home,
-                float(home_pose[2]),
-                stiffness,
-                preloads,
-                wrench_set,
-                cases,
-                threshold=float(threshold),
-                ordered=ordered,
-                strokes=tuple(strokes),
-                condition_limit=float(condition_limit),
-                chunk=chunk,
-                threads=threads,
-                progress=progress,
-            )
-    constants = _Constants(
-        robot=robot,
-        home_cos=np.cos(spring_home),
-        home_sin=np.sin(spring_home),
-        theta_home=float(home_pose[2]) if robot.dof > 2 else 0.0,
-        stiffness=stiffness,
-        preloads=preloads,
-        threshold=float(threshold),
-        strokes=tuple(strokes),
-        condition_limit=float(condition_limit),
-    )
-    return _numpy_kernel(constants, poses, wrench_set, cases, ordered, chunk, threads, progress)
+    return backend == "numba" or compiled_kernel.compiled_pays(robot, poses)
 
 
 def _validated(robot: Robot, poses: FloatArray, cases: FloatArray) -> tuple[FloatArray, FloatArray]:
@@ -193,7 +167,7 @@ def _validated(robot: Robot, poses: FloatArray, cases: FloatArray) -> tuple[Floa
 
 
 def _numpy_kernel(
-    constants: _Constants,
+    constants: MountedDesign,
     poses: FloatArray,
     wrench_set: WrenchSet,
     cases: FloatArray,
@@ -285,7 +259,7 @@ def _leg_spring_angles(robot: Robot, home_pose: FloatArray, psi_home: FloatArray
 # too); the state reports those poses and the caller refuses the task, so no warning is due.
 @np.errstate(invalid="ignore", divide="ignore", over="ignore")
 def _chunk(
-    k: _Constants,
+    k: MountedDesign,
     poses: FloatArray,
     wrench_set: WrenchSet,
     cases: FloatArray,
@@ -381,7 +355,7 @@ def _spring_changes(
 
 
 def _efforts(
-    k: _Constants,
+    k: MountedDesign,
     maps: ActuatorMaps,
     dpsi: FloatArray,
     wrench_set: WrenchSet,

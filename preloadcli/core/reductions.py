@@ -4,13 +4,54 @@ chunks, shared by the numpy kernel (:mod:`preloadcli.core.kernel`) and the compi
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
+from preloadcli.core.architecture import Robot
 from preloadcli.core.robot import FloatArray
 
-__all__ = ["ChunkReductions", "KernelResult", "ScaleBound"]
+__all__ = ["ChunkReductions", "KernelResult", "MountedDesign", "ScaleBound"]
+
+
+@dataclass(frozen=True)
+class MountedDesign:
+    """What both kernels hold constant over a check: the robot and the mounted design.
+
+    Attributes
+    ----------
+    robot : Robot
+        The robot.
+    spring_home : ndarray, shape (n,)
+        ``angle(s_i)`` per leg at the home pose [rad].
+    theta_home : float
+        The home pose's orientation [rad] (0 for a robot without one).
+    stiffness, preloads : ndarray, shape (s,)
+        ``K_S,i`` [N m/rad] and the spring torques at the home pose [N m].
+    threshold : float
+        ``epsilon`` plus its comparison tolerance [N], for the scale bounds.
+    strokes : tuple of (tuple of float or None)
+        Per leg, limits of the actuated coordinate [m or rad].
+    condition_limit : float
+        Poses beyond this Frobenius condition number of ``J`` are reported as singular.
+    home_cos, home_sin : ndarray, shape (n,)
+        ``cos`` and ``sin`` of ``spring_home`` (derived).
+    """
+
+    robot: Robot
+    spring_home: FloatArray
+    theta_home: float
+    stiffness: FloatArray
+    preloads: FloatArray
+    threshold: float
+    strokes: tuple[tuple[float, float] | None, ...]
+    condition_limit: float
+    home_cos: FloatArray = field(init=False, repr=False)
+    home_sin: FloatArray = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "home_cos", np.cos(self.spring_home))
+        object.__setattr__(self, "home_sin", np.sin(self.spring_home))
 
 
 class ScaleBound:
