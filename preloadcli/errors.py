@@ -11,6 +11,30 @@ class SpecError(PreloadError, ValueError):
     """The spec, a file it names, or a command-line option is invalid (exit code 2).
 
     The message names the field (``robot.leg_length``) or the task pose, and what is allowed.
+
+    Parameters
+    ----------
+    message : str
+        The message.
+    subject : str, optional
+        The file the message begins with, when it names one itself (the spec loader's
+        messages begin with the spec's name): a command line prefixes the others with the
+        spec's name.
+    """
+
+    def __init__(self, message: str = "", subject: str | None = None) -> None:
+        self.subject = subject
+        super().__init__(message)
+
+    def __reduce__(self) -> tuple[type[SpecError], tuple[object, ...]]:
+        return type(self), (str(self), self.subject)
+
+
+class UsageError(SpecError):
+    """Command-line options that do not go together or cannot be served (exit code 2).
+
+    The message begins with the options (``--map: a margin map needs a task.workspace``), so a
+    command line does not prefix it with the spec's name.
     """
 
 
@@ -60,7 +84,7 @@ class FileError(SpecError):
     def __init__(self, name: str, problem: str) -> None:
         self.name = name
         self.problem = problem
-        super().__init__(f"{name}: {problem}")
+        super().__init__(f"{name}: {problem}", subject=name)
 
     def __reduce__(self) -> tuple[type[FileError], tuple[str, str]]:
         return type(self), (self.name, self.problem)

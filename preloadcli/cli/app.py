@@ -25,6 +25,7 @@ from preloadcli.errors import (
     OutsideFolderError,
     SolverError,
     SpecError,
+    UsageError,
 )
 
 __all__ = [
@@ -149,12 +150,15 @@ def _closed_output() -> None:
 
 
 def _about(spec: Path | None, error: Exception) -> str:
-    """The error's message, prefixed with the spec file's name unless it starts with that name
-    or with an option already."""
+    """The error's message, prefixed with the spec file's name unless it names the spec (its
+    subject) or options (a :class:`UsageError`) itself."""
     from preloadcli.spec.loading import source_name
 
     text = str(error)
-    if spec is None or text.startswith(source_name(spec)) or text.startswith("--"):
+    named = isinstance(error, UsageError) or (
+        isinstance(error, SpecError) and spec is not None and error.subject == source_name(spec)
+    )
+    if spec is None or named:
         return text
     return f"{source_name(spec)}: {text}"
 

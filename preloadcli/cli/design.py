@@ -5,7 +5,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 from preloadcli.cli import render
-from preloadcli.cli.app import app, message, run
+from preloadcli.cli.app import app, run
 from preloadcli.cli.options import (
     AllowOutsideOption,
     CheckCertifyOption,
@@ -29,7 +29,7 @@ from preloadcli.cli.options import (
     TimeLimitOption,
     ToleranceSamplesOption,
 )
-from preloadcli.errors import SpecError
+from preloadcli.errors import SpecError, UsageError
 from preloadcli.vocabulary import PlotFormat, PsiMode
 
 if TYPE_CHECKING:
@@ -72,7 +72,7 @@ def solve(
 
         loaded = render.load(spec, allow_outside, "solve")
         if steps is not None and psi is not PsiMode.integrated:
-            raise SpecError("--steps: applies to --psi integrated only")
+            raise UsageError("--steps: applies to --psi integrated only")
         render.prepare(spec, loaded, [("--output", output)], plot, (output, report_format))
         options = commands.SolveOptions(method, objective, psi, steps, certify)
         try:
@@ -147,11 +147,7 @@ def check(
             checked.report, plot, output, lambda d, bar: checked.figures(d, plot_format, bar)
         )
         render.emit(report, output, report_format)
-        if not checked.monte_carlo_sound:
-            message("internal error: Monte Carlo found a force below the closed-form worst case")
-            return 3
-        render.check_messages(report, checked)
-        return checked.exit_code
+        return render.check_outcome(report, checked)
 
     run(body, spec)
 
@@ -166,9 +162,9 @@ def _check_inputs(
     report_file = commands.preloads_report(preloads)
     workspace = loaded.spec.task.workspace
     if margin_map is not None and workspace is None:
-        raise SpecError("--map: a margin map needs a task.workspace")
+        raise UsageError("--map: a margin map needs a task.workspace")
     if forces is not None and workspace is not None:
-        raise SpecError(
+        raise UsageError(
             "--forces: per-pose forces are written for a path; a workspace's margins at "
             "every grid pose are its margin map (--map FILE)"
         )

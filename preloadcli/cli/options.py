@@ -10,7 +10,7 @@ from typing import Annotated, Any, TypeVar
 
 import typer
 
-from preloadcli.errors import OptionError, SpecError
+from preloadcli.errors import OptionError, SpecError, UsageError
 from preloadcli.vocabulary import (
     BatchMode,
     DesignObjective,
@@ -453,7 +453,7 @@ def report_format_of(output: Path | None, chosen: ReportFormat | None) -> Report
         return ReportFormat.markdown
     if suffix in ("", ".txt", ".text"):
         return ReportFormat.text
-    raise SpecError(
+    raise UsageError(
         f"--output {output}: cannot tell the format from {suffix!r}; name the file .json, .md or "
         f".txt, or give --format {'|'.join(ReportFormat)}"
     )
@@ -479,7 +479,7 @@ def table_format_of(output: Path | None, chosen: TableFormat | None) -> TableFor
         return chosen
     suffix = "" if output is None else output.suffix.lower()
     if suffix not in TABLE_SUFFIXES:
-        raise SpecError(
+        raise UsageError(
             f"--output {output}: cannot tell the format from {suffix!r}; name the file .json, "
             f".md, .txt, .csv or .parquet, or give --format {'|'.join(TableFormat)}"
         )
@@ -495,7 +495,7 @@ def quantity(text: str | None, dimension: str, option: str) -> float | None:
     try:
         return parse_quantity(text.strip(), dimension)
     except ValueError as error:
-        raise SpecError(f"{option} {text!r}: {error}") from None
+        raise UsageError(f"{option} {text!r}: {error}") from None
 
 
 def pairs(texts: list[str], option: str, example: str) -> list[tuple[str, str]]:
@@ -504,7 +504,7 @@ def pairs(texts: list[str], option: str, example: str) -> list[tuple[str, str]]:
     for text in texts:
         key, equals, values = text.partition("=")
         if not equals or not key.strip() or not values.strip():
-            raise SpecError(f"{option} {text!r}: must be KEY=VALUES, e.g. {option} {example}")
+            raise UsageError(f"{option} {text!r}: must be KEY=VALUES, e.g. {option} {example}")
         found.append((key.strip(), values.strip()))
     return found
 
@@ -516,7 +516,7 @@ def named(option: str, action: Callable[[], Value]) -> Value:
     except OptionError:
         raise
     except SpecError as error:
-        raise SpecError(f"{option} {error}") from None
+        raise UsageError(f"{option} {error}") from None
 
 
 def memory_bytes(text: str | None) -> float | None:
@@ -536,5 +536,5 @@ def execution_of(jobs: int | None, scheduler: str | None, timeout: float, retrie
     from preloadcli.runs.executors import Execution
 
     if scheduler is not None and jobs is not None:
-        raise SpecError("--jobs: applies to local workers, not with --scheduler")
+        raise UsageError("--jobs: applies to local workers, not with --scheduler")
     return Execution(jobs=jobs, scheduler=scheduler, timeout=timeout, retries=retries)

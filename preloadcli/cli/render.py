@@ -16,7 +16,8 @@ from typing import TYPE_CHECKING, Any, TypeVar, cast
 
 from preloadcli.cli.app import message
 from preloadcli.cli.options import report_format_of
-from preloadcli.errors import SpecError
+from preloadcli.commands import INTERRUPTED
+from preloadcli.errors import UsageError
 from preloadcli.vocabulary import (
     CertificateStatus,
     FailureReason,
@@ -31,7 +32,13 @@ if TYPE_CHECKING:
 
     from preloadcli.analysis.sweep import RadiusSweep
     from preloadcli.commands import CheckRun, SolveOptions, SolveRun
-    from preloadcli.reports.models import BatchReport, CheckReport, Report, SolveReport
+    from preloadcli.reports.models import (
+        BatchReport,
+        CheckReport,
+        Report,
+        SolveReport,
+        SynthesisReport,
+    )
     from preloadcli.spec import LoadedSpec
 
 ReportType = TypeVar("ReportType", bound="BaseModel")
@@ -342,6 +349,16 @@ def solve_messages(report: SolveReport, solved: SolveRun) -> None:
         )
 
 
+def check_outcome(report: CheckReport, checked: CheckRun) -> int:
+    """A check's exit code, after its messages (:func:`check_messages`); 3 (a bug) when a
+    Monte Carlo wrench gave a force below the closed-form worst case."""
+    if not checked.monte_carlo_sound:
+        message("internal error: Monte Carlo found a force below the closed-form worst case")
+        return 3
+    check_messages(report, checked)
+    return checked.exit_code
+
+
 def check_messages(report: CheckReport, checked: CheckRun) -> None:
     """After a check's report, on stderr: the certifier's run, the limits' warnings, each
     actuator that can have backlash, and the other reasons why the design does not pass."""
@@ -366,6 +383,17 @@ def side_tables(checked: CheckRun, margin_map: Path | None, forces: Path | None)
         write_table(forces, checked.path_forces(), "--forces")
     for warning in checked.warnings:
         message(warning)
+
+
+def synthesis_outcome(report: SynthesisReport) -> int:
+    """A synthesis's exit code, with its message on stderr: interrupted (the best so far), no
+    design that passes (1), or one that does (0)."""
+    if not report.complete:
+        message(f"interrupted after {report.evaluations} designs: the best so far")
+        return INTERRUPTED
+    if not report.best.passed:
+        message("no design that passes was found within the bounds and the budget")
+    return 0 if report.best.passed else 1
 
 
 def run_summary(what: str, count: int, seconds: float, execution: Any) -> None:
@@ -403,7 +431,7 @@ def write_synthesis(
     if chosen is None:  # a .yaml file: the best design's spec
         assert output is not None
         if report.best.spec is None:
-            raise SpecError(f"--output {output}: the best design has no valid spec to write")
+            raise UsageError(f"--output {output}: the best design has no valid spec to write")
         text = best_spec_yaml(report, source)
     elif chosen is ReportFormat.json:
         text = to_json(report)

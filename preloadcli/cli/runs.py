@@ -41,7 +41,7 @@ from preloadcli.cli.options import (
     table_format_of,
 )
 from preloadcli.commands import INTERRUPTED
-from preloadcli.errors import SpecError
+from preloadcli.errors import UsageError
 from preloadcli.runs.executors import DEFAULT_RETRIES, DEFAULT_TIMEOUT
 from preloadcli.vocabulary import BatchMode, PlotFormat, TableFormat
 
@@ -162,7 +162,7 @@ def _sweep_format(output: Path | None, chosen: TableFormat | None) -> TableForma
 
         require_pyarrow()
         if output is None:
-            raise SpecError("--format parquet: needs -o FILE (Parquet is binary)")
+            raise UsageError("--format parquet: needs -o FILE (Parquet is binary)")
     return fmt
 
 
@@ -171,7 +171,7 @@ def _sweep_plan(loaded: LoadedSpec, vary: list[str] | None) -> SweepPlan:
     from preloadcli import commands
 
     if vary is None and loaded.spec.sweep is None:
-        raise SpecError(
+        raise UsageError(
             "--vary: nothing to vary; give --vary KEY=VALUES (e.g. --vary "
             "robot.leg_length=40mm..70mm:7) or a sweep section in the spec"
         )
@@ -254,11 +254,6 @@ def synthesize(
         render.run_summary("designs", report.evaluations, time.perf_counter() - start, execution)
         shown = render.with_figures(report, plot, output, _synthesis_figures(report, plot_format))
         render.write_synthesis(shown, chosen, output, commands.source_text(loaded))
-        if not shown.complete:
-            message(f"interrupted after {shown.evaluations} designs: the best so far")
-            return INTERRUPTED
-        if not shown.best.passed:
-            message("no design that passes was found within the bounds and the budget")
-        return 0 if shown.best.passed else 1
+        return render.synthesis_outcome(shown)
 
     run(body, spec)

@@ -18,7 +18,7 @@ from preloadcli.cli.options import (
     WarnConditionOption,
     quantity,
 )
-from preloadcli.errors import SpecError
+from preloadcli.errors import UsageError
 from preloadcli.vocabulary import PlotFormat
 
 
@@ -48,7 +48,7 @@ def statics(
         from preloadcli import commands
 
         if not locate_singularity and (resolution is not None or orientation is not None):
-            raise SpecError("--resolution and --orientation: apply to --locate-singularity only")
+            raise UsageError("--resolution and --orientation: apply to --locate-singularity only")
         step = quantity(resolution, "length", "--resolution")
         theta = quantity(orientation, "angle", "--orientation")
         loaded = render.load(spec, allow_outside, "statics")

@@ -31,7 +31,7 @@ from typing import Any, BinaryIO
 import pydantic_core
 from pydantic import BaseModel
 
-from preloadcli.errors import SpecError
+from preloadcli.errors import UsageError
 from preloadcli.reports.models import Report
 from preloadcli.spec.text import shorten
 from preloadcli.vocabulary import ReportFormat
@@ -212,13 +212,13 @@ def check_output(
     except FileNotFoundError:
         status = None
     except ValueError:
-        raise SpecError(f"{option} {shown}: a file name cannot contain NUL") from None
+        raise UsageError(f"{option} {shown}: a file name cannot contain NUL") from None
     except OSError as error:
-        raise SpecError(f"{option} {shown}: {_problem(error)}") from None
+        raise UsageError(f"{option} {shown}: {_problem(error)}") from None
     if status is not None and stat.S_ISDIR(status.st_mode):
-        raise SpecError(f"{option} {shown}: is a folder, not a file")
+        raise UsageError(f"{option} {shown}: is a folder, not a file")
     if status is not None and not stat.S_ISREG(status.st_mode):
-        raise SpecError(
+        raise UsageError(
             f"{option} {shown}: exists and is not a regular file (a device, FIFO or socket); "
             "name a regular file, or leave out the option and redirect standard output"
         )
@@ -226,20 +226,20 @@ def check_output(
     if not folder.is_dir():
         if not any(folder == Path(os.path.realpath(place)) for place in created):
             where = shorten(str(_folder_of(given)))
-            raise SpecError(f"{option} {shown}: folder {where} does not exist")
+            raise UsageError(f"{option} {shown}: folder {where} does not exist")
     elif not os.access(folder, os.W_OK | os.X_OK):
-        raise SpecError(f"{option} {shown}: cannot write in its folder (permission denied)")
+        raise UsageError(f"{option} {shown}: cannot write in its folder (permission denied)")
     if len(os.fsencode(target.name)) > _name_limit(folder):
-        raise SpecError(f"{option} {shown}: the name is too long for the file system")
+        raise UsageError(f"{option} {shown}: the name is too long for the file system")
     for what, source in inputs:
         if _same_file(given, Path(source)):
-            raise SpecError(
+            raise UsageError(
                 f"{option} {shown}: is {what} ({shorten(str(source))}); writing there would "
                 "overwrite it: name another file"
             )
     for other, place in outputs:
         if place is not None and _same_file(given, Path(place)):
-            raise SpecError(f"{option} {shown}: is also {other}: give each output its own file")
+            raise UsageError(f"{option} {shown}: is also {other}: give each output its own file")
     return target
 
 
@@ -334,7 +334,7 @@ def atomic_path(path: str | Path, option: str = "--output") -> Iterator[Path]:
                     break
                 temporary = None  # the name was taken (by a file that is not this run's)
             else:
-                raise SpecError(f"{option} {shown}: cannot create a temporary file beside it")
+                raise UsageError(f"{option} {shown}: cannot create a temporary file beside it")
         assert temporary is not None
         yield temporary
         os.chmod(temporary, mode)
@@ -342,7 +342,7 @@ def atomic_path(path: str | Path, option: str = "--output") -> Iterator[Path]:
     except OSError as error:
         if temporary is not None:
             temporary.unlink(missing_ok=True)
-        raise SpecError(f"{option} {shown}: cannot write ({error.strerror or error})") from None
+        raise UsageError(f"{option} {shown}: cannot write ({error.strerror or error})") from None
     except BaseException:
         if temporary is not None:
             temporary.unlink(missing_ok=True)
@@ -356,7 +356,7 @@ def _created(path: Path, option: str, shown: str) -> bool:
     except FileExistsError:
         return False
     except OSError as error:
-        raise SpecError(f"{option} {shown}: {_problem(error)}") from None
+        raise UsageError(f"{option} {shown}: {_problem(error)}") from None
     os.close(handle)
     return True
 

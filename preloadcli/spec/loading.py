@@ -241,7 +241,7 @@ def _read_yaml(path: Path, source: str) -> tuple[Any, yaml.Node | None]:
     except UnicodeDecodeError as error:
         line = raw.count(b"\n", 0, error.start) + 1
         raise SpecError(
-            f"{source}: line {line}: not UTF-8 text (byte 0x{raw[error.start]:02x})"
+            f"{source}: line {line}: not UTF-8 text (byte 0x{raw[error.start]:02x})", source
         ) from None
     try:
         loader = _SpecLoader(text)  # its reader refuses control characters already
@@ -250,7 +250,8 @@ def _read_yaml(path: Path, source: str) -> tuple[Any, yaml.Node | None]:
         character = error.character if isinstance(error.character, int) else ord(error.character)
         raise SpecError(
             f"{source}: line {line}: invalid YAML: character #x{character:04x} is not allowed "
-            "(control characters cannot appear in a spec)"
+            "(control characters cannot appear in a spec)",
+            source,
         ) from None
     try:
         node = loader.get_single_node()
@@ -259,7 +260,7 @@ def _read_yaml(path: Path, source: str) -> tuple[Any, yaml.Node | None]:
         _check_expansion(node)
         data = loader.construct_document(node)
     except yaml.YAMLError as error:
-        raise SpecError(_yaml_message(source, error)) from None
+        raise SpecError(_yaml_message(source, error), source) from None
     finally:
         loader.dispose()
     return data, node
@@ -345,13 +346,17 @@ def _validate(
     allow_outside: bool = False,
 ) -> LoadedSpec:
     if data is None:
-        raise SpecError(f"{source}: the spec is empty; expected a mapping of keys such as robot")
+        raise SpecError(
+            f"{source}: the spec is empty; expected a mapping of keys such as robot", source
+        )
     if not isinstance(data, dict):
-        raise SpecError(f"{source}: the spec must be a mapping of keys, got {describe(data)}")
+        raise SpecError(
+            f"{source}: the spec must be a mapping of keys, got {describe(data)}", source
+        )
     try:
         spec = Spec.model_validate(data)
     except ValidationError as error:
-        raise SpecError(format_validation_error(error, source, node)) from None
+        raise SpecError(format_validation_error(error, source, node), source) from None
     path_task = spec.task.path
     if allow_outside and path_task is not None and path_task.csv is not None:
         path_task = path_task.model_copy(update={"allow_outside": True})

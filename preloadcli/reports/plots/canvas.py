@@ -11,7 +11,7 @@ import numpy as np
 import numpy.typing as npt
 
 from preloadcli.analysis import Evaluation
-from preloadcli.errors import SpecError
+from preloadcli.errors import UsageError
 from preloadcli.reports.output import atomic_path
 from preloadcli.spec import Spec
 from preloadcli.vocabulary import PlotFormat
@@ -74,7 +74,7 @@ def require_matplotlib() -> None:
     try:
         import matplotlib  # noqa: F401
     except ImportError:
-        raise SpecError(
+        raise UsageError(
             f"--plot: needs matplotlib, which is not installed; install it with {INSTALL_HINT}"
         ) from None
 
@@ -91,9 +91,9 @@ def plot_folder(folder: str | Path) -> Path:
     try:
         path.mkdir(parents=True, exist_ok=True)
     except (FileExistsError, NotADirectoryError):
-        raise SpecError(f"--plot {folder}: exists and is not a folder") from None
+        raise UsageError(f"--plot {folder}: exists and is not a folder") from None
     except OSError as error:
-        raise SpecError(f"--plot {folder}: cannot create it ({error.strerror})") from None
+        raise UsageError(f"--plot {folder}: cannot create it ({error.strerror})") from None
     return path
 
 
@@ -124,7 +124,9 @@ def save(figure: Figure, folder: str | Path, stem: str, fmt: str) -> Path:
         ):
             figure.savefig(temporary, format=chosen.value, dpi=DPI, metadata=metadata)
     except OSError as error:
-        raise SpecError(f"--plot {folder}: cannot write {target.name} ({error.strerror})") from None
+        raise UsageError(
+            f"--plot {folder}: cannot write {target.name} ({error.strerror})"
+        ) from None
     return target
 
 
