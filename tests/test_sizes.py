@@ -21,9 +21,6 @@ LONG_MODULES: set[str] = set()
 
 #: Functions still over the limit, as ``module:function`` (issue 22: split them).
 LONG_FUNCTIONS = {
-    "analysis/paper_design.py:solve_paper",
-    "analysis/robust_design.py:_robust_workspace",
-    "analysis/robust_design.py:solve_robust",
     "analysis/design.py:solve",
     "analysis/evaluation.py:evaluate_design_fast",
     "analysis/springs.py:check_springs",

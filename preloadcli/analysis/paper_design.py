@@ -6,6 +6,7 @@ import numpy as np
 
 from preloadcli import tasks
 from preloadcli.analysis.evaluation import (
+    Evaluation,
     check_limits,
     evaluate_design,
     evaluate_design_fast,
@@ -32,6 +33,7 @@ from preloadcli.core.robot import (
 )
 from preloadcli.errors import SpecError, TaskError
 from preloadcli.spec import LoadedSpec, Spec
+from preloadcli.tasks import TaskPoses
 from preloadcli.vocabulary import Method, PsiMode
 
 
@@ -82,21 +84,7 @@ def solve_paper(
     the spec; for a workspace its grid and its boundary).
     """
     spec = loaded.spec
-    mode = spec.analysis.psi_mode if psi_mode is None else PsiMode.parse(psi_mode, "psi_mode")
-    n_steps = steps if steps is not None else spec.analysis.integration_steps
-    if n_steps < 2:
-        raise SpecError(f"integration steps {n_steps}: must be >= 2")
-    if mode is PsiMode.integrated and spec.task.path is None:
-        raise SpecError("analysis.psi_mode: integrated applies to a task.path only")
-    integrates = hasattr(ARCHITECTURES[spec.robot.architecture], "leg_from_angle")
-    if mode is PsiMode.integrated and not integrates:
-        raise SpecError(
-            "analysis.psi_mode: integrated (the paper's diagnostic) applies to a 3-PRR only, "
-            f"not a {spec.robot.architecture}; use exact"
-        )
-    reason = paper_method_refuses(spec)
-    if reason:
-        raise SpecError(f"method paper: {reason}; use method robust")
+    mode, n_steps = _paper_settings(spec, psi_mode, steps)
     task_poses = task_poses_of(loaded, "solve")
     home_pose = tasks.home_pose(spec.task, task_poses.poses)
     psi_home = home_spring_angles(spec, home_pose)
@@ -112,45 +100,10 @@ def solve_paper(
         integrated=mode is PsiMode.integrated,
     )
     kkt, eq31 = paper_requirement(spec, scan, scan_model, ordered, psi_home)
-
-    if task_poses.kind == "workspace":
-        verify_poses = np.concatenate([task_poses.poses, scan], axis=0)
-    else:
-        verify_poses = task_poses.poses
-    if task_poses.kind == "workspace":  # the whole grid: through the fast check kernel
-        evaluation = evaluate_design_fast(
-            spec, verify_poses, home_pose, psi_home, eq31.preloads, ordered=False, times=None
-        )
-        check_crossings(spec, task_poses, verify_poses, len(task_poses), evaluation.det)
-    else:
-        if mode is PsiMode.exact and np.array_equal(scan, verify_poses):
-            verify = (
-                scan_model  # the path scanned as sampled: its model, validated the stricter way
-            )
-        else:
-            verify = build_model(spec, verify_poses, psi_home, ordered=True, springs_needed=False)
-        check_crossings(spec, task_poses, verify_poses, 0, verify.det)
-        evaluation = evaluate_design(
-            verify,
-            stiffness,
-            eq31.preloads,
-            psi_home,
-            wrench_set_of(spec),
-            spec.actuators.epsilon,
-            np.asarray(spec.wrench.cases, dtype=np.float64).reshape(-1, pose_dimension(spec)),
-        )
-    notes = []
-    if mode is PsiMode.integrated:
-        notes.append(
-            f"Diagnostic integrated-psi mode: spring angles by forward Euler of Eq. 9 over "
-            f"{n_steps} steps of the path (conventions.md, 'How close'); the margins use exact "
-            "kinematics."
-        )
-    if task_poses.kind == "workspace":
-        notes.append(
-            "Workspace: preloads from its boundary scanned as a path (the paper's Sec. 4.2); "
-            "margins evaluated over the whole grid and the boundary."
-        )
+    evaluation = _paper_evaluation(
+        spec, task_poses, scan, scan_model, mode, home_pose, psi_home, eq31.preloads
+    )
+    notes = _paper_notes(mode, n_steps, task_poses.kind)
     return SolveResult(
         name=spec.name,
         method=Method.paper,
@@ -181,8 +134,96 @@ def solve_paper(
             home_pose=home_pose,
             ordered=task_poses.kind == "path",
         ),
-        notes=tuple(notes),
+        notes=notes,
     )
+
+
+def _paper_settings(
+    spec: Spec, psi_mode: PsiMode | str | None, steps: int | None
+) -> tuple[PsiMode, int]:
+    """The psi mode and the integration steps a paper solve runs with, checked against the spec.
+
+    Raises
+    ------
+    SpecError
+        Fewer than two steps, the integrated mode where it does not apply, or a wrench set the
+        paper's algorithm does not cover.
+    """
+    mode = spec.analysis.psi_mode if psi_mode is None else PsiMode.parse(psi_mode, "psi_mode")
+    n_steps = steps if steps is not None else spec.analysis.integration_steps
+    if n_steps < 2:
+        raise SpecError(f"integration steps {n_steps}: must be >= 2")
+    if mode is PsiMode.integrated and spec.task.path is None:
+        raise SpecError("analysis.psi_mode: integrated applies to a task.path only")
+    integrates = hasattr(ARCHITECTURES[spec.robot.architecture], "leg_from_angle")
+    if mode is PsiMode.integrated and not integrates:
+        raise SpecError(
+            "analysis.psi_mode: integrated (the paper's diagnostic) applies to a 3-PRR only, "
+            f"not a {spec.robot.architecture}; use exact"
+        )
+    reason = paper_method_refuses(spec)
+    if reason:
+        raise SpecError(f"method paper: {reason}; use method robust")
+    return mode, n_steps
+
+
+def _paper_evaluation(
+    spec: Spec,
+    task_poses: TaskPoses,
+    scan: FloatArray,
+    scan_model: PoseModel,
+    mode: PsiMode,
+    home_pose: FloatArray,
+    psi_home: FloatArray,
+    preloads: FloatArray,
+) -> Evaluation:
+    """The margins of the paper's design over the whole task, with exact kinematics.
+
+    A workspace is evaluated over its grid and its scanned boundary through the fast check
+    kernel; a path over its poses as sampled (reusing the scan's model when they are the same).
+    """
+    stiffness = np.asarray(spec.springs.stiffness, dtype=np.float64)
+    if task_poses.kind == "workspace":
+        verify_poses = np.concatenate([task_poses.poses, scan], axis=0)
+    else:
+        verify_poses = task_poses.poses
+    if task_poses.kind == "workspace":  # the whole grid: through the fast check kernel
+        evaluation = evaluate_design_fast(
+            spec, verify_poses, home_pose, psi_home, preloads, ordered=False, times=None
+        )
+        check_crossings(spec, task_poses, verify_poses, len(task_poses), evaluation.det)
+        return evaluation
+    if mode is PsiMode.exact and np.array_equal(scan, verify_poses):
+        verify = scan_model  # the path scanned as sampled: its model, validated the stricter way
+    else:
+        verify = build_model(spec, verify_poses, psi_home, ordered=True, springs_needed=False)
+    check_crossings(spec, task_poses, verify_poses, 0, verify.det)
+    return evaluate_design(
+        verify,
+        stiffness,
+        preloads,
+        psi_home,
+        wrench_set_of(spec),
+        spec.actuators.epsilon,
+        np.asarray(spec.wrench.cases, dtype=np.float64).reshape(-1, pose_dimension(spec)),
+    )
+
+
+def _paper_notes(mode: PsiMode, n_steps: int, kind: str) -> tuple[str, ...]:
+    """The notes of a paper solve: the integrated-psi diagnostic and the workspace reading."""
+    notes = []
+    if mode is PsiMode.integrated:
+        notes.append(
+            f"Diagnostic integrated-psi mode: spring angles by forward Euler of Eq. 9 over "
+            f"{n_steps} steps of the path (conventions.md, 'How close'); the margins use exact "
+            "kinematics."
+        )
+    if kind == "workspace":
+        notes.append(
+            "Workspace: preloads from its boundary scanned as a path (the paper's Sec. 4.2); "
+            "margins evaluated over the whole grid and the boundary."
+        )
+    return tuple(notes)
 
 
 def paper_method_refuses(spec: Spec) -> str:

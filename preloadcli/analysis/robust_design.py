@@ -5,7 +5,7 @@ above -epsilon at every pose of the task, by convex programs over the poses that
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -73,6 +73,19 @@ _ADDED_POSES = 32
 _KERNEL_ROUNDS = 40
 
 
+@dataclass(frozen=True, eq=False)
+class _RobustTask:
+    """What a robust solve is given: the spec, the task's poses (a workspace's grid poses, then
+    its boundary's: ``grid_size`` of them first) and the home pose with its spring angles."""
+
+    spec: Spec
+    task: tasks.TaskPoses
+    poses: FloatArray
+    grid_size: int
+    home: FloatArray
+    psi_home: FloatArray
+
+
 @dataclass(frozen=True)
 class _RobustRun:
     """What a robust solve found, before it is reported."""
@@ -112,80 +125,22 @@ def solve_robust(loaded: LoadedSpec, *, objective: Objective | str | None = None
     its objective lies between the unguarded and the guarded optimum of the whole task (the
     rounding to the printed decimals aside; tested equal to the guarded optimum).
     """
-    from preloadcli.solvers.robust import UnboundedProblem
-
     spec = loaded.spec
     goal = spec.objective if objective is None else Objective.parse(objective, "objective")
     task, poses, grid_size = task_with_boundary(loaded, "solve")
     home = tasks.home_pose(spec.task, task.poses)
     psi_home = home_spring_angles(spec, home)
     stiffness = np.asarray(spec.springs.stiffness, dtype=np.float64)
-
-    def robust(limits: _Limits | None) -> tuple[_RobustRun, PoseModel]:
-        if task.kind == "path":
-            return _robust_path(spec, task, poses, psi_home, goal, limits)
-        return _robust_workspace(spec, task, poses, grid_size, home, psi_home, goal, limits)
-
-    part_note = ""
-    try:
-        run, scan_model = robust(None)
-        if is_real(spec):  # a spring part: keep its static limits (as the certified design does)
-            part_limits = certified_limits(spec, run.preloads, None)
-            if _leaves(run.evaluation, part_limits):
-                free = run
-                try:
-                    run, scan_model = robust(part_limits)
-                except InfeasibleError as error:
-                    raise InfeasibleError(f"{error}. {_part_failure(spec, free)}") from None
-                part_note = (
-                    "The unconstrained optimum left the spring part's static limits (stress at "
-                    "limits.stress_safety, winding direction, arbor): the solve kept them as "
-                    "spring torque bounds (winding directions of that optimum's preloads)."
-                )
-    except UnboundedProblem as error:
-        raise SpecError(str(error)) from None
+    given = _RobustTask(spec, task, poses, grid_size, home, psi_home)
+    run, scan_model, part_note = _robust_run(given, goal)
     solution, problem = run.solution, run.problem
-    binding = _distinct_rows(problem, poses, solution.active)
-    active = [
-        ActiveConstraint("backlash", int(problem.actuator[row]) + 1, poses[problem.pose_index[row]])
-        for row in binding[:12]
-    ] + [ActiveConstraint("spring limit", k + 1, None, side) for k, side in solution.active_bounds]
-    paper_preloads, paper_energy, paper_note = None, None, ""
+    active, active_count = _active_constraints(problem, solution, poses)
     scan = poses if task.kind == "path" else poses[grid_size:]
-    try:
-        paper = _paper_comparison(spec, scan, scan_model, task.kind == "path", psi_home)
-        paper_preloads, paper_energy = paper, energy(paper, stiffness)
-    except SpecError as error:
-        paper_note = f"the paper's method does not apply: {error}"
-    except _NotComputed as reason:
-        paper_note = str(reason)
-    notes = [
-        f"Robust method: the exact minimum of {goal} over {poses.size} (pose, actuator) "
-        "constraints; every admissible wrench at every pose."
-    ]
-    if grid_size:
-        notes.append(
-            f"Workspace: {grid_size} grid poses and {len(poses) - grid_size} boundary "
-            "poses constrain the design."
-        )
-    if run.sample_note:
-        notes.append(run.sample_note)
-    if part_note:
-        notes.append(part_note)
+    paper_preloads, paper_energy, paper_note = _paper_beside(
+        spec, scan, scan_model, task.kind == "path", psi_home
+    )
     guard = float(np.max(problem.guard[solution.active], initial=0.0))
-    if run.rounded:
-        unit = robot_of(spec).architecture.effort_unit
-        notes.append(
-            f"Preloads rounded to {PRELOAD_DECIMALS} decimals as printed; the solve aimed "
-            f"{guard:.2g} {unit} inside the margin (at the binding constraints) so that the "
-            "printed design passes check."
-        )
-    else:
-        notes.append(
-            "No design meets the limits with the printing guard (the feasible set is thinner "
-            f"than the printing's rounding, {2 * BUILD_ROUNDING:g} N m): the preloads are the "
-            "unguarded optimum, unrounded; use them at full precision (JSON report)."
-        )
+    notes = _robust_notes(spec, goal, poses, grid_size, run, part_note, guard)
     evaluation = run.evaluation
     return SolveResult(
         name=spec.name,
@@ -209,8 +164,8 @@ def solve_robust(loaded: LoadedSpec, *, objective: Objective | str | None = None
             objective=goal,
             solver=solution.solver,
             energy=energy(run.preloads, stiffness),
-            active=tuple(active),
-            active_count=len(binding),
+            active=active,
+            active_count=active_count,
             constraints=poses.size,  # a pose's entries: one per actuator
             paper_preloads=paper_preloads,
             paper_energy=paper_energy,
@@ -218,8 +173,125 @@ def solve_robust(loaded: LoadedSpec, *, objective: Objective | str | None = None
             guard=guard if run.rounded else 0.0,
             preloads=run.preloads,
         ),
-        notes=tuple(notes),
+        notes=notes,
     )
+
+
+def _robust_run(given: _RobustTask, goal: Objective) -> tuple[_RobustRun, PoseModel, str]:
+    """The robust optimum, solved again within a spring part's static limits where it leaves them.
+
+    Returns the run, the model of the paper's scan (a path's poses, a workspace's boundary) and
+    a note saying that the part's limits were kept ("" when they were not needed).
+
+    Raises
+    ------
+    SpecError
+        The problem is unbounded.
+    InfeasibleError
+        No preload meets the constraints (with the part's limits: why the free optimum fails them).
+    """
+    from preloadcli.solvers.robust import UnboundedProblem
+
+    spec = given.spec
+
+    def robust(limits: _Limits | None) -> tuple[_RobustRun, PoseModel]:
+        if given.task.kind == "path":
+            return _robust_path(spec, given.task, given.poses, given.psi_home, goal, limits)
+        return _robust_workspace(given, goal, limits)
+
+    part_note = ""
+    try:
+        run, scan_model = robust(None)
+        if is_real(spec):  # a spring part: keep its static limits (as the certified design does)
+            part_limits = certified_limits(spec, run.preloads, None)
+            if _leaves(run.evaluation, part_limits):
+                free = run
+                try:
+                    run, scan_model = robust(part_limits)
+                except InfeasibleError as error:
+                    raise InfeasibleError(f"{error}. {_part_failure(spec, free)}") from None
+                part_note = (
+                    "The unconstrained optimum left the spring part's static limits (stress at "
+                    "limits.stress_safety, winding direction, arbor): the solve kept them as "
+                    "spring torque bounds (winding directions of that optimum's preloads)."
+                )
+    except UnboundedProblem as error:
+        raise SpecError(str(error)) from None
+    return run, scan_model, part_note
+
+
+def _paper_beside(
+    spec: Spec, scan: FloatArray, model: PoseModel, ordered: bool, psi_home: FloatArray
+) -> tuple[FloatArray | None, float | None, str]:
+    """The paper method's preloads and energy beside a robust solve, or why they are missing.
+
+    Returns ``(preloads, energy, note)``: the preloads and energy are None, and the note says
+    why, where the paper's method does not apply or was not computed (:func:`_paper_comparison`).
+    """
+    stiffness = np.asarray(spec.springs.stiffness, dtype=np.float64)
+    try:
+        paper = _paper_comparison(spec, scan, model, ordered, psi_home)
+    except SpecError as error:
+        return None, None, f"the paper's method does not apply: {error}"
+    except _NotComputed as reason:
+        return None, None, str(reason)
+    return paper, energy(paper, stiffness), ""
+
+
+def _robust_notes(
+    spec: Spec,
+    goal: Objective,
+    poses: FloatArray,
+    grid_size: int,
+    run: _RobustRun,
+    part_note: str,
+    guard: float,
+) -> tuple[str, ...]:
+    """The notes of a robust solve: its constraints, the workspace's sample, the spring part's
+    limits, and the printing guard (or why the preloads are unguarded)."""
+    notes = [
+        f"Robust method: the exact minimum of {goal} over {poses.size} (pose, actuator) "
+        "constraints; every admissible wrench at every pose."
+    ]
+    if grid_size:
+        notes.append(
+            f"Workspace: {grid_size} grid poses and {len(poses) - grid_size} boundary "
+            "poses constrain the design."
+        )
+    if run.sample_note:
+        notes.append(run.sample_note)
+    if part_note:
+        notes.append(part_note)
+    if run.rounded:
+        unit = robot_of(spec).architecture.effort_unit
+        notes.append(
+            f"Preloads rounded to {PRELOAD_DECIMALS} decimals as printed; the solve aimed "
+            f"{guard:.2g} {unit} inside the margin (at the binding constraints) so that the "
+            "printed design passes check."
+        )
+    else:
+        notes.append(
+            "No design meets the limits with the printing guard (the feasible set is thinner "
+            f"than the printing's rounding, {2 * BUILD_ROUNDING:g} N m): the preloads are the "
+            "unguarded optimum, unrounded; use them at full precision (JSON report)."
+        )
+    return tuple(notes)
+
+
+def _active_constraints(
+    problem: RobustProblem, solution: RobustSolution, poses: FloatArray
+) -> tuple[tuple[ActiveConstraint, ...], int]:
+    """The constraints that bind at the optimum, and how many distinct backlash rows bind.
+
+    The first 12 distinct backlash rows (:func:`_distinct_rows`) are listed, then every spring
+    torque bound that binds.
+    """
+    binding = _distinct_rows(problem, poses, solution.active)
+    active = [
+        ActiveConstraint("backlash", int(problem.actuator[row]) + 1, poses[problem.pose_index[row]])
+        for row in binding[:12]
+    ] + [ActiveConstraint("spring limit", k + 1, None, side) for k, side in solution.active_bounds]
+    return tuple(active), len(binding)
 
 
 def _distinct_rows(problem: RobustProblem, poses: FloatArray, active: np.ndarray) -> list[int]:
@@ -431,17 +503,88 @@ def _robust_path(
     return _RobustRun(problem, solution, preloads, rounded, evaluation), model
 
 
+@dataclass(eq=False)
+class _WorkspaceSample:
+    """The poses of a workspace whose rows the solver sees, and the models built for them.
+
+    Poses join the sample in pieces (each pose once), each piece with its model; ``travel`` is
+    ``K dpsi`` over every pose of the last design checked (None before the first check).
+    """
+
+    given: _RobustTask
+    goal: str
+    torque_limits: _Limits | None
+    pieces: list[tuple[np.ndarray, PoseModel]] = field(default_factory=list)
+    travel: tuple[FloatArray, FloatArray] | None = None
+    in_sample: np.ndarray = field(init=False)  # whether each of the task's poses is in it
+
+    def __post_init__(self) -> None:
+        self.in_sample = np.zeros(len(self.given.poses), dtype=bool)
+
+    def validate(self) -> None:
+        """The whole task's poses and crossings, as ``check`` validates them: before any verdict
+        on a sample, an invalid task is reported as such, naming its first invalid pose."""
+        given = self.given
+        whole = evaluate_design_fast(
+            given.spec,
+            given.poses,
+            given.home,
+            given.psi_home,
+            np.zeros(robot_of(given.spec).spring_count),
+            ordered=False,
+            times=None,
+        )
+        check_crossings(given.spec, given.task, given.poses, given.grid_size, whole.det)
+
+    def add(self, index: np.ndarray) -> None:
+        """Add the poses ``index`` not yet in the sample, with their model (validating the whole
+        task first where a pose has none)."""
+        index = index[~self.in_sample[index]]
+        if index.size:
+            self.in_sample[index] = True
+            try:
+                given = self.given
+                model = build_model(
+                    given.spec,
+                    given.poses[index],
+                    given.psi_home,
+                    ordered=False,
+                    springs_needed=False,
+                )
+            except TaskError:
+                self.validate()
+                raise
+            self.pieces.append((index, model))
+
+    def solve(self) -> tuple[RobustProblem, RobustSolution, bool]:
+        """The guarded solve of the sample's rows (:func:`_solve_guarded`)."""
+        builders = [
+            _rows_builder(
+                self.given.spec,
+                model,
+                self.given.psi_home,
+                index,
+                self.travel,
+                self.torque_limits,
+                times=None,
+            )
+            for index, model in self.pieces
+        ]
+        return _solve_guarded(
+            lambda rounding: stack_problems([build(rounding) for build in builders]),
+            self.goal,
+            self.given.poses,
+            self.given.spec,
+            part=self.torque_limits is not None,
+        )
+
+
 def _robust_workspace(
-    spec: Spec,
-    task: tasks.TaskPoses,
-    poses: FloatArray,
-    grid_size: int,
-    home: FloatArray,
-    psi_home: FloatArray,
-    goal: str,
-    torque_limits: _Limits | None = None,
+    given: _RobustTask, goal: str, torque_limits: _Limits | None = None
 ) -> tuple[_RobustRun, PoseModel]:
     """A workspace: a sample's rows to the solver, every pose checked by the fast kernel."""
+    spec, task, poses, grid_size = given.spec, given.task, given.poses, given.grid_size
+    home, psi_home = given.home, given.psi_home
     epsilon = spec.actuators.epsilon
     limits = spec.limits
     allowed = -epsilon + limits.margin - 0.5 * FORCE_TOLERANCE * max(1.0, epsilon)
@@ -449,61 +592,19 @@ def _robust_workspace(
     assert spec.task.workspace is not None
     cells = _lattice_cells(task, spec.task.workspace.resolution)
     lattice, spacing = _coarse_lattice(cells, grid_size)
-    pieces: list[tuple[np.ndarray, PoseModel]] = []
-    in_sample = np.zeros(len(poses), dtype=bool)
-    travel: tuple[FloatArray, FloatArray] | None = None
+    sample = _WorkspaceSample(given, goal, torque_limits)
 
-    def validate() -> None:
-        """The whole task's poses and crossings, as ``check`` validates them: before any verdict
-        on a sample, an invalid task is reported as such, naming its first invalid pose."""
-        whole = evaluate_design_fast(
-            spec,
-            poses,
-            home,
-            psi_home,
-            np.zeros(robot_of(spec).spring_count),
-            ordered=False,
-            times=None,
-        )
-        check_crossings(spec, task, poses, grid_size, whole.det)
-
-    def add(index: np.ndarray) -> None:
-        index = index[~in_sample[index]]
-        if index.size:
-            in_sample[index] = True
-            try:
-                model = build_model(
-                    spec, poses[index], psi_home, ordered=False, springs_needed=False
-                )
-            except TaskError:
-                validate()
-                raise
-            pieces.append((index, model))
-
-    def solve_sample() -> tuple[RobustProblem, RobustSolution, bool]:
-        builders = [
-            _rows_builder(spec, model, psi_home, index, travel, torque_limits, times=None)
-            for index, model in pieces
-        ]
-        return _solve_guarded(
-            lambda rounding: stack_problems([build(rounding) for build in builders]),
-            goal,
-            poses,
-            spec,
-            part=torque_limits is not None,
-        )
-
-    add(boundary)
-    scan_model = pieces[0][1] if pieces else None
-    add(lattice)
+    sample.add(boundary)
+    scan_model = sample.pieces[0][1] if sample.pieces else None
+    sample.add(lattice)
     try:
-        problem, solution, rounded = solve_sample()
+        problem, solution, rounded = sample.solve()
         if spacing > 1:  # refine: the full-resolution grid around the poses that bind
             binding = np.unique(problem.pose_index[solution.active])
-            add(_neighbourhood(cells, binding[binding < grid_size], spacing))
-            problem, solution, rounded = solve_sample()
+            sample.add(_neighbourhood(cells, binding[binding < grid_size], spacing))
+            problem, solution, rounded = sample.solve()
     except (InfeasibleError, SolverError):
-        validate()
+        sample.validate()
         raise
     passes = 0
     for _ in range(_KERNEL_ROUNDS):
@@ -515,20 +616,20 @@ def _robust_workspace(
         if passes == 1:
             check_crossings(spec, task, poses, grid_size, evaluation.det)
         # K dpsi over every pose, from the kernel's torque range (tau_s = T - K dpsi)
-        travel = (preloads - evaluation.spring_torque_max, preloads - evaluation.spring_torque_min)
-        short = allowed - evaluation.forces  # > 0: below the margin
-        for case in evaluation.cases:  # every case must keep the forces above -epsilon
-            short = np.maximum(short, allowed - limits.margin - case.forces)
-        lowest, highest = torque_limits_of(spec) if torque_limits is None else torque_limits
-        over = (highest is not None and np.any(evaluation.spring_torque_max > highest + 5e-10)) or (
-            lowest is not None and np.any(evaluation.spring_torque_min < lowest - 5e-10)
+        sample.travel = (
+            preloads - evaluation.spring_torque_max,
+            preloads - evaluation.spring_torque_min,
+        )
+        short = _shortfall(evaluation, allowed, limits.margin)
+        over = _leaves(
+            evaluation, torque_limits_of(spec) if torque_limits is None else torque_limits
         )
         if not np.any(short > 0.0) and not over:
             break
         for i in range(short.shape[1]):  # the poses where each actuator falls short most
-            failing = np.flatnonzero((short[:, i] > 0.0) & ~in_sample)
-            add(failing[np.argsort(-short[failing, i])[:_ADDED_POSES]])
-        problem, solution, rounded = solve_sample()
+            failing = np.flatnonzero((short[:, i] > 0.0) & ~sample.in_sample)
+            sample.add(failing[np.argsort(-short[failing, i])[:_ADDED_POSES]])
+        problem, solution, rounded = sample.solve()
     else:
         raise SolverError(
             f"the robust workspace solve did not settle in {_KERNEL_ROUNDS} rounds of checking "
@@ -536,11 +637,21 @@ def _robust_workspace(
         )
     assert scan_model is not None
     note = (
-        f"The solver saw the rows of {int(in_sample.sum())} of {len(poses)} poses (the boundary, "
-        f"a lattice of the grid refined where the design binds, and the poses found short); the "
-        f"fast check evaluated the design at every pose ({passes} pass(es))."
+        f"The solver saw the rows of {int(sample.in_sample.sum())} of {len(poses)} poses (the "
+        f"boundary, a lattice of the grid refined where the design binds, and the poses found "
+        f"short); the fast check evaluated the design at every pose ({passes} pass(es))."
     )
     return _RobustRun(problem, solution, preloads, rounded, evaluation, note), scan_model
+
+
+def _shortfall(evaluation: Evaluation, allowed: float, margin: float) -> FloatArray:
+    """How far each actuator falls below what it must keep at each pose, ``(N, actuators)``:
+    ``allowed`` under the worst admissible wrench, ``allowed - margin`` (that is, -epsilon) under
+    every wrench case; > 0 where the design falls short."""
+    short = allowed - evaluation.forces  # > 0: below the margin
+    for case in evaluation.cases:  # every case must keep the forces above -epsilon
+        short = np.maximum(short, allowed - margin - case.forces)
+    return short
 
 
 def _lattice_cells(task: tasks.TaskPoses, resolution: float) -> np.ndarray:
