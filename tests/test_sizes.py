@@ -21,9 +21,6 @@ LONG_MODULES: set[str] = set()
 
 #: Functions still over the limit, as ``module:function`` (issue 22: split them).
 LONG_FUNCTIONS = {
-    "analysis/design.py:solve",
-    "analysis/evaluation.py:evaluate_design_fast",
-    "analysis/springs.py:check_springs",
     "analysis/studies.py:nearest_singularity",
     "analysis/studies.py:stiffness_study",
     "analysis/sweep.py:radius_sweep",

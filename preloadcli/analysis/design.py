@@ -94,21 +94,8 @@ def solve(
         Robust method: no preload meets every constraint (the message names the conflict).
     """
     if loaded.spec.springs.size is not None:  # size the part with the preloads
-        from preloadcli.analysis.sizing import size_springs
-
-        def sampled(candidate: LoadedSpec) -> SolveResult:
-            return solve(
-                candidate,
-                method=method,
-                objective=objective,
-                psi_mode=psi_mode,
-                steps=steps,
-                certify=False,
-            )
-
-        sized, sizing = size_springs(loaded, sampled)
-        result = solve(
-            sized,
+        return _solve_sized(
+            loaded,
             method=method,
             objective=objective,
             psi_mode=psi_mode,
@@ -116,7 +103,6 @@ def solve(
             certify=certify,
             budget=budget,
         )
-        return dataclasses.replace(result, notes=(sizing.note, *result.notes))
     spec = loaded.spec
     chosen = spec.method if method is None else Method.parse(method, "method")
     if chosen is Method.paper:
@@ -137,6 +123,44 @@ def solve(
         sample = sample_tolerances(loaded, result.preloads, result.home_pose, robots, seed)
         result = dataclasses.replace(result, tolerance_sample=sample)
     return result
+
+
+def _solve_sized(
+    loaded: LoadedSpec,
+    *,
+    method: Method | str | None,
+    objective: Objective | str | None,
+    psi_mode: PsiMode | str | None,
+    steps: int | None,
+    certify: bool,
+    budget: Budget | None,
+) -> SolveResult:
+    """The solve of a spec that sizes its spring part (``springs.size``): the part sized with
+    the sampled design's preloads (:func:`~preloadcli.analysis.sizing.size_springs`), then the
+    sized spec solved, the sizing's note first."""
+    from preloadcli.analysis.sizing import size_springs
+
+    def sampled(candidate: LoadedSpec) -> SolveResult:
+        return solve(
+            candidate,
+            method=method,
+            objective=objective,
+            psi_mode=psi_mode,
+            steps=steps,
+            certify=False,
+        )
+
+    sized, sizing = size_springs(loaded, sampled)
+    result = solve(
+        sized,
+        method=method,
+        objective=objective,
+        psi_mode=psi_mode,
+        steps=steps,
+        certify=certify,
+        budget=budget,
+    )
+    return dataclasses.replace(result, notes=(sizing.note, *result.notes))
 
 
 def certified(loaded: LoadedSpec, result: SolveResult, budget: Budget | None = None) -> SolveResult:

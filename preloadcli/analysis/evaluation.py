@@ -35,6 +35,7 @@ from preloadcli.analysis.springs import (
     spring_torques_at,
 )
 from preloadcli.core.kernel import check_kernel
+from preloadcli.core.reductions import KernelResult
 from preloadcli.core.robot import FloatArray, kinematics
 from preloadcli.core.statics import (
     largest_scale,
@@ -438,14 +439,7 @@ def evaluate_design_fast(
         condition_limit=spec.analysis.condition_limit,
         progress=progress,
     )
-    if out.first_unreachable >= 0:
-        raise_unreachable(spec, poses, out.first_unreachable, label)
-    if out.first_out_of_stroke[0] >= 0:
-        index, leg = out.first_out_of_stroke
-        position = kinematics(robot, poses[index : index + 1]).q[0, leg]
-        raise_out_of_stroke(spec, poses, index, leg, float(position), label)
-    if out.first_singular >= 0:
-        raise_singular(spec, poses, out.first_singular, "J", out.first_singular_condition, label)
+    _raise_first_invalid(spec, poses, out, label)
     if has_motion(spec):  # the motion's loads need every pose's Jacobians: the reference pair
         model = build_model(
             spec, poses, psi_home, ordered=ordered, label=label, springs_needed=False
@@ -480,6 +474,25 @@ def evaluate_design_fast(
         tau_s=None,
         det=out.det,
     )
+
+
+def _raise_first_invalid(spec: Spec, poses: FloatArray, out: KernelResult, label: str) -> None:
+    """The check kernel's first invalid pose reported as :func:`build_model` reports it: out of
+    reach, then out of stroke, then ``J`` singular (the first of each the kernel found).
+
+    Raises
+    ------
+    TaskError
+        A pose out of reach, out of stroke, or where ``J`` is singular or nearly so.
+    """
+    if out.first_unreachable >= 0:
+        raise_unreachable(spec, poses, out.first_unreachable, label)
+    if out.first_out_of_stroke[0] >= 0:
+        index, leg = out.first_out_of_stroke
+        position = kinematics(robot_of(spec), poses[index : index + 1]).q[0, leg]
+        raise_out_of_stroke(spec, poses, index, leg, float(position), label)
+    if out.first_singular >= 0:
+        raise_singular(spec, poses, out.first_singular, "J", out.first_singular_condition, label)
 
 
 @dataclass(frozen=True)

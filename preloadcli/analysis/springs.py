@@ -333,45 +333,12 @@ def check_springs(
         stress_safety=spec.limits.stress_safety,
         fatigue_safety=_fatigue_factor(spec, props),
     )
-    checks = []
-    for result in results:
-        where = np.full((preloads.size, 3 if poses is None else poses.shape[1]), np.nan)
-        if poses is not None and torques is not None and len(poses):
-            index = np.where(
-                result.extreme == 1, np.argmax(torques, axis=0), np.argmin(torques, axis=0)
-            )
-            where = poses[index]
-        checks.append(
-            SpringLimitCheck(
-                limit=result.limit,
-                required=result.required,
-                value=result.value,
-                margin=result.margin,
-                met=result.met,
-                counterexample=where,
-            )
-        )
+    checks = _limit_checks(results, preloads.size, poses, torques)
     largest = np.maximum(np.abs(lo), np.abs(hi))
     each = core.per_spring(props, preloads.size)
     rates = np.array([p.rate for p in each])
     per_torque = np.array([p.stress_per_torque for p in each])
-    parts = []
-    for i, p in enumerate(each):
-        pivot = None
-        if isinstance(p.part, core.Leaf):
-            pivot = float(core.leaf_tip_deviation(p.part.length, largest[i] / p.rate))
-        parts.append(
-            SpringPart(
-                material=_material_name(spec, i),
-                dimensions=part_dimensions(p.part),
-                rate=p.rate,
-                yield_strength=p.yield_strength,
-                endurance=p.endurance,
-                factor=p.factor,
-                mass=p.mass,
-                pivot_shift=pivot,
-            )
-        )
+    parts = _spring_parts(spec, each, largest)
     per_spring = spec.springs.per_spring
     first = each[0]
     leaf_pivots = [part.pivot_shift for part in parts if part.pivot_shift is not None]
@@ -394,10 +361,64 @@ def check_springs(
         pivot_shift=(
             (parts[0].pivot_shift if per_spring else max(leaf_pivots)) if leaf_pivots else None
         ),
-        limits=tuple(checks),
-        parts=tuple(parts),
+        limits=checks,
+        parts=parts,
         per_spring=per_spring,
     )
+
+
+def _limit_checks(
+    results: tuple[core.LimitResult, ...],
+    springs: int,
+    poses: FloatArray | None,
+    torques: FloatArray | None,
+) -> tuple[SpringLimitCheck, ...]:
+    """Each limit of the parts over the task, with the pose where each spring's is decided:
+    where its torque is largest or smallest (the limit's ``extreme``), nan without poses."""
+    checks = []
+    for result in results:
+        where = np.full((springs, 3 if poses is None else poses.shape[1]), np.nan)
+        if poses is not None and torques is not None and len(poses):
+            index = np.where(
+                result.extreme == 1, np.argmax(torques, axis=0), np.argmin(torques, axis=0)
+            )
+            where = poses[index]
+        checks.append(
+            SpringLimitCheck(
+                limit=result.limit,
+                required=result.required,
+                value=result.value,
+                margin=result.margin,
+                met=result.met,
+                counterexample=where,
+            )
+        )
+    return tuple(checks)
+
+
+def _spring_parts(
+    spec: Spec, each: tuple[core.PartProperties, ...], largest: FloatArray
+) -> tuple[SpringPart, ...]:
+    """Each spring's part as reported: material, dimensions, properties and, for a leaf, the
+    shift of its tip at the largest torque over the task ``largest`` [N m]."""
+    parts = []
+    for i, p in enumerate(each):
+        pivot = None
+        if isinstance(p.part, core.Leaf):
+            pivot = float(core.leaf_tip_deviation(p.part.length, largest[i] / p.rate))
+        parts.append(
+            SpringPart(
+                material=_material_name(spec, i),
+                dimensions=part_dimensions(p.part),
+                rate=p.rate,
+                yield_strength=p.yield_strength,
+                endurance=p.endurance,
+                factor=p.factor,
+                mass=p.mass,
+                pivot_shift=pivot,
+            )
+        )
+    return tuple(parts)
 
 
 def certified_limits(
