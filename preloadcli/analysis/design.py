@@ -8,6 +8,7 @@ certifies its design.
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Callable
 
 import numpy as np
 
@@ -94,15 +95,19 @@ def solve(
         Robust method: no preload meets every constraint (the message names the conflict).
     """
     if loaded.spec.springs.size is not None:  # size the part with the preloads
-        return _solve_sized(
-            loaded,
-            method=method,
-            objective=objective,
-            psi_mode=psi_mode,
-            steps=steps,
-            certify=certify,
-            budget=budget,
-        )
+
+        def solve_as_given(candidate: LoadedSpec, certifies: bool) -> SolveResult:
+            return solve(
+                candidate,
+                method=method,
+                objective=objective,
+                psi_mode=psi_mode,
+                steps=steps,
+                certify=certifies,
+                budget=budget if certifies else None,
+            )
+
+        return _solve_sized(loaded, solve_as_given, certify)
     spec = loaded.spec
     chosen = spec.method if method is None else Method.parse(method, "method")
     if chosen is Method.paper:
@@ -126,40 +131,18 @@ def solve(
 
 
 def _solve_sized(
-    loaded: LoadedSpec,
-    *,
-    method: Method | str | None,
-    objective: Objective | str | None,
-    psi_mode: PsiMode | str | None,
-    steps: int | None,
-    certify: bool,
-    budget: Budget | None,
+    loaded: LoadedSpec, solve_as_given: Callable[[LoadedSpec, bool], SolveResult], certify: bool
 ) -> SolveResult:
     """The solve of a spec that sizes its spring part (``springs.size``): the part sized with
-    the sampled design's preloads (:func:`~preloadcli.analysis.sizing.size_springs`), then the
-    sized spec solved, the sizing's note first."""
+    each candidate's sampled design (:func:`~preloadcli.analysis.sizing.size_springs`), then the
+    sized spec solved (certified if ``certify``), the sizing's note first.
+
+    ``solve_as_given(spec, certify)`` solves a spec with the options the solve was given.
+    """
     from preloadcli.analysis.sizing import size_springs
 
-    def sampled(candidate: LoadedSpec) -> SolveResult:
-        return solve(
-            candidate,
-            method=method,
-            objective=objective,
-            psi_mode=psi_mode,
-            steps=steps,
-            certify=False,
-        )
-
-    sized, sizing = size_springs(loaded, sampled)
-    result = solve(
-        sized,
-        method=method,
-        objective=objective,
-        psi_mode=psi_mode,
-        steps=steps,
-        certify=certify,
-        budget=budget,
-    )
+    sized, sizing = size_springs(loaded, lambda candidate: solve_as_given(candidate, False))
+    result = solve_as_given(sized, certify)
     return dataclasses.replace(result, notes=(sizing.note, *result.notes))
 
 
