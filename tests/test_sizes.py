@@ -21,8 +21,6 @@ LONG_MODULES: set[str] = set()
 
 #: Functions still over the limit, as ``module:function`` (issue 22: split them).
 LONG_FUNCTIONS = {
-    "analysis/studies.py:nearest_singularity",
-    "analysis/studies.py:stiffness_study",
     "analysis/sweep.py:radius_sweep",
     "analysis/verification.py:check",
     "core/compiled_kernel.py:check_chunks",

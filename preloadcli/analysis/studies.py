@@ -28,12 +28,10 @@ from preloadcli.analysis import (
     PoseModel,
     build_model,
     home_spring_angles,
-    pose_budget,
-    robot_of,
-    strokes_of,
     task_poses_of,
 )
 from preloadcli.analysis.results import OfSpec, SeriesSummary, TaskSummary, summarise
+from preloadcli.analysis.singularity import SingularityResult, nearest_singularity
 from preloadcli.analysis.vertex_maps import vertex_transformation
 from preloadcli.core.architecture import Architecture
 from preloadcli.core.architectures import ARCHITECTURES
@@ -42,9 +40,8 @@ from preloadcli.core.ellipses import (
     force_ellipses,
     inverse_condition_number,
     manipulability,
-    singular_values,
 )
-from preloadcli.core.robot import FloatArray, kinematics
+from preloadcli.core.robot import FloatArray
 from preloadcli.core.stiffness import (
     StiffnessIndices,
     homogeneous_stiffness,
@@ -53,7 +50,7 @@ from preloadcli.core.stiffness import (
     stiffness_without_flexures,
 )
 from preloadcli.errors import OptionError, SpecError
-from preloadcli.spec import Disk, LoadedSpec, Polygon, Rectangle, Spec
+from preloadcli.spec import LoadedSpec, Spec
 from preloadcli.vocabulary import VertexMap
 
 #: Default threshold of ``preload statics``' warning: poses where the condition number of
@@ -61,8 +58,6 @@ from preloadcli.vocabulary import VertexMap
 #: about ``1 / platform_radius`` (33 for r = 30 mm) because the moment row is in metres, so 1e3
 #: is some 30 times worse than the best pose of such a robot.
 NEAR_SINGULAR_CONDITION = 1e3
-
-Region = Disk | Rectangle | Polygon
 
 
 def _task_model(loaded: LoadedSpec, command: str) -> tuple[tasks.TaskPoses, FloatArray, PoseModel]:
@@ -80,249 +75,6 @@ def _task_model(loaded: LoadedSpec, command: str) -> tuple[tasks.TaskPoses, Floa
         springs_needed=False,
     )
     return task_poses, home_pose, model
-
-
-# --- singularity locator -----------------------------------------------------------------------
-
-
-@dataclass(frozen=True)
-class SingularityResult:
-    """The direct (parallel) singularities of ``J`` found over a grid of reachable poses.
-
-    Attributes
-    ----------
-    pose : ndarray, shape (3,)
-        With ``found``: the singular pose (``det J = 0``, interpolated on a grid edge where
-        ``det J`` changes sign) nearest to the reference pose; else the grid pose with the least
-        ``sigma_min(J^T)`` [m, m, rad].
-    found : bool
-        Whether a true singularity (``det J`` changing sign between two neighbouring grid poses
-        that every leg reaches) lies within the scanned set.
-    crossings : int
-        Grid edges across which ``det J`` changes sign.
-    smallest_singular_value : float
-        ``sigma_min(J^T)`` at ``pose`` (SI; 0 at a parallel singularity).
-    condition_number : float
-        ``sigma_max / sigma_min`` of ``J^T`` there (SI).
-    scanned_poses : int
-        Grid poses every leg reaches (with ``J`` finite, inside the stroke if one is given).
-    grid_poses : int
-        Grid poses in the region before that filter.
-    resolution : float
-        Grid spacing [m].
-    orientation : float
-        Platform orientation of the scan [rad].
-    region : str
-        What was scanned.
-    """
-
-    pose: FloatArray
-    found: bool
-    crossings: int
-    smallest_singular_value: float
-    condition_number: float
-    scanned_poses: int
-    grid_poses: int
-    resolution: float
-    orientation: float
-    region: str
-
-
-def _default_scan_region(spec: Spec) -> tuple[Region, str]:
-    """Every position the platform's reference point can take, as a region to scan.
-
-    A robot given by its shorthand: the outline of its base (the paper's 3-PRR: its base
-    triangle). Otherwise a disk about the legs' base
-    points that holds every pose each leg can reach: centred on their mean, of radius the
-    farthest base point plus the longest anchor plus the longest reach of a leg.
-    """
-    robot = spec.robot
-    shorthand = ARCHITECTURES[robot.architecture].shorthand
-    if shorthand is not None and robot.legs is None:
-        vertices = shorthand.base_outline(dict(robot))
-        return (
-            Polygon(vertices=tuple((float(x), float(y)) for x, y in vertices)),
-            shorthand.outline_words,
-        )
-    legs = spec.robot.expanded().legs
-    bases = np.array([leg.base for leg in legs])
-    centre = bases.mean(axis=0)
-    architecture = ARCHITECTURES[robot.architecture]
-    limit = architecture.range_field  # the stroke, where the leg has one
-    reach = max(
-        architecture.reach(leg.to_core(), getattr(leg, limit) if limit else None) for leg in legs
-    )
-    radius = float(
-        np.max(np.linalg.norm(bases - centre, axis=-1))
-        + max(float(np.hypot(*getattr(leg, "anchor", (0.0, 0.0)))) for leg in legs)
-        + reach
-    )
-    return (
-        Disk(center=(float(centre[0]), float(centre[1])), radius=radius),
-        f"a disk of radius {radius * 1e3:g} mm about the legs' base points",
-    )
-
-
-def _scan_poses(spec: Spec, points: FloatArray, orientation: float) -> FloatArray:
-    """Poses at positions ``points`` ``(K, 2)`` [m] and ``orientation`` [rad]; the positions
-    themselves for a robot without orientation."""
-    if not ARCHITECTURES[spec.robot.architecture].oriented:
-        return points
-    return np.column_stack([points, np.full(len(points), orientation)])
-
-
-def _bisect_det(
-    spec: Spec, starts: FloatArray, ends: FloatArray, orientation: float, steps: int = 40
-) -> FloatArray:
-    """Where ``det J`` vanishes on each segment ``starts -> ends`` (its sign differs at the two
-    ends), by bisection on the sign, all segments at once; ``(K, 2)`` [m]."""
-    robot = robot_of(spec)
-
-    def sign(points: FloatArray) -> FloatArray:
-        j = kinematics(robot, _scan_poses(spec, points, orientation)).j
-        finite = np.all(np.isfinite(j), axis=(-1, -2))
-        det = np.linalg.det(np.where(finite[:, None, None], j, np.eye(j.shape[-1])))
-        return np.where(finite, np.sign(det), np.nan)  # NaN: a leg does not reach
-
-    low, high = starts.copy(), ends.copy()
-    low_sign = sign(low)
-    for _ in range(steps):  # halves the bracket each time: 2^-40 of a grid step
-        middle = 0.5 * (low + high)
-        same = sign(middle) == low_sign
-        low = np.where(same[:, None], middle, low)
-        high = np.where(same[:, None], high, middle)
-    # a bracket that closed on a leg's reach (an unreachable middle) is no singularity
-    crossed = sign(high) == -low_sign
-    return 0.5 * (low + high)[crossed]
-
-
-def nearest_singularity(
-    spec: Spec,
-    region: Region | None = None,
-    resolution: float | None = None,
-    orientation: float = 0.0,
-    near: FloatArray | None = None,
-) -> SingularityResult:
-    """Scan a grid of positions for the direct singularities of ``J`` (``det J = 0``).
-
-    Parameters
-    ----------
-    spec : Spec
-        The robot (strokes and ``analysis.max_poses`` are honoured).
-    region : Disk, Rectangle or Polygon, optional
-        Positions to scan; default: every position the platform can take
-        (:func:`_default_scan_region`), so that the scan covers the whole reachable workspace
-        at ``orientation``.
-    resolution : float, optional
-        Grid spacing [m]; default 1/400 of the region's size.
-    orientation : float
-        Platform orientation [rad].
-    near : ndarray, shape (2,) or (3,), optional
-        Of several singular poses, report the one nearest to this position (default: the
-        region's centre).
-
-    Returns
-    -------
-    SingularityResult
-        A true singularity where ``det J`` changes sign between neighbouring grid poses that
-        every leg reaches with a finite ``J``; otherwise (``found`` False) the reachable grid
-        pose with the least ``sigma_min(J^T)``, which is then not a singularity of the scanned
-        set (it lies at the edge of the reachable set, or nowhere in particular).
-
-    Raises
-    ------
-    SpecError
-        No grid pose is reachable, or the grid exceeds the pose budget.
-
-    Notes
-    -----
-    ``det J`` vanishes exactly at the direct (parallel, type II) singularities, where ``J^T``
-    loses rank and the actuators cannot balance some wrench. A leg's own (serial) singularity,
-    at the edge of its reach, makes ``J`` infinite instead: its transmission term vanishes and
-    ``sigma_min(J^T)`` can be small there without any singularity, which is why the sign of
-    ``det J`` and not the size of ``sigma_min`` decides. The singular pose is located to the
-    grid's resolution, then refined along that grid edge by bisection on the sign of ``det J``.
-    """
-    if region is None:
-        region, what = _default_scan_region(spec)
-    else:
-        what = type(region).__name__.lower()
-    if isinstance(region, Disk):
-        low = np.asarray(region.center) - region.radius
-        high = np.asarray(region.center) + region.radius
-    elif isinstance(region, Rectangle):
-        low, high = np.asarray(region.min), np.asarray(region.max)
-    else:
-        vertices = np.asarray(region.vertices)
-        low, high = vertices.min(axis=0), vertices.max(axis=0)
-    step = resolution if resolution is not None else float(np.max(high - low)) / 400.0
-    if not step > 0:
-        raise SpecError(f"singularity scan resolution: must be > 0 m, got {step:g} m")
-    budget, source = pose_budget(spec, "solve")
-    nx = int(np.floor((high[0] - low[0]) / step)) + 1
-    ny = int(np.floor((high[1] - low[1]) / step)) + 1
-    if not nx * ny <= budget:
-        raise SpecError(
-            f"singularity scan: {nx * ny:,} grid points exceed the pose budget {budget:,} "
-            f"({source}); coarsen the resolution"
-        )
-    gx, gy = np.meshgrid(
-        low[0] + step * np.arange(nx), low[1] + step * np.arange(ny), indexing="ij"
-    )
-    points = np.column_stack([gx.ravel(), gy.ravel()])
-    inside = tasks.points_in_region(region, points)
-    poses = _scan_poses(spec, points, orientation)
-    kin = kinematics(robot_of(spec), poses)
-    ok = inside & np.all(kin.reach > 0.0, axis=-1) & np.all(np.isfinite(kin.j), axis=(-1, -2))
-    for leg, stroke in enumerate(strokes_of(spec)):
-        if stroke is not None:
-            ok &= (kin.q[:, leg] >= stroke[0]) & (kin.q[:, leg] <= stroke[1])
-    if not np.any(ok):
-        raise SpecError(
-            f"singularity scan of {what} at {np.rad2deg(orientation):g} deg: no grid pose is "
-            f"reachable at {step * 1e3:g} mm spacing"
-        )
-    det = np.where(ok, np.linalg.det(np.where(ok[:, None, None], kin.j, 0.0)), np.nan)
-    det = det.reshape(nx, ny)
-    good = ok.reshape(nx, ny)
-    starts, ends = [], []
-    for axis in (0, 1):  # grid edges along x, then along y
-        a = [slice(None), slice(None)]
-        b = [slice(None), slice(None)]
-        a[axis], b[axis] = slice(None, -1), slice(1, None)
-        d0, d1 = det[tuple(a)], det[tuple(b)]
-        i, j = np.nonzero(good[tuple(a)] & good[tuple(b)] & (np.sign(d0) != np.sign(d1)))
-        start = np.column_stack([low[0] + step * i, low[1] + step * j])
-        starts.append(start)
-        ends.append(start + step * np.eye(2)[axis])
-    singular_points = _bisect_det(spec, np.concatenate(starts), np.concatenate(ends), orientation)
-    if singular_points.shape[0]:
-        reference = (
-            np.asarray(near, dtype=np.float64)[:2]
-            if near is not None
-            else 0.5 * (np.asarray(low) + np.asarray(high))
-        )
-        closest = singular_points[np.argmin(np.linalg.norm(singular_points - reference, axis=-1))]
-        pose = _scan_poses(spec, closest[None], orientation)[0]
-        sigma = singular_values(np.swapaxes(kinematics(robot_of(spec), pose[None]).j, -1, -2))[0]
-    else:
-        sigma_all = singular_values(np.swapaxes(kin.j[ok], -1, -2))
-        index = int(np.argmin(sigma_all[:, -1]))
-        pose = poses[ok][index]
-        sigma = sigma_all[index]
-    least = float(sigma[-1])
-    return SingularityResult(
-        pose=pose,
-        found=bool(singular_points.shape[0]),
-        crossings=int(singular_points.shape[0]),
-        smallest_singular_value=least,
-        condition_number=float(sigma[0] / least) if least > 0 else float("inf"),
-        scanned_poses=int(np.count_nonzero(ok)),
-        grid_poses=int(np.count_nonzero(inside)),
-        resolution=float(step),
-        orientation=float(orientation),
-        region=what,
-    )
 
 
 # --- statics -----------------------------------------------------------------------------------
@@ -698,6 +450,37 @@ def _positive_definite(matrices: FloatArray) -> np.ndarray:
     return (asymmetry <= 1e-12 * scale) & (smallest > 0.0)
 
 
+def _stiffness_options(loaded: LoadedSpec, vertex_map: VertexMap | str | None) -> VertexMap | None:
+    """The vertex map a stiffness study was asked for (None: its default), once the spec gives
+    ``K_P`` and the robot has a platform's three vertices for it.
+
+    Raises
+    ------
+    SpecError
+        ``actuators.stiffness`` is missing.
+    OptionError
+        A vertex map is asked for a robot whose end effector is a point.
+    """
+    spec = loaded.spec
+    if spec.actuators.stiffness is None:
+        unit = ARCHITECTURES[spec.robot.architecture].stiffness_unit
+        example = {"N/m": "2000 N/m", "N m/rad": "50 N*m/rad"}[unit]
+        raise SpecError(
+            f"{loaded.path}: actuators.stiffness: required by the stiffness study (K_P of "
+            f"Eq. 37 [{unit}]), e.g. `stiffness: {example}` under `actuators`"
+        )
+    chosen = None if vertex_map is None else VertexMap.parse(vertex_map, "vertex_map")
+    architecture = ARCHITECTURES[spec.robot.architecture]
+    if not architecture.oriented and chosen is not None:
+        raise OptionError(
+            "vertex_map",
+            chosen.value,
+            f"a {architecture.name}'s end effector is a point: K~ and SPI 1-4 (Eqs. 40-42) "
+            "need the three vertices of a platform",
+        )
+    return chosen
+
+
 def stiffness_study(
     loaded: LoadedSpec, *, vertex_map: VertexMap | str | None = None
 ) -> StiffnessResult:
@@ -729,22 +512,8 @@ def stiffness_study(
     row in N against the force rows in N/m (SI), as the paper does.
     """
     spec = loaded.spec
-    if spec.actuators.stiffness is None:
-        unit = ARCHITECTURES[spec.robot.architecture].stiffness_unit
-        example = {"N/m": "2000 N/m", "N m/rad": "50 N*m/rad"}[unit]
-        raise SpecError(
-            f"{loaded.path}: actuators.stiffness: required by the stiffness study (K_P of "
-            f"Eq. 37 [{unit}]), e.g. `stiffness: {example}` under `actuators`"
-        )
-    chosen = None if vertex_map is None else VertexMap.parse(vertex_map, "vertex_map")
+    chosen = _stiffness_options(loaded, vertex_map)
     architecture = ARCHITECTURES[spec.robot.architecture]
-    if not architecture.oriented and chosen is not None:
-        raise OptionError(
-            "vertex_map",
-            chosen.value,
-            f"a {architecture.name}'s end effector is a point: K~ and SPI 1-4 (Eqs. 40-42) "
-            "need the three vertices of a platform",
-        )
     kp = np.asarray(spec.actuators.stiffness, dtype=np.float64)
     ks = np.asarray(spec.springs.stiffness, dtype=np.float64)
     task_poses, home_pose, model = _task_model(loaded, "stiffness")
