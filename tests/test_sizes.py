@@ -21,8 +21,6 @@ LONG_MODULES: set[str] = set()
 
 #: Functions still over the limit, as ``module:function`` (issue 22: split them).
 LONG_FUNCTIONS = {
-    "analysis/sweep.py:radius_sweep",
-    "analysis/verification.py:check",
     "core/compiled_kernel.py:check_chunks",
     "core/compiled_kernel.py:compiled_check",
     "core/kernel.py:check_kernel",

@@ -99,6 +99,27 @@ def sweep_radii(radius: float, step: float = RADIUS_STEP) -> FloatArray:
     return np.asarray(radii, dtype=np.float64)
 
 
+def _swept_orientations(every: FloatArray) -> FloatArray:
+    """The orientations a sweep covers of a disk's samples ``every`` [rad]: at most
+    :data:`MAX_ORIENTATIONS` of them, evenly picked, the first and last among them."""
+    picked = np.unique(np.round(np.linspace(0, every.size - 1, min(every.size, MAX_ORIENTATIONS))))
+    return every[picked.astype(int)]
+
+
+def _circle_task(loaded: LoadedSpec, radius: float, theta: float) -> LoadedSpec:
+    """The spec with one circle of the sweep as its task: a path about the disk's centre of
+    ``radius`` [m] at orientation ``theta`` [rad], from angle 0 with the disk's boundary samples."""
+    workspace = loaded.spec.task.workspace
+    assert workspace is not None and workspace.disk is not None
+    path = PathModel(
+        circle=Circle(center=workspace.disk.center, radius=radius, start_angle=0.0),
+        orientation=theta,
+        samples=workspace.boundary_samples,
+    )
+    circle = loaded.spec.model_copy(update={"task": Task(path=path)})
+    return dataclasses.replace(loaded, spec=circle)
+
+
 def radius_sweep(
     loaded: LoadedSpec,
     *,
@@ -143,8 +164,7 @@ def radius_sweep(
         raise SpecError("preload against radius: needs a task.workspace.disk")
     disk = workspace.disk
     every = tasks.workspace_orientations(workspace)
-    picked = np.unique(np.round(np.linspace(0, every.size - 1, min(every.size, MAX_ORIENTATIONS))))
-    orientations = every[picked.astype(int)]
+    orientations = _swept_orientations(every)
     ranged = isinstance(workspace.orientation, OrientationRange)
     chosen = np.asarray(sweep_radii(disk.radius) if radii is None else radii, dtype=np.float64)
     springs = shape_of(spec).springs  # three, or fewer without orientation
@@ -153,15 +173,9 @@ def radius_sweep(
     total = orientations.size * chosen.size
     for turn, theta in enumerate(orientations):
         for index, radius in enumerate(chosen):
-            path = PathModel(
-                circle=Circle(center=disk.center, radius=float(radius), start_angle=0.0),
-                orientation=float(theta),
-                samples=workspace.boundary_samples,
-            )
-            circle = spec.model_copy(update={"task": Task(path=path)})
             try:
                 result = solve(
-                    dataclasses.replace(loaded, spec=circle),
+                    _circle_task(loaded, float(radius), float(theta)),
                     method=method,
                     objective=objective,
                     certify=certify,

@@ -567,48 +567,66 @@ def check(
         raise OptionError("monte_carlo", monte_carlo, "must be >= 0")
     chosen = design if design is not None else preloads_from_spec(spec)
     chosen.fit(spec)
-    task, poses, grid_size = task_with_boundary(loaded, "check")
-    notes: list[str] = []
-    severities: list[NoteSeverity] = []
-    own_home = tasks.home_pose(spec.task, task.poses)  # the task's own, without a design
-    if spec.design is not None and spec.design.home_pose is not None:
-        home = np.asarray(spec.design.home_pose, dtype=np.float64)
-        home_source = "design.home_pose"
-    elif chosen.home_pose is not None:
-        home = chosen.home_pose
-        home_source = f"the home pose of {chosen.source}"
-        if not np.allclose(home, own_home, rtol=0, atol=1e-12):
-            severities.append(NoteSeverity.warning)
-            notes.append(
-                f"Warning: the springs are mounted at the home pose of {chosen.source}, "
-                f"{describe_pose(home)}, where its preloads are stated, not at this spec's "
-                f"home pose ({tasks.home_pose_source(spec.task)}, {describe_pose(own_home)}); "
-                "preloads given as numbers are mounted at this spec's."
-            )
-    else:
-        home = own_home
-        home_source = tasks.home_pose_source(spec.task)
-    psi_home = home_spring_angles(spec, home)
-    stiffness = np.asarray(spec.springs.stiffness, dtype=np.float64)
-    wrench_set = wrench_set_of(spec)
-    if chosen.report_spec is not None:
-        ours = spec.model_dump(mode="json")
-        differ = [key for key in ("robot", "springs") if chosen.report_spec.get(key) != ours[key]]
-        if differ:
-            severities.append(NoteSeverity.warning)
-            notes.append(
-                f"Warning: the {' and '.join(differ)} of {chosen.source} differ from this "
-                "spec's; its preloads are checked on this spec's robot and springs."
-            )
-
-    boundary = None
-    if grid_size:
-        assert spec.task.workspace is not None
-        severities.append(NoteSeverity.information)
-        notes.append(
-            f"Workspace: {grid_size} grid poses at {spec.task.workspace.resolution * 1e3:g} mm "
-            f"and {len(poses) - grid_size} boundary poses evaluated."
+    checked = _evaluate_over_task(loaded, chosen, progress)
+    mc = None
+    if monte_carlo > 0:
+        mc = _sampled_wrenches(spec, checked, chosen.preloads, monte_carlo, seed)
+    robots = tolerance_robots(spec, certify=certify, requested=tolerance_samples)
+    if robots < 0:
+        raise SpecError(f"tolerance samples {robots}: must be >= 0")
+    certification = None
+    if certify:
+        evaluation = checked.evaluation
+        worst = int(np.argmin(evaluation.min_actuator_force))
+        certification = certify_design(
+            loaded,
+            chosen.preloads,
+            checked.home.pose,
+            budget=budget,
+            worst_pose=evaluation.worst_pose[worst],
+            torque_range=(evaluation.spring_torque_min, evaluation.spring_torque_max),
         )
+    sampled_tolerances = None
+    if robots:
+        sampled_tolerances = sample_tolerances(
+            loaded, chosen.preloads, checked.home.pose, robots, seed
+        )
+    return _check_result(spec, chosen, checked, mc, certification, sampled_tolerances)
+
+
+@dataclass(frozen=True, eq=False)
+class _CheckedTask:
+    """A design evaluated over its task by the closed form (the first step of a check).
+
+    ``poses`` are the task's (a workspace's ``grid_size`` grid poses, then its boundary's),
+    ``home`` where the springs are mounted, ``boundary`` a workspace's Sec. 4.2 comparison,
+    ``notes`` and ``severities`` the check's notes so far.
+    """
+
+    task: tasks.TaskPoses
+    poses: FloatArray
+    grid_size: int
+    home: _MountedHome
+    psi_home: FloatArray
+    evaluation: Evaluation
+    boundary: BoundaryComparison | None
+    notes: tuple[str, ...]
+    severities: tuple[NoteSeverity, ...]
+
+
+def _evaluate_over_task(
+    loaded: LoadedSpec, chosen: DesignPreloads, progress: Callable[[int, int], None] | None
+) -> _CheckedTask:
+    """The design's home pose, its closed-form evaluation over every pose of the task (the
+    poses and crossings validated), a workspace's boundary comparison, and the notes."""
+    spec = loaded.spec
+    task, poses, grid_size = task_with_boundary(loaded, "check")
+    own_home = tasks.home_pose(spec.task, task.poses)  # the task's own, without a design
+    mounted = _mounted_home(spec, chosen, own_home)
+    home = mounted.pose
+    psi_home = home_spring_angles(spec, home)
+    notes, severities = _check_notes(spec, chosen, mounted, grid_size, len(poses) - grid_size)
+    boundary = None
     evaluation = evaluate_design_fast(
         spec,
         poses,
@@ -621,64 +639,39 @@ def check(
     )
     check_crossings(spec, task, poses, grid_size, evaluation.det)
     if task.kind == "workspace":
-        boundary_min = evaluation.forces[grid_size:].min(axis=0)
-        area_min = evaluation.min_actuator_force
-        tolerance = FORCE_TOLERANCE * np.maximum(1.0, np.abs(area_min))
-        boundary = BoundaryComparison(
-            boundary_min_force=boundary_min,
-            area_min_force=area_min,
-            boundary_finds_worst=boundary_min <= area_min + tolerance,
-        )
-    mc = None
-    if monte_carlo > 0:
-        solves = monte_carlo * len(poses)
-        if solves > spec.analysis.max_poses:
-            raise OptionError(
-                "monte_carlo",
-                monte_carlo if monte_carlo < 10**15 else count_text(monte_carlo),
-                f"{count_text(monte_carlo)} wrenches at each of {len(poses)} poses is "
-                f"{count_text(solves)} statics solves, beyond the pose budget of "
-                f"{spec.analysis.max_poses} (analysis.max_poses); raise analysis.max_poses or "
-                "sample fewer wrenches",
-            )
-        model = build_model(
-            spec, poses, psi_home, ordered=task.kind == "path", springs_needed=False
-        )
-        tau_s = spring_torques(stiffness, chosen.preloads, model.psi, psi_home)
-        load = None if evaluation.motion is None else evaluation.motion.total
-        mc = monte_carlo_check(
-            model, tau_s, wrench_set, evaluation.forces, monte_carlo, seed, motion_load=load
-        )
-    robots = tolerance_robots(spec, certify=certify, requested=tolerance_samples)
-    if robots < 0:
-        raise SpecError(f"tolerance samples {robots}: must be >= 0")
-    certification = None
-    if certify:
-        worst = int(np.argmin(evaluation.min_actuator_force))
-        certification = certify_design(
-            loaded,
-            chosen.preloads,
-            home,
-            budget=budget,
-            worst_pose=evaluation.worst_pose[worst],
-            torque_range=(evaluation.spring_torque_min, evaluation.spring_torque_max),
-        )
-    sampled_tolerances = None
-    if robots:
-        sampled_tolerances = sample_tolerances(loaded, chosen.preloads, home, robots, seed)
+        boundary = _boundary_comparison(evaluation, grid_size)
+    return _CheckedTask(
+        task, poses, grid_size, mounted, psi_home, evaluation, boundary, notes, severities
+    )
+
+
+def _check_result(
+    spec: Spec,
+    chosen: DesignPreloads,
+    checked: _CheckedTask,
+    mc: MonteCarloResult | None,
+    certification: CertificationResult | None,
+    sampled_tolerances: ToleranceSample | None,
+) -> CheckResult:
+    """The result of a check from its steps: the closed-form evaluation over the task, the
+    Monte Carlo check, the certification and the sampled tolerances (each None if not run)."""
+    stiffness = np.asarray(spec.springs.stiffness, dtype=np.float64)
+    evaluation = checked.evaluation
+    home = checked.home.pose
+    task = checked.task
     return CheckResult(
         name=spec.name,
         task_kind=task.kind,
         home_pose=home,
-        home_pose_source=home_source,
-        psi_home=psi_home,
+        home_pose_source=checked.home.source,
+        psi_home=checked.psi_home,
         preloads=chosen.preloads,
         assembly_angles=chosen.preloads / stiffness,
         stiffness=stiffness,
         preload_source=chosen.source,
         evaluation=evaluation,
-        boundary=boundary,
-        grid_size=grid_size,
+        boundary=checked.boundary,
+        grid_size=checked.grid_size,
         monte_carlo=mc,
         spec=spec,
         limits=check_limits(
@@ -688,8 +681,116 @@ def check(
             home_pose=home,
             ordered=task.kind == "path",
         ),
-        notes=tuple(notes),
+        notes=checked.notes,
         certification=certification,
         tolerance_sample=sampled_tolerances,
-        note_severities=tuple(severities),
+        note_severities=checked.severities,
+    )
+
+
+@dataclass(frozen=True, eq=False)
+class _MountedHome:
+    """Where a checked design's springs are mounted: the pose [m, m, rad], where it comes from
+    (the result's ``home_pose_source``), and a warning where it is a report's home pose that is
+    not the one this spec would take ("" otherwise)."""
+
+    pose: FloatArray
+    source: str
+    warning: str = ""
+
+
+def _mounted_home(spec: Spec, chosen: DesignPreloads, own_home: FloatArray) -> _MountedHome:
+    """The home pose of a checked design: ``design.home_pose``, else the one its preloads'
+    source states (a solve report), else the task's own ``own_home``."""
+    if spec.design is not None and spec.design.home_pose is not None:
+        return _MountedHome(np.asarray(spec.design.home_pose, dtype=np.float64), "design.home_pose")
+    if chosen.home_pose is not None:
+        home = chosen.home_pose
+        warning = ""
+        if not np.allclose(home, own_home, rtol=0, atol=1e-12):
+            warning = (
+                f"Warning: the springs are mounted at the home pose of {chosen.source}, "
+                f"{describe_pose(home)}, where its preloads are stated, not at this spec's "
+                f"home pose ({tasks.home_pose_source(spec.task)}, {describe_pose(own_home)}); "
+                "preloads given as numbers are mounted at this spec's."
+            )
+        return _MountedHome(home, f"the home pose of {chosen.source}", warning)
+    return _MountedHome(own_home, tasks.home_pose_source(spec.task))
+
+
+def _check_notes(
+    spec: Spec,
+    chosen: DesignPreloads,
+    mounted: _MountedHome,
+    grid_size: int,
+    boundary_poses: int,
+) -> tuple[tuple[str, ...], tuple[NoteSeverity, ...]]:
+    """A check's notes and their severities: the home pose's warning, a report's robot or
+    springs that differ from the spec's, and a workspace's grid and boundary poses."""
+    notes: list[str] = []
+    severities: list[NoteSeverity] = []
+    if mounted.warning:
+        severities.append(NoteSeverity.warning)
+        notes.append(mounted.warning)
+    if chosen.report_spec is not None:
+        ours = spec.model_dump(mode="json")
+        differ = [key for key in ("robot", "springs") if chosen.report_spec.get(key) != ours[key]]
+        if differ:
+            severities.append(NoteSeverity.warning)
+            notes.append(
+                f"Warning: the {' and '.join(differ)} of {chosen.source} differ from this "
+                "spec's; its preloads are checked on this spec's robot and springs."
+            )
+    if grid_size:
+        assert spec.task.workspace is not None
+        severities.append(NoteSeverity.information)
+        notes.append(
+            f"Workspace: {grid_size} grid poses at {spec.task.workspace.resolution * 1e3:g} mm "
+            f"and {boundary_poses} boundary poses evaluated."
+        )
+    return tuple(notes), tuple(severities)
+
+
+def _boundary_comparison(evaluation: Evaluation, grid_size: int) -> BoundaryComparison:
+    """The paper's Sec. 4.2 assumption at a workspace's evaluation (its grid's ``grid_size``
+    poses first, then its boundary's): the boundary's least forces against the whole area's."""
+    boundary_min = evaluation.forces[grid_size:].min(axis=0)
+    area_min = evaluation.min_actuator_force
+    tolerance = FORCE_TOLERANCE * np.maximum(1.0, np.abs(area_min))
+    return BoundaryComparison(
+        boundary_min_force=boundary_min,
+        area_min_force=area_min,
+        boundary_finds_worst=boundary_min <= area_min + tolerance,
+    )
+
+
+def _sampled_wrenches(
+    spec: Spec, checked: _CheckedTask, preloads: FloatArray, monte_carlo: int, seed: int
+) -> MonteCarloResult:
+    """The Monte Carlo check of a design's closed-form worst case (:func:`monte_carlo_check`):
+    ``monte_carlo`` wrenches at each of the task's poses, within the pose budget.
+
+    Raises
+    ------
+    OptionError
+        The samples at every pose exceed ``analysis.max_poses``.
+    """
+    poses, psi_home, evaluation = checked.poses, checked.psi_home, checked.evaluation
+    solves = monte_carlo * len(poses)
+    if solves > spec.analysis.max_poses:
+        raise OptionError(
+            "monte_carlo",
+            monte_carlo if monte_carlo < 10**15 else count_text(monte_carlo),
+            f"{count_text(monte_carlo)} wrenches at each of {len(poses)} poses is "
+            f"{count_text(solves)} statics solves, beyond the pose budget of "
+            f"{spec.analysis.max_poses} (analysis.max_poses); raise analysis.max_poses or "
+            "sample fewer wrenches",
+        )
+    ordered = checked.task.kind == "path"
+    model = build_model(spec, poses, psi_home, ordered=ordered, springs_needed=False)
+    stiffness = np.asarray(spec.springs.stiffness, dtype=np.float64)
+    tau_s = spring_torques(stiffness, preloads, model.psi, psi_home)
+    load = None if evaluation.motion is None else evaluation.motion.total
+    return monte_carlo_check(
+        model, tau_s, wrench_set_of(spec), evaluation.forces, monte_carlo, seed, motion_load=load
     )
