@@ -293,27 +293,7 @@ def run_sweep(
         )
         for combination in combinations
     ]
-
-    def arrived(index: int, result: DesignOutcome | TaskFailure) -> None:
-        if progress is not None:
-            progress(index, failed_outcome(result) if isinstance(result, TaskFailure) else result)
-
-    complete = True
-    try:
-        results: list[Any] = run_tasks(
-            evaluate_design, settings, items, execution, progress=arrived
-        )
-    except Interrupted as interrupted:
-        results, complete = interrupted.results, False
-    designs = tuple(
-        SweepDesign(
-            index=index,
-            values=combinations[index],
-            outcome=failed_outcome(result) if isinstance(result, TaskFailure) else result,
-        )
-        for index, result in enumerate(results)
-        if result is not None
-    )
+    results, complete = _run_designs(settings, items, execution, progress)
     return SweepResult(
         name=loaded.spec.name,
         spec=loaded.spec,
@@ -321,7 +301,49 @@ def run_sweep(
         objective=chosen_objective,
         method=chosen_method,
         certify=certify,
-        designs=designs,
+        designs=_sweep_designs(results, combinations),
         total=total,
         complete=complete,
+    )
+
+
+def _run_designs(
+    settings: DesignSettings,
+    items: Sequence[tuple[tuple[Key, Any], ...]],
+    execution: Execution | None,
+    progress: Callable[[int, DesignOutcome], None] | None,
+) -> tuple[list[Any], bool]:
+    """Every design's solve and check through the executors, and whether all of them ran.
+
+    Returns the results in the order of ``items`` (an outcome or a :class:`TaskFailure`; None
+    for a design not run before an interrupt) and False after an interrupt (Ctrl-C).
+    ``progress(index, outcome)`` as each design finishes, a failed task as its outcome.
+    """
+
+    def arrived(index: int, result: DesignOutcome | TaskFailure) -> None:
+        if progress is not None:
+            progress(index, failed_outcome(result) if isinstance(result, TaskFailure) else result)
+
+    try:
+        results: list[Any] = run_tasks(
+            evaluate_design, settings, items, execution, progress=arrived
+        )
+    except Interrupted as interrupted:
+        return interrupted.results, False
+    return results, True
+
+
+def _sweep_designs(
+    results: Sequence[DesignOutcome | TaskFailure | None], combinations: Sequence[tuple[Any, ...]]
+) -> tuple[SweepDesign, ...]:
+    """The designs that ran, in factorial order, each with its values (a failed task as its
+    outcome)."""
+    return tuple(
+        SweepDesign(
+            index=index,
+            values=combinations[index],
+            outcome=failed_outcome(result) if isinstance(result, TaskFailure) else result,
+        )
+        for index, result in enumerate(results)
+        if result is not None
     )

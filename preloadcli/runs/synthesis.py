@@ -26,7 +26,12 @@ from typing import Any
 
 import numpy as np
 
-from preloadcli.analysis.designs import DesignOutcome, evaluate_design, objective_value
+from preloadcli.analysis.designs import (
+    DesignOutcome,
+    DesignSettings,
+    evaluate_design,
+    objective_value,
+)
 from preloadcli.errors import OptionError, SpecError
 from preloadcli.runs.executors import Execution, Executor, Interrupted, TaskFailure
 from preloadcli.runs.sweep import default_objective, design_settings, failed_outcome
@@ -340,6 +345,64 @@ def synthesize(
         An unknown key, bounds that do not fit it, a bad budget, or a stiffness objective
         without ``actuators.stiffness``.
     """
+    plan = _plan(
+        loaded,
+        free,
+        objective=objective,
+        method=method,
+        certify=certify,
+        seed=seed,
+        generations=generations,
+        population=population,
+    )
+    return _synthesis_result(plan, _evolve(plan, execution, progress))
+
+
+@dataclass(frozen=True, eq=False)
+class _Plan:
+    """What a synthesis searches: the spec's free keys, the objective, the method and
+    settings each design is solved with, the seed and the budget (checked)."""
+
+    loaded: LoadedSpec
+    parameters: tuple[FreeParameter, ...]
+    objective: DesignObjective
+    method: Method
+    certify: bool
+    settings: DesignSettings
+    seed: int
+    generations: int
+    population: int
+
+    @property
+    def keys(self) -> tuple[Key, ...]:
+        """The free keys, in the order of the search's coordinates."""
+        return tuple(parameter.key for parameter in self.parameters)
+
+    @property
+    def budget(self) -> int:
+        """Designs the search evaluates at most: the first population and one per generation."""
+        return self.population * (self.generations + 1)
+
+
+def _plan(
+    loaded: LoadedSpec,
+    free: Free,
+    *,
+    objective: DesignObjective | str | None,
+    method: Method | str | None,
+    certify: bool,
+    seed: int,
+    generations: int,
+    population: int,
+) -> _Plan:
+    """The search :func:`synthesize` was asked for, its options checked.
+
+    Raises
+    ------
+    SpecError
+        An unknown key, bounds that do not fit it, a bad budget or seed, or a stiffness
+        objective without ``actuators.stiffness`` (that is not freed).
+    """
     chosen = default_objective(loaded.spec, objective)
     parameters = free_parameters(loaded, free)
     if isinstance(generations, bool) or not isinstance(generations, int) or generations < 1:
@@ -357,11 +420,31 @@ def synthesize(
     settings, chosen_method = design_settings(
         loaded, method=method, objective=chosen, certify=certify
     )
-    keys = tuple(parameter.key for parameter in parameters)
-    budget = population * (generations + 1)
+    return _Plan(
+        loaded, parameters, chosen, chosen_method, certify, settings, seed, generations, population
+    )
+
+
+@dataclass(frozen=True, eq=False)
+class _Evolution:
+    """A finished (or interrupted) search: its state, whether it ran to its end, whether it
+    converged, and the optimiser's message."""
+
+    search: _Search
+    complete: bool
+    converged: bool
+    message: str
+
+
+def _evolve(
+    plan: _Plan, execution: Execution | None, progress: Callable[[int, int], None] | None
+) -> _Evolution:
+    """The differential evolution over the free keys' bounds from a Latin hypercube population,
+    each generation's designs evaluated through the executor; an interrupt (Ctrl-C) ends it."""
     from scipy.optimize import differential_evolution
     from scipy.stats import qmc
 
+    parameters, population, seed = plan.parameters, plan.population, plan.seed
     low = np.array([p.low for p in parameters])
     high = np.array([p.high for p in parameters])
     sampler = qmc.LatinHypercube(d=len(parameters), **_qmc_rng(seed))
@@ -369,14 +452,14 @@ def synthesize(
 
     complete, converged, message = True, False, ""
     executor = Executor(execution)
-    search = _Search((settings, keys), chosen, executor, progress, budget)
+    search = _Search((plan.settings, plan.keys), plan.objective, executor, progress, plan.budget)
     with executor:
         try:
             found = differential_evolution(
                 search.single,
                 list(zip(low, high, strict=True)),
                 strategy="best1bin",
-                maxiter=generations,
+                maxiter=plan.generations,
                 tol=TOLERANCE,
                 mutation=(0.5, 1),
                 recombination=0.7,
@@ -390,6 +473,20 @@ def synthesize(
             message = str(found.message)
         except Interrupted:
             complete, message = False, "interrupted"
+    return _Evolution(search, complete, converged, message)
+
+
+def _synthesis_result(plan: _Plan, run: _Evolution) -> SynthesisResult:
+    """The result of a search: its best design (a search whose every design failed does not
+    converge, whatever the optimiser says).
+
+    Raises
+    ------
+    Interrupted
+        The search was interrupted before any design was evaluated.
+    """
+    search = run.search
+    converged, message = run.converged, run.message
     if search.best is None:
         raise Interrupted([])
     best_score, best_values = search.best
@@ -402,25 +499,26 @@ def synthesize(
             f"no design evaluated passes (each scored the penalty {PENALTY:g}; the optimiser: "
             f"{message or 'stopped'})"
         )
+    loaded = plan.loaded
     return SynthesisResult(
         name=loaded.spec.name,
         spec=loaded.spec,
-        free=parameters,
-        objective=chosen,
-        method=chosen_method,
-        certify=certify,
-        seed=seed,
-        generations=generations,
-        population=population,
+        free=plan.parameters,
+        objective=plan.objective,
+        method=plan.method,
+        certify=plan.certify,
+        seed=plan.seed,
+        generations=plan.generations,
+        population=plan.population,
         best_values=best_values,
         best=best,
         best_score=best_score,
-        best_spec=best_spec(settings, keys, best_values),
+        best_spec=best_spec(plan.settings, plan.keys, best_values),
         history=tuple(search.history),
         evaluations=search.evaluations,
         converged=converged,
         message=message,
-        complete=complete,
+        complete=run.complete,
     )
 
 
