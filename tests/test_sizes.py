@@ -33,8 +33,6 @@ LONG_FUNCTIONS = {
     "reports/plots/workspace.py:margin_map_figure",
     "reports/plots/workspace.py:preload_sweep_figure",
     "reports/plots/robot.py:robot_figure",
-    "tasks/spec_tasks.py:task_poses",
-    "tasks/workspaces.py:workspace_grid",
 }
 
 

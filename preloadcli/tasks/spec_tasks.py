@@ -14,7 +14,9 @@ from ..spec.models import (
     Polygon,
     Rectangle,
     Task,
+    Workspace,
 )
+from ..spec.models import Path as PathModel
 from .base import DEFAULT_MAX_POSES, GRID_TOLERANCE, FloatArray, Region, TaskPoses
 from .csv_paths import csv_file, csv_path
 from .paths import circle_path, polyline_path, segment_path, spiral_path
@@ -53,31 +55,44 @@ def task_poses(
         where the count is known in advance), or a CSV file is invalid.
     """
     if task.workspace is not None:
-        ws = task.workspace
-        k = ws.orientation.samples if isinstance(ws.orientation, OrientationRange) else 1
-        check_budget(k, max_poses, "lower task.workspace.orientation.samples", source=budget_source)
-        edge = ws.boundary_samples
-        if isinstance(ws.region, Polygon):
-            edge = max(edge, len(ws.region.vertices))
-        # the commands evaluate the boundary at every orientation besides the grid
-        check_budget(
-            edge * k,
-            max_poses,
-            "lower task.workspace.boundary_samples",
-            False,
-            "boundary poses",
-            source=budget_source,
-        )
-        return workspace_grid(
-            ws.region,
-            ws.resolution,
-            workspace_orientations(ws),
-            max_poses,
-            budget_source=budget_source,
-        )
+        return _workspace_poses(task.workspace, max_poses, budget_source)
     path = task.path
     if path is None:
         raise ValueError("the task has neither a path nor a workspace")
+    return _path_poses(path, base_dir, max_poses, budget_source)
+
+
+def _workspace_poses(ws: Workspace, max_poses: int | None, budget_source: str) -> TaskPoses:
+    """A workspace's grid, once its orientation samples, and its boundary poses at each of
+    them, are within the pose budget (the commands evaluate the boundary besides the grid)."""
+    k = ws.orientation.samples if isinstance(ws.orientation, OrientationRange) else 1
+    check_budget(k, max_poses, "lower task.workspace.orientation.samples", source=budget_source)
+    edge = ws.boundary_samples
+    if isinstance(ws.region, Polygon):
+        edge = max(edge, len(ws.region.vertices))
+    # the commands evaluate the boundary at every orientation besides the grid
+    check_budget(
+        edge * k,
+        max_poses,
+        "lower task.workspace.boundary_samples",
+        False,
+        "boundary poses",
+        source=budget_source,
+    )
+    return workspace_grid(
+        ws.region,
+        ws.resolution,
+        workspace_orientations(ws),
+        max_poses,
+        budget_source=budget_source,
+    )
+
+
+def _path_poses(
+    path: PathModel, base_dir: Path, max_poses: int | None, budget_source: str
+) -> TaskPoses:
+    """A path's poses in order, of whichever kind it is, within the pose budget (a sampled
+    path's count checked before its poses are made)."""
     hint = "lower task.path.samples"
     if path.csv is None:
         check_budget(path.samples, max_poses, hint, source=budget_source)

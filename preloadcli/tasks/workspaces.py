@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
@@ -196,6 +197,92 @@ def _polygon_row_spans(
     return merged_rows, begin[groups] - offset, reach[closing] - offset
 
 
+@dataclass(frozen=True)
+class _GridBudget:
+    """The pose budget a workspace grid is held to, and how its refusals read: what names the
+    grid (``label``), what to change (``coarsen``) and where the budget comes from."""
+
+    max_poses: int | None
+    coarsen: str
+    label: str
+    source: str
+
+    def check(self, count: float, about: bool = False, what: str = "poses") -> None:
+        """Refuse ``count`` (an estimate when ``about``) beyond the budget: :func:`check_budget`."""
+        check_budget(count, self.max_poses, self.coarsen, about, what, self.label, self.source)
+
+
+@dataclass(frozen=True, eq=False)
+class _RegionGrid:
+    """A region's grid positions before the orientations: ``poses`` ``(positions * k, 3)``
+    with the first ``positions`` rows' ``[x, y]`` filled, and the region in words."""
+
+    poses: FloatArray
+    positions: int
+    what: str
+
+
+def _disk_grid(region: Disk, h: float, k: int, budget: _GridBudget) -> _RegionGrid:
+    """A disk's grid (its centre a grid point), row by row; the budget checked first from the
+    disk's area."""
+    cx, cy = region.center
+    ratio = region.radius / h  # (ratio * ratio, not ratio**2: inf, never OverflowError)
+    budget.check(math.pi * ratio * ratio * k, True)
+    n = math.floor(ratio * (1.0 + GRID_TOLERANCE))
+    limit = region.radius * (1.0 + GRID_TOLERANCE)
+    rows = np.arange(-n, n + 1)
+    dy = rows * h
+    # per row, the columns |i| <= the disk's half-width / h, and one more each side
+    half = np.sqrt(np.maximum(limit * limit - dy * dy, 0.0)) / h
+    width = np.minimum(np.floor(half).astype(np.int64) + 1, n)
+
+    def disk_points(column: IntArray, row: IntArray) -> tuple[FloatArray, FloatArray, Mask]:
+        ox = np.multiply(column, h, dtype=np.float64)  # as np.arange(-n, n + 1) * h
+        oy = np.multiply(row, h, dtype=np.float64)
+        return cx + ox, cy + oy, np.hypot(ox, oy) <= limit
+
+    poses, m = _grid_rows(rows, -width, width, disk_points, k)
+    return _RegionGrid(poses, m, f"disk of radius {region.radius:g} m about ({cx:g}, {cy:g}) m")
+
+
+def _rectangle_grid(region: Rectangle, h: float, k: int, budget: _GridBudget) -> _RegionGrid:
+    """A rectangle's grid from its lower-left corner, row by row (as ``np.meshgrid``)."""
+    (x0, y0), (x1, y1) = region.min, region.max
+    estimate = _grid_estimate(x1 - x0, y1 - y0, h) * k
+    if not estimate <= 1e18:  # too many to count exactly (or to floor() at all)
+        budget.check(estimate, True)
+    nx, ny = _grid_count(x1 - x0, h), _grid_count(y1 - y0, h)
+    budget.check(nx * ny * k)
+    m = nx * ny
+    poses = np.empty((m * k, 3))
+    poses[:m, 0] = np.tile(x0 + np.arange(nx) * h, ny)  # row by row, as np.meshgrid
+    poses[:m, 1] = np.repeat(y0 + np.arange(ny) * h, nx)
+    return _RegionGrid(poses, m, f"rectangle [{x0:g}, {x1:g}] x [{y0:g}, {y1:g}] m")
+
+
+def _polygon_grid(region: Polygon, h: float, k: int, budget: _GridBudget) -> _RegionGrid:
+    """A polygon's grid from its bounding box's lower-left corner: each row's spans that can
+    hold points of it tested (:func:`_polygon_row_spans`); the budget checked first from its
+    area and its bounding box."""
+    vertices = np.asarray(region.vertices, dtype=np.float64)
+    area = polygon_area(region.vertices)
+    area_points = area / h / h  # not area / h**2: h**2 may underflow to 0
+    budget.check(area_points * k, True)
+    (x0, y0), (x1, y1) = vertices.min(axis=0), vertices.max(axis=0)
+    # grid points of the bounding box, of which the rows' spans inside are tested
+    box = _grid_estimate(float(x1 - x0), float(y1 - y0), h)
+    budget.check(box, True, "grid points in the polygon's bounding box")
+    nx, ny = _grid_count(x1 - x0, h), _grid_count(y1 - y0, h)
+    rows, first, last = _polygon_row_spans(vertices, x0, y0, h, nx, ny)
+
+    def polygon_points(column: IntArray, row: IntArray) -> tuple[FloatArray, FloatArray, Mask]:
+        x, y = x0 + column * h, y0 + row * h  # as np.meshgrid(x0 + arange(nx) * h, ...)
+        return x, y, points_in_polygon(np.column_stack((x, y)), vertices)
+
+    poses, m = _grid_rows(rows, first, last, polygon_points, k)
+    return _RegionGrid(poses, m, f"polygon of {vertices.shape[0]} vertices, area {area:g} m^2")
+
+
 def workspace_grid(
     region: Region,
     resolution: float,
@@ -245,61 +332,17 @@ def workspace_grid(
         raise ValueError(f"orientations must be a non-empty 1-D array, got shape {thetas.shape}")
     k = thetas.size
     h = resolution
+    budget = _GridBudget(max_poses, coarsen, label, budget_source)
     if isinstance(region, Disk):
-        cx, cy = region.center
-        ratio = region.radius / h  # (ratio * ratio, not ratio**2: inf, never OverflowError)
-        check_budget(
-            math.pi * ratio * ratio * k, max_poses, coarsen, True, label=label, source=budget_source
-        )
-        n = math.floor(ratio * (1.0 + GRID_TOLERANCE))
-        limit = region.radius * (1.0 + GRID_TOLERANCE)
-        rows = np.arange(-n, n + 1)
-        dy = rows * h
-        # per row, the columns |i| <= the disk's half-width / h, and one more each side
-        half = np.sqrt(np.maximum(limit * limit - dy * dy, 0.0)) / h
-        width = np.minimum(np.floor(half).astype(np.int64) + 1, n)
-
-        def disk_points(column: IntArray, row: IntArray) -> tuple[FloatArray, FloatArray, Mask]:
-            ox = np.multiply(column, h, dtype=np.float64)  # as np.arange(-n, n + 1) * h
-            oy = np.multiply(row, h, dtype=np.float64)
-            return cx + ox, cy + oy, np.hypot(ox, oy) <= limit
-
-        poses, m = _grid_rows(rows, -width, width, disk_points, k)
-        what = f"disk of radius {region.radius:g} m about ({cx:g}, {cy:g}) m"
+        grid = _disk_grid(region, h, k, budget)
     elif isinstance(region, Rectangle):
-        (x0, y0), (x1, y1) = region.min, region.max
-        estimate = _grid_estimate(x1 - x0, y1 - y0, h) * k
-        if not estimate <= 1e18:  # too many to count exactly (or to floor() at all)
-            check_budget(estimate, max_poses, coarsen, True, label=label, source=budget_source)
-        nx, ny = _grid_count(x1 - x0, h), _grid_count(y1 - y0, h)
-        check_budget(nx * ny * k, max_poses, coarsen, label=label, source=budget_source)
-        m = nx * ny
-        poses = np.empty((m * k, 3))
-        poses[:m, 0] = np.tile(x0 + np.arange(nx) * h, ny)  # row by row, as np.meshgrid
-        poses[:m, 1] = np.repeat(y0 + np.arange(ny) * h, nx)
-        what = f"rectangle [{x0:g}, {x1:g}] x [{y0:g}, {y1:g}] m"
+        grid = _rectangle_grid(region, h, k, budget)
     elif isinstance(region, Polygon):
-        vertices = np.asarray(region.vertices, dtype=np.float64)
-        area = polygon_area(region.vertices)
-        area_points = area / h / h  # not area / h**2: h**2 may underflow to 0
-        check_budget(area_points * k, max_poses, coarsen, True, label=label, source=budget_source)
-        (x0, y0), (x1, y1) = vertices.min(axis=0), vertices.max(axis=0)
-        # grid points of the bounding box, of which the rows' spans inside are tested
-        box = _grid_estimate(float(x1 - x0), float(y1 - y0), h)
-        inside_box = "grid points in the polygon's bounding box"
-        check_budget(box, max_poses, coarsen, True, inside_box, label, budget_source)
-        nx, ny = _grid_count(x1 - x0, h), _grid_count(y1 - y0, h)
-        rows, first, last = _polygon_row_spans(vertices, x0, y0, h, nx, ny)
-
-        def polygon_points(column: IntArray, row: IntArray) -> tuple[FloatArray, FloatArray, Mask]:
-            x, y = x0 + column * h, y0 + row * h  # as np.meshgrid(x0 + arange(nx) * h, ...)
-            return x, y, points_in_polygon(np.column_stack((x, y)), vertices)
-
-        poses, m = _grid_rows(rows, first, last, polygon_points, k)
-        what = f"polygon of {vertices.shape[0]} vertices, area {area:g} m^2"
+        grid = _polygon_grid(region, h, k, budget)
     else:
         raise TypeError(f"region must be a Disk, Rectangle or Polygon, got {type(region)}")
-    check_budget(m * k, max_poses, coarsen, label=label, source=budget_source)
+    poses, m, what = grid.poses, grid.positions, grid.what
+    budget.check(m * k)
     for index in range(1, k):  # orientation-major: the positions again at each orientation
         poses[index * m : (index + 1) * m, :2] = poses[:m, :2]
     for index, theta in enumerate(thetas):
