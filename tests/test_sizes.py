@@ -21,16 +21,6 @@ LONG_MODULES: set[str] = set()
 
 #: Functions still over the limit, as ``module:function`` (issue 22: split them).
 LONG_FUNCTIONS = {
-    "analysis/paper_design.py:solve_paper",
-    "analysis/robust_design.py:_robust_workspace",
-    "analysis/robust_design.py:solve_robust",
-    "analysis/design.py:solve",
-    "analysis/evaluation.py:evaluate_design_fast",
-    "analysis/springs.py:check_springs",
-    "analysis/studies.py:nearest_singularity",
-    "analysis/studies.py:stiffness_study",
-    "analysis/sweep.py:radius_sweep",
-    "analysis/verification.py:check",
     "core/springs/limits.py:part_limits",
     "reports/plots/commands.py:_design_figures",
     "reports/plots/robot.py:_draw_robot",
@@ -40,10 +30,6 @@ LONG_FUNCTIONS = {
     "reports/plots/workspace.py:margin_map_figure",
     "reports/plots/workspace.py:preload_sweep_figure",
     "reports/plots/robot.py:robot_figure",
-    "runs/sweep.py:run_sweep",
-    "runs/synthesis.py:synthesize",
-    "tasks/spec_tasks.py:task_poses",
-    "tasks/workspaces.py:workspace_grid",
 }
 
 

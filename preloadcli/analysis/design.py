@@ -8,6 +8,7 @@ certifies its design.
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Callable
 
 import numpy as np
 
@@ -94,29 +95,19 @@ def solve(
         Robust method: no preload meets every constraint (the message names the conflict).
     """
     if loaded.spec.springs.size is not None:  # size the part with the preloads
-        from preloadcli.analysis.sizing import size_springs
 
-        def sampled(candidate: LoadedSpec) -> SolveResult:
+        def solve_as_given(candidate: LoadedSpec, certifies: bool) -> SolveResult:
             return solve(
                 candidate,
                 method=method,
                 objective=objective,
                 psi_mode=psi_mode,
                 steps=steps,
-                certify=False,
+                certify=certifies,
+                budget=budget if certifies else None,
             )
 
-        sized, sizing = size_springs(loaded, sampled)
-        result = solve(
-            sized,
-            method=method,
-            objective=objective,
-            psi_mode=psi_mode,
-            steps=steps,
-            certify=certify,
-            budget=budget,
-        )
-        return dataclasses.replace(result, notes=(sizing.note, *result.notes))
+        return _solve_sized(loaded, solve_as_given, certify)
     spec = loaded.spec
     chosen = spec.method if method is None else Method.parse(method, "method")
     if chosen is Method.paper:
@@ -137,6 +128,22 @@ def solve(
         sample = sample_tolerances(loaded, result.preloads, result.home_pose, robots, seed)
         result = dataclasses.replace(result, tolerance_sample=sample)
     return result
+
+
+def _solve_sized(
+    loaded: LoadedSpec, solve_as_given: Callable[[LoadedSpec, bool], SolveResult], certify: bool
+) -> SolveResult:
+    """The solve of a spec that sizes its spring part (``springs.size``): the part sized with
+    each candidate's sampled design (:func:`~preloadcli.analysis.sizing.size_springs`), then the
+    sized spec solved (certified if ``certify``), the sizing's note first.
+
+    ``solve_as_given(spec, certify)`` solves a spec with the options the solve was given.
+    """
+    from preloadcli.analysis.sizing import size_springs
+
+    sized, sizing = size_springs(loaded, lambda candidate: solve_as_given(candidate, False))
+    result = solve_as_given(sized, certify)
+    return dataclasses.replace(result, notes=(sizing.note, *result.notes))
 
 
 def certified(loaded: LoadedSpec, result: SolveResult, budget: Budget | None = None) -> SolveResult:
