@@ -104,32 +104,77 @@ def part_limits(
         coil_clearance (where an arbor is given).
     """
     if not isinstance(props, PartProperties):  # one part per spring: each spring's own limits
-        parts = per_spring(props)
-        check = _clearance(parts) if clearance is None else clearance
-        each = [
-            part_limits(
-                part,
-                torque_min,
-                torque_max,
-                preloads,
-                stress_safety=stress_safety,
-                fatigue_safety=fatigue_safety,
-                clearance=check,
-            )
-            for part in parts
-        ]
-        return tuple(
-            LimitResult(
-                rows[0].limit,
-                np.array([rows[i].value[i] for i in range(len(parts))]),
-                rows[0].required,
-                np.array([rows[i].margin[i] for i in range(len(parts))]),
-                np.array([rows[i].extreme[i] for i in range(len(parts))]),
-            )
-            for rows in zip(*each, strict=True)
+        return _limits_per_spring(
+            per_spring(props),
+            torque_min,
+            torque_max,
+            preloads,
+            stress_safety=stress_safety,
+            fatigue_safety=fatigue_safety,
+            clearance=clearance,
         )
     lo = np.asarray(torque_min, dtype=np.float64)
     hi = np.asarray(torque_max, dtype=np.float64)
+    results = _strength_limits(props, lo, hi, stress_safety, fatigue_safety)
+    part = props.part
+    if isinstance(part, HelicalTorsion):
+        results += _coil_limits(props, part, lo, hi, preloads, clearance)
+    return tuple(results)
+
+
+def _limits_per_spring(
+    parts: tuple[PartProperties, ...],
+    torque_min: FloatArray,
+    torque_max: FloatArray,
+    preloads: FloatArray,
+    *,
+    stress_safety: float,
+    fatigue_safety: float | None,
+    clearance: bool | None,
+) -> tuple[LimitResult, ...]:
+    """The limits of a part per spring: spring ``i``'s entries from its own part's limits.
+
+    The arbor clearance is checked for all springs where some part has an arbor (``clearance``
+    None), so that every spring's part gives the same list of limits. Arguments as
+    :func:`part_limits`.
+    """
+    check = _clearance(parts) if clearance is None else clearance
+    each = [
+        part_limits(
+            part,
+            torque_min,
+            torque_max,
+            preloads,
+            stress_safety=stress_safety,
+            fatigue_safety=fatigue_safety,
+            clearance=check,
+        )
+        for part in parts
+    ]
+    return tuple(
+        LimitResult(
+            rows[0].limit,
+            np.array([rows[i].value[i] for i in range(len(parts))]),
+            rows[0].required,
+            np.array([rows[i].margin[i] for i in range(len(parts))]),
+            np.array([rows[i].extreme[i] for i in range(len(parts))]),
+        )
+        for rows in zip(*each, strict=True)
+    )
+
+
+def _strength_limits(
+    props: PartProperties,
+    lo: FloatArray,
+    hi: FloatArray,
+    stress_safety: float,
+    fatigue_safety: float | None,
+) -> list[LimitResult]:
+    """The stress limit (the yield strength over the largest stress) and, where
+    ``fatigue_safety`` is given, Goodman's fatigue factor of the torque range ``[lo, hi]``.
+
+    Arguments as :func:`part_limits`, ``lo`` and ``hi`` as float arrays [N m].
+    """
     s = props.stress_per_torque
     largest = np.maximum(np.abs(lo), np.abs(hi))
     sigma = s * largest
@@ -159,28 +204,39 @@ def part_limits(
                 (np.abs(hi) >= np.abs(lo)).astype(int),
             )
         )
-    part = props.part
-    if isinstance(part, HelicalTorsion):
-        sign = _winding(preloads)
-        least = np.minimum(sign * lo, sign * hi)  # the least torque in the winding direction
+    return results
+
+
+def _coil_limits(
+    props: PartProperties,
+    part: HelicalTorsion,
+    lo: FloatArray,
+    hi: FloatArray,
+    preloads: FloatArray,
+    clearance: bool | None,
+) -> list[LimitResult]:
+    """A helical torsion spring's winding direction (the least torque in the direction it is
+    wound must stay >= 0) and, where checked, the coil's inside diameter on its arbor when
+    most wound up.
+
+    Arguments as :func:`part_limits`, ``lo`` and ``hi`` as float arrays [N m].
+    """
+    sign = _winding(preloads)
+    least = np.minimum(sign * lo, sign * hi)  # the least torque in the winding direction
+    results = [LimitResult(SpringLimit.direction, least, 0.0, least, np.where(sign > 0, 0, 1))]
+    if part.arbor if clearance is None else clearance:
+        wound = np.maximum(sign * lo, sign * hi) / props.rate / (2 * np.pi)
+        inside = coil_diameter_under_windup(part.coil_diameter, part.body_turns, wound) - part.wire
         results.append(
-            LimitResult(SpringLimit.direction, least, 0.0, least, np.where(sign > 0, 0, 1))
+            LimitResult(
+                SpringLimit.coil_clearance,
+                inside - part.arbor,
+                0.0,
+                inside - part.arbor,
+                np.where(sign > 0, 1, 0),
+            )
         )
-        if part.arbor if clearance is None else clearance:
-            wound = np.maximum(sign * lo, sign * hi) / props.rate / (2 * np.pi)
-            inside = (
-                coil_diameter_under_windup(part.coil_diameter, part.body_turns, wound) - part.wire
-            )
-            results.append(
-                LimitResult(
-                    SpringLimit.coil_clearance,
-                    inside - part.arbor,
-                    0.0,
-                    inside - part.arbor,
-                    np.where(sign > 0, 1, 0),
-                )
-            )
-    return tuple(results)
+    return results
 
 
 def static_torque_box(

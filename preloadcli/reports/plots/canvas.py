@@ -14,7 +14,7 @@ from preloadcli.analysis import Evaluation
 from preloadcli.errors import SpecError
 from preloadcli.reports.output import atomic_path
 from preloadcli.spec import Spec
-from preloadcli.vocabulary import PlotFormat
+from preloadcli.vocabulary import PlotFormat, TaskKind
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -146,7 +146,7 @@ def along_task(poses: FloatArray, center: Sequence[float] | None) -> tuple[Float
 
 def task_axis(poses: FloatArray, spec: Spec, kind: str) -> tuple[FloatArray, str]:
     """The parameter along a study's task: :func:`along_task` a path, the pose number on a grid."""
-    if kind == "workspace":
+    if kind == TaskKind.workspace:
         return np.arange(poses.shape[0], dtype=np.float64) + 1, "grid pose"
     return along_task(poses, path_center(spec))
 

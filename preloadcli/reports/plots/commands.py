@@ -4,6 +4,7 @@ synthesis draws."""
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -31,7 +32,7 @@ from preloadcli.reports.plots.workspace import (
     preload_sweep_figure,
 )
 from preloadcli.spec import Spec
-from preloadcli.vocabulary import PlotFormat
+from preloadcli.vocabulary import PlotFormat, SpringKind, TaskKind
 
 if TYPE_CHECKING:
     from preloadcli.analysis.studies import StaticsResult, StiffnessResult
@@ -114,7 +115,7 @@ def check_figures(
 
     Parameters and return as :func:`solve_figures` (files ``check-<figure>.<fmt>``).
     """
-    grid = result.grid_size if result.task_kind == "workspace" else None
+    grid = result.grid_size if result.task_kind == TaskKind.workspace else None
     return _design_figures(
         result.evaluation,
         result.spec,
@@ -130,6 +131,44 @@ def check_figures(
     )
 
 
+@dataclass(frozen=True)
+class _DesignPlot:
+    """What the figures of a solve or check are drawn from, and where they go.
+
+    Attributes
+    ----------
+    evaluation : Evaluation
+        The design's margins over the task (a workspace: its grid, then its boundary).
+    spec : Spec
+        The spec.
+    home_pose : ndarray, shape (3,)
+        Where the springs are mounted [m, m, rad].
+    folder : str or Path
+        Where the figures are written.
+    command : str
+        ``"solve"`` or ``"check"``: the first word of every file name.
+    fmt : str
+        ``"png"`` or ``"svg"``.
+    grid : int
+        The number of a workspace's grid poses (the first evaluated poses); 0 for a path.
+    workspace : bool
+        Whether the task is a workspace.
+    """
+
+    evaluation: Evaluation
+    spec: Spec
+    home_pose: FloatArray
+    folder: str | Path
+    command: str
+    fmt: str
+    grid: int
+    workspace: bool
+
+    def stem(self, figure: str) -> str:
+        """The file name of ``figure`` without its suffix: ``<command>-<figure>``."""
+        return f"{self.command}-{figure}"
+
+
 def _design_figures(
     evaluation: Evaluation,
     spec: Spec,
@@ -143,60 +182,32 @@ def _design_figures(
     certification: CertificationResult | None = None,
     design: tuple[FloatArray, FloatArray] | None = None,
 ) -> list[Path]:
+    """The figures of a solve or check (``command``), in report order.
+
+    The robot, the actuator forces, the springs' stresses (real parts), the efforts' parts (a
+    path with mass), a workspace's margin map, the preload against radius (``sweep``) and the
+    certificate; ``grid_size`` is the number of a workspace's grid poses (None: counted from
+    the spec), ``design`` the assembly angles [rad] and preloads [N m] the robot figure gives.
+    """
     workspace = spec.task.workspace is not None
-    angles, preloads = (None, None) if design is None else design
     if workspace and grid_size is None:
         grid_size = grid_point_count(spec, evaluation)
-    grid = 0 if grid_size is None else grid_size
-    task = evaluation.poses[:grid] if workspace else evaluation.poses
-    kind = "workspace" if workspace else "path"
-    forces = "boundary-forces" if workspace else "forces"
-    drawers: list[Callable[[], Path | None]] = [
-        lambda: robot_figure(
-            folder,
-            spec,
-            home_pose,
-            task,
-            kind,
-            stem=f"{command}-robot",
-            fmt=fmt,
-            assembly_angles=angles,
-            preloads=preloads,
-        ),
-        lambda: force_profile_figure(
-            folder, evaluation, spec, start=grid, stem=f"{command}-{forces}", fmt=fmt
-        ),
-    ]
-    if spec.springs.kind != "ideal" and preloads is not None:
-        mounted = preloads
-        drawers.append(
-            lambda: spring_stress_figure(
-                folder,
-                spec,
-                evaluation.poses[grid:],
-                home_pose,
-                mounted,
-                stem=f"{command}-springs",
-                fmt=fmt,
-            )
-        )
-    if evaluation.motion is not None and not workspace:
-        drawers.append(
-            lambda: effort_parts_figure(
-                folder, evaluation, spec, stem=f"{command}-efforts", fmt=fmt
-            )
-        )
-    if workspace:
-        drawers.append(
-            lambda: margin_map_figure(
-                folder, evaluation, spec, grid, stem=f"{command}-margin-map", fmt=fmt
-            )
-        )
+    plot = _DesignPlot(
+        evaluation,
+        spec,
+        home_pose,
+        folder,
+        command,
+        fmt,
+        0 if grid_size is None else grid_size,
+        workspace,
+    )
+    drawers = _design_drawers(plot, design)
     if sweep is not None:
         chosen = sweep
         drawers.append(
             lambda: preload_sweep_figure(
-                folder, chosen, stem=f"{command}-preload-vs-radius", fmt=fmt
+                folder, chosen, stem=plot.stem("preload-vs-radius"), fmt=fmt
             )
         )
     if certification is not None:
@@ -206,13 +217,78 @@ def _design_figures(
                 folder,
                 certified,
                 spec,
-                stem=f"{command}-certificate",
+                stem=plot.stem("certificate"),
                 fmt=fmt,
                 task_minimum=_task_minimum(evaluation),
                 task_samples=int(evaluation.poses.shape[0]),
             )
         )
     return _draw_all(drawers, progress)
+
+
+def _design_drawers(
+    plot: _DesignPlot, design: tuple[FloatArray, FloatArray] | None
+) -> list[Callable[[], Path | None]]:
+    """The figures of the design over its task: the robot, the actuator forces, the springs'
+    stresses (real parts, given the design), the efforts' parts (a path with mass) and a
+    workspace's margin map."""
+    evaluation, spec = plot.evaluation, plot.spec
+    angles, preloads = (None, None) if design is None else design
+    task = evaluation.poses[: plot.grid] if plot.workspace else evaluation.poses
+    kind = TaskKind.workspace if plot.workspace else TaskKind.path
+    forces = "boundary-forces" if plot.workspace else "forces"
+    drawers: list[Callable[[], Path | None]] = [
+        lambda: robot_figure(
+            plot.folder,
+            spec,
+            plot.home_pose,
+            task,
+            kind,
+            stem=plot.stem("robot"),
+            fmt=plot.fmt,
+            assembly_angles=angles,
+            preloads=preloads,
+        ),
+        lambda: force_profile_figure(
+            plot.folder,
+            evaluation,
+            spec,
+            start=plot.grid,
+            stem=plot.stem(forces),
+            fmt=plot.fmt,
+        ),
+    ]
+    if spec.springs.kind != SpringKind.ideal and preloads is not None:
+        mounted = preloads
+        drawers.append(
+            lambda: spring_stress_figure(
+                plot.folder,
+                spec,
+                evaluation.poses[plot.grid :],
+                plot.home_pose,
+                mounted,
+                stem=plot.stem("springs"),
+                fmt=plot.fmt,
+            )
+        )
+    if evaluation.motion is not None and not plot.workspace:
+        drawers.append(
+            lambda: effort_parts_figure(
+                plot.folder, evaluation, spec, stem=plot.stem("efforts"), fmt=plot.fmt
+            )
+        )
+    if plot.workspace:
+        drawers.append(
+            lambda: margin_map_figure(
+                plot.folder,
+                evaluation,
+                spec,
+                plot.grid,
+                stem=plot.stem("margin-map"),
+                fmt=plot.fmt,
+            )
+        )
+    return drawers
 
 
 def _task_minimum(evaluation: Evaluation) -> FloatArray:

@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from preloadcli.analysis.drawing import robot_drawing
+from preloadcli.analysis.drawing import RobotDrawing, robot_drawing
 from preloadcli.reports.plots import canvas
 from preloadcli.reports.plots.canvas import (
     ACTUATOR_STYLES,
@@ -19,7 +19,7 @@ from preloadcli.reports.plots.canvas import (
     new_figure,
 )
 from preloadcli.spec import Spec
-from preloadcli.vocabulary import PlotFormat
+from preloadcli.vocabulary import PlotFormat, TaskKind
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -27,11 +27,16 @@ if TYPE_CHECKING:
 
 def _draw_robot(ax: Axes, spec: Spec, pose: FloatArray, *, labels: bool) -> None:
     """Base, actuated joints, legs, springs and platform at ``pose``, in mm (any architecture)."""
+    drawing = robot_drawing(spec, pose)
+    _draw_frame(ax, drawing)
+    _draw_legs(ax, drawing, labels=labels)
+    _draw_springs(ax, drawing)
+
+
+def _draw_frame(ax: Axes, drawing: RobotDrawing) -> None:
+    """The actuators' rails (where they have them), the base outline and the platform, in mm."""
     from matplotlib.patches import Polygon as PolygonPatch
 
-    drawing = robot_drawing(spec, pose)
-    actuators = drawing.actuators * 1e3
-    joints = drawing.platform * 1e3
     if drawing.rails is not None:
         for i, rail in enumerate(drawing.rails * 1e3):
             ax.plot(
@@ -53,7 +58,7 @@ def _draw_robot(ax: Axes, spec: Spec, pose: FloatArray, *, labels: bool) -> None
     )
     ax.add_patch(
         PolygonPatch(
-            joints,
+            drawing.platform * 1e3,
             closed=True,
             facecolor="0.8",
             alpha=0.6,
@@ -62,6 +67,13 @@ def _draw_robot(ax: Axes, spec: Spec, pose: FloatArray, *, labels: bool) -> None
             label="platform",
         )
     )
+
+
+def _draw_legs(ax: Axes, drawing: RobotDrawing, *, labels: bool) -> None:
+    """Each leg's links and elbows, its actuated joint in the actuator's colour and its
+    platform joint, in mm; with ``labels`` each actuator's number beside it, outward."""
+    actuators = drawing.actuators * 1e3
+    joints = drawing.platform * 1e3
     centre = drawing.base_outline.mean(axis=0) * 1e3
     for i in range(len(drawing.legs)):
         _, color = ACTUATOR_STYLES[i]
@@ -94,6 +106,10 @@ def _draw_robot(ax: Axes, spec: Spec, pose: FloatArray, *, labels: bool) -> None
                 fontweight="bold",
                 color=color,
             )
+
+
+def _draw_springs(ax: Axes, drawing: RobotDrawing) -> None:
+    """A coil marker at each spring's joint (``springs.location``) in its actuator's colour."""
     springs = drawing.springs * 1e3
     where = SPRING_PLACES[drawing.spring_location]
     for i in range(len(springs)):
@@ -115,7 +131,7 @@ def _draw_task(
     ax: Axes, spec: Spec, poses: FloatArray, kind: str, home: FloatArray, *, grid: bool
 ) -> None:
     """The path (with its start and direction) or the workspace outline (and grid), in mm."""
-    if kind == "workspace":
+    if kind == TaskKind.workspace:
         for index, boundary in enumerate(boundary_poses(spec)[:1]):
             closed = np.vstack([boundary[:, :2], boundary[:1, :2]]) * 1e3
             ax.plot(
@@ -231,17 +247,7 @@ def robot_figure(
     whole, zoom = figure.subplots(1, 2, width_ratios=[1.25, 1.0])
     _draw_robot(whole, spec, home, labels=True)
     _draw_task(whole, spec, poses, kind, home, grid=False)
-    if design is None:
-        whole.set_title("whole robot")
-    else:
-        angles = ", ".join(f"{np.rad2deg(v):.2f}" for v in design[0])
-        torques = ", ".join(f"{v:.4g}" for v in design[1])
-        numbers = ", ".join(str(k + 1) for k in range(len(design[1])))
-        whole.set_title(
-            f"whole robot; springs {numbers} {SPRING_PLACES[spec.springs.location]}:\n"
-            f"assembly angles {angles} deg, preloads {torques} N m",
-            fontsize=10,
-        )
+    _title_whole(whole, spec, design)
     _draw_robot(zoom, spec, home, labels=False)
     _draw_task(zoom, spec, poses, kind, home, grid=True)
     angle = "".join(f", {np.rad2deg(theta):.1f} deg" for theta in home[2:])
@@ -249,15 +255,7 @@ def robot_figure(
         f"around the task\nhome pose ({home[0] * 1e3:.2f} mm, {home[1] * 1e3:.2f} mm{angle})",
         fontsize=10,
     )
-    task_xy = np.vstack([poses[:, :2], home[None, :2]]) * 1e3
-    low, high = task_xy.min(axis=0), task_xy.max(axis=0)
-    platform = robot_drawing(spec, home).platform
-    platform_size = float(np.max(np.linalg.norm(platform - platform.mean(axis=0), axis=-1)))
-    span = max(float(np.max(high - low)), platform_size * 1e3)
-    middle = 0.5 * (low + high)
-    half = 0.5 * span * 1.4
-    zoom.set_xlim(middle[0] - half, middle[0] + half)
-    zoom.set_ylim(middle[1] - half, middle[1] + half)
+    _zoom_on_task(zoom, spec, home, poses)
     whole.set_aspect("equal", adjustable="datalim")
     zoom.set_aspect("equal", adjustable="box")
     for ax in (whole, zoom):
@@ -268,3 +266,33 @@ def robot_figure(
     handles, labels = zoom.get_legend_handles_labels()
     figure.legend(handles, labels, loc="outside lower center", ncols=5, fontsize=9)
     return canvas.save(figure, folder, stem, fmt)
+
+
+def _title_whole(ax: Axes, spec: Spec, design: tuple[FloatArray, FloatArray] | None) -> None:
+    """The whole robot's panel title; given the design (assembly angles [rad], preloads
+    [N m]), each spring's assembly angle [deg] and preload."""
+    if design is None:
+        ax.set_title("whole robot")
+        return
+    angles = ", ".join(f"{np.rad2deg(v):.2f}" for v in design[0])
+    torques = ", ".join(f"{v:.4g}" for v in design[1])
+    numbers = ", ".join(str(k + 1) for k in range(len(design[1])))
+    ax.set_title(
+        f"whole robot; springs {numbers} {SPRING_PLACES[spec.springs.location]}:\n"
+        f"assembly angles {angles} deg, preloads {torques} N m",
+        fontsize=10,
+    )
+
+
+def _zoom_on_task(ax: Axes, spec: Spec, home: FloatArray, poses: FloatArray) -> None:
+    """Square limits [mm] around the task and the home pose, 1.4 times their extent (at least
+    the platform's size) wide."""
+    task_xy = np.vstack([poses[:, :2], home[None, :2]]) * 1e3
+    low, high = task_xy.min(axis=0), task_xy.max(axis=0)
+    platform = robot_drawing(spec, home).platform
+    platform_size = float(np.max(np.linalg.norm(platform - platform.mean(axis=0), axis=-1)))
+    span = max(float(np.max(high - low)), platform_size * 1e3)
+    middle = 0.5 * (low + high)
+    half = 0.5 * span * 1.4
+    ax.set_xlim(middle[0] - half, middle[0] + half)
+    ax.set_ylim(middle[1] - half, middle[1] + half)
