@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -77,15 +77,7 @@ def force_profile_figure(
     along, label = along_task(poses, center)
     if on_boundary:
         label = label.replace("along the path", "along the boundary")
-    series = [
-        (
-            f"worst admissible wrench at each pose: {wrench_set_text(spec)}",
-            evaluation.forces[start:],
-        )
-    ]
-    cases = evaluation.cases[:8]
-    for k, case in enumerate(cases):
-        series.append((f"case {k + 1}: {vector_text(case.wrench)}", case.forces[start:]))
+    series = _force_series(evaluation, spec, start)
     where = "the workspace boundary" if on_boundary else "the path"
     unit = effort_unit_of(spec)
     noun = "torque" if unit == "N m" else "force"
@@ -101,6 +93,38 @@ def force_profile_figure(
         axes = _forces_along(figure, along, label, series, epsilon, threshold)
     for ax in axes:
         ax.set_ylabel(f"{noun} [{unit}]")
+    handles = _force_legend(series, noun, unit, epsilon, threshold, len(loops) > 1)
+    columns = 2 if len(loops) > 1 else 3
+    figure.legend(handles=handles, loc="outside lower center", ncols=columns, fontsize=9)
+    return canvas.save(figure, folder, stem, fmt)
+
+
+def _force_series(evaluation: Evaluation, spec: Spec, start: int) -> list[tuple[str, FloatArray]]:
+    """The efforts drawn, from pose ``start`` on, each with its panel's title: under the worst
+    admissible wrench at each pose, then under each listed case (the first eight)."""
+    series = [
+        (
+            f"worst admissible wrench at each pose: {wrench_set_text(spec)}",
+            evaluation.forces[start:],
+        )
+    ]
+    cases = evaluation.cases[:8]
+    for k, case in enumerate(cases):
+        series.append((f"case {k + 1}: {vector_text(case.wrench)}", case.forces[start:]))
+    return series
+
+
+def _force_legend(
+    series: list[tuple[str, FloatArray]],
+    noun: str,
+    unit: str,
+    epsilon: float,
+    threshold: float,
+    by_orientation: bool,
+) -> list[Any]:
+    """The legend of the efforts: the actuators' styles, the backlash band, the required
+    margin's band (where there is a margin) and the minima's marker; drawn by orientation, the
+    bands and the marker only and the worst wrench's set (the colours are orientations)."""
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
 
@@ -120,12 +144,10 @@ def force_profile_figure(
             )
         )
     handles.append(Line2D([], [], marker="v", color="0.3", linestyle="none", label="minimum"))
-    if len(loops) > 1:
+    if by_orientation:
         handles = handles[3:]  # the colours are orientations there, not actuators
         handles.append(Line2D([], [], linestyle="none", label=series[0][0]))
-    columns = 2 if len(loops) > 1 else 3
-    figure.legend(handles=handles, loc="outside lower center", ncols=columns, fontsize=9)
-    return canvas.save(figure, folder, stem, fmt)
+    return handles
 
 
 def _threshold_bands(ax: Axes, values: FloatArray, epsilon: float, threshold: float) -> None:

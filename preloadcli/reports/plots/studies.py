@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -21,7 +22,9 @@ from preloadcli.reports.plots.canvas import (
 from preloadcli.vocabulary import PlotFormat
 
 if TYPE_CHECKING:
-    from preloadcli.analysis.studies import StaticsResult, StiffnessResult
+    from matplotlib.axes import Axes
+
+    from preloadcli.analysis.studies import MapStatics, StaticsResult, StiffnessResult
 
 
 def force_ellipses_figure(
@@ -47,7 +50,6 @@ def force_ellipses_figure(
     """
     from matplotlib.cm import ScalarMappable
     from matplotlib.colors import Normalize
-    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
 
     spec = result.spec
     poses = result.poses
@@ -61,23 +63,24 @@ def force_ellipses_figure(
     norm = Normalize(float(along.min()), float(along.max()))
     colours = ScalarMappable(norm=norm, cmap="viridis")
     families = (
-        ("J^T", result.actuators, "C0", architecture_of(spec).per_effort, "actuators"),
-        ("J^T J_psi_q^T", result.springs, "C3", "N/(N m)", "springs"),
+        _EllipseFamily("J^T", result.actuators, "C0", architecture_of(spec).per_effort),
+        _EllipseFamily("J^T J_psi_q^T", result.springs, "C3", "N/(N m)"),
     )
-    origin = np.zeros(2)
-    for name, statics, _, unit, key in families:
+    for family, key in zip(families, ("actuators", "springs"), strict=True):
         ax = mosaic[key]
-        semi = statics.ellipses.planar_semi_axes
         for index in indices:
             x, y = ellipse_points(
-                origin, semi[index], float(statics.ellipses.planar_angles[index, 0]), 1.0
+                np.zeros(2),
+                family.statics.ellipses.planar_semi_axes[index],
+                float(family.statics.ellipses.planar_angles[index, 0]),
+                1.0,
             )
             ax.plot(x, y, color=colours.cmap(norm(float(along[index]))), linewidth=1.2)
         ax.set_aspect("equal", adjustable="datalim")
-        ax.set_xlabel(f"f_x [{unit}]")
-        ax.set_ylabel(f"f_y [{unit}]")
+        ax.set_xlabel(f"f_x [{family.unit}]")
+        ax.set_ylabel(f"f_y [{family.unit}]")
         ax.grid(True, linewidth=0.4, alpha=0.5)
-        ax.set_title(f"{name}", fontsize=10)
+        ax.set_title(f"{family.name}", fontsize=10)
     figure.colorbar(
         colours,
         ax=[mosaic["actuators"], mosaic["springs"]],
@@ -85,10 +88,35 @@ def force_ellipses_figure(
         shrink=0.8,
         label=label,
     )
-    sizes = mosaic["sizes"]
-    angles = mosaic["angles"]
-    for name, statics, color, unit, _ in families:
-        semi = statics.ellipses.planar_semi_axes
+    _draw_semi_axes_and_angles(mosaic["sizes"], mosaic["angles"], families, along, label)
+    return canvas.save(figure, folder, stem, fmt)
+
+
+@dataclass(frozen=True)
+class _EllipseFamily:
+    """The force ellipses of one map along the task: its name, statics, line colour and the
+    unit of its ellipses (force per unit effort)."""
+
+    name: str
+    statics: MapStatics
+    color: str
+    unit: str
+
+
+def _draw_semi_axes_and_angles(
+    sizes: Axes,
+    angles: Axes,
+    families: tuple[_EllipseFamily, ...],
+    along: FloatArray,
+    label: str,
+) -> None:
+    """Each family's major and minor semi-axes along the task (log scale, SI) and the angle of
+    its major axis [deg], left out where the ellipse is a circle (semi-axes within 0.1 %)."""
+    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
+
+    for family in families:
+        name, color, unit = family.name, family.color, family.unit
+        semi = family.statics.ellipses.planar_semi_axes
         sizes.plot(along, semi[:, 0], color=color, linewidth=1.6, label=f"{name} major [{unit}]")
         sizes.plot(
             along,
@@ -98,7 +126,7 @@ def force_ellipses_figure(
             linewidth=1.6,
             label=f"{name} minor [{unit}]",
         )
-        angle = np.rad2deg(statics.ellipses.planar_angles[:, 0])
+        angle = np.rad2deg(family.statics.ellipses.planar_angles[:, 0])
         with np.errstate(divide="ignore", invalid="ignore"):
             round_ = (semi[:, 0] - semi[:, 1]) <= 1e-3 * semi[:, 0]
         angles.plot(
@@ -123,7 +151,6 @@ def force_ellipses_figure(
     for panel in (sizes, angles):
         panel.grid(True, linewidth=0.4, alpha=0.5)
         panel.set_xlim(float(along[0]), float(along[-1]))
-    return canvas.save(figure, folder, stem, fmt)
 
 
 def conditioning_figure(
