@@ -1,9 +1,8 @@
 """Issue 22: no module of preloadcli/ over 800 lines, no function over 80 lines.
 
-Not all of the code meets this yet. The modules and functions that do not are listed below, by
-name; the lists may only shrink: a module or function not listed fails when it grows past its
-limit, and a listed one fails once it meets its limit (strike it off then), so the lists say
-exactly what is left to split.
+The code meets both. The lists below name what may exceed a limit and must stay empty unless a
+reason is written beside an entry; a module or function not listed fails when it grows past its
+limit, and a listed one fails once it meets its limit (strike it off then).
 """
 
 from __future__ import annotations
@@ -20,17 +19,7 @@ MAX_FUNCTION_LINES = 80
 LONG_MODULES: set[str] = set()
 
 #: Functions still over the limit, as ``module:function`` (issue 22: split them).
-LONG_FUNCTIONS = {
-    "core/springs/limits.py:part_limits",
-    "reports/plots/commands.py:_design_figures",
-    "reports/plots/robot.py:_draw_robot",
-    "reports/plots/workspace.py:certificate_figure",
-    "reports/plots/studies.py:force_ellipses_figure",
-    "reports/plots/efforts.py:force_profile_figure",
-    "reports/plots/workspace.py:margin_map_figure",
-    "reports/plots/workspace.py:preload_sweep_figure",
-    "reports/plots/robot.py:robot_figure",
-}
+LONG_FUNCTIONS: set[str] = set()
 
 
 def _sizes() -> tuple[dict[str, int], dict[str, int]]:
