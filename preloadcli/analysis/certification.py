@@ -41,7 +41,7 @@ from preloadcli.core.robot import FloatArray, kinematics, wrap_angle
 from preloadcli.core.statics import wrench_rows
 from preloadcli.solvers.certified import CertifiedDesign, certified_design
 from preloadcli.spec import LoadedSpec, Spec
-from preloadcli.vocabulary import CertificateStatus
+from preloadcli.vocabulary import CertificateStatus, TaskKind
 
 __all__ = [
     "CertificationResult",
@@ -152,7 +152,7 @@ def certification_problem(
         cases=np.asarray(spec.wrench.cases, dtype=np.float64).reshape(-1, robot.dof),
         threshold=-spec.actuators.epsilon + limits.margin,
         pieces=continuum.continuum(spec.task, task),
-        ordered=task.kind == "path",
+        ordered=task.kind == TaskKind.path,
         torque_limits=torque_limits_of(spec)  # max_spring_torque: a magnitude
         if preloads is None or not is_real(spec)
         else certified_limits(spec, np.asarray(preloads, dtype=np.float64), torque_range),
@@ -160,7 +160,7 @@ def certification_problem(
         motion=certified_motion(spec),
     )
     references = None
-    if task.kind == "path":
+    if task.kind == TaskKind.path:
         psi_home = home_spring_angles(spec, home_pose)
         model = build_model(spec, task.poses, psi_home, ordered=True, springs_needed=False)
         at_samples = _leg_references(robot, task.poses, home_pose, model.psi - psi_home)
@@ -560,10 +560,10 @@ def counterexample_cause(
     count = poses.shape[0]
     at_sample = nearest if float(distance[nearest]) <= _AT_SAMPLE else None
     between = None
-    label = "path sample" if task.kind == "path" else "task sample"
+    label = "path sample" if task.kind == TaskKind.path else "task sample"
     if at_sample is not None:
         where = f"at {label} {at_sample + 1} of {count} ({describe_pose(poses[at_sample])})"
-    elif task.kind == "path" and count > 1:
+    elif task.kind == TaskKind.path and count > 1:
         before = (nearest - 1) % count if task.closed else max(nearest - 1, 0)
         after = (nearest + 1) % count if task.closed else min(nearest + 1, count - 1)
         other = before if distance[before] <= distance[after] and before != nearest else after

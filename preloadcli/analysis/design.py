@@ -45,7 +45,7 @@ from preloadcli.solvers.robust import (
     energy,
 )
 from preloadcli.spec import LoadedSpec
-from preloadcli.vocabulary import Method, Objective, PsiMode
+from preloadcli.vocabulary import Method, Objective, PsiMode, TaskKind
 
 
 def solve(
@@ -184,7 +184,7 @@ def certified(loaded: LoadedSpec, result: SolveResult, budget: Budget | None = N
         result.home_pose,
         result.psi_home,
         design.preloads,
-        ordered=task.kind == "path",
+        ordered=task.kind == TaskKind.path,
         times=task.times,
     )
     worst = int(np.argmin(evaluation.min_actuator_force))
@@ -214,7 +214,7 @@ def certified(loaded: LoadedSpec, result: SolveResult, budget: Budget | None = N
             evaluation,
             preloads=design.preloads,
             home_pose=result.home_pose,
-            ordered=task.kind == "path",
+            ordered=task.kind == TaskKind.path,
         ),
         robust=robust,
         certification=certificate,

@@ -17,6 +17,7 @@ from preloadcli.analysis.verification import CheckResult
 from preloadcli.core.robot import FloatArray, kinematics, wrap_angle
 from preloadcli.core.statics import spring_torques
 from preloadcli.errors import SpecError
+from preloadcli.vocabulary import TaskKind
 
 __all__ = ["CHUNK_POSES", "PathForces", "path_forces"]
 
@@ -73,7 +74,7 @@ def path_forces(result: CheckResult) -> PathForces:
     SpecError
         The task is a workspace (its per-pose margins are the check report's margin map).
     """
-    if result.task_kind != "path":
+    if result.task_kind != TaskKind.path:
         raise SpecError(
             "per-pose forces are computed for a path; a workspace's margins at every grid "
             "pose are its margin map"

@@ -27,7 +27,7 @@ from preloadcli.core.robot import (
 from preloadcli.core.wrench import WrenchSet
 from preloadcli.errors import SpecError, TaskError
 from preloadcli.spec import LoadedSpec, Spec, Workspace
-from preloadcli.vocabulary import WrenchKind
+from preloadcli.vocabulary import TaskKind, WrenchKind
 
 #: Relative tolerance [-] below -epsilon that still counts as "at the threshold" when deciding
 #: ``backlash_free``: forces are compared as ``tau_p >= -epsilon - TOLERANCE * max(1, epsilon)``.
@@ -387,7 +387,7 @@ def task_with_boundary(loaded: LoadedSpec, command: str) -> tuple[tasks.TaskPose
     number of grid poses, which come first (0 for a path)."""
     spec = loaded.spec
     task = task_poses_of(loaded, command)
-    if task.kind != "workspace":
+    if task.kind != TaskKind.workspace:
         return task, task.poses, 0
     assert spec.task.workspace is not None
     edge = workspace_edge(spec.task.workspace)[:, : pose_dimension(spec)]
@@ -426,7 +426,7 @@ def check_crossings(
         ``det J`` at each pose.
     """
     sign = np.sign(det).astype(np.int8)
-    if task.kind == "path":
+    if task.kind == TaskKind.path:
         _first_path_crossing(poses, sign, task.closed, 0, label)
         return
     workspace = spec.task.workspace

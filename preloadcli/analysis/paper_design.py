@@ -34,7 +34,7 @@ from preloadcli.core.robot import (
 from preloadcli.errors import SpecError, TaskError
 from preloadcli.spec import LoadedSpec, Spec
 from preloadcli.tasks import TaskPoses
-from preloadcli.vocabulary import Method, PsiMode
+from preloadcli.vocabulary import Method, PsiMode, TaskKind
 
 
 def _scan_poses(loaded: LoadedSpec, psi_mode: PsiMode, steps: int) -> tuple[FloatArray, bool]:
@@ -132,7 +132,7 @@ def solve_paper(
             evaluation,
             preloads=eq31.preloads,
             home_pose=home_pose,
-            ordered=task_poses.kind == "path",
+            ordered=task_poses.kind == TaskKind.path,
         ),
         notes=notes,
     )
@@ -183,11 +183,11 @@ def _paper_evaluation(
     kernel; a path over its poses as sampled (reusing the scan's model when they are the same).
     """
     stiffness = np.asarray(spec.springs.stiffness, dtype=np.float64)
-    if task_poses.kind == "workspace":
+    if task_poses.kind == TaskKind.workspace:
         verify_poses = np.concatenate([task_poses.poses, scan], axis=0)
     else:
         verify_poses = task_poses.poses
-    if task_poses.kind == "workspace":  # the whole grid: through the fast check kernel
+    if task_poses.kind == TaskKind.workspace:  # the whole grid: through the fast check kernel
         evaluation = evaluate_design_fast(
             spec, verify_poses, home_pose, psi_home, preloads, ordered=False, times=None
         )
@@ -218,7 +218,7 @@ def _paper_notes(mode: PsiMode, n_steps: int, kind: str) -> tuple[str, ...]:
             f"{n_steps} steps of the path (conventions.md, 'How close'); the margins use exact "
             "kinematics."
         )
-    if kind == "workspace":
+    if kind == TaskKind.workspace:
         notes.append(
             "Workspace: preloads from its boundary scanned as a path (the paper's Sec. 4.2); "
             "margins evaluated over the whole grid and the boundary."

@@ -53,7 +53,7 @@ from preloadcli.solvers.robust import (
     stack_problems,
 )
 from preloadcli.spec import LoadedSpec, Spec
-from preloadcli.vocabulary import Method, Objective, PsiMode, SpringKind
+from preloadcli.vocabulary import Method, Objective, PsiMode, SpringKind, TaskKind
 
 #: The paper's method is computed beside a robust solve when its scan (a path's poses, a
 #: workspace's boundary) has at most this many poses: about 0.4 s of stationary points. It
@@ -135,9 +135,9 @@ def solve_robust(loaded: LoadedSpec, *, objective: Objective | str | None = None
     run, scan_model, part_note = _robust_run(given, goal)
     solution, problem = run.solution, run.problem
     active, active_count = _active_constraints(problem, solution, poses)
-    scan = poses if task.kind == "path" else poses[grid_size:]
+    scan = poses if task.kind == TaskKind.path else poses[grid_size:]
     paper_preloads, paper_energy, paper_note = _paper_beside(
-        spec, scan, scan_model, task.kind == "path", psi_home
+        spec, scan, scan_model, task.kind == TaskKind.path, psi_home
     )
     guard = float(np.max(problem.guard[solution.active], initial=0.0))
     notes = _robust_notes(spec, goal, poses, grid_size, run, part_note, guard)
@@ -158,7 +158,11 @@ def solve_robust(loaded: LoadedSpec, *, objective: Objective | str | None = None
         evaluation=evaluation,
         spec=spec,
         limits=check_limits(
-            spec, evaluation, preloads=run.preloads, home_pose=home, ordered=task.kind == "path"
+            spec,
+            evaluation,
+            preloads=run.preloads,
+            home_pose=home,
+            ordered=task.kind == TaskKind.path,
         ),
         robust=RobustDetails(
             objective=goal,
@@ -195,7 +199,7 @@ def _robust_run(given: _RobustTask, goal: Objective) -> tuple[_RobustRun, PoseMo
     spec = given.spec
 
     def robust(limits: _Limits | None) -> tuple[_RobustRun, PoseModel]:
-        if given.task.kind == "path":
+        if given.task.kind == TaskKind.path:
             return _robust_path(spec, given.task, given.poses, given.psi_home, goal, limits)
         return _robust_workspace(given, goal, limits)
 

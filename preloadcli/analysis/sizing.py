@@ -29,6 +29,7 @@ from preloadcli.core import springs as core
 from preloadcli.core.robot import FloatArray, kinematics, unwrap_along_path, wrap_near
 from preloadcli.errors import InfeasibleError, SpecError, TaskError
 from preloadcli.spec import LoadedSpec, Spec
+from preloadcli.vocabulary import TaskKind
 
 __all__ = ["Sizing", "candidate_parts", "size_springs"]
 
@@ -103,7 +104,7 @@ def _travel(loaded: LoadedSpec) -> FloatArray:
     home = tasks.home_pose(spec.task, task.poses)
     psi_home = home_spring_angles(spec, home)
     psi = kinematics(robot_of(spec), task.poses).psi
-    if task.kind == "path":
+    if task.kind == TaskKind.path:
         psi = unwrap_along_path(psi)
         psi = psi + 2 * np.pi * np.round((psi_home - psi[0]) / (2 * np.pi))
     else:

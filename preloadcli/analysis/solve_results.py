@@ -29,6 +29,7 @@ from preloadcli.solvers.robust import (
     energy,
 )
 from preloadcli.spec import Spec
+from preloadcli.vocabulary import TaskKind
 
 
 @dataclass(frozen=True)
@@ -109,8 +110,8 @@ class SolveResult(MountedDesign):
         ``"exact"`` or ``"integrated"`` (the diagnostic; ``integration_steps`` Euler steps).
     integration_steps : int or None
         Euler steps in integrated mode.
-    task_kind : str
-        ``"path"`` or ``"workspace"``.
+    task_kind : TaskKind
+        A path or a workspace.
     home_pose : ndarray, shape (3,)
         Where the springs are mounted [m, m, rad].
     home_pose_source : str
@@ -157,7 +158,7 @@ class SolveResult(MountedDesign):
     method: str
     psi_mode: str
     integration_steps: int | None
-    task_kind: str
+    task_kind: TaskKind
     home_pose: FloatArray
     home_pose_source: str
     psi_home: FloatArray

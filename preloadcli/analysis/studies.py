@@ -51,7 +51,7 @@ from preloadcli.core.stiffness import (
 )
 from preloadcli.errors import OptionError, SpecError
 from preloadcli.spec import LoadedSpec, Spec
-from preloadcli.vocabulary import VertexMap
+from preloadcli.vocabulary import TaskKind, VertexMap
 
 #: Default threshold of ``preload statics``' warning: poses where the condition number of
 #: ``J^T`` (SI units) reaches this are "near a singularity". In SI the best attainable value is
@@ -71,7 +71,7 @@ def _task_model(loaded: LoadedSpec, command: str) -> tuple[tasks.TaskPoses, Floa
         spec,
         np.asarray(task_poses.poses),
         psi_home,
-        ordered=task_poses.kind == "path",
+        ordered=task_poses.kind == TaskKind.path,
         springs_needed=False,
     )
     return task_poses, home_pose, model
@@ -135,8 +135,8 @@ class StaticsResult(OfSpec):
     ----------
     name : str
         The spec's name.
-    task_kind : str
-        ``"path"`` or ``"workspace"``.
+    task_kind : TaskKind
+        A path or a workspace.
     home_pose : ndarray, shape (3,)
         The task's home pose [m, m, rad].
     poses : ndarray, shape (N, 3)
@@ -162,7 +162,7 @@ class StaticsResult(OfSpec):
     """
 
     name: str
-    task_kind: str
+    task_kind: TaskKind
     home_pose: FloatArray
     poses: FloatArray
     actuators: MapStatics
@@ -350,8 +350,8 @@ class StiffnessResult(OfSpec):
     ----------
     name : str
         The spec's name.
-    task_kind : str
-        ``"path"`` or ``"workspace"``.
+    task_kind : TaskKind
+        A path or a workspace.
     home_pose : ndarray, shape (3,)
         The task's home pose [m, m, rad].
     poses : ndarray, shape (N, 3)
@@ -381,7 +381,7 @@ class StiffnessResult(OfSpec):
     """
 
     name: str
-    task_kind: str
+    task_kind: TaskKind
     home_pose: FloatArray
     poses: FloatArray
     actuator_stiffness: FloatArray

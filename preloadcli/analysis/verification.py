@@ -50,7 +50,7 @@ from preloadcli.errors import FileError, OptionError, SpecError
 from preloadcli.spec import LoadedSpec, Spec
 from preloadcli.spec.files import MAX_REPORT_BYTES, read_input
 from preloadcli.spec.text import count_text, describe
-from preloadcli.vocabulary import NoteSeverity
+from preloadcli.vocabulary import NoteSeverity, TaskKind
 
 
 @dataclass(frozen=True)
@@ -328,8 +328,8 @@ class CheckResult(MountedDesign):
     ----------
     name : str
         The spec's name.
-    task_kind : str
-        ``"path"`` or ``"workspace"``.
+    task_kind : TaskKind
+        A path or a workspace.
     home_pose, psi_home : ndarray, shape (3,)
         Where the springs are mounted [m, m, rad] and their angles there [rad].
     home_pose_source : str
@@ -362,7 +362,7 @@ class CheckResult(MountedDesign):
     """
 
     name: str
-    task_kind: str
+    task_kind: TaskKind
     home_pose: FloatArray
     home_pose_source: str
     psi_home: FloatArray
@@ -633,12 +633,12 @@ def _evaluate_over_task(
         home,
         psi_home,
         chosen.preloads,
-        ordered=task.kind == "path",
+        ordered=task.kind == TaskKind.path,
         times=task.times,
         progress=progress,
     )
     check_crossings(spec, task, poses, grid_size, evaluation.det)
-    if task.kind == "workspace":
+    if task.kind == TaskKind.workspace:
         boundary = _boundary_comparison(evaluation, grid_size)
     return _CheckedTask(
         task, poses, grid_size, mounted, psi_home, evaluation, boundary, notes, severities
@@ -679,7 +679,7 @@ def _check_result(
             evaluation,
             preloads=chosen.preloads,
             home_pose=home,
-            ordered=task.kind == "path",
+            ordered=task.kind == TaskKind.path,
         ),
         notes=checked.notes,
         certification=certification,
@@ -786,7 +786,7 @@ def _sampled_wrenches(
             f"{spec.analysis.max_poses} (analysis.max_poses); raise analysis.max_poses or "
             "sample fewer wrenches",
         )
-    ordered = checked.task.kind == "path"
+    ordered = checked.task.kind == TaskKind.path
     model = build_model(spec, poses, psi_home, ordered=ordered, springs_needed=False)
     stiffness = np.asarray(spec.springs.stiffness, dtype=np.float64)
     tau_s = spring_torques(stiffness, preloads, model.psi, psi_home)

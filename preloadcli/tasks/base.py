@@ -3,10 +3,11 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Literal
 
 import numpy as np
 import numpy.typing as npt
+
+from preloadcli.vocabulary import TaskKind
 
 from ..spec.models import (
     Disk,
@@ -37,7 +38,7 @@ class TaskPoses:
     poses : ndarray, shape (N, 3)
         Platform poses ``[x, y, theta]`` [m, m, rad] in the base frame, read-only; ``(N, 2)``
         ``[x, y]`` [m] as the analysis gives them to a robot without orientation.
-    kind : {"path", "workspace"}
+    kind : TaskKind
         Whether the poses follow a path (in order) or sample a workspace.
     closed : bool
         Whether the path returns to its first pose after the last one (the first pose is not
@@ -55,7 +56,7 @@ class TaskPoses:
     """
 
     poses: FloatArray
-    kind: Literal["path", "workspace"]
+    kind: TaskKind
     closed: bool
     description: str
     grid_xy: FloatArray | None = None

@@ -10,6 +10,8 @@ from pathlib import Path
 
 import numpy as np
 
+from preloadcli.vocabulary import TaskKind
+
 from ..errors import OutsideFolderError, SpecError
 from ..spec.files import MAX_CSV_BYTES, open_input
 from ..spec.text import MAX_NAME, printable, quote, shorten
@@ -103,7 +105,7 @@ def csv_path(
     Returns
     -------
     TaskPoses
-        One pose per row [m, m, rad], ``kind="path"``, ``closed=False``.
+        One pose per row [m, m, rad], ``kind=TaskKind.path``, ``closed=False``.
 
     Raises
     ------
@@ -130,7 +132,7 @@ def csv_path(
     timed = "" if times is None else f", timed over {times[-1] - times[0]:g} s"
     return TaskPoses(
         poses=poses,
-        kind="path",
+        kind=TaskKind.path,
         closed=False,
         description=f"path of {poses.shape[0]} poses from {shorten(path.name)}{timed}",
         times=times,

@@ -7,6 +7,8 @@ from typing import Literal
 import numpy as np
 import numpy.typing as npt
 
+from preloadcli.vocabulary import TaskKind
+
 from .base import FloatArray, TaskPoses, as_point, check_samples, direction_sign, with_orientation
 
 
@@ -39,7 +41,7 @@ def circle_path(
     Returns
     -------
     TaskPoses
-        ``samples`` poses, ``kind="path"``, ``closed=True``.
+        ``samples`` poses, ``kind=TaskKind.path``, ``closed=True``.
     """
     c = as_point(center, "center")
     check_samples(samples, 2)
@@ -49,7 +51,7 @@ def circle_path(
     xy = c + radius * np.column_stack((np.cos(phi), np.sin(phi)))
     return TaskPoses(
         poses=with_orientation(xy, orientation),
-        kind="path",
+        kind=TaskKind.path,
         closed=True,
         description=(
             f"circle of radius {radius:g} m about ({c[0]:g}, {c[1]:g}) m from {start_angle:g} rad "
@@ -75,7 +77,7 @@ def segment_path(
     Returns
     -------
     TaskPoses
-        ``samples`` poses from ``start`` to ``end``, ``kind="path"``, ``closed=False``.
+        ``samples`` poses from ``start`` to ``end``, ``kind=TaskKind.path``, ``closed=False``.
     """
     a, b = as_point(start, "start"), as_point(end, "end")
     check_samples(samples, 2)
@@ -84,7 +86,7 @@ def segment_path(
     xy[-1] = b  # exactly
     return TaskPoses(
         poses=with_orientation(xy, orientation),
-        kind="path",
+        kind=TaskKind.path,
         closed=False,
         description=(
             f"segment from ({a[0]:g}, {a[1]:g}) m to ({b[0]:g}, {b[1]:g}) m, {samples} poses "
@@ -138,7 +140,7 @@ def polyline_path(
     Returns
     -------
     TaskPoses
-        ``kind="path"``; for a closed polyline the first pose is not repeated at the end.
+        ``kind=TaskKind.path``; for a closed polyline the first pose is not repeated at the end.
     """
     points = np.asarray(waypoints, dtype=np.float64)
     if points.ndim != 2 or points.shape[1] != 2 or points.shape[0] < 2:
@@ -158,7 +160,7 @@ def polyline_path(
         xy = np.vstack((xy, points[-1]))
     return TaskPoses(
         poses=with_orientation(xy, orientation),
-        kind="path",
+        kind=TaskKind.path,
         closed=closed,
         description=(
             f"{'closed ' if closed else ''}polyline through {points.shape[0]} waypoints, "
@@ -202,7 +204,7 @@ def spiral_path(
     Returns
     -------
     TaskPoses
-        ``samples`` poses, ``kind="path"``, ``closed=False``.
+        ``samples`` poses, ``kind=TaskKind.path``, ``closed=False``.
     """
     c = as_point(center, "center")
     check_samples(samples, 2)
@@ -215,7 +217,7 @@ def spiral_path(
     xy[-1] = c  # exactly
     return TaskPoses(
         poses=with_orientation(xy, orientation),
-        kind="path",
+        kind=TaskKind.path,
         closed=False,
         description=(
             f"spiral of {turns:g} turns from radius {radius:g} m to the centre "

@@ -10,6 +10,8 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from preloadcli.vocabulary import TaskKind
+
 from ..errors import SpecError
 from ..spec.models import (
     Disk,
@@ -316,8 +318,9 @@ def workspace_grid(
     Returns
     -------
     TaskPoses
-        ``kind="workspace"``, with ``grid_xy`` (M, 2) and ``orientations`` (K,); the poses are
-        orientation-major: all M positions at ``orientations[0]``, then at ``orientations[1]``...
+        ``kind=TaskKind.workspace``, with ``grid_xy`` (M, 2) and ``orientations`` (K,); the
+        poses are orientation-major: all M positions at ``orientations[0]``, then at
+        ``orientations[1]``...
 
     Raises
     ------
@@ -355,7 +358,7 @@ def workspace_grid(
     )
     return TaskPoses(
         poses=poses,
-        kind="workspace",
+        kind=TaskKind.workspace,
         closed=False,
         description=f"{what}, grid of {m} positions at {h:g} m spacing, {span}",
         grid_xy=xy,
@@ -378,8 +381,8 @@ def workspace_boundary(region: Region, samples: int, orientation: float) -> Task
     Returns
     -------
     TaskPoses
-        ``kind="path"``, ``closed=True``. A disk's boundary starts at ``(cx + R, cy)`` and runs
-        counter-clockwise; a rectangle's starts at ``min`` and runs counter-clockwise; a
+        ``kind=TaskKind.path``, ``closed=True``. A disk's boundary starts at ``(cx + R, cy)`` and
+        runs counter-clockwise; a rectangle's starts at ``min`` and runs counter-clockwise; a
         polygon's starts at its first vertex and follows the vertices.
     """
     if isinstance(region, Disk):

@@ -227,7 +227,7 @@ def robot_figure(
         Where the springs are mounted [m, m, rad].
     poses : ndarray, shape (N, 3)
         The task's poses: a path in order, or a workspace's grid.
-    kind : {"path", "workspace"}
+    kind : TaskKind
         What ``poses`` are.
     stem, fmt : str
         File name without suffix, and ``"png"`` or ``"svg"``.
