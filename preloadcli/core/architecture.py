@@ -647,10 +647,14 @@ def inverse_transpose3(
 
 
 def dot(a: tuple[Number, ...], b: tuple[Number, ...]) -> Number:
-    """``a . b`` of two vectors of numbers, summed left to right."""
+    """``a . b`` of two vectors of numbers, summed left to right (numba compiles it too)."""
+    if len(a) != len(b):
+        raise ValueError("dot of vectors of different lengths")
+    if len(a) == 3:  # written out: numba indexes the tuple statically
+        return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
     total = a[0] * b[0]
-    for x, y in zip(a[1:], b[1:], strict=True):
-        total = total + x * y
+    for k in range(1, len(a)):
+        total = total + a[k] * b[k]
     return total
 
 

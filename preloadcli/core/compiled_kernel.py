@@ -43,6 +43,7 @@ from preloadcli.core.architecture import (
     jacobian_row,
     platform_joint,
 )
+from preloadcli.core.effort import worst_effort
 from preloadcli.core.reductions import ChunkReductions, KernelResult, MountedDesign, ScaleBound
 from preloadcli.core.robot import FloatArray
 from preloadcli.core.wrench import (
@@ -178,20 +179,26 @@ def actuator_force(
     o1: float,
     o2: float,
 ) -> tuple[float, float, float, float]:
-    """One actuator's spring share, bound numerator, unit support and worst force (Eq. 20)
-    from its row ``u`` of ``J^-T`` and the rows ``e_k`` of ``J_psi`` (the numpy kernel's
-    order of operations)."""
-    share = (  # (J_psi_q^T tau_s)_i, J_psi_q^T = J^-T J_psi^T (Eq. 20)
-        dot3(u0, u1, u2, e00, e01, e02) * tau0
-        + dot3(u0, u1, u2, e10, e11, e12) * tau1
-        + dot3(u0, u1, u2, e20, e21, e22) * tau2
+    """One actuator's spring share, bound numerator, unit support and worst force (Eq. 20,
+    :func:`preloadcli.core.effort.worst_effort`) from its row ``u`` of ``J^-T`` and the rows
+    ``e_k`` of ``J_psi`` (the numpy kernel's order of operations)."""
+    spring_row = (  # row i of J^-T J_psi^T
+        dot3(u0, u1, u2, e00, e01, e02),
+        dot3(u0, u1, u2, e10, e11, e12),
+        dot3(u0, u1, u2, e20, e21, e22),
     )
     unit = support_of(kind, w0, w1, w2, u0, u1, u2)
-    numerator = threshold - share
-    if has_offset:
-        numerator = numerator - dot3(u0, u1, u2, o0, o1, o2)
-    # at the worst wrench: tau_p,i = -c_i - r_i . offset - h_W(r_i)
-    return share, numerator, unit, (numerator - threshold) - size * unit
+    share, numerator, worst = worst_effort(
+        spring_row,
+        (tau0, tau1, tau2),
+        (u0, u1, u2),
+        unit,
+        size,
+        (o0, o1, o2),
+        has_offset,
+        threshold,
+    )
+    return share, numerator, unit, worst
 
 
 def check_chunks(

@@ -48,6 +48,59 @@ def unit_support(xp: Any, wrench_set: WrenchSet, *row: Number) -> Number:
     return wrench_set.shape.support(xp, *wrench_set.support_parameters, r0, r1, r2)
 
 
+def worst_effort(
+    spring_row: tuple[Number, ...],
+    tau: tuple[Number, ...],
+    row: tuple[Number, ...],
+    unit: Number,
+    size: float,
+    offset: tuple[float, ...],
+    has_offset: bool,
+    threshold: float | None,
+) -> tuple[Number, Number, Number]:
+    """Eq. 20 at the worst admissible wrench, for one actuator and any evaluator: the one
+    formulation every layer evaluates (the numpy and compiled check kernels, the certifier's
+    interval and dual terms, the statics study).
+
+    Parameters
+    ----------
+    spring_row : tuple of numbers
+        Row i of ``J^-T J_psi^T`` (one entry per spring) [1 or 1/m].
+    tau : tuple of numbers
+        The springs' torques ``tau_s,k`` [N m] (Eq. 21).
+    row : tuple of numbers
+        Row ``r_i`` of ``J^-T``.
+    unit : number
+        ``h_W1(r_i)``, the support function of the centred set at unit size
+        (:func:`unit_support`).
+    size : float
+        The set's size (its norm bound; 1 for the other kinds).
+    offset, has_offset : tuple of float, bool
+        The set's centre [N, N, N m] and whether it is not zero.
+    threshold : float or None
+        ``epsilon`` plus its comparison tolerance [N], for the bound numerator; None for the
+        efforts alone.
+
+    Returns
+    -------
+    share : number
+        ``c_i = (J^-T J_psi^T tau_s)_i``: with no wrench, ``tau_p,i = -c_i`` [N].
+    numerator : number
+        ``threshold - c_i - r_i . offset`` (``-c_i - r_i . offset`` without a threshold): the
+        margin above ``-epsilon`` that the set's centred part may use up.
+    worst : number
+        ``min_{w in W} tau_p,i = -c_i - r_i . offset - size h_W1(r_i)`` [N], computed as
+        ``(numerator - threshold) - size h_W1(r_i)``.
+    """
+    share = dot(spring_row, tau)  # (J_psi_q^T tau_s)_i, J_psi_q^T = J^-T J_psi^T (Eq. 20)
+    numerator = -share if threshold is None else threshold - share
+    if has_offset:
+        numerator = numerator - dot(row, offset)
+    # at the worst wrench: tau_p,i = -c_i - r_i . offset - h_W(r_i)
+    effort = numerator if threshold is None else numerator - threshold
+    return share, numerator, effort - size * unit
+
+
 def angle_changes(
     xp: Any,
     states: tuple[LegState, ...],
@@ -174,10 +227,10 @@ def effort_terms(
         c = maps.springs[i]  # row i of J^-T J_psi^T
         row = maps.rows[i]  # row i of J^-T
         coefficients.append(tuple(c[k] * rates[k] for k in range(len(rates))))
-        share = dot(c, free)
-        worst = -share - float(wrench_set.size) * unit_support(xp, wrench_set, *row)
-        if has_offset:
-            worst = worst - dot(row, offset)
+        unit = unit_support(xp, wrench_set, *row)
+        share, _, worst = worst_effort(
+            c, free, row, unit, float(wrench_set.size), offset, has_offset, None
+        )
         offsets.append(worst)
         for index, w in enumerate(cases):  # Eq. 20 under each listed wrench
             along = dot(row, tuple(float(v) for v in w))

@@ -39,7 +39,7 @@ from preloadcli.core.architecture import (
     platform_joints,
     pose_coordinates,
 )
-from preloadcli.core.effort import unit_support
+from preloadcli.core.effort import unit_support, worst_effort
 from preloadcli.core.reductions import ChunkReductions, KernelResult, MountedDesign
 from preloadcli.core.robot import FloatArray, wrap_angle
 from preloadcli.core.wrench import WrenchSet
@@ -373,13 +373,10 @@ def _efforts(
     offset = tuple(wrench_set.offset)
     for i in range(k.robot.dof):  # one actuator per leg
         row = maps.rows[i]  # r_i: row i of J^-T
-        share = dot(maps.springs[i], tuple(tau))  # (J_psi_q^T tau_s)_i (Eq. 20)
         unit = unit_support(np, wrench_set, *row)  # h_W at unit size
-        numerator = k.threshold - share
-        if has_offset:
-            numerator = numerator - dot(row, offset)
-        # Eq. 20 at the worst wrench: tau_p,i = -c_i - r_i . offset - h_W(r_i)
-        np.subtract(numerator - k.threshold, wrench_set.size * unit, out=worst[i])
+        share, numerator, worst[i] = worst_effort(
+            maps.springs[i], tuple(tau), row, unit, wrench_set.size, offset, has_offset, k.threshold
+        )
         state.set_scale.add(numerator, unit)
         for index, wrench in enumerate(cases):
             along = dot(row, tuple(wrench))

@@ -18,6 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from preloadcli.core.effort import worst_effort
 from preloadcli.core.linalg import inverse
 from preloadcli.core.robot import FloatArray
 from preloadcli.core.wrench import WrenchSet
@@ -106,11 +107,30 @@ def worst_case_margins(
 
     ``tau_p,i = -r_i . w' - c_i`` is linear in the wrench, so its minimum over a convex set is
     ``-c_i - h_W(r_i)`` with ``h_W`` the set's support function (conventions.md, last section;
-    for the paper's ball ``h_W(r) = sqrt(m) ||r||``).
+    for the paper's ball ``h_W(r) = sqrt(m) ||r||``), evaluated by
+    :func:`preloadcli.core.effort.worst_effort` as the kernels and the certifier evaluate it.
     """
     rows = wrench_rows(j, j_inv)
-    share = spring_actuator_forces(j_psi_q, tau_s)
-    return Margins(spring_share=share, worst_force=-share - wrench_set.support(rows), rows=rows)
+    units = wrench_set.unit_support(rows)  # h_W1(r_i), (N, n)
+    offset = tuple(float(v) for v in wrench_set.offset)
+    tau = tuple(tau_s[:, k] for k in range(tau_s.shape[1]))
+    shares, worst = [], []
+    for i in range(rows.shape[1]):  # one actuator per leg: Eq. 20 as every layer evaluates it
+        share, _, force = worst_effort(
+            tuple(j_psi_q[:, k, i] for k in range(j_psi_q.shape[1])),
+            tau,
+            tuple(rows[:, i, m] for m in range(rows.shape[2])),
+            units[:, i],
+            wrench_set.size,
+            offset,
+            any(offset),
+            None,
+        )
+        shares.append(share)
+        worst.append(force)
+    return Margins(
+        spring_share=np.stack(shares, axis=-1), worst_force=np.stack(worst, axis=-1), rows=rows
+    )
 
 
 def largest_scale(numerator: FloatArray, growth: FloatArray) -> float | None:
