@@ -30,6 +30,7 @@ NUMBER = r"-?[0-9][0-9.e+-]*"
 #: Where a revolute robot's report would wrongly say N (a force) for an actuator quantity.
 WRONG_FOR_REVOLUTE = [
     r"margin above -epsilon \[N\]",
+    rf"margin {NUMBER} N(?! m)",
     rf"-epsilon = {NUMBER} N(?! m)",
     rf"short by at least {NUMBER} N(?! m)",
     r"min margin \[N\]",
@@ -44,6 +45,7 @@ WRONG_FOR_REVOLUTE = [
 #: Where a prismatic robot's report would wrongly say N m (a torque) for an actuator quantity.
 WRONG_FOR_PRISMATIC = [
     r"margin above -epsilon \[N m\]",
+    rf"margin {NUMBER} N m",
     rf"-epsilon = {NUMBER} N m",
     rf"short by at least {NUMBER} N m",
     r"min margin \[N m\]",
@@ -57,7 +59,10 @@ WRONG_FOR_PRISMATIC = [
 def _spec(tmp_path: Path, name: str, changes: dict[str, Any]) -> Path:
     data = yaml.safe_load((SPECS / name).read_text(encoding="utf-8"))
     for section, values in changes.items():
-        data.setdefault(section, {}).update(values)
+        if section == "task":  # a task replaces the spec's
+            data["task"] = values
+        else:
+            data.setdefault(section, {}).update(values)
     path = tmp_path / name
     path.write_text(yaml.safe_dump(data), encoding="utf-8")
     return path
@@ -70,6 +75,27 @@ ROBOTS = {
     "3-RRR": ("3rrr.yaml", {"actuators": {"stiffness": "50 N*m/rad"}}, WRONG_FOR_REVOLUTE),
     "3-RPR": ("3rpr.yaml", {"actuators": {"stiffness": "2000 N/m"}}, WRONG_FOR_PRISMATIC),
     "2-RRR": ("five-bar.yaml", {}, WRONG_FOR_REVOLUTE + WRONG_WITHOUT_ORIENTATION),
+    # workspaces: the margin map (its colour bar and its worst pose's legend)
+    "3-RRR workspace": (
+        "3rrr.yaml",
+        {
+            "actuators": {"stiffness": "50 N*m/rad"},
+            "task": {"workspace": {"disk": {"radius": "10 mm"}, "resolution": "2 mm"}},
+        },
+        WRONG_FOR_REVOLUTE,
+    ),
+    "2-RRR workspace": (
+        "five-bar.yaml",
+        {
+            "task": {
+                "workspace": {
+                    "disk": {"center": ["0 mm", "130 mm"], "radius": "10 mm"},
+                    "resolution": "2 mm",
+                }
+            }
+        },
+        WRONG_FOR_REVOLUTE + WRONG_WITHOUT_ORIENTATION,
+    ),
 }
 
 

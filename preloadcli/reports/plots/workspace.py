@@ -73,7 +73,8 @@ def margin_map_figure(
     )
     figure = new_figure(f"Backlash margin over the workspace{over}", spec.name)
     left, right = figure.subplots(1, 2)
-    crosses = _draw_margin(figure, left, images, effort_unit_of(spec))
+    unit = effort_unit_of(spec)
+    crosses = _draw_margin(figure, left, images, unit)
     _draw_limiting_actuator(right, images)
     worst = _worst_pose(evaluation)
     outline = boundary_poses(spec)[0][:, :2] * 1e3
@@ -94,7 +95,7 @@ def margin_map_figure(
         ax.set_aspect("equal")
     left.set_title("margin: smallest actuator force + epsilon", fontsize=10)
     right.set_title("limiting actuator (smallest force)", fontsize=10)
-    handles = _margin_legend(len(evaluation.min_actuator_force), crosses, worst)
+    handles = _margin_legend(len(evaluation.min_actuator_force), crosses, worst, unit)
     figure.legend(handles=handles, loc="outside lower center", ncols=3, fontsize=9)
     return canvas.save(figure, folder, stem, fmt)
 
@@ -215,7 +216,7 @@ def _worst_pose(evaluation: Evaluation) -> _WorstPose:
     return _WorstPose(actuator, pose[:2] * 1e3, angle, margin)
 
 
-def _margin_legend(actuators: int, crosses: bool, worst: _WorstPose) -> list[Any]:
+def _margin_legend(actuators: int, crosses: bool, worst: _WorstPose, unit: str) -> list[Any]:
     """The margin map's legend: the actuators' colours, the zero contour (where drawn) and
     the worst pose."""
     from matplotlib.lines import Line2D
@@ -236,7 +237,7 @@ def _margin_legend(actuators: int, crosses: bool, worst: _WorstPose) -> list[Any
             color="gold",
             markeredgecolor="k",
             linestyle="none",
-            label=f"worst pose: actuator {worst.actuator + 1}, margin {worst.margin:.3g} N at "
+            label=f"worst pose: actuator {worst.actuator + 1}, margin {worst.margin:.3g} {unit} at "
             f"({worst.xy[0]:.2f} mm, {worst.xy[1]:.2f} mm{worst.angle})",
         )
     )
