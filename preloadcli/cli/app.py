@@ -41,9 +41,9 @@ app = typer.Typer(
     name="preload",
     help=(
         "Design and verify preloaded torsional springs that keep a planar parallel robot "
-        "(3-PRR, 3-RRR, 3-RPR) backlash-free (Wei & Simaan 2010), proven over the continuous "
-        "task or labelled as sampled. Specs are YAML; `preload init` writes one, `preload "
-        "schema` prints their JSON Schema."
+        "backlash-free (Wei & Simaan 2010), proven over the continuous task or labelled as "
+        "sampled. Specs are YAML; `preload init` writes one (the paper's 3-PRR), `preload "
+        "schema` prints their JSON Schema, whose robot.architecture lists every robot."
     ),
     add_completion=False,
     no_args_is_help=True,
