@@ -47,7 +47,8 @@ __all__ = [
 
 
 def continuum(task: Task, sampled: tasks.TaskPoses) -> list[Pieces]:
-    """The task's pieces (module docstring), consistent with its samples ``sampled``.
+    """The task's pieces (module docstring), consistent with its samples ``sampled`` (poses
+    ``[x, y, theta]``, or ``[x, y]`` of a robot without orientation).
 
     Raises
     ------
@@ -59,6 +60,8 @@ def continuum(task: Task, sampled: tasks.TaskPoses) -> list[Pieces]:
     path = task.path
     assert path is not None
     poses = np.asarray(sampled.poses)
+    if poses.shape[1] == 2:  # a robot without orientation: the certifier's poses have theta 0
+        poses = np.hstack([poses, np.zeros((len(poses), 1))])
     n = len(poses)
     if path.circle is not None:  # the whole circle, one box per step between samples
         c = path.circle

@@ -77,7 +77,9 @@ def task_poses_of(loaded: LoadedSpec, command: str) -> tasks.TaskPoses:
             f"analysis.max_poses / {cases}: {command} keeps an N x 3 array of forces for each "
             f"of the {cases} wrench.cases, and poses x cases must fit analysis.max_poses"
         )
-    return in_robot_dimension(spec, tasks.task_poses(spec.task, loaded.base_dir, budget, source))
+    oriented = pose_dimension(spec) == 3
+    poses = tasks.task_poses(spec.task, loaded.base_dir, budget, source, oriented)
+    return in_robot_dimension(spec, poses)
 
 
 def pose_dimension(spec: Spec) -> int:

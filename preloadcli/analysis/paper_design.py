@@ -54,7 +54,7 @@ def _scan_poses(loaded: LoadedSpec, psi_mode: PsiMode, steps: int) -> tuple[Floa
                 budget_source=source,
             )
             return in_robot_dimension(spec, poses).poses, True
-        poses = tasks.task_poses(task, loaded.base_dir, budget, source)
+        poses = tasks.task_poses(task, loaded.base_dir, budget, source, pose_dimension(spec) == 3)
         return in_robot_dimension(spec, poses).poses, True
     assert task.workspace is not None
     return workspace_edge(task.workspace)[:, : pose_dimension(spec)], False

@@ -82,6 +82,7 @@ def csv_path(
     file: str | Path,
     max_poses: int | None = None,
     budget_source: str = "analysis.max_poses",
+    oriented: bool = True,
 ) -> TaskPoses:
     """Poses read from a CSV file whose header names each column and its unit.
 
@@ -101,6 +102,9 @@ def csv_path(
         Pose budget: reading stops with an error past this many rows; None for none.
     budget_source : str
         Where the budget comes from, for the message.
+    oriented : bool
+        Whether the robot's end effector has an orientation: without one (a point, as the
+        five-bar's) the file has no theta column, and the poses' theta is 0.
 
     Returns
     -------
@@ -124,7 +128,7 @@ def csv_path(
             encoding="utf-8-sig",
             newline="",
         ) as stream:
-            poses, times = _read_csv(name, stream, max_poses, budget_source)
+            poses, times = _read_csv(name, stream, max_poses, budget_source, oriented)
     except UnicodeDecodeError:
         raise SpecError(f"{name}: not UTF-8 text (task.path.csv)") from None
     except OSError as error:
@@ -139,9 +143,13 @@ def csv_path(
     )
 
 
-def _csv_header(name: str, header: list[str], line: int) -> tuple[list[int], FloatArray]:
-    """The column of x, y, theta (and t, when given) in the file, and the SI factor of each
-    file column."""
+def _csv_header(
+    name: str, header: list[str], line: int, oriented: bool
+) -> tuple[list[int], FloatArray, bool]:
+    """The column of x, y, theta (theta optional for a robot that is not ``oriented``; and t,
+    when given) in the file, the SI factor of each file column, and whether theta is given."""
+    expected = "x, y and theta" if oriented else "x and y (and theta, every row 0)"
+    example = "x [mm], y [mm], theta [deg]" if oriented else "x [mm], y [mm]"
     order: dict[str, int] = {}
     factors = np.empty(len(header))
     for j, cell in enumerate(header):
@@ -152,7 +160,7 @@ def _csv_header(name: str, header: list[str], line: int) -> tuple[list[int], Flo
         column, unit = match.group(1).lower(), (match.group(2) or match.group(3) or "").strip()
         if column not in _CSV_DIMENSIONS:
             raise SpecError(
-                f"{where}: unknown column {quote(column)}; expected x, y and theta "
+                f"{where}: unknown column {quote(column)}; expected {expected} "
                 "(and t, for a timed path)"
             )
         if column in order:
@@ -165,26 +173,29 @@ def _csv_header(name: str, header: list[str], line: int) -> tuple[list[int], Flo
             raise SpecError(f"{where}: {error}") from None
         order[column] = j
     missing = [column for column in _CSV_COLUMNS if column not in order]
+    if not oriented:
+        missing = [column for column in missing if column != "theta"]
     if missing:
         raise SpecError(
             f"{name}: line {line}: missing column {', '.join(missing)}; the header must "
-            "name x, y and theta with units, e.g. x [mm], y [mm], theta [deg]"
+            f"name {expected} with units, e.g. {example}"
         )
-    return [order[column] for column in _CSV_DIMENSIONS if column in order], factors
+    columns = [order[column] for column in _CSV_DIMENSIONS if column in order]
+    return columns, factors, "theta" in order
 
 
 def _read_csv(
-    name: str, stream: io.TextIOWrapper, max_poses: int | None, budget_source: str
+    name: str, stream: io.TextIOWrapper, max_poses: int | None, budget_source: str, oriented: bool
 ) -> tuple[FloatArray, FloatArray | None]:
-    """The poses of a CSV stream [m, m, rad] and, with a ``t`` column, their instants [s]
-    (increasing); ``name`` names the file in messages."""
+    """The poses of a CSV stream [m, m, rad] (theta 0 unless ``oriented``) and, with a ``t``
+    column, their instants [s] (increasing); ``name`` names the file in messages."""
     reader = csv.reader(stream)
     try:
         header = next((row for row in reader if any(cell.strip() for cell in row)), None)
         if header is None:
             raise SpecError(f"{name}: empty; expected a header such as x [mm], y [mm], theta [deg]")
         header_line = reader.line_num
-        columns, factors = _csv_header(name, header, header_line)
+        columns, factors, has_theta = _csv_header(name, header, header_line, oriented)
         width = len(header)
         values = array("d")
         lines = array("q")
@@ -216,14 +227,16 @@ def _read_csv(
     raw = np.frombuffer(values, dtype=np.float64).reshape(rows, width)
     _check_cells(name, raw, factors, header, lines)
     table = (raw * factors)[:, columns]
-    if width == 3:
+    if not has_theta:  # a point's poses, given as x and y: theta 0
+        table = np.insert(table, 2, 0.0, axis=1)
+    if table.shape[1] == 3:
         return table, None
     times = table[:, 3]
     step = np.diff(times)
     if not np.all(step > 0):
         k = int(np.argmin(step > 0))
         raise SpecError(
-            f"{name}: line {lines[k + 1]}, column {printable(header[columns[3]].strip())}: t "
+            f"{name}: line {lines[k + 1]}, column {printable(header[columns[-1]].strip())}: t "
             f"must increase from row to row, got {times[k + 1]:g} s after {times[k]:g} s"
         )
     return table[:, :3], times

@@ -28,6 +28,7 @@ def task_poses(
     base_dir: Path,
     max_poses: int | None = DEFAULT_MAX_POSES,
     budget_source: str = "analysis.max_poses",
+    oriented: bool = True,
 ) -> TaskPoses:
     """The poses of a spec's task.
 
@@ -42,6 +43,9 @@ def task_poses(
         Pose budget (``analysis.max_poses``); None for none.
     budget_source : str
         Where the budget comes from, for the message.
+    oriented : bool
+        Whether the robot's end effector has an orientation (a CSV path then has a theta
+        column; see :func:`csv_path`).
 
     Returns
     -------
@@ -59,7 +63,7 @@ def task_poses(
     path = task.path
     if path is None:
         raise ValueError("the task has neither a path nor a workspace")
-    return _path_poses(path, base_dir, max_poses, budget_source)
+    return _path_poses(path, base_dir, max_poses, budget_source, oriented)
 
 
 def _workspace_poses(ws: Workspace, max_poses: int | None, budget_source: str) -> TaskPoses:
@@ -89,7 +93,7 @@ def _workspace_poses(ws: Workspace, max_poses: int | None, budget_source: str) -
 
 
 def _path_poses(
-    path: PathModel, base_dir: Path, max_poses: int | None, budget_source: str
+    path: PathModel, base_dir: Path, max_poses: int | None, budget_source: str, oriented: bool
 ) -> TaskPoses:
     """A path's poses in order, of whichever kind it is, within the pose budget (a sampled
     path's count checked before its poses are made)."""
@@ -120,7 +124,7 @@ def _path_poses(
         )
     elif path.csv is not None:
         result = csv_path(
-            csv_file(base_dir, path.csv, path.allow_outside), max_poses, budget_source
+            csv_file(base_dir, path.csv, path.allow_outside), max_poses, budget_source, oriented
         )
         hint = "use a shorter task.path.csv"
     else:

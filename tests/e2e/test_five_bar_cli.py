@@ -431,3 +431,55 @@ def test_statics_of_one_distal_spring_and_the_certificate_figure(tmp_path: Path)
     result = runner.invoke(app, ["solve", str(FIVE_BAR), "--plot", str(folder)])
     assert result.exit_code == 0, result.stderr
     assert (folder / "solve-certificate.png").is_file()
+
+
+POLYGONAL_PATHS = {
+    "polyline": {
+        "polyline": {
+            "waypoints": [["-10 mm", "120 mm"], ["10 mm", "120 mm"], ["10 mm", "135 mm"]],
+            "closed": True,
+        },
+        "samples": 60,
+    },
+    "segment": {"segment": {"start": ["-10 mm", "120 mm"], "end": ["10 mm", "135 mm"]}},
+    "csv": {"csv": "path.csv"},
+}
+
+
+@pytest.mark.parametrize("kind", list(POLYGONAL_PATHS))
+def test_straight_piece_paths_are_certified(kind: str, tmp_path: Path) -> None:
+    """A polyline, a segment and a CSV path of [x, y] rows (no theta column: a point has no
+    orientation) are certified over their straight pieces, each piece between samples in the
+    plane (they crashed before: the certifier's pieces read a theta the poses do not have)."""
+    data = _data()
+    data["task"] = {"path": POLYGONAL_PATHS[kind]}
+    angles = np.linspace(0.0, 2 * np.pi, 40, endpoint=False)
+    rows = [f"{10 * np.cos(a):.4f}, {128 + 10 * np.sin(a):.4f}" for a in angles]
+    (tmp_path / "path.csv").write_text("x [mm], y [mm]\n" + "\n".join(rows) + "\n")
+    spec = tmp_path / "five-bar.yaml"
+    spec.write_text(yaml.safe_dump(data), encoding="utf-8")
+    code, report, err = _json("solve", str(spec))
+    assert code == 0, err
+    assert report["certificate"]["status"] == "certified"
+    assert min(report["certificate"]["lower_bound"]) >= -EPSILON
+    assert all(len(pose) == 2 for pose in report["worst_pose"])
+
+
+def test_a_csv_path_s_theta_column_may_be_given_all_zero_and_an_angle_is_refused(
+    tmp_path: Path,
+) -> None:
+    """A point has no orientation: a CSV path's theta column is optional, and where it is
+    given every row must be 0 (one line naming the row, exit 2)."""
+    data = _data()
+    data["task"] = {"path": {"csv": "path.csv"}}
+    spec = tmp_path / "five-bar.yaml"
+    spec.write_text(yaml.safe_dump(data), encoding="utf-8")
+    header = "x [mm], y [mm], theta [deg]\n"
+    (tmp_path / "path.csv").write_text(header + "0, 120, 0\n5, 125, 0\n", encoding="utf-8")
+    given = runner.invoke(app, ["solve", str(spec), "--no-certify"])
+    (tmp_path / "path.csv").write_text(header + "0, 120, 0\n5, 125, 1\n", encoding="utf-8")
+    angled = runner.invoke(app, ["solve", str(spec), "--no-certify"])
+    assert given.exit_code == 0, given.stderr
+    lines = angled.stderr.strip().splitlines()
+    assert angled.exit_code == 2 and len(lines) == 1, angled.stderr
+    assert "orientation" in lines[0] and "five-bar.yaml" in lines[0]
