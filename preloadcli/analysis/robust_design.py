@@ -135,9 +135,10 @@ def solve_robust(loaded: LoadedSpec, *, objective: Objective | str | None = None
     run, scan_model, part_note = _robust_run(given, goal)
     solution, problem = run.solution, run.problem
     active, active_count = _active_constraints(problem, solution, poses)
-    scan = poses if task.kind == TaskKind.path else poses[grid_size:]
+    ordered = task.kind == TaskKind.path
+    scan = poses if ordered else poses[grid_size:]
     paper_preloads, paper_energy, paper_note = _paper_beside(
-        spec, scan, scan_model, task.kind == TaskKind.path, psi_home
+        spec, scan, scan_model, ordered, psi_home
     )
     guard = float(np.max(problem.guard[solution.active], initial=0.0))
     notes = _robust_notes(spec, goal, poses, grid_size, run, part_note, guard)
@@ -158,11 +159,7 @@ def solve_robust(loaded: LoadedSpec, *, objective: Objective | str | None = None
         evaluation=evaluation,
         spec=spec,
         limits=check_limits(
-            spec,
-            evaluation,
-            preloads=run.preloads,
-            home_pose=home,
-            ordered=task.kind == TaskKind.path,
+            spec, evaluation, preloads=run.preloads, home_pose=home, ordered=ordered
         ),
         robust=RobustDetails(
             objective=goal,

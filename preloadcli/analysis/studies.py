@@ -467,7 +467,8 @@ def _stiffness_options(loaded: LoadedSpec, vertex_map: VertexMap | str | None) -
         example = {"N/m": "2000 N/m", "N m/rad": "50 N*m/rad"}[unit]
         raise SpecError(
             f"{loaded.path}: actuators.stiffness: required by the stiffness study (K_P of "
-            f"Eq. 37 [{unit}]), e.g. `stiffness: {example}` under `actuators`"
+            f"Eq. 37 [{unit}]), e.g. `stiffness: {example}` under `actuators`",
+            subject=str(loaded.path),  # the message names the spec itself
         )
     chosen = None if vertex_map is None else VertexMap.parse(vertex_map, "vertex_map")
     architecture = ARCHITECTURES[spec.robot.architecture]

@@ -263,6 +263,9 @@ class Architecture(ABC):
     #: of -1, 0, +1 (one row per spring, one column per leg), ``psi = S psi_legs``. A location
     #: not listed has one spring per leg (``S = I``).
     spring_maps: ClassVar[Mapping[str, tuple[tuple[int, ...], ...]]] = {}
+    #: Whether its dynamics (masses, gravity, timed paths, motion bounds: ``core/dynamics.py``)
+    #: are modelled; a spec that gives them for a robot without is refused, naming the field.
+    dynamics: ClassVar[bool] = True
 
     @property
     def dof(self) -> int:

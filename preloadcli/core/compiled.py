@@ -176,6 +176,7 @@ def fingerprint(function: Callable[..., Any], bindings: Mapping[str, Any] | None
             return
         seen.add(id(current))
         digest.update(current.__qualname__.encode())
+        digest.update(b"inlined" if current in INLINED else b"called")  # numba's cache: not seen
         _code_digest(current.__code__, digest)
         for called in _called_functions(current).values():
             add(called)

@@ -44,7 +44,7 @@ from preloadcli.core.architecture import (
     platform_joint,
 )
 from preloadcli.core.effort import worst_effort
-from preloadcli.core.reductions import ChunkReductions, KernelResult, MountedDesign, ScaleBound
+from preloadcli.core.reductions import ChunkReductions, KernelConstants, KernelResult, ScaleBound
 from preloadcli.core.robot import FloatArray
 from preloadcli.core.wrench import (
     SHAPES,
@@ -524,7 +524,7 @@ def compiled_pays(robot: Robot, poses: int) -> bool:
 
 
 def compiled_check(
-    design: MountedDesign,
+    design: KernelConstants,
     poses: FloatArray,
     wrench_set: WrenchSet,
     cases: FloatArray,
@@ -594,7 +594,7 @@ def compiled_check(
     )
 
 
-def _packed_constants(design: MountedDesign, wrench_set: WrenchSet) -> FloatArray:
+def _packed_constants(design: KernelConstants, wrench_set: WrenchSet) -> FloatArray:
     """The 23 numbers :func:`check_chunks` reads from ``constants`` (its docstring)."""
     return np.array(
         [

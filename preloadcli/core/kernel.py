@@ -40,7 +40,7 @@ from preloadcli.core.architecture import (
     pose_coordinates,
 )
 from preloadcli.core.effort import unit_support, worst_effort
-from preloadcli.core.reductions import ChunkReductions, KernelResult, MountedDesign
+from preloadcli.core.reductions import ChunkReductions, KernelConstants, KernelResult
 from preloadcli.core.robot import FloatArray, wrap_angle
 from preloadcli.core.wrench import WrenchSet
 
@@ -117,7 +117,7 @@ def check_kernel(
         process ran before), else numpy.
     """
     poses, cases = _validated(robot, poses, cases)
-    design = MountedDesign(
+    design = KernelConstants(
         robot=robot,
         spring_home=_leg_spring_angles(robot, home_pose, psi_home),  # angle(s_i) at home
         theta_home=float(home_pose[2]) if robot.dof > 2 else 0.0,
@@ -167,7 +167,7 @@ def _validated(robot: Robot, poses: FloatArray, cases: FloatArray) -> tuple[Floa
 
 
 def _numpy_kernel(
-    constants: MountedDesign,
+    constants: KernelConstants,
     poses: FloatArray,
     wrench_set: WrenchSet,
     cases: FloatArray,
@@ -259,7 +259,7 @@ def _leg_spring_angles(robot: Robot, home_pose: FloatArray, psi_home: FloatArray
 # too); the state reports those poses and the caller refuses the task, so no warning is due.
 @np.errstate(invalid="ignore", divide="ignore", over="ignore")
 def _chunk(
-    k: MountedDesign,
+    k: KernelConstants,
     poses: FloatArray,
     wrench_set: WrenchSet,
     cases: FloatArray,
@@ -355,7 +355,7 @@ def _spring_changes(
 
 
 def _efforts(
-    k: MountedDesign,
+    k: KernelConstants,
     maps: ActuatorMaps,
     dpsi: FloatArray,
     wrench_set: WrenchSet,

@@ -11,11 +11,11 @@ import numpy as np
 from preloadcli.core.architecture import Robot
 from preloadcli.core.robot import FloatArray
 
-__all__ = ["ChunkReductions", "KernelResult", "MountedDesign", "ScaleBound"]
+__all__ = ["ChunkReductions", "KernelResult", "KernelConstants", "ScaleBound"]
 
 
 @dataclass(frozen=True)
-class MountedDesign:
+class KernelConstants:
     """What both kernels hold constant over a check: the robot and the mounted design.
 
     Attributes

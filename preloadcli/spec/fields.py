@@ -64,12 +64,15 @@ class Shape:
         ``[fx, fy, mz]``); without one a pose is ``[x, y]`` and a wrench a force ``[fx, fy]``.
     name : str
         The architecture, for messages.
+    dynamics : bool
+        Whether the architecture's dynamics are modelled (masses, gravity, timing, motion).
     """
 
     legs: int = 3
     springs: int = 3
     oriented: bool = True
     name: str = ""
+    dynamics: bool = True
 
     @property
     def pose(self) -> int:
@@ -80,6 +83,18 @@ class Shape:
 #: The shape of the spec being validated: :class:`~preloadcli.spec.models.Spec` sets it from its
 #: robot before its sections are validated (None: a section validated on its own, 3-DOF).
 SHAPE: ContextVar[Shape | None] = ContextVar("spec_shape", default=None)
+
+
+def modelled_dynamics(value: Any, field: str) -> Any:
+    """A dynamics key's value as given, refused (naming ``field``) for a robot whose dynamics
+    are not modelled (the spec's :data:`SHAPE`)."""
+    shape = current_shape()
+    if value is not None and not shape.dynamics:
+        raise ValueError(
+            f"{field}: a {shape.name}'s dynamics (masses, gravity, timing, motion bounds) are "
+            "not modelled yet; leave it out"
+        )
+    return value
 
 
 def current_shape() -> Shape:

@@ -55,6 +55,7 @@ from .fields import (
     exact_int,
     exactly_one,
     list_of,
+    modelled_dynamics,
 )
 from .parts import (
     Actuators,
@@ -418,6 +419,26 @@ class Spec(SpecModel):
         finally:
             SHAPE.reset(token)
 
+    @field_validator("robot", "actuators", "task", "gravity")
+    @classmethod
+    def _dynamics_modelled(cls, value: Any, info: ValidationInfo) -> Any:
+        """The dynamics keys (``robot.platform``, ``robot.links``, ``actuators.moving_mass``,
+        ``gravity``, ``task.path.timing``, ``task.motion``) only for a robot whose dynamics
+        are modelled."""
+        if info.field_name == "gravity":
+            return modelled_dynamics(value, "the gravity")
+        path = getattr(value, "path", None)
+        keys = {
+            "robot": (("platform", getattr(value, "platform", None)),
+                      ("links", getattr(value, "links", None))),
+            "actuators": (("moving_mass", getattr(value, "moving_mass", None)),),
+            "task": (("motion", getattr(value, "motion", None)),
+                     ("path.timing", getattr(path, "timing", None))),
+        }[str(info.field_name)]  # fmt: skip
+        for key, given in keys:
+            modelled_dynamics(given, key)
+        return value
+
     @field_validator("sweep")
     @classmethod
     def _sweep_fits_the_spec(cls, sweep: Sweep | None, info: ValidationInfo) -> Sweep | None:
@@ -550,6 +571,7 @@ def shape_of(value: Any) -> Shape:
         springs=architecture.spring_count(springs_at),
         oriented=architecture.oriented,
         name=architecture.name,
+        dynamics=architecture.dynamics,
     )
 
 

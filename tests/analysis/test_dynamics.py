@@ -14,6 +14,7 @@ import yaml
 from typer.testing import CliRunner
 
 from preloadcli.cli import app
+from preloadcli.core.architectures import ARCHITECTURES
 from tests.conftest import SPECS
 
 runner = CliRunner()
@@ -159,7 +160,11 @@ def test_zero_mass_gives_the_massless_report(tmp_path: Path, name: str) -> None:
     zero["gravity"] = [0.0, -9.81]
     zero["actuators"]["moving_mass"] = 0.0
     path = _write(tmp_path, zero, name)
-    code_zero, massless, _ = _run("solve", str(path), "--no-certify")
+    code_zero, massless, err = _run("solve", str(path), "--no-certify")
+    if not ARCHITECTURES[data["robot"].get("architecture", "3-PRR")].dynamics:
+        # dynamics not modelled (the registry says so): refused, naming the keys
+        assert code_zero == 2 and "robot: platform: a " in err and "not modelled" in err, err
+        return
     assert code_zero == code and massless is not None
     assert _drop_spec(massless) == _drop_spec(plain)
 

@@ -30,7 +30,8 @@ from tests.conftest import ROOT, SPECS
 #: Every fuzzed spec analyses at most this many poses (``analysis.max_poses``): huge sample
 #: counts must be refused by the budget, and the accepted ones stay fast.
 FUZZ_BUDGET = 4000
-#: Hard limit on one command run [s]; hypothesis' deadline (below) is the soft one.
+#: Hard limit on one command run [s], against a hang: tests never time, so hypothesis has no
+#: deadline (a loaded machine took 12.6 s over its former 10 s one for a sound run).
 HARD_SECONDS = 30
 #: Extra address space one run may take on top of what the test process already has [bytes].
 EXTRA_MEMORY = 3 * 1024**3
@@ -40,11 +41,12 @@ MAX_LINE = 600
 BUNDLED = sorted(SPECS.glob("*.yaml")) + [ROOT / "preloadcli" / "templates" / "spec.yaml"]
 
 
-def fuzz_settings(examples: int, deadline_ms: int = 10_000) -> settings:
-    """Seeded (derandomized) settings: the same examples on every machine, no database."""
+def fuzz_settings(examples: int) -> settings:
+    """Seeded (derandomized) settings: the same examples on every machine, no database, no
+    deadline."""
     return settings(
         max_examples=examples,
-        deadline=deadline_ms,
+        deadline=None,
         derandomize=True,
         database=None,
         suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture],

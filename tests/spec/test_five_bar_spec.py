@@ -53,13 +53,13 @@ def test_a_distal_spring_is_one_spring() -> None:
 def test_per_spring_and_per_leg_lists_of_two() -> None:
     data = _five_bar(
         springs__stiffness=["0.4 N*m/rad", "0.6 N*m/rad"],
-        actuators__moving_mass=["1e-5 kg*m^2", "2e-5 kg*m^2"],
+        actuators__stiffness=["40 N*m/rad", "60 N*m/rad"],
         design__preloads=["0.6 N*m", "0.7 N*m"],
         design__home_pose=["0 mm", "130 mm"],
     )
     spec = spec_from_dict(data).spec
     assert spec.springs.stiffness == (0.4, 0.6)
-    assert spec.actuators.moving_mass == pytest.approx((1e-5, 2e-5))
+    assert spec.actuators.stiffness == pytest.approx((40.0, 60.0))
     assert spec.design is not None and spec.design.home_pose == pytest.approx((0.0, 0.13))
     data = _five_bar(actuators__stiffness=["50 N*m/rad"] * 3)
     assert "actuators.stiffness: must have exactly 2 items, got 3 (or give one value)" in (
@@ -114,3 +114,30 @@ def test_three_dof_messages_are_unchanged() -> None:
 def test_springs_on_their_own_are_three() -> None:
     """A section validated outside a spec (no robot) keeps the 3-DOF sizes."""
     assert Springs.model_validate({"stiffness": 0.5}).stiffness == (0.5, 0.5, 0.5)
+
+
+@pytest.mark.parametrize(
+    ("changes", "field"),
+    [
+        ({"robot__platform": {"mass": "0.05 kg"}}, "robot: platform"),
+        ({"actuators__moving_mass": "1e-5 kg*m^2"}, "actuators: moving_mass"),
+        ({"gravity": ["0 m/s^2", "-9.81 m/s^2"]}, "gravity: the gravity"),
+        (
+            {"task__path__timing": {"profile": "constant", "duration": "1 s"}},
+            "task: path.timing",
+        ),
+        ({"task__motion": {"max_speed": "0.1 m/s"}}, "task: motion"),
+    ],
+)
+def test_dynamics_keys_are_refused_naming_them(changes: dict[str, Any], field: str) -> None:
+    """Its dynamics are not modelled (the registry's ``dynamics``): every key that would load
+    the motors by masses or motion is refused, naming it, instead of an internal error."""
+    message = _message(_five_bar(**changes))
+    assert f"x.yaml: {field}: a 2-RRR's dynamics" in message and "\n" not in message, message
+
+
+def test_a_three_dof_robot_keeps_its_dynamics() -> None:
+    spec = spec_from_dict(
+        yaml.safe_load((SPECS / "wei-simaan-2010-dynamics.yaml").read_text(encoding="utf-8"))
+    ).spec
+    assert spec.robot.platform is not None and spec.task.path.timing is not None

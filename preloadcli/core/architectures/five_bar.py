@@ -77,6 +77,7 @@ class FiveBar(Rrr):
     spring_maps: ClassVar[Mapping[str, tuple[tuple[int, ...], ...]]] = {"distal": ((-1, 1),)}
     pose_names: ClassVar[tuple[str, ...]] = ("x", "y")
     wrench_names: ClassVar[tuple[str, ...]] = ("fx", "fy")
+    dynamics: ClassVar[bool] = False  # its point's and links' motion is not modelled yet
     leg_type: ClassVar[type[Leg]] = FiveBarLeg
     leg_fields: ClassVar[tuple[LegField, ...]] = (
         LegField("base", "point", "The actuated revolute joint A [m].", tolerance=BASE_TOLERANCE),
