@@ -105,22 +105,13 @@ def solve(
                 steps=steps,
                 certify=certifies,
                 budget=budget if certifies else None,
+                tolerance_samples=tolerance_samples,
+                seed=seed,
             )
 
         return _solve_sized(loaded, solve_as_given, certify)
     spec = loaded.spec
-    chosen = spec.method if method is None else Method.parse(method, "method")
-    if chosen is Method.paper:
-        refused = paper_method_needs_square(spec)
-        if refused:
-            raise SpecError(f"method paper: {refused}")
-        result = solve_paper(loaded, psi_mode=psi_mode, steps=steps)
-    elif (psi_mode or spec.analysis.psi_mode) == PsiMode.integrated:
-        raise SpecError(
-            "psi mode integrated: the diagnostic applies to method paper only (choose method paper)"
-        )
-    else:
-        result = solve_robust(loaded, objective=objective)
+    result = _sampled_design(loaded, method, objective, psi_mode, steps)
     if certify:
         result = certified(loaded, result, budget)
     robots = tolerance_robots(spec, certify=certify, requested=tolerance_samples)
@@ -128,6 +119,28 @@ def solve(
         sample = sample_tolerances(loaded, result.preloads, result.home_pose, robots, seed)
         result = dataclasses.replace(result, tolerance_sample=sample)
     return result
+
+
+def _sampled_design(
+    loaded: LoadedSpec,
+    method: Method | str | None,
+    objective: Objective | str | None,
+    psi_mode: PsiMode | str | None,
+    steps: int | None,
+) -> SolveResult:
+    """The sampled design by the spec's (or the given) method, before any certification."""
+    spec = loaded.spec
+    chosen = spec.method if method is None else Method.parse(method, "method")
+    if chosen is Method.paper:
+        refused = paper_method_needs_square(spec)
+        if refused:
+            raise SpecError(f"method paper: {refused}")
+        return solve_paper(loaded, psi_mode=psi_mode, steps=steps)
+    if (psi_mode or spec.analysis.psi_mode) == PsiMode.integrated:
+        raise SpecError(
+            "psi mode integrated: the diagnostic applies to method paper only (choose method paper)"
+        )
+    return solve_robust(loaded, objective=objective)
 
 
 def _solve_sized(

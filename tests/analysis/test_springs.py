@@ -498,3 +498,15 @@ def test_bad_sizes_exit_2_in_one_line(
     assert len(stderr.strip().splitlines()) == 1 and "Traceback" not in stderr
     for word in words:
         assert word in stderr
+
+
+def test_a_sized_solve_samples_the_tolerances_it_is_asked_for() -> None:
+    """A spec whose spring part is sized forwards tolerance_samples and seed to its solve (they
+    were dropped: no sample came back)."""
+    from preloadcli.analysis.design import solve
+    from preloadcli.spec import load_spec
+
+    loaded = load_spec(SPECS / "wei-simaan-2010-path-torsion-spring.yaml")
+    assert loaded.spec.springs.size is not None
+    result = solve(loaded, certify=False, tolerance_samples=4, seed=1)
+    assert result.tolerance_sample is not None and result.tolerance_sample.robots == 4
