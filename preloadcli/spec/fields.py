@@ -29,6 +29,7 @@ from pydantic import (
 )
 from pydantic_core import ErrorDetails, InitErrorDetails, PydanticCustomError, PydanticKnownError
 
+from .docstrings import describe_fields
 from .text import describe
 from .units import (
     Angle,
@@ -477,9 +478,13 @@ OMITTED_WHEN_NONE = Field(default=None, exclude_if=is_none)
 class SpecModel(BaseModel):
     """Every section of a spec: unknown keys refused, frozen, no NaN or infinity."""
 
-    model_config = ConfigDict(
-        extra="forbid", frozen=True, allow_inf_nan=False, use_attribute_docstrings=True
-    )
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False, defer_build=True)
+
+    @classmethod
+    def __pydantic_init_subclass__(cls, **kwargs: Any) -> None:
+        """Attribute docstrings become the fields' descriptions (:mod:`.docstrings`)."""
+        super().__pydantic_init_subclass__(**kwargs)
+        describe_fields(cls)
 
     @model_validator(mode="wrap")
     @classmethod

@@ -18,6 +18,7 @@ from pydantic import (
 
 from preloadcli import __version__
 from preloadcli.spec import Spec
+from preloadcli.spec.docstrings import describe_fields
 
 #: Version of the report formats; bumped when a field is renamed, dropped or changes meaning.
 REPORT_SCHEMA_VERSION = 1
@@ -89,12 +90,19 @@ class ReportModel(BaseModel):
         extra="forbid",
         frozen=True,
         allow_inf_nan=False,
-        use_attribute_docstrings=True,
         json_schema_serialization_defaults_required=True,
         serialize_by_alias=True,
         validate_by_name=True,
         from_attributes=True,
+        defer_build=True,
     )
+
+    @classmethod
+    def __pydantic_init_subclass__(cls, **kwargs: Any) -> None:
+        """Attribute docstrings become the fields' descriptions (see
+        :mod:`preloadcli.spec.docstrings`)."""
+        super().__pydantic_init_subclass__(**kwargs)
+        describe_fields(cls)
 
 
 Model = TypeVar("Model", bound=ReportModel)
