@@ -642,7 +642,8 @@ def _count_points(points: _Candidates) -> np.ndarray:
             & valid[slot + 1]
             & (np.max(gap, axis=0) <= 1e-6 * (1.0 + np.abs(w[:, slot]).max(axis=0)))
         )
-    check = np.union1d(points.hard, np.flatnonzero(close))
+    close[points.hard] = True  # with the hard-case poses (np.union1d: numpy.ma's import)
+    check = np.flatnonzero(close)
     if check.size:
         count[check] = _count_distinct(w[:, :, check].transpose(2, 1, 0), valid[:, check].T)
     return count
