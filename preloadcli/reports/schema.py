@@ -5,7 +5,8 @@
 ``report-KIND.schema.json``), and :func:`field_tables` generates the "Report (JSON) fields"
 section of ``docs/interface.md`` from the same schemas, so that every field is documented once,
 by its docstring in :mod:`preloadcli.reports.models`. After a change to the models, regenerate
-all of them from the repository's root::
+all of them (and the models' bundled docstrings, :mod:`preloadcli.spec.docstrings`) from the
+repository's root::
 
     python -m preloadcli.reports.schema
 
@@ -225,10 +226,13 @@ def update_docs(text: str) -> str:
 
 
 def _regenerate(root: Path) -> None:
-    """Write every checked-in schema and the docs' field tables under the repository ``root``."""
+    """Write every checked-in schema, the docs' field tables and the models' bundled attribute
+    docstrings (:data:`preloadcli.spec.docstrings.BUNDLE`) under the repository ``root``."""
     from preloadcli.reports.output import write_atomic
+    from preloadcli.spec.docstrings import BUNDLE_FILE, bundle
 
     write_atomic(root / schema_file(), json.dumps(spec_schema(), indent=2) + "\n")
+    write_atomic(root / BUNDLE_FILE, json.dumps(bundle(), indent=1, sort_keys=True) + "\n")
     for kind in ReportKind:
         write_atomic(root / schema_file(kind), json.dumps(report_schema(kind), indent=2) + "\n")
     docs = root / "docs" / "interface.md"

@@ -5,8 +5,10 @@ descriptions as pydantic's ``use_attribute_docstrings`` made them, read once per
 from __future__ import annotations
 
 import importlib.util
+import json
 import sys
 import textwrap
+import zlib
 from pathlib import Path
 from typing import Any
 
@@ -16,7 +18,13 @@ from pydantic._internal._docs_extraction import extract_docstrings_from_cls
 
 import preloadcli.reports.models  # noqa: F401  (defines the report models)
 from preloadcli.reports.models.common import ReportModel
-from preloadcli.spec.docstrings import attribute_docstrings
+from preloadcli.spec.docstrings import (
+    BUNDLE,
+    attribute_docstrings,
+    bundle,
+    bundled_classes,
+    source_classes,
+)
 from preloadcli.spec.fields import SpecModel
 
 
@@ -145,3 +153,33 @@ def test_the_descriptions_are_those_of_pydantics_own_reader(tmp_path: Path) -> N
             ours.build(SpecModel)
     finally:
         del sys.modules["docstrings_ours"], sys.modules["docstrings_theirs"]
+
+
+def test_the_bundled_docstrings_are_those_of_the_sources() -> None:
+    """The bundle holds every module of the models, read as its source reads today (a module
+    edited since, its CRC-32 differing, is read again at run time: slower, never stale)."""
+    modules = sorted({model.__module__ for model in MODELS})
+    bundled = json.loads(BUNDLE.read_text(encoding="utf-8"))
+    assert sorted(bundled) == modules, "regenerate: python -m preloadcli.reports.schema"
+    today = bundle(modules)
+    for module in modules:
+        assert bundled[module]["classes"] == today[module]["classes"], (
+            f"{module}: the bundled docstrings are stale; regenerate: "
+            "python -m preloadcli.reports.schema"
+        )
+
+
+def test_a_source_unlike_the_bundled_one_is_read_again() -> None:
+    source = textwrap.dedent(
+        '''
+        class Section:
+            field: int = 0
+            """Its meaning."""
+        '''
+    ).encode()
+    read = {"Section": {"field": "Its meaning."}}
+    assert source_classes(source) == read
+    other = {"Section": {"field": "Another meaning."}}
+    assert bundled_classes(source, {"crc32": zlib.crc32(source), "classes": other}) == other
+    assert bundled_classes(source, {"crc32": zlib.crc32(source) ^ 1, "classes": other}) == read
+    assert bundled_classes(source, None) == read
