@@ -26,7 +26,10 @@ fresh interpreter so that its peak resident memory is its own:
 - the certified solve under manufacturing tolerances (issue 21: benchmarks/certifier.py
   ``--tolerances``): seconds, peak MB of the command's own process, boxes, boxes/s, against
   the targets; the energy of the certified design beside the corner-LP lower bound;
-- start-up time of ``preload --help`` and ``preload solve`` (best of several runs).
+- start-up time of ``preload --help`` (best of several runs) and ``preload solve`` of the
+  paper's path start to end: best wall and CPU seconds beside a bare interpreter, and the share
+  of each stage (libraries, spec and report models, the solve, the certifier, the report;
+  benchmarks/startup.py).
 """
 
 from __future__ import annotations
@@ -263,12 +266,6 @@ def startup(command: list[str], repeat: int) -> float:
         )
         best_seconds = min(best_seconds, time.perf_counter() - start)
     return best_seconds
-
-
-def preload_command() -> list[str]:
-    """The installed ``preload`` script next to this interpreter, else ``python -m``."""
-    script = Path(sys.executable).parent / "preload"
-    return [str(script)] if script.exists() else [sys.executable, "-m", "preloadcli"]
 
 
 COLUMNS = (
@@ -539,14 +536,28 @@ def main() -> None:
                 row["peak_mb"],
             )
         )
-    command = preload_command()
-    spec = str(ROOT / "specs" / "wei-simaan-2010-path.yaml")
+    import startup as solve_startup
+
     runs = 1 if args.quick else 5
-    for label, arguments in (
-        ("start-up: preload --help", ["--help"]),
-        ("start-up: preload solve path", ["solve", spec]),
-    ):
-        print(line(label, "", startup([*command, *arguments], runs), baseline=f"best of {runs}"))
+    help_seconds = startup([*solve_startup.preload_command(), "--help"], runs)
+    print(line("start-up: preload --help", "", help_seconds, baseline=f"best of {runs}"))
+    figures = solve_startup.measure(solve_startup.PATH_SPEC, None, runs)
+    print(
+        line(
+            "start-up: preload solve path",
+            "",
+            figures.wall[0],
+            figures.cpu[0],
+            "CPU s",
+            f"python -c pass, best of {runs} [s]",
+            figures.python_wall[0],
+            figures.wall[0] / figures.python_wall[0],
+            "<= 0.35 s",
+            figures.peak_mb,
+        )
+    )
+    for text in figures.lines()[1:]:  # medians and the stages (benchmarks/startup.py)
+        print(f"  solve start-up: {text}")
     print(
         f"machine: {os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f} at the end; "
         f"numba {'installed' if fast else 'not installed'}"

@@ -4,12 +4,13 @@ seconds as one JSON line.
 
 The stages replay :func:`preloadcli.cli.design.solve` step by step, the same calls in the same
 order, each import of a library or a layer timed where the command first meets it: the
-libraries (numpy, pydantic, typer, yaml), the command line (``preloadcli.cli``), the spec's
-models, loading the spec (the spec models' schemas are built at their first use), the report
-models (and the check of the outputs), the analysis's modules (and the conversion of its
-results to reports), the solve, the certifier (its
-own clock) and the report (converted, rendered and written; a text report as on a pipe). Only
-``os``, ``sys`` and ``time`` are imported before the first stage.
+libraries (numpy, pydantic and its first use, typer, yaml), the command line
+(``preloadcli.cli``), the spec's models, loading the spec (the spec models' schemas are built at
+their first use), the report models (and the check of the outputs), the analysis's modules (and
+the conversion of its results to reports), the solve, the certifier (the certification of the
+solved design, ``certify_design`` clocked) and the report (converted, rendered and written; a
+text report as on a pipe). Only ``os``, ``sys`` and ``time`` are imported before the first
+stage.
 """
 
 from __future__ import annotations
@@ -40,21 +41,22 @@ def stages(spec: str, output: str | None) -> dict[str, tuple[float, float]]:
     found: dict[str, tuple[float, float]] = {}
     clock = [time.perf_counter(), time.process_time()]
 
-    def done(name: str, certifier: float | None = None) -> None:
+    def done(name: str, inside: tuple[float, float] | None = None) -> None:
         wall, cpu = time.perf_counter() - clock[0], time.process_time() - clock[1]
-        if certifier is None:
+        if inside is None:
             found[name] = (wall, cpu)
-        else:  # the certifier's share of the solve, by its own clock
-            found[name] = (wall - certifier, cpu - certifier)
-            found["certifier"] = (certifier, certifier)
+        else:  # the certification's share of the solve
+            found[name] = (wall - inside[0], cpu - inside[1])
+            found["certifier"] = inside
         clock[:] = [time.perf_counter(), time.process_time()]
 
     import numpy  # noqa: F401
 
     done("numpy")
     import pydantic  # noqa: F401
-    from pydantic import BaseModel, TypeAdapter, create_model  # noqa: F401
+    from pydantic import BaseModel, Field, TypeAdapter, create_model  # noqa: F401
 
+    TypeAdapter(int).validate_python(1)  # pydantic's first use: its plugins looked up
     done("pydantic")
     import typer  # noqa: F401
 
@@ -84,9 +86,22 @@ def stages(spec: str, output: str | None) -> dict[str, tuple[float, float]]:
     from preloadcli.reports import convert
 
     done("analysis modules")
+    from preloadcli.analysis import design
+
+    certify_design, certifying = design.certify_design, [0.0, 0.0]
+
+    def timed(*args: object, **options: object) -> object:  # the certification, clocked
+        start = time.perf_counter(), time.process_time()
+        try:
+            return certify_design(*args, **options)  # type: ignore[arg-type]
+        finally:
+            certifying[0] += time.perf_counter() - start[0]
+            certifying[1] += time.process_time() - start[1]
+
+    design.certify_design = timed  # type: ignore[assignment]
     budget = render.budget(loaded, None, None, None)
     result = analysis.solve(loaded, certify=True, budget=budget)
-    done("solve", result.certification.certificate.seconds)
+    done("solve", (certifying[0], certifying[1]))
     report = convert.solve_report(result)
     shown = sys.stdout
     sys.stdout = open(os.devnull, "w", encoding="utf-8")  # not a terminal, as on a pipe

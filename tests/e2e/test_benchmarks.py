@@ -53,6 +53,8 @@ def test_benchmark_suite_prints_its_table() -> None:
         "certify circle (certified)",
         "certified solve circle",
         "start-up: preload --help",
+        "start-up: preload solve path",
+        "  solve start-up: certifier",
     ):
         assert any(line.startswith(label) for line in lines), label
     assert any("output writing" in line for line in lines)
@@ -84,3 +86,13 @@ def test_sweep_benchmark_prints_its_table() -> None:
     assert "results equal: True" in lines[0]
     assert lines[1].split()[:2] == ["executor", "seconds"]
     assert [line.split(",")[0] for line in lines[2:]] == ["local", "local"]
+
+
+def test_startup_benchmark_names_every_stage() -> None:
+    """``preload solve`` start to end and its stages, each with a share (issue 24)."""
+    out = _run("benchmarks/startup.py", "--runs", "1")
+    lines = out.splitlines()
+    assert lines[1].startswith("whole command, 1 runs: wall best ")
+    for stage in ("numpy", "pydantic", "spec models", "spec load", "solve", "certifier", "report"):
+        assert any(line.split("  ")[0] == stage and line.endswith("%") for line in lines), stage
+    assert lines[-1].startswith("machine: ")
