@@ -21,7 +21,7 @@ import functools
 import zipfile
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
-from typing import BinaryIO
+from typing import BinaryIO, NamedTuple
 
 import numpy as np
 import numpy.typing as npt
@@ -69,24 +69,45 @@ def _digit_table(width: int) -> np.ndarray:
     return packed
 
 
-_FOUR = _digit_table(4)
-_TWO = _digit_table(2)
-#: Word 0 of a number by its two leading digits 0..99: the lead digit, the point, the second
-#: digit (the sign goes in the low byte).
-_LEAD = ((_TWO & 0xFF) << 8) | np.uint32(46 << 16) | ((_TWO >> 8) << 24)
-#: Word 2 by the last three digits 0..999, with the "e".
-_TAIL = _digit_table(3) | np.uint32(101 << 24)
-#: Word 3 by the decimal exponent -99..99 (index + 99): its sign and two digits (the
-#: separator goes in the high byte).
-_EXPONENT = np.array(
-    [(45 if k < 0 else 43) | (int(_TWO[abs(k)]) << 8) for k in range(-99, 100)], dtype=np.uint32
-)
-#: floor(log10(2**(b - 1))) by binary exponent b = -1100 .. 1100 (index b + 1100): the decimal
-#: exponent of a number in [2**(b - 1), 2**b), or one less.
-_DECIMAL = np.floor((np.arange(-1100, 1101) - 1) * np.log10(2.0)).astype(np.intp)
-#: 10**k for k = -110 .. 110 (index k + 110), and the scale 10**(8 - k) of exponent k.
-_POWER = np.array([10.0**k for k in range(-110, 111)])
-_SCALE = _POWER[::-1] * 1e8
+class _Tables(NamedTuple):
+    """The lookup tables of :func:`format_rows`."""
+
+    four: np.ndarray
+    """The four digits 0000 .. 9999."""
+    lead: np.ndarray
+    """Word 0 of a number by its two leading digits 0..99: the lead digit, the point, the
+    second digit (the sign goes in the low byte)."""
+    tail: np.ndarray
+    """Word 2 by the last three digits 0..999, with the "e"."""
+    exponent: np.ndarray
+    """Word 3 by the decimal exponent -99..99 (index + 99): its sign and two digits (the
+    separator goes in the high byte)."""
+    decimal: np.ndarray
+    """floor(log10(2**(b - 1))) by binary exponent b = -1100 .. 1100 (index b + 1100): the
+    decimal exponent of a number in [2**(b - 1), 2**b), or one less."""
+    power: np.ndarray
+    """10**k for k = -110 .. 110 (index k + 110)."""
+    scale: np.ndarray
+    """The scale 10**(8 - k) of exponent k (index k + 110)."""
+
+
+@functools.cache
+def _tables() -> _Tables:
+    """The lookup tables, built at the first table written (about 10 ms: not at import)."""
+    two = _digit_table(2)
+    power = np.array([10.0**k for k in range(-110, 111)])
+    return _Tables(
+        four=_digit_table(4),
+        lead=((two & 0xFF) << 8) | np.uint32(46 << 16) | ((two >> 8) << 24),
+        tail=_digit_table(3) | np.uint32(101 << 24),
+        exponent=np.array(
+            [(45 if k < 0 else 43) | (int(two[abs(k)]) << 8) for k in range(-99, 100)],
+            dtype=np.uint32,
+        ),
+        decimal=np.floor((np.arange(-1100, 1101) - 1) * np.log10(2.0)).astype(np.intp),
+        power=power,
+        scale=power[::-1] * 1e8,
+    )
 
 
 @functools.lru_cache(maxsize=8)
@@ -137,17 +158,18 @@ def format_rows(block: npt.ArrayLike) -> bytes:
     safe[zero] = 1.0  # a harmless exponent, cleared below
     if not np.all(np.isfinite(safe)):
         return _python_rows(values)
+    tables = _tables()
     _, binary = np.frexp(safe)  # safe in [2**(binary - 1), 2**binary)
-    exponent = _DECIMAL[binary + 1100]  # floor(log10(safe)) or one less
+    exponent = tables.decimal[binary + 1100]  # floor(log10(safe)) or one less
     if exponent.min() < -98 or exponent.max() > 96:  # subnormal or a 3-digit exponent
         return _python_rows(values)
-    exponent += safe >= _POWER[exponent + 111]
-    scaled = safe * _SCALE[exponent + 110]
+    exponent += safe >= tables.power[exponent + 111]
+    scaled = safe * tables.scale[exponent + 110]
     mantissa = np.rint(scaled)
     for wrong, step in ((mantissa < 1e8, -1), (mantissa >= 1e9, 1)):
         if wrong.any():  # a power of ten rounded, or 999999999.5 rounded up
             exponent[wrong] += step
-            scaled[wrong] = safe[wrong] * _SCALE[exponent[wrong] + 110]
+            scaled[wrong] = safe[wrong] * tables.scale[exponent[wrong] + 110]
             mantissa[wrong] = np.rint(scaled[wrong])
     near_tie = np.abs(scaled - mantissa) > 0.5 - _TIE
     mantissa[zero] = 0.0
@@ -156,10 +178,11 @@ def format_rows(block: npt.ArrayLike) -> bytes:
     rest = mantissa - top * 1e7
     middle = np.floor(rest / 1e3)
     words = np.empty((flat.size, 4), dtype="<u4")
-    words[:, 0] = _LEAD[top.astype(np.intp)] | (np.signbit(flat) * np.uint32(13) + np.uint32(32))
-    words[:, 1] = _FOUR[middle.astype(np.intp)]
-    words[:, 2] = _TAIL[(rest - middle * 1e3).astype(np.intp)]
-    words[:, 3] = _EXPONENT[exponent + 99] | _separators(rows, columns)
+    sign = np.signbit(flat) * np.uint32(13) + np.uint32(32)
+    words[:, 0] = tables.lead[top.astype(np.intp)] | sign
+    words[:, 1] = tables.four[middle.astype(np.intp)]
+    words[:, 2] = tables.tail[(rest - middle * 1e3).astype(np.intp)]
+    words[:, 3] = tables.exponent[exponent + 99] | _separators(rows, columns)
     if near_tie.any():
         chars = words.view(np.uint8).reshape(flat.size, _WIDTH)
         for index in np.flatnonzero(near_tie):
