@@ -87,9 +87,9 @@ _READ: set[str] = set()
 
 
 def source_classes(source: bytes, path: str = "<source>") -> Classes:
-    """Every class of a module's source by its qualified name (``Outer.Inner``): its attribute
-    docstrings, or None where two classes share that name. Classes inside functions are left
-    out (their qualified names hold ``<locals>``)."""
+    """Every class of a module's source by its qualified name (``Outer.Inner``,
+    ``function.<locals>.Local``): its attribute docstrings, or None where two classes share that
+    name."""
     classes: Classes = {}
 
     def visit(statements: list[Any], prefix: str) -> None:
@@ -98,7 +98,9 @@ def source_classes(source: bytes, path: str = "<source>") -> Classes:
                 name = prefix + statement.name
                 classes[name] = None if name in classes else _documented(statement)
                 visit(statement.body, name + ".")
-            elif not isinstance(statement, ast.FunctionDef | ast.AsyncFunctionDef):
+            elif isinstance(statement, ast.FunctionDef | ast.AsyncFunctionDef):
+                visit(statement.body, f"{prefix}{statement.name}.<locals>.")
+            else:
                 for block in _BLOCKS:  # if, for, while, with, try: their statements
                     visit(getattr(statement, block, []), prefix)
 
@@ -160,12 +162,9 @@ def attribute_docstrings(cls: type) -> dict[str, str]:
     """The attribute docstrings of ``cls``'s own body, by attribute name.
 
     Empty for a class without source (a model made by :func:`pydantic.create_model`, whose
-    fields carry their descriptions). TypeError where the class is defined inside a function
-    or its module defines two classes of its qualified name (give its fields
-    ``Field(description=...)`` instead).
+    fields carry their descriptions). TypeError where its module defines two classes of its
+    qualified name (give its fields ``Field(description=...)`` instead).
     """
-    if "<locals>" in cls.__qualname__:
-        raise TypeError(f"{cls.__qualname__}: a documented model must be defined at module level")
     classes = _module_classes(cls.__module__)
     if cls.__qualname__ not in classes:
         return {}

@@ -66,6 +66,16 @@ def build(base: Any) -> Any:
     return Inner
 
 
+def twice(base: Any) -> Any:
+    class Twice(base):
+        x: int = 0
+
+    class Twice(base):  # noqa: F811
+        y: int = 0
+
+    return Twice
+
+
 class Section(BASE):
     """A section."""
 
@@ -149,8 +159,11 @@ def test_the_descriptions_are_those_of_pydantics_own_reader(tmp_path: Path) -> N
         assert ours.Section.Nested.model_fields["inner"].description == (
             "The nested class's field."
         )
-        with pytest.raises(TypeError, match="module level"):
-            ours.build(SpecModel)
+        inner, reference = ours.build(SpecModel), theirs.build(PydanticDocumented)
+        assert inner.model_fields["x"].description == "Inside a function."
+        assert inner.model_json_schema() == reference.model_json_schema()
+        with pytest.raises(TypeError, match="two classes named twice.<locals>.Twice"):
+            ours.twice(SpecModel)
     finally:
         del sys.modules["docstrings_ours"], sys.modules["docstrings_theirs"]
 
