@@ -103,8 +103,8 @@ def csv_path(
     budget_source : str
         Where the budget comes from, for the message.
     oriented : bool
-        Whether the robot's end effector has an orientation: without one (a point, as the
-        five-bar's) the file has no theta column, and the poses' theta is 0.
+        Whether the robot's end effector has an orientation: without one (a point) the theta
+        column is optional (every row 0 where given; without it the poses' theta is 0).
 
     Returns
     -------
