@@ -28,6 +28,7 @@ from typing import Any
 import numpy as np
 
 from preloadcli import tasks
+from preloadcli.core.architecture import planar_poses
 from preloadcli.core.pieces import CUBIC_DURATION, DIMENSIONS, Pieces, pose
 from preloadcli.core.polygon import even_odd_triangles, is_simple
 from preloadcli.core.robot import FloatArray
@@ -59,9 +60,7 @@ def continuum(task: Task, sampled: tasks.TaskPoses) -> list[Pieces]:
         return _workspace(task)
     path = task.path
     assert path is not None
-    poses = np.asarray(sampled.poses)
-    if poses.shape[1] == 2:  # a robot without orientation: the certifier's poses have theta 0
-        poses = np.hstack([poses, np.zeros((len(poses), 1))])
+    poses = planar_poses(np.asarray(sampled.poses))  # a point's poses: theta 0
     n = len(poses)
     if path.circle is not None:  # the whole circle, one box per step between samples
         c = path.circle

@@ -30,7 +30,7 @@ from preloadcli.analysis.model import (
 from preloadcli.analysis.motion import certified_motion, motion_efforts
 from preloadcli.analysis.springs import certified_limits, is_real
 from preloadcli.core import numeric
-from preloadcli.core.architecture import Robot
+from preloadcli.core.architecture import Robot, planar_poses
 from preloadcli.core.architectures import ARCHITECTURES
 from preloadcli.core.certifier import Certificate, Counterexample, UndecidedBox, certify
 from preloadcli.core.certifier_problem import Budget, Problem, Progress, Tolerances
@@ -146,7 +146,7 @@ def certification_problem(
     problem = Problem(
         robot=robot,
         tolerances=tolerances_of(spec),
-        home_pose=_planar(home_pose),
+        home_pose=planar_poses(home_pose),
         stiffness=np.asarray(spec.springs.stiffness, dtype=np.float64),
         wrench_set=wrench_set_of(spec),
         cases=np.asarray(spec.wrench.cases, dtype=np.float64).reshape(-1, robot.dof),
@@ -166,11 +166,6 @@ def certification_problem(
         at_samples = _leg_references(robot, task.poses, home_pose, model.psi - psi_home)
         references = [at_samples[continuum.piece_starts(pieces, task)] for pieces in problem.pieces]
     return _Setup(problem, references, task)
-
-
-def _planar(pose: FloatArray) -> FloatArray:
-    """A pose as the certifier takes it, ``[x, y, theta]`` (``theta = 0`` without one)."""
-    return pose if pose.shape[-1] == 3 else np.concatenate([pose, np.zeros(1)])
 
 
 def _leg_references(
@@ -614,7 +609,7 @@ def tolerance_costs(
     deltas = variables([np.zeros(1)] * count)
     robot, factors, errors = problem.tolerances.apply(problem.robot, deltas)
     home = problem.home_pose
-    x, y, theta = (np.array([float(v)]) for v in _planar(np.asarray(pose, dtype=np.float64)))
+    x, y, theta = (np.array([float(v)]) for v in planar_poses(np.asarray(pose, dtype=np.float64)))
     with np.errstate(all="ignore"):
         model = model_at(numeric, robot, x, y, theta)
         start = model_at(numeric, robot, float(home[0]), float(home[1]), float(home[2]))

@@ -489,6 +489,14 @@ def pose_coordinates(poses: FloatArray) -> tuple[FloatArray, FloatArray, FloatAr
     return poses[:, 0], poses[:, 1], theta
 
 
+def planar_poses(poses: FloatArray) -> FloatArray:
+    """Poses ``(..., dof)`` as ``[x, y, theta]`` ``(..., 3)``, ``theta = 0`` where a pose has no
+    orientation (the certifier's poses)."""
+    if poses.shape[-1] == 3:
+        return poses
+    return np.concatenate([poses, np.zeros((*poses.shape[:-1], 1))], axis=-1)
+
+
 def leg_states(xp: Any, robot: Robot, platform: Platform) -> tuple[LegState, ...]:
     """The legs' states at the platform joints."""
     arch = robot.architecture

@@ -172,9 +172,8 @@ def _csv_header(
         except ValueError as error:
             raise SpecError(f"{where}: {error}") from None
         order[column] = j
-    missing = [column for column in _CSV_COLUMNS if column not in order]
-    if not oriented:
-        missing = [column for column in missing if column != "theta"]
+    required = [column for column in _CSV_COLUMNS if oriented or column != "theta"]
+    missing = [column for column in required if column not in order]
     if missing:
         raise SpecError(
             f"{name}: line {line}: missing column {', '.join(missing)}; the header must "

@@ -25,13 +25,10 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any, ClassVar
-
-import numpy as np
+from typing import ClassVar
 
 from preloadcli.core.architecture import (
     BASE_TOLERANCE,
-    FloatArray,
     Leg,
     LegField,
     LegFunction,
@@ -109,15 +106,7 @@ class FiveBar(Rrr):
         "distal links meet at the end effector (a point, 2 DOF)."
     )
     model_name: ClassVar[str] = "FiveBar"
-
-    def reach_detail(self, leg: Any, joint: FloatArray) -> str:
-        """The end effector's distance from the leg's base joint against its links' reach."""
-        distance = float(np.hypot(joint[0] - leg.base_x, joint[1] - leg.base_y))
-        low, high = abs(leg.proximal - leg.distal), leg.proximal + leg.distal
-        return (
-            f"the end effector is {distance * 1e3:.3f} mm from its base joint; the links "
-            f"reach {low * 1e3:.3f} to {high * 1e3:.3f} mm"
-        )
+    reach_words: ClassVar[tuple[str, str]] = ("the end effector", "its base joint")
 
 
 #: The five-bar architecture.

@@ -212,12 +212,16 @@ class Rrr(Architecture):
         bx, by = cx - wx, cy - wy  # w = C - B
         return q, ((leg.base_x + 0.0 * cx, leg.base_y + 0.0 * cy, q), (bx, by, xp.arctan2(wy, wx)))
 
+    #: How :meth:`reach_detail` names the joint the distal link reaches, and the base joint.
+    reach_words: ClassVar[tuple[str, str]] = ("its platform joint", "the base joint")
+
     def reach_detail(self, leg: Any, joint: FloatArray) -> str:
-        """The platform joint's distance from the base joint against the links' reach."""
+        """The reached joint's distance from the base joint against the links' reach."""
         distance = float(np.hypot(joint[0] - leg.base_x, joint[1] - leg.base_y))
         low, high = abs(leg.proximal - leg.distal), leg.proximal + leg.distal
+        reached, base = self.reach_words
         return (
-            f"its platform joint is {distance * 1e3:.3f} mm from the base joint; the links "
+            f"{reached} is {distance * 1e3:.3f} mm from {base}; the links "
             f"reach {low * 1e3:.3f} to {high * 1e3:.3f} mm"
         )
 
