@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -26,6 +27,11 @@ from tests.architectures import five_bar as five_bar_fixtures
 
 ROOT = Path(__file__).resolve().parent.parent
 SPECS = ROOT / "specs"
+
+#: Text tables are rendered at the CLI's width off a terminal (``cli.render._columns``: $COLUMNS,
+#: else 120). Pinned, so that a report's wrapping does not depend on the runner: pytest-xdist's
+#: workers set COLUMNS=80.
+os.environ["COLUMNS"] = "120"
 
 #: Sec. 6.2 of the paper: base radius 100 mm, platform radius 30 mm, leg 50 mm.
 PAPER_ROBOT = symmetric_robot(base_radius=0.1, platform_radius=0.03, leg_length=0.05)
