@@ -1,0 +1,81 @@
+"""Benchmark: the whole test suite, as CI runs it (issue 24, item 3).
+
+Run:  python benchmarks/suite.py                 # python -m pytest, as .ci/run does
+      python benchmarks/suite.py -- -n0          # one process (pytest-xdist off)
+      python benchmarks/suite.py -- tests/core   # any pytest arguments after --
+
+Runs ``python -m pytest -q`` (the project's options: ``-n auto``, deselecting ``slow``) in a
+fresh process and prints its wall and CPU seconds (user + system of pytest and its workers),
+the peak resident memory of its largest process, the counts of its summary line (passed,
+skipped, ...) and the machine's load before and after (the suite's time is only comparable on
+an idle machine).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import re
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+#: The summary line's counts, e.g. "2011 passed, 1 skipped, 2 deselected, 1 xfailed in 884.69s".
+COUNT = re.compile(r"(\d+) (passed|failed|skipped|deselected|xfailed|xpassed|errors?|warnings?)")
+
+
+def run_suite(arguments: list[str]) -> dict[str, object]:
+    """Run pytest once; its figures (wall and CPU seconds, peak MB, counts, exit code)."""
+    load_before = os.getloadavg()[0]
+    start = time.perf_counter()
+    before = os.times()
+    done = subprocess.run(
+        [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", *arguments],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        check=False,
+    )
+    wall = time.perf_counter() - start
+    after = os.times()
+    cpu = (after.children_user - before.children_user) + (
+        after.children_system - before.children_system
+    )
+    import resource
+
+    peak = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024  # KiB on Linux
+    lines = done.stdout.strip().splitlines()
+    summary = lines[-1] if lines else ""
+    counts = {kind: int(n) for n, kind in COUNT.findall(summary)}
+    return {
+        "exit": done.returncode,
+        "seconds": wall,
+        "cpu_seconds": cpu,
+        "peak_mb": peak,
+        "counts": counts,
+        "summary": summary,
+        "load_before": load_before,
+        "load_after": os.getloadavg()[0],
+    }
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    parser.add_argument("pytest_args", nargs="*", help="after --: passed to pytest")
+    args = parser.parse_args()
+    figures = run_suite(args.pytest_args)
+    print(f"whole test suite: {figures['seconds']:.1f} s wall, {figures['cpu_seconds']:.1f} s CPU, "
+          f"peak {figures['peak_mb']:.0f} MB, exit {figures['exit']}")  # fmt: skip
+    print(f"summary: {figures['summary']}")
+    print(
+        f"machine: {os.cpu_count()} cores, load average {figures['load_before']:.2f} before, "
+        f"{figures['load_after']:.2f} after"
+    )
+
+
+if __name__ == "__main__":
+    main()
