@@ -29,7 +29,9 @@ fresh interpreter so that its peak resident memory is its own:
 - start-up time of ``preload --help`` (best of several runs) and ``preload solve`` of the
   paper's path start to end: best wall and CPU seconds beside a bare interpreter, and the share
   of each stage (libraries, spec and report models, the solve, the certifier, the report;
-  benchmarks/startup.py).
+  benchmarks/startup.py);
+- last, the whole test suite as CI runs it (benchmarks/suite.py; ``--no-suite`` skips it):
+  seconds, CPU seconds, the count of passed tests.
 """
 
 from __future__ import annotations
@@ -322,6 +324,9 @@ def main() -> None:
     parser.add_argument(
         "--quick", action="store_true", help="one run of each, no first-compilation figure"
     )
+    parser.add_argument(
+        "--no-suite", action="store_true", help="skip the last row, the whole test suite"
+    )
     parser.add_argument("--child", nargs=3, help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.child:
@@ -558,6 +563,26 @@ def main() -> None:
     )
     for text in figures.lines()[1:]:  # medians and the stages (benchmarks/startup.py)
         print(f"  solve start-up: {text}")
+    if not args.no_suite:  # last: the whole suite, as CI runs it (benchmarks/suite.py)
+        import suite
+
+        done = suite.run_suite([])
+        counts = done["counts"]
+        print(
+            line(
+                "whole test suite",
+                counts.get("passed", 0),
+                done["seconds"],
+                done["cpu_seconds"],
+                "CPU s",
+                f"{counts.get('failed', 0)} failed, exit {done['exit']}, load "
+                f"{done['load_before']:.1f}",
+                None,
+                None,
+                "<= 120 s",
+                done["peak_mb"],
+            )
+        )
     print(
         f"machine: {os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f} at the end; "
         f"numba {'installed' if fast else 'not installed'}"

@@ -40,6 +40,7 @@ def test_benchmark_suite_prints_its_table() -> None:
         "--certify",
         "circle",
         "--tolerances",
+        "--no-suite",
     )
     lines = out.splitlines()
     assert lines[0].split()[:4] == ["figure", "N", "seconds", "value"]
@@ -95,4 +96,13 @@ def test_startup_benchmark_names_every_stage() -> None:
     assert lines[1].startswith("whole command, 1 runs: wall best ")
     for stage in ("numpy", "pydantic", "spec models", "spec load", "solve", "certifier", "report"):
         assert any(line.split("  ")[0] == stage and line.endswith("%") for line in lines), stage
+    assert lines[-1].startswith("machine: ")
+
+
+def test_suite_benchmark_reports_the_counts_of_its_run() -> None:
+    """benchmarks/suite.py on one small test file (the whole suite is benchmarks/run.py's row)."""
+    out = _run("benchmarks/suite.py", "--", "-n0", "tests/test_sizes.py")
+    lines = out.splitlines()
+    assert lines[0].startswith("whole test suite: ") and lines[0].endswith("exit 0"), lines
+    assert lines[1].startswith("summary: ") and " passed" in lines[1], lines
     assert lines[-1].startswith("machine: ")

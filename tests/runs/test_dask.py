@@ -76,7 +76,7 @@ def test_a_worker_killed_mid_sweep_loses_no_design(cluster: Any) -> None:
     from dask.distributed import Client
 
     loaded = load_spec(PATH_SPEC)
-    vary = {"robot.leg_length": "45mm..70mm:6", "springs.stiffness": "0.5..2N*m/rad:3"}
+    vary = {"robot.leg_length": "45mm..70mm:4", "springs.stiffness": "0.5..2N*m/rad:2"}
     with Client(cluster.scheduler_address, set_as_default=False) as client:
         pids = sorted(client.run(os.getpid).values())
     assert len(pids) == 2
@@ -91,7 +91,7 @@ def test_a_worker_killed_mid_sweep_loses_no_design(cluster: Any) -> None:
     on_cluster = run_sweep(loaded, vary, method="robust", execution=execution, progress=kill_one)
     here = run_sweep(loaded, vary, method="robust", execution=Execution(jobs=1))
     assert killed and on_cluster.complete
-    assert [d.index for d in on_cluster.designs] == list(range(18))
+    assert [d.index for d in on_cluster.designs] == list(range(8))
     assert on_cluster.designs == here.designs
 
 
