@@ -12,14 +12,17 @@ widths (the one to split).
 from __future__ import annotations
 
 import dataclasses
+import sys
+import time
 from typing import Any
 
 import numpy as np
 
-from preloadcli.core import jets, numeric
+from preloadcli.core import intervals, jets, numeric
 from preloadcli.core.architecture import ActuatorMaps, Robot
 from preloadcli.core.boxes import Boxes
 from preloadcli.core.certifier_problem import Problem
+from preloadcli.core.certifier_settings import SETTINGS
 from preloadcli.core.dual import Dual, narrowed, widened
 from preloadcli.core.dynamics import worst_loads
 from preloadcli.core.effort import aligned_legs, angle_changes, effort_terms, model_at
@@ -225,7 +228,43 @@ def _flatten(values: dict[str, list[Any]]) -> tuple[list[Any], dict[str, slice]]
 def enclose(
     problem: Problem, boxes: Boxes, assembly: FloatArray, design: bool = False
 ) -> tuple[CentredForm, dict[str, slice]]:
-    """Centred-form enclosures of the box quantities (:func:`quantities`) over ``boxes``."""
+    """Centred-form enclosures of the box quantities (:func:`quantities`) over ``boxes``.
+
+    Once the enclosures of this process have taken :data:`SETTINGS.compile_after` seconds (at
+    once if numba is already loaded, or ``PRELOADCLI_INTERVALS=compiled``), the interval layer's
+    compiled operations are engaged (:func:`preloadcli.core.intervals.accelerate`): their results
+    are bit-identical, and loading them costs about half a second.
+    """
+    if intervals.implementation() == "numpy":
+        _engage_compiled()
+    started = time.perf_counter()
+    try:
+        return _enclose(problem, boxes, assembly, design)
+    finally:
+        _ENGAGE.seconds += time.perf_counter() - started
+
+
+@dataclasses.dataclass
+class _Engagement:
+    """The seconds the enclosures of this process have taken so far."""
+
+    seconds: float = 0.0
+
+
+_ENGAGE = _Engagement()
+
+
+def _engage_compiled() -> None:
+    setting = intervals.implementation_setting()
+    if setting == "numpy":
+        return
+    if setting == "compiled" or "numba" in sys.modules or _ENGAGE.seconds >= SETTINGS.compile_after:
+        intervals.accelerate()
+
+
+def _enclose(
+    problem: Problem, boxes: Boxes, assembly: FloatArray, design: bool
+) -> tuple[CentredForm, dict[str, slice]]:
     pieces = problem.pieces[boxes.group]
     rows = pieces.table[boxes.piece]
     layout: dict[str, slice] = {}

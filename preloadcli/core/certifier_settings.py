@@ -118,6 +118,10 @@ class CertifierSettings:
     fallback_inset : float
         The row solver's fallback aims this many times the feasibility tolerance inside every
         row, so that its point still meets them after SLSQP's polish.
+    compile_after : float
+        Seconds of interval enclosures in a process after which the interval layer's compiled
+        operations are loaded (numba's import and its cache take about half a second; they
+        run the enclosures about 3-5 times faster, with bit-identical results).
     polish_ftol, polish_iterations : float, int
         SLSQP's tolerance and iteration cap in the fallback's polish (a 3-variable problem:
         both are cheap).
@@ -165,6 +169,7 @@ class CertifierSettings:
     fallback_inset: float = 10.0
     polish_ftol: float = 1e-15
     polish_iterations: int = 500
+    compile_after: float = 0.5
 
 
 #: The settings every certification runs with.

@@ -239,16 +239,48 @@ def compile_pure(
 _COMPILED: dict[tuple[Any, ...], Any] = {}
 
 
-def _compile(
+def compile_ufunc(
     function: Callable[..., Any],
-    bindings: dict[str, Any],
-    suffix: str,
-    parallel: bool,
-    cache: bool,
-    fastmath: frozenset[str],
+    signature: str,
+    bindings: Mapping[str, Any] | None = None,
+    *,
+    suffix: str = "",
+    cache: bool = False,
 ) -> Any:
-    import numba
+    """A numpy ufunc compiled from a pure scalar function (numba's ``vectorize``).
 
+    Parameters
+    ----------
+    function : callable
+        A module-level function of scalars returning a scalar. The plain functions of this
+        package it calls are compiled and bound as by :func:`compile_pure` (no fast-math:
+        IEEE arithmetic, no fused multiply-adds).
+    signature : str
+        numba's type signature, e.g. ``"c16(f8, f8)"``: numpy broadcasts the operands and
+        allocates the result, and one compiled loop computes it.
+    bindings, suffix, cache : as for :func:`compile_pure`.
+
+    Returns
+    -------
+    numpy.ufunc
+        The ufunc itself (not numba's wrapper around it, which costs microseconds a call).
+    """
+    bound = dict(bindings or {})
+    names = tuple((name, id(value)) for name, value in sorted(bound.items()))
+    key = (function, names, suffix, signature, cache)
+    if key not in _COMPILED:
+        import numba
+
+        copy = _bound_copy(function, bound, suffix, frozenset())
+        made = numba.vectorize([signature], cache=cache, nopython=True)(copy)
+        _COMPILED[key] = getattr(made, "ufunc", made)
+    return _COMPILED[key]
+
+
+def _bound_copy(
+    function: Callable[..., Any], bindings: dict[str, Any], suffix: str, fastmath: frozenset[str]
+) -> types.FunctionType:
+    """A copy of ``function`` whose globals are its bindings and its called functions compiled."""
     if not isinstance(function, types.FunctionType):
         raise TypeError(f"compile_pure needs a plain Python function, got {function!r}")
     scope = dict(function.__globals__)
@@ -264,6 +296,20 @@ def _compile(
     copy.__qualname__ = function.__qualname__ + suffix
     copy.__module__ = function.__module__
     copy.__doc__ = function.__doc__
+    return copy
+
+
+def _compile(
+    function: Callable[..., Any],
+    bindings: dict[str, Any],
+    suffix: str,
+    parallel: bool,
+    cache: bool,
+    fastmath: frozenset[str],
+) -> Any:
+    import numba
+
+    copy = _bound_copy(function, bindings, suffix, fastmath)
     return numba.njit(
         copy,
         error_model="numpy",

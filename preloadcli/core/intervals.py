@@ -34,6 +34,7 @@ is the namespace to pass as ``xp`` to model code.
 
 from __future__ import annotations
 
+import os
 from collections.abc import Callable, Sequence
 from typing import Any, NoReturn, TypeAlias
 
@@ -63,6 +64,83 @@ _PI_LO = float(np.pi)  # the double nearest pi lies below pi
 _PI_HI = float(np.nextafter(np.pi, np.inf))
 
 
+#: The environment variable that chooses the implementation of the elementary operations
+#: (:func:`use`): ``numpy``, ``compiled`` or ``auto`` (the default).
+IMPLEMENTATION_VARIABLE = "PRELOADCLI_INTERVALS"
+IMPLEMENTATIONS = ("auto", "numpy", "compiled")
+#: The compiled operations (:mod:`preloadcli.core.compiled_intervals`) once engaged, else None.
+_FAST: Any = None
+#: The implementation :func:`use` chose (None: the environment's).
+_CHOSEN: str | None = None
+
+
+def implementation_setting() -> str:
+    """The chosen implementation: :func:`use`'s, else the environment variable's, else auto.
+
+    Raises
+    ------
+    ValueError
+        If ``PRELOADCLI_INTERVALS`` is set to anything else than one of :data:`IMPLEMENTATIONS`.
+    """
+    if _CHOSEN is not None:
+        return _CHOSEN
+    setting = os.environ.get(IMPLEMENTATION_VARIABLE, "auto").strip().lower() or "auto"
+    if setting not in IMPLEMENTATIONS:
+        raise ValueError(
+            f"{IMPLEMENTATION_VARIABLE}={setting!r}: expected one of {', '.join(IMPLEMENTATIONS)}"
+        )
+    return setting
+
+
+def implementation() -> str:
+    """Which implementation runs the elementary operations now: ``compiled`` or ``numpy``."""
+    return "numpy" if _FAST is None else "compiled"
+
+
+def use(setting: str | None) -> None:
+    """Choose the implementation of ``+ - * /``, :func:`square` and :func:`sqrt` on Intervals.
+
+    Parameters
+    ----------
+    setting : {"auto", "numpy", "compiled"} or None
+        ``numpy``: the numpy code of this module (the reference). ``compiled``: one compiled
+        pass per operation (:mod:`preloadcli.core.compiled_intervals`), loaded now. ``auto``:
+        numpy until a caller that runs long enough calls :func:`accelerate` (the certifier
+        does), then compiled where it is supported. None: back to the environment variable
+        ``PRELOADCLI_INTERVALS`` (default ``auto``). The results are bit-identical either way.
+
+    Raises
+    ------
+    ValueError
+        If ``setting`` is not one of :data:`IMPLEMENTATIONS` or None.
+    RuntimeError
+        If ``compiled`` is asked for where numba is not installed or the platform is not x86-64.
+    """
+    global _CHOSEN, _FAST
+    if setting is not None and setting not in IMPLEMENTATIONS:
+        raise ValueError(f"interval implementation {setting!r}: expected one of {IMPLEMENTATIONS}")
+    _CHOSEN = setting
+    _FAST = None
+    if implementation_setting() == "compiled":
+        accelerate()
+
+
+def accelerate() -> bool:
+    """Engage the compiled operations unless the setting is ``numpy`` (:func:`use`).
+
+    Loading them imports numba (about half a second), so a caller engages them when the work
+    ahead pays for it. Returns whether they run (False where they are not supported, under
+    ``auto``; ``compiled`` there raises RuntimeError).
+    """
+    global _FAST
+    if _FAST is None and implementation_setting() != "numpy":
+        from preloadcli.core import compiled_intervals
+
+        if implementation_setting() == "compiled" or compiled_intervals.supported():
+            _FAST = compiled_intervals.load()
+    return _FAST is not None
+
+
 def _down(x: FloatArray, ulps: int = BASIC_ULPS) -> FloatArray:
     """A float at least ``ulps`` ulps below each element of ``x`` (``-inf`` stays)."""
     step = np.abs(x)
@@ -89,6 +167,11 @@ def _up(x: FloatArray, ulps: int = BASIC_ULPS) -> FloatArray:
     if np.isnan(high).any():
         high = np.where(x == -np.inf, -_MAX, high)
     return high
+
+
+def _pair(both: Any) -> Interval:
+    """An Interval from a compiled operation's result: ``lo + 1j hi`` (views, not copies)."""
+    return _make(both.real, both.imag)
 
 
 def _frozen(values: Any) -> FloatArray:
@@ -407,6 +490,10 @@ class Interval:
         value = exact_operand(other)
         if value is None:
             return NotImplemented
+        if _FAST is not None:
+            if isinstance(value, Interval):
+                return _pair(_FAST.add(self.lo, self.hi, value.lo, value.hi))
+            return _pair(_FAST.add(self.lo, self.hi, value, value))
         with np.errstate(all="ignore"):
             if isinstance(value, Interval):
                 return _make(_down(self.lo + value.lo), _up(self.hi + value.hi))
@@ -418,6 +505,10 @@ class Interval:
         value = exact_operand(other)
         if value is None:
             return NotImplemented
+        if _FAST is not None:
+            if isinstance(value, Interval):
+                return _pair(_FAST.sub(self.lo, self.hi, value.lo, value.hi))
+            return _pair(_FAST.sub(self.lo, self.hi, value, value))
         with np.errstate(all="ignore"):
             if isinstance(value, Interval):
                 return _make(_down(self.lo - value.hi), _up(self.hi - value.lo))
@@ -429,6 +520,8 @@ class Interval:
             return NotImplemented
         if isinstance(value, Interval):
             return value - self
+        if _FAST is not None:
+            return _pair(_FAST.sub(value, value, self.lo, self.hi))
         with np.errstate(all="ignore"):
             return _make(_down(value - self.hi), _up(value - self.lo))
 
@@ -440,6 +533,10 @@ class Interval:
             value = value.lo
         elif isinstance(value, Interval) and self.lo is self.hi:
             return value * self.lo
+        if _FAST is not None:
+            if isinstance(value, Interval):
+                return _pair(_FAST.mul(self.lo, self.hi, value.lo, value.hi))
+            return _pair(_FAST.mul(self.lo, self.hi, value, value))
         with np.errstate(all="ignore"):
             if isinstance(value, Interval):
                 p1, p2 = self.lo * value.lo, self.lo * value.hi
@@ -457,6 +554,10 @@ class Interval:
         value = exact_operand(other)
         if value is None:
             return NotImplemented
+        if _FAST is not None:
+            if isinstance(value, Interval):
+                return _pair(_FAST.div(self.lo, self.hi, value.lo, value.hi))
+            return _pair(_FAST.div(self.lo, self.hi, value, value))
         with np.errstate(all="ignore"):
             if isinstance(value, Interval):
                 q1, q2 = self.lo / value.lo, self.lo / value.hi
@@ -475,6 +576,8 @@ class Interval:
             return NotImplemented
         if isinstance(value, Interval):
             return value / self
+        if _FAST is not None:
+            return _pair(_FAST.div(value, value, self.lo, self.hi))
         with np.errstate(all="ignore"):
             q1, q2 = value / self.lo, value / self.hi
             lo, hi = np.fmin(q1, q2), np.fmax(q1, q2)
@@ -548,6 +651,8 @@ def square(x: Interval | Real) -> Interval | Any:
     """``x**2``, tight: ``[mig**2, mag**2]`` (0 at the bottom when ``x`` contains 0)."""
     if not isinstance(x, Interval):
         return np.square(x)
+    if _FAST is not None:
+        return _pair(_FAST.square(x.lo, x.hi))
     with np.errstate(all="ignore"):
         small, large = x.mig, x.mag
         return _make(np.maximum(_down(small * small), 0.0), _up(large * large))
@@ -561,6 +666,8 @@ def sqrt(x: Interval | Real) -> Interval | Any:
     """
     if not isinstance(x, Interval):
         return np.sqrt(x)
+    if _FAST is not None:
+        return _pair(_FAST.sqrt(x.lo, x.hi))
     with np.errstate(all="ignore"):
         lo = np.maximum(_down(np.sqrt(np.maximum(x.lo, 0.0)), SQRT_ULPS), 0.0)
         hi = _up(np.sqrt(x.hi), SQRT_ULPS)

@@ -1,0 +1,216 @@
+"""The interval layer's elementary operations compiled (numba, the optional extra ``[fast]``).
+
+:class:`~preloadcli.core.intervals.Interval` spends its time on per-call overhead, not on
+arithmetic: the certifier's generations are small (tens of boxes), and each numpy operation is
+a dozen passes (four products, their extremes, the outward rounding's four in-place passes,
+NaN checks, an ``np.errstate``). Here each operation is one compiled ufunc: numpy broadcasts
+the operands, and one loop computes both ends of each result, returned as one complex array
+``lo + 1j hi`` whose ``.real`` and ``.imag`` views are the new Interval's ends.
+
+The kernels are the numpy layer's formulas, operation for operation, so that their results are
+bit-identical to it (``tests/core/test_compiled_intervals.py`` checks it on edge cases):
+
+- the same outward rounding ``x -/+ (|x| + 2**-1022) * (k 2**-52)`` with the same ``k``
+  (:data:`~preloadcli.core.intervals.BASIC_ULPS`, :data:`~preloadcli.core.intervals.SQRT_ULPS`),
+  ``+inf`` rounded down to the largest float and ``-inf`` up to its negative;
+- the same candidate ends in the same order, their extremes ignoring NaN (numpy's ``fmin``,
+  ``fmax``; which zero such a tie returns does not matter: the outward rounding of ``+0`` and
+  ``-0`` is the same), NaN propagated where numpy's ``maximum`` propagates it;
+- a product that is NaN only because 0 met an infinity is 0; a division by an interval that
+  contains 0 is the entire line.
+
+``+ - * /`` and ``sqrt`` are correctly rounded by IEEE 754 in numpy and in LLVM alike, and the
+kernels are compiled without fast-math (no fused multiply-adds, no reassociation), so every
+intermediate is the same double. sin, cos, arctan and arctan2 stay numpy's (the C library's
+results may differ from numpy's), and so do the sums (numpy's pairwise order).
+
+numpy checks the floating-point status after every ufunc and warns on an overflow, an invalid
+operation (``inf - inf``) or a division by zero, which interval ends meet routinely: the numpy
+layer silences them with ``np.errstate``, which costs more than a compiled operation; the
+operations here set numpy's error state to ignore for the call through its context variable
+(:func:`_quietly`), a tenth of the cost, and ``np.errstate`` where that numpy internal is absent.
+
+Loaded by :func:`load`, from numba's on-disk cache after the first time; numba is imported
+only then.
+"""
+
+from __future__ import annotations
+
+import importlib
+import math
+import types
+from collections.abc import Callable
+from functools import cache as memoised
+from typing import Any
+
+import numpy as np
+
+from preloadcli.core import compiled
+
+_EPS = 2.0**-52
+_TINY = 2.0**-1022
+_MAX = float(np.finfo(np.float64).max)
+#: ``k 2**-52`` of the outward rounding after ``+ - * /`` (k = 1) and after ``sqrt`` (k = 2),
+#: as :mod:`preloadcli.core.intervals` computes it (``ulps * _EPS``).
+_BASIC = 1 * _EPS
+_SQRT = 2 * _EPS
+
+
+def supported() -> bool:
+    """Whether the compiled operations can run here (numba installed: the ``[fast]`` extra)."""
+    return compiled.available()
+
+
+def _down(x: float, step: float) -> float:
+    """``x - (|x| + 2**-1022) * step`` (``intervals._down``); ``+inf`` becomes the largest float."""
+    return _MAX if x == math.inf else x - (abs(x) + _TINY) * step
+
+
+def _up(x: float, step: float) -> float:
+    """``x + (|x| + 2**-1022) * step`` (``intervals._up``); ``-inf`` becomes the smallest float."""
+    return -_MAX if x == -math.inf else x + (abs(x) + _TINY) * step
+
+
+def _fmin(a: float, b: float) -> float:
+    """numpy's ``fmin``: the smaller, ignoring a NaN (``b`` if ``a`` is NaN, ``a`` if ``b``)."""
+    return a if a <= b or b != b else b
+
+
+def _fmax(a: float, b: float) -> float:
+    """numpy's ``fmax``: the larger, ignoring a NaN."""
+    return a if a >= b or b != b else b
+
+
+def _maximum(a: float, b: float) -> float:
+    """numpy's ``maximum``: the larger, NaN if either is (``a >= b or isnan(a) ? a : b``)."""
+    return a if a >= b or a != a else b
+
+
+for _helper in (_down, _up, _fmin, _fmax, _maximum):
+    compiled.inlined(_helper)
+
+
+def add_kernel(alo: float, ahi: float, blo: float, bhi: float) -> complex:
+    """``[alo, ahi] + [blo, bhi]`` (``Interval.__add__``; a number ``v`` is ``[v, v]``)."""
+    low = alo + blo
+    high = ahi + bhi
+    return complex(_down(low, _BASIC), _up(high, _BASIC))
+
+
+def sub_kernel(alo: float, ahi: float, blo: float, bhi: float) -> complex:
+    """``[alo, ahi] - [blo, bhi]`` (``Interval.__sub__``, ``__rsub__``)."""
+    low = alo - bhi
+    high = ahi - blo
+    return complex(_down(low, _BASIC), _up(high, _BASIC))
+
+
+def mul_kernel(alo: float, ahi: float, blo: float, bhi: float) -> complex:
+    """``[alo, ahi] * [blo, bhi]`` (``Interval.__mul__``): the extremes of the four products
+    (of two for a number ``[v, v]``: the same ones twice), 0 where only ``0 * inf`` is NaN."""
+    p1 = alo * blo
+    p2 = alo * bhi
+    p3 = ahi * blo
+    p4 = ahi * bhi
+    low = _fmin(_fmin(_fmin(p1, p2), p3), p4)
+    high = _fmax(_fmax(_fmax(p1, p2), p3), p4)
+    defined = alo == alo and blo == blo  # neither empty (intervals._fix_zero_products)
+    low = 0.0 if low != low and defined else low
+    high = 0.0 if high != high and defined else high
+    return complex(_down(low, _BASIC), _up(high, _BASIC))
+
+
+def div_kernel(alo: float, ahi: float, blo: float, bhi: float) -> complex:
+    """``[alo, ahi] / [blo, bhi]`` (``Interval.__truediv__``, ``__rtruediv__``): the extremes
+    of the four quotients; the entire line where ``[blo, bhi]`` contains 0."""
+    q1 = alo / blo
+    q2 = alo / bhi
+    q3 = ahi / blo
+    q4 = ahi / bhi
+    low = _down(_fmin(_fmin(_fmin(q1, q2), q3), q4), _BASIC)
+    high = _up(_fmax(_fmax(_fmax(q1, q2), q3), q4), _BASIC)
+    zero = blo <= 0.0 and bhi >= 0.0
+    return complex(-math.inf if zero else low, math.inf if zero else high)
+
+
+def square_kernel(xlo: float, xhi: float) -> complex:
+    """``x**2`` (``intervals.square``): ``[mig**2, mag**2]``."""
+    small = _maximum(_maximum(xlo, -xhi), 0.0)
+    large = _maximum(-xlo, xhi)
+    low = small * small
+    high = large * large
+    return complex(_maximum(_down(low, _BASIC), 0.0), _up(high, _BASIC))
+
+
+def sqrt_kernel(xlo: float, xhi: float) -> complex:
+    """``sqrt`` of the part ``>= 0`` (``intervals.sqrt``); empty where ``xhi < 0``."""
+    root_lo = np.sqrt(_maximum(xlo, 0.0))
+    root_hi = np.sqrt(xhi)
+    high = _up(root_hi, _SQRT)
+    low = _maximum(_down(root_lo, _SQRT), 0.0)
+    return complex(math.nan if high != high else low, high)
+
+
+_KERNELS: dict[str, Callable[..., complex]] = {
+    "add": add_kernel,
+    "sub": sub_kernel,
+    "mul": mul_kernel,
+    "div": div_kernel,
+    "square": square_kernel,
+    "sqrt": sqrt_kernel,
+}
+_SIGNATURES = {4: "c16(f8, f8, f8, f8)", 2: "c16(f8, f8)"}
+
+
+def _quietly(ufunc: Any) -> Callable[..., Any]:
+    """``ufunc`` called with numpy's floating-point errors ignored (as ``np.errstate``)."""
+    try:
+        config = importlib.import_module("numpy._core._ufunc_config")
+    except ImportError:  # numpy 1
+        config = None
+    state = getattr(config, "_extobj_contextvar", None)
+    if state is None:  # another numpy: its public context manager
+
+        def guarded(*args: Any) -> Any:
+            with np.errstate(all="ignore"):
+                return ufunc(*args)
+
+        return guarded
+    with np.errstate(all="ignore"):
+        ignore = state.get()
+    enter, leave = state.set, state.reset
+
+    def quiet(*args: Any) -> Any:
+        token = enter(ignore)
+        try:
+            return ufunc(*args)
+        finally:
+            leave(token)
+
+    return quiet
+
+
+@memoised
+def load() -> types.SimpleNamespace:
+    """The compiled operations (compiled once, then loaded from numba's on-disk cache).
+
+    Returns
+    -------
+    types.SimpleNamespace
+        ``add, sub, mul, div (alo, ahi, blo, bhi)`` and ``square, sqrt (xlo, xhi)``, each
+        returning the complex array ``lo + 1j hi`` (a number ``v`` is passed as ``v, v``).
+
+    Raises
+    ------
+    RuntimeError
+        Where numba is not installed (:func:`supported`).
+    """
+    if not supported():
+        raise RuntimeError("the compiled interval operations need numba (the [fast] extra)")
+    operations = {}
+    for name, kernel in _KERNELS.items():
+        signature = _SIGNATURES[kernel.__code__.co_argcount]
+        # numba's cache checks only this file's time stamp: the digest names the helpers' code
+        suffix = "_" + compiled.fingerprint(kernel)
+        ufunc = compiled.compile_ufunc(kernel, signature, suffix=suffix, cache=True)
+        operations[name] = _quietly(ufunc)
+    return types.SimpleNamespace(**operations)
