@@ -14,7 +14,7 @@ negative x axis for arctan2):
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 
 import numpy as np
 import pytest
@@ -29,6 +29,16 @@ EXCESS_ULPS = {"basic": 4, "sqrt": 8, "power": 16, "transcendental": 32}
 
 
 pytestmark = pytest.mark.usefixtures("arb_precision")
+
+
+@pytest.fixture(params=["numpy", "compiled"], autouse=True)
+def implementation(request: pytest.FixtureRequest) -> Iterator[str]:
+    """Every test with the numpy layer and with the compiled operations (where numba is)."""
+    if request.param == "compiled":
+        pytest.importorskip("numba")
+    iv.use(request.param)
+    yield request.param
+    iv.use(None)
 
 
 def exact(x: float) -> arb:
