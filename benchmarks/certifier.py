@@ -2,6 +2,11 @@
 
 Run:  python benchmarks/certifier.py                 # all three cases
       python benchmarks/certifier.py --cases circle   # one
+      python benchmarks/certifier.py --intervals compiled   # one interval layer only
+
+Each case is measured with the numpy interval layer (the baseline) and then with its compiled
+operations (issue 24, :mod:`preloadcli.core.compiled_intervals`), in the same process; the
+compiled row gives its speed-up over the baseline (the certification, the certified solve).
 
 Cases (targets of issue 12 on this 2-core machine):
 
@@ -50,6 +55,7 @@ import yaml
 
 from preloadcli.analysis import solve
 from preloadcli.analysis.certification import certify_design
+from preloadcli.core import intervals
 from preloadcli.spec import spec_from_dict
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -72,8 +78,14 @@ def case_spec(case: str) -> dict[str, Any]:
     return data
 
 
-def measure(case: str) -> dict[str, float]:
-    """Certify the case's design, then run its certified solve: figures of both."""
+def measure(case: str, layer: str | None = None) -> dict[str, float]:
+    """Certify the case's design, then run its certified solve: figures of both.
+
+    ``layer`` forces the interval layer's implementation (``numpy`` or ``compiled``,
+    :func:`preloadcli.core.intervals.use`) from the start; None leaves it to
+    ``PRELOADCLI_INTERVALS`` (default ``auto``: compiled once the enclosures took 0.5 s).
+    """
+    intervals.use(layer)
     loaded = spec_from_dict(case_spec(case), base_dir=ROOT / "specs")
     if case == "circle":
         preloads = TABLE_2
@@ -91,6 +103,7 @@ def measure(case: str) -> dict[str, float]:
     solve_seconds = time.perf_counter() - start
     solved_certificate = None if solved.certification is None else solved.certification.certificate
     return {
+        "intervals": intervals.implementation(),  # type: ignore[dict-item]
         "status": certificate.status,  # type: ignore[dict-item]
         "boxes": certificate.boxes,
         "seconds": wall,
@@ -306,21 +319,30 @@ def measure_tolerances(case: str) -> dict[str, Any]:
         return out
 
 
-def row(case: str, figures: dict[str, Any]) -> str:
-    """One line of the table."""
+def row(case: str, figures: dict[str, Any], baseline: dict[str, Any] | None = None) -> str:
+    """One line of the table; with ``baseline`` (the numpy layer's figures of the same case),
+    the speed-ups of the certification and of the certified solve over it."""
     rate = figures["boxes"] / figures["certifier_seconds"] if figures["certifier_seconds"] else 0
     share = figures["enclosure_seconds"] / figures["certifier_seconds"]
-    return (
-        f"{case:<10}{figures['status']:>11}{figures['boxes']:>9}{figures['seconds']:>9.2f}"
-        f"{TARGETS[case]:>8.0f}{rate:>10.0f}{100 * share:>8.0f}%"
+    text = (
+        f"{case:<10}{figures.get('intervals', ''):>9}{figures['status']:>11}{figures['boxes']:>9}"
+        f"{figures['seconds']:>9.2f}{TARGETS[case]:>8.0f}{rate:>10.0f}{100 * share:>8.0f}%"
         f"{figures['solve_seconds']:>9.2f}{figures['solve_status']:>11}{figures['solve_boxes']:>9}"
     )
+    if baseline is not None:
+        text += f"{baseline['seconds'] / figures['seconds']:>8.2f}x"
+        text += f"{baseline['solve_seconds'] / figures['solve_seconds']:>8.2f}x"
+    return text
 
 
 HEADER = (
-    f"{'case':<10}{'status':>11}{'boxes':>9}{'seconds':>9}{'target':>8}{'boxes/s':>10}"
-    f"{'interval':>9}{'solve s':>9}{'solve':>11}{'boxes':>9}"
+    f"{'case':<10}{'layer':>9}{'status':>11}{'boxes':>9}{'seconds':>9}{'target':>8}"
+    f"{'boxes/s':>10}{'interval':>9}{'solve s':>9}{'solve':>11}{'boxes':>9}"
+    f"{'speedup':>9}{'solve x':>9}"
 )
+#: The interval layers a case is measured with (``--intervals``): the numpy layer (the
+#: baseline) and the compiled operations.
+LAYERS = ("numpy", "compiled")
 
 
 def main() -> None:
@@ -329,6 +351,13 @@ def main() -> None:
     )
     parser.add_argument("--cases", nargs="+", choices=CASES, default=list(CASES))
     parser.add_argument("--json", action="store_true", help="one JSON line per case")
+    parser.add_argument(
+        "--intervals",
+        nargs="+",
+        choices=("numpy", "compiled", "auto"),
+        default=list(LAYERS),
+        help="interval layers to measure each case with (default: numpy, then compiled)",
+    )
     parser.add_argument(
         "--tolerances", nargs="*", choices=TOLERANCE_CASES, help="issue 21's tolerance cases"
     )
@@ -340,8 +369,15 @@ def main() -> None:
     if not args.json:
         print(HEADER)
     for case in args.cases:
-        figures = measure(case)
-        print(json.dumps({"case": case, **figures}) if args.json else row(case, figures))
+        baseline = None
+        for layer in args.intervals:
+            figures = measure(case, layer)
+            if args.json:
+                print(json.dumps({"case": case, **figures}), flush=True)
+            else:
+                print(row(case, figures, baseline if layer != "numpy" else None), flush=True)
+            if layer == "numpy":
+                baseline = figures
 
 
 if __name__ == "__main__":

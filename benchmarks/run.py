@@ -486,33 +486,43 @@ def main() -> None:
     )
     targets = {"circle": "2 s", "disk": "30 s", "disk-5deg": "3 min"}
     for case in args.certify:
-        row = child(f"certify-{case}", 0, 1)
-        rate = row["boxes"] / row["certifier_seconds"] if row["certifier_seconds"] else 0.0
-        share = row["enclosure_seconds"] / row["certifier_seconds"]
-        print(
-            line(
-                f"certify {case} ({row['status']})",
-                row["boxes"],
-                row["seconds"],
-                rate,
-                "boxes/s",
-                f"{100 * share:.0f}% in interval enclosures",
-                None,
-                None,
-                targets[case],
-                row["peak_mb"],
+        # the numpy interval layer (the baseline), then the compiled operations, each forced
+        # from the start in a fresh process (its own peak memory)
+        base = child(f"certify-{case}", 0, 1, {"PRELOADCLI_INTERVALS": "numpy"})
+        row = child(f"certify-{case}", 0, 1, {"PRELOADCLI_INTERVALS": "compiled"})
+        for layer, figures in (("numpy", base), ("compiled", row)):
+            rate = figures["boxes"] / figures["certifier_seconds"]
+            share = figures["enclosure_seconds"] / figures["certifier_seconds"]
+            base_rate = base["boxes"] / base["certifier_seconds"]
+            print(
+                line(
+                    f"certify {case} {layer} ({figures['status']})",
+                    figures["boxes"],
+                    figures["seconds"],
+                    rate,
+                    "boxes/s",
+                    f"numpy layer; {100 * share:.0f}% intervals",
+                    base_rate,
+                    rate / base_rate,
+                    targets[case],
+                    figures["peak_mb"],
+                )
             )
-        )
-        print(
-            line(
-                f"certified solve {case}",
-                row["solve_boxes"],
-                row["solve_seconds"],
-                None,
-                "",
-                row["solve_status"],
+        for layer, figures in (("numpy", base), ("compiled", row)):
+            print(
+                line(
+                    f"certified solve {case} {layer}",
+                    figures["solve_boxes"],
+                    figures["solve_seconds"],
+                    None,
+                    "",
+                    f"{figures['solve_status']}; numpy layer [s]",
+                    base["solve_seconds"],
+                    base["solve_seconds"] / figures["solve_seconds"],
+                    "",
+                    figures["peak_mb"],
+                )
             )
-        )
     import certifier
 
     for case in args.tolerances:

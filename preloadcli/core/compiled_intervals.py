@@ -73,17 +73,17 @@ def _up(x: float, step: float) -> float:
 
 def _fmin(a: float, b: float) -> float:
     """numpy's ``fmin``: the smaller, ignoring a NaN (``b`` if ``a`` is NaN, ``a`` if ``b``)."""
-    return a if a <= b or b != b else b
+    return a if (a <= b) | (b != b) else b
 
 
 def _fmax(a: float, b: float) -> float:
     """numpy's ``fmax``: the larger, ignoring a NaN."""
-    return a if a >= b or b != b else b
+    return a if (a >= b) | (b != b) else b
 
 
 def _maximum(a: float, b: float) -> float:
     """numpy's ``maximum``: the larger, NaN if either is (``a >= b or isnan(a) ? a : b``)."""
-    return a if a >= b or a != a else b
+    return a if (a >= b) | (a != a) else b
 
 
 for _helper in (_down, _up, _fmin, _fmax, _maximum):
@@ -113,9 +113,9 @@ def mul_kernel(alo: float, ahi: float, blo: float, bhi: float) -> complex:
     p4 = ahi * bhi
     low = _fmin(_fmin(_fmin(p1, p2), p3), p4)
     high = _fmax(_fmax(_fmax(p1, p2), p3), p4)
-    defined = alo == alo and blo == blo  # neither empty (intervals._fix_zero_products)
-    low = 0.0 if low != low and defined else low
-    high = 0.0 if high != high and defined else high
+    defined = (alo == alo) & (blo == blo)  # neither empty (intervals._fix_zero_products)
+    low = 0.0 if (low != low) & defined else low
+    high = 0.0 if (high != high) & defined else high
     return complex(_down(low, _BASIC), _up(high, _BASIC))
 
 
@@ -128,7 +128,7 @@ def div_kernel(alo: float, ahi: float, blo: float, bhi: float) -> complex:
     q4 = ahi / bhi
     low = _down(_fmin(_fmin(_fmin(q1, q2), q3), q4), _BASIC)
     high = _up(_fmax(_fmax(_fmax(q1, q2), q3), q4), _BASIC)
-    zero = blo <= 0.0 and bhi >= 0.0
+    zero = (blo <= 0.0) & (bhi >= 0.0)
     return complex(-math.inf if zero else low, math.inf if zero else high)
 
 
