@@ -170,8 +170,15 @@ def _up(x: FloatArray, ulps: int = BASIC_ULPS) -> FloatArray:
 
 
 def _pair(both: Any) -> Interval:
-    """An Interval from a compiled operation's result: ``lo + 1j hi`` (views, not copies)."""
-    return _make(both.real, both.imag)
+    """An Interval from a compiled operation's result ``lo + 1j hi``: its ``.real`` and
+    ``.imag`` views, read-only as the array they view."""
+    if type(both) is not np.ndarray:  # a numpy scalar from 0-d operands
+        both = np.asarray(both)
+    both.flags.writeable = False
+    result = object.__new__(Interval)
+    object.__setattr__(result, "lo", both.real)
+    object.__setattr__(result, "hi", both.imag)
+    return result
 
 
 def _frozen(values: Any) -> FloatArray:
