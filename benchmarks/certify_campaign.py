@@ -24,6 +24,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 import numpy as np  # noqa: E402
 
+from preloadcli.core import intervals  # noqa: E402
 from preloadcli.core.certifier_problem import Budget  # noqa: E402
 from tests.certify_campaign import run_certify_case  # noqa: E402
 
@@ -36,7 +37,18 @@ def main() -> int:
     parser.add_argument(
         "--tolerances-every", type=int, default=0, help="tolerances in every N-th case (0: none)"
     )
+    parser.add_argument(
+        "--intervals",
+        choices=("auto", "numpy", "compiled"),
+        help="the interval layer's implementation (default: PRELOADCLI_INTERVALS, else auto)",
+    )
+    parser.add_argument(
+        "--figures",
+        action="store_true",
+        help="also print each design's preloads, certified lower bounds and box count",
+    )
     args = parser.parse_args()
+    intervals.use(args.intervals)
     budget = Budget(max_boxes=2_000_000, time_limit=args.time_limit)
     counts: collections.Counter[str] = collections.Counter()
     problems: list[str] = []
@@ -61,7 +73,11 @@ def main() -> int:
             f"({time.perf_counter() - tick:.1f} s)" + (f"  PROBLEM: {found}" if found else ""),
             flush=True,
         )
+        if args.figures:
+            for line in outcome.figures:
+                print(f"    {line}", flush=True)
     print()
+    print(f"interval layer: {intervals.implementation()}")
     print(f"cases: {args.cases}, skipped (invalid or infeasible specs): {skipped}")
     print("certificates: " + ", ".join(f"{k} {v}" for k, v in sorted(counts.items())))
     total = sum(counts.values())

@@ -51,6 +51,8 @@ class CertifyOutcome:
     certified_in_backlash: list[str] = field(default_factory=list)  # must stay empty
     bad_counterexamples: list[str] = field(default_factory=list)  # must stay empty
     skipped: str = ""
+    #: Per design: its preloads, the certificate's lower bounds and box count (full precision).
+    figures: list[str] = field(default_factory=list)
 
 
 def _dense(data: dict[str, Any]) -> dict[str, Any]:
@@ -103,6 +105,10 @@ def run_certify_case(seed: int, budget: Budget, tolerances: bool = False) -> Cer
         assert verdict.certification is not None
         certificate = verdict.certification.certificate
         outcome.statuses.append(f"{label}: {certificate.status}")
+        outcome.figures.append(
+            f"{label}: preloads {np.asarray(preloads).tolist()} bound "
+            f"{certificate.lower_bound.tolist()} boxes {certificate.boxes}"
+        )
         dense = _lowest(check(dense_loaded, design))
         slack = AGREEMENT * (1.0 + np.abs(dense))
         above = np.isfinite(certificate.lower_bound) & (certificate.lower_bound > dense + slack)
