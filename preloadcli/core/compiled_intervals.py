@@ -104,9 +104,10 @@ def sub_kernel(alo: float, ahi: float, blo: float, bhi: float) -> complex:
     return complex(_down(low, _BASIC), _up(high, _BASIC))
 
 
-def mul_kernel(alo: float, ahi: float, blo: float, bhi: float) -> complex:
-    """``[alo, ahi] * [blo, bhi]`` (``Interval.__mul__``): the extremes of the four products
-    (of two for a number ``[v, v]``: the same ones twice), 0 where only ``0 * inf`` is NaN."""
+def _product(alo: float, ahi: float, blo: float, bhi: float) -> tuple[float, float]:
+    """``[alo, ahi] * [blo, bhi]`` before the outward rounding (``Interval.__mul__``): the
+    extremes of the four products (of two for a number ``[v, v]``: the same ones twice; a thin
+    interval is such a number), 0 where only ``0 * inf`` is NaN."""
     p1 = alo * blo
     p2 = alo * bhi
     p3 = ahi * blo
@@ -116,6 +117,34 @@ def mul_kernel(alo: float, ahi: float, blo: float, bhi: float) -> complex:
     defined = (alo == alo) & (blo == blo)  # neither empty (intervals._fix_zero_products)
     low = 0.0 if (low != low) & defined else low
     high = 0.0 if (high != high) & defined else high
+    return low, high
+
+
+compiled.inlined(_product)
+
+
+def mul_kernel(alo: float, ahi: float, blo: float, bhi: float) -> complex:
+    """``[alo, ahi] * [blo, bhi]`` (``Interval.__mul__``)."""
+    low, high = _product(alo, ahi, blo, bhi)
+    return complex(_down(low, _BASIC), _up(high, _BASIC))
+
+
+def product_rule_kernel(
+    dalo: float,
+    dahi: float,
+    blo: float,
+    bhi: float,
+    alo: float,
+    ahi: float,
+    dblo: float,
+    dbhi: float,
+) -> complex:
+    """``da * b + a * db`` (``Dual.__mul__``'s gradient), each operation as ``mul_kernel`` and
+    ``add_kernel`` do it: one pass instead of three, the same doubles."""
+    plo, phi = _product(dalo, dahi, blo, bhi)
+    qlo, qhi = _product(alo, ahi, dblo, dbhi)
+    low = _down(plo, _BASIC) + _down(qlo, _BASIC)
+    high = _up(phi, _BASIC) + _up(qhi, _BASIC)
     return complex(_down(low, _BASIC), _up(high, _BASIC))
 
 
@@ -154,11 +183,16 @@ _KERNELS: dict[str, Callable[..., complex]] = {
     "add": add_kernel,
     "sub": sub_kernel,
     "mul": mul_kernel,
+    "product_rule": product_rule_kernel,
     "div": div_kernel,
     "square": square_kernel,
     "sqrt": sqrt_kernel,
 }
-_SIGNATURES = {4: "c16(f8, f8, f8, f8)", 2: "c16(f8, f8)"}
+_SIGNATURES = {
+    8: "c16(f8, f8, f8, f8, f8, f8, f8, f8)",
+    4: "c16(f8, f8, f8, f8)",
+    2: "c16(f8, f8)",
+}
 
 
 def _quietly(ufunc: Any) -> Callable[..., Any]:
@@ -196,8 +230,9 @@ def load() -> types.SimpleNamespace:
     Returns
     -------
     types.SimpleNamespace
-        ``add, sub, mul, div (alo, ahi, blo, bhi)`` and ``square, sqrt (xlo, xhi)``, each
-        returning the complex array ``lo + 1j hi`` (a number ``v`` is passed as ``v, v``).
+        ``add, sub, mul, div (alo, ahi, blo, bhi)``, ``square, sqrt (xlo, xhi)`` and
+        ``product_rule (dalo, dahi, blo, bhi, alo, ahi, dblo, dbhi)``, each returning the
+        complex array ``lo + 1j hi`` (a number ``v`` is passed as ``v, v``).
 
     Raises
     ------

@@ -19,7 +19,7 @@ from typing import Any, NoReturn, TypeAlias
 import numpy as np
 from numpy.typing import ArrayLike
 
-from preloadcli.core.intervals import FloatArray, Interval, Real, exact_operand
+from preloadcli.core.intervals import FloatArray, Interval, Real, exact_operand, product_rule
 
 #: A Dual's component: a float array or an Interval.
 Component: TypeAlias = FloatArray | Interval
@@ -210,7 +210,7 @@ class Dual:
     def __mul__(self, other: object) -> Dual:
         if isinstance(other, Dual):
             _same_directions(self, other)
-            grad = self.grad * trailing(other.value) + trailing(self.value) * other.grad
+            grad = product_rule(self.grad, other.value, self.value, other.grad)
             return _make(self.value * other.value, grad)
         constant = _component(other)
         if constant is None:

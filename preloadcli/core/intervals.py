@@ -609,6 +609,38 @@ class Interval:
         return _make(_thin_power(self.lo, n).lo, _thin_power(self.hi, n).hi)
 
 
+def product_rule(
+    da: Interval | FloatArray,
+    b: Interval | FloatArray,
+    a: Interval | FloatArray,
+    db: Interval | FloatArray,
+) -> Interval | FloatArray:
+    """``da * b[..., None] + a[..., None] * db``: the gradient of a product of two duals
+    (:class:`~preloadcli.core.dual.Dual`, values ``a, b`` and gradients ``da, db``).
+
+    With the compiled operations engaged and an Interval among the operands (the others float64
+    arrays), one compiled pass with the same results as the three operations; else those.
+    """
+    if _FAST is not None and (
+        isinstance(da, Interval)
+        or isinstance(b, Interval)
+        or isinstance(a, Interval)
+        or isinstance(db, Interval)
+    ):
+        ends: list[FloatArray] = []
+        for part, trailing in ((da, False), (b, True), (a, True), (db, False)):
+            if isinstance(part, Interval):
+                low, high = part.lo, part.hi
+            elif isinstance(part, np.ndarray) and part.dtype == np.float64:
+                low = high = part
+            else:
+                break
+            ends += (low[..., None], high[..., None]) if trailing else (low, high)
+        else:
+            return _pair(_FAST.product_rule(*ends))
+    return da * b[..., None] + a[..., None] * db
+
+
 def _extremes(p1: Any, p2: Any, p3: Any, p4: Any) -> tuple[Any, Any]:
     """Smallest and largest of four candidate ends, ignoring NaN (0 * inf, inf / inf)."""
     if np.ndim(p1) == 0 or np.shape(p1) != np.shape(p4):

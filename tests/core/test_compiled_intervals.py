@@ -228,6 +228,29 @@ def test_square_sqrt_and_the_functions_built_on_them_are_bit_identical(
         assert_identical(*both_layers(layer, lambda f=function: f(x)))
 
 
+@pytest.mark.parametrize("seed", range(3))
+def test_dual_products_fused_are_bit_identical(layer: Callable[[str], None], seed: int) -> None:
+    """The product rule of two duals (one compiled pass, ``intervals.product_rule``) gives the
+    numpy layer's value and gradient, with Interval, thin and float components."""
+    from preloadcli.core.dual import Dual
+
+    rng = np.random.default_rng(40 + seed)
+    a, b = edge_intervals(rng, 300), edge_intervals(rng, 300)
+    da, db = edge_intervals(rng, 900).reshape(300, 3), edge_intervals(rng, 900).reshape(300, 3)
+    floats = rng.standard_normal(300)
+    pairs = [
+        (Dual(a, da), Dual(b, db)),
+        (Dual(a, da), Dual(Interval.point(floats), db)),
+        (Dual(floats, rng.standard_normal((300, 3))), Dual(b, db)),
+        (Dual(b, db), Dual(floats, np.zeros((300, 3)))),
+    ]
+    for x, y in pairs:
+        for first, second in ((x, y), (y, x)):
+            reference, fast = both_layers(layer, lambda f=first, s=second: f * s)
+            assert_identical(reference.value, fast.value)
+            assert_identical(reference.grad, fast.grad)
+
+
 def test_compiled_operations_leave_numpy_warnings_as_they_were(
     layer: Callable[[str], None],
 ) -> None:
