@@ -258,8 +258,14 @@ def _engage_compiled() -> None:
     setting = intervals.implementation_setting()
     if setting == "numpy":
         return
-    if setting == "compiled" or "numba" in sys.modules or _ENGAGE.seconds >= SETTINGS.compile_after:
+    if setting == "compiled" or _numba_loaded() or _ENGAGE.seconds >= SETTINGS.compile_after:
         intervals.accelerate()
+
+
+def _numba_loaded() -> bool:
+    """Whether this process has imported numba already (the compiled layer then costs only
+    its cached kernels)."""
+    return "numba" in sys.modules
 
 
 def _enclose(

@@ -174,7 +174,7 @@ def _pair(both: Any) -> Interval:
     ``.imag`` views, read-only as the array they view."""
     if type(both) is not np.ndarray:  # a numpy scalar from 0-d operands
         both = np.asarray(both)
-    both.flags.writeable = False
+    both.setflags(write=False)
     result = object.__new__(Interval)
     object.__setattr__(result, "lo", both.real)
     object.__setattr__(result, "hi", both.imag)

@@ -13,7 +13,6 @@ small case is the same with either layer. Skipped where numba is not installed.
 from __future__ import annotations
 
 import dataclasses
-import sys
 import warnings
 from collections.abc import Callable, Iterator
 from typing import Any
@@ -382,7 +381,7 @@ def test_the_enclosures_engage_the_compiled_layer_once_they_have_run_long_enough
     from preloadcli.spec import load_spec
 
     monkeypatch.delenv("PRELOADCLI_INTERVALS", raising=False)
-    monkeypatch.delitem(sys.modules, "numba")  # as in a process that has not loaded it
+    monkeypatch.setattr(box_quantities, "_numba_loaded", lambda: False)  # as if not loaded
     layer("auto")
     monkeypatch.setattr(box_quantities._ENGAGE, "seconds", 0.0)
     loaded = load_spec(SPECS / "wei-simaan-2010-path.yaml")
