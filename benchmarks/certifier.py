@@ -83,7 +83,7 @@ def measure(case: str, layer: str | None = None) -> dict[str, float]:
 
     ``layer`` forces the interval layer's implementation (``numpy`` or ``compiled``,
     :func:`preloadcli.core.intervals.use`) from the start; None leaves it to
-    ``PRELOADCLI_INTERVALS`` (default ``auto``: compiled once the enclosures took 0.5 s).
+    ``PRELOADCLI_INTERVALS`` (default ``auto``: compiled once the enclosures took 1 s).
     """
     intervals.use(layer)
     loaded = spec_from_dict(case_spec(case), base_dir=ROOT / "specs")

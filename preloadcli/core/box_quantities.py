@@ -233,7 +233,7 @@ def enclose(
     Once the enclosures of this process have taken :data:`SETTINGS.compile_after` seconds (at
     once if numba is already loaded, or ``PRELOADCLI_INTERVALS=compiled``), the interval layer's
     compiled operations are engaged (:func:`preloadcli.core.intervals.accelerate`): their results
-    are bit-identical, and loading them costs about half a second.
+    are bit-identical, and loading them costs about as much (0.9 s idle).
     """
     if intervals.implementation() == "numpy":
         _engage_compiled()

@@ -120,8 +120,11 @@ class CertifierSettings:
         row, so that its point still meets them after SLSQP's polish.
     compile_after : float
         Seconds of interval enclosures in a process after which the interval layer's compiled
-        operations are loaded (numba's import and its cache take about half a second; they
-        run the enclosures about 3-5 times faster, with bit-identical results).
+        operations are loaded: about what loading them costs (numba's import, its cached
+        kernels and their ufunc loops, which numba builds anew: about 0.9 s on the idle
+        2-core machine), so that a run never pays more than twice its best (rent until the
+        rent reaches the price); they then run the enclosures about 3 times faster, with
+        bit-identical results.
     polish_ftol, polish_iterations : float, int
         SLSQP's tolerance and iteration cap in the fallback's polish (a 3-variable problem:
         both are cheap).
@@ -169,7 +172,7 @@ class CertifierSettings:
     fallback_inset: float = 10.0
     polish_ftol: float = 1e-15
     polish_iterations: int = 500
-    compile_after: float = 0.5
+    compile_after: float = 1.0
 
 
 #: The settings every certification runs with.
