@@ -129,8 +129,9 @@ def accelerate() -> bool:
     """Engage the compiled operations unless the setting is ``numpy`` (:func:`use`).
 
     Loading them imports numba and builds their ufunc loops (about 0.9 s on the idle 2-core
-    machine), so a caller engages them when the work ahead pays for it. Returns whether they run (False where they are not supported, under
-    ``auto``; ``compiled`` there raises RuntimeError).
+    machine), so a caller engages them when the work ahead pays for it. Returns whether they
+    run (False where numba is not installed, under ``auto``; ``compiled`` there raises
+    RuntimeError).
     """
     global _FAST
     if _FAST is None and implementation_setting() != "numpy":
