@@ -496,7 +496,7 @@ def main() -> None:
             base_rate = base["boxes"] / base["certifier_seconds"]
             print(
                 line(
-                    f"certify {case} {layer} ({figures['status']})",
+                    f"certify {case} ({figures['status']}) {layer}",
                     figures["boxes"],
                     figures["seconds"],
                     rate,

@@ -191,6 +191,8 @@ SHAPES = [
     ((70, 3, 4), (3, 4)),
     ((), (70, 2)),
     ((), ()),
+    ((0,), ()),
+    ((0, 3), (0, 1)),
 ]
 
 
@@ -199,8 +201,8 @@ def test_broadcasting_shapes_are_bit_identical(
     layer: Callable[[str], None], left: tuple[int, ...], right: tuple[int, ...]
 ) -> None:
     rng = np.random.default_rng(11)
-    a = edge_intervals(rng, max(1, int(np.prod(left)))).reshape(left)
-    b = edge_intervals(rng, max(1, int(np.prod(right)))).reshape(right)
+    a = edge_intervals(rng, max(1, int(np.prod(left))))[: int(np.prod(left))].reshape(left)
+    b = edge_intervals(rng, max(1, int(np.prod(right))))[: int(np.prod(right))].reshape(right)
     view = edge_intervals(rng, 140)[::2].reshape(70)  # strided ends
     for operation in BINARY.values():
         assert_identical(*both_layers(layer, lambda op=operation: op(a, b)))
