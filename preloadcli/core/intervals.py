@@ -27,6 +27,12 @@ range of the real operation over its arguments:
   intervals) is ``[nan, nan]``: every comparison on it is False, so it never proves anything,
   and it stays empty through arithmetic.
 
+**Two implementations.** ``+ - * /``, :func:`square`, :func:`sqrt` and :func:`product_rule`
+run either as the numpy code here (the reference, and the fallback without numba) or, once
+engaged (:func:`use`, :func:`accelerate`; ``PRELOADCLI_INTERVALS``), as one compiled ufunc each
+(:mod:`preloadcli.core.compiled_intervals`, the same formulas: bit-identical results). The
+other functions are numpy's in both.
+
 The module functions (:func:`sqrt`, :func:`sin`, ...) take Intervals or plain numbers; on plain
 numbers they are numpy's. ``preloadcli.core.numeric`` adds forward-mode derivatives on top and
 is the namespace to pass as ``xp`` to model code.
@@ -114,7 +120,7 @@ def use(setting: str | None) -> None:
     ValueError
         If ``setting`` is not one of :data:`IMPLEMENTATIONS` or None.
     RuntimeError
-        If ``compiled`` is asked for where numba is not installed or the platform is not x86-64.
+        If ``compiled`` is asked for where numba is not installed.
     """
     global _CHOSEN, _FAST
     if setting is not None and setting not in IMPLEMENTATIONS:
