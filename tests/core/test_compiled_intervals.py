@@ -377,7 +377,7 @@ def test_the_enclosures_engage_the_compiled_layer_once_they_have_run_long_enough
     layer: Callable[[str], None], monkeypatch: pytest.MonkeyPatch
 ) -> None:
     """Under ``auto`` the certifier starts on the numpy layer; the enclosures switch to the
-    compiled one after ``SETTINGS.compile_after`` seconds of them in the process."""
+    compiled one once they have taken ``SETTINGS.compile_after`` seconds in the process."""
     from preloadcli.analysis.certification import certify_design
     from preloadcli.core import box_quantities
     from preloadcli.spec import load_spec
@@ -385,15 +385,16 @@ def test_the_enclosures_engage_the_compiled_layer_once_they_have_run_long_enough
     monkeypatch.delenv("PRELOADCLI_INTERVALS", raising=False)
     monkeypatch.setattr(box_quantities, "_numba_loaded", lambda: False)  # as if not loaded
     layer("auto")
-    monkeypatch.setattr(box_quantities._ENGAGE, "seconds", 0.0)
     loaded = load_spec(SPECS / "wei-simaan-2010-path.yaml")
+    design = (np.array([0.6048, 0.8102, 0.9913]), np.array([0.01, 0.0, 0.0]))
     budget = Budget(max_boxes=64)
-    certify_design(
-        loaded, np.array([0.6048, 0.8102, 0.9913]), np.array([0.01, 0.0, 0.0]), budget=budget
-    )
+    spent = box_quantities._ENGAGE.seconds
+    never = dataclasses.replace(box_quantities.SETTINGS, compile_after=spent + 1e9)
+    monkeypatch.setattr(box_quantities, "SETTINGS", never)
+    certify_design(loaded, *design, budget=budget)
     assert iv.implementation() == "numpy"
-    monkeypatch.setattr(box_quantities._ENGAGE, "seconds", 1e9)
-    certify_design(
-        loaded, np.array([0.6048, 0.8102, 0.9913]), np.array([0.01, 0.0, 0.0]), budget=budget
-    )
+    assert box_quantities._ENGAGE.seconds > spent  # the enclosures' time is counted
+    at_once = dataclasses.replace(box_quantities.SETTINGS, compile_after=0.0)
+    monkeypatch.setattr(box_quantities, "SETTINGS", at_once)
+    certify_design(loaded, *design, budget=budget)
     assert iv.implementation() == "compiled"
