@@ -21,7 +21,7 @@ import numpy as np
 from preloadcli.core import intervals, jets, numeric
 from preloadcli.core.architecture import ActuatorMaps, Robot
 from preloadcli.core.boxes import Boxes
-from preloadcli.core.certifier_problem import Problem
+from preloadcli.core.certifier_problem import Problem, resident_bytes
 from preloadcli.core.certifier_settings import SETTINGS
 from preloadcli.core.dual import Dual, narrowed, widened
 from preloadcli.core.dynamics import worst_loads
@@ -246,9 +246,18 @@ def enclose(
 
 @dataclasses.dataclass
 class _Engagement:
-    """The seconds the enclosures of this process have taken so far."""
+    """The seconds the enclosures of this process have taken so far, and what loading the
+    compiled interval layer added to the process's resident memory [bytes]."""
 
     seconds: float = 0.0
+    loaded_bytes: int = 0
+
+
+def library_bytes() -> int:
+    """What loading the compiled interval layer added to this process's resident memory
+    [bytes]: numba's and LLVM's code and data (about 120 MB), not a run's working memory (the
+    certifier's memory budget leaves it out)."""
+    return _ENGAGE.loaded_bytes
 
 
 _ENGAGE = _Engagement()
@@ -259,7 +268,9 @@ def _engage_compiled() -> None:
     if setting == "numpy":
         return
     if setting == "compiled" or _numba_loaded() or _ENGAGE.seconds >= SETTINGS.compile_after:
-        intervals.accelerate()
+        before = resident_bytes()
+        if intervals.accelerate():
+            _ENGAGE.loaded_bytes += max(0, resident_bytes() - before)
 
 
 def _numba_loaded() -> bool:

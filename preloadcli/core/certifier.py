@@ -38,7 +38,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from preloadcli.core.box_quantities import enclose, evaluate_points, split_shares
+from preloadcli.core.box_quantities import enclose, evaluate_points, library_bytes, split_shares
 from preloadcli.core.boxes import (
     Boxes,
     box_poses,
@@ -287,6 +287,7 @@ class _Run:
         self.started = time.perf_counter()
         self.end = budget.end(self.started)
         self.baseline = resident_bytes()
+        self.library = library_bytes()  # what the compiled interval layer loads is not the run's
         self.enclosure_time = 0.0
         self.evaluated = 0
         self.lower = np.full(problem.robot.dof, np.inf)  # per actuator
@@ -346,10 +347,14 @@ class _Run:
 
     def _memory(self, queue: list[Boxes]) -> float:
         """What the run holds: its frontier's bytes plus a batch's working memory, or the
-        process's growth since the run started, whichever is larger [bytes]."""
+        process's growth since the run started (less what loading the compiled interval layer
+        added: :func:`~preloadcli.core.box_quantities.library_bytes`), whichever is larger
+        [bytes]."""
         frontier = sum(boxes.nbytes for boxes in queue)
         frontier += 4 * sum(len(b) for b in self.stuck) * (self.problem.tolerances.count + 8)
-        grown = resident_bytes() - self.baseline if self.baseline else 0
+        grown = 0
+        if self.baseline:
+            grown = resident_bytes() - self.baseline - (library_bytes() - self.library)
         return max(frontier + self.budget.max_memory * SETTINGS.batch_memory, float(grown))
 
     def _volume(self, boxes: Boxes) -> FloatArray:

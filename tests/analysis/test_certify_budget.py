@@ -331,3 +331,22 @@ def test_ctrl_c_ends_with_exit_130_and_the_partial_report(tmp_path: Path) -> Non
     assert b"certifying" not in stdout
     certificate = json.loads(report.read_text())["certificate"]
     assert certificate["status"] == "undecided" and "interrupted" in certificate["reasons"]
+
+
+def test_the_memory_budget_leaves_out_what_loading_the_compiled_intervals_added(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """A run's memory is its growth since it started less what the compiled interval layer
+    loaded meanwhile (numba's code, about 120 MB, is not the run's working memory, issue 24):
+    the same growth counts whole when nothing was loaded."""
+    run = certifier._Run(
+        certification_problem(spec_from_dict(_path(8)), np.array([0.01, 0, 0])).problem,
+        np.zeros(3),
+        Budget(max_memory=100e6),
+    )
+    floor = run._memory([])  # a batch's share of the budget, nothing grown
+    grown = 500e6
+    monkeypatch.setattr(certifier, "resident_bytes", lambda: run.baseline + grown)
+    assert run._memory([]) == grown
+    monkeypatch.setattr(certifier, "library_bytes", lambda: run.library + grown)
+    assert run._memory([]) == floor
