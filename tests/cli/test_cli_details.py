@@ -214,3 +214,25 @@ def test_the_readme_figure_caption_states_the_design_drawn() -> None:
     assert f"least force is {min(report.min_actuator_force):.2f} N" in caption
     assert report.method == "paper" and report.psi_mode == "exact"
     assert "exact kinematics" in caption and re.search(r"Table 2 design\b", caption) is None
+
+
+def test_a_bad_interval_implementation_variable_is_a_usage_error(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """PRELOADCLI_INTERVALS is checked before a command runs: exit 2, one line naming it."""
+    from preloadcli.core import compiled
+
+    monkeypatch.setenv("PRELOADCLI_INTERVALS", "fastest")
+    result = runner.invoke(app, ["solve", str(PATH_SPEC), "--no-certify"])
+    assert result.exit_code == 2 and result.stdout == ""
+    assert result.stderr == (
+        "error: environment variable PRELOADCLI_INTERVALS='fastest': expected one of auto, "
+        "numpy, compiled\n"
+    )
+    monkeypatch.setenv("PRELOADCLI_INTERVALS", "compiled")
+    monkeypatch.setattr(compiled, "available", lambda: False)  # as without the [fast] extra
+    result = runner.invoke(app, ["check", str(PATH_SPEC), "--preloads", "1,1,1"])
+    assert result.exit_code == 2
+    assert "PRELOADCLI_INTERVALS=compiled: needs numba (pip install 'preloadcli[fast]')" in (
+        result.stderr
+    )
