@@ -28,7 +28,6 @@ import resource
 import subprocess
 import sys
 import tempfile
-import time
 import tracemalloc
 from collections.abc import Callable
 from pathlib import Path
@@ -188,14 +187,28 @@ def _traced(function: Callable[..., Any], label: str, peaks: dict[str, float]) -
     return wrapper
 
 
-def import_seconds(preload: str) -> float:
-    """Seconds to import the command line in a fresh interpreter (best of three)."""
-    python = str(Path(preload).with_name("python"))
-    code = "import time; s = time.perf_counter(); import preloadcli.cli; print(time.perf_counter() - s)"
-    return min(
-        float(subprocess.run([python, "-c", code], capture_output=True, text=True, check=True).stdout)
-        for _ in range(3)
+def import_seconds(arguments: list[str]) -> dict[str, float]:
+    """Seconds of the command's imports in a fresh interpreter (``python -X importtime``):
+    all of them, and those of numba and matplotlib."""
+    python = str(Path(arguments[0]).with_name("python"))
+    done = subprocess.run(
+        [python, "-X", "importtime", "-m", "preloadcli", *arguments[1:]],
+        capture_output=True,
+        text=True,
+        check=False,
     )
+    seconds = {"all": 0.0, "numba": 0.0, "matplotlib": 0.0}
+    for text in done.stderr.splitlines():
+        if not text.startswith("import time:") or "|" not in text:
+            continue
+        _, cumulative, name = text.removeprefix("import time:").split("|")
+        if not cumulative.strip().isdigit() or name.startswith("  "):
+            continue  # the header, or a nested import (counted in its parent)
+        top = name.strip().split(".")[0]
+        seconds["all"] += int(cumulative) * 1e-6
+        if top in seconds:
+            seconds[top] += int(cumulative) * 1e-6
+    return seconds
 
 
 def measure_stages(args: argparse.Namespace, certify: bool) -> None:
@@ -207,13 +220,18 @@ def measure_stages(args: argparse.Namespace, certify: bool) -> None:
         in_process(arguments)  # warm: imports, numba's cache
         seconds = stage_times(arguments)
         peaks = stage_peaks(arguments)
+        imports = import_seconds(command(args.preload, spec, args.format, certify, output))
     print(f"stages of the check ({args.poses:.3g} poses, --format {args.format}):")
-    print(f"  {'imports (fresh interpreter)':<34}{import_seconds(args.preload):>8.3f} s")
+    print(
+        f"  {'imports (fresh process)':<34}{imports['all']:>8.3f} s (numba "
+        f"{imports['numba']:.3f} s, matplotlib {imports['matplotlib']:.3f} s)"
+    )
     for label, _, _ in STAGES:
         peak = peaks.get(label)
         extra = "" if peak is None else f"{peak:>9.0f} MB traced peak"
         print(f"  {label:<34}{seconds[label]:>8.3f} s{extra}")
-    print(f"  (process peak so far {resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024:.0f} MB)")
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    print(f"  (this process's peak {peak:.0f} MB)")
 
 
 def main() -> None:

@@ -347,12 +347,16 @@ class CheckOptions:
         Prove the verdict over the continuous task and the tolerances.
     tolerance_samples : int or None
         Manufactured robots drawn within the tolerances; None: the spec's default.
+    per_pose : bool or None
+        Keep the forces at every pose (for a margin map, a forces table, figures); None: as
+        :func:`~preloadcli.check` decides (a task of at most ``PER_POSE_LIMIT`` poses).
     """
 
     monte_carlo: int = 0
     seed: int = 0
     certify: bool = True
     tolerance_samples: int | None = None
+    per_pose: bool | None = None
 
 
 def run_check(
@@ -376,6 +380,7 @@ def run_check(
         certify=options.certify,
         tolerance_samples=options.tolerance_samples,
         budget=budget,
+        per_pose=options.per_pose,
     )
     return CheckRun(check_report(result), result)
 

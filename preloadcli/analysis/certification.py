@@ -708,6 +708,7 @@ def sample_tolerances(
             ordered=problem.ordered,
         )
         worst_force, case_forces = out.worst_force, out.case_forces
+        assert worst_force is not None and case_forces is not None  # per_pose (default)
         if problem.motion is not None:  # the motion's load of this robot (docs/dynamics.md)
             rows = wrench_rows(kinematics(robot, poses).j)
             motion = motion_efforts(spec, robot, poses, rows, times=setup.task.times)

@@ -35,7 +35,7 @@ from preloadcli.analysis.springs import (
     spring_torques_at,
 )
 from preloadcli.core.kernel import check_kernel
-from preloadcli.core.reductions import KernelResult
+from preloadcli.core.reductions import KernelResult, fold_least
 from preloadcli.core.robot import FloatArray, kinematics
 from preloadcli.core.statics import (
     largest_scale,
@@ -65,8 +65,9 @@ class CaseResult:
     max_scale : float or None
         Largest ``s >= 0`` for which ``s * wrench`` keeps the design backlash-free; ``inf`` when
         no actuator force falls along this wrench, None when even ``s = 0`` fails.
-    forces : ndarray, shape (N, 3)
-        Actuator forces at every pose [N].
+    forces : ndarray, shape (N, 3) or None
+        Actuator forces at every pose [N]; None where the evaluation kept only its reductions
+        (:func:`evaluate_design_fast` with ``per_pose=False``).
     """
 
     wrench: FloatArray
@@ -74,7 +75,12 @@ class CaseResult:
     worst_pose: FloatArray
     backlash_free: bool
     max_scale: float | None
-    forces: FloatArray
+    forces: FloatArray | None
+
+    @property
+    def kept_forces(self) -> FloatArray:
+        """:attr:`forces`, which must have been kept (ValueError otherwise)."""
+        return _kept(self.forces, "case forces")
 
     @property
     def max_scale_unbounded(self) -> bool:
@@ -149,8 +155,10 @@ class Evaluation:
     ----------
     poses : ndarray, shape (N, 3)
         The evaluated poses.
-    forces : ndarray, shape (N, 3)
-        Worst-case actuator force at each pose over the admissible wrench set [N].
+    forces : ndarray, shape (N, 3) or None
+        Worst-case actuator force at each pose over the admissible wrench set [N]; None where
+        the evaluation kept only its reductions (:func:`evaluate_design_fast` with
+        ``per_pose=False``: the minima, their poses and the signs of ``det J`` are kept).
     min_actuator_force : ndarray, shape (3,)
         Per actuator, the minimum of ``forces`` [N].
     worst_index : ndarray, shape (3,)
@@ -178,12 +186,13 @@ class Evaluation:
     spring_torques : ndarray, shape (N, 3) or None
         Spring torques at each pose [N m] (None from the fused kernel, which keeps memory
         bounded).
-    det : ndarray, shape (N,)
-        ``det J`` at each pose (its sign changes where the task crosses a singularity).
+    det : ndarray, shape (N,) or None
+        ``det J`` at each pose (its sign changes where the task crosses a singularity); None
+        with ``per_pose=False``.
     """
 
     poses: FloatArray
-    forces: FloatArray
+    forces: FloatArray | None
     min_actuator_force: FloatArray
     worst_index: np.ndarray
     worst_pose: FloatArray
@@ -197,7 +206,7 @@ class Evaluation:
     spring_torque_min: FloatArray
     spring_torque_max: FloatArray
     spring_torques: FloatArray | None
-    det: FloatArray
+    det: FloatArray | None
     motion: MotionEfforts | None = None
     """The motion's share of the worst efforts (a spec with mass; docs/dynamics.md)."""
     spring_share: FloatArray | None = None
@@ -208,6 +217,22 @@ class Evaluation:
     acceleration-bound scale (motion bounds) between which the design stays backlash-free
     (the largest may be inf); None when no scale does, or when the motion has no scale (mass
     without timing or bounds)."""
+    det_sign: np.ndarray | None = None
+    """From :func:`evaluate_design_fast`: the sign of ``det J`` at each pose (int8: -1, 0,
+    1), what the crossing test needs (:func:`~preloadcli.analysis.model.check_crossings`)."""
+    split_min_force: FloatArray | None = None
+    """From :func:`evaluate_design_fast` with ``split``: per actuator, the least of
+    ``forces`` over the poses from ``split`` on (a workspace's boundary) [N]."""
+
+    @property
+    def kept_forces(self) -> FloatArray:
+        """:attr:`forces`, which must have been kept (ValueError otherwise)."""
+        return _kept(self.forces, "forces")
+
+    @property
+    def kept_det(self) -> FloatArray:
+        """:attr:`det`, which must have been kept (ValueError otherwise)."""
+        return _kept(self.det, "det J")
 
     @property
     def failing_actuators(self) -> list[int]:
@@ -258,6 +283,15 @@ class Evaluation:
             worst_time=None if motion.times is None else motion.times[index],
             motion_effort=motion.total[index, np.arange(index.size)],
         )
+
+
+def _kept(array: FloatArray | None, what: str) -> FloatArray:
+    """``array``, or a ValueError where the evaluation kept no per-pose arrays."""
+    if array is None:
+        raise ValueError(
+            f"{what}: the evaluation kept no per-pose arrays (check(..., per_pose=True) keeps them)"
+        )
+    return array
 
 
 def evaluate_design(
@@ -338,8 +372,8 @@ def _threshold(epsilon: float) -> float:
 def _summarise(
     *,
     poses: FloatArray,
-    forces: FloatArray,
-    case_forces: list[FloatArray] | FloatArray,
+    forces: FloatArray | None,
+    case_forces: list[FloatArray] | FloatArray | None,
     unit_scale: float | None,
     case_scales: list[float | None],
     rows_at: Callable[[np.ndarray], FloatArray],
@@ -348,24 +382,38 @@ def _summarise(
     cases: FloatArray,
     torque_range: tuple[FloatArray, FloatArray],
     tau_s: FloatArray | None,
-    det: FloatArray,
+    det: FloatArray | None,
+    least: tuple[FloatArray, np.ndarray] | None = None,
 ) -> Evaluation:
     """Reduce per-pose forces and the scale bounds to the report's minima and verdicts.
 
     ``unit_scale`` is the largest size of the unit-size centred set that keeps every force at
     or above ``-epsilon``; ``case_scales`` the same factor per case; ``rows_at(index)`` returns
-    rows ``r`` of ``J^-T`` at the given pose indices (for the worst wrenches).
+    rows ``r`` of ``J^-T`` at the given pose indices (for the worst wrenches). ``least``: the
+    least forces ``(1 + C, n)`` (the worst case, then each case) and their pose indices as
+    ``np.argmin`` gives them, where the kernel reduced them (then ``forces`` and
+    ``case_forces`` may be None); else they are taken from ``forces`` and ``case_forces``.
     """
-    worst_index = np.argmin(forces, axis=0)
-    actuators = np.arange(forces.shape[1])
+    if least is None:
+        assert forces is not None and case_forces is not None
+        rows = [forces, *case_forces]
+        indices = np.array([np.argmin(row, axis=0) for row in rows]).reshape(len(rows), -1)
+        actuators = np.arange(indices.shape[1])
+        values = np.array([row[index, actuators] for row, index in zip(rows, indices, strict=True)])
+        least = (values.reshape(indices.shape), indices)
+    least_force, least_index = least
+    worst_index = least_index[0]
+    actuators = np.arange(worst_index.size)
     worst_rows = rows_at(worst_index)[actuators, actuators]  # row i of J^-T at i's worst pose
     threshold = _threshold(epsilon)
     size = wrench_set.size
     set_scale = None if unit_scale is None or size == 0 else unit_scale / size
     case_results = []
-    for wrench, case_force, case_scale in zip(cases, case_forces, case_scales, strict=True):
-        case_index = np.argmin(case_force, axis=0)
-        minimum = case_force[case_index, actuators]
+    per_case = [None] * len(cases) if case_forces is None else list(case_forces)
+    for k, (wrench, case_force, case_scale) in enumerate(
+        zip(cases, per_case, case_scales, strict=True)
+    ):
+        case_index, minimum = least_index[1 + k], least_force[1 + k]
         case_results.append(
             CaseResult(
                 wrench=wrench,
@@ -376,7 +424,7 @@ def _summarise(
                 forces=case_force,
             )
         )
-    min_force = forces[worst_index, actuators]
+    min_force = least_force[0]
     set_free = bool(np.all(min_force >= -threshold))
     return Evaluation(
         poses=poses,
@@ -409,6 +457,8 @@ def evaluate_design_fast(
     times: FloatArray | None,
     label: str = "task pose",
     progress: Callable[[int, int], None] | None = None,
+    per_pose: bool = True,
+    split: int | None = None,
 ) -> Evaluation:
     """:func:`build_model` and :func:`evaluate_design` in one pass of the fused kernel.
 
@@ -416,7 +466,12 @@ def evaluate_design_fast(
 
     Same validation (reach, stroke, singularity of ``J``) and the same results as the reference
     pair (tested equal), in bounded memory: only the per-pose forces are kept
-    (``Evaluation.spring_torques`` is None; the torque range is there).
+    (``Evaluation.spring_torques`` is None; the torque range is there). With
+    ``per_pose=False`` not even those: the kernel reduces each chunk to the minima and their
+    poses and keeps the signs of ``det J`` (one byte per pose), so that ``forces``, the cases'
+    ``forces`` and ``det`` are None (a spec with mass keeps them: its motion needs them).
+    ``split``: a workspace's grid size, whose boundary's least forces (the poses from
+    ``split`` on) the result keeps as ``split_min_force``.
     """
     poses = np.asarray(poses, dtype=np.float64)
     stiffness = np.asarray(spec.springs.stiffness, dtype=np.float64)
@@ -438,6 +493,8 @@ def evaluate_design_fast(
         strokes=strokes_of(spec),
         condition_limit=spec.analysis.condition_limit,
         progress=progress,
+        per_pose=per_pose or has_motion(spec),
+        split=split,
     )
     _raise_first_invalid(spec, poses, out, label)
     if has_motion(spec):  # the motion's loads need every pose's Jacobians: the reference pair
@@ -460,7 +517,7 @@ def evaluate_design_fast(
         few = build_model(spec, poses[index], psi_home, ordered=False, springs_needed=False)
         return wrench_rows(few.j, few.j_inv)
 
-    return _summarise(
+    evaluation = _summarise(
         poses=poses,
         forces=out.worst_force,
         case_forces=out.case_forces,
@@ -473,7 +530,19 @@ def evaluate_design_fast(
         torque_range=(out.spring_torque_min, out.spring_torque_max),
         tau_s=None,
         det=out.det,
+        least=_whole_least(out.least_force, out.least_index),
     )
+    return dataclasses.replace(
+        evaluation,
+        det_sign=out.det_sign,
+        split_min_force=None if split is None else out.least_force[1, 0],
+    )
+
+
+def _whole_least(least_force: FloatArray, least_index: np.ndarray) -> tuple[FloatArray, np.ndarray]:
+    """The least forces ``(1 + C, n)`` and their poses over all poses from the kernel's two
+    parts (before its split and after, :class:`~preloadcli.core.reductions.KernelResult`)."""
+    return fold_least(least_force[0], least_index[0], least_force[1], least_index[1])
 
 
 def _raise_first_invalid(spec: Spec, poses: FloatArray, out: KernelResult, label: str) -> None:

@@ -97,9 +97,9 @@ def path_forces(result: CheckResult) -> PathForces:
     cases = evaluation.cases
     return PathForces(
         poses=poses,
-        forces=evaluation.forces,
+        forces=evaluation.kept_forces,
         case_wrenches=np.array([case.wrench for case in cases]).reshape(-1, poses.shape[1]),
-        case_forces=np.array([case.forces for case in cases]).reshape(-1, *poses.shape),
+        case_forces=np.array([case.kept_forces for case in cases]).reshape(-1, *poses.shape),
         spring_torques=torques,
         effort_unit=robot.architecture.effort_unit,
     )

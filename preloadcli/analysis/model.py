@@ -65,9 +65,10 @@ def pose_budget(spec: Spec, command: str) -> tuple[int, str]:
 CASE_COMMANDS = ("check", "solve")
 
 
-def task_poses_of(loaded: LoadedSpec, command: str) -> tasks.TaskPoses:
+def task_poses_of(loaded: LoadedSpec, command: str, with_boundary: bool = False) -> tasks.TaskPoses:
     """The spec's task poses within the command's pose budget (and, for check and solve, within
-    ``analysis.max_poses / len(wrench.cases)``)."""
+    ``analysis.max_poses / len(wrench.cases)``); ``with_boundary``: a workspace's boundary
+    after its grid in one array (``with_tail``, :func:`preloadcli.tasks.task_poses`)."""
     spec = loaded.spec
     budget, source = pose_budget(spec, command)
     cases = len(spec.wrench.cases)
@@ -78,7 +79,7 @@ def task_poses_of(loaded: LoadedSpec, command: str) -> tasks.TaskPoses:
             f"of the {cases} wrench.cases, and poses x cases must fit analysis.max_poses"
         )
     oriented = pose_dimension(spec) == 3
-    poses = tasks.task_poses(spec.task, loaded.base_dir, budget, source, oriented)
+    poses = tasks.task_poses(spec.task, loaded.base_dir, budget, source, oriented, with_boundary)
     return in_robot_dimension(spec, poses)
 
 
@@ -102,7 +103,8 @@ def in_robot_dimension(spec: Spec, task: tasks.TaskPoses) -> tasks.TaskPoses:
             f"{np.rad2deg(task.poses[turned[0], dof]):g} deg; a {name}'s end effector is a "
             "point: leave the theta column out (or 0)"
         )
-    return dataclasses.replace(task, poses=task.poses[:, :dof])
+    tail = None if task.with_tail is None else task.with_tail[:, :dof]
+    return dataclasses.replace(task, poses=task.poses[:, :dof], with_tail=tail)
 
 
 def robot_of(spec: Spec) -> Robot:
@@ -376,24 +378,17 @@ def home_spring_angles(spec: Spec, home_pose: FloatArray) -> FloatArray:
 
 def workspace_edge(workspace: Workspace) -> FloatArray:
     """A workspace's boundary as poses, at every orientation sample in turn, ``(M, 3)``."""
-    return np.concatenate(
-        [
-            tasks.workspace_boundary(workspace.region, workspace.boundary_samples, float(t)).poses
-            for t in tasks.workspace_orientations(workspace)  # a few orientation samples
-        ]
-    )
+    return tasks.workspace_edge(workspace)
 
 
 def task_with_boundary(loaded: LoadedSpec, command: str) -> tuple[tasks.TaskPoses, FloatArray, int]:
     """The task's poses, plus a workspace's boundary (at every orientation sample); and the
     number of grid poses, which come first (0 for a path)."""
-    spec = loaded.spec
-    task = task_poses_of(loaded, command)
+    task = task_poses_of(loaded, command, with_boundary=True)
     if task.kind != TaskKind.workspace:
         return task, task.poses, 0
-    assert spec.task.workspace is not None
-    edge = workspace_edge(spec.task.workspace)[:, : pose_dimension(spec)]
-    return task, np.concatenate([task.poses, edge]), len(task)
+    assert task.with_tail is not None  # the grid and the boundary in one array
+    return task, task.with_tail, len(task)
 
 
 def check_crossings(
@@ -401,7 +396,7 @@ def check_crossings(
     task: tasks.TaskPoses,
     poses: FloatArray,
     grid_size: int,
-    det: FloatArray,
+    det: FloatArray | np.ndarray,
     label: str = "task pose",
 ) -> None:
     """Raise TaskError where ``det J`` changes sign between neighbouring samples of the task.
@@ -425,9 +420,14 @@ def check_crossings(
     grid_size : int
         How many of ``poses`` are the task's grid (0 for a path).
     det : ndarray, shape (N,)
-        ``det J`` at each pose.
+        ``det J`` at each pose, or its signs (int8: -1, 0, 1) as the check kernel keeps them.
+
+    Most tasks keep one sign of ``det J`` throughout: then no pair of neighbours can have
+    opposite signs, and two passes over the signs decide it (before any neighbour is sought).
     """
-    sign = np.sign(det).astype(np.int8)
+    sign = det if det.dtype == np.int8 else np.sign(det).astype(np.int8)
+    if not (sign.size and sign.min() < 0 < sign.max()):  # one sign (or 0) everywhere
+        return
     if task.kind == TaskKind.path:
         _first_path_crossing(poses, sign, task.closed, 0, label)
         return

@@ -191,7 +191,7 @@ def _paper_evaluation(
         evaluation = evaluate_design_fast(
             spec, verify_poses, home_pose, psi_home, preloads, ordered=False, times=None
         )
-        check_crossings(spec, task_poses, verify_poses, len(task_poses), evaluation.det)
+        check_crossings(spec, task_poses, verify_poses, len(task_poses), evaluation.kept_det)
         return evaluation
     if mode is PsiMode.exact and np.array_equal(scan, verify_poses):
         verify = scan_model  # the path scanned as sampled: its model, validated the stricter way

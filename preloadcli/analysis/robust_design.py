@@ -535,7 +535,7 @@ class _WorkspaceSample:
             ordered=False,
             times=None,
         )
-        check_crossings(given.spec, given.task, given.poses, given.grid_size, whole.det)
+        check_crossings(given.spec, given.task, given.poses, given.grid_size, whole.kept_det)
 
     def add(self, index: np.ndarray) -> None:
         """Add the poses ``index`` not yet in the sample, with their model (validating the whole
@@ -615,7 +615,7 @@ def _robust_workspace(
             spec, poses, home, psi_home, preloads, ordered=False, times=None
         )
         if passes == 1:
-            check_crossings(spec, task, poses, grid_size, evaluation.det)
+            check_crossings(spec, task, poses, grid_size, evaluation.kept_det)
         # K dpsi over every pose, from the kernel's torque range (tau_s = T - K dpsi)
         sample.travel = (
             preloads - evaluation.spring_torque_max,
@@ -649,9 +649,9 @@ def _shortfall(evaluation: Evaluation, allowed: float, margin: float) -> FloatAr
     """How far each actuator falls below what it must keep at each pose, ``(N, actuators)``:
     ``allowed`` under the worst admissible wrench, ``allowed - margin`` (that is, -epsilon) under
     every wrench case; > 0 where the design falls short."""
-    short = allowed - evaluation.forces  # > 0: below the margin
+    short = allowed - evaluation.kept_forces  # > 0: below the margin
     for case in evaluation.cases:  # every case must keep the forces above -epsilon
-        short = np.maximum(short, allowed - margin - case.forces)
+        short = np.maximum(short, allowed - margin - case.kept_forces)
     return short
 
 

@@ -116,6 +116,11 @@ class DesignPreloads:
             )
 
 
+#: Tasks of at most this many poses keep their per-pose forces unless told otherwise
+#: (:func:`check`'s ``per_pose``): a JSON report's margin map holds up to as many grid poses
+#: (``preloadcli.reports.convert.MARGIN_MAP_JSON_LIMIT``), and they cost about 100 MB.
+PER_POSE_LIMIT = 1_000_000
+
 _POSE = (("x", "length"), ("y", "length"), ("theta", "angle"))
 
 
@@ -394,8 +399,19 @@ class CheckResult(MountedDesign):
 
     @property
     def grid_margins(self) -> GridMargins:
-        """A workspace's grid poses, their efforts, margins and limiting actuators."""
+        """A workspace's grid poses, their efforts, margins and limiting actuators.
+
+        Raises
+        ------
+        ValueError
+            The check kept no per-pose forces (:func:`check` with ``per_pose=False``).
+        """
         evaluation = self.evaluation
+        if evaluation.forces is None:
+            raise ValueError(
+                "the check kept no per-pose forces: run check(..., per_pose=True) for the "
+                "margin map"
+            )
         forces = evaluation.forces[: self.grid_size]
         return GridMargins(
             poses=evaluation.poses[: self.grid_size],
@@ -526,6 +542,7 @@ def check(
     certify: bool = False,
     tolerance_samples: int | None = None,
     budget: Budget | None = None,
+    per_pose: bool | None = None,
 ) -> CheckResult:
     """Verify a design over the whole task: closed-form worst case, cases, margins.
 
@@ -551,6 +568,11 @@ def check(
         fails the design.
     budget : Budget, optional
         The certifier's budgets (default: ``analysis.certify``).
+    per_pose : bool, optional
+        Keep the forces at every pose (``evaluation.forces``, each case's, ``det``), which the
+        margin map, the forces table and the figures read; False keeps only what the report
+        needs (the minima and their poses, the signs of ``det J``); default: kept for a task
+        of at most :data:`PER_POSE_LIMIT` poses and with ``monte_carlo``.
 
     Notes
     -----
@@ -567,7 +589,8 @@ def check(
         raise OptionError("monte_carlo", monte_carlo, "must be >= 0")
     chosen = design if design is not None else preloads_from_spec(spec)
     chosen.fit(spec)
-    checked = _evaluate_over_task(loaded, chosen, progress)
+    keep = True if monte_carlo > 0 else per_pose  # the Monte Carlo check reads every force
+    checked = _evaluate_over_task(loaded, chosen, progress, keep)
     mc = None
     if monte_carlo > 0:
         mc = _sampled_wrenches(spec, checked, chosen.preloads, monte_carlo, seed)
@@ -615,12 +638,17 @@ class _CheckedTask:
 
 
 def _evaluate_over_task(
-    loaded: LoadedSpec, chosen: DesignPreloads, progress: Callable[[int, int], None] | None
+    loaded: LoadedSpec,
+    chosen: DesignPreloads,
+    progress: Callable[[int, int], None] | None,
+    per_pose: bool | None = None,
 ) -> _CheckedTask:
     """The design's home pose, its closed-form evaluation over every pose of the task (the
-    poses and crossings validated), a workspace's boundary comparison, and the notes."""
+    poses and crossings validated), a workspace's boundary comparison, and the notes; the
+    per-pose forces kept as :func:`check`'s ``per_pose`` says."""
     spec = loaded.spec
     task, poses, grid_size = task_with_boundary(loaded, "check")
+    keep = len(task) <= PER_POSE_LIMIT if per_pose is None else per_pose
     own_home = tasks.home_pose(spec.task, task.poses)  # the task's own, without a design
     mounted = _mounted_home(spec, chosen, own_home)
     home = mounted.pose
@@ -636,8 +664,12 @@ def _evaluate_over_task(
         ordered=task.kind == TaskKind.path,
         times=task.times,
         progress=progress,
+        per_pose=keep,
+        split=grid_size if task.kind == TaskKind.workspace else None,
     )
-    check_crossings(spec, task, poses, grid_size, evaluation.det)
+    signs = evaluation.det_sign if evaluation.det_sign is not None else evaluation.det
+    assert signs is not None
+    check_crossings(spec, task, poses, grid_size, signs)
     if task.kind == TaskKind.workspace:
         boundary = _boundary_comparison(evaluation, grid_size)
     return _CheckedTask(
@@ -754,7 +786,10 @@ def _check_notes(
 def _boundary_comparison(evaluation: Evaluation, grid_size: int) -> BoundaryComparison:
     """The paper's Sec. 4.2 assumption at a workspace's evaluation (its grid's ``grid_size``
     poses first, then its boundary's): the boundary's least forces against the whole area's."""
-    boundary_min = evaluation.forces[grid_size:].min(axis=0)
+    boundary_min = evaluation.split_min_force
+    if boundary_min is None:  # an evaluation with mass: from its forces
+        assert evaluation.forces is not None
+        boundary_min = evaluation.forces[grid_size:].min(axis=0)
     area_min = evaluation.min_actuator_force
     tolerance = FORCE_TOLERANCE * np.maximum(1.0, np.abs(area_min))
     return BoundaryComparison(
@@ -792,5 +827,11 @@ def _sampled_wrenches(
     tau_s = spring_torques(stiffness, preloads, model.psi, psi_home)
     load = None if evaluation.motion is None else evaluation.motion.total
     return monte_carlo_check(
-        model, tau_s, wrench_set_of(spec), evaluation.forces, monte_carlo, seed, motion_load=load
+        model,
+        tau_s,
+        wrench_set_of(spec),
+        evaluation.kept_forces,
+        monte_carlo,
+        seed,
+        motion_load=load,
     )

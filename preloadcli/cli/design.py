@@ -138,7 +138,13 @@ def check(
             checked = commands.run_check(
                 loaded,
                 design,
-                commands.CheckOptions(monte_carlo, seed, certify, tolerance_samples),
+                commands.CheckOptions(
+                    monte_carlo,
+                    seed,
+                    certify,
+                    tolerance_samples,
+                    per_pose=True if margin_map or forces_file or plot else None,
+                ),
                 budget=render.budget(loaded, max_boxes, time_limit, max_memory),
                 progress=None if bar is None else bar.update,
             )

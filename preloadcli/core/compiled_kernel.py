@@ -215,9 +215,14 @@ def check_chunks(
     chunk: int,
     first_chunk: int,
     last_chunk: int,
+    split: int,
+    keep: bool,
     worst: FloatArray,
     case_forces: FloatArray,
     det: FloatArray,
+    signs: np.ndarray,
+    lowest: FloatArray,
+    lowest_at: np.ndarray,
     negative: np.ndarray,
     ratio: FloatArray,
     quotients: FloatArray,
@@ -232,8 +237,13 @@ def check_chunks(
     ``constants``: home spring directions (cos, sin) x 3, ``theta_home``, stiffness x 3,
     preloads x 3, threshold, wrench kind index, support parameters x 3, set size, offset x 3,
     condition limit (23 numbers). ``strokes`` (3, 2): limits per leg (+-inf for none).
-    Per pose it writes ``worst`` (3, N), ``case_forces`` (C, 3, N), ``det`` (N) and, in mode
-    ANGLES, ``relative`` (3, N) (read in mode GIVEN_ANGLES); per chunk c the reductions:
+    Per pose it writes the sign of ``det J`` into ``signs`` (N, int8), with ``keep`` also
+    ``worst`` (3, N), ``case_forces`` (C, 3, N), ``det`` (N) (else they may be empty) and, in
+    mode ANGLES, ``relative`` (3, N) (read in mode GIVEN_ANGLES); per chunk c the reductions:
+    ``lowest[c, part, row, i]`` / ``lowest_at[c, part, row, i]`` the least force of actuator
+    ``i`` and its pose (``np.argmin``'s: the first NaN, else the first least; -1 for none)
+    over the chunk's poses before ``split`` (part 0) and from it on (part 1), of the worst
+    case (row 0) and each case (row ``1 + case``),
     ``negative[c, j]`` / ``ratio[c, j]`` for the set (j = 0) and each case (j = 1 + case),
     (``quotients`` (chunks, C, 3), all inf, is room for the cases' quotients per actuator),
     ``torque_min/max[c]`` (3), ``firsts[c]`` = first unreachable pose, first pose out of
@@ -244,7 +254,8 @@ def check_chunks(
         start = c * chunk
         reductions = check_chunk(
             poses, start, min(n, start + chunk), c, mode, relative, anchors, p0, p1, p2,
-            constants, cases, strokes, worst, case_forces, det, quotients,
+            constants, cases, strokes, (split, keep, worst, case_forces, det, signs, lowest,
+            lowest_at), quotients,
         )  # fmt: skip
         chunk_reductions(
             c, reductions, quotients, negative, ratio, torque_min, torque_max, firsts,
@@ -271,13 +282,12 @@ def check_chunk(
     constants: FloatArray,
     cases: FloatArray,
     strokes: FloatArray,
-    worst: FloatArray,
-    case_forces: FloatArray,
-    det: FloatArray,
+    per_pose: tuple[Any, ...],
     quotients: FloatArray,
 ) -> tuple[Any, ...]:
     """Poses ``start`` to ``stop - 1`` (chunk ``c``) of :func:`check_chunks`, the per-pose
-    outputs written; returns the chunk's reductions: :data:`RUNNING` per actuator, the first
+    outputs ``per_pose = (split, keep, worst, case_forces, det, signs, lowest, lowest_at)``
+    written; returns the chunk's reductions: :data:`RUNNING` per actuator, the first
     unreachable pose, out of stroke per leg and singular, that pose's condition number."""
     hc0, hs0, hc1 = triple(constants, 0)  # the home spring directions (cos, sin)
     hs1, hc2, hs2 = triple(constants, 3)
@@ -292,6 +302,7 @@ def check_chunk(
     condition_at = np.nan
     last_theta, cos_t, sin_t = np.nan, 1.0, 0.0  # the orientation last seen
     given = mode == GIVEN_ANGLES
+    split, keep, worst, case_forces, det, signs, lowest, lowest_at = per_pose
     for k in range(start, stop):
         theta = poses[k, 2]
         if theta != last_theta:  # a workspace's orientation changes rarely
@@ -324,14 +335,17 @@ def check_chunk(
         t00, t01, t02, t10, t11, t12, t20, t21, t22, det_j, product = inverse_and_condition(
             a00, a01, a02, a10, a11, a12, a20, a21, a22
         )
-        det[k] = det_j
+        signs[k] = 1 if det_j > 0.0 else (-1 if det_j < 0.0 else 0)
+        if keep:
+            det[k] = det_j
         if singular < 0 and not (product <= square_limit):  # the root only near the limit
             condition = xp.sqrt(product)
             if not (condition <= condition_limit):
                 singular, condition_at = k, condition
         taus = (z0 - k0 * r0, z1 - k1 * r1, z2 - k2 * r2)  # Eq. 21
         e = (e00, e01, e02, e10, e11, e12, e20, e21, e22)
-        outputs = (k, c, cases, worst, case_forces, quotients)
+        part = k >= split  # the pose's part: before the split or from it on
+        outputs = (k, c, cases, worst, case_forces, quotients, keep, lowest, lowest_at, part)
         running0 = actuator_efforts(running0, 0, t00, t01, t02, e, taus, wrench, outputs)
         running1 = actuator_efforts(running1, 1, t10, t11, t12, e, taus, wrench, outputs)
         running2 = actuator_efforts(running2, 2, t20, t21, t22, e, taus, wrench, outputs)
@@ -410,20 +424,26 @@ def actuator_efforts(
 ) -> tuple[float, float, float, float, float]:
     """Actuator ``i``'s efforts at a pose from its row ``u`` of ``J^-T``, the rows ``e`` of
     ``J_psi`` (nine numbers) and the spring torques: the worst one and those under the cases
-    written into ``outputs = (k, c, cases, worst, case_forces, quotients)``; returns its
-    ``running`` reductions (:data:`RUNNING`) updated."""
-    k, c, cases, worst, case_forces, quotients = outputs
+    written into ``outputs = (k, c, cases, worst, case_forces, quotients, keep, lowest,
+    lowest_at, part)`` (the per-pose arrays only with ``keep``; the least ones of the chunk's
+    ``part`` always); returns its ``running`` reductions (:data:`RUNNING`) updated."""
+    k, c, cases, worst, case_forces, quotients, keep, lowest, lowest_at, part = outputs
     kind, w0, w1, w2, threshold, size, has_offset, o0, o1, o2 = wrench
     tau0, tau1, tau2 = taus
     share, numerator, unit, force = actuator_force(
         u0, u1, u2, e[0], e[1], e[2], e[3], e[4], e[5], e[6], e[7], e[8], tau0, tau1, tau2,
         kind, w0, w1, w2, threshold, size, has_offset, o0, o1, o2,
     )  # fmt: skip
-    worst[i, k] = force
+    if keep:
+        worst[i, k] = force
+    lower(lowest, lowest_at, (c, int(part), 0, i), force, k)
     free = threshold - share  # the cases' bound numerator
     for index in range(cases.shape[0]):
         along = dot3(u0, u1, u2, cases[index, 0], cases[index, 1], cases[index, 2])
-        case_forces[index, i, k] = -(along + share)  # Eq. 20 under it
+        case_force = -(along + share)  # Eq. 20 under it
+        if keep:
+            case_forces[index, i, k] = case_force
+        lower(lowest, lowest_at, (c, int(part), 1 + index, i), case_force, k)
         quotients[c, index, i] = smaller_quotient(quotients[c, index, i], free, along)
     least_set, least_free, quotient, low, high = running
     tau = taus[i]  # spring i is leg i's
@@ -434,6 +454,18 @@ def actuator_efforts(
         least(low, tau),
         greatest(high, tau),
     )
+
+
+@compiled.inlined
+def lower(
+    lowest: FloatArray, lowest_at: np.ndarray, at: tuple[int, int, int, int], value: float, k: int
+) -> None:
+    """``lowest[at]`` and ``lowest_at[at]`` lowered to ``value`` at pose ``k`` as ``np.argmin``
+    picks (the first NaN, else the first least; ``lowest_at`` -1: none yet)."""
+    best = lowest[at]
+    if lowest_at[at] < 0 or value < best or (value != value and best == best):
+        lowest[at] = value
+        lowest_at[at] = k
 
 
 def chunk_reductions(
@@ -532,6 +564,8 @@ def compiled_check(
     chunk: int,
     threads: int,
     progress: Callable[[int, int], None] | None = None,
+    per_pose: bool = True,
+    split: int | None = None,
 ) -> KernelResult:
     """:func:`preloadcli.core.kernel.check_kernel` compiled (same parameters, the mounted
     design's constants gathered in ``design``; same results to rounding)."""
@@ -550,7 +584,8 @@ def compiled_check(
         [(-np.inf, np.inf) if s is None else (float(s[0]), float(s[1])) for s in design.strokes]
     )
     chunks = -(-n // chunk)
-    out = _Outputs.allocated(n, len(cases), chunks)
+    out = _Outputs.allocated(n, len(cases), chunks, per_pose)
+    split = n if split is None else split
     lock = threading.Lock()
     finished = [0]
     per_call = max(1, -(-chunks // (CALLS_PER_THREAD * max(threads, 1))))
@@ -559,7 +594,7 @@ def compiled_check(
         c1 = min(chunks, c0 + per_call)
         body(
             poses, mode, relative, anchors, *legs, constants, cases, limits, chunk, c0, c1,
-            *out.arrays(),
+            split, per_pose, *out.arrays(),
         )  # fmt: skip
         if progress is not None and mode != ANGLES:
             with lock:
@@ -587,9 +622,10 @@ def compiled_check(
     else:
         run(FULL, relative)
     return KernelResult(
-        worst_force=out.worst.T,
-        case_forces=np.swapaxes(out.case_forces, 1, 2),
-        det=out.det,
+        worst_force=out.worst.T if per_pose else None,
+        case_forces=np.swapaxes(out.case_forces, 1, 2) if per_pose else None,
+        det=out.det if per_pose else None,
+        det_sign=out.signs,
         **_merged(out),
     )
 
@@ -621,6 +657,9 @@ class _Outputs:
     worst: FloatArray
     case_forces: FloatArray
     det: FloatArray
+    signs: np.ndarray
+    lowest: FloatArray
+    lowest_at: np.ndarray
     negative: np.ndarray
     ratio: FloatArray
     quotients: FloatArray
@@ -630,12 +669,17 @@ class _Outputs:
     singular_condition: FloatArray
 
     @classmethod
-    def allocated(cls, n: int, count: int, chunks: int) -> _Outputs:
-        """Room for ``n`` poses, ``count`` wrench cases and ``chunks`` chunks."""
+    def allocated(cls, n: int, count: int, chunks: int, per_pose: bool = True) -> _Outputs:
+        """Room for ``n`` poses, ``count`` wrench cases and ``chunks`` chunks (the per-pose
+        forces and ``det J`` only with ``per_pose``)."""
+        room = n if per_pose else 0
         return cls(
-            worst=np.empty((3, n)),
-            case_forces=np.empty((count, 3, n)),
-            det=np.empty(n),
+            worst=np.empty((3, room)),
+            case_forces=np.empty((count, 3, room)),
+            det=np.empty(room),
+            signs=np.empty(n, dtype=np.int8),
+            lowest=np.full((chunks, 2, 1 + count, 3), np.inf),
+            lowest_at=np.full((chunks, 2, 1 + count, 3), -1, dtype=np.int64),
             negative=np.zeros((chunks, 1 + count), dtype=np.bool_),
             ratio=np.full((chunks, 1 + count), np.inf),
             quotients=np.full((chunks, count, 3), np.inf),
@@ -669,6 +713,7 @@ def _merged(out: _Outputs) -> dict[str, Any]:
                 break
         state.first_singular = int(firsts[c, 4])
         state.first_singular_condition = float(out.singular_condition[c])
+        state.least, state.least_at = out.lowest[c], out.lowest_at[c]
         states.append(state)
     total = ChunkReductions.merge(states, negative.shape[1] - 1)
     return {
@@ -680,6 +725,8 @@ def _merged(out: _Outputs) -> dict[str, Any]:
         "first_out_of_stroke": total.first_out_of_stroke,
         "first_singular": total.first_singular,
         "first_singular_condition": total.first_singular_condition,
+        "least_force": total.least,
+        "least_index": total.least_at,
     }
 
 

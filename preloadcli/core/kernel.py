@@ -40,7 +40,12 @@ from preloadcli.core.architecture import (
     pose_coordinates,
 )
 from preloadcli.core.effort import unit_support, worst_effort
-from preloadcli.core.reductions import ChunkReductions, KernelConstants, KernelResult
+from preloadcli.core.reductions import (
+    ChunkReductions,
+    KernelConstants,
+    KernelResult,
+    fold_least,
+)
 from preloadcli.core.robot import FloatArray, wrap_angle
 from preloadcli.core.wrench import WrenchSet
 
@@ -72,6 +77,8 @@ def check_kernel(
     threads: int = THREADS,
     progress: Callable[[int, int], None] | None = None,
     backend: Backend = "auto",
+    per_pose: bool = True,
+    split: int | None = None,
 ) -> KernelResult:
     """Closed-form backlash margins of a mounted design at every pose.
 
@@ -115,8 +122,16 @@ def check_kernel(
         extra); ``"auto"``: the compiled kernel where it is installed and pays for its loading
         (:func:`~preloadcli.core.compiled_kernel.compiled_pays`: from 2e6 poses, whatever the
         process ran before), else numpy.
+    per_pose : bool
+        Keep the per-pose arrays (``worst_force``, ``case_forces``, ``det``); False keeps only
+        the reductions (the least forces and their poses, the signs of ``det J``: about one
+        byte per pose), for a report that needs no more.
+    split : int, optional
+        The least forces are also reduced over the poses before ``split`` and from it on
+        apart (a workspace's grid and its boundary); None: all poses are the first part.
     """
     poses, cases = _validated(robot, poses, cases)
+    split = len(poses) if split is None else min(max(int(split), 0), len(poses))
     design = KernelConstants(
         robot=robot,
         spring_home=_leg_spring_angles(robot, home_pose, psi_home),  # angle(s_i) at home
@@ -131,9 +146,11 @@ def check_kernel(
         from preloadcli.core import compiled_kernel
 
         return compiled_kernel.compiled_check(
-            design, poses, wrench_set, cases, ordered, chunk, threads, progress
+            design, poses, wrench_set, cases, ordered, chunk, threads, progress, per_pose, split
         )
-    return _numpy_kernel(design, poses, wrench_set, cases, ordered, chunk, threads, progress)
+    return _numpy_kernel(
+        design, poses, wrench_set, cases, ordered, chunk, threads, progress, per_pose, split
+    )
 
 
 def _runs_compiled(robot: Robot, poses: int, backend: Backend) -> bool:
@@ -175,21 +192,31 @@ def _numpy_kernel(
     chunk: int,
     threads: int,
     progress: Callable[[int, int], None] | None,
+    per_pose: bool = True,
+    split: int | None = None,
 ) -> KernelResult:
     """:func:`check_kernel` by numpy: chunk by chunk (a workspace's in threads), the chunks'
     reductions merged."""
     robot = constants.robot
     n, dof = poses.shape
-    worst = np.empty((dof, n))  # component-major: contiguous writes, transposed on return
-    case_forces = np.empty((len(cases), dof, n))
-    det = np.empty(n)
+    split = n if split is None else split
+    room = n if per_pose else 0  # the per-pose arrays, or chunk-local ones
+    worst = np.empty((dof, room))  # component-major: contiguous writes, transposed on return
+    case_forces = np.empty((len(cases), dof, room))
+    det = np.empty(room)
+    det_sign = np.empty(n, dtype=np.int8)
     starts = range(0, n, chunk)
     lock = threading.Lock()
     finished = [0]
 
     def run(start: int, previous: FloatArray | None) -> tuple[ChunkReductions, FloatArray]:
         stop = min(n, start + chunk)
-        state = ChunkReductions(len(cases), robot.spring_count)
+        state = ChunkReductions(len(cases), robot.spring_count, dof)
+        part = slice(start, stop) if per_pose else slice(0, stop - start)
+        if not per_pose:
+            here = (np.empty((dof, stop - start)), np.empty((len(cases), dof, stop - start)))
+        forces, along = (worst, case_forces) if per_pose else here
+        determinant = det[part] if per_pose else np.empty(stop - start)
         last = _chunk(
             constants,
             poses[start:stop],
@@ -198,11 +225,13 @@ def _numpy_kernel(
             ordered,
             previous,
             start,
-            worst[:, start:stop],
-            case_forces[:, :, start:stop],
-            det[start:stop],
+            forces[:, part],
+            along[:, :, part],
+            determinant,
             state,
         )
+        det_sign[start:stop] = (determinant > 0.0).view(np.int8) - (determinant < 0.0)
+        _least(state, forces[:, part], along[:, :, part], start, split)
         if progress is not None:
             with lock:
                 finished[0] += stop - start
@@ -219,10 +248,10 @@ def _numpy_kernel(
         # numpy releases the GIL in its loops: independent workspace chunks in threads.
         with ThreadPoolExecutor(max_workers=threads) as pool:
             states = [state for state, _ in pool.map(lambda s: run(s, None), starts)]
-    state = ChunkReductions.merge(states, len(cases), robot.spring_count)
+    state = ChunkReductions.merge(states, len(cases), robot.spring_count, dof)
     return KernelResult(
-        worst_force=worst.T,
-        case_forces=np.swapaxes(case_forces, 1, 2),
+        worst_force=worst.T if per_pose else None,
+        case_forces=np.swapaxes(case_forces, 1, 2) if per_pose else None,
         set_scale=state.set_scale.value,
         case_scales=[bound.value for bound in state.case_scales],
         spring_torque_min=state.torque_min,
@@ -231,8 +260,31 @@ def _numpy_kernel(
         first_out_of_stroke=state.first_out_of_stroke,
         first_singular=state.first_singular,
         first_singular_condition=state.first_singular_condition,
-        det=det,
+        det=det if per_pose else None,
+        det_sign=det_sign,
+        least_force=state.least,
+        least_index=state.least_at,
     )
+
+
+def _least(
+    state: ChunkReductions, worst: FloatArray, cases: FloatArray, start: int, split: int
+) -> None:
+    """A chunk's least forces and their poses (``np.argmin``'s rule) into ``state``, apart
+    before and from pose ``split``: ``worst`` (n, L) and ``cases`` (C, n, L) are the chunk's
+    forces from pose ``start`` on."""
+    rows = np.concatenate([worst[None], cases])  # (1 + C, n, L)
+    length = rows.shape[-1]
+    cut = min(max(split - start, 0), length)
+    for part, (low, high) in enumerate(((0, cut), (cut, length))):
+        if high <= low:
+            continue
+        piece = rows[..., low:high]
+        index = np.argmin(piece, axis=-1)
+        value = np.take_along_axis(piece, index[..., None], axis=-1)[..., 0]
+        state.least[part], state.least_at[part] = fold_least(
+            state.least[part], state.least_at[part], value, index + start + low
+        )
 
 
 def _compiles(robot: Robot) -> bool:

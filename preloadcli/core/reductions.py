@@ -11,7 +11,7 @@ import numpy as np
 from preloadcli.core.architecture import Robot
 from preloadcli.core.robot import FloatArray
 
-__all__ = ["ChunkReductions", "KernelResult", "KernelConstants", "ScaleBound"]
+__all__ = ["ChunkReductions", "KernelResult", "KernelConstants", "ScaleBound", "fold_least"]
 
 
 @dataclass(frozen=True)
@@ -89,16 +89,28 @@ class ScaleBound:
         return None if self.negative else float(self.ratio)
 
 
+def fold_least(
+    least: FloatArray, where: np.ndarray, value: FloatArray, at: np.ndarray
+) -> tuple[FloatArray, np.ndarray]:
+    """Least forces and their poses of earlier poses (``least``, ``where``) combined with those
+    of later ones (``value``, ``at``), any matching shapes, as ``np.argmin`` over all of them
+    picks: the first NaN, else the first least value; ``where`` -1 where none seen yet (its
+    ``least`` then ignored)."""
+    take = (at >= 0) & ((where < 0) | (value < least) | (np.isnan(value) & ~np.isnan(least)))
+    return np.where(take, value, least), np.where(take, at, where)
+
+
 @dataclass(frozen=True)
 class KernelResult:
     """Per-pose forces and whole-task reductions of :func:`check_kernel`.
 
     Attributes
     ----------
-    worst_force : ndarray, shape (N, n)
-        ``min_{w in W} tau_p,i`` at each pose [N] (Eq. 20 in closed form).
-    case_forces : ndarray, shape (C, N, n)
-        ``tau_p`` under each particular wrench [N].
+    worst_force : ndarray, shape (N, n) or None
+        ``min_{w in W} tau_p,i`` at each pose [N] (Eq. 20 in closed form); None when the
+        kernel ran with ``per_pose=False`` (then only its reductions are kept).
+    case_forces : ndarray, shape (C, N, n) or None
+        ``tau_p`` under each particular wrench [N]; None with ``per_pose=False``.
     set_scale : float or None
         Largest ``s`` with ``-c - r.offset - s h_W1(r) >= -threshold`` everywhere (the bound of
         the set scaled to unit size); None when it fails at ``s = 0``.
@@ -114,13 +126,21 @@ class KernelResult:
         First pose whose Frobenius condition number of ``J`` exceeds the limit (-1: none).
     first_singular_condition : float
         Its condition number.
-    det : ndarray, shape (N,)
+    det : ndarray, shape (N,) or None
         ``det J`` at each pose (a sign change between neighbouring poses is a crossed
-        singularity).
+        singularity); None with ``per_pose=False``.
+    det_sign : ndarray of int8, shape (N,)
+        The sign of ``det J`` at each pose (-1, 0 or 1; 0 where it is NaN), always kept.
+    least_force : ndarray, shape (2, 1 + C, n)
+        Per part of the poses (before ``split``, from ``split`` on), per row (0: the worst
+        case, ``1 + c``: case ``c``) and actuator, the least force [N] (``np.min``'s value:
+        NaN once one is NaN); inf where the part is empty.
+    least_index : ndarray of int64, shape (2, 1 + C, n)
+        The pose of each (``np.argmin``'s: the first least), -1 where the part is empty.
     """
 
-    worst_force: FloatArray
-    case_forces: FloatArray
+    worst_force: FloatArray | None
+    case_forces: FloatArray | None
     set_scale: float | None
     case_scales: list[float | None]
     spring_torque_min: FloatArray
@@ -129,7 +149,10 @@ class KernelResult:
     first_out_of_stroke: tuple[int, int]
     first_singular: int
     first_singular_condition: float
-    det: FloatArray
+    det: FloatArray | None
+    det_sign: np.ndarray
+    least_force: FloatArray
+    least_index: np.ndarray
 
 
 class ChunkReductions:
@@ -137,9 +160,11 @@ class ChunkReductions:
     kernel fills the same per chunk, so that both merge alike)."""
 
     @classmethod
-    def merge(cls, states: list[ChunkReductions], cases: int, springs: int = 3) -> ChunkReductions:
+    def merge(
+        cls, states: list[ChunkReductions], cases: int, springs: int = 3, actuators: int = 3
+    ) -> ChunkReductions:
         """The reductions of consecutive chunks combined (first invalid poses in order)."""
-        total = cls(cases, springs)
+        total = cls(cases, springs, actuators)
         for part in states:
             total.set_scale.absorb(part.set_scale)
             for mine, theirs in zip(total.case_scales, part.case_scales, strict=True):
@@ -153,9 +178,12 @@ class ChunkReductions:
             if total.first_singular < 0:
                 total.first_singular = part.first_singular
                 total.first_singular_condition = part.first_singular_condition
+            total.least, total.least_at = fold_least(
+                total.least, total.least_at, part.least, part.least_at
+            )
         return total
 
-    def __init__(self, cases: int, springs: int = 3) -> None:
+    def __init__(self, cases: int, springs: int = 3, actuators: int = 3) -> None:
         self.set_scale = ScaleBound()
         self.case_scales = [ScaleBound() for _ in range(cases)]
         self.torque_min = np.full(springs, np.inf)
@@ -164,3 +192,7 @@ class ChunkReductions:
         self.first_out_of_stroke = (-1, -1)
         self.first_singular = -1
         self.first_singular_condition = np.nan
+        # per part of the poses (before the split, after), row (worst case, each case) and
+        # actuator: the least force so far and its pose (-1: none yet)
+        self.least = np.full((2, 1 + cases, actuators), np.inf)
+        self.least_at = np.full((2, 1 + cases, actuators), -1, dtype=np.int64)

@@ -15,6 +15,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 from preloadcli.analysis import CheckResult, SolveResult, robot_of
+from preloadcli.analysis.verification import PER_POSE_LIMIT
 from preloadcli.reports.design_runs import sweep_report, synthesis_report
 from preloadcli.reports.models import (
     BatchReport,
@@ -46,8 +47,9 @@ __all__ = [
     "synthesis_report",
 ]
 
-#: Largest workspace grid whose margin map goes into a JSON report (beyond it: --map CSV).
-MARGIN_MAP_JSON_LIMIT = 1_000_000
+#: Largest workspace grid whose margin map goes into a JSON report (beyond it: --map CSV); a
+#: check keeps the per-pose forces of as many poses (``analysis.verification.PER_POSE_LIMIT``).
+MARGIN_MAP_JSON_LIMIT = PER_POSE_LIMIT
 
 
 def solve_report(result: SolveResult) -> SolveReport:

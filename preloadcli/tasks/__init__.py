@@ -12,7 +12,13 @@ task into poses, :mod:`.base` holds what they share.
 from preloadcli.tasks.base import DEFAULT_MAX_POSES, TaskPoses
 from preloadcli.tasks.csv_paths import csv_file, csv_path
 from preloadcli.tasks.paths import circle_path, polyline_path, segment_path, spiral_path
-from preloadcli.tasks.spec_tasks import home_pose, home_pose_source, points_in_region, task_poses
+from preloadcli.tasks.spec_tasks import (
+    home_pose,
+    home_pose_source,
+    points_in_region,
+    task_poses,
+    workspace_edge,
+)
 from preloadcli.tasks.workspaces import (
     points_in_polygon,
     workspace_boundary,
@@ -35,6 +41,7 @@ __all__ = [
     "spiral_path",
     "task_poses",
     "workspace_boundary",
+    "workspace_edge",
     "workspace_grid",
     "workspace_orientations",
 ]

@@ -53,6 +53,9 @@ class TaskPoses:
         For a workspace: the orientations [rad].
     times : ndarray, shape (N,), optional
         For a timed CSV path (a ``t`` column): the instant of each pose [s], increasing.
+    with_tail : ndarray, shape (N + T, 3), optional
+        For a workspace asked for its boundary too: ``poses`` followed by the boundary's
+        (in one array, of which ``poses`` is the first part), read-only.
     """
 
     poses: FloatArray
@@ -62,6 +65,7 @@ class TaskPoses:
     grid_xy: FloatArray | None = None
     orientations: FloatArray | None = None
     times: FloatArray | None = None
+    with_tail: FloatArray | None = None
 
     def __post_init__(self) -> None:
         poses = _read_only(self.poses)
@@ -74,6 +78,8 @@ class TaskPoses:
             object.__setattr__(self, "orientations", _read_only(self.orientations))
         if self.times is not None:
             object.__setattr__(self, "times", _read_only(self.times))
+        if self.with_tail is not None:
+            object.__setattr__(self, "with_tail", _read_only(self.with_tail))
 
     def __len__(self) -> int:
         return int(self.poses.shape[0])

@@ -20,7 +20,13 @@ from ..spec.models import Path as PathModel
 from .base import DEFAULT_MAX_POSES, GRID_TOLERANCE, FloatArray, Region, TaskPoses
 from .csv_paths import csv_file, csv_path
 from .paths import circle_path, polyline_path, segment_path, spiral_path
-from .workspaces import check_budget, points_in_polygon, workspace_grid, workspace_orientations
+from .workspaces import (
+    check_budget,
+    points_in_polygon,
+    workspace_boundary,
+    workspace_grid,
+    workspace_orientations,
+)
 
 
 def task_poses(
@@ -29,6 +35,7 @@ def task_poses(
     max_poses: int | None = DEFAULT_MAX_POSES,
     budget_source: str = "analysis.max_poses",
     oriented: bool = True,
+    with_boundary: bool = False,
 ) -> TaskPoses:
     """The poses of a spec's task.
 
@@ -46,6 +53,9 @@ def task_poses(
     oriented : bool
         Whether the robot's end effector has an orientation (a CSV path then has a theta
         column; see :func:`csv_path`).
+    with_boundary : bool
+        For a workspace, also its boundary at every orientation sample after the grid, in the
+        same array (the result's ``with_tail``; :func:`workspace_edge`).
 
     Returns
     -------
@@ -59,16 +69,19 @@ def task_poses(
         where the count is known in advance), or a CSV file is invalid.
     """
     if task.workspace is not None:
-        return _workspace_poses(task.workspace, max_poses, budget_source)
+        return _workspace_poses(task.workspace, max_poses, budget_source, with_boundary)
     path = task.path
     if path is None:
         raise ValueError("the task has neither a path nor a workspace")
     return _path_poses(path, base_dir, max_poses, budget_source, oriented)
 
 
-def _workspace_poses(ws: Workspace, max_poses: int | None, budget_source: str) -> TaskPoses:
+def _workspace_poses(
+    ws: Workspace, max_poses: int | None, budget_source: str, with_boundary: bool = False
+) -> TaskPoses:
     """A workspace's grid, once its orientation samples, and its boundary poses at each of
-    them, are within the pose budget (the commands evaluate the boundary besides the grid)."""
+    them, are within the pose budget (the commands evaluate the boundary besides the grid;
+    ``with_boundary``: stored after the grid, in its array)."""
     k = ws.orientation.samples if isinstance(ws.orientation, OrientationRange) else 1
     check_budget(k, max_poses, "lower task.workspace.orientation.samples", source=budget_source)
     edge = ws.boundary_samples
@@ -89,6 +102,17 @@ def _workspace_poses(ws: Workspace, max_poses: int | None, budget_source: str) -
         workspace_orientations(ws),
         max_poses,
         budget_source=budget_source,
+        tail=workspace_edge(ws) if with_boundary else None,
+    )
+
+
+def workspace_edge(workspace: Workspace) -> FloatArray:
+    """A workspace's boundary as poses, at every orientation sample in turn, ``(M, 3)``."""
+    return np.concatenate(
+        [
+            workspace_boundary(workspace.region, workspace.boundary_samples, float(t)).poses
+            for t in workspace_orientations(workspace)  # a few orientation samples
+        ]
     )
 
 

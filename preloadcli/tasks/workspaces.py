@@ -117,18 +117,20 @@ def _grid_rows(
     last: IntArray,
     points: Callable[[IntArray, IntArray], tuple[FloatArray, FloatArray, Mask]],
     orientations: int,
+    extra: int = 0,
 ) -> tuple[FloatArray, int]:
     """The grid points of a region, row by row, without the bounding box's mesh.
 
     ``rows[r]``, ``first[r]``, ``last[r]``: spans of columns (inclusive, sorted by row then
     column, disjoint) that hold every grid point of the region; ``points(columns, rows)`` gives
     their positions and which are inside (the exact test). Returns the poses array, room for
-    ``orientations`` copies of the positions (orientation-major), and the number of positions
-    (the first ``m`` rows hold them). Candidates are tested in blocks of ``_GRID_BLOCK``.
+    ``orientations`` copies of the positions (orientation-major) and ``extra`` rows after
+    them, and the number of positions (the first ``m`` rows hold them). Candidates are tested
+    in blocks of ``_GRID_BLOCK``.
     """
     lengths = np.maximum(last - first + 1, 0)
     total = int(lengths.sum())
-    poses = np.empty((total * orientations, 3))
+    poses = np.empty((total * orientations + extra, 3))
     ends = np.cumsum(lengths)
     m = 0
     span = 0
@@ -145,7 +147,7 @@ def _grid_rows(
         poses[m : m + kept, 1] = y[inside]
         m += kept
         span = stop
-    return poses[: m * orientations], m
+    return poses[: m * orientations + extra], m
 
 
 def _polygon_row_spans(
@@ -224,7 +226,7 @@ class _RegionGrid:
     what: str
 
 
-def _disk_grid(region: Disk, h: float, k: int, budget: _GridBudget) -> _RegionGrid:
+def _disk_grid(region: Disk, h: float, k: int, budget: _GridBudget, extra: int = 0) -> _RegionGrid:
     """A disk's grid (its centre a grid point), row by row; the budget checked first from the
     disk's area."""
     cx, cy = region.center
@@ -243,11 +245,13 @@ def _disk_grid(region: Disk, h: float, k: int, budget: _GridBudget) -> _RegionGr
         oy = np.multiply(row, h, dtype=np.float64)
         return cx + ox, cy + oy, np.hypot(ox, oy) <= limit
 
-    poses, m = _grid_rows(rows, -width, width, disk_points, k)
+    poses, m = _grid_rows(rows, -width, width, disk_points, k, extra)
     return _RegionGrid(poses, m, f"disk of radius {region.radius:g} m about ({cx:g}, {cy:g}) m")
 
 
-def _rectangle_grid(region: Rectangle, h: float, k: int, budget: _GridBudget) -> _RegionGrid:
+def _rectangle_grid(
+    region: Rectangle, h: float, k: int, budget: _GridBudget, extra: int = 0
+) -> _RegionGrid:
     """A rectangle's grid from its lower-left corner, row by row (as ``np.meshgrid``)."""
     (x0, y0), (x1, y1) = region.min, region.max
     estimate = _grid_estimate(x1 - x0, y1 - y0, h) * k
@@ -256,13 +260,15 @@ def _rectangle_grid(region: Rectangle, h: float, k: int, budget: _GridBudget) ->
     nx, ny = _grid_count(x1 - x0, h), _grid_count(y1 - y0, h)
     budget.check(nx * ny * k)
     m = nx * ny
-    poses = np.empty((m * k, 3))
+    poses = np.empty((m * k + extra, 3))
     poses[:m, 0] = np.tile(x0 + np.arange(nx) * h, ny)  # row by row, as np.meshgrid
     poses[:m, 1] = np.repeat(y0 + np.arange(ny) * h, nx)
     return _RegionGrid(poses, m, f"rectangle [{x0:g}, {x1:g}] x [{y0:g}, {y1:g}] m")
 
 
-def _polygon_grid(region: Polygon, h: float, k: int, budget: _GridBudget) -> _RegionGrid:
+def _polygon_grid(
+    region: Polygon, h: float, k: int, budget: _GridBudget, extra: int = 0
+) -> _RegionGrid:
     """A polygon's grid from its bounding box's lower-left corner: each row's spans that can
     hold points of it tested (:func:`_polygon_row_spans`); the budget checked first from its
     area and its bounding box."""
@@ -281,7 +287,7 @@ def _polygon_grid(region: Polygon, h: float, k: int, budget: _GridBudget) -> _Re
         x, y = x0 + column * h, y0 + row * h  # as np.meshgrid(x0 + arange(nx) * h, ...)
         return x, y, points_in_polygon(np.column_stack((x, y)), vertices)
 
-    poses, m = _grid_rows(rows, first, last, polygon_points, k)
+    poses, m = _grid_rows(rows, first, last, polygon_points, k, extra)
     return _RegionGrid(poses, m, f"polygon of {vertices.shape[0]} vertices, area {area:g} m^2")
 
 
@@ -294,6 +300,7 @@ def workspace_grid(
     label: str = "task",
     budget_source: str = "analysis.max_poses",
     coarsen: str = _COARSEN,
+    tail: npt.ArrayLike | None = None,
 ) -> TaskPoses:
     """Grid positions inside a region, times each orientation.
 
@@ -314,6 +321,10 @@ def workspace_grid(
     label, coarsen : str
         How a refusal names the grid ("task") and what to change ("coarsen
         task.workspace.resolution").
+    tail : array_like, shape (T, 3), optional
+        Poses stored after the grid's in the same array (a workspace's boundary, which the
+        commands evaluate besides it): the result's ``with_tail``, so that the two are never
+        copied into a third array.
 
     Returns
     -------
@@ -336,16 +347,21 @@ def workspace_grid(
     k = thetas.size
     h = resolution
     budget = _GridBudget(max_poses, coarsen, label, budget_source)
+    after = None if tail is None else np.asarray(tail, dtype=np.float64).reshape(-1, 3)
+    extra = 0 if after is None else after.shape[0]
     if isinstance(region, Disk):
-        grid = _disk_grid(region, h, k, budget)
+        grid = _disk_grid(region, h, k, budget, extra)
     elif isinstance(region, Rectangle):
-        grid = _rectangle_grid(region, h, k, budget)
+        grid = _rectangle_grid(region, h, k, budget, extra)
     elif isinstance(region, Polygon):
-        grid = _polygon_grid(region, h, k, budget)
+        grid = _polygon_grid(region, h, k, budget, extra)
     else:
         raise TypeError(f"region must be a Disk, Rectangle or Polygon, got {type(region)}")
-    poses, m, what = grid.poses, grid.positions, grid.what
+    whole, m, what = grid.poses, grid.positions, grid.what
     budget.check(m * k)
+    poses = whole[: m * k]
+    if after is not None:
+        whole[m * k :] = after
     for index in range(1, k):  # orientation-major: the positions again at each orientation
         poses[index * m : (index + 1) * m, :2] = poses[:m, :2]
     for index, theta in enumerate(thetas):
@@ -363,6 +379,7 @@ def workspace_grid(
         description=f"{what}, grid of {m} positions at {h:g} m spacing, {span}",
         grid_xy=xy,
         orientations=thetas,
+        with_tail=None if after is None else whole,
     )
 
 

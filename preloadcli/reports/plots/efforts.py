@@ -105,12 +105,12 @@ def _force_series(evaluation: Evaluation, spec: Spec, start: int) -> list[tuple[
     series = [
         (
             f"worst admissible wrench at each pose: {wrench_set_text(spec)}",
-            evaluation.forces[start:],
+            evaluation.kept_forces[start:],
         )
     ]
     cases = evaluation.cases[:8]
     for k, case in enumerate(cases):
-        series.append((f"case {k + 1}: {vector_text(case.wrench)}", case.forces[start:]))
+        series.append((f"case {k + 1}: {vector_text(case.wrench)}", case.kept_forces[start:]))
     return series
 
 
@@ -342,7 +342,7 @@ def effort_parts_figure(
     if motion is None or share is None or spec.task.path is None:
         return None
     springs = -share
-    wrench = evaluation.forces - springs + motion.total  # forces = -c - h_W - total
+    wrench = evaluation.kept_forces - springs + motion.total  # forces = -c - h_W - total
     load = motion.fixed + motion.scaled  # the motion of the time law (scale 1)
     worst = springs + wrench - load
     if motion.times is not None:

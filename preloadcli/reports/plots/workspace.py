@@ -138,7 +138,7 @@ def _grid_images(evaluation: Evaluation, grid_size: int, step: float) -> _GridIm
     """The margins of the first ``grid_size`` evaluated poses (the grid) on cells of ``step``
     [mm]; where orientations share a position, the smallest margin."""
     grid = evaluation.poses[:grid_size, :2] * 1e3
-    forces = evaluation.forces[:grid_size]
+    forces = evaluation.kept_forces[:grid_size]
     margin = forces.min(axis=1) + evaluation.epsilon
     limiting = np.argmin(forces, axis=1)
     low = grid.min(axis=0)
