@@ -250,13 +250,22 @@ def check_chunks(
     stroke per leg (3), first singular pose (-1: none), with that pose's condition number.
     """
     n = poses.shape[0]
+    # without keep, each chunk's forces and det J go to this call's room for one chunk
+    forces = worst if keep else np.empty((3, chunk))
+    along = case_forces if keep else np.empty((cases.shape[0], 3, chunk))
+    dets = det if keep else np.empty(chunk)
     for c in range(first_chunk, last_chunk):
         start = c * chunk
+        stop = min(n, start + chunk)
+        offset = 0 if keep else start  # pose k is column k - offset
         reductions = check_chunk(
-            poses, start, min(n, start + chunk), c, mode, relative, anchors, p0, p1, p2,
-            constants, cases, strokes, (split, keep, worst, case_forces, det, signs, lowest,
-            lowest_at), quotients,
+            poses, start, stop, c, mode, relative, anchors, p0, p1, p2, constants, cases,
+            strokes, offset, forces, along, dets, quotients,
         )  # fmt: skip
+        if mode != ANGLES:
+            chunk_least(
+                (forces, along, dets, offset), start, stop, split, c, signs, lowest, lowest_at
+            )
         chunk_reductions(
             c, reductions, quotients, negative, ratio, torque_min, torque_max, firsts,
             singular_condition,
@@ -282,13 +291,16 @@ def check_chunk(
     constants: FloatArray,
     cases: FloatArray,
     strokes: FloatArray,
-    per_pose: tuple[Any, ...],
+    offset: int,
+    worst: FloatArray,
+    case_forces: FloatArray,
+    det: FloatArray,
     quotients: FloatArray,
 ) -> tuple[Any, ...]:
     """Poses ``start`` to ``stop - 1`` (chunk ``c``) of :func:`check_chunks`, the per-pose
-    outputs ``per_pose = (split, keep, worst, case_forces, det, signs, lowest, lowest_at)``
-    written; returns the chunk's reductions: :data:`RUNNING` per actuator, the first
-    unreachable pose, out of stroke per leg and singular, that pose's condition number."""
+    outputs written (pose ``k`` in column ``k - offset``); returns the chunk's reductions:
+    :data:`RUNNING` per actuator, the first unreachable pose, out of stroke per leg and
+    singular, that pose's condition number."""
     hc0, hs0, hc1 = triple(constants, 0)  # the home spring directions (cos, sin)
     hs1, hc2, hs2 = triple(constants, 3)
     theta_home = constants[6]
@@ -302,7 +314,6 @@ def check_chunk(
     condition_at = np.nan
     last_theta, cos_t, sin_t = np.nan, 1.0, 0.0  # the orientation last seen
     given = mode == GIVEN_ANGLES
-    split, keep, worst, case_forces, det, signs, lowest, lowest_at = per_pose
     for k in range(start, stop):
         theta = poses[k, 2]
         if theta != last_theta:  # a workspace's orientation changes rarely
@@ -335,17 +346,14 @@ def check_chunk(
         t00, t01, t02, t10, t11, t12, t20, t21, t22, det_j, product = inverse_and_condition(
             a00, a01, a02, a10, a11, a12, a20, a21, a22
         )
-        signs[k] = 1 if det_j > 0.0 else (-1 if det_j < 0.0 else 0)
-        if keep:
-            det[k] = det_j
+        det[k - offset] = det_j
         if singular < 0 and not (product <= square_limit):  # the root only near the limit
             condition = xp.sqrt(product)
             if not (condition <= condition_limit):
                 singular, condition_at = k, condition
         taus = (z0 - k0 * r0, z1 - k1 * r1, z2 - k2 * r2)  # Eq. 21
         e = (e00, e01, e02, e10, e11, e12, e20, e21, e22)
-        part = k >= split  # the pose's part: before the split or from it on
-        outputs = (k, c, cases, worst, case_forces, quotients, keep, lowest, lowest_at, part)
+        outputs = (k - offset, c, cases, worst, case_forces, quotients)
         running0 = actuator_efforts(running0, 0, t00, t01, t02, e, taus, wrench, outputs)
         running1 = actuator_efforts(running1, 1, t10, t11, t12, e, taus, wrench, outputs)
         running2 = actuator_efforts(running2, 2, t20, t21, t22, e, taus, wrench, outputs)
@@ -424,26 +432,20 @@ def actuator_efforts(
 ) -> tuple[float, float, float, float, float]:
     """Actuator ``i``'s efforts at a pose from its row ``u`` of ``J^-T``, the rows ``e`` of
     ``J_psi`` (nine numbers) and the spring torques: the worst one and those under the cases
-    written into ``outputs = (k, c, cases, worst, case_forces, quotients, keep, lowest,
-    lowest_at, part)`` (the per-pose arrays only with ``keep``; the least ones of the chunk's
-    ``part`` always); returns its ``running`` reductions (:data:`RUNNING`) updated."""
-    k, c, cases, worst, case_forces, quotients, keep, lowest, lowest_at, part = outputs
+    written into ``outputs = (k, c, cases, worst, case_forces, quotients)`` (``k``: the
+    pose's column); returns its ``running`` reductions (:data:`RUNNING`) updated."""
+    k, c, cases, worst, case_forces, quotients = outputs
     kind, w0, w1, w2, threshold, size, has_offset, o0, o1, o2 = wrench
     tau0, tau1, tau2 = taus
     share, numerator, unit, force = actuator_force(
         u0, u1, u2, e[0], e[1], e[2], e[3], e[4], e[5], e[6], e[7], e[8], tau0, tau1, tau2,
         kind, w0, w1, w2, threshold, size, has_offset, o0, o1, o2,
     )  # fmt: skip
-    if keep:
-        worst[i, k] = force
-    lower(lowest, lowest_at, (c, int(part), 0, i), force, k)
+    worst[i, k] = force
     free = threshold - share  # the cases' bound numerator
     for index in range(cases.shape[0]):
         along = dot3(u0, u1, u2, cases[index, 0], cases[index, 1], cases[index, 2])
-        case_force = -(along + share)  # Eq. 20 under it
-        if keep:
-            case_forces[index, i, k] = case_force
-        lower(lowest, lowest_at, (c, int(part), 1 + index, i), case_force, k)
+        case_forces[index, i, k] = -(along + share)  # Eq. 20 under it
         quotients[c, index, i] = smaller_quotient(quotients[c, index, i], free, along)
     least_set, least_free, quotient, low, high = running
     tau = taus[i]  # spring i is leg i's
@@ -456,16 +458,46 @@ def actuator_efforts(
     )
 
 
-@compiled.inlined
-def lower(
-    lowest: FloatArray, lowest_at: np.ndarray, at: tuple[int, int, int, int], value: float, k: int
+def chunk_least(
+    room: tuple[FloatArray, FloatArray, FloatArray, int],
+    start: int,
+    stop: int,
+    split: int,
+    c: int,
+    signs: np.ndarray,
+    lowest: FloatArray,
+    lowest_at: np.ndarray,
 ) -> None:
-    """``lowest[at]`` and ``lowest_at[at]`` lowered to ``value`` at pose ``k`` as ``np.argmin``
-    picks (the first NaN, else the first least; ``lowest_at`` -1: none yet)."""
-    best = lowest[at]
-    if lowest_at[at] < 0 or value < best or (value != value and best == best):
-        lowest[at] = value
-        lowest_at[at] = k
+    """Chunk ``c``'s signs of ``det J`` and least forces (:func:`check_chunks`) from what
+    :func:`check_chunk` wrote into ``room = (worst, case_forces, det, offset)`` (pose ``k`` in
+    column ``k - offset``): per part (poses before ``split``, from it on), row and actuator."""
+    worst, case_forces, det, offset = room
+    for k in range(start, stop):
+        value = det[k - offset]
+        signs[k] = 1 if value > 0.0 else (-1 if value < 0.0 else 0)
+    parts = ((start, min(stop, split)), (max(start, split), stop))
+    for part in range(2):
+        low, high = parts[part][0] - offset, parts[part][1] - offset
+        if high <= low:
+            continue
+        for i in range(3):
+            value, at = first_least(worst[i, low:high])
+            lowest[c, part, 0, i], lowest_at[c, part, 0, i] = value, at + low + offset
+            for index in range(case_forces.shape[0]):
+                value, at = first_least(case_forces[index, i, low:high])
+                lowest[c, part, 1 + index, i] = value
+                lowest_at[c, part, 1 + index, i] = at + low + offset
+
+
+def first_least(values: FloatArray) -> tuple[float, int]:
+    """``np.min`` and ``np.argmin`` of a non-empty array: the first NaN, else the first
+    least value, and where it is."""
+    best, at = values[0], 0
+    for k in range(1, values.shape[0]):
+        value = values[k]
+        if value < best or (value != value and best == best):
+            best, at = value, k
+    return best, at
 
 
 def chunk_reductions(
