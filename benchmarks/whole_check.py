@@ -67,21 +67,22 @@ def command(preload: str, spec: Path, report_format: str, certify: bool, output:
     ]  # fmt: skip
 
 
-def run_once(arguments: list[str]) -> tuple[float, float, int]:
-    """Wall seconds, peak resident MB and exit code of one run in a fresh process (the peak
-    measured by ``/usr/bin/time`` when it exists, else by a wrapper's RUSAGE_CHILDREN)."""
+def run_once(arguments: list[str]) -> tuple[float, float, float, int]:
+    """Wall seconds, CPU seconds (user and system), peak resident MB and exit code of one run
+    in a fresh process (a wrapper's RUSAGE_CHILDREN: ``ru_maxrss`` is what ``/usr/bin/time
+    -v`` reports as the maximum resident set size)."""
     wrapper = (
         "import resource, subprocess, sys, time; start = time.perf_counter(); "
         "code = subprocess.run(sys.argv[1:], stdout=subprocess.DEVNULL).returncode; "
         "wall = time.perf_counter() - start; "
-        "peak = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024; "
-        "print(wall, peak, code, file=sys.stderr)"
+        "use = resource.getrusage(resource.RUSAGE_CHILDREN); "
+        "print(wall, use.ru_utime + use.ru_stime, use.ru_maxrss / 1024, code, file=sys.stderr)"
     )
     done = subprocess.run(
         [sys.executable, "-c", wrapper, *arguments], capture_output=True, text=True, check=False
     )
-    wall, peak, code = done.stderr.strip().splitlines()[-1].split()
-    return float(wall), float(peak), int(code)
+    wall, cpu, peak, code = done.stderr.strip().splitlines()[-1].split()
+    return float(wall), float(cpu), float(peak), int(code)
 
 
 def measure_command(args: argparse.Namespace, certify: bool) -> None:
@@ -91,12 +92,14 @@ def measure_command(args: argparse.Namespace, certify: bool) -> None:
         output = Path(folder) / f"report.{'md' if args.format == 'markdown' else args.format}"
         arguments = command(args.preload, spec, args.format, certify, output)
         runs = [run_once(arguments) for _ in range(args.repeat)]
-        wall, peak, code = min(runs)
+        wall, cpu, peak, code = min(runs)
         print(
             f"whole check {args.poses:.3g} poses, --format {args.format}"
-            f"{'' if certify else ' --no-certify'}: {wall:.3f} s "
-            f"({args.poses / wall:.3e} poses/s), peak {peak:.0f} MB, exit {code} "
-            f"(runs: {', '.join(f'{w:.3f} s / {p:.0f} MB' for w, p, _ in runs)})"
+            f"{'' if certify else ' --no-certify'}: wall {wall:.3f} s "
+            f"({args.poses / wall:.3e} poses/s), CPU {cpu:.3f} s, peak {peak:.0f} MB, exit {code}"
+            f" (runs, wall / CPU / peak: "
+            f"{', '.join(f'{w:.2f} s / {c:.2f} s / {p:.0f} MB' for w, c, p, _ in runs)}; "
+            f"load average {os.getloadavg()[0]:.1f})"
         )
         print(f"  command: {' '.join(arguments)}")
 

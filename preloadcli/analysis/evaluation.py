@@ -512,6 +512,15 @@ def evaluate_design_fast(
             cases,
             motion=motion,
         )
+    return _kernel_evaluation(spec, poses, psi_home, out, split)
+
+
+def _kernel_evaluation(
+    spec: Spec, poses: FloatArray, psi_home: FloatArray, out: KernelResult, split: int | None
+) -> Evaluation:
+    """The evaluation of :func:`evaluate_design_fast` from the kernel's result (a design
+    without mass)."""
+    wrench_set, cases = wrench_set_of(spec), wrench_cases_of(spec)
 
     def rows_at(index: np.ndarray) -> FloatArray:
         few = build_model(spec, poses[index], psi_home, ordered=False, springs_needed=False)

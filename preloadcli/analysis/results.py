@@ -226,3 +226,40 @@ class PaperComparison:
     def max_torque_saving(self) -> float:
         """How much smaller the robust design's largest preload is [N m]."""
         return self.max_torque - self.robust_max_torque
+
+
+@dataclass(frozen=True)
+class GridMargins:
+    """The margin at every grid pose of a workspace.
+
+    Attributes
+    ----------
+    poses : ndarray, shape (n, 3)
+        The grid poses [m, m, rad].
+    forces : ndarray, shape (n, 3)
+        Each actuator's worst-case effort there [N or N m].
+    margin : ndarray, shape (n,)
+        Their least plus epsilon.
+    limiting_actuator : ndarray of int, shape (n,)
+        The actuator of that least effort (1-based).
+    """
+
+    poses: FloatArray
+    forces: FloatArray
+    margin: FloatArray
+    limiting_actuator: np.ndarray
+
+    @property
+    def x(self) -> FloatArray:
+        """Grid pose x [m]."""
+        return self.poses[:, 0]
+
+    @property
+    def y(self) -> FloatArray:
+        """Grid pose y [m]."""
+        return self.poses[:, 1]
+
+    @property
+    def theta(self) -> FloatArray | None:
+        """Grid pose orientation [rad]; None for a robot without orientation."""
+        return self.poses[:, 2] if self.poses.shape[1] > 2 else None

@@ -36,7 +36,7 @@ from preloadcli.analysis.model import (
     task_with_boundary,
     wrench_set_of,
 )
-from preloadcli.analysis.results import MountedDesign, TaskSummary
+from preloadcli.analysis.results import GridMargins, MountedDesign, TaskSummary
 from preloadcli.analysis.verdict import tolerance_robots
 from preloadcli.core.certifier_problem import Budget
 from preloadcli.core.robot import (
@@ -399,63 +399,16 @@ class CheckResult(MountedDesign):
 
     @property
     def grid_margins(self) -> GridMargins:
-        """A workspace's grid poses, their efforts, margins and limiting actuators.
-
-        Raises
-        ------
-        ValueError
-            The check kept no per-pose forces (:func:`check` with ``per_pose=False``).
-        """
+        """A workspace's grid poses, their efforts, margins and limiting actuators (ValueError
+        where the check kept no per-pose forces: ``check(..., per_pose=False)``)."""
         evaluation = self.evaluation
-        if evaluation.forces is None:
-            raise ValueError(
-                "the check kept no per-pose forces: run check(..., per_pose=True) for the "
-                "margin map"
-            )
-        forces = evaluation.forces[: self.grid_size]
+        forces = evaluation.kept_forces[: self.grid_size]
         return GridMargins(
             poses=evaluation.poses[: self.grid_size],
             forces=forces,
             margin=forces.min(axis=1) + evaluation.epsilon,
             limiting_actuator=np.argmin(forces, axis=1) + 1,
         )
-
-
-@dataclass(frozen=True)
-class GridMargins:
-    """The margin at every grid pose of a workspace.
-
-    Attributes
-    ----------
-    poses : ndarray, shape (n, 3)
-        The grid poses [m, m, rad].
-    forces : ndarray, shape (n, 3)
-        Each actuator's worst-case effort there [N or N m].
-    margin : ndarray, shape (n,)
-        Their least plus epsilon.
-    limiting_actuator : ndarray of int, shape (n,)
-        The actuator of that least effort (1-based).
-    """
-
-    poses: FloatArray
-    forces: FloatArray
-    margin: FloatArray
-    limiting_actuator: np.ndarray
-
-    @property
-    def x(self) -> FloatArray:
-        """Grid pose x [m]."""
-        return self.poses[:, 0]
-
-    @property
-    def y(self) -> FloatArray:
-        """Grid pose y [m]."""
-        return self.poses[:, 1]
-
-    @property
-    def theta(self) -> FloatArray | None:
-        """Grid pose orientation [rad]; None for a robot without orientation."""
-        return self.poses[:, 2] if self.poses.shape[1] > 2 else None
 
 
 def sample_wrench_surface(
@@ -569,10 +522,8 @@ def check(
     budget : Budget, optional
         The certifier's budgets (default: ``analysis.certify``).
     per_pose : bool, optional
-        Keep the forces at every pose (``evaluation.forces``, each case's, ``det``), which the
-        margin map, the forces table and the figures read; False keeps only what the report
-        needs (the minima and their poses, the signs of ``det J``); default: kept for a task
-        of at most :data:`PER_POSE_LIMIT` poses and with ``monte_carlo``.
+        Keep the forces at every pose (for the margin map, forces table, figures); False: only
+        what the report needs; default: for a task of at most :data:`PER_POSE_LIMIT` poses.
 
     Notes
     -----
@@ -589,8 +540,7 @@ def check(
         raise OptionError("monte_carlo", monte_carlo, "must be >= 0")
     chosen = design if design is not None else preloads_from_spec(spec)
     chosen.fit(spec)
-    keep = True if monte_carlo > 0 else per_pose  # the Monte Carlo check reads every force
-    checked = _evaluate_over_task(loaded, chosen, progress, keep)
+    checked = _evaluate_over_task(loaded, chosen, progress, True if monte_carlo > 0 else per_pose)
     mc = None
     if monte_carlo > 0:
         mc = _sampled_wrenches(spec, checked, chosen.preloads, monte_carlo, seed)

@@ -134,17 +134,12 @@ def check(
         read = _check_inputs(loaded, preloads, margin_map, forces_file)
         render.prepare(spec, loaded, outputs, plot, (output, report_format), read)
         design = _design(loaded, preloads)
+        kept = True if margin_map or forces_file or plot else None  # outputs of every pose
         with render.long_evaluation(loaded, "checking", counted=True) as bar:
             checked = commands.run_check(
                 loaded,
                 design,
-                commands.CheckOptions(
-                    monte_carlo,
-                    seed,
-                    certify,
-                    tolerance_samples,
-                    per_pose=True if margin_map or forces_file or plot else None,
-                ),
+                commands.CheckOptions(monte_carlo, seed, certify, tolerance_samples, kept),
                 budget=render.budget(loaded, max_boxes, time_limit, max_memory),
                 progress=None if bar is None else bar.update,
             )

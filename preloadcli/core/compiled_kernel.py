@@ -250,22 +250,22 @@ def check_chunks(
     stroke per leg (3), first singular pose (-1: none), with that pose's condition number.
     """
     n = poses.shape[0]
-    # without keep, each chunk's forces and det J go to this call's room for one chunk
-    forces = worst if keep else np.empty((3, chunk))
-    along = case_forces if keep else np.empty((cases.shape[0], 3, chunk))
-    dets = det if keep else np.empty(chunk)
+    # each chunk's forces and det J go to this call's room for one chunk, then are reduced
+    # (and with keep copied out)
+    room = (np.empty((3, chunk)), np.empty((cases.shape[0], 3, chunk)), np.empty(chunk))
     for c in range(first_chunk, last_chunk):
         start = c * chunk
         stop = min(n, start + chunk)
-        offset = 0 if keep else start  # pose k is column k - offset
         reductions = check_chunk(
             poses, start, stop, c, mode, relative, anchors, p0, p1, p2, constants, cases,
-            strokes, offset, forces, along, dets, quotients,
+            strokes, room[0], room[1], room[2], quotients,
         )  # fmt: skip
         if mode != ANGLES:
-            chunk_least(
-                (forces, along, dets, offset), start, stop, split, c, signs, lowest, lowest_at
-            )
+            chunk_least(room, start, stop, split, c, signs, lowest, lowest_at)
+            if keep:
+                worst[:, start:stop] = room[0][:, : stop - start]
+                case_forces[:, :, start:stop] = room[1][:, :, : stop - start]
+                det[start:stop] = room[2][: stop - start]
         chunk_reductions(
             c, reductions, quotients, negative, ratio, torque_min, torque_max, firsts,
             singular_condition,
@@ -291,16 +291,14 @@ def check_chunk(
     constants: FloatArray,
     cases: FloatArray,
     strokes: FloatArray,
-    offset: int,
     worst: FloatArray,
     case_forces: FloatArray,
     det: FloatArray,
     quotients: FloatArray,
 ) -> tuple[Any, ...]:
-    """Poses ``start`` to ``stop - 1`` (chunk ``c``) of :func:`check_chunks`, the per-pose
-    outputs written (pose ``k`` in column ``k - offset``); returns the chunk's reductions:
-    :data:`RUNNING` per actuator, the first unreachable pose, out of stroke per leg and
-    singular, that pose's condition number."""
+    """Poses ``start`` to ``stop - 1`` (chunk ``c``) of :func:`check_chunks`, their outputs
+    from column 0; returns the chunk's reductions: :data:`RUNNING` per actuator, the first
+    unreachable pose, out of stroke per leg and singular, that pose's condition number."""
     hc0, hs0, hc1 = triple(constants, 0)  # the home spring directions (cos, sin)
     hs1, hc2, hs2 = triple(constants, 3)
     theta_home = constants[6]
@@ -346,14 +344,14 @@ def check_chunk(
         t00, t01, t02, t10, t11, t12, t20, t21, t22, det_j, product = inverse_and_condition(
             a00, a01, a02, a10, a11, a12, a20, a21, a22
         )
-        det[k - offset] = det_j
+        det[k - start] = det_j
         if singular < 0 and not (product <= square_limit):  # the root only near the limit
             condition = xp.sqrt(product)
             if not (condition <= condition_limit):
                 singular, condition_at = k, condition
         taus = (z0 - k0 * r0, z1 - k1 * r1, z2 - k2 * r2)  # Eq. 21
         e = (e00, e01, e02, e10, e11, e12, e20, e21, e22)
-        outputs = (k - offset, c, cases, worst, case_forces, quotients)
+        outputs = (k - start, c, cases, worst, case_forces, quotients)
         running0 = actuator_efforts(running0, 0, t00, t01, t02, e, taus, wrench, outputs)
         running1 = actuator_efforts(running1, 1, t10, t11, t12, e, taus, wrench, outputs)
         running2 = actuator_efforts(running2, 2, t20, t21, t22, e, taus, wrench, outputs)
@@ -459,7 +457,7 @@ def actuator_efforts(
 
 
 def chunk_least(
-    room: tuple[FloatArray, FloatArray, FloatArray, int],
+    room: tuple[FloatArray, FloatArray, FloatArray],
     start: int,
     stop: int,
     split: int,
@@ -469,9 +467,10 @@ def chunk_least(
     lowest_at: np.ndarray,
 ) -> None:
     """Chunk ``c``'s signs of ``det J`` and least forces (:func:`check_chunks`) from what
-    :func:`check_chunk` wrote into ``room = (worst, case_forces, det, offset)`` (pose ``k`` in
-    column ``k - offset``): per part (poses before ``split``, from it on), row and actuator."""
-    worst, case_forces, det, offset = room
+    :func:`check_chunk` wrote into ``room = (worst, case_forces, det)`` (pose ``k`` in column
+    ``k - start``): per part (poses before ``split``, from it on), row and actuator."""
+    worst, case_forces, det = room
+    offset = start
     for k in range(start, stop):
         value = det[k - offset]
         signs[k] = 1 if value > 0.0 else (-1 if value < 0.0 else 0)

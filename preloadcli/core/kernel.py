@@ -123,16 +123,36 @@ def check_kernel(
         (:func:`~preloadcli.core.compiled_kernel.compiled_pays`: from 2e6 poses, whatever the
         process ran before), else numpy.
     per_pose : bool
-        Keep the per-pose arrays (``worst_force``, ``case_forces``, ``det``); False keeps only
-        the reductions (the least forces and their poses, the signs of ``det J``: about one
-        byte per pose), for a report that needs no more.
+        Keep the per-pose arrays; False: only the reductions (least forces, their poses, signs
+        of ``det J``: a byte per pose).
     split : int, optional
-        The least forces are also reduced over the poses before ``split`` and from it on
-        apart (a workspace's grid and its boundary); None: all poses are the first part.
+        The least forces of the poses before ``split`` and of those from it on, apart (a
+        workspace's grid and boundary); None: all poses are the first part.
     """
     poses, cases = _validated(robot, poses, cases)
     split = len(poses) if split is None else min(max(int(split), 0), len(poses))
-    design = KernelConstants(
+    limits = (threshold, strokes, condition_limit)
+    design = _constants(robot, home_pose, psi_home, stiffness, preloads, *limits)
+    run = (design, poses, wrench_set, cases, ordered, chunk, threads, progress, per_pose, split)
+    if _runs_compiled(robot, len(poses), backend):
+        from preloadcli.core import compiled_kernel
+
+        return compiled_kernel.compiled_check(*run)
+    return _numpy_kernel(*run)
+
+
+def _constants(
+    robot: Robot,
+    home_pose: FloatArray,
+    psi_home: FloatArray,
+    stiffness: FloatArray,
+    preloads: FloatArray,
+    threshold: float,
+    strokes: tuple[tuple[float, float] | None, ...],
+    condition_limit: float,
+) -> KernelConstants:
+    """The constants of :func:`check_kernel` (its parameters) gathered."""
+    return KernelConstants(
         robot=robot,
         spring_home=_leg_spring_angles(robot, home_pose, psi_home),  # angle(s_i) at home
         theta_home=float(home_pose[2]) if robot.dof > 2 else 0.0,
@@ -141,15 +161,6 @@ def check_kernel(
         threshold=float(threshold),
         strokes=tuple(strokes),
         condition_limit=float(condition_limit),
-    )
-    if _runs_compiled(robot, len(poses), backend):
-        from preloadcli.core import compiled_kernel
-
-        return compiled_kernel.compiled_check(
-            design, poses, wrench_set, cases, ordered, chunk, threads, progress, per_pose, split
-        )
-    return _numpy_kernel(
-        design, poses, wrench_set, cases, ordered, chunk, threads, progress, per_pose, split
     )
 
 
@@ -192,14 +203,13 @@ def _numpy_kernel(
     chunk: int,
     threads: int,
     progress: Callable[[int, int], None] | None,
-    per_pose: bool = True,
-    split: int | None = None,
+    per_pose: bool,
+    split: int,
 ) -> KernelResult:
     """:func:`check_kernel` by numpy: chunk by chunk (a workspace's in threads), the chunks'
     reductions merged."""
     robot = constants.robot
     n, dof = poses.shape
-    split = n if split is None else split
     room = n if per_pose else 0  # the per-pose arrays, or chunk-local ones
     worst = np.empty((dof, room))  # component-major: contiguous writes, transposed on return
     case_forces = np.empty((len(cases), dof, room))
@@ -213,10 +223,9 @@ def _numpy_kernel(
         stop = min(n, start + chunk)
         state = ChunkReductions(len(cases), robot.spring_count, dof)
         part = slice(start, stop) if per_pose else slice(0, stop - start)
-        if not per_pose:
-            here = (np.empty((dof, stop - start)), np.empty((len(cases), dof, stop - start)))
-        forces, along = (worst, case_forces) if per_pose else here
-        determinant = det[part] if per_pose else np.empty(stop - start)
+        forces, along, determinant = (
+            (worst, case_forces, det[part]) if per_pose else _room(dof, len(cases), stop - start)
+        )
         last = _chunk(
             constants,
             poses[start:stop],
@@ -265,6 +274,11 @@ def _numpy_kernel(
         least_force=state.least,
         least_index=state.least_at,
     )
+
+
+def _room(dof: int, count: int, length: int) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Room for one chunk's forces ``(dof, length)``, case forces and ``det J``."""
+    return np.empty((dof, length)), np.empty((count, dof, length)), np.empty(length)
 
 
 def _least(

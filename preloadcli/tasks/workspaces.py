@@ -291,6 +291,18 @@ def _polygon_grid(
     return _RegionGrid(poses, m, f"polygon of {vertices.shape[0]} vertices, area {area:g} m^2")
 
 
+def _region_grid(region: Region, h: float, k: int, budget: _GridBudget, extra: int) -> _RegionGrid:
+    """The grid of a disk, rectangle or polygon (room for ``k`` orientations and ``extra``
+    poses after them)."""
+    if isinstance(region, Disk):
+        return _disk_grid(region, h, k, budget, extra)
+    if isinstance(region, Rectangle):
+        return _rectangle_grid(region, h, k, budget, extra)
+    if isinstance(region, Polygon):
+        return _polygon_grid(region, h, k, budget, extra)
+    raise TypeError(f"region must be a Disk, Rectangle or Polygon, got {type(region)}")
+
+
 def workspace_grid(
     region: Region,
     resolution: float,
@@ -322,9 +334,7 @@ def workspace_grid(
         How a refusal names the grid ("task") and what to change ("coarsen
         task.workspace.resolution").
     tail : array_like, shape (T, 3), optional
-        Poses stored after the grid's in the same array (a workspace's boundary, which the
-        commands evaluate besides it): the result's ``with_tail``, so that the two are never
-        copied into a third array.
+        Poses stored after the grid's in its array (a workspace's boundary): ``with_tail``.
 
     Returns
     -------
@@ -348,15 +358,7 @@ def workspace_grid(
     h = resolution
     budget = _GridBudget(max_poses, coarsen, label, budget_source)
     after = None if tail is None else np.asarray(tail, dtype=np.float64).reshape(-1, 3)
-    extra = 0 if after is None else after.shape[0]
-    if isinstance(region, Disk):
-        grid = _disk_grid(region, h, k, budget, extra)
-    elif isinstance(region, Rectangle):
-        grid = _rectangle_grid(region, h, k, budget, extra)
-    elif isinstance(region, Polygon):
-        grid = _polygon_grid(region, h, k, budget, extra)
-    else:
-        raise TypeError(f"region must be a Disk, Rectangle or Polygon, got {type(region)}")
+    grid = _region_grid(region, h, k, budget, 0 if after is None else after.shape[0])
     whole, m, what = grid.poses, grid.positions, grid.what
     budget.check(m * k)
     poses = whole[: m * k]
