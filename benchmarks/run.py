@@ -15,6 +15,9 @@ fresh interpreter so that its peak resident memory is its own:
   (``preloadcli.core.compiled_kernel.BREAK_EVEN`` is the rule used);
 - a whole ``check`` (spec to result, grid included, the kernel chosen automatically) at the
   largest size;
+- the whole ``preload check`` command in a fresh process (benchmarks/whole_check.py: the disk
+  spec with two cases, ``--no-certify``): Markdown at the largest size, JSON at
+  ``--grid-poses``; wall seconds, CPU seconds and the command's peak MB (issue 24);
 - the sampled robust solve (``certify=False``) beside ``check`` of the same spec (target: at
   most 2.5 times);
 - the paper method's per-pose stationary points (``kkt_requirements``) beside the implementation
@@ -424,6 +427,32 @@ def main() -> None:
             row["peak_mb"],
         )
     )
+    import whole_check
+
+    for poses, report_format, target in (
+        (max(args.sizes), "markdown", "<= 1.0 s"),
+        (args.grid_poses, "json", "<= 0.6 s"),
+    ):  # the whole command, start to end (benchmarks/whole_check.py; --no-certify)
+        with tempfile.TemporaryDirectory() as folder:
+            spec = whole_check.written_spec(Path(folder), poses)
+            preload = str(Path(sys.executable).with_name("preload"))
+            output = Path(folder) / "report"
+            command = whole_check.command(preload, spec, report_format, False, output)
+            wall, cpu, peak, _ = min(whole_check.run_once(command) for _ in range(repeat))
+        print(
+            line(
+                f"preload check, {report_format}",
+                poses,
+                wall,
+                poses / wall,
+                "poses/s",
+                "CPU seconds (same run)",
+                cpu,
+                None,
+                target,
+                peak,
+            )
+        )
     row = child("robust", args.robust_poses, repeat)
     print(
         line(

@@ -47,6 +47,8 @@ def test_benchmark_suite_prints_its_table() -> None:
         "check kernel, numpy",
         "check kernel, numba",
         "whole check, auto kernel",
+        "preload check, markdown",
+        "preload check, json",
         "robust solve, sampled",
         "paper method",
         "grid generation",
@@ -59,6 +61,13 @@ def test_benchmark_suite_prints_its_table() -> None:
         assert any(line.startswith(label) for line in lines), label
     assert any("output writing" in line for line in lines)
     assert lines[-1].startswith("machine: ")
+
+
+def test_whole_check_benchmark_prints_its_figures_and_stages() -> None:
+    out = _run("benchmarks/whole_check.py", "--poses", "2000", "--repeat", "1", "--stages")
+    assert "whole check" in out and "peak" in out
+    for stage in ("imports (fresh process)", "kernel (check_kernel)", "crossing test"):
+        assert stage in out, stage
 
 
 def test_check_grid_and_robust_benchmarks_run() -> None:
