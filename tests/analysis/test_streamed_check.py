@@ -235,3 +235,28 @@ def test_the_boundary_is_stored_after_the_grid() -> None:
     )  # as before, without the boundary
     np.testing.assert_array_equal(poses, np.concatenate([alone.poses, workspace_edge(workspace)]))
     assert grid == len(alone)
+
+
+def test_the_command_line_keeps_every_pose_for_a_map(tmp_path: Any) -> None:
+    """A grid beyond the limit (lowered to 10 poses here): the JSON report holds no margin map
+    and is the same with ``--map``, which writes every grid pose's margin."""
+    from typer.testing import CliRunner
+
+    from preloadcli.cli import app
+
+    spec = tmp_path / "disk.yaml"
+    spec.write_text(yaml.safe_dump(ORIENTED))
+    base = ["check", str(spec), "--preloads", "0.6048,0.8102,0.9913", "--no-certify"]
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr("preloadcli.analysis.verification.PER_POSE_LIMIT", 10)
+        patch.setattr("preloadcli.reports.convert.MARGIN_MAP_JSON_LIMIT", 10)
+        plain = CliRunner().invoke(app, [*base, "-o", str(tmp_path / "a.json")])
+        mapped = CliRunner().invoke(
+            app, [*base, "-o", str(tmp_path / "b.json"), "--map", str(tmp_path / "map.csv")]
+        )
+    assert plain.exit_code == mapped.exit_code == 0, (plain.output, mapped.output)
+    assert (tmp_path / "a.json").read_text() == (tmp_path / "b.json").read_text()
+    assert '"margin_map": null' in (tmp_path / "a.json").read_text()
+    rows = (tmp_path / "map.csv").read_text().splitlines()
+    grid = spec_from_dict(ORIENTED)
+    assert len(rows) == 1 + len(task_with_boundary(grid, "check")[0])  # header, every pose
