@@ -243,10 +243,21 @@ def _disk_grid(region: Disk, h: float, k: int, budget: _GridBudget, extra: int =
     def disk_points(column: IntArray, row: IntArray) -> tuple[FloatArray, FloatArray, Mask]:
         ox = np.multiply(column, h, dtype=np.float64)  # as np.arange(-n, n + 1) * h
         oy = np.multiply(row, h, dtype=np.float64)
-        return cx + ox, cy + oy, np.hypot(ox, oy) <= limit
+        return cx + ox, cy + oy, _within(ox, oy, limit)
 
     poses, m = _grid_rows(rows, -width, width, disk_points, k, extra)
     return _RegionGrid(poses, m, f"disk of radius {region.radius:g} m about ({cx:g}, {cy:g}) m")
+
+
+def _within(ox: FloatArray, oy: FloatArray, limit: float) -> Mask:
+    """``np.hypot(ox, oy) <= limit``, with ``hypot`` only where the squares cannot decide it:
+    ``ox**2 + oy**2`` is within a few ulp of ``hypot**2``, so a relative margin of 1e-9 on
+    either side of ``limit**2`` leaves no point to doubt."""
+    square = ox * ox + oy * oy
+    inside = square <= (limit * (1.0 - 1e-9)) ** 2
+    near = np.flatnonzero(~inside & (square <= (limit * (1.0 + 1e-9)) ** 2))
+    inside[near] = np.hypot(ox[near], oy[near]) <= limit
+    return inside
 
 
 def _rectangle_grid(
