@@ -36,7 +36,7 @@ from preloadcli.analysis.model import (
     task_with_boundary,
     wrench_set_of,
 )
-from preloadcli.analysis.results import MountedDesign, TaskSummary
+from preloadcli.analysis.results import GridMargins, MountedDesign, TaskSummary
 from preloadcli.analysis.verdict import tolerance_robots
 from preloadcli.core.certifier_problem import Budget
 from preloadcli.core.robot import (
@@ -115,6 +115,11 @@ class DesignPreloads:
                 f"pose {shape.pose}"
             )
 
+
+#: Tasks of at most this many poses keep their per-pose forces unless told otherwise
+#: (:func:`check`'s ``per_pose``): a JSON report's margin map holds up to as many grid poses
+#: (``preloadcli.reports.convert.MARGIN_MAP_JSON_LIMIT``), and they cost about 100 MB.
+PER_POSE_LIMIT = 1_000_000
 
 _POSE = (("x", "length"), ("y", "length"), ("theta", "angle"))
 
@@ -394,52 +399,16 @@ class CheckResult(MountedDesign):
 
     @property
     def grid_margins(self) -> GridMargins:
-        """A workspace's grid poses, their efforts, margins and limiting actuators."""
+        """A workspace's grid poses, their efforts, margins and limiting actuators (ValueError
+        where the check kept no per-pose forces: ``check(..., per_pose=False)``)."""
         evaluation = self.evaluation
-        forces = evaluation.forces[: self.grid_size]
+        forces = evaluation.kept_forces[: self.grid_size]
         return GridMargins(
             poses=evaluation.poses[: self.grid_size],
             forces=forces,
             margin=forces.min(axis=1) + evaluation.epsilon,
             limiting_actuator=np.argmin(forces, axis=1) + 1,
         )
-
-
-@dataclass(frozen=True)
-class GridMargins:
-    """The margin at every grid pose of a workspace.
-
-    Attributes
-    ----------
-    poses : ndarray, shape (n, 3)
-        The grid poses [m, m, rad].
-    forces : ndarray, shape (n, 3)
-        Each actuator's worst-case effort there [N or N m].
-    margin : ndarray, shape (n,)
-        Their least plus epsilon.
-    limiting_actuator : ndarray of int, shape (n,)
-        The actuator of that least effort (1-based).
-    """
-
-    poses: FloatArray
-    forces: FloatArray
-    margin: FloatArray
-    limiting_actuator: np.ndarray
-
-    @property
-    def x(self) -> FloatArray:
-        """Grid pose x [m]."""
-        return self.poses[:, 0]
-
-    @property
-    def y(self) -> FloatArray:
-        """Grid pose y [m]."""
-        return self.poses[:, 1]
-
-    @property
-    def theta(self) -> FloatArray | None:
-        """Grid pose orientation [rad]; None for a robot without orientation."""
-        return self.poses[:, 2] if self.poses.shape[1] > 2 else None
 
 
 def sample_wrench_surface(
@@ -526,6 +495,7 @@ def check(
     certify: bool = False,
     tolerance_samples: int | None = None,
     budget: Budget | None = None,
+    per_pose: bool | None = None,
 ) -> CheckResult:
     """Verify a design over the whole task: closed-form worst case, cases, margins.
 
@@ -551,6 +521,9 @@ def check(
         fails the design.
     budget : Budget, optional
         The certifier's budgets (default: ``analysis.certify``).
+    per_pose : bool, optional
+        Keep the forces at every pose (for the margin map, forces table, figures); False: only
+        what the report needs; default: for a task of at most :data:`PER_POSE_LIMIT` poses.
 
     Notes
     -----
@@ -567,7 +540,7 @@ def check(
         raise OptionError("monte_carlo", monte_carlo, "must be >= 0")
     chosen = design if design is not None else preloads_from_spec(spec)
     chosen.fit(spec)
-    checked = _evaluate_over_task(loaded, chosen, progress)
+    checked = _evaluate_over_task(loaded, chosen, progress, True if monte_carlo > 0 else per_pose)
     mc = None
     if monte_carlo > 0:
         mc = _sampled_wrenches(spec, checked, chosen.preloads, monte_carlo, seed)
@@ -615,12 +588,17 @@ class _CheckedTask:
 
 
 def _evaluate_over_task(
-    loaded: LoadedSpec, chosen: DesignPreloads, progress: Callable[[int, int], None] | None
+    loaded: LoadedSpec,
+    chosen: DesignPreloads,
+    progress: Callable[[int, int], None] | None,
+    per_pose: bool | None = None,
 ) -> _CheckedTask:
     """The design's home pose, its closed-form evaluation over every pose of the task (the
-    poses and crossings validated), a workspace's boundary comparison, and the notes."""
+    poses and crossings validated), a workspace's boundary comparison, and the notes; the
+    per-pose forces kept as :func:`check`'s ``per_pose`` says."""
     spec = loaded.spec
     task, poses, grid_size = task_with_boundary(loaded, "check")
+    keep = len(task) <= PER_POSE_LIMIT if per_pose is None else per_pose
     own_home = tasks.home_pose(spec.task, task.poses)  # the task's own, without a design
     mounted = _mounted_home(spec, chosen, own_home)
     home = mounted.pose
@@ -636,8 +614,12 @@ def _evaluate_over_task(
         ordered=task.kind == TaskKind.path,
         times=task.times,
         progress=progress,
+        per_pose=keep,
+        split=grid_size if task.kind == TaskKind.workspace else None,
     )
-    check_crossings(spec, task, poses, grid_size, evaluation.det)
+    signs = evaluation.det_sign if evaluation.det_sign is not None else evaluation.det
+    assert signs is not None
+    check_crossings(spec, task, poses, grid_size, signs)
     if task.kind == TaskKind.workspace:
         boundary = _boundary_comparison(evaluation, grid_size)
     return _CheckedTask(
@@ -754,7 +736,10 @@ def _check_notes(
 def _boundary_comparison(evaluation: Evaluation, grid_size: int) -> BoundaryComparison:
     """The paper's Sec. 4.2 assumption at a workspace's evaluation (its grid's ``grid_size``
     poses first, then its boundary's): the boundary's least forces against the whole area's."""
-    boundary_min = evaluation.forces[grid_size:].min(axis=0)
+    boundary_min = evaluation.split_min_force
+    if boundary_min is None:  # an evaluation with mass: from its forces
+        assert evaluation.forces is not None
+        boundary_min = evaluation.forces[grid_size:].min(axis=0)
     area_min = evaluation.min_actuator_force
     tolerance = FORCE_TOLERANCE * np.maximum(1.0, np.abs(area_min))
     return BoundaryComparison(
@@ -792,5 +777,11 @@ def _sampled_wrenches(
     tau_s = spring_torques(stiffness, preloads, model.psi, psi_home)
     load = None if evaluation.motion is None else evaluation.motion.total
     return monte_carlo_check(
-        model, tau_s, wrench_set_of(spec), evaluation.forces, monte_carlo, seed, motion_load=load
+        model,
+        tau_s,
+        wrench_set_of(spec),
+        evaluation.kept_forces,
+        monte_carlo,
+        seed,
+        motion_load=load,
     )

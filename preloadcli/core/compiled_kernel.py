@@ -215,9 +215,14 @@ def check_chunks(
     chunk: int,
     first_chunk: int,
     last_chunk: int,
+    split: int,
+    keep: bool,
     worst: FloatArray,
     case_forces: FloatArray,
     det: FloatArray,
+    signs: np.ndarray,
+    lowest: FloatArray,
+    lowest_at: np.ndarray,
     negative: np.ndarray,
     ratio: FloatArray,
     quotients: FloatArray,
@@ -232,20 +237,35 @@ def check_chunks(
     ``constants``: home spring directions (cos, sin) x 3, ``theta_home``, stiffness x 3,
     preloads x 3, threshold, wrench kind index, support parameters x 3, set size, offset x 3,
     condition limit (23 numbers). ``strokes`` (3, 2): limits per leg (+-inf for none).
-    Per pose it writes ``worst`` (3, N), ``case_forces`` (C, 3, N), ``det`` (N) and, in mode
-    ANGLES, ``relative`` (3, N) (read in mode GIVEN_ANGLES); per chunk c the reductions:
+    Per pose it writes the sign of ``det J`` into ``signs`` (N, int8), with ``keep`` also
+    ``worst`` (3, N), ``case_forces`` (C, 3, N), ``det`` (N) (else they may be empty) and, in
+    mode ANGLES, ``relative`` (3, N) (read in mode GIVEN_ANGLES); per chunk c the reductions:
+    ``lowest[c, part, row, i]`` / ``lowest_at[c, part, row, i]`` the least force of actuator
+    ``i`` and its pose (``np.argmin``'s: the first NaN, else the first least; -1 for none)
+    over the chunk's poses before ``split`` (part 0) and from it on (part 1), of the worst
+    case (row 0) and each case (row ``1 + case``),
     ``negative[c, j]`` / ``ratio[c, j]`` for the set (j = 0) and each case (j = 1 + case),
     (``quotients`` (chunks, C, 3), all inf, is room for the cases' quotients per actuator),
     ``torque_min/max[c]`` (3), ``firsts[c]`` = first unreachable pose, first pose out of
     stroke per leg (3), first singular pose (-1: none), with that pose's condition number.
     """
     n = poses.shape[0]
+    # each chunk's forces and det J go to this call's room for one chunk, then are reduced
+    # (and with keep copied out)
+    room = (np.empty((3, chunk)), np.empty((cases.shape[0], 3, chunk)), np.empty(chunk))
     for c in range(first_chunk, last_chunk):
         start = c * chunk
+        stop = min(n, start + chunk)
         reductions = check_chunk(
-            poses, start, min(n, start + chunk), c, mode, relative, anchors, p0, p1, p2,
-            constants, cases, strokes, worst, case_forces, det, quotients,
+            poses, start, stop, c, mode, relative, anchors, p0, p1, p2, constants, cases,
+            strokes, room[0], room[1], room[2], quotients,
         )  # fmt: skip
+        if mode != ANGLES:
+            chunk_least(room, start, stop, split, c, signs, lowest, lowest_at)
+            if keep:
+                worst[:, start:stop] = room[0][:, : stop - start]
+                case_forces[:, :, start:stop] = room[1][:, :, : stop - start]
+                det[start:stop] = room[2][: stop - start]
         chunk_reductions(
             c, reductions, quotients, negative, ratio, torque_min, torque_max, firsts,
             singular_condition,
@@ -276,8 +296,8 @@ def check_chunk(
     det: FloatArray,
     quotients: FloatArray,
 ) -> tuple[Any, ...]:
-    """Poses ``start`` to ``stop - 1`` (chunk ``c``) of :func:`check_chunks`, the per-pose
-    outputs written; returns the chunk's reductions: :data:`RUNNING` per actuator, the first
+    """Poses ``start`` to ``stop - 1`` (chunk ``c``) of :func:`check_chunks`, their outputs
+    from column 0; returns the chunk's reductions: :data:`RUNNING` per actuator, the first
     unreachable pose, out of stroke per leg and singular, that pose's condition number."""
     hc0, hs0, hc1 = triple(constants, 0)  # the home spring directions (cos, sin)
     hs1, hc2, hs2 = triple(constants, 3)
@@ -324,14 +344,14 @@ def check_chunk(
         t00, t01, t02, t10, t11, t12, t20, t21, t22, det_j, product = inverse_and_condition(
             a00, a01, a02, a10, a11, a12, a20, a21, a22
         )
-        det[k] = det_j
+        det[k - start] = det_j
         if singular < 0 and not (product <= square_limit):  # the root only near the limit
             condition = xp.sqrt(product)
             if not (condition <= condition_limit):
                 singular, condition_at = k, condition
         taus = (z0 - k0 * r0, z1 - k1 * r1, z2 - k2 * r2)  # Eq. 21
         e = (e00, e01, e02, e10, e11, e12, e20, e21, e22)
-        outputs = (k, c, cases, worst, case_forces, quotients)
+        outputs = (k - start, c, cases, worst, case_forces, quotients)
         running0 = actuator_efforts(running0, 0, t00, t01, t02, e, taus, wrench, outputs)
         running1 = actuator_efforts(running1, 1, t10, t11, t12, e, taus, wrench, outputs)
         running2 = actuator_efforts(running2, 2, t20, t21, t22, e, taus, wrench, outputs)
@@ -410,8 +430,8 @@ def actuator_efforts(
 ) -> tuple[float, float, float, float, float]:
     """Actuator ``i``'s efforts at a pose from its row ``u`` of ``J^-T``, the rows ``e`` of
     ``J_psi`` (nine numbers) and the spring torques: the worst one and those under the cases
-    written into ``outputs = (k, c, cases, worst, case_forces, quotients)``; returns its
-    ``running`` reductions (:data:`RUNNING`) updated."""
+    written into ``outputs = (k, c, cases, worst, case_forces, quotients)`` (``k``: the
+    pose's column); returns its ``running`` reductions (:data:`RUNNING`) updated."""
     k, c, cases, worst, case_forces, quotients = outputs
     kind, w0, w1, w2, threshold, size, has_offset, o0, o1, o2 = wrench
     tau0, tau1, tau2 = taus
@@ -434,6 +454,49 @@ def actuator_efforts(
         least(low, tau),
         greatest(high, tau),
     )
+
+
+def chunk_least(
+    room: tuple[FloatArray, FloatArray, FloatArray],
+    start: int,
+    stop: int,
+    split: int,
+    c: int,
+    signs: np.ndarray,
+    lowest: FloatArray,
+    lowest_at: np.ndarray,
+) -> None:
+    """Chunk ``c``'s signs of ``det J`` and least forces (:func:`check_chunks`) from what
+    :func:`check_chunk` wrote into ``room = (worst, case_forces, det)`` (pose ``k`` in column
+    ``k - start``): per part (poses before ``split``, from it on), row and actuator."""
+    worst, case_forces, det = room
+    offset = start
+    for k in range(start, stop):
+        value = det[k - offset]
+        signs[k] = 1 if value > 0.0 else (-1 if value < 0.0 else 0)
+    parts = ((start, min(stop, split)), (max(start, split), stop))
+    for part in range(2):
+        low, high = parts[part][0] - offset, parts[part][1] - offset
+        if high <= low:
+            continue
+        for i in range(3):
+            value, at = first_least(worst[i, low:high])
+            lowest[c, part, 0, i], lowest_at[c, part, 0, i] = value, at + low + offset
+            for index in range(case_forces.shape[0]):
+                value, at = first_least(case_forces[index, i, low:high])
+                lowest[c, part, 1 + index, i] = value
+                lowest_at[c, part, 1 + index, i] = at + low + offset
+
+
+def first_least(values: FloatArray) -> tuple[float, int]:
+    """``np.min`` and ``np.argmin`` of a non-empty array: the first NaN, else the first
+    least value, and where it is."""
+    best, at = values[0], 0
+    for k in range(1, values.shape[0]):
+        value = values[k]
+        if value < best or (value != value and best == best):
+            best, at = value, k
+    return best, at
 
 
 def chunk_reductions(
@@ -532,6 +595,8 @@ def compiled_check(
     chunk: int,
     threads: int,
     progress: Callable[[int, int], None] | None = None,
+    per_pose: bool = True,
+    split: int | None = None,
 ) -> KernelResult:
     """:func:`preloadcli.core.kernel.check_kernel` compiled (same parameters, the mounted
     design's constants gathered in ``design``; same results to rounding)."""
@@ -550,7 +615,8 @@ def compiled_check(
         [(-np.inf, np.inf) if s is None else (float(s[0]), float(s[1])) for s in design.strokes]
     )
     chunks = -(-n // chunk)
-    out = _Outputs.allocated(n, len(cases), chunks)
+    out = _Outputs.allocated(n, len(cases), chunks, per_pose)
+    split = n if split is None else split
     lock = threading.Lock()
     finished = [0]
     per_call = max(1, -(-chunks // (CALLS_PER_THREAD * max(threads, 1))))
@@ -559,7 +625,7 @@ def compiled_check(
         c1 = min(chunks, c0 + per_call)
         body(
             poses, mode, relative, anchors, *legs, constants, cases, limits, chunk, c0, c1,
-            *out.arrays(),
+            split, per_pose, *out.arrays(),
         )  # fmt: skip
         if progress is not None and mode != ANGLES:
             with lock:
@@ -587,9 +653,10 @@ def compiled_check(
     else:
         run(FULL, relative)
     return KernelResult(
-        worst_force=out.worst.T,
-        case_forces=np.swapaxes(out.case_forces, 1, 2),
-        det=out.det,
+        worst_force=out.worst.T if per_pose else None,
+        case_forces=np.swapaxes(out.case_forces, 1, 2) if per_pose else None,
+        det=out.det if per_pose else None,
+        det_sign=out.signs,
         **_merged(out),
     )
 
@@ -621,6 +688,9 @@ class _Outputs:
     worst: FloatArray
     case_forces: FloatArray
     det: FloatArray
+    signs: np.ndarray
+    lowest: FloatArray
+    lowest_at: np.ndarray
     negative: np.ndarray
     ratio: FloatArray
     quotients: FloatArray
@@ -630,12 +700,17 @@ class _Outputs:
     singular_condition: FloatArray
 
     @classmethod
-    def allocated(cls, n: int, count: int, chunks: int) -> _Outputs:
-        """Room for ``n`` poses, ``count`` wrench cases and ``chunks`` chunks."""
+    def allocated(cls, n: int, count: int, chunks: int, per_pose: bool = True) -> _Outputs:
+        """Room for ``n`` poses, ``count`` wrench cases and ``chunks`` chunks (the per-pose
+        forces and ``det J`` only with ``per_pose``)."""
+        room = n if per_pose else 0
         return cls(
-            worst=np.empty((3, n)),
-            case_forces=np.empty((count, 3, n)),
-            det=np.empty(n),
+            worst=np.empty((3, room)),
+            case_forces=np.empty((count, 3, room)),
+            det=np.empty(room),
+            signs=np.empty(n, dtype=np.int8),
+            lowest=np.full((chunks, 2, 1 + count, 3), np.inf),
+            lowest_at=np.full((chunks, 2, 1 + count, 3), -1, dtype=np.int64),
             negative=np.zeros((chunks, 1 + count), dtype=np.bool_),
             ratio=np.full((chunks, 1 + count), np.inf),
             quotients=np.full((chunks, count, 3), np.inf),
@@ -669,6 +744,7 @@ def _merged(out: _Outputs) -> dict[str, Any]:
                 break
         state.first_singular = int(firsts[c, 4])
         state.first_singular_condition = float(out.singular_condition[c])
+        state.least, state.least_at = out.lowest[c], out.lowest_at[c]
         states.append(state)
     total = ChunkReductions.merge(states, negative.shape[1] - 1)
     return {
@@ -680,6 +756,8 @@ def _merged(out: _Outputs) -> dict[str, Any]:
         "first_out_of_stroke": total.first_out_of_stroke,
         "first_singular": total.first_singular,
         "first_singular_condition": total.first_singular_condition,
+        "least_force": total.least,
+        "least_index": total.least_at,
     }
 
 
