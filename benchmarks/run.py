@@ -443,7 +443,11 @@ def main() -> None:
             preload = str(Path(sys.executable).with_name("preload"))
             output = Path(folder) / "report"
             command = whole_check.command(preload, spec, report_format, False, output)
-            wall, cpu, peak, _ = min(whole_check.run_once(command) for _ in range(repeat))
+            runs = [whole_check.run_once(command) for _ in range(repeat)]
+            codes = {code for *_, code in runs}
+            if not codes <= {0, 1}:  # 0 backlash-free, 1 fails its check; else not a figure
+                raise RuntimeError(f"{' '.join(command)}: exit codes {sorted(codes)}")
+            wall, cpu, peak, _ = min(runs)
         print(
             line(
                 f"preload check, {report_format}",

@@ -6,9 +6,9 @@ Run:  python benchmarks/suite.py                 # python -m pytest, as .ci/run 
 
 Runs ``python -m pytest -q`` (the project's options: ``-n auto``, deselecting ``slow``) in a
 fresh process and prints its wall and CPU seconds (user + system of pytest and its workers),
-the peak resident memory of its largest process, the counts of its summary line (passed,
-skipped, ...) and the machine's load before and after (the suite's time is only comparable on
-an idle machine).
+the peak resident memory of its largest process, its failed tests, the counts of its summary
+line (passed, skipped, ...) and the machine's load before and after (the suite's time is only
+comparable on an idle machine).
 """
 
 from __future__ import annotations
@@ -18,6 +18,7 @@ import os
 import re
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -30,32 +31,28 @@ def run_suite(arguments: list[str]) -> dict[str, object]:
     """Run pytest once; its figures (wall and CPU seconds, peak MB, counts, exit code)."""
     load_before = os.getloadavg()[0]
     start = time.perf_counter()
-    before = os.times()
-    done = subprocess.run(
-        [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", *arguments],
-        capture_output=True,
-        text=True,
-        cwd=ROOT,
-        check=False,
-    )
-    wall = time.perf_counter() - start
-    after = os.times()
-    cpu = (after.children_user - before.children_user) + (
-        after.children_system - before.children_system
-    )
-    import resource
-
-    peak = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024  # KiB on Linux
-    lines = done.stdout.strip().splitlines()
+    with tempfile.TemporaryFile("w+") as output:
+        child = subprocess.Popen(
+            [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", *arguments],
+            stdout=output,
+            stderr=subprocess.STDOUT,
+            cwd=ROOT,
+        )
+        # this child's usage alone (and its workers'), not every child this process waited for
+        _, status, usage = os.wait4(child.pid, 0)
+        wall = time.perf_counter() - start
+        output.seek(0)
+        lines = output.read().strip().splitlines()
     summary = lines[-1] if lines else ""
     counts = {kind: int(n) for n, kind in COUNT.findall(summary)}
     return {
-        "exit": done.returncode,
+        "exit": os.waitstatus_to_exitcode(status),
         "seconds": wall,
-        "cpu_seconds": cpu,
-        "peak_mb": peak,
+        "cpu_seconds": usage.ru_utime + usage.ru_stime,
+        "peak_mb": usage.ru_maxrss / 1024,  # KiB on Linux
         "counts": counts,
         "summary": summary,
+        "failures": [text for text in lines if text.startswith(("FAILED ", "ERROR "))],
         "load_before": load_before,
         "load_after": os.getloadavg()[0],
     }
@@ -70,6 +67,8 @@ def main() -> None:
     figures = run_suite(args.pytest_args)
     print(f"whole test suite: {figures['seconds']:.1f} s wall, {figures['cpu_seconds']:.1f} s CPU, "
           f"peak {figures['peak_mb']:.0f} MB, exit {figures['exit']}")  # fmt: skip
+    for text in figures["failures"]:
+        print(text)
     print(f"summary: {figures['summary']}")
     print(
         f"machine: {os.cpu_count()} cores, load average {figures['load_before']:.2f} before, "

@@ -349,7 +349,7 @@ class CheckOptions:
         Manufactured robots drawn within the tolerances; None: the spec's default.
     per_pose : bool or None
         Keep the forces at every pose (for a margin map, a forces table, figures); None: as
-        :func:`~preloadcli.check` decides (a task of at most ``PER_POSE_LIMIT`` poses).
+        :func:`preloadcli.analysis.check` decides (a task of at most ``PER_POSE_LIMIT`` poses).
     """
 
     monte_carlo: int = 0
@@ -576,3 +576,11 @@ def spec_files(paths: Sequence[str | os.PathLike[str]]) -> tuple[Path, ...]:
     from preloadcli.runs.batch import discover_specs
 
     return discover_specs([os.fspath(path) for path in paths])
+
+
+def check_environment() -> None:
+    """The environment variables the analysis reads, checked before a command runs
+    (:func:`preloadcli.analysis.environment.check_environment`; UsageError if one is bad)."""
+    from preloadcli.analysis.environment import check_environment as check
+
+    check()

@@ -29,8 +29,8 @@ ROOT = Path(__file__).resolve().parent.parent
 SPECS = ROOT / "specs"
 
 #: Text tables are rendered at the CLI's width off a terminal (``cli.render._columns``: $COLUMNS,
-#: else 120). Pinned, so that a report's wrapping does not depend on the runner: pytest-xdist's
-#: workers set COLUMNS=80.
+#: else 120). Pinned, so that a report's wrapping does not depend on the runner: in
+#: pytest-xdist's workers (no terminal) $COLUMNS was 80 on this machine.
 os.environ["COLUMNS"] = "120"
 
 #: Sec. 6.2 of the paper: base radius 100 mm, platform radius 30 mm, leg 50 mm.

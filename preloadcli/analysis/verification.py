@@ -522,8 +522,8 @@ def check(
     budget : Budget, optional
         The certifier's budgets (default: ``analysis.certify``).
     per_pose : bool, optional
-        Keep the forces at every pose (for the margin map, forces table, figures); False: only
-        what the report needs; default: for a task of at most :data:`PER_POSE_LIMIT` poses.
+        Keep the forces at every pose (margin map, forces table, figures; always with
+        ``monte_carlo``); default: for a task of at most :data:`PER_POSE_LIMIT` poses.
 
     Notes
     -----

@@ -95,7 +95,9 @@ def run(action: Callable[[], int], spec: Path | None = None) -> None:
     ``PRELOADCLI_TRACEBACK=1`` to see it).
     """
     try:
-        _check_environment()
+        from preloadcli.commands import check_environment
+
+        check_environment()
         code = action()
     except OptionError as error:
         option = OPTION_NAMES.get(error.parameter)
@@ -122,28 +124,6 @@ def run(action: Callable[[], int], spec: Path | None = None) -> None:
         internal_error(error)
         raise typer.Exit(3) from None
     raise typer.Exit(code)
-
-
-def _check_environment() -> None:
-    """The environment variables a command reads, checked before it runs.
-
-    Raises
-    ------
-    UsageError
-        ``PRELOADCLI_INTERVALS`` is not one of its values, or asks for the compiled interval
-        operations where numba is not installed.
-    """
-    from preloadcli.core import compiled, intervals
-
-    try:
-        setting = intervals.implementation_setting()
-    except ValueError as error:
-        raise UsageError(f"environment variable {error}") from None
-    if setting == "compiled" and not compiled.available():
-        raise UsageError(
-            f"environment variable {intervals.IMPLEMENTATION_VARIABLE}=compiled: needs numba "
-            "(pip install 'preloadcli[fast]'), or set it to auto or numpy"
-        )
 
 
 def internal_error(error: BaseException) -> None:

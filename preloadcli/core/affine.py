@@ -36,7 +36,7 @@ from typing import Any, NoReturn
 
 import numpy as np
 
-from preloadcli.core import intervals
+from preloadcli.core import intervals, transcendental
 from preloadcli.core.intervals import FloatArray, Interval, exact_operand
 
 _EPS = float(np.finfo(np.float64).eps)
@@ -320,19 +320,24 @@ def square(x: Affine) -> Affine:
 
 def sin(x: Affine) -> Affine:
     """Sine (``|f''| = |sin|`` over the range)."""
-    return _unary(x, intervals.sin, intervals.cos, lambda v: _mag(intervals.sin(v)))
+    return _unary(x, transcendental.sin, transcendental.cos, lambda v: _mag(transcendental.sin(v)))
 
 
 def cos(x: Affine) -> Affine:
     """Cosine (``|f''| = |cos|`` over the range)."""
-    return _unary(x, intervals.cos, lambda v: -intervals.sin(v), lambda v: _mag(intervals.cos(v)))
+    return _unary(
+        x,
+        transcendental.cos,
+        lambda v: -transcendental.sin(v),
+        lambda v: _mag(transcendental.cos(v)),
+    )
 
 
 def arctan(x: Affine) -> Affine:
     """Arctangent (``|f''| = 2 |x| / (1 + x^2)^2 <= 3 sqrt(3) / 8 < 0.65``)."""
     return _unary(
         x,
-        intervals.arctan,
+        transcendental.arctan,
         lambda v: 1.0 / (1.0 + intervals.square(v)),
         lambda v: np.full(v.shape, 0.65),
     )
@@ -346,7 +351,7 @@ def as_affine(value: Any, like: Affine) -> Affine:
 
 
 def arctan2(y: Any, x: Any, near: Any = None) -> Affine:
-    """The angle of ``(x, y)`` (:func:`preloadcli.core.intervals.arctan2`'s branch rule).
+    """The angle of ``(x, y)`` (:func:`preloadcli.core.transcendental.arctan2`'s branch rule).
 
     Taylor at the midpoints: the gradient ``(-y, x) / r^2``; every second partial is at most
     ``1 / r^2`` in magnitude, so the remainder is at most ``(R_x + R_y)^2 / (2 r_min^2)``. Where
@@ -358,13 +363,13 @@ def arctan2(y: Any, x: Any, near: Any = None) -> Affine:
     shape = np.broadcast_shapes(ys.shape, xs.shape)
     ys, xs = ys.broadcast_to(shape), xs.broadcast_to(shape)
     y_range, x_range = ys.range(), xs.range()
-    natural = intervals.arctan2(y_range, x_range, near=near)
+    natural = transcendental.arctan2(y_range, x_range, near=near)
     y_mid = np.asarray(ys.centre.mid, dtype=np.float64)
     x_mid = np.asarray(xs.centre.mid, dtype=np.float64)
     unbounded = ~(np.isfinite(y_mid) & np.isfinite(x_mid))  # a natural fallback's centre
     y0 = Interval.point(np.where(unbounded, 0.0, y_mid))
     x0 = Interval.point(np.where(unbounded, 1.0, x_mid))
-    angle = intervals.arctan2(y0, x0, near=near)
+    angle = transcendental.arctan2(y0, x0, near=near)
     r2 = intervals.square(x0) + intervals.square(y0)
     dx, dy = -y0 / r2, x0 / r2
     reach = _up(xs.radius() + ys.radius())
@@ -375,7 +380,7 @@ def arctan2(y: Any, x: Any, near: Any = None) -> Affine:
     centre = angle + dx * (xs.centre - x0) + dy * (ys.centre - y0)
     coef = xs.coef * dx[..., None] + ys.coef * dy[..., None]
     result = _shaped(centre, coef, err)
-    natural_only = ~intervals.branch_interior(natural, near) | ~np.isfinite(err) | unbounded
+    natural_only = ~transcendental.branch_interior(natural, near) | ~np.isfinite(err) | unbounded
     if np.any(natural_only):
         result = _where(natural_only, Affine.constant(natural, like.directions), result)
     return result

@@ -62,12 +62,12 @@ def supported() -> bool:
 
 
 def _down(x: float, step: float) -> float:
-    """``x - (|x| + 2**-1022) * step`` (``intervals._down``); ``+inf`` becomes the largest float."""
+    """``x - (|x| + 2**-1022) * step`` (``intervals.round_down``); ``+inf``: the largest float."""
     return _MAX if x == math.inf else x - (abs(x) + _TINY) * step
 
 
 def _up(x: float, step: float) -> float:
-    """``x + (|x| + 2**-1022) * step`` (``intervals._up``); ``-inf`` becomes the smallest float."""
+    """``x + (|x| + 2**-1022) * step`` (``intervals.round_up``); ``-inf``: the smallest float."""
     return -_MAX if x == -math.inf else x + (abs(x) + _TINY) * step
 
 

@@ -20,9 +20,9 @@ three legs).
   enclosure (the Dual's value part), which is tighter on large boxes.
 
 The caller checks the domain (``sqrt`` of a negative part, boxes where an angle jumps: see
-:func:`~preloadcli.core.intervals.branch_interior`): where a derivative is unbounded the centred
-form is the natural enclosure, and where the two enclosures are disjoint (only possible when a
-domain is violated) the result is empty (NaN), which proves nothing.
+:func:`~preloadcli.core.transcendental.branch_interior`): where a derivative is unbounded the
+centred form is the natural enclosure, and where the two enclosures are disjoint (only possible
+when a domain is violated) the result is empty (NaN), which proves nothing.
 """
 
 from __future__ import annotations

@@ -5,7 +5,7 @@ closed real intervals ``[lo, hi]`` (boxes lead, like poses). Every result enclos
 range of the real operation over its arguments:
 
 - **Outward rounding.** numpy computes in round-to-nearest, so every lower end is pushed down
-  and every upper end up after each operation, by :func:`_down` / :func:`_up`:
+  and every upper end up after each operation, by :func:`round_down` / :func:`round_up`:
   ``x -/+ (|x| + 2**-1022) * k * 2**-52``, which moves ``x`` by at least ``k`` units in the
   last place (ulps; the ``2**-1022`` term covers zero and subnormals), in four in-place numpy
   passes and a NaN check, where one ``np.nextafter`` costs as much as 35 additions here.
@@ -33,9 +33,10 @@ engaged (:func:`use`, :func:`accelerate`; ``PRELOADCLI_INTERVALS``), as one comp
 (:mod:`preloadcli.core.compiled_intervals`, the same formulas: bit-identical results). The
 other functions are numpy's in both.
 
-The module functions (:func:`sqrt`, :func:`sin`, ...) take Intervals or plain numbers; on plain
-numbers they are numpy's. ``preloadcli.core.numeric`` adds forward-mode derivatives on top and
-is the namespace to pass as ``xp`` to model code.
+The module functions (:func:`sqrt`, :func:`square`, ...) take Intervals or plain numbers; on
+plain numbers they are numpy's; sin, cos, arctan and arctan2 are in
+:mod:`preloadcli.core.transcendental`. ``preloadcli.core.numeric`` adds forward-mode
+derivatives on top and is the namespace to pass as ``xp`` to model code.
 """
 
 from __future__ import annotations
@@ -62,10 +63,6 @@ _EPS = 2.0**-52
 _TINY = 2.0**-1022
 _MAX = float(np.finfo(np.float64).max)
 _EXACT_INTEGER = 2.0**53
-#: Slack of the extremum test of sin/cos, relative to the argument in quarter periods: at least
-#: 32 times the rounding error of ``x * (2 / pi)`` and the phase subtraction.
-_PHASE_SLACK = 2.0**-46
-_TWO_OVER_PI = 2.0 / np.pi
 _PI_LO = float(np.pi)  # the double nearest pi lies below pi
 _PI_HI = float(np.nextafter(np.pi, np.inf))
 
@@ -78,6 +75,8 @@ IMPLEMENTATIONS = ("auto", "numpy", "compiled")
 _FAST: Any = None
 #: The implementation :func:`use` chose (None: the environment's).
 _CHOSEN: str | None = None
+#: Whether :func:`accelerate` found numba missing under ``auto`` (it does not look again).
+_UNSUPPORTED = False
 
 
 def implementation_setting() -> str:
@@ -122,13 +121,19 @@ def use(setting: str | None) -> None:
     RuntimeError
         If ``compiled`` is asked for where numba is not installed.
     """
-    global _CHOSEN, _FAST
+    global _CHOSEN, _FAST, _UNSUPPORTED
     if setting is not None and setting not in IMPLEMENTATIONS:
         raise ValueError(f"interval implementation {setting!r}: expected one of {IMPLEMENTATIONS}")
+    previous = _CHOSEN
     _CHOSEN = setting
     _FAST = None
+    _UNSUPPORTED = False
     if implementation_setting() == "compiled":
-        accelerate()
+        try:
+            accelerate()
+        except RuntimeError:  # numba is not installed: the choice is not made
+            _CHOSEN = previous
+            raise
 
 
 def accelerate() -> bool:
@@ -139,16 +144,18 @@ def accelerate() -> bool:
     run (False where numba is not installed, under ``auto``; ``compiled`` there raises
     RuntimeError).
     """
-    global _FAST
-    if _FAST is None and implementation_setting() != "numpy":
+    global _FAST, _UNSUPPORTED
+    if _FAST is None and not _UNSUPPORTED and implementation_setting() != "numpy":
         from preloadcli.core import compiled_intervals
 
         if implementation_setting() == "compiled" or compiled_intervals.supported():
             _FAST = compiled_intervals.load()
+        else:  # asked again after every enclosure: the answer does not change
+            _UNSUPPORTED = True
     return _FAST is not None
 
 
-def _down(x: FloatArray, ulps: int = BASIC_ULPS) -> FloatArray:
+def round_down(x: FloatArray, ulps: int = BASIC_ULPS) -> FloatArray:
     """A float at least ``ulps`` ulps below each element of ``x`` (``-inf`` stays)."""
     step = np.abs(x)
     if np.ndim(step) == 0:
@@ -162,7 +169,7 @@ def _down(x: FloatArray, ulps: int = BASIC_ULPS) -> FloatArray:
     return low
 
 
-def _up(x: FloatArray, ulps: int = BASIC_ULPS) -> FloatArray:
+def round_up(x: FloatArray, ulps: int = BASIC_ULPS) -> FloatArray:
     """A float at least ``ulps`` ulps above each element of ``x`` (``inf`` stays)."""
     step = np.abs(x)
     if np.ndim(step) == 0:
@@ -194,7 +201,7 @@ def _frozen(values: Any) -> FloatArray:
     return array
 
 
-def _make(lo: Any, hi: Any) -> Interval:
+def from_ends(lo: Any, hi: Any) -> Interval:
     """An Interval from fresh endpoint arrays, without copies or checks."""
     result = object.__new__(Interval)
     object.__setattr__(result, "lo", _frozen(lo))
@@ -223,11 +230,11 @@ def exact_operand(value: object) -> Interval | FloatArray | float | None:
             nearest = float(value)
         except OverflowError:
             return (
-                _make(np.float64(_MAX), np.float64(np.inf))
+                from_ends(np.float64(_MAX), np.float64(np.inf))
                 if value > 0
                 else -Interval(_MAX, np.inf)
             )
-        return _make(np.nextafter(nearest, -np.inf), np.nextafter(nearest, np.inf))
+        return from_ends(np.nextafter(nearest, -np.inf), np.nextafter(nearest, np.inf))
     if isinstance(value, np.generic) and not isinstance(value, np.bool_):
         value = np.asarray(value)
     if not isinstance(value, np.ndarray):
@@ -245,7 +252,7 @@ def exact_operand(value: object) -> Interval | FloatArray | float | None:
             inexact = np.abs(converted) > _EXACT_INTEGER
     if not inexact.any():
         return converted
-    return _make(
+    return from_ends(
         np.where(inexact, np.nextafter(converted, -np.inf), converted),
         np.where(inexact, np.nextafter(converted, np.inf), converted),
     )
@@ -346,18 +353,18 @@ class Interval:
         value = np.array(x, dtype=np.float64)
         if (value == np.inf).any() or (value == -np.inf).any():
             raise ValueError("a point interval needs finite values (or NaN for empty)")
-        return _make(value, value)
+        return from_ends(value, value)
 
     @classmethod
     def hull(cls, a: Interval | Real, b: Interval | Real) -> Interval:
         """The smallest intervals containing both ``a`` and ``b`` (an empty one is ignored)."""
         first, second = as_interval(a), as_interval(b)
-        return _make(np.fmin(first.lo, second.lo), np.fmax(first.hi, second.hi))
+        return from_ends(np.fmin(first.lo, second.lo), np.fmax(first.hi, second.hi))
 
     @classmethod
     def entire(cls, shape: tuple[int, ...] = ()) -> Interval:
         """Intervals ``[-inf, inf]`` of the given shape."""
-        return _make(np.full(shape, -np.inf), np.full(shape, np.inf))
+        return from_ends(np.full(shape, -np.inf), np.full(shape, np.inf))
 
     # -- shape ------------------------------------------------------------------------------
 
@@ -384,7 +391,7 @@ class Interval:
     def _view(self, view: Callable[[FloatArray], FloatArray]) -> Interval:
         """The same view of both ends (one array for a thin interval: it stays thin)."""
         lo = view(self.lo)
-        return _make(lo, lo if self.hi is self.lo else view(self.hi))
+        return from_ends(lo, lo if self.hi is self.lo else view(self.hi))
 
     def __getitem__(self, key: Any) -> Interval:
         return self._view(lambda end: end[key])
@@ -421,13 +428,13 @@ class Interval:
         """An upper bound of the distance from :attr:`mid` to either end."""
         middle = self.mid
         with np.errstate(all="ignore"):
-            return np.asarray(_up(np.maximum(middle - self.lo, self.hi - middle)))
+            return np.asarray(round_up(np.maximum(middle - self.lo, self.hi - middle)))
 
     @property
     def width(self) -> FloatArray:
         """An upper bound of ``hi - lo``."""
         with np.errstate(all="ignore"):
-            return np.asarray(_up(self.hi - self.lo))
+            return np.asarray(round_up(self.hi - self.lo))
 
     @property
     def mag(self) -> FloatArray:
@@ -465,7 +472,7 @@ class Interval:
         if disjoint.any():
             lo = np.where(disjoint, np.nan, lo)
             hi = np.where(disjoint, np.nan, hi)
-        return _make(lo, hi)
+        return from_ends(lo, hi)
 
     def sum(self, axis: int | None = None) -> Interval:
         """Enclosure of the sums along ``axis`` (all elements if None).
@@ -482,12 +489,12 @@ class Interval:
         with np.errstate(all="ignore"):
             low = np.sum(self.lo, axis=axis)
             high = np.sum(self.hi, axis=axis)
-            lo = _down(low - (np.sum(np.abs(self.lo), axis=axis) * scale + floor))
-            hi = _up(high + (np.sum(np.abs(self.hi), axis=axis) * scale + floor))
+            lo = round_down(low - (np.sum(np.abs(self.lo), axis=axis) * scale + floor))
+            hi = round_up(high + (np.sum(np.abs(self.hi), axis=axis) * scale + floor))
             if np.isnan(lo).any() or np.isnan(hi).any():  # an overflowed partial sum
                 lo = np.where(np.isnan(lo) & (low == np.inf), _MAX, lo)
                 hi = np.where(np.isnan(hi) & (high == -np.inf), -_MAX, hi)
-        return _make(lo, hi)
+        return from_ends(lo, hi)
 
     # -- arithmetic -------------------------------------------------------------------------
 
@@ -495,10 +502,10 @@ class Interval:
         return self
 
     def __neg__(self) -> Interval:
-        return _make(-self.hi, -self.lo)
+        return from_ends(-self.hi, -self.lo)
 
     def __abs__(self) -> Interval:
-        return _make(self.mig, self.mag)
+        return from_ends(self.mig, self.mag)
 
     def __add__(self, other: object) -> Interval:
         value = exact_operand(other)
@@ -510,8 +517,8 @@ class Interval:
             return _pair(_FAST.add(self.lo, self.hi, value, value))
         with np.errstate(all="ignore"):
             if isinstance(value, Interval):
-                return _make(_down(self.lo + value.lo), _up(self.hi + value.hi))
-            return _make(_down(self.lo + value), _up(self.hi + value))
+                return from_ends(round_down(self.lo + value.lo), round_up(self.hi + value.hi))
+            return from_ends(round_down(self.lo + value), round_up(self.hi + value))
 
     __radd__ = __add__
 
@@ -525,8 +532,8 @@ class Interval:
             return _pair(_FAST.sub(self.lo, self.hi, value, value))
         with np.errstate(all="ignore"):
             if isinstance(value, Interval):
-                return _make(_down(self.lo - value.hi), _up(self.hi - value.lo))
-            return _make(_down(self.lo - value), _up(self.hi - value))
+                return from_ends(round_down(self.lo - value.hi), round_up(self.hi - value.lo))
+            return from_ends(round_down(self.lo - value), round_up(self.hi - value))
 
     def __rsub__(self, other: object) -> Interval:
         value = exact_operand(other)
@@ -537,7 +544,7 @@ class Interval:
         if _FAST is not None:
             return _pair(_FAST.sub(value, value, self.lo, self.hi))
         with np.errstate(all="ignore"):
-            return _make(_down(value - self.hi), _up(value - self.lo))
+            return from_ends(round_down(value - self.hi), round_up(value - self.lo))
 
     def __mul__(self, other: object) -> Interval:
         value = exact_operand(other)
@@ -560,7 +567,7 @@ class Interval:
             else:
                 p1, p2 = self.lo * value, self.hi * value
                 lo, hi = _fix_zero_products(np.fmin(p1, p2), np.fmax(p1, p2), self.lo, value)
-            return _make(_down(lo), _up(hi))
+            return from_ends(round_down(lo), round_up(hi))
 
     __rmul__ = __mul__
 
@@ -582,7 +589,7 @@ class Interval:
                 q1, q2 = self.lo / value, self.hi / value
                 lo, hi = np.fmin(q1, q2), np.fmax(q1, q2)
                 zero = np.asarray(value) == 0.0
-            return _entire_where(zero, _down(lo), _up(hi))
+            return _entire_where(zero, round_down(lo), round_up(hi))
 
     def __rtruediv__(self, other: object) -> Interval:
         value = exact_operand(other)
@@ -595,7 +602,7 @@ class Interval:
         with np.errstate(all="ignore"):
             q1, q2 = value / self.lo, value / self.hi
             lo, hi = np.fmin(q1, q2), np.fmax(q1, q2)
-            return _entire_where(self.contains_zero(), _down(lo), _up(hi))
+            return _entire_where(self.contains_zero(), round_down(lo), round_up(hi))
 
     def __pow__(self, exponent: int) -> Interval:
         """Integer powers, tight (``x**2`` is :func:`square`; negative powers divide 1)."""
@@ -605,15 +612,17 @@ class Interval:
         if n < 0:
             return 1.0 / self ** (-n)
         if n == 0:
-            return _make(np.where(self.is_empty, np.nan, 1.0), np.where(self.is_empty, np.nan, 1.0))
+            return from_ends(
+                np.where(self.is_empty, np.nan, 1.0), np.where(self.is_empty, np.nan, 1.0)
+            )
         if n == 1:
             return self
         if n == 2:
             return square(self)
         if n % 2 == 0:
             base = abs(self)
-            return _make(_thin_power(base.lo, n).lo, _thin_power(base.hi, n).hi)
-        return _make(_thin_power(self.lo, n).lo, _thin_power(self.hi, n).hi)
+            return from_ends(_thin_power(base.lo, n).lo, _thin_power(base.hi, n).hi)
+        return from_ends(_thin_power(self.lo, n).lo, _thin_power(self.hi, n).hi)
 
 
 def product_rule(
@@ -625,15 +634,15 @@ def product_rule(
     """``da * b[..., None] + a[..., None] * db``: the gradient of a product of two duals
     (:class:`~preloadcli.core.dual.Dual`, values ``a, b`` and gradients ``da, db``).
 
-    With the compiled operations engaged and an Interval among the operands (the others float64
-    arrays), one compiled pass with the same results as the three operations; else those.
+    With an Interval among the operands, the result encloses the exact one: a product of two
+    floats (a float gradient times a float value) is rounded outward as ``Interval.__mul__``
+    rounds a product, not left to round to nearest (whose half ulp a cancellation in the sum
+    would expose). With the compiled operations engaged (the other operands float64 arrays),
+    one compiled pass with the same results as the three operations; else those.
     """
-    if _FAST is not None and (
-        isinstance(da, Interval)
-        or isinstance(b, Interval)
-        or isinstance(a, Interval)
-        or isinstance(db, Interval)
-    ):
+    fast = _FAST  # read once: another thread's use() may reset it
+    rigorous = any(isinstance(part, Interval) for part in (da, b, a, db))
+    if fast is not None and rigorous:
         ends: list[FloatArray] = []
         for part, trailing in ((da, False), (b, True), (a, True), (db, False)):
             if isinstance(part, Interval):
@@ -644,8 +653,19 @@ def product_rule(
                 break
             ends += (low[..., None], high[..., None]) if trailing else (low, high)
         else:
-            return _pair(_FAST.product_rule(*ends))
-    return da * b[..., None] + a[..., None] * db
+            return _pair(fast.product_rule(*ends))
+    if not rigorous:
+        return da * b[..., None] + a[..., None] * db
+    return _rounded_product(da, b[..., None]) + _rounded_product(a[..., None], db)
+
+
+def _rounded_product(x: Interval | FloatArray, y: Interval | FloatArray) -> Interval:
+    """``x * y`` as an Interval: a product of two floats rounded outward (``x`` as ``[x, x]``,
+    as the compiled operations take a float)."""
+    if isinstance(x, Interval) or isinstance(y, Interval):
+        return as_interval(x * y)
+    value = np.asarray(x, dtype=np.float64)
+    return from_ends(value, value) * y
 
 
 def _extremes(p1: Any, p2: Any, p3: Any, p4: Any) -> tuple[Any, Any]:
@@ -665,12 +685,12 @@ def _entire_where(mask: NDArray[np.bool_], lo: FloatArray, hi: FloatArray) -> In
     if mask.any():
         lo = np.where(mask, -np.inf, lo)
         hi = np.where(mask, np.inf, hi)
-    return _make(lo, hi)
+    return from_ends(lo, hi)
 
 
 def _thin_power(x: FloatArray, n: int) -> Interval:
     """Enclosure of ``x**n`` (n >= 1) by outward-rounded repeated squaring."""
-    base = _make(x, x)
+    base = from_ends(x, x)
     result: Interval | None = None
     while n:
         if n & 1:
@@ -683,11 +703,11 @@ def _thin_power(x: FloatArray, n: int) -> Interval:
 
 
 #: The real number pi, enclosed.
-PI = _make(np.float64(_PI_LO), np.float64(_PI_HI))
+PI = from_ends(np.float64(_PI_LO), np.float64(_PI_HI))
 #: pi / 2, enclosed.
-HALF_PI = _make(np.float64(_PI_LO / 2), np.float64(_PI_HI / 2))
+HALF_PI = from_ends(np.float64(_PI_LO / 2), np.float64(_PI_HI / 2))
 #: 2 pi, enclosed.
-TWO_PI = _make(np.float64(2 * _PI_LO), np.float64(2 * _PI_HI))
+TWO_PI = from_ends(np.float64(2 * _PI_LO), np.float64(2 * _PI_HI))
 
 
 # -- elementary functions ---------------------------------------------------------------------
@@ -701,7 +721,7 @@ def square(x: Interval | Real) -> Interval | Any:
         return _pair(_FAST.square(x.lo, x.hi))
     with np.errstate(all="ignore"):
         small, large = x.mig, x.mag
-        return _make(np.maximum(_down(small * small), 0.0), _up(large * large))
+        return from_ends(np.maximum(round_down(small * small), 0.0), round_up(large * large))
 
 
 def sqrt(x: Interval | Real) -> Interval | Any:
@@ -715,153 +735,11 @@ def sqrt(x: Interval | Real) -> Interval | Any:
     if _FAST is not None:
         return _pair(_FAST.sqrt(x.lo, x.hi))
     with np.errstate(all="ignore"):
-        lo = np.maximum(_down(np.sqrt(np.maximum(x.lo, 0.0)), SQRT_ULPS), 0.0)
-        hi = _up(np.sqrt(x.hi), SQRT_ULPS)
+        lo = np.maximum(round_down(np.sqrt(np.maximum(x.lo, 0.0)), SQRT_ULPS), 0.0)
+        hi = round_up(np.sqrt(x.hi), SQRT_ULPS)
         if np.isnan(hi).any():  # hi < 0: empty
             lo = np.where(np.isnan(hi), np.nan, lo)
-    return _make(lo, hi)
-
-
-def _periodic(
-    x: Interval, function: Callable[[FloatArray], FloatArray], peak: float, trough: float
-) -> Interval:
-    """sin or cos: the values at the ends, and +-1 where a peak or trough lies inside.
-
-    ``peak`` and ``trough`` are the phases, in quarter periods, of the maxima and minima
-    (cos: 0 and 2, sin: 1 and 3). The phase of each end is computed in floating point and
-    widened by a slack far beyond its rounding error, so an extremum within about 1e-13 rad
-    outside the interval may be counted (harmless: the function is within 1e-26 of +-1 there),
-    one inside never missed. Width >= 2 pi always contains both.
-    """
-    with np.errstate(all="ignore"):
-        a = x.lo * _TWO_OVER_PI
-        b = x.hi * _TWO_OVER_PI
-        a = a - (np.abs(a) + 4.0) * _PHASE_SLACK
-        b = b + (np.abs(b) + 4.0) * _PHASE_SLACK
-        has_peak = np.floor((b - peak) * 0.25) >= np.ceil((a - peak) * 0.25)
-        has_trough = np.floor((b - trough) * 0.25) >= np.ceil((a - trough) * 0.25)
-        at_lo, at_hi = function(x.lo), function(x.hi)
-        lo = np.maximum(_down(np.minimum(at_lo, at_hi), TRANSCENDENTAL_ULPS), -1.0)
-        hi = np.minimum(_up(np.maximum(at_lo, at_hi), TRANSCENDENTAL_ULPS), 1.0)
-    if has_trough.any():
-        lo = np.where(has_trough, -1.0, lo)
-    if has_peak.any():
-        hi = np.where(has_peak, 1.0, hi)
-    return _make(lo, hi)
-
-
-def sin(x: Interval | Real) -> Interval | Any:
-    """Sine, with the extrema inside the interval (width >= 2 pi gives [-1, 1])."""
-    if not isinstance(x, Interval):
-        return np.sin(x)
-    return _periodic(x, np.sin, 1.0, 3.0)
-
-
-def cos(x: Interval | Real) -> Interval | Any:
-    """Cosine, with the extrema inside the interval (width >= 2 pi gives [-1, 1])."""
-    if not isinstance(x, Interval):
-        return np.cos(x)
-    return _periodic(x, np.cos, 0.0, 2.0)
-
-
-def arctan(x: Interval | Real) -> Interval | Any:
-    """Arctangent (increasing), in ``[-pi/2, pi/2]``."""
-    if not isinstance(x, Interval):
-        return np.arctan(x)
-    with np.errstate(all="ignore"):
-        lo = np.maximum(_down(np.arctan(x.lo), TRANSCENDENTAL_ULPS), -_PI_HI / 2)
-        hi = np.minimum(_up(np.arctan(x.hi), TRANSCENDENTAL_ULPS), _PI_HI / 2)
-    return _make(lo, hi)
-
-
-def _wrap_near(angle: Any, near: ArrayLike | None) -> Any:
-    """Float angles shifted by multiples of 2 pi to within pi of ``near`` (none: as they are)."""
-    if near is None:
-        return angle
-    turns = np.round((np.asarray(near, dtype=np.float64) - angle) / (2 * np.pi))
-    return angle + turns * (2 * np.pi)
-
-
-def arctan2(
-    y: Interval | Real, x: Interval | Real, near: ArrayLike | None = None
-) -> Interval | Any:
-    """The angle of ``(x, y)`` over boxes, as one contiguous interval [rad].
-
-    Parameters
-    ----------
-    y, x : Interval or array_like
-        Coordinates.
-    near : array_like, optional
-        Reference angles [rad], broadcast with the result, for unwrapped angles. On plain
-        numbers the result is ``np.arctan2`` shifted by a multiple of 2 pi to within pi of
-        ``near`` (the float rule); without ``near`` it is ``np.arctan2``.
-
-    Returns
-    -------
-    Interval or ndarray
-        For a box that does not contain the origin, the hull of its corner angles (the extreme
-        ones) on a continuous branch: measured from the negative x axis
-        (``pi + atan2(-y, -x)``) when the box meets that axis, so it is contiguous across
-        +-pi, and shifted by a multiple of 2 pi to have its midpoint within pi of ``near``
-        (of 0 without ``near``).
-
-        With ``near``, where that branch leaves ``[near - pi, near + pi]``, and for a box
-        containing the origin, the result is ``[near - pi, near + pi]``: so the result always
-        contains the float rule's value at every point of the box. Without ``near``, a box
-        containing the origin gives ``[-pi, pi]``, and a box across the negative x axis a
-        contiguous branch that may differ by 2 pi from ``np.arctan2`` at some of its points.
-
-    See Also
-    --------
-    branch_interior : where the result is a continuous function of the box.
-    """
-    if not isinstance(y, Interval) and not isinstance(x, Interval):
-        return _wrap_near(np.arctan2(y, x), near)
-    ys, xs = as_interval(y), as_interval(x)
-    reference = np.zeros(()) if near is None else np.asarray(near, dtype=np.float64)
-    with np.errstate(all="ignore"):
-        meets_axis = (ys.lo <= 0.0) & (ys.hi >= 0.0)
-        behind = meets_axis & (xs.hi < 0.0)  # meets the negative x axis, not the origin
-        origin = meets_axis & (xs.lo <= 0.0) & (xs.hi >= 0.0)
-        sign = 1.0 - 2.0 * behind
-        y1, y2, x1, x2 = ys.lo * sign, ys.hi * sign, xs.lo * sign, xs.hi * sign
-        c1, c2 = np.arctan2(y1, x1), np.arctan2(y1, x2)
-        c3, c4 = np.arctan2(y2, x1), np.arctan2(y2, x2)
-        lo = np.minimum(np.minimum(c1, c2), np.minimum(c3, c4))
-        hi = np.maximum(np.maximum(c1, c2), np.maximum(c3, c4))
-        ulps = TRANSCENDENTAL_ULPS + 1  # and the rounding of the sum with pi
-        lo = np.maximum(_down(lo + behind * _PI_LO, ulps), -_PI_HI)
-        hi = np.minimum(_up(hi + behind * _PI_HI, ulps), _PI_HI * (1.0 + behind))
-        turns = np.round((reference - (0.5 * lo + 0.5 * hi)) / (2 * np.pi))
-        if np.any(turns):
-            shifted = _make(lo, hi) + TWO_PI * turns
-            lo, hi = shifted.lo, shifted.hi
-        window_lo: Any = -_PI_HI
-        window_hi: Any = _PI_HI
-        if near is None:
-            window = origin
-        else:
-            window = origin | ~branch_interior(_make(*np.broadcast_arrays(lo, hi)), near)
-            window_lo, window_hi = _down(reference - _PI_HI), _up(reference + _PI_HI)
-        if np.any(window):
-            lo = np.where(window, window_lo, lo)
-            hi = np.where(window, window_hi, hi)
-    return _make(*np.broadcast_arrays(lo, hi))
-
-
-def branch_interior(angle: Interval, near: ArrayLike | None = None) -> NDArray[np.bool_]:
-    """Whether each angle interval lies strictly inside ``(near - pi, near + pi)``.
-
-    The float rule of :func:`arctan2` jumps by 2 pi at ``near +- pi`` (at +-pi without
-    ``near``): an :func:`arctan2` result is a continuous function of its box where this is
-    True, and a derivative bound (a mean-value form) holds only there. Decided rigorously: False
-    where in doubt.
-    """
-    reference = np.zeros(()) if near is None else np.asarray(near, dtype=np.float64)
-    with np.errstate(all="ignore"):
-        return np.asarray(
-            (angle.lo > _up(reference - _PI_LO)) & (angle.hi < _down(reference + _PI_LO))
-        )
+    return from_ends(lo, hi)
 
 
 def absolute(x: Interval | Real) -> Interval | Any:
@@ -883,7 +761,7 @@ def minimum(a: Interval | Real, b: Interval | Real) -> Interval | Any:
     if not isinstance(a, Interval) and not isinstance(b, Interval):
         return np.minimum(a, b)
     first, second = as_interval(a), as_interval(b)
-    return _make(np.minimum(first.lo, second.lo), np.minimum(first.hi, second.hi))
+    return from_ends(np.minimum(first.lo, second.lo), np.minimum(first.hi, second.hi))
 
 
 def maximum(a: Interval | Real, b: Interval | Real) -> Interval | Any:
@@ -891,18 +769,18 @@ def maximum(a: Interval | Real, b: Interval | Real) -> Interval | Any:
     if not isinstance(a, Interval) and not isinstance(b, Interval):
         return np.maximum(a, b)
     first, second = as_interval(a), as_interval(b)
-    return _make(np.maximum(first.lo, second.lo), np.maximum(first.hi, second.hi))
+    return from_ends(np.maximum(first.lo, second.lo), np.maximum(first.hi, second.hi))
 
 
 def where(mask: ArrayLike, a: Interval, b: Interval) -> Interval:
     """Elementwise ``a`` where ``mask`` else ``b`` (``np.where`` on both ends)."""
-    return _make(*np.broadcast_arrays(np.where(mask, a.lo, b.lo), np.where(mask, a.hi, b.hi)))
+    return from_ends(*np.broadcast_arrays(np.where(mask, a.lo, b.lo), np.where(mask, a.hi, b.hi)))
 
 
 def concatenate(parts: Sequence[Interval | Real], axis: int = 0) -> Interval:
     """Join Intervals (or numbers, as thin intervals) along an existing axis."""
     pieces = [as_interval(part) for part in parts]
-    return _make(
+    return from_ends(
         np.concatenate([p.lo for p in pieces], axis=axis),
         np.concatenate([p.hi for p in pieces], axis=axis),
     )
@@ -913,4 +791,4 @@ def stack(parts: Sequence[Interval | Real], axis: int = 0) -> Interval:
     pieces = [as_interval(part) for part in parts]
     lo = np.stack(np.broadcast_arrays(*[p.lo for p in pieces]), axis=axis)
     hi = np.stack(np.broadcast_arrays(*[p.hi for p in pieces]), axis=axis)
-    return _make(lo, hi)
+    return from_ends(lo, hi)

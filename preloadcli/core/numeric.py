@@ -30,7 +30,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from preloadcli.core import affine, intervals
+from preloadcli.core import affine, intervals, transcendental
 from preloadcli.core.affine import Affine
 from preloadcli.core.dual import Component, Dual, trailing
 from preloadcli.core.intervals import Interval
@@ -80,8 +80,8 @@ def sin(x: Any) -> Any:
     if isinstance(x, Affine):
         return affine.sin(x)
     if isinstance(x, Dual):
-        return Dual(intervals.sin(x.value), trailing(intervals.cos(x.value)) * x.grad)
-    return intervals.sin(x)
+        return Dual(transcendental.sin(x.value), trailing(transcendental.cos(x.value)) * x.grad)
+    return transcendental.sin(x)
 
 
 def cos(x: Any) -> Any:
@@ -89,8 +89,8 @@ def cos(x: Any) -> Any:
     if isinstance(x, Affine):
         return affine.cos(x)
     if isinstance(x, Dual):
-        return Dual(intervals.cos(x.value), -trailing(intervals.sin(x.value)) * x.grad)
-    return intervals.cos(x)
+        return Dual(transcendental.cos(x.value), -trailing(transcendental.sin(x.value)) * x.grad)
+    return transcendental.cos(x)
 
 
 def arctan(x: Any) -> Any:
@@ -99,28 +99,28 @@ def arctan(x: Any) -> Any:
         return affine.arctan(x)
     if isinstance(x, Dual):
         slope = 1.0 / (1.0 + intervals.square(x.value))
-        return Dual(intervals.arctan(x.value), trailing(slope) * x.grad)
-    return intervals.arctan(x)
+        return Dual(transcendental.arctan(x.value), trailing(slope) * x.grad)
+    return transcendental.arctan(x)
 
 
 def arctan2(y: Any, x: Any, near: ArrayLike | None = None) -> Any:
     """Angle of ``(x, y)`` [rad], shifted to within pi of ``near`` when given.
 
-    See :func:`preloadcli.core.intervals.arctan2` for Intervals. The derivative is
+    See :func:`preloadcli.core.transcendental.arctan2` for Intervals. The derivative is
     ``(x dy - y dx) / (x**2 + y**2)``; over Intervals it is unbounded where the angle reaches
-    the rule's jump at ``near +- pi`` (see :func:`~preloadcli.core.intervals.branch_interior`),
+    the rule's jump at ``near +- pi`` (see :func:`~preloadcli.core.transcendental.branch_interior`),
     so that a mean-value form falls back to the natural enclosure there.
     """
     if isinstance(y, Affine) or isinstance(x, Affine):
         return affine.arctan2(y, x, near=near)
     yv, xv = _value(y), _value(x)
-    angle = intervals.arctan2(yv, xv, near=near)
+    angle = transcendental.arctan2(yv, xv, near=near)
     if not isinstance(y, Dual) and not isinstance(x, Dual):
         return angle
     radius2 = intervals.square(xv) + intervals.square(yv)
     result = _chain(angle, (xv / radius2, _grad(y)), (-yv / radius2, _grad(x)))
     if isinstance(angle, Interval):
-        jumps = ~intervals.branch_interior(angle, near)
+        jumps = ~transcendental.branch_interior(angle, near)
         if jumps.any():  # the angle is not continuous over these boxes: no derivative bound
             return Dual(angle, _unbounded_where(jumps, result.grad))
     return result

@@ -252,7 +252,10 @@ def _disk_grid(region: Disk, h: float, k: int, budget: _GridBudget, extra: int =
 def _within(ox: FloatArray, oy: FloatArray, limit: float) -> Mask:
     """``np.hypot(ox, oy) <= limit``, with ``hypot`` only where the squares cannot decide it:
     ``ox**2 + oy**2`` is within a few ulp of ``hypot**2``, so a relative margin of 1e-9 on
-    either side of ``limit**2`` leaves no point to doubt."""
+    either side of ``limit**2`` leaves no point to doubt (where ``limit**2`` would under- or
+    overflow, ``hypot`` decides every point)."""
+    if not 1e-145 < limit < 1e145:
+        return np.hypot(ox, oy) <= limit
     square = ox * ox + oy * oy
     inside = square <= (limit * (1.0 - 1e-9)) ** 2
     near = np.flatnonzero(~inside & (square <= (limit * (1.0 + 1e-9)) ** 2))

@@ -244,6 +244,8 @@ def test_dual_products_fused_are_bit_identical(layer: Callable[[str], None], see
         (Dual(a, da), Dual(Interval.point(floats), db)),
         (Dual(floats, rng.standard_normal((300, 3))), Dual(b, db)),
         (Dual(b, db), Dual(floats, np.zeros((300, 3)))),
+        # a float gradient times a float value beside Intervals (review of issue 24)
+        (Dual(a, rng.standard_normal((300, 3))), Dual(floats, db)),
     ]
     for x, y in pairs:
         for first, second in ((x, y), (y, x)):
@@ -398,3 +400,23 @@ def test_the_enclosures_engage_the_compiled_layer_once_they_have_run_long_enough
     monkeypatch.setattr(box_quantities, "SETTINGS", at_once)
     certify_design(loaded, *design, budget=budget)
     assert iv.implementation() == "compiled"
+
+
+def test_a_product_of_two_floats_in_the_product_rule_is_rounded_outward(
+    layer: Callable[[str], None],
+) -> None:
+    """``da * b + a * db`` with ``da`` and ``b`` floats: their product rounds to nearest, and a
+    cancellation against ``a * db`` would expose that half ulp unless it is rounded outward.
+    Both layers enclose the exact sum (by fractions)."""
+    from fractions import Fraction
+
+    da = np.array([[1.0 + 2.0**-30]])
+    b = np.array([1.0 + 2.0**-30])
+    a = Interval([-1.0], [-1.0])
+    db = Interval([[1.0 + 2.0**-29]], [[1.0 + 2.0**-29]])
+    exact = Fraction(1.0 + 2.0**-30) ** 2 - Fraction(1.0 + 2.0**-29)  # 2**-60
+    for name in ("numpy", "compiled"):
+        layer(name)
+        result = iv.product_rule(da, b, a, db)
+        assert isinstance(result, Interval)
+        assert Fraction(float(result.lo[0, 0])) <= exact <= Fraction(float(result.hi[0, 0])), name

@@ -21,6 +21,7 @@ import pytest
 from flint import arb
 
 from preloadcli.core import intervals as iv
+from preloadcli.core import transcendental
 from preloadcli.core.intervals import HALF_PI, PI, TWO_PI, Interval
 
 EPS = 2.0**-52
@@ -132,9 +133,9 @@ UNARY: dict[str, tuple[Callable, Callable[[arb], arb], Callable[[float, float], 
     "abs": (iv.absolute, abs, _zero_inside, "basic"),
     "cube": (lambda x: x**3, lambda a: a**3, _none, "power"),  # two products
     "fourth": (lambda x: x**4, lambda a: a**4, _zero_inside, "power"),
-    "sin": (iv.sin, lambda a: a.sin(), _sin_extrema, "transcendental"),
-    "cos": (iv.cos, lambda a: a.cos(), _cos_extrema, "transcendental"),
-    "arctan": (iv.arctan, lambda a: a.atan(), _none, "transcendental"),
+    "sin": (transcendental.sin, lambda a: a.sin(), _sin_extrema, "transcendental"),
+    "cos": (transcendental.cos, lambda a: a.cos(), _cos_extrema, "transcendental"),
+    "arctan": (transcendental.arctan, lambda a: a.atan(), _none, "transcendental"),
 }
 
 
@@ -158,7 +159,7 @@ def test_unary_functions_enclose_the_true_range_tightly(name: str, seed: int) ->
 
 def test_sin_and_cos_find_the_extrema_inside_and_wide_boxes_give_minus_one_to_one() -> None:
     boxes = Interval([1.0, 3.0, 4.0, -1.0, 0.0, 100.0], [2.0, 3.5, 5.0, 1.0, 7.0, 106.3])
-    sine, cosine = iv.sin(boxes), iv.cos(boxes)
+    sine, cosine = transcendental.sin(boxes), transcendental.cos(boxes)
     np.testing.assert_array_equal(sine.hi[[0, 4, 5]], 1.0)  # pi/2, pi/2 and 33.5 pi inside
     np.testing.assert_array_equal(sine.lo[[2, 4, 5]], -1.0)  # 3 pi/2 inside
     np.testing.assert_array_equal(cosine.lo[[1, 4, 5]], -1.0)  # pi inside
@@ -168,7 +169,7 @@ def test_sin_and_cos_find_the_extrema_inside_and_wide_boxes_give_minus_one_to_on
 
 def test_sin_of_huge_and_unbounded_arguments_is_sound() -> None:
     boxes = Interval([1e6, -np.inf, 1e15, 0.0], [1e6 + 1e-9, 0.0, 1e15, np.inf])
-    sine = iv.sin(boxes)
+    sine = transcendental.sin(boxes)
     assert inside(sine, 0, exact(1e6).sin()) and inside(sine, 0, exact(1e6 + 1e-9).sin())
     assert inside(sine, 2, exact(1e15).sin())
     np.testing.assert_array_equal(sine.lo[[1, 3]], -1.0)
@@ -294,7 +295,7 @@ def _branch_angle(y: arb, x: arb, behind: bool) -> arb:
 def test_arctan2_encloses_the_box_angles_contiguously(seed: int) -> None:
     rng = np.random.default_rng(20 + seed)
     y, x = _angle_boxes(rng, 160)
-    ours = iv.arctan2(y, x)
+    ours = transcendental.arctan2(y, x)
     assert np.all(ours.hi - ours.lo < np.pi)  # one contiguous piece, never [-pi, pi]
     for i in range(y.size):
         ylo, yhi, xlo, xhi = (float(v[i]) for v in (y.lo, y.hi, x.lo, x.hi))
@@ -322,11 +323,11 @@ def test_arctan2_near_shifts_to_the_reference_and_agrees_with_the_float_rule() -
     rng = np.random.default_rng(5)
     y, x = _angle_boxes(rng, 200)
     near = rng.uniform(-20.0, 20.0, 200)
-    ours = iv.arctan2(y, x, near=near)
+    ours = transcendental.arctan2(y, x, near=near)
     assert np.all(np.abs(ours.mid - near) <= np.pi + 1e-9)
     for _ in range(20):  # the float rule at points of the boxes lies inside
         ys, xs = rng.uniform(y.lo, y.hi), rng.uniform(x.lo, x.hi)
-        rule = iv.arctan2(ys, xs, near=near)
+        rule = transcendental.arctan2(ys, xs, near=near)
         assert np.all(np.abs(rule - near) <= np.pi + 1e-12)
         assert np.all((ours.lo <= rule) & (rule <= ours.hi))
 
@@ -334,21 +335,23 @@ def test_arctan2_near_shifts_to_the_reference_and_agrees_with_the_float_rule() -
 def test_arctan2_gives_the_whole_window_where_the_branch_leaves_it() -> None:
     y, x = Interval([0.5, -0.1], [0.6, 0.1]), Interval([-2.0, -0.1], [-1.0, 0.1])
     # angles 2.60..2.90 rad: beyond -0.5 + pi; the second box contains the origin
-    ours = iv.arctan2(y, x, near=np.array([-0.5, 1.0]))
+    ours = transcendental.arctan2(y, x, near=np.array([-0.5, 1.0]))
     assert ours.lo[0] <= -0.5 - np.pi and ours.hi[0] >= -0.5 + np.pi  # 2.7 > -0.5 + pi
     assert ours.lo[1] <= 1.0 - np.pi and ours.hi[1] >= 1.0 + np.pi  # the origin is inside
-    np.testing.assert_array_equal(iv.branch_interior(ours, np.array([-0.5, 1.0])), False)
-    plain = iv.arctan2(y, x)
-    assert plain.hi[0] - plain.lo[0] < 0.4 and bool(iv.branch_interior(plain)[0])
+    np.testing.assert_array_equal(
+        transcendental.branch_interior(ours, np.array([-0.5, 1.0])), False
+    )
+    plain = transcendental.arctan2(y, x)
+    assert plain.hi[0] - plain.lo[0] < 0.4 and bool(transcendental.branch_interior(plain)[0])
     assert plain.lo[1] <= -np.pi and plain.hi[1] >= np.pi
 
 
 def test_arctan2_on_floats_is_numpy_with_the_near_rule() -> None:
     rng = np.random.default_rng(6)
     y, x = rng.normal(size=50), rng.normal(size=50)
-    np.testing.assert_array_equal(iv.arctan2(y, x), np.arctan2(y, x))
+    np.testing.assert_array_equal(transcendental.arctan2(y, x), np.arctan2(y, x))
     near = rng.uniform(-10, 10, 50)
-    shifted = iv.arctan2(y, x, near=near)
+    shifted = transcendental.arctan2(y, x, near=near)
     np.testing.assert_allclose(np.cos(shifted), np.cos(np.arctan2(y, x)), atol=1e-12)
     assert np.all(np.abs(shifted - near) <= np.pi + 1e-12)
 
@@ -455,7 +458,13 @@ def test_overflow_rounds_to_the_largest_float_not_beyond() -> None:
 def test_empty_intervals_propagate_and_prove_nothing() -> None:
     empty = iv.sqrt(Interval(-4.0, -1.0))
     assert bool(empty.is_empty)
-    for result in (empty + 1.0, empty * 2.0, iv.sin(empty), iv.arctan2(empty, 1.0), empty / 3.0):
+    for result in (
+        empty + 1.0,
+        empty * 2.0,
+        transcendental.sin(empty),
+        transcendental.arctan2(empty, 1.0),
+        empty / 3.0,
+    ):
         assert bool(result.is_empty)
     assert not bool(empty.contains(0.0)) and not bool(empty.lo >= 0.0)
     assert bool(Interval(0.0, 1.0).intersect(Interval(2.0, 3.0)).is_empty)

@@ -36,3 +36,13 @@ def test_a_disks_grid_is_hypots(radius: float, resolution: float) -> None:
     x, y = np.meshgrid(steps, steps)  # row by row, as the grid
     inside = np.hypot(x, y) <= radius * (1.0 + GRID_TOLERANCE)
     np.testing.assert_array_equal(grid.grid_xy, np.column_stack([x[inside], y[inside]]))
+
+
+@pytest.mark.parametrize("limit", [1e160, 1e-160])
+def test_within_is_hypots_rule_where_the_squares_would_overflow_or_underflow(limit: float) -> None:
+    """Review of issue 24: at these scales ``x**2 + y**2`` is inf or 0, so squares alone would
+    count points outside the circle as inside."""
+    rng = np.random.default_rng(3)
+    ox, oy = rng.uniform(-2 * limit, 2 * limit, (2, 5000))
+    np.testing.assert_array_equal(_within(ox, oy, limit), np.hypot(ox, oy) <= limit)
+    assert not _within(np.array([1.5 * limit]), np.array([1.5 * limit]), limit)[0]
