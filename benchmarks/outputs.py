@@ -43,9 +43,10 @@ TABLE_2 = np.array([0.6048, 0.8102, 0.9913])
 
 def disk_check(poses: int) -> CheckResult:
     """A check of the Sec. 6.2 robot's Table 2 design over a 10 mm disk of about ``poses``
-    grid poses (the spec of ``robust_solve.py``)."""
+    grid poses (the spec of ``robust_solve.py``), its per-pose forces kept (as ``--map``
+    keeps them) whatever its size."""
     design = DesignPreloads(TABLE_2, np.array([0.01, 0.0, 0.0]), "Table 2")
-    return check(spec_from_dict(workspace_spec(poses)), design)
+    return check(spec_from_dict(workspace_spec(poses)), design, per_pose=True)
 
 
 def best(work: Callable[[], object], repeat: int) -> float:
