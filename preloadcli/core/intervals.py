@@ -195,6 +195,17 @@ def _pair(both: Any) -> Interval:
     return result
 
 
+def _compiled(name: str, x: Interval | Real, y: Interval | Real) -> Interval | None:
+    """The compiled operation ``name`` (add, sub, mul, div) of ``x`` and ``y`` (an Interval's
+    ends; an exact number ``v`` as ``v, v``), or None where the compiled ones are not engaged."""
+    fast = _FAST  # read once: another thread's use() may reset it
+    if fast is None:
+        return None
+    x_lo, x_hi = (x.lo, x.hi) if isinstance(x, Interval) else (x, x)
+    y_lo, y_hi = (y.lo, y.hi) if isinstance(y, Interval) else (y, y)
+    return _pair(getattr(fast, name)(x_lo, x_hi, y_lo, y_hi))
+
+
 def _frozen(values: Any) -> FloatArray:
     array = np.asarray(values)
     array.flags.writeable = False
@@ -511,10 +522,8 @@ class Interval:
         value = exact_operand(other)
         if value is None:
             return NotImplemented
-        if _FAST is not None:
-            if isinstance(value, Interval):
-                return _pair(_FAST.add(self.lo, self.hi, value.lo, value.hi))
-            return _pair(_FAST.add(self.lo, self.hi, value, value))
+        if (compiled := _compiled("add", self, value)) is not None:
+            return compiled
         with np.errstate(all="ignore"):
             if isinstance(value, Interval):
                 return from_ends(round_down(self.lo + value.lo), round_up(self.hi + value.hi))
@@ -526,10 +535,8 @@ class Interval:
         value = exact_operand(other)
         if value is None:
             return NotImplemented
-        if _FAST is not None:
-            if isinstance(value, Interval):
-                return _pair(_FAST.sub(self.lo, self.hi, value.lo, value.hi))
-            return _pair(_FAST.sub(self.lo, self.hi, value, value))
+        if (compiled := _compiled("sub", self, value)) is not None:
+            return compiled
         with np.errstate(all="ignore"):
             if isinstance(value, Interval):
                 return from_ends(round_down(self.lo - value.hi), round_up(self.hi - value.lo))
@@ -541,8 +548,8 @@ class Interval:
             return NotImplemented
         if isinstance(value, Interval):
             return value - self
-        if _FAST is not None:
-            return _pair(_FAST.sub(value, value, self.lo, self.hi))
+        if (compiled := _compiled("sub", value, self)) is not None:
+            return compiled
         with np.errstate(all="ignore"):
             return from_ends(round_down(value - self.hi), round_up(value - self.lo))
 
@@ -554,10 +561,8 @@ class Interval:
             value = value.lo
         elif isinstance(value, Interval) and self.lo is self.hi:
             return value * self.lo
-        if _FAST is not None:
-            if isinstance(value, Interval):
-                return _pair(_FAST.mul(self.lo, self.hi, value.lo, value.hi))
-            return _pair(_FAST.mul(self.lo, self.hi, value, value))
+        if (compiled := _compiled("mul", self, value)) is not None:
+            return compiled
         with np.errstate(all="ignore"):
             if isinstance(value, Interval):
                 p1, p2 = self.lo * value.lo, self.lo * value.hi
@@ -575,10 +580,8 @@ class Interval:
         value = exact_operand(other)
         if value is None:
             return NotImplemented
-        if _FAST is not None:
-            if isinstance(value, Interval):
-                return _pair(_FAST.div(self.lo, self.hi, value.lo, value.hi))
-            return _pair(_FAST.div(self.lo, self.hi, value, value))
+        if (compiled := _compiled("div", self, value)) is not None:
+            return compiled
         with np.errstate(all="ignore"):
             if isinstance(value, Interval):
                 q1, q2 = self.lo / value.lo, self.lo / value.hi
@@ -597,8 +600,8 @@ class Interval:
             return NotImplemented
         if isinstance(value, Interval):
             return value / self
-        if _FAST is not None:
-            return _pair(_FAST.div(value, value, self.lo, self.hi))
+        if (compiled := _compiled("div", value, self)) is not None:
+            return compiled
         with np.errstate(all="ignore"):
             q1, q2 = value / self.lo, value / self.hi
             lo, hi = np.fmin(q1, q2), np.fmax(q1, q2)
@@ -717,8 +720,9 @@ def square(x: Interval | Real) -> Interval | Any:
     """``x**2``, tight: ``[mig**2, mag**2]`` (0 at the bottom when ``x`` contains 0)."""
     if not isinstance(x, Interval):
         return np.square(x)
-    if _FAST is not None:
-        return _pair(_FAST.square(x.lo, x.hi))
+    fast = _FAST  # read once: another thread's use() may reset it
+    if fast is not None:
+        return _pair(fast.square(x.lo, x.hi))
     with np.errstate(all="ignore"):
         small, large = x.mig, x.mag
         return from_ends(np.maximum(round_down(small * small), 0.0), round_up(large * large))
@@ -732,8 +736,9 @@ def sqrt(x: Interval | Real) -> Interval | Any:
     """
     if not isinstance(x, Interval):
         return np.sqrt(x)
-    if _FAST is not None:
-        return _pair(_FAST.sqrt(x.lo, x.hi))
+    fast = _FAST  # read once: another thread's use() may reset it
+    if fast is not None:
+        return _pair(fast.sqrt(x.lo, x.hi))
     with np.errstate(all="ignore"):
         lo = np.maximum(round_down(np.sqrt(np.maximum(x.lo, 0.0)), SQRT_ULPS), 0.0)
         hi = round_up(np.sqrt(x.hi), SQRT_ULPS)
