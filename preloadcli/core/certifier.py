@@ -290,6 +290,7 @@ class _Run:
         self.library = library_bytes()  # what the compiled interval layer loads is not the run's
         self.enclosure_time = 0.0
         self.evaluated = 0
+        self.tightening = 0  # of the evaluated boxes, those inside proven ones
         self.lower = np.full(problem.robot.dof, np.inf)  # per actuator
         self.sampled = np.full(problem.robot.dof, np.inf)
         self.undecided: list[FloatArray] = []
@@ -408,6 +409,7 @@ class _Run:
         form, layout = enclose(problem, boxes, assembly)
         self.enclosure_time += time.perf_counter() - tick
         self.evaluated += count
+        self.tightening += int(np.count_nonzero(boxes.inside_proven))
 
         def part(name: str) -> Interval:
             return stack(list(form.enclosure[layout[name]]), axis=-1)
@@ -511,11 +513,11 @@ class _Run:
             self.stuck = [joined.take(np.argsort(joined.bound.min(axis=-1))[:kept])]
 
     def _may_tighten(self) -> bool:
-        """Whether the tightening of the bound may still take boxes and time."""
-        budget = self.budget
-        elapsed = time.perf_counter() - self.started
-        seconds = min(budget.tighten_seconds, SETTINGS.tighten_time * (self.end - self.started))
-        return self.evaluated < budget.tighten_boxes and elapsed < seconds
+        """Whether the tightening of the bound may still take boxes: counted, never timed, so
+        that the report does not depend on the machine's speed."""
+        verdict = self.evaluated - self.tightening
+        share = SETTINGS.tighten_share * max(verdict, SETTINGS.tighten_floor)
+        return self.evaluated < self.budget.tighten_boxes and self.tightening < share
 
     def _points(
         self, boxes: Boxes, form: CentredForm, layout: dict[str, slice], d: int

@@ -143,9 +143,10 @@ class Budget:
     precision : float
         Tighten the certified lower bound of each actuator's minimum to within this of the
         least sampled value [N or N m] (0: prove the verdict only).
-    tighten_boxes, tighten_seconds : int, float
-        How many of the boxes (and seconds) may go to tightening the bound to ``precision``
-        once a box is proven: the verdict never waits for it.
+    tighten_boxes : int
+        No box is split only to tighten the bound to ``precision`` once this many boxes were
+        evaluated (the verdict never waits for it; the share of the boxes tightening may take
+        is :attr:`~preloadcli.core.certifier_settings.CertifierSettings.tighten_share`).
     max_memory : float
         Most bytes the certifier holds beyond what the process held when it started (its
         frontier of boxes and its working arrays): the batches are sized from it, and reaching
@@ -167,7 +168,6 @@ class Budget:
     time_limit: float = 600.0
     precision: float = 0.01
     tighten_boxes: int = 100_000
-    tighten_seconds: float = 5.0
     max_memory: float = 2.0 * 2**30
     deadline: float = math.inf
     progress: Callable[[Progress | None], None] | None = field(

@@ -52,9 +52,12 @@ class CertifierSettings:
     stall_gap : float
         A run is stalled when the lowest unproven bound's gap to the threshold did not shrink
         below this share of its value half-way through the run (it closed less than 1 %).
-    tighten_time : float
-        Most share of a stage's time the tightening of a proven bound to ``precision`` may take
-        (the verdict never waits for it).
+    tighten_share, tighten_floor : float, int
+        The boxes evaluated only to tighten a proven bound to ``precision`` are at most this
+        share of the boxes the verdict took, or of ``tighten_floor`` boxes if that is more: a
+        count, not seconds, so that a run's report is the same on every machine and with
+        either interval layer (a quarter: within a quarter more time; the verdict never waits
+        for it).
     task_first : float
         Added to the task parameters' split shares: on a tie the task is split before the
         tolerances (splitting the task also closes in on where a function is least).
@@ -143,7 +146,8 @@ class CertifierSettings:
     progress_interval: float = 0.1
     stall_history: int = 4
     stall_gap: float = 0.99
-    tighten_time: float = 0.25
+    tighten_share: float = 0.25
+    tighten_floor: int = 1000
     task_first: float = 1e-12
     row_rounding: float = 1e-12
     design_time: float = 0.5

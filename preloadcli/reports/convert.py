@@ -80,13 +80,13 @@ def check_report(result: CheckResult) -> CheckReport:
     if large:
         notes.append(
             f"margin_map: {result.grid_size} grid poses exceed {MARGIN_MAP_JSON_LIMIT} for "
-            "a JSON report; write it as CSV with --map FILE"
+            "a JSON report (the CSV that --map FILE writes holds every pose)"
         )
     kept = result.evaluation.forces is not None
     if result.boundary is not None and not large and not kept:
         notes.append(
-            "margin_map: the check kept no per-pose forces (check(..., per_pose=False)); "
-            "write it with --map FILE"
+            "margin_map: the check kept no per-pose forces (check(..., per_pose=False); "
+            "the CSV that --map FILE writes holds every pose)"
         )
     grid = None if result.boundary is None or large or not kept else result.grid_margins
     return report_of(CheckReport, result, margin_map=grid, notes=notes + list(result.notes))
