@@ -291,6 +291,7 @@ class _Run:
         self.enclosure_time = 0.0
         self.evaluated = 0
         self.tightening = 0  # of the evaluated boxes, those inside proven ones
+        self.by_rows = 0  # boxes of a cover its rows proved (the design stage evaluated them)
         self.lower = np.full(problem.robot.dof, np.inf)  # per actuator
         self.sampled = np.full(problem.robot.dof, np.inf)
         self.undecided: list[FloatArray] = []
@@ -327,6 +328,7 @@ class _Run:
         tighten &= proven
         done = proven & ~tighten
         self.proven_count += int(np.count_nonzero(proven))
+        self.by_rows += int(np.count_nonzero(proven))
         self.proven_share += float(np.sum(self._volume(boxes.take(proven))))
         if np.any(done):
             self.lower = np.minimum(self.lower, bound[done].min(axis=0))
@@ -514,8 +516,9 @@ class _Run:
 
     def _may_tighten(self) -> bool:
         """Whether the tightening of the bound may still take boxes: counted, never timed, so
-        that the report does not depend on the machine's speed."""
-        verdict = self.evaluated - self.tightening
+        that the report does not depend on the machine's speed. The verdict's boxes are those
+        evaluated outside proven ones and those a cover's rows proved."""
+        verdict = self.evaluated - self.tightening + self.by_rows
         share = SETTINGS.tighten_share * max(verdict, SETTINGS.tighten_floor)
         return self.evaluated < self.budget.tighten_boxes and self.tightening < share
 
