@@ -12,13 +12,14 @@ widths (the one to split).
 from __future__ import annotations
 
 import dataclasses
+import os
 import sys
 import time
 from typing import Any
 
 import numpy as np
 
-from preloadcli.core import intervals, jets, numeric
+from preloadcli.core import compiled_intervals, intervals, jets, numeric
 from preloadcli.core.architecture import ActuatorMaps, Robot
 from preloadcli.core.boxes import Boxes
 from preloadcli.core.certifier_problem import Problem, resident_bytes
@@ -26,11 +27,20 @@ from preloadcli.core.certifier_settings import SETTINGS
 from preloadcli.core.dual import Dual, narrowed, widened
 from preloadcli.core.dynamics import worst_loads
 from preloadcli.core.effort import aligned_legs, angle_changes, effort_terms, model_at
-from preloadcli.core.enclosure import CentredForm, affine_form, centred_form, combined
+from preloadcli.core.enclosure import (
+    CentredForm,
+    ModelMaker,
+    affine_form,
+    centred_form,
+    combined,
+    fused_centred_form,
+    trace_centred,
+)
 from preloadcli.core.intervals import Interval
 from preloadcli.core.pieces import CUBIC_DURATION, Pieces
 from preloadcli.core.pieces import pose as piece_pose
 from preloadcli.core.robot import FloatArray, wrap_angle
+from preloadcli.core.tape import TraceError
 
 
 def quantities(
@@ -289,18 +299,13 @@ def _enclose(
     timed = None
     if motion is not None and motion.law is not None:
         timed = motion.factor_ranges(boxes.lo[:, 0], boxes.hi[:, 0])
-
-    def function(xp: Any, *params: Any) -> list[Any]:
-        values = quantities(xp, problem, pieces, rows, boxes.near, assembly, params, design, timed)
-        flat, where = _flatten(values)
-        layout.update(where)
-        shape = (len(boxes),)
-        return [
-            value if np.shape(_value_of(value)) == shape else value + np.zeros(shape)
-            for value in flat
-        ]
-
     box = [Interval(boxes.lo[:, j], boxes.hi[:, j]) for j in range(boxes.lo.shape[1])]
+    data = (rows, boxes.near, assembly)
+    if not problem.tolerances.count and timed is None:
+        fused = _fused_form(problem, boxes.group, design, box, data, layout)
+        if fused is not None:
+            return fused, layout
+    function = _model(problem, pieces, design, timed, layout, len(boxes))(data)
     form = centred_form(function, box)
     if problem.tolerances.count:
         # Many small parameters: the centred form's derivatives, enclosed over the whole
@@ -313,9 +318,89 @@ def _enclose(
     return form, layout
 
 
-def _value_of(value: Any) -> Any:
+def _model(
+    problem: Problem,
+    pieces: Pieces,
+    design: bool,
+    timed: tuple[Any, Any] | None,
+    layout: dict[str, slice],
+    count: int,
+) -> ModelMaker:
+    """The box quantities as a model function of the box parameters, given the per-box data
+    ``(rows, near, assembly)`` (:func:`quantities`) of ``count`` boxes; ``layout`` receives
+    where each quantity lies among the outputs."""
+
+    def make(data: Any) -> Any:
+        rows, near, assembly = data
+
+        def function(xp: Any, *params: Any) -> list[Any]:
+            values = quantities(xp, problem, pieces, rows, near, assembly, params, design, timed)
+            flat, where = _flatten(values)
+            layout.update(where)
+            shape = (count,)
+            return [v if _shape_of(v) == shape else v + np.zeros(shape) for v in flat]
+
+        return function
+
+    return make
+
+
+def _shape_of(value: Any) -> tuple[int, ...]:
     inner = getattr(value, "value", value)
-    return getattr(inner, "lo", inner)
+    return tuple(inner.shape) if isinstance(inner, Interval) else np.shape(inner)
+
+
+def _fused_form(
+    problem: Problem,
+    group: int,
+    design: bool,
+    box: list[Interval],
+    data: tuple[Any, ...],
+    layout: dict[str, slice],
+) -> CentredForm | None:
+    """The centred form by the compiled tape of the box quantities (:mod:`preloadcli.core.tape`),
+    traced once per problem, group and shape of the data, or None where it does not run: the
+    fused layer is not engaged (:func:`fused_engaged`), or the model cannot be traced (its
+    reason in ``problem.cache``, under :func:`fused_key`'s key with ``"reason"``)."""
+    if not fused_engaged():
+        return None
+    key = fused_key(group, design, len(box), data)
+    cache = problem.cache
+    if key not in cache:
+        traced_layout: dict[str, slice] = {}
+        make = _model(problem, problem.pieces[group], design, None, traced_layout, 1)
+        try:
+            cache[key] = (trace_centred(make, len(box), data), traced_layout)
+        except (TraceError, TypeError, ValueError, AttributeError, IndexError) as error:
+            cache[key] = None
+            cache[key + ("reason",)] = f"{type(error).__name__}: {error}"
+    if cache[key] is None:
+        return None
+    traced, traced_layout = cache[key]
+    try:
+        form = fused_centred_form(traced, box, data, compiled_intervals.load_tape())
+    except TraceError:
+        return None
+    layout.update(traced_layout)
+    return form
+
+
+def fused_key(group: int, design: bool, parameters: int, data: tuple[Any, ...]) -> tuple[Any, ...]:
+    """The key of a traced tape in ``problem.cache``: what determines the model's structure."""
+    shapes = tuple(None if d is None else np.shape(d)[1:] for d in data)
+    return ("tape", group, design, parameters, shapes)
+
+
+def fused_engaged() -> bool:
+    """Whether the enclosures run as compiled tapes: with the compiled interval layer engaged
+    (:func:`preloadcli.core.intervals.implementation`), unless ``PRELOADCLI_FUSED=0``."""
+    if intervals.implementation() != "compiled":
+        return False
+    return os.environ.get(FUSED_VARIABLE, "1").strip() != "0"
+
+
+#: The environment variable that turns the fused tapes off (``0``) under the compiled layer.
+FUSED_VARIABLE = "PRELOADCLI_FUSED"
 
 
 def evaluate_points(

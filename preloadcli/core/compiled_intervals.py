@@ -249,3 +249,88 @@ def load() -> types.SimpleNamespace:
         ufunc = compiled.compile_ufunc(kernel, signature, suffix=suffix, cache=True)
         operations[name] = _quietly(ufunc)
     return types.SimpleNamespace(**operations)
+
+
+# -- the tape interpreter (preloadcli.core.tape) ----------------------------------------------
+
+
+def _operand(registers: Any, constants: Any, slot: int) -> tuple[float, float]:
+    """An instruction's operand: register ``slot``, or constant ``-1 - slot``."""
+    if slot >= 0:
+        return registers[slot, 0], registers[slot, 1]
+    return constants[-1 - slot, 0], constants[-1 - slot, 1]
+
+
+compiled.inlined(_operand)
+
+
+def _execute(op: int, alo: float, ahi: float, b: tuple[float, ...]) -> complex:
+    """One instruction of a tape (the opcodes of :mod:`preloadcli.core.tape`) on its operands
+    ``[alo, ahi]`` and ``b = (blo, bhi, clo, chi, dlo, dhi)``."""
+    blo, bhi, clo, chi, dlo, dhi = b
+    if op == 0:
+        return add_kernel(alo, ahi, blo, bhi)
+    if op == 1:
+        return sub_kernel(alo, ahi, blo, bhi)
+    if op == 2:
+        return mul_kernel(alo, ahi, blo, bhi)
+    if op == 3:
+        return div_kernel(alo, ahi, blo, bhi)
+    if op == 4:
+        return square_kernel(alo, ahi)
+    if op == 5:
+        return sqrt_kernel(alo, ahi)
+    if op == 6:
+        return complex(-ahi, -alo)
+    if op == 7:
+        return product_rule_kernel(alo, ahi, blo, bhi, clo, chi, dlo, dhi)
+    value = math.nan
+    if op == 8:
+        value = alo + blo
+    elif op == 9:
+        value = alo - blo
+    elif op == 10:
+        value = alo * blo
+    elif op == 11:
+        value = alo / blo
+    elif op == 12:
+        value = alo * alo
+    elif op == 13:
+        value = np.sqrt(alo)
+    elif op == 14:
+        value = -alo
+    return complex(value, value)
+
+
+compiled.inlined(_execute)
+
+
+def run_tape(code: Any, start: int, stop: int, constants: Any, registers: Any) -> None:
+    """Instructions ``code[start:stop]`` of a tape, for every box: ``registers`` (B, R, 2) are
+    the boxes' register files, ``constants`` (C, 2) the tape's constants."""
+    for box in range(registers.shape[0]):
+        own = registers[box]
+        for i in range(start, stop):
+            alo, ahi = _operand(own, constants, code[i, 2])
+            blo, bhi = _operand(own, constants, code[i, 3])
+            clo, chi = _operand(own, constants, code[i, 4])
+            dlo, dhi = _operand(own, constants, code[i, 5])
+            result = _execute(code[i, 0], alo, ahi, (blo, bhi, clo, chi, dlo, dhi))
+            own[code[i, 1], 0] = result.real
+            own[code[i, 1], 1] = result.imag
+
+
+@memoised
+def load_tape() -> Callable[..., None]:
+    """The compiled tape interpreter :func:`run_tape` (compiled once, then loaded from numba's
+    on-disk cache).
+
+    Raises
+    ------
+    RuntimeError
+        Where numba is not installed (:func:`supported`).
+    """
+    if not supported():
+        raise RuntimeError("the compiled tape interpreter needs numba (the [fast] extra)")
+    suffix = "_" + compiled.fingerprint(run_tape)
+    return compiled.compile_pure(run_tape, suffix=suffix, cache=True)  # type: ignore[no-any-return]

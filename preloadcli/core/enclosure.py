@@ -33,7 +33,7 @@ from typing import Any
 
 import numpy as np
 
-from preloadcli.core import intervals, numeric
+from preloadcli.core import intervals, numeric, tape
 from preloadcli.core.dual import Dual, variables
 from preloadcli.core.intervals import FloatArray, Interval, as_interval, stack
 
@@ -152,6 +152,17 @@ def _centred(function: ModelFunction, box: Sequence[Interval]) -> tuple[CentredF
     middles = [side.mid for side in box]
     at_centre = _outputs(function(numeric, *(Interval.point(m) for m in middles)))
     result = function(numeric, *variables(list(box)))
+    return _assembled(box, middles, batch, at_centre, result)
+
+
+def _assembled(
+    box: Sequence[Interval],
+    middles: Sequence[FloatArray],
+    batch: tuple[int, ...],
+    at_centre: Sequence[Any],
+    result: Any,
+) -> tuple[CentredForm, bool]:
+    """The centred form from the function's values at the centres and over the boxes."""
     over_box = _outputs(result)
     offsets = stack(
         [(side - m).broadcast_to(batch) for side, m in zip(box, middles, strict=True)], axis=-1
@@ -187,6 +198,67 @@ def _centred(function: ModelFunction, box: Sequence[Interval]) -> tuple[CentredF
         natural=tuple(naturals),
     )
     return form, isinstance(result, tuple | list)
+
+
+#: A model function's maker: ``make(data)`` -> ``function(xp, *parameters)`` whose per-box data
+#: (arrays with the boxes leading, or None) are ``data``.
+ModelMaker = Callable[[Sequence[Any]], ModelFunction]
+
+
+def trace_centred(make: ModelMaker, parameters: int, data: Sequence[Any]) -> tape.Tape:
+    """The tape (:mod:`preloadcli.core.tape`) of the two evaluations of :func:`centred_form`
+    (at the boxes' centres, and on Duals over the boxes) of the function ``make(data)``.
+
+    Parameters
+    ----------
+    make : callable
+        ``make(data)`` -> ``function(xp, *parameters)``, called once on traced data.
+    parameters : int
+        The number of parameters of a box.
+    data : sequence of ndarray or None
+        Per-box data (the boxes leading), traced as exact inputs; None stays None.
+
+    Raises
+    ------
+    TraceError
+        If the function reads a concrete value of its traced arguments.
+    """
+    recorder = tape.Recorder()
+    sides = [recorder.input((), exact=False) for _ in range(parameters)]
+    middles = [recorder.input((), exact=False) for _ in range(parameters)]
+    traced = [
+        None if d is None else recorder.input(np.shape(d)[1:], exact=True) for d in data
+    ]
+    function = make(traced)
+    at_centre = list(_outputs(function(tape.SPACE, *middles)))
+    result = function(tape.SPACE, *variables(sides))
+    return tape.finish(recorder, tape.traced_leaves(recorder, (at_centre, result)))
+
+
+def fused_centred_form(
+    traced: tape.Tape,
+    box: Sequence[Interval],
+    data: Sequence[Any],
+    interpreter: Callable[..., None],
+) -> CentredForm:
+    """:func:`centred_form` of a traced function (:func:`trace_centred`) over a batch of boxes,
+    its two evaluations run by the compiled tape ``interpreter``: bit-identical results.
+
+    Raises
+    ------
+    TraceError
+        If the batch is not one axis of boxes, or a deferred call's result changed its
+        structure (the caller evaluates the function on the interval layer).
+    TypeError, ValueError
+        As :func:`centred_form`.
+    """
+    batch = _batch_shape(box)
+    if len(batch) != 1 or any(side.shape != batch for side in box):
+        raise tape.TraceError("a traced form runs on one axis of boxes")
+    middles = [side.mid for side in box]
+    inputs = [*box, *(Interval.point(m) for m in middles), *(d for d in data if d is not None)]
+    at_centre, result = tape.run(traced, inputs, batch[0], interpreter)
+    return _assembled(box, middles, batch, tuple(at_centre), result)[0]
 
 
 def centred_enclosure(

@@ -31,12 +31,11 @@ range of the real operation over its arguments:
 run either as the numpy code here (the reference, and the fallback without numba) or, once
 engaged (:func:`use`, :func:`accelerate`; ``PRELOADCLI_INTERVALS``), as one compiled ufunc each
 (:mod:`preloadcli.core.compiled_intervals`, the same formulas: bit-identical results). The
-other functions are numpy's in both.
+other functions are numpy's in both. A traced Interval (:mod:`preloadcli.core.tape`) records them.
 
-The module functions (:func:`sqrt`, :func:`square`, ...) take Intervals or plain numbers; on
-plain numbers they are numpy's; sin, cos, arctan and arctan2 are in
-:mod:`preloadcli.core.transcendental`. ``preloadcli.core.numeric`` adds forward-mode
-derivatives on top and is the namespace to pass as ``xp`` to model code.
+The module functions (:func:`sqrt`, :func:`square`, ...) take Intervals or plain numbers (then
+numpy's); sin, cos, arctan and arctan2 are in :mod:`preloadcli.core.transcendental`.
+``preloadcli.core.numeric`` adds derivatives and is the namespace to pass as ``xp`` to models.
 """
 
 from __future__ import annotations
@@ -240,11 +239,8 @@ def exact_operand(value: object) -> Interval | FloatArray | float | None:
         try:
             nearest = float(value)
         except OverflowError:
-            return (
-                from_ends(np.float64(_MAX), np.float64(np.inf))
-                if value > 0
-                else -Interval(_MAX, np.inf)
-            )
+            beyond = from_ends(np.float64(_MAX), np.float64(np.inf))
+            return beyond if value > 0 else -beyond
         return from_ends(np.nextafter(nearest, -np.inf), np.nextafter(nearest, np.inf))
     if isinstance(value, np.generic) and not isinstance(value, np.bool_):
         value = np.asarray(value)
@@ -336,9 +332,7 @@ class Interval:
     hi: FloatArray
 
     def __init__(self, lo: ArrayLike, hi: ArrayLike) -> None:
-        low, high = np.broadcast_arrays(
-            np.array(lo, dtype=np.float64), np.array(hi, dtype=np.float64)
-        )
+        low, high = np.broadcast_arrays(np.array(lo, dtype=float), np.array(hi, dtype=float))
         low, high = np.array(low), np.array(high)
         bad = (low > high) | (np.isnan(low) != np.isnan(high)) | (low == np.inf) | (high == -np.inf)
         if bad.any():
@@ -615,9 +609,8 @@ class Interval:
         if n < 0:
             return 1.0 / self ** (-n)
         if n == 0:
-            return from_ends(
-                np.where(self.is_empty, np.nan, 1.0), np.where(self.is_empty, np.nan, 1.0)
-            )
+            one = np.where(self.is_empty, np.nan, 1.0)
+            return from_ends(one, one.copy())
         if n == 1:
             return self
         if n == 2:
@@ -645,6 +638,9 @@ def product_rule(
     """
     fast = _FAST  # read once: another thread's use() may reset it
     rigorous = any(isinstance(part, Interval) for part in (da, b, a, db))
+    for part in (da, b, a, db) if rigorous else ():
+        if isinstance(part, Interval) and type(part) is not Interval:  # traced: core/tape.py
+            return part.product_rule(da, b, a, db)  # type: ignore[attr-defined,no-any-return]
     if fast is not None and rigorous:
         ends: list[FloatArray] = []
         for part, trailing in ((da, False), (b, True), (a, True), (db, False)):
@@ -720,6 +716,8 @@ def square(x: Interval | Real) -> Interval | Any:
     """``x**2``, tight: ``[mig**2, mag**2]`` (0 at the bottom when ``x`` contains 0)."""
     if not isinstance(x, Interval):
         return np.square(x)
+    if type(x) is not Interval:  # a traced interval (core/tape.py) records the operation
+        return x.unary("square")  # type: ignore[attr-defined]
     fast = _FAST  # read once: another thread's use() may reset it
     if fast is not None:
         return _pair(fast.square(x.lo, x.hi))
@@ -736,6 +734,8 @@ def sqrt(x: Interval | Real) -> Interval | Any:
     """
     if not isinstance(x, Interval):
         return np.sqrt(x)
+    if type(x) is not Interval:
+        return x.unary("sqrt")  # type: ignore[attr-defined]
     fast = _FAST  # read once: another thread's use() may reset it
     if fast is not None:
         return _pair(fast.sqrt(x.lo, x.hi))
