@@ -253,71 +253,77 @@ def load() -> types.SimpleNamespace:
 
 # -- the tape interpreter (preloadcli.core.tape) ----------------------------------------------
 
-
-def _operand(registers: Any, constants: Any, slot: int) -> tuple[float, float]:
-    """An instruction's operand: register ``slot``, or constant ``-1 - slot``."""
-    if slot >= 0:
-        return registers[slot, 0], registers[slot, 1]
-    return constants[-1 - slot, 0], constants[-1 - slot, 1]
+#: Boxes a tape runs through together, instruction by instruction: their registers stay in the
+#: cache, and the boxes' independent operations overlap in the processor.
+CHUNK = 64
 
 
-compiled.inlined(_operand)
+def _interval_step(op: int, o: int, a: int, b: int, c: int, d: int, regs: Any, first: int, last: int) -> None:
+    """Interval instruction ``op`` (``ADD`` ... ``PRODUCT_RULE`` of :mod:`preloadcli.core.tape`)
+    for boxes ``first:last``: ``regs[register, end, box]``, ``end`` 0 the lower, 1 the upper."""
+    for k in range(first, last):
+        alo, ahi, blo, bhi = regs[a, 0, k], regs[a, 1, k], regs[b, 0, k], regs[b, 1, k]
+        if op == 0:
+            r = add_kernel(alo, ahi, blo, bhi)
+        elif op == 1:
+            r = sub_kernel(alo, ahi, blo, bhi)
+        elif op == 2:
+            r = mul_kernel(alo, ahi, blo, bhi)
+        elif op == 3:
+            r = div_kernel(alo, ahi, blo, bhi)
+        elif op == 4:
+            r = square_kernel(alo, ahi)
+        elif op == 5:
+            r = sqrt_kernel(alo, ahi)
+        elif op == 6:
+            r = complex(-ahi, -alo)
+        else:
+            r = product_rule_kernel(
+                alo, ahi, blo, bhi, regs[c, 0, k], regs[c, 1, k], regs[d, 0, k], regs[d, 1, k]
+            )
+        regs[o, 0, k] = r.real
+        regs[o, 1, k] = r.imag
 
 
-def _execute(op: int, alo: float, ahi: float, b: tuple[float, ...]) -> complex:
-    """One instruction of a tape (the opcodes of :mod:`preloadcli.core.tape`) on its operands
-    ``[alo, ahi]`` and ``b = (blo, bhi, clo, chi, dlo, dhi)``."""
-    blo, bhi, clo, chi, dlo, dhi = b
-    if op == 0:
-        return add_kernel(alo, ahi, blo, bhi)
-    if op == 1:
-        return sub_kernel(alo, ahi, blo, bhi)
-    if op == 2:
-        return mul_kernel(alo, ahi, blo, bhi)
-    if op == 3:
-        return div_kernel(alo, ahi, blo, bhi)
-    if op == 4:
-        return square_kernel(alo, ahi)
-    if op == 5:
-        return sqrt_kernel(alo, ahi)
-    if op == 6:
-        return complex(-ahi, -alo)
-    if op == 7:
-        return product_rule_kernel(alo, ahi, blo, bhi, clo, chi, dlo, dhi)
-    value = math.nan
-    if op == 8:
-        value = alo + blo
-    elif op == 9:
-        value = alo - blo
-    elif op == 10:
-        value = alo * blo
-    elif op == 11:
-        value = alo / blo
-    elif op == 12:
-        value = alo * alo
-    elif op == 13:
-        value = np.sqrt(alo)
-    elif op == 14:
-        value = -alo
-    return complex(value, value)
+def _float_step(op: int, o: int, a: int, b: int, regs: Any, first: int, last: int) -> None:
+    """Float instruction ``op`` (``FADD`` ... ``FNEG``) on the lower ends, for boxes
+    ``first:last``: rounded to nearest, as numpy computes on float arrays."""
+    for k in range(first, last):
+        x, y = regs[a, 0, k], regs[b, 0, k]
+        if op == 8:
+            value = x + y
+        elif op == 9:
+            value = x - y
+        elif op == 10:
+            value = x * y
+        elif op == 11:
+            value = x / y
+        elif op == 12:
+            value = x * x
+        elif op == 13:
+            value = np.sqrt(x)
+        else:
+            value = -x
+        regs[o, 0, k] = value
+        regs[o, 1, k] = value
 
 
-compiled.inlined(_execute)
+for _step in (_interval_step, _float_step):
+    compiled.inlined(_step)
 
 
-def run_tape(code: Any, start: int, stop: int, constants: Any, registers: Any) -> None:
-    """Instructions ``code[start:stop]`` of a tape, for every box: ``registers`` (B, R, 2) are
-    the boxes' register files, ``constants`` (C, 2) the tape's constants."""
-    for box in range(registers.shape[0]):
-        own = registers[box]
+def run_tape(code: Any, start: int, stop: int, regs: Any) -> None:
+    """Instructions ``code[start:stop]`` (rows ``op, out, a, b, c, d`` of registers) of a tape
+    for every box: ``regs`` (R, 2, B) are the boxes' registers, the tape's constants first."""
+    count = regs.shape[2]
+    for first in range(0, count, CHUNK):
+        last = min(first + CHUNK, count)
         for i in range(start, stop):
-            alo, ahi = _operand(own, constants, code[i, 2])
-            blo, bhi = _operand(own, constants, code[i, 3])
-            clo, chi = _operand(own, constants, code[i, 4])
-            dlo, dhi = _operand(own, constants, code[i, 5])
-            result = _execute(code[i, 0], alo, ahi, (blo, bhi, clo, chi, dlo, dhi))
-            own[code[i, 1], 0] = result.real
-            own[code[i, 1], 1] = result.imag
+            op, o, a, b = code[i, 0], code[i, 1], code[i, 2], code[i, 3]
+            if op < 8:
+                _interval_step(op, o, a, b, code[i, 4], code[i, 5], regs, first, last)
+            else:
+                _float_step(op, o, a, b, regs, first, last)
 
 
 @memoised

@@ -443,9 +443,9 @@ class Tape:
     Attributes
     ----------
     code : ndarray of int64, shape (n, 6)
-        Instructions ``op, out, a, b, c, d``: registers ``>= 0``, constant ``c`` as ``-1 - c``.
+        Instructions ``op, out, a, b, c, d`` of registers (an unused operand: register 0).
     constants : ndarray of float64, shape (C, 2)
-        The constants' ``[lo, hi]``.
+        The constants' ``[lo, hi]``: registers ``0 ... C - 1``.
     steps : tuple
         ``(start, stop)`` of a compiled segment of ``code``, or a :class:`Deferred` call (its
         slots mapped to registers).
@@ -455,7 +455,7 @@ class Tape:
         The template of the function's result (:func:`_flatten`); ``leaves`` its traced leaves:
         registers and whether they are exact floats.
     registers : int
-        Registers per box.
+        Registers per box, the constants' included.
     """
 
     code: np.ndarray
@@ -493,7 +493,8 @@ def _live_events(events: list[Any], kept: set[int]) -> list[Any]:
 class _Registers:
     """Linear-scan allocation of slots to registers, freed after their last use."""
 
-    def __init__(self, events: list[Any], kept: set[int]) -> None:
+    def __init__(self, events: list[Any], kept: set[int], base: int) -> None:
+        self.base = base
         self.last = {s: i for i, event in enumerate(events) for s in _uses(event)}
         for s in kept:
             self.last[s] = len(events)
@@ -517,8 +518,12 @@ class _Registers:
             self.define(int(s))
         return self.mapped(ids)
 
+    def register(self, slot: int) -> int:
+        """The register of a slot: constant ``c`` is register ``c``, the others follow."""
+        return self.base + self.of[slot] if slot >= 0 else -1 - slot
+
     def mapped(self, ids: np.ndarray) -> np.ndarray:
-        return np.vectorize(lambda s: self.of[s] if s >= 0 else s, otypes=[np.int64])(ids)
+        return np.vectorize(self.register, otypes=[np.int64])(ids)
 
 
 def finish(recorder: Recorder, result: Any) -> Tape:
@@ -535,7 +540,7 @@ def finish(recorder: Recorder, result: Any) -> Tape:
         raise TraceError("a result of another tape")
     kept = {int(s) for leaf in leaves for s in leaf.ids.ravel() if s >= 0}
     events = _live_events(recorder.events, kept)
-    registers = _Registers(events, kept)
+    registers = _Registers(events, kept, len(recorder.constants))
     inputs = []
     for ids in recorder.inputs:
         for s in ids.ravel():
@@ -559,9 +564,10 @@ def finish(recorder: Recorder, result: Any) -> Tape:
             steps.append(Deferred(event.function, event.template, uses, event.outputs, defs))
             continue
         op, out, *operands = event
-        mapped = [registers.of[s] if s >= 0 else s for s in operands]
+        mapped = [registers.register(s) for s in operands]
         registers.release(position, _uses(event))
-        rows.append([op, registers.define(out), *mapped])
+        registers.define(out)
+        rows.append([op, registers.register(out), *mapped])
     if len(rows) > start:
         steps.append((start, len(rows)))
     return Tape(
@@ -574,31 +580,27 @@ def finish(recorder: Recorder, result: Any) -> Tape:
             (registers.mapped(leaf.ids), all(recorder.is_exact(int(s)) for s in leaf.ids.ravel()))
             for leaf in leaves
         ),
-        registers=max(registers.count, 1),
+        registers=len(recorder.constants) + registers.count,
     )
 
 
 # -- running a tape ---------------------------------------------------------------------------
 
 
-def _gather(tape: Tape, registers: np.ndarray, ids: np.ndarray, exact: bool) -> Any:
-    """The values of slots ``ids`` (shape ``(1,) + T``) over all boxes: ``(B,) + T``."""
-    count = registers.shape[0]
-    flat = ids.reshape(-1)
-    constant = flat < 0
-    values = registers[:, np.where(constant, 0, flat)]
-    if constant.any():
-        values = np.where(constant[None, :, None], tape.constants[np.where(constant, -1 - flat, 0)], values)
+def _gather(registers: np.ndarray, ids: np.ndarray, exact: bool) -> Any:
+    """The values of registers ``ids`` (shape ``(1,) + T``) over all boxes: ``(B,) + T``."""
+    count = registers.shape[2]
+    values = registers[ids.reshape(-1)]  # (n, 2, B)
     shape = (count, *ids.shape[1:]) if ids.ndim else (count,)
-    lo = np.ascontiguousarray(values[..., 0]).reshape(shape if ids.ndim else (count,))
+    lo = np.ascontiguousarray(values[:, 0].T).reshape(shape)
     if exact:
         return lo
-    return from_ends(lo, np.ascontiguousarray(values[..., 1]).reshape(lo.shape))
+    return from_ends(lo, np.ascontiguousarray(values[:, 1].T).reshape(shape))
 
 
 def _scatter(registers: np.ndarray, ids: np.ndarray, exact: bool, value: Any) -> None:
-    """Write a deferred call's result leaf into the registers ``ids``."""
-    count = registers.shape[0]
+    """Write a deferred call's result leaf (or an input) into the registers ``ids``."""
+    count = registers.shape[2]
     shape = (count, *ids.shape[1:])
     if exact != isinstance(value, np.ndarray) or not isinstance(value, Interval | np.ndarray):
         raise TraceError("a deferred call's result changed its type")
@@ -607,11 +609,11 @@ def _scatter(registers: np.ndarray, ids: np.ndarray, exact: bool, value: Any) ->
     for k, end in enumerate(ends):
         if np.ndim(end) != len(shape):
             raise TraceError("a deferred call's result changed its shape")
-        registers[:, flat, k] = np.broadcast_to(end, shape).reshape(count, -1)
+        registers[flat, k] = np.broadcast_to(end, shape).reshape(count, -1).T
 
 
-def _replay(tape: Tape, call: Deferred, registers: np.ndarray) -> None:
-    leaves = [_gather(tape, registers, ids, exact) for ids, exact in call.inputs]
+def _replay(call: Deferred, registers: np.ndarray) -> None:
+    leaves = [_gather(registers, ids, exact) for ids, exact in call.inputs]
     args, kwargs = _rebuild(call.template, leaves)
     with np.errstate(all="ignore"):
         result = call.function(*args, **kwargs)
@@ -650,16 +652,14 @@ def run(tape: Tape, inputs: Sequence[Any], count: int, interpreter: Callable[...
     TraceError
         If a deferred call's result does not have the structure it had when traced.
     """
-    registers = np.empty((count, tape.registers, 2))
+    registers = np.empty((tape.registers, 2, count))
+    registers[: len(tape.constants)] = tape.constants[:, :, None]
     for ids, value in zip(tape.inputs, inputs, strict=True):
-        lo, hi = (value.lo, value.hi) if isinstance(value, Interval) else (value, value)
-        flat = ids.reshape(-1)
-        for k, end in enumerate((lo, hi)):
-            registers[:, flat, k] = np.broadcast_to(end, (count, *ids.shape[1:])).reshape(count, -1)
+        _scatter(registers, ids, not isinstance(value, Interval), value)
     for step in tape.steps:
         if isinstance(step, Deferred):
-            _replay(tape, step, registers)
+            _replay(step, registers)
         else:
-            interpreter(tape.code, step[0], step[1], tape.constants, registers)
-    leaves = [_gather(tape, registers, ids, exact) for ids, exact in tape.leaves]
+            interpreter(tape.code, step[0], step[1], registers)
+    leaves = [_gather(registers, ids, exact) for ids, exact in tape.leaves]
     return _rebuild(tape.outputs, leaves)
