@@ -360,23 +360,24 @@ def _fused_form(
 ) -> CentredForm | None:
     """The centred form by the compiled tape of the box quantities (:mod:`preloadcli.core.tape`),
     traced once per problem, group and shape of the data, or None where it does not run: the
-    fused layer is not engaged (:func:`fused_engaged`), or the model cannot be traced (its
-    reason in ``problem.cache``, under :func:`fused_key`'s key with ``"reason"``)."""
+    fused layer is not engaged (:func:`fused_engaged`), or the model cannot be traced (the
+    reason in ``problem.cache["tape reasons"]``, under :func:`fused_key`'s key)."""
     if not fused_engaged():
         return None
     key = fused_key(group, design, len(box), data)
-    cache = problem.cache
-    if key not in cache:
+    tapes = problem.cache.setdefault("tapes", {})
+    if key not in tapes:
         traced_layout: dict[str, slice] = {}
         make = _model(problem, problem.pieces[group], design, None, traced_layout, 1)
         try:
-            cache[key] = (trace_centred(make, len(box), data), traced_layout)
+            tapes[key] = (trace_centred(make, len(box), data), traced_layout)
         except (TraceError, TypeError, ValueError, AttributeError, IndexError) as error:
-            cache[key] = None
-            cache[key + ("reason",)] = f"{type(error).__name__}: {error}"
-    if cache[key] is None:
+            tapes[key] = None
+            reasons = problem.cache.setdefault("tape reasons", {})
+            reasons[key] = f"{type(error).__name__}: {error}"
+    if tapes[key] is None:
         return None
-    traced, traced_layout = cache[key]
+    traced, traced_layout = tapes[key]
     try:
         form = fused_centred_form(traced, box, data, compiled_intervals.load_tape())
     except TraceError:

@@ -258,7 +258,9 @@ def load() -> types.SimpleNamespace:
 CHUNK = 64
 
 
-def _interval_step(op: int, o: int, a: int, b: int, c: int, d: int, regs: Any, first: int, last: int) -> None:
+def _interval_step(
+    op: int, o: int, a: int, b: int, c: int, d: int, regs: Any, first: int, last: int
+) -> None:
     """Interval instruction ``op`` (``ADD`` ... ``PRODUCT_RULE`` of :mod:`preloadcli.core.tape`)
     for boxes ``first:last``: ``regs[register, end, box]``, ``end`` 0 the lower, 1 the upper."""
     for k in range(first, last):
@@ -339,4 +341,4 @@ def load_tape() -> Callable[..., None]:
     if not supported():
         raise RuntimeError("the compiled tape interpreter needs numba (the [fast] extra)")
     suffix = "_" + compiled.fingerprint(run_tape)
-    return compiled.compile_pure(run_tape, suffix=suffix, cache=True)  # type: ignore[no-any-return]
+    return compiled.compile_pure(run_tape, suffix=suffix, cache=True)

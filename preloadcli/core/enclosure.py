@@ -226,9 +226,7 @@ def trace_centred(make: ModelMaker, parameters: int, data: Sequence[Any]) -> tap
     recorder = tape.Recorder()
     sides = [recorder.input((), exact=False) for _ in range(parameters)]
     middles = [recorder.input((), exact=False) for _ in range(parameters)]
-    traced = [
-        None if d is None else recorder.input(np.shape(d)[1:], exact=True) for d in data
-    ]
+    traced = [None if d is None else recorder.input(np.shape(d)[1:], exact=True) for d in data]
     function = make(traced)
     at_centre = list(_outputs(function(tape.SPACE, *middles)))
     result = function(tape.SPACE, *variables(sides))

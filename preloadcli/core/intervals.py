@@ -640,7 +640,7 @@ def product_rule(
     rigorous = any(isinstance(part, Interval) for part in (da, b, a, db))
     for part in (da, b, a, db) if rigorous else ():
         if isinstance(part, Interval) and type(part) is not Interval:  # traced: core/tape.py
-            return part.product_rule(da, b, a, db)  # type: ignore[attr-defined,no-any-return]
+            return part.product_rule(da, b, a, db)  # type: ignore[attr-defined]
     if fast is not None and rigorous:
         ends: list[FloatArray] = []
         for part, trailing in ((da, False), (b, True), (a, True), (db, False)):

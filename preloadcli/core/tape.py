@@ -141,9 +141,7 @@ class Recorder:
         return Symbol(self, np.array(flat, dtype=np.int64).reshape(lo.shape))
 
 
-def _elementwise(
-    recorder: Recorder, op: Callable[[int, ...], int], *operands: Symbol  # type: ignore[misc]
-) -> Symbol:
+def _elementwise(recorder: Recorder, op: Callable[..., int], *operands: Symbol) -> Symbol:
     """``op`` on each element of the broadcast operands (slots), as a Symbol."""
     slots = np.broadcast_arrays(*(x.ids for x in operands))
     out = np.empty(slots[0].shape, dtype=np.int64)
@@ -169,21 +167,24 @@ class Symbol(Interval):
         object.__setattr__(self, "recorder", recorder)
         object.__setattr__(self, "ids", ids)
 
-    lo = property(_refuse)  # type: ignore[assignment]
-    hi = property(_refuse)  # type: ignore[assignment]
+    lo = property(_refuse)
+    hi = property(_refuse)
     __array__ = _refuse
     __iter__ = _refuse
 
     @property
     def shape(self) -> tuple[int, ...]:
+        """Shape of the traced batch (one box leads)."""
         return tuple(self.ids.shape)
 
     @property
     def ndim(self) -> int:
+        """Number of axes."""
         return int(self.ids.ndim)
 
     @property
     def size(self) -> int:
+        """Number of traced intervals."""
         return int(self.ids.size)
 
     def __len__(self) -> int:
@@ -196,9 +197,11 @@ class Symbol(Interval):
         return Symbol(self.recorder, self.ids[key])
 
     def reshape(self, *shape: Any) -> Symbol:
+        """The same slots in another shape."""
         return Symbol(self.recorder, self.ids.reshape(*shape))
 
     def broadcast_to(self, shape: tuple[int, ...]) -> Symbol:
+        """The slots broadcast to ``shape``."""
         return Symbol(self.recorder, np.broadcast_to(self.ids, shape))
 
     def _binary(self, name: str, other: object, reflected: bool = False) -> Any:
@@ -282,9 +285,11 @@ class Symbol(Interval):
         return _elementwise(recorder, op, *parts)
 
     def intersect(self, other: Any) -> NoReturn:
+        """Not on the tape: raises :class:`TraceError`."""
         raise TraceError("intersect is not on the tape")
 
     def sum(self, axis: int | None = None) -> NoReturn:
+        """Not on the tape: raises :class:`TraceError`."""
         raise TraceError("sum is not on the tape")
 
 
@@ -602,9 +607,13 @@ def _scatter(registers: np.ndarray, ids: np.ndarray, exact: bool, value: Any) ->
     """Write a deferred call's result leaf (or an input) into the registers ``ids``."""
     count = registers.shape[2]
     shape = (count, *ids.shape[1:])
-    if exact != isinstance(value, np.ndarray) or not isinstance(value, Interval | np.ndarray):
+    ends: tuple[Any, Any]
+    if exact and isinstance(value, np.ndarray):
+        ends = (value, value)
+    elif not exact and isinstance(value, Interval):
+        ends = (value.lo, value.hi)
+    else:
         raise TraceError("a deferred call's result changed its type")
-    ends = (value, value) if exact else (value.lo, value.hi)
     flat = ids.reshape(-1)
     for k, end in enumerate(ends):
         if np.ndim(end) != len(shape):

@@ -17,11 +17,10 @@ from typing import Any
 import numpy as np
 import pytest
 
-from preloadcli.core import box_quantities, tape
+from preloadcli.core import box_quantities
 from preloadcli.core import intervals as iv
 from preloadcli.core.boxes import Boxes
 from preloadcli.core.enclosure import CentredForm
-from preloadcli.core.intervals import Interval
 from tests.conftest import SPECS
 
 pytest.importorskip("numba")
@@ -30,6 +29,9 @@ pytest.importorskip("numba")
 #: list): their box quantities are their base specs' (the part's limits bound the torques, which
 #: the certifier compares outside the enclosures).
 SPEC_FILES = sorted(p for p in SPECS.glob("*.yaml") if "size:" not in p.read_text())
+#: The specs whose box quantities are not traced: a timed motion law (its time factors over a
+#: box are computed outside the model function).
+FALLS_BACK = ("wei-simaan-2010-dynamics",)
 
 
 class _Enough(Exception):
@@ -89,23 +91,22 @@ def assert_same_form(reference: CentredForm, fused: CentredForm) -> None:
 
 def both_forms(
     layer: Callable[[str], None], problem: Any, boxes: Boxes, assembly: Any, design: bool
-) -> tuple[Any, Any, bool]:
-    """The numpy layer's form and layout, the fused layer's, and whether the fused one ran."""
+) -> tuple[Any, Any, str | None]:
+    """The numpy layer's form and layout, the fused layer's, and why the fused one did not run
+    (None if it ran)."""
     layer("numpy")
     reference = box_quantities._enclose(problem, boxes, assembly, design)
     layer("compiled")
-    key = box_quantities.fused_key(
-        boxes.group, design, boxes.lo.shape[1], (None, boxes.near, assembly)
-    )
-    ran = box_quantities.fused_engaged()
     fused = box_quantities._enclose(problem, boxes, assembly, design)
-    shapes = key[-1]
-    traced = [
-        v
-        for k, v in problem.cache.items()
-        if isinstance(k, tuple) and k[:4] == key[:4] and k[4][1:] == shapes[1:] and len(k) == 5
-    ]
-    return reference, fused, ran and bool(traced) and traced[0] is not None
+    if problem.tolerances.count or problem.motion is not None:
+        return reference, fused, "tolerances or motion: not traced"
+    rows = problem.pieces[boxes.group].table[boxes.piece]
+    key = box_quantities.fused_key(
+        boxes.group, design, boxes.lo.shape[1], (rows, boxes.near, assembly)
+    )
+    if problem.cache["tapes"][key] is None:
+        return reference, fused, problem.cache["tape reasons"][key]
+    return reference, fused, None
 
 
 def sub_boxes(rng: np.random.Generator, boxes: Boxes) -> Boxes:
@@ -128,10 +129,9 @@ def test_the_fused_form_is_bit_identical_to_the_numpy_layer_on_every_bundled_spe
     rng = np.random.default_rng(len(spec.stem))
     for problem, boxes, assembly, design in captured_generations(spec):
         for candidate in (boxes, sub_boxes(rng, boxes)):
-            (reference, where), (fused, fused_where), ran = both_forms(
+            (reference, where), (fused, fused_where), reason = both_forms(
                 layer, problem, candidate, assembly, design
             )
             assert fused_where == where
             assert_same_form(reference, fused)
-            reasons = [v for k, v in problem.cache.items() if isinstance(k, tuple) and k[-1] == "reason"]
-            print(spec.stem, "fused" if ran else f"fell back: {reasons}")
+            assert reason is None or spec.stem in FALLS_BACK, reason
