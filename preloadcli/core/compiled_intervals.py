@@ -255,63 +255,100 @@ def load() -> types.SimpleNamespace:
 
 #: Boxes a tape runs through together, instruction by instruction: their registers stay in the
 #: cache, and the boxes' independent operations overlap in the processor.
-CHUNK = 64
+CHUNK = 256
 
 
-def _interval_step(
-    op: int, o: int, a: int, b: int, c: int, d: int, regs: Any, first: int, last: int
+def _binary_step(op: int, o: int, a: int, b: int, regs: Any, first: int, last: int) -> None:
+    """Interval ``+ - * /`` (``ADD`` ... ``DIV`` of :mod:`preloadcli.core.tape`) for boxes
+    ``first:last``: ``regs[register, end, box]``, ``end`` 0 the lower, 1 the upper. Each
+    operation has its own loop over rows of the registers, which the compiler vectorises."""
+    alo, ahi = regs[a, 0, first:last], regs[a, 1, first:last]
+    blo, bhi = regs[b, 0, first:last], regs[b, 1, first:last]
+    olo, ohi = regs[o, 0, first:last], regs[o, 1, first:last]
+    if op == 0:
+        for k in range(last - first):
+            r = add_kernel(alo[k], ahi[k], blo[k], bhi[k])
+            olo[k], ohi[k] = r.real, r.imag
+    elif op == 1:
+        for k in range(last - first):
+            r = sub_kernel(alo[k], ahi[k], blo[k], bhi[k])
+            olo[k], ohi[k] = r.real, r.imag
+    elif op == 2:
+        for k in range(last - first):
+            r = mul_kernel(alo[k], ahi[k], blo[k], bhi[k])
+            olo[k], ohi[k] = r.real, r.imag
+    else:
+        for k in range(last - first):
+            r = div_kernel(alo[k], ahi[k], blo[k], bhi[k])
+            olo[k], ohi[k] = r.real, r.imag
+
+
+def _unary_step(op: int, o: int, a: int, regs: Any, first: int, last: int) -> None:
+    """Interval ``square``, ``sqrt`` and negation (``SQUARE``, ``SQRT``, ``NEG``)."""
+    alo, ahi = regs[a, 0, first:last], regs[a, 1, first:last]
+    olo, ohi = regs[o, 0, first:last], regs[o, 1, first:last]
+    if op == 4:
+        for k in range(last - first):
+            r = square_kernel(alo[k], ahi[k])
+            olo[k], ohi[k] = r.real, r.imag
+    elif op == 5:
+        for k in range(last - first):
+            r = sqrt_kernel(alo[k], ahi[k])
+            olo[k], ohi[k] = r.real, r.imag
+    else:
+        for k in range(last - first):
+            low, high = -ahi[k], -alo[k]
+            olo[k], ohi[k] = low, high
+
+
+def _product_step(
+    o: int, da: int, b: int, a: int, db: int, regs: Any, first: int, last: int
 ) -> None:
-    """Interval instruction ``op`` (``ADD`` ... ``PRODUCT_RULE`` of :mod:`preloadcli.core.tape`)
-    for boxes ``first:last``: ``regs[register, end, box]``, ``end`` 0 the lower, 1 the upper."""
-    for k in range(first, last):
-        alo, ahi, blo, bhi = regs[a, 0, k], regs[a, 1, k], regs[b, 0, k], regs[b, 1, k]
-        if op == 0:
-            r = add_kernel(alo, ahi, blo, bhi)
-        elif op == 1:
-            r = sub_kernel(alo, ahi, blo, bhi)
-        elif op == 2:
-            r = mul_kernel(alo, ahi, blo, bhi)
-        elif op == 3:
-            r = div_kernel(alo, ahi, blo, bhi)
-        elif op == 4:
-            r = square_kernel(alo, ahi)
-        elif op == 5:
-            r = sqrt_kernel(alo, ahi)
-        elif op == 6:
-            r = complex(-ahi, -alo)
-        else:
-            r = product_rule_kernel(
-                alo, ahi, blo, bhi, regs[c, 0, k], regs[c, 1, k], regs[d, 0, k], regs[d, 1, k]
-            )
-        regs[o, 0, k] = r.real
-        regs[o, 1, k] = r.imag
+    """The product rule ``da * b + a * db`` (``PRODUCT_RULE``)."""
+    dalo, dahi = regs[da, 0, first:last], regs[da, 1, first:last]
+    blo, bhi = regs[b, 0, first:last], regs[b, 1, first:last]
+    alo, ahi = regs[a, 0, first:last], regs[a, 1, first:last]
+    dblo, dbhi = regs[db, 0, first:last], regs[db, 1, first:last]
+    olo, ohi = regs[o, 0, first:last], regs[o, 1, first:last]
+    for k in range(last - first):
+        r = product_rule_kernel(dalo[k], dahi[k], blo[k], bhi[k], alo[k], ahi[k], dblo[k], dbhi[k])
+        olo[k], ohi[k] = r.real, r.imag
 
 
 def _float_step(op: int, o: int, a: int, b: int, regs: Any, first: int, last: int) -> None:
     """Float instruction ``op`` (``FADD`` ... ``FNEG``) on the lower ends, for boxes
     ``first:last``: rounded to nearest, as numpy computes on float arrays."""
-    for k in range(first, last):
-        x, y = regs[a, 0, k], regs[b, 0, k]
+    x, y = regs[a, 0, first:last], regs[b, 0, first:last]
+    olo, ohi = regs[o, 0, first:last], regs[o, 1, first:last]
+    for k in range(last - first):
         if op == 8:
-            value = x + y
+            value = x[k] + y[k]
         elif op == 9:
-            value = x - y
+            value = x[k] - y[k]
         elif op == 10:
-            value = x * y
+            value = x[k] * y[k]
         elif op == 11:
-            value = x / y
+            value = x[k] / y[k]
         elif op == 12:
-            value = x * x
+            value = x[k] * x[k]
         elif op == 13:
-            value = np.sqrt(x)
+            value = np.sqrt(x[k])
         else:
-            value = -x
-        regs[o, 0, k] = value
-        regs[o, 1, k] = value
+            value = -x[k]
+        olo[k], ohi[k] = value, value
 
 
-for _step in (_interval_step, _float_step):
-    compiled.inlined(_step)
+# the kernels inlined into the steps' loops (vectorised there); the steps are called
+for _kernel in (
+    add_kernel,
+    sub_kernel,
+    mul_kernel,
+    div_kernel,
+    square_kernel,
+    sqrt_kernel,
+    product_rule_kernel,
+):
+    compiled.inlined(_kernel)
 
 
 def run_tape(code: Any, start: int, stop: int, regs: Any) -> None:
@@ -322,8 +359,12 @@ def run_tape(code: Any, start: int, stop: int, regs: Any) -> None:
         last = min(first + CHUNK, count)
         for i in range(start, stop):
             op, o, a, b = code[i, 0], code[i, 1], code[i, 2], code[i, 3]
-            if op < 8:
-                _interval_step(op, o, a, b, code[i, 4], code[i, 5], regs, first, last)
+            if op < 4:
+                _binary_step(op, o, a, b, regs, first, last)
+            elif op < 7:
+                _unary_step(op, o, a, regs, first, last)
+            elif op == 7:
+                _product_step(o, a, b, code[i, 4], code[i, 5], regs, first, last)
             else:
                 _float_step(op, o, a, b, regs, first, last)
 

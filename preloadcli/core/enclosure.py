@@ -161,34 +161,36 @@ def _assembled(
     batch: tuple[int, ...],
     at_centre: Sequence[Any],
     result: Any,
+    batched: bool = False,
 ) -> tuple[CentredForm, bool]:
-    """The centred form from the function's values at the centres and over the boxes."""
+    """The centred form from the function's values at the centres and over the boxes.
+
+    ``batched``: outputs of the batch shape computed at once, stacked (elementwise operations
+    and sums along the directions: the same doubles as one by one)."""
     over_box = _outputs(result)
     offsets = stack(
         [(side - m).broadcast_to(batch) for side, m in zip(box, middles, strict=True)], axis=-1
     )
-    parts: list[tuple[Interval, Interval, Interval, Interval, Interval]] = []
-    for j, (centre_value, box_value) in enumerate(zip(at_centre, over_box, strict=True)):
-        centre = as_interval(centre_value)
-        if isinstance(box_value, Dual):
-            natural, gradient = as_interval(box_value.value), as_interval(box_value.grad)
-        else:  # an output that does not depend on the parameters
-            natural = as_interval(box_value)
-            gradient = Interval.point(np.zeros(natural.shape + (len(box),)))
-        shape = np.broadcast_shapes(natural.shape, centre.shape)
-        if len(shape) < len(batch):  # an output without the batch axes: the same for every box
-            shape = np.broadcast_shapes(shape, batch)
-        try:
-            np.broadcast_shapes(shape[: len(batch)], batch)
-        except ValueError:
-            raise ValueError(
-                f"output {j} has shape {shape}: expected the batch shape {batch} "
-                "followed by trailing axes"
-            ) from None
-        spread = offsets.reshape(batch + (1,) * (len(shape) - len(batch)) + (len(box),))
-        mean_value = centre + (gradient * spread).sum(axis=-1)
-        enclosure = mean_value.intersect(natural)
-        parts.append((enclosure, mean_value, centre, gradient, natural))
+    values = [
+        _output_parts(j, centre, value, len(box), batch)
+        for j, (centre, value) in enumerate(zip(at_centre, over_box, strict=True))
+    ]
+    if batched and all(v[3] == batch for v in values) and values:
+        centres = stack([v[0].broadcast_to(batch) for v in values], axis=-1)
+        naturals = stack([v[1].broadcast_to(batch) for v in values], axis=-1)
+        gradients = stack([v[2] for v in values], axis=-2)
+        means = centres + (gradients * offsets.reshape(batch + (1, len(box)))).sum(axis=-1)
+        enclosures = means.intersect(naturals)
+        parts = [
+            (enclosures[..., j], means[..., j], v[0], v[2], v[1]) for j, v in enumerate(values)
+        ]
+    else:
+        parts = []
+        for centre, natural, gradient, shape in values:
+            spread = offsets.reshape(batch + (1,) * (len(shape) - len(batch)) + (len(box),))
+            mean_value = centre + (gradient * spread).sum(axis=-1)
+            enclosure = mean_value.intersect(natural)
+            parts.append((enclosure, mean_value, centre, gradient, natural))
     enclosures, mean_values, centres, gradients, naturals = zip(*parts, strict=True)
     form = CentredForm(
         enclosure=tuple(enclosures),
@@ -198,6 +200,29 @@ def _assembled(
         natural=tuple(naturals),
     )
     return form, isinstance(result, tuple | list)
+
+
+def _output_parts(
+    j: int, centre_value: Any, box_value: Any, k: int, batch: tuple[int, ...]
+) -> tuple[Interval, Interval, Interval, tuple[int, ...]]:
+    """Output ``j``'s centre value, natural enclosure, gradient (``k`` directions) and shape."""
+    centre = as_interval(centre_value)
+    if isinstance(box_value, Dual):
+        natural, gradient = as_interval(box_value.value), as_interval(box_value.grad)
+    else:  # an output that does not depend on the parameters
+        natural = as_interval(box_value)
+        gradient = Interval.point(np.zeros(natural.shape + (k,)))
+    shape = np.broadcast_shapes(natural.shape, centre.shape)
+    if len(shape) < len(batch):  # an output without the batch axes: the same for every box
+        shape = np.broadcast_shapes(shape, batch)
+    try:
+        np.broadcast_shapes(shape[: len(batch)], batch)
+    except ValueError:
+        raise ValueError(
+            f"output {j} has shape {shape}: expected the batch shape {batch} "
+            "followed by trailing axes"
+        ) from None
+    return centre, natural, gradient, shape
 
 
 #: A model function's maker: ``make(data)`` -> ``function(xp, *parameters)`` whose per-box data
@@ -256,7 +281,7 @@ def fused_centred_form(
     middles = [side.mid for side in box]
     inputs = [*box, *(Interval.point(m) for m in middles), *(d for d in data if d is not None)]
     at_centre, result = tape.run(traced, inputs, batch[0], interpreter)
-    return _assembled(box, middles, batch, tuple(at_centre), result)[0]
+    return _assembled(box, middles, batch, tuple(at_centre), result, batched=True)[0]
 
 
 def centred_enclosure(
