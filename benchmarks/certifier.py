@@ -4,9 +4,11 @@ Run:  python benchmarks/certifier.py                 # all three cases
       python benchmarks/certifier.py --cases circle   # one
       python benchmarks/certifier.py --intervals compiled   # one interval layer only
 
-Each case is measured with the numpy interval layer (the baseline) and then with its compiled
-operations (issue 24, :mod:`preloadcli.core.compiled_intervals`), in the same process; the
-compiled row gives its speed-up over the baseline (the certification, the certified solve).
+Each case is measured with the numpy interval layer (the baseline), then with its compiled
+operations one by one (issue 24, :mod:`preloadcli.core.compiled_intervals`), then with the
+fused layer (the box quantities traced once into a tape run by one compiled interpreter,
+:mod:`preloadcli.core.tape`), in the same process; each row gives its speed-up over the
+baseline (the certification, the certified solve) and whether its verdict is the baseline's.
 
 Cases (targets of issue 12 on this 2-core machine):
 
@@ -46,6 +48,7 @@ from __future__ import annotations
 import argparse
 import copy
 import json
+import os
 import time
 from pathlib import Path
 from typing import Any
@@ -56,6 +59,7 @@ import yaml
 from preloadcli.analysis import solve
 from preloadcli.analysis.certification import certify_design
 from preloadcli.core import intervals
+from preloadcli.core.box_quantities import FUSED_VARIABLE
 from preloadcli.spec import spec_from_dict
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -82,10 +86,14 @@ def measure(case: str, layer: str | None = None) -> dict[str, float]:
     """Certify the case's design, then run its certified solve: figures of both.
 
     ``layer`` forces the interval layer's implementation (``numpy`` or ``compiled``,
-    :func:`preloadcli.core.intervals.use`) from the start; None leaves it to
+    :func:`preloadcli.core.intervals.use`) from the start, ``compiled`` with its operations one
+    by one (``PRELOADCLI_FUSED=never``), ``fused`` the compiled layer with each problem's box
+    quantities traced into a compiled tape once it has enclosed 2000 boxes
+    (:mod:`preloadcli.core.tape`, ``PRELOADCLI_FUSED=auto``); None leaves it to
     ``PRELOADCLI_INTERVALS`` (default ``auto``: compiled once the enclosures took 1 s).
     """
-    intervals.use(layer)
+    os.environ[FUSED_VARIABLE] = "never" if layer in ("numpy", "compiled") else "auto"
+    intervals.use("compiled" if layer == "fused" else layer)
     loaded = spec_from_dict(case_spec(case), base_dir=ROOT / "specs")
     if case == "circle":
         preloads = TABLE_2
@@ -103,8 +111,9 @@ def measure(case: str, layer: str | None = None) -> dict[str, float]:
     solve_seconds = time.perf_counter() - start
     solved_certificate = None if solved.certification is None else solved.certification.certificate
     return {
-        "intervals": intervals.implementation(),  # type: ignore[dict-item]
+        "intervals": layer or intervals.implementation(),  # type: ignore[dict-item]
         "status": certificate.status,  # type: ignore[dict-item]
+        "lower_bound": [float(v) for v in certificate.lower_bound],  # type: ignore[dict-item]
         "boxes": certificate.boxes,
         "seconds": wall,
         "certifier_seconds": certificate.seconds,
@@ -332,17 +341,21 @@ def row(case: str, figures: dict[str, Any], baseline: dict[str, Any] | None = No
     if baseline is not None:
         text += f"{baseline['seconds'] / figures['seconds']:>8.2f}x"
         text += f"{baseline['solve_seconds'] / figures['solve_seconds']:>8.2f}x"
+        same = all(figures[k] == baseline[k] for k in ("status", "boxes", "lower_bound"))
+        text += f"{'same' if same else 'differs':>9}"
     return text
 
 
 HEADER = (
     f"{'case':<10}{'layer':>9}{'status':>11}{'boxes':>9}{'seconds':>9}{'target':>8}"
     f"{'boxes/s':>10}{'interval':>9}{'solve s':>9}{'solve':>11}{'boxes':>9}"
-    f"{'speedup':>9}{'solve x':>9}"
+    f"{'speedup':>9}{'solve x':>9}{'verdict':>9}"
 )
 #: The interval layers a case is measured with (``--intervals``): the numpy layer (the
-#: baseline) and the compiled operations.
-LAYERS = ("numpy", "compiled")
+#: baseline), the compiled operations one by one, and the fused tapes. ``verdict``: the
+#: certificate's status, box count and lower bounds the same as the baseline's (a refutation's
+#: box count may differ: the certifier's tightening of a refuted bound is time-limited).
+LAYERS = ("numpy", "compiled", "fused")
 
 
 def main() -> None:
@@ -354,9 +367,9 @@ def main() -> None:
     parser.add_argument(
         "--intervals",
         nargs="+",
-        choices=("numpy", "compiled", "auto"),
+        choices=("numpy", "compiled", "fused", "auto"),
         default=list(LAYERS),
-        help="interval layers to measure each case with (default: numpy, then compiled)",
+        help="interval layers to measure each case with (default: numpy, compiled, fused)",
     )
     parser.add_argument(
         "--tolerances", nargs="*", choices=TOLERANCE_CASES, help="issue 21's tolerance cases"

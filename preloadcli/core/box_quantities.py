@@ -362,7 +362,7 @@ def _fused_form(
     traced once per problem, group and shape of the data, or None where it does not run: the
     fused layer is not engaged (:func:`fused_engaged`), or the model cannot be traced (the
     reason in ``problem.cache["tape reasons"]``, under :func:`fused_key`'s key)."""
-    if not fused_engaged():
+    if not fused_engaged(problem, len(box[0])):
         return None
     key = fused_key(group, design, len(box), data)
     tapes = problem.cache.setdefault("tapes", {})
@@ -392,16 +392,34 @@ def fused_key(group: int, design: bool, parameters: int, data: tuple[Any, ...]) 
     return ("tape", group, design, parameters, shapes)
 
 
-def fused_engaged() -> bool:
-    """Whether the enclosures run as compiled tapes: with the compiled interval layer engaged
-    (:func:`preloadcli.core.intervals.implementation`), unless ``PRELOADCLI_FUSED=0``."""
-    if intervals.implementation() != "compiled":
+def fused_engaged(problem: Problem, count: int) -> bool:
+    """Whether the enclosures of ``count`` more boxes of ``problem`` run as a compiled tape.
+
+    Only with the compiled interval layer engaged (:func:`preloadcli.core.intervals.implementation`)
+    and as ``PRELOADCLI_FUSED`` says: ``never``; ``always``; ``auto`` (the default) once the
+    problem's enclosures have taken :data:`FUSED_AFTER` boxes, so that a short run does not
+    pay for the trace (about 0.3 s on the idle 2-core machine).
+
+    Raises
+    ------
+    ValueError
+        If ``PRELOADCLI_FUSED`` is set to anything else.
+    """
+    setting = os.environ.get(FUSED_VARIABLE, "auto").strip().lower() or "auto"
+    if setting not in ("auto", "always", "never"):
+        raise ValueError(f"{FUSED_VARIABLE}={setting!r}: expected auto, always or never")
+    seen = problem.cache.get("enclosed boxes", 0)
+    problem.cache["enclosed boxes"] = seen + count
+    if intervals.implementation() != "compiled" or setting == "never":
         return False
-    return os.environ.get(FUSED_VARIABLE, "1").strip() != "0"
+    return setting == "always" or seen >= FUSED_AFTER
 
 
-#: The environment variable that turns the fused tapes off (``0``) under the compiled layer.
+#: The environment variable that chooses when the enclosures run as compiled tapes (``auto``,
+#: ``always``, ``never``; :func:`fused_engaged`).
 FUSED_VARIABLE = "PRELOADCLI_FUSED"
+#: Boxes of a problem enclosed on the interval layer before its tape is traced (``auto``).
+FUSED_AFTER = 2000
 
 
 def evaluate_points(

@@ -71,7 +71,9 @@ def captured_generations(spec: Path, count: int = 2) -> tuple[Any, ...]:
 
 
 @pytest.fixture
-def layer() -> Iterator[Callable[[str], None]]:
+def layer(monkeypatch: pytest.MonkeyPatch) -> Iterator[Callable[[str], None]]:
+    """Switch the interval layer (the fused tapes from the first box with ``compiled``)."""
+    monkeypatch.setenv(box_quantities.FUSED_VARIABLE, "always")
     yield iv.use
     iv.use(None)
 
