@@ -21,6 +21,7 @@ from preloadcli.core import box_quantities
 from preloadcli.core import intervals as iv
 from preloadcli.core.boxes import Boxes
 from preloadcli.core.enclosure import CentredForm
+from preloadcli.core.intervals import Interval
 from tests.conftest import SPECS
 
 pytest.importorskip("numba")
@@ -137,3 +138,138 @@ def test_the_fused_form_is_bit_identical_to_the_numpy_layer_on_every_bundled_spe
             assert fused_where == where
             assert_same_form(reference, fused)
             assert reason is None or spec.stem in FALLS_BACK, reason
+
+
+# -- the tape on a function of every operation, and its fallback --------------------------------
+
+
+def every_operation(data: Any) -> Callable[..., list[Any]]:
+    """A model of two parameters using every operation the tape records or defers, with
+    per-box data ``(offset (B,), angles (B, 2))`` entering as exact floats."""
+    offset, angles = data
+
+    def function(xp: Any, u: Any, v: Any) -> list[Any]:
+        w = 1.5 * u - v / 3.0 + offset  # float x Dual, Dual op Dual, exact data
+        r = xp.sqrt(xp.square(w) + 0.25) / (2.0 + xp.cos(v))
+        angle = xp.arctan2(xp.sin(u) + 0.1, r, near=angles[..., 0])
+        free = xp.arctan2(v - 0.2, u + 2.0)
+        bent = xp.minimum(xp.absolute(w), xp.maximum(u, 1.0 - v)) ** 2
+        return [
+            angle,
+            free * offset,
+            bent - angles[..., 1] * 2.0,
+            xp.hypot(u, v),
+            -r,
+            3.0 + 0.0 * u,
+        ]
+
+    return function
+
+
+def random_boxes(rng: np.random.Generator, count: int) -> list[Interval]:
+    lo = rng.uniform(-1.0, 1.0, (count, 2))
+    width = rng.uniform(0.0, 0.3, (count, 2)) * (rng.uniform(size=(count, 2)) > 0.1)
+    return [Interval(lo[:, j], lo[:, j] + width[:, j]) for j in range(2)]
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_a_function_of_every_operation_is_bit_identical_to_the_numpy_layer(
+    layer: Callable[[str], None], seed: int
+) -> None:
+    """Random boxes (thin ones, boxes across the branch cut of ``arctan2`` among them): the
+    fused form of a function of every traced and deferred operation equals the numpy layer's
+    centred form, end for end; one tape serves generations of other sizes."""
+    from preloadcli.core import compiled_intervals
+    from preloadcli.core.enclosure import centred_form, fused_centred_form, trace_centred
+
+    rng = np.random.default_rng(seed)
+    interpreter = compiled_intervals.load_tape()
+    traced = None
+    for count in (1, 7, 150):
+        data = (rng.uniform(-1.0, 1.0, count), rng.uniform(-4.0, 4.0, (count, 2)))
+        box = random_boxes(rng, count)
+        layer("numpy")
+        reference = centred_form(every_operation(data), box)
+        layer("compiled")
+        traced = traced or trace_centred(every_operation, 2, data)
+        assert_same_form(reference, fused_centred_form(traced, box, data, interpreter))
+
+
+def test_a_model_that_reads_a_value_cannot_be_traced() -> None:
+    """Reading an interval's ends, its truth value or a numpy array of it raises TraceError."""
+    from preloadcli.core.enclosure import trace_centred
+    from preloadcli.core.tape import TraceError
+
+    readers: list[Callable[[Any], Any]] = [
+        lambda x: x.value.lo if hasattr(x, "value") else x.lo,
+        lambda x: bool(x > 0) if not hasattr(x, "value") else bool(x.value),
+        lambda x: np.asarray(getattr(x, "value", x)),
+        lambda x: getattr(x, "value", x).mid,
+    ]
+    for read in readers:
+
+        def make(data: Any, read: Callable[[Any], Any] = read) -> Callable[..., Any]:
+            return lambda xp, u: (read(u), u * 2.0)[1]
+
+        with pytest.raises((TraceError, TypeError)):
+            trace_centred(make, 1, ())
+
+
+def test_a_model_that_cannot_be_traced_falls_back_with_its_reason(
+    layer: Callable[[str], None], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Box quantities that read a parameter's ends: the enclosure falls back to the interval
+    layer (the same form as the numpy layer's) and the reason is in the problem's cache."""
+    spec = SPECS / "wei-simaan-2010-path.yaml"
+    problem, boxes, assembly, design = captured_generations(spec)[0]
+    original = box_quantities.quantities
+
+    def reading(xp: Any, *args: Any, **kwargs: Any) -> Any:
+        parameter = args[5][0]
+        _ = getattr(parameter, "value", parameter).lo  # a concrete value: not traceable
+        return original(xp, *args, **kwargs)
+
+    monkeypatch.setattr(box_quantities, "quantities", reading)
+    fresh = dataclasses.replace(problem, cache={})
+    (reference, _), (fused, _), reason = both_forms(layer, fresh, boxes, assembly, design)
+    assert_same_form(reference, fused)
+    assert reason is not None and "TraceError" in reason
+
+
+def test_the_circle_certificate_is_the_same_with_the_fused_layer(
+    layer: Callable[[str], None],
+) -> None:
+    """The paper's circle with the Table 2 design: every field of the certificate but its
+    timings is the numpy layer's."""
+    from preloadcli.analysis.certification import certify_design
+    from preloadcli.spec import load_spec
+
+    loaded = load_spec(SPECS / "wei-simaan-2010-path.yaml")
+    preloads = np.array([0.6048, 0.8102, 0.9913])  # Table 2 [N m]
+    home = np.array([0.01, 0.0, 0.0])
+    certificates = []
+    for name in ("numpy", "compiled"):
+        layer(name)
+        certificates.append(certify_design(loaded, preloads, home).certificate)
+    reference, fused = certificates
+    assert reference.boxes > 100
+    for field in dataclasses.fields(reference):
+        if field.name not in ("seconds", "enclosure_seconds"):
+            assert same_value(getattr(reference, field.name), getattr(fused, field.name)), (
+                field.name
+            )
+
+
+def same_value(reference: Any, other: Any) -> bool:
+    """Equal values, arrays element for element (NaN in the same places), dataclasses field
+    for field."""
+    if dataclasses.is_dataclass(reference) and not isinstance(reference, type):
+        return type(reference) is type(other) and all(
+            same_value(getattr(reference, f.name), getattr(other, f.name))
+            for f in dataclasses.fields(reference)
+        )
+    if isinstance(reference, np.ndarray) or isinstance(other, np.ndarray):
+        return np.array_equal(np.asarray(reference), np.asarray(other), equal_nan=True)
+    if isinstance(reference, tuple | list):
+        return len(reference) == len(other) and all(map(same_value, reference, other))
+    return bool(reference == other)
