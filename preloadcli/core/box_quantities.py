@@ -397,8 +397,8 @@ def fused_engaged(problem: Problem, count: int) -> bool:
 
     Only with the compiled interval layer engaged (:func:`preloadcli.core.intervals.implementation`)
     and as ``PRELOADCLI_FUSED`` says: ``never``; ``always``; ``auto`` (the default) once the
-    problem's enclosures have taken :data:`FUSED_AFTER` boxes, so that a short run does not
-    pay for the trace (about 0.3 s on the idle 2-core machine).
+    problem's enclosures have taken ``SETTINGS.fused_after`` boxes, so that a short run does
+    not pay for the trace (about 0.3 s on the idle 2-core machine).
 
     Raises
     ------
@@ -412,14 +412,12 @@ def fused_engaged(problem: Problem, count: int) -> bool:
     problem.cache["enclosed boxes"] = seen + count
     if intervals.implementation() != "compiled" or setting == "never":
         return False
-    return setting == "always" or seen >= FUSED_AFTER
+    return setting == "always" or seen >= SETTINGS.fused_after
 
 
 #: The environment variable that chooses when the enclosures run as compiled tapes (``auto``,
 #: ``always``, ``never``; :func:`fused_engaged`).
 FUSED_VARIABLE = "PRELOADCLI_FUSED"
-#: Boxes of a problem enclosed on the interval layer before its tape is traced (``auto``).
-FUSED_AFTER = 2000
 
 
 def evaluate_points(

@@ -125,6 +125,11 @@ class CertifierSettings:
         2-core machine), so that a run never pays more than twice its best (rent until the
         rent reaches the price); they then run the enclosures about 3 times faster, with
         bit-identical results.
+    fused_after : int
+        Boxes of a problem enclosed on the interval layer before its box quantities are traced
+        into a compiled tape (:mod:`preloadcli.core.tape`; ``PRELOADCLI_FUSED=auto``): the trace
+        costs about 0.3 s on the idle 2-core machine, what the tape saves on a few thousand
+        boxes, so a short run (the paper's circle, 600 boxes) does not pay for it.
     polish_ftol, polish_iterations : float, int
         SLSQP's tolerance and iteration cap in the fallback's polish (a 3-variable problem:
         both are cheap).
@@ -173,6 +178,7 @@ class CertifierSettings:
     polish_ftol: float = 1e-15
     polish_iterations: int = 500
     compile_after: float = 1.0
+    fused_after: int = 2000
 
 
 #: The settings every certification runs with.
