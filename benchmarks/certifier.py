@@ -59,7 +59,7 @@ import yaml
 from preloadcli.analysis import solve
 from preloadcli.analysis.certification import certify_design
 from preloadcli.core import intervals
-from preloadcli.core.box_quantities import FUSED_VARIABLE
+from preloadcli.core.compiled_intervals import FUSED_VARIABLE
 from preloadcli.spec import spec_from_dict
 
 ROOT = Path(__file__).resolve().parent.parent

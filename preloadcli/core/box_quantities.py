@@ -12,7 +12,6 @@ widths (the one to split).
 from __future__ import annotations
 
 import dataclasses
-import os
 import sys
 import time
 from typing import Any
@@ -405,19 +404,12 @@ def fused_engaged(problem: Problem, count: int) -> bool:
     ValueError
         If ``PRELOADCLI_FUSED`` is set to anything else.
     """
-    setting = os.environ.get(FUSED_VARIABLE, "auto").strip().lower() or "auto"
-    if setting not in ("auto", "always", "never"):
-        raise ValueError(f"{FUSED_VARIABLE}={setting!r}: expected auto, always or never")
+    setting = compiled_intervals.fused_setting()
     seen = problem.cache.get("enclosed boxes", 0)
     problem.cache["enclosed boxes"] = seen + count
     if intervals.implementation() != "compiled" or setting == "never":
         return False
     return setting == "always" or seen >= SETTINGS.fused_after
-
-
-#: The environment variable that chooses when the enclosures run as compiled tapes (``auto``,
-#: ``always``, ``never``; :func:`fused_engaged`).
-FUSED_VARIABLE = "PRELOADCLI_FUSED"
 
 
 def evaluate_points(

@@ -38,6 +38,7 @@ from __future__ import annotations
 
 import importlib
 import math
+import os
 import types
 from collections.abc import Callable
 from functools import cache as memoised
@@ -249,6 +250,25 @@ def load() -> types.SimpleNamespace:
         ufunc = compiled.compile_ufunc(kernel, signature, suffix=suffix, cache=True)
         operations[name] = _quietly(ufunc)
     return types.SimpleNamespace(**operations)
+
+
+def fused_setting() -> str:
+    """``PRELOADCLI_FUSED``: ``auto`` (the default), ``always`` or ``never``.
+
+    Raises
+    ------
+    ValueError
+        If it is set to anything else.
+    """
+    setting = os.environ.get(FUSED_VARIABLE, "auto").strip().lower() or "auto"
+    if setting not in ("auto", "always", "never"):
+        raise ValueError(f"{FUSED_VARIABLE}={setting!r}: expected auto, always or never")
+    return setting
+
+
+#: The environment variable that chooses when the enclosures run as compiled tapes (``auto``,
+#: ``always``, ``never``; ``preloadcli.core.box_quantities.fused_engaged``).
+FUSED_VARIABLE = "PRELOADCLI_FUSED"
 
 
 # -- the tape interpreter (preloadcli.core.tape) ----------------------------------------------

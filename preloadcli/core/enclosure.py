@@ -176,14 +176,12 @@ def _assembled(
         for j, (centre, value) in enumerate(zip(at_centre, over_box, strict=True))
     ]
     if batched and all(v[3] == batch for v in values) and values:
-        centres = stack([v[0].broadcast_to(batch) for v in values], axis=-1)
-        naturals = stack([v[1].broadcast_to(batch) for v in values], axis=-1)
-        gradients = stack([v[2] for v in values], axis=-2)
-        means = centres + (gradients * offsets.reshape(batch + (1, len(box)))).sum(axis=-1)
-        enclosures = means.intersect(naturals)
-        parts = [
-            (enclosures[..., j], means[..., j], v[0], v[2], v[1]) for j, v in enumerate(values)
-        ]
+        joined = stack([v[2] for v in values], axis=-2)
+        means = stack([v[0].broadcast_to(batch) for v in values], axis=-1) + (
+            joined * offsets.reshape(batch + (1, len(box)))
+        ).sum(axis=-1)
+        bounds = means.intersect(stack([v[1].broadcast_to(batch) for v in values], axis=-1))
+        parts = [(bounds[..., j], means[..., j], v[0], v[2], v[1]) for j, v in enumerate(values)]
     else:
         parts = []
         for centre, natural, gradient, shape in values:

@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from preloadcli.core import box_quantities
+from preloadcli.core import box_quantities, compiled_intervals
 from preloadcli.core import intervals as iv
 from preloadcli.core.boxes import Boxes
 from preloadcli.core.enclosure import CentredForm
@@ -74,7 +74,7 @@ def captured_generations(spec: Path, count: int = 2) -> tuple[Any, ...]:
 @pytest.fixture
 def layer(monkeypatch: pytest.MonkeyPatch) -> Iterator[Callable[[str], None]]:
     """Switch the interval layer (the fused tapes from the first box with ``compiled``)."""
-    monkeypatch.setenv(box_quantities.FUSED_VARIABLE, "always")
+    monkeypatch.setenv(compiled_intervals.FUSED_VARIABLE, "always")
     yield iv.use
     iv.use(None)
 
@@ -179,7 +179,6 @@ def test_a_function_of_every_operation_is_bit_identical_to_the_numpy_layer(
     """Random boxes (thin ones, boxes across the branch cut of ``arctan2`` among them): the
     fused form of a function of every traced and deferred operation equals the numpy layer's
     centred form, end for end; one tape serves generations of other sizes."""
-    from preloadcli.core import compiled_intervals
     from preloadcli.core.enclosure import centred_form, fused_centred_form, trace_centred
 
     rng = np.random.default_rng(seed)
@@ -273,3 +272,16 @@ def same_value(reference: Any, other: Any) -> bool:
     if isinstance(reference, tuple | list):
         return len(reference) == len(other) and all(map(same_value, reference, other))
     return bool(reference == other)
+
+
+def test_an_unknown_fused_setting_is_refused(monkeypatch: pytest.MonkeyPatch) -> None:
+    """``PRELOADCLI_FUSED`` other than auto, always or never: a usage error before a command."""
+    from preloadcli.analysis.environment import check_environment
+    from preloadcli.errors import UsageError
+
+    for value in ("auto", "ALWAYS", " never ", ""):
+        monkeypatch.setenv(compiled_intervals.FUSED_VARIABLE, value)
+        check_environment()
+    monkeypatch.setenv(compiled_intervals.FUSED_VARIABLE, "sometimes")
+    with pytest.raises(UsageError, match="PRELOADCLI_FUSED"):
+        check_environment()
