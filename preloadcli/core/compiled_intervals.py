@@ -275,7 +275,7 @@ FUSED_VARIABLE = "PRELOADCLI_FUSED"
 
 #: Boxes a tape runs through together, instruction by instruction: their registers stay in the
 #: cache, and the boxes' independent operations overlap in the processor.
-CHUNK = 256
+CHUNK = 64
 
 
 def _binary_step(op: int, o: int, a: int, b: int, regs: Any, first: int, last: int) -> None:
