@@ -340,39 +340,47 @@ def test_compiled_square_and_sqrt_contain_arb_values(layer: Callable[[str], None
 # -- the certifier: the same certificate with either layer --------------------------------------
 
 
-def _same(reference: Any, fast: Any) -> bool:
+def same_value(reference: Any, fast: Any) -> bool:
     """Equal values, arrays equal element for element (NaN in the same places)."""
     if dataclasses.is_dataclass(reference) and not isinstance(reference, type):
         return type(reference) is type(fast) and all(
-            _same(getattr(reference, f.name), getattr(fast, f.name))
+            same_value(getattr(reference, f.name), getattr(fast, f.name))
             for f in dataclasses.fields(reference)
         )
     if isinstance(reference, np.ndarray) or isinstance(fast, np.ndarray):
         return np.array_equal(np.asarray(reference), np.asarray(fast), equal_nan=True)
     if isinstance(reference, tuple | list):
-        return len(reference) == len(fast) and all(map(_same, reference, fast))
+        return len(reference) == len(fast) and all(map(same_value, reference, fast))
     return bool(reference == fast)
 
 
-def test_the_certificate_is_the_same_with_either_layer(layer: Callable[[str], None]) -> None:
+def test_the_certificate_is_the_same_with_either_layer(
+    layer: Callable[[str], None], monkeypatch: pytest.MonkeyPatch
+) -> None:
     """The paper's circle with the Table 2 design (a few hundred boxes): every field of the
-    certificate but its timings is the same with the compiled layer and the numpy layer."""
+    certificate but its timings is the same with the compiled layer, with the fused tapes from
+    the first box (core/tape.py) and with the numpy layer."""
     from preloadcli.analysis.certification import certify_design
+    from preloadcli.core.compiled_intervals import FUSED_VARIABLE
     from preloadcli.spec import load_spec
 
     loaded = load_spec(SPECS / "wei-simaan-2010-path.yaml")
     preloads = np.array([0.6048, 0.8102, 0.9913])  # Table 2 [N m]
     home = np.array([0.01, 0.0, 0.0])
     certificates = []
-    for name in ("numpy", "compiled"):
+    for name, fused in (("numpy", "never"), ("compiled", "never"), ("compiled", "always")):
+        monkeypatch.setenv(FUSED_VARIABLE, fused)
         layer(name)
         certificates.append(certify_design(loaded, preloads, home).certificate)
         assert iv.implementation() == name
-    reference, fast = certificates
+    reference, *others = certificates
     assert reference.boxes > 100
-    for field in dataclasses.fields(reference):
-        if field.name not in ("seconds", "enclosure_seconds"):
-            assert _same(getattr(reference, field.name), getattr(fast, field.name)), field.name
+    for fast in others:
+        for field in dataclasses.fields(reference):
+            if field.name not in ("seconds", "enclosure_seconds"):
+                assert same_value(getattr(reference, field.name), getattr(fast, field.name)), (
+                    field.name
+                )
 
 
 def test_the_enclosures_engage_the_compiled_layer_once_they_have_run_long_enough(

@@ -235,45 +235,6 @@ def test_a_model_that_cannot_be_traced_falls_back_with_its_reason(
     assert reason is not None and "TraceError" in reason
 
 
-def test_the_circle_certificate_is_the_same_with_the_fused_layer(
-    layer: Callable[[str], None],
-) -> None:
-    """The paper's circle with the Table 2 design: every field of the certificate but its
-    timings is the numpy layer's."""
-    from preloadcli.analysis.certification import certify_design
-    from preloadcli.spec import load_spec
-
-    loaded = load_spec(SPECS / "wei-simaan-2010-path.yaml")
-    preloads = np.array([0.6048, 0.8102, 0.9913])  # Table 2 [N m]
-    home = np.array([0.01, 0.0, 0.0])
-    certificates = []
-    for name in ("numpy", "compiled"):
-        layer(name)
-        certificates.append(certify_design(loaded, preloads, home).certificate)
-    reference, fused = certificates
-    assert reference.boxes > 100
-    for field in dataclasses.fields(reference):
-        if field.name not in ("seconds", "enclosure_seconds"):
-            assert same_value(getattr(reference, field.name), getattr(fused, field.name)), (
-                field.name
-            )
-
-
-def same_value(reference: Any, other: Any) -> bool:
-    """Equal values, arrays element for element (NaN in the same places), dataclasses field
-    for field."""
-    if dataclasses.is_dataclass(reference) and not isinstance(reference, type):
-        return type(reference) is type(other) and all(
-            same_value(getattr(reference, f.name), getattr(other, f.name))
-            for f in dataclasses.fields(reference)
-        )
-    if isinstance(reference, np.ndarray) or isinstance(other, np.ndarray):
-        return np.array_equal(np.asarray(reference), np.asarray(other), equal_nan=True)
-    if isinstance(reference, tuple | list):
-        return len(reference) == len(other) and all(map(same_value, reference, other))
-    return bool(reference == other)
-
-
 def test_an_unknown_fused_setting_is_refused(monkeypatch: pytest.MonkeyPatch) -> None:
     """``PRELOADCLI_FUSED`` other than auto, always or never: a usage error before a command."""
     from preloadcli.analysis.environment import check_environment
