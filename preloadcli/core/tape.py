@@ -89,6 +89,7 @@ class Recorder:
     constants: list[tuple[float, float]] = field(default_factory=lambda: [(0.0, 0.0)])
     constant_exact: list[bool] = field(default_factory=lambda: [True])
     _known: dict[tuple[str, str, bool], int] = field(default_factory=dict)
+    _done: dict[tuple[int, ...], int] = field(default_factory=dict)
     inputs: list[np.ndarray] = field(default_factory=list)
 
     def slot(self, exact: bool) -> int:
@@ -117,11 +118,14 @@ class Recorder:
         return Symbol(self, ids)
 
     def emit(self, op: int, exact: bool, *operands: int) -> int:
-        """One instruction; returns its result's slot."""
-        out = self.slot(exact)
+        """One instruction; returns its result's slot (an earlier one's for the same operation
+        on the same operands: the kernels are deterministic, so it is the same value)."""
         padded = (list(operands) + [-1, -1, -1])[:4]
-        self.events.append((op, out, *padded))
-        return out
+        key = (op, *padded)
+        if key not in self._done:
+            self._done[key] = out = self.slot(exact)
+            self.events.append((op, out, *padded))
+        return self._done[key]
 
     def operand(self, value: Any) -> Symbol | None:
         """A value as a Symbol: itself, or a constant (None if it is not a real number)."""
