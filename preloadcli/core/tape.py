@@ -567,9 +567,10 @@ def finish(recorder: Recorder, result: Any) -> Tape:
                 steps.append((start, len(rows)))
             start = len(rows)
             uses = [(registers.mapped(ids), exact) for ids, exact in event.inputs]
-            registers.release(position, _uses(event))
+            # results in registers of their own: an input (a view of its register) may be
+            # among the results, written one after the other
             defs = [(registers.mapped_new(ids), exact) for ids, exact in event.results]
-            registers.release(position, _defines(event))  # results never used
+            registers.release(position, _uses(event) + _defines(event))
             steps.append(Deferred(event.function, event.template, uses, event.outputs, defs))
             continue
         op, out, *operands = event
@@ -599,6 +600,10 @@ def finish(recorder: Recorder, result: Any) -> Tape:
 def _gather(registers: np.ndarray, ids: np.ndarray, exact: bool) -> Any:
     """The values of registers ``ids`` (shape ``(1,) + T``) over all boxes: ``(B,) + T``."""
     count = registers.shape[2]
+    if ids.shape == (1,):  # one value per box: views of its register's rows, read-only
+        lo = registers[int(ids[0]), 0]
+        lo.flags.writeable = False
+        return lo if exact else from_ends(lo, registers[int(ids[0]), 1])
     values = registers[ids.reshape(-1)]  # (n, 2, B)
     shape = (count, *ids.shape[1:]) if ids.ndim else (count,)
     lo = np.ascontiguousarray(values[:, 0].T).reshape(shape)
@@ -622,7 +627,10 @@ def _scatter(registers: np.ndarray, ids: np.ndarray, exact: bool, value: Any) ->
     for k, end in enumerate(ends):
         if np.ndim(end) != len(shape):
             raise TraceError("a deferred call's result changed its shape")
-        registers[flat, k] = np.broadcast_to(end, shape).reshape(count, -1).T
+        if ids.shape == (1,):
+            registers[int(ids[0]), k] = end
+        else:
+            registers[flat, k] = np.broadcast_to(end, shape).reshape(count, -1).T
 
 
 def _replay(call: Deferred, registers: np.ndarray) -> None:
