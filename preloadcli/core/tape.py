@@ -147,11 +147,14 @@ class Recorder:
 
 def _elementwise(recorder: Recorder, op: Callable[..., int], *operands: Symbol) -> Symbol:
     """``op`` on each element of the broadcast operands (slots), as a Symbol."""
-    slots = np.broadcast_arrays(*(x.ids for x in operands))
-    out = np.empty(slots[0].shape, dtype=np.int64)
-    for index in np.ndindex(out.shape):
-        out[index] = op(*(int(s[index]) for s in slots))
-    return Symbol(recorder, out)
+    arrays = [x.ids for x in operands]
+    shape = arrays[0].shape
+    if any(a.shape != shape for a in arrays):
+        arrays = np.broadcast_arrays(*arrays)
+        shape = arrays[0].shape
+    columns = [a.ravel().tolist() for a in arrays]
+    out = [op(*slots) for slots in zip(*columns, strict=True)]
+    return Symbol(recorder, np.array(out, dtype=np.int64).reshape(shape))
 
 
 class Symbol(Interval):
