@@ -150,7 +150,7 @@ def _elementwise(recorder: Recorder, op: Callable[..., int], *operands: Symbol) 
     arrays = [x.ids for x in operands]
     shape = arrays[0].shape
     if any(a.shape != shape for a in arrays):
-        arrays = np.broadcast_arrays(*arrays)
+        arrays = list(np.broadcast_arrays(*arrays))
         shape = arrays[0].shape
     columns = [a.ravel().tolist() for a in arrays]
     out = [op(*slots) for slots in zip(*columns, strict=True)]
