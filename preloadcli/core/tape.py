@@ -112,7 +112,8 @@ class Recorder:
 
     def input(self, shape: tuple[int, ...], exact: bool) -> Symbol:
         """A tape input of shape ``(1,) + shape`` (one box)."""
-        ids = np.array([self.slot(exact) for _ in range(int(np.prod(shape, dtype=int)))])
+        count = int(np.prod(shape, dtype=int))
+        ids = np.array([self.slot(exact) for _ in range(count)], dtype=np.int64)
         ids = ids.reshape((1, *shape))
         self.inputs.append(ids)
         return Symbol(self, ids)
@@ -372,8 +373,9 @@ def defer(function: Callable[..., Any], *args: Any, **kwargs: Any) -> Any:
         if exact and leaf.dtype != np.float64:
             raise TraceError(f"a deferred call returned a {leaf.dtype} array")
         shape = np.shape(leaf)
-        ids = np.array([recorder.slot(exact) for _ in range(int(np.prod(shape, dtype=int)))])
-        ids = ids.reshape(shape).astype(np.int64)
+        count = int(np.prod(shape, dtype=int))
+        ids = np.array([recorder.slot(exact) for _ in range(count)], dtype=np.int64)
+        ids = ids.reshape(shape)
         slots.append((ids, exact))
         symbols.append(Symbol(recorder, ids))
     recorder.events.append(Deferred(function, template, inputs, outputs, slots))
