@@ -71,6 +71,32 @@ def captured_generations(spec: Path, count: int = 2) -> tuple[Any, ...]:
     return tuple(captured)
 
 
+@cache
+def design_generations(spec: Path, count: int = 2) -> tuple[Any, ...]:
+    """The first ``count`` generations the certified solve encloses for its design rows (the
+    efforts' affine terms in the assembly angles, ``design=True``)."""
+    from preloadcli.analysis import solve
+    from preloadcli.spec import load_spec
+
+    captured: list[Any] = []
+    original = box_quantities._enclose
+
+    def spy(problem: Any, boxes: Boxes, assembly: Any, design: bool) -> Any:
+        if design and len(captured) < count:
+            copy = dataclasses.replace(
+                boxes, lo=boxes.lo.copy(), hi=boxes.hi.copy(), near=np.array(boxes.near)
+            )
+            captured.append((problem, copy, None if assembly is None else np.array(assembly)))
+        return original(problem, boxes, assembly, design)
+
+    box_quantities._enclose = spy
+    try:
+        solve(load_spec(spec), certify=True)
+    finally:
+        box_quantities._enclose = original
+    return tuple(captured)
+
+
 @pytest.fixture
 def layer(monkeypatch: pytest.MonkeyPatch) -> Iterator[Callable[[str], None]]:
     """Switch the interval layer (the fused tapes from the first box with ``compiled``)."""
@@ -138,6 +164,23 @@ def test_the_fused_form_is_bit_identical_to_the_numpy_layer_on_every_bundled_spe
             assert fused_where == where
             assert_same_form(reference, fused)
             assert reason is None or spec.stem in FALLS_BACK, reason
+
+
+@pytest.mark.parametrize("name", ["3rrr", "five-bar"])
+def test_the_design_rows_are_bit_identical_to_the_numpy_layer(
+    layer: Callable[[str], None], name: str
+) -> None:
+    """The certified solve's design rows (the efforts' affine terms in the assembly angles):
+    the fused form equals the numpy layer's, end for end."""
+    generations = design_generations(SPECS / f"{name}.yaml")
+    assert generations
+    for problem, boxes, assembly in generations:
+        (reference, where), (fused, fused_where), reason = both_forms(
+            layer, problem, boxes, assembly, True
+        )
+        assert reason is None, reason
+        assert fused_where == where
+        assert_same_form(reference, fused)
 
 
 # -- the tape on a function of every operation, and its fallback --------------------------------
