@@ -279,6 +279,8 @@ def _engage_compiled() -> None:
     if setting == "compiled" or _numba_loaded() or _ENGAGE.seconds >= SETTINGS.compile_after:
         before = resident_bytes()
         if intervals.accelerate():
+            if compiled_intervals.fused_setting() != "never":  # the tapes' interpreter with it
+                compiled_intervals.load_tape()
             _ENGAGE.loaded_bytes += max(0, resident_bytes() - before)
 
 
@@ -378,11 +380,23 @@ def _fused_form(
         return None
     traced, traced_layout = tapes[key]
     try:
-        form = fused_centred_form(traced, box, data, compiled_intervals.load_tape())
+        form = fused_centred_form(traced, box, data, _interpreter())
     except TraceError:
         return None
     layout.update(traced_layout)
     return form
+
+
+def _interpreter() -> Any:
+    """The compiled tape interpreter (loaded with the compiled layer, or here where the layer
+    was engaged by ``intervals.use``); what loading it adds to the process's memory (numba's
+    code) counted with the compiled layer's (:func:`library_bytes`), not as a run's."""
+    if compiled_intervals.load_tape.cache_info().currsize:
+        return compiled_intervals.load_tape()
+    before = resident_bytes()
+    interpreter = compiled_intervals.load_tape()
+    _ENGAGE.loaded_bytes += max(0, resident_bytes() - before)
+    return interpreter
 
 
 def fused_key(group: int, design: bool, parameters: int, data: tuple[Any, ...]) -> tuple[Any, ...]:
