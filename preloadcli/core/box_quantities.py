@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from preloadcli.core import compiled_intervals, intervals, jets, numeric
+from preloadcli.core import compiled, compiled_intervals, intervals, jets, numeric
 from preloadcli.core.architecture import ActuatorMaps, Robot
 from preloadcli.core.boxes import Boxes
 from preloadcli.core.certifier_problem import Problem, resident_bytes
@@ -278,10 +278,11 @@ def _engage_compiled() -> None:
         return
     if setting == "compiled" or _numba_loaded() or _ENGAGE.seconds >= SETTINGS.compile_after:
         before = resident_bytes()
-        if intervals.accelerate():
-            if compiled_intervals.fused_setting() != "never":  # the tapes' interpreter with it
-                compiled_intervals.load_tape()
-            _ENGAGE.loaded_bytes += max(0, resident_bytes() - before)
+        with compiled.interrupts_deferred():  # never Ctrl-C inside numba's import
+            if intervals.accelerate():
+                if compiled_intervals.fused_setting() != "never":  # the tapes' interpreter
+                    compiled_intervals.load_tape()
+                _ENGAGE.loaded_bytes += max(0, resident_bytes() - before)
 
 
 def _numba_loaded() -> bool:

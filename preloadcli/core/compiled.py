@@ -23,11 +23,14 @@ it, and works where it is not installed: :func:`available`).
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import importlib.util
 import math
+import signal
+import threading
 import types
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from functools import cache as memoised
 from typing import Any, TypeVar
 
@@ -69,6 +72,32 @@ ATAN_Q = (
 def available() -> bool:
     """Whether numba is installed (the ``[fast]`` extra)."""
     return importlib.util.find_spec("numba") is not None
+
+
+@contextlib.contextmanager
+def interrupts_deferred() -> Iterator[None]:
+    """Ctrl-C (SIGINT) held back until the block ends, then raised as KeyboardInterrupt.
+
+    For loading numba and its cached code: an interrupt inside ``import numba`` or a cache load
+    leaves a half-imported module behind, which fails later as an internal error where the
+    user asked to stop (exit 130, the partial report). Outside the main thread, or where the
+    program installed its own SIGINT handler, the block runs as it is.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.getsignal(signal.SIGINT)
+    if previous is not signal.default_int_handler:
+        yield
+        return
+    caught: list[int] = []
+    signal.signal(signal.SIGINT, lambda number, _frame: caught.append(number))
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    if caught:
+        raise KeyboardInterrupt
 
 
 def arctan2(y: float, x: float) -> float:
