@@ -13,6 +13,7 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -32,16 +33,19 @@ from preloadcli.analysis.springs import certified_limits, is_real
 from preloadcli.core import numeric
 from preloadcli.core.architecture import Robot, planar_poses
 from preloadcli.core.architectures import ARCHITECTURES
-from preloadcli.core.certifier import Certificate, Counterexample, UndecidedBox, certify
 from preloadcli.core.certifier_problem import Budget, Problem, Progress, Tolerances
 from preloadcli.core.dual import variables
 from preloadcli.core.effort import aligned_legs, angle_changes, effort_terms, model_at
 from preloadcli.core.kernel import check_kernel
 from preloadcli.core.robot import FloatArray, kinematics, wrap_angle
 from preloadcli.core.statics import wrench_rows
-from preloadcli.solvers.certified import CertifiedDesign, certified_design
 from preloadcli.spec import LoadedSpec, Spec
 from preloadcli.vocabulary import CertificateStatus, TaskKind
+
+if TYPE_CHECKING:  # the certifier and the certified design: imported by the functions that run
+    # them, so that a check that certifies nothing does not import them
+    from preloadcli.core.certifier import Certificate, Counterexample, UndecidedBox
+    from preloadcli.solvers.certified import CertifiedDesign
 
 __all__ = [
     "CertificationResult",
@@ -413,6 +417,8 @@ def certify_design(
     setup = certification_problem(loaded, home_pose, preloads=preloads, torque_range=torque_range)
     problem = setup.problem
     assembly = np.asarray(preloads, dtype=np.float64) / problem.stiffness
+    from preloadcli.core.certifier import certify
+
     result = certify(
         problem,
         assembly,
@@ -753,6 +759,8 @@ def design_certified(
     from the sampled optimum ``start`` [N m], minimising ``objective``
     (:func:`~preloadcli.solvers.certified.certified_design`).
     """
+    from preloadcli.solvers.certified import certified_design
+
     setup = certification_problem(loaded, home_pose, preloads=start)
     return certified_design(
         setup.problem,

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -24,12 +25,14 @@ from preloadcli.core.preload import KKTRequirement, PaperPreload
 from preloadcli.core.robot import (
     FloatArray,
 )
-from preloadcli.solvers.certified import CertifiedDesign
 from preloadcli.solvers.robust import (
     energy,
 )
 from preloadcli.spec import Spec
 from preloadcli.vocabulary import TaskKind
+
+if TYPE_CHECKING:
+    from preloadcli.solvers.certified import CertifiedDesign
 
 
 @dataclass(frozen=True)
