@@ -5,11 +5,11 @@ Run:  python benchmarks/robust_solve.py [--poses 100000] [--repeat 3]
 
 Prints, measured side by side in one run (best of ``--repeat``):
 
-- ``solve`` with method robust (task poses, constraint sample, solver, the fast check of the
-  design at every pose, the paper-method comparison from the boundary) and ``check`` of the same
-  spec with a fixed design (task poses, the fast check kernel), and their ratio (target: at most
-  2.5 at 1e6 poses);
-- ``solve`` with method paper on the same spec.
+- the sampled ``solve`` (``certify=False``, as benchmarks/run.py's row) with method robust (task
+  poses, constraint sample, solver, the fast check of the design at every pose, the
+  paper-method comparison from the boundary) and ``check`` of the same spec with a fixed design
+  (task poses, the fast check kernel), and their ratio (target: at most 2.5 at 1e6 poses);
+- the sampled ``solve`` with method paper on the same spec.
 """
 
 from __future__ import annotations
@@ -54,18 +54,18 @@ def main() -> None:
     args = parser.parse_args()
     loaded = spec_from_dict(workspace_spec(args.poses))
     design = DesignPreloads(TABLE_2, np.array([0.01, 0.0, 0.0]), "Table 2")
-    solve(spec_from_dict(workspace_spec(1000)))  # warm-up: imports, caches
+    solve(spec_from_dict(workspace_spec(1000)), certify=False)  # warm-up: imports, caches
     times = {"robust": math.inf, "check": math.inf, "paper": math.inf}
     for _ in range(args.repeat):  # interleaved, so that both see the same machine
         start = time.perf_counter()
-        robust = solve(loaded)
+        robust = solve(loaded, certify=False)
         times["robust"] = min(times["robust"], time.perf_counter() - start)
         start = time.perf_counter()
         checked = check(loaded, design)
         times["check"] = min(times["check"], time.perf_counter() - start)
     for _ in range(args.repeat):
         start = time.perf_counter()
-        paper = solve(loaded, method="paper")
+        paper = solve(loaded, method="paper", certify=False)
         times["paper"] = min(times["paper"], time.perf_counter() - start)
     n = robust.evaluation.poses.shape[0]
     assert robust.robust is not None

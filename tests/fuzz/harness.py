@@ -274,5 +274,8 @@ def mutated_specs(draw: st.DrawFn, names: list[str] | None = None) -> dict[str, 
 
 
 def dump(document: Any) -> str:
-    """YAML text (NaN and infinities as .nan / .inf)."""
-    return yaml.safe_dump(document, sort_keys=False, allow_unicode=True)
+    """YAML text (NaN and infinities as .nan / .inf), emitted by libyaml where PyYAML has it
+    (the same representer as ``yaml.safe_dump``; the pure-Python emitter took a seventh of the
+    fuzz tests' time on the large documents)."""
+    dumper = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
+    return yaml.dump(document, Dumper=dumper, sort_keys=False, allow_unicode=True)
