@@ -6,11 +6,12 @@ The stages replay :func:`preloadcli.cli.design.solve` step by step, the same cal
 order, each import of a library or a layer timed where the command first meets it: the
 libraries (numpy, pydantic and its first use, typer, yaml), the command line
 (``preloadcli.cli``), the spec's models, loading the spec (the spec models' schemas are built at
-their first use), the report models (and the check of the outputs), the analysis's modules (and
-the conversion of its results to reports), the solve, the certifier (the certification of the
-solved design, ``certify_design`` clocked) and the report (converted, rendered and written; a
-text report as on a pipe). Only ``os``, ``sys`` and ``time`` are imported before the first
-stage.
+their first use), the report models (and the check of the outputs), the analysis's modules
+(those of the solve and its certification: ``preloadcli.analysis`` imports its names on first
+use; and the conversion of its results to reports), the solve, the certifier (the certification
+of the solved design, ``certify_design`` clocked) and the report (converted, rendered and
+written; a text report as on a pipe). Only ``os``, ``sys`` and ``time`` are imported before the
+first stage.
 """
 
 from __future__ import annotations
@@ -82,12 +83,10 @@ def stages(spec: str, output: str | None) -> dict[str, tuple[float, float]]:
     render.prepare(path, loaded, [("--output", target)], None, (target, None))
     done("report models")
     from preloadcli import analysis
-    from preloadcli.analysis import certification  # noqa: F401
+    from preloadcli.analysis import certification, design  # noqa: F401  (the solve's modules)
     from preloadcli.reports import convert
 
     done("analysis modules")
-    from preloadcli.analysis import design
-
     certify_design, certifying = design.certify_design, [0.0, 0.0]
 
     def timed(*args: object, **options: object) -> object:  # the certification, clocked

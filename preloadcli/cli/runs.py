@@ -42,7 +42,7 @@ from preloadcli.cli.options import (
 )
 from preloadcli.commands import INTERRUPTED
 from preloadcli.errors import UsageError
-from preloadcli.runs.executors import DEFAULT_RETRIES, DEFAULT_TIMEOUT
+from preloadcli.runs import DEFAULT_RETRIES, DEFAULT_TIMEOUT
 from preloadcli.vocabulary import BatchMode, PlotFormat, TableFormat
 
 if TYPE_CHECKING:

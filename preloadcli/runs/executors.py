@@ -47,6 +47,7 @@ from types import FrameType
 from typing import Any, Literal, TypeVar
 
 from preloadcli.errors import OptionError
+from preloadcli.runs import DEFAULT_RETRIES, DEFAULT_TIMEOUT
 
 __all__ = [
     "DEFAULT_RETRIES",
@@ -59,10 +60,6 @@ __all__ = [
     "run_tasks",
 ]
 
-#: Default time limit of one task [s]: generous, a certified workspace can take minutes.
-DEFAULT_TIMEOUT = 3600.0
-#: Default retries of a task that raised or whose worker died.
-DEFAULT_RETRIES = 2
 #: How to install the optional Dask executor; said by every error about it.
 DASK_INSTALL_HINT = "pip install 'preloadcli[dask]'"
 #: Seconds to wait for a worker to stop before it is killed.
