@@ -270,3 +270,24 @@ def test_the_architecture_page_draws_the_imports_between_the_layers() -> None:
         )
 
     assert [layer for layer in below if reaches(layer, layer)] == []
+
+
+@pytest.mark.parametrize(
+    ("package", "names"),
+    [("preloadcli", "__all__"), ("preloadcli.analysis", "__all__"),
+     ("preloadcli.analysis.certification", "_CERTIFIER_NAMES")],
+)  # fmt: skip
+def test_every_name_imported_on_first_use_is_there(package: str, names: str) -> None:
+    """The modules that import their names when first asked for (a module ``__getattr__``, so
+    that a command imports only what it runs) offer every name they list, each from the module
+    their table names."""
+    import importlib
+
+    module = importlib.import_module(package)
+    listed = list(getattr(module, names))
+    lazy = getattr(module, "_LAZY", getattr(module, "_CERTIFIER_NAMES", {}))
+    assert set(lazy) <= set(listed), "a name imported on first use that the module does not list"
+    for name in listed:
+        value = getattr(module, name)
+        if name in lazy:
+            assert value is getattr(importlib.import_module(lazy[name]), name), name

@@ -135,6 +135,7 @@ _LAZY = {
     "RobustDetails": "preloadcli.analysis.solve_results",
     "SolveResult": "preloadcli.analysis.solve_results",
     "DesignVerdict": "preloadcli.analysis.verdict",
+    "judge": "preloadcli.analysis.verdict",
     "BoundaryComparison": "preloadcli.analysis.verification",
     "CheckResult": "preloadcli.analysis.verification",
     "DesignPreloads": "preloadcli.analysis.verification",

@@ -43,9 +43,31 @@ from preloadcli.spec import LoadedSpec, Spec
 from preloadcli.vocabulary import CertificateStatus, TaskKind
 
 if TYPE_CHECKING:  # the certifier and the certified design: imported by the functions that run
-    # them, so that a check that certifies nothing does not import them
+    # them (and by __getattr__), so that a check that certifies nothing does not import them
     from preloadcli.core.certifier import Certificate, Counterexample, UndecidedBox
     from preloadcli.solvers.certified import CertifiedDesign
+
+#: The certifier's names this module offers, by the module that defines them.
+_CERTIFIER_NAMES = {
+    "Certificate": "preloadcli.core.certifier",
+    "Counterexample": "preloadcli.core.certifier",
+    "UndecidedBox": "preloadcli.core.certifier",
+    "certify": "preloadcli.core.certifier",
+    "CertifiedDesign": "preloadcli.solvers.certified",
+    "certified_design": "preloadcli.solvers.certified",
+}
+
+
+def __getattr__(name: str) -> object:
+    """The certifier's types and functions (as the layers above read them), imported when
+    first asked for."""
+    if name not in _CERTIFIER_NAMES:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    import importlib
+
+    value = getattr(importlib.import_module(_CERTIFIER_NAMES[name]), name)
+    globals()[name] = value
+    return value
 
 __all__ = [
     "CertificationResult",
