@@ -69,6 +69,7 @@ def __getattr__(name: str) -> object:
     globals()[name] = value
     return value
 
+
 __all__ = [
     "CertificationResult",
     "CounterexampleCause",
