@@ -12,6 +12,7 @@ import numpy.typing as npt
 
 from preloadcli.vocabulary import TaskKind
 
+from ..core.grid_poses import GridPoses
 from ..errors import SpecError
 from ..spec.models import (
     Disk,
@@ -111,43 +112,44 @@ Mask = npt.NDArray[np.bool_]
 _GRID_BLOCK = 1 << 18
 
 
-def _grid_rows(
+def _tested_runs(
     rows: IntArray,
     first: IntArray,
     last: IntArray,
-    points: Callable[[IntArray, IntArray], tuple[FloatArray, FloatArray, Mask]],
-    orientations: int,
-    extra: int = 0,
-) -> tuple[FloatArray, int]:
-    """The grid points of a region, row by row, without the bounding box's mesh.
+    inside: Callable[[IntArray, IntArray], Mask],
+) -> tuple[IntArray, IntArray, IntArray]:
+    """The runs of a region's grid points (:class:`~preloadcli.core.grid_poses.GridPoses`),
+    without the bounding box's mesh or the points themselves.
 
     ``rows[r]``, ``first[r]``, ``last[r]``: spans of columns (inclusive, sorted by row then
-    column, disjoint) that hold every grid point of the region; ``points(columns, rows)`` gives
-    their positions and which are inside (the exact test). Returns the poses array, room for
-    ``orientations`` copies of the positions (orientation-major) and ``extra`` rows after
-    them, and the number of positions (the first ``m`` rows hold them). Candidates are tested
-    in blocks of ``_GRID_BLOCK``.
+    column, disjoint) that hold every grid point of the region; ``inside(columns, rows)``
+    decides which are in it (the exact test). Candidates are tested in blocks of
+    ``_GRID_BLOCK``; each block's points in it become runs of consecutive columns.
     """
     lengths = np.maximum(last - first + 1, 0)
-    total = int(lengths.sum())
-    poses = np.empty((total * orientations + extra, 3))
     ends = np.cumsum(lengths)
-    m = 0
+    found: list[tuple[IntArray, IntArray, IntArray]] = []
     span = 0
     while span < rows.size:
         stop = int(np.searchsorted(ends, ends[span] - lengths[span] + _GRID_BLOCK, "right"))
         stop = max(stop, span + 1)
         size = lengths[span:stop]
-        count = int(size.sum())
         starts = np.cumsum(size) - size  # each span's first candidate in the block
-        column = np.arange(count) - np.repeat(starts - first[span:stop], size)
-        x, y, inside = points(column, np.repeat(rows[span:stop], size))
-        kept = int(np.count_nonzero(inside))
-        poses[m : m + kept, 0] = x[inside]
-        poses[m : m + kept, 1] = y[inside]
-        m += kept
+        column = np.arange(int(size.sum())) - np.repeat(starts - first[span:stop], size)
+        row = np.repeat(rows[span:stop], size)
+        kept = np.flatnonzero(inside(column, row))
+        column, row = column[kept], row[kept]
+        fresh = np.ones(kept.size, dtype=bool)  # a run starts at a new row or after a gap
+        fresh[1:] = (row[1:] != row[:-1]) | (column[1:] != column[:-1] + 1)
+        begin = np.flatnonzero(fresh)
+        close = np.append(begin[1:], kept.size) - 1
+        found.append((row[begin], column[begin], column[close]))
         span = stop
-    return poses[: m * orientations + extra], m
+    if not found:
+        empty = np.empty(0, dtype=np.int64)
+        return empty, empty, empty
+    run_rows, run_first, run_last = (np.concatenate(part) for part in zip(*found, strict=True))
+    return run_rows, run_first, run_last
 
 
 def _polygon_row_spans(
@@ -218,15 +220,18 @@ class _GridBudget:
 
 @dataclass(frozen=True, eq=False)
 class _RegionGrid:
-    """A region's grid positions before the orientations: ``poses`` ``(positions * k, 3)``
-    with the first ``positions`` rows' ``[x, y]`` filled, and the region in words."""
+    """A region's grid positions as runs of columns per row (sorted, disjoint; the fields of
+    :class:`~preloadcli.core.grid_poses.GridPoses`), the position of column 0 of row 0 and the
+    region in words."""
 
-    poses: FloatArray
-    positions: int
+    rows: IntArray
+    first: IntArray
+    last: IntArray
+    origin: tuple[float, float]
     what: str
 
 
-def _disk_grid(region: Disk, h: float, k: int, budget: _GridBudget, extra: int = 0) -> _RegionGrid:
+def _disk_grid(region: Disk, h: float, k: int, budget: _GridBudget) -> _RegionGrid:
     """A disk's grid (its centre a grid point), row by row; the budget checked first from the
     disk's area."""
     cx, cy = region.center
@@ -239,14 +244,69 @@ def _disk_grid(region: Disk, h: float, k: int, budget: _GridBudget, extra: int =
     # per row, the columns |i| <= the disk's half-width / h, and one more each side
     half = np.sqrt(np.maximum(limit * limit - dy * dy, 0.0)) / h
     width = np.minimum(np.floor(half).astype(np.int64) + 1, n)
+    runs = _disk_runs(rows, width, h, limit)
+    what = f"disk of radius {region.radius:g} m about ({cx:g}, {cy:g}) m"
+    return _RegionGrid(*runs, (cx, cy), what)
 
-    def disk_points(column: IntArray, row: IntArray) -> tuple[FloatArray, FloatArray, Mask]:
+
+def _disk_runs(
+    rows: IntArray, width: IntArray, h: float, limit: float
+) -> tuple[IntArray, IntArray, IntArray]:
+    """The runs of the columns ``|i| <= width`` of each row whose offsets ``(i h, row h)``
+    are :func:`_within` ``limit``, without testing them one by one.
+
+    ``ox * ox + oy * oy`` grows with ``|i|`` (each rounding is monotonic), so that the columns
+    it puts below :func:`_within`'s lower bound are ``|i| <= a`` and those within its band
+    ``a < |i| <= b``, ``a`` and ``b`` found by bisection; only the band's (a column or none per
+    row) are decided by ``hypot``, as :func:`_within` decides them. Where the squares cannot
+    decide (``limit`` beyond ``1e+-145``) every column is tested (:func:`_tested_runs`).
+    """
+
+    def inside(column: IntArray, row: IntArray) -> Mask:
         ox = np.multiply(column, h, dtype=np.float64)  # as np.arange(-n, n + 1) * h
-        oy = np.multiply(row, h, dtype=np.float64)
-        return cx + ox, cy + oy, _within(ox, oy, limit)
+        return _within(ox, np.multiply(row, h, dtype=np.float64), limit)
 
-    poses, m = _grid_rows(rows, -width, width, disk_points, k, extra)
-    return _RegionGrid(poses, m, f"disk of radius {region.radius:g} m about ({cx:g}, {cy:g}) m")
+    if not 1e-145 < limit < 1e145:
+        return _tested_runs(rows, -width, width, inside)
+    oy = np.multiply(rows, h, dtype=np.float64)
+
+    def square(column: IntArray) -> FloatArray:
+        ox = np.multiply(column, h, dtype=np.float64)
+        return ox * ox + oy * oy  # as _within
+
+    core = _last_column(square, width, (limit * (1.0 - 1e-9)) ** 2)
+    band = _last_column(square, width, (limit * (1.0 + 1e-9)) ** 2)
+    # the band's columns a + 1 to b (right) and -b to -max(a + 1, 1) (left): tested
+    right = np.arange(int((band - core).sum())) + np.repeat(
+        core + 1 - (np.cumsum(band - core) - (band - core)), band - core
+    )
+    row_of = np.repeat(rows, band - core)
+    columns = np.concatenate([right, -right[right > 0]])
+    band_rows = np.concatenate([row_of, row_of[right > 0]])
+    kept = inside(columns, band_rows)
+    has_core = core >= 0
+    run_rows = np.concatenate([rows[has_core], band_rows[kept]])
+    run_first = np.concatenate([-core[has_core], columns[kept]])
+    run_last = np.concatenate([core[has_core], columns[kept]])
+    order = np.lexsort((run_first, run_rows))
+    return run_rows[order], run_first[order], run_last[order]
+
+
+def _last_column(
+    value: Callable[[IntArray], FloatArray], width: IntArray, bound: float
+) -> IntArray:
+    """Per row, the largest column ``0 <= i <= width`` with ``value(i) <= bound`` (-1 for
+    none), by bisection: ``value`` (per row, of a column per row) grows with ``i``."""
+    low = np.full(width.shape, -1, dtype=np.int64)  # value(low) <= bound (or low = -1)
+    high = width + 1  # value(high) > bound (or high = width + 1)
+    while True:
+        open_ = high - low > 1
+        if not open_.any():
+            return low
+        middle = (low + high) // 2
+        below = value(middle) <= bound
+        low = np.where(open_ & below, middle, low)
+        high = np.where(open_ & ~below, middle, high)
 
 
 def _within(ox: FloatArray, oy: FloatArray, limit: float) -> Mask:
@@ -263,9 +323,7 @@ def _within(ox: FloatArray, oy: FloatArray, limit: float) -> Mask:
     return inside
 
 
-def _rectangle_grid(
-    region: Rectangle, h: float, k: int, budget: _GridBudget, extra: int = 0
-) -> _RegionGrid:
+def _rectangle_grid(region: Rectangle, h: float, k: int, budget: _GridBudget) -> _RegionGrid:
     """A rectangle's grid from its lower-left corner, row by row (as ``np.meshgrid``)."""
     (x0, y0), (x1, y1) = region.min, region.max
     estimate = _grid_estimate(x1 - x0, y1 - y0, h) * k
@@ -273,16 +331,12 @@ def _rectangle_grid(
         budget.check(estimate, True)
     nx, ny = _grid_count(x1 - x0, h), _grid_count(y1 - y0, h)
     budget.check(nx * ny * k)
-    m = nx * ny
-    poses = np.empty((m * k + extra, 3))
-    poses[:m, 0] = np.tile(x0 + np.arange(nx) * h, ny)  # row by row, as np.meshgrid
-    poses[:m, 1] = np.repeat(y0 + np.arange(ny) * h, nx)
-    return _RegionGrid(poses, m, f"rectangle [{x0:g}, {x1:g}] x [{y0:g}, {y1:g}] m")
+    rows = np.arange(ny)  # every row whole: x0 + arange(nx) * h, y0 + arange(ny) * h
+    what = f"rectangle [{x0:g}, {x1:g}] x [{y0:g}, {y1:g}] m"
+    return _RegionGrid(rows, np.zeros(ny, dtype=np.int64), np.full(ny, nx - 1), (x0, y0), what)
 
 
-def _polygon_grid(
-    region: Polygon, h: float, k: int, budget: _GridBudget, extra: int = 0
-) -> _RegionGrid:
+def _polygon_grid(region: Polygon, h: float, k: int, budget: _GridBudget) -> _RegionGrid:
     """A polygon's grid from its bounding box's lower-left corner: each row's spans that can
     hold points of it tested (:func:`_polygon_row_spans`); the budget checked first from its
     area and its bounding box."""
@@ -297,23 +351,23 @@ def _polygon_grid(
     nx, ny = _grid_count(x1 - x0, h), _grid_count(y1 - y0, h)
     rows, first, last = _polygon_row_spans(vertices, x0, y0, h, nx, ny)
 
-    def polygon_points(column: IntArray, row: IntArray) -> tuple[FloatArray, FloatArray, Mask]:
+    def inside(column: IntArray, row: IntArray) -> Mask:
         x, y = x0 + column * h, y0 + row * h  # as np.meshgrid(x0 + arange(nx) * h, ...)
-        return x, y, points_in_polygon(np.column_stack((x, y)), vertices)
+        return points_in_polygon(np.column_stack((x, y)), vertices)
 
-    poses, m = _grid_rows(rows, first, last, polygon_points, k, extra)
-    return _RegionGrid(poses, m, f"polygon of {vertices.shape[0]} vertices, area {area:g} m^2")
+    runs = _tested_runs(rows, first, last, inside)
+    what = f"polygon of {vertices.shape[0]} vertices, area {area:g} m^2"
+    return _RegionGrid(*runs, (float(x0), float(y0)), what)
 
 
-def _region_grid(region: Region, h: float, k: int, budget: _GridBudget, extra: int) -> _RegionGrid:
-    """The grid of a disk, rectangle or polygon (room for ``k`` orientations and ``extra``
-    poses after them)."""
+def _region_grid(region: Region, h: float, k: int, budget: _GridBudget) -> _RegionGrid:
+    """The grid of a disk, rectangle or polygon (``k`` orientations: for the budget)."""
     if isinstance(region, Disk):
-        return _disk_grid(region, h, k, budget, extra)
+        return _disk_grid(region, h, k, budget)
     if isinstance(region, Rectangle):
-        return _rectangle_grid(region, h, k, budget, extra)
+        return _rectangle_grid(region, h, k, budget)
     if isinstance(region, Polygon):
-        return _polygon_grid(region, h, k, budget, extra)
+        return _polygon_grid(region, h, k, budget)
     raise TypeError(f"region must be a Disk, Rectangle or Polygon, got {type(region)}")
 
 
@@ -363,6 +417,32 @@ def workspace_grid(
         If the poses would exceed ``max_poses`` (checked before the grid is built, from the
         region's area, then exactly).
     """
+    stream = workspace_stream(
+        region,
+        resolution,
+        orientations,
+        max_poses,
+        label=label,
+        budget_source=budget_source,
+        coarsen=coarsen,
+        tail=tail,
+    )
+    return stream.materialised()
+
+
+def workspace_stream(
+    region: Region,
+    resolution: float,
+    orientations: npt.ArrayLike,
+    max_poses: int | None = None,
+    *,
+    label: str = "task",
+    budget_source: str = "analysis.max_poses",
+    coarsen: str = _COARSEN,
+    tail: npt.ArrayLike | None = None,
+) -> WorkspaceStream:
+    """:func:`workspace_grid`'s poses not yet made: the region's grid as runs of columns, of
+    which any range of poses is made on demand (same parameters, same checks of the budget)."""
     if not resolution > 0:
         raise ValueError(f"resolution must be > 0, got {resolution!r}")
     thetas = np.atleast_1d(np.asarray(orientations, dtype=np.float64))
@@ -371,32 +451,72 @@ def workspace_grid(
     k = thetas.size
     h = resolution
     budget = _GridBudget(max_poses, coarsen, label, budget_source)
-    after = None if tail is None else np.asarray(tail, dtype=np.float64).reshape(-1, 3)
-    grid = _region_grid(region, h, k, budget, 0 if after is None else after.shape[0])
-    whole, m, what = grid.poses, grid.positions, grid.what
+    after = np.empty((0, 3)) if tail is None else np.asarray(tail, dtype=np.float64)
+    grid = _region_grid(region, h, k, budget)
+    poses = GridPoses(
+        grid.rows, grid.first, grid.last, grid.origin, h, thetas, after.reshape(-1, 3)
+    )
+    m = poses.positions
     budget.check(m * k)
-    poses = whole[: m * k]
-    if after is not None:
-        whole[m * k :] = after
-    for index in range(1, k):  # orientation-major: the positions again at each orientation
-        poses[index * m : (index + 1) * m, :2] = poses[:m, :2]
-    for index, theta in enumerate(thetas):
-        poses[index * m : (index + 1) * m, 2] = theta
-    xy = poses[:m, :2]  # a view: the positions are stored once
     span = (
         f"orientation {thetas[0]:g} rad"
         if k == 1
         else f"{k} orientations from {thetas[0]:g} to {thetas[-1]:g} rad"
     )
-    return TaskPoses(
-        poses=poses,
-        kind=TaskKind.workspace,
-        closed=False,
-        description=f"{what}, grid of {m} positions at {h:g} m spacing, {span}",
-        grid_xy=xy,
-        orientations=thetas,
-        with_tail=None if after is None else whole,
-    )
+    description = f"{grid.what}, grid of {m} positions at {h:g} m spacing, {span}"
+    return WorkspaceStream(poses, description, tail is not None)
+
+
+@dataclass(frozen=True, eq=False)
+class WorkspaceStream:
+    """A workspace's grid poses, and a tail after them, made on demand (the check kernel's
+    chunks, a reported pose) rather than held: what :func:`workspace_grid`'s
+    :class:`TaskPoses` holds (:meth:`materialised`), bit for bit.
+
+    Attributes
+    ----------
+    poses : GridPoses
+        The grid's poses (orientation-major), then the tail's.
+    description : str
+        One line for reports.
+    has_tail : bool
+        Whether a tail was given (the materialised task's ``with_tail``).
+    """
+
+    poses: GridPoses
+    description: str
+    has_tail: bool = False
+    kind: TaskKind = TaskKind.workspace
+    closed: bool = False
+    times: None = None
+
+    def __len__(self) -> int:
+        return self.poses.grid_size
+
+    @property
+    def orientations(self) -> FloatArray:
+        """The orientations [rad]."""
+        return self.poses.orientations
+
+    @property
+    def grid_xy(self) -> FloatArray:
+        """The grid positions ``(M, 2)`` [m], made now (``16 M`` bytes)."""
+        x, y = self.poses.xy(0, self.poses.positions)
+        return np.column_stack((x, y))
+
+    def materialised(self) -> TaskPoses:
+        """The task as :func:`workspace_grid` returns it: every pose in one array."""
+        whole = self.poses.chunk(0, len(self.poses))
+        m, size = self.poses.positions, self.poses.grid_size
+        return TaskPoses(
+            poses=whole[:size],
+            kind=TaskKind.workspace,
+            closed=False,
+            description=self.description,
+            grid_xy=whole[:m, :2],  # a view: the positions are stored once
+            orientations=self.poses.orientations,
+            with_tail=whole if self.has_tail else None,
+        )
 
 
 def workspace_boundary(region: Region, samples: int, orientation: float) -> TaskPoses:
