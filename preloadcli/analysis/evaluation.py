@@ -34,6 +34,7 @@ from preloadcli.analysis.springs import (
     is_real,
     spring_torques_at,
 )
+from preloadcli.core.grid_poses import GridPoses, PoseSource
 from preloadcli.core.kernel import check_kernel
 from preloadcli.core.reductions import KernelResult, fold_least
 from preloadcli.core.robot import FloatArray, kinematics
@@ -153,8 +154,9 @@ class Evaluation:
 
     Attributes
     ----------
-    poses : ndarray, shape (N, 3)
-        The evaluated poses.
+    poses : ndarray, shape (N, 3), or GridPoses
+        The evaluated poses (a workspace's grid made on demand where
+        :func:`evaluate_design_fast` streamed it: indexing it makes the poses asked for).
     forces : ndarray, shape (N, 3) or None
         Worst-case actuator force at each pose over the admissible wrench set [N]; None where
         the evaluation kept only its reductions (:func:`evaluate_design_fast` with
@@ -191,7 +193,7 @@ class Evaluation:
         with ``per_pose=False``.
     """
 
-    poses: FloatArray
+    poses: PoseSource
     forces: FloatArray | None
     min_actuator_force: FloatArray
     worst_index: np.ndarray
@@ -371,7 +373,7 @@ def _threshold(epsilon: float) -> float:
 
 def _summarise(
     *,
-    poses: FloatArray,
+    poses: PoseSource,
     forces: FloatArray | None,
     case_forces: list[FloatArray] | FloatArray | None,
     unit_scale: float | None,
@@ -448,7 +450,7 @@ def _summarise(
 
 def evaluate_design_fast(
     spec: Spec,
-    poses: FloatArray,
+    poses: PoseSource,
     home_pose: FloatArray,
     psi_home: FloatArray,
     preloads: FloatArray,
@@ -471,9 +473,12 @@ def evaluate_design_fast(
     poses and keeps the signs of ``det J`` (one byte per pose), so that ``forces``, the cases'
     ``forces`` and ``det`` are None (a spec with mass keeps them: its motion needs them).
     ``split``: a workspace's grid size, whose boundary's least forces (the poses from
-    ``split`` on) the result keeps as ``split_min_force``.
+    ``split`` on) the result keeps as ``split_min_force``. ``poses`` may be a workspace's
+    :class:`~preloadcli.core.grid_poses.GridPoses`, which the kernel makes chunk by chunk
+    (the result's ``poses``; a spec with mass makes them all, for its motion).
     """
-    poses = np.asarray(poses, dtype=np.float64)
+    if not isinstance(poses, GridPoses) or has_motion(spec):
+        poses = np.asarray(poses, dtype=np.float64)
     stiffness = np.asarray(spec.springs.stiffness, dtype=np.float64)
     preloads = np.asarray(preloads, dtype=np.float64)
     wrench_set = wrench_set_of(spec)
@@ -498,10 +503,11 @@ def evaluate_design_fast(
     )
     _raise_first_invalid(spec, poses, out, label)
     if has_motion(spec):  # the motion's loads need every pose's Jacobians: the reference pair
+        array = np.asarray(poses)  # (made above)
         model = build_model(
-            spec, poses, psi_home, ordered=ordered, label=label, springs_needed=False
+            spec, array, psi_home, ordered=ordered, label=label, springs_needed=False
         )
-        motion = motion_efforts(spec, robot, poses, wrench_rows(model.j, model.j_inv), times=times)
+        motion = motion_efforts(spec, robot, array, wrench_rows(model.j, model.j_inv), times=times)
         return evaluate_design(
             model,
             stiffness,
@@ -516,7 +522,7 @@ def evaluate_design_fast(
 
 
 def _kernel_evaluation(
-    spec: Spec, poses: FloatArray, psi_home: FloatArray, out: KernelResult, split: int | None
+    spec: Spec, poses: PoseSource, psi_home: FloatArray, out: KernelResult, split: int | None
 ) -> Evaluation:
     """The evaluation of :func:`evaluate_design_fast` from the kernel's result (a design
     without mass)."""
@@ -554,7 +560,7 @@ def _whole_least(least_force: FloatArray, least_index: np.ndarray) -> tuple[Floa
     return fold_least(least_force[0], least_index[0], least_force[1], least_index[1])
 
 
-def _raise_first_invalid(spec: Spec, poses: FloatArray, out: KernelResult, label: str) -> None:
+def _raise_first_invalid(spec: Spec, poses: PoseSource, out: KernelResult, label: str) -> None:
     """The check kernel's first invalid pose reported as :func:`build_model` reports it: out of
     reach, then out of stroke, then ``J`` singular (the first of each the kernel found).
 
@@ -662,13 +668,10 @@ def check_limits(
         springs = check_springs(spec, preloads, low, high)
         if springs is not None and not springs.ok:  # name the poses that decide it
             torques = evaluation.spring_torques
+            poses = np.asarray(evaluation.poses)  # (a streamed grid made: a failing part)
             if torques is None and home_pose is not None:
-                torques = spring_torques_at(
-                    spec, evaluation.poses, home_pose, preloads, ordered=ordered
-                )
-            springs = check_springs(
-                spec, preloads, low, high, poses=evaluation.poses, torques=torques
-            )
+                torques = spring_torques_at(spec, poses, home_pose, preloads, ordered=ordered)
+            springs = check_springs(spec, preloads, low, high, poses=poses, torques=torques)
     return LimitsCheck(
         margin=limits.margin,
         min_margin=min_margin,

@@ -96,7 +96,7 @@ def path_forces(result: CheckResult) -> PathForces:
         )
     cases = evaluation.cases
     return PathForces(
-        poses=poses,
+        poses=np.asarray(poses),
         forces=evaluation.kept_forces,
         case_wrenches=np.array([case.wrench for case in cases]).reshape(-1, poses.shape[1]),
         case_forces=np.array([case.kept_forces for case in cases]).reshape(-1, *poses.shape),

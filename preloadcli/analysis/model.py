@@ -14,6 +14,7 @@ import numpy as np
 from preloadcli import tasks
 from preloadcli.core.architecture import Robot
 from preloadcli.core.architectures import ARCHITECTURES
+from preloadcli.core.grid_poses import PoseSource
 from preloadcli.core.integration import integrate_spring_angles
 from preloadcli.core.jacobians import spring_joint_jacobian
 from preloadcli.core.linalg import frobenius_condition, inverse
@@ -69,6 +70,15 @@ def task_poses_of(loaded: LoadedSpec, command: str, with_boundary: bool = False)
     """The spec's task poses within the command's pose budget (and, for check and solve, within
     ``analysis.max_poses / len(wrench.cases)``); ``with_boundary``: a workspace's boundary
     after its grid in one array (``with_tail``, :func:`preloadcli.tasks.task_poses`)."""
+    task = task_stream_of(loaded, command, with_boundary)
+    return task.materialised() if isinstance(task, tasks.WorkspaceStream) else task
+
+
+def task_stream_of(
+    loaded: LoadedSpec, command: str, with_boundary: bool = False
+) -> tasks.TaskPoses | tasks.WorkspaceStream:
+    """:func:`task_poses_of` with a workspace's grid not made: its
+    :class:`~preloadcli.tasks.WorkspaceStream` (:func:`preloadcli.tasks.task_stream`)."""
     spec = loaded.spec
     budget, source = pose_budget(spec, command)
     cases = len(spec.wrench.cases)
@@ -79,7 +89,9 @@ def task_poses_of(loaded: LoadedSpec, command: str, with_boundary: bool = False)
             f"of the {cases} wrench.cases, and poses x cases must fit analysis.max_poses"
         )
     oriented = pose_dimension(spec) == 3
-    poses = tasks.task_poses(spec.task, loaded.base_dir, budget, source, oriented, with_boundary)
+    poses = tasks.task_stream(spec.task, loaded.base_dir, budget, source, oriented, with_boundary)
+    if isinstance(poses, tasks.WorkspaceStream):
+        return stream_in_robot_dimension(spec, poses)
     return in_robot_dimension(spec, poses)
 
 
@@ -105,6 +117,17 @@ def in_robot_dimension(spec: Spec, task: tasks.TaskPoses) -> tasks.TaskPoses:
         )
     tail = None if task.with_tail is None else task.with_tail[:, :dof]
     return dataclasses.replace(task, poses=task.poses[:, :dof], with_tail=tail)
+
+
+def stream_in_robot_dimension(spec: Spec, task: tasks.WorkspaceStream) -> tasks.WorkspaceStream:
+    """A workspace's stream with poses of the robot's width (:func:`in_robot_dimension`; the
+    spec gives a robot without orientation none)."""
+    dof = pose_dimension(spec)
+    grid = task.poses
+    if grid.width == dof:
+        return task
+    narrow = dataclasses.replace(grid, tail=grid.tail[:, :dof], width=dof)
+    return dataclasses.replace(task, poses=narrow)
 
 
 def robot_of(spec: Spec) -> Robot:
@@ -223,7 +246,7 @@ def _validate_poses(
         raise_unreachable(spec, poses, int(np.argmax(bad)), label)
 
 
-def raise_unreachable(spec: Spec, poses: FloatArray, index: int, label: str) -> None:
+def raise_unreachable(spec: Spec, poses: PoseSource, index: int, label: str) -> None:
     """Raise TaskError for pose ``index``, naming the first leg that cannot reach it."""
     robot = robot_of(spec)
     kin = kinematics(robot, poses[index : index + 1])
@@ -257,7 +280,7 @@ def _check_stroke(spec: Spec, poses: FloatArray, q: FloatArray, label: str) -> N
 
 
 def raise_out_of_stroke(
-    spec: Spec, poses: FloatArray, index: int, leg: int, position: float, label: str
+    spec: Spec, poses: PoseSource, index: int, leg: int, position: float, label: str
 ) -> None:
     """Raise TaskError: actuator ``leg`` at ``position`` [m] leaves its stroke at ``index``."""
     stroke = strokes_of(spec)[leg]
@@ -282,7 +305,7 @@ def _check_condition(
 
 
 def raise_singular(
-    spec: Spec, poses: FloatArray, index: int, name: str, condition: float, label: str
+    spec: Spec, poses: PoseSource, index: int, name: str, condition: float, label: str
 ) -> None:
     """Raise TaskError: the matrix ``name`` is (nearly) singular at pose ``index``."""
     limit = spec.analysis.condition_limit
@@ -381,10 +404,25 @@ def workspace_edge(workspace: Workspace) -> FloatArray:
     return tasks.workspace_edge(workspace)
 
 
-def task_with_boundary(loaded: LoadedSpec, command: str) -> tuple[tasks.TaskPoses, FloatArray, int]:
+def task_stream_with_boundary(
+    loaded: LoadedSpec, command: str
+) -> tuple[tasks.TaskPoses | tasks.WorkspaceStream, PoseSource, int]:
+    """:func:`task_with_boundary` with a workspace's poses not made: its
+    :class:`~preloadcli.tasks.WorkspaceStream` and its grid's
+    :class:`~preloadcli.core.grid_poses.GridPoses` (grid, then boundary)."""
+    task = task_stream_of(loaded, command, with_boundary=True)
+    if isinstance(task, tasks.WorkspaceStream):
+        return task, task.poses, len(task)
+    return task_with_boundary(loaded, command, task)
+
+
+def task_with_boundary(
+    loaded: LoadedSpec, command: str, made: tasks.TaskPoses | None = None
+) -> tuple[tasks.TaskPoses, FloatArray, int]:
     """The task's poses, plus a workspace's boundary (at every orientation sample); and the
-    number of grid poses, which come first (0 for a path)."""
-    task = task_poses_of(loaded, command, with_boundary=True)
+    number of grid poses, which come first (0 for a path). ``made``: the task's poses, if
+    already made (with the boundary)."""
+    task = task_poses_of(loaded, command, with_boundary=True) if made is None else made
     if task.kind != TaskKind.workspace:
         return task, task.poses, 0
     assert task.with_tail is not None  # the grid and the boundary in one array
@@ -393,8 +431,8 @@ def task_with_boundary(loaded: LoadedSpec, command: str) -> tuple[tasks.TaskPose
 
 def check_crossings(
     spec: Spec,
-    task: tasks.TaskPoses,
-    poses: FloatArray,
+    task: tasks.TaskPoses | tasks.WorkspaceStream,
+    poses: PoseSource,
     grid_size: int,
     det: FloatArray | np.ndarray,
     label: str = "task pose",
@@ -412,9 +450,10 @@ def check_crossings(
     ----------
     spec : Spec
         For the workspace's resolution.
-    task : TaskPoses
-        The task the poses come from.
-    poses : ndarray, shape (N, 3)
+    task : TaskPoses or WorkspaceStream
+        The task the poses come from (a stream's grid positions are made only where the
+        signs differ, to find the neighbours).
+    poses : ndarray, shape (N, 3), or GridPoses
         The evaluated poses: the task's, then (for a workspace) its boundary at each
         orientation sample.
     grid_size : int
@@ -432,8 +471,9 @@ def check_crossings(
         _first_path_crossing(poses, sign, task.closed, 0, label)
         return
     workspace = spec.task.workspace
-    assert workspace is not None and task.grid_xy is not None and task.orientations is not None
-    _first_grid_crossing(poses, sign[:grid_size], task.grid_xy, workspace.resolution, label)
+    grid_xy = task.grid_xy
+    assert workspace is not None and grid_xy is not None and task.orientations is not None
+    _first_grid_crossing(poses, sign[:grid_size], grid_xy, workspace.resolution, label)
     edge = len(poses) - grid_size
     blocks = len(task.orientations)
     for k in range(blocks):  # the boundary at each orientation sample: closed paths
@@ -442,7 +482,7 @@ def check_crossings(
         _first_path_crossing(poses, sign[start:stop], True, start, "boundary pose")
 
 
-def _raise_crossing(poses: FloatArray, first: int, second: int, label: str) -> None:
+def _raise_crossing(poses: PoseSource, first: int, second: int, label: str) -> None:
     raise TaskError(
         f"{label}s {first + 1} and {second + 1} of {len(poses)} at {describe_pose(poses[first])} "
         f"and {describe_pose(poses[second])}: det J changes sign between them, so the task "
@@ -453,7 +493,7 @@ def _raise_crossing(poses: FloatArray, first: int, second: int, label: str) -> N
 
 
 def _first_path_crossing(
-    poses: FloatArray, sign: np.ndarray, closed: bool, offset: int, label: str
+    poses: PoseSource, sign: np.ndarray, closed: bool, offset: int, label: str
 ) -> None:
     """Raise at the first consecutive pair (and last-first if closed) of opposite signs."""
     if sign.size < 2:
@@ -467,7 +507,7 @@ def _first_path_crossing(
 
 
 def _first_grid_crossing(
-    poses: FloatArray, sign: np.ndarray, grid_xy: FloatArray, resolution: float, label: str
+    poses: PoseSource, sign: np.ndarray, grid_xy: FloatArray, resolution: float, label: str
 ) -> None:
     """Raise at the first pair of grid neighbours (x, y, orientation) of opposite signs.
 

@@ -33,12 +33,15 @@ from preloadcli.analysis.model import (
     check_crossings,
     describe_pose,
     home_spring_angles,
+    task_stream_with_boundary,
     task_with_boundary,
     wrench_set_of,
 )
+from preloadcli.analysis.motion import has_motion
 from preloadcli.analysis.results import GridMargins, MountedDesign, TaskSummary
 from preloadcli.analysis.verdict import tolerance_robots
 from preloadcli.core.certifier_problem import Budget
+from preloadcli.core.grid_poses import PoseSource
 from preloadcli.core.robot import (
     FloatArray,
 )
@@ -576,8 +579,8 @@ class _CheckedTask:
     ``notes`` and ``severities`` the check's notes so far.
     """
 
-    task: tasks.TaskPoses
-    poses: FloatArray
+    task: tasks.TaskPoses | tasks.WorkspaceStream
+    poses: PoseSource
     grid_size: int
     home: _MountedHome
     psi_home: FloatArray
@@ -595,10 +598,14 @@ def _evaluate_over_task(
 ) -> _CheckedTask:
     """The design's home pose, its closed-form evaluation over every pose of the task (the
     poses and crossings validated), a workspace's boundary comparison, and the notes; the
-    per-pose forces kept as :func:`check`'s ``per_pose`` says."""
+    per-pose forces kept as :func:`check`'s ``per_pose`` says. Where they are not (and the
+    spec has no mass), a workspace's grid is never made whole: the kernel makes it chunk by
+    chunk (:class:`~preloadcli.tasks.WorkspaceStream`)."""
     spec = loaded.spec
-    task, poses, grid_size = task_with_boundary(loaded, "check")
+    task, poses, grid_size = task_stream_with_boundary(loaded, "check")
     keep = len(task) <= PER_POSE_LIMIT if per_pose is None else per_pose
+    if isinstance(task, tasks.WorkspaceStream) and (keep or has_motion(spec)):
+        task, poses, grid_size = task_with_boundary(loaded, "check", task.materialised())
     own_home = tasks.home_pose(spec.task, task.poses)  # the task's own, without a design
     mounted = _mounted_home(spec, chosen, own_home)
     home = mounted.pose
@@ -772,7 +779,8 @@ def _sampled_wrenches(
             "sample fewer wrenches",
         )
     ordered = checked.task.kind == TaskKind.path
-    model = build_model(spec, poses, psi_home, ordered=ordered, springs_needed=False)
+    array = np.asarray(poses)  # (kept with Monte Carlo: never a stream)
+    model = build_model(spec, array, psi_home, ordered=ordered, springs_needed=False)
     stiffness = np.asarray(spec.springs.stiffness, dtype=np.float64)
     tau_s = spring_torques(stiffness, preloads, model.psi, psi_home)
     load = None if evaluation.motion is None else evaluation.motion.total

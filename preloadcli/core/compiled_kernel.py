@@ -44,6 +44,7 @@ from preloadcli.core.architecture import (
     platform_joint,
 )
 from preloadcli.core.effort import worst_effort
+from preloadcli.core.grid_poses import GridPoses
 from preloadcli.core.reductions import ChunkReductions, KernelConstants, KernelResult, ScaleBound
 from preloadcli.core.robot import FloatArray
 from preloadcli.core.wrench import (
@@ -81,6 +82,9 @@ SLACK = 1.0 + 2.0**-50
 #: --child kernel-numba 10000000 3``: 0.47 s in 4 calls, 0.49 s in 20, 0.63 s in 77); two per
 #: thread leave some room for a thread the machine slows down.
 CALLS_PER_THREAD = 2
+#: Chunks of a grid's poses made at once for a call of the compiled body (6 MB per call of
+#: 4 chunks of 65536 poses; ``benchmarks/whole_check.py``).
+STREAMED_CHUNKS = 4
 
 
 def leg(xp: Any, cx: float, cy: float, *parameters: float) -> tuple[Any, ...]:
@@ -203,6 +207,7 @@ def actuator_force(
 
 def check_chunks(
     poses: FloatArray,
+    base: int,
     mode: int,
     relative: FloatArray,
     anchors: tuple[float, float, float, float, float, float],
@@ -231,8 +236,9 @@ def check_chunks(
     firsts: np.ndarray,
     singular_condition: FloatArray,
 ) -> None:
-    """The kernel over chunks ``first_chunk`` to ``last_chunk - 1`` of ``poses`` (N, 3) (chunk
-    ``c``: poses ``c * chunk`` to ``(c + 1) * chunk - 1``) (module docstring).
+    """The kernel over chunks ``first_chunk`` to ``last_chunk - 1`` of the N poses (chunk
+    ``c``: poses ``c * chunk`` to ``(c + 1) * chunk - 1``) (module docstring), of which
+    ``poses`` holds those from pose ``base`` on (``poses[k - base]`` is pose ``k``).
 
     ``constants``: home spring directions (cos, sin) x 3, ``theta_home``, stiffness x 3,
     preloads x 3, threshold, wrench kind index, support parameters x 3, set size, offset x 3,
@@ -249,7 +255,7 @@ def check_chunks(
     ``torque_min/max[c]`` (3), ``firsts[c]`` = first unreachable pose, first pose out of
     stroke per leg (3), first singular pose (-1: none), with that pose's condition number.
     """
-    n = poses.shape[0]
+    n = signs.shape[0]
     # each chunk's forces and det J go to this call's room for one chunk, then are reduced
     # (and with keep copied out)
     room = (np.empty((3, chunk)), np.empty((cases.shape[0], 3, chunk)), np.empty(chunk))
@@ -257,7 +263,7 @@ def check_chunks(
         start = c * chunk
         stop = min(n, start + chunk)
         reductions = check_chunk(
-            poses, start, stop, c, mode, relative, anchors, p0, p1, p2, constants, cases,
+            poses, base, start, stop, c, mode, relative, anchors, p0, p1, p2, constants, cases,
             strokes, room[0], room[1], room[2], quotients,
         )  # fmt: skip
         if mode != ANGLES:
@@ -279,6 +285,7 @@ RUNNING = (np.inf, np.inf, np.inf, np.inf, -np.inf)
 
 def check_chunk(
     poses: FloatArray,
+    base: int,
     start: int,
     stop: int,
     c: int,
@@ -313,11 +320,11 @@ def check_chunk(
     last_theta, cos_t, sin_t = np.nan, 1.0, 0.0  # the orientation last seen
     given = mode == GIVEN_ANGLES
     for k in range(start, stop):
-        theta = poses[k, 2]
+        theta = poses[k - base, 2]
         if theta != last_theta:  # a workspace's orientation changes rarely
             cos_t, sin_t = xp.cos(theta), xp.sin(theta)
             last_theta = theta
-        at = (poses[k, 0], poses[k, 1], cos_t, sin_t, theta - theta_home)
+        at = (poses[k - base, 0], poses[k - base, 1], cos_t, sin_t, theta - theta_home)
         q0, ok0, s0x, s0y, n0, a00, a01, a02, e00, e01, e02 = leg_row(
             at, anchors[0], anchors[1], p0
         )
@@ -588,7 +595,7 @@ def compiled_pays(robot: Robot, poses: int) -> bool:
 
 def compiled_check(
     design: KernelConstants,
-    poses: FloatArray,
+    poses: FloatArray | GridPoses,
     wrench_set: WrenchSet,
     cases: FloatArray,
     ordered: bool,
@@ -599,15 +606,13 @@ def compiled_check(
     split: int | None = None,
 ) -> KernelResult:
     """:func:`preloadcli.core.kernel.check_kernel` compiled (same parameters, the mounted
-    design's constants gathered in ``design``; same results to rounding)."""
+    design's constants gathered in ``design``; same results to rounding). A grid's poses
+    (:class:`~preloadcli.core.grid_poses.GridPoses`) are made for each call of the body, at
+    most :data:`STREAMED_CHUNKS` chunks at once."""
     robot = design.robot
     body = _compiled_body(robot)
-    # one compiled signature whatever the caller's arrays: read-only contiguous poses (a task's
-    # are read-only), fresh writable cases
-    poses = np.ascontiguousarray(poses, dtype=np.float64).view()
-    poses.flags.writeable = False
     cases = np.array(cases, dtype=np.float64, order="C").reshape(-1, 3)
-    n = poses.shape[0]
+    n = len(poses)
     legs = [tuple(float(v) for v in robot.architecture.leg_parameters(leg)) for leg in robot.legs]
     anchors = tuple(float(v) for leg in robot.legs for v in (leg.anchor_x, leg.anchor_y))
     constants = _packed_constants(design, wrench_set)
@@ -620,11 +625,15 @@ def compiled_check(
     lock = threading.Lock()
     finished = [0]
     per_call = max(1, -(-chunks // (CALLS_PER_THREAD * max(threads, 1))))
+    if isinstance(poses, GridPoses):
+        per_call = min(per_call, STREAMED_CHUNKS)
+    make = _pose_rows(poses)
 
     def call(c0: int, mode: int, relative: FloatArray) -> None:
         c1 = min(chunks, c0 + per_call)
+        rows, base = make(c0 * chunk, min(n, c1 * chunk))
         body(
-            poses, mode, relative, anchors, *legs, constants, cases, limits, chunk, c0, c1,
+            rows, base, mode, relative, anchors, *legs, constants, cases, limits, chunk, c0, c1,
             split, per_pose, *out.arrays(),
         )  # fmt: skip
         if progress is not None and mode != ANGLES:
@@ -659,6 +668,24 @@ def compiled_check(
         det_sign=out.signs,
         **_merged(out),
     )
+
+
+def _pose_rows(poses: FloatArray | GridPoses) -> Callable[[int, int], tuple[FloatArray, int]]:
+    """``rows(start, stop)``: an array holding poses ``start`` to ``stop - 1`` for the
+    compiled body and the index of its first row's pose (read-only and contiguous, whatever
+    the caller's poses: one compiled signature): a grid's made then, an array's whole."""
+    if isinstance(poses, GridPoses):
+        grid = poses
+
+        def made(start: int, stop: int) -> tuple[FloatArray, int]:
+            rows = grid.chunk(start, stop)
+            rows.flags.writeable = False
+            return rows, start
+
+        return made
+    whole = np.ascontiguousarray(poses, dtype=np.float64).view()
+    whole.flags.writeable = False
+    return lambda start, stop: (whole, 0)
 
 
 def _packed_constants(design: KernelConstants, wrench_set: WrenchSet) -> FloatArray:

@@ -19,7 +19,7 @@ import numpy.typing as npt
 
 from preloadcli.core.robot import FloatArray
 
-__all__ = ["GRID_BLOCK", "GridPoses"]
+__all__ = ["GRID_BLOCK", "GridPoses", "PoseSource"]
 
 IntArray = npt.NDArray[np.int64]
 
@@ -163,3 +163,7 @@ class GridPoses:
         """The whole array ``(M K + T, width)`` (it costs ``24 (M K + T)`` bytes)."""
         whole = self.chunk(0, len(self))
         return whole if dtype is None else whole.astype(dtype)
+
+
+#: Poses as the check takes them: an array ``(N, n)``, or a workspace grid made on demand.
+PoseSource = FloatArray | GridPoses

@@ -40,6 +40,7 @@ from preloadcli.core.architecture import (
     pose_coordinates,
 )
 from preloadcli.core.effort import unit_support, worst_effort
+from preloadcli.core.grid_poses import GridPoses, PoseSource
 from preloadcli.core.reductions import (
     ChunkReductions,
     KernelConstants,
@@ -61,7 +62,7 @@ Backend = Literal["auto", "numpy", "numba"]
 
 def check_kernel(
     robot: Robot,
-    poses: FloatArray,
+    poses: PoseSource,
     home_pose: FloatArray,
     psi_home: FloatArray,
     stiffness: FloatArray,
@@ -86,8 +87,10 @@ def check_kernel(
     ----------
     robot : Robot
         The robot.
-    poses : ndarray, shape (N, n)
-        [m, m, rad] (``[x, y]`` [m] for a robot without orientation; ``n`` its DOF).
+    poses : ndarray, shape (N, n), or GridPoses
+        [m, m, rad] (``[x, y]`` [m] for a robot without orientation; ``n`` its DOF); a
+        :class:`~preloadcli.core.grid_poses.GridPoses` (a workspace's, never a path's) is made
+        chunk by chunk as the kernel consumes it, so that no ``(N, n)`` array exists.
     home_pose : ndarray, shape (n,)
         The home pose [m, m, rad].
     psi_home : ndarray, shape (s,)
@@ -130,6 +133,8 @@ def check_kernel(
         workspace's grid and boundary); None: all poses are the first part.
     """
     poses, cases = _validated(robot, poses, cases)
+    if ordered and isinstance(poses, GridPoses):
+        raise ValueError("a path's poses are an array, not a workspace grid")
     split = len(poses) if split is None else min(max(int(split), 0), len(poses))
     limits = (threshold, strokes, condition_limit)
     design = _constants(robot, home_pose, psi_home, stiffness, preloads, *limits)
@@ -181,10 +186,12 @@ def _runs_compiled(robot: Robot, poses: int, backend: Backend) -> bool:
     return backend == "numba" or compiled_kernel.compiled_pays(robot, poses)
 
 
-def _validated(robot: Robot, poses: FloatArray, cases: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """The poses ``(N, n)`` and cases ``(C, n)`` as float arrays, of the robot's width."""
+def _validated(robot: Robot, poses: PoseSource, cases: FloatArray) -> tuple[PoseSource, FloatArray]:
+    """The poses ``(N, n)`` (an array or a grid) and cases ``(C, n)`` as float arrays, of the
+    robot's width."""
     dof = robot.dof
-    poses = np.asarray(poses, dtype=np.float64)
+    if not isinstance(poses, GridPoses):
+        poses = np.asarray(poses, dtype=np.float64)
     cases = np.asarray(cases, dtype=np.float64)
     if poses.ndim != 2 or poses.shape[1] != dof or (cases.size and cases.shape[-1] != dof):
         raise ValueError(
@@ -196,7 +203,7 @@ def _validated(robot: Robot, poses: FloatArray, cases: FloatArray) -> tuple[Floa
 
 def _numpy_kernel(
     constants: KernelConstants,
-    poses: FloatArray,
+    poses: PoseSource,
     wrench_set: WrenchSet,
     cases: FloatArray,
     ordered: bool,
@@ -228,7 +235,7 @@ def _numpy_kernel(
         )
         last = _chunk(
             constants,
-            poses[start:stop],
+            poses.chunk(start, stop) if isinstance(poses, GridPoses) else poses[start:stop],
             wrench_set,
             cases,
             ordered,

@@ -17,13 +17,16 @@ from preloadcli.tasks.spec_tasks import (
     home_pose_source,
     points_in_region,
     task_poses,
+    task_stream,
     workspace_edge,
 )
 from preloadcli.tasks.workspaces import (
+    WorkspaceStream,
     points_in_polygon,
     workspace_boundary,
     workspace_grid,
     workspace_orientations,
+    workspace_stream,
 )
 
 __all__ = [
@@ -40,8 +43,11 @@ __all__ = [
     "segment_path",
     "spiral_path",
     "task_poses",
+    "task_stream",
+    "WorkspaceStream",
     "workspace_boundary",
     "workspace_edge",
     "workspace_grid",
     "workspace_orientations",
+    "workspace_stream",
 ]

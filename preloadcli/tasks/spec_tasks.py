@@ -21,11 +21,12 @@ from .base import DEFAULT_MAX_POSES, GRID_TOLERANCE, FloatArray, Region, TaskPos
 from .csv_paths import csv_file, csv_path
 from .paths import circle_path, polyline_path, segment_path, spiral_path
 from .workspaces import (
+    WorkspaceStream,
     check_budget,
     points_in_polygon,
     workspace_boundary,
-    workspace_grid,
     workspace_orientations,
+    workspace_stream,
 )
 
 
@@ -69,7 +70,30 @@ def task_poses(
         where the count is known in advance), or a CSV file is invalid.
     """
     if task.workspace is not None:
+        ws = task.workspace
+        return _workspace_poses(ws, max_poses, budget_source, with_boundary).materialised()
+    return _task_path(task, base_dir, max_poses, budget_source, oriented)
+
+
+def task_stream(
+    task: Task,
+    base_dir: Path,
+    max_poses: int | None = DEFAULT_MAX_POSES,
+    budget_source: str = "analysis.max_poses",
+    oriented: bool = True,
+    with_boundary: bool = False,
+) -> TaskPoses | WorkspaceStream:
+    """:func:`task_poses` (same parameters and checks), a workspace's grid not made: its
+    :class:`~preloadcli.tasks.workspaces.WorkspaceStream` (a path's poses are made)."""
+    if task.workspace is not None:
         return _workspace_poses(task.workspace, max_poses, budget_source, with_boundary)
+    return _task_path(task, base_dir, max_poses, budget_source, oriented)
+
+
+def _task_path(
+    task: Task, base_dir: Path, max_poses: int | None, budget_source: str, oriented: bool
+) -> TaskPoses:
+    """The poses of a task that is a path (:func:`_path_poses`)."""
     path = task.path
     if path is None:
         raise ValueError("the task has neither a path nor a workspace")
@@ -77,11 +101,14 @@ def task_poses(
 
 
 def _workspace_poses(
-    ws: Workspace, max_poses: int | None, budget_source: str, with_boundary: bool = False
-) -> TaskPoses:
+    ws: Workspace,
+    max_poses: int | None,
+    budget_source: str,
+    with_boundary: bool = False,
+) -> WorkspaceStream:
     """A workspace's grid, once its orientation samples, and its boundary poses at each of
     them, are within the pose budget (the commands evaluate the boundary besides the grid;
-    ``with_boundary``: stored after the grid, in its array)."""
+    ``with_boundary``: stored after the grid), not yet made."""
     k = ws.orientation.samples if isinstance(ws.orientation, OrientationRange) else 1
     check_budget(k, max_poses, "lower task.workspace.orientation.samples", source=budget_source)
     edge = ws.boundary_samples
@@ -96,7 +123,7 @@ def _workspace_poses(
         "boundary poses",
         source=budget_source,
     )
-    return workspace_grid(
+    return workspace_stream(
         ws.region,
         ws.resolution,
         workspace_orientations(ws),
@@ -188,14 +215,14 @@ def home_pose_source(task: Task) -> str:
     return "the path's first pose" if task.workspace is None else "the workspace's centre"
 
 
-def home_pose(task: Task, poses: TaskPoses | npt.ArrayLike) -> FloatArray:
+def home_pose(task: Task, poses: TaskPoses | WorkspaceStream | npt.ArrayLike) -> FloatArray:
     """The pose where the springs are mounted and the preloads are stated.
 
     Parameters
     ----------
     task : Task
         The spec's task.
-    poses : TaskPoses or array_like, shape (N, 3) or (N, 2)
+    poses : TaskPoses, WorkspaceStream or array_like, shape (N, 3) or (N, 2)
         Its poses, from :func:`task_poses` (the object or its ``poses`` array); ``(N, 2)``
         ``[x, y]`` for a robot without orientation.
 
@@ -208,7 +235,7 @@ def home_pose(task: Task, poses: TaskPoses | npt.ArrayLike) -> FloatArray:
     """
     if task.home_pose is not None:
         return np.array(task.home_pose, dtype=np.float64)
-    array = poses.poses if isinstance(poses, TaskPoses) else np.asarray(poses)
+    array = poses.poses if isinstance(poses, TaskPoses | WorkspaceStream) else np.asarray(poses)
     if task.workspace is None:
         return np.array(array[0], dtype=np.float64)
     ws = task.workspace

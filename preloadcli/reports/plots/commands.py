@@ -234,7 +234,7 @@ def _design_drawers(
     workspace's margin map."""
     evaluation, spec = plot.evaluation, plot.spec
     angles, preloads = (None, None) if design is None else design
-    task = evaluation.poses[: plot.grid] if plot.workspace else evaluation.poses
+    task = np.asarray(evaluation.poses[: plot.grid] if plot.workspace else evaluation.poses)
     kind = TaskKind.workspace if plot.workspace else TaskKind.path
     forces = "boundary-forces" if plot.workspace else "forces"
     drawers: list[Callable[[], Path | None]] = [

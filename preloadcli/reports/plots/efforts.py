@@ -350,7 +350,7 @@ def effort_parts_figure(
         along, label = motion.times[order], "time [s]"
     else:
         order = np.arange(len(evaluation.poses))
-        along, label = along_task(evaluation.poses, path_center(spec))
+        along, label = along_task(np.asarray(evaluation.poses), path_center(spec))
     epsilon = evaluation.epsilon
     figure = new_figure("Actuator efforts along the path and their parts", spec.name)
     axes = np.atleast_1d(figure.subplots(3, 1, sharex=True, squeeze=False)).ravel()
