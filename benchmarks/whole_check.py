@@ -14,7 +14,10 @@ child, as ``/usr/bin/time -v`` reports it), best of ``--repeat`` runs.
 
 ``--stages``: the same check in this process under cProfile (the seconds of each stage: spec,
 grid, kernel, crossing test, summaries, report; imports measured apart in a fresh
-interpreter) and under tracemalloc (each stage's peak of numpy and Python allocations).
+interpreter) and under tracemalloc (each stage's peak of numpy and Python allocations). The
+grid is streamed: its stage makes only the runs of columns per row and the boundary, and the
+kernel's threads make the poses chunk by chunk (``GridPoses.fill``, timed apart and summed
+over the threads, inside the kernel's seconds).
 """
 
 from __future__ import annotations
@@ -28,6 +31,8 @@ import resource
 import subprocess
 import sys
 import tempfile
+import threading
+import time
 import tracemalloc
 from collections.abc import Callable
 from pathlib import Path
@@ -107,7 +112,7 @@ def measure_command(args: argparse.Namespace, certify: bool) -> None:
 #: The stages of a check and the functions whose cumulative time is each (module, name).
 STAGES = (
     ("spec (load and validate)", "preloadcli/spec/loading.py", "load_spec"),
-    ("grid and boundary poses", "preloadcli/analysis/model.py", "task_with_boundary"),
+    ("grid runs and boundary poses", "preloadcli/analysis/model.py", "task_stream_with_boundary"),
     ("kernel (check_kernel)", "preloadcli/core/kernel.py", "check_kernel"),
     ("crossing test (check_crossings)", "preloadcli/analysis/model.py", "check_crossings"),
     ("summaries (_summarise)", "preloadcli/analysis/evaluation.py", "_summarise"),
@@ -132,12 +137,34 @@ def in_process(arguments: list[str]) -> None:
         sys.argv = saved
 
 
+#: The grid's poses made inside the kernel (its threads, which cProfile does not see).
+MADE = "  of which grid poses made (threads)"
+
+
 def stage_times(arguments: list[str]) -> dict[str, float]:
-    """Cumulative seconds of each of :data:`STAGES` under cProfile."""
+    """Cumulative seconds of each of :data:`STAGES` under cProfile, and the seconds the
+    kernel's threads spend making the grid's poses (``GridPoses.fill``, summed over threads:
+    the grid is made chunk by chunk inside the kernel stage)."""
+    from preloadcli.core.grid_poses import GridPoses
+
+    made = [0.0]
+    lock = threading.Lock()
+    fill = GridPoses.fill
+
+    def timed(self: GridPoses, out: Any, start: int, stop: int) -> None:
+        begin = time.perf_counter()
+        fill(self, out, start, stop)
+        with lock:
+            made[0] += time.perf_counter() - begin
+
     profile = cProfile.Profile()
-    profile.runcall(in_process, arguments)
+    GridPoses.fill = timed  # type: ignore[method-assign]
+    try:
+        profile.runcall(in_process, arguments)
+    finally:
+        GridPoses.fill = fill  # type: ignore[method-assign]
     stats = pstats.Stats(profile).stats  # type: ignore[attr-defined]
-    seconds = {}
+    seconds = {MADE: made[0]}
     for label, path, name in STAGES:
         seconds[label] = sum(
             row[3]
@@ -155,7 +182,7 @@ def stage_peaks(arguments: list[str]) -> dict[str, float]:
 
     peaks: dict[str, float] = {}
     wrapped = [
-        (verification, "task_with_boundary", "grid and boundary poses"),
+        (verification, "task_stream_with_boundary", "grid runs and boundary poses"),
         (evaluation, "check_kernel", "kernel (check_kernel)"),
         (verification, "check_crossings", "crossing test (check_crossings)"),
         (evaluation, "_summarise", "summaries (_summarise)"),
@@ -229,7 +256,7 @@ def measure_stages(args: argparse.Namespace, certify: bool) -> None:
         f"  {'imports (fresh process)':<34}{imports['all']:>8.3f} s (numba "
         f"{imports['numba']:.3f} s, matplotlib {imports['matplotlib']:.3f} s)"
     )
-    for label, _, _ in STAGES:
+    for label in [label for label, _, _ in STAGES[:3]] + [MADE] + [s[0] for s in STAGES[3:]]:
         peak = peaks.get(label)
         extra = "" if peak is None else f"{peak:>9.0f} MB traced peak"
         print(f"  {label:<34}{seconds[label]:>8.3f} s{extra}")

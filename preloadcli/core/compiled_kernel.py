@@ -308,11 +308,10 @@ def check_chunk(
     unreachable pose, out of stroke per leg and singular, that pose's condition number."""
     hc0, hs0, hc1 = triple(constants, 0)  # the home spring directions (cos, sin)
     hs1, hc2, hs2 = triple(constants, 3)
-    theta_home = constants[6]
+    theta_home, condition_limit = constants[6], constants[22]
     k0, k1, k2 = triple(constants, 7)
     z0, z1, z2 = triple(constants, 10)
     wrench = wrench_constants(constants)
-    condition_limit = constants[22]
     square_limit = condition_limit * condition_limit * (1.0 - 2.0**-50)
     running0, running1, running2 = RUNNING, RUNNING, RUNNING
     unreachable, out0, out1, out2, singular = -1, -1, -1, -1, -1

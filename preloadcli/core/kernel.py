@@ -88,9 +88,7 @@ def check_kernel(
     robot : Robot
         The robot.
     poses : ndarray, shape (N, n), or GridPoses
-        [m, m, rad] (``[x, y]`` [m] for a robot without orientation; ``n`` its DOF); a
-        :class:`~preloadcli.core.grid_poses.GridPoses` (a workspace's, never a path's) is made
-        chunk by chunk as the kernel consumes it, so that no ``(N, n)`` array exists.
+        [m, m, rad] (``[x, y]`` [m] without orientation; ``n`` the DOF); a grid: made by chunks.
     home_pose : ndarray, shape (n,)
         The home pose [m, m, rad].
     psi_home : ndarray, shape (s,)
@@ -132,9 +130,7 @@ def check_kernel(
         The least forces of the poses before ``split`` and of those from it on, apart (a
         workspace's grid and boundary); None: all poses are the first part.
     """
-    poses, cases = _validated(robot, poses, cases)
-    if ordered and isinstance(poses, GridPoses):
-        raise ValueError("a path's poses are an array, not a workspace grid")
+    poses, cases = _validated(robot, poses, cases, ordered)
     split = len(poses) if split is None else min(max(int(split), 0), len(poses))
     limits = (threshold, strokes, condition_limit)
     design = _constants(robot, home_pose, psi_home, stiffness, preloads, *limits)
@@ -186,9 +182,13 @@ def _runs_compiled(robot: Robot, poses: int, backend: Backend) -> bool:
     return backend == "numba" or compiled_kernel.compiled_pays(robot, poses)
 
 
-def _validated(robot: Robot, poses: PoseSource, cases: FloatArray) -> tuple[PoseSource, FloatArray]:
-    """The poses ``(N, n)`` (an array or a grid) and cases ``(C, n)`` as float arrays, of the
-    robot's width."""
+def _validated(
+    robot: Robot, poses: PoseSource, cases: FloatArray, ordered: bool
+) -> tuple[PoseSource, FloatArray]:
+    """The poses ``(N, n)`` (an array, or a grid unless ``ordered``: a path's are an array)
+    and cases ``(C, n)`` as float arrays, of the robot's width."""
+    if ordered and isinstance(poses, GridPoses):
+        raise ValueError("a path's poses are an array, not a workspace grid")
     dof = robot.dof
     if not isinstance(poses, GridPoses):
         poses = np.asarray(poses, dtype=np.float64)
