@@ -315,15 +315,15 @@ def check_chunk(
     square_limit = condition_limit * condition_limit * (1.0 - 2.0**-50)
     running0, running1, running2 = RUNNING, RUNNING, RUNNING
     unreachable, out0, out1, out2, singular = -1, -1, -1, -1, -1
-    condition_at = np.nan
-    last_theta, cos_t, sin_t = np.nan, 1.0, 0.0  # the orientation last seen
+    condition_at, last_theta, cos_t, sin_t = np.nan, np.nan, 1.0, 0.0  # the orientation last seen
     given = mode == GIVEN_ANGLES
-    for k in range(start, stop):
-        theta = poses[k - base, 2]
+    for row in range(start - base, stop - base):  # pose k = row + base
+        k = row + base
+        theta = poses[row, 2]
         if theta != last_theta:  # a workspace's orientation changes rarely
             cos_t, sin_t = xp.cos(theta), xp.sin(theta)
             last_theta = theta
-        at = (poses[k - base, 0], poses[k - base, 1], cos_t, sin_t, theta - theta_home)
+        at = (poses[row, 0], poses[row, 1], cos_t, sin_t, theta - theta_home)
         q0, ok0, s0x, s0y, n0, a00, a01, a02, e00, e01, e02 = leg_row(
             at, anchors[0], anchors[1], p0
         )

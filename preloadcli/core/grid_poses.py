@@ -89,8 +89,14 @@ class GridPoses:
 
     def xy(self, start: int, stop: int) -> tuple[FloatArray, FloatArray]:
         """The positions ``start`` to ``stop - 1`` of the grid's ``M`` [m]."""
+        out = np.empty((2, max(stop - start, 0)))
+        self._positions(out[0], out[1], start, stop)
+        return out[0], out[1]
+
+    def _positions(self, x: FloatArray, y: FloatArray, start: int, stop: int) -> None:
+        """Positions ``start`` to ``stop - 1`` written into ``x`` and ``y`` (any strides)."""
         if stop <= start:
-            return np.empty(0), np.empty(0)
+            return
         ends = self.ends
         low = int(np.searchsorted(ends, start, "right"))
         high = int(np.searchsorted(ends, stop - 1, "right")) + 1
@@ -100,12 +106,12 @@ class GridPoses:
         column_start = self.first[low:high] + (offset - begins)
         starts = np.cumsum(size) - size
         column = np.arange(stop - start) - np.repeat(starts - column_start, size)
-        row = np.repeat(self.rows[low:high], size)
         x0, y0 = self.origin
-        h = self.spacing
-        return x0 + np.multiply(column, h, dtype=np.float64), y0 + np.multiply(
-            row, h, dtype=np.float64
-        )
+        # x0 + column * h, y0 + row * h: the product rounded, then the sum (as the whole grid)
+        np.multiply(column, self.spacing, out=x, dtype=np.float64)
+        np.add(x, x0, out=x)
+        np.multiply(np.repeat(self.rows[low:high], size), self.spacing, out=y, dtype=np.float64)
+        np.add(y, y0, out=y)
 
     def fill(self, out: FloatArray, start: int, stop: int) -> None:
         """Write poses ``start`` to ``stop - 1`` into ``out`` ``(stop - start, width)``, in
@@ -117,7 +123,7 @@ class GridPoses:
             begin = at - k * m
             end = min(m, begin + GRID_BLOCK, stop - k * m)
             rows = slice(at - start, at - start + end - begin)
-            out[rows, 0], out[rows, 1] = self.xy(begin, end)
+            self._positions(out[rows, 0], out[rows, 1], begin, end)
             if self.width > 2:
                 out[rows, 2] = self.orientations[k]
             at += end - begin
