@@ -16,8 +16,8 @@ child, as ``/usr/bin/time -v`` reports it), best of ``--repeat`` runs.
 grid, kernel, crossing test, summaries, report; imports measured apart in a fresh
 interpreter) and under tracemalloc (each stage's peak of numpy and Python allocations). The
 grid is streamed: its stage makes only the runs of columns per row and the boundary, and the
-kernel's threads make the poses chunk by chunk (``GridPoses.fill``, timed apart and summed
-over the threads, inside the kernel's seconds).
+kernel's threads make the poses chunk by chunk (numpy's ``GridPoses.fill`` or the compiled
+``fill_poses``; timed apart, summed over the threads, inside the kernel's seconds).
 """
 
 from __future__ import annotations
@@ -143,26 +143,37 @@ MADE = "  of which grid poses made (threads)"
 
 def stage_times(arguments: list[str]) -> dict[str, float]:
     """Cumulative seconds of each of :data:`STAGES` under cProfile, and the seconds the
-    kernel's threads spend making the grid's poses (``GridPoses.fill``, summed over threads:
-    the grid is made chunk by chunk inside the kernel stage)."""
+    kernel's threads spend making the grid's poses (summed over threads: the grid is made chunk
+    by chunk inside the kernel stage, by ``GridPoses.fill`` for the numpy kernel and by the
+    compiled ``fill_poses`` before each call of the compiled body)."""
+    from preloadcli.core import compiled_kernel
     from preloadcli.core.grid_poses import GridPoses
 
     made = [0.0]
     lock = threading.Lock()
-    fill = GridPoses.fill
 
-    def timed(self: GridPoses, out: Any, start: int, stop: int) -> None:
-        begin = time.perf_counter()
-        fill(self, out, start, stop)
-        with lock:
-            made[0] += time.perf_counter() - begin
+    def timed(function: Callable[..., Any]) -> Callable[..., Any]:
+        def run(*args: Any) -> Any:
+            begin = time.perf_counter()
+            try:
+                return function(*args)
+            finally:
+                with lock:
+                    made[0] += time.perf_counter() - begin
 
+        return run
+
+    fill, rows_of = GridPoses.fill, compiled_kernel._pose_rows
     profile = cProfile.Profile()
-    GridPoses.fill = timed  # type: ignore[method-assign]
+    GridPoses.fill = timed(fill)  # type: ignore[method-assign]
+    compiled_kernel._pose_rows = lambda poses: (  # type: ignore[assignment]
+        timed(rows_of(poses)) if isinstance(poses, GridPoses) else rows_of(poses)
+    )
     try:
         profile.runcall(in_process, arguments)
     finally:
         GridPoses.fill = fill  # type: ignore[method-assign]
+        compiled_kernel._pose_rows = rows_of
     stats = pstats.Stats(profile).stats  # type: ignore[attr-defined]
     seconds = {MADE: made[0]}
     for label, path, name in STAGES:

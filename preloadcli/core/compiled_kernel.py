@@ -44,7 +44,7 @@ from preloadcli.core.architecture import (
     platform_joint,
 )
 from preloadcli.core.effort import worst_effort
-from preloadcli.core.grid_poses import GridPoses
+from preloadcli.core.grid_poses import GridPoses, fill_poses
 from preloadcli.core.reductions import ChunkReductions, KernelConstants, KernelResult, ScaleBound
 from preloadcli.core.robot import FloatArray
 from preloadcli.core.wrench import (
@@ -674,10 +674,16 @@ def _pose_rows(poses: FloatArray | GridPoses) -> Callable[[int, int], tuple[Floa
     compiled body and the index of its first row's pose (read-only and contiguous, whatever
     the caller's poses: one compiled signature): a grid's made then, an array's whole."""
     if isinstance(poses, GridPoses):
-        grid = poses
+        fill = compiled.compile_pure(
+            fill_poses, suffix="_" + compiled.fingerprint(fill_poses), cache=True
+        )
+        runs = (poses.rows, poses.first, poses.last, poses.ends)
+        origin = (float(poses.origin[0]), float(poses.origin[1]), float(poses.spacing))
+        turns, tail, width = poses.orientations, poses.tail, poses.width
 
         def made(start: int, stop: int) -> tuple[FloatArray, int]:
-            rows = grid.chunk(start, stop)
+            rows = np.empty((stop - start, width))
+            fill(rows, runs, origin, turns, tail, start)  # releases the GIL, as the body
             rows.flags.writeable = False
             return rows, start
 

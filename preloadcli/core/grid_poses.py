@@ -173,3 +173,52 @@ class GridPoses:
 
 #: Poses as the check takes them: an array ``(N, n)``, or a workspace grid made on demand.
 PoseSource = FloatArray | GridPoses
+
+
+def fill_poses(
+    out: FloatArray,
+    grid: tuple[IntArray, IntArray, IntArray, IntArray],
+    origin: tuple[float, float, float],
+    orientations: FloatArray,
+    tail: FloatArray,
+    start: int,
+) -> None:
+    """:meth:`GridPoses.fill` one pose at a time, for the compiled kernel (compiled without
+    fast-math: ``x0 + column * h`` rounded as numpy rounds it, the product then the sum):
+    poses ``start`` to ``start + len(out) - 1`` into ``out``; ``grid`` is the runs' ``rows``,
+    ``first``, ``last`` and ``ends``, ``origin`` ``(x0, y0, h)``."""
+    rows, first, last, ends = grid
+    x0, y0, h = origin
+    width = out.shape[1]
+    m = ends[-1] if ends.shape[0] else 0
+    size = m * orientations.shape[0]
+    stop = start + out.shape[0]
+    k = start
+    while k < min(stop, size):
+        turn = k // m
+        p = k - turn * m  # the position
+        low, high = 0, ends.shape[0]  # its run: the first whose end is beyond it
+        while low < high:
+            middle = (low + high) // 2
+            if ends[middle] > p:
+                high = middle
+            else:
+                low = middle + 1
+        r = low
+        block_end = min(stop, (turn + 1) * m)
+        while k < block_end:
+            column = first[r] + (p - (ends[r] - (last[r] - first[r] + 1)))
+            y = y0 + rows[r] * h
+            run_stop = min(block_end, k + (ends[r] - p))
+            while k < run_stop:
+                out[k - start, 0] = x0 + column * h
+                out[k - start, 1] = y
+                if width > 2:
+                    out[k - start, 2] = orientations[turn]
+                k += 1
+                column += 1
+            p = ends[r]
+            r += 1
+    for k in range(max(start, size), stop):
+        for j in range(width):
+            out[k - start, j] = tail[k - size, j]

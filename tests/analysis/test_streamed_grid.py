@@ -23,7 +23,7 @@ import yaml
 from preloadcli.analysis import DesignPreloads, check, robot_of, wrench_set_of
 from preloadcli.analysis.model import home_spring_angles, task_stream_with_boundary
 from preloadcli.core import compiled
-from preloadcli.core.grid_poses import GridPoses
+from preloadcli.core.grid_poses import GridPoses, fill_poses
 from preloadcli.core.kernel import check_kernel
 from preloadcli.errors import TaskError
 from preloadcli.spec import spec_from_dict
@@ -85,6 +85,26 @@ def test_any_range_or_index_of_the_stream_is_the_whole_arrays(region: str) -> No
     np.testing.assert_array_equal(np.asarray(stream), whole)
     with pytest.raises(IndexError):
         _ = stream[len(stream)]
+
+
+@pytest.mark.skipif(not compiled.available(), reason="needs numba")
+@pytest.mark.parametrize("width", [3, 2])
+@pytest.mark.parametrize("region", sorted(REGIONS))
+def test_the_compiled_kernels_poses_are_the_streams(region: str, width: int) -> None:
+    """The compiled kernel makes a grid's poses one by one (without fast-math): the same
+    floats as the numpy stream and the whole array, for any range."""
+    tail = np.random.default_rng(2).normal(size=(9, width))
+    stream = dataclasses.replace(
+        workspace_stream(REGIONS[region], 0.0007, TURNS).poses, tail=tail, width=width
+    )
+    fill = compiled.compile_pure(fill_poses, suffix="_" + compiled.fingerprint(fill_poses))
+    runs = (stream.rows, stream.first, stream.last, stream.ends)
+    origin = (*stream.origin, stream.spacing)
+    rng = np.random.default_rng(3)
+    for start, length in [(0, len(stream)), *rng.integers(0, len(stream), (40, 2)).tolist()]:
+        out = np.full((min(length, len(stream) - start), width), np.nan)
+        fill(out, runs, origin, stream.orientations, stream.tail, start)
+        assert out.tobytes() == stream.chunk(start, start + length).tobytes()
 
 
 @pytest.mark.parametrize(
