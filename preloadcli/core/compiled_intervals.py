@@ -38,6 +38,7 @@ from __future__ import annotations
 
 import importlib
 import math
+import os
 import types
 from collections.abc import Callable
 from functools import cache as memoised
@@ -249,3 +250,156 @@ def load() -> types.SimpleNamespace:
         ufunc = compiled.compile_ufunc(kernel, signature, suffix=suffix, cache=True)
         operations[name] = _quietly(ufunc)
     return types.SimpleNamespace(**operations)
+
+
+def fused_setting() -> str:
+    """``PRELOADCLI_FUSED``: ``auto`` (the default), ``always`` or ``never``.
+
+    Raises
+    ------
+    ValueError
+        If it is set to anything else.
+    """
+    setting = os.environ.get(FUSED_VARIABLE, "auto").strip().lower() or "auto"
+    if setting not in ("auto", "always", "never"):
+        raise ValueError(f"{FUSED_VARIABLE}={setting!r}: expected auto, always or never")
+    return setting
+
+
+#: The environment variable that chooses when the enclosures run as compiled tapes (``auto``,
+#: ``always``, ``never``; ``preloadcli.core.box_quantities.fused_engaged``).
+FUSED_VARIABLE = "PRELOADCLI_FUSED"
+
+
+# -- the tape interpreter (preloadcli.core.tape) ----------------------------------------------
+
+#: Boxes a tape runs through together, instruction by instruction: their registers stay in the
+#: cache, and the boxes' independent operations overlap in the processor.
+CHUNK = 64
+
+
+def _binary_step(op: int, o: int, a: int, b: int, regs: Any, first: int, last: int) -> None:
+    """Interval ``+ - * /`` (``ADD`` ... ``DIV`` of :mod:`preloadcli.core.tape`) for boxes
+    ``first:last``: ``regs[register, end, box]``, ``end`` 0 the lower, 1 the upper. Each
+    operation has its own loop over rows of the registers, which the compiler vectorises."""
+    alo, ahi = regs[a, 0, first:last], regs[a, 1, first:last]
+    blo, bhi = regs[b, 0, first:last], regs[b, 1, first:last]
+    olo, ohi = regs[o, 0, first:last], regs[o, 1, first:last]
+    if op == 0:
+        for k in range(last - first):
+            r = add_kernel(alo[k], ahi[k], blo[k], bhi[k])
+            olo[k], ohi[k] = r.real, r.imag
+    elif op == 1:
+        for k in range(last - first):
+            r = sub_kernel(alo[k], ahi[k], blo[k], bhi[k])
+            olo[k], ohi[k] = r.real, r.imag
+    elif op == 2:
+        for k in range(last - first):
+            r = mul_kernel(alo[k], ahi[k], blo[k], bhi[k])
+            olo[k], ohi[k] = r.real, r.imag
+    else:
+        for k in range(last - first):
+            r = div_kernel(alo[k], ahi[k], blo[k], bhi[k])
+            olo[k], ohi[k] = r.real, r.imag
+
+
+def _unary_step(op: int, o: int, a: int, regs: Any, first: int, last: int) -> None:
+    """Interval ``square``, ``sqrt`` and negation (``SQUARE``, ``SQRT``, ``NEG``)."""
+    alo, ahi = regs[a, 0, first:last], regs[a, 1, first:last]
+    olo, ohi = regs[o, 0, first:last], regs[o, 1, first:last]
+    if op == 4:
+        for k in range(last - first):
+            r = square_kernel(alo[k], ahi[k])
+            olo[k], ohi[k] = r.real, r.imag
+    elif op == 5:
+        for k in range(last - first):
+            r = sqrt_kernel(alo[k], ahi[k])
+            olo[k], ohi[k] = r.real, r.imag
+    else:
+        for k in range(last - first):
+            low, high = -ahi[k], -alo[k]
+            olo[k], ohi[k] = low, high
+
+
+def _product_step(
+    o: int, da: int, b: int, a: int, db: int, regs: Any, first: int, last: int
+) -> None:
+    """The product rule ``da * b + a * db`` (``PRODUCT_RULE``)."""
+    dalo, dahi = regs[da, 0, first:last], regs[da, 1, first:last]
+    blo, bhi = regs[b, 0, first:last], regs[b, 1, first:last]
+    alo, ahi = regs[a, 0, first:last], regs[a, 1, first:last]
+    dblo, dbhi = regs[db, 0, first:last], regs[db, 1, first:last]
+    olo, ohi = regs[o, 0, first:last], regs[o, 1, first:last]
+    for k in range(last - first):
+        r = product_rule_kernel(dalo[k], dahi[k], blo[k], bhi[k], alo[k], ahi[k], dblo[k], dbhi[k])
+        olo[k], ohi[k] = r.real, r.imag
+
+
+def _float_step(op: int, o: int, a: int, b: int, regs: Any, first: int, last: int) -> None:
+    """Float instruction ``op`` (``FADD`` ... ``FNEG``) on the lower ends, for boxes
+    ``first:last``: rounded to nearest, as numpy computes on float arrays."""
+    x, y = regs[a, 0, first:last], regs[b, 0, first:last]
+    olo, ohi = regs[o, 0, first:last], regs[o, 1, first:last]
+    for k in range(last - first):
+        if op == 8:
+            value = x[k] + y[k]
+        elif op == 9:
+            value = x[k] - y[k]
+        elif op == 10:
+            value = x[k] * y[k]
+        elif op == 11:
+            value = x[k] / y[k]
+        elif op == 12:
+            value = x[k] * x[k]
+        elif op == 13:
+            value = np.sqrt(x[k])
+        else:
+            value = -x[k]
+        olo[k], ohi[k] = value, value
+
+
+# the kernels inlined into the steps' loops (vectorised there); the steps are called
+for _kernel in (
+    add_kernel,
+    sub_kernel,
+    mul_kernel,
+    div_kernel,
+    square_kernel,
+    sqrt_kernel,
+    product_rule_kernel,
+):
+    compiled.inlined(_kernel)
+
+
+def run_tape(code: Any, start: int, stop: int, regs: Any) -> None:
+    """Instructions ``code[start:stop]`` (rows ``op, out, a, b, c, d`` of registers) of a tape
+    for every box: ``regs`` (R, 2, B) are the boxes' registers, the tape's constants first."""
+    count = regs.shape[2]
+    for first in range(0, count, CHUNK):
+        last = min(first + CHUNK, count)
+        for i in range(start, stop):
+            op, o, a, b = code[i, 0], code[i, 1], code[i, 2], code[i, 3]
+            if op < 4:
+                _binary_step(op, o, a, b, regs, first, last)
+            elif op < 7:
+                _unary_step(op, o, a, regs, first, last)
+            elif op == 7:
+                _product_step(o, a, b, code[i, 4], code[i, 5], regs, first, last)
+            else:
+                _float_step(op, o, a, b, regs, first, last)
+
+
+@memoised
+def load_tape() -> Callable[..., None]:
+    """The compiled tape interpreter :func:`run_tape` (compiled once, then loaded from numba's
+    on-disk cache).
+
+    Raises
+    ------
+    RuntimeError
+        Where numba is not installed (:func:`supported`).
+    """
+    if not supported():
+        raise RuntimeError("the compiled tape interpreter needs numba (the [fast] extra)")
+    suffix = "_" + compiled.fingerprint(run_tape)
+    return compiled.compile_pure(run_tape, suffix=suffix, cache=True)
