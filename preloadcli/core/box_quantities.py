@@ -279,10 +279,11 @@ def _engage_compiled() -> None:
     if setting == "compiled" or _numba_loaded() or _ENGAGE.seconds >= SETTINGS.compile_after:
         before = resident_bytes()
         with compiled.interrupts_deferred():  # never Ctrl-C inside numba's import
-            if intervals.accelerate():
-                if compiled_intervals.fused_setting() != "never":  # the tapes' interpreter
-                    compiled_intervals.load_tape()
-                _ENGAGE.loaded_bytes += max(0, resident_bytes() - before)
+            engaged = intervals.accelerate()
+        if engaged:
+            if compiled_intervals.fused_setting() != "never":  # the tapes' interpreter with it
+                compiled_intervals.load_tape()
+            _ENGAGE.loaded_bytes += max(0, resident_bytes() - before)
 
 
 def _numba_loaded() -> bool:

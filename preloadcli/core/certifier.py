@@ -248,24 +248,28 @@ def certify(
             with_references(problem, initial_boxes(problem, group), path_references)
             for group in range(len(problem.pieces))
         ]
+    queue, later = _apart(queue)
     batch = batch_size(problem, budget)
     current: Boxes | None = None
     try:
         if budget.interrupted:
             run.exhausted = "interrupted"
-        while queue and run.outcome is None and not run.exhausted:
-            current = queue.pop()
+        while (queue or later) and run.outcome is None and not run.exhausted:
+            source = queue if queue else later  # the verdict first, the tightening after it
+            current = source.pop()
             size = min(batch, max(1, budget.max_boxes - run.evaluated))  # never past max_boxes
             if len(current) > size:  # evaluate one batch, keep the rest for later
-                queue.append(current.take(np.arange(len(current)) >= size))
+                source.append(current.take(np.arange(len(current)) >= size))
                 current = current.take(np.arange(len(current)) < size)
-            if run.out_of_budget(queue):
+            if run.out_of_budget(queue + later):
                 break
             children = run.step(current)
             current = None
             if children is not None and len(children):
-                queue.append(children)
-            run.tick(queue)
+                verdict, tightening = _apart([children])
+                queue += verdict
+                later += tightening
+            run.tick(queue + later)
             if progress is not None:
                 progress(run.evaluated)
     except KeyboardInterrupt:
@@ -274,7 +278,15 @@ def certify(
         queue.append(current)
     if budget.progress is not None:
         budget.progress(None)
-    return run.certificate([rest for rest in queue if len(rest)])
+    return run.certificate([rest for rest in queue + later if len(rest)])
+
+
+def _apart(parts: list[Boxes]) -> tuple[list[Boxes], list[Boxes]]:
+    """``parts`` as the boxes the verdict needs and those inside proven ones (evaluated only
+    to tighten the bound, after every box of the verdict)."""
+    verdict = [boxes.take(~boxes.inside_proven) for boxes in parts]
+    tightening = [boxes.take(boxes.inside_proven) for boxes in parts]
+    return [b for b in verdict if len(b)], [b for b in tightening if len(b)]
 
 
 class _Run:
@@ -291,6 +303,7 @@ class _Run:
         self.enclosure_time = 0.0
         self.evaluated = 0
         self.tightening = 0  # of the evaluated boxes, those inside proven ones
+        self.tightening_queued = 0  # boxes inside proven ones made and not yet evaluated
         self.by_rows = 0  # boxes of a cover its rows proved (the design stage evaluated them)
         self.lower = np.full(problem.robot.dof, np.inf)  # per actuator
         self.sampled = np.full(problem.robot.dof, np.inf)
@@ -321,14 +334,18 @@ class _Run:
         proven, bound = by_rows
         lowest = bound.min(axis=-1)
         order = np.argsort(np.where(proven, lowest, np.inf))
+        self.by_rows += int(np.count_nonzero(proven))
         tighten = np.zeros(len(boxes), dtype=bool)
-        tighten[
-            order[: min(int(np.count_nonzero(proven)), batch_size(self.problem, self.budget))]
-        ] = True
+        count = min(
+            int(np.count_nonzero(proven)),
+            batch_size(self.problem, self.budget),
+            self._tightening_left(),
+        )
+        tighten[order[:count]] = True
         tighten &= proven
+        self.tightening_queued += int(np.count_nonzero(tighten))
         done = proven & ~tighten
         self.proven_count += int(np.count_nonzero(proven))
-        self.by_rows += int(np.count_nonzero(proven))
         self.proven_share += float(np.sum(self._volume(boxes.take(proven))))
         if np.any(done):
             self.lower = np.minimum(self.lower, bound[done].min(axis=0))
@@ -411,7 +428,9 @@ class _Run:
         form, layout = enclose(problem, boxes, assembly)
         self.enclosure_time += time.perf_counter() - tick
         self.evaluated += count
-        self.tightening += int(np.count_nonzero(boxes.inside_proven))
+        inside = int(np.count_nonzero(boxes.inside_proven))
+        self.tightening += inside
+        self.tightening_queued -= inside
 
         def part(name: str) -> Interval:
             return stack(list(form.enclosure[layout[name]]), axis=-1)
@@ -436,7 +455,8 @@ class _Run:
 
         # tighten the reported bound near the minimum; split whatever is not proven
         loose = proven & np.any(bound < (self.sampled - self.budget.precision), axis=-1)
-        loose &= (self.budget.precision > 0) & self._may_tighten()
+        loose &= self.budget.precision > 0
+        loose = self._within_share(loose, bound)
         split = ~proven | loose
         tiny = np.all((boxes.hi - boxes.lo)[:, :d] <= self.budget.min_width, axis=-1)
         finished = (proven & ~loose) | (split & tiny)
@@ -514,13 +534,26 @@ class _Run:
             joined = join_boxes(self.stuck)
             self.stuck = [joined.take(np.argsort(joined.bound.min(axis=-1))[:kept])]
 
-    def _may_tighten(self) -> bool:
-        """Whether the tightening of the bound may still take boxes: counted, never timed, so
-        that the report does not depend on the machine's speed. The verdict's boxes are those
-        evaluated outside proven ones and those a cover's rows proved."""
+    def _tightening_left(self) -> int:
+        """How many more boxes the tightening of the bound may make: counted, never timed, so
+        that the report does not depend on the machine's speed. Its boxes (evaluated or queued)
+        stay within ``SETTINGS.tighten_share`` of the verdict's (those evaluated outside proven
+        ones and those a cover's rows proved), or of ``SETTINGS.tighten_floor``."""
+        if self.evaluated >= self.budget.tighten_boxes:
+            return 0
         verdict = self.evaluated - self.tightening + self.by_rows
         share = SETTINGS.tighten_share * max(verdict, SETTINGS.tighten_floor)
-        return self.evaluated < self.budget.tighten_boxes and self.tightening < share
+        return max(0, int(share) - self.tightening - self.tightening_queued)
+
+    def _within_share(self, loose: np.ndarray, bound: FloatArray) -> np.ndarray:
+        """The ``loose`` boxes whose halves the tightening's share has room for, the lowest
+        bounds first; their children are counted as queued."""
+        room = self._tightening_left() // 2  # each split makes two boxes
+        if np.count_nonzero(loose) > room:
+            order = np.argsort(np.where(loose, bound.min(axis=-1), np.inf), kind="stable")
+            loose = loose & np.isin(np.arange(len(loose)), order[:room])
+        self.tightening_queued += 2 * int(np.count_nonzero(loose))
+        return loose
 
     def _points(
         self, boxes: Boxes, form: CentredForm, layout: dict[str, slice], d: int

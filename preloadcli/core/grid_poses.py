@@ -140,7 +140,10 @@ class GridPoses:
 
     def take(self, indices: npt.ArrayLike) -> FloatArray:
         """The poses at ``indices`` (negative from the end), ``indices.shape + (width,)``."""
-        index = np.asarray(indices, dtype=np.int64)
+        index = np.asarray(indices)
+        if index.dtype.kind not in "iu":  # a boolean mask would be read as indices 0 and 1
+            raise IndexError(f"GridPoses takes integer indices, not {index.dtype} ones")
+        index = index.astype(np.int64)
         count = len(self)
         flat = np.where(index < 0, index + count, index).reshape(-1)
         if flat.size and not (0 <= flat.min() and flat.max() < count):

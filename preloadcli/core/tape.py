@@ -464,7 +464,8 @@ class Tape:
         ``(start, stop)`` of a compiled segment of ``code``, or a :class:`Deferred` call (its
         slots mapped to registers).
     inputs : tuple of ndarray
-        The registers of each input, shape ``(1,) + T``.
+        The registers of each input, shape ``(1,) + T``; ``exact_inputs`` whether each was
+        traced as an exact float (its values must then be a float array, not an Interval).
     outputs : object
         The template of the function's result (:func:`_flatten`); ``leaves`` its traced leaves:
         registers and whether they are exact floats.
@@ -479,6 +480,7 @@ class Tape:
     outputs: Any
     leaves: tuple[tuple[np.ndarray, bool], ...]
     registers: int
+    exact_inputs: tuple[bool, ...] = ()
 
 
 def _uses(event: Any) -> list[int]:
@@ -596,6 +598,9 @@ def finish(recorder: Recorder, result: Any) -> Tape:
             for leaf in leaves
         ),
         registers=len(recorder.constants) + registers.count,
+        exact_inputs=tuple(
+            all(recorder.is_exact(int(s)) for s in ids.ravel()) for ids in recorder.inputs
+        ),
     )
 
 
@@ -634,8 +639,11 @@ def _scatter(registers: np.ndarray, ids: np.ndarray, exact: bool, value: Any) ->
             raise TraceError("a deferred call's result changed its shape")
         if ids.shape == (1,):
             registers[int(ids[0]), k] = end
-        else:
+            continue
+        try:
             registers[flat, k] = np.broadcast_to(end, shape).reshape(count, -1).T
+        except ValueError as error:  # not of the traced shape: the interval layer encloses it
+            raise TraceError(f"a value of another shape than traced: {error}") from None
 
 
 def _replay(call: Deferred, registers: np.ndarray) -> None:
@@ -676,12 +684,15 @@ def run(tape: Tape, inputs: Sequence[Any], count: int, interpreter: Callable[...
     Raises
     ------
     TraceError
-        If a deferred call's result does not have the structure it had when traced.
+        If a deferred call's result does not have the structure it had when traced, or an input
+        is an Interval where an exact float was traced (or the other way round).
     """
     registers = np.empty((tape.registers, 2, count))
     registers[: len(tape.constants)] = tape.constants[:, :, None]
-    for ids, value in zip(tape.inputs, inputs, strict=True):
-        _scatter(registers, ids, not isinstance(value, Interval), value)
+    for ids, exact, value in zip(tape.inputs, tape.exact_inputs, inputs, strict=True):
+        if exact == isinstance(value, Interval):  # an Interval where a float was traced: its
+            raise TraceError("an input is not of the kind traced")  # lower end alone is unsound
+        _scatter(registers, ids, exact, value)
     for step in tape.steps:
         if isinstance(step, Deferred):
             _replay(step, registers)

@@ -310,8 +310,11 @@ def _read_yaml(path: Path, source: str) -> tuple[Any, yaml.Node | None]:
 
 def _plain(text: str) -> bool:
     """Whether libyaml reads ``text`` as PyYAML does: no tab (libyaml takes some that PyYAML
-    refuses) and no character PyYAML's reader refuses."""
-    return "\t" not in text and yaml.reader.Reader.NON_PRINTABLE.search(text) is None
+    refuses), no byte order mark (libyaml skips one at the start of any line, PyYAML only at
+    the start of the text) and no character PyYAML's reader refuses."""
+    if "\t" in text or "\ufeff" in text:
+        return False
+    return yaml.reader.Reader.NON_PRINTABLE.search(text) is None
 
 
 def _compose(loader: _SpecRules) -> tuple[Any, yaml.Node | None]:

@@ -85,6 +85,10 @@ def test_any_range_or_index_of_the_stream_is_the_whole_arrays(region: str) -> No
     np.testing.assert_array_equal(np.asarray(stream), whole)
     with pytest.raises(IndexError):
         _ = stream[len(stream)]
+    with pytest.raises(IndexError, match="integer indices"):  # a mask is not two indices
+        _ = stream[np.arange(len(stream)) % 2 == 1]
+    with pytest.raises(IndexError, match="integer indices"):
+        _ = stream[np.array([0.0, 1.0])]
 
 
 @pytest.mark.skipif(not compiled.available(), reason="needs numba")

@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from preloadcli.core import box_quantities, compiled_intervals
+from preloadcli.core import box_quantities, compiled_intervals, tape
 from preloadcli.core import intervals as iv
 from preloadcli.core.boxes import Boxes
 from preloadcli.core.enclosure import CentredForm
@@ -126,7 +126,17 @@ def both_forms(
     layer("numpy")
     reference = box_quantities._enclose(problem, boxes, assembly, design)
     layer("compiled")
-    fused = box_quantities._enclose(problem, boxes, assembly, design)
+    ran: list[bool] = []
+    run = tape.run
+
+    def counted(*args: Any, **kwargs: Any) -> Any:
+        result = run(*args, **kwargs)  # a TraceError: not counted
+        ran.append(True)
+        return result
+
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(tape, "run", counted)
+        fused = box_quantities._enclose(problem, boxes, assembly, design)
     if problem.tolerances.count or problem.motion is not None:
         return reference, fused, "tolerances or motion: not traced"
     rows = problem.pieces[boxes.group].table[boxes.piece]
@@ -135,6 +145,7 @@ def both_forms(
     )
     if problem.cache["tapes"][key] is None:
         return reference, fused, problem.cache["tape reasons"][key]
+    assert ran == [True], "a tape was traced, and its run fell back to the interval layer"
     return reference, fused, None
 
 

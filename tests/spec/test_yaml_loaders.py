@@ -20,6 +20,8 @@ DOCUMENTS = [path.read_text(encoding="utf-8") for path in sorted(SPECS.glob("*.y
     "a: &x [1, 2.5e3, 1e-3, 0x1f, 2001-12-14, ~, yes, '3']\nb: *x\nc: {d: [e, {f: g}]}\n",
     "- 1.5e3\n- -2E-4\n- 1_000\n- .inf\n- -.nan\n- 'quoted: x'\n- |\n  block\n  text\n",
     "name: ünïcödé ✓\nlist:\n  - x\n  -\n  - - nested\n",
+    "# header\n\ufeffa: 1\n",  # a byte order mark past the start: libyaml skips it, PyYAML not
+    "---\n\ufeffb: 2\n",
 ]
 
 
@@ -70,3 +72,22 @@ def test_a_refused_document_gets_the_pure_python_loaders_message(text: str, tmp_
     fast = _read(text, tmp_path, fast=True)
     assert fast[0] == "refused"
     assert fast == _read(text, tmp_path, fast=False)
+
+
+def test_a_plain_document_is_read_by_libyaml(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The fast path is taken (the tests above would pass if it never were), and not for a
+    document with a byte order mark past its start (the reviewer's case)."""
+    used: list[str] = []
+    fast = loading._LOADERS[-1]
+
+    def spy(text: str) -> Any:
+        used.append(text)
+        return fast(text)
+
+    monkeypatch.setattr(loading, "_LOADERS", [*loading._LOADERS[:-1], spy])
+    assert _read(DOCUMENTS[0], tmp_path, fast=True)[0] == "read"
+    assert used == [DOCUMENTS[0]]
+    _read("# header\n\ufeffa: 1\n", tmp_path, fast=True)
+    assert len(used) == 1
