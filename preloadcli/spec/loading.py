@@ -22,7 +22,7 @@ import re
 import sys
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import yaml
 from pydantic import ValidationError
@@ -95,20 +95,13 @@ class _LimitError(yaml.MarkedYAMLError):
     """A spec document is too large, too deep or has too many aliases."""
 
 
-if TYPE_CHECKING:  # what the type checker sees: a SafeLoader (reader, scanner and parser too)
-    _Composing = yaml.SafeLoader
-else:  # at run time: a composer and a constructor, the parser being either loader's
+class _SpecLoader(yaml.SafeLoader):
+    """SafeLoader refusing duplicate keys, alias bombs and deep nesting; ``1e-3`` is a float."""
 
-    class _Composing(yaml.composer.Composer, yaml.constructor.SafeConstructor):
-        pass
-
-
-class _SpecRules(_Composing):
-    """What a spec's YAML loader refuses (duplicate keys, alias bombs, deep nesting) and how it
-    composes and constructs the document; ``1e-3`` is a float (see :data:`_SpecLoader`)."""
-
-    _alias_count = 0
-    _depth = 0
+    def __init__(self, stream: str) -> None:
+        super().__init__(stream)
+        self._alias_count = 0
+        self._depth = 0
 
     def compose_node(self, parent: yaml.Node | None, index: int) -> yaml.Node | None:
         mark = self.peek_event().start_mark
@@ -168,51 +161,14 @@ class _SpecRules(_Composing):
             ) from None
 
 
-class _PythonSpecLoader(
-    _SpecRules, yaml.reader.Reader, yaml.scanner.Scanner, yaml.parser.Parser, yaml.resolver.Resolver
-):
-    """The spec's rules on PyYAML's pure-Python reader, scanner and parser (a SafeLoader)."""
+_SpecLoader.add_constructor("tag:yaml.org,2002:int", _SpecLoader.construct_yaml_int)
 
-    def __init__(self, stream: str) -> None:
-        yaml.reader.Reader.__init__(self, stream)
-        yaml.scanner.Scanner.__init__(self)
-        yaml.parser.Parser.__init__(self)
-        yaml.composer.Composer.__init__(self)
-        yaml.constructor.SafeConstructor.__init__(self)
-        yaml.resolver.Resolver.__init__(self)
-
-
-#: libyaml's event parser (PyYAML's C extension), when PyYAML was built with it.
-_CParser: Any = getattr(getattr(yaml, "_yaml", None), "CParser", None)
-
-if _CParser is not None:
-
-    class _LibyamlSpecLoader(_SpecRules, _CParser, yaml.resolver.Resolver):
-        """The spec's rules on libyaml's scanner and parser: the same composer, limits,
-        constructor and resolver as :class:`_PythonSpecLoader`, three times faster on a
-        bundled spec. Only the documents :func:`_read_yaml` finds plain take this path."""
-
-        def __init__(self, stream: str) -> None:
-            _CParser.__init__(self, stream)
-            yaml.composer.Composer.__init__(self)
-            yaml.constructor.SafeConstructor.__init__(self)
-            yaml.resolver.Resolver.__init__(self)
-
-    _LOADERS: tuple[type[_SpecRules], ...] = (_PythonSpecLoader, _LibyamlSpecLoader)
-else:
-    _LOADERS = (_PythonSpecLoader,)
-
-for _loader in _LOADERS:
-    _loader.add_constructor("tag:yaml.org,2002:int", _loader.construct_yaml_int)
-    # YAML 1.1 reads 1e-3 and 1.5e3 as strings; YAML 1.2 and users read them as numbers.
-    _loader.add_implicit_resolver(
-        "tag:yaml.org,2002:float",
-        re.compile(r"^[-+]?[0-9][0-9_]*(?:\.[0-9_]*)?[eE][-+]?[0-9]+$"),
-        list("-+0123456789"),
-    )
-
-#: The loader that defines what a spec's YAML is (and every message about it): PyYAML's.
-_SpecLoader = _PythonSpecLoader
+# YAML 1.1 reads 1e-3 and 1.5e3 as strings; YAML 1.2 and users read them as numbers.
+_SpecLoader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"^[-+]?[0-9][0-9_]*(?:\.[0-9_]*)?[eE][-+]?[0-9]+$"),
+    list("-+0123456789"),
+)
 
 
 def _children(node: yaml.Node) -> list[yaml.Node]:
@@ -287,11 +243,6 @@ def _read_yaml(path: Path, source: str) -> tuple[Any, yaml.Node | None]:
         raise SpecError(
             f"{source}: line {line}: not UTF-8 text (byte 0x{raw[error.start]:02x})", source
         ) from None
-    if _LOADERS[-1] is not _SpecLoader and _plain(text):
-        try:
-            return _compose(_LOADERS[-1](text))
-        except yaml.YAMLError:
-            pass  # read again below, so that the message is the pure-Python loader's
     try:
         loader = _SpecLoader(text)  # its reader refuses control characters already
     except yaml.reader.ReaderError as error:
@@ -303,30 +254,16 @@ def _read_yaml(path: Path, source: str) -> tuple[Any, yaml.Node | None]:
             source,
         ) from None
     try:
-        return _compose(loader)
-    except yaml.YAMLError as error:
-        raise SpecError(_yaml_message(source, error), source) from None
-
-
-def _plain(text: str) -> bool:
-    """Whether libyaml reads ``text`` as PyYAML does: no tab (libyaml takes some that PyYAML
-    refuses), no byte order mark (libyaml skips one at the start of any line, PyYAML only at
-    the start of the text) and no character PyYAML's reader refuses."""
-    if "\t" in text or "\ufeff" in text:
-        return False
-    return yaml.reader.Reader.NON_PRINTABLE.search(text) is None
-
-
-def _compose(loader: _SpecRules) -> tuple[Any, yaml.Node | None]:
-    """The document and its node tree, read by ``loader`` under the spec's limits."""
-    try:
         node = loader.get_single_node()
         if node is None:
             return None, None
         _check_expansion(node)
-        return loader.construct_document(node), node
+        data = loader.construct_document(node)
+    except yaml.YAMLError as error:
+        raise SpecError(_yaml_message(source, error), source) from None
     finally:
         loader.dispose()
+    return data, node
 
 
 # --- validation errors --------------------------------------------------------------------------
