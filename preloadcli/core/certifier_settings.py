@@ -53,11 +53,12 @@ class CertifierSettings:
         A run is stalled when the lowest unproven bound's gap to the threshold did not shrink
         below this share of its value half-way through the run (it closed less than 1 %).
     tighten_share, tighten_floor : float, int
-        The boxes evaluated only to tighten a proven bound to ``precision`` are at most this
-        share of the boxes the verdict took, or of ``tighten_floor`` boxes if that is more: a
-        count, not seconds, so that a run's report is the same on every machine and with
-        either interval layer (a quarter: within a quarter more time; the verdict never waits
-        for it).
+        The boxes evaluated only to tighten a proven bound to ``precision`` (after every box
+        the verdict needs) are at most this share of the boxes the verdict took, or of
+        ``tighten_floor`` boxes if that is more: a count, not seconds, so that a run's report is
+        the same on every machine and with either interval layer. A quarter: at most a quarter
+        more time; 1000 boxes at least: a proof that is certain at once still tightens its bound
+        (a five-bar's needs 322 to come within 0.01 N m, tests/core/test_five_bar_certified.py).
     task_first : float
         Added to the task parameters' split shares: on a tie the task is split before the
         tolerances (splitting the task also closes in on where a function is least).
@@ -152,7 +153,7 @@ class CertifierSettings:
     stall_history: int = 4
     stall_gap: float = 0.99
     tighten_share: float = 0.25
-    tighten_floor: int = 1000
+    tighten_floor: int = 4000
     task_first: float = 1e-12
     row_rounding: float = 1e-12
     design_time: float = 0.5
