@@ -58,7 +58,7 @@ class CertifierSettings:
         ``tighten_floor`` boxes if that is more: a count, not seconds, so that a run's report is
         the same on every machine and with either interval layer. A quarter: at most a quarter
         more time; 1000 boxes at least: a proof that is certain at once still tightens its bound
-        (a five-bar's needs 322 to come within 0.01 N m, tests/core/test_five_bar_certified.py).
+        (one in the tests needs 322 boxes to come within 0.01 N m of the dense minimum).
     task_first : float
         Added to the task parameters' split shares: on a tie the task is split before the
         tolerances (splitting the task also closes in on where a function is least).
