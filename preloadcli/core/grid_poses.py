@@ -149,8 +149,19 @@ class GridPoses:
         if flat.size and not (0 <= flat.min() and flat.max() < count):
             raise IndexError(f"pose index out of range for {count} poses")
         out = np.empty((flat.size, self.width))
-        for n, i in enumerate(flat.tolist()):  # a few poses (argmins, a reported pose)
-            out[n] = self.chunk(i, i + 1)[0]
+        grid, m = self.grid_size, max(self.positions, 1)
+        on_grid = flat < grid
+        k, position = np.divmod(flat[on_grid], m)
+        run = np.searchsorted(self.ends, position, "right")
+        begins = self.ends[run] - (self.last[run] - self.first[run] + 1)
+        column = self.first[run] + (position - begins)
+        x0, y0 = self.origin
+        # x0 + column * h, y0 + row * h: the product rounded, then the sum (as _positions)
+        out[on_grid, 0] = np.multiply(column, self.spacing, dtype=np.float64) + x0
+        out[on_grid, 1] = np.multiply(self.rows[run], self.spacing, dtype=np.float64) + y0
+        if self.width > 2:
+            out[on_grid, 2] = self.orientations[k]
+        out[~on_grid] = self.tail[flat[~on_grid] - grid]
         return out.reshape(index.shape + (self.width,))
 
     def __getitem__(self, key: Any) -> FloatArray:

@@ -82,6 +82,8 @@ def test_any_range_or_index_of_the_stream_is_the_whole_arrays(region: str) -> No
     index = rng.integers(-len(stream), len(stream), (4, 5))
     np.testing.assert_array_equal(stream[index], whole[index])
     np.testing.assert_array_equal(stream[int(index[0, 0])], whole[int(index[0, 0])])
+    ends = np.array([0, len(stream) - 12, len(stream) - 11, -1])  # the grid's edges, the tail
+    np.testing.assert_array_equal(stream[ends], whole[ends])
     np.testing.assert_array_equal(np.asarray(stream), whole)
     with pytest.raises(IndexError):
         _ = stream[len(stream)]
