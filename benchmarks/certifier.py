@@ -46,10 +46,12 @@ relaxation), and the nominal sampled optimum (the price of the tolerances).
 from __future__ import annotations
 
 import argparse
+import contextlib
 import copy
 import json
 import os
 import time
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -58,7 +60,7 @@ import yaml
 
 from preloadcli.analysis import solve
 from preloadcli.analysis.certification import certify_design
-from preloadcli.core import intervals
+from preloadcli.core import intervals, tape
 from preloadcli.core.compiled_intervals import FUSED_VARIABLE
 from preloadcli.spec import spec_from_dict
 
@@ -82,6 +84,69 @@ def case_spec(case: str) -> dict[str, Any]:
     return data
 
 
+@contextlib.contextmanager
+def tape_timers() -> Iterator[dict[str, float]]:
+    """Time the fused layer's tapes while the block runs: the seconds of ``tape.run`` (the
+    compiled interpreter and its numpy set-up), of the operations it replays by numpy
+    (``tape._replay``), the instructions run (a tape's length times its boxes) and the boxes
+    (a box counted once per tape that runs it)."""
+    figures = {"tape_seconds": 0.0, "replay_seconds": 0.0, "tape_instructions": 0.0}
+    figures["tape_boxes"] = 0.0
+    run, replay = tape.run, tape._replay
+
+    def timed_run(traced: Any, inputs: Any, count: int, interpreter: Any) -> Any:
+        begin = time.perf_counter()
+        try:
+            return run(traced, inputs, count, interpreter)
+        finally:
+            figures["tape_seconds"] += time.perf_counter() - begin
+            figures["tape_instructions"] += float(len(traced.code) * count)
+            figures["tape_boxes"] += float(count)
+
+    def timed_replay(call: Any, registers: Any) -> None:
+        begin = time.perf_counter()
+        try:
+            replay(call, registers)
+        finally:
+            figures["replay_seconds"] += time.perf_counter() - begin
+
+    tape.run, tape._replay = timed_run, timed_replay  # type: ignore[assignment]
+    try:
+        yield figures
+    finally:
+        tape.run, tape._replay = run, replay  # type: ignore[assignment]
+
+
+def bound_line(figures: dict[str, Any]) -> str:
+    """Where a certification's time went (what bounds its speed): the certifier's seconds
+    split into the enclosures (of which the tapes: their compiled instructions, with the
+    nanoseconds each, and the operations replayed by numpy) and the branch and bound around
+    them, and the set-up before the first box."""
+    total = figures["seconds"]
+    certifier = figures["certifier_seconds"]
+    enclosure = figures["enclosure_seconds"]
+    taped = figures.get("tape_seconds", 0.0)
+    replayed = figures.get("replay_seconds", 0.0)
+    count = figures.get("tape_instructions", 0.0)
+
+    def part(seconds: float) -> str:
+        return f"{seconds:.2f} s ({100 * seconds / total:.0f}%)" if total else "0"
+
+    text = (
+        f"of {total:.2f} s: set-up {part(total - certifier)}, branch and bound "
+        f"{part(certifier - enclosure)}, enclosures {part(enclosure)}"
+    )
+    if taped:
+        per_box = count / figures["tape_boxes"]
+        text += (
+            f"; of these, tapes {part(taped)}: {count:.3g} instructions ({per_box:.0f} a box "
+            f"a tape runs), "
+            f"{1e9 * (taped - replayed) / count:.1f} ns each, numpy-replayed operations "
+            f"{part(replayed)}"
+        )
+    return text
+
+
 def measure(case: str, layer: str | None = None) -> dict[str, float]:
     """Certify the case's design, then run its certified solve: figures of both.
 
@@ -103,7 +168,8 @@ def measure(case: str, layer: str | None = None) -> dict[str, float]:
         preloads = np.asarray(sampled.preloads, dtype=np.float64)
         home = np.asarray(sampled.home_pose, dtype=np.float64)
     start = time.perf_counter()
-    result = certify_design(loaded, preloads, home)
+    with tape_timers() as timers:
+        result = certify_design(loaded, preloads, home)
     wall = time.perf_counter() - start
     certificate = result.certificate
     start = time.perf_counter()
@@ -118,6 +184,7 @@ def measure(case: str, layer: str | None = None) -> dict[str, float]:
         "seconds": wall,
         "certifier_seconds": certificate.seconds,
         "enclosure_seconds": certificate.enclosure_seconds,
+        **timers,
         "solve_seconds": solve_seconds,
         "solve_status": "" if solved_certificate is None else solved_certificate.status,  # type: ignore[dict-item]
         "solve_boxes": 0 if solved_certificate is None else solved_certificate.boxes,
@@ -389,6 +456,7 @@ def main() -> None:
                 print(json.dumps({"case": case, **figures}), flush=True)
             else:
                 print(row(case, figures, baseline if layer != "numpy" else None), flush=True)
+                print(f"  {bound_line(figures)}", flush=True)
             if layer == "numpy":
                 baseline = figures
 

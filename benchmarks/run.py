@@ -233,7 +233,8 @@ def measure(what: str, size: int, repeat: int) -> dict[str, Any]:
     elif what.startswith("certify-"):
         import certifier
 
-        figures = certifier.measure(what.removeprefix("certify-"))
+        case, layer = what.removeprefix("certify-").split(":")  # e.g. certify-circle:fused
+        figures = certifier.measure(case, layer)
         out.update(figures)
         out["count"] = figures["boxes"]
     else:
@@ -271,6 +272,26 @@ def startup(command: list[str], repeat: int) -> float:
         )
         best_seconds = min(best_seconds, time.perf_counter() - start)
     return best_seconds
+
+
+def check_stages(poses: int, report_format: str) -> list[str]:
+    """The stages of the whole check in one process (``benchmarks/whole_check.py --stages``:
+    cProfile's seconds of each stage, tracemalloc's peaks, the imports in a fresh process)."""
+    done = subprocess.run(
+        [
+            sys.executable,
+            str(Path(__file__).resolve().parent / "whole_check.py"),
+            *("--poses", str(poses), "--format", report_format, "--repeat", "1", "--stages"),
+        ],
+        capture_output=True,
+        text=True,
+        check=True,
+        cwd=ROOT,
+        env={**os.environ, "PYTHONPATH": str(ROOT)},
+    )
+    lines = done.stdout.splitlines()
+    first = next(k for k, text in enumerate(lines) if text.startswith("stages of the check"))
+    return [text.strip() for text in lines[first:]]
 
 
 COLUMNS = (
@@ -462,6 +483,8 @@ def main() -> None:
                 peak,
             )
         )
+        for text in check_stages(poses, report_format):  # what bounds it: each stage's share
+            print(f"  {text}")
     row = child("robust", args.robust_poses, repeat)
     print(
         line(
@@ -522,16 +545,22 @@ def main() -> None:
             row["peak_mb"],
         )
     )
-    targets = {"circle": "2 s", "disk": "30 s", "disk-5deg": "3 min"}
+    import certifier
+
+    # issue 24's targets: the circle's certification in 0.02 s, the disk over +-5 deg at
+    # 2.5e5 boxes/s and its certified solve in 5 s (issue 12's 2 s, 30 s and 3 min beside)
+    rates = {"disk-5deg": ">= 2.5e5/s"}
+    solve_targets = {"disk-5deg": "<= 5 s"}
     for case in args.certify:
-        # the numpy interval layer (the baseline), then the compiled operations, each forced
-        # from the start in a fresh process (its own peak memory)
-        base = child(f"certify-{case}", 0, 1, {"PRELOADCLI_INTERVALS": "numpy"})
-        row = child(f"certify-{case}", 0, 1, {"PRELOADCLI_INTERVALS": "compiled"})
-        for layer, figures in (("numpy", base), ("compiled", row)):
+        # the numpy interval layer (the baseline), the compiled operations one by one and the
+        # fused tapes, each forced from the start in a fresh process (its own peak memory)
+        layers = {layer: child(f"certify-{case}:{layer}", 0, 1) for layer in certifier.LAYERS}
+        base = layers["numpy"]
+        base_rate = base["boxes"] / base["certifier_seconds"]
+        for layer, figures in layers.items():
             rate = figures["boxes"] / figures["certifier_seconds"]
             share = figures["enclosure_seconds"] / figures["certifier_seconds"]
-            base_rate = base["boxes"] / base["certifier_seconds"]
+            target = "<= 0.02 s" if case == "circle" else rates.get(case, "")
             print(
                 line(
                     f"certify {case} ({figures['status']}) {layer}",
@@ -542,11 +571,12 @@ def main() -> None:
                     f"numpy layer; {100 * share:.0f}% intervals",
                     base_rate,
                     rate / base_rate,
-                    targets[case],
+                    f"{target} ({certifier.TARGETS[case]:.0f} s)",
                     figures["peak_mb"],
                 )
             )
-        for layer, figures in (("numpy", base), ("compiled", row)):
+            print(f"  {layer}: {certifier.bound_line(figures)}")
+        for layer, figures in layers.items():
             print(
                 line(
                     f"certified solve {case} {layer}",
@@ -557,11 +587,10 @@ def main() -> None:
                     f"{figures['solve_status']}; numpy layer [s]",
                     base["solve_seconds"],
                     base["solve_seconds"] / figures["solve_seconds"],
-                    "",
+                    solve_targets.get(case, ""),
                     figures["peak_mb"],
                 )
             )
-    import certifier
 
     for case in args.tolerances:
         row = certifier.measure_tolerances(case)
@@ -626,6 +655,7 @@ def main() -> None:
                 done["peak_mb"],
             )
         )
+        print(f"  suite: {suite.slowest(done)}")
     print(
         f"machine: {os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f} at the end; "
         f"numba {'installed' if fast else 'not installed'}"

@@ -27,13 +27,52 @@ ROOT = Path(__file__).resolve().parent.parent
 COUNT = re.compile(r"(\d+) (passed|failed|skipped|deselected|xfailed|xpassed|errors?|warnings?)")
 
 
+#: A line of pytest's ``--durations`` report, e.g. "12.31s call     tests/e2e/test_x.py::test_y".
+DURATION = re.compile(r"^\s*([0-9.]+)s (setup|call|teardown)\s+(\S+?)::")
+
+
+def durations(lines: list[str]) -> dict[str, float]:
+    """Seconds per test file (setup, call and teardown summed over its tests; phases of 0.05 s
+    or more, as pytest reports them), slowest first."""
+    files: dict[str, float] = {}
+    for text in lines:
+        found = DURATION.match(text)
+        if found:
+            files[found[3]] = files.get(found[3], 0.0) + float(found[1])
+    return dict(sorted(files.items(), key=lambda item: -item[1]))
+
+
+def slowest(figures: dict[str, object], count: int = 8) -> str:
+    """What the suite's time is made of: the summed seconds of its tests, those of its test
+    folders, and its slowest files with their share of the sum."""
+    files: dict[str, float] = figures["durations"]  # type: ignore[assignment]
+    total = sum(files.values())
+    folders: dict[str, float] = {}
+    for name, seconds in files.items():
+        folder = str(Path(name).parent)
+        folders[folder] = folders.get(folder, 0.0) + seconds
+    top = sorted(folders.items(), key=lambda item: -item[1])
+    return (
+        f"tests' summed seconds {total:.0f} (summed over the workers); by folder: "
+        + ", ".join(f"{name} {seconds:.0f} s" for name, seconds in top)
+        + "; slowest files: "
+        + ", ".join(
+            f"{Path(name).name} {seconds:.0f} s ({100 * seconds / total:.0f}%)"
+            for name, seconds in list(files.items())[:count]
+        )
+    )
+
+
 def run_suite(arguments: list[str]) -> dict[str, object]:
     """Run pytest once; its figures (wall and CPU seconds, peak MB, counts, exit code)."""
     load_before = os.getloadavg()[0]
     start = time.perf_counter()
     with tempfile.TemporaryFile("w+") as output:
         child = subprocess.Popen(
-            [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", *arguments],
+            [
+                *(sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider"),
+                *("--durations=0", "--durations-min=0.05", *arguments),
+            ],
             stdout=output,
             stderr=subprocess.STDOUT,
             cwd=ROOT,
@@ -53,6 +92,7 @@ def run_suite(arguments: list[str]) -> dict[str, object]:
         "counts": counts,
         "summary": summary,
         "failures": [text for text in lines if text.startswith(("FAILED ", "ERROR "))],
+        "durations": durations(lines),
         "load_before": load_before,
         "load_after": os.getloadavg()[0],
     }
@@ -70,6 +110,8 @@ def main() -> None:
     for text in figures["failures"]:
         print(text)
     print(f"summary: {figures['summary']}")
+    if figures["durations"]:
+        print(slowest(figures))
     print(
         f"machine: {os.cpu_count()} cores, load average {figures['load_before']:.2f} before, "
         f"{figures['load_after']:.2f} after"

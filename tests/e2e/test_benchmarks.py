@@ -6,6 +6,8 @@ import os
 import subprocess
 import sys
 
+import numpy as np
+
 from tests.conftest import ROOT
 
 
@@ -55,8 +57,16 @@ def test_benchmark_suite_prints_its_table() -> None:
         "grid generation",
         "certify circle (certified) numpy",
         "certify circle (certified) compiled",
+        "certify circle (certified) fused",
+        "  numpy: of ",
+        "  fused: of ",
         "certified solve circle numpy",
         "certified solve circle compiled",
+        "certified solve circle fused",
+        "  stages of the check",
+        "  kernel (check_kernel)",
+        "  crossing test (check_crossings)",
+        "  imports (fresh process)",
         "start-up: preload --help",
         "start-up: preload solve path",
         "  solve start-up: certifier",
@@ -64,6 +74,38 @@ def test_benchmark_suite_prints_its_table() -> None:
         assert any(line.startswith(label) for line in lines), label
     assert any("output writing" in line for line in lines)
     assert lines[-1].startswith("machine: ")
+    bounds = [line for line in lines if line.startswith("  numpy: of ")]
+    assert "branch and bound" in bounds[0] and "enclosures" in bounds[0], bounds
+
+
+def test_certifier_benchmark_says_where_a_fused_run_spends_its_time() -> None:
+    """A fused run's tapes: their instructions, the nanoseconds each and the numpy replays."""
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    import certifier
+
+    from preloadcli.core import compiled_intervals, tape
+    from preloadcli.core.intervals import Interval
+
+    recorder = tape.Recorder()
+    x = recorder.input((), False)
+    traced = tape.finish(recorder, x * x + tape.SPACE.sin(x))
+    box = Interval(np.linspace(0.0, 1.0, 5), np.linspace(0.5, 1.5, 5))
+    with certifier.tape_timers() as timers:
+        if compiled_intervals.supported():
+            tape.run(traced, [box], 5, compiled_intervals.load_tape())
+    if compiled_intervals.supported():
+        assert timers["tape_boxes"] == 5 and timers["tape_instructions"] == 5 * len(traced.code)
+        assert timers["tape_seconds"] >= timers["replay_seconds"] >= 0.0
+    assert tape.run is not certifier.tape_timers  # restored
+    figures = {"seconds": 2.0, "certifier_seconds": 1.5, "enclosure_seconds": 1.0, "boxes": 10}
+    figures |= {"tape_seconds": 0.5, "replay_seconds": 0.1, "tape_instructions": 4e6}
+    figures["tape_boxes"] = 2000.0
+    text = certifier.bound_line(figures)
+    assert text.startswith("of 2.00 s: set-up 0.50 s (25%), branch and bound 0.50 s (25%), ")
+    assert "tapes 0.50 s (25%): 4e+06 instructions (2000 a box a tape runs), 100.0 ns each" in text
+    assert text.endswith("numpy-replayed operations 0.10 s (5%)")
+    figures["tape_seconds"] = 0.0  # the numpy or compiled layer: no tape ran
+    assert "tapes" not in certifier.bound_line(figures)
 
 
 def test_whole_check_benchmark_prints_its_figures_and_stages() -> None:
