@@ -1,8 +1,14 @@
 """The benchmark suite (issues 8 and 16): one entry point, one table.
 
-Run:  python benchmarks/run.py                          # the issue 16 table (about 10 minutes)
+Run:  python benchmarks/run.py                          # the whole table (about 20 minutes)
+      python benchmarks/run.py --rows certifier startup  # some groups of rows only
       python benchmarks/run.py --quick --sizes 2000 --robust-poses 2000 --grid-poses 2000 \\
           --certify circle                              # tiny, as the tests run it
+
+The groups (``--rows``): ``kernels``, ``commands`` (the whole ``preload check``), ``solves``,
+``certifier``, ``startup``, ``suite``. Where a row misses its target, the lines under it say
+what its time is made of (the stages of the check, the certifier's set-up, branch and bound,
+enclosures and tapes, the start-up's stages, the suite's slowest files).
 
 Every figure of issue 16, each beside its baseline measured in the same run, each row in a
 fresh interpreter so that its peak resident memory is its own:
@@ -294,6 +300,8 @@ def check_stages(poses: int, report_format: str) -> list[str]:
     return [text.strip() for text in lines[first:]]
 
 
+#: The groups of rows (``--rows``), in the table's order.
+ROWS = ("kernels", "commands", "solves", "certifier", "startup", "suite")
 COLUMNS = (
     f"{'figure':<30}{'N':>10}{'seconds':>9}{'value':>12} {'unit':<8}{'baseline (same run)':<30}"
     f"{'value':>11}{'ratio':>8} {'target':<12}{'peak MB':>8}"
@@ -324,42 +332,9 @@ def line(
     )
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(
-        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
-    )
-    parser.add_argument("--sizes", type=int, nargs="+", default=[1_000_000, 10_000_000])
-    parser.add_argument("--reference-poses", type=int, default=2000)
-    parser.add_argument("--robust-poses", type=int, default=1_000_000)
-    parser.add_argument("--paper-poses", type=int, default=100_000)
-    parser.add_argument("--grid-poses", type=int, default=3_100_000)
-    parser.add_argument(
-        "--certify",
-        nargs="*",
-        default=["circle", "disk", "disk-5deg"],
-        help="certifier cases (benchmarks/certifier.py); none to skip",
-    )
-    parser.add_argument(
-        "--tolerances",
-        nargs="*",
-        default=["circle-tol", "3rrr-tol", "init-tol", "capped"],
-        help="certified solves under tolerances (benchmarks/certifier.py); none to skip",
-    )
-    parser.add_argument(
-        "--quick", action="store_true", help="one run of each, no first-compilation figure"
-    )
-    parser.add_argument(
-        "--no-suite", action="store_true", help="skip the last row, the whole test suite"
-    )
-    parser.add_argument("--child", nargs=3, help=argparse.SUPPRESS)
-    args = parser.parse_args()
-    if args.child:
-        what, size, repeat = args.child
-        print(json.dumps(measure(what, int(size), int(repeat))))
-        return
-    repeat = 1 if args.quick else 3
-    print(COLUMNS)
-
+def kernel_rows(args: argparse.Namespace, repeat: int) -> None:
+    """The check kernels (numpy, compiled) beside the per-pose reference, numba's start-up
+    and its break-even, a whole ``check`` in process."""
     from preloadcli.core import compiled
     from preloadcli.core.compiled_kernel import BREAK_EVEN
 
@@ -453,6 +428,10 @@ def main() -> None:
             row["peak_mb"],
         )
     )
+
+
+def command_rows(args: argparse.Namespace, repeat: int) -> None:
+    """The whole ``preload check`` command in a fresh process, and its stages."""
     import whole_check
 
     for poses, report_format, target in (
@@ -485,6 +464,10 @@ def main() -> None:
         )
         for text in check_stages(poses, report_format):  # what bounds it: each stage's share
             print(f"  {text}")
+
+
+def solve_rows(args: argparse.Namespace, repeat: int) -> None:
+    """The sampled robust solve, the paper method, output writing, the grid."""
     row = child("robust", args.robust_poses, repeat)
     print(
         line(
@@ -545,6 +528,10 @@ def main() -> None:
             row["peak_mb"],
         )
     )
+
+
+def certifier_rows(args: argparse.Namespace, repeat: int) -> None:
+    """The certifier on the issue 12 cases (three interval layers) and under tolerances."""
     import certifier
 
     # issue 24's targets: the circle's certification in 0.02 s, the disk over +-5 deg at
@@ -613,6 +600,10 @@ def main() -> None:
                 row["peak_mb"],
             )
         )
+
+
+def startup_rows(args: argparse.Namespace, repeat: int) -> None:
+    """``preload --help`` and ``preload solve`` of the paper's path, start to end."""
     import startup as solve_startup
 
     runs = 1 if args.quick else 5
@@ -635,30 +626,91 @@ def main() -> None:
     )
     for text in figures.lines()[1:]:  # medians and the stages (benchmarks/startup.py)
         print(f"  solve start-up: {text}")
-    if not args.no_suite:  # last: the whole suite, as CI runs it (benchmarks/suite.py)
-        import suite
 
-        done = suite.run_suite([])
-        counts = done["counts"]
-        print(
-            line(
-                "whole test suite",
-                counts.get("passed", 0),
-                done["seconds"],
-                done["cpu_seconds"],
-                "CPU s",
-                f"{counts.get('failed', 0)} failed, exit {done['exit']}, load "
-                f"{done['load_before']:.1f}",
-                None,
-                None,
-                "<= 120 s",
-                done["peak_mb"],
-            )
+
+def suite_rows(args: argparse.Namespace, repeat: int) -> None:
+    """The whole test suite, as CI runs it (benchmarks/suite.py)."""
+    import suite
+
+    done = suite.run_suite([])
+    counts = done["counts"]
+    print(
+        line(
+            "whole test suite",
+            counts.get("passed", 0),
+            done["seconds"],
+            done["cpu_seconds"],
+            "CPU s",
+            f"{counts.get('failed', 0)} failed, exit {done['exit']}, load "
+            f"{done['load_before']:.1f}",
+            None,
+            None,
+            "<= 120 s",
+            done["peak_mb"],
         )
-        print(f"  suite: {suite.slowest(done)}")
+    )
+    print(f"  suite: {suite.slowest(done)}")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    parser.add_argument("--sizes", type=int, nargs="+", default=[1_000_000, 10_000_000])
+    parser.add_argument("--reference-poses", type=int, default=2000)
+    parser.add_argument("--robust-poses", type=int, default=1_000_000)
+    parser.add_argument("--paper-poses", type=int, default=100_000)
+    parser.add_argument("--grid-poses", type=int, default=3_100_000)
+    parser.add_argument(
+        "--certify",
+        nargs="*",
+        default=["circle", "disk", "disk-5deg"],
+        help="certifier cases (benchmarks/certifier.py); none to skip",
+    )
+    parser.add_argument(
+        "--tolerances",
+        nargs="*",
+        default=["circle-tol", "3rrr-tol", "init-tol", "capped"],
+        help="certified solves under tolerances (benchmarks/certifier.py); none to skip",
+    )
+    parser.add_argument(
+        "--quick", action="store_true", help="one run of each, no first-compilation figure"
+    )
+    parser.add_argument(
+        "--no-suite", action="store_true", help="skip the last row, the whole test suite"
+    )
+    parser.add_argument(
+        "--rows",
+        nargs="+",
+        choices=ROWS,
+        default=list(ROWS),
+        help="the groups of rows to measure, in this order (default: all)",
+    )
+    parser.add_argument("--child", nargs=3, help=argparse.SUPPRESS)
+    args = parser.parse_args()
+    if args.child:
+        what, size, repeat = args.child
+        print(json.dumps(measure(what, int(size), int(repeat))))
+        return
+    from preloadcli.core import compiled
+
+    repeat = 1 if args.quick else 3
+    print(COLUMNS)
+    groups = {
+        "kernels": kernel_rows,
+        "commands": command_rows,
+        "solves": solve_rows,
+        "certifier": certifier_rows,
+        "startup": startup_rows,
+        "suite": suite_rows,
+    }
+    for name in args.rows:
+        if name == "suite" and args.no_suite:
+            continue
+        groups[name](args, repeat)
     print(
         f"machine: {os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f} at the end; "
-        f"numba {'installed' if fast else 'not installed'}"
+        f"numba {'installed' if compiled.available() else 'not installed'}"
     )
 
 

@@ -7,6 +7,7 @@ import subprocess
 import sys
 
 import numpy as np
+import pytest
 
 from tests.conftest import ROOT
 
@@ -25,36 +26,26 @@ def _run(*args: str) -> str:
     return done.stdout
 
 
-def test_benchmark_suite_prints_its_table() -> None:
-    out = _run(
-        "benchmarks/run.py",
-        "--quick",
-        "--sizes",
-        "2000",
-        "--reference-poses",
-        "30",
-        "--robust-poses",
-        "2000",
-        "--paper-poses",
-        "500",
-        "--grid-poses",
-        "2000",
-        "--certify",
-        "circle",
-        "--tolerances",
-        "--no-suite",
-    )
-    lines = out.splitlines()
-    assert lines[0].split()[:4] == ["figure", "N", "seconds", "value"]
-    for label in (
+#: Each group of benchmarks/run.py's rows (run apart, so that the suite's workers share them)
+#: and the labels its lines start with.
+RUN_ROWS = {
+    "kernels": (
         "check kernel, numpy",
         "check kernel, numba",
+        "numba start-up (cache)",
+        "break-even of the start-up",
         "whole check, auto kernel",
+    ),
+    "commands": (
         "preload check, markdown",
         "preload check, json",
-        "robust solve, sampled",
-        "paper method",
-        "grid generation",
+        "  stages of the check",
+        "  kernel (check_kernel)",
+        "  crossing test (check_crossings)",
+        "  imports (fresh process)",
+    ),
+    "solves": ("robust solve, sampled", "paper method", "  output writing", "grid generation"),
+    "certifier": (
         "certify circle (certified) numpy",
         "certify circle (certified) compiled",
         "certify circle (certified) fused",
@@ -63,19 +54,33 @@ def test_benchmark_suite_prints_its_table() -> None:
         "certified solve circle numpy",
         "certified solve circle compiled",
         "certified solve circle fused",
-        "  stages of the check",
-        "  kernel (check_kernel)",
-        "  crossing test (check_crossings)",
-        "  imports (fresh process)",
+    ),
+    "startup": (
         "start-up: preload --help",
         "start-up: preload solve path",
         "  solve start-up: certifier",
-    ):
+    ),
+}
+
+
+@pytest.mark.parametrize("rows", sorted(RUN_ROWS))
+def test_benchmark_suite_prints_its_table(rows: str) -> None:
+    out = _run(
+        "benchmarks/run.py",
+        *("--rows", rows, "--quick", "--sizes", "2000", "--reference-poses", "30"),
+        *("--robust-poses", "2000", "--paper-poses", "500", "--grid-poses", "2000"),
+        *("--certify", "circle", "--tolerances"),
+    )
+    lines = out.splitlines()
+    assert lines[0].split()[:4] == ["figure", "N", "seconds", "value"]
+    for label in RUN_ROWS[rows]:
         assert any(line.startswith(label) for line in lines), label
-    assert any("output writing" in line for line in lines)
+    others = {label for group, labels in RUN_ROWS.items() if group != rows for label in labels}
+    assert not [line for line in lines if line.startswith(tuple(others))], "another group's row"
     assert lines[-1].startswith("machine: ")
-    bounds = [line for line in lines if line.startswith("  numpy: of ")]
-    assert "branch and bound" in bounds[0] and "enclosures" in bounds[0], bounds
+    if rows == "certifier":
+        bounds = [line for line in lines if line.startswith("  numpy: of ")]
+        assert "branch and bound" in bounds[0] and "enclosures" in bounds[0], bounds
 
 
 def test_certifier_benchmark_says_where_a_fused_run_spends_its_time() -> None:
