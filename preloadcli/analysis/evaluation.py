@@ -221,7 +221,12 @@ class Evaluation:
     without timing or bounds)."""
     det_sign: np.ndarray | None = None
     """From :func:`evaluate_design_fast`: the sign of ``det J`` at each pose (int8: -1, 0,
-    1), what the crossing test needs (:func:`~preloadcli.analysis.model.check_crossings`)."""
+    1), what the crossing test needs (:func:`~preloadcli.analysis.model.check_crossings`);
+    without the per-pose arrays, None where ``det J`` has one sign (or 0) at every pose
+    (:attr:`det_sign_range`): then no neighbours can have opposite signs."""
+    det_sign_range: tuple[int, int] | None = None
+    """From :func:`evaluate_design_fast`: the least and greatest sign of ``det J`` over the
+    poses."""
     split_min_force: FloatArray | None = None
     """From :func:`evaluate_design_fast` with ``split``: per actuator, the least of
     ``forces`` over the poses from ``split`` on (a workspace's boundary) [N]."""
@@ -470,8 +475,10 @@ def evaluate_design_fast(
     pair (tested equal), in bounded memory: only the per-pose forces are kept
     (``Evaluation.spring_torques`` is None; the torque range is there). With
     ``per_pose=False`` not even those: the kernel reduces each chunk to the minima and their
-    poses and keeps the signs of ``det J`` (one byte per pose), so that ``forces``, the cases'
-    ``forces`` and ``det`` are None (a spec with mass keeps them: its motion needs them).
+    poses and the range of the signs of ``det J``, so that ``forces``, the cases' ``forces``
+    and ``det`` are None (a spec with mass keeps them: its motion needs them); where ``det J``
+    takes both signs, a second pass keeps its sign at each pose (a byte a pose) for the
+    crossing test (:func:`~preloadcli.analysis.model.check_crossings`).
     ``split``: a workspace's grid size, whose boundary's least forces (the poses from
     ``split`` on) the result keeps as ``split_min_force``. ``poses`` may be a workspace's
     :class:`~preloadcli.core.grid_poses.GridPoses`, which the kernel makes chunk by chunk
@@ -484,24 +491,28 @@ def evaluate_design_fast(
     wrench_set = wrench_set_of(spec)
     cases = wrench_cases_of(spec)
     robot = robot_of(spec)
-    out = check_kernel(
-        robot,
-        poses,
-        np.asarray(home_pose, dtype=np.float64),
-        psi_home,
-        stiffness,
-        preloads,
-        wrench_set,
-        cases,
-        threshold=_threshold(spec.actuators.epsilon),
-        ordered=ordered,
-        strokes=strokes_of(spec),
-        condition_limit=spec.analysis.condition_limit,
-        progress=progress,
-        per_pose=per_pose or has_motion(spec),
-        split=split,
-    )
+    home = np.asarray(home_pose, dtype=np.float64)
+
+    def kernel(signs: bool, shown: Callable[[int, int], None] | None) -> KernelResult:
+        return check_kernel(
+            *(robot, poses, home, psi_home, stiffness, preloads, wrench_set, cases),
+            threshold=_threshold(spec.actuators.epsilon),
+            ordered=ordered,
+            strokes=strokes_of(spec),
+            condition_limit=spec.analysis.condition_limit,
+            progress=shown,
+            per_pose=per_pose or has_motion(spec),
+            split=split,
+            signs=signs,
+        )
+
+    out = kernel(False, progress)
     _raise_first_invalid(spec, poses, out, label)
+    low, high = out.det_sign_range
+    if out.det_sign is None and low < 0 < high:
+        # det J takes both signs: the crossing test needs each pose's, which the kernel kept
+        # only as their range (a byte a pose otherwise, for a task that rarely needs it)
+        out = kernel(True, None)
     if has_motion(spec):  # the motion's loads need every pose's Jacobians: the reference pair
         array = np.asarray(poses)  # (made above)
         model = build_model(
@@ -550,6 +561,7 @@ def _kernel_evaluation(
     return dataclasses.replace(
         evaluation,
         det_sign=out.det_sign,
+        det_sign_range=out.det_sign_range,
         split_min_force=None if split is None else out.least_force[1, 0],
     )
 

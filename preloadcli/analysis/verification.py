@@ -625,8 +625,8 @@ def _evaluate_over_task(
         split=grid_size if task.kind == TaskKind.workspace else None,
     )
     signs = evaluation.det_sign if evaluation.det_sign is not None else evaluation.det
-    assert signs is not None
-    check_crossings(spec, task, poses, grid_size, signs)
+    if signs is not None:  # None: det J has one sign at every pose (evaluate_design_fast)
+        check_crossings(spec, task, poses, grid_size, signs)
     if task.kind == TaskKind.workspace:
         boundary = _boundary_comparison(evaluation, grid_size)
     return _CheckedTask(

@@ -4,12 +4,12 @@ loop over the poses.
 Where numpy makes about 370 passes over arrays per pose, this is one loop that keeps every
 intermediate in registers; it releases the GIL, so that a pool of threads runs it on disjoint
 groups of chunks, one per core (numba's ``parallel`` loops compile twice as slowly and wait for
-idle threads on a loaded machine). It is no third
-definition of the robots: :func:`check_chunks` calls the architecture's own leg function (bound
-to the name ``leg`` when compiled, :func:`preloadcli.core.compiled.compile_pure`) and the
-generic functions of :mod:`preloadcli.core.architecture` (platform joints, Jacobian rows,
-``J^-T`` by the adjugate) and :mod:`preloadcli.core.effort` (the wrench sets' support
-functions), in the order of operations of the numpy kernel.
+idle threads on a loaded machine). It is no third definition of the robots: :func:`check_chunks`
+calls the architecture's own leg function (bound to the name ``leg`` when compiled,
+:func:`preloadcli.core.compiled.compile_pure`) and the generic functions of
+:mod:`preloadcli.core.architecture` (platform joints, Jacobian rows, ``J^-T`` by the adjugate)
+and :mod:`preloadcli.core.effort` (the wrench sets' support functions), in the order of
+operations of the numpy kernel.
 
 Per chunk of the numpy kernel's size it records the same reductions
 (:class:`~preloadcli.core.reductions.ChunkReductions`), so that the scale bounds and the first
@@ -226,6 +226,7 @@ def check_chunks(
     case_forces: FloatArray,
     det: FloatArray,
     signs: np.ndarray,
+    sign_range: np.ndarray,
     lowest: FloatArray,
     lowest_at: np.ndarray,
     negative: np.ndarray,
@@ -243,8 +244,9 @@ def check_chunks(
     ``constants``: home spring directions (cos, sin) x 3, ``theta_home``, stiffness x 3,
     preloads x 3, threshold, wrench kind index, support parameters x 3, set size, offset x 3,
     condition limit (23 numbers). ``strokes`` (3, 2): limits per leg (+-inf for none).
-    Per pose it writes the sign of ``det J`` into ``signs`` (N, int8), with ``keep`` also
-    ``worst`` (3, N), ``case_forces`` (C, 3, N), ``det`` (N) (else they may be empty) and, in
+    Per pose it writes the sign of ``det J`` into ``signs`` (N, int8; unless it is empty),
+    with ``keep`` also ``worst`` (3, N), ``case_forces`` (C, 3, N), ``det`` (N) (else they may
+    be empty), per chunk the least and greatest sign into ``sign_range[c]`` and, in
     mode ANGLES, ``relative`` (3, N) (read in mode GIVEN_ANGLES); per chunk c the reductions:
     ``lowest[c, part, row, i]`` / ``lowest_at[c, part, row, i]`` the least force of actuator
     ``i`` and its pose (``np.argmin``'s: the first NaN, else the first least; -1 for none)
@@ -255,7 +257,7 @@ def check_chunks(
     ``torque_min/max[c]`` (3), ``firsts[c]`` = first unreachable pose, first pose out of
     stroke per leg (3), first singular pose (-1: none), with that pose's condition number.
     """
-    n = signs.shape[0]
+    n = base + poses.shape[0]  # this call's last pose + 1 (a grid's rows end there; N)
     # each chunk's forces and det J go to this call's room for one chunk, then are reduced
     # (and with keep copied out)
     room = (np.empty((3, chunk)), np.empty((cases.shape[0], 3, chunk)), np.empty(chunk))
@@ -267,7 +269,7 @@ def check_chunks(
             strokes, room[0], room[1], room[2], quotients,
         )  # fmt: skip
         if mode != ANGLES:
-            chunk_least(room, start, stop, split, c, signs, lowest, lowest_at)
+            chunk_least(room, start, stop, split, c, signs, sign_range, lowest, lowest_at)
             if keep:
                 worst[:, start:stop] = room[0][:, : stop - start]
                 case_forces[:, :, start:stop] = room[1][:, :, : stop - start]
@@ -469,6 +471,7 @@ def chunk_least(
     split: int,
     c: int,
     signs: np.ndarray,
+    sign_range: np.ndarray,
     lowest: FloatArray,
     lowest_at: np.ndarray,
 ) -> None:
@@ -479,7 +482,11 @@ def chunk_least(
     offset = start
     for k in range(start, stop):
         value = det[k - offset]
-        signs[k] = 1 if value > 0.0 else (-1 if value < 0.0 else 0)
+        sign = 1 if value > 0.0 else (-1 if value < 0.0 else 0)
+        sign_range[c, 0] = min(sign_range[c, 0], sign)
+        sign_range[c, 1] = max(sign_range[c, 1], sign)
+        if signs.shape[0]:
+            signs[k] = sign
     parts = ((start, min(stop, split)), (max(start, split), stop))
     for part in range(2):
         low, high = parts[part][0] - offset, parts[part][1] - offset
@@ -603,6 +610,7 @@ def compiled_check(
     progress: Callable[[int, int], None] | None = None,
     per_pose: bool = True,
     split: int | None = None,
+    signs: bool = False,
 ) -> KernelResult:
     """:func:`preloadcli.core.kernel.check_kernel` compiled (same parameters, the mounted
     design's constants gathered in ``design``; same results to rounding). A grid's poses
@@ -619,7 +627,7 @@ def compiled_check(
         [(-np.inf, np.inf) if s is None else (float(s[0]), float(s[1])) for s in design.strokes]
     )
     chunks = -(-n // chunk)
-    out = _Outputs.allocated(n, len(cases), chunks, per_pose)
+    out = _Outputs.allocated(n, len(cases), chunks, per_pose, per_pose or signs)
     split = n if split is None else split
     lock = threading.Lock()
     finished = [0]
@@ -664,7 +672,7 @@ def compiled_check(
         worst_force=out.worst.T if per_pose else None,
         case_forces=np.swapaxes(out.case_forces, 1, 2) if per_pose else None,
         det=out.det if per_pose else None,
-        det_sign=out.signs,
+        det_sign=out.signs if per_pose or signs else None,
         **_merged(out),
     )
 
@@ -721,6 +729,7 @@ class _Outputs:
     case_forces: FloatArray
     det: FloatArray
     signs: np.ndarray
+    sign_range: np.ndarray
     lowest: FloatArray
     lowest_at: np.ndarray
     negative: np.ndarray
@@ -732,15 +741,18 @@ class _Outputs:
     singular_condition: FloatArray
 
     @classmethod
-    def allocated(cls, n: int, count: int, chunks: int, per_pose: bool = True) -> _Outputs:
+    def allocated(
+        cls, n: int, count: int, chunks: int, per_pose: bool = True, signs: bool = True
+    ) -> _Outputs:
         """Room for ``n`` poses, ``count`` wrench cases and ``chunks`` chunks (the per-pose
-        forces and ``det J`` only with ``per_pose``)."""
+        forces and ``det J`` only with ``per_pose``, the signs of ``det J`` with ``signs``)."""
         room = n if per_pose else 0
         return cls(
             worst=np.empty((3, room)),
             case_forces=np.empty((count, 3, room)),
             det=np.empty(room),
-            signs=np.empty(n, dtype=np.int8),
+            signs=np.empty(n if signs else 0, dtype=np.int8),
+            sign_range=np.tile(np.array([1, -1], dtype=np.int8), (chunks, 1)),
             lowest=np.full((chunks, 2, 1 + count, 3), np.inf),
             lowest_at=np.full((chunks, 2, 1 + count, 3), -1, dtype=np.int64),
             negative=np.zeros((chunks, 1 + count), dtype=np.bool_),
@@ -777,20 +789,9 @@ def _merged(out: _Outputs) -> dict[str, Any]:
         state.first_singular = int(firsts[c, 4])
         state.first_singular_condition = float(out.singular_condition[c])
         state.least, state.least_at = out.lowest[c], out.lowest_at[c]
+        state.sign_range = (int(out.sign_range[c, 0]), int(out.sign_range[c, 1]))
         states.append(state)
-    total = ChunkReductions.merge(states, negative.shape[1] - 1)
-    return {
-        "set_scale": total.set_scale.value,
-        "case_scales": [bound.value for bound in total.case_scales],
-        "spring_torque_min": total.torque_min,
-        "spring_torque_max": total.torque_max,
-        "first_unreachable": total.first_unreachable,
-        "first_out_of_stroke": total.first_out_of_stroke,
-        "first_singular": total.first_singular,
-        "first_singular_condition": total.first_singular_condition,
-        "least_force": total.least,
-        "least_index": total.least_at,
-    }
+    return ChunkReductions.merge(states, negative.shape[1] - 1).result_fields()
 
 
 __all__ = ["BREAK_EVEN", "ScaleBound", "compiled_check", "compiled_pays"]

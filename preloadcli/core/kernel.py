@@ -80,6 +80,7 @@ def check_kernel(
     backend: Backend = "auto",
     per_pose: bool = True,
     split: int | None = None,
+    signs: bool = False,
 ) -> KernelResult:
     """Closed-form backlash margins of a mounted design at every pose.
 
@@ -124,8 +125,11 @@ def check_kernel(
         (:func:`~preloadcli.core.compiled_kernel.compiled_pays`: from 2e6 poses, whatever the
         process ran before), else numpy.
     per_pose : bool
-        Keep the per-pose arrays; False: only the reductions (least forces, their poses, signs
-        of ``det J``: a byte per pose).
+        Keep the per-pose arrays; False: only the reductions (least forces, their poses, the
+        range of the signs of ``det J``), unless ``signs``.
+    signs : bool
+        With ``per_pose`` False, keep the signs of ``det J`` at every pose (a byte a pose; the
+        crossing test reads them where the range holds both signs).
     split : int, optional
         The least forces of the poses before ``split`` and of those from it on, apart (a
         workspace's grid and boundary); None: all poses are the first part.
@@ -134,7 +138,10 @@ def check_kernel(
     split = len(poses) if split is None else min(max(int(split), 0), len(poses))
     limits = (threshold, strokes, condition_limit)
     design = _constants(robot, home_pose, psi_home, stiffness, preloads, *limits)
-    run = (design, poses, wrench_set, cases, ordered, chunk, threads, progress, per_pose, split)
+    run = (
+        *(design, poses, wrench_set, cases, ordered, chunk, threads, progress),
+        *(per_pose, split, signs),
+    )
     if _runs_compiled(robot, len(poses), backend):
         from preloadcli.core import compiled_kernel
 
@@ -212,6 +219,7 @@ def _numpy_kernel(
     progress: Callable[[int, int], None] | None,
     per_pose: bool,
     split: int,
+    signs: bool,
 ) -> KernelResult:
     """:func:`check_kernel` by numpy: chunk by chunk (a workspace's in threads), the chunks'
     reductions merged."""
@@ -221,7 +229,7 @@ def _numpy_kernel(
     worst = np.empty((dof, room))  # component-major: contiguous writes, transposed on return
     case_forces = np.empty((len(cases), dof, room))
     det = np.empty(room)
-    det_sign = np.empty(n, dtype=np.int8)
+    det_sign = np.empty(n if per_pose or signs else 0, dtype=np.int8)
     starts = range(0, n, chunk)
     lock = threading.Lock()
     finished = [0]
@@ -246,7 +254,11 @@ def _numpy_kernel(
             determinant,
             state,
         )
-        det_sign[start:stop] = (determinant > 0.0).view(np.int8) - (determinant < 0.0)
+        sign = (determinant > 0.0).view(np.int8) - (determinant < 0.0)
+        if det_sign.size:
+            det_sign[start:stop] = sign
+        if sign.size:
+            state.sign_range = (int(sign.min()), int(sign.max()))
         _least(state, forces[:, part], along[:, :, part], start, split)
         if progress is not None:
             with lock:
@@ -268,18 +280,9 @@ def _numpy_kernel(
     return KernelResult(
         worst_force=worst.T if per_pose else None,
         case_forces=np.swapaxes(case_forces, 1, 2) if per_pose else None,
-        set_scale=state.set_scale.value,
-        case_scales=[bound.value for bound in state.case_scales],
-        spring_torque_min=state.torque_min,
-        spring_torque_max=state.torque_max,
-        first_unreachable=state.first_unreachable,
-        first_out_of_stroke=state.first_out_of_stroke,
-        first_singular=state.first_singular,
-        first_singular_condition=state.first_singular_condition,
         det=det if per_pose else None,
-        det_sign=det_sign,
-        least_force=state.least,
-        least_index=state.least_at,
+        det_sign=det_sign if per_pose or signs else None,
+        **state.result_fields(),
     )
 
 

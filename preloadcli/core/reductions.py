@@ -5,6 +5,7 @@ chunks, shared by the numpy kernel (:mod:`preloadcli.core.kernel`) and the compi
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -129,8 +130,12 @@ class KernelResult:
     det : ndarray, shape (N,) or None
         ``det J`` at each pose (a sign change between neighbouring poses is a crossed
         singularity); None with ``per_pose=False``.
-    det_sign : ndarray of int8, shape (N,)
-        The sign of ``det J`` at each pose (-1, 0 or 1; 0 where it is NaN), always kept.
+    det_sign : ndarray of int8, shape (N,), or None
+        The sign of ``det J`` at each pose (-1, 0 or 1; 0 where it is NaN), kept with
+        ``per_pose`` or ``signs`` (None otherwise).
+    det_sign_range : tuple of int
+        The least and the greatest sign of ``det J`` over the poses (``(1, -1)`` for none):
+        where it is not ``(-1, 1)``, no two poses have opposite signs, so no neighbours do.
     least_force : ndarray, shape (2, 1 + C, n)
         Per part of the poses (before ``split``, from ``split`` on), per row (0: the worst
         case, ``1 + c``: case ``c``) and actuator, the least force [N] (``np.min``'s value:
@@ -150,9 +155,10 @@ class KernelResult:
     first_singular: int
     first_singular_condition: float
     det: FloatArray | None
-    det_sign: np.ndarray
+    det_sign: np.ndarray | None
     least_force: FloatArray
     least_index: np.ndarray
+    det_sign_range: tuple[int, int]
 
 
 class ChunkReductions:
@@ -181,7 +187,28 @@ class ChunkReductions:
             total.least, total.least_at = fold_least(
                 total.least, total.least_at, part.least, part.least_at
             )
+            total.sign_range = (
+                min(total.sign_range[0], part.sign_range[0]),
+                max(total.sign_range[1], part.sign_range[1]),
+            )
         return total
+
+    def result_fields(self) -> dict[str, Any]:
+        """The fields of :class:`KernelResult` these reductions give (all but the per-pose
+        arrays)."""
+        return {
+            "set_scale": self.set_scale.value,
+            "case_scales": [bound.value for bound in self.case_scales],
+            "spring_torque_min": self.torque_min,
+            "spring_torque_max": self.torque_max,
+            "first_unreachable": self.first_unreachable,
+            "first_out_of_stroke": self.first_out_of_stroke,
+            "first_singular": self.first_singular,
+            "first_singular_condition": self.first_singular_condition,
+            "least_force": self.least,
+            "least_index": self.least_at,
+            "det_sign_range": self.sign_range,
+        }
 
     def __init__(self, cases: int, springs: int = 3, actuators: int = 3) -> None:
         self.set_scale = ScaleBound()
@@ -196,3 +223,4 @@ class ChunkReductions:
         # actuator: the least force so far and its pose (-1: none yet)
         self.least = np.full((2, 1 + cases, actuators), np.inf)
         self.least_at = np.full((2, 1 + cases, actuators), -1, dtype=np.int64)
+        self.sign_range = (1, -1)  # the least and greatest sign of det J (none yet)

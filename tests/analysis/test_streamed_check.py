@@ -133,7 +133,10 @@ def test_the_reduced_check_equals_the_kept_one(
     assert all(case.forces is None for case in reduced.evaluation.cases)
     assert kept.evaluation.forces is not None
     _equal(_numbers(kept.evaluation), _numbers(reduced.evaluation))
-    np.testing.assert_array_equal(kept.evaluation.det_sign, reduced.evaluation.det_sign)
+    signs = kept.evaluation.det_sign  # kept with the per-pose arrays
+    assert signs is not None and signs.min() == signs.max() == 1  # det J > 0 throughout
+    assert reduced.evaluation.det_sign is None  # one sign: the range alone is kept
+    assert reduced.evaluation.det_sign_range == kept.evaluation.det_sign_range == (1, 1)
     assert _reports(kept) == _reports(reduced)
     if preloads is not TABLE_2:
         assert not reduced.evaluation.backlash_free  # the failing design fails
@@ -172,6 +175,35 @@ def test_a_crossed_singularity_is_refused_alike(backend: str) -> None:
     assert "task poses 1 and 2 of 16" in str(reduced.value)  # the same pair, by index
 
 
+@pytest.mark.parametrize("data", [CROSSING, ORIENTED], ids=["both signs", "one sign"])
+def test_the_signs_of_det_j_are_kept_only_where_they_take_both(data: dict[str, Any]) -> None:
+    """A reduced check keeps the range of the signs of det J; only where it holds both signs
+    does a second pass keep each pose's, for the crossing test."""
+    calls: list[tuple[bool, Any]] = []
+
+    def kernel(*args: Any, **kwargs: Any) -> Any:
+        out = check_kernel(*args, **kwargs)
+        calls.append((kwargs["signs"], out))
+        return out
+
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr("preloadcli.analysis.evaluation.check_kernel", kernel)
+        design = DesignPreloads(TABLE_2, None, "test")
+        if data is CROSSING:
+            with pytest.raises(TaskError, match="det J changes sign"):
+                check(spec_from_dict(data), design, per_pose=False)
+        else:
+            assert check(spec_from_dict(data), design, per_pose=False).evaluation.det is None
+    if data is CROSSING:
+        assert [signs for signs, _ in calls] == [False, True]
+        assert calls[0][1].det_sign is None and calls[0][1].det_sign_range == (-1, 1)
+        signs = calls[1][1].det_sign
+        assert signs is not None and signs.min() == -1 and signs.max() == 1
+    else:
+        assert [signs for signs, _ in calls] == [False]
+        assert calls[0][1].det_sign is None and calls[0][1].det_sign_range == (1, 1)
+
+
 def test_a_reduced_check_has_no_margin_map() -> None:
     loaded = spec_from_dict(ORIENTED)
     reduced = check(loaded, DesignPreloads(TABLE_2, None, "test"), per_pose=False)
@@ -204,7 +236,12 @@ def test_kernel_reductions_are_numpys_of_its_arrays(backend: str, ordered: bool)
         for out in (full, reduced):
             np.testing.assert_array_equal(out.least_force[part], least)
             np.testing.assert_array_equal(out.least_index[part], where)
-    np.testing.assert_array_equal(reduced.det_sign, np.sign(full.det).astype(np.int8))
+    signs = np.sign(full.det).astype(np.int8)
+    np.testing.assert_array_equal(full.det_sign, signs)
+    assert reduced.det_sign is None  # only the range: no byte a pose
+    assert full.det_sign_range == reduced.det_sign_range == (signs.min(), signs.max())
+    with_signs = check_kernel(*arguments, **options, backend=backend, per_pose=False, signs=True)
+    np.testing.assert_array_equal(with_signs.det_sign, signs)
     assert reduced.worst_force is None and reduced.case_forces is None and reduced.det is None
     assert (full.set_scale, full.case_scales) == (reduced.set_scale, reduced.case_scales)
 
@@ -221,6 +258,7 @@ def test_both_kernels_find_the_same_least_poses() -> None:
             first.evaluation.min_actuator_force, second.evaluation.min_actuator_force, rtol=1e-12
         )
         np.testing.assert_array_equal(first.evaluation.det_sign, second.evaluation.det_sign)
+        assert first.evaluation.det_sign_range == second.evaluation.det_sign_range
 
 
 def test_the_boundary_is_stored_after_the_grid() -> None:

@@ -210,7 +210,8 @@ def test_a_streamed_check_finds_the_same_numbers_and_poses(region: str, backend:
         np.testing.assert_array_equal(first.min_force, second.min_force)
         assert first.worst_pose.tobytes() == second.worst_pose.tobytes()
         assert first.max_scale == second.max_scale
-    np.testing.assert_array_equal(a.det_sign, b.det_sign)
+    assert a.det_sign is not None and b.det_sign is None  # the stream keeps their range
+    assert b.det_sign_range == (a.det_sign.min(), a.det_sign.max())
     np.testing.assert_array_equal(
         kept.boundary.boundary_min_force, streamed.boundary.boundary_min_force
     )
@@ -238,8 +239,9 @@ def test_an_unreachable_pose_of_a_stream_is_named_alike(backend: str) -> None:
 
 def test_a_streamed_kernel_holds_no_array_of_the_grid() -> None:
     """The numpy kernel over a 1.2e5-pose stream in chunks of 512 poses: its traced peak is
-    a few chunks' temporaries and the signs of det J (a byte per pose), well below the
-    24 bytes per pose of the grid's array (and the poses' copy the kernel makes of it)."""
+    a few chunks' temporaries and each chunk's reductions (merged at the end), well below the
+    24 bytes per pose of the grid's array (and the poses' copy the kernel makes of it); the
+    signs of det J are kept as their range."""
     loaded = spec_from_dict(_spec("disk", "0.04 mm"))
     spec = loaded.spec
     _, stream, grid = task_stream_with_boundary(loaded, "check")
