@@ -480,13 +480,14 @@ def chunk_least(
     ``k - start``): per part (poses before ``split``, from it on), row and actuator."""
     worst, case_forces, det = room
     offset = start
+    low, high, keep = 1, -1, signs.shape[0] > 0
     for k in range(start, stop):
         value = det[k - offset]
         sign = 1 if value > 0.0 else (-1 if value < 0.0 else 0)
-        sign_range[c, 0] = min(sign_range[c, 0], sign)
-        sign_range[c, 1] = max(sign_range[c, 1], sign)
-        if signs.shape[0]:
+        low, high = min(low, sign), max(high, sign)
+        if keep:
             signs[k] = sign
+    sign_range[c, 0], sign_range[c, 1] = low, high
     parts = ((start, min(stop, split)), (max(start, split), stop))
     for part in range(2):
         low, high = parts[part][0] - offset, parts[part][1] - offset
