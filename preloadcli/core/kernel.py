@@ -24,7 +24,7 @@ import os
 import threading
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 
@@ -124,12 +124,9 @@ def check_kernel(
         extra); ``"auto"``: the compiled kernel where it is installed and pays for its loading
         (:func:`~preloadcli.core.compiled_kernel.compiled_pays`: from 2e6 poses, whatever the
         process ran before), else numpy.
-    per_pose : bool
-        Keep the per-pose arrays; False: only the reductions (least forces, their poses, the
-        range of the signs of ``det J``), unless ``signs``.
-    signs : bool
-        With ``per_pose`` False, keep the signs of ``det J`` at every pose (a byte a pose; the
-        crossing test reads them where the range holds both signs).
+    per_pose, signs : bool
+        Keep the per-pose arrays; else only the reductions (least forces, their poses, the
+        range of the signs of ``det J``) and, with ``signs``, the sign at each pose (a byte).
     split : int, optional
         The least forces of the poses before ``split`` and of those from it on, apart (a
         workspace's grid and boundary); None: all poses are the first part.
@@ -138,11 +135,14 @@ def check_kernel(
     split = len(poses) if split is None else min(max(int(split), 0), len(poses))
     limits = (threshold, strokes, condition_limit)
     design = _constants(robot, home_pose, psi_home, stiffness, preloads, *limits)
-    run = (
-        *(design, poses, wrench_set, cases, ordered, chunk, threads, progress),
-        *(per_pose, split, signs),
-    )
-    if _runs_compiled(robot, len(poses), backend):
+    run = (design, poses, wrench_set, cases, ordered, chunk, threads, progress, per_pose, split)
+    return _dispatched(robot, backend, (*run, signs))
+
+
+def _dispatched(robot: Robot, backend: Backend, run: tuple[Any, ...]) -> KernelResult:
+    """The kernel run on the backend :func:`check_kernel` chooses (:func:`_runs_compiled`);
+    ``run``: the two kernels' arguments."""
+    if _runs_compiled(robot, len(run[1]), backend):
         from preloadcli.core import compiled_kernel
 
         return compiled_kernel.compiled_check(*run)
