@@ -21,8 +21,11 @@ bit-identical to it (``tests/core/test_compiled_intervals.py`` checks it on edge
 
 ``+ - * /`` and ``sqrt`` are correctly rounded by IEEE 754 in numpy and in LLVM alike, and the
 kernels are compiled without fast-math (no fused multiply-adds, no reassociation), so every
-intermediate is the same double. sin, cos, arctan and arctan2 stay numpy's (the C library's
-results may differ from numpy's), and so do the sums (numpy's pairwise order).
+intermediate is the same double. As ufuncs, sin, cos, arctan and arctan2 stay numpy's, and so
+do the sums (numpy's pairwise order); the tape interpreter (:func:`run_tape`) has them as
+kernels too, calling the C library's functions, which are numpy's own for float64 where numpy
+has no vectorised version of them (without AVX-512: ``tests/core/test_tape_operations.py``
+checks it bit for bit).
 
 numpy checks the floating-point status after every ufunc and warns on an overflow, an invalid
 operation (``inf - inf``) or a division by zero, which interval ends meet routinely: the numpy
@@ -178,6 +181,144 @@ def sqrt_kernel(xlo: float, xhi: float) -> complex:
     high = _up(root_hi, _SQRT)
     low = _maximum(_down(root_lo, _SQRT), 0.0)
     return complex(math.nan if high != high else low, high)
+
+
+# -- sin, cos, arctan, arctan2, |x|, min, max: the tape's (preloadcli.core.tape) ---------------
+#
+# The C library's sin, cos, atan and atan2 that numba calls are numpy's own on this machine's
+# float64 loops (no vectorised implementation of them without AVX-512): the test of the tape
+# compares them bitwise on every run. The candidate ends are taken as numpy's ``minimum`` and
+# ``maximum`` take them (NaN if either is, the second of two equal ones).
+
+#: ``k 2**-52`` after sin, cos, arctan (k = :data:`~preloadcli.core.intervals.TRANSCENDENTAL_ULPS`)
+#: and (one ulp more: the sum with pi) after arctan2; the constants of
+#: :mod:`preloadcli.core.transcendental` (its phase slack, the two doubles around pi).
+_TRANSCENDENTAL = 8 * _EPS
+_ANGLE = 9 * _EPS
+_PHASE_SLACK = 2.0**-46
+_PI_LO = float(np.pi)
+_PI_HI = float(np.nextafter(np.pi, np.inf))
+_TWO_OVER_PI = 2.0 / np.pi
+_TURN = 2 * np.pi
+
+
+def _smaller(a: float, b: float) -> float:
+    """numpy's ``minimum``: NaN if either is, else the smaller (of equal ones the second)."""
+    return a if (a < b) | (a != a) else b
+
+
+def _larger(a: float, b: float) -> float:
+    """numpy's ``maximum``: NaN if either is, else the larger (of equal ones the second)."""
+    return a if (a > b) | (a != a) else b
+
+
+def _sign(x: float) -> float:
+    """numpy's ``sign``: -1, 0 (for either zero) or 1; NaN stays."""
+    return 1.0 if x > 0.0 else (-1.0 if x < 0.0 else (x if x != x else 0.0))
+
+
+def _periodic(
+    xlo: float, xhi: float, at_lo: float, at_hi: float, peak: float, trough: float
+) -> complex:
+    """sin or cos of ``[xlo, xhi]`` from its values at the ends (``transcendental._periodic``):
+    rounded outward, +-1 where a peak or trough (phases in quarter periods) may lie inside."""
+    a = xlo * _TWO_OVER_PI
+    b = xhi * _TWO_OVER_PI
+    a = a - (abs(a) + 4.0) * _PHASE_SLACK
+    b = b + (abs(b) + 4.0) * _PHASE_SLACK
+    has_peak = np.floor((b - peak) * 0.25) >= np.ceil((a - peak) * 0.25)
+    has_trough = np.floor((b - trough) * 0.25) >= np.ceil((a - trough) * 0.25)
+    low = _larger(_down(_smaller(at_lo, at_hi), _TRANSCENDENTAL), -1.0)
+    high = _smaller(_up(_larger(at_lo, at_hi), _TRANSCENDENTAL), 1.0)
+    return complex(-1.0 if has_trough else low, 1.0 if has_peak else high)
+
+
+def sin_kernel(xlo: float, xhi: float) -> complex:
+    """``sin`` (``transcendental.sin``)."""
+    return _periodic(xlo, xhi, math.sin(xlo), math.sin(xhi), 1.0, 3.0)
+
+
+def cos_kernel(xlo: float, xhi: float) -> complex:
+    """``cos`` (``transcendental.cos``)."""
+    return _periodic(xlo, xhi, math.cos(xlo), math.cos(xhi), 0.0, 2.0)
+
+
+def arctan_kernel(xlo: float, xhi: float) -> complex:
+    """``arctan`` (``transcendental.arctan``), in ``[-pi/2, pi/2]``."""
+    low = _larger(_down(math.atan(xlo), _TRANSCENDENTAL), -_PI_HI / 2)
+    high = _smaller(_up(math.atan(xhi), _TRANSCENDENTAL), _PI_HI / 2)
+    return complex(low, high)
+
+
+def _angles(
+    ylo: float, yhi: float, xlo: float, xhi: float, reference: float
+) -> tuple[float, float, bool]:
+    """The hull of a box's corner angles on its continuous branch, shifted by whole turns to
+    have its midpoint within pi of ``reference`` (``transcendental.arctan2``, before its
+    window), and whether the box contains the origin."""
+    meets = (ylo <= 0.0) & (yhi >= 0.0)
+    behind = 1.0 if meets & (xhi < 0.0) else 0.0  # meets the negative x axis, not the origin
+    sign = 1.0 - 2.0 * behind
+    y1, y2, x1, x2 = ylo * sign, yhi * sign, xlo * sign, xhi * sign
+    c1, c2 = math.atan2(y1, x1), math.atan2(y1, x2)
+    c3, c4 = math.atan2(y2, x1), math.atan2(y2, x2)
+    low = _smaller(_smaller(c1, c2), _smaller(c3, c4))
+    high = _larger(_larger(c1, c2), _larger(c3, c4))
+    low = _larger(_down(low + behind * _PI_LO, _ANGLE), -_PI_HI)
+    high = _smaller(_up(high + behind * _PI_HI, _ANGLE), _PI_HI * (1.0 + behind))
+    turns = np.rint((reference - (0.5 * low + 0.5 * high)) / _TURN)
+    if turns != 0.0:  # the interval [2 pi] times the turns, added (NaN turns: NaN)
+        shift_lo, shift_hi = _product(2 * _PI_LO, 2 * _PI_HI, turns, turns)
+        low = _down(low + _down(shift_lo, _BASIC), _BASIC)
+        high = _up(high + _up(shift_hi, _BASIC), _BASIC)
+    return low, high, meets & (xlo <= 0.0) & (xhi >= 0.0)
+
+
+def arctan2_kernel(ylo: float, yhi: float, xlo: float, xhi: float) -> complex:
+    """``arctan2`` without a reference (``transcendental.arctan2``): ``[-pi, pi]`` where the
+    box contains the origin."""
+    low, high, origin = _angles(ylo, yhi, xlo, xhi, 0.0)
+    if origin:
+        return complex(-_PI_HI, _PI_HI)
+    return complex(low, high)
+
+
+def _interior(low: float, high: float, near: float) -> bool:
+    """Whether ``[low, high]`` lies strictly inside ``(near - pi, near + pi)``
+    (``transcendental.branch_interior``)."""
+    return (low > _up(near - _PI_LO, _BASIC)) & (high < _down(near + _PI_LO, _BASIC))
+
+
+def arctan2_near_kernel(ylo: float, yhi: float, xlo: float, xhi: float, near: float) -> complex:
+    """``arctan2`` with the reference ``near`` (``transcendental.arctan2``): ``[near - pi,
+    near + pi]`` where the box contains the origin or its branch leaves that window."""
+    low, high, origin = _angles(ylo, yhi, xlo, xhi, near)
+    if origin or not _interior(low, high, near):  # NaN ends: not inside
+        return complex(_down(near - _PI_HI, _BASIC), _up(near + _PI_HI, _BASIC))
+    return complex(low, high)
+
+
+def jump_kernel(glo: float, ghi: float, alo: float, ahi: float, near: float) -> complex:
+    """A derivative ``[glo, ghi]`` of the angle ``[alo, ahi]`` of ``arctan2``, the entire line
+    where the angle reaches the rule's jump at ``near +- pi`` (``numeric.arctan2``)."""
+    if _interior(alo, ahi, near):
+        return complex(glo, ghi)
+    return complex(-math.inf, math.inf)
+
+
+def absolute_kernel(xlo: float, xhi: float) -> complex:
+    """``|x|``: ``[mig, mag]`` (``Interval.__abs__``)."""
+    return complex(_larger(_larger(xlo, -xhi), 0.0), _larger(-xlo, xhi))
+
+
+def _float_wrap(y: float, x: float, near: float) -> float:
+    """``atan2(y, x)`` shifted by whole turns to within pi of ``near`` (the float rule)."""
+    angle = math.atan2(y, x)
+    return angle + np.rint((near - angle) / _TURN) * _TURN
+
+
+for _function in (_smaller, _larger, _sign, _periodic, _angles, _interior, _float_wrap):
+    compiled.inlined(_function)
 
 
 _KERNELS: dict[str, Callable[..., complex]] = {
@@ -358,6 +499,69 @@ def _float_step(op: int, o: int, a: int, b: int, regs: Any, first: int, last: in
         olo[k], ohi[k] = value, value
 
 
+def _elementary_step(
+    op: int, o: int, a: int, b: int, c: int, regs: Any, first: int, last: int
+) -> None:
+    """Interval sin, cos, arctan, ``|x|``, sign, arctan2 (``a`` the y, ``b`` the x, ``c`` the
+    reference), the jump of a derivative of arctan2 (``a`` the derivative, ``b`` the angle),
+    min and max (``SIN`` ... ``MAXIMUM`` of :mod:`preloadcli.core.tape`)."""
+    alo, ahi = regs[a, 0, first:last], regs[a, 1, first:last]
+    blo, bhi = regs[b, 0, first:last], regs[b, 1, first:last]
+    near = regs[c, 0, first:last]
+    olo, ohi = regs[o, 0, first:last], regs[o, 1, first:last]
+    for k in range(last - first):
+        if op == 15:
+            r = sin_kernel(alo[k], ahi[k])
+        elif op == 16:
+            r = cos_kernel(alo[k], ahi[k])
+        elif op == 17:
+            r = arctan_kernel(alo[k], ahi[k])
+        elif op == 18:
+            r = absolute_kernel(alo[k], ahi[k])
+        elif op == 19:
+            r = complex(_sign(alo[k]), _sign(ahi[k]))
+        elif op == 20:
+            r = arctan2_kernel(alo[k], ahi[k], blo[k], bhi[k])
+        elif op == 21:
+            r = arctan2_near_kernel(alo[k], ahi[k], blo[k], bhi[k], near[k])
+        elif op == 22:
+            r = jump_kernel(alo[k], ahi[k], blo[k], bhi[k], near[k])
+        elif op == 23:
+            r = complex(_smaller(alo[k], blo[k]), _smaller(ahi[k], bhi[k]))
+        else:
+            r = complex(_larger(alo[k], blo[k]), _larger(ahi[k], bhi[k]))
+        olo[k], ohi[k] = r.real, r.imag
+
+
+def _float_elementary_step(
+    op: int, o: int, a: int, b: int, c: int, regs: Any, first: int, last: int
+) -> None:
+    """The float sin ... max (``FSIN`` ... ``FMAXIMUM``) on the lower ends, as numpy computes
+    them on float arrays (arctan2 with a reference: shifted to within pi of it)."""
+    x, y, near = regs[a, 0, first:last], regs[b, 0, first:last], regs[c, 0, first:last]
+    olo, ohi = regs[o, 0, first:last], regs[o, 1, first:last]
+    for k in range(last - first):
+        if op == 25:
+            value = math.sin(x[k])
+        elif op == 26:
+            value = math.cos(x[k])
+        elif op == 27:
+            value = math.atan(x[k])
+        elif op == 28:
+            value = abs(x[k])
+        elif op == 29:
+            value = _sign(x[k])
+        elif op == 30:
+            value = math.atan2(x[k], y[k])
+        elif op == 31:
+            value = _float_wrap(x[k], y[k], near[k])
+        elif op == 32:
+            value = _smaller(x[k], y[k])
+        else:
+            value = _larger(x[k], y[k])
+        olo[k], ohi[k] = value, value
+
+
 # the kernels inlined into the steps' loops (vectorised there); the steps are called
 for _kernel in (
     add_kernel,
@@ -367,6 +571,13 @@ for _kernel in (
     square_kernel,
     sqrt_kernel,
     product_rule_kernel,
+    sin_kernel,
+    cos_kernel,
+    arctan_kernel,
+    arctan2_kernel,
+    arctan2_near_kernel,
+    jump_kernel,
+    absolute_kernel,
 ):
     compiled.inlined(_kernel)
 
@@ -385,8 +596,12 @@ def run_tape(code: Any, start: int, stop: int, regs: Any) -> None:
                 _unary_step(op, o, a, regs, first, last)
             elif op == 7:
                 _product_step(o, a, b, code[i, 4], code[i, 5], regs, first, last)
-            else:
+            elif op < 15:
                 _float_step(op, o, a, b, regs, first, last)
+            elif op < 25:
+                _elementary_step(op, o, a, b, code[i, 4], regs, first, last)
+            else:
+                _float_elementary_step(op, o, a, b, code[i, 4], regs, first, last)
 
 
 @memoised

@@ -120,6 +120,8 @@ def arctan2(y: Any, x: Any, near: ArrayLike | None = None) -> Any:
     radius2 = intervals.square(xv) + intervals.square(yv)
     result = _chain(angle, (xv / radius2, _grad(y)), (-yv / radius2, _grad(x)))
     if isinstance(angle, Interval):
+        if type(angle) is not Interval:  # traced (core/tape.py): the same rule, recorded
+            return Dual(angle, angle.unbounded_at_jumps(result.grad, near))  # type: ignore[attr-defined]
         jumps = ~transcendental.branch_interior(angle, near)
         if jumps.any():  # the angle is not continuous over these boxes: no derivative bound
             return Dual(angle, _unbounded_where(jumps, result.grad))
@@ -148,6 +150,8 @@ def hypot(x: Any, y: Any) -> Any:
 def _sign(x: Any) -> Any:
     """Clarke's generalised derivative of ``|x|``: ``sign``, ``[-1, 1]`` across 0."""
     if isinstance(x, Interval):
+        if type(x) is not Interval:  # traced (core/tape.py): recorded
+            return x.unary("sign")  # type: ignore[attr-defined]
         return Interval(np.sign(x.lo), np.sign(x.hi))
     return np.sign(x)
 
@@ -184,6 +188,8 @@ def minimum(a: Any, b: Any) -> Any:
     """Elementwise minimum."""
     if isinstance(a, Affine) or isinstance(b, Affine):
         return affine.minimum(a, b)
+    if (recording := transcendental.traced(a, b)) is not None:  # core/tape.py: recorded
+        return recording.extremum("min", a, b)
     av, bv = _value(a), _value(b)
     value = intervals.minimum(av, bv)
     if not isinstance(a, Dual) and not isinstance(b, Dual):
@@ -198,6 +204,8 @@ def maximum(a: Any, b: Any) -> Any:
     """Elementwise maximum: ``-minimum(-a, -b)`` for Duals (negation is exact)."""
     if isinstance(a, Affine) or isinstance(b, Affine):
         return affine.maximum(a, b)
+    if (recording := transcendental.traced(a, b)) is not None:
+        return recording.extremum("max", a, b)
     if not isinstance(a, Dual) and not isinstance(b, Dual):
         return intervals.maximum(a, b)
     return -minimum(-a, -b)

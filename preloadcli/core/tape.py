@@ -19,10 +19,16 @@ the same formulas as the numpy layer, so the results are bit-identical to it.
 - **Exact floats.** An input marked exact (per-box float data) stands for a float array: an
   operation between two such operands is the float operation (rounded to nearest, as numpy
   computes it), between one and an interval the interval operation with the float ``[v, v]``.
-- **Deferred operations.** What the compiled interpreter does not port (sin, cos, arctan2 with
-  its branch, ``|x|``, min and max: the model's ``xp`` namespace :data:`SPACE` routes them here)
-  is recorded as a call of the very same :mod:`preloadcli.core.numeric` function, replayed by
-  numpy over the whole generation between two compiled segments of the tape.
+- **Transcendental operations.** sin, cos, arctan, arctan2 (with its branch reference, and the
+  jump of its derivative), ``|x|``, sign, min and max are instructions too: the
+  :mod:`preloadcli.core.numeric` functions run on Symbols, and the interval functions they call
+  record the operation (:func:`preloadcli.core.transcendental.traced`). Their kernels are the
+  numpy layer's formulas, calling the C library's sin, cos, atan and atan2, which are numpy's
+  own for float64 here (``tests/core/test_tape_operations.py`` checks it).
+- **Deferred operations.** What the compiled interpreter does not port (the min and max of
+  Duals, ``stack``: the model's ``xp`` namespace :data:`SPACE` routes them here) is recorded as
+  a call of the very same :mod:`preloadcli.core.numeric` function, replayed by numpy over the
+  whole generation between two compiled segments of the tape.
 - **Never wrong.** A model that reads a concrete value while traced (an interval's ends, a
   truth value, numpy on a traced number) makes tracing raise :class:`TraceError`: its caller
   keeps the interval layer for it. A deferred call whose outputs do not have the structure
@@ -45,9 +51,20 @@ from preloadcli.core.intervals import Interval, exact_operand, from_ends
 # pairs (a float v as [v, v]), then float operations on the lower ends of exact operands
 ADD, SUB, MUL, DIV, SQUARE, SQRT, NEG, PRODUCT_RULE = range(8)
 FADD, FSUB, FMUL, FDIV, FSQUARE, FSQRT, FNEG = range(8, 15)
-_INTERVAL_OPS = {"add": ADD, "sub": SUB, "mul": MUL, "div": DIV}
-_FLOAT_OPS = {"add": FADD, "sub": FSUB, "mul": FMUL, "div": FDIV}
-_UNARY = {"square": (SQUARE, FSQUARE), "sqrt": (SQRT, FSQRT), "neg": (NEG, FNEG)}
+SIN, COS, ARCTAN, ABSOLUTE, SIGN, ARCTAN2, ARCTAN2_NEAR, JUMP, MINIMUM, MAXIMUM = range(15, 25)
+FSIN, FCOS, FARCTAN, FABSOLUTE, FSIGN, FARCTAN2, FARCTAN2_NEAR, FMINIMUM, FMAXIMUM = range(25, 34)
+_INTERVAL_OPS = {"add": ADD, "sub": SUB, "mul": MUL, "div": DIV, "min": MINIMUM, "max": MAXIMUM}
+_FLOAT_OPS = {"add": FADD, "sub": FSUB, "mul": FMUL, "div": FDIV, "min": FMINIMUM, "max": FMAXIMUM}
+_UNARY = {
+    "square": (SQUARE, FSQUARE),
+    "sqrt": (SQRT, FSQRT),
+    "neg": (NEG, FNEG),
+    "sin": (SIN, FSIN),
+    "cos": (COS, FCOS),
+    "arctan": (ARCTAN, FARCTAN),
+    "abs": (ABSOLUTE, FABSOLUTE),
+    "sign": (SIGN, FSIGN),
+}
 
 
 class TraceError(RuntimeError):
@@ -250,8 +267,17 @@ class Symbol(Interval):
     def __rtruediv__(self, other: object) -> Any:
         return self._binary("div", other, reflected=True)
 
+    def extremum(self, name: str, a: Any, b: Any) -> Any:
+        """``min`` or ``max`` of ``a`` and ``b``, one of them this Symbol
+        (:func:`intervals.minimum`, :func:`intervals.maximum`)."""
+        result = self._binary(name, b) if a is self else self._binary(name, a, reflected=True)
+        if result is NotImplemented:
+            raise TraceError(f"{name} of a traced interval and a {type(b).__name__}")
+        return result
+
     def unary(self, name: str) -> Symbol:
-        """``square``, ``sqrt`` or ``neg`` of each element."""
+        """``square``, ``sqrt``, ``neg``, ``sin``, ``cos``, ``arctan``, ``abs`` or ``sign``
+        (numpy's, of an Interval's ends: :func:`numeric._sign`) of each element."""
         recorder = self.recorder
         interval_op, float_op = _UNARY[name]
 
@@ -268,7 +294,46 @@ class Symbol(Interval):
         return self
 
     def __abs__(self) -> Any:
-        return defer(numeric.absolute, self)
+        return self.unary("abs")
+
+    def arctan2(self, y: Any, x: Any, near: Any = None) -> Symbol:
+        """The angle of ``(x, y)``, one of them this Symbol (:func:`transcendental.arctan2`:
+        the float rule where both are exact floats); ``near`` must be exact floats."""
+        recorder = self.recorder
+        operands: list[Symbol] = []
+        for value in (y, x) if near is None else (y, x, near):
+            operand = recorder.operand(value)
+            if operand is None:
+                raise TraceError(f"an arctan2 operand is a {type(value).__name__}")
+            operands.append(operand)
+        if near is not None and not all(recorder.is_exact(int(s)) for s in operands[2].ids.flat):
+            raise TraceError("the branch reference of arctan2 is an interval")
+        codes = (ARCTAN2, FARCTAN2) if near is None else (ARCTAN2_NEAR, FARCTAN2_NEAR)
+
+        def op(*slots: int) -> int:
+            exact = recorder.is_exact(slots[0]) and recorder.is_exact(slots[1])
+            return recorder.emit(codes[exact], exact, *slots)
+
+        return _elementwise(recorder, op, *operands)
+
+    def unbounded_at_jumps(self, grad: Any, near: Any) -> Any:
+        """``grad`` (trailing axis: directions), the derivative of this arctan2 angle, entire
+        where the angle is not strictly inside ``(near - pi, near + pi)`` (``near`` None: 0;
+        :func:`numeric.arctan2`); as it is where the angle is exact floats."""
+        recorder = self.recorder
+        exact = {recorder.is_exact(int(s)) for s in self.ids.flat}
+        if exact == {True}:
+            return grad
+        operands = [recorder.operand(v) for v in (grad, 0.0 if near is None else near)]
+        if exact != {False} or any(v is None for v in operands):
+            raise TraceError("an arctan2 angle of mixed kinds")
+        derivative, reference = operands
+        assert derivative is not None and reference is not None
+
+        def op(g: int, angle: int, centre: int) -> int:
+            return recorder.emit(JUMP, False, g, angle, centre)
+
+        return _elementwise(recorder, op, derivative, self[..., None], reference[..., None])
 
     def __pow__(self, exponent: int) -> Any:
         if exponent == 1:
@@ -400,43 +465,30 @@ def traced_leaves(recorder: Recorder, value: Any) -> Any:
 
 
 class _Space:
-    """The ``xp`` of a traced model: :mod:`preloadcli.core.numeric`, its functions that the
-    tape does not port deferred (:func:`defer`)."""
+    """The ``xp`` of a traced model: :mod:`preloadcli.core.numeric`, on the tape but for what
+    it does not port, deferred (:func:`defer`): the min and max of Duals, ``stack``."""
 
     pi = numeric.pi
     sqrt = staticmethod(numeric.sqrt)
     square = staticmethod(numeric.square)
     hypot = staticmethod(numeric.hypot)
-
-    @staticmethod
-    def sin(x: Any) -> Any:
-        return defer(numeric.sin, x)
-
-    @staticmethod
-    def cos(x: Any) -> Any:
-        return defer(numeric.cos, x)
-
-    @staticmethod
-    def arctan(x: Any) -> Any:
-        return defer(numeric.arctan, x)
-
-    @staticmethod
-    def arctan2(y: Any, x: Any, near: Any = None) -> Any:
-        return defer(numeric.arctan2, y, x, near=near)
-
-    @staticmethod
-    def absolute(x: Any) -> Any:
-        return defer(numeric.absolute, x)
-
-    abs = absolute
+    sin = staticmethod(numeric.sin)
+    cos = staticmethod(numeric.cos)
+    arctan = staticmethod(numeric.arctan)
+    arctan2 = staticmethod(numeric.arctan2)
+    absolute = abs = staticmethod(numeric.absolute)
 
     @staticmethod
     def minimum(a: Any, b: Any) -> Any:
-        return defer(numeric.minimum, a, b)
+        if isinstance(a, Dual) or isinstance(b, Dual):
+            return defer(numeric.minimum, a, b)
+        return numeric.minimum(a, b)
 
     @staticmethod
     def maximum(a: Any, b: Any) -> Any:
-        return defer(numeric.maximum, a, b)
+        if isinstance(a, Dual) or isinstance(b, Dual):
+            return defer(numeric.maximum, a, b)
+        return numeric.maximum(a, b)
 
     @staticmethod
     def stack(parts: Sequence[Any], axis: int = 0) -> Any:

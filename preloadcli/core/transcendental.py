@@ -3,8 +3,9 @@
 Each takes Intervals or plain numbers (on plain numbers it is numpy's) and rounds outward by
 :data:`~preloadcli.core.intervals.TRANSCENDENTAL_ULPS` (numpy's implementations are not
 correctly rounded; :mod:`preloadcli.core.intervals` says why that many). They stay on numpy
-whichever implementation runs the elementary operations (the C library's functions that a
-compiled layer would call may differ from numpy's by an ulp). ``preloadcli.core.numeric`` is
+whichever implementation runs the elementary operations; on a traced interval
+(:mod:`preloadcli.core.tape`) they record the operation, whose compiled kernels
+(:mod:`preloadcli.core.compiled_intervals`) are these formulas. ``preloadcli.core.numeric`` is
 the namespace that dispatches to them.
 """
 
@@ -35,6 +36,12 @@ _PHASE_SLACK = 2.0**-46
 _TWO_OVER_PI = 2.0 / np.pi
 _PI_LO = float(PI.lo)  # the double nearest pi, below pi
 _PI_HI = float(PI.hi)
+
+
+def traced(*parts: object) -> Any:
+    """The first of ``parts`` that is a traced Interval (of a subclass: core/tape.py's, which
+    records the operations on it), or None."""
+    return next((p for p in parts if isinstance(p, Interval) and type(p) is not Interval), None)
 
 
 def _periodic(
@@ -69,6 +76,8 @@ def sin(x: Interval | Real) -> Interval | Any:
     """Sine, with the extrema inside the interval (width >= 2 pi gives [-1, 1])."""
     if not isinstance(x, Interval):
         return np.sin(x)
+    if type(x) is not Interval:  # traced (core/tape.py): recorded
+        return x.unary("sin")  # type: ignore[attr-defined]
     return _periodic(x, np.sin, 1.0, 3.0)
 
 
@@ -76,6 +85,8 @@ def cos(x: Interval | Real) -> Interval | Any:
     """Cosine, with the extrema inside the interval (width >= 2 pi gives [-1, 1])."""
     if not isinstance(x, Interval):
         return np.cos(x)
+    if type(x) is not Interval:
+        return x.unary("cos")  # type: ignore[attr-defined]
     return _periodic(x, np.cos, 0.0, 2.0)
 
 
@@ -83,6 +94,8 @@ def arctan(x: Interval | Real) -> Interval | Any:
     """Arctangent (increasing), in ``[-pi/2, pi/2]``."""
     if not isinstance(x, Interval):
         return np.arctan(x)
+    if type(x) is not Interval:
+        return x.unary("arctan")  # type: ignore[attr-defined]
     with np.errstate(all="ignore"):
         lo = np.maximum(round_down(np.arctan(x.lo), TRANSCENDENTAL_ULPS), -_PI_HI / 2)
         hi = np.minimum(round_up(np.arctan(x.hi), TRANSCENDENTAL_ULPS), _PI_HI / 2)
@@ -118,7 +131,8 @@ def arctan2(
         ones) on a continuous branch: measured from the negative x axis
         (``pi + atan2(-y, -x)``) when the box meets that axis, so it is contiguous across
         +-pi, and shifted by a multiple of 2 pi to have its midpoint within pi of ``near``
-        (of 0 without ``near``).
+        (of 0 without ``near``; a box that needs no shift is left as it is, whatever the other
+        boxes of the batch need: each box's result depends on that box alone).
 
         With ``near``, where that branch leaves ``[near - pi, near + pi]``, and for a box
         containing the origin, the result is ``[near - pi, near + pi]``: so the result always
@@ -132,6 +146,8 @@ def arctan2(
     """
     if not isinstance(y, Interval) and not isinstance(x, Interval):
         return _wrap_near(np.arctan2(y, x), near)
+    if (recording := traced(y, x)) is not None:
+        return recording.arctan2(y, x, near)
     ys, xs = as_interval(y), as_interval(x)
     reference = np.zeros(()) if near is None else np.asarray(near, dtype=np.float64)
     with np.errstate(all="ignore"):
@@ -148,9 +164,10 @@ def arctan2(
         lo = np.maximum(round_down(lo + behind * _PI_LO, ulps), -_PI_HI)
         hi = np.minimum(round_up(hi + behind * _PI_HI, ulps), _PI_HI * (1.0 + behind))
         turns = np.round((reference - (0.5 * lo + 0.5 * hi)) / (2 * np.pi))
-        if np.any(turns):
+        shift = turns != 0.0  # each box's own: the others' turns do not widen it (nor NaN's)
+        if np.any(shift):
             shifted = from_ends(lo, hi) + TWO_PI * turns
-            lo, hi = shifted.lo, shifted.hi
+            lo, hi = np.where(shift, shifted.lo, lo), np.where(shift, shifted.hi, hi)
         window_lo: Any = -_PI_HI
         window_hi: Any = _PI_HI
         if near is None:
