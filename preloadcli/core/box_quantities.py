@@ -35,7 +35,7 @@ from preloadcli.core.enclosure import (
     fused_centred_form,
     trace_centred,
 )
-from preloadcli.core.intervals import Interval
+from preloadcli.core.intervals import Interval, from_ends
 from preloadcli.core.pieces import CUBIC_DURATION, Pieces
 from preloadcli.core.pieces import pose as piece_pose
 from preloadcli.core.robot import FloatArray, wrap_angle
@@ -467,19 +467,34 @@ def overestimate(gradient: Interval) -> FloatArray:
 
 
 def split_shares(
-    form: CentredForm, layout: dict[str, slice], radius: FloatArray, task: int
+    form: CentredForm,
+    layout: dict[str, slice],
+    radius: FloatArray,
+    task: int,
+    rows: np.ndarray | None = None,
 ) -> FloatArray:
     """Per box and parameter, the largest share of an enclosure's width it causes: the whole
     spread ``|gradient| r`` for the first ``task`` parameters (splitting them also closes in on
     where a function is least), the overestimation alone (:func:`overestimate`) for the others
-    (splitting a parameter a function depends on linearly gains nothing)."""
-    share = np.zeros_like(radius)
-    for name in ("worst", "cases", "det", "reach"):
-        for gradient in form.slopes[layout[name]] if name in layout else ():
-            magnitude = np.where(np.isfinite(gradient.mag), gradient.mag, 1e300)
-            over = np.minimum(overestimate(gradient), 1e300)
-            weight = np.concatenate([magnitude[:, :task], over[:, task:]], axis=-1)
-            widths = weight * radius
-            scale = np.maximum(np.max(widths, axis=-1, keepdims=True), 1e-300)
-            share = np.maximum(share, widths / scale)
+    (splitting a parameter a function depends on linearly gains nothing). ``rows``, a mask of
+    the form's boxes, selects those of ``radius`` (None: all); the outputs are taken at once."""
+    gradients = [g for name in _SPLIT_BY if name in layout for g in form.slopes[layout[name]]]
+    if not gradients:
+        return np.where(radius > 0, 0.0, -1.0)
+    shape = (len(radius) if rows is None else len(rows), radius.shape[-1])
+    lo = np.stack([np.broadcast_to(g.lo, shape) for g in gradients])
+    hi = np.stack([np.broadcast_to(g.hi, shape) for g in gradients])
+    gradient = from_ends(lo, hi) if rows is None else from_ends(lo[:, rows], hi[:, rows])
+    magnitude = np.where(np.isfinite(gradient.mag), gradient.mag, 1e300)
+    over = np.minimum(overestimate(gradient), 1e300)
+    weight = np.concatenate([magnitude[..., :task], over[..., task:]], axis=-1)
+    widths = weight * radius
+    widest = widths[..., 0]
+    for j in range(1, widths.shape[-1]):  # a few parameters: faster than a reduction along them
+        widest = np.maximum(widest, widths[..., j])
+    share = np.maximum(np.max(widths / np.maximum(widest, 1e-300)[..., None], axis=0), 0.0)
     return np.where(radius > 0, share, -1.0)
+
+
+#: The quantities whose enclosures choose the parameter to split (:func:`split_shares`).
+_SPLIT_BY = ("worst", "cases", "det", "reach")

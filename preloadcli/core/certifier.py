@@ -480,7 +480,7 @@ class _Run:
         parents = boxes.take(split)
         parents.bound = bound[split]
         parents.proven = proven[split]
-        return _split(problem, parents, form.slopes, layout, d, split)
+        return _split(problem, parents, form, layout, d, split)
 
     def _refuted(
         self, boxes: Boxes, form: CentredForm, layout: dict[str, slice], bound: FloatArray
@@ -741,22 +741,15 @@ def _why(*masks: np.ndarray) -> set[str]:
 def _split(
     problem: Problem,
     boxes: Boxes,
-    gradients: tuple[Interval, ...],
+    form: CentredForm,
     layout: dict[str, slice],
     d: int,
     rows: np.ndarray,
 ) -> Boxes:
     """Each box halved along the parameter with the largest share of its enclosures' widths
-    (``rows`` selects the boxes' entries of ``gradients``; see :func:`split_shares`)."""
-    picked = CentredForm(
-        enclosure=(),
-        mean_value=(),
-        centre=(),
-        gradient=tuple(g[rows] for g in gradients),
-        natural=(),
-    )
+    (``rows`` selects the boxes' entries of ``form``; see :func:`split_shares`)."""
     radius = 0.5 * (boxes.hi - boxes.lo)
-    return halve(problem, boxes, split_shares(picked, layout, radius, d), d)
+    return halve(problem, boxes, split_shares(form, layout, radius, d, rows), d)
 
 
 def _counterexample(
