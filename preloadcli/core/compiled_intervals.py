@@ -604,6 +604,40 @@ def run_tape(code: Any, start: int, stop: int, regs: Any) -> None:
                 _float_elementary_step(op, o, a, b, code[i, 4], regs, first, last)
 
 
+def _library_values(x: Any, y: Any, out: Any) -> None:
+    """The C library's sin, cos, atan of ``x`` and atan2 of ``y, x``, as the kernels call them."""
+    for i in range(x.size):
+        out[0, i] = math.sin(x[i])
+        out[1, i] = math.cos(x[i])
+        out[2, i] = math.atan(x[i])
+        out[3, i] = math.atan2(y[i], x[i])
+
+
+@memoised
+def transcendentals_are_numpys() -> bool:
+    """Whether the C library's sin, cos, atan and atan2 that the tape's kernels call give
+    numpy's float64 results bit for bit, on 4 096 arguments of every scale (numpy calls the
+    same functions where it has no vectorised version of them: without AVX-512). Where they
+    do not, the tape leaves these functions to numpy (:mod:`preloadcli.core.tape`).
+
+    Raises
+    ------
+    RuntimeError
+        Where numba is not installed (:func:`supported`).
+    """
+    if not supported():
+        raise RuntimeError("the compiled tape interpreter needs numba (the [fast] extra)")
+    rng = np.random.default_rng(0)
+    scales = np.exp(rng.uniform(-50.0, 50.0, 4096)) * rng.choice([-1.0, 1.0], 4096)
+    x = rng.uniform(-4.0, 4.0, 4096) * np.where(rng.uniform(size=4096) < 0.5, 1.0, scales)
+    y = rng.permutation(x)
+    out = np.empty((4, x.size))
+    suffix = "_" + compiled.fingerprint(_library_values)
+    compiled.compile_pure(_library_values, suffix=suffix, cache=True)(x, y, out)
+    expected = np.stack([np.sin(x), np.cos(x), np.arctan(x), np.arctan2(y, x)])
+    return bool(np.array_equal(out.view(np.int64), expected.view(np.int64)))
+
+
 @memoised
 def load_tape() -> Callable[..., None]:
     """The compiled tape interpreter :func:`run_tape` (compiled once, then loaded from numba's

@@ -24,7 +24,9 @@ the same formulas as the numpy layer, so the results are bit-identical to it.
   :mod:`preloadcli.core.numeric` functions run on Symbols, and the interval functions they call
   record the operation (:func:`preloadcli.core.transcendental.traced`). Their kernels are the
   numpy layer's formulas, calling the C library's sin, cos, atan and atan2, which are numpy's
-  own for float64 here (``tests/core/test_tape_operations.py`` checks it).
+  own for float64 where numpy does not vectorise them (checked once per process:
+  :func:`~preloadcli.core.compiled_intervals.transcendentals_are_numpys`; elsewhere those four
+  stay deferred).
 - **Deferred operations.** What the compiled interpreter does not port (the min and max of
   Duals, ``stack``: the model's ``xp`` namespace :data:`SPACE` routes them here) is recorded as
   a call of the very same :mod:`preloadcli.core.numeric` function, replayed by numpy over the
@@ -43,7 +45,7 @@ from typing import Any, NoReturn
 
 import numpy as np
 
-from preloadcli.core import numeric
+from preloadcli.core import compiled_intervals, numeric
 from preloadcli.core.dual import Dual
 from preloadcli.core.intervals import Interval, exact_operand, from_ends
 
@@ -464,18 +466,32 @@ def traced_leaves(recorder: Recorder, value: Any) -> Any:
     return _rebuild(template, symbols)
 
 
+def _on_tape(function: Callable[..., Any]) -> Callable[..., Any]:
+    """A transcendental function of :mod:`preloadcli.core.numeric`, on the tape where the C
+    library's functions are numpy's (:func:`compiled_intervals.transcendentals_are_numpys`),
+    else deferred: either way the numpy layer's results."""
+
+    def call(*args: Any, **kwargs: Any) -> Any:
+        if compiled_intervals.supported() and compiled_intervals.transcendentals_are_numpys():
+            return function(*args, **kwargs)
+        return defer(function, *args, **kwargs)
+
+    return call
+
+
 class _Space:
     """The ``xp`` of a traced model: :mod:`preloadcli.core.numeric`, on the tape but for what
-    it does not port, deferred (:func:`defer`): the min and max of Duals, ``stack``."""
+    it does not port, deferred (:func:`defer`): the min and max of Duals, ``stack``, and sin,
+    cos, arctan and arctan2 where the C library's are not numpy's."""
 
     pi = numeric.pi
     sqrt = staticmethod(numeric.sqrt)
     square = staticmethod(numeric.square)
     hypot = staticmethod(numeric.hypot)
-    sin = staticmethod(numeric.sin)
-    cos = staticmethod(numeric.cos)
-    arctan = staticmethod(numeric.arctan)
-    arctan2 = staticmethod(numeric.arctan2)
+    sin = staticmethod(_on_tape(numeric.sin))
+    cos = staticmethod(_on_tape(numeric.cos))
+    arctan = staticmethod(_on_tape(numeric.arctan))
+    arctan2 = staticmethod(_on_tape(numeric.arctan2))
     absolute = abs = staticmethod(numeric.absolute)
 
     @staticmethod

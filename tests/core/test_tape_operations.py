@@ -58,9 +58,10 @@ def intervals_of(rng: np.random.Generator, count: int, scale: float = 4.0) -> In
     return Interval(lo, hi)
 
 
-def traced_run(function: Callable[..., Any], *values: Any) -> Any:
+def traced_run(function: Callable[..., Any], *values: Any, deferred: int = 0) -> Any:
     """``function`` traced on Symbols of ``values``' kinds (an Interval, a float array, a Dual
-    of them) and run by the compiled interpreter over all of them."""
+    of them) and run by the compiled interpreter over all of them (with ``deferred`` calls
+    replayed by numpy)."""
     recorder = tape.Recorder()
     leaves: list[Any] = []
 
@@ -72,7 +73,7 @@ def traced_run(function: Callable[..., Any], *values: Any) -> Any:
         Dual(symbol(v.value), symbol(v.grad)) if isinstance(v, Dual) else symbol(v) for v in values
     ]
     traced = tape.finish(recorder, function(*symbols))
-    assert not any(isinstance(step, tape.Deferred) for step in traced.steps), "not on the tape"
+    assert sum(isinstance(step, tape.Deferred) for step in traced.steps) == deferred
     return tape.run(traced, leaves, len(leaves[0]), compiled_intervals.load_tape())
 
 
@@ -108,9 +109,11 @@ def reference_of(function: Callable[..., Any], *values: Any) -> Any:
         iv.use(None)
 
 
-def test_the_c_library_functions_are_numpys() -> None:
+def test_the_tape_has_the_c_library_functions_where_they_are_numpys() -> None:
     """numba's sin, cos, atan and atan2 (the C library's) give numpy's float64 results bit for
-    bit here (the premise of the bit-identity of the tape's transcendental operations)."""
+    bit on 10^6 arguments of every scale exactly where the process's check on 4 096 says so
+    (here they do: numpy vectorises them only with AVX-512), the premise of the bit-identity of
+    the tape's transcendental instructions."""
     import math
 
     def kernel(x: np.ndarray, y: np.ndarray, out: np.ndarray) -> None:
@@ -127,7 +130,29 @@ def test_the_c_library_functions_are_numpys() -> None:
     with np.errstate(all="ignore"):
         expected = np.stack([np.sin(x), np.cos(x), np.arctan(x), np.arctan2(y, x)])
     same = (out.view(np.int64) == expected.view(np.int64)) | (np.isnan(out) & np.isnan(expected))
-    assert same.all(), [int((~row).sum()) for row in same]
+    assert compiled_intervals.transcendentals_are_numpys() == bool(same.all()), [
+        int((~row).sum()) for row in same
+    ]
+
+
+def test_where_they_are_not_the_tape_defers_them(monkeypatch: pytest.MonkeyPatch) -> None:
+    """With the C library's functions taken as not numpy's, the traced model's sin and arctan2
+    are replayed by numpy between compiled segments: the numpy layer's results still."""
+    monkeypatch.setattr(compiled_intervals, "transcendentals_are_numpys", lambda: False)
+    rng = np.random.default_rng(8)
+    y, x = boxes_around_the_axes(rng, COUNT)
+    near = rng.uniform(-10.0, 10.0, COUNT)
+
+    def model(yv: Any, xv: Any, reference: Any) -> Any:
+        return tape.SPACE.arctan2(tape.SPACE.sin(yv) * 2.0, xv, near=reference) - xv
+
+    reference = reference_of(model, y, x, near)
+    assert_identical(reference, traced_run(model, y, x, near, deferred=2))
+
+
+def needs_the_library() -> None:
+    if not compiled_intervals.transcendentals_are_numpys():
+        pytest.skip("the C library's sin, cos, atan, atan2 are not numpy's here: deferred")
 
 
 UNARY = {
@@ -142,6 +167,8 @@ UNARY = {
 def test_a_unary_operation_is_the_numpy_layers(name: str) -> None:
     """On Intervals, on float arrays (numpy's function) and on Duals over Intervals (the
     derivative: cos, -sin, 1 / (1 + x^2), the sign's hull): the numpy layer's, bit for bit."""
+    if name != "absolute":
+        needs_the_library()
     rng = np.random.default_rng(len(name))
     function = UNARY[name]
     x = intervals_of(rng, COUNT, scale=1e3 if name == "arctan" else 40.0)
@@ -154,6 +181,7 @@ def test_a_unary_operation_is_the_numpy_layers(name: str) -> None:
 def test_sin_and_cos_enclose_their_values_and_extrema() -> None:
     """The tape's sin and cos contain the float function at the ends and at points inside, and
     reach +-1 over an interval containing a peak or trough (an independent check)."""
+    needs_the_library()
     rng = np.random.default_rng(5)
     x = intervals_of(rng, COUNT, scale=20.0)
     finite = np.isfinite(x.lo) & np.isfinite(x.hi)
@@ -187,6 +215,7 @@ def test_arctan2_is_the_numpy_layers(with_near: bool) -> None:
     """Intervals (across the cut, around the origin, thin), floats (the float rule, shifted to
     within pi of the reference), one of each, and Duals (the derivative, entire where the angle
     reaches the rule's jump): the numpy layer's, bit for bit; references in a few turns."""
+    needs_the_library()
     rng = np.random.default_rng(11 + with_near)
     y, x = boxes_around_the_axes(rng, COUNT)
     near = rng.uniform(-10.0, 10.0, COUNT) if with_near else None
