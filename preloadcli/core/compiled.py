@@ -215,6 +215,8 @@ def fingerprint(function: Callable[..., Any], bindings: Mapping[str, Any] | None
         digest.update(name.encode())
         add(getattr(value, "py_func", value))
     add(arctan2)
+    # the callees' names (_bound_suffix): no entry whose callees are named otherwise loads
+    digest.update(b"callees named by their bindings")
     # numba's cache does not see the flags
     digest.update(repr((sorted(FAST_MATH), sorted(ARCTAN_MATH))).encode())
     return digest.hexdigest()[:16]
@@ -317,7 +319,9 @@ def _bound_copy(
         if name not in bindings:  # compiled with the bindings it (or what it calls) names
             names = _names_used(called)
             passed = {key: value for key, value in bindings.items() if key in names}
-            scope[name] = compile_pure(called, passed, fastmath=fastmath)
+            # a callee bound to something is named after it too (_bound_suffix)
+            suffix_of = _bound_suffix(called, passed)
+            scope[name] = compile_pure(called, passed, suffix=suffix_of, fastmath=fastmath)
     scope.update(bindings)
     copy = types.FunctionType(
         function.__code__, scope, function.__name__, function.__defaults__, function.__closure__
@@ -326,6 +330,21 @@ def _bound_copy(
     copy.__module__ = function.__module__
     copy.__doc__ = function.__doc__
     return copy
+
+
+def _bound_suffix(function: types.FunctionType, bindings: Mapping[str, Any]) -> str:
+    """The suffix of a called function's compiled copy: its :func:`fingerprint` with the
+    bindings it uses, or none without bindings.
+
+    numba names a compiled function's symbol after its qualified name, its argument types and
+    a counter of the process (``check_chunk`` is the ``v8`` of a process whose first compiled
+    function is the check kernel), and links its callees into a cached caller as weak
+    (``linkonce_odr``) symbols. Two cache entries written by two processes (xdist workers)
+    then hold two ``check_chunk`` bound to different leg functions under one symbol, and a
+    process that loads both calls the first one's from the second (numba issue 10486): the
+    3-RRR kernel ran the 3-PRR legs on 3-RRR parameters (NaN). A copy named after what it is
+    bound to has a symbol of its own; one bound alike is the same code in any process."""
+    return "_" + fingerprint(function, bindings) if bindings else ""
 
 
 def _compile(

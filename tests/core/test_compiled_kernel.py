@@ -9,6 +9,8 @@ of wrench set, cases, strokes and the first invalid poses. Skipped where numba i
 from __future__ import annotations
 
 import math
+import os
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -290,3 +292,72 @@ def test_an_unknown_backend_is_refused() -> None:
             ordered=False,
             backend="fortran",  # type: ignore[arg-type]
         )
+
+
+def test_callees_bound_to_different_legs_are_named_apart() -> None:
+    """numba names a compiled function's symbol after its qualified name, argument types and a
+    counter of the process, and links a cached caller's callees as weak symbols: two cache
+    entries whose ``check_chunk`` is bound to different leg functions must not share a name, or
+    a process that loads both runs the first one's legs in the second (numba issue 10486)."""
+    names = {}
+    for architecture, location in COMPILED_PLACES:
+        function = CORE_ARCHITECTURES[architecture].leg_functions[location]
+        bindings = {
+            "leg": compiled.compile_pure(function, fastmath=compiled.FAST_MATH),
+            "xp": compiled.namespace(),
+        }
+        copy = compiled._bound_copy(compiled_kernel.check_chunks, bindings, "", compiled.FAST_MATH)
+        names[architecture, location] = copy.__globals__["check_chunk"].py_func.__qualname__
+    assert len(set(names.values())) == len(names), names
+    assert all(name.startswith("check_chunk_") for name in names.values())
+
+
+_LOAD_CHILD = """
+import json, sys
+import numpy as np
+from preloadcli.core.kernel import check_kernel
+from preloadcli.core.robot import kinematics
+from preloadcli.core.wrench import WrenchSet
+from tests.conftest import random_general_robot
+
+worst = {}
+for place in json.loads(sys.argv[1]):
+    rng = np.random.default_rng(7)
+    robot, poses = random_general_robot(rng, place[0], 100, place[1])
+    args = (
+        robot, poses, poses[0], kinematics(robot, poses[:1]).psi[0], rng.uniform(0.2, 3.0, 3),
+        rng.uniform(-1.0, 2.0, 3), WrenchSet.norm_ball(1.0), np.zeros((0, 3)),
+    )
+    results = [
+        check_kernel(*args, threshold=1.0 + 1e-9, ordered=False, backend=backend, chunk=48)
+        for backend in ("numba", "numpy")
+    ]
+    worst["-".join(place)] = [r.worst_force.tolist() for r in results]
+print(json.dumps(worst))
+"""
+
+
+@pytest.mark.slow
+def test_kernels_cached_by_two_processes_load_together_in_a_third(tmp_path: Path) -> None:
+    """Two fresh processes compile the 3-PRR and the 3-RRR kernel into one on-disk cache (each
+    its first compiled function, as two xdist workers do: their callees get the same process
+    counters); a third loads both and each still equals numpy's kernel."""
+    import json
+    import subprocess
+    import sys
+
+    places = [("3-PRR", "platform"), ("3-RRR", "platform")]
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path)}
+    root = Path(__file__).parents[2]
+
+    def run(chosen: list[tuple[str, str]]) -> dict[str, list[list[list[float]]]]:
+        done = subprocess.run(
+            [sys.executable, "-c", _LOAD_CHILD, json.dumps(chosen)],
+            env=env, cwd=root, capture_output=True, text=True, check=True,
+        )  # fmt: skip
+        return json.loads(done.stdout)  # type: ignore[no-any-return]
+
+    for place in places:  # each compiled and cached by a process of its own
+        run([place])
+    for name, (fast, reference) in run(places).items():  # loaded together
+        np.testing.assert_allclose(fast, reference, rtol=1e-9, atol=1e-9, err_msg=name)
