@@ -355,7 +355,7 @@ def test_kernels_cached_by_two_processes_load_together_in_a_third(tmp_path: Path
             [sys.executable, "-c", _LOAD_CHILD, json.dumps(chosen)],
             env=env, cwd=root, capture_output=True, text=True, check=True,
         )  # fmt: skip
-        return json.loads(done.stdout)  # type: ignore[no-any-return]
+        return json.loads(done.stdout)
 
     for place in places:  # each compiled and cached by a process of its own
         run([place])
