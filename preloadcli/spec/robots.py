@@ -4,6 +4,8 @@ shorthand."""
 
 from __future__ import annotations
 
+import weakref
+from collections.abc import Callable
 from typing import TYPE_CHECKING, Annotated, Any, ClassVar, Literal, Union
 
 from pydantic import (
@@ -183,7 +185,19 @@ class _ShorthandRobot(SpecModel):
     legs: ClassVar[None] = None
 
     def expanded(self) -> _LegsRobot:
-        """The robot with its shorthand written out as three legs (conventions.md)."""
+        """The robot with its shorthand written out as three legs (conventions.md).
+
+        Made once per robot (the model is frozen): a solve or a check asks for it many times,
+        and each expansion validates three leg models."""
+        key = id(self)
+        known = _EXPANSIONS.get(key)
+        if known is not None and known[0]() is self:
+            return known[1]
+        robot = self._expand()
+        _EXPANSIONS[key] = (weakref.ref(self, _forget(key)), robot)
+        return robot
+
+    def _expand(self) -> _LegsRobot:
         architecture = _ARCHITECTURE_OF[type(self)]
         assert architecture.shorthand is not None
         values = dict(self)
@@ -203,6 +217,19 @@ class _ShorthandRobot(SpecModel):
             ),
             platform=self.platform,  # type: ignore[attr-defined]
         )
+
+
+#: Each shorthand robot's expansion by the robot's identity, dropped with the robot.
+_EXPANSIONS: dict[int, tuple[weakref.ref[_ShorthandRobot], _LegsRobot]] = {}
+
+
+def _forget(key: int) -> Callable[[weakref.ref[_ShorthandRobot]], None]:
+    """The callback that drops the expansion of the robot of identity ``key`` as it is freed."""
+
+    def forget(_: weakref.ref[_ShorthandRobot]) -> None:
+        _EXPANSIONS.pop(key, None)
+
+    return forget
 
 
 def _spec_values(architecture: Architecture, leg: Any) -> dict[str, Any]:

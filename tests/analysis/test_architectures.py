@@ -42,6 +42,28 @@ def _as_legs(data: dict[str, Any]) -> dict[str, Any]:
     return out
 
 
+def test_a_shorthand_robot_is_expanded_once_and_a_changed_copy_anew() -> None:
+    """The expansion is made once per robot (the model is frozen) and equals a fresh one; a
+    copy with another leg length is expanded anew, and a freed robot's entry goes with it."""
+    import gc
+
+    from preloadcli.spec import robots
+
+    robot = spec_from_dict(_paper()).spec.robot
+    first = robot.expanded()
+    assert robot.expanded() is first
+    assert first == robot._expand()
+    longer = robot.model_copy(update={"leg_length": 2 * robot.leg_length})
+    assert longer.expanded() is not first
+    assert [leg.length for leg in longer.expanded().legs] == [2 * robot.leg_length] * 3
+    assert longer.expanded() == longer._expand()
+    key = id(longer)
+    assert key in robots._EXPANSIONS
+    del longer
+    gc.collect()
+    assert key not in robots._EXPANSIONS
+
+
 @pytest.mark.parametrize("method", ["paper", "robust"])
 def test_paper_robot_as_legs_equals_its_shorthand(method: str) -> None:
     """The Sec. 6.2.1 robot written out as `legs` gives the shorthand's preloads, assembly
