@@ -9,6 +9,7 @@ from typing import Any
 
 import numpy as np
 import pytest
+import typer.testing
 
 from preloadcli.core.architecture import Robot
 from preloadcli.core.architectures import (
@@ -32,6 +33,24 @@ SPECS = ROOT / "specs"
 #: else 120). Pinned, so that a report's wrapping does not depend on the runner: in
 #: pytest-xdist's workers (no terminal) $COLUMNS was 80 on this machine.
 os.environ["COLUMNS"] = "120"
+
+
+def _command_once(build: Any) -> Any:
+    """Typer's ``CliRunner.invoke`` builds the Click command of the app again at every call (25
+    ms under load, most of an in-process ``--version``; the suite invokes the CLI thousands of
+    times). Built once per app and process instead, as the ``preload`` entry point builds it."""
+    built: dict[int, tuple[Any, Any]] = {}
+
+    def command(app: Any) -> Any:
+        known = built.get(id(app))
+        if known is None or known[0] is not app:
+            known = built[id(app)] = (app, build(app))
+        return known[1]
+
+    return command
+
+
+typer.testing._get_command = _command_once(typer.testing._get_command)
 
 #: Sec. 6.2 of the paper: base radius 100 mm, platform radius 30 mm, leg 50 mm.
 PAPER_ROBOT = symmetric_robot(base_radius=0.1, platform_radius=0.03, leg_length=0.05)
