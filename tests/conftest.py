@@ -213,8 +213,44 @@ def report_validators() -> dict[str, Any]:
     for path in SPECS.glob("report-*.schema.json"):
         schema = json.loads(path.read_text(encoding="utf-8"))
         cls = jsonschema.validators.validator_for(schema, default=jsonschema.Draft202012Validator)
+        cls = jsonschema.validators.extend(cls, {"items": _items_of_types(cls)})
         validators[path.name.removeprefix("report-").removesuffix(".schema.json")] = cls(schema)
     return validators
+
+
+def _item_types(schema: Any) -> tuple[str, ...] | None:
+    """The types an array's item may have where its schema states nothing but types
+    (``{"type": T}`` or an ``anyOf`` of those, descriptions aside); else None."""
+    if not isinstance(schema, dict):
+        return None
+    if set(schema) <= {"type", "description"} and isinstance(schema.get("type"), str):
+        return (schema["type"],)
+    if set(schema) <= {"anyOf", "description"} and isinstance(schema.get("anyOf"), list):
+        parts = [_item_types(part) for part in schema["anyOf"]]
+        if parts and all(part is not None for part in parts):
+            return tuple(kind for part in parts if part is not None for kind in part)
+    return None
+
+
+def _items_of_types(cls: Any) -> Any:
+    """The ``items`` keyword of ``cls`` with a short way for the reports' long arrays of numbers:
+    where the item schema states only types and no ``prefixItems`` precede, every item of one
+    of those types (``cls``'s own type checker) is valid, as ``descend`` into each would find;
+    otherwise, or if an item is of another type, ``cls``'s own keyword runs and gives its errors.
+    jsonschema's ``descend`` per item took 5.6 s of a stiffness report (10^4 numbers)."""
+    items = cls.VALIDATORS["items"]
+
+    def items_of_types(validator: Any, schema_items: Any, instance: Any, schema: Any) -> Any:
+        types = None if "prefixItems" in schema else _item_types(schema_items)
+        if (
+            types is not None
+            and validator.is_type(instance, "array")
+            and all(any(validator.is_type(item, kind) for kind in types) for item in instance)
+        ):
+            return
+        yield from items(validator, schema_items, instance, schema)
+
+    return items_of_types
 
 
 @pytest.fixture(autouse=True)

@@ -95,6 +95,63 @@ def test_a_report_that_breaks_the_contract_fails_its_schema() -> None:
         assert not validator.is_valid(bad)
 
 
+def _number_arrays(node: Any, here: tuple[Any, ...] = ()) -> list[tuple[Any, ...]]:
+    """The paths of a document's non-empty arrays of numbers (at any depth)."""
+    found = []
+    if isinstance(node, dict):
+        for key, child in node.items():
+            found += _number_arrays(child, (*here, key))
+    elif isinstance(node, list):
+        if node and all(isinstance(v, int | float) and not isinstance(v, bool) for v in node):
+            found.append(here)
+        for index, child in enumerate(node):
+            found += _number_arrays(child, (*here, index))
+    return found
+
+
+@pytest.mark.parametrize("command", ["solve", "stiffness"])
+def test_the_fixtures_validators_judge_as_jsonschema_does(
+    command: str, report_validators: dict[str, Any], tmp_path: Any
+) -> None:
+    """The suite's validators (a short way through arrays of numbers, tests/conftest.py) give
+    jsonschema's own errors, path and message, on a report and on an array of numbers of every
+    third of its fields (the stiffness study's on 12 poses) with an item made a string, a
+    boolean, null or an object."""
+    spec = tmp_path / "spec.yaml"
+    source = PATH_SPEC if command == "solve" else SPECS / "wei-simaan-2010-stiffness.yaml"
+    spec.write_text(source.read_text(encoding="utf-8").replace("samples: 360", "samples: 12"))
+    options = ["--no-certify"] if command == "solve" else []
+    out = runner.invoke(app, [command, str(spec), "--format", "json", *options])
+    assert out.exit_code == 0, out.stderr
+    good = json.loads(out.stdout)
+    ours = report_validators[command]
+    plain = jsonschema.Draft202012Validator(report_schema(ReportKind(command)))
+
+    def errors(validator: Any, document: Any) -> list[tuple[str, str]]:
+        found = validator.iter_errors(document)
+        return sorted((error.json_path, error.message) for error in found)
+
+    assert errors(ours, good) == errors(plain, good) == []
+    fields = {
+        tuple(key for key in path if isinstance(key, str)): path for path in _number_arrays(good)
+    }
+    assert len(fields) >= 5, fields
+    paths = list(fields.values())[::3]  # an array of every third field (the field's last)
+    rejected = 0
+    for path in paths:
+        for value in ("1", True, None, {}):
+            bad = copy.deepcopy(good)
+            target = bad
+            for key in path:
+                target = target[key]
+            target[-1] = value
+            expected = errors(plain, bad)
+            assert errors(ours, bad) == expected, (path, value)
+            rejected += bool(expected)
+    # strings, booleans and objects are no numbers (an array of ``items: {}`` takes anything)
+    assert rejected >= 2 * len(paths), (rejected, paths)
+
+
 def test_json_reports_read_back_into_their_models() -> None:
     """A JSON report is its model's dump: it validates back into an equal model."""
     document = _solve_json("--method", "robust")
