@@ -9,6 +9,7 @@ from typing import Any
 
 import numpy as np
 import pytest
+import typer.testing
 
 from preloadcli.core.architecture import Robot
 from preloadcli.core.architectures import (
@@ -32,6 +33,24 @@ SPECS = ROOT / "specs"
 #: else 120). Pinned, so that a report's wrapping does not depend on the runner: in
 #: pytest-xdist's workers (no terminal) $COLUMNS was 80 on this machine.
 os.environ["COLUMNS"] = "120"
+
+
+def _command_once(build: Any) -> Any:
+    """Typer's ``CliRunner.invoke`` builds the Click command of the app again at every call (25
+    ms under load, most of an in-process ``--version``; the suite invokes the CLI thousands of
+    times). Built once per app and process instead, as the ``preload`` entry point builds it."""
+    built: dict[int, tuple[Any, Any]] = {}
+
+    def command(app: Any) -> Any:
+        known = built.get(id(app))
+        if known is None or known[0] is not app:
+            known = built[id(app)] = (app, build(app))
+        return known[1]
+
+    return command
+
+
+typer.testing._get_command = _command_once(typer.testing._get_command)
 
 #: Sec. 6.2 of the paper: base radius 100 mm, platform radius 30 mm, leg 50 mm.
 PAPER_ROBOT = symmetric_robot(base_radius=0.1, platform_radius=0.03, leg_length=0.05)
@@ -194,8 +213,44 @@ def report_validators() -> dict[str, Any]:
     for path in SPECS.glob("report-*.schema.json"):
         schema = json.loads(path.read_text(encoding="utf-8"))
         cls = jsonschema.validators.validator_for(schema, default=jsonschema.Draft202012Validator)
+        cls = jsonschema.validators.extend(cls, {"items": _items_of_types(cls)})
         validators[path.name.removeprefix("report-").removesuffix(".schema.json")] = cls(schema)
     return validators
+
+
+def _item_types(schema: Any) -> tuple[str, ...] | None:
+    """The types an array's item may have where its schema states nothing but types
+    (``{"type": T}`` or an ``anyOf`` of those, descriptions aside); else None."""
+    if not isinstance(schema, dict):
+        return None
+    if set(schema) <= {"type", "description"} and isinstance(schema.get("type"), str):
+        return (schema["type"],)
+    if set(schema) <= {"anyOf", "description"} and isinstance(schema.get("anyOf"), list):
+        parts = [_item_types(part) for part in schema["anyOf"]]
+        if parts and all(part is not None for part in parts):
+            return tuple(kind for part in parts if part is not None for kind in part)
+    return None
+
+
+def _items_of_types(cls: Any) -> Any:
+    """The ``items`` keyword of ``cls`` with a short way for the reports' long arrays of numbers:
+    where the item schema states only types and no ``prefixItems`` precede, every item of one
+    of those types (``cls``'s own type checker) is valid, as ``descend`` into each would find;
+    otherwise, or if an item is of another type, ``cls``'s own keyword runs and gives its errors.
+    jsonschema's ``descend`` per item took 5.6 s of a stiffness report (10^4 numbers)."""
+    items = cls.VALIDATORS["items"]
+
+    def items_of_types(validator: Any, schema_items: Any, instance: Any, schema: Any) -> Any:
+        types = None if "prefixItems" in schema else _item_types(schema_items)
+        if (
+            types is not None
+            and validator.is_type(instance, "array")
+            and all(any(validator.is_type(item, kind) for kind in types) for item in instance)
+        ):
+            return
+        yield from items(validator, schema_items, instance, schema)
+
+    return items_of_types
 
 
 @pytest.fixture(autouse=True)
