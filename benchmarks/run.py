@@ -649,6 +649,8 @@ def suite_rows(args: argparse.Namespace, repeat: int) -> None:
             done["peak_mb"],
         )
     )
+    for text in done["failures"]:  # type: ignore[attr-defined]
+        print(f"  suite: {text}")
     print(f"  suite: {suite.slowest(done)}")
 
 
