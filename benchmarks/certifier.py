@@ -136,7 +136,7 @@ def bound_line(figures: dict[str, Any]) -> str:
         f"of {total:.2f} s: set-up {part(total - certifier)}, branch and bound "
         f"{part(certifier - enclosure)}, enclosures {part(enclosure)}"
     )
-    if taped:
+    if taped and count and figures.get("tape_boxes"):  # a tape ran instructions over boxes
         per_box = count / figures["tape_boxes"]
         text += (
             f"; of these, tapes {part(taped)}: {count:.3g} instructions ({per_box:.0f} a box "
