@@ -270,6 +270,13 @@ def compile_pure(
 _COMPILED: dict[tuple[Any, ...], Any] = {}
 
 
+def compile_cached(function: Callable[..., Any]) -> Any:
+    """:func:`compile_pure` of a function without bindings, cached on disk under its
+    :func:`fingerprint` (numba's cache checks only the source file's time stamp: the digest
+    names the code of the function and of everything it calls)."""
+    return compile_pure(function, suffix="_" + fingerprint(function), cache=True)
+
+
 def compile_ufunc(
     function: Callable[..., Any],
     signature: str,

@@ -632,8 +632,7 @@ def transcendentals_are_numpys() -> bool:
     x = rng.uniform(-4.0, 4.0, 4096) * np.where(rng.uniform(size=4096) < 0.5, 1.0, scales)
     y = rng.permutation(x)
     out = np.empty((4, x.size))
-    suffix = "_" + compiled.fingerprint(_library_values)
-    compiled.compile_pure(_library_values, suffix=suffix, cache=True)(x, y, out)
+    compiled.compile_cached(_library_values)(x, y, out)
     expected = np.stack([np.sin(x), np.cos(x), np.arctan(x), np.arctan2(y, x)])
     return bool(np.array_equal(out.view(np.int64), expected.view(np.int64)))
 
@@ -650,5 +649,4 @@ def load_tape() -> Callable[..., None]:
     """
     if not supported():
         raise RuntimeError("the compiled tape interpreter needs numba (the [fast] extra)")
-    suffix = "_" + compiled.fingerprint(run_tape)
-    return compiled.compile_pure(run_tape, suffix=suffix, cache=True)
+    return compiled.compile_cached(run_tape)

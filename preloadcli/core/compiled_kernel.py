@@ -662,10 +662,7 @@ def compiled_check(
     relative = np.empty((3, n if ordered else 0))
     if ordered and n:
         run(ANGLES, relative)
-        unwrap = compiled.compile_pure(
-            unwrap_chunks, suffix="_" + compiled.fingerprint(unwrap_chunks), cache=True
-        )
-        unwrap(relative, chunk)
+        compiled.compile_cached(unwrap_chunks)(relative, chunk)
         run(GIVEN_ANGLES, relative)
     else:
         run(FULL, relative)
@@ -683,9 +680,7 @@ def _pose_rows(poses: FloatArray | GridPoses) -> Callable[[int, int], tuple[Floa
     compiled body and the index of its first row's pose (read-only and contiguous, whatever
     the caller's poses: one compiled signature): a grid's made then, an array's whole."""
     if isinstance(poses, GridPoses):
-        fill = compiled.compile_pure(
-            fill_poses, suffix="_" + compiled.fingerprint(fill_poses), cache=True
-        )
+        fill = compiled.compile_cached(fill_poses)
         runs = (poses.rows, poses.first, poses.last, poses.ends)
         origin = (float(poses.origin[0]), float(poses.origin[1]), float(poses.spacing))
         turns, tail, width = poses.orientations, poses.tail, poses.width

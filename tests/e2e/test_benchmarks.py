@@ -95,13 +95,14 @@ def test_certifier_benchmark_says_where_a_fused_run_spends_its_time() -> None:
     x = recorder.input((), False)
     traced = tape.finish(recorder, x * x + tape.SPACE.sin(x))
     box = Interval(np.linspace(0.0, 1.0, 5), np.linspace(0.5, 1.5, 5))
+    run, replay = tape.run, tape._replay
     with certifier.tape_timers() as timers:
         if compiled_intervals.supported():
             tape.run(traced, [box], 5, compiled_intervals.load_tape())
     if compiled_intervals.supported():
         assert timers["tape_boxes"] == 5 and timers["tape_instructions"] == 5 * len(traced.code)
         assert timers["tape_seconds"] >= timers["replay_seconds"] >= 0.0
-    assert tape.run is not certifier.tape_timers  # restored
+    assert (tape.run, tape._replay) == (run, replay)  # restored
     figures = {"seconds": 2.0, "certifier_seconds": 1.5, "enclosure_seconds": 1.0, "boxes": 10}
     figures |= {"tape_seconds": 0.5, "replay_seconds": 0.1, "tape_instructions": 4e6}
     figures["tape_boxes"] = 2000.0
