@@ -119,6 +119,12 @@ class CertifierSettings:
         the rest).
     near_floor : float
         Least overestimation a row is credited with when deciding whether it nearly binds.
+    row_margin : float
+        Every row of a certified design's program is tightened by this times ``1 + |b|`` [N]
+        before it is solved: the row solvers meet rows only within their feasibility tolerance
+        (``solvers.robust.FEASIBILITY``, 1e-10 N), and a design that misses a row by 1e-15 N
+        leaves that row's box to be evaluated again by the proof. So tightened, the design meets
+        every row of its cover strictly, and the cover proves it without another evaluation.
     fallback_inset : float
         The row solver's fallback aims this many times the feasibility tolerance inside every
         row, so that its point still meets them after SLSQP's polish.
@@ -179,6 +185,7 @@ class CertifierSettings:
     round_seconds: float = 2.5
     design_memory: float = 0.5
     near_floor: float = 1e-12
+    row_margin: float = 1e-9
     fallback_inset: float = 10.0
     polish_ftol: float = 1e-15
     polish_iterations: int = 500

@@ -339,6 +339,7 @@ class _Refinement:
         a = np.concatenate([group.rows.a for group in self.groups])
         b = np.concatenate([group.rows.b for group in self.groups])
         b = b - rounding * np.sum(np.abs(a), axis=-1)  # rows met after rounding too
+        b = b - SETTINGS.row_margin * (1.0 + np.abs(b))  # and strictly, not within tolerance
         excess = np.concatenate([group.rows.excess for group in self.groups])
         self.rows_count = len(b)
         if self.rows_count == 0:  # no box gave rows yet (too wide to enclose): split them all,
