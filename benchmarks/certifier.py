@@ -84,20 +84,51 @@ def case_spec(case: str) -> dict[str, Any]:
     return data
 
 
+def instruction_mix(traced: Any) -> str:
+    """A tape's instructions by kind, the commonest first (their shares), and the share of
+    them with an operand that is the constant 0 (a derivative direction a quantity does not
+    depend on, say: what leaving such directions out could save at most)."""
+    names = {v: k for k, v in vars(tape).items() if k.isupper() and isinstance(v, int)}
+    code = np.asarray(traced.code)
+    if not len(code):
+        return "no instructions"
+    zero = {i for i, (lo, hi) in enumerate(traced.constants) if lo == 0.0 and hi == 0.0}
+    kinds, counts = np.unique(code[:, 0], return_counts=True)
+    order = np.argsort(-counts, kind="stable")
+    shares = ", ".join(
+        f"{names.get(int(kinds[i]), kinds[i])} {100 * counts[i] / len(code):.0f}%" for i in order
+    )
+    binary = np.isin(code[:, 0], [tape.ADD, tape.SUB, tape.MUL, tape.DIV, tape.PRODUCT_RULE])
+    with_zero = binary & (np.isin(code[:, 2], list(zero)) | np.isin(code[:, 3], list(zero)))
+    return f"{shares}; {100 * np.count_nonzero(with_zero) / len(code):.1f}% with a zero operand"
+
+
 @contextlib.contextmanager
-def tape_timers() -> Iterator[dict[str, float]]:
+def tape_timers() -> Iterator[dict[str, Any]]:
     """Time the fused layer's tapes while the block runs: the seconds of ``tape.run`` (the
-    compiled interpreter and its numpy set-up), of the operations it replays by numpy
-    (``tape._replay``), the instructions run (a tape's length times its boxes) and the boxes
-    (a box counted once per tape that runs it)."""
-    figures = {"tape_seconds": 0.0, "replay_seconds": 0.0, "tape_instructions": 0.0}
-    figures["tape_boxes"] = 0.0
+    compiled interpreter and its numpy set-up), of the compiled interpreter alone, of the
+    operations it replays by numpy (``tape._replay``), the instructions run (a tape's length
+    times its boxes), the boxes (a box counted once per tape that runs it) and the longest
+    tape's :func:`instruction_mix`."""
+    figures: dict[str, Any] = {"tape_seconds": 0.0, "replay_seconds": 0.0}
+    figures |= {"interpreter_seconds": 0.0, "tape_instructions": 0.0, "tape_boxes": 0.0}
+    longest = [-1]
     run, replay = tape.run, tape._replay
 
     def timed_run(traced: Any, inputs: Any, count: int, interpreter: Any) -> Any:
+        def timed_interpreter(code: Any, start: int, stop: int, registers: Any) -> None:
+            begin = time.perf_counter()
+            try:
+                interpreter(code, start, stop, registers)
+            finally:
+                figures["interpreter_seconds"] += time.perf_counter() - begin
+
+        if len(traced.code) > longest[0]:
+            longest[0] = len(traced.code)
+            figures["tape_mix"] = instruction_mix(traced)
         begin = time.perf_counter()
         try:
-            return run(traced, inputs, count, interpreter)
+            return run(traced, inputs, count, timed_interpreter)
         finally:
             figures["tape_seconds"] += time.perf_counter() - begin
             figures["tape_instructions"] += float(len(traced.code) * count)
@@ -119,14 +150,16 @@ def tape_timers() -> Iterator[dict[str, float]]:
 
 def bound_line(figures: dict[str, Any]) -> str:
     """Where a certification's time went (what bounds its speed): the certifier's seconds
-    split into the enclosures (of which the tapes: their compiled instructions, with the
-    nanoseconds each, and the operations replayed by numpy) and the branch and bound around
-    them, and the set-up before the first box."""
+    split into the enclosures (of which the tapes: their instructions, the compiled
+    interpreter's seconds with the nanoseconds an instruction takes a box, the operations
+    replayed by numpy, and the rest: the registers filled and read) and the branch and bound
+    around them, and the set-up before the first box; then the longest tape's instructions."""
     total = figures["seconds"]
     certifier = figures["certifier_seconds"]
     enclosure = figures["enclosure_seconds"]
     taped = figures.get("tape_seconds", 0.0)
     replayed = figures.get("replay_seconds", 0.0)
+    interpreted = figures.get("interpreter_seconds", 0.0)
     count = figures.get("tape_instructions", 0.0)
 
     def part(seconds: float) -> str:
@@ -140,10 +173,13 @@ def bound_line(figures: dict[str, Any]) -> str:
         per_box = count / figures["tape_boxes"]
         text += (
             f"; of these, tapes {part(taped)}: {count:.3g} instructions ({per_box:.0f} a box "
-            f"a tape runs), "
-            f"{1e9 * (taped - replayed) / count:.1f} ns each, numpy-replayed operations "
-            f"{part(replayed)}"
+            f"a tape runs), the compiled interpreter {part(interpreted)} "
+            f"({1e9 * interpreted / count:.1f} ns an instruction a box), numpy-replayed "
+            f"operations {part(replayed)}, registers filled and read "
+            f"{part(taped - interpreted - replayed)}"
         )
+        if figures.get("tape_mix"):
+            text += f"; the longest tape's instructions: {figures['tape_mix']}"
     return text
 
 

@@ -84,7 +84,8 @@ def test_benchmark_suite_prints_its_table(rows: str) -> None:
 
 
 def test_certifier_benchmark_says_where_a_fused_run_spends_its_time() -> None:
-    """A fused run's tapes: their instructions, the nanoseconds each and the numpy replays."""
+    """A fused run's tapes: their instructions, the compiled interpreter's seconds and the
+    nanoseconds an instruction takes, the numpy replays, the rest, and the longest tape's mix."""
     sys.path.insert(0, str(ROOT / "benchmarks"))
     import certifier
 
@@ -93,7 +94,7 @@ def test_certifier_benchmark_says_where_a_fused_run_spends_its_time() -> None:
 
     recorder = tape.Recorder()
     x = recorder.input((), False)
-    traced = tape.finish(recorder, x * x + tape.SPACE.sin(x))
+    traced = tape.finish(recorder, x * x + x * 0.0 + tape.SPACE.sin(x))
     box = Interval(np.linspace(0.0, 1.0, 5), np.linspace(0.5, 1.5, 5))
     run, replay = tape.run, tape._replay
     with certifier.tape_timers() as timers:
@@ -101,15 +102,24 @@ def test_certifier_benchmark_says_where_a_fused_run_spends_its_time() -> None:
             tape.run(traced, [box], 5, compiled_intervals.load_tape())
     if compiled_intervals.supported():
         assert timers["tape_boxes"] == 5 and timers["tape_instructions"] == 5 * len(traced.code)
-        assert timers["tape_seconds"] >= timers["replay_seconds"] >= 0.0
+        assert timers["tape_seconds"] >= timers["interpreter_seconds"] + timers["replay_seconds"]
+        assert timers["interpreter_seconds"] > 0.0 and timers["replay_seconds"] >= 0.0
+        assert timers["tape_mix"] == certifier.instruction_mix(traced)
     assert (tape.run, tape._replay) == (run, replay)  # restored
+    kinds = {int(op) for op in traced.code[:, 0]}
+    assert tape.MUL in kinds and tape.ADD in kinds  # x * x, x * 0 and the sum
+    mix = certifier.instruction_mix(traced)
+    with_zero = f"{100 / len(traced.code):.1f}% with a zero operand"  # x * 0 alone
+    assert mix.endswith(with_zero) and "MUL " in mix and "ADD " in mix, mix
     figures = {"seconds": 2.0, "certifier_seconds": 1.5, "enclosure_seconds": 1.0, "boxes": 10}
     figures |= {"tape_seconds": 0.5, "replay_seconds": 0.1, "tape_instructions": 4e6}
-    figures["tape_boxes"] = 2000.0
+    figures |= {"tape_boxes": 2000.0, "interpreter_seconds": 0.3, "tape_mix": "MUL 60%"}
     text = certifier.bound_line(figures)
     assert text.startswith("of 2.00 s: set-up 0.50 s (25%), branch and bound 0.50 s (25%), ")
-    assert "tapes 0.50 s (25%): 4e+06 instructions (2000 a box a tape runs), 100.0 ns each" in text
-    assert text.endswith("numpy-replayed operations 0.10 s (5%)")
+    assert "tapes 0.50 s (25%): 4e+06 instructions (2000 a box a tape runs)" in text
+    assert "the compiled interpreter 0.30 s (15%) (75.0 ns an instruction a box)" in text
+    assert "numpy-replayed operations 0.10 s (5%), registers filled and read 0.10 s (5%)" in text
+    assert text.endswith("; the longest tape's instructions: MUL 60%")
     figures["tape_seconds"] = 0.0  # the numpy or compiled layer: no tape ran
     assert "tapes" not in certifier.bound_line(figures)
 
