@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import signal
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -33,6 +34,26 @@ SPECS = ROOT / "specs"
 #: else 120). Pinned, so that a report's wrapping does not depend on the runner: in
 #: pytest-xdist's workers (no terminal) $COLUMNS was 80 on this machine.
 os.environ["COLUMNS"] = "120"
+
+
+def _ctrl_c_as_a_terminal_sends_it() -> None:
+    """SIGINT handled (KeyboardInterrupt) and not blocked in this process, and at its default
+    in the processes the tests start, whatever the runner left it as.
+
+    A background job of a non-interactive shell (``pytest ... &``, as scripts and agents run a
+    long suite) starts with SIGINT ignored, and an ignored signal stays ignored across fork and
+    exec; so does a blocked one. Python then installs no KeyboardInterrupt handler, here or in
+    a ``preload`` child, and every Ctrl-C test saw its SIGINT discarded: a spec read from
+    standard input ran on to the end of its input ("the spec is empty", exit 2, not 130), a
+    large CSV was read and certified (exit 0). A handler, unlike SIG_IGN, is reset to the
+    default at exec, where Python installs its own."""
+    if signal.getsignal(signal.SIGINT) == signal.SIG_IGN:
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+    if hasattr(signal, "pthread_sigmask"):  # not on Windows
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
+
+
+_ctrl_c_as_a_terminal_sends_it()
 
 
 def _command_once(build: Any) -> Any:

@@ -311,12 +311,11 @@ def test_ctrl_c_ends_with_exit_130_and_the_partial_report(tmp_path: Path) -> Non
     report = tmp_path / "report.json"
     command = [sys.executable, "-m", "preloadcli", "solve", str(spec), "-o"]
     master, slave = pty.openpty()
-    process = subprocess.Popen(  # SIGINT restored: a background shell may ignore it
+    process = subprocess.Popen(  # SIGINT at its default even from a background shell (conftest)
         [*command, str(report)],
         stdout=subprocess.PIPE,
         stderr=slave,
         env=dict(os.environ),
-        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
     )
     os.close(slave)
     seen = b""
