@@ -33,7 +33,15 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--cases", type=int, default=200, help="random cases (seeds 0..N-1)")
     parser.add_argument("--start", type=int, default=0, help="first seed")
-    parser.add_argument("--time-limit", type=float, default=60.0, help="certifier seconds")
+    parser.add_argument(
+        "--time-limit",
+        type=float,
+        default=60.0,
+        help="certifier seconds per stage (inf: no clock, every stage ends on boxes only)",
+    )
+    parser.add_argument(
+        "--max-boxes", type=int, default=2_000_000, help="certifier boxes per stage"
+    )
     parser.add_argument(
         "--tolerances-every", type=int, default=0, help="tolerances in every N-th case (0: none)"
     )
@@ -48,8 +56,10 @@ def main() -> int:
         help="also print each design's preloads, certified lower bounds and box count",
     )
     args = parser.parse_args()
+    if not args.time_limit > 0 or args.max_boxes < 1:
+        parser.error("--time-limit and --max-boxes must be positive")
     intervals.use(args.intervals)
-    budget = Budget(max_boxes=2_000_000, time_limit=args.time_limit)
+    budget = Budget(max_boxes=args.max_boxes, time_limit=args.time_limit)
     counts: collections.Counter[str] = collections.Counter()
     problems: list[str] = []
     skipped = 0
@@ -78,6 +88,7 @@ def main() -> int:
                 print(f"    {line}", flush=True)
     print()
     print(f"interval layer: {intervals.implementation()}")
+    print(f"budget: {args.max_boxes} boxes, time limit {args.time_limit:g} s")
     print(f"cases: {args.cases}, skipped (invalid or infeasible specs): {skipped}")
     print("certificates: " + ", ".join(f"{k} {v}" for k, v in sorted(counts.items())))
     total = sum(counts.values())
