@@ -165,3 +165,14 @@ def test_suite_benchmark_reports_the_counts_of_its_run() -> None:
     assert lines[0].startswith("whole test suite: ") and lines[0].endswith("exit 0"), lines
     assert lines[1].startswith("summary: ") and " passed" in lines[1], lines
     assert lines[-1].startswith("machine: ")
+
+
+def test_certify_campaign_runs_without_a_clock() -> None:
+    """``--time-limit inf --max-boxes N``: every stage ends on boxes only (seed 1: two
+    certified designs of a few dozen boxes each, within the budget)."""
+    args = ("--cases", "1", "--start", "1", "--figures", "--time-limit", "inf")
+    out = _run("benchmarks/certify_campaign.py", *args, "--max-boxes", "2000")
+    lines = out.splitlines()
+    assert "budget: 2000 boxes, time limit inf s" in lines and "problems: 0" in lines, out
+    boxes = [int(line.rsplit(" boxes ", 1)[1]) for line in lines if " boxes " in line]
+    assert len(boxes) == 2 and all(0 < count <= 2000 for count in boxes), out
