@@ -10,6 +10,15 @@ dense samples, or a counterexample is not one.
 leg's base and anchor points, each spring's rate and assembly angle), and its certified designs
 are also checked on 300 manufactured robots at the dense samples. The summary gives the share of
 undecided results and the median time of a case.
+
+``--time-limit inf --max-boxes N``: no clock at all, every stage (the certified design's
+refinement, each proof) ends on boxes only (at most N each), so that the output depends neither
+on the machine's speed and load nor on the interval layer: what compares ``--intervals numpy`` with
+``--intervals compiled`` (a time limit lets the faster layer get further; see
+docs/certification.md). ``--figures`` prints what to compare: each design's preloads, lower
+bounds and box count. On 2026-12-24, ``--cases 50 --figures --time-limit inf`` with
+``--max-boxes 300000`` (numpy 531 s, compiled 375 s) and ``1000000`` (650 s, 495 s) printed the
+same statuses and figures to the last digit with both layers, 0 problems.
 """
 
 from __future__ import annotations
