@@ -10,6 +10,15 @@ dense samples, or a counterexample is not one.
 leg's base and anchor points, each spring's rate and assembly angle), and its certified designs
 are also checked on 300 manufactured robots at the dense samples. The summary gives the share of
 undecided results and the median time of a case.
+
+``--time-limit inf --max-boxes N``: no clock at all, every stage (the certified design's
+refinement, each proof) ends on boxes only (at most N each), so that the output depends neither
+on the machine's speed and load nor on the interval layer: what compares ``--intervals numpy`` with
+``--intervals compiled`` (a time limit lets the faster layer get further; see
+docs/certification.md). ``--figures`` prints what to compare: each design's preloads, lower
+bounds and box count. On 2026-12-24, ``--cases 50 --figures --time-limit inf`` with
+``--max-boxes 300000`` (numpy 531 s, compiled 375 s) and ``1000000`` (650 s, 495 s) printed the
+same statuses and figures to the last digit with both layers, 0 problems.
 """
 
 from __future__ import annotations
@@ -33,7 +42,15 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--cases", type=int, default=200, help="random cases (seeds 0..N-1)")
     parser.add_argument("--start", type=int, default=0, help="first seed")
-    parser.add_argument("--time-limit", type=float, default=60.0, help="certifier seconds")
+    parser.add_argument(
+        "--time-limit",
+        type=float,
+        default=60.0,
+        help="certifier seconds per stage (inf: no clock, every stage ends on boxes only)",
+    )
+    parser.add_argument(
+        "--max-boxes", type=int, default=2_000_000, help="certifier boxes per stage"
+    )
     parser.add_argument(
         "--tolerances-every", type=int, default=0, help="tolerances in every N-th case (0: none)"
     )
@@ -48,8 +65,10 @@ def main() -> int:
         help="also print each design's preloads, certified lower bounds and box count",
     )
     args = parser.parse_args()
+    if not args.time_limit > 0 or args.max_boxes < 1:
+        parser.error("--time-limit and --max-boxes must be positive")
     intervals.use(args.intervals)
-    budget = Budget(max_boxes=2_000_000, time_limit=args.time_limit)
+    budget = Budget(max_boxes=args.max_boxes, time_limit=args.time_limit)
     counts: collections.Counter[str] = collections.Counter()
     problems: list[str] = []
     skipped = 0
@@ -78,6 +97,7 @@ def main() -> int:
                 print(f"    {line}", flush=True)
     print()
     print(f"interval layer: {intervals.implementation()}")
+    print(f"budget: {args.max_boxes} boxes, time limit {args.time_limit:g} s")
     print(f"cases: {args.cases}, skipped (invalid or infeasible specs): {skipped}")
     print("certificates: " + ", ".join(f"{k} {v}" for k, v in sorted(counts.items())))
     total = sum(counts.values())
