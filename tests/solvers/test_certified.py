@@ -6,6 +6,8 @@ smallest width is a typed solver failure, not a bare RuntimeError."""
 from __future__ import annotations
 
 import copy
+import json
+import math
 from typing import Any
 
 import numpy as np
@@ -16,10 +18,12 @@ from preloadcli.analysis import solve
 from preloadcli.analysis.certification import certification_problem
 from preloadcli.core.certifier import certify
 from preloadcli.core.certifier_problem import Budget
+from preloadcli.core.certifier_settings import SETTINGS
 from preloadcli.errors import SolverError
 from preloadcli.solvers.certified import certified_design
 from preloadcli.spec import spec_from_dict
 from tests.conftest import SPECS
+from tests.soundness import random_spec
 
 PATH_SPEC = SPECS / "wei-simaan-2010-path.yaml"
 
@@ -54,6 +58,29 @@ def test_the_certified_design_meets_every_row_of_its_cover_and_is_certified() ->
     certificate = certify(problem, assembly, Budget(), setup.references, cover=design.cover)
     assert certificate.status == "certified"
     assert np.all(certificate.lower_bound >= problem.threshold)
+
+
+def test_a_design_goes_no_further_from_the_sampled_optimum_than_max_trust() -> None:
+    """The campaign's seed 46 (a random robot): its rows have no solution until the trust
+    region is about three times the sampled optimum, and the design then sat on the region's
+    edge round after round. Each round grew the region, whose looser rows pushed the design out
+    again: 4.5 N m became 3785 N m in 18 rounds, 440 984 boxes against a budget of 300 000. The
+    design and the region now stay within ``SETTINGS.max_trust`` of the start, and the
+    refinement comes back to the sampled optimum (0.6 % more energy), complete."""
+    data = json.loads(json.dumps(random_spec(np.random.default_rng(46)), default=float))
+    loaded = spec_from_dict(data)
+    sampled = solve(loaded, certify=False)
+    setup = certification_problem(loaded, sampled.home_pose, preloads=sampled.preloads)
+    problem = setup.problem
+    budget = Budget(max_boxes=300_000, time_limit=math.inf)
+    design = certified_design(problem, sampled.preloads, "energy", budget, setup.references)
+    start = sampled.preloads / problem.stiffness
+    limit = SETTINGS.max_trust * (np.abs(start) + SETTINGS.max_trust_floor)
+    assert np.all(np.abs(design.preloads / problem.stiffness - start) <= limit)
+    assert design.complete and design.exhausted == ""
+    k = problem.stiffness
+    energy, sampled_energy = np.sum(design.preloads**2 / k), np.sum(sampled.preloads**2 / k)
+    assert sampled_energy - 1e-12 <= energy <= 1.02 * sampled_energy
 
 
 def test_a_box_without_rows_at_the_smallest_width_is_a_solver_error() -> None:
