@@ -79,8 +79,8 @@ class CertifierSettings:
         a region).
     max_trust : float
         How far the trust region may grow, as a multiple of the sampled design's assembly
-        angles plus ``max_trust_floor``, before a certified design is given up; and how far
-        from the sampled design a certified design may go.
+        angles plus ``max_trust_floor``, before a certified design is given up; a design on
+        the region's edge grows it no further than that.
     max_trust_floor : float
         Added to the sampled assembly angles' magnitudes in ``max_trust`` [rad].
     trust_growth : float

@@ -230,12 +230,12 @@ def certified_design(
     ``budget.time_limit`` or ``SETTINGS.design_time`` of what was left of the command's
     deadline (the proof gets the rest), or on Ctrl-C (then the design is the last round's, and
     only its verification can certify it; ``exhausted`` says which). A round whose rows have no
-    solution grows the trust region and halves every box. No design goes further from the
-    start than ``SETTINGS.max_trust`` times its assembly angles (plus ``max_trust_floor``), nor
-    does the trust region grow beyond that: over a wider region the rows are looser, and a
-    design on the edge of each wider region would run away from the start (a random robot of
-    the campaign, seed 46, went from 4.5 to 3785 N m before). The final boxes are returned
-    (``cover``) for the proof.
+    solution grows the trust region and halves every box (until the region exceeds
+    ``SETTINGS.max_trust`` times the start's assembly angles, plus ``max_trust_floor``: then
+    no design is found). A design on the region's edge recentres it and grows it, but not
+    beyond that limit: over a wider region the rows are looser, and a design on the edge of
+    each wider region would run away from the start (a random robot of the campaign, seed 46,
+    went from 4.5 to 3785 N m before). The final boxes are returned (``cover``) for the proof.
 
     Parameters
     ----------
@@ -291,8 +291,8 @@ class _Refinement:
         self.start = np.asarray(start, dtype=np.float64)
         self.reference = self.start / problem.stiffness
         self.start_z = self.reference.copy()
-        # how far from the sampled optimum a design may go [rad]: the rows of a region this
-        # wide are already loose, and wider ones would only push the design further out
+        # how wide the trust region may grow [rad]: the rows of a region this wide are
+        # already loose, and a wider one's would only push a design on its edge further out
         self.limit = SETTINGS.max_trust * (np.abs(self.start_z) + SETTINGS.max_trust_floor)
         self.rho = np.maximum(SETTINGS.trust_start * np.abs(self.reference), SETTINGS.trust_min)
         self.groups = [
@@ -357,9 +357,8 @@ class _Refinement:
                 self.exhausted = "time_limit"
             return False
         stiffness = self.problem.stiffness
-        lower = stiffness * np.maximum(self.reference - self.rho, self.start_z - self.limit)
-        upper = stiffness * np.minimum(self.reference + self.rho, self.start_z + self.limit)
-        lower, upper = lower + rounding, upper - rounding
+        lower = stiffness * (self.reference - self.rho) + rounding
+        upper = stiffness * (self.reference + self.rho) - rounding
         try:
             preloads = self.solve(a, b, lower, upper)
         except InfeasibleRows:
@@ -409,17 +408,13 @@ class _Refinement:
         z = preloads / self.problem.stiffness
         edge = SETTINGS.edge_absolute * (1.0 + np.abs(preloads))
         edge = edge + SETTINGS.edge_region * (upper - lower)
-        # on an edge of the trust region, not on the limit of how far a design may go
-        # (growing the region would not move that edge)
-        inner_lo = self.reference - self.rho > self.start_z - self.limit
-        inner_hi = self.reference + self.rho < self.start_z + self.limit
-        at_lo, at_hi = (preloads <= lower + edge) & inner_lo, (preloads >= upper - edge) & inner_hi
-        at_bound = bool(np.any(at_lo | at_hi))
+        at_bound = bool(np.any((preloads <= lower + edge) | (preloads >= upper - edge)))
         change = np.abs(z - self.reference)
         moved = float(np.max(change / (np.abs(self.reference) + SETTINGS.moved_offset)))
         if at_bound:  # recentre on the new design, with a larger region (up to the limit)
             self.reference = z
-            self.rho = np.minimum(self.rho * SETTINGS.trust_growth, self.limit)
+            grown = self.rho * SETTINGS.trust_growth  # not beyond the limit (nor shrunk to it)
+            self.rho = np.minimum(grown, np.maximum(self.rho, self.limit))
             return at_bound, moved
         # shrink, within the old region where it can (untouched boxes' rows hold)
         floor = SETTINGS.trust_floor * (np.abs(z) + SETTINGS.trust_floor_offset)

@@ -65,8 +65,8 @@ def test_a_design_goes_no_further_from_the_sampled_optimum_than_max_trust() -> N
     region is about three times the sampled optimum, and the design then sat on the region's
     edge round after round. Each round grew the region, whose looser rows pushed the design out
     again: 4.5 N m became 3785 N m in 18 rounds, 440 984 boxes against a budget of 300 000. The
-    design and the region now stay within ``SETTINGS.max_trust`` of the start, and the
-    refinement comes back to the sampled optimum (0.6 % more energy), complete."""
+    region now grows no wider than ``SETTINGS.max_trust`` of the start, and the refinement
+    comes back to the sampled optimum (0.6 % more energy), complete."""
     data = json.loads(json.dumps(random_spec(np.random.default_rng(46)), default=float))
     loaded = spec_from_dict(data)
     sampled = solve(loaded, certify=False)
