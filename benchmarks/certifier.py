@@ -84,10 +84,22 @@ def case_spec(case: str) -> dict[str, Any]:
     return data
 
 
-def instruction_mix(traced: Any) -> str:
+#: The operands each arithmetic instruction of a tape reads (``core/tape.py``'s opcodes), those
+#: :func:`instruction_mix` looks for a zero in: the interval and float ``+ - * /`` two, the
+#: product rule ``da * b + a * db`` four, ``square``, ``sqrt`` and negation one.
+OPERANDS = {
+    **dict.fromkeys((tape.ADD, tape.SUB, tape.MUL, tape.DIV), 2),
+    **dict.fromkeys((tape.FADD, tape.FSUB, tape.FMUL, tape.FDIV), 2),
+    tape.PRODUCT_RULE: 4,
+    **dict.fromkeys((tape.SQUARE, tape.SQRT, tape.NEG, tape.FSQUARE, tape.FSQRT, tape.FNEG), 1),
+}
+
+
+def instruction_mix(traced: tape.Tape) -> str:
     """A tape's instructions by kind, the commonest first (their shares), and the share of
-    them with an operand that is the constant 0 (a derivative direction a quantity does not
-    depend on, say: what leaving such directions out could save at most)."""
+    the arithmetic ones (:data:`OPERANDS`) with an operand that is the constant 0 (a derivative
+    direction a quantity does not depend on, say: what leaving such directions out could save
+    at most)."""
     names = {v: k for k, v in vars(tape).items() if k.isupper() and isinstance(v, int)}
     code = np.asarray(traced.code)
     if not len(code):
@@ -98,8 +110,10 @@ def instruction_mix(traced: Any) -> str:
     shares = ", ".join(
         f"{names.get(int(kinds[i]), kinds[i])} {100 * counts[i] / len(code):.0f}%" for i in order
     )
-    binary = np.isin(code[:, 0], [tape.ADD, tape.SUB, tape.MUL, tape.DIV, tape.PRODUCT_RULE])
-    with_zero = binary & (np.isin(code[:, 2], list(zero)) | np.isin(code[:, 3], list(zero)))
+    # the operand columns each instruction reads (an unused one holds register 0, the zero)
+    used = np.array([OPERANDS.get(int(op), 0) for op in code[:, 0]])
+    columns = np.arange(4)[None, :] < used[:, None]
+    with_zero = np.any(columns & np.isin(code[:, 2:6], list(zero)), axis=1)
     return f"{shares}; {100 * np.count_nonzero(with_zero) / len(code):.1f}% with a zero operand"
 
 

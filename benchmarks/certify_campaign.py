@@ -12,7 +12,8 @@ are also checked on 300 manufactured robots at the dense samples. The summary gi
 undecided results and the median time of a case.
 
 ``--time-limit inf --max-boxes N``: no clock at all, every stage (the certified design's
-refinement, each proof) ends on boxes only (at most N each), so that the output depends neither
+refinement, each proof) ends on boxes only (a proof at N, the refinement once its splits pass
+N), so that the output depends neither
 on the machine's speed and load nor on the interval layer: what compares ``--intervals numpy`` with
 ``--intervals compiled`` (a time limit lets the faster layer get further; see
 docs/certification.md). ``--figures`` prints what to compare: each design's preloads, lower

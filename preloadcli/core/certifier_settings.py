@@ -79,8 +79,9 @@ class CertifierSettings:
         a region).
     max_trust : float
         How far the trust region may grow, as a multiple of the sampled design's assembly
-        angles plus ``max_trust_floor``, before a certified design is given up; a design on
-        the region's edge grows it no further than that.
+        angles plus ``max_trust_floor`` (``max_trust (|zeta_0| + max_trust_floor)``), before a
+        certified design is given up; a design on the region's edge grows it no wider than
+        that.
     max_trust_floor : float
         Added to the sampled assembly angles' magnitudes in ``max_trust`` [rad].
     trust_growth : float
@@ -121,11 +122,14 @@ class CertifierSettings:
     near_floor : float
         Least overestimation a row is credited with when deciding whether it nearly binds.
     row_margin : float
-        Every row of a certified design's program is tightened by this times ``1 + |b|`` [N]
-        before it is solved: the row solvers meet rows only within their feasibility tolerance
-        (``solvers.robust.FEASIBILITY``, 1e-10 N), and a design that misses a row by 1e-15 N
-        leaves that row's box to be evaluated again by the proof. So tightened, the design meets
-        every row of its cover strictly, and the cover proves it without another evaluation.
+        Every row of a certified design's program is tightened by this times ``1 + |b|`` [N or
+        N m] before it is solved: the row solvers meet rows only within their feasibility
+        tolerance (``solvers.robust.FEASIBILITY``, 1e-10), and a design that misses a row by
+        1e-15 leaves that row's box to be evaluated again by the proof. So tightened, the design
+        meets every row of its cover strictly, and the cover proves it without another
+        evaluation (where the design also lies inside the region its rows hold for, which the
+        solvers meet within the same tolerance: a design on the region's edge when a budget
+        ends the refinement may still leave boxes to the proof).
     fallback_inset : float
         The row solver's fallback aims this many times the feasibility tolerance inside every
         row, so that its point still meets them after SLSQP's polish.

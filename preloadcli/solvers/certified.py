@@ -231,11 +231,12 @@ def certified_design(
     deadline (the proof gets the rest), or on Ctrl-C (then the design is the last round's, and
     only its verification can certify it; ``exhausted`` says which). A round whose rows have no
     solution grows the trust region and halves every box (until the region exceeds
-    ``SETTINGS.max_trust`` times the start's assembly angles, plus ``max_trust_floor``: then
-    no design is found). A design on the region's edge recentres it and grows it, but not
-    beyond that limit: over a wider region the rows are looser, and a design on the edge of
-    each wider region would run away from the start (a random robot of the campaign, seed 46,
-    went from 4.5 to 3785 N m before). The final boxes are returned (``cover``) for the proof.
+    ``max_trust (|zeta_0| + max_trust_floor)`` of :data:`SETTINGS`, ``zeta_0`` the start's
+    assembly angles: then no design is found). A design on the region's edge recentres it and
+    grows it, but not beyond that limit: over a wider region the rows are looser, and a design
+    on the edge of each wider region would run away from the start (a random robot of the
+    campaign, seed 46, went from 4.5 to 3785 N m before). The final boxes are returned
+    (``cover``) for the proof.
 
     Parameters
     ----------

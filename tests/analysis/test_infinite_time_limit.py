@@ -44,7 +44,7 @@ def _solved(slow: float, max_boxes: int) -> Any:
 
 
 @pytest.mark.parametrize("max_boxes", [100_000, 200])
-def test_no_time_limit_gives_the_same_certified_solve_on_a_slower_clock(max_boxes: int) -> None:
+def test_no_time_limit_gives_the_same_certified_solve_on_a_faster_clock(max_boxes: int) -> None:
     """Certified with a budget that suffices; undecided on ``max_boxes`` (never
     ``time_limit``) with one that does not."""
     fast, slowed = _solved(1.0, max_boxes), _solved(1e6, max_boxes)

@@ -1,11 +1,14 @@
 """A command imports only what it uses (issue 24, item 1): numba and the compiled kernel only
-when the kernel runs compiled (from 2e6 poses), matplotlib only with ``--plot``, Dask and
-pyarrow only for their options. Each command runs in a fresh interpreter, which then lists the
-heavy packages it has loaded."""
+when the kernel runs compiled (from 2e6 poses) or the certifier's enclosures have taken
+``SETTINGS.compile_after`` seconds, matplotlib only with ``--plot``. Each command runs in a
+fresh interpreter (the interval layer left to ``auto``, and the certifier's switch to the
+compiled layer after a second of enclosures turned off: a loaded machine would otherwise reach
+it), which then lists the heavy packages it has loaded."""
 
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -18,8 +21,10 @@ from tests.conftest import ROOT, SPECS
 HEAVY = ("numba", "llvmlite", "matplotlib", "dask", "distributed", "pyarrow", "sympy")
 
 PROGRAM = """
-import json, sys
+import dataclasses, json, math, sys
 from preloadcli.cli import main
+from preloadcli.core import box_quantities
+box_quantities.SETTINGS = dataclasses.replace(box_quantities.SETTINGS, compile_after=math.inf)
 arguments, heavy = json.loads(sys.argv[1]), json.loads(sys.argv[2])
 sys.argv = ["preload", *arguments]
 code = 0
@@ -39,9 +44,12 @@ def _loaded(arguments: list[str]) -> tuple[int, list[str]]:
         capture_output=True,
         text=True,
         cwd=ROOT,
+        env={**os.environ, "PRELOADCLI_INTERVALS": "auto"},
         timeout=300,
     )
-    outcome = json.loads(done.stderr.strip().splitlines()[-1])
+    lines = done.stderr.strip().splitlines()
+    assert lines and lines[-1].startswith("{"), done.stderr
+    outcome = json.loads(lines[-1])
     return outcome["code"], outcome["loaded"]
 
 

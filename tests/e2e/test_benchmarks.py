@@ -90,7 +90,7 @@ def test_certifier_benchmark_says_where_a_fused_run_spends_its_time() -> None:
     import certifier
 
     from preloadcli.core import compiled_intervals, tape
-    from preloadcli.core.intervals import Interval
+    from preloadcli.core.intervals import Interval, product_rule
 
     recorder = tape.Recorder()
     x = recorder.input((), False)
@@ -111,6 +111,11 @@ def test_certifier_benchmark_says_where_a_fused_run_spends_its_time() -> None:
     mix = certifier.instruction_mix(traced)
     with_zero = f"{100 / len(traced.code):.1f}% with a zero operand"  # x * 0 alone
     assert mix.endswith(with_zero) and "MUL " in mix and "ADD " in mix, mix
+    recorder = tape.Recorder()
+    x, y = recorder.input((1,), False), recorder.input((), False)
+    rule = tape.finish(recorder, product_rule(x, y, y, np.zeros((1, 1))))  # da b + a 0
+    assert [int(op) for op in rule.code[:, 0]] == [tape.PRODUCT_RULE]
+    assert certifier.instruction_mix(rule) == "PRODUCT_RULE 100%; 100.0% with a zero operand"
     figures = {"seconds": 2.0, "certifier_seconds": 1.5, "enclosure_seconds": 1.0, "boxes": 10}
     figures |= {"tape_seconds": 0.5, "replay_seconds": 0.1, "tape_instructions": 4e6}
     figures |= {"tape_boxes": 2000.0, "interpreter_seconds": 0.3, "tape_mix": "MUL 60%"}

@@ -60,7 +60,7 @@ def test_the_certified_design_meets_every_row_of_its_cover_and_is_certified() ->
     assert np.all(certificate.lower_bound >= problem.threshold)
 
 
-def test_a_design_goes_no_further_from_the_sampled_optimum_than_max_trust() -> None:
+def test_a_design_on_the_trust_regions_edge_grows_it_no_wider_than_max_trust() -> None:
     """The campaign's seed 46 (a random robot): its rows have no solution until the trust
     region is about three times the sampled optimum, and the design then sat on the region's
     edge round after round. Each round grew the region, whose looser rows pushed the design out
@@ -70,13 +70,15 @@ def test_a_design_goes_no_further_from_the_sampled_optimum_than_max_trust() -> N
     data = json.loads(json.dumps(random_spec(np.random.default_rng(46)), default=float))
     loaded = spec_from_dict(data)
     sampled = solve(loaded, certify=False)
+    # the case itself (a change of random_spec would make this another, maybe easy, case)
+    np.testing.assert_allclose(sampled.preloads, [4.497074, -2.743566, -0.104183], atol=1e-6)
     setup = certification_problem(loaded, sampled.home_pose, preloads=sampled.preloads)
     problem = setup.problem
     budget = Budget(max_boxes=300_000, time_limit=math.inf)
     design = certified_design(problem, sampled.preloads, "energy", budget, setup.references)
     start = sampled.preloads / problem.stiffness
     limit = SETTINGS.max_trust * (np.abs(start) + SETTINGS.max_trust_floor)
-    assert np.all(np.abs(design.preloads / problem.stiffness - start) <= limit)
+    assert np.all(np.abs(design.preloads / problem.stiffness - start) <= limit)  # 3785 N m before
     assert design.complete and design.exhausted == ""
     k = problem.stiffness
     energy, sampled_energy = np.sum(design.preloads**2 / k), np.sum(sampled.preloads**2 / k)
