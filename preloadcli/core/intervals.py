@@ -72,6 +72,8 @@ IMPLEMENTATION_VARIABLE = "PRELOADCLI_INTERVALS"
 IMPLEMENTATIONS = ("auto", "numpy", "compiled")
 #: The compiled operations (:mod:`preloadcli.core.compiled_intervals`) once engaged, else None.
 _FAST: Any = None
+#: The most numbers of a compiled result whose ends stay views of it (:func:`_pair`).
+_VIEWED = 1024
 #: The implementation :func:`use` chose (None: the environment's).
 _CHOSEN: str | None = None
 #: Whether :func:`accelerate` found numba missing under ``auto`` (it does not look again).
@@ -123,10 +125,8 @@ def use(setting: str | None) -> None:
     global _CHOSEN, _FAST, _UNSUPPORTED
     if setting is not None and setting not in IMPLEMENTATIONS:
         raise ValueError(f"interval implementation {setting!r}: expected one of {IMPLEMENTATIONS}")
-    previous = _CHOSEN
-    _CHOSEN = setting
-    _FAST = None
-    _UNSUPPORTED = False
+    previous, _CHOSEN = _CHOSEN, setting
+    _FAST, _UNSUPPORTED = None, False
     if implementation_setting() == "compiled":
         try:
             accelerate()
@@ -183,14 +183,15 @@ def round_up(x: FloatArray, ulps: int = BASIC_ULPS) -> FloatArray:
 
 
 def _pair(both: Any) -> Interval:
-    """An Interval from a compiled operation's result ``lo + 1j hi``: its ``.real`` and
-    ``.imag`` views, read-only as the array they view."""
-    if type(both) is not np.ndarray:  # a numpy scalar from 0-d operands
-        both = np.asarray(both)
+    """An Interval from a compiled operation's result ``lo + 1j hi``: its ``.real`` and ``.imag``
+    views (read-only), copied past :data:`_VIEWED` numbers: compiled loops read a view's stride
+    of two doubles one number at a time, 3 to 10 times slower than contiguous ends."""
+    both = np.asarray(both)  # a numpy scalar from 0-d operands
     both.setflags(write=False)
+    copied = both.size > _VIEWED
     result = object.__new__(Interval)
-    object.__setattr__(result, "lo", both.real)
-    object.__setattr__(result, "hi", both.imag)
+    object.__setattr__(result, "lo", _frozen(both.real.copy()) if copied else both.real)
+    object.__setattr__(result, "hi", _frozen(both.imag.copy()) if copied else both.imag)
     return result
 
 
