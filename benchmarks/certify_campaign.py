@@ -39,6 +39,12 @@ from preloadcli.core.certifier_problem import Budget  # noqa: E402
 from tests.certify_campaign import run_certify_case  # noqa: E402
 
 
+def toleranced(seed: int, every: int) -> bool:
+    """Whether case ``seed`` gets tolerances under ``--tolerances-every N``: the seeds 1, 1 + N,
+    1 + 2 N, ... (the odd ones for N = 2, all for N = 1, none for N = 0)."""
+    return every > 0 and seed % every == 1 % every
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--cases", type=int, default=200, help="random cases (seeds 0..N-1)")
@@ -77,8 +83,7 @@ def main() -> int:
     seconds: list[float] = []
     for seed in range(args.start, args.start + args.cases):
         tick = time.perf_counter()
-        toleranced = args.tolerances_every > 0 and seed % args.tolerances_every == 1
-        outcome = run_certify_case(seed, budget, tolerances=toleranced)
+        outcome = run_certify_case(seed, budget, tolerances=toleranced(seed, args.tolerances_every))
         if outcome.skipped:
             skipped += 1
             print(f"seed {seed}: skipped ({outcome.skipped})", flush=True)

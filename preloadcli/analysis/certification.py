@@ -271,7 +271,7 @@ class CertificationResult:
     @property
     def raise_budget(self) -> str | None:
         """Undecided: the budget that ran out (``max_boxes``, ``time_limit``, ``min_width`` or
-        ``max_memory``), unless raising it would not help (stalled); None otherwise."""
+        ``max_memory``), unless raising it may not help (stalled); None otherwise."""
         c = self.certificate
         if c.status != CertificateStatus.undecided or c.stalled or c.exhausted not in BUDGETS:
             return None

@@ -179,7 +179,8 @@ class Certificate:
         With status undecided: the unproven box of the lowest bound.
     stalled : bool
         With status undecided: the lowest bound over the unproven boxes did not move over
-        the last half of the run (a larger budget of the same kind would not help).
+        the last half of the run (a larger budget of the same kind may not help; a guess, not
+        a proof).
     """
 
     status: CertificateStatus

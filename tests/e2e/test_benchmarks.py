@@ -182,6 +182,17 @@ def test_suite_benchmark_reports_the_counts_of_its_run() -> None:
     assert lines[-1].startswith("machine: ")
 
 
+def test_certify_campaign_gives_every_nth_case_tolerances() -> None:
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    import certify_campaign
+
+    def chosen(every: int) -> list[int]:
+        return [seed for seed in range(7) if certify_campaign.toleranced(seed, every)]
+
+    assert chosen(0) == [] and chosen(1) == list(range(7))  # --tolerances-every 1 gave none
+    assert chosen(2) == [1, 3, 5] and chosen(3) == [1, 4]
+
+
 def test_certify_campaign_runs_without_a_clock() -> None:
     """``--time-limit inf --max-boxes N``: every stage ends on boxes only (seed 1: two
     certified designs of a few dozen boxes each, within the budget)."""

@@ -400,8 +400,8 @@ def _advice_text(value: Any) -> Any:
         )
     if value.stalled:
         advice.append(
-            "a larger budget would not help: the lowest bound did not move over the last half "
-            "of the run"
+            "a larger budget may not help: the lowest bound did not move over the last half "
+            "of the run (a guess from the run so far, not a proof)"
         )
     elif value.budget is not None:
         advice.append(f"a larger {BUDGET_SETTINGS[value.budget]} would split it further")
@@ -475,7 +475,8 @@ class CertificateReport(ReportModel):
         default=False, validation_alias=AliasChoices(AliasPath("certificate", "stalled"), "stalled")
     )
     """With status undecided: the lowest bound over the unproven boxes did not move over the
-    last half of the run, so a larger budget of the same kind would not help."""
+    last half of the run, so a larger budget of the same kind may not help (a guess from the
+    run so far: a larger budget can still decide it)."""
 
 
 class ToleranceSampleReport(ReportModel):
