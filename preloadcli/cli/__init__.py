@@ -1,7 +1,8 @@
 """The ``preload`` command line: parse the options, call :mod:`preloadcli.api`, render.
 
 Exit codes: 0 success (for checks: the design passes); 1 the design fails its check (backlash
-possible, or a design limit not met) or no preload exists; 2 bad input (unreadable file,
+possible, or a design limit not met) or no design is found (none meets the sampled constraints,
+or none is certified within the certified design's trust limit); 2 bad input (unreadable file,
 invalid spec, bad option); 3 an internal error (never a verdict). The verdict is
 :func:`preloadcli.analysis.judge`'s, the same as the report's ``passed``. Reports go to standard
 output (or ``-o FILE``, written atomically); messages go to standard error.
