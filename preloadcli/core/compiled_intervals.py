@@ -613,12 +613,19 @@ def _library_values(x: Any, y: Any, out: Any) -> None:
         out[3, i] = math.atan2(y[i], x[i])
 
 
+#: The C library's functions :func:`library_matches` compares with numpy's, in the rows of
+#: :func:`_library_values`.
+LIBRARY = ("sin", "cos", "arctan", "arctan2")
+
+
 @memoised
-def transcendentals_are_numpys() -> bool:
-    """Whether the C library's sin, cos, atan and atan2 that the tape's kernels call give
-    numpy's float64 results bit for bit, on 4 096 arguments of every scale (numpy calls the
-    same functions where it has no vectorised version of them: without AVX-512). Where they
-    do not, the tape leaves these functions to numpy (:mod:`preloadcli.core.tape`).
+def library_matches() -> dict[str, bool]:
+    """Whether each of the C library's sin, cos, atan and atan2 that the tape's kernels call
+    gives numpy's float64 results bit for bit, on 4 096 arguments of every scale (by
+    :data:`LIBRARY` name). numpy calls the same functions where it has no vectorised version of
+    its own: without AVX-512 all four match; with it (an AMD EPYC of 2026-12-24) sin and cos
+    still do, atan and atan2 differ by an ulp at some arguments. The tape leaves a function
+    that does not match to numpy (:mod:`preloadcli.core.tape`).
 
     Raises
     ------
@@ -634,7 +641,15 @@ def transcendentals_are_numpys() -> bool:
     out = np.empty((4, x.size))
     compiled.compile_cached(_library_values)(x, y, out)
     expected = np.stack([np.sin(x), np.cos(x), np.arctan(x), np.arctan2(y, x)])
-    return bool(np.array_equal(out.view(np.int64), expected.view(np.int64)))
+    same = np.all(out.view(np.int64) == expected.view(np.int64), axis=1)
+    return {name: bool(match) for name, match in zip(LIBRARY, same, strict=True)}
+
+
+def transcendentals_are_numpys(*names: str) -> bool:
+    """Whether the C library's functions ``names`` (of :data:`LIBRARY`; all four by default)
+    are numpy's here (:func:`library_matches`)."""
+    matches = library_matches()
+    return all(matches[name] for name in names or LIBRARY)
 
 
 @memoised

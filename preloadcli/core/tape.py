@@ -25,8 +25,8 @@ the same formulas as the numpy layer, so the results are bit-identical to it.
   record the operation (:func:`preloadcli.core.transcendental.traced`). Their kernels are the
   numpy layer's formulas, calling the C library's sin, cos, atan and atan2, which are numpy's
   own for float64 where numpy does not vectorise them (checked once per process:
-  :func:`~preloadcli.core.compiled_intervals.transcendentals_are_numpys`; elsewhere those four
-  stay deferred).
+  :func:`~preloadcli.core.compiled_intervals.transcendentals_are_numpys`, each function on its
+  own; one that is not stays deferred: with AVX-512, atan and atan2).
 - **Deferred operations.** What the compiled interpreter does not port (the min and max of
   Duals, ``stack``: the model's ``xp`` namespace :data:`SPACE` routes them here) is recorded as
   a call of the very same :mod:`preloadcli.core.numeric` function, replayed by numpy over the
@@ -466,13 +466,16 @@ def traced_leaves(recorder: Recorder, value: Any) -> Any:
     return _rebuild(template, symbols)
 
 
-def _on_tape(function: Callable[..., Any]) -> Callable[..., Any]:
+def _on_tape(function: Callable[..., Any], *library: str) -> Callable[..., Any]:
     """A transcendental function of :mod:`preloadcli.core.numeric`, on the tape where the C
-    library's functions are numpy's (:func:`compiled_intervals.transcendentals_are_numpys`),
-    else deferred: either way the numpy layer's results."""
+    library's functions it calls (``library``: a Dual's sin needs cos too) are numpy's
+    (:func:`compiled_intervals.transcendentals_are_numpys`), else deferred: either way the
+    numpy layer's results."""
 
     def call(*args: Any, **kwargs: Any) -> Any:
-        if compiled_intervals.supported() and compiled_intervals.transcendentals_are_numpys():
+        if compiled_intervals.supported() and compiled_intervals.transcendentals_are_numpys(
+            *library
+        ):
             return function(*args, **kwargs)
         return defer(function, *args, **kwargs)
 
@@ -488,10 +491,10 @@ class _Space:
     sqrt = staticmethod(numeric.sqrt)
     square = staticmethod(numeric.square)
     hypot = staticmethod(numeric.hypot)
-    sin = staticmethod(_on_tape(numeric.sin))
-    cos = staticmethod(_on_tape(numeric.cos))
-    arctan = staticmethod(_on_tape(numeric.arctan))
-    arctan2 = staticmethod(_on_tape(numeric.arctan2))
+    sin = staticmethod(_on_tape(numeric.sin, "sin", "cos"))
+    cos = staticmethod(_on_tape(numeric.cos, "sin", "cos"))
+    arctan = staticmethod(_on_tape(numeric.arctan, "arctan"))
+    arctan2 = staticmethod(_on_tape(numeric.arctan2, "arctan2"))
     absolute = abs = staticmethod(numeric.absolute)
 
     @staticmethod

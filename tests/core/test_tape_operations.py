@@ -130,15 +130,18 @@ def test_the_tape_has_the_c_library_functions_where_they_are_numpys() -> None:
     with np.errstate(all="ignore"):
         expected = np.stack([np.sin(x), np.cos(x), np.arctan(x), np.arctan2(y, x)])
     same = (out.view(np.int64) == expected.view(np.int64)) | (np.isnan(out) & np.isnan(expected))
-    assert compiled_intervals.transcendentals_are_numpys() == bool(same.all()), [
-        int((~row).sum()) for row in same
-    ]
+    matches = compiled_intervals.library_matches()
+    assert list(matches) == list(compiled_intervals.LIBRARY)
+    for name, row in zip(compiled_intervals.LIBRARY, same, strict=True):
+        assert matches[name] == bool(row.all()), (name, int((~row).sum()))
+        assert compiled_intervals.transcendentals_are_numpys(name) == matches[name]
+    assert compiled_intervals.transcendentals_are_numpys() == all(matches.values())
 
 
 def test_where_they_are_not_the_tape_defers_them(monkeypatch: pytest.MonkeyPatch) -> None:
     """With the C library's functions taken as not numpy's, the traced model's sin and arctan2
     are replayed by numpy between compiled segments: the numpy layer's results still."""
-    monkeypatch.setattr(compiled_intervals, "transcendentals_are_numpys", lambda: False)
+    monkeypatch.setattr(compiled_intervals, "transcendentals_are_numpys", lambda *names: False)
     rng = np.random.default_rng(8)
     y, x = boxes_around_the_axes(rng, COUNT)
     near = rng.uniform(-10.0, 10.0, COUNT)
@@ -150,9 +153,10 @@ def test_where_they_are_not_the_tape_defers_them(monkeypatch: pytest.MonkeyPatch
     assert_identical(reference, traced_run(model, y, x, near, deferred=2))
 
 
-def needs_the_library() -> None:
-    if not compiled_intervals.transcendentals_are_numpys():
-        pytest.skip("the C library's sin, cos, atan, atan2 are not numpy's here: deferred")
+def needs_the_library(*names: str) -> None:
+    if not compiled_intervals.transcendentals_are_numpys(*names):
+        deferred = ", ".join(names) or "sin, cos, atan, atan2"
+        pytest.skip(f"the C library's {deferred}: not numpy's here, so deferred")
 
 
 UNARY = {
@@ -167,8 +171,8 @@ UNARY = {
 def test_a_unary_operation_is_the_numpy_layers(name: str) -> None:
     """On Intervals, on float arrays (numpy's function) and on Duals over Intervals (the
     derivative: cos, -sin, 1 / (1 + x^2), the sign's hull): the numpy layer's, bit for bit."""
-    if name != "absolute":
-        needs_the_library()
+    if name != "absolute":  # a Dual's sin or cos calls both
+        needs_the_library(*(("arctan",) if name == "arctan" else ("sin", "cos")))
     rng = np.random.default_rng(len(name))
     function = UNARY[name]
     x = intervals_of(rng, COUNT, scale=1e3 if name == "arctan" else 40.0)
@@ -181,7 +185,7 @@ def test_a_unary_operation_is_the_numpy_layers(name: str) -> None:
 def test_sin_and_cos_enclose_their_values_and_extrema() -> None:
     """The tape's sin and cos contain the float function at the ends and at points inside, and
     reach +-1 over an interval containing a peak or trough (an independent check)."""
-    needs_the_library()
+    needs_the_library("sin", "cos")
     rng = np.random.default_rng(5)
     x = intervals_of(rng, COUNT, scale=20.0)
     finite = np.isfinite(x.lo) & np.isfinite(x.hi)
@@ -215,7 +219,7 @@ def test_arctan2_is_the_numpy_layers(with_near: bool) -> None:
     """Intervals (across the cut, around the origin, thin), floats (the float rule, shifted to
     within pi of the reference), one of each, and Duals (the derivative, entire where the angle
     reaches the rule's jump): the numpy layer's, bit for bit; references in a few turns."""
-    needs_the_library()
+    needs_the_library("arctan2")
     rng = np.random.default_rng(11 + with_near)
     y, x = boxes_around_the_axes(rng, COUNT)
     near = rng.uniform(-10.0, 10.0, COUNT) if with_near else None
