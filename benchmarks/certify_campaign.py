@@ -83,7 +83,8 @@ def main() -> int:
     seconds: list[float] = []
     for seed in range(args.start, args.start + args.cases):
         tick = time.perf_counter()
-        outcome = run_certify_case(seed, budget, tolerances=toleranced(seed, args.tolerances_every))
+        with_tolerances = toleranced(seed, args.tolerances_every)
+        outcome = run_certify_case(seed, budget, tolerances=with_tolerances)
         if outcome.skipped:
             skipped += 1
             print(f"seed {seed}: skipped ({outcome.skipped})", flush=True)
@@ -94,7 +95,8 @@ def main() -> int:
         found += outcome.bad_counterexamples
         problems += found
         print(
-            f"seed {seed}{' (tolerances)' if toleranced else ''}: {'; '.join(outcome.statuses)} "
+            f"seed {seed}{' (tolerances)' if with_tolerances else ''}: "
+            f"{'; '.join(outcome.statuses)} "
             f"({time.perf_counter() - tick:.1f} s)" + (f"  PROBLEM: {found}" if found else ""),
             flush=True,
         )

@@ -200,5 +200,6 @@ def test_certify_campaign_runs_without_a_clock() -> None:
     out = _run("benchmarks/certify_campaign.py", *args, "--max-boxes", "2000")
     lines = out.splitlines()
     assert "budget: 2000 boxes, time limit inf s" in lines and "problems: 0" in lines, out
+    assert "(tolerances)" not in out  # none asked for (--tolerances-every 0)
     boxes = [int(line.rsplit(" boxes ", 1)[1]) for line in lines if " boxes " in line]
     assert len(boxes) == 2 and all(0 < count <= 2000 for count in boxes), out
