@@ -291,10 +291,9 @@ class _Refinement:
         self.batch = batch_size(problem, budget, design=True)
         self.start = np.asarray(start, dtype=np.float64)
         self.reference = self.start / problem.stiffness
-        self.start_z = self.reference.copy()
         # how wide the trust region may grow [rad]: the rows of a region this wide are
         # already loose, and a wider one's would only push a design on its edge further out
-        self.limit = SETTINGS.max_trust * (np.abs(self.start_z) + SETTINGS.max_trust_floor)
+        self.limit = SETTINGS.max_trust * (np.abs(self.reference) + SETTINGS.max_trust_floor)
         self.rho = np.maximum(SETTINGS.trust_start * np.abs(self.reference), SETTINGS.trust_min)
         self.groups = [
             _DesignGroup(
