@@ -1,18 +1,23 @@
-"""Compare `preload check` of two trees, report by report (issue 24: a streamed grid changes
-no report).
+"""Compare `preload check` reports with and without the [fast] extra, or of two trees (issue 24:
+"identical reports with and without [fast]"; a streamed grid changes no report).
 
-Run:  python benchmarks/compare_reports.py --other /work/main/.venv/bin/preload
-      python benchmarks/compare_reports.py --other ... --quick   # without the 1e7-pose check
+Run:  python benchmarks/compare_reports.py                 # this tree, with and without numba
+      python benchmarks/compare_reports.py --quick         # without the 1e7-pose check
+      python benchmarks/compare_reports.py --other /work/main/.venv/bin/preload   # two trees
 
-Each case runs in a fresh folder per tree (the same relative output names, so that "wrote
-FILE" lines agree) and compares stdout, stderr, the exit code and every file written. Cases:
+Each case runs in a fresh folder per side (the same relative output names, so that "wrote
+FILE" lines agree) and compares stdout, stderr, the exit code and every file written. Without
+``--other`` the two sides are this tree's ``preload`` with numba and without it
+(``sys.modules["numba"] = None`` in a ``sitecustomize`` on ``PYTHONPATH``: the numpy kernel
+and the numpy interval layer); with it, the two trees, each with numba, and some cases again
+both without. ``--other`` must keep the ``PYTHONPATH`` it is given (a venv's ``preload``, not a
+wrapper that sets its own: its "without numba" would run with numba). Cases:
 every bundled spec (``check SPEC``, and ``--format json``); the paper's disk of
 ``benchmarks/whole_check.py`` at 1e7 poses (markdown), 3.1e6 (JSON), 1.2e6 (JSON with a
 ``--map`` CSV) and with a failing design; a rectangle and a polygon workspace, a range of
 orientations, a 3-RPR disk and a five-bar's disk (a robot without orientation), all beyond
-``PER_POSE_LIMIT`` poses so that the grid is streamed; and some of them again without numba
-(``sys.modules["numba"] = None`` in a ``sitecustomize``: the numpy kernel). Prints one line
-per case and exits 1 if any differs.
+``PER_POSE_LIMIT`` poses so that the grid is streamed. Prints one line per case and exits 1
+if any differs.
 """
 
 from __future__ import annotations
@@ -67,6 +72,7 @@ def derived_specs() -> dict[str, tuple[dict[str, Any], list[str]]]:
     ]
     polygon["task"]["workspace"]["polygon"] = {"vertices": vertices}
     polygon["task"]["workspace"]["resolution"] = resolution_for(1.6e-4, 1.5e6)
+    polygon["analysis"] = {"max_poses": 10_000_000}  # its bounding box's grid is checked
     cases["polygon 1.5e6"] = (polygon, [*base, "--format", "json"])
     turned = whole_spec(200_000)
     turned["task"]["workspace"]["orientation"] = {"min": "-5 deg", "max": "5 deg", "samples": 11}
@@ -111,9 +117,10 @@ def derived_specs() -> dict[str, tuple[dict[str, Any], list[str]]]:
 
 
 def solved(preload: str, spec: Path, folder: Path, env: dict[str, str]) -> list[str]:
-    """``--preloads REPORT`` of the other tree's ``solve`` of a spec without a design (none
-    where it has one, or where no preload exists)."""
-    if "design" in yaml.safe_load(spec.read_text()):
+    """``--preloads REPORT`` of the first side's ``solve`` of a spec without a design's preloads
+    (none where it has them, or where no preload exists)."""
+    design = yaml.safe_load(spec.read_text()).get("design") or {}
+    if "preloads" in design or "assembly_angles" in design:  # a part alone is no design
         return []
     folder.mkdir(exist_ok=True)
     report = folder / f"{spec.stem}.json"
@@ -143,13 +150,15 @@ def run(
     return done.stdout, stderr, done.returncode, files
 
 
-def compare(
-    name: str, spec: Path, options: list[str], trees: list[str], work: Path, env: dict[str, str]
-) -> bool:
-    """Run the case in both trees; print and return whether everything agrees."""
+#: One side of a comparison: a ``preload`` executable and its environment.
+Side = tuple[str, dict[str, str]]
+
+
+def compare(name: str, spec: Path, options: list[str], sides: list[Side], work: Path) -> bool:
+    """Run the case on both sides; print and return whether everything agrees."""
+    folder = work / name.replace(" ", "_").replace("/", "_")
     results = [
-        run(tree, work / name.replace(" ", "_").replace("/", "_") / str(i), spec, options, env)
-        for i, tree in enumerate(trees)
+        run(preload, folder / str(i), spec, options, env) for i, (preload, env) in enumerate(sides)
     ]
     (out_a, err_a, code_a, files_a), (out_b, err_b, code_b, files_b) = results
     differ = [
@@ -175,11 +184,14 @@ def main() -> None:
     parser = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )
-    parser.add_argument("--other", required=True, help="the other tree's preload executable")
+    parser.add_argument(
+        "--other",
+        help="the other tree's preload executable (default: none, "
+        "this tree with and without numba)",
+    )
     parser.add_argument("--preload", default=str(Path(sys.executable).with_name("preload")))
     parser.add_argument("--quick", action="store_true", help="without the 1e7-pose check")
     args = parser.parse_args()
-    trees = [args.other, args.preload]
     ok = True
     with tempfile.TemporaryDirectory() as folder:
         work = Path(folder)
@@ -188,11 +200,20 @@ def main() -> None:
         blocked.mkdir()
         (blocked / "sitecustomize.py").write_text(NO_NUMBA)
         without = dict(env, PYTHONPATH=str(blocked))
+        if args.other is None:
+            sides = [(args.preload, env), (args.preload, without)]
+            unfast: list[Side] | None = None
+        else:
+            sides = [(args.other, env), (args.preload, env)]
+            unfast = [(args.other, without), (args.preload, without)]
+        print(
+            "sides: " + " | ".join(f"{p} (PYTHONPATH={e.get('PYTHONPATH', '')})" for p, e in sides)
+        )
         for spec in sorted((ROOT / "specs").glob("*.yaml")):
-            design = solved(args.other, spec, work / "solves", env)
+            design = solved(sides[0][0], spec, work / "solves", env)
             for options in ([], ["--format", "json"]):
                 name = f"{spec.name} {' '.join(options)}".strip()
-                ok &= compare(name, spec, [*design, *options], trees, work, env)
+                ok &= compare(name, spec, [*design, *options], sides, work)
         cases = derived_specs()
         if not args.quick:
             cases["1e7 markdown"] = (
@@ -202,15 +223,15 @@ def main() -> None:
         for name, (document, options) in cases.items():
             spec = work / f"{name.replace(' ', '_').replace('/', '_')}.yaml"
             spec.write_text(yaml.safe_dump(document, sort_keys=False))
-            ok &= compare(name, spec, options, trees, work, env)
-            if name in (
+            ok &= compare(name, spec, options, sides, work)
+            if unfast is not None and name in (
                 "3.1e6 json",
                 "polygon 1.5e6",
                 "orientations 11 x 2e5",
                 "failing design 3.1e6",
                 "five-bar disk 1.3e6",
             ):
-                ok &= compare(f"{name}, numba off", spec, options, trees, work, without)
+                ok &= compare(f"{name}, numba off", spec, options, unfast, work)
     print("all reports identical" if ok else "SOME REPORTS DIFFER")
     sys.exit(0 if ok else 1)
 

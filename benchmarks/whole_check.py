@@ -146,7 +146,7 @@ def stage_times(arguments: list[str]) -> dict[str, float]:
     kernel's threads spend making the grid's poses (summed over threads: the grid is made chunk
     by chunk inside the kernel stage, by ``GridPoses.fill`` for the numpy kernel and by the
     compiled ``fill_poses`` before each call of the compiled body)."""
-    from preloadcli.core import compiled_kernel
+    from preloadcli.core import compiled_runs
     from preloadcli.core.grid_poses import GridPoses
 
     made = [0.0]
@@ -163,17 +163,17 @@ def stage_times(arguments: list[str]) -> dict[str, float]:
 
         return run
 
-    fill, rows_of = GridPoses.fill, compiled_kernel._pose_rows
+    fill, rows_of = GridPoses.fill, compiled_runs._pose_rows
     profile = cProfile.Profile()
     GridPoses.fill = timed(fill)  # type: ignore[method-assign]
-    compiled_kernel._pose_rows = lambda poses: (  # type: ignore[assignment]
+    compiled_runs._pose_rows = lambda poses: (  # type: ignore[assignment]
         timed(rows_of(poses)) if isinstance(poses, GridPoses) else rows_of(poses)
     )
     try:
         profile.runcall(in_process, arguments)
     finally:
         GridPoses.fill = fill  # type: ignore[method-assign]
-        compiled_kernel._pose_rows = rows_of
+        compiled_runs._pose_rows = rows_of
     stats = pstats.Stats(profile).stats  # type: ignore[attr-defined]
     seconds = {MADE: made[0]}
     for label, path, name in STAGES:

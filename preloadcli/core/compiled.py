@@ -39,15 +39,12 @@ import numpy as np
 #: The package whose plain functions :func:`compile_pure` compiles when called.
 PACKAGE = "preloadcli."
 
-#: ``pi/2`` and ``pi/4`` as doubles, and what the double ``pi/2`` lacks of the real one.
-#: LLVM fast-math flags of the check kernel's body (:func:`compile_pure`'s ``fastmath``): fused
-#: multiply-adds and reciprocals, each within an ulp or two; never ``nnan``, ``ninf``,
-#: ``nsz`` or reassociation, so that NaN, infinities and signed zeros propagate as in numpy and
-#: sums keep their order.
-FAST_MATH = frozenset({"contract", "arcp"})
-#: The flags of the compiled :func:`arctan2`: fused multiply-adds only (its divisions stay
-#: exact, so that it stays within an ulp of numpy's).
+#: The LLVM fast-math flags of the compiled :func:`arctan2`: fused multiply-adds only (its
+#: divisions stay exact, so that it stays within an ulp of numpy's). The check kernel's body
+#: has none: fused multiply-adds would make its numbers differ from the numpy kernel's in the
+#: last bits (they did at 70 % of poses), and its reports must be the same to the last digit.
 ARCTAN_MATH = frozenset({"contract"})
+#: ``pi/2`` and ``pi/4`` as doubles, and what the double ``pi/2`` lacks of the real one.
 HALF_PI = 1.5707963267948966
 QUARTER_PI = 0.7853981633974483
 HALF_PI_LOW = 6.123233995736766e-17
@@ -218,7 +215,7 @@ def fingerprint(function: Callable[..., Any], bindings: Mapping[str, Any] | None
     # the callees' names (_bound_suffix): no entry whose callees are named otherwise loads
     digest.update(b"callees named by their bindings")
     # numba's cache does not see the flags
-    digest.update(repr((sorted(FAST_MATH), sorted(ARCTAN_MATH))).encode())
+    digest.update(repr(sorted(ARCTAN_MATH)).encode())
     return digest.hexdigest()[:16]
 
 
@@ -250,13 +247,13 @@ def compile_pure(
         compiled function releases the GIL (``nogil``): threads of a pool can run it at once.
 
     fastmath : frozenset of str
-        LLVM fast-math flags (e.g. :data:`FAST_MATH`) for ``function`` and the plain functions
+        LLVM fast-math flags (e.g. ``{"contract"}``) for ``function`` and the plain functions
         it calls, unless bound: bound functions keep their own (the compiled :func:`arctan2`
         of :func:`namespace` has :data:`ARCTAN_MATH` and stays within an ulp of numpy's).
 
     Division follows numpy's error model (``x / 0`` is inf or NaN, never an exception), and
-    the arithmetic is IEEE's, never reassociated, so that results equal numpy's to rounding
-    (to an ulp or two per operation with ``fastmath``).
+    the arithmetic is IEEE's, never reassociated: without ``fastmath`` each operation gives
+    numpy's double (to an ulp or two per operation with it).
     """
     bound = dict(bindings or {})
     names = tuple((name, id(value)) for name, value in sorted(bound.items()))

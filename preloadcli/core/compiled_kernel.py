@@ -13,12 +13,20 @@ operations of the numpy kernel.
 
 Per chunk of the numpy kernel's size it records the same reductions
 (:class:`~preloadcli.core.reductions.ChunkReductions`), so that the scale bounds and the first
-invalid poses merge to the same values; a path's spring angles are unwrapped chunk by chunk as
-the numpy kernel does (:func:`unwrap_chunks`, a second pass).
+invalid poses merge to the same values.
 
-The body and the leg functions are compiled with fused multiply-adds and reciprocals
-(:data:`preloadcli.core.compiled.FAST_MATH`: about 10 % faster; NaN, infinities and the order
-of sums as in numpy), the spring angles' ``arctan2`` with fused multiply-adds only.
+**The same numbers as numpy's, bit for bit.** The body is compiled without fast-math (each
+operation numpy's double, in the numpy kernel's order), and the spring angles' ``arctan2``
+is numpy's own: numpy computes it with vectorised code of its own on some machines (AVX-512),
+which the C library's ``atan2`` differs from by an ulp at some arguments. So each call of the
+body runs twice over its poses: first it writes the cross and dot products of the springs with
+their home directions (mode :data:`ARGUMENTS`), then numpy takes their ``arctan2`` and folds
+it within pi (:func:`preloadcli.core.kernel.turns_within_pi`, the numpy kernel's code), and
+the body computes the rest from those angles (mode :data:`GIVEN_ANGLES`). A path's angles are
+unwrapped between the passes, chunk by chunk as the numpy kernel does (:func:`unwrap_chunks`).
+What can still differ: ``sin``, ``cos`` and a 3-RRR's actuated angle (its stroke test only,
+by the compiled :func:`~preloadcli.core.compiled.arctan2`) where the C library's are not
+numpy's (:func:`preloadcli.core.compiled_intervals.library_matches`).
 
 Compiled once per architecture and spring location (a few seconds), then loaded from numba's
 on-disk cache (about half a second per process, numba's import included): see
@@ -27,10 +35,6 @@ on-disk cache (about half a second per process, numba's import included): see
 
 from __future__ import annotations
 
-import threading
-from collections.abc import Callable
-from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass, fields
 from typing import Any
 
 import numpy as np
@@ -44,18 +48,14 @@ from preloadcli.core.architecture import (
     platform_joint,
 )
 from preloadcli.core.effort import worst_effort
-from preloadcli.core.grid_poses import GridPoses, fill_poses
-from preloadcli.core.reductions import ChunkReductions, KernelConstants, KernelResult, ScaleBound
 from preloadcli.core.robot import FloatArray
 from preloadcli.core.wrench import (
     SHAPES,
-    WrenchSet,
     ball_support,
     box_support,
     ellipsoid_support,
     force_moment_support,
 )
-from preloadcli.vocabulary import WrenchKind
 
 #: Poses from which ``backend="auto"`` uses the compiled kernel: the loading (numba's import
 #: and the on-disk cache, about 0.5 s) costs what the numpy kernel takes for about this many
@@ -70,21 +70,12 @@ KINDS = tuple(SHAPES)
 _BRANCHES = (ball_support, force_moment_support, box_support, ellipsoid_support)
 if tuple(SHAPES[kind].support for kind in KINDS) != _BRANCHES:
     raise ImportError("support_of's branches are out of step with the wrench kinds")
-#: What :func:`check_chunks` computes: everything (spring angles folded within pi of the home
-#: pose's), the spring angles only, or everything from given (unwrapped) spring angles.
-FULL, ANGLES, GIVEN_ANGLES = 0, 1, 2
+#: What :func:`check_chunks` computes: the springs' ``arctan2`` arguments, or everything from
+#: given spring angles (module docstring).
+ARGUMENTS, GIVEN_ANGLES = 1, 2
 #: ``numerator / growth < ratio`` implies ``numerator < ratio * growth * SLACK`` in floating
 #: point: the bounds divide only where the quotient may be a new minimum.
 SLACK = 1.0 + 2.0**-50
-#: Calls of the compiled body per thread: the chunks are split into ``CALLS_PER_THREAD *
-#: threads`` calls run in a pool of threads (the body releases the GIL), progress reported
-#: after each. Few large calls are fastest (1e7 poses on 2 threads, ``benchmarks/run.py
-#: --child kernel-numba 10000000 3``: 0.47 s in 4 calls, 0.49 s in 20, 0.63 s in 77); two per
-#: thread leave some room for a thread the machine slows down.
-CALLS_PER_THREAD = 2
-#: Chunks of a grid's poses made at once for a call of the compiled body (6 MB per call of
-#: 4 chunks of 65536 poses; ``benchmarks/whole_check.py``).
-STREAMED_CHUNKS = 4
 
 
 def leg(xp: Any, cx: float, cy: float, *parameters: float) -> tuple[Any, ...]:
@@ -142,18 +133,26 @@ def bounded(ratio: float, quotient: float) -> float:
     return quotient if quotient < ratio else ratio
 
 
-def spring_turn(
-    home_cos: float, home_sin: float, sx: float, sy: float, turns: int, turned: float
-) -> float:
-    """``psi - psi_home`` of one spring, within pi of 0 (the numpy kernel's rule): one
-    ``arctan2`` of the cross and dot products with the home direction, minus ``k turned``."""
-    turn = xp.arctan2(home_cos * sy - home_sin * sx, home_cos * sx + home_sin * sy)
-    relative = turn - turned if turns else turn
-    if relative > np.pi:
-        return relative - 2 * np.pi
-    if relative <= -np.pi:
-        return relative + 2 * np.pi
-    return relative
+@compiled.inlined
+def spring_arguments(
+    relative: FloatArray,
+    leg_index: int,
+    row: int,
+    home: tuple[float, float],
+    spring: tuple[float, float],
+    turns: int,
+    turned: float,
+) -> None:
+    """Into column ``row`` of ``relative`` (9, m), for leg ``leg_index``: the cross and dot
+    products of its spring vector ``spring`` with its home direction ``home = (cos, sin)``
+    (rows ``i`` and ``3 + i``), and what its angle change loses to the platform's turn
+    (row ``6 + i``: ``theta - theta_home`` where the spring turns with the platform, else
+    0.0; ``x - 0.0`` is ``x`` to the bit). ``psi - psi_home`` is the ``arctan2`` of the first
+    two minus the third (:func:`preloadcli.core.kernel.turns_within_pi`)."""
+    (hc, hs), (sx, sy) = home, spring
+    relative[leg_index, row] = hc * sy - hs * sx
+    relative[3 + leg_index, row] = hc * sx + hs * sy
+    relative[6 + leg_index, row] = turned if turns else 0.0
 
 
 def actuator_force(
@@ -244,10 +243,12 @@ def check_chunks(
     ``constants``: home spring directions (cos, sin) x 3, ``theta_home``, stiffness x 3,
     preloads x 3, threshold, wrench kind index, support parameters x 3, set size, offset x 3,
     condition limit (23 numbers). ``strokes`` (3, 2): limits per leg (+-inf for none).
-    Per pose it writes the sign of ``det J`` into ``signs`` (N, int8; unless it is empty),
+    In mode :data:`ARGUMENTS` it writes only the springs' ``arctan2`` arguments into
+    ``relative`` (9, rows of ``poses``; :func:`spring_arguments`). In mode
+    :data:`GIVEN_ANGLES`, from the spring angle changes ``relative`` (3, rows of ``poses``),
+    it writes per pose the sign of ``det J`` into ``signs`` (N, int8; unless it is empty),
     with ``keep`` also ``worst`` (3, N), ``case_forces`` (C, 3, N), ``det`` (N) (else they may
-    be empty), per chunk the least and greatest sign into ``sign_range[c]`` and, in
-    mode ANGLES, ``relative`` (3, N) (read in mode GIVEN_ANGLES); per chunk c the reductions:
+    be empty), per chunk the least and greatest sign into ``sign_range[c]``, and the reductions:
     ``lowest[c, part, row, i]`` / ``lowest_at[c, part, row, i]`` the least force of actuator
     ``i`` and its pose (``np.argmin``'s: the first NaN, else the first least; -1 for none)
     over the chunk's poses before ``split`` (part 0) and from it on (part 1), of the worst
@@ -268,12 +269,13 @@ def check_chunks(
             poses, base, start, stop, c, mode, relative, anchors, p0, p1, p2, constants, cases,
             strokes, room[0], room[1], room[2], quotients,
         )  # fmt: skip
-        if mode != ANGLES:
-            chunk_least(room, start, stop, split, c, signs, sign_range, lowest, lowest_at)
-            if keep:
-                worst[:, start:stop] = room[0][:, : stop - start]
-                case_forces[:, :, start:stop] = room[1][:, :, : stop - start]
-                det[start:stop] = room[2][: stop - start]
+        if mode == ARGUMENTS:
+            continue
+        chunk_least(room, start, stop, split, c, signs, sign_range, lowest, lowest_at)
+        if keep:
+            worst[:, start:stop] = room[0][:, : stop - start]
+            case_forces[:, :, start:stop] = room[1][:, :, : stop - start]
+            det[start:stop] = room[2][: stop - start]
         chunk_reductions(
             c, reductions, quotients, negative, ratio, torque_min, torque_max, firsts,
             singular_condition,
@@ -318,7 +320,6 @@ def check_chunk(
     running0, running1, running2 = RUNNING, RUNNING, RUNNING
     unreachable, out0, out1, out2, singular = -1, -1, -1, -1, -1
     condition_at, last_theta, cos_t, sin_t = np.nan, np.nan, 1.0, 0.0  # the orientation last seen
-    given = mode == GIVEN_ANGLES
     for row in range(start - base, stop - base):  # pose k = row + base
         k = row + base
         theta = poses[row, 2]
@@ -335,15 +336,12 @@ def check_chunk(
         q2, ok2, s2x, s2y, n2, a20, a21, a22, e20, e21, e22 = leg_row(
             at, anchors[4], anchors[5], p2
         )
-        if given:
-            r0, r1, r2 = relative[0, k], relative[1, k], relative[2, k]
-        else:
-            r0 = spring_turn(hc0, hs0, s0x, s0y, n0, at[4])
-            r1 = spring_turn(hc1, hs1, s1x, s1y, n1, at[4])
-            r2 = spring_turn(hc2, hs2, s2x, s2y, n2, at[4])
-            if mode == ANGLES:
-                relative[0, k], relative[1, k], relative[2, k] = r0, r1, r2
-                continue
+        if mode == ARGUMENTS:
+            spring_arguments(relative, 0, row, (hc0, hs0), (s0x, s0y), n0, at[4])
+            spring_arguments(relative, 1, row, (hc1, hs1), (s1x, s1y), n1, at[4])
+            spring_arguments(relative, 2, row, (hc2, hs2), (s2x, s2y), n2, at[4])
+            continue
+        r0, r1, r2 = relative[0, row], relative[1, row], relative[2, row]
         if unreachable < 0 and not (ok0 and ok1 and ok2):
             unreachable = k
         out0 = k if out0 < 0 and (q0 < strokes[0, 0] or q0 > strokes[0, 1]) else out0
@@ -569,7 +567,7 @@ def unwrap_chunks(relative: FloatArray, chunk: int) -> None:
 _LOADED: dict[tuple[str, str], Any] = {}
 
 
-def _compiled_body(robot: Robot) -> Any:
+def compiled_body(robot: Robot) -> Any:
     """:func:`check_chunks` compiled with the robot's leg function (cached on disk)."""
     arch = robot.architecture
     key = (arch.name, robot.spring_location)
@@ -577,16 +575,14 @@ def _compiled_body(robot: Robot) -> Any:
         function = arch.leg_functions[robot.spring_location]
         space = compiled.namespace()
         bindings = {
-            "leg": compiled.compile_pure(function, fastmath=compiled.FAST_MATH),
+            "leg": compiled.compile_pure(function),
             "xp": space,
         }
         # one compiled copy per leg function, named after it and after its code's digest
         # (numba's cache checks only this file's time stamp)
         suffix = f"_{function.__module__.rsplit('.', 1)[-1]}_{function.__name__}_"
         suffix += compiled.fingerprint(check_chunks, {"leg": function})
-        _LOADED[key] = compiled.compile_pure(
-            check_chunks, bindings, suffix=suffix, cache=True, fastmath=compiled.FAST_MATH
-        )
+        _LOADED[key] = compiled.compile_pure(check_chunks, bindings, suffix=suffix, cache=True)
     return _LOADED[key]
 
 
@@ -594,200 +590,11 @@ def compiled_pays(robot: Robot, poses: int) -> bool:
     """Whether the compiled kernel is installed and worth loading for ``poses`` poses (from
     :data:`BREAK_EVEN` on, for any robot).
 
-    Not "always once loaded": the two kernels agree to rounding only, and a report must not
-    depend on which specs the process checked before it."""
+    Not "always once loaded": where the C library's sin and cos are not numpy's the two
+    kernels agree to rounding only (module docstring), and a report must not depend on which
+    specs the process checked before it."""
     del robot  # every architecture's kernel costs about the same to load
     return compiled.available() and poses >= BREAK_EVEN
 
 
-def compiled_check(
-    design: KernelConstants,
-    poses: FloatArray | GridPoses,
-    wrench_set: WrenchSet,
-    cases: FloatArray,
-    ordered: bool,
-    chunk: int,
-    threads: int,
-    progress: Callable[[int, int], None] | None = None,
-    per_pose: bool = True,
-    split: int | None = None,
-    signs: bool = False,
-) -> KernelResult:
-    """:func:`preloadcli.core.kernel.check_kernel` compiled (same parameters, the mounted
-    design's constants gathered in ``design``; same results to rounding). A grid's poses
-    (:class:`~preloadcli.core.grid_poses.GridPoses`) are made for each call of the body, at
-    most :data:`STREAMED_CHUNKS` chunks at once."""
-    robot = design.robot
-    body = _compiled_body(robot)
-    cases = np.array(cases, dtype=np.float64, order="C").reshape(-1, 3)
-    n = len(poses)
-    legs = [tuple(float(v) for v in robot.architecture.leg_parameters(leg)) for leg in robot.legs]
-    anchors = tuple(float(v) for leg in robot.legs for v in (leg.anchor_x, leg.anchor_y))
-    constants = _packed_constants(design, wrench_set)
-    limits = np.array(
-        [(-np.inf, np.inf) if s is None else (float(s[0]), float(s[1])) for s in design.strokes]
-    )
-    chunks = -(-n // chunk)
-    out = _Outputs.allocated(n, len(cases), chunks, per_pose, per_pose or signs)
-    split = n if split is None else split
-    lock = threading.Lock()
-    finished = [0]
-    per_call = max(1, -(-chunks // (CALLS_PER_THREAD * max(threads, 1))))
-    if isinstance(poses, GridPoses):
-        per_call = min(per_call, STREAMED_CHUNKS)
-    make = _pose_rows(poses)
-
-    def call(c0: int, mode: int, relative: FloatArray) -> None:
-        c1 = min(chunks, c0 + per_call)
-        rows, base = make(c0 * chunk, min(n, c1 * chunk))
-        body(
-            rows, base, mode, relative, anchors, *legs, constants, cases, limits, chunk, c0, c1,
-            split, per_pose, *out.arrays(),
-        )  # fmt: skip
-        if progress is not None and mode != ANGLES:
-            with lock:
-                finished[0] += min(n, c1 * chunk) - c0 * chunk
-                progress(finished[0], n)
-
-    def run(mode: int, relative: FloatArray) -> None:
-        starts = range(0, chunks, per_call)  # whole arrays: one compiled signature
-        if threads <= 1 or len(starts) < 2:
-            for c0 in starts:
-                call(c0, mode, relative)
-            return
-        # the compiled body releases the GIL: calls on disjoint chunks in threads
-        with ThreadPoolExecutor(max_workers=threads) as pool:
-            list(pool.map(lambda c0: call(c0, mode, relative), starts))
-
-    relative = np.empty((3, n if ordered else 0))
-    if ordered and n:
-        run(ANGLES, relative)
-        compiled.compile_cached(unwrap_chunks)(relative, chunk)
-        run(GIVEN_ANGLES, relative)
-    else:
-        run(FULL, relative)
-    return KernelResult(
-        worst_force=out.worst.T if per_pose else None,
-        case_forces=np.swapaxes(out.case_forces, 1, 2) if per_pose else None,
-        det=out.det if per_pose else None,
-        det_sign=out.signs if per_pose or signs else None,
-        **_merged(out),
-    )
-
-
-def _pose_rows(poses: FloatArray | GridPoses) -> Callable[[int, int], tuple[FloatArray, int]]:
-    """``rows(start, stop)``: an array holding poses ``start`` to ``stop - 1`` for the
-    compiled body and the index of its first row's pose (read-only and contiguous, whatever
-    the caller's poses: one compiled signature): a grid's made then, an array's whole."""
-    if isinstance(poses, GridPoses):
-        fill = compiled.compile_cached(fill_poses)
-        runs = (poses.rows, poses.first, poses.last, poses.ends)
-        origin = (float(poses.origin[0]), float(poses.origin[1]), float(poses.spacing))
-        turns, tail, width = poses.orientations, poses.tail, poses.width
-
-        def made(start: int, stop: int) -> tuple[FloatArray, int]:
-            rows = np.empty((stop - start, width))
-            fill(rows, runs, origin, turns, tail, start)  # releases the GIL, as the body
-            rows.flags.writeable = False
-            return rows, start
-
-        return made
-    whole = np.ascontiguousarray(poses, dtype=np.float64).view()
-    whole.flags.writeable = False
-    return lambda start, stop: (whole, 0)
-
-
-def _packed_constants(design: KernelConstants, wrench_set: WrenchSet) -> FloatArray:
-    """The 23 numbers :func:`check_chunks` reads from ``constants`` (its docstring)."""
-    return np.array(
-        [
-            *(v for angle in design.spring_home for v in (np.cos(angle), np.sin(angle))),
-            design.theta_home,
-            *design.stiffness,
-            *design.preloads,
-            design.threshold,
-            KINDS.index(WrenchKind(wrench_set.kind)),
-            *wrench_set.support_parameters,
-            wrench_set.size,
-            *np.asarray(wrench_set.offset, dtype=np.float64),
-            design.condition_limit,
-        ],
-        dtype=np.float64,
-    )
-
-
-@dataclass(frozen=True)
-class _Outputs:
-    """The arrays :func:`check_chunks` writes, in the order of its parameters: per pose
-    (``worst``, ``case_forces``, ``det``) and per chunk (the reductions)."""
-
-    worst: FloatArray
-    case_forces: FloatArray
-    det: FloatArray
-    signs: np.ndarray
-    sign_range: np.ndarray
-    lowest: FloatArray
-    lowest_at: np.ndarray
-    negative: np.ndarray
-    ratio: FloatArray
-    quotients: FloatArray
-    torque_min: FloatArray
-    torque_max: FloatArray
-    firsts: np.ndarray
-    singular_condition: FloatArray
-
-    @classmethod
-    def allocated(
-        cls, n: int, count: int, chunks: int, per_pose: bool = True, signs: bool = True
-    ) -> _Outputs:
-        """Room for ``n`` poses, ``count`` wrench cases and ``chunks`` chunks (the per-pose
-        forces and ``det J`` only with ``per_pose``, the signs of ``det J`` with ``signs``)."""
-        room = n if per_pose else 0
-        return cls(
-            worst=np.empty((3, room)),
-            case_forces=np.empty((count, 3, room)),
-            det=np.empty(room),
-            signs=np.empty(n if signs else 0, dtype=np.int8),
-            sign_range=np.tile(np.array([1, -1], dtype=np.int8), (chunks, 1)),
-            lowest=np.full((chunks, 2, 1 + count, 3), np.inf),
-            lowest_at=np.full((chunks, 2, 1 + count, 3), -1, dtype=np.int64),
-            negative=np.zeros((chunks, 1 + count), dtype=np.bool_),
-            ratio=np.full((chunks, 1 + count), np.inf),
-            quotients=np.full((chunks, count, 3), np.inf),
-            torque_min=np.full((chunks, 3), np.inf),
-            torque_max=np.full((chunks, 3), -np.inf),
-            firsts=np.full((chunks, 5), -1, dtype=np.int64),
-            singular_condition=np.full(chunks, np.nan),
-        )
-
-    def arrays(self) -> tuple[np.ndarray, ...]:
-        """The arrays in :func:`check_chunks`'s order (not copies)."""
-        return tuple(getattr(self, item.name) for item in fields(self))
-
-
-def _merged(out: _Outputs) -> dict[str, Any]:
-    """The per-chunk reductions merged as the numpy kernel merges its chunks."""
-    negative, firsts = out.negative, out.firsts
-    states = []
-    for c in range(negative.shape[0]):
-        state = ChunkReductions(negative.shape[1] - 1)
-        for bound, flag, value in zip(
-            [state.set_scale, *state.case_scales], negative[c], out.ratio[c], strict=True
-        ):
-            bound.negative, bound.ratio = bool(flag), float(value)
-        state.torque_min, state.torque_max = out.torque_min[c], out.torque_max[c]
-        state.first_unreachable = int(firsts[c, 0])
-        outside = [int(v) for v in firsts[c, 1:4]]
-        for leg_index, first in enumerate(outside):  # the first leg out of stroke in the chunk
-            if first >= 0:
-                state.first_out_of_stroke = (first, leg_index)
-                break
-        state.first_singular = int(firsts[c, 4])
-        state.first_singular_condition = float(out.singular_condition[c])
-        state.least, state.least_at = out.lowest[c], out.lowest_at[c]
-        state.sign_range = (int(out.sign_range[c, 0]), int(out.sign_range[c, 1]))
-        states.append(state)
-    return ChunkReductions.merge(states, negative.shape[1] - 1).result_fields()
-
-
-__all__ = ["BREAK_EVEN", "ScaleBound", "compiled_check", "compiled_pays"]
+__all__ = ["ARGUMENTS", "BREAK_EVEN", "GIVEN_ANGLES", "compiled_body", "compiled_pays"]

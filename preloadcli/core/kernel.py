@@ -120,7 +120,8 @@ def check_kernel(
         the compiled kernel: after each of its calls, two per thread).
     backend : {"auto", "numpy", "numba"}
         ``"numpy"``: this module (the reference); ``"numba"``: the compiled kernel
-        (:mod:`preloadcli.core.compiled_kernel`, same results to rounding; needs the ``[fast]``
+        (:mod:`preloadcli.core.compiled_kernel`, the same numbers bit for bit where the C
+        library's sin and cos are numpy's, else to rounding; needs the ``[fast]``
         extra); ``"auto"``: the compiled kernel where it is installed and pays for its loading
         (:func:`~preloadcli.core.compiled_kernel.compiled_pays`: from 2e6 poses, whatever the
         process ran before), else numpy.
@@ -143,9 +144,9 @@ def _dispatched(robot: Robot, backend: Backend, run: tuple[Any, ...]) -> KernelR
     """The kernel run on the backend :func:`check_kernel` chooses (:func:`_runs_compiled`);
     ``run``: the two kernels' arguments."""
     if _runs_compiled(robot, len(run[1]), backend):
-        from preloadcli.core import compiled_kernel
+        from preloadcli.core import compiled_runs
 
-        return compiled_kernel.compiled_check(*run)
+        return compiled_runs.compiled_check(*run)
     return _numpy_kernel(*run)
 
 
@@ -420,14 +421,23 @@ def _spring_changes(
     if spring_rows is not None:  # springs between legs: each spring's change, then wrapped
         combined = np.stack(combine_springs(spring_rows, relative))
         relative = wrap_angle(combined)
-    # Each within pi of the home pose's angle (|theta - theta_home| < pi: one fold suffices) ...
-    elif not np.max(np.abs(relative)) < np.pi:  # rarely needed: skip the two passes otherwise
-        relative = np.where(relative > np.pi, relative - 2 * np.pi, relative)
-        relative = np.where(relative <= -np.pi, relative + 2 * np.pi, relative)
+    else:
+        relative = turns_within_pi(relative)
     if ordered:  # ... and for a path, continuous along it and across chunks
         start = relative[:, :1] if previous is None else previous[:, None]
         relative = np.unwrap(np.hstack([start, relative]), axis=1)[:, 1:]
     return relative
+
+
+def turns_within_pi(relative: FloatArray) -> FloatArray:
+    """Spring angle changes ``(n, N)`` [rad] each within pi of the home pose's: the
+    ``arctan2`` of the cross and dot products is in (-pi, pi], and ``|theta - theta_home| < pi``
+    takes what a spring turning with the platform loses at most one turn outside; both kernels
+    fold with this (:mod:`preloadcli.core.compiled_kernel`)."""
+    if np.max(np.abs(relative), initial=0.0) < np.pi:  # rarely needed: skip the two passes
+        return relative
+    relative = np.where(relative > np.pi, relative - 2 * np.pi, relative)
+    return np.where(relative <= -np.pi, relative + 2 * np.pi, relative)
 
 
 def _efforts(

@@ -164,7 +164,7 @@ def test_the_kernels_reductions_over_the_stream_are_over_the_array(
     region: str, backend: str, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     """Chunks of 61 poses (the compiled kernel: one chunk per call), the split inside one."""
-    monkeypatch.setattr("preloadcli.core.compiled_kernel.STREAMED_CHUNKS", 1)
+    monkeypatch.setattr("preloadcli.core.compiled_runs.STREAMED_CHUNKS", 1)
     arguments, stream, grid = _kernel_arguments(region)
     options = {"chunk": 61, "split": grid, "backend": backend, "per_pose": False}
     streamed = _run(arguments, stream, **options)

@@ -1,9 +1,12 @@
-"""The compiled check kernel (numba, issue 16) equals the numpy kernel to 1e-12 relative.
+"""The compiled check kernel (numba, issue 16) equals the numpy kernel bit for bit.
 
 Both evaluate the architectures' one definition of their legs; these tests compare every field
 of their results, for every architecture and spring location, workspaces and paths, every kind
-of wrench set, cases, strokes and the first invalid poses. Skipped where numba is not installed
-(it is in the ``test`` extra, so the default test run compiles and compares).
+of wrench set, cases, strokes and the first invalid poses. Where the C library's ``sin`` and
+``cos`` (which the compiled kernel calls) are not numpy's (``library_matches``), they compare
+to 1e-12 relative instead (issue 24: "identical reports with and without [fast]"). Skipped
+where numba is not installed (it is in the ``test`` extra, so the default test run compiles
+and compares).
 """
 
 from __future__ import annotations
@@ -15,7 +18,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from preloadcli.core import compiled, compiled_kernel
+from preloadcli.core import compiled, compiled_intervals, compiled_kernel
 from preloadcli.core.architectures.prr import symmetric_robot
 from preloadcli.core.kernel import check_kernel
 from preloadcli.core.reductions import KernelResult
@@ -33,16 +36,25 @@ pytest.importorskip("numba")
 
 THRESHOLD = 1.0 + 1e-9
 RELATIVE = 1e-12
+#: Whether the compiled kernel's sin and cos are numpy's here: then every number is the same.
+BIT_FOR_BIT = compiled_intervals.transcendentals_are_numpys("sin", "cos")
 
 
 def _same(numba_value: object, numpy_value: object) -> None:
-    """Equal to 1e-12 relative (of the array's largest magnitude), NaN where NaN."""
+    """Equal bit for bit (:data:`BIT_FOR_BIT`; else to 1e-12 relative of the array's largest
+    magnitude), NaN where NaN."""
     if numpy_value is None or numba_value is None:
         assert numba_value is None and numpy_value is None
         return
     a = np.asarray(numba_value, dtype=np.float64)
     b = np.asarray(numpy_value, dtype=np.float64)
     assert a.shape == b.shape
+    if BIT_FOR_BIT:  # the same doubles (signed zeros too); NaN where NaN, of either sign
+        nan = np.isnan(b)
+        assert np.array_equal(np.isnan(a), nan)
+        differ = np.count_nonzero(a[~nan].view(np.int64) != b[~nan].view(np.int64))
+        assert differ == 0, f"{differ} of {a.size} numbers differ"
+        return
     finite = np.isfinite(b)
     assert np.array_equal(np.isfinite(a), finite)
     assert np.array_equal(a[~finite], b[~finite], equal_nan=True)
@@ -303,10 +315,10 @@ def test_callees_bound_to_different_legs_are_named_apart() -> None:
     for architecture, location in COMPILED_PLACES:
         function = CORE_ARCHITECTURES[architecture].leg_functions[location]
         bindings = {
-            "leg": compiled.compile_pure(function, fastmath=compiled.FAST_MATH),
+            "leg": compiled.compile_pure(function),
             "xp": compiled.namespace(),
         }
-        copy = compiled._bound_copy(compiled_kernel.check_chunks, bindings, "", compiled.FAST_MATH)
+        copy = compiled._bound_copy(compiled_kernel.check_chunks, bindings, "", frozenset())
         names[architecture, location] = copy.__globals__["check_chunk"].py_func.__qualname__
     assert len(set(names.values())) == len(names), names
     assert all(name.startswith("check_chunk_") for name in names.values())
