@@ -28,6 +28,7 @@ import hashlib
 import importlib.util
 import math
 import signal
+import sys
 import threading
 import types
 from collections.abc import Callable, Iterator, Mapping
@@ -69,6 +70,32 @@ ATAN_Q = (
 def available() -> bool:
     """Whether numba is installed (the ``[fast]`` extra)."""
     return importlib.util.find_spec("numba") is not None
+
+
+@memoised
+def numba_module() -> types.ModuleType:
+    """numba, imported with its array functions' registry (``numba.np.arraymath``) loaded
+    without ``scipy.linalg``.
+
+    numba loads that registry at the first compilation or cache load of a process, and it
+    imports ``scipy.linalg`` there only to learn whether BLAS is at hand for
+    ``np.correlate`` and ``np.convolve`` (``_HAVE_BLAS``): 0.2-0.3 s of the 1e7-pose check, in
+    a process that needs nothing else of ``scipy.linalg`` (``benchmarks/whole_check.py
+    --stages``). No compiled function of this package calls those two (they would then use
+    numba's own inner product: the same results); ``np.dot`` and ``np.linalg`` in a compiled
+    function still import ``scipy.linalg`` when they are compiled. The module is kept out of
+    ``sys.modules`` only while numba's registry is imported (by the main thread, before any
+    compiled code runs; it is skipped where ``scipy.linalg`` is already imported).
+    """
+    import numba
+
+    if "scipy.linalg" not in sys.modules:
+        sys.modules["scipy.linalg"] = None  # type: ignore[assignment]  # import it: ImportError
+        try:
+            import numba.np.arraymath  # noqa: F401
+        finally:
+            del sys.modules["scipy.linalg"]
+    return numba
 
 
 @contextlib.contextmanager
@@ -304,8 +331,7 @@ def compile_ufunc(
     names = tuple((name, id(value)) for name, value in sorted(bound.items()))
     key = (function, names, suffix, signature, cache)
     if key not in _COMPILED:
-        import numba
-
+        numba = numba_module()
         copy = _bound_copy(function, bound, suffix, frozenset())
         made = numba.vectorize([signature], cache=cache, nopython=True)(copy)
         _COMPILED[key] = getattr(made, "ufunc", made)
@@ -359,8 +385,7 @@ def _compile(
     cache: bool,
     fastmath: frozenset[str],
 ) -> Any:
-    import numba
-
+    numba = numba_module()
     copy = _bound_copy(function, bindings, suffix, fastmath)
     return numba.njit(
         copy,

@@ -74,3 +74,33 @@ def test_plot_imports_matplotlib_and_only_then(tmp_path: Path) -> None:
     arguments = ["statics", spec, "-o", str(tmp_path / "out"), "--plot", str(tmp_path / "figures")]
     code, loaded = _loaded(arguments)
     assert code in (0, None) and "matplotlib" in loaded and "numba" not in loaded, loaded
+
+
+NUMBA_WITHOUT_LINALG = """
+import sys
+import numpy as np
+from preloadcli.core import compiled
+numba = compiled.numba_module()
+loaded = "scipy.linalg" in sys.modules
+import scipy.linalg  # a later import is the real module
+solved = scipy.linalg.solve(np.eye(2), np.ones(2)).tolist()
+dot = numba.njit(lambda a, b: np.dot(a, b))(np.ones(3), np.ones(3))  # BLAS still compiles
+print(loaded, solved, dot)
+"""
+
+
+def test_numba_is_loaded_without_scipy_linalg_which_still_imports_after() -> None:
+    """``compiled.numba_module`` loads numba's array registry without ``scipy.linalg`` (0.2-0.3
+    s of a big check), and leaves it importable and numba's ``np.dot`` compilable after."""
+    pytest.importorskip("numba")
+    done = subprocess.run(
+        [sys.executable, "-c", NUMBA_WITHOUT_LINALG],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        env=dict(os.environ, PYTHONPATH=str(ROOT)),
+        check=False,
+        timeout=300,
+    )
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.split() == ["False", "[1.0,", "1.0]", "3.0"]
