@@ -7,7 +7,8 @@ is that JSON. Import them from the package: ``import preloadcli``.
 
 Errors: :class:`~preloadcli.errors.SpecError` for bad input (a spec field, a task pose or an
 argument, named in the message; :class:`~preloadcli.errors.OptionError` for an argument) and
-:class:`~preloadcli.errors.InfeasibleError` when no preload meets the constraints.
+:class:`~preloadcli.errors.InfeasibleError` when no design is found (no preload meets the
+sampled constraints, or none is certified near the sampled optimum: the message says which).
 """
 
 from __future__ import annotations

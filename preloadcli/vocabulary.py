@@ -131,7 +131,7 @@ class BatchMode(Choice):
 
 class Verdict(Choice):
     """The outcome of one spec of a batch: ``pass`` (the design passes), ``fail`` (it does not,
-    or no preload exists), ``error`` (the spec is invalid or the run crashed)."""
+    or no design was found), ``error`` (the spec is invalid or the run crashed)."""
 
     passed = "pass"
     failed = "fail"
@@ -303,8 +303,9 @@ class BatchFailure(Choice):
     """Why a spec of a batch did not pass, as CI reads it (the JUnit type): backlash possible
     (an effort can fall below ``-epsilon``: at a sample, under a sampled wrench, on a
     manufactured robot, or where the certifier found it), the design fails otherwise (a
-    margin, a limit, no certificate), no preload exists, the spec is invalid, the run crashed,
-    or it timed out."""
+    margin, a limit, no certificate), no design was found (no preload meets the sampled
+    constraints, or none is certified near the sampled optimum), the spec is invalid, the run
+    crashed, or it timed out."""
 
     backlash = "backlash"
     design = "design"

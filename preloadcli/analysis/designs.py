@@ -11,7 +11,7 @@ the solved (printed) design at every pose of the task, exactly what ``check`` co
 A design that cannot be solved is an outcome too, with the reason
 (:class:`~preloadcli.vocabulary.DesignFailure`): invalid (the spec with these values does not
 validate), unreachable, out of stroke or singular (a task pose the robot cannot serve),
-infeasible (no preload meets the constraints), or a solver failure. Anything else (a bug) is
+infeasible (no design was found), or a solver failure. Anything else (a bug) is
 raised, for the executor to retry and record.
 
 Everything here is SI and plain Python numbers, so that an outcome pickles small and compares

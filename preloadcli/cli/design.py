@@ -64,7 +64,9 @@ def solve(
     the task (Figs. 7-9) and, for a workspace, its margin map and (a disk) the preload against
     circle radius (Table 3). Exit 0 when the solved design passes (certified, or with
     --no-certify backlash-free at the sampled poses, and within the spec's limits), 1 when it
-    does not or no preload exists, 2 on bad input, 3 on a solver failure.
+    does not or no design was found (no preload meets the sampled constraints, or none is
+    certified near the sampled optimum: the report says which), 2 on bad input, 3 on a
+    solver failure.
     """
 
     def body() -> int:

@@ -113,7 +113,7 @@ def _xml_text(text: str) -> str:
 
 def render_junit(report: BatchReport) -> str:
     """JUnit XML: one ``<testcase>`` per spec, ``<failure>`` for a design that fails (type
-    ``backlash``, ``design`` for a limit missed, or ``infeasible`` when no preload exists),
+    ``backlash``, ``design`` for a limit missed, or ``infeasible`` when no design was found),
     ``<error>`` for an invalid spec or a crash (``invalid spec``, ``internal``), and every
     spec's time.
 

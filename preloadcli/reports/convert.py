@@ -58,7 +58,7 @@ def solve_report(result: SolveResult) -> SolveReport:
 
 
 def infeasible_report(spec: Spec, message: str) -> InfeasibleSolveReport:
-    """The ``solve`` report when no preload meets the constraints (exit 1)."""
+    """The ``solve`` report when no design was found (exit 1; ``message`` says why)."""
     architecture = robot_of(spec).architecture
     return report_of(
         InfeasibleSolveReport,

@@ -523,7 +523,7 @@ def render_markdown(report: Report) -> str:
 def verdict_heading(report: SolveReport | CheckReport | InfeasibleSolveReport) -> str:
     """The verdict in one line: PASS or FAIL (or INFEASIBLE), what it covers and why."""
     if isinstance(report, InfeasibleSolveReport):
-        return "Verdict: INFEASIBLE, no preload meets the constraints"
+        return "Verdict: INFEASIBLE, no design was found (why below)"
     if report.verdict_scope == "certified":
         scope = "certified over the continuous task"
     else:

@@ -178,7 +178,8 @@ def test_the_markdown_verdict_is_a_heading_at_the_top(tmp_path: Path) -> None:
     result = runner.invoke(app, ["solve", str(spec), "-f", "md"])
     assert result.exit_code == 1
     lines = [line for line in result.stdout.splitlines() if line]
-    assert lines[1] == "## Verdict: INFEASIBLE, no preload meets the constraints"
+    assert lines[1] == "## Verdict: INFEASIBLE, no design was found (why below)"
+    assert "max_spring_torque" in result.stdout  # why: the limit that conflicts
 
 
 def test_the_text_report_shows_spring_torque_ranges_travel_and_a_sign_change() -> None:

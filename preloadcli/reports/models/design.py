@@ -182,7 +182,9 @@ class SolveReport(ReportTrailer, DesignReport, _SolveHead):
 
 
 class InfeasibleSolveReport(ReportHeader):
-    """The report of ``preload solve`` when no preload meets the constraints (exit 1)."""
+    """The report of ``preload solve`` that found no design (exit 1): no preload meets the
+    sampled constraints, or none is certified near the sampled optimum (``message`` says
+    which)."""
 
     model_config = ConfigDict(title="preloadcli infeasible solve report")
 
@@ -191,13 +193,15 @@ class InfeasibleSolveReport(ReportHeader):
     method: Method
     """The design method that was asked for."""
     feasible: Literal[False]
-    """false: no preload meets the constraints."""
+    """false: no design was found (``message``: no preload meets the sampled constraints, or
+    none is certified near the sampled optimum)."""
     passed: Literal[False]
     """false: there is no design to pass."""
     backlash_free: Literal[False]
     """false: there is no design that is."""
     message: str
-    """Why: the constraints (poses, actuators, spring limits) that conflict."""
+    """Why: the constraints (poses, actuators, spring limits) that conflict, or how far from
+    the sampled optimum no design was certified."""
     spec: Spec
     """The spec as understood, in SI units."""
 

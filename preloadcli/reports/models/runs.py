@@ -129,8 +129,9 @@ class DesignRow(ReportModel):
     at the sampled poses and on the sampled manufactured robots of a spec with tolerances."""
     failure: DesignFailure | None
     """Why it does not pass: backlash, limits, tolerances (a sampled manufactured robot fails,
-    --no-certify) or not_certified (its check fails), infeasible (no
-    preload meets the constraints), unreachable, out_of_stroke, singular or task (a task pose
+    --no-certify) or not_certified (its check fails), infeasible (no design: no
+    preload meets the sampled constraints, or none is certified near the sampled optimum; the
+    message says which), unreachable, out_of_stroke, singular or task (a task pose
     the robot cannot serve), invalid (the spec with these values does not validate), or
     solver_failure, timeout, error (the run failed); null when it passes."""
     message: str
