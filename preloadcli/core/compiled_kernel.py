@@ -21,7 +21,7 @@ is numpy's own: numpy computes it with vectorised code of its own on some machin
 which the C library's ``atan2`` differs from by an ulp at some arguments. So each call of the
 body runs twice over its poses: first it writes the cross and dot products of the springs with
 their home directions (mode :data:`ARGUMENTS`), then numpy takes their ``arctan2`` and folds
-it within pi (:func:`preloadcli.core.kernel.turns_within_pi`, the numpy kernel's code), and
+it within pi (:func:`preloadcli.core.robot.turns_within_pi`, the numpy kernel's code), and
 the body computes the rest from those angles (mode :data:`GIVEN_ANGLES`). A path's angles are
 unwrapped between the passes, chunk by chunk as the numpy kernel does (:func:`unwrap_chunks`).
 What can still differ: ``sin``, ``cos`` and a 3-RRR's actuated angle (its stroke test only,
@@ -148,7 +148,7 @@ def spring_arguments(
     (rows ``i`` and ``3 + i``), and what its angle change loses to the platform's turn
     (row ``6 + i``: ``theta - theta_home`` where the spring turns with the platform, else
     0.0; ``x - 0.0`` is ``x`` to the bit). ``psi - psi_home`` is the ``arctan2`` of the first
-    two minus the third (:func:`preloadcli.core.kernel.turns_within_pi`)."""
+    two minus the third (:func:`preloadcli.core.robot.turns_within_pi`)."""
     (hc, hs), (sx, sy) = home, spring
     relative[leg_index, row] = hc * sy - hs * sx
     relative[3 + leg_index, row] = hc * sx + hs * sy

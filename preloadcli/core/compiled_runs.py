@@ -30,9 +30,8 @@ from preloadcli.core.compiled_kernel import (
     unwrap_chunks,
 )
 from preloadcli.core.grid_poses import GridPoses, fill_poses
-from preloadcli.core.kernel import turns_within_pi
 from preloadcli.core.reductions import ChunkReductions, KernelConstants, KernelResult
-from preloadcli.core.robot import FloatArray
+from preloadcli.core.robot import FloatArray, turns_within_pi
 from preloadcli.core.wrench import WrenchSet
 from preloadcli.vocabulary import WrenchKind
 

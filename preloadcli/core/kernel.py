@@ -47,7 +47,7 @@ from preloadcli.core.reductions import (
     KernelResult,
     fold_least,
 )
-from preloadcli.core.robot import FloatArray, wrap_angle
+from preloadcli.core.robot import FloatArray, turns_within_pi, wrap_angle
 from preloadcli.core.wrench import WrenchSet
 
 #: Poses per chunk: large enough that the Python overhead per numpy call is small and that
@@ -427,17 +427,6 @@ def _spring_changes(
         start = relative[:, :1] if previous is None else previous[:, None]
         relative = np.unwrap(np.hstack([start, relative]), axis=1)[:, 1:]
     return relative
-
-
-def turns_within_pi(relative: FloatArray) -> FloatArray:
-    """Spring angle changes ``(n, N)`` [rad] each within pi of the home pose's: the
-    ``arctan2`` of the cross and dot products is in (-pi, pi], and ``|theta - theta_home| < pi``
-    takes what a spring turning with the platform loses at most one turn outside; both kernels
-    fold with this (:mod:`preloadcli.core.compiled_kernel`)."""
-    if np.max(np.abs(relative), initial=0.0) < np.pi:  # rarely needed: skip the two passes
-        return relative
-    relative = np.where(relative > np.pi, relative - 2 * np.pi, relative)
-    return np.where(relative <= -np.pi, relative + 2 * np.pi, relative)
 
 
 def _efforts(

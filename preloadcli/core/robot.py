@@ -34,6 +34,7 @@ __all__ = [
     "Kinematics",
     "assemble",
     "kinematics",
+    "turns_within_pi",
     "unwrap_along_path",
     "wrap_angle",
     "wrap_near",
@@ -184,3 +185,14 @@ def wrap_near(psi: FloatArray, reference: FloatArray) -> FloatArray:
 def wrap_angle(angle: FloatArray) -> FloatArray:
     """Angles wrapped to [-pi, pi) [rad]."""
     return np.remainder(angle + np.pi, 2 * np.pi) - np.pi
+
+
+def turns_within_pi(relative: FloatArray) -> FloatArray:
+    """Spring angle changes ``(n, N)`` [rad] each within pi of the home pose's: the
+    ``arctan2`` of the cross and dot products is in (-pi, pi], and ``|theta - theta_home| < pi``
+    takes what a spring turning with the platform loses at most one turn outside; both check
+    kernels fold with this (:mod:`preloadcli.core.kernel`, :mod:`preloadcli.core.compiled_runs`)."""
+    if np.max(np.abs(relative), initial=0.0) < np.pi:  # rarely needed: skip the two passes
+        return relative
+    relative = np.where(relative > np.pi, relative - 2 * np.pi, relative)
+    return np.where(relative <= -np.pi, relative + 2 * np.pi, relative)
