@@ -118,7 +118,7 @@ def derived_specs() -> dict[str, tuple[dict[str, Any], list[str]]]:
 
 def solved(preload: str, spec: Path, folder: Path, env: dict[str, str]) -> list[str]:
     """``--preloads REPORT`` of the first side's ``solve`` of a spec without a design's preloads
-    (none where it has them, or where no preload exists)."""
+    (none where it has them, or where no design was found)."""
     design = yaml.safe_load(spec.read_text()).get("design") or {}
     if "preloads" in design or "assembly_angles" in design:  # a part alone is no design
         return []

@@ -59,12 +59,12 @@ INTERRUPTED = 130
 
 
 class InfeasibleSolve(InfeasibleError):
-    """No preload exists (as :class:`InfeasibleError`), with the report that says so.
+    """No design was found (as :class:`InfeasibleError`), with the report that says so.
 
     Parameters
     ----------
     message : str
-        Why no preload exists (the conflict).
+        Why no design was found (the conflict, or the certified design's limit).
     report : InfeasibleSolveReport
         The report of ``preload solve`` that says so, for scripts and CI.
     """
@@ -272,7 +272,7 @@ class SolveOptions:
 
 def run_solve(loaded: LoadedSpec, options: SolveOptions, *, budget: Budget) -> SolveRun:
     """:func:`~preloadcli.solve` within a certifier budget; :class:`InfeasibleSolve` (with
-    its report) where no preload exists."""
+    its report) where no design was found."""
     from preloadcli import analysis
     from preloadcli.reports.convert import infeasible_report, solve_report
 

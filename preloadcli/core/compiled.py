@@ -75,7 +75,7 @@ def available() -> bool:
 @memoised
 def numba_module() -> types.ModuleType:
     """numba, imported with its array functions' registry (``numba.np.arraymath``) loaded
-    without ``scipy.linalg``.
+    without ``scipy.linalg`` where that is safe.
 
     numba loads that registry at the first compilation or cache load of a process, and it
     imports ``scipy.linalg`` there only to learn whether BLAS is at hand for
@@ -84,18 +84,27 @@ def numba_module() -> types.ModuleType:
     --stages``). No compiled function of this package calls those two (they would then use
     numba's own inner product: the same results); ``np.dot`` and ``np.linalg`` in a compiled
     function still import ``scipy.linalg`` when they are compiled. The module is kept out of
-    ``sys.modules`` only while numba's registry is imported (by the main thread, before any
-    compiled code runs; it is skipped where ``scipy.linalg`` is already imported).
+    ``sys.modules`` only while numba's registry is imported, and only where no other thread
+    runs (another thread's ``import scipy.linalg`` would fail in that window: a Dask worker's
+    tasks, a progress display), where ``scipy.linalg`` is not imported yet and the registry
+    is not loaded yet; elsewhere numba is imported as it is.
     """
     import numba
 
-    if "scipy.linalg" not in sys.modules:
-        sys.modules["scipy.linalg"] = None  # type: ignore[assignment]  # import it: ImportError
-        try:
-            import numba.np.arraymath  # noqa: F401
-        finally:
-            del sys.modules["scipy.linalg"]
+    with _REGISTRY_LOCK:
+        alone = threading.active_count() == 1
+        if alone and not {"scipy.linalg", "numba.np.arraymath"} & sys.modules.keys():
+            sys.modules["scipy.linalg"] = None  # type: ignore[assignment]  # import: ImportError
+            try:
+                import numba.np.arraymath  # noqa: F401
+            finally:
+                if "scipy.linalg" in sys.modules and sys.modules["scipy.linalg"] is None:
+                    del sys.modules["scipy.linalg"]
     return numba
+
+
+#: Held while :func:`numba_module` imports numba's registry (``functools.cache`` is no lock).
+_REGISTRY_LOCK = threading.Lock()
 
 
 @contextlib.contextmanager
@@ -356,7 +365,9 @@ def _bound_copy(
     copy = types.FunctionType(
         function.__code__, scope, function.__name__, function.__defaults__, function.__closure__
     )
-    copy.__qualname__ = function.__qualname__ + suffix
+    # numba's cache and its symbols do not see the flags: a copy with fast-math is named apart
+    flags = "".join(f"_{flag}" for flag in sorted(fastmath))
+    copy.__qualname__ = function.__qualname__ + suffix + flags
     copy.__module__ = function.__module__
     copy.__doc__ = function.__doc__
     return copy

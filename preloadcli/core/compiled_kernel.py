@@ -1,12 +1,12 @@
-"""The check kernel compiled by numba: the same results as :mod:`preloadcli.core.kernel`, one
-loop over the poses.
+"""The check kernel compiled by numba: the same results as :mod:`preloadcli.core.kernel`, two
+loops over each chunk's poses.
 
-Where numpy makes about 370 passes over arrays per pose, this is one loop that keeps every
-intermediate in registers; it releases the GIL, so that a pool of threads runs it on disjoint
-groups of chunks, one per core (numba's ``parallel`` loops compile twice as slowly and wait for
-idle threads on a loaded machine). It is no third definition of the robots: :func:`check_chunks`
-calls the architecture's own leg function (bound to the name ``leg`` when compiled,
-:func:`preloadcli.core.compiled.compile_pure`) and the generic functions of
+Where numpy makes about 370 passes over arrays per pose, this makes two (see below), each
+keeping every intermediate in registers; it releases the GIL, so that a pool of threads runs it
+on disjoint groups of chunks, one per core (numba's ``parallel`` loops compile twice as slowly
+and wait for idle threads on a loaded machine). It is no third definition of the robots:
+:func:`check_chunks` calls the architecture's own leg function (bound to the name ``leg`` when
+compiled, :func:`preloadcli.core.compiled.compile_pure`) and the generic functions of
 :mod:`preloadcli.core.architecture` (platform joints, Jacobian rows, ``J^-T`` by the adjugate)
 and :mod:`preloadcli.core.effort` (the wrench sets' support functions), in the order of
 operations of the numpy kernel.
@@ -543,7 +543,10 @@ def chunk_reductions(
 
 def unwrap_chunks(relative: FloatArray, chunk: int) -> None:
     """A path's spring angles (3, N) unwrapped in place as the numpy kernel does: ``np.unwrap``
-    chunk by chunk, each chunk continued from the previous one's last unwrapped angle."""
+    chunk by chunk, each chunk continued from the previous one's last unwrapped angle.
+
+    As ``np.unwrap``, a NaN step (an unreachable pose) makes its correction and so every later
+    angle of that leg NaN: ``not abs(step) < pi`` is true for NaN where ``>= pi`` is not."""
     n = relative.shape[1]
     for leg_index in range(3):
         previous = relative[leg_index, 0]
@@ -558,7 +561,7 @@ def unwrap_chunks(relative: FloatArray, chunk: int) -> None:
                 wrapped = np.mod(step + np.pi, 2 * np.pi) - np.pi
                 if wrapped == -np.pi and step > 0.0:
                     wrapped = np.pi
-                if abs(step) >= np.pi:
+                if not abs(step) < np.pi:  # np.unwrap's rule, NaN included
                     correction += wrapped - step
                 relative[leg_index, k] = value + correction
             previous = relative[leg_index, stop - 1]

@@ -200,7 +200,8 @@ def _packed_constants(design: KernelConstants, wrench_set: WrenchSet) -> FloatAr
     """The 23 numbers :func:`check_chunks` reads from ``constants`` (its docstring)."""
     return np.array(
         [
-            *(v for angle in design.spring_home for v in (np.cos(angle), np.sin(angle))),
+            # the numpy kernel's own cos and sin of the home angles (an array's, not a scalar's)
+            *(v for pair in zip(design.home_cos, design.home_sin, strict=True) for v in pair),
             design.theta_home,
             *design.stiffness,
             *design.preloads,

@@ -25,7 +25,7 @@ from tests.conftest import SPECS
 
 pytest.importorskip("numba")
 
-from preloadcli.core import compiled_intervals, compiled_kernel  # noqa: E402
+from preloadcli.core import compiled_intervals, compiled_kernel, compiled_runs  # noqa: E402
 
 runner = CliRunner()
 
@@ -70,9 +70,20 @@ CASES = {
 
 
 def _report(spec: Path, options: list[str], break_even: int, monkeypatch: Any) -> str:
+    """The check's JSON report with the compiled kernel from ``break_even`` poses on, and
+    that kernel ran (or did not) as that asks: else the test would compare numpy with itself."""
     monkeypatch.setattr(compiled_kernel, "BREAK_EVEN", break_even)
+    calls: list[int] = []
+    original = compiled_runs.compiled_check
+
+    def counted(*args: Any) -> Any:
+        calls.append(1)
+        return original(*args)
+
+    monkeypatch.setattr(compiled_runs, "compiled_check", counted)
     result = runner.invoke(app, ["check", str(spec), *options, "--no-certify", "-f", "json"])
     assert result.exit_code in (0, 1), result.stdout
+    assert bool(calls) == (break_even == 0), calls
     return result.stdout
 
 

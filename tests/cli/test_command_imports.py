@@ -82,6 +82,7 @@ import numpy as np
 from preloadcli.core import compiled
 numba = compiled.numba_module()
 loaded = "scipy.linalg" in sys.modules
+assert "numba.np.arraymath" in sys.modules  # the registry that would have imported it
 import scipy.linalg  # a later import is the real module
 solved = scipy.linalg.solve(np.eye(2), np.ones(2)).tolist()
 dot = numba.njit(lambda a, b: np.dot(a, b))(np.ones(3), np.ones(3))  # BLAS still compiles

@@ -227,6 +227,33 @@ def test_compiled_kernel_reports_the_same_first_invalid_poses() -> None:
     assert reference.set_scale is None and reference.case_scales == [None]
 
 
+def test_a_path_through_unreachable_poses_is_unwrapped_as_numpy_does() -> None:
+    """Poses out of reach in the middle of a path: ``np.unwrap`` makes every later spring angle
+    NaN (a NaN step's correction is NaN), in that chunk and the ones after it; so must the
+    compiled kernel's unwrapping (a ``>= pi`` test is false for NaN and carried on)."""
+    poses = circle_poses(0.012, 300)
+    poses[100:110, 0] = 10.0  # far out of every leg's reach
+    home = kinematics(PAPER_ROBOT, poses[:1]).psi[0]
+    for chunk in (7, 48, 4096):
+        fast, reference = _both(
+            PAPER_ROBOT,
+            poses,
+            poses[0],
+            home,
+            np.ones(3),
+            np.array([0.6048, 0.8102, 0.9913]),
+            WrenchSet.norm_ball(1.0),
+            np.zeros((0, 3)),
+            threshold=THRESHOLD,
+            ordered=True,
+            chunk=chunk,
+        )
+        _same_results(fast, reference)
+        assert reference.first_unreachable == 100
+        assert reference.worst_force is not None
+        assert np.isnan(reference.worst_force[150]).all()  # after the gap: NaN in numpy too
+
+
 def test_compiled_kernel_works_for_a_working_mode_and_a_workspace_of_threads() -> None:
     """Other working modes, a single orientation (the numpy kernel's threads and scalar theta)
     and a size that is no multiple of the chunk or of the compiled calls."""

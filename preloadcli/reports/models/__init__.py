@@ -1,7 +1,7 @@
 """The reports as typed models: the one definition of every report field.
 
 Each command's report is a frozen pydantic model (unknown fields forbidden, like the spec):
-:class:`SolveReport` (and :class:`InfeasibleSolveReport` when no preload exists),
+:class:`SolveReport` (and :class:`InfeasibleSolveReport` when no design was found),
 :class:`CheckReport`, :class:`StaticsReport`, :class:`StiffnessReport` and :class:`BatchReport`.
 The JSON report is the model's dump (:func:`preloadcli.reports.output.to_json`); Markdown, the
 text tables, JUnit and the figure captions read the same model. ``preload schema --report KIND``

@@ -37,7 +37,7 @@ class BatchEntry(ReportModel):
     """What was run; null when the spec could not be read far enough to choose."""
     verdict: Verdict
     """pass (the design passes, as solve or check would say: exit 0), fail (it does not, or no
-    preload exists: exit 1) or error (invalid spec: exit 2; a crash: exit 3)."""
+    design was found: exit 1) or error (invalid spec: exit 2; a crash: exit 3)."""
     exit_code: int
     """What solve or check would have exited with: 0, 1, 2 or 3."""
     message: str
