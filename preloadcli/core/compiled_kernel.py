@@ -351,7 +351,8 @@ def check_chunk(
             a00, a01, a02, a10, a11, a12, a20, a21, a22
         )
         det[k - start] = det_j
-        if singular < 0 and not (product <= square_limit):  # the root only near the limit
+        # the root only near the limit; '<': a limit whose square overflows still tests inf
+        if singular < 0 and not (product < square_limit):
             condition = xp.sqrt(product)
             if not (condition <= condition_limit):
                 singular, condition_at = k, condition

@@ -90,6 +90,11 @@ class ScaleBound:
         return None if self.negative else float(self.ratio)
 
 
+def _unsigned_zero(value: float | None) -> float | None:
+    """``value`` with a zero's sign dropped (``-0.0 + 0.0`` is ``+0.0``); None stays None."""
+    return None if value is None else value + 0.0
+
+
 def fold_least(
     least: FloatArray, where: np.ndarray, value: FloatArray, at: np.ndarray
 ) -> tuple[FloatArray, np.ndarray]:
@@ -195,12 +200,17 @@ class ChunkReductions:
 
     def result_fields(self) -> dict[str, Any]:
         """The fields of :class:`KernelResult` these reductions give (all but the per-pose
-        arrays)."""
+        arrays).
+
+        The least and largest values are given with a zero's sign dropped (``+ 0.0``): which of
+        a ``-0.0`` and a ``+0.0`` a minimum keeps is the order of its reduction's operations
+        (numpy's vectorised ``min``, the compiled kernel's loop), not a fact of the design, and
+        a report must not print ``-0.0000`` with one kernel and ``0.0000`` with the other."""
         return {
-            "set_scale": self.set_scale.value,
-            "case_scales": [bound.value for bound in self.case_scales],
-            "spring_torque_min": self.torque_min,
-            "spring_torque_max": self.torque_max,
+            "set_scale": _unsigned_zero(self.set_scale.value),
+            "case_scales": [_unsigned_zero(bound.value) for bound in self.case_scales],
+            "spring_torque_min": self.torque_min + 0.0,
+            "spring_torque_max": self.torque_max + 0.0,
             "first_unreachable": self.first_unreachable,
             "first_out_of_stroke": self.first_out_of_stroke,
             "first_singular": self.first_singular,

@@ -254,6 +254,58 @@ def test_a_path_through_unreachable_poses_is_unwrapped_as_numpy_does() -> None:
         assert np.isnan(reference.worst_force[150]).all()  # after the gap: NaN in numpy too
 
 
+def test_a_condition_limit_whose_square_overflows_still_finds_a_singular_pose() -> None:
+    """A pose where det J is 0 (of a symmetric 3-PRR; its condition number inf there) and a
+    limit above 1.3e154, whose square is inf: the compiled kernel's test of the squared
+    condition number must still call the pose singular, as numpy's ``inf <= limit`` does."""
+    robot = symmetric_robot(base_radius=0.1, platform_radius=0.03, leg_length=0.05)
+    poses = np.array(
+        [[0.0, 0.0, 0.0], [0.008495100294463277, 0.019219587004826896, -0.7953576375829734]]
+    )
+    home = kinematics(robot, poses[:1]).psi[0]
+    for limit in (1e200, np.inf, 50.0):
+        fast, reference = _both(
+            robot,
+            poses,
+            poses[0],
+            home,
+            np.ones(3),
+            np.array([0.6, 0.8, 0.99]),
+            WrenchSet.norm_ball(1.0),
+            np.zeros((0, 3)),
+            threshold=THRESHOLD,
+            ordered=False,
+            condition_limit=limit,
+        )
+        _same_results(fast, reference)
+        assert reference.det is not None
+        if reference.det[1] == 0.0 and np.isfinite(limit):
+            assert reference.first_singular == 1
+
+
+def test_a_zero_spring_torque_has_one_sign_with_either_kernel() -> None:
+    """Springs of no stiffness and preload -0.0: the torques are +0.0 and -0.0 across the poses,
+    and which a minimum keeps is its reduction's order; both kernels report +0.0."""
+    poses = circle_poses(0.012, 64)
+    poses[:, 2] = np.linspace(-0.1, 0.1, 64)
+    home = kinematics(PAPER_ROBOT, poses[:1]).psi[0]
+    fast, reference = _both(
+        PAPER_ROBOT,
+        poses,
+        np.zeros(3),
+        home,
+        np.zeros(3),
+        np.array([-0.0, -0.0, -0.0]),
+        WrenchSet.norm_ball(1.0),
+        np.zeros((0, 3)),
+        threshold=1.0,
+        ordered=False,
+    )
+    _same_results(fast, reference)
+    for torques in (reference.spring_torque_min, reference.spring_torque_max):
+        assert not np.signbit(torques).any()
+
+
 def test_compiled_kernel_works_for_a_working_mode_and_a_workspace_of_threads() -> None:
     """Other working modes, a single orientation (the numpy kernel's threads and scalar theta)
     and a size that is no multiple of the chunk or of the compiled calls."""
