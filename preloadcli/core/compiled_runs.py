@@ -37,15 +37,16 @@ from preloadcli.vocabulary import WrenchKind
 
 #: Calls of the compiled body per thread: the chunks are split into ``CALLS_PER_THREAD *
 #: threads`` calls run in a pool of threads (the body releases the GIL), progress reported
-#: after each. Few large calls are fastest (1e7 poses on 2 threads, ``benchmarks/run.py
-#: --child kernel-numba 10000000 3``: 0.47 s in 4 calls, 0.49 s in 20, 0.63 s in 77); two per
-#: thread leave some room for a thread the machine slows down.
+#: after each. Few large calls are fastest (the two-pass body, 1e7 poses on 2 threads, best of
+#: 3, benchmarks/run.py's kernel inputs, 2026-12-24: 0.60 s in 1 call a thread, 0.49 s in 2,
+#: 0.50 s in 4, 0.51 s in 10); two per thread leave some room for a thread the machine slows.
 CALLS_PER_THREAD = 2
 #: Chunks of a grid's poses made at once for a call of the compiled body (6 MB per call of
 #: 4 chunks of 65536 poses; ``benchmarks/whole_check.py``).
 STREAMED_CHUNKS = 4
 #: Chunks the two passes of the body (:data:`ARGUMENTS`, then :data:`GIVEN_ANGLES`) run over
-#: at a time: their springs' ``arctan2`` arguments, 72 bytes a pose, stay in the cache.
+#: at a time (their springs' ``arctan2`` arguments, 72 bytes a pose, kept between them): 1 and
+#: 4 cost the same (0.492 and 0.494 s in the measurement above).
 PASS_CHUNKS = 1
 
 
