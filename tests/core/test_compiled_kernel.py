@@ -22,7 +22,7 @@ from preloadcli.core import compiled, compiled_intervals, compiled_kernel
 from preloadcli.core.architectures.prr import symmetric_robot
 from preloadcli.core.kernel import check_kernel
 from preloadcli.core.reductions import KernelResult
-from preloadcli.core.robot import kinematics
+from preloadcli.core.robot import Robot, kinematics
 from preloadcli.core.wrench import WrenchSet
 from tests.conftest import (
     CORE_ARCHITECTURES,
@@ -82,6 +82,32 @@ def _both(*args: object, **options: object) -> tuple[KernelResult, KernelResult]
     fast = check_kernel(*args, **options, backend="numba")  # type: ignore[arg-type]
     reference = check_kernel(*args, **options, backend="numpy")  # type: ignore[arg-type]
     return fast, reference
+
+
+def _both_in_a_ball(
+    robot: Robot,
+    poses: np.ndarray,
+    preloads: np.ndarray,
+    *,
+    home_pose: np.ndarray | None = None,
+    stiffness: np.ndarray | None = None,
+    **options: object,
+) -> tuple[KernelResult, KernelResult]:
+    """:func:`_both` under the unit norm ball and no cases, springs of unit stiffness (or
+    ``stiffness``) at home at ``home_pose`` (default: the first pose), their angles the first
+    pose's."""
+    home = kinematics(robot, poses[:1]).psi[0]
+    return _both(
+        robot,
+        poses,
+        poses[0] if home_pose is None else home_pose,
+        home,
+        np.ones(3) if stiffness is None else stiffness,
+        preloads,
+        WrenchSet.norm_ball(1.0),
+        np.zeros((0, 3)),
+        **options,
+    )
 
 
 #: The places the compiled kernel compiles: 3 DOF, a spring per leg (the others run numpy's).
@@ -233,17 +259,11 @@ def test_a_path_through_unreachable_poses_is_unwrapped_as_numpy_does() -> None:
     compiled kernel's unwrapping (a ``>= pi`` test is false for NaN and carried on)."""
     poses = circle_poses(0.012, 300)
     poses[100:110, 0] = 10.0  # far out of every leg's reach
-    home = kinematics(PAPER_ROBOT, poses[:1]).psi[0]
     for chunk in (7, 48, 4096):
-        fast, reference = _both(
+        fast, reference = _both_in_a_ball(
             PAPER_ROBOT,
             poses,
-            poses[0],
-            home,
-            np.ones(3),
             np.array([0.6048, 0.8102, 0.9913]),
-            WrenchSet.norm_ball(1.0),
-            np.zeros((0, 3)),
             threshold=THRESHOLD,
             ordered=True,
             chunk=chunk,
@@ -262,17 +282,11 @@ def test_a_condition_limit_whose_square_overflows_still_finds_a_singular_pose() 
     poses = np.array(
         [[0.0, 0.0, 0.0], [0.008495100294463277, 0.019219587004826896, -0.7953576375829734]]
     )
-    home = kinematics(robot, poses[:1]).psi[0]
     for limit in (1e200, np.inf, 50.0):
-        fast, reference = _both(
+        fast, reference = _both_in_a_ball(
             robot,
             poses,
-            poses[0],
-            home,
-            np.ones(3),
             np.array([0.6, 0.8, 0.99]),
-            WrenchSet.norm_ball(1.0),
-            np.zeros((0, 3)),
             threshold=THRESHOLD,
             ordered=False,
             condition_limit=limit,
@@ -288,16 +302,12 @@ def test_a_zero_spring_torque_has_one_sign_with_either_kernel() -> None:
     and which a minimum keeps is its reduction's order; both kernels report +0.0."""
     poses = circle_poses(0.012, 64)
     poses[:, 2] = np.linspace(-0.1, 0.1, 64)
-    home = kinematics(PAPER_ROBOT, poses[:1]).psi[0]
-    fast, reference = _both(
+    fast, reference = _both_in_a_ball(
         PAPER_ROBOT,
         poses,
-        np.zeros(3),
-        home,
-        np.zeros(3),
         np.array([-0.0, -0.0, -0.0]),
-        WrenchSet.norm_ball(1.0),
-        np.zeros((0, 3)),
+        home_pose=np.zeros(3),
+        stiffness=np.zeros(3),
         threshold=1.0,
         ordered=False,
     )
@@ -407,7 +417,7 @@ _LOAD_CHILD = """
 import json, sys
 import numpy as np
 from preloadcli.core.kernel import check_kernel
-from preloadcli.core.robot import kinematics
+from preloadcli.core.robot import Robot, kinematics
 from preloadcli.core.wrench import WrenchSet
 from tests.conftest import random_general_robot
 
