@@ -47,6 +47,8 @@ from typing import Any, NoReturn, TypeAlias
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from preloadcli.core.linalg import axis_sum
+
 FloatArray: TypeAlias = NDArray[np.float64]
 #: Plain numbers an Interval operation accepts beside Intervals: each stands for its exact value.
 Real: TypeAlias = float | int | np.floating[Any] | np.integer[Any] | NDArray[Any]
@@ -481,22 +483,20 @@ class Interval:
         return from_ends(lo, hi)
 
     def sum(self, axis: int | None = None) -> Interval:
-        """Enclosure of the sums along ``axis`` (all elements if None).
-
-        numpy's sum of ``n`` terms, in any order, is within ``gamma_(n-1) sum |x_i|`` of the
-        exact sum, ``gamma_m = m u / (1 - m u)``, ``u = 2**-53`` (Higham, Accuracy and
-        Stability of Numerical Algorithms, 2nd ed., Eq. 4.4). Each end is moved outward by
-        ``n 2**-52`` times the computed ``sum |x_i|`` (twice ``gamma_(n-1)``, which also covers
-        the rounding of that sum) plus ``n 2**-1074`` for underflow, then rounded outward.
-        """
+        """Enclosure of the sums along ``axis`` (all elements if None): a float sum of ``n``
+        terms (:func:`~preloadcli.core.linalg.axis_sum`), in any order, is within ``gamma_(n-1)
+        sum |x_i|`` of the exact sum, ``gamma_m = m u / (1 - m u)``, ``u = 2**-53`` (Higham,
+        Accuracy and Stability of Numerical Algorithms, 2nd ed., Eq. 4.4). Each end is moved
+        outward by ``n 2**-52`` times the computed ``sum |x_i|`` (twice ``gamma_(n-1)``, which
+        also covers the rounding of that sum) plus ``n 2**-1074`` for underflow, then rounded
+        outward."""
         count = self.lo.size if axis is None else self.lo.shape[axis]
         scale = count * _EPS
         floor = count * 2.0**-1074
         with np.errstate(all="ignore"):
-            low = np.sum(self.lo, axis=axis)
-            high = np.sum(self.hi, axis=axis)
-            lo = round_down(low - (np.sum(np.abs(self.lo), axis=axis) * scale + floor))
-            hi = round_up(high + (np.sum(np.abs(self.hi), axis=axis) * scale + floor))
+            low, high = axis_sum(self.lo, axis), axis_sum(self.hi, axis)
+            lo = round_down(low - (axis_sum(np.abs(self.lo), axis) * scale + floor))
+            hi = round_up(high + (axis_sum(np.abs(self.hi), axis) * scale + floor))
             if np.isnan(lo).any() or np.isnan(hi).any():  # an overflowed partial sum
                 lo = np.where(np.isnan(lo) & (low == np.inf), _MAX, lo)
                 hi = np.where(np.isnan(hi) & (high == -np.inf), -_MAX, hi)

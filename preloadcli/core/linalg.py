@@ -6,6 +6,8 @@ millions of 3 x 3 matrices; the adjugate formula is exact algebra, vectorised ov
 
 from __future__ import annotations
 
+from typing import cast
+
 import numpy as np
 
 from preloadcli.core.robot import FloatArray
@@ -67,3 +69,24 @@ def frobenius_condition(m: FloatArray, m_inv: FloatArray) -> FloatArray:
     """
     value = np.sqrt(np.sum(m * m, axis=(-1, -2)) * np.sum(m_inv * m_inv, axis=(-1, -2)))
     return np.where(np.isfinite(value), value, np.inf)
+
+
+#: Terms of an axis up to which :func:`axis_sum` adds its slices rather than calling ``np.sum``
+#: (numpy's sum of fewer than 8 terms adds them one by one, left to right: the same doubles).
+SHORT_AXIS = 7
+
+
+def axis_sum(x: FloatArray, axis: int | None) -> FloatArray:
+    """``np.sum(x, axis=axis)``, a short axis (2 to :data:`SHORT_AXIS` terms) added slice by
+    slice from the first: the interval layer's sums along a box's few directions, which
+    ``np.sum`` reduces 10 times more slowly over a short last axis ((4096, 37, 3): 2.3 ms
+    against 0.22 ms). Any order of the terms is one :meth:`Interval.sum
+    <preloadcli.core.intervals.Interval.sum>` bounds; this one is numpy's own for fewer than 8
+    terms (``tests/core/test_intervals.py`` compares them)."""
+    if axis is None or not 2 <= x.shape[axis] <= SHORT_AXIS:
+        return cast(FloatArray, np.sum(x, axis=axis))  # a numpy scalar for axis None
+    terms = np.moveaxis(x, axis, 0)
+    total = terms[0] + terms[1]
+    for term in terms[2:]:
+        total += term
+    return total

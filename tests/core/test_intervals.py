@@ -23,6 +23,7 @@ from flint import arb
 from preloadcli.core import intervals as iv
 from preloadcli.core import transcendental
 from preloadcli.core.intervals import HALF_PI, PI, TWO_PI, Interval
+from preloadcli.core.linalg import axis_sum
 
 EPS = 2.0**-52
 #: Largest excess width over the true range, in ulps of the result's magnitude.
@@ -403,7 +404,7 @@ def test_numpy_errors_stay_within_the_documented_bound_that_the_widening_covers(
         assert 2 * 4 <= iv.TRANSCENDENTAL_ULPS
 
 
-@pytest.mark.parametrize("n", [2, 3, 17, 1000])
+@pytest.mark.parametrize("n", [2, 3, 7, 8, 17, 1000])
 def test_sum_encloses_the_exact_sum(n: int) -> None:
     rng = np.random.default_rng(n)
     lo = rng.normal(size=(5, n)) * 10.0 ** rng.uniform(-3, 3, (5, n))
@@ -418,6 +419,20 @@ def test_sum_encloses_the_exact_sum(n: int) -> None:
         assert total.width[row] <= float((exact_hi - exact_lo).upper()) + slack
     whole = box.sum()
     assert whole.shape == () and bool(whole.contains(float(np.sum(box.mid))))
+
+
+@pytest.mark.parametrize("axis", [0, 1, -1, None])
+def test_the_sum_of_a_short_axis_is_numpys_to_the_bit(axis: int | None) -> None:
+    """``axis_sum`` adds a short axis's slices from the first: numpy's order for fewer than 8
+    terms, so that the faster sum changed no enclosure (NaN, inf and signed zeros too)."""
+    rng = np.random.default_rng(5)
+    for length in range(1, 10):
+        x = rng.normal(size=(length, length, length)) * 10.0 ** rng.uniform(-300, 300)
+        x.flat[::7] = rng.choice([np.inf, -np.inf, np.nan, -0.0, 0.0, 1e308], x.flat[::7].size)
+        with np.errstate(all="ignore"):  # inf - inf, overflow: the same NaN and inf
+            mine, numpys = axis_sum(x, axis), np.sum(x, axis=axis)
+        assert np.shape(mine) == np.shape(numpys)
+        assert np.array_equal(np.asarray(mine).view(np.int64), np.asarray(numpys).view(np.int64))
 
 
 def test_pi_constants_enclose_pi() -> None:
