@@ -45,6 +45,7 @@ from preloadcli.core.statics import (
     wrench_rows,
 )
 from preloadcli.core.wrench import WrenchSet
+from preloadcli.errors import TaskError
 from preloadcli.spec import Spec
 from preloadcli.vocabulary import WrenchKind
 
@@ -540,7 +541,14 @@ def _kernel_evaluation(
     wrench_set, cases = wrench_set_of(spec), wrench_cases_of(spec)
 
     def rows_at(index: np.ndarray) -> FloatArray:
-        few = build_model(spec, poses[index], psi_home, ordered=False, springs_needed=False)
+        try:
+            few = build_model(spec, poses[index], psi_home, ordered=False, springs_needed=False)
+        except TaskError:  # a pose the kernel passed, validated again: named as the task's
+            for i in np.unique(index):  # the first in the task's order
+                label = f"task pose {int(i) + 1} of {len(poses)}"
+                one = poses[np.array([int(i)])]
+                build_model(spec, one, psi_home, ordered=False, label=label, springs_needed=False)
+            raise
         return wrench_rows(few.j, few.j_inv)
 
     evaluation = _summarise(

@@ -5,6 +5,7 @@ both methods (``paper`` and ``robust``) where it applies."""
 from __future__ import annotations
 
 import copy
+import dataclasses
 from typing import Any
 
 import numpy as np
@@ -16,6 +17,7 @@ from preloadcli.analysis import (
     DesignPreloads,
     build_model,
     check,
+    evaluation,
     home_spring_angles,
     robot_of,
     solve,
@@ -128,6 +130,40 @@ def test_an_exactly_singular_robot_is_refused_without_a_warning_or_a_nan(
     assert len(message.splitlines()) == 1
     assert "task pose 1 of " in message and "[0.000 mm, -20.000 mm, 0.000 deg]" in message
     assert "J has no inverse" in message
+
+
+def test_a_singular_pose_the_kernel_passed_is_named_by_its_task_index(
+    tmp_path: Any, monkeypatch: Any
+) -> None:
+    """The report's re-evaluation of the least forces' few poses validates them again; where it
+    finds a pose singular that the kernel passed (an adversarial pass's condition limit of
+    1e200 did that to the compiled kernel), the message named it by its index among those few
+    ("task pose 1 of 3"), not the task's. Simulated: the kernel's singular pose is hidden."""
+    singular = [
+        0.008495100294463277,
+        0.019219587004826896,
+        -0.7953576375829734,
+    ]  # det J = 0 (poses 50, 51)
+    data = _data("wei-simaan-2010-path.yaml")
+    data["robot"] = {"base_radius": 0.1, "platform_radius": 0.03, "leg_length": 0.05}
+    rows = np.vstack([np.linspace(0.0, 1.0, 50)[:, None] * singular, singular])
+    np.savetxt(
+        tmp_path / "path.csv", rows, delimiter=",", header="x [m], y [m], theta [rad]", comments=""
+    )
+    data["task"] = {"path": {"csv": "path.csv"}, "home_pose": [0.0, 0.0, 0.0]}
+    spec = tmp_path / "spec.yaml"
+    spec.write_text(yaml.safe_dump(data))
+    kernel = evaluation.check_kernel
+
+    def hiding(*args: Any, **options: Any) -> Any:
+        result = kernel(*args, **options)
+        return dataclasses.replace(result, first_singular=-1)
+
+    monkeypatch.setattr(evaluation, "check_kernel", hiding)
+    result = CliRunner().invoke(app, ["check", str(spec), "-p", "0.6,0.8,0.99", "--no-certify"])
+    assert result.exit_code == 2, result.stderr
+    assert "task pose 50 of 51 at [8.495 mm, 19.220 mm, -45.571 deg]" in result.stderr
+    assert "J has no inverse" in result.stderr
 
 
 def test_the_condition_limit_is_the_spec_s_and_statics_warns_before_it() -> None:
