@@ -24,9 +24,10 @@ their home directions (mode :data:`ARGUMENTS`), then numpy takes their ``arctan2
 it within pi (:func:`preloadcli.core.robot.turns_within_pi`, the numpy kernel's code), and
 the body computes the rest from those angles (mode :data:`GIVEN_ANGLES`). A path's angles are
 unwrapped between the passes, chunk by chunk as the numpy kernel does (:func:`unwrap_chunks`).
-What can still differ: ``sin``, ``cos`` and a 3-RRR's actuated angle (its stroke test only,
-by the compiled :func:`~preloadcli.core.compiled.arctan2`) where the C library's are not
-numpy's (:func:`preloadcli.core.compiled_intervals.library_matches`).
+What can still differ: ``sin`` and ``cos`` where the C library's are not numpy's
+(:func:`preloadcli.core.compiled_intervals.library_matches`), and a 3-RRR's actuated angle
+everywhere (by the compiled :func:`~preloadcli.core.compiled.arctan2`, an ulp from numpy's at
+some poses), which only its stroke test reads (a 3-RRR spec has no strokes).
 
 Compiled once per architecture and spring location (a few seconds), then loaded from numba's
 on-disk cache (about half a second per process, numba's import included): see

@@ -86,13 +86,9 @@ class ScaleBound:
 
     @property
     def value(self) -> float | None:
-        """The bound (None when some numerator is negative)."""
-        return None if self.negative else float(self.ratio)
-
-
-def _unsigned_zero(value: float | None) -> float | None:
-    """``value`` with a zero's sign dropped (``-0.0 + 0.0`` is ``+0.0``); None stays None."""
-    return None if value is None else value + 0.0
+        """The bound (None when some numerator is negative), a zero's sign dropped
+        (:meth:`ChunkReductions.result_fields`)."""
+        return None if self.negative else float(self.ratio) + 0.0
 
 
 def fold_least(
@@ -207,8 +203,8 @@ class ChunkReductions:
         (numpy's vectorised ``min``, the compiled kernel's loop), not a fact of the design, and
         a report must not print ``-0.0000`` with one kernel and ``0.0000`` with the other."""
         return {
-            "set_scale": _unsigned_zero(self.set_scale.value),
-            "case_scales": [_unsigned_zero(bound.value) for bound in self.case_scales],
+            "set_scale": self.set_scale.value,
+            "case_scales": [bound.value for bound in self.case_scales],
             "spring_torque_min": self.torque_min + 0.0,
             "spring_torque_max": self.torque_max + 0.0,
             "first_unreachable": self.first_unreachable,
